@@ -1,0 +1,96 @@
+cmake_minimum_required(VERSION 3.16)
+project(vxt VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(VXT_WERROR "Treat warnings as errors" OFF)
+option(VXT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VXT_BUILD_TESTS "Build the test suite" ON)
+option(VXT_BUILD_TOOL "Build the vxt command-line tool" ON)
+option(VXT_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
+
+include(GNUInstallDirs)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_definitions(_POSIX_C_SOURCE=200809L _FILE_OFFSET_BITS=64)
+set(VXT_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla)
+if(VXT_WERROR)
+  list(APPEND VXT_WARNINGS -Werror)
+endif()
+if(VXT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(VXT_SOURCES
+  src/alloc.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
+  src/bake.c src/texture.c src/lookup.c src/container_write.c src/container_read.c)
+
+function(vxt_library name kind)
+  add_library(${name} ${kind} ${VXT_SOURCES})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_options(${name} PRIVATE ${VXT_WARNINGS} -fvisibility=hidden)
+  target_link_libraries(${name} PRIVATE ZLIB::ZLIB Threads::Threads m)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME vxt PUBLIC_HEADER include/vxt.h)
+endfunction()
+vxt_library(vxt_static STATIC)
+vxt_library(vxt_shared SHARED)
+set_target_properties(vxt_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME vxt)
+set_target_properties(vxt_static PROPERTIES EXPORT_NAME vxt_static)
+target_compile_definitions(vxt_shared PRIVATE VXT_SHARED_BUILD)
+add_library(vxt::vxt ALIAS vxt_shared)
+add_library(vxt::vxt_static ALIAS vxt_static)
+
+if(VXT_BUILD_TOOL)
+  # OpenEXRCore: prefer the CMake package; Debian bookworm's Imath config
+  # references python3-imath files and fails without them, so fall back to the
+  # plain header and library (the C core needs neither Imath nor C++).
+  find_package(OpenEXR 3 CONFIG QUIET)
+  if(NOT TARGET OpenEXR::OpenEXRCore)
+    find_path(OPENEXRCORE_INCLUDE_DIR openexr.h PATH_SUFFIXES OpenEXR REQUIRED)
+    find_library(OPENEXRCORE_LIBRARY NAMES OpenEXRCore OpenEXRCore-3_1 REQUIRED)
+    add_library(OpenEXR::OpenEXRCore UNKNOWN IMPORTED)
+    set_target_properties(OpenEXR::OpenEXRCore PROPERTIES
+      IMPORTED_LOCATION ${OPENEXRCORE_LIBRARY}
+      INTERFACE_INCLUDE_DIRECTORIES ${OPENEXRCORE_INCLUDE_DIR})
+    message(STATUS "OpenEXRCore: ${OPENEXRCORE_LIBRARY} (without the CMake package)")
+  endif()
+  find_package(PNG REQUIRED)
+  add_executable(vxt_tool tools/vxt.c tools/image.c tools/stats.c)
+  target_compile_options(vxt_tool PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_tool PRIVATE vxt_static OpenEXR::OpenEXRCore PNG::PNG m)
+  set_target_properties(vxt_tool PROPERTIES OUTPUT_NAME vxt)
+  install(TARGETS vxt_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+install(TARGETS vxt_static vxt_shared EXPORT vxtTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vxtTargets NAMESPACE vxt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vxt)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/vxtConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/vxtConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vxt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vxtConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vxtConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vxtConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vxt)
+configure_file(cmake/vxt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/vxt.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vxt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(VXT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VXT_FUZZ)
+  add_subdirectory(fuzz)
+endif()

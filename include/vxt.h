@@ -1,0 +1,303 @@
+/* libvxt: volumetric textures (precomputed optical depth on the faces of a box).
+ *
+ * Data flows source -> baker -> texture -> container (.vxt) and back
+ * container -> texture -> lookups/traces.  See format-spec/vxt.md for the file
+ * layout and README.md for the conventions.
+ *
+ * Thread safety: a vxt_texture is immutable once vxt_bake() or a vxt_open_*()
+ * call returns it.  Every function taking `const vxt_texture *` (lookups,
+ * traces, info, writing) may be called from any number of threads at once on
+ * the same handle; none of them allocates.  vxt_scene is not thread-safe while
+ * it is being built; once built, vxt_scene_density()/vxt_scene_integrate() are
+ * read-only and may be called concurrently.  The library has no global state. */
+#ifndef VXT_H
+#define VXT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(_WIN32) && defined(VXT_SHARED_BUILD)
+#define VXT_API __declspec(dllexport)
+#elif defined(__GNUC__)
+#define VXT_API __attribute__((visibility("default")))
+#else
+#define VXT_API
+#endif
+
+#define VXT_VERSION_MAJOR 0
+#define VXT_VERSION_MINOR 1
+#define VXT_VERSION_PATCH 0
+#define VXT_VERSION_STRING "0.1.0"
+/* Container version written by this library (format-spec/vxt.md). */
+#define VXT_FORMAT_MAJOR 1
+#define VXT_FORMAT_MINOR 0
+
+typedef enum vxt_result {
+    VXT_OK = 0,
+    VXT_ERR_INVALID_ARG,   /* a caller-supplied argument is out of range or NULL */
+    VXT_ERR_NOMEM,         /* an allocation failed */
+    VXT_ERR_IO,            /* reading or writing a file or callback failed */
+    VXT_ERR_TRUNCATED,     /* the input ends before a structure it declares */
+    VXT_ERR_MAGIC,         /* not a .vxt file (or damaged in transfer) */
+    VXT_ERR_VERSION,       /* a container major version this library cannot read */
+    VXT_ERR_UNSUPPORTED,   /* a required feature flag, block or codec unknown here */
+    VXT_ERR_CRC,           /* a checksum does not match */
+    VXT_ERR_CORRUPT,       /* a field holds a value the spec forbids */
+    VXT_ERR_LIMIT,         /* a declared size exceeds an open-option limit */
+    VXT_ERR_INFLATE,       /* a zlib stream is malformed or has the wrong length */
+    VXT_ERR_CANCELLED,     /* the progress callback asked to stop */
+    VXT_ERR_PARSE,         /* a scene text has a syntax or value error */
+    VXT_ERR_THREAD         /* a worker thread could not be started */
+} vxt_result;
+
+/* A static English description of a result code (never NULL). */
+VXT_API const char *vxt_strerror(vxt_result r);
+
+/* Optional detail for a failed call: which field was wrong and why.  Pass NULL
+ * if not wanted.  `message` is always NUL-terminated. */
+typedef struct vxt_diag {
+    vxt_result code;
+    char message[256];
+} vxt_diag;
+
+/* Allocator hooks (all three or none); `user` is passed back unchanged. */
+typedef struct vxt_allocator {
+    void *(*malloc_fn)(void *user, size_t size);
+    void *(*realloc_fn)(void *user, void *ptr, size_t size);
+    void (*free_fn)(void *user, void *ptr);
+    void *user;
+} vxt_allocator;
+
+/* ---- direction parameterizations ------------------------------------------ */
+typedef enum vxt_param {
+    VXT_PARAM_HEMIOCT = 0, /* hemi-octahedral map of the inward hemisphere (default) */
+    VXT_PARAM_PAPER = 1    /* the paper's (alpha, beta) angle grid, tangents included */
+} vxt_param;
+
+typedef enum vxt_sample_type {
+    VXT_SAMPLE_F32 = 1, /* IEEE binary32, little-endian */
+    VXT_SAMPLE_F16 = 2  /* IEEE binary16, little-endian (half the size, ~1e-3 relative) */
+} vxt_sample_type;
+
+/* ---- analytic scenes ------------------------------------------------------- */
+typedef struct vxt_scene vxt_scene;
+
+/* Create an empty scene (box [0,1]^3 until set) with optional allocator. */
+VXT_API vxt_result vxt_scene_create(const vxt_allocator *alloc, vxt_scene **out);
+/* Free a scene; NULL is allowed. */
+VXT_API void vxt_scene_free(vxt_scene *s);
+/* Set the axis-aligned box the volume is clipped to (min < max on every axis). */
+VXT_API vxt_result vxt_scene_set_box(vxt_scene *s, const double lo[3], const double hi[3]);
+/* Add rho = density * exp(-|x-c|^2 / (2 sigma^2)); sigma > 0, density >= 0. */
+VXT_API vxt_result vxt_scene_add_gaussian(vxt_scene *s, const double c[3], double sigma,
+                                          double density);
+/* Add a homogeneous sphere of extinction `density` (radius > 0, density >= 0). */
+VXT_API vxt_result vxt_scene_add_sphere(vxt_scene *s, const double c[3], double radius,
+                                        double density);
+/* Parse scene text (one item a line, '#' comments) and add its items; `name`
+ * names the input in diagnostics ("file:line: ..."). */
+VXT_API vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const char *name,
+                                   vxt_diag *diag);
+/* Read and parse a scene file. */
+VXT_API vxt_result vxt_scene_load(vxt_scene *s, const char *path, vxt_diag *diag);
+/* The box of a scene. */
+VXT_API void vxt_scene_box(const vxt_scene *s, double lo[3], double hi[3]);
+/* Density at a point (zero outside the box). */
+VXT_API double vxt_scene_density(const vxt_scene *s, const double p[3]);
+/* Exact optical depth along o + t d, t in [t0, t1], |d| = 1, clipped to the box. */
+VXT_API double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d[3],
+                                   double t0, double t1);
+
+/* ---- density sources -------------------------------------------------------- */
+/* What the baker integrates.  `density` is required; `integrate`, when given,
+ * must return the exact integral of density along o + t d for t in [t0, t1]
+ * (|d| = 1); without it the baker integrates numerically with Gauss-Legendre
+ * panels of length `step`.  Both must be safe to call from many threads. */
+typedef struct vxt_source {
+    size_t struct_size; /* sizeof(vxt_source) */
+    double box_min[3], box_max[3];
+    double (*density)(void *user, const double p[3]);
+    double (*integrate)(void *user, const double o[3], const double d[3], double t0, double t1);
+    void *user;
+    double step; /* numeric panel length in box units; <= 0 picks min extent / 256 */
+} vxt_source;
+
+/* Fill a source that integrates a scene exactly (the scene must outlive it). */
+VXT_API void vxt_source_from_scene(const vxt_scene *s, vxt_source *out);
+/* Integral of the source along a segment, exact if it has `integrate`. */
+VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3],
+                                    double t0, double t1);
+
+/* ---- baking ---------------------------------------------------------------- */
+/* Progress in [0, 1]; return non-zero to cancel.  Called on the thread that
+ * called vxt_bake(), never on a worker. */
+typedef int (*vxt_progress_fn)(void *user, double fraction);
+
+typedef struct vxt_bake_options {
+    size_t struct_size;   /* sizeof(vxt_bake_options) */
+    int cells;            /* cells along the longest box edge (default 32) */
+    int angles;           /* direction samples per axis (default 16) */
+    vxt_param param;      /* default VXT_PARAM_HEMIOCT */
+    vxt_sample_type type; /* default VXT_SAMPLE_F32 */
+    int threads;          /* 0 = all online cores */
+    int tile_cells;       /* cells per tile edge in the container (default 16) */
+    vxt_progress_fn progress;
+    void *progress_user;
+    const vxt_allocator *alloc;
+} vxt_bake_options;
+
+/* Defaults for vxt_bake_options. */
+VXT_API void vxt_bake_options_init(vxt_bake_options *o);
+
+typedef struct vxt_texture vxt_texture;
+
+/* Bake a source into a texture.  Output is identical for any thread count. */
+VXT_API vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt,
+                            vxt_texture **out, vxt_diag *diag);
+/* Free a texture; NULL is allowed. */
+VXT_API void vxt_texture_free(vxt_texture *t);
+/* Set a metadata key/value (UTF-8, NUL-terminated; key not starting "vxt:" is user
+ * data, "vxt:" keys are reserved for the library and its tool).  Not thread-safe. */
+VXT_API vxt_result vxt_texture_set_meta(vxt_texture *t, const char *key, const char *value);
+/* Look a metadata value up; NULL if absent. */
+VXT_API const char *vxt_texture_meta(const vxt_texture *t, const char *key);
+/* Number of metadata entries and the i-th pair (sorted by key). */
+VXT_API size_t vxt_texture_meta_count(const vxt_texture *t);
+VXT_API void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key,
+                                 const char **value);
+/* Place the box in the world: 3x4 row-major object-to-world affine map
+ * (invertible).  Optical depth is a property of the medium and does not scale
+ * with the transform.  Not thread-safe. */
+VXT_API vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12]);
+
+/* ---- reading ------------------------------------------------------------------ */
+typedef struct vxt_open_options {
+    size_t struct_size;          /* sizeof(vxt_open_options) */
+    uint64_t max_decoded_bytes;  /* total decoded table bytes (default 4 GiB) */
+    uint64_t max_chunk_bytes;    /* one chunk, compressed or not (default 256 MiB) */
+    uint32_t max_cells_per_axis; /* J and K (default 65536) */
+    uint32_t max_angles;         /* direction samples per axis (default 4096) */
+    uint32_t max_chunks;         /* index entries (default 1 << 20) */
+    uint64_t max_meta_bytes;     /* metadata block (default 16 MiB) */
+    const vxt_allocator *alloc;
+} vxt_open_options;
+
+/* Safe defaults for vxt_open_options. */
+VXT_API void vxt_open_options_init(vxt_open_options *o);
+
+/* pread-style callback: read exactly `size` bytes at `offset` into `dst`;
+ * return the number of bytes read (less than size only at end of input). */
+typedef size_t (*vxt_read_fn)(void *user, uint64_t offset, void *dst, size_t size);
+
+/* Open from a memory buffer (not retained after return). */
+VXT_API vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open_options *opt,
+                                   vxt_texture **out, vxt_diag *diag);
+/* Open from a read callback of an input of `size` bytes. */
+VXT_API vxt_result vxt_open_callbacks(vxt_read_fn read, void *user, uint64_t size,
+                                      const vxt_open_options *opt, vxt_texture **out,
+                                      vxt_diag *diag);
+/* Open a file by path. */
+VXT_API vxt_result vxt_open_file(const char *path, const vxt_open_options *opt,
+                                 vxt_texture **out, vxt_diag *diag);
+
+/* ---- writing ------------------------------------------------------------------ */
+/* Sink for the encoder: write `size` bytes; return 0 on success. */
+typedef int (*vxt_write_fn)(void *user, const void *data, size_t size);
+
+/* Serialize to a sink; bytes are written front to back, no seeking. */
+VXT_API vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag);
+/* Serialize into a new buffer (free it with the texture's allocator, or free()
+ * when none was given). */
+VXT_API vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size,
+                                    vxt_diag *diag);
+/* Write a file atomically: a temporary file beside `path`, renamed on success;
+ * on failure no file is left and an existing `path` is untouched. */
+VXT_API vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag);
+
+/* ---- information ---------------------------------------------------------------- */
+typedef struct vxt_face_info {
+    double S[3], Up[3], N[3]; /* orthonormal frame, N into the box, S = Up x N */
+    double origin[3];         /* face corner where (u, v) = (0, 0) */
+    double extent[2];         /* face size along S and Up */
+    double T[12], Tinv[12];   /* face-local <-> object, 3x4 row-major */
+    uint32_t cells[2];        /* J (along S) and K (along Up) */
+} vxt_face_info;
+
+typedef struct vxt_info {
+    int format_major, format_minor;
+    vxt_param param;
+    vxt_sample_type type;
+    uint32_t angles[2]; /* direction samples along the two direction axes */
+    double box_min[3], box_max[3];
+    double object_to_world[12], world_to_object[12];
+    int has_transform;
+    uint32_t tile_cells;
+    uint64_t value_count;   /* stored samples over all faces */
+    uint64_t decoded_bytes; /* value_count * sample size */
+    vxt_face_info faces[6];
+} vxt_info;
+
+/* Describe a texture. */
+VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
+/* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded. */
+VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a,
+                         uint32_t b);
+/* Face-local unit direction (d.S, d.Up, d.N) of direction sample (a, b). */
+VXT_API void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]);
+
+/* ---- lookups and traces ------------------------------------------------------ */
+/* Optical depth entering face `face` at face coordinates (u, v) (object units
+ * from the face origin along S and Up) with the paper's angles alpha, beta in
+ * radians, alpha = atan(d.S / d.N), beta = atan(d.Up / d.N), |alpha|,|beta| <= pi/2.
+ * Bilinear over the four nearest cells and over the direction samples. */
+VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha,
+                         double beta);
+/* Same, with a face-local direction (d.S, d.Up, d.N), d.N >= 0, any length > 0. */
+VXT_API float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v,
+                             const double dlocal[3]);
+
+enum {
+    VXT_HIT_MISS = 1u << 0,   /* the ray does not meet the box: tau = 0 */
+    VXT_HIT_INSIDE = 1u << 1, /* origin inside the box: tau is an estimate (see trace) */
+    VXT_HIT_EDGE = 1u << 2    /* entry point on a box edge or corner */
+};
+
+typedef struct vxt_hit {
+    double tau;           /* optical depth along the ray inside the box */
+    double transmittance; /* exp(-tau) */
+    double t_in, t_out;   /* ray parameters (world) of box entry and exit */
+    double u, v;          /* entry point in face coordinates */
+    double alpha, beta;   /* entry angles (radians) */
+    double tau_chord;     /* the whole chord's tau (equals tau unless INSIDE) */
+    int face;             /* entry face, -1 on a miss */
+    unsigned flags;       /* VXT_HIT_* */
+} vxt_hit;
+
+/* Trace a world-space ray (dir need not be unit).  A ray that misses gives
+ * tau = 0 and VXT_HIT_MISS.  A ray whose origin is inside the box gets the
+ * chord's tau scaled by the fraction of the chord length ahead of the origin
+ * (exact for uniform density) and VXT_HIT_INSIDE; tau_chord holds the total.
+ * `hit` may be NULL; the return value is tau. */
+VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3],
+                         vxt_hit *hit);
+/* Trace n rays: origins and dirs are 3n doubles; tau (n doubles) is required,
+ * transmittance (n doubles) optional. */
+VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins,
+                             const double *dirs, double *tau, double *transmittance);
+
+/* Direction parameterization helpers (exposed for tools and tests). */
+/* Map a face-local direction (z = d.N >= 0) to parameter-space coordinates in
+ * [0, n-1] sample units for a table of n samples per axis. */
+VXT_API void vxt_param_from_dir(vxt_param p, uint32_t n, const double d[3], double *fa,
+                                double *fb);
+/* Unit face-local direction of fractional sample coordinates (fa, fb). */
+VXT_API void vxt_param_to_dir(vxt_param p, uint32_t n, double fa, double fb, double d[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

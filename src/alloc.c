@@ -1,0 +1,70 @@
+/* Allocator hooks, diagnostics and result strings. */
+#include "internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+void *vxt__malloc(const vxt_allocator *a, size_t n) {
+    if (n == 0) n = 1;
+    return a ? a->malloc_fn(a->user, n) : malloc(n);
+}
+
+void *vxt__calloc(const vxt_allocator *a, size_t count, size_t size) {
+    if (size != 0 && count > SIZE_MAX / size) return NULL;
+    size_t n = count * size;
+    void *p = vxt__malloc(a, n);
+    if (p) memset(p, 0, n > 0 ? n : 1);
+    return p;
+}
+
+void *vxt__realloc(const vxt_allocator *a, void *p, size_t n) {
+    if (n == 0) n = 1;
+    return a ? a->realloc_fn(a->user, p, n) : realloc(p, n);
+}
+
+void vxt__free(const vxt_allocator *a, void *p) {
+    if (!p) return;
+    if (a)
+        a->free_fn(a->user, p);
+    else
+        free(p);
+}
+
+char *vxt__strdup(const vxt_allocator *a, const char *s) {
+    size_t n = strlen(s) + 1;
+    char *d = vxt__malloc(a, n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...) {
+    if (d) {
+        va_list ap;
+        va_start(ap, fmt);
+        d->code = code;
+        vsnprintf(d->message, sizeof d->message, fmt, ap);
+        va_end(ap);
+    }
+    return code;
+}
+
+const char *vxt_strerror(vxt_result r) {
+    switch (r) {
+    case VXT_OK: return "success";
+    case VXT_ERR_INVALID_ARG: return "invalid argument";
+    case VXT_ERR_NOMEM: return "out of memory";
+    case VXT_ERR_IO: return "input/output error";
+    case VXT_ERR_TRUNCATED: return "input is truncated";
+    case VXT_ERR_MAGIC: return "not a .vxt file (bad magic)";
+    case VXT_ERR_VERSION: return "unsupported container version";
+    case VXT_ERR_UNSUPPORTED: return "unsupported required feature";
+    case VXT_ERR_CRC: return "checksum mismatch";
+    case VXT_ERR_CORRUPT: return "invalid field value";
+    case VXT_ERR_LIMIT: return "declared size exceeds a limit";
+    case VXT_ERR_INFLATE: return "compressed data is invalid";
+    case VXT_ERR_CANCELLED: return "cancelled";
+    case VXT_ERR_PARSE: return "parse error";
+    case VXT_ERR_THREAD: return "could not start a thread";
+    }
+    return "unknown error";
+}

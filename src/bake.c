@@ -1,0 +1,223 @@
+/* The baker: faces x cells x direction samples, on all cores.
+ *
+ * Work is handed out one cell row (face, k) at a time through an atomic
+ * counter; every value is written to its own slot, so the result does not
+ * depend on the thread count or schedule.  The calling thread works too and is
+ * the only one that calls the progress callback. */
+#include "internal.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <time.h>
+#include <unistd.h>
+
+void vxt_bake_options_init(vxt_bake_options *o) {
+    memset(o, 0, sizeof *o);
+    o->struct_size = sizeof *o;
+    o->cells = 32;
+    o->angles = 16;
+    o->param = VXT_PARAM_HEMIOCT;
+    o->type = VXT_SAMPLE_F32;
+    o->threads = 0;
+    o->tile_cells = 16;
+}
+
+typedef struct bake_job {
+    const vxt_source *src;
+    vxt_texture *tex;
+    double *dirs; /* na*nb face-local unit directions */
+    size_t rows;  /* total (face, k) rows */
+    size_t row_start[VXT_FACES + 1];
+    atomic_size_t next, done;
+    atomic_int cancel;
+} bake_job;
+
+static void bake_row(bake_job *job, size_t row) {
+    vxt_texture *t = job->tex;
+    int f = 0;
+    while (row >= job->row_start[f + 1]) f++;
+    uint32_t k = (uint32_t)(row - job->row_start[f]);
+    const vxt_face_info *F = &t->faces[f];
+    uint32_t J = F->cells[0], K = F->cells[1];
+    size_t per_cell = (size_t)t->na * t->nb;
+    float *out = t->tab[f] + (size_t)k * J * per_cell;
+    double v = (k + 0.5) * F->extent[1] / K;
+    for (uint32_t j = 0; j < J; j++) {
+        double u = (j + 0.5) * F->extent[0] / J;
+        double p[3];
+        for (int i = 0; i < 3; i++) p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
+        /* The cell centre lies on the face plane exactly: no rounding drift. */
+        p[f / 2] = F->origin[f / 2];
+        for (size_t s = 0; s < per_cell; s++) {
+            const double *l = job->dirs + 3 * s;
+            double d[3];
+            for (int i = 0; i < 3; i++) d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
+            double te = vxt__exit_distance(t->lo, t->hi, p, d);
+            double tau = vxt_source_integrate(job->src, p, d, 0, te);
+            if (!(tau >= 0)) tau = 0; /* a user callback's NaN or rounding below zero */
+            float fv = (float)tau;
+            /* Keep in memory exactly what a reader will decode. */
+            if (t->type == VXT_SAMPLE_F16) fv = vxt__f16_to_f32(vxt__f32_to_f16(fv));
+            out[(size_t)j * per_cell + s] = fv;
+        }
+    }
+}
+
+static void work(bake_job *job) {
+    for (;;) {
+        if (atomic_load(&job->cancel)) return;
+        size_t row = atomic_fetch_add(&job->next, 1);
+        if (row >= job->rows) return;
+        bake_row(job, row);
+        atomic_fetch_add(&job->done, 1);
+    }
+}
+
+static void *worker(void *arg) {
+    work(arg);
+    return NULL;
+}
+
+static int default_threads(void) {
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
+}
+
+vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_texture **out,
+                    vxt_diag *diag) {
+    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    *out = NULL;
+    if (!src || !src->density)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
+    vxt_bake_options opt;
+    vxt_bake_options_init(&opt);
+    if (opt_in) {
+        size_t n = opt_in->struct_size < sizeof opt ? opt_in->struct_size : sizeof opt;
+        if (n < sizeof(size_t))
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
+        memcpy(&opt, opt_in, n);
+    }
+    for (int i = 0; i < 3; i++)
+        if (!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) ||
+            !isfinite(src->box_max[i]))
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
+    if (opt.cells < 1 || opt.cells > 65536)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt.cells);
+    if (opt.angles < 2 || opt.angles > 4096)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt.angles);
+    if (opt.param != VXT_PARAM_HEMIOCT && opt.param != VXT_PARAM_PAPER)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt.param);
+    if (opt.type != VXT_SAMPLE_F32 && opt.type != VXT_SAMPLE_F16)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt.type);
+    if (opt.tile_cells < 1 || opt.tile_cells > 65536)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536",
+                         opt.tile_cells);
+    int threads = opt.threads > 0 ? opt.threads : default_threads();
+    if (threads > 256) threads = 256;
+
+    vxt_texture *t;
+    if (vxt__texture_new(opt.alloc, &t) != VXT_OK)
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    t->param = opt.param;
+    t->type = opt.type;
+    t->na = t->nb = (uint32_t)opt.angles;
+    t->tile_cells = (uint32_t)opt.tile_cells;
+    memcpy(t->lo, src->box_min, sizeof t->lo);
+    memcpy(t->hi, src->box_max, sizeof t->hi);
+    vxt__face_frames(t->lo, t->hi, t->faces);
+    double longest = 0;
+    for (int i = 0; i < 3; i++)
+        if (t->hi[i] - t->lo[i] > longest) longest = t->hi[i] - t->lo[i];
+    double m = longest / opt.cells; /* the paper's cell size */
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++) {
+            double c = floor(t->faces[f].extent[e] / m + 0.5);
+            t->faces[f].cells[e] = c < 1 ? 1 : (uint32_t)c;
+        }
+    vxt_result r = vxt__texture_alloc_tables(t, diag);
+    bake_job *job = NULL;
+    if (r == VXT_OK) {
+        job = vxt__calloc(opt.alloc, 1, sizeof *job);
+        size_t nd = (size_t)t->na * t->nb;
+        double *dirs = job ? vxt__malloc(opt.alloc, nd * 3 * sizeof(double)) : NULL;
+        if (!dirs) {
+            vxt__free(opt.alloc, job);
+            job = NULL;
+            r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+        } else {
+            job->dirs = dirs;
+            for (uint32_t b = 0; b < t->nb; b++)
+                for (uint32_t a = 0; a < t->na; a++)
+                    vxt_param_to_dir(t->param, t->na, a, b, dirs + 3 * ((size_t)b * t->na + a));
+        }
+    }
+    if (r == VXT_OK) {
+        job->src = src;
+        job->tex = t;
+        job->row_start[0] = 0;
+        for (int f = 0; f < VXT_FACES; f++)
+            job->row_start[f + 1] = job->row_start[f] + t->faces[f].cells[1];
+        job->rows = job->row_start[VXT_FACES];
+        atomic_init(&job->next, 0);
+        atomic_init(&job->done, 0);
+        atomic_init(&job->cancel, 0);
+        pthread_t tid[256];
+        int started = 0;
+        for (int i = 1; i < threads; i++) {
+            if (pthread_create(&tid[started], NULL, worker, job) != 0) break;
+            started++;
+        }
+        /* If no worker could start, the caller bakes alone: slower, same bytes. */
+        /* The caller works too, one row at a time, reporting between rows. */
+        for (;;) {
+            if (opt.progress &&
+                opt.progress(opt.progress_user, (double)atomic_load(&job->done) / (double)job->rows)) {
+                atomic_store(&job->cancel, 1);
+                break;
+            }
+            if (atomic_load(&job->cancel)) break;
+            size_t row = atomic_fetch_add(&job->next, 1);
+            if (row >= job->rows) break;
+            bake_row(job, row);
+            atomic_fetch_add(&job->done, 1);
+        }
+        while (opt.progress && !atomic_load(&job->cancel) &&
+               atomic_load(&job->done) < job->rows) { /* workers still busy */
+            if (opt.progress(opt.progress_user, (double)atomic_load(&job->done) / (double)job->rows))
+                atomic_store(&job->cancel, 1);
+            else
+            {
+                struct timespec ts = {0, 20000000};
+                nanosleep(&ts, NULL);
+            }
+        }
+        for (int i = 0; i < started; i++) pthread_join(tid[i], NULL);
+        if (atomic_load(&job->cancel))
+            r = vxt__fail(diag, VXT_ERR_CANCELLED, "bake cancelled by the progress callback");
+        else if (opt.progress)
+            opt.progress(opt.progress_user, 1.0);
+    }
+    if (job) {
+        vxt__free(opt.alloc, job->dirs);
+        vxt__free(opt.alloc, job);
+    }
+    if (r == VXT_OK) {
+        char buf[64];
+        snprintf(buf, sizeof buf, "%d", opt.cells);
+        r = vxt_texture_set_meta(t, "vxt:bake.cells", buf);
+        snprintf(buf, sizeof buf, "%d", opt.angles);
+        if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
+        if (r == VXT_OK)
+            r = vxt_texture_set_meta(t, "vxt:bake.integrator",
+                                     src->integrate ? "exact" : "gauss-legendre-4");
+        if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
+    }
+    if (r != VXT_OK) {
+        vxt_texture_free(t);
+        return r;
+    }
+    *out = t;
+    return VXT_OK;
+}

@@ -1,0 +1,336 @@
+/* The .vxt encoder: header, blocks, index, then the zlib chunks, front to
+ * back (no seeking), so a reader can use the file as it arrives. */
+#include "internal.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+const uint8_t vxt__magic[VXT__MAGIC_LEN] = {0xAB, 'V', 'X', 'T', ' ', '1', 0xBB, '\r', '\n', 0x1A, '\n', 0};
+
+typedef struct buf {
+    uint8_t *p;
+    size_t len, cap;
+    const vxt_allocator *a;
+    int failed;
+} buf;
+
+static uint8_t *grow(buf *b, size_t n) {
+    if (b->failed) return NULL;
+    if (n > SIZE_MAX - b->len) {
+        b->failed = 1;
+        return NULL;
+    }
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? b->cap : 1024;
+        while (cap < b->len + n) cap = cap > SIZE_MAX / 2 ? b->len + n : cap * 2;
+        uint8_t *q = vxt__realloc(b->a, b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return NULL;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+    uint8_t *at = b->p + b->len;
+    memset(at, 0, n);
+    b->len += n;
+    return at;
+}
+
+static void put32(buf *b, uint32_t v) {
+    uint8_t *p = grow(b, 4);
+    if (p) vxt__wr32(p, v);
+}
+static void putf64s(buf *b, const double *v, int n) {
+    uint8_t *p = grow(b, (size_t)n * 8);
+    if (p)
+        for (int i = 0; i < n; i++) vxt__wrf64(p + 8 * i, v[i]);
+}
+static void putbytes(buf *b, const void *d, size_t n) {
+    uint8_t *p = grow(b, n);
+    if (p && n) memcpy(p, d, n);
+}
+
+/* Begin a block; returns the offset of its header for end_block(). */
+static size_t begin_block(buf *b, uint32_t type) {
+    size_t at = b->len;
+    uint8_t *p = grow(b, VXT__BLOCK_HEAD);
+    if (p) vxt__wr32(p, type);
+    return at;
+}
+static void end_block(buf *b, size_t at) {
+    if (b->failed) return;
+    vxt__wr64(b->p + at + 8, (uint64_t)(b->len - at - VXT__BLOCK_HEAD));
+    uint32_t crc = (uint32_t)crc32(0L, b->p + at, (uInt)(b->len - at));
+    put32(b, crc);
+}
+
+typedef struct chunk {
+    uint32_t face, j0, k0, nj, nk;
+    uint8_t *data;
+    size_t size, raw_size;
+    uint32_t crc;
+} chunk;
+
+static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt,
+                               vxt_diag *diag) {
+    const vxt_face_info *F = &t->faces[c->face];
+    size_t per_cell = (size_t)t->na * t->nb, w = vxt__sample_size(t->type);
+    size_t cells = (size_t)c->nj * c->nk;
+    uint8_t *q = raw;
+    for (uint32_t k = c->k0; k < c->k0 + c->nk; k++)
+        for (uint32_t j = c->j0; j < c->j0 + c->nj; j++) {
+            const float *src = t->tab[c->face] + ((size_t)k * F->cells[0] + j) * per_cell;
+            for (size_t s = 0; s < per_cell; s++, q += w) {
+                if (w == 2) {
+                    vxt__wr16(q, vxt__f32_to_f16(src[s]));
+                } else {
+                    uint32_t u;
+                    memcpy(&u, &src[s], 4);
+                    vxt__wr32(q, u);
+                }
+            }
+        }
+    c->raw_size = cells * per_cell * w;
+    vxt__filter_encode(raw, filt, cells, per_cell, w);
+    uLongf bound = compressBound((uLong)c->raw_size);
+    c->data = vxt__malloc(t->ap, bound);
+    if (!c->data) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory compressing a chunk");
+    if (compress2(c->data, &bound, filt, (uLong)c->raw_size, 6) != Z_OK)
+        return vxt__fail(diag, VXT_ERR_NOMEM, "zlib compress2 failed");
+    c->size = bound;
+    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
+    return VXT_OK;
+}
+
+vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag) {
+    if (!t || !write) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
+    size_t nchunks = 0;
+    uint32_t tc = t->tile_cells ? t->tile_cells : 16;
+    for (int f = 0; f < VXT_FACES; f++)
+        nchunks += (size_t)vxt__tiles_along(t->faces[f].cells[0], tc) *
+                   vxt__tiles_along(t->faces[f].cells[1], tc);
+    chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
+    size_t tile_bytes = (size_t)tc * tc * t->na * t->nb * vxt__sample_size(t->type);
+    uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
+    buf b = {NULL, 0, 0, t->ap, 0};
+    vxt_result r = VXT_OK;
+    if (!ch || !raw || !filt) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    size_t ci = 0;
+    for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
+        const vxt_face_info *F = &t->faces[f];
+        for (uint32_t k0 = 0; k0 < F->cells[1] && r == VXT_OK; k0 += tc)
+            for (uint32_t j0 = 0; j0 < F->cells[0] && r == VXT_OK; j0 += tc) {
+                chunk *c = &ch[ci++];
+                c->face = (uint32_t)f;
+                c->j0 = j0;
+                c->k0 = k0;
+                c->nj = F->cells[0] - j0 < tc ? F->cells[0] - j0 : tc;
+                c->nk = F->cells[1] - k0 < tc ? F->cells[1] - k0 : tc;
+                r = encode_chunk(t, c, raw, filt, diag);
+            }
+    }
+    if (r == VXT_OK) {
+        /* magic + fixed header; offsets are filled once the blocks are laid out */
+        putbytes(&b, vxt__magic, VXT__MAGIC_LEN);
+        grow(&b, VXT__HEADER_SIZE);
+        size_t blocks_at = b.len;
+
+        size_t at = begin_block(&b, VXT__FOURCC('T', 'E', 'X', 'R'));
+        put32(&b, (uint32_t)t->param);
+        put32(&b, t->na);
+        put32(&b, t->nb);
+        put32(&b, VXT_FACES);
+        put32(&b, 1); /* levels */
+        put32(&b, tc);
+        put32(&b, 0); /* interpolation: bilinear */
+        put32(&b, 0);
+        putf64s(&b, t->lo, 3);
+        putf64s(&b, t->hi, 3);
+        put32(&b, (uint32_t)t->has_transform);
+        put32(&b, 0);
+        putf64s(&b, t->o2w, 12);
+        putf64s(&b, t->w2o, 12);
+        end_block(&b, at);
+
+        at = begin_block(&b, VXT__FOURCC('F', 'A', 'C', 'E'));
+        for (int f = 0; f < VXT_FACES; f++) {
+            const vxt_face_info *F = &t->faces[f];
+            put32(&b, (uint32_t)f);
+            put32(&b, F->cells[0]);
+            put32(&b, F->cells[1]);
+            put32(&b, 0);
+            putf64s(&b, F->S, 3);
+            putf64s(&b, F->Up, 3);
+            putf64s(&b, F->N, 3);
+            putf64s(&b, F->origin, 3);
+            putf64s(&b, F->extent, 2);
+            putf64s(&b, F->T, 12);
+            putf64s(&b, F->Tinv, 12);
+        }
+        end_block(&b, at);
+
+        at = begin_block(&b, VXT__FOURCC('C', 'H', 'A', 'N'));
+        put32(&b, 1);
+        char name[16] = "tau";
+        putbytes(&b, name, 16);
+        put32(&b, 1); /* semantic: optical depth */
+        put32(&b, (uint32_t)t->type);
+        end_block(&b, at);
+
+        if (t->meta_count) {
+            at = begin_block(&b, VXT__FOURCC('m', 'e', 't', 'a'));
+            put32(&b, (uint32_t)t->meta_count);
+            for (size_t i = 0; i < t->meta_count; i++) {
+                size_t kl = strlen(t->meta_key[i]) + 1, vl = strlen(t->meta_val[i]) + 1;
+                put32(&b, (uint32_t)kl);
+                putbytes(&b, t->meta_key[i], kl);
+                put32(&b, (uint32_t)vl);
+                putbytes(&b, t->meta_val[i], vl);
+            }
+            end_block(&b, at);
+        }
+
+        at = begin_block(&b, VXT__FOURCC('I', 'N', 'D', 'X'));
+        put32(&b, (uint32_t)nchunks);
+        put32(&b, VXT__INDEX_ENTRY);
+        size_t index_entries = b.len;
+        grow(&b, nchunks * VXT__INDEX_ENTRY);
+        end_block(&b, at);
+        at = begin_block(&b, VXT__FOURCC('E', 'N', 'D', ' '));
+        end_block(&b, at);
+
+        uint64_t data_offset = b.len, off = data_offset;
+        for (size_t i = 0; i < nchunks && !b.failed; i++) {
+            uint8_t *e = b.p + index_entries + i * VXT__INDEX_ENTRY;
+            chunk *c = &ch[i];
+            vxt__wr32(e + 0, 0); /* level */
+            vxt__wr32(e + 4, c->face);
+            vxt__wr32(e + 8, c->j0);
+            vxt__wr32(e + 12, c->k0);
+            vxt__wr32(e + 16, c->nj);
+            vxt__wr32(e + 20, c->nk);
+            vxt__wr32(e + 24, VXT__CODEC_ZLIB);
+            vxt__wr32(e + 28, VXT__FILTER_CELL_DELTA);
+            vxt__wr64(e + 32, off);
+            vxt__wr64(e + 40, c->size);
+            vxt__wr64(e + 48, c->raw_size);
+            vxt__wr32(e + 56, c->crc);
+            off += VXT__CHUNK_LEADER + c->size;
+        }
+        if (!b.failed) {
+            /* the index block's CRC was computed over zeros: redo it */
+            size_t iat = index_entries - 8 - VXT__BLOCK_HEAD;
+            size_t ilen = VXT__BLOCK_HEAD + 8 + nchunks * VXT__INDEX_ENTRY;
+            vxt__wr32(b.p + iat + ilen, (uint32_t)crc32(0L, b.p + iat, (uInt)ilen));
+            uint8_t *h = b.p + VXT__MAGIC_LEN;
+            vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
+            vxt__wr16(h + 2, VXT_FORMAT_MINOR);
+            vxt__wr32(h + 4, VXT__HEADER_SIZE);
+            vxt__wr64(h + 8, 0);  /* required features */
+            vxt__wr64(h + 16, 0); /* optional features */
+            vxt__wr64(h + 24, blocks_at);
+            vxt__wr64(h + 32, data_offset - blocks_at);
+            vxt__wr64(h + 40, data_offset);
+            vxt__wr64(h + 48, off - data_offset);
+            vxt__wr32(h + 60, (uint32_t)crc32(0L, b.p, VXT__MAGIC_LEN + 60));
+        }
+        if (b.failed) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory building the header");
+    }
+    if (r == VXT_OK && write(user, b.p, b.len) != 0)
+        r = vxt__fail(diag, VXT_ERR_IO, "write failed (header and index)");
+    for (size_t i = 0; i < nchunks && r == VXT_OK; i++) {
+        uint8_t lead[VXT__CHUNK_LEADER] = {0};
+        vxt__wr32(lead, VXT__FOURCC('C', 'H', 'N', 'K'));
+        vxt__wr32(lead + 4, 0);
+        vxt__wr32(lead + 8, ch[i].face);
+        vxt__wr32(lead + 12, ch[i].j0);
+        vxt__wr32(lead + 16, ch[i].k0);
+        vxt__wr64(lead + 24, ch[i].size);
+        if (write(user, lead, sizeof lead) != 0 || write(user, ch[i].data, ch[i].size) != 0)
+            r = vxt__fail(diag, VXT_ERR_IO, "write failed (chunk %zu)", i);
+    }
+    if (ch)
+        for (size_t i = 0; i < nchunks; i++) vxt__free(t->ap, ch[i].data);
+    vxt__free(t->ap, ch);
+    vxt__free(t->ap, raw);
+    vxt__free(t->ap, filt);
+    vxt__free(t->ap, b.p);
+    return r;
+}
+
+static int mem_write(void *user, const void *data, size_t size) {
+    buf *b = user;
+    putbytes(b, data, size);
+    return b->failed ? -1 : 0;
+}
+
+vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size, vxt_diag *diag) {
+    if (!t || !data || !size) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    *data = NULL;
+    *size = 0;
+    buf b = {NULL, 0, 0, t->ap, 0};
+    vxt_result r = vxt_write(t, mem_write, &b, diag);
+    if (r != VXT_OK) {
+        vxt__free(t->ap, b.p);
+        return r;
+    }
+    *data = b.p;
+    *size = b.len;
+    return VXT_OK;
+}
+
+typedef struct file_sink {
+    int fd;
+} file_sink;
+
+static int fd_write(void *user, const void *data, size_t size) {
+    file_sink *s = user;
+    const uint8_t *p = data;
+    while (size) {
+        ssize_t n = write(s->fd, p, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return -1;
+        p += n;
+        size -= (size_t)n;
+    }
+    return 0;
+}
+
+vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag) {
+    if (!t || !path) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    size_t n = strlen(path);
+    char *tmp = vxt__malloc(t->ap, n + 16);
+    if (!tmp) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    memcpy(tmp, path, n);
+    memcpy(tmp + n, ".tmp.XXXXXX", 12);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        vxt_result r = vxt__fail(diag, VXT_ERR_IO, "%s: cannot create a temporary file beside it: %s",
+                                 path, strerror(errno));
+        vxt__free(t->ap, tmp);
+        return r;
+    }
+    file_sink s = {fd};
+    vxt_result r = vxt_write(t, fd_write, &s, diag);
+    if (r == VXT_ERR_IO)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
+    if (r == VXT_OK && fsync(fd) != 0 && errno != EINVAL)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: fsync failed: %s", path, strerror(errno));
+    if (close(fd) != 0 && r == VXT_OK)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: close failed: %s", path, strerror(errno));
+    if (r == VXT_OK) {
+        chmod(tmp, 0644); /* mkstemp made it 0600 */
+        if (rename(tmp, path) != 0)
+            r = vxt__fail(diag, VXT_ERR_IO, "%s: rename from temporary failed: %s", path,
+                          strerror(errno));
+    }
+    if (r != VXT_OK) unlink(tmp);
+    vxt__free(t->ap, tmp);
+    return r;
+}

@@ -1,0 +1,141 @@
+/* Image export: EXR through OpenEXR's C API, PNG through libpng. */
+#include "image.h"
+
+#include <errno.h>
+#include <math.h>
+#include <png.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <openexr.h>
+
+int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
+                       const float *const *planes, char *err, size_t errsz) {
+    exr_context_t ctx = NULL;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    int part = 0;
+    exr_result_t rc = exr_start_write(&ctx, path, EXR_INTERMEDIATE_TEMP_FILE, &init);
+    if (rc == EXR_ERR_SUCCESS) rc = exr_add_part(ctx, "main", EXR_STORAGE_SCANLINE, &part);
+    if (rc == EXR_ERR_SUCCESS)
+        rc = exr_initialize_required_attr_simple(ctx, part, w, h, EXR_COMPRESSION_ZIP);
+    for (int c = 0; c < nch && rc == EXR_ERR_SUCCESS; c++)
+        rc = exr_add_channel(ctx, part, names[c], EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+    if (rc == EXR_ERR_SUCCESS) rc = exr_write_header(ctx);
+    int32_t lines = 1;
+    if (rc == EXR_ERR_SUCCESS) rc = exr_get_scanlines_per_chunk(ctx, part, &lines);
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    int have_enc = 0;
+    for (int y = 0; y < h && rc == EXR_ERR_SUCCESS; y += lines) {
+        exr_chunk_info_t ci;
+        rc = exr_write_scanline_chunk_info(ctx, part, y, &ci);
+        if (rc != EXR_ERR_SUCCESS) break;
+        if (!have_enc) {
+            rc = exr_encoding_initialize(ctx, part, &ci, &enc);
+            have_enc = rc == EXR_ERR_SUCCESS;
+        } else {
+            rc = exr_encoding_update(ctx, part, &ci, &enc);
+        }
+        if (rc != EXR_ERR_SUCCESS) break;
+        for (int c = 0; c < enc.channel_count; c++) {
+            exr_coding_channel_info_t *ch = &enc.channels[c];
+            int src = 0;
+            for (int k = 0; k < nch; k++)
+                if (!strcmp(ch->channel_name, names[k])) src = k;
+            ch->encode_from_ptr = (const uint8_t *)(planes[src] + (size_t)ci.start_y * w);
+            ch->user_pixel_stride = 4;
+            ch->user_line_stride = 4 * w;
+            ch->user_bytes_per_element = 4;
+            ch->user_data_type = EXR_PIXEL_FLOAT;
+        }
+        if (y == 0) rc = exr_encoding_choose_default_routines(ctx, part, &enc);
+        if (rc == EXR_ERR_SUCCESS) rc = exr_encoding_run(ctx, part, &enc);
+    }
+    if (have_enc) exr_encoding_destroy(ctx, &enc);
+    if (rc != EXR_ERR_SUCCESS) {
+        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
+        /* with a failed write pending, exr_finish removes the temporary file */
+        exr_finish(&ctx);
+        return -1;
+    }
+    rc = exr_finish(&ctx);
+    if (rc != EXR_ERR_SUCCESS) {
+        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
+        return -1;
+    }
+    return 0;
+}
+
+static uint8_t srgb8(float v) {
+    if (!(v > 0)) return 0;
+    if (v >= 1) return 255;
+    double s = v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1 / 2.4) - 0.055;
+    return (uint8_t)(s * 255 + 0.5);
+}
+
+int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
+    size_t n = strlen(path);
+    char *tmp = malloc(n + 16);
+    uint8_t *row = malloc((size_t)w);
+    if (!tmp || !row) {
+        free(tmp);
+        free(row);
+        snprintf(err, errsz, "%s: out of memory", path);
+        return -1;
+    }
+    memcpy(tmp, path, n);
+    memcpy(tmp + n, ".tmp.XXXXXX", 12);
+    int fd = mkstemp(tmp);
+    FILE *f = fd >= 0 ? fdopen(fd, "wb") : NULL;
+    if (!f) {
+        snprintf(err, errsz, "%s: cannot create: %s", path, strerror(errno));
+        if (fd >= 0) close(fd), unlink(tmp);
+        free(tmp);
+        free(row);
+        return -1;
+    }
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    volatile int ok = png && info;
+    if (ok && setjmp(png_jmpbuf(png))) ok = 0;
+    else if (ok) {
+        png_init_io(png, f);
+        png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_GRAY,
+                     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+        png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+        png_write_info(png, info);
+        for (int y = 0; y < h; y++) {
+            for (int x = 0; x < w; x++) row[x] = srgb8(v[(size_t)y * w + x]);
+            png_write_row(png, row);
+        }
+        png_write_end(png, NULL);
+    }
+    png_destroy_write_struct(&png, &info);
+    if (fclose(f) != 0) ok = 0;
+    if (ok && rename(tmp, path) != 0) ok = 0;
+    if (!ok) {
+        snprintf(err, errsz, "%s: PNG write failed", path);
+        unlink(tmp);
+    } else {
+        chmod(path, 0644);
+    }
+    free(tmp);
+    free(row);
+    return ok ? 0 : -1;
+}
+
+int vxt_tool_write_image(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
+    size_t n = strlen(path);
+    if (n > 4 && !strcmp(path + n - 4, ".exr")) {
+        const char *names[1] = {"Y"};
+        const float *planes[1] = {v};
+        return vxt_tool_write_exr(path, w, h, 1, names, planes, err, errsz);
+    }
+    if (n > 4 && !strcmp(path + n - 4, ".png")) return vxt_tool_write_png(path, w, h, v, err, errsz);
+    snprintf(err, errsz, "%s: unknown image type (expected .exr or .png)", path);
+    return -1;
+}

@@ -1,0 +1,17 @@
+/* Image export for the vxt tool: OpenEXR (float, through OpenEXRCore) and PNG. */
+#ifndef VXT_TOOL_IMAGE_H
+#define VXT_TOOL_IMAGE_H
+
+#include <stddef.h>
+
+/* Write `nch` float32 planes of w*h pixels named `names` as a ZIP-compressed
+ * scanline EXR (atomically: temporary file, then rename).  0 on success, else
+ * an error message is written to `err`. */
+int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
+                       const float *const *planes, char *err, size_t errsz);
+/* Write an 8-bit grey PNG of v in [0, 1], sRGB-encoded (atomically). */
+int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz);
+/* Write by extension (.exr or .png); anything else is an error. */
+int vxt_tool_write_image(const char *path, int w, int h, const float *v, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,629 @@
+/* vxt: bake, inspect, verify, trace and render volumetric textures. */
+#include "image.h"
+#include "stats.h"
+#include "vxt.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#define EXIT_USAGE 2
+
+static const char *prog = "vxt";
+
+static void die_usage(const char *fmt, const char *arg) {
+    fprintf(stderr, "%s: ", prog);
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\n(run '%s help' for usage)\n", prog);
+    exit(EXIT_USAGE);
+}
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static long parse_long(const char *flag, const char *s, long lo, long hi) {
+    char *e;
+    errno = 0;
+    long v = s ? strtol(s, &e, 10) : 0;
+    if (!s || *e || e == s || errno || v < lo || v > hi) {
+        fprintf(stderr, "%s: %s expects an integer in %ld .. %ld, got '%s'\n", prog, flag, lo, hi,
+                s ? s : "(nothing)");
+        exit(EXIT_USAGE);
+    }
+    return v;
+}
+
+static double parse_double(const char *flag, const char *s) {
+    char *e;
+    errno = 0;
+    double v = s ? strtod(s, &e) : 0;
+    if (!s || *e || e == s || errno || !isfinite(v)) {
+        fprintf(stderr, "%s: %s expects a finite number, got '%s'\n", prog, flag, s ? s : "(nothing)");
+        exit(EXIT_USAGE);
+    }
+    return v;
+}
+
+/* Flags taking values consume argv entries; returns the value or exits. */
+static const char *need(int argc, char **argv, int *i) {
+    if (*i + 1 >= argc) die_usage("%s needs a value", argv[*i]);
+    return argv[++*i];
+}
+
+static void read_vec3(int argc, char **argv, int *i, double v[3]) {
+    const char *flag = argv[*i];
+    for (int k = 0; k < 3; k++) {
+        if (*i + 1 >= argc) die_usage("%s needs three numbers", flag);
+        v[k] = parse_double(flag, argv[++*i]);
+    }
+}
+
+static vxt_texture *open_or_die(const char *path) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_file(path, NULL, &t, &d);
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s (%s)\n", prog, d.message, vxt_strerror(r));
+        exit(1);
+    }
+    return t;
+}
+
+static vxt_scene *scene_or_die(const char *path) {
+    vxt_scene *s = NULL;
+    vxt_diag d;
+    if (vxt_scene_create(NULL, &s) != VXT_OK) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        exit(1);
+    }
+    if (vxt_scene_load(s, path, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
+    }
+    return s;
+}
+
+static const char *param_name(vxt_param p) { return p == VXT_PARAM_PAPER ? "paper" : "hemioct"; }
+
+/* ---------------------------------------------------------------- bake */
+
+typedef struct progress_state {
+    int tty;
+    double start;
+    int last;
+} progress_state;
+
+static int on_progress(void *user, double f) {
+    progress_state *p = user;
+    int pct = (int)(f * 100);
+    if (!p->tty || pct == p->last) return 0;
+    p->last = pct;
+    int bar = pct * 40 / 100;
+    double el = now_s() - p->start;
+    fprintf(stderr, "\rbaking [%.*s%*s] %3d%%  %.1fs", bar, "========================================",
+            40 - bar, "", pct, el);
+    if (f >= 1) fputc('\n', stderr);
+    return 0;
+}
+
+static int cmd_bake(int argc, char **argv) {
+    const char *scene_path = NULL, *out = NULL;
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    int quiet = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) out = need(argc, argv, &i);
+        else if (!strcmp(a, "--cells")) o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
+        else if (!strcmp(a, "--angles")) o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
+        else if (!strcmp(a, "--threads")) o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
+        else if (!strcmp(a, "--tile")) o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
+        else if (!strcmp(a, "--half")) o.type = VXT_SAMPLE_F16;
+        else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
+        else if (!strcmp(a, "--param")) {
+            const char *p = need(argc, argv, &i);
+            if (!strcmp(p, "paper")) o.param = VXT_PARAM_PAPER;
+            else if (!strcmp(p, "hemioct")) o.param = VXT_PARAM_HEMIOCT;
+            else die_usage("--param expects 'hemioct' or 'paper', got '%s'", p);
+        } else if (a[0] == '-' && a[1]) die_usage("bake: unknown option '%s'", a);
+        else if (!scene_path) scene_path = a;
+        else die_usage("bake: unexpected argument '%s'", a);
+    }
+    if (!scene_path || !out) die_usage("%s", "usage: vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] [--threads N] [--half] [--tile N]");
+    vxt_scene *s = scene_or_die(scene_path);
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    progress_state ps = {isatty(2) && !quiet, now_s(), -1};
+    o.progress = on_progress;
+    o.progress_user = &ps;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    double t0 = now_s();
+    vxt_result r = vxt_bake(&src, &o, &t, &d);
+    double el = now_s() - t0;
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: bake failed: %s\n", prog, d.message);
+        vxt_scene_free(s);
+        return 1;
+    }
+    const char *base = strrchr(scene_path, '/');
+    vxt_texture_set_meta(t, "vxt:source", base ? base + 1 : scene_path);
+    vxt_texture_set_meta(t, "vxt:tool", "vxt " VXT_VERSION_STRING);
+    vxt_texture_set_meta(t, "vxt:bake.param", param_name(o.param));
+    r = vxt_write_file(t, out, &d);
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        vxt_texture_free(t);
+        vxt_scene_free(s);
+        return 1;
+    }
+    vxt_info info;
+    vxt_texture_info(t, &info);
+    struct stat st;
+    long long fsize = stat(out, &st) == 0 ? (long long)st.st_size : -1;
+    if (!quiet)
+        printf("baked %s: %u x %u cells on the largest face, %u x %u directions (%s), %llu values, "
+               "%lld bytes, %.2f s (%.3g rays/s)\n",
+               out, info.faces[4].cells[0], info.faces[4].cells[1], info.angles[0], info.angles[1],
+               param_name(info.param), (unsigned long long)info.value_count, fsize, el,
+               (double)info.value_count / (el > 0 ? el : 1e-9));
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- info / verify */
+
+static const char *face_name[6] = {"-X", "+X", "-Y", "+Y", "-Z", "+Z"};
+
+static void json_str(const char *s) {
+    putchar('"');
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') printf("\\%c", c);
+        else if (c < 0x20) printf("\\u%04x", c);
+        else putchar(c);
+    }
+    putchar('"');
+}
+
+static int cmd_info(int argc, char **argv) {
+    const char *path = NULL;
+    int json = 0;
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--json")) json = 1;
+        else if (argv[i][0] == '-' && argv[i][1]) die_usage("info: unknown option '%s'", argv[i]);
+        else if (!path) path = argv[i];
+        else die_usage("info: unexpected argument '%s'", argv[i]);
+    }
+    if (!path) die_usage("%s", "usage: vxt info FILE [--json]");
+    vxt_texture *t = open_or_die(path);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    struct stat st;
+    long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
+    const char *ty = in.type == VXT_SAMPLE_F16 ? "float16" : "float32";
+    if (json) {
+        printf("{\"file\": ");
+        json_str(path);
+        printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
+               "\"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, %.17g, %.17g], "
+               "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
+               "\"value_count\": %llu, \"decoded_bytes\": %llu, \"faces\": [",
+               fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
+               ty, in.box_min[0], in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1],
+               in.box_max[2], in.has_transform ? "true" : "false", in.tile_cells,
+               (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes);
+        for (int f = 0; f < 6; f++) {
+            const vxt_face_info *F = &in.faces[f];
+            printf("%s{\"face\": %d, \"name\": \"%s\", \"cells\": [%u, %u], \"S\": [%g, %g, %g], "
+                   "\"Up\": [%g, %g, %g], \"N\": [%g, %g, %g], \"origin\": [%.17g, %.17g, %.17g], "
+                   "\"extent\": [%.17g, %.17g]}",
+                   f ? ", " : "", f, face_name[f], F->cells[0], F->cells[1], F->S[0], F->S[1], F->S[2],
+                   F->Up[0], F->Up[1], F->Up[2], F->N[0], F->N[1], F->N[2], F->origin[0], F->origin[1],
+                   F->origin[2], F->extent[0], F->extent[1]);
+        }
+        printf("], \"meta\": {");
+        for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
+            const char *k, *v;
+            vxt_texture_meta_at(t, i, &k, &v);
+            printf("%s", i ? ", " : "");
+            json_str(k);
+            printf(": ");
+            json_str(v);
+        }
+        printf("}}\n");
+    } else {
+        printf("file:          %s (%lld bytes)\n", path, fsize);
+        printf("format:        vxt %d.%d\n", in.format_major, in.format_minor);
+        printf("directions:    %s, %u x %u samples (tangent directions included)\n", param_name(in.param),
+               in.angles[0], in.angles[1]);
+        printf("channel:       tau (optical depth), %s\n", ty);
+        printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
+               in.box_max[0], in.box_max[1], in.box_max[2]);
+        printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
+        printf("tiles:         %u x %u cells per chunk\n", in.tile_cells, in.tile_cells);
+        for (int f = 0; f < 6; f++) {
+            const vxt_face_info *F = &in.faces[f];
+            printf("face %d (%s):   %u x %u cells, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f,
+                   face_name[f], F->cells[0], F->cells[1], F->S[0], F->S[1], F->S[2], F->Up[0], F->Up[1],
+                   F->Up[2], F->N[0], F->N[1], F->N[2]);
+        }
+        printf("values:        %llu (%llu bytes decoded, %.2fx compression)\n",
+               (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes,
+               fsize > 0 ? (double)in.decoded_bytes / (double)fsize : 0.0);
+        for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
+            const char *k, *v;
+            vxt_texture_meta_at(t, i, &k, &v);
+            printf("meta:          %s = %s\n", k, v);
+        }
+    }
+    vxt_texture_free(t);
+    return 0;
+}
+
+static int cmd_verify(int argc, char **argv) {
+    if (argc < 1) die_usage("%s", "usage: vxt verify FILE...");
+    int bad = 0;
+    for (int i = 0; i < argc; i++) {
+        vxt_texture *t = NULL;
+        vxt_diag d;
+        vxt_result r = vxt_open_file(argv[i], NULL, &t, &d);
+        if (r != VXT_OK) {
+            printf("%s: FAILED: %s (%s)\n", argv[i], d.message, vxt_strerror(r));
+            bad = 1;
+            continue;
+        }
+        vxt_info in;
+        vxt_texture_info(t, &in);
+        printf("%s: OK (%llu values, every chunk CRC-checked and decoded)\n", argv[i],
+               (unsigned long long)in.value_count);
+        vxt_texture_free(t);
+    }
+    return bad;
+}
+
+/* ---------------------------------------------------------------- trace */
+
+static int cmd_trace(int argc, char **argv) {
+    const char *path = NULL;
+    int verbose = 0;
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--hit")) verbose = 1;
+        else if (argv[i][0] == '-' && argv[i][1]) die_usage("trace: unknown option '%s'", argv[i]);
+        else if (!path) path = argv[i];
+        else die_usage("trace: unexpected argument '%s'", argv[i]);
+    }
+    if (!path) die_usage("%s", "usage: vxt trace FILE [--hit] < rays (ox oy oz dx dy dz per line)");
+    vxt_texture *t = open_or_die(path);
+    char line[1024];
+    long ln = 0;
+    int rc = 0;
+    while (fgets(line, sizeof line, stdin)) {
+        ln++;
+        char *p = line;
+        while (*p == ' ' || *p == '\t') p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
+        double v[6];
+        int n = 0;
+        char *e = p;
+        for (; n < 6; n++) {
+            errno = 0;
+            v[n] = strtod(e, &p);
+            if (p == e || errno || !isfinite(v[n])) break;
+            e = p;
+        }
+        while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n') e++;
+        if (n != 6 || *e) {
+            fprintf(stderr, "%s: stdin:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, ln);
+            rc = 1;
+            break;
+        }
+        vxt_hit h;
+        vxt_trace(t, v, v + 3, &h);
+        if (verbose)
+            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u\n", h.tau, h.transmittance,
+                   h.face, h.u, h.v, h.alpha, h.beta, h.flags);
+        else
+            printf("%.9g %.9g\n", h.tau, h.transmittance);
+    }
+    vxt_texture_free(t);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- render */
+
+typedef struct camera {
+    double eye[3], fwd[3], right[3], up[3], tanh;
+    int w, h;
+} camera;
+
+static void normalize3(double v[3]) {
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (l > 0)
+        for (int i = 0; i < 3; i++) v[i] /= l;
+}
+
+static int camera_setup(camera *c, const double eye[3], const double at[3], const double up[3], double fov,
+                        int w, int h) {
+    memcpy(c->eye, eye, sizeof c->eye);
+    for (int i = 0; i < 3; i++) c->fwd[i] = at[i] - eye[i];
+    normalize3(c->fwd);
+    const double *f = c->fwd;
+    double r[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
+    if (sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) < 1e-9) return -1;
+    normalize3(r);
+    memcpy(c->right, r, sizeof r);
+    double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+    memcpy(c->up, u, sizeof u);
+    c->tanh = tan(0.5 * fov * 3.14159265358979323846 / 180);
+    c->w = w;
+    c->h = h;
+    return 0;
+}
+
+static void camera_ray(const camera *c, double px, double py, double d[3]) {
+    double sx = (2 * px / c->w - 1) * c->tanh * c->w / c->h, sy = (1 - 2 * py / c->h) * c->tanh;
+    for (int i = 0; i < 3; i++) d[i] = c->fwd[i] + sx * c->right[i] + sy * c->up[i];
+    normalize3(d);
+}
+
+static char *suffixed(const char *path, const char *suffix) {
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash)) dot = path + strlen(path);
+    size_t n = (size_t)(dot - path);
+    char *s = malloc(n + strlen(suffix) + strlen(dot) + 1);
+    if (!s) exit(1);
+    memcpy(s, path, n);
+    strcpy(s + n, suffix);
+    strcat(s, dot);
+    return s;
+}
+
+static int cmd_render(int argc, char **argv) {
+    const char *path = NULL, *out = NULL, *ref = NULL;
+    int w = 512, h = 512, have_eye = 0, have_at = 0;
+    double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) out = need(argc, argv, &i);
+        else if (!strcmp(a, "--size")) {
+            w = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
+            h = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
+        } else if (!strcmp(a, "--eye")) read_vec3(argc, argv, &i, eye), have_eye = 1;
+        else if (!strcmp(a, "--at")) read_vec3(argc, argv, &i, at), have_at = 1;
+        else if (!strcmp(a, "--up")) read_vec3(argc, argv, &i, up);
+        else if (!strcmp(a, "--fov")) fov = parse_double(a, need(argc, argv, &i));
+        else if (!strcmp(a, "--reference")) ref = need(argc, argv, &i);
+        else if (a[0] == '-' && a[1]) die_usage("render: unknown option '%s'", a);
+        else if (!path) path = a;
+        else die_usage("render: unexpected argument '%s'", a);
+    }
+    if (!path || !out)
+        die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
+                        "[--up x y z] [--fov DEG] [--reference SCENE]");
+    if (!(fov > 0 && fov < 180)) die_usage("--fov expects degrees in (0, 180), got '%s'", "?");
+    vxt_texture *t = open_or_die(path);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    double c[3], ext = 0;
+    for (int i = 0; i < 3; i++) {
+        c[i] = 0.5 * (in.box_min[i] + in.box_max[i]);
+        double e = in.box_max[i] - in.box_min[i];
+        ext = e > ext ? e : ext;
+    }
+    if (!have_at) memcpy(at, c, sizeof at);
+    if (!have_eye) { /* a three-quarter view that frames the box */
+        double dir[3] = {0.45, 0.35, 1};
+        normalize3(dir);
+        for (int i = 0; i < 3; i++) eye[i] = c[i] + 2.2 * ext * dir[i];
+    }
+    camera cam;
+    if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
+        fprintf(stderr, "%s: render: --up is parallel to the view direction\n", prog);
+        return EXIT_USAGE;
+    }
+    size_t np = (size_t)w * h;
+    float *img = malloc(np * sizeof(float));
+    double *dirs = malloc(np * 3 * sizeof(double)), *taus = malloc(np * sizeof(double));
+    double *origins = malloc(np * 3 * sizeof(double));
+    if (!img || !dirs || !taus || !origins) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return 1;
+    }
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            size_t i = (size_t)y * w + x;
+            camera_ray(&cam, x + 0.5, y + 0.5, dirs + 3 * i);
+            memcpy(origins + 3 * i, eye, sizeof eye);
+        }
+    double t0 = now_s();
+    vxt_trace_batch(t, np, origins, dirs, taus, NULL);
+    double tv = now_s() - t0;
+    for (size_t i = 0; i < np; i++) img[i] = (float)exp(-taus[i]);
+    char err[512];
+    int rc = 0;
+    if (vxt_tool_write_image(out, w, h, img, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        rc = 1;
+    }
+    printf("rendered %s: %d x %d, vxt %.1f ns/ray\n", out, w, h, 1e9 * tv / (double)np);
+    if (ref && rc == 0) {
+        vxt_scene *s = scene_or_die(ref);
+        float *rimg = malloc(np * sizeof(float)), *eimg = malloc(np * sizeof(float));
+        double *errs = malloc(np * sizeof(double));
+        if (!rimg || !eimg || !errs) exit(1);
+        t0 = now_s();
+        for (size_t i = 0; i < np; i++) {
+            double tau = vxt_scene_integrate(s, eye, dirs + 3 * i, 0, INFINITY);
+            rimg[i] = (float)exp(-tau);
+        }
+        double tr = now_s() - t0;
+        double se = 0;
+        for (size_t i = 0; i < np; i++) {
+            errs[i] = (double)img[i] - rimg[i];
+            se += errs[i] * errs[i];
+            eimg[i] = (float)fabs(errs[i]);
+        }
+        vxt_errstats es;
+        vxt_errstats_compute(errs, np, &es);
+        double mse = se / (double)np;
+        double psnr = mse > 0 ? 10 * log10(1 / mse) : INFINITY;
+        char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
+        /* the error image is scaled x10 in the PNG so small errors show */
+        if (strstr(out, ".png"))
+            for (size_t i = 0; i < np; i++) eimg[i] = eimg[i] * 10 > 1 ? 1 : eimg[i] * 10;
+        if (vxt_tool_write_image(rp, w, h, rimg, err, sizeof err) != 0 ||
+            vxt_tool_write_image(ep, w, h, eimg, err, sizeof err) != 0) {
+            fprintf(stderr, "%s: %s\n", prog, err);
+            rc = 1;
+        }
+        printf("reference %s (exact, %.1f ns/ray), error %s%s\n", rp, 1e9 * tr / (double)np, ep,
+               strstr(out, ".png") ? " (|dT| x 10)" : " (|dT|)");
+        printf("image |dT|: mean %.3g, p99 %.3g, max %.3g, PSNR %.2f dB\n", es.mean, es.p99, es.max, psnr);
+        free(rp);
+        free(ep);
+        free(rimg);
+        free(eimg);
+        free(errs);
+        vxt_scene_free(s);
+    }
+    free(img);
+    free(dirs);
+    free(taus);
+    free(origins);
+    vxt_texture_free(t);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- eval */
+
+static int cmd_eval(int argc, char **argv) {
+    const char *path = NULL, *ref = NULL;
+    long n = 100000, seed = 1;
+    int json = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--reference")) ref = need(argc, argv, &i);
+        else if (!strcmp(a, "--rays")) n = parse_long(a, need(argc, argv, &i), 1, 100000000);
+        else if (!strcmp(a, "--seed")) seed = parse_long(a, need(argc, argv, &i), 0, 2147483647);
+        else if (!strcmp(a, "--json")) json = 1;
+        else if (a[0] == '-' && a[1]) die_usage("eval: unknown option '%s'", a);
+        else if (!path) path = a;
+        else die_usage("eval: unexpected argument '%s'", a);
+    }
+    if (!path || !ref) die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
+    vxt_texture *t = open_or_die(path);
+    vxt_scene *s = scene_or_die(ref);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    double *o = malloc((size_t)n * 3 * sizeof(double)), *d = malloc((size_t)n * 3 * sizeof(double));
+    double *tv = malloc((size_t)n * sizeof(double)), *te = malloc((size_t)n * sizeof(double));
+    double *e1 = malloc((size_t)n * sizeof(double)), *e2 = malloc((size_t)n * sizeof(double));
+    if (!o || !d || !tv || !te || !e1 || !e2) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return 1;
+    }
+    vxt_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
+    for (long i = 0; i < n; i++) vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+    double t0 = now_s();
+    vxt_trace_batch(t, (size_t)n, o, d, tv, NULL);
+    double time_vxt = now_s() - t0;
+    t0 = now_s();
+    for (long i = 0; i < n; i++) te[i] = vxt_scene_integrate(s, o + 3 * i, d + 3 * i, 0, INFINITY);
+    double time_ref = now_s() - t0;
+    double mean_tau = 0, max_tau = 0;
+    for (long i = 0; i < n; i++) {
+        e1[i] = tv[i] - te[i];
+        e2[i] = exp(-tv[i]) - exp(-te[i]);
+        mean_tau += te[i];
+        if (te[i] > max_tau) max_tau = te[i];
+    }
+    mean_tau /= (double)n;
+    vxt_errstats st, sT;
+    vxt_errstats_compute(e1, (size_t)n, &st);
+    vxt_errstats_compute(e2, (size_t)n, &sT);
+    struct stat fs;
+    long long fsize = stat(path, &fs) == 0 ? (long long)fs.st_size : -1;
+    if (json)
+        printf("{\"file\": \"%s\", \"file_bytes\": %lld, \"rays\": %ld, \"param\": \"%s\", \"angles\": %u, "
+               "\"tau_mean\": %.6g, \"tau_max\": %.6g, "
+               "\"dtau\": {\"max\": %.6g, \"p99\": %.6g, \"p50\": %.6g, \"rms\": %.6g}, "
+               "\"dT\": {\"max\": %.6g, \"p99\": %.6g, \"p50\": %.6g, \"rms\": %.6g}, "
+               "\"ns_per_ray_vxt\": %.2f, \"ns_per_ray_exact\": %.2f}\n",
+               path, fsize, n, param_name(in.param), in.angles[0], mean_tau, max_tau, st.max, st.p99, st.p50,
+               st.rms, sT.max, sT.p99, sT.p50, sT.rms, 1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n);
+    else {
+        printf("%s: %lld bytes, %s %u x %u directions, %ld random lines through the box (tau mean %.3g, max %.3g)\n",
+               path, fsize, param_name(in.param), in.angles[0], in.angles[1], n, mean_tau, max_tau);
+        printf("  |dtau|: max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", st.max, st.p99, st.p50, st.rms);
+        printf("  |dT|:   max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", sT.max, sT.p99, sT.p50, sT.rms);
+        printf("  time:   vxt %.1f ns/ray, exact closed form %.1f ns/ray (one thread)\n",
+               1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n);
+    }
+    free(o);
+    free(d);
+    free(tv);
+    free(te);
+    free(e1);
+    free(e2);
+    vxt_scene_free(s);
+    vxt_texture_free(t);
+    return 0;
+}
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
+            "usage:\n"
+            "  vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
+            "           [--threads N] [--half] [--tile N] [--quiet]\n"
+            "  vxt info FILE [--json]\n"
+            "  vxt verify FILE...\n"
+            "  vxt trace FILE [--hit]            rays on stdin: ox oy oz dx dy dz per line\n"
+            "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
+            "           [--up x y z] [--fov DEG] [--reference SCENE]\n"
+            "  vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]\n"
+            "  vxt help | --version\n\n"
+            "SCENE is text, one item a line ('#' comments):\n"
+            "  box xmin ymin zmin xmax ymax zmax\n"
+            "  gaussian cx cy cz sigma density\n"
+            "  sphere cx cy cz radius density\n",
+            VXT_VERSION_STRING);
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    int n = argc - 2;
+    char **rest = argv + 2;
+    if (!strcmp(cmd, "bake")) return cmd_bake(n, rest);
+    if (!strcmp(cmd, "info")) return cmd_info(n, rest);
+    if (!strcmp(cmd, "verify")) return cmd_verify(n, rest);
+    if (!strcmp(cmd, "trace")) return cmd_trace(n, rest);
+    if (!strcmp(cmd, "render")) return cmd_render(n, rest);
+    if (!strcmp(cmd, "eval")) return cmd_eval(n, rest);
+    if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version")) {
+        printf("vxt %s (container %d.%d)\n", VXT_VERSION_STRING, VXT_FORMAT_MAJOR, VXT_FORMAT_MINOR);
+        return 0;
+    }
+    fprintf(stderr, "%s: unknown command '%s'\n", prog, cmd);
+    usage(stderr);
+    return EXIT_USAGE;
+}
