@@ -78,6 +78,12 @@ typedef enum vxt_param {
     VXT_PARAM_PAPER = 1    /* the paper's (alpha, beta) angle grid, tangents included */
 } vxt_param;
 
+/* Where a face's J x K spatial samples sit. */
+typedef enum vxt_layout {
+    VXT_LAYOUT_NODES = 0,  /* at the corners of J-1 x K-1 cells, face borders included (default) */
+    VXT_LAYOUT_CENTRES = 1 /* at the centres of J x K cells (the paper), clamped at the borders */
+} vxt_layout;
+
 typedef enum vxt_sample_type {
     VXT_SAMPLE_F32 = 1, /* IEEE binary32, little-endian */
     VXT_SAMPLE_F16 = 2  /* IEEE binary16, little-endian (half the size, ~1e-3 relative) */
@@ -139,9 +145,11 @@ typedef int (*vxt_progress_fn)(void *user, double fraction);
 
 typedef struct vxt_bake_options {
     size_t struct_size;   /* sizeof(vxt_bake_options) */
-    int cells;            /* cells along the longest box edge (default 32) */
+    int cells;            /* cells along the longest box edge (default 32); other edges get
+                             the count that keeps cells nearly square */
     int angles;           /* direction samples per axis (default 16) */
     vxt_param param;      /* default VXT_PARAM_HEMIOCT */
+    vxt_layout layout;    /* default VXT_LAYOUT_NODES */
     vxt_sample_type type; /* default VXT_SAMPLE_F32 */
     int threads;          /* 0 = all online cores */
     int tile_cells;       /* cells per tile edge in the container (default 16) */
@@ -224,12 +232,13 @@ typedef struct vxt_face_info {
     double origin[3];         /* face corner where (u, v) = (0, 0) */
     double extent[2];         /* face size along S and Up */
     double T[12], Tinv[12];   /* face-local <-> object, 3x4 row-major */
-    uint32_t cells[2];        /* J (along S) and K (along Up) */
+    uint32_t grid[2];         /* spatial samples J (along S) x K (along Up); see vxt_layout */
 } vxt_face_info;
 
 typedef struct vxt_info {
     int format_major, format_minor;
     vxt_param param;
+    vxt_layout layout;
     vxt_sample_type type;
     uint32_t angles[2]; /* direction samples along the two direction axes */
     double box_min[3], box_max[3];
@@ -246,6 +255,8 @@ VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
 /* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded. */
 VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a,
                          uint32_t b);
+/* Face coordinates (u, v) of spatial sample (j, k) of a face. */
+VXT_API void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]);
 /* Face-local unit direction (d.S, d.Up, d.N) of direction sample (a, b). */
 VXT_API void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]);
 
@@ -253,7 +264,7 @@ VXT_API void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, 
 /* Optical depth entering face `face` at face coordinates (u, v) (object units
  * from the face origin along S and Up) with the paper's angles alpha, beta in
  * radians, alpha = atan(d.S / d.N), beta = atan(d.Up / d.N), |alpha|,|beta| <= pi/2.
- * Bilinear over the four nearest cells and over the direction samples. */
+ * Bilinear over the four nearest spatial samples and over the direction samples. */
 VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha,
                          double beta);
 /* Same, with a face-local direction (d.S, d.Up, d.N), d.N >= 0, any length > 0. */

@@ -19,6 +19,7 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->cells = 32;
     o->angles = 16;
     o->param = VXT_PARAM_HEMIOCT;
+    o->layout = VXT_LAYOUT_NODES;
     o->type = VXT_SAMPLE_F32;
     o->threads = 0;
     o->tile_cells = 16;
@@ -40,16 +41,19 @@ static void bake_row(bake_job *job, size_t row) {
     while (row >= job->row_start[f + 1]) f++;
     uint32_t k = (uint32_t)(row - job->row_start[f]);
     const vxt_face_info *F = &t->faces[f];
-    uint32_t J = F->cells[0], K = F->cells[1];
+    uint32_t J = F->grid[0], K = F->grid[1];
     size_t per_cell = (size_t)t->na * t->nb;
     float *out = t->tab[f] + (size_t)k * J * per_cell;
-    double v = (k + 0.5) * F->extent[1] / K;
+    (void)K;
     for (uint32_t j = 0; j < J; j++) {
-        double u = (j + 0.5) * F->extent[0] / J;
-        double p[3];
+        double uv[2];
+        vxt_sample_position(t, f, j, k, uv);
+        double u = uv[0], v = uv[1], p[3];
         for (int i = 0; i < 3; i++) p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
-        /* The cell centre lies on the face plane exactly: no rounding drift. */
+        /* The sample lies on the face plane exactly, and border samples on the
+         * box edges exactly: no rounding drift outside the box. */
         p[f / 2] = F->origin[f / 2];
+        for (int i = 0; i < 3; i++) p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
         for (size_t s = 0; s < per_cell; s++) {
             const double *l = job->dirs + 3 * s;
             double d[3];
@@ -109,6 +113,8 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt.angles);
     if (opt.param != VXT_PARAM_HEMIOCT && opt.param != VXT_PARAM_PAPER)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt.param);
+    if (opt.layout != VXT_LAYOUT_NODES && opt.layout != VXT_LAYOUT_CENTRES)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt.layout);
     if (opt.type != VXT_SAMPLE_F32 && opt.type != VXT_SAMPLE_F16)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt.type);
     if (opt.tile_cells < 1 || opt.tile_cells > 65536)
@@ -121,6 +127,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     if (vxt__texture_new(opt.alloc, &t) != VXT_OK)
         return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     t->param = opt.param;
+    t->layout = opt.layout;
     t->type = opt.type;
     t->na = t->nb = (uint32_t)opt.angles;
     t->tile_cells = (uint32_t)opt.tile_cells;
@@ -134,8 +141,10 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     for (int f = 0; f < VXT_FACES; f++)
         for (int e = 0; e < 2; e++) {
             double c = floor(t->faces[f].extent[e] / m + 0.5);
-            t->faces[f].cells[e] = c < 1 ? 1 : (uint32_t)c;
+            uint32_t n = c < 1 ? 1 : (uint32_t)c;
+            t->faces[f].grid[e] = opt.layout == VXT_LAYOUT_NODES ? n + 1 : n;
         }
+    vxt__texture_prepare(t);
     vxt_result r = vxt__texture_alloc_tables(t, diag);
     bake_job *job = NULL;
     if (r == VXT_OK) {
@@ -158,7 +167,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         job->tex = t;
         job->row_start[0] = 0;
         for (int f = 0; f < VXT_FACES; f++)
-            job->row_start[f + 1] = job->row_start[f] + t->faces[f].cells[1];
+            job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];
         job->rows = job->row_start[VXT_FACES];
         atomic_init(&job->next, 0);
         atomic_init(&job->done, 0);

@@ -59,7 +59,7 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
                     (unsigned long long)len, VXT__TEXR_SIZE);
     uint32_t param = vxt__rd32(p), na = vxt__rd32(p + 4), nb = vxt__rd32(p + 8);
     uint32_t faces = vxt__rd32(p + 12), levels = vxt__rd32(p + 16), tc = vxt__rd32(p + 20);
-    uint32_t interp = vxt__rd32(p + 24), hasx = vxt__rd32(p + 80);
+    uint32_t interp = vxt__rd32(p + 24), layout = vxt__rd32(p + 28), hasx = vxt__rd32(p + 80);
     if (param > 1)
         return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.param = %u: expected 0 (hemi-oct) or 1 (paper)", param);
     if (na < 2 || nb < 2)
@@ -72,6 +72,7 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     if (levels != 1) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.level_count = %u: v1.0 reads 1", levels);
     if (tc < 1 || tc > 65536) return FAIL(VXT_ERR_CORRUPT, "TEXR.tile_cells = %u: expected 1 .. 65536", tc);
     if (interp != 0) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear)", interp);
+    if (layout > 1) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.layout = %u: expected 0 (nodes) or 1 (centres)", layout);
     if (hasx > 1) return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = %u: expected 0 or 1", hasx);
     rdf64s(p + 32, t->lo, 3);
     rdf64s(p + 56, t->hi, 3);
@@ -98,6 +99,7 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     t->na = na;
     t->nb = nb;
     t->tile_cells = tc;
+    t->layout = (vxt_layout)layout;
     t->has_transform = (int)hasx;
     return VXT_OK;
 }
@@ -115,14 +117,15 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
         vxt_face_info *F = &t->faces[f];
         if (vxt__rd32(q) != (uint32_t)f)
             return FAIL(VXT_ERR_CORRUPT, "FACE[%d].face_id = %u: expected %d", f, vxt__rd32(q), f);
-        F->cells[0] = vxt__rd32(q + 4);
-        F->cells[1] = vxt__rd32(q + 8);
+        F->grid[0] = vxt__rd32(q + 4);
+        F->grid[1] = vxt__rd32(q + 8);
         for (int e = 0; e < 2; e++) {
-            if (F->cells[e] < 1)
-                return FAIL(VXT_ERR_CORRUPT, "FACE[%d].cells[%d] = 0: expected at least 1", f, e);
-            if (F->cells[e] > R->opt.max_cells_per_axis)
-                return FAIL(VXT_ERR_LIMIT, "FACE[%d].cells[%d] = %u exceeds max_cells_per_axis %u", f,
-                            e, F->cells[e], R->opt.max_cells_per_axis);
+            uint32_t least = t->layout == VXT_LAYOUT_NODES ? 2 : 1;
+            if (F->grid[e] < least)
+                return FAIL(VXT_ERR_CORRUPT, "FACE[%d].grid[%d] = %u: expected at least %u", f, e, F->grid[e], least);
+            if (F->grid[e] > R->opt.max_cells_per_axis)
+                return FAIL(VXT_ERR_LIMIT, "FACE[%d].grid[%d] = %u exceeds max_cells_per_axis %u", f,
+                            e, F->grid[e], R->opt.max_cells_per_axis);
         }
         double v[38];
         rdf64s(q + 16, v, 38);
@@ -249,11 +252,11 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
     uint32_t ci = 0;
     for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
         const vxt_face_info *F = &t->faces[f];
-        for (uint32_t k0 = 0; k0 < F->cells[1] && r == VXT_OK; k0 += tc)
-            for (uint32_t j0 = 0; j0 < F->cells[0] && r == VXT_OK; j0 += tc, ci++) {
+        for (uint32_t k0 = 0; k0 < F->grid[1] && r == VXT_OK; k0 += tc)
+            for (uint32_t j0 = 0; j0 < F->grid[0] && r == VXT_OK; j0 += tc, ci++) {
                 const uint8_t *e = idx + (size_t)ci * VXT__INDEX_ENTRY;
-                uint32_t nj = F->cells[0] - j0 < tc ? F->cells[0] - j0 : tc;
-                uint32_t nk = F->cells[1] - k0 < tc ? F->cells[1] - k0 : tc;
+                uint32_t nj = F->grid[0] - j0 < tc ? F->grid[0] - j0 : tc;
+                uint32_t nk = F->grid[1] - k0 < tc ? F->grid[1] - k0 : tc;
                 uint32_t want[6] = {0, (uint32_t)f, j0, k0, nj, nk};
                 static const char *fn[6] = {"level", "face", "cell_j", "cell_k", "cells_j", "cells_k"};
                 for (int i = 0; i < 6 && r == VXT_OK; i++)
@@ -289,7 +292,7 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 if ((r = rd(R, off, lead, sizeof lead, "chunk leader")) != VXT_OK) break;
                 if (vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != 0 ||
                     vxt__rd32(lead + 8) != (uint32_t)f || vxt__rd32(lead + 12) != j0 ||
-                    vxt__rd32(lead + 16) != k0 || vxt__rd64(lead + 24) != csize) {
+                    vxt__rd32(lead + 16) != k0 || vxt__rd32(lead + 20) != 0 || vxt__rd64(lead + 24) != csize) {
                     r = FAIL(VXT_ERR_CORRUPT, "chunk %u at offset %llu: leader does not match its index entry",
                              ci, (unsigned long long)off);
                     break;
@@ -332,7 +335,7 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 const uint8_t *q = raw;
                 for (uint32_t k = k0; k < k0 + nk && r == VXT_OK; k++)
                     for (uint32_t j = j0; j < j0 + nj && r == VXT_OK; j++) {
-                        float *dst = t->tab[f] + ((size_t)k * F->cells[0] + j) * per_cell;
+                        float *dst = t->tab[f] + ((size_t)k * F->grid[0] + j) * per_cell;
                         for (size_t s = 0; s < per_cell; s++, q += w) {
                             float v;
                             if (w == 2) {
@@ -372,7 +375,7 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
                     (unsigned long long)R->size);
     if ((r = rd(R, 0, h, VXT__MAGIC_LEN, "magic")) != VXT_OK) return r;
     if (memcmp(h, vxt__magic, VXT__MAGIC_LEN)) {
-        if (!memcmp(h, vxt__magic, 5) && h[6] == 0xBB)
+        if (!memcmp(h, vxt__magic, 5) && h[5] != '1' && h[6] == 0xBB)
             return FAIL(VXT_ERR_VERSION, "magic: container major version '%c', this library reads 1", h[5]);
         if (!memcmp(h, vxt__magic, 7))
             return FAIL(VXT_ERR_MAGIC, "magic: line-ending bytes changed (damaged by a text-mode transfer?)");
@@ -441,17 +444,34 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
                 r = FAIL(VXT_ERR_UNSUPPORTED, "block %d '%s': unknown critical block", bi, tn);
                 break;
             }
-            at += VXT__BLOCK_HEAD + len + 4; /* unknown ancillary block: skip */
+            /* Unknown ancillary block: skip it, but only once its CRC shows the
+             * type itself was not damaged into something unknown. */
+            uint8_t piece[4096];
+            uint32_t crc = (uint32_t)crc32(0L, bh, VXT__BLOCK_HEAD);
+            uint64_t left = len, pos = at + VXT__BLOCK_HEAD;
+            while (r == VXT_OK && left) {
+                size_t step = left < sizeof piece ? (size_t)left : sizeof piece;
+                r = rd(R, pos, piece, step, "ancillary block");
+                crc = (uint32_t)crc32(crc, piece, (uInt)step);
+                pos += step;
+                left -= step;
+            }
+            if (r == VXT_OK) r = rd(R, pos, piece, 4, "ancillary block CRC");
+            if (r == VXT_OK && crc != vxt__rd32(piece))
+                r = FAIL(VXT_ERR_CRC, "block %d '%s' at offset %llu: CRC-32 %08x, stored %08x", bi, tn,
+                         (unsigned long long)at, crc, vxt__rd32(piece));
+            at += VXT__BLOCK_HEAD + len + 4;
             bi++;
             continue;
         }
-        uint64_t cap = type == VXT__FOURCC('m', 'e', 't', 'a') ? R->opt.max_meta_bytes
-                       : type == VXT__FOURCC('I', 'N', 'D', 'X')
-                           ? 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
-                           : 4096;
+        int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'), is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X');
+        uint64_t cap = is_meta ? R->opt.max_meta_bytes
+                       : is_indx ? 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
+                                 : 4096;
         if (len > cap) {
-            r = FAIL(VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu", tn,
-                     (unsigned long long)len, (unsigned long long)cap);
+            r = FAIL(VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
+                     (unsigned long long)len, (unsigned long long)cap,
+                     is_meta ? "max_meta_bytes" : is_indx ? "max_chunks" : "fixed-size block");
             break;
         }
         payload = vxt__malloc(R->a, VXT__BLOCK_HEAD + (size_t)len + 4);
@@ -510,14 +530,19 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
         uint64_t total = 0;
         for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
             uint64_t n;
-            if (!vxt__mul_u64((uint64_t)t->faces[f].cells[0] * t->faces[f].cells[1],
+            if (!vxt__mul_u64((uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1],
                               (uint64_t)t->na * t->nb * sizeof(float), &n) ||
                 !vxt__add_u64(total, n, &total) || total > R->opt.max_decoded_bytes)
                 r = FAIL(VXT_ERR_LIMIT, "tables: face %d brings the decoded size past max_decoded_bytes %llu",
                          f, (unsigned long long)R->opt.max_decoded_bytes);
         }
     }
-    if (r == VXT_OK) r = vxt__texture_alloc_tables(t, R->diag);
+    if (r == VXT_OK && (!seen_face || !seen_chan || !seen_indx))
+        r = FAIL(VXT_ERR_CORRUPT, "blocks: FACE, CHAN and INDX are required");
+    if (r == VXT_OK) {
+        vxt__texture_prepare(t);
+        r = vxt__texture_alloc_tables(t, R->diag);
+    }
     if (r == VXT_OK) r = read_chunks(R, t, idx + VXT__BLOCK_HEAD + 8, nchunks, doff, dend);
     vxt__free(R->a, idx);
     if (r != VXT_OK) {

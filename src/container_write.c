@@ -85,7 +85,7 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
     uint8_t *q = raw;
     for (uint32_t k = c->k0; k < c->k0 + c->nk; k++)
         for (uint32_t j = c->j0; j < c->j0 + c->nj; j++) {
-            const float *src = t->tab[c->face] + ((size_t)k * F->cells[0] + j) * per_cell;
+            const float *src = t->tab[c->face] + ((size_t)k * F->grid[0] + j) * per_cell;
             for (size_t s = 0; s < per_cell; s++, q += w) {
                 if (w == 2) {
                     vxt__wr16(q, vxt__f32_to_f16(src[s]));
@@ -113,8 +113,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     size_t nchunks = 0;
     uint32_t tc = t->tile_cells ? t->tile_cells : 16;
     for (int f = 0; f < VXT_FACES; f++)
-        nchunks += (size_t)vxt__tiles_along(t->faces[f].cells[0], tc) *
-                   vxt__tiles_along(t->faces[f].cells[1], tc);
+        nchunks += (size_t)vxt__tiles_along(t->faces[f].grid[0], tc) *
+                   vxt__tiles_along(t->faces[f].grid[1], tc);
     chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
     size_t tile_bytes = (size_t)tc * tc * t->na * t->nb * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
@@ -124,14 +124,14 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     size_t ci = 0;
     for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
         const vxt_face_info *F = &t->faces[f];
-        for (uint32_t k0 = 0; k0 < F->cells[1] && r == VXT_OK; k0 += tc)
-            for (uint32_t j0 = 0; j0 < F->cells[0] && r == VXT_OK; j0 += tc) {
+        for (uint32_t k0 = 0; k0 < F->grid[1] && r == VXT_OK; k0 += tc)
+            for (uint32_t j0 = 0; j0 < F->grid[0] && r == VXT_OK; j0 += tc) {
                 chunk *c = &ch[ci++];
                 c->face = (uint32_t)f;
                 c->j0 = j0;
                 c->k0 = k0;
-                c->nj = F->cells[0] - j0 < tc ? F->cells[0] - j0 : tc;
-                c->nk = F->cells[1] - k0 < tc ? F->cells[1] - k0 : tc;
+                c->nj = F->grid[0] - j0 < tc ? F->grid[0] - j0 : tc;
+                c->nk = F->grid[1] - k0 < tc ? F->grid[1] - k0 : tc;
                 r = encode_chunk(t, c, raw, filt, diag);
             }
     }
@@ -149,7 +149,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         put32(&b, 1); /* levels */
         put32(&b, tc);
         put32(&b, 0); /* interpolation: bilinear */
-        put32(&b, 0);
+        put32(&b, (uint32_t)t->layout);
         putf64s(&b, t->lo, 3);
         putf64s(&b, t->hi, 3);
         put32(&b, (uint32_t)t->has_transform);
@@ -162,8 +162,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         for (int f = 0; f < VXT_FACES; f++) {
             const vxt_face_info *F = &t->faces[f];
             put32(&b, (uint32_t)f);
-            put32(&b, F->cells[0]);
-            put32(&b, F->cells[1]);
+            put32(&b, F->grid[0]);
+            put32(&b, F->grid[1]);
             put32(&b, 0);
             putf64s(&b, F->S, 3);
             putf64s(&b, F->Up, 3);

@@ -20,6 +20,7 @@ void vxt__face_frames(const double lo[3], const double hi[3], vxt_face_info face
         F->N[axis] = maxside ? -1.0 : 1.0;
         F->Up[up_axis] = 1.0;
         cross(F->Up, F->N, F->S);
+        for (int i = 0; i < 3; i++) F->S[i] += 0.0; /* -0 -> +0: files and printouts stay tidy */
         for (int i = 0; i < 3; i++) {
             if (i == axis)
                 F->origin[i] = maxside ? hi[i] : lo[i];

@@ -89,8 +89,11 @@ struct vxt_texture {
     vxt_allocator alloc;
     const vxt_allocator *ap; /* &alloc or NULL for the C library */
     vxt_param param;
+    vxt_layout layout;
     vxt_sample_type type;
     uint32_t na, nb; /* direction samples along a (fastest) and b */
+    /* fractional sample index along a face axis = u * pos_scale + pos_bias */
+    double pos_scale[VXT_FACES][2], pos_bias;
     uint32_t tile_cells;
     double lo[3], hi[3];
     double o2w[12], w2o[12];
@@ -103,10 +106,12 @@ struct vxt_texture {
 };
 
 vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out);
-/* Allocate the tables for the faces' current cell grids. */
+/* Derive the lookup constants once the faces and layout are set. */
+void vxt__texture_prepare(vxt_texture *t);
+/* Allocate the tables for the faces' current sample grids. */
 vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag);
 static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
-    return (uint64_t)t->faces[f].cells[0] * t->faces[f].cells[1] * t->na * t->nb;
+    return (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1] * t->na * t->nb;
 }
 static inline size_t vxt__sample_size(vxt_sample_type ty) { return ty == VXT_SAMPLE_F16 ? 2 : 4; }
 

@@ -28,9 +28,8 @@ static inline void axis_weights(double f, uint32_t n, size_t *i0, size_t *step, 
 
 static float lookup_frac(const vxt_texture *t, int face, double u, double v, double fa, double fb) {
     const vxt_face_info *F = &t->faces[face];
-    uint32_t J = F->cells[0], K = F->cells[1];
-    /* Cell centres sit at (j + 1/2) * (extent / J). */
-    double fu = u * (double)J / F->extent[0] - 0.5, fv = v * (double)K / F->extent[1] - 0.5;
+    uint32_t J = F->grid[0], K = F->grid[1];
+    double fu = u * t->pos_scale[face][0] + t->pos_bias, fv = v * t->pos_scale[face][1] + t->pos_bias;
     size_t j0, js, k0, ks, a0, as, b0, bs;
     float wu, wv, wa, wb;
     axis_weights(fu, J, &j0, &js, &wu);
@@ -85,11 +84,14 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
     for (int r = 0; r < 3; r++) o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
-double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit) {
+/* The trace without the extras only a vxt_hit needs (angles, exp). */
+static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit) {
     vxt_hit h;
-    memset(&h, 0, sizeof h);
-    h.face = -1;
-    h.transmittance = 1;
+    if (hit) {
+        memset(&h, 0, sizeof h);
+        h.face = -1;
+        h.transmittance = 1;
+    }
     double o[3], d[3];
     if (t->has_transform) {
         xform_point(t->w2o, origin, o);
@@ -102,13 +104,12 @@ double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) ||
         !(t1 > t0) || !(t1 > 0)) {
-        h.flags = VXT_HIT_MISS;
-        if (hit) *hit = h;
+        if (hit) {
+            h.flags = VXT_HIT_MISS;
+            *hit = h;
+        }
         return 0;
     }
-    h.t_in = t0 > 0 ? t0 : 0;
-    h.t_out = t1;
-    if (t0 < 0) h.flags |= VXT_HIT_INSIDE;
     double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
     double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
     /* The entry face: of the faces the entry point lies on, the one the ray
@@ -139,7 +140,6 @@ double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[
             }
         }
     }
-    if (on > 1) h.flags |= VXT_HIT_EDGE;
     const vxt_face_info *F = &t->faces[best];
     const double *Ti = F->Tinv;
     double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
@@ -152,24 +152,33 @@ double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[
     if (v > F->extent[1]) v = F->extent[1];
     double fa, fb;
     vxt_param_from_dir(t->param, t->na, loc, &fa, &fb);
-    double tau = lookup_frac(t, best, u, v, fa, fb);
-    h.face = best;
-    h.u = u;
-    h.v = v;
-    h.alpha = atan2(loc[0], loc[2] > 0 ? loc[2] : 0);
-    h.beta = atan2(loc[1], loc[2] > 0 ? loc[2] : 0);
-    h.tau_chord = tau;
-    if (t0 < 0) tau *= t1 / (t1 - t0); /* the share of the chord ahead of the origin */
-    h.tau = tau;
-    h.transmittance = exp(-tau);
-    if (hit) *hit = h;
+    double chord = lookup_frac(t, best, u, v, fa, fb);
+    double tau = t0 < 0 ? chord * (t1 / (t1 - t0)) : chord; /* the share ahead of the origin */
+    if (hit) {
+        h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u);
+        h.t_in = t0 > 0 ? t0 : 0;
+        h.t_out = t1;
+        h.face = best;
+        h.u = u;
+        h.v = v;
+        h.alpha = atan2(loc[0], loc[2] > 0 ? loc[2] : 0);
+        h.beta = atan2(loc[1], loc[2] > 0 ? loc[2] : 0);
+        h.tau_chord = chord;
+        h.tau = tau;
+        h.transmittance = exp(-tau);
+        *hit = h;
+    }
     return tau;
+}
+
+double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit) {
+    return trace_core(t, origin, dir, hit);
 }
 
 void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                      double *tau, double *transmittance) {
     for (size_t i = 0; i < n; i++) {
-        double v = vxt_trace(t, origins + 3 * i, dirs + 3 * i, NULL);
+        double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL);
         tau[i] = v;
         if (transmittance) transmittance[i] = exp(-v);
     }

@@ -34,6 +34,24 @@ vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag) {
     return VXT_OK;
 }
 
+void vxt__texture_prepare(vxt_texture *t) {
+    int nodes = t->layout == VXT_LAYOUT_NODES;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++) {
+            double n = (double)t->faces[f].grid[e] - (nodes ? 1 : 0);
+            t->pos_scale[f][e] = n > 0 ? n / t->faces[f].extent[e] : 0;
+        }
+    t->pos_bias = nodes ? 0 : -0.5;
+}
+
+void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]) {
+    uint32_t idx[2] = {j, k};
+    for (int e = 0; e < 2; e++) {
+        double s = t->pos_scale[face][e];
+        uv[e] = s > 0 ? ((double)idx[e] - t->pos_bias) / s : 0.5 * t->faces[face].extent[e];
+    }
+}
+
 void vxt_texture_free(vxt_texture *t) {
     if (!t) return;
     const vxt_allocator *a = t->ap;
@@ -121,6 +139,7 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->format_major = t->format_major;
     info->format_minor = t->format_minor;
     info->param = t->param;
+    info->layout = t->layout;
     info->type = t->type;
     info->angles[0] = t->na;
     info->angles[1] = t->nb;
@@ -140,8 +159,8 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
 float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b) {
     if (face < 0 || face >= VXT_FACES) return NAN;
     const vxt_face_info *F = &t->faces[face];
-    if (j >= F->cells[0] || k >= F->cells[1] || a >= t->na || b >= t->nb) return NAN;
-    return t->tab[face][(((size_t)k * F->cells[0] + j) * t->nb + b) * t->na + a];
+    if (j >= F->grid[0] || k >= F->grid[1] || a >= t->na || b >= t->nb) return NAN;
+    return t->tab[face][(((size_t)k * F->grid[0] + j) * t->nb + b) * t->na + a];
 }
 
 void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]) {

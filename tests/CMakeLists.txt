@@ -1,1 +1,17 @@
-
+set(VXT_TESTS test_scene test_param test_bake test_container test_trace test_corrupt test_vectors)
+foreach(t ${VXT_TESTS})
+  add_executable(${t} ${t}.c)
+  target_compile_options(${t} PRIVATE ${VXT_WARNINGS})
+  target_compile_definitions(${t} PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VXT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(${t} PRIVATE vxt_static m)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
+# writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
+add_executable(make_vectors make_vectors.c)
+target_compile_options(make_vectors PRIVATE ${VXT_WARNINGS})
+target_link_libraries(make_vectors PRIVATE vxt_static m)
+if(VXT_BUILD_TOOL)
+  add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:vxt_tool>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
+endif()

@@ -128,7 +128,12 @@ static int cmd_bake(int argc, char **argv) {
         else if (!strcmp(a, "--tile")) o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
         else if (!strcmp(a, "--half")) o.type = VXT_SAMPLE_F16;
         else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
-        else if (!strcmp(a, "--param")) {
+        else if (!strcmp(a, "--layout")) {
+            const char *p = need(argc, argv, &i);
+            if (!strcmp(p, "nodes")) o.layout = VXT_LAYOUT_NODES;
+            else if (!strcmp(p, "centres") || !strcmp(p, "centers")) o.layout = VXT_LAYOUT_CENTRES;
+            else die_usage("--layout expects 'nodes' or 'centres', got '%s'", p);
+        } else if (!strcmp(a, "--param")) {
             const char *p = need(argc, argv, &i);
             if (!strcmp(p, "paper")) o.param = VXT_PARAM_PAPER;
             else if (!strcmp(p, "hemioct")) o.param = VXT_PARAM_HEMIOCT;
@@ -137,7 +142,7 @@ static int cmd_bake(int argc, char **argv) {
         else if (!scene_path) scene_path = a;
         else die_usage("bake: unexpected argument '%s'", a);
     }
-    if (!scene_path || !out) die_usage("%s", "usage: vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] [--threads N] [--half] [--tile N]");
+    if (!scene_path || !out) die_usage("%s", "usage: vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] [--layout nodes|centres] [--threads N] [--half] [--tile N]");
     vxt_scene *s = scene_or_die(scene_path);
     vxt_source src;
     vxt_source_from_scene(s, &src);
@@ -158,6 +163,7 @@ static int cmd_bake(int argc, char **argv) {
     vxt_texture_set_meta(t, "vxt:source", base ? base + 1 : scene_path);
     vxt_texture_set_meta(t, "vxt:tool", "vxt " VXT_VERSION_STRING);
     vxt_texture_set_meta(t, "vxt:bake.param", param_name(o.param));
+    vxt_texture_set_meta(t, "vxt:bake.layout", o.layout == VXT_LAYOUT_NODES ? "nodes" : "centres");
     r = vxt_write_file(t, out, &d);
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s\n", prog, d.message);
@@ -170,9 +176,9 @@ static int cmd_bake(int argc, char **argv) {
     struct stat st;
     long long fsize = stat(out, &st) == 0 ? (long long)st.st_size : -1;
     if (!quiet)
-        printf("baked %s: %u x %u cells on the largest face, %u x %u directions (%s), %llu values, "
+        printf("baked %s: %u x %u spatial samples on face 4, %u x %u directions (%s), %llu values, "
                "%lld bytes, %.2f s (%.3g rays/s)\n",
-               out, info.faces[4].cells[0], info.faces[4].cells[1], info.angles[0], info.angles[1],
+               out, info.faces[4].grid[0], info.faces[4].grid[1], info.angles[0], info.angles[1],
                param_name(info.param), (unsigned long long)info.value_count, fsize, el,
                (double)info.value_count / (el > 0 ? el : 1e-9));
     vxt_texture_free(t);
@@ -215,19 +221,19 @@ static int cmd_info(int argc, char **argv) {
         printf("{\"file\": ");
         json_str(path);
         printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
-               "\"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, %.17g, %.17g], "
+               "\"layout\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, %.17g, %.17g], "
                "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
                "\"value_count\": %llu, \"decoded_bytes\": %llu, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
-               ty, in.box_min[0], in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1],
+               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1],
                in.box_max[2], in.has_transform ? "true" : "false", in.tile_cells,
                (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
-            printf("%s{\"face\": %d, \"name\": \"%s\", \"cells\": [%u, %u], \"S\": [%g, %g, %g], "
+            printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
                    "\"Up\": [%g, %g, %g], \"N\": [%g, %g, %g], \"origin\": [%.17g, %.17g, %.17g], "
                    "\"extent\": [%.17g, %.17g]}",
-                   f ? ", " : "", f, face_name[f], F->cells[0], F->cells[1], F->S[0], F->S[1], F->S[2],
+                   f ? ", " : "", f, face_name[f], F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2],
                    F->Up[0], F->Up[1], F->Up[2], F->N[0], F->N[1], F->N[2], F->origin[0], F->origin[1],
                    F->origin[2], F->extent[0], F->extent[1]);
         }
@@ -250,11 +256,14 @@ static int cmd_info(int argc, char **argv) {
         printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
                in.box_max[0], in.box_max[1], in.box_max[2]);
         printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
-        printf("tiles:         %u x %u cells per chunk\n", in.tile_cells, in.tile_cells);
+        printf("positions:     %s\n", in.layout == VXT_LAYOUT_NODES
+                                             ? "nodes (grid corners, face borders included)"
+                                             : "centres (the paper's cell centres)");
+        printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
-            printf("face %d (%s):   %u x %u cells, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f,
-                   face_name[f], F->cells[0], F->cells[1], F->S[0], F->S[1], F->S[2], F->Up[0], F->Up[1],
+            printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f,
+                   face_name[f], F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2], F->Up[0], F->Up[1],
                    F->Up[2], F->N[0], F->N[1], F->N[2]);
         }
         printf("values:        %llu (%llu bytes decoded, %.2fx compression)\n",
@@ -535,12 +544,18 @@ static int cmd_eval(int argc, char **argv) {
     }
     vxt_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
     for (long i = 0; i < n; i++) vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
-    double t0 = now_s();
-    vxt_trace_batch(t, (size_t)n, o, d, tv, NULL);
-    double time_vxt = now_s() - t0;
-    t0 = now_s();
-    for (long i = 0; i < n; i++) te[i] = vxt_scene_integrate(s, o + 3 * i, d + 3 * i, 0, INFINITY);
-    double time_ref = now_s() - t0;
+    /* Best of three passes: the first also pays for page faults on the outputs. */
+    double time_vxt = INFINITY, time_ref = INFINITY;
+    for (int pass = 0; pass < 3; pass++) {
+        double t0 = now_s();
+        vxt_trace_batch(t, (size_t)n, o, d, tv, NULL);
+        double el = now_s() - t0;
+        time_vxt = el < time_vxt ? el : time_vxt;
+        t0 = now_s();
+        for (long i = 0; i < n; i++) te[i] = vxt_scene_integrate(s, o + 3 * i, d + 3 * i, 0, INFINITY);
+        el = now_s() - t0;
+        time_ref = el < time_ref ? el : time_ref;
+    }
     double mean_tau = 0, max_tau = 0;
     for (long i = 0; i < n; i++) {
         e1[i] = tv[i] - te[i];
@@ -549,6 +564,25 @@ static int cmd_eval(int argc, char **argv) {
         if (te[i] > max_tau) max_tau = te[i];
     }
     mean_tau /= (double)n;
+    /* Error by incidence angle from the entry face's normal: where grazing hurts. */
+    static const double edges[5] = {0, 30, 60, 80, 90.0001};
+    double bmax[4] = {0}, bsum2[4] = {0};
+    long bcount[4] = {0};
+    for (long i = 0; i < n; i++) {
+        vxt_hit h;
+        vxt_trace(t, o + 3 * i, d + 3 * i, &h);
+        if (h.face < 0) continue;
+        double ta = tan(h.alpha), tb = tan(h.beta);
+        double inc = acos(1 / sqrt(1 + ta * ta + tb * tb)) * 180 / 3.14159265358979323846;
+        if (!isfinite(inc)) inc = 90;
+        for (int b = 0; b < 4; b++)
+            if (inc >= edges[b] && inc < edges[b + 1]) {
+                double e = fabs(e2[i]);
+                bmax[b] = e > bmax[b] ? e : bmax[b];
+                bsum2[b] += e * e;
+                bcount[b]++;
+            }
+    }
     vxt_errstats st, sT;
     vxt_errstats_compute(e1, (size_t)n, &st);
     vxt_errstats_compute(e2, (size_t)n, &sT);
@@ -559,15 +593,21 @@ static int cmd_eval(int argc, char **argv) {
                "\"tau_mean\": %.6g, \"tau_max\": %.6g, "
                "\"dtau\": {\"max\": %.6g, \"p99\": %.6g, \"p50\": %.6g, \"rms\": %.6g}, "
                "\"dT\": {\"max\": %.6g, \"p99\": %.6g, \"p50\": %.6g, \"rms\": %.6g}, "
-               "\"ns_per_ray_vxt\": %.2f, \"ns_per_ray_exact\": %.2f}\n",
+               "\"ns_per_ray_vxt\": %.2f, \"ns_per_ray_exact\": %.2f, "
+               "\"dT_max_by_incidence\": [%.6g, %.6g, %.6g, %.6g]}\n",
                path, fsize, n, param_name(in.param), in.angles[0], mean_tau, max_tau, st.max, st.p99, st.p50,
-               st.rms, sT.max, sT.p99, sT.p50, sT.rms, 1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n);
+               st.rms, sT.max, sT.p99, sT.p50, sT.rms, 1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n,
+               bmax[0], bmax[1], bmax[2], bmax[3]);
     else {
         printf("%s: %lld bytes, %s %u x %u directions, %ld random lines through the box (tau mean %.3g, max %.3g)\n",
                path, fsize, param_name(in.param), in.angles[0], in.angles[1], n, mean_tau, max_tau);
         printf("  |dtau|: max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", st.max, st.p99, st.p50, st.rms);
         printf("  |dT|:   max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", sT.max, sT.p99, sT.p50, sT.rms);
-        printf("  time:   vxt %.1f ns/ray, exact closed form %.1f ns/ray (one thread)\n",
+        for (int b = 0; b < 4; b++)
+            printf("  |dT| at incidence %2.0f-%2.0f deg: max %.4g  rms %.4g  (%ld rays)\n", edges[b],
+                   floor(edges[b + 1]), bmax[b], bcount[b] ? sqrt(bsum2[b] / (double)bcount[b]) : 0.0,
+                   bcount[b]);
+        printf("  time:   vxt %.1f ns/ray, exact closed form %.1f ns/ray (one thread, best of 3)\n",
                1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n);
     }
     free(o);
@@ -586,7 +626,7 @@ static void usage(FILE *f) {
             "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
             "usage:\n"
             "  vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
-            "           [--threads N] [--half] [--tile N] [--quiet]\n"
+            "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--quiet]\n"
             "  vxt info FILE [--json]\n"
             "  vxt verify FILE...\n"
             "  vxt trace FILE [--hit]            rays on stdin: ox oy oz dx dy dz per line\n"

@@ -1,0 +1,78 @@
+#!/bin/sh
+# End-to-end test of the vxt tool: bake, info, verify, trace, render, eval,
+# and the error paths users hit (bad scene, corrupt file, unwritable output).
+# usage: cli.sh VXT SOURCE_DIR WORK_DIR
+set -u
+VXT=$1
+SRC=$2
+W=$3
+rm -rf "$W" && mkdir -p "$W" || exit 1
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/c.vxt" --cells 8 --angles 9 --threads 2 -q || fail "bake"
+[ -s "$W/c.vxt" ] || fail "bake wrote nothing"
+ls "$W" | grep -q tmp && fail "temporary file left behind"
+
+"$VXT" info "$W/c.vxt" > "$W/info.txt" || fail "info"
+grep -q "directions:    hemioct, 9 x 9" "$W/info.txt" || fail "info: directions line"
+grep -q "meta:          vxt:source = cloud.scene" "$W/info.txt" || fail "info: source metadata"
+"$VXT" info --json "$W/c.vxt" > "$W/info.json" || fail "info --json"
+grep -q '"param": "hemioct"' "$W/info.json" || fail "info --json: param"
+grep -q "\"grid\": \[9, 9\]" "$W/info.json" || fail "info --json: cells"
+if command -v python3 >/dev/null 2>&1; then
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['angles']==[9,9] and len(j['faces'])==6" \
+    "$W/info.json" || fail "info --json is not valid JSON"
+fi
+
+"$VXT" verify "$W/c.vxt" > "$W/verify.txt" || fail "verify of a good file"
+# a damaged copy: verify must fail and say why
+cp "$W/c.vxt" "$W/bad.vxt"
+size=$(wc -c < "$W/c.vxt")
+printf 'X' | dd of="$W/bad.vxt" bs=1 seek=$((size - 10)) conv=notrunc 2>/dev/null
+if "$VXT" verify "$W/bad.vxt" > "$W/verify-bad.txt"; then fail "verify accepted a damaged file"; fi
+grep -q "CRC" "$W/verify-bad.txt" || fail "verify message does not name the CRC"
+head -c 100 "$W/c.vxt" > "$W/short.vxt"
+if "$VXT" info "$W/short.vxt" 2> "$W/short.err"; then fail "info accepted a truncated file"; fi
+grep -q "short.vxt" "$W/short.err" || fail "error does not name the file"
+
+# trace: rays on stdin; a ray through the middle, a miss, and one from inside
+printf '%s\n' "-1 0.5 0.5 1 0 0" "# comment" "-1 5 5 1 0 0" "0.5 0.5 0.5 0 0 1" > "$W/rays.txt"
+"$VXT" trace "$W/c.vxt" < "$W/rays.txt" > "$W/trace.txt" || fail "trace"
+[ "$(wc -l < "$W/trace.txt")" -eq 3 ] || fail "trace: expected 3 output lines"
+sed -n 2p "$W/trace.txt" | grep -q "^0 1$" || fail "trace: a miss must be 'tau 0, transmittance 1'"
+awk 'NR==1 { if (!($1 > 0.5 && $2 < 0.7)) exit 1 }' "$W/trace.txt" || fail "trace: central ray tau"
+echo "1 2 3" | "$VXT" trace "$W/c.vxt" > /dev/null 2> "$W/trace.err" && fail "trace accepted a short line"
+grep -q "stdin:1" "$W/trace.err" || fail "trace error lacks the line number"
+
+# render PNG and EXR with a reference
+"$VXT" render "$W/c.vxt" -o "$W/img.png" --size 48 32 --reference "$SRC/examples/cloud.scene" > "$W/render.txt" \
+  || fail "render png"
+for f in img.png img-ref.png img-err.png; do
+  [ "$(head -c 4 "$W/$f" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "$f is not a PNG"
+done
+grep -q "PSNR" "$W/render.txt" || fail "render: no error summary"
+"$VXT" render "$W/c.vxt" -o "$W/img.exr" --size 40 30 --eye 0.5 0.5 -3 --at 0.5 0.5 0.5 || fail "render exr"
+[ "$(head -c 4 "$W/img.exr" | od -An -tx1 | tr -d ' ')" = "762f3101" ] || fail "img.exr is not OpenEXR"
+
+# eval against the exact scene
+"$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 2000 --json > "$W/eval.json" || fail "eval"
+grep -q '"dT": {"max"' "$W/eval.json" || fail "eval --json"
+
+# user errors: clear messages and exit code 2 for usage, 1 for bad input
+printf 'box 0 0 0 1 1 1\nblob 1 2 3\n' > "$W/bad.scene"
+"$VXT" bake "$W/bad.scene" -o "$W/x.vxt" 2> "$W/bad-scene.err"; [ $? -eq 1 ] || fail "bad scene exit code"
+grep -q "bad.scene:2: unknown item 'blob'" "$W/bad-scene.err" || fail "bad scene message"
+[ -e "$W/x.vxt" ] && fail "a failed bake left an output file"
+"$VXT" bake "$SRC/examples/cloud.scene" --cells nope -o "$W/x.vxt" 2>/dev/null; [ $? -eq 2 ] || fail "usage exit code"
+"$VXT" bake "$SRC/examples/cloud.scene" -o /nonexistent-dir/x.vxt -q 2> "$W/nodir.err" && fail "bake into a missing dir"
+grep -q "/nonexistent-dir/x.vxt" "$W/nodir.err" || fail "write error lacks the path"
+# an existing output survives a failed bake untouched
+cp "$W/c.vxt" "$W/keep.vxt"
+"$VXT" bake "$W/bad.scene" -o "$W/keep.vxt" 2>/dev/null
+cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
+"$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
+"$VXT" --version | grep -q "container 1.0" || fail "--version"
+
+if [ $fails -ne 0 ]; then echo "cli: $fails failure(s)"; exit 1; fi
+echo "cli: all checks passed"

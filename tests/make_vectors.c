@@ -1,0 +1,159 @@
+/* Writes the test vectors of format-spec/vectors: small .vxt files and, for
+ * each, NAME.expected with every stored sample and some interpolated lookups
+ * and traces.  Run: make_vectors format-spec/vectors */
+#include "testutil.h"
+
+static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.expected", dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        perror(path);
+        exit(1);
+    }
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    fprintf(f, "# %s.vxt: %s\n", name, what);
+    fprintf(f, "# sample FACE J K A B TAU   (every stored value, %%.9g: exact for float32)\n");
+    fprintf(f, "# lookup FACE U V DS DUP DN TAU   (vxt_lookup_dir)\n");
+    fprintf(f, "# trace OX OY OZ DX DY DZ TAU   (vxt_trace, world space)\n");
+    fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", in.param ? "paper" : "hemioct", in.angles[0],
+            in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
+    for (int fc = 0; fc < 6; fc++) fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
+    for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
+        const char *k, *v;
+        vxt_texture_meta_at(t, i, &k, &v);
+        fprintf(f, "meta %s %s\n", k, v);
+    }
+    for (int fc = 0; fc < 6; fc++)
+        for (uint32_t k = 0; k < in.faces[fc].grid[1]; k++)
+            for (uint32_t j = 0; j < in.faces[fc].grid[0]; j++)
+                for (uint32_t b = 0; b < in.angles[1]; b++)
+                    for (uint32_t a = 0; a < in.angles[0]; a++)
+                        fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b, (double)vxt_sample(t, fc, j, k, a, b));
+    uint64_t rng = 2024;
+    for (int i = 0; i < 40; i++) {
+        int fc = i % 6;
+        double u = test_uniform(&rng) * in.faces[fc].extent[0], v = test_uniform(&rng) * in.faces[fc].extent[1];
+        double d[3] = {2 * test_uniform(&rng) - 1, 2 * test_uniform(&rng) - 1, 0.05 + test_uniform(&rng)};
+        fprintf(f, "lookup %d %.17g %.17g %.17g %.17g %.17g %.9g\n", fc, u, v, d[0], d[1], d[2],
+                (double)vxt_lookup_dir(t, fc, u, v, d));
+    }
+    for (int i = 0; i < 40; i++) {
+        double o[3], d[3], c[3];
+        double lo[3], hi[3];
+        for (int k = 0; k < 3; k++) {
+            lo[k] = in.box_min[k];
+            hi[k] = in.box_max[k];
+        }
+        test_random_ray(&rng, lo, hi, o, d);
+        /* into world space */
+        for (int r = 0; r < 3; r++) {
+            const double *m = in.object_to_world;
+            c[r] = m[4 * r] * o[0] + m[4 * r + 1] * o[1] + m[4 * r + 2] * o[2] + m[4 * r + 3];
+        }
+        double wd[3];
+        for (int r = 0; r < 3; r++) {
+            const double *m = in.object_to_world;
+            wd[r] = m[4 * r] * d[0] + m[4 * r + 1] * d[1] + m[4 * r + 2] * d[2];
+        }
+        fprintf(f, "trace %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", c[0], c[1], c[2], wd[0], wd[1], wd[2],
+                vxt_trace(t, c, wd, NULL));
+    }
+    fclose(f);
+}
+
+static void emit(vxt_texture *t, const char *dir, const char *name, const char *what) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.vxt", dir, name);
+    vxt_diag d;
+    if (vxt_write_file(t, path, &d) != VXT_OK) {
+        fprintf(stderr, "%s\n", d.message);
+        exit(1);
+    }
+    /* expected values come from what a reader decodes, not from memory */
+    vxt_texture *r = NULL;
+    if (vxt_open_file(path, NULL, &r, &d) != VXT_OK) {
+        fprintf(stderr, "%s\n", d.message);
+        exit(1);
+    }
+    write_expected(r, dir, name, what);
+    vxt_texture_free(r);
+}
+
+static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty, int tile) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = cells;
+    o.angles = angles;
+    o.param = p;
+    o.type = ty;
+    o.tile_cells = tile;
+    o.threads = 1;
+    vxt_texture *t = NULL;
+    if (vxt_bake(&src, &o, &t, NULL) != VXT_OK) exit(1);
+    vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+    return t;
+}
+
+/* A damaged copy of a good vector and the error a reader must report. */
+static void emit_bad(const char *dir, const char *from, const char *name, long flip_at, long truncate_to,
+                     vxt_result want, const char *what) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.vxt", dir, from);
+    FILE *f = fopen(path, "rb");
+    if (!f) exit(1);
+    static unsigned char buf[1 << 20];
+    size_t n = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    if (flip_at < 0) flip_at += (long)n;
+    if (flip_at >= 0) buf[flip_at] ^= 0x10;
+    if (truncate_to >= 0) n = (size_t)truncate_to;
+    snprintf(path, sizeof path, "%s/%s.vxt", dir, name);
+    f = fopen(path, "wb");
+    fwrite(buf, 1, n, f);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/%s.expected", dir, name);
+    f = fopen(path, "w");
+    fprintf(f, "# %s.vxt: %s\nerror %d %s\n", name, what, (int)want, vxt_strerror(want));
+    fclose(f);
+}
+
+int main(int argc, char **argv) {
+    if (argc != 2) {
+        fprintf(stderr, "usage: make_vectors DIR\n");
+        return 2;
+    }
+    const char *dir = argv[1];
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    emit(t, dir, "hemioct-f32", "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles");
+    vxt_texture_free(t);
+    t = bake(s, 3, 5, VXT_PARAM_PAPER, VXT_SAMPLE_F16, 2);
+    emit(t, dir, "paper-f16", "12-Gaussian cloud, unit box, 3x3 cells, 5x5 paper (alpha, beta) directions (45 deg steps), float16, 2-cell tiles");
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+
+    vxt_scene_create(NULL, &s);
+    double lo[3] = {-1, 0, 0}, hi[3] = {2, 1, 0.5}, c1[3] = {0.2, 0.5, 0.25}, c2[3] = {1.3, 0.4, 0.3};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_gaussian(s, c1, 0.3, 2.0);
+    vxt_scene_add_sphere(s, c2, 0.35, 1.5);
+    t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4);
+    double m[12] = {0, -1, 0, 10, 1, 0, 0, 0, 0, 0, 1, -2}; /* rotate 90 deg about z, translate */
+    vxt_texture_set_transform(t, m);
+    vxt_texture_set_meta(t, "user:comment", "non-cubic box with a transform");
+    emit(t, dir, "transform-box",
+         "Gaussian + sphere in [-1,2]x[0,1]x[0,0.5], 6 cells on the long edge, 3x3 hemi-oct, object-to-world rotation + translation, metadata");
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+    emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,
+             "hemioct-f32.vxt with bit 4 of its 5th-last byte (in the last chunk's zlib data) flipped");
+    emit_bad(dir, "hemioct-f32", "bad-truncated", -1, 700, VXT_ERR_TRUNCATED,
+             "the first 700 bytes of hemioct-f32.vxt (a download that stopped)");
+    emit_bad(dir, "hemioct-f32", "bad-header-crc", 20, -1, VXT_ERR_CRC,
+             "hemioct-f32.vxt with a bit of the header's required_features flipped (caught by the header CRC)");
+    return 0;
+}

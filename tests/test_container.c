@@ -1,0 +1,238 @@
+/* Container round trips: memory, file and callback readers decode exactly
+ * what was baked; lookups at stored samples reproduce the stored values;
+ * metadata and transforms survive; writes are atomic. */
+#include "testutil.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+static int same_samples(const vxt_texture *a, const vxt_texture *b) {
+    vxt_info ia, ib;
+    vxt_texture_info(a, &ia);
+    vxt_texture_info(b, &ib);
+    if (ia.value_count != ib.value_count || ia.angles[0] != ib.angles[0]) return 0;
+    for (int f = 0; f < 6; f++)
+        for (uint32_t k = 0; k < ia.faces[f].grid[1]; k++)
+            for (uint32_t j = 0; j < ia.faces[f].grid[0]; j++)
+                for (uint32_t bb = 0; bb < ia.angles[1]; bb++)
+                    for (uint32_t aa = 0; aa < ia.angles[0]; aa++)
+                        if (vxt_sample(a, f, j, k, aa, bb) != vxt_sample(b, f, j, k, aa, bb)) return 0;
+    return 1;
+}
+
+typedef struct cb_src {
+    const unsigned char *p;
+    size_t n;
+    int calls;
+} cb_src;
+
+static size_t cb_read(void *u, uint64_t off, void *dst, size_t size) {
+    cb_src *s = u;
+    s->calls++;
+    if (off > s->n) return 0;
+    if (size > s->n - off) size = s->n - (size_t)off;
+    memcpy(dst, s->p + off, size);
+    return size;
+}
+
+static void test_round_trip(vxt_param p, vxt_sample_type ty) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 9, 6, p, ty, 2); /* 9 cells over tiles of 4: ragged tiles */
+    CHECK_RC(vxt_texture_set_meta(t, "user:note", "h\xc3\xa9llo"), VXT_OK);
+    CHECK_RC(vxt_texture_set_meta(t, "a", "first"), VXT_OK);
+    void *mem;
+    size_t n;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    vxt_texture *m = NULL, *c = NULL, *f = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &m, &d), VXT_OK);
+    cb_src cs = {mem, n, 0};
+    CHECK_RC(vxt_open_callbacks(cb_read, &cs, n, NULL, &c, &d), VXT_OK);
+    CHECK(cs.calls > 3);
+    char path[256];
+    snprintf(path, sizeof path, "%s/rt-%d-%d.vxt", VXT_BINARY_DIR, (int)p, (int)ty);
+    CHECK_RC(vxt_write_file(t, path, &d), VXT_OK);
+    CHECK_RC(vxt_open_file(path, NULL, &f, &d), VXT_OK);
+    struct stat st;
+    CHECK(stat(path, &st) == 0 && (size_t)st.st_size == n);
+    if (m && c && f) {
+        CHECK(same_samples(t, m) && same_samples(t, c) && same_samples(t, f));
+        CHECK(!strcmp(vxt_texture_meta(m, "user:note"), "h\xc3\xa9llo"));
+        CHECK(!strcmp(vxt_texture_meta(m, "vxt:bake.cells"), "9"));
+        CHECK(vxt_texture_meta(m, "missing") == NULL);
+        const char *k0, *v0;
+        vxt_texture_meta_at(m, 0, &k0, &v0);
+        CHECK(!strcmp(k0, "a") && !strcmp(v0, "first")); /* sorted */
+        vxt_info in;
+        vxt_texture_info(m, &in);
+        CHECK(in.param == p && in.type == ty && in.format_major == 1 && in.tile_cells == 4);
+        /* lookups at stored sample points give the stored value exactly */
+        int exact = 1, checked = 0;
+        uint64_t rng = 5;
+        for (int i = 0; i < 2000; i++) {
+            int face = (int)(test_uniform(&rng) * 6);
+            const vxt_face_info *F = &in.faces[face];
+            uint32_t j = (uint32_t)(test_uniform(&rng) * F->grid[0]);
+            uint32_t k = (uint32_t)(test_uniform(&rng) * F->grid[1]);
+            uint32_t a = (uint32_t)(test_uniform(&rng) * in.angles[0]);
+            uint32_t b = (uint32_t)(test_uniform(&rng) * in.angles[1]);
+            double uv[2];
+            vxt_sample_position(m, face, j, k, uv);
+            double u = uv[0], v = uv[1];
+            double dl[3];
+            vxt_sample_direction(m, a, b, dl);
+            float want = vxt_sample(m, face, j, k, a, b);
+            float got = vxt_lookup_dir(m, face, u, v, dl);
+            if (fabsf(got - want) > 1e-6f * (1 + want)) exact = 0;
+            if (p == VXT_PARAM_PAPER) { /* the paper's own angle entry point */
+                double al = -M_PI / 2 + a * M_PI / (in.angles[0] - 1), be = -M_PI / 2 + b * M_PI / (in.angles[1] - 1);
+                float g2 = vxt_lookup(m, face, u, v, al, be);
+                if (fabsf(g2 - want) > 1e-6f * (1 + want)) exact = 0;
+            }
+            checked++;
+        }
+        CHECK(exact && checked == 2000);
+    }
+    vxt_texture_free(m);
+    vxt_texture_free(c);
+    vxt_texture_free(f);
+    vxt_texture_free(t);
+    free(mem);
+    unlink(path);
+    vxt_scene_free(s);
+}
+
+static void test_half_precision(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t32 = test_bake(s, 5, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    vxt_texture *t16 = test_bake(s, 5, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F16, 1);
+    double worst = 0;
+    for (int f = 0; f < 6; f++)
+        for (uint32_t j = 0; j < 5; j++)
+            for (uint32_t a = 0; a < 5; a++) {
+                double x = vxt_sample(t32, f, j, 2, a, 3), y = vxt_sample(t16, f, j, 2, a, 3);
+                double e = fabs(x - y) / (x + 1e-4);
+                worst = e > worst ? e : worst;
+            }
+    CHECK(worst < 1.0 / 1024); /* binary16 has 11 significant bits */
+    void *m16, *m32;
+    size_t n16, n32;
+    vxt_write_memory(t16, &m16, &n16, NULL);
+    vxt_write_memory(t32, &m32, &n32, NULL);
+    CHECK(n16 < n32);
+    free(m16);
+    free(m32);
+    vxt_texture_free(t32);
+    vxt_texture_free(t16);
+    vxt_scene_free(s);
+}
+
+static void test_transform(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    /* rotate 90 degrees about z, scale 2, translate (5, -1, 3) */
+    double m[12] = {0, -2, 0, 5, 2, 0, 0, -1, 0, 0, 2, 3};
+    CHECK_RC(vxt_texture_set_transform(t, m), VXT_OK);
+    void *mem;
+    size_t n;
+    vxt_write_memory(t, &mem, &n, NULL);
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+    vxt_info in;
+    vxt_texture_info(r, &in);
+    CHECK(in.has_transform == 1);
+    /* the object-space ray o + t d appears in the world as M o + t M d */
+    double o[3] = {-1, 0.4, 0.55}, d[3] = {1, 0.1, -0.05};
+    double wo[3], wd[3];
+    for (int i = 0; i < 3; i++) {
+        wo[i] = m[4 * i] * o[0] + m[4 * i + 1] * o[1] + m[4 * i + 2] * o[2] + m[4 * i + 3];
+        wd[i] = m[4 * i] * d[0] + m[4 * i + 1] * d[1] + m[4 * i + 2] * d[2];
+    }
+    double identity[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    vxt_texture *plain = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    double a = vxt_trace(plain, o, d, NULL), b = vxt_trace(r, wo, wd, NULL);
+    CHECK(a > 0.1);
+    CHECK_NEAR(a, b, 1e-9);
+    double sing[12] = {1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0};
+    CHECK_RC(vxt_texture_set_transform(r, sing), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_texture_set_transform(r, identity), VXT_OK);
+    vxt_texture_info(r, &in);
+    CHECK(in.has_transform == 0);
+    free(mem);
+    vxt_texture_free(plain);
+    vxt_texture_free(r);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_atomic_write(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 3, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    vxt_diag d;
+    /* a directory that does not exist: clear error, nothing created */
+    CHECK_RC(vxt_write_file(t, "/nonexistent-dir/x.vxt", &d), VXT_ERR_IO);
+    CHECK(strstr(d.message, "/nonexistent-dir/x.vxt") != NULL);
+    /* an existing file is replaced whole, never left half-written */
+    char path[256];
+    snprintf(path, sizeof path, "%s/atomic.vxt", VXT_BINARY_DIR);
+    FILE *f = fopen(path, "wb");
+    fputs("old contents", f);
+    fclose(f);
+    CHECK_RC(vxt_write_file(t, path, &d), VXT_OK);
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_file(path, NULL, &r, &d), VXT_OK);
+    vxt_texture_free(r);
+    /* a sink that fails half way: vxt_write reports it */
+    unlink(path);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static int failing_sink(void *u, const void *data, size_t n) {
+    (void)data;
+    size_t *budget = u;
+    if (n > *budget) return -1;
+    *budget -= n;
+    return 0;
+}
+
+static void test_failing_sink(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 8, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    size_t budget = 1000;
+    vxt_diag d;
+    CHECK_RC(vxt_write(t, failing_sink, &budget, &d), VXT_ERR_IO);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_paper_size_example(void) {
+    /* The paper's accounting: 1000^3 volume, one cell per voxel, 30 degree
+     * angles: 6e6 cells x 25 interior values = 150e6 values.  With tangent
+     * rows stored (n = 7 samples a side) we store 49 per cell. */
+    uint64_t cells = 6ull * 1000 * 1000, interior = 5 * 5, stored = 7 * 7;
+    CHECK(cells * interior == 150000000ull);
+    /* check the library's own accounting on a small box of the same shape */
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake_layout(s, 10, 7, VXT_PARAM_PAPER, VXT_SAMPLE_F32, 2, VXT_LAYOUT_CENTRES);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    CHECK(in.value_count == 6ull * 10 * 10 * stored);
+    double d[3];
+    vxt_sample_direction(t, 4, 3, d); /* alpha = +30 */
+    CHECK_NEAR(atan2(d[0], d[2]), M_PI / 6, 1e-12);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+int main(void) {
+    test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32);
+    test_round_trip(VXT_PARAM_PAPER, VXT_SAMPLE_F32);
+    test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F16);
+    test_half_precision();
+    test_transform();
+    test_atomic_write();
+    test_failing_sink();
+    test_paper_size_example();
+    return test_report("test_container");
+}

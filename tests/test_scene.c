@@ -1,0 +1,172 @@
+/* Closed-form line integrals against fine numerical quadrature, and the scene
+ * text format (values, defaults, diagnostics). */
+#include "testutil.h"
+
+/* Composite Simpson with many panels on the density alone: independent of the
+ * closed forms under test. */
+static double simpson(const vxt_scene *s, const double o[3], const double d[3], double a, double b, int n) {
+    double h = (b - a) / n, sum = 0;
+    for (int i = 0; i <= n; i++) {
+        double t = a + i * h, p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
+        double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+        sum += w * vxt_scene_density(s, p);
+    }
+    return sum * h / 3;
+}
+
+static void test_gaussian_closed_form(void) {
+    vxt_scene *s = test_cloud_scene();
+    uint64_t rng = 7;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    double worst = 0;
+    for (int i = 0; i < 200; i++) {
+        double o[3], d[3], a, b;
+        test_random_ray(&rng, lo, hi, o, d);
+        double exact = vxt_scene_integrate(s, o, d, 0, INFINITY);
+        /* clip by hand: the Simpson reference must see the same segment */
+        a = -INFINITY;
+        b = INFINITY;
+        for (int k = 0; k < 3; k++) {
+            double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+            if (ta > tb) {
+                double x = ta;
+                ta = tb;
+                tb = x;
+            }
+            a = ta > a ? ta : a;
+            b = tb < b ? tb : b;
+        }
+        /* stay a hair inside the box: the density is clipped to it */
+        double in = 1e-12 * (b - a);
+        double ref = b > a ? simpson(s, o, d, a + in, b - in, 20000) : 0;
+        double e = fabs(exact - ref) / (1e-3 + ref);
+        worst = e > worst ? e : worst;
+    }
+    printf("gaussian mixture: worst relative error vs Simpson %.3g\n", worst);
+    CHECK(worst < 1e-7);
+    /* partial segments add up */
+    double o[3] = {-0.5, 0.47, 0.52}, d[3] = {1, 0, 0};
+    double whole = vxt_scene_integrate(s, o, d, 0, 10);
+    double parts = vxt_scene_integrate(s, o, d, 0, 0.9) + vxt_scene_integrate(s, o, d, 0.9, 10);
+    CHECK_NEAR(whole, parts, 1e-12 * whole);
+    CHECK(whole > 0.5);
+    vxt_scene_free(s);
+}
+
+static void test_single_gaussian_through_centre(void) {
+    /* A line through the centre of an unclipped Gaussian: A s sqrt(2 pi). */
+    vxt_scene *s;
+    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
+    double lo[3] = {-10, -10, -10}, hi[3] = {10, 10, 10}, c[3] = {0.3, -0.2, 0.1};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_gaussian(s, c, 0.5, 2.0);
+    double o[3] = {0.3, -0.2, -9.5}, d[3] = {0, 0, 1};
+    CHECK_NEAR(vxt_scene_integrate(s, o, d, 0, INFINITY), 2.0 * 0.5 * sqrt(2 * M_PI), 1e-12);
+    /* far tail: erfc form keeps relative precision */
+    double o2[3] = {0.3, -0.2, 4.0};
+    double tail = vxt_scene_integrate(s, o2, d, 0, INFINITY);
+    double expect = 2.0 * 0.5 * sqrt(M_PI / 2) * erfc((4.0 - 0.1) / (0.5 * sqrt(2)));
+    CHECK(tail > 0);
+    CHECK_NEAR(tail / expect, 1.0, 1e-9);
+    vxt_scene_free(s);
+}
+
+static void test_sphere_chord(void) {
+    vxt_scene *s;
+    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
+    double lo[3] = {0, 0, 0}, hi[3] = {2, 2, 2}, c[3] = {1, 1, 1};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_sphere(s, c, 0.5, 3.0);
+    double o[3] = {-1, 1.3, 1}, d[3] = {1, 0, 0};
+    /* chord at distance 0.3 from the centre: 2 sqrt(0.25 - 0.09) = 0.8 */
+    CHECK_NEAR(vxt_scene_integrate(s, o, d, 0, INFINITY), 3.0 * 0.8, 1e-12);
+    /* the segment stops inside the sphere */
+    CHECK_NEAR(vxt_scene_integrate(s, o, d, 0, 2.0), 3.0 * (1.0 - 0.6), 1e-12);
+    /* a miss */
+    double o3[3] = {-1, 1.6, 1};
+    CHECK(vxt_scene_integrate(s, o3, d, 0, INFINITY) == 0);
+    /* a sphere larger than the box is clipped: uniform box */
+    vxt_scene *u;
+    vxt_scene_create(NULL, &u);
+    vxt_scene_set_box(u, lo, hi);
+    vxt_scene_add_sphere(u, c, 10, 0.25);
+    double od[3] = {-1, -1, -1}, dd[3] = {1 / sqrt(3), 1 / sqrt(3), 1 / sqrt(3)};
+    CHECK_NEAR(vxt_scene_integrate(u, od, dd, 0, INFINITY), 0.25 * 2 * sqrt(3), 1e-12);
+    vxt_scene_free(u);
+    vxt_scene_free(s);
+}
+
+static void test_numeric_source(void) {
+    /* The numeric integrator (no exact callback) agrees with the closed form. */
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_source num = src;
+    num.integrate = NULL;
+    num.step = 1.0 / 512;
+    uint64_t rng = 99;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int i = 0; i < 50; i++) {
+        double o[3], d[3];
+        test_random_ray(&rng, lo, hi, o, d);
+        double e = vxt_source_integrate(&src, o, d, 0, 20), n = vxt_source_integrate(&num, o, d, 0, 20);
+        CHECK_NEAR(n, e, 2e-3 * (e + 1e-3)); /* the box clip is a discontinuity: panel-limited */
+    }
+    vxt_scene_free(s);
+}
+
+static void test_parse(void) {
+    vxt_scene *s;
+    vxt_diag d;
+    vxt_scene_create(NULL, &s);
+    const char *ok = "# comment\n  box -1 -2 -3 1 2 3  # trailing\n\ngaussian 0 0 0 0.5 1\r\nsphere 0 0 0 1 2\n";
+    CHECK_RC(vxt_scene_parse(s, ok, strlen(ok), "ok.scene", &d), VXT_OK);
+    double lo[3], hi[3];
+    vxt_scene_box(s, lo, hi);
+    CHECK(lo[0] == -1 && lo[1] == -2 && lo[2] == -3 && hi[0] == 1 && hi[1] == 2 && hi[2] == 3);
+    double p[3] = {0, 0, 0};
+    CHECK_NEAR(vxt_scene_density(s, p), 3.0, 1e-15);
+    double far[3] = {5, 0, 0};
+    CHECK(vxt_scene_density(s, far) == 0);
+    vxt_scene_free(s);
+
+    struct {
+        const char *text, *needle;
+    } bad[] = {{"box 0 0 0 1 1\n", "bad.scene:1: expected 6 numbers"},
+               {"\n\ncloud 1 2 3\n", "bad.scene:3: unknown item 'cloud'"},
+               {"gaussian 0 0 0 -1 1\n", "bad.scene:1: gaussian needs sigma > 0"},
+               {"sphere 0 0 0 1 nan\n", "bad.scene:1: 'sphere' has a value that is not a finite number"},
+               {"box 1 0 0 0 1 1\n", "bad.scene:1: box needs min < max"},
+               {"gaussian 0 0 0 1 1 7\n", "bad.scene:1: expected 5 numbers"},
+               {"gaussian 0 0 0 1x 1\n", "not a finite number"}};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        vxt_scene_create(NULL, &s);
+        vxt_result r = vxt_scene_parse(s, bad[i].text, strlen(bad[i].text), "bad.scene", &d);
+        CHECK(r == VXT_ERR_PARSE);
+        if (!strstr(d.message, bad[i].needle)) {
+            fprintf(stderr, "message '%s' lacks '%s'\n", d.message, bad[i].needle);
+            test_failures++;
+        }
+        vxt_scene_free(s);
+    }
+    /* without a box line the box bounds the items (Gaussians to 4 sigma) */
+    vxt_scene_create(NULL, &s);
+    const char *nobox = "gaussian 1 1 1 0.25 1\nsphere 3 1 1 0.5 1\n";
+    CHECK_RC(vxt_scene_parse(s, nobox, strlen(nobox), "nobox", &d), VXT_OK);
+    vxt_scene_box(s, lo, hi);
+    CHECK(lo[0] == 0 && hi[0] == 3.5 && lo[1] == 0 && hi[1] == 2);
+    vxt_scene_free(s);
+    vxt_scene_create(NULL, &s);
+    CHECK_RC(vxt_scene_load(s, "/nonexistent/x.scene", &d), VXT_ERR_IO);
+    CHECK(strstr(d.message, "/nonexistent/x.scene") != NULL);
+    vxt_scene_free(s);
+}
+
+int main(void) {
+    test_gaussian_closed_form();
+    test_single_gaussian_through_centre();
+    test_sphere_chord();
+    test_numeric_source();
+    test_parse();
+    return test_report("test_scene");
+}

@@ -1,0 +1,226 @@
+/* World-space traces: accuracy against the closed form for both direction
+ * maps, convergence with resolution, misses, rays from inside, box edges and
+ * corners, grazing rays, batches, and many threads on one texture. */
+#include "testutil.h"
+
+#include <pthread.h>
+
+typedef struct err {
+    double max_tau, rms_tau, max_T, rms_T;
+} err;
+
+static err measure(const vxt_texture *t, const vxt_scene *s, int n, uint64_t seed) {
+    err e = {0, 0, 0, 0};
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int i = 0; i < n; i++) {
+        double o[3], d[3];
+        test_random_ray(&seed, lo, hi, o, d);
+        double a = vxt_trace(t, o, d, NULL), b = vxt_scene_integrate(s, o, d, 0, INFINITY);
+        double et = fabs(a - b), eT = fabs(exp(-a) - exp(-b));
+        e.max_tau = fmax(e.max_tau, et);
+        e.max_T = fmax(e.max_T, eT);
+        e.rms_tau += et * et;
+        e.rms_T += eT * eT;
+    }
+    e.rms_tau = sqrt(e.rms_tau / n);
+    e.rms_T = sqrt(e.rms_T / n);
+    return e;
+}
+
+static void test_accuracy(void) {
+    vxt_scene *s = test_cloud_scene();
+    for (int p = 0; p < 2; p++) {
+        vxt_texture *a = test_bake(s, 12, 12, (vxt_param)p, VXT_SAMPLE_F32, 2);
+        vxt_texture *b = test_bake(s, 24, 24, (vxt_param)p, VXT_SAMPLE_F32, 2);
+        err ea = measure(a, s, 20000, 11), eb = measure(b, s, 20000, 11);
+        printf("param %d: 12/12 rms dT %.4f max %.3f; 24/24 rms dT %.4f max %.3f\n", p, ea.rms_T, ea.max_T,
+               eb.rms_T, eb.max_T);
+        /* measured: about 0.03 and 0.011 rms; a wrong face, frame or weight gives > 0.1 */
+        CHECK(ea.rms_T < 0.05);
+        CHECK(eb.rms_T < 0.02);
+        CHECK(eb.rms_T < 0.6 * ea.rms_T); /* doubling resolution must pay */
+        CHECK(eb.rms_tau < 0.6 * ea.rms_tau);
+        CHECK(eb.max_T < 0.3);
+        vxt_texture_free(a);
+        vxt_texture_free(b);
+    }
+    vxt_scene_free(s);
+}
+
+static void test_miss_and_degenerate(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 4, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    vxt_hit h;
+    double o[3] = {-1, 2, 0.5}, d[3] = {1, 0, 0};
+    CHECK(vxt_trace(t, o, d, &h) == 0 && (h.flags & VXT_HIT_MISS) && h.face == -1 && h.transmittance == 1);
+    double away[3] = {-1, 0, 0}, o2[3] = {-1, 0.5, 0.5};
+    CHECK(vxt_trace(t, o2, away, &h) == 0 && (h.flags & VXT_HIT_MISS)); /* box behind the ray */
+    double zero[3] = {0, 0, 0}, nan3[3] = {NAN, 0, 1};
+    CHECK(vxt_trace(t, o2, zero, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    CHECK(vxt_trace(t, o2, nan3, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    double inf3[3] = {INFINITY, 0.5, 0.5};
+    CHECK(vxt_trace(t, inf3, d, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_inside(void) {
+    /* Uniform medium: the length-fraction estimate is exact. */
+    vxt_scene *s;
+    vxt_scene_create(NULL, &s);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_sphere(s, c, 5, 2.0);
+    vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    vxt_hit h;
+    double o[3] = {0.3, 0.5, 0.5}, d[3] = {1, 0, 0};
+    double tau = vxt_trace(t, o, d, &h);
+    CHECK(h.flags & VXT_HIT_INSIDE);
+    CHECK_NEAR(h.tau_chord, 2.0, 1e-5);
+    CHECK_NEAR(tau, 2.0 * 0.7, 1e-5);
+    CHECK_NEAR(h.t_in, 0.0, 0);
+    CHECK_NEAR(h.t_out, 0.7, 1e-12);
+    /* a ray from outside is not flagged */
+    double o2[3] = {-0.5, 0.5, 0.5};
+    vxt_trace(t, o2, d, &h);
+    CHECK(!(h.flags & VXT_HIT_INSIDE) && h.face == 0);
+    CHECK_NEAR(h.tau, 2.0, 1e-5);
+    CHECK_NEAR(h.t_in, 0.5, 1e-12);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_edges_corners_grazing(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 16, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    vxt_hit h;
+    /* through the corner (0,0,0) along the main diagonal: the three faces
+     * that meet there agree (rays entering each a hair from the corner) and
+     * the value is right, once the direction table is fine enough to resolve
+     * the diagonal's crease (the chord is longest exactly there) */
+    vxt_texture *fine = test_bake(s, 4, 65, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    double o[3] = {-1, -1, -1}, d[3] = {1, 1, 1};
+    double tau = vxt_trace(fine, o, d, &h);
+    double ex = vxt_scene_integrate(s, o, (double[3]){1 / sqrt(3), 1 / sqrt(3), 1 / sqrt(3)}, 0, INFINITY);
+    CHECK(isfinite(tau) && (h.flags & VXT_HIT_EDGE));
+    CHECK_NEAR(tau, ex, 0.1);
+    for (int axis = 0; axis < 3; axis++) {
+        double on[3] = {-1, -1, -1};
+        for (int k = 0; k < 3; k++)
+            if (k != axis) on[k] += 1e-7;
+        vxt_hit hn;
+        double tn = vxt_trace(fine, on, d, &hn);
+        CHECK(hn.face == 2 * axis);
+        CHECK_NEAR(tn, tau, 0.05);
+    }
+    vxt_texture_free(fine);
+    /* along an edge line of the box, within the face plane y = 0, z = 0 */
+    double oe[3] = {-1, 0, 0}, de[3] = {1, 0, 0};
+    tau = vxt_trace(t, oe, de, &h);
+    CHECK(isfinite(tau) && tau >= 0);
+    CHECK_NEAR(tau, vxt_scene_integrate(s, oe, de, 0, INFINITY), 0.05);
+    /* grazing: almost parallel to face z = 0, entering it at x = 0.3 */
+    for (int i = 1; i <= 6; i++) {
+        double eps = pow(10, -i);
+        double og[3] = {-0.2, 0.5, -0.5 * eps}, dg[3] = {1, 0, eps};
+        double a = vxt_trace(t, og, dg, &h);
+        double n = sqrt(1 + eps * eps);
+        double b = vxt_scene_integrate(s, og, (double[3]){1 / n, 0, eps / n}, 0, INFINITY);
+        CHECK(isfinite(a) && a >= 0);
+        CHECK_NEAR(a, b, 0.02 + 0.05 * b);
+    }
+    /* entry exactly on a cell border and on the face border */
+    double ob[3] = {0.5, 0.25, -1}, db[3] = {0, 0, 1};
+    double a = vxt_trace(t, ob, db, &h), b = vxt_scene_integrate(s, ob, db, 0, INFINITY);
+    CHECK(h.face == 4);
+    CHECK_NEAR(a, b, 0.02 * b + 1e-3);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_batch_matches_single(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 6, 7, VXT_PARAM_PAPER, VXT_SAMPLE_F32, 1);
+    enum { N = 500 };
+    double o[3 * N], d[3 * N], tau[N], tr[N];
+    uint64_t rng = 21;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int i = 0; i < N; i++) test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
+    vxt_trace_batch(t, N, o, d, tau, tr);
+    int same = 1;
+    for (int i = 0; i < N; i++) {
+        vxt_hit h;
+        double x = vxt_trace(t, o + 3 * i, d + 3 * i, &h);
+        if (x != tau[i] || h.tau != x || tr[i] != exp(-x)) same = 0;
+    }
+    CHECK(same);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+typedef struct job {
+    const vxt_texture *t;
+    const double *o, *d;
+    double *out;
+    int n;
+} job;
+
+static void *run(void *arg) {
+    job *j = arg;
+    for (int rep = 0; rep < 3; rep++) vxt_trace_batch(j->t, (size_t)j->n, j->o, j->d, j->out, NULL);
+    return NULL;
+}
+
+static void test_threads(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    enum { N = 4000, T = 8 };
+    static double o[3 * N], d[3 * N], ref[N], out[T][N];
+    uint64_t rng = 4;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int i = 0; i < N; i++) test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
+    vxt_trace_batch(t, N, o, d, ref, NULL);
+    pthread_t th[T];
+    job jobs[T];
+    for (int i = 0; i < T; i++) {
+        jobs[i] = (job){t, o, d, out[i], N};
+        CHECK(pthread_create(&th[i], NULL, run, &jobs[i]) == 0);
+    }
+    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
+    for (int i = 0; i < T; i++) CHECK(memcmp(out[i], ref, sizeof ref) == 0);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_corner_uniform(void) {
+    /* uniform medium: the corner-to-corner diagonal is sigma * sqrt(3); linear
+     * interpolation over directions cuts the crease, first order in the step */
+    vxt_scene *s;
+    vxt_scene_create(NULL, &s);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_sphere(s, c, 5, 1.5);
+    double prev = INFINITY;
+    for (int n = 9; n <= 65; n = 2 * n - 1) {
+        vxt_texture *t = test_bake(s, 2, n, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+        double o[3] = {-1, -1, -1}, d[3] = {1, 1, 1};
+        double e = fabs(vxt_trace(t, o, d, NULL) - 1.5 * sqrt(3));
+        printf("corner diagonal, %d directions: |dtau| %.4f\n", n, e);
+        CHECK(e < 0.7 * prev); /* measured 0.64, 0.53, 0.54 */
+        prev = e;
+        vxt_texture_free(t);
+    }
+    CHECK(prev < 0.1);
+    vxt_scene_free(s);
+}
+
+int main(void) {
+    test_accuracy();
+    test_corner_uniform();
+    test_miss_and_degenerate();
+    test_inside();
+    test_edges_corners_grazing();
+    test_batch_matches_single();
+    test_threads();
+    return test_report("test_trace");
+}

@@ -1,0 +1,89 @@
+/* Every file in format-spec/vectors decodes to the values in its .expected
+ * (or fails with the error it names). */
+#include "testutil.h"
+
+#include <dirent.h>
+
+static int check_vector(const char *dir, const char *name) {
+    char path[1024], epath[1024];
+    snprintf(path, sizeof path, "%s/%s.vxt", dir, name);
+    snprintf(epath, sizeof epath, "%s/%s.expected", dir, name);
+    FILE *f = fopen(epath, "r");
+    if (!f) {
+        fprintf(stderr, "%s: no .expected file\n", name);
+        return 1;
+    }
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_file(path, NULL, &t, &d);
+    char line[1024];
+    long samples = 0, lookups = 0, traces = 0, bad = 0;
+    int want_error = -1;
+    vxt_info in;
+    if (t) vxt_texture_info(t, &in);
+    while (fgets(line, sizeof line, f)) {
+        int fc;
+        unsigned j, k, a, b;
+        double v, u, vv, x[6];
+        char s1[256], s2[512];
+        if (line[0] == '#') continue;
+        if (sscanf(line, "error %d", &want_error) == 1) continue;
+        if (!t) continue;
+        if (sscanf(line, "sample %d %u %u %u %u %lf", &fc, &j, &k, &a, &b, &v) == 6) {
+            samples++;
+            if ((double)vxt_sample(t, fc, j, k, a, b) != (double)(float)v) bad++;
+        } else if (sscanf(line, "lookup %d %lf %lf %lf %lf %lf %lf", &fc, &u, &vv, &x[0], &x[1], &x[2], &v) == 7) {
+            lookups++;
+            if (fabs(vxt_lookup_dir(t, fc, u, vv, x) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "trace %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &v) == 7) {
+            traces++;
+            if (fabs(vxt_trace(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "param %255s", s1) == 1) {
+            if (strcmp(s1, in.param ? "paper" : "hemioct")) bad++;
+        } else if (sscanf(line, "angles %u %u", &a, &b) == 2) {
+            if (a != in.angles[0] || b != in.angles[1]) bad++;
+        } else if (sscanf(line, "cells %d %u %u", &fc, &j, &k) == 3) {
+            if (fc < 0 || fc > 5 || in.faces[fc].grid[0] != j || in.faces[fc].grid[1] != k) bad++;
+        } else if (sscanf(line, "meta %255s %511[^\n]", s1, s2) == 2) {
+            const char *m = vxt_texture_meta(t, s1);
+            if (!m || strcmp(m, s2)) bad++;
+        }
+    }
+    fclose(f);
+    int fail = 0;
+    if (want_error >= 0) {
+        fail = (int)r != want_error;
+        printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
+    } else {
+        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0;
+        printf("%s: %s, %ld samples, %ld lookups, %ld traces, %ld mismatches\n", name,
+               r == VXT_OK ? "decoded" : d.message, samples, lookups, traces, bad);
+    }
+    vxt_texture_free(t);
+    return fail;
+}
+
+int main(void) {
+    const char *dir = VXT_SOURCE_DIR "/format-spec/vectors";
+    DIR *dp = opendir(dir);
+    CHECK(dp != NULL);
+    if (!dp) return test_report("test_vectors");
+    int n = 0, good = 0, bad = 0;
+    struct dirent *e;
+    while ((e = readdir(dp))) {
+        size_t l = strlen(e->d_name);
+        if (l < 5 || strcmp(e->d_name + l - 4, ".vxt")) continue;
+        char name[256];
+        snprintf(name, sizeof name, "%.*s", (int)(l - 4), e->d_name);
+        n++;
+        if (check_vector(dir, name)) {
+            fprintf(stderr, "vector %s FAILED\n", name);
+            test_failures++;
+        }
+        if (!strncmp(name, "bad-", 4)) bad++;
+        else good++;
+    }
+    closedir(dp);
+    CHECK(good >= 3 && bad >= 3);
+    return test_report("test_vectors");
+}

@@ -1,0 +1,124 @@
+/* Minimal test harness: checks count failures; main returns their number. */
+#ifndef VXT_TESTUTIL_H
+#define VXT_TESTUTIL_H
+
+#include "vxt.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static int test_failures;
+
+#define CHECK(cond)                                                                              \
+    do {                                                                                         \
+        if (!(cond)) {                                                                           \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);             \
+            test_failures++;                                                                     \
+        }                                                                                        \
+    } while (0)
+
+#define CHECK_NEAR(a, b, tol)                                                                    \
+    do {                                                                                         \
+        double a_ = (a), b_ = (b), t_ = (tol);                                                   \
+        if (!(fabs(a_ - b_) <= t_)) {                                                            \
+            fprintf(stderr, "%s:%d: CHECK_NEAR failed: %s = %.17g, %s = %.17g, |diff| %.3g > %.3g\n", \
+                    __FILE__, __LINE__, #a, a_, #b, b_, fabs(a_ - b_), t_);                      \
+            test_failures++;                                                                     \
+        }                                                                                        \
+    } while (0)
+
+#define CHECK_RC(expr, want)                                                                     \
+    do {                                                                                         \
+        vxt_result r_ = (expr);                                                                  \
+        if (r_ != (want)) {                                                                      \
+            fprintf(stderr, "%s:%d: %s returned %d (%s), expected %d (%s)\n", __FILE__, __LINE__,  \
+                    #expr, (int)r_, vxt_strerror(r_), (int)(want), vxt_strerror(want));          \
+            test_failures++;                                                                     \
+        }                                                                                        \
+    } while (0)
+
+static inline int test_report(const char *name) {
+    if (test_failures)
+        fprintf(stderr, "%s: %d check(s) failed\n", name, test_failures);
+    else
+        printf("%s: all checks passed\n", name);
+    return test_failures ? 1 : 0;
+}
+
+/* splitmix64 uniform in [0, 1) */
+static inline double test_uniform(uint64_t *s) {
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* The demo scene of examples/cloud.scene, built in code so tests do not need files. */
+static inline vxt_scene *test_cloud_scene(void) {
+    static const double g[12][5] = {
+        {0.50, 0.45, 0.50, 0.20, 1.2}, {0.32, 0.42, 0.48, 0.12, 2.0}, {0.68, 0.44, 0.52, 0.13, 1.8},
+        {0.50, 0.62, 0.50, 0.11, 2.4}, {0.40, 0.58, 0.36, 0.08, 3.0}, {0.62, 0.60, 0.64, 0.09, 2.6},
+        {0.24, 0.36, 0.60, 0.07, 3.2}, {0.78, 0.38, 0.40, 0.06, 4.0}, {0.55, 0.74, 0.46, 0.05, 5.0},
+        {0.45, 0.30, 0.70, 0.06, 3.5}, {0.70, 0.30, 0.30, 0.04, 6.0}, {0.30, 0.70, 0.62, 0.045, 5.5}};
+    vxt_scene *s = NULL;
+    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    vxt_scene_set_box(s, lo, hi);
+    for (int i = 0; i < 12; i++) vxt_scene_add_gaussian(s, g[i], g[i][3], g[i][4]);
+    return s;
+}
+
+static inline vxt_texture *test_bake_layout(const vxt_scene *s, int cells, int angles, vxt_param p,
+                                            vxt_sample_type ty, int threads, vxt_layout layout) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = cells;
+    o.angles = angles;
+    o.param = p;
+    o.type = ty;
+    o.threads = threads;
+    o.tile_cells = 4;
+    o.layout = layout;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    if (vxt_bake(&src, &o, &t, &d) != VXT_OK) {
+        fprintf(stderr, "bake failed: %s\n", d.message);
+        abort();
+    }
+    return t;
+}
+
+static inline vxt_texture *test_bake(const vxt_scene *s, int cells, int angles, vxt_param p,
+                                     vxt_sample_type ty, int threads) {
+    return test_bake_layout(s, cells, angles, p, ty, threads, VXT_LAYOUT_NODES);
+}
+
+/* A random line through the box [lo, hi] starting outside it. */
+static inline void test_random_ray(uint64_t *rng, const double lo[3], const double hi[3], double o[3],
+                                   double d[3]) {
+    for (;;) {
+        double z = 2 * test_uniform(rng) - 1, ph = 6.283185307179586 * test_uniform(rng);
+        double r = sqrt(1 - z * z);
+        d[0] = r * cos(ph);
+        d[1] = r * sin(ph);
+        d[2] = z;
+        double p[3], ext = 0;
+        for (int i = 0; i < 3; i++) {
+            p[i] = lo[i] + (hi[i] - lo[i]) * test_uniform(rng);
+            ext += (hi[i] - lo[i]);
+        }
+        for (int i = 0; i < 3; i++) o[i] = p[i] - 2 * ext * d[i];
+        return;
+    }
+}
+
+#endif
