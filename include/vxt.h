@@ -28,9 +28,9 @@ extern "C" {
 #define VXT_API
 #endif
 
-#define VXT_VERSION_MAJOR 0
-#define VXT_VERSION_MINOR 1
-#define VXT_VERSION_PATCH 0
+#define VXT_VERSION_MAJOR  0
+#define VXT_VERSION_MINOR  1
+#define VXT_VERSION_PATCH  0
 #define VXT_VERSION_STRING "0.1.0"
 /* Container version written by this library (format-spec/vxt.md). */
 #define VXT_FORMAT_MAJOR 1
@@ -38,20 +38,20 @@ extern "C" {
 
 typedef enum vxt_result {
     VXT_OK = 0,
-    VXT_ERR_INVALID_ARG,   /* a caller-supplied argument is out of range or NULL */
-    VXT_ERR_NOMEM,         /* an allocation failed */
-    VXT_ERR_IO,            /* reading or writing a file or callback failed */
-    VXT_ERR_TRUNCATED,     /* the input ends before a structure it declares */
-    VXT_ERR_MAGIC,         /* not a .vxt file (or damaged in transfer) */
-    VXT_ERR_VERSION,       /* a container major version this library cannot read */
-    VXT_ERR_UNSUPPORTED,   /* a required feature flag, block or codec unknown here */
-    VXT_ERR_CRC,           /* a checksum does not match */
-    VXT_ERR_CORRUPT,       /* a field holds a value the spec forbids */
-    VXT_ERR_LIMIT,         /* a declared size exceeds an open-option limit */
-    VXT_ERR_INFLATE,       /* a zlib stream is malformed or has the wrong length */
-    VXT_ERR_CANCELLED,     /* the progress callback asked to stop */
-    VXT_ERR_PARSE,         /* a scene text has a syntax or value error */
-    VXT_ERR_THREAD         /* a worker thread could not be started */
+    VXT_ERR_INVALID_ARG, /* a caller-supplied argument is out of range or NULL */
+    VXT_ERR_NOMEM,       /* an allocation failed */
+    VXT_ERR_IO,          /* reading or writing a file or callback failed */
+    VXT_ERR_TRUNCATED,   /* the input ends before a structure it declares */
+    VXT_ERR_MAGIC,       /* not a .vxt file (or damaged in transfer) */
+    VXT_ERR_VERSION,     /* a container major version this library cannot read */
+    VXT_ERR_UNSUPPORTED, /* a required feature flag, block or codec unknown here */
+    VXT_ERR_CRC,         /* a checksum does not match */
+    VXT_ERR_CORRUPT,     /* a field holds a value the spec forbids */
+    VXT_ERR_LIMIT,       /* a declared size exceeds an open-option limit */
+    VXT_ERR_INFLATE,     /* a zlib stream is malformed or has the wrong length */
+    VXT_ERR_CANCELLED,   /* the progress callback asked to stop */
+    VXT_ERR_PARSE,       /* a scene text has a syntax or value error */
+    VXT_ERR_THREAD       /* a worker thread could not be started */
 } vxt_result;
 
 /* A static English description of a result code (never NULL). */
@@ -99,11 +99,9 @@ VXT_API void vxt_scene_free(vxt_scene *s);
 /* Set the axis-aligned box the volume is clipped to (min < max on every axis). */
 VXT_API vxt_result vxt_scene_set_box(vxt_scene *s, const double lo[3], const double hi[3]);
 /* Add rho = density * exp(-|x-c|^2 / (2 sigma^2)); sigma > 0, density >= 0. */
-VXT_API vxt_result vxt_scene_add_gaussian(vxt_scene *s, const double c[3], double sigma,
-                                          double density);
+VXT_API vxt_result vxt_scene_add_gaussian(vxt_scene *s, const double c[3], double sigma, double density);
 /* Add a homogeneous sphere of extinction `density` (radius > 0, density >= 0). */
-VXT_API vxt_result vxt_scene_add_sphere(vxt_scene *s, const double c[3], double radius,
-                                        double density);
+VXT_API vxt_result vxt_scene_add_sphere(vxt_scene *s, const double c[3], double radius, double density);
 /* Parse scene text (one item a line, '#' comments) and add its items; `name`
  * names the input in diagnostics ("file:line: ..."). */
 VXT_API vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const char *name,
@@ -115,8 +113,8 @@ VXT_API void vxt_scene_box(const vxt_scene *s, double lo[3], double hi[3]);
 /* Density at a point (zero outside the box). */
 VXT_API double vxt_scene_density(const vxt_scene *s, const double p[3]);
 /* Exact optical depth along o + t d, t in [t0, t1], |d| = 1, clipped to the box. */
-VXT_API double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d[3],
-                                   double t0, double t1);
+VXT_API double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d[3], double t0,
+                                   double t1);
 
 /* ---- density sources -------------------------------------------------------- */
 /* What the baker integrates.  `density` is required; `integrate`, when given,
@@ -135,8 +133,8 @@ typedef struct vxt_source {
 /* Fill a source that integrates a scene exactly (the scene must outlive it). */
 VXT_API void vxt_source_from_scene(const vxt_scene *s, vxt_source *out);
 /* Integral of the source along a segment, exact if it has `integrate`. */
-VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3],
-                                    double t0, double t1);
+VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,
+                                    double t1);
 
 /* ---- baking ---------------------------------------------------------------- */
 /* Progress in [0, 1]; return non-zero to cancel.  Called on the thread that
@@ -164,8 +162,8 @@ VXT_API void vxt_bake_options_init(vxt_bake_options *o);
 typedef struct vxt_texture vxt_texture;
 
 /* Bake a source into a texture.  Output is identical for any thread count. */
-VXT_API vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt,
-                            vxt_texture **out, vxt_diag *diag);
+VXT_API vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                            vxt_diag *diag);
 /* Free a texture; NULL is allowed. */
 VXT_API void vxt_texture_free(vxt_texture *t);
 /* Set a metadata key/value (UTF-8, NUL-terminated; key not starting "vxt:" is user
@@ -175,8 +173,7 @@ VXT_API vxt_result vxt_texture_set_meta(vxt_texture *t, const char *key, const c
 VXT_API const char *vxt_texture_meta(const vxt_texture *t, const char *key);
 /* Number of metadata entries and the i-th pair (sorted by key). */
 VXT_API size_t vxt_texture_meta_count(const vxt_texture *t);
-VXT_API void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key,
-                                 const char **value);
+VXT_API void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key, const char **value);
 /* Place the box in the world: 3x4 row-major object-to-world affine map
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
@@ -206,11 +203,10 @@ VXT_API vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open
                                    vxt_texture **out, vxt_diag *diag);
 /* Open from a read callback of an input of `size` bytes. */
 VXT_API vxt_result vxt_open_callbacks(vxt_read_fn read, void *user, uint64_t size,
-                                      const vxt_open_options *opt, vxt_texture **out,
-                                      vxt_diag *diag);
+                                      const vxt_open_options *opt, vxt_texture **out, vxt_diag *diag);
 /* Open a file by path. */
-VXT_API vxt_result vxt_open_file(const char *path, const vxt_open_options *opt,
-                                 vxt_texture **out, vxt_diag *diag);
+VXT_API vxt_result vxt_open_file(const char *path, const vxt_open_options *opt, vxt_texture **out,
+                                 vxt_diag *diag);
 
 /* ---- writing ------------------------------------------------------------------ */
 /* Sink for the encoder: write `size` bytes; return 0 on success. */
@@ -220,8 +216,7 @@ typedef int (*vxt_write_fn)(void *user, const void *data, size_t size);
 VXT_API vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag);
 /* Serialize into a new buffer (free it with the texture's allocator, or free()
  * when none was given). */
-VXT_API vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size,
-                                    vxt_diag *diag);
+VXT_API vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size, vxt_diag *diag);
 /* Write a file atomically: a temporary file beside `path`, renamed on success;
  * on failure no file is left and an existing `path` is untouched. */
 VXT_API vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag);
@@ -253,8 +248,7 @@ typedef struct vxt_info {
 /* Describe a texture. */
 VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
 /* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded. */
-VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a,
-                         uint32_t b);
+VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b);
 /* Face coordinates (u, v) of spatial sample (j, k) of a face. */
 VXT_API void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]);
 /* Face-local unit direction (d.S, d.Up, d.N) of direction sample (a, b). */
@@ -265,11 +259,9 @@ VXT_API void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, 
  * from the face origin along S and Up) with the paper's angles alpha, beta in
  * radians, alpha = atan(d.S / d.N), beta = atan(d.Up / d.N), |alpha|,|beta| <= pi/2.
  * Bilinear over the four nearest spatial samples and over the direction samples. */
-VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha,
-                         double beta);
+VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha, double beta);
 /* Same, with a face-local direction (d.S, d.Up, d.N), d.N >= 0, any length > 0. */
-VXT_API float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v,
-                             const double dlocal[3]);
+VXT_API float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double dlocal[3]);
 
 enum {
     VXT_HIT_MISS = 1u << 0,   /* the ray does not meet the box: tau = 0 */
@@ -293,18 +285,16 @@ typedef struct vxt_hit {
  * chord's tau scaled by the fraction of the chord length ahead of the origin
  * (exact for uniform density) and VXT_HIT_INSIDE; tau_chord holds the total.
  * `hit` may be NULL; the return value is tau. */
-VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3],
-                         vxt_hit *hit);
+VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit);
 /* Trace n rays: origins and dirs are 3n doubles; tau (n doubles) is required,
  * transmittance (n doubles) optional. */
-VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins,
-                             const double *dirs, double *tau, double *transmittance);
+VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
+                             double *tau, double *transmittance);
 
 /* Direction parameterization helpers (exposed for tools and tests). */
 /* Map a face-local direction (z = d.N >= 0) to parameter-space coordinates in
  * [0, n-1] sample units for a table of n samples per axis. */
-VXT_API void vxt_param_from_dir(vxt_param p, uint32_t n, const double d[3], double *fa,
-                                double *fb);
+VXT_API void vxt_param_from_dir(vxt_param p, uint32_t n, const double d[3], double *fa, double *fb);
 /* Unit face-local direction of fractional sample coordinates (fa, fb). */
 VXT_API void vxt_param_to_dir(vxt_param p, uint32_t n, double fa, double fb, double d[3]);
 

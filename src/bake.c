@@ -38,7 +38,8 @@ typedef struct bake_job {
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
     int f = 0;
-    while (row >= job->row_start[f + 1]) f++;
+    while (row >= job->row_start[f + 1])
+        f++;
     uint32_t k = (uint32_t)(row - job->row_start[f]);
     const vxt_face_info *F = &t->faces[f];
     uint32_t J = F->grid[0], K = F->grid[1];
@@ -49,15 +50,18 @@ static void bake_row(bake_job *job, size_t row) {
         double uv[2];
         vxt_sample_position(t, f, j, k, uv);
         double u = uv[0], v = uv[1], p[3];
-        for (int i = 0; i < 3; i++) p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
+        for (int i = 0; i < 3; i++)
+            p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
         /* The sample lies on the face plane exactly, and border samples on the
          * box edges exactly: no rounding drift outside the box. */
         p[f / 2] = F->origin[f / 2];
-        for (int i = 0; i < 3; i++) p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
+        for (int i = 0; i < 3; i++)
+            p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
         for (size_t s = 0; s < per_cell; s++) {
             const double *l = job->dirs + 3 * s;
             double d[3];
-            for (int i = 0; i < 3; i++) d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
+            for (int i = 0; i < 3; i++)
+                d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
             double te = vxt__exit_distance(t->lo, t->hi, p, d);
             double tau = vxt_source_integrate(job->src, p, d, 0, te);
             if (!(tau >= 0)) tau = 0; /* a user callback's NaN or rounding below zero */
@@ -93,8 +97,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
                     vxt_diag *diag) {
     if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
-    if (!src || !src->density)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
+    if (!src || !src->density) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
     vxt_bake_options opt;
     vxt_bake_options_init(&opt);
     if (opt_in) {
@@ -104,8 +107,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         memcpy(&opt, opt_in, n);
     }
     for (int i = 0; i < 3; i++)
-        if (!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) ||
-            !isfinite(src->box_max[i]))
+        if (!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) || !isfinite(src->box_max[i]))
             return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
     if (opt.cells < 1 || opt.cells > 65536)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt.cells);
@@ -118,14 +120,12 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     if (opt.type != VXT_SAMPLE_F32 && opt.type != VXT_SAMPLE_F16)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt.type);
     if (opt.tile_cells < 1 || opt.tile_cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536",
-                         opt.tile_cells);
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536", opt.tile_cells);
     int threads = opt.threads > 0 ? opt.threads : default_threads();
     if (threads > 256) threads = 256;
 
     vxt_texture *t;
-    if (vxt__texture_new(opt.alloc, &t) != VXT_OK)
-        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    if (vxt__texture_new(opt.alloc, &t) != VXT_OK) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     t->param = opt.param;
     t->layout = opt.layout;
     t->type = opt.type;
@@ -196,13 +196,13 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
                atomic_load(&job->done) < job->rows) { /* workers still busy */
             if (opt.progress(opt.progress_user, (double)atomic_load(&job->done) / (double)job->rows))
                 atomic_store(&job->cancel, 1);
-            else
-            {
+            else {
                 struct timespec ts = {0, 20000000};
                 nanosleep(&ts, NULL);
             }
         }
-        for (int i = 0; i < started; i++) pthread_join(tid[i], NULL);
+        for (int i = 0; i < started; i++)
+            pthread_join(tid[i], NULL);
         if (atomic_load(&job->cancel))
             r = vxt__fail(diag, VXT_ERR_CANCELLED, "bake cancelled by the progress callback");
         else if (opt.progress)
@@ -219,8 +219,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         snprintf(buf, sizeof buf, "%d", opt.angles);
         if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
         if (r == VXT_OK)
-            r = vxt_texture_set_meta(t, "vxt:bake.integrator",
-                                     src->integrate ? "exact" : "gauss-legendre-4");
+            r = vxt_texture_set_meta(t, "vxt:bake.integrator", src->integrate ? "exact" : "gauss-legendre-4");
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
     }
     if (r != VXT_OK) {

@@ -48,36 +48,38 @@ static int finite_all(const double *v, int n) {
 }
 
 static void rdf64s(const uint8_t *p, double *v, int n) {
-    for (int i = 0; i < n; i++) v[i] = vxt__rdf64(p + 8 * i);
+    for (int i = 0; i < n; i++)
+        v[i] = vxt__rdf64(p + 8 * i);
 }
 
-static int near(double a, double b, double scale) { return fabs(a - b) <= 1e-9 * scale; }
+static int near(double a, double b, double scale) {
+    return fabs(a - b) <= 1e-9 * scale;
+}
 
 static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64_t len) {
     if (len < VXT__TEXR_SIZE)
-        return FAIL(VXT_ERR_CORRUPT, "TEXR block: length %llu, expected at least %d",
-                    (unsigned long long)len, VXT__TEXR_SIZE);
+        return FAIL(VXT_ERR_CORRUPT, "TEXR block: length %llu, expected at least %d", (unsigned long long)len,
+                    VXT__TEXR_SIZE);
     uint32_t param = vxt__rd32(p), na = vxt__rd32(p + 4), nb = vxt__rd32(p + 8);
     uint32_t faces = vxt__rd32(p + 12), levels = vxt__rd32(p + 16), tc = vxt__rd32(p + 20);
     uint32_t interp = vxt__rd32(p + 24), layout = vxt__rd32(p + 28), hasx = vxt__rd32(p + 80);
     if (param > 1)
         return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.param = %u: expected 0 (hemi-oct) or 1 (paper)", param);
-    if (na < 2 || nb < 2)
-        return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: expected at least 2", na, nb);
+    if (na < 2 || nb < 2) return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: expected at least 2", na, nb);
     if (na > R->opt.max_angles || nb > R->opt.max_angles)
-        return FAIL(VXT_ERR_LIMIT, "TEXR.angles = %u x %u exceeds max_angles %u", na, nb,
-                    R->opt.max_angles);
+        return FAIL(VXT_ERR_LIMIT, "TEXR.angles = %u x %u exceeds max_angles %u", na, nb, R->opt.max_angles);
     if (na != nb) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.angles = %u x %u: v1 needs a square grid", na, nb);
     if (faces != 6) return FAIL(VXT_ERR_CORRUPT, "TEXR.face_count = %u: expected 6", faces);
     if (levels != 1) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.level_count = %u: v1.0 reads 1", levels);
     if (tc < 1 || tc > 65536) return FAIL(VXT_ERR_CORRUPT, "TEXR.tile_cells = %u: expected 1 .. 65536", tc);
-    if (interp != 0) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear)", interp);
-    if (layout > 1) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.layout = %u: expected 0 (nodes) or 1 (centres)", layout);
+    if (interp != 0)
+        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear)", interp);
+    if (layout > 1)
+        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.layout = %u: expected 0 (nodes) or 1 (centres)", layout);
     if (hasx > 1) return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = %u: expected 0 or 1", hasx);
     rdf64s(p + 32, t->lo, 3);
     rdf64s(p + 56, t->hi, 3);
-    if (!finite_all(t->lo, 3) || !finite_all(t->hi, 3))
-        return FAIL(VXT_ERR_CORRUPT, "TEXR.box: not finite");
+    if (!finite_all(t->lo, 3) || !finite_all(t->hi, 3)) return FAIL(VXT_ERR_CORRUPT, "TEXR.box: not finite");
     for (int i = 0; i < 3; i++)
         if (!(t->lo[i] < t->hi[i]))
             return FAIL(VXT_ERR_CORRUPT, "TEXR.box: min %g >= max %g on axis %d", t->lo[i], t->hi[i], i);
@@ -90,8 +92,8 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
         return FAIL(VXT_ERR_CORRUPT, "TEXR.object_to_world: not invertible");
     for (int i = 0; i < 12; i++)
         if (!near(inv[i], t->w2o[i], 1 + fabs(inv[i])))
-            return FAIL(VXT_ERR_CORRUPT, "TEXR.world_to_object[%d] = %g: not the inverse (%g)", i,
-                        t->w2o[i], inv[i]);
+            return FAIL(VXT_ERR_CORRUPT, "TEXR.world_to_object[%d] = %g: not the inverse (%g)", i, t->w2o[i],
+                        inv[i]);
     static const double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
     if (!hasx && (memcmp(t->o2w, id, sizeof id) || memcmp(t->w2o, id, sizeof id)))
         return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = 0 but the matrices are not identity");
@@ -106,12 +108,13 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
 
 static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64_t len) {
     if (len != (uint64_t)VXT_FACES * VXT__FACE_REC)
-        return FAIL(VXT_ERR_CORRUPT, "FACE block: length %llu, expected %d",
-                    (unsigned long long)len, VXT_FACES * VXT__FACE_REC);
+        return FAIL(VXT_ERR_CORRUPT, "FACE block: length %llu, expected %d", (unsigned long long)len,
+                    VXT_FACES * VXT__FACE_REC);
     vxt_face_info canon[VXT_FACES];
     vxt__face_frames(t->lo, t->hi, canon);
     double scale = 0;
-    for (int i = 0; i < 3; i++) scale += fabs(t->lo[i]) + fabs(t->hi[i]);
+    for (int i = 0; i < 3; i++)
+        scale += fabs(t->lo[i]) + fabs(t->hi[i]);
     for (int f = 0; f < VXT_FACES; f++) {
         const uint8_t *q = p + (size_t)f * VXT__FACE_REC;
         vxt_face_info *F = &t->faces[f];
@@ -122,10 +125,11 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
         for (int e = 0; e < 2; e++) {
             uint32_t least = t->layout == VXT_LAYOUT_NODES ? 2 : 1;
             if (F->grid[e] < least)
-                return FAIL(VXT_ERR_CORRUPT, "FACE[%d].grid[%d] = %u: expected at least %u", f, e, F->grid[e], least);
+                return FAIL(VXT_ERR_CORRUPT, "FACE[%d].grid[%d] = %u: expected at least %u", f, e, F->grid[e],
+                            least);
             if (F->grid[e] > R->opt.max_cells_per_axis)
-                return FAIL(VXT_ERR_LIMIT, "FACE[%d].grid[%d] = %u exceeds max_cells_per_axis %u", f,
-                            e, F->grid[e], R->opt.max_cells_per_axis);
+                return FAIL(VXT_ERR_LIMIT, "FACE[%d].grid[%d] = %u exceeds max_cells_per_axis %u", f, e,
+                            F->grid[e], R->opt.max_cells_per_axis);
         }
         double v[38];
         rdf64s(q + 16, v, 38);
@@ -197,8 +201,7 @@ static vxt_result parse_meta(reader *R, vxt_texture *t, const uint8_t *p, uint64
                             w ? "value" : "key", n);
             const uint8_t *s = p + at;
             if (s[n - 1] != 0 || memchr(s, 0, n - 1) || !valid_utf8(s, n - 1))
-                return FAIL(VXT_ERR_CORRUPT, "meta[%u].%s: not NUL-terminated UTF-8", i,
-                            w ? "value" : "key");
+                return FAIL(VXT_ERR_CORRUPT, "meta[%u].%s: not NUL-terminated UTF-8", i, w ? "value" : "key");
             kv[w] = (const char *)s;
             at += n;
         }
@@ -243,8 +246,7 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
     size_t w = vxt__sample_size(t->type), per_cell = (size_t)t->na * t->nb;
     uint32_t tc = t->tile_cells;
     uint64_t tile_raw_max;
-    if (!vxt__mul_u64((uint64_t)tc * tc, (uint64_t)per_cell * w, &tile_raw_max))
-        tile_raw_max = UINT64_MAX;
+    if (!vxt__mul_u64((uint64_t)tc * tc, (uint64_t)per_cell * w, &tile_raw_max)) tile_raw_max = UINT64_MAX;
     uint64_t off = data_off;
     uint8_t *cbuf = NULL, *raw = NULL, *filt = NULL;
     size_t cbuf_cap = 0, raw_cap = 0;
@@ -269,7 +271,8 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 uint32_t crc = vxt__rd32(e + 56);
                 uint64_t expect_raw = (uint64_t)nj * nk * per_cell * w;
                 if (codec > VXT__CODEC_ZLIB)
-                    r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].codec = %u: expected 0 (none) or 1 (zlib)", ci, codec);
+                    r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].codec = %u: expected 0 (none) or 1 (zlib)", ci,
+                             codec);
                 else if (filter > VXT__FILTER_CELL_DELTA)
                     r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1", ci, filter);
                 else if (at != off)
@@ -282,19 +285,21 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     r = FAIL(VXT_ERR_LIMIT, "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes",
                              ci, (unsigned long long)csize, (unsigned long long)rsize);
                 else if (codec == VXT__CODEC_NONE && csize != rsize)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: uncompressed needs raw_size",
-                             ci, (unsigned long long)csize);
+                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
+                             (unsigned long long)csize);
                 else if (data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region",
-                             ci, (unsigned long long)csize);
+                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region", ci,
+                             (unsigned long long)csize);
                 if (r != VXT_OK) break;
                 uint8_t lead[VXT__CHUNK_LEADER];
                 if ((r = rd(R, off, lead, sizeof lead, "chunk leader")) != VXT_OK) break;
                 if (vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != 0 ||
                     vxt__rd32(lead + 8) != (uint32_t)f || vxt__rd32(lead + 12) != j0 ||
-                    vxt__rd32(lead + 16) != k0 || vxt__rd32(lead + 20) != 0 || vxt__rd64(lead + 24) != csize) {
-                    r = FAIL(VXT_ERR_CORRUPT, "chunk %u at offset %llu: leader does not match its index entry",
-                             ci, (unsigned long long)off);
+                    vxt__rd32(lead + 16) != k0 || vxt__rd32(lead + 20) != 0 ||
+                    vxt__rd64(lead + 24) != csize) {
+                    r = FAIL(VXT_ERR_CORRUPT,
+                             "chunk %u at offset %llu: leader does not match its index entry", ci,
+                             (unsigned long long)off);
                     break;
                 }
                 if (csize > cbuf_cap) {
@@ -321,8 +326,8 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     break;
                 uint32_t got = (uint32_t)crc32(0L, cbuf, (uInt)csize);
                 if (got != crc) {
-                    r = FAIL(VXT_ERR_CRC, "chunk %u (face %d, cells %u,%u): CRC-32 %08x, index says %08x",
-                             ci, f, j0, k0, got, crc);
+                    r = FAIL(VXT_ERR_CRC, "chunk %u (face %d, cells %u,%u): CRC-32 %08x, index says %08x", ci,
+                             f, j0, k0, got, crc);
                     break;
                 }
                 uint8_t *stage = filter ? filt : raw;
@@ -347,7 +352,8 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                             if (!(v >= 0) || !isfinite(v)) {
                                 r = FAIL(VXT_ERR_CORRUPT,
                                          "face %d cell (%u,%u) sample (%zu,%zu): %g is not a finite "
-                                         "optical depth >= 0", f, j, k, s % t->na, s / t->na, (double)v);
+                                         "optical depth >= 0",
+                                         f, j, k, s % t->na, s / t->na, (double)v);
                                 break;
                             }
                             dst[s] = v;
@@ -392,7 +398,9 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     if (vxt__rd16(H) != VXT_FORMAT_MAJOR)
         return FAIL(VXT_ERR_VERSION, "header.version_major = %u: this library reads 1", vxt__rd16(H));
     uint64_t req = vxt__rd64(H + 8);
-    if (req) return FAIL(VXT_ERR_UNSUPPORTED, "header.required_features = 0x%llx: none known", (unsigned long long)req);
+    if (req)
+        return FAIL(VXT_ERR_UNSUPPORTED, "header.required_features = 0x%llx: none known",
+                    (unsigned long long)req);
     uint64_t boff = vxt__rd64(H + 24), bsize = vxt__rd64(H + 32), doff = vxt__rd64(H + 40),
              dsize = vxt__rd64(H + 48), dend;
     if (boff != VXT__MAGIC_LEN + VXT__HEADER_SIZE)
@@ -422,18 +430,20 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     while (r == VXT_OK && !seen_end) {
         uint8_t bh[VXT__BLOCK_HEAD];
         if (doff - at < VXT__BLOCK_HEAD + 4) {
-            r = FAIL(VXT_ERR_CORRUPT, "blocks: no END block before data_offset %llu", (unsigned long long)doff);
+            r = FAIL(VXT_ERR_CORRUPT, "blocks: no END block before data_offset %llu",
+                     (unsigned long long)doff);
             break;
         }
         if ((r = rd(R, at, bh, sizeof bh, "block header")) != VXT_OK) break;
         uint32_t type = vxt__rd32(bh);
         uint64_t len = vxt__rd64(bh + 8);
         char tn[5];
-        for (int i = 0; i < 4; i++) tn[i] = (bh[i] >= 32 && bh[i] < 127) ? (char)bh[i] : '?';
+        for (int i = 0; i < 4; i++)
+            tn[i] = (bh[i] >= 32 && bh[i] < 127) ? (char)bh[i] : '?';
         tn[4] = 0;
         if (len > doff - at - VXT__BLOCK_HEAD - 4) {
-            r = FAIL(VXT_ERR_CORRUPT, "block %d '%s' at offset %llu: length %llu runs past data_offset", bi, tn,
-                     (unsigned long long)at, (unsigned long long)len);
+            r = FAIL(VXT_ERR_CORRUPT, "block %d '%s' at offset %llu: length %llu runs past data_offset", bi,
+                     tn, (unsigned long long)at, (unsigned long long)len);
             break;
         }
         int known = type == VXT__FOURCC('T', 'E', 'X', 'R') || type == VXT__FOURCC('F', 'A', 'C', 'E') ||
@@ -464,14 +474,17 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
             bi++;
             continue;
         }
-        int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'), is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X');
-        uint64_t cap = is_meta ? R->opt.max_meta_bytes
+        int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'),
+            is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X');
+        uint64_t cap = is_meta   ? R->opt.max_meta_bytes
                        : is_indx ? 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
                                  : 4096;
         if (len > cap) {
             r = FAIL(VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
                      (unsigned long long)len, (unsigned long long)cap,
-                     is_meta ? "max_meta_bytes" : is_indx ? "max_chunks" : "fixed-size block");
+                     is_meta   ? "max_meta_bytes"
+                     : is_indx ? "max_chunks"
+                               : "fixed-size block");
             break;
         }
         payload = vxt__malloc(R->a, VXT__BLOCK_HEAD + (size_t)len + 4);
@@ -505,15 +518,18 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
                 r = FAIL(VXT_ERR_CORRUPT, "INDX: count/entry_size do not match its length %llu",
                          (unsigned long long)len);
             } else if (vxt__rd32(p) > R->opt.max_chunks) {
-                r = FAIL(VXT_ERR_LIMIT, "INDX.count = %u exceeds max_chunks %u", vxt__rd32(p), R->opt.max_chunks);
+                r = FAIL(VXT_ERR_LIMIT, "INDX.count = %u exceeds max_chunks %u", vxt__rd32(p),
+                         R->opt.max_chunks);
             } else {
                 nchunks = vxt__rd32(p);
                 idx = payload; /* keep it */
                 payload = NULL;
             }
         } else { /* END */
-            if (len != 0) r = FAIL(VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
-            else if (!seen_indx) r = FAIL(VXT_ERR_CORRUPT, "block END: no INDX block before it");
+            if (len != 0)
+                r = FAIL(VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
+            else if (!seen_indx)
+                r = FAIL(VXT_ERR_CORRUPT, "block END: no INDX block before it");
             else if (at + VXT__BLOCK_HEAD + 4 != doff)
                 r = FAIL(VXT_ERR_CORRUPT, "block END: ends at %llu, data_offset is %llu",
                          (unsigned long long)(at + VXT__BLOCK_HEAD + 4), (unsigned long long)doff);

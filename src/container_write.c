@@ -27,7 +27,8 @@ static uint8_t *grow(buf *b, size_t n) {
     }
     if (b->len + n > b->cap) {
         size_t cap = b->cap ? b->cap : 1024;
-        while (cap < b->len + n) cap = cap > SIZE_MAX / 2 ? b->len + n : cap * 2;
+        while (cap < b->len + n)
+            cap = cap > SIZE_MAX / 2 ? b->len + n : cap * 2;
         uint8_t *q = vxt__realloc(b->a, b->p, cap);
         if (!q) {
             b->failed = 1;
@@ -49,7 +50,8 @@ static void put32(buf *b, uint32_t v) {
 static void putf64s(buf *b, const double *v, int n) {
     uint8_t *p = grow(b, (size_t)n * 8);
     if (p)
-        for (int i = 0; i < n; i++) vxt__wrf64(p + 8 * i, v[i]);
+        for (int i = 0; i < n; i++)
+            vxt__wrf64(p + 8 * i, v[i]);
 }
 static void putbytes(buf *b, const void *d, size_t n) {
     uint8_t *p = grow(b, n);
@@ -77,8 +79,7 @@ typedef struct chunk {
     uint32_t crc;
 } chunk;
 
-static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt,
-                               vxt_diag *diag) {
+static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt, vxt_diag *diag) {
     const vxt_face_info *F = &t->faces[c->face];
     size_t per_cell = (size_t)t->na * t->nb, w = vxt__sample_size(t->type);
     size_t cells = (size_t)c->nj * c->nk;
@@ -113,8 +114,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     size_t nchunks = 0;
     uint32_t tc = t->tile_cells ? t->tile_cells : 16;
     for (int f = 0; f < VXT_FACES; f++)
-        nchunks += (size_t)vxt__tiles_along(t->faces[f].grid[0], tc) *
-                   vxt__tiles_along(t->faces[f].grid[1], tc);
+        nchunks +=
+            (size_t)vxt__tiles_along(t->faces[f].grid[0], tc) * vxt__tiles_along(t->faces[f].grid[1], tc);
     chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
     size_t tile_bytes = (size_t)tc * tc * t->na * t->nb * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
@@ -256,7 +257,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
             r = vxt__fail(diag, VXT_ERR_IO, "write failed (chunk %zu)", i);
     }
     if (ch)
-        for (size_t i = 0; i < nchunks; i++) vxt__free(t->ap, ch[i].data);
+        for (size_t i = 0; i < nchunks; i++)
+            vxt__free(t->ap, ch[i].data);
     vxt__free(t->ap, ch);
     vxt__free(t->ap, raw);
     vxt__free(t->ap, filt);
@@ -311,8 +313,8 @@ vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag
     memcpy(tmp + n, ".tmp.XXXXXX", 12);
     int fd = mkstemp(tmp);
     if (fd < 0) {
-        vxt_result r = vxt__fail(diag, VXT_ERR_IO, "%s: cannot create a temporary file beside it: %s",
-                                 path, strerror(errno));
+        vxt_result r = vxt__fail(diag, VXT_ERR_IO, "%s: cannot create a temporary file beside it: %s", path,
+                                 strerror(errno));
         vxt__free(t->ap, tmp);
         return r;
     }
@@ -327,8 +329,7 @@ vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag
     if (r == VXT_OK) {
         chmod(tmp, 0644); /* mkstemp made it 0600 */
         if (rename(tmp, path) != 0)
-            r = vxt__fail(diag, VXT_ERR_IO, "%s: rename from temporary failed: %s", path,
-                          strerror(errno));
+            r = vxt__fail(diag, VXT_ERR_IO, "%s: rename from temporary failed: %s", path, strerror(errno));
     }
     if (r != VXT_OK) unlink(tmp);
     vxt__free(t->ap, tmp);

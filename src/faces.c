@@ -20,7 +20,8 @@ void vxt__face_frames(const double lo[3], const double hi[3], vxt_face_info face
         F->N[axis] = maxside ? -1.0 : 1.0;
         F->Up[up_axis] = 1.0;
         cross(F->Up, F->N, F->S);
-        for (int i = 0; i < 3; i++) F->S[i] += 0.0; /* -0 -> +0: files and printouts stay tidy */
+        for (int i = 0; i < 3; i++)
+            F->S[i] += 0.0; /* -0 -> +0: files and printouts stay tidy */
         for (int i = 0; i < 3; i++) {
             if (i == axis)
                 F->origin[i] = maxside ? hi[i] : lo[i];
@@ -51,8 +52,7 @@ void vxt__face_frames(const double lo[3], const double hi[3], vxt_face_info face
     }
 }
 
-double vxt__exit_distance(const double lo[3], const double hi[3], const double p[3],
-                          const double d[3]) {
+double vxt__exit_distance(const double lo[3], const double hi[3], const double p[3], const double d[3]) {
     double t = INFINITY;
     for (int a = 0; a < 3; a++) {
         if (d[a] > 0) {
@@ -67,8 +67,8 @@ double vxt__exit_distance(const double lo[3], const double hi[3], const double p
     return isinf(t) ? 0 : t;
 }
 
-int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3],
-                  double *t0, double *t1) {
+int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3], double *t0,
+                  double *t1) {
     double a = -INFINITY, b = INFINITY;
     for (int i = 0; i < 3; i++) {
         if (d[i] == 0) {
@@ -92,8 +92,7 @@ int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], con
 }
 
 int vxt__affine_invert(const double m[12], double out[12]) {
-    double a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9],
-           i = m[10];
+    double a = m[0], b = m[1], c = m[2], d = m[4], e = m[5], f = m[6], g = m[8], h = m[9], i = m[10];
     double A = e * i - f * h, B = -(d * i - f * g), C = d * h - e * g;
     double det = a * A + b * B + c * C;
     if (!isfinite(det) || fabs(det) < 1e-300) return 0;

@@ -15,7 +15,8 @@ void vxt__filter_encode(const uint8_t *in, uint8_t *out, size_t cells, size_t pe
     for (size_t i = 0; i < count; i++) {
         uint32_t v = load_word(in + i * w, w);
         if (i >= per_cell) v = (v - load_word(in + (i - per_cell) * w, w)) & mask;
-        for (size_t b = 0; b < w; b++) out[b * count + i] = (uint8_t)(v >> (8 * b));
+        for (size_t b = 0; b < w; b++)
+            out[b * count + i] = (uint8_t)(v >> (8 * b));
     }
 }
 
@@ -24,7 +25,8 @@ void vxt__filter_decode(const uint8_t *in, uint8_t *out, size_t cells, size_t pe
     uint32_t mask = w == 2 ? 0xffffu : 0xffffffffu;
     for (size_t i = 0; i < count; i++) {
         uint32_t v = 0;
-        for (size_t b = 0; b < w; b++) v |= (uint32_t)in[b * count + i] << (8 * b);
+        for (size_t b = 0; b < w; b++)
+            v |= (uint32_t)in[b * count + i] << (8 * b);
         if (i >= per_cell) v = (v + load_word(out + (i - per_cell) * w, w)) & mask;
         if (w == 2)
             vxt__wr16(out + i * w, (uint16_t)v);

@@ -37,7 +37,9 @@ static inline int vxt__add_u64(uint64_t a, uint64_t b, uint64_t *out) {
 }
 
 /* ---- little-endian access ---- */
-static inline uint16_t vxt__rd16(const uint8_t *p) { return (uint16_t)(p[0] | (p[1] << 8)); }
+static inline uint16_t vxt__rd16(const uint8_t *p) {
+    return (uint16_t)(p[0] | (p[1] << 8));
+}
 static inline uint32_t vxt__rd32(const uint8_t *p) {
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
@@ -55,10 +57,12 @@ static inline void vxt__wr16(uint8_t *p, uint16_t v) {
     p[1] = (uint8_t)(v >> 8);
 }
 static inline void vxt__wr32(uint8_t *p, uint32_t v) {
-    for (int i = 0; i < 4; i++) p[i] = (uint8_t)(v >> (8 * i));
+    for (int i = 0; i < 4; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
 }
 static inline void vxt__wr64(uint8_t *p, uint64_t v) {
-    for (int i = 0; i < 8; i++) p[i] = (uint8_t)(v >> (8 * i));
+    for (int i = 0; i < 8; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
 }
 static inline void vxt__wrf64(uint8_t *p, double d) {
     uint64_t u;
@@ -75,12 +79,11 @@ float vxt__f16_to_f32(uint16_t h);
  * axis a, N = +e_a; face 2a+1: max side, N = -e_a). */
 void vxt__face_frames(const double lo[3], const double hi[3], vxt_face_info faces[6]);
 /* Distance from p (inside or on the box) along d to the box exit. */
-double vxt__exit_distance(const double lo[3], const double hi[3], const double p[3],
-                          const double d[3]);
+double vxt__exit_distance(const double lo[3], const double hi[3], const double p[3], const double d[3]);
 /* Clip o + t d (any d) to the box: returns 0 if the line misses, else the
  * parameter interval [*t0, *t1]. */
-int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3],
-                  double *t0, double *t1);
+int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3], double *t0,
+                  double *t1);
 /* Invert a 3x4 affine map; returns 0 if singular or not finite. */
 int vxt__affine_invert(const double m[12], double out[12]);
 
@@ -113,27 +116,31 @@ vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag);
 static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
     return (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1] * t->na * t->nb;
 }
-static inline size_t vxt__sample_size(vxt_sample_type ty) { return ty == VXT_SAMPLE_F16 ? 2 : 4; }
+static inline size_t vxt__sample_size(vxt_sample_type ty) {
+    return ty == VXT_SAMPLE_F16 ? 2 : 4;
+}
 
 /* ---- container constants (container_read.c / container_write.c) ---- */
 #define VXT__MAGIC_LEN 12
 extern const uint8_t vxt__magic[VXT__MAGIC_LEN];
-#define VXT__HEADER_SIZE 64
-#define VXT__BLOCK_HEAD 16
-#define VXT__TEXR_SIZE 280
-#define VXT__FACE_REC 320
-#define VXT__CHAN_REC 24
-#define VXT__INDEX_ENTRY 64
-#define VXT__CHUNK_LEADER 32
-#define VXT__CODEC_NONE 0
-#define VXT__CODEC_ZLIB 1
-#define VXT__FILTER_NONE 0
+#define VXT__HEADER_SIZE       64
+#define VXT__BLOCK_HEAD        16
+#define VXT__TEXR_SIZE         280
+#define VXT__FACE_REC          320
+#define VXT__CHAN_REC          24
+#define VXT__INDEX_ENTRY       64
+#define VXT__CHUNK_LEADER      32
+#define VXT__CODEC_NONE        0
+#define VXT__CODEC_ZLIB        1
+#define VXT__FILTER_NONE       0
 #define VXT__FILTER_CELL_DELTA 1
-#define VXT__FOURCC(a, b, c, d)                                                                  \
+#define VXT__FOURCC(a, b, c, d)                                                                              \
     ((uint32_t)(a) | ((uint32_t)(b) << 8) | ((uint32_t)(c) << 16) | ((uint32_t)(d) << 24))
 
 /* Tile geometry: tiles of `tc` cells, k-major then j, per face. */
-static inline uint32_t vxt__tiles_along(uint32_t cells, uint32_t tc) { return (cells + tc - 1) / tc; }
+static inline uint32_t vxt__tiles_along(uint32_t cells, uint32_t tc) {
+    return (cells + tc - 1) / tc;
+}
 
 /* The cell-delta filter on `count` words of `w` bytes arranged as `cells`
  * runs of `per_cell` words (filter.c). */

@@ -81,7 +81,8 @@ static void xform_point(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2] + m[r * 4 + 3];
 }
 static void xform_dir(const double m[12], const double p[3], double o[3]) {
-    for (int r = 0; r < 3; r++) o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
+    for (int r = 0; r < 3; r++)
+        o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
 /* The trace without the extras only a vxt_hit needs (angles, exp). */
@@ -102,8 +103,8 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     }
     double t0, t1;
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) ||
-        !(t1 > t0) || !(t1 > 0)) {
+    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) || !(t1 > t0) ||
+        !(t1 > 0)) {
         if (hit) {
             h.flags = VXT_HIT_MISS;
             *hit = h;
@@ -175,8 +176,8 @@ double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[
     return trace_core(t, origin, dir, hit);
 }
 
-void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
-                     double *tau, double *transmittance) {
+void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
+                     double *transmittance) {
     for (size_t i = 0; i < n; i++) {
         double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL);
         tau[i] = v;

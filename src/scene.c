@@ -61,8 +61,7 @@ vxt_result vxt_scene_set_box(vxt_scene *s, const double lo[3], const double hi[3
 }
 
 static vxt_result add_item(vxt_scene *s, int kind, const double c[3], double r, double density) {
-    if (!s || !c || !finite3(c) || !(r > 0) || !isfinite(r) || !(density >= 0) ||
-        !isfinite(density))
+    if (!s || !c || !finite3(c) || !(r > 0) || !isfinite(r) || !(density >= 0) || !isfinite(density))
         return VXT_ERR_INVALID_ARG;
     if (s->count == s->cap) {
         size_t cap = s->cap ? s->cap * 2 : 16;
@@ -113,7 +112,8 @@ double vxt_scene_density(const vxt_scene *s, const double p[3]) {
     for (size_t i = 0; i < s->count; i++) {
         const item *it = &s->items[i];
         double r2 = 0;
-        for (int k = 0; k < 3; k++) r2 += (p[k] - it->c[k]) * (p[k] - it->c[k]);
+        for (int k = 0; k < 3; k++)
+            r2 += (p[k] - it->c[k]) * (p[k] - it->c[k]);
         if (it->kind == 0)
             sum += it->density * exp(-r2 / (2 * it->r * it->r));
         else if (r2 <= it->r * it->r)
@@ -129,8 +129,7 @@ static double erf_diff(double a, double b) {
     return erf(b) - erf(a);
 }
 
-double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d[3], double t0,
-                           double t1) {
+double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d[3], double t0, double t1) {
     double c0, c1;
     if (!vxt__clip_box(s->lo, s->hi, o, d, &c0, &c1)) return 0;
     if (c0 > t0) t0 = c0;
@@ -163,12 +162,14 @@ double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d
 static int parse_numbers(const char *p, const char *end, double *v, int want, int *got) {
     int n = 0;
     while (p < end) {
-        while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) p++;
+        while (p < end && (*p == ' ' || *p == '\t' || *p == '\r'))
+            p++;
         if (p >= end) break;
         if (n == want) return -1; /* too many */
         char buf[64];
         size_t len = 0;
-        while (p < end && !isspace((unsigned char)*p) && len < sizeof buf - 1) buf[len++] = *p++;
+        while (p < end && !isspace((unsigned char)*p) && len < sizeof buf - 1)
+            buf[len++] = *p++;
         if (p < end && !isspace((unsigned char)*p)) return -2;
         buf[len] = 0;
         char *e;
@@ -181,8 +182,7 @@ static int parse_numbers(const char *p, const char *end, double *v, int want, in
     return 0;
 }
 
-vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const char *name,
-                           vxt_diag *diag) {
+vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const char *name, vxt_diag *diag) {
     if (!s || (!text && len)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "no scene or text");
     if (!name) name = "<scene>";
     const char *p = text, *end = text + len;
@@ -196,10 +196,12 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
         if (hash) stop = hash;
         if (memchr(q, '\0', (size_t)(stop - q)))
             return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: NUL byte in scene text", name, line);
-        while (q < stop && isspace((unsigned char)*q)) q++;
+        while (q < stop && isspace((unsigned char)*q))
+            q++;
         if (q < stop) {
             const char *w = q;
-            while (q < stop && !isspace((unsigned char)*q)) q++;
+            while (q < stop && !isspace((unsigned char)*q))
+                q++;
             size_t wl = (size_t)(q - w);
             struct {
                 const char *kw;
@@ -213,8 +215,8 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
                 if (wl == strlen(kinds[i].kw) && !memcmp(w, kinds[i].kw, wl)) k = i;
             if (k < 0)
                 return vxt__fail(diag, VXT_ERR_PARSE,
-                                 "%s:%d: unknown item '%.*s' (expected box, gaussian or sphere)",
-                                 name, line, (int)(wl > 40 ? 40 : wl), w);
+                                 "%s:%d: unknown item '%.*s' (expected box, gaussian or sphere)", name, line,
+                                 (int)(wl > 40 ? 40 : wl), w);
             double v[6];
             int got = 0;
             int rc = parse_numbers(q, stop, v, kinds[k].n, &got);
@@ -228,14 +230,15 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
             if (k == 0) {
                 r = vxt_scene_set_box(s, v, v + 3);
                 if (r != VXT_OK)
-                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: box needs min < max on every axis",
-                                     name, line);
+                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: box needs min < max on every axis", name,
+                                     line);
             } else {
-                r = k == 1 ? vxt_scene_add_gaussian(s, v, v[3], v[4]) : vxt_scene_add_sphere(s, v, v[3], v[4]);
+                r = k == 1 ? vxt_scene_add_gaussian(s, v, v[3], v[4])
+                           : vxt_scene_add_sphere(s, v, v[3], v[4]);
                 if (r == VXT_ERR_NOMEM) return vxt__fail(diag, r, "%s:%d: out of memory", name, line);
                 if (r != VXT_OK)
-                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: %s needs %s > 0 and density >= 0",
-                                     name, line, kinds[k].kw, k == 1 ? "sigma" : "radius");
+                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: %s needs %s > 0 and density >= 0", name,
+                                     line, kinds[k].kw, k == 1 ? "sigma" : "radius");
                 items++;
             }
         }

@@ -3,7 +3,9 @@
 
 #include <math.h>
 
-static double scene_density(void *u, const double p[3]) { return vxt_scene_density(u, p); }
+static double scene_density(void *u, const double p[3]) {
+    return vxt_scene_density(u, p);
+}
 static double scene_integrate(void *u, const double o[3], const double d[3], double t0, double t1) {
     return vxt_scene_integrate(u, o, d, t0, t1);
 }
@@ -23,10 +25,10 @@ double vxt_source_integrate(const vxt_source *src, const double o[3], const doub
     if (src->integrate) return src->integrate(src->user, o, d, t0, t1);
     /* 4-point Gauss-Legendre on equal panels no longer than `step`: exact for
      * cubics, so also for a trilinear field within one panel. */
-    static const double x[4] = {-0.86113631159405257522, -0.33998104358485626480,
-                                0.33998104358485626480, 0.86113631159405257522};
-    static const double w[4] = {0.34785484513745385737, 0.65214515486254614263,
-                                0.65214515486254614263, 0.34785484513745385737};
+    static const double x[4] = {-0.86113631159405257522, -0.33998104358485626480, 0.33998104358485626480,
+                                0.86113631159405257522};
+    static const double w[4] = {0.34785484513745385737, 0.65214515486254614263, 0.65214515486254614263,
+                                0.34785484513745385737};
     double step = src->step;
     if (!(step > 0)) {
         double m = INFINITY;

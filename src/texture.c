@@ -28,8 +28,8 @@ vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag) {
             return vxt__fail(diag, VXT_ERR_NOMEM, "face %d table too large for this machine", f);
         t->tab[f] = vxt__malloc(t->ap, (size_t)n * sizeof(float));
         if (!t->tab[f])
-            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for face %d table (%llu values)",
-                             f, (unsigned long long)n);
+            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for face %d table (%llu values)", f,
+                             (unsigned long long)n);
     }
     return VXT_OK;
 }
@@ -60,7 +60,8 @@ void vxt_texture_free(vxt_texture *t) {
         copy = *a;
         a = &copy;
     }
-    for (int f = 0; f < VXT_FACES; f++) vxt__free(a, t->tab[f]);
+    for (int f = 0; f < VXT_FACES; f++)
+        vxt__free(a, t->tab[f]);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -118,7 +119,9 @@ const char *vxt_texture_meta(const vxt_texture *t, const char *key) {
     return NULL;
 }
 
-size_t vxt_texture_meta_count(const vxt_texture *t) { return t->meta_count; }
+size_t vxt_texture_meta_count(const vxt_texture *t) {
+    return t->meta_count;
+}
 
 void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key, const char **value) {
     *key = i < t->meta_count ? t->meta_key[i] : NULL;

@@ -19,7 +19,8 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f, "# trace OX OY OZ DX DY DZ TAU   (vxt_trace, world space)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", in.param ? "paper" : "hemioct", in.angles[0],
             in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
-    for (int fc = 0; fc < 6; fc++) fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
+    for (int fc = 0; fc < 6; fc++)
+        fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
     for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
@@ -30,11 +31,13 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
             for (uint32_t j = 0; j < in.faces[fc].grid[0]; j++)
                 for (uint32_t b = 0; b < in.angles[1]; b++)
                     for (uint32_t a = 0; a < in.angles[0]; a++)
-                        fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b, (double)vxt_sample(t, fc, j, k, a, b));
+                        fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b,
+                                (double)vxt_sample(t, fc, j, k, a, b));
     uint64_t rng = 2024;
     for (int i = 0; i < 40; i++) {
         int fc = i % 6;
-        double u = test_uniform(&rng) * in.faces[fc].extent[0], v = test_uniform(&rng) * in.faces[fc].extent[1];
+        double u = test_uniform(&rng) * in.faces[fc].extent[0],
+               v = test_uniform(&rng) * in.faces[fc].extent[1];
         double d[3] = {2 * test_uniform(&rng) - 1, 2 * test_uniform(&rng) - 1, 0.05 + test_uniform(&rng)};
         fprintf(f, "lookup %d %.17g %.17g %.17g %.17g %.17g %.9g\n", fc, u, v, d[0], d[1], d[2],
                 (double)vxt_lookup_dir(t, fc, u, v, d));
@@ -81,7 +84,8 @@ static void emit(vxt_texture *t, const char *dir, const char *name, const char *
     vxt_texture_free(r);
 }
 
-static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty, int tile) {
+static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty,
+                         int tile) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
@@ -129,10 +133,13 @@ int main(int argc, char **argv) {
     const char *dir = argv[1];
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
-    emit(t, dir, "hemioct-f32", "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles");
+    emit(t, dir, "hemioct-f32",
+         "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles");
     vxt_texture_free(t);
     t = bake(s, 3, 5, VXT_PARAM_PAPER, VXT_SAMPLE_F16, 2);
-    emit(t, dir, "paper-f16", "12-Gaussian cloud, unit box, 3x3 cells, 5x5 paper (alpha, beta) directions (45 deg steps), float16, 2-cell tiles");
+    emit(t, dir, "paper-f16",
+         "12-Gaussian cloud, unit box, 3x3 cells, 5x5 paper (alpha, beta) directions (45 deg steps), "
+         "float16, 2-cell tiles");
     vxt_texture_free(t);
     vxt_scene_free(s);
 
@@ -146,14 +153,16 @@ int main(int argc, char **argv) {
     vxt_texture_set_transform(t, m);
     vxt_texture_set_meta(t, "user:comment", "non-cubic box with a transform");
     emit(t, dir, "transform-box",
-         "Gaussian + sphere in [-1,2]x[0,1]x[0,0.5], 6 cells on the long edge, 3x3 hemi-oct, object-to-world rotation + translation, metadata");
+         "Gaussian + sphere in [-1,2]x[0,1]x[0,0.5], 6 cells on the long edge, 3x3 hemi-oct, object-to-world "
+         "rotation + translation, metadata");
     vxt_texture_free(t);
     vxt_scene_free(s);
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,
              "hemioct-f32.vxt with bit 4 of its 5th-last byte (in the last chunk's zlib data) flipped");
     emit_bad(dir, "hemioct-f32", "bad-truncated", -1, 700, VXT_ERR_TRUNCATED,
              "the first 700 bytes of hemioct-f32.vxt (a download that stopped)");
-    emit_bad(dir, "hemioct-f32", "bad-header-crc", 20, -1, VXT_ERR_CRC,
-             "hemioct-f32.vxt with a bit of the header's required_features flipped (caught by the header CRC)");
+    emit_bad(
+        dir, "hemioct-f32", "bad-header-crc", 20, -1, VXT_ERR_CRC,
+        "hemioct-f32.vxt with a bit of the header's required_features flipped (caught by the header CRC)");
     return 0;
 }

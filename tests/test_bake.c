@@ -52,8 +52,8 @@ static void test_samples_exact(vxt_param p, vxt_layout layout) {
                         worst = e > worst ? e : worst;
                         nonzero += got > 1e-3;
                     }
-    printf("param %d layout %d: worst relative sample error %.3g (%d non-zero samples)\n", (int)p, (int)layout,
-           worst, nonzero);
+    printf("param %d layout %d: worst relative sample error %.3g (%d non-zero samples)\n", (int)p,
+           (int)layout, worst, nonzero);
     CHECK(worst < 1e-6);
     CHECK(nonzero > 10000);
     CHECK(isnan(vxt_sample(t, 6, 0, 0, 0, 0)));

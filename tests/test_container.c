@@ -85,7 +85,8 @@ static void test_round_trip(vxt_param p, vxt_sample_type ty) {
             float got = vxt_lookup_dir(m, face, u, v, dl);
             if (fabsf(got - want) > 1e-6f * (1 + want)) exact = 0;
             if (p == VXT_PARAM_PAPER) { /* the paper's own angle entry point */
-                double al = -M_PI / 2 + a * M_PI / (in.angles[0] - 1), be = -M_PI / 2 + b * M_PI / (in.angles[1] - 1);
+                double al = -M_PI / 2 + a * M_PI / (in.angles[0] - 1),
+                       be = -M_PI / 2 + b * M_PI / (in.angles[1] - 1);
                 float g2 = vxt_lookup(m, face, u, v, al, be);
                 if (fabsf(g2 - want) > 1e-6f * (1 + want)) exact = 0;
             }

@@ -9,15 +9,21 @@
 static uint32_t rd32(const unsigned char *p) {
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
-static uint64_t rd64(const unsigned char *p) { return rd32(p) | (uint64_t)rd32(p + 4) << 32; }
+static uint64_t rd64(const unsigned char *p) {
+    return rd32(p) | (uint64_t)rd32(p + 4) << 32;
+}
 static void wr32(unsigned char *p, uint32_t v) {
-    for (int i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
+    for (int i = 0; i < 4; i++)
+        p[i] = (unsigned char)(v >> (8 * i));
 }
 static void wr64(unsigned char *p, uint64_t v) {
-    for (int i = 0; i < 8; i++) p[i] = (unsigned char)(v >> (8 * i));
+    for (int i = 0; i < 8; i++)
+        p[i] = (unsigned char)(v >> (8 * i));
 }
 
-static void fix_header_crc(unsigned char *b) { wr32(b + 12 + 60, (uint32_t)crc32(0, b, 12 + 60)); }
+static void fix_header_crc(unsigned char *b) {
+    wr32(b + 12 + 60, (uint32_t)crc32(0, b, 12 + 60));
+}
 
 /* Offset of the block with this fourcc, or 0. */
 static size_t find_block(const unsigned char *b, const char *type) {
@@ -69,8 +75,8 @@ static void expect(const unsigned char *b, size_t n, const vxt_open_options *o, 
     vxt_diag d;
     vxt_result r = try_open(b, n, o, &d);
     if (r != want || (needle && !strstr(d.message, needle))) {
-        fprintf(stderr, "line %d: got %d '%s', expected %d with '%s'\n", line, (int)r,
-                r ? d.message : "", (int)want, needle ? needle : "");
+        fprintf(stderr, "line %d: got %d '%s', expected %d with '%s'\n", line, (int)r, r ? d.message : "",
+                (int)want, needle ? needle : "");
         test_failures++;
     }
 }
@@ -93,7 +99,8 @@ static void test_truncations_and_flips(const unsigned char *good, size_t n) {
             flips++;
             vxt_result fr = try_open(b, n, NULL, &d);
             flip_refused += fr != VXT_OK;
-            if (fr == VXT_OK && flips - flip_refused < 5) fprintf(stderr, "flip at byte %zu bit %d accepted\n", i, bit);
+            if (fr == VXT_OK && flips - flip_refused < 5)
+                fprintf(stderr, "flip at byte %zu bit %d accepted\n", i, bit);
         }
     printf("%zu-byte file: %ld truncations and %ld single-bit flips, all refused: %s\n", n, tried, flips,
            flip_refused == flips ? "yes" : "NO");
@@ -110,7 +117,8 @@ static unsigned char *insert_block(const unsigned char *g, size_t n, const char 
     memcpy(b + end + k, g + end, n - end);
     memcpy(b + end, type, 4);
     wr64(b + end + 8, plen);
-    for (size_t i = 0; i < plen; i++) b[end + 16 + i] = (unsigned char)i;
+    for (size_t i = 0; i < plen; i++)
+        b[end + 16 + i] = (unsigned char)i;
     fix_block_crc(b, end);
     wr64(b + 12 + 32, rd64(b + 12 + 32) + k);
     wr64(b + 12 + 40, rd64(b + 12 + 40) + k);

@@ -34,8 +34,10 @@ static void test_boundary_is_tangent(vxt_param p) {
             CHECK_NEAR(d[0] * d[0] + d[1] * d[1] + d[2] * d[2], 1.0, 1e-12);
             CHECK(d[2] >= 0);
             int edge = a == 0 || b == 0 || a == n - 1 || b == n - 1;
-            if (edge) CHECK(fabs(d[2]) < 1e-12);
-            else CHECK(d[2] > 1e-3);
+            if (edge)
+                CHECK(fabs(d[2]) < 1e-12);
+            else
+                CHECK(d[2] > 1e-3);
         }
     /* the centre sample is the normal */
     double c[3];

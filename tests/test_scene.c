@@ -119,7 +119,8 @@ static void test_parse(void) {
     vxt_scene *s;
     vxt_diag d;
     vxt_scene_create(NULL, &s);
-    const char *ok = "# comment\n  box -1 -2 -3 1 2 3  # trailing\n\ngaussian 0 0 0 0.5 1\r\nsphere 0 0 0 1 2\n";
+    const char *ok =
+        "# comment\n  box -1 -2 -3 1 2 3  # trailing\n\ngaussian 0 0 0 0.5 1\r\nsphere 0 0 0 1 2\n";
     CHECK_RC(vxt_scene_parse(s, ok, strlen(ok), "ok.scene", &d), VXT_OK);
     double lo[3], hi[3];
     vxt_scene_box(s, lo, hi);

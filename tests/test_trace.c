@@ -145,7 +145,8 @@ static void test_batch_matches_single(void) {
     double o[3 * N], d[3 * N], tau[N], tr[N];
     uint64_t rng = 21;
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    for (int i = 0; i < N; i++) test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
+    for (int i = 0; i < N; i++)
+        test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
     vxt_trace_batch(t, N, o, d, tau, tr);
     int same = 1;
     for (int i = 0; i < N; i++) {
@@ -167,7 +168,8 @@ typedef struct job {
 
 static void *run(void *arg) {
     job *j = arg;
-    for (int rep = 0; rep < 3; rep++) vxt_trace_batch(j->t, (size_t)j->n, j->o, j->d, j->out, NULL);
+    for (int rep = 0; rep < 3; rep++)
+        vxt_trace_batch(j->t, (size_t)j->n, j->o, j->d, j->out, NULL);
     return NULL;
 }
 
@@ -178,7 +180,8 @@ static void test_threads(void) {
     static double o[3 * N], d[3 * N], ref[N], out[T][N];
     uint64_t rng = 4;
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    for (int i = 0; i < N; i++) test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
+    for (int i = 0; i < N; i++)
+        test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
     vxt_trace_batch(t, N, o, d, ref, NULL);
     pthread_t th[T];
     job jobs[T];
@@ -186,8 +189,10 @@ static void test_threads(void) {
         jobs[i] = (job){t, o, d, out[i], N};
         CHECK(pthread_create(&th[i], NULL, run, &jobs[i]) == 0);
     }
-    for (int i = 0; i < T; i++) pthread_join(th[i], NULL);
-    for (int i = 0; i < T; i++) CHECK(memcmp(out[i], ref, sizeof ref) == 0);
+    for (int i = 0; i < T; i++)
+        pthread_join(th[i], NULL);
+    for (int i = 0; i < T; i++)
+        CHECK(memcmp(out[i], ref, sizeof ref) == 0);
     vxt_texture_free(t);
     vxt_scene_free(s);
 }

@@ -32,10 +32,12 @@ static int check_vector(const char *dir, const char *name) {
         if (sscanf(line, "sample %d %u %u %u %u %lf", &fc, &j, &k, &a, &b, &v) == 6) {
             samples++;
             if ((double)vxt_sample(t, fc, j, k, a, b) != (double)(float)v) bad++;
-        } else if (sscanf(line, "lookup %d %lf %lf %lf %lf %lf %lf", &fc, &u, &vv, &x[0], &x[1], &x[2], &v) == 7) {
+        } else if (sscanf(line, "lookup %d %lf %lf %lf %lf %lf %lf", &fc, &u, &vv, &x[0], &x[1], &x[2], &v) ==
+                   7) {
             lookups++;
             if (fabs(vxt_lookup_dir(t, fc, u, vv, x) - v) > 1e-5 * (1 + v)) bad++;
-        } else if (sscanf(line, "trace %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &v) == 7) {
+        } else if (sscanf(line, "trace %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
+                          &v) == 7) {
             traces++;
             if (fabs(vxt_trace(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
         } else if (sscanf(line, "param %255s", s1) == 1) {
@@ -80,8 +82,10 @@ int main(void) {
             fprintf(stderr, "vector %s FAILED\n", name);
             test_failures++;
         }
-        if (!strncmp(name, "bad-", 4)) bad++;
-        else good++;
+        if (!strncmp(name, "bad-", 4))
+            bad++;
+        else
+            good++;
     }
     closedir(dp);
     CHECK(good >= 3 && bad >= 3);

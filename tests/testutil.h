@@ -15,32 +15,32 @@
 
 static int test_failures;
 
-#define CHECK(cond)                                                                              \
-    do {                                                                                         \
-        if (!(cond)) {                                                                           \
-            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);             \
-            test_failures++;                                                                     \
-        }                                                                                        \
+#define CHECK(cond)                                                                                          \
+    do {                                                                                                     \
+        if (!(cond)) {                                                                                       \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                         \
+            test_failures++;                                                                                 \
+        }                                                                                                    \
     } while (0)
 
-#define CHECK_NEAR(a, b, tol)                                                                    \
-    do {                                                                                         \
-        double a_ = (a), b_ = (b), t_ = (tol);                                                   \
-        if (!(fabs(a_ - b_) <= t_)) {                                                            \
-            fprintf(stderr, "%s:%d: CHECK_NEAR failed: %s = %.17g, %s = %.17g, |diff| %.3g > %.3g\n", \
-                    __FILE__, __LINE__, #a, a_, #b, b_, fabs(a_ - b_), t_);                      \
-            test_failures++;                                                                     \
-        }                                                                                        \
+#define CHECK_NEAR(a, b, tol)                                                                                \
+    do {                                                                                                     \
+        double a_ = (a), b_ = (b), t_ = (tol);                                                               \
+        if (!(fabs(a_ - b_) <= t_)) {                                                                        \
+            fprintf(stderr, "%s:%d: CHECK_NEAR failed: %s = %.17g, %s = %.17g, |diff| %.3g > %.3g\n",        \
+                    __FILE__, __LINE__, #a, a_, #b, b_, fabs(a_ - b_), t_);                                  \
+            test_failures++;                                                                                 \
+        }                                                                                                    \
     } while (0)
 
-#define CHECK_RC(expr, want)                                                                     \
-    do {                                                                                         \
-        vxt_result r_ = (expr);                                                                  \
-        if (r_ != (want)) {                                                                      \
-            fprintf(stderr, "%s:%d: %s returned %d (%s), expected %d (%s)\n", __FILE__, __LINE__,  \
-                    #expr, (int)r_, vxt_strerror(r_), (int)(want), vxt_strerror(want));          \
-            test_failures++;                                                                     \
-        }                                                                                        \
+#define CHECK_RC(expr, want)                                                                                 \
+    do {                                                                                                     \
+        vxt_result r_ = (expr);                                                                              \
+        if (r_ != (want)) {                                                                                  \
+            fprintf(stderr, "%s:%d: %s returned %d (%s), expected %d (%s)\n", __FILE__, __LINE__, #expr,     \
+                    (int)r_, vxt_strerror(r_), (int)(want), vxt_strerror(want));                             \
+            test_failures++;                                                                                 \
+        }                                                                                                    \
     } while (0)
 
 static inline int test_report(const char *name) {
@@ -71,7 +71,8 @@ static inline vxt_scene *test_cloud_scene(void) {
     if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     vxt_scene_set_box(s, lo, hi);
-    for (int i = 0; i < 12; i++) vxt_scene_add_gaussian(s, g[i], g[i][3], g[i][4]);
+    for (int i = 0; i < 12; i++)
+        vxt_scene_add_gaussian(s, g[i], g[i][3], g[i][4]);
     return s;
 }
 
@@ -116,7 +117,8 @@ static inline void test_random_ray(uint64_t *rng, const double lo[3], const doub
             p[i] = lo[i] + (hi[i] - lo[i]) * test_uniform(rng);
             ext += (hi[i] - lo[i]);
         }
-        for (int i = 0; i < 3; i++) o[i] = p[i] - 2 * ext * d[i];
+        for (int i = 0; i < 3; i++)
+            o[i] = p[i] - 2 * ext * d[i];
         return;
     }
 }

@@ -20,8 +20,7 @@ int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *cons
     int part = 0;
     exr_result_t rc = exr_start_write(&ctx, path, EXR_INTERMEDIATE_TEMP_FILE, &init);
     if (rc == EXR_ERR_SUCCESS) rc = exr_add_part(ctx, "main", EXR_STORAGE_SCANLINE, &part);
-    if (rc == EXR_ERR_SUCCESS)
-        rc = exr_initialize_required_attr_simple(ctx, part, w, h, EXR_COMPRESSION_ZIP);
+    if (rc == EXR_ERR_SUCCESS) rc = exr_initialize_required_attr_simple(ctx, part, w, h, EXR_COMPRESSION_ZIP);
     for (int c = 0; c < nch && rc == EXR_ERR_SUCCESS; c++)
         rc = exr_add_channel(ctx, part, names[c], EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
     if (rc == EXR_ERR_SUCCESS) rc = exr_write_header(ctx);
@@ -101,15 +100,17 @@ int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
     png_infop info = png ? png_create_info_struct(png) : NULL;
     volatile int ok = png && info;
-    if (ok && setjmp(png_jmpbuf(png))) ok = 0;
+    if (ok && setjmp(png_jmpbuf(png)))
+        ok = 0;
     else if (ok) {
         png_init_io(png, f);
-        png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_GRAY,
-                     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+        png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+                     PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
         png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
         png_write_info(png, info);
         for (int y = 0; y < h; y++) {
-            for (int x = 0; x < w; x++) row[x] = srgb8(v[(size_t)y * w + x]);
+            for (int x = 0; x < w; x++)
+                row[x] = srgb8(v[(size_t)y * w + x]);
             png_write_row(png, row);
         }
         png_write_end(png, NULL);

@@ -47,11 +47,14 @@ int vxt_random_ray(vxt_rng *r, const double lo[3], const double hi[3], double o[
         double a[3] = {fabs(d[0]) < 0.9 ? 1 : 0, fabs(d[0]) < 0.9 ? 0 : 1, 0};
         double e1[3] = {a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]};
         double l = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-        for (int i = 0; i < 3; i++) e1[i] /= l;
-        double e2[3] = {d[1] * e1[2] - d[2] * e1[1], d[2] * e1[0] - d[0] * e1[2], d[0] * e1[1] - d[1] * e1[0]};
+        for (int i = 0; i < 3; i++)
+            e1[i] /= l;
+        double e2[3] = {d[1] * e1[2] - d[2] * e1[1], d[2] * e1[0] - d[0] * e1[2],
+                        d[0] * e1[1] - d[1] * e1[0]};
         double rr = rad * sqrt(vxt_rng_uniform(r)), th = 6.283185307179586 * vxt_rng_uniform(r);
         double u = rr * cos(th), v = rr * sin(th);
-        for (int i = 0; i < 3; i++) o[i] = c[i] + u * e1[i] + v * e2[i] - 2 * rad * d[i];
+        for (int i = 0; i < 3; i++)
+            o[i] = c[i] + u * e1[i] + v * e2[i] - 2 * rad * d[i];
         if (clip(lo, hi, o, d) || tries > 1000) return tries;
     }
 }

@@ -1,7 +1,7 @@
 /* vxt: bake, inspect, verify, trace and render volumetric textures. */
+#include "vxt.h"
 #include "image.h"
 #include "stats.h"
-#include "vxt.h"
 
 #include <errno.h>
 #include <math.h>
@@ -91,7 +91,9 @@ static vxt_scene *scene_or_die(const char *path) {
     return s;
 }
 
-static const char *param_name(vxt_param p) { return p == VXT_PARAM_PAPER ? "paper" : "hemioct"; }
+static const char *param_name(vxt_param p) {
+    return p == VXT_PARAM_PAPER ? "paper" : "hemioct";
+}
 
 /* ---------------------------------------------------------------- bake */
 
@@ -108,8 +110,8 @@ static int on_progress(void *user, double f) {
     p->last = pct;
     int bar = pct * 40 / 100;
     double el = now_s() - p->start;
-    fprintf(stderr, "\rbaking [%.*s%*s] %3d%%  %.1fs", bar, "========================================",
-            40 - bar, "", pct, el);
+    fprintf(stderr, "\rbaking [%.*s%*s] %3d%%  %.1fs", bar,
+            "========================================", 40 - bar, "", pct, el);
     if (f >= 1) fputc('\n', stderr);
     return 0;
 }
@@ -121,28 +123,46 @@ static int cmd_bake(int argc, char **argv) {
     int quiet = 0;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) out = need(argc, argv, &i);
-        else if (!strcmp(a, "--cells")) o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-        else if (!strcmp(a, "--angles")) o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
-        else if (!strcmp(a, "--threads")) o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
-        else if (!strcmp(a, "--tile")) o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-        else if (!strcmp(a, "--half")) o.type = VXT_SAMPLE_F16;
-        else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) quiet = 1;
+        if (!strcmp(a, "-o") || !strcmp(a, "--output"))
+            out = need(argc, argv, &i);
+        else if (!strcmp(a, "--cells"))
+            o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
+        else if (!strcmp(a, "--angles"))
+            o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
+        else if (!strcmp(a, "--threads"))
+            o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
+        else if (!strcmp(a, "--tile"))
+            o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
+        else if (!strcmp(a, "--half"))
+            o.type = VXT_SAMPLE_F16;
+        else if (!strcmp(a, "--quiet") || !strcmp(a, "-q"))
+            quiet = 1;
         else if (!strcmp(a, "--layout")) {
             const char *p = need(argc, argv, &i);
-            if (!strcmp(p, "nodes")) o.layout = VXT_LAYOUT_NODES;
-            else if (!strcmp(p, "centres") || !strcmp(p, "centers")) o.layout = VXT_LAYOUT_CENTRES;
-            else die_usage("--layout expects 'nodes' or 'centres', got '%s'", p);
+            if (!strcmp(p, "nodes"))
+                o.layout = VXT_LAYOUT_NODES;
+            else if (!strcmp(p, "centres") || !strcmp(p, "centers"))
+                o.layout = VXT_LAYOUT_CENTRES;
+            else
+                die_usage("--layout expects 'nodes' or 'centres', got '%s'", p);
         } else if (!strcmp(a, "--param")) {
             const char *p = need(argc, argv, &i);
-            if (!strcmp(p, "paper")) o.param = VXT_PARAM_PAPER;
-            else if (!strcmp(p, "hemioct")) o.param = VXT_PARAM_HEMIOCT;
-            else die_usage("--param expects 'hemioct' or 'paper', got '%s'", p);
-        } else if (a[0] == '-' && a[1]) die_usage("bake: unknown option '%s'", a);
-        else if (!scene_path) scene_path = a;
-        else die_usage("bake: unexpected argument '%s'", a);
+            if (!strcmp(p, "paper"))
+                o.param = VXT_PARAM_PAPER;
+            else if (!strcmp(p, "hemioct"))
+                o.param = VXT_PARAM_HEMIOCT;
+            else
+                die_usage("--param expects 'hemioct' or 'paper', got '%s'", p);
+        } else if (a[0] == '-' && a[1])
+            die_usage("bake: unknown option '%s'", a);
+        else if (!scene_path)
+            scene_path = a;
+        else
+            die_usage("bake: unexpected argument '%s'", a);
     }
-    if (!scene_path || !out) die_usage("%s", "usage: vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] [--layout nodes|centres] [--threads N] [--half] [--tile N]");
+    if (!scene_path || !out)
+        die_usage("%s", "usage: vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] "
+                        "[--layout nodes|centres] [--threads N] [--half] [--tile N]");
     vxt_scene *s = scene_or_die(scene_path);
     vxt_source src;
     vxt_source_from_scene(s, &src);
@@ -194,9 +214,12 @@ static void json_str(const char *s) {
     putchar('"');
     for (; *s; s++) {
         unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') printf("\\%c", c);
-        else if (c < 0x20) printf("\\u%04x", c);
-        else putchar(c);
+        if (c == '"' || c == '\\')
+            printf("\\%c", c);
+        else if (c < 0x20)
+            printf("\\u%04x", c);
+        else
+            putchar(c);
     }
     putchar('"');
 }
@@ -205,10 +228,14 @@ static int cmd_info(int argc, char **argv) {
     const char *path = NULL;
     int json = 0;
     for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--json")) json = 1;
-        else if (argv[i][0] == '-' && argv[i][1]) die_usage("info: unknown option '%s'", argv[i]);
-        else if (!path) path = argv[i];
-        else die_usage("info: unexpected argument '%s'", argv[i]);
+        if (!strcmp(argv[i], "--json"))
+            json = 1;
+        else if (argv[i][0] == '-' && argv[i][1])
+            die_usage("info: unknown option '%s'", argv[i]);
+        else if (!path)
+            path = argv[i];
+        else
+            die_usage("info: unexpected argument '%s'", argv[i]);
     }
     if (!path) die_usage("%s", "usage: vxt info FILE [--json]");
     vxt_texture *t = open_or_die(path);
@@ -221,13 +248,15 @@ static int cmd_info(int argc, char **argv) {
         printf("{\"file\": ");
         json_str(path);
         printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
-               "\"layout\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, %.17g, %.17g], "
+               "\"layout\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, "
+               "%.17g, %.17g], "
                "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
                "\"value_count\": %llu, \"decoded_bytes\": %llu, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
-               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1],
-               in.box_max[2], in.has_transform ? "true" : "false", in.tile_cells,
-               (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes);
+               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1],
+               in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
+               in.has_transform ? "true" : "false", in.tile_cells, (unsigned long long)in.value_count,
+               (unsigned long long)in.decoded_bytes);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
             printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
@@ -257,8 +286,8 @@ static int cmd_info(int argc, char **argv) {
                in.box_max[0], in.box_max[1], in.box_max[2]);
         printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
         printf("positions:     %s\n", in.layout == VXT_LAYOUT_NODES
-                                             ? "nodes (grid corners, face borders included)"
-                                             : "centres (the paper's cell centres)");
+                                          ? "nodes (grid corners, face borders included)"
+                                          : "centres (the paper's cell centres)");
         printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
@@ -306,10 +335,14 @@ static int cmd_trace(int argc, char **argv) {
     const char *path = NULL;
     int verbose = 0;
     for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--hit")) verbose = 1;
-        else if (argv[i][0] == '-' && argv[i][1]) die_usage("trace: unknown option '%s'", argv[i]);
-        else if (!path) path = argv[i];
-        else die_usage("trace: unexpected argument '%s'", argv[i]);
+        if (!strcmp(argv[i], "--hit"))
+            verbose = 1;
+        else if (argv[i][0] == '-' && argv[i][1])
+            die_usage("trace: unknown option '%s'", argv[i]);
+        else if (!path)
+            path = argv[i];
+        else
+            die_usage("trace: unexpected argument '%s'", argv[i]);
     }
     if (!path) die_usage("%s", "usage: vxt trace FILE [--hit] < rays (ox oy oz dx dy dz per line)");
     vxt_texture *t = open_or_die(path);
@@ -319,7 +352,8 @@ static int cmd_trace(int argc, char **argv) {
     while (fgets(line, sizeof line, stdin)) {
         ln++;
         char *p = line;
-        while (*p == ' ' || *p == '\t') p++;
+        while (*p == ' ' || *p == '\t')
+            p++;
         if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
         double v[6];
         int n = 0;
@@ -330,7 +364,8 @@ static int cmd_trace(int argc, char **argv) {
             if (p == e || errno || !isfinite(v[n])) break;
             e = p;
         }
-        while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n') e++;
+        while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n')
+            e++;
         if (n != 6 || *e) {
             fprintf(stderr, "%s: stdin:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, ln);
             rc = 1;
@@ -358,13 +393,15 @@ typedef struct camera {
 static void normalize3(double v[3]) {
     double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (l > 0)
-        for (int i = 0; i < 3; i++) v[i] /= l;
+        for (int i = 0; i < 3; i++)
+            v[i] /= l;
 }
 
 static int camera_setup(camera *c, const double eye[3], const double at[3], const double up[3], double fov,
                         int w, int h) {
     memcpy(c->eye, eye, sizeof c->eye);
-    for (int i = 0; i < 3; i++) c->fwd[i] = at[i] - eye[i];
+    for (int i = 0; i < 3; i++)
+        c->fwd[i] = at[i] - eye[i];
     normalize3(c->fwd);
     const double *f = c->fwd;
     double r[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
@@ -381,7 +418,8 @@ static int camera_setup(camera *c, const double eye[3], const double at[3], cons
 
 static void camera_ray(const camera *c, double px, double py, double d[3]) {
     double sx = (2 * px / c->w - 1) * c->tanh * c->w / c->h, sy = (1 - 2 * py / c->h) * c->tanh;
-    for (int i = 0; i < 3; i++) d[i] = c->fwd[i] + sx * c->right[i] + sy * c->up[i];
+    for (int i = 0; i < 3; i++)
+        d[i] = c->fwd[i] + sx * c->right[i] + sy * c->up[i];
     normalize3(d);
 }
 
@@ -404,18 +442,27 @@ static int cmd_render(int argc, char **argv) {
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) out = need(argc, argv, &i);
+        if (!strcmp(a, "-o") || !strcmp(a, "--output"))
+            out = need(argc, argv, &i);
         else if (!strcmp(a, "--size")) {
             w = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
             h = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
-        } else if (!strcmp(a, "--eye")) read_vec3(argc, argv, &i, eye), have_eye = 1;
-        else if (!strcmp(a, "--at")) read_vec3(argc, argv, &i, at), have_at = 1;
-        else if (!strcmp(a, "--up")) read_vec3(argc, argv, &i, up);
-        else if (!strcmp(a, "--fov")) fov = parse_double(a, need(argc, argv, &i));
-        else if (!strcmp(a, "--reference")) ref = need(argc, argv, &i);
-        else if (a[0] == '-' && a[1]) die_usage("render: unknown option '%s'", a);
-        else if (!path) path = a;
-        else die_usage("render: unexpected argument '%s'", a);
+        } else if (!strcmp(a, "--eye"))
+            read_vec3(argc, argv, &i, eye), have_eye = 1;
+        else if (!strcmp(a, "--at"))
+            read_vec3(argc, argv, &i, at), have_at = 1;
+        else if (!strcmp(a, "--up"))
+            read_vec3(argc, argv, &i, up);
+        else if (!strcmp(a, "--fov"))
+            fov = parse_double(a, need(argc, argv, &i));
+        else if (!strcmp(a, "--reference"))
+            ref = need(argc, argv, &i);
+        else if (a[0] == '-' && a[1])
+            die_usage("render: unknown option '%s'", a);
+        else if (!path)
+            path = a;
+        else
+            die_usage("render: unexpected argument '%s'", a);
     }
     if (!path || !out)
         die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
@@ -434,7 +481,8 @@ static int cmd_render(int argc, char **argv) {
     if (!have_eye) { /* a three-quarter view that frames the box */
         double dir[3] = {0.45, 0.35, 1};
         normalize3(dir);
-        for (int i = 0; i < 3; i++) eye[i] = c[i] + 2.2 * ext * dir[i];
+        for (int i = 0; i < 3; i++)
+            eye[i] = c[i] + 2.2 * ext * dir[i];
     }
     camera cam;
     if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
@@ -458,7 +506,8 @@ static int cmd_render(int argc, char **argv) {
     double t0 = now_s();
     vxt_trace_batch(t, np, origins, dirs, taus, NULL);
     double tv = now_s() - t0;
-    for (size_t i = 0; i < np; i++) img[i] = (float)exp(-taus[i]);
+    for (size_t i = 0; i < np; i++)
+        img[i] = (float)exp(-taus[i]);
     char err[512];
     int rc = 0;
     if (vxt_tool_write_image(out, w, h, img, err, sizeof err) != 0) {
@@ -490,7 +539,8 @@ static int cmd_render(int argc, char **argv) {
         char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
         /* the error image is scaled x10 in the PNG so small errors show */
         if (strstr(out, ".png"))
-            for (size_t i = 0; i < np; i++) eimg[i] = eimg[i] * 10 > 1 ? 1 : eimg[i] * 10;
+            for (size_t i = 0; i < np; i++)
+                eimg[i] = eimg[i] * 10 > 1 ? 1 : eimg[i] * 10;
         if (vxt_tool_write_image(rp, w, h, rimg, err, sizeof err) != 0 ||
             vxt_tool_write_image(ep, w, h, eimg, err, sizeof err) != 0) {
             fprintf(stderr, "%s: %s\n", prog, err);
@@ -522,15 +572,23 @@ static int cmd_eval(int argc, char **argv) {
     int json = 0;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--reference")) ref = need(argc, argv, &i);
-        else if (!strcmp(a, "--rays")) n = parse_long(a, need(argc, argv, &i), 1, 100000000);
-        else if (!strcmp(a, "--seed")) seed = parse_long(a, need(argc, argv, &i), 0, 2147483647);
-        else if (!strcmp(a, "--json")) json = 1;
-        else if (a[0] == '-' && a[1]) die_usage("eval: unknown option '%s'", a);
-        else if (!path) path = a;
-        else die_usage("eval: unexpected argument '%s'", a);
+        if (!strcmp(a, "--reference"))
+            ref = need(argc, argv, &i);
+        else if (!strcmp(a, "--rays"))
+            n = parse_long(a, need(argc, argv, &i), 1, 100000000);
+        else if (!strcmp(a, "--seed"))
+            seed = parse_long(a, need(argc, argv, &i), 0, 2147483647);
+        else if (!strcmp(a, "--json"))
+            json = 1;
+        else if (a[0] == '-' && a[1])
+            die_usage("eval: unknown option '%s'", a);
+        else if (!path)
+            path = a;
+        else
+            die_usage("eval: unexpected argument '%s'", a);
     }
-    if (!path || !ref) die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
+    if (!path || !ref)
+        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
     vxt_texture *t = open_or_die(path);
     vxt_scene *s = scene_or_die(ref);
     vxt_info in;
@@ -543,7 +601,8 @@ static int cmd_eval(int argc, char **argv) {
         return 1;
     }
     vxt_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
-    for (long i = 0; i < n; i++) vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+    for (long i = 0; i < n; i++)
+        vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
     /* Best of three passes: the first also pays for page faults on the outputs. */
     double time_vxt = INFINITY, time_ref = INFINITY;
     for (int pass = 0; pass < 3; pass++) {
@@ -552,7 +611,8 @@ static int cmd_eval(int argc, char **argv) {
         double el = now_s() - t0;
         time_vxt = el < time_vxt ? el : time_vxt;
         t0 = now_s();
-        for (long i = 0; i < n; i++) te[i] = vxt_scene_integrate(s, o + 3 * i, d + 3 * i, 0, INFINITY);
+        for (long i = 0; i < n; i++)
+            te[i] = vxt_scene_integrate(s, o + 3 * i, d + 3 * i, 0, INFINITY);
         el = now_s() - t0;
         time_ref = el < time_ref ? el : time_ref;
     }
@@ -599,7 +659,8 @@ static int cmd_eval(int argc, char **argv) {
                st.rms, sT.max, sT.p99, sT.p50, sT.rms, 1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n,
                bmax[0], bmax[1], bmax[2], bmax[3]);
     else {
-        printf("%s: %lld bytes, %s %u x %u directions, %ld random lines through the box (tau mean %.3g, max %.3g)\n",
+        printf("%s: %lld bytes, %s %u x %u directions, %ld random lines through the box (tau mean %.3g, max "
+               "%.3g)\n",
                path, fsize, param_name(in.param), in.angles[0], in.angles[1], n, mean_tau, max_tau);
         printf("  |dtau|: max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", st.max, st.p99, st.p50, st.rms);
         printf("  |dT|:   max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", sT.max, sT.p99, sT.p50, sT.rms);

@@ -1,0 +1,14 @@
+# libFuzzer harnesses: configure with CC=clang -DVXT_FUZZ=ON (scripts/test.sh does).
+set(fuzz_sources ${VXT_SOURCES})
+list(TRANSFORM fuzz_sources PREPEND ${PROJECT_SOURCE_DIR}/)
+add_library(vxt_fuzzlib STATIC ${fuzz_sources})
+target_include_directories(vxt_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(vxt_fuzzlib PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+  -fno-sanitize-recover=all)
+target_link_libraries(vxt_fuzzlib PUBLIC ZLIB::ZLIB Threads::Threads m)
+foreach(h fuzz_open fuzz_scene)
+  add_executable(${h} ${h}.c)
+  target_compile_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+  target_link_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${h} PRIVATE vxt_fuzzlib)
+endforeach()

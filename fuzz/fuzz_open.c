@@ -1,0 +1,72 @@
+/* libFuzzer target: open arbitrary bytes as a .vxt file with limits taken from
+ * the input's last bytes (libspng style), then exercise what a user would:
+ * info, samples, lookups, traces and a write/re-open round trip that must
+ * reproduce every sample. */
+#include "vxt.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static double unit(const uint8_t *p) {
+    return (double)(p[0] | (p[1] << 8)) / 65535.0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    vxt_open_options o;
+    vxt_open_options_init(&o);
+    /* small limits keep each run fast; the last byte varies them a little */
+    uint8_t knob = size ? data[size - 1] : 0;
+    o.max_decoded_bytes = (uint64_t)(1 + (knob & 15)) << 20;
+    o.max_angles = 64 + (knob >> 4) * 16;
+    o.max_cells_per_axis = 1024;
+    o.max_chunks = 4096;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_memory(data, size, &o, &t, &d);
+    if (r != VXT_OK) {
+        if (t || d.code != r || !d.message[0] || !vxt_strerror(r)) abort();
+        return 0;
+    }
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    const uint8_t *p = data;
+    size_t left = size;
+    for (int i = 0; i < 64 && left >= 12; i++, p += 12, left -= 12) {
+        int face = p[0] % 6;
+        double u = unit(p + 1) * 1.2 - 0.1, v = unit(p + 3) * 1.2 - 0.1;
+        double dl[3] = {unit(p + 5) * 2 - 1, unit(p + 7) * 2 - 1, unit(p + 9)};
+        float x = vxt_lookup_dir(t, face, u * in.faces[face].extent[0], v * in.faces[face].extent[1], dl);
+        if (!(x >= 0) || !isfinite(x)) abort(); /* stored values are finite and >= 0 */
+        double o3[3], d3[3];
+        for (int k = 0; k < 3; k++) {
+            double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
+            o3[k] = c + (unit(p + 1 + 2 * k) - 0.5) * 4 * e;
+            d3[k] = unit(p + 7 + 2 * k % 5) - 0.5;
+        }
+        vxt_hit h;
+        double tau = vxt_trace(t, o3, d3, &h);
+        if (!(tau >= 0) || !isfinite(tau) || tau != h.tau) abort();
+        x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
+        if (!(x >= 0)) abort();
+    }
+    void *mem = NULL;
+    size_t n = 0;
+    if (vxt_write_memory(t, &mem, &n, NULL) == VXT_OK) {
+        vxt_texture *t2 = NULL;
+        if (vxt_open_memory(mem, n, &o, &t2, NULL) != VXT_OK) abort();
+        for (int f = 0; f < 6; f++)
+            for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
+                for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
+                    for (uint32_t b = 0; b < in.angles[1]; b++)
+                        for (uint32_t a = 0; a < in.angles[0]; a++)
+                            if (vxt_sample(t, f, j, k, a, b) != vxt_sample(t2, f, j, k, a, b)) abort();
+        vxt_texture_free(t2);
+        free(mem);
+    }
+    vxt_texture_free(t);
+    return 0;
+}

@@ -1,0 +1,36 @@
+/* libFuzzer target: the scene text parser, then a tiny bake of what parsed. */
+#include "vxt.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    vxt_scene *s = NULL;
+    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
+    vxt_diag d;
+    vxt_result r = vxt_scene_parse(s, (const char *)data, size, "fuzz", &d);
+    if (r == VXT_OK) {
+        double lo[3], hi[3], c[3], dir[3] = {0.3, 0.5, 0.8};
+        vxt_scene_box(s, lo, hi);
+        for (int i = 0; i < 3; i++)
+            c[i] = lo[i] - (hi[i] - lo[i]);
+        double tau = vxt_scene_integrate(s, c, dir, 0, INFINITY);
+        if (isnan(tau) || tau < 0) abort();
+        vxt_source src;
+        vxt_source_from_scene(s, &src);
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 1;
+        o.angles = 2;
+        o.threads = 1;
+        vxt_texture *t = NULL;
+        if (vxt_bake(&src, &o, &t, NULL) == VXT_OK) vxt_texture_free(t);
+    } else if (d.code != r || !d.message[0]) {
+        abort();
+    }
+    vxt_scene_free(s);
+    return 0;
+}

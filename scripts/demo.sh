@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The main job: install what is missing, build, bake the bundled demo cloud,
+# render it beside the exact answer, measure the error, write out/summary.md.
+# usage: scripts/demo.sh [OUT_DIR]   (default: out/)
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:-$here/out}
+bash "$here/scripts/deps.sh"
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release -DVXT_BUILD_TESTS=OFF >/dev/null
+cmake --build "$here/build" -j "$(nproc)" >/dev/null
+vxt="$here/build/vxt"
+scene="$here/examples/cloud.scene"
+mkdir -p "$out"
+echo "== bake"
+"$vxt" bake "$scene" -o "$out/cloud.vxt" --cells 32 --angles 32 | tee "$out/bake.txt"
+echo "== render (vxt, exact reference, |dT| x 10)"
+"$vxt" render "$out/cloud.vxt" -o "$out/cloud.png" --size 512 512 --reference "$scene" | tee "$out/render.txt"
+"$vxt" render "$out/cloud.vxt" -o "$out/cloud.exr" --size 512 512 --reference "$scene" > /dev/null
+echo "== error on 100000 random lines through the box"
+"$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
+"$vxt" info "$out/cloud.vxt" > "$out/info.txt"
+{
+  echo "# libvxt demo: the 12-Gaussian cloud (examples/cloud.scene)"
+  echo
+  echo "Reproduce: \`scripts/demo.sh\` ($(date -u +%Y-%m-%d), $(nproc) cores)."
+  echo
+  echo "## Bake"; echo '```'; cat "$out/bake.txt"; echo '```'
+  echo "## Accuracy against the closed-form integral"; echo '```'; cat "$out/eval.txt"; echo '```'
+  echo "## Render (512 x 512 camera rays)"; echo '```'; cat "$out/render.txt"; echo '```'
+  echo "![vxt](cloud.png) ![exact](cloud-ref.png) ![error x10](cloud-err.png)"
+  echo
+  echo "Images: cloud.png (vxt lookup), cloud-ref.png (exact), cloud-err.png (|dT| x 10);"
+  echo "the same as float EXR: cloud.exr, cloud-ref.exr, cloud-err.exr."
+  echo
+  echo "## File"; echo '```'; cat "$out/info.txt"; echo '```'
+} > "$out/summary.md"
+echo "== wrote $out/summary.md and the images beside it"

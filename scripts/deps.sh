@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Install the Debian packages libvxt needs, if any are missing.  Sourced or run
+# by demo.sh and test.sh; safe to run again (does nothing when all are present).
+set -euo pipefail
+need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-dev)
+# clang and its sanitizer runtime build the fuzzers; python3 checks JSON in the CLI test
+[ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3)
+missing=()
+for p in "${need[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "deps: installing ${missing[*]}" >&2
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+if ! $sudo apt-get install -y --no-install-recommends "${missing[@]}" >/dev/null 2>&1; then
+  $sudo apt-get update -qq >/dev/null
+  $sudo apt-get install -y --no-install-recommends "${missing[@]}" >/dev/null
+fi
