@@ -31,7 +31,8 @@ endif()
 
 set(VXT_SOURCES
   src/alloc.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
-  src/bake.c src/texture.c src/lookup.c src/container_write.c src/container_read.c)
+  src/bake.c src/texture.c src/lookup.c src/container_write.c src/container_read.c
+  src/volume.c src/volume_io.c)
 
 function(vxt_library name kind)
   add_library(${name} ${kind} ${VXT_SOURCES})

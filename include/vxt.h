@@ -116,6 +116,74 @@ VXT_API double vxt_scene_density(const vxt_scene *s, const double p[3]);
 VXT_API double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d[3], double t0,
                                    double t1);
 
+/* ---- voxel grids ------------------------------------------------------------ */
+/* A voxel grid: voxel (i, j, k) has its centre at origin + (i, j, k) * spacing,
+ * x fastest.  density = scale * transfer(normalized value), with normalized value
+ * u8 v/255, u16 v/65535, i16 max(v, 0)/32767, f32 v, and transfer the identity
+ * unless set.  The field is the trilinear interpolant between voxel centres and
+ * zero outside the box the centres span (or, with VXT_FILTER_NEAREST, the value
+ * of the nearest voxel inside the box of the voxels' cells). */
+typedef struct vxt_volume vxt_volume;
+
+typedef enum vxt_voxel_type {
+    VXT_VOXEL_U8 = 1,
+    VXT_VOXEL_U16 = 2,
+    VXT_VOXEL_I16 = 3,
+    VXT_VOXEL_F32 = 4
+} vxt_voxel_type;
+
+typedef enum vxt_filter {
+    VXT_FILTER_TRILINEAR = 0, /* smooth fields: clouds, smoke, scans */
+    VXT_FILTER_NEAREST = 1    /* label data */
+} vxt_filter;
+
+typedef struct vxt_volume_options {
+    size_t struct_size; /* sizeof(vxt_volume_options) */
+    double scale;       /* density per normalized unit (default 1) */
+    vxt_filter filter;  /* default VXT_FILTER_TRILINEAR */
+    /* Optional piecewise-linear transfer: normalized value -> extinction, through
+     * `transfer_count` >= 2 points with increasing values (clamped outside). */
+    const double *transfer_values, *transfer_extinction;
+    size_t transfer_count;
+    uint64_t max_voxels; /* refuse larger grids before allocating (default 2^30) */
+    const vxt_allocator *alloc;
+} vxt_volume_options;
+
+/* Defaults for vxt_volume_options. */
+VXT_API void vxt_volume_options_init(vxt_volume_options *o);
+/* Build a volume from voxels in memory (copied); spacing > 0, origin NULL = 0. */
+VXT_API vxt_result vxt_volume_create(const uint32_t dims[3], vxt_voxel_type type, int big_endian,
+                                     const void *data, size_t size, const double spacing[3],
+                                     const double origin[3], const vxt_volume_options *opt, vxt_volume **out,
+                                     vxt_diag *diag);
+/* Read a headerless raw file of dims voxels of `type`. */
+VXT_API vxt_result vxt_volume_load_raw(const char *path, const uint32_t dims[3], vxt_voxel_type type,
+                                       int big_endian, const double spacing[3], const double origin[3],
+                                       const vxt_volume_options *opt, vxt_volume **out, vxt_diag *diag);
+/* Read a NRRD volume: attached (.nrrd) or detached (.nhdr) header, `data file`
+ * single or LIST, raw or gzip encoding, 3 dimensions, uchar/short/ushort/float. */
+VXT_API vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt, vxt_volume **out,
+                                        vxt_diag *diag);
+/* Free a volume; NULL is allowed. */
+VXT_API void vxt_volume_free(vxt_volume *v);
+/* Grid size, spacing and origin. */
+VXT_API void vxt_volume_grid(const vxt_volume *v, uint32_t dims[3], double spacing[3], double origin[3]);
+/* Tight box of non-zero density padded by one voxel (the default baking box);
+ * returns 0 if the volume is empty everywhere (then the box is the domain). */
+VXT_API int vxt_volume_bounds(const vxt_volume *v, double lo[3], double hi[3]);
+/* Largest density of the grid. */
+VXT_API double vxt_volume_max_density(const vxt_volume *v);
+/* Density at a point. */
+VXT_API double vxt_volume_density(const vxt_volume *v, const double p[3]);
+/* Exact optical depth along o + t d, t in [t0, t1], |d| = 1: a 3D DDA through
+ * the cells with empty bricks skipped, and 2-point Gauss-Legendre per cell
+ * segment (exact: the trilinear field is a cubic along a ray inside a cell). */
+VXT_API double vxt_volume_integrate(const vxt_volume *v, const double o[3], const double d[3], double t0,
+                                    double t1);
+/* Fixed-step midpoint ray march (a baseline and a cross-check): step in world units. */
+VXT_API double vxt_volume_march(const vxt_volume *v, const double o[3], const double d[3], double t0,
+                                double t1, double step);
+
 /* ---- density sources -------------------------------------------------------- */
 /* What the baker integrates.  `density` is required; `integrate`, when given,
  * must return the exact integral of density along o + t d for t in [t0, t1]
@@ -132,6 +200,9 @@ typedef struct vxt_source {
 
 /* Fill a source that integrates a scene exactly (the scene must outlive it). */
 VXT_API void vxt_source_from_scene(const vxt_scene *s, vxt_source *out);
+/* Fill a source that integrates the volume exactly over its tight bounds (the
+ * volume must outlive it). */
+VXT_API void vxt_source_from_volume(const vxt_volume *v, vxt_source *out);
 /* Integral of the source along a segment, exact if it has `integrate`. */
 VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,
                                     double t1);

@@ -95,6 +95,144 @@ static const char *param_name(vxt_param p) {
     return p == VXT_PARAM_PAPER ? "paper" : "hemioct";
 }
 
+/* ---------------------------------------------------------------- inputs */
+
+/* How to read a volume: flags shared by bake, render and eval. */
+typedef struct volume_args {
+    vxt_volume_options opt;
+    uint32_t dims[3];
+    int have_dims, big;
+    vxt_voxel_type type;
+    double spacing[3], origin[3];
+    double tv[64], te[64];
+} volume_args;
+
+static void volume_args_init(volume_args *va) {
+    memset(va, 0, sizeof *va);
+    vxt_volume_options_init(&va->opt);
+    va->spacing[0] = va->spacing[1] = va->spacing[2] = 1;
+}
+
+static void parse_transfer(const char *s, volume_args *va) {
+    /* "v0:e0,v1:e1,...": normalized value -> extinction */
+    size_t n = 0;
+    const char *p = s;
+    while (*p) {
+        char *e;
+        if (n == 64) die_usage("--transfer takes at most 64 points: '%s'", s);
+        va->tv[n] = strtod(p, &e);
+        if (e == p || *e != ':') die_usage("--transfer expects v:e,v:e,..., got '%s'", s);
+        p = e + 1;
+        va->te[n] = strtod(p, &e);
+        if (e == p || (*e && *e != ',')) die_usage("--transfer expects v:e,v:e,..., got '%s'", s);
+        n++;
+        p = *e ? e + 1 : e;
+    }
+    va->opt.transfer_values = va->tv;
+    va->opt.transfer_extinction = va->te;
+    va->opt.transfer_count = n;
+}
+
+/* Consume one volume flag at argv[*i]; returns 0 if it is not one. */
+static int volume_flag(int argc, char **argv, int *i, volume_args *va) {
+    const char *a = argv[*i];
+    if (!strcmp(a, "--scale")) {
+        va->opt.scale = parse_double(a, need(argc, argv, i));
+        if (va->opt.scale < 0) die_usage("--scale expects a value >= 0, got '%s'", argv[*i]);
+    } else if (!strcmp(a, "--filter")) {
+        const char *f = need(argc, argv, i);
+        if (!strcmp(f, "trilinear"))
+            va->opt.filter = VXT_FILTER_TRILINEAR;
+        else if (!strcmp(f, "nearest"))
+            va->opt.filter = VXT_FILTER_NEAREST;
+        else
+            die_usage("--filter expects 'trilinear' or 'nearest', got '%s'", f);
+    } else if (!strcmp(a, "--dims")) {
+        for (int k = 0; k < 3; k++)
+            va->dims[k] = (uint32_t)parse_long(a, need(argc, argv, i), 1, 1 << 20);
+        va->have_dims = 1;
+    } else if (!strcmp(a, "--type")) {
+        const char *t = need(argc, argv, i);
+        if (!strcmp(t, "u8"))
+            va->type = VXT_VOXEL_U8;
+        else if (!strcmp(t, "u16"))
+            va->type = VXT_VOXEL_U16;
+        else if (!strcmp(t, "i16"))
+            va->type = VXT_VOXEL_I16;
+        else if (!strcmp(t, "f32"))
+            va->type = VXT_VOXEL_F32;
+        else
+            die_usage("--type expects u8, u16, i16 or f32, got '%s'", t);
+    } else if (!strcmp(a, "--endian")) {
+        const char *e = need(argc, argv, i);
+        if (!strcmp(e, "big"))
+            va->big = 1;
+        else if (!strcmp(e, "little"))
+            va->big = 0;
+        else
+            die_usage("--endian expects little or big, got '%s'", e);
+    } else if (!strcmp(a, "--spacing")) {
+        read_vec3(argc, argv, i, va->spacing);
+    } else if (!strcmp(a, "--origin")) {
+        read_vec3(argc, argv, i, va->origin);
+    } else if (!strcmp(a, "--transfer")) {
+        parse_transfer(need(argc, argv, i), va);
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+typedef struct input {
+    vxt_scene *scene;
+    vxt_volume *volume;
+    vxt_source src;
+    const char *kind;
+} input;
+
+static int ends_with(const char *s, const char *suffix) {
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && !strcmp(s + n - m, suffix);
+}
+
+/* A scene file, a NRRD (.nhdr/.nrrd) or a raw volume (.raw with --dims/--type). */
+static void load_input(const char *path, const volume_args *va, input *in) {
+    memset(in, 0, sizeof *in);
+    vxt_diag d;
+    vxt_result r;
+    if (ends_with(path, ".nhdr") || ends_with(path, ".nrrd")) {
+        in->kind = "nrrd";
+        r = vxt_volume_load_nrrd(path, &va->opt, &in->volume, &d);
+    } else if (ends_with(path, ".raw")) {
+        if (!va->have_dims || !va->type)
+            die_usage("%s: a raw volume needs --dims X Y Z and --type u8|u16|i16|f32", path);
+        in->kind = "raw";
+        r = vxt_volume_load_raw(path, va->dims, va->type, va->big, va->spacing, va->origin, &va->opt,
+                                &in->volume, &d);
+    } else if (ends_with(path, ".vdb")) {
+        fprintf(stderr,
+                "%s: %s: OpenVDB import is not built in (it needs libopenvdb-dev at build time); "
+                "convert to NRRD or raw\n",
+                prog, path);
+        exit(1);
+    } else {
+        in->kind = "scene";
+        in->scene = scene_or_die(path);
+        vxt_source_from_scene(in->scene, &in->src);
+        return;
+    }
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
+    }
+    vxt_source_from_volume(in->volume, &in->src);
+}
+
+static void free_input(input *in) {
+    vxt_scene_free(in->scene);
+    vxt_volume_free(in->volume);
+}
+
 /* ---------------------------------------------------------------- bake */
 
 typedef struct progress_state {
@@ -120,12 +258,20 @@ static int cmd_bake(int argc, char **argv) {
     const char *scene_path = NULL, *out = NULL;
     vxt_bake_options o;
     vxt_bake_options_init(&o);
-    int quiet = 0;
+    volume_args va;
+    volume_args_init(&va);
+    int quiet = 0, have_box = 0;
+    double box[6];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
+        if (volume_flag(argc, argv, &i, &va)) continue;
         if (!strcmp(a, "-o") || !strcmp(a, "--output"))
             out = need(argc, argv, &i);
-        else if (!strcmp(a, "--cells"))
+        else if (!strcmp(a, "--box")) {
+            read_vec3(argc, argv, &i, box);
+            read_vec3(argc, argv, &i, box + 3);
+            have_box = 1;
+        } else if (!strcmp(a, "--cells"))
             o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
         else if (!strcmp(a, "--angles"))
             o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
@@ -161,11 +307,18 @@ static int cmd_bake(int argc, char **argv) {
             die_usage("bake: unexpected argument '%s'", a);
     }
     if (!scene_path || !out)
-        die_usage("%s", "usage: vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] "
-                        "[--layout nodes|centres] [--threads N] [--half] [--tile N]");
-    vxt_scene *s = scene_or_die(scene_path);
-    vxt_source src;
-    vxt_source_from_scene(s, &src);
+        die_usage("%s",
+                  "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] "
+                  "[--layout nodes|centres] [--threads N] [--half] [--tile N]");
+    input in;
+    load_input(scene_path, &va, &in);
+    vxt_source src = in.src;
+    if (have_box) {
+        for (int k = 0; k < 3; k++)
+            if (!(box[k] < box[k + 3])) die_usage("%s", "--box needs min < max on every axis");
+        memcpy(src.box_min, box, sizeof src.box_min);
+        memcpy(src.box_max, box + 3, sizeof src.box_max);
+    }
     progress_state ps = {isatty(2) && !quiet, now_s(), -1};
     o.progress = on_progress;
     o.progress_user = &ps;
@@ -176,19 +329,30 @@ static int cmd_bake(int argc, char **argv) {
     double el = now_s() - t0;
     if (r != VXT_OK) {
         fprintf(stderr, "%s: bake failed: %s\n", prog, d.message);
-        vxt_scene_free(s);
+        free_input(&in);
         return 1;
     }
     const char *base = strrchr(scene_path, '/');
     vxt_texture_set_meta(t, "vxt:source", base ? base + 1 : scene_path);
     vxt_texture_set_meta(t, "vxt:tool", "vxt " VXT_VERSION_STRING);
+    vxt_texture_set_meta(t, "vxt:source.kind", in.kind);
+    if (in.volume) {
+        char buf[160];
+        uint32_t dims[3];
+        double sp[3];
+        vxt_volume_grid(in.volume, dims, sp, NULL);
+        snprintf(buf, sizeof buf, "%u %u %u spacing %g %g %g scale %g filter %s", dims[0], dims[1], dims[2],
+                 sp[0], sp[1], sp[2], va.opt.scale,
+                 va.opt.filter == VXT_FILTER_NEAREST ? "nearest" : "trilinear");
+        vxt_texture_set_meta(t, "vxt:source.grid", buf);
+    }
     vxt_texture_set_meta(t, "vxt:bake.param", param_name(o.param));
     vxt_texture_set_meta(t, "vxt:bake.layout", o.layout == VXT_LAYOUT_NODES ? "nodes" : "centres");
     r = vxt_write_file(t, out, &d);
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s\n", prog, d.message);
         vxt_texture_free(t);
-        vxt_scene_free(s);
+        free_input(&in);
         return 1;
     }
     vxt_info info;
@@ -202,7 +366,7 @@ static int cmd_bake(int argc, char **argv) {
                param_name(info.param), (unsigned long long)info.value_count, fsize, el,
                (double)info.value_count / (el > 0 ? el : 1e-9));
     vxt_texture_free(t);
-    vxt_scene_free(s);
+    free_input(&in);
     return 0;
 }
 
@@ -440,8 +604,11 @@ static int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0;
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
+    volume_args va;
+    volume_args_init(&va);
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
+        if (volume_flag(argc, argv, &i, &va)) continue;
         if (!strcmp(a, "-o") || !strcmp(a, "--output"))
             out = need(argc, argv, &i);
         else if (!strcmp(a, "--size")) {
@@ -516,13 +683,14 @@ static int cmd_render(int argc, char **argv) {
     }
     printf("rendered %s: %d x %d, vxt %.1f ns/ray\n", out, w, h, 1e9 * tv / (double)np);
     if (ref && rc == 0) {
-        vxt_scene *s = scene_or_die(ref);
+        input refin;
+        load_input(ref, &va, &refin);
         float *rimg = malloc(np * sizeof(float)), *eimg = malloc(np * sizeof(float));
         double *errs = malloc(np * sizeof(double));
         if (!rimg || !eimg || !errs) exit(1);
         t0 = now_s();
         for (size_t i = 0; i < np; i++) {
-            double tau = vxt_scene_integrate(s, eye, dirs + 3 * i, 0, INFINITY);
+            double tau = vxt_source_integrate(&refin.src, eye, dirs + 3 * i, 0, INFINITY);
             rimg[i] = (float)exp(-tau);
         }
         double tr = now_s() - t0;
@@ -554,7 +722,7 @@ static int cmd_render(int argc, char **argv) {
         free(rimg);
         free(eimg);
         free(errs);
-        vxt_scene_free(s);
+        free_input(&refin);
     }
     free(img);
     free(dirs);
@@ -570,8 +738,11 @@ static int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1;
     int json = 0;
+    volume_args va;
+    volume_args_init(&va);
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
+        if (volume_flag(argc, argv, &i, &va)) continue;
         if (!strcmp(a, "--reference"))
             ref = need(argc, argv, &i);
         else if (!strcmp(a, "--rays"))
@@ -590,7 +761,8 @@ static int cmd_eval(int argc, char **argv) {
     if (!path || !ref)
         die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
     vxt_texture *t = open_or_die(path);
-    vxt_scene *s = scene_or_die(ref);
+    input src;
+    load_input(ref, &va, &src);
     vxt_info in;
     vxt_texture_info(t, &in);
     double *o = malloc((size_t)n * 3 * sizeof(double)), *d = malloc((size_t)n * 3 * sizeof(double));
@@ -612,7 +784,7 @@ static int cmd_eval(int argc, char **argv) {
         time_vxt = el < time_vxt ? el : time_vxt;
         t0 = now_s();
         for (long i = 0; i < n; i++)
-            te[i] = vxt_scene_integrate(s, o + 3 * i, d + 3 * i, 0, INFINITY);
+            te[i] = vxt_source_integrate(&src.src, o + 3 * i, d + 3 * i, 0, INFINITY);
         el = now_s() - t0;
         time_ref = el < time_ref ? el : time_ref;
     }
@@ -668,8 +840,9 @@ static int cmd_eval(int argc, char **argv) {
             printf("  |dT| at incidence %2.0f-%2.0f deg: max %.4g  rms %.4g  (%ld rays)\n", edges[b],
                    floor(edges[b + 1]), bmax[b], bcount[b] ? sqrt(bsum2[b] / (double)bcount[b]) : 0.0,
                    bcount[b]);
-        printf("  time:   vxt %.1f ns/ray, exact closed form %.1f ns/ray (one thread, best of 3)\n",
-               1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n);
+        printf("  time:   vxt %.1f ns/ray, exact %s %.1f ns/ray (one thread, best of 3)\n",
+               1e9 * time_vxt / (double)n, src.scene ? "closed form" : "voxel integral",
+               1e9 * time_ref / (double)n);
     }
     free(o);
     free(d);
@@ -677,29 +850,34 @@ static int cmd_eval(int argc, char **argv) {
     free(te);
     free(e1);
     free(e2);
-    vxt_scene_free(s);
+    free_input(&src);
     vxt_texture_free(t);
     return 0;
 }
 
 static void usage(FILE *f) {
-    fprintf(f,
-            "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
-            "usage:\n"
-            "  vxt bake SCENE -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
-            "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--quiet]\n"
-            "  vxt info FILE [--json]\n"
-            "  vxt verify FILE...\n"
-            "  vxt trace FILE [--hit]            rays on stdin: ox oy oz dx dy dz per line\n"
-            "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
-            "           [--up x y z] [--fov DEG] [--reference SCENE]\n"
-            "  vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]\n"
-            "  vxt help | --version\n\n"
-            "SCENE is text, one item a line ('#' comments):\n"
-            "  box xmin ymin zmin xmax ymax zmax\n"
-            "  gaussian cx cy cz sigma density\n"
-            "  sphere cx cy cz radius density\n",
-            VXT_VERSION_STRING);
+    fprintf(
+        f,
+        "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
+        "usage:\n"
+        "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
+        "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--box x0 y0 z0 x1 y1 z1]\n"
+        "           [--quiet] [volume flags]\n"
+        "  vxt info FILE [--json]\n"
+        "  vxt verify FILE...\n"
+        "  vxt trace FILE [--hit]            rays on stdin: ox oy oz dx dy dz per line\n"
+        "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
+        "           [--up x y z] [--fov DEG] [--reference SCENE|VOLUME] [volume flags]\n"
+        "  vxt eval FILE --reference SCENE|VOLUME [--rays N] [--seed S] [--json] [volume flags]\n"
+        "  vxt help | --version\n\n"
+        "SCENE is text, one item a line ('#' comments):\n"
+        "  box xmin ymin zmin xmax ymax zmax\n"
+        "  gaussian cx cy cz sigma density\n"
+        "  sphere cx cy cz radius density\n"
+        "VOLUME is a NRRD (.nhdr, .nrrd) or a raw file (.raw, with --dims and --type).\n"
+        "volume flags: --scale S  --filter trilinear|nearest  --dims X Y Z  --type u8|u16|i16|f32\n"
+        "  --endian little|big  --spacing x y z  --origin x y z  --transfer v:e,v:e,...\n",
+        VXT_VERSION_STRING);
 }
 
 int main(int argc, char **argv) {

@@ -1,0 +1,364 @@
+/* Volume import: headerless raw files and NRRD (attached or detached header,
+ * single or LIST data files, raw or gzip encoding). */
+#include "volume.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <zlib.h>
+
+/* Read exactly `want` bytes of `path` (after `skip` bytes) into dst; gzip
+ * streams are inflated.  `whole` requires the file to end there. */
+static vxt_result read_part(const char *path, uint64_t skip, int gz, uint8_t *dst, uint64_t want, int whole,
+                            vxt_diag *diag) {
+    if (gz) {
+        gzFile g = gzopen(path, "rb");
+        if (!g) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+        uint64_t got = 0;
+        int direct = -1;
+        while (got < want) {
+            unsigned chunk = want - got > (1u << 30) ? (1u << 30) : (unsigned)(want - got);
+            int n = gzread(g, dst + got, chunk);
+            if (direct < 0) direct = gzdirect(g);
+            if (n <= 0) break;
+            got += (uint64_t)n;
+        }
+        int errnum = 0;
+        const char *msg = gzerror(g, &errnum);
+        uint8_t extra;
+        int more = got == want && whole ? gzread(g, &extra, 1) : 0;
+        gzclose(g);
+        if (direct == 1)
+            return vxt__fail(diag, VXT_ERR_INFLATE, "%s: encoding is gzip but the data is not", path);
+        if (errnum != Z_OK && errnum != Z_STREAM_END)
+            return vxt__fail(diag, VXT_ERR_INFLATE, "%s: gzip data is invalid: %s", path, msg);
+        if (got != want)
+            return vxt__fail(diag, VXT_ERR_TRUNCATED,
+                             "%s: gzip data inflates to %llu bytes, the header needs %llu", path,
+                             (unsigned long long)got, (unsigned long long)want);
+        if (more > 0)
+            return vxt__fail(diag, VXT_ERR_CORRUPT,
+                             "%s: gzip data is longer than the %llu bytes the header gives", path,
+                             (unsigned long long)want);
+        return VXT_OK;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(f);
+        return vxt__fail(diag, VXT_ERR_IO, "%s: not a regular file", path);
+    }
+    uint64_t have = (uint64_t)st.st_size;
+    vxt_result r = VXT_OK;
+    if (have < skip || have - skip < want)
+        r = vxt__fail(diag, VXT_ERR_TRUNCATED, "%s: has %llu bytes, the volume needs %llu%s", path,
+                      (unsigned long long)have, (unsigned long long)(want + skip),
+                      skip ? " (with byte skip)" : "");
+    else if (whole && have - skip > want)
+        r = vxt__fail(diag, VXT_ERR_CORRUPT,
+                      "%s: has %llu bytes, the dimensions say %llu (wrong dims or type?)", path,
+                      (unsigned long long)have, (unsigned long long)(want + skip));
+    else if (fseeko(f, (off_t)skip, SEEK_SET) != 0 || fread(dst, 1, (size_t)want, f) != want)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: read failed", path);
+    fclose(f);
+    return r;
+}
+
+static const char *type_name(vxt_voxel_type t) {
+    return t == VXT_VOXEL_U8    ? "uint8"
+           : t == VXT_VOXEL_U16 ? "uint16"
+           : t == VXT_VOXEL_I16 ? "int16"
+                                : "float32";
+}
+
+vxt_result vxt_volume_load_raw(const char *path, const uint32_t dims[3], vxt_voxel_type type, int big_endian,
+                               const double spacing[3], const double origin[3], const vxt_volume_options *opt,
+                               vxt_volume **out, vxt_diag *diag) {
+    if (out) *out = NULL;
+    if (!path || !dims || !out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "path, dims or out is NULL");
+    vxt_volume_options o;
+    uint64_t bytes;
+    vxt_result r = vxt__volume_options(opt, &o, diag);
+    if (r == VXT_OK) r = vxt__volume_check_dims(dims, type, &o, &bytes, diag);
+    if (r != VXT_OK) return r;
+    uint8_t *buf = vxt__malloc(o.alloc, (size_t)bytes);
+    if (!buf)
+        return vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
+                         (unsigned long long)bytes);
+    r = read_part(path, 0, 0, buf, bytes, 1, diag);
+    if (r == VXT_ERR_CORRUPT || r == VXT_ERR_TRUNCATED) {
+        char m[sizeof diag->message];
+        snprintf(m, sizeof m, "%s", diag ? diag->message : "");
+        r = vxt__fail(diag, r, "%.180s; raw %u x %u x %u %s", m, dims[0], dims[1], dims[2], type_name(type));
+    }
+    double one[3] = {1, 1, 1};
+    if (r == VXT_OK)
+        r = vxt_volume_create(dims, type, big_endian, buf, (size_t)bytes, spacing ? spacing : one, origin, &o,
+                              out, diag);
+    vxt__free(o.alloc, buf);
+    return r;
+}
+
+/* ---- NRRD ---- */
+
+typedef struct nrrd {
+    vxt_voxel_type type;
+    int dimension, big, gz, have_type, have_sizes, have_enc;
+    uint32_t sizes[3];
+    double spacing[3], origin[3];
+    long byte_skip;
+    char *files[1024];
+    int nfiles;
+    int attached;
+} nrrd;
+
+static char *trim(char *s) {
+    while (isspace((unsigned char)*s))
+        s++;
+    size_t n = strlen(s);
+    while (n && isspace((unsigned char)s[n - 1]))
+        s[--n] = 0;
+    return s;
+}
+
+static int parse_type(const char *v, vxt_voxel_type *t) {
+    static const struct {
+        const char *name;
+        vxt_voxel_type t;
+    } names[] = {{"uchar", VXT_VOXEL_U8},
+                 {"unsigned char", VXT_VOXEL_U8},
+                 {"uint8", VXT_VOXEL_U8},
+                 {"uint8_t", VXT_VOXEL_U8},
+                 {"short", VXT_VOXEL_I16},
+                 {"short int", VXT_VOXEL_I16},
+                 {"signed short", VXT_VOXEL_I16},
+                 {"signed short int", VXT_VOXEL_I16},
+                 {"int16", VXT_VOXEL_I16},
+                 {"int16_t", VXT_VOXEL_I16},
+                 {"ushort", VXT_VOXEL_U16},
+                 {"unsigned short", VXT_VOXEL_U16},
+                 {"unsigned short int", VXT_VOXEL_U16},
+                 {"uint16", VXT_VOXEL_U16},
+                 {"uint16_t", VXT_VOXEL_U16},
+                 {"float", VXT_VOXEL_F32}};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (!strcmp(v, names[i].name)) {
+            *t = names[i].t;
+            return 1;
+        }
+    return 0;
+}
+
+static int parse_doubles(const char *v, double *out, int n) {
+    for (int i = 0; i < n; i++) {
+        char *e;
+        while (*v == ' ' || *v == '\t' || *v == '(' || *v == ',')
+            v++;
+        errno = 0;
+        out[i] = strtod(v, &e);
+        if (e == v || errno || !isfinite(out[i])) return 0;
+        v = e;
+        while (*v == ' ' || *v == '\t' || *v == ')' || *v == ',')
+            v++;
+    }
+    return *v == 0;
+}
+
+static void nrrd_free(const vxt_allocator *a, nrrd *n) {
+    for (int i = 0; i < n->nfiles; i++)
+        vxt__free(a, n->files[i]);
+}
+
+/* Join a data file name to the header's directory. */
+static char *data_path(const vxt_allocator *a, const char *header, const char *name) {
+    if (name[0] == '/') return vxt__strdup(a, name);
+    const char *slash = strrchr(header, '/');
+    size_t dl = slash ? (size_t)(slash - header + 1) : 0, nl = strlen(name);
+    char *p = vxt__malloc(a, dl + nl + 1);
+    if (!p) return NULL;
+    memcpy(p, header, dl);
+    memcpy(p + dl, name, nl + 1);
+    return p;
+}
+
+vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt, vxt_volume **out,
+                                vxt_diag *diag) {
+    if (out) *out = NULL;
+    if (!path || !out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "path or out is NULL");
+    vxt_volume_options o;
+    vxt_result r = vxt__volume_options(opt, &o, diag);
+    if (r != VXT_OK) return r;
+    FILE *f = fopen(path, "rb");
+    if (!f) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    nrrd n;
+    memset(&n, 0, sizeof n);
+    for (int a = 0; a < 3; a++)
+        n.spacing[a] = 1;
+    char line[4096];
+    int ln = 0, in_list = 0;
+    long header_end = -1;
+#define NFAIL(...)                                                                                           \
+    do {                                                                                                     \
+        r = vxt__fail(diag, VXT_ERR_PARSE, __VA_ARGS__);                                                     \
+        goto done;                                                                                           \
+    } while (0)
+    while (fgets(line, sizeof line, f)) {
+        ln++;
+        size_t len = strlen(line);
+        if (len == sizeof line - 1 && line[len - 1] != '\n') NFAIL("%s:%d: header line too long", path, ln);
+        if (memchr(line, 0, len)) NFAIL("%s:%d: NUL byte in the header", path, ln);
+        if (ln == 1) {
+            if (strncmp(line, "NRRD000", 7) || !isdigit((unsigned char)line[7]))
+                NFAIL("%s:1: not a NRRD file (expected the magic NRRD000N, got '%.12s')", path, trim(line));
+            continue;
+        }
+        char *t = trim(line);
+        if (!*t) { /* blank line: the data follows (attached header) */
+            header_end = ftell(f);
+            break;
+        }
+        if (t[0] == '#') continue;
+        if (in_list) {
+            if (n.nfiles == (int)(sizeof n.files / sizeof n.files[0]))
+                NFAIL("%s:%d: more than 1024 data files", path, ln);
+            if (!(n.files[n.nfiles++] = data_path(o.alloc, path, t))) {
+                r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+                goto done;
+            }
+            continue;
+        }
+        if (strstr(t, ":=")) continue; /* key/value pairs: not ours */
+        char *colon = strstr(t, ": ");
+        if (!colon) NFAIL("%s:%d: expected 'field: value', got '%.60s'", path, ln, t);
+        *colon = 0;
+        char *key = trim(t), *val = trim(colon + 2);
+        if (!strcmp(key, "type")) {
+            if (!parse_type(val, &n.type))
+                NFAIL("%s:%d: type '%s' unsupported (uchar, short, ushort or float)", path, ln, val);
+            n.have_type = 1;
+        } else if (!strcmp(key, "dimension")) {
+            n.dimension = atoi(val);
+            if (n.dimension != 3)
+                NFAIL("%s:%d: dimension %s: only 3-dimensional volumes are supported", path, ln, val);
+        } else if (!strcmp(key, "sizes")) {
+            double s[3];
+            if (!parse_doubles(val, s, 3)) NFAIL("%s:%d: sizes '%s': expected 3 integers", path, ln, val);
+            for (int a = 0; a < 3; a++) {
+                if (!(s[a] >= 1) || s[a] > 4294967295.0 || s[a] != floor(s[a]))
+                    NFAIL("%s:%d: sizes '%s': expected 3 positive integers", path, ln, val);
+                n.sizes[a] = (uint32_t)s[a];
+            }
+            n.have_sizes = 1;
+        } else if (!strcmp(key, "spacings")) {
+            if (!parse_doubles(val, n.spacing, 3))
+                NFAIL("%s:%d: spacings '%s': expected 3 numbers", path, ln, val);
+            for (int a = 0; a < 3; a++)
+                if (!(n.spacing[a] > 0))
+                    NFAIL("%s:%d: spacings '%s': expected positive numbers", path, ln, val);
+        } else if (!strcmp(key, "space directions")) {
+            double m[9];
+            if (!parse_doubles(val, m, 9))
+                NFAIL("%s:%d: space directions '%s': expected three (x,y,z)", path, ln, val);
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++)
+                    if (a != b && m[3 * a + b] != 0)
+                        NFAIL("%s:%d: space directions: only axis-aligned grids are supported", path, ln);
+            for (int a = 0; a < 3; a++) {
+                if (!(m[4 * a] > 0)) NFAIL("%s:%d: space directions: spacing must be positive", path, ln);
+                n.spacing[a] = m[4 * a];
+            }
+        } else if (!strcmp(key, "space origin")) {
+            if (!parse_doubles(val, n.origin, 3))
+                NFAIL("%s:%d: space origin '%s': expected (x,y,z)", path, ln, val);
+        } else if (!strcmp(key, "encoding")) {
+            if (!strcmp(val, "raw"))
+                n.gz = 0;
+            else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
+                n.gz = 1;
+            else
+                NFAIL("%s:%d: encoding '%s' unsupported (raw or gzip)", path, ln, val);
+            n.have_enc = 1;
+        } else if (!strcmp(key, "endian")) {
+            if (!strcmp(val, "big"))
+                n.big = 1;
+            else if (!strcmp(val, "little"))
+                n.big = 0;
+            else
+                NFAIL("%s:%d: endian '%s': expected little or big", path, ln, val);
+        } else if (!strcmp(key, "byte skip")) {
+            char *e;
+            n.byte_skip = strtol(val, &e, 10);
+            if (*e || n.byte_skip < 0)
+                NFAIL("%s:%d: byte skip '%s': expected an integer >= 0", path, ln, val);
+        } else if (!strcmp(key, "line skip")) {
+            if (strcmp(val, "0")) NFAIL("%s:%d: line skip other than 0 is unsupported", path, ln);
+        } else if (!strcmp(key, "data file") || !strcmp(key, "datafile")) {
+            if (!strncmp(val, "LIST", 4) && (val[4] == 0 || val[4] == ' ')) {
+                in_list = 1; /* the rest of the header names the files */
+            } else if (strchr(val, '%')) {
+                NFAIL("%s:%d: data file formats with %% are unsupported; use LIST", path, ln);
+            } else if (!(n.files[n.nfiles++] = data_path(o.alloc, path, val))) {
+                r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+                goto done;
+            }
+        } else if (!strcmp(key, "kinds") || !strcmp(key, "space") || !strcmp(key, "centers") ||
+                   !strcmp(key, "centerings") || !strcmp(key, "content") || !strcmp(key, "units") ||
+                   !strcmp(key, "space units") || !strcmp(key, "labels") || !strcmp(key, "min") ||
+                   !strcmp(key, "max") || !strcmp(key, "old min") || !strcmp(key, "old max") ||
+                   !strcmp(key, "measurement frame") || !strcmp(key, "thicknesses") ||
+                   !strcmp(key, "axis mins") || !strcmp(key, "axis maxs") || !strcmp(key, "sample units") ||
+                   !strcmp(key, "space dimension")) {
+            /* descriptive fields that do not change the samples */
+        } else {
+            NFAIL("%s:%d: unknown field '%.40s'", path, ln, key);
+        }
+    }
+    if (ln == 0) NFAIL("%s: empty file, not a NRRD header", path);
+    if (!n.have_type) NFAIL("%s: header has no 'type' field", path);
+    if (!n.dimension) NFAIL("%s: header has no 'dimension' field", path);
+    if (!n.have_sizes) NFAIL("%s: header has no 'sizes' field", path);
+    if (!n.have_enc) NFAIL("%s: header has no 'encoding' field", path);
+    if (in_list && n.nfiles == 0) NFAIL("%s: 'data file: LIST' names no files", path);
+    if (!n.nfiles && header_end < 0) NFAIL("%s: no 'data file' and no blank line before attached data", path);
+    {
+        uint64_t bytes;
+        r = vxt__volume_check_dims(n.sizes, n.type, &o, &bytes, diag);
+        if (r != VXT_OK) goto done;
+        uint8_t *buf = vxt__malloc(o.alloc, (size_t)bytes);
+        if (!buf) {
+            r = vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
+                          (unsigned long long)bytes);
+            goto done;
+        }
+        if (!n.nfiles) {
+            fclose(f);
+            f = NULL;
+            r = read_part(path, (uint64_t)header_end + (uint64_t)n.byte_skip, n.gz, buf, bytes, 1, diag);
+            if (r == VXT_OK && n.gz) r = VXT_OK;
+        } else {
+            /* LIST: the files hold equal consecutive slabs of the volume */
+            if (bytes % (uint64_t)n.nfiles) {
+                vxt__free(o.alloc, buf);
+                NFAIL("%s: %d data files cannot split %llu bytes evenly", path, n.nfiles,
+                      (unsigned long long)bytes);
+            }
+            uint64_t part = bytes / (uint64_t)n.nfiles;
+            for (int i = 0; i < n.nfiles && r == VXT_OK; i++)
+                r = read_part(n.files[i], (uint64_t)n.byte_skip, n.gz, buf + part * (uint64_t)i, part, 1,
+                              diag);
+        }
+        if (r == VXT_OK)
+            r = vxt_volume_create(n.sizes, n.type, n.big, buf, (size_t)bytes, n.spacing, n.origin, &o, out,
+                                  diag);
+        vxt__free(o.alloc, buf);
+    }
+done:
+    if (f) fclose(f);
+    nrrd_free(o.alloc, &n);
+    return r;
+#undef NFAIL
+}
