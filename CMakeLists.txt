@@ -21,8 +21,10 @@ find_package(Threads REQUIRED)
 
 add_compile_definitions(_POSIX_C_SOURCE=200809L _FILE_OFFSET_BITS=64)
 set(VXT_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wvla)
+set(VXT_CXX_WARNINGS -Wall -Wextra)
 if(VXT_WERROR)
   list(APPEND VXT_WARNINGS -Werror)
+  list(APPEND VXT_CXX_WARNINGS -Werror)
 endif()
 if(VXT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -34,14 +36,47 @@ set(VXT_SOURCES
   src/bake.c src/texture.c src/lookup.c src/container_write.c src/container_read.c
   src/volume.c src/volume_io.c)
 
+# OpenVDB import is optional: built when the library and headers are found.
+set(VXT_OPENVDB AUTO CACHE STRING "Build the OpenVDB importer: AUTO, ON or OFF")
+set(VXT_HAVE_OPENVDB OFF)
+if(NOT VXT_OPENVDB STREQUAL "OFF")
+  find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+  find_library(OPENVDB_LIBRARY openvdb)
+  find_library(TBB_LIBRARY tbb)
+  find_library(IMATH_LIBRARY NAMES Imath Imath-3_1) # OpenVDB's half type
+  find_path(BOOST_CONVERSION_DIR boost/numeric/conversion/conversion_traits.hpp) # OpenVDB's headers need it
+  if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY AND TBB_LIBRARY AND IMATH_LIBRARY AND BOOST_CONVERSION_DIR)
+    enable_language(CXX)
+    set(CMAKE_CXX_STANDARD 17)
+    set(VXT_HAVE_OPENVDB ON)
+    list(APPEND VXT_SOURCES src/volume_vdb.cpp)
+    # OpenVDB's header-defined statics (tree type names, registries) must stay
+    # visible: hidden copies in our object crash openvdb::initialize().
+    set_source_files_properties(src/volume_vdb.cpp PROPERTIES COMPILE_OPTIONS -fvisibility=default)
+    message(STATUS "OpenVDB importer: ${OPENVDB_LIBRARY}")
+  elseif(VXT_OPENVDB STREQUAL "ON")
+    message(FATAL_ERROR "VXT_OPENVDB=ON but OpenVDB (libopenvdb-dev, libboost-dev) was not found")
+  endif()
+endif()
+if(NOT VXT_HAVE_OPENVDB)
+  list(APPEND VXT_SOURCES src/volume_vdb_none.c)
+  message(STATUS "OpenVDB importer: not built")
+endif()
+
 function(vxt_library name kind)
   add_library(${name} ${kind} ${VXT_SOURCES})
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_compile_options(${name} PRIVATE ${VXT_WARNINGS} -fvisibility=hidden)
+  target_compile_options(${name} PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
+    "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>" -fvisibility=hidden)
   target_link_libraries(${name} PRIVATE ZLIB::ZLIB Threads::Threads m)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME vxt PUBLIC_HEADER include/vxt.h)
+  if(VXT_HAVE_OPENVDB)
+    target_include_directories(${name} SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+    target_link_libraries(${name} PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+    target_compile_definitions(${name} PUBLIC VXT_HAVE_OPENVDB=1)
+  endif()
 endfunction()
 vxt_library(vxt_static STATIC)
 vxt_library(vxt_shared SHARED)

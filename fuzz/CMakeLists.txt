@@ -1,5 +1,8 @@
 # libFuzzer harnesses: configure with CC=clang -DVXT_FUZZ=ON (scripts/test.sh does).
 set(fuzz_sources ${VXT_SOURCES})
+# the harnesses do not reach OpenVDB: use the stub so the fuzz build needs no C++
+list(FILTER fuzz_sources EXCLUDE REGEX "volume_vdb")
+list(APPEND fuzz_sources src/volume_vdb_none.c)
 list(TRANSFORM fuzz_sources PREPEND ${PROJECT_SOURCE_DIR}/)
 add_library(vxt_fuzzlib STATIC ${fuzz_sources})
 target_include_directories(vxt_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/include)

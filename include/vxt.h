@@ -164,6 +164,13 @@ VXT_API vxt_result vxt_volume_load_raw(const char *path, const uint32_t dims[3],
  * single or LIST, raw or gzip encoding, 3 dimensions, uchar/short/ushort/float. */
 VXT_API vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt, vxt_volume **out,
                                         vxt_diag *diag);
+/* Read a float grid of an OpenVDB file (the first float grid if grid_name is
+ * NULL), densified over its active bounding box, placed by the grid's
+ * transform.  Returns VXT_ERR_UNSUPPORTED when built without OpenVDB. */
+VXT_API vxt_result vxt_volume_load_vdb(const char *path, const char *grid_name, const vxt_volume_options *opt,
+                                       vxt_volume **out, vxt_diag *diag);
+/* Non-zero if this build can read OpenVDB files. */
+VXT_API int vxt_have_openvdb(void);
 /* Free a volume; NULL is allowed. */
 VXT_API void vxt_volume_free(vxt_volume *v);
 /* Grid size, spacing and origin. */

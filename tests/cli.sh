@@ -74,5 +74,28 @@ cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
 "$VXT" --version | grep -q "container 1.0" || fail "--version"
 
+# voxel volumes from ../shared/data (read in place, never copied)
+DATA="$SRC/../shared/data"
+if [ -d "$DATA" ]; then
+  NEG="$DATA/neghip/neghip_64x64x64_uint8.nhdr"
+  "$VXT" bake "$NEG" --scale 0.05 -o "$W/neghip.vxt" --cells 8 --angles 8 -q || fail "bake a NRRD volume"
+  "$VXT" info "$W/neghip.vxt" | grep -q "vxt:source.grid = 64 64 64" || fail "volume metadata"
+  "$VXT" eval "$W/neghip.vxt" --reference "$NEG" --scale 0.05 --rays 500 | grep -q "voxel integral" \
+    || fail "eval against a volume"
+  "$VXT" render "$W/neghip.vxt" -o "$W/neg.png" --size 24 24 --reference "$NEG" --scale 0.05 > /dev/null \
+    || fail "render --reference VOLUME"
+  RAW="$DATA/neghip/neghip_64x64x64_uint8.raw"
+  "$VXT" bake "$RAW" --dims 64 64 64 --type u8 --scale 0.05 -o "$W/raw.vxt" --cells 8 --angles 8 -q \
+    || fail "bake a raw volume"
+  "$VXT" bake "$RAW" -o "$W/x.vxt" 2> "$W/raw.err"; [ $? -eq 2 ] || fail "raw without --dims: usage error"
+  grep -q "needs --dims" "$W/raw.err" || fail "raw without --dims: message"
+  "$VXT" bake "$RAW" --dims 64 64 65 --type u8 -o "$W/x.vxt" 2> "$W/raw2.err" && fail "raw with wrong dims"
+  grep -q "has 262144 bytes, the volume needs 266240" "$W/raw2.err" || fail "wrong dims: message"
+  "$VXT" bake "$DATA/wdas_cloud/wdas_cloud_sixteenth.vdb" -o "$W/x.vxt" 2> "$W/vdb.err"
+  [ -s "$W/vdb.err" ] || [ -s "$W/x.vxt" ] || fail "vdb: neither a texture nor an error"
+else
+  fail "$DATA not found (the real-volume checks need ../shared beside the clone)"
+fi
+
 if [ $fails -ne 0 ]; then echo "cli: $fails failure(s)"; exit 1; fi
 echo "cli: all checks passed"

@@ -362,10 +362,57 @@ static void test_real_volumes(void) {
     vxt_volume_free(b);
 }
 
+static void test_vdb(void) {
+    char vdb[512], nh[512];
+    snprintf(vdb, sizeof vdb, "%s/wdas_cloud/wdas_cloud_sixteenth.vdb", data_dir);
+    snprintf(nh, sizeof nh, "%s/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", data_dir);
+    vxt_volume *a = NULL, *b = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_volume_load_vdb(vdb, NULL, NULL, &a, &d);
+    if (!vxt_have_openvdb()) {
+        CHECK(r == VXT_ERR_UNSUPPORTED && strstr(d.message, "without OpenVDB") && a == NULL);
+        printf("OpenVDB importer not built: refused with '%s'\n", d.message);
+        return;
+    }
+    CHECK_RC(r, VXT_OK);
+    CHECK_RC(vxt_volume_load_nrrd(nh, NULL, &b, NULL), VXT_OK);
+    if (a && b) {
+        uint32_t da[3], db[3];
+        double sa[3], oa[3], ob[3];
+        vxt_volume_grid(a, da, sa, oa);
+        vxt_volume_grid(b, db, NULL, ob);
+        /* the same 126 x 86 x 154 voxels; the VDB keeps its index-space placement */
+        CHECK(!memcmp(da, db, sizeof da));
+        CHECK_NEAR(sa[0], 3.3333333, 1e-6);
+        CHECK_NEAR(oa[0], -66 * sa[0], 1e-6);
+        CHECK_NEAR(oa[2], -90 * sa[0], 1e-6);
+        /* the u8 copy is the float grid quantized to 1/255: integrals agree to that */
+        uint64_t rng = 31;
+        double lo[3], hi[3], worst = 0;
+        vxt_volume_bounds(b, lo, hi);
+        for (int i = 0; i < 200; i++) {
+            double o[3], dd[3], oa2[3];
+            test_random_ray(&rng, lo, hi, o, dd);
+            for (int k = 0; k < 3; k++)
+                oa2[k] = o[k] - ob[k] + oa[k];
+            double x = vxt_volume_integrate(a, oa2, dd, 0, INFINITY),
+                   y = vxt_volume_integrate(b, o, dd, 0, INFINITY);
+            worst = fmax(worst, fabs(x - y) / (x + 1));
+        }
+        printf("OpenVDB cloud vs its u8 copy: worst relative integral difference %.3g\n", worst);
+        CHECK(worst < 5e-3);
+    }
+    vxt_volume_free(a);
+    vxt_volume_free(b);
+    CHECK_RC(vxt_volume_load_vdb(nh, NULL, NULL, &a, &d), VXT_ERR_IO); /* not a VDB file */
+    CHECK(strstr(d.message, "OpenVDB") != NULL);
+}
+
 int main(void) {
     test_exact_vs_march();
     test_conventions();
     test_nrrd_forms();
     test_real_volumes();
+    test_vdb();
     return test_report("test_volume");
 }

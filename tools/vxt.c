@@ -105,6 +105,7 @@ typedef struct volume_args {
     vxt_voxel_type type;
     double spacing[3], origin[3];
     double tv[64], te[64];
+    const char *grid; /* OpenVDB grid name */
 } volume_args;
 
 static void volume_args_init(volume_args *va) {
@@ -177,6 +178,8 @@ static int volume_flag(int argc, char **argv, int *i, volume_args *va) {
         read_vec3(argc, argv, i, va->origin);
     } else if (!strcmp(a, "--transfer")) {
         parse_transfer(need(argc, argv, i), va);
+    } else if (!strcmp(a, "--grid")) {
+        va->grid = need(argc, argv, i);
     } else {
         return 0;
     }
@@ -210,11 +213,8 @@ static void load_input(const char *path, const volume_args *va, input *in) {
         r = vxt_volume_load_raw(path, va->dims, va->type, va->big, va->spacing, va->origin, &va->opt,
                                 &in->volume, &d);
     } else if (ends_with(path, ".vdb")) {
-        fprintf(stderr,
-                "%s: %s: OpenVDB import is not built in (it needs libopenvdb-dev at build time); "
-                "convert to NRRD or raw\n",
-                prog, path);
-        exit(1);
+        in->kind = "vdb";
+        r = vxt_volume_load_vdb(path, va->grid, &va->opt, &in->volume, &d);
     } else {
         in->kind = "scene";
         in->scene = scene_or_die(path);
