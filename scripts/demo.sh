@@ -19,6 +19,14 @@ echo "== render (vxt, exact reference, |dT| x 10)"
 echo "== error on 100000 random lines through the box"
 "$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
 "$vxt" info "$out/cloud.vxt" > "$out/info.txt"
+data="$here/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr"
+if [ -f "$data" ]; then
+  echo "== the Disney cloud (../shared/data, --scale 0.05): bake, render, error"
+  "$vxt" bake "$data" --scale 0.05 -o "$out/wdas.vxt" --cells 32 --angles 32 | tee "$out/wdas-bake.txt"
+  "$vxt" render "$out/wdas.vxt" -o "$out/wdas.png" --size 384 384 --reference "$data" --scale 0.05 \
+    | tee "$out/wdas-render.txt"
+  "$vxt" eval "$out/wdas.vxt" --reference "$data" --scale 0.05 --rays 100000 | tee "$out/wdas-eval.txt"
+fi
 {
   echo "# libvxt demo: the 12-Gaussian cloud (examples/cloud.scene)"
   echo
@@ -33,5 +41,10 @@ echo "== error on 100000 random lines through the box"
   echo "the same as float EXR: cloud.exr, cloud-ref.exr, cloud-err.exr."
   echo
   echo "## File"; echo '```'; cat "$out/info.txt"; echo '```'
+  if [ -f "$out/wdas-eval.txt" ]; then
+    echo "## The Disney cloud (real data, 126 x 86 x 154 u8, --scale 0.05)"
+    echo '```'; cat "$out/wdas-bake.txt" "$out/wdas-render.txt" "$out/wdas-eval.txt"; echo '```'
+    echo "![vxt](wdas.png) ![exact](wdas-ref.png) ![error x10](wdas-err.png)"
+  fi
 } > "$out/summary.md"
 echo "== wrote $out/summary.md and the images beside it"
