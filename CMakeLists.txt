@@ -11,6 +11,7 @@ endif()
 
 option(VXT_WERROR "Treat warnings as errors" OFF)
 option(VXT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VXT_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(VXT_BUILD_TESTS "Build the test suite" ON)
 option(VXT_BUILD_TOOL "Build the vxt command-line tool" ON)
 option(VXT_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
@@ -29,6 +30,10 @@ endif()
 if(VXT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(VXT_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 set(VXT_SOURCES

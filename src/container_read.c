@@ -31,6 +31,14 @@ typedef struct reader {
 
 #define FAIL(code, ...) vxt__fail(R->diag, code, __VA_ARGS__)
 
+/* Fuzzing builds accept bad checksums (as libpng's do) so that mutations reach
+ * the parsers behind them; every other check still runs. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define CRC_BAD(got, want) ((void)(got), (void)(want), 0)
+#else
+#define CRC_BAD(got, want) ((got) != (want))
+#endif
+
 static vxt_result rd(reader *R, uint64_t off, void *dst, size_t n, const char *what) {
     if (off > R->size || n > R->size - off)
         return FAIL(VXT_ERR_TRUNCATED, "%s: needs %zu bytes at offset %llu, input has %llu", what, n,
@@ -325,7 +333,7 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 if ((r = rd(R, off + VXT__CHUNK_LEADER, cbuf, (size_t)csize, "chunk payload")) != VXT_OK)
                     break;
                 uint32_t got = (uint32_t)crc32(0L, cbuf, (uInt)csize);
-                if (got != crc) {
+                if (CRC_BAD(got, crc)) {
                     r = FAIL(VXT_ERR_CRC, "chunk %u (face %d, cells %u,%u): CRC-32 %08x, index says %08x", ci,
                              f, j0, k0, got, crc);
                     break;
@@ -393,7 +401,7 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     if (hsize != VXT__HEADER_SIZE)
         return FAIL(VXT_ERR_CORRUPT, "header.header_size = %u: expected %d", hsize, VXT__HEADER_SIZE);
     uint32_t hcrc = (uint32_t)crc32(0L, h, VXT__MAGIC_LEN + VXT__HEADER_SIZE - 4);
-    if (hcrc != vxt__rd32(H + 60))
+    if (CRC_BAD(hcrc, vxt__rd32(H + 60)))
         return FAIL(VXT_ERR_CRC, "header: CRC-32 %08x, stored %08x", hcrc, vxt__rd32(H + 60));
     if (vxt__rd16(H) != VXT_FORMAT_MAJOR)
         return FAIL(VXT_ERR_VERSION, "header.version_major = %u: this library reads 1", vxt__rd16(H));
@@ -467,7 +475,7 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
                 left -= step;
             }
             if (r == VXT_OK) r = rd(R, pos, piece, 4, "ancillary block CRC");
-            if (r == VXT_OK && crc != vxt__rd32(piece))
+            if (r == VXT_OK && CRC_BAD(crc, vxt__rd32(piece)))
                 r = FAIL(VXT_ERR_CRC, "block %d '%s' at offset %llu: CRC-32 %08x, stored %08x", bi, tn,
                          (unsigned long long)at, crc, vxt__rd32(piece));
             at += VXT__BLOCK_HEAD + len + 4;
@@ -494,7 +502,7 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
         }
         if ((r = rd(R, at, payload, VXT__BLOCK_HEAD + (size_t)len + 4, "block")) != VXT_OK) break;
         uint32_t crc = (uint32_t)crc32(0L, payload, (uInt)(VXT__BLOCK_HEAD + len));
-        if (crc != vxt__rd32(payload + VXT__BLOCK_HEAD + len)) {
+        if (CRC_BAD(crc, vxt__rd32(payload + VXT__BLOCK_HEAD + len))) {
             r = FAIL(VXT_ERR_CRC, "block '%s' at offset %llu: CRC-32 %08x, stored %08x", tn,
                      (unsigned long long)at, crc, vxt__rd32(payload + VXT__BLOCK_HEAD + len));
             break;

@@ -3,7 +3,11 @@
  * metadata and transforms survive; writes are atomic. */
 #include "testutil.h"
 
+#include <dirent.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 static int same_samples(const vxt_texture *a, const vxt_texture *b) {
@@ -189,6 +193,45 @@ static void test_atomic_write(void) {
     vxt_scene_free(s);
 }
 
+/* A disk that fills up: the file-size limit makes write() fail with EFBIG
+ * part way through, as ENOSPC would.  In a child, so the limit stays there. */
+static void test_disk_full(void) {
+    char path[256];
+    snprintf(path, sizeof path, "%s/full.vxt", VXT_BINARY_DIR);
+    FILE *f = fopen(path, "wb");
+    fputs("precious old contents", f);
+    fclose(f);
+    pid_t pid = fork();
+    if (pid == 0) {
+        signal(SIGXFSZ, SIG_IGN);
+        struct rlimit rl = {4096, 4096};
+        setrlimit(RLIMIT_FSIZE, &rl);
+        vxt_scene *s = test_cloud_scene();
+        vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+        vxt_diag d;
+        vxt_result r = vxt_write_file(t, path, &d);
+        int ok = r == VXT_ERR_IO && strstr(d.message, "full.vxt") != NULL;
+        if (!ok) fprintf(stderr, "disk full: got %d '%s'\n", (int)r, d.message);
+        _exit(ok ? 0 : 1);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    /* the old file is untouched and no temporary is left beside it */
+    f = fopen(path, "rb");
+    char buf[64] = {0};
+    CHECK(f && fgets(buf, sizeof buf, f) && !strcmp(buf, "precious old contents"));
+    if (f) fclose(f);
+    DIR *dir = opendir(VXT_BINARY_DIR);
+    struct dirent *e;
+    int leftovers = 0;
+    while (dir && (e = readdir(dir)))
+        if (!strncmp(e->d_name, "full.vxt.tmp", 12)) leftovers++;
+    if (dir) closedir(dir);
+    CHECK(leftovers == 0);
+    unlink(path);
+}
+
 static int failing_sink(void *u, const void *data, size_t n) {
     (void)data;
     size_t *budget = u;
@@ -234,6 +277,7 @@ int main(void) {
     test_transform();
     test_atomic_write();
     test_failing_sink();
+    test_disk_full();
     test_paper_size_example();
     return test_report("test_container");
 }

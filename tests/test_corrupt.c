@@ -303,7 +303,26 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     free(b);
 }
 
+/* Every good test vector: every truncation and every single-bit flip refused. */
+static void test_vectors_damaged(void) {
+    static const char *names[] = {"hemioct-f32", "paper-f16", "transform-box"};
+    for (int i = 0; i < 3; i++) {
+        char path[512];
+        snprintf(path, sizeof path, "%s/format-spec/vectors/%s.vxt", VXT_SOURCE_DIR, names[i]);
+        FILE *f = fopen(path, "rb");
+        CHECK(f != NULL);
+        if (!f) continue;
+        static unsigned char buf[1 << 16];
+        size_t n = fread(buf, 1, sizeof buf, f);
+        fclose(f);
+        CHECK(n > 1000 && n < sizeof buf);
+        printf("%s: ", names[i]);
+        test_truncations_and_flips(buf, n);
+    }
+}
+
 int main(void) {
+    test_vectors_damaged();
     vxt_texture *t = small_texture();
     void *mem;
     size_t n;
