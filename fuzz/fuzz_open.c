@@ -62,8 +62,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
                 for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
                     for (uint32_t b = 0; b < in.angles[1]; b++)
-                        for (uint32_t a = 0; a < in.angles[0]; a++)
-                            if (vxt_sample(t, f, j, k, a, b) != vxt_sample(t2, f, j, k, a, b)) abort();
+                        for (uint32_t a = 0; a < in.angles[0]; a++) {
+                            /* flat tables round-trip exactly; quadtree ones within their budget */
+                            double x = vxt_sample(t, f, j, k, a, b), y = vxt_sample(t2, f, j, k, a, b);
+                            double e =
+                                in.error_metric == VXT_ERROR_TAU ? fabs(x - y) : fabs(exp(-x) - exp(-y));
+                            if (in.max_error > 0 ? !(e <= in.max_error * (1 + 1e-6)) : x != y) abort();
+                        }
         vxt_texture_free(t2);
         free(mem);
     }

@@ -219,6 +219,12 @@ VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], co
  * called vxt_bake(), never on a worker. */
 typedef int (*vxt_progress_fn)(void *user, double fraction);
 
+/* What an error budget bounds, at every sample of the full-resolution table. */
+typedef enum vxt_error_metric {
+    VXT_ERROR_TRANSMITTANCE = 0, /* |exp(-tau) - exp(-tau_stored)| */
+    VXT_ERROR_TAU = 1            /* |tau - tau_stored| */
+} vxt_error_metric;
+
 typedef struct vxt_bake_options {
     size_t struct_size;   /* sizeof(vxt_bake_options) */
     int cells;            /* cells along the longest box edge (default 32); other edges get
@@ -232,6 +238,10 @@ typedef struct vxt_bake_options {
     vxt_progress_fn progress;
     void *progress_user;
     const vxt_allocator *alloc;
+    /* > 0: write quadtree-coded tables (codec 2) whose reconstruction is within
+     * max_error of the baked value at every table sample; needs angles = 2^L + 1. */
+    double max_error;
+    vxt_error_metric error_metric; /* default VXT_ERROR_TRANSMITTANCE */
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -252,6 +262,9 @@ VXT_API const char *vxt_texture_meta(const vxt_texture *t, const char *key);
 /* Number of metadata entries and the i-th pair (sorted by key). */
 VXT_API size_t vxt_texture_meta_count(const vxt_texture *t);
 VXT_API void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key, const char **value);
+/* Make the writer code tables as quadtrees within `max_error` (0: flat tables).
+ * Not thread-safe.  Needs angles = 2^L + 1. */
+VXT_API vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error);
 /* Place the box in the world: 3x4 row-major object-to-world affine map
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
@@ -318,7 +331,9 @@ typedef struct vxt_info {
     double object_to_world[12], world_to_object[12];
     int has_transform;
     uint32_t tile_cells;
-    uint64_t value_count;   /* stored samples over all faces */
+    double max_error;       /* the budget the writer codes with (0: flat tables) */
+    vxt_error_metric error_metric;
+    uint64_t value_count;   /* samples of the full-resolution tables over all faces */
     uint64_t decoded_bytes; /* value_count * sample size */
     vxt_face_info faces[6];
 } vxt_info;

@@ -37,6 +37,37 @@ char *vxt__strdup(const vxt_allocator *a, const char *s) {
     return d;
 }
 
+uint8_t *vxt__buf_grow(vxt__buf *b, size_t n) {
+    if (b->failed) return NULL;
+    if (n > SIZE_MAX - b->len) {
+        b->failed = 1;
+        return NULL;
+    }
+    if (b->len + n > b->cap) {
+        size_t cap = b->cap ? b->cap : 1024;
+        while (cap < b->len + n)
+            cap = cap > SIZE_MAX / 2 ? b->len + n : cap * 2;
+        uint8_t *q = vxt__realloc(b->a, b->p, cap);
+        if (!q) {
+            b->failed = 1;
+            return NULL;
+        }
+        b->p = q;
+        b->cap = cap;
+    }
+    uint8_t *at = b->p + b->len;
+    memset(at, 0, n);
+    b->len += n;
+    return at;
+}
+
+int vxt__buf_put(vxt__buf *b, const void *p, size_t n) {
+    uint8_t *at = vxt__buf_grow(b, n);
+    if (!at) return -1;
+    if (n) memcpy(at, p, n);
+    return 0;
+}
+
 vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...) {
     if (d) {
         va_list ap;

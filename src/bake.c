@@ -121,6 +121,15 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt.type);
     if (opt.tile_cells < 1 || opt.tile_cells > 65536)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536", opt.tile_cells);
+    if (!(opt.max_error >= 0) || !isfinite(opt.max_error))
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "max_error = %g: expected a finite value >= 0",
+                         opt.max_error);
+    if (opt.max_error > 0 && ((opt.angles - 1) & (opt.angles - 2)))
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
+                         "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
+                         opt.angles);
+    if (opt.error_metric != VXT_ERROR_TRANSMITTANCE && opt.error_metric != VXT_ERROR_TAU)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt.error_metric);
     int threads = opt.threads > 0 ? opt.threads : default_threads();
     if (threads > 256) threads = 256;
 
@@ -131,6 +140,8 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     t->type = opt.type;
     t->na = t->nb = (uint32_t)opt.angles;
     t->tile_cells = (uint32_t)opt.tile_cells;
+    t->max_error = opt.max_error;
+    t->error_metric = opt.error_metric;
     memcpy(t->lo, src->box_min, sizeof t->lo);
     memcpy(t->hi, src->box_max, sizeof t->hi);
     vxt__face_frames(t->lo, t->hi, t->faces);

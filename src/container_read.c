@@ -1,6 +1,6 @@
 /* The .vxt decoder: every size, offset, checksum, enum and float is checked
  * before it is used, and every limit before anything is allocated. */
-#include "internal.h"
+#include "quadtree.h"
 
 #include <errno.h>
 #include <math.h>
@@ -249,6 +249,43 @@ static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t 
     return FAIL(VXT_ERR_INFLATE, "chunk %zu: zlib error %d", ci, rc);
 }
 
+/* Codec 2 payload: quantum, budget and metric, then one quadtree per cell. */
+static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t *raw, size_t n, int f,
+                                        uint32_t j0, uint32_t k0, uint32_t nj, uint32_t nk, uint32_t ci,
+                                        vxt_qt_scratch *sc) {
+    double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
+    uint32_t metric = vxt__rd32(raw + 16);
+    if (!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU)
+        return FAIL(VXT_ERR_CORRUPT,
+                    "chunk %u: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci, quantum,
+                    tol, metric);
+    if (t->max_error == 0) {
+        t->max_error = tol;
+        t->error_metric = (vxt_error_metric)metric;
+    } else if (t->max_error != tol || t->error_metric != (vxt_error_metric)metric) {
+        return FAIL(VXT_ERR_CORRUPT, "chunk %u: quadtree budget differs from the first chunk's", ci);
+    }
+    const vxt_face_info *F = &t->faces[f];
+    size_t per_cell = (size_t)t->na * t->nb;
+    const uint8_t *p = raw + 24, *end = raw + n;
+    int64_t prev[4] = {0, 0, 0, 0};
+    for (uint32_t k = k0; k < k0 + nk; k++)
+        for (uint32_t j = j0; j < j0 + nj; j++) {
+            float *dst = t->tab[f] + ((size_t)k * F->grid[0] + j) * per_cell;
+            vxt_result r = vxt__qt_decode_cell(&p, end, t->na, quantum, sc, prev, dst);
+            if (r != VXT_OK)
+                return FAIL(r, "chunk %u (face %d) cell (%u,%u): quadtree stream %s", ci, f, j, k,
+                            r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
+            for (size_t s = 0; s < per_cell; s++)
+                if (!isfinite(dst[s]))
+                    return FAIL(VXT_ERR_CORRUPT, "chunk %u (face %d) cell (%u,%u): value not finite", ci, f,
+                                j, k);
+        }
+    if (p != end)
+        return FAIL(VXT_ERR_CORRUPT, "chunk %u: %zu bytes after the last quadtree", ci, (size_t)(end - p));
+    return VXT_OK;
+}
+
 static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
                               uint64_t data_off, uint64_t data_end) {
     size_t w = vxt__sample_size(t->type), per_cell = (size_t)t->na * t->nb;
@@ -260,6 +297,8 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
     size_t cbuf_cap = 0, raw_cap = 0;
     vxt_result r = VXT_OK;
     uint32_t ci = 0;
+    vxt_qt_scratch sc;
+    memset(&sc, 0, sizeof sc);
     for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
         const vxt_face_info *F = &t->faces[f];
         for (uint32_t k0 = 0; k0 < F->grid[1] && r == VXT_OK; k0 += tc)
@@ -278,17 +317,25 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
                 uint32_t crc = vxt__rd32(e + 56);
                 uint64_t expect_raw = (uint64_t)nj * nk * per_cell * w;
-                if (codec > VXT__CODEC_ZLIB)
-                    r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].codec = %u: expected 0 (none) or 1 (zlib)", ci,
-                             codec);
-                else if (filter > VXT__FILTER_CELL_DELTA)
-                    r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1", ci, filter);
+                /* a quadtree stream's size varies; bound it by the most a tree can hold */
+                uint64_t qt_max = 24 + (uint64_t)nj * nk * (40 + 11 * (uint64_t)per_cell);
+                int qt = codec == VXT__CODEC_QUADTREE;
+                if (codec > VXT__CODEC_QUADTREE)
+                    r = FAIL(VXT_ERR_UNSUPPORTED,
+                             "INDX[%u].codec = %u: expected 0 (none), 1 (zlib) or 2 (quadtree)", ci, codec);
+                else if (filter > VXT__FILTER_CELL_DELTA || (qt && filter != VXT__FILTER_NONE))
+                    r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codec 2)",
+                             ci, filter);
+                else if (qt && vxt__qt_levels(t->na) < 0)
+                    r = FAIL(VXT_ERR_CORRUPT,
+                             "INDX[%u].codec = 2: quadtree tables need 2^L + 1 angles, not %u", ci, t->na);
                 else if (at != off)
                     r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)",
                              ci, (unsigned long long)at, (unsigned long long)off);
-                else if (rsize != expect_raw || rsize > tile_raw_max)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %llu", ci,
-                             (unsigned long long)rsize, (unsigned long long)expect_raw);
+                else if (qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max))
+                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci,
+                             (unsigned long long)rsize, qt ? "24 .. " : "",
+                             (unsigned long long)(qt ? qt_max : expect_raw));
                 else if (csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes)
                     r = FAIL(VXT_ERR_LIMIT, "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes",
                              ci, (unsigned long long)csize, (unsigned long long)rsize);
@@ -339,11 +386,20 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     break;
                 }
                 uint8_t *stage = filter ? filt : raw;
-                if (codec == VXT__CODEC_ZLIB)
+                if (codec != VXT__CODEC_NONE)
                     r = inflate_exact(R, cbuf, (size_t)csize, stage, (size_t)rsize, ci);
                 else
                     memcpy(stage, cbuf, (size_t)rsize);
                 if (r != VXT_OK) break;
+                if (qt) {
+                    if (!sc.split && vxt__qt_scratch_init(&sc, t->na, R->a) != VXT_OK) {
+                        r = FAIL(VXT_ERR_NOMEM, "out of memory for quadtree decoding");
+                        break;
+                    }
+                    r = decode_quadtree_chunk(R, t, raw, (size_t)rsize, f, j0, k0, nj, nk, ci, &sc);
+                    off += VXT__CHUNK_LEADER + csize;
+                    continue;
+                }
                 if (filter) vxt__filter_decode(filt, raw, (size_t)nj * nk, per_cell, w);
                 const uint8_t *q = raw;
                 for (uint32_t k = k0; k < k0 + nk && r == VXT_OK; k++)
@@ -378,6 +434,7 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
     vxt__free(R->a, cbuf);
     vxt__free(R->a, raw);
     vxt__free(R->a, filt);
+    vxt__qt_scratch_free(&sc);
     return r;
 }
 

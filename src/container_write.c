@@ -1,6 +1,6 @@
 /* The .vxt encoder: header, blocks, index, then the zlib chunks, front to
  * back (no seeking), so a reader can use the file as it arrives. */
-#include "internal.h"
+#include "quadtree.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -12,60 +12,28 @@
 
 const uint8_t vxt__magic[VXT__MAGIC_LEN] = {0xAB, 'V', 'X', 'T', ' ', '1', 0xBB, '\r', '\n', 0x1A, '\n', 0};
 
-typedef struct buf {
-    uint8_t *p;
-    size_t len, cap;
-    const vxt_allocator *a;
-    int failed;
-} buf;
-
-static uint8_t *grow(buf *b, size_t n) {
-    if (b->failed) return NULL;
-    if (n > SIZE_MAX - b->len) {
-        b->failed = 1;
-        return NULL;
-    }
-    if (b->len + n > b->cap) {
-        size_t cap = b->cap ? b->cap : 1024;
-        while (cap < b->len + n)
-            cap = cap > SIZE_MAX / 2 ? b->len + n : cap * 2;
-        uint8_t *q = vxt__realloc(b->a, b->p, cap);
-        if (!q) {
-            b->failed = 1;
-            return NULL;
-        }
-        b->p = q;
-        b->cap = cap;
-    }
-    uint8_t *at = b->p + b->len;
-    memset(at, 0, n);
-    b->len += n;
-    return at;
-}
-
-static void put32(buf *b, uint32_t v) {
-    uint8_t *p = grow(b, 4);
+static void put32(vxt__buf *b, uint32_t v) {
+    uint8_t *p = vxt__buf_grow(b, 4);
     if (p) vxt__wr32(p, v);
 }
-static void putf64s(buf *b, const double *v, int n) {
-    uint8_t *p = grow(b, (size_t)n * 8);
+static void putf64s(vxt__buf *b, const double *v, int n) {
+    uint8_t *p = vxt__buf_grow(b, (size_t)n * 8);
     if (p)
         for (int i = 0; i < n; i++)
             vxt__wrf64(p + 8 * i, v[i]);
 }
-static void putbytes(buf *b, const void *d, size_t n) {
-    uint8_t *p = grow(b, n);
-    if (p && n) memcpy(p, d, n);
+static void putbytes(vxt__buf *b, const void *d, size_t n) {
+    vxt__buf_put(b, d, n);
 }
 
 /* Begin a block; returns the offset of its header for end_block(). */
-static size_t begin_block(buf *b, uint32_t type) {
+static size_t begin_block(vxt__buf *b, uint32_t type) {
     size_t at = b->len;
-    uint8_t *p = grow(b, VXT__BLOCK_HEAD);
+    uint8_t *p = vxt__buf_grow(b, VXT__BLOCK_HEAD);
     if (p) vxt__wr32(p, type);
     return at;
 }
-static void end_block(buf *b, size_t at) {
+static void end_block(vxt__buf *b, size_t at) {
     if (b->failed) return;
     vxt__wr64(b->p + at + 8, (uint64_t)(b->len - at - VXT__BLOCK_HEAD));
     uint32_t crc = (uint32_t)crc32(0L, b->p + at, (uInt)(b->len - at));
@@ -78,6 +46,52 @@ typedef struct chunk {
     size_t size, raw_size;
     uint32_t crc;
 } chunk;
+
+static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *src, vxt_diag *diag) {
+    uLongf bound = compressBound((uLong)c->raw_size);
+    c->data = vxt__malloc(t->ap, bound);
+    if (!c->data) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory compressing a chunk");
+    if (compress2(c->data, &bound, src, (uLong)c->raw_size, 6) != Z_OK)
+        return vxt__fail(diag, VXT_ERR_NOMEM, "zlib compress2 failed");
+    c->size = bound;
+    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
+    return VXT_OK;
+}
+
+/* Codec 2: a 24-byte stream header (quantum, budget, metric), then each cell's
+ * quadtree (quadtree.c), all zlib-compressed. */
+static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_scratch *sc, vxt_diag *diag) {
+    const vxt_face_info *F = &t->faces[c->face];
+    size_t per_cell = (size_t)t->na * t->nb;
+    vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error};
+    vxt__buf out = {NULL, 0, 0, t->ap, 0};
+    uint8_t head[24];
+    vxt__wrf64(head, bud.quantum);
+    vxt__wrf64(head + 8, bud.tol);
+    vxt__wr32(head + 16, (uint32_t)bud.metric);
+    vxt__wr32(head + 20, 0);
+    vxt__buf_put(&out, head, sizeof head);
+    int64_t prev[4] = {0, 0, 0, 0};
+    vxt_result r = VXT_OK;
+    for (uint32_t k = c->k0; k < c->k0 + c->nk && r == VXT_OK; k++)
+        for (uint32_t j = c->j0; j < c->j0 + c->nj && r == VXT_OK; j++) {
+            const float *src = t->tab[c->face] + ((size_t)k * F->grid[0] + j) * per_cell;
+            r = vxt__qt_encode_cell(src, t->na, &bud, sc, prev, &out, NULL);
+            if (r == VXT_ERR_LIMIT)
+                r = vxt__fail(diag, r, "max_error %g is too small for optical depths up to %g", t->max_error,
+                              (double)src[0]);
+            else if (r != VXT_OK)
+                r = vxt__fail(diag, r, "quadtree coding failed (face %u cell %u,%u)", c->face, j, k);
+        }
+    if (r == VXT_OK && out.failed)
+        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
+    if (r == VXT_OK) {
+        c->raw_size = out.len;
+        r = compress_chunk(t, c, out.p, diag);
+    }
+    vxt__free(t->ap, out.p);
+    return r;
+}
 
 static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt, vxt_diag *diag) {
     const vxt_face_info *F = &t->faces[c->face];
@@ -99,14 +113,7 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
         }
     c->raw_size = cells * per_cell * w;
     vxt__filter_encode(raw, filt, cells, per_cell, w);
-    uLongf bound = compressBound((uLong)c->raw_size);
-    c->data = vxt__malloc(t->ap, bound);
-    if (!c->data) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory compressing a chunk");
-    if (compress2(c->data, &bound, filt, (uLong)c->raw_size, 6) != Z_OK)
-        return vxt__fail(diag, VXT_ERR_NOMEM, "zlib compress2 failed");
-    c->size = bound;
-    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
-    return VXT_OK;
+    return compress_chunk(t, c, filt, diag);
 }
 
 vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag) {
@@ -119,9 +126,14 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
     size_t tile_bytes = (size_t)tc * tc * t->na * t->nb * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
-    buf b = {NULL, 0, 0, t->ap, 0};
+    vxt__buf b = {NULL, 0, 0, t->ap, 0};
     vxt_result r = VXT_OK;
+    int quadtree = t->max_error > 0;
+    vxt_qt_scratch sc;
+    memset(&sc, 0, sizeof sc);
     if (!ch || !raw || !filt) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    if (r == VXT_OK && quadtree && vxt__qt_scratch_init(&sc, t->na, t->ap) != VXT_OK)
+        r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "quadtree tables need 2^L + 1 angles, not %u", t->na);
     size_t ci = 0;
     for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
         const vxt_face_info *F = &t->faces[f];
@@ -133,13 +145,13 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
                 c->k0 = k0;
                 c->nj = F->grid[0] - j0 < tc ? F->grid[0] - j0 : tc;
                 c->nk = F->grid[1] - k0 < tc ? F->grid[1] - k0 : tc;
-                r = encode_chunk(t, c, raw, filt, diag);
+                r = quadtree ? encode_quadtree_chunk(t, c, &sc, diag) : encode_chunk(t, c, raw, filt, diag);
             }
     }
     if (r == VXT_OK) {
         /* magic + fixed header; offsets are filled once the blocks are laid out */
         putbytes(&b, vxt__magic, VXT__MAGIC_LEN);
-        grow(&b, VXT__HEADER_SIZE);
+        vxt__buf_grow(&b, VXT__HEADER_SIZE);
         size_t blocks_at = b.len;
 
         size_t at = begin_block(&b, VXT__FOURCC('T', 'E', 'X', 'R'));
@@ -201,7 +213,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         put32(&b, (uint32_t)nchunks);
         put32(&b, VXT__INDEX_ENTRY);
         size_t index_entries = b.len;
-        grow(&b, nchunks * VXT__INDEX_ENTRY);
+        vxt__buf_grow(&b, nchunks * VXT__INDEX_ENTRY);
         end_block(&b, at);
         at = begin_block(&b, VXT__FOURCC('E', 'N', 'D', ' '));
         end_block(&b, at);
@@ -216,8 +228,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
             vxt__wr32(e + 12, c->k0);
             vxt__wr32(e + 16, c->nj);
             vxt__wr32(e + 20, c->nk);
-            vxt__wr32(e + 24, VXT__CODEC_ZLIB);
-            vxt__wr32(e + 28, VXT__FILTER_CELL_DELTA);
+            vxt__wr32(e + 24, quadtree ? VXT__CODEC_QUADTREE : VXT__CODEC_ZLIB);
+            vxt__wr32(e + 28, quadtree ? VXT__FILTER_NONE : VXT__FILTER_CELL_DELTA);
             vxt__wr64(e + 32, off);
             vxt__wr64(e + 40, c->size);
             vxt__wr64(e + 48, c->raw_size);
@@ -262,12 +274,13 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     vxt__free(t->ap, ch);
     vxt__free(t->ap, raw);
     vxt__free(t->ap, filt);
+    vxt__qt_scratch_free(&sc);
     vxt__free(t->ap, b.p);
     return r;
 }
 
 static int mem_write(void *user, const void *data, size_t size) {
-    buf *b = user;
+    vxt__buf *b = user;
     putbytes(b, data, size);
     return b->failed ? -1 : 0;
 }
@@ -276,7 +289,7 @@ vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size, vxt
     if (!t || !data || !size) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "NULL argument");
     *data = NULL;
     *size = 0;
-    buf b = {NULL, 0, 0, t->ap, 0};
+    vxt__buf b = {NULL, 0, 0, t->ap, 0};
     vxt_result r = vxt_write(t, mem_write, &b, diag);
     if (r != VXT_OK) {
         vxt__free(t->ap, b.p);

@@ -17,6 +17,18 @@ void *vxt__realloc(const vxt_allocator *a, void *p, size_t n);
 void vxt__free(const vxt_allocator *a, void *p);
 char *vxt__strdup(const vxt_allocator *a, const char *s);
 
+/* ---- growable byte buffer (alloc.c); `failed` sticks after an allocation failure ---- */
+typedef struct vxt__buf {
+    uint8_t *p;
+    size_t len, cap;
+    const vxt_allocator *a;
+    int failed;
+} vxt__buf;
+/* Append n zero bytes; returns where they start, or NULL. */
+uint8_t *vxt__buf_grow(vxt__buf *b, size_t n);
+/* Append n bytes; 0 on success. */
+int vxt__buf_put(vxt__buf *b, const void *p, size_t n);
+
 /* ---- diagnostics (alloc.c) ---- */
 vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -104,6 +116,8 @@ struct vxt_texture {
     int format_major, format_minor;
     vxt_face_info faces[VXT_FACES];
     float *tab[VXT_FACES]; /* [k][j][b][a] */
+    double max_error;      /* > 0: the writer uses quadtree chunks within this bound */
+    vxt_error_metric error_metric;
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
 };
@@ -132,6 +146,7 @@ extern const uint8_t vxt__magic[VXT__MAGIC_LEN];
 #define VXT__CHUNK_LEADER      32
 #define VXT__CODEC_NONE        0
 #define VXT__CODEC_ZLIB        1
+#define VXT__CODEC_QUADTREE    2
 #define VXT__FILTER_NONE       0
 #define VXT__FILTER_CELL_DELTA 1
 #define VXT__FOURCC(a, b, c, d)                                                                              \

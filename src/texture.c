@@ -137,6 +137,19 @@ vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12]) {
     return VXT_OK;
 }
 
+vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error) {
+    if (!t || !(max_error >= 0) || !isfinite(max_error) ||
+        (metric != VXT_ERROR_TRANSMITTANCE && metric != VXT_ERROR_TAU))
+        return VXT_ERR_INVALID_ARG;
+    if (max_error > 0) {
+        uint32_t m = t->na - 1;
+        if (t->na != t->nb || (m & (m - 1))) return VXT_ERR_INVALID_ARG; /* quadtrees need 2^L + 1 */
+    }
+    t->max_error = max_error;
+    t->error_metric = metric;
+    return VXT_OK;
+}
+
 void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     memset(info, 0, sizeof *info);
     info->format_major = t->format_major;
@@ -152,6 +165,8 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     memcpy(info->world_to_object, t->w2o, sizeof t->w2o);
     info->has_transform = t->has_transform;
     info->tile_cells = t->tile_cells;
+    info->max_error = t->max_error;
+    info->error_metric = t->error_metric;
     for (int f = 0; f < VXT_FACES; f++) {
         info->faces[f] = t->faces[f];
         info->value_count += vxt__face_values(t, f);

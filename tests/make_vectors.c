@@ -141,6 +141,13 @@ int main(int argc, char **argv) {
          "12-Gaussian cloud, unit box, 3x3 cells, 5x5 paper (alpha, beta) directions (45 deg steps), "
          "float16, 2-cell tiles");
     vxt_texture_free(t);
+    t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    vxt_texture_set_error_budget(t, VXT_ERROR_TRANSMITTANCE, 0.01);
+    emit(t, dir, "quadtree-t",
+         "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables (codec "
+         "2) "
+         "within 0.01 in transmittance, 2-sample tiles");
+    vxt_texture_free(t);
     vxt_scene_free(s);
 
     vxt_scene_create(NULL, &s);

@@ -305,8 +305,8 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
 
 /* Every good test vector: every truncation and every single-bit flip refused. */
 static void test_vectors_damaged(void) {
-    static const char *names[] = {"hemioct-f32", "paper-f16", "transform-box"};
-    for (int i = 0; i < 3; i++) {
+    static const char *names[] = {"hemioct-f32", "paper-f16", "transform-box", "quadtree-t"};
+    for (int i = 0; i < 4; i++) {
         char path[512];
         snprintf(path, sizeof path, "%s/format-spec/vectors/%s.vxt", VXT_SOURCE_DIR, names[i]);
         FILE *f = fopen(path, "rb");

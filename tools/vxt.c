@@ -279,7 +279,15 @@ static int cmd_bake(int argc, char **argv) {
             o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
         else if (!strcmp(a, "--tile"))
             o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-        else if (!strcmp(a, "--half"))
+        else if (!strcmp(a, "--max-error")) {
+            o.max_error = parse_double(a, need(argc, argv, &i));
+            o.error_metric = VXT_ERROR_TRANSMITTANCE;
+            if (!(o.max_error > 0)) die_usage("--max-error expects a value > 0, got '%s'", argv[i]);
+        } else if (!strcmp(a, "--max-tau-error")) {
+            o.max_error = parse_double(a, need(argc, argv, &i));
+            o.error_metric = VXT_ERROR_TAU;
+            if (!(o.max_error > 0)) die_usage("--max-tau-error expects a value > 0, got '%s'", argv[i]);
+        } else if (!strcmp(a, "--half"))
             o.type = VXT_SAMPLE_F16;
         else if (!strcmp(a, "--quiet") || !strcmp(a, "-q"))
             quiet = 1;
@@ -414,12 +422,13 @@ static int cmd_info(int argc, char **argv) {
         printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
                "\"layout\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, "
                "%.17g, %.17g], "
-               "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
+               "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, \"max_error\": %g, \"error_metric\": \"%s\", "
                "\"value_count\": %llu, \"decoded_bytes\": %llu, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
                in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1],
                in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
-               in.has_transform ? "true" : "false", in.tile_cells, (unsigned long long)in.value_count,
+               in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
+               in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
                (unsigned long long)in.decoded_bytes);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
@@ -453,6 +462,11 @@ static int cmd_info(int argc, char **argv) {
                                           ? "nodes (grid corners, face borders included)"
                                           : "centres (the paper's cell centres)");
         printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
+        if (in.max_error > 0)
+            printf("tables:        quadtree, within %g in %s at every table sample\n", in.max_error,
+                   in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
+        else
+            printf("tables:        flat (every sample stored)\n");
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
             printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f,

@@ -1,0 +1,38 @@
+/* Internal: quadtree coding of one cell's direction table (quadtree.c). */
+#ifndef VXT_QUADTREE_H
+#define VXT_QUADTREE_H
+
+#include "internal.h"
+
+typedef struct vxt_qt_budget {
+    vxt_error_metric metric;
+    double tol;     /* the bound at every table sample */
+    double quantum; /* stored values are multiples of it */
+} vxt_qt_budget;
+
+typedef struct vxt_qt_scratch {
+    const vxt_allocator *a;
+    uint8_t *split, *known;
+    int64_t *k;
+    float *r, *out;
+} vxt_qt_scratch;
+
+typedef struct vxt_qt_stats {
+    uint64_t nodes, values;
+} vxt_qt_stats;
+
+/* Levels L of a table with n = 2^L + 1 samples a side, or -1. */
+int vxt__qt_levels(uint32_t n);
+vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_allocator *a);
+void vxt__qt_scratch_free(vxt_qt_scratch *sc);
+/* Encode one cell's table; sc->out receives what a decoder reconstructs. */
+vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
+                               int64_t prev_corners[4], vxt__buf *out, vxt_qt_stats *stats);
+/* Decode one cell from [*p, end) into dst (n x n); advances *p. */
+vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
+                               vxt_qt_scratch *sc, int64_t prev_corners[4], float *dst);
+/* The integer prediction of a new vertex from its parent node (x0, y0, s). */
+int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, uint32_t x0, uint32_t y0,
+                        uint32_t s);
+
+#endif
