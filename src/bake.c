@@ -42,10 +42,9 @@ static void bake_row(bake_job *job, size_t row) {
         f++;
     uint32_t k = (uint32_t)(row - job->row_start[f]);
     const vxt_face_info *F = &t->faces[f];
-    uint32_t J = F->grid[0], K = F->grid[1];
+    uint32_t J = F->grid[0];
     size_t per_cell = (size_t)t->na * t->nb;
     float *out = t->tab[f] + (size_t)k * J * per_cell;
-    (void)K;
     for (uint32_t j = 0; j < J; j++) {
         double uv[2];
         vxt_sample_position(t, f, j, k, uv);

@@ -69,6 +69,8 @@ float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alph
         fb = (beta + 1.57079632679489661923) * s;
         return lookup_frac(t, face, u, v, fa, fb);
     }
+    /* the paper's angles as a direction: on a 3-sample paper grid alpha sits at
+     * alpha / 90deg + 1, so that map does the trigonometry */
     double d[3];
     vxt_param_to_dir(VXT_PARAM_PAPER, 3, alpha / 1.57079632679489661923 + 1,
                      beta / 1.57079632679489661923 + 1, d);

@@ -72,6 +72,26 @@ static size_t tree_nodes(int L) {
     return total;
 }
 
+/* An unsplit root over `split`, which has room for every node of L levels. */
+static void tree_init(tree *t, int L, uint32_t n, uint8_t *split) {
+    t->L = L;
+    t->n = n;
+    t->split = split;
+    t->level_off[0] = 0;
+    for (int l = 0; l < L; l++)
+        t->level_off[l + 1] = t->level_off[l] + ((size_t)1 << (2 * l));
+    memset(split, 0, tree_nodes(L));
+}
+
+/* The five vertices a split of node (x0, y0, s) creates, in stream order:
+ * bottom, left, centre, right and top midpoints. */
+static void split_vertices(uint32_t x0, uint32_t y0, uint32_t s, uint32_t vx[5], uint32_t vy[5]) {
+    uint32_t h = s / 2;
+    uint32_t x[5] = {x0 + h, x0, x0 + h, x0 + s, x0 + h}, y[5] = {y0, y0 + h, y0 + h, y0 + h, y0 + s};
+    memcpy(vx, x, sizeof x);
+    memcpy(vy, y, sizeof y);
+}
+
 static int is_split(const tree *t, int l, uint32_t i, uint32_t j) {
     if (l >= t->L) return 0;
     return t->split[t->level_off[l] + ((size_t)j << l) + i];
@@ -176,10 +196,8 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_INVALID_ARG;
     size_t nn = (size_t)n * n;
-    tree t = {L, n, sc->split, {0}};
-    for (int l = 0; l < L; l++)
-        t.level_off[l + 1] = t.level_off[l] + ((size_t)1 << (2 * l));
-    memset(t.split, 0, tree_nodes(L));
+    tree t;
+    tree_init(&t, L, n, sc->split);
     int64_t *k = sc->k;
     for (size_t s = 0; s < nn; s++) {
         if ((double)truth[s] / bud->quantum > 1e15) return VXT_ERR_LIMIT;
@@ -205,7 +223,7 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
     }
     size_t nodes = 0, values = 4;
     for (int l = 0; l < L; l++) {
-        uint32_t side = 1u << l, s = (n - 1) >> l, h = s / 2;
+        uint32_t side = 1u << l, s = (n - 1) >> l;
         for (uint32_t j = 0; j < side; j++)
             for (uint32_t i = 0; i < side; i++) {
                 if (l > 0 && !is_split(&t, l - 1, i / 2, j / 2)) continue; /* node does not exist */
@@ -217,9 +235,8 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
             for (uint32_t i = 0; i < side; i++) {
                 if (!is_split(&t, l, i, j)) continue;
                 uint32_t x0 = i * s, y0 = j * s;
-                /* new vertices: bottom, left, centre, right, top midpoints */
-                uint32_t vx[5] = {x0 + h, x0, x0 + h, x0 + s, x0 + h},
-                         vy[5] = {y0, y0 + h, y0 + h, y0 + h, y0 + s};
+                uint32_t vx[5], vy[5];
+                split_vertices(x0, y0, s, vx, vy);
                 for (int v = 0; v < 5; v++) {
                     size_t at = (size_t)vy[v] * n + vx[v];
                     if (sc->known[at]) continue;
@@ -262,10 +279,8 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_CORRUPT;
     size_t nn = (size_t)n * n;
-    tree t = {L, n, sc->split, {0}};
-    for (int l = 0; l < L; l++)
-        t.level_off[l + 1] = t.level_off[l] + ((size_t)1 << (2 * l));
-    memset(t.split, 0, tree_nodes(L));
+    tree t;
+    tree_init(&t, L, n, sc->split);
     memset(sc->known, 0, nn);
     int64_t *k = sc->k;
     const int64_t kmax = (int64_t)1 << 50;
@@ -281,7 +296,7 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
     }
     /* levels are read in order, so the depth is bounded by L and the work by n^2 */
     for (int l = 0; l < L; l++) {
-        uint32_t side = 1u << l, s = (n - 1) >> l, h = s / 2;
+        uint32_t side = 1u << l, s = (n - 1) >> l;
         for (uint32_t j = 0; j < side; j++)
             for (uint32_t i = 0; i < side; i++) {
                 if (l > 0 && !is_split(&t, l - 1, i / 2, j / 2)) continue;
@@ -294,8 +309,8 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
             for (uint32_t i = 0; i < side; i++) {
                 if (!is_split(&t, l, i, j)) continue;
                 uint32_t x0 = i * s, y0 = j * s;
-                uint32_t vx[5] = {x0 + h, x0, x0 + h, x0 + s, x0 + h},
-                         vy[5] = {y0, y0 + h, y0 + h, y0 + h, y0 + s};
+                uint32_t vx[5], vy[5];
+                split_vertices(x0, y0, s, vx, vy);
                 for (int v = 0; v < 5; v++) {
                     size_t at = (size_t)vy[v] * n + vx[v];
                     if (sc->known[at]) continue;

@@ -113,7 +113,6 @@ typedef struct nrrd {
     long byte_skip;
     char *files[1024];
     int nfiles;
-    int attached;
 } nrrd;
 
 static char *trim(char *s) {
@@ -338,7 +337,6 @@ vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt,
             fclose(f);
             f = NULL;
             r = read_part(path, (uint64_t)header_end + (uint64_t)n.byte_skip, n.gz, buf, bytes, 1, diag);
-            if (r == VXT_OK && n.gz) r = VXT_OK;
         } else {
             /* LIST: the files hold equal consecutive slabs of the volume */
             if (bytes % (uint64_t)n.nfiles) {

@@ -86,18 +86,7 @@ static void emit(vxt_texture *t, const char *dir, const char *name, const char *
 
 static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty,
                          int tile) {
-    vxt_source src;
-    vxt_source_from_scene(s, &src);
-    vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.cells = cells;
-    o.angles = angles;
-    o.param = p;
-    o.type = ty;
-    o.tile_cells = tile;
-    o.threads = 1;
-    vxt_texture *t = NULL;
-    if (vxt_bake(&src, &o, &t, NULL) != VXT_OK) exit(1);
+    vxt_texture *t = test_bake_tiled(s, cells, angles, p, ty, 1, VXT_LAYOUT_NODES, tile);
     vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
     return t;
 }

@@ -76,8 +76,8 @@ static inline vxt_scene *test_cloud_scene(void) {
     return s;
 }
 
-static inline vxt_texture *test_bake_layout(const vxt_scene *s, int cells, int angles, vxt_param p,
-                                            vxt_sample_type ty, int threads, vxt_layout layout) {
+static inline vxt_texture *test_bake_tiled(const vxt_scene *s, int cells, int angles, vxt_param p,
+                                           vxt_sample_type ty, int threads, vxt_layout layout, int tile) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
@@ -87,7 +87,7 @@ static inline vxt_texture *test_bake_layout(const vxt_scene *s, int cells, int a
     o.param = p;
     o.type = ty;
     o.threads = threads;
-    o.tile_cells = 4;
+    o.tile_cells = tile;
     o.layout = layout;
     vxt_texture *t = NULL;
     vxt_diag d;
@@ -96,6 +96,11 @@ static inline vxt_texture *test_bake_layout(const vxt_scene *s, int cells, int a
         abort();
     }
     return t;
+}
+
+static inline vxt_texture *test_bake_layout(const vxt_scene *s, int cells, int angles, vxt_param p,
+                                            vxt_sample_type ty, int threads, vxt_layout layout) {
+    return test_bake_tiled(s, cells, angles, p, ty, threads, layout, 4);
 }
 
 static inline vxt_texture *test_bake(const vxt_scene *s, int cells, int angles, vxt_param p,

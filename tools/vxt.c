@@ -422,7 +422,8 @@ static int cmd_info(int argc, char **argv) {
         printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
                "\"layout\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, "
                "%.17g, %.17g], "
-               "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, \"max_error\": %g, \"error_metric\": \"%s\", "
+               "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
+               "\"max_error\": %g, \"error_metric\": \"%s\", "
                "\"value_count\": %llu, \"decoded_bytes\": %llu, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
                in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1],
@@ -648,7 +649,10 @@ static int cmd_render(int argc, char **argv) {
     if (!path || !out)
         die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
                         "[--up x y z] [--fov DEG] [--reference SCENE]");
-    if (!(fov > 0 && fov < 180)) die_usage("--fov expects degrees in (0, 180), got '%s'", "?");
+    if (!(fov > 0 && fov < 180)) {
+        fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
+        return EXIT_USAGE;
+    }
     vxt_texture *t = open_or_die(path);
     vxt_info in;
     vxt_texture_info(t, &in);
