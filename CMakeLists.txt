@@ -113,6 +113,13 @@ if(VXT_BUILD_TOOL)
   install(TARGETS vxt_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+option(VXT_BUILD_BENCH "Build the benchmark program (run it with scripts/bench.sh)" ON)
+if(VXT_BUILD_BENCH)
+  add_executable(vxt_bench bench/bench.c bench/svg.c tools/stats.c)
+  target_compile_options(vxt_bench PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_bench PRIVATE vxt_static ZLIB::ZLIB m)
+endif()
+
 install(TARGETS vxt_static vxt_shared EXPORT vxtTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

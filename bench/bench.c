@@ -1,0 +1,663 @@
+/* vxt_bench: accuracy against speed and size, vxt textures against ray marching.
+ *
+ * For each scene (the analytic Gaussian cloud, a homogeneous sphere, and the real
+ * volumes of ../shared/data) and two ray sets (random lines through the box, and
+ * the camera rays of a view that hit it) it measures, against the exact integral:
+ * a fixed-step trilinear march at several steps, written as tightly as our own
+ * hot path; and vxt textures at several resolutions, flat and quadtree.  Errors
+ * are max / p99 / rms of |dT| and |dtau|; times are the median of 5 timed passes
+ * after a warm-up, one thread.  Writes CSV, SVG charts and summary.md.
+ *
+ * usage: vxt_bench OUT_DIR [--data DIR] [--rays N] [--quick] */
+#include "../src/volume.h"
+#include "../tools/stats.h"
+#include "svg.h"
+#include "vxt.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct scene {
+    const char *name, *label;
+    vxt_scene *analytic;
+    vxt_volume *vol;
+    vxt_source src;
+    double lo[3], hi[3];
+    double unit;         /* march step unit: a voxel, or box / 128 for analytic scenes */
+    uint64_t raw_bytes;  /* what a user would ship instead: the u8 volume ... */
+    uint64_t zlib_bytes; /* ... and that zlib'd */
+} scene;
+
+typedef struct rays {
+    const char *kind;
+    size_t n;
+    double *o, *d, *exact;
+} rays;
+
+typedef struct result {
+    char method[32], config[48];
+    double ns, bytes, bake_s;
+    double maxT, p99T, rmsT, maxt, p99t, rmst;
+} result;
+
+/* ---- the march baseline ---- */
+
+/* Midpoint-rule march of the trilinear field with a fixed world step. */
+static double march_volume(const vxt_volume *v, const double o[3], const double d[3], double step) {
+    double lo[3], hi[3], t0 = -INFINITY, t1 = INFINITY, inv[3];
+    for (int a = 0; a < 3; a++) {
+        lo[a] = v->org[a];
+        hi[a] = v->org[a] + (v->dims[a] - 1) * v->sp[a];
+        inv[a] = 1 / v->sp[a];
+        if (d[a] == 0) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return 0;
+            continue;
+        }
+        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+        if (ta > tb) {
+            double s = ta;
+            ta = tb;
+            tb = s;
+        }
+        t0 = ta > t0 ? ta : t0;
+        t1 = tb < t1 ? tb : t1;
+    }
+    if (t0 < 0) t0 = 0;
+    if (!(t1 > t0)) return 0;
+    long n = (long)ceil((t1 - t0) / step);
+    if (n < 1) n = 1;
+    double h = (t1 - t0) / (double)n;
+    /* position in voxel units, advanced incrementally */
+    double p[3], dp[3];
+    for (int a = 0; a < 3; a++) {
+        p[a] = (o[a] + (t0 + 0.5 * h) * d[a] - v->org[a]) * inv[a];
+        dp[a] = h * d[a] * inv[a];
+    }
+    const size_t sx = v->dims[0], sxy = (size_t)v->dims[0] * v->dims[1];
+    const int mx = (int)v->dims[0] - 2, my = (int)v->dims[1] - 2, mz = (int)v->dims[2] - 2;
+    const float *val = v->val;
+    double sum = 0;
+    for (long i = 0; i < n; i++) {
+        double x = p[0] < 0 ? 0 : p[0], y = p[1] < 0 ? 0 : p[1], z = p[2] < 0 ? 0 : p[2];
+        int ix = (int)x, iy = (int)y, iz = (int)z;
+        ix = ix > mx ? mx : ix;
+        iy = iy > my ? my : iy;
+        iz = iz > mz ? mz : iz;
+        float fx = (float)(x - ix), fy = (float)(y - iy), fz = (float)(z - iz);
+        const float *q = val + ix + iy * sx + iz * sxy;
+        float c00 = q[0] + fx * (q[1] - q[0]), c10 = q[sx] + fx * (q[sx + 1] - q[sx]);
+        float c01 = q[sxy] + fx * (q[sxy + 1] - q[sxy]),
+              c11 = q[sxy + sx] + fx * (q[sxy + sx + 1] - q[sxy + sx]);
+        float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+        sum += c0 + fz * (c1 - c0);
+        p[0] += dp[0];
+        p[1] += dp[1];
+        p[2] += dp[2];
+    }
+    return sum * h;
+}
+
+/* The same march on an analytic density: every sample costs its formula. */
+static double march_analytic(const vxt_scene *s, const double lo[3], const double hi[3], const double o[3],
+                             const double d[3], double step) {
+    double t0 = -INFINITY, t1 = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        if (d[a] == 0) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return 0;
+            continue;
+        }
+        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+        if (ta > tb) {
+            double x = ta;
+            ta = tb;
+            tb = x;
+        }
+        t0 = ta > t0 ? ta : t0;
+        t1 = tb < t1 ? tb : t1;
+    }
+    if (t0 < 0) t0 = 0;
+    if (!(t1 > t0)) return 0;
+    long n = (long)ceil((t1 - t0) / step);
+    if (n < 1) n = 1;
+    double h = (t1 - t0) / (double)n, sum = 0;
+    for (long i = 0; i < n; i++) {
+        double t = t0 + (i + 0.5) * h, p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
+        sum += vxt_scene_density(s, p);
+    }
+    return sum * h;
+}
+
+/* ---- measurement ---- */
+
+static int cmp_d(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double median(double *v, int n) {
+    qsort(v, (size_t)n, sizeof *v, cmp_d);
+    return v[n / 2];
+}
+
+static void errors(const rays *r, const double *tau, result *res) {
+    double *eT = malloc(r->n * sizeof(double)), *et = malloc(r->n * sizeof(double));
+    for (size_t i = 0; i < r->n; i++) {
+        et[i] = tau[i] - r->exact[i];
+        eT[i] = exp(-tau[i]) - exp(-r->exact[i]);
+    }
+    vxt_errstats a, b;
+    vxt_errstats_compute(eT, r->n, &a);
+    vxt_errstats_compute(et, r->n, &b);
+    res->maxT = a.max, res->p99T = a.p99, res->rmsT = a.rms;
+    res->maxt = b.max, res->p99t = b.p99, res->rmst = b.rms;
+    free(eT);
+    free(et);
+}
+
+typedef double (*ray_fn)(const void *ctx, const double o[3], const double d[3]);
+
+/* Run fn over the rays: one warm-up pass, then the median of 5 timed passes. */
+static void measure(const rays *r, ray_fn fn, const void *ctx, double *tau, result *res) {
+    double t[5];
+    for (int pass = -1; pass < 5; pass++) {
+        double s = now_s();
+        for (size_t i = 0; i < r->n; i++)
+            tau[i] = fn(ctx, r->o + 3 * i, r->d + 3 * i);
+        if (pass >= 0) t[pass] = now_s() - s;
+    }
+    res->ns = 1e9 * median(t, 5) / (double)r->n;
+    errors(r, tau, res);
+}
+
+typedef struct march_ctx {
+    const scene *sc;
+    double step;
+} march_ctx;
+
+static double ray_march(const void *c, const double o[3], const double d[3]) {
+    const march_ctx *m = c;
+    return m->sc->vol ? march_volume(m->sc->vol, o, d, m->step)
+                      : march_analytic(m->sc->analytic, m->sc->lo, m->sc->hi, o, d, m->step);
+}
+
+static double ray_vxt(const void *c, const double o[3], const double d[3]) {
+    return vxt_trace(c, o, d, NULL);
+}
+
+static double ray_exact(const void *c, const double o[3], const double d[3]) {
+    return vxt_source_integrate(c, o, d, 0, INFINITY);
+}
+
+/* ---- scenes and rays ---- */
+
+static int load_volume(scene *s, const char *path, double scale) {
+    vxt_volume_options o;
+    vxt_volume_options_init(&o);
+    o.scale = scale;
+    vxt_diag d;
+    if (vxt_volume_load_nrrd(path, &o, &s->vol, &d) != VXT_OK) {
+        fprintf(stderr, "vxt_bench: %s\n", d.message);
+        return -1;
+    }
+    vxt_source_from_volume(s->vol, &s->src);
+    memcpy(s->lo, s->src.box_min, sizeof s->lo);
+    memcpy(s->hi, s->src.box_max, sizeof s->hi);
+    s->unit = s->vol->sp[0];
+    size_t n = (size_t)s->vol->dims[0] * s->vol->dims[1] * s->vol->dims[2];
+    s->raw_bytes = n;
+    /* the u8 volume zlib'd, as a user would ship it */
+    uint8_t *u8 = malloc(n);
+    float mx = s->vol->vmax > 0 ? s->vol->vmax : 1;
+    for (size_t i = 0; i < n; i++)
+        u8[i] = (uint8_t)(255 * s->vol->val[i] / mx + 0.5f);
+    uLongf zl = compressBound((uLong)n);
+    uint8_t *z = malloc(zl);
+    compress2(z, &zl, u8, (uLong)n, 6);
+    s->zlib_bytes = zl;
+    free(u8);
+    free(z);
+    return 0;
+}
+
+static void analytic_sizes(scene *s) {
+    /* the scene voxelized at 128^3 u8: what a user would march instead */
+    size_t n = 128 * 128 * 128;
+    uint8_t *u8 = malloc(n);
+    double mx = 0;
+    float *f = malloc(n * sizeof(float));
+    for (size_t i = 0; i < n; i++) {
+        double p[3] = {s->lo[0] + (i % 128 + 0.5) / 128 * (s->hi[0] - s->lo[0]),
+                       s->lo[1] + (i / 128 % 128 + 0.5) / 128 * (s->hi[1] - s->lo[1]),
+                       s->lo[2] + (i / 16384 + 0.5) / 128 * (s->hi[2] - s->lo[2])};
+        f[i] = (float)vxt_scene_density(s->analytic, p);
+        mx = f[i] > mx ? f[i] : mx;
+    }
+    for (size_t i = 0; i < n; i++)
+        u8[i] = (uint8_t)(255 * f[i] / (mx > 0 ? mx : 1) + 0.5);
+    uLongf zl = compressBound((uLong)n);
+    uint8_t *z = malloc(zl);
+    compress2(z, &zl, u8, (uLong)n, 6);
+    s->raw_bytes = n;
+    s->zlib_bytes = zl;
+    free(u8);
+    free(f);
+    free(z);
+}
+
+static void make_rays(const scene *s, rays *random, rays *camera, size_t n, int cam) {
+    random->kind = "random lines";
+    random->n = n;
+    random->o = malloc(n * 3 * sizeof(double));
+    random->d = malloc(n * 3 * sizeof(double));
+    random->exact = malloc(n * sizeof(double));
+    vxt_rng rng = {12345};
+    for (size_t i = 0; i < n; i++)
+        vxt_random_ray(&rng, s->lo, s->hi, random->o + 3 * i, random->d + 3 * i);
+    /* a camera at 2.2 box extents, the rays of a cam x cam view that meet the box */
+    camera->kind = "camera rays";
+    camera->o = malloc((size_t)cam * cam * 3 * sizeof(double));
+    camera->d = malloc((size_t)cam * cam * 3 * sizeof(double));
+    camera->exact = malloc((size_t)cam * cam * sizeof(double));
+    double c[3], ext = 0, eye[3], dir[3] = {0.45, 0.35, 1}, l = sqrt(0.45 * 0.45 + 0.35 * 0.35 + 1);
+    for (int a = 0; a < 3; a++) {
+        c[a] = 0.5 * (s->lo[a] + s->hi[a]);
+        ext = fmax(ext, s->hi[a] - s->lo[a]);
+    }
+    for (int a = 0; a < 3; a++)
+        eye[a] = c[a] + 2.2 * ext * dir[a] / l;
+    double f[3] = {c[0] - eye[0], c[1] - eye[1], c[2] - eye[2]},
+           fl = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    for (int a = 0; a < 3; a++)
+        f[a] /= fl;
+    double up[3] = {0, 1, 0},
+           r[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
+    double rl = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    for (int a = 0; a < 3; a++)
+        r[a] /= rl;
+    double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+    double th = tan(20 * M_PI / 180);
+    size_t k = 0;
+    for (int y = 0; y < cam; y++)
+        for (int x = 0; x < cam; x++) {
+            double sx = (2 * (x + 0.5) / cam - 1) * th, sy = (1 - 2 * (y + 0.5) / cam) * th, d[3];
+            for (int a = 0; a < 3; a++)
+                d[a] = f[a] + sx * r[a] + sy * u[a];
+            double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            for (int a = 0; a < 3; a++)
+                d[a] /= dl;
+            double t0 = -INFINITY, t1 = INFINITY;
+            for (int a = 0; a < 3; a++) {
+                double ta = (s->lo[a] - eye[a]) / d[a], tb = (s->hi[a] - eye[a]) / d[a];
+                t0 = fmax(t0, fmin(ta, tb));
+                t1 = fmin(t1, fmax(ta, tb));
+            }
+            if (!(t1 > t0 && t1 > 0)) continue;
+            memcpy(camera->o + 3 * k, eye, sizeof eye);
+            memcpy(camera->d + 3 * k, d, sizeof d);
+            k++;
+        }
+    camera->n = k;
+    for (int w = 0; w < 2; w++) {
+        rays *rr = w ? camera : random;
+        for (size_t i = 0; i < rr->n; i++)
+            rr->exact[i] = ray_exact(&s->src, rr->o + 3 * i, rr->d + 3 * i);
+    }
+}
+
+static void free_rays(rays *r) {
+    free(r->o);
+    free(r->d);
+    free(r->exact);
+}
+
+/* The march's cost at a given p99 |dT|: log-log interpolation between the
+ * steps that bracket it.  Negative (minus the coarsest step's cost) when even
+ * the coarsest step tested is more accurate. */
+static double march_ns_at(const result *r, int n, double p99) {
+    double cx = 0, cy = INFINITY; /* the coarsest: largest error */
+    int have = 0;
+    for (int i = 0; i < n; i++) {
+        if (strcmp(r[i].method, "march")) continue;
+        for (int j = 0; j < n; j++) {
+            if (strcmp(r[j].method, "march") || r[j].p99T >= r[i].p99T) continue;
+            /* i coarser (bigger error) than j: bracket? */
+            if (r[i].p99T >= p99 && p99 >= r[j].p99T && r[j].p99T > 0) {
+                double w = (log(p99) - log(r[i].p99T)) / (log(r[j].p99T) - log(r[i].p99T));
+                double best = exp(log(r[i].ns) + w * (log(r[j].ns) - log(r[i].ns)));
+                if (!have || best < cy) cy = best;
+                have = 1;
+            }
+        }
+        if (r[i].p99T > cx) cx = r[i].p99T;
+    }
+    if (have) return cy;
+    double coarse_ns = INFINITY;
+    for (int i = 0; i < n; i++)
+        if (!strcmp(r[i].method, "march") && r[i].p99T == cx) coarse_ns = r[i].ns;
+    if (p99 >= cx) return -coarse_ns;
+    return 0; /* finer than every step: not bracketed */
+}
+
+/* ---- the run ---- */
+
+typedef struct cfg {
+    int cells, angles;
+    double max_error;
+} cfg;
+
+static FILE *csv;
+
+static void emit(const scene *s, const rays *r, const result *res) {
+    fprintf(csv, "%s,%s,%s,%s,%.0f,%.2f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", s->name, r->kind, res->method,
+            res->config, res->bytes, res->ns, res->bake_s, res->maxT, res->p99T, res->rmsT, res->maxt,
+            res->p99t, res->rmst);
+    fflush(csv);
+}
+
+static uint64_t file_bytes(const char *p) {
+    struct stat st;
+    return stat(p, &st) == 0 ? (uint64_t)st.st_size : 0;
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        fprintf(stderr, "usage: vxt_bench OUT_DIR [--data DIR] [--rays N] [--quick]\n");
+        return 2;
+    }
+    const char *out = argv[1], *data = "../shared/data";
+    size_t nrays = 20000;
+    int quick = 0;
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--data") && i + 1 < argc)
+            data = argv[++i];
+        else if (!strcmp(argv[i], "--rays") && i + 1 < argc)
+            nrays = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--quick"))
+            quick = 1;
+        else {
+            fprintf(stderr, "vxt_bench: unknown argument '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    mkdir(out, 0755);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/results.csv", out);
+    csv = fopen(path, "w");
+    if (!csv) {
+        fprintf(stderr, "vxt_bench: %s: %s\n", path, strerror(errno));
+        return 1;
+    }
+    fprintf(
+        csv,
+        "scene,rays,method,config,bytes,ns_per_ray,bake_s,max_dT,p99_dT,rms_dT,max_dtau,p99_dtau,rms_dtau\n");
+    snprintf(path, sizeof path, "%s/bake.csv", out);
+    FILE *bake_csv = fopen(path, "w");
+    fprintf(bake_csv, "scene,cells,angles,values,threads,seconds,rays_per_s\n");
+
+    scene scenes[5];
+    int ns = 0;
+    memset(scenes, 0, sizeof scenes);
+    /* the analytic Gaussian cloud (examples/cloud.scene) */
+    {
+        static const double g[12][5] = {
+            {0.50, 0.45, 0.50, 0.20, 1.2}, {0.32, 0.42, 0.48, 0.12, 2.0}, {0.68, 0.44, 0.52, 0.13, 1.8},
+            {0.50, 0.62, 0.50, 0.11, 2.4}, {0.40, 0.58, 0.36, 0.08, 3.0}, {0.62, 0.60, 0.64, 0.09, 2.6},
+            {0.24, 0.36, 0.60, 0.07, 3.2}, {0.78, 0.38, 0.40, 0.06, 4.0}, {0.55, 0.74, 0.46, 0.05, 5.0},
+            {0.45, 0.30, 0.70, 0.06, 3.5}, {0.70, 0.30, 0.30, 0.04, 6.0}, {0.30, 0.70, 0.62, 0.045, 5.5}};
+        scene *s = &scenes[ns++];
+        s->name = "gaussian";
+        s->label = "12-Gaussian cloud (analytic)";
+        vxt_scene_create(NULL, &s->analytic);
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+        vxt_scene_set_box(s->analytic, lo, hi);
+        for (int i = 0; i < 12; i++)
+            vxt_scene_add_gaussian(s->analytic, g[i], g[i][3], g[i][4]);
+        vxt_source_from_scene(s->analytic, &s->src);
+        memcpy(s->lo, lo, sizeof lo);
+        memcpy(s->hi, hi, sizeof hi);
+        s->unit = 1.0 / 128;
+        analytic_sizes(s);
+    }
+    {
+        scene *s = &scenes[ns++];
+        s->name = "sphere";
+        s->label = "homogeneous sphere (sharp edge, analytic)";
+        vxt_scene_create(NULL, &s->analytic);
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
+        vxt_scene_set_box(s->analytic, lo, hi);
+        vxt_scene_add_sphere(s->analytic, c, 0.4, 2.0);
+        vxt_source_from_scene(s->analytic, &s->src);
+        memcpy(s->lo, lo, sizeof lo);
+        memcpy(s->hi, hi, sizeof hi);
+        s->unit = 1.0 / 128;
+        analytic_sizes(s);
+    }
+    static const struct {
+        const char *name, *label, *file;
+        double scale;
+    } vols[] = {{"wdas_cloud", "Disney cloud 126x86x154, scale 0.05",
+                 "wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", 0.05},
+                {"neghip", "neghip 64^3, scale 0.05", "neghip/neghip_64x64x64_uint8.nhdr", 0.05},
+                {"stent", "stent 128x128x256, scale 1", "stent/stent_128x128x256_uint8.nhdr", 1.0}};
+    for (int i = 0; i < 3 && !quick; i++) {
+        snprintf(path, sizeof path, "%s/%s", data, vols[i].file);
+        scene *s = &scenes[ns];
+        s->name = vols[i].name;
+        s->label = vols[i].label;
+        if (load_volume(s, path, vols[i].scale) == 0) ns++;
+    }
+
+    static const double steps[] = {64, 32, 16, 8, 4, 2, 1, 0.5};
+    static const cfg cfgs[] = {{8, 9, 0}, {16, 17, 0}, {32, 17, 0}, {32, 33, 0}, {32, 33, 0.01}};
+    int ncfg = quick ? 3 : 5;
+    snprintf(path, sizeof path, "%s/summary.md", out);
+    FILE *md = fopen(path, "w");
+    char host[128] = "?";
+    FILE *cpu = fopen("/proc/cpuinfo", "r");
+    if (cpu) {
+        char line[256];
+        while (fgets(line, sizeof line, cpu))
+            if (!strncmp(line, "model name", 10)) {
+                char *c = strchr(line, ':');
+                snprintf(host, sizeof host, "%.100s", c ? c + 2 : line);
+                host[strcspn(host, "\n")] = 0;
+                break;
+            }
+        fclose(cpu);
+    }
+    fprintf(md,
+            "# vxt benchmarks\n\nReproduce: `scripts/bench.sh` (writes this folder). Machine: %s, %ld cores; "
+            "timings one thread, median of 5 passes after a warm-up; errors against the exact integral "
+            "(closed form, or exact cell-by-cell voxel integration). %zu random lines per scene plus the "
+            "camera rays of a 160 x 160 view that meet the box. March steps are in voxels (analytic scenes: "
+            "box/128).\n\n",
+            host, sysconf(_SC_NPROCESSORS_ONLN), nrays);
+
+    for (int si = 0; si < ns; si++) {
+        scene *s = &scenes[si];
+        rays rs[2];
+        make_rays(s, &rs[0], &rs[1], nrays, 160);
+        fprintf(md, "## %s\n\nWhat a user would ship instead: %llu bytes raw u8 (%s), %llu zlib'd.\n\n",
+                s->label, (unsigned long long)s->raw_bytes, s->vol ? "the volume" : "voxelized at 128^3",
+                (unsigned long long)s->zlib_bytes);
+        result res_all[2][24];
+        int nres = 0;
+        /* textures */
+        vxt_texture *tex[8] = {0};
+        double bytes[8] = {0}, bake_s[8] = {0};
+        for (int c = 0; c < ncfg; c++) {
+            vxt_bake_options o;
+            vxt_bake_options_init(&o);
+            o.cells = cfgs[c].cells;
+            o.angles = cfgs[c].angles;
+            o.max_error = cfgs[c].max_error;
+            for (int th = 1; th <= 2; th++) {
+                if (th == 1 && (cfgs[c].max_error > 0 || (s->vol && cfgs[c].angles > 17)))
+                    continue; /* keep it short */
+                o.threads = th;
+                vxt_texture *t = NULL;
+                double t0 = now_s();
+                if (vxt_bake(&s->src, &o, &t, NULL) != VXT_OK) continue;
+                double el = now_s() - t0;
+                vxt_info in;
+                vxt_texture_info(t, &in);
+                fprintf(bake_csv, "%s,%d,%d,%llu,%d,%.3f,%.4g\n", s->name, o.cells, o.angles,
+                        (unsigned long long)in.value_count, th, el, in.value_count / el);
+                fflush(bake_csv);
+                if (th == 2) {
+                    snprintf(path, sizeof path, "%s/%s-%d.vxt", out, s->name, c);
+                    vxt_write_file(t, path, NULL);
+                    bytes[c] = (double)file_bytes(path);
+                    vxt_texture_free(t);
+                    vxt_open_file(path, NULL, &tex[c], NULL); /* measure what a reader gets */
+                    unlink(path);
+                    bake_s[c] = el;
+                } else {
+                    vxt_texture_free(t);
+                }
+            }
+        }
+        for (int w = 0; w < 2; w++) {
+            rays *r = &rs[w];
+            double *tau = malloc(r->n * sizeof(double));
+            int k = 0;
+            result ex = {"exact", "", 0, 0, 0, 0, 0, 0, 0, 0, 0};
+            snprintf(ex.config, sizeof ex.config, "%s", s->vol ? "cell-by-cell" : "closed form");
+            measure(r, ray_exact, &s->src, tau, &ex);
+            ex.bytes = (double)s->raw_bytes;
+            emit(s, r, &ex);
+            res_all[w][k++] = ex;
+            for (size_t m = 0; m < sizeof steps / sizeof steps[0]; m++) {
+                march_ctx mc = {s, steps[m] * s->unit};
+                result res;
+                memset(&res, 0, sizeof res);
+                snprintf(res.method, sizeof res.method, "march");
+                snprintf(res.config, sizeof res.config, "step %g", steps[m]);
+                measure(r, ray_march, &mc, tau, &res);
+                res.bytes = (double)s->raw_bytes;
+                emit(s, r, &res);
+                res_all[w][k++] = res;
+            }
+            for (int c = 0; c < ncfg; c++) {
+                if (!tex[c]) continue;
+                result res;
+                memset(&res, 0, sizeof res);
+                snprintf(res.method, sizeof res.method, cfgs[c].max_error > 0 ? "vxt quadtree" : "vxt flat");
+                if (cfgs[c].max_error > 0)
+                    snprintf(res.config, sizeof res.config, "%d/%d E=%g", cfgs[c].cells, cfgs[c].angles,
+                             cfgs[c].max_error);
+                else
+                    snprintf(res.config, sizeof res.config, "%d/%d", cfgs[c].cells, cfgs[c].angles);
+                measure(r, ray_vxt, tex[c], tau, &res);
+                res.bytes = bytes[c];
+                res.bake_s = bake_s[c];
+                emit(s, r, &res);
+                res_all[w][k++] = res;
+            }
+            nres = k;
+            free(tau);
+        }
+        /* tables */
+        for (int w = 0; w < 2; w++) {
+            fprintf(md,
+                    "### %s (%zu rays)\n\n| method | config | bytes | ns/ray | max / p99 / rms \\|ΔT\\| | "
+                    "p99 \\|Δτ\\| | march speed ratio at equal p99 |\n|---|---|---|---|---|---|---|\n",
+                    rs[w].kind, rs[w].n);
+            for (int i = 0; i < nres; i++) {
+                result *x = &res_all[w][i];
+                char ratio[64] = "";
+                if (!strncmp(x->method, "vxt", 3)) {
+                    double m = march_ns_at(res_all[w], nres, x->p99T);
+                    if (m > 0)
+                        snprintf(ratio, sizeof ratio, "%.1fx %s", m / x->ns,
+                                 m / x->ns >= 1 ? "faster" : "slower");
+                    else
+                        snprintf(ratio, sizeof ratio, "<= %.1fx (the coarsest march is more accurate)",
+                                 -m / x->ns);
+                }
+                fprintf(md, "| %s | %s | %.0f | %.1f | %.3g / %.3g / %.3g | %.3g | %s |\n", x->method,
+                        x->config, x->bytes, x->ns, x->maxT, x->p99T, x->rmsT, x->p99t, ratio);
+            }
+            fprintf(md, "\n");
+        }
+        /* charts: accuracy vs speed (both ray sets), accuracy vs size */
+        for (int w = 0; w < 2; w++) {
+            double mx[8], my[8], vx[8], vy[8], ex[1], ey[1];
+            const char *ml[8], *vl[8];
+            int nm = 0, nv = 0;
+            for (int i = 0; i < nres; i++) {
+                result *x = &res_all[w][i];
+                if (!strcmp(x->method, "march"))
+                    mx[nm] = x->ns, my[nm] = x->p99T, ml[nm++] = x->config;
+                else if (!strcmp(x->method, "vxt flat"))
+                    vx[nv] = x->ns, vy[nv] = x->p99T, vl[nv++] = x->config;
+                else if (!strcmp(x->method, "exact"))
+                    ex[0] = x->ns, ey[0] = 1e-6;
+            }
+            svg_series ser[3] = {{"ray march", (size_t)nm, mx, my, ml, 0},
+                                 {"vxt flat", (size_t)nv, vx, vy, vl, 0},
+                                 {"exact (error 0, drawn at 1e-6)", 1, ex, ey, NULL, 1}};
+            char title[160];
+            snprintf(title, sizeof title, "%s: accuracy vs speed, %s", s->name, rs[w].kind);
+            svg_chart ch = {title, "ns per ray (one thread)", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
+            snprintf(path, sizeof path, "%s/%s-speed-%s.svg", out, s->name, w ? "camera" : "random");
+            svg_write(path, &ch, ser, 3);
+            fprintf(md, "![](%s-speed-%s.svg)\n\n", s->name, w ? "camera" : "random");
+        }
+        {
+            double fx[8], fy[8], qx[8], qy[8], rx[2], ry[2];
+            const char *fl[8], *ql[8], *rl[2] = {"u8 raw + best march", "zlib'd + best march"};
+            int nf = 0, nq = 0;
+            double best_march = INFINITY;
+            for (int i = 0; i < nres; i++) {
+                result *x = &res_all[0][i];
+                if (!strcmp(x->method, "vxt flat")) fx[nf] = x->bytes, fy[nf] = x->p99T, fl[nf++] = x->config;
+                if (!strcmp(x->method, "vxt quadtree"))
+                    qx[nq] = x->bytes, qy[nq] = x->p99T, ql[nq++] = x->config;
+                if (!strcmp(x->method, "march")) best_march = fmin(best_march, x->p99T);
+            }
+            rx[0] = (double)s->raw_bytes, rx[1] = (double)s->zlib_bytes, ry[0] = ry[1] = best_march;
+            svg_series ser[3] = {{"vxt flat float32", (size_t)nf, fx, fy, fl, 0},
+                                 {"vxt quadtree", (size_t)nq, qx, qy, ql, 0},
+                                 {"volume (finest march)", 2, rx, ry, rl, 1}};
+            char title[160];
+            snprintf(title, sizeof title, "%s: accuracy vs size, random lines", s->name);
+            svg_chart ch = {title, "bytes", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
+            snprintf(path, sizeof path, "%s/%s-size.svg", out, s->name);
+            svg_write(path, &ch, ser, 3);
+            fprintf(md, "![](%s-size.svg)\n\n", s->name);
+        }
+        for (int c = 0; c < ncfg; c++)
+            vxt_texture_free(tex[c]);
+        free_rays(&rs[0]);
+        free_rays(&rs[1]);
+        fprintf(stderr, "vxt_bench: %s done\n", s->name);
+    }
+    fclose(bake_csv);
+    fclose(csv);
+    fprintf(md, "Raw numbers: results.csv (every method, both ray sets) and bake.csv (bake time on 1 and 2 "
+                "threads).\n");
+    fclose(md);
+    for (int si = 0; si < ns; si++) {
+        vxt_scene_free(scenes[si].analytic);
+        vxt_volume_free(scenes[si].vol);
+    }
+    return 0;
+}
