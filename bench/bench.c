@@ -43,6 +43,7 @@ typedef struct scene {
     double unit;         /* march step unit: a voxel, or box / 128 for analytic scenes */
     uint64_t raw_bytes;  /* what a user would ship instead: the u8 volume ... */
     uint64_t zlib_bytes; /* ... and that zlib'd */
+    vxt_volume *vox;     /* analytic scenes: their 128^3 u8 voxelization */
 } scene;
 
 typedef struct rays {
@@ -251,6 +252,18 @@ static void analytic_sizes(scene *s) {
     }
     for (size_t i = 0; i < n; i++)
         u8[i] = (uint8_t)(255 * f[i] / (mx > 0 ? mx : 1) + 0.5);
+    /* keep it as a volume (voxel centres at the cell centres of a 128^3 grid
+     * over the box) to measure what the voxelization itself costs in accuracy */
+    uint32_t dims[3] = {128, 128, 128};
+    double sp[3], org[3];
+    for (int a = 0; a < 3; a++) {
+        sp[a] = (s->hi[a] - s->lo[a]) / 128;
+        org[a] = s->lo[a] + 0.5 * sp[a];
+    }
+    vxt_volume_options vo;
+    vxt_volume_options_init(&vo);
+    vo.scale = mx;
+    vxt_volume_create(dims, VXT_VOXEL_U8, 0, u8, n, sp, org, &vo, &s->vox, NULL);
     uLongf zl = compressBound((uLong)n);
     uint8_t *z = malloc(zl);
     compress2(z, &zl, u8, (uLong)n, 6);
@@ -623,7 +636,7 @@ int main(int argc, char **argv) {
         }
         {
             double fx[8], fy[8], qx[8], qy[8], rx[2], ry[2];
-            const char *fl[8], *ql[8], *rl[2] = {"u8 raw + best march", "zlib'd + best march"};
+            const char *fl[8], *ql[8], *rl[2] = {"u8 raw", "u8 zlib'd"};
             int nf = 0, nq = 0;
             double best_march = INFINITY;
             for (int i = 0; i < nres; i++) {
@@ -633,10 +646,28 @@ int main(int argc, char **argv) {
                     qx[nq] = x->bytes, qy[nq] = x->p99T, ql[nq++] = x->config;
                 if (!strcmp(x->method, "march")) best_march = fmin(best_march, x->p99T);
             }
-            rx[0] = (double)s->raw_bytes, rx[1] = (double)s->zlib_bytes, ry[0] = ry[1] = best_march;
-            svg_series ser[3] = {{"vxt flat float32", (size_t)nf, fx, fy, fl, 0},
-                                 {"vxt quadtree", (size_t)nq, qx, qy, ql, 0},
-                                 {"volume (finest march)", 2, rx, ry, rl, 1}};
+            /* voxel scenes: the volume is the truth, marched finely; analytic ones:
+             * the 128^3 u8 voxelization integrated exactly, against the closed form */
+            double vox_p99 = best_march;
+            if (s->vox) {
+                double *tv = malloc(rs[0].n * sizeof(double));
+                for (size_t i = 0; i < rs[0].n; i++)
+                    tv[i] = vxt_volume_integrate(s->vox, rs[0].o + 3 * i, rs[0].d + 3 * i, 0, INFINITY);
+                result vr;
+                errors(&rs[0], tv, &vr);
+                vox_p99 = vr.p99T;
+                free(tv);
+                fprintf(
+                    md,
+                    "The 128^3 u8 voxelization itself, integrated exactly: p99 |dT| %.3g, max %.3g (random "
+                    "lines).\n\n",
+                    vr.p99T, vr.maxT);
+            }
+            rx[0] = (double)s->raw_bytes, rx[1] = (double)s->zlib_bytes, ry[0] = ry[1] = vox_p99;
+            svg_series ser[3] = {
+                {"vxt flat float32", (size_t)nf, fx, fy, fl, 0},
+                {"vxt quadtree", (size_t)nq, qx, qy, ql, 0},
+                {s->vox ? "128^3 u8 voxelized" : "u8 volume (finest march)", 2, rx, ry, rl, 1}};
             char title[160];
             snprintf(title, sizeof title, "%s: accuracy vs size, random lines", s->name);
             svg_chart ch = {title, "bytes", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
@@ -658,6 +689,7 @@ int main(int argc, char **argv) {
     for (int si = 0; si < ns; si++) {
         vxt_scene_free(scenes[si].analytic);
         vxt_volume_free(scenes[si].vol);
+        vxt_volume_free(scenes[si].vox);
     }
     return 0;
 }
