@@ -239,7 +239,8 @@ typedef struct vxt_bake_options {
     void *progress_user;
     const vxt_allocator *alloc;
     /* > 0: write quadtree-coded tables (codec 2) whose reconstruction is within
-     * max_error of the baked value at every table sample; needs angles = 2^L + 1. */
+     * max_error of the baked value at every table sample; needs angles = 2^L + 1
+     * and VXT_SAMPLE_F32. */
     double max_error;
     vxt_error_metric error_metric; /* default VXT_ERROR_TRANSMITTANCE */
 } vxt_bake_options;
@@ -263,7 +264,7 @@ VXT_API const char *vxt_texture_meta(const vxt_texture *t, const char *key);
 VXT_API size_t vxt_texture_meta_count(const vxt_texture *t);
 VXT_API void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key, const char **value);
 /* Make the writer code tables as quadtrees within `max_error` (0: flat tables).
- * Not thread-safe.  Needs angles = 2^L + 1. */
+ * Not thread-safe.  Needs angles = 2^L + 1 and float32 samples. */
 VXT_API vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error);
 /* Place the box in the world: 3x4 row-major object-to-world affine map
  * (invertible).  Optical depth is a property of the medium and does not scale

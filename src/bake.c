@@ -127,6 +127,9 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                          "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
                          opt.angles);
+    if (opt.max_error > 0 && opt.type != VXT_SAMPLE_F32)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
+                         "max_error with float16 samples: quadtree tables store their own quantized values");
     if (opt.error_metric != VXT_ERROR_TRANSMITTANCE && opt.error_metric != VXT_ERROR_TAU)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt.error_metric);
     int threads = opt.threads > 0 ? opt.threads : default_threads();

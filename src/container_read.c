@@ -326,6 +326,8 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 else if (filter > VXT__FILTER_CELL_DELTA || (qt && filter != VXT__FILTER_NONE))
                     r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codec 2)",
                              ci, filter);
+                else if (qt && t->type != VXT_SAMPLE_F32)
+                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = 2 needs CHAN[0].sample_type 1 (f32)", ci);
                 else if (qt && vxt__qt_levels(t->na) < 0)
                     r = FAIL(VXT_ERR_CORRUPT,
                              "INDX[%u].codec = 2: quadtree tables need 2^L + 1 angles, not %u", ci, t->na);

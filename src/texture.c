@@ -144,6 +144,7 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
     if (max_error > 0) {
         uint32_t m = t->na - 1;
         if (t->na != t->nb || (m & (m - 1))) return VXT_ERR_INVALID_ARG; /* quadtrees need 2^L + 1 */
+        if (t->type != VXT_SAMPLE_F32) return VXT_ERR_INVALID_ARG;       /* they quantize for themselves */
     }
     t->max_error = max_error;
     t->error_metric = metric;

@@ -148,6 +148,9 @@ static void test_texture_round_trip(void) {
         vxt_texture *u = test_bake(s, 2, 16, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
         CHECK_RC(vxt_texture_set_error_budget(u, VXT_ERROR_TAU, 0.01), VXT_ERR_INVALID_ARG);
         vxt_texture_free(u);
+        u = test_bake(s, 2, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F16, 1);
+        CHECK_RC(vxt_texture_set_error_budget(u, VXT_ERROR_TAU, 0.01), VXT_ERR_INVALID_ARG);
+        vxt_texture_free(u);
         vxt_texture_free(t);
     }
     vxt_scene_free(s);
