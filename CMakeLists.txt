@@ -118,6 +118,9 @@ if(VXT_BUILD_BENCH)
   add_executable(vxt_bench bench/bench.c bench/svg.c tools/stats.c)
   target_compile_options(vxt_bench PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_bench PRIVATE vxt_static ZLIB::ZLIB m)
+  add_executable(vxt_stability bench/stability.c)
+  target_compile_options(vxt_stability PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_stability PRIVATE vxt_static m)
 endif()
 
 install(TARGETS vxt_static vxt_shared EXPORT vxtTargets

@@ -377,6 +377,15 @@ typedef struct cfg {
 
 static FILE *csv;
 
+/* bake timings, for chart 3 */
+typedef struct bake_row {
+    const char *scene;
+    int threads;
+    double values, seconds;
+} bake_row;
+static bake_row bakes[64];
+static int nbakes;
+
 static void emit(const scene *s, const rays *r, const result *res) {
     fprintf(csv, "%s,%s,%s,%s,%.0f,%.2f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", s->name, r->kind, res->method,
             res->config, res->bytes, res->ns, res->bake_s, res->maxT, res->p99T, res->rmsT, res->maxt,
@@ -533,6 +542,8 @@ int main(int argc, char **argv) {
                 vxt_texture_info(t, &in);
                 fprintf(bake_csv, "%s,%d,%d,%llu,%d,%.3f,%.4g\n", s->name, o.cells, o.angles,
                         (unsigned long long)in.value_count, th, el, in.value_count / el);
+                if (nbakes < 64 && cfgs[c].max_error == 0)
+                    bakes[nbakes++] = (bake_row){s->name, th, (double)in.value_count, el};
                 fflush(bake_csv);
                 if (th == 2) {
                     snprintf(path, sizeof path, "%s/%s-%d.vxt", out, s->name, c);
@@ -683,7 +694,41 @@ int main(int argc, char **argv) {
     }
     fclose(bake_csv);
     fclose(csv);
-    fprintf(md, "Raw numbers: results.csv (every method, both ray sets) and bake.csv (bake time on 1 and 2 "
+    {
+        /* chart 3: rays per second against table size, per scene and thread count */
+        svg_series ser[10];
+        double xs[10][8], ys[10][8];
+        int nser = 0;
+        for (int si = 0; si < ns && nser < 10; si++)
+            for (int th = 1; th <= 2 && nser < 10; th++) {
+                int k = 0;
+                for (int i = 0; i < nbakes && k < 8; i++)
+                    if (bakes[i].scene == scenes[si].name && bakes[i].threads == th) {
+                        xs[nser][k] = bakes[i].values;
+                        ys[nser][k++] = bakes[i].values / bakes[i].seconds;
+                    }
+                if (!k) continue;
+                static char names[10][64];
+                snprintf(names[nser], sizeof names[nser], "%s, %d thread%s", scenes[si].name, th,
+                         th > 1 ? "s" : "");
+                ser[nser] = (svg_series){names[nser], (size_t)k, xs[nser], ys[nser], NULL, th == 1};
+                nser++;
+            }
+        svg_chart ch = {"bake cost: rays per second (dashed: 1 thread)",
+                        "table values (rays baked)",
+                        "rays / s",
+                        1,
+                        1,
+                        0,
+                        NULL};
+        snprintf(path, sizeof path, "%s/bake.svg", out);
+        svg_write(path, &ch, ser, (size_t)nser);
+        fprintf(md,
+                "## Bake cost\n\n![](bake.svg)\n\nExact integration per ray: closed form for the analytic "
+                "scenes, the cell-by-cell voxel integral for the volumes; 1 and 2 threads (bake.csv).\n\n");
+    }
+    fprintf(md, "Stability where the method fails: [stability.md](stability.md).\n\nRaw numbers: results.csv "
+                "(every method, both ray sets) and bake.csv (bake time on 1 and 2 "
                 "threads).\n");
     fclose(md);
     for (int si = 0; si < ns; si++) {

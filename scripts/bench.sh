@@ -7,8 +7,9 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/deps.sh"
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$here/build" -j "$(nproc)" --target vxt_bench >/dev/null
+cmake --build "$here/build" -j "$(nproc)" --target vxt_bench vxt_stability >/dev/null
 out="$here/bench/results"
 rm -rf "$out"
 "$here/build/vxt_bench" "$out" --data "$here/../shared/data" "$@"
-echo "== wrote $out/summary.md"
+"$here/build/vxt_stability" "$out/stability.md"
+echo "== wrote $out/summary.md and $out/stability.md"

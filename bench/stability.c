@@ -1,0 +1,275 @@
+/* vxt_stability: where the method fails (DESIGN.md's list), measured.
+ *
+ * Grazing angles and the paper map's corner, convergence as resolution doubles
+ * for both direction maps, box edges / corners / cell borders, thin structures,
+ * optical depths from 1e-6 to 1e3, and viewers on, near and inside the box.
+ * Every case also checks for NaN/Inf and negative values.  Writes Markdown.
+ *
+ * usage: vxt_stability OUT.md */
+#include "vxt.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static const double G[12][5] = {
+    {0.50, 0.45, 0.50, 0.20, 1.2}, {0.32, 0.42, 0.48, 0.12, 2.0}, {0.68, 0.44, 0.52, 0.13, 1.8},
+    {0.50, 0.62, 0.50, 0.11, 2.4}, {0.40, 0.58, 0.36, 0.08, 3.0}, {0.62, 0.60, 0.64, 0.09, 2.6},
+    {0.24, 0.36, 0.60, 0.07, 3.2}, {0.78, 0.38, 0.40, 0.06, 4.0}, {0.55, 0.74, 0.46, 0.05, 5.0},
+    {0.45, 0.30, 0.70, 0.06, 3.5}, {0.70, 0.30, 0.30, 0.04, 6.0}, {0.30, 0.70, 0.62, 0.045, 5.5}};
+
+static uint64_t rng_state = 99;
+static double uni(void) {
+    uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static vxt_scene *cloud(double scale) {
+    vxt_scene *s;
+    vxt_scene_create(NULL, &s);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    vxt_scene_set_box(s, lo, hi);
+    for (int i = 0; i < 12; i++)
+        vxt_scene_add_gaussian(s, G[i], G[i][3], G[i][4] * scale);
+    return s;
+}
+
+static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = cells;
+    o.angles = angles;
+    o.param = p;
+    vxt_texture *t = NULL;
+    if (vxt_bake(&src, &o, &t, NULL) != VXT_OK) abort();
+    return t;
+}
+
+typedef struct acc {
+    double max, sum2;
+    long n, bad; /* bad: NaN, Inf or negative */
+} acc;
+
+static void add(acc *a, double got, double want) {
+    if (!isfinite(got) || got < 0) {
+        a->bad++;
+        return;
+    }
+    double e = fabs(exp(-got) - exp(-want));
+    a->max = fmax(a->max, e);
+    a->sum2 += e * e;
+    a->n++;
+}
+static double rms(const acc *a) {
+    return a->n ? sqrt(a->sum2 / a->n) : 0;
+}
+
+/* A ray entering face z = 0 at a random point, `theta` from the normal. */
+static void grazing_ray(double theta, double o[3], double d[3]) {
+    double phi = 2 * M_PI * uni(), x = 0.05 + 0.9 * uni(), y = 0.05 + 0.9 * uni();
+    d[0] = sin(theta) * cos(phi);
+    d[1] = sin(theta) * sin(phi);
+    d[2] = cos(theta);
+    for (int i = 0; i < 3; i++)
+        o[i] = (i == 0 ? x : i == 1 ? y : 0) - 1e-3 * d[i];
+}
+
+int main(int argc, char **argv) {
+    if (argc != 2) {
+        fprintf(stderr, "usage: vxt_stability OUT.md\n");
+        return 2;
+    }
+    FILE *md = fopen(argv[1], "w");
+    if (!md) return 1;
+    vxt_scene *s = cloud(1);
+    fprintf(md,
+            "# Stability where the method fails\n\nReproduce: `scripts/bench.sh` (this file is bench/results/"
+            "stability.md). Scene: the 12-Gaussian cloud in a unit box unless said otherwise; error is "
+            "\\|ΔT\\| against "
+            "the closed form; *bad* counts NaN, Inf or negative answers (all zero means it degrades "
+            "gracefully).\n\n");
+
+    /* 1. grazing angles, both maps at equal size */
+    fprintf(
+        md,
+        "## 1. Grazing entry, both direction maps at equal size (16 cells, 33² directions)\n\n"
+        "Rays enter the face z = 0 at random points, θ from its normal, random azimuth; 4000 rays a row.\n\n"
+        "| θ | hemioct max / rms \\|ΔT\\| | paper max / rms \\|ΔT\\| | bad |\n|---|---|---|---|\n");
+    vxt_texture *th = bake(s, 16, 33, VXT_PARAM_HEMIOCT), *tp = bake(s, 16, 33, VXT_PARAM_PAPER);
+    static const double thetas[] = {0, 30, 60, 80, 85, 89, 89.9, 89.99, 89.9999};
+    for (size_t i = 0; i < sizeof thetas / sizeof thetas[0]; i++) {
+        acc ah = {0}, ap = {0};
+        for (int k = 0; k < 4000; k++) {
+            double o[3], d[3];
+            grazing_ray(thetas[i] * M_PI / 180, o, d);
+            double want = vxt_scene_integrate(s, o, d, 0, INFINITY);
+            add(&ah, vxt_trace(th, o, d, NULL), want);
+            add(&ap, vxt_trace(tp, o, d, NULL), want);
+        }
+        fprintf(md, "| %g° | %.4f / %.4f | %.4f / %.4f | %ld |\n", thetas[i], ah.max, rms(&ah), ap.max,
+                rms(&ap), ah.bad + ap.bad);
+    }
+    /* the paper map's corner: alpha = beta -> 90 */
+    fprintf(md, "\nThe paper map's corner, α = β → 90° (d ∝ (tan α, tan α, 1)), 2000 rays a row:\n\n"
+                "| α = β | hemioct max | paper max | bad |\n|---|---|---|---|\n");
+    static const double corners[] = {45, 80, 85, 89, 89.9, 89.99};
+    for (size_t i = 0; i < sizeof corners / sizeof corners[0]; i++) {
+        acc ah = {0}, ap = {0};
+        double ta = tan(corners[i] * M_PI / 180);
+        for (int k = 0; k < 2000; k++) {
+            double d[3] = {ta, ta, 1}, l = sqrt(2 * ta * ta + 1),
+                   o[3] = {0.05 + 0.45 * uni(), 0.05 + 0.45 * uni(), 0};
+            for (int a = 0; a < 3; a++)
+                d[a] /= l;
+            for (int a = 0; a < 3; a++)
+                o[a] -= 1e-3 * d[a];
+            double want = vxt_scene_integrate(s, o, d, 0, INFINITY);
+            add(&ah, vxt_trace(th, o, d, NULL), want);
+            add(&ap, vxt_trace(tp, o, d, NULL), want);
+        }
+        fprintf(md, "| %g° | %.4f | %.4f | %ld |\n", corners[i], ah.max, ap.max, ah.bad + ap.bad);
+    }
+    vxt_texture_free(th);
+    vxt_texture_free(tp);
+
+    /* 2. convergence */
+    fprintf(md, "\n## 2. Convergence as direction resolution doubles (32 cells; 20000 random lines)\n\n"
+                "| angles | hemioct max / rms | paper max / rms | rate (rms, hemioct / paper) "
+                "|\n|---|---|---|---|\n");
+    double prev_h = 0, prev_p = 0;
+    for (int n = 9; n <= 65; n = 2 * n - 1) {
+        vxt_texture *a = bake(s, 32, n, VXT_PARAM_HEMIOCT), *b = bake(s, 32, n, VXT_PARAM_PAPER);
+        acc ah = {0}, ap = {0};
+        rng_state = 7;
+        for (int k = 0; k < 20000; k++) {
+            double z = 2 * uni() - 1, ph = 2 * M_PI * uni(), r = sqrt(1 - z * z);
+            double d[3] = {r * cos(ph), r * sin(ph), z}, p[3] = {uni(), uni(), uni()}, o[3];
+            for (int i = 0; i < 3; i++)
+                o[i] = p[i] - 3 * d[i];
+            double want = vxt_scene_integrate(s, o, d, 0, INFINITY);
+            add(&ah, vxt_trace(a, o, d, NULL), want);
+            add(&ap, vxt_trace(b, o, d, NULL), want);
+        }
+        char rate[64] = "";
+        if (prev_h > 0)
+            snprintf(rate, sizeof rate, "%.2f / %.2f", log2(prev_h / rms(&ah)), log2(prev_p / rms(&ap)));
+        fprintf(md, "| %d | %.4f / %.5f | %.4f / %.5f | %s |\n", n, ah.max, rms(&ah), ap.max, rms(&ap), rate);
+        prev_h = rms(&ah);
+        prev_p = rms(&ap);
+        vxt_texture_free(a);
+        vxt_texture_free(b);
+    }
+
+    /* 3. edges, corners, cell borders */
+    vxt_texture *t = bake(s, 16, 33, VXT_PARAM_HEMIOCT);
+    fprintf(md, "\n## 3. Box edges, corners and cell borders (16 cells, 33² directions)\n\n"
+                "| case | τ exact | τ vxt | \\|ΔT\\| | \\|Δτ\\| to a ray 1e-7 away | bad "
+                "|\n|---|---|---|---|---|---|\n");
+    struct {
+        const char *name;
+        double o[3], d[3], off[3];
+    } cases[] = {
+        {"main diagonal through corner (0,0,0)", {-1, -1, -1}, {1, 1, 1}, {1e-7, 1e-7, 0}},
+        {"along the edge y = z = 0", {-1, 0, 0}, {1, 0, 0}, {0, 1e-7, 1e-7}},
+        {"through the edge x = 0, z = 0 at 45°", {-0.5, 0.5, -0.5}, {1, 0, 1}, {0, 0, 1e-7}},
+        {"normal entry on a cell border (x = 0.5)", {0.5, 0.3, -1}, {0, 0, 1}, {1e-7, 0, 0}},
+        {"oblique entry on a cell corner (0.5, 0.5)", {0.5, 0.5, -1}, {0.3, -0.2, 1}, {1e-7, 1e-7, 0}},
+        {"tangent to the face z = 0", {-1, 0.5, 0}, {1, 0, 0}, {0, 0, 1e-7}},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double *d = cases[i].d, l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]),
+               dn[3] = {d[0] / l, d[1] / l, d[2] / l};
+        double o2[3];
+        for (int a = 0; a < 3; a++)
+            o2[a] = cases[i].o[a] + cases[i].off[a];
+        double want = vxt_scene_integrate(s, cases[i].o, dn, 0, INFINITY);
+        double got = vxt_trace(t, cases[i].o, d, NULL), got2 = vxt_trace(t, o2, d, NULL);
+        int bad = !isfinite(got) || got < 0 || !isfinite(got2) || got2 < 0;
+        fprintf(md, "| %s | %.4f | %.4f | %.4f | %.2g | %d |\n", cases[i].name, want, got,
+                fabs(exp(-got) - exp(-want)), fabs(got2 - got), bad);
+    }
+
+    /* 4. viewer on, near and inside the box */
+    fprintf(md, "\n## 4. Viewer on, near and inside the box (16 cells, 33² directions)\n\n"
+                "Rays toward +x from x = x0 at (y, z) = (0.47, 0.52); inside, vxt returns the chord's τ "
+                "times the share "
+                "of the chord ahead of the viewer.\n\n| x0 | τ exact (ahead) | τ vxt | \\|ΔT\\| | flags "
+                "|\n|---|---|---|---|---|\n");
+    static const double xs[] = {-1, -0.1, -1e-6, 0, 1e-6, 0.1, 0.3, 0.5, 0.9, 0.999999};
+    for (size_t i = 0; i < sizeof xs / sizeof xs[0]; i++) {
+        double o[3] = {xs[i], 0.47, 0.52}, d[3] = {1, 0, 0};
+        vxt_hit h;
+        double got = vxt_trace(t, o, d, &h), want = vxt_scene_integrate(s, o, d, 0, INFINITY);
+        fprintf(md, "| %g | %.4f | %.4f | %.4f | %s%s%s |\n", xs[i], want, got, fabs(exp(-got) - exp(-want)),
+                h.flags & VXT_HIT_INSIDE ? "inside " : "", h.flags & VXT_HIT_EDGE ? "edge " : "",
+                h.flags & VXT_HIT_MISS ? "miss" : "");
+    }
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+
+    /* 5. optical depth from 1e-6 to 1e3 */
+    fprintf(md,
+            "\n## 5. Optical depth from 1e-6 to 1e3 (the cloud's density scaled; 16 cells, 33² directions; "
+            "5000 random lines)\n\n| scale | mean τ | max \\|Δτ\\| / τ_max | max \\|ΔT\\| | bad "
+            "|\n|---|---|---|---|---|\n");
+    for (double sc = 1e-6; sc <= 1e3 * 1.01; sc *= 10) {
+        vxt_scene *c = cloud(sc);
+        vxt_texture *tt = bake(c, 16, 33, VXT_PARAM_HEMIOCT);
+        acc a = {0};
+        double maxrel = 0, tmax = 0, mean = 0;
+        rng_state = 3;
+        for (int k = 0; k < 5000; k++) {
+            double z = 2 * uni() - 1, ph = 2 * M_PI * uni(), r = sqrt(1 - z * z);
+            double d[3] = {r * cos(ph), r * sin(ph), z}, p[3] = {uni(), uni(), uni()}, o[3];
+            for (int i = 0; i < 3; i++)
+                o[i] = p[i] - 3 * d[i];
+            double want = vxt_scene_integrate(c, o, d, 0, INFINITY), got = vxt_trace(tt, o, d, NULL);
+            add(&a, got, want);
+            maxrel = fmax(maxrel, fabs(got - want));
+            tmax = fmax(tmax, want);
+            mean += want / 5000;
+        }
+        fprintf(md, "| %g | %.3g | %.3g | %.3g | %ld |\n", sc, mean, tmax > 0 ? maxrel / tmax : 0, a.max,
+                a.bad);
+        vxt_texture_free(tt);
+        vxt_scene_free(c);
+    }
+
+    /* 6. thin structures */
+    fprintf(
+        md,
+        "\n## 6. Thin sharp structures: one Gaussian of width σ at the centre (τ through it ≈ 1; 16 cells, "
+        "33² "
+        "directions; 5000 random lines)\n\n| σ | max \\|ΔT\\| | rms \\|ΔT\\| | bad |\n|---|---|---|---|\n");
+    for (double sg = 0.2; sg > 0.004; sg /= 2) {
+        vxt_scene *c;
+        vxt_scene_create(NULL, &c);
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, ctr[3] = {0.5, 0.5, 0.5};
+        vxt_scene_set_box(c, lo, hi);
+        vxt_scene_add_gaussian(c, ctr, sg, 1 / (sg * sqrt(2 * M_PI)));
+        vxt_texture *tt = bake(c, 16, 33, VXT_PARAM_HEMIOCT);
+        acc a = {0};
+        rng_state = 5;
+        for (int k = 0; k < 5000; k++) {
+            double z = 2 * uni() - 1, ph = 2 * M_PI * uni(), r = sqrt(1 - z * z);
+            double d[3] = {r * cos(ph), r * sin(ph), z}, p[3] = {uni(), uni(), uni()}, o[3];
+            for (int i = 0; i < 3; i++)
+                o[i] = p[i] - 3 * d[i];
+            add(&a, vxt_trace(tt, o, d, NULL), vxt_scene_integrate(c, o, d, 0, INFINITY));
+        }
+        fprintf(md, "| %g | %.4f | %.4f | %ld |\n", sg, a.max, rms(&a), a.bad);
+        vxt_texture_free(tt);
+        vxt_scene_free(c);
+    }
+    fclose(md);
+    return 0;
+}
