@@ -692,6 +692,95 @@ int main(int argc, char **argv) {
         free_rays(&rs[1]);
         fprintf(stderr, "vxt_bench: %s done\n", s->name);
     }
+    /* the crossover: a procedural cloud whose density sample costs more with
+     * every octave; vxt's lookup cost does not move */
+    {
+        fprintf(
+            md,
+            "## Crossover: a procedural cloud, cost per density sample\n\n"
+            "`noise 0.5 0.5 0.5 0.45 0.35 0.4 6 OCTAVES 7` in a unit box (fBm of gradient noise in an "
+            "ellipsoid; reference: converged numerical integral), vxt at 16 cells / 17² directions, random "
+            "lines; march steps box/128 x {64 ... 0.5}.\n\n"
+            "| octaves | ns per density sample | vxt ns/ray | vxt p99 \\|ΔT\\| | march ns/ray at that p99 | "
+            "speed ratio |\n|---|---|---|---|---|---|\n");
+        double cx[8], cy[8];
+        int nc = 0;
+        static const int octs[] = {1, 2, 4, 6, 8};
+        for (size_t oi = 0; oi < sizeof octs / sizeof octs[0] && !quick; oi++) {
+            scene sc;
+            memset(&sc, 0, sizeof sc);
+            sc.name = "noise";
+            vxt_scene_create(NULL, &sc.analytic);
+            double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5}, r[3] = {0.45, 0.35, 0.4};
+            vxt_scene_set_box(sc.analytic, lo, hi);
+            vxt_scene_add_noise(sc.analytic, c, r, 6, octs[oi], 7);
+            vxt_source_from_scene(sc.analytic, &sc.src);
+            memcpy(sc.lo, lo, sizeof lo);
+            memcpy(sc.hi, hi, sizeof hi);
+            sc.unit = 1.0 / 128;
+            /* cost of one density sample */
+            double t0 = now_s(), acc = 0;
+            for (int i = 0; i < 200000; i++) {
+                double p[3] = {0.2 + 0.6 * (i % 97) / 97.0, 0.2 + 0.6 * (i % 89) / 89.0,
+                               0.2 + 0.6 * (i % 83) / 83.0};
+                acc += vxt_scene_density(sc.analytic, p);
+            }
+            double per_sample = 1e9 * (now_s() - t0) / 200000 + 0 * acc;
+            rays rr, cam;
+            make_rays(&sc, &rr, &cam, nrays / 4, 8);
+            vxt_bake_options o;
+            vxt_bake_options_init(&o);
+            o.cells = 16;
+            o.angles = 17;
+            o.threads = 2;
+            vxt_texture *t = NULL;
+            if (vxt_bake(&sc.src, &o, &t, NULL) != VXT_OK) continue;
+            double *tau = malloc(rr.n * sizeof(double));
+            result rv, rm[8];
+            memset(&rv, 0, sizeof rv);
+            snprintf(rv.method, sizeof rv.method, "vxt flat");
+            measure(&rr, ray_vxt, t, tau, &rv);
+            int nm = 0;
+            for (size_t m = 0; m < sizeof steps / sizeof steps[0]; m++) {
+                march_ctx mc = {&sc, steps[m] * sc.unit};
+                memset(&rm[nm], 0, sizeof rm[nm]);
+                snprintf(rm[nm].method, sizeof rm[nm].method, "march");
+                measure(&rr, ray_march, &mc, tau, &rm[nm]);
+                nm++;
+            }
+            double m = march_ns_at(rm, nm, rv.p99T);
+            char mstr[48], rstr[48];
+            if (m > 0) {
+                snprintf(mstr, sizeof mstr, "%.0f", m);
+                snprintf(rstr, sizeof rstr, "%.1fx", m / rv.ns);
+                cx[nc] = per_sample;
+                cy[nc++] = m / rv.ns;
+            } else {
+                snprintf(mstr, sizeof mstr, "<= %.0f", -m);
+                snprintf(rstr, sizeof rstr, "<= %.1fx", -m / rv.ns);
+            }
+            fprintf(md, "| %d | %.1f | %.1f | %.3g | %s | %s |\n", octs[oi], per_sample, rv.ns, rv.p99T, mstr,
+                    rstr);
+            fflush(md);
+            free(tau);
+            free_rays(&rr);
+            free_rays(&cam);
+            vxt_texture_free(t);
+            vxt_scene_free(sc.analytic);
+        }
+        svg_series ser[1] = {{"vxt / march at equal p99", (size_t)nc, cx, cy, NULL, 0}};
+        svg_chart ch = {"crossover: speed ratio vs cost of one density sample",
+                        "ns per density sample",
+                        "march ns / vxt ns at equal p99 |dT|",
+                        1,
+                        1,
+                        1,
+                        "1x (break-even)"};
+        snprintf(path, sizeof path, "%s/crossover.svg", out);
+        svg_write(path, &ch, ser, 1);
+        fprintf(md, "\n![](crossover.svg)\n\n");
+        fprintf(stderr, "vxt_bench: crossover done\n");
+    }
     fclose(bake_csv);
     fclose(csv);
     {

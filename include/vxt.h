@@ -102,6 +102,13 @@ VXT_API vxt_result vxt_scene_set_box(vxt_scene *s, const double lo[3], const dou
 VXT_API vxt_result vxt_scene_add_gaussian(vxt_scene *s, const double c[3], double sigma, double density);
 /* Add a homogeneous sphere of extinction `density` (radius > 0, density >= 0). */
 VXT_API vxt_result vxt_scene_add_sphere(vxt_scene *s, const double c[3], double radius, double density);
+/* Add an Ebert-style procedural cloud: fBm of gradient noise (`octaves` 1..12,
+ * permutation from `seed`) in the ellipsoid of centre c and radii r:
+ * rho = density * max(0, e + 0.8 fbm(q) - 0.2), q = (x - c) / r, e = 1 - |q|^2.
+ * No closed form: its integral is numeric (Gauss-Legendre panels an eighth of the
+ * finest octave's wavelength), within about 1e-4 relative. */
+VXT_API vxt_result vxt_scene_add_noise(vxt_scene *s, const double c[3], const double r[3], double density,
+                                       int octaves, uint32_t seed);
 /* Parse scene text (one item a line, '#' comments) and add its items; `name`
  * names the input in diagnostics ("file:line: ..."). */
 VXT_API vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const char *name,

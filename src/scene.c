@@ -1,6 +1,6 @@
 /* Analytic scenes: isotropic Gaussians and homogeneous spheres, with exact
  * line integrals, and the text scene format. */
-#include "internal.h"
+#include "noise.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -9,8 +9,9 @@
 #include <stdlib.h>
 
 typedef struct item {
-    int kind; /* 0 gaussian, 1 sphere */
+    int kind; /* 0 gaussian, 1 sphere, 2 noise cloud */
     double c[3], r, density;
+    vxt__noise_cloud *noise; /* kind 2 */
 } item;
 
 struct vxt_scene {
@@ -42,6 +43,8 @@ vxt_result vxt_scene_create(const vxt_allocator *a, vxt_scene **out) {
 void vxt_scene_free(vxt_scene *s) {
     if (!s) return;
     const vxt_allocator *a = s->ap;
+    for (size_t i = 0; i < s->count; i++)
+        vxt__free(a, s->items[i].noise);
     vxt__free(a, s->items);
     vxt__free(a, s);
 }
@@ -75,6 +78,7 @@ static vxt_result add_item(vxt_scene *s, int kind, const double c[3], double r, 
     memcpy(it->c, c, sizeof it->c);
     it->r = r;
     it->density = density;
+    it->noise = NULL;
     if (!s->box_set) {
         /* Until a box is given, it bounds the items (Gaussians to 4 sigma). */
         double ext = kind == 0 ? 4 * r : r;
@@ -84,6 +88,31 @@ static vxt_result add_item(vxt_scene *s, int kind, const double c[3], double r, 
             if (s->count == 1 || b > s->hi[i]) s->hi[i] = b;
         }
     }
+    return VXT_OK;
+}
+
+vxt_result vxt_scene_add_noise(vxt_scene *s, const double c[3], const double r[3], double density,
+                               int octaves, uint32_t seed) {
+    if (!s || !c || !r || !finite3(c) || !finite3(r) || octaves < 1 || octaves > 12)
+        return VXT_ERR_INVALID_ARG;
+    for (int i = 0; i < 3; i++)
+        if (!(r[i] > 0)) return VXT_ERR_INVALID_ARG;
+    vxt__noise_cloud *n = vxt__malloc(s->ap, sizeof *n);
+    if (!n) return VXT_ERR_NOMEM;
+    int box_was_set = s->box_set;
+    double rmax = fmax(r[0], fmax(r[1], r[2]));
+    vxt_result res = add_item(s, 2, c, rmax, density);
+    if (res != VXT_OK) {
+        vxt__free(s->ap, n);
+        return res;
+    }
+    vxt__noise_init(n, c, r, density, octaves, seed);
+    s->items[s->count - 1].noise = n;
+    if (!box_was_set) /* add_item bounded the sphere of radius max(r): tighten to the ellipsoid */
+        for (int i = 0; i < 3; i++) {
+            if (s->count == 1 || c[i] - r[i] < s->lo[i]) s->lo[i] = c[i] - r[i];
+            if (s->count == 1 || c[i] + r[i] > s->hi[i]) s->hi[i] = c[i] + r[i];
+        }
     return VXT_OK;
 }
 
@@ -116,6 +145,8 @@ double vxt_scene_density(const vxt_scene *s, const double p[3]) {
             r2 += (p[k] - it->c[k]) * (p[k] - it->c[k]);
         if (it->kind == 0)
             sum += it->density * exp(-r2 / (2 * it->r * it->r));
+        else if (it->kind == 2)
+            sum += vxt__noise_density(it->noise, p);
         else if (r2 <= it->r * it->r)
             sum += it->density;
     }
@@ -138,6 +169,10 @@ double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d
     double sum = 0;
     for (size_t i = 0; i < s->count; i++) {
         const item *it = &s->items[i];
+        if (it->kind == 2) {
+            sum += vxt__noise_integrate(it->noise, o, d, t0, t1);
+            continue;
+        }
         double cp[3] = {it->c[0] - o[0], it->c[1] - o[1], it->c[2] - o[2]};
         double tc = cp[0] * d[0] + cp[1] * d[1] + cp[2] * d[2];
         double q[3] = {cp[0] - tc * d[0], cp[1] - tc * d[1], cp[2] - tc * d[2]};
@@ -209,15 +244,16 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
                 const char *form;
             } kinds[] = {{"box", 6, "box xmin ymin zmin xmax ymax zmax"},
                          {"gaussian", 5, "gaussian cx cy cz sigma density"},
-                         {"sphere", 5, "sphere cx cy cz radius density"}};
+                         {"sphere", 5, "sphere cx cy cz radius density"},
+                         {"noise", 9, "noise cx cy cz rx ry rz density octaves seed"}};
             int k = -1;
-            for (int i = 0; i < 3; i++)
+            for (int i = 0; i < 4; i++)
                 if (wl == strlen(kinds[i].kw) && !memcmp(w, kinds[i].kw, wl)) k = i;
             if (k < 0)
                 return vxt__fail(diag, VXT_ERR_PARSE,
-                                 "%s:%d: unknown item '%.*s' (expected box, gaussian or sphere)", name, line,
-                                 (int)(wl > 40 ? 40 : wl), w);
-            double v[6];
+                                 "%s:%d: unknown item '%.*s' (expected box, gaussian, sphere or noise)", name,
+                                 line, (int)(wl > 40 ? 40 : wl), w);
+            double v[9];
             int got = 0;
             int rc = parse_numbers(q, stop, v, kinds[k].n, &got);
             if (rc == -2)
@@ -232,6 +268,19 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
                 if (r != VXT_OK)
                     return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: box needs min < max on every axis", name,
                                      line);
+            } else if (k == 3) {
+                if (v[7] != floor(v[7]) || v[7] < 1 || v[7] > 12 || v[8] != floor(v[8]) || v[8] < 0 ||
+                    v[8] > 4294967295.0)
+                    return vxt__fail(
+                        diag, VXT_ERR_PARSE,
+                        "%s:%d: noise needs an integer octaves in 1 .. 12 and an integer seed >= 0", name,
+                        line);
+                r = vxt_scene_add_noise(s, v, v + 3, v[6], (int)v[7], (uint32_t)v[8]);
+                if (r == VXT_ERR_NOMEM) return vxt__fail(diag, r, "%s:%d: out of memory", name, line);
+                if (r != VXT_OK)
+                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: noise needs radii > 0 and density >= 0",
+                                     name, line);
+                items++;
             } else {
                 r = k == 1 ? vxt_scene_add_gaussian(s, v, v[3], v[4])
                            : vxt_scene_add_sphere(s, v, v[3], v[4]);

@@ -163,7 +163,56 @@ static void test_parse(void) {
     vxt_scene_free(s);
 }
 
+static void test_noise_cloud(void) {
+    vxt_scene *s;
+    vxt_diag d;
+    vxt_scene_create(NULL, &s);
+    const char *txt = "box 0 0 0 1 1 1\nnoise 0.5 0.5 0.5 0.45 0.35 0.4 6 4 7\n";
+    CHECK_RC(vxt_scene_parse(s, txt, strlen(txt), "noise.scene", &d), VXT_OK);
+    double out[3] = {0.5, 0.5, 0.92}, in[3] = {0.5, 0.5, 0.5};
+    CHECK(vxt_scene_density(s, out) == 0); /* outside the ellipsoid (rz = 0.4) */
+    CHECK(vxt_scene_density(s, in) > 0);
+    /* the numeric integral against an independent fine Simpson rule */
+    uint64_t rng = 17;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, worst = 0, total = 0;
+    for (int i = 0; i < 40; i++) {
+        double o[3], dd[3];
+        test_random_ray(&rng, lo, hi, o, dd);
+        double a = -INFINITY, b = INFINITY;
+        for (int k = 0; k < 3; k++) {
+            double ta = (lo[k] - o[k]) / dd[k], tb = (hi[k] - o[k]) / dd[k];
+            a = fmax(a, fmin(ta, tb));
+            b = fmin(b, fmax(ta, tb));
+        }
+        double got = vxt_scene_integrate(s, o, dd, 0, INFINITY);
+        double ref = b > a ? simpson(s, o, dd, a, b, 200000) : 0;
+        worst = fmax(worst, fabs(got - ref) / (ref + 1e-2));
+        total += got;
+    }
+    printf("noise cloud: numeric integral vs 2e5-panel Simpson, worst relative %.3g\n", worst);
+    CHECK(worst < 1e-4);
+    CHECK(total > 1);
+    vxt_scene_free(s);
+    /* the same seed gives the same cloud; another seed another one */
+    vxt_scene *a, *b;
+    vxt_scene_create(NULL, &a);
+    vxt_scene_create(NULL, &b);
+    double c[3] = {0.5, 0.5, 0.5}, r[3] = {0.4, 0.4, 0.4}, p[3] = {0.45, 0.52, 0.47};
+    CHECK_RC(vxt_scene_add_noise(a, c, r, 1, 3, 1), VXT_OK);
+    CHECK_RC(vxt_scene_add_noise(b, c, r, 1, 3, 2), VXT_OK);
+    CHECK(vxt_scene_density(a, p) != vxt_scene_density(b, p));
+    CHECK_RC(vxt_scene_add_noise(a, c, r, 1, 13, 1), VXT_ERR_INVALID_ARG);
+    vxt_scene_free(a);
+    vxt_scene_free(b);
+    const char *bad = "noise 0.5 0.5 0.5 0.4 0.4 0.4 1 2.5 7\n";
+    vxt_scene_create(NULL, &s);
+    CHECK_RC(vxt_scene_parse(s, bad, strlen(bad), "bad", &d), VXT_ERR_PARSE);
+    CHECK(strstr(d.message, "integer octaves") != NULL);
+    vxt_scene_free(s);
+}
+
 int main(void) {
+    test_noise_cloud();
     test_gaussian_closed_form();
     test_single_gaussian_through_centre();
     test_sphere_chord();
