@@ -10,12 +10,14 @@
  *
  * usage: vxt_bench OUT_DIR [--data DIR] [--rays N] [--quick] */
 #include "../src/volume.h"
+#include "../tools/image.h"
 #include "../tools/stats.h"
 #include "svg.h"
 #include "vxt.h"
 
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,6 +58,7 @@ typedef struct result {
     char method[32], config[48];
     double ns, bytes, bake_s;
     double maxT, p99T, rmsT, maxt, p99t, rmst;
+    double spread; /* (slowest - fastest) / median of the timed passes */
 } result;
 
 /* ---- the march baseline ---- */
@@ -184,6 +187,7 @@ static void measure(const rays *r, ray_fn fn, const void *ctx, double *tau, resu
         if (pass >= 0) t[pass] = now_s() - s;
     }
     res->ns = 1e9 * median(t, 5) / (double)r->n;
+    res->spread = (t[4] - t[0]) / t[2]; /* t is sorted by median() */
     errors(r, tau, res);
 }
 
@@ -200,6 +204,39 @@ static double ray_march(const void *c, const double o[3], const double d[3]) {
 
 static double ray_vxt(const void *c, const double o[3], const double d[3]) {
     return vxt_trace(c, o, d, NULL);
+}
+
+/* All-threads throughput of vxt_trace_batch: the rays split across threads. */
+typedef struct batch_job {
+    const vxt_texture *t;
+    const double *o, *d;
+    double *tau;
+    size_t n;
+} batch_job;
+
+static void *batch_worker(void *arg) {
+    batch_job *j = arg;
+    vxt_trace_batch(j->t, j->n, j->o, j->d, j->tau, NULL);
+    return NULL;
+}
+
+static double all_threads_ns(const vxt_texture *t, const rays *r, double *tau, int threads) {
+    double best[5];
+    for (int pass = -1; pass < 5; pass++) {
+        pthread_t th[16];
+        batch_job jobs[16];
+        double s = now_s();
+        size_t per = (r->n + (size_t)threads - 1) / (size_t)threads;
+        for (int i = 0; i < threads; i++) {
+            size_t a = (size_t)i * per, b = a + per > r->n ? r->n : a + per;
+            jobs[i] = (batch_job){t, r->o + 3 * a, r->d + 3 * a, tau + a, b > a ? b - a : 0};
+            pthread_create(&th[i], NULL, batch_worker, &jobs[i]);
+        }
+        for (int i = 0; i < threads; i++)
+            pthread_join(th[i], NULL);
+        if (pass >= 0) best[pass] = now_s() - s;
+    }
+    return 1e9 * median(best, 5) / (double)r->n;
 }
 
 static double ray_exact(const void *c, const double o[3], const double d[3]) {
@@ -368,6 +405,142 @@ static double march_ns_at(const result *r, int n, double p99) {
     return 0; /* finer than every step: not bracketed */
 }
 
+/* ---- chart 4: what a viewer sees ---- */
+
+typedef struct view {
+    double eye[3], f[3], r[3], u[3], th;
+} view;
+
+static void view_setup(const scene *s, view *v) {
+    double c[3], ext = 0, dir[3] = {0.45, 0.35, 1}, l = sqrt(0.45 * 0.45 + 0.35 * 0.35 + 1);
+    for (int a = 0; a < 3; a++) {
+        c[a] = 0.5 * (s->lo[a] + s->hi[a]);
+        ext = fmax(ext, s->hi[a] - s->lo[a]);
+    }
+    for (int a = 0; a < 3; a++)
+        v->eye[a] = c[a] + 2.2 * ext * dir[a] / l;
+    double fl = 0;
+    for (int a = 0; a < 3; a++)
+        fl += (c[a] - v->eye[a]) * (c[a] - v->eye[a]);
+    fl = sqrt(fl);
+    for (int a = 0; a < 3; a++)
+        v->f[a] = (c[a] - v->eye[a]) / fl;
+    double up[3] = {0, 1, 0};
+    v->r[0] = v->f[1] * up[2] - v->f[2] * up[1];
+    v->r[1] = v->f[2] * up[0] - v->f[0] * up[2];
+    v->r[2] = v->f[0] * up[1] - v->f[1] * up[0];
+    double rl = sqrt(v->r[0] * v->r[0] + v->r[1] * v->r[1] + v->r[2] * v->r[2]);
+    for (int a = 0; a < 3; a++)
+        v->r[a] /= rl;
+    v->u[0] = v->r[1] * v->f[2] - v->r[2] * v->f[1];
+    v->u[1] = v->r[2] * v->f[0] - v->r[0] * v->f[2];
+    v->u[2] = v->r[0] * v->f[1] - v->r[1] * v->f[0];
+    v->th = tan(20 * M_PI / 180);
+}
+
+static void view_ray(const view *v, int n, double px, double py, double d[3]) {
+    double sx = (2 * px / n - 1) * v->th, sy = (1 - 2 * py / n) * v->th, l = 0;
+    for (int a = 0; a < 3; a++) {
+        d[a] = v->f[a] + sx * v->r[a] + sy * v->u[a];
+        l += d[a] * d[a];
+    }
+    l = sqrt(l);
+    for (int a = 0; a < 3; a++)
+        d[a] /= l;
+}
+
+/* Render n x n: one sample a pixel with fn, or 16 (the reference). */
+static double render(const view *v, int n, ray_fn fn, const void *ctx, int spp16, float *img) {
+    double t0 = now_s();
+    int ns = spp16 ? 4 : 1;
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+            double sum = 0, d[3];
+            for (int sy = 0; sy < ns; sy++)
+                for (int sx = 0; sx < ns; sx++) {
+                    view_ray(v, n, x + (sx + 0.5) / ns, y + (sy + 0.5) / ns, d);
+                    sum += exp(-fn(ctx, v->eye, d));
+                }
+            img[(size_t)y * n + x] = (float)(sum / (ns * ns));
+        }
+    return now_s() - t0;
+}
+
+static void image_error(const float *a, const float *ref, size_t n, double *psnr, double *mean, double *max) {
+    double se = 0, s1 = 0, mx = 0;
+    for (size_t i = 0; i < n; i++) {
+        double e = fabs((double)a[i] - ref[i]);
+        se += e * e;
+        s1 += e;
+        mx = fmax(mx, e);
+    }
+    *psnr = se > 0 ? 10 * log10((double)n / se) : INFINITY;
+    *mean = s1 / (double)n;
+    *max = mx;
+}
+
+static void render_study(FILE *md, const char *out, const scene *s, const vxt_texture *tex, double bytes) {
+    view v;
+    view_setup(s, &v);
+    fprintf(
+        md,
+        "### What a viewer sees: %s from three distances\n\nThe view covers about N pixels across the box; "
+        "reference: 16 exact samples a pixel (4 x 4 stratified); vxt (32/33, %.0f bytes) and the march: one "
+        "sample a pixel at its centre; one thread.\n\n| N | method | render ms | PSNR dB | mean / max "
+        "\\|ΔT\\| |\n|---|---|---|---|---|\n",
+        s->name, bytes);
+    static const int sizes[] = {64, 256, 1024};
+    double px[3][3], py[3][3];
+    for (int si = 0; si < 3; si++) {
+        int n = sizes[si];
+        size_t np = (size_t)n * n;
+        float *ref = malloc(np * sizeof(float)), *img = malloc(np * sizeof(float)),
+              *err = malloc(np * sizeof(float));
+        double tref = render(&v, n, ray_exact, &s->src, 1, ref);
+        fprintf(md, "| %d | exact, 16 spp | %.0f | - | - |\n", n, 1e3 * tref);
+        for (int m = 0; m < 3; m++) {
+            march_ctx mc = {s, (m == 1 ? 8 : 2) * s->unit};
+            double t = m == 0 ? render(&v, n, ray_vxt, tex, 0, img) : render(&v, n, ray_march, &mc, 0, img);
+            double psnr, mean, mx;
+            image_error(img, ref, np, &psnr, &mean, &mx);
+            px[m][si] = 1e3 * t;
+            py[m][si] = psnr;
+            fprintf(md, "| %d | %s | %.1f | %.1f | %.4f / %.3f |\n", n,
+                    m == 0   ? "vxt"
+                    : m == 1 ? "march, step 8"
+                             : "march, step 2",
+                    1e3 * t, psnr, mean, mx);
+            if (n == 256 && m == 0) {
+                char path[1024], e[256];
+                for (size_t i = 0; i < np; i++)
+                    err[i] = fminf(1.0f, 10 * fabsf(img[i] - ref[i]));
+                snprintf(path, sizeof path, "%s/%s-view-vxt.png", out, s->name);
+                vxt_tool_write_png(path, n, n, img, e, sizeof e);
+                snprintf(path, sizeof path, "%s/%s-view-ref.png", out, s->name);
+                vxt_tool_write_png(path, n, n, ref, e, sizeof e);
+                snprintf(path, sizeof path, "%s/%s-view-err.png", out, s->name);
+                vxt_tool_write_png(path, n, n, err, e, sizeof e);
+            }
+        }
+        free(ref);
+        free(img);
+        free(err);
+    }
+    fprintf(md,
+            "\nN = 256: vxt, exact 16 spp, |ΔT| x 10: ![](%s-view-vxt.png) ![](%s-view-ref.png) "
+            "![](%s-view-err.png)\n\n",
+            s->name, s->name, s->name);
+    svg_series ser[3] = {{"vxt 32/33", 3, px[0], py[0], NULL, 0},
+                         {"march step 8", 3, px[1], py[1], NULL, 0},
+                         {"march step 2", 3, px[2], py[2], NULL, 0}};
+    char title[128], path[1024];
+    snprintf(title, sizeof title, "%s: image PSNR vs render time (views of 64, 256, 1024 px)", s->name);
+    svg_chart ch = {title, "render ms (one thread)", "PSNR dB vs 16-spp exact", 1, 0, 0, NULL};
+    snprintf(path, sizeof path, "%s/%s-views.svg", out, s->name);
+    svg_write(path, &ch, ser, 3);
+    fprintf(md, "![](%s-views.svg)\n\n", s->name);
+}
+
 /* ---- the run ---- */
 
 typedef struct cfg {
@@ -520,6 +693,8 @@ int main(int argc, char **argv) {
                 s->label, (unsigned long long)s->raw_bytes, s->vol ? "the volume" : "voxelized at 128^3",
                 (unsigned long long)s->zlib_bytes);
         result res_all[2][24];
+        double all_ns[2] = {0, 0};
+        int all_cores = 0;
         int nres = 0;
         /* textures */
         vxt_texture *tex[8] = {0};
@@ -562,7 +737,9 @@ int main(int argc, char **argv) {
             rays *r = &rs[w];
             double *tau = malloc(r->n * sizeof(double));
             int k = 0;
-            result ex = {"exact", "", 0, 0, 0, 0, 0, 0, 0, 0, 0};
+            result ex;
+            memset(&ex, 0, sizeof ex);
+            snprintf(ex.method, sizeof ex.method, "exact");
             snprintf(ex.config, sizeof ex.config, "%s", s->vol ? "cell-by-cell" : "closed form");
             measure(r, ray_exact, &s->src, tau, &ex);
             ex.bytes = (double)s->raw_bytes;
@@ -596,12 +773,21 @@ int main(int argc, char **argv) {
                 res_all[w][k++] = res;
             }
             nres = k;
+            if (tex[3]) { /* the 32/33 table on every core: throughput, not latency */
+                int cores = (int)sysconf(_SC_NPROCESSORS_ONLN);
+                cores = cores < 1 ? 1 : cores > 16 ? 16 : cores;
+                double *tt = malloc(r->n * sizeof(double));
+                all_ns[w] = all_threads_ns(tex[3], r, tt, cores);
+                all_cores = cores;
+                free(tt);
+            }
             free(tau);
         }
         /* tables */
         for (int w = 0; w < 2; w++) {
             fprintf(md,
-                    "### %s (%zu rays)\n\n| method | config | bytes | ns/ray | max / p99 / rms \\|ΔT\\| | "
+                    "### %s (%zu rays)\n\n| method | config | bytes | ns/ray (spread) | max / p99 / rms "
+                    "\\|ΔT\\| | "
                     "p99 \\|Δτ\\| | march speed ratio at equal p99 |\n|---|---|---|---|---|---|---|\n",
                     rs[w].kind, rs[w].n);
             for (int i = 0; i < nres; i++) {
@@ -616,9 +802,17 @@ int main(int argc, char **argv) {
                         snprintf(ratio, sizeof ratio, "<= %.1fx (the coarsest march is more accurate)",
                                  -m / x->ns);
                 }
-                fprintf(md, "| %s | %s | %.0f | %.1f | %.3g / %.3g / %.3g | %.3g | %s |\n", x->method,
-                        x->config, x->bytes, x->ns, x->maxT, x->p99T, x->rmsT, x->p99t, ratio);
+                fprintf(md, "| %s | %s | %.0f | %.1f (%.0f%%) | %.3g / %.3g / %.3g | %.3g | %s |\n",
+                        x->method, x->config, x->bytes, x->ns, 100 * x->spread, x->maxT, x->p99T, x->rmsT,
+                        x->p99t, ratio);
             }
+            if (all_ns[w] > 0)
+                for (int i = 0; i < nres; i++)
+                    if (!strcmp(res_all[w][i].method, "vxt flat") && !strcmp(res_all[w][i].config, "32/33"))
+                        fprintf(
+                            md,
+                            "\nvxt 32/33 on all %d cores: %.1f ns per ray of throughput (vs %.1f on one).\n",
+                            all_cores, all_ns[w], res_all[w][i].ns);
             fprintf(md, "\n");
         }
         /* charts: accuracy vs speed (both ray sets), accuracy vs size */
@@ -686,6 +880,8 @@ int main(int argc, char **argv) {
             svg_write(path, &ch, ser, 3);
             fprintf(md, "![](%s-size.svg)\n\n", s->name);
         }
+        if (tex[3] && (!strcmp(s->name, "gaussian") || !strcmp(s->name, "wdas_cloud")))
+            render_study(md, out, s, tex[3], bytes[3]);
         for (int c = 0; c < ncfg; c++)
             vxt_texture_free(tex[c]);
         free_rays(&rs[0]);
