@@ -976,6 +976,82 @@ int main(int argc, char **argv) {
         svg_write(path, &ch, ser, 1);
         fprintf(md, "\n![](crossover.svg)\n\n");
         fprintf(stderr, "vxt_bench: crossover done\n");
+        /* ... and against volume resolution: the octave-4 cloud voxelized at N^3
+         * (float32), each grid its own exact reference */
+        fprintf(
+            md,
+            "Against volume resolution: the octave-4 cloud voxelized at N³ (float32), vxt 16 cells / 17² "
+            "directions baked from the grid, each grid's exact cell-by-cell integral as the reference; march "
+            "steps in voxels.\n\n| N | vxt ns/ray | vxt p99 \\|ΔT\\| | march ns/ray at that p99 | speed "
+            "ratio |\n|---|---|---|---|---|\n");
+        static const uint32_t res[] = {32, 64, 128, 256};
+        for (size_t ri = 0; ri < sizeof res / sizeof res[0] && !quick; ri++) {
+            uint32_t n = res[ri];
+            vxt_scene *ns_ = NULL;
+            vxt_scene_create(NULL, &ns_);
+            double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5}, r[3] = {0.45, 0.35, 0.4};
+            vxt_scene_set_box(ns_, lo, hi);
+            vxt_scene_add_noise(ns_, c, r, 6, 4, 7);
+            size_t nv = (size_t)n * n * n;
+            float *g = malloc(nv * sizeof(float));
+            for (size_t i = 0; i < nv; i++) {
+                double p[3] = {(i % n + 0.5) / n, (i / n % n + 0.5) / n, (i / ((size_t)n * n) + 0.5) / n};
+                g[i] = (float)vxt_scene_density(ns_, p);
+            }
+            scene sc;
+            memset(&sc, 0, sizeof sc);
+            sc.name = "noise-grid";
+            uint32_t dims[3] = {n, n, n};
+            double sp[3] = {1.0 / n, 1.0 / n, 1.0 / n}, org[3] = {0.5 / n, 0.5 / n, 0.5 / n};
+            if (vxt_volume_create(dims, VXT_VOXEL_F32, 0, g, nv * sizeof(float), sp, org, NULL, &sc.vol,
+                                  NULL) != VXT_OK) {
+                free(g);
+                vxt_scene_free(ns_);
+                continue;
+            }
+            free(g);
+            vxt_source_from_volume(sc.vol, &sc.src);
+            memcpy(sc.lo, sc.src.box_min, sizeof sc.lo);
+            memcpy(sc.hi, sc.src.box_max, sizeof sc.hi);
+            sc.unit = 1.0 / n;
+            rays rr, cam;
+            make_rays(&sc, &rr, &cam, nrays / 4, 8);
+            vxt_bake_options o;
+            vxt_bake_options_init(&o);
+            o.cells = 16;
+            o.angles = 17;
+            o.threads = 2;
+            vxt_texture *t = NULL;
+            if (vxt_bake(&sc.src, &o, &t, NULL) == VXT_OK) {
+                double *tau = malloc(rr.n * sizeof(double));
+                result rv, rm[8];
+                memset(&rv, 0, sizeof rv);
+                measure(&rr, ray_vxt, t, tau, &rv);
+                int nm = 0;
+                for (size_t m = 0; m < sizeof steps / sizeof steps[0]; m++) {
+                    march_ctx mc = {&sc, steps[m] * sc.unit};
+                    memset(&rm[nm], 0, sizeof rm[nm]);
+                    snprintf(rm[nm].method, sizeof rm[nm].method, "march");
+                    measure(&rr, ray_march, &mc, tau, &rm[nm]);
+                    nm++;
+                }
+                double m = march_ns_at(rm, nm, rv.p99T);
+                if (m > 0)
+                    fprintf(md, "| %u | %.1f | %.3g | %.0f | %.1fx |\n", n, rv.ns, rv.p99T, m, m / rv.ns);
+                else
+                    fprintf(md, "| %u | %.1f | %.3g | <= %.0f | <= %.1fx |\n", n, rv.ns, rv.p99T, -m,
+                            -m / rv.ns);
+                fflush(md);
+                free(tau);
+                vxt_texture_free(t);
+            }
+            free_rays(&rr);
+            free_rays(&cam);
+            vxt_volume_free(sc.vol);
+            vxt_scene_free(ns_);
+        }
+        fprintf(md, "\n");
+        fprintf(stderr, "vxt_bench: resolution crossover done\n");
     }
     fclose(bake_csv);
     fclose(csv);
