@@ -65,24 +65,13 @@ typedef struct result {
 
 /* Midpoint-rule march of the trilinear field with a fixed world step. */
 static double march_volume(const vxt_volume *v, const double o[3], const double d[3], double step) {
-    double lo[3], hi[3], t0 = -INFINITY, t1 = INFINITY, inv[3];
+    double lo[3], hi[3], t0, t1, inv[3];
     for (int a = 0; a < 3; a++) {
         lo[a] = v->org[a];
         hi[a] = v->org[a] + (v->dims[a] - 1) * v->sp[a];
         inv[a] = 1 / v->sp[a];
-        if (d[a] == 0) {
-            if (o[a] < lo[a] || o[a] > hi[a]) return 0;
-            continue;
-        }
-        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-        if (ta > tb) {
-            double s = ta;
-            ta = tb;
-            tb = s;
-        }
-        t0 = ta > t0 ? ta : t0;
-        t1 = tb < t1 ? tb : t1;
     }
+    if (!vxt__clip_box(lo, hi, o, d, &t0, &t1)) return 0;
     if (t0 < 0) t0 = 0;
     if (!(t1 > t0)) return 0;
     long n = (long)ceil((t1 - t0) / step);
@@ -121,21 +110,8 @@ static double march_volume(const vxt_volume *v, const double o[3], const double 
 /* The same march on an analytic density: every sample costs its formula. */
 static double march_analytic(const vxt_scene *s, const double lo[3], const double hi[3], const double o[3],
                              const double d[3], double step) {
-    double t0 = -INFINITY, t1 = INFINITY;
-    for (int a = 0; a < 3; a++) {
-        if (d[a] == 0) {
-            if (o[a] < lo[a] || o[a] > hi[a]) return 0;
-            continue;
-        }
-        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-        if (ta > tb) {
-            double x = ta;
-            ta = tb;
-            tb = x;
-        }
-        t0 = ta > t0 ? ta : t0;
-        t1 = tb < t1 ? tb : t1;
-    }
+    double t0, t1;
+    if (!vxt__clip_box(lo, hi, o, d, &t0, &t1)) return 0;
     if (t0 < 0) t0 = 0;
     if (!(t1 > t0)) return 0;
     long n = (long)ceil((t1 - t0) / step);

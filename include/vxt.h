@@ -339,7 +339,7 @@ typedef struct vxt_info {
     double object_to_world[12], world_to_object[12];
     int has_transform;
     uint32_t tile_cells;
-    double max_error;       /* the budget the writer codes with (0: flat tables) */
+    double max_error; /* the budget the writer codes with (0: flat tables) */
     vxt_error_metric error_metric;
     uint64_t value_count;   /* samples of the full-resolution tables over all faces */
     uint64_t decoded_bytes; /* value_count * sample size */

@@ -14,6 +14,7 @@ void vxt__noise_init(vxt__noise_cloud *n, const double c[3], const double r[3], 
                      uint64_t seed);
 double vxt__noise_density(const vxt__noise_cloud *n, const double p[3]);
 /* Its line integral over [t0, t1] (|d| = 1), converged numerically. */
-double vxt__noise_integrate(const vxt__noise_cloud *n, const double o[3], const double d[3], double t0, double t1);
+double vxt__noise_integrate(const vxt__noise_cloud *n, const double o[3], const double d[3], double t0,
+                            double t1);
 
 #endif
