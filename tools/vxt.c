@@ -892,9 +892,11 @@ static void usage(FILE *f) {
         "  box xmin ymin zmin xmax ymax zmax\n"
         "  gaussian cx cy cz sigma density\n"
         "  sphere cx cy cz radius density\n"
-        "VOLUME is a NRRD (.nhdr, .nrrd) or a raw file (.raw, with --dims and --type).\n"
+        "  noise cx cy cz rx ry rz density octaves seed   (procedural cloud)\n"
+        "VOLUME is a NRRD (.nhdr, .nrrd), a raw file (.raw, with --dims and --type) or an\n"
+        "OpenVDB float grid (.vdb, --grid NAME; when built with OpenVDB).\n"
         "volume flags: --scale S  --filter trilinear|nearest  --dims X Y Z  --type u8|u16|i16|f32\n"
-        "  --endian little|big  --spacing x y z  --origin x y z  --transfer v:e,v:e,...\n",
+        "  --endian little|big  --spacing x y z  --origin x y z  --transfer v:e,v:e,...  --grid NAME\n",
         VXT_VERSION_STRING);
 }
 
