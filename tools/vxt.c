@@ -880,6 +880,7 @@ static void usage(FILE *f) {
         "usage:\n"
         "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
         "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--box x0 y0 z0 x1 y1 z1]\n"
+        "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1)\n"
         "           [--quiet] [volume flags]\n"
         "  vxt info FILE [--json]\n"
         "  vxt verify FILE...\n"
