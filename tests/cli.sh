@@ -74,6 +74,18 @@ cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
 "$VXT" --version | grep -q "container 1.0" || fail "--version"
 
+# quadtree tables within an error budget
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/q.vxt" --cells 8 --angles 9 --max-error 0.01 -q || fail "bake --max-error"
+"$VXT" info "$W/q.vxt" | grep -q "tables:        quadtree, within 0.01 in transmittance" || fail "info: quadtree line"
+"$VXT" verify "$W/q.vxt" > /dev/null || fail "verify a quadtree file"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --angles 16 --max-error 0.01 -q 2> "$W/qt.err"
+[ $? -eq 1 ] || fail "--max-error with 16 angles: exit code"
+grep -q "need 2^L + 1" "$W/qt.err" || fail "--max-error with 16 angles: message"
+# a procedural noise cloud
+printf 'box 0 0 0 1 1 1\nnoise 0.5 0.5 0.5 0.4 0.4 0.4 4 2 1\n' > "$W/noise.scene"
+"$VXT" bake "$W/noise.scene" -o "$W/noise.vxt" --cells 4 --angles 5 -q || fail "bake a noise cloud"
+"$VXT" eval "$W/noise.vxt" --reference "$W/noise.scene" --rays 200 > /dev/null || fail "eval a noise cloud"
+
 # voxel volumes from ../shared/data (read in place, never copied)
 DATA="$SRC/../shared/data"
 if [ -d "$DATA" ]; then
