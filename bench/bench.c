@@ -793,26 +793,34 @@ int main(int argc, char **argv) {
         }
         /* charts: accuracy vs speed (both ray sets), accuracy vs size */
         for (int w = 0; w < 2; w++) {
-            double mx[8], my[8], vx[8], vy[8], ex[1], ey[1];
+            /* one curve per method and metric: rms solid, max dashed */
+            double mx[8], mrms[8], mmax[8], vx[8], vrms[8], vmax[8], ex[1], ey[1];
             const char *ml[8], *vl[8];
             int nm = 0, nv = 0;
             for (int i = 0; i < nres; i++) {
                 result *x = &res_all[w][i];
-                if (!strcmp(x->method, "march"))
-                    mx[nm] = x->ns, my[nm] = x->p99T, ml[nm++] = x->config;
-                else if (!strcmp(x->method, "vxt flat"))
-                    vx[nv] = x->ns, vy[nv] = x->p99T, vl[nv++] = x->config;
-                else if (!strcmp(x->method, "exact"))
+                if (!strcmp(x->method, "march")) {
+                    mx[nm] = x->ns, mrms[nm] = x->rmsT, mmax[nm] = x->maxT;
+                    ml[nm++] = x->config;
+                } else if (!strcmp(x->method, "vxt flat")) {
+                    vx[nv] = x->ns, vrms[nv] = x->rmsT, vmax[nv] = x->maxT;
+                    vl[nv++] = x->config;
+                } else if (!strcmp(x->method, "exact")) {
                     ex[0] = x->ns, ey[0] = 1e-6;
+                }
             }
-            svg_series ser[3] = {{"ray march", (size_t)nm, mx, my, ml, 0},
-                                 {"vxt flat", (size_t)nv, vx, vy, vl, 0},
-                                 {"exact (error 0, drawn at 1e-6)", 1, ex, ey, NULL, 1}};
+            svg_series ser[5] = {{"march, rms", (size_t)nm, mx, mrms, ml, 0},
+                                 {"march, max", (size_t)nm, mx, mmax, NULL, 1},
+                                 {"vxt flat, rms", (size_t)nv, vx, vrms, vl, 0},
+                                 {"vxt flat, max", (size_t)nv, vx, vmax, NULL, 1},
+                                 {"exact (error 0, at 1e-6)", 1, ex, ey, NULL, 1}};
             char title[160];
             snprintf(title, sizeof title, "%s: accuracy vs speed, %s", s->name, rs[w].kind);
-            svg_chart ch = {title, "ns per ray (one thread)", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
+            svg_chart ch = {
+                title,  "ns per ray (one thread)", "|dT| vs exact (rms solid, max dashed)", 1, 1, 1.0 / 255,
+                "1/255"};
             snprintf(path, sizeof path, "%s/%s-speed-%s.svg", out, s->name, w ? "camera" : "random");
-            svg_write(path, &ch, ser, 3);
+            svg_write(path, &ch, ser, 5);
             fprintf(md, "![](%s-speed-%s.svg)\n\n", s->name, w ? "camera" : "random");
         }
         {
