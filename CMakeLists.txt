@@ -114,7 +114,7 @@ if(VXT_BUILD_TOOL)
 endif()
 
 option(VXT_BUILD_BENCH "Build the benchmark program (run it with scripts/bench.sh)" ON)
-if(VXT_BUILD_BENCH)
+if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the tool's exporters
   add_executable(vxt_bench bench/bench.c bench/svg.c tools/stats.c tools/image.c)
   target_compile_options(vxt_bench PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_bench PRIVATE vxt_static OpenEXR::OpenEXRCore PNG::PNG ZLIB::ZLIB Threads::Threads m)
