@@ -268,11 +268,11 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
     const vxt_face_info *F = &t->faces[f];
     size_t per_cell = (size_t)t->na * t->nb;
     const uint8_t *p = raw + 24, *end = raw + n;
-    int64_t prev[4] = {0, 0, 0, 0};
+    vxt__qt_chunk_begin(sc);
     for (uint32_t k = k0; k < k0 + nk; k++)
         for (uint32_t j = j0; j < j0 + nj; j++) {
             float *dst = t->tab[f] + ((size_t)k * F->grid[0] + j) * per_cell;
-            vxt_result r = vxt__qt_decode_cell(&p, end, t->na, quantum, sc, prev, dst);
+            vxt_result r = vxt__qt_decode_cell(&p, end, t->na, quantum, sc, dst);
             if (r != VXT_OK)
                 return FAIL(r, "chunk %u (face %d) cell (%u,%u): quadtree stream %s", ci, f, j, k,
                             r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");

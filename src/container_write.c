@@ -71,12 +71,12 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
     vxt__wr32(head + 16, (uint32_t)bud.metric);
     vxt__wr32(head + 20, 0);
     vxt__buf_put(&out, head, sizeof head);
-    int64_t prev[4] = {0, 0, 0, 0};
+    vxt__qt_chunk_begin(sc);
     vxt_result r = VXT_OK;
     for (uint32_t k = c->k0; k < c->k0 + c->nk && r == VXT_OK; k++)
         for (uint32_t j = c->j0; j < c->j0 + c->nj && r == VXT_OK; j++) {
             const float *src = t->tab[c->face] + ((size_t)k * F->grid[0] + j) * per_cell;
-            r = vxt__qt_encode_cell(src, t->na, &bud, sc, prev, &out, NULL);
+            r = vxt__qt_encode_cell(src, t->na, &bud, sc, &out, NULL);
             if (r == VXT_ERR_LIMIT)
                 r = vxt__fail(diag, r, "max_error %g is too small for optical depths up to %g", t->max_error,
                               (double)src[0]);

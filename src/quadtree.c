@@ -191,8 +191,24 @@ static int64_t quant(float v, double q) {
     return v > 0 ? (int64_t)floor((double)v / q + 0.5) : 0;
 }
 
+/* Keep a cell's reconstruction, quantized, for the next cell's prediction. */
+static void remember(vxt_qt_scratch *sc, const float *r, size_t nn, double q) {
+    for (size_t i = 0; i < nn; i++)
+        sc->prevk[i] = quant(r[i], q);
+    sc->have_prev = 1;
+}
+
+/* A new vertex's prediction: the mean of its parent's edge or corners, plus
+ * the previous cell's surplus at the same sample. */
+static int64_t predict(const vxt_qt_scratch *sc, const int64_t *k, uint32_t n, uint32_t x, uint32_t y,
+                       uint32_t x0, uint32_t y0, uint32_t s) {
+    int64_t p = vxt__qt_predict(k, n, x, y, x0, y0, s);
+    if (sc->have_prev) p += sc->prevk[(size_t)y * n + x] - vxt__qt_predict(sc->prevk, n, x, y, x0, y0, s);
+    return p;
+}
+
 vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
-                               int64_t prev_corners[4], vxt__buf *out, vxt_qt_stats *stats) {
+                               vxt__buf *out, vxt_qt_stats *stats) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_INVALID_ARG;
     size_t nn = (size_t)n * n;
@@ -217,8 +233,7 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
     size_t c[4] = {0, n - 1, (size_t)(n - 1) * n, nn - 1};
     memset(sc->known, 0, nn);
     for (int i = 0; i < 4; i++) {
-        put_varint(out, k[c[i]] - prev_corners[i]);
-        prev_corners[i] = k[c[i]];
+        put_varint(out, k[c[i]] - (sc->have_prev ? sc->prevk[c[i]] : 0));
         sc->known[c[i]] = 1;
     }
     size_t nodes = 0, values = 4;
@@ -240,7 +255,7 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
                 for (int v = 0; v < 5; v++) {
                     size_t at = (size_t)vy[v] * n + vx[v];
                     if (sc->known[at]) continue;
-                    int64_t pred = vxt__qt_predict(k, n, vx[v], vy[v], x0, y0, s);
+                    int64_t pred = predict(sc, k, n, vx[v], vy[v], x0, y0, s);
                     put_varint(out, k[at] - pred);
                     sc->known[at] = 1;
                     values++;
@@ -251,8 +266,9 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
         stats->nodes += nodes;
         stats->values += values;
     }
-    /* what the decoder will see */
+    /* what the decoder will see, and the next cell's prediction */
     memcpy(sc->out, sc->r, nn * sizeof(float));
+    remember(sc, sc->r, nn, bud->quantum);
     return out->failed ? VXT_ERR_NOMEM : VXT_OK;
 }
 
@@ -275,7 +291,7 @@ int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, ui
 }
 
 vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
-                               vxt_qt_scratch *sc, int64_t prev_corners[4], float *dst) {
+                               vxt_qt_scratch *sc, float *dst) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_CORRUPT;
     size_t nn = (size_t)n * n;
@@ -289,9 +305,9 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
         int64_t d;
         if (!get_varint(p, end, &d)) return VXT_ERR_TRUNCATED;
         if (d > kmax || d < -kmax) return VXT_ERR_CORRUPT;
-        int64_t v = prev_corners[i] + d;
+        int64_t v = (sc->have_prev ? sc->prevk[c[i]] : 0) + d;
         if (v < 0 || v > kmax) return VXT_ERR_CORRUPT;
-        k[c[i]] = prev_corners[i] = v;
+        k[c[i]] = v;
         sc->known[c[i]] = 1;
     }
     /* levels are read in order, so the depth is bounded by L and the work by n^2 */
@@ -317,7 +333,7 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
                     int64_t d;
                     if (!get_varint(p, end, &d)) return VXT_ERR_TRUNCATED;
                     if (d > kmax || d < -kmax) return VXT_ERR_CORRUPT;
-                    int64_t val = vxt__qt_predict(k, n, vx[v], vy[v], x0, y0, s) + d;
+                    int64_t val = predict(sc, k, n, vx[v], vy[v], x0, y0, s) + d;
                     if (val < 0 || val > kmax) return VXT_ERR_CORRUPT;
                     k[at] = val;
                     sc->known[at] = 1;
@@ -327,6 +343,7 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
     for (size_t s = 0; s < nn; s++)
         if (sc->known[s]) dst[s] = (float)((double)k[s] * quantum);
     reconstruct(&t, dst, sc->known, 0, 0, 0);
+    remember(sc, dst, nn, quantum);
     return VXT_OK;
 }
 
@@ -341,7 +358,8 @@ vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_alloca
     sc->k = vxt__malloc(a, nn * sizeof(int64_t));
     sc->r = vxt__malloc(a, nn * sizeof(float));
     sc->out = vxt__malloc(a, nn * sizeof(float));
-    if (!sc->split || !sc->known || !sc->k || !sc->r || !sc->out) {
+    sc->prevk = vxt__malloc(a, nn * sizeof(int64_t));
+    if (!sc->split || !sc->known || !sc->k || !sc->r || !sc->out || !sc->prevk) {
         vxt__qt_scratch_free(sc);
         return VXT_ERR_NOMEM;
     }
@@ -354,5 +372,6 @@ void vxt__qt_scratch_free(vxt_qt_scratch *sc) {
     vxt__free(sc->a, sc->k);
     vxt__free(sc->a, sc->r);
     vxt__free(sc->a, sc->out);
+    vxt__free(sc->a, sc->prevk);
     memset(sc, 0, sizeof *sc);
 }

@@ -15,6 +15,10 @@ typedef struct vxt_qt_scratch {
     uint8_t *split, *known;
     int64_t *k;
     float *r, *out;
+    /* the previous cell of the chunk, quantized: neighbouring cells see nearly
+     * the same lines, so its surpluses predict this cell's */
+    int64_t *prevk;
+    int have_prev;
 } vxt_qt_scratch;
 
 typedef struct vxt_qt_stats {
@@ -25,12 +29,16 @@ typedef struct vxt_qt_stats {
 int vxt__qt_levels(uint32_t n);
 vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_allocator *a);
 void vxt__qt_scratch_free(vxt_qt_scratch *sc);
+/* Start a chunk: its first cell has no previous cell to predict from. */
+static inline void vxt__qt_chunk_begin(vxt_qt_scratch *sc) {
+    sc->have_prev = 0;
+}
 /* Encode one cell's table; sc->out receives what a decoder reconstructs. */
 vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
-                               int64_t prev_corners[4], vxt__buf *out, vxt_qt_stats *stats);
+                               vxt__buf *out, vxt_qt_stats *stats);
 /* Decode one cell from [*p, end) into dst (n x n); advances *p. */
 vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
-                               vxt_qt_scratch *sc, int64_t prev_corners[4], float *dst);
+                               vxt_qt_scratch *sc, float *dst);
 /* The integer prediction of a new vertex from its parent node (x0, y0, s). */
 int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, uint32_t x0, uint32_t y0,
                         uint32_t s);

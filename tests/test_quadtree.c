@@ -32,11 +32,12 @@ static void test_bound_and_adaptivity(void) {
         for (double tol = 1e-1; tol > 1e-4; tol /= 10) {
             vxt_qt_budget b = {(vxt_error_metric)m, tol, tol};
             vxt__buf out = {NULL, 0, 0, NULL, 0};
-            int64_t prev[4] = {0, 0, 0, 0}, prev2[4] = {0, 0, 0, 0};
             vxt_qt_stats st = {0, 0};
-            CHECK_RC(vxt__qt_encode_cell(truth, N, &b, &sc, prev, &out, &st), VXT_OK);
+            vxt__qt_chunk_begin(&sc);
+            CHECK_RC(vxt__qt_encode_cell(truth, N, &b, &sc, &out, &st), VXT_OK);
             const uint8_t *p = out.p;
-            CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, tol, &sc, prev2, dec), VXT_OK);
+            vxt__qt_chunk_begin(&sc);
+            CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, tol, &sc, dec), VXT_OK);
             CHECK(p == out.p + out.len);
             double worst = 0, jump = 0, truth_jump = 0;
             for (int i = 0; i < N * N; i++)
@@ -69,16 +70,17 @@ static void test_bilinear_is_four_values(void) {
     vxt__qt_scratch_init(&sc, N, NULL);
     vxt_qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024};
     vxt__buf out = {NULL, 0, 0, NULL, 0};
-    int64_t prev[4] = {0, 0, 0, 0}, prev2[4] = {0, 0, 0, 0};
     vxt_qt_stats st = {0, 0};
-    CHECK_RC(vxt__qt_encode_cell(t, N, &b, &sc, prev, &out, &st), VXT_OK);
+    vxt__qt_chunk_begin(&sc);
+    CHECK_RC(vxt__qt_encode_cell(t, N, &b, &sc, &out, &st), VXT_OK);
     /* the hierarchical surplus of a bilinear function is zero: no split at all */
     if (!(st.values == 4 && st.nodes == 1))
         fprintf(stderr, "bilinear: %llu values, %llu nodes\n", (unsigned long long)st.values,
                 (unsigned long long)st.nodes);
     CHECK(st.values == 4 && st.nodes == 1);
     const uint8_t *p = out.p;
-    CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, &sc, prev2, dec), VXT_OK);
+    vxt__qt_chunk_begin(&sc);
+    CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, &sc, dec), VXT_OK);
     double worst = 0;
     for (int i = 0; i < N * N; i++)
         worst = fmax(worst, fabs(dec[i] - t[i]));
@@ -86,8 +88,8 @@ static void test_bilinear_is_four_values(void) {
     /* damaged streams: every truncation refused, a split flag of 2 refused */
     for (size_t len = 0; len < out.len; len++) {
         const uint8_t *q = out.p;
-        int64_t pc[4] = {0, 0, 0, 0};
-        CHECK(vxt__qt_decode_cell(&q, out.p + len, N, b.quantum, &sc, pc, dec) != VXT_OK);
+        vxt__qt_chunk_begin(&sc);
+        CHECK(vxt__qt_decode_cell(&q, out.p + len, N, b.quantum, &sc, dec) != VXT_OK);
     }
     free(out.p);
     vxt__qt_scratch_free(&sc);
