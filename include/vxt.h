@@ -348,6 +348,19 @@ typedef struct vxt_info {
 
 /* Describe a texture. */
 VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
+
+/* One chunk of the container a texture was read from (its index entry). */
+typedef struct vxt_chunk_info {
+    uint32_t level, face, j0, k0, nj, nk; /* which tile of which face: spatial samples j0.., k0.. */
+    uint32_t codec, filter;               /* 0 stored / 1 zlib / 2 quadtree; 0 none / 1 cell delta */
+    uint64_t offset, stored_size, raw_size;
+    uint32_t crc;
+} vxt_chunk_info;
+
+/* Number of chunks of the file a texture was opened from (0 for a baked texture). */
+VXT_API size_t vxt_texture_chunk_count(const vxt_texture *t);
+/* The i-th chunk in file order; returns 0 if i is out of range. */
+VXT_API int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
 /* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded. */
 VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b);
 /* Face coordinates (u, v) of spatial sample (j, k) of a face. */

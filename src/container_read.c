@@ -299,6 +299,18 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
     uint32_t ci = 0;
     vxt_qt_scratch sc;
     memset(&sc, 0, sizeof sc);
+    /* the entries are read in tile order below: there must be exactly one per tile */
+    uint64_t expected = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        expected +=
+            (uint64_t)vxt__tiles_along(t->faces[f].grid[0], tc) * vxt__tiles_along(t->faces[f].grid[1], tc);
+    if (expected != count)
+        return FAIL(VXT_ERR_CORRUPT, "INDX.count = %u: the sample grids and tile size need %llu chunks",
+                    count, (unsigned long long)expected);
+    /* count <= max_chunks, and the INDX block that holds the entries was read whole */
+    t->chunks = vxt__calloc(R->a, count ? count : 1, sizeof *t->chunks);
+    if (!t->chunks) return FAIL(VXT_ERR_NOMEM, "out of memory for the chunk index");
+    t->chunk_count = count;
     for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
         const vxt_face_info *F = &t->faces[f];
         for (uint32_t k0 = 0; k0 < F->grid[1] && r == VXT_OK; k0 += tc)
@@ -359,6 +371,8 @@ static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uin
                              (unsigned long long)off);
                     break;
                 }
+                t->chunks[ci] =
+                    (vxt_chunk_info){0, (uint32_t)f, j0, k0, nj, nk, codec, filter, off, csize, rsize, crc};
                 if (csize > cbuf_cap) {
                     uint8_t *n = vxt__realloc(R->a, cbuf, (size_t)csize);
                     if (!n) {

@@ -118,6 +118,8 @@ struct vxt_texture {
     float *tab[VXT_FACES]; /* [k][j][b][a] */
     double max_error;      /* > 0: the writer uses quadtree chunks within this bound */
     vxt_error_metric error_metric;
+    vxt_chunk_info *chunks; /* the index of the file this texture was read from */
+    size_t chunk_count;
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
 };

@@ -62,6 +62,7 @@ void vxt_texture_free(vxt_texture *t) {
     }
     for (int f = 0; f < VXT_FACES; f++)
         vxt__free(a, t->tab[f]);
+    vxt__free(a, t->chunks);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -180,6 +181,16 @@ float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_
     const vxt_face_info *F = &t->faces[face];
     if (j >= F->grid[0] || k >= F->grid[1] || a >= t->na || b >= t->nb) return NAN;
     return t->tab[face][(((size_t)k * F->grid[0] + j) * t->nb + b) * t->na + a];
+}
+
+size_t vxt_texture_chunk_count(const vxt_texture *t) {
+    return t->chunk_count;
+}
+
+int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out) {
+    if (i >= t->chunk_count) return 0;
+    *out = t->chunks[i];
+    return 1;
 }
 
 void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]) {

@@ -70,6 +70,25 @@ static void test_round_trip(vxt_param p, vxt_sample_type ty) {
         vxt_info in;
         vxt_texture_info(m, &in);
         CHECK(in.param == p && in.type == ty && in.format_major == 1 && in.tile_cells == 4);
+        /* the chunk index as read: canonical order, contiguous, covering every sample */
+        size_t nc = vxt_texture_chunk_count(m);
+        uint64_t covered = 0, next = 0;
+        int ordered = nc > 6;
+        for (size_t i = 0; i < nc; i++) {
+            vxt_chunk_info ci;
+            CHECK(vxt_texture_chunk(m, i, &ci));
+            if (i && ci.offset != next) ordered = 0;
+            next = ci.offset + 32 + ci.stored_size;
+            covered += (uint64_t)ci.nj * ci.nk;
+            if (ci.codec != 1 || ci.face > 5) ordered = 0;
+        }
+        uint64_t samples = 0;
+        for (int fc = 0; fc < 6; fc++)
+            samples += (uint64_t)in.faces[fc].grid[0] * in.faces[fc].grid[1];
+        CHECK(ordered && covered == samples && next == n);
+        vxt_chunk_info none;
+        CHECK(!vxt_texture_chunk(m, nc, &none));
+        CHECK(vxt_texture_chunk_count(t) == 0); /* baked, not read */
         /* lookups at stored sample points give the stored value exactly */
         int exact = 1, checked = 0;
         uint64_t rng = 5;

@@ -239,6 +239,11 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     oo.alloc = &ga;
     EXPECT(b, n, &oo, VXT_ERR_LIMIT, "max_decoded_bytes");
     CHECK(g.biggest < 65536);
+    /* a grid that needs more tiles than the index holds: refused before any entry is read past */
+    memcpy(b, good, n);
+    wr32(b + fx + 320 * 5 + 8, rd32(b + fx + 320 * 5 + 8) + 1);
+    fix_block_crc(b, fx - 16);
+    EXPECT(b, n, NULL, VXT_ERR_CORRUPT, "INDX.count");
     /* limits set by the caller */
     vxt_open_options_init(&oo);
     oo.max_angles = 2;

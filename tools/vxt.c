@@ -398,10 +398,12 @@ static void json_str(const char *s) {
 
 static int cmd_info(int argc, char **argv) {
     const char *path = NULL;
-    int json = 0;
+    int json = 0, chunks = 0;
     for (int i = 0; i < argc; i++) {
         if (!strcmp(argv[i], "--json"))
             json = 1;
+        else if (!strcmp(argv[i], "--chunks"))
+            chunks = 1;
         else if (argv[i][0] == '-' && argv[i][1])
             die_usage("info: unknown option '%s'", argv[i]);
         else if (!path)
@@ -409,7 +411,7 @@ static int cmd_info(int argc, char **argv) {
         else
             die_usage("info: unexpected argument '%s'", argv[i]);
     }
-    if (!path) die_usage("%s", "usage: vxt info FILE [--json]");
+    if (!path) die_usage("%s", "usage: vxt info FILE [--json] [--chunks]");
     vxt_texture *t = open_or_die(path);
     vxt_info in;
     vxt_texture_info(t, &in);
@@ -449,7 +451,21 @@ static int cmd_info(int argc, char **argv) {
             printf(": ");
             json_str(v);
         }
-        printf("}}\n");
+        printf("}");
+        if (chunks) {
+            printf(", \"chunks\": [");
+            for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
+                vxt_chunk_info c;
+                vxt_texture_chunk(t, i, &c);
+                printf("%s{\"level\": %u, \"face\": %u, \"j0\": %u, \"k0\": %u, \"nj\": %u, \"nk\": %u, "
+                       "\"codec\": %u, \"offset\": %llu, \"stored_size\": %llu, \"raw_size\": %llu}",
+                       i ? ", " : "", c.level, c.face, c.j0, c.k0, c.nj, c.nk, c.codec,
+                       (unsigned long long)c.offset, (unsigned long long)c.stored_size,
+                       (unsigned long long)c.raw_size);
+            }
+            printf("]");
+        }
+        printf("}\n");
     } else {
         printf("file:          %s (%lld bytes)\n", path, fsize);
         printf("format:        vxt %d.%d\n", in.format_major, in.format_minor);
@@ -481,6 +497,19 @@ static int cmd_info(int argc, char **argv) {
             const char *k, *v;
             vxt_texture_meta_at(t, i, &k, &v);
             printf("meta:          %s = %s\n", k, v);
+        }
+        printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
+        if (chunks) {
+            static const char *codec[] = {"stored", "zlib", "quadtree"};
+            printf("  #     level face  j0    k0    tile    codec     offset        stored      raw\n");
+            for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
+                vxt_chunk_info c;
+                vxt_texture_chunk(t, i, &c);
+                printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %llu\n", i, c.level, c.face,
+                       c.j0, c.k0, c.nj, c.nk, c.codec < 3 ? codec[c.codec] : "?",
+                       (unsigned long long)c.offset, (unsigned long long)c.stored_size,
+                       (unsigned long long)c.raw_size);
+            }
         }
     }
     vxt_texture_free(t);
