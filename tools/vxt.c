@@ -911,7 +911,7 @@ static void usage(FILE *f) {
         "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--box x0 y0 z0 x1 y1 z1]\n"
         "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1)\n"
         "           [--quiet] [volume flags]\n"
-        "  vxt info FILE [--json]\n"
+        "  vxt info FILE [--json] [--chunks]\n"
         "  vxt verify FILE...\n"
         "  vxt trace FILE [--hit]            rays on stdin: ox oy oz dx dy dz per line\n"
         "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
