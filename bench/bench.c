@@ -517,6 +517,38 @@ static void render_study(FILE *md, const char *out, const scene *s, const vxt_te
     fprintf(md, "![](%s-views.svg)\n\n", s->name);
 }
 
+/* March steps, in the scene's unit (a voxel, or box / 128), coarse to fine. */
+static const double march_steps[] = {64, 32, 16, 8, 4, 2, 1, 0.5};
+
+/* Bake the crossover texture (16 cells, 17^2 directions), time it and the
+ * march at every step on the rays; returns the march's cost at vxt's p99 error
+ * (see march_ns_at), or NAN if the bake failed. */
+static double vxt_against_march(const scene *sc, const rays *rr, result *rv) {
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = 16;
+    o.angles = 17;
+    o.threads = 2;
+    vxt_texture *t = NULL;
+    if (vxt_bake(&sc->src, &o, &t, NULL) != VXT_OK) return NAN;
+    double *tau = malloc(rr->n * sizeof(double));
+    result rm[8];
+    memset(rv, 0, sizeof *rv);
+    snprintf(rv->method, sizeof rv->method, "vxt flat");
+    measure(rr, ray_vxt, t, tau, rv);
+    int nm = 0;
+    for (size_t m = 0; m < sizeof march_steps / sizeof march_steps[0]; m++) {
+        march_ctx mc = {sc, march_steps[m] * sc->unit};
+        memset(&rm[nm], 0, sizeof rm[nm]);
+        snprintf(rm[nm].method, sizeof rm[nm].method, "march");
+        measure(rr, ray_march, &mc, tau, &rm[nm]);
+        nm++;
+    }
+    free(tau);
+    vxt_texture_free(t);
+    return march_ns_at(rm, nm, rv->p99T);
+}
+
 /* ---- the run ---- */
 
 typedef struct cfg {
@@ -635,7 +667,6 @@ int main(int argc, char **argv) {
         if (load_volume(s, path, vols[i].scale) == 0) ns++;
     }
 
-    static const double steps[] = {64, 32, 16, 8, 4, 2, 1, 0.5};
     static const cfg cfgs[] = {{8, 9, 0}, {16, 17, 0}, {32, 17, 0}, {32, 33, 0}, {32, 33, 0.01}};
     int ncfg = quick ? 3 : 5;
     snprintf(path, sizeof path, "%s/summary.md", out);
@@ -721,12 +752,12 @@ int main(int argc, char **argv) {
             ex.bytes = (double)s->raw_bytes;
             emit(s, r, &ex);
             res_all[w][k++] = ex;
-            for (size_t m = 0; m < sizeof steps / sizeof steps[0]; m++) {
-                march_ctx mc = {s, steps[m] * s->unit};
+            for (size_t m = 0; m < sizeof march_steps / sizeof march_steps[0]; m++) {
+                march_ctx mc = {s, march_steps[m] * s->unit};
                 result res;
                 memset(&res, 0, sizeof res);
                 snprintf(res.method, sizeof res.method, "march");
-                snprintf(res.config, sizeof res.config, "step %g", steps[m]);
+                snprintf(res.config, sizeof res.config, "step %g", march_steps[m]);
                 measure(r, ray_march, &mc, tau, &res);
                 res.bytes = (double)s->raw_bytes;
                 emit(s, r, &res);
@@ -908,27 +939,9 @@ int main(int argc, char **argv) {
             double per_sample = 1e9 * (now_s() - t0) / 200000 + 0 * acc;
             rays rr, cam;
             make_rays(&sc, &rr, &cam, nrays / 4, 8);
-            vxt_bake_options o;
-            vxt_bake_options_init(&o);
-            o.cells = 16;
-            o.angles = 17;
-            o.threads = 2;
-            vxt_texture *t = NULL;
-            if (vxt_bake(&sc.src, &o, &t, NULL) != VXT_OK) continue;
-            double *tau = malloc(rr.n * sizeof(double));
-            result rv, rm[8];
-            memset(&rv, 0, sizeof rv);
-            snprintf(rv.method, sizeof rv.method, "vxt flat");
-            measure(&rr, ray_vxt, t, tau, &rv);
-            int nm = 0;
-            for (size_t m = 0; m < sizeof steps / sizeof steps[0]; m++) {
-                march_ctx mc = {&sc, steps[m] * sc.unit};
-                memset(&rm[nm], 0, sizeof rm[nm]);
-                snprintf(rm[nm].method, sizeof rm[nm].method, "march");
-                measure(&rr, ray_march, &mc, tau, &rm[nm]);
-                nm++;
-            }
-            double m = march_ns_at(rm, nm, rv.p99T);
+            result rv;
+            double m = vxt_against_march(&sc, &rr, &rv);
+            if (isnan(m)) continue;
             char mstr[48], rstr[48];
             if (m > 0) {
                 snprintf(mstr, sizeof mstr, "%.0f", m);
@@ -942,10 +955,8 @@ int main(int argc, char **argv) {
             fprintf(md, "| %d | %.1f | %.1f | %.3g | %s | %s |\n", octs[oi], per_sample, rv.ns, rv.p99T, mstr,
                     rstr);
             fflush(md);
-            free(tau);
             free_rays(&rr);
             free_rays(&cam);
-            vxt_texture_free(t);
             vxt_scene_free(sc.analytic);
         }
         svg_series ser[1] = {{"vxt / march at equal p99", (size_t)nc, cx, cy, NULL, 0}};
@@ -1000,34 +1011,15 @@ int main(int argc, char **argv) {
             sc.unit = 1.0 / n;
             rays rr, cam;
             make_rays(&sc, &rr, &cam, nrays / 4, 8);
-            vxt_bake_options o;
-            vxt_bake_options_init(&o);
-            o.cells = 16;
-            o.angles = 17;
-            o.threads = 2;
-            vxt_texture *t = NULL;
-            if (vxt_bake(&sc.src, &o, &t, NULL) == VXT_OK) {
-                double *tau = malloc(rr.n * sizeof(double));
-                result rv, rm[8];
-                memset(&rv, 0, sizeof rv);
-                measure(&rr, ray_vxt, t, tau, &rv);
-                int nm = 0;
-                for (size_t m = 0; m < sizeof steps / sizeof steps[0]; m++) {
-                    march_ctx mc = {&sc, steps[m] * sc.unit};
-                    memset(&rm[nm], 0, sizeof rm[nm]);
-                    snprintf(rm[nm].method, sizeof rm[nm].method, "march");
-                    measure(&rr, ray_march, &mc, tau, &rm[nm]);
-                    nm++;
-                }
-                double m = march_ns_at(rm, nm, rv.p99T);
+            result rv;
+            double m = vxt_against_march(&sc, &rr, &rv);
+            if (!isnan(m)) {
                 if (m > 0)
                     fprintf(md, "| %u | %.1f | %.3g | %.0f | %.1fx |\n", n, rv.ns, rv.p99T, m, m / rv.ns);
                 else
                     fprintf(md, "| %u | %.1f | %.3g | <= %.0f | <= %.1fx |\n", n, rv.ns, rv.p99T, -m,
                             -m / rv.ns);
                 fflush(md);
-                free(tau);
-                vxt_texture_free(t);
             }
             free_rays(&rr);
             free_rays(&cam);
