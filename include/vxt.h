@@ -34,7 +34,7 @@ extern "C" {
 #define VXT_VERSION_STRING "0.1.0"
 /* Container version written by this library (format-spec/vxt.md). */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 0
+#define VXT_FORMAT_MINOR 1
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -250,6 +250,9 @@ typedef struct vxt_bake_options {
      * and VXT_SAMPLE_F32. */
     double max_error;
     vxt_error_metric error_metric; /* default VXT_ERROR_TRANSMITTANCE */
+    /* Levels of detail, finest included: 0 = as many as halve down to 3 direction
+     * samples or 2 cells (at most 16), 1 = the finest only. */
+    int levels;
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -273,6 +276,10 @@ VXT_API void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **ke
 /* Make the writer code tables as quadtrees within `max_error` (0: flat tables).
  * Not thread-safe.  Needs angles = 2^L + 1 and float32 samples. */
 VXT_API vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error);
+/* Replace the coarse levels by `count` levels in all (1 = finest only, 0 = the
+ * default), each prefiltered from the next finer: transmittance averaged over the
+ * coarse sample's tent footprint, stored as optical depth.  Not thread-safe. */
+VXT_API vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag *diag);
 /* Place the box in the world: 3x4 row-major object-to-world affine map
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
@@ -288,6 +295,12 @@ typedef struct vxt_open_options {
     uint32_t max_chunks;         /* index entries (default 1 << 20) */
     uint64_t max_meta_bytes;     /* metadata block (default 16 MiB) */
     const vxt_allocator *alloc;
+    /* Non-zero: read only the header, blocks and index now and each chunk when a
+     * query first needs it (thread-safe; the source must outlive the texture:
+     * the buffer of vxt_open_memory, the callback of vxt_open_callbacks, which
+     * is then called under a lock; vxt_open_file maps the file). */
+    int lazy;
+    uint64_t cache_bytes; /* lazy: decoded chunks kept (default 64 MiB; at least one chunk) */
 } vxt_open_options;
 
 /* Safe defaults for vxt_open_options. */
@@ -303,7 +316,7 @@ VXT_API vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open
 /* Open from a read callback of an input of `size` bytes. */
 VXT_API vxt_result vxt_open_callbacks(vxt_read_fn read, void *user, uint64_t size,
                                       const vxt_open_options *opt, vxt_texture **out, vxt_diag *diag);
-/* Open a file by path. */
+/* Open a file by path (memory-mapped when opt->lazy is set). */
 VXT_API vxt_result vxt_open_file(const char *path, const vxt_open_options *opt, vxt_texture **out,
                                  vxt_diag *diag);
 
@@ -330,6 +343,8 @@ typedef struct vxt_face_info {
 } vxt_face_info;
 
 typedef struct vxt_info {
+    int level_count;                 /* levels of detail, 0 the finest */
+    uint64_t all_levels_value_count; /* samples of every level */
     int format_major, format_minor;
     vxt_param param;
     vxt_layout layout;
@@ -349,6 +364,30 @@ typedef struct vxt_info {
 /* Describe a texture. */
 VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
 
+typedef struct vxt_level_info {
+    uint32_t angles[2];
+    uint32_t grid[6][2];         /* spatial samples J x K of each face at this level */
+    uint64_t value_count;        /* samples of the level */
+    uint64_t stored_bytes;       /* its chunks in the file, leaders included (0 if baked) */
+    size_t chunks, chunks_ready; /* chunks of the level; how many are decoded (streams) */
+} vxt_level_info;
+
+/* Describe level `level` (0 finest); returns 0 if out of range. */
+VXT_API int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out);
+
+typedef struct vxt_io_stats {
+    uint64_t bytes_read;     /* read from the source since open, header and index included */
+    uint64_t chunks_fetched; /* chunk reads (a lazy texture re-reads an evicted chunk) */
+    uint64_t evictions;      /* lazy: chunks dropped to stay within cache_bytes */
+    uint64_t cached_bytes;   /* lazy: decoded bytes held now */
+} vxt_io_stats;
+
+/* What opening and querying a texture has read so far. */
+VXT_API void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out);
+/* VXT_OK, or the first error a lazy fetch met (queries that needed the chunk
+ * returned NaN); the message goes to diag. */
+VXT_API vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag);
+
 /* One chunk of the container a texture was read from (its index entry). */
 typedef struct vxt_chunk_info {
     uint32_t level, face, j0, k0, nj, nk; /* which tile of which face: spatial samples j0.., k0.. */
@@ -361,10 +400,17 @@ typedef struct vxt_chunk_info {
 VXT_API size_t vxt_texture_chunk_count(const vxt_texture *t);
 /* The i-th chunk in file order; returns 0 if i is out of range. */
 VXT_API int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
-/* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded. */
+/* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded
+ * (level 0; NaN while its chunk has not arrived). */
 VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b);
+/* The same at level `level`. */
+VXT_API float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, uint32_t a,
+                            uint32_t b);
 /* Face coordinates (u, v) of spatial sample (j, k) of a face. */
 VXT_API void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]);
+/* The same at level `level`. */
+VXT_API void vxt_sample_position_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k,
+                                    double uv[2]);
 /* Face-local unit direction (d.S, d.Up, d.N) of direction sample (a, b). */
 VXT_API void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]);
 
@@ -378,9 +424,11 @@ VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, dou
 VXT_API float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double dlocal[3]);
 
 enum {
-    VXT_HIT_MISS = 1u << 0,   /* the ray does not meet the box: tau = 0 */
-    VXT_HIT_INSIDE = 1u << 1, /* origin inside the box: tau is an estimate (see trace) */
-    VXT_HIT_EDGE = 1u << 2    /* entry point on a box edge or corner */
+    VXT_HIT_MISS = 1u << 0,    /* the ray does not meet the box: tau = 0 */
+    VXT_HIT_INSIDE = 1u << 1,  /* origin inside the box: tau is an estimate (see trace) */
+    VXT_HIT_EDGE = 1u << 2,    /* entry point on a box edge or corner */
+    VXT_HIT_COARSER = 1u << 3, /* answered from a coarser level than asked: finer data not in yet */
+    VXT_HIT_NODATA = 1u << 4   /* no level holds this ray's samples yet: tau = 0 */
 };
 
 typedef struct vxt_hit {
@@ -392,6 +440,7 @@ typedef struct vxt_hit {
     double tau_chord;     /* the whole chord's tau (equals tau unless INSIDE) */
     int face;             /* entry face, -1 on a miss */
     unsigned flags;       /* VXT_HIT_* */
+    double level;         /* level that answered (0 finest; fractional when two were blended) */
 } vxt_hit;
 
 /* Trace a world-space ray (dir need not be unit).  A ray that misses gives
@@ -400,10 +449,55 @@ typedef struct vxt_hit {
  * (exact for uniform density) and VXT_HIT_INSIDE; tau_chord holds the total.
  * `hit` may be NULL; the return value is tau. */
 VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit);
+/* Trace a ray cone: `width` is its width at the origin and `spread` its growth
+ * per unit length (2 tan of the half-angle; a pinhole camera's pixel gives
+ * width 0, spread = pixel size / focal length), in world units.  Reads the
+ * coarsest level that resolves the footprint at the entry point, blending the
+ * two nearest levels in transmittance so nothing pops; width = spread = 0 is
+ * vxt_trace. */
+VXT_API double vxt_trace_footprint(const vxt_texture *t, const double origin[3], const double dir[3],
+                                   double width, double spread, vxt_hit *hit);
+/* Trace at a given level of detail (fractional: blended); clamped to the levels. */
+VXT_API double vxt_trace_level(const vxt_texture *t, const double origin[3], const double dir[3],
+                               double level, vxt_hit *hit);
 /* Trace n rays: origins and dirs are 3n doubles; tau (n doubles) is required,
  * transmittance (n doubles) optional. */
 VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                              double *tau, double *transmittance);
+
+/* ---- streaming -------------------------------------------------------------- */
+/* An incremental decoder: feed the file's bytes as they arrive, in pieces of any
+ * size, and query its texture at any time.  Chunks arrive coarse level first;
+ * queries answer from the finest level whose samples are in (vxt_hit.level and
+ * VXT_HIT_COARSER / VXT_HIT_NODATA say which).  Memory: the decoded tables plus
+ * one chunk.  Feeding and querying may run on different threads (one feeder). */
+typedef struct vxt_stream vxt_stream;
+
+typedef struct vxt_stream_status {
+    uint64_t bytes_fed; /* bytes accepted so far */
+    uint64_t file_size; /* from the header; 0 until it has arrived */
+    size_t chunks_done, chunk_count;
+    int finest_complete; /* finest level with every chunk in, -1 if none */
+    int have_texture;    /* header, blocks and index are in: queries work */
+    int done;            /* the whole file arrived and checked */
+} vxt_stream_status;
+
+/* Start a stream (limits and allocator from opt, which may be NULL; lazy is ignored). */
+VXT_API vxt_result vxt_stream_create(const vxt_open_options *opt, vxt_stream **out, vxt_diag *diag);
+/* Feed the next `size` bytes.  An error is sticky: later calls return it. */
+VXT_API vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_diag *diag);
+/* Declare the end of input: VXT_ERR_TRUNCATED if the file is not complete. */
+VXT_API vxt_result vxt_stream_finish(vxt_stream *s, vxt_diag *diag);
+/* The texture being decoded, NULL until the header, blocks and index are in;
+ * owned by the stream (valid until vxt_stream_destroy or vxt_stream_take). */
+VXT_API const vxt_texture *vxt_stream_texture(const vxt_stream *s);
+/* Take ownership of the texture (complete or not; free it with vxt_texture_free);
+ * the stream accepts no more bytes. */
+VXT_API vxt_texture *vxt_stream_take(vxt_stream *s);
+/* Progress of a stream. */
+VXT_API void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st);
+/* Free a stream and, unless taken, its texture; NULL is allowed. */
+VXT_API void vxt_stream_destroy(vxt_stream *s);
 
 /* Direction parameterization helpers (exposed for tools and tests). */
 /* Map a face-local direction (z = d.N >= 0) to parameter-space coordinates in

@@ -43,8 +43,8 @@ static void bake_row(bake_job *job, size_t row) {
     uint32_t k = (uint32_t)(row - job->row_start[f]);
     const vxt_face_info *F = &t->faces[f];
     uint32_t J = F->grid[0];
-    size_t per_cell = (size_t)t->na * t->nb;
-    float *out = t->tab[f] + (size_t)k * J * per_cell;
+    size_t per_cell = (size_t)t->lv[0].na * t->lv[0].nb;
+    float *out = t->lv[0].tab[f] + (size_t)k * J * per_cell;
     for (uint32_t j = 0; j < J; j++) {
         double uv[2];
         vxt_sample_position(t, f, j, k, uv);
@@ -130,6 +130,9 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     if (opt.max_error > 0 && opt.type != VXT_SAMPLE_F32)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                          "max_error with float16 samples: quadtree tables store their own quantized values");
+    if (opt.levels < 0 || opt.levels > VXT__MAX_LEVELS)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels = %d: expected 0 (default) .. %d", opt.levels,
+                         VXT__MAX_LEVELS);
     if (opt.error_metric != VXT_ERROR_TRANSMITTANCE && opt.error_metric != VXT_ERROR_TAU)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt.error_metric);
     int threads = opt.threads > 0 ? opt.threads : default_threads();
@@ -140,7 +143,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     t->param = opt.param;
     t->layout = opt.layout;
     t->type = opt.type;
-    t->na = t->nb = (uint32_t)opt.angles;
+    t->lv[0].na = t->lv[0].nb = (uint32_t)opt.angles;
     t->tile_cells = (uint32_t)opt.tile_cells;
     t->max_error = opt.max_error;
     t->error_metric = opt.error_metric;
@@ -162,7 +165,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     bake_job *job = NULL;
     if (r == VXT_OK) {
         job = vxt__calloc(opt.alloc, 1, sizeof *job);
-        size_t nd = (size_t)t->na * t->nb;
+        size_t nd = (size_t)t->lv[0].na * t->lv[0].nb;
         double *dirs = job ? vxt__malloc(opt.alloc, nd * 3 * sizeof(double)) : NULL;
         if (!dirs) {
             vxt__free(opt.alloc, job);
@@ -170,9 +173,9 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
             r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
         } else {
             job->dirs = dirs;
-            for (uint32_t b = 0; b < t->nb; b++)
-                for (uint32_t a = 0; a < t->na; a++)
-                    vxt_param_to_dir(t->param, t->na, a, b, dirs + 3 * ((size_t)b * t->na + a));
+            for (uint32_t b = 0; b < t->lv[0].nb; b++)
+                for (uint32_t a = 0; a < t->lv[0].na; a++)
+                    vxt_param_to_dir(t->param, t->lv[0].na, a, b, dirs + 3 * ((size_t)b * t->lv[0].na + a));
         }
     }
     if (r == VXT_OK) {
@@ -225,6 +228,7 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
         vxt__free(opt.alloc, job->dirs);
         vxt__free(opt.alloc, job);
     }
+    if (r == VXT_OK) r = vxt__build_levels(t, opt.levels, diag);
     if (r == VXT_OK) {
         char buf[64];
         snprintf(buf, sizeof buf, "%d", opt.cells);

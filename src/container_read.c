@@ -1,11 +1,13 @@
 /* The .vxt decoder: every size, offset, checksum, enum and float is checked
  * before it is used, and every limit before anything is allocated. */
-#include "quadtree.h"
+#include "reader.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <zlib.h>
 
@@ -20,14 +22,7 @@ void vxt_open_options_init(vxt_open_options *o) {
     o->max_meta_bytes = (uint64_t)16 << 20;
 }
 
-typedef struct reader {
-    vxt_read_fn read;
-    void *user;
-    uint64_t size;
-    vxt_open_options opt;
-    const vxt_allocator *a;
-    vxt_diag *diag;
-} reader;
+typedef vxt__reader reader;
 
 #define FAIL(code, ...) vxt__fail(R->diag, code, __VA_ARGS__)
 
@@ -46,6 +41,7 @@ static vxt_result rd(reader *R, uint64_t off, void *dst, size_t n, const char *w
     if (n && R->read(R->user, off, dst, n) != n)
         return FAIL(VXT_ERR_IO, "%s: read of %zu bytes at offset %llu failed", what, n,
                     (unsigned long long)off);
+    R->bytes_read += n;
     return VXT_OK;
 }
 
@@ -78,7 +74,8 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
         return FAIL(VXT_ERR_LIMIT, "TEXR.angles = %u x %u exceeds max_angles %u", na, nb, R->opt.max_angles);
     if (na != nb) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.angles = %u x %u: v1 needs a square grid", na, nb);
     if (faces != 6) return FAIL(VXT_ERR_CORRUPT, "TEXR.face_count = %u: expected 6", faces);
-    if (levels != 1) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.level_count = %u: v1.0 reads 1", levels);
+    if (levels < 1 || levels > VXT__MAX_LEVELS)
+        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.level_count = %u: expected 1 .. %d", levels, VXT__MAX_LEVELS);
     if (tc < 1 || tc > 65536) return FAIL(VXT_ERR_CORRUPT, "TEXR.tile_cells = %u: expected 1 .. 65536", tc);
     if (interp != 0)
         return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear)", interp);
@@ -106,11 +103,13 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     if (!hasx && (memcmp(t->o2w, id, sizeof id) || memcmp(t->w2o, id, sizeof id)))
         return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = 0 but the matrices are not identity");
     t->param = (vxt_param)param;
-    t->na = na;
-    t->nb = nb;
+    t->lv[0].na = na;
+    t->lv[0].nb = nb;
     t->tile_cells = tc;
+    t->level_count = (int)levels;
     t->layout = (vxt_layout)layout;
     t->has_transform = (int)hasx;
+    vxt__texture_set_scale(t);
     return VXT_OK;
 }
 
@@ -250,211 +249,218 @@ static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t 
 }
 
 /* Codec 2 payload: quantum, budget and metric, then one quadtree per cell. */
-static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t *raw, size_t n, int f,
-                                        uint32_t j0, uint32_t k0, uint32_t nj, uint32_t nk, uint32_t ci,
+static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t *raw, size_t n,
+                                        const vxt_chunk_info *c, size_t ci, float *dst, size_t row_cells,
                                         vxt_qt_scratch *sc) {
     double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
     uint32_t metric = vxt__rd32(raw + 16);
     if (!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU)
         return FAIL(VXT_ERR_CORRUPT,
-                    "chunk %u: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci, quantum,
+                    "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci, quantum,
                     tol, metric);
     if (t->max_error == 0) {
         t->max_error = tol;
         t->error_metric = (vxt_error_metric)metric;
     } else if (t->max_error != tol || t->error_metric != (vxt_error_metric)metric) {
-        return FAIL(VXT_ERR_CORRUPT, "chunk %u: quadtree budget differs from the first chunk's", ci);
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: quadtree budget differs from the first chunk's", ci);
     }
-    const vxt_face_info *F = &t->faces[f];
-    size_t per_cell = (size_t)t->na * t->nb;
+    const vxt__level *L = &t->lv[c->level];
+    size_t per_cell = (size_t)L->na * L->nb;
     const uint8_t *p = raw + 24, *end = raw + n;
     vxt__qt_chunk_begin(sc);
-    for (uint32_t k = k0; k < k0 + nk; k++)
-        for (uint32_t j = j0; j < j0 + nj; j++) {
-            float *dst = t->tab[f] + ((size_t)k * F->grid[0] + j) * per_cell;
-            vxt_result r = vxt__qt_decode_cell(&p, end, t->na, quantum, sc, dst);
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++) {
+            float *out = dst + ((size_t)k * row_cells + j) * per_cell;
+            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum, sc, out);
             if (r != VXT_OK)
-                return FAIL(r, "chunk %u (face %d) cell (%u,%u): quadtree stream %s", ci, f, j, k,
+                return FAIL(r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci, c->level,
+                            c->face, c->j0 + j, c->k0 + k,
                             r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
             for (size_t s = 0; s < per_cell; s++)
-                if (!isfinite(dst[s]))
-                    return FAIL(VXT_ERR_CORRUPT, "chunk %u (face %d) cell (%u,%u): value not finite", ci, f,
-                                j, k);
+                if (!isfinite(out[s]))
+                    return FAIL(VXT_ERR_CORRUPT,
+                                "chunk %zu (level %u face %u) cell (%u,%u): value not finite", ci, c->level,
+                                c->face, c->j0 + j, c->k0 + k);
         }
     if (p != end)
-        return FAIL(VXT_ERR_CORRUPT, "chunk %u: %zu bytes after the last quadtree", ci, (size_t)(end - p));
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: %zu bytes after the last quadtree", ci, (size_t)(end - p));
     return VXT_OK;
 }
 
-static vxt_result read_chunks(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
-                              uint64_t data_off, uint64_t data_end) {
-    size_t w = vxt__sample_size(t->type), per_cell = (size_t)t->na * t->nb;
-    uint32_t tc = t->tile_cells;
-    uint64_t tile_raw_max;
-    if (!vxt__mul_u64((uint64_t)tc * tc, (uint64_t)per_cell * w, &tile_raw_max)) tile_raw_max = UINT64_MAX;
-    uint64_t off = data_off;
-    uint8_t *cbuf = NULL, *raw = NULL, *filt = NULL;
-    size_t cbuf_cap = 0, raw_cap = 0;
+void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs) {
+    vxt__free(a, cs->raw);
+    vxt__free(a, cs->filt);
+    vxt__qt_scratch_free(&cs->qt);
+    memset(cs, 0, sizeof *cs);
+}
+
+float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells) {
+    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt__level *L = &t->lv[c->level];
+    *row_cells = L->grid[c->face][0];
+    return L->tab[c->face] + ((size_t)c->k0 * L->grid[c->face][0] + c->j0) * L->na * L->nb;
+}
+
+vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
+                             size_t row_cells, vxt__chunk_scratch *cs) {
+    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt__level *L = &t->lv[c->level];
+    size_t w = vxt__sample_size(t->type), per_cell = (size_t)L->na * L->nb;
+    const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
+    size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
     vxt_result r = VXT_OK;
-    uint32_t ci = 0;
-    vxt_qt_scratch sc;
-    memset(&sc, 0, sizeof sc);
-    /* the entries are read in tile order below: there must be exactly one per tile */
+    if (vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != c->level ||
+        vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 || vxt__rd32(lead + 16) != c->k0 ||
+        vxt__rd32(lead + 20) != 0 || vxt__rd64(lead + 24) != c->stored_size)
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu at offset %llu: leader does not match its index entry", ci,
+                    (unsigned long long)c->offset);
+    uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
+    if (CRC_BAD(got, c->crc))
+        return FAIL(VXT_ERR_CRC, "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x",
+                    ci, c->level, c->face, c->j0, c->k0, got, c->crc);
+    if (rsize > cs->cap) {
+        uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
+        if (n1) cs->raw = n1;
+        uint8_t *n2 = n1 ? vxt__realloc(R->a, cs->filt, rsize) : NULL;
+        if (n2) cs->filt = n2;
+        if (!n1 || !n2) return FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+        cs->cap = rsize;
+    }
+    uint8_t *stage = c->filter ? cs->filt : cs->raw;
+    if (c->codec != VXT__CODEC_NONE)
+        r = inflate_exact(R, payload, csize, stage, rsize, ci);
+    else
+        memcpy(stage, payload, rsize);
+    if (r != VXT_OK) return r;
+    if (c->codec == VXT__CODEC_QUADTREE) {
+        if (cs->qt_n != L->na) {
+            vxt__qt_scratch_free(&cs->qt);
+            memset(&cs->qt, 0, sizeof cs->qt);
+            cs->qt_n = 0;
+            if (vxt__qt_scratch_init(&cs->qt, L->na, R->a) != VXT_OK)
+                return FAIL(VXT_ERR_NOMEM, "out of memory for quadtree decoding");
+            cs->qt_n = L->na;
+        }
+        return decode_quadtree_chunk(R, t, cs->raw, rsize, c, ci, dst, row_cells, &cs->qt);
+    }
+    if (c->filter) vxt__filter_decode(cs->filt, cs->raw, (size_t)c->nj * c->nk, per_cell, w);
+    const uint8_t *q = cs->raw;
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++) {
+            float *out = dst + ((size_t)k * row_cells + j) * per_cell;
+            for (size_t s = 0; s < per_cell; s++, q += w) {
+                float v;
+                if (w == 2) {
+                    v = vxt__f16_to_f32(vxt__rd16(q));
+                } else {
+                    uint32_t u = vxt__rd32(q);
+                    memcpy(&v, &u, 4);
+                }
+                if (!(v >= 0) || !isfinite(v))
+                    return FAIL(VXT_ERR_CORRUPT,
+                                "level %u face %u cell (%u,%u) sample (%zu,%zu): %g is not a finite optical "
+                                "depth >= 0",
+                                c->level, c->face, c->j0 + j, c->k0 + k, s % L->na, s / L->na, (double)v);
+                out[s] = v;
+            }
+        }
+    return VXT_OK;
+}
+
+/* Check every index entry against the grids, in the progressive order, before
+ * any offset is trusted; fill t->chunks. */
+static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
+                              uint64_t data_off, uint64_t data_end) {
+    size_t w = vxt__sample_size(t->type);
+    uint32_t tc = t->tile_cells;
     uint64_t expected = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        expected +=
-            (uint64_t)vxt__tiles_along(t->faces[f].grid[0], tc) * vxt__tiles_along(t->faces[f].grid[1], tc);
+    for (int l = 0; l < t->level_count; l++)
+        for (int f = 0; f < VXT_FACES; f++)
+            expected += (uint64_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
     if (expected != count)
-        return FAIL(VXT_ERR_CORRUPT, "INDX.count = %u: the sample grids and tile size need %llu chunks",
-                    count, (unsigned long long)expected);
+        return FAIL(VXT_ERR_CORRUPT,
+                    "INDX.count = %u: the levels' sample grids and tile size need %llu chunks", count,
+                    (unsigned long long)expected);
     /* count <= max_chunks, and the INDX block that holds the entries was read whole */
     t->chunks = vxt__calloc(R->a, count ? count : 1, sizeof *t->chunks);
     if (!t->chunks) return FAIL(VXT_ERR_NOMEM, "out of memory for the chunk index");
     t->chunk_count = count;
-    for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
-        const vxt_face_info *F = &t->faces[f];
-        for (uint32_t k0 = 0; k0 < F->grid[1] && r == VXT_OK; k0 += tc)
-            for (uint32_t j0 = 0; j0 < F->grid[0] && r == VXT_OK; j0 += tc, ci++) {
-                const uint8_t *e = idx + (size_t)ci * VXT__INDEX_ENTRY;
-                uint32_t nj = F->grid[0] - j0 < tc ? F->grid[0] - j0 : tc;
-                uint32_t nk = F->grid[1] - k0 < tc ? F->grid[1] - k0 : tc;
-                uint32_t want[6] = {0, (uint32_t)f, j0, k0, nj, nk};
-                static const char *fn[6] = {"level", "face", "cell_j", "cell_k", "cells_j", "cells_k"};
-                for (int i = 0; i < 6 && r == VXT_OK; i++)
-                    if (vxt__rd32(e + 4 * i) != want[i])
-                        r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].%s = %u: expected %u (tiles in canonical order)",
-                                 ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
-                if (r != VXT_OK) break;
-                uint32_t codec = vxt__rd32(e + 24), filter = vxt__rd32(e + 28);
-                uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
-                uint32_t crc = vxt__rd32(e + 56);
-                uint64_t expect_raw = (uint64_t)nj * nk * per_cell * w;
-                /* a quadtree stream's size varies; bound it by the most a tree can hold */
-                uint64_t qt_max = 24 + (uint64_t)nj * nk * (40 + 11 * (uint64_t)per_cell);
-                int qt = codec == VXT__CODEC_QUADTREE;
-                if (codec > VXT__CODEC_QUADTREE)
-                    r = FAIL(VXT_ERR_UNSUPPORTED,
-                             "INDX[%u].codec = %u: expected 0 (none), 1 (zlib) or 2 (quadtree)", ci, codec);
-                else if (filter > VXT__FILTER_CELL_DELTA || (qt && filter != VXT__FILTER_NONE))
-                    r = FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codec 2)",
-                             ci, filter);
-                else if (qt && t->type != VXT_SAMPLE_F32)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = 2 needs CHAN[0].sample_type 1 (f32)", ci);
-                else if (qt && vxt__qt_levels(t->na) < 0)
-                    r = FAIL(VXT_ERR_CORRUPT,
-                             "INDX[%u].codec = 2: quadtree tables need 2^L + 1 angles, not %u", ci, t->na);
-                else if (at != off)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)",
-                             ci, (unsigned long long)at, (unsigned long long)off);
-                else if (qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max))
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci,
-                             (unsigned long long)rsize, qt ? "24 .. " : "",
-                             (unsigned long long)(qt ? qt_max : expect_raw));
-                else if (csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes)
-                    r = FAIL(VXT_ERR_LIMIT, "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes",
-                             ci, (unsigned long long)csize, (unsigned long long)rsize);
-                else if (codec == VXT__CODEC_NONE && csize != rsize)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
-                             (unsigned long long)csize);
-                else if (data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER)
-                    r = FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region", ci,
-                             (unsigned long long)csize);
-                if (r != VXT_OK) break;
-                uint8_t lead[VXT__CHUNK_LEADER];
-                if ((r = rd(R, off, lead, sizeof lead, "chunk leader")) != VXT_OK) break;
-                if (vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != 0 ||
-                    vxt__rd32(lead + 8) != (uint32_t)f || vxt__rd32(lead + 12) != j0 ||
-                    vxt__rd32(lead + 16) != k0 || vxt__rd32(lead + 20) != 0 ||
-                    vxt__rd64(lead + 24) != csize) {
-                    r = FAIL(VXT_ERR_CORRUPT,
-                             "chunk %u at offset %llu: leader does not match its index entry", ci,
-                             (unsigned long long)off);
-                    break;
-                }
-                t->chunks[ci] =
-                    (vxt_chunk_info){0, (uint32_t)f, j0, k0, nj, nk, codec, filter, off, csize, rsize, crc};
-                if (csize > cbuf_cap) {
-                    uint8_t *n = vxt__realloc(R->a, cbuf, (size_t)csize);
-                    if (!n) {
-                        r = FAIL(VXT_ERR_NOMEM, "out of memory for chunk %u", ci);
-                        break;
-                    }
-                    cbuf = n;
-                    cbuf_cap = (size_t)csize;
-                }
-                if (rsize > raw_cap) {
-                    uint8_t *n1 = vxt__realloc(R->a, raw, (size_t)rsize);
-                    if (n1) raw = n1;
-                    uint8_t *n2 = n1 ? vxt__realloc(R->a, filt, (size_t)rsize) : NULL;
-                    if (n2) filt = n2;
-                    if (!n1 || !n2) {
-                        r = FAIL(VXT_ERR_NOMEM, "out of memory for chunk %u", ci);
-                        break;
-                    }
-                    raw_cap = (size_t)rsize;
-                }
-                if ((r = rd(R, off + VXT__CHUNK_LEADER, cbuf, (size_t)csize, "chunk payload")) != VXT_OK)
-                    break;
-                uint32_t got = (uint32_t)crc32(0L, cbuf, (uInt)csize);
-                if (CRC_BAD(got, crc)) {
-                    r = FAIL(VXT_ERR_CRC, "chunk %u (face %d, cells %u,%u): CRC-32 %08x, index says %08x", ci,
-                             f, j0, k0, got, crc);
-                    break;
-                }
-                uint8_t *stage = filter ? filt : raw;
-                if (codec != VXT__CODEC_NONE)
-                    r = inflate_exact(R, cbuf, (size_t)csize, stage, (size_t)rsize, ci);
-                else
-                    memcpy(stage, cbuf, (size_t)rsize);
-                if (r != VXT_OK) break;
-                if (qt) {
-                    if (!sc.split && vxt__qt_scratch_init(&sc, t->na, R->a) != VXT_OK) {
-                        r = FAIL(VXT_ERR_NOMEM, "out of memory for quadtree decoding");
-                        break;
-                    }
-                    r = decode_quadtree_chunk(R, t, raw, (size_t)rsize, f, j0, k0, nj, nk, ci, &sc);
+    uint64_t off = data_off;
+    uint32_t ci = 0;
+    for (int l = t->level_count - 1; l >= 0; l--) {
+        const vxt__level *L = &t->lv[l];
+        size_t per_cell = (size_t)L->na * L->nb;
+        uint64_t tile_raw_max;
+        if (!vxt__mul_u64((uint64_t)tc * tc, (uint64_t)per_cell * w, &tile_raw_max))
+            tile_raw_max = UINT64_MAX;
+        for (int f = 0; f < VXT_FACES; f++) {
+            uint32_t J = L->grid[f][0], K = L->grid[f][1];
+            for (uint32_t k0 = 0; k0 < K; k0 += tc)
+                for (uint32_t j0 = 0; j0 < J; j0 += tc, ci++) {
+                    const uint8_t *e = idx + (size_t)ci * VXT__INDEX_ENTRY;
+                    uint32_t nj = J - j0 < tc ? J - j0 : tc;
+                    uint32_t nk = K - k0 < tc ? K - k0 : tc;
+                    uint32_t want[6] = {(uint32_t)l, (uint32_t)f, j0, k0, nj, nk};
+                    static const char *fn[6] = {"level", "face", "cell_j", "cell_k", "cells_j", "cells_k"};
+                    for (int i = 0; i < 6; i++)
+                        if (vxt__rd32(e + 4 * i) != want[i])
+                            return FAIL(VXT_ERR_CORRUPT,
+                                        "INDX[%u].%s = %u: expected %u (coarsest level first, then faces, "
+                                        "then tiles)",
+                                        ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
+                    uint32_t codec = vxt__rd32(e + 24), filter = vxt__rd32(e + 28);
+                    uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
+                    uint32_t crc = vxt__rd32(e + 56);
+                    uint64_t expect_raw = (uint64_t)nj * nk * per_cell * w;
+                    /* a quadtree stream's size varies; bound it by the most a tree can hold */
+                    uint64_t qt_max = 24 + (uint64_t)nj * nk * (40 + 11 * (uint64_t)per_cell);
+                    int qt = codec == VXT__CODEC_QUADTREE;
+                    if (codec > VXT__CODEC_QUADTREE)
+                        return FAIL(VXT_ERR_UNSUPPORTED,
+                                    "INDX[%u].codec = %u: expected 0 (none), 1 (zlib) or 2 (quadtree)", ci,
+                                    codec);
+                    if (filter > VXT__FILTER_CELL_DELTA || (qt && filter != VXT__FILTER_NONE))
+                        return FAIL(VXT_ERR_UNSUPPORTED,
+                                    "INDX[%u].filter = %u: expected 0 or 1 (0 with codec 2)", ci, filter);
+                    if (qt && t->type != VXT_SAMPLE_F32)
+                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = 2 needs CHAN[0].sample_type 1 (f32)",
+                                    ci);
+                    if (qt && vxt__qt_levels(L->na) < 0)
+                        return FAIL(VXT_ERR_CORRUPT,
+                                    "INDX[%u].codec = 2: quadtree tables need 2^L + 1 angles, not %u", ci,
+                                    L->na);
+                    if (at != off)
+                        return FAIL(VXT_ERR_CORRUPT,
+                                    "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)", ci,
+                                    (unsigned long long)at, (unsigned long long)off);
+                    if (qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max))
+                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci,
+                                    (unsigned long long)rsize, qt ? "24 .. " : "",
+                                    (unsigned long long)(qt ? qt_max : expect_raw));
+                    if (csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes)
+                        return FAIL(VXT_ERR_LIMIT,
+                                    "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
+                                    (unsigned long long)csize, (unsigned long long)rsize);
+                    if (codec == VXT__CODEC_NONE && csize != rsize)
+                        return FAIL(VXT_ERR_CORRUPT,
+                                    "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
+                                    (unsigned long long)csize);
+                    if (data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER)
+                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region",
+                                    ci, (unsigned long long)csize);
+                    t->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
+                                                     codec,       filter,      off, csize, rsize, crc};
                     off += VXT__CHUNK_LEADER + csize;
-                    continue;
                 }
-                if (filter) vxt__filter_decode(filt, raw, (size_t)nj * nk, per_cell, w);
-                const uint8_t *q = raw;
-                for (uint32_t k = k0; k < k0 + nk && r == VXT_OK; k++)
-                    for (uint32_t j = j0; j < j0 + nj && r == VXT_OK; j++) {
-                        float *dst = t->tab[f] + ((size_t)k * F->grid[0] + j) * per_cell;
-                        for (size_t s = 0; s < per_cell; s++, q += w) {
-                            float v;
-                            if (w == 2) {
-                                v = vxt__f16_to_f32(vxt__rd16(q));
-                            } else {
-                                uint32_t u = vxt__rd32(q);
-                                memcpy(&v, &u, 4);
-                            }
-                            if (!(v >= 0) || !isfinite(v)) {
-                                r = FAIL(VXT_ERR_CORRUPT,
-                                         "face %d cell (%u,%u) sample (%zu,%zu): %g is not a finite "
-                                         "optical depth >= 0",
-                                         f, j, k, s % t->na, s / t->na, (double)v);
-                                break;
-                            }
-                            dst[s] = v;
-                        }
-                    }
-                off += VXT__CHUNK_LEADER + csize;
-            }
+        }
     }
-    if (r == VXT_OK && ci != count)
-        r = FAIL(VXT_ERR_CORRUPT, "INDX.count = %u: the cell grids need %u chunks", count, ci);
-    if (r == VXT_OK && off != data_end)
-        r = FAIL(VXT_ERR_CORRUPT, "data region: %llu bytes after the last chunk",
-                 (unsigned long long)(data_end - off));
-    vxt__free(R->a, cbuf);
-    vxt__free(R->a, raw);
-    vxt__free(R->a, filt);
-    vxt__qt_scratch_free(&sc);
-    return r;
+    if (off != data_end)
+        return FAIL(VXT_ERR_CORRUPT, "data region: %llu bytes after the last chunk",
+                    (unsigned long long)(data_end - off));
+    return VXT_OK;
 }
 
-static vxt_result open_reader(reader *R, vxt_texture **out) {
+vxt_result vxt__read_head(reader *R, vxt__head *hd) {
     uint8_t h[VXT__MAGIC_LEN + VXT__HEADER_SIZE];
     vxt_result r;
     if (R->size < VXT__MAGIC_LEN)
@@ -492,17 +498,26 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
                     (unsigned long long)doff);
     if (!vxt__add_u64(doff, dsize, &dend))
         return FAIL(VXT_ERR_CORRUPT, "header.data_size = %llu: overflows", (unsigned long long)dsize);
-    if (dend > R->size)
-        return FAIL(VXT_ERR_TRUNCATED, "header: file should have %llu bytes, input has %llu",
-                    (unsigned long long)dend, (unsigned long long)R->size);
-    if (dend < R->size)
-        return FAIL(VXT_ERR_CORRUPT, "header: %llu bytes after the end of the data region",
-                    (unsigned long long)(R->size - dend));
+    /* the blocks are read whole: bound them by what their limits allow */
+    uint64_t most = 64 * 4096 + R->opt.max_meta_bytes + 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY;
+    if (bsize > most)
+        return FAIL(VXT_ERR_LIMIT, "header.blocks_size = %llu exceeds what the block limits allow (%llu)",
+                    (unsigned long long)bsize, (unsigned long long)most);
+    hd->major = vxt__rd16(H);
+    hd->minor = vxt__rd16(H + 2);
+    hd->data_offset = doff;
+    hd->file_end = dend;
+    return VXT_OK;
+}
 
+vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_texture **out) {
+    *out = NULL;
+    vxt_result r = VXT_OK;
+    uint64_t boff = VXT__MAGIC_LEN + VXT__HEADER_SIZE, doff = hd->data_offset, dend = hd->file_end;
     vxt_texture *t;
     if (vxt__texture_new(R->opt.alloc, &t) != VXT_OK) return FAIL(VXT_ERR_NOMEM, "out of memory");
-    t->format_major = vxt__rd16(H);
-    t->format_minor = vxt__rd16(H + 2);
+    t->format_major = hd->major;
+    t->format_minor = hd->minor;
     uint8_t *idx = NULL, *payload = NULL;
     uint32_t nchunks = 0;
     int seen_texr = 0, seen_face = 0, seen_chan = 0, seen_meta = 0, seen_indx = 0, seen_end = 0;
@@ -622,25 +637,25 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
         bi++;
     }
     vxt__free(R->a, payload);
-    if (r == VXT_OK) {
-        /* Every size is known now: bound the tables before allocating them. */
-        uint64_t total = 0;
-        for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
-            uint64_t n;
-            if (!vxt__mul_u64((uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1],
-                              (uint64_t)t->na * t->nb * sizeof(float), &n) ||
-                !vxt__add_u64(total, n, &total) || total > R->opt.max_decoded_bytes)
-                r = FAIL(VXT_ERR_LIMIT, "tables: face %d brings the decoded size past max_decoded_bytes %llu",
-                         f, (unsigned long long)R->opt.max_decoded_bytes);
-        }
-    }
     if (r == VXT_OK && (!seen_face || !seen_chan || !seen_indx))
         r = FAIL(VXT_ERR_CORRUPT, "blocks: FACE, CHAN and INDX are required");
-    if (r == VXT_OK) {
-        vxt__texture_prepare(t);
-        r = vxt__texture_alloc_tables(t, R->diag);
+    if (r == VXT_OK && !vxt__texture_prepare(t)) r = FAIL(VXT_ERR_CORRUPT, "TEXR: invalid level geometry");
+    if (r == VXT_OK && !lazy) {
+        /* Every size is known now: bound the tables before allocating them. */
+        uint64_t total = 0;
+        for (int l = 0; l < t->level_count && r == VXT_OK; l++)
+            for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
+                uint64_t n;
+                if (!vxt__mul_u64((uint64_t)t->lv[l].grid[f][0] * t->lv[l].grid[f][1],
+                                  (uint64_t)t->lv[l].na * t->lv[l].nb * sizeof(float), &n) ||
+                    !vxt__add_u64(total, n, &total) || total > R->opt.max_decoded_bytes)
+                    r = FAIL(VXT_ERR_LIMIT,
+                             "tables: level %d face %d brings the decoded size past max_decoded_bytes %llu",
+                             l, f, (unsigned long long)R->opt.max_decoded_bytes);
+            }
     }
-    if (r == VXT_OK) r = read_chunks(R, t, idx + VXT__BLOCK_HEAD + 8, nchunks, doff, dend);
+    if (r == VXT_OK) r = check_index(R, t, idx + VXT__BLOCK_HEAD + 8, nchunks, doff, dend);
+    if (r == VXT_OK && !lazy) r = vxt__texture_alloc_tables(t, R->diag);
     vxt__free(R->a, idx);
     if (r != VXT_OK) {
         vxt_texture_free(t);
@@ -650,28 +665,93 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     return VXT_OK;
 }
 
+static vxt_result open_reader(reader *R, vxt_texture **out) {
+    vxt__head hd;
+    vxt_result r = vxt__read_head(R, &hd);
+    if (r != VXT_OK) return r;
+    if (hd.file_end > R->size)
+        return FAIL(VXT_ERR_TRUNCATED, "header: file should have %llu bytes, input has %llu",
+                    (unsigned long long)hd.file_end, (unsigned long long)R->size);
+    if (hd.file_end < R->size)
+        return FAIL(VXT_ERR_CORRUPT, "header: %llu bytes after the end of the data region",
+                    (unsigned long long)(R->size - hd.file_end));
+    int lazy = R->opt.lazy != 0;
+    vxt_texture *t;
+    if ((r = vxt__read_blocks(R, &hd, lazy, &t)) != VXT_OK) return r;
+    if (lazy) {
+        *out = t;
+        return VXT_OK;
+    }
+    vxt__chunk_scratch cs;
+    memset(&cs, 0, sizeof cs);
+    uint8_t *buf = NULL;
+    size_t cap = 0;
+    for (size_t ci = 0; ci < t->chunk_count && r == VXT_OK; ci++) {
+        const vxt_chunk_info *c = &t->chunks[ci];
+        size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size;
+        if (n > cap) {
+            uint8_t *nb = vxt__realloc(R->a, buf, n);
+            if (!nb) {
+                r = FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+                break;
+            }
+            buf = nb;
+            cap = n;
+        }
+        if ((r = rd(R, c->offset, buf, n, "chunk")) != VXT_OK) break;
+        size_t row;
+        float *dst = vxt__chunk_dst(t, ci, &row);
+        r = vxt__decode_chunk(R, t, ci, buf, dst, row, &cs);
+    }
+    vxt__free(R->a, buf);
+    vxt__chunk_scratch_free(R->a, &cs);
+    if (r != VXT_OK) {
+        vxt_texture_free(t);
+        return r;
+    }
+    *out = t;
+    return VXT_OK;
+}
+
+vxt_result vxt__reader_init(reader *R, const vxt_open_options *opt, vxt_diag *diag) {
+    memset(R, 0, sizeof *R);
+    vxt_open_options_init(&R->opt);
+    if (opt) {
+        if (opt->struct_size < sizeof(size_t))
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "open options: struct_size not set");
+        memcpy(&R->opt, opt, opt->struct_size < sizeof R->opt ? opt->struct_size : sizeof R->opt);
+    }
+    if (!R->opt.cache_bytes) R->opt.cache_bytes = (uint64_t)64 << 20;
+    R->a = R->opt.alloc;
+    R->diag = diag;
+    if (diag) {
+        diag->code = VXT_OK;
+        diag->message[0] = 0;
+    }
+    return VXT_OK;
+}
+
 static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const vxt_open_options *opt,
                               vxt_texture **out, vxt_diag *diag) {
     if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
     reader R;
-    memset(&R, 0, sizeof R);
-    vxt_open_options_init(&R.opt);
-    if (opt) {
-        if (opt->struct_size < sizeof(size_t))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "open options: struct_size not set");
-        memcpy(&R.opt, opt, opt->struct_size < sizeof R.opt ? opt->struct_size : sizeof R.opt);
-    }
+    vxt_result r = vxt__reader_init(&R, opt, diag);
+    if (r != VXT_OK) return r;
     R.read = read;
     R.user = user;
     R.size = size;
-    R.a = R.opt.alloc;
-    R.diag = diag;
-    if (diag) {
-        diag->code = VXT_OK;
-        diag->message[0] = 0;
+    r = open_reader(&R, out);
+    if (r == VXT_OK && R.opt.lazy) {
+        r = vxt__lazy_attach(*out, &R, diag);
+        if (r != VXT_OK) {
+            vxt_texture_free(*out);
+            *out = NULL;
+        }
+    } else if (r == VXT_OK) {
+        (*out)->bytes_read = R.bytes_read;
     }
-    return open_reader(&R, out);
+    return r;
 }
 
 typedef struct mem_src {
@@ -688,11 +768,39 @@ static size_t mem_read(void *user, uint64_t off, void *dst, size_t size) {
     return size;
 }
 
+static void release_mem(void *p, const vxt_allocator *a) {
+    vxt__free(a, p);
+}
+
+/* A mapping that outlives the call: the source of a lazy texture. */
+typedef struct map_src {
+    mem_src m;
+    void *base;
+    size_t len;
+} map_src;
+
+static void release_map(void *p, const vxt_allocator *a) {
+    map_src *ms = p;
+    if (ms->base) munmap(ms->base, ms->len);
+    vxt__free(a, ms);
+}
+
 vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open_options *opt, vxt_texture **out,
                            vxt_diag *diag) {
     if (!data && size) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "data is NULL");
     mem_src m = {data, size};
-    return open_common(mem_read, &m, size, opt, out, diag);
+    if (!opt || opt->struct_size <= offsetof(vxt_open_options, lazy) || !opt->lazy)
+        return open_common(mem_read, &m, size, opt, out, diag);
+    /* lazy: the caller's buffer stays; our view of it must too */
+    mem_src *held = vxt__malloc(opt->alloc, sizeof *held);
+    if (!held) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    *held = m;
+    vxt_result r = open_common(mem_read, held, size, opt, out, diag);
+    if (r != VXT_OK)
+        vxt__free(opt->alloc, held);
+    else
+        vxt__lazy_own(*out, held, release_mem);
+    return r;
 }
 
 vxt_result vxt_open_callbacks(vxt_read_fn read, void *user, uint64_t size, const vxt_open_options *opt,
@@ -707,6 +815,45 @@ static size_t file_read(void *user, uint64_t off, void *dst, size_t size) {
     return fread(dst, 1, size, f);
 }
 
+static void prefix_path(vxt_diag *diag, const char *path, const vxt_diag *local, vxt_result r) {
+    if (!diag) return;
+    diag->code = r;
+    int n = snprintf(diag->message, sizeof diag->message, "%.120s: ", path);
+    size_t used = n > 0 ? (size_t)n : 0, ml = strlen(local->message);
+    if (ml > sizeof diag->message - 1 - used) ml = sizeof diag->message - 1 - used;
+    memcpy(diag->message + used, local->message, ml);
+    diag->message[used + ml] = 0;
+}
+
+/* Lazy open of a file: map it, so that a chunk costs no more than the pages it
+ * spans, and the mapping lives as long as the texture. */
+static vxt_result open_file_mapped(const char *path, int fd, uint64_t size, const vxt_open_options *opt,
+                                   vxt_texture **out, vxt_diag *diag) {
+    map_src *ms = vxt__calloc(opt->alloc, 1, sizeof *ms);
+    if (!ms) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    if (size > SIZE_MAX) {
+        vxt__free(opt->alloc, ms);
+        return vxt__fail(diag, VXT_ERR_LIMIT, "%s: too large to map on this machine", path);
+    }
+    if (size) {
+        void *p = mmap(NULL, (size_t)size, PROT_READ, MAP_PRIVATE, fd, 0);
+        if (p == MAP_FAILED) {
+            vxt__free(opt->alloc, ms);
+            return vxt__fail(diag, VXT_ERR_IO, "%s: cannot map: %s", path, strerror(errno));
+        }
+        ms->base = p;
+        ms->len = (size_t)size;
+    }
+    ms->m.p = ms->base;
+    ms->m.n = ms->len;
+    vxt_result r = open_common(mem_read, &ms->m, size, opt, out, diag);
+    if (r != VXT_OK)
+        release_map(ms, opt->alloc);
+    else
+        vxt__lazy_own(*out, ms, release_map);
+    return r;
+}
+
 vxt_result vxt_open_file(const char *path, const vxt_open_options *opt, vxt_texture **out, vxt_diag *diag) {
     if (!path) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "path is NULL");
     if (out) *out = NULL;
@@ -718,15 +865,12 @@ vxt_result vxt_open_file(const char *path, const vxt_open_options *opt, vxt_text
         return vxt__fail(diag, VXT_ERR_IO, "%s: not a regular file", path);
     }
     vxt_diag local;
-    vxt_result r = open_common(file_read, f, (uint64_t)st.st_size, opt, out, &local);
+    vxt_result r;
+    if (opt && opt->struct_size > offsetof(vxt_open_options, lazy) && opt->lazy)
+        r = open_file_mapped(path, fileno(f), (uint64_t)st.st_size, opt, out, &local);
+    else
+        r = open_common(file_read, f, (uint64_t)st.st_size, opt, out, &local);
     fclose(f);
-    if (r != VXT_OK && diag) {
-        diag->code = r;
-        int n = snprintf(diag->message, sizeof diag->message, "%.120s: ", path);
-        size_t used = n > 0 ? (size_t)n : 0, ml = strlen(local.message);
-        if (ml > sizeof diag->message - 1 - used) ml = sizeof diag->message - 1 - used;
-        memcpy(diag->message + used, local.message, ml);
-        diag->message[used + ml] = 0;
-    }
+    if (r != VXT_OK) prefix_path(diag, path, &local, r);
     return r;
 }

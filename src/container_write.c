@@ -41,7 +41,7 @@ static void end_block(vxt__buf *b, size_t at) {
 }
 
 typedef struct chunk {
-    uint32_t face, j0, k0, nj, nk;
+    uint32_t level, face, j0, k0, nj, nk;
     uint8_t *data;
     size_t size, raw_size;
     uint32_t crc;
@@ -61,8 +61,8 @@ static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *
 /* Codec 2: a 24-byte stream header (quantum, budget, metric), then each cell's
  * quadtree (quadtree.c), all zlib-compressed. */
 static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_scratch *sc, vxt_diag *diag) {
-    const vxt_face_info *F = &t->faces[c->face];
-    size_t per_cell = (size_t)t->na * t->nb;
+    const vxt__level *L = &t->lv[c->level];
+    size_t per_cell = (size_t)L->na * L->nb;
     vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error};
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     uint8_t head[24];
@@ -75,8 +75,8 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
     vxt_result r = VXT_OK;
     for (uint32_t k = c->k0; k < c->k0 + c->nk && r == VXT_OK; k++)
         for (uint32_t j = c->j0; j < c->j0 + c->nj && r == VXT_OK; j++) {
-            const float *src = t->tab[c->face] + ((size_t)k * F->grid[0] + j) * per_cell;
-            r = vxt__qt_encode_cell(src, t->na, &bud, sc, &out, NULL);
+            const float *src = L->tab[c->face] + ((size_t)k * L->grid[c->face][0] + j) * per_cell;
+            r = vxt__qt_encode_cell(src, L->na, &bud, sc, &out, NULL);
             if (r == VXT_ERR_LIMIT)
                 r = vxt__fail(diag, r, "max_error %g is too small for optical depths up to %g", t->max_error,
                               (double)src[0]);
@@ -94,13 +94,13 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
 }
 
 static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt, vxt_diag *diag) {
-    const vxt_face_info *F = &t->faces[c->face];
-    size_t per_cell = (size_t)t->na * t->nb, w = vxt__sample_size(t->type);
+    const vxt__level *L = &t->lv[c->level];
+    size_t per_cell = (size_t)L->na * L->nb, w = vxt__sample_size(t->type);
     size_t cells = (size_t)c->nj * c->nk;
     uint8_t *q = raw;
     for (uint32_t k = c->k0; k < c->k0 + c->nk; k++)
         for (uint32_t j = c->j0; j < c->j0 + c->nj; j++) {
-            const float *src = t->tab[c->face] + ((size_t)k * F->grid[0] + j) * per_cell;
+            const float *src = L->tab[c->face] + ((size_t)k * L->grid[c->face][0] + j) * per_cell;
             for (size_t s = 0; s < per_cell; s++, q += w) {
                 if (w == 2) {
                     vxt__wr16(q, vxt__f32_to_f16(src[s]));
@@ -118,13 +118,16 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
 
 vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag) {
     if (!t || !write) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
+    if (vxt__incomplete(t))
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
+                         "texture is read lazily or was streamed: open it whole to rewrite it");
     size_t nchunks = 0;
-    uint32_t tc = t->tile_cells ? t->tile_cells : 16;
-    for (int f = 0; f < VXT_FACES; f++)
-        nchunks +=
-            (size_t)vxt__tiles_along(t->faces[f].grid[0], tc) * vxt__tiles_along(t->faces[f].grid[1], tc);
+    uint32_t tc = t->tile_cells;
+    for (int l = 0; l < t->level_count; l++)
+        for (int f = 0; f < VXT_FACES; f++)
+            nchunks += (size_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
     chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
-    size_t tile_bytes = (size_t)tc * tc * t->na * t->nb * vxt__sample_size(t->type);
+    size_t tile_bytes = (size_t)tc * tc * t->lv[0].na * t->lv[0].nb * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
     vxt__buf b = {NULL, 0, 0, t->ap, 0};
     vxt_result r = VXT_OK;
@@ -132,21 +135,34 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     vxt_qt_scratch sc;
     memset(&sc, 0, sizeof sc);
     if (!ch || !raw || !filt) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-    if (r == VXT_OK && quadtree && vxt__qt_scratch_init(&sc, t->na, t->ap) != VXT_OK)
-        r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "quadtree tables need 2^L + 1 angles, not %u", t->na);
     size_t ci = 0;
-    for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
-        const vxt_face_info *F = &t->faces[f];
-        for (uint32_t k0 = 0; k0 < F->grid[1] && r == VXT_OK; k0 += tc)
-            for (uint32_t j0 = 0; j0 < F->grid[0] && r == VXT_OK; j0 += tc) {
-                chunk *c = &ch[ci++];
-                c->face = (uint32_t)f;
-                c->j0 = j0;
-                c->k0 = k0;
-                c->nj = F->grid[0] - j0 < tc ? F->grid[0] - j0 : tc;
-                c->nk = F->grid[1] - k0 < tc ? F->grid[1] - k0 : tc;
-                r = quadtree ? encode_quadtree_chunk(t, c, &sc, diag) : encode_chunk(t, c, raw, filt, diag);
+    /* the progressive order: coarsest level first, so any prefix holds whole levels */
+    for (int l = t->level_count - 1; l >= 0 && r == VXT_OK; l--) {
+        const vxt__level *L = &t->lv[l];
+        if (quadtree) {
+            vxt__qt_scratch_free(&sc);
+            memset(&sc, 0, sizeof sc);
+            if (vxt__qt_scratch_init(&sc, L->na, t->ap) != VXT_OK) {
+                r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "quadtree tables need 2^L + 1 angles, not %u",
+                              L->na);
+                break;
             }
+        }
+        for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
+            uint32_t J = L->grid[f][0], K = L->grid[f][1];
+            for (uint32_t k0 = 0; k0 < K && r == VXT_OK; k0 += tc)
+                for (uint32_t j0 = 0; j0 < J && r == VXT_OK; j0 += tc) {
+                    chunk *c = &ch[ci++];
+                    c->level = (uint32_t)l;
+                    c->face = (uint32_t)f;
+                    c->j0 = j0;
+                    c->k0 = k0;
+                    c->nj = J - j0 < tc ? J - j0 : tc;
+                    c->nk = K - k0 < tc ? K - k0 : tc;
+                    r = quadtree ? encode_quadtree_chunk(t, c, &sc, diag)
+                                 : encode_chunk(t, c, raw, filt, diag);
+                }
+        }
     }
     if (r == VXT_OK) {
         /* magic + fixed header; offsets are filled once the blocks are laid out */
@@ -156,10 +172,10 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
 
         size_t at = begin_block(&b, VXT__FOURCC('T', 'E', 'X', 'R'));
         put32(&b, (uint32_t)t->param);
-        put32(&b, t->na);
-        put32(&b, t->nb);
+        put32(&b, t->lv[0].na);
+        put32(&b, t->lv[0].nb);
         put32(&b, VXT_FACES);
-        put32(&b, 1); /* levels */
+        put32(&b, (uint32_t)t->level_count);
         put32(&b, tc);
         put32(&b, 0); /* interpolation: bilinear */
         put32(&b, (uint32_t)t->layout);
@@ -222,7 +238,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         for (size_t i = 0; i < nchunks && !b.failed; i++) {
             uint8_t *e = b.p + index_entries + i * VXT__INDEX_ENTRY;
             chunk *c = &ch[i];
-            vxt__wr32(e + 0, 0); /* level */
+            vxt__wr32(e + 0, c->level);
             vxt__wr32(e + 4, c->face);
             vxt__wr32(e + 8, c->j0);
             vxt__wr32(e + 12, c->k0);
@@ -260,7 +276,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     for (size_t i = 0; i < nchunks && r == VXT_OK; i++) {
         uint8_t lead[VXT__CHUNK_LEADER] = {0};
         vxt__wr32(lead, VXT__FOURCC('C', 'H', 'N', 'K'));
-        vxt__wr32(lead + 4, 0);
+        vxt__wr32(lead + 4, ch[i].level);
         vxt__wr32(lead + 8, ch[i].face);
         vxt__wr32(lead + 12, ch[i].j0);
         vxt__wr32(lead + 16, ch[i].k0);

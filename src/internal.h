@@ -5,6 +5,9 @@
 #include "vxt.h"
 
 #include <stdarg.h>
+#ifndef __cplusplus
+#include <stdatomic.h>
+#endif
 #include <stdint.h>
 #include <string.h>
 
@@ -100,41 +103,100 @@ int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], con
 int vxt__affine_invert(const double m[12], double out[12]);
 
 /* ---- the texture ---- */
+#define VXT__MAX_LEVELS 16
+
+/* One level of detail.  Level 0 is the finest; level l + 1 has about half the
+ * cells and direction samples of level l (format-spec section 4.3). */
+typedef struct vxt__level {
+    uint32_t na, nb;              /* direction samples along a (fastest) and b */
+    uint32_t grid[VXT_FACES][2];  /* spatial samples J x K */
+    uint32_t tiles[VXT_FACES][2]; /* tiles along j and k */
+    /* fractional sample index along a face axis = u * pos_scale + pos_bias */
+    double pos_scale[VXT_FACES][2];
+    double dir_scale;         /* (na - 1) / (level 0's na - 1): level-0 direction coords to ours */
+    float *tab[VXT_FACES];    /* [k][j][b][a]; NULL in a lazy texture */
+    size_t chunk0[VXT_FACES]; /* file-order index of this level's first chunk of each face */
+} vxt__level;
+
+#ifndef __cplusplus /* volume_vdb.cpp needs none of the texture */
+struct vxt__lazy;   /* chunk cache of a lazily opened texture (cache.c) */
+
 struct vxt_texture {
     vxt_allocator alloc;
     const vxt_allocator *ap; /* &alloc or NULL for the C library */
     vxt_param param;
     vxt_layout layout;
     vxt_sample_type type;
-    uint32_t na, nb; /* direction samples along a (fastest) and b */
-    /* fractional sample index along a face axis = u * pos_scale + pos_bias */
-    double pos_scale[VXT_FACES][2], pos_bias;
+    double pos_bias;
     uint32_t tile_cells;
     double lo[3], hi[3];
     double o2w[12], w2o[12];
+    double w2o_scale; /* cube root of |det w2o|: world lengths to object lengths */
     int has_transform;
     int format_major, format_minor;
-    vxt_face_info faces[VXT_FACES];
-    float *tab[VXT_FACES]; /* [k][j][b][a] */
-    double max_error;      /* > 0: the writer uses quadtree chunks within this bound */
+    vxt_face_info faces[VXT_FACES]; /* level 0's grids */
+    int level_count;
+    vxt__level lv[VXT__MAX_LEVELS];
+    double max_error; /* > 0: the writer uses quadtree chunks within this bound */
     vxt_error_metric error_metric;
     vxt_chunk_info *chunks; /* the index of the file this texture was read from */
     size_t chunk_count;
+    /* While a stream is arriving: one flag per chunk (file order), set with
+     * release order once its samples are in; `partial` drops to 0 when all are. */
+    _Atomic(unsigned char) *ready;
+    _Atomic(int) partial;
+    struct vxt__lazy *lazy;
+    uint64_t bytes_read; /* what opening read (a lazy texture counts in its cache) */
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
 };
 
 vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out);
-/* Derive the lookup constants once the faces and layout are set. */
-void vxt__texture_prepare(vxt_texture *t);
-/* Allocate the tables for the faces' current sample grids. */
+/* Recompute w2o_scale after w2o changed. */
+void vxt__texture_set_scale(vxt_texture *t);
+/* Derive every level's geometry and the lookup constants once level 0's
+ * faces, angles, layout, tile size and level_count are set; 0 if the level
+ * count does not fit. */
+int vxt__texture_prepare(vxt_texture *t);
+/* Allocate the tables of every level. */
 vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag);
-static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
-    return (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1] * t->na * t->nb;
+static inline uint64_t vxt__level_face_values(const vxt__level *L, int f) {
+    return (uint64_t)L->grid[f][0] * L->grid[f][1] * L->na * L->nb;
 }
+static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
+    return vxt__level_face_values(&t->lv[0], f);
+}
+/* A lazy texture, or a stream not complete: queries check each chunk. */
+static inline int vxt__incomplete(const vxt_texture *t) {
+    return t->lazy || (t->ready && atomic_load_explicit(&t->partial, memory_order_acquire));
+}
+/* The chunk (file order) holding spatial sample (j, k) of face f at level l. */
+static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
+    const vxt__level *L = &t->lv[l];
+    return L->chunk0[f] + (size_t)(k / t->tile_cells) * L->tiles[f][0] + j / t->tile_cells;
+}
+/* Build coarse levels 1 .. count-1 from level 0 (levels.c); count 0 picks
+ * the default. */
+vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag);
+/* The default level count for a level-0 geometry (levels.c). */
+int vxt__default_levels(const vxt_texture *t);
+/* Make t lazy: keep the reader's source for fetching chunks (cache.c). */
+struct vxt__reader;
+vxt_result vxt__lazy_attach(vxt_texture *t, const struct vxt__reader *R, vxt_diag *diag);
+/* Hand the lazy cache something to release with the texture (a mapping). */
+void vxt__lazy_own(vxt_texture *t, void *p, void (*release)(void *p, const vxt_allocator *a));
+/* Free a lazy texture's cache (cache.c). */
+void vxt__lazy_free(vxt_texture *t);
+/* Samples of spatial sample (j, k), face f, level l of a lazy texture, fetching
+ * its chunk on first use; call with the cache locked (cache.c). */
+const float *vxt__lazy_cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
+void vxt__lazy_lock(const vxt_texture *t);
+void vxt__lazy_unlock(const vxt_texture *t);
 static inline size_t vxt__sample_size(vxt_sample_type ty) {
     return ty == VXT_SAMPLE_F16 ? 2 : 4;
 }
+
+#endif /* __cplusplus */
 
 /* ---- container constants (container_read.c / container_write.c) ---- */
 #define VXT__MAGIC_LEN 12

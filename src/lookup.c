@@ -26,23 +26,25 @@ static inline void axis_weights(double f, uint32_t n, size_t *i0, size_t *step, 
     *w = (float)(f - (double)i);
 }
 
-static float lookup_frac(const vxt_texture *t, int face, double u, double v, double fa, double fb) {
-    const vxt_face_info *F = &t->faces[face];
-    uint32_t J = F->grid[0], K = F->grid[1];
-    double fu = u * t->pos_scale[face][0] + t->pos_bias, fv = v * t->pos_scale[face][1] + t->pos_bias;
+/* The blend of one level's 16 samples around (u, v, fa, fb), fa and fb in that
+ * level's own direction units.  The complete-texture hot path. */
+static float lookup_frac(const vxt__level *L, double pos_bias, int face, double u, double v, double fa,
+                         double fb) {
+    uint32_t J = L->grid[face][0], K = L->grid[face][1];
+    double fu = u * L->pos_scale[face][0] + pos_bias, fv = v * L->pos_scale[face][1] + pos_bias;
     size_t j0, js, k0, ks, a0, as, b0, bs;
     float wu, wv, wa, wb;
     axis_weights(fu, J, &j0, &js, &wu);
     axis_weights(fv, K, &k0, &ks, &wv);
-    axis_weights(fa, t->na, &a0, &as, &wa);
-    axis_weights(fb, t->nb, &b0, &bs, &wb);
-    size_t cell_stride = (size_t)t->na * t->nb;
+    axis_weights(fa, L->na, &a0, &as, &wa);
+    axis_weights(fb, L->nb, &b0, &bs, &wb);
+    size_t cell_stride = (size_t)L->na * L->nb;
     size_t row_stride = (size_t)J * cell_stride;
-    const float *base = t->tab[face] + k0 * row_stride + j0 * cell_stride + b0 * t->na + a0;
+    const float *base = L->tab[face] + k0 * row_stride + j0 * cell_stride + b0 * L->na + a0;
     const float *c[4] = {base, base + js * cell_stride, base + ks * row_stride,
                          base + ks * row_stride + js * cell_stride};
     float wc[4] = {(1 - wu) * (1 - wv), wu * (1 - wv), (1 - wu) * wv, wu * wv};
-    size_t bo = bs * t->na;
+    size_t bo = bs * L->na;
     float sum = 0;
     for (int i = 0; i < 4; i++) {
         const float *p = c[i];
@@ -53,29 +55,132 @@ static float lookup_frac(const vxt_texture *t, int face, double u, double v, dou
     return sum;
 }
 
+/* The same for a texture still streaming or read lazily: each of the four
+ * spatial samples is looked up through its chunk.  Returns 0 if a chunk is not
+ * in (streaming) or could not be fetched (lazy). */
+static int lookup_checked(const vxt_texture *t, int l, int face, double u, double v, double fa0, double fb0,
+                          float *out) {
+    const vxt__level *L = &t->lv[l];
+    uint32_t J = L->grid[face][0], K = L->grid[face][1];
+    double fu = u * L->pos_scale[face][0] + t->pos_bias, fv = v * L->pos_scale[face][1] + t->pos_bias;
+    size_t j0, js, k0, ks, a0, as, b0, bs;
+    float wu, wv, wa, wb;
+    axis_weights(fu, J, &j0, &js, &wu);
+    axis_weights(fv, K, &k0, &ks, &wv);
+    axis_weights(fa0 * L->dir_scale, L->na, &a0, &as, &wa);
+    axis_weights(fb0 * L->dir_scale, L->nb, &b0, &bs, &wb);
+    uint32_t sj[4] = {(uint32_t)j0, (uint32_t)(j0 + js), (uint32_t)j0, (uint32_t)(j0 + js)};
+    uint32_t sk[4] = {(uint32_t)k0, (uint32_t)k0, (uint32_t)(k0 + ks), (uint32_t)(k0 + ks)};
+    float wc[4] = {(1 - wu) * (1 - wv), wu * (1 - wv), (1 - wu) * wv, wu * wv};
+    size_t off = b0 * L->na + a0, bo = bs * L->na;
+    float sum = 0;
+    int ok = 1;
+    if (t->lazy) vxt__lazy_lock(t);
+    for (int i = 0; i < 4 && ok; i++) {
+        const float *p;
+        if (t->lazy) {
+            p = vxt__lazy_cell(t, l, face, sj[i], sk[i]);
+            if (!p) {
+                ok = 0;
+                break;
+            }
+        } else {
+            if (!atomic_load_explicit(&t->ready[vxt__chunk_of(t, l, face, sj[i], sk[i])],
+                                      memory_order_acquire)) {
+                ok = 0;
+                break;
+            }
+            p = L->tab[face] + ((size_t)sk[i] * J + sj[i]) * L->na * L->nb;
+        }
+        p += off;
+        float lo = p[0] + wa * (p[as] - p[0]);
+        float hi = p[bo] + wa * (p[bo + as] - p[bo]);
+        sum += wc[i] * (lo + wb * (hi - lo));
+    }
+    if (t->lazy) vxt__lazy_unlock(t);
+    *out = sum;
+    return ok;
+}
+
+static int checked_mode(const vxt_texture *t) {
+    return vxt__incomplete(t);
+}
+
+/* tau at fractional level `lambda` (>= 0), from the finest level at or above it
+ * whose samples are in.  Two levels are blended in transmittance, which is what
+ * the prefilter averages.  *used gets the level that answered, or -1. */
+static double answer(const vxt_texture *t, int face, double u, double v, double fa0, double fb0,
+                     double lambda, double *used, unsigned *flags) {
+    int top = t->level_count - 1;
+    if (!(lambda > 0)) lambda = 0;
+    if (lambda > top) lambda = top;
+    int l0 = (int)lambda;
+    double frac = lambda - l0;
+    int checked = checked_mode(t);
+    float v0 = 0, v1 = 0;
+    int l = l0;
+    if (!checked) {
+        v0 = lookup_frac(&t->lv[l], t->pos_bias, face, u, v, fa0 * t->lv[l].dir_scale,
+                         fb0 * t->lv[l].dir_scale);
+    } else {
+        while (l <= top && !lookup_checked(t, l, face, u, v, fa0, fb0, &v0))
+            l++;
+        if (l > top) {
+            *used = -1;
+            *flags |= VXT_HIT_NODATA;
+            return t->lazy ? NAN : 0;
+        }
+        if (l > l0) {
+            *flags |= VXT_HIT_COARSER;
+            frac = 0;
+        }
+    }
+    *used = l;
+    if (frac > 0 && l + 1 <= top) {
+        int have = 1;
+        if (!checked)
+            v1 = lookup_frac(&t->lv[l + 1], t->pos_bias, face, u, v, fa0 * t->lv[l + 1].dir_scale,
+                             fb0 * t->lv[l + 1].dir_scale);
+        else
+            have = lookup_checked(t, l + 1, face, u, v, fa0, fb0, &v1);
+        if (have) {
+            double T = (1 - frac) * exp(-(double)v0) + frac * exp(-(double)v1);
+            *used = l + frac;
+            return T > 0 ? -log(T) : (double)(v0 < v1 ? v0 : v1);
+        }
+    }
+    return v0;
+}
+
+static float lookup_coords(const vxt_texture *t, int face, double u, double v, double fa, double fb) {
+    if (!checked_mode(t)) return lookup_frac(&t->lv[0], t->pos_bias, face, u, v, fa, fb);
+    double used;
+    unsigned flags = 0;
+    return (float)answer(t, face, u, v, fa, fb, 0, &used, &flags);
+}
+
 float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double d[3]) {
     if (!t || face < 0 || face >= VXT_FACES) return NAN;
     double fa, fb;
-    vxt_param_from_dir(t->param, t->na, d, &fa, &fb);
-    return lookup_frac(t, face, u, v, fa, fb);
+    vxt_param_from_dir(t->param, t->lv[0].na, d, &fa, &fb);
+    return lookup_coords(t, face, u, v, fa, fb);
 }
 
 float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha, double beta) {
     if (!t || face < 0 || face >= VXT_FACES) return NAN;
     double fa, fb;
     if (t->param == VXT_PARAM_PAPER) { /* the table's own coordinates: no trig */
-        double s = (double)(t->na - 1) / 3.14159265358979323846;
+        double s = (double)(t->lv[0].na - 1) / 3.14159265358979323846;
         fa = (alpha + 1.57079632679489661923) * s;
         fb = (beta + 1.57079632679489661923) * s;
-        return lookup_frac(t, face, u, v, fa, fb);
+        return lookup_coords(t, face, u, v, fa, fb);
     }
     /* the paper's angles as a direction: on a 3-sample paper grid alpha sits at
      * alpha / 90deg + 1, so that map does the trigonometry */
     double d[3];
     vxt_param_to_dir(VXT_PARAM_PAPER, 3, alpha / 1.57079632679489661923 + 1,
                      beta / 1.57079632679489661923 + 1, d);
-    vxt_param_from_dir(t->param, t->na, d, &fa, &fb);
-    return lookup_frac(t, face, u, v, fa, fb);
+    return vxt_lookup_dir(t, face, u, v, d);
 }
 
 static void xform_point(const double m[12], const double p[3], double o[3]) {
@@ -87,8 +192,33 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
+/* What level a trace asks for: a fixed one, or a ray cone's footprint. */
+typedef struct level_req {
+    double level;         /* used when width and spread are both 0 */
+    double width, spread; /* the cone, world units */
+} level_req;
+
+/* The level that resolves a cone of world width w_in at the entry point, on
+ * face F at incidence cosine `cosi`: log2 of the footprint over level 0's
+ * sample spacing, spatially (the footprint stretched by the incidence, at most
+ * 4x) and in direction (the cone's angle over level 0's direction step). */
+static double footprint_level(const vxt_texture *t, int face, double w_obj, double spread, double cosi) {
+    const vxt__level *L = &t->lv[0];
+    double ps0 = L->pos_scale[face][0], ps1 = L->pos_scale[face][1];
+    double density = ps0 > 0 && ps1 > 0 ? sqrt(ps0 * ps1) : (ps0 > ps1 ? ps0 : ps1);
+    double wf = w_obj / (cosi > 0.25 ? cosi : 0.25);
+    double ls = wf * density > 0 ? log2(wf * density) : 0;
+    /* hemi-oct steps are about 1 / (n-1) rad near the normal and pi / (n-1) at
+     * the horizon: 1.5 / (n - 1) is the middle */
+    double step = 1.5 / (double)(L->na > 1 ? L->na - 1 : 1);
+    double ld = spread > 0 ? log2(spread / step) : 0;
+    double l = ls > ld ? ls : ld;
+    return l > 0 ? l : 0;
+}
+
 /* The trace without the extras only a vxt_hit needs (angles, exp). */
-static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit) {
+static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit,
+                         const level_req *req) {
     vxt_hit h;
     if (hit) {
         memset(&h, 0, sizeof h);
@@ -154,11 +284,26 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     if (v < 0) v = 0;
     if (v > F->extent[1]) v = F->extent[1];
     double fa, fb;
-    vxt_param_from_dir(t->param, t->na, loc, &fa, &fb);
-    double chord = lookup_frac(t, best, u, v, fa, fb);
+    vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
+    double chord, used = 0;
+    unsigned flags = 0;
+    if (!req && !checked_mode(t)) {
+        chord = lookup_frac(&t->lv[0], t->pos_bias, best, u, v, fa, fb);
+    } else {
+        double lambda = 0;
+        if (req && (req->width > 0 || req->spread > 0)) {
+            double dist = (t0 > 0 ? t0 : 0) * sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+            double w = (req->width > 0 ? req->width : 0) + (req->spread > 0 ? req->spread : 0) * dist;
+            lambda = footprint_level(t, best, w * t->w2o_scale, req->spread, loc[2]);
+        } else if (req) {
+            lambda = req->level;
+        }
+        chord = answer(t, best, u, v, fa, fb, lambda, &used, &flags);
+    }
     double tau = t0 < 0 ? chord * (t1 / (t1 - t0)) : chord; /* the share ahead of the origin */
     if (hit) {
-        h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u);
+        h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
+        h.level = used;
         h.t_in = t0 > 0 ? t0 : 0;
         h.t_out = t1;
         h.face = best;
@@ -175,13 +320,25 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
 }
 
 double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit) {
-    return trace_core(t, origin, dir, hit);
+    return trace_core(t, origin, dir, hit, NULL);
+}
+
+double vxt_trace_footprint(const vxt_texture *t, const double origin[3], const double dir[3], double width,
+                           double spread, vxt_hit *hit) {
+    level_req q = {0, isfinite(width) ? width : 0, isfinite(spread) ? spread : 0};
+    return trace_core(t, origin, dir, hit, &q);
+}
+
+double vxt_trace_level(const vxt_texture *t, const double origin[3], const double dir[3], double level,
+                       vxt_hit *hit) {
+    level_req q = {isfinite(level) ? level : 0, 0, 0};
+    return trace_core(t, origin, dir, hit, &q);
 }
 
 void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
                      double *transmittance) {
     for (size_t i = 0; i < n; i++) {
-        double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL);
+        double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL, NULL);
         tau[i] = v;
         if (transmittance) transmittance[i] = exp(-v);
     }

@@ -2,6 +2,7 @@
 #include "internal.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 
 static const double IDENTITY[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
@@ -18,36 +19,71 @@ vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out) {
     memcpy(t->w2o, IDENTITY, sizeof IDENTITY);
     t->format_major = VXT_FORMAT_MAJOR;
     t->format_minor = VXT_FORMAT_MINOR;
+    t->level_count = 1;
+    t->w2o_scale = 1;
     return VXT_OK;
 }
 
 vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag) {
-    for (int f = 0; f < VXT_FACES; f++) {
-        uint64_t n = vxt__face_values(t, f);
-        if (n > SIZE_MAX / sizeof(float))
-            return vxt__fail(diag, VXT_ERR_NOMEM, "face %d table too large for this machine", f);
-        t->tab[f] = vxt__malloc(t->ap, (size_t)n * sizeof(float));
-        if (!t->tab[f])
-            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for face %d table (%llu values)", f,
-                             (unsigned long long)n);
-    }
+    for (int l = 0; l < t->level_count; l++)
+        for (int f = 0; f < VXT_FACES; f++) {
+            uint64_t n = vxt__level_face_values(&t->lv[l], f);
+            if (n > SIZE_MAX / sizeof(float))
+                return vxt__fail(diag, VXT_ERR_NOMEM, "level %d face %d table too large for this machine", l,
+                                 f);
+            t->lv[l].tab[f] = vxt__malloc(t->ap, (size_t)n * sizeof(float));
+            if (!t->lv[l].tab[f])
+                return vxt__fail(diag, VXT_ERR_NOMEM,
+                                 "out of memory for level %d face %d table (%llu values)", l, f,
+                                 (unsigned long long)n);
+        }
     return VXT_OK;
 }
 
-void vxt__texture_prepare(vxt_texture *t) {
+int vxt__texture_prepare(vxt_texture *t) {
+    if (t->level_count < 1 || t->level_count > VXT__MAX_LEVELS || t->tile_cells < 1) return 0;
     int nodes = t->layout == VXT_LAYOUT_NODES;
-    for (int f = 0; f < VXT_FACES; f++)
-        for (int e = 0; e < 2; e++) {
-            double n = (double)t->faces[f].grid[e] - (nodes ? 1 : 0);
-            t->pos_scale[f][e] = n > 0 ? n / t->faces[f].extent[e] : 0;
-        }
     t->pos_bias = nodes ? 0 : -0.5;
+    for (int l = 0; l < t->level_count; l++) {
+        vxt__level *L = &t->lv[l];
+        if (l == 0) {
+            for (int f = 0; f < VXT_FACES; f++)
+                for (int e = 0; e < 2; e++)
+                    L->grid[f][e] = t->faces[f].grid[e];
+        } else { /* section 4.3: halve cells (nodes) or samples (centres), rounding up */
+            const vxt__level *P = &t->lv[l - 1];
+            L->na = (P->na - 1 + 1) / 2 + 1;
+            L->nb = (P->nb - 1 + 1) / 2 + 1;
+            for (int f = 0; f < VXT_FACES; f++)
+                for (int e = 0; e < 2; e++)
+                    L->grid[f][e] = nodes ? P->grid[f][e] / 2 + 1 : (P->grid[f][e] + 1) / 2;
+        }
+        L->dir_scale = t->lv[0].na > 1 ? (double)(L->na - 1) / (double)(t->lv[0].na - 1) : 1;
+        for (int f = 0; f < VXT_FACES; f++)
+            for (int e = 0; e < 2; e++) {
+                double n = (double)L->grid[f][e] - (nodes ? 1 : 0);
+                L->pos_scale[f][e] = n > 0 ? n / t->faces[f].extent[e] : 0;
+                L->tiles[f][e] = vxt__tiles_along(L->grid[f][e], t->tile_cells);
+            }
+    }
+    size_t ci = 0; /* file order: coarsest level first, then faces, then tiles */
+    for (int l = t->level_count - 1; l >= 0; l--)
+        for (int f = 0; f < VXT_FACES; f++) {
+            t->lv[l].chunk0[f] = ci;
+            ci += (size_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
+        }
+    return 1;
 }
 
 void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]) {
+    vxt_sample_position_at(t, 0, face, j, k, uv);
+}
+
+void vxt_sample_position_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, double uv[2]) {
     uint32_t idx[2] = {j, k};
+    if (level < 0 || level >= t->level_count) level = 0;
     for (int e = 0; e < 2; e++) {
-        double s = t->pos_scale[face][e];
+        double s = t->lv[level].pos_scale[face][e];
         uv[e] = s > 0 ? ((double)idx[e] - t->pos_bias) / s : 0.5 * t->faces[face].extent[e];
     }
 }
@@ -60,8 +96,11 @@ void vxt_texture_free(vxt_texture *t) {
         copy = *a;
         a = &copy;
     }
-    for (int f = 0; f < VXT_FACES; f++)
-        vxt__free(a, t->tab[f]);
+    vxt__lazy_free(t);
+    for (int l = 0; l < VXT__MAX_LEVELS; l++)
+        for (int f = 0; f < VXT_FACES; f++)
+            vxt__free(a, t->lv[l].tab[f]);
+    vxt__free(a, (void *)t->ready);
     vxt__free(a, t->chunks);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
@@ -129,12 +168,20 @@ void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key, const
     *value = i < t->meta_count ? t->meta_val[i] : NULL;
 }
 
+void vxt__texture_set_scale(vxt_texture *t) {
+    const double *m = t->w2o;
+    double det = m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) +
+                 m[2] * (m[4] * m[9] - m[5] * m[8]);
+    t->w2o_scale = det != 0 && isfinite(det) ? cbrt(fabs(det)) : 1;
+}
+
 vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12]) {
     double inv[12];
     if (!t || !m || !vxt__affine_invert(m, inv)) return VXT_ERR_INVALID_ARG;
     memcpy(t->o2w, m, sizeof t->o2w);
     memcpy(t->w2o, inv, sizeof t->w2o);
     t->has_transform = memcmp(m, IDENTITY, sizeof IDENTITY) != 0;
+    vxt__texture_set_scale(t);
     return VXT_OK;
 }
 
@@ -143,9 +190,10 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
         (metric != VXT_ERROR_TRANSMITTANCE && metric != VXT_ERROR_TAU))
         return VXT_ERR_INVALID_ARG;
     if (max_error > 0) {
-        uint32_t m = t->na - 1;
-        if (t->na != t->nb || (m & (m - 1))) return VXT_ERR_INVALID_ARG; /* quadtrees need 2^L + 1 */
-        if (t->type != VXT_SAMPLE_F32) return VXT_ERR_INVALID_ARG;       /* they quantize for themselves */
+        uint32_t m = t->lv[0].na - 1;
+        if (t->lv[0].na != t->lv[0].nb || (m & (m - 1)))
+            return VXT_ERR_INVALID_ARG;                            /* quadtrees need 2^L + 1 */
+        if (t->type != VXT_SAMPLE_F32) return VXT_ERR_INVALID_ARG; /* they quantize for themselves */
     }
     t->max_error = max_error;
     t->error_metric = metric;
@@ -159,8 +207,8 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->param = t->param;
     info->layout = t->layout;
     info->type = t->type;
-    info->angles[0] = t->na;
-    info->angles[1] = t->nb;
+    info->angles[0] = t->lv[0].na;
+    info->angles[1] = t->lv[0].nb;
     memcpy(info->box_min, t->lo, sizeof t->lo);
     memcpy(info->box_max, t->hi, sizeof t->hi);
     memcpy(info->object_to_world, t->o2w, sizeof t->o2w);
@@ -169,18 +217,60 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->tile_cells = t->tile_cells;
     info->max_error = t->max_error;
     info->error_metric = t->error_metric;
+    info->level_count = t->level_count;
     for (int f = 0; f < VXT_FACES; f++) {
         info->faces[f] = t->faces[f];
         info->value_count += vxt__face_values(t, f);
     }
+    for (int l = 0; l < t->level_count; l++)
+        for (int f = 0; f < VXT_FACES; f++)
+            info->all_levels_value_count += vxt__level_face_values(&t->lv[l], f);
     info->decoded_bytes = info->value_count * vxt__sample_size(t->type);
 }
 
 float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b) {
-    if (face < 0 || face >= VXT_FACES) return NAN;
-    const vxt_face_info *F = &t->faces[face];
-    if (j >= F->grid[0] || k >= F->grid[1] || a >= t->na || b >= t->nb) return NAN;
-    return t->tab[face][(((size_t)k * F->grid[0] + j) * t->nb + b) * t->na + a];
+    return vxt_sample_at(t, 0, face, j, k, a, b);
+}
+
+float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, uint32_t a,
+                    uint32_t b) {
+    if (!t || level < 0 || level >= t->level_count || face < 0 || face >= VXT_FACES) return NAN;
+    const vxt__level *L = &t->lv[level];
+    if (j >= L->grid[face][0] || k >= L->grid[face][1] || a >= L->na || b >= L->nb) return NAN;
+    size_t s = (size_t)b * L->na + a;
+    if (t->lazy) {
+        vxt__lazy_lock(t);
+        const float *p = vxt__lazy_cell(t, level, face, j, k);
+        float v = p ? p[s] : NAN;
+        vxt__lazy_unlock(t);
+        return v;
+    }
+    if (t->ready &&
+        !atomic_load_explicit(&t->ready[vxt__chunk_of(t, level, face, j, k)], memory_order_acquire))
+        return NAN; /* not arrived yet */
+    return L->tab[face][((size_t)k * L->grid[face][0] + j) * L->na * L->nb + s];
+}
+
+int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
+    if (!t || level < 0 || level >= t->level_count) return 0;
+    const vxt__level *L = &t->lv[level];
+    memset(out, 0, sizeof *out);
+    out->angles[0] = L->na;
+    out->angles[1] = L->nb;
+    for (int f = 0; f < VXT_FACES; f++) {
+        out->grid[f][0] = L->grid[f][0];
+        out->grid[f][1] = L->grid[f][1];
+        out->value_count += vxt__level_face_values(L, f);
+        size_t n = (size_t)L->tiles[f][0] * L->tiles[f][1];
+        for (size_t i = 0; i < n && t->chunks; i++) {
+            const vxt_chunk_info *c = &t->chunks[L->chunk0[f] + i];
+            out->stored_bytes += c->stored_size + VXT__CHUNK_LEADER;
+            out->chunks++;
+            if (!t->ready || atomic_load_explicit(&t->ready[L->chunk0[f] + i], memory_order_acquire))
+                out->chunks_ready++;
+        }
+    }
+    return 1;
 }
 
 size_t vxt_texture_chunk_count(const vxt_texture *t) {
@@ -195,5 +285,5 @@ int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out) {
 
 void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]) {
     /* Both axes share one sample count in v1 (na == nb). */
-    vxt_param_to_dir(t->param, t->na, (double)a, (double)b, d);
+    vxt_param_to_dir(t->param, t->lv[0].na, (double)a, (double)b, d);
 }

@@ -19,9 +19,10 @@ grep -q "directions:    hemioct, 9 x 9" "$W/info.txt" || fail "info: directions 
 grep -q "meta:          vxt:source = cloud.scene" "$W/info.txt" || fail "info: source metadata"
 "$VXT" info --json "$W/c.vxt" > "$W/info.json" || fail "info --json"
 "$VXT" info --chunks "$W/c.vxt" > "$W/chunks.txt" || fail "info --chunks"
-grep -q "chunks:        6 " "$W/chunks.txt" || fail "info: chunk count (8 cells = 9 nodes a face, one 16-tile each)"
-[ "$(grep -c " zlib " "$W/chunks.txt")" -eq 6 ] || fail "info --chunks: one line per chunk"
-"$VXT" info --json --chunks "$W/c.vxt" | grep -q '"chunks": \[{"level": 0, "face": 0' || fail "info --json --chunks"
+# 8 cells, 9 angles: levels 9/8, 5/4, 3/2 (the default halves down to 3 angles or 2 cells)
+grep -q "chunks:        18 " "$W/chunks.txt" || fail "info: chunk count (3 levels x 6 faces, one 16-tile each)"
+[ "$(grep -c " zlib " "$W/chunks.txt")" -eq 18 ] || fail "info --chunks: one line per chunk"
+"$VXT" info --json --chunks "$W/c.vxt" | grep -q '"chunks": \[{"level": 2, "face": 0' || fail "info --json --chunks: coarsest level first"
 grep -q '"param": "hemioct"' "$W/info.json" || fail "info --json: param"
 grep -q "\"grid\": \[9, 9\]" "$W/info.json" || fail "info --json: cells"
 if command -v python3 >/dev/null 2>&1; then
@@ -76,7 +77,7 @@ cp "$W/c.vxt" "$W/keep.vxt"
 "$VXT" bake "$W/bad.scene" -o "$W/keep.vxt" 2>/dev/null
 cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
-"$VXT" --version | grep -q "container 1.0" || fail "--version"
+"$VXT" --version | grep -q "container 1.1" || fail "--version"
 
 # quadtree tables within an error budget
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/q.vxt" --cells 8 --angles 9 --max-error 0.01 -q || fail "bake --max-error"

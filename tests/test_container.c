@@ -83,8 +83,13 @@ static void test_round_trip(vxt_param p, vxt_sample_type ty) {
             if (ci.codec != 1 || ci.face > 5) ordered = 0;
         }
         uint64_t samples = 0;
-        for (int fc = 0; fc < 6; fc++)
-            samples += (uint64_t)in.faces[fc].grid[0] * in.faces[fc].grid[1];
+        CHECK(in.level_count >= 2); /* the default pyramid */
+        for (int l = 0; l < in.level_count; l++) {
+            vxt_level_info li;
+            CHECK(vxt_texture_level(m, l, &li));
+            for (int fc = 0; fc < 6; fc++)
+                samples += (uint64_t)li.grid[fc][0] * li.grid[fc][1];
+        }
         CHECK(ordered && covered == samples && next == n);
         vxt_chunk_info none;
         CHECK(!vxt_texture_chunk(m, nc, &none));

@@ -196,7 +196,10 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
                 {4, 5000, VXT_ERR_LIMIT, "max_angles"},
                 {4, 1, VXT_ERR_CORRUPT, "TEXR.angles"},
                 {12, 5, VXT_ERR_CORRUPT, "TEXR.face_count"},
-                {16, 3, VXT_ERR_UNSUPPORTED, "TEXR.level_count"},
+                {16, 17, VXT_ERR_UNSUPPORTED, "TEXR.level_count"},
+                {16, 0, VXT_ERR_UNSUPPORTED, "TEXR.level_count"},
+                /* a level count the index was not written for */
+                {16, 5, VXT_ERR_CORRUPT, "INDX.count"},
                 {20, 0, VXT_ERR_CORRUPT, "TEXR.tile_cells"},
                 {24, 1, VXT_ERR_UNSUPPORTED, "TEXR.interpolation"},
                 {80, 2, VXT_ERR_CORRUPT, "TEXR.has_transform"}};

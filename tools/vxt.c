@@ -279,6 +279,8 @@ static int cmd_bake(int argc, char **argv) {
             o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
         else if (!strcmp(a, "--tile"))
             o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
+        else if (!strcmp(a, "--levels"))
+            o.levels = (int)parse_long(a, need(argc, argv, &i), 0, 16);
         else if (!strcmp(a, "--max-error")) {
             o.max_error = parse_double(a, need(argc, argv, &i));
             o.error_metric = VXT_ERROR_TRANSMITTANCE;
@@ -317,7 +319,7 @@ static int cmd_bake(int argc, char **argv) {
     if (!scene_path || !out)
         die_usage("%s",
                   "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] "
-                  "[--layout nodes|centres] [--threads N] [--half] [--tile N]");
+                  "[--layout nodes|centres] [--threads N] [--half] [--tile N] [--levels N]");
     input in;
     load_input(scene_path, &va, &in);
     vxt_source src = in.src;
@@ -426,13 +428,13 @@ static int cmd_info(int argc, char **argv) {
                "%.17g, %.17g], "
                "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
                "\"max_error\": %g, \"error_metric\": \"%s\", "
-               "\"value_count\": %llu, \"decoded_bytes\": %llu, \"faces\": [",
+               "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
                in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1],
                in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
                in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
                in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
-               (unsigned long long)in.decoded_bytes);
+               (unsigned long long)in.decoded_bytes, in.level_count);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
             printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
@@ -441,6 +443,15 @@ static int cmd_info(int argc, char **argv) {
                    f ? ", " : "", f, face_name[f], F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2],
                    F->Up[0], F->Up[1], F->Up[2], F->N[0], F->N[1], F->N[2], F->origin[0], F->origin[1],
                    F->origin[2], F->extent[0], F->extent[1]);
+        }
+        printf("], \"levels\": [");
+        for (int l = 0; l < in.level_count; l++) {
+            vxt_level_info li;
+            vxt_texture_level(t, l, &li);
+            printf("%s{\"level\": %d, \"angles\": [%u, %u], \"grid\": [%u, %u], \"value_count\": %llu, "
+                   "\"stored_bytes\": %llu, \"chunks\": %zu}",
+                   l ? ", " : "", l, li.angles[0], li.angles[1], li.grid[0][0], li.grid[0][1],
+                   (unsigned long long)li.value_count, (unsigned long long)li.stored_bytes, li.chunks);
         }
         printf("], \"meta\": {");
         for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
@@ -493,6 +504,16 @@ static int cmd_info(int argc, char **argv) {
         printf("values:        %llu (%llu bytes decoded, %.2fx compression)\n",
                (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes,
                fsize > 0 ? (double)in.decoded_bytes / (double)fsize : 0.0);
+        printf("levels:        %d (0 finest; stored coarsest first)\n", in.level_count);
+        for (int l = 0; l < in.level_count; l++) {
+            vxt_level_info li;
+            vxt_texture_level(t, l, &li);
+            printf(
+                "  level %-2d     %u x %u directions, face 0 %u x %u samples, %llu values, %llu bytes in %zu "
+                "chunks\n",
+                l, li.angles[0], li.angles[1], li.grid[0][0], li.grid[0][1],
+                (unsigned long long)li.value_count, (unsigned long long)li.stored_bytes, li.chunks);
+        }
         for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
             const char *k, *v;
             vxt_texture_meta_at(t, i, &k, &v);
@@ -539,25 +560,107 @@ static int cmd_verify(int argc, char **argv) {
 
 /* ---------------------------------------------------------------- trace */
 
-static int cmd_trace(int argc, char **argv) {
-    const char *path = NULL;
-    int verbose = 0;
-    for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--hit"))
-            verbose = 1;
-        else if (argv[i][0] == '-' && argv[i][1])
-            die_usage("trace: unknown option '%s'", argv[i]);
-        else if (!path)
-            path = argv[i];
-        else
-            die_usage("trace: unexpected argument '%s'", argv[i]);
+/* Read the texture from a pipe through the incremental decoder. */
+static vxt_texture *stream_stdin_or_die(int partial) {
+    vxt_stream *s;
+    vxt_diag d;
+    if (vxt_stream_create(NULL, &s, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
     }
-    if (!path) die_usage("%s", "usage: vxt trace FILE [--hit] < rays (ox oy oz dx dy dz per line)");
-    vxt_texture *t = open_or_die(path);
+    static uint8_t buf[1 << 16];
+    size_t n;
+    vxt_result r = VXT_OK;
+    while (r == VXT_OK && (n = fread(buf, 1, sizeof buf, stdin)) > 0)
+        r = vxt_stream_feed(s, buf, n, &d);
+    if (r == VXT_OK && ferror(stdin)) {
+        fprintf(stderr, "%s: stdin: read error: %s\n", prog, strerror(errno));
+        exit(1);
+    }
+    if (r == VXT_OK) r = vxt_stream_finish(s, &d);
+    vxt_stream_status st;
+    vxt_stream_get_status(s, &st);
+    if (r != VXT_OK) {
+        if (r != VXT_ERR_TRUNCATED || !partial || !st.have_texture) {
+            fprintf(stderr, "%s: stdin: %s (%s)%s\n", prog, d.message, vxt_strerror(r),
+                    r == VXT_ERR_TRUNCATED && !partial ? "; --partial answers from what arrived" : "");
+            exit(1);
+        }
+        fprintf(stderr,
+                "%s: stdin: partial input: %llu of %llu bytes (%.1f %%), %zu of %zu chunks, finest complete "
+                "level %d\n",
+                prog, (unsigned long long)st.bytes_fed, (unsigned long long)st.file_size,
+                st.file_size ? 100.0 * (double)st.bytes_fed / (double)st.file_size : 0.0, st.chunks_done,
+                st.chunk_count, st.finest_complete);
+    }
+    vxt_texture *t = vxt_stream_take(s);
+    vxt_stream_destroy(s);
+    return t;
+}
+
+static int cmd_trace(int argc, char **argv) {
+    const char *path = NULL, *rays = NULL;
+    int verbose = 0, partial = 0, lazy = 0, have_fp = 0;
+    double fp[2] = {0, 0};
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--hit"))
+            verbose = 1;
+        else if (!strcmp(a, "--partial"))
+            partial = 1;
+        else if (!strcmp(a, "--lazy"))
+            lazy = 1;
+        else if (!strcmp(a, "--rays"))
+            rays = need(argc, argv, &i);
+        else if (!strcmp(a, "--footprint")) {
+            fp[0] = parse_double(a, need(argc, argv, &i));
+            fp[1] = parse_double(a, need(argc, argv, &i));
+            if (!(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
+            have_fp = 1;
+        } else if (a[0] == '-' && a[1])
+            die_usage("trace: unknown option '%s'", a);
+        else if (!path)
+            path = a;
+        else
+            die_usage("trace: unexpected argument '%s'", a);
+    }
+    if (!path)
+        die_usage("%s",
+                  "usage: vxt trace FILE|- [--rays RAYS] [--hit] [--partial] [--lazy] "
+                  "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays)");
+    int from_pipe = !strcmp(path, "-");
+    if (from_pipe && !rays)
+        die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
+    if (partial && !from_pipe) die_usage("%s", "--partial applies to a texture read from stdin ('-')");
+    FILE *rf = stdin;
+    const char *rname = "stdin";
+    if (rays && strcmp(rays, "-")) {
+        rf = fopen(rays, "r");
+        rname = rays;
+        if (!rf) {
+            fprintf(stderr, "%s: %s: cannot open: %s\n", prog, rays, strerror(errno));
+            return 1;
+        }
+    }
+    vxt_texture *t;
+    if (from_pipe) {
+        t = stream_stdin_or_die(partial);
+    } else if (lazy) {
+        vxt_open_options oo;
+        vxt_open_options_init(&oo);
+        oo.lazy = 1;
+        vxt_diag d;
+        if (vxt_open_file(path, &oo, &t, &d) != VXT_OK) {
+            fprintf(stderr, "%s: %s\n", prog, d.message);
+            return 1;
+        }
+    } else {
+        t = open_or_die(path);
+    }
     char line[1024];
     long ln = 0;
     int rc = 0;
-    while (fgets(line, sizeof line, stdin)) {
+    while (fgets(line, sizeof line, rf)) {
         ln++;
         char *p = line;
         while (*p == ' ' || *p == '\t')
@@ -575,17 +678,35 @@ static int cmd_trace(int argc, char **argv) {
         while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n')
             e++;
         if (n != 6 || *e) {
-            fprintf(stderr, "%s: stdin:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, ln);
+            fprintf(stderr, "%s: %s:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, rname, ln);
             rc = 1;
             break;
         }
         vxt_hit h;
-        vxt_trace(t, v, v + 3, &h);
+        if (have_fp)
+            vxt_trace_footprint(t, v, v + 3, fp[0], fp[1], &h);
+        else
+            vxt_trace(t, v, v + 3, &h);
         if (verbose)
-            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u\n", h.tau, h.transmittance,
-                   h.face, h.u, h.v, h.alpha, h.beta, h.flags);
+            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g\n", h.tau,
+                   h.transmittance, h.face, h.u, h.v, h.alpha, h.beta, h.flags, h.level);
         else
             printf("%.9g %.9g\n", h.tau, h.transmittance);
+    }
+    if (rf != stdin) fclose(rf);
+    if (lazy) {
+        vxt_io_stats io;
+        vxt_texture_io_stats(t, &io);
+        struct stat st;
+        long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
+        fprintf(stderr, "%s: lazy: read %llu of %lld bytes (%llu chunks fetched of %zu)\n", prog,
+                (unsigned long long)io.bytes_read, fsize, (unsigned long long)io.chunks_fetched,
+                vxt_texture_chunk_count(t));
+        vxt_diag d;
+        if (vxt_texture_status(t, &d) != VXT_OK) {
+            fprintf(stderr, "%s: %s\n", prog, d.message);
+            rc = 1;
+        }
     }
     vxt_texture_free(t);
     return rc;
@@ -646,7 +767,7 @@ static char *suffixed(const char *path, const char *suffix) {
 
 static int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
-    int w = 512, h = 512, have_eye = 0, have_at = 0;
+    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1;
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     volume_args va;
     volume_args_init(&va);
@@ -668,6 +789,10 @@ static int cmd_render(int argc, char **argv) {
             fov = parse_double(a, need(argc, argv, &i));
         else if (!strcmp(a, "--reference"))
             ref = need(argc, argv, &i);
+        else if (!strcmp(a, "--reference-spp"))
+            spp = (int)parse_long(a, need(argc, argv, &i), 1, 64);
+        else if (!strcmp(a, "--footprint"))
+            footprint = 1;
         else if (a[0] == '-' && a[1])
             die_usage("render: unknown option '%s'", a);
         else if (!path)
@@ -676,8 +801,9 @@ static int cmd_render(int argc, char **argv) {
             die_usage("render: unexpected argument '%s'", a);
     }
     if (!path || !out)
-        die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
-                        "[--up x y z] [--fov DEG] [--reference SCENE]");
+        die_usage("%s",
+                  "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
+                  "[--up x y z] [--fov DEG] [--footprint] [--reference SCENE|VOLUME [--reference-spp N]]");
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
@@ -718,7 +844,13 @@ static int cmd_render(int argc, char **argv) {
             memcpy(origins + 3 * i, eye, sizeof eye);
         }
     double t0 = now_s();
-    vxt_trace_batch(t, np, origins, dirs, taus, NULL);
+    /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
+    double spread = 2 * cam.tanh / h;
+    if (footprint)
+        for (size_t i = 0; i < np; i++)
+            taus[i] = vxt_trace_footprint(t, origins + 3 * i, dirs + 3 * i, 0, spread, NULL);
+    else
+        vxt_trace_batch(t, np, origins, dirs, taus, NULL);
     double tv = now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);
@@ -728,7 +860,8 @@ static int cmd_render(int argc, char **argv) {
         fprintf(stderr, "%s: %s\n", prog, err);
         rc = 1;
     }
-    printf("rendered %s: %d x %d, vxt %.1f ns/ray\n", out, w, h, 1e9 * tv / (double)np);
+    printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
+           footprint ? " (footprint lookups)" : "");
     if (ref && rc == 0) {
         input refin;
         load_input(ref, &va, &refin);
@@ -736,10 +869,19 @@ static int cmd_render(int argc, char **argv) {
         double *errs = malloc(np * sizeof(double));
         if (!rimg || !eimg || !errs) exit(1);
         t0 = now_s();
-        for (size_t i = 0; i < np; i++) {
-            double tau = vxt_source_integrate(&refin.src, eye, dirs + 3 * i, 0, INFINITY);
-            rimg[i] = (float)exp(-tau);
-        }
+        for (int y = 0; y < h; y++) /* the pixel's mean transmittance over spp x spp stratified rays */
+            for (int x = 0; x < w; x++) {
+                double sum = 0, d[3];
+                for (int sy = 0; sy < spp; sy++)
+                    for (int sx = 0; sx < spp; sx++) {
+                        if (spp == 1)
+                            memcpy(d, dirs + 3 * ((size_t)y * w + x), sizeof d);
+                        else
+                            camera_ray(&cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
+                        sum += exp(-vxt_source_integrate(&refin.src, eye, d, 0, INFINITY));
+                    }
+                rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
+            }
         double tr = now_s() - t0;
         double se = 0;
         for (size_t i = 0; i < np; i++) {
@@ -761,8 +903,8 @@ static int cmd_render(int argc, char **argv) {
             fprintf(stderr, "%s: %s\n", prog, err);
             rc = 1;
         }
-        printf("reference %s (exact, %.1f ns/ray), error %s%s\n", rp, 1e9 * tr / (double)np, ep,
-               strstr(out, ".png") ? " (|dT| x 10)" : " (|dT|)");
+        printf("reference %s (exact, %d spp, %.1f ns/ray), error %s%s\n", rp, spp * spp,
+               1e9 * tr / ((double)np * spp * spp), ep, strstr(out, ".png") ? " (|dT| x 10)" : " (|dT|)");
         printf("image |dT|: mean %.3g, p99 %.3g, max %.3g, PSNR %.2f dB\n", es.mean, es.p99, es.max, psnr);
         free(rp);
         free(ep);
@@ -910,12 +1052,16 @@ static void usage(FILE *f) {
         "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
         "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--box x0 y0 z0 x1 y1 z1]\n"
         "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1)\n"
+        "           [--levels N]  (levels of detail, 0 = default pyramid, 1 = finest only)\n"
         "           [--quiet] [volume flags]\n"
         "  vxt info FILE [--json] [--chunks]\n"
         "  vxt verify FILE...\n"
-        "  vxt trace FILE [--hit]            rays on stdin: ox oy oz dx dy dz per line\n"
+        "  vxt trace FILE [--hit] [--lazy] [--footprint WIDTH SPREAD] [--rays RAYS]\n"
+        "           rays (ox oy oz dx dy dz a line) from RAYS or stdin; --lazy reads only the chunks needed\n"
+        "  vxt trace - --rays RAYS [--partial] [--hit]   the texture streamed from stdin (a pipe)\n"
         "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
-        "           [--up x y z] [--fov DEG] [--reference SCENE|VOLUME] [volume flags]\n"
+        "           [--up x y z] [--fov DEG] [--footprint] [--reference SCENE|VOLUME\n"
+        "           [--reference-spp N]] [volume flags]\n"
         "  vxt eval FILE --reference SCENE|VOLUME [--rays N] [--seed S] [--json] [volume flags]\n"
         "  vxt help | --version\n\n"
         "SCENE is text, one item a line ('#' comments):\n"

@@ -1,0 +1,209 @@
+/* Lazy textures: chunks fetched from the source on first use and kept in a
+ * least-recently-used cache of bounded size.
+ *
+ * One mutex guards the cache.  A lookup takes it once, and reads each of its
+ * four spatial samples' tables right after fetching them, so an eviction
+ * (always under the lock) never pulls a table from under a reader, and a cache
+ * smaller than four chunks is slow but still correct. */
+#include "reader.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+
+#define NONE SIZE_MAX
+
+typedef struct slot {
+    float *data;       /* decoded tile, NULL if not resident */
+    size_t prev, next; /* LRU list, most recent first */
+    unsigned char bad; /* failed once: not retried */
+} slot;
+
+struct vxt__lazy {
+    pthread_mutex_t mu;
+    vxt__reader R;
+    vxt_diag err;
+    vxt_result status;
+    vxt__chunk_scratch cs;
+    uint8_t *buf;
+    size_t cap;
+    slot *slots;
+    size_t head, tail;
+    uint64_t cached, fetched, evictions;
+    void *owned;
+    void (*release)(void *p, const vxt_allocator *a);
+};
+
+static size_t tile_bytes(const vxt_texture *t, size_t ci) {
+    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt__level *L = &t->lv[c->level];
+    return (size_t)c->nj * c->nk * L->na * L->nb * sizeof(float);
+}
+
+vxt_result vxt__lazy_attach(vxt_texture *t, const vxt__reader *R, vxt_diag *diag) {
+    struct vxt__lazy *z = vxt__calloc(t->ap, 1, sizeof *z);
+    if (!z) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
+    z->slots = vxt__calloc(t->ap, t->chunk_count ? t->chunk_count : 1, sizeof *z->slots);
+    if (!z->slots || pthread_mutex_init(&z->mu, NULL) != 0) {
+        vxt__free(t->ap, z->slots);
+        vxt__free(t->ap, z);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
+    }
+    for (size_t i = 0; i < t->chunk_count; i++)
+        z->slots[i].prev = z->slots[i].next = NONE;
+    z->head = z->tail = NONE;
+    z->R = *R;
+    z->R.a = t->ap;
+    z->R.diag = &z->err;
+    z->status = VXT_OK;
+    t->lazy = z;
+    return VXT_OK;
+}
+
+void vxt__lazy_own(vxt_texture *t, void *p, void (*release)(void *p, const vxt_allocator *a)) {
+    t->lazy->owned = p;
+    t->lazy->release = release;
+}
+
+void vxt__lazy_free(vxt_texture *t) {
+    struct vxt__lazy *z = t->lazy;
+    if (!z) return;
+    for (size_t i = 0; i < t->chunk_count; i++)
+        vxt__free(t->ap, z->slots[i].data);
+    vxt__free(t->ap, z->slots);
+    vxt__free(t->ap, z->buf);
+    vxt__chunk_scratch_free(t->ap, &z->cs);
+    if (z->release) z->release(z->owned, t->ap);
+    pthread_mutex_destroy(&z->mu);
+    vxt__free(t->ap, z);
+    t->lazy = NULL;
+}
+
+void vxt__lazy_lock(const vxt_texture *t) {
+    pthread_mutex_lock(&t->lazy->mu);
+}
+
+void vxt__lazy_unlock(const vxt_texture *t) {
+    pthread_mutex_unlock(&t->lazy->mu);
+}
+
+static void unlink_slot(struct vxt__lazy *z, size_t i) {
+    slot *s = &z->slots[i];
+    if (s->prev != NONE)
+        z->slots[s->prev].next = s->next;
+    else
+        z->head = s->next;
+    if (s->next != NONE)
+        z->slots[s->next].prev = s->prev;
+    else
+        z->tail = s->prev;
+    s->prev = s->next = NONE;
+}
+
+static void push_front(struct vxt__lazy *z, size_t i) {
+    slot *s = &z->slots[i];
+    s->prev = NONE;
+    s->next = z->head;
+    if (z->head != NONE) z->slots[z->head].prev = i;
+    z->head = i;
+    if (z->tail == NONE) z->tail = i;
+}
+
+static void record(struct vxt__lazy *z, vxt_result r) {
+    if (z->status == VXT_OK) z->status = r; /* the first error's message stays in z->err */
+}
+
+/* Fetch and decode chunk ci; 0 on failure (recorded). */
+static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
+    const vxt_chunk_info *c = &t->chunks[ci];
+    size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size, bytes = tile_bytes(t, ci);
+    if (n > z->cap) {
+        uint8_t *nb = vxt__realloc(t->ap, z->buf, n);
+        if (!nb) {
+            record(z, vxt__fail(&z->err, VXT_ERR_NOMEM, "chunk %zu: out of memory", ci));
+            return 0;
+        }
+        z->buf = nb;
+        z->cap = n;
+    }
+    vxt_diag local;
+    z->R.diag = z->status == VXT_OK ? &z->err : &local;
+    if (z->R.read(z->R.user, c->offset, z->buf, n) != n) {
+        record(z, vxt__fail(z->R.diag, VXT_ERR_IO, "chunk %zu: read of %zu bytes at offset %llu failed", ci,
+                            n, (unsigned long long)c->offset));
+        return 0;
+    }
+    z->R.bytes_read += n;
+    z->fetched++;
+    float *data = vxt__malloc(t->ap, bytes);
+    if (!data) {
+        record(z, vxt__fail(z->R.diag, VXT_ERR_NOMEM, "chunk %zu: out of memory for %zu bytes", ci, bytes));
+        return 0;
+    }
+    vxt_result r = vxt__decode_chunk(&z->R, t, ci, z->buf, data, c->nj, &z->cs);
+    if (r != VXT_OK) {
+        vxt__free(t->ap, data);
+        record(z, r);
+        return 0;
+    }
+    /* make room, oldest first; the chunk being fetched is never the victim */
+    while (z->tail != NONE && z->cached + bytes > z->R.opt.cache_bytes) {
+        size_t v = z->tail;
+        unlink_slot(z, v);
+        vxt__free(t->ap, z->slots[v].data);
+        z->slots[v].data = NULL;
+        z->cached -= tile_bytes(t, v);
+        z->evictions++;
+    }
+    z->slots[ci].data = data;
+    z->cached += bytes;
+    push_front(z, ci);
+    return 1;
+}
+
+const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uint32_t k) {
+    vxt_texture *t = (vxt_texture *)tc; /* the cache is the mutable part of a const texture */
+    struct vxt__lazy *z = t->lazy;
+    size_t ci = vxt__chunk_of(t, l, f, j, k);
+    slot *s = &z->slots[ci];
+    if (!s->data) {
+        if (s->bad) return NULL;
+        if (!fetch(t, z, ci)) {
+            s->bad = 1;
+            return NULL;
+        }
+    } else if (z->head != ci) {
+        unlink_slot(z, ci);
+        push_front(z, ci);
+    }
+    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt__level *L = &t->lv[l];
+    return s->data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * L->na * L->nb;
+}
+
+void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
+    memset(out, 0, sizeof *out);
+    if (!t) return;
+    if (!t->lazy) {
+        out->bytes_read = t->bytes_read;
+        out->chunks_fetched = t->chunk_count;
+        return;
+    }
+    struct vxt__lazy *z = t->lazy;
+    pthread_mutex_lock(&z->mu);
+    out->bytes_read = z->R.bytes_read;
+    out->chunks_fetched = z->fetched;
+    out->evictions = z->evictions;
+    out->cached_bytes = z->cached;
+    pthread_mutex_unlock(&z->mu);
+}
+
+vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag) {
+    if (!t || !t->lazy) return VXT_OK;
+    struct vxt__lazy *z = t->lazy;
+    pthread_mutex_lock(&z->mu);
+    vxt_result r = z->status;
+    if (diag) *diag = z->err;
+    pthread_mutex_unlock(&z->mu);
+    return r;
+}

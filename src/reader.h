@@ -1,0 +1,48 @@
+/* The decoder's pieces shared by the whole-file reader (container_read.c), the
+ * incremental one (stream.c) and the lazy chunk cache (cache.c). */
+#ifndef VXT_READER_H
+#define VXT_READER_H
+
+#include "quadtree.h"
+
+typedef struct vxt__reader {
+    vxt_read_fn read;
+    void *user;
+    uint64_t size; /* bytes the source holds (for a stream: what the header declares) */
+    vxt_open_options opt;
+    const vxt_allocator *a;
+    vxt_diag *diag;
+    uint64_t bytes_read;
+} vxt__reader;
+
+/* What the magic and header say. */
+typedef struct vxt__head {
+    uint16_t major, minor;
+    uint64_t data_offset, file_end;
+} vxt__head;
+
+/* Buffers reused from chunk to chunk. */
+typedef struct vxt__chunk_scratch {
+    uint8_t *raw, *filt;
+    size_t cap;
+    vxt_qt_scratch qt;
+    uint32_t qt_n;
+} vxt__chunk_scratch;
+
+/* Fill a reader's options from opt (NULL: defaults); VXT_ERR_INVALID_ARG if bad. */
+vxt_result vxt__reader_init(vxt__reader *R, const vxt_open_options *opt, vxt_diag *diag);
+/* Check the magic and the header (bytes 0 .. 76). */
+vxt_result vxt__read_head(vxt__reader *R, vxt__head *h);
+/* Read and check the blocks and the index (bytes 76 .. data_offset) into a new
+ * texture, with its tables allocated unless `lazy`. */
+vxt_result vxt__read_blocks(vxt__reader *R, const vxt__head *h, int lazy, vxt_texture **out);
+/* Check and decode chunk ci (its leader and payload, `bytes` of
+ * 32 + stored_size) into dst: the table of its first spatial sample, rows of
+ * `row_cells` samples. */
+vxt_result vxt__decode_chunk(vxt__reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
+                             size_t row_cells, vxt__chunk_scratch *cs);
+void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs);
+/* Where chunk ci of a texture with tables goes: (dst, row_cells). */
+float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells);
+
+#endif

@@ -1,0 +1,248 @@
+/* The incremental decoder: bytes in, in pieces of any size; the texture
+ * usable as soon as the header, blocks and index are in, and each chunk
+ * usable as soon as it is.
+ *
+ * The stream never seeks: the container puts everything a reader needs before
+ * the chunks, and the chunks in the order they are decoded.  It buffers at most
+ * the header and blocks (bounded by the block limits) or one chunk (bounded by
+ * max_chunk_bytes); a chunk that arrives whole in one piece is decoded in place. */
+#include "reader.h"
+
+#include <stdio.h>
+
+typedef enum { S_HEAD, S_BLOCKS, S_CHUNKS, S_DONE, S_TAKEN } stage;
+
+struct vxt_stream {
+    vxt__reader R;
+    vxt_diag err;
+    vxt_result status;
+    stage st;
+    vxt__head head;
+    vxt_texture *t;
+    uint8_t *buf;
+    size_t len, cap;
+    uint64_t fed;
+    size_t next; /* next chunk */
+    vxt__chunk_scratch cs;
+};
+
+typedef struct prefix_src {
+    const uint8_t *p;
+    size_t n;
+} prefix_src;
+
+static size_t prefix_read(void *user, uint64_t off, void *dst, size_t size) {
+    prefix_src *m = user;
+    if (off > m->n || size > m->n - off) return 0;
+    memcpy(dst, m->p + off, size);
+    return size;
+}
+
+vxt_result vxt_stream_create(const vxt_open_options *opt, vxt_stream **out, vxt_diag *diag) {
+    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    *out = NULL;
+    vxt__reader R;
+    vxt_result r = vxt__reader_init(&R, opt, diag);
+    if (r != VXT_OK) return r;
+    vxt_stream *s = vxt__calloc(R.a, 1, sizeof *s);
+    if (!s) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    s->R = R;
+    s->R.opt.lazy = 0;
+    s->R.diag = &s->err;
+    s->st = S_HEAD;
+    *out = s;
+    return VXT_OK;
+}
+
+static vxt_result fail(vxt_stream *s, vxt_result r) {
+    s->status = r;
+    return r;
+}
+
+/* Append to the buffer until it holds `want` bytes; returns what was taken. */
+static size_t take(vxt_stream *s, const uint8_t *p, size_t n, size_t want, vxt_result *r) {
+    size_t need = want - s->len, k = n < need ? n : need;
+    if (want > s->cap) {
+        uint8_t *nb = vxt__realloc(s->R.a, s->buf, want);
+        if (!nb) {
+            *r = fail(s, vxt__fail(&s->err, VXT_ERR_NOMEM, "stream: out of memory for %zu bytes", want));
+            return 0;
+        }
+        s->buf = nb;
+        s->cap = want;
+    }
+    memcpy(s->buf + s->len, p, k);
+    s->len += k;
+    return k;
+}
+
+static void finish_chunks(vxt_stream *s) {
+    if (s->next == s->t->chunk_count) {
+        s->st = S_DONE;
+        atomic_store_explicit(&s->t->partial, 0, memory_order_release);
+        vxt__chunk_scratch_free(s->R.a, &s->cs);
+        vxt__free(s->R.a, s->buf);
+        s->buf = NULL;
+        s->len = s->cap = 0;
+    }
+}
+
+static vxt_result decode_next(vxt_stream *s, const uint8_t *bytes) {
+    size_t row;
+    float *dst = vxt__chunk_dst(s->t, s->next, &row);
+    vxt_result r = vxt__decode_chunk(&s->R, s->t, s->next, bytes, dst, row, &s->cs);
+    if (r != VXT_OK) return fail(s, r);
+    atomic_store_explicit(&s->t->ready[s->next], 1, memory_order_release);
+    s->next++;
+    s->R.bytes_read = s->fed;
+    finish_chunks(s);
+    return VXT_OK;
+}
+
+vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_diag *diag) {
+    if (!s || (!data && size)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "stream or data is NULL");
+    vxt_result r = s->status;
+    const uint8_t *p = data;
+    while (r == VXT_OK && size) {
+        if (s->st == S_TAKEN) {
+            r = vxt__fail(&s->err, VXT_ERR_INVALID_ARG, "stream: the texture was taken; no more input");
+            break;
+        }
+        if (s->st == S_DONE) {
+            r = fail(s, vxt__fail(&s->err, VXT_ERR_CORRUPT, "stream: bytes after the end of the file (%llu)",
+                                  (unsigned long long)s->head.file_end));
+            break;
+        }
+        if (s->st == S_HEAD || s->st == S_BLOCKS) {
+            size_t want = s->st == S_HEAD ? VXT__MAGIC_LEN + VXT__HEADER_SIZE : (size_t)s->head.data_offset;
+            size_t k = take(s, p, size, want, &r);
+            p += k;
+            size -= k;
+            s->fed += k;
+            if (r != VXT_OK || s->len < want) break;
+            prefix_src m = {s->buf, s->len};
+            s->R.read = prefix_read;
+            s->R.user = &m;
+            if (s->st == S_HEAD) {
+                s->R.size = s->len;
+                if ((r = vxt__read_head(&s->R, &s->head)) != VXT_OK) break;
+                if (s->head.data_offset > SIZE_MAX) {
+                    r = vxt__fail(&s->err, VXT_ERR_LIMIT, "stream: blocks too large for this machine");
+                    break;
+                }
+                s->R.size = s->head.file_end;
+                s->st = S_BLOCKS;
+                continue;
+            }
+            vxt_texture *t;
+            if ((r = vxt__read_blocks(&s->R, &s->head, 0, &t)) != VXT_OK) break;
+            s->R.read = NULL;
+            s->R.user = NULL;
+            t->ready = vxt__calloc(s->R.a, t->chunk_count ? t->chunk_count : 1, sizeof *t->ready);
+            if (!t->ready) {
+                vxt_texture_free(t);
+                r = vxt__fail(&s->err, VXT_ERR_NOMEM, "stream: out of memory");
+                break;
+            }
+            for (size_t i = 0; i < t->chunk_count; i++)
+                atomic_init(&t->ready[i], 0);
+            atomic_init(&t->partial, 1);
+            s->t = t;
+            s->len = 0;
+            s->st = S_CHUNKS;
+            s->R.bytes_read = s->fed;
+            finish_chunks(s); /* a file with no chunks is complete now */
+            continue;
+        }
+        /* S_CHUNKS */
+        const vxt_chunk_info *c = &s->t->chunks[s->next];
+        size_t want = VXT__CHUNK_LEADER + (size_t)c->stored_size;
+        if (s->len == 0 && size >= want) { /* whole in this piece: no copy */
+            s->fed += want;
+            r = decode_next(s, p);
+            p += want;
+            size -= want;
+            continue;
+        }
+        size_t k = take(s, p, size, want, &r);
+        p += k;
+        size -= k;
+        s->fed += k;
+        if (r != VXT_OK || s->len < want) break;
+        s->len = 0;
+        r = decode_next(s, s->buf);
+    }
+    if (r != VXT_OK) {
+        s->status = r;
+        if (diag) *diag = s->err;
+    }
+    return r;
+}
+
+vxt_result vxt_stream_finish(vxt_stream *s, vxt_diag *diag) {
+    if (!s) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "stream is NULL");
+    if (s->status != VXT_OK) {
+        if (diag) *diag = s->err;
+        return s->status;
+    }
+    if (s->st == S_DONE || s->st == S_TAKEN) return VXT_OK;
+    vxt_result r;
+    if (s->st == S_CHUNKS)
+        r = vxt__fail(
+            &s->err, VXT_ERR_TRUNCATED, "input ended after %llu of %llu bytes: %zu of %zu chunks arrived",
+            (unsigned long long)s->fed, (unsigned long long)s->head.file_end, s->next, s->t->chunk_count);
+    else
+        r = vxt__fail(&s->err, VXT_ERR_TRUNCATED, "input ended after %llu bytes, in the %s",
+                      (unsigned long long)s->fed, s->st == S_HEAD ? "header" : "blocks and index");
+    s->status = r;
+    if (diag) *diag = s->err;
+    return r;
+}
+
+const vxt_texture *vxt_stream_texture(const vxt_stream *s) {
+    return s && s->st != S_TAKEN ? s->t : NULL;
+}
+
+vxt_texture *vxt_stream_take(vxt_stream *s) {
+    if (!s || s->st == S_TAKEN) return NULL;
+    vxt_texture *t = s->t;
+    s->t = NULL;
+    s->st = S_TAKEN;
+    return t;
+}
+
+void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st) {
+    memset(st, 0, sizeof *st);
+    st->finest_complete = -1;
+    if (!s) return;
+    st->bytes_fed = s->fed;
+    st->file_size = s->st == S_HEAD ? 0 : s->head.file_end;
+    st->done = s->st == S_DONE;
+    const vxt_texture *t = s->t;
+    if (!t) return;
+    st->have_texture = 1;
+    st->chunk_count = t->chunk_count;
+    st->chunks_done = s->next;
+    /* levels arrive coarsest first, each one contiguous */
+    for (int l = t->level_count - 1; l >= 0; l--) {
+        const vxt__level *L = &t->lv[l];
+        size_t end =
+            L->chunk0[VXT_FACES - 1] + (size_t)L->tiles[VXT_FACES - 1][0] * L->tiles[VXT_FACES - 1][1];
+        if (s->next < end) break;
+        st->finest_complete = l;
+    }
+}
+
+void vxt_stream_destroy(vxt_stream *s) {
+    if (!s) return;
+    const vxt_allocator *a = s->R.a;
+    vxt_allocator copy;
+    if (a) {
+        copy = *a;
+        a = &copy;
+    }
+    vxt_texture_free(s->t);
+    vxt__free(a, s->buf);
+    vxt__chunk_scratch_free(a, &s->cs);
+    vxt__free(a, s);
+}
