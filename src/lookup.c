@@ -198,20 +198,22 @@ typedef struct level_req {
     double width, spread; /* the cone, world units */
 } level_req;
 
-/* The level that resolves a cone of world width w_in at the entry point, on
- * face F at incidence cosine `cosi`: log2 of the footprint over level 0's
- * sample spacing, spatially (the footprint stretched by the incidence, at most
- * 4x) and in direction (the cone's angle over level 0's direction step). */
+/* The level that resolves a cone of object-space width w_obj at the entry
+ * point of face `face`, met at incidence cosine `cosi`: the coarsest level
+ * whose prefilter support (two of its sample steps, 2^(l+1) level-0 steps)
+ * still fits in the footprint, spatially (the cone's width stretched by the
+ * incidence, at most 4x) and in direction (the cone's angle against level 0's
+ * direction step) -- the coarser of the two. */
 static double footprint_level(const vxt_texture *t, int face, double w_obj, double spread, double cosi) {
     const vxt__level *L = &t->lv[0];
     double ps0 = L->pos_scale[face][0], ps1 = L->pos_scale[face][1];
     double density = ps0 > 0 && ps1 > 0 ? sqrt(ps0 * ps1) : (ps0 > ps1 ? ps0 : ps1);
     double wf = w_obj / (cosi > 0.25 ? cosi : 0.25);
-    double ls = wf * density > 0 ? log2(wf * density) : 0;
+    double ls = wf * density > 0 ? log2(wf * density) - 1 : 0;
     /* hemi-oct steps are about 1 / (n-1) rad near the normal and pi / (n-1) at
      * the horizon: 1.5 / (n - 1) is the middle */
     double step = 1.5 / (double)(L->na > 1 ? L->na - 1 : 1);
-    double ld = spread > 0 ? log2(spread / step) : 0;
+    double ld = spread > 0 ? log2(spread / step) - 1 : 0;
     double l = ls > ld ? ls : ld;
     return l > 0 ? l : 0;
 }

@@ -17,10 +17,13 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f, "# sample FACE J K A B TAU   (every stored value, %%.9g: exact for float32)\n");
     fprintf(f, "# lookup FACE U V DS DUP DN TAU   (vxt_lookup_dir)\n");
     fprintf(f, "# trace OX OY OZ DX DY DZ TAU   (vxt_trace, world space)\n");
+    fprintf(f, "# lsample LEVEL FACE J K A B TAU   (every stored value of the coarse levels)\n");
+    fprintf(f, "# trace_level LEVEL OX OY OZ DX DY DZ TAU   (vxt_trace_level: fractional levels blend)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", in.param ? "paper" : "hemioct", in.angles[0],
             in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
         fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
+    fprintf(f, "levels %d\n", in.level_count);
     for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
@@ -33,6 +36,17 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                     for (uint32_t a = 0; a < in.angles[0]; a++)
                         fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b,
                                 (double)vxt_sample(t, fc, j, k, a, b));
+    for (int l = 1; l < in.level_count; l++) {
+        vxt_level_info li;
+        vxt_texture_level(t, l, &li);
+        for (int fc = 0; fc < 6; fc++)
+            for (uint32_t k = 0; k < li.grid[fc][1]; k++)
+                for (uint32_t j = 0; j < li.grid[fc][0]; j++)
+                    for (uint32_t b = 0; b < li.angles[1]; b++)
+                        for (uint32_t a = 0; a < li.angles[0]; a++)
+                            fprintf(f, "lsample %d %d %u %u %u %u %.9g\n", l, fc, j, k, a, b,
+                                    (double)vxt_sample_at(t, l, fc, j, k, a, b));
+    }
     uint64_t rng = 2024;
     for (int i = 0; i < 40; i++) {
         int fc = i % 6;
@@ -62,6 +76,11 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
         }
         fprintf(f, "trace %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", c[0], c[1], c[2], wd[0], wd[1], wd[2],
                 vxt_trace(t, c, wd, NULL));
+        if (in.level_count > 1 && i < 20) {
+            double lev = (i % 4) * 0.5 * (in.level_count - 1) / 1.5; /* 0 .. top, halves included */
+            fprintf(f, "trace_level %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", lev, c[0], c[1], c[2],
+                    wd[0], wd[1], wd[2], vxt_trace_level(t, c, wd, lev, NULL));
+        }
     }
     fclose(f);
 }
@@ -84,9 +103,10 @@ static void emit(vxt_texture *t, const char *dir, const char *name, const char *
     vxt_texture_free(r);
 }
 
-static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty,
-                         int tile) {
+static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty, int tile,
+                         int levels) {
     vxt_texture *t = test_bake_tiled(s, cells, angles, p, ty, 1, VXT_LAYOUT_NODES, tile);
+    if (vxt_texture_build_levels(t, levels, NULL) != VXT_OK) abort();
     vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
     return t;
 }
@@ -121,21 +141,22 @@ int main(int argc, char **argv) {
     }
     const char *dir = argv[1];
     vxt_scene *s = test_cloud_scene();
-    vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1, 2);
     emit(t, dir, "hemioct-f32",
-         "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles");
+         "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles, "
+         "2 levels (level 1: 1 cell, 2x2 directions)");
     vxt_texture_free(t);
-    t = bake(s, 3, 5, VXT_PARAM_PAPER, VXT_SAMPLE_F16, 2);
+    t = bake(s, 3, 5, VXT_PARAM_PAPER, VXT_SAMPLE_F16, 2, 0);
     emit(t, dir, "paper-f16",
          "12-Gaussian cloud, unit box, 3x3 cells, 5x5 paper (alpha, beta) directions (45 deg steps), "
-         "float16, 2-cell tiles");
+         "float16, 2-cell tiles, default levels (2)");
     vxt_texture_free(t);
-    t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+    t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2, 3);
     vxt_texture_set_error_budget(t, VXT_ERROR_TRANSMITTANCE, 0.01);
     emit(t, dir, "quadtree-t",
          "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables (codec "
          "2) "
-         "within 0.01 in transmittance, 2-sample tiles");
+         "within 0.01 in transmittance, 2-sample tiles, 3 levels (9, 5, 3 directions)");
     vxt_texture_free(t);
     vxt_scene_free(s);
 
@@ -144,13 +165,13 @@ int main(int argc, char **argv) {
     vxt_scene_set_box(s, lo, hi);
     vxt_scene_add_gaussian(s, c1, 0.3, 2.0);
     vxt_scene_add_sphere(s, c2, 0.35, 1.5);
-    t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4);
+    t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4, 1);
     double m[12] = {0, -1, 0, 10, 1, 0, 0, 0, 0, 0, 1, -2}; /* rotate 90 deg about z, translate */
     vxt_texture_set_transform(t, m);
     vxt_texture_set_meta(t, "user:comment", "non-cubic box with a transform");
     emit(t, dir, "transform-box",
          "Gaussian + sphere in [-1,2]x[0,1]x[0,0.5], 6 cells on the long edge, 3x3 hemi-oct, object-to-world "
-         "rotation + translation, metadata");
+         "rotation + translation, metadata, one level");
     vxt_texture_free(t);
     vxt_scene_free(s);
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,

@@ -17,7 +17,8 @@ static int check_vector(const char *dir, const char *name) {
     vxt_diag d;
     vxt_result r = vxt_open_file(path, NULL, &t, &d);
     char line[1024];
-    long samples = 0, lookups = 0, traces = 0, bad = 0;
+    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0;
+    int want_levels = 1, lv;
     int want_error = -1;
     vxt_info in;
     if (t) vxt_texture_info(t, &in);
@@ -29,7 +30,16 @@ static int check_vector(const char *dir, const char *name) {
         if (line[0] == '#') continue;
         if (sscanf(line, "error %d", &want_error) == 1) continue;
         if (!t) continue;
-        if (sscanf(line, "sample %d %u %u %u %u %lf", &fc, &j, &k, &a, &b, &v) == 6) {
+        if (sscanf(line, "lsample %d %d %u %u %u %u %lf", &lv, &fc, &j, &k, &a, &b, &v) == 7) {
+            lsamples++;
+            if ((double)vxt_sample_at(t, lv, fc, j, k, a, b) != (double)(float)v) bad++;
+        } else if (sscanf(line, "trace_level %lf %lf %lf %lf %lf %lf %lf %lf", &u, &x[0], &x[1], &x[2], &x[3],
+                          &x[4], &x[5], &v) == 8) {
+            ltraces++;
+            if (fabs(vxt_trace_level(t, x, x + 3, u, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "levels %d", &want_levels) == 1) {
+            if (want_levels != in.level_count) bad++;
+        } else if (sscanf(line, "sample %d %u %u %u %u %lf", &fc, &j, &k, &a, &b, &v) == 6) {
             samples++;
             if ((double)vxt_sample(t, fc, j, k, a, b) != (double)(float)v) bad++;
         } else if (sscanf(line, "lookup %d %lf %lf %lf %lf %lf %lf", &fc, &u, &vv, &x[0], &x[1], &x[2], &v) ==
@@ -57,9 +67,12 @@ static int check_vector(const char *dir, const char *name) {
         fail = (int)r != want_error;
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
-        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0;
-        printf("%s: %s, %ld samples, %ld lookups, %ld traces, %ld mismatches\n", name,
-               r == VXT_OK ? "decoded" : d.message, samples, lookups, traces, bad);
+        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 ||
+               (want_levels > 1 && (lsamples == 0 || ltraces == 0));
+        printf("%s: %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
+               "mismatches\n",
+               name, r == VXT_OK ? "decoded" : d.message, want_levels, samples, lsamples, lookups, traces,
+               ltraces, bad);
     }
     vxt_texture_free(t);
     return fail;

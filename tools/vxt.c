@@ -768,6 +768,7 @@ static char *suffixed(const char *path, const char *suffix) {
 static int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1;
+    double level = -1;
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     volume_args va;
     volume_args_init(&va);
@@ -793,7 +794,10 @@ static int cmd_render(int argc, char **argv) {
             spp = (int)parse_long(a, need(argc, argv, &i), 1, 64);
         else if (!strcmp(a, "--footprint"))
             footprint = 1;
-        else if (a[0] == '-' && a[1])
+        else if (!strcmp(a, "--level")) {
+            level = parse_double(a, need(argc, argv, &i));
+            if (!(level >= 0)) die_usage("--level expects a level >= 0, got '%s'", argv[i]);
+        } else if (a[0] == '-' && a[1])
             die_usage("render: unknown option '%s'", a);
         else if (!path)
             path = a;
@@ -801,9 +805,9 @@ static int cmd_render(int argc, char **argv) {
             die_usage("render: unexpected argument '%s'", a);
     }
     if (!path || !out)
-        die_usage("%s",
-                  "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
-                  "[--up x y z] [--fov DEG] [--footprint] [--reference SCENE|VOLUME [--reference-spp N]]");
+        die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
+                        "[--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME "
+                        "[--reference-spp N]]");
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
@@ -849,6 +853,9 @@ static int cmd_render(int argc, char **argv) {
     if (footprint)
         for (size_t i = 0; i < np; i++)
             taus[i] = vxt_trace_footprint(t, origins + 3 * i, dirs + 3 * i, 0, spread, NULL);
+    else if (level >= 0)
+        for (size_t i = 0; i < np; i++)
+            taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, level, NULL);
     else
         vxt_trace_batch(t, np, origins, dirs, taus, NULL);
     double tv = now_s() - t0;
@@ -1060,7 +1067,7 @@ static void usage(FILE *f) {
         "           rays (ox oy oz dx dy dz a line) from RAYS or stdin; --lazy reads only the chunks needed\n"
         "  vxt trace - --rays RAYS [--partial] [--hit]   the texture streamed from stdin (a pipe)\n"
         "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
-        "           [--up x y z] [--fov DEG] [--footprint] [--reference SCENE|VOLUME\n"
+        "           [--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME\n"
         "           [--reference-spp N]] [volume flags]\n"
         "  vxt eval FILE --reference SCENE|VOLUME [--rays N] [--seed S] [--json] [volume flags]\n"
         "  vxt help | --version\n\n"
