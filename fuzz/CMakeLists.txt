@@ -10,7 +10,7 @@ target_compile_options(vxt_fuzzlib PRIVATE -fsanitize=fuzzer-no-link,address,und
   -fno-sanitize-recover=all)
 target_compile_definitions(vxt_fuzzlib PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 target_link_libraries(vxt_fuzzlib PUBLIC ZLIB::ZLIB Threads::Threads m)
-foreach(h fuzz_open fuzz_scene fuzz_nrrd)
+foreach(h fuzz_open fuzz_scene fuzz_nrrd fuzz_stream)
   add_executable(${h} ${h}.c)
   target_compile_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
   target_link_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -17,7 +17,7 @@ if(VXT_BUILD_TOOL)
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
 endif()
 # the fuzz harnesses replayed over the vectors and saved regressions, under any compiler
-foreach(h open scene nrrd)
+foreach(h open scene nrrd stream)
   add_executable(fuzz_replay_${h} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${h}.c ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
   target_compile_options(fuzz_replay_${h} PRIVATE ${VXT_WARNINGS})
   target_link_libraries(fuzz_replay_${h} PRIVATE vxt_static m)
@@ -27,4 +27,6 @@ add_test(NAME fuzz_replay_open COMMAND fuzz_replay_open ${PROJECT_SOURCE_DIR}/fo
 add_test(NAME fuzz_replay_scene COMMAND fuzz_replay_scene ${PROJECT_SOURCE_DIR}/examples
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_nrrd COMMAND fuzz_replay_nrrd ${PROJECT_SOURCE_DIR}/fuzz/seeds/nrrd
+  ${PROJECT_SOURCE_DIR}/fuzz/regressions)
+add_test(NAME fuzz_replay_stream COMMAND fuzz_replay_stream ${PROJECT_SOURCE_DIR}/format-spec/vectors
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)

@@ -50,6 +50,34 @@ awk 'NR==1 { if (!($1 > 0.5 && $2 < 0.7)) exit 1 }' "$W/trace.txt" || fail "trac
 echo "1 2 3" | "$VXT" trace "$W/c.vxt" > /dev/null 2> "$W/trace.err" && fail "trace accepted a short line"
 grep -q "stdin:1" "$W/trace.err" || fail "trace error lacks the line number"
 
+# levels, streaming from a pipe, partial input, lazy reads, footprints
+grep -q "^levels:        3 " "$W/info.txt" || fail "info: levels line"
+grep -q "level 2      3 x 3 directions" "$W/info.txt" || fail "info: per-level line"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/one.vxt" --cells 8 --angles 9 --levels 1 -q || fail "bake --levels 1"
+"$VXT" info "$W/one.vxt" | grep -q "^levels:        1 " || fail "bake --levels 1: one level"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --levels 17 -q 2> /dev/null && fail "--levels 17 accepted"
+awk 'BEGIN { for (i = 0; i < 200; i++) printf "%g %g -1 %g %g 1\n", 0.1 + i % 20 * 0.04, 0.1 + int(i / 20) * 0.08, (i % 7 - 3) * 0.05, (i % 5 - 2) * 0.05 }' > "$W/many.txt"
+"$VXT" trace "$W/c.vxt" --rays "$W/many.txt" > "$W/t-file.txt" || fail "trace --rays"
+cat "$W/c.vxt" | "$VXT" trace - --rays "$W/many.txt" > "$W/t-pipe.txt" || fail "trace - (pipe)"
+cmp -s "$W/t-file.txt" "$W/t-pipe.txt" || fail "trace from a pipe differs from the file"
+head -c 20000 "$W/c.vxt" | "$VXT" trace - --rays "$W/many.txt" > /dev/null 2> "$W/short.err"
+[ $? -eq 1 ] || fail "a short pipe without --partial must fail"
+grep -q "input ended after 20000 of" "$W/short.err" || fail "short pipe: message names the bytes"
+head -c 20000 "$W/c.vxt" | "$VXT" trace - --rays "$W/many.txt" --partial > "$W/t-part.txt" 2> "$W/part.err" ||
+  fail "--partial"
+grep -q "partial input: 20000 of" "$W/part.err" || fail "--partial: says how much arrived on stderr"
+[ "$(wc -l < "$W/t-part.txt")" -eq 200 ] || fail "--partial: one answer a ray"
+"$VXT" trace - < "$W/c.vxt" > /dev/null 2>&1; [ $? -eq 2 ] || fail "trace - without --rays: usage error"
+"$VXT" trace "$W/c.vxt" --partial < "$W/rays.txt" > /dev/null 2>&1; [ $? -eq 2 ] || fail "--partial needs a pipe"
+"$VXT" trace "$W/c.vxt" --lazy --rays "$W/many.txt" > "$W/t-lazy.txt" 2> "$W/lazy.err" || fail "trace --lazy"
+cmp -s "$W/t-file.txt" "$W/t-lazy.txt" || fail "lazy answers differ"
+grep -q "lazy: read [0-9]* of [0-9]* bytes" "$W/lazy.err" || fail "--lazy: bytes read on stderr"
+"$VXT" trace "$W/c.vxt" --footprint 1.0 0 --hit --rays "$W/many.txt" | sed -n 2p | grep -q "level=2" ||
+  fail "--footprint: a wide cone reads a coarse level"
+"$VXT" render "$W/c.vxt" -o "$W/fp.png" --size 32 32 --footprint | grep -q "footprint lookups" ||
+  fail "render --footprint"
+"$VXT" render "$W/c.vxt" -o "$W/lv.png" --size 32 32 --level 1.5 > /dev/null || fail "render --level"
+
 # render PNG and EXR with a reference
 "$VXT" render "$W/c.vxt" -o "$W/img.png" --size 48 32 --reference "$SRC/examples/cloud.scene" > "$W/render.txt" \
   || fail "render png"

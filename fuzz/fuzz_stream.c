@@ -1,0 +1,92 @@
+/* libFuzzer target: the incremental decoder and the lazy reader on arbitrary
+ * bytes.  The input is fed in pieces whose sizes come from its own bytes; after
+ * every piece the texture (once it exists) must answer with finite optical
+ * depths >= 0.  The stream must accept exactly what the whole-file reader
+ * accepts, and then answer exactly as it does; a lazy open of the same bytes
+ * answers the same, or NaN / a coarser level where a chunk is damaged. */
+#include "vxt.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void ray(const vxt_texture *t, const uint8_t *p, double o[3], double d[3]) {
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    for (int k = 0; k < 3; k++) {
+        double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
+        o[k] = c + ((double)p[k] / 255 - 0.5) * 4 * e;
+        d[k] = (double)p[3 + k] / 255 - 0.5;
+    }
+}
+
+static void probe(const vxt_texture *t, const uint8_t *data, size_t size) {
+    for (size_t i = 0; i + 6 <= size && i < 6 * 16; i += 6) {
+        double o[3], d[3];
+        ray(t, data + i, o, d);
+        vxt_hit h;
+        double tau = vxt_trace_level(t, o, d, (double)(data[i] % 5) * 0.5, &h);
+        if (!(tau >= 0) || !isfinite(tau)) abort();
+        if ((h.flags & VXT_HIT_NODATA) && tau != 0) abort();
+    }
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    vxt_open_options o;
+    vxt_open_options_init(&o);
+    o.max_decoded_bytes = 4u << 20;
+    o.max_angles = 128;
+    o.max_cells_per_axis = 1024;
+    o.max_chunks = 4096;
+    vxt_stream *s;
+    if (vxt_stream_create(&o, &s, NULL) != VXT_OK) abort();
+    uint32_t split = size >= 2 ? (uint32_t)(data[size - 1] | (data[size - 2] << 8)) : 1;
+    size_t at = 0;
+    vxt_result r = VXT_OK;
+    while (at < size && r == VXT_OK) {
+        size_t piece = 1 + (split & 1023);
+        split = split * 1103515245u + 12345u;
+        if (piece > size - at) piece = size - at;
+        vxt_diag d;
+        r = vxt_stream_feed(s, data + at, piece, &d);
+        if (r != VXT_OK && (!d.message[0] || d.code != r)) abort();
+        at += piece;
+        const vxt_texture *t = vxt_stream_texture(s);
+        if (t) probe(t, data, size);
+    }
+    if (r == VXT_OK) r = vxt_stream_finish(s, NULL);
+    vxt_texture *whole = NULL;
+    vxt_result rw = vxt_open_memory(data, size, &o, &whole, NULL);
+    if ((r == VXT_OK) != (rw == VXT_OK)) abort();
+    if (r == VXT_OK) {
+        const vxt_texture *t = vxt_stream_texture(s);
+        for (size_t i = 0; i + 6 <= size && i < 6 * 16; i += 6) {
+            double o3[3], d3[3];
+            ray(t, data + i, o3, d3);
+            if (vxt_trace(t, o3, d3, NULL) != vxt_trace(whole, o3, d3, NULL)) abort();
+        }
+    }
+    vxt_stream_destroy(s);
+    o.lazy = 1;
+    o.cache_bytes = 1u << 16;
+    vxt_texture *lazy = NULL;
+    if (vxt_open_memory(data, size, &o, &lazy, NULL) == VXT_OK) {
+        for (size_t i = 0; i + 6 <= size && i < 6 * 16; i += 6) {
+            double o3[3], d3[3];
+            ray(lazy, data + i, o3, d3);
+            vxt_hit h;
+            double a = vxt_trace(lazy, o3, d3, &h);
+            if (whole && a != vxt_trace(whole, o3, d3, NULL)) abort();
+            if (!whole && !(isnan(a) || a >= 0)) abort();
+        }
+        if (whole && vxt_texture_status(lazy, NULL) != VXT_OK) abort();
+    } else if (rw == VXT_OK) {
+        abort(); /* lazy checks less at open, never more */
+    }
+    vxt_texture_free(lazy);
+    vxt_texture_free(whole);
+    return 0;
+}
