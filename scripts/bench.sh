@@ -7,9 +7,11 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/deps.sh"
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$here/build" -j "$(nproc)" --target vxt_bench vxt_stability >/dev/null
+cmake --build "$here/build" -j "$(nproc)" --target vxt_bench vxt_stability vxt_bench_levels >/dev/null
 out="$here/bench/results"
 rm -rf "$out"
 "$here/build/vxt_bench" "$out" --data "$here/../shared/data" "$@"
 "$here/build/vxt_stability" "$out/stability.md"
-echo "== wrote $out/summary.md and $out/stability.md"
+"$here/build/vxt_bench_levels" "$out/levels.md" --data "$here/../shared/data" --scene "$here/examples/cloud.scene" \
+  $(printf '%s\n' "$@" | grep -x -- --quick || true)
+echo "== wrote $out/summary.md, $out/stability.md and $out/levels.md"
