@@ -16,7 +16,7 @@ echo "|---|---|---|---|---|---|---|---|"
 for p in hemioct paper; do
   for l in nodes centres; do
     s=$(date +%s.%N)
-    "$vxt" bake "$scene" -o "$tmp/t.vxt" --cells "$cells" --angles "$angles" --param $p --layout $l -q
+    "$vxt" bake "$scene" -o "$tmp/t.vxt" --cells "$cells" --angles "$angles" --param $p --layout $l --levels 1 -q
     e=$(date +%s.%N)
     "$vxt" eval "$tmp/t.vxt" --reference "$scene" --rays 100000 --json > "$tmp/e.json"
     python3 - "$tmp/e.json" "$p" "$l" "$(echo "$e - $s" | bc)" <<'PY'

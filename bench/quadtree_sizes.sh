@@ -19,7 +19,7 @@ run() { # name input extra-flags...
   for cfg in "f32|" "f16|--half" "qt 0.02|--max-error 0.02" "qt 0.01|--max-error 0.01" \
              "qt 0.005|--max-error 0.005" "qt 0.002|--max-error 0.002" "qt tau 0.01|--max-tau-error 0.01"; do
     label=${cfg%%|*}; flags=${cfg#*|}
-    "$vxt" bake "$input" "${vol[@]}" -o "$tmp/t.vxt" --cells "$cells" --angles "$angles" $flags -q
+    "$vxt" bake "$input" "${vol[@]}" -o "$tmp/t.vxt" --cells "$cells" --angles "$angles" --levels 1 $flags -q
     "$vxt" eval "$tmp/t.vxt" --reference "$input" "${vol[@]}" --rays "$rays" --json > "$tmp/e.json"
     size=$(stat -c %s "$tmp/t.vxt")
     [ "$label" = f16 ] && flat16=$size

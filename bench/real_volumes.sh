@@ -24,8 +24,8 @@ for spec in "wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr 0.05" \
   vol=$data/$1
   scale=$2
   raw=$(du -cb "$(dirname "$vol")"/*.raw | tail -1 | cut -f1)
-  t1=$( { /usr/bin/time -f %e "$vxt" bake "$vol" --scale "$scale" -o "$tmp/v.vxt" --cells "$cells" --angles "$angles" --threads 1 -q; } 2>&1 )
-  t2=$( { /usr/bin/time -f %e "$vxt" bake "$vol" --scale "$scale" -o "$tmp/v.vxt" --cells "$cells" --angles "$angles" --threads 2 -q; } 2>&1 )
+  t1=$( { /usr/bin/time -f %e "$vxt" bake "$vol" --scale "$scale" -o "$tmp/v.vxt" --cells "$cells" --angles "$angles" --levels 1 --threads 1 -q; } 2>&1 )
+  t2=$( { /usr/bin/time -f %e "$vxt" bake "$vol" --scale "$scale" -o "$tmp/v.vxt" --cells "$cells" --angles "$angles" --levels 1 --threads 2 -q; } 2>&1 )
   values=$("$vxt" info --json "$tmp/v.vxt" | python3 -c "import json,sys; print(json.load(sys.stdin)['value_count'])")
   "$vxt" eval "$tmp/v.vxt" --reference "$vol" --scale "$scale" --rays "$rays" --json > "$tmp/e.json"
   python3 - "$tmp/e.json" "$1" "$scale" "$raw" "$t1" "$t2" "$values" <<'PY'

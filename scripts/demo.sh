@@ -19,6 +19,20 @@ echo "== render (vxt, exact reference, |dT| x 10)"
 echo "== error on 100000 random lines through the box"
 "$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
 "$vxt" info "$out/cloud.vxt" > "$out/info.txt"
+echo "== a distant view (the cloud about 16 pixels across): finest-level lookups, then footprint lookups"
+far=(--size 64 64 --eye 0.5 0.5 -30 --at 0.5 0.5 0.5 --fov 30 --reference "$scene" --reference-spp 8)
+{ "$vxt" render "$out/cloud.vxt" -o "$out/far.png" "${far[@]}"
+  "$vxt" render "$out/cloud.vxt" -o "$out/far-fp.png" "${far[@]}" --footprint; } | tee "$out/far.txt"
+echo "== streamed through a pipe: 10 % of the file, then all of it"
+awk 'BEGIN { srand(7); for (i = 0; i < 2000; i++) printf "%g %g -1 %g %g 1\n", rand(), rand(), rand() - 0.5, rand() - 0.5 }' \
+  > "$out/rays.txt"
+size=$(stat -c %s "$out/cloud.vxt")
+head -c $((size / 10)) "$out/cloud.vxt" | "$vxt" trace - --rays "$out/rays.txt" --partial > "$out/t10.txt" 2> "$out/stream.txt"
+cat "$out/cloud.vxt" | "$vxt" trace - --rays "$out/rays.txt" > "$out/t100.txt"
+paste "$out/t10.txt" "$out/t100.txt" | awk '{ d = $2 - $4; s += d * d; if (d < 0) d = -d; if (d > m) m = d }
+  END { printf "after 10 %% of the bytes: |dT| against the whole file rms %.4f, max %.4f (2000 rays)\n", sqrt(s / NR), m }' \
+  >> "$out/stream.txt"
+cat "$out/stream.txt"
 data="$here/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr"
 if [ -f "$data" ]; then
   echo "== the Disney cloud (../shared/data, --scale 0.05): bake, render, error"
@@ -40,6 +54,11 @@ fi
   echo "Images: cloud.png (vxt lookup), cloud-ref.png (exact), cloud-err.png (|dT| x 10);"
   echo "the same as float EXR: cloud.exr, cloud-ref.exr, cloud-err.exr."
   echo
+  echo "## A distant view: point lookups against footprint lookups (64 x 64, reference 8 x 8 rays a pixel)"
+  echo '```'; cat "$out/far.txt"; echo '```'
+  echo "![finest level](far.png) ![footprint](far-fp.png) ![exact](far-ref.png)"
+  echo
+  echo "## Streaming: the file cut at 10 % and piped in"; echo '```'; cat "$out/stream.txt"; echo '```'
   echo "## File"; echo '```'; cat "$out/info.txt"; echo '```'
   if [ -f "$out/wdas-eval.txt" ]; then
     echo "## The Disney cloud (real data, 126 x 86 x 154 u8, --scale 0.05)"

@@ -441,6 +441,12 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                         return FAIL(VXT_ERR_LIMIT,
                                     "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
                                     (unsigned long long)csize, (unsigned long long)rsize);
+                    uint64_t decoded; /* what a lazy cache allocates for it */
+                    if (!vxt__mul_u64((uint64_t)nj * nk, (uint64_t)per_cell * sizeof(float), &decoded) ||
+                        decoded > R->opt.max_decoded_bytes)
+                        return FAIL(VXT_ERR_LIMIT,
+                                    "INDX[%u]: tile decodes to more than max_decoded_bytes %llu", ci,
+                                    (unsigned long long)R->opt.max_decoded_bytes);
                     if (codec == VXT__CODEC_NONE && csize != rsize)
                         return FAIL(VXT_ERR_CORRUPT,
                                     "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,

@@ -59,17 +59,22 @@ static vxt_result fail(vxt_stream *s, vxt_result r) {
     return r;
 }
 
-/* Append to the buffer until it holds `want` bytes; returns what was taken. */
+/* Append to the buffer until it holds `want` bytes; returns what was taken.
+ * The buffer grows with what arrives, not with what the header claims, so a
+ * hostile size costs memory only as its bytes actually come in. */
 static size_t take(vxt_stream *s, const uint8_t *p, size_t n, size_t want, vxt_result *r) {
     size_t need = want - s->len, k = n < need ? n : need;
-    if (want > s->cap) {
-        uint8_t *nb = vxt__realloc(s->R.a, s->buf, want);
+    if (s->len + k > s->cap) {
+        size_t cap = s->cap ? s->cap : 4096;
+        while (cap < s->len + k)
+            cap = cap > want / 2 ? want : cap * 2;
+        uint8_t *nb = vxt__realloc(s->R.a, s->buf, cap);
         if (!nb) {
-            *r = fail(s, vxt__fail(&s->err, VXT_ERR_NOMEM, "stream: out of memory for %zu bytes", want));
+            *r = fail(s, vxt__fail(&s->err, VXT_ERR_NOMEM, "stream: out of memory for %zu bytes", cap));
             return 0;
         }
         s->buf = nb;
-        s->cap = want;
+        s->cap = cap;
     }
     memcpy(s->buf + s->len, p, k);
     s->len += k;
