@@ -84,6 +84,13 @@ typedef enum vxt_layout {
     VXT_LAYOUT_CENTRES = 1 /* at the centres of J x K cells (the paper), clamped at the borders */
 } vxt_layout;
 
+/* How lookups interpolate between direction samples (positions are always bilinear). */
+typedef enum vxt_interp {
+    VXT_INTERP_BILINEAR = 0, /* 2 x 2 direction samples: fastest */
+    VXT_INTERP_CUBIC = 1     /* Catmull-Rom, 4 x 4 direction samples, exact at the samples and C1 between
+                              * (the baker's default: same table, lower error) */
+} vxt_interp;
+
 typedef enum vxt_sample_type {
     VXT_SAMPLE_F32 = 1, /* IEEE binary32, little-endian */
     VXT_SAMPLE_F16 = 2  /* IEEE binary16, little-endian (half the size, ~1e-3 relative) */
@@ -253,6 +260,13 @@ typedef struct vxt_bake_options {
     /* Levels of detail, finest included: 0 = as many as halve down to 3 direction
      * samples or 2 cells (at most 16), 1 = the finest only. */
     int levels;
+    vxt_interp interp; /* recorded in the file; readers interpolate that way */
+    /* Non-zero (needs max_error > 0): ignore cells and angles and choose the
+     * grid and direction count whose written file meets p99 of the error metric
+     * <= max_error on held-out random lines through the box, with the smallest
+     * file; the search and the measured error are recorded as vxt:auto.* meta. */
+    int auto_resolution;
+    int auto_rays; /* held-out lines per search and per check (default 3000) */
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -280,6 +294,9 @@ VXT_API vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric
  * default), each prefiltered from the next finer: transmittance averaged over the
  * coarse sample's tent footprint, stored as optical depth.  Not thread-safe. */
 VXT_API vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag *diag);
+/* Interpolate directions bilinearly or by Catmull-Rom (recorded in the file).
+ * Not thread-safe. */
+VXT_API vxt_result vxt_texture_set_interp(vxt_texture *t, vxt_interp interp);
 /* Place the box in the world: 3x4 row-major object-to-world affine map
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
@@ -354,6 +371,7 @@ typedef struct vxt_info {
     double object_to_world[12], world_to_object[12];
     int has_transform;
     uint32_t tile_cells;
+    vxt_interp interp;
     double max_error; /* the budget the writer codes with (0: flat tables) */
     vxt_error_metric error_metric;
     uint64_t value_count;   /* samples of the full-resolution tables over all faces */
@@ -418,7 +436,7 @@ VXT_API void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, 
 /* Optical depth entering face `face` at face coordinates (u, v) (object units
  * from the face origin along S and Up) with the paper's angles alpha, beta in
  * radians, alpha = atan(d.S / d.N), beta = atan(d.Up / d.N), |alpha|,|beta| <= pi/2.
- * Bilinear over the four nearest spatial samples and over the direction samples. */
+ * Bilinear over the four nearest spatial samples; over directions as the texture's vxt_interp says. */
 VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha, double beta);
 /* Same, with a face-local direction (d.S, d.Up, d.N), d.N >= 0, any length > 0. */
 VXT_API float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double dlocal[3]);

@@ -23,6 +23,8 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->type = VXT_SAMPLE_F32;
     o->threads = 0;
     o->tile_cells = 16;
+    o->auto_rays = 3000;
+    o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
 }
 
 typedef struct bake_job {
@@ -35,36 +37,51 @@ typedef struct bake_job {
     atomic_int cancel;
 } bake_job;
 
+/* The sample's point on the face: on the face plane exactly, and border
+ * samples on the box edges exactly, so no rounding drifts outside the box. */
+static void sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
+    const vxt_face_info *F = &t->faces[f];
+    double uv[2];
+    vxt_sample_position(t, f, j, k, uv);
+    for (int i = 0; i < 3; i++)
+        p[i] = F->origin[i] + uv[0] * F->S[i] + uv[1] * F->Up[i];
+    p[f / 2] = F->origin[f / 2];
+    for (int i = 0; i < 3; i++)
+        p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
+}
+
+static double tau_from(const vxt_texture *t, const vxt_source *src, int f, const double p[3],
+                       const double l[3]) {
+    const vxt_face_info *F = &t->faces[f];
+    double d[3];
+    for (int i = 0; i < 3; i++)
+        d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
+    double te = vxt__exit_distance(t->lo, t->hi, p, d);
+    double tau = vxt_source_integrate(src, p, d, 0, te);
+    return tau >= 0 ? tau : 0; /* a user callback's NaN or rounding below zero */
+}
+
+double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
+                       const double dl[3]) {
+    double p[3];
+    sample_point(t, f, j, k, p);
+    return tau_from(t, src, f, p, dl);
+}
+
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
     int f = 0;
     while (row >= job->row_start[f + 1])
         f++;
     uint32_t k = (uint32_t)(row - job->row_start[f]);
-    const vxt_face_info *F = &t->faces[f];
-    uint32_t J = F->grid[0];
+    uint32_t J = t->faces[f].grid[0];
     size_t per_cell = (size_t)t->lv[0].na * t->lv[0].nb;
     float *out = t->lv[0].tab[f] + (size_t)k * J * per_cell;
     for (uint32_t j = 0; j < J; j++) {
-        double uv[2];
-        vxt_sample_position(t, f, j, k, uv);
-        double u = uv[0], v = uv[1], p[3];
-        for (int i = 0; i < 3; i++)
-            p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
-        /* The sample lies on the face plane exactly, and border samples on the
-         * box edges exactly: no rounding drift outside the box. */
-        p[f / 2] = F->origin[f / 2];
-        for (int i = 0; i < 3; i++)
-            p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
+        double p[3];
+        sample_point(t, f, j, k, p);
         for (size_t s = 0; s < per_cell; s++) {
-            const double *l = job->dirs + 3 * s;
-            double d[3];
-            for (int i = 0; i < 3; i++)
-                d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
-            double te = vxt__exit_distance(t->lo, t->hi, p, d);
-            double tau = vxt_source_integrate(job->src, p, d, 0, te);
-            if (!(tau >= 0)) tau = 0; /* a user callback's NaN or rounding below zero */
-            float fv = (float)tau;
+            float fv = (float)tau_from(t, job->src, f, p, job->dirs + 3 * s);
             /* Keep in memory exactly what a reader will decode. */
             if (t->type == VXT_SAMPLE_F16) fv = vxt__f16_to_f32(vxt__f32_to_f16(fv));
             out[(size_t)j * per_cell + s] = fv;
@@ -92,76 +109,83 @@ static int default_threads(void) {
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
 }
 
-vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_texture **out,
-                    vxt_diag *diag) {
-    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
-    *out = NULL;
-    if (!src || !src->density) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
-    vxt_bake_options opt;
-    vxt_bake_options_init(&opt);
-    if (opt_in) {
-        size_t n = opt_in->struct_size < sizeof opt ? opt_in->struct_size : sizeof opt;
-        if (n < sizeof(size_t))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
-        memcpy(&opt, opt_in, n);
-    }
+static vxt_result check_options(const vxt_source *src, const vxt_bake_options *opt, vxt_diag *diag) {
     for (int i = 0; i < 3; i++)
         if (!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) || !isfinite(src->box_max[i]))
             return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
-    if (opt.cells < 1 || opt.cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt.cells);
-    if (opt.angles < 2 || opt.angles > 4096)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt.angles);
-    if (opt.param != VXT_PARAM_HEMIOCT && opt.param != VXT_PARAM_PAPER)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt.param);
-    if (opt.layout != VXT_LAYOUT_NODES && opt.layout != VXT_LAYOUT_CENTRES)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt.layout);
-    if (opt.type != VXT_SAMPLE_F32 && opt.type != VXT_SAMPLE_F16)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt.type);
-    if (opt.tile_cells < 1 || opt.tile_cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536", opt.tile_cells);
-    if (!(opt.max_error >= 0) || !isfinite(opt.max_error))
+    if (opt->cells < 1 || opt->cells > 65536)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt->cells);
+    if (opt->angles < 2 || opt->angles > 4096)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt->angles);
+    if (opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt->param);
+    if (opt->layout != VXT_LAYOUT_NODES && opt->layout != VXT_LAYOUT_CENTRES)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
+    if (opt->type != VXT_SAMPLE_F32 && opt->type != VXT_SAMPLE_F16)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt->type);
+    if (opt->tile_cells < 1 || opt->tile_cells > 65536)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536", opt->tile_cells);
+    if (!(opt->max_error >= 0) || !isfinite(opt->max_error))
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "max_error = %g: expected a finite value >= 0",
-                         opt.max_error);
-    if (opt.max_error > 0 && ((opt.angles - 1) & (opt.angles - 2)))
+                         opt->max_error);
+    if (opt->max_error > 0 && !opt->auto_resolution && ((opt->angles - 1) & (opt->angles - 2)))
         return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                          "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
-                         opt.angles);
-    if (opt.max_error > 0 && opt.type != VXT_SAMPLE_F32)
+                         opt->angles);
+    if (opt->max_error > 0 && opt->type != VXT_SAMPLE_F32)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                          "max_error with float16 samples: quadtree tables store their own quantized values");
-    if (opt.levels < 0 || opt.levels > VXT__MAX_LEVELS)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels = %d: expected 0 (default) .. %d", opt.levels,
+    if (opt->interp != VXT_INTERP_BILINEAR && opt->interp != VXT_INTERP_CUBIC)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "interp = %d: unknown", (int)opt->interp);
+    if (opt->levels < 0 || opt->levels > VXT__MAX_LEVELS)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels = %d: expected 0 (default) .. %d", opt->levels,
                          VXT__MAX_LEVELS);
-    if (opt.error_metric != VXT_ERROR_TRANSMITTANCE && opt.error_metric != VXT_ERROR_TAU)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt.error_metric);
-    int threads = opt.threads > 0 ? opt.threads : default_threads();
-    if (threads > 256) threads = 256;
+    if (opt->error_metric != VXT_ERROR_TRANSMITTANCE && opt->error_metric != VXT_ERROR_TAU)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt->error_metric);
+    if (opt->auto_resolution && (opt->auto_rays < 100 || opt->auto_rays > 10000000))
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000",
+                         opt->auto_rays);
+    if (opt->auto_resolution && !(opt->max_error > 0))
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_resolution needs max_error > 0 (the target)");
+    return VXT_OK;
+}
 
-    vxt_texture *t;
-    if (vxt__texture_new(opt.alloc, &t) != VXT_OK) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-    t->param = opt.param;
-    t->layout = opt.layout;
-    t->type = opt.type;
-    t->lv[0].na = t->lv[0].nb = (uint32_t)opt.angles;
-    t->tile_cells = (uint32_t)opt.tile_cells;
-    t->max_error = opt.max_error;
-    t->error_metric = opt.error_metric;
+vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
+                              vxt_diag *diag) {
+    t->param = opt->param;
+    t->layout = opt->layout;
+    t->type = opt->type;
+    t->interp = opt->interp;
+    t->lv[0].na = t->lv[0].nb = (uint32_t)opt->angles;
+    t->tile_cells = (uint32_t)opt->tile_cells;
+    t->max_error = opt->max_error;
+    t->error_metric = opt->error_metric;
     memcpy(t->lo, src->box_min, sizeof t->lo);
     memcpy(t->hi, src->box_max, sizeof t->hi);
     vxt__face_frames(t->lo, t->hi, t->faces);
     double longest = 0;
     for (int i = 0; i < 3; i++)
         if (t->hi[i] - t->lo[i] > longest) longest = t->hi[i] - t->lo[i];
-    double m = longest / opt.cells; /* the paper's cell size */
+    double m = longest / opt->cells; /* the paper's cell size */
     for (int f = 0; f < VXT_FACES; f++)
         for (int e = 0; e < 2; e++) {
             double c = floor(t->faces[f].extent[e] / m + 0.5);
             uint32_t n = c < 1 ? 1 : (uint32_t)c;
-            t->faces[f].grid[e] = opt.layout == VXT_LAYOUT_NODES ? n + 1 : n;
+            t->faces[f].grid[e] = opt->layout == VXT_LAYOUT_NODES ? n + 1 : n;
         }
-    vxt__texture_prepare(t);
-    vxt_result r = vxt__texture_alloc_tables(t, diag);
+    if (!vxt__texture_prepare(t)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture geometry");
+    return VXT_OK;
+}
+
+vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p, vxt_texture **out,
+                           vxt_diag *diag) {
+    vxt_bake_options opt = *opt_p;
+    int threads = opt.threads > 0 ? opt.threads : default_threads();
+    if (threads > 256) threads = 256;
+    vxt_texture *t;
+    if (vxt__texture_new(opt.alloc, &t) != VXT_OK) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    vxt_result r = vxt__bake_geometry(t, src, &opt, diag);
+    if (r == VXT_OK) r = vxt__texture_alloc_tables(t, diag);
     bake_job *job = NULL;
     if (r == VXT_OK) {
         job = vxt__calloc(opt.alloc, 1, sizeof *job);
@@ -245,4 +269,23 @@ vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_t
     }
     *out = t;
     return VXT_OK;
+}
+
+vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_texture **out,
+                    vxt_diag *diag) {
+    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    *out = NULL;
+    if (!src || !src->density) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
+    vxt_bake_options opt;
+    vxt_bake_options_init(&opt);
+    if (opt_in) {
+        size_t n = opt_in->struct_size < sizeof opt ? opt_in->struct_size : sizeof opt;
+        if (n < sizeof(size_t))
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
+        memcpy(&opt, opt_in, n);
+    }
+    vxt_result r = check_options(src, &opt, diag);
+    if (r != VXT_OK) return r;
+    if (opt.auto_resolution) return vxt__bake_auto(src, &opt, out, diag);
+    return vxt__bake_fixed(src, &opt, out, diag);
 }

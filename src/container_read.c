@@ -77,8 +77,9 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     if (levels < 1 || levels > VXT__MAX_LEVELS)
         return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.level_count = %u: expected 1 .. %d", levels, VXT__MAX_LEVELS);
     if (tc < 1 || tc > 65536) return FAIL(VXT_ERR_CORRUPT, "TEXR.tile_cells = %u: expected 1 .. 65536", tc);
-    if (interp != 0)
-        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear)", interp);
+    if (interp > 1)
+        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear) or 1 (Catmull-Rom)",
+                    interp);
     if (layout > 1)
         return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.layout = %u: expected 0 (nodes) or 1 (centres)", layout);
     if (hasx > 1) return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = %u: expected 0 or 1", hasx);
@@ -107,6 +108,7 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     t->lv[0].nb = nb;
     t->tile_cells = tc;
     t->level_count = (int)levels;
+    t->interp = (vxt_interp)interp;
     t->layout = (vxt_layout)layout;
     t->has_transform = (int)hasx;
     vxt__texture_set_scale(t);

@@ -177,7 +177,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         put32(&b, VXT_FACES);
         put32(&b, (uint32_t)t->level_count);
         put32(&b, tc);
-        put32(&b, 0); /* interpolation: bilinear */
+        put32(&b, (uint32_t)t->interp);
         put32(&b, (uint32_t)t->layout);
         putf64s(&b, t->lo, 3);
         putf64s(&b, t->hi, 3);

@@ -127,6 +127,7 @@ struct vxt_texture {
     vxt_param param;
     vxt_layout layout;
     vxt_sample_type type;
+    vxt_interp interp;
     double pos_bias;
     uint32_t tile_cells;
     double lo[3], hi[3];
@@ -177,6 +178,34 @@ static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t 
 }
 /* Build coarse levels 1 .. count-1 from level 0 (levels.c); count 0 picks
  * the default. */
+/* Where a world ray enters the box (lookup.c): face, face coordinates, level-0
+ * direction coordinates, the clipped interval; 0 if it misses. */
+typedef struct vxt__entry {
+    int face, faces_on;
+    double u, v, fa, fb, t0, t1, loc[3];
+} vxt__entry;
+int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
+/* The level-0 samples a lookup blends and their weights (16 bilinear, 64
+ * cubic); only the geometry of t is read, so a texture without tables works. */
+typedef struct vxt__tap {
+    uint32_t j, k, a, b;
+    float w;
+} vxt__tap;
+int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
+                     vxt__tap taps[64]);
+/* Set up a texture's geometry for a bake (bake.c): frames, grids, levels; no tables. */
+vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
+                              vxt_diag *diag);
+/* The exact optical depth a bake stores at level-0 sample (f, j, k) along
+ * face-local unit direction dl (bake.c). */
+double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
+                       const double dl[3]);
+/* vxt_bake at opt's cells and angles, options already checked (bake.c). */
+vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                           vxt_diag *diag);
+/* vxt_bake with the resolution chosen for a p99 target (autores.c). */
+vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                          vxt_diag *diag);
 vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag);
 /* The default level count for a level-0 geometry (levels.c). */
 int vxt__default_levels(const vxt_texture *t);

@@ -26,6 +26,58 @@ static inline void axis_weights(double f, uint32_t n, size_t *i0, size_t *step, 
     *w = (float)(f - (double)i);
 }
 
+/* Catmull-Rom taps along one direction axis: four clamped indices and weights
+ * (they sum to 1 and reproduce the samples at integer coordinates). */
+static inline void cubic_weights(double f, uint32_t n, size_t idx[4], float w[4]) {
+    double top = (double)(n - 1);
+    if (!(f > 0)) f = 0; /* also NaN */
+    if (f > top) f = top;
+    size_t i = (size_t)f;
+    if (i > n - 2) i = n - 2;
+    float x = (float)(f - (double)i), x2 = x * x, x3 = x2 * x;
+    w[0] = 0.5f * (-x3 + 2 * x2 - x);
+    w[1] = 0.5f * (3 * x3 - 5 * x2 + 2);
+    w[2] = 0.5f * (-3 * x3 + 4 * x2 + x);
+    w[3] = 0.5f * (x3 - x2);
+    idx[0] = i > 0 ? i - 1 : 0;
+    idx[1] = i;
+    idx[2] = i + 1;
+    idx[3] = i + 2 < n ? i + 2 : n - 1;
+}
+
+static inline float dir_cubic(const float *cell, uint32_t na, const size_t ia[4], const size_t ib[4],
+                              const float wa[4], const float wb[4]) {
+    float sum = 0;
+    for (int y = 0; y < 4; y++) {
+        const float *row = cell + ib[y] * na;
+        sum += wb[y] * (wa[0] * row[ia[0]] + wa[1] * row[ia[1]] + wa[2] * row[ia[2]] + wa[3] * row[ia[3]]);
+    }
+    return sum;
+}
+
+/* Bilinear over positions, Catmull-Rom over directions (64 samples); the cubic
+ * can overshoot below zero near a sharp edge, so the result is clamped. */
+static float lookup_cubic(const vxt__level *L, double pos_bias, int face, double u, double v, double fa,
+                          double fb) {
+    uint32_t J = L->grid[face][0], K = L->grid[face][1];
+    double fu = u * L->pos_scale[face][0] + pos_bias, fv = v * L->pos_scale[face][1] + pos_bias;
+    size_t j0, js, k0, ks, ia[4], ib[4];
+    float wu, wv, wa[4], wb[4];
+    axis_weights(fu, J, &j0, &js, &wu);
+    axis_weights(fv, K, &k0, &ks, &wv);
+    cubic_weights(fa, L->na, ia, wa);
+    cubic_weights(fb, L->nb, ib, wb);
+    size_t cell_stride = (size_t)L->na * L->nb, row_stride = (size_t)J * cell_stride;
+    const float *base = L->tab[face] + k0 * row_stride + j0 * cell_stride;
+    const float *c[4] = {base, base + js * cell_stride, base + ks * row_stride,
+                         base + ks * row_stride + js * cell_stride};
+    float wc[4] = {(1 - wu) * (1 - wv), wu * (1 - wv), (1 - wu) * wv, wu * wv};
+    float sum = 0;
+    for (int i = 0; i < 4; i++)
+        sum += wc[i] * dir_cubic(c[i], L->na, ia, ib, wa, wb);
+    return sum > 0 ? sum : 0;
+}
+
 /* The blend of one level's 16 samples around (u, v, fa, fb), fa and fb in that
  * level's own direction units.  The complete-texture hot path. */
 static float lookup_frac(const vxt__level *L, double pos_bias, int face, double u, double v, double fa,
@@ -55,6 +107,12 @@ static float lookup_frac(const vxt__level *L, double pos_bias, int face, double 
     return sum;
 }
 
+static inline float lookup_tab(const vxt_texture *t, const vxt__level *L, int face, double u, double v,
+                               double fa, double fb) {
+    if (t->interp == VXT_INTERP_CUBIC) return lookup_cubic(L, t->pos_bias, face, u, v, fa, fb);
+    return lookup_frac(L, t->pos_bias, face, u, v, fa, fb);
+}
+
 /* The same for a texture still streaming or read lazily: each of the four
  * spatial samples is looked up through its chunk.  Returns 0 if a chunk is not
  * in (streaming) or could not be fetched (lazy). */
@@ -69,6 +127,13 @@ static int lookup_checked(const vxt_texture *t, int l, int face, double u, doubl
     axis_weights(fv, K, &k0, &ks, &wv);
     axis_weights(fa0 * L->dir_scale, L->na, &a0, &as, &wa);
     axis_weights(fb0 * L->dir_scale, L->nb, &b0, &bs, &wb);
+    int cubic = t->interp == VXT_INTERP_CUBIC;
+    size_t ia[4] = {0, 0, 0, 0}, ib[4] = {0, 0, 0, 0};
+    float ca[4] = {0, 0, 0, 0}, cb[4] = {0, 0, 0, 0};
+    if (cubic) {
+        cubic_weights(fa0 * L->dir_scale, L->na, ia, ca);
+        cubic_weights(fb0 * L->dir_scale, L->nb, ib, cb);
+    }
     uint32_t sj[4] = {(uint32_t)j0, (uint32_t)(j0 + js), (uint32_t)j0, (uint32_t)(j0 + js)};
     uint32_t sk[4] = {(uint32_t)k0, (uint32_t)k0, (uint32_t)(k0 + ks), (uint32_t)(k0 + ks)};
     float wc[4] = {(1 - wu) * (1 - wv), wu * (1 - wv), (1 - wu) * wv, wu * wv};
@@ -92,13 +157,17 @@ static int lookup_checked(const vxt_texture *t, int l, int face, double u, doubl
             }
             p = L->tab[face] + ((size_t)sk[i] * J + sj[i]) * L->na * L->nb;
         }
+        if (cubic) {
+            sum += wc[i] * dir_cubic(p, L->na, ia, ib, ca, cb);
+            continue;
+        }
         p += off;
         float lo = p[0] + wa * (p[as] - p[0]);
         float hi = p[bo] + wa * (p[bo + as] - p[bo]);
         sum += wc[i] * (lo + wb * (hi - lo));
     }
     if (t->lazy) vxt__lazy_unlock(t);
-    *out = sum;
+    *out = cubic && sum < 0 ? 0 : sum;
     return ok;
 }
 
@@ -120,8 +189,7 @@ static double answer(const vxt_texture *t, int face, double u, double v, double 
     float v0 = 0, v1 = 0;
     int l = l0;
     if (!checked) {
-        v0 = lookup_frac(&t->lv[l], t->pos_bias, face, u, v, fa0 * t->lv[l].dir_scale,
-                         fb0 * t->lv[l].dir_scale);
+        v0 = lookup_tab(t, &t->lv[l], face, u, v, fa0 * t->lv[l].dir_scale, fb0 * t->lv[l].dir_scale);
     } else {
         while (l <= top && !lookup_checked(t, l, face, u, v, fa0, fb0, &v0))
             l++;
@@ -139,8 +207,8 @@ static double answer(const vxt_texture *t, int face, double u, double v, double 
     if (frac > 0 && l + 1 <= top) {
         int have = 1;
         if (!checked)
-            v1 = lookup_frac(&t->lv[l + 1], t->pos_bias, face, u, v, fa0 * t->lv[l + 1].dir_scale,
-                             fb0 * t->lv[l + 1].dir_scale);
+            v1 = lookup_tab(t, &t->lv[l + 1], face, u, v, fa0 * t->lv[l + 1].dir_scale,
+                            fb0 * t->lv[l + 1].dir_scale);
         else
             have = lookup_checked(t, l + 1, face, u, v, fa0, fb0, &v1);
         if (have) {
@@ -153,7 +221,7 @@ static double answer(const vxt_texture *t, int face, double u, double v, double 
 }
 
 static float lookup_coords(const vxt_texture *t, int face, double u, double v, double fa, double fb) {
-    if (!checked_mode(t)) return lookup_frac(&t->lv[0], t->pos_bias, face, u, v, fa, fb);
+    if (!checked_mode(t)) return lookup_tab(t, &t->lv[0], face, u, v, fa, fb);
     double used;
     unsigned flags = 0;
     return (float)answer(t, face, u, v, fa, fb, 0, &used, &flags);
@@ -192,6 +260,109 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
+int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
+    double o[3], d[3];
+    if (t->has_transform) {
+        xform_point(t->w2o, origin, o);
+        xform_dir(t->w2o, dir, d);
+    } else {
+        memcpy(o, origin, sizeof o);
+        memcpy(d, dir, sizeof d);
+    }
+    double t0, t1;
+    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) || !(t1 > t0) || !(t1 > 0))
+        return 0;
+    double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
+    double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
+    /* The entry face: of the faces the entry point lies on, the one the ray
+     * meets least obliquely (on an edge the other face is nearly tangent). */
+    int best = -1, on = 0;
+    double best_cos = -1;
+    for (int f = 0; f < VXT_FACES; f++) {
+        int a = f / 2;
+        double plane = (f & 1) ? t->hi[a] : t->lo[a];
+        double tol = 1e-9 * (t->hi[a] - t->lo[a]);
+        if (fabs(p[a] - plane) > tol) continue;
+        double c = (f & 1) ? -dn[a] : dn[a];
+        if (c <= 0) continue;
+        on++;
+        if (c > best_cos) {
+            best_cos = c;
+            best = f;
+        }
+    }
+    if (best < 0) { /* rounding put the entry point off every face: take the slab axis */
+        double bt = -INFINITY;
+        for (int a = 0; a < 3; a++) {
+            if (d[a] == 0) continue;
+            double ta = ((d[a] > 0 ? t->lo[a] : t->hi[a]) - o[a]) / d[a];
+            if (ta > bt) {
+                bt = ta;
+                best = 2 * a + (d[a] < 0);
+            }
+        }
+    }
+    const vxt_face_info *F = &t->faces[best];
+    const double *Ti = F->Tinv;
+    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
+    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
+    xform_dir(Ti, dn, e->loc);
+    if (u < 0) u = 0;
+    if (u > F->extent[0]) u = F->extent[0];
+    if (v < 0) v = 0;
+    if (v > F->extent[1]) v = F->extent[1];
+    vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->fa, &e->fb);
+    e->face = best;
+    e->faces_on = on;
+    e->u = u;
+    e->v = v;
+    e->t0 = t0;
+    e->t1 = t1;
+    return 1;
+}
+
+int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
+                     vxt__tap taps[64]) {
+    const vxt__level *L = &t->lv[0];
+    uint32_t J = L->grid[face][0], K = L->grid[face][1];
+    size_t j0, js, k0, ks;
+    float wu, wv;
+    axis_weights(u * L->pos_scale[face][0] + t->pos_bias, J, &j0, &js, &wu);
+    axis_weights(v * L->pos_scale[face][1] + t->pos_bias, K, &k0, &ks, &wv);
+    size_t ia[4], ib[4];
+    float wa[4], wb[4];
+    int nd;
+    if (t->interp == VXT_INTERP_CUBIC) {
+        cubic_weights(fa, L->na, ia, wa);
+        cubic_weights(fb, L->nb, ib, wb);
+        nd = 4;
+    } else {
+        size_t a0, as, b0, bs;
+        float x, y;
+        axis_weights(fa, L->na, &a0, &as, &x);
+        axis_weights(fb, L->nb, &b0, &bs, &y);
+        ia[0] = a0, ia[1] = a0 + as, wa[0] = 1 - x, wa[1] = x;
+        ib[0] = b0, ib[1] = b0 + bs, wb[0] = 1 - y, wb[1] = y;
+        nd = 2;
+    }
+    uint32_t sj[4] = {(uint32_t)j0, (uint32_t)(j0 + js), (uint32_t)j0, (uint32_t)(j0 + js)};
+    uint32_t sk[4] = {(uint32_t)k0, (uint32_t)k0, (uint32_t)(k0 + ks), (uint32_t)(k0 + ks)};
+    float wc[4] = {(1 - wu) * (1 - wv), wu * (1 - wv), (1 - wu) * wv, wu * wv};
+    int n = 0;
+    for (int c = 0; c < 4; c++)
+        for (int y = 0; y < nd; y++)
+            for (int x = 0; x < nd; x++) {
+                taps[n].j = sj[c];
+                taps[n].k = sk[c];
+                taps[n].a = (uint32_t)ia[x];
+                taps[n].b = (uint32_t)ib[y];
+                taps[n].w = wc[c] * wb[y] * wa[x];
+                n++;
+            }
+    return n;
+}
+
 /* What level a trace asks for: a fixed one, or a ray cone's footprint. */
 typedef struct level_req {
     double level;         /* used when width and spread are both 0 */
@@ -227,70 +398,21 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         h.face = -1;
         h.transmittance = 1;
     }
-    double o[3], d[3];
-    if (t->has_transform) {
-        xform_point(t->w2o, origin, o);
-        xform_dir(t->w2o, dir, d);
-    } else {
-        memcpy(o, origin, sizeof o);
-        memcpy(d, dir, sizeof d);
-    }
-    double t0, t1;
-    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) || !(t1 > t0) ||
-        !(t1 > 0)) {
+    vxt__entry e;
+    if (!vxt__ray_entry(t, origin, dir, &e)) {
         if (hit) {
             h.flags = VXT_HIT_MISS;
             *hit = h;
         }
         return 0;
     }
-    double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
-    double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
-    /* The entry face: of the faces the entry point lies on, the one the ray
-     * meets least obliquely (on an edge the other face is nearly tangent). */
-    int best = -1, on = 0;
-    double best_cos = -1;
-    for (int f = 0; f < VXT_FACES; f++) {
-        int a = f / 2;
-        double plane = (f & 1) ? t->hi[a] : t->lo[a];
-        double tol = 1e-9 * (t->hi[a] - t->lo[a]);
-        if (fabs(p[a] - plane) > tol) continue;
-        double c = (f & 1) ? -dn[a] : dn[a];
-        if (c <= 0) continue;
-        on++;
-        if (c > best_cos) {
-            best_cos = c;
-            best = f;
-        }
-    }
-    if (best < 0) { /* rounding put the entry point off every face: take the slab axis */
-        double bt = -INFINITY;
-        for (int a = 0; a < 3; a++) {
-            if (d[a] == 0) continue;
-            double ta = ((d[a] > 0 ? t->lo[a] : t->hi[a]) - o[a]) / d[a];
-            if (ta > bt) {
-                bt = ta;
-                best = 2 * a + (d[a] < 0);
-            }
-        }
-    }
-    const vxt_face_info *F = &t->faces[best];
-    const double *Ti = F->Tinv;
-    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
-    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
-    double loc[3];
-    xform_dir(Ti, dn, loc);
-    if (u < 0) u = 0;
-    if (u > F->extent[0]) u = F->extent[0];
-    if (v < 0) v = 0;
-    if (v > F->extent[1]) v = F->extent[1];
-    double fa, fb;
-    vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
+    int best = e.face, on = e.faces_on;
+    double u = e.u, v = e.v, fa = e.fa, fb = e.fb, t0 = e.t0, t1 = e.t1;
+    const double *loc = e.loc;
     double chord, used = 0;
     unsigned flags = 0;
     if (!req && !checked_mode(t)) {
-        chord = lookup_frac(&t->lv[0], t->pos_bias, best, u, v, fa, fb);
+        chord = lookup_tab(t, &t->lv[0], best, u, v, fa, fb);
     } else {
         double lambda = 0;
         if (req && (req->width > 0 || req->spread > 0)) {

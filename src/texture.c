@@ -185,6 +185,12 @@ vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12]) {
     return VXT_OK;
 }
 
+vxt_result vxt_texture_set_interp(vxt_texture *t, vxt_interp interp) {
+    if (!t || (interp != VXT_INTERP_BILINEAR && interp != VXT_INTERP_CUBIC)) return VXT_ERR_INVALID_ARG;
+    t->interp = interp;
+    return VXT_OK;
+}
+
 vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error) {
     if (!t || !(max_error >= 0) || !isfinite(max_error) ||
         (metric != VXT_ERROR_TRANSMITTANCE && metric != VXT_ERROR_TAU))
@@ -215,6 +221,7 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     memcpy(info->world_to_object, t->w2o, sizeof t->w2o);
     info->has_transform = t->has_transform;
     info->tile_cells = t->tile_cells;
+    info->interp = t->interp;
     info->max_error = t->max_error;
     info->error_metric = t->error_metric;
     info->level_count = t->level_count;

@@ -56,6 +56,27 @@ grep -q "level 2      3 x 3 directions" "$W/info.txt" || fail "info: per-level l
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/one.vxt" --cells 8 --angles 9 --levels 1 -q || fail "bake --levels 1"
 "$VXT" info "$W/one.vxt" | grep -q "^levels:        1 " || fail "bake --levels 1: one level"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --levels 17 -q 2> /dev/null && fail "--levels 17 accepted"
+# interpolation: cubic by default, bilinear on request, same table bytes, different answers
+grep -q "^interpolation: cubic over directions" "$W/info.txt" || fail "info: default interpolation is cubic"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/bil.vxt" --cells 8 --angles 9 --interp bilinear -q || fail "bake --interp bilinear"
+"$VXT" info "$W/bil.vxt" | grep -q "^interpolation: bilinear" || fail "info: bilinear"
+"$VXT" info --json "$W/bil.vxt" | grep -q '"interp": "bilinear"' || fail "info --json: interp"
+[ "$(wc -c < "$W/bil.vxt")" -eq "$(wc -c < "$W/c.vxt")" ] || fail "--interp changed the file size"
+echo "0.3 0.4 -1 0.13 0.21 1" > "$W/one-ray.txt"
+[ "$("$VXT" trace "$W/bil.vxt" --rays "$W/one-ray.txt")" != "$("$VXT" trace "$W/c.vxt" --rays "$W/one-ray.txt")" ] ||
+  fail "bilinear and cubic gave the same answer between samples"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --interp spline -q 2> "$W/interp.err" && fail "--interp spline accepted"
+grep -q "'bilinear' or 'cubic'" "$W/interp.err" || fail "--interp: message names the choices"
+# an accuracy without a resolution: the baker chooses cells and angles and says so
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/auto.vxt" --max-error 0.08 --auto-rays 300 --levels 1 > "$W/auto.out" 2>&1 ||
+  fail "bake --max-error without --cells/--angles"
+grep -q "^auto resolution: [0-9]* cells, [0-9]* angles" "$W/auto.out" || fail "bake: auto resolution summary"
+"$VXT" info "$W/auto.vxt" | grep -q "^resolution:    chosen by the baker for p99 |dT| <= 0.08" || fail "info: auto resolution line"
+"$VXT" eval "$W/auto.vxt" --reference "$SRC/examples/cloud.scene" --rays 4000 --json > "$W/auto-eval.json" || fail "eval of auto bake"
+if command -v python3 >/dev/null 2>&1; then
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); p=j['dT']['p99']; assert p <= 0.08*1.15, p" "$W/auto-eval.json" ||
+    fail "auto bake misses its p99 target on other lines"
+fi
 awk 'BEGIN { for (i = 0; i < 200; i++) printf "%g %g -1 %g %g 1\n", 0.1 + i % 20 * 0.04, 0.1 + int(i / 20) * 0.08, (i % 7 - 3) * 0.05, (i % 5 - 2) * 0.05 }' > "$W/many.txt"
 "$VXT" trace "$W/c.vxt" --rays "$W/many.txt" > "$W/t-file.txt" || fail "trace --rays"
 cat "$W/c.vxt" | "$VXT" trace - --rays "$W/many.txt" > "$W/t-pipe.txt" || fail "trace - (pipe)"

@@ -24,6 +24,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     for (int fc = 0; fc < 6; fc++)
         fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
     fprintf(f, "levels %d\n", in.level_count);
+    fprintf(f, "interp %s\n", in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear");
     for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
@@ -104,9 +105,10 @@ static void emit(vxt_texture *t, const char *dir, const char *name, const char *
 }
 
 static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p, vxt_sample_type ty, int tile,
-                         int levels) {
+                         int levels, vxt_interp interp) {
     vxt_texture *t = test_bake_tiled(s, cells, angles, p, ty, 1, VXT_LAYOUT_NODES, tile);
     if (vxt_texture_build_levels(t, levels, NULL) != VXT_OK) abort();
+    vxt_texture_set_interp(t, interp);
     vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
     return t;
 }
@@ -141,22 +143,23 @@ int main(int argc, char **argv) {
     }
     const char *dir = argv[1];
     vxt_scene *s = test_cloud_scene();
-    vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1, 2);
+    vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1, 2, VXT_INTERP_BILINEAR);
     emit(t, dir, "hemioct-f32",
          "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles, "
-         "2 levels (level 1: 1 cell, 2x2 directions)");
+         "2 levels (level 1: 1 cell, 2x2 directions), bilinear");
     vxt_texture_free(t);
-    t = bake(s, 3, 5, VXT_PARAM_PAPER, VXT_SAMPLE_F16, 2, 0);
+    t = bake(s, 3, 5, VXT_PARAM_PAPER, VXT_SAMPLE_F16, 2, 0, VXT_INTERP_CUBIC);
     emit(t, dir, "paper-f16",
          "12-Gaussian cloud, unit box, 3x3 cells, 5x5 paper (alpha, beta) directions (45 deg steps), "
-         "float16, 2-cell tiles, default levels (2)");
+         "float16, 2-cell tiles, default levels (2), Catmull-Rom over directions");
     vxt_texture_free(t);
-    t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2, 3);
+    t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2, 3, VXT_INTERP_CUBIC);
     vxt_texture_set_error_budget(t, VXT_ERROR_TRANSMITTANCE, 0.01);
     emit(t, dir, "quadtree-t",
          "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables (codec "
          "2) "
-         "within 0.01 in transmittance, 2-sample tiles, 3 levels (9, 5, 3 directions)");
+         "within 0.01 in transmittance, 2-sample tiles, 3 levels (9, 5, 3 directions), Catmull-Rom over "
+         "directions");
     vxt_texture_free(t);
     vxt_scene_free(s);
 
@@ -165,7 +168,7 @@ int main(int argc, char **argv) {
     vxt_scene_set_box(s, lo, hi);
     vxt_scene_add_gaussian(s, c1, 0.3, 2.0);
     vxt_scene_add_sphere(s, c2, 0.35, 1.5);
-    t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4, 1);
+    t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4, 1, VXT_INTERP_BILINEAR);
     double m[12] = {0, -1, 0, 10, 1, 0, 0, 0, 0, 0, 1, -2}; /* rotate 90 deg about z, translate */
     vxt_texture_set_transform(t, m);
     vxt_texture_set_meta(t, "user:comment", "non-cubic box with a transform");

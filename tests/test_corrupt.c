@@ -201,7 +201,7 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
                 /* a level count the index was not written for */
                 {16, 5, VXT_ERR_CORRUPT, "INDX.count"},
                 {20, 0, VXT_ERR_CORRUPT, "TEXR.tile_cells"},
-                {24, 1, VXT_ERR_UNSUPPORTED, "TEXR.interpolation"},
+                {24, 2, VXT_ERR_UNSUPPORTED, "TEXR.interpolation"},
                 {80, 2, VXT_ERR_CORRUPT, "TEXR.has_transform"}};
     for (size_t i = 0; i < sizeof f32s / sizeof f32s[0]; i++) {
         memcpy(b, good, n);

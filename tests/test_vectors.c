@@ -19,7 +19,7 @@ static int check_vector(const char *dir, const char *name) {
     char line[1024];
     long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0;
     int want_levels = 1, lv;
-    int want_error = -1;
+    int want_error = -1, have_interp = 0;
     vxt_info in;
     if (t) vxt_texture_info(t, &in);
     while (fgets(line, sizeof line, f)) {
@@ -50,6 +50,9 @@ static int check_vector(const char *dir, const char *name) {
                           &v) == 7) {
             traces++;
             if (fabs(vxt_trace(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "interp %255s", s1) == 1) {
+            if (strcmp(s1, in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear")) bad++;
+            have_interp = 1;
         } else if (sscanf(line, "param %255s", s1) == 1) {
             if (strcmp(s1, in.param ? "paper" : "hemioct")) bad++;
         } else if (sscanf(line, "angles %u %u", &a, &b) == 2) {
@@ -67,12 +70,14 @@ static int check_vector(const char *dir, const char *name) {
         fail = (int)r != want_error;
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
-        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 ||
+        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
                (want_levels > 1 && (lsamples == 0 || ltraces == 0));
-        printf("%s: %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
-               "mismatches\n",
-               name, r == VXT_OK ? "decoded" : d.message, want_levels, samples, lsamples, lookups, traces,
-               ltraces, bad);
+        printf(
+            "%s: %s, %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
+            "mismatches\n",
+            name, r == VXT_OK ? "decoded" : d.message,
+            t && in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom" : "bilinear", want_levels, samples, lsamples,
+            lookups, traces, ltraces, bad);
     }
     vxt_texture_free(t);
     return fail;

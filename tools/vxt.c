@@ -95,6 +95,10 @@ static const char *param_name(vxt_param p) {
     return p == VXT_PARAM_PAPER ? "paper" : "hemioct";
 }
 
+static const char *interp_name(vxt_interp i) {
+    return i == VXT_INTERP_CUBIC ? "cubic" : "bilinear";
+}
+
 /* ---------------------------------------------------------------- inputs */
 
 /* How to read a volume: flags shared by bake, render and eval. */
@@ -260,7 +264,7 @@ static int cmd_bake(int argc, char **argv) {
     vxt_bake_options_init(&o);
     volume_args va;
     volume_args_init(&va);
-    int quiet = 0, have_box = 0;
+    int quiet = 0, have_box = 0, have_res = 0;
     double box[6];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -271,10 +275,14 @@ static int cmd_bake(int argc, char **argv) {
             read_vec3(argc, argv, &i, box);
             read_vec3(argc, argv, &i, box + 3);
             have_box = 1;
-        } else if (!strcmp(a, "--cells"))
+        } else if (!strcmp(a, "--cells")) {
             o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-        else if (!strcmp(a, "--angles"))
+            have_res = 1;
+        } else if (!strcmp(a, "--angles")) {
             o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
+            have_res = 1;
+        } else if (!strcmp(a, "--auto-rays"))
+            o.auto_rays = (int)parse_long(a, need(argc, argv, &i), 100, 10000000);
         else if (!strcmp(a, "--threads"))
             o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
         else if (!strcmp(a, "--tile"))
@@ -301,6 +309,14 @@ static int cmd_bake(int argc, char **argv) {
                 o.layout = VXT_LAYOUT_CENTRES;
             else
                 die_usage("--layout expects 'nodes' or 'centres', got '%s'", p);
+        } else if (!strcmp(a, "--interp")) {
+            const char *p = need(argc, argv, &i);
+            if (!strcmp(p, "bilinear"))
+                o.interp = VXT_INTERP_BILINEAR;
+            else if (!strcmp(p, "cubic"))
+                o.interp = VXT_INTERP_CUBIC;
+            else
+                die_usage("--interp expects 'bilinear' or 'cubic', got '%s'", p);
         } else if (!strcmp(a, "--param")) {
             const char *p = need(argc, argv, &i);
             if (!strcmp(p, "paper"))
@@ -319,7 +335,8 @@ static int cmd_bake(int argc, char **argv) {
     if (!scene_path || !out)
         die_usage("%s",
                   "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] "
-                  "[--layout nodes|centres] [--threads N] [--half] [--tile N] [--levels N]");
+                  "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
+                  "[--levels N]");
     input in;
     load_input(scene_path, &va, &in);
     vxt_source src = in.src;
@@ -329,6 +346,11 @@ static int cmd_bake(int argc, char **argv) {
         memcpy(src.box_min, box, sizeof src.box_min);
         memcpy(src.box_max, box + 3, sizeof src.box_max);
     }
+    /* an accuracy without a resolution: let the baker choose the resolution */
+    o.auto_resolution = o.max_error > 0 && !have_res;
+    if (o.auto_resolution && !quiet)
+        fprintf(stderr, "choosing cells and angles for p99 %s <= %g on held-out lines...\n",
+                o.error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", o.max_error);
     progress_state ps = {isatty(2) && !quiet, now_s(), -1};
     o.progress = on_progress;
     o.progress_user = &ps;
@@ -375,6 +397,9 @@ static int cmd_bake(int argc, char **argv) {
                out, info.faces[4].grid[0], info.faces[4].grid[1], info.angles[0], info.angles[1],
                param_name(info.param), (unsigned long long)info.value_count, fsize, el,
                (double)info.value_count / (el > 0 ? el : 1e-9));
+    if (!quiet && vxt_texture_meta(t, "vxt:auto.choice"))
+        printf("auto resolution: %s; %s\n", vxt_texture_meta(t, "vxt:auto.choice"),
+               vxt_texture_meta(t, "vxt:auto.measured"));
     vxt_texture_free(t);
     free_input(&in);
     return 0;
@@ -424,14 +449,15 @@ static int cmd_info(int argc, char **argv) {
         printf("{\"file\": ");
         json_str(path);
         printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
-               "\"layout\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", \"box_min\": [%.17g, "
+               "\"layout\": \"%s\", \"interp\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", "
+               "\"box_min\": [%.17g, "
                "%.17g, %.17g], "
                "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
                "\"max_error\": %g, \"error_metric\": \"%s\", "
                "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
-               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", ty, in.box_min[0], in.box_min[1],
-               in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
+               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp), ty, in.box_min[0],
+               in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
                in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
                in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
                (unsigned long long)in.decoded_bytes, in.level_count);
@@ -483,6 +509,7 @@ static int cmd_info(int argc, char **argv) {
         printf("directions:    %s, %u x %u samples (tangent directions included)\n", param_name(in.param),
                in.angles[0], in.angles[1]);
         printf("channel:       tau (optical depth), %s\n", ty);
+        printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
         printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
                in.box_max[0], in.box_max[1], in.box_max[2]);
         printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
@@ -490,6 +517,10 @@ static int cmd_info(int argc, char **argv) {
                                           ? "nodes (grid corners, face borders included)"
                                           : "centres (the paper's cell centres)");
         printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
+        if (vxt_texture_meta(t, "vxt:auto.choice"))
+            printf("resolution:    chosen by the baker for %s: %s; measured %s\n",
+                   vxt_texture_meta(t, "vxt:auto.target"), vxt_texture_meta(t, "vxt:auto.choice"),
+                   vxt_texture_meta(t, "vxt:auto.measured") ? vxt_texture_meta(t, "vxt:auto.measured") : "?");
         if (in.max_error > 0)
             printf("tables:        quadtree, within %g in %s at every table sample\n", in.max_error,
                    in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
@@ -1057,8 +1088,11 @@ static void usage(FILE *f) {
         "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
         "usage:\n"
         "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
-        "           [--layout nodes|centres] [--threads N] [--half] [--tile N] [--box x0 y0 z0 x1 y1 z1]\n"
-        "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1)\n"
+        "           [--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N]\n"
+        "           [--box x0 y0 z0 x1 y1 z1]\n"
+        "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1; without\n"
+        "            --cells/--angles the baker picks them: p99 error <= E on held-out lines)\n"
+        "           [--auto-rays N]  (held-out lines for that choice, default 3000)\n"
         "           [--levels N]  (levels of detail, 0 = default pyramid, 1 = finest only)\n"
         "           [--quiet] [volume flags]\n"
         "  vxt info FILE [--json] [--chunks]\n"

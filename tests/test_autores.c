@@ -1,0 +1,174 @@
+/* Automatic resolution: the estimator blends exactly the samples a lookup
+ * blends; a texture baked for a p99 target meets it on lines the baker never
+ * saw, once written and read back; a coarser grid would not have; the choice is
+ * recorded; impossible targets and bad options fail with a message. */
+#include "../src/internal.h"
+#include "testutil.h"
+
+static vxt_scene *blob_scene(void) {
+    vxt_scene *s = NULL;
+    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.48, 0.52}, c2[3] = {0.3, 0.6, 0.4};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_gaussian(s, c, 0.18, 2.0);
+    vxt_scene_add_gaussian(s, c2, 0.08, 3.0);
+    return s;
+}
+
+/* Sum of tap weights times stored samples = the lookup, for both kernels. */
+static void test_taps_match_lookups(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 6, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    double worst[2] = {0, 0};
+    for (int mode = 0; mode < 2; mode++) {
+        vxt_texture_set_interp(t, mode ? VXT_INTERP_CUBIC : VXT_INTERP_BILINEAR);
+        uint64_t rng = 9;
+        for (int i = 0; i < 3000; i++) {
+            double o[3], d[3];
+            test_random_ray(&rng, lo, hi, o, d);
+            vxt__entry e;
+            if (!vxt__ray_entry(t, o, d, &e)) continue;
+            vxt__tap taps[64];
+            int n = vxt__lookup_taps(t, e.face, e.u, e.v, e.fa, e.fb, taps);
+            CHECK(n == (mode ? 64 : 16));
+            double sum = 0, wsum = 0;
+            for (int q = 0; q < n; q++) {
+                sum += taps[q].w * vxt_sample(t, e.face, taps[q].j, taps[q].k, taps[q].a, taps[q].b);
+                wsum += taps[q].w;
+            }
+            if (sum < 0) sum = 0;
+            CHECK_NEAR(wsum, 1, 1e-5);
+            worst[mode] = fmax(worst[mode], fabs(sum - vxt_trace(t, o, d, NULL)));
+        }
+    }
+    printf("taps vs lookups: worst |difference| %.2e bilinear, %.2e cubic\n", worst[0], worst[1]);
+    CHECK(worst[0] < 1e-5 && worst[1] < 1e-5);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* p99 |dT| of the file as written and read back, on this test's own lines. */
+static double written_p99(const vxt_texture *t, const vxt_scene *s, size_t *bytes) {
+    void *buf = NULL;
+    vxt_diag d;
+    if (vxt_write_memory(t, &buf, bytes, &d) != VXT_OK) abort();
+    vxt_texture *r = NULL;
+    if (vxt_open_memory(buf, *bytes, NULL, &r, &d) != VXT_OK) abort();
+    enum { N = 6000 };
+    static double e[N];
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    uint64_t rng = 777;
+    for (int i = 0; i < N; i++) {
+        double o[3], dir[3];
+        test_random_ray(&rng, lo, hi, o, dir);
+        e[i] = fabs(exp(-vxt_trace(r, o, dir, NULL)) - exp(-vxt_scene_integrate(s, o, dir, 0, INFINITY)));
+    }
+    qsort(e, N, sizeof *e, cmp_double);
+    vxt_texture_free(r);
+    free(buf);
+    return e[N * 99 / 100];
+}
+
+static void test_meets_target(void) {
+    vxt_scene *s = blob_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.max_error = 0.04;
+    o.auto_resolution = 1;
+    o.auto_rays = 1500;
+    o.levels = 1;
+    o.threads = 2;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    if (!t) {
+        fprintf(stderr, "auto bake: %s\n", d.message);
+        vxt_scene_free(s);
+        return;
+    }
+    int cells = atoi(vxt_texture_meta(t, "vxt:bake.cells")),
+        angles = atoi(vxt_texture_meta(t, "vxt:bake.angles"));
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    size_t bytes = 0;
+    double p = written_p99(t, s, &bytes);
+    printf("auto for p99 |dT| <= 0.04: %d cells, %d angles, budget %g, %zu bytes; p99 on other lines %.4f\n",
+           cells, angles, in.max_error, bytes, p);
+    printf("  %s\n  %s\n", vxt_texture_meta(t, "vxt:auto.choice"), vxt_texture_meta(t, "vxt:auto.measured"));
+    CHECK(vxt_texture_meta(t, "vxt:auto.target") != NULL);
+    CHECK(vxt_texture_meta(t, "vxt:auto.estimates") != NULL);
+    CHECK((int)in.angles[0] == angles && ((angles - 1) & (angles - 2)) == 0);
+    CHECK(in.max_error > 0 && in.max_error <= 0.04);
+    /* lines the baker never saw: a little slack for a p99 from 1500 lines */
+    CHECK(p <= 0.04 * 1.15);
+    /* the next coarser grid at the same directions and budget misses the target */
+    static const int grid[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
+    int coarser = 0;
+    for (int i = 1; i < 9; i++)
+        if (grid[i] == cells) coarser = grid[i - 1];
+    if (coarser) {
+        vxt_bake_options f = o;
+        f.auto_resolution = 0;
+        f.cells = coarser;
+        f.angles = angles;
+        f.max_error = in.max_error;
+        vxt_texture *c = NULL;
+        CHECK_RC(vxt_bake(&src, &f, &c, &d), VXT_OK);
+        size_t cb = 0;
+        double pc = c ? written_p99(c, s, &cb) : 0;
+        printf("  %d cells instead: p99 %.4f (%zu bytes)\n", coarser, pc, cb);
+        CHECK(pc > 0.04 * 0.9);
+        vxt_texture_free(c);
+    }
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void test_refusals(void) {
+    vxt_scene *s = blob_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.auto_resolution = 1;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG); /* no target */
+    CHECK(strstr(d.message, "max_error") != NULL);
+    o.max_error = 0.05;
+    o.auto_rays = 10;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "auto_rays") != NULL);
+    /* a target no grid within the limit reaches: fails and says the best it saw */
+    o.auto_rays = 200;
+    o.max_error = 1e-7;
+    o.error_metric = VXT_ERROR_TAU;
+    o.threads = 2;
+    vxt_scene *sph = NULL;
+    vxt_scene_create(NULL, &sph);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
+    vxt_scene_set_box(sph, lo, hi);
+    vxt_scene_add_sphere(sph, c, 0.3, 5.0);
+    vxt_source_from_scene(sph, &src);
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_LIMIT);
+    printf("impossible target: %s\n", d.message);
+    CHECK(strstr(d.message, "best estimate") != NULL);
+    CHECK(t == NULL);
+    vxt_scene_free(sph);
+    vxt_scene_free(s);
+}
+
+int main(void) {
+    test_taps_match_lookups();
+    test_meets_target();
+    test_refusals();
+    return test_report("test_autores");
+}
