@@ -267,6 +267,11 @@ typedef struct vxt_bake_options {
      * file; the search and the measured error are recorded as vxt:auto.* meta. */
     int auto_resolution;
     int auto_rays; /* held-out lines per search and per check (default 3000) */
+    /* Non-zero: store each line once (tau is the same both ways): tables keep
+     * the directions d with d.g >= 0 (g fixed, about +x) and a margin, and rays
+     * with d.g < 0 are answered from where they leave.  About half the bytes;
+     * a view of one face then also reads the faces its rays leave through. */
+    int lines_once;
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -361,6 +366,7 @@ typedef struct vxt_face_info {
 
 typedef struct vxt_info {
     int level_count;                 /* levels of detail, 0 the finest */
+    int lines_once;                  /* each line stored at one end (vxt_bake_options.lines_once) */
     uint64_t all_levels_value_count; /* samples of every level */
     int format_major, format_minor;
     vxt_param param;

@@ -85,11 +85,11 @@ static void *estimate_range(void *arg) {
         vxt__entry e;
         double tau = 0;
         if (vxt__ray_entry(t, J->lines[i].o, J->lines[i].d, &e)) {
-            int n = vxt__lookup_taps(t, e.face, e.u, e.v, e.fa, e.fb, taps);
+            int n = vxt__lookup_taps(t, e.tface, e.tu, e.tv, e.tfa, e.tfb, taps);
             for (int q = 0; q < n; q++) {
                 if (taps[q].w == 0) continue;
                 const double *dl = J->dirs + 3 * ((size_t)taps[q].b * t->lv[0].na + taps[q].a);
-                tau += taps[q].w * (float)vxt__sample_tau(t, J->src, e.face, taps[q].j, taps[q].k, dl);
+                tau += taps[q].w * (float)vxt__sample_tau(t, J->src, e.tface, taps[q].j, taps[q].k, dl);
             }
             if (tau < 0) tau = 0; /* as the cubic lookup clamps */
         }

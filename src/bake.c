@@ -156,6 +156,7 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     t->layout = opt->layout;
     t->type = opt->type;
     t->interp = opt->interp;
+    t->lines_once = opt->lines_once != 0;
     t->lv[0].na = t->lv[0].nb = (uint32_t)opt->angles;
     t->tile_cells = (uint32_t)opt->tile_cells;
     t->max_error = opt->max_error;

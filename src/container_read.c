@@ -493,8 +493,9 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
     if (vxt__rd16(H) != VXT_FORMAT_MAJOR)
         return FAIL(VXT_ERR_VERSION, "header.version_major = %u: this library reads 1", vxt__rd16(H));
     uint64_t req = vxt__rd64(H + 8);
-    if (req)
-        return FAIL(VXT_ERR_UNSUPPORTED, "header.required_features = 0x%llx: none known",
+    if (req & ~(uint64_t)VXT__FEATURE_LINES_ONCE)
+        return FAIL(VXT_ERR_UNSUPPORTED,
+                    "header.required_features = 0x%llx: this library knows only bit 0 (lines stored once)",
                     (unsigned long long)req);
     uint64_t boff = vxt__rd64(H + 24), bsize = vxt__rd64(H + 32), doff = vxt__rd64(H + 40),
              dsize = vxt__rd64(H + 48), dend;
@@ -513,6 +514,7 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
                     (unsigned long long)bsize, (unsigned long long)most);
     hd->major = vxt__rd16(H);
     hd->minor = vxt__rd16(H + 2);
+    hd->required = req;
     hd->data_offset = doff;
     hd->file_end = dend;
     return VXT_OK;
@@ -526,6 +528,7 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     if (vxt__texture_new(R->opt.alloc, &t) != VXT_OK) return FAIL(VXT_ERR_NOMEM, "out of memory");
     t->format_major = hd->major;
     t->format_minor = hd->minor;
+    t->lines_once = t->dont_care_held = (hd->required & VXT__FEATURE_LINES_ONCE) != 0;
     uint8_t *idx = NULL, *payload = NULL;
     uint32_t nchunks = 0;
     int seen_texr = 0, seen_face = 0, seen_chan = 0, seen_meta = 0, seen_indx = 0, seen_end = 0;

@@ -63,7 +63,10 @@ static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *
 static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_scratch *sc, vxt_diag *diag) {
     const vxt__level *L = &t->lv[c->level];
     size_t per_cell = (size_t)L->na * L->nb;
-    vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error};
+    uint8_t *care = vxt__malloc(t->ap, per_cell);
+    if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
+    vxt__care_mask(t, (int)c->level, (int)c->face, care);
+    vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error, care};
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     uint8_t head[24];
     vxt__wrf64(head, bud.quantum);
@@ -90,6 +93,7 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
         r = compress_chunk(t, c, out.p, diag);
     }
     vxt__free(t->ap, out.p);
+    vxt__free(t->ap, care);
     return r;
 }
 
@@ -97,20 +101,26 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
     const vxt__level *L = &t->lv[c->level];
     size_t per_cell = (size_t)L->na * L->nb, w = vxt__sample_size(t->type);
     size_t cells = (size_t)c->nj * c->nk;
+    /* samples no lookup reads are written as 0: zlib makes them nearly free */
+    uint8_t *care = vxt__malloc(t->ap, per_cell);
+    if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory writing a chunk");
+    vxt__care_mask(t, (int)c->level, (int)c->face, care);
     uint8_t *q = raw;
     for (uint32_t k = c->k0; k < c->k0 + c->nk; k++)
         for (uint32_t j = c->j0; j < c->j0 + c->nj; j++) {
             const float *src = L->tab[c->face] + ((size_t)k * L->grid[c->face][0] + j) * per_cell;
             for (size_t s = 0; s < per_cell; s++, q += w) {
+                float v = care[s] ? src[s] : 0.0f;
                 if (w == 2) {
-                    vxt__wr16(q, vxt__f32_to_f16(src[s]));
+                    vxt__wr16(q, vxt__f32_to_f16(v));
                 } else {
                     uint32_t u;
-                    memcpy(&u, &src[s], 4);
+                    memcpy(&u, &v, 4);
                     vxt__wr32(q, u);
                 }
             }
         }
+    vxt__free(t->ap, care);
     c->raw_size = cells * per_cell * w;
     vxt__filter_encode(raw, filt, cells, per_cell, w);
     return compress_chunk(t, c, filt, diag);
@@ -261,8 +271,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
             vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
             vxt__wr16(h + 2, VXT_FORMAT_MINOR);
             vxt__wr32(h + 4, VXT__HEADER_SIZE);
-            vxt__wr64(h + 8, 0);  /* required features */
-            vxt__wr64(h + 16, 0); /* optional features */
+            vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
+            vxt__wr64(h + 16, 0);                                          /* optional features */
             vxt__wr64(h + 24, blocks_at);
             vxt__wr64(h + 32, data_offset - blocks_at);
             vxt__wr64(h + 40, data_offset);

@@ -103,7 +103,8 @@ int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], con
 int vxt__affine_invert(const double m[12], double out[12]);
 
 /* ---- the texture ---- */
-#define VXT__MAX_LEVELS 16
+#define VXT__MAX_LEVELS         16
+#define VXT__FEATURE_LINES_ONCE 1u /* header.required_features bit 0 (format-spec section 7.1) */
 
 /* One level of detail.  Level 0 is the finest; level l + 1 has about half the
  * cells and direction samples of level l (format-spec section 4.3). */
@@ -128,6 +129,8 @@ struct vxt_texture {
     vxt_layout layout;
     vxt_sample_type type;
     vxt_interp interp;
+    int lines_once;     /* required feature 1: each line stored at one end */
+    int dont_care_held; /* read from such a file: samples outside the mask are arbitrary */
     double pos_bias;
     uint32_t tile_cells;
     double lo[3], hi[3];
@@ -181,8 +184,10 @@ static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t 
 /* Where a world ray enters the box (lookup.c): face, face coordinates, level-0
  * direction coordinates, the clipped interval; 0 if it misses. */
 typedef struct vxt__entry {
-    int face, faces_on;
-    double u, v, fa, fb, t0, t1, loc[3];
+    int face, faces_on; /* where the ray enters */
+    double u, v, t0, t1, loc[3];
+    int tface; /* the table that holds its line: face, or where the reverse enters */
+    double tu, tv, tfa, tfb;
 } vxt__entry;
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
 /* The level-0 samples a lookup blends and their weights (16 bilinear, 64
@@ -193,6 +198,10 @@ typedef struct vxt__tap {
 } vxt__tap;
 int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
                      vxt__tap taps[64]);
+/* Lines stored once (lines.c): is the object-space direction d answered by
+ * its reverse; which direction samples of (level, face) a file must hold. */
+int vxt__line_reversed(const vxt_texture *t, const double d[3]);
+void vxt__care_mask(const vxt_texture *t, int l, int f, uint8_t *mask);
 /* Set up a texture's geometry for a bake (bake.c): frames, grids, levels; no tables. */
 vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
                               vxt_diag *diag);

@@ -191,6 +191,10 @@ vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag *diag) {
     if (!t) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture is NULL");
     if (vxt__incomplete(t))
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels: the texture is lazy or still streaming");
+    if (t->dont_care_held)
+        return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
+                         "levels: the file stores each line once, so its tables hold arbitrary values where "
+                         "the line is stored at its other end; rebuild levels from a bake");
     vxt__free(t->ap, (void *)t->ready); /* a finished stream's flags index the old chunks */
     t->ready = NULL;
     vxt_result r = vxt__build_levels(t, count, diag);

@@ -227,9 +227,39 @@ static float lookup_coords(const vxt_texture *t, int face, double u, double v, d
     return (float)answer(t, face, u, v, fa, fb, 0, &used, &flags);
 }
 
+static int entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                    const double d[3], int *face, double *uo, double *vo, double loc[3]);
+
 float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double d[3]) {
     if (!t || face < 0 || face >= VXT_FACES) return NAN;
     double fa, fb;
+    if (t->lines_once) { /* the line may be stored where it leaves */
+        const vxt_face_info *F = &t->faces[face];
+        double p[3], w[3], l = 0;
+        for (int i = 0; i < 3; i++) {
+            p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
+            w[i] = d[0] * F->S[i] + d[1] * F->Up[i] + (d[2] > 0 ? d[2] : 0) * F->N[i];
+            l += w[i] * w[i];
+        }
+        l = sqrt(l);
+        if (l > 0 && isfinite(l)) {
+            for (int i = 0; i < 3; i++)
+                w[i] /= l;
+            if (vxt__line_reversed(t, w)) {
+                p[face / 2] = F->origin[face / 2];
+                double te = vxt__exit_distance(t->lo, t->hi, p, w), q[3], rn[3], loc[3];
+                for (int i = 0; i < 3; i++) {
+                    q[i] = p[i] + te * w[i];
+                    rn[i] = -w[i];
+                }
+                int tf;
+                double tu, tv;
+                entry_at(t, q, rn, q, rn, &tf, &tu, &tv, loc);
+                vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
+                return lookup_coords(t, tf, tu, tv, fa, fb);
+            }
+        }
+    }
     vxt_param_from_dir(t->param, t->lv[0].na, d, &fa, &fb);
     return lookup_coords(t, face, u, v, fa, fb);
 }
@@ -237,7 +267,7 @@ float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const d
 float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha, double beta) {
     if (!t || face < 0 || face >= VXT_FACES) return NAN;
     double fa, fb;
-    if (t->param == VXT_PARAM_PAPER) { /* the table's own coordinates: no trig */
+    if (t->param == VXT_PARAM_PAPER && !t->lines_once) { /* the table's own coordinates: no trig */
         double s = (double)(t->lv[0].na - 1) / 3.14159265358979323846;
         fa = (alpha + 1.57079632679489661923) * s;
         fb = (beta + 1.57079632679489661923) * s;
@@ -260,23 +290,11 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
-int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
-    double o[3], d[3];
-    if (t->has_transform) {
-        xform_point(t->w2o, origin, o);
-        xform_dir(t->w2o, dir, d);
-    } else {
-        memcpy(o, origin, sizeof o);
-        memcpy(d, dir, sizeof d);
-    }
-    double t0, t1;
-    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) || !(t1 > t0) || !(t1 > 0))
-        return 0;
-    double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
-    double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
-    /* The entry face: of the faces the entry point lies on, the one the ray
-     * meets least obliquely (on an edge the other face is nearly tangent). */
+/* Face and face coordinates where unit direction dn enters the box at surface
+ * point p: of the faces p lies on, the one the ray meets least obliquely (on
+ * an edge the other face is nearly tangent).  Returns how many faces hold p. */
+static int entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                    const double d[3], int *face, double *uo, double *vo, double loc[3]) {
     int best = -1, on = 0;
     double best_cos = -1;
     for (int f = 0; f < VXT_FACES; f++) {
@@ -302,23 +320,61 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
                 best = 2 * a + (d[a] < 0);
             }
         }
+        if (best < 0) best = 0;
     }
     const vxt_face_info *F = &t->faces[best];
     const double *Ti = F->Tinv;
     double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
     double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
-    xform_dir(Ti, dn, e->loc);
-    if (u < 0) u = 0;
-    if (u > F->extent[0]) u = F->extent[0];
-    if (v < 0) v = 0;
-    if (v > F->extent[1]) v = F->extent[1];
-    vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->fa, &e->fb);
-    e->face = best;
-    e->faces_on = on;
-    e->u = u;
-    e->v = v;
+    xform_dir(Ti, dn, loc);
+    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
+    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
+    *face = best;
+    return on;
+}
+
+/* The table coordinates of object-space line o + s d entering at s = t0 and
+ * leaving at t1: where it enters, or where its reverse enters when the file
+ * stores that line at the other end. */
+static void table_coords(const vxt_texture *t, const double o[3], const double d[3], const double dn[3],
+                         double t0, double t1, vxt__entry *e) {
+    if (!vxt__line_reversed(t, dn)) {
+        e->tface = e->face;
+        e->tu = e->u;
+        e->tv = e->v;
+        vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->tfa, &e->tfb);
+        return;
+    }
+    double q[3], rd[3], rn[3], loc[3];
+    for (int i = 0; i < 3; i++) {
+        q[i] = o[i] + t1 * d[i];
+        rd[i] = -d[i];
+        rn[i] = -dn[i];
+    }
+    (void)t0;
+    entry_at(t, q, rn, q, rd, &e->tface, &e->tu, &e->tv, loc);
+    vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->tfa, &e->tfb);
+}
+
+int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
+    double o[3], d[3];
+    if (t->has_transform) {
+        xform_point(t->w2o, origin, o);
+        xform_dir(t->w2o, dir, d);
+    } else {
+        memcpy(o, origin, sizeof o);
+        memcpy(d, dir, sizeof d);
+    }
+    double t0, t1;
+    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) || !(t1 > t0) || !(t1 > 0))
+        return 0;
+    double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
+    double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
+    e->faces_on = entry_at(t, p, dn, o, d, &e->face, &e->u, &e->v, e->loc);
     e->t0 = t0;
     e->t1 = t1;
+    table_coords(t, o, d, dn, t0, t1, e);
     return 1;
 }
 
@@ -406,13 +462,15 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         }
         return 0;
     }
-    int best = e.face, on = e.faces_on;
-    double u = e.u, v = e.v, fa = e.fa, fb = e.fb, t0 = e.t0, t1 = e.t1;
+    /* best, u, v: where the ray enters (reported, and what its footprint
+     * meets); tface, tu, tv, fa, fb: the table that holds its line */
+    int best = e.face, on = e.faces_on, tface = e.tface;
+    double u = e.u, v = e.v, tu = e.tu, tv = e.tv, fa = e.tfa, fb = e.tfb, t0 = e.t0, t1 = e.t1;
     const double *loc = e.loc;
     double chord, used = 0;
     unsigned flags = 0;
     if (!req && !checked_mode(t)) {
-        chord = lookup_tab(t, &t->lv[0], best, u, v, fa, fb);
+        chord = lookup_tab(t, &t->lv[0], tface, tu, tv, fa, fb);
     } else {
         double lambda = 0;
         if (req && (req->width > 0 || req->spread > 0)) {
@@ -422,7 +480,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         } else if (req) {
             lambda = req->level;
         }
-        chord = answer(t, best, u, v, fa, fb, lambda, &used, &flags);
+        chord = answer(t, tface, tu, tv, fa, fb, lambda, &used, &flags);
     }
     double tau = t0 < 0 ? chord * (t1 / (t1 - t0)) : chord; /* the share ahead of the origin */
     if (hit) {

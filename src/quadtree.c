@@ -180,7 +180,8 @@ static size_t refine(tree *t, const float *truth, const float *r, const vxt_qt_b
     uint32_t x0 = i * s, y0 = j * s, n = t->n;
     for (uint32_t y = y0; y <= y0 + s; y++)
         for (uint32_t x = x0; x <= x0 + s; x++)
-            if (sample_error(bud, truth[(size_t)y * n + x], r[(size_t)y * n + x]) > bud->tol) {
+            if ((!bud->care || bud->care[(size_t)y * n + x]) &&
+                sample_error(bud, truth[(size_t)y * n + x], r[(size_t)y * n + x]) > bud->tol) {
                 t->split[t->level_off[l] + ((size_t)j << l) + i] = 1;
                 return 1;
             }

@@ -6,8 +6,9 @@
 
 typedef struct vxt_qt_budget {
     vxt_error_metric metric;
-    double tol;     /* the bound at every table sample */
-    double quantum; /* stored values are multiples of it */
+    double tol;          /* the bound at every table sample */
+    double quantum;      /* stored values are multiples of it */
+    const uint8_t *care; /* n x n: 0 = a sample no lookup reads (lines stored once); NULL = all */
 } vxt_qt_budget;
 
 typedef struct vxt_qt_scratch {

@@ -18,7 +18,7 @@ typedef struct vxt__reader {
 /* What the magic and header say. */
 typedef struct vxt__head {
     uint16_t major, minor;
-    uint64_t data_offset, file_end;
+    uint64_t required, data_offset, file_end;
 } vxt__head;
 
 /* Buffers reused from chunk to chunk. */

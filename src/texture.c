@@ -222,6 +222,7 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->has_transform = t->has_transform;
     info->tile_cells = t->tile_cells;
     info->interp = t->interp;
+    info->lines_once = t->lines_once;
     info->max_error = t->max_error;
     info->error_metric = t->error_metric;
     info->level_count = t->level_count;

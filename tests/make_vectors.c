@@ -25,6 +25,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
         fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
     fprintf(f, "levels %d\n", in.level_count);
     fprintf(f, "interp %s\n", in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear");
+    fprintf(f, "lines_once %d\n", in.lines_once);
     for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
@@ -161,6 +162,25 @@ int main(int argc, char **argv) {
          "within 0.01 in transmittance, 2-sample tiles, 3 levels (9, 5, 3 directions), Catmull-Rom over "
          "directions");
     vxt_texture_free(t);
+    {
+        vxt_source src;
+        vxt_source_from_scene(s, &src);
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 3;
+        o.angles = 9;
+        o.tile_cells = 2;
+        o.levels = 2;
+        o.threads = 1;
+        o.lines_once = 1;
+        if (vxt_bake(&src, &o, &t, NULL) != VXT_OK) abort();
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "lines-once",
+             "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, float32, each line "
+             "stored once (required feature bit 0: the +x face all 0, the y and z faces 0 where d.x < 0 "
+             "beyond the margin), Catmull-Rom, 2-sample tiles, 2 levels");
+        vxt_texture_free(t);
+    }
     vxt_scene_free(s);
 
     vxt_scene_create(NULL, &s);

@@ -30,11 +30,11 @@ static void test_taps_match_lookups(void) {
             vxt__entry e;
             if (!vxt__ray_entry(t, o, d, &e)) continue;
             vxt__tap taps[64];
-            int n = vxt__lookup_taps(t, e.face, e.u, e.v, e.fa, e.fb, taps);
+            int n = vxt__lookup_taps(t, e.tface, e.tu, e.tv, e.tfa, e.tfb, taps);
             CHECK(n == (mode ? 64 : 16));
             double sum = 0, wsum = 0;
             for (int q = 0; q < n; q++) {
-                sum += taps[q].w * vxt_sample(t, e.face, taps[q].j, taps[q].k, taps[q].a, taps[q].b);
+                sum += taps[q].w * vxt_sample(t, e.tface, taps[q].j, taps[q].k, taps[q].a, taps[q].b);
                 wsum += taps[q].w;
             }
             if (sum < 0) sum = 0;

@@ -170,7 +170,11 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     fix_header_crc(b);
     EXPECT(b, n, NULL, VXT_ERR_VERSION, "version_major");
     memcpy(b, good, n);
-    b[12 + 8] = 1;
+    b[12 + 8] = 2; /* bit 1: unknown (bit 0, lines stored once, is known) */
+    fix_header_crc(b);
+    EXPECT(b, n, NULL, VXT_ERR_UNSUPPORTED, "required_features");
+    memcpy(b, good, n);
+    b[12 + 15] = 0x80; /* bit 63 */
     fix_header_crc(b);
     EXPECT(b, n, NULL, VXT_ERR_UNSUPPORTED, "required_features");
     memcpy(b, good, n);

@@ -30,7 +30,7 @@ static void test_bound_and_adaptivity(void) {
     CHECK_RC(vxt__qt_scratch_init(&sc, N, NULL), VXT_OK);
     for (int m = 0; m < 2; m++)
         for (double tol = 1e-1; tol > 1e-4; tol /= 10) {
-            vxt_qt_budget b = {(vxt_error_metric)m, tol, tol};
+            vxt_qt_budget b = {(vxt_error_metric)m, tol, tol, NULL};
             vxt__buf out = {NULL, 0, 0, NULL, 0};
             vxt_qt_stats st = {0, 0};
             vxt__qt_chunk_begin(&sc);
@@ -68,7 +68,7 @@ static void test_bilinear_is_four_values(void) {
             t[y * N + x] = (float)(0.25 + 0.5 * x / 32.0 + 0.25 * y / 32.0 + 0.125 * x * y / 1024.0);
     vxt_qt_scratch sc;
     vxt__qt_scratch_init(&sc, N, NULL);
-    vxt_qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024};
+    vxt_qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024, NULL};
     vxt__buf out = {NULL, 0, 0, NULL, 0};
     vxt_qt_stats st = {0, 0};
     vxt__qt_chunk_begin(&sc);

@@ -50,6 +50,8 @@ static int check_vector(const char *dir, const char *name) {
                           &v) == 7) {
             traces++;
             if (fabs(vxt_trace(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "lines_once %u", &a) == 1) {
+            if ((int)a != in.lines_once) bad++;
         } else if (sscanf(line, "interp %255s", s1) == 1) {
             if (strcmp(s1, in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear")) bad++;
             have_interp = 1;

@@ -299,6 +299,8 @@ static int cmd_bake(int argc, char **argv) {
             if (!(o.max_error > 0)) die_usage("--max-tau-error expects a value > 0, got '%s'", argv[i]);
         } else if (!strcmp(a, "--half"))
             o.type = VXT_SAMPLE_F16;
+        else if (!strcmp(a, "--lines-once"))
+            o.lines_once = 1;
         else if (!strcmp(a, "--quiet") || !strcmp(a, "-q"))
             quiet = 1;
         else if (!strcmp(a, "--layout")) {
@@ -449,18 +451,19 @@ static int cmd_info(int argc, char **argv) {
         printf("{\"file\": ");
         json_str(path);
         printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
-               "\"layout\": \"%s\", \"interp\": \"%s\", \"sample_type\": \"%s\", \"channel\": \"tau\", "
+               "\"layout\": \"%s\", \"interp\": \"%s\", \"lines_once\": %s, \"sample_type\": \"%s\", "
+               "\"channel\": \"tau\", "
                "\"box_min\": [%.17g, "
                "%.17g, %.17g], "
                "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
                "\"max_error\": %g, \"error_metric\": \"%s\", "
                "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
                fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
-               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp), ty, in.box_min[0],
-               in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
-               in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
-               in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
-               (unsigned long long)in.decoded_bytes, in.level_count);
+               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp),
+               in.lines_once ? "true" : "false", ty, in.box_min[0], in.box_min[1], in.box_min[2],
+               in.box_max[0], in.box_max[1], in.box_max[2], in.has_transform ? "true" : "false",
+               in.tile_cells, in.max_error, in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance",
+               (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes, in.level_count);
         for (int f = 0; f < 6; f++) {
             const vxt_face_info *F = &in.faces[f];
             printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
@@ -510,6 +513,9 @@ static int cmd_info(int argc, char **argv) {
                in.angles[0], in.angles[1]);
         printf("channel:       tau (optical depth), %s\n", ty);
         printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
+        printf("lines:         %s\n", in.lines_once
+                                          ? "each stored once (rays with d.g < 0 read where they leave)"
+                                          : "stored at both ends");
         printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
                in.box_max[0], in.box_max[1], in.box_max[2]);
         printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
@@ -1093,6 +1099,7 @@ static void usage(FILE *f) {
         "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1; without\n"
         "            --cells/--angles the baker picks them: p99 error <= E on held-out lines)\n"
         "           [--auto-rays N]  (held-out lines for that choice, default 3000)\n"
+        "           [--lines-once]  (store each line at one end only: about half the bytes)\n"
         "           [--levels N]  (levels of detail, 0 = default pyramid, 1 = finest only)\n"
         "           [--quiet] [volume flags]\n"
         "  vxt info FILE [--json] [--chunks]\n"
