@@ -74,7 +74,10 @@ function(vxt_library name kind)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${name} PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
-    "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>" -fvisibility=hidden)
+    "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>" -fvisibility=hidden
+    # the quadtree codec predicts from its binary32 reconstruction: every
+    # decoder must round it the same way, so no fused multiply-adds
+    -ffp-contract=off)
   target_link_libraries(${name} PRIVATE ZLIB::ZLIB Threads::Threads m)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME vxt PUBLIC_HEADER include/vxt.h)
   if(VXT_HAVE_OPENVDB)

@@ -252,7 +252,9 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
              * adds its whole budget): the check decides */
             if (p <= AUTO_NEAR_SHARE * E && nok < 16) ok[nok++] = (tried){c, a, p};
             if (p <= AUTO_RES_SHARE * E) break;
-            if (p > 0.85 * prev && c >= 8) break; /* direction-limited */
+            /* held up by the directions: more cells no longer pay (real volumes
+             * improve slowly but steadily, so only a near-stall stops the walk) */
+            if (p > 0.93 * prev && c >= 16) break;
             prev = p;
         }
     }

@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# File size at equal accuracy: vxt's automatic quadtree bakes against the flat
+# float16 table, on the demo cloud and the Disney cloud.
+#
+# The flat baseline is a frontier, not one configuration: flat float16 tables
+# (Catmull-Rom, one level) over a grid of cells x angles, each measured on the
+# same random lines; for a vxt file at p99 P the baseline size is the frontier
+# interpolated to P (log size against log p99 between the two frontier points
+# around P), so neither side is handed a resolution that suits the other.
+# Writes bench/results/sizes.md.  Minutes (about 15 on 2 cores); opt-in.
+# usage: bench/size_frontier.sh [RAYS]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+rays=${1:-100000}
+vxt=${VXT:-$here/build/vxt}
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$here/build" -j "$(nproc)" --target vxt_tool >/dev/null
+out=$here/bench/results/sizes.md
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$(dirname "$out")"
+: > "$tmp/failed"
+
+measure() { # tag input vol-flags... -- bake-flags...  -> appends "tag bytes p99 max rms" to $tmp/rows
+  local tag=$1 input=$2; shift 2
+  local vol=() bake=()
+  while [ $# -gt 0 ] && [ "$1" != -- ]; do vol+=("$1"); shift; done
+  shift
+  bake=("$@")
+  local t0 t1
+  t0=$(date +%s.%N)
+  if ! "$vxt" bake "$input" "${vol[@]}" -o "$tmp/t.vxt" --levels 1 -q "${bake[@]}" 2> "$tmp/err"; then
+    echo "$tag FAILED $(tr '\n' ' ' < "$tmp/err")" >> "$tmp/failed"
+    return 0
+  fi
+  t1=$(date +%s.%N)
+  "$vxt" eval "$tmp/t.vxt" --reference "$input" "${vol[@]}" --rays "$rays" --json > "$tmp/e.json"
+  local choice
+  choice=$("$vxt" info --json "$tmp/t.vxt" | python3 -c 'import json,sys; m=json.load(sys.stdin)["meta"]; print(m.get("vxt:bake.cells","?")+"/"+m.get("vxt:bake.angles","?"))')
+  python3 - "$tmp/e.json" "$tag" "$(stat -c %s "$tmp/t.vxt")" "$choice" "$t0" "$t1" >> "$tmp/rows" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); T = j["dT"]
+print(sys.argv[2], sys.argv[3], T["p99"], T["max"], T["rms"], sys.argv[4], "%.1f" % (float(sys.argv[6]) - float(sys.argv[5])))
+PY
+}
+
+scene() { # name input "E list" vol-flags...
+  local name=$1 input=$2 elist=$3; shift 3
+  : > "$tmp/rows"
+  for a in 17 33 65; do
+    for c in 8 12 16 24 32 48; do
+      measure "flat" "$input" "$@" -- --cells "$c" --angles "$a" --half
+    done
+  done
+  for e in $elist; do
+    measure "auto" "$input" "$@" -- --max-error "$e"
+    measure "auto+once" "$input" "$@" -- --max-error "$e" --lines-once
+  done
+  python3 - "$tmp/rows" "$name" "$elist" >> "$out" <<'PY'
+import math, sys
+rows = [l.split() for l in open(sys.argv[1])]
+flat = sorted([(int(r[1]), float(r[2]), r[5]) for r in rows if r[0] == "flat"])
+# the Pareto frontier: smaller files that are also at least as accurate dominate
+front = []
+for b, p, cfg in flat:
+    if not front or p < front[-1][1]:
+        front.append((b, p, cfg))
+def flat_at(p):
+    for (b0, p0, _), (b1, p1, _) in zip(front, front[1:]):
+        if p1 <= p <= p0:
+            w = (math.log(p) - math.log(p0)) / (math.log(p1) - math.log(p0))
+            return math.exp(math.log(b0) + w * (math.log(b1) - math.log(b0)))
+    return None
+print("## %s\n" % sys.argv[2])
+print("Flat float16 frontier (cubic, one level; cells/angles, bytes, p99 |ΔT| on the same lines):",
+      ", ".join("%s %d B %.4f" % (c, b, p) for b, p, c in front) + ".\n")
+print("| bake | chosen cells/angles | bytes | p99 / max / rms \\|ΔT\\| | flat f16 at that p99 | smaller by | bake s |")
+print("|---|---|---|---|---|---|---|")
+E = sys.argv[3].split()
+i = 0
+for r in rows:
+    if r[0] == "flat":
+        continue
+    tag, b, p, mx, rms, cfg, secs = r[0], int(r[1]), float(r[2]), float(r[3]), float(r[4]), r[5], r[6]
+    e = E[i // 2]
+    i += 1
+    f = flat_at(p)
+    ratio = "%.1fx" % (f / b) if f else "outside the frontier"
+    fs = "%.0f" % f if f else "-"
+    print("| --max-error %s%s | %s | %d | %.4f / %.3f / %.4f | %s | %s | %s |" %
+          (e, " --lines-once" if tag == "auto+once" else "", cfg, b, p, mx, rms, fs, ratio, secs))
+print()
+PY
+}
+
+{
+  echo "# File size at equal accuracy"
+  echo
+  echo "Reproduce: \`bench/size_frontier.sh $rays\` ($rays random lines per file, exact reference; one level"
+  echo "everywhere, so the pyramid's extra 9-14 % is left out of both sides). vxt rows are"
+  echo "\`vxt bake --max-error E\` with no \`--cells/--angles\`: the baker picks the resolution for"
+  echo "p99 |ΔT| <= E on its own held-out lines and codes quadtree tables within E."
+  echo
+} > "$out"
+scene "12-Gaussian cloud (examples/cloud.scene)" "$here/examples/cloud.scene" "0.04 0.02 0.01"
+data=$here/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr
+[ -f "$data" ] && scene "Disney cloud 126x86x154, scale 0.05" "$data" "0.4 0.3" --scale 0.05
+if "$vxt" bake "$here/examples/cloud.scene" -o "$tmp/t.vxt" --max-error 0.001953125 --levels 1 -q 2> "$tmp/err"; then
+  echo "Target p99 |ΔT| <= 1/512 on the Gaussian cloud: met in $(stat -c %s "$tmp/t.vxt") bytes." >> "$out"
+else
+  { echo "Target p99 |ΔT| <= 1/512 on the Gaussian cloud: \`vxt bake --max-error 0.001953125\` says:"; echo;
+    echo "> $(cat "$tmp/err")"; echo; } >> "$out"
+fi
+[ -s "$tmp/failed" ] && { echo "Failed bakes:"; sed 's/^/- /' "$tmp/failed"; } >> "$out"
+echo "== wrote $out"
