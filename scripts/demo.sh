@@ -33,6 +33,9 @@ paste "$out/t10.txt" "$out/t100.txt" | awk '{ d = $2 - $4; s += d * d; if (d < 0
   END { printf "after 10 %% of the bytes: |dT| against the whole file rms %.4f, max %.4f (2000 rays)\n", sqrt(s / NR), m }' \
   >> "$out/stream.txt"
 cat "$out/stream.txt"
+echo "== an accuracy instead of a resolution: the baker picks cells and angles for p99 |dT| <= 0.02"
+"$vxt" bake "$scene" -o "$out/cloud-auto.vxt" --max-error 0.02 --lines-once 2>&1 | tee "$out/auto.txt"
+"$vxt" eval "$out/cloud-auto.vxt" --reference "$scene" --rays 100000 | head -4 | tee -a "$out/auto.txt"
 data="$here/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr"
 if [ -f "$data" ]; then
   echo "== the Disney cloud (../shared/data, --scale 0.05): bake, render, error"
@@ -59,6 +62,8 @@ fi
   echo "![finest level](far.png) ![footprint](far-fp.png) ![exact](far-ref.png)"
   echo
   echo "## Streaming: the file cut at 10 % and piped in"; echo '```'; cat "$out/stream.txt"; echo '```'
+  echo "## An accuracy instead of a resolution (quadtree tables, each line stored once)"
+  echo '```'; cat "$out/auto.txt"; echo '```'
   echo "## File"; echo '```'; cat "$out/info.txt"; echo '```'
   if [ -f "$out/wdas-eval.txt" ]; then
     echo "## The Disney cloud (real data, 126 x 86 x 154 u8, --scale 0.05)"

@@ -20,11 +20,11 @@ cmake --build "$here/build-asan" -j "$jobs" >/dev/null
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs"
 
-echo "== ThreadSanitizer: the threaded baker, many threads tracing one texture, a stream fed while queried, a shared lazy cache"
+echo "== ThreadSanitizer: the threaded baker, many threads tracing one texture, a stream fed while queried, a shared lazy cache, the resolution search"
 cmake -S "$here" -B "$here/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVXT_WERROR=ON -DVXT_SANITIZE_THREAD=ON \
   -DVXT_BUILD_TOOL=OFF -DVXT_OPENVDB=OFF >/dev/null
-cmake --build "$here/build-tsan" -j "$jobs" --target test_trace test_bake test_stream test_lazy >/dev/null
-TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure -R "test_trace|test_bake|test_stream|test_lazy"
+cmake --build "$here/build-tsan" -j "$jobs" --target test_trace test_bake test_stream test_lazy test_autores >/dev/null
+TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure -R "test_trace|test_bake|test_stream|test_lazy|test_autores"
 
 secs=${VXT_FUZZ_SECONDS:-60}
 if [ "$secs" != 0 ] && command -v clang >/dev/null 2>&1; then

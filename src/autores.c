@@ -230,7 +230,10 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
      * is within the resolution's share; more cells stop paying once the error
      * is held up by the directions. */
     static const int angles_list[] = {5, 9, 17, 33, 65, 129};
-    static const int cells_list[] = {2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256};
+    /* steps of about 1.2x: a coarser ladder overshoots (at E = 0.01 on the
+     * cloud, 32 -> 48 cells doubled the file) */
+    static const int cells_list[] = {2,  3,  4,  5,  6,  8,  10, 12,  14,  16,  20,  24,  28,
+                                     32, 40, 48, 56, 64, 80, 96, 112, 128, 160, 192, 224, 256};
     tried all[AUTO_MAX_TRIED], ok[16];
     int nall = 0, nok = 0;
     vxt_result r = VXT_OK;
@@ -254,7 +257,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
             if (p <= AUTO_RES_SHARE * E) break;
             /* held up by the directions: more cells no longer pay (real volumes
              * improve slowly but steadily, so only a near-stall stops the walk) */
-            if (p > 0.93 * prev && c >= 16) break;
+            if (p > 0.97 * prev && c >= 16) break;
             prev = p;
         }
     }

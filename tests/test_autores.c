@@ -110,9 +110,9 @@ static void test_meets_target(void) {
     /* lines the baker never saw: a little slack for a p99 from 1500 lines */
     CHECK(p <= 0.04 * 1.15);
     /* the next coarser grid at the same directions and budget misses the target */
-    static const int grid[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
+    static const int grid[] = {2, 3, 4, 5, 6, 8, 10, 12, 14, 16, 20, 24, 28, 32};
     int coarser = 0;
-    for (int i = 1; i < 9; i++)
+    for (int i = 1; i < 14; i++)
         if (grid[i] == cells) coarser = grid[i - 1];
     if (coarser) {
         vxt_bake_options f = o;
