@@ -21,7 +21,7 @@
 /* Share of the target the resolution may use; the quadtree budget gets the rest. */
 #define AUTO_RES_SHARE  0.7
 #define AUTO_NEAR_SHARE 0.9
-#define AUTO_MAX_TRIED  96
+#define AUTO_MAX_TRIED  160
 #define AUTO_BAKES      3
 
 typedef struct line {
@@ -152,6 +152,11 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
     return p99_of(err, n);
 }
 
+/* What a quadtree file of this resolution roughly costs: its direction tables
+ * grow about linearly with the angle count (smooth regions stay coarse), not
+ * with its square, so ranking by value count would favour too few angles. */
+static uint64_t cost_proxy(const vxt_source *src, int cells, int angles, vxt_layout layout);
+
 static uint64_t level0_values(const vxt_source *src, int cells, int angles, vxt_layout layout) {
     double longest = 0;
     for (int i = 0; i < 3; i++)
@@ -164,6 +169,10 @@ static uint64_t level0_values(const vxt_source *src, int cells, int angles, vxt_
     }
     per_dir = (uint64_t)(2 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]));
     return per_dir * (uint64_t)angles * (uint64_t)angles;
+}
+
+static uint64_t cost_proxy(const vxt_source *src, int cells, int angles, vxt_layout layout) {
+    return level0_values(src, cells, angles, layout) / (uint64_t)angles;
 }
 
 /* ---- the check: what a reader of the written file answers ---- */
@@ -269,12 +278,12 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
             (unsigned long long)AUTO_MAX_VALUES, opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", E,
             best_p99, best_c, best_a);
 
-    /* The fewest values first: bake a few, code each at budgets from large to
+    /* The cheapest first: bake a few, code each at budgets from large to
      * small, keep the smallest file whose check passes. */
     for (int i = 1; i < nok; i++)
         for (int k = i; k > 0; k--) {
-            uint64_t x = level0_values(src, ok[k].cells, ok[k].angles, opt->layout),
-                     y = level0_values(src, ok[k - 1].cells, ok[k - 1].angles, opt->layout);
+            uint64_t x = cost_proxy(src, ok[k].cells, ok[k].angles, opt->layout),
+                     y = cost_proxy(src, ok[k - 1].cells, ok[k - 1].angles, opt->layout);
             if (x >= y) break;
             tried tmp = ok[k];
             ok[k] = ok[k - 1];
@@ -285,10 +294,10 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
     double best_budget = 0;
     int best_cells = 0, best_angles = 0;
     char log[2048] = "";
-    uint64_t fewest = nok ? level0_values(src, ok[0].cells, ok[0].angles, opt->layout) : 0;
+    uint64_t fewest = nok ? cost_proxy(src, ok[0].cells, ok[0].angles, opt->layout) : 0;
     for (int i = 0; i < nok && i < AUTO_BAKES && r == VXT_OK; i++) {
-        /* four times the values has never made the smaller file: not worth its bake */
-        if (level0_values(src, ok[i].cells, ok[i].angles, opt->layout) > 4 * fewest) break;
+        /* three times the cheapest has not made the smaller file: not worth its bake */
+        if (cost_proxy(src, ok[i].cells, ok[i].angles, opt->layout) > 3 * fewest) break;
         vxt_bake_options o = *opt;
         o.cells = ok[i].cells;
         o.angles = ok[i].angles;
@@ -329,7 +338,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
                       E, log);
     if (r == VXT_OK) {
         r = vxt_texture_set_error_budget(best, opt->error_metric, best_budget);
-        char buf[2048];
+        char buf[4096];
         const char *what = opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|";
         snprintf(buf, sizeof buf, "p99 %s <= %g on %d held-out random lines through the box", what, E, n);
         if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.target", buf);
