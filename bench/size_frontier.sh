@@ -7,7 +7,7 @@
 # same random lines; for a vxt file at p99 P the baseline size is the frontier
 # interpolated to P (log size against log p99 between the two frontier points
 # around P), so neither side is handed a resolution that suits the other.
-# Writes bench/results/sizes.md.  Minutes (about 15 on 2 cores); opt-in.
+# Writes bench/results/sizes.md.  About 35 minutes on 2 cores; opt-in.
 # usage: bench/size_frontier.sh [RAYS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -47,8 +47,11 @@ PY
 scene() { # name input "E list" vol-flags...
   local name=$1 input=$2 elist=$3; shift 3
   : > "$tmp/rows"
-  for a in 17 33 65; do
-    for c in 8 12 16 24 32 48; do
+  # flat tables take any angle count: a dense ladder, so the frontier is not
+  # sparse where vxt's points fall (a sparse one would overstate the flat size)
+  for a in 17 25 33 41 49 65; do
+    for c in 8 12 16 20 24 32 40 48; do
+      [ $((6 * (c + 1) * (c + 1) * a * a)) -le 70000000 ] || continue
       measure "flat" "$input" "$@" -- --cells "$c" --angles "$a" --half
     done
   done
