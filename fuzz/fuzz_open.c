@@ -58,7 +58,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (vxt_write_memory(t, &mem, &n, NULL) == VXT_OK) {
         vxt_texture *t2 = NULL;
         if (vxt_open_memory(mem, n, &o, &t2, NULL) != VXT_OK) abort();
-        for (int f = 0; f < 6; f++)
+        /* a file storing each line once holds arbitrary values where no lookup
+         * reads (a rewrite zeroes them): compare what lookups answer instead */
+        for (int i = 0; in.lines_once && i < 64 && 12 * (size_t)(i + 1) <= size; i++) {
+            const uint8_t *q = data + 12 * i;
+            double o3[3], d3[3];
+            for (int k = 0; k < 3; k++) {
+                double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
+                o3[k] = c + (unit(q + 1 + 2 * k) - 0.5) * 4 * e;
+                d3[k] = unit(q + 7 + 2 * k % 5) - 0.5;
+            }
+            double x = vxt_trace(t, o3, d3, NULL), y = vxt_trace(t2, o3, d3, NULL);
+            /* a lookup blends samples with weights of absolute sum <= 1.25^2 */
+            double e = fabs(exp(-x) - exp(-y));
+            if (in.max_error > 0 ? !(e <= 1.6 * in.max_error + 1e-6) : x != y) abort();
+        }
+        for (int f = 0; f < 6 && !in.lines_once; f++)
             for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
                 for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
                     for (uint32_t b = 0; b < in.angles[1]; b++)

@@ -256,10 +256,14 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
                                         vxt_qt_scratch *sc) {
     double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
     uint32_t metric = vxt__rd32(raw + 16);
+    int opacity = c->codec == VXT__CODEC_QT_OPACITY;
     if (!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU)
         return FAIL(VXT_ERR_CORRUPT,
                     "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci, quantum,
                     tol, metric);
+    if (opacity && metric != VXT_ERROR_TRANSMITTANCE)
+        return FAIL(VXT_ERR_CORRUPT,
+                    "chunk %zu: codec 3 (opacity) with metric %u: expected 0 (transmittance)", ci, metric);
     if (t->max_error == 0) {
         t->max_error = tol;
         t->error_metric = (vxt_error_metric)metric;
@@ -273,7 +277,7 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
     for (uint32_t k = 0; k < c->nk; k++)
         for (uint32_t j = 0; j < c->nj; j++) {
             float *out = dst + ((size_t)k * row_cells + j) * per_cell;
-            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum, sc, out);
+            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum, opacity, sc, out);
             if (r != VXT_OK)
                 return FAIL(r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci, c->level,
                             c->face, c->j0 + j, c->k0 + k,
@@ -334,7 +338,7 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
     else
         memcpy(stage, payload, rsize);
     if (r != VXT_OK) return r;
-    if (c->codec == VXT__CODEC_QUADTREE) {
+    if (c->codec == VXT__CODEC_QUADTREE || c->codec == VXT__CODEC_QT_OPACITY) {
         if (cs->qt_n != L->na) {
             vxt__qt_scratch_free(&cs->qt);
             memset(&cs->qt, 0, sizeof cs->qt);
@@ -416,21 +420,23 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     uint64_t expect_raw = (uint64_t)nj * nk * per_cell * w;
                     /* a quadtree stream's size varies; bound it by the most a tree can hold */
                     uint64_t qt_max = 24 + (uint64_t)nj * nk * (40 + 11 * (uint64_t)per_cell);
-                    int qt = codec == VXT__CODEC_QUADTREE;
-                    if (codec > VXT__CODEC_QUADTREE)
+                    int qt = codec == VXT__CODEC_QUADTREE || codec == VXT__CODEC_QT_OPACITY;
+                    if (codec > VXT__CODEC_QT_OPACITY)
                         return FAIL(VXT_ERR_UNSUPPORTED,
-                                    "INDX[%u].codec = %u: expected 0 (none), 1 (zlib) or 2 (quadtree)", ci,
-                                    codec);
+                                    "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree) or 3 "
+                                    "(quadtree, opacity)",
+                                    ci, codec);
                     if (filter > VXT__FILTER_CELL_DELTA || (qt && filter != VXT__FILTER_NONE))
                         return FAIL(VXT_ERR_UNSUPPORTED,
-                                    "INDX[%u].filter = %u: expected 0 or 1 (0 with codec 2)", ci, filter);
+                                    "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 and 3)", ci,
+                                    filter);
                     if (qt && t->type != VXT_SAMPLE_F32)
-                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = 2 needs CHAN[0].sample_type 1 (f32)",
-                                    ci);
+                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)",
+                                    ci, codec);
                     if (qt && vxt__qt_levels(L->na) < 0)
                         return FAIL(VXT_ERR_CORRUPT,
-                                    "INDX[%u].codec = 2: quadtree tables need 2^L + 1 angles, not %u", ci,
-                                    L->na);
+                                    "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci,
+                                    codec, L->na);
                     if (at != off)
                         return FAIL(VXT_ERR_CORRUPT,
                                     "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)", ci,

@@ -69,7 +69,8 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
     uint8_t *care = vxt__malloc(t->ap, per_cell);
     if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
     vxt__care_mask(t, (int)c->level, (int)c->face, care);
-    vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care};
+    vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care,
+                         t->error_metric == VXT_ERROR_TRANSMITTANCE};
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     uint8_t head[24];
     vxt__wrf64(head, bud.quantum);
@@ -257,7 +258,9 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
             vxt__wr32(e + 12, c->k0);
             vxt__wr32(e + 16, c->nj);
             vxt__wr32(e + 20, c->nk);
-            vxt__wr32(e + 24, quadtree ? VXT__CODEC_QUADTREE : VXT__CODEC_ZLIB);
+            vxt__wr32(e + 24, !quadtree                                    ? VXT__CODEC_ZLIB
+                              : t->error_metric == VXT_ERROR_TRANSMITTANCE ? VXT__CODEC_QT_OPACITY
+                                                                           : VXT__CODEC_QUADTREE);
             vxt__wr32(e + 28, quadtree ? VXT__FILTER_NONE : VXT__FILTER_CELL_DELTA);
             vxt__wr64(e + 32, off);
             vxt__wr64(e + 40, c->size);

@@ -13,7 +13,10 @@
  * every leaf whose reconstruction misses a table sample by more than the
  * budget, until none does: the bound is checked on the decoder's own
  * reconstruction, quantization included, at every sample.  It terminates:
- * at full depth every sample is a vertex, off by at most q/2 < budget. */
+ * at full depth every sample is a vertex, off by at most q/2 < budget.
+ * Codec 3 codes opacity 1 - exp(-tau) instead of tau: the transmittance
+ * budget is then nearly a plain bound on the coded value, and dense regions
+ * (tau large, opacity flat near 1) cost nothing. */
 #include "quadtree.h"
 
 #include <math.h>
@@ -160,8 +163,26 @@ static void reconstruct(const tree *t, float *r, const uint8_t *known, int l, ui
     reconstruct_leaf(r, known, t->n, i * s, j * s, s);
 }
 
+/* Codec 3's transmittance of a reconstructed opacity: 1 - v, but never below
+ * q/4.  Any floor up to q/2 keeps the bound (a sample that close to opaque is
+ * within q/2 of it anyway); a bounded tau keeps the cubic lookups from ringing
+ * around a huge spike, and q/4 rather than q/2 keeps dense cores darker
+ * (Disney cloud, 32/33, E = 0.3: p99 0.29 / rms 0.12 at q/2, 0.32 / 0.084 at q/4,
+ * 0.33 / 0.081 at q/16). */
+static double opacity_transmittance(float v, double q) {
+    double T = 1 - (double)v;
+    return T > q / 4 ? T : q / 4;
+}
+
+float vxt__qt_tau_of_opacity(float v, double quantum) {
+    return (float)-log(opacity_transmittance(v, quantum));
+}
+
+/* truth is the baked tau; got is the reconstruction in the coded domain (tau,
+ * or opacity for codec 3), judged as the decoder will hand it out */
 static double sample_error(const vxt_qt_budget *bud, float truth, float got) {
     if (bud->metric == VXT_ERROR_TAU) return fabs((double)truth - got);
+    if (bud->opacity) got = vxt__qt_tau_of_opacity(got, bud->quantum);
     return fabs(exp(-(double)truth) - exp(-(double)got));
 }
 
@@ -208,7 +229,7 @@ static int64_t predict(const vxt_qt_scratch *sc, const int64_t *k, uint32_t n, u
     return p;
 }
 
-vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
+vxt_result vxt__qt_encode_cell(const float *tau, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
                                vxt__buf *out, vxt_qt_stats *stats) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_INVALID_ARG;
@@ -216,6 +237,12 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
     tree t;
     tree_init(&t, L, n, sc->split);
     int64_t *k = sc->k;
+    const float *truth = tau;
+    if (bud->opacity) { /* code 1 - exp(-tau) */
+        for (size_t s = 0; s < nn; s++)
+            sc->v[s] = (float)-expm1(-(double)tau[s]);
+        truth = sc->v;
+    }
     for (size_t s = 0; s < nn; s++) {
         if ((double)truth[s] / bud->quantum > 1e15) return VXT_ERR_LIMIT;
         k[s] = quant(truth[s], bud->quantum);
@@ -226,7 +253,7 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
         for (size_t s = 0; s < nn; s++)
             if (sc->known[s]) sc->r[s] = (float)((double)k[s] * bud->quantum);
         reconstruct(&t, sc->r, sc->known, 0, 0, 0);
-        if (!refine(&t, truth, sc->r, bud, 0, 0, 0)) break;
+        if (!refine(&t, tau, sc->r, bud, 0, 0, 0)) break;
     }
     /* emit: root corners as deltas from the previous cell's, then level by
      * level the split flags and the new vertices as deltas from the mean of
@@ -267,8 +294,12 @@ vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budg
         stats->nodes += nodes;
         stats->values += values;
     }
-    /* what the decoder will see, and the next cell's prediction */
-    memcpy(sc->out, sc->r, nn * sizeof(float));
+    /* what the decoder will see, and the next cell's prediction (in the coded domain) */
+    if (bud->opacity)
+        for (size_t s = 0; s < nn; s++)
+            sc->out[s] = vxt__qt_tau_of_opacity(sc->r[s], bud->quantum);
+    else
+        memcpy(sc->out, sc->r, nn * sizeof(float));
     remember(sc, sc->r, nn, bud->quantum);
     return out->failed ? VXT_ERR_NOMEM : VXT_OK;
 }
@@ -291,7 +322,7 @@ int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, ui
     return sum >= 0 ? (sum + 1) / 2 : -((-sum + 1) / 2);
 }
 
-vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
+vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum, int opacity,
                                vxt_qt_scratch *sc, float *dst) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_CORRUPT;
@@ -345,6 +376,9 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
         if (sc->known[s]) dst[s] = (float)((double)k[s] * quantum);
     reconstruct(&t, dst, sc->known, 0, 0, 0);
     remember(sc, dst, nn, quantum);
+    if (opacity)
+        for (size_t s = 0; s < nn; s++)
+            dst[s] = vxt__qt_tau_of_opacity(dst[s], quantum);
     return VXT_OK;
 }
 
@@ -360,7 +394,8 @@ vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_alloca
     sc->r = vxt__malloc(a, nn * sizeof(float));
     sc->out = vxt__malloc(a, nn * sizeof(float));
     sc->prevk = vxt__malloc(a, nn * sizeof(int64_t));
-    if (!sc->split || !sc->known || !sc->k || !sc->r || !sc->out || !sc->prevk) {
+    sc->v = vxt__malloc(a, nn * sizeof(float));
+    if (!sc->split || !sc->known || !sc->k || !sc->r || !sc->out || !sc->prevk || !sc->v) {
         vxt__qt_scratch_free(sc);
         return VXT_ERR_NOMEM;
     }
@@ -374,5 +409,6 @@ void vxt__qt_scratch_free(vxt_qt_scratch *sc) {
     vxt__free(sc->a, sc->r);
     vxt__free(sc->a, sc->out);
     vxt__free(sc->a, sc->prevk);
+    vxt__free(sc->a, sc->v);
     memset(sc, 0, sizeof *sc);
 }

@@ -9,6 +9,10 @@ typedef struct vxt_qt_budget {
     double tol;          /* the bound at every table sample */
     double quantum;      /* stored values are multiples of it */
     const uint8_t *care; /* n x n: 0 = a sample no lookup reads (lines stored once); NULL = all */
+    /* codec 3: values are opacity 1 - exp(-tau), not tau (transmittance metric
+     * only): the budget is then a plain bound on the coded value and dense
+     * regions, where tau is large but opacity flat at 1, cost nothing */
+    int opacity;
 } vxt_qt_budget;
 
 typedef struct vxt_qt_scratch {
@@ -20,6 +24,7 @@ typedef struct vxt_qt_scratch {
      * the same lines, so its surpluses predict this cell's */
     int64_t *prevk;
     int have_prev;
+    float *v; /* the table in the coded domain (codec 3: opacity) */
 } vxt_qt_scratch;
 
 typedef struct vxt_qt_stats {
@@ -38,8 +43,10 @@ static inline void vxt__qt_chunk_begin(vxt_qt_scratch *sc) {
 vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
                                vxt__buf *out, vxt_qt_stats *stats);
 /* Decode one cell from [*p, end) into dst (n x n); advances *p. */
-vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
+vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum, int opacity,
                                vxt_qt_scratch *sc, float *dst);
+/* Optical depth of a reconstructed opacity (codec 3): -ln(max(1 - v, quantum / 4)). */
+float vxt__qt_tau_of_opacity(float v, double quantum);
 /* The integer prediction of a new vertex from its parent node (x0, y0, s). */
 int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, uint32_t x0, uint32_t y0,
                         uint32_t s);

@@ -157,10 +157,15 @@ int main(int argc, char **argv) {
     t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2, 3, VXT_INTERP_CUBIC);
     vxt_texture_set_error_budget(t, VXT_ERROR_TRANSMITTANCE, 0.01);
     emit(t, dir, "quadtree-t",
-         "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables (codec "
-         "2) "
-         "within 0.01 in transmittance, 2-sample tiles, 3 levels (9, 5, 3 directions), Catmull-Rom over "
-         "directions");
+         "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables coding "
+         "opacity (codec 3) within 0.01 in transmittance, 2-sample tiles, 3 levels (9, 5, 3 directions), "
+         "Catmull-Rom over directions");
+    vxt_texture_free(t);
+    t = bake(s, 3, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2, 2, VXT_INTERP_BILINEAR);
+    vxt_texture_set_error_budget(t, VXT_ERROR_TAU, 0.02);
+    emit(t, dir, "quadtree-tau",
+         "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables coding "
+         "tau (codec 2) within 0.02 in optical depth, 2-sample tiles, 2 levels, bilinear");
     vxt_texture_free(t);
     {
         vxt_source src;

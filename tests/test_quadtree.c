@@ -28,16 +28,19 @@ static void test_bound_and_adaptivity(void) {
     make_table(truth, 3.0);
     vxt_qt_scratch sc;
     CHECK_RC(vxt__qt_scratch_init(&sc, N, NULL), VXT_OK);
-    for (int m = 0; m < 2; m++)
+    /* transmittance coded as tau (codec 2), optical depth (codec 2), transmittance
+     * coded as opacity (codec 3); quantum 1.5 x budget as the writer uses */
+    for (int mode = 0; mode < 3; mode++)
         for (double tol = 1e-1; tol > 1e-4; tol /= 10) {
-            vxt_qt_budget b = {(vxt_error_metric)m, tol, tol, NULL};
+            int m = mode == 1 ? VXT_ERROR_TAU : VXT_ERROR_TRANSMITTANCE;
+            vxt_qt_budget b = {(vxt_error_metric)m, tol, 1.5 * tol, NULL, mode == 2};
             vxt__buf out = {NULL, 0, 0, NULL, 0};
             vxt_qt_stats st = {0, 0};
             vxt__qt_chunk_begin(&sc);
             CHECK_RC(vxt__qt_encode_cell(truth, N, &b, &sc, &out, &st), VXT_OK);
             const uint8_t *p = out.p;
             vxt__qt_chunk_begin(&sc);
-            CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, tol, &sc, dec), VXT_OK);
+            CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, b.opacity, &sc, dec), VXT_OK);
             CHECK(p == out.p + out.len);
             double worst = 0, jump = 0, truth_jump = 0;
             for (int i = 0; i < N * N; i++)
@@ -50,8 +53,8 @@ static void test_bound_and_adaptivity(void) {
                     truth_jump = fmax(truth_jump, fabs(dec[(x + 1) * N + y] - dec[x * N + y]) -
                                                       fabs(truth[(x + 1) * N + y] - truth[x * N + y]));
                 }
-            printf("metric %d tol %.0e: %llu values of %d, %zu bytes, worst %.3g\n", m, tol,
-                   (unsigned long long)st.values, N * N, out.len, worst);
+            printf("metric %d%s tol %.0e: %llu values of %d, %zu bytes, worst %.3g\n", m,
+                   mode == 2 ? " (opacity)" : "", tol, (unsigned long long)st.values, N * N, out.len, worst);
             CHECK(worst <= tol);
             CHECK(st.values < (uint64_t)N * N);
             double slack = b.metric == VXT_ERROR_TAU ? 2 * tol : 2 * tol * exp(3.0 * 2.5);
@@ -68,7 +71,7 @@ static void test_bilinear_is_four_values(void) {
             t[y * N + x] = (float)(0.25 + 0.5 * x / 32.0 + 0.25 * y / 32.0 + 0.125 * x * y / 1024.0);
     vxt_qt_scratch sc;
     vxt__qt_scratch_init(&sc, N, NULL);
-    vxt_qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024, NULL};
+    vxt_qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024, NULL, 0};
     vxt__buf out = {NULL, 0, 0, NULL, 0};
     vxt_qt_stats st = {0, 0};
     vxt__qt_chunk_begin(&sc);
@@ -80,7 +83,7 @@ static void test_bilinear_is_four_values(void) {
     CHECK(st.values == 4 && st.nodes == 1);
     const uint8_t *p = out.p;
     vxt__qt_chunk_begin(&sc);
-    CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, &sc, dec), VXT_OK);
+    CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, 0, &sc, dec), VXT_OK);
     double worst = 0;
     for (int i = 0; i < N * N; i++)
         worst = fmax(worst, fabs(dec[i] - t[i]));
@@ -89,7 +92,7 @@ static void test_bilinear_is_four_values(void) {
     for (size_t len = 0; len < out.len; len++) {
         const uint8_t *q = out.p;
         vxt__qt_chunk_begin(&sc);
-        CHECK(vxt__qt_decode_cell(&q, out.p + len, N, b.quantum, &sc, dec) != VXT_OK);
+        CHECK(vxt__qt_decode_cell(&q, out.p + len, N, b.quantum, 0, &sc, dec) != VXT_OK);
     }
     free(out.p);
     vxt__qt_scratch_free(&sc);

@@ -558,13 +558,13 @@ static int cmd_info(int argc, char **argv) {
         }
         printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
         if (chunks) {
-            static const char *codec[] = {"stored", "zlib", "quadtree"};
+            static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac"};
             printf("  #     level face  j0    k0    tile    codec     offset        stored      raw\n");
             for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
                 vxt_chunk_info c;
                 vxt_texture_chunk(t, i, &c);
                 printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %llu\n", i, c.level, c.face,
-                       c.j0, c.k0, c.nj, c.nk, c.codec < 3 ? codec[c.codec] : "?",
+                       c.j0, c.k0, c.nj, c.nk, c.codec < 4 ? codec[c.codec] : "?",
                        (unsigned long long)c.offset, (unsigned long long)c.stored_size,
                        (unsigned long long)c.raw_size);
             }
