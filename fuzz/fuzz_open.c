@@ -15,6 +15,15 @@ static double unit(const uint8_t *p) {
     return (double)(p[0] | (p[1] << 8)) / 65535.0;
 }
 
+/* A world ray from 12 input bytes, starting anywhere within two box sizes. */
+static void ray_from(const uint8_t *p, const vxt_info *in, double o[3], double d[3]) {
+    for (int k = 0; k < 3; k++) {
+        double c = 0.5 * (in->box_min[k] + in->box_max[k]), e = in->box_max[k] - in->box_min[k];
+        o[k] = c + (unit(p + 1 + 2 * k) - 0.5) * 4 * e;
+        d[k] = unit(p + 7 + 2 * k % 5) - 0.5;
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_open_options o;
     vxt_open_options_init(&o);
@@ -42,11 +51,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         float x = vxt_lookup_dir(t, face, u * in.faces[face].extent[0], v * in.faces[face].extent[1], dl);
         if (!(x >= 0) || !isfinite(x)) abort(); /* stored values are finite and >= 0 */
         double o3[3], d3[3];
-        for (int k = 0; k < 3; k++) {
-            double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
-            o3[k] = c + (unit(p + 1 + 2 * k) - 0.5) * 4 * e;
-            d3[k] = unit(p + 7 + 2 * k % 5) - 0.5;
-        }
+        ray_from(p, &in, o3, d3);
         vxt_hit h;
         double tau = vxt_trace(t, o3, d3, &h);
         if (!(tau >= 0) || !isfinite(tau) || tau != h.tau) abort();
@@ -61,13 +66,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         /* a file storing each line once holds arbitrary values where no lookup
          * reads (a rewrite zeroes them): compare what lookups answer instead */
         for (int i = 0; in.lines_once && i < 64 && 12 * (size_t)(i + 1) <= size; i++) {
-            const uint8_t *q = data + 12 * i;
             double o3[3], d3[3];
-            for (int k = 0; k < 3; k++) {
-                double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
-                o3[k] = c + (unit(q + 1 + 2 * k) - 0.5) * 4 * e;
-                d3[k] = unit(q + 7 + 2 * k % 5) - 0.5;
-            }
+            ray_from(data + 12 * i, &in, o3, d3);
             double x = vxt_trace(t, o3, d3, NULL), y = vxt_trace(t2, o3, d3, NULL);
             /* a lookup blends samples with weights of absolute sum <= 1.25^2 */
             double e = fabs(exp(-x) - exp(-y));

@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -212,9 +213,18 @@ typedef struct tried {
     double p99;
 } tried;
 
-static void append(char *s, size_t cap, const char *fmt, double a, double b, double c) {
+/* printf onto the end of s (capacity cap), truncating quietly: it is metadata */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static void
+append(char *s, size_t cap, const char *fmt, ...) {
     size_t len = strlen(s);
-    if (len + 1 < cap) snprintf(s + len, cap - len, fmt, a, b, c);
+    if (len + 1 >= cap) return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s + len, cap - len, fmt, ap);
+    va_end(ap);
 }
 
 vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
@@ -313,10 +323,8 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
             r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
             if (r == VXT_OK) r = measure_written(t, check, n, err, &w, diag);
             if (r != VXT_OK) break;
-            char line_s[128];
-            snprintf(line_s, sizeof line_s, "%d/%d E=%.3g: %zu B p99 %.3g; ", o.cells, o.angles, budget,
-                     w.bytes, w.p99);
-            if (strlen(log) + strlen(line_s) + 1 < sizeof log) strcat(log, line_s);
+            append(log, sizeof log, "%d/%d E=%.3g: %zu B p99 %.3g; ", o.cells, o.angles, budget, w.bytes,
+                   w.p99);
             if (w.p99 > E) continue;
             if (!best || w.bytes < bw.bytes) {
                 vxt_texture_free(best);
@@ -350,8 +358,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.measured", buf);
         buf[0] = 0;
         for (int i = 0; i < nall; i++)
-            append(buf, sizeof buf, i ? " %g/%g:%.3g" : "%g/%g:%.3g", all[i].cells, all[i].angles,
-                   all[i].p99);
+            append(buf, sizeof buf, "%s%d/%d:%.3g", i ? " " : "", all[i].cells, all[i].angles, all[i].p99);
         if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.estimates", buf);
         if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.checks", log);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
