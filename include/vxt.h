@@ -415,7 +415,8 @@ VXT_API vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag);
 /* One chunk of the container a texture was read from (its index entry). */
 typedef struct vxt_chunk_info {
     uint32_t level, face, j0, k0, nj, nk; /* which tile of which face: spatial samples j0.., k0.. */
-    uint32_t codec, filter;               /* 0 stored / 1 zlib / 2 quadtree; 0 none / 1 cell delta */
+    uint32_t codec,
+        filter; /* 0 stored / 1 zlib / 2 quadtree / 3 quadtree of opacity; 0 none / 1 cell delta */
     uint64_t offset, stored_size, raw_size;
     uint32_t crc;
 } vxt_chunk_info;
