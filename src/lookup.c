@@ -333,11 +333,11 @@ static int entry_at(const vxt_texture *t, const double p[3], const double dn[3],
     return on;
 }
 
-/* The table coordinates of object-space line o + s d entering at s = t0 and
- * leaving at t1: where it enters, or where its reverse enters when the file
- * stores that line at the other end. */
+/* The table coordinates of object-space line o + s d leaving the box at
+ * s = t1: where it enters (already in e), or where its reverse enters when the
+ * file stores that line at the other end. */
 static void table_coords(const vxt_texture *t, const double o[3], const double d[3], const double dn[3],
-                         double t0, double t1, vxt__entry *e) {
+                         double t1, vxt__entry *e) {
     if (!vxt__line_reversed(t, dn)) {
         e->tface = e->face;
         e->tu = e->u;
@@ -351,7 +351,6 @@ static void table_coords(const vxt_texture *t, const double o[3], const double d
         rd[i] = -d[i];
         rn[i] = -dn[i];
     }
-    (void)t0;
     entry_at(t, q, rn, q, rd, &e->tface, &e->tu, &e->tv, loc);
     vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->tfa, &e->tfb);
 }
@@ -374,7 +373,7 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
     e->faces_on = entry_at(t, p, dn, o, d, &e->face, &e->u, &e->v, e->loc);
     e->t0 = t0;
     e->t1 = t1;
-    table_coords(t, o, d, dn, t0, t1, e);
+    table_coords(t, o, d, dn, t1, e);
     return 1;
 }
 
