@@ -6,8 +6,6 @@
 #include "testutil.h"
 
 static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_interp interp, double max_error) {
-    vxt_source src;
-    vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     o.cells = cells;
@@ -16,13 +14,7 @@ static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_interp i
     o.levels = 2;
     o.tile_cells = 4;
     o.max_error = max_error;
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    if (vxt_bake(&src, &o, &t, &d) != VXT_OK) {
-        fprintf(stderr, "bake: %s\n", d.message);
-        abort();
-    }
-    return t;
+    return test_bake_with(s, &o);
 }
 
 static vxt_scene *blob_scene(void) {

@@ -7,8 +7,6 @@
 
 static vxt_texture *bake(const vxt_scene *s, int cells, int angles, int once, vxt_interp ip, double max_error,
                          vxt_param param) {
-    vxt_source src;
-    vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     o.cells = cells;
@@ -20,13 +18,7 @@ static vxt_texture *bake(const vxt_scene *s, int cells, int angles, int once, vx
     o.levels = 2;
     o.tile_cells = 4;
     o.threads = 2;
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    if (vxt_bake(&src, &o, &t, &d) != VXT_OK) {
-        fprintf(stderr, "bake: %s\n", d.message);
-        abort();
-    }
-    return t;
+    return test_bake_with(s, &o);
 }
 
 static vxt_texture *reread(const vxt_texture *t, size_t *bytes) {

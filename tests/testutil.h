@@ -76,10 +76,21 @@ static inline vxt_scene *test_cloud_scene(void) {
     return s;
 }
 
-static inline vxt_texture *test_bake_tiled(const vxt_scene *s, int cells, int angles, vxt_param p,
-                                           vxt_sample_type ty, int threads, vxt_layout layout, int tile) {
+/* Bake a scene with the given options; a failure ends the test program. */
+static inline vxt_texture *test_bake_with(const vxt_scene *s, const vxt_bake_options *o) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    if (vxt_bake(&src, o, &t, &d) != VXT_OK) {
+        fprintf(stderr, "bake failed: %s\n", d.message);
+        abort();
+    }
+    return t;
+}
+
+static inline vxt_texture *test_bake_tiled(const vxt_scene *s, int cells, int angles, vxt_param p,
+                                           vxt_sample_type ty, int threads, vxt_layout layout, int tile) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     o.cells = cells;
@@ -89,13 +100,7 @@ static inline vxt_texture *test_bake_tiled(const vxt_scene *s, int cells, int an
     o.threads = threads;
     o.tile_cells = tile;
     o.layout = layout;
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    if (vxt_bake(&src, &o, &t, &d) != VXT_OK) {
-        fprintf(stderr, "bake failed: %s\n", d.message);
-        abort();
-    }
-    return t;
+    return test_bake_with(s, &o);
 }
 
 static inline vxt_texture *test_bake_layout(const vxt_scene *s, int cells, int angles, vxt_param p,
