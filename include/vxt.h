@@ -267,10 +267,11 @@ typedef struct vxt_bake_options {
      * file; the search and the measured error are recorded as vxt:auto.* meta. */
     int auto_resolution;
     int auto_rays; /* held-out lines per search and per check (default 3000) */
-    /* Non-zero: store each line once (tau is the same both ways): tables keep
-     * the directions d with d.g >= 0 (g fixed, about +x) and a margin, and rays
-     * with d.g < 0 are answered from where they leave.  About half the bytes;
-     * a view of one face then also reads the faces its rays leave through. */
+    /* Non-zero: store each line once (tau is the same both ways): a ray whose
+     * object-space direction has d.x < 0 is answered by its reverse from where it
+     * leaves, so tables keep d.x >= 0 plus the margin lookups blend (format-spec
+     * 7.1).  60-70 % of the bytes; a view of one face then also reads the faces
+     * its rays leave through. */
     int lines_once;
 } vxt_bake_options;
 

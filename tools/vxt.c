@@ -514,7 +514,7 @@ static int cmd_info(int argc, char **argv) {
         printf("channel:       tau (optical depth), %s\n", ty);
         printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
         printf("lines:         %s\n", in.lines_once
-                                          ? "each stored once (rays with d.g < 0 read where they leave)"
+                                          ? "each stored once (rays with d.x < 0 read where they leave)"
                                           : "stored at both ends");
         printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
                in.box_max[0], in.box_max[1], in.box_max[2]);
