@@ -32,9 +32,10 @@ extern "C" {
 #define VXT_VERSION_MINOR  1
 #define VXT_VERSION_PATCH  0
 #define VXT_VERSION_STRING "0.1.0"
-/* Container version written by this library (format-spec/vxt.md). */
+/* Highest container version this library reads and writes (format-spec/vxt.md);
+ * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 1
+#define VXT_FORMAT_MINOR 2
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -75,7 +76,10 @@ typedef struct vxt_allocator {
 /* ---- direction parameterizations ------------------------------------------ */
 typedef enum vxt_param {
     VXT_PARAM_HEMIOCT = 0, /* hemi-octahedral map of the inward hemisphere (default) */
-    VXT_PARAM_PAPER = 1    /* the paper's (alpha, beta) angle grid, tangents included */
+    VXT_PARAM_PAPER = 1,   /* the paper's (alpha, beta) angle grid, tangents included */
+    /* not a direction map: tables over lines, one per pair of faces, indexed by
+     * the entry node and the exit node (format-spec 4.4) */
+    VXT_PARAM_PAIRS = 2
 } vxt_param;
 
 /* Where a face's J x K spatial samples sit. */
@@ -526,6 +530,13 @@ VXT_API void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st);
 VXT_API void vxt_stream_destroy(vxt_stream *s);
 
 /* Direction parameterization helpers (exposed for tools and tests). */
+/* Names of the enums as the tool and the file's metadata spell them
+ * ("hemioct", "paper", "pairs"; "bilinear", "cubic"); "?" for an unknown value. */
+VXT_API const char *vxt_param_name(vxt_param p);
+VXT_API const char *vxt_interp_name(vxt_interp i);
+/* The value a name spells; 0 on success, -1 if the name is unknown. */
+VXT_API int vxt_param_from_name(const char *name, vxt_param *out);
+VXT_API int vxt_interp_from_name(const char *name, vxt_interp *out);
 /* Map a face-local direction (z = d.N >= 0) to parameter-space coordinates in
  * [0, n-1] sample units for a table of n samples per axis. */
 VXT_API void vxt_param_from_dir(vxt_param p, uint32_t n, const double d[3], double *fa, double *fb);

@@ -8,7 +8,7 @@
  * configurations that pass the estimate are baked, quadtree-coded at a few
  * budgets, written, read back and measured on a second, independent set of
  * lines; the smallest file that meets the target wins. */
-#include "internal.h"
+#include "kind.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -86,11 +86,11 @@ static void *estimate_range(void *arg) {
         vxt__entry e;
         double tau = 0;
         if (vxt__ray_entry(t, J->lines[i].o, J->lines[i].d, &e)) {
-            int n = vxt__lookup_taps(t, e.tface, e.tu, e.tv, e.tfa, e.tfb, taps);
+            int n = vxt__lookup_taps(t, e.f, e.x[0], e.x[1], e.x[2], e.x[3], taps);
             for (int q = 0; q < n; q++) {
                 if (taps[q].w == 0) continue;
                 const double *dl = J->dirs + 3 * ((size_t)taps[q].b * t->lv[0].na + taps[q].a);
-                tau += taps[q].w * (float)vxt__sample_tau(t, J->src, e.tface, taps[q].j, taps[q].k, dl);
+                tau += taps[q].w * (float)vxt__sample_tau(t, J->src, e.f, taps[q].j, taps[q].k, dl);
             }
             if (tau < 0) tau = 0; /* as the cubic lookup clamps */
         }

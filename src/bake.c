@@ -4,7 +4,7 @@
  * counter; every value is written to its own slot, so the result does not
  * depend on the thread count or schedule.  The calling thread works too and is
  * the only one that calls the progress callback. */
-#include "internal.h"
+#include "kind.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -30,16 +30,17 @@ void vxt_bake_options_init(vxt_bake_options *o) {
 typedef struct bake_job {
     const vxt_source *src;
     vxt_texture *tex;
-    double *dirs; /* na*nb face-local unit directions */
-    size_t rows;  /* total (face, k) rows */
+    const vxt__kind *kind;
+    void *ctx;   /* the kind's bake context */
+    size_t rows; /* total (face, k) rows */
     size_t row_start[VXT_FACES + 1];
     atomic_size_t next, done;
     atomic_int cancel;
 } bake_job;
 
-/* The sample's point on the face: on the face plane exactly, and border
- * samples on the box edges exactly, so no rounding drifts outside the box. */
-static void sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
+/* On the face plane exactly, and border samples on the box edges exactly, so
+ * no rounding drifts outside the box. */
+void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
     const vxt_face_info *F = &t->faces[f];
     double uv[2];
     vxt_sample_position(t, f, j, k, uv);
@@ -50,24 +51,6 @@ static void sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, do
         p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
 }
 
-static double tau_from(const vxt_texture *t, const vxt_source *src, int f, const double p[3],
-                       const double l[3]) {
-    const vxt_face_info *F = &t->faces[f];
-    double d[3];
-    for (int i = 0; i < 3; i++)
-        d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
-    double te = vxt__exit_distance(t->lo, t->hi, p, d);
-    double tau = vxt_source_integrate(src, p, d, 0, te);
-    return tau >= 0 ? tau : 0; /* a user callback's NaN or rounding below zero */
-}
-
-double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
-                       const double dl[3]) {
-    double p[3];
-    sample_point(t, f, j, k, p);
-    return tau_from(t, src, f, p, dl);
-}
-
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
     int f = 0;
@@ -75,17 +58,14 @@ static void bake_row(bake_job *job, size_t row) {
         f++;
     uint32_t k = (uint32_t)(row - job->row_start[f]);
     uint32_t J = t->faces[f].grid[0];
-    size_t per_cell = (size_t)t->lv[0].na * t->lv[0].nb;
+    size_t per_cell = t->lv[0].per_cell[f];
     float *out = t->lv[0].tab[f] + (size_t)k * J * per_cell;
     for (uint32_t j = 0; j < J; j++) {
-        double p[3];
-        sample_point(t, f, j, k, p);
-        for (size_t s = 0; s < per_cell; s++) {
-            float fv = (float)tau_from(t, job->src, f, p, job->dirs + 3 * s);
-            /* Keep in memory exactly what a reader will decode. */
-            if (t->type == VXT_SAMPLE_F16) fv = vxt__f16_to_f32(vxt__f32_to_f16(fv));
-            out[(size_t)j * per_cell + s] = fv;
-        }
+        float *cell = out + (size_t)j * per_cell;
+        job->kind->bake_cell(t, job->ctx, job->src, f, j, k, cell);
+        if (t->type == VXT_SAMPLE_F16) /* keep in memory exactly what a reader will decode */
+            for (size_t s = 0; s < per_cell; s++)
+                cell[s] = vxt__f16_to_f32(vxt__f32_to_f16(cell[s]));
     }
 }
 
@@ -115,9 +95,25 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
             return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
     if (opt->cells < 1 || opt->cells > 65536)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt->cells);
-    if (opt->angles < 2 || opt->angles > 4096)
+    if (opt->param == VXT_PARAM_PAIRS) {
+        /* each line is stored once by construction; coding and coarse levels of
+         * face-pair tables are not written yet */
+        if (opt->lines_once)
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG,
+                             "lines_once with face-pair tables: they store each line once already");
+        if (opt->max_error > 0 || opt->auto_resolution)
+            return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
+                             "max_error with face-pair tables: quadtree coding of pair tables is not "
+                             "implemented yet (flat tables only)");
+        if (opt->levels > 1)
+            return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
+                             "levels = %d with face-pair tables: only the finest level is implemented yet",
+                             opt->levels);
+        if (opt->layout != VXT_LAYOUT_NODES)
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "face-pair tables sample nodes (layout 0) only");
+    } else if (opt->angles < 2 || opt->angles > 4096)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt->angles);
-    if (opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER)
+    if (opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER && opt->param != VXT_PARAM_PAIRS)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt->param);
     if (opt->layout != VXT_LAYOUT_NODES && opt->layout != VXT_LAYOUT_CENTRES)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
@@ -157,7 +153,8 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     t->type = opt->type;
     t->interp = opt->interp;
     t->lines_once = opt->lines_once != 0;
-    t->lv[0].na = t->lv[0].nb = (uint32_t)opt->angles;
+    t->lv[0].na = t->lv[0].nb = opt->param == VXT_PARAM_PAIRS ? 0 : (uint32_t)opt->angles;
+    t->format_minor = vxt__format_minor(t);
     t->tile_cells = (uint32_t)opt->tile_cells;
     t->max_error = opt->max_error;
     t->error_metric = opt->error_metric;
@@ -190,17 +187,12 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
     bake_job *job = NULL;
     if (r == VXT_OK) {
         job = vxt__calloc(opt.alloc, 1, sizeof *job);
-        size_t nd = (size_t)t->lv[0].na * t->lv[0].nb;
-        double *dirs = job ? vxt__malloc(opt.alloc, nd * 3 * sizeof(double)) : NULL;
-        if (!dirs) {
+        if (job) job->kind = vxt__kind_of(t);
+        if (!job || job->kind->bake_begin(t, &job->ctx) != VXT_OK) {
+            if (job) job->kind->bake_end(t, job->ctx);
             vxt__free(opt.alloc, job);
             job = NULL;
             r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-        } else {
-            job->dirs = dirs;
-            for (uint32_t b = 0; b < t->lv[0].nb; b++)
-                for (uint32_t a = 0; a < t->lv[0].na; a++)
-                    vxt_param_to_dir(t->param, t->lv[0].na, a, b, dirs + 3 * ((size_t)b * t->lv[0].na + a));
         }
     }
     if (r == VXT_OK) {
@@ -250,7 +242,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
             opt.progress(opt.progress_user, 1.0);
     }
     if (job) {
-        vxt__free(opt.alloc, job->dirs);
+        job->kind->bake_end(t, job->ctx);
         vxt__free(opt.alloc, job);
     }
     if (r == VXT_OK) r = vxt__build_levels(t, opt.levels, diag);

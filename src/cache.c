@@ -37,7 +37,7 @@ struct vxt__lazy {
 static size_t tile_bytes(const vxt_texture *t, size_t ci) {
     const vxt_chunk_info *c = &t->chunks[ci];
     const vxt__level *L = &t->lv[c->level];
-    return (size_t)c->nj * c->nk * L->na * L->nb * sizeof(float);
+    return (size_t)c->nj * c->nk * L->per_cell[c->face] * sizeof(float);
 }
 
 vxt_result vxt__lazy_attach(vxt_texture *t, const vxt__reader *R, vxt_diag *diag) {
@@ -178,7 +178,7 @@ const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uin
     }
     const vxt_chunk_info *c = &t->chunks[ci];
     const vxt__level *L = &t->lv[l];
-    return s->data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * L->na * L->nb;
+    return s->data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * L->per_cell[f];
 }
 
 void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {

@@ -1,5 +1,6 @@
 /* The .vxt decoder: every size, offset, checksum, enum and float is checked
  * before it is used, and every limit before anything is allocated. */
+#include "kind.h"
 #include "reader.h"
 
 #include <errno.h>
@@ -67,9 +68,18 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     uint32_t param = vxt__rd32(p), na = vxt__rd32(p + 4), nb = vxt__rd32(p + 8);
     uint32_t faces = vxt__rd32(p + 12), levels = vxt__rd32(p + 16), tc = vxt__rd32(p + 20);
     uint32_t interp = vxt__rd32(p + 24), layout = vxt__rd32(p + 28), hasx = vxt__rd32(p + 80);
-    if (param > 1)
-        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.param = %u: expected 0 (hemi-oct) or 1 (paper)", param);
-    if (na < 2 || nb < 2) return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: expected at least 2", na, nb);
+    if (param > 2)
+        return FAIL(VXT_ERR_UNSUPPORTED,
+                    "TEXR.param = %u: expected 0 (hemi-oct), 1 (paper) or 2 (face pairs)", param);
+    if (param == VXT_PARAM_PAIRS) {
+        if (na != 0 || nb != 0)
+            return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: face-pair tables (param 2) need 0 x 0", na,
+                        nb);
+        if (layout != 0)
+            return FAIL(VXT_ERR_CORRUPT, "TEXR.layout = %u: face-pair tables (param 2) need 0 (nodes)",
+                        layout);
+    } else if (na < 2 || nb < 2)
+        return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: expected at least 2", na, nb);
     if (na > R->opt.max_angles || nb > R->opt.max_angles)
         return FAIL(VXT_ERR_LIMIT, "TEXR.angles = %u x %u exceeds max_angles %u", na, nb, R->opt.max_angles);
     if (na != nb) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.angles = %u x %u: v1 needs a square grid", na, nb);
@@ -163,6 +173,10 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
         if (!(F->extent[0] > 0) || !(F->extent[1] > 0))
             return FAIL(VXT_ERR_CORRUPT, "FACE[%d].extent: not positive", f);
     }
+    uint32_t cells[3];
+    if (t->param == VXT_PARAM_PAIRS && !vxt__pairs_axis_counts(t, cells))
+        return FAIL(VXT_ERR_CORRUPT, "FACE[].J/K: face-pair tables need faces that meet at an edge to have "
+                                     "the same node count along it (at least 2)");
     return VXT_OK;
 }
 
@@ -271,7 +285,7 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
         return FAIL(VXT_ERR_CORRUPT, "chunk %zu: quadtree budget differs from the first chunk's", ci);
     }
     const vxt__level *L = &t->lv[c->level];
-    size_t per_cell = (size_t)L->na * L->nb;
+    size_t per_cell = L->per_cell[c->face];
     const uint8_t *p = raw + 24, *end = raw + n;
     vxt__qt_chunk_begin(sc);
     for (uint32_t k = 0; k < c->nk; k++)
@@ -304,14 +318,14 @@ float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells) {
     const vxt_chunk_info *c = &t->chunks[ci];
     const vxt__level *L = &t->lv[c->level];
     *row_cells = L->grid[c->face][0];
-    return L->tab[c->face] + ((size_t)c->k0 * L->grid[c->face][0] + c->j0) * L->na * L->nb;
+    return L->tab[c->face] + ((size_t)c->k0 * L->grid[c->face][0] + c->j0) * L->per_cell[c->face];
 }
 
 vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
                              size_t row_cells, vxt__chunk_scratch *cs) {
     const vxt_chunk_info *c = &t->chunks[ci];
     const vxt__level *L = &t->lv[c->level];
-    size_t w = vxt__sample_size(t->type), per_cell = (size_t)L->na * L->nb;
+    size_t w = vxt__sample_size(t->type), per_cell = L->per_cell[c->face];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
     vxt_result r = VXT_OK;
@@ -395,11 +409,11 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
     uint32_t ci = 0;
     for (int l = t->level_count - 1; l >= 0; l--) {
         const vxt__level *L = &t->lv[l];
-        size_t per_cell = (size_t)L->na * L->nb;
-        uint64_t tile_raw_max;
-        if (!vxt__mul_u64((uint64_t)tc * tc, (uint64_t)per_cell * w, &tile_raw_max))
-            tile_raw_max = UINT64_MAX;
         for (int f = 0; f < VXT_FACES; f++) {
+            size_t per_cell = L->per_cell[f];
+            uint64_t tile_raw_max;
+            if (!vxt__mul_u64((uint64_t)tc * tc, (uint64_t)per_cell * w, &tile_raw_max))
+                tile_raw_max = UINT64_MAX;
             uint32_t J = L->grid[f][0], K = L->grid[f][1];
             for (uint32_t k0 = 0; k0 < K; k0 += tc)
                 for (uint32_t j0 = 0; j0 < J; j0 += tc, ci++) {
@@ -664,7 +678,7 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
             for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
                 uint64_t n;
                 if (!vxt__mul_u64((uint64_t)t->lv[l].grid[f][0] * t->lv[l].grid[f][1],
-                                  (uint64_t)t->lv[l].na * t->lv[l].nb * sizeof(float), &n) ||
+                                  (uint64_t)t->lv[l].per_cell[f] * sizeof(float), &n) ||
                     !vxt__add_u64(total, n, &total) || total > R->opt.max_decoded_bytes)
                     r = FAIL(VXT_ERR_LIMIT,
                              "tables: level %d face %d brings the decoded size past max_decoded_bytes %llu",

@@ -65,7 +65,7 @@ static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *
  * quadtree (quadtree.c), all zlib-compressed. */
 static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_scratch *sc, vxt_diag *diag) {
     const vxt__level *L = &t->lv[c->level];
-    size_t per_cell = (size_t)L->na * L->nb;
+    size_t per_cell = L->per_cell[c->face];
     uint8_t *care = vxt__malloc(t->ap, per_cell);
     if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
     vxt__care_mask(t, (int)c->level, (int)c->face, care);
@@ -103,7 +103,7 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
 
 static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt, vxt_diag *diag) {
     const vxt__level *L = &t->lv[c->level];
-    size_t per_cell = (size_t)L->na * L->nb, w = vxt__sample_size(t->type);
+    size_t per_cell = L->per_cell[c->face], w = vxt__sample_size(t->type);
     size_t cells = (size_t)c->nj * c->nk;
     /* samples no lookup reads are written as 0: zlib makes them nearly free */
     uint8_t *care = vxt__malloc(t->ap, per_cell);
@@ -141,7 +141,10 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         for (int f = 0; f < VXT_FACES; f++)
             nchunks += (size_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
     chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
-    size_t tile_bytes = (size_t)tc * tc * t->lv[0].na * t->lv[0].nb * vxt__sample_size(t->type);
+    size_t most = 0; /* values per spatial sample, the largest face (level 0 holds the most) */
+    for (int f = 0; f < VXT_FACES; f++)
+        if (t->lv[0].per_cell[f] > most) most = t->lv[0].per_cell[f];
+    size_t tile_bytes = (size_t)tc * tc * most * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
     vxt__buf b = {NULL, 0, 0, t->ap, 0};
     vxt_result r = VXT_OK;
@@ -275,7 +278,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
             vxt__wr32(b.p + iat + ilen, (uint32_t)crc32(0L, b.p + iat, (uInt)ilen));
             uint8_t *h = b.p + VXT__MAGIC_LEN;
             vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
-            vxt__wr16(h + 2, VXT_FORMAT_MINOR);
+            vxt__wr16(h + 2, (uint16_t)vxt__format_minor(t));
             vxt__wr32(h + 4, VXT__HEADER_SIZE);
             vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
             vxt__wr64(h + 16, 0);                                          /* optional features */

@@ -114,8 +114,13 @@ typedef struct vxt__level {
     uint32_t tiles[VXT_FACES][2]; /* tiles along j and k */
     /* fractional sample index along a face axis = u * pos_scale + pos_bias */
     double pos_scale[VXT_FACES][2];
-    double dir_scale;         /* (na - 1) / (level 0's na - 1): level-0 direction coords to ours */
-    float *tab[VXT_FACES];    /* [k][j][b][a]; NULL in a lazy texture */
+    double dir_scale; /* (na - 1) / (level 0's na - 1): level-0 direction coords to ours */
+    /* values per spatial sample: na * nb for a direction table, the exit nodes
+     * of the faces after f for face-pair tables (the table kind's layout) */
+    size_t per_cell[VXT_FACES];
+    /* face-pair tables: where exit face g's block starts in a sample of face f < g */
+    size_t exit_off[VXT_FACES][VXT_FACES];
+    float *tab[VXT_FACES];    /* [k][j][per_cell]; NULL in a lazy texture */
     size_t chunk0[VXT_FACES]; /* file-order index of this level's first chunk of each face */
 } vxt__level;
 
@@ -156,6 +161,11 @@ struct vxt_texture {
 };
 
 vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out);
+/* The container minor version a texture needs: 2 for face-pair tables, else 1
+ * (so files that 1.1 readers could read stay 1.1 files). */
+static inline int vxt__format_minor(const vxt_texture *t) {
+    return t->param == VXT_PARAM_PAIRS ? 2 : 1;
+}
 /* Recompute w2o_scale after w2o changed. */
 void vxt__texture_set_scale(vxt_texture *t);
 /* Derive every level's geometry and the lookup constants once level 0's
@@ -165,7 +175,7 @@ int vxt__texture_prepare(vxt_texture *t);
 /* Allocate the tables of every level. */
 vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag);
 static inline uint64_t vxt__level_face_values(const vxt__level *L, int f) {
-    return (uint64_t)L->grid[f][0] * L->grid[f][1] * L->na * L->nb;
+    return (uint64_t)L->grid[f][0] * L->grid[f][1] * L->per_cell[f];
 }
 static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
     return vxt__level_face_values(&t->lv[0], f);
@@ -179,25 +189,6 @@ static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t 
     const vxt__level *L = &t->lv[l];
     return L->chunk0[f] + (size_t)(k / t->tile_cells) * L->tiles[f][0] + j / t->tile_cells;
 }
-/* Build coarse levels 1 .. count-1 from level 0 (levels.c); count 0 picks
- * the default. */
-/* Where a world ray enters the box (lookup.c): face, face coordinates, level-0
- * direction coordinates, the clipped interval; 0 if it misses. */
-typedef struct vxt__entry {
-    int face, faces_on; /* where the ray enters */
-    double u, v, t0, t1, loc[3];
-    int tface; /* the table that holds its line: face, or where the reverse enters */
-    double tu, tv, tfa, tfb;
-} vxt__entry;
-int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
-/* The level-0 samples a lookup blends and their weights (16 bilinear, 64
- * cubic); only the geometry of t is read, so a texture without tables works. */
-typedef struct vxt__tap {
-    uint32_t j, k, a, b;
-    float w;
-} vxt__tap;
-int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
-                     vxt__tap taps[64]);
 /* Lines stored once (lines.c): is the object-space direction d answered by
  * its reverse; which direction samples of (level, face) a file must hold. */
 int vxt__line_reversed(const vxt_texture *t, const double d[3]);
@@ -215,6 +206,8 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, v
 /* vxt_bake with the resolution chosen for a p99 target (autores.c). */
 vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
                           vxt_diag *diag);
+/* Build coarse levels 1 .. count-1 from level 0 (levels.c); count 0 picks
+ * the default. */
 vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag);
 /* The default level count for a level-0 geometry (levels.c). */
 int vxt__default_levels(const vxt_texture *t);
@@ -230,6 +223,14 @@ void vxt__lazy_free(vxt_texture *t);
 const float *vxt__lazy_cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
 void vxt__lazy_lock(const vxt_texture *t);
 void vxt__lazy_unlock(const vxt_texture *t);
+/* The values of spatial sample (j, k) of face f at level l, whatever the
+ * storage (cells.c): resident tables, a stream (NULL until its chunk is in) or
+ * a lazy cache (fetched on first use, NULL if it cannot be).  Lookups and
+ * samples read tables only through it; with a lazy texture, call it between
+ * vxt__cells_lock and vxt__cells_unlock and use the pointer before unlocking. */
+const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
+void vxt__cells_lock(const vxt_texture *t);
+void vxt__cells_unlock(const vxt_texture *t);
 static inline size_t vxt__sample_size(vxt_sample_type ty) {
     return ty == VXT_SAMPLE_F16 ? 2 : 4;
 }

@@ -101,6 +101,7 @@ static void filter_pass(const float *in, float *out, size_t outer, size_t inner,
 }
 
 int vxt__default_levels(const vxt_texture *t) {
+    if (t->param == VXT_PARAM_PAIRS) return 1; /* their prefilter is not written yet */
     int nodes = t->layout == VXT_LAYOUT_NODES;
     uint32_t na = t->lv[0].na, cells = 0;
     for (int f = 0; f < VXT_FACES; f++)
@@ -172,6 +173,9 @@ vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag) {
     vxt__free(t->ap, t->chunks);
     t->chunks = NULL;
     t->chunk_count = 0;
+    if (t->param == VXT_PARAM_PAIRS && count > 1)
+        return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
+                         "levels = %d: coarse levels of face-pair tables are not implemented yet", count);
     t->level_count = count ? count : vxt__default_levels(t);
     if (!vxt__texture_prepare(t)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels: invalid geometry");
     for (int l = 1; l < t->level_count; l++) {

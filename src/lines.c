@@ -24,7 +24,7 @@ int vxt__line_reversed(const vxt_texture *t, const double d[3]) {
 void vxt__care_mask(const vxt_texture *t, int l, int f, uint8_t *mask) {
     const vxt__level *L = &t->lv[l];
     uint32_t na = L->na, nb = L->nb;
-    size_t nn = (size_t)na * nb;
+    size_t nn = L->per_cell[f];
     if (!t->lines_once || f == 0) { /* -x: every inward direction has d.x > 0 */
         memset(mask, 1, nn);
         return;

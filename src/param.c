@@ -77,3 +77,32 @@ void vxt_param_to_dir(vxt_param p, uint32_t n, double fa, double fb, double d[3]
     if (d[2] < 0) d[2] = 0;
     normalize(d);
 }
+
+static const char *const PARAM_NAMES[] = {"hemioct", "paper", "pairs"};
+static const char *const INTERP_NAMES[] = {"bilinear", "cubic"};
+
+const char *vxt_param_name(vxt_param p) {
+    return (unsigned)p < 3 ? PARAM_NAMES[p] : "?";
+}
+
+const char *vxt_interp_name(vxt_interp i) {
+    return (unsigned)i < 2 ? INTERP_NAMES[i] : "?";
+}
+
+int vxt_param_from_name(const char *name, vxt_param *out) {
+    for (int i = 0; name && i < 3; i++)
+        if (!strcmp(name, PARAM_NAMES[i])) {
+            *out = (vxt_param)i;
+            return 0;
+        }
+    return -1;
+}
+
+int vxt_interp_from_name(const char *name, vxt_interp *out) {
+    for (int i = 0; name && i < 2; i++)
+        if (!strcmp(name, INTERP_NAMES[i])) {
+            *out = (vxt_interp)i;
+            return 0;
+        }
+    return -1;
+}

@@ -1,5 +1,5 @@
 /* The texture object: creation, metadata, transform and introspection. */
-#include "internal.h"
+#include "kind.h"
 
 #include <math.h>
 #include <stdatomic.h>
@@ -59,6 +59,7 @@ int vxt__texture_prepare(vxt_texture *t) {
                     L->grid[f][e] = nodes ? P->grid[f][e] / 2 + 1 : (P->grid[f][e] + 1) / 2;
         }
         L->dir_scale = t->lv[0].na > 1 ? (double)(L->na - 1) / (double)(t->lv[0].na - 1) : 1;
+        vxt__kind_of(t)->layout_level(t, l);
         for (int f = 0; f < VXT_FACES; f++)
             for (int e = 0; e < 2; e++) {
                 double n = (double)L->grid[f][e] - (nodes ? 1 : 0);
@@ -244,19 +245,20 @@ float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint3
                     uint32_t b) {
     if (!t || level < 0 || level >= t->level_count || face < 0 || face >= VXT_FACES) return NAN;
     const vxt__level *L = &t->lv[level];
-    if (j >= L->grid[face][0] || k >= L->grid[face][1] || a >= L->na || b >= L->nb) return NAN;
-    size_t s = (size_t)b * L->na + a;
-    if (t->lazy) {
-        vxt__lazy_lock(t);
-        const float *p = vxt__lazy_cell(t, level, face, j, k);
-        float v = p ? p[s] : NAN;
-        vxt__lazy_unlock(t);
-        return v;
+    if (j >= L->grid[face][0] || k >= L->grid[face][1]) return NAN;
+    size_t s;
+    if (t->param == VXT_PARAM_PAIRS) { /* a: the value's index in the sample's run */
+        if (a >= L->per_cell[face] || b != 0) return NAN;
+        s = a;
+    } else {
+        if (a >= L->na || b >= L->nb) return NAN;
+        s = (size_t)b * L->na + a;
     }
-    if (t->ready &&
-        !atomic_load_explicit(&t->ready[vxt__chunk_of(t, level, face, j, k)], memory_order_acquire))
-        return NAN; /* not arrived yet */
-    return L->tab[face][((size_t)k * L->grid[face][0] + j) * L->na * L->nb + s];
+    vxt__cells_lock(t);
+    const float *p = vxt__cell(t, level, face, j, k);
+    float v = p ? p[s] : NAN; /* NaN: not arrived yet, or not fetched */
+    vxt__cells_unlock(t);
+    return v;
 }
 
 int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {

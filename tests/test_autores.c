@@ -2,7 +2,7 @@
  * blends; a texture baked for a p99 target meets it on lines the baker never
  * saw, once written and read back; a coarser grid would not have; the choice is
  * recorded; impossible targets and bad options fail with a message. */
-#include "../src/internal.h"
+#include "../src/kind.h"
 #include "testutil.h"
 
 static vxt_scene *blob_scene(void) {
@@ -30,11 +30,11 @@ static void test_taps_match_lookups(void) {
             vxt__entry e;
             if (!vxt__ray_entry(t, o, d, &e)) continue;
             vxt__tap taps[64];
-            int n = vxt__lookup_taps(t, e.tface, e.tu, e.tv, e.tfa, e.tfb, taps);
+            int n = vxt__lookup_taps(t, e.f, e.x[0], e.x[1], e.x[2], e.x[3], taps);
             CHECK(n == (mode ? 64 : 16));
             double sum = 0, wsum = 0;
             for (int q = 0; q < n; q++) {
-                sum += taps[q].w * vxt_sample(t, e.tface, taps[q].j, taps[q].k, taps[q].a, taps[q].b);
+                sum += taps[q].w * vxt_sample(t, e.f, taps[q].j, taps[q].k, taps[q].a, taps[q].b);
                 wsum += taps[q].w;
             }
             if (sum < 0) sum = 0;

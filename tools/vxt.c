@@ -91,13 +91,8 @@ static vxt_scene *scene_or_die(const char *path) {
     return s;
 }
 
-static const char *param_name(vxt_param p) {
-    return p == VXT_PARAM_PAPER ? "paper" : "hemioct";
-}
-
-static const char *interp_name(vxt_interp i) {
-    return i == VXT_INTERP_CUBIC ? "cubic" : "bilinear";
-}
+#define param_name  vxt_param_name
+#define interp_name vxt_interp_name
 
 /* ---------------------------------------------------------------- inputs */
 
@@ -313,20 +308,12 @@ static int cmd_bake(int argc, char **argv) {
                 die_usage("--layout expects 'nodes' or 'centres', got '%s'", p);
         } else if (!strcmp(a, "--interp")) {
             const char *p = need(argc, argv, &i);
-            if (!strcmp(p, "bilinear"))
-                o.interp = VXT_INTERP_BILINEAR;
-            else if (!strcmp(p, "cubic"))
-                o.interp = VXT_INTERP_CUBIC;
-            else
+            if (vxt_interp_from_name(p, &o.interp))
                 die_usage("--interp expects 'bilinear' or 'cubic', got '%s'", p);
         } else if (!strcmp(a, "--param")) {
             const char *p = need(argc, argv, &i);
-            if (!strcmp(p, "paper"))
-                o.param = VXT_PARAM_PAPER;
-            else if (!strcmp(p, "hemioct"))
-                o.param = VXT_PARAM_HEMIOCT;
-            else
-                die_usage("--param expects 'hemioct' or 'paper', got '%s'", p);
+            if (vxt_param_from_name(p, &o.param))
+                die_usage("--param expects 'hemioct', 'paper' or 'pairs', got '%s'", p);
         } else if (a[0] == '-' && a[1])
             die_usage("bake: unknown option '%s'", a);
         else if (!scene_path)
@@ -335,10 +322,11 @@ static int cmd_bake(int argc, char **argv) {
             die_usage("bake: unexpected argument '%s'", a);
     }
     if (!scene_path || !out)
-        die_usage("%s",
-                  "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper] "
-                  "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
-                  "[--levels N]");
+        die_usage(
+            "%s",
+            "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
+            "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
+            "[--levels N]");
     input in;
     load_input(scene_path, &va, &in);
     vxt_source src = in.src;
@@ -1093,7 +1081,7 @@ static void usage(FILE *f) {
         f,
         "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
         "usage:\n"
-        "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper]\n"
+        "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs]\n"
         "           [--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N]\n"
         "           [--box x0 y0 z0 x1 y1 z1]\n"
         "           [--max-error E | --max-tau-error E]  (quadtree tables; angles 2^L + 1; without\n"

@@ -1,0 +1,159 @@
+/* The table seam: what a table kind (per-face direction tables, face-pair
+ * tables) implements so that the baker, the writer, the readers, the levels
+ * builder and the lookups need not know which kind a texture holds.
+ *
+ * Storage is shared by every kind: each face has a J x K grid of spatial
+ * samples, and each spatial sample a run of per_cell values (its "cell").
+ * What those values mean, how a line finds them and how they are baked is the
+ * kind's business. */
+#ifndef VXT_KIND_H
+#define VXT_KIND_H
+
+#include "internal.h"
+
+/* Where a world ray meets the box and the table coordinates of its line. */
+typedef struct vxt__entry {
+    int face, faces_on; /* where the ray enters */
+    double u, v, t0, t1, loc[3];
+    /* the table that holds its line: face f (the face-pair kind: the lower
+     * face of the pair, exit face g), and coordinates x: per-face (u, v, level-0
+     * direction a, b); face pairs (u, v on f, u, v on g) */
+    int f, g;
+    double x[4];
+} vxt__entry;
+
+typedef struct vxt__kind {
+    const char *name;
+    /* Values per spatial sample of level l (L->per_cell, L->exit_off), once its
+     * grids are known. */
+    void (*layout_level)(vxt_texture *t, int l);
+    /* Table coordinates of object-space line o + s d entering at s = t0 and
+     * leaving at s = t1 (dn: d normalized); e->face, u, v, loc are set. */
+    void (*coords)(const vxt_texture *t, const double o[3], const double d[3], const double dn[3], double t0,
+                   double t1, vxt__entry *e);
+    /* Chord optical depth at level l from complete, resident tables. */
+    float (*lookup)(const vxt_texture *t, int l, const vxt__entry *e);
+    /* The same through vxt__cell (streams, lazy reads); 0 if a value is missing. */
+    int (*lookup_checked)(const vxt_texture *t, int l, const vxt__entry *e, float *out);
+    /* Direction step of level 0 in radians for footprint selection (0: the
+     * kind's directions are resolved by its spatial grid). */
+    double (*dir_step)(const vxt_texture *t);
+    /* Baking: a context built once (directions, node points), then every
+     * value of one level-0 spatial sample. */
+    vxt_result (*bake_begin)(const vxt_texture *t, void **ctx);
+    void (*bake_cell)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                      uint32_t k, float *out);
+    void (*bake_end)(const vxt_texture *t, void *ctx);
+} vxt__kind;
+
+extern const vxt__kind vxt__kind_face;  /* hemi-oct and paper direction tables (kind_face.c) */
+extern const vxt__kind vxt__kind_pairs; /* face-pair tables over lines (kind_pairs.c) */
+
+static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
+    return t->param == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
+}
+
+/* Shared by the kinds (lookup.c). */
+int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
+/* Of the faces surface point p lies on, the one unit direction dn enters least
+ * obliquely (o, d: the ray, for the rounding fallback); its face coordinates
+ * and the face-local direction.  Returns how many faces hold p. */
+int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                  const double d[3], int *face, double *uo, double *vo, double loc[3]);
+/* The sample point of spatial sample (j, k) of face f at level 0, on the face
+ * plane exactly and inside the box (bake.c). */
+void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);
+
+/* Face-pair tables: the cells along each box axis, from the face grids; 0 if
+ * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
+int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);
+
+/* Per-face kind internals the resolution search uses (kind_face.c). */
+typedef struct vxt__tap {
+    uint32_t j, k, a, b;
+    float w;
+} vxt__tap;
+/* The level-0 samples a lookup blends and their weights (16 bilinear, 64
+ * cubic); only the geometry of t is read, so a texture without tables works. */
+int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
+                     vxt__tap taps[64]);
+/* The exact optical depth a bake stores at level-0 sample (f, j, k) along
+ * face-local unit direction dl. */
+double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
+                       const double dl[3]);
+
+/* One axis of an interpolation kernel: `n` weights on consecutive samples
+ * from `i0` (n = 2 linear, 4 cubic). */
+typedef struct vxt__axis {
+    size_t i0;
+    int n;
+    float w[4];
+} vxt__axis;
+
+/* Linear weights at fractional sample coordinate f of an axis of `count`
+ * samples, clamped to the table (NaN clamps low). */
+static inline void vxt__axis_linear(double f, uint32_t count, vxt__axis *a) {
+    a->n = 2;
+    a->w[2] = a->w[3] = 0;
+    if (count < 2) {
+        a->i0 = 0;
+        a->n = 1;
+        a->w[0] = 1;
+        a->w[1] = 0;
+        return;
+    }
+    double top = (double)(count - 1);
+    if (!(f > 0)) f = 0;
+    if (f >= top) {
+        a->i0 = count - 2;
+        a->w[0] = 0;
+        a->w[1] = 1;
+        return;
+    }
+    size_t i = (size_t)f;
+    float x = (float)(f - (double)i);
+    a->i0 = i;
+    a->w[0] = 1 - x;
+    a->w[1] = x;
+}
+
+/* Catmull-Rom weights keeping third order at the borders: the missing
+ * neighbour is extrapolated, p[-1] = 3 p[0] - 3 p[1] + p[2] (and likewise past
+ * the end), folded into the weights of four consecutive samples.  Axes of
+ * fewer than 4 samples fall back to linear. */
+static inline void vxt__axis_cubic_extrap(double f, uint32_t count, vxt__axis *a) {
+    if (count < 4) {
+        vxt__axis_linear(f, count, a);
+        return;
+    }
+    double top = (double)(count - 1);
+    if (!(f > 0)) f = 0;
+    if (f > top) f = top;
+    size_t i = (size_t)f;
+    if (i > count - 2) i = count - 2;
+    float x = (float)(f - (double)i), x2 = x * x, x3 = x2 * x;
+    float wm = 0.5f * (-x3 + 2 * x2 - x), w0 = 0.5f * (3 * x3 - 5 * x2 + 2),
+          w1 = 0.5f * (-3 * x3 + 4 * x2 + x), w2 = 0.5f * (x3 - x2);
+    a->n = 4;
+    if (i == 0) {
+        a->i0 = 0;
+        a->w[0] = w0 + 3 * wm;
+        a->w[1] = w1 - 3 * wm;
+        a->w[2] = w2 + wm;
+        a->w[3] = 0;
+    } else if (i == count - 2) {
+        a->i0 = count - 4;
+        a->w[0] = 0;
+        a->w[1] = wm + w2;
+        a->w[2] = w0 - 3 * w2;
+        a->w[3] = w1 + 3 * w2;
+    } else {
+        a->i0 = i - 1;
+        a->w[0] = wm;
+        a->w[1] = w0;
+        a->w[2] = w1;
+        a->w[3] = w2;
+    }
+}
+
+#endif

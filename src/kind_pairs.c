@@ -1,0 +1,255 @@
+/* Face-pair tables: tables over lines (format-spec 4.4).
+ *
+ * A line through the box is named by its two ends: a node of face f's grid
+ * and a node of face g's grid.  For every unordered pair f < g the table holds
+ * tau of the segment between every node of f and every node of g, so each
+ * line is stored once and a reversed ray reads the same values.  The spatial
+ * sample (j, k) of face f holds, for g = f+1 .. 5 in turn, g's node grid
+ * (k fastest-outer, j fastest).  tau(entry, exit) has no crease inside a pair
+ * table, and both ends of a long chord are sampled at the node spacing: that
+ * is where the accuracy per value comes from. */
+#include "kind.h"
+
+#include <math.h>
+
+/* The box axis a face's S (e = 0) or Up (e = 1) runs along, and its sign. */
+static void face_axis(const vxt_face_info *F, int e, int *axis, int *sign) {
+    const double *v = e ? F->Up : F->S;
+    for (int a = 0; a < 3; a++)
+        if (v[a] != 0) {
+            *axis = a;
+            *sign = v[a] > 0 ? 1 : -1;
+            return;
+        }
+    *axis = 0;
+    *sign = 1;
+}
+
+int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]) {
+    uint32_t c[3] = {0, 0, 0};
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++) {
+            int a, s;
+            face_axis(&t->faces[f], e, &a, &s);
+            uint32_t n = t->faces[f].grid[e];
+            if (n < 2) return 0;
+            if (c[a] && c[a] != n - 1) return 0; /* faces meeting at an edge share its nodes */
+            c[a] = n - 1;
+        }
+    for (int a = 0; a < 3; a++)
+        cells[a] = c[a];
+    return c[0] && c[1] && c[2];
+}
+
+static void layout_level(vxt_texture *t, int l) {
+    vxt__level *L = &t->lv[l];
+    for (int f = 0; f < VXT_FACES; f++) {
+        size_t off = 0;
+        for (int g = 0; g < VXT_FACES; g++) {
+            L->exit_off[f][g] = off;
+            if (g > f) off += (size_t)L->grid[g][0] * L->grid[g][1];
+        }
+        L->per_cell[f] = off;
+    }
+}
+
+/* The exit end: of the faces q lies on, the one the reversed ray enters
+ * least obliquely; never the entry face (a line cannot enter and leave
+ * through one face, but rounding can put both ends on one plane). */
+static void exit_end(const vxt_texture *t, const double q[3], const double dn[3], int f, int *g, double *u,
+                     double *v) {
+    double rn[3] = {-dn[0], -dn[1], -dn[2]}, loc[3];
+    vxt__entry_at(t, q, rn, q, rn, g, u, v, loc);
+    if (*g != f) return;
+    int best = f ^ 1; /* the opposite face if q lies on no other */
+    for (int h = 0; h < VXT_FACES; h++) {
+        int a = h / 2;
+        double plane = (h & 1) ? t->hi[a] : t->lo[a];
+        if (h != f && fabs(q[a] - plane) <= 1e-9 * (t->hi[a] - t->lo[a])) {
+            best = h;
+            break;
+        }
+    }
+    const vxt_face_info *F = &t->faces[best];
+    const double *Ti = F->Tinv;
+    double uu = Ti[0] * q[0] + Ti[1] * q[1] + Ti[2] * q[2] + Ti[3];
+    double vv = Ti[4] * q[0] + Ti[5] * q[1] + Ti[6] * q[2] + Ti[7];
+    *u = uu < 0 ? 0 : uu > F->extent[0] ? F->extent[0] : uu;
+    *v = vv < 0 ? 0 : vv > F->extent[1] ? F->extent[1] : vv;
+    *g = best;
+}
+
+/* Lower face first, so a line and its reverse read the same table. */
+static void coords(const vxt_texture *t, const double o[3], const double d[3], const double dn[3], double t0,
+                   double t1, vxt__entry *e) {
+    (void)t0;
+    double q[3];
+    for (int i = 0; i < 3; i++)
+        q[i] = o[i] + t1 * d[i];
+    int g;
+    double ug, vg;
+    exit_end(t, q, dn, e->face, &g, &ug, &vg);
+    if (e->face < g) {
+        e->f = e->face;
+        e->g = g;
+        e->x[0] = e->u;
+        e->x[1] = e->v;
+        e->x[2] = ug;
+        e->x[3] = vg;
+    } else {
+        e->f = g;
+        e->g = e->face;
+        e->x[0] = ug;
+        e->x[1] = vg;
+        e->x[2] = e->u;
+        e->x[3] = e->v;
+    }
+}
+
+static inline void axis_of(const vxt__level *L, int face, int e, double x, int cubic, vxt__axis *a) {
+    double f = x * L->pos_scale[face][e];
+    if (cubic)
+        vxt__axis_cubic_extrap(f, L->grid[face][e], a);
+    else
+        vxt__axis_linear(f, L->grid[face][e], a);
+}
+
+/* The exit-grid part of the kernel in one entry node's run. */
+static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju, const vxt__axis *kv) {
+    float s = 0;
+    if (ju->n == 4) {
+        for (int y = 0; y < kv->n; y++) {
+            const float *r = base + (kv->i0 + (size_t)y) * row + ju->i0;
+            s += kv->w[y] * (ju->w[0] * r[0] + ju->w[1] * r[1] + ju->w[2] * r[2] + ju->w[3] * r[3]);
+        }
+        return s;
+    }
+    for (int y = 0; y < kv->n; y++) {
+        const float *r = base + (kv->i0 + (size_t)y) * row + ju->i0;
+        float rs = 0;
+        for (int x = 0; x < ju->n; x++)
+            rs += ju->w[x] * r[x];
+        s += kv->w[y] * rs;
+    }
+    return s;
+}
+
+/* Quadrilinear (16 values) or extrapolated Catmull-Rom (256) over entry node
+ * and exit node; `checked` reads cells through the accessor. */
+static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int checked, float *out) {
+    const vxt__level *L = &t->lv[l];
+    int f = e->f, g = e->g, cubic = t->interp == VXT_INTERP_CUBIC;
+    vxt__axis ax[4];
+    axis_of(L, f, 0, e->x[0], cubic, &ax[0]);
+    axis_of(L, f, 1, e->x[1], cubic, &ax[1]);
+    axis_of(L, g, 0, e->x[2], cubic, &ax[2]);
+    axis_of(L, g, 1, e->x[3], cubic, &ax[3]);
+    size_t per = L->per_cell[f], off = L->exit_off[f][g], row = L->grid[g][0];
+    uint32_t J = L->grid[f][0];
+    float sum = 0;
+    int ok = 1;
+    if (checked) vxt__cells_lock(t);
+    for (int b = 0; b < ax[1].n && ok; b++)
+        for (int a = 0; a < ax[0].n; a++) {
+            float w = ax[0].w[a] * ax[1].w[b];
+            if (w == 0) continue;
+            uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a), k = (uint32_t)(ax[1].i0 + (size_t)b);
+            const float *cell = checked ? vxt__cell(t, l, f, j, k) : L->tab[f] + ((size_t)k * J + j) * per;
+            if (!cell) {
+                ok = 0;
+                break;
+            }
+            sum += w * exit_sum(cell + off, row, &ax[2], &ax[3]);
+        }
+    if (checked) vxt__cells_unlock(t);
+    *out = sum > 0 ? sum : 0; /* the cubic overshoots below 0 next to sharp edges */
+    return ok;
+}
+
+static float lookup(const vxt_texture *t, int l, const vxt__entry *e) {
+    float v;
+    lookup_level(t, l, e, 0, &v);
+    return v;
+}
+
+static int lookup_checked(const vxt_texture *t, int l, const vxt__entry *e, float *out) {
+    return lookup_level(t, l, e, 1, out);
+}
+
+static double dir_step(const vxt_texture *t) {
+    (void)t;
+    return 0; /* directions are resolved by the exit grid */
+}
+
+/* Node points of every face, computed per box axis so that the nodes two
+ * faces share on an edge are the same points bit for bit (the same lines,
+ * whichever table holds them). */
+typedef struct pairs_ctx {
+    double *pts[VXT_FACES];
+} pairs_ctx;
+
+static double axis_node(const vxt_texture *t, int a, uint32_t i, uint32_t cells) {
+    if (i == 0) return t->lo[a];
+    if (i >= cells) return t->hi[a];
+    return t->lo[a] + (t->hi[a] - t->lo[a]) * ((double)i / (double)cells);
+}
+
+static void bake_end(const vxt_texture *t, void *ctx) {
+    pairs_ctx *c = ctx;
+    if (!c) return;
+    for (int f = 0; f < VXT_FACES; f++)
+        vxt__free(t->ap, c->pts[f]);
+    vxt__free(t->ap, c);
+}
+
+static vxt_result bake_begin(const vxt_texture *t, void **out) {
+    uint32_t cells[3];
+    pairs_ctx *c = vxt__calloc(t->ap, 1, sizeof *c);
+    *out = c;
+    if (!c) return VXT_ERR_NOMEM;
+    if (!vxt__pairs_axis_counts(t, cells)) return VXT_ERR_INVALID_ARG;
+    for (int f = 0; f < VXT_FACES; f++) {
+        const vxt_face_info *F = &t->faces[f];
+        uint32_t J = F->grid[0], K = F->grid[1];
+        c->pts[f] = vxt__malloc(t->ap, (size_t)J * K * 3 * sizeof(double));
+        if (!c->pts[f]) return VXT_ERR_NOMEM;
+        int as, ss, au, su;
+        face_axis(F, 0, &as, &ss);
+        face_axis(F, 1, &au, &su);
+        for (uint32_t k = 0; k < K; k++)
+            for (uint32_t j = 0; j < J; j++) {
+                double *p = c->pts[f] + 3 * ((size_t)k * J + j);
+                p[f / 2] = (f & 1) ? t->hi[f / 2] : t->lo[f / 2];
+                p[as] = axis_node(t, as, ss > 0 ? j : cells[as] - j, cells[as]);
+                p[au] = axis_node(t, au, su > 0 ? k : cells[au] - k, cells[au]);
+            }
+    }
+    return VXT_OK;
+}
+
+/* Coincident nodes (the same corner or edge node seen from two faces) are a
+ * segment of length 0: tau 0. */
+static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                      uint32_t k, float *out) {
+    const pairs_ctx *c = ctx;
+    const double *pa = c->pts[f] + 3 * ((size_t)k * t->faces[f].grid[0] + j);
+    for (int g = f + 1; g < VXT_FACES; g++) {
+        size_t n = (size_t)t->faces[g].grid[0] * t->faces[g].grid[1];
+        float *o = out + t->lv[0].exit_off[f][g];
+        for (size_t i = 0; i < n; i++) {
+            const double *pb = c->pts[g] + 3 * i;
+            double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+            double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            double tau = 0;
+            if (len > 0) {
+                for (int q = 0; q < 3; q++)
+                    d[q] /= len;
+                tau = vxt_source_integrate(src, pa, d, 0, len);
+            }
+            o[i] = (float)(tau >= 0 ? tau : 0); /* a user callback's NaN or rounding below zero */
+        }
+    }
+}
+
+const vxt__kind vxt__kind_pairs = {"pairs",  layout_level, coords,    lookup,  lookup_checked,
+                                   dir_step, bake_begin,   bake_cell, bake_end};
