@@ -101,10 +101,9 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
         if (opt->lines_once)
             return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                              "lines_once with face-pair tables: they store each line once already");
-        if (opt->max_error > 0 || opt->auto_resolution)
+        if (opt->auto_resolution)
             return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
-                             "max_error with face-pair tables: quadtree coding of pair tables is not "
-                             "implemented yet (flat tables only)");
+                             "auto_resolution with face-pair tables: not implemented yet (give cells)");
         if (opt->levels > 1)
             return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
                              "levels = %d with face-pair tables: only the finest level is implemented yet",
@@ -124,7 +123,8 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
     if (!(opt->max_error >= 0) || !isfinite(opt->max_error))
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "max_error = %g: expected a finite value >= 0",
                          opt->max_error);
-    if (opt->max_error > 0 && !opt->auto_resolution && ((opt->angles - 1) & (opt->angles - 2)))
+    if (opt->max_error > 0 && !opt->auto_resolution && opt->param != VXT_PARAM_PAIRS &&
+        ((opt->angles - 1) & (opt->angles - 2)))
         return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                          "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
                          opt->angles);
@@ -251,7 +251,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
         snprintf(buf, sizeof buf, "%d", opt.cells);
         r = vxt_texture_set_meta(t, "vxt:bake.cells", buf);
         snprintf(buf, sizeof buf, "%d", opt.angles);
-        if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
+        if (r == VXT_OK && opt.param != VXT_PARAM_PAIRS) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
         if (r == VXT_OK)
             r = vxt_texture_set_meta(t, "vxt:bake.integrator", src->integrate ? "exact" : "gauss-legendre-4");
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");

@@ -1,5 +1,6 @@
 /* The .vxt decoder: every size, offset, checksum, enum and float is checked
  * before it is used, and every limit before anything is allocated. */
+#include "codec.h"
 #include "kind.h"
 #include "reader.h"
 
@@ -307,9 +308,40 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
     return VXT_OK;
 }
 
+static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_info *c, size_t ci,
+                                     vxt__chunk_scratch *cs, float *dst, size_t row_cells, size_t per_cell,
+                                     size_t rsize) {
+    vxt__quant_head h;
+    vxt_result r = vxt__quant_header(cs->raw, rsize, (size_t)c->nj * c->nk * per_cell, &h);
+    if (r != VXT_OK)
+        return FAIL(VXT_ERR_CORRUPT,
+                    "chunk %zu (level %u face %u): codec 4 header (quantum, max_error, metric, word size, "
+                    "predictor) invalid or raw_size %zu does not fit it",
+                    ci, c->level, c->face, rsize);
+    if (t->max_error == 0) {
+        t->max_error = h.max_error;
+        t->error_metric = (vxt_error_metric)h.metric;
+    } else if (t->max_error != h.max_error || t->error_metric != (vxt_error_metric)h.metric) {
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: codec 4 budget differs from the first chunk's", ci);
+    }
+    size_t need = ((size_t)c->nj + 2) * per_cell;
+    if (need > cs->quant_cap) {
+        uint32_t *n = vxt__realloc(R->a, cs->quant, need * sizeof *n);
+        if (!n) return FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+        cs->quant = n;
+        cs->quant_cap = need;
+    }
+    vxt__tile_out o = {dst, row_cells, per_cell, c->nj, c->nk};
+    vxt__run_layout lay;
+    vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
+    vxt__quant_decode(cs->raw, &h, &o, &lay, cs->quant);
+    return VXT_OK;
+}
+
 void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs) {
     vxt__free(a, cs->raw);
     vxt__free(a, cs->filt);
+    vxt__free(a, cs->quant);
     vxt__qt_scratch_free(&cs->qt);
     memset(cs, 0, sizeof *cs);
 }
@@ -363,6 +395,8 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
         }
         return decode_quadtree_chunk(R, t, cs->raw, rsize, c, ci, dst, row_cells, &cs->qt);
     }
+    if (c->codec == VXT__CODEC_QUANT)
+        return decode_quant_chunk(R, t, c, ci, cs, dst, row_cells, per_cell, rsize);
     if (c->filter) vxt__filter_decode(cs->filt, cs->raw, (size_t)c->nj * c->nk, per_cell, w);
     const uint8_t *q = cs->raw;
     for (uint32_t k = 0; k < c->nk; k++)
@@ -384,6 +418,44 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
                 out[s] = v;
             }
         }
+    return VXT_OK;
+}
+
+/* An index entry's codec, filter and raw size against its tile of `cells`
+ * spatial samples. */
+static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__level *L, uint32_t ci,
+                                    uint32_t codec, uint32_t filter, uint64_t rsize, uint64_t cells,
+                                    size_t per_cell, uint64_t tile_raw_max) {
+    size_t w = vxt__sample_size(t->type);
+    uint64_t values = cells * per_cell, expect_raw = values * w;
+    /* a quadtree stream's size varies; bound it by the most a tree can hold */
+    uint64_t qt_max = 24 + cells * (40 + 11 * (uint64_t)per_cell);
+    int qt = codec == VXT__CODEC_QUADTREE || codec == VXT__CODEC_QT_OPACITY,
+        quant = codec == VXT__CODEC_QUANT;
+    if (codec > VXT__CODEC_QUANT)
+        return FAIL(
+            VXT_ERR_UNSUPPORTED,
+            "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree), 3 (quadtree, opacity) or "
+            "4 (quantized)",
+            ci, codec);
+    if (filter > VXT__FILTER_CELL_DELTA || ((qt || quant) && filter != VXT__FILTER_NONE))
+        return FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2, 3 and 4)",
+                    ci, filter);
+    if ((qt || quant) && t->type != VXT_SAMPLE_F32)
+        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)", ci, codec);
+    if (qt && (t->param == VXT_PARAM_PAIRS || vxt__qt_levels(L->na) < 0))
+        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci,
+                    codec, L->na);
+    if (quant) {
+        if (rsize != 24 + 2 * values && rsize != 24 + 4 * values)
+            return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: codec 4 needs 24 + %llu x 2 or x 4", ci,
+                        (unsigned long long)rsize, (unsigned long long)values);
+        return VXT_OK;
+    }
+    if (qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max))
+        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci,
+                    (unsigned long long)rsize, qt ? "24 .. " : "",
+                    (unsigned long long)(qt ? qt_max : expect_raw));
     return VXT_OK;
 }
 
@@ -431,34 +503,13 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     uint32_t codec = vxt__rd32(e + 24), filter = vxt__rd32(e + 28);
                     uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
                     uint32_t crc = vxt__rd32(e + 56);
-                    uint64_t expect_raw = (uint64_t)nj * nk * per_cell * w;
-                    /* a quadtree stream's size varies; bound it by the most a tree can hold */
-                    uint64_t qt_max = 24 + (uint64_t)nj * nk * (40 + 11 * (uint64_t)per_cell);
-                    int qt = codec == VXT__CODEC_QUADTREE || codec == VXT__CODEC_QT_OPACITY;
-                    if (codec > VXT__CODEC_QT_OPACITY)
-                        return FAIL(VXT_ERR_UNSUPPORTED,
-                                    "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree) or 3 "
-                                    "(quadtree, opacity)",
-                                    ci, codec);
-                    if (filter > VXT__FILTER_CELL_DELTA || (qt && filter != VXT__FILTER_NONE))
-                        return FAIL(VXT_ERR_UNSUPPORTED,
-                                    "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 and 3)", ci,
-                                    filter);
-                    if (qt && t->type != VXT_SAMPLE_F32)
-                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)",
-                                    ci, codec);
-                    if (qt && vxt__qt_levels(L->na) < 0)
-                        return FAIL(VXT_ERR_CORRUPT,
-                                    "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci,
-                                    codec, L->na);
+                    vxt_result cr = check_entry_codec(R, t, L, ci, codec, filter, rsize, (uint64_t)nj * nk,
+                                                      per_cell, tile_raw_max);
+                    if (cr != VXT_OK) return cr;
                     if (at != off)
                         return FAIL(VXT_ERR_CORRUPT,
                                     "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)", ci,
                                     (unsigned long long)at, (unsigned long long)off);
-                    if (qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max))
-                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci,
-                                    (unsigned long long)rsize, qt ? "24 .. " : "",
-                                    (unsigned long long)(qt ? qt_max : expect_raw));
                     if (csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes)
                         return FAIL(VXT_ERR_LIMIT,
                                     "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,

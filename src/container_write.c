@@ -1,5 +1,6 @@
 /* The .vxt encoder: header, blocks, index, then the zlib chunks, front to
  * back (no seeking), so a reader can use the file as it arrives. */
+#include "codec.h"
 #include "quadtree.h"
 
 #include <errno.h>
@@ -41,7 +42,7 @@ static void end_block(vxt__buf *b, size_t at) {
 }
 
 typedef struct chunk {
-    uint32_t level, face, j0, k0, nj, nk;
+    uint32_t level, face, j0, k0, nj, nk, codec, filter;
     uint8_t *data;
     size_t size, raw_size;
     uint32_t crc;
@@ -79,6 +80,8 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
     vxt__wr32(head + 20, 0);
     vxt__buf_put(&out, head, sizeof head);
     vxt__qt_chunk_begin(sc);
+    c->codec = t->error_metric == VXT_ERROR_TRANSMITTANCE ? VXT__CODEC_QT_OPACITY : VXT__CODEC_QUADTREE;
+    c->filter = VXT__FILTER_NONE;
     vxt_result r = VXT_OK;
     for (uint32_t k = c->k0; k < c->k0 + c->nk && r == VXT_OK; k++)
         for (uint32_t j = c->j0; j < c->j0 + c->nj && r == VXT_OK; j++) {
@@ -98,6 +101,57 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_s
     }
     vxt__free(t->ap, out.p);
     vxt__free(t->ap, care);
+    return r;
+}
+
+typedef struct tile_src {
+    const vxt__level *L;
+    const chunk *c;
+} tile_src;
+
+static const float *tile_cell(void *user, size_t i) {
+    const tile_src *ts = user;
+    const chunk *c = ts->c;
+    uint32_t j = c->j0 + (uint32_t)(i % c->nj), k = c->k0 + (uint32_t)(i / c->nj);
+    return ts->L->tab[c->face] + ((size_t)k * ts->L->grid[c->face][0] + j) * ts->L->per_cell[c->face];
+}
+
+/* Codec 4 with the given predictor into c (data, sizes, CRC). */
+static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job, int predictor,
+                            vxt_diag *diag) {
+    vxt__buf out = {NULL, 0, 0, t->ap, 0};
+    job->predictor = predictor;
+    vxt_result r = vxt__quant_encode(job, &out, diag);
+    if (r == VXT_OK) {
+        c->raw_size = out.len;
+        r = compress_chunk(t, c, out.p, 9, diag);
+    }
+    vxt__free(t->ap, out.p);
+    return r;
+}
+
+/* Codec 4: the encoder keeps whichever predictor zlib makes smaller -- the
+ * 4D one wins on smooth media, the entry-and-row one where the node grid does
+ * not resolve the field (measured: 2 % smaller / 12 % larger). */
+static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
+    const vxt__level *L = &t->lv[c->level];
+    tile_src ts = {L, c};
+    vxt__run_layout lay;
+    vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
+    vxt__codec_job job = {t->ap, (size_t)c->nj * c->nk, L->per_cell[c->face], c->nj, tile_cell,
+                          &ts,   t->max_error,          t->error_metric,      &lay,  0};
+    c->codec = VXT__CODEC_QUANT;
+    c->filter = VXT__FILTER_NONE;
+    vxt_result r = quant_try(t, c, &job, 7, diag);
+    chunk alt = *c;
+    alt.data = NULL;
+    if (r == VXT_OK) r = quant_try(t, &alt, &job, 3, diag);
+    if (r == VXT_OK && alt.size < c->size) {
+        vxt__free(t->ap, c->data);
+        *c = alt;
+    } else {
+        vxt__free(t->ap, alt.data);
+    }
     return r;
 }
 
@@ -125,6 +179,8 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
             }
         }
     vxt__free(t->ap, care);
+    c->codec = VXT__CODEC_ZLIB;
+    c->filter = VXT__FILTER_CELL_DELTA;
     c->raw_size = cells * per_cell * w;
     vxt__filter_encode(raw, filt, cells, per_cell, w);
     return compress_chunk(t, c, filt, 6, diag);
@@ -148,7 +204,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
     vxt__buf b = {NULL, 0, 0, t->ap, 0};
     vxt_result r = VXT_OK;
-    int quadtree = t->max_error > 0;
+    int quant = t->max_error > 0 && t->param == VXT_PARAM_PAIRS;
+    int quadtree = t->max_error > 0 && !quant;
     vxt_qt_scratch sc;
     memset(&sc, 0, sizeof sc);
     if (!ch || !raw || !filt) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
@@ -176,8 +233,9 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
                     c->k0 = k0;
                     c->nj = J - j0 < tc ? J - j0 : tc;
                     c->nk = K - k0 < tc ? K - k0 : tc;
-                    r = quadtree ? encode_quadtree_chunk(t, c, &sc, diag)
-                                 : encode_chunk(t, c, raw, filt, diag);
+                    r = quant      ? encode_quant_chunk(t, c, diag)
+                        : quadtree ? encode_quadtree_chunk(t, c, &sc, diag)
+                                   : encode_chunk(t, c, raw, filt, diag);
                 }
         }
     }
@@ -261,10 +319,8 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
             vxt__wr32(e + 12, c->k0);
             vxt__wr32(e + 16, c->nj);
             vxt__wr32(e + 20, c->nk);
-            vxt__wr32(e + 24, !quadtree                                    ? VXT__CODEC_ZLIB
-                              : t->error_metric == VXT_ERROR_TRANSMITTANCE ? VXT__CODEC_QT_OPACITY
-                                                                           : VXT__CODEC_QUADTREE);
-            vxt__wr32(e + 28, quadtree ? VXT__FILTER_NONE : VXT__FILTER_CELL_DELTA);
+            vxt__wr32(e + 24, c->codec);
+            vxt__wr32(e + 28, c->filter);
             vxt__wr64(e + 32, off);
             vxt__wr64(e + 40, c->size);
             vxt__wr64(e + 48, c->raw_size);

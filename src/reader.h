@@ -27,6 +27,8 @@ typedef struct vxt__chunk_scratch {
     size_t cap;
     vxt_qt_scratch qt;
     uint32_t qt_n;
+    uint32_t *quant; /* codec 4: the cells a tile's next cell is predicted from */
+    size_t quant_cap;
 } vxt__chunk_scratch;
 
 /* Fill a reader's options from opt (NULL: defaults); VXT_ERR_INVALID_ARG if bad. */

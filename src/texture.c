@@ -198,7 +198,7 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
         return VXT_ERR_INVALID_ARG;
     if (max_error > 0) {
         uint32_t m = t->lv[0].na - 1;
-        if (t->lv[0].na != t->lv[0].nb || (m & (m - 1)))
+        if (t->param != VXT_PARAM_PAIRS && (t->lv[0].na != t->lv[0].nb || (m & (m - 1))))
             return VXT_ERR_INVALID_ARG;                            /* quadtrees need 2^L + 1 */
         if (t->type != VXT_SAMPLE_F32) return VXT_ERR_INVALID_ARG; /* they quantize for themselves */
     }

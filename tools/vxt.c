@@ -381,12 +381,16 @@ static int cmd_bake(int argc, char **argv) {
     vxt_texture_info(t, &info);
     struct stat st;
     long long fsize = stat(out, &st) == 0 ? (long long)st.st_size : -1;
-    if (!quiet)
-        printf("baked %s: %u x %u spatial samples on face 4, %u x %u directions (%s), %llu values, "
-               "%lld bytes, %.2f s (%.3g rays/s)\n",
-               out, info.faces[4].grid[0], info.faces[4].grid[1], info.angles[0], info.angles[1],
-               param_name(info.param), (unsigned long long)info.value_count, fsize, el,
-               (double)info.value_count / (el > 0 ? el : 1e-9));
+    if (!quiet) {
+        char dirs[64] = "face-pair tables";
+        if (info.param != VXT_PARAM_PAIRS)
+            snprintf(dirs, sizeof dirs, "%u x %u directions (%s)", info.angles[0], info.angles[1],
+                     param_name(info.param));
+        printf("baked %s: %u x %u spatial samples on face 4, %s, %llu values, %lld bytes, %.2f s (%.3g "
+               "rays/s)\n",
+               out, info.faces[4].grid[0], info.faces[4].grid[1], dirs, (unsigned long long)info.value_count,
+               fsize, el, (double)info.value_count / (el > 0 ? el : 1e-9));
+    }
     if (!quiet && vxt_texture_meta(t, "vxt:auto.choice"))
         printf("auto resolution: %s; %s\n", vxt_texture_meta(t, "vxt:auto.choice"),
                vxt_texture_meta(t, "vxt:auto.measured"));
@@ -497,11 +501,21 @@ static int cmd_info(int argc, char **argv) {
     } else {
         printf("file:          %s (%lld bytes)\n", path, fsize);
         printf("format:        vxt %d.%d\n", in.format_major, in.format_minor);
-        printf("directions:    %s, %u x %u samples (tangent directions included)\n", param_name(in.param),
-               in.angles[0], in.angles[1]);
+        int pairs = in.param == VXT_PARAM_PAIRS;
+        if (pairs)
+            printf("kind:          pairs: tau between every node of one face and every node of another "
+                   "(15 face pairs)\n");
+        else
+            printf("directions:    %s, %u x %u samples (tangent directions included)\n", param_name(in.param),
+                   in.angles[0], in.angles[1]);
         printf("channel:       tau (optical depth), %s\n", ty);
-        printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
-        printf("lines:         %s\n", in.lines_once
+        if (pairs)
+            printf("interpolation: %s over entry and exit nodes\n",
+                   in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom (borders extrapolated)" : "quadrilinear");
+        else
+            printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
+        printf("lines:         %s\n", pairs ? "each stored once (lower face of the pair first)"
+                                      : in.lines_once
                                           ? "each stored once (rays with d.x < 0 read where they leave)"
                                           : "stored at both ends");
         printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
@@ -533,11 +547,11 @@ static int cmd_info(int argc, char **argv) {
         for (int l = 0; l < in.level_count; l++) {
             vxt_level_info li;
             vxt_texture_level(t, l, &li);
-            printf(
-                "  level %-2d     %u x %u directions, face 0 %u x %u samples, %llu values, %llu bytes in %zu "
-                "chunks\n",
-                l, li.angles[0], li.angles[1], li.grid[0][0], li.grid[0][1],
-                (unsigned long long)li.value_count, (unsigned long long)li.stored_bytes, li.chunks);
+            char dirs[48] = "";
+            if (!pairs) snprintf(dirs, sizeof dirs, "%u x %u directions, ", li.angles[0], li.angles[1]);
+            printf("  level %-2d     %sface 0 %u x %u samples, %llu values, %llu bytes in %zu chunks\n", l,
+                   dirs, li.grid[0][0], li.grid[0][1], (unsigned long long)li.value_count,
+                   (unsigned long long)li.stored_bytes, li.chunks);
         }
         for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
             const char *k, *v;
@@ -1052,9 +1066,12 @@ static int cmd_eval(int argc, char **argv) {
                st.rms, sT.max, sT.p99, sT.p50, sT.rms, 1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n,
                bmax[0], bmax[1], bmax[2], bmax[3]);
     else {
-        printf("%s: %lld bytes, %s %u x %u directions, %ld random lines through the box (tau mean %.3g, max "
-               "%.3g)\n",
-               path, fsize, param_name(in.param), in.angles[0], in.angles[1], n, mean_tau, max_tau);
+        char kind[64] = "face-pair tables";
+        if (in.param != VXT_PARAM_PAIRS)
+            snprintf(kind, sizeof kind, "%s %u x %u directions", param_name(in.param), in.angles[0],
+                     in.angles[1]);
+        printf("%s: %lld bytes, %s, %ld random lines through the box (tau mean %.3g, max %.3g)\n", path,
+               fsize, kind, n, mean_tau, max_tau);
         printf("  |dtau|: max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", st.max, st.p99, st.p50, st.rms);
         printf("  |dT|:   max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", sT.max, sT.p99, sT.p50, sT.rms);
         for (int b = 0; b < 4; b++)

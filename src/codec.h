@@ -1,0 +1,60 @@
+/* Chunk codecs beyond plain zlib: what the writer's encoders and the readers'
+ * decoders share (format-spec 6). */
+#ifndef VXT_CODEC_H
+#define VXT_CODEC_H
+
+#include "internal.h"
+
+/* One spatial sample's run of values as 2D blocks in storage order (a
+ * direction table: one na x nb block; face pairs: one per exit face). */
+typedef struct vxt__run_layout {
+    int count;
+    struct {
+        size_t off;
+        uint32_t w, h;
+    } b[VXT_FACES];
+} vxt__run_layout;
+
+/* What an encoder codes: `cells` spatial samples of `per_cell` values each,
+ * in tile order, handed out by `cell`. */
+typedef struct vxt__codec_job {
+    const vxt_allocator *a;
+    size_t cells, per_cell, nj; /* nj: spatial samples per tile row */
+    const float *(*cell)(void *user, size_t c);
+    void *user;
+    double max_error;
+    vxt_error_metric metric;
+    const vxt__run_layout *layout;
+    int predictor; /* codec 4, section 6.4: bit 0 exit rows, bit 1 planar over entry nodes, bit 2 exit columns
+                    */
+} vxt__codec_job;
+
+/* Where a decoder puts a tile: rows of row_cells spatial samples of per_cell values. */
+typedef struct vxt__tile_out {
+    float *dst;
+    size_t row_cells, per_cell;
+    uint32_t nj, nk;
+} vxt__tile_out;
+
+/* Codec 4's stream header. */
+typedef struct vxt__quant_head {
+    double quantum, max_error;
+    uint32_t metric;
+    int word, predictor;
+} vxt__quant_head;
+
+/* Codec 4 (codec_quant.c): append the raw stream (header and residual words)
+ * to out; zlib is the caller's. */
+vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag);
+/* Check a raw codec 4 stream of n bytes holding `values` words: VXT_OK,
+ * VXT_ERR_TRUNCATED or VXT_ERR_CORRUPT. */
+vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__quant_head *h);
+/* Decode a checked stream; scratch holds (nj + 2) * per_cell words. */
+void vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
+                       const vxt__run_layout *lay, uint32_t *scratch);
+/* The run layout of face f at level l, whatever the table kind. */
+void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay);
+/* A stored step count as optical depth (opacity: -ln(max(1 - k q, q / 4))). */
+float vxt__quant_tau(uint64_t k, double quantum, int opacity);
+
+#endif
