@@ -388,6 +388,9 @@ typedef struct vxt_info {
     uint64_t value_count;   /* samples of the full-resolution tables over all faces */
     uint64_t decoded_bytes; /* value_count * sample size */
     vxt_face_info faces[6];
+    /* values per spatial sample of each face at level 0: angles[0] * angles[1],
+     * or with VXT_PARAM_PAIRS the exit nodes of the faces after it */
+    uint64_t values_per_sample[6];
 } vxt_info;
 
 /* Describe a texture. */
@@ -431,8 +434,14 @@ VXT_API size_t vxt_texture_chunk_count(const vxt_texture *t);
 /* The i-th chunk in file order; returns 0 if i is out of range. */
 VXT_API int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
 /* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded
- * (level 0; NaN while its chunk has not arrived). */
+ * (level 0; NaN while its chunk has not arrived).  Face-pair tables: `a` is the
+ * index in the spatial sample's run (format-spec 4.4) and b is 0. */
 VXT_API float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b);
+/* Face-pair tables: the stored tau of the line from node (ja, ka) of face fa to
+ * node (jb, kb) of face fb, in either order, at `level`; NaN if out of range, not
+ * a pair file, or not arrived. */
+VXT_API float vxt_sample_line(const vxt_texture *t, int level, int fa, uint32_t ja, uint32_t ka, int fb,
+                              uint32_t jb, uint32_t kb);
 /* The same at level `level`. */
 VXT_API float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, uint32_t a,
                             uint32_t b);

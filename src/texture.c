@@ -230,6 +230,7 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     for (int f = 0; f < VXT_FACES; f++) {
         info->faces[f] = t->faces[f];
         info->value_count += vxt__face_values(t, f);
+        info->values_per_sample[f] = t->lv[0].per_cell[f];
     }
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++)
@@ -259,6 +260,23 @@ float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint3
     float v = p ? p[s] : NAN; /* NaN: not arrived yet, or not fetched */
     vxt__cells_unlock(t);
     return v;
+}
+
+float vxt_sample_line(const vxt_texture *t, int level, int fa, uint32_t ja, uint32_t ka, int fb, uint32_t jb,
+                      uint32_t kb) {
+    if (!t || t->param != VXT_PARAM_PAIRS || level < 0 || level >= t->level_count || fa < 0 || fb < 0 ||
+        fa >= VXT_FACES || fb >= VXT_FACES || fa == fb)
+        return NAN;
+    if (fa > fb) { /* each line is stored at its lower face */
+        int f = fa;
+        uint32_t j = ja, k = ka;
+        fa = fb, ja = jb, ka = kb;
+        fb = f, jb = j, kb = k;
+    }
+    const vxt__level *L = &t->lv[level];
+    if (jb >= L->grid[fb][0] || kb >= L->grid[fb][1]) return NAN;
+    return vxt_sample_at(t, level, fa, ja, ka,
+                         (uint32_t)(L->exit_off[fa][fb] + (size_t)kb * L->grid[fb][0] + jb), 0);
 }
 
 int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {

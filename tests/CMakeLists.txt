@@ -1,11 +1,11 @@
 set(VXT_TESTS test_scene test_param test_bake test_container test_trace test_corrupt test_vectors
-  test_volume test_quadtree test_stream test_levels test_lazy test_interp test_autores test_lines)
+  test_volume test_quadtree test_stream test_levels test_lazy test_interp test_autores test_lines test_pairs)
 foreach(t ${VXT_TESTS})
   add_executable(${t} ${t}.c)
   target_compile_options(${t} PRIVATE ${VXT_WARNINGS})
   target_compile_definitions(${t} PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VXT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-  target_link_libraries(${t} PRIVATE vxt_static m Threads::Threads)
+  target_link_libraries(${t} PRIVATE vxt_static m Threads::Threads ZLIB::ZLIB)
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)

@@ -19,7 +19,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f, "# trace OX OY OZ DX DY DZ TAU   (vxt_trace, world space)\n");
     fprintf(f, "# lsample LEVEL FACE J K A B TAU   (every stored value of the coarse levels)\n");
     fprintf(f, "# trace_level LEVEL OX OY OZ DX DY DZ TAU   (vxt_trace_level: fractional levels blend)\n");
-    fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", in.param ? "paper" : "hemioct", in.angles[0],
+    fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in.param), in.angles[0],
             in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
         fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
@@ -31,11 +31,12 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
         vxt_texture_meta_at(t, i, &k, &v);
         fprintf(f, "meta %s %s\n", k, v);
     }
+    int pairs = in.param == VXT_PARAM_PAIRS; /* a run of exit nodes per sample: A indexes it, B is 0 */
     for (int fc = 0; fc < 6; fc++)
         for (uint32_t k = 0; k < in.faces[fc].grid[1]; k++)
             for (uint32_t j = 0; j < in.faces[fc].grid[0]; j++)
-                for (uint32_t b = 0; b < in.angles[1]; b++)
-                    for (uint32_t a = 0; a < in.angles[0]; a++)
+                for (uint32_t b = 0; b < (pairs ? 1 : in.angles[1]); b++)
+                    for (uint32_t a = 0; a < (pairs ? in.values_per_sample[fc] : in.angles[0]); a++)
                         fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b,
                                 (double)vxt_sample(t, fc, j, k, a, b));
     for (int l = 1; l < in.level_count; l++) {
@@ -186,6 +187,30 @@ int main(int argc, char **argv) {
              "beyond the margin), Catmull-Rom, 2-sample tiles, 2 levels");
         vxt_texture_free(t);
     }
+    {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 3;
+        o.param = VXT_PARAM_PAIRS;
+        o.tile_cells = 2;
+        o.threads = 1;
+        t = test_bake_with(s, &o);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-f32",
+             "12-Gaussian cloud, unit box, face-pair tables (section 4.4), 3 cells (4x4 nodes), float32, "
+             "Catmull-Rom with extrapolated borders over entry and exit nodes, 2-sample tiles, one level");
+        vxt_texture_free(t);
+        o.cells = 4;
+        o.max_error = 0.005;
+        o.interp = VXT_INTERP_BILINEAR;
+        t = test_bake_with(s, &o);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-quant",
+             "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 4 (section 6.4) "
+             "within "
+             "0.005 in transmittance, quadrilinear, 2-sample tiles, one level");
+        vxt_texture_free(t);
+    }
     vxt_scene_free(s);
 
     vxt_scene_create(NULL, &s);
@@ -201,6 +226,22 @@ int main(int argc, char **argv) {
          "Gaussian + sphere in [-1,2]x[0,1]x[0,0.5], 6 cells on the long edge, 3x3 hemi-oct, object-to-world "
          "rotation + translation, metadata, one level");
     vxt_texture_free(t);
+    {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 6;
+        o.param = VXT_PARAM_PAIRS;
+        o.tile_cells = 4;
+        o.threads = 1;
+        o.interp = VXT_INTERP_BILINEAR;
+        t = test_bake_with(s, &o);
+        vxt_texture_set_transform(t, m);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-box",
+             "the transform-box scene as face-pair tables: 6 x 2 x 1 cells (nodes 7, 3, 2 along x, y, z), "
+             "quadrilinear, object-to-world rotation + translation, one level");
+        vxt_texture_free(t);
+    }
     vxt_scene_free(s);
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,
              "hemioct-f32.vxt with bit 4 of its 5th-last byte (in the last chunk's zlib data) flipped");

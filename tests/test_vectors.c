@@ -56,7 +56,7 @@ static int check_vector(const char *dir, const char *name) {
             if (strcmp(s1, in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear")) bad++;
             have_interp = 1;
         } else if (sscanf(line, "param %255s", s1) == 1) {
-            if (strcmp(s1, in.param ? "paper" : "hemioct")) bad++;
+            if (strcmp(s1, vxt_param_name(in.param))) bad++;
         } else if (sscanf(line, "angles %u %u", &a, &b) == 2) {
             if (a != in.angles[0] || b != in.angles[1]) bad++;
         } else if (sscanf(line, "cells %d %u %u", &fc, &j, &k) == 3) {

@@ -1,0 +1,323 @@
+/* Face-pair tables (format-spec 4.4, 7.2): values at nodes exact, lines
+ * through edges and corners continuous, reversed rays identical, lines in a
+ * face plane and hair-long segments defined, convergence order measured on a
+ * smooth scene, codec 4 within its bound, streaming and lazy reads, and the
+ * reader's rules for the new kind. */
+#include "testutil.h"
+
+#include <zlib.h>
+
+static vxt_texture *bake_pairs(const vxt_scene *s, int cells, vxt_interp interp, double max_error,
+                               int threads) {
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.cells = cells;
+    o.interp = interp;
+    o.max_error = max_error;
+    o.threads = threads;
+    o.tile_cells = 4;
+    return test_bake_with(s, &o);
+}
+
+/* Exact tau of the world ray (o, d) inside the box (identity transform). */
+static double exact(const vxt_scene *s, const double o[3], const double d[3]) {
+    double lo[3], hi[3], t0 = -INFINITY, t1 = INFINITY;
+    vxt_scene_box(s, lo, hi);
+    for (int a = 0; a < 3; a++) {
+        if (d[a] == 0) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return 0;
+            continue;
+        }
+        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+        if (ta > tb) {
+            double x = ta;
+            ta = tb;
+            tb = x;
+        }
+        t0 = ta > t0 ? ta : t0;
+        t1 = tb < t1 ? tb : t1;
+    }
+    if (!(t1 > t0)) return 0;
+    if (t0 < 0) t0 = 0;
+    double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double dn[3] = {d[0] / l, d[1] / l, d[2] / l}, p[3];
+    for (int i = 0; i < 3; i++)
+        p[i] = o[i] + t0 * d[i];
+    return vxt_scene_integrate(s, p, dn, 0, (t1 - t0) * l);
+}
+
+/* The object-space point of node (j, k) of face f (unit box, n cells an edge). */
+static void node_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
+    double uv[2];
+    vxt_sample_position(t, f, j, k, uv);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    const vxt_face_info *F = &in.faces[f];
+    for (int i = 0; i < 3; i++)
+        p[i] = F->origin[i] + uv[0] * F->S[i] + uv[1] * F->Up[i];
+}
+
+/* A ray from well outside through node a then node b. */
+static void ray_through(const double a[3], const double b[3], double o[3], double d[3]) {
+    for (int i = 0; i < 3; i++) {
+        d[i] = b[i] - a[i];
+        o[i] = a[i] - 0.5 * d[i];
+    }
+}
+
+static void test_nodes_exact(const vxt_scene *s) {
+    for (int interp = 0; interp < 2; interp++) {
+        vxt_texture *t = bake_pairs(s, 6, (vxt_interp)interp, 0, 0);
+        uint64_t rng = 11;
+        double worst = 0, worst_sample = 0;
+        for (int i = 0; i < 300; i++) {
+            int f = (int)(test_uniform(&rng) * 6), g = (int)(test_uniform(&rng) * 6);
+            if (f == g || (f ^ 1) == g) g = f ^ 1; /* opposite faces: nodes strictly apart */
+            uint32_t j = 1 + (uint32_t)(test_uniform(&rng) * 5), k = 1 + (uint32_t)(test_uniform(&rng) * 5);
+            uint32_t jb = 1 + (uint32_t)(test_uniform(&rng) * 5), kb = 1 + (uint32_t)(test_uniform(&rng) * 5);
+            double a[3], b[3], o[3], d[3];
+            node_point(t, f, j, k, a);
+            node_point(t, g, jb, kb, b);
+            ray_through(a, b, o, d);
+            double want = exact(s, o, d);
+            double e1 = fabs(vxt_trace(t, o, d, NULL) - want) / (1 + want);
+            double e2 = fabs((double)vxt_sample_line(t, 0, f, j, k, g, jb, kb) - want) / (1 + want);
+            if (e1 > worst) worst = e1;
+            if (e2 > worst_sample) worst_sample = e2;
+        }
+        printf("nodes (%s): worst relative |dtau| traced %.3g, stored %.3g\n",
+               interp ? "cubic" : "quadrilinear", worst, worst_sample);
+        CHECK(worst_sample < 1e-6); /* binary32 storage of the exact integral */
+        CHECK(worst < 2e-6);        /* both kernels pass through the nodes */
+        vxt_texture_free(t);
+    }
+}
+
+/* Rays through an edge and a corner answered from either face agree, and
+ * rays a hair to either side of the edge match the ray on it. */
+static void test_edges_and_corners(const vxt_scene *s) {
+    vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
+    uint64_t rng = 5;
+    double worst = 0;
+    for (int i = 0; i < 200; i++) {
+        /* entry on the edge x = 0, z = 0 (faces 0 and 4), exit on the far faces */
+        double y = test_uniform(&rng), e[3] = {0, y, 0};
+        double q[3] = {0.3 + 0.7 * test_uniform(&rng), test_uniform(&rng), 1};
+        double d[3] = {q[0] - e[0], q[1] - e[1], q[2] - e[2]}, o[3];
+        for (int k = 0; k < 3; k++)
+            o[k] = e[k] - 0.25 * d[k];
+        double on = vxt_trace(t, o, d, NULL);
+        for (int side = 0; side < 2; side++) {
+            double o2[3] = {o[0], o[1], o[2]};
+            o2[side ? 0 : 2] += side ? 1e-9 : -1e-9; /* shift the line off the edge into one face */
+            double v = vxt_trace(t, o2, d, NULL);
+            if (fabs(v - on) > worst) worst = fabs(v - on);
+        }
+    }
+    /* the corner (0, 0, 0) toward the far corner and near it */
+    double o[3] = {-0.1, -0.1, -0.1}, d[3] = {1, 1, 1}, c = vxt_trace(t, o, d, NULL);
+    double o2[3] = {-0.1, -0.1 + 1e-9, -0.1}, c2 = vxt_trace(t, o2, d, NULL);
+    printf("edges: worst jump across the x = 0, z = 0 edge %.3g; corner diagonal %.6g vs %.6g (exact %.6g)\n",
+           worst, c, c2, exact(s, o, d));
+    CHECK(worst < 1e-5);
+    CHECK_NEAR(c, c2, 1e-5);
+    CHECK_NEAR(c, exact(s, o, d), 0.02 * (1 + c));
+    vxt_texture_free(t);
+}
+
+static void test_reversed_and_degenerate(const vxt_scene *s) {
+    vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
+    uint64_t rng = 99;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, worst = 0;
+    for (int i = 0; i < 2000; i++) {
+        double o[3], d[3], o2[3], d2[3];
+        test_random_ray(&rng, lo, hi, o, d);
+        for (int k = 0; k < 3; k++) {
+            o2[k] = o[k] + 10 * d[k];
+            d2[k] = -d[k];
+        }
+        double a = vxt_trace(t, o, d, NULL), b = vxt_trace(t, o2, d2, NULL);
+        if (fabs(a - b) > worst) worst = fabs(a - b);
+    }
+    printf("reversed rays: worst |dtau| %.3g\n", worst);
+    CHECK(worst < 1e-6);
+    /* a line lying in the face plane x = 0: entered and left through faces 2 and 3 */
+    double o[3] = {0, -0.5, 0.4}, d[3] = {0, 1, 0.05};
+    vxt_hit h;
+    double v = vxt_trace(t, o, d, &h), want = exact(s, o, d);
+    printf("line in the plane x = 0: tau %.6g (exact %.6g), face %d\n", v, want, h.face);
+    CHECK(isfinite(v) && !(h.flags & VXT_HIT_MISS));
+    CHECK_NEAR(v, want, 0.02 + 0.05 * want);
+    /* a segment a hair long cutting the edge x = 0, y = 0: the line x + y = 1e-6 */
+    double o3[3] = {-1, 1 + 1e-6, 0.5}, d3[3] = {1, -1, 0};
+    double tiny = vxt_trace(t, o3, d3, &h), tiny_want = exact(s, o3, d3);
+    printf("hair-long segment at an edge: tau %.3g (exact %.3g), faces %d\n", tiny, tiny_want, h.face);
+    CHECK(!(h.flags & VXT_HIT_MISS) && isfinite(tiny) && tiny >= 0 && tiny < 1e-4);
+    /* a zero direction is a miss, not a NaN */
+    double z[3] = {0, 0, 0};
+    CHECK(vxt_trace(t, o, z, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    vxt_texture_free(t);
+}
+
+/* p99 |dtau| over fixed random lines. */
+static double p99_error(const vxt_scene *s, const vxt_texture *t, int n) {
+    uint64_t rng = 1234;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    double *e = malloc(sizeof(double) * (size_t)n);
+    for (int i = 0; i < n; i++) {
+        double o[3], d[3];
+        test_random_ray(&rng, lo, hi, o, d);
+        e[i] = fabs(vxt_trace(t, o, d, NULL) - exact(s, o, d));
+    }
+    for (int i = 1; i < n; i++) /* insertion sort: n is small */
+        for (int j = i; j > 0 && e[j] < e[j - 1]; j--) {
+            double x = e[j];
+            e[j] = e[j - 1];
+            e[j - 1] = x;
+        }
+    double p = e[(int)(0.99 * n)];
+    free(e);
+    return p;
+}
+
+/* Smooth density reaching the faces: quadrilinear converges at second order
+ * and the extrapolated Catmull-Rom at third (clamped borders would halve it). */
+static void test_convergence(void) {
+    vxt_scene *s = NULL;
+    vxt_scene_create(NULL, &s);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c1[3] = {0.4, 0.5, 0.45}, c2[3] = {0.65, 0.4, 0.6};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_gaussian(s, c1, 0.22, 1.5);
+    vxt_scene_add_gaussian(s, c2, 0.15, 1.0);
+    double e[2][3];
+    int ns[3] = {6, 12, 24};
+    for (int interp = 0; interp < 2; interp++)
+        for (int i = 0; i < 3; i++) {
+            vxt_texture *t = bake_pairs(s, ns[i], (vxt_interp)interp, 0, 0);
+            e[interp][i] = p99_error(s, t, 3000);
+            vxt_texture_free(t);
+        }
+    double ql = log2(e[0][1] / e[0][2]), cl = log2(e[1][1] / e[1][2]);
+    printf("convergence, p99 |dtau| at n = 6, 12, 24: quadrilinear %.3g %.3g %.3g (order %.2f), "
+           "Catmull-Rom %.3g %.3g %.3g (order %.2f)\n",
+           e[0][0], e[0][1], e[0][2], ql, e[1][0], e[1][1], e[1][2], cl);
+    CHECK(ql > 1.7);
+    CHECK(cl > 2.7);
+    CHECK(e[1][2] < e[0][2]);
+    vxt_scene_free(s);
+}
+
+/* Same bytes for any thread count; codec 4 within its bound at every sample
+ * after a write and a read; streaming and lazy reads answer as the whole file. */
+static void test_bake_and_codec(const vxt_scene *s) {
+    vxt_texture *a = bake_pairs(s, 6, VXT_INTERP_CUBIC, 0, 1), *b = bake_pairs(s, 6, VXT_INTERP_CUBIC, 0, 3);
+    void *ma, *mb;
+    size_t na, nb;
+    CHECK_RC(vxt_write_memory(a, &ma, &na, NULL), VXT_OK);
+    CHECK_RC(vxt_write_memory(b, &mb, &nb, NULL), VXT_OK);
+    CHECK(na == nb && !memcmp(ma, mb, na));
+    free(mb);
+    vxt_texture_free(b);
+
+    const double E = 0.004;
+    vxt_texture *q = bake_pairs(s, 6, VXT_INTERP_CUBIC, E, 0), *r = NULL;
+    void *mq;
+    size_t nq;
+    CHECK_RC(vxt_write_memory(q, &mq, &nq, NULL), VXT_OK);
+    CHECK_RC(vxt_open_memory(mq, nq, NULL, &r, NULL), VXT_OK);
+    vxt_info in;
+    vxt_texture_info(a, &in);
+    double worst = 0;
+    for (int f = 0; f < 6; f++)
+        for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
+            for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
+                for (uint32_t s2 = 0; s2 < in.values_per_sample[f]; s2++) {
+                    double dt = fabs(exp(-(double)vxt_sample(a, f, j, k, s2, 0)) -
+                                     exp(-(double)vxt_sample(r, f, j, k, s2, 0)));
+                    if (dt > worst) worst = dt;
+                }
+    printf("codec 4: %zu bytes (flat %zu), worst |dT| at a sample %.3g (bound %.3g)\n", nq, na, worst, E);
+    CHECK(worst <= E * (1 + 1e-6));
+    CHECK(nq < na / 3);
+    vxt_info rin;
+    vxt_texture_info(r, &rin);
+    CHECK(rin.max_error == E && rin.param == VXT_PARAM_PAIRS && rin.format_minor == 2);
+
+    /* the whole file, a lazy read and a stream fed byte ranges answer alike */
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    vxt_texture *lz = NULL;
+    CHECK_RC(vxt_open_memory(mq, nq, &oo, &lz, NULL), VXT_OK);
+    vxt_stream *st = NULL;
+    CHECK_RC(vxt_stream_create(NULL, &st, NULL), VXT_OK);
+    const unsigned char *bytes = mq;
+    for (size_t at = 0; at < nq; at += 777)
+        CHECK_RC(vxt_stream_feed(st, bytes + at, nq - at < 777 ? nq - at : 777, NULL), VXT_OK);
+    CHECK_RC(vxt_stream_finish(st, NULL), VXT_OK);
+    const vxt_texture *sv = vxt_stream_texture(st);
+    uint64_t rng = 3;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    int same = 1;
+    for (int i = 0; i < 500; i++) {
+        double o[3], d[3];
+        test_random_ray(&rng, lo, hi, o, d);
+        double w = vxt_trace(r, o, d, NULL);
+        same &= vxt_trace(lz, o, d, NULL) == w && sv && vxt_trace(sv, o, d, NULL) == w;
+    }
+    CHECK(same);
+    vxt_stream_destroy(st);
+    vxt_texture_free(lz);
+    vxt_texture_free(r);
+    vxt_texture_free(q);
+    free(mq);
+    free(ma);
+    vxt_texture_free(a);
+}
+
+/* Reader rules of the kind: a FACE block whose grids disagree at an edge and
+ * angles other than 0 are refused, naming the field. */
+static void test_reader_rules(const vxt_scene *s) {
+    vxt_texture *t = bake_pairs(s, 3, VXT_INTERP_CUBIC, 0, 1);
+    unsigned char *m;
+    size_t n;
+    CHECK_RC(vxt_write_memory(t, (void **)&m, &n, NULL), VXT_OK);
+    vxt_texture_free(t);
+    /* blocks start at 76: TEXR first (16-byte head), then FACE */
+    size_t texr = 76, texr_len = 280, face = texr + 16 + texr_len + 4;
+    CHECK(!memcmp(m + texr, "TEXR", 4) && !memcmp(m + face, "FACE", 4));
+    unsigned char *b = malloc(n);
+    vxt_diag d;
+    vxt_texture *r = NULL;
+
+    memcpy(b, m, n);
+    b[face + 16 + 4] = 5; /* face 0's J: 4 nodes along z, face 1 still has 4 */
+    uint32_t crc = (uint32_t)crc32(0, b + face, (uInt)(16 + 6 * 320));
+    memcpy(b + face + 16 + 6 * 320, &crc, 4);
+    CHECK_RC(vxt_open_memory(b, n, NULL, &r, &d), VXT_ERR_CORRUPT);
+    printf("mismatched grids: %s\n", d.message);
+    CHECK(strstr(d.message, "FACE") != NULL);
+
+    memcpy(b, m, n);
+    b[texr + 16 + 4] = 9; /* angles_a */
+    crc = (uint32_t)crc32(0, b + texr, (uInt)(16 + texr_len));
+    memcpy(b + texr + 16 + texr_len, &crc, 4);
+    CHECK_RC(vxt_open_memory(b, n, NULL, &r, &d), VXT_ERR_CORRUPT);
+    printf("angles with pairs: %s\n", d.message);
+    CHECK(strstr(d.message, "TEXR.angles") != NULL);
+    free(b);
+    free(m);
+}
+
+int main(void) {
+    vxt_scene *s = test_cloud_scene();
+    test_nodes_exact(s);
+    test_edges_and_corners(s);
+    test_reversed_and_degenerate(s);
+    test_bake_and_codec(s);
+    test_reader_rules(s);
+    vxt_scene_free(s);
+    test_convergence();
+    return test_report("test_pairs");
+}
