@@ -22,6 +22,9 @@
 /* Share of the target the resolution may use; the quadtree budget gets the rest. */
 #define AUTO_RES_SHARE  0.7
 #define AUTO_NEAR_SHARE 0.9
+/* face pairs: codec 4's rounding mostly averages out in the 256-tap kernel,
+ * so a grid whose estimate is at the target may still pass once written */
+#define AUTO_NEAR_PAIRS 1.0
 #define AUTO_MAX_TRIED  160
 #define AUTO_BAKES      3
 
@@ -70,8 +73,8 @@ static double line_error(vxt_error_metric m, double got, double want) {
 
 typedef struct est_job {
     const vxt_texture *t; /* geometry only */
+    const void *ctx;      /* the kind's bake context */
     const vxt_source *src;
-    const double *dirs; /* na * nb face-local directions */
     const line *lines;
     double *err;
     vxt_error_metric metric;
@@ -81,17 +84,15 @@ typedef struct est_job {
 static void *estimate_range(void *arg) {
     est_job *J = arg;
     const vxt_texture *t = J->t;
-    vxt__tap taps[64];
+    const vxt__kind *K = vxt__kind_of(t);
+    vxt__tap taps[VXT__MAX_TAPS];
     for (int i = J->lo; i < J->hi; i++) {
         vxt__entry e;
         double tau = 0;
         if (vxt__ray_entry(t, J->lines[i].o, J->lines[i].d, &e)) {
-            int n = vxt__lookup_taps(t, e.f, e.x[0], e.x[1], e.x[2], e.x[3], taps);
-            for (int q = 0; q < n; q++) {
-                if (taps[q].w == 0) continue;
-                const double *dl = J->dirs + 3 * ((size_t)taps[q].b * t->lv[0].na + taps[q].a);
-                tau += taps[q].w * (float)vxt__sample_tau(t, J->src, e.f, taps[q].j, taps[q].k, dl);
-            }
+            int n = K->taps(t, &e, taps);
+            for (int q = 0; q < n; q++)
+                if (taps[q].w != 0) tau += taps[q].w * (float)K->tap_value(t, J->ctx, J->src, e.f, &taps[q]);
             if (tau < 0) tau = 0; /* as the cubic lookup clamps */
         }
         J->err[i] = line_error(J->metric, tau, J->lines[i].tau);
@@ -122,22 +123,20 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
     o.cells = cells;
     o.angles = angles;
     vxt_texture *t = NULL;
+    void *ctx = NULL;
     if (vxt__texture_new(o.alloc, &t) != VXT_OK) return -1;
-    double *dirs = vxt__malloc(o.alloc, (size_t)angles * angles * 3 * sizeof(double));
-    if (!dirs || vxt__bake_geometry(t, src, &o, diag) != VXT_OK) {
-        vxt__free(o.alloc, dirs);
+    const vxt__kind *K = o.param == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
+    if (vxt__bake_geometry(t, src, &o, diag) != VXT_OK || K->bake_begin(t, &ctx) != VXT_OK) {
+        K->bake_end(t, ctx);
         vxt_texture_free(t);
         return -1;
     }
-    for (int b = 0; b < angles; b++)
-        for (int a = 0; a < angles; a++)
-            vxt_param_to_dir(o.param, (uint32_t)angles, a, b, dirs + 3 * ((size_t)b * angles + a));
     int nt = threads_of(base);
     est_job jobs[64];
     pthread_t tid[64];
     int started = 0;
     for (int i = 0; i < nt; i++)
-        jobs[i] = (est_job){t, src, dirs, lines, err, o.error_metric, n * i / nt, n * (i + 1) / nt};
+        jobs[i] = (est_job){t, ctx, src, lines, err, o.error_metric, n * i / nt, n * (i + 1) / nt};
     for (int i = 1; i < nt; i++)
         if (pthread_create(&tid[i], NULL, estimate_range, &jobs[i]) == 0)
             started = i;
@@ -148,32 +147,35 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
     estimate_range(&jobs[0]);
     for (int i = 1; i <= started; i++)
         pthread_join(tid[i], NULL);
-    vxt__free(o.alloc, dirs);
+    K->bake_end(t, ctx);
     vxt_texture_free(t);
     return p99_of(err, n);
 }
 
-/* What a quadtree file of this resolution roughly costs: its direction tables
- * grow about linearly with the angle count (smooth regions stay coarse), not
- * with its square, so ranking by value count would favour too few angles. */
-static uint64_t cost_proxy(const vxt_source *src, int cells, int angles, vxt_layout layout);
-
-static uint64_t level0_values(const vxt_source *src, int cells, int angles, vxt_layout layout) {
-    double longest = 0;
+/* Level-0 values of a grid: per-face tables hold angles^2 per node, face
+ * pairs every node of one face against every node of another. */
+static uint64_t level0_values(const vxt_source *src, const vxt_bake_options *o, int cells, int angles) {
+    double longest = 0, e[3];
     for (int i = 0; i < 3; i++)
         longest = fmax(longest, src->box_max[i] - src->box_min[i]);
-    uint64_t per_dir = 0;
-    double e[3];
+    int pairs = o->param == VXT_PARAM_PAIRS;
     for (int i = 0; i < 3; i++) {
         double c = floor((src->box_max[i] - src->box_min[i]) / (longest / cells) + 0.5);
-        e[i] = (c < 1 ? 1 : c) + (layout == VXT_LAYOUT_NODES ? 1 : 0);
+        e[i] = (c < 1 ? 1 : c) + (pairs || o->layout == VXT_LAYOUT_NODES ? 1 : 0);
     }
-    per_dir = (uint64_t)(2 * (e[0] * e[1] + e[1] * e[2] + e[0] * e[2]));
-    return per_dir * (uint64_t)angles * (uint64_t)angles;
+    double face[3] = {e[1] * e[2], e[0] * e[2], e[0] * e[1]}, all = 2 * (face[0] + face[1] + face[2]);
+    if (!pairs) return (uint64_t)all * (uint64_t)angles * (uint64_t)angles;
+    double sq = 2 * (face[0] * face[0] + face[1] * face[1] + face[2] * face[2]);
+    return (uint64_t)((all * all - sq) / 2); /* sum over unordered pairs of distinct faces */
 }
 
-static uint64_t cost_proxy(const vxt_source *src, int cells, int angles, vxt_layout layout) {
-    return level0_values(src, cells, angles, layout) / (uint64_t)angles;
+/* What a coded file of this resolution roughly costs: direction tables grow
+ * about linearly with the angle count (smooth regions stay coarse), not with
+ * its square, so ranking by value count would favour too few angles; codec 4
+ * costs about the same per value at any n. */
+static uint64_t cost_proxy(const vxt_source *src, const vxt_bake_options *o, int cells, int angles) {
+    uint64_t v = level0_values(src, o, cells, angles);
+    return o->param == VXT_PARAM_PAIRS ? v : v / (uint64_t)angles;
 }
 
 /* ---- the check: what a reader of the written file answers ---- */
@@ -227,52 +229,48 @@ append(char *s, size_t cap, const char *fmt, ...) {
     va_end(ap);
 }
 
-vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
-                          vxt_diag *diag) {
-    const double E = opt->max_error;
-    int n = opt->auto_rays;
-    if (n < 100 || n > 10000000)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", n);
-    line *search = vxt__malloc(opt->alloc, sizeof(line) * (size_t)n);
-    line *check = vxt__malloc(opt->alloc, sizeof(line) * (size_t)n);
-    double *err = vxt__malloc(opt->alloc, sizeof(double) * (size_t)n);
-    if (!search || !check || !err) {
-        vxt__free(opt->alloc, search);
-        vxt__free(opt->alloc, check);
-        vxt__free(opt->alloc, err);
-        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %d held-out lines", n);
-    }
-    make_lines(src, search, n, 0x5eed0001u);
-    make_lines(src, check, n, 0x5eed0002u);
+/* The estimates of the search and the configurations that passed. */
+typedef struct search {
+    tried all[AUTO_MAX_TRIED], ok[16];
+    int nall, nok;
+    double best_p99;
+    int best_c, best_a;
+} search;
 
-    /* The search: for each direction count, the fewest cells whose estimate
-     * is within the resolution's share; more cells stop paying once the error
-     * is held up by the directions. */
-    static const int angles_list[] = {5, 9, 17, 33, 65, 129};
+/* For each direction count (face pairs: none), the fewest cells whose
+ * estimate is within the resolution's share; more cells stop paying once the
+ * error is held up by the directions. */
+static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *opt, const line *lines, int n,
+                               double *err, search *S, vxt_diag *diag) {
+    static const int angles_list[] = {5, 9, 17, 33, 65, 129}, no_angles[] = {0};
     /* steps of about 1.2x: a coarser ladder overshoots (at E = 0.01 on the
      * cloud, 32 -> 48 cells doubled the file) */
     static const int cells_list[] = {2,  3,  4,  5,  6,  8,  10, 12,  14,  16,  20,  24,  28,
                                      32, 40, 48, 56, 64, 80, 96, 112, 128, 160, 192, 224, 256};
-    tried all[AUTO_MAX_TRIED], ok[16];
-    int nall = 0, nok = 0;
-    vxt_result r = VXT_OK;
-    double best_p99 = INFINITY;
-    int best_c = 0, best_a = 0;
-    for (size_t ai = 0; ai < sizeof angles_list / sizeof *angles_list && r == VXT_OK; ai++) {
+    /* face pairs grow as n^4: steps of about 1.05-1.1x in n */
+    static const int pair_cells[] = {2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14,
+                                     15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 26, 28, 30,
+                                     32, 34, 36, 38, 40, 44, 48, 52, 56, 60, 64};
+    int pairs = opt->param == VXT_PARAM_PAIRS;
+    const int *al = pairs ? no_angles : angles_list, *cl = pairs ? pair_cells : cells_list;
+    size_t na = pairs ? 1 : sizeof angles_list / sizeof *angles_list,
+           nc = pairs ? sizeof pair_cells / sizeof *pair_cells : sizeof cells_list / sizeof *cells_list;
+    const double E = opt->max_error;
+    S->best_p99 = INFINITY;
+    for (size_t ai = 0; ai < na; ai++) {
         double prev = INFINITY;
-        for (size_t ci = 0; ci < sizeof cells_list / sizeof *cells_list; ci++) {
-            int c = cells_list[ci], a = angles_list[ai];
-            if (level0_values(src, c, a, opt->layout) > AUTO_MAX_VALUES) break;
-            double p = estimate(src, opt, c, a, search, n, err, diag);
-            if (p < 0) {
-                r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory estimating %d cells, %d angles", c, a);
-                break;
-            }
-            if (nall < AUTO_MAX_TRIED) all[nall++] = (tried){c, a, p};
-            if (p < best_p99) best_p99 = p, best_c = c, best_a = a;
-            /* a near miss may still pass once written (the quadtree rarely
-             * adds its whole budget): the check decides */
-            if (p <= AUTO_NEAR_SHARE * E && nok < 16) ok[nok++] = (tried){c, a, p};
+        for (size_t ci = 0; ci < nc; ci++) {
+            int c = cl[ci], a = al[ai];
+            if (level0_values(src, opt, c, a) > AUTO_MAX_VALUES) break;
+            double p = estimate(src, opt, c, a, lines, n, err, diag);
+            if (p < 0)
+                return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory estimating %d cells, %d angles", c, a);
+            if (S->nall < AUTO_MAX_TRIED) S->all[S->nall++] = (tried){c, a, p};
+            if (p < S->best_p99) S->best_p99 = p, S->best_c = c, S->best_a = a;
+            /* a near miss may still pass once written (coding rarely adds its
+             * whole budget): the check decides */
+            if (p <= (pairs ? AUTO_NEAR_PAIRS : AUTO_NEAR_SHARE) * E && S->nok < 16)
+                S->ok[S->nok++] = (tried){c, a, p};
             if (p <= AUTO_RES_SHARE * E) break;
             /* held up by the directions: more cells no longer pay (real volumes
              * improve slowly but steadily, so only a near-stall stops the walk) */
@@ -280,96 +278,143 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
             prev = p;
         }
     }
-    if (r == VXT_OK && nok == 0)
-        r = vxt__fail(
+    if (S->nok == 0)
+        return vxt__fail(
             diag, VXT_ERR_LIMIT,
             "auto resolution: no grid up to %llu values meets p99 %s <= %g (best estimate %.3g at %d "
-            "cells, %d angles); raise the target or give --cells and --angles",
+            "cells, %d angles); raise the target or choose cells and angles",
             (unsigned long long)AUTO_MAX_VALUES, opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", E,
-            best_p99, best_c, best_a);
-
-    /* The cheapest first: bake a few, code each at budgets from large to
-     * small, keep the smallest file whose check passes. */
-    for (int i = 1; i < nok; i++)
+            S->best_p99, S->best_c, S->best_a);
+    for (int i = 1; i < S->nok; i++) /* the cheapest first */
         for (int k = i; k > 0; k--) {
-            uint64_t x = cost_proxy(src, ok[k].cells, ok[k].angles, opt->layout),
-                     y = cost_proxy(src, ok[k - 1].cells, ok[k - 1].angles, opt->layout);
+            uint64_t x = cost_proxy(src, opt, S->ok[k].cells, S->ok[k].angles),
+                     y = cost_proxy(src, opt, S->ok[k - 1].cells, S->ok[k - 1].angles);
             if (x >= y) break;
-            tried tmp = ok[k];
-            ok[k] = ok[k - 1];
-            ok[k - 1] = tmp;
+            tried tmp = S->ok[k];
+            S->ok[k] = S->ok[k - 1];
+            S->ok[k - 1] = tmp;
         }
-    vxt_texture *best = NULL;
-    written bw = {0, 0, 0, 0};
-    double best_budget = 0;
-    int best_cells = 0, best_angles = 0;
-    char log[2048] = "";
-    uint64_t fewest = nok ? cost_proxy(src, ok[0].cells, ok[0].angles, opt->layout) : 0;
-    for (int i = 0; i < nok && i < AUTO_BAKES && r == VXT_OK; i++) {
+    return VXT_OK;
+}
+
+/* The file the checks kept. */
+typedef struct chosen {
+    vxt_texture *t;
+    written w;
+    double budget;
+    int cells, angles;
+    char log[2048];
+} chosen;
+
+/* Bake a few of the passing grids, code each at budgets from large to small,
+ * keep the smallest file whose check passes. */
+static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *opt, const search *S,
+                                 const line *check, int n, double *err, chosen *C, vxt_diag *diag) {
+    const double E = opt->max_error;
+    uint64_t fewest = cost_proxy(src, opt, S->ok[0].cells, S->ok[0].angles);
+    vxt_result r = VXT_OK;
+    for (int i = 0; i < S->nok && i < AUTO_BAKES && r == VXT_OK; i++) {
         /* three times the cheapest has not made the smaller file: not worth its bake */
-        if (cost_proxy(src, ok[i].cells, ok[i].angles, opt->layout) > 3 * fewest) break;
+        if (cost_proxy(src, opt, S->ok[i].cells, S->ok[i].angles) > 3 * fewest) break;
         vxt_bake_options o = *opt;
-        o.cells = ok[i].cells;
-        o.angles = ok[i].angles;
+        o.cells = S->ok[i].cells;
+        o.angles = S->ok[i].angles;
         o.auto_resolution = 0;
         vxt_texture *t = NULL;
         r = vxt__bake_fixed(src, &o, &t, diag);
         if (r != VXT_OK) break;
         int kept = 0;
-        static const double shares[] = {1.0, 0.5, 0.25, 0.125};
-        for (size_t s = 0; s < sizeof shares / sizeof *shares && r == VXT_OK; s++) {
-            double budget = shares[s] * E;
+        static const double shares[] = {1.0, 0.5, 0.25, 0.125}, pair_shares[] = {1.0, 0.7, 0.5, 0.35, 0.25};
+        int pairs = opt->param == VXT_PARAM_PAIRS;
+        size_t nshares = pairs ? sizeof pair_shares / sizeof *pair_shares : sizeof shares / sizeof *shares;
+        for (size_t s = 0; s < nshares && r == VXT_OK; s++) {
+            double budget = (pairs ? pair_shares[s] : shares[s]) * E;
             written w;
             r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
             if (r == VXT_OK) r = measure_written(t, check, n, err, &w, diag);
             if (r != VXT_OK) break;
-            append(log, sizeof log, "%d/%d E=%.3g: %zu B p99 %.3g; ", o.cells, o.angles, budget, w.bytes,
-                   w.p99);
+            append(C->log, sizeof C->log, "%d/%d E=%.3g: %zu B p99 %.3g; ", o.cells, o.angles, budget,
+                   w.bytes, w.p99);
             if (w.p99 > E) continue;
-            if (!best || w.bytes < bw.bytes) {
-                vxt_texture_free(best);
-                best = t;
-                bw = w;
-                best_budget = budget;
-                best_cells = o.cells;
-                best_angles = o.angles;
+            if (!C->t || w.bytes < C->w.bytes) {
+                vxt_texture_free(C->t);
+                C->t = t;
+                C->w = w;
+                C->budget = budget;
+                C->cells = o.cells;
+                C->angles = o.angles;
                 kept = 1;
             }
             break; /* a smaller budget only grows the file */
         }
         if (!kept) vxt_texture_free(t);
     }
-    if (r == VXT_OK && !best)
+    if (r == VXT_OK && !C->t)
         r = vxt__fail(diag, VXT_ERR_LIMIT,
                       "auto resolution: the estimate passed but no written file met p99 <= %g on the check "
                       "lines (%s)",
-                      E, log);
+                      E, C->log);
+    return r;
+}
+
+/* The vxt:auto.* keys: the target, the choice, what the written file measured,
+ * every estimate and every check. */
+static vxt_result record_choice(const vxt_bake_options *opt, const search *S, const chosen *C, int n) {
+    vxt_texture *t = C->t;
+    vxt_result r = vxt_texture_set_error_budget(t, opt->error_metric, C->budget);
+    char buf[4096];
+    const char *what = opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|";
+    snprintf(buf, sizeof buf, "p99 %s <= %g on %d held-out random lines through the box", what,
+             opt->max_error, n);
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.target", buf);
+    if (opt->param == VXT_PARAM_PAIRS)
+        snprintf(buf, sizeof buf, "%d cells, face pairs, codec 4 budget %g (%zu bytes written)", C->cells,
+                 C->budget, C->w.bytes);
+    else
+        snprintf(buf, sizeof buf, "%d cells, %d angles, quadtree budget %g (%zu bytes written)", C->cells,
+                 C->angles, C->budget, C->w.bytes);
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.choice", buf);
+    snprintf(buf, sizeof buf, "p99 %.4g, max %.4g, rms %.4g %s on %d other lines, file as written", C->w.p99,
+             C->w.max, C->w.rms, what, n);
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.measured", buf);
+    buf[0] = 0;
+    for (int i = 0; i < S->nall; i++)
+        append(buf, sizeof buf, "%s%d/%d:%.3g", i ? " " : "", S->all[i].cells, S->all[i].angles,
+               S->all[i].p99);
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.estimates", buf);
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.checks", C->log);
+    return r;
+}
+
+vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                          vxt_diag *diag) {
+    int n = opt->auto_rays;
+    if (n < 100 || n > 10000000)
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", n);
+    line *lines = vxt__malloc(opt->alloc, sizeof(line) * 2 * (size_t)n), *check = lines ? lines + n : NULL;
+    double *err = vxt__malloc(opt->alloc, sizeof(double) * (size_t)n);
+    search *S = vxt__calloc(opt->alloc, 1, sizeof *S);
+    chosen *C = vxt__calloc(opt->alloc, 1, sizeof *C);
+    vxt_result r = VXT_OK;
+    if (!lines || !err || !S || !C)
+        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %d held-out lines", n);
     if (r == VXT_OK) {
-        r = vxt_texture_set_error_budget(best, opt->error_metric, best_budget);
-        char buf[4096];
-        const char *what = opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|";
-        snprintf(buf, sizeof buf, "p99 %s <= %g on %d held-out random lines through the box", what, E, n);
-        if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.target", buf);
-        snprintf(buf, sizeof buf, "%d cells, %d angles, quadtree budget %g (%zu bytes written)", best_cells,
-                 best_angles, best_budget, bw.bytes);
-        if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.choice", buf);
-        snprintf(buf, sizeof buf, "p99 %.4g, max %.4g, rms %.4g %s on %d other lines, file as written",
-                 bw.p99, bw.max, bw.rms, what, n);
-        if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.measured", buf);
-        buf[0] = 0;
-        for (int i = 0; i < nall; i++)
-            append(buf, sizeof buf, "%s%d/%d:%.3g", i ? " " : "", all[i].cells, all[i].angles, all[i].p99);
-        if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.estimates", buf);
-        if (r == VXT_OK) r = vxt_texture_set_meta(best, "vxt:auto.checks", log);
+        make_lines(src, lines, n, 0x5eed0001u);
+        make_lines(src, check, n, 0x5eed0002u);
+        r = search_grids(src, opt, lines, n, err, S, diag);
+    }
+    if (r == VXT_OK) r = bake_and_check(src, opt, S, check, n, err, C, diag);
+    if (r == VXT_OK) {
+        r = record_choice(opt, S, C, n);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
     }
-    vxt__free(opt->alloc, search);
-    vxt__free(opt->alloc, check);
+    if (r == VXT_OK)
+        *out = C->t;
+    else if (C)
+        vxt_texture_free(C->t);
+    vxt__free(opt->alloc, lines);
     vxt__free(opt->alloc, err);
-    if (r != VXT_OK) {
-        vxt_texture_free(best);
-        return r;
-    }
-    *out = best;
-    return VXT_OK;
+    vxt__free(opt->alloc, S);
+    vxt__free(opt->alloc, C);
+    return r;
 }

@@ -49,9 +49,10 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
 /* Check a raw codec 4 stream of n bytes holding `values` words: VXT_OK,
  * VXT_ERR_TRUNCATED or VXT_ERR_CORRUPT. */
 vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__quant_head *h);
-/* Decode a checked stream; scratch holds (nj + 2) * per_cell words. */
-void vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
-                       const vxt__run_layout *lay, uint32_t *scratch);
+/* Decode a checked stream; scratch holds (nj + 2) * per_cell words.
+ * VXT_ERR_NOMEM if its plan cannot be allocated. */
+vxt_result vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
+                             const vxt__run_layout *lay, uint32_t *scratch, const vxt_allocator *a);
 /* The run layout of face f at level l, whatever the table kind. */
 void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay);
 /* A stored step count as optical depth (opacity: -ln(max(1 - k q, q / 4))). */

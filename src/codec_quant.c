@@ -62,33 +62,119 @@ static inline uint32_t entry_pred(const nbrs *n, size_t s, int pred) {
     return 0;
 }
 
-/* Over the exit grid: what the entry prediction missed at the exit
- * neighbours before s in its row (bit 0), its column (bit 2) and their
- * corner, added back -- with bits 0-2 set, the 4D Lorenzo predictor, exact
- * for multilinear tables. */
-static inline uint32_t predict(const nbrs *n, const uint32_t *cur, size_t s, uint32_t x, uint32_t y, size_t w,
-                               int pred) {
+/* One step of a cell's plan: which sample of the run comes next and what it
+ * is predicted from.  Predictors 0-7 visit the run in storage order (x, y,
+ * w: its block position and width); 8 and 9 visit each block coarse to fine
+ * (n: 0 a coarsest sample, 1 a copy of src[0], 2 the midpoint of src[0..1], 4
+ * the cubic midpoint of src[0..3]). */
+typedef struct step {
+    uint32_t s, x, y, w, src[4];
+    int n;
+} step;
+
+/* Over the exit grid in storage order: what the entry prediction missed at
+ * the exit neighbours before s in its row (bit 0), its column (bit 2) and
+ * their corner, added back -- with bits 0-2 set, the 4D Lorenzo predictor,
+ * exact for multilinear tables. */
+static inline uint32_t lorenzo(const nbrs *n, const uint32_t *cur, const step *st, int pred) {
+    size_t s = st->s, w = st->w;
     uint32_t p = entry_pred(n, s, pred);
-    int left = (pred & 1) && x > 0, up = (pred & 4) && y > 0;
+    int left = (pred & 1) && st->x > 0, up = (pred & 4) && st->y > 0;
     if (left) p += cur[s - 1] - entry_pred(n, s - 1, pred);
     if (up) p += cur[s - w] - entry_pred(n, s - w, pred);
     if (left && up) p -= cur[s - w - 1] - entry_pred(n, s - w - 1, pred);
     return p;
 }
 
-/* Visit every sample of one cell's run, block by block, in storage order. */
-#define FOR_RUN(lay, s, x, y, wb)                                                                            \
-    for (int bi_ = 0; bi_ < (lay)->count; bi_++)                                                             \
-        for (uint32_t y = 0, wb = (lay)->b[bi_].w; y < (lay)->b[bi_].h; y++)                                 \
-            for (uint32_t x = 0; x < wb; x++)                                                                \
-                for (size_t s = (lay)->b[bi_].off + (size_t)y * wb + x, once_ = 1; once_; once_ = 0)
+static inline int64_t floor_div16(int64_t x) {
+    return x >= 0 ? x / 16 : -((-x + 15) / 16);
+}
+
+/* The interpolation a coarse-to-fine step makes from samples already known. */
+static inline uint32_t interp(const uint32_t *v, const step *st) {
+    const uint32_t *q = st->src;
+    if (st->n == 1) return v[q[0]];
+    if (st->n == 2) return (uint32_t)(((int64_t)v[q[0]] + v[q[1]] + 1) >> 1);
+    return (uint32_t)floor_div16(-(int64_t)v[q[0]] + 9 * (int64_t)v[q[1]] + 9 * (int64_t)v[q[2]] - v[q[3]] +
+                                 8);
+}
+
+/* Predictors 8 and 9: the coarsest samples from the entry prediction, the
+ * rest by interpolation inside the cell -- the prediction draws on fewer and
+ * nearer-exact values than Lorenzo's 15 neighbours, whose rounding noise adds
+ * up -- and with 9 the neighbouring entry node's own interpolation surplus at
+ * that sample added (the same exit grid: neighbouring lines nearly coincide). */
+static inline uint32_t predict(const nbrs *n, const uint32_t *cur, const step *st, int pred) {
+    if (pred < 8) return lorenzo(n, cur, st, pred);
+    if (st->n == 0) return entry_pred(n, st->s, 2);
+    uint32_t p = interp(cur, st);
+    const uint32_t *ref = n->l ? n->l : n->u;
+    if (pred == 9 && ref) p += ref[st->s] - interp(ref, st);
+    return p;
+}
+
+/* The steps along one axis of a block at stride 2h: samples at odd multiples
+ * of h between known ones, cubic where four neighbours exist. */
+static void interp_step(step *st, uint32_t s, uint32_t at, uint32_t len, uint32_t h, uint32_t stride) {
+    st->s = s;
+    if (at + h >= len) {
+        st->n = 1;
+        st->src[0] = s - h * stride;
+    } else if (at >= 3 * h && at + 3 * h < len) {
+        st->n = 4;
+        st->src[0] = s - 3 * h * stride;
+        st->src[1] = s - h * stride;
+        st->src[2] = s + h * stride;
+        st->src[3] = s + 3 * h * stride;
+    } else {
+        st->n = 2;
+        st->src[0] = s - h * stride;
+        st->src[1] = s + h * stride;
+    }
+}
+
+/* A cell's visiting order for predictor `pred` over run layout `lay`; plan
+ * holds per_cell steps. */
+static void make_plan(const vxt__run_layout *lay, int pred, step *plan) {
+    size_t i = 0;
+    for (int bi = 0; bi < lay->count; bi++) {
+        uint32_t w = lay->b[bi].w, hgt = lay->b[bi].h;
+        size_t off = lay->b[bi].off;
+        if (pred < 8) {
+            for (uint32_t y = 0; y < hgt; y++)
+                for (uint32_t x = 0; x < w; x++)
+                    plan[i++] = (step){(uint32_t)(off + (size_t)y * w + x), x, y, w, {0, 0, 0, 0}, 0};
+            continue;
+        }
+        uint32_t S = 1;
+        while (S < w - 1 || S < hgt - 1)
+            S <<= 1;
+        for (uint32_t y = 0; y < hgt; y += S)
+            for (uint32_t x = 0; x < w; x += S)
+                plan[i++] = (step){(uint32_t)(off + (size_t)y * w + x), x, y, w, {0, 0, 0, 0}, 0};
+        for (uint32_t s2 = S; s2 >= 2; s2 >>= 1) {
+            uint32_t h = s2 / 2;
+            for (uint32_t y = 0; y < hgt; y += s2) /* along x, on the rows known so far */
+                for (uint32_t x = h; x < w; x += s2)
+                    interp_step(&plan[i++], (uint32_t)(off + (size_t)y * w + x), x, w, h, 1);
+            for (uint32_t y = h; y < hgt; y += s2) /* along y, every column known now */
+                for (uint32_t x = 0; x < w; x += h)
+                    interp_step(&plan[i++], (uint32_t)(off + (size_t)y * w + x), y, hgt, h, w);
+        }
+    }
+}
 
 vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag) {
     size_t cells = job->cells, per = job->per_cell, n = cells * per;
     double q = quantum_of(job->max_error);
     int opacity = job->metric == VXT_ERROR_TRANSMITTANCE;
     uint32_t *k = vxt__malloc(job->a, (n ? n : 1) * sizeof *k), most = 0;
-    if (!k) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
+    step *plan = vxt__malloc(job->a, (per ? per : 1) * sizeof *plan);
+    if (!k || !plan) {
+        vxt__free(job->a, k);
+        vxt__free(job->a, plan);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
+    }
     for (size_t c = 0; c < cells; c++) {
         const float *src = job->cell(job->user, c);
         for (size_t s = 0; s < per; s++) {
@@ -96,6 +182,7 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
             double x = floor(v / q + 0.5);
             if (!(x >= 0) || x > 4294967295.0) {
                 vxt__free(job->a, k);
+                vxt__free(job->a, plan);
                 return vxt__fail(diag, VXT_ERR_LIMIT, "max_error %g is too small for optical depths up to %g",
                                  job->max_error, (double)src[s]);
             }
@@ -108,6 +195,7 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
     uint8_t *p = vxt__buf_grow(out, HEAD + n * (size_t)w);
     if (!p) {
         vxt__free(job->a, k);
+        vxt__free(job->a, plan);
         return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
     }
     vxt__wrf64(p, q);
@@ -116,16 +204,18 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
     p[20] = (uint8_t)w;
     p[21] = (uint8_t)job->predictor;
     uint8_t *planes = p + HEAD;
+    make_plan(job->layout, job->predictor, plan);
     for (size_t c = 0; c < cells; c++) {
         const uint32_t *cur = k + c * per;
         nbrs nb = nbrs_of(k, c, job->nj, per, cells);
-        FOR_RUN(job->layout, s, x, y, wb) {
-            uint32_t z = zigzag((cur[s] - predict(&nb, cur, s, x, y, wb, job->predictor)) & mask, w);
+        for (size_t i = 0; i < per; i++) {
+            uint32_t z = zigzag((cur[plan[i].s] - predict(&nb, cur, &plan[i], job->predictor)) & mask, w);
             for (int b = 0; b < w; b++)
-                planes[(size_t)b * n + c * per + s] = (uint8_t)(z >> (8 * b));
+                planes[(size_t)b * n + c * per + i] = (uint8_t)(z >> (8 * b));
         }
     }
     vxt__free(job->a, k);
+    vxt__free(job->a, plan);
     return VXT_OK;
 }
 
@@ -137,30 +227,35 @@ vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__q
     h->word = raw[20];
     h->predictor = raw[21];
     if (!(h->quantum > 0) || h->quantum > 1e30 || !(h->max_error >= 0) || !isfinite(h->max_error) ||
-        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 7 || raw[22] || raw[23])
+        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 9 || raw[22] || raw[23])
         return VXT_ERR_CORRUPT;
     if (n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
     return VXT_OK;
 }
 
-void vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
-                       const vxt__run_layout *lay, uint32_t *scratch) {
+vxt_result vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
+                             const vxt__run_layout *lay, uint32_t *scratch, const vxt_allocator *a) {
     int w = h->word, opacity = h->metric == VXT_ERROR_TRANSMITTANCE;
     uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
     const uint8_t *planes = raw + HEAD;
     size_t per = o->per_cell, cells = (size_t)o->nj * o->nk, n = cells * per, ring = (size_t)o->nj + 2;
+    step *plan = vxt__malloc(a, (per ? per : 1) * sizeof *plan);
+    if (!plan) return VXT_ERR_NOMEM;
+    make_plan(lay, h->predictor, plan);
     for (size_t c = 0; c < cells; c++) {
         uint32_t *cur = scratch + (c % ring) * per;
         nbrs nb = nbrs_of(scratch, c, o->nj, per, ring);
         float *dst = o->dst + ((c / o->nj) * o->row_cells + c % o->nj) * per;
-        FOR_RUN(lay, s, x, y, wb) {
-            uint32_t z = 0;
+        for (size_t i = 0; i < per; i++) {
+            uint32_t z = 0, s = plan[i].s;
             for (int b = 0; b < w; b++)
-                z |= (uint32_t)planes[(size_t)b * n + c * per + s] << (8 * b);
-            cur[s] = (unzigzag(z, w) + predict(&nb, cur, s, x, y, wb, h->predictor)) & mask;
+                z |= (uint32_t)planes[(size_t)b * n + c * per + i] << (8 * b);
+            cur[s] = (unzigzag(z, w) + predict(&nb, cur, &plan[i], h->predictor)) & mask;
             dst[s] = vxt__quant_tau(cur[s], h->quantum, opacity);
         }
     }
+    vxt__free(a, plan);
+    return VXT_OK;
 }
 
 void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay) {

@@ -334,7 +334,8 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
     vxt__tile_out o = {dst, row_cells, per_cell, c->nj, c->nk};
     vxt__run_layout lay;
     vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
-    vxt__quant_decode(cs->raw, &h, &o, &lay, cs->quant);
+    if (vxt__quant_decode(cs->raw, &h, &o, &lay, cs->quant, R->a) != VXT_OK)
+        return FAIL(VXT_ERR_NOMEM, "out of memory decoding chunk %zu", ci);
     return VXT_OK;
 }
 

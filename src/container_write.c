@@ -117,23 +117,27 @@ static const float *tile_cell(void *user, size_t i) {
 }
 
 /* Codec 4 with the given predictor into c (data, sizes, CRC). */
-static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job, int predictor,
+static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job, int predictor, int level,
                             vxt_diag *diag) {
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     job->predictor = predictor;
     vxt_result r = vxt__quant_encode(job, &out, diag);
     if (r == VXT_OK) {
         c->raw_size = out.len;
-        r = compress_chunk(t, c, out.p, 9, diag);
+        r = compress_chunk(t, c, out.p, level, diag);
     }
     vxt__free(t->ap, out.p);
     return r;
 }
 
-/* Codec 4: the encoder keeps whichever predictor zlib makes smaller -- the
- * 4D one wins on smooth media, the entry-and-row one where the node grid does
- * not resolve the field (measured: 2 % smaller / 12 % larger). */
+/* Codec 4: the encoder keeps whichever predictor zlib makes smaller.
+ * Measured (demo cloud n = 20, E = 0.001 / Disney cloud n = 32, E = 0.005):
+ * 7 (4D Lorenzo) 1 000 528 / 2 444 075 bytes, 3 (entry planar, exit rows)
+ * 1 028 949 / 2 152 382, 9 (coarse to fine, with the neighbour's surplus)
+ * 947 389 / 2 147 074: smooth media favour 9, voxels the node grid does not
+ * resolve favour 3. */
 static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
+    static const int tries[] = {9, 3, 7};
     const vxt__level *L = &t->lv[c->level];
     tile_src ts = {L, c};
     vxt__run_layout lay;
@@ -142,16 +146,18 @@ static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *d
                           &ts,   t->max_error,          t->error_metric,      &lay,  0};
     c->codec = VXT__CODEC_QUANT;
     c->filter = VXT__FILTER_NONE;
-    vxt_result r = quant_try(t, c, &job, 7, diag);
-    chunk alt = *c;
-    alt.data = NULL;
-    if (r == VXT_OK) r = quant_try(t, &alt, &job, 3, diag);
-    if (r == VXT_OK && alt.size < c->size) {
-        vxt__free(t->ap, c->data);
-        *c = alt;
-    } else {
-        vxt__free(t->ap, alt.data);
+    /* chosen at zlib level 6, written at 9: 9 is 4 % smaller and 3x slower */
+    size_t best = SIZE_MAX;
+    int pick = tries[0];
+    vxt_result r = VXT_OK;
+    for (size_t i = 0; i < sizeof tries / sizeof *tries && r == VXT_OK; i++) {
+        chunk trial = *c;
+        trial.data = NULL;
+        r = quant_try(t, &trial, &job, tries[i], 6, diag);
+        if (r == VXT_OK && trial.size < best) best = trial.size, pick = tries[i];
+        vxt__free(t->ap, trial.data);
     }
+    if (r == VXT_OK) r = quant_try(t, c, &job, pick, 9, diag);
     return r;
 }
 

@@ -22,6 +22,8 @@ typedef struct vxt__entry {
     double x[4];
 } vxt__entry;
 
+struct vxt__tap;
+
 typedef struct vxt__kind {
     const char *name;
     /* Values per spatial sample of level l (L->per_cell, L->exit_off), once its
@@ -44,6 +46,13 @@ typedef struct vxt__kind {
     void (*bake_cell)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                       uint32_t k, float *out);
     void (*bake_end)(const vxt_texture *t, void *ctx);
+    /* The level-0 samples a lookup at e blends and their weights (at most
+     * VXT__MAX_TAPS), from the geometry alone, and the exact value a bake
+     * stores at one (ctx from bake_begin): how the resolution search estimates
+     * a grid's error without baking it. */
+    int (*taps)(const vxt_texture *t, const vxt__entry *e, struct vxt__tap *taps);
+    double (*tap_value)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
+                        const struct vxt__tap *tap);
 } vxt__kind;
 
 extern const vxt__kind vxt__kind_face;  /* hemi-oct and paper direction tables (kind_face.c) */
@@ -68,13 +77,15 @@ void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, doub
  * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);
 
-/* Per-face kind internals the resolution search uses (kind_face.c). */
+/* A table sample a lookup blends: spatial sample (j, k) and direction sample
+ * (a, b), or for face pairs exit node (a, b) of face g. */
+#define VXT__MAX_TAPS 256
 typedef struct vxt__tap {
     uint32_t j, k, a, b;
     float w;
+    int g;
 } vxt__tap;
-/* The level-0 samples a lookup blends and their weights (16 bilinear, 64
- * cubic); only the geometry of t is read, so a texture without tables works. */
+/* The per-face kind's taps (16 bilinear, 64 cubic; kind_face.c). */
 int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
                      vxt__tap taps[64]);
 /* The exact optical depth a bake stores at level-0 sample (f, j, k) along

@@ -225,6 +225,7 @@ int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double 
                 taps[n].a = (uint32_t)ia[x];
                 taps[n].b = (uint32_t)ib[y];
                 taps[n].w = wc[c] * wb[y] * wa[x];
+                taps[n].g = -1;
                 n++;
             }
     return n;
@@ -286,5 +287,17 @@ static double dir_step(const vxt_texture *t) {
     return 1.5 / (double)(t->lv[0].na > 1 ? t->lv[0].na - 1 : 1);
 }
 
-const vxt__kind vxt__kind_face = {"direction", layout_level, table_coords, lookup_tab, lookup_checked,
-                                  dir_step,    bake_begin,   bake_cell,    bake_end};
+static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
+    return vxt__lookup_taps(t, e->f, e->x[0], e->x[1], e->x[2], e->x[3], out);
+}
+
+/* rounded to what the table stores, as the lookup will see it */
+static double tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
+                        const vxt__tap *tp) {
+    const double *dirs = ctx;
+    return (float)vxt__sample_tau(t, src, f, tp->j, tp->k, dirs + 3 * ((size_t)tp->b * t->lv[0].na + tp->a));
+}
+
+const vxt__kind vxt__kind_face = {"direction",    layout_level, table_coords, lookup_tab,
+                                  lookup_checked, dir_step,     bake_begin,   bake_cell,
+                                  bake_end,       taps,         tap_value};

@@ -229,6 +229,16 @@ static vxt_result bake_begin(const vxt_texture *t, void **out) {
 
 /* Coincident nodes (the same corner or edge node seen from two faces) are a
  * segment of length 0: tau 0. */
+static float segment_tau(const vxt_source *src, const double pa[3], const double pb[3]) {
+    double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(len > 0)) return 0;
+    for (int q = 0; q < 3; q++)
+        d[q] /= len;
+    double tau = vxt_source_integrate(src, pa, d, 0, len);
+    return (float)(tau >= 0 ? tau : 0); /* a user callback's NaN or rounding below zero */
+}
+
 static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                       uint32_t k, float *out) {
     const pairs_ctx *c = ctx;
@@ -236,20 +246,42 @@ static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *s
     for (int g = f + 1; g < VXT_FACES; g++) {
         size_t n = (size_t)t->faces[g].grid[0] * t->faces[g].grid[1];
         float *o = out + t->lv[0].exit_off[f][g];
-        for (size_t i = 0; i < n; i++) {
-            const double *pb = c->pts[g] + 3 * i;
-            double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
-            double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-            double tau = 0;
-            if (len > 0) {
-                for (int q = 0; q < 3; q++)
-                    d[q] /= len;
-                tau = vxt_source_integrate(src, pa, d, 0, len);
-            }
-            o[i] = (float)(tau >= 0 ? tau : 0); /* a user callback's NaN or rounding below zero */
-        }
+        for (size_t i = 0; i < n; i++)
+            o[i] = segment_tau(src, pa, c->pts[g] + 3 * i);
     }
 }
 
-const vxt__kind vxt__kind_pairs = {"pairs",  layout_level, coords,    lookup,  lookup_checked,
-                                   dir_step, bake_begin,   bake_cell, bake_end};
+static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
+    const vxt__level *L = &t->lv[0];
+    int cubic = t->interp == VXT_INTERP_CUBIC, n = 0;
+    vxt__axis ax[4];
+    axis_of(L, e->f, 0, e->x[0], cubic, &ax[0]);
+    axis_of(L, e->f, 1, e->x[1], cubic, &ax[1]);
+    axis_of(L, e->g, 0, e->x[2], cubic, &ax[2]);
+    axis_of(L, e->g, 1, e->x[3], cubic, &ax[3]);
+    for (int b = 0; b < ax[1].n; b++)
+        for (int a = 0; a < ax[0].n; a++)
+            for (int y = 0; y < ax[3].n; y++)
+                for (int x = 0; x < ax[2].n; x++) {
+                    float w = ax[0].w[a] * ax[1].w[b] * ax[2].w[x] * ax[3].w[y];
+                    if (w == 0) continue;
+                    out[n++] = (vxt__tap){(uint32_t)(ax[0].i0 + (size_t)a),
+                                          (uint32_t)(ax[1].i0 + (size_t)b),
+                                          (uint32_t)(ax[2].i0 + (size_t)x),
+                                          (uint32_t)(ax[3].i0 + (size_t)y),
+                                          w,
+                                          e->g};
+                }
+    return n;
+}
+
+static double tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
+                        const vxt__tap *tp) {
+    const pairs_ctx *c = ctx;
+    const double *pa = c->pts[f] + 3 * ((size_t)tp->k * t->faces[f].grid[0] + tp->j);
+    const double *pb = c->pts[tp->g] + 3 * ((size_t)tp->b * t->faces[tp->g].grid[0] + tp->a);
+    return segment_tau(src, pa, pb);
+}
+
+const vxt__kind vxt__kind_pairs = {"pairs",    layout_level, coords,   lookup, lookup_checked, dir_step,
+                                   bake_begin, bake_cell,    bake_end, taps,   tap_value};
