@@ -398,10 +398,11 @@ VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
 
 typedef struct vxt_level_info {
     uint32_t angles[2];
-    uint32_t grid[6][2];         /* spatial samples J x K of each face at this level */
-    uint64_t value_count;        /* samples of the level */
-    uint64_t stored_bytes;       /* its chunks in the file, leaders included (0 if baked) */
-    size_t chunks, chunks_ready; /* chunks of the level; how many are decoded (streams) */
+    uint32_t grid[6][2];           /* spatial samples J x K of each face at this level */
+    uint64_t value_count;          /* samples of the level */
+    uint64_t stored_bytes;         /* its chunks in the file, leaders included (0 if baked) */
+    size_t chunks, chunks_ready;   /* chunks of the level; how many are decoded (streams) */
+    uint64_t values_per_sample[6]; /* as vxt_info.values_per_sample, at this level */
 } vxt_level_info;
 
 /* Describe level `level` (0 finest); returns 0 if out of range. */

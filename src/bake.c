@@ -101,10 +101,6 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
         if (opt->lines_once)
             return vxt__fail(diag, VXT_ERR_INVALID_ARG,
                              "lines_once with face-pair tables: they store each line once already");
-        if (opt->levels > 1)
-            return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
-                             "levels = %d with face-pair tables: only the finest level is implemented yet",
-                             opt->levels);
         if (opt->layout != VXT_LAYOUT_NODES)
             return vxt__fail(diag, VXT_ERR_INVALID_ARG, "face-pair tables sample nodes (layout 0) only");
     } else if (opt->angles < 2 || opt->angles > 4096)

@@ -15,6 +15,7 @@
 typedef struct vxt__entry {
     int face, faces_on; /* where the ray enters */
     double u, v, t0, t1, loc[3];
+    double dn[3]; /* object-space unit direction */
     /* the table that holds its line: face f (the face-pair kind: the lower
      * face of the pair, exit face g), and coordinates x: per-face (u, v, level-0
      * direction a, b); face pairs (u, v on f, u, v on g) */
@@ -53,6 +54,10 @@ typedef struct vxt__kind {
     int (*taps)(const vxt_texture *t, const vxt__entry *e, struct vxt__tap *taps);
     double (*tap_value)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
                         const struct vxt__tap *tap);
+    /* Levels: the default count for level 0's geometry, and level l
+     * prefiltered from level l - 1 (its tables allocated, format-spec 4.3). */
+    int (*default_levels)(const vxt_texture *t);
+    vxt_result (*build_level)(vxt_texture *t, int l, vxt_diag *diag);
 } vxt__kind;
 
 extern const vxt__kind vxt__kind_face;  /* hemi-oct and paper direction tables (kind_face.c) */

@@ -2,6 +2,7 @@
  * spatial sample of a face, a table over the directions entering there.
  * Positions are bilinear; directions bilinear or Catmull-Rom. */
 #include "kind.h"
+#include "prefilter.h"
 
 #include <math.h>
 
@@ -298,6 +299,79 @@ static double tap_value(const vxt_texture *t, const void *ctx, const vxt_source 
     return (float)vxt__sample_tau(t, src, f, tp->j, tp->k, dirs + 3 * ((size_t)tp->b * t->lv[0].na + tp->a));
 }
 
-const vxt__kind vxt__kind_face = {"direction",    layout_level, table_coords, lookup_tab,
-                                  lookup_checked, dir_step,     bake_begin,   bake_cell,
-                                  bake_end,       taps,         tap_value};
+/* Halve down to 3 directions or 2 cells. */
+static int default_levels(const vxt_texture *t) {
+    int nodes = t->layout == VXT_LAYOUT_NODES;
+    uint32_t na = t->lv[0].na, cells = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++) {
+            uint32_t c = t->faces[f].grid[e] - (nodes ? 1 : 0);
+            if (c > cells) cells = c;
+        }
+    int count = 1; /* the halving rule of vxt__texture_prepare, on the largest axis */
+    while (count < VXT__MAX_LEVELS && na > 3 && cells > 2) {
+        na = (na - 1 + 1) / 2 + 1;
+        cells = (cells + 1) / 2;
+        count++;
+    }
+    return count;
+}
+
+/* Four tent passes over a, b, j, k (format-spec 4.3). */
+static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
+    const vxt__level *P = &t->lv[l - 1];
+    vxt__level *L = &t->lv[l];
+    int centres = t->layout == VXT_LAYOUT_CENTRES;
+    vxt_result r = VXT_OK;
+    for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
+        uint32_t J = P->grid[f][0], K = P->grid[f][1], Jc = L->grid[f][0], Kc = L->grid[f][1];
+        vxt__axis_filter fa, fb, fj, fk;
+        memset(&fa, 0, sizeof fa);
+        fb = fj = fk = fa;
+        size_t n1 = (size_t)K * J * P->nb * L->na, n2 = (size_t)K * J * L->nb * L->na,
+               n3 = (size_t)K * Jc * L->nb * L->na;
+        float *t1 = vxt__malloc(t->ap, n1 * sizeof(float)), *t2 = vxt__malloc(t->ap, n2 * sizeof(float)),
+              *t3 = vxt__malloc(t->ap, n3 * sizeof(float));
+        if (!t1 || !t2 || !t3 || vxt__axis_filter_make(t->ap, P->na, L->na, 0, &fa) != VXT_OK ||
+            vxt__axis_filter_make(t->ap, P->nb, L->nb, 0, &fb) != VXT_OK ||
+            vxt__axis_filter_make(t->ap, J, Jc, centres, &fj) != VXT_OK ||
+            vxt__axis_filter_make(t->ap, K, Kc, centres, &fk) != VXT_OK) {
+            r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory building level %d", l);
+        } else {
+            size_t per_in = (size_t)L->nb * L->na;
+            vxt__filter_pass(P->tab[f], t1, (size_t)K * J * P->nb, 1, &fa); /* a */
+            vxt__filter_pass(t1, t2, (size_t)K * J, L->na, &fb);            /* b */
+            vxt__filter_pass(t2, t3, K, per_in, &fj);                       /* j */
+            vxt__filter_pass(t3, L->tab[f], 1, (size_t)Jc * per_in, &fk);   /* k */
+            if (t->type == VXT_SAMPLE_F16) { /* keep in memory what a reader decodes */
+                size_t n = vxt__level_face_values(L, f);
+                for (size_t i = 0; i < n; i++)
+                    L->tab[f][i] = vxt__f16_to_f32(vxt__f32_to_f16(L->tab[f][i]));
+            }
+        }
+        vxt__free(t->ap, t1);
+        vxt__free(t->ap, t2);
+        vxt__free(t->ap, t3);
+        vxt__axis_filter_free(t->ap, &fa);
+        vxt__axis_filter_free(t->ap, &fb);
+        vxt__axis_filter_free(t->ap, &fj);
+        vxt__axis_filter_free(t->ap, &fk);
+    }
+    return r;
+}
+
+const vxt__kind vxt__kind_face = {
+    .name = "direction",
+    .layout_level = layout_level,
+    .coords = table_coords,
+    .lookup = lookup_tab,
+    .lookup_checked = lookup_checked,
+    .dir_step = dir_step,
+    .bake_begin = bake_begin,
+    .bake_cell = bake_cell,
+    .bake_end = bake_end,
+    .taps = taps,
+    .tap_value = tap_value,
+    .default_levels = default_levels,
+    .build_level = build_level,
+};

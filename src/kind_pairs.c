@@ -9,6 +9,7 @@
  * table, and both ends of a long chord are sampled at the node spacing: that
  * is where the accuracy per value comes from. */
 #include "kind.h"
+#include "prefilter.h"
 
 #include <math.h>
 
@@ -283,5 +284,100 @@ static double tap_value(const vxt_texture *t, const void *ctx, const vxt_source 
     return segment_tau(src, pa, pb);
 }
 
-const vxt__kind vxt__kind_pairs = {"pairs",    layout_level, coords,   lookup, lookup_checked, dir_step,
-                                   bake_begin, bake_cell,    bake_end, taps,   tap_value};
+/* Halve the node grids down to 2 cells on the longest axis. */
+static int default_levels(const vxt_texture *t) {
+    uint32_t cells = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++)
+            if (t->faces[f].grid[e] - 1 > cells) cells = t->faces[f].grid[e] - 1;
+    int count = 1;
+    while (count < VXT__MAX_LEVELS && cells > 2) {
+        cells = (cells + 1) / 2;
+        count++;
+    }
+    return count;
+}
+
+/* One pair table (f, g) of level P as a dense [kf][jf][kg][jg] array, or the
+ * reverse: scatter it into level L's runs. */
+static void pair_gather(const vxt__level *P, int f, int g, float *dst) {
+    uint32_t Jf = P->grid[f][0], Kf = P->grid[f][1];
+    size_t n = (size_t)P->grid[g][0] * P->grid[g][1];
+    for (size_t c = 0; c < (size_t)Jf * Kf; c++)
+        memcpy(dst + c * n, P->tab[f] + c * P->per_cell[f] + P->exit_off[f][g], n * sizeof(float));
+}
+static void pair_scatter(vxt__level *L, int f, int g, const float *src) {
+    uint32_t Jf = L->grid[f][0], Kf = L->grid[f][1];
+    size_t n = (size_t)L->grid[g][0] * L->grid[g][1];
+    for (size_t c = 0; c < (size_t)Jf * Kf; c++)
+        memcpy(L->tab[f] + c * L->per_cell[f] + L->exit_off[f][g], src + c * n, n * sizeof(float));
+}
+
+/* Four tent passes over the exit node (j, k) and the entry node (j, k) of
+ * every pair table: the same prefilter as the direction tables (format-spec
+ * 4.3), with the exit grid in place of the directions. */
+static vxt_result build_pair(vxt_texture *t, int l, int f, int g, float *a, float *b) {
+    const vxt__level *P = &t->lv[l - 1];
+    vxt__level *L = &t->lv[l];
+    vxt__axis_filter fl[4];
+    memset(fl, 0, sizeof fl);
+    const uint32_t n_in[4] = {P->grid[g][0], P->grid[g][1], P->grid[f][0], P->grid[f][1]};
+    const uint32_t n_out[4] = {L->grid[g][0], L->grid[g][1], L->grid[f][0], L->grid[f][1]};
+    vxt_result r = VXT_OK;
+    for (int i = 0; i < 4 && r == VXT_OK; i++)
+        r = vxt__axis_filter_make(t->ap, n_in[i], n_out[i], 0, &fl[i]);
+    if (r == VXT_OK) {
+        pair_gather(P, f, g, a);
+        size_t ef = (size_t)n_in[2] * n_in[3];           /* entry nodes of the fine level */
+        vxt__filter_pass(a, b, ef * n_in[1], 1, &fl[0]); /* exit j */
+        vxt__filter_pass(b, a, ef, n_out[0], &fl[1]);    /* exit k */
+        vxt__filter_pass(a, b, n_in[3], (size_t)n_out[0] * n_out[1], &fl[2]);      /* entry j */
+        vxt__filter_pass(b, a, 1, (size_t)n_out[2] * n_out[0] * n_out[1], &fl[3]); /* entry k */
+        pair_scatter(L, f, g, a);
+    }
+    for (int i = 0; i < 4; i++)
+        vxt__axis_filter_free(t->ap, &fl[i]);
+    return r;
+}
+
+static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
+    const vxt__level *P = &t->lv[l - 1];
+    size_t most = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int g = f + 1; g < VXT_FACES; g++) {
+            size_t n = (size_t)P->grid[f][0] * P->grid[f][1] * P->grid[g][0] * P->grid[g][1];
+            if (n > most) most = n;
+        }
+    float *a = vxt__malloc(t->ap, most * sizeof(float)), *b = vxt__malloc(t->ap, most * sizeof(float));
+    vxt_result r = a && b ? VXT_OK : VXT_ERR_NOMEM;
+    for (int f = 0; f < VXT_FACES && r == VXT_OK; f++)
+        for (int g = f + 1; g < VXT_FACES && r == VXT_OK; g++)
+            r = build_pair(t, l, f, g, a, b);
+    vxt__free(t->ap, a);
+    vxt__free(t->ap, b);
+    if (r != VXT_OK) return vxt__fail(diag, r, "out of memory building level %d", l);
+    if (t->type == VXT_SAMPLE_F16) /* keep in memory what a reader decodes */
+        for (int f = 0; f < VXT_FACES; f++) {
+            vxt__level *L = &t->lv[l];
+            size_t n = vxt__level_face_values(L, f);
+            for (size_t i = 0; i < n; i++)
+                L->tab[f][i] = vxt__f16_to_f32(vxt__f32_to_f16(L->tab[f][i]));
+        }
+    return VXT_OK;
+}
+
+const vxt__kind vxt__kind_pairs = {
+    .name = "pairs",
+    .layout_level = layout_level,
+    .coords = coords,
+    .lookup = lookup,
+    .lookup_checked = lookup_checked,
+    .dir_step = dir_step,
+    .bake_begin = bake_begin,
+    .bake_cell = bake_cell,
+    .bake_end = bake_end,
+    .taps = taps,
+    .tap_value = tap_value,
+    .default_levels = default_levels,
+    .build_level = build_level,
+};

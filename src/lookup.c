@@ -211,6 +211,7 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
     double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
     double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
     e->faces_on = vxt__entry_at(t, p, dn, o, d, &e->face, &e->u, &e->v, e->loc);
+    memcpy(e->dn, dn, sizeof dn);
     e->t0 = t0;
     e->t1 = t1;
     vxt__kind_of(t)->coords(t, o, d, dn, t0, t1, e);
@@ -273,6 +274,15 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
             double dist = (t0 > 0 ? t0 : 0) * sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
             double w = (req->width > 0 ? req->width : 0) + (req->spread > 0 ? req->spread : 0) * dist;
             lambda = footprint_level(t, best, w * t->w2o_scale, req->spread, loc[2]);
+            if (e.g >= 0) { /* a line table: the cone is wider where the line leaves */
+                int exit = e.face == e.f ? e.g : e.f;
+                const double *N = t->faces[exit].N;
+                double w1 = w + (req->spread > 0 ? req->spread : 0) * (t1 - (t0 > 0 ? t0 : 0)) *
+                                    sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+                double l1 = footprint_level(t, exit, w1 * t->w2o_scale, 0,
+                                            fabs(e.dn[0] * N[0] + e.dn[1] * N[1] + e.dn[2] * N[2]));
+                if (l1 > lambda) lambda = l1;
+            }
         } else if (req) {
             lambda = req->level;
         }

@@ -289,6 +289,7 @@ int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
         out->grid[f][0] = L->grid[f][0];
         out->grid[f][1] = L->grid[f][1];
         out->value_count += vxt__level_face_values(L, f);
+        out->values_per_sample[f] = L->per_cell[f];
         size_t n = (size_t)L->tiles[f][0] * L->tiles[f][1];
         for (size_t i = 0; i < n && t->chunks; i++) {
             const vxt_chunk_info *c = &t->chunks[L->chunk0[f] + i];

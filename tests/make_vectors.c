@@ -45,8 +45,8 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
         for (int fc = 0; fc < 6; fc++)
             for (uint32_t k = 0; k < li.grid[fc][1]; k++)
                 for (uint32_t j = 0; j < li.grid[fc][0]; j++)
-                    for (uint32_t b = 0; b < li.angles[1]; b++)
-                        for (uint32_t a = 0; a < li.angles[0]; a++)
+                    for (uint32_t b = 0; b < (pairs ? 1 : li.angles[1]); b++)
+                        for (uint32_t a = 0; a < (pairs ? li.values_per_sample[fc] : li.angles[0]); a++)
                             fprintf(f, "lsample %d %d %u %u %u %u %.9g\n", l, fc, j, k, a, b,
                                     (double)vxt_sample_at(t, l, fc, j, k, a, b));
     }
@@ -196,9 +196,11 @@ int main(int argc, char **argv) {
         o.threads = 1;
         t = test_bake_with(s, &o);
         vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(t, dir, "pairs-f32",
-             "12-Gaussian cloud, unit box, face-pair tables (section 4.4), 3 cells (4x4 nodes), float32, "
-             "Catmull-Rom with extrapolated borders over entry and exit nodes, 2-sample tiles, one level");
+        emit(
+            t, dir, "pairs-f32",
+            "12-Gaussian cloud, unit box, face-pair tables (section 4.4), 3 cells (4x4 nodes), float32, "
+            "Catmull-Rom with extrapolated borders over entry and exit nodes, 2-sample tiles, default levels "
+            "(2: 3x3 nodes at level 1)");
         vxt_texture_free(t);
         o.cells = 4;
         o.max_error = 0.005;
@@ -208,7 +210,7 @@ int main(int argc, char **argv) {
         emit(t, dir, "pairs-quant",
              "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 4 (section 6.4) "
              "within "
-             "0.005 in transmittance, quadrilinear, 2-sample tiles, one level");
+             "0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
         vxt_texture_free(t);
     }
     vxt_scene_free(s);
@@ -239,7 +241,7 @@ int main(int argc, char **argv) {
         vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
         emit(t, dir, "pairs-box",
              "the transform-box scene as face-pair tables: 6 x 2 x 1 cells (nodes 7, 3, 2 along x, y, z), "
-             "quadrilinear, object-to-world rotation + translation, one level");
+             "quadrilinear, object-to-world rotation + translation, default levels (3)");
         vxt_texture_free(t);
     }
     vxt_scene_free(s);

@@ -3,28 +3,6 @@
  * lookups alias less than point lookups on a distant view. */
 #include "testutil.h"
 
-/* Tent weights of coarse sample c over n_in fine samples (the spec's rule). */
-static int tent(uint32_t n_in, uint32_t n_out, int centres, uint32_t c, uint32_t *idx, double *w) {
-    if (n_in == n_out) {
-        idx[0] = c;
-        w[0] = 1;
-        return 1;
-    }
-    double r = centres ? (double)n_in / n_out : (double)(n_in - 1) / (n_out - 1);
-    double x = centres ? (c + 0.5) * r - 0.5 : c * r, sum = 0;
-    int m = 0;
-    for (long i = 0; i < (long)n_in; i++) {
-        double wt = 1 - fabs((double)i - x) / r;
-        if (wt <= 0) continue;
-        idx[m] = (uint32_t)i;
-        w[m++] = wt;
-        sum += wt;
-    }
-    for (int i = 0; i < m; i++)
-        w[i] /= sum;
-    return m;
-}
-
 /* Every sample of level l against -log of the tent-weighted mean transmittance of level l-1. */
 static double prefilter_error(const vxt_texture *t, int l, int centres, uint64_t *rng, int samples) {
     vxt_level_info P, L;
@@ -39,10 +17,10 @@ static double prefilter_error(const vxt_texture *t, int l, int centres, uint64_t
                  b = (uint32_t)(test_uniform(rng) * L.angles[1]);
         uint32_t ij[64], ik[64], ia[64], ib[64];
         double wj[64], wk[64], wa[64], wb[64];
-        int nj = tent(P.grid[f][0], L.grid[f][0], centres, j, ij, wj);
-        int nk = tent(P.grid[f][1], L.grid[f][1], centres, k, ik, wk);
-        int na = tent(P.angles[0], L.angles[0], 0, a, ia, wa);
-        int nb = tent(P.angles[1], L.angles[1], 0, b, ib, wb);
+        int nj = test_tent(P.grid[f][0], L.grid[f][0], centres, j, ij, wj);
+        int nk = test_tent(P.grid[f][1], L.grid[f][1], centres, k, ik, wk);
+        int na = test_tent(P.angles[0], L.angles[0], 0, a, ia, wa);
+        int nb = test_tent(P.angles[1], L.angles[1], 0, b, ib, wb);
         double T = 0;
         for (int q = 0; q < nk; q++)
             for (int p = 0; p < nj; p++)

@@ -310,6 +310,55 @@ static void test_reader_rules(const vxt_scene *s) {
     free(m);
 }
 
+/* Every coarse pair sample against -log of the tent-weighted mean
+ * transmittance of the finer level over the four node axes (format-spec 4.3). */
+static void test_levels(const vxt_scene *s) {
+    vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    CHECK(in.level_count == 3); /* 8 -> 4 -> 2 cells */
+    uint64_t rng = 17;
+    double worst = 0;
+    for (int l = 1; l < in.level_count; l++) {
+        vxt_level_info P, L;
+        vxt_texture_level(t, l - 1, &P);
+        vxt_texture_level(t, l, &L);
+        CHECK(L.grid[0][0] == P.grid[0][0] / 2 + 1);
+        for (int i = 0; i < 200; i++) {
+            int f = (int)(test_uniform(&rng) * 6), g = (f + 1 + (int)(test_uniform(&rng) * 5)) % 6;
+            uint32_t c[4], ix[4][64];
+            double w[4][64];
+            int n[4];
+            const uint32_t *gl[4] = {L.grid[f], L.grid[f] + 1, L.grid[g], L.grid[g] + 1};
+            const uint32_t *gp[4] = {P.grid[f], P.grid[f] + 1, P.grid[g], P.grid[g] + 1};
+            for (int a = 0; a < 4; a++) {
+                c[a] = (uint32_t)(test_uniform(&rng) * *gl[a]);
+                n[a] = test_tent(*gp[a], *gl[a], 0, c[a], ix[a], w[a]);
+            }
+            double T = 0;
+            for (int a = 0; a < n[0]; a++)
+                for (int b = 0; b < n[1]; b++)
+                    for (int x = 0; x < n[2]; x++)
+                        for (int y = 0; y < n[3]; y++)
+                            T += w[0][a] * w[1][b] * w[2][x] * w[3][y] *
+                                 exp(-(double)vxt_sample_line(t, l - 1, f, ix[0][a], ix[1][b], g, ix[2][x],
+                                                              ix[3][y]));
+            double want = -log(T), got = vxt_sample_line(t, l, f, c[0], c[1], g, c[2], c[3]);
+            double e = fabs(got - want) / (1 + want);
+            if (e > worst) worst = e;
+        }
+    }
+    /* a blended trace sits between its two levels in transmittance */
+    double o[3] = {-0.5, 0.3, 0.4}, d[3] = {1, 0.2, 0.1};
+    double t0 = vxt_trace_level(t, o, d, 0, NULL), t1 = vxt_trace_level(t, o, d, 1, NULL),
+           th = vxt_trace_level(t, o, d, 0.5, NULL);
+    printf("pair levels: worst prefilter error %.3g; trace at levels 0, 0.5, 1: %.5g %.5g %.5g\n", worst, t0,
+           th, t1);
+    CHECK(worst < 1e-5);
+    CHECK_NEAR(exp(-th), 0.5 * (exp(-t0) + exp(-t1)), 1e-5);
+    vxt_texture_free(t);
+}
+
 int main(void) {
     vxt_scene *s = test_cloud_scene();
     test_nodes_exact(s);
@@ -317,6 +366,7 @@ int main(void) {
     test_reversed_and_degenerate(s);
     test_bake_and_codec(s);
     test_reader_rules(s);
+    test_levels(s);
     vxt_scene_free(s);
     test_convergence();
     return test_report("test_pairs");

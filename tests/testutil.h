@@ -113,6 +113,29 @@ static inline vxt_texture *test_bake(const vxt_scene *s, int cells, int angles, 
     return test_bake_layout(s, cells, angles, p, ty, threads, VXT_LAYOUT_NODES);
 }
 
+/* Tent weights of coarse sample c over n_in fine samples (the spec's rule). */
+static inline int test_tent(uint32_t n_in, uint32_t n_out, int centres, uint32_t c, uint32_t *idx,
+                            double *w) {
+    if (n_in == n_out) {
+        idx[0] = c;
+        w[0] = 1;
+        return 1;
+    }
+    double r = centres ? (double)n_in / n_out : (double)(n_in - 1) / (n_out - 1);
+    double x = centres ? (c + 0.5) * r - 0.5 : c * r, sum = 0;
+    int m = 0;
+    for (long i = 0; i < (long)n_in; i++) {
+        double wt = 1 - fabs((double)i - x) / r;
+        if (wt <= 0) continue;
+        idx[m] = (uint32_t)i;
+        w[m++] = wt;
+        sum += wt;
+    }
+    for (int i = 0; i < m; i++)
+        w[i] /= sum;
+    return m;
+}
+
 /* A random line through the box [lo, hi] starting outside it. */
 static inline void test_random_ray(uint64_t *rng, const double lo[3], const double hi[3], double o[3],
                                    double d[3]) {
