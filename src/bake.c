@@ -16,9 +16,12 @@
 void vxt_bake_options_init(vxt_bake_options *o) {
     memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
-    o->cells = 32;
+    o->cells = 16;
     o->angles = 16;
-    o->param = VXT_PARAM_HEMIOCT;
+    /* measured (bench/results/sizes.md): at equal bytes face pairs are 5-20x
+     * more accurate than per-face direction tables on smooth scenes, 2x on the
+     * Disney cloud */
+    o->param = VXT_PARAM_PAIRS;
     o->layout = VXT_LAYOUT_NODES;
     o->type = VXT_SAMPLE_F32;
     o->threads = 0;

@@ -38,6 +38,9 @@ typedef struct vxt__kind {
     float (*lookup)(const vxt_texture *t, int l, const vxt__entry *e);
     /* The same through vxt__cell (streams, lazy reads); 0 if a value is missing. */
     int (*lookup_checked)(const vxt_texture *t, int l, const vxt__entry *e, float *out);
+    /* Start fetching the level-0 table rows a lookup at e will read (complete
+     * resident tables; NULL: the kind does not prefetch). */
+    void (*prefetch)(const vxt_texture *t, const vxt__entry *e);
     /* Direction step of level 0 in radians for footprint selection (0: the
      * kind's directions are resolved by its spatial grid). */
     double (*dir_step)(const vxt_texture *t);

@@ -167,6 +167,26 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
     return ok;
 }
 
+static void prefetch(const vxt_texture *t, const vxt__entry *e) {
+    const vxt__level *L = &t->lv[0];
+    int f = e->f, g = e->g, cubic = t->interp == VXT_INTERP_CUBIC;
+    vxt__axis ax[4];
+    axis_of(L, f, 0, e->x[0], cubic, &ax[0]);
+    axis_of(L, f, 1, e->x[1], cubic, &ax[1]);
+    axis_of(L, g, 0, e->x[2], cubic, &ax[2]);
+    axis_of(L, g, 1, e->x[3], cubic, &ax[3]);
+    size_t per = L->per_cell[f], row = L->grid[g][0];
+    const float *base = L->tab[f] + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    for (int b = 0; b < ax[1].n; b++)
+        for (int a = 0; a < ax[0].n; a++) {
+            const float *cell = base + ((ax[1].i0 + (size_t)b) * L->grid[f][0] + ax[0].i0 + (size_t)a) * per;
+            for (int y = 0; y < ax[3].n; y++) {
+                __builtin_prefetch(cell + (size_t)y * row);
+                __builtin_prefetch(cell + (size_t)y * row + ax[2].n - 1);
+            }
+        }
+}
+
 static float lookup(const vxt_texture *t, int l, const vxt__entry *e) {
     float v;
     lookup_level(t, l, e, 0, &v);
@@ -372,6 +392,7 @@ const vxt__kind vxt__kind_pairs = {
     .coords = coords,
     .lookup = lookup,
     .lookup_checked = lookup_checked,
+    .prefetch = prefetch,
     .dir_step = dir_step,
     .bake_begin = bake_begin,
     .bake_cell = bake_cell,

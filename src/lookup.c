@@ -242,6 +242,11 @@ static double footprint_level(const vxt_texture *t, int face, double w_obj, doub
     return l > 0 ? l : 0;
 }
 
+/* A ray starting inside the box gets the share of the chord ahead of it. */
+static double chord_share(double chord, const vxt__entry *e) {
+    return e->t0 < 0 ? chord * (e->t1 / (e->t1 - e->t0)) : chord;
+}
+
 /* The trace without the extras only a vxt_hit needs (angles, exp). */
 static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit,
                          const level_req *req) {
@@ -288,7 +293,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         }
         chord = answer(t, &e, lambda, &used, &flags);
     }
-    double tau = t0 < 0 ? chord * (t1 / (t1 - t0)) : chord; /* the share ahead of the origin */
+    double tau = chord_share(chord, &e);
     if (hit) {
         h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
         h.level = used;
@@ -323,11 +328,35 @@ double vxt_trace_level(const vxt_texture *t, const double origin[3], const doubl
     return trace_core(t, origin, dir, hit, &q);
 }
 
+/* Rays in flight in a batch: the lookup of ray i runs while the table rows of
+ * ray i + BATCH_AHEAD - 1 are being fetched.  Lookups are latency-bound (a
+ * 256-tap pair lookup touches about 64 cache lines spread over the table). */
+#define BATCH_AHEAD 4
+
 void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
                      double *transmittance) {
-    for (size_t i = 0; i < n; i++) {
-        double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL, NULL);
-        tau[i] = v;
-        if (transmittance) transmittance[i] = exp(-v);
+    const vxt__kind *K = vxt__kind_of(t);
+    if (vxt__incomplete(t) || !K->prefetch) {
+        for (size_t i = 0; i < n; i++) {
+            double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL, NULL);
+            tau[i] = v;
+            if (transmittance) transmittance[i] = exp(-v);
+        }
+        return;
+    }
+    vxt__entry ring[BATCH_AHEAD];
+    int in[BATCH_AHEAD];
+    for (size_t i = 0; i < n + BATCH_AHEAD - 1; i++) {
+        if (i < n) { /* find ray i's cells and start fetching them */
+            vxt__entry *e = &ring[i % BATCH_AHEAD];
+            in[i % BATCH_AHEAD] = vxt__ray_entry(t, origins + 3 * i, dirs + 3 * i, e);
+            if (in[i % BATCH_AHEAD]) K->prefetch(t, e);
+        }
+        if (i + 1 < BATCH_AHEAD) continue;
+        size_t r = i + 1 - BATCH_AHEAD; /* the ray whose rows should be in by now */
+        const vxt__entry *e = &ring[r % BATCH_AHEAD];
+        double v = in[r % BATCH_AHEAD] ? chord_share(K->lookup(t, 0, e), e) : 0;
+        tau[r] = v;
+        if (transmittance) transmittance[r] = exp(-v);
     }
 }

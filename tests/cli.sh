@@ -68,9 +68,17 @@ echo "0.3 0.4 -1 0.13 0.21 1" > "$W/one-ray.txt"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --interp spline -q 2> "$W/interp.err" && fail "--interp spline accepted"
 grep -q "'bilinear' or 'cubic'" "$W/interp.err" || fail "--interp: message names the choices"
 # an accuracy without a resolution: the baker chooses cells and angles and says so
-"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/auto.vxt" --max-error 0.08 --auto-rays 300 --levels 1 > "$W/auto.out" 2>&1 ||
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/auto.vxt" --param hemioct --max-error 0.08 --auto-rays 300 --levels 1 > "$W/auto.out" 2>&1 ||
   fail "bake --max-error without --cells/--angles"
 grep -q "^auto resolution: [0-9]* cells, [0-9]* angles" "$W/auto.out" || fail "bake: auto resolution summary"
+# the default kind, face pairs: only the cells are chosen
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/autop.vxt" --max-error 0.05 --auto-rays 300 > "$W/autop.out" 2>&1 ||
+  fail "bake --max-error (face pairs)"
+grep -q "^auto resolution: [0-9]* cells, face pairs, codec 4" "$W/autop.out" || fail "bake: face-pair auto resolution summary"
+"$VXT" info "$W/autop.vxt" | grep -q "^kind: *pairs" || fail "info: face-pair kind"
+"$VXT" verify "$W/autop.vxt" > /dev/null || fail "verify: face-pair file"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/bad.vxt" --param pairs --angles 9 -q 2> "$W/pa.err" && fail "--param pairs --angles accepted"
+grep -q "face pairs" "$W/pa.err" || fail "--angles with pairs: message"
 "$VXT" info "$W/auto.vxt" | grep -q "^resolution:    chosen by the baker for p99 |dT| <= 0.08" || fail "info: auto resolution line"
 "$VXT" eval "$W/auto.vxt" --reference "$SRC/examples/cloud.scene" --rays 4000 --json > "$W/auto-eval.json" || fail "eval of auto bake"
 if command -v python3 >/dev/null 2>&1; then

@@ -173,6 +173,7 @@ int main(int argc, char **argv) {
         vxt_source_from_scene(s, &src);
         vxt_bake_options o;
         vxt_bake_options_init(&o);
+        o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
         o.cells = 3;
         o.angles = 9;
         o.tile_cells = 2;
@@ -190,6 +191,7 @@ int main(int argc, char **argv) {
     {
         vxt_bake_options o;
         vxt_bake_options_init(&o);
+        o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
         o.cells = 3;
         o.param = VXT_PARAM_PAIRS;
         o.tile_cells = 2;
@@ -231,6 +233,7 @@ int main(int argc, char **argv) {
     {
         vxt_bake_options o;
         vxt_bake_options_init(&o);
+        o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
         o.cells = 6;
         o.param = VXT_PARAM_PAIRS;
         o.tile_cells = 4;

@@ -81,6 +81,7 @@ static void test_meets_target(void) {
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.max_error = 0.04;
     o.auto_resolution = 1;
     o.auto_rays = 1500;
@@ -138,6 +139,7 @@ static void test_refusals(void) {
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.auto_resolution = 1;
     vxt_texture *t = NULL;
     vxt_diag d;

@@ -97,6 +97,7 @@ static void test_progress_and_cancel(void) {
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = 8;
     o.angles = 5;
     o.threads = 2;
@@ -165,6 +166,7 @@ static void test_callback_source(void) {
     src.user = &rho;
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = 4;
     o.angles = 5;
     vxt_texture *t = NULL;
@@ -206,6 +208,7 @@ static void test_allocator_and_options(void) {
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = 3;
     o.angles = 3;
     o.alloc = &a;

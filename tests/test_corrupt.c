@@ -46,6 +46,7 @@ static vxt_texture *small_texture(void) {
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = 2;
     o.angles = 3;
     o.tile_cells = 1; /* several chunks per face */

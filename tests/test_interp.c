@@ -8,6 +8,7 @@
 static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_interp interp, double max_error) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = cells;
     o.angles = angles;
     o.interp = interp;

@@ -40,6 +40,7 @@ static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_layout l
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = cells;
     o.angles = angles;
     o.layout = layout;

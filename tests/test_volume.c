@@ -263,6 +263,7 @@ static double rms_dT(const vxt_volume *v, int cells, int angles, uint64_t seed, 
     vxt_source_from_volume(v, &src);
     vxt_bake_options bo;
     vxt_bake_options_init(&bo);
+    bo.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     bo.cells = cells;
     bo.angles = angles;
     vxt_texture *t = NULL;

@@ -259,7 +259,7 @@ static int cmd_bake(int argc, char **argv) {
     vxt_bake_options_init(&o);
     volume_args va;
     volume_args_init(&va);
-    int quiet = 0, have_box = 0, have_res = 0;
+    int quiet = 0, have_box = 0, have_res = 0, have_param = 0, have_cells = 0, have_angles = 0;
     double box[6];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
@@ -272,10 +272,10 @@ static int cmd_bake(int argc, char **argv) {
             have_box = 1;
         } else if (!strcmp(a, "--cells")) {
             o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-            have_res = 1;
+            have_res = have_cells = 1;
         } else if (!strcmp(a, "--angles")) {
             o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
-            have_res = 1;
+            have_res = have_angles = 1;
         } else if (!strcmp(a, "--auto-rays"))
             o.auto_rays = (int)parse_long(a, need(argc, argv, &i), 100, 10000000);
         else if (!strcmp(a, "--threads"))
@@ -314,6 +314,7 @@ static int cmd_bake(int argc, char **argv) {
             const char *p = need(argc, argv, &i);
             if (vxt_param_from_name(p, &o.param))
                 die_usage("--param expects 'hemioct', 'paper' or 'pairs', got '%s'", p);
+            have_param = 1;
         } else if (a[0] == '-' && a[1])
             die_usage("bake: unknown option '%s'", a);
         else if (!scene_path)
@@ -327,6 +328,12 @@ static int cmd_bake(int argc, char **argv) {
             "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
             "[--levels N]");
+    /* face pairs are the default; a direction count or lines stored once asks
+     * for per-face tables, which keep their own default of 32 cells */
+    if (!have_param && (have_angles || o.lines_once)) o.param = VXT_PARAM_HEMIOCT;
+    if (o.param == VXT_PARAM_PAIRS && have_angles)
+        die_usage("%s", "--angles applies to direction tables (--param hemioct or paper), not to face pairs");
+    if (o.param != VXT_PARAM_PAIRS && !have_cells) o.cells = 32;
     input in;
     load_input(scene_path, &va, &in);
     vxt_source src = in.src;
@@ -339,7 +346,8 @@ static int cmd_bake(int argc, char **argv) {
     /* an accuracy without a resolution: let the baker choose the resolution */
     o.auto_resolution = o.max_error > 0 && !have_res;
     if (o.auto_resolution && !quiet)
-        fprintf(stderr, "choosing cells and angles for p99 %s <= %g on held-out lines...\n",
+        fprintf(stderr, "choosing %s for p99 %s <= %g on held-out lines...\n",
+                o.param == VXT_PARAM_PAIRS ? "the cells" : "cells and angles",
                 o.error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", o.max_error);
     progress_state ps = {isatty(2) && !quiet, now_s(), -1};
     o.progress = on_progress;
