@@ -526,6 +526,7 @@ static const double march_steps[] = {64, 32, 16, 8, 4, 2, 1, 0.5};
 static double vxt_against_march(const scene *sc, const rays *rr, result *rv) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT;
     o.cells = 16;
     o.angles = 17;
     o.threads = 2;
@@ -552,9 +553,15 @@ static double vxt_against_march(const scene *sc, const rays *rr, result *rv) {
 /* ---- the run ---- */
 
 typedef struct cfg {
-    int cells, angles;
+    int cells, angles; /* angles 0: face pairs */
     double max_error;
 } cfg;
+
+/* The method a configuration measures, as the tables and charts name it. */
+static const char *cfg_method(const cfg *c) {
+    if (c->angles == 0) return c->max_error > 0 ? "vxt pairs codec 4" : "vxt pairs flat";
+    return c->max_error > 0 ? "vxt quadtree" : "vxt flat";
+}
 
 static FILE *csv;
 
@@ -667,8 +674,12 @@ int main(int argc, char **argv) {
         if (load_volume(s, path, vols[i].scale) == 0) ns++;
     }
 
-    static const cfg cfgs[] = {{8, 9, 0}, {16, 17, 0}, {32, 17, 0}, {32, 33, 0}, {32, 33, 0.01}};
-    int ncfg = quick ? 3 : 5;
+    /* per-face tables (cells/angles), then face pairs (angles 0): index 3
+     * (32/33) is the per-face reference the render study and the all-core
+     * throughput use */
+    static const cfg cfgs[] = {{8, 9, 0},      {16, 17, 0}, {32, 17, 0}, {32, 33, 0},
+                               {32, 33, 0.01}, {16, 0, 0},  {24, 0, 0},  {20, 0, 0.001}};
+    int ncfg = quick ? 3 : 8;
     snprintf(path, sizeof path, "%s/summary.md", out);
     FILE *md = fopen(path, "w");
     char host[128] = "?";
@@ -710,10 +721,13 @@ int main(int argc, char **argv) {
             vxt_bake_options o;
             vxt_bake_options_init(&o);
             o.cells = cfgs[c].cells;
-            o.angles = cfgs[c].angles;
+            o.param = cfgs[c].angles ? VXT_PARAM_HEMIOCT : VXT_PARAM_PAIRS;
+            o.angles = cfgs[c].angles ? cfgs[c].angles : 16;
             o.max_error = cfgs[c].max_error;
+            o.levels = 1; /* what is measured is level 0 */
             for (int th = 1; th <= 2; th++) {
-                if (th == 1 && (cfgs[c].max_error > 0 || (s->vol && cfgs[c].angles > 17)))
+                if (th == 1 &&
+                    (cfgs[c].max_error > 0 || (s->vol && (cfgs[c].angles > 17 || !cfgs[c].angles))))
                     continue; /* keep it short */
                 o.threads = th;
                 vxt_texture *t = NULL;
@@ -767,8 +781,12 @@ int main(int argc, char **argv) {
                 if (!tex[c]) continue;
                 result res;
                 memset(&res, 0, sizeof res);
-                snprintf(res.method, sizeof res.method, cfgs[c].max_error > 0 ? "vxt quadtree" : "vxt flat");
-                if (cfgs[c].max_error > 0)
+                snprintf(res.method, sizeof res.method, "%s", cfg_method(&cfgs[c]));
+                if (!cfgs[c].angles && cfgs[c].max_error > 0)
+                    snprintf(res.config, sizeof res.config, "n=%d E=%g", cfgs[c].cells, cfgs[c].max_error);
+                else if (!cfgs[c].angles)
+                    snprintf(res.config, sizeof res.config, "n=%d", cfgs[c].cells);
+                else if (cfgs[c].max_error > 0)
                     snprintf(res.config, sizeof res.config, "%d/%d E=%g", cfgs[c].cells, cfgs[c].angles,
                              cfgs[c].max_error);
                 else
@@ -825,9 +843,9 @@ int main(int argc, char **argv) {
         /* charts: accuracy vs speed (both ray sets), accuracy vs size */
         for (int w = 0; w < 2; w++) {
             /* one curve per method and metric: rms solid, max dashed */
-            double mx[8], mrms[8], mmax[8], vx[8], vrms[8], vmax[8], ex[1], ey[1];
-            const char *ml[8], *vl[8];
-            int nm = 0, nv = 0;
+            double mx[8], mrms[8], mmax[8], vx[8], vrms[8], vmax[8], px[8], prms[8], pmax[8], ex[1], ey[1];
+            const char *ml[8], *vl[8], *pl[8];
+            int nm = 0, nv = 0, np = 0;
             for (int i = 0; i < nres; i++) {
                 result *x = &res_all[w][i];
                 if (!strcmp(x->method, "march")) {
@@ -836,14 +854,19 @@ int main(int argc, char **argv) {
                 } else if (!strcmp(x->method, "vxt flat")) {
                     vx[nv] = x->ns, vrms[nv] = x->rmsT, vmax[nv] = x->maxT;
                     vl[nv++] = x->config;
+                } else if (!strncmp(x->method, "vxt pairs", 9)) {
+                    px[np] = x->ns, prms[np] = x->rmsT, pmax[np] = x->maxT;
+                    pl[np++] = x->config;
                 } else if (!strcmp(x->method, "exact")) {
                     ex[0] = x->ns, ey[0] = 1e-6;
                 }
             }
-            svg_series ser[5] = {{"march, rms", (size_t)nm, mx, mrms, ml, 0},
+            svg_series ser[7] = {{"march, rms", (size_t)nm, mx, mrms, ml, 0},
                                  {"march, max", (size_t)nm, mx, mmax, NULL, 1},
-                                 {"vxt flat, rms", (size_t)nv, vx, vrms, vl, 0},
-                                 {"vxt flat, max", (size_t)nv, vx, vmax, NULL, 1},
+                                 {"vxt per-face flat, rms", (size_t)nv, vx, vrms, vl, 0},
+                                 {"vxt per-face flat, max", (size_t)nv, vx, vmax, NULL, 1},
+                                 {"vxt face pairs, rms", (size_t)np, px, prms, pl, 0},
+                                 {"vxt face pairs, max", (size_t)np, px, pmax, NULL, 1},
                                  {"exact (error 0, at 1e-6)", 1, ex, ey, NULL, 1}};
             char title[160];
             snprintf(title, sizeof title, "%s: accuracy vs speed, %s", s->name, rs[w].kind);
@@ -851,19 +874,21 @@ int main(int argc, char **argv) {
                 title,  "ns per ray (one thread)", "|dT| vs exact (rms solid, max dashed)", 1, 1, 1.0 / 255,
                 "1/255"};
             snprintf(path, sizeof path, "%s/%s-speed-%s.svg", out, s->name, w ? "camera" : "random");
-            svg_write(path, &ch, ser, 5);
+            svg_write(path, &ch, ser, 7);
             fprintf(md, "![](%s-speed-%s.svg)\n\n", s->name, w ? "camera" : "random");
         }
         {
-            double fx[8], fy[8], qx[8], qy[8], rx[2], ry[2];
-            const char *fl[8], *ql[8], *rl[2] = {"u8 raw", "u8 zlib'd"};
-            int nf = 0, nq = 0;
+            double fx[8], fy[8], qx[8], qy[8], px[8], py[8], rx[2], ry[2];
+            const char *fl[8], *ql[8], *pl[8], *rl[2] = {"u8 raw", "u8 zlib'd"};
+            int nf = 0, nq = 0, np = 0;
             double best_march = INFINITY;
             for (int i = 0; i < nres; i++) {
                 result *x = &res_all[0][i];
                 if (!strcmp(x->method, "vxt flat")) fx[nf] = x->bytes, fy[nf] = x->p99T, fl[nf++] = x->config;
                 if (!strcmp(x->method, "vxt quadtree"))
                     qx[nq] = x->bytes, qy[nq] = x->p99T, ql[nq++] = x->config;
+                if (!strncmp(x->method, "vxt pairs", 9))
+                    px[np] = x->bytes, py[np] = x->p99T, pl[np++] = x->config;
                 if (!strcmp(x->method, "march")) best_march = fmin(best_march, x->p99T);
             }
             /* voxel scenes: the volume is the truth, marched finely; analytic ones:
@@ -884,15 +909,16 @@ int main(int argc, char **argv) {
                     vr.p99T, vr.maxT);
             }
             rx[0] = (double)s->raw_bytes, rx[1] = (double)s->zlib_bytes, ry[0] = ry[1] = vox_p99;
-            svg_series ser[3] = {
-                {"vxt flat float32", (size_t)nf, fx, fy, fl, 0},
-                {"vxt quadtree", (size_t)nq, qx, qy, ql, 0},
+            svg_series ser[4] = {
+                {"vxt per-face flat float32", (size_t)nf, fx, fy, fl, 0},
+                {"vxt per-face quadtree", (size_t)nq, qx, qy, ql, 0},
+                {"vxt face pairs (flat, codec 4)", (size_t)np, px, py, pl, 0},
                 {s->vox ? "128^3 u8 voxelized" : "u8 volume (finest march)", 2, rx, ry, rl, 1}};
             char title[160];
             snprintf(title, sizeof title, "%s: accuracy vs size, random lines", s->name);
             svg_chart ch = {title, "bytes", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
             snprintf(path, sizeof path, "%s/%s-size.svg", out, s->name);
-            svg_write(path, &ch, ser, 3);
+            svg_write(path, &ch, ser, 4);
             fprintf(md, "![](%s-size.svg)\n\n", s->name);
         }
         if (tex[3] && (!strcmp(s->name, "gaussian") || !strcmp(s->name, "wdas_cloud")))

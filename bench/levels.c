@@ -259,8 +259,9 @@ static void distant(FILE *md, const subject *s, int area, int w, int spp) {
 static int bake_subject(subject *s, int cells, int angles, double max_error) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
+    o.param = angles ? VXT_PARAM_HEMIOCT : VXT_PARAM_PAIRS; /* angles 0: face pairs */
     o.cells = cells;
-    o.angles = angles;
+    o.angles = angles ? angles : 16;
     o.max_error = max_error;
     vxt_texture *t = NULL;
     vxt_diag d;

@@ -29,7 +29,8 @@ int main(int argc, char **argv) {
     }
     double *o = malloc(n * 3 * sizeof *o), *d = malloc(n * 3 * sizeof *d), *tau = malloc(n * sizeof *tau);
     if (!o || !d || !tau) return 1;
-    printf("| file | kind | interp | values | resident MB | single ns/ray | batch ns/ray | batch speed-up |\n");
+    printf(
+        "| file | kind | interp | values | resident MB | single ns/ray | batch ns/ray | batch speed-up |\n");
     printf("|---|---|---|---|---|---|---|---|\n");
     for (int fi = first; fi < argc; fi++) {
         vxt_texture *t = NULL;

@@ -23,6 +23,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         vxt_source_from_scene(s, &src);
         vxt_bake_options o;
         vxt_bake_options_init(&o);
+        o.param = VXT_PARAM_HEMIOCT;
         o.cells = 1;
         o.angles = 2;
         o.threads = 1;
