@@ -11,13 +11,16 @@ cmake --build "$here/build" -j "$(nproc)" >/dev/null
 vxt="$here/build/vxt"
 scene="$here/examples/cloud.scene"
 mkdir -p "$out"
-echo "== bake"
-"$vxt" bake "$scene" -o "$out/cloud.vxt" --cells 32 --angles 32 | tee "$out/bake.txt"
+echo "== bake (face pairs, the default kind, 20 cells along the longest edge)"
+"$vxt" bake "$scene" -o "$out/cloud.vxt" --cells 20 | tee "$out/bake.txt"
+echo "== the same scene as per-face direction tables (the paper's structure), 32 cells, 33 x 33 directions"
+"$vxt" bake "$scene" -o "$out/cloud-face.vxt" --param hemioct --cells 32 --angles 33 | tee -a "$out/bake.txt"
 echo "== render (vxt, exact reference, |dT| x 10)"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.png" --size 512 512 --reference "$scene" | tee "$out/render.txt"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.exr" --size 512 512 --reference "$scene" > /dev/null
 echo "== error on 100000 random lines through the box"
 "$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
+"$vxt" eval "$out/cloud-face.vxt" --reference "$scene" --rays 100000 | head -3 | tee -a "$out/eval.txt"
 "$vxt" info "$out/cloud.vxt" > "$out/info.txt"
 echo "== a distant view (the cloud about 16 pixels across): finest-level lookups, then footprint lookups"
 far=(--size 64 64 --eye 0.5 0.5 -30 --at 0.5 0.5 0.5 --fov 30 --reference "$scene" --reference-spp 8)
@@ -33,16 +36,21 @@ paste "$out/t10.txt" "$out/t100.txt" | awk '{ d = $2 - $4; s += d * d; if (d < 0
   END { printf "after 10 %% of the bytes: |dT| against the whole file rms %.4f, max %.4f (2000 rays)\n", sqrt(s / NR), m }' \
   >> "$out/stream.txt"
 cat "$out/stream.txt"
-echo "== an accuracy instead of a resolution: the baker picks cells and angles for p99 |dT| <= 0.02"
-"$vxt" bake "$scene" -o "$out/cloud-auto.vxt" --max-error 0.02 --lines-once 2>&1 | tee "$out/auto.txt"
+echo "== an accuracy instead of a resolution: the baker picks the cells for p99 |dT| <= 1/512"
+"$vxt" bake "$scene" -o "$out/cloud-auto.vxt" --max-error 0.001953125 2>&1 | tee "$out/auto.txt"
 "$vxt" eval "$out/cloud-auto.vxt" --reference "$scene" --rays 100000 | head -4 | tee -a "$out/auto.txt"
 data="$here/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr"
 if [ -f "$data" ]; then
-  echo "== the Disney cloud (../shared/data, --scale 0.05): bake, render, error"
-  "$vxt" bake "$data" --scale 0.05 -o "$out/wdas.vxt" --cells 32 --angles 32 | tee "$out/wdas-bake.txt"
+  echo "== the Disney cloud (../shared/data, --scale 0.05): face pairs and per-face tables, bake, render, error"
+  "$vxt" bake "$data" --scale 0.05 -o "$out/wdas.vxt" --cells 32 --max-error 0.005 | tee "$out/wdas-bake.txt"
+  "$vxt" bake "$data" --scale 0.05 -o "$out/wdas-face.vxt" --param hemioct --cells 32 --angles 33 \
+    | tee -a "$out/wdas-bake.txt"
   "$vxt" render "$out/wdas.vxt" -o "$out/wdas.png" --size 384 384 --reference "$data" --scale 0.05 \
     | tee "$out/wdas-render.txt"
+  "$vxt" render "$out/wdas-face.vxt" -o "$out/wdas-face.png" --size 384 384 --reference "$data" --scale 0.05 \
+    | tee -a "$out/wdas-render.txt"
   "$vxt" eval "$out/wdas.vxt" --reference "$data" --scale 0.05 --rays 100000 | tee "$out/wdas-eval.txt"
+  "$vxt" eval "$out/wdas-face.vxt" --reference "$data" --scale 0.05 --rays 100000 | head -3 | tee -a "$out/wdas-eval.txt"
 fi
 {
   echo "# libvxt demo: the 12-Gaussian cloud (examples/cloud.scene)"
@@ -62,13 +70,15 @@ fi
   echo "![finest level](far.png) ![footprint](far-fp.png) ![exact](far-ref.png)"
   echo
   echo "## Streaming: the file cut at 10 % and piped in"; echo '```'; cat "$out/stream.txt"; echo '```'
-  echo "## An accuracy instead of a resolution (quadtree tables, each line stored once)"
+  echo "## An accuracy instead of a resolution (face pairs, codec 4)"
   echo '```'; cat "$out/auto.txt"; echo '```'
   echo "## File"; echo '```'; cat "$out/info.txt"; echo '```'
   if [ -f "$out/wdas-eval.txt" ]; then
     echo "## The Disney cloud (real data, 126 x 86 x 154 u8, --scale 0.05)"
     echo '```'; cat "$out/wdas-bake.txt" "$out/wdas-render.txt" "$out/wdas-eval.txt"; echo '```'
-    echo "![vxt](wdas.png) ![exact](wdas-ref.png) ![error x10](wdas-err.png)"
+    echo "Face pairs, exact, error x 10; then per-face tables and their error x 10:"
+    echo
+    echo "![vxt pairs](wdas.png) ![exact](wdas-ref.png) ![error x10](wdas-err.png) ![vxt per-face](wdas-face.png) ![per-face error x10](wdas-face-err.png)"
   fi
 } > "$out/summary.md"
 echo "== wrote $out/summary.md and the images beside it"
