@@ -5,7 +5,20 @@
 
 #include "quadtree.h"
 
-typedef struct vxt__reader {
+typedef struct vxt__reader vxt__reader;
+typedef vxt__reader reader; /* the decoder's files call it R */
+
+#define FAIL(code, ...) vxt__fail(R->diag, code, __VA_ARGS__)
+
+/* Fuzzing builds accept bad checksums (as libpng's do) so that mutations reach
+ * the parsers behind them; every other check still runs. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define CRC_BAD(got, want) ((void)(got), (void)(want), 0)
+#else
+#define CRC_BAD(got, want) ((got) != (want))
+#endif
+
+struct vxt__reader {
     vxt_read_fn read;
     void *user;
     uint64_t size; /* bytes the source holds (for a stream: what the header declares) */
@@ -13,7 +26,11 @@ typedef struct vxt__reader {
     const vxt_allocator *a;
     vxt_diag *diag;
     uint64_t bytes_read;
-} vxt__reader;
+};
+
+/* n bytes at off from the reader's source, bounds-checked against its size
+ * and counted; `what` names them in the error. */
+vxt_result vxt__reader_read(vxt__reader *R, uint64_t off, void *dst, size_t n, const char *what);
 
 /* What the magic and header say. */
 typedef struct vxt__head {

@@ -1,0 +1,188 @@
+/* Chunk decoding (format-spec 5-6): leader, CRC, inflate, then the codec --
+ * shared by the whole-file reader, the stream and the lazy cache. */
+#include "codec.h"
+#include "reader.h"
+
+#include <math.h>
+#include <zlib.h>
+
+static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t *out, size_t want,
+                                size_t ci) {
+    z_stream z;
+    memset(&z, 0, sizeof z);
+    if (inflateInit(&z) != Z_OK) return FAIL(VXT_ERR_NOMEM, "chunk %zu: inflateInit failed", ci);
+    z.next_in = (Bytef *)in;
+    z.avail_in = (uInt)n;
+    z.next_out = out;
+    z.avail_out = (uInt)want;
+    int rc = inflate(&z, Z_FINISH);
+    size_t got = z.total_out;
+    int trailing = z.avail_in != 0;
+    inflateEnd(&z);
+    if (rc == Z_STREAM_END && got == want && !trailing) return VXT_OK;
+    if (rc == Z_BUF_ERROR && got == want)
+        return FAIL(VXT_ERR_INFLATE, "chunk %zu: inflates to more than raw_size %zu", ci, want);
+    if (rc == Z_STREAM_END && trailing)
+        return FAIL(VXT_ERR_INFLATE, "chunk %zu: bytes after the end of the zlib stream", ci);
+    if (rc == Z_STREAM_END || rc == Z_BUF_ERROR)
+        return FAIL(VXT_ERR_INFLATE, "chunk %zu: inflates to %zu bytes, raw_size says %zu", ci, got, want);
+    return FAIL(VXT_ERR_INFLATE, "chunk %zu: zlib error %d", ci, rc);
+}
+
+/* Codec 2 payload: quantum, budget and metric, then one quadtree per cell. */
+static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t *raw, size_t n,
+                                        const vxt_chunk_info *c, size_t ci, float *dst, size_t row_cells,
+                                        vxt_qt_scratch *sc) {
+    double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
+    uint32_t metric = vxt__rd32(raw + 16);
+    int opacity = c->codec == VXT__CODEC_QT_OPACITY;
+    if (!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU)
+        return FAIL(VXT_ERR_CORRUPT,
+                    "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci, quantum,
+                    tol, metric);
+    if (opacity && metric != VXT_ERROR_TRANSMITTANCE)
+        return FAIL(VXT_ERR_CORRUPT,
+                    "chunk %zu: codec 3 (opacity) with metric %u: expected 0 (transmittance)", ci, metric);
+    if (t->max_error == 0) {
+        t->max_error = tol;
+        t->error_metric = (vxt_error_metric)metric;
+    } else if (t->max_error != tol || t->error_metric != (vxt_error_metric)metric) {
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: quadtree budget differs from the first chunk's", ci);
+    }
+    const vxt__level *L = &t->lv[c->level];
+    size_t per_cell = L->per_cell[c->face];
+    const uint8_t *p = raw + 24, *end = raw + n;
+    vxt__qt_chunk_begin(sc);
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++) {
+            float *out = dst + ((size_t)k * row_cells + j) * per_cell;
+            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum, opacity, sc, out);
+            if (r != VXT_OK)
+                return FAIL(r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci, c->level,
+                            c->face, c->j0 + j, c->k0 + k,
+                            r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
+            for (size_t s = 0; s < per_cell; s++)
+                if (!isfinite(out[s]))
+                    return FAIL(VXT_ERR_CORRUPT,
+                                "chunk %zu (level %u face %u) cell (%u,%u): value not finite", ci, c->level,
+                                c->face, c->j0 + j, c->k0 + k);
+        }
+    if (p != end)
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: %zu bytes after the last quadtree", ci, (size_t)(end - p));
+    return VXT_OK;
+}
+
+static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_info *c, size_t ci,
+                                     vxt__chunk_scratch *cs, float *dst, size_t row_cells, size_t per_cell,
+                                     size_t rsize) {
+    vxt__quant_head h;
+    vxt_result r = vxt__quant_header(cs->raw, rsize, (size_t)c->nj * c->nk * per_cell, &h);
+    if (r != VXT_OK)
+        return FAIL(VXT_ERR_CORRUPT,
+                    "chunk %zu (level %u face %u): codec 4 header (quantum, max_error, metric, word size, "
+                    "predictor) invalid or raw_size %zu does not fit it",
+                    ci, c->level, c->face, rsize);
+    if (t->max_error == 0) {
+        t->max_error = h.max_error;
+        t->error_metric = (vxt_error_metric)h.metric;
+    } else if (t->max_error != h.max_error || t->error_metric != (vxt_error_metric)h.metric) {
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: codec 4 budget differs from the first chunk's", ci);
+    }
+    size_t need = ((size_t)c->nj + 2) * per_cell;
+    if (need > cs->quant_cap) {
+        uint32_t *n = vxt__realloc(R->a, cs->quant, need * sizeof *n);
+        if (!n) return FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+        cs->quant = n;
+        cs->quant_cap = need;
+    }
+    vxt__tile_out o = {dst, row_cells, per_cell, c->nj, c->nk};
+    vxt__run_layout lay;
+    vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
+    if (vxt__quant_decode(cs->raw, &h, &o, &lay, cs->quant, R->a) != VXT_OK)
+        return FAIL(VXT_ERR_NOMEM, "out of memory decoding chunk %zu", ci);
+    return VXT_OK;
+}
+
+void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs) {
+    vxt__free(a, cs->raw);
+    vxt__free(a, cs->filt);
+    vxt__free(a, cs->quant);
+    vxt__qt_scratch_free(&cs->qt);
+    memset(cs, 0, sizeof *cs);
+}
+
+float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells) {
+    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt__level *L = &t->lv[c->level];
+    *row_cells = L->grid[c->face][0];
+    return L->tab[c->face] + ((size_t)c->k0 * L->grid[c->face][0] + c->j0) * L->per_cell[c->face];
+}
+
+vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
+                             size_t row_cells, vxt__chunk_scratch *cs) {
+    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt__level *L = &t->lv[c->level];
+    size_t w = vxt__sample_size(t->type), per_cell = L->per_cell[c->face];
+    const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
+    size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
+    vxt_result r = VXT_OK;
+    if (vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != c->level ||
+        vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 || vxt__rd32(lead + 16) != c->k0 ||
+        vxt__rd32(lead + 20) != 0 || vxt__rd64(lead + 24) != c->stored_size)
+        return FAIL(VXT_ERR_CORRUPT, "chunk %zu at offset %llu: leader does not match its index entry", ci,
+                    (unsigned long long)c->offset);
+    uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
+    if (CRC_BAD(got, c->crc))
+        return FAIL(VXT_ERR_CRC, "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x",
+                    ci, c->level, c->face, c->j0, c->k0, got, c->crc);
+    if (rsize > cs->cap) {
+        uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
+        if (n1) cs->raw = n1;
+        uint8_t *n2 = n1 ? vxt__realloc(R->a, cs->filt, rsize) : NULL;
+        if (n2) cs->filt = n2;
+        if (!n1 || !n2) return FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+        cs->cap = rsize;
+    }
+    uint8_t *stage = c->filter ? cs->filt : cs->raw;
+    if (c->codec != VXT__CODEC_NONE)
+        r = inflate_exact(R, payload, csize, stage, rsize, ci);
+    else
+        memcpy(stage, payload, rsize);
+    if (r != VXT_OK) return r;
+    if (c->codec == VXT__CODEC_QUADTREE || c->codec == VXT__CODEC_QT_OPACITY) {
+        if (cs->qt_n != L->na) {
+            vxt__qt_scratch_free(&cs->qt);
+            memset(&cs->qt, 0, sizeof cs->qt);
+            cs->qt_n = 0;
+            if (vxt__qt_scratch_init(&cs->qt, L->na, R->a) != VXT_OK)
+                return FAIL(VXT_ERR_NOMEM, "out of memory for quadtree decoding");
+            cs->qt_n = L->na;
+        }
+        return decode_quadtree_chunk(R, t, cs->raw, rsize, c, ci, dst, row_cells, &cs->qt);
+    }
+    if (c->codec == VXT__CODEC_QUANT)
+        return decode_quant_chunk(R, t, c, ci, cs, dst, row_cells, per_cell, rsize);
+    if (c->filter) vxt__filter_decode(cs->filt, cs->raw, (size_t)c->nj * c->nk, per_cell, w);
+    const uint8_t *q = cs->raw;
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++) {
+            float *out = dst + ((size_t)k * row_cells + j) * per_cell;
+            for (size_t s = 0; s < per_cell; s++, q += w) {
+                float v;
+                if (w == 2) {
+                    v = vxt__f16_to_f32(vxt__rd16(q));
+                } else {
+                    uint32_t u = vxt__rd32(q);
+                    memcpy(&v, &u, 4);
+                }
+                if (!(v >= 0) || !isfinite(v))
+                    return FAIL(VXT_ERR_CORRUPT,
+                                "level %u face %u cell (%u,%u) sample (%zu,%zu): %g is not a finite optical "
+                                "depth >= 0",
+                                c->level, c->face, c->j0 + j, c->k0 + k, s % L->na, s / L->na, (double)v);
+                out[s] = v;
+            }
+        }
+    return VXT_OK;
+}
+
