@@ -192,31 +192,21 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
     return compress_chunk(t, c, filt, 6, diag);
 }
 
-vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag) {
-    if (!t || !write) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
-    if (vxt__incomplete(t))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "texture is read lazily or was streamed: open it whole to rewrite it");
-    size_t nchunks = 0;
+/* Every chunk of every level in the progressive order (coarsest level first,
+ * so any prefix holds whole levels), encoded and compressed. */
+static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
     uint32_t tc = t->tile_cells;
-    for (int l = 0; l < t->level_count; l++)
-        for (int f = 0; f < VXT_FACES; f++)
-            nchunks += (size_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
-    chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
     size_t most = 0; /* values per spatial sample, the largest face (level 0 holds the most) */
     for (int f = 0; f < VXT_FACES; f++)
         if (t->lv[0].per_cell[f] > most) most = t->lv[0].per_cell[f];
     size_t tile_bytes = (size_t)tc * tc * most * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
-    vxt__buf b = {NULL, 0, 0, t->ap, 0};
-    vxt_result r = VXT_OK;
     int quant = t->max_error > 0 && t->param == VXT_PARAM_PAIRS;
     int quadtree = t->max_error > 0 && !quant;
     vxt_qt_scratch sc;
     memset(&sc, 0, sizeof sc);
-    if (!ch || !raw || !filt) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    vxt_result r = raw && filt ? VXT_OK : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     size_t ci = 0;
-    /* the progressive order: coarsest level first, so any prefix holds whole levels */
     for (int l = t->level_count - 1; l >= 0 && r == VXT_OK; l--) {
         const vxt__level *L = &t->lv[l];
         if (quadtree) {
@@ -245,116 +235,123 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
                 }
         }
     }
-    if (r == VXT_OK) {
-        /* magic + fixed header; offsets are filled once the blocks are laid out */
-        putbytes(&b, vxt__magic, VXT__MAGIC_LEN);
-        vxt__buf_grow(&b, VXT__HEADER_SIZE);
-        size_t blocks_at = b.len;
+    vxt__free(t->ap, raw);
+    vxt__free(t->ap, filt);
+    vxt__qt_scratch_free(&sc);
+    return r;
+}
 
-        size_t at = begin_block(&b, VXT__FOURCC('T', 'E', 'X', 'R'));
-        put32(&b, (uint32_t)t->param);
-        put32(&b, t->lv[0].na);
-        put32(&b, t->lv[0].nb);
-        put32(&b, VXT_FACES);
-        put32(&b, (uint32_t)t->level_count);
-        put32(&b, tc);
-        put32(&b, (uint32_t)t->interp);
-        put32(&b, (uint32_t)t->layout);
-        putf64s(&b, t->lo, 3);
-        putf64s(&b, t->hi, 3);
-        put32(&b, (uint32_t)t->has_transform);
-        put32(&b, 0);
-        putf64s(&b, t->o2w, 12);
-        putf64s(&b, t->w2o, 12);
-        end_block(&b, at);
+/* The blocks TEXR .. END after the magic and header; the index entries are
+ * zeros at *index_entries until fill_index. */
+static void put_blocks(const vxt_texture *t, vxt__buf *b, size_t nchunks, size_t *index_entries) {
+    size_t at = begin_block(b, VXT__FOURCC('T', 'E', 'X', 'R'));
+    put32(b, (uint32_t)t->param);
+    put32(b, t->lv[0].na);
+    put32(b, t->lv[0].nb);
+    put32(b, VXT_FACES);
+    put32(b, (uint32_t)t->level_count);
+    put32(b, t->tile_cells);
+    put32(b, (uint32_t)t->interp);
+    put32(b, (uint32_t)t->layout);
+    putf64s(b, t->lo, 3);
+    putf64s(b, t->hi, 3);
+    put32(b, (uint32_t)t->has_transform);
+    put32(b, 0);
+    putf64s(b, t->o2w, 12);
+    putf64s(b, t->w2o, 12);
+    end_block(b, at);
 
-        at = begin_block(&b, VXT__FOURCC('F', 'A', 'C', 'E'));
-        for (int f = 0; f < VXT_FACES; f++) {
-            const vxt_face_info *F = &t->faces[f];
-            put32(&b, (uint32_t)f);
-            put32(&b, F->grid[0]);
-            put32(&b, F->grid[1]);
-            put32(&b, 0);
-            putf64s(&b, F->S, 3);
-            putf64s(&b, F->Up, 3);
-            putf64s(&b, F->N, 3);
-            putf64s(&b, F->origin, 3);
-            putf64s(&b, F->extent, 2);
-            putf64s(&b, F->T, 12);
-            putf64s(&b, F->Tinv, 12);
-        }
-        end_block(&b, at);
-
-        at = begin_block(&b, VXT__FOURCC('C', 'H', 'A', 'N'));
-        put32(&b, 1);
-        char name[16] = "tau";
-        putbytes(&b, name, 16);
-        put32(&b, 1); /* semantic: optical depth */
-        put32(&b, (uint32_t)t->type);
-        end_block(&b, at);
-
-        if (t->meta_count) {
-            at = begin_block(&b, VXT__FOURCC('m', 'e', 't', 'a'));
-            put32(&b, (uint32_t)t->meta_count);
-            for (size_t i = 0; i < t->meta_count; i++) {
-                size_t kl = strlen(t->meta_key[i]) + 1, vl = strlen(t->meta_val[i]) + 1;
-                put32(&b, (uint32_t)kl);
-                putbytes(&b, t->meta_key[i], kl);
-                put32(&b, (uint32_t)vl);
-                putbytes(&b, t->meta_val[i], vl);
-            }
-            end_block(&b, at);
-        }
-
-        at = begin_block(&b, VXT__FOURCC('I', 'N', 'D', 'X'));
-        put32(&b, (uint32_t)nchunks);
-        put32(&b, VXT__INDEX_ENTRY);
-        size_t index_entries = b.len;
-        vxt__buf_grow(&b, nchunks * VXT__INDEX_ENTRY);
-        end_block(&b, at);
-        at = begin_block(&b, VXT__FOURCC('E', 'N', 'D', ' '));
-        end_block(&b, at);
-
-        uint64_t data_offset = b.len, off = data_offset;
-        for (size_t i = 0; i < nchunks && !b.failed; i++) {
-            uint8_t *e = b.p + index_entries + i * VXT__INDEX_ENTRY;
-            chunk *c = &ch[i];
-            vxt__wr32(e + 0, c->level);
-            vxt__wr32(e + 4, c->face);
-            vxt__wr32(e + 8, c->j0);
-            vxt__wr32(e + 12, c->k0);
-            vxt__wr32(e + 16, c->nj);
-            vxt__wr32(e + 20, c->nk);
-            vxt__wr32(e + 24, c->codec);
-            vxt__wr32(e + 28, c->filter);
-            vxt__wr64(e + 32, off);
-            vxt__wr64(e + 40, c->size);
-            vxt__wr64(e + 48, c->raw_size);
-            vxt__wr32(e + 56, c->crc);
-            off += VXT__CHUNK_LEADER + c->size;
-        }
-        if (!b.failed) {
-            /* the index block's CRC was computed over zeros: redo it */
-            size_t iat = index_entries - 8 - VXT__BLOCK_HEAD;
-            size_t ilen = VXT__BLOCK_HEAD + 8 + nchunks * VXT__INDEX_ENTRY;
-            vxt__wr32(b.p + iat + ilen, (uint32_t)crc32(0L, b.p + iat, (uInt)ilen));
-            uint8_t *h = b.p + VXT__MAGIC_LEN;
-            vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
-            vxt__wr16(h + 2, (uint16_t)vxt__format_minor(t));
-            vxt__wr32(h + 4, VXT__HEADER_SIZE);
-            vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
-            vxt__wr64(h + 16, 0);                                          /* optional features */
-            vxt__wr64(h + 24, blocks_at);
-            vxt__wr64(h + 32, data_offset - blocks_at);
-            vxt__wr64(h + 40, data_offset);
-            vxt__wr64(h + 48, off - data_offset);
-            vxt__wr32(h + 60, (uint32_t)crc32(0L, b.p, VXT__MAGIC_LEN + 60));
-        }
-        if (b.failed) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory building the header");
+    at = begin_block(b, VXT__FOURCC('F', 'A', 'C', 'E'));
+    for (int f = 0; f < VXT_FACES; f++) {
+        const vxt_face_info *F = &t->faces[f];
+        put32(b, (uint32_t)f);
+        put32(b, F->grid[0]);
+        put32(b, F->grid[1]);
+        put32(b, 0);
+        putf64s(b, F->S, 3);
+        putf64s(b, F->Up, 3);
+        putf64s(b, F->N, 3);
+        putf64s(b, F->origin, 3);
+        putf64s(b, F->extent, 2);
+        putf64s(b, F->T, 12);
+        putf64s(b, F->Tinv, 12);
     }
-    if (r == VXT_OK && write(user, b.p, b.len) != 0)
-        r = vxt__fail(diag, VXT_ERR_IO, "write failed (header and index)");
-    for (size_t i = 0; i < nchunks && r == VXT_OK; i++) {
+    end_block(b, at);
+
+    at = begin_block(b, VXT__FOURCC('C', 'H', 'A', 'N'));
+    put32(b, 1);
+    char name[16] = "tau";
+    putbytes(b, name, 16);
+    put32(b, 1); /* semantic: optical depth */
+    put32(b, (uint32_t)t->type);
+    end_block(b, at);
+
+    if (t->meta_count) {
+        at = begin_block(b, VXT__FOURCC('m', 'e', 't', 'a'));
+        put32(b, (uint32_t)t->meta_count);
+        for (size_t i = 0; i < t->meta_count; i++) {
+            size_t kl = strlen(t->meta_key[i]) + 1, vl = strlen(t->meta_val[i]) + 1;
+            put32(b, (uint32_t)kl);
+            putbytes(b, t->meta_key[i], kl);
+            put32(b, (uint32_t)vl);
+            putbytes(b, t->meta_val[i], vl);
+        }
+        end_block(b, at);
+    }
+
+    at = begin_block(b, VXT__FOURCC('I', 'N', 'D', 'X'));
+    put32(b, (uint32_t)nchunks);
+    put32(b, VXT__INDEX_ENTRY);
+    *index_entries = b->len;
+    vxt__buf_grow(b, nchunks * VXT__INDEX_ENTRY);
+    end_block(b, at);
+    at = begin_block(b, VXT__FOURCC('E', 'N', 'D', ' '));
+    end_block(b, at);
+}
+
+/* The index entries, the index CRC and the header, now the chunks' sizes are known. */
+static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_t nchunks, size_t blocks_at,
+                       size_t index_entries) {
+    uint64_t data_offset = b->len, off = data_offset;
+    for (size_t i = 0; i < nchunks; i++) {
+        uint8_t *e = b->p + index_entries + i * VXT__INDEX_ENTRY;
+        const chunk *c = &ch[i];
+        vxt__wr32(e + 0, c->level);
+        vxt__wr32(e + 4, c->face);
+        vxt__wr32(e + 8, c->j0);
+        vxt__wr32(e + 12, c->k0);
+        vxt__wr32(e + 16, c->nj);
+        vxt__wr32(e + 20, c->nk);
+        vxt__wr32(e + 24, c->codec);
+        vxt__wr32(e + 28, c->filter);
+        vxt__wr64(e + 32, off);
+        vxt__wr64(e + 40, c->size);
+        vxt__wr64(e + 48, c->raw_size);
+        vxt__wr32(e + 56, c->crc);
+        off += VXT__CHUNK_LEADER + c->size;
+    }
+    /* the index block's CRC was computed over zeros: redo it */
+    size_t iat = index_entries - 8 - VXT__BLOCK_HEAD;
+    size_t ilen = VXT__BLOCK_HEAD + 8 + nchunks * VXT__INDEX_ENTRY;
+    vxt__wr32(b->p + iat + ilen, (uint32_t)crc32(0L, b->p + iat, (uInt)ilen));
+    uint8_t *h = b->p + VXT__MAGIC_LEN;
+    vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
+    vxt__wr16(h + 2, (uint16_t)vxt__format_minor(t));
+    vxt__wr32(h + 4, VXT__HEADER_SIZE);
+    vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
+    vxt__wr64(h + 16, 0);                                          /* optional features */
+    vxt__wr64(h + 24, blocks_at);
+    vxt__wr64(h + 32, data_offset - blocks_at);
+    vxt__wr64(h + 40, data_offset);
+    vxt__wr64(h + 48, off - data_offset);
+    vxt__wr32(h + 60, (uint32_t)crc32(0L, b->p, VXT__MAGIC_LEN + 60));
+}
+
+/* The head, then each chunk behind its leader. */
+static vxt_result emit(const vxt__buf *b, const chunk *ch, size_t nchunks, vxt_write_fn write, void *user,
+                       vxt_diag *diag) {
+    if (write(user, b->p, b->len) != 0) return vxt__fail(diag, VXT_ERR_IO, "write failed (header and index)");
+    for (size_t i = 0; i < nchunks; i++) {
         uint8_t lead[VXT__CHUNK_LEADER] = {0};
         vxt__wr32(lead, VXT__FOURCC('C', 'H', 'N', 'K'));
         vxt__wr32(lead + 4, ch[i].level);
@@ -363,15 +360,37 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
         vxt__wr32(lead + 16, ch[i].k0);
         vxt__wr64(lead + 24, ch[i].size);
         if (write(user, lead, sizeof lead) != 0 || write(user, ch[i].data, ch[i].size) != 0)
-            r = vxt__fail(diag, VXT_ERR_IO, "write failed (chunk %zu)", i);
+            return vxt__fail(diag, VXT_ERR_IO, "write failed (chunk %zu)", i);
     }
+    return VXT_OK;
+}
+
+vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag) {
+    if (!t || !write) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
+    if (vxt__incomplete(t))
+        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
+                         "texture is read lazily or was streamed: open it whole to rewrite it");
+    size_t nchunks = 0;
+    for (int l = 0; l < t->level_count; l++)
+        for (int f = 0; f < VXT_FACES; f++)
+            nchunks += (size_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
+    chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
+    vxt__buf b = {NULL, 0, 0, t->ap, 0};
+    vxt_result r = ch ? encode_all(t, ch, diag) : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    if (r == VXT_OK) {
+        /* magic + fixed header; offsets are filled once the blocks are laid out */
+        putbytes(&b, vxt__magic, VXT__MAGIC_LEN);
+        vxt__buf_grow(&b, VXT__HEADER_SIZE);
+        size_t blocks_at = b.len, index_entries = 0;
+        put_blocks(t, &b, nchunks, &index_entries);
+        if (!b.failed) fill_index(t, &b, ch, nchunks, blocks_at, index_entries);
+        if (b.failed) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory building the header");
+    }
+    if (r == VXT_OK) r = emit(&b, ch, nchunks, write, user, diag);
     if (ch)
         for (size_t i = 0; i < nchunks; i++)
             vxt__free(t->ap, ch[i].data);
     vxt__free(t->ap, ch);
-    vxt__free(t->ap, raw);
-    vxt__free(t->ap, filt);
-    vxt__qt_scratch_free(&sc);
     vxt__free(t->ap, b.p);
     return r;
 }
