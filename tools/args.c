@@ -1,0 +1,210 @@
+/* Flag parsing and inputs shared by the subcommands. */
+#include "tool.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+const char *const prog = "vxt";
+
+void die_usage(const char *fmt, const char *arg) {
+    fprintf(stderr, "%s: ", prog);
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\n(run '%s help' for usage)\n", prog);
+    exit(EXIT_USAGE);
+}
+
+double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+long parse_long(const char *flag, const char *s, long lo, long hi) {
+    char *e;
+    errno = 0;
+    long v = s ? strtol(s, &e, 10) : 0;
+    if (!s || *e || e == s || errno || v < lo || v > hi) {
+        fprintf(stderr, "%s: %s expects an integer in %ld .. %ld, got '%s'\n", prog, flag, lo, hi,
+                s ? s : "(nothing)");
+        exit(EXIT_USAGE);
+    }
+    return v;
+}
+
+double parse_double(const char *flag, const char *s) {
+    char *e;
+    errno = 0;
+    double v = s ? strtod(s, &e) : 0;
+    if (!s || *e || e == s || errno || !isfinite(v)) {
+        fprintf(stderr, "%s: %s expects a finite number, got '%s'\n", prog, flag, s ? s : "(nothing)");
+        exit(EXIT_USAGE);
+    }
+    return v;
+}
+
+/* Flags taking values consume argv entries; returns the value or exits. */
+const char *need(int argc, char **argv, int *i) {
+    if (*i + 1 >= argc) die_usage("%s needs a value", argv[*i]);
+    return argv[++*i];
+}
+
+void read_vec3(int argc, char **argv, int *i, double v[3]) {
+    const char *flag = argv[*i];
+    for (int k = 0; k < 3; k++) {
+        if (*i + 1 >= argc) die_usage("%s needs three numbers", flag);
+        v[k] = parse_double(flag, argv[++*i]);
+    }
+}
+
+vxt_texture *open_or_die(const char *path) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_file(path, NULL, &t, &d);
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s (%s)\n", prog, d.message, vxt_strerror(r));
+        exit(1);
+    }
+    return t;
+}
+
+vxt_scene *scene_or_die(const char *path) {
+    vxt_scene *s = NULL;
+    vxt_diag d;
+    if (vxt_scene_create(NULL, &s) != VXT_OK) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        exit(1);
+    }
+    if (vxt_scene_load(s, path, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
+    }
+    return s;
+}
+
+/* ---------------------------------------------------------------- inputs */
+
+void volume_args_init(volume_args *va) {
+    memset(va, 0, sizeof *va);
+    vxt_volume_options_init(&va->opt);
+    va->spacing[0] = va->spacing[1] = va->spacing[2] = 1;
+}
+
+static void parse_transfer(const char *s, volume_args *va) {
+    /* "v0:e0,v1:e1,...": normalized value -> extinction */
+    size_t n = 0;
+    const char *p = s;
+    while (*p) {
+        char *e;
+        if (n == 64) die_usage("--transfer takes at most 64 points: '%s'", s);
+        va->tv[n] = strtod(p, &e);
+        if (e == p || *e != ':') die_usage("--transfer expects v:e,v:e,..., got '%s'", s);
+        p = e + 1;
+        va->te[n] = strtod(p, &e);
+        if (e == p || (*e && *e != ',')) die_usage("--transfer expects v:e,v:e,..., got '%s'", s);
+        n++;
+        p = *e ? e + 1 : e;
+    }
+    va->opt.transfer_values = va->tv;
+    va->opt.transfer_extinction = va->te;
+    va->opt.transfer_count = n;
+}
+
+/* Consume one volume flag at argv[*i]; returns 0 if it is not one. */
+int volume_flag(int argc, char **argv, int *i, volume_args *va) {
+    const char *a = argv[*i];
+    if (!strcmp(a, "--scale")) {
+        va->opt.scale = parse_double(a, need(argc, argv, i));
+        if (va->opt.scale < 0) die_usage("--scale expects a value >= 0, got '%s'", argv[*i]);
+    } else if (!strcmp(a, "--filter")) {
+        const char *f = need(argc, argv, i);
+        if (!strcmp(f, "trilinear"))
+            va->opt.filter = VXT_FILTER_TRILINEAR;
+        else if (!strcmp(f, "nearest"))
+            va->opt.filter = VXT_FILTER_NEAREST;
+        else
+            die_usage("--filter expects 'trilinear' or 'nearest', got '%s'", f);
+    } else if (!strcmp(a, "--dims")) {
+        for (int k = 0; k < 3; k++)
+            va->dims[k] = (uint32_t)parse_long(a, need(argc, argv, i), 1, 1 << 20);
+        va->have_dims = 1;
+    } else if (!strcmp(a, "--type")) {
+        const char *t = need(argc, argv, i);
+        if (!strcmp(t, "u8"))
+            va->type = VXT_VOXEL_U8;
+        else if (!strcmp(t, "u16"))
+            va->type = VXT_VOXEL_U16;
+        else if (!strcmp(t, "i16"))
+            va->type = VXT_VOXEL_I16;
+        else if (!strcmp(t, "f32"))
+            va->type = VXT_VOXEL_F32;
+        else
+            die_usage("--type expects u8, u16, i16 or f32, got '%s'", t);
+    } else if (!strcmp(a, "--endian")) {
+        const char *e = need(argc, argv, i);
+        if (!strcmp(e, "big"))
+            va->big = 1;
+        else if (!strcmp(e, "little"))
+            va->big = 0;
+        else
+            die_usage("--endian expects little or big, got '%s'", e);
+    } else if (!strcmp(a, "--spacing")) {
+        read_vec3(argc, argv, i, va->spacing);
+    } else if (!strcmp(a, "--origin")) {
+        read_vec3(argc, argv, i, va->origin);
+    } else if (!strcmp(a, "--transfer")) {
+        parse_transfer(need(argc, argv, i), va);
+    } else if (!strcmp(a, "--grid")) {
+        va->grid = need(argc, argv, i);
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+static int ends_with(const char *s, const char *suffix) {
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && !strcmp(s + n - m, suffix);
+}
+
+/* A scene file, a NRRD (.nhdr/.nrrd) or a raw volume (.raw with --dims/--type). */
+void load_input(const char *path, const volume_args *va, input *in) {
+    memset(in, 0, sizeof *in);
+    vxt_diag d;
+    vxt_result r;
+    if (ends_with(path, ".nhdr") || ends_with(path, ".nrrd")) {
+        in->kind = "nrrd";
+        r = vxt_volume_load_nrrd(path, &va->opt, &in->volume, &d);
+    } else if (ends_with(path, ".raw")) {
+        if (!va->have_dims || !va->type)
+            die_usage("%s: a raw volume needs --dims X Y Z and --type u8|u16|i16|f32", path);
+        in->kind = "raw";
+        r = vxt_volume_load_raw(path, va->dims, va->type, va->big, va->spacing, va->origin, &va->opt,
+                                &in->volume, &d);
+    } else if (ends_with(path, ".vdb")) {
+        in->kind = "vdb";
+        r = vxt_volume_load_vdb(path, va->grid, &va->opt, &in->volume, &d);
+    } else {
+        in->kind = "scene";
+        in->scene = scene_or_die(path);
+        vxt_source_from_scene(in->scene, &in->src);
+        return;
+    }
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
+    }
+    vxt_source_from_volume(in->volume, &in->src);
+}
+
+void free_input(input *in) {
+    vxt_scene_free(in->scene);
+    vxt_volume_free(in->volume);
+}
+
+/* ---------------------------------------------------------------- bake */

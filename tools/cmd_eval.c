@@ -1,0 +1,136 @@
+/* vxt eval: a texture's error on random lines against the exact integral. */
+#include "stats.h"
+#include "tool.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+int cmd_eval(int argc, char **argv) {
+    const char *path = NULL, *ref = NULL;
+    long n = 100000, seed = 1;
+    int json = 0;
+    volume_args va;
+    volume_args_init(&va);
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (volume_flag(argc, argv, &i, &va)) continue;
+        if (!strcmp(a, "--reference"))
+            ref = need(argc, argv, &i);
+        else if (!strcmp(a, "--rays"))
+            n = parse_long(a, need(argc, argv, &i), 1, 100000000);
+        else if (!strcmp(a, "--seed"))
+            seed = parse_long(a, need(argc, argv, &i), 0, 2147483647);
+        else if (!strcmp(a, "--json"))
+            json = 1;
+        else if (a[0] == '-' && a[1])
+            die_usage("eval: unknown option '%s'", a);
+        else if (!path)
+            path = a;
+        else
+            die_usage("eval: unexpected argument '%s'", a);
+    }
+    if (!path || !ref)
+        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
+    vxt_texture *t = open_or_die(path);
+    input src;
+    load_input(ref, &va, &src);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    double *o = malloc((size_t)n * 3 * sizeof(double)), *d = malloc((size_t)n * 3 * sizeof(double));
+    double *tv = malloc((size_t)n * sizeof(double)), *te = malloc((size_t)n * sizeof(double));
+    double *e1 = malloc((size_t)n * sizeof(double)), *e2 = malloc((size_t)n * sizeof(double));
+    if (!o || !d || !tv || !te || !e1 || !e2) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return 1;
+    }
+    vxt_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
+    for (long i = 0; i < n; i++)
+        vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+    /* Best of three passes: the first also pays for page faults on the outputs. */
+    double time_vxt = INFINITY, time_ref = INFINITY;
+    for (int pass = 0; pass < 3; pass++) {
+        double t0 = now_s();
+        vxt_trace_batch(t, (size_t)n, o, d, tv, NULL);
+        double el = now_s() - t0;
+        time_vxt = el < time_vxt ? el : time_vxt;
+        t0 = now_s();
+        for (long i = 0; i < n; i++)
+            te[i] = vxt_source_integrate(&src.src, o + 3 * i, d + 3 * i, 0, INFINITY);
+        el = now_s() - t0;
+        time_ref = el < time_ref ? el : time_ref;
+    }
+    double mean_tau = 0, max_tau = 0;
+    for (long i = 0; i < n; i++) {
+        e1[i] = tv[i] - te[i];
+        e2[i] = exp(-tv[i]) - exp(-te[i]);
+        mean_tau += te[i];
+        if (te[i] > max_tau) max_tau = te[i];
+    }
+    mean_tau /= (double)n;
+    /* Error by incidence angle from the entry face's normal: where grazing hurts. */
+    static const double edges[5] = {0, 30, 60, 80, 90.0001};
+    double bmax[4] = {0}, bsum2[4] = {0};
+    long bcount[4] = {0};
+    for (long i = 0; i < n; i++) {
+        vxt_hit h;
+        vxt_trace(t, o + 3 * i, d + 3 * i, &h);
+        if (h.face < 0) continue;
+        double ta = tan(h.alpha), tb = tan(h.beta);
+        double inc = acos(1 / sqrt(1 + ta * ta + tb * tb)) * 180 / 3.14159265358979323846;
+        if (!isfinite(inc)) inc = 90;
+        for (int b = 0; b < 4; b++)
+            if (inc >= edges[b] && inc < edges[b + 1]) {
+                double e = fabs(e2[i]);
+                bmax[b] = e > bmax[b] ? e : bmax[b];
+                bsum2[b] += e * e;
+                bcount[b]++;
+            }
+    }
+    vxt_errstats st, sT;
+    vxt_errstats_compute(e1, (size_t)n, &st);
+    vxt_errstats_compute(e2, (size_t)n, &sT);
+    struct stat fs;
+    long long fsize = stat(path, &fs) == 0 ? (long long)fs.st_size : -1;
+    if (json)
+        printf("{\"file\": \"%s\", \"file_bytes\": %lld, \"rays\": %ld, \"param\": \"%s\", \"angles\": %u, "
+               "\"tau_mean\": %.6g, \"tau_max\": %.6g, "
+               "\"dtau\": {\"max\": %.6g, \"p99\": %.6g, \"p50\": %.6g, \"rms\": %.6g}, "
+               "\"dT\": {\"max\": %.6g, \"p99\": %.6g, \"p50\": %.6g, \"rms\": %.6g}, "
+               "\"ns_per_ray_vxt\": %.2f, \"ns_per_ray_exact\": %.2f, "
+               "\"dT_max_by_incidence\": [%.6g, %.6g, %.6g, %.6g]}\n",
+               path, fsize, n, param_name(in.param), in.angles[0], mean_tau, max_tau, st.max, st.p99, st.p50,
+               st.rms, sT.max, sT.p99, sT.p50, sT.rms, 1e9 * time_vxt / (double)n, 1e9 * time_ref / (double)n,
+               bmax[0], bmax[1], bmax[2], bmax[3]);
+    else {
+        char kind[64] = "face-pair tables";
+        if (in.param != VXT_PARAM_PAIRS)
+            snprintf(kind, sizeof kind, "%s %u x %u directions", param_name(in.param), in.angles[0],
+                     in.angles[1]);
+        printf("%s: %lld bytes, %s, %ld random lines through the box (tau mean %.3g, max %.3g)\n", path,
+               fsize, kind, n, mean_tau, max_tau);
+        printf("  |dtau|: max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", st.max, st.p99, st.p50, st.rms);
+        printf("  |dT|:   max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n", sT.max, sT.p99, sT.p50, sT.rms);
+        for (int b = 0; b < 4; b++)
+            printf("  |dT| at incidence %2.0f-%2.0f deg: max %.4g  rms %.4g  (%ld rays)\n", edges[b],
+                   floor(edges[b + 1]), bmax[b], bcount[b] ? sqrt(bsum2[b] / (double)bcount[b]) : 0.0,
+                   bcount[b]);
+        printf("  time:   vxt %.1f ns/ray, exact %s %.1f ns/ray (one thread, best of 3)\n",
+               1e9 * time_vxt / (double)n, src.scene ? "closed form" : "voxel integral",
+               1e9 * time_ref / (double)n);
+    }
+    free(o);
+    free(d);
+    free(tv);
+    free(te);
+    free(e1);
+    free(e2);
+    free_input(&src);
+    vxt_texture_free(t);
+    return 0;
+}

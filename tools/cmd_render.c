@@ -1,0 +1,229 @@
+/* vxt render: a pinhole camera's image of a texture, beside the exact answer. */
+#include "image.h"
+#include "stats.h"
+#include "tool.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+typedef struct camera {
+    double eye[3], fwd[3], right[3], up[3], tanh;
+    int w, h;
+} camera;
+
+static void normalize3(double v[3]) {
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (l > 0)
+        for (int i = 0; i < 3; i++)
+            v[i] /= l;
+}
+
+static int camera_setup(camera *c, const double eye[3], const double at[3], const double up[3], double fov,
+                        int w, int h) {
+    memcpy(c->eye, eye, sizeof c->eye);
+    for (int i = 0; i < 3; i++)
+        c->fwd[i] = at[i] - eye[i];
+    normalize3(c->fwd);
+    const double *f = c->fwd;
+    double r[3] = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
+    if (sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) < 1e-9) return -1;
+    normalize3(r);
+    memcpy(c->right, r, sizeof r);
+    double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+    memcpy(c->up, u, sizeof u);
+    c->tanh = tan(0.5 * fov * 3.14159265358979323846 / 180);
+    c->w = w;
+    c->h = h;
+    return 0;
+}
+
+static void camera_ray(const camera *c, double px, double py, double d[3]) {
+    double sx = (2 * px / c->w - 1) * c->tanh * c->w / c->h, sy = (1 - 2 * py / c->h) * c->tanh;
+    for (int i = 0; i < 3; i++)
+        d[i] = c->fwd[i] + sx * c->right[i] + sy * c->up[i];
+    normalize3(d);
+}
+
+static char *suffixed(const char *path, const char *suffix) {
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash)) dot = path + strlen(path);
+    size_t n = (size_t)(dot - path);
+    char *s = malloc(n + strlen(suffix) + strlen(dot) + 1);
+    if (!s) exit(1);
+    memcpy(s, path, n);
+    strcpy(s + n, suffix);
+    strcat(s, dot);
+    return s;
+}
+
+int cmd_render(int argc, char **argv) {
+    const char *path = NULL, *out = NULL, *ref = NULL;
+    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1;
+    double level = -1;
+    double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
+    volume_args va;
+    volume_args_init(&va);
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (volume_flag(argc, argv, &i, &va)) continue;
+        if (!strcmp(a, "-o") || !strcmp(a, "--output"))
+            out = need(argc, argv, &i);
+        else if (!strcmp(a, "--size")) {
+            w = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
+            h = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
+        } else if (!strcmp(a, "--eye"))
+            read_vec3(argc, argv, &i, eye), have_eye = 1;
+        else if (!strcmp(a, "--at"))
+            read_vec3(argc, argv, &i, at), have_at = 1;
+        else if (!strcmp(a, "--up"))
+            read_vec3(argc, argv, &i, up);
+        else if (!strcmp(a, "--fov"))
+            fov = parse_double(a, need(argc, argv, &i));
+        else if (!strcmp(a, "--reference"))
+            ref = need(argc, argv, &i);
+        else if (!strcmp(a, "--reference-spp"))
+            spp = (int)parse_long(a, need(argc, argv, &i), 1, 64);
+        else if (!strcmp(a, "--footprint"))
+            footprint = 1;
+        else if (!strcmp(a, "--level")) {
+            level = parse_double(a, need(argc, argv, &i));
+            if (!(level >= 0)) die_usage("--level expects a level >= 0, got '%s'", argv[i]);
+        } else if (a[0] == '-' && a[1])
+            die_usage("render: unknown option '%s'", a);
+        else if (!path)
+            path = a;
+        else
+            die_usage("render: unexpected argument '%s'", a);
+    }
+    if (!path || !out)
+        die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
+                        "[--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME "
+                        "[--reference-spp N]]");
+    if (!(fov > 0 && fov < 180)) {
+        fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
+        return EXIT_USAGE;
+    }
+    vxt_texture *t = open_or_die(path);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    double c[3], ext = 0;
+    for (int i = 0; i < 3; i++) {
+        c[i] = 0.5 * (in.box_min[i] + in.box_max[i]);
+        double e = in.box_max[i] - in.box_min[i];
+        ext = e > ext ? e : ext;
+    }
+    if (!have_at) memcpy(at, c, sizeof at);
+    if (!have_eye) { /* a three-quarter view that frames the box */
+        double dir[3] = {0.45, 0.35, 1};
+        normalize3(dir);
+        for (int i = 0; i < 3; i++)
+            eye[i] = c[i] + 2.2 * ext * dir[i];
+    }
+    camera cam;
+    if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
+        fprintf(stderr, "%s: render: --up is parallel to the view direction\n", prog);
+        return EXIT_USAGE;
+    }
+    size_t np = (size_t)w * h;
+    float *img = malloc(np * sizeof(float));
+    double *dirs = malloc(np * 3 * sizeof(double)), *taus = malloc(np * sizeof(double));
+    double *origins = malloc(np * 3 * sizeof(double));
+    if (!img || !dirs || !taus || !origins) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return 1;
+    }
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            size_t i = (size_t)y * w + x;
+            camera_ray(&cam, x + 0.5, y + 0.5, dirs + 3 * i);
+            memcpy(origins + 3 * i, eye, sizeof eye);
+        }
+    double t0 = now_s();
+    /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
+    double spread = 2 * cam.tanh / h;
+    if (footprint)
+        for (size_t i = 0; i < np; i++)
+            taus[i] = vxt_trace_footprint(t, origins + 3 * i, dirs + 3 * i, 0, spread, NULL);
+    else if (level >= 0)
+        for (size_t i = 0; i < np; i++)
+            taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, level, NULL);
+    else
+        vxt_trace_batch(t, np, origins, dirs, taus, NULL);
+    double tv = now_s() - t0;
+    for (size_t i = 0; i < np; i++)
+        img[i] = (float)exp(-taus[i]);
+    char err[512];
+    int rc = 0;
+    if (vxt_tool_write_image(out, w, h, img, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        rc = 1;
+    }
+    printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
+           footprint ? " (footprint lookups)" : "");
+    if (ref && rc == 0) {
+        input refin;
+        load_input(ref, &va, &refin);
+        float *rimg = malloc(np * sizeof(float)), *eimg = malloc(np * sizeof(float));
+        double *errs = malloc(np * sizeof(double));
+        if (!rimg || !eimg || !errs) exit(1);
+        t0 = now_s();
+        for (int y = 0; y < h; y++) /* the pixel's mean transmittance over spp x spp stratified rays */
+            for (int x = 0; x < w; x++) {
+                double sum = 0, d[3];
+                for (int sy = 0; sy < spp; sy++)
+                    for (int sx = 0; sx < spp; sx++) {
+                        if (spp == 1)
+                            memcpy(d, dirs + 3 * ((size_t)y * w + x), sizeof d);
+                        else
+                            camera_ray(&cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
+                        sum += exp(-vxt_source_integrate(&refin.src, eye, d, 0, INFINITY));
+                    }
+                rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
+            }
+        double tr = now_s() - t0;
+        double se = 0;
+        for (size_t i = 0; i < np; i++) {
+            errs[i] = (double)img[i] - rimg[i];
+            se += errs[i] * errs[i];
+            eimg[i] = (float)fabs(errs[i]);
+        }
+        vxt_errstats es;
+        vxt_errstats_compute(errs, np, &es);
+        double mse = se / (double)np;
+        double psnr = mse > 0 ? 10 * log10(1 / mse) : INFINITY;
+        char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
+        /* the error image is scaled x10 in the PNG so small errors show */
+        if (strstr(out, ".png"))
+            for (size_t i = 0; i < np; i++)
+                eimg[i] = eimg[i] * 10 > 1 ? 1 : eimg[i] * 10;
+        if (vxt_tool_write_image(rp, w, h, rimg, err, sizeof err) != 0 ||
+            vxt_tool_write_image(ep, w, h, eimg, err, sizeof err) != 0) {
+            fprintf(stderr, "%s: %s\n", prog, err);
+            rc = 1;
+        }
+        printf("reference %s (exact, %d spp, %.1f ns/ray), error %s%s\n", rp, spp * spp,
+               1e9 * tr / ((double)np * spp * spp), ep, strstr(out, ".png") ? " (|dT| x 10)" : " (|dT|)");
+        printf("image |dT|: mean %.3g, p99 %.3g, max %.3g, PSNR %.2f dB\n", es.mean, es.p99, es.max, psnr);
+        free(rp);
+        free(ep);
+        free(rimg);
+        free(eimg);
+        free(errs);
+        free_input(&refin);
+    }
+    free(img);
+    free(dirs);
+    free(taus);
+    free(origins);
+    vxt_texture_free(t);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- eval */

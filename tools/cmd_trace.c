@@ -1,0 +1,166 @@
+/* vxt trace: rays from a file or stdin against a texture (whole, lazy or streamed). */
+#include "stats.h"
+#include "tool.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+/* Read the texture from a pipe through the incremental decoder. */
+static vxt_texture *stream_stdin_or_die(int partial) {
+    vxt_stream *s;
+    vxt_diag d;
+    if (vxt_stream_create(NULL, &s, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
+    }
+    static uint8_t buf[1 << 16];
+    size_t n;
+    vxt_result r = VXT_OK;
+    while (r == VXT_OK && (n = fread(buf, 1, sizeof buf, stdin)) > 0)
+        r = vxt_stream_feed(s, buf, n, &d);
+    if (r == VXT_OK && ferror(stdin)) {
+        fprintf(stderr, "%s: stdin: read error: %s\n", prog, strerror(errno));
+        exit(1);
+    }
+    if (r == VXT_OK) r = vxt_stream_finish(s, &d);
+    vxt_stream_status st;
+    vxt_stream_get_status(s, &st);
+    if (r != VXT_OK) {
+        if (r != VXT_ERR_TRUNCATED || !partial || !st.have_texture) {
+            fprintf(stderr, "%s: stdin: %s (%s)%s\n", prog, d.message, vxt_strerror(r),
+                    r == VXT_ERR_TRUNCATED && !partial ? "; --partial answers from what arrived" : "");
+            exit(1);
+        }
+        fprintf(stderr,
+                "%s: stdin: partial input: %llu of %llu bytes (%.1f %%), %zu of %zu chunks, finest complete "
+                "level %d\n",
+                prog, (unsigned long long)st.bytes_fed, (unsigned long long)st.file_size,
+                st.file_size ? 100.0 * (double)st.bytes_fed / (double)st.file_size : 0.0, st.chunks_done,
+                st.chunk_count, st.finest_complete);
+    }
+    vxt_texture *t = vxt_stream_take(s);
+    vxt_stream_destroy(s);
+    return t;
+}
+
+int cmd_trace(int argc, char **argv) {
+    const char *path = NULL, *rays = NULL;
+    int verbose = 0, partial = 0, lazy = 0, have_fp = 0;
+    double fp[2] = {0, 0};
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--hit"))
+            verbose = 1;
+        else if (!strcmp(a, "--partial"))
+            partial = 1;
+        else if (!strcmp(a, "--lazy"))
+            lazy = 1;
+        else if (!strcmp(a, "--rays"))
+            rays = need(argc, argv, &i);
+        else if (!strcmp(a, "--footprint")) {
+            fp[0] = parse_double(a, need(argc, argv, &i));
+            fp[1] = parse_double(a, need(argc, argv, &i));
+            if (!(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
+            have_fp = 1;
+        } else if (a[0] == '-' && a[1])
+            die_usage("trace: unknown option '%s'", a);
+        else if (!path)
+            path = a;
+        else
+            die_usage("trace: unexpected argument '%s'", a);
+    }
+    if (!path)
+        die_usage("%s",
+                  "usage: vxt trace FILE|- [--rays RAYS] [--hit] [--partial] [--lazy] "
+                  "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays)");
+    int from_pipe = !strcmp(path, "-");
+    if (from_pipe && !rays)
+        die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
+    if (partial && !from_pipe) die_usage("%s", "--partial applies to a texture read from stdin ('-')");
+    FILE *rf = stdin;
+    const char *rname = "stdin";
+    if (rays && strcmp(rays, "-")) {
+        rf = fopen(rays, "r");
+        rname = rays;
+        if (!rf) {
+            fprintf(stderr, "%s: %s: cannot open: %s\n", prog, rays, strerror(errno));
+            return 1;
+        }
+    }
+    vxt_texture *t;
+    if (from_pipe) {
+        t = stream_stdin_or_die(partial);
+    } else if (lazy) {
+        vxt_open_options oo;
+        vxt_open_options_init(&oo);
+        oo.lazy = 1;
+        vxt_diag d;
+        if (vxt_open_file(path, &oo, &t, &d) != VXT_OK) {
+            fprintf(stderr, "%s: %s\n", prog, d.message);
+            return 1;
+        }
+    } else {
+        t = open_or_die(path);
+    }
+    char line[1024];
+    long ln = 0;
+    int rc = 0;
+    while (fgets(line, sizeof line, rf)) {
+        ln++;
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
+        double v[6];
+        int n = 0;
+        char *e = p;
+        for (; n < 6; n++) {
+            errno = 0;
+            v[n] = strtod(e, &p);
+            if (p == e || errno || !isfinite(v[n])) break;
+            e = p;
+        }
+        while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n')
+            e++;
+        if (n != 6 || *e) {
+            fprintf(stderr, "%s: %s:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, rname, ln);
+            rc = 1;
+            break;
+        }
+        vxt_hit h;
+        if (have_fp)
+            vxt_trace_footprint(t, v, v + 3, fp[0], fp[1], &h);
+        else
+            vxt_trace(t, v, v + 3, &h);
+        if (verbose)
+            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g\n", h.tau,
+                   h.transmittance, h.face, h.u, h.v, h.alpha, h.beta, h.flags, h.level);
+        else
+            printf("%.9g %.9g\n", h.tau, h.transmittance);
+    }
+    if (rf != stdin) fclose(rf);
+    if (lazy) {
+        vxt_io_stats io;
+        vxt_texture_io_stats(t, &io);
+        struct stat st;
+        long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
+        fprintf(stderr, "%s: lazy: read %llu of %lld bytes (%llu chunks fetched of %zu)\n", prog,
+                (unsigned long long)io.bytes_read, fsize, (unsigned long long)io.chunks_fetched,
+                vxt_texture_chunk_count(t));
+        vxt_diag d;
+        if (vxt_texture_status(t, &d) != VXT_OK) {
+            fprintf(stderr, "%s: %s\n", prog, d.message);
+            rc = 1;
+        }
+    }
+    vxt_texture_free(t);
+    return rc;
+}
+
+/* ---------------------------------------------------------------- render */
