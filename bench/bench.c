@@ -142,9 +142,9 @@ static void errors(const rays *r, const double *tau, result *res) {
         et[i] = tau[i] - r->exact[i];
         eT[i] = exp(-tau[i]) - exp(-r->exact[i]);
     }
-    vxt_errstats a, b;
-    vxt_errstats_compute(eT, r->n, &a);
-    vxt_errstats_compute(et, r->n, &b);
+    tool_errstats a, b;
+    tool_errstats_compute(eT, r->n, &a);
+    tool_errstats_compute(et, r->n, &b);
     res->maxT = a.max, res->p99T = a.p99, res->rmsT = a.rms;
     res->maxt = b.max, res->p99t = b.p99, res->rmst = b.rms;
     free(eT);
@@ -293,9 +293,9 @@ static void make_rays(const scene *s, rays *random, rays *camera, size_t n, int 
     random->o = malloc(n * 3 * sizeof(double));
     random->d = malloc(n * 3 * sizeof(double));
     random->exact = malloc(n * sizeof(double));
-    vxt_rng rng = {12345};
+    tool_rng rng = {12345};
     for (size_t i = 0; i < n; i++)
-        vxt_random_ray(&rng, s->lo, s->hi, random->o + 3 * i, random->d + 3 * i);
+        tool_random_ray(&rng, s->lo, s->hi, random->o + 3 * i, random->d + 3 * i);
     /* a camera at 2.2 box extents, the rays of a cam x cam view that meet the box */
     camera->kind = "camera rays";
     camera->o = malloc((size_t)cam * cam * 3 * sizeof(double));

@@ -151,9 +151,9 @@ static void prefixes(FILE *md, const subject *s, size_t nrays) {
     double *o = malloc(nrays * 3 * sizeof(double)), *d = malloc(nrays * 3 * sizeof(double));
     double *ref = malloc(nrays * sizeof(double)), *fin = malloc(nrays * sizeof(double));
     double *e1 = malloc(nrays * sizeof(double)), *e2 = malloc(nrays * sizeof(double));
-    vxt_rng rng = {42};
+    tool_rng rng = {42};
     for (size_t i = 0; i < nrays; i++) {
-        vxt_random_ray(&rng, s->lo, s->hi, o + 3 * i, d + 3 * i);
+        tool_random_ray(&rng, s->lo, s->hi, o + 3 * i, d + 3 * i);
         ref[i] = exp(-vxt_source_integrate(&s->src, o + 3 * i, d + 3 * i, 0, INFINITY));
         fin[i] = exp(-vxt_trace(whole, o + 3 * i, d + 3 * i, NULL));
     }
@@ -177,9 +177,9 @@ static void prefixes(FILE *md, const subject *s, size_t nrays) {
             e1[i] = T - ref[i];
             e2[i] = T - fin[i];
         }
-        vxt_errstats a, b;
-        vxt_errstats_compute(e1, nrays, &a);
-        vxt_errstats_compute(e2, nrays, &b);
+        tool_errstats a, b;
+        tool_errstats_compute(e1, nrays, &a);
+        tool_errstats_compute(e2, nrays, &b);
         fprintf(md,
                 "| %s | %.0f %% (%zu B) | %.1f | %zu of %zu | %d | %.1f %% | %.1f %% | %.4f / %.4f | %.4f / "
                 "%.4f |\n",

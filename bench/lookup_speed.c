@@ -41,9 +41,9 @@ int main(int argc, char **argv) {
         }
         vxt_info in;
         vxt_texture_info(t, &in);
-        vxt_rng rng = {2026};
+        tool_rng rng = {2026};
         for (size_t i = 0; i < n; i++)
-            vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+            tool_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
         double single = 1e30, batch = 1e30, sink = 0;
         for (int pass = 0; pass < 5; pass++) {
             double t0 = now();

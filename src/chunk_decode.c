@@ -32,7 +32,7 @@ static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t 
 /* Codec 2 payload: quantum, budget and metric, then one quadtree per cell. */
 static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t *raw, size_t n,
                                         const vxt_chunk_info *c, size_t ci, float *dst, size_t row_cells,
-                                        vxt_qt_scratch *sc) {
+                                        vxt__qt_scratch *sc) {
     double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
     uint32_t metric = vxt__rd32(raw + 16);
     int opacity = c->codec == VXT__CODEC_QT_OPACITY;
@@ -185,4 +185,3 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
         }
     return VXT_OK;
 }
-

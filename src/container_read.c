@@ -27,7 +27,6 @@ void vxt_open_options_init(vxt_open_options *o) {
     o->max_meta_bytes = (uint64_t)16 << 20;
 }
 
-
 vxt_result vxt__reader_read(reader *R, uint64_t off, void *dst, size_t n, const char *what) {
     if (off > R->size || n > R->size - off)
         return FAIL(VXT_ERR_TRUNCATED, "%s: needs %zu bytes at offset %llu, input has %llu", what, n,

@@ -64,14 +64,14 @@ static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *
 
 /* Codec 2: a 24-byte stream header (quantum, budget, metric), then each cell's
  * quadtree (quadtree.c), all zlib-compressed. */
-static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt_qt_scratch *sc, vxt_diag *diag) {
+static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt__qt_scratch *sc, vxt_diag *diag) {
     const vxt__level *L = &t->lv[c->level];
     size_t per_cell = L->per_cell[c->face];
     uint8_t *care = vxt__malloc(t->ap, per_cell);
     if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
     vxt__care_mask(t, (int)c->level, (int)c->face, care);
-    vxt_qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care,
-                         t->error_metric == VXT_ERROR_TRANSMITTANCE};
+    vxt__qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care,
+                          t->error_metric == VXT_ERROR_TRANSMITTANCE};
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     uint8_t head[24];
     vxt__wrf64(head, bud.quantum);
@@ -203,7 +203,7 @@ static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
     int quant = t->max_error > 0 && t->param == VXT_PARAM_PAIRS;
     int quadtree = t->max_error > 0 && !quant;
-    vxt_qt_scratch sc;
+    vxt__qt_scratch sc;
     memset(&sc, 0, sizeof sc);
     vxt_result r = raw && filt ? VXT_OK : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     size_t ci = 0;

@@ -115,6 +115,16 @@ static inline void axis_of(const vxt__level *L, int face, int e, double x, int c
         vxt__axis_linear(f, L->grid[face][e], a);
 }
 
+/* The four axes of a lookup at e: entry j, entry k, exit j, exit k. */
+static inline void pair_axes(const vxt_texture *t, const vxt__level *L, const vxt__entry *e,
+                             vxt__axis ax[4]) {
+    int cubic = t->interp == VXT_INTERP_CUBIC;
+    axis_of(L, e->f, 0, e->x[0], cubic, &ax[0]);
+    axis_of(L, e->f, 1, e->x[1], cubic, &ax[1]);
+    axis_of(L, e->g, 0, e->x[2], cubic, &ax[2]);
+    axis_of(L, e->g, 1, e->x[3], cubic, &ax[3]);
+}
+
 /* The exit-grid part of the kernel in one entry node's run. */
 static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju, const vxt__axis *kv) {
     float s = 0;
@@ -139,12 +149,9 @@ static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju,
  * and exit node; `checked` reads cells through the accessor. */
 static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int checked, float *out) {
     const vxt__level *L = &t->lv[l];
-    int f = e->f, g = e->g, cubic = t->interp == VXT_INTERP_CUBIC;
+    int f = e->f, g = e->g;
     vxt__axis ax[4];
-    axis_of(L, f, 0, e->x[0], cubic, &ax[0]);
-    axis_of(L, f, 1, e->x[1], cubic, &ax[1]);
-    axis_of(L, g, 0, e->x[2], cubic, &ax[2]);
-    axis_of(L, g, 1, e->x[3], cubic, &ax[3]);
+    pair_axes(t, L, e, ax);
     size_t per = L->per_cell[f], off = L->exit_off[f][g], row = L->grid[g][0];
     uint32_t J = L->grid[f][0];
     float sum = 0;
@@ -169,12 +176,9 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
 
 static void prefetch(const vxt_texture *t, const vxt__entry *e) {
     const vxt__level *L = &t->lv[0];
-    int f = e->f, g = e->g, cubic = t->interp == VXT_INTERP_CUBIC;
+    int f = e->f, g = e->g;
     vxt__axis ax[4];
-    axis_of(L, f, 0, e->x[0], cubic, &ax[0]);
-    axis_of(L, f, 1, e->x[1], cubic, &ax[1]);
-    axis_of(L, g, 0, e->x[2], cubic, &ax[2]);
-    axis_of(L, g, 1, e->x[3], cubic, &ax[3]);
+    pair_axes(t, L, e, ax);
     size_t per = L->per_cell[f], row = L->grid[g][0];
     const float *base = L->tab[f] + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
     for (int b = 0; b < ax[1].n; b++)
@@ -274,12 +278,9 @@ static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *s
 
 static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
     const vxt__level *L = &t->lv[0];
-    int cubic = t->interp == VXT_INTERP_CUBIC, n = 0;
+    int n = 0;
     vxt__axis ax[4];
-    axis_of(L, e->f, 0, e->x[0], cubic, &ax[0]);
-    axis_of(L, e->f, 1, e->x[1], cubic, &ax[1]);
-    axis_of(L, e->g, 0, e->x[2], cubic, &ax[2]);
-    axis_of(L, e->g, 1, e->x[3], cubic, &ax[3]);
+    pair_axes(t, L, e, ax);
     for (int b = 0; b < ax[1].n; b++)
         for (int a = 0; a < ax[0].n; a++)
             for (int y = 0; y < ax[3].n; y++)

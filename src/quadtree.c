@@ -180,15 +180,15 @@ float vxt__qt_tau_of_opacity(float v, double quantum) {
 
 /* truth is the baked tau; got is the reconstruction in the coded domain (tau,
  * or opacity for codec 3), judged as the decoder will hand it out */
-static double sample_error(const vxt_qt_budget *bud, float truth, float got) {
+static double sample_error(const vxt__qt_budget *bud, float truth, float got) {
     if (bud->metric == VXT_ERROR_TAU) return fabs((double)truth - got);
     if (bud->opacity) got = vxt__qt_tau_of_opacity(got, bud->quantum);
     return fabs(exp(-(double)truth) - exp(-(double)got));
 }
 
 /* Split leaves that miss the budget; returns how many were split. */
-static size_t refine(tree *t, const float *truth, const float *r, const vxt_qt_budget *bud, int l, uint32_t i,
-                     uint32_t j) {
+static size_t refine(tree *t, const float *truth, const float *r, const vxt__qt_budget *bud, int l,
+                     uint32_t i, uint32_t j) {
     uint32_t s = (t->n - 1) >> l;
     if (is_split(t, l, i, j)) {
         size_t c = 0;
@@ -214,7 +214,7 @@ static int64_t quant(float v, double q) {
 }
 
 /* Keep a cell's reconstruction, quantized, for the next cell's prediction. */
-static void remember(vxt_qt_scratch *sc, const float *r, size_t nn, double q) {
+static void remember(vxt__qt_scratch *sc, const float *r, size_t nn, double q) {
     for (size_t i = 0; i < nn; i++)
         sc->prevk[i] = quant(r[i], q);
     sc->have_prev = 1;
@@ -222,15 +222,15 @@ static void remember(vxt_qt_scratch *sc, const float *r, size_t nn, double q) {
 
 /* A new vertex's prediction: the mean of its parent's edge or corners, plus
  * the previous cell's surplus at the same sample. */
-static int64_t predict(const vxt_qt_scratch *sc, const int64_t *k, uint32_t n, uint32_t x, uint32_t y,
+static int64_t predict(const vxt__qt_scratch *sc, const int64_t *k, uint32_t n, uint32_t x, uint32_t y,
                        uint32_t x0, uint32_t y0, uint32_t s) {
     int64_t p = vxt__qt_predict(k, n, x, y, x0, y0, s);
     if (sc->have_prev) p += sc->prevk[(size_t)y * n + x] - vxt__qt_predict(sc->prevk, n, x, y, x0, y0, s);
     return p;
 }
 
-vxt_result vxt__qt_encode_cell(const float *tau, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
-                               vxt__buf *out, vxt_qt_stats *stats) {
+vxt_result vxt__qt_encode_cell(const float *tau, uint32_t n, const vxt__qt_budget *bud, vxt__qt_scratch *sc,
+                               vxt__buf *out, vxt__qt_stats *stats) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_INVALID_ARG;
     size_t nn = (size_t)n * n;
@@ -323,7 +323,7 @@ int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, ui
 }
 
 vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum, int opacity,
-                               vxt_qt_scratch *sc, float *dst) {
+                               vxt__qt_scratch *sc, float *dst) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_CORRUPT;
     size_t nn = (size_t)n * n;
@@ -382,7 +382,7 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
     return VXT_OK;
 }
 
-vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_allocator *a) {
+vxt_result vxt__qt_scratch_init(vxt__qt_scratch *sc, uint32_t n, const vxt_allocator *a) {
     memset(sc, 0, sizeof *sc);
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_INVALID_ARG;
@@ -402,7 +402,7 @@ vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_alloca
     return VXT_OK;
 }
 
-void vxt__qt_scratch_free(vxt_qt_scratch *sc) {
+void vxt__qt_scratch_free(vxt__qt_scratch *sc) {
     vxt__free(sc->a, sc->split);
     vxt__free(sc->a, sc->known);
     vxt__free(sc->a, sc->k);

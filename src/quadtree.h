@@ -4,7 +4,7 @@
 
 #include "internal.h"
 
-typedef struct vxt_qt_budget {
+typedef struct vxt__qt_budget {
     vxt_error_metric metric;
     double tol;          /* the bound at every table sample */
     double quantum;      /* stored values are multiples of it */
@@ -13,9 +13,9 @@ typedef struct vxt_qt_budget {
      * only): the budget is then a plain bound on the coded value and dense
      * regions, where tau is large but opacity flat at 1, cost nothing */
     int opacity;
-} vxt_qt_budget;
+} vxt__qt_budget;
 
-typedef struct vxt_qt_scratch {
+typedef struct vxt__qt_scratch {
     const vxt_allocator *a;
     uint8_t *split, *known;
     int64_t *k;
@@ -25,26 +25,26 @@ typedef struct vxt_qt_scratch {
     int64_t *prevk;
     int have_prev;
     float *v; /* the table in the coded domain (codec 3: opacity) */
-} vxt_qt_scratch;
+} vxt__qt_scratch;
 
-typedef struct vxt_qt_stats {
+typedef struct vxt__qt_stats {
     uint64_t nodes, values;
-} vxt_qt_stats;
+} vxt__qt_stats;
 
 /* Levels L of a table with n = 2^L + 1 samples a side, or -1. */
 int vxt__qt_levels(uint32_t n);
-vxt_result vxt__qt_scratch_init(vxt_qt_scratch *sc, uint32_t n, const vxt_allocator *a);
-void vxt__qt_scratch_free(vxt_qt_scratch *sc);
+vxt_result vxt__qt_scratch_init(vxt__qt_scratch *sc, uint32_t n, const vxt_allocator *a);
+void vxt__qt_scratch_free(vxt__qt_scratch *sc);
 /* Start a chunk: its first cell has no previous cell to predict from. */
-static inline void vxt__qt_chunk_begin(vxt_qt_scratch *sc) {
+static inline void vxt__qt_chunk_begin(vxt__qt_scratch *sc) {
     sc->have_prev = 0;
 }
 /* Encode one cell's table; sc->out receives what a decoder reconstructs. */
-vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt_qt_budget *bud, vxt_qt_scratch *sc,
-                               vxt__buf *out, vxt_qt_stats *stats);
+vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt__qt_budget *bud, vxt__qt_scratch *sc,
+                               vxt__buf *out, vxt__qt_stats *stats);
 /* Decode one cell from [*p, end) into dst (n x n); advances *p. */
 vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum, int opacity,
-                               vxt_qt_scratch *sc, float *dst);
+                               vxt__qt_scratch *sc, float *dst);
 /* Optical depth of a reconstructed opacity (codec 3): -ln(max(1 - v, quantum / 4)). */
 float vxt__qt_tau_of_opacity(float v, double quantum);
 /* The integer prediction of a new vertex from its parent node (x0, y0, s). */

@@ -42,7 +42,7 @@ typedef struct vxt__head {
 typedef struct vxt__chunk_scratch {
     uint8_t *raw, *filt;
     size_t cap;
-    vxt_qt_scratch qt;
+    vxt__qt_scratch qt;
     uint32_t qt_n;
     uint32_t *quant; /* codec 4: the cells a tile's next cell is predicted from */
     size_t quant_cap;

@@ -26,16 +26,16 @@ static double err(vxt_error_metric m, float a, float b) {
 static void test_bound_and_adaptivity(void) {
     float truth[N * N], dec[N * N];
     make_table(truth, 3.0);
-    vxt_qt_scratch sc;
+    vxt__qt_scratch sc;
     CHECK_RC(vxt__qt_scratch_init(&sc, N, NULL), VXT_OK);
     /* transmittance coded as tau (codec 2), optical depth (codec 2), transmittance
      * coded as opacity (codec 3); quantum 1.5 x budget as the writer uses */
     for (int mode = 0; mode < 3; mode++)
         for (double tol = 1e-1; tol > 1e-4; tol /= 10) {
             int m = mode == 1 ? VXT_ERROR_TAU : VXT_ERROR_TRANSMITTANCE;
-            vxt_qt_budget b = {(vxt_error_metric)m, tol, 1.5 * tol, NULL, mode == 2};
+            vxt__qt_budget b = {(vxt_error_metric)m, tol, 1.5 * tol, NULL, mode == 2};
             vxt__buf out = {NULL, 0, 0, NULL, 0};
-            vxt_qt_stats st = {0, 0};
+            vxt__qt_stats st = {0, 0};
             vxt__qt_chunk_begin(&sc);
             CHECK_RC(vxt__qt_encode_cell(truth, N, &b, &sc, &out, &st), VXT_OK);
             const uint8_t *p = out.p;
@@ -69,11 +69,11 @@ static void test_bilinear_is_four_values(void) {
     for (int y = 0; y < N; y++)
         for (int x = 0; x < N; x++)
             t[y * N + x] = (float)(0.25 + 0.5 * x / 32.0 + 0.25 * y / 32.0 + 0.125 * x * y / 1024.0);
-    vxt_qt_scratch sc;
+    vxt__qt_scratch sc;
     vxt__qt_scratch_init(&sc, N, NULL);
-    vxt_qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024, NULL, 0};
+    vxt__qt_budget b = {VXT_ERROR_TAU, 1e-3, 1.0 / 1024, NULL, 0};
     vxt__buf out = {NULL, 0, 0, NULL, 0};
-    vxt_qt_stats st = {0, 0};
+    vxt__qt_stats st = {0, 0};
     vxt__qt_chunk_begin(&sc);
     CHECK_RC(vxt__qt_encode_cell(t, N, &b, &sc, &out, &st), VXT_OK);
     /* the hierarchical surplus of a bilinear function is zero: no split at all */

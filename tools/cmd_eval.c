@@ -49,9 +49,9 @@ int cmd_eval(int argc, char **argv) {
         fprintf(stderr, "%s: out of memory\n", prog);
         return 1;
     }
-    vxt_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
+    tool_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
     for (long i = 0; i < n; i++)
-        vxt_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+        tool_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
     /* Best of three passes: the first also pays for page faults on the outputs. */
     double time_vxt = INFINITY, time_ref = INFINITY;
     for (int pass = 0; pass < 3; pass++) {
@@ -92,9 +92,9 @@ int cmd_eval(int argc, char **argv) {
                 bcount[b]++;
             }
     }
-    vxt_errstats st, sT;
-    vxt_errstats_compute(e1, (size_t)n, &st);
-    vxt_errstats_compute(e2, (size_t)n, &sT);
+    tool_errstats st, sT;
+    tool_errstats_compute(e1, (size_t)n, &st);
+    tool_errstats_compute(e2, (size_t)n, &sT);
     struct stat fs;
     long long fsize = stat(path, &fs) == 0 ? (long long)fs.st_size : -1;
     if (json)

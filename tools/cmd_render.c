@@ -194,8 +194,8 @@ int cmd_render(int argc, char **argv) {
             se += errs[i] * errs[i];
             eimg[i] = (float)fabs(errs[i]);
         }
-        vxt_errstats es;
-        vxt_errstats_compute(errs, np, &es);
+        tool_errstats es;
+        tool_errstats_compute(errs, np, &es);
         double mse = se / (double)np;
         double psnr = mse > 0 ? 10 * log10(1 / mse) : INFINITY;
         char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");

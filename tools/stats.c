@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-double vxt_rng_uniform(vxt_rng *r) {
+double tool_rng_uniform(tool_rng *r) {
     uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -30,7 +30,7 @@ static int clip(const double lo[3], const double hi[3], const double o[3], const
     return b > a && a > 0;
 }
 
-int vxt_random_ray(vxt_rng *r, const double lo[3], const double hi[3], double o[3], double d[3]) {
+int tool_random_ray(tool_rng *r, const double lo[3], const double hi[3], double o[3], double d[3]) {
     double c[3], rad = 0;
     for (int i = 0; i < 3; i++) {
         c[i] = 0.5 * (lo[i] + hi[i]);
@@ -38,7 +38,7 @@ int vxt_random_ray(vxt_rng *r, const double lo[3], const double hi[3], double o[
     }
     rad = sqrt(rad);
     for (int tries = 1;; tries++) {
-        double z = 2 * vxt_rng_uniform(r) - 1, phi = 6.283185307179586 * vxt_rng_uniform(r);
+        double z = 2 * tool_rng_uniform(r) - 1, phi = 6.283185307179586 * tool_rng_uniform(r);
         double s = sqrt(1 - z * z);
         d[0] = s * cos(phi);
         d[1] = s * sin(phi);
@@ -51,7 +51,7 @@ int vxt_random_ray(vxt_rng *r, const double lo[3], const double hi[3], double o[
             e1[i] /= l;
         double e2[3] = {d[1] * e1[2] - d[2] * e1[1], d[2] * e1[0] - d[0] * e1[2],
                         d[0] * e1[1] - d[1] * e1[0]};
-        double rr = rad * sqrt(vxt_rng_uniform(r)), th = 6.283185307179586 * vxt_rng_uniform(r);
+        double rr = rad * sqrt(tool_rng_uniform(r)), th = 6.283185307179586 * tool_rng_uniform(r);
         double u = rr * cos(th), v = rr * sin(th);
         for (int i = 0; i < 3; i++)
             o[i] = c[i] + u * e1[i] + v * e2[i] - 2 * rad * d[i];
@@ -64,7 +64,7 @@ static int cmp(const void *a, const void *b) {
     return x < y ? -1 : x > y;
 }
 
-void vxt_errstats_compute(double *err, size_t n, vxt_errstats *out) {
+void tool_errstats_compute(double *err, size_t n, tool_errstats *out) {
     out->n = n;
     out->max = out->p99 = out->p50 = out->rms = out->mean = 0;
     if (!n) return;

@@ -5,24 +5,24 @@
 #include <stddef.h>
 #include <stdint.h>
 
-typedef struct vxt_rng {
+typedef struct tool_rng {
     uint64_t s;
-} vxt_rng;
+} tool_rng;
 
 /* Uniform double in [0, 1) (splitmix64: tiny, deterministic across platforms). */
-double vxt_rng_uniform(vxt_rng *r);
+double tool_rng_uniform(tool_rng *r);
 
 /* A random line meeting the box, isotropic and uniform ("IUR" lines): direction
  * uniform on the sphere, origin uniform on the disc of the bounding sphere
  * perpendicular to it, placed outside the box.  Returns the number of tries. */
-int vxt_random_ray(vxt_rng *r, const double lo[3], const double hi[3], double o[3], double d[3]);
+int tool_random_ray(tool_rng *r, const double lo[3], const double hi[3], double o[3], double d[3]);
 
-typedef struct vxt_errstats {
+typedef struct tool_errstats {
     size_t n;
     double max, p99, p50, rms, mean;
-} vxt_errstats;
+} tool_errstats;
 
 /* Statistics of |err[i]| (the array is sorted in place). */
-void vxt_errstats_compute(double *err, size_t n, vxt_errstats *out);
+void tool_errstats_compute(double *err, size_t n, tool_errstats *out);
 
 #endif
