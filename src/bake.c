@@ -13,23 +13,6 @@
 #include <time.h>
 #include <unistd.h>
 
-void vxt_bake_options_init(vxt_bake_options *o) {
-    memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
-    o->cells = 16;
-    o->angles = 16;
-    /* measured (bench/results/sizes.md): at equal bytes face pairs are 5-20x
-     * more accurate than per-face direction tables on smooth scenes, 2x on the
-     * Disney cloud */
-    o->param = VXT_PARAM_PAIRS;
-    o->layout = VXT_LAYOUT_NODES;
-    o->type = VXT_SAMPLE_F32;
-    o->threads = 0;
-    o->tile_cells = 16;
-    o->auto_rays = 3000;
-    o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
-}
-
 typedef struct bake_job {
     const vxt_source *src;
     vxt_texture *tex;
@@ -40,19 +23,6 @@ typedef struct bake_job {
     atomic_size_t next, done;
     atomic_int cancel;
 } bake_job;
-
-/* On the face plane exactly, and border samples on the box edges exactly, so
- * no rounding drifts outside the box. */
-void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
-    const vxt_face_info *F = &t->faces[f];
-    double uv[2];
-    vxt_sample_position(t, f, j, k, uv);
-    for (int i = 0; i < 3; i++)
-        p[i] = F->origin[i] + uv[0] * F->S[i] + uv[1] * F->Up[i];
-    p[f / 2] = F->origin[f / 2];
-    for (int i = 0; i < 3; i++)
-        p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
-}
 
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
@@ -90,56 +60,6 @@ static void *worker(void *arg) {
 static int default_threads(void) {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
-}
-
-static vxt_result check_options(const vxt_source *src, const vxt_bake_options *opt, vxt_diag *diag) {
-    for (int i = 0; i < 3; i++)
-        if (!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) || !isfinite(src->box_max[i]))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
-    if (opt->cells < 1 || opt->cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt->cells);
-    if (opt->param == VXT_PARAM_PAIRS) {
-        /* each line is stored once by construction; coding and coarse levels of
-         * face-pair tables are not written yet */
-        if (opt->lines_once)
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                             "lines_once with face-pair tables: they store each line once already");
-        if (opt->layout != VXT_LAYOUT_NODES)
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "face-pair tables sample nodes (layout 0) only");
-    } else if (opt->angles < 2 || opt->angles > 4096)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt->angles);
-    if (opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER && opt->param != VXT_PARAM_PAIRS)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt->param);
-    if (opt->layout != VXT_LAYOUT_NODES && opt->layout != VXT_LAYOUT_CENTRES)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
-    if (opt->type != VXT_SAMPLE_F32 && opt->type != VXT_SAMPLE_F16)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt->type);
-    if (opt->tile_cells < 1 || opt->tile_cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536", opt->tile_cells);
-    if (!(opt->max_error >= 0) || !isfinite(opt->max_error))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "max_error = %g: expected a finite value >= 0",
-                         opt->max_error);
-    if (opt->max_error > 0 && !opt->auto_resolution && opt->param != VXT_PARAM_PAIRS &&
-        ((opt->angles - 1) & (opt->angles - 2)))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
-                         opt->angles);
-    if (opt->max_error > 0 && opt->type != VXT_SAMPLE_F32)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "max_error with float16 samples: quadtree tables store their own quantized values");
-    if (opt->interp != VXT_INTERP_BILINEAR && opt->interp != VXT_INTERP_CUBIC)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "interp = %d: unknown", (int)opt->interp);
-    if (opt->levels < 0 || opt->levels > VXT__MAX_LEVELS)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels = %d: expected 0 (default) .. %d", opt->levels,
-                         VXT__MAX_LEVELS);
-    if (opt->error_metric != VXT_ERROR_TRANSMITTANCE && opt->error_metric != VXT_ERROR_TAU)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt->error_metric);
-    if (opt->auto_resolution && (opt->auto_rays < 100 || opt->auto_rays > 10000000))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000",
-                         opt->auto_rays);
-    if (opt->auto_resolution && !(opt->max_error > 0))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_resolution needs max_error > 0 (the target)");
-    return VXT_OK;
 }
 
 vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
@@ -258,23 +178,4 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
     }
     *out = t;
     return VXT_OK;
-}
-
-vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_texture **out,
-                    vxt_diag *diag) {
-    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
-    *out = NULL;
-    if (!src || !src->density) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
-    vxt_bake_options opt;
-    vxt_bake_options_init(&opt);
-    if (opt_in) {
-        size_t n = opt_in->struct_size < sizeof opt ? opt_in->struct_size : sizeof opt;
-        if (n < sizeof(size_t))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
-        memcpy(&opt, opt_in, n);
-    }
-    vxt_result r = check_options(src, &opt, diag);
-    if (r != VXT_OK) return r;
-    if (opt.auto_resolution) return vxt__bake_auto(src, &opt, out, diag);
-    return vxt__bake_fixed(src, &opt, out, diag);
 }

@@ -1,4 +1,5 @@
-/* Box geometry: the six face frames, box clipping and affine inverses. */
+/* Box geometry: the six face frames, box clipping, affine inverses, where a
+ * texture's spatial samples sit and which face a ray enters. */
 #include "internal.h"
 
 #include <math.h>
@@ -111,4 +112,74 @@ int vxt__affine_invert(const double m[12], double out[12]) {
     for (int k = 0; k < 12; k++)
         if (!isfinite(out[k])) return 0;
     return 1;
+}
+
+/* ---- sample points and entry faces of a texture ---- */
+
+void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]) {
+    vxt_sample_position_at(t, 0, face, j, k, uv);
+}
+
+void vxt_sample_position_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, double uv[2]) {
+    uint32_t idx[2] = {j, k};
+    if (level < 0 || level >= t->level_count) level = 0;
+    for (int e = 0; e < 2; e++) {
+        double s = t->lv[level].pos_scale[face][e];
+        uv[e] = s > 0 ? ((double)idx[e] - t->pos_bias) / s : 0.5 * t->faces[face].extent[e];
+    }
+}
+
+/* On the face plane exactly, and border samples on the box edges exactly, so
+ * no rounding drifts outside the box. */
+void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
+    const vxt_face_info *F = &t->faces[f];
+    double uv[2];
+    vxt_sample_position(t, f, j, k, uv);
+    for (int i = 0; i < 3; i++)
+        p[i] = F->origin[i] + uv[0] * F->S[i] + uv[1] * F->Up[i];
+    p[f / 2] = F->origin[f / 2];
+    for (int i = 0; i < 3; i++)
+        p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
+}
+
+/* On an edge the other face is nearly tangent: hence least oblique. */
+int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                  const double d[3], int *face, double *uo, double *vo, double loc[3]) {
+    int best = -1, on = 0;
+    double best_cos = -1;
+    for (int f = 0; f < VXT_FACES; f++) {
+        int a = f / 2;
+        double plane = (f & 1) ? t->hi[a] : t->lo[a];
+        double tol = 1e-9 * (t->hi[a] - t->lo[a]);
+        if (fabs(p[a] - plane) > tol) continue;
+        double c = (f & 1) ? -dn[a] : dn[a];
+        if (c <= 0) continue;
+        on++;
+        if (c > best_cos) {
+            best_cos = c;
+            best = f;
+        }
+    }
+    if (best < 0) { /* rounding put the entry point off every face: take the slab axis */
+        double bt = -INFINITY;
+        for (int a = 0; a < 3; a++) {
+            if (d[a] == 0) continue;
+            double ta = ((d[a] > 0 ? t->lo[a] : t->hi[a]) - o[a]) / d[a];
+            if (ta > bt) {
+                bt = ta;
+                best = 2 * a + (d[a] < 0);
+            }
+        }
+        if (best < 0) best = 0;
+    }
+    const vxt_face_info *F = &t->faces[best];
+    const double *Ti = F->Tinv;
+    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
+    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
+    for (int r = 0; r < 3; r++)
+        loc[r] = Ti[r * 4] * dn[0] + Ti[r * 4 + 1] * dn[1] + Ti[r * 4 + 2] * dn[2];
+    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
+    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
+    *face = best;
+    return on;
 }

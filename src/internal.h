@@ -180,6 +180,16 @@ static inline uint64_t vxt__level_face_values(const vxt__level *L, int f) {
 static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
     return vxt__level_face_values(&t->lv[0], f);
 }
+/* Sample points and entry faces (faces.c). */
+/* Of the faces surface point p lies on, the one unit direction dn enters least
+ * obliquely (o, d: the ray, for the rounding fallback); its face coordinates
+ * and the face-local direction.  Returns how many faces hold p. */
+int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                  const double d[3], int *face, double *uo, double *vo, double loc[3]);
+/* The sample point of spatial sample (j, k) of face f at level 0, on the face
+ * plane exactly and inside the box . */
+void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);
+
 /* A lazy texture, or a stream not complete: queries check each chunk. */
 static inline int vxt__incomplete(const vxt_texture *t) {
     return t->lazy || (t->ready && atomic_load_explicit(&t->partial, memory_order_acquire));

@@ -70,17 +70,8 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
     return t->param == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
 }
 
-/* Shared by the kinds (lookup.c). */
+/* Where a world ray meets the box and its table coordinates (lookup.c). */
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
-/* Of the faces surface point p lies on, the one unit direction dn enters least
- * obliquely (o, d: the ray, for the rounding fallback); its face coordinates
- * and the face-local direction.  Returns how many faces hold p. */
-int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
-                  const double d[3], int *face, double *uo, double *vo, double loc[3]);
-/* The sample point of spatial sample (j, k) of face f at level 0, on the face
- * plane exactly and inside the box (bake.c). */
-void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);
-
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
  * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);

@@ -154,47 +154,6 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
-/* On an edge the other face is nearly tangent: hence least oblique. */
-int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
-                  const double d[3], int *face, double *uo, double *vo, double loc[3]) {
-    int best = -1, on = 0;
-    double best_cos = -1;
-    for (int f = 0; f < VXT_FACES; f++) {
-        int a = f / 2;
-        double plane = (f & 1) ? t->hi[a] : t->lo[a];
-        double tol = 1e-9 * (t->hi[a] - t->lo[a]);
-        if (fabs(p[a] - plane) > tol) continue;
-        double c = (f & 1) ? -dn[a] : dn[a];
-        if (c <= 0) continue;
-        on++;
-        if (c > best_cos) {
-            best_cos = c;
-            best = f;
-        }
-    }
-    if (best < 0) { /* rounding put the entry point off every face: take the slab axis */
-        double bt = -INFINITY;
-        for (int a = 0; a < 3; a++) {
-            if (d[a] == 0) continue;
-            double ta = ((d[a] > 0 ? t->lo[a] : t->hi[a]) - o[a]) / d[a];
-            if (ta > bt) {
-                bt = ta;
-                best = 2 * a + (d[a] < 0);
-            }
-        }
-        if (best < 0) best = 0;
-    }
-    const vxt_face_info *F = &t->faces[best];
-    const double *Ti = F->Tinv;
-    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
-    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
-    xform_dir(Ti, dn, loc);
-    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
-    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
-    *face = best;
-    return on;
-}
-
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
     double o[3], d[3];
     if (t->has_transform) {

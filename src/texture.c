@@ -76,19 +76,6 @@ int vxt__texture_prepare(vxt_texture *t) {
     return 1;
 }
 
-void vxt_sample_position(const vxt_texture *t, int face, uint32_t j, uint32_t k, double uv[2]) {
-    vxt_sample_position_at(t, 0, face, j, k, uv);
-}
-
-void vxt_sample_position_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, double uv[2]) {
-    uint32_t idx[2] = {j, k};
-    if (level < 0 || level >= t->level_count) level = 0;
-    for (int e = 0; e < 2; e++) {
-        double s = t->lv[level].pos_scale[face][e];
-        uv[e] = s > 0 ? ((double)idx[e] - t->pos_bias) / s : 0.5 * t->faces[face].extent[e];
-    }
-}
-
 void vxt_texture_free(vxt_texture *t) {
     if (!t) return;
     const vxt_allocator *a = t->ap;

@@ -30,3 +30,8 @@ add_test(NAME fuzz_replay_nrrd COMMAND fuzz_replay_nrrd ${PROJECT_SOURCE_DIR}/fu
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_stream COMMAND fuzz_replay_stream ${PROJECT_SOURCE_DIR}/format-spec/vectors
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
+# no call cycles between library files (from the objects' symbol tables)
+find_program(VXT_PYTHON3 python3)
+if(VXT_PYTHON3)
+  add_test(NAME call_cycles COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/call_cycles.py ${PROJECT_BINARY_DIR})
+endif()

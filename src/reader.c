@@ -1,0 +1,43 @@
+/* The decoder's reader: open options (defaults and checks) and bounded,
+ * counted reads from its source. */
+#include "reader.h"
+
+void vxt_open_options_init(vxt_open_options *o) {
+    memset(o, 0, sizeof *o);
+    o->struct_size = sizeof *o;
+    o->max_decoded_bytes = (uint64_t)4 << 30;
+    o->max_chunk_bytes = (uint64_t)256 << 20;
+    o->max_cells_per_axis = 65536;
+    o->max_angles = 4096;
+    o->max_chunks = 1u << 20;
+    o->max_meta_bytes = (uint64_t)16 << 20;
+}
+
+vxt_result vxt__reader_read(reader *R, uint64_t off, void *dst, size_t n, const char *what) {
+    if (off > R->size || n > R->size - off)
+        return FAIL(VXT_ERR_TRUNCATED, "%s: needs %zu bytes at offset %llu, input has %llu", what, n,
+                    (unsigned long long)off, (unsigned long long)R->size);
+    if (n && R->read(R->user, off, dst, n) != n)
+        return FAIL(VXT_ERR_IO, "%s: read of %zu bytes at offset %llu failed", what, n,
+                    (unsigned long long)off);
+    R->bytes_read += n;
+    return VXT_OK;
+}
+
+vxt_result vxt__reader_init(reader *R, const vxt_open_options *opt, vxt_diag *diag) {
+    memset(R, 0, sizeof *R);
+    vxt_open_options_init(&R->opt);
+    if (opt) {
+        if (opt->struct_size < sizeof(size_t))
+            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "open options: struct_size not set");
+        memcpy(&R->opt, opt, opt->struct_size < sizeof R->opt ? opt->struct_size : sizeof R->opt);
+    }
+    if (!R->opt.cache_bytes) R->opt.cache_bytes = (uint64_t)64 << 20;
+    R->a = R->opt.alloc;
+    R->diag = diag;
+    if (diag) {
+        diag->code = VXT_OK;
+        diag->message[0] = 0;
+    }
+    return VXT_OK;
+}
