@@ -6,7 +6,17 @@ foreach(t ${VXT_TESTS})
   target_compile_definitions(${t} PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VXT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   target_link_libraries(${t} PRIVATE vxt_static m Threads::Threads ZLIB::ZLIB)
-  add_test(NAME ${t} COMMAND ${t})
+  # one ctest entry per TEST_CASE("name", ...) in the source (a failure names
+  # the case), or the whole program where it has none
+  file(STRINGS ${t}.c case_lines REGEX "TEST_CASE\\(\"[a-z0-9_]+\"")
+  if(case_lines)
+    foreach(line ${case_lines})
+      string(REGEX REPLACE ".*TEST_CASE\\(\"([a-z0-9_]+)\".*" "\\1" case "${line}")
+      add_test(NAME ${t}.${case} COMMAND ${t} ${case})
+    endforeach()
+  else()
+    add_test(NAME ${t} COMMAND ${t})
+  endif()
 endforeach()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
 add_executable(make_vectors make_vectors.c)

@@ -168,9 +168,9 @@ static void test_refusals(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_taps_match_lookups();
-    test_meets_target();
-    test_refusals();
+int main(int argc, char **argv) {
+    TEST_CASE("taps_match_lookups", test_taps_match_lookups());
+    TEST_CASE("meets_target", test_meets_target());
+    TEST_CASE("refusals", test_refusals());
     return test_report("test_autores");
 }

@@ -246,14 +246,14 @@ static void test_allocator_and_options(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_samples_exact(VXT_PARAM_HEMIOCT, VXT_LAYOUT_NODES);
-    test_samples_exact(VXT_PARAM_PAPER, VXT_LAYOUT_NODES);
-    test_samples_exact(VXT_PARAM_HEMIOCT, VXT_LAYOUT_CENTRES);
-    test_deterministic();
-    test_progress_and_cancel();
-    test_tangent_not_zero();
-    test_callback_source();
-    test_allocator_and_options();
+int main(int argc, char **argv) {
+    TEST_CASE("samples_exact_hemioct_nodes", test_samples_exact(VXT_PARAM_HEMIOCT, VXT_LAYOUT_NODES));
+    TEST_CASE("samples_exact_paper_nodes", test_samples_exact(VXT_PARAM_PAPER, VXT_LAYOUT_NODES));
+    TEST_CASE("samples_exact_hemioct_centres", test_samples_exact(VXT_PARAM_HEMIOCT, VXT_LAYOUT_CENTRES));
+    TEST_CASE("deterministic", test_deterministic());
+    TEST_CASE("progress_and_cancel", test_progress_and_cancel());
+    TEST_CASE("tangent_not_zero", test_tangent_not_zero());
+    TEST_CASE("callback_source", test_callback_source());
+    TEST_CASE("allocator_and_options", test_allocator_and_options());
     return test_report("test_bake");
 }

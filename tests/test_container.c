@@ -293,15 +293,15 @@ static void test_paper_size_example(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32);
-    test_round_trip(VXT_PARAM_PAPER, VXT_SAMPLE_F32);
-    test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F16);
-    test_half_precision();
-    test_transform();
-    test_atomic_write();
-    test_failing_sink();
-    test_disk_full();
-    test_paper_size_example();
+int main(int argc, char **argv) {
+    TEST_CASE("round_trip_hemioct_f32", test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32));
+    TEST_CASE("round_trip_paper_f32", test_round_trip(VXT_PARAM_PAPER, VXT_SAMPLE_F32));
+    TEST_CASE("round_trip_hemioct_f16", test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F16));
+    TEST_CASE("half_precision", test_half_precision());
+    TEST_CASE("transform", test_transform());
+    TEST_CASE("atomic_write", test_atomic_write());
+    TEST_CASE("failing_sink", test_failing_sink());
+    TEST_CASE("disk_full", test_disk_full());
+    TEST_CASE("paper_size_example", test_paper_size_example());
     return test_report("test_container");
 }

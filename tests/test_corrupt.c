@@ -335,15 +335,23 @@ static void test_vectors_damaged(void) {
     }
 }
 
-int main(void) {
-    test_vectors_damaged();
+/* A small multi-chunk file: every truncation and flip, then hand-made hostile fields. */
+static void test_small_file(int hostile) {
     vxt_texture *t = small_texture();
     void *mem;
     size_t n;
     CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
-    test_truncations_and_flips(mem, n);
-    test_hostile_fields(mem, n);
+    if (hostile)
+        test_hostile_fields(mem, n);
+    else
+        test_truncations_and_flips(mem, n);
     free(mem);
     vxt_texture_free(t);
+}
+
+int main(int argc, char **argv) {
+    TEST_CASE("vectors_damaged", test_vectors_damaged());
+    TEST_CASE("small_file_damaged", test_small_file(0));
+    TEST_CASE("hostile_fields", test_small_file(1));
     return test_report("test_corrupt");
 }

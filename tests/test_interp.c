@@ -205,11 +205,11 @@ static void test_file_and_readers(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_reproduces_samples();
-    test_continuity();
-    test_nonnegative();
-    test_accuracy();
-    test_file_and_readers();
+int main(int argc, char **argv) {
+    TEST_CASE("reproduces_samples", test_reproduces_samples());
+    TEST_CASE("continuity", test_continuity());
+    TEST_CASE("nonnegative", test_nonnegative());
+    TEST_CASE("accuracy", test_accuracy());
+    TEST_CASE("file_and_readers", test_file_and_readers());
     return test_report("test_interp");
 }

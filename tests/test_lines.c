@@ -117,8 +117,8 @@ static void test_accuracy_and_size(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_file_holds_what_lookups_read();
-    test_accuracy_and_size();
+int main(int argc, char **argv) {
+    TEST_CASE("file_holds_what_lookups_read", test_file_holds_what_lookups_read());
+    TEST_CASE("accuracy_and_size", test_accuracy_and_size());
     return test_report("test_lines");
 }

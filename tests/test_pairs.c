@@ -359,15 +359,15 @@ static void test_levels(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
-int main(void) {
+int main(int argc, char **argv) {
     vxt_scene *s = test_cloud_scene();
-    test_nodes_exact(s);
-    test_edges_and_corners(s);
-    test_reversed_and_degenerate(s);
-    test_bake_and_codec(s);
-    test_reader_rules(s);
-    test_levels(s);
+    TEST_CASE("nodes_exact", test_nodes_exact(s));
+    TEST_CASE("edges_and_corners", test_edges_and_corners(s));
+    TEST_CASE("reversed_and_degenerate", test_reversed_and_degenerate(s));
+    TEST_CASE("bake_and_codec", test_bake_and_codec(s));
+    TEST_CASE("reader_rules", test_reader_rules(s));
+    TEST_CASE("levels", test_levels(s));
     vxt_scene_free(s);
-    test_convergence();
+    TEST_CASE("convergence", test_convergence());
     return test_report("test_pairs");
 }

@@ -73,12 +73,12 @@ static void test_hemioct_formula(void) {
     CHECK_NEAR(fb, t + 1, 1e-15);
 }
 
-int main(void) {
-    test_round_trip(VXT_PARAM_HEMIOCT);
-    test_round_trip(VXT_PARAM_PAPER);
-    test_boundary_is_tangent(VXT_PARAM_HEMIOCT);
-    test_boundary_is_tangent(VXT_PARAM_PAPER);
-    test_paper_angles();
-    test_hemioct_formula();
+int main(int argc, char **argv) {
+    TEST_CASE("round_trip_hemioct", test_round_trip(VXT_PARAM_HEMIOCT));
+    TEST_CASE("round_trip_paper", test_round_trip(VXT_PARAM_PAPER));
+    TEST_CASE("boundary_is_tangent_hemioct", test_boundary_is_tangent(VXT_PARAM_HEMIOCT));
+    TEST_CASE("boundary_is_tangent_paper", test_boundary_is_tangent(VXT_PARAM_PAPER));
+    TEST_CASE("paper_angles", test_paper_angles());
+    TEST_CASE("hemioct_formula", test_hemioct_formula());
     return test_report("test_param");
 }

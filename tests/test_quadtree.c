@@ -161,9 +161,9 @@ static void test_texture_round_trip(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_bound_and_adaptivity();
-    test_bilinear_is_four_values();
-    test_texture_round_trip();
+int main(int argc, char **argv) {
+    TEST_CASE("bound_and_adaptivity", test_bound_and_adaptivity());
+    TEST_CASE("bilinear_is_four_values", test_bilinear_is_four_values());
+    TEST_CASE("texture_round_trip", test_texture_round_trip());
     return test_report("test_quadtree");
 }

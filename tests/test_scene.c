@@ -211,12 +211,12 @@ static void test_noise_cloud(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_noise_cloud();
-    test_gaussian_closed_form();
-    test_single_gaussian_through_centre();
-    test_sphere_chord();
-    test_numeric_source();
-    test_parse();
+int main(int argc, char **argv) {
+    TEST_CASE("noise_cloud", test_noise_cloud());
+    TEST_CASE("gaussian_closed_form", test_gaussian_closed_form());
+    TEST_CASE("single_gaussian_through_centre", test_single_gaussian_through_centre());
+    TEST_CASE("sphere_chord", test_sphere_chord());
+    TEST_CASE("numeric_source", test_numeric_source());
+    TEST_CASE("parse", test_parse());
     return test_report("test_scene");
 }

@@ -219,13 +219,13 @@ static void test_corner_uniform(void) {
     vxt_scene_free(s);
 }
 
-int main(void) {
-    test_accuracy();
-    test_corner_uniform();
-    test_miss_and_degenerate();
-    test_inside();
-    test_edges_corners_grazing();
-    test_batch_matches_single();
-    test_threads();
+int main(int argc, char **argv) {
+    TEST_CASE("accuracy", test_accuracy());
+    TEST_CASE("corner_uniform", test_corner_uniform());
+    TEST_CASE("miss_and_degenerate", test_miss_and_degenerate());
+    TEST_CASE("inside", test_inside());
+    TEST_CASE("edges_corners_grazing", test_edges_corners_grazing());
+    TEST_CASE("batch_matches_single", test_batch_matches_single());
+    TEST_CASE("threads", test_threads());
     return test_report("test_trace");
 }

@@ -409,11 +409,11 @@ static void test_vdb(void) {
     CHECK(strstr(d.message, "OpenVDB") != NULL);
 }
 
-int main(void) {
-    test_exact_vs_march();
-    test_conventions();
-    test_nrrd_forms();
-    test_real_volumes();
-    test_vdb();
+int main(int argc, char **argv) {
+    TEST_CASE("exact_vs_march", test_exact_vs_march());
+    TEST_CASE("conventions", test_conventions());
+    TEST_CASE("nrrd_forms", test_nrrd_forms());
+    TEST_CASE("real_volumes", test_real_volumes());
+    TEST_CASE("vdb", test_vdb());
     return test_report("test_volume");
 }

@@ -43,7 +43,35 @@ static int test_failures;
         }                                                                                                    \
     } while (0)
 
+/* Test cases: a program runs every case, or the one named by its first
+ * argument (how ctest registers each case on its own); "--list" names them. */
+static const char *test_asked;
+static int test_ran;
+
+static inline int test_selected(int argc, char **argv, const char *name) {
+    test_asked = argc > 1 ? argv[1] : NULL;
+    if (test_asked && !strcmp(test_asked, "--list")) {
+        printf("%s\n", name);
+        return 0;
+    }
+    if (test_asked && strcmp(test_asked, name)) return 0;
+    test_ran = 1;
+    return 1;
+}
+
+/* Run `call` as case `name` if it was asked for (or none was). */
+#define TEST_CASE(name, call)                                                                                \
+    do {                                                                                                     \
+        if (test_selected(argc, argv, name)) {                                                               \
+            call;                                                                                            \
+        }                                                                                                    \
+    } while (0)
+
 static inline int test_report(const char *name) {
+    if (test_asked && strcmp(test_asked, "--list") && !test_ran) {
+        fprintf(stderr, "%s: no case named '%s'\n", name, test_asked);
+        return 1;
+    }
     if (test_failures)
         fprintf(stderr, "%s: %d check(s) failed\n", name, test_failures);
     else
