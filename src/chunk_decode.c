@@ -77,11 +77,11 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
                                      size_t rsize) {
     vxt__quant_head h;
     vxt_result r = vxt__quant_header(cs->raw, rsize, (size_t)c->nj * c->nk * per_cell, &h);
-    if (r != VXT_OK)
+    if (r != VXT_OK || h.entropy != (c->codec == VXT__CODEC_QUANT_RC))
         return FAIL(VXT_ERR_CORRUPT,
-                    "chunk %zu (level %u face %u): codec 4 header (quantum, max_error, metric, word size, "
-                    "predictor) invalid or raw_size %zu does not fit it",
-                    ci, c->level, c->face, rsize);
+                    "chunk %zu (level %u face %u): codec %u header (quantum, max_error, metric, word size, "
+                    "predictor, entropy coder) invalid or raw_size %zu does not fit it",
+                    ci, c->level, c->face, c->codec, rsize);
     if (t->max_error == 0) {
         t->max_error = h.max_error;
         t->error_metric = (vxt_error_metric)h.metric;
@@ -98,8 +98,13 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
     vxt__tile_out o = {dst, row_cells, per_cell, c->nj, c->nk};
     vxt__run_layout lay;
     vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
-    if (vxt__quant_decode(cs->raw, &h, &o, &lay, cs->quant, R->a) != VXT_OK)
-        return FAIL(VXT_ERR_NOMEM, "out of memory decoding chunk %zu", ci);
+    r = vxt__quant_decode(cs->raw, rsize, &h, &o, &lay, cs->quant, R->a);
+    if (r == VXT_ERR_CORRUPT)
+        return FAIL(r,
+                    "chunk %zu (level %u face %u): range-coded stream ends early, runs on or holds an "
+                    "impossible value",
+                    ci, c->level, c->face);
+    if (r != VXT_OK) return FAIL(r, "out of memory decoding chunk %zu", ci);
     return VXT_OK;
 }
 
@@ -144,7 +149,7 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
         cs->cap = rsize;
     }
     uint8_t *stage = c->filter ? cs->filt : cs->raw;
-    if (c->codec != VXT__CODEC_NONE)
+    if (c->codec != VXT__CODEC_NONE && c->codec != VXT__CODEC_QUANT_RC) /* codec 5 is its own entropy coder */
         r = inflate_exact(R, payload, csize, stage, rsize, ci);
     else
         memcpy(stage, payload, rsize);
@@ -160,7 +165,7 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
         }
         return decode_quadtree_chunk(R, t, cs->raw, rsize, c, ci, dst, row_cells, &cs->qt);
     }
-    if (c->codec == VXT__CODEC_QUANT)
+    if (c->codec == VXT__CODEC_QUANT || c->codec == VXT__CODEC_QUANT_RC)
         return decode_quant_chunk(R, t, c, ci, cs, dst, row_cells, per_cell, rsize);
     if (c->filter) vxt__filter_decode(cs->filt, cs->raw, (size_t)c->nj * c->nk, per_cell, w);
     const uint8_t *q = cs->raw;

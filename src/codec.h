@@ -41,18 +41,21 @@ typedef struct vxt__quant_head {
     double quantum, max_error;
     uint32_t metric;
     int word, predictor;
+    int entropy; /* 0 byte planes (codec 4, zlib around them), 1 range-coded (codec 5) */
 } vxt__quant_head;
 
-/* Codec 4 (codec_quant.c): append the raw stream (header and residual words)
- * to out; zlib is the caller's. */
+/* Codec 5 (codec_quant.c): append the stream (header and range-coded
+ * residuals) to out.  libvxt reads codec 4 and writes codec 5. */
 vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag);
 /* Check a raw codec 4 stream of n bytes holding `values` words: VXT_OK,
  * VXT_ERR_TRUNCATED or VXT_ERR_CORRUPT. */
 vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__quant_head *h);
-/* Decode a checked stream; scratch holds (nj + 2) * per_cell words.
- * VXT_ERR_NOMEM if its plan cannot be allocated. */
-vxt_result vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
-                             const vxt__run_layout *lay, uint32_t *scratch, const vxt_allocator *a);
+/* Decode a checked stream of raw_n bytes; scratch holds (nj + 2) * per_cell
+ * words.  VXT_ERR_NOMEM, or VXT_ERR_CORRUPT for a range-coded stream that is
+ * damaged (runs out, runs on, or codes an impossible value). */
+vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_head *h,
+                             const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
+                             const vxt_allocator *a);
 /* The run layout of face f at level l, whatever the table kind. */
 void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay);
 /* A stored step count as optical depth (opacity: -ln(max(1 - k q, q / 4))). */

@@ -7,6 +7,7 @@
  * A transmittance budget codes opacity 1 - exp(-tau) (dense regions, where tau
  * is large but opacity flat at 1, cost nothing); a tau budget codes tau. */
 #include "codec.h"
+#include "rangecoder.h"
 
 #include <math.h>
 
@@ -192,10 +193,14 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
     }
     int w = most < 65536 ? 2 : 4;
     uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
-    uint8_t *p = vxt__buf_grow(out, HEAD + n * (size_t)w);
-    if (!p) {
+    uint8_t *p = vxt__buf_grow(out, HEAD);
+    uint8_t *elen = vxt__calloc(job->a, per ? per : 1, 1); /* the previous cell's residual lengths */
+    vxt__rc_model *m = vxt__malloc(job->a, sizeof *m);
+    if (!p || !elen || !m) {
         vxt__free(job->a, k);
         vxt__free(job->a, plan);
+        vxt__free(job->a, elen);
+        vxt__free(job->a, m);
         return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
     }
     vxt__wrf64(p, q);
@@ -203,16 +208,29 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
     vxt__wr32(p + 16, (uint32_t)job->metric);
     p[20] = (uint8_t)w;
     p[21] = (uint8_t)job->predictor;
-    uint8_t *planes = p + HEAD;
+    p[22] = 1; /* range-coded: codec 5 */
+    vxt__rc_enc rc;
+    memset(&rc, 0, sizeof rc);
+    vxt__rc_enc_init(&rc, out);
+    vxt__rc_model_init(m);
     make_plan(job->layout, job->predictor, plan);
     for (size_t c = 0; c < cells; c++) {
         const uint32_t *cur = k + c * per;
         nbrs nb = nbrs_of(k, c, job->nj, per, cells);
+        int before = 0;
         for (size_t i = 0; i < per; i++) {
             uint32_t z = zigzag((cur[plan[i].s] - predict(&nb, cur, &plan[i], job->predictor)) & mask, w);
-            for (int b = 0; b < w; b++)
-                planes[(size_t)b * n + c * per + i] = (uint8_t)(z >> (8 * b));
+            vxt__rc_put(&rc, m, vxt__rc_ctx(before, elen[i]), z);
+            before = elen[i] = (uint8_t)vxt__bitlen(z);
         }
+    }
+    vxt__rc_enc_flush(&rc);
+    vxt__free(job->a, elen);
+    vxt__free(job->a, m);
+    if (out->failed) {
+        vxt__free(job->a, k);
+        vxt__free(job->a, plan);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
     }
     vxt__free(job->a, k);
     vxt__free(job->a, plan);
@@ -226,36 +244,63 @@ vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__q
     h->metric = vxt__rd32(raw + 16);
     h->word = raw[20];
     h->predictor = raw[21];
+    h->entropy = raw[22];
     if (!(h->quantum > 0) || h->quantum > 1e30 || !(h->max_error >= 0) || !isfinite(h->max_error) ||
-        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 9 || raw[22] || raw[23])
+        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 9 || h->entropy > 1 ||
+        raw[23])
         return VXT_ERR_CORRUPT;
-    if (n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
+    if (!h->entropy && n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
     return VXT_OK;
 }
 
-vxt_result vxt__quant_decode(const uint8_t *raw, const vxt__quant_head *h, const vxt__tile_out *o,
-                             const vxt__run_layout *lay, uint32_t *scratch, const vxt_allocator *a) {
-    int w = h->word, opacity = h->metric == VXT_ERROR_TRANSMITTANCE;
+vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_head *h,
+                             const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
+                             const vxt_allocator *a) {
+    int w = h->word, opacity = h->metric == VXT_ERROR_TRANSMITTANCE, ranged = h->entropy == 1;
     uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
     const uint8_t *planes = raw + HEAD;
     size_t per = o->per_cell, cells = (size_t)o->nj * o->nk, n = cells * per, ring = (size_t)o->nj + 2;
     step *plan = vxt__malloc(a, (per ? per : 1) * sizeof *plan);
-    if (!plan) return VXT_ERR_NOMEM;
-    make_plan(lay, h->predictor, plan);
-    for (size_t c = 0; c < cells; c++) {
+    uint8_t *elen = ranged ? vxt__calloc(a, per ? per : 1, 1) : NULL;
+    vxt__rc_model *m = ranged ? vxt__malloc(a, sizeof *m) : NULL;
+    vxt_result r = plan && (!ranged || (elen && m)) ? VXT_OK : VXT_ERR_NOMEM;
+    vxt__rc_dec rc;
+    memset(&rc, 0, sizeof rc);
+    if (r == VXT_OK && ranged) {
+        vxt__rc_dec_init(&rc, raw + HEAD, raw + raw_n);
+        vxt__rc_model_init(m);
+    }
+    if (r == VXT_OK) make_plan(lay, h->predictor, plan);
+    for (size_t c = 0; c < cells && r == VXT_OK; c++) {
         uint32_t *cur = scratch + (c % ring) * per;
         nbrs nb = nbrs_of(scratch, c, o->nj, per, ring);
         float *dst = o->dst + ((c / o->nj) * o->row_cells + c % o->nj) * per;
+        int before = 0;
         for (size_t i = 0; i < per; i++) {
             uint32_t z = 0, s = plan[i].s;
-            for (int b = 0; b < w; b++)
-                z |= (uint32_t)planes[(size_t)b * n + c * per + i] << (8 * b);
+            if (ranged) {
+                int64_t v = vxt__rc_get(&rc, m, vxt__rc_ctx(before, elen[i]));
+                if (v < 0 || v > mask || rc.over) {
+                    r = VXT_ERR_CORRUPT;
+                    break;
+                }
+                z = (uint32_t)v;
+                before = elen[i] = (uint8_t)vxt__bitlen(z);
+            } else {
+                for (int b = 0; b < w; b++)
+                    z |= (uint32_t)planes[(size_t)b * n + c * per + i] << (8 * b);
+            }
             cur[s] = (unzigzag(z, w) + predict(&nb, cur, &plan[i], h->predictor)) & mask;
             dst[s] = vxt__quant_tau(cur[s], h->quantum, opacity);
         }
     }
+    /* a decoder reads exactly the bytes the encoder wrote: a stream it
+     * exhausted early, or one with more after it, is damaged */
+    if (r == VXT_OK && ranged && (rc.over != 0 || rc.p != rc.end)) r = VXT_ERR_CORRUPT;
     vxt__free(a, plan);
-    return VXT_OK;
+    vxt__free(a, elen);
+    vxt__free(a, m);
+    return r;
 }
 
 void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay) {

@@ -215,21 +215,27 @@ static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__
     /* a quadtree stream's size varies; bound it by the most a tree can hold */
     uint64_t qt_max = 24 + cells * (40 + 11 * (uint64_t)per_cell);
     int qt = codec == VXT__CODEC_QUADTREE || codec == VXT__CODEC_QT_OPACITY,
-        quant = codec == VXT__CODEC_QUANT;
-    if (codec > VXT__CODEC_QUANT)
-        return FAIL(
-            VXT_ERR_UNSUPPORTED,
-            "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree), 3 (quadtree, opacity) or "
-            "4 (quantized)",
-            ci, codec);
+        quant = codec == VXT__CODEC_QUANT || codec == VXT__CODEC_QUANT_RC;
+    if (codec > VXT__CODEC_QUANT_RC)
+        return FAIL(VXT_ERR_UNSUPPORTED,
+                    "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree), 3 (quadtree, opacity), "
+                    "4 (quantized) or 5 (quantized, range-coded)",
+                    ci, codec);
     if (filter > VXT__FILTER_CELL_DELTA || ((qt || quant) && filter != VXT__FILTER_NONE))
-        return FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2, 3 and 4)",
-                    ci, filter);
+        return FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 to 5)", ci,
+                    filter);
     if ((qt || quant) && t->type != VXT_SAMPLE_F32)
         return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)", ci, codec);
     if (qt && (t->param == VXT_PARAM_PAIRS || vxt__qt_levels(L->na) < 0))
         return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci,
                     codec, L->na);
+    if (codec == VXT__CODEC_QUANT_RC) {
+        /* a range-coded value costs at most 33 length bits and 31 more: 8 bytes */
+        if (rsize < 24 + 5 || rsize > 24 + 5 + 8 * values)
+            return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: codec 5 needs 29 .. %llu", ci,
+                        (unsigned long long)rsize, (unsigned long long)(29 + 8 * values));
+        return VXT_OK;
+    }
     if (quant) {
         if (rsize != 24 + 2 * values && rsize != 24 + 4 * values)
             return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: codec 4 needs 24 + %llu x 2 or x 4", ci,
@@ -304,7 +310,7 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                         return FAIL(VXT_ERR_LIMIT,
                                     "INDX[%u]: tile decodes to more than max_decoded_bytes %llu", ci,
                                     (unsigned long long)R->opt.max_decoded_bytes);
-                    if (codec == VXT__CODEC_NONE && csize != rsize)
+                    if ((codec == VXT__CODEC_NONE || codec == VXT__CODEC_QUANT_RC) && csize != rsize)
                         return FAIL(VXT_ERR_CORRUPT,
                                     "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
                                     (unsigned long long)csize);

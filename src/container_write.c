@@ -116,26 +116,30 @@ static const float *tile_cell(void *user, size_t i) {
     return ts->L->tab[c->face] + ((size_t)k * ts->L->grid[c->face][0] + j) * ts->L->per_cell[c->face];
 }
 
-/* Codec 4 with the given predictor into c (data, sizes, CRC). */
-static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job, int predictor, int level,
+/* The codec 5 stream of one predictor into c (stored as is: it is its own
+ * entropy coder), with its CRC. */
+static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job, int predictor,
                             vxt_diag *diag) {
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     job->predictor = predictor;
     vxt_result r = vxt__quant_encode(job, &out, diag);
-    if (r == VXT_OK) {
-        c->raw_size = out.len;
-        r = compress_chunk(t, c, out.p, level, diag);
+    if (r != VXT_OK) {
+        vxt__free(t->ap, out.p);
+        return r;
     }
-    vxt__free(t->ap, out.p);
-    return r;
+    c->data = out.p;
+    c->raw_size = c->size = out.len;
+    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
+    return VXT_OK;
 }
 
-/* Codec 4: the encoder keeps whichever predictor zlib makes smaller.
- * Measured (demo cloud n = 20, E = 0.001 / Disney cloud n = 32, E = 0.005):
- * 7 (4D Lorenzo) 1 000 528 / 2 444 075 bytes, 3 (entry planar, exit rows)
- * 1 028 949 / 2 152 382, 9 (coarse to fine, with the neighbour's surplus)
- * 947 389 / 2 147 074: smooth media favour 9, voxels the node grid does not
- * resolve favour 3. */
+/* Codec 5: the residuals of codec 4's predictors range-coded; the encoder
+ * keeps whichever predictor codes smallest.  Measured (demo cloud n = 20,
+ * E = 0.001 / Disney cloud n = 32, E = 0.005): codec 4 with its best predictor
+ * 946 544 / 2 147 074 bytes, codec 5 713 582 / 1 736 100; predictor 9 (coarse
+ * to fine) wins on smooth media, 3 (entry planar, exit rows) where the node
+ * grid does not resolve the voxels.  libvxt writes no codec 4 any more (its
+ * readers still read it: format-spec 6.4). */
 static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
     static const int tries[] = {9, 3, 7};
     const vxt__level *L = &t->lv[c->level];
@@ -144,20 +148,20 @@ static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *d
     vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
     vxt__codec_job job = {t->ap, (size_t)c->nj * c->nk, L->per_cell[c->face], c->nj, tile_cell,
                           &ts,   t->max_error,          t->error_metric,      &lay,  0};
-    c->codec = VXT__CODEC_QUANT;
     c->filter = VXT__FILTER_NONE;
-    /* chosen at zlib level 6, written at 9: 9 is 4 % smaller and 3x slower */
-    size_t best = SIZE_MAX;
-    int pick = tries[0];
     vxt_result r = VXT_OK;
     for (size_t i = 0; i < sizeof tries / sizeof *tries && r == VXT_OK; i++) {
         chunk trial = *c;
         trial.data = NULL;
-        r = quant_try(t, &trial, &job, tries[i], 6, diag);
-        if (r == VXT_OK && trial.size < best) best = trial.size, pick = tries[i];
-        vxt__free(t->ap, trial.data);
+        r = quant_try(t, &trial, &job, tries[i], diag);
+        if (r == VXT_OK && (!c->data || trial.size < c->size)) {
+            vxt__free(t->ap, c->data);
+            *c = trial;
+        } else {
+            vxt__free(t->ap, trial.data);
+        }
     }
-    if (r == VXT_OK) r = quant_try(t, c, &job, pick, 9, diag);
+    c->codec = VXT__CODEC_QUANT_RC;
     return r;
 }
 

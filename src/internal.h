@@ -262,6 +262,7 @@ extern const uint8_t vxt__magic[VXT__MAGIC_LEN];
 #define VXT__CODEC_QUADTREE    2
 #define VXT__CODEC_QT_OPACITY  3 /* codec 2 coding opacity 1 - exp(-tau) (section 6.3) */
 #define VXT__CODEC_QUANT       4 /* uniform steps, predicted from the previous cell (section 6.4) */
+#define VXT__CODEC_QUANT_RC    5 /* codec 4's residuals range-coded instead of zlib'd (section 6.5) */
 #define VXT__FILTER_NONE       0
 #define VXT__FILTER_CELL_DELTA 1
 #define VXT__FOURCC(a, b, c, d)                                                                              \

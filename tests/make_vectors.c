@@ -209,10 +209,12 @@ int main(int argc, char **argv) {
         o.interp = VXT_INTERP_BILINEAR;
         t = test_bake_with(s, &o);
         vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(t, dir, "pairs-quant",
-             "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 4 (section 6.4) "
-             "within "
-             "0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
+        /* pairs-quant (the same with codec 4) was written by an earlier build,
+         * whose encoder wrote codec 4; this one writes codec 5, so that file
+         * is kept as it is and not rewritten here */
+        emit(t, dir, "pairs-rc",
+             "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 5 (section 6.5) "
+             "within 0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
         vxt_texture_free(t);
     }
     vxt_scene_free(s);

@@ -310,6 +310,65 @@ static void test_reader_rules(const vxt_scene *s) {
     free(m);
 }
 
+/* Codec 5 chunks are stored as they are, so a damaged stream can be made by
+ * editing bytes and fixing the CRCs: header fields are refused, and damage in
+ * the range-coded body is refused or decodes to finite values, never worse. */
+static void test_codec5_damage(const vxt_scene *s) {
+    vxt_texture *t = bake_pairs(s, 4, VXT_INTERP_CUBIC, 0.005, 1);
+    unsigned char *m;
+    size_t n;
+    CHECK_RC(vxt_write_memory(t, (void **)&m, &n, NULL), VXT_OK);
+    vxt_texture_free(t);
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_memory(m, n, NULL, &r, NULL), VXT_OK);
+    size_t ci = 0, count = vxt_texture_chunk_count(r);
+    vxt_chunk_info c;
+    for (; ci < count; ci++) /* the first chunk with a body */
+        if (vxt_texture_chunk(r, ci, &c) && c.codec == 5 && c.stored_size > 64) break;
+    vxt_texture_free(r);
+    CHECK(ci < count);
+    /* the index entry of chunk ci: after the INDX block head, count and entry size */
+    size_t indx = 0;
+    for (size_t at = 76; at + 20 < n; at += 16 + (size_t)(m[at + 8] | m[at + 9] << 8 | m[at + 10] << 16) + 4)
+        if (!memcmp(m + at, "INDX", 4)) {
+            indx = at;
+            break;
+        }
+    CHECK(indx > 0);
+    size_t ilen = 8 + 64 * count, entry = indx + 16 + 8 + 64 * ci, body = (size_t)c.offset + 32;
+    unsigned char *b = malloc(n);
+    int refused = 0, finite = 1;
+    for (int trial = 0; trial < 40; trial++) {
+        memcpy(b, m, n);
+        if (trial == 0)
+            b[body + 21] = 10; /* predictor */
+        else if (trial == 1)
+            b[body + 22] = 0; /* entropy: codec 4's planes under codec 5 */
+        else
+            b[body + 24 + (size_t)(trial * 7919) % (size_t)(c.stored_size - 24)] ^=
+                (unsigned char)(1 + trial);
+        uint32_t crc = (uint32_t)crc32(0, b + body, (uInt)c.stored_size);
+        memcpy(b + entry + 56, &crc, 4);
+        crc = (uint32_t)crc32(0, b + indx, (uInt)(16 + ilen));
+        memcpy(b + indx + 16 + ilen, &crc, 4);
+        vxt_diag d;
+        vxt_result rr = vxt_open_memory(b, n, NULL, &r, &d);
+        if (trial < 2) CHECK(rr == VXT_ERR_CORRUPT);
+        if (rr != VXT_OK) {
+            refused++;
+            continue;
+        }
+        double o[3] = {-1, 0.4, 0.5}, dd[3] = {1, 0.1, 0.05};
+        finite &= isfinite(vxt_trace(r, o, dd, NULL));
+        vxt_texture_free(r);
+    }
+    printf("codec 5 damage: %d of 40 damaged streams refused, the rest decoded to finite values: %s\n",
+           refused, finite ? "yes" : "NO");
+    CHECK(finite && refused >= 2);
+    free(b);
+    free(m);
+}
+
 /* Every coarse pair sample against -log of the tent-weighted mean
  * transmittance of the finer level over the four node axes (format-spec 4.3). */
 static void test_levels(const vxt_scene *s) {
@@ -367,6 +426,7 @@ int main(int argc, char **argv) {
     TEST_CASE("bake_and_codec", test_bake_and_codec(s));
     TEST_CASE("reader_rules", test_reader_rules(s));
     TEST_CASE("levels", test_levels(s));
+    TEST_CASE("codec5_damage", test_codec5_damage(s));
     vxt_scene_free(s);
     TEST_CASE("convergence", test_convergence());
     return test_report("test_pairs");

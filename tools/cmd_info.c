@@ -140,7 +140,7 @@ int cmd_info(int argc, char **argv) {
                    vxt_texture_meta(t, "vxt:auto.measured") ? vxt_texture_meta(t, "vxt:auto.measured") : "?");
         if (in.max_error > 0)
             printf("tables:        %s, within %g in %s at every table sample\n",
-                   pairs ? "quantized and predicted (codec 4)" : "quadtree", in.max_error,
+                   pairs ? "quantized and predicted (codecs 4, 5)" : "quadtree", in.max_error,
                    in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
         else
             printf("tables:        flat (every sample stored)\n");
@@ -170,13 +170,13 @@ int cmd_info(int argc, char **argv) {
         }
         printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
         if (chunks) {
-            static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant"};
+            static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant", "quant-rc"};
             printf("  #     level face  j0    k0    tile    codec     offset        stored      raw\n");
             for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
                 vxt_chunk_info c;
                 vxt_texture_chunk(t, i, &c);
                 printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %llu\n", i, c.level, c.face,
-                       c.j0, c.k0, c.nj, c.nk, c.codec < 5 ? codec[c.codec] : "?",
+                       c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?",
                        (unsigned long long)c.offset, (unsigned long long)c.stored_size,
                        (unsigned long long)c.raw_size);
             }
