@@ -10,7 +10,7 @@
 # interpolated to P (log size against log p99 between the two frontier points
 # around P), so neither side is handed a resolution that suits the other.
 # Writes bench/results/sizes.md.  About an hour on 2 cores; opt-in.
-# usage: bench/size_frontier.sh [RAYS]
+# usage: bench/size_frontier.sh [RAYS]   (VXT_FLAT=sparse: a 15-point flat ladder, 3x faster)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 rays=${1:-100000}
@@ -39,7 +39,7 @@ measure() { # tag input vol-flags... -- bake-flags...  -> appends "tag bytes p99
   t1=$(date +%s.%N)
   "$vxt" eval "$tmp/t.vxt" --reference "$input" "${vol[@]}" --rays "$rays" --json > "$tmp/e.json"
   local choice
-  choice=$("$vxt" info --json "$tmp/t.vxt" | python3 -c 'import json,sys; m=json.load(sys.stdin)["meta"]; print(m.get("vxt:bake.cells","?")+"/"+m.get("vxt:bake.angles","?"))')
+  choice=$("$vxt" info --json "$tmp/t.vxt" | python3 -c 'import json,sys; m=json.load(sys.stdin)["meta"]; a=m.get("vxt:bake.angles"); print(m.get("vxt:bake.cells","?")+("/"+a if a else " (pairs)"))')
   python3 - "$tmp/e.json" "$tag" "$(stat -c %s "$tmp/t.vxt")" "$choice" "$t0" "$t1" >> "$tmp/rows" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1])); T = j["dT"]
@@ -52,8 +52,10 @@ scene() { # name input "E list" "pairs E list" vol-flags...
   : > "$tmp/rows"
   # flat tables take any angle count: a dense ladder, so the frontier is not
   # sparse where vxt's points fall (a sparse one would overstate the flat size)
-  for a in 17 25 33 41 49 65; do
-    for c in 8 12 16 20 24 32 40 48; do
+  local alist="17 25 33 41 49 65" clist="8 12 16 20 24 32 40 48"
+  if [ "${VXT_FLAT:-dense}" = sparse ]; then alist="17 33 65"; clist="8 16 24 32 48"; fi
+  for a in $alist; do
+    for c in $clist; do
       [ $((6 * (c + 1) * (c + 1) * a * a)) -le 70000000 ] || continue
       measure "flat" "$input" "$@" -- --cells "$c" --angles "$a" --half
     done
@@ -140,10 +142,11 @@ PY
 {
   echo "# File size at equal accuracy"
   echo
-  echo "Reproduce: \`bench/size_frontier.sh $rays\` ($rays random lines per file, exact reference; one level"
+  echo "Reproduce: \`VXT_FLAT=${VXT_FLAT:-dense} bench/size_frontier.sh $rays\` ($rays random lines per file, exact reference; one level"
   echo "everywhere, so the pyramid's extra 9-14 % is left out of both sides). vxt rows are"
   echo "\`vxt bake --max-error E\` with no \`--cells/--angles\`: the baker picks the resolution for"
-  echo "p99 |ΔT| <= E on its own held-out lines and codes quadtree tables within E."
+  echo "p99 |ΔT| <= E on its own held-out lines and codes the tables within E (per-face: quadtrees,"
+  echo "codecs 2/3; face pairs: codec 5)."
   echo
 } > "$out"
 scene "12-Gaussian cloud (examples/cloud.scene)" "$here/examples/cloud.scene" "0.04 0.02 0.01" \
