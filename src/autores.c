@@ -324,7 +324,8 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         r = vxt__bake_fixed(src, &o, &t, diag);
         if (r != VXT_OK) break;
         int kept = 0;
-        static const double shares[] = {1.0, 0.5, 0.25, 0.125}, pair_shares[] = {1.0, 0.7, 0.5, 0.35, 0.25};
+        static const double shares[] = {1.0, 0.5, 0.25, 0.125},
+                            pair_shares[] = {1.0, 0.85, 0.7, 0.5, 0.35, 0.25};
         int pairs = opt->param == VXT_PARAM_PAIRS;
         size_t nshares = pairs ? sizeof pair_shares / sizeof *pair_shares : sizeof shares / sizeof *shares;
         for (size_t s = 0; s < nshares && r == VXT_OK; s++) {
@@ -368,7 +369,7 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
              opt->max_error, n);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.target", buf);
     if (opt->param == VXT_PARAM_PAIRS)
-        snprintf(buf, sizeof buf, "%d cells, face pairs, codec 4 budget %g (%zu bytes written)", C->cells,
+        snprintf(buf, sizeof buf, "%d cells, face pairs, codec 5 budget %g (%zu bytes written)", C->cells,
                  C->budget, C->w.bytes);
     else
         snprintf(buf, sizeof buf, "%d cells, %d angles, quadtree budget %g (%zu bytes written)", C->cells,

@@ -165,6 +165,22 @@ static void make_plan(const vxt__run_layout *lay, int pred, step *plan) {
     }
 }
 
+/* The residual lengths of the spatial samples before c in its tile row (el)
+ * and column (eu), NULL where there are none; lengths of cell i sit at
+ * e + (i % ring) * per. */
+static void length_nbrs(const uint8_t *e, size_t c, size_t nj, size_t per, size_t ring, const uint8_t **el,
+                        const uint8_t **eu) {
+    *el = c % nj ? e + ((c - 1) % ring) * per : NULL;
+    *eu = c >= nj ? e + ((c - nj) % ring) * per : NULL;
+}
+
+/* The context's second half: the larger residual length of the two
+ * neighbouring spatial samples at this plan position. */
+static inline int nbr_len(const uint8_t *el, const uint8_t *eu, size_t i) {
+    int a = el ? el[i] : 0, b = eu ? eu[i] : 0;
+    return a > b ? a : b;
+}
+
 vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag) {
     size_t cells = job->cells, per = job->per_cell, n = cells * per;
     double q = quantum_of(job->max_error);
@@ -194,7 +210,9 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
     int w = most < 65536 ? 2 : 4;
     uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
     uint8_t *p = vxt__buf_grow(out, HEAD);
-    uint8_t *elen = vxt__calloc(job->a, per ? per : 1, 1); /* the previous cell's residual lengths */
+    size_t ering = job->nj + 1;
+    uint8_t *elen =
+        vxt__calloc(job->a, (per ? per : 1) * ering, 1); /* residual lengths of the cells before */
     vxt__rc_model *m = vxt__malloc(job->a, sizeof *m);
     if (!p || !elen || !m) {
         vxt__free(job->a, k);
@@ -218,10 +236,13 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
         const uint32_t *cur = k + c * per;
         nbrs nb = nbrs_of(k, c, job->nj, per, cells);
         int before = 0;
+        uint8_t *ec = elen + (c % ering) * per;
+        const uint8_t *el, *eu;
+        length_nbrs(elen, c, job->nj, per, ering, &el, &eu);
         for (size_t i = 0; i < per; i++) {
             uint32_t z = zigzag((cur[plan[i].s] - predict(&nb, cur, &plan[i], job->predictor)) & mask, w);
-            vxt__rc_put(&rc, m, vxt__rc_ctx(before, elen[i]), z);
-            before = elen[i] = (uint8_t)vxt__bitlen(z);
+            vxt__rc_put(&rc, m, vxt__rc_ctx(before, nbr_len(el, eu, i)), z);
+            before = ec[i] = (uint8_t)vxt__bitlen(z);
         }
     }
     vxt__rc_enc_flush(&rc);
@@ -261,7 +282,8 @@ vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_
     const uint8_t *planes = raw + HEAD;
     size_t per = o->per_cell, cells = (size_t)o->nj * o->nk, n = cells * per, ring = (size_t)o->nj + 2;
     step *plan = vxt__malloc(a, (per ? per : 1) * sizeof *plan);
-    uint8_t *elen = ranged ? vxt__calloc(a, per ? per : 1, 1) : NULL;
+    size_t ering = (size_t)o->nj + 1;
+    uint8_t *elen = ranged ? vxt__calloc(a, (per ? per : 1) * ering, 1) : NULL;
     vxt__rc_model *m = ranged ? vxt__malloc(a, sizeof *m) : NULL;
     vxt_result r = plan && (!ranged || (elen && m)) ? VXT_OK : VXT_ERR_NOMEM;
     vxt__rc_dec rc;
@@ -276,16 +298,19 @@ vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_
         nbrs nb = nbrs_of(scratch, c, o->nj, per, ring);
         float *dst = o->dst + ((c / o->nj) * o->row_cells + c % o->nj) * per;
         int before = 0;
+        uint8_t *ec = ranged ? elen + (c % ering) * per : NULL;
+        const uint8_t *el = NULL, *eu = NULL;
+        if (ranged) length_nbrs(elen, c, o->nj, per, ering, &el, &eu);
         for (size_t i = 0; i < per; i++) {
             uint32_t z = 0, s = plan[i].s;
             if (ranged) {
-                int64_t v = vxt__rc_get(&rc, m, vxt__rc_ctx(before, elen[i]));
+                int64_t v = vxt__rc_get(&rc, m, vxt__rc_ctx(before, nbr_len(el, eu, i)));
                 if (v < 0 || v > mask || rc.over) {
                     r = VXT_ERR_CORRUPT;
                     break;
                 }
                 z = (uint32_t)v;
-                before = elen[i] = (uint8_t)vxt__bitlen(z);
+                before = ec[i] = (uint8_t)vxt__bitlen(z);
             } else {
                 for (int b = 0; b < w; b++)
                     z |= (uint32_t)planes[(size_t)b * n + c * per + i] << (8 * b);

@@ -138,9 +138,9 @@ static inline uint32_t vxt__rc_dec_direct(vxt__rc_dec *d, int n) {
 /* Residual models: a value z is coded as its bit length e (0 .. 32) in unary,
  * each step's bit with its own probability in context c, then the bit below
  * the leading one with a probability per e, then the rest as direct bits.
- * The context is the bit lengths of the residual before it in the run and of
- * the residual at the same place in the previous spatial sample, each capped
- * at 7. */
+ * The context is the bit lengths of the residual before it in the plan and
+ * the larger of those at the same place in the neighbouring spatial samples
+ * (left and above in the tile), each capped at 7. */
 #define VXT__RC_CTX 64
 typedef struct vxt__rc_model {
     vxt__prob len[VXT__RC_CTX][33];
@@ -164,8 +164,8 @@ static inline int vxt__bitlen(uint32_t z) {
     return e;
 }
 
-static inline int vxt__rc_ctx(int e_before, int e_prev_cell) {
-    return (e_before > 7 ? 7 : e_before) * 8 + (e_prev_cell > 7 ? 7 : e_prev_cell);
+static inline int vxt__rc_ctx(int e_before, int e_nbr) {
+    return (e_before > 7 ? 7 : e_before) * 8 + (e_nbr > 7 ? 7 : e_nbr);
 }
 
 static inline void vxt__rc_put(vxt__rc_enc *e, vxt__rc_model *m, int ctx, uint32_t z) {

@@ -74,7 +74,7 @@ grep -q "^auto resolution: [0-9]* cells, [0-9]* angles" "$W/auto.out" || fail "b
 # the default kind, face pairs: only the cells are chosen
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/autop.vxt" --max-error 0.05 --auto-rays 300 > "$W/autop.out" 2>&1 ||
   fail "bake --max-error (face pairs)"
-grep -q "^auto resolution: [0-9]* cells, face pairs, codec 4" "$W/autop.out" || fail "bake: face-pair auto resolution summary"
+grep -q "^auto resolution: [0-9]* cells, face pairs, codec 5" "$W/autop.out" || fail "bake: face-pair auto resolution summary"
 "$VXT" info "$W/autop.vxt" | grep -q "^kind: *pairs" || fail "info: face-pair kind"
 "$VXT" verify "$W/autop.vxt" > /dev/null || fail "verify: face-pair file"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/bad.vxt" --param pairs --angles 9 -q 2> "$W/pa.err" && fail "--param pairs --angles accepted"
