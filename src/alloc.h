@@ -1,0 +1,37 @@
+/* Allocation through the allocator hooks, growable buffers and diagnostics (alloc.c). */
+#ifndef VXT_ALLOC_H
+#define VXT_ALLOC_H
+
+#include "vxt.h"
+
+#include <stdarg.h>
+#include <stdint.h>
+#include <string.h>
+
+/* ---- allocation (alloc.c) ---- */
+void *vxt__malloc(const vxt_allocator *a, size_t n);
+void *vxt__calloc(const vxt_allocator *a, size_t count, size_t size);
+void *vxt__realloc(const vxt_allocator *a, void *p, size_t n);
+void vxt__free(const vxt_allocator *a, void *p);
+char *vxt__strdup(const vxt_allocator *a, const char *s);
+
+/* ---- growable byte buffer (alloc.c); `failed` sticks after an allocation failure ---- */
+typedef struct vxt__buf {
+    uint8_t *p;
+    size_t len, cap;
+    const vxt_allocator *a;
+    int failed;
+} vxt__buf;
+/* Append n zero bytes; returns where they start, or NULL. */
+uint8_t *vxt__buf_grow(vxt__buf *b, size_t n);
+/* Append n bytes; 0 on success. */
+int vxt__buf_put(vxt__buf *b, const void *p, size_t n);
+
+/* ---- diagnostics (alloc.c) ---- */
+vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+#endif

@@ -1,0 +1,173 @@
+/* The texture: box geometry (faces.c), levels, the model and its reader state, the cell accessor (cells.c),
+ * and what the baker, levels builder and lines-once rule share. */
+#ifndef VXT_TEXTURE_H
+#define VXT_TEXTURE_H
+
+#include "alloc.h"
+#include "bytes.h"
+
+#ifndef __cplusplus
+#include <stdatomic.h>
+#endif
+
+#define VXT_FACES 6
+
+/* ---- geometry (faces.c) ---- */
+/* Canonical frames of the six faces of box [lo, hi] (face 2a: min side of
+ * axis a, N = +e_a; face 2a+1: max side, N = -e_a). */
+void vxt__face_frames(const double lo[3], const double hi[3], vxt_face_info faces[6]);
+/* Distance from p (inside or on the box) along d to the box exit. */
+double vxt__exit_distance(const double lo[3], const double hi[3], const double p[3], const double d[3]);
+/* Clip o + t d (any d) to the box: returns 0 if the line misses, else the
+ * parameter interval [*t0, *t1]. */
+int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3], double *t0,
+                  double *t1);
+/* Invert a 3x4 affine map; returns 0 if singular or not finite. */
+int vxt__affine_invert(const double m[12], double out[12]);
+
+/* ---- the texture ---- */
+#define VXT__MAX_LEVELS         16
+#define VXT__FEATURE_LINES_ONCE 1u /* header.required_features bit 0 (format-spec section 7.1) */
+
+/* One level of detail.  Level 0 is the finest; level l + 1 has about half the
+ * cells and direction samples of level l (format-spec section 4.3). */
+typedef struct vxt__level {
+    uint32_t na, nb;              /* direction samples along a (fastest) and b */
+    uint32_t grid[VXT_FACES][2];  /* spatial samples J x K */
+    uint32_t tiles[VXT_FACES][2]; /* tiles along j and k */
+    /* fractional sample index along a face axis = u * pos_scale + pos_bias */
+    double pos_scale[VXT_FACES][2];
+    double dir_scale; /* (na - 1) / (level 0's na - 1): level-0 direction coords to ours */
+    /* values per spatial sample: na * nb for a direction table, the exit nodes
+     * of the faces after f for face-pair tables (the table kind's layout) */
+    size_t per_cell[VXT_FACES];
+    /* face-pair tables: where exit face g's block starts in a sample of face f < g */
+    size_t exit_off[VXT_FACES][VXT_FACES];
+    float *tab[VXT_FACES];    /* [k][j][per_cell]; NULL in a lazy texture */
+    size_t chunk0[VXT_FACES]; /* file-order index of this level's first chunk of each face */
+} vxt__level;
+
+#ifndef __cplusplus /* volume_vdb.cpp needs none of the texture */
+struct vxt__lazy;   /* chunk cache of a lazily opened texture (cache.c) */
+
+struct vxt_texture {
+    vxt_allocator alloc;
+    const vxt_allocator *ap; /* &alloc or NULL for the C library */
+    vxt_param param;
+    vxt_layout layout;
+    vxt_sample_type type;
+    vxt_interp interp;
+    int lines_once;     /* required feature 1: each line stored at one end */
+    int dont_care_held; /* read from such a file: samples outside the mask are arbitrary */
+    double pos_bias;
+    uint32_t tile_cells;
+    double lo[3], hi[3];
+    double o2w[12], w2o[12];
+    double w2o_scale; /* cube root of |det w2o|: world lengths to object lengths */
+    int has_transform;
+    int format_major, format_minor;
+    vxt_face_info faces[VXT_FACES]; /* level 0's grids */
+    int level_count;
+    vxt__level lv[VXT__MAX_LEVELS];
+    double max_error; /* > 0: the writer uses quadtree chunks within this bound */
+    vxt_error_metric error_metric;
+    vxt_chunk_info *chunks; /* the index of the file this texture was read from */
+    size_t chunk_count;
+    /* While a stream is arriving: one flag per chunk (file order), set with
+     * release order once its samples are in; `partial` drops to 0 when all are. */
+    _Atomic(unsigned char) *ready;
+    _Atomic(int) partial;
+    struct vxt__lazy *lazy;
+    uint64_t bytes_read; /* what opening read (a lazy texture counts in its cache) */
+    size_t meta_count, meta_cap;
+    char **meta_key, **meta_val;
+};
+
+vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out);
+/* The container minor version a texture needs: 2 for face-pair tables, else 1
+ * (so files that 1.1 readers could read stay 1.1 files). */
+static inline int vxt__format_minor(const vxt_texture *t) {
+    return t->param == VXT_PARAM_PAIRS ? 2 : 1;
+}
+/* Recompute w2o_scale after w2o changed. */
+void vxt__texture_set_scale(vxt_texture *t);
+/* Derive every level's geometry and the lookup constants once level 0's
+ * faces, angles, layout, tile size and level_count are set; 0 if the level
+ * count does not fit. */
+int vxt__texture_prepare(vxt_texture *t);
+/* Allocate the tables of every level. */
+vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag);
+static inline uint64_t vxt__level_face_values(const vxt__level *L, int f) {
+    return (uint64_t)L->grid[f][0] * L->grid[f][1] * L->per_cell[f];
+}
+static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
+    return vxt__level_face_values(&t->lv[0], f);
+}
+/* Sample points and entry faces (faces.c). */
+/* Of the faces surface point p lies on, the one unit direction dn enters least
+ * obliquely (o, d: the ray, for the rounding fallback); its face coordinates
+ * and the face-local direction.  Returns how many faces hold p. */
+int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                  const double d[3], int *face, double *uo, double *vo, double loc[3]);
+/* The sample point of spatial sample (j, k) of face f at level 0, on the face
+ * plane exactly and inside the box . */
+void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);
+
+/* A lazy texture, or a stream not complete: queries check each chunk. */
+static inline int vxt__incomplete(const vxt_texture *t) {
+    return t->lazy || (t->ready && atomic_load_explicit(&t->partial, memory_order_acquire));
+}
+/* The chunk (file order) holding spatial sample (j, k) of face f at level l. */
+static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
+    const vxt__level *L = &t->lv[l];
+    return L->chunk0[f] + (size_t)(k / t->tile_cells) * L->tiles[f][0] + j / t->tile_cells;
+}
+/* Lines stored once (lines.c): is the object-space direction d answered by
+ * its reverse; which direction samples of (level, face) a file must hold. */
+int vxt__line_reversed(const vxt_texture *t, const double d[3]);
+void vxt__care_mask(const vxt_texture *t, int l, int f, uint8_t *mask);
+/* Set up a texture's geometry for a bake (bake.c): frames, grids, levels; no tables. */
+vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
+                              vxt_diag *diag);
+/* The exact optical depth a bake stores at level-0 sample (f, j, k) along
+ * face-local unit direction dl (bake.c). */
+double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
+                       const double dl[3]);
+/* vxt_bake at opt's cells and angles, options already checked (bake.c). */
+vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                           vxt_diag *diag);
+/* vxt_bake with the resolution chosen for a p99 target (autores.c). */
+vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                          vxt_diag *diag);
+/* Build coarse levels 1 .. count-1 from level 0 (levels.c); count 0 picks
+ * the default. */
+vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag);
+/* The default level count for a level-0 geometry (levels.c). */
+int vxt__default_levels(const vxt_texture *t);
+/* Make t lazy: keep the reader's source for fetching chunks (cache.c). */
+struct vxt__reader;
+vxt_result vxt__lazy_attach(vxt_texture *t, const struct vxt__reader *R, vxt_diag *diag);
+/* Hand the lazy cache something to release with the texture (a mapping). */
+void vxt__lazy_own(vxt_texture *t, void *p, void (*release)(void *p, const vxt_allocator *a));
+/* Free a lazy texture's cache (cache.c). */
+void vxt__lazy_free(vxt_texture *t);
+/* Samples of spatial sample (j, k), face f, level l of a lazy texture, fetching
+ * its chunk on first use; call with the cache locked (cache.c). */
+const float *vxt__lazy_cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
+void vxt__lazy_lock(const vxt_texture *t);
+void vxt__lazy_unlock(const vxt_texture *t);
+/* The values of spatial sample (j, k) of face f at level l, whatever the
+ * storage (cells.c): resident tables, a stream (NULL until its chunk is in) or
+ * a lazy cache (fetched on first use, NULL if it cannot be).  Lookups and
+ * samples read tables only through it; with a lazy texture, call it between
+ * vxt__cells_lock and vxt__cells_unlock and use the pointer before unlocking. */
+const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
+void vxt__cells_lock(const vxt_texture *t);
+void vxt__cells_unlock(const vxt_texture *t);
+static inline size_t vxt__sample_size(vxt_sample_type ty) {
+    return ty == VXT_SAMPLE_F16 ? 2 : 4;
+}
+
+#endif /* __cplusplus */
+
+#endif
