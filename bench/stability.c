@@ -101,22 +101,27 @@ int main(int argc, char **argv) {
     /* 1. grazing angles, both maps at equal size */
     fprintf(
         md,
-        "## 1. Grazing entry, both direction maps at equal size (16 cells, 33² directions)\n\n"
+        "## 1. Grazing entry, both direction maps at equal size (16 cells, 33² directions: 1.9 M values), "
+        "and "
+        "face pairs of about that size (18 cells: 2.0 M values)\n\n"
         "Rays enter the face z = 0 at random points, θ from its normal, random azimuth; 4000 rays a row.\n\n"
-        "| θ | hemioct max / rms \\|ΔT\\| | paper max / rms \\|ΔT\\| | bad |\n|---|---|---|---|\n");
-    vxt_texture *th = bake(s, 16, 33, VXT_PARAM_HEMIOCT), *tp = bake(s, 16, 33, VXT_PARAM_PAPER);
+        "| θ | hemioct max / rms \\|ΔT\\| | paper max / rms \\|ΔT\\| | pairs max / rms \\|ΔT\\| | bad "
+        "|\n|---|---|---|---|---|\n");
+    vxt_texture *th = bake(s, 16, 33, VXT_PARAM_HEMIOCT), *tp = bake(s, 16, 33, VXT_PARAM_PAPER),
+                *tq = bake(s, 18, 0, VXT_PARAM_PAIRS);
     static const double thetas[] = {0, 30, 60, 80, 85, 89, 89.9, 89.99, 89.9999};
     for (size_t i = 0; i < sizeof thetas / sizeof thetas[0]; i++) {
-        acc ah = {0}, ap = {0};
+        acc ah = {0}, ap = {0}, aq = {0};
         for (int k = 0; k < 4000; k++) {
             double o[3], d[3];
             grazing_ray(thetas[i] * M_PI / 180, o, d);
             double want = vxt_scene_integrate(s, o, d, 0, INFINITY);
             add(&ah, vxt_trace(th, o, d, NULL), want);
             add(&ap, vxt_trace(tp, o, d, NULL), want);
+            add(&aq, vxt_trace(tq, o, d, NULL), want);
         }
-        fprintf(md, "| %g° | %.4f / %.4f | %.4f / %.4f | %ld |\n", thetas[i], ah.max, rms(&ah), ap.max,
-                rms(&ap), ah.bad + ap.bad);
+        fprintf(md, "| %g° | %.4f / %.4f | %.4f / %.4f | %.4f / %.4f | %ld |\n", thetas[i], ah.max, rms(&ah),
+                ap.max, rms(&ap), aq.max, rms(&aq), ah.bad + ap.bad + aq.bad);
     }
     /* the paper map's corner: alpha = beta -> 90 */
     fprintf(md, "\nThe paper map's corner, α = β → 90° (d ∝ (tan α, tan α, 1)), 2000 rays a row:\n\n"
@@ -140,6 +145,7 @@ int main(int argc, char **argv) {
     }
     vxt_texture_free(th);
     vxt_texture_free(tp);
+    vxt_texture_free(tq);
 
     /* 2. convergence */
     fprintf(md, "\n## 2. Convergence as direction resolution doubles (32 cells; 20000 random lines)\n\n"
