@@ -184,6 +184,206 @@ static char *data_path(const vxt_allocator *a, const char *header, const char *n
     return p;
 }
 
+#define NFAIL(...) vxt__fail(diag, VXT_ERR_PARSE, __VA_ARGS__)
+
+/* Fields that describe the samples without changing them: accepted, ignored. */
+static int descriptive_field(const char *key) {
+    static const char *const names[] = {"kinds",
+                                        "space",
+                                        "centers",
+                                        "centerings",
+                                        "content",
+                                        "units",
+                                        "space units",
+                                        "labels",
+                                        "min",
+                                        "max",
+                                        "old min",
+                                        "old max",
+                                        "measurement frame",
+                                        "thicknesses",
+                                        "axis mins",
+                                        "axis maxs",
+                                        "sample units",
+                                        "space dimension"};
+    for (size_t i = 0; i < sizeof names / sizeof *names; i++)
+        if (!strcmp(key, names[i])) return 1;
+    return 0;
+}
+
+/* type, dimension, sizes, spacings, space directions, space origin; 1 if key
+ * is none of them. */
+static int geometry_field(nrrd *n, const char *key, const char *val, const char *path, int ln, vxt_diag *diag,
+                          vxt_result *r) {
+    *r = VXT_OK;
+    if (!strcmp(key, "type")) {
+        if (!parse_type(val, &n->type))
+            *r = NFAIL("%s:%d: type '%s' unsupported (uchar, short, ushort or float)", path, ln, val);
+        n->have_type = 1;
+    } else if (!strcmp(key, "dimension")) {
+        n->dimension = atoi(val);
+        if (n->dimension != 3)
+            *r = NFAIL("%s:%d: dimension %s: only 3-dimensional volumes are supported", path, ln, val);
+    } else if (!strcmp(key, "sizes")) {
+        double sz[3];
+        if (!parse_doubles(val, sz, 3))
+            return (*r = NFAIL("%s:%d: sizes '%s': expected 3 integers", path, ln, val)), 0;
+        for (int a = 0; a < 3; a++) {
+            if (!(sz[a] >= 1) || sz[a] > 4294967295.0 || sz[a] != floor(sz[a]))
+                return (*r = NFAIL("%s:%d: sizes '%s': expected 3 positive integers", path, ln, val)), 0;
+            n->sizes[a] = (uint32_t)sz[a];
+        }
+        n->have_sizes = 1;
+    } else if (!strcmp(key, "spacings")) {
+        if (!parse_doubles(val, n->spacing, 3))
+            return (*r = NFAIL("%s:%d: spacings '%s': expected 3 numbers", path, ln, val)), 0;
+        for (int a = 0; a < 3; a++)
+            if (!(n->spacing[a] > 0))
+                return (*r = NFAIL("%s:%d: spacings '%s': expected positive numbers", path, ln, val)), 0;
+    } else if (!strcmp(key, "space directions")) {
+        double m[9];
+        if (!parse_doubles(val, m, 9))
+            return (*r = NFAIL("%s:%d: space directions '%s': expected three (x,y,z)", path, ln, val)), 0;
+        for (int a = 0; a < 9; a++)
+            if (a % 4 && m[a] != 0)
+                return (*r = NFAIL("%s:%d: space directions: only axis-aligned grids are supported", path,
+                                   ln)),
+                       0;
+        for (int a = 0; a < 3; a++) {
+            if (!(m[4 * a] > 0))
+                return (*r = NFAIL("%s:%d: space directions: spacing must be positive", path, ln)), 0;
+            n->spacing[a] = m[4 * a];
+        }
+    } else if (!strcmp(key, "space origin")) {
+        if (!parse_doubles(val, n->origin, 3))
+            *r = NFAIL("%s:%d: space origin '%s': expected (x,y,z)", path, ln, val);
+    } else {
+        return 1;
+    }
+    return 0;
+}
+
+/* encoding, endian, byte skip, line skip, data file; 1 if key is none of them. */
+static int storage_field(nrrd *n, const char *key, const char *val, const char *path, int ln,
+                         const vxt_allocator *alloc, int *in_list, vxt_diag *diag, vxt_result *r) {
+    *r = VXT_OK;
+    if (!strcmp(key, "encoding")) {
+        if (!strcmp(val, "raw"))
+            n->gz = 0;
+        else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
+            n->gz = 1;
+        else
+            *r = NFAIL("%s:%d: encoding '%s' unsupported (raw or gzip)", path, ln, val);
+        n->have_enc = 1;
+    } else if (!strcmp(key, "endian")) {
+        if (!strcmp(val, "big"))
+            n->big = 1;
+        else if (!strcmp(val, "little"))
+            n->big = 0;
+        else
+            *r = NFAIL("%s:%d: endian '%s': expected little or big", path, ln, val);
+    } else if (!strcmp(key, "byte skip")) {
+        char *e;
+        n->byte_skip = strtol(val, &e, 10);
+        if (*e || n->byte_skip < 0)
+            *r = NFAIL("%s:%d: byte skip '%s': expected an integer >= 0", path, ln, val);
+    } else if (!strcmp(key, "line skip")) {
+        if (strcmp(val, "0")) *r = NFAIL("%s:%d: line skip other than 0 is unsupported", path, ln);
+    } else if (!strcmp(key, "data file") || !strcmp(key, "datafile")) {
+        if (!strncmp(val, "LIST", 4) && (val[4] == 0 || val[4] == ' '))
+            *in_list = 1; /* the rest of the header names the files */
+        else if (strchr(val, '%'))
+            *r = NFAIL("%s:%d: data file formats with %% are unsupported; use LIST", path, ln);
+        else if (n->nfiles == (int)(sizeof n->files / sizeof n->files[0]))
+            *r = NFAIL("%s:%d: more than 1024 data files", path, ln);
+        else if (!(n->files[n->nfiles++] = data_path(alloc, path, val)))
+            *r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    } else {
+        return 1;
+    }
+    return 0;
+}
+
+/* One header line after the magic; *end set when the blank line before
+ * attached data is reached. */
+static vxt_result header_line(nrrd *n, char *line, const char *path, int ln, const vxt_allocator *alloc,
+                              int *in_list, int *end, vxt_diag *diag) {
+    char *t = trim(line);
+    if (!*t) { /* blank line: the data follows (attached header) */
+        *end = 1;
+        return VXT_OK;
+    }
+    if (t[0] == '#') return VXT_OK;
+    if (*in_list) {
+        if (n->nfiles == (int)(sizeof n->files / sizeof n->files[0]))
+            return NFAIL("%s:%d: more than 1024 data files", path, ln);
+        if (!(n->files[n->nfiles++] = data_path(alloc, path, t)))
+            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+        return VXT_OK;
+    }
+    if (strstr(t, ":=")) return VXT_OK; /* key/value pairs: not ours */
+    char *colon = strstr(t, ": ");
+    if (!colon) return NFAIL("%s:%d: expected 'field: value', got '%.60s'", path, ln, t);
+    *colon = 0;
+    char *key = trim(t), *val = trim(colon + 2);
+    vxt_result r;
+    if (!geometry_field(n, key, val, path, ln, diag, &r)) return r;
+    if (!storage_field(n, key, val, path, ln, alloc, in_list, diag, &r)) return r;
+    if (descriptive_field(key)) return VXT_OK;
+    return NFAIL("%s:%d: unknown field '%.40s'", path, ln, key);
+}
+
+/* The header from the magic to its end; *header_end is where attached data
+ * starts (-1 if the header ended with the file). */
+static vxt_result read_header(FILE *f, const char *path, const vxt_allocator *alloc, nrrd *n,
+                              long *header_end, vxt_diag *diag) {
+    char line[4096];
+    int ln = 0, in_list = 0, end = 0;
+    vxt_result r = VXT_OK;
+    *header_end = -1;
+    while (r == VXT_OK && !end && fgets(line, sizeof line, f)) {
+        ln++;
+        size_t len = strlen(line);
+        if (len == sizeof line - 1 && line[len - 1] != '\n')
+            return NFAIL("%s:%d: header line too long", path, ln);
+        if (memchr(line, 0, len)) return NFAIL("%s:%d: NUL byte in the header", path, ln);
+        if (ln == 1) {
+            if (strncmp(line, "NRRD000", 7) || !isdigit((unsigned char)line[7]))
+                return NFAIL("%s:1: not a NRRD file (expected the magic NRRD000N, got '%.12s')", path,
+                             trim(line));
+            continue;
+        }
+        r = header_line(n, line, path, ln, alloc, &in_list, &end, diag);
+        if (end) *header_end = ftell(f);
+    }
+    if (r != VXT_OK) return r;
+    if (ln == 0) return NFAIL("%s: empty file, not a NRRD header", path);
+    if (!n->have_type) return NFAIL("%s: header has no 'type' field", path);
+    if (!n->dimension) return NFAIL("%s: header has no 'dimension' field", path);
+    if (!n->have_sizes) return NFAIL("%s: header has no 'sizes' field", path);
+    if (!n->have_enc) return NFAIL("%s: header has no 'encoding' field", path);
+    if (in_list && n->nfiles == 0) return NFAIL("%s: 'data file: LIST' names no files", path);
+    if (!n->nfiles && *header_end < 0)
+        return NFAIL("%s: no 'data file' and no blank line before attached data", path);
+    return VXT_OK;
+}
+
+/* The samples: attached after the header, or in the data files (LIST: equal
+ * consecutive slabs of the volume). */
+static vxt_result read_samples(const nrrd *n, const char *path, long header_end, uint8_t *buf, uint64_t bytes,
+                               vxt_diag *diag) {
+    if (!n->nfiles)
+        return read_part(path, (uint64_t)header_end + (uint64_t)n->byte_skip, n->gz, buf, bytes, 1, diag);
+    if (bytes % (uint64_t)n->nfiles)
+        return NFAIL("%s: %d data files cannot split %llu bytes evenly", path, n->nfiles,
+                     (unsigned long long)bytes);
+    uint64_t part = bytes / (uint64_t)n->nfiles;
+    vxt_result r = VXT_OK;
+    for (int i = 0; i < n->nfiles && r == VXT_OK; i++)
+        r = read_part(n->files[i], (uint64_t)n->byte_skip, n->gz, buf + part * (uint64_t)i, part, 1, diag);
+    return r;
+}
+
 vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt, vxt_volume **out,
                                 vxt_diag *diag) {
     if (out) *out = NULL;
@@ -197,166 +397,20 @@ vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt,
     memset(&n, 0, sizeof n);
     for (int a = 0; a < 3; a++)
         n.spacing[a] = 1;
-    char line[4096];
-    int ln = 0, in_list = 0;
-    long header_end = -1;
-#define NFAIL(...)                                                                                           \
-    do {                                                                                                     \
-        r = vxt__fail(diag, VXT_ERR_PARSE, __VA_ARGS__);                                                     \
-        goto done;                                                                                           \
-    } while (0)
-    while (fgets(line, sizeof line, f)) {
-        ln++;
-        size_t len = strlen(line);
-        if (len == sizeof line - 1 && line[len - 1] != '\n') NFAIL("%s:%d: header line too long", path, ln);
-        if (memchr(line, 0, len)) NFAIL("%s:%d: NUL byte in the header", path, ln);
-        if (ln == 1) {
-            if (strncmp(line, "NRRD000", 7) || !isdigit((unsigned char)line[7]))
-                NFAIL("%s:1: not a NRRD file (expected the magic NRRD000N, got '%.12s')", path, trim(line));
-            continue;
-        }
-        char *t = trim(line);
-        if (!*t) { /* blank line: the data follows (attached header) */
-            header_end = ftell(f);
-            break;
-        }
-        if (t[0] == '#') continue;
-        if (in_list) {
-            if (n.nfiles == (int)(sizeof n.files / sizeof n.files[0]))
-                NFAIL("%s:%d: more than 1024 data files", path, ln);
-            if (!(n.files[n.nfiles++] = data_path(o.alloc, path, t))) {
-                r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-                goto done;
-            }
-            continue;
-        }
-        if (strstr(t, ":=")) continue; /* key/value pairs: not ours */
-        char *colon = strstr(t, ": ");
-        if (!colon) NFAIL("%s:%d: expected 'field: value', got '%.60s'", path, ln, t);
-        *colon = 0;
-        char *key = trim(t), *val = trim(colon + 2);
-        if (!strcmp(key, "type")) {
-            if (!parse_type(val, &n.type))
-                NFAIL("%s:%d: type '%s' unsupported (uchar, short, ushort or float)", path, ln, val);
-            n.have_type = 1;
-        } else if (!strcmp(key, "dimension")) {
-            n.dimension = atoi(val);
-            if (n.dimension != 3)
-                NFAIL("%s:%d: dimension %s: only 3-dimensional volumes are supported", path, ln, val);
-        } else if (!strcmp(key, "sizes")) {
-            double s[3];
-            if (!parse_doubles(val, s, 3)) NFAIL("%s:%d: sizes '%s': expected 3 integers", path, ln, val);
-            for (int a = 0; a < 3; a++) {
-                if (!(s[a] >= 1) || s[a] > 4294967295.0 || s[a] != floor(s[a]))
-                    NFAIL("%s:%d: sizes '%s': expected 3 positive integers", path, ln, val);
-                n.sizes[a] = (uint32_t)s[a];
-            }
-            n.have_sizes = 1;
-        } else if (!strcmp(key, "spacings")) {
-            if (!parse_doubles(val, n.spacing, 3))
-                NFAIL("%s:%d: spacings '%s': expected 3 numbers", path, ln, val);
-            for (int a = 0; a < 3; a++)
-                if (!(n.spacing[a] > 0))
-                    NFAIL("%s:%d: spacings '%s': expected positive numbers", path, ln, val);
-        } else if (!strcmp(key, "space directions")) {
-            double m[9];
-            if (!parse_doubles(val, m, 9))
-                NFAIL("%s:%d: space directions '%s': expected three (x,y,z)", path, ln, val);
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++)
-                    if (a != b && m[3 * a + b] != 0)
-                        NFAIL("%s:%d: space directions: only axis-aligned grids are supported", path, ln);
-            for (int a = 0; a < 3; a++) {
-                if (!(m[4 * a] > 0)) NFAIL("%s:%d: space directions: spacing must be positive", path, ln);
-                n.spacing[a] = m[4 * a];
-            }
-        } else if (!strcmp(key, "space origin")) {
-            if (!parse_doubles(val, n.origin, 3))
-                NFAIL("%s:%d: space origin '%s': expected (x,y,z)", path, ln, val);
-        } else if (!strcmp(key, "encoding")) {
-            if (!strcmp(val, "raw"))
-                n.gz = 0;
-            else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
-                n.gz = 1;
-            else
-                NFAIL("%s:%d: encoding '%s' unsupported (raw or gzip)", path, ln, val);
-            n.have_enc = 1;
-        } else if (!strcmp(key, "endian")) {
-            if (!strcmp(val, "big"))
-                n.big = 1;
-            else if (!strcmp(val, "little"))
-                n.big = 0;
-            else
-                NFAIL("%s:%d: endian '%s': expected little or big", path, ln, val);
-        } else if (!strcmp(key, "byte skip")) {
-            char *e;
-            n.byte_skip = strtol(val, &e, 10);
-            if (*e || n.byte_skip < 0)
-                NFAIL("%s:%d: byte skip '%s': expected an integer >= 0", path, ln, val);
-        } else if (!strcmp(key, "line skip")) {
-            if (strcmp(val, "0")) NFAIL("%s:%d: line skip other than 0 is unsupported", path, ln);
-        } else if (!strcmp(key, "data file") || !strcmp(key, "datafile")) {
-            if (!strncmp(val, "LIST", 4) && (val[4] == 0 || val[4] == ' ')) {
-                in_list = 1; /* the rest of the header names the files */
-            } else if (strchr(val, '%')) {
-                NFAIL("%s:%d: data file formats with %% are unsupported; use LIST", path, ln);
-            } else if (!(n.files[n.nfiles++] = data_path(o.alloc, path, val))) {
-                r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-                goto done;
-            }
-        } else if (!strcmp(key, "kinds") || !strcmp(key, "space") || !strcmp(key, "centers") ||
-                   !strcmp(key, "centerings") || !strcmp(key, "content") || !strcmp(key, "units") ||
-                   !strcmp(key, "space units") || !strcmp(key, "labels") || !strcmp(key, "min") ||
-                   !strcmp(key, "max") || !strcmp(key, "old min") || !strcmp(key, "old max") ||
-                   !strcmp(key, "measurement frame") || !strcmp(key, "thicknesses") ||
-                   !strcmp(key, "axis mins") || !strcmp(key, "axis maxs") || !strcmp(key, "sample units") ||
-                   !strcmp(key, "space dimension")) {
-            /* descriptive fields that do not change the samples */
-        } else {
-            NFAIL("%s:%d: unknown field '%.40s'", path, ln, key);
-        }
-    }
-    if (ln == 0) NFAIL("%s: empty file, not a NRRD header", path);
-    if (!n.have_type) NFAIL("%s: header has no 'type' field", path);
-    if (!n.dimension) NFAIL("%s: header has no 'dimension' field", path);
-    if (!n.have_sizes) NFAIL("%s: header has no 'sizes' field", path);
-    if (!n.have_enc) NFAIL("%s: header has no 'encoding' field", path);
-    if (in_list && n.nfiles == 0) NFAIL("%s: 'data file: LIST' names no files", path);
-    if (!n.nfiles && header_end < 0) NFAIL("%s: no 'data file' and no blank line before attached data", path);
-    {
-        uint64_t bytes;
-        r = vxt__volume_check_dims(n.sizes, n.type, &o, &bytes, diag);
-        if (r != VXT_OK) goto done;
-        uint8_t *buf = vxt__malloc(o.alloc, (size_t)bytes);
-        if (!buf) {
-            r = vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
-                          (unsigned long long)bytes);
-            goto done;
-        }
-        if (!n.nfiles) {
-            fclose(f);
-            f = NULL;
-            r = read_part(path, (uint64_t)header_end + (uint64_t)n.byte_skip, n.gz, buf, bytes, 1, diag);
-        } else {
-            /* LIST: the files hold equal consecutive slabs of the volume */
-            if (bytes % (uint64_t)n.nfiles) {
-                vxt__free(o.alloc, buf);
-                NFAIL("%s: %d data files cannot split %llu bytes evenly", path, n.nfiles,
+    long header_end;
+    r = read_header(f, path, o.alloc, &n, &header_end, diag);
+    fclose(f);
+    uint64_t bytes = 0;
+    if (r == VXT_OK) r = vxt__volume_check_dims(n.sizes, n.type, &o, &bytes, diag);
+    uint8_t *buf = r == VXT_OK ? vxt__malloc(o.alloc, (size_t)bytes) : NULL;
+    if (r == VXT_OK && !buf)
+        r = vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
                       (unsigned long long)bytes);
-            }
-            uint64_t part = bytes / (uint64_t)n.nfiles;
-            for (int i = 0; i < n.nfiles && r == VXT_OK; i++)
-                r = read_part(n.files[i], (uint64_t)n.byte_skip, n.gz, buf + part * (uint64_t)i, part, 1,
-                              diag);
-        }
-        if (r == VXT_OK)
-            r = vxt_volume_create(n.sizes, n.type, n.big, buf, (size_t)bytes, n.spacing, n.origin, &o, out,
-                                  diag);
-        vxt__free(o.alloc, buf);
-    }
-done:
-    if (f) fclose(f);
+    if (r == VXT_OK) r = read_samples(&n, path, header_end, buf, bytes, diag);
+    if (r == VXT_OK)
+        r = vxt_volume_create(n.sizes, n.type, n.big, buf, (size_t)bytes, n.spacing, n.origin, &o, out, diag);
+    vxt__free(o.alloc, buf);
     nrrd_free(o.alloc, &n);
     return r;
-#undef NFAIL
 }
+#undef NFAIL
