@@ -39,7 +39,7 @@ measure() { # tag input vol-flags... -- bake-flags...  -> appends "tag bytes p99
   t1=$(date +%s.%N)
   "$vxt" eval "$tmp/t.vxt" --reference "$input" "${vol[@]}" --rays "$rays" --json > "$tmp/e.json"
   local choice
-  choice=$("$vxt" info --json "$tmp/t.vxt" | python3 -c 'import json,sys; m=json.load(sys.stdin)["meta"]; a=m.get("vxt:bake.angles"); print(m.get("vxt:bake.cells","?")+("/"+a if a else " (pairs)"))')
+  choice=$("$vxt" info --json "$tmp/t.vxt" | python3 -c 'import json,sys; m=json.load(sys.stdin)["meta"]; a=m.get("vxt:bake.angles"); print(m.get("vxt:bake.cells","?")+("/"+a if a else "/pairs"))')
   python3 - "$tmp/e.json" "$tag" "$(stat -c %s "$tmp/t.vxt")" "$choice" "$t0" "$t1" >> "$tmp/rows" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1])); T = j["dT"]
