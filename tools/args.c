@@ -208,3 +208,66 @@ void free_input(input *in) {
 }
 
 /* ---------------------------------------------------------------- bake */
+
+static const opt *find_opt(const opt *opts, size_t n, const char *a) {
+    for (size_t k = 0; k < n; k++)
+        if (!strcmp(a, opts[k].name) || (opts[k].alias && !strcmp(a, opts[k].alias))) return &opts[k];
+    return NULL;
+}
+
+static void take_opt(const opt *o, int argc, char **argv, int *i) {
+    const char *a = argv[*i];
+    switch (o->kind) {
+    case OPT_SET: *(int *)o->dst = o->value; break;
+    case OPT_INT: *(int *)o->dst = (int)parse_long(a, need(argc, argv, i), o->lo, o->hi); break;
+    case OPT_LONG: *(long *)o->dst = parse_long(a, need(argc, argv, i), o->lo, o->hi); break;
+    case OPT_DOUBLE: *(double *)o->dst = parse_double(a, need(argc, argv, i)); break;
+    case OPT_STRING: *(const char **)o->dst = need(argc, argv, i); break;
+    case OPT_VEC3: read_vec3(argc, argv, i, o->dst); break;
+    case OPT_VEC6:
+        read_vec3(argc, argv, i, o->dst);
+        read_vec3(argc, argv, i, (double *)o->dst + 3);
+        break;
+    case OPT_PAIR:
+        for (int k = 0; k < 2; k++) {
+            const char *v = need(argc, argv, i);
+            if (o->hi >= o->lo)
+                ((int *)o->dst)[k] = (int)parse_long(a, v, o->lo, o->hi);
+            else
+                ((double *)o->dst)[k] = parse_double(a, v);
+        }
+        break;
+    case OPT_CHOICE: {
+        const char *v = need(argc, argv, i);
+        if (o->parse(v, o->dst)) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "%s expects %s, got '%%s'", o->name, o->expects);
+            die_usage(msg, v);
+        }
+        break;
+    }
+    }
+    if (o->seen) *o->seen = 1;
+}
+
+void parse_args(const char *verb, int argc, char **argv, const opt *opts, size_t nopts, volume_args *va,
+                const char **pos, int npos) {
+    int have = 0;
+    char msg[96];
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (va && volume_flag(argc, argv, &i, va)) continue;
+        const opt *o = find_opt(opts, nopts, a);
+        if (o) {
+            take_opt(o, argc, argv, &i);
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(msg, sizeof msg, "%s: unknown option '%%s'", verb);
+            die_usage(msg, a);
+        } else if (have < npos) {
+            pos[have++] = a;
+        } else {
+            snprintf(msg, sizeof msg, "%s: unexpected argument '%%s'", verb);
+            die_usage(msg, a);
+        }
+    }
+}

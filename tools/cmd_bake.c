@@ -29,75 +29,68 @@ static int on_progress(void *user, double f) {
     return 0;
 }
 
+static int parse_error_budget(const char *s, void *dst, vxt_error_metric m) {
+    char *e;
+    double v = strtod(s, &e);
+    if (*e || e == s || !(v > 0) || !isfinite(v)) return -1;
+    vxt_bake_options *o = dst;
+    o->max_error = v;
+    o->error_metric = m;
+    return 0;
+}
+static int parse_max_error(const char *s, void *dst) {
+    return parse_error_budget(s, dst, VXT_ERROR_TRANSMITTANCE);
+}
+static int parse_max_tau_error(const char *s, void *dst) {
+    return parse_error_budget(s, dst, VXT_ERROR_TAU);
+}
+static int parse_layout(const char *s, void *dst) {
+    if (!strcmp(s, "nodes"))
+        *(vxt_layout *)dst = VXT_LAYOUT_NODES;
+    else if (!strcmp(s, "centres") || !strcmp(s, "centers"))
+        *(vxt_layout *)dst = VXT_LAYOUT_CENTRES;
+    else
+        return -1;
+    return 0;
+}
+static int parse_interp(const char *s, void *dst) {
+    return vxt_interp_from_name(s, dst);
+}
+static int parse_param(const char *s, void *dst) {
+    return vxt_param_from_name(s, dst);
+}
+
 int cmd_bake(int argc, char **argv) {
     const char *scene_path = NULL, *out = NULL;
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     volume_args va;
     volume_args_init(&va);
-    int quiet = 0, have_box = 0, have_res = 0, have_param = 0, have_cells = 0, have_angles = 0;
+    int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0;
     double box[6];
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (volume_flag(argc, argv, &i, &va)) continue;
-        if (!strcmp(a, "-o") || !strcmp(a, "--output"))
-            out = need(argc, argv, &i);
-        else if (!strcmp(a, "--box")) {
-            read_vec3(argc, argv, &i, box);
-            read_vec3(argc, argv, &i, box + 3);
-            have_box = 1;
-        } else if (!strcmp(a, "--cells")) {
-            o.cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-            have_res = have_cells = 1;
-        } else if (!strcmp(a, "--angles")) {
-            o.angles = (int)parse_long(a, need(argc, argv, &i), 2, 4096);
-            have_res = have_angles = 1;
-        } else if (!strcmp(a, "--auto-rays"))
-            o.auto_rays = (int)parse_long(a, need(argc, argv, &i), 100, 10000000);
-        else if (!strcmp(a, "--threads"))
-            o.threads = (int)parse_long(a, need(argc, argv, &i), 0, 256);
-        else if (!strcmp(a, "--tile"))
-            o.tile_cells = (int)parse_long(a, need(argc, argv, &i), 1, 65536);
-        else if (!strcmp(a, "--levels"))
-            o.levels = (int)parse_long(a, need(argc, argv, &i), 0, 16);
-        else if (!strcmp(a, "--max-error")) {
-            o.max_error = parse_double(a, need(argc, argv, &i));
-            o.error_metric = VXT_ERROR_TRANSMITTANCE;
-            if (!(o.max_error > 0)) die_usage("--max-error expects a value > 0, got '%s'", argv[i]);
-        } else if (!strcmp(a, "--max-tau-error")) {
-            o.max_error = parse_double(a, need(argc, argv, &i));
-            o.error_metric = VXT_ERROR_TAU;
-            if (!(o.max_error > 0)) die_usage("--max-tau-error expects a value > 0, got '%s'", argv[i]);
-        } else if (!strcmp(a, "--half"))
-            o.type = VXT_SAMPLE_F16;
-        else if (!strcmp(a, "--lines-once"))
-            o.lines_once = 1;
-        else if (!strcmp(a, "--quiet") || !strcmp(a, "-q"))
-            quiet = 1;
-        else if (!strcmp(a, "--layout")) {
-            const char *p = need(argc, argv, &i);
-            if (!strcmp(p, "nodes"))
-                o.layout = VXT_LAYOUT_NODES;
-            else if (!strcmp(p, "centres") || !strcmp(p, "centers"))
-                o.layout = VXT_LAYOUT_CENTRES;
-            else
-                die_usage("--layout expects 'nodes' or 'centres', got '%s'", p);
-        } else if (!strcmp(a, "--interp")) {
-            const char *p = need(argc, argv, &i);
-            if (vxt_interp_from_name(p, &o.interp))
-                die_usage("--interp expects 'bilinear' or 'cubic', got '%s'", p);
-        } else if (!strcmp(a, "--param")) {
-            const char *p = need(argc, argv, &i);
-            if (vxt_param_from_name(p, &o.param))
-                die_usage("--param expects 'hemioct', 'paper' or 'pairs', got '%s'", p);
-            have_param = 1;
-        } else if (a[0] == '-' && a[1])
-            die_usage("bake: unknown option '%s'", a);
-        else if (!scene_path)
-            scene_path = a;
-        else
-            die_usage("bake: unexpected argument '%s'", a);
-    }
+    const char *pos[1] = {NULL};
+    const opt opts[] = {
+        {"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
+        {"--box", NULL, OPT_VEC6, box, 0, 0, 0, &have_box, NULL, NULL},
+        {"--cells", NULL, OPT_INT, &o.cells, 1, 65536, 0, &have_cells, NULL, NULL},
+        {"--angles", NULL, OPT_INT, &o.angles, 2, 4096, 0, &have_angles, NULL, NULL},
+        {"--auto-rays", NULL, OPT_INT, &o.auto_rays, 100, 10000000, 0, NULL, NULL, NULL},
+        {"--threads", NULL, OPT_INT, &o.threads, 0, 256, 0, NULL, NULL, NULL},
+        {"--tile", NULL, OPT_INT, &o.tile_cells, 1, 65536, 0, NULL, NULL, NULL},
+        {"--levels", NULL, OPT_INT, &o.levels, 0, 16, 0, NULL, NULL, NULL},
+        {"--max-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_error, "a value > 0"},
+        {"--max-tau-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_tau_error, "a value > 0"},
+        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
+        {"--lines-once", NULL, OPT_SET, &o.lines_once, 0, 0, 1, NULL, NULL, NULL},
+        {"--quiet", "-q", OPT_SET, &quiet, 0, 0, 1, NULL, NULL, NULL},
+        {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
+        {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
+        {"--param", NULL, OPT_CHOICE, &o.param, 0, 0, 0, &have_param, parse_param,
+         "'hemioct', 'paper' or 'pairs'"}};
+    parse_args("bake", argc, argv, opts, sizeof opts / sizeof *opts, &va, pos, 1);
+    scene_path = pos[0];
+    if (half) o.type = VXT_SAMPLE_F16;
+    int have_res = have_cells || have_angles;
     if (!scene_path || !out)
         die_usage(
             "%s",

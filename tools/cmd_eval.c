@@ -17,24 +17,11 @@ int cmd_eval(int argc, char **argv) {
     int json = 0;
     volume_args va;
     volume_args_init(&va);
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (volume_flag(argc, argv, &i, &va)) continue;
-        if (!strcmp(a, "--reference"))
-            ref = need(argc, argv, &i);
-        else if (!strcmp(a, "--rays"))
-            n = parse_long(a, need(argc, argv, &i), 1, 100000000);
-        else if (!strcmp(a, "--seed"))
-            seed = parse_long(a, need(argc, argv, &i), 0, 2147483647);
-        else if (!strcmp(a, "--json"))
-            json = 1;
-        else if (a[0] == '-' && a[1])
-            die_usage("eval: unknown option '%s'", a);
-        else if (!path)
-            path = a;
-        else
-            die_usage("eval: unexpected argument '%s'", a);
-    }
+    const opt opts[] = {{"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
+                        {"--rays", NULL, OPT_LONG, &n, 1, 100000000, 0, NULL, NULL, NULL},
+                        {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
+                        {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL}};
+    parse_args("eval", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     if (!path || !ref)
         die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
     vxt_texture *t = open_or_die(path);

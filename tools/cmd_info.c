@@ -29,18 +29,9 @@ static void json_str(const char *s) {
 int cmd_info(int argc, char **argv) {
     const char *path = NULL;
     int json = 0, chunks = 0;
-    for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--json"))
-            json = 1;
-        else if (!strcmp(argv[i], "--chunks"))
-            chunks = 1;
-        else if (argv[i][0] == '-' && argv[i][1])
-            die_usage("info: unknown option '%s'", argv[i]);
-        else if (!path)
-            path = argv[i];
-        else
-            die_usage("info: unexpected argument '%s'", argv[i]);
-    }
+    const opt opts[] = {{"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
+                        {"--chunks", NULL, OPT_SET, &chunks, 0, 0, 1, NULL, NULL, NULL}};
+    parse_args("info", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
     if (!path) die_usage("%s", "usage: vxt info FILE [--json] [--chunks]");
     vxt_texture *t = open_or_die(path);
     vxt_info in;

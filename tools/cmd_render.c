@@ -63,6 +63,14 @@ static char *suffixed(const char *path, const char *suffix) {
     return s;
 }
 
+static int parse_level(const char *s, void *dst) {
+    char *e;
+    double v = strtod(s, &e);
+    if (*e || e == s || !(v >= 0) || !isfinite(v)) return -1;
+    *(double *)dst = v;
+    return 0;
+}
+
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1;
@@ -70,38 +78,20 @@ int cmd_render(int argc, char **argv) {
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     volume_args va;
     volume_args_init(&va);
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (volume_flag(argc, argv, &i, &va)) continue;
-        if (!strcmp(a, "-o") || !strcmp(a, "--output"))
-            out = need(argc, argv, &i);
-        else if (!strcmp(a, "--size")) {
-            w = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
-            h = (int)parse_long(a, need(argc, argv, &i), 1, 16384);
-        } else if (!strcmp(a, "--eye"))
-            read_vec3(argc, argv, &i, eye), have_eye = 1;
-        else if (!strcmp(a, "--at"))
-            read_vec3(argc, argv, &i, at), have_at = 1;
-        else if (!strcmp(a, "--up"))
-            read_vec3(argc, argv, &i, up);
-        else if (!strcmp(a, "--fov"))
-            fov = parse_double(a, need(argc, argv, &i));
-        else if (!strcmp(a, "--reference"))
-            ref = need(argc, argv, &i);
-        else if (!strcmp(a, "--reference-spp"))
-            spp = (int)parse_long(a, need(argc, argv, &i), 1, 64);
-        else if (!strcmp(a, "--footprint"))
-            footprint = 1;
-        else if (!strcmp(a, "--level")) {
-            level = parse_double(a, need(argc, argv, &i));
-            if (!(level >= 0)) die_usage("--level expects a level >= 0, got '%s'", argv[i]);
-        } else if (a[0] == '-' && a[1])
-            die_usage("render: unknown option '%s'", a);
-        else if (!path)
-            path = a;
-        else
-            die_usage("render: unexpected argument '%s'", a);
-    }
+    int size[2] = {w, h};
+    const opt opts[] = {{"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
+                        {"--size", NULL, OPT_PAIR, size, 1, 16384, 0, NULL, NULL, NULL},
+                        {"--eye", NULL, OPT_VEC3, eye, 0, 0, 0, &have_eye, NULL, NULL},
+                        {"--at", NULL, OPT_VEC3, at, 0, 0, 0, &have_at, NULL, NULL},
+                        {"--up", NULL, OPT_VEC3, up, 0, 0, 0, NULL, NULL, NULL},
+                        {"--fov", NULL, OPT_DOUBLE, &fov, 0, 0, 0, NULL, NULL, NULL},
+                        {"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
+                        {"--reference-spp", NULL, OPT_INT, &spp, 1, 64, 0, NULL, NULL, NULL},
+                        {"--footprint", NULL, OPT_SET, &footprint, 0, 0, 1, NULL, NULL, NULL},
+                        {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"}};
+    parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
+    w = size[0];
+    h = size[1];
     if (!path || !out)
         die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
                         "[--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME "

@@ -53,28 +53,13 @@ int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
     int verbose = 0, partial = 0, lazy = 0, have_fp = 0;
     double fp[2] = {0, 0};
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--hit"))
-            verbose = 1;
-        else if (!strcmp(a, "--partial"))
-            partial = 1;
-        else if (!strcmp(a, "--lazy"))
-            lazy = 1;
-        else if (!strcmp(a, "--rays"))
-            rays = need(argc, argv, &i);
-        else if (!strcmp(a, "--footprint")) {
-            fp[0] = parse_double(a, need(argc, argv, &i));
-            fp[1] = parse_double(a, need(argc, argv, &i));
-            if (!(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
-            have_fp = 1;
-        } else if (a[0] == '-' && a[1])
-            die_usage("trace: unknown option '%s'", a);
-        else if (!path)
-            path = a;
-        else
-            die_usage("trace: unexpected argument '%s'", a);
-    }
+    const opt opts[] = {{"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
+                        {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
+                        {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
+                        {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
+                        {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
+    parse_args("trace", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
+    if (have_fp && !(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
     if (!path)
         die_usage("%s",
                   "usage: vxt trace FILE|- [--rays RAYS] [--hit] [--partial] [--lazy] "

@@ -52,6 +52,38 @@ typedef struct input {
 void load_input(const char *path, const volume_args *va, input *in);
 void free_input(input *in);
 
+/* A subcommand's options, parsed by one table: each names its flag (and an
+ * alias), what it takes and where it goes.  `seen` (may be NULL) is set to 1
+ * when the flag is given. */
+typedef enum opt_kind {
+    OPT_SET,    /* no value: *(int *)dst = value */
+    OPT_INT,    /* a long in [lo, hi] into *(int *)dst */
+    OPT_LONG,   /* the same into *(long *)dst */
+    OPT_DOUBLE, /* *(double *)dst */
+    OPT_STRING, /* *(const char **)dst */
+    OPT_VEC3,   /* three doubles into (double *)dst */
+    OPT_VEC6,   /* six */
+    OPT_PAIR,   /* two numbers: lo..hi longs into ((int *)dst)[0..1], or with hi < lo two doubles */
+    OPT_CHOICE  /* parse(value, dst) returns 0 if the name is known; `expects` says which are */
+} opt_kind;
+
+typedef struct opt {
+    const char *name, *alias;
+    opt_kind kind;
+    void *dst;
+    long lo, hi;
+    int value;
+    int *seen;
+    int (*parse)(const char *s, void *dst);
+    const char *expects;
+} opt;
+
+/* Parse a subcommand's arguments: options from the table (volume flags too
+ * when va is not NULL), the rest positional into pos[0 .. npos-1] in order.
+ * Unknown options and extra arguments are usage errors naming the verb. */
+void parse_args(const char *verb, int argc, char **argv, const opt *opts, size_t nopts, volume_args *va,
+                const char **pos, int npos);
+
 /* The subcommands (one file each); argv holds the arguments after the verb. */
 int cmd_bake(int argc, char **argv);
 int cmd_info(int argc, char **argv);
