@@ -26,6 +26,150 @@ static void json_str(const char *s) {
     putchar('"');
 }
 
+/* vxt info --json: one object (and the chunk list with --chunks). */
+static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,
+                      int chunks) {
+    const vxt_info in = *ip;
+    const char *ty = in.type == VXT_SAMPLE_F16 ? "float16" : "float32";
+    printf("{\"file\": ");
+    json_str(path);
+    printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
+           "\"layout\": \"%s\", \"interp\": \"%s\", \"lines_once\": %s, \"sample_type\": \"%s\", "
+           "\"channel\": \"tau\", "
+           "\"box_min\": [%.17g, "
+           "%.17g, %.17g], "
+           "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
+           "\"max_error\": %g, \"error_metric\": \"%s\", "
+           "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
+           fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
+           in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp),
+           in.lines_once ? "true" : "false", ty, in.box_min[0], in.box_min[1], in.box_min[2], in.box_max[0],
+           in.box_max[1], in.box_max[2], in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
+           in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
+           (unsigned long long)in.decoded_bytes, in.level_count);
+    for (int f = 0; f < 6; f++) {
+        const vxt_face_info *F = &in.faces[f];
+        printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
+               "\"Up\": [%g, %g, %g], \"N\": [%g, %g, %g], \"origin\": [%.17g, %.17g, %.17g], "
+               "\"extent\": [%.17g, %.17g]}",
+               f ? ", " : "", f, face_name[f], F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2], F->Up[0],
+               F->Up[1], F->Up[2], F->N[0], F->N[1], F->N[2], F->origin[0], F->origin[1], F->origin[2],
+               F->extent[0], F->extent[1]);
+    }
+    printf("], \"levels\": [");
+    for (int l = 0; l < in.level_count; l++) {
+        vxt_level_info li;
+        vxt_texture_level(t, l, &li);
+        printf("%s{\"level\": %d, \"angles\": [%u, %u], \"grid\": [%u, %u], \"value_count\": %llu, "
+               "\"stored_bytes\": %llu, \"chunks\": %zu}",
+               l ? ", " : "", l, li.angles[0], li.angles[1], li.grid[0][0], li.grid[0][1],
+               (unsigned long long)li.value_count, (unsigned long long)li.stored_bytes, li.chunks);
+    }
+    printf("], \"meta\": {");
+    for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
+        const char *k, *v;
+        vxt_texture_meta_at(t, i, &k, &v);
+        printf("%s", i ? ", " : "");
+        json_str(k);
+        printf(": ");
+        json_str(v);
+    }
+    printf("}");
+    if (chunks) {
+        printf(", \"chunks\": [");
+        for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
+            vxt_chunk_info c;
+            vxt_texture_chunk(t, i, &c);
+            printf("%s{\"level\": %u, \"face\": %u, \"j0\": %u, \"k0\": %u, \"nj\": %u, \"nk\": %u, "
+                   "\"codec\": %u, \"offset\": %llu, \"stored_size\": %llu, \"raw_size\": %llu}",
+                   i ? ", " : "", c.level, c.face, c.j0, c.k0, c.nj, c.nk, c.codec,
+                   (unsigned long long)c.offset, (unsigned long long)c.stored_size,
+                   (unsigned long long)c.raw_size);
+        }
+        printf("]");
+    }
+    printf("}\n");
+}
+
+/* vxt info: one line a property, as ktx info and exrheader print them. */
+static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,
+                      int chunks) {
+    const vxt_info in = *ip;
+    const char *ty = in.type == VXT_SAMPLE_F16 ? "float16" : "float32";
+    printf("file:          %s (%lld bytes)\n", path, fsize);
+    printf("format:        vxt %d.%d\n", in.format_major, in.format_minor);
+    int pairs = in.param == VXT_PARAM_PAIRS;
+    if (pairs)
+        printf("kind:          pairs: tau between every node of one face and every node of another "
+               "(15 face pairs)\n");
+    else
+        printf("directions:    %s, %u x %u samples (tangent directions included)\n", param_name(in.param),
+               in.angles[0], in.angles[1]);
+    printf("channel:       tau (optical depth), %s\n", ty);
+    if (pairs)
+        printf("interpolation: %s over entry and exit nodes\n",
+               in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom (borders extrapolated)" : "quadrilinear");
+    else
+        printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
+    printf("lines:         %s\n", pairs ? "each stored once (lower face of the pair first)"
+                                  : in.lines_once
+                                      ? "each stored once (rays with d.x < 0 read where they leave)"
+                                      : "stored at both ends");
+    printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
+           in.box_max[0], in.box_max[1], in.box_max[2]);
+    printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
+    printf("positions:     %s\n", in.layout == VXT_LAYOUT_NODES
+                                      ? "nodes (grid corners, face borders included)"
+                                      : "centres (the paper's cell centres)");
+    printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
+    if (vxt_texture_meta(t, "vxt:auto.choice"))
+        printf("resolution:    chosen by the baker for %s: %s; measured %s\n",
+               vxt_texture_meta(t, "vxt:auto.target"), vxt_texture_meta(t, "vxt:auto.choice"),
+               vxt_texture_meta(t, "vxt:auto.measured") ? vxt_texture_meta(t, "vxt:auto.measured") : "?");
+    if (in.max_error > 0)
+        printf("tables:        %s, within %g in %s at every table sample\n",
+               pairs ? "quantized and predicted (codecs 4, 5)" : "quadtree", in.max_error,
+               in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
+    else
+        printf("tables:        flat (every sample stored)\n");
+    for (int f = 0; f < 6; f++) {
+        const vxt_face_info *F = &in.faces[f];
+        printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],
+               F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2], F->Up[0], F->Up[1], F->Up[2], F->N[0],
+               F->N[1], F->N[2]);
+    }
+    printf("values:        %llu (%llu bytes decoded, %.2fx compression)\n",
+           (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes,
+           fsize > 0 ? (double)in.decoded_bytes / (double)fsize : 0.0);
+    printf("levels:        %d (0 finest; stored coarsest first)\n", in.level_count);
+    for (int l = 0; l < in.level_count; l++) {
+        vxt_level_info li;
+        vxt_texture_level(t, l, &li);
+        char dirs[48] = "";
+        if (!pairs) snprintf(dirs, sizeof dirs, "%u x %u directions, ", li.angles[0], li.angles[1]);
+        printf("  level %-2d     %sface 0 %u x %u samples, %llu values, %llu bytes in %zu chunks\n", l, dirs,
+               li.grid[0][0], li.grid[0][1], (unsigned long long)li.value_count,
+               (unsigned long long)li.stored_bytes, li.chunks);
+    }
+    for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
+        const char *k, *v;
+        vxt_texture_meta_at(t, i, &k, &v);
+        printf("meta:          %s = %s\n", k, v);
+    }
+    printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
+    if (chunks) {
+        static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant", "quant-rc"};
+        printf("  #     level face  j0    k0    tile    codec     offset        stored      raw\n");
+        for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
+            vxt_chunk_info c;
+            vxt_texture_chunk(t, i, &c);
+            printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %llu\n", i, c.level, c.face,
+                   c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?", (unsigned long long)c.offset,
+                   (unsigned long long)c.stored_size, (unsigned long long)c.raw_size);
+        }
+    }
+}
+
 int cmd_info(int argc, char **argv) {
     const char *path = NULL;
     int json = 0, chunks = 0;
@@ -38,141 +182,10 @@ int cmd_info(int argc, char **argv) {
     vxt_texture_info(t, &in);
     struct stat st;
     long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
-    const char *ty = in.type == VXT_SAMPLE_F16 ? "float16" : "float32";
-    if (json) {
-        printf("{\"file\": ");
-        json_str(path);
-        printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
-               "\"layout\": \"%s\", \"interp\": \"%s\", \"lines_once\": %s, \"sample_type\": \"%s\", "
-               "\"channel\": \"tau\", "
-               "\"box_min\": [%.17g, "
-               "%.17g, %.17g], "
-               "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
-               "\"max_error\": %g, \"error_metric\": \"%s\", "
-               "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
-               fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
-               in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp),
-               in.lines_once ? "true" : "false", ty, in.box_min[0], in.box_min[1], in.box_min[2],
-               in.box_max[0], in.box_max[1], in.box_max[2], in.has_transform ? "true" : "false",
-               in.tile_cells, in.max_error, in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance",
-               (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes, in.level_count);
-        for (int f = 0; f < 6; f++) {
-            const vxt_face_info *F = &in.faces[f];
-            printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
-                   "\"Up\": [%g, %g, %g], \"N\": [%g, %g, %g], \"origin\": [%.17g, %.17g, %.17g], "
-                   "\"extent\": [%.17g, %.17g]}",
-                   f ? ", " : "", f, face_name[f], F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2],
-                   F->Up[0], F->Up[1], F->Up[2], F->N[0], F->N[1], F->N[2], F->origin[0], F->origin[1],
-                   F->origin[2], F->extent[0], F->extent[1]);
-        }
-        printf("], \"levels\": [");
-        for (int l = 0; l < in.level_count; l++) {
-            vxt_level_info li;
-            vxt_texture_level(t, l, &li);
-            printf("%s{\"level\": %d, \"angles\": [%u, %u], \"grid\": [%u, %u], \"value_count\": %llu, "
-                   "\"stored_bytes\": %llu, \"chunks\": %zu}",
-                   l ? ", " : "", l, li.angles[0], li.angles[1], li.grid[0][0], li.grid[0][1],
-                   (unsigned long long)li.value_count, (unsigned long long)li.stored_bytes, li.chunks);
-        }
-        printf("], \"meta\": {");
-        for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
-            const char *k, *v;
-            vxt_texture_meta_at(t, i, &k, &v);
-            printf("%s", i ? ", " : "");
-            json_str(k);
-            printf(": ");
-            json_str(v);
-        }
-        printf("}");
-        if (chunks) {
-            printf(", \"chunks\": [");
-            for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
-                vxt_chunk_info c;
-                vxt_texture_chunk(t, i, &c);
-                printf("%s{\"level\": %u, \"face\": %u, \"j0\": %u, \"k0\": %u, \"nj\": %u, \"nk\": %u, "
-                       "\"codec\": %u, \"offset\": %llu, \"stored_size\": %llu, \"raw_size\": %llu}",
-                       i ? ", " : "", c.level, c.face, c.j0, c.k0, c.nj, c.nk, c.codec,
-                       (unsigned long long)c.offset, (unsigned long long)c.stored_size,
-                       (unsigned long long)c.raw_size);
-            }
-            printf("]");
-        }
-        printf("}\n");
-    } else {
-        printf("file:          %s (%lld bytes)\n", path, fsize);
-        printf("format:        vxt %d.%d\n", in.format_major, in.format_minor);
-        int pairs = in.param == VXT_PARAM_PAIRS;
-        if (pairs)
-            printf("kind:          pairs: tau between every node of one face and every node of another "
-                   "(15 face pairs)\n");
-        else
-            printf("directions:    %s, %u x %u samples (tangent directions included)\n", param_name(in.param),
-                   in.angles[0], in.angles[1]);
-        printf("channel:       tau (optical depth), %s\n", ty);
-        if (pairs)
-            printf("interpolation: %s over entry and exit nodes\n",
-                   in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom (borders extrapolated)" : "quadrilinear");
-        else
-            printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
-        printf("lines:         %s\n", pairs ? "each stored once (lower face of the pair first)"
-                                      : in.lines_once
-                                          ? "each stored once (rays with d.x < 0 read where they leave)"
-                                          : "stored at both ends");
-        printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
-               in.box_max[0], in.box_max[1], in.box_max[2]);
-        printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");
-        printf("positions:     %s\n", in.layout == VXT_LAYOUT_NODES
-                                          ? "nodes (grid corners, face borders included)"
-                                          : "centres (the paper's cell centres)");
-        printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
-        if (vxt_texture_meta(t, "vxt:auto.choice"))
-            printf("resolution:    chosen by the baker for %s: %s; measured %s\n",
-                   vxt_texture_meta(t, "vxt:auto.target"), vxt_texture_meta(t, "vxt:auto.choice"),
-                   vxt_texture_meta(t, "vxt:auto.measured") ? vxt_texture_meta(t, "vxt:auto.measured") : "?");
-        if (in.max_error > 0)
-            printf("tables:        %s, within %g in %s at every table sample\n",
-                   pairs ? "quantized and predicted (codecs 4, 5)" : "quadtree", in.max_error,
-                   in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
-        else
-            printf("tables:        flat (every sample stored)\n");
-        for (int f = 0; f < 6; f++) {
-            const vxt_face_info *F = &in.faces[f];
-            printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f,
-                   face_name[f], F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2], F->Up[0], F->Up[1],
-                   F->Up[2], F->N[0], F->N[1], F->N[2]);
-        }
-        printf("values:        %llu (%llu bytes decoded, %.2fx compression)\n",
-               (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes,
-               fsize > 0 ? (double)in.decoded_bytes / (double)fsize : 0.0);
-        printf("levels:        %d (0 finest; stored coarsest first)\n", in.level_count);
-        for (int l = 0; l < in.level_count; l++) {
-            vxt_level_info li;
-            vxt_texture_level(t, l, &li);
-            char dirs[48] = "";
-            if (!pairs) snprintf(dirs, sizeof dirs, "%u x %u directions, ", li.angles[0], li.angles[1]);
-            printf("  level %-2d     %sface 0 %u x %u samples, %llu values, %llu bytes in %zu chunks\n", l,
-                   dirs, li.grid[0][0], li.grid[0][1], (unsigned long long)li.value_count,
-                   (unsigned long long)li.stored_bytes, li.chunks);
-        }
-        for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
-            const char *k, *v;
-            vxt_texture_meta_at(t, i, &k, &v);
-            printf("meta:          %s = %s\n", k, v);
-        }
-        printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
-        if (chunks) {
-            static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant", "quant-rc"};
-            printf("  #     level face  j0    k0    tile    codec     offset        stored      raw\n");
-            for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
-                vxt_chunk_info c;
-                vxt_texture_chunk(t, i, &c);
-                printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %llu\n", i, c.level, c.face,
-                       c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?",
-                       (unsigned long long)c.offset, (unsigned long long)c.stored_size,
-                       (unsigned long long)c.raw_size);
-            }
-        }
-    }
+    if (json)
+        info_json(t, &in, path, fsize, chunks);
+    else
+        info_text(t, &in, path, fsize, chunks);
     vxt_texture_free(t);
     return 0;
 }
