@@ -63,6 +63,73 @@ static char *suffixed(const char *path, const char *suffix) {
     return s;
 }
 
+/* The camera rays that render_reference needs. */
+typedef struct view {
+    const camera *cam;
+    const double *eye;
+    int w, h;
+    const double *dirs; /* one per pixel centre */
+} view;
+
+/* IMG-ref (the exact answer, spp x spp stratified rays a pixel) and IMG-err
+ * beside the rendered image, and the image's error statistics. */
+static int render_reference(const view *v, const float *img, const char *out, const char *ref,
+                            const volume_args *va, int spp) {
+    int w = v->w, h = v->h, rc = 0;
+    size_t n = (size_t)w * h;
+    char err[512];
+    input refin;
+    load_input(ref, va, &refin);
+    float *rimg = malloc(n * sizeof(float)), *eimg = malloc(n * sizeof(float));
+    double *errs = malloc(n * sizeof(double));
+    if (!rimg || !eimg || !errs) exit(1);
+    double t0 = now_s();
+    for (int y = 0; y < h; y++) /* the pixel's mean transmittance over spp x spp stratified rays */
+        for (int x = 0; x < w; x++) {
+            double sum = 0, d[3];
+            for (int sy = 0; sy < spp; sy++)
+                for (int sx = 0; sx < spp; sx++) {
+                    if (spp == 1)
+                        memcpy(d, v->dirs + 3 * ((size_t)y * w + x), sizeof d);
+                    else
+                        camera_ray(v->cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
+                    sum += exp(-vxt_source_integrate(&refin.src, v->eye, d, 0, INFINITY));
+                }
+            rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
+        }
+    double tr = now_s() - t0;
+    double se = 0;
+    for (size_t i = 0; i < n; i++) {
+        errs[i] = (double)img[i] - rimg[i];
+        se += errs[i] * errs[i];
+        eimg[i] = (float)fabs(errs[i]);
+    }
+    tool_errstats es;
+    tool_errstats_compute(errs, n, &es);
+    double mse = se / (double)n;
+    double psnr = mse > 0 ? 10 * log10(1 / mse) : INFINITY;
+    char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
+    /* the error image is scaled x10 in the PNG so small errors show */
+    if (strstr(out, ".png"))
+        for (size_t i = 0; i < n; i++)
+            eimg[i] = eimg[i] * 10 > 1 ? 1 : eimg[i] * 10;
+    if (vxt_tool_write_image(rp, w, h, rimg, err, sizeof err) != 0 ||
+        vxt_tool_write_image(ep, w, h, eimg, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        rc = 1;
+    }
+    printf("reference %s (exact, %d spp, %.1f ns/ray), error %s%s\n", rp, spp * spp,
+           1e9 * tr / ((double)n * spp * spp), ep, strstr(out, ".png") ? " (|dT| x 10)" : " (|dT|)");
+    printf("image |dT|: mean %.3g, p99 %.3g, max %.3g, PSNR %.2f dB\n", es.mean, es.p99, es.max, psnr);
+    free(rp);
+    free(ep);
+    free(rimg);
+    free(eimg);
+    free(errs);
+    free_input(&refin);
+    return rc;
+}
+
 static int parse_level(const char *s, void *dst) {
     char *e;
     double v = strtod(s, &e);
@@ -158,55 +225,8 @@ int cmd_render(int argc, char **argv) {
     printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
            footprint ? " (footprint lookups)" : "");
     if (ref && rc == 0) {
-        input refin;
-        load_input(ref, &va, &refin);
-        float *rimg = malloc(np * sizeof(float)), *eimg = malloc(np * sizeof(float));
-        double *errs = malloc(np * sizeof(double));
-        if (!rimg || !eimg || !errs) exit(1);
-        t0 = now_s();
-        for (int y = 0; y < h; y++) /* the pixel's mean transmittance over spp x spp stratified rays */
-            for (int x = 0; x < w; x++) {
-                double sum = 0, d[3];
-                for (int sy = 0; sy < spp; sy++)
-                    for (int sx = 0; sx < spp; sx++) {
-                        if (spp == 1)
-                            memcpy(d, dirs + 3 * ((size_t)y * w + x), sizeof d);
-                        else
-                            camera_ray(&cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
-                        sum += exp(-vxt_source_integrate(&refin.src, eye, d, 0, INFINITY));
-                    }
-                rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
-            }
-        double tr = now_s() - t0;
-        double se = 0;
-        for (size_t i = 0; i < np; i++) {
-            errs[i] = (double)img[i] - rimg[i];
-            se += errs[i] * errs[i];
-            eimg[i] = (float)fabs(errs[i]);
-        }
-        tool_errstats es;
-        tool_errstats_compute(errs, np, &es);
-        double mse = se / (double)np;
-        double psnr = mse > 0 ? 10 * log10(1 / mse) : INFINITY;
-        char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
-        /* the error image is scaled x10 in the PNG so small errors show */
-        if (strstr(out, ".png"))
-            for (size_t i = 0; i < np; i++)
-                eimg[i] = eimg[i] * 10 > 1 ? 1 : eimg[i] * 10;
-        if (vxt_tool_write_image(rp, w, h, rimg, err, sizeof err) != 0 ||
-            vxt_tool_write_image(ep, w, h, eimg, err, sizeof err) != 0) {
-            fprintf(stderr, "%s: %s\n", prog, err);
-            rc = 1;
-        }
-        printf("reference %s (exact, %d spp, %.1f ns/ray), error %s%s\n", rp, spp * spp,
-               1e9 * tr / ((double)np * spp * spp), ep, strstr(out, ".png") ? " (|dT| x 10)" : " (|dT|)");
-        printf("image |dT|: mean %.3g, p99 %.3g, max %.3g, PSNR %.2f dB\n", es.mean, es.p99, es.max, psnr);
-        free(rp);
-        free(ep);
-        free(rimg);
-        free(eimg);
-        free(errs);
-        free_input(&refin);
+        view v = {&cam, eye, w, h, dirs};
+        rc = render_reference(&v, img, out, ref, &va, spp);
     }
     free(img);
     free(dirs);
