@@ -170,6 +170,10 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
         if (r == VXT_OK && opt.param != VXT_PARAM_PAIRS) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
         if (r == VXT_OK)
             r = vxt_texture_set_meta(t, "vxt:bake.integrator", src->integrate ? "exact" : "gauss-legendre-4");
+        if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.param", vxt_param_name(opt.param));
+        if (r == VXT_OK)
+            r = vxt_texture_set_meta(t, "vxt:bake.layout",
+                                     opt.layout == VXT_LAYOUT_NODES ? "nodes" : "centres");
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
     }
     if (r != VXT_OK) {

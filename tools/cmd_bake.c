@@ -60,6 +60,43 @@ static int parse_param(const char *s, void *dst) {
     return vxt_param_from_name(s, dst);
 }
 
+/* What the file was baked from: the vxt:source* and vxt:tool keys (the
+ * library writes the vxt:bake.* ones). */
+static void source_meta(vxt_texture *t, const char *scene_path, const input *in, const volume_args *va) {
+    const char *base = strrchr(scene_path, '/');
+    vxt_texture_set_meta(t, "vxt:source", base ? base + 1 : scene_path);
+    vxt_texture_set_meta(t, "vxt:tool", "vxt " VXT_VERSION_STRING);
+    vxt_texture_set_meta(t, "vxt:source.kind", in->kind);
+    if (in->volume) {
+        char buf[160];
+        uint32_t dims[3];
+        double sp[3];
+        vxt_volume_grid(in->volume, dims, sp, NULL);
+        snprintf(buf, sizeof buf, "%u %u %u spacing %g %g %g scale %g filter %s", dims[0], dims[1], dims[2],
+                 sp[0], sp[1], sp[2], va->opt.scale,
+                 va->opt.filter == VXT_FILTER_NEAREST ? "nearest" : "trilinear");
+        vxt_texture_set_meta(t, "vxt:source.grid", buf);
+    }
+}
+
+/* The one-line summary of a bake, and the resolution search's choice. */
+static void report(const vxt_texture *t, const char *out, double el) {
+    vxt_info info;
+    vxt_texture_info(t, &info);
+    struct stat st;
+    long long fsize = stat(out, &st) == 0 ? (long long)st.st_size : -1;
+    char dirs[64] = "face-pair tables";
+    if (info.param != VXT_PARAM_PAIRS)
+        snprintf(dirs, sizeof dirs, "%u x %u directions (%s)", info.angles[0], info.angles[1],
+                 param_name(info.param));
+    printf("baked %s: %u x %u spatial samples on face 4, %s, %llu values, %lld bytes, %.2f s (%.3g rays/s)\n",
+           out, info.faces[4].grid[0], info.faces[4].grid[1], dirs, (unsigned long long)info.value_count,
+           fsize, el, (double)info.value_count / (el > 0 ? el : 1e-9));
+    if (vxt_texture_meta(t, "vxt:auto.choice"))
+        printf("auto resolution: %s; %s\n", vxt_texture_meta(t, "vxt:auto.choice"),
+               vxt_texture_meta(t, "vxt:auto.measured"));
+}
+
 int cmd_bake(int argc, char **argv) {
     const char *scene_path = NULL, *out = NULL;
     vxt_bake_options o;
@@ -131,22 +168,7 @@ int cmd_bake(int argc, char **argv) {
         free_input(&in);
         return 1;
     }
-    const char *base = strrchr(scene_path, '/');
-    vxt_texture_set_meta(t, "vxt:source", base ? base + 1 : scene_path);
-    vxt_texture_set_meta(t, "vxt:tool", "vxt " VXT_VERSION_STRING);
-    vxt_texture_set_meta(t, "vxt:source.kind", in.kind);
-    if (in.volume) {
-        char buf[160];
-        uint32_t dims[3];
-        double sp[3];
-        vxt_volume_grid(in.volume, dims, sp, NULL);
-        snprintf(buf, sizeof buf, "%u %u %u spacing %g %g %g scale %g filter %s", dims[0], dims[1], dims[2],
-                 sp[0], sp[1], sp[2], va.opt.scale,
-                 va.opt.filter == VXT_FILTER_NEAREST ? "nearest" : "trilinear");
-        vxt_texture_set_meta(t, "vxt:source.grid", buf);
-    }
-    vxt_texture_set_meta(t, "vxt:bake.param", param_name(o.param));
-    vxt_texture_set_meta(t, "vxt:bake.layout", o.layout == VXT_LAYOUT_NODES ? "nodes" : "centres");
+    source_meta(t, scene_path, &in, &va);
     r = vxt_write_file(t, out, &d);
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s\n", prog, d.message);
@@ -154,23 +176,7 @@ int cmd_bake(int argc, char **argv) {
         free_input(&in);
         return 1;
     }
-    vxt_info info;
-    vxt_texture_info(t, &info);
-    struct stat st;
-    long long fsize = stat(out, &st) == 0 ? (long long)st.st_size : -1;
-    if (!quiet) {
-        char dirs[64] = "face-pair tables";
-        if (info.param != VXT_PARAM_PAIRS)
-            snprintf(dirs, sizeof dirs, "%u x %u directions (%s)", info.angles[0], info.angles[1],
-                     param_name(info.param));
-        printf("baked %s: %u x %u spatial samples on face 4, %s, %llu values, %lld bytes, %.2f s (%.3g "
-               "rays/s)\n",
-               out, info.faces[4].grid[0], info.faces[4].grid[1], dirs, (unsigned long long)info.value_count,
-               fsize, el, (double)info.value_count / (el > 0 ? el : 1e-9));
-    }
-    if (!quiet && vxt_texture_meta(t, "vxt:auto.choice"))
-        printf("auto resolution: %s; %s\n", vxt_texture_meta(t, "vxt:auto.choice"),
-               vxt_texture_meta(t, "vxt:auto.measured"));
+    if (!quiet) report(t, out, el);
     vxt_texture_free(t);
     free_input(&in);
     return 0;

@@ -11,6 +11,29 @@
 #include <time.h>
 #include <unistd.h>
 
+/* Incidence bands of the error table, degrees from the entry face's normal. */
+static const double edges[5] = {0, 30, 60, 80, 90.0001};
+
+/* |dT| by incidence angle from the entry face's normal: where grazing hurts. */
+static void by_incidence(const vxt_texture *t, const double *o, const double *d, const double *e2, long n,
+                         double bmax[4], double bsum2[4], long bcount[4]) {
+    for (long i = 0; i < n; i++) {
+        vxt_hit h;
+        vxt_trace(t, o + 3 * i, d + 3 * i, &h);
+        if (h.face < 0) continue;
+        double ta = tan(h.alpha), tb = tan(h.beta);
+        double inc = acos(1 / sqrt(1 + ta * ta + tb * tb)) * 180 / 3.14159265358979323846;
+        if (!isfinite(inc)) inc = 90;
+        for (int b = 0; b < 4; b++)
+            if (inc >= edges[b] && inc < edges[b + 1]) {
+                double e = fabs(e2[i]);
+                bmax[b] = e > bmax[b] ? e : bmax[b];
+                bsum2[b] += e * e;
+                bcount[b]++;
+            }
+    }
+}
+
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1;
@@ -60,25 +83,9 @@ int cmd_eval(int argc, char **argv) {
         if (te[i] > max_tau) max_tau = te[i];
     }
     mean_tau /= (double)n;
-    /* Error by incidence angle from the entry face's normal: where grazing hurts. */
-    static const double edges[5] = {0, 30, 60, 80, 90.0001};
     double bmax[4] = {0}, bsum2[4] = {0};
     long bcount[4] = {0};
-    for (long i = 0; i < n; i++) {
-        vxt_hit h;
-        vxt_trace(t, o + 3 * i, d + 3 * i, &h);
-        if (h.face < 0) continue;
-        double ta = tan(h.alpha), tb = tan(h.beta);
-        double inc = acos(1 / sqrt(1 + ta * ta + tb * tb)) * 180 / 3.14159265358979323846;
-        if (!isfinite(inc)) inc = 90;
-        for (int b = 0; b < 4; b++)
-            if (inc >= edges[b] && inc < edges[b + 1]) {
-                double e = fabs(e2[i]);
-                bmax[b] = e > bmax[b] ? e : bmax[b];
-                bsum2[b] += e * e;
-                bcount[b]++;
-            }
-    }
+    by_incidence(t, o, d, e2, n, bmax, bsum2, bcount);
     tool_errstats st, sT;
     tool_errstats_compute(e1, (size_t)n, &st);
     tool_errstats_compute(e2, (size_t)n, &sT);
