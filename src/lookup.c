@@ -287,10 +287,12 @@ double vxt_trace_level(const vxt_texture *t, const double origin[3], const doubl
     return trace_core(t, origin, dir, hit, &q);
 }
 
-/* Rays in flight in a batch: the lookup of ray i runs while the table rows of
- * ray i + BATCH_AHEAD - 1 are being fetched.  Lookups are latency-bound (a
- * 256-tap pair lookup touches about 64 cache lines spread over the table). */
-#define BATCH_AHEAD 4
+/* Rays a batch handles at once: their entries are found and their table rows
+ * requested, then they are looked up.  Lookups are latency-bound (a 256-tap
+ * pair lookup touches about 64 cache lines spread over the table). */
+#ifndef BATCH_BLOCK
+#define BATCH_BLOCK 16
+#endif
 
 void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
                      double *transmittance) {
@@ -303,19 +305,19 @@ void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, cons
         }
         return;
     }
-    vxt__entry ring[BATCH_AHEAD];
-    int in[BATCH_AHEAD];
-    for (size_t i = 0; i < n + BATCH_AHEAD - 1; i++) {
-        if (i < n) { /* find ray i's cells and start fetching them */
-            vxt__entry *e = &ring[i % BATCH_AHEAD];
-            in[i % BATCH_AHEAD] = vxt__ray_entry(t, origins + 3 * i, dirs + 3 * i, e);
-            if (in[i % BATCH_AHEAD]) K->prefetch(t, e);
+    /* a block's rows are all requested before the first lookup reads them */
+    vxt__entry block[BATCH_BLOCK];
+    int in[BATCH_BLOCK];
+    for (size_t b0 = 0; b0 < n; b0 += BATCH_BLOCK) {
+        size_t m = n - b0 < BATCH_BLOCK ? n - b0 : BATCH_BLOCK;
+        for (size_t k = 0; k < m; k++) {
+            in[k] = vxt__ray_entry(t, origins + 3 * (b0 + k), dirs + 3 * (b0 + k), &block[k]);
+            if (in[k]) K->prefetch(t, &block[k]);
         }
-        if (i + 1 < BATCH_AHEAD) continue;
-        size_t r = i + 1 - BATCH_AHEAD; /* the ray whose rows should be in by now */
-        const vxt__entry *e = &ring[r % BATCH_AHEAD];
-        double v = in[r % BATCH_AHEAD] ? chord_share(K->lookup(t, 0, e), e) : 0;
-        tau[r] = v;
-        if (transmittance) transmittance[r] = exp(-v);
+        for (size_t k = 0; k < m; k++) {
+            double v = in[k] ? chord_share(K->lookup(t, 0, &block[k]), &block[k]) : 0;
+            tau[b0 + k] = v;
+            if (transmittance) transmittance[b0 + k] = exp(-v);
+        }
     }
 }
