@@ -52,7 +52,8 @@ typedef enum vxt_result {
     VXT_ERR_INFLATE,     /* a zlib stream is malformed or has the wrong length */
     VXT_ERR_CANCELLED,   /* the progress callback asked to stop */
     VXT_ERR_PARSE,       /* a scene text has a syntax or value error */
-    VXT_ERR_THREAD       /* a worker thread could not be started */
+    VXT_ERR_THREAD       /* reserved, not returned: when a worker cannot start, the work runs on
+                          * the threads that did (the output is the same) */
 } vxt_result;
 
 /* A static English description of a result code (never NULL). */
@@ -337,7 +338,8 @@ VXT_API void vxt_open_options_init(vxt_open_options *o);
  * return the number of bytes read (less than size only at end of input). */
 typedef size_t (*vxt_read_fn)(void *user, uint64_t offset, void *dst, size_t size);
 
-/* Open from a memory buffer (not retained after return). */
+/* Open from a memory buffer: read whole and not retained after return, unless
+ * opt->lazy, when it must outlive the texture (chunks are read on demand). */
 VXT_API vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open_options *opt,
                                    vxt_texture **out, vxt_diag *diag);
 /* Open from a read callback of an input of `size` bytes. */
@@ -422,10 +424,23 @@ VXT_API void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out);
 VXT_API vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag);
 
 /* One chunk of the container a texture was read from (its index entry). */
+/* How a chunk is stored (format-spec 5, 6): vxt_chunk_info.codec and .filter. */
+typedef enum vxt_codec {
+    VXT_CODEC_STORED = 0,
+    VXT_CODEC_ZLIB = 1,
+    VXT_CODEC_QUADTREE = 2,         /* quadtree tables of tau */
+    VXT_CODEC_QUADTREE_OPACITY = 3, /* quadtree tables of opacity */
+    VXT_CODEC_QUANT = 4,            /* uniform steps, predicted, zlib (read only) */
+    VXT_CODEC_QUANT_RANGE = 5       /* uniform steps, predicted, range-coded */
+} vxt_codec;
+typedef enum vxt_chunk_filter {
+    VXT_CHUNK_FILTER_NONE = 0,
+    VXT_CHUNK_FILTER_CELL_DELTA = 1 /* each table minus the previous one, in byte planes */
+} vxt_chunk_filter;
+
 typedef struct vxt_chunk_info {
     uint32_t level, face, j0, k0, nj, nk; /* which tile of which face: spatial samples j0.., k0.. */
-    uint32_t codec,
-        filter; /* 0 stored / 1 zlib / 2 quadtree / 3 quadtree of opacity; 0 none / 1 cell delta */
+    uint32_t codec, filter;               /* vxt_codec, vxt_chunk_filter */
     uint64_t offset, stored_size, raw_size;
     uint32_t crc;
 } vxt_chunk_info;
