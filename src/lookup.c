@@ -68,21 +68,31 @@ static float lookup_coords(const vxt_texture *t, int face, double u, double v, d
     return answer0(t, &e);
 }
 
-/* A line from face point (u, v) along face-local direction d, for the kinds
- * that do not index by direction: traced in object space. */
-static float lookup_line(const vxt_texture *t, int face, double u, double v, const double d[3]) {
+/* The object-space line from face point (u, v) along face-local direction d
+ * (inward part only): point p on the face plane, unit direction w; 0 if d
+ * has no length. */
+static int face_line(const vxt_texture *t, int face, double u, double v, const double d[3], double p[3],
+                     double w[3]) {
     const vxt_face_info *F = &t->faces[face];
-    double p[3], w[3], l = 0;
+    double l = 0;
     for (int i = 0; i < 3; i++) {
         p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
         w[i] = d[0] * F->S[i] + d[1] * F->Up[i] + (d[2] > 0 ? d[2] : 0) * F->N[i];
         l += w[i] * w[i];
     }
     l = sqrt(l);
-    if (!(l > 0) || !isfinite(l)) return NAN;
+    if (!(l > 0) || !isfinite(l)) return 0;
     for (int i = 0; i < 3; i++)
         w[i] /= l;
-    p[face / 2] = F->origin[face / 2];
+    return 1;
+}
+
+/* A line from face point (u, v) along face-local direction d, for the kinds
+ * that do not index by direction: traced in object space. */
+static float lookup_line(const vxt_texture *t, int face, double u, double v, const double d[3]) {
+    double p[3], w[3];
+    if (!face_line(t, face, u, v, d, p, w)) return NAN;
+    p[face / 2] = t->faces[face].origin[face / 2];
     vxt__entry e;
     memset(&e, 0, sizeof e);
     e.faces_on = vxt__entry_at(t, p, w, p, w, &e.face, &e.u, &e.v, e.loc);
@@ -99,29 +109,19 @@ float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const d
     double fa, fb;
     if (t->lines_once) { /* the line may be stored where it leaves */
         const vxt_face_info *F = &t->faces[face];
-        double p[3], w[3], l = 0;
-        for (int i = 0; i < 3; i++) {
-            p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
-            w[i] = d[0] * F->S[i] + d[1] * F->Up[i] + (d[2] > 0 ? d[2] : 0) * F->N[i];
-            l += w[i] * w[i];
-        }
-        l = sqrt(l);
-        if (l > 0 && isfinite(l)) {
-            for (int i = 0; i < 3; i++)
-                w[i] /= l;
-            if (vxt__line_reversed(t, w)) {
-                p[face / 2] = F->origin[face / 2];
-                double te = vxt__exit_distance(t->lo, t->hi, p, w), q[3], rn[3], loc[3];
-                for (int i = 0; i < 3; i++) {
-                    q[i] = p[i] + te * w[i];
-                    rn[i] = -w[i];
-                }
-                int tf;
-                double tu, tv;
-                vxt__entry_at(t, q, rn, q, rn, &tf, &tu, &tv, loc);
-                vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
-                return lookup_coords(t, tf, tu, tv, fa, fb);
+        double p[3], w[3];
+        if (face_line(t, face, u, v, d, p, w) && vxt__line_reversed(t, w)) {
+            p[face / 2] = F->origin[face / 2];
+            double te = vxt__exit_distance(t->lo, t->hi, p, w), q[3], rn[3], loc[3];
+            for (int i = 0; i < 3; i++) {
+                q[i] = p[i] + te * w[i];
+                rn[i] = -w[i];
             }
+            int tf;
+            double tu, tv;
+            vxt__entry_at(t, q, rn, q, rn, &tf, &tu, &tv, loc);
+            vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
+            return lookup_coords(t, tf, tu, tv, fa, fb);
         }
     }
     vxt_param_from_dir(t->param, t->lv[0].na, d, &fa, &fb);

@@ -20,31 +20,12 @@ static vxt_texture *bake_pairs(const vxt_scene *s, int cells, vxt_interp interp,
     return test_bake_with(s, &o);
 }
 
-/* Exact tau of the world ray (o, d) inside the box (identity transform). */
+/* Exact tau of the world ray (o, d) inside the box (identity transform; the
+ * scene clips to its box). */
 static double exact(const vxt_scene *s, const double o[3], const double d[3]) {
-    double lo[3], hi[3], t0 = -INFINITY, t1 = INFINITY;
-    vxt_scene_box(s, lo, hi);
-    for (int a = 0; a < 3; a++) {
-        if (d[a] == 0) {
-            if (o[a] < lo[a] || o[a] > hi[a]) return 0;
-            continue;
-        }
-        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-        if (ta > tb) {
-            double x = ta;
-            ta = tb;
-            tb = x;
-        }
-        t0 = ta > t0 ? ta : t0;
-        t1 = tb < t1 ? tb : t1;
-    }
-    if (!(t1 > t0)) return 0;
-    if (t0 < 0) t0 = 0;
     double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    double dn[3] = {d[0] / l, d[1] / l, d[2] / l}, p[3];
-    for (int i = 0; i < 3; i++)
-        p[i] = o[i] + t0 * d[i];
-    return vxt_scene_integrate(s, p, dn, 0, (t1 - t0) * l);
+    double dn[3] = {d[0] / l, d[1] / l, d[2] / l};
+    return vxt_scene_integrate(s, o, dn, 0, INFINITY);
 }
 
 /* The object-space point of node (j, k) of face f (unit box, n cells an edge). */
