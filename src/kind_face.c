@@ -80,6 +80,29 @@ static float lookup_cubic(const vxt__level *L, double pos_bias, int face, double
     return sum > 0 ? sum : 0;
 }
 
+/* Start fetching the rows a level-0 lookup at e reads: four spatial samples,
+ * four direction rows each (two bilinear), four samples a row. */
+static void prefetch(const vxt_texture *t, const vxt__entry *e) {
+    const vxt__level *L = &t->lv[0];
+    int face = e->f;
+    uint32_t J = L->grid[face][0], K = L->grid[face][1];
+    size_t j0, js, k0, ks, ia[4], ib[4];
+    float wu, wv, wa[4], wb[4];
+    axis_weights(e->x[0] * L->pos_scale[face][0] + t->pos_bias, J, &j0, &js, &wu);
+    axis_weights(e->x[1] * L->pos_scale[face][1] + t->pos_bias, K, &k0, &ks, &wv);
+    cubic_weights(e->x[2], L->na, ia, wa);
+    cubic_weights(e->x[3], L->nb, ib, wb);
+    size_t cell_stride = (size_t)L->na * L->nb, row_stride = (size_t)J * cell_stride;
+    const float *base = L->tab[face] + k0 * row_stride + j0 * cell_stride;
+    const float *c[4] = {base, base + js * cell_stride, base + ks * row_stride,
+                         base + ks * row_stride + js * cell_stride};
+    for (int i = 0; i < 4; i++)
+        for (int y = 0; y < 4; y++) {
+            __builtin_prefetch(c[i] + ib[y] * L->na + ia[0]);
+            __builtin_prefetch(c[i] + ib[y] * L->na + ia[3]);
+        }
+}
+
 /* The blend of one level's 16 samples around (u, v, fa, fb), fa and fb in that
  * level's own direction units.  The complete-texture hot path. */
 static float lookup_frac(const vxt__level *L, double pos_bias, int face, double u, double v, double fa,
@@ -366,6 +389,7 @@ const vxt__kind vxt__kind_face = {
     .coords = table_coords,
     .lookup = lookup_tab,
     .lookup_checked = lookup_checked,
+    .prefetch = prefetch,
     .dir_step = dir_step,
     .bake_begin = bake_begin,
     .bake_cell = bake_cell,
