@@ -273,8 +273,10 @@ static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *op
                 S->ok[S->nok++] = (tried){c, a, p};
             if (p <= AUTO_RES_SHARE * E) break;
             /* held up by the directions: more cells no longer pay (real volumes
-             * improve slowly but steadily, so only a near-stall stops the walk) */
-            if (p > 0.97 * prev && c >= 16) break;
+             * improve slowly but steadily, so only a near-stall stops the walk).
+             * Face pairs have no directions to hold them up and their ladder
+             * steps are small, so they walk on to the largest table. */
+            if (!pairs && p > 0.97 * prev && c >= 16) break;
             prev = p;
         }
     }
