@@ -38,11 +38,14 @@ endif()
 
 set(VXT_SOURCES
   src/alloc.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
-  src/bake_options.c src/bake.c src/autores.c src/texture.c src/cells.c src/lookup.c src/kind_face.c src/kind_pairs.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/chunk_decode.c
+  src/bake_options.c src/bake.c src/autores.c src/texture.c src/store.c src/lookup.c src/kind_face.c src/kind_pairs.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/chunk_decode.c
   src/volume.c src/volume_io.c src/quadtree.c src/codec_quant.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c)
 
 # OpenVDB import is optional: built when the library and headers are found.
 set(VXT_OPENVDB AUTO CACHE STRING "Build the OpenVDB importer: AUTO, ON or OFF")
+if(VXT_FUZZ) # the harnesses do not reach OpenVDB: the stub keeps the fuzz build C only
+  set(VXT_OPENVDB OFF)
+endif()
 set(VXT_HAVE_OPENVDB OFF)
 if(NOT VXT_OPENVDB STREQUAL "OFF")
   find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
@@ -68,20 +71,37 @@ if(NOT VXT_HAVE_OPENVDB)
   message(STATUS "OpenVDB importer: not built")
 endif()
 
+# The sources compile once, into an object library that the static and shared
+# libraries (and, in a fuzz configure, the harnesses) are made from.
+add_library(vxt_objects OBJECT ${VXT_SOURCES})
+target_include_directories(vxt_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(vxt_objects PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
+  "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>" -fvisibility=hidden
+  # the quadtree codec predicts from its binary32 reconstruction: every
+  # decoder must round it the same way, so no fused multiply-adds
+  -ffp-contract=off)
+target_link_libraries(vxt_objects PRIVATE ZLIB::ZLIB Threads::Threads)
+if(WIN32)
+  target_compile_definitions(vxt_objects PRIVATE VXT_SHARED_BUILD) # dllexport the API
+endif()
+if(VXT_FUZZ) # libFuzzer coverage in every object; checksums accepted (reader.h)
+  target_compile_options(vxt_objects PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=all)
+  target_compile_definitions(vxt_objects PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+endif()
+if(VXT_HAVE_OPENVDB)
+  target_include_directories(vxt_objects SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+endif()
+
 function(vxt_library name kind)
-  add_library(${name} ${kind} ${VXT_SOURCES})
+  add_library(${name} ${kind} $<TARGET_OBJECTS:vxt_objects>)
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_compile_options(${name} PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
-    "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>" -fvisibility=hidden
-    # the quadtree codec predicts from its binary32 reconstruction: every
-    # decoder must round it the same way, so no fused multiply-adds
-    -ffp-contract=off)
   target_link_libraries(${name} PRIVATE ZLIB::ZLIB Threads::Threads m)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME vxt PUBLIC_HEADER include/vxt.h)
   if(VXT_HAVE_OPENVDB)
-    target_include_directories(${name} SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+    set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
     target_link_libraries(${name} PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
     target_compile_definitions(${name} PUBLIC VXT_HAVE_OPENVDB=1)
   endif()
@@ -90,38 +110,55 @@ vxt_library(vxt_static STATIC)
 vxt_library(vxt_shared SHARED)
 set_target_properties(vxt_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME vxt)
 set_target_properties(vxt_static PROPERTIES EXPORT_NAME vxt_static)
-target_compile_definitions(vxt_shared PRIVATE VXT_SHARED_BUILD)
 add_library(vxt::vxt ALIAS vxt_shared)
 add_library(vxt::vxt_static ALIAS vxt_static)
 
+# The tool and the bench write images through OpenEXRCore and libpng; the
+# library needs neither.  A format whose library is missing is refused by name.
 if(VXT_BUILD_TOOL)
   # OpenEXRCore: prefer the CMake package; Debian bookworm's Imath config
   # references python3-imath files and fails without them, so fall back to the
   # plain header and library (the C core needs neither Imath nor C++).
   find_package(OpenEXR 3 CONFIG QUIET)
   if(NOT TARGET OpenEXR::OpenEXRCore)
-    find_path(OPENEXRCORE_INCLUDE_DIR openexr.h PATH_SUFFIXES OpenEXR REQUIRED)
-    find_library(OPENEXRCORE_LIBRARY NAMES OpenEXRCore OpenEXRCore-3_1 REQUIRED)
-    add_library(OpenEXR::OpenEXRCore UNKNOWN IMPORTED)
-    set_target_properties(OpenEXR::OpenEXRCore PROPERTIES
-      IMPORTED_LOCATION ${OPENEXRCORE_LIBRARY}
-      INTERFACE_INCLUDE_DIRECTORIES ${OPENEXRCORE_INCLUDE_DIR})
-    message(STATUS "OpenEXRCore: ${OPENEXRCORE_LIBRARY} (without the CMake package)")
+    find_path(OPENEXRCORE_INCLUDE_DIR openexr.h PATH_SUFFIXES OpenEXR)
+    find_library(OPENEXRCORE_LIBRARY NAMES OpenEXRCore OpenEXRCore-3_1)
+    if(OPENEXRCORE_INCLUDE_DIR AND OPENEXRCORE_LIBRARY)
+      add_library(OpenEXR::OpenEXRCore UNKNOWN IMPORTED)
+      set_target_properties(OpenEXR::OpenEXRCore PROPERTIES
+        IMPORTED_LOCATION ${OPENEXRCORE_LIBRARY}
+        INTERFACE_INCLUDE_DIRECTORIES ${OPENEXRCORE_INCLUDE_DIR})
+    endif()
   endif()
-  find_package(PNG REQUIRED)
+  find_package(PNG QUIET)
+  add_library(vxt_images STATIC tools/image.c)
+  target_compile_options(vxt_images PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_images PUBLIC m)
+  set(VXT_TOOL_FORMATS "")
+  if(TARGET OpenEXR::OpenEXRCore)
+    target_compile_definitions(vxt_images PRIVATE VXT_TOOL_EXR)
+    target_link_libraries(vxt_images PUBLIC OpenEXR::OpenEXRCore)
+    list(APPEND VXT_TOOL_FORMATS exr)
+  endif()
+  if(TARGET PNG::PNG)
+    target_compile_definitions(vxt_images PRIVATE VXT_TOOL_PNG)
+    target_link_libraries(vxt_images PUBLIC PNG::PNG)
+    list(APPEND VXT_TOOL_FORMATS png)
+  endif()
+  message(STATUS "vxt tool image formats: ${VXT_TOOL_FORMATS} (of exr png)")
   add_executable(vxt_tool tools/vxt.c tools/args.c tools/cmd_bake.c tools/cmd_info.c tools/cmd_trace.c
-    tools/cmd_render.c tools/cmd_eval.c tools/image.c tools/stats.c)
+    tools/cmd_render.c tools/cmd_eval.c tools/stats.c)
   target_compile_options(vxt_tool PRIVATE ${VXT_WARNINGS})
-  target_link_libraries(vxt_tool PRIVATE vxt_static OpenEXR::OpenEXRCore PNG::PNG m)
+  target_link_libraries(vxt_tool PRIVATE vxt_static vxt_images m)
   set_target_properties(vxt_tool PROPERTIES OUTPUT_NAME vxt)
   install(TARGETS vxt_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
 option(VXT_BUILD_BENCH "Build the benchmark program (run it with scripts/bench.sh)" ON)
 if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the tool's exporters
-  add_executable(vxt_bench bench/bench.c bench/svg.c tools/stats.c tools/image.c)
+  add_executable(vxt_bench bench/bench.c bench/svg.c tools/stats.c)
   target_compile_options(vxt_bench PRIVATE ${VXT_WARNINGS})
-  target_link_libraries(vxt_bench PRIVATE vxt_static OpenEXR::OpenEXRCore PNG::PNG ZLIB::ZLIB Threads::Threads m)
+  target_link_libraries(vxt_bench PRIVATE vxt_static vxt_images ZLIB::ZLIB Threads::Threads m)
   add_executable(vxt_bench_levels bench/levels.c tools/stats.c)
   target_compile_options(vxt_bench_levels PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_bench_levels PRIVATE vxt_static m)

@@ -5,7 +5,10 @@ connected component of more than one file) and exits 1 if there is one.
 usage: scripts/call_cycles.py BUILD_DIR"""
 import glob, os, subprocess, sys
 
-objs = glob.glob(os.path.join(sys.argv[1] if len(sys.argv) > 1 else "build", "CMakeFiles/vxt_static.dir/src/*.o"))
+build = sys.argv[1] if len(sys.argv) > 1 else "build"
+objs = glob.glob(os.path.join(build, "CMakeFiles/vxt_objects.dir/src/*.o"))
+if len(objs) < 10:  # an empty glob would pass with no edges at all
+    sys.exit("call_cycles: found %d library objects under %s/CMakeFiles/vxt_objects.dir/src" % (len(objs), build))
 defs, uses = {}, {}
 for o in objs:
     name = os.path.basename(o).split(".")[0]

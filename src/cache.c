@@ -6,6 +6,7 @@
  * (always under the lock) never pulls a table from under a reader, and a cache
  * smaller than four chunks is slow but still correct. */
 #include "reader.h"
+#include "store.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -35,7 +36,7 @@ struct vxt__lazy {
 };
 
 static size_t tile_bytes(const vxt_texture *t, size_t ci) {
-    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt_chunk_info *c = vxt__chunk(t, ci);
     const vxt__level *L = &t->lv[c->level];
     return (size_t)c->nj * c->nk * L->per_cell[c->face] * sizeof(float);
 }
@@ -43,32 +44,32 @@ static size_t tile_bytes(const vxt_texture *t, size_t ci) {
 vxt_result vxt__lazy_attach(vxt_texture *t, const vxt__reader *R, vxt_diag *diag) {
     struct vxt__lazy *z = vxt__calloc(t->ap, 1, sizeof *z);
     if (!z) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
-    z->slots = vxt__calloc(t->ap, t->chunk_count ? t->chunk_count : 1, sizeof *z->slots);
+    z->slots = vxt__calloc(t->ap, vxt__chunk_count(t) ? vxt__chunk_count(t) : 1, sizeof *z->slots);
     if (!z->slots || pthread_mutex_init(&z->mu, NULL) != 0) {
         vxt__free(t->ap, z->slots);
         vxt__free(t->ap, z);
         return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
     }
-    for (size_t i = 0; i < t->chunk_count; i++)
+    for (size_t i = 0; i < vxt__chunk_count(t); i++)
         z->slots[i].prev = z->slots[i].next = NONE;
     z->head = z->tail = NONE;
     z->R = *R;
     z->R.a = t->ap;
     z->R.diag = &z->err;
     z->status = VXT_OK;
-    t->lazy = z;
+    t->store->lazy = z;
     return VXT_OK;
 }
 
 void vxt__lazy_own(vxt_texture *t, void *p, void (*release)(void *p, const vxt_allocator *a)) {
-    t->lazy->owned = p;
-    t->lazy->release = release;
+    t->store->lazy->owned = p;
+    t->store->lazy->release = release;
 }
 
 void vxt__lazy_free(vxt_texture *t) {
-    struct vxt__lazy *z = t->lazy;
+    struct vxt__lazy *z = vxt__lazy_of(t);
     if (!z) return;
-    for (size_t i = 0; i < t->chunk_count; i++)
+    for (size_t i = 0; i < vxt__chunk_count(t); i++)
         vxt__free(t->ap, z->slots[i].data);
     vxt__free(t->ap, z->slots);
     vxt__free(t->ap, z->buf);
@@ -76,15 +77,15 @@ void vxt__lazy_free(vxt_texture *t) {
     if (z->release) z->release(z->owned, t->ap);
     pthread_mutex_destroy(&z->mu);
     vxt__free(t->ap, z);
-    t->lazy = NULL;
+    t->store->lazy = NULL;
 }
 
 void vxt__lazy_lock(const vxt_texture *t) {
-    pthread_mutex_lock(&t->lazy->mu);
+    pthread_mutex_lock(&t->store->lazy->mu);
 }
 
 void vxt__lazy_unlock(const vxt_texture *t) {
-    pthread_mutex_unlock(&t->lazy->mu);
+    pthread_mutex_unlock(&t->store->lazy->mu);
 }
 
 static void unlink_slot(struct vxt__lazy *z, size_t i) {
@@ -115,7 +116,7 @@ static void record(struct vxt__lazy *z, vxt_result r) {
 
 /* Fetch and decode chunk ci; 0 on failure (recorded). */
 static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
-    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt_chunk_info *c = vxt__chunk(t, ci);
     size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size, bytes = tile_bytes(t, ci);
     if (n > z->cap) {
         uint8_t *nb = vxt__realloc(t->ap, z->buf, n);
@@ -163,7 +164,7 @@ static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
 
 const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uint32_t k) {
     vxt_texture *t = (vxt_texture *)tc; /* the cache is the mutable part of a const texture */
-    struct vxt__lazy *z = t->lazy;
+    struct vxt__lazy *z = t->store->lazy;
     size_t ci = vxt__chunk_of(t, l, f, j, k);
     slot *s = &z->slots[ci];
     if (!s->data) {
@@ -176,7 +177,7 @@ const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uin
         unlink_slot(z, ci);
         push_front(z, ci);
     }
-    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt_chunk_info *c = vxt__chunk(t, ci);
     const vxt__level *L = &t->lv[l];
     return s->data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * L->per_cell[f];
 }
@@ -184,12 +185,12 @@ const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uin
 void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
     memset(out, 0, sizeof *out);
     if (!t) return;
-    if (!t->lazy) {
-        out->bytes_read = t->bytes_read;
-        out->chunks_fetched = t->chunk_count;
+    struct vxt__lazy *z = vxt__lazy_of(t);
+    if (!z) {
+        out->bytes_read = t->store ? t->store->bytes_read : 0;
+        out->chunks_fetched = vxt__chunk_count(t);
         return;
     }
-    struct vxt__lazy *z = t->lazy;
     pthread_mutex_lock(&z->mu);
     out->bytes_read = z->R.bytes_read;
     out->chunks_fetched = z->fetched;
@@ -199,8 +200,8 @@ void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
 }
 
 vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag) {
-    if (!t || !t->lazy) return VXT_OK;
-    struct vxt__lazy *z = t->lazy;
+    struct vxt__lazy *z = t ? vxt__lazy_of(t) : NULL;
+    if (!z) return VXT_OK;
     pthread_mutex_lock(&z->mu);
     vxt_result r = z->status;
     if (diag) *diag = z->err;

@@ -117,7 +117,7 @@ void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs) {
 }
 
 float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells) {
-    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt_chunk_info *c = vxt__chunk(t, ci);
     const vxt__level *L = &t->lv[c->level];
     *row_cells = L->grid[c->face][0];
     return L->tab[c->face] + ((size_t)c->k0 * L->grid[c->face][0] + c->j0) * L->per_cell[c->face];
@@ -125,7 +125,7 @@ float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells) {
 
 vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
                              size_t row_cells, vxt__chunk_scratch *cs) {
-    const vxt_chunk_info *c = &t->chunks[ci];
+    const vxt_chunk_info *c = vxt__chunk(t, ci);
     const vxt__level *L = &t->lv[c->level];
     size_t w = vxt__sample_size(t->type), per_cell = L->per_cell[c->face];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;

@@ -250,7 +250,7 @@ static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__
 }
 
 /* Check every index entry against the grids, in the progressive order, before
- * any offset is trusted; fill t->chunks. */
+ * any offset is trusted; fill the store's chunk index. */
 static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
                               uint64_t data_off, uint64_t data_end) {
     size_t w = vxt__sample_size(t->type);
@@ -264,9 +264,8 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     "INDX.count = %u: the levels' sample grids and tile size need %llu chunks", count,
                     (unsigned long long)expected);
     /* count <= max_chunks, and the INDX block that holds the entries was read whole */
-    t->chunks = vxt__calloc(R->a, count ? count : 1, sizeof *t->chunks);
-    if (!t->chunks) return FAIL(VXT_ERR_NOMEM, "out of memory for the chunk index");
-    t->chunk_count = count;
+    vxt_result r = vxt__store_attach(t, count, R->diag);
+    if (r != VXT_OK) return r;
     uint64_t off = data_off;
     uint32_t ci = 0;
     for (int l = t->level_count - 1; l >= 0; l--) {
@@ -317,8 +316,8 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     if (data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER)
                         return FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region",
                                     ci, (unsigned long long)csize);
-                    t->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
-                                                     codec,       filter,      off, csize, rsize, crc};
+                    t->store->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
+                                                            codec,       filter,      off, csize, rsize, crc};
                     off += VXT__CHUNK_LEADER + csize;
                 }
         }

@@ -37,8 +37,8 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     memset(&cs, 0, sizeof cs);
     uint8_t *buf = NULL;
     size_t cap = 0;
-    for (size_t ci = 0; ci < t->chunk_count && r == VXT_OK; ci++) {
-        const vxt_chunk_info *c = &t->chunks[ci];
+    for (size_t ci = 0; ci < vxt__chunk_count(t) && r == VXT_OK; ci++) {
+        const vxt_chunk_info *c = vxt__chunk(t, ci);
         size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size;
         if (n > cap) {
             uint8_t *nb = vxt__realloc(R->a, buf, n);
@@ -82,7 +82,7 @@ static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const
             *out = NULL;
         }
     } else if (r == VXT_OK) {
-        (*out)->bytes_read = R.bytes_read;
+        (*out)->store->bytes_read = R.bytes_read;
     }
     return r;
 }

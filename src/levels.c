@@ -1,6 +1,7 @@
 /* Levels of detail: each coarse level is prefiltered from the next finer one
  * by the table kind (kind.h); this file owns the pyramid's lifetime. */
 #include "kind.h"
+#include "store.h"
 
 vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag) {
     if (count < 0 || count > VXT__MAX_LEVELS)
@@ -11,10 +12,7 @@ vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag) {
             vxt__free(t->ap, t->lv[l].tab[f]);
             t->lv[l].tab[f] = NULL;
         }
-    /* a file's chunk index no longer describes these levels */
-    vxt__free(t->ap, t->chunks);
-    t->chunks = NULL;
-    t->chunk_count = 0;
+    vxt__store_drop(t); /* a file's chunk index and flags no longer describe these levels */
     t->level_count = count ? count : vxt__kind_of(t)->default_levels(t);
     if (!vxt__texture_prepare(t)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels: invalid geometry");
     for (int l = 1; l < t->level_count; l++) {
@@ -38,8 +36,6 @@ vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag *diag) {
         return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
                          "levels: the file stores each line once, so its tables hold arbitrary values where "
                          "the line is stored at its other end; rebuild levels from a bake");
-    vxt__free(t->ap, (void *)t->ready); /* a finished stream's flags index the old chunks */
-    t->ready = NULL;
     vxt_result r = vxt__build_levels(t, count, diag);
     if (r != VXT_OK) { /* leave a valid single-level texture */
         for (int l = 1; l < VXT__MAX_LEVELS; l++)

@@ -1,6 +1,7 @@
 /* The query hot path: interpolated lookups and world-space traces.  Nothing
  * here allocates or writes to the texture. */
 #include "kind.h"
+#include "store.h"
 
 #include <math.h>
 
@@ -26,7 +27,7 @@ static double answer(const vxt_texture *t, const vxt__entry *e, double lambda, d
         if (l > top) {
             *used = -1;
             *flags |= VXT_HIT_NODATA;
-            return t->lazy ? NAN : 0;
+            return vxt__lazy_of(t) ? NAN : 0;
         }
         if (l > l0) {
             *flags |= VXT_HIT_COARSER;

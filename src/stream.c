@@ -82,9 +82,9 @@ static size_t take(vxt_stream *s, const uint8_t *p, size_t n, size_t want, vxt_r
 }
 
 static void finish_chunks(vxt_stream *s) {
-    if (s->next == s->t->chunk_count) {
+    if (s->next == vxt__chunk_count(s->t)) {
         s->st = S_DONE;
-        atomic_store_explicit(&s->t->partial, 0, memory_order_release);
+        atomic_store_explicit(&s->t->store->partial, 0, memory_order_release);
         vxt__chunk_scratch_free(s->R.a, &s->cs);
         vxt__free(s->R.a, s->buf);
         s->buf = NULL;
@@ -97,7 +97,7 @@ static vxt_result decode_next(vxt_stream *s, const uint8_t *bytes) {
     float *dst = vxt__chunk_dst(s->t, s->next, &row);
     vxt_result r = vxt__decode_chunk(&s->R, s->t, s->next, bytes, dst, row, &s->cs);
     if (r != VXT_OK) return fail(s, r);
-    atomic_store_explicit(&s->t->ready[s->next], 1, memory_order_release);
+    atomic_store_explicit(&s->t->store->ready[s->next], 1, memory_order_release);
     s->next++;
     s->R.bytes_read = s->fed;
     finish_chunks(s);
@@ -143,15 +143,10 @@ vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_dia
             if ((r = vxt__read_blocks(&s->R, &s->head, 0, &t)) != VXT_OK) break;
             s->R.read = NULL;
             s->R.user = NULL;
-            t->ready = vxt__calloc(s->R.a, t->chunk_count ? t->chunk_count : 1, sizeof *t->ready);
-            if (!t->ready) {
+            if ((r = vxt__store_stream(t, &s->err)) != VXT_OK) {
                 vxt_texture_free(t);
-                r = vxt__fail(&s->err, VXT_ERR_NOMEM, "stream: out of memory");
                 break;
             }
-            for (size_t i = 0; i < t->chunk_count; i++)
-                atomic_init(&t->ready[i], 0);
-            atomic_init(&t->partial, 1);
             s->t = t;
             s->len = 0;
             s->st = S_CHUNKS;
@@ -160,7 +155,7 @@ vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_dia
             continue;
         }
         /* S_CHUNKS */
-        const vxt_chunk_info *c = &s->t->chunks[s->next];
+        const vxt_chunk_info *c = vxt__chunk(s->t, s->next);
         size_t want = VXT__CHUNK_LEADER + (size_t)c->stored_size;
         if (s->len == 0 && size >= want) { /* whole in this piece: no copy */
             s->fed += want;
@@ -193,9 +188,10 @@ vxt_result vxt_stream_finish(vxt_stream *s, vxt_diag *diag) {
     if (s->st == S_DONE || s->st == S_TAKEN) return VXT_OK;
     vxt_result r;
     if (s->st == S_CHUNKS)
-        r = vxt__fail(
-            &s->err, VXT_ERR_TRUNCATED, "input ended after %llu of %llu bytes: %zu of %zu chunks arrived",
-            (unsigned long long)s->fed, (unsigned long long)s->head.file_end, s->next, s->t->chunk_count);
+        r = vxt__fail(&s->err, VXT_ERR_TRUNCATED,
+                      "input ended after %llu of %llu bytes: %zu of %zu chunks arrived",
+                      (unsigned long long)s->fed, (unsigned long long)s->head.file_end, s->next,
+                      vxt__chunk_count(s->t));
     else
         r = vxt__fail(&s->err, VXT_ERR_TRUNCATED, "input ended after %llu bytes, in the %s",
                       (unsigned long long)s->fed, s->st == S_HEAD ? "header" : "blocks and index");
@@ -226,7 +222,7 @@ void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st) {
     const vxt_texture *t = s->t;
     if (!t) return;
     st->have_texture = 1;
-    st->chunk_count = t->chunk_count;
+    st->chunk_count = vxt__chunk_count(t);
     st->chunks_done = s->next;
     /* levels arrive coarsest first, each one contiguous */
     for (int l = t->level_count - 1; l >= 0; l--) {

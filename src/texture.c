@@ -1,5 +1,6 @@
 /* The texture object: creation, metadata, transform and introspection. */
 #include "kind.h"
+#include "store.h"
 
 #include <math.h>
 #include <stdatomic.h>
@@ -84,12 +85,10 @@ void vxt_texture_free(vxt_texture *t) {
         copy = *a;
         a = &copy;
     }
-    vxt__lazy_free(t);
+    vxt__store_free(t);
     for (int l = 0; l < VXT__MAX_LEVELS; l++)
         for (int f = 0; f < VXT_FACES; f++)
             vxt__free(a, t->lv[l].tab[f]);
-    vxt__free(a, (void *)t->ready);
-    vxt__free(a, t->chunks);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -278,11 +277,12 @@ int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
         out->value_count += vxt__level_face_values(L, f);
         out->values_per_sample[f] = L->per_cell[f];
         size_t n = (size_t)L->tiles[f][0] * L->tiles[f][1];
-        for (size_t i = 0; i < n && t->chunks; i++) {
-            const vxt_chunk_info *c = &t->chunks[L->chunk0[f] + i];
+        const struct vxt__store *s = t->store;
+        for (size_t i = 0; i < n && s; i++) {
+            const vxt_chunk_info *c = &s->chunks[L->chunk0[f] + i];
             out->stored_bytes += c->stored_size + VXT__CHUNK_LEADER;
             out->chunks++;
-            if (!t->ready || atomic_load_explicit(&t->ready[L->chunk0[f] + i], memory_order_acquire))
+            if (!s->ready || atomic_load_explicit(&s->ready[L->chunk0[f] + i], memory_order_acquire))
                 out->chunks_ready++;
         }
     }
@@ -290,12 +290,12 @@ int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
 }
 
 size_t vxt_texture_chunk_count(const vxt_texture *t) {
-    return t->chunk_count;
+    return vxt__chunk_count(t);
 }
 
 int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out) {
-    if (i >= t->chunk_count) return 0;
-    *out = t->chunks[i];
+    if (i >= vxt__chunk_count(t)) return 0;
+    *out = *vxt__chunk(t, i);
     return 1;
 }
 

@@ -1,14 +1,10 @@
-/* The texture: box geometry (faces.c), levels, the model and its reader state, the cell accessor (cells.c),
+/* The texture: box geometry (faces.c), levels, the model, a handle on its reader state and the cell accessor (store.c),
  * and what the baker, levels builder and lines-once rule share. */
 #ifndef VXT_TEXTURE_H
 #define VXT_TEXTURE_H
 
 #include "alloc.h"
 #include "bytes.h"
-
-#ifndef __cplusplus
-#include <stdatomic.h>
-#endif
 
 #define VXT_FACES 6
 
@@ -48,7 +44,7 @@ typedef struct vxt__level {
 } vxt__level;
 
 #ifndef __cplusplus /* volume_vdb.cpp needs none of the texture */
-struct vxt__lazy;   /* chunk cache of a lazily opened texture (cache.c) */
+struct vxt__store;  /* reader state of a texture read from a file (store.h) */
 
 struct vxt_texture {
     vxt_allocator alloc;
@@ -71,14 +67,7 @@ struct vxt_texture {
     vxt__level lv[VXT__MAX_LEVELS];
     double max_error; /* > 0: the writer uses quadtree chunks within this bound */
     vxt_error_metric error_metric;
-    vxt_chunk_info *chunks; /* the index of the file this texture was read from */
-    size_t chunk_count;
-    /* While a stream is arriving: one flag per chunk (file order), set with
-     * release order once its samples are in; `partial` drops to 0 when all are. */
-    _Atomic(unsigned char) *ready;
-    _Atomic(int) partial;
-    struct vxt__lazy *lazy;
-    uint64_t bytes_read; /* what opening read (a lazy texture counts in its cache) */
+    struct vxt__store *store; /* NULL for a texture not read from a file */
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
 };
@@ -113,15 +102,8 @@ int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], c
  * plane exactly and inside the box . */
 void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);
 
-/* A lazy texture, or a stream not complete: queries check each chunk. */
-static inline int vxt__incomplete(const vxt_texture *t) {
-    return t->lazy || (t->ready && atomic_load_explicit(&t->partial, memory_order_acquire));
-}
-/* The chunk (file order) holding spatial sample (j, k) of face f at level l. */
-static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
-    const vxt__level *L = &t->lv[l];
-    return L->chunk0[f] + (size_t)(k / t->tile_cells) * L->tiles[f][0] + j / t->tile_cells;
-}
+/* A lazy texture, or a stream not complete: queries check each chunk (store.c). */
+int vxt__incomplete(const vxt_texture *t);
 /* Lines stored once (lines.c): is the object-space direction d answered by
  * its reverse; which direction samples of (level, face) a file must hold. */
 int vxt__line_reversed(const vxt_texture *t, const double d[3]);
@@ -144,20 +126,8 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
 vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag);
 /* The default level count for a level-0 geometry (levels.c). */
 int vxt__default_levels(const vxt_texture *t);
-/* Make t lazy: keep the reader's source for fetching chunks (cache.c). */
-struct vxt__reader;
-vxt_result vxt__lazy_attach(vxt_texture *t, const struct vxt__reader *R, vxt_diag *diag);
-/* Hand the lazy cache something to release with the texture (a mapping). */
-void vxt__lazy_own(vxt_texture *t, void *p, void (*release)(void *p, const vxt_allocator *a));
-/* Free a lazy texture's cache (cache.c). */
-void vxt__lazy_free(vxt_texture *t);
-/* Samples of spatial sample (j, k), face f, level l of a lazy texture, fetching
- * its chunk on first use; call with the cache locked (cache.c). */
-const float *vxt__lazy_cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
-void vxt__lazy_lock(const vxt_texture *t);
-void vxt__lazy_unlock(const vxt_texture *t);
 /* The values of spatial sample (j, k) of face f at level l, whatever the
- * storage (cells.c): resident tables, a stream (NULL until its chunk is in) or
+ * storage (store.c): resident tables, a stream (NULL until its chunk is in) or
  * a lazy cache (fetched on first use, NULL if it cannot be).  Lookups and
  * samples read tables only through it; with a lazy texture, call it between
  * vxt__cells_lock and vxt__cells_unlock and use the pointer before unlocking. */

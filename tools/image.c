@@ -1,9 +1,10 @@
-/* Image export: EXR through OpenEXR's C API, PNG through libpng. */
+/* Image export: EXR through OpenEXR's C API, PNG through libpng.  Either may be
+ * missing at configure time (VXT_TOOL_EXR, VXT_TOOL_PNG unset): the tool then
+ * refuses that format by name instead of failing to build. */
 #include "image.h"
 
 #include <errno.h>
 #include <math.h>
-#include <png.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#ifdef VXT_TOOL_EXR
 #include <openexr.h>
 
 int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
@@ -68,6 +70,17 @@ int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *cons
     }
     return 0;
 }
+#else
+int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
+                       const float *const *planes, char *err, size_t errsz) {
+    (void)w, (void)h, (void)nch, (void)names, (void)planes;
+    snprintf(err, errsz, "%s: this vxt was built without OpenEXR (install libopenexr-dev and rebuild)", path);
+    return -1;
+}
+#endif
+
+#ifdef VXT_TOOL_PNG
+#include <png.h>
 
 static uint8_t srgb8(float v) {
     if (!(v > 0)) return 0;
@@ -128,6 +141,13 @@ int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err
     free(row);
     return ok ? 0 : -1;
 }
+#else
+int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
+    (void)w, (void)h, (void)v;
+    snprintf(err, errsz, "%s: this vxt was built without libpng (install libpng-dev and rebuild)", path);
+    return -1;
+}
+#endif
 
 int vxt_tool_write_image(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
     size_t n = strlen(path);
