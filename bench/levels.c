@@ -186,7 +186,7 @@ static void prefixes(FILE *md, const subject *s, size_t nrays) {
                 s->label, 100 * frac[k], cut, 1e3 * tf, ss.chunks_done, ss.chunk_count, ss.finest_complete,
                 100.0 * (double)lvl0 / (double)nrays, 100.0 * (double)nodata / (double)nrays, a.rms, a.p99,
                 b.rms, b.p99);
-        vxt_stream_destroy(st);
+        vxt_stream_free(st);
     }
     free(o);
     free(d);

@@ -69,7 +69,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             if (vxt_trace(t, o3, d3, NULL) != vxt_trace(whole, o3, d3, NULL)) abort();
         }
     }
-    vxt_stream_destroy(s);
+    vxt_stream_free(s);
     o.lazy = 1;
     o.cache_bytes = 1u << 16;
     vxt_texture *lazy = NULL;

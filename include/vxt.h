@@ -9,7 +9,17 @@
  * traces, info, writing) may be called from any number of threads at once on
  * the same handle; none of them allocates.  vxt_scene is not thread-safe while
  * it is being built; once built, vxt_scene_density()/vxt_scene_integrate() are
- * read-only and may be called concurrently.  The library has no global state. */
+ * read-only and may be called concurrently.  The library has no global state.
+ *
+ * Conventions.  Every fallible call returns a vxt_result; calls that can fail
+ * for more than one reason also take a `vxt_diag *` (NULL if unwanted) naming
+ * the field and the expected value.  The setters (vxt_scene_set_box,
+ * vxt_scene_add_*, vxt_texture_set_*) take none: each checks its own arguments
+ * only, against the range its comment gives, so VXT_ERR_INVALID_ARG says it all.
+ * A NULL handle: destructors (vxt_*_free) do nothing, calls returning a
+ * vxt_result return VXT_ERR_INVALID_ARG, getters give zeros, 0 or NULL.  The
+ * lookups, traces and samples take a valid texture unchecked (the hot path).
+ * Out-pointers must be valid. */
 #ifndef VXT_H
 #define VXT_H
 
@@ -51,9 +61,9 @@ typedef enum vxt_result {
     VXT_ERR_LIMIT,       /* a declared size exceeds an open-option limit */
     VXT_ERR_INFLATE,     /* a zlib stream is malformed or has the wrong length */
     VXT_ERR_CANCELLED,   /* the progress callback asked to stop */
-    VXT_ERR_PARSE,       /* a scene text has a syntax or value error */
-    VXT_ERR_THREAD       /* reserved, not returned: when a worker cannot start, the work runs on
-                          * the threads that did (the output is the same) */
+    VXT_ERR_PARSE        /* a scene text or a volume header has a syntax or value error */
+    /* A worker thread that cannot start is no error: the work runs on the threads
+     * that did, and the output is the same. */
 } vxt_result;
 
 /* A static English description of a result code (never NULL). */
@@ -73,6 +83,10 @@ typedef struct vxt_allocator {
     void (*free_fn)(void *user, void *ptr);
     void *user;
 } vxt_allocator;
+
+/* A volumetric texture: box geometry, levels of tables, settings, metadata (opaque;
+ * built by vxt_bake or vxt_open_*, freed by vxt_texture_free). */
+typedef struct vxt_texture vxt_texture;
 
 /* ---- direction parameterizations ------------------------------------------ */
 typedef enum vxt_param {
@@ -283,11 +297,10 @@ typedef struct vxt_bake_options {
 /* Defaults for vxt_bake_options. */
 VXT_API void vxt_bake_options_init(vxt_bake_options *o);
 
-typedef struct vxt_texture vxt_texture;
-
 /* Bake a source into a texture.  Output is identical for any thread count. */
 VXT_API vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
                             vxt_diag *diag);
+/* ---- the texture: lifetime, metadata, settings --------------------------------- */
 /* Free a texture; NULL is allowed. */
 VXT_API void vxt_texture_free(vxt_texture *t);
 /* Set a metadata key/value (UTF-8, NUL-terminated; key not starting "vxt:" is user
@@ -544,7 +557,7 @@ VXT_API vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size,
 /* Declare the end of input: VXT_ERR_TRUNCATED if the file is not complete. */
 VXT_API vxt_result vxt_stream_finish(vxt_stream *s, vxt_diag *diag);
 /* The texture being decoded, NULL until the header, blocks and index are in;
- * owned by the stream (valid until vxt_stream_destroy or vxt_stream_take). */
+ * owned by the stream (valid until vxt_stream_free or vxt_stream_take). */
 VXT_API const vxt_texture *vxt_stream_texture(const vxt_stream *s);
 /* Take ownership of the texture (complete or not; free it with vxt_texture_free);
  * the stream accepts no more bytes. */
@@ -552,6 +565,8 @@ VXT_API vxt_texture *vxt_stream_take(vxt_stream *s);
 /* Progress of a stream. */
 VXT_API void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st);
 /* Free a stream and, unless taken, its texture; NULL is allowed. */
+VXT_API void vxt_stream_free(vxt_stream *s);
+/* The former name of vxt_stream_free, kept for programs written against 0.1. */
 VXT_API void vxt_stream_destroy(vxt_stream *s);
 
 /* Direction parameterization helpers (exposed for tools and tests). */

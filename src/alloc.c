@@ -95,7 +95,6 @@ const char *vxt_strerror(vxt_result r) {
     case VXT_ERR_INFLATE: return "compressed data is invalid";
     case VXT_ERR_CANCELLED: return "cancelled";
     case VXT_ERR_PARSE: return "parse error";
-    case VXT_ERR_THREAD: return "could not start a thread";
     }
     return "unknown error";
 }

@@ -28,10 +28,24 @@ uint8_t *vxt__buf_grow(vxt__buf *b, size_t n);
 int vxt__buf_put(vxt__buf *b, const void *p, size_t n);
 
 /* ---- diagnostics (alloc.c) ---- */
+/* Record code and a printf-style message in d (may be NULL); returns code. */
 vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+/* The library's one error idiom (after zstd's RETURN_ERROR_IF and
+ * FORWARD_IF_ERROR): VXT__FAIL_IF returns a new failure with its message;
+ * VXT__FORWARD returns a callee's failure unchanged, its message already in
+ * the diag.  Unconditional failures are `return vxt__fail(...)`. */
+#define VXT__FAIL_IF(cond, diag, code, ...)                                                                  \
+    do {                                                                                                     \
+        if (cond) return vxt__fail((diag), (code), __VA_ARGS__);                                             \
+    } while (0)
+#define VXT__FORWARD(expr)                                                                                   \
+    do {                                                                                                     \
+        const vxt_result vxt__forwarded = (expr);                                                            \
+        if (vxt__forwarded != VXT_OK) return vxt__forwarded;                                                 \
+    } while (0)
 
 #endif

@@ -263,8 +263,7 @@ static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *op
             int c = cl[ci], a = al[ai];
             if (level0_values(src, opt, c, a) > AUTO_MAX_VALUES) break;
             double p = estimate(src, opt, c, a, lines, n, err, diag);
-            if (p < 0)
-                return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory estimating %d cells, %d angles", c, a);
+            VXT__FAIL_IF(p < 0, diag, VXT_ERR_NOMEM, "out of memory estimating %d cells, %d angles", c, a);
             if (S->nall < AUTO_MAX_TRIED) S->all[S->nall++] = (tried){c, a, p};
             if (p < S->best_p99) S->best_p99 = p, S->best_c = c, S->best_a = a;
             /* a near miss may still pass once written (coding rarely adds its
@@ -280,13 +279,11 @@ static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *op
             prev = p;
         }
     }
-    if (S->nok == 0)
-        return vxt__fail(
-            diag, VXT_ERR_LIMIT,
-            "auto resolution: no grid up to %llu values meets p99 %s <= %g (best estimate %.3g at %d "
-            "cells, %d angles); raise the target or choose cells and angles",
-            (unsigned long long)AUTO_MAX_VALUES, opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", E,
-            S->best_p99, S->best_c, S->best_a);
+    VXT__FAIL_IF(S->nok == 0, diag, VXT_ERR_LIMIT,
+                 "auto resolution: no grid up to %llu values meets p99 %s <= %g (best estimate %.3g at %d "
+                 "cells, %d angles); raise the target or choose cells and angles",
+                 (unsigned long long)AUTO_MAX_VALUES, opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|",
+                 E, S->best_p99, S->best_c, S->best_a);
     for (int i = 1; i < S->nok; i++) /* the cheapest first */
         for (int k = i; k > 0; k--) {
             uint64_t x = cost_proxy(src, opt, S->ok[k].cells, S->ok[k].angles),
@@ -392,8 +389,8 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
 vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
                           vxt_diag *diag) {
     int n = opt->auto_rays;
-    if (n < 100 || n > 10000000)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", n);
+    VXT__FAIL_IF(n < 100 || n > 10000000, diag, VXT_ERR_INVALID_ARG,
+                 "auto_rays = %d: expected 100 .. 10000000", n);
     line *lines = vxt__malloc(opt->alloc, sizeof(line) * 2 * (size_t)n), *check = lines ? lines + n : NULL;
     double *err = vxt__malloc(opt->alloc, sizeof(double) * (size_t)n);
     search *S = vxt__calloc(opt->alloc, 1, sizeof *S);

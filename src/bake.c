@@ -87,7 +87,7 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
             uint32_t n = c < 1 ? 1 : (uint32_t)c;
             t->faces[f].grid[e] = opt->layout == VXT_LAYOUT_NODES ? n + 1 : n;
         }
-    if (!vxt__texture_prepare(t)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture geometry");
+    VXT__FAIL_IF(!vxt__texture_prepare(t), diag, VXT_ERR_INVALID_ARG, "texture geometry");
     return VXT_OK;
 }
 
@@ -97,7 +97,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
     int threads = opt.threads > 0 ? opt.threads : default_threads();
     if (threads > 256) threads = 256;
     vxt_texture *t;
-    if (vxt__texture_new(opt.alloc, &t) != VXT_OK) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    VXT__FAIL_IF(vxt__texture_new(opt.alloc, &t) != VXT_OK, diag, VXT_ERR_NOMEM, "out of memory");
     vxt_result r = vxt__bake_geometry(t, src, &opt, diag);
     if (r == VXT_OK) r = vxt__texture_alloc_tables(t, diag);
     bake_job *job = NULL;

@@ -24,69 +24,64 @@ void vxt_bake_options_init(vxt_bake_options *o) {
 
 static vxt_result check_options(const vxt_source *src, const vxt_bake_options *opt, vxt_diag *diag) {
     for (int i = 0; i < 3; i++)
-        if (!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) || !isfinite(src->box_max[i]))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
-    if (opt->cells < 1 || opt->cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "cells = %d: expected 1 .. 65536", opt->cells);
+        VXT__FAIL_IF(!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) ||
+                         !isfinite(src->box_max[i]),
+                     diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
+    VXT__FAIL_IF(opt->cells < 1 || opt->cells > 65536, diag, VXT_ERR_INVALID_ARG,
+                 "cells = %d: expected 1 .. 65536", opt->cells);
     if (opt->param == VXT_PARAM_PAIRS) {
         /* each line is stored once by construction; coding and coarse levels of
          * face-pair tables are not written yet */
-        if (opt->lines_once)
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                             "lines_once with face-pair tables: they store each line once already");
-        if (opt->layout != VXT_LAYOUT_NODES)
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "face-pair tables sample nodes (layout 0) only");
+        VXT__FAIL_IF(opt->lines_once, diag, VXT_ERR_INVALID_ARG,
+                     "lines_once with face-pair tables: they store each line once already");
+        VXT__FAIL_IF(opt->layout != VXT_LAYOUT_NODES, diag, VXT_ERR_INVALID_ARG,
+                     "face-pair tables sample nodes (layout 0) only");
     } else if (opt->angles < 2 || opt->angles > 4096)
         return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt->angles);
-    if (opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER && opt->param != VXT_PARAM_PAIRS)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt->param);
-    if (opt->layout != VXT_LAYOUT_NODES && opt->layout != VXT_LAYOUT_CENTRES)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
-    if (opt->type != VXT_SAMPLE_F32 && opt->type != VXT_SAMPLE_F16)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "sample type = %d: unknown", (int)opt->type);
-    if (opt->tile_cells < 1 || opt->tile_cells > 65536)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "tile_cells = %d: expected 1 .. 65536", opt->tile_cells);
-    if (!(opt->max_error >= 0) || !isfinite(opt->max_error))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "max_error = %g: expected a finite value >= 0",
-                         opt->max_error);
-    if (opt->max_error > 0 && !opt->auto_resolution && opt->param != VXT_PARAM_PAIRS &&
-        ((opt->angles - 1) & (opt->angles - 2)))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
-                         opt->angles);
-    if (opt->max_error > 0 && opt->type != VXT_SAMPLE_F32)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "max_error with float16 samples: quadtree tables store their own quantized values");
-    if (opt->interp != VXT_INTERP_BILINEAR && opt->interp != VXT_INTERP_CUBIC)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "interp = %d: unknown", (int)opt->interp);
-    if (opt->levels < 0 || opt->levels > VXT__MAX_LEVELS)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels = %d: expected 0 (default) .. %d", opt->levels,
-                         VXT__MAX_LEVELS);
-    if (opt->error_metric != VXT_ERROR_TRANSMITTANCE && opt->error_metric != VXT_ERROR_TAU)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt->error_metric);
-    if (opt->auto_resolution && (opt->auto_rays < 100 || opt->auto_rays > 10000000))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000",
-                         opt->auto_rays);
-    if (opt->auto_resolution && !(opt->max_error > 0))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "auto_resolution needs max_error > 0 (the target)");
+    VXT__FAIL_IF(opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER &&
+                     opt->param != VXT_PARAM_PAIRS,
+                 diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt->param);
+    VXT__FAIL_IF(opt->layout != VXT_LAYOUT_NODES && opt->layout != VXT_LAYOUT_CENTRES, diag,
+                 VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
+    VXT__FAIL_IF(opt->type != VXT_SAMPLE_F32 && opt->type != VXT_SAMPLE_F16, diag, VXT_ERR_INVALID_ARG,
+                 "sample type = %d: unknown", (int)opt->type);
+    VXT__FAIL_IF(opt->tile_cells < 1 || opt->tile_cells > 65536, diag, VXT_ERR_INVALID_ARG,
+                 "tile_cells = %d: expected 1 .. 65536", opt->tile_cells);
+    VXT__FAIL_IF(!(opt->max_error >= 0) || !isfinite(opt->max_error), diag, VXT_ERR_INVALID_ARG,
+                 "max_error = %g: expected a finite value >= 0", opt->max_error);
+    VXT__FAIL_IF(opt->max_error > 0 && !opt->auto_resolution && opt->param != VXT_PARAM_PAIRS &&
+                     ((opt->angles - 1) & (opt->angles - 2)),
+                 diag, VXT_ERR_INVALID_ARG,
+                 "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",
+                 opt->angles);
+    VXT__FAIL_IF(opt->max_error > 0 && opt->type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
+                 "max_error with float16 samples: quadtree tables store their own quantized values");
+    VXT__FAIL_IF(opt->interp != VXT_INTERP_BILINEAR && opt->interp != VXT_INTERP_CUBIC, diag,
+                 VXT_ERR_INVALID_ARG, "interp = %d: unknown", (int)opt->interp);
+    VXT__FAIL_IF(opt->levels < 0 || opt->levels > VXT__MAX_LEVELS, diag, VXT_ERR_INVALID_ARG,
+                 "levels = %d: expected 0 (default) .. %d", opt->levels, VXT__MAX_LEVELS);
+    VXT__FAIL_IF(opt->error_metric != VXT_ERROR_TRANSMITTANCE && opt->error_metric != VXT_ERROR_TAU, diag,
+                 VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt->error_metric);
+    VXT__FAIL_IF(opt->auto_resolution && (opt->auto_rays < 100 || opt->auto_rays > 10000000), diag,
+                 VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", opt->auto_rays);
+    VXT__FAIL_IF(opt->auto_resolution && !(opt->max_error > 0), diag, VXT_ERR_INVALID_ARG,
+                 "auto_resolution needs max_error > 0 (the target)");
     return VXT_OK;
 }
 
 vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_texture **out,
                     vxt_diag *diag) {
-    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
-    if (!src || !src->density) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "source has no density callback");
+    VXT__FAIL_IF(!src || !src->density, diag, VXT_ERR_INVALID_ARG, "source has no density callback");
     vxt_bake_options opt;
     vxt_bake_options_init(&opt);
     if (opt_in) {
         size_t n = opt_in->struct_size < sizeof opt ? opt_in->struct_size : sizeof opt;
-        if (n < sizeof(size_t))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
+        VXT__FAIL_IF(n < sizeof(size_t), diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
         memcpy(&opt, opt_in, n);
     }
-    vxt_result r = check_options(src, &opt, diag);
-    if (r != VXT_OK) return r;
+    VXT__FORWARD(check_options(src, &opt, diag));
     if (opt.auto_resolution) return vxt__bake_auto(src, &opt, out, diag);
     return vxt__bake_fixed(src, &opt, out, diag);
 }

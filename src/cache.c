@@ -43,7 +43,7 @@ static size_t tile_bytes(const vxt_texture *t, size_t ci) {
 
 vxt_result vxt__lazy_attach(vxt_texture *t, const vxt__reader *R, vxt_diag *diag) {
     struct vxt__lazy *z = vxt__calloc(t->ap, 1, sizeof *z);
-    if (!z) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
+    VXT__FAIL_IF(!z, diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
     z->slots = vxt__calloc(t->ap, vxt__chunk_count(t) ? vxt__chunk_count(t) : 1, sizeof *z->slots);
     if (!z->slots || pthread_mutex_init(&z->mu, NULL) != 0) {
         vxt__free(t->ap, z->slots);
@@ -200,7 +200,8 @@ void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
 }
 
 vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag) {
-    struct vxt__lazy *z = t ? vxt__lazy_of(t) : NULL;
+    VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "texture is NULL");
+    struct vxt__lazy *z = vxt__lazy_of(t);
     if (!z) return VXT_OK;
     pthread_mutex_lock(&z->mu);
     vxt_result r = z->status;

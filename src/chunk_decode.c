@@ -10,7 +10,7 @@ static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t 
                                 size_t ci) {
     z_stream z;
     memset(&z, 0, sizeof z);
-    if (inflateInit(&z) != Z_OK) return FAIL(VXT_ERR_NOMEM, "chunk %zu: inflateInit failed", ci);
+    FAIL_IF(inflateInit(&z) != Z_OK, VXT_ERR_NOMEM, "chunk %zu: inflateInit failed", ci);
     z.next_in = (Bytef *)in;
     z.avail_in = (uInt)n;
     z.next_out = out;
@@ -20,12 +20,12 @@ static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t 
     int trailing = z.avail_in != 0;
     inflateEnd(&z);
     if (rc == Z_STREAM_END && got == want && !trailing) return VXT_OK;
-    if (rc == Z_BUF_ERROR && got == want)
-        return FAIL(VXT_ERR_INFLATE, "chunk %zu: inflates to more than raw_size %zu", ci, want);
-    if (rc == Z_STREAM_END && trailing)
-        return FAIL(VXT_ERR_INFLATE, "chunk %zu: bytes after the end of the zlib stream", ci);
-    if (rc == Z_STREAM_END || rc == Z_BUF_ERROR)
-        return FAIL(VXT_ERR_INFLATE, "chunk %zu: inflates to %zu bytes, raw_size says %zu", ci, got, want);
+    FAIL_IF(rc == Z_BUF_ERROR && got == want, VXT_ERR_INFLATE,
+            "chunk %zu: inflates to more than raw_size %zu", ci, want);
+    FAIL_IF(rc == Z_STREAM_END && trailing, VXT_ERR_INFLATE,
+            "chunk %zu: bytes after the end of the zlib stream", ci);
+    FAIL_IF(rc == Z_STREAM_END || rc == Z_BUF_ERROR, VXT_ERR_INFLATE,
+            "chunk %zu: inflates to %zu bytes, raw_size says %zu", ci, got, want);
     return FAIL(VXT_ERR_INFLATE, "chunk %zu: zlib error %d", ci, rc);
 }
 
@@ -36,13 +36,11 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
     double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
     uint32_t metric = vxt__rd32(raw + 16);
     int opacity = c->codec == VXT__CODEC_QT_OPACITY;
-    if (!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU)
-        return FAIL(VXT_ERR_CORRUPT,
-                    "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci, quantum,
-                    tol, metric);
-    if (opacity && metric != VXT_ERROR_TRANSMITTANCE)
-        return FAIL(VXT_ERR_CORRUPT,
-                    "chunk %zu: codec 3 (opacity) with metric %u: expected 0 (transmittance)", ci, metric);
+    FAIL_IF(!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU,
+            VXT_ERR_CORRUPT, "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci,
+            quantum, tol, metric);
+    FAIL_IF(opacity && metric != VXT_ERROR_TRANSMITTANCE, VXT_ERR_CORRUPT,
+            "chunk %zu: codec 3 (opacity) with metric %u: expected 0 (transmittance)", ci, metric);
     if (t->max_error == 0) {
         t->max_error = tol;
         t->error_metric = (vxt_error_metric)metric;
@@ -57,18 +55,15 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
         for (uint32_t j = 0; j < c->nj; j++) {
             float *out = dst + ((size_t)k * row_cells + j) * per_cell;
             vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum, opacity, sc, out);
-            if (r != VXT_OK)
-                return FAIL(r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci, c->level,
-                            c->face, c->j0 + j, c->k0 + k,
-                            r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
+            FAIL_IF(r != VXT_OK, r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci,
+                    c->level, c->face, c->j0 + j, c->k0 + k,
+                    r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
             for (size_t s = 0; s < per_cell; s++)
-                if (!isfinite(out[s]))
-                    return FAIL(VXT_ERR_CORRUPT,
-                                "chunk %zu (level %u face %u) cell (%u,%u): value not finite", ci, c->level,
-                                c->face, c->j0 + j, c->k0 + k);
+                FAIL_IF(!isfinite(out[s]), VXT_ERR_CORRUPT,
+                        "chunk %zu (level %u face %u) cell (%u,%u): value not finite", ci, c->level, c->face,
+                        c->j0 + j, c->k0 + k);
         }
-    if (p != end)
-        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: %zu bytes after the last quadtree", ci, (size_t)(end - p));
+    FAIL_IF(p != end, VXT_ERR_CORRUPT, "chunk %zu: %zu bytes after the last quadtree", ci, (size_t)(end - p));
     return VXT_OK;
 }
 
@@ -77,11 +72,10 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
                                      size_t rsize) {
     vxt__quant_head h;
     vxt_result r = vxt__quant_header(cs->raw, rsize, (size_t)c->nj * c->nk * per_cell, &h);
-    if (r != VXT_OK || h.entropy != (c->codec == VXT__CODEC_QUANT_RC))
-        return FAIL(VXT_ERR_CORRUPT,
-                    "chunk %zu (level %u face %u): codec %u header (quantum, max_error, metric, word size, "
-                    "predictor, entropy coder) invalid or raw_size %zu does not fit it",
-                    ci, c->level, c->face, c->codec, rsize);
+    FAIL_IF(r != VXT_OK || h.entropy != (c->codec == VXT__CODEC_QUANT_RC), VXT_ERR_CORRUPT,
+            "chunk %zu (level %u face %u): codec %u header (quantum, max_error, metric, word size, "
+            "predictor, entropy coder) invalid or raw_size %zu does not fit it",
+            ci, c->level, c->face, c->codec, rsize);
     if (t->max_error == 0) {
         t->max_error = h.max_error;
         t->error_metric = (vxt_error_metric)h.metric;
@@ -91,7 +85,7 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
     size_t need = ((size_t)c->nj + 2) * per_cell;
     if (need > cs->quant_cap) {
         uint32_t *n = vxt__realloc(R->a, cs->quant, need * sizeof *n);
-        if (!n) return FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+        FAIL_IF(!n, VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
         cs->quant = n;
         cs->quant_cap = need;
     }
@@ -99,12 +93,11 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
     vxt__run_layout lay;
     vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
     r = vxt__quant_decode(cs->raw, rsize, &h, &o, &lay, cs->quant, R->a);
-    if (r == VXT_ERR_CORRUPT)
-        return FAIL(r,
-                    "chunk %zu (level %u face %u): range-coded stream ends early, runs on or holds an "
-                    "impossible value",
-                    ci, c->level, c->face);
-    if (r != VXT_OK) return FAIL(r, "out of memory decoding chunk %zu", ci);
+    FAIL_IF(r == VXT_ERR_CORRUPT, r,
+            "chunk %zu (level %u face %u): range-coded stream ends early, runs on or holds an "
+            "impossible value",
+            ci, c->level, c->face);
+    FAIL_IF(r != VXT_OK, r, "out of memory decoding chunk %zu", ci);
     return VXT_OK;
 }
 
@@ -131,21 +124,22 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
     vxt_result r = VXT_OK;
-    if (vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != c->level ||
-        vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 || vxt__rd32(lead + 16) != c->k0 ||
-        vxt__rd32(lead + 20) != 0 || vxt__rd64(lead + 24) != c->stored_size)
-        return FAIL(VXT_ERR_CORRUPT, "chunk %zu at offset %llu: leader does not match its index entry", ci,
-                    (unsigned long long)c->offset);
+    FAIL_IF(vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != c->level ||
+                vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 ||
+                vxt__rd32(lead + 16) != c->k0 || vxt__rd32(lead + 20) != 0 ||
+                vxt__rd64(lead + 24) != c->stored_size,
+            VXT_ERR_CORRUPT, "chunk %zu at offset %llu: leader does not match its index entry", ci,
+            (unsigned long long)c->offset);
     uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
-    if (CRC_BAD(got, c->crc))
-        return FAIL(VXT_ERR_CRC, "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x",
-                    ci, c->level, c->face, c->j0, c->k0, got, c->crc);
+    FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
+            "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x", ci, c->level, c->face,
+            c->j0, c->k0, got, c->crc);
     if (rsize > cs->cap) {
         uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
         if (n1) cs->raw = n1;
         uint8_t *n2 = n1 ? vxt__realloc(R->a, cs->filt, rsize) : NULL;
         if (n2) cs->filt = n2;
-        if (!n1 || !n2) return FAIL(VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
+        FAIL_IF(!n1 || !n2, VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
         cs->cap = rsize;
     }
     uint8_t *stage = c->filter ? cs->filt : cs->raw;
@@ -159,8 +153,8 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
             vxt__qt_scratch_free(&cs->qt);
             memset(&cs->qt, 0, sizeof cs->qt);
             cs->qt_n = 0;
-            if (vxt__qt_scratch_init(&cs->qt, L->na, R->a) != VXT_OK)
-                return FAIL(VXT_ERR_NOMEM, "out of memory for quadtree decoding");
+            FAIL_IF(vxt__qt_scratch_init(&cs->qt, L->na, R->a) != VXT_OK, VXT_ERR_NOMEM,
+                    "out of memory for quadtree decoding");
             cs->qt_n = L->na;
         }
         return decode_quadtree_chunk(R, t, cs->raw, rsize, c, ci, dst, row_cells, &cs->qt);
@@ -180,11 +174,10 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
                     uint32_t u = vxt__rd32(q);
                     memcpy(&v, &u, 4);
                 }
-                if (!(v >= 0) || !isfinite(v))
-                    return FAIL(VXT_ERR_CORRUPT,
-                                "level %u face %u cell (%u,%u) sample (%zu,%zu): %g is not a finite optical "
-                                "depth >= 0",
-                                c->level, c->face, c->j0 + j, c->k0 + k, s % L->na, s / L->na, (double)v);
+                FAIL_IF(!(v >= 0) || !isfinite(v), VXT_ERR_CORRUPT,
+                        "level %u face %u cell (%u,%u) sample (%zu,%zu): %g is not a finite optical "
+                        "depth >= 0",
+                        c->level, c->face, c->j0 + j, c->k0 + k, s % L->na, s / L->na, (double)v);
                 out[s] = v;
             }
         }

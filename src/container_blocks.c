@@ -26,57 +26,49 @@ static int near(double a, double b, double scale) {
 }
 
 static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64_t len) {
-    if (len < VXT__TEXR_SIZE)
-        return FAIL(VXT_ERR_CORRUPT, "TEXR block: length %llu, expected at least %d", (unsigned long long)len,
-                    VXT__TEXR_SIZE);
+    FAIL_IF(len < VXT__TEXR_SIZE, VXT_ERR_CORRUPT, "TEXR block: length %llu, expected at least %d",
+            (unsigned long long)len, VXT__TEXR_SIZE);
     uint32_t param = vxt__rd32(p), na = vxt__rd32(p + 4), nb = vxt__rd32(p + 8);
     uint32_t faces = vxt__rd32(p + 12), levels = vxt__rd32(p + 16), tc = vxt__rd32(p + 20);
     uint32_t interp = vxt__rd32(p + 24), layout = vxt__rd32(p + 28), hasx = vxt__rd32(p + 80);
-    if (param > 2)
-        return FAIL(VXT_ERR_UNSUPPORTED,
-                    "TEXR.param = %u: expected 0 (hemi-oct), 1 (paper) or 2 (face pairs)", param);
+    FAIL_IF(param > 2, VXT_ERR_UNSUPPORTED,
+            "TEXR.param = %u: expected 0 (hemi-oct), 1 (paper) or 2 (face pairs)", param);
     if (param == VXT_PARAM_PAIRS) {
-        if (na != 0 || nb != 0)
-            return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: face-pair tables (param 2) need 0 x 0", na,
-                        nb);
-        if (layout != 0)
-            return FAIL(VXT_ERR_CORRUPT, "TEXR.layout = %u: face-pair tables (param 2) need 0 (nodes)",
-                        layout);
+        FAIL_IF(na != 0 || nb != 0, VXT_ERR_CORRUPT,
+                "TEXR.angles = %u x %u: face-pair tables (param 2) need 0 x 0", na, nb);
+        FAIL_IF(layout != 0, VXT_ERR_CORRUPT, "TEXR.layout = %u: face-pair tables (param 2) need 0 (nodes)",
+                layout);
     } else if (na < 2 || nb < 2)
         return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: expected at least 2", na, nb);
-    if (na > R->opt.max_angles || nb > R->opt.max_angles)
-        return FAIL(VXT_ERR_LIMIT, "TEXR.angles = %u x %u exceeds max_angles %u", na, nb, R->opt.max_angles);
-    if (na != nb) return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.angles = %u x %u: v1 needs a square grid", na, nb);
-    if (faces != 6) return FAIL(VXT_ERR_CORRUPT, "TEXR.face_count = %u: expected 6", faces);
-    if (levels < 1 || levels > VXT__MAX_LEVELS)
-        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.level_count = %u: expected 1 .. %d", levels, VXT__MAX_LEVELS);
-    if (tc < 1 || tc > 65536) return FAIL(VXT_ERR_CORRUPT, "TEXR.tile_cells = %u: expected 1 .. 65536", tc);
-    if (interp > 1)
-        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.interpolation = %u: expected 0 (bilinear) or 1 (Catmull-Rom)",
-                    interp);
-    if (layout > 1)
-        return FAIL(VXT_ERR_UNSUPPORTED, "TEXR.layout = %u: expected 0 (nodes) or 1 (centres)", layout);
-    if (hasx > 1) return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = %u: expected 0 or 1", hasx);
+    FAIL_IF(na > R->opt.max_angles || nb > R->opt.max_angles, VXT_ERR_LIMIT,
+            "TEXR.angles = %u x %u exceeds max_angles %u", na, nb, R->opt.max_angles);
+    FAIL_IF(na != nb, VXT_ERR_UNSUPPORTED, "TEXR.angles = %u x %u: v1 needs a square grid", na, nb);
+    FAIL_IF(faces != 6, VXT_ERR_CORRUPT, "TEXR.face_count = %u: expected 6", faces);
+    FAIL_IF(levels < 1 || levels > VXT__MAX_LEVELS, VXT_ERR_UNSUPPORTED,
+            "TEXR.level_count = %u: expected 1 .. %d", levels, VXT__MAX_LEVELS);
+    FAIL_IF(tc < 1 || tc > 65536, VXT_ERR_CORRUPT, "TEXR.tile_cells = %u: expected 1 .. 65536", tc);
+    FAIL_IF(interp > 1, VXT_ERR_UNSUPPORTED,
+            "TEXR.interpolation = %u: expected 0 (bilinear) or 1 (Catmull-Rom)", interp);
+    FAIL_IF(layout > 1, VXT_ERR_UNSUPPORTED, "TEXR.layout = %u: expected 0 (nodes) or 1 (centres)", layout);
+    FAIL_IF(hasx > 1, VXT_ERR_CORRUPT, "TEXR.has_transform = %u: expected 0 or 1", hasx);
     rdf64s(p + 32, t->lo, 3);
     rdf64s(p + 56, t->hi, 3);
-    if (!finite_all(t->lo, 3) || !finite_all(t->hi, 3)) return FAIL(VXT_ERR_CORRUPT, "TEXR.box: not finite");
+    FAIL_IF(!finite_all(t->lo, 3) || !finite_all(t->hi, 3), VXT_ERR_CORRUPT, "TEXR.box: not finite");
     for (int i = 0; i < 3; i++)
-        if (!(t->lo[i] < t->hi[i]))
-            return FAIL(VXT_ERR_CORRUPT, "TEXR.box: min %g >= max %g on axis %d", t->lo[i], t->hi[i], i);
+        FAIL_IF(!(t->lo[i] < t->hi[i]), VXT_ERR_CORRUPT, "TEXR.box: min %g >= max %g on axis %d", t->lo[i],
+                t->hi[i], i);
     rdf64s(p + 88, t->o2w, 12);
     rdf64s(p + 184, t->w2o, 12);
-    if (!finite_all(t->o2w, 12) || !finite_all(t->w2o, 12))
-        return FAIL(VXT_ERR_CORRUPT, "TEXR.object_to_world / world_to_object: not finite");
+    FAIL_IF(!finite_all(t->o2w, 12) || !finite_all(t->w2o, 12), VXT_ERR_CORRUPT,
+            "TEXR.object_to_world / world_to_object: not finite");
     double inv[12];
-    if (!vxt__affine_invert(t->o2w, inv))
-        return FAIL(VXT_ERR_CORRUPT, "TEXR.object_to_world: not invertible");
+    FAIL_IF(!vxt__affine_invert(t->o2w, inv), VXT_ERR_CORRUPT, "TEXR.object_to_world: not invertible");
     for (int i = 0; i < 12; i++)
-        if (!near(inv[i], t->w2o[i], 1 + fabs(inv[i])))
-            return FAIL(VXT_ERR_CORRUPT, "TEXR.world_to_object[%d] = %g: not the inverse (%g)", i, t->w2o[i],
-                        inv[i]);
+        FAIL_IF(!near(inv[i], t->w2o[i], 1 + fabs(inv[i])), VXT_ERR_CORRUPT,
+                "TEXR.world_to_object[%d] = %g: not the inverse (%g)", i, t->w2o[i], inv[i]);
     static const double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
-    if (!hasx && (memcmp(t->o2w, id, sizeof id) || memcmp(t->w2o, id, sizeof id)))
-        return FAIL(VXT_ERR_CORRUPT, "TEXR.has_transform = 0 but the matrices are not identity");
+    FAIL_IF(!hasx && (memcmp(t->o2w, id, sizeof id) || memcmp(t->w2o, id, sizeof id)), VXT_ERR_CORRUPT,
+            "TEXR.has_transform = 0 but the matrices are not identity");
     t->param = (vxt_param)param;
     t->lv[0].na = na;
     t->lv[0].nb = nb;
@@ -90,9 +82,8 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
 }
 
 static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64_t len) {
-    if (len != (uint64_t)VXT_FACES * VXT__FACE_REC)
-        return FAIL(VXT_ERR_CORRUPT, "FACE block: length %llu, expected %d", (unsigned long long)len,
-                    VXT_FACES * VXT__FACE_REC);
+    FAIL_IF(len != (uint64_t)VXT_FACES * VXT__FACE_REC, VXT_ERR_CORRUPT,
+            "FACE block: length %llu, expected %d", (unsigned long long)len, VXT_FACES * VXT__FACE_REC);
     vxt_face_info canon[VXT_FACES];
     vxt__face_frames(t->lo, t->hi, canon);
     double scale = 0;
@@ -101,18 +92,17 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
     for (int f = 0; f < VXT_FACES; f++) {
         const uint8_t *q = p + (size_t)f * VXT__FACE_REC;
         vxt_face_info *F = &t->faces[f];
-        if (vxt__rd32(q) != (uint32_t)f)
-            return FAIL(VXT_ERR_CORRUPT, "FACE[%d].face_id = %u: expected %d", f, vxt__rd32(q), f);
+        FAIL_IF(vxt__rd32(q) != (uint32_t)f, VXT_ERR_CORRUPT, "FACE[%d].face_id = %u: expected %d", f,
+                vxt__rd32(q), f);
         F->grid[0] = vxt__rd32(q + 4);
         F->grid[1] = vxt__rd32(q + 8);
         for (int e = 0; e < 2; e++) {
             uint32_t least = t->layout == VXT_LAYOUT_NODES ? 2 : 1;
-            if (F->grid[e] < least)
-                return FAIL(VXT_ERR_CORRUPT, "FACE[%d].grid[%d] = %u: expected at least %u", f, e, F->grid[e],
-                            least);
-            if (F->grid[e] > R->opt.max_cells_per_axis)
-                return FAIL(VXT_ERR_LIMIT, "FACE[%d].grid[%d] = %u exceeds max_cells_per_axis %u", f, e,
-                            F->grid[e], R->opt.max_cells_per_axis);
+            FAIL_IF(F->grid[e] < least, VXT_ERR_CORRUPT, "FACE[%d].grid[%d] = %u: expected at least %u", f, e,
+                    F->grid[e], least);
+            FAIL_IF(F->grid[e] > R->opt.max_cells_per_axis, VXT_ERR_LIMIT,
+                    "FACE[%d].grid[%d] = %u exceeds max_cells_per_axis %u", f, e, F->grid[e],
+                    R->opt.max_cells_per_axis);
         }
         double v[38];
         rdf64s(q + 16, v, 38);
@@ -123,10 +113,9 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
         int at = 0;
         for (int n = 0; n < 7; n++)
             for (int i = 0; i < counts[n]; i++, at++)
-                if (!isfinite(v[at]) || !near(v[at], c[at], 1 + scale))
-                    return FAIL(VXT_ERR_CORRUPT,
-                                "FACE[%d].%s[%d] = %g: expected %g (the canonical frame of the box)", f,
-                                names[n], i, v[at], c[at]);
+                FAIL_IF(!isfinite(v[at]) || !near(v[at], c[at], 1 + scale), VXT_ERR_CORRUPT,
+                        "FACE[%d].%s[%d] = %g: expected %g (the canonical frame of the box)", f, names[n], i,
+                        v[at], c[at]);
         memcpy(F->S, v, 3 * sizeof(double));
         memcpy(F->Up, v + 3, 3 * sizeof(double));
         memcpy(F->N, v + 6, 3 * sizeof(double));
@@ -134,28 +123,26 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
         memcpy(F->extent, v + 12, 2 * sizeof(double));
         memcpy(F->T, v + 14, 12 * sizeof(double));
         memcpy(F->Tinv, v + 26, 12 * sizeof(double));
-        if (!(F->extent[0] > 0) || !(F->extent[1] > 0))
-            return FAIL(VXT_ERR_CORRUPT, "FACE[%d].extent: not positive", f);
+        FAIL_IF(!(F->extent[0] > 0) || !(F->extent[1] > 0), VXT_ERR_CORRUPT, "FACE[%d].extent: not positive",
+                f);
     }
     uint32_t cells[3];
-    if (t->param == VXT_PARAM_PAIRS && !vxt__pairs_axis_counts(t, cells))
-        return FAIL(VXT_ERR_CORRUPT, "FACE[].J/K: face-pair tables need faces that meet at an edge to have "
-                                     "the same node count along it (at least 2)");
+    FAIL_IF(t->param == VXT_PARAM_PAIRS && !vxt__pairs_axis_counts(t, cells), VXT_ERR_CORRUPT,
+            "FACE[].J/K: face-pair tables need faces that meet at an edge to have "
+            "the same node count along it (at least 2)");
     return VXT_OK;
 }
 
 static vxt_result parse_chan(reader *R, vxt_texture *t, const uint8_t *p, uint64_t len) {
-    if (len < 4 || vxt__rd32(p) != 1)
-        return FAIL(VXT_ERR_UNSUPPORTED, "CHAN.count = %u: v1 reads exactly 1 channel (tau)",
-                    len >= 4 ? vxt__rd32(p) : 0);
-    if (len != 4 + VXT__CHAN_REC)
-        return FAIL(VXT_ERR_CORRUPT, "CHAN block: length %llu, expected %d", (unsigned long long)len,
-                    4 + VXT__CHAN_REC);
-    if (!memchr(p + 4, 0, 16)) return FAIL(VXT_ERR_CORRUPT, "CHAN[0].name: not NUL-terminated");
+    FAIL_IF(len < 4 || vxt__rd32(p) != 1, VXT_ERR_UNSUPPORTED,
+            "CHAN.count = %u: v1 reads exactly 1 channel (tau)", len >= 4 ? vxt__rd32(p) : 0);
+    FAIL_IF(len != 4 + VXT__CHAN_REC, VXT_ERR_CORRUPT, "CHAN block: length %llu, expected %d",
+            (unsigned long long)len, 4 + VXT__CHAN_REC);
+    FAIL_IF(!memchr(p + 4, 0, 16), VXT_ERR_CORRUPT, "CHAN[0].name: not NUL-terminated");
     uint32_t sem = vxt__rd32(p + 20), ty = vxt__rd32(p + 24);
-    if (sem != 1) return FAIL(VXT_ERR_UNSUPPORTED, "CHAN[0].semantic = %u: expected 1 (optical depth)", sem);
-    if (ty != VXT_SAMPLE_F32 && ty != VXT_SAMPLE_F16)
-        return FAIL(VXT_ERR_UNSUPPORTED, "CHAN[0].sample_type = %u: expected 1 (f32) or 2 (f16)", ty);
+    FAIL_IF(sem != 1, VXT_ERR_UNSUPPORTED, "CHAN[0].semantic = %u: expected 1 (optical depth)", sem);
+    FAIL_IF(ty != VXT_SAMPLE_F32 && ty != VXT_SAMPLE_F16, VXT_ERR_UNSUPPORTED,
+            "CHAN[0].sample_type = %u: expected 1 (f32) or 2 (f16)", ty);
     t->type = (vxt_sample_type)ty;
     return VXT_OK;
 }
@@ -173,35 +160,32 @@ static int valid_utf8(const uint8_t *s, size_t n) {
 }
 
 static vxt_result parse_meta(reader *R, vxt_texture *t, const uint8_t *p, uint64_t len) {
-    if (len < 4) return FAIL(VXT_ERR_CORRUPT, "meta block: length %llu < 4", (unsigned long long)len);
+    FAIL_IF(len < 4, VXT_ERR_CORRUPT, "meta block: length %llu < 4", (unsigned long long)len);
     uint32_t count = vxt__rd32(p);
     uint64_t at = 4;
     const char *prev = NULL;
     for (uint32_t i = 0; i < count; i++) {
         const char *kv[2];
         for (int w = 0; w < 2; w++) {
-            if (len - at < 4) return FAIL(VXT_ERR_CORRUPT, "meta[%u]: entry runs past the block", i);
+            FAIL_IF(len - at < 4, VXT_ERR_CORRUPT, "meta[%u]: entry runs past the block", i);
             uint32_t n = vxt__rd32(p + at);
             at += 4;
-            if (n < 1 || n > len - at)
-                return FAIL(VXT_ERR_CORRUPT, "meta[%u].%s length %u: runs past the block", i,
-                            w ? "value" : "key", n);
+            FAIL_IF(n < 1 || n > len - at, VXT_ERR_CORRUPT, "meta[%u].%s length %u: runs past the block", i,
+                    w ? "value" : "key", n);
             const uint8_t *s = p + at;
-            if (s[n - 1] != 0 || memchr(s, 0, n - 1) || !valid_utf8(s, n - 1))
-                return FAIL(VXT_ERR_CORRUPT, "meta[%u].%s: not NUL-terminated UTF-8", i, w ? "value" : "key");
+            FAIL_IF(s[n - 1] != 0 || memchr(s, 0, n - 1) || !valid_utf8(s, n - 1), VXT_ERR_CORRUPT,
+                    "meta[%u].%s: not NUL-terminated UTF-8", i, w ? "value" : "key");
             kv[w] = (const char *)s;
             at += n;
         }
-        if (!kv[0][0]) return FAIL(VXT_ERR_CORRUPT, "meta[%u].key: empty", i);
-        if (prev && strcmp(prev, kv[0]) >= 0)
-            return FAIL(VXT_ERR_CORRUPT, "meta[%u].key '%s': keys must be sorted and unique", i, kv[0]);
+        FAIL_IF(!kv[0][0], VXT_ERR_CORRUPT, "meta[%u].key: empty", i);
+        FAIL_IF(prev && strcmp(prev, kv[0]) >= 0, VXT_ERR_CORRUPT,
+                "meta[%u].key '%s': keys must be sorted and unique", i, kv[0]);
         prev = kv[0];
-        if (vxt_texture_set_meta(t, kv[0], kv[1]) != VXT_OK)
-            return FAIL(VXT_ERR_NOMEM, "out of memory for metadata");
+        FAIL_IF(vxt_texture_set_meta(t, kv[0], kv[1]) != VXT_OK, VXT_ERR_NOMEM, "out of memory for metadata");
     }
-    if (at != len)
-        return FAIL(VXT_ERR_CORRUPT, "meta block: %llu bytes after the last entry",
-                    (unsigned long long)(len - at));
+    FAIL_IF(at != len, VXT_ERR_CORRUPT, "meta block: %llu bytes after the last entry",
+            (unsigned long long)(len - at));
     return VXT_OK;
 }
 
@@ -216,36 +200,32 @@ static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__
     uint64_t qt_max = 24 + cells * (40 + 11 * (uint64_t)per_cell);
     int qt = codec == VXT__CODEC_QUADTREE || codec == VXT__CODEC_QT_OPACITY,
         quant = codec == VXT__CODEC_QUANT || codec == VXT__CODEC_QUANT_RC;
-    if (codec > VXT__CODEC_QUANT_RC)
-        return FAIL(VXT_ERR_UNSUPPORTED,
-                    "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree), 3 (quadtree, opacity), "
-                    "4 (quantized) or 5 (quantized, range-coded)",
-                    ci, codec);
-    if (filter > VXT__FILTER_CELL_DELTA || ((qt || quant) && filter != VXT__FILTER_NONE))
-        return FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 to 5)", ci,
-                    filter);
-    if ((qt || quant) && t->type != VXT_SAMPLE_F32)
-        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)", ci, codec);
-    if (qt && (t->param == VXT_PARAM_PAIRS || vxt__qt_levels(L->na) < 0))
-        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci,
-                    codec, L->na);
+    FAIL_IF(codec > VXT__CODEC_QUANT_RC, VXT_ERR_UNSUPPORTED,
+            "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree), 3 (quadtree, opacity), "
+            "4 (quantized) or 5 (quantized, range-coded)",
+            ci, codec);
+    FAIL_IF(filter > VXT__FILTER_CELL_DELTA || ((qt || quant) && filter != VXT__FILTER_NONE),
+            VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 to 5)", ci, filter);
+    FAIL_IF((qt || quant) && t->type != VXT_SAMPLE_F32, VXT_ERR_CORRUPT,
+            "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)", ci, codec);
+    FAIL_IF(qt && (t->param == VXT_PARAM_PAIRS || vxt__qt_levels(L->na) < 0), VXT_ERR_CORRUPT,
+            "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci, codec, L->na);
     if (codec == VXT__CODEC_QUANT_RC) {
         /* a range-coded value costs at most 33 length bits and 31 more: 8 bytes */
-        if (rsize < 24 + 5 || rsize > 24 + 5 + 8 * values)
-            return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: codec 5 needs 29 .. %llu", ci,
-                        (unsigned long long)rsize, (unsigned long long)(29 + 8 * values));
+        FAIL_IF(rsize < 24 + 5 || rsize > 24 + 5 + 8 * values, VXT_ERR_CORRUPT,
+                "INDX[%u].raw_size = %llu: codec 5 needs 29 .. %llu", ci, (unsigned long long)rsize,
+                (unsigned long long)(29 + 8 * values));
         return VXT_OK;
     }
     if (quant) {
-        if (rsize != 24 + 2 * values && rsize != 24 + 4 * values)
-            return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: codec 4 needs 24 + %llu x 2 or x 4", ci,
-                        (unsigned long long)rsize, (unsigned long long)values);
+        FAIL_IF(rsize != 24 + 2 * values && rsize != 24 + 4 * values, VXT_ERR_CORRUPT,
+                "INDX[%u].raw_size = %llu: codec 4 needs 24 + %llu x 2 or x 4", ci, (unsigned long long)rsize,
+                (unsigned long long)values);
         return VXT_OK;
     }
-    if (qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max))
-        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci,
-                    (unsigned long long)rsize, qt ? "24 .. " : "",
-                    (unsigned long long)(qt ? qt_max : expect_raw));
+    FAIL_IF(qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max),
+            VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci, (unsigned long long)rsize,
+            qt ? "24 .. " : "", (unsigned long long)(qt ? qt_max : expect_raw));
     return VXT_OK;
 }
 
@@ -259,13 +239,11 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++)
             expected += (uint64_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
-    if (expected != count)
-        return FAIL(VXT_ERR_CORRUPT,
-                    "INDX.count = %u: the levels' sample grids and tile size need %llu chunks", count,
-                    (unsigned long long)expected);
+    FAIL_IF(expected != count, VXT_ERR_CORRUPT,
+            "INDX.count = %u: the levels' sample grids and tile size need %llu chunks", count,
+            (unsigned long long)expected);
     /* count <= max_chunks, and the INDX block that holds the entries was read whole */
-    vxt_result r = vxt__store_attach(t, count, R->diag);
-    if (r != VXT_OK) return r;
+    VXT__FORWARD(vxt__store_attach(t, count, R->diag));
     uint64_t off = data_off;
     uint32_t ci = 0;
     for (int l = t->level_count - 1; l >= 0; l--) {
@@ -284,94 +262,84 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     uint32_t want[6] = {(uint32_t)l, (uint32_t)f, j0, k0, nj, nk};
                     static const char *fn[6] = {"level", "face", "cell_j", "cell_k", "cells_j", "cells_k"};
                     for (int i = 0; i < 6; i++)
-                        if (vxt__rd32(e + 4 * i) != want[i])
-                            return FAIL(VXT_ERR_CORRUPT,
-                                        "INDX[%u].%s = %u: expected %u (coarsest level first, then faces, "
-                                        "then tiles)",
-                                        ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
+                        FAIL_IF(vxt__rd32(e + 4 * i) != want[i], VXT_ERR_CORRUPT,
+                                "INDX[%u].%s = %u: expected %u (coarsest level first, then faces, "
+                                "then tiles)",
+                                ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
                     uint32_t codec = vxt__rd32(e + 24), filter = vxt__rd32(e + 28);
                     uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
                     uint32_t crc = vxt__rd32(e + 56);
                     vxt_result cr = check_entry_codec(R, t, L, ci, codec, filter, rsize, (uint64_t)nj * nk,
                                                       per_cell, tile_raw_max);
                     if (cr != VXT_OK) return cr;
-                    if (at != off)
-                        return FAIL(VXT_ERR_CORRUPT,
-                                    "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)", ci,
-                                    (unsigned long long)at, (unsigned long long)off);
-                    if (csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes)
-                        return FAIL(VXT_ERR_LIMIT,
-                                    "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
-                                    (unsigned long long)csize, (unsigned long long)rsize);
+                    FAIL_IF(at != off, VXT_ERR_CORRUPT,
+                            "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)", ci,
+                            (unsigned long long)at, (unsigned long long)off);
+                    FAIL_IF(csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes, VXT_ERR_LIMIT,
+                            "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
+                            (unsigned long long)csize, (unsigned long long)rsize);
                     uint64_t decoded; /* what a lazy cache allocates for it */
-                    if (!vxt__mul_u64((uint64_t)nj * nk, (uint64_t)per_cell * sizeof(float), &decoded) ||
-                        decoded > R->opt.max_decoded_bytes)
-                        return FAIL(VXT_ERR_LIMIT,
-                                    "INDX[%u]: tile decodes to more than max_decoded_bytes %llu", ci,
-                                    (unsigned long long)R->opt.max_decoded_bytes);
-                    if ((codec == VXT__CODEC_NONE || codec == VXT__CODEC_QUANT_RC) && csize != rsize)
-                        return FAIL(VXT_ERR_CORRUPT,
-                                    "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
-                                    (unsigned long long)csize);
-                    if (data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER)
-                        return FAIL(VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region",
-                                    ci, (unsigned long long)csize);
+                    FAIL_IF(!vxt__mul_u64((uint64_t)nj * nk, (uint64_t)per_cell * sizeof(float), &decoded) ||
+                                decoded > R->opt.max_decoded_bytes,
+                            VXT_ERR_LIMIT, "INDX[%u]: tile decodes to more than max_decoded_bytes %llu", ci,
+                            (unsigned long long)R->opt.max_decoded_bytes);
+                    FAIL_IF((codec == VXT__CODEC_NONE || codec == VXT__CODEC_QUANT_RC) && csize != rsize,
+                            VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
+                            (unsigned long long)csize);
+                    FAIL_IF(data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER,
+                            VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region", ci,
+                            (unsigned long long)csize);
                     t->store->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
                                                             codec,       filter,      off, csize, rsize, crc};
                     off += VXT__CHUNK_LEADER + csize;
                 }
         }
     }
-    if (off != data_end)
-        return FAIL(VXT_ERR_CORRUPT, "data region: %llu bytes after the last chunk",
-                    (unsigned long long)(data_end - off));
+    FAIL_IF(off != data_end, VXT_ERR_CORRUPT, "data region: %llu bytes after the last chunk",
+            (unsigned long long)(data_end - off));
     return VXT_OK;
 }
 
 vxt_result vxt__read_head(reader *R, vxt__head *hd) {
     uint8_t h[VXT__MAGIC_LEN + VXT__HEADER_SIZE];
-    vxt_result r;
-    if (R->size < VXT__MAGIC_LEN)
-        return FAIL(VXT_ERR_TRUNCATED, "magic: input has %llu bytes, a .vxt file starts with 12",
-                    (unsigned long long)R->size);
-    if ((r = rd(R, 0, h, VXT__MAGIC_LEN, "magic")) != VXT_OK) return r;
+    FAIL_IF(R->size < VXT__MAGIC_LEN, VXT_ERR_TRUNCATED,
+            "magic: input has %llu bytes, a .vxt file starts with 12", (unsigned long long)R->size);
+    VXT__FORWARD(rd(R, 0, h, VXT__MAGIC_LEN, "magic"));
     if (memcmp(h, vxt__magic, VXT__MAGIC_LEN)) {
-        if (!memcmp(h, vxt__magic, 5) && h[5] != '1' && h[6] == 0xBB)
-            return FAIL(VXT_ERR_VERSION, "magic: container major version '%c', this library reads 1", h[5]);
-        if (!memcmp(h, vxt__magic, 7))
-            return FAIL(VXT_ERR_MAGIC, "magic: line-ending bytes changed (damaged by a text-mode transfer?)");
+        FAIL_IF(!memcmp(h, vxt__magic, 5) && h[5] != '1' && h[6] == 0xBB, VXT_ERR_VERSION,
+                "magic: container major version '%c', this library reads 1", h[5]);
+        FAIL_IF(!memcmp(h, vxt__magic, 7), VXT_ERR_MAGIC,
+                "magic: line-ending bytes changed (damaged by a text-mode transfer?)");
         return FAIL(VXT_ERR_MAGIC, "magic: bytes 0-11 are not \\xABVXT 1\\xBB\\r\\n\\x1A\\n\\0");
     }
-    if ((r = rd(R, VXT__MAGIC_LEN, h + VXT__MAGIC_LEN, VXT__HEADER_SIZE, "header")) != VXT_OK) return r;
+    VXT__FORWARD(rd(R, VXT__MAGIC_LEN, h + VXT__MAGIC_LEN, VXT__HEADER_SIZE, "header"));
     const uint8_t *H = h + VXT__MAGIC_LEN;
     uint32_t hsize = vxt__rd32(H + 4);
-    if (hsize != VXT__HEADER_SIZE)
-        return FAIL(VXT_ERR_CORRUPT, "header.header_size = %u: expected %d", hsize, VXT__HEADER_SIZE);
+    FAIL_IF(hsize != VXT__HEADER_SIZE, VXT_ERR_CORRUPT, "header.header_size = %u: expected %d", hsize,
+            VXT__HEADER_SIZE);
     uint32_t hcrc = (uint32_t)crc32(0L, h, VXT__MAGIC_LEN + VXT__HEADER_SIZE - 4);
-    if (CRC_BAD(hcrc, vxt__rd32(H + 60)))
-        return FAIL(VXT_ERR_CRC, "header: CRC-32 %08x, stored %08x", hcrc, vxt__rd32(H + 60));
-    if (vxt__rd16(H) != VXT_FORMAT_MAJOR)
-        return FAIL(VXT_ERR_VERSION, "header.version_major = %u: this library reads 1", vxt__rd16(H));
+    FAIL_IF(CRC_BAD(hcrc, vxt__rd32(H + 60)), VXT_ERR_CRC, "header: CRC-32 %08x, stored %08x", hcrc,
+            vxt__rd32(H + 60));
+    FAIL_IF(vxt__rd16(H) != VXT_FORMAT_MAJOR, VXT_ERR_VERSION,
+            "header.version_major = %u: this library reads 1", vxt__rd16(H));
     uint64_t req = vxt__rd64(H + 8);
-    if (req & ~(uint64_t)VXT__FEATURE_LINES_ONCE)
-        return FAIL(VXT_ERR_UNSUPPORTED,
-                    "header.required_features = 0x%llx: this library knows only bit 0 (lines stored once)",
-                    (unsigned long long)req);
+    FAIL_IF(req & ~(uint64_t)VXT__FEATURE_LINES_ONCE, VXT_ERR_UNSUPPORTED,
+            "header.required_features = 0x%llx: this library knows only bit 0 (lines stored once)",
+            (unsigned long long)req);
     uint64_t boff = vxt__rd64(H + 24), bsize = vxt__rd64(H + 32), doff = vxt__rd64(H + 40),
              dsize = vxt__rd64(H + 48), dend;
-    if (boff != VXT__MAGIC_LEN + VXT__HEADER_SIZE)
-        return FAIL(VXT_ERR_CORRUPT, "header.blocks_offset = %llu: expected %d", (unsigned long long)boff,
-                    VXT__MAGIC_LEN + VXT__HEADER_SIZE);
-    if (!vxt__add_u64(boff, bsize, &dend) || doff != dend)
-        return FAIL(VXT_ERR_CORRUPT, "header.data_offset = %llu: expected blocks_offset + blocks_size",
-                    (unsigned long long)doff);
-    if (!vxt__add_u64(doff, dsize, &dend))
-        return FAIL(VXT_ERR_CORRUPT, "header.data_size = %llu: overflows", (unsigned long long)dsize);
+    FAIL_IF(boff != VXT__MAGIC_LEN + VXT__HEADER_SIZE, VXT_ERR_CORRUPT,
+            "header.blocks_offset = %llu: expected %d", (unsigned long long)boff,
+            VXT__MAGIC_LEN + VXT__HEADER_SIZE);
+    FAIL_IF(!vxt__add_u64(boff, bsize, &dend) || doff != dend, VXT_ERR_CORRUPT,
+            "header.data_offset = %llu: expected blocks_offset + blocks_size", (unsigned long long)doff);
+    FAIL_IF(!vxt__add_u64(doff, dsize, &dend), VXT_ERR_CORRUPT, "header.data_size = %llu: overflows",
+            (unsigned long long)dsize);
     /* the blocks are read whole: bound them by what their limits allow */
     uint64_t most = 64 * 4096 + R->opt.max_meta_bytes + 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY;
-    if (bsize > most)
-        return FAIL(VXT_ERR_LIMIT, "header.blocks_size = %llu exceeds what the block limits allow (%llu)",
-                    (unsigned long long)bsize, (unsigned long long)most);
+    FAIL_IF(bsize > most, VXT_ERR_LIMIT,
+            "header.blocks_size = %llu exceeds what the block limits allow (%llu)", (unsigned long long)bsize,
+            (unsigned long long)most);
     hd->major = vxt__rd16(H);
     hd->minor = vxt__rd16(H + 2);
     hd->required = req;
@@ -422,35 +390,32 @@ static vxt_result read_known(reader *R, uint64_t at, uint32_t type, uint64_t len
     uint64_t cap = is_meta   ? R->opt.max_meta_bytes
                    : is_indx ? 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
                              : 4096;
-    if (len > cap)
-        return FAIL(VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
-                    (unsigned long long)len, (unsigned long long)cap,
-                    is_meta   ? "max_meta_bytes"
-                    : is_indx ? "max_chunks"
-                              : "fixed-size block");
+    FAIL_IF(len > cap, VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
+            (unsigned long long)len, (unsigned long long)cap,
+            is_meta   ? "max_meta_bytes"
+            : is_indx ? "max_chunks"
+                      : "fixed-size block");
     uint8_t *payload = vxt__malloc(R->a, VXT__BLOCK_HEAD + (size_t)len + 4);
     *out = payload;
-    if (!payload) return FAIL(VXT_ERR_NOMEM, "out of memory for block '%s'", tn);
-    vxt_result r = rd(R, at, payload, VXT__BLOCK_HEAD + (size_t)len + 4, "block");
-    if (r != VXT_OK) return r;
+    FAIL_IF(!payload, VXT_ERR_NOMEM, "out of memory for block '%s'", tn);
+    VXT__FORWARD(rd(R, at, payload, VXT__BLOCK_HEAD + (size_t)len + 4, "block"));
     uint32_t crc = (uint32_t)crc32(0L, payload, (uInt)(VXT__BLOCK_HEAD + len));
-    if (CRC_BAD(crc, vxt__rd32(payload + VXT__BLOCK_HEAD + len)))
-        return FAIL(VXT_ERR_CRC, "block '%s' at offset %llu: CRC-32 %08x, stored %08x", tn,
-                    (unsigned long long)at, crc, vxt__rd32(payload + VXT__BLOCK_HEAD + len));
+    FAIL_IF(CRC_BAD(crc, vxt__rd32(payload + VXT__BLOCK_HEAD + len)), VXT_ERR_CRC,
+            "block '%s' at offset %llu: CRC-32 %08x, stored %08x", tn, (unsigned long long)at, crc,
+            vxt__rd32(payload + VXT__BLOCK_HEAD + len));
     return VXT_OK;
 }
 
 /* INDX: its count and entry size against its length and the limit; keeps it. */
 static vxt_result take_index(reader *R, block_walk *w, uint8_t **payload, uint64_t len) {
     const uint8_t *p = *payload + VXT__BLOCK_HEAD;
-    if (w->indx++ || !w->face || !w->chan)
-        return FAIL(VXT_ERR_CORRUPT, "block INDX: must follow FACE and CHAN, once");
-    if (len < 8 || vxt__rd32(p + 4) != VXT__INDEX_ENTRY || (len - 8) / VXT__INDEX_ENTRY != vxt__rd32(p) ||
-        (len - 8) % VXT__INDEX_ENTRY)
-        return FAIL(VXT_ERR_CORRUPT, "INDX: count/entry_size do not match its length %llu",
-                    (unsigned long long)len);
-    if (vxt__rd32(p) > R->opt.max_chunks)
-        return FAIL(VXT_ERR_LIMIT, "INDX.count = %u exceeds max_chunks %u", vxt__rd32(p), R->opt.max_chunks);
+    FAIL_IF(w->indx++ || !w->face || !w->chan, VXT_ERR_CORRUPT,
+            "block INDX: must follow FACE and CHAN, once");
+    FAIL_IF(len < 8 || vxt__rd32(p + 4) != VXT__INDEX_ENTRY || (len - 8) / VXT__INDEX_ENTRY != vxt__rd32(p) ||
+                (len - 8) % VXT__INDEX_ENTRY,
+            VXT_ERR_CORRUPT, "INDX: count/entry_size do not match its length %llu", (unsigned long long)len);
+    FAIL_IF(vxt__rd32(p) > R->opt.max_chunks, VXT_ERR_LIMIT, "INDX.count = %u exceeds max_chunks %u",
+            vxt__rd32(p), R->opt.max_chunks);
     w->nchunks = vxt__rd32(p);
     w->idx = *payload;
     *payload = NULL;
@@ -461,8 +426,8 @@ static vxt_result take_index(reader *R, block_walk *w, uint8_t **payload, uint64
 static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t type, uint8_t **payload,
                               uint64_t len, uint64_t end_at, uint64_t doff, const char *tn) {
     const uint8_t *p = *payload + VXT__BLOCK_HEAD;
-    if (type != VXT__FOURCC('T', 'E', 'X', 'R') && !w->texr)
-        return FAIL(VXT_ERR_CORRUPT, "block '%s': TEXR must come first", tn);
+    FAIL_IF(type != VXT__FOURCC('T', 'E', 'X', 'R') && !w->texr, VXT_ERR_CORRUPT,
+            "block '%s': TEXR must come first", tn);
     switch (type) {
     case VXT__FOURCC('T', 'E', 'X', 'R'):
         return w->texr++ ? FAIL(VXT_ERR_CORRUPT, "block TEXR: appears twice") : parse_texr(R, t, p, len);
@@ -475,12 +440,10 @@ static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t
     case VXT__FOURCC('I', 'N', 'D', 'X'): return take_index(R, w, payload, len);
     default: /* END */
         w->end = 1;
-        if (len != 0)
-            return FAIL(VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
-        if (!w->indx) return FAIL(VXT_ERR_CORRUPT, "block END: no INDX block before it");
-        if (end_at != doff)
-            return FAIL(VXT_ERR_CORRUPT, "block END: ends at %llu, data_offset is %llu",
-                        (unsigned long long)end_at, (unsigned long long)doff);
+        FAIL_IF(len != 0, VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
+        FAIL_IF(!w->indx, VXT_ERR_CORRUPT, "block END: no INDX block before it");
+        FAIL_IF(end_at != doff, VXT_ERR_CORRUPT, "block END: ends at %llu, data_offset is %llu",
+                (unsigned long long)end_at, (unsigned long long)doff);
         return VXT_OK;
     }
 }
@@ -491,22 +454,21 @@ static vxt_result walk_blocks(reader *R, vxt_texture *t, uint64_t doff, block_wa
     vxt_result r = VXT_OK;
     for (int bi = 0; r == VXT_OK && !w->end; bi++) {
         uint8_t bh[VXT__BLOCK_HEAD];
-        if (doff - at < VXT__BLOCK_HEAD + 4)
-            return FAIL(VXT_ERR_CORRUPT, "blocks: no END block before data_offset %llu",
-                        (unsigned long long)doff);
-        if ((r = rd(R, at, bh, sizeof bh, "block header")) != VXT_OK) return r;
+        FAIL_IF(doff - at < VXT__BLOCK_HEAD + 4, VXT_ERR_CORRUPT,
+                "blocks: no END block before data_offset %llu", (unsigned long long)doff);
+        VXT__FORWARD(rd(R, at, bh, sizeof bh, "block header"));
         uint32_t type = vxt__rd32(bh);
         uint64_t len = vxt__rd64(bh + 8);
         char tn[5];
         for (int i = 0; i < 4; i++)
             tn[i] = (bh[i] >= 32 && bh[i] < 127) ? (char)bh[i] : '?';
         tn[4] = 0;
-        if (len > doff - at - VXT__BLOCK_HEAD - 4)
-            return FAIL(VXT_ERR_CORRUPT, "block %d '%s' at offset %llu: length %llu runs past data_offset",
-                        bi, tn, (unsigned long long)at, (unsigned long long)len);
+        FAIL_IF(len > doff - at - VXT__BLOCK_HEAD - 4, VXT_ERR_CORRUPT,
+                "block %d '%s' at offset %llu: length %llu runs past data_offset", bi, tn,
+                (unsigned long long)at, (unsigned long long)len);
         if (!known_block(type)) {
-            if (bh[0] >= 'A' && bh[0] <= 'Z')
-                return FAIL(VXT_ERR_UNSUPPORTED, "block %d '%s': unknown critical block", bi, tn);
+            FAIL_IF(bh[0] >= 'A' && bh[0] <= 'Z', VXT_ERR_UNSUPPORTED,
+                    "block %d '%s': unknown critical block", bi, tn);
             r = skip_ancillary(R, at, bh, len, bi, tn);
         } else {
             uint8_t *payload = NULL;
@@ -528,12 +490,12 @@ static vxt_result bound_tables(reader *R, const vxt_texture *t) {
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++) {
             uint64_t n;
-            if (!vxt__mul_u64((uint64_t)t->lv[l].grid[f][0] * t->lv[l].grid[f][1],
-                              (uint64_t)t->lv[l].per_cell[f] * sizeof(float), &n) ||
-                !vxt__add_u64(total, n, &total) || total > R->opt.max_decoded_bytes)
-                return FAIL(VXT_ERR_LIMIT,
-                            "tables: level %d face %d brings the decoded size past max_decoded_bytes %llu", l,
-                            f, (unsigned long long)R->opt.max_decoded_bytes);
+            FAIL_IF(!vxt__mul_u64((uint64_t)t->lv[l].grid[f][0] * t->lv[l].grid[f][1],
+                                  (uint64_t)t->lv[l].per_cell[f] * sizeof(float), &n) ||
+                        !vxt__add_u64(total, n, &total) || total > R->opt.max_decoded_bytes,
+                    VXT_ERR_LIMIT,
+                    "tables: level %d face %d brings the decoded size past max_decoded_bytes %llu", l, f,
+                    (unsigned long long)R->opt.max_decoded_bytes);
         }
     return VXT_OK;
 }
@@ -541,7 +503,7 @@ static vxt_result bound_tables(reader *R, const vxt_texture *t) {
 vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_texture **out) {
     *out = NULL;
     vxt_texture *t;
-    if (vxt__texture_new(R->opt.alloc, &t) != VXT_OK) return FAIL(VXT_ERR_NOMEM, "out of memory");
+    FAIL_IF(vxt__texture_new(R->opt.alloc, &t) != VXT_OK, VXT_ERR_NOMEM, "out of memory");
     t->format_major = hd->major;
     t->format_minor = hd->minor;
     t->lines_once = t->dont_care_held = (hd->required & VXT__FEATURE_LINES_ONCE) != 0;

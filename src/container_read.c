@@ -20,15 +20,13 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     vxt__head hd;
     vxt_result r = vxt__read_head(R, &hd);
     if (r != VXT_OK) return r;
-    if (hd.file_end > R->size)
-        return FAIL(VXT_ERR_TRUNCATED, "header: file should have %llu bytes, input has %llu",
-                    (unsigned long long)hd.file_end, (unsigned long long)R->size);
-    if (hd.file_end < R->size)
-        return FAIL(VXT_ERR_CORRUPT, "header: %llu bytes after the end of the data region",
-                    (unsigned long long)(R->size - hd.file_end));
+    FAIL_IF(hd.file_end > R->size, VXT_ERR_TRUNCATED, "header: file should have %llu bytes, input has %llu",
+            (unsigned long long)hd.file_end, (unsigned long long)R->size);
+    FAIL_IF(hd.file_end < R->size, VXT_ERR_CORRUPT, "header: %llu bytes after the end of the data region",
+            (unsigned long long)(R->size - hd.file_end));
     int lazy = R->opt.lazy != 0;
     vxt_texture *t;
-    if ((r = vxt__read_blocks(R, &hd, lazy, &t)) != VXT_OK) return r;
+    VXT__FORWARD(vxt__read_blocks(R, &hd, lazy, &t));
     if (lazy) {
         *out = t;
         return VXT_OK;
@@ -66,7 +64,7 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
 
 static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const vxt_open_options *opt,
                               vxt_texture **out, vxt_diag *diag) {
-    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
     reader R;
     vxt_result r = vxt__reader_init(&R, opt, diag);
@@ -120,13 +118,13 @@ static void release_map(void *p, const vxt_allocator *a) {
 
 vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open_options *opt, vxt_texture **out,
                            vxt_diag *diag) {
-    if (!data && size) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "data is NULL");
+    VXT__FAIL_IF(!data && size, diag, VXT_ERR_INVALID_ARG, "data is NULL");
     mem_src m = {data, size};
     if (!opt || opt->struct_size <= offsetof(vxt_open_options, lazy) || !opt->lazy)
         return open_common(mem_read, &m, size, opt, out, diag);
     /* lazy: the caller's buffer stays; our view of it must too */
     mem_src *held = vxt__malloc(opt->alloc, sizeof *held);
-    if (!held) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    VXT__FAIL_IF(!held, diag, VXT_ERR_NOMEM, "out of memory");
     *held = m;
     vxt_result r = open_common(mem_read, held, size, opt, out, diag);
     if (r != VXT_OK)
@@ -138,7 +136,7 @@ vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open_options
 
 vxt_result vxt_open_callbacks(vxt_read_fn read, void *user, uint64_t size, const vxt_open_options *opt,
                               vxt_texture **out, vxt_diag *diag) {
-    if (!read) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "read callback is NULL");
+    VXT__FAIL_IF(!read, diag, VXT_ERR_INVALID_ARG, "read callback is NULL");
     return open_common(read, user, size, opt, out, diag);
 }
 
@@ -163,7 +161,7 @@ static void prefix_path(vxt_diag *diag, const char *path, const vxt_diag *local,
 static vxt_result open_file_mapped(const char *path, int fd, uint64_t size, const vxt_open_options *opt,
                                    vxt_texture **out, vxt_diag *diag) {
     map_src *ms = vxt__calloc(opt->alloc, 1, sizeof *ms);
-    if (!ms) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    VXT__FAIL_IF(!ms, diag, VXT_ERR_NOMEM, "out of memory");
     if (size > SIZE_MAX) {
         vxt__free(opt->alloc, ms);
         return vxt__fail(diag, VXT_ERR_LIMIT, "%s: too large to map on this machine", path);
@@ -188,10 +186,10 @@ static vxt_result open_file_mapped(const char *path, int fd, uint64_t size, cons
 }
 
 vxt_result vxt_open_file(const char *path, const vxt_open_options *opt, vxt_texture **out, vxt_diag *diag) {
-    if (!path) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "path is NULL");
+    VXT__FAIL_IF(!path, diag, VXT_ERR_INVALID_ARG, "path is NULL");
     if (out) *out = NULL;
     FILE *f = fopen(path, "rb");
-    if (!f) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     struct stat st;
     if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
         fclose(f);

@@ -54,9 +54,9 @@ static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *
                                  vxt_diag *diag) {
     uLongf bound = compressBound((uLong)c->raw_size);
     c->data = vxt__malloc(t->ap, bound);
-    if (!c->data) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory compressing a chunk");
-    if (compress2(c->data, &bound, src, (uLong)c->raw_size, level) != Z_OK)
-        return vxt__fail(diag, VXT_ERR_NOMEM, "zlib compress2 failed");
+    VXT__FAIL_IF(!c->data, diag, VXT_ERR_NOMEM, "out of memory compressing a chunk");
+    VXT__FAIL_IF(compress2(c->data, &bound, src, (uLong)c->raw_size, level) != Z_OK, diag, VXT_ERR_NOMEM,
+                 "zlib compress2 failed");
     c->size = bound;
     c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
     return VXT_OK;
@@ -68,7 +68,7 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt__qt_
     const vxt__level *L = &t->lv[c->level];
     size_t per_cell = L->per_cell[c->face];
     uint8_t *care = vxt__malloc(t->ap, per_cell);
-    if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
+    VXT__FAIL_IF(!care, diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
     vxt__care_mask(t, (int)c->level, (int)c->face, care);
     vxt__qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care,
                           t->error_metric == VXT_ERROR_TRANSMITTANCE};
@@ -171,7 +171,7 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
     size_t cells = (size_t)c->nj * c->nk;
     /* samples no lookup reads are written as 0: zlib makes them nearly free */
     uint8_t *care = vxt__malloc(t->ap, per_cell);
-    if (!care) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory writing a chunk");
+    VXT__FAIL_IF(!care, diag, VXT_ERR_NOMEM, "out of memory writing a chunk");
     vxt__care_mask(t, (int)c->level, (int)c->face, care);
     uint8_t *q = raw;
     for (uint32_t k = c->k0; k < c->k0 + c->nk; k++)
@@ -354,7 +354,7 @@ static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_
 /* The head, then each chunk behind its leader. */
 static vxt_result emit(const vxt__buf *b, const chunk *ch, size_t nchunks, vxt_write_fn write, void *user,
                        vxt_diag *diag) {
-    if (write(user, b->p, b->len) != 0) return vxt__fail(diag, VXT_ERR_IO, "write failed (header and index)");
+    VXT__FAIL_IF(write(user, b->p, b->len) != 0, diag, VXT_ERR_IO, "write failed (header and index)");
     for (size_t i = 0; i < nchunks; i++) {
         uint8_t lead[VXT__CHUNK_LEADER] = {0};
         vxt__wr32(lead, VXT__FOURCC('C', 'H', 'N', 'K'));
@@ -363,17 +363,16 @@ static vxt_result emit(const vxt__buf *b, const chunk *ch, size_t nchunks, vxt_w
         vxt__wr32(lead + 12, ch[i].j0);
         vxt__wr32(lead + 16, ch[i].k0);
         vxt__wr64(lead + 24, ch[i].size);
-        if (write(user, lead, sizeof lead) != 0 || write(user, ch[i].data, ch[i].size) != 0)
-            return vxt__fail(diag, VXT_ERR_IO, "write failed (chunk %zu)", i);
+        VXT__FAIL_IF(write(user, lead, sizeof lead) != 0 || write(user, ch[i].data, ch[i].size) != 0, diag,
+                     VXT_ERR_IO, "write failed (chunk %zu)", i);
     }
     return VXT_OK;
 }
 
 vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_diag *diag) {
-    if (!t || !write) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
-    if (vxt__incomplete(t))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "texture is read lazily or was streamed: open it whole to rewrite it");
+    VXT__FAIL_IF(!t || !write, diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
+    VXT__FAIL_IF(vxt__incomplete(t), diag, VXT_ERR_INVALID_ARG,
+                 "texture is read lazily or was streamed: open it whole to rewrite it");
     size_t nchunks = 0;
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++)
@@ -406,7 +405,7 @@ static int mem_write(void *user, const void *data, size_t size) {
 }
 
 vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size, vxt_diag *diag) {
-    if (!t || !data || !size) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    VXT__FAIL_IF(!t || !data || !size, diag, VXT_ERR_INVALID_ARG, "NULL argument");
     *data = NULL;
     *size = 0;
     vxt__buf b = {NULL, 0, 0, t->ap, 0};
@@ -438,10 +437,10 @@ static int fd_write(void *user, const void *data, size_t size) {
 }
 
 vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag) {
-    if (!t || !path) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    VXT__FAIL_IF(!t || !path, diag, VXT_ERR_INVALID_ARG, "NULL argument");
     size_t n = strlen(path);
     char *tmp = vxt__malloc(t->ap, n + 16);
-    if (!tmp) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    VXT__FAIL_IF(!tmp, diag, VXT_ERR_NOMEM, "out of memory");
     memcpy(tmp, path, n);
     memcpy(tmp + n, ".tmp.XXXXXX", 12);
     int fd = mkstemp(tmp);

@@ -376,7 +376,7 @@ static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
             r = build_pair(t, l, f, g, a, b);
     vxt__free(t->ap, a);
     vxt__free(t->ap, b);
-    if (r != VXT_OK) return vxt__fail(diag, r, "out of memory building level %d", l);
+    VXT__FAIL_IF(r != VXT_OK, diag, r, "out of memory building level %d", l);
     if (t->type == VXT_SAMPLE_F16) /* keep in memory what a reader decodes */
         for (int f = 0; f < VXT_FACES; f++) {
             vxt__level *L = &t->lv[l];

@@ -4,9 +4,8 @@
 #include "store.h"
 
 vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag) {
-    if (count < 0 || count > VXT__MAX_LEVELS)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels = %d: expected 0 (default) .. %d", count,
-                         VXT__MAX_LEVELS);
+    VXT__FAIL_IF(count < 0 || count > VXT__MAX_LEVELS, diag, VXT_ERR_INVALID_ARG,
+                 "levels = %d: expected 0 (default) .. %d", count, VXT__MAX_LEVELS);
     for (int l = 1; l < VXT__MAX_LEVELS; l++)
         for (int f = 0; f < VXT_FACES; f++) {
             vxt__free(t->ap, t->lv[l].tab[f]);
@@ -14,28 +13,25 @@ vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag) {
         }
     vxt__store_drop(t); /* a file's chunk index and flags no longer describe these levels */
     t->level_count = count ? count : vxt__kind_of(t)->default_levels(t);
-    if (!vxt__texture_prepare(t)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels: invalid geometry");
+    VXT__FAIL_IF(!vxt__texture_prepare(t), diag, VXT_ERR_INVALID_ARG, "levels: invalid geometry");
     for (int l = 1; l < t->level_count; l++) {
         for (int f = 0; f < VXT_FACES; f++) {
             uint64_t n = vxt__level_face_values(&t->lv[l], f);
             t->lv[l].tab[f] = vxt__malloc(t->ap, (size_t)n * sizeof(float));
-            if (!t->lv[l].tab[f])
-                return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for level %d face %d", l, f);
+            VXT__FAIL_IF(!t->lv[l].tab[f], diag, VXT_ERR_NOMEM, "out of memory for level %d face %d", l, f);
         }
-        vxt_result r = vxt__kind_of(t)->build_level(t, l, diag);
-        if (r != VXT_OK) return r;
+        VXT__FORWARD(vxt__kind_of(t)->build_level(t, l, diag));
     }
     return VXT_OK;
 }
 
 vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag *diag) {
-    if (!t) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "texture is NULL");
-    if (vxt__incomplete(t))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "levels: the texture is lazy or still streaming");
-    if (t->dont_care_held)
-        return vxt__fail(diag, VXT_ERR_UNSUPPORTED,
-                         "levels: the file stores each line once, so its tables hold arbitrary values where "
-                         "the line is stored at its other end; rebuild levels from a bake");
+    VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "texture is NULL");
+    VXT__FAIL_IF(vxt__incomplete(t), diag, VXT_ERR_INVALID_ARG,
+                 "levels: the texture is lazy or still streaming");
+    VXT__FAIL_IF(t->dont_care_held, diag, VXT_ERR_UNSUPPORTED,
+                 "levels: the file stores each line once, so its tables hold arbitrary values where "
+                 "the line is stored at its other end; rebuild levels from a bake");
     vxt_result r = vxt__build_levels(t, count, diag);
     if (r != VXT_OK) { /* leave a valid single-level texture */
         for (int l = 1; l < VXT__MAX_LEVELS; l++)

@@ -14,12 +14,11 @@ void vxt_open_options_init(vxt_open_options *o) {
 }
 
 vxt_result vxt__reader_read(reader *R, uint64_t off, void *dst, size_t n, const char *what) {
-    if (off > R->size || n > R->size - off)
-        return FAIL(VXT_ERR_TRUNCATED, "%s: needs %zu bytes at offset %llu, input has %llu", what, n,
-                    (unsigned long long)off, (unsigned long long)R->size);
-    if (n && R->read(R->user, off, dst, n) != n)
-        return FAIL(VXT_ERR_IO, "%s: read of %zu bytes at offset %llu failed", what, n,
-                    (unsigned long long)off);
+    FAIL_IF(off > R->size || n > R->size - off, VXT_ERR_TRUNCATED,
+            "%s: needs %zu bytes at offset %llu, input has %llu", what, n, (unsigned long long)off,
+            (unsigned long long)R->size);
+    FAIL_IF(n && R->read(R->user, off, dst, n) != n, VXT_ERR_IO,
+            "%s: read of %zu bytes at offset %llu failed", what, n, (unsigned long long)off);
     R->bytes_read += n;
     return VXT_OK;
 }
@@ -28,8 +27,8 @@ vxt_result vxt__reader_init(reader *R, const vxt_open_options *opt, vxt_diag *di
     memset(R, 0, sizeof *R);
     vxt_open_options_init(&R->opt);
     if (opt) {
-        if (opt->struct_size < sizeof(size_t))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "open options: struct_size not set");
+        VXT__FAIL_IF(opt->struct_size < sizeof(size_t), diag, VXT_ERR_INVALID_ARG,
+                     "open options: struct_size not set");
         memcpy(&R->opt, opt, opt->struct_size < sizeof R->opt ? opt->struct_size : sizeof R->opt);
     }
     if (!R->opt.cache_bytes) R->opt.cache_bytes = (uint64_t)64 << 20;

@@ -9,7 +9,9 @@
 typedef struct vxt__reader vxt__reader;
 typedef vxt__reader reader; /* the decoder's files call it R */
 
-#define FAIL(code, ...) vxt__fail(R->diag, code, __VA_ARGS__)
+/* The error idiom (alloc.h) with the reader's diag. */
+#define FAIL(code, ...)          vxt__fail(R->diag, code, __VA_ARGS__)
+#define FAIL_IF(cond, code, ...) VXT__FAIL_IF(cond, R->diag, code, __VA_ARGS__)
 
 /* Fuzzing builds accept bad checksums (as libpng's do) so that mutations reach
  * the parsers behind them; every other check still runs. */

@@ -125,6 +125,11 @@ vxt_result vxt_scene_add_sphere(vxt_scene *s, const double c[3], double radius, 
 }
 
 void vxt_scene_box(const vxt_scene *s, double lo[3], double hi[3]) {
+    if (!s) {
+        memset(lo, 0, 3 * sizeof *lo);
+        memset(hi, 0, 3 * sizeof *hi);
+        return;
+    }
     memcpy(lo, s->lo, sizeof s->lo);
     memcpy(hi, s->hi, sizeof s->hi);
 }
@@ -218,7 +223,7 @@ static int parse_numbers(const char *p, const char *end, double *v, int want, in
 }
 
 vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const char *name, vxt_diag *diag) {
-    if (!s || (!text && len)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "no scene or text");
+    VXT__FAIL_IF(!s || (!text && len), diag, VXT_ERR_INVALID_ARG, "no scene or text");
     if (!name) name = "<scene>";
     const char *p = text, *end = text + len;
     int line = 0, items = 0;
@@ -229,8 +234,8 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
         const char *q = p, *stop = eol;
         const char *hash = memchr(q, '#', (size_t)(stop - q));
         if (hash) stop = hash;
-        if (memchr(q, '\0', (size_t)(stop - q)))
-            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: NUL byte in scene text", name, line);
+        VXT__FAIL_IF(memchr(q, '\0', (size_t)(stop - q)), diag, VXT_ERR_PARSE,
+                     "%s:%d: NUL byte in scene text", name, line);
         while (q < stop && isspace((unsigned char)*q))
             q++;
         if (q < stop) {
@@ -249,45 +254,38 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
             int k = -1;
             for (int i = 0; i < 4; i++)
                 if (wl == strlen(kinds[i].kw) && !memcmp(w, kinds[i].kw, wl)) k = i;
-            if (k < 0)
-                return vxt__fail(diag, VXT_ERR_PARSE,
-                                 "%s:%d: unknown item '%.*s' (expected box, gaussian, sphere or noise)", name,
-                                 line, (int)(wl > 40 ? 40 : wl), w);
+            VXT__FAIL_IF(k < 0, diag, VXT_ERR_PARSE,
+                         "%s:%d: unknown item '%.*s' (expected box, gaussian, sphere or noise)", name, line,
+                         (int)(wl > 40 ? 40 : wl), w);
             double v[9];
             int got = 0;
             int rc = parse_numbers(q, stop, v, kinds[k].n, &got);
-            if (rc == -2)
-                return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: '%s' has a value that is not a finite number",
-                                 name, line, kinds[k].kw);
-            if (rc == -1 || got != kinds[k].n)
-                return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: expected %d numbers: %s", name, line,
-                                 kinds[k].n, kinds[k].form);
+            VXT__FAIL_IF(rc == -2, diag, VXT_ERR_PARSE, "%s:%d: '%s' has a value that is not a finite number",
+                         name, line, kinds[k].kw);
+            VXT__FAIL_IF(rc == -1 || got != kinds[k].n, diag, VXT_ERR_PARSE, "%s:%d: expected %d numbers: %s",
+                         name, line, kinds[k].n, kinds[k].form);
             vxt_result r;
             if (k == 0) {
                 r = vxt_scene_set_box(s, v, v + 3);
-                if (r != VXT_OK)
-                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: box needs min < max on every axis", name,
-                                     line);
+                VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE, "%s:%d: box needs min < max on every axis",
+                             name, line);
             } else if (k == 3) {
-                if (v[7] != floor(v[7]) || v[7] < 1 || v[7] > 12 || v[8] != floor(v[8]) || v[8] < 0 ||
-                    v[8] > 4294967295.0)
-                    return vxt__fail(
-                        diag, VXT_ERR_PARSE,
-                        "%s:%d: noise needs an integer octaves in 1 .. 12 and an integer seed >= 0", name,
-                        line);
+                VXT__FAIL_IF(v[7] != floor(v[7]) || v[7] < 1 || v[7] > 12 || v[8] != floor(v[8]) ||
+                                 v[8] < 0 || v[8] > 4294967295.0,
+                             diag, VXT_ERR_PARSE,
+                             "%s:%d: noise needs an integer octaves in 1 .. 12 and an integer seed >= 0",
+                             name, line);
                 r = vxt_scene_add_noise(s, v, v + 3, v[6], (int)v[7], (uint32_t)v[8]);
-                if (r == VXT_ERR_NOMEM) return vxt__fail(diag, r, "%s:%d: out of memory", name, line);
-                if (r != VXT_OK)
-                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: noise needs radii > 0 and density >= 0",
-                                     name, line);
+                VXT__FAIL_IF(r == VXT_ERR_NOMEM, diag, r, "%s:%d: out of memory", name, line);
+                VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE,
+                             "%s:%d: noise needs radii > 0 and density >= 0", name, line);
                 items++;
             } else {
                 r = k == 1 ? vxt_scene_add_gaussian(s, v, v[3], v[4])
                            : vxt_scene_add_sphere(s, v, v[3], v[4]);
-                if (r == VXT_ERR_NOMEM) return vxt__fail(diag, r, "%s:%d: out of memory", name, line);
-                if (r != VXT_OK)
-                    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: %s needs %s > 0 and density >= 0", name,
-                                     line, kinds[k].kw, k == 1 ? "sigma" : "radius");
+                VXT__FAIL_IF(r == VXT_ERR_NOMEM, diag, r, "%s:%d: out of memory", name, line);
+                VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE, "%s:%d: %s needs %s > 0 and density >= 0",
+                             name, line, kinds[k].kw, k == 1 ? "sigma" : "radius");
                 items++;
             }
         }
@@ -298,9 +296,9 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
 }
 
 vxt_result vxt_scene_load(vxt_scene *s, const char *path, vxt_diag *diag) {
-    if (!s || !path) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "no scene or path");
+    VXT__FAIL_IF(!s || !path, diag, VXT_ERR_INVALID_ARG, "no scene or path");
     FILE *f = fopen(path, "rb");
-    if (!f) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     size_t cap = 4096, len = 0;
     const size_t max = 64u << 20;
     char *buf = vxt__malloc(s->ap, cap);
@@ -327,7 +325,7 @@ vxt_result vxt_scene_load(vxt_scene *s, const char *path, vxt_diag *diag) {
         }
     }
     fclose(f);
-    if (!buf) return vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory", path);
+    VXT__FAIL_IF(!buf, diag, VXT_ERR_NOMEM, "%s: out of memory", path);
     if (r == VXT_OK) r = vxt_scene_parse(s, buf, len, path, diag);
     vxt__free(s->ap, buf);
     return r;

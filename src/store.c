@@ -21,7 +21,7 @@ vxt_result vxt__store_stream(vxt_texture *t, vxt_diag *diag) {
     struct vxt__store *s = t->store;
     size_t n = s->chunk_count;
     s->ready = vxt__calloc(t->ap, n ? n : 1, sizeof *s->ready);
-    if (!s->ready) return vxt__fail(diag, VXT_ERR_NOMEM, "stream: out of memory");
+    VXT__FAIL_IF(!s->ready, diag, VXT_ERR_NOMEM, "stream: out of memory");
     for (size_t i = 0; i < n; i++)
         atomic_init(&s->ready[i], 0);
     atomic_init(&s->partial, 1);

@@ -39,13 +39,12 @@ static size_t prefix_read(void *user, uint64_t off, void *dst, size_t size) {
 }
 
 vxt_result vxt_stream_create(const vxt_open_options *opt, vxt_stream **out, vxt_diag *diag) {
-    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
     vxt__reader R;
-    vxt_result r = vxt__reader_init(&R, opt, diag);
-    if (r != VXT_OK) return r;
+    VXT__FORWARD(vxt__reader_init(&R, opt, diag));
     vxt_stream *s = vxt__calloc(R.a, 1, sizeof *s);
-    if (!s) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    VXT__FAIL_IF(!s, diag, VXT_ERR_NOMEM, "out of memory");
     s->R = R;
     s->R.opt.lazy = 0;
     s->R.diag = &s->err;
@@ -105,7 +104,7 @@ static vxt_result decode_next(vxt_stream *s, const uint8_t *bytes) {
 }
 
 vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_diag *diag) {
-    if (!s || (!data && size)) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "stream or data is NULL");
+    VXT__FAIL_IF(!s || (!data && size), diag, VXT_ERR_INVALID_ARG, "stream or data is NULL");
     vxt_result r = s->status;
     const uint8_t *p = data;
     while (r == VXT_OK && size) {
@@ -180,7 +179,7 @@ vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_dia
 }
 
 vxt_result vxt_stream_finish(vxt_stream *s, vxt_diag *diag) {
-    if (!s) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "stream is NULL");
+    VXT__FAIL_IF(!s, diag, VXT_ERR_INVALID_ARG, "stream is NULL");
     if (s->status != VXT_OK) {
         if (diag) *diag = s->err;
         return s->status;
@@ -234,7 +233,7 @@ void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st) {
     }
 }
 
-void vxt_stream_destroy(vxt_stream *s) {
+void vxt_stream_free(vxt_stream *s) {
     if (!s) return;
     const vxt_allocator *a = s->R.a;
     vxt_allocator copy;
@@ -246,4 +245,8 @@ void vxt_stream_destroy(vxt_stream *s) {
     vxt__free(a, s->buf);
     vxt__chunk_scratch_free(a, &s->cs);
     vxt__free(a, s);
+}
+
+void vxt_stream_destroy(vxt_stream *s) {
+    vxt_stream_free(s);
 }

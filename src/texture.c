@@ -29,14 +29,12 @@ vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag) {
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++) {
             uint64_t n = vxt__level_face_values(&t->lv[l], f);
-            if (n > SIZE_MAX / sizeof(float))
-                return vxt__fail(diag, VXT_ERR_NOMEM, "level %d face %d table too large for this machine", l,
-                                 f);
+            VXT__FAIL_IF(n > SIZE_MAX / sizeof(float), diag, VXT_ERR_NOMEM,
+                         "level %d face %d table too large for this machine", l, f);
             t->lv[l].tab[f] = vxt__malloc(t->ap, (size_t)n * sizeof(float));
-            if (!t->lv[l].tab[f])
-                return vxt__fail(diag, VXT_ERR_NOMEM,
-                                 "out of memory for level %d face %d table (%llu values)", l, f,
-                                 (unsigned long long)n);
+            VXT__FAIL_IF(!t->lv[l].tab[f], diag, VXT_ERR_NOMEM,
+                         "out of memory for level %d face %d table (%llu values)", l, f,
+                         (unsigned long long)n);
         }
     return VXT_OK;
 }
@@ -141,18 +139,20 @@ vxt_result vxt_texture_set_meta(vxt_texture *t, const char *key, const char *val
 }
 
 const char *vxt_texture_meta(const vxt_texture *t, const char *key) {
+    if (!t || !key) return NULL;
     for (size_t i = 0; i < t->meta_count; i++)
         if (!strcmp(t->meta_key[i], key)) return t->meta_val[i];
     return NULL;
 }
 
 size_t vxt_texture_meta_count(const vxt_texture *t) {
-    return t->meta_count;
+    return t ? t->meta_count : 0;
 }
 
 void vxt_texture_meta_at(const vxt_texture *t, size_t i, const char **key, const char **value) {
-    *key = i < t->meta_count ? t->meta_key[i] : NULL;
-    *value = i < t->meta_count ? t->meta_val[i] : NULL;
+    int in = t && i < t->meta_count;
+    *key = in ? t->meta_key[i] : NULL;
+    *value = in ? t->meta_val[i] : NULL;
 }
 
 void vxt__texture_set_scale(vxt_texture *t) {
@@ -195,6 +195,7 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
 
 void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     memset(info, 0, sizeof *info);
+    if (!t) return;
     info->format_major = t->format_major;
     info->format_minor = t->format_minor;
     info->param = t->param;
@@ -290,11 +291,11 @@ int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
 }
 
 size_t vxt_texture_chunk_count(const vxt_texture *t) {
-    return vxt__chunk_count(t);
+    return t ? vxt__chunk_count(t) : 0;
 }
 
 int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out) {
-    if (i >= vxt__chunk_count(t)) return 0;
+    if (!t || i >= vxt__chunk_count(t)) return 0;
     *out = *vxt__chunk(t, i);
     return 1;
 }

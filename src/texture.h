@@ -1,5 +1,5 @@
-/* The texture: box geometry (faces.c), levels, the model, a handle on its reader state and the cell accessor (store.c),
- * and what the baker, levels builder and lines-once rule share. */
+/* The texture: box geometry (faces.c), levels, the model, a handle on its reader state and the cell accessor
+ * (store.c), and what the baker, levels builder and lines-once rule share. */
 #ifndef VXT_TEXTURE_H
 #define VXT_TEXTURE_H
 

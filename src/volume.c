@@ -64,21 +64,18 @@ static double transfer(const vxt_volume_options *o, double x) {
 
 vxt_result vxt__volume_check_dims(const uint32_t dims[3], vxt_voxel_type type, const vxt_volume_options *o,
                                   uint64_t *bytes, vxt_diag *diag) {
-    if (!vxt__voxel_size(type))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "voxel type %d: unknown", (int)type);
+    VXT__FAIL_IF(!vxt__voxel_size(type), diag, VXT_ERR_INVALID_ARG, "voxel type %d: unknown", (int)type);
     uint64_t n = 1;
     for (int a = 0; a < 3; a++) {
         uint32_t least = o->filter == VXT_FILTER_NEAREST ? 1 : 2;
-        if (dims[a] < least)
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "dims[%d] = %u: expected at least %u", a, dims[a],
-                             least);
+        VXT__FAIL_IF(dims[a] < least, diag, VXT_ERR_INVALID_ARG, "dims[%d] = %u: expected at least %u", a,
+                     dims[a], least);
         if (!vxt__mul_u64(n, dims[a], &n)) n = UINT64_MAX;
     }
-    if (n > o->max_voxels)
-        return vxt__fail(diag, VXT_ERR_LIMIT, "%u x %u x %u = %llu voxels exceeds max_voxels %llu", dims[0],
-                         dims[1], dims[2], (unsigned long long)n, (unsigned long long)o->max_voxels);
-    if (n > SIZE_MAX / sizeof(float))
-        return vxt__fail(diag, VXT_ERR_NOMEM, "%llu voxels do not fit in memory", (unsigned long long)n);
+    VXT__FAIL_IF(n > o->max_voxels, diag, VXT_ERR_LIMIT, "%u x %u x %u = %llu voxels exceeds max_voxels %llu",
+                 dims[0], dims[1], dims[2], (unsigned long long)n, (unsigned long long)o->max_voxels);
+    VXT__FAIL_IF(n > SIZE_MAX / sizeof(float), diag, VXT_ERR_NOMEM, "%llu voxels do not fit in memory",
+                 (unsigned long long)n);
     *bytes = n * vxt__voxel_size(type);
     return VXT_OK;
 }
@@ -86,23 +83,23 @@ vxt_result vxt__volume_check_dims(const uint32_t dims[3], vxt_voxel_type type, c
 vxt_result vxt__volume_options(const vxt_volume_options *in, vxt_volume_options *o, vxt_diag *diag) {
     vxt_volume_options_init(o);
     if (in) {
-        if (in->struct_size < sizeof(size_t))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "volume options: struct_size not set");
+        VXT__FAIL_IF(in->struct_size < sizeof(size_t), diag, VXT_ERR_INVALID_ARG,
+                     "volume options: struct_size not set");
         memcpy(o, in, in->struct_size < sizeof *o ? in->struct_size : sizeof *o);
     }
-    if (!(o->scale >= 0) || !isfinite(o->scale))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "scale = %g: expected a finite value >= 0", o->scale);
-    if (o->filter != VXT_FILTER_TRILINEAR && o->filter != VXT_FILTER_NEAREST)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "filter = %d: unknown", (int)o->filter);
-    if (o->transfer_count == 1 || (o->transfer_count && (!o->transfer_values || !o->transfer_extinction)))
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "transfer: needs at least 2 points");
+    VXT__FAIL_IF(!(o->scale >= 0) || !isfinite(o->scale), diag, VXT_ERR_INVALID_ARG,
+                 "scale = %g: expected a finite value >= 0", o->scale);
+    VXT__FAIL_IF(o->filter != VXT_FILTER_TRILINEAR && o->filter != VXT_FILTER_NEAREST, diag,
+                 VXT_ERR_INVALID_ARG, "filter = %d: unknown", (int)o->filter);
+    VXT__FAIL_IF(o->transfer_count == 1 ||
+                     (o->transfer_count && (!o->transfer_values || !o->transfer_extinction)),
+                 diag, VXT_ERR_INVALID_ARG, "transfer: needs at least 2 points");
     for (size_t i = 0; i < o->transfer_count; i++) {
-        if (!isfinite(o->transfer_values[i]) || !(o->transfer_extinction[i] >= 0) ||
-            !isfinite(o->transfer_extinction[i]) ||
-            (i && !(o->transfer_values[i] > o->transfer_values[i - 1])))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                             "transfer point %zu: values must increase and extinctions be finite and >= 0",
-                             i);
+        VXT__FAIL_IF(!isfinite(o->transfer_values[i]) || !(o->transfer_extinction[i] >= 0) ||
+                         !isfinite(o->transfer_extinction[i]) ||
+                         (i && !(o->transfer_values[i] > o->transfer_values[i - 1])),
+                     diag, VXT_ERR_INVALID_ARG,
+                     "transfer point %zu: values must increase and extinctions be finite and >= 0", i);
     }
     return VXT_OK;
 }
@@ -110,27 +107,24 @@ vxt_result vxt__volume_options(const vxt_volume_options *in, vxt_volume_options 
 vxt_result vxt_volume_create(const uint32_t dims[3], vxt_voxel_type type, int big_endian, const void *data,
                              size_t size, const double spacing[3], const double origin[3],
                              const vxt_volume_options *opt, vxt_volume **out, vxt_diag *diag) {
-    if (!out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
-    if (!dims || !data || !spacing)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "dims, data or spacing is NULL");
+    VXT__FAIL_IF(!dims || !data || !spacing, diag, VXT_ERR_INVALID_ARG, "dims, data or spacing is NULL");
     vxt_volume_options o;
     vxt_result r = vxt__volume_options(opt, &o, diag);
     uint64_t bytes = 0;
     if (r == VXT_OK) r = vxt__volume_check_dims(dims, type, &o, &bytes, diag);
     if (r != VXT_OK) return r;
-    if (size != bytes)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG,
-                         "%u x %u x %u voxels of %zu bytes need %llu bytes, got %zu", dims[0], dims[1],
-                         dims[2], vxt__voxel_size(type), (unsigned long long)bytes, size);
+    VXT__FAIL_IF(size != bytes, diag, VXT_ERR_INVALID_ARG,
+                 "%u x %u x %u voxels of %zu bytes need %llu bytes, got %zu", dims[0], dims[1], dims[2],
+                 vxt__voxel_size(type), (unsigned long long)bytes, size);
     for (int a = 0; a < 3; a++) {
-        if (!(spacing[a] > 0) || !isfinite(spacing[a]))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "spacing[%d] = %g: expected > 0", a, spacing[a]);
-        if (origin && !isfinite(origin[a]))
-            return vxt__fail(diag, VXT_ERR_INVALID_ARG, "origin[%d]: not finite", a);
+        VXT__FAIL_IF(!(spacing[a] > 0) || !isfinite(spacing[a]), diag, VXT_ERR_INVALID_ARG,
+                     "spacing[%d] = %g: expected > 0", a, spacing[a]);
+        VXT__FAIL_IF(origin && !isfinite(origin[a]), diag, VXT_ERR_INVALID_ARG, "origin[%d]: not finite", a);
     }
     vxt_volume *v = vxt__calloc(o.alloc, 1, sizeof *v);
-    if (!v) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    VXT__FAIL_IF(!v, diag, VXT_ERR_NOMEM, "out of memory");
     if (o.alloc) {
         v->alloc = *o.alloc;
         v->ap = &v->alloc;
@@ -201,7 +195,7 @@ vxt_result vxt__volume_finish(vxt_volume *v, vxt_diag *diag) {
         nb *= v->nb[a];
     }
     v->brick = vxt__calloc(v->ap, nb, sizeof(float));
-    if (!v->brick) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the brick grid");
+    VXT__FAIL_IF(!v->brick, diag, VXT_ERR_NOMEM, "out of memory for the brick grid");
     int lin = v->filter == VXT_FILTER_TRILINEAR;
     size_t sx = v->dims[0], sxy = (size_t)v->dims[0] * v->dims[1];
     v->vmax = 0;
@@ -240,6 +234,12 @@ vxt_result vxt__volume_finish(vxt_volume *v, vxt_diag *diag) {
 
 void vxt_volume_grid(const vxt_volume *v, uint32_t dims[3], double spacing[3], double origin[3]) {
     for (int a = 0; a < 3; a++) {
+        if (!v) {
+            if (dims) dims[a] = 0;
+            if (spacing) spacing[a] = 0;
+            if (origin) origin[a] = 0;
+            continue;
+        }
         if (dims) dims[a] = v->dims[a];
         if (spacing) spacing[a] = v->sp[a];
         if (origin) origin[a] = v->org[a];
@@ -257,6 +257,11 @@ static void domain(const vxt_volume *v, double lo[3], double hi[3]) {
 }
 
 int vxt_volume_bounds(const vxt_volume *v, double lo[3], double hi[3]) {
+    if (!v) {
+        memset(lo, 0, 3 * sizeof *lo);
+        memset(hi, 0, 3 * sizeof *hi);
+        return 0;
+    }
     if (v->vmax <= 0) {
         domain(v, lo, hi);
         return 0;
@@ -271,7 +276,7 @@ int vxt_volume_bounds(const vxt_volume *v, double lo[3], double hi[3]) {
 }
 
 double vxt_volume_max_density(const vxt_volume *v) {
-    return v->vmax;
+    return v ? v->vmax : 0;
 }
 
 double vxt_volume_density(const vxt_volume *v, const double p[3]) {

@@ -16,7 +16,7 @@ static vxt_result read_part(const char *path, uint64_t skip, int gz, uint8_t *ds
                             vxt_diag *diag) {
     if (gz) {
         gzFile g = gzopen(path, "rb");
-        if (!g) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+        VXT__FAIL_IF(!g, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
         uint64_t got = 0;
         int direct = -1;
         while (got < want) {
@@ -31,22 +31,19 @@ static vxt_result read_part(const char *path, uint64_t skip, int gz, uint8_t *ds
         uint8_t extra;
         int more = got == want && whole ? gzread(g, &extra, 1) : 0;
         gzclose(g);
-        if (direct == 1)
-            return vxt__fail(diag, VXT_ERR_INFLATE, "%s: encoding is gzip but the data is not", path);
-        if (errnum != Z_OK && errnum != Z_STREAM_END)
-            return vxt__fail(diag, VXT_ERR_INFLATE, "%s: gzip data is invalid: %s", path, msg);
-        if (got != want)
-            return vxt__fail(diag, VXT_ERR_TRUNCATED,
-                             "%s: gzip data inflates to %llu bytes, the header needs %llu", path,
-                             (unsigned long long)got, (unsigned long long)want);
-        if (more > 0)
-            return vxt__fail(diag, VXT_ERR_CORRUPT,
-                             "%s: gzip data is longer than the %llu bytes the header gives", path,
-                             (unsigned long long)want);
+        VXT__FAIL_IF(direct == 1, diag, VXT_ERR_INFLATE, "%s: encoding is gzip but the data is not", path);
+        VXT__FAIL_IF(errnum != Z_OK && errnum != Z_STREAM_END, diag, VXT_ERR_INFLATE,
+                     "%s: gzip data is invalid: %s", path, msg);
+        VXT__FAIL_IF(got != want, diag, VXT_ERR_TRUNCATED,
+                     "%s: gzip data inflates to %llu bytes, the header needs %llu", path,
+                     (unsigned long long)got, (unsigned long long)want);
+        VXT__FAIL_IF(more > 0, diag, VXT_ERR_CORRUPT,
+                     "%s: gzip data is longer than the %llu bytes the header gives", path,
+                     (unsigned long long)want);
         return VXT_OK;
     }
     FILE *f = fopen(path, "rb");
-    if (!f) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     struct stat st;
     if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
         fclose(f);
@@ -79,16 +76,15 @@ vxt_result vxt_volume_load_raw(const char *path, const uint32_t dims[3], vxt_vox
                                const double spacing[3], const double origin[3], const vxt_volume_options *opt,
                                vxt_volume **out, vxt_diag *diag) {
     if (out) *out = NULL;
-    if (!path || !dims || !out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "path, dims or out is NULL");
+    VXT__FAIL_IF(!path || !dims || !out, diag, VXT_ERR_INVALID_ARG, "path, dims or out is NULL");
     vxt_volume_options o;
     uint64_t bytes;
     vxt_result r = vxt__volume_options(opt, &o, diag);
     if (r == VXT_OK) r = vxt__volume_check_dims(dims, type, &o, &bytes, diag);
     if (r != VXT_OK) return r;
     uint8_t *buf = vxt__malloc(o.alloc, (size_t)bytes);
-    if (!buf)
-        return vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
-                         (unsigned long long)bytes);
+    VXT__FAIL_IF(!buf, diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
+                 (unsigned long long)bytes);
     r = read_part(path, 0, 0, buf, bytes, 1, diag);
     if (r == VXT_ERR_CORRUPT || r == VXT_ERR_TRUNCATED) {
         char m[sizeof diag->message];
@@ -184,8 +180,6 @@ static char *data_path(const vxt_allocator *a, const char *header, const char *n
     return p;
 }
 
-#define NFAIL(...) vxt__fail(diag, VXT_ERR_PARSE, __VA_ARGS__)
-
 /* Fields that describe the samples without changing them: accepted, ignored. */
 static int descriptive_field(const char *key) {
     static const char *const names[] = {"kinds",
@@ -211,69 +205,69 @@ static int descriptive_field(const char *key) {
     return 0;
 }
 
-/* type, dimension, sizes, spacings, space directions, space origin; 1 if key
- * is none of them. */
-static int geometry_field(nrrd *n, const char *key, const char *val, const char *path, int ln, vxt_diag *diag,
-                          vxt_result *r) {
-    *r = VXT_OK;
+/* type, dimension, sizes, spacings, space directions, space origin; *known
+ * cleared if key is none of them. */
+static vxt_result geometry_field(nrrd *n, const char *key, const char *val, const char *path, int ln,
+                                 int *known, vxt_diag *diag) {
+    *known = 1;
     if (!strcmp(key, "type")) {
-        if (!parse_type(val, &n->type))
-            *r = NFAIL("%s:%d: type '%s' unsupported (uchar, short, ushort or float)", path, ln, val);
+        VXT__FAIL_IF(!parse_type(val, &n->type), diag, VXT_ERR_PARSE,
+                     "%s:%d: type '%s' unsupported (uchar, short, ushort or float)", path, ln, val);
         n->have_type = 1;
     } else if (!strcmp(key, "dimension")) {
         n->dimension = atoi(val);
-        if (n->dimension != 3)
-            *r = NFAIL("%s:%d: dimension %s: only 3-dimensional volumes are supported", path, ln, val);
+        VXT__FAIL_IF(n->dimension != 3, diag, VXT_ERR_PARSE,
+                     "%s:%d: dimension %s: only 3-dimensional volumes are supported", path, ln, val);
     } else if (!strcmp(key, "sizes")) {
         double sz[3];
-        if (!parse_doubles(val, sz, 3))
-            return (*r = NFAIL("%s:%d: sizes '%s': expected 3 integers", path, ln, val)), 0;
+        VXT__FAIL_IF(!parse_doubles(val, sz, 3), diag, VXT_ERR_PARSE,
+                     "%s:%d: sizes '%s': expected 3 integers", path, ln, val);
         for (int a = 0; a < 3; a++) {
-            if (!(sz[a] >= 1) || sz[a] > 4294967295.0 || sz[a] != floor(sz[a]))
-                return (*r = NFAIL("%s:%d: sizes '%s': expected 3 positive integers", path, ln, val)), 0;
+            VXT__FAIL_IF(!(sz[a] >= 1) || sz[a] > 4294967295.0 || sz[a] != floor(sz[a]), diag, VXT_ERR_PARSE,
+                         "%s:%d: sizes '%s': expected 3 positive integers", path, ln, val);
             n->sizes[a] = (uint32_t)sz[a];
         }
         n->have_sizes = 1;
     } else if (!strcmp(key, "spacings")) {
-        if (!parse_doubles(val, n->spacing, 3))
-            return (*r = NFAIL("%s:%d: spacings '%s': expected 3 numbers", path, ln, val)), 0;
+        VXT__FAIL_IF(!parse_doubles(val, n->spacing, 3), diag, VXT_ERR_PARSE,
+                     "%s:%d: spacings '%s': expected 3 numbers", path, ln, val);
         for (int a = 0; a < 3; a++)
-            if (!(n->spacing[a] > 0))
-                return (*r = NFAIL("%s:%d: spacings '%s': expected positive numbers", path, ln, val)), 0;
+            VXT__FAIL_IF(!(n->spacing[a] > 0), diag, VXT_ERR_PARSE,
+                         "%s:%d: spacings '%s': expected positive numbers", path, ln, val);
     } else if (!strcmp(key, "space directions")) {
         double m[9];
-        if (!parse_doubles(val, m, 9))
-            return (*r = NFAIL("%s:%d: space directions '%s': expected three (x,y,z)", path, ln, val)), 0;
+        VXT__FAIL_IF(!parse_doubles(val, m, 9), diag, VXT_ERR_PARSE,
+                     "%s:%d: space directions '%s': expected three (x,y,z)", path, ln, val);
         for (int a = 0; a < 9; a++)
-            if (a % 4 && m[a] != 0)
-                return (*r = NFAIL("%s:%d: space directions: only axis-aligned grids are supported", path,
-                                   ln)),
-                       0;
+            VXT__FAIL_IF(a % 4 && m[a] != 0, diag, VXT_ERR_PARSE,
+                         "%s:%d: space directions: only axis-aligned grids are supported", path, ln);
         for (int a = 0; a < 3; a++) {
-            if (!(m[4 * a] > 0))
-                return (*r = NFAIL("%s:%d: space directions: spacing must be positive", path, ln)), 0;
+            VXT__FAIL_IF(!(m[4 * a] > 0), diag, VXT_ERR_PARSE,
+                         "%s:%d: space directions: spacing must be positive", path, ln);
             n->spacing[a] = m[4 * a];
         }
     } else if (!strcmp(key, "space origin")) {
-        if (!parse_doubles(val, n->origin, 3))
-            *r = NFAIL("%s:%d: space origin '%s': expected (x,y,z)", path, ln, val);
+        VXT__FAIL_IF(!parse_doubles(val, n->origin, 3), diag, VXT_ERR_PARSE,
+                     "%s:%d: space origin '%s': expected (x,y,z)", path, ln, val);
     } else {
-        return 1;
+        *known = 0;
     }
-    return 0;
+    return VXT_OK;
 }
 
-/* encoding, endian, byte skip, line skip, data file; 1 if key is none of them. */
-static int storage_field(nrrd *n, const char *key, const char *val, const char *path, int ln,
-                         const vxt_allocator *alloc, int *in_list, vxt_diag *diag, vxt_result *r) {
-    *r = VXT_OK;
+/* encoding, endian, byte skip, line skip, data file; *known cleared if key is
+ * none of them. */
+static vxt_result storage_field(nrrd *n, const char *key, const char *val, const char *path, int ln,
+                                const vxt_allocator *alloc, int *in_list, int *known, vxt_diag *diag) {
+    *known = 1;
     if (!strcmp(key, "encoding")) {
         if (!strcmp(val, "raw"))
             n->gz = 0;
         else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
             n->gz = 1;
         else
-            *r = NFAIL("%s:%d: encoding '%s' unsupported (raw or gzip)", path, ln, val);
+            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: encoding '%s' unsupported (raw or gzip)", path, ln,
+                             val);
         n->have_enc = 1;
     } else if (!strcmp(key, "endian")) {
         if (!strcmp(val, "big"))
@@ -281,27 +275,30 @@ static int storage_field(nrrd *n, const char *key, const char *val, const char *
         else if (!strcmp(val, "little"))
             n->big = 0;
         else
-            *r = NFAIL("%s:%d: endian '%s': expected little or big", path, ln, val);
+            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: endian '%s': expected little or big", path, ln,
+                             val);
     } else if (!strcmp(key, "byte skip")) {
         char *e;
         n->byte_skip = strtol(val, &e, 10);
-        if (*e || n->byte_skip < 0)
-            *r = NFAIL("%s:%d: byte skip '%s': expected an integer >= 0", path, ln, val);
+        VXT__FAIL_IF(*e || n->byte_skip < 0, diag, VXT_ERR_PARSE,
+                     "%s:%d: byte skip '%s': expected an integer >= 0", path, ln, val);
     } else if (!strcmp(key, "line skip")) {
-        if (strcmp(val, "0")) *r = NFAIL("%s:%d: line skip other than 0 is unsupported", path, ln);
+        VXT__FAIL_IF(strcmp(val, "0"), diag, VXT_ERR_PARSE, "%s:%d: line skip other than 0 is unsupported",
+                     path, ln);
     } else if (!strcmp(key, "data file") || !strcmp(key, "datafile")) {
         if (!strncmp(val, "LIST", 4) && (val[4] == 0 || val[4] == ' '))
             *in_list = 1; /* the rest of the header names the files */
         else if (strchr(val, '%'))
-            *r = NFAIL("%s:%d: data file formats with %% are unsupported; use LIST", path, ln);
+            return vxt__fail(diag, VXT_ERR_PARSE,
+                             "%s:%d: data file formats with %% are unsupported; use LIST", path, ln);
         else if (n->nfiles == (int)(sizeof n->files / sizeof n->files[0]))
-            *r = NFAIL("%s:%d: more than 1024 data files", path, ln);
+            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: more than 1024 data files", path, ln);
         else if (!(n->files[n->nfiles++] = data_path(alloc, path, val)))
-            *r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     } else {
-        return 1;
+        *known = 0;
     }
-    return 0;
+    return VXT_OK;
 }
 
 /* One header line after the magic; *end set when the blank line before
@@ -315,22 +312,23 @@ static vxt_result header_line(nrrd *n, char *line, const char *path, int ln, con
     }
     if (t[0] == '#') return VXT_OK;
     if (*in_list) {
-        if (n->nfiles == (int)(sizeof n->files / sizeof n->files[0]))
-            return NFAIL("%s:%d: more than 1024 data files", path, ln);
-        if (!(n->files[n->nfiles++] = data_path(alloc, path, t)))
-            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+        VXT__FAIL_IF(n->nfiles == (int)(sizeof n->files / sizeof n->files[0]), diag, VXT_ERR_PARSE,
+                     "%s:%d: more than 1024 data files", path, ln);
+        VXT__FAIL_IF(!(n->files[n->nfiles++] = data_path(alloc, path, t)), diag, VXT_ERR_NOMEM,
+                     "out of memory");
         return VXT_OK;
     }
     if (strstr(t, ":=")) return VXT_OK; /* key/value pairs: not ours */
     char *colon = strstr(t, ": ");
-    if (!colon) return NFAIL("%s:%d: expected 'field: value', got '%.60s'", path, ln, t);
+    VXT__FAIL_IF(!colon, diag, VXT_ERR_PARSE, "%s:%d: expected 'field: value', got '%.60s'", path, ln, t);
     *colon = 0;
     char *key = trim(t), *val = trim(colon + 2);
-    vxt_result r;
-    if (!geometry_field(n, key, val, path, ln, diag, &r)) return r;
-    if (!storage_field(n, key, val, path, ln, alloc, in_list, diag, &r)) return r;
-    if (descriptive_field(key)) return VXT_OK;
-    return NFAIL("%s:%d: unknown field '%.40s'", path, ln, key);
+    int known;
+    VXT__FORWARD(geometry_field(n, key, val, path, ln, &known, diag));
+    if (known) return VXT_OK;
+    VXT__FORWARD(storage_field(n, key, val, path, ln, alloc, in_list, &known, diag));
+    if (known || descriptive_field(key)) return VXT_OK;
+    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: unknown field '%.40s'", path, ln, key);
 }
 
 /* The header from the magic to its end; *header_end is where attached data
@@ -344,27 +342,28 @@ static vxt_result read_header(FILE *f, const char *path, const vxt_allocator *al
     while (r == VXT_OK && !end && fgets(line, sizeof line, f)) {
         ln++;
         size_t len = strlen(line);
-        if (len == sizeof line - 1 && line[len - 1] != '\n')
-            return NFAIL("%s:%d: header line too long", path, ln);
-        if (memchr(line, 0, len)) return NFAIL("%s:%d: NUL byte in the header", path, ln);
+        VXT__FAIL_IF(len == sizeof line - 1 && line[len - 1] != '\n', diag, VXT_ERR_PARSE,
+                     "%s:%d: header line too long", path, ln);
+        VXT__FAIL_IF(memchr(line, 0, len), diag, VXT_ERR_PARSE, "%s:%d: NUL byte in the header", path, ln);
         if (ln == 1) {
-            if (strncmp(line, "NRRD000", 7) || !isdigit((unsigned char)line[7]))
-                return NFAIL("%s:1: not a NRRD file (expected the magic NRRD000N, got '%.12s')", path,
-                             trim(line));
+            VXT__FAIL_IF(strncmp(line, "NRRD000", 7) || !isdigit((unsigned char)line[7]), diag, VXT_ERR_PARSE,
+                         "%s:1: not a NRRD file (expected the magic NRRD000N, got '%.12s')", path,
+                         trim(line));
             continue;
         }
         r = header_line(n, line, path, ln, alloc, &in_list, &end, diag);
         if (end) *header_end = ftell(f);
     }
     if (r != VXT_OK) return r;
-    if (ln == 0) return NFAIL("%s: empty file, not a NRRD header", path);
-    if (!n->have_type) return NFAIL("%s: header has no 'type' field", path);
-    if (!n->dimension) return NFAIL("%s: header has no 'dimension' field", path);
-    if (!n->have_sizes) return NFAIL("%s: header has no 'sizes' field", path);
-    if (!n->have_enc) return NFAIL("%s: header has no 'encoding' field", path);
-    if (in_list && n->nfiles == 0) return NFAIL("%s: 'data file: LIST' names no files", path);
-    if (!n->nfiles && *header_end < 0)
-        return NFAIL("%s: no 'data file' and no blank line before attached data", path);
+    VXT__FAIL_IF(ln == 0, diag, VXT_ERR_PARSE, "%s: empty file, not a NRRD header", path);
+    VXT__FAIL_IF(!n->have_type, diag, VXT_ERR_PARSE, "%s: header has no 'type' field", path);
+    VXT__FAIL_IF(!n->dimension, diag, VXT_ERR_PARSE, "%s: header has no 'dimension' field", path);
+    VXT__FAIL_IF(!n->have_sizes, diag, VXT_ERR_PARSE, "%s: header has no 'sizes' field", path);
+    VXT__FAIL_IF(!n->have_enc, diag, VXT_ERR_PARSE, "%s: header has no 'encoding' field", path);
+    VXT__FAIL_IF(in_list && n->nfiles == 0, diag, VXT_ERR_PARSE, "%s: 'data file: LIST' names no files",
+                 path);
+    VXT__FAIL_IF(!n->nfiles && *header_end < 0, diag, VXT_ERR_PARSE,
+                 "%s: no 'data file' and no blank line before attached data", path);
     return VXT_OK;
 }
 
@@ -374,9 +373,9 @@ static vxt_result read_samples(const nrrd *n, const char *path, long header_end,
                                vxt_diag *diag) {
     if (!n->nfiles)
         return read_part(path, (uint64_t)header_end + (uint64_t)n->byte_skip, n->gz, buf, bytes, 1, diag);
-    if (bytes % (uint64_t)n->nfiles)
-        return NFAIL("%s: %d data files cannot split %llu bytes evenly", path, n->nfiles,
-                     (unsigned long long)bytes);
+    VXT__FAIL_IF(bytes % (uint64_t)n->nfiles, diag, VXT_ERR_PARSE,
+                 "%s: %d data files cannot split %llu bytes evenly", path, n->nfiles,
+                 (unsigned long long)bytes);
     uint64_t part = bytes / (uint64_t)n->nfiles;
     vxt_result r = VXT_OK;
     for (int i = 0; i < n->nfiles && r == VXT_OK; i++)
@@ -387,12 +386,12 @@ static vxt_result read_samples(const nrrd *n, const char *path, long header_end,
 vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt, vxt_volume **out,
                                 vxt_diag *diag) {
     if (out) *out = NULL;
-    if (!path || !out) return vxt__fail(diag, VXT_ERR_INVALID_ARG, "path or out is NULL");
+    VXT__FAIL_IF(!path || !out, diag, VXT_ERR_INVALID_ARG, "path or out is NULL");
     vxt_volume_options o;
     vxt_result r = vxt__volume_options(opt, &o, diag);
     if (r != VXT_OK) return r;
     FILE *f = fopen(path, "rb");
-    if (!f) return vxt__fail(diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
     nrrd n;
     memset(&n, 0, sizeof n);
     for (int a = 0; a < 3; a++)
@@ -413,4 +412,3 @@ vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt,
     nrrd_free(o.alloc, &n);
     return r;
 }
-#undef NFAIL

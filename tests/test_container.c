@@ -293,6 +293,49 @@ static void test_paper_size_example(void) {
     vxt_scene_free(s);
 }
 
+/* The header's NULL convention: destructors ignore NULL, fallible calls say
+ * VXT_ERR_INVALID_ARG, getters give zeros. */
+static void test_null_handles(void) {
+    vxt_texture_free(NULL);
+    vxt_scene_free(NULL);
+    vxt_volume_free(NULL);
+    vxt_stream_free(NULL);
+    double m[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}, lo[3] = {1, 1, 1}, hi[3] = {2, 2, 2};
+    CHECK_RC(vxt_texture_set_meta(NULL, "k", "v"), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_texture_set_interp(NULL, VXT_INTERP_CUBIC), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_texture_set_transform(NULL, m), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_texture_set_error_budget(NULL, VXT_ERROR_TAU, 0.1), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_texture_build_levels(NULL, 0, NULL), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_write_file(NULL, "x.vxt", NULL), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_scene_set_box(NULL, lo, hi), VXT_ERR_INVALID_ARG);
+    CHECK(vxt_texture_meta(NULL, "k") == NULL);
+    CHECK(vxt_texture_meta_count(NULL) == 0);
+    const char *k = "x", *v = "y";
+    vxt_texture_meta_at(NULL, 0, &k, &v);
+    CHECK(k == NULL && v == NULL);
+    vxt_info info;
+    memset(&info, 0xff, sizeof info);
+    vxt_texture_info(NULL, &info);
+    CHECK(info.level_count == 0 && info.value_count == 0);
+    vxt_level_info li;
+    CHECK(vxt_texture_level(NULL, 0, &li) == 0);
+    CHECK(vxt_texture_chunk_count(NULL) == 0);
+    vxt_chunk_info ci;
+    CHECK(vxt_texture_chunk(NULL, 0, &ci) == 0);
+    vxt_scene_box(NULL, lo, hi);
+    CHECK(lo[0] == 0 && hi[2] == 0);
+    uint32_t dims[3] = {7, 7, 7};
+    vxt_volume_grid(NULL, dims, NULL, NULL);
+    CHECK(dims[0] == 0 && dims[2] == 0);
+    CHECK(vxt_volume_bounds(NULL, lo, hi) == 0);
+    CHECK(vxt_volume_max_density(NULL) == 0);
+    CHECK(vxt_stream_texture(NULL) == NULL && vxt_stream_take(NULL) == NULL);
+    vxt_io_stats io;
+    vxt_texture_io_stats(NULL, &io);
+    CHECK(io.bytes_read == 0);
+    CHECK_RC(vxt_texture_status(NULL, NULL), VXT_ERR_INVALID_ARG);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("round_trip_hemioct_f32", test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32));
     TEST_CASE("round_trip_paper_f32", test_round_trip(VXT_PARAM_PAPER, VXT_SAMPLE_F32));
@@ -303,5 +346,6 @@ int main(int argc, char **argv) {
     TEST_CASE("failing_sink", test_failing_sink());
     TEST_CASE("disk_full", test_disk_full());
     TEST_CASE("paper_size_example", test_paper_size_example());
+    TEST_CASE("null_handles", test_null_handles());
     return test_report("test_container");
 }

@@ -197,7 +197,7 @@ static void test_file_and_readers(void) {
                differ);
         CHECK(differ == 0);
     }
-    vxt_stream_destroy(st);
+    vxt_stream_free(st);
     vxt_texture_free(whole);
     vxt_texture_free(lazy);
     free(buf);

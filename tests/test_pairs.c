@@ -248,7 +248,7 @@ static void test_bake_and_codec(const vxt_scene *s) {
         same &= vxt_trace(lz, o, d, NULL) == w && sv && vxt_trace(sv, o, d, NULL) == w;
     }
     CHECK(same);
-    vxt_stream_destroy(st);
+    vxt_stream_free(st);
     vxt_texture_free(lz);
     vxt_texture_free(r);
     vxt_texture_free(q);

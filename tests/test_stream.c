@@ -145,7 +145,7 @@ static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *
         printf("%s: %s, %d checkpoints, invalid %d, RMS error grew %d times (by at most %.2g), fewer level-0 "
                "answers %d times\n",
                name, seed ? "random splits" : "byte by byte", checks, bad, grew, worst_growth, fewer);
-    vxt_stream_destroy(s);
+    vxt_stream_free(s);
 }
 
 /* Feeding stops short at every chunk boundary: finish says truncated, the
@@ -180,7 +180,7 @@ static void truncations(const unsigned char *buf, size_t n, const vxt_texture *w
         size_t on;
         CHECK_RC(vxt_write_memory(t, &out, &on, NULL), VXT_ERR_INVALID_ARG); /* incomplete: not rewritable */
         vxt_texture_free(t);
-        vxt_stream_destroy(s);
+        vxt_stream_free(s);
     }
 }
 
@@ -200,7 +200,7 @@ static void damaged(const unsigned char *buf, size_t n, const char *name) {
             vxt_stream_create(NULL, &s, NULL);
             vxt_result r = vxt_stream_feed(s, b, n, NULL);
             if (r == VXT_OK) r = vxt_stream_finish(s, NULL);
-            vxt_stream_destroy(s);
+            vxt_stream_free(s);
             flips++;
             refused += r != VXT_OK;
             /* the whole-file reader sees the file size first; the stream, the header's own claim */
@@ -219,7 +219,7 @@ static void damaged(const unsigned char *buf, size_t n, const char *name) {
     vxt_diag d;
     CHECK_RC(vxt_stream_feed(s, b, n + 1, &d), VXT_ERR_CORRUPT);
     CHECK(strstr(d.message, "after the end") != NULL);
-    vxt_stream_destroy(s);
+    vxt_stream_free(s);
     free(b);
 }
 
@@ -259,7 +259,7 @@ static void concurrent(const unsigned char *buf, size_t n, const probe *p) {
     pthread_join(th, NULL);
     CHECK(bad == 0);
     CHECK_RC(vxt_stream_finish(s, NULL), VXT_OK);
-    vxt_stream_destroy(s);
+    vxt_stream_free(s);
 }
 
 int main(void) {
@@ -288,7 +288,7 @@ int main(void) {
             if (r == VXT_OK) r = vxt_stream_finish(s, NULL);
             CHECK(rw != VXT_OK && r == rw);
             printf("%s: refused by the stream: %s\n", e->d_name, vxt_strerror(r));
-            vxt_stream_destroy(s);
+            vxt_stream_free(s);
             free(buf);
             continue;
         }
@@ -340,7 +340,8 @@ int main(void) {
     vxt_stream_create(NULL, &s, NULL);
     CHECK_RC(vxt_stream_feed(s, NULL, 3, NULL), VXT_ERR_INVALID_ARG);
     CHECK_RC(vxt_stream_finish(s, NULL), VXT_ERR_TRUNCATED);
-    vxt_stream_destroy(s);
-    vxt_stream_destroy(NULL);
+    vxt_stream_free(s);
+    vxt_stream_free(NULL);
+    vxt_stream_destroy(NULL); /* the 0.1 name */
     return test_report("test_stream");
 }

@@ -45,7 +45,7 @@ static vxt_texture *stream_stdin_or_die(int partial) {
                 st.chunk_count, st.finest_complete);
     }
     vxt_texture *t = vxt_stream_take(s);
-    vxt_stream_destroy(s);
+    vxt_stream_free(s);
     return t;
 }
 
