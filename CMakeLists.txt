@@ -37,7 +37,7 @@ if(VXT_SANITIZE_THREAD)
 endif()
 
 set(VXT_SOURCES
-  src/alloc.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
+  src/alloc.c src/random.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
   src/bake_options.c src/bake.c src/autores.c src/texture.c src/store.c src/lookup.c src/kind_face.c src/kind_pairs.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/chunk_decode.c
   src/volume.c src/volume_io.c src/quadtree.c src/codec_quant.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c)
 
@@ -168,6 +168,9 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   add_executable(vxt_stability bench/stability.c)
   target_compile_options(vxt_stability PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_stability PRIVATE vxt_static m)
+  foreach(b vxt_bench vxt_stability)
+    target_compile_definitions(${b} PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
 endif()
 
 install(TARGETS vxt_static vxt_shared EXPORT vxtTargets

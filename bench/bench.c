@@ -9,7 +9,6 @@
  * after a warm-up, one thread.  Writes CSV, SVG charts and summary.md.
  *
  * usage: vxt_bench OUT_DIR [--data DIR] [--rays N] [--quick] */
-#include "../src/volume.h"
 #include "../tools/image.h"
 #include "../tools/stats.h"
 #include "svg.h"
@@ -29,12 +28,6 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct scene {
     const char *name, *label;
@@ -61,68 +54,8 @@ typedef struct result {
     double spread; /* (slowest - fastest) / median of the timed passes */
 } result;
 
-/* ---- the march baseline ---- */
-
-/* Midpoint-rule march of the trilinear field with a fixed world step. */
-static double march_volume(const vxt_volume *v, const double o[3], const double d[3], double step) {
-    double lo[3], hi[3], t0, t1, inv[3];
-    for (int a = 0; a < 3; a++) {
-        lo[a] = v->org[a];
-        hi[a] = v->org[a] + (v->dims[a] - 1) * v->sp[a];
-        inv[a] = 1 / v->sp[a];
-    }
-    if (!vxt__clip_box(lo, hi, o, d, &t0, &t1)) return 0;
-    if (t0 < 0) t0 = 0;
-    if (!(t1 > t0)) return 0;
-    long n = (long)ceil((t1 - t0) / step);
-    if (n < 1) n = 1;
-    double h = (t1 - t0) / (double)n;
-    /* position in voxel units, advanced incrementally */
-    double p[3], dp[3];
-    for (int a = 0; a < 3; a++) {
-        p[a] = (o[a] + (t0 + 0.5 * h) * d[a] - v->org[a]) * inv[a];
-        dp[a] = h * d[a] * inv[a];
-    }
-    const size_t sx = v->dims[0], sxy = (size_t)v->dims[0] * v->dims[1];
-    const int mx = (int)v->dims[0] - 2, my = (int)v->dims[1] - 2, mz = (int)v->dims[2] - 2;
-    const float *val = v->val;
-    double sum = 0;
-    for (long i = 0; i < n; i++) {
-        double x = p[0] < 0 ? 0 : p[0], y = p[1] < 0 ? 0 : p[1], z = p[2] < 0 ? 0 : p[2];
-        int ix = (int)x, iy = (int)y, iz = (int)z;
-        ix = ix > mx ? mx : ix;
-        iy = iy > my ? my : iy;
-        iz = iz > mz ? mz : iz;
-        float fx = (float)(x - ix), fy = (float)(y - iy), fz = (float)(z - iz);
-        const float *q = val + ix + iy * sx + iz * sxy;
-        float c00 = q[0] + fx * (q[1] - q[0]), c10 = q[sx] + fx * (q[sx + 1] - q[sx]);
-        float c01 = q[sxy] + fx * (q[sxy + 1] - q[sxy]),
-              c11 = q[sxy + sx] + fx * (q[sxy + sx + 1] - q[sxy + sx]);
-        float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-        sum += c0 + fz * (c1 - c0);
-        p[0] += dp[0];
-        p[1] += dp[1];
-        p[2] += dp[2];
-    }
-    return sum * h;
-}
-
-/* The same march on an analytic density: every sample costs its formula. */
-static double march_analytic(const vxt_scene *s, const double lo[3], const double hi[3], const double o[3],
-                             const double d[3], double step) {
-    double t0, t1;
-    if (!vxt__clip_box(lo, hi, o, d, &t0, &t1)) return 0;
-    if (t0 < 0) t0 = 0;
-    if (!(t1 > t0)) return 0;
-    long n = (long)ceil((t1 - t0) / step);
-    if (n < 1) n = 1;
-    double h = (t1 - t0) / (double)n, sum = 0;
-    for (long i = 0; i < n; i++) {
-        double t = t0 + (i + 0.5) * h, p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-        sum += vxt_scene_density(s, p);
-    }
-    return sum * h;
-}
+/* ---- the march baseline: vxt_volume_march (an incremental trilinear march, as
+ * tight as a renderer's) and vxt_source_march for analytic densities ---- */
 
 /* ---- measurement ---- */
 
@@ -157,10 +90,10 @@ typedef double (*ray_fn)(const void *ctx, const double o[3], const double d[3]);
 static void measure(const rays *r, ray_fn fn, const void *ctx, double *tau, result *res) {
     double t[5];
     for (int pass = -1; pass < 5; pass++) {
-        double s = now_s();
+        double s = tool_now_s();
         for (size_t i = 0; i < r->n; i++)
             tau[i] = fn(ctx, r->o + 3 * i, r->d + 3 * i);
-        if (pass >= 0) t[pass] = now_s() - s;
+        if (pass >= 0) t[pass] = tool_now_s() - s;
     }
     res->ns = 1e9 * median(t, 5) / (double)r->n;
     res->spread = (t[4] - t[0]) / t[2]; /* t is sorted by median() */
@@ -174,8 +107,8 @@ typedef struct march_ctx {
 
 static double ray_march(const void *c, const double o[3], const double d[3]) {
     const march_ctx *m = c;
-    return m->sc->vol ? march_volume(m->sc->vol, o, d, m->step)
-                      : march_analytic(m->sc->analytic, m->sc->lo, m->sc->hi, o, d, m->step);
+    return m->sc->vol ? vxt_volume_march(m->sc->vol, o, d, 0, INFINITY, m->step)
+                      : vxt_source_march(&m->sc->src, o, d, 0, INFINITY, m->step);
 }
 
 static double ray_vxt(const void *c, const double o[3], const double d[3]) {
@@ -201,7 +134,7 @@ static double all_threads_ns(const vxt_texture *t, const rays *r, double *tau, i
     for (int pass = -1; pass < 5; pass++) {
         pthread_t th[16];
         batch_job jobs[16];
-        double s = now_s();
+        double s = tool_now_s();
         size_t per = (r->n + (size_t)threads - 1) / (size_t)threads;
         for (int i = 0; i < threads; i++) {
             size_t a = (size_t)i * per, b = a + per > r->n ? r->n : a + per;
@@ -210,7 +143,7 @@ static double all_threads_ns(const vxt_texture *t, const rays *r, double *tau, i
         }
         for (int i = 0; i < threads; i++)
             pthread_join(th[i], NULL);
-        if (pass >= 0) best[pass] = now_s() - s;
+        if (pass >= 0) best[pass] = tool_now_s() - s;
     }
     return 1e9 * median(best, 5) / (double)r->n;
 }
@@ -233,14 +166,22 @@ static int load_volume(scene *s, const char *path, double scale) {
     vxt_source_from_volume(s->vol, &s->src);
     memcpy(s->lo, s->src.box_min, sizeof s->lo);
     memcpy(s->hi, s->src.box_max, sizeof s->hi);
-    s->unit = s->vol->sp[0];
-    size_t n = (size_t)s->vol->dims[0] * s->vol->dims[1] * s->vol->dims[2];
+    uint32_t dims[3];
+    double sp[3], org[3];
+    vxt_volume_grid(s->vol, dims, sp, org);
+    s->unit = sp[0];
+    size_t n = (size_t)dims[0] * dims[1] * dims[2];
     s->raw_bytes = n;
     /* the u8 volume zlib'd, as a user would ship it */
     uint8_t *u8 = malloc(n);
-    float mx = s->vol->vmax > 0 ? s->vol->vmax : 1;
-    for (size_t i = 0; i < n; i++)
-        u8[i] = (uint8_t)(255 * s->vol->val[i] / mx + 0.5f);
+    double mx = vxt_volume_max_density(s->vol) > 0 ? vxt_volume_max_density(s->vol) : 1;
+    size_t i = 0; /* the voxel values: the field at the lattice nodes */
+    for (uint32_t z = 0; z < dims[2]; z++)
+        for (uint32_t y = 0; y < dims[1]; y++)
+            for (uint32_t x = 0; x < dims[0]; x++, i++) {
+                double p[3] = {org[0] + x * sp[0], org[1] + y * sp[1], org[2] + z * sp[2]};
+                u8[i] = (uint8_t)(255 * vxt_volume_density(s->vol, p) / mx + 0.5);
+            }
     uLongf zl = compressBound((uLong)n);
     uint8_t *z = malloc(zl);
     compress2(z, &zl, u8, (uLong)n, 6);
@@ -293,9 +234,9 @@ static void make_rays(const scene *s, rays *random, rays *camera, size_t n, int 
     random->o = malloc(n * 3 * sizeof(double));
     random->d = malloc(n * 3 * sizeof(double));
     random->exact = malloc(n * sizeof(double));
-    tool_rng rng = {12345};
+    uint64_t rng = 12345;
     for (size_t i = 0; i < n; i++)
-        tool_random_ray(&rng, s->lo, s->hi, random->o + 3 * i, random->d + 3 * i);
+        vxt_random_line(&rng, s->lo, s->hi, random->o + 3 * i, random->d + 3 * i);
     /* a camera at 2.2 box extents, the rays of a cam x cam view that meet the box */
     camera->kind = "camera rays";
     camera->o = malloc((size_t)cam * cam * 3 * sizeof(double));
@@ -427,7 +368,7 @@ static void view_ray(const view *v, int n, double px, double py, double d[3]) {
 
 /* Render n x n: one sample a pixel with fn, or 16 (the reference). */
 static double render(const view *v, int n, ray_fn fn, const void *ctx, int spp16, float *img) {
-    double t0 = now_s();
+    double t0 = tool_now_s();
     int ns = spp16 ? 4 : 1;
     for (int y = 0; y < n; y++)
         for (int x = 0; x < n; x++) {
@@ -439,7 +380,7 @@ static double render(const view *v, int n, ray_fn fn, const void *ctx, int spp16
                 }
             img[(size_t)y * n + x] = (float)(sum / (ns * ns));
         }
-    return now_s() - t0;
+    return tool_now_s() - t0;
 }
 
 static void image_error(const float *a, const float *ref, size_t n, double *psnr, double *mean, double *max) {
@@ -626,19 +567,16 @@ int main(int argc, char **argv) {
     memset(scenes, 0, sizeof scenes);
     /* the analytic Gaussian cloud (examples/cloud.scene) */
     {
-        static const double g[12][5] = {
-            {0.50, 0.45, 0.50, 0.20, 1.2}, {0.32, 0.42, 0.48, 0.12, 2.0}, {0.68, 0.44, 0.52, 0.13, 1.8},
-            {0.50, 0.62, 0.50, 0.11, 2.4}, {0.40, 0.58, 0.36, 0.08, 3.0}, {0.62, 0.60, 0.64, 0.09, 2.6},
-            {0.24, 0.36, 0.60, 0.07, 3.2}, {0.78, 0.38, 0.40, 0.06, 4.0}, {0.55, 0.74, 0.46, 0.05, 5.0},
-            {0.45, 0.30, 0.70, 0.06, 3.5}, {0.70, 0.30, 0.30, 0.04, 6.0}, {0.30, 0.70, 0.62, 0.045, 5.5}};
         scene *s = &scenes[ns++];
         s->name = "gaussian";
         s->label = "12-Gaussian cloud (analytic)";
-        vxt_scene_create(NULL, &s->analytic);
+        vxt_diag d;
+        if (vxt_scene_create(NULL, &s->analytic) != VXT_OK ||
+            vxt_scene_load(s->analytic, VXT_SOURCE_DIR "/examples/cloud.scene", &d) != VXT_OK) {
+            fprintf(stderr, "vxt_bench: %s\n", d.message);
+            return 1;
+        }
         double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-        vxt_scene_set_box(s->analytic, lo, hi);
-        for (int i = 0; i < 12; i++)
-            vxt_scene_add_gaussian(s->analytic, g[i], g[i][3], g[i][4]);
         vxt_source_from_scene(s->analytic, &s->src);
         memcpy(s->lo, lo, sizeof lo);
         memcpy(s->hi, hi, sizeof hi);
@@ -731,9 +669,9 @@ int main(int argc, char **argv) {
                     continue; /* keep it short */
                 o.threads = th;
                 vxt_texture *t = NULL;
-                double t0 = now_s();
+                double t0 = tool_now_s();
                 if (vxt_bake(&s->src, &o, &t, NULL) != VXT_OK) continue;
-                double el = now_s() - t0;
+                double el = tool_now_s() - t0;
                 vxt_info in;
                 vxt_texture_info(t, &in);
                 fprintf(bake_csv, "%s,%d,%d,%llu,%d,%.3f,%.4g\n", s->name, o.cells, o.angles,
@@ -956,13 +894,13 @@ int main(int argc, char **argv) {
             memcpy(sc.hi, hi, sizeof hi);
             sc.unit = 1.0 / 128;
             /* cost of one density sample */
-            double t0 = now_s(), acc = 0;
+            double t0 = tool_now_s(), acc = 0;
             for (int i = 0; i < 200000; i++) {
                 double p[3] = {0.2 + 0.6 * (i % 97) / 97.0, 0.2 + 0.6 * (i % 89) / 89.0,
                                0.2 + 0.6 * (i % 83) / 83.0};
                 acc += vxt_scene_density(sc.analytic, p);
             }
-            double per_sample = 1e9 * (now_s() - t0) / 200000 + 0 * acc;
+            double per_sample = 1e9 * (tool_now_s() - t0) / 200000 + 0 * acc;
             rays rr, cam;
             make_rays(&sc, &rr, &cam, nrays / 4, 8);
             result rv;

@@ -20,12 +20,6 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 typedef struct subject {
     const char *label;
     vxt_source src; /* exact integral: the reference */
@@ -107,13 +101,13 @@ static void one_face(FILE *md, const subject *s, int footprint) {
     double dist = 4 * ext;
     cam c = look(s, dist, 2 * atan(0.5 * ext / dist) * 180 / M_PI, 256);
     counting cnt;
-    double t0 = now_s();
+    double t0 = tool_now_s();
     vxt_texture *t = open_lazy(s, &cnt);
-    double t_open = now_s() - t0;
+    double t_open = tool_now_s() - t0;
     uint64_t open_bytes = cnt.bytes;
     int other = 0, hits = 0;
     double spread = 2 * c.tanh / c.w;
-    t0 = now_s();
+    t0 = tool_now_s();
     for (int y = 0; y < c.w; y++)
         for (int x = 0; x < c.w; x++) {
             double d[3];
@@ -126,14 +120,14 @@ static void one_face(FILE *md, const subject *s, int footprint) {
             if (h.face >= 0) hits++;
             if (h.face >= 0 && h.face != 4) other++;
         }
-    double t_view = now_s() - t0;
+    double t_view = tool_now_s() - t0;
     vxt_io_stats io;
     vxt_texture_io_stats(t, &io);
     /* the same view from a whole-file open, for the time */
-    t0 = now_s();
+    t0 = tool_now_s();
     vxt_texture *whole = NULL;
     vxt_open_memory(s->file, s->size, NULL, &whole, NULL);
-    double t_whole = now_s() - t0;
+    double t_whole = tool_now_s() - t0;
     vxt_texture_free(whole);
     fprintf(md, "| %s | %s | %zu | %llu | %llu (%.1f %%) | %llu of %zu | %.1f + %.1f | %.1f | %d |\n",
             s->label, footprint ? "footprint" : "level 0", s->size, (unsigned long long)open_bytes,
@@ -151,9 +145,9 @@ static void prefixes(FILE *md, const subject *s, size_t nrays) {
     double *o = malloc(nrays * 3 * sizeof(double)), *d = malloc(nrays * 3 * sizeof(double));
     double *ref = malloc(nrays * sizeof(double)), *fin = malloc(nrays * sizeof(double));
     double *e1 = malloc(nrays * sizeof(double)), *e2 = malloc(nrays * sizeof(double));
-    tool_rng rng = {42};
+    uint64_t rng = 42;
     for (size_t i = 0; i < nrays; i++) {
-        tool_random_ray(&rng, s->lo, s->hi, o + 3 * i, d + 3 * i);
+        vxt_random_line(&rng, s->lo, s->hi, o + 3 * i, d + 3 * i);
         ref[i] = exp(-vxt_source_integrate(&s->src, o + 3 * i, d + 3 * i, 0, INFINITY));
         fin[i] = exp(-vxt_trace(whole, o + 3 * i, d + 3 * i, NULL));
     }
@@ -162,9 +156,9 @@ static void prefixes(FILE *md, const subject *s, size_t nrays) {
         size_t cut = (size_t)(frac[k] * (double)s->size);
         vxt_stream *st;
         vxt_stream_create(NULL, &st, NULL);
-        double t0 = now_s();
+        double t0 = tool_now_s();
         vxt_stream_feed(st, s->file, cut, NULL);
-        double tf = now_s() - t0;
+        double tf = tool_now_s() - t0;
         vxt_stream_status ss;
         vxt_stream_get_status(st, &ss);
         const vxt_texture *t = vxt_stream_texture(st);
@@ -224,7 +218,7 @@ static void distant(FILE *md, const subject *s, int area, int w, int spp) {
         uint64_t open_bytes = cnt.bytes;
         double se = 0, mx = 0, lev = 0;
         int hit = 0;
-        double t0 = now_s();
+        double t0 = tool_now_s();
         for (int y = 0; y < w; y++)
             for (int x = 0; x < w; x++) {
                 double d[3];
@@ -240,7 +234,7 @@ static void distant(FILE *md, const subject *s, int area, int w, int spp) {
                     lev += h.level;
                 }
             }
-        double tv = now_s() - t0;
+        double tv = tool_now_s() - t0;
         if (!fp) covered = hit;
         double rmse = sqrt(se / (double)np);
         vxt_io_stats io;
@@ -265,13 +259,14 @@ static int bake_subject(subject *s, int cells, int angles, double max_error) {
     o.max_error = max_error;
     vxt_texture *t = NULL;
     vxt_diag d;
-    double t0 = now_s();
+    double t0 = tool_now_s();
     if (vxt_bake(&s->src, &o, &t, &d) != VXT_OK) {
         fprintf(stderr, "vxt_bench_levels: bake: %s\n", d.message);
         return -1;
     }
     if (vxt_write_memory(t, &s->file, &s->size, &d) != VXT_OK) return -1;
-    fprintf(stderr, "vxt_bench_levels: baked %s in %.1f s, %zu bytes\n", s->label, now_s() - t0, s->size);
+    fprintf(stderr, "vxt_bench_levels: baked %s in %.1f s, %zu bytes\n", s->label, tool_now_s() - t0,
+            s->size);
     memcpy(s->lo, s->src.box_min, sizeof s->lo);
     memcpy(s->hi, s->src.box_max, sizeof s->hi);
     vxt_texture_free(t);

@@ -10,12 +10,6 @@
 #include <string.h>
 #include <time.h>
 
-static double now(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 int main(int argc, char **argv) {
     size_t n = 200000;
     int first = 1;
@@ -41,17 +35,17 @@ int main(int argc, char **argv) {
         }
         vxt_info in;
         vxt_texture_info(t, &in);
-        tool_rng rng = {2026};
+        uint64_t rng = 2026;
         for (size_t i = 0; i < n; i++)
-            tool_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+            vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
         double single = 1e30, batch = 1e30, sink = 0;
         for (int pass = 0; pass < 5; pass++) {
-            double t0 = now();
+            double t0 = tool_now_s();
             for (size_t i = 0; i < n; i++)
                 sink += vxt_trace(t, o + 3 * i, d + 3 * i, NULL);
-            double t1 = now();
+            double t1 = tool_now_s();
             vxt_trace_batch(t, n, o, d, tau, NULL);
-            double t2 = now();
+            double t2 = tool_now_s();
             sink += tau[n / 2];
             if (t1 - t0 < single) single = t1 - t0;
             if (t2 - t1 < batch) batch = t2 - t1;

@@ -17,41 +17,58 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-static const double G[12][5] = {
-    {0.50, 0.45, 0.50, 0.20, 1.2}, {0.32, 0.42, 0.48, 0.12, 2.0}, {0.68, 0.44, 0.52, 0.13, 1.8},
-    {0.50, 0.62, 0.50, 0.11, 2.4}, {0.40, 0.58, 0.36, 0.08, 3.0}, {0.62, 0.60, 0.64, 0.09, 2.6},
-    {0.24, 0.36, 0.60, 0.07, 3.2}, {0.78, 0.38, 0.40, 0.06, 4.0}, {0.55, 0.74, 0.46, 0.05, 5.0},
-    {0.45, 0.30, 0.70, 0.06, 3.5}, {0.70, 0.30, 0.30, 0.04, 6.0}, {0.30, 0.70, 0.62, 0.045, 5.5}};
-
 static uint64_t rng_state = 99;
 static double uni(void) {
-    uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return (double)((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+    return vxt_random_uniform(&rng_state);
 }
 
-static vxt_scene *cloud(double scale) {
+/* The demo scene (examples/cloud.scene) */
+static vxt_scene *cloud(void) {
     vxt_scene *s;
-    vxt_scene_create(NULL, &s);
-    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    vxt_scene_set_box(s, lo, hi);
-    for (int i = 0; i < 12; i++)
-        vxt_scene_add_gaussian(s, G[i], G[i][3], G[i][4] * scale);
+    vxt_diag d;
+    if (vxt_scene_create(NULL, &s) != VXT_OK ||
+        vxt_scene_load(s, VXT_SOURCE_DIR "/examples/cloud.scene", &d) != VXT_OK) {
+        fprintf(stderr, "vxt_stability: %s\n", d.message);
+        exit(1);
+    }
     return s;
 }
 
-static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p) {
+/* A source whose density is a scene's times `scale` (optical depth scales with it). */
+typedef struct scaled {
     vxt_source src;
-    vxt_source_from_scene(s, &src);
+    double scale;
+} scaled;
+static double scaled_density(void *u, const double p[3]) {
+    scaled *z = u;
+    return z->scale * z->src.density(z->src.user, p);
+}
+static double scaled_integrate(void *u, const double o[3], const double d[3], double t0, double t1) {
+    scaled *z = u;
+    return z->scale * z->src.integrate(z->src.user, o, d, t0, t1);
+}
+
+static vxt_texture *bake_source(const vxt_source *src, int cells, int angles, vxt_param p) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     o.cells = cells;
     o.angles = angles;
     o.param = p;
     vxt_texture *t = NULL;
-    if (vxt_bake(&src, &o, &t, NULL) != VXT_OK) abort();
+    if (vxt_bake(src, &o, &t, NULL) != VXT_OK) abort();
     return t;
+}
+
+static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    return bake_source(&src, cells, angles, p);
+}
+
+/* A random line (vxt_random_line: isotropic uniform) through the unit box. */
+static void random_line(double o[3], double d[3]) {
+    static const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    vxt_random_line(&rng_state, lo, hi, o, d);
 }
 
 typedef struct acc {
@@ -90,7 +107,7 @@ int main(int argc, char **argv) {
     }
     FILE *md = fopen(argv[1], "w");
     if (!md) return 1;
-    vxt_scene *s = cloud(1);
+    vxt_scene *s = cloud();
     fprintf(md,
             "# Stability where the method fails\n\nReproduce: `scripts/bench.sh` (this file is bench/results/"
             "stability.md). Scene: the 12-Gaussian cloud in a unit box unless said otherwise; error is "
@@ -148,7 +165,8 @@ int main(int argc, char **argv) {
     vxt_texture_free(tq);
 
     /* 2. convergence */
-    fprintf(md, "\n## 2. Convergence as direction resolution doubles (32 cells; 20000 random lines)\n\n"
+    fprintf(md, "\n## 2. Convergence as direction resolution doubles (32 cells; 20000 random lines, "
+                "vxt_random_line)\n\n"
                 "| angles | hemioct max / rms | paper max / rms | rate (rms, hemioct / paper) "
                 "|\n|---|---|---|---|\n");
     double prev_h = 0, prev_p = 0;
@@ -157,10 +175,8 @@ int main(int argc, char **argv) {
         acc ah = {0}, ap = {0};
         rng_state = 7;
         for (int k = 0; k < 20000; k++) {
-            double z = 2 * uni() - 1, ph = 2 * M_PI * uni(), r = sqrt(1 - z * z);
-            double d[3] = {r * cos(ph), r * sin(ph), z}, p[3] = {uni(), uni(), uni()}, o[3];
-            for (int i = 0; i < 3; i++)
-                o[i] = p[i] - 3 * d[i];
+            double o[3], d[3];
+            random_line(o, d);
             double want = vxt_scene_integrate(s, o, d, 0, INFINITY);
             add(&ah, vxt_trace(a, o, d, NULL), want);
             add(&ap, vxt_trace(b, o, d, NULL), want);
@@ -220,7 +236,6 @@ int main(int argc, char **argv) {
                 h.flags & VXT_HIT_MISS ? "miss" : "");
     }
     vxt_texture_free(t);
-    vxt_scene_free(s);
 
     /* 5. optical depth from 1e-6 to 1e3 */
     fprintf(md,
@@ -228,17 +243,21 @@ int main(int argc, char **argv) {
             "5000 random lines)\n\n| scale | mean τ | max \\|Δτ\\| / τ_max | max \\|ΔT\\| | bad "
             "|\n|---|---|---|---|---|\n");
     for (double sc = 1e-6; sc <= 1e3 * 1.01; sc *= 10) {
-        vxt_scene *c = cloud(sc);
-        vxt_texture *tt = bake(c, 16, 33, VXT_PARAM_HEMIOCT);
+        scaled z;
+        vxt_source_from_scene(s, &z.src);
+        z.scale = sc;
+        vxt_source src = z.src;
+        src.density = scaled_density;
+        src.integrate = scaled_integrate;
+        src.user = &z;
+        vxt_texture *tt = bake_source(&src, 16, 33, VXT_PARAM_HEMIOCT);
         acc a = {0};
         double maxrel = 0, tmax = 0, mean = 0;
         rng_state = 3;
         for (int k = 0; k < 5000; k++) {
-            double z = 2 * uni() - 1, ph = 2 * M_PI * uni(), r = sqrt(1 - z * z);
-            double d[3] = {r * cos(ph), r * sin(ph), z}, p[3] = {uni(), uni(), uni()}, o[3];
-            for (int i = 0; i < 3; i++)
-                o[i] = p[i] - 3 * d[i];
-            double want = vxt_scene_integrate(c, o, d, 0, INFINITY), got = vxt_trace(tt, o, d, NULL);
+            double o[3], d[3];
+            random_line(o, d);
+            double want = sc * vxt_scene_integrate(s, o, d, 0, INFINITY), got = vxt_trace(tt, o, d, NULL);
             add(&a, got, want);
             maxrel = fmax(maxrel, fabs(got - want));
             tmax = fmax(tmax, want);
@@ -247,8 +266,8 @@ int main(int argc, char **argv) {
         fprintf(md, "| %g | %.3g | %.3g | %.3g | %ld |\n", sc, mean, tmax > 0 ? maxrel / tmax : 0, a.max,
                 a.bad);
         vxt_texture_free(tt);
-        vxt_scene_free(c);
     }
+    vxt_scene_free(s);
 
     /* 6. thin structures */
     fprintf(
@@ -266,10 +285,8 @@ int main(int argc, char **argv) {
         acc a = {0};
         rng_state = 5;
         for (int k = 0; k < 5000; k++) {
-            double z = 2 * uni() - 1, ph = 2 * M_PI * uni(), r = sqrt(1 - z * z);
-            double d[3] = {r * cos(ph), r * sin(ph), z}, p[3] = {uni(), uni(), uni()}, o[3];
-            for (int i = 0; i < 3; i++)
-                o[i] = p[i] - 3 * d[i];
+            double o[3], d[3];
+            random_line(o, d);
             add(&a, vxt_trace(tt, o, d, NULL), vxt_scene_integrate(c, o, d, 0, INFINITY));
         }
         fprintf(md, "| %g | %.4f | %.4f | %ld |\n", sg, a.max, rms(&a), a.bad);

@@ -246,6 +246,10 @@ VXT_API void vxt_source_from_volume(const vxt_volume *v, vxt_source *out);
 /* Integral of the source along a segment, exact if it has `integrate`. */
 VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,
                                     double t1);
+/* Fixed-step midpoint march of the source's density over [t0, t1] clipped to
+ * its box (ceil(length / step) equal steps; a baseline, as vxt_volume_march). */
+VXT_API double vxt_source_march(const vxt_source *src, const double o[3], const double d[3], double t0,
+                                double t1, double step);
 
 /* ---- baking ---------------------------------------------------------------- */
 /* Progress in [0, 1]; return non-zero to cancel.  Called on the thread that
@@ -532,6 +536,19 @@ VXT_API double vxt_trace_level(const vxt_texture *t, const double origin[3], con
  * transmittance (n doubles) optional. */
 VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                              double *tau, double *transmittance);
+
+/* ---- random lines ---------------------------------------------------------- */
+/* Uniform double in [0, 1) from *state (splitmix64: the same sequence on every
+ * platform; any seed will do). */
+VXT_API double vxt_random_uniform(uint64_t *state);
+/* A random line meeting the box [lo, hi], isotropic and uniform ("IUR" lines:
+ * direction uniform on the sphere, and the line's point in the plane through
+ * the box centre perpendicular to it uniform on the disc of the box's bounding
+ * sphere, drawn again until the line meets the box): o outside the box, d unit.
+ * The resolution search, `vxt eval`, the tests and the benchmarks all measure
+ * error on these lines. */
+VXT_API void vxt_random_line(uint64_t *state, const double lo[3], const double hi[3], double o[3],
+                             double d[3]);
 
 /* ---- streaming -------------------------------------------------------------- */
 /* An incremental decoder: feed the file's bytes as they arrive, in pieces of any

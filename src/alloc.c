@@ -1,8 +1,10 @@
 /* Allocator hooks, diagnostics and result strings. */
 #include "internal.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 void *vxt__malloc(const vxt_allocator *a, size_t n) {
     if (n == 0) n = 1;
@@ -97,4 +99,17 @@ const char *vxt_strerror(vxt_result r) {
     case VXT_ERR_PARSE: return "parse error";
     }
     return "unknown error";
+}
+
+vxt_result vxt__open_regular(const char *path, FILE **f, uint64_t *size, vxt_diag *diag) {
+    *f = fopen(path, "rb");
+    VXT__FAIL_IF(!*f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fileno(*f), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(*f);
+        *f = NULL;
+        return vxt__fail(diag, VXT_ERR_IO, "%s: not a regular file (a directory or a device?)", path);
+    }
+    *size = (uint64_t)st.st_size;
+    return VXT_OK;
 }

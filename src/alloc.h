@@ -6,6 +6,7 @@
 
 #include <stdarg.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 /* ---- allocation (alloc.c) ---- */
@@ -26,6 +27,11 @@ typedef struct vxt__buf {
 uint8_t *vxt__buf_grow(vxt__buf *b, size_t n);
 /* Append n bytes; 0 on success. */
 int vxt__buf_put(vxt__buf *b, const void *p, size_t n);
+
+/* ---- files (alloc.c) ---- */
+/* Open path for reading, refusing what is not a regular file (a directory,
+ * a device) with a message naming it; *size is its length. */
+vxt_result vxt__open_regular(const char *path, FILE **f, uint64_t *size, vxt_diag *diag);
 
 /* ---- diagnostics (alloc.c) ---- */
 /* Record code and a printf-style message in d (may be NULL); returns code. */

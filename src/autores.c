@@ -32,35 +32,15 @@ typedef struct line {
     double o[3], d[3], tau;
 } line;
 
-/* splitmix64 uniform in [0, 1): the lines are the same for every run. */
-static double uniform(uint64_t *s) {
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
-
-/* Random lines through the box from outside it (uniform direction, uniform
- * point in the box), with their exact optical depth. */
+/* Held-out random lines (random.c: the distribution vxt eval measures on),
+ * the same for every run, with their exact optical depth. */
 static void make_lines(const vxt_source *src, line *L, int n, uint64_t seed) {
-    const double *lo = src->box_min, *hi = src->box_max;
-    double ext = 0;
-    for (int i = 0; i < 3; i++)
-        ext += hi[i] - lo[i];
     for (int i = 0; i < n; i++) {
-        double z = 2 * uniform(&seed) - 1, ph = 6.283185307179586 * uniform(&seed), r = sqrt(1 - z * z);
-        double *d = L[i].d, *o = L[i].o, p[3];
-        d[0] = r * cos(ph);
-        d[1] = r * sin(ph);
-        d[2] = z;
-        for (int k = 0; k < 3; k++)
-            p[k] = lo[k] + (hi[k] - lo[k]) * uniform(&seed);
-        for (int k = 0; k < 3; k++)
-            o[k] = p[k] - 2 * ext * d[k];
-        double t0, t1;
-        L[i].tau =
-            vxt__clip_box(lo, hi, o, d, &t0, &t1) && t1 > t0 ? vxt_source_integrate(src, o, d, t0, t1) : 0;
+        double *d = L[i].d, *o = L[i].o, t0, t1;
+        vxt_random_line(&seed, src->box_min, src->box_max, o, d);
+        L[i].tau = vxt__clip_box(src->box_min, src->box_max, o, d, &t0, &t1) && t1 > t0
+                       ? vxt_source_integrate(src, o, d, t0, t1)
+                       : 0;
         if (!(L[i].tau >= 0)) L[i].tau = 0;
     }
 }

@@ -6,6 +6,15 @@
 #include <string.h>
 
 /* ---- checked arithmetic: return 0 on overflow ---- */
+/* splitmix64 (Steele, Lea, Flood 2014): the next 64 random bits of *state;
+ * tiny, and the same sequence on every platform. */
+static inline uint64_t vxt__splitmix64(uint64_t *state) {
+    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
 static inline int vxt__mul_u64(uint64_t a, uint64_t b, uint64_t *out) {
     if (a != 0 && b > UINT64_MAX / a) return 0;
     *out = a * b;

@@ -85,27 +85,13 @@ static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const
     return r;
 }
 
-typedef struct mem_src {
-    const uint8_t *p;
-    size_t n;
-} mem_src;
-
-static size_t mem_read(void *user, uint64_t off, void *dst, size_t size) {
-    mem_src *m = user;
-    if (off > m->n) return 0;
-    size_t avail = m->n - (size_t)off;
-    if (size > avail) size = avail;
-    memcpy(dst, m->p + off, size);
-    return size;
-}
-
 static void release_mem(void *p, const vxt_allocator *a) {
     vxt__free(a, p);
 }
 
 /* A mapping that outlives the call: the source of a lazy texture. */
 typedef struct map_src {
-    mem_src m;
+    vxt__mem_src m;
     void *base;
     size_t len;
 } map_src;
@@ -119,14 +105,14 @@ static void release_map(void *p, const vxt_allocator *a) {
 vxt_result vxt_open_memory(const void *data, size_t size, const vxt_open_options *opt, vxt_texture **out,
                            vxt_diag *diag) {
     VXT__FAIL_IF(!data && size, diag, VXT_ERR_INVALID_ARG, "data is NULL");
-    mem_src m = {data, size};
+    vxt__mem_src m = {data, size};
     if (!opt || opt->struct_size <= offsetof(vxt_open_options, lazy) || !opt->lazy)
-        return open_common(mem_read, &m, size, opt, out, diag);
+        return open_common(vxt__mem_read, &m, size, opt, out, diag);
     /* lazy: the caller's buffer stays; our view of it must too */
-    mem_src *held = vxt__malloc(opt->alloc, sizeof *held);
+    vxt__mem_src *held = vxt__malloc(opt->alloc, sizeof *held);
     VXT__FAIL_IF(!held, diag, VXT_ERR_NOMEM, "out of memory");
     *held = m;
-    vxt_result r = open_common(mem_read, held, size, opt, out, diag);
+    vxt_result r = open_common(vxt__mem_read, held, size, opt, out, diag);
     if (r != VXT_OK)
         vxt__free(opt->alloc, held);
     else
@@ -177,7 +163,7 @@ static vxt_result open_file_mapped(const char *path, int fd, uint64_t size, cons
     }
     ms->m.p = ms->base;
     ms->m.n = ms->len;
-    vxt_result r = open_common(mem_read, &ms->m, size, opt, out, diag);
+    vxt_result r = open_common(vxt__mem_read, &ms->m, size, opt, out, diag);
     if (r != VXT_OK)
         release_map(ms, opt->alloc);
     else
@@ -188,19 +174,15 @@ static vxt_result open_file_mapped(const char *path, int fd, uint64_t size, cons
 vxt_result vxt_open_file(const char *path, const vxt_open_options *opt, vxt_texture **out, vxt_diag *diag) {
     VXT__FAIL_IF(!path, diag, VXT_ERR_INVALID_ARG, "path is NULL");
     if (out) *out = NULL;
-    FILE *f = fopen(path, "rb");
-    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(f);
-        return vxt__fail(diag, VXT_ERR_IO, "%s: not a regular file", path);
-    }
+    FILE *f;
+    uint64_t fsize;
+    VXT__FORWARD(vxt__open_regular(path, &f, &fsize, diag));
     vxt_diag local;
     vxt_result r;
     if (opt && opt->struct_size > offsetof(vxt_open_options, lazy) && opt->lazy)
-        r = open_file_mapped(path, fileno(f), (uint64_t)st.st_size, opt, out, &local);
+        r = open_file_mapped(path, fileno(f), fsize, opt, out, &local);
     else
-        r = open_common(file_read, f, (uint64_t)st.st_size, opt, out, &local);
+        r = open_common(file_read, f, fsize, opt, out, &local);
     fclose(f);
     if (r != VXT_OK) prefix_path(diag, path, &local, r);
     return r;

@@ -22,12 +22,8 @@ void vxt__noise_init(vxt__noise_cloud *n, const double c[3], const double r[3], 
     for (int i = 0; i < 256; i++)
         n->perm[i] = (uint8_t)i;
     uint64_t z = seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
-    for (int i = 255; i > 0; i--) { /* Fisher-Yates with splitmix64 */
-        z += 0x9E3779B97F4A7C15ull;
-        uint64_t x = z;
-        x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-        x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-        x ^= x >> 31;
+    for (int i = 255; i > 0; i--) { /* Fisher-Yates */
+        uint64_t x = vxt__splitmix64(&z);
         int j = (int)(x % (uint64_t)(i + 1));
         uint8_t t = n->perm[i];
         n->perm[i] = n->perm[j];

@@ -13,6 +13,15 @@ void vxt_open_options_init(vxt_open_options *o) {
     o->max_meta_bytes = (uint64_t)16 << 20;
 }
 
+size_t vxt__mem_read(void *user, uint64_t off, void *dst, size_t size) {
+    const vxt__mem_src *m = user;
+    if (off > m->n) return 0;
+    size_t avail = m->n - (size_t)off;
+    if (size > avail) size = avail;
+    memcpy(dst, m->p + off, size);
+    return size;
+}
+
 vxt_result vxt__reader_read(reader *R, uint64_t off, void *dst, size_t n, const char *what) {
     FAIL_IF(off > R->size || n > R->size - off, VXT_ERR_TRUNCATED,
             "%s: needs %zu bytes at offset %llu, input has %llu", what, n, (unsigned long long)off,

@@ -31,6 +31,14 @@ struct vxt__reader {
     uint64_t bytes_read;
 };
 
+/* The in-memory source: vxt_open_memory's buffer, a mapped file, the prefix
+ * of a stream that has arrived. */
+typedef struct vxt__mem_src {
+    const uint8_t *p;
+    size_t n;
+} vxt__mem_src;
+size_t vxt__mem_read(void *user, uint64_t off, void *dst, size_t size);
+
 /* n bytes at off from the reader's source, bounds-checked against its size
  * and counted; `what` names them in the error. */
 vxt_result vxt__reader_read(vxt__reader *R, uint64_t off, void *dst, size_t n, const char *what);

@@ -297,8 +297,9 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
 
 vxt_result vxt_scene_load(vxt_scene *s, const char *path, vxt_diag *diag) {
     VXT__FAIL_IF(!s || !path, diag, VXT_ERR_INVALID_ARG, "no scene or path");
-    FILE *f = fopen(path, "rb");
-    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f;
+    uint64_t fsize;
+    VXT__FORWARD(vxt__open_regular(path, &f, &fsize, diag));
     size_t cap = 4096, len = 0;
     const size_t max = 64u << 20;
     char *buf = vxt__malloc(s->ap, cap);

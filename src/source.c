@@ -54,3 +54,20 @@ double vxt_source_integrate(const vxt_source *src, const double o[3], const doub
     }
     return sum * 0.5 * h;
 }
+
+double vxt_source_march(const vxt_source *src, const double o[3], const double d[3], double t0, double t1,
+                        double step) {
+    double c0, c1;
+    if (!(step > 0) || !src->density || !vxt__clip_box(src->box_min, src->box_max, o, d, &c0, &c1)) return 0;
+    if (c0 > t0) t0 = c0;
+    if (c1 < t1) t1 = c1;
+    if (!(t1 > t0)) return 0;
+    double n = ceil((t1 - t0) / step);
+    long steps = n < 1 ? 1 : n > 1e9 ? 1000000000L : (long)n;
+    double h = (t1 - t0) / (double)steps, sum = 0;
+    for (long i = 0; i < steps; i++) {
+        double t = t0 + (i + 0.5) * h, p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
+        sum += src->density(src->user, p);
+    }
+    return sum * h;
+}

@@ -26,18 +26,6 @@ struct vxt_stream {
     vxt__chunk_scratch cs;
 };
 
-typedef struct prefix_src {
-    const uint8_t *p;
-    size_t n;
-} prefix_src;
-
-static size_t prefix_read(void *user, uint64_t off, void *dst, size_t size) {
-    prefix_src *m = user;
-    if (off > m->n || size > m->n - off) return 0;
-    memcpy(dst, m->p + off, size);
-    return size;
-}
-
 vxt_result vxt_stream_create(const vxt_open_options *opt, vxt_stream **out, vxt_diag *diag) {
     VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
@@ -124,8 +112,8 @@ vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_dia
             size -= k;
             s->fed += k;
             if (r != VXT_OK || s->len < want) break;
-            prefix_src m = {s->buf, s->len};
-            s->R.read = prefix_read;
+            vxt__mem_src m = {s->buf, s->len};
+            s->R.read = vxt__mem_read;
             s->R.user = &m;
             if (s->st == S_HEAD) {
                 s->R.size = s->len;

@@ -415,6 +415,35 @@ double vxt_volume_integrate(const vxt_volume *v, const double o[3], const double
     return w.sum;
 }
 
+/* Trilinear samples at h apart from voxel position p (voxel units), advanced
+ * incrementally: the baseline's inner loop, as tight as a renderer's. */
+static double march_trilinear(const vxt_volume *v, double p[3], const double dp[3], long steps) {
+    const size_t sx = v->dims[0], sxy = (size_t)v->dims[0] * v->dims[1];
+    const double mx = v->dims[0] - 1, my = v->dims[1] - 1, mz = v->dims[2] - 1;
+    const int cx = (int)v->dims[0] - 2, cy = (int)v->dims[1] - 2, cz = (int)v->dims[2] - 2;
+    const float *val = v->val;
+    double sum = 0;
+    for (long i = 0; i < steps; i++) {
+        double x = p[0], y = p[1], z = p[2];
+        p[0] += dp[0];
+        p[1] += dp[1];
+        p[2] += dp[2];
+        if (!(x >= 0 && y >= 0 && z >= 0) || x > mx || y > my || z > mz) continue;
+        int ix = (int)x, iy = (int)y, iz = (int)z;
+        ix = ix > cx ? cx : ix;
+        iy = iy > cy ? cy : iy;
+        iz = iz > cz ? cz : iz;
+        double fx = x - ix, fy = y - iy, fz = z - iz;
+        const float *q = val + ix + iy * sx + iz * sxy;
+        double c00 = q[0] + fx * (q[1] - q[0]), c10 = q[sx] + fx * (q[sx + 1] - q[sx]);
+        double c01 = q[sxy] + fx * (q[sxy + 1] - q[sxy]),
+               c11 = q[sxy + sx] + fx * (q[sxy + sx + 1] - q[sxy + sx]);
+        double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+        sum += c0 + fz * (c1 - c0);
+    }
+    return sum;
+}
+
 double vxt_volume_march(const vxt_volume *v, const double o[3], const double d[3], double t0, double t1,
                         double step) {
     double lo[3], hi[3], c0, c1;
@@ -426,11 +455,19 @@ double vxt_volume_march(const vxt_volume *v, const double o[3], const double d[3
     double len = t1 - t0, n = ceil(len / step);
     long steps = n < 1 ? 1 : n > 1e9 ? 1000000000L : (long)n;
     double h = len / (double)steps, sum = 0;
-    for (long i = 0; i < steps; i++) {
-        double t = t0 + (i + 0.5) * h, p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-        sum += vxt_volume_density(v, p);
+    if (v->filter == VXT_FILTER_NEAREST || v->dims[0] < 2 || v->dims[1] < 2 || v->dims[2] < 2) {
+        for (long i = 0; i < steps; i++) {
+            double t = t0 + (i + 0.5) * h, p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
+            sum += vxt_volume_density(v, p);
+        }
+        return sum * h;
     }
-    return sum * h;
+    double p[3], dp[3];
+    for (int a = 0; a < 3; a++) {
+        p[a] = (o[a] + (t0 + 0.5 * h) * d[a] - v->org[a]) / v->sp[a];
+        dp[a] = h * d[a] / v->sp[a];
+    }
+    return march_trilinear(v, p, dp, steps) * h;
 }
 
 static double vol_density(void *u, const double p[3]) {

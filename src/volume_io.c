@@ -42,14 +42,9 @@ static vxt_result read_part(const char *path, uint64_t skip, int gz, uint8_t *ds
                      (unsigned long long)want);
         return VXT_OK;
     }
-    FILE *f = fopen(path, "rb");
-    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(f);
-        return vxt__fail(diag, VXT_ERR_IO, "%s: not a regular file", path);
-    }
-    uint64_t have = (uint64_t)st.st_size;
+    FILE *f;
+    uint64_t have;
+    VXT__FORWARD(vxt__open_regular(path, &f, &have, diag));
     vxt_result r = VXT_OK;
     if (have < skip || have - skip < want)
         r = vxt__fail(diag, VXT_ERR_TRUNCATED, "%s: has %llu bytes, the volume needs %llu%s", path,
@@ -388,10 +383,11 @@ vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt,
     if (out) *out = NULL;
     VXT__FAIL_IF(!path || !out, diag, VXT_ERR_INVALID_ARG, "path or out is NULL");
     vxt_volume_options o;
-    vxt_result r = vxt__volume_options(opt, &o, diag);
-    if (r != VXT_OK) return r;
-    FILE *f = fopen(path, "rb");
-    VXT__FAIL_IF(!f, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    VXT__FORWARD(vxt__volume_options(opt, &o, diag));
+    FILE *f;
+    uint64_t fsize;
+    VXT__FORWARD(vxt__open_regular(path, &f, &fsize, diag));
+    vxt_result r;
     nrrd n;
     memset(&n, 0, sizeof n);
     for (int a = 0; a < 3; a++)

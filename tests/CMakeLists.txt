@@ -21,6 +21,7 @@ endforeach()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
 add_executable(make_vectors make_vectors.c)
 target_compile_options(make_vectors PRIVATE ${VXT_WARNINGS})
+target_compile_definitions(make_vectors PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(make_vectors PRIVATE vxt_static m)
 if(VXT_BUILD_TOOL)
   add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:vxt_tool>

@@ -191,7 +191,6 @@ int main(int argc, char **argv) {
     {
         vxt_bake_options o;
         vxt_bake_options_init(&o);
-        o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
         o.cells = 3;
         o.param = VXT_PARAM_PAIRS;
         o.tile_cells = 2;
@@ -235,7 +234,6 @@ int main(int argc, char **argv) {
     {
         vxt_bake_options o;
         vxt_bake_options_init(&o);
-        o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
         o.cells = 6;
         o.param = VXT_PARAM_PAIRS;
         o.tile_cells = 4;

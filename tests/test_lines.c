@@ -9,7 +9,6 @@ static vxt_texture *bake(const vxt_scene *s, int cells, int angles, int once, vx
                          vxt_param param) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
     o.cells = cells;
     o.angles = angles;
     o.lines_once = once;

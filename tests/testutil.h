@@ -79,28 +79,21 @@ static inline int test_report(const char *name) {
     return test_failures ? 1 : 0;
 }
 
-/* splitmix64 uniform in [0, 1) */
+/* Uniform in [0, 1): the library's generator (vxt_random_uniform). */
 static inline double test_uniform(uint64_t *s) {
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+    return vxt_random_uniform(s);
 }
 
-/* The demo scene of examples/cloud.scene, built in code so tests do not need files. */
+/* The demo scene, examples/cloud.scene (the one copy of it: tests, benches and
+ * the README's commands read that file). */
 static inline vxt_scene *test_cloud_scene(void) {
-    static const double g[12][5] = {
-        {0.50, 0.45, 0.50, 0.20, 1.2}, {0.32, 0.42, 0.48, 0.12, 2.0}, {0.68, 0.44, 0.52, 0.13, 1.8},
-        {0.50, 0.62, 0.50, 0.11, 2.4}, {0.40, 0.58, 0.36, 0.08, 3.0}, {0.62, 0.60, 0.64, 0.09, 2.6},
-        {0.24, 0.36, 0.60, 0.07, 3.2}, {0.78, 0.38, 0.40, 0.06, 4.0}, {0.55, 0.74, 0.46, 0.05, 5.0},
-        {0.45, 0.30, 0.70, 0.06, 3.5}, {0.70, 0.30, 0.30, 0.04, 6.0}, {0.30, 0.70, 0.62, 0.045, 5.5}};
     vxt_scene *s = NULL;
-    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
-    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    vxt_scene_set_box(s, lo, hi);
-    for (int i = 0; i < 12; i++)
-        vxt_scene_add_gaussian(s, g[i], g[i][3], g[i][4]);
+    vxt_diag d;
+    if (vxt_scene_create(NULL, &s) != VXT_OK ||
+        vxt_scene_load(s, VXT_SOURCE_DIR "/examples/cloud.scene", &d) != VXT_OK) {
+        fprintf(stderr, "demo scene: %s\n", d.message);
+        abort();
+    }
     return s;
 }
 

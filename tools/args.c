@@ -19,12 +19,6 @@ void die_usage(const char *fmt, const char *arg) {
     exit(EXIT_USAGE);
 }
 
-double now_s(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 long parse_long(const char *flag, const char *s, long lo, long hi) {
     char *e;
     errno = 0;

@@ -22,7 +22,7 @@ static int on_progress(void *user, double f) {
     if (!p->tty || pct == p->last) return 0;
     p->last = pct;
     int bar = pct * 40 / 100;
-    double el = now_s() - p->start;
+    double el = tool_now_s() - p->start;
     fprintf(stderr, "\rbaking [%.*s%*s] %3d%%  %.1fs", bar,
             "========================================", 40 - bar, "", pct, el);
     if (f >= 1) fputc('\n', stderr);
@@ -155,14 +155,14 @@ int cmd_bake(int argc, char **argv) {
         fprintf(stderr, "choosing %s for p99 %s <= %g on held-out lines...\n",
                 o.param == VXT_PARAM_PAIRS ? "the cells" : "cells and angles",
                 o.error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", o.max_error);
-    progress_state ps = {isatty(2) && !quiet, now_s(), -1};
+    progress_state ps = {isatty(2) && !quiet, tool_now_s(), -1};
     o.progress = on_progress;
     o.progress_user = &ps;
     vxt_texture *t = NULL;
     vxt_diag d;
-    double t0 = now_s();
+    double t0 = tool_now_s();
     vxt_result r = vxt_bake(&src, &o, &t, &d);
-    double el = now_s() - t0;
+    double el = tool_now_s() - t0;
     if (r != VXT_OK) {
         fprintf(stderr, "%s: bake failed: %s\n", prog, d.message);
         free_input(&in);

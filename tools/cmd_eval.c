@@ -59,20 +59,20 @@ int cmd_eval(int argc, char **argv) {
         fprintf(stderr, "%s: out of memory\n", prog);
         return 1;
     }
-    tool_rng rng = {(uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345};
+    uint64_t rng = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345;
     for (long i = 0; i < n; i++)
-        tool_random_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+        vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
     /* Best of three passes: the first also pays for page faults on the outputs. */
     double time_vxt = INFINITY, time_ref = INFINITY;
     for (int pass = 0; pass < 3; pass++) {
-        double t0 = now_s();
+        double t0 = tool_now_s();
         vxt_trace_batch(t, (size_t)n, o, d, tv, NULL);
-        double el = now_s() - t0;
+        double el = tool_now_s() - t0;
         time_vxt = el < time_vxt ? el : time_vxt;
-        t0 = now_s();
+        t0 = tool_now_s();
         for (long i = 0; i < n; i++)
             te[i] = vxt_source_integrate(&src.src, o + 3 * i, d + 3 * i, 0, INFINITY);
-        el = now_s() - t0;
+        el = tool_now_s() - t0;
         time_ref = el < time_ref ? el : time_ref;
     }
     double mean_tau = 0, max_tau = 0;

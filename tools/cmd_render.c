@@ -83,7 +83,7 @@ static int render_reference(const view *v, const float *img, const char *out, co
     float *rimg = malloc(n * sizeof(float)), *eimg = malloc(n * sizeof(float));
     double *errs = malloc(n * sizeof(double));
     if (!rimg || !eimg || !errs) exit(1);
-    double t0 = now_s();
+    double t0 = tool_now_s();
     for (int y = 0; y < h; y++) /* the pixel's mean transmittance over spp x spp stratified rays */
         for (int x = 0; x < w; x++) {
             double sum = 0, d[3];
@@ -97,7 +97,7 @@ static int render_reference(const view *v, const float *img, const char *out, co
                 }
             rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
         }
-    double tr = now_s() - t0;
+    double tr = tool_now_s() - t0;
     double se = 0;
     for (size_t i = 0; i < n; i++) {
         errs[i] = (double)img[i] - rimg[i];
@@ -202,7 +202,7 @@ int cmd_render(int argc, char **argv) {
             camera_ray(&cam, x + 0.5, y + 0.5, dirs + 3 * i);
             memcpy(origins + 3 * i, eye, sizeof eye);
         }
-    double t0 = now_s();
+    double t0 = tool_now_s();
     /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
     double spread = 2 * cam.tanh / h;
     if (footprint)
@@ -213,7 +213,7 @@ int cmd_render(int argc, char **argv) {
             taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, level, NULL);
     else
         vxt_trace_batch(t, np, origins, dirs, taus, NULL);
-    double tv = now_s() - t0;
+    double tv = tool_now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);
     char err[512];

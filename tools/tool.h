@@ -3,6 +3,7 @@
 #ifndef VXT_TOOL_H
 #define VXT_TOOL_H
 
+#include "stats.h"
 #include "vxt.h"
 
 #include <stdio.h>
@@ -15,7 +16,6 @@ extern const char *const prog;
 
 /* Print "vxt: <fmt with arg>" and the hint to run vxt help; exit 2. */
 void die_usage(const char *fmt, const char *arg);
-double now_s(void);
 /* A flag's integer in [lo, hi] or its double; a bad value is a usage error. */
 long parse_long(const char *flag, const char *s, long lo, long hi);
 double parse_double(const char *flag, const char *s);
