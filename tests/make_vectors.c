@@ -66,7 +66,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
             lo[k] = in.box_min[k];
             hi[k] = in.box_max[k];
         }
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         /* into world space */
         for (int r = 0; r < 3; r++) {
             const double *m = in.object_to_world;

@@ -26,7 +26,7 @@ static void test_taps_match_lookups(void) {
         uint64_t rng = 9;
         for (int i = 0; i < 3000; i++) {
             double o[3], d[3];
-            test_random_ray(&rng, lo, hi, o, d);
+            vxt_random_line(&rng, lo, hi, o, d);
             vxt__entry e;
             if (!vxt__ray_entry(t, o, d, &e)) continue;
             vxt__tap taps[64];
@@ -66,7 +66,7 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, size_t *byte
     uint64_t rng = 777;
     for (int i = 0; i < N; i++) {
         double o[3], dir[3];
-        test_random_ray(&rng, lo, hi, o, dir);
+        vxt_random_line(&rng, lo, hi, o, dir);
         e[i] = fabs(exp(-vxt_trace(r, o, dir, NULL)) - exp(-vxt_scene_integrate(s, o, dir, 0, INFINITY)));
     }
     qsort(e, N, sizeof *e, cmp_double);

@@ -106,7 +106,7 @@ static void test_nonnegative(void) {
     int bad = 0;
     for (int i = 0; i < 50000; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         double tau = vxt_trace(t, o, d, NULL);
         if (!isfinite(tau)) bad++;
         low = fmin(low, tau);
@@ -130,7 +130,7 @@ static void ray_error(const vxt_texture *t, const vxt_scene *s, int n, double *m
     uint64_t rng = 17;
     for (int i = 0; i < n; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         e[i] = fabs(exp(-vxt_trace(t, o, d, NULL)) - exp(-vxt_scene_integrate(s, o, d, 0, INFINITY)));
     }
     qsort(e, (size_t)n, sizeof *e, cmp_double);
@@ -188,7 +188,7 @@ static void test_file_and_readers(void) {
         int differ = 0;
         for (int i = 0; i < 5000; i++) {
             double o[3], dir[3];
-            test_random_ray(&rng, lo, hi, o, dir);
+            vxt_random_line(&rng, lo, hi, o, dir);
             double a = vxt_trace(whole, o, dir, NULL);
             if (vxt_trace(lazy, o, dir, NULL) != a || vxt_trace(streamed, o, dir, NULL) != a) differ++;
             if (vxt_trace_level(lazy, o, dir, 1, NULL) != vxt_trace_level(whole, o, dir, 1, NULL)) differ++;

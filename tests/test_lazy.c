@@ -57,7 +57,7 @@ static void *trace_many(void *arg) {
     uint64_t rng = j->seed;
     for (int i = 0; i < 3000; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, in.box_min, in.box_max, o, d);
+        vxt_random_line(&rng, in.box_min, in.box_max, o, d);
         double lev = (i % 3) * 0.75;
         if (vxt_trace_level(j->lazy, o, d, lev, NULL) != vxt_trace_level(j->eager, o, d, lev, NULL))
             j->mismatches++;

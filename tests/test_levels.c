@@ -111,7 +111,7 @@ int main(void) {
     int mism = 0;
     for (int i = 0; i < 2000; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, in.box_min, in.box_max, o, d);
+        vxt_random_line(&rng, in.box_min, in.box_max, o, d);
         vxt_hit h0, h1, hh, hf;
         double t0 = vxt_trace(t, o, d, &h0), tl0 = vxt_trace_level(t, o, d, 0, NULL);
         double t1 = vxt_trace_level(t, o, d, 1, &h1), th = vxt_trace_level(t, o, d, 1.25, &hh);

@@ -51,7 +51,7 @@ static void test_file_holds_what_lookups_read(void) {
             int differ = 0, reversed = 0, lookups_differ = 0;
             for (int i = 0; i < 40000; i++) {
                 double o[3], d[3];
-                test_random_ray(&rng, lo, hi, o, d);
+                vxt_random_line(&rng, lo, hi, o, d);
                 if (d[0] < 0) reversed++;
                 if (vxt_trace(r, o, d, NULL) != vxt_trace(t, o, d, NULL)) differ++;
                 if (vxt_trace_level(r, o, d, 0.6, NULL) != vxt_trace_level(t, o, d, 0.6, NULL)) differ++;
@@ -85,7 +85,7 @@ static double rms_dT(const vxt_texture *t, const vxt_scene *s, int reversed_only
     int n = 0;
     while (n < 20000) {
         double o[3], d[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         if (reversed_only && d[0] >= 0) continue;
         double e = exp(-vxt_trace(t, o, d, NULL)) - exp(-vxt_scene_integrate(s, o, d, 0, INFINITY));
         sum += e * e;

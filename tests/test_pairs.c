@@ -113,7 +113,7 @@ static void test_reversed_and_degenerate(const vxt_scene *s) {
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, worst = 0;
     for (int i = 0; i < 2000; i++) {
         double o[3], d[3], o2[3], d2[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         for (int k = 0; k < 3; k++) {
             o2[k] = o[k] + 10 * d[k];
             d2[k] = -d[k];
@@ -148,7 +148,7 @@ static double p99_error(const vxt_scene *s, const vxt_texture *t, int n) {
     double *e = malloc(sizeof(double) * (size_t)n);
     for (int i = 0; i < n; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         e[i] = fabs(vxt_trace(t, o, d, NULL) - exact(s, o, d));
     }
     for (int i = 1; i < n; i++) /* insertion sort: n is small */
@@ -243,7 +243,7 @@ static void test_bake_and_codec(const vxt_scene *s) {
     int same = 1;
     for (int i = 0; i < 500; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         double w = vxt_trace(r, o, d, NULL);
         same &= vxt_trace(lz, o, d, NULL) == w && sv && vxt_trace(sv, o, d, NULL) == w;
     }

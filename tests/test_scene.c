@@ -21,7 +21,7 @@ static void test_gaussian_closed_form(void) {
     double worst = 0;
     for (int i = 0; i < 200; i++) {
         double o[3], d[3], a, b;
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         double exact = vxt_scene_integrate(s, o, d, 0, INFINITY);
         /* clip by hand: the Simpson reference must see the same segment */
         a = -INFINITY;
@@ -108,9 +108,10 @@ static void test_numeric_source(void) {
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     for (int i = 0; i < 50; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, lo, hi, o, d);
+        vxt_random_line(&rng, lo, hi, o, d);
         double e = vxt_source_integrate(&src, o, d, 0, 20), n = vxt_source_integrate(&num, o, d, 0, 20);
-        CHECK_NEAR(n, e, 2e-3 * (e + 1e-3)); /* the box clip is a discontinuity: panel-limited */
+        /* the box clip is a discontinuity: panel-limited, absolute near corners */
+        CHECK_NEAR(n, e, 2e-3 * e + 1e-5);
     }
     vxt_scene_free(s);
 }
@@ -177,7 +178,7 @@ static void test_noise_cloud(void) {
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, worst = 0, total = 0;
     for (int i = 0; i < 40; i++) {
         double o[3], dd[3];
-        test_random_ray(&rng, lo, hi, o, dd);
+        vxt_random_line(&rng, lo, hi, o, dd);
         double a = -INFINITY, b = INFINITY;
         for (int k = 0; k < 3; k++) {
             double ta = (lo[k] - o[k]) / dd[k], tb = (hi[k] - o[k]) / dd[k];

@@ -32,7 +32,7 @@ static void make_probe(const vxt_texture *t, probe *p) {
     uint64_t rng = 99;
     for (int i = 0; i < NRAYS; i++) {
         double o[3], d[3];
-        test_random_ray(&rng, in.box_min, in.box_max, o, d);
+        vxt_random_line(&rng, in.box_min, in.box_max, o, d);
         for (int r = 0; r < 3; r++) {
             const double *m = in.object_to_world;
             p->o[i][r] = m[4 * r] * o[0] + m[4 * r + 1] * o[1] + m[4 * r + 2] * o[2] + m[4 * r + 3];

@@ -14,7 +14,7 @@ static err measure(const vxt_texture *t, const vxt_scene *s, int n, uint64_t see
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     for (int i = 0; i < n; i++) {
         double o[3], d[3];
-        test_random_ray(&seed, lo, hi, o, d);
+        vxt_random_line(&seed, lo, hi, o, d);
         double a = vxt_trace(t, o, d, NULL), b = vxt_scene_integrate(s, o, d, 0, INFINITY);
         double et = fabs(a - b), eT = fabs(exp(-a) - exp(-b));
         e.max_tau = fmax(e.max_tau, et);
@@ -146,7 +146,7 @@ static void test_batch_matches_single(void) {
     uint64_t rng = 21;
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     for (int i = 0; i < N; i++)
-        test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
+        vxt_random_line(&rng, lo, hi, o + 3 * i, d + 3 * i);
     vxt_trace_batch(t, N, o, d, tau, tr);
     int same = 1;
     for (int i = 0; i < N; i++) {
@@ -181,7 +181,7 @@ static void test_threads(void) {
     uint64_t rng = 4;
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     for (int i = 0; i < N; i++)
-        test_random_ray(&rng, lo, hi, o + 3 * i, d + 3 * i);
+        vxt_random_line(&rng, lo, hi, o + 3 * i, d + 3 * i);
     vxt_trace_batch(t, N, o, d, ref, NULL);
     pthread_t th[T];
     job jobs[T];

@@ -43,7 +43,7 @@ static void test_exact_vs_march(void) {
         double worst = 0;
         for (int i = 0; i < 300; i++) {
             double o[3], d[3];
-            test_random_ray(&rng, lo, hi, o, d);
+            vxt_random_line(&rng, lo, hi, o, d);
             double e = vxt_volume_integrate(v, o, d, 0, INFINITY);
             double m = vxt_volume_march(v, o, d, 0, INFINITY, 2e-5);
             worst = fmax(worst, rel_err(e, m));
@@ -278,7 +278,7 @@ static double rms_dT(const vxt_volume *v, int cells, int angles, uint64_t seed, 
     int n = 3000;
     for (int k = 0; k < n; k++) {
         double o[3], dr[3];
-        test_random_ray(&seed, src.box_min, src.box_max, o, dr);
+        vxt_random_line(&seed, src.box_min, src.box_max, o, dr);
         double e = vxt_volume_integrate(v, o, dr, 0, INFINITY), b = vxt_trace(t, o, dr, NULL);
         double eT = fabs(exp(-e) - exp(-b));
         *maxT = fmax(*maxT, eT);
@@ -324,7 +324,7 @@ static void test_real_volumes(void) {
         double worst = 0, mean_tau = 0;
         for (int k = 0; k < 150; k++) {
             double or [3], dr[3];
-            test_random_ray(&rng, lo, hi, or, dr);
+            vxt_random_line(&rng, lo, hi, or, dr);
             double e = vxt_volume_integrate(v, or, dr, 0, INFINITY);
             double m = vxt_volume_march(v, or, dr, 0, INFINITY, sp[0] / 16);
             worst = fmax(worst, fabs(e - m) / (e + 1e-2));
@@ -393,7 +393,7 @@ static void test_vdb(void) {
         vxt_volume_bounds(b, lo, hi);
         for (int i = 0; i < 200; i++) {
             double o[3], dd[3], oa2[3];
-            test_random_ray(&rng, lo, hi, o, dd);
+            vxt_random_line(&rng, lo, hi, o, dd);
             for (int k = 0; k < 3; k++)
                 oa2[k] = o[k] - ob[k] + oa[k];
             double x = vxt_volume_integrate(a, oa2, dd, 0, INFINITY),

@@ -157,24 +157,5 @@ static inline int test_tent(uint32_t n_in, uint32_t n_out, int centres, uint32_t
     return m;
 }
 
-/* A random line through the box [lo, hi] starting outside it. */
-static inline void test_random_ray(uint64_t *rng, const double lo[3], const double hi[3], double o[3],
-                                   double d[3]) {
-    for (;;) {
-        double z = 2 * test_uniform(rng) - 1, ph = 6.283185307179586 * test_uniform(rng);
-        double r = sqrt(1 - z * z);
-        d[0] = r * cos(ph);
-        d[1] = r * sin(ph);
-        d[2] = z;
-        double p[3], ext = 0;
-        for (int i = 0; i < 3; i++) {
-            p[i] = lo[i] + (hi[i] - lo[i]) * test_uniform(rng);
-            ext += (hi[i] - lo[i]);
-        }
-        for (int i = 0; i < 3; i++)
-            o[i] = p[i] - 2 * ext * d[i];
-        return;
-    }
-}
 
 #endif
