@@ -65,64 +65,86 @@ static void *trace_many(void *arg) {
     return NULL;
 }
 
-int main(void) {
-    vxt_scene *s = test_cloud_scene();
-    vxt_texture *baked =
-        test_bake_tiled(s, 16, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 0, VXT_LAYOUT_NODES, 4);
+/* What every case starts from: the baked texture, its file in memory, the
+ * whole-file texture, and what opening and face 4's level-0 chunks cost. */
+typedef struct fixture {
+    vxt_scene *s;
+    vxt_texture *baked, *eager;
     void *buf;
     size_t n;
-    CHECK_RC(vxt_write_memory(baked, &buf, &n, NULL), VXT_OK);
-    vxt_texture *eager = NULL;
-    CHECK_RC(vxt_open_memory(buf, n, NULL, &eager, NULL), VXT_OK);
-    vxt_chunk_info c0;
-    vxt_texture_chunk(eager, 0, &c0);
-    uint64_t data_offset = c0.offset;
-
-    /* 1. one face at one level: the header, the index and those chunks */
-    static counting cnt;
-    cnt.p = buf;
-    cnt.n = n;
+    uint64_t open_bytes, face4_bytes, face4_chunks;
     vxt_open_options oo;
-    vxt_open_options_init(&oo);
-    oo.lazy = 1;
+} fixture;
+
+static void fixture_make(fixture *F) {
+    F->s = test_cloud_scene();
+    F->baked = test_bake_tiled(F->s, 16, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 0, VXT_LAYOUT_NODES, 4);
+    CHECK_RC(vxt_write_memory(F->baked, &F->buf, &F->n, NULL), VXT_OK);
+    F->eager = NULL;
+    CHECK_RC(vxt_open_memory(F->buf, F->n, NULL, &F->eager, NULL), VXT_OK);
+    vxt_chunk_info c0;
+    vxt_texture_chunk(F->eager, 0, &c0);
+    F->open_bytes = c0.offset; /* header, blocks and index */
+    F->face4_bytes = F->face4_chunks = 0;
+    for (size_t i = 0; i < vxt_texture_chunk_count(F->eager); i++) {
+        vxt_chunk_info c;
+        vxt_texture_chunk(F->eager, i, &c);
+        if (c.level == 0 && c.face == 4) {
+            F->face4_bytes += 32 + c.stored_size;
+            F->face4_chunks++;
+        }
+    }
+    vxt_open_options_init(&F->oo);
+    F->oo.lazy = 1;
+}
+
+static void fixture_free(fixture *F) {
+    free(F->buf);
+    vxt_texture_free(F->eager);
+    vxt_texture_free(F->baked);
+    vxt_scene_free(F->s);
+}
+
+/* Reads after index `from` that are not chunks of (level, face 4). */
+static int stray_reads(const fixture *F, const counting *cnt, size_t from, uint32_t level) {
+    int stray = 0;
+    for (size_t i = from; i < cnt->reads; i++) {
+        long ci = chunk_at(F->eager, cnt->off[i]);
+        vxt_chunk_info c;
+        if (ci < 0 || !vxt_texture_chunk(F->eager, (size_t)ci, &c) || c.level != level || c.face != 4)
+            stray++;
+    }
+    return stray;
+}
+
+/* 1. one face at one level: the header, the index and those chunks */
+static void test_one_face(fixture *F) {
+    static counting cnt;
+    memset(&cnt, 0, sizeof cnt);
+    cnt.p = F->buf;
+    cnt.n = F->n;
     vxt_texture *lazy = NULL;
-    CHECK_RC(vxt_open_callbacks(count_read, &cnt, n, &oo, &lazy, NULL), VXT_OK);
-    CHECK(cnt.end == data_offset); /* opening reads nothing past the index */
+    CHECK_RC(vxt_open_callbacks(count_read, &cnt, F->n, &F->oo, &lazy, NULL), VXT_OK);
+    CHECK(cnt.end == F->open_bytes); /* opening reads nothing past the index */
     size_t after_open = cnt.reads;
-    uint64_t open_bytes = cnt.bytes;
     uint64_t rng = 5;
     int mism = 0;
     for (int i = 0; i < 2000; i++) {
         double o[3], d[3];
         face4_ray(&rng, o, d);
         vxt_hit h;
-        double a = vxt_trace(lazy, o, d, &h), b = vxt_trace(eager, o, d, NULL);
+        double a = vxt_trace(lazy, o, d, &h), b = vxt_trace(F->eager, o, d, NULL);
         if (a != b || h.face != 4 || h.level != 0) mism++;
     }
     CHECK(mism == 0);
-    uint64_t face4_bytes = 0, face4_chunks = 0;
-    for (size_t i = 0; i < vxt_texture_chunk_count(eager); i++) {
-        vxt_chunk_info c;
-        vxt_texture_chunk(eager, i, &c);
-        if (c.level == 0 && c.face == 4) {
-            face4_bytes += 32 + c.stored_size;
-            face4_chunks++;
-        }
-    }
-    int stray = 0;
-    for (size_t i = after_open; i < cnt.reads; i++) {
-        long ci = chunk_at(eager, cnt.off[i]);
-        vxt_chunk_info c;
-        if (ci < 0 || !vxt_texture_chunk(eager, (size_t)ci, &c) || c.level != 0 || c.face != 4) stray++;
-    }
-    CHECK(stray == 0);
-    CHECK(cnt.bytes <= open_bytes + face4_bytes && cnt.bytes > open_bytes);
+    CHECK(stray_reads(F, &cnt, after_open, 0) == 0);
+    CHECK(cnt.bytes <= F->open_bytes + F->face4_bytes && cnt.bytes > F->open_bytes);
     vxt_io_stats io;
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.bytes_read == cnt.bytes && io.chunks_fetched == cnt.reads - after_open && io.evictions == 0);
     printf("one face, level 0: read %llu of %zu bytes (header + index %llu, %llu of %llu face-4 chunks)\n",
-           (unsigned long long)cnt.bytes, n, (unsigned long long)open_bytes,
-           (unsigned long long)io.chunks_fetched, (unsigned long long)face4_chunks);
+           (unsigned long long)cnt.bytes, F->n, (unsigned long long)F->open_bytes,
+           (unsigned long long)io.chunks_fetched, (unsigned long long)F->face4_chunks);
     /* the same rays at level 2 read only level-2 chunks of face 4 */
     size_t before = cnt.reads;
     rng = 5;
@@ -130,68 +152,76 @@ int main(void) {
         double o[3], d[3];
         face4_ray(&rng, o, d);
         vxt_hit h;
-        if (vxt_trace_level(lazy, o, d, 2, &h) != vxt_trace_level(eager, o, d, 2, NULL) || h.level != 2)
+        if (vxt_trace_level(lazy, o, d, 2, &h) != vxt_trace_level(F->eager, o, d, 2, NULL) || h.level != 2)
             mism++;
     }
     CHECK(mism == 0);
-    for (size_t i = before; i < cnt.reads; i++) {
-        long ci = chunk_at(eager, cnt.off[i]);
-        vxt_chunk_info c;
-        if (ci < 0 || !vxt_texture_chunk(eager, (size_t)ci, &c) || c.level != 2 || c.face != 4) stray++;
-    }
-    CHECK(stray == 0 && cnt.reads > before);
+    CHECK(stray_reads(F, &cnt, before, 2) == 0 && cnt.reads > before);
     /* samples and writes */
-    CHECK(vxt_sample_at(lazy, 1, 3, 2, 5, 4, 4) == vxt_sample_at(eager, 1, 3, 2, 5, 4, 4));
-    CHECK(vxt_sample(lazy, 0, 16, 16, 16, 0) == vxt_sample(eager, 0, 16, 16, 16, 0));
+    CHECK(vxt_sample_at(lazy, 1, 3, 2, 5, 4, 4) == vxt_sample_at(F->eager, 1, 3, 2, 5, 4, 4));
+    CHECK(vxt_sample(lazy, 0, 16, 16, 16, 0) == vxt_sample(F->eager, 0, 16, 16, 16, 0));
     void *out;
     size_t on;
     CHECK_RC(vxt_write_memory(lazy, &out, &on, NULL), VXT_ERR_INVALID_ARG);
     CHECK_RC(vxt_texture_status(lazy, NULL), VXT_OK);
     vxt_texture_free(lazy);
+}
 
-    /* 2. a cache of two tiles: evictions, bounded memory, the same answers */
-    vxt_chunk_info big;
-    vxt_texture_chunk(eager, vxt_texture_chunk_count(eager) - 1, &big);
+/* 2. a cache of two tiles: evictions, bounded memory, the same answers */
+static void test_small_cache(fixture *F) {
     uint64_t tile = 4ull * 4 * 17 * 17 * sizeof(float);
-    oo.cache_bytes = 2 * tile;
-    CHECK_RC(vxt_open_memory(buf, n, &oo, &lazy, NULL), VXT_OK);
-    job j1 = {lazy, eager, 11, 0};
+    F->oo.cache_bytes = 2 * tile;
+    vxt_texture *lazy = NULL;
+    CHECK_RC(vxt_open_memory(F->buf, F->n, &F->oo, &lazy, NULL), VXT_OK);
+    job j1 = {lazy, F->eager, 11, 0};
     trace_many(&j1);
     CHECK(j1.mismatches == 0);
+    vxt_io_stats io;
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.evictions > 0 && io.cached_bytes <= 2 * tile);
     printf("2-tile cache: %llu chunk reads, %llu evictions, %llu bytes cached\n",
            (unsigned long long)io.chunks_fetched, (unsigned long long)io.evictions,
            (unsigned long long)io.cached_bytes);
+    vxt_texture_free(lazy);
+}
 
-    /* 3. four threads on one lazy texture with a small cache */
+/* 3. four threads on one lazy texture with a cache of two tiles */
+static void test_threads(fixture *F) {
+    F->oo.cache_bytes = 2ull * 4 * 4 * 17 * 17 * sizeof(float);
+    vxt_texture *lazy = NULL;
+    CHECK_RC(vxt_open_memory(F->buf, F->n, &F->oo, &lazy, NULL), VXT_OK);
     pthread_t th[4];
     job jobs[4];
     for (int i = 0; i < 4; i++) {
-        jobs[i] = (job){lazy, eager, 100 + (uint64_t)i, 0};
+        jobs[i] = (job){lazy, F->eager, 100 + (uint64_t)i, 0};
         pthread_create(&th[i], NULL, trace_many, &jobs[i]);
     }
     for (int i = 0; i < 4; i++) {
         pthread_join(th[i], NULL);
         CHECK(jobs[i].mismatches == 0);
     }
+    vxt_io_stats io;
+    vxt_texture_io_stats(lazy, &io);
+    CHECK(io.evictions > 0);
     vxt_texture_free(lazy);
+}
 
-    /* 4. a damaged chunk: the query falls back to a coarser level, and the
-     * texture's status names the chunk */
-    unsigned char *bad = malloc(n);
-    memcpy(bad, buf, n);
+/* 4. a damaged chunk: the query falls back to a coarser level, and the
+ * texture's status names the chunk */
+static void test_damaged_chunk(fixture *F) {
+    unsigned char *bad = malloc(F->n);
+    memcpy(bad, F->buf, F->n);
     size_t victim = 0;
-    for (size_t i = 0; i < vxt_texture_chunk_count(eager); i++) {
+    for (size_t i = 0; i < vxt_texture_chunk_count(F->eager); i++) {
         vxt_chunk_info c;
-        vxt_texture_chunk(eager, i, &c);
+        vxt_texture_chunk(F->eager, i, &c);
         if (c.level == 0 && c.face == 4 && c.j0 == 4 && c.k0 == 4) {
             victim = i;
             bad[c.offset + 40] ^= 0x20;
         }
     }
-    oo.cache_bytes = 0;
-    CHECK_RC(vxt_open_memory(bad, n, &oo, &lazy, NULL), VXT_OK);
+    vxt_texture *lazy = NULL;
+    CHECK_RC(vxt_open_memory(bad, F->n, &F->oo, &lazy, NULL), VXT_OK);
     double o[3] = {0.375, 0.375, -0.5}, d[3] = {0, 0, 1};
     vxt_hit h;
     double tau = vxt_trace(lazy, o, d, &h);
@@ -204,31 +234,41 @@ int main(void) {
     printf("damaged chunk: answered from level %g; status: %s\n", h.level, dg.message);
     vxt_texture_free(lazy);
     free(bad);
+}
 
-    /* 5. a mapped file */
+/* 5. a mapped file, and what is refused at open as without lazy */
+static void test_mapped_file(fixture *F) {
     const char *path = VXT_BINARY_DIR "/lazy-test.vxt";
-    CHECK_RC(vxt_write_file(baked, path, NULL), VXT_OK);
-    CHECK_RC(vxt_open_file(path, &oo, &lazy, NULL), VXT_OK);
-    rng = 5;
-    mism = 0;
+    vxt_texture *lazy = NULL;
+    CHECK_RC(vxt_write_file(F->baked, path, NULL), VXT_OK);
+    CHECK_RC(vxt_open_file(path, &F->oo, &lazy, NULL), VXT_OK);
+    uint64_t rng = 5;
+    int mism = 0;
     for (int i = 0; i < 500; i++) {
-        double o2[3], d2[3];
-        face4_ray(&rng, o2, d2);
-        if (vxt_trace(lazy, o2, d2, NULL) != vxt_trace(eager, o2, d2, NULL)) mism++;
+        double o[3], d[3];
+        face4_ray(&rng, o, d);
+        if (vxt_trace(lazy, o, d, NULL) != vxt_trace(F->eager, o, d, NULL)) mism++;
     }
     CHECK(mism == 0);
+    vxt_io_stats io;
     vxt_texture_io_stats(lazy, &io);
-    CHECK(io.bytes_read > open_bytes && io.bytes_read <= open_bytes + face4_bytes);
+    CHECK(io.bytes_read > F->open_bytes && io.bytes_read <= F->open_bytes + F->face4_bytes);
     vxt_texture_free(lazy);
     remove(path);
-    /* a missing file and a bad header are refused at open, as without lazy */
-    CHECK_RC(vxt_open_file(VXT_BINARY_DIR "/no-such.vxt", &oo, &lazy, NULL), VXT_ERR_IO);
-    ((unsigned char *)buf)[20] ^= 1;
-    CHECK_RC(vxt_open_memory(buf, n, &oo, &lazy, NULL), VXT_ERR_CRC);
+    CHECK_RC(vxt_open_file(VXT_BINARY_DIR "/no-such.vxt", &F->oo, &lazy, NULL), VXT_ERR_IO);
+    ((unsigned char *)F->buf)[20] ^= 1;
+    CHECK_RC(vxt_open_memory(F->buf, F->n, &F->oo, &lazy, NULL), VXT_ERR_CRC);
+    ((unsigned char *)F->buf)[20] ^= 1;
+}
 
-    free(buf);
-    vxt_texture_free(eager);
-    vxt_texture_free(baked);
-    vxt_scene_free(s);
+int main(int argc, char **argv) {
+    fixture F;
+    fixture_make(&F);
+    TEST_CASE("one_face", test_one_face(&F));
+    TEST_CASE("small_cache", test_small_cache(&F));
+    TEST_CASE("threads", test_threads(&F));
+    TEST_CASE("damaged_chunk", test_damaged_chunk(&F));
+    TEST_CASE("mapped_file", test_mapped_file(&F));
+    fixture_free(&F);
     return test_report("test_lazy");
 }

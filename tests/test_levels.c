@@ -81,12 +81,11 @@ static double view_rms(const vxt_texture *t, const vxt_scene *s, double dist, in
     return sqrt(se / (w * w));
 }
 
-int main(void) {
-    vxt_scene *s = test_cloud_scene();
+/* The halving rule, the default count, the prefilter, traces by level (t: the
+ * demo cloud at 32 cells, 33 x 33 directions, default levels). */
+static void test_pyramid(const vxt_texture *t) {
     uint64_t rng = 7;
-
     /* the halving rule and the default count */
-    vxt_texture *t = bake(s, 32, 33, VXT_LAYOUT_NODES, 0);
     vxt_info in;
     vxt_texture_info(t, &in);
     CHECK(in.level_count == 5);
@@ -124,7 +123,9 @@ int main(void) {
         if (fabs(vxt_trace_level(t, o, d, 1 - 1e-7, NULL) - t1) > 1e-5 * (1 + t1)) mism++;
     }
     CHECK(mism == 0);
+}
 
+static void test_footprint(vxt_texture *t) {
     /* footprint selection: a cone normal to face 4, as wide as 4 level-0 steps at
      * the entry, reads level log2(4) - 1 = 1; wider reads coarser, up to the top */
     double o[3] = {0.4, 0.45, -1}, d[3] = {0, 0, 1};
@@ -150,10 +151,13 @@ int main(void) {
     double ow[3] = {4, 4.5, -10};
     vxt_trace_footprint(t, ow, d, 40.0 / 32, 0, &h);
     CHECK_NEAR(h.level, 1, 1e-9);
-    vxt_texture_free(t);
+}
 
+static void test_centres_layout(const vxt_scene *s) {
     /* centres layout: J halves rounding up; the prefilter uses centre positions */
-    t = bake(s, 12, 9, VXT_LAYOUT_CENTRES, 3);
+    uint64_t rng = 11;
+    vxt_texture *t = bake(s, 12, 9, VXT_LAYOUT_CENTRES, 3);
+    vxt_info in;
     vxt_texture_info(t, &in);
     CHECK(in.level_count == 3);
     vxt_level_info l1, l2;
@@ -169,13 +173,16 @@ int main(void) {
     vxt_texture_info(t, &in);
     CHECK(in.level_count == 1);
     vxt_texture_free(t);
+}
 
+static void test_empty_medium(void) {
     /* an empty medium stays empty at every level */
     vxt_scene *empty;
     vxt_scene_create(NULL, &empty);
     double lo[3] = {0, 0, 0}, hi[3] = {1, 2, 1};
     vxt_scene_set_box(empty, lo, hi);
-    t = bake(empty, 8, 9, VXT_LAYOUT_NODES, 0);
+    vxt_texture *t = bake(empty, 8, 9, VXT_LAYOUT_NODES, 0);
+    vxt_info in;
     vxt_texture_info(t, &in);
     int nonzero = 0;
     for (int l = 0; l < in.level_count; l++) {
@@ -187,10 +194,12 @@ int main(void) {
     CHECK(in.level_count >= 2 && nonzero == 0);
     vxt_texture_free(t);
     vxt_scene_free(empty);
+}
 
+static void test_distant_view(const vxt_scene *s) {
     /* a distant view: footprint lookups are closer to the supersampled image than
      * point lookups at the finest level (which alias) */
-    t = bake(s, 32, 17, VXT_LAYOUT_NODES, 0);
+    vxt_texture *t = bake(s, 32, 17, VXT_LAYOUT_NODES, 0);
     for (int di = 0; di < 2; di++) {
         double dist = di ? 48 : 24;
         double point = view_rms(t, s, dist, 32, 0), fp = view_rms(t, s, dist, 32, 1);
@@ -198,6 +207,17 @@ int main(void) {
         CHECK(fp < point);
     }
     vxt_texture_free(t);
+}
+
+int main(int argc, char **argv) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = bake(s, 32, 33, VXT_LAYOUT_NODES, 0);
+    TEST_CASE("pyramid", test_pyramid(t));
+    TEST_CASE("footprint", test_footprint(t)); /* sets a transform: after the pyramid */
+    vxt_texture_free(t);
+    TEST_CASE("centres_layout", test_centres_layout(s));
+    TEST_CASE("empty_medium", test_empty_medium());
+    TEST_CASE("distant_view", test_distant_view(s));
     vxt_scene_free(s);
     return test_report("test_levels");
 }
