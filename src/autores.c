@@ -105,7 +105,7 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
     vxt_texture *t = NULL;
     void *ctx = NULL;
     if (vxt__texture_new(o.alloc, &t) != VXT_OK) return -1;
-    const vxt__kind *K = o.param == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
+    const vxt__kind *K = vxt__kind_for(o.param);
     if (vxt__bake_geometry(t, src, &o, diag) != VXT_OK || K->bake_begin(t, &ctx) != VXT_OK) {
         K->bake_end(t, ctx);
         vxt_texture_free(t);
@@ -138,7 +138,7 @@ static uint64_t level0_values(const vxt_source *src, const vxt_bake_options *o, 
     double longest = 0, e[3];
     for (int i = 0; i < 3; i++)
         longest = fmax(longest, src->box_max[i] - src->box_min[i]);
-    int pairs = o->param == VXT_PARAM_PAIRS;
+    int pairs = !vxt__kind_for(o->param)->by_direction; /* lines between face nodes */
     for (int i = 0; i < 3; i++) {
         double c = floor((src->box_max[i] - src->box_min[i]) / (longest / cells) + 0.5);
         e[i] = (c < 1 ? 1 : c) + (pairs || o->layout == VXT_LAYOUT_NODES ? 1 : 0);
@@ -155,7 +155,7 @@ static uint64_t level0_values(const vxt_source *src, const vxt_bake_options *o, 
  * costs about the same per value at any n. */
 static uint64_t cost_proxy(const vxt_source *src, const vxt_bake_options *o, int cells, int angles) {
     uint64_t v = level0_values(src, o, cells, angles);
-    return o->param == VXT_PARAM_PAIRS ? v : v / (uint64_t)angles;
+    return vxt__kind_for(o->param)->by_direction ? v / (uint64_t)angles : v;
 }
 
 /* ---- the check: what a reader of the written file answers ---- */
@@ -231,7 +231,7 @@ static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *op
     static const int pair_cells[] = {2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14,
                                      15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 26, 28, 30,
                                      32, 34, 36, 38, 40, 44, 48, 52, 56, 60, 64};
-    int pairs = opt->param == VXT_PARAM_PAIRS;
+    int pairs = !vxt__kind_for(opt->param)->by_direction; /* no angles to search */
     const int *al = pairs ? no_angles : angles_list, *cl = pairs ? pair_cells : cells_list;
     size_t na = pairs ? 1 : sizeof angles_list / sizeof *angles_list,
            nc = pairs ? sizeof pair_cells / sizeof *pair_cells : sizeof cells_list / sizeof *cells_list;
@@ -305,7 +305,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         int kept = 0;
         static const double shares[] = {1.0, 0.5, 0.25, 0.125},
                             pair_shares[] = {1.0, 0.85, 0.7, 0.5, 0.35, 0.25};
-        int pairs = opt->param == VXT_PARAM_PAIRS;
+        int pairs = vxt__kind_for(opt->param)->budget_codec == VXT__CODEC_QUANT_RC;
         size_t nshares = pairs ? sizeof pair_shares / sizeof *pair_shares : sizeof shares / sizeof *shares;
         for (size_t s = 0; s < nshares && r == VXT_OK; s++) {
             double budget = (pairs ? pair_shares[s] : shares[s]) * E;
@@ -347,7 +347,7 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
     snprintf(buf, sizeof buf, "p99 %s <= %g on %d held-out random lines through the box", what,
              opt->max_error, n);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.target", buf);
-    if (opt->param == VXT_PARAM_PAIRS)
+    if (!vxt__kind_for(opt->param)->by_direction)
         snprintf(buf, sizeof buf, "%d cells, face pairs, codec 5 budget %g (%zu bytes written)", C->cells,
                  C->budget, C->w.bytes);
     else

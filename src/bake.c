@@ -69,7 +69,7 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     t->type = opt->type;
     t->interp = opt->interp;
     t->lines_once = opt->lines_once != 0;
-    t->lv[0].na = t->lv[0].nb = opt->param == VXT_PARAM_PAIRS ? 0 : (uint32_t)opt->angles;
+    t->lv[0].na = t->lv[0].nb = vxt__kind_for(opt->param)->by_direction ? (uint32_t)opt->angles : 0;
     t->format_minor = vxt__format_minor(t);
     t->tile_cells = (uint32_t)opt->tile_cells;
     t->max_error = opt->max_error;
@@ -167,7 +167,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p,
         snprintf(buf, sizeof buf, "%d", opt.cells);
         r = vxt_texture_set_meta(t, "vxt:bake.cells", buf);
         snprintf(buf, sizeof buf, "%d", opt.angles);
-        if (r == VXT_OK && opt.param != VXT_PARAM_PAIRS) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
+        if (r == VXT_OK && vxt__kind_of(t)->by_direction) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
         if (r == VXT_OK)
             r = vxt_texture_set_meta(t, "vxt:bake.integrator", src->integrate ? "exact" : "gauss-legendre-4");
         if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.param", vxt_param_name(opt.param));

@@ -1,7 +1,7 @@
 /* The public bake entry: option defaults, their checks, and the choice
  * between a bake at a given resolution (bake.c) and one for an accuracy
  * (autores.c). */
-#include "internal.h"
+#include "kind.h"
 
 #include <math.h>
 
@@ -29,7 +29,7 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                      diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
     VXT__FAIL_IF(opt->cells < 1 || opt->cells > 65536, diag, VXT_ERR_INVALID_ARG,
                  "cells = %d: expected 1 .. 65536", opt->cells);
-    if (opt->param == VXT_PARAM_PAIRS) {
+    if (!vxt__kind_for(opt->param)->by_direction) {
         /* each line is stored once by construction; coding and coarse levels of
          * face-pair tables are not written yet */
         VXT__FAIL_IF(opt->lines_once, diag, VXT_ERR_INVALID_ARG,
@@ -49,7 +49,8 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  "tile_cells = %d: expected 1 .. 65536", opt->tile_cells);
     VXT__FAIL_IF(!(opt->max_error >= 0) || !isfinite(opt->max_error), diag, VXT_ERR_INVALID_ARG,
                  "max_error = %g: expected a finite value >= 0", opt->max_error);
-    VXT__FAIL_IF(opt->max_error > 0 && !opt->auto_resolution && opt->param != VXT_PARAM_PAIRS &&
+    VXT__FAIL_IF(opt->max_error > 0 && !opt->auto_resolution &&
+                     vxt__kind_for(opt->param)->budget_codec == VXT__CODEC_QUADTREE &&
                      ((opt->angles - 1) & (opt->angles - 2)),
                  diag, VXT_ERR_INVALID_ARG,
                  "angles = %d: quadtree tables (max_error > 0) need 2^L + 1 (9, 17, 33, 65, ...)",

@@ -90,9 +90,7 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
         cs->quant_cap = need;
     }
     vxt__tile_out o = {dst, row_cells, per_cell, c->nj, c->nk};
-    vxt__run_layout lay;
-    vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
-    r = vxt__quant_decode(cs->raw, rsize, &h, &o, &lay, cs->quant, R->a);
+    r = vxt__quant_decode(cs->raw, rsize, &h, &o, &t->lv[c->level].runs[c->face], cs->quant, R->a);
     FAIL_IF(r == VXT_ERR_CORRUPT, r,
             "chunk %zu (level %u face %u): range-coded stream ends early, runs on or holds an "
             "impossible value",

@@ -5,16 +5,6 @@
 
 #include "internal.h"
 
-/* One spatial sample's run of values as 2D blocks in storage order (a
- * direction table: one na x nb block; face pairs: one per exit face). */
-typedef struct vxt__run_layout {
-    int count;
-    struct {
-        size_t off;
-        uint32_t w, h;
-    } b[VXT_FACES];
-} vxt__run_layout;
-
 /* What an encoder codes: `cells` spatial samples of `per_cell` values each,
  * in tile order, handed out by `cell`. */
 typedef struct vxt__codec_job {
@@ -57,7 +47,6 @@ vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_
                              const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
                              const vxt_allocator *a);
 /* The run layout of face f at level l, whatever the table kind. */
-void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay);
 /* A stored step count as optical depth (opacity: -ln(max(1 - k q, q / 4))). */
 float vxt__quant_tau(uint64_t k, double quantum, int opacity);
 

@@ -327,21 +327,3 @@ vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_
     vxt__free(a, m);
     return r;
 }
-
-void vxt__run_layout_of(const vxt_texture *t, int l, int f, vxt__run_layout *lay) {
-    const vxt__level *L = &t->lv[l];
-    lay->count = 0;
-    if (t->param != VXT_PARAM_PAIRS) {
-        lay->b[0].off = 0;
-        lay->b[0].w = L->na;
-        lay->b[0].h = L->nb;
-        lay->count = 1;
-        return;
-    }
-    for (int g = f + 1; g < VXT_FACES; g++) {
-        lay->b[lay->count].off = L->exit_off[f][g];
-        lay->b[lay->count].w = L->grid[g][0];
-        lay->b[lay->count].h = L->grid[g][1];
-        lay->count++;
-    }
-}

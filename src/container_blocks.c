@@ -33,7 +33,7 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     uint32_t interp = vxt__rd32(p + 24), layout = vxt__rd32(p + 28), hasx = vxt__rd32(p + 80);
     FAIL_IF(param > 2, VXT_ERR_UNSUPPORTED,
             "TEXR.param = %u: expected 0 (hemi-oct), 1 (paper) or 2 (face pairs)", param);
-    if (param == VXT_PARAM_PAIRS) {
+    if (!vxt__kind_for(param)->by_direction) {
         FAIL_IF(na != 0 || nb != 0, VXT_ERR_CORRUPT,
                 "TEXR.angles = %u x %u: face-pair tables (param 2) need 0 x 0", na, nb);
         FAIL_IF(layout != 0, VXT_ERR_CORRUPT, "TEXR.layout = %u: face-pair tables (param 2) need 0 (nodes)",
@@ -127,7 +127,7 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
                 f);
     }
     uint32_t cells[3];
-    FAIL_IF(t->param == VXT_PARAM_PAIRS && !vxt__pairs_axis_counts(t, cells), VXT_ERR_CORRUPT,
+    FAIL_IF(!vxt__kind_of(t)->by_direction && !vxt__pairs_axis_counts(t, cells), VXT_ERR_CORRUPT,
             "FACE[].J/K: face-pair tables need faces that meet at an edge to have "
             "the same node count along it (at least 2)");
     return VXT_OK;
@@ -208,8 +208,9 @@ static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__
             VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 to 5)", ci, filter);
     FAIL_IF((qt || quant) && t->type != VXT_SAMPLE_F32, VXT_ERR_CORRUPT,
             "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)", ci, codec);
-    FAIL_IF(qt && (t->param == VXT_PARAM_PAIRS || vxt__qt_levels(L->na) < 0), VXT_ERR_CORRUPT,
-            "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci, codec, L->na);
+    FAIL_IF(qt && (vxt__kind_of(t)->budget_codec != VXT__CODEC_QUADTREE || vxt__qt_levels(L->na) < 0),
+            VXT_ERR_CORRUPT, "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci, codec,
+            L->na);
     if (codec == VXT__CODEC_QUANT_RC) {
         /* a range-coded value costs at most 33 length bits and 31 more: 8 bytes */
         FAIL_IF(rsize < 24 + 5 || rsize > 24 + 5 + 8 * values, VXT_ERR_CORRUPT,

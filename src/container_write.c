@@ -1,6 +1,7 @@
 /* The .vxt encoder: header, blocks, index, then the zlib chunks, front to
  * back (no seeking), so a reader can use the file as it arrives. */
 #include "codec.h"
+#include "kind.h"
 #include "quadtree.h"
 
 #include <errno.h>
@@ -144,10 +145,8 @@ static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *d
     static const int tries[] = {9, 3, 7};
     const vxt__level *L = &t->lv[c->level];
     tile_src ts = {L, c};
-    vxt__run_layout lay;
-    vxt__run_layout_of(t, (int)c->level, (int)c->face, &lay);
-    vxt__codec_job job = {t->ap, (size_t)c->nj * c->nk, L->per_cell[c->face], c->nj, tile_cell,
-                          &ts,   t->max_error,          t->error_metric,      &lay,  0};
+    vxt__codec_job job = {t->ap,        (size_t)c->nj * c->nk, L->per_cell[c->face], c->nj, tile_cell, &ts,
+                          t->max_error, t->error_metric,       &L->runs[c->face],    0};
     c->filter = VXT__FILTER_NONE;
     vxt_result r = VXT_OK;
     for (size_t i = 0; i < sizeof tries / sizeof *tries && r == VXT_OK; i++) {
@@ -205,7 +204,7 @@ static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
         if (t->lv[0].per_cell[f] > most) most = t->lv[0].per_cell[f];
     size_t tile_bytes = (size_t)tc * tc * most * vxt__sample_size(t->type);
     uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
-    int quant = t->max_error > 0 && t->param == VXT_PARAM_PAIRS;
+    int quant = t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC;
     int quadtree = t->max_error > 0 && !quant;
     vxt__qt_scratch sc;
     memset(&sc, 0, sizeof sc);

@@ -27,6 +27,16 @@ struct vxt__tap;
 
 typedef struct vxt__kind {
     const char *name;
+    /* The container minor version its files need (format-spec 11: files that
+     * 1.1 readers can read stay 1.1 files). */
+    int format_minor;
+    /* Non-zero: each spatial sample holds a table over direction samples
+     * (angles along a and b; lines_once, the centres layout and quadtree coding
+     * apply); 0: a table over exit nodes, sized by the spatial grids alone. */
+    int by_direction;
+    /* The codec an error budget (max_error > 0) writes: VXT__CODEC_QUADTREE
+     * (its opacity twin by metric) or VXT__CODEC_QUANT_RC. */
+    uint32_t budget_codec;
     /* Values per spatial sample of level l (L->per_cell, L->exit_off), once its
      * grids are known. */
     void (*layout_level)(vxt_texture *t, int l);
@@ -66,8 +76,15 @@ typedef struct vxt__kind {
 extern const vxt__kind vxt__kind_face;  /* hemi-oct and paper direction tables (kind_face.c) */
 extern const vxt__kind vxt__kind_pairs; /* face-pair tables over lines (kind_pairs.c) */
 
+static inline const vxt__kind *vxt__kind_for(vxt_param p) {
+    return p == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
+}
 static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
-    return t->param == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
+    return vxt__kind_for(t->param);
+}
+/* The container minor version a texture needs. */
+static inline int vxt__format_minor(const vxt_texture *t) {
+    return vxt__kind_of(t)->format_minor;
 }
 
 /* Where a world ray meets the box and its table coordinates (lookup.c). */

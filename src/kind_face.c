@@ -301,8 +301,13 @@ static void bake_end(const vxt_texture *t, void *ctx) {
 
 static void layout_level(vxt_texture *t, int l) {
     vxt__level *L = &t->lv[l];
-    for (int f = 0; f < VXT_FACES; f++)
+    for (int f = 0; f < VXT_FACES; f++) {
         L->per_cell[f] = (size_t)L->na * L->nb;
+        L->runs[f].count = 1;
+        L->runs[f].b[0].off = 0;
+        L->runs[f].b[0].w = L->na;
+        L->runs[f].b[0].h = L->nb;
+    }
 }
 
 /* hemi-oct steps are about 1 / (n-1) rad near the normal and pi / (n-1) at
@@ -385,6 +390,9 @@ static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
 
 const vxt__kind vxt__kind_face = {
     .name = "direction",
+    .format_minor = 1,
+    .by_direction = 1,
+    .budget_codec = VXT__CODEC_QUADTREE,
     .layout_level = layout_level,
     .coords = table_coords,
     .lookup = lookup_tab,

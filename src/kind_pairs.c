@@ -46,9 +46,15 @@ static void layout_level(vxt_texture *t, int l) {
     vxt__level *L = &t->lv[l];
     for (int f = 0; f < VXT_FACES; f++) {
         size_t off = 0;
+        L->runs[f].count = 0;
         for (int g = 0; g < VXT_FACES; g++) {
             L->exit_off[f][g] = off;
-            if (g > f) off += (size_t)L->grid[g][0] * L->grid[g][1];
+            if (g <= f) continue;
+            L->runs[f].b[L->runs[f].count].off = off;
+            L->runs[f].b[L->runs[f].count].w = L->grid[g][0];
+            L->runs[f].b[L->runs[f].count].h = L->grid[g][1];
+            L->runs[f].count++;
+            off += (size_t)L->grid[g][0] * L->grid[g][1];
         }
         L->per_cell[f] = off;
     }
@@ -389,6 +395,9 @@ static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
 
 const vxt__kind vxt__kind_pairs = {
     .name = "pairs",
+    .format_minor = 2,
+    .by_direction = 0,
+    .budget_codec = VXT__CODEC_QUANT_RC,
     .layout_level = layout_level,
     .coords = coords,
     .lookup = lookup,

@@ -106,7 +106,7 @@ static float lookup_line(const vxt_texture *t, int face, double u, double v, con
 
 float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double d[3]) {
     if (!t || face < 0 || face >= VXT_FACES) return NAN;
-    if (t->param == VXT_PARAM_PAIRS) return lookup_line(t, face, u, v, d);
+    if (!vxt__kind_of(t)->by_direction) return lookup_line(t, face, u, v, d);
     double fa, fb;
     if (t->lines_once) { /* the line may be stored where it leaves */
         const vxt_face_info *F = &t->faces[face];

@@ -184,7 +184,8 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
         return VXT_ERR_INVALID_ARG;
     if (max_error > 0) {
         uint32_t m = t->lv[0].na - 1;
-        if (t->param != VXT_PARAM_PAIRS && (t->lv[0].na != t->lv[0].nb || (m & (m - 1))))
+        if (vxt__kind_of(t)->budget_codec == VXT__CODEC_QUADTREE &&
+            (t->lv[0].na != t->lv[0].nb || (m & (m - 1))))
             return VXT_ERR_INVALID_ARG;                            /* quadtrees need 2^L + 1 */
         if (t->type != VXT_SAMPLE_F32) return VXT_ERR_INVALID_ARG; /* they quantize for themselves */
     }
@@ -235,7 +236,7 @@ float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint3
     const vxt__level *L = &t->lv[level];
     if (j >= L->grid[face][0] || k >= L->grid[face][1]) return NAN;
     size_t s;
-    if (t->param == VXT_PARAM_PAIRS) { /* a: the value's index in the sample's run */
+    if (!vxt__kind_of(t)->by_direction) { /* a: the value's index in the sample's run */
         if (a >= L->per_cell[face] || b != 0) return NAN;
         s = a;
     } else {

@@ -25,6 +25,17 @@ int vxt__affine_invert(const double m[12], double out[12]);
 #define VXT__MAX_LEVELS         16
 #define VXT__FEATURE_LINES_ONCE 1u /* header.required_features bit 0 (format-spec section 7.1) */
 
+/* One spatial sample's run of values as 2D blocks in storage order, what the
+ * codecs predict over (the table kind's layout_level fills it: a direction
+ * table is one na x nb block, a face-pair run one block per exit face). */
+typedef struct vxt__run_layout {
+    int count;
+    struct {
+        size_t off;
+        uint32_t w, h;
+    } b[VXT_FACES];
+} vxt__run_layout;
+
 /* One level of detail.  Level 0 is the finest; level l + 1 has about half the
  * cells and direction samples of level l (format-spec section 4.3). */
 typedef struct vxt__level {
@@ -39,6 +50,7 @@ typedef struct vxt__level {
     size_t per_cell[VXT_FACES];
     /* face-pair tables: where exit face g's block starts in a sample of face f < g */
     size_t exit_off[VXT_FACES][VXT_FACES];
+    vxt__run_layout runs[VXT_FACES];
     float *tab[VXT_FACES];    /* [k][j][per_cell]; NULL in a lazy texture */
     size_t chunk0[VXT_FACES]; /* file-order index of this level's first chunk of each face */
 } vxt__level;
@@ -73,11 +85,6 @@ struct vxt_texture {
 };
 
 vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out);
-/* The container minor version a texture needs: 2 for face-pair tables, else 1
- * (so files that 1.1 readers could read stay 1.1 files). */
-static inline int vxt__format_minor(const vxt_texture *t) {
-    return t->param == VXT_PARAM_PAIRS ? 2 : 1;
-}
 /* Recompute w2o_scale after w2o changed. */
 void vxt__texture_set_scale(vxt_texture *t);
 /* Derive every level's geometry and the lookup constants once level 0's
