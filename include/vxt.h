@@ -211,6 +211,11 @@ VXT_API void vxt_volume_grid(const vxt_volume *v, uint32_t dims[3], double spaci
 /* Tight box of non-zero density padded by one voxel (the default baking box);
  * returns 0 if the volume is empty everywhere (then the box is the domain). */
 VXT_API int vxt_volume_bounds(const vxt_volume *v, double lo[3], double hi[3]);
+/* The grid's object-to-world map, 3x4 row-major: the identity unless the file
+ * gave rotated axes (NRRD space directions of an oblique scan), when the grid
+ * sits at the object origin with per-axis spacings and this rotates and places
+ * it.  Returns 1 if not the identity; pass it to vxt_texture_set_transform. */
+VXT_API int vxt_volume_transform(const vxt_volume *v, double m[12]);
 /* Largest density of the grid. */
 VXT_API double vxt_volume_max_density(const vxt_volume *v);
 /* Density at a point. */

@@ -275,6 +275,17 @@ int vxt_volume_bounds(const vxt_volume *v, double lo[3], double hi[3]) {
     return 1;
 }
 
+void vxt__volume_set_transform(vxt_volume *v, const double m[12]) {
+    memcpy(v->o2w, m, sizeof v->o2w);
+    v->has_o2w = 1;
+}
+
+int vxt_volume_transform(const vxt_volume *v, double m[12]) {
+    static const double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+    memcpy(m, v && v->has_o2w ? v->o2w : id, sizeof id);
+    return v && v->has_o2w;
+}
+
 double vxt_volume_max_density(const vxt_volume *v) {
     return v ? v->vmax : 0;
 }
@@ -302,9 +313,9 @@ double vxt_volume_density(const vxt_volume *v, const double p[3]) {
         f[a] = x - (double)c;
     }
     const float *q = v->val + i[0] + i[1] * sx + i[2] * sxy;
-    double c00 = q[0] + f[0] * (q[1] - q[0]), c10 = q[sx] + f[0] * (q[sx + 1] - q[sx]);
-    double c01 = q[sxy] + f[0] * (q[sxy + 1] - q[sxy]),
-           c11 = q[sxy + sx] + f[0] * (q[sxy + sx + 1] - q[sxy + sx]);
+    double c00 = q[0] + f[0] * ((double)q[1] - q[0]), c10 = q[sx] + f[0] * ((double)q[sx + 1] - q[sx]);
+    double c01 = q[sxy] + f[0] * ((double)q[sxy + 1] - q[sxy]),
+           c11 = q[sxy + sx] + f[0] * ((double)q[sxy + sx + 1] - q[sxy + sx]);
     double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
     return c0 + f[2] * (c1 - c0);
 }
@@ -374,9 +385,9 @@ static void cell_trilinear(void *ctx, const uint32_t c[3], double ta, double tb)
             double x = (w->o[a] + t * w->d[a] - w->g0[a]) / v->sp[a] - c[a];
             f[a] = x < 0 ? 0 : x > 1 ? 1 : x;
         }
-        double c00 = q[0] + f[0] * (q[1] - q[0]), c10 = q[sx] + f[0] * (q[sx + 1] - q[sx]);
-        double c01 = q[sxy] + f[0] * (q[sxy + 1] - q[sxy]),
-               c11 = q[sxy + sx] + f[0] * (q[sxy + sx + 1] - q[sxy + sx]);
+        double c00 = q[0] + f[0] * ((double)q[1] - q[0]), c10 = q[sx] + f[0] * ((double)q[sx + 1] - q[sx]);
+        double c01 = q[sxy] + f[0] * ((double)q[sxy + 1] - q[sxy]),
+               c11 = q[sxy + sx] + f[0] * ((double)q[sxy + sx + 1] - q[sxy + sx]);
         double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
         s += c0 + f[2] * (c1 - c0);
     }
@@ -435,9 +446,9 @@ static double march_trilinear(const vxt_volume *v, double p[3], const double dp[
         iz = iz > cz ? cz : iz;
         double fx = x - ix, fy = y - iy, fz = z - iz;
         const float *q = val + ix + iy * sx + iz * sxy;
-        double c00 = q[0] + fx * (q[1] - q[0]), c10 = q[sx] + fx * (q[sx + 1] - q[sx]);
-        double c01 = q[sxy] + fx * (q[sxy + 1] - q[sxy]),
-               c11 = q[sxy + sx] + fx * (q[sxy + sx + 1] - q[sxy + sx]);
+        double c00 = q[0] + fx * ((double)q[1] - q[0]), c10 = q[sx] + fx * ((double)q[sx + 1] - q[sx]);
+        double c01 = q[sxy] + fx * ((double)q[sxy + 1] - q[sxy]),
+               c11 = q[sxy + sx] + fx * ((double)q[sxy + sx + 1] - q[sxy + sx]);
         double c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
         sum += c0 + fz * (c1 - c0);
     }

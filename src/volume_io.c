@@ -1,5 +1,5 @@
-/* Volume import: headerless raw files and NRRD (attached or detached header,
- * single or LIST data files, raw or gzip encoding). */
+/* Volume import: reading the samples of a data file (raw or gzip, with the
+ * skips NRRD allows) and headerless raw volumes.  NRRD headers: volume_nrrd.c. */
 #include "volume.h"
 
 #include <ctype.h>
@@ -8,54 +8,103 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
-/* Read exactly `want` bytes of `path` (after `skip` bytes) into dst; gzip
- * streams are inflated.  `whole` requires the file to end there. */
-static vxt_result read_part(const char *path, uint64_t skip, int gz, uint8_t *dst, uint64_t want, int whole,
-                            vxt_diag *diag) {
-    if (gz) {
-        gzFile g = gzopen(path, "rb");
-        VXT__FAIL_IF(!g, diag, VXT_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-        uint64_t got = 0;
-        int direct = -1;
-        while (got < want) {
-            unsigned chunk = want - got > (1u << 30) ? (1u << 30) : (unsigned)(want - got);
-            int n = gzread(g, dst + got, chunk);
-            if (direct < 0) direct = gzdirect(g);
-            if (n <= 0) break;
-            got += (uint64_t)n;
-        }
-        int errnum = 0;
-        const char *msg = gzerror(g, &errnum);
-        uint8_t extra;
-        int more = got == want && whole ? gzread(g, &extra, 1) : 0;
-        gzclose(g);
-        VXT__FAIL_IF(direct == 1, diag, VXT_ERR_INFLATE, "%s: encoding is gzip but the data is not", path);
-        VXT__FAIL_IF(errnum != Z_OK && errnum != Z_STREAM_END, diag, VXT_ERR_INFLATE,
-                     "%s: gzip data is invalid: %s", path, msg);
-        VXT__FAIL_IF(got != want, diag, VXT_ERR_TRUNCATED,
-                     "%s: gzip data inflates to %llu bytes, the header needs %llu", path,
-                     (unsigned long long)got, (unsigned long long)want);
-        VXT__FAIL_IF(more > 0, diag, VXT_ERR_CORRUPT,
-                     "%s: gzip data is longer than the %llu bytes the header gives", path,
-                     (unsigned long long)want);
-        return VXT_OK;
+/* Skip `lines` newline-terminated lines of a data stream (NRRD "line skip"). */
+static int skip_lines_raw(FILE *f, long lines) {
+    for (long i = 0; i < lines;) {
+        int c = getc(f);
+        if (c == EOF) return 0;
+        if (c == '\n') i++;
     }
+    return 1;
+}
+static int skip_lines_gz(gzFile g, long lines) {
+    for (long i = 0; i < lines;) {
+        int c = gzgetc(g);
+        if (c < 0) return 0;
+        if (c == '\n') i++;
+    }
+    return 1;
+}
+
+/* The gzip stream of `path` from byte `offset` of the file (after an attached
+ * header): skip lines and bytes of the inflated data, then `want` bytes. */
+static vxt_result read_gz(const vxt__data_part *p, FILE *f, uint8_t *dst, uint64_t want, vxt_diag *diag) {
+    int fd = dup(fileno(f));
+    gzFile g = fd >= 0 && lseek(fd, (off_t)p->offset, SEEK_SET) >= 0 ? gzdopen(fd, "rb") : NULL;
+    if (!g) {
+        if (fd >= 0) close(fd);
+        return vxt__fail(diag, VXT_ERR_IO, "%s: cannot read its gzip data", p->path);
+    }
+    int ok = skip_lines_gz(g, p->line_skip) && (p->byte_skip <= 0 || gzseek(g, p->byte_skip, SEEK_CUR) >= 0);
+    uint64_t got = 0;
+    while (ok && got < want) {
+        unsigned chunk = want - got > (1u << 30) ? (1u << 30) : (unsigned)(want - got);
+        int n = gzread(g, dst + got, chunk);
+        if (n <= 0) break;
+        got += (uint64_t)n;
+    }
+    int direct = gzdirect(g), errnum = 0;
+    const char *msg = gzerror(g, &errnum);
+    char why[96];
+    snprintf(why, sizeof why, "%s", msg ? msg : "");
+    uint8_t extra;
+    int more = ok && got == want && p->whole ? gzread(g, &extra, 1) : 0;
+    gzclose(g);
+    VXT__FAIL_IF(direct == 1, diag, VXT_ERR_INFLATE, "%s: encoding is gzip but the data%s is not", p->path,
+                 p->offset ? " after the header" : "");
+    VXT__FAIL_IF(errnum != Z_OK && errnum != Z_STREAM_END, diag, VXT_ERR_INFLATE,
+                 "%s: gzip data is invalid: %s", p->path, why);
+    VXT__FAIL_IF(!ok || got != want, diag, VXT_ERR_TRUNCATED,
+                 "%s: gzip data inflates to fewer bytes than the %llu the header %s needs (after %ld line(s) "
+                 "and %ld byte(s) skipped)",
+                 p->path, (unsigned long long)want, p->header ? p->header : p->path, p->line_skip,
+                 p->byte_skip);
+    VXT__FAIL_IF(more > 0, diag, VXT_ERR_CORRUPT,
+                 "%s: gzip data is longer than the %llu bytes the header %s gives", p->path,
+                 (unsigned long long)want, p->header ? p->header : p->path);
+    return VXT_OK;
+}
+
+static vxt_result read_raw(const vxt__data_part *p, FILE *f, uint64_t have, uint8_t *dst, uint64_t want,
+                           vxt_diag *diag) {
+    char needs[600], from[48] = "";
+    if (p->header)
+        snprintf(needs, sizeof needs, "the header %s", p->header);
+    else
+        snprintf(needs, sizeof needs, "the volume");
+    uint64_t at = p->offset;
+    if (p->byte_skip < 0) { /* NRRD "byte skip: -1": the data end the file */
+        VXT__FAIL_IF(have < at || have - at < want, diag, VXT_ERR_TRUNCATED,
+                     "%s: has %llu bytes, %s needs %llu", p->path, (unsigned long long)have, needs,
+                     (unsigned long long)want);
+        at = have - want;
+    } else {
+        if (fseeko(f, (off_t)at, SEEK_SET) != 0 || !skip_lines_raw(f, p->line_skip))
+            return vxt__fail(diag, VXT_ERR_TRUNCATED, "%s: ends within the %ld line(s) %s skips", p->path,
+                             p->line_skip, needs);
+        at = (uint64_t)ftello(f) + (uint64_t)p->byte_skip;
+    }
+    if (at) snprintf(from, sizeof from, " from byte %llu", (unsigned long long)at);
+    VXT__FAIL_IF(have < at || have - at < want, diag, VXT_ERR_TRUNCATED,
+                 "%s: has %llu bytes, %s needs %llu%s", p->path, (unsigned long long)have, needs,
+                 (unsigned long long)want, from);
+    VXT__FAIL_IF(p->whole && have - at > want, diag, VXT_ERR_CORRUPT,
+                 "%s: has %llu bytes, the dimensions %s%s say %llu%s (wrong sizes or type?)", p->path,
+                 (unsigned long long)have, p->header ? "in " : "", p->header ? p->header : "",
+                 (unsigned long long)want, from);
+    VXT__FAIL_IF(fseeko(f, (off_t)at, SEEK_SET) != 0 || fread(dst, 1, (size_t)want, f) != want, diag,
+                 VXT_ERR_IO, "%s: read failed", p->path);
+    return VXT_OK;
+}
+
+vxt_result vxt__read_data(const vxt__data_part *p, uint8_t *dst, uint64_t want, vxt_diag *diag) {
     FILE *f;
     uint64_t have;
-    VXT__FORWARD(vxt__open_regular(path, &f, &have, diag));
-    vxt_result r = VXT_OK;
-    if (have < skip || have - skip < want)
-        r = vxt__fail(diag, VXT_ERR_TRUNCATED, "%s: has %llu bytes, the volume needs %llu%s", path,
-                      (unsigned long long)have, (unsigned long long)(want + skip),
-                      skip ? " (with byte skip)" : "");
-    else if (whole && have - skip > want)
-        r = vxt__fail(diag, VXT_ERR_CORRUPT,
-                      "%s: has %llu bytes, the dimensions say %llu (wrong dims or type?)", path,
-                      (unsigned long long)have, (unsigned long long)(want + skip));
-    else if (fseeko(f, (off_t)skip, SEEK_SET) != 0 || fread(dst, 1, (size_t)want, f) != want)
-        r = vxt__fail(diag, VXT_ERR_IO, "%s: read failed", path);
+    VXT__FORWARD(vxt__open_regular(p->path, &f, &have, diag));
+    vxt_result r = p->gz ? read_gz(p, f, dst, want, diag) : read_raw(p, f, have, dst, want, diag);
     fclose(f);
     return r;
 }
@@ -80,7 +129,8 @@ vxt_result vxt_volume_load_raw(const char *path, const uint32_t dims[3], vxt_vox
     uint8_t *buf = vxt__malloc(o.alloc, (size_t)bytes);
     VXT__FAIL_IF(!buf, diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
                  (unsigned long long)bytes);
-    r = read_part(path, 0, 0, buf, bytes, 1, diag);
+    vxt__data_part part = {path, NULL, 0, 0, 0, 0, 1};
+    r = vxt__read_data(&part, buf, bytes, diag);
     if (r == VXT_ERR_CORRUPT || r == VXT_ERR_TRUNCATED) {
         char m[sizeof diag->message];
         snprintf(m, sizeof m, "%s", diag ? diag->message : "");
@@ -91,320 +141,5 @@ vxt_result vxt_volume_load_raw(const char *path, const uint32_t dims[3], vxt_vox
         r = vxt_volume_create(dims, type, big_endian, buf, (size_t)bytes, spacing ? spacing : one, origin, &o,
                               out, diag);
     vxt__free(o.alloc, buf);
-    return r;
-}
-
-/* ---- NRRD ---- */
-
-typedef struct nrrd {
-    vxt_voxel_type type;
-    int dimension, big, gz, have_type, have_sizes, have_enc;
-    uint32_t sizes[3];
-    double spacing[3], origin[3];
-    long byte_skip;
-    char *files[1024];
-    int nfiles;
-} nrrd;
-
-static char *trim(char *s) {
-    while (isspace((unsigned char)*s))
-        s++;
-    size_t n = strlen(s);
-    while (n && isspace((unsigned char)s[n - 1]))
-        s[--n] = 0;
-    return s;
-}
-
-static int parse_type(const char *v, vxt_voxel_type *t) {
-    static const struct {
-        const char *name;
-        vxt_voxel_type t;
-    } names[] = {{"uchar", VXT_VOXEL_U8},
-                 {"unsigned char", VXT_VOXEL_U8},
-                 {"uint8", VXT_VOXEL_U8},
-                 {"uint8_t", VXT_VOXEL_U8},
-                 {"short", VXT_VOXEL_I16},
-                 {"short int", VXT_VOXEL_I16},
-                 {"signed short", VXT_VOXEL_I16},
-                 {"signed short int", VXT_VOXEL_I16},
-                 {"int16", VXT_VOXEL_I16},
-                 {"int16_t", VXT_VOXEL_I16},
-                 {"ushort", VXT_VOXEL_U16},
-                 {"unsigned short", VXT_VOXEL_U16},
-                 {"unsigned short int", VXT_VOXEL_U16},
-                 {"uint16", VXT_VOXEL_U16},
-                 {"uint16_t", VXT_VOXEL_U16},
-                 {"float", VXT_VOXEL_F32}};
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
-        if (!strcmp(v, names[i].name)) {
-            *t = names[i].t;
-            return 1;
-        }
-    return 0;
-}
-
-static int parse_doubles(const char *v, double *out, int n) {
-    for (int i = 0; i < n; i++) {
-        char *e;
-        while (*v == ' ' || *v == '\t' || *v == '(' || *v == ',')
-            v++;
-        errno = 0;
-        out[i] = strtod(v, &e);
-        if (e == v || errno || !isfinite(out[i])) return 0;
-        v = e;
-        while (*v == ' ' || *v == '\t' || *v == ')' || *v == ',')
-            v++;
-    }
-    return *v == 0;
-}
-
-static void nrrd_free(const vxt_allocator *a, nrrd *n) {
-    for (int i = 0; i < n->nfiles; i++)
-        vxt__free(a, n->files[i]);
-}
-
-/* Join a data file name to the header's directory. */
-static char *data_path(const vxt_allocator *a, const char *header, const char *name) {
-    if (name[0] == '/') return vxt__strdup(a, name);
-    const char *slash = strrchr(header, '/');
-    size_t dl = slash ? (size_t)(slash - header + 1) : 0, nl = strlen(name);
-    char *p = vxt__malloc(a, dl + nl + 1);
-    if (!p) return NULL;
-    memcpy(p, header, dl);
-    memcpy(p + dl, name, nl + 1);
-    return p;
-}
-
-/* Fields that describe the samples without changing them: accepted, ignored. */
-static int descriptive_field(const char *key) {
-    static const char *const names[] = {"kinds",
-                                        "space",
-                                        "centers",
-                                        "centerings",
-                                        "content",
-                                        "units",
-                                        "space units",
-                                        "labels",
-                                        "min",
-                                        "max",
-                                        "old min",
-                                        "old max",
-                                        "measurement frame",
-                                        "thicknesses",
-                                        "axis mins",
-                                        "axis maxs",
-                                        "sample units",
-                                        "space dimension"};
-    for (size_t i = 0; i < sizeof names / sizeof *names; i++)
-        if (!strcmp(key, names[i])) return 1;
-    return 0;
-}
-
-/* type, dimension, sizes, spacings, space directions, space origin; *known
- * cleared if key is none of them. */
-static vxt_result geometry_field(nrrd *n, const char *key, const char *val, const char *path, int ln,
-                                 int *known, vxt_diag *diag) {
-    *known = 1;
-    if (!strcmp(key, "type")) {
-        VXT__FAIL_IF(!parse_type(val, &n->type), diag, VXT_ERR_PARSE,
-                     "%s:%d: type '%s' unsupported (uchar, short, ushort or float)", path, ln, val);
-        n->have_type = 1;
-    } else if (!strcmp(key, "dimension")) {
-        n->dimension = atoi(val);
-        VXT__FAIL_IF(n->dimension != 3, diag, VXT_ERR_PARSE,
-                     "%s:%d: dimension %s: only 3-dimensional volumes are supported", path, ln, val);
-    } else if (!strcmp(key, "sizes")) {
-        double sz[3];
-        VXT__FAIL_IF(!parse_doubles(val, sz, 3), diag, VXT_ERR_PARSE,
-                     "%s:%d: sizes '%s': expected 3 integers", path, ln, val);
-        for (int a = 0; a < 3; a++) {
-            VXT__FAIL_IF(!(sz[a] >= 1) || sz[a] > 4294967295.0 || sz[a] != floor(sz[a]), diag, VXT_ERR_PARSE,
-                         "%s:%d: sizes '%s': expected 3 positive integers", path, ln, val);
-            n->sizes[a] = (uint32_t)sz[a];
-        }
-        n->have_sizes = 1;
-    } else if (!strcmp(key, "spacings")) {
-        VXT__FAIL_IF(!parse_doubles(val, n->spacing, 3), diag, VXT_ERR_PARSE,
-                     "%s:%d: spacings '%s': expected 3 numbers", path, ln, val);
-        for (int a = 0; a < 3; a++)
-            VXT__FAIL_IF(!(n->spacing[a] > 0), diag, VXT_ERR_PARSE,
-                         "%s:%d: spacings '%s': expected positive numbers", path, ln, val);
-    } else if (!strcmp(key, "space directions")) {
-        double m[9];
-        VXT__FAIL_IF(!parse_doubles(val, m, 9), diag, VXT_ERR_PARSE,
-                     "%s:%d: space directions '%s': expected three (x,y,z)", path, ln, val);
-        for (int a = 0; a < 9; a++)
-            VXT__FAIL_IF(a % 4 && m[a] != 0, diag, VXT_ERR_PARSE,
-                         "%s:%d: space directions: only axis-aligned grids are supported", path, ln);
-        for (int a = 0; a < 3; a++) {
-            VXT__FAIL_IF(!(m[4 * a] > 0), diag, VXT_ERR_PARSE,
-                         "%s:%d: space directions: spacing must be positive", path, ln);
-            n->spacing[a] = m[4 * a];
-        }
-    } else if (!strcmp(key, "space origin")) {
-        VXT__FAIL_IF(!parse_doubles(val, n->origin, 3), diag, VXT_ERR_PARSE,
-                     "%s:%d: space origin '%s': expected (x,y,z)", path, ln, val);
-    } else {
-        *known = 0;
-    }
-    return VXT_OK;
-}
-
-/* encoding, endian, byte skip, line skip, data file; *known cleared if key is
- * none of them. */
-static vxt_result storage_field(nrrd *n, const char *key, const char *val, const char *path, int ln,
-                                const vxt_allocator *alloc, int *in_list, int *known, vxt_diag *diag) {
-    *known = 1;
-    if (!strcmp(key, "encoding")) {
-        if (!strcmp(val, "raw"))
-            n->gz = 0;
-        else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
-            n->gz = 1;
-        else
-            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: encoding '%s' unsupported (raw or gzip)", path, ln,
-                             val);
-        n->have_enc = 1;
-    } else if (!strcmp(key, "endian")) {
-        if (!strcmp(val, "big"))
-            n->big = 1;
-        else if (!strcmp(val, "little"))
-            n->big = 0;
-        else
-            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: endian '%s': expected little or big", path, ln,
-                             val);
-    } else if (!strcmp(key, "byte skip")) {
-        char *e;
-        n->byte_skip = strtol(val, &e, 10);
-        VXT__FAIL_IF(*e || n->byte_skip < 0, diag, VXT_ERR_PARSE,
-                     "%s:%d: byte skip '%s': expected an integer >= 0", path, ln, val);
-    } else if (!strcmp(key, "line skip")) {
-        VXT__FAIL_IF(strcmp(val, "0"), diag, VXT_ERR_PARSE, "%s:%d: line skip other than 0 is unsupported",
-                     path, ln);
-    } else if (!strcmp(key, "data file") || !strcmp(key, "datafile")) {
-        if (!strncmp(val, "LIST", 4) && (val[4] == 0 || val[4] == ' '))
-            *in_list = 1; /* the rest of the header names the files */
-        else if (strchr(val, '%'))
-            return vxt__fail(diag, VXT_ERR_PARSE,
-                             "%s:%d: data file formats with %% are unsupported; use LIST", path, ln);
-        else if (n->nfiles == (int)(sizeof n->files / sizeof n->files[0]))
-            return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: more than 1024 data files", path, ln);
-        else if (!(n->files[n->nfiles++] = data_path(alloc, path, val)))
-            return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-    } else {
-        *known = 0;
-    }
-    return VXT_OK;
-}
-
-/* One header line after the magic; *end set when the blank line before
- * attached data is reached. */
-static vxt_result header_line(nrrd *n, char *line, const char *path, int ln, const vxt_allocator *alloc,
-                              int *in_list, int *end, vxt_diag *diag) {
-    char *t = trim(line);
-    if (!*t) { /* blank line: the data follows (attached header) */
-        *end = 1;
-        return VXT_OK;
-    }
-    if (t[0] == '#') return VXT_OK;
-    if (*in_list) {
-        VXT__FAIL_IF(n->nfiles == (int)(sizeof n->files / sizeof n->files[0]), diag, VXT_ERR_PARSE,
-                     "%s:%d: more than 1024 data files", path, ln);
-        VXT__FAIL_IF(!(n->files[n->nfiles++] = data_path(alloc, path, t)), diag, VXT_ERR_NOMEM,
-                     "out of memory");
-        return VXT_OK;
-    }
-    if (strstr(t, ":=")) return VXT_OK; /* key/value pairs: not ours */
-    char *colon = strstr(t, ": ");
-    VXT__FAIL_IF(!colon, diag, VXT_ERR_PARSE, "%s:%d: expected 'field: value', got '%.60s'", path, ln, t);
-    *colon = 0;
-    char *key = trim(t), *val = trim(colon + 2);
-    int known;
-    VXT__FORWARD(geometry_field(n, key, val, path, ln, &known, diag));
-    if (known) return VXT_OK;
-    VXT__FORWARD(storage_field(n, key, val, path, ln, alloc, in_list, &known, diag));
-    if (known || descriptive_field(key)) return VXT_OK;
-    return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: unknown field '%.40s'", path, ln, key);
-}
-
-/* The header from the magic to its end; *header_end is where attached data
- * starts (-1 if the header ended with the file). */
-static vxt_result read_header(FILE *f, const char *path, const vxt_allocator *alloc, nrrd *n,
-                              long *header_end, vxt_diag *diag) {
-    char line[4096];
-    int ln = 0, in_list = 0, end = 0;
-    vxt_result r = VXT_OK;
-    *header_end = -1;
-    while (r == VXT_OK && !end && fgets(line, sizeof line, f)) {
-        ln++;
-        size_t len = strlen(line);
-        VXT__FAIL_IF(len == sizeof line - 1 && line[len - 1] != '\n', diag, VXT_ERR_PARSE,
-                     "%s:%d: header line too long", path, ln);
-        VXT__FAIL_IF(memchr(line, 0, len), diag, VXT_ERR_PARSE, "%s:%d: NUL byte in the header", path, ln);
-        if (ln == 1) {
-            VXT__FAIL_IF(strncmp(line, "NRRD000", 7) || !isdigit((unsigned char)line[7]), diag, VXT_ERR_PARSE,
-                         "%s:1: not a NRRD file (expected the magic NRRD000N, got '%.12s')", path,
-                         trim(line));
-            continue;
-        }
-        r = header_line(n, line, path, ln, alloc, &in_list, &end, diag);
-        if (end) *header_end = ftell(f);
-    }
-    if (r != VXT_OK) return r;
-    VXT__FAIL_IF(ln == 0, diag, VXT_ERR_PARSE, "%s: empty file, not a NRRD header", path);
-    VXT__FAIL_IF(!n->have_type, diag, VXT_ERR_PARSE, "%s: header has no 'type' field", path);
-    VXT__FAIL_IF(!n->dimension, diag, VXT_ERR_PARSE, "%s: header has no 'dimension' field", path);
-    VXT__FAIL_IF(!n->have_sizes, diag, VXT_ERR_PARSE, "%s: header has no 'sizes' field", path);
-    VXT__FAIL_IF(!n->have_enc, diag, VXT_ERR_PARSE, "%s: header has no 'encoding' field", path);
-    VXT__FAIL_IF(in_list && n->nfiles == 0, diag, VXT_ERR_PARSE, "%s: 'data file: LIST' names no files",
-                 path);
-    VXT__FAIL_IF(!n->nfiles && *header_end < 0, diag, VXT_ERR_PARSE,
-                 "%s: no 'data file' and no blank line before attached data", path);
-    return VXT_OK;
-}
-
-/* The samples: attached after the header, or in the data files (LIST: equal
- * consecutive slabs of the volume). */
-static vxt_result read_samples(const nrrd *n, const char *path, long header_end, uint8_t *buf, uint64_t bytes,
-                               vxt_diag *diag) {
-    if (!n->nfiles)
-        return read_part(path, (uint64_t)header_end + (uint64_t)n->byte_skip, n->gz, buf, bytes, 1, diag);
-    VXT__FAIL_IF(bytes % (uint64_t)n->nfiles, diag, VXT_ERR_PARSE,
-                 "%s: %d data files cannot split %llu bytes evenly", path, n->nfiles,
-                 (unsigned long long)bytes);
-    uint64_t part = bytes / (uint64_t)n->nfiles;
-    vxt_result r = VXT_OK;
-    for (int i = 0; i < n->nfiles && r == VXT_OK; i++)
-        r = read_part(n->files[i], (uint64_t)n->byte_skip, n->gz, buf + part * (uint64_t)i, part, 1, diag);
-    return r;
-}
-
-vxt_result vxt_volume_load_nrrd(const char *path, const vxt_volume_options *opt, vxt_volume **out,
-                                vxt_diag *diag) {
-    if (out) *out = NULL;
-    VXT__FAIL_IF(!path || !out, diag, VXT_ERR_INVALID_ARG, "path or out is NULL");
-    vxt_volume_options o;
-    VXT__FORWARD(vxt__volume_options(opt, &o, diag));
-    FILE *f;
-    uint64_t fsize;
-    VXT__FORWARD(vxt__open_regular(path, &f, &fsize, diag));
-    vxt_result r;
-    nrrd n;
-    memset(&n, 0, sizeof n);
-    for (int a = 0; a < 3; a++)
-        n.spacing[a] = 1;
-    long header_end;
-    r = read_header(f, path, o.alloc, &n, &header_end, diag);
-    fclose(f);
-    uint64_t bytes = 0;
-    if (r == VXT_OK) r = vxt__volume_check_dims(n.sizes, n.type, &o, &bytes, diag);
-    uint8_t *buf = r == VXT_OK ? vxt__malloc(o.alloc, (size_t)bytes) : NULL;
-    if (r == VXT_OK && !buf)
-        r = vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory for %llu bytes", path,
-                      (unsigned long long)bytes);
-    if (r == VXT_OK) r = read_samples(&n, path, header_end, buf, bytes, diag);
-    if (r == VXT_OK)
-        r = vxt_volume_create(n.sizes, n.type, n.big, buf, (size_t)bytes, n.spacing, n.origin, &o, out, diag);
-    vxt__free(o.alloc, buf);
-    nrrd_free(o.alloc, &n);
     return r;
 }

@@ -217,13 +217,13 @@ static void test_nrrd_forms(void) {
     expect_nrrd_error(dir, "e4.nhdr", "NRRD0004\ntype: uchar\ndimension: 2\n", VXT_ERR_PARSE, "dimension 2");
     expect_nrrd_error(dir, "e5.nhdr",
                       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 3\nencoding: raw\ndata file: v.raw\n",
-                      VXT_ERR_TRUNCATED, "has 24 bytes, the volume needs 36");
+                      VXT_ERR_TRUNCATED, "v.raw: has 24 bytes, the header");
     expect_nrrd_error(dir, "e6.nhdr",
                       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 1\nencoding: raw\ndata file: v.raw\n",
                       VXT_ERR_INVALID_ARG, "dims[2] = 1");
     expect_nrrd_error(dir, "e7.nhdr",
                       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 3 2\nencoding: raw\ndata file: v.raw\n",
-                      VXT_ERR_CORRUPT, "has 24 bytes, the dimensions say 12");
+                      VXT_ERR_CORRUPT, "e7.nhdr say 12 (wrong sizes or type?)");
     expect_nrrd_error(dir, "e8.nhdr",
                       "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\ndata file: v.raw\n",
                       VXT_ERR_INFLATE, "encoding is gzip but the data is not");

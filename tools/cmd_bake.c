@@ -169,6 +169,9 @@ int cmd_bake(int argc, char **argv) {
         return 1;
     }
     source_meta(t, scene_path, &in, &va);
+    double m[12];
+    if (in.volume && vxt_volume_transform(in.volume, m)) /* a rotated grid keeps its place in the world */
+        vxt_texture_set_transform(t, m);
     r = vxt_write_file(t, out, &d);
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s\n", prog, d.message);

@@ -60,13 +60,31 @@ int cmd_eval(int argc, char **argv) {
         return 1;
     }
     uint64_t rng = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345;
+    /* lines in the texture's object space, where the reference lives; vxt
+     * answers them in world space (tau does not change with the transform) */
+    double *ow = o, *dw = d;
     for (long i = 0; i < n; i++)
         vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+    if (in.has_transform) {
+        ow = malloc((size_t)n * 3 * sizeof(double));
+        dw = malloc((size_t)n * 3 * sizeof(double));
+        if (!ow || !dw) {
+            fprintf(stderr, "%s: out of memory\n", prog);
+            return 1;
+        }
+        const double *M = in.object_to_world;
+        for (long i = 0; i < n; i++)
+            for (int r = 0; r < 3; r++) {
+                const double *p = o + 3 * i, *q = d + 3 * i;
+                ow[3 * i + r] = M[4 * r] * p[0] + M[4 * r + 1] * p[1] + M[4 * r + 2] * p[2] + M[4 * r + 3];
+                dw[3 * i + r] = M[4 * r] * q[0] + M[4 * r + 1] * q[1] + M[4 * r + 2] * q[2];
+            }
+    }
     /* Best of three passes: the first also pays for page faults on the outputs. */
     double time_vxt = INFINITY, time_ref = INFINITY;
     for (int pass = 0; pass < 3; pass++) {
         double t0 = tool_now_s();
-        vxt_trace_batch(t, (size_t)n, o, d, tv, NULL);
+        vxt_trace_batch(t, (size_t)n, ow, dw, tv, NULL);
         double el = tool_now_s() - t0;
         time_vxt = el < time_vxt ? el : time_vxt;
         t0 = tool_now_s();
@@ -85,7 +103,7 @@ int cmd_eval(int argc, char **argv) {
     mean_tau /= (double)n;
     double bmax[4] = {0}, bsum2[4] = {0};
     long bcount[4] = {0};
-    by_incidence(t, o, d, e2, n, bmax, bsum2, bcount);
+    by_incidence(t, ow, dw, e2, n, bmax, bsum2, bcount);
     tool_errstats st, sT;
     tool_errstats_compute(e1, (size_t)n, &st);
     tool_errstats_compute(e2, (size_t)n, &sT);
@@ -118,6 +136,8 @@ int cmd_eval(int argc, char **argv) {
                1e9 * time_vxt / (double)n, src.scene ? "closed form" : "voxel integral",
                1e9 * time_ref / (double)n);
     }
+    if (ow != o) free(ow);
+    if (dw != d) free(dw);
     free(o);
     free(d);
     free(tv);
