@@ -143,6 +143,8 @@ VXT_API vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, c
 VXT_API vxt_result vxt_scene_load(vxt_scene *s, const char *path, vxt_diag *diag);
 /* The box of a scene. */
 VXT_API void vxt_scene_box(const vxt_scene *s, double lo[3], double hi[3]);
+/* Gaussians, spheres and noise blobs added so far (0: the medium is empty). */
+VXT_API size_t vxt_scene_item_count(const vxt_scene *s);
 /* Density at a point (zero outside the box). */
 VXT_API double vxt_scene_density(const vxt_scene *s, const double p[3]);
 /* Exact optical depth along o + t d, t in [t0, t1], |d| = 1, clipped to the box. */
@@ -469,6 +471,10 @@ typedef struct vxt_chunk_info {
 
 /* Number of chunks of the file a texture was opened from (0 for a baked texture). */
 VXT_API size_t vxt_texture_chunk_count(const vxt_texture *t);
+/* Read, CRC-check and decode chunk i of a lazily opened texture (not cached);
+ * VXT_OK for a texture opened whole (its chunks were checked then).  How `vxt
+ * verify` names each damaged chunk. */
+VXT_API vxt_result vxt_texture_check_chunk(const vxt_texture *t, size_t i, vxt_diag *diag);
 /* The i-th chunk in file order; returns 0 if i is out of range. */
 VXT_API int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
 /* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded

@@ -114,34 +114,35 @@ static void record(struct vxt__lazy *z, vxt_result r) {
     if (z->status == VXT_OK) z->status = r; /* the first error's message stays in z->err */
 }
 
-/* Fetch and decode chunk ci; 0 on failure (recorded). */
-static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
+/* Read and decode chunk ci into data (tile_bytes of it); failures go to diag. */
+static vxt_result decode_into(vxt_texture *t, struct vxt__lazy *z, size_t ci, float *data, vxt_diag *diag) {
     const vxt_chunk_info *c = vxt__chunk(t, ci);
-    size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size, bytes = tile_bytes(t, ci);
+    size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size;
     if (n > z->cap) {
         uint8_t *nb = vxt__realloc(t->ap, z->buf, n);
-        if (!nb) {
-            record(z, vxt__fail(&z->err, VXT_ERR_NOMEM, "chunk %zu: out of memory", ci));
-            return 0;
-        }
+        VXT__FAIL_IF(!nb, diag, VXT_ERR_NOMEM, "chunk %zu: out of memory", ci);
         z->buf = nb;
         z->cap = n;
     }
-    vxt_diag local;
-    z->R.diag = z->status == VXT_OK ? &z->err : &local;
-    if (z->R.read(z->R.user, c->offset, z->buf, n) != n) {
-        record(z, vxt__fail(z->R.diag, VXT_ERR_IO, "chunk %zu: read of %zu bytes at offset %llu failed", ci,
-                            n, (unsigned long long)c->offset));
-        return 0;
-    }
+    VXT__FAIL_IF(z->R.read(z->R.user, c->offset, z->buf, n) != n, diag, VXT_ERR_IO,
+                 "chunk %zu: read of %zu bytes at offset %llu failed", ci, n, (unsigned long long)c->offset);
     z->R.bytes_read += n;
     z->fetched++;
-    float *data = vxt__malloc(t->ap, bytes);
-    if (!data) {
-        record(z, vxt__fail(z->R.diag, VXT_ERR_NOMEM, "chunk %zu: out of memory for %zu bytes", ci, bytes));
-        return 0;
-    }
+    z->R.diag = diag;
     vxt_result r = vxt__decode_chunk(&z->R, t, ci, z->buf, data, c->nj, &z->cs);
+    z->R.diag = &z->err; /* never left pointing at a caller's diag */
+    return r;
+}
+
+/* Fetch and decode chunk ci into the cache; 0 on failure (recorded: the first
+ * error's message stays in z->err). */
+static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
+    size_t bytes = tile_bytes(t, ci);
+    vxt_diag local;
+    vxt_diag *diag = z->status == VXT_OK ? &z->err : &local;
+    float *data = vxt__malloc(t->ap, bytes);
+    vxt_result r = data ? decode_into(t, z, ci, data, diag)
+                        : vxt__fail(diag, VXT_ERR_NOMEM, "chunk %zu: out of memory for %zu bytes", ci, bytes);
     if (r != VXT_OK) {
         vxt__free(t->ap, data);
         record(z, r);
@@ -160,6 +161,24 @@ static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
     z->cached += bytes;
     push_front(z, ci);
     return 1;
+}
+
+vxt_result vxt_texture_check_chunk(const vxt_texture *tc, size_t i, vxt_diag *diag) {
+    VXT__FAIL_IF(!tc || i >= vxt__chunk_count(tc), diag, VXT_ERR_INVALID_ARG, "no chunk %zu", i);
+    struct vxt__lazy *z = vxt__lazy_of(tc);
+    if (!z) return VXT_OK;              /* opened whole: every chunk was checked then */
+    vxt_texture *t = (vxt_texture *)tc; /* the cache is the mutable part of a const texture */
+    pthread_mutex_lock(&z->mu);
+    vxt_result r = VXT_OK;
+    if (!z->slots[i].data) {
+        size_t bytes = tile_bytes(t, i);
+        float *data = vxt__malloc(t->ap, bytes);
+        r = data ? decode_into(t, z, i, data, diag)
+                 : vxt__fail(diag, VXT_ERR_NOMEM, "chunk %zu: out of memory for %zu bytes", i, bytes);
+        vxt__free(t->ap, data);
+    }
+    pthread_mutex_unlock(&z->mu);
+    return r;
 }
 
 const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uint32_t k) {

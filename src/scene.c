@@ -199,7 +199,9 @@ double vxt_scene_integrate(const vxt_scene *s, const double o[3], const double d
 
 /* ---- text format ---- */
 
-static int parse_numbers(const char *p, const char *end, double *v, int want, int *got) {
+/* The numbers after an item's keyword; -1: too many, -2: token *got (copied
+ * into bad) is not a finite number. */
+static int parse_numbers(const char *p, const char *end, double *v, int want, int *got, char bad[24]) {
     int n = 0;
     while (p < end) {
         while (p < end && (*p == ' ' || *p == '\t' || *p == '\r'))
@@ -210,12 +212,15 @@ static int parse_numbers(const char *p, const char *end, double *v, int want, in
         size_t len = 0;
         while (p < end && !isspace((unsigned char)*p) && len < sizeof buf - 1)
             buf[len++] = *p++;
-        if (p < end && !isspace((unsigned char)*p)) return -2;
         buf[len] = 0;
         char *e;
         errno = 0;
         double x = strtod(buf, &e);
-        if (*e || e == buf || errno == ERANGE || !isfinite(x)) return -2;
+        if ((p < end && !isspace((unsigned char)*p)) || *e || e == buf || errno == ERANGE || !isfinite(x)) {
+            snprintf(bad, 24, "%.20s%s", buf, len > 20 ? "..." : "");
+            *got = n;
+            return -2;
+        }
         v[n++] = x;
     }
     *got = n;
@@ -226,7 +231,7 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
     VXT__FAIL_IF(!s || (!text && len), diag, VXT_ERR_INVALID_ARG, "no scene or text");
     if (!name) name = "<scene>";
     const char *p = text, *end = text + len;
-    int line = 0, items = 0;
+    int line = 0, items = 0, box_line = 0;
     while (p < end) {
         line++;
         const char *eol = memchr(p, '\n', (size_t)(end - p));
@@ -259,13 +264,24 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
                          (int)(wl > 40 ? 40 : wl), w);
             double v[9];
             int got = 0;
-            int rc = parse_numbers(q, stop, v, kinds[k].n, &got);
-            VXT__FAIL_IF(rc == -2, diag, VXT_ERR_PARSE, "%s:%d: '%s' has a value that is not a finite number",
-                         name, line, kinds[k].kw);
+            char bad[24] = "";
+            int rc = parse_numbers(q, stop, v, kinds[k].n, &got, bad);
+            if (rc == -2) {
+                char field[24] = "?"; /* the got-th name after the keyword in the form */
+                const char *f = kinds[k].form;
+                for (int i = 0; i <= got && f; i++)
+                    f = strchr(f, ' ') ? strchr(f, ' ') + 1 : NULL;
+                if (f) snprintf(field, sizeof field, "%.*s", (int)strcspn(f, " "), f);
+                return vxt__fail(diag, VXT_ERR_PARSE, "%s:%d: %s %s is '%s', not a finite number (%s)", name,
+                                 line, kinds[k].kw, field, bad, kinds[k].form);
+            }
             VXT__FAIL_IF(rc == -1 || got != kinds[k].n, diag, VXT_ERR_PARSE, "%s:%d: expected %d numbers: %s",
                          name, line, kinds[k].n, kinds[k].form);
             vxt_result r;
             if (k == 0) {
+                VXT__FAIL_IF(box_line, diag, VXT_ERR_PARSE,
+                             "%s:%d: a second 'box' line (the first is on line %d)", name, line, box_line);
+                box_line = line;
                 r = vxt_scene_set_box(s, v, v + 3);
                 VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE, "%s:%d: box needs min < max on every axis",
                              name, line);
@@ -293,6 +309,10 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
     }
     (void)items;
     return VXT_OK;
+}
+
+size_t vxt_scene_item_count(const vxt_scene *s) {
+    return s ? s->count : 0;
 }
 
 vxt_result vxt_scene_load(vxt_scene *s, const char *path, vxt_diag *diag) {

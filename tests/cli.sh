@@ -171,5 +171,44 @@ else
   fail "$DATA not found (the real-volume checks need ../shared beside the clone)"
 fi
 
+# checks before work: a bad output, reference or view is refused before anything
+# is rendered or baked, and nothing is written
+expect_refusal() { # what, expected message, command...
+  what=$1; want=$2; shift 2
+  "$@" > "$W/refuse.out" 2> "$W/refuse.err" && fail "$what: accepted"
+  grep -q "$want" "$W/refuse.err" || fail "$what: message (got: $(cat "$W/refuse.err"))"
+  grep -q "rendered\|baked" "$W/refuse.out" && fail "$what: worked before refusing"
+}
+rm -f "$W/x.vxt" "$W/r.png"
+expect_refusal "render -o r.jpg" "unknown image type" "$VXT" render "$W/c.vxt" -o "$W/r.jpg" --size 8 8
+expect_refusal "render into a missing directory" "directory $W/nodir does not exist" \
+  "$VXT" render "$W/c.vxt" -o "$W/nodir/r.png" --size 8 8
+expect_refusal "render --reference typo" "typo.scene: cannot open" \
+  "$VXT" render "$W/c.vxt" -o "$W/r.png" --size 8 8 --reference "$W/typo.scene"
+[ -e "$W/r.png" ] && fail "render --reference typo: wrote the image"
+expect_refusal "render --eye = --at" "same point" "$VXT" render "$W/c.vxt" -o "$W/r.png" --eye 1 1 1 --at 1 1 1
+expect_refusal "bake into a missing directory" "does not exist" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/nodir/x.vxt" --cells 2
+expect_refusal "bake a directory" "not a regular file" "$VXT" bake "$SRC/examples" -o "$W/x.vxt"
+printf 'box 0 0 0 1 1 1\n' > "$W/empty.scene"
+expect_refusal "bake an empty scene" "only zeros" "$VXT" bake "$W/empty.scene" -o "$W/x.vxt"
+printf 'box 0 0 0 1 1 1\nbox 0 0 0 2 2 2\n' > "$W/box2.scene"
+expect_refusal "two box lines" "second 'box' line" "$VXT" bake "$W/box2.scene" -o "$W/x.vxt"
+printf 'box 0 0 0 1 1 1\ngaussian 0.5 0.5 abc 0.1 1\n' > "$W/tok.scene"
+expect_refusal "a bad token" "gaussian cz is 'abc'" "$VXT" bake "$W/tok.scene" -o "$W/x.vxt"
+echo "0.5 0.5 -1 0 0 0" > "$W/zero.rays"
+expect_refusal "a zero direction" "direction (dx dy dz) is zero" "$VXT" trace "$W/c.vxt" --rays "$W/zero.rays"
+[ -e "$W/x.vxt" ] && fail "a refused bake left a file"
+"$VXT" bake --help | grep -q "vxt bake SCENE|VOLUME" || fail "bake --help"
+"$VXT" help render | grep -q "vxt render FILE" || fail "help render"
+# one damaged chunk: info still shows the file, verify names the chunk
+cp "$W/c.vxt" "$W/dmg.vxt"
+size=$(wc -c < "$W/dmg.vxt")
+printf '\377' | dd of="$W/dmg.vxt" bs=1 seek=$((size - 100)) conv=notrunc 2> /dev/null
+"$VXT" info "$W/dmg.vxt" | grep -q "directions:    hemioct, 9 x 9" || fail "info on a damaged chunk"
+"$VXT" verify "$W/dmg.vxt" > "$W/dmg.txt" && fail "verify: damaged chunk accepted"
+grep -q "FAILED: chunk [0-9]* (level" "$W/dmg.txt" || fail "verify: names the chunk"
+grep -q "1 of 18 chunks damaged" "$W/dmg.txt" || fail "verify: counts the damage"
+
 if [ $fails -ne 0 ]; then echo "cli: $fails failure(s)"; exit 1; fi
 echo "cli: all checks passed"

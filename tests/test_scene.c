@@ -134,13 +134,15 @@ static void test_parse(void) {
 
     struct {
         const char *text, *needle;
-    } bad[] = {{"box 0 0 0 1 1\n", "bad.scene:1: expected 6 numbers"},
-               {"\n\ncloud 1 2 3\n", "bad.scene:3: unknown item 'cloud'"},
-               {"gaussian 0 0 0 -1 1\n", "bad.scene:1: gaussian needs sigma > 0"},
-               {"sphere 0 0 0 1 nan\n", "bad.scene:1: 'sphere' has a value that is not a finite number"},
-               {"box 1 0 0 0 1 1\n", "bad.scene:1: box needs min < max"},
-               {"gaussian 0 0 0 1 1 7\n", "bad.scene:1: expected 5 numbers"},
-               {"gaussian 0 0 0 1x 1\n", "not a finite number"}};
+    } bad[] = {
+        {"box 0 0 0 1 1\n", "bad.scene:1: expected 6 numbers"},
+        {"\n\ncloud 1 2 3\n", "bad.scene:3: unknown item 'cloud'"},
+        {"gaussian 0 0 0 -1 1\n", "bad.scene:1: gaussian needs sigma > 0"},
+        {"sphere 0 0 0 1 nan\n", "bad.scene:1: sphere density is 'nan', not a finite number"},
+        {"box 0 0 0 1 1 1\nbox 0 0 0 2 2 2\n", "bad.scene:2: a second 'box' line (the first is on line 1)"},
+        {"box 1 0 0 0 1 1\n", "bad.scene:1: box needs min < max"},
+        {"gaussian 0 0 0 1 1 7\n", "bad.scene:1: expected 5 numbers"},
+        {"gaussian 0 0 0 1x 1\n", "gaussian sigma is '1x', not a finite number"}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         vxt_scene_create(NULL, &s);
         vxt_result r = vxt_scene_parse(s, bad[i].text, strlen(bad[i].text), "bad.scene", &d);
@@ -161,6 +163,8 @@ static void test_parse(void) {
     vxt_scene_create(NULL, &s);
     CHECK_RC(vxt_scene_load(s, "/nonexistent/x.scene", &d), VXT_ERR_IO);
     CHECK(strstr(d.message, "/nonexistent/x.scene") != NULL);
+    CHECK_RC(vxt_scene_load(s, VXT_SOURCE_DIR "/examples", &d), VXT_ERR_IO); /* a directory */
+    CHECK(strstr(d.message, "not a regular file") != NULL);
     vxt_scene_free(s);
 }
 

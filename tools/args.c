@@ -67,6 +67,20 @@ vxt_texture *open_or_die(const char *path) {
     return t;
 }
 
+vxt_texture *open_lazy_or_die(const char *path) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    vxt_result r = vxt_open_file(path, &oo, &t, &d);
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s (%s)\n", prog, d.message, vxt_strerror(r));
+        exit(1);
+    }
+    return t;
+}
+
 vxt_scene *scene_or_die(const char *path) {
     vxt_scene *s = NULL;
     vxt_diag d;
@@ -250,6 +264,10 @@ void parse_args(const char *verb, int argc, char **argv, const opt *opts, size_t
     char msg[96];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            tool_usage_of(verb, stdout);
+            exit(0);
+        }
         if (va && volume_flag(argc, argv, &i, va)) continue;
         const opt *o = find_opt(opts, nopts, a);
         if (o) {

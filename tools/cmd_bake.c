@@ -140,8 +140,19 @@ int cmd_bake(int argc, char **argv) {
     if (o.param == VXT_PARAM_PAIRS && have_angles)
         die_usage("%s", "--angles applies to direction tables (--param hemioct or paper), not to face pairs");
     if (o.param != VXT_PARAM_PAIRS && !have_cells) o.cells = 32;
+    char err[512];
+    if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */
+        fprintf(stderr, "%s: %s\n", prog, err);
+        return 1;
+    }
     input in;
     load_input(scene_path, &va, &in);
+    if (in.scene && vxt_scene_item_count(in.scene) == 0) {
+        fprintf(stderr, "%s: %s has no gaussian, sphere or noise line: the file would hold only zeros\n",
+                prog, scene_path);
+        free_input(&in);
+        return 1;
+    }
     vxt_source src = in.src;
     if (have_box) {
         for (int k = 0; k < 3; k++)

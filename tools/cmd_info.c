@@ -177,7 +177,12 @@ int cmd_info(int argc, char **argv) {
                         {"--chunks", NULL, OPT_SET, &chunks, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("info", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
     if (!path) die_usage("%s", "usage: vxt info FILE [--json] [--chunks]");
-    vxt_texture *t = open_or_die(path);
+    /* lazily: the header, the blocks and the index; a damaged chunk does not
+     * hide them (vxt verify names it) */
+    vxt_texture *t = open_lazy_or_die(path);
+    /* the error budget a coded file was written with is in its chunks' headers */
+    for (size_t c = 0; c < vxt_texture_chunk_count(t) && vxt_texture_check_chunk(t, c, NULL) != VXT_OK; c++)
+        ;
     vxt_info in;
     vxt_texture_info(t, &in);
     struct stat st;
@@ -190,22 +195,45 @@ int cmd_info(int argc, char **argv) {
     return 0;
 }
 
+/* Every chunk of a lazily opened file, checked one by one: how many fail,
+ * each named (the first few). */
+static int verify_chunks(const char *path, vxt_texture *t) {
+    size_t n = vxt_texture_chunk_count(t), bad = 0;
+    for (size_t c = 0; c < n; c++) {
+        vxt_diag d;
+        vxt_result r = vxt_texture_check_chunk(t, c, &d);
+        if (r == VXT_OK) continue;
+        if (bad++ < 10) printf("%s: FAILED: %s (%s)\n", path, d.message, vxt_strerror(r));
+    }
+    if (bad > 10) printf("%s: ... and %zu more damaged chunks\n", path, bad - 10);
+    if (bad) printf("%s: %zu of %zu chunks damaged; header, blocks and index OK\n", path, bad, n);
+    return bad != 0;
+}
+
 int cmd_verify(int argc, char **argv) {
     if (argc < 1) die_usage("%s", "usage: vxt verify FILE...");
     int bad = 0;
     for (int i = 0; i < argc; i++) {
         vxt_texture *t = NULL;
         vxt_diag d;
-        vxt_result r = vxt_open_file(argv[i], NULL, &t, &d);
+        vxt_open_options oo;
+        vxt_open_options_init(&oo);
+        oo.lazy = 1;
+        oo.cache_bytes = 1; /* one chunk at a time */
+        vxt_result r = vxt_open_file(argv[i], &oo, &t, &d);
         if (r != VXT_OK) {
             printf("%s: FAILED: %s (%s)\n", argv[i], d.message, vxt_strerror(r));
             bad = 1;
             continue;
         }
-        vxt_info in;
-        vxt_texture_info(t, &in);
-        printf("%s: OK (%llu values, every chunk CRC-checked and decoded)\n", argv[i],
-               (unsigned long long)in.value_count);
+        if (verify_chunks(argv[i], t)) {
+            bad = 1;
+        } else {
+            vxt_info in;
+            vxt_texture_info(t, &in);
+            printf("%s: OK (%llu values, every chunk CRC-checked and decoded)\n", argv[i],
+                   (unsigned long long)in.value_count);
+        }
         vxt_texture_free(t);
     }
     return bad;

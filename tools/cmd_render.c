@@ -73,13 +73,11 @@ typedef struct view {
 
 /* IMG-ref (the exact answer, spp x spp stratified rays a pixel) and IMG-err
  * beside the rendered image, and the image's error statistics. */
-static int render_reference(const view *v, const float *img, const char *out, const char *ref,
-                            const volume_args *va, int spp) {
+static int render_reference(const view *v, const float *img, const char *out, const input *ref, int spp) {
     int w = v->w, h = v->h, rc = 0;
     size_t n = (size_t)w * h;
     char err[512];
-    input refin;
-    load_input(ref, va, &refin);
+    const input *refin = ref;
     float *rimg = malloc(n * sizeof(float)), *eimg = malloc(n * sizeof(float));
     double *errs = malloc(n * sizeof(double));
     if (!rimg || !eimg || !errs) exit(1);
@@ -93,7 +91,7 @@ static int render_reference(const view *v, const float *img, const char *out, co
                         memcpy(d, v->dirs + 3 * ((size_t)y * w + x), sizeof d);
                     else
                         camera_ray(v->cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
-                    sum += exp(-vxt_source_integrate(&refin.src, v->eye, d, 0, INFINITY));
+                    sum += exp(-vxt_source_integrate(&refin->src, v->eye, d, 0, INFINITY));
                 }
             rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
         }
@@ -126,7 +124,6 @@ static int render_reference(const view *v, const float *img, const char *out, co
     free(rimg);
     free(eimg);
     free(errs);
-    free_input(&refin);
     return rc;
 }
 
@@ -167,7 +164,19 @@ int cmd_render(int argc, char **argv) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
     }
+    char err[512];
+    if (vxt_tool_check_image_path(out, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        return 1;
+    }
+    if (have_eye && have_at && eye[0] == at[0] && eye[1] == at[1] && eye[2] == at[2]) {
+        fprintf(stderr, "%s: render: --eye and --at are the same point: no view direction\n", prog);
+        return EXIT_USAGE;
+    }
     vxt_texture *t = open_or_die(path);
+    input refin; /* the reference is read before anything is rendered */
+    memset(&refin, 0, sizeof refin);
+    if (ref) load_input(ref, &va, &refin);
     vxt_info in;
     vxt_texture_info(t, &in);
     double c[3], ext = 0;
@@ -216,7 +225,6 @@ int cmd_render(int argc, char **argv) {
     double tv = tool_now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);
-    char err[512];
     int rc = 0;
     if (vxt_tool_write_image(out, w, h, img, err, sizeof err) != 0) {
         fprintf(stderr, "%s: %s\n", prog, err);
@@ -226,8 +234,9 @@ int cmd_render(int argc, char **argv) {
            footprint ? " (footprint lookups)" : "");
     if (ref && rc == 0) {
         view v = {&cam, eye, w, h, dirs};
-        rc = render_reference(&v, img, out, ref, &va, spp);
+        rc = render_reference(&v, img, out, &refin, spp);
     }
+    if (ref) free_input(&refin);
     free(img);
     free(dirs);
     free(taus);

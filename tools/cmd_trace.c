@@ -118,6 +118,11 @@ int cmd_trace(int argc, char **argv) {
             rc = 1;
             break;
         }
+        if (v[3] == 0 && v[4] == 0 && v[5] == 0) { /* the library answers a miss; a user typed a mistake */
+            fprintf(stderr, "%s: %s:%ld: the direction (dx dy dz) is zero\n", prog, rname, ln);
+            rc = 1;
+            break;
+        }
         vxt_hit h;
         if (have_fp)
             vxt_trace_footprint(t, v, v + 3, fp[0], fp[1], &h);

@@ -2,6 +2,7 @@
  * missing at configure time (VXT_TOOL_EXR, VXT_TOOL_PNG unset): the tool then
  * refuses that format by name instead of failing to build. */
 #include "image.h"
+#include "stats.h"
 
 #include <errno.h>
 #include <math.h>
@@ -148,6 +149,29 @@ int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err
     return -1;
 }
 #endif
+
+int vxt_tool_check_image_path(const char *path, char *err, size_t errsz) {
+    size_t n = strlen(path);
+    int exr = n > 4 && !strcmp(path + n - 4, ".exr"), png = n > 4 && !strcmp(path + n - 4, ".png");
+    if (!exr && !png) {
+        snprintf(err, errsz, "%s: unknown image type (expected .exr or .png)", path);
+        return -1;
+    }
+#ifndef VXT_TOOL_EXR
+    if (exr) {
+        snprintf(err, errsz, "%s: this vxt was built without OpenEXR (install libopenexr-dev and rebuild)",
+                 path);
+        return -1;
+    }
+#endif
+#ifndef VXT_TOOL_PNG
+    if (png) {
+        snprintf(err, errsz, "%s: this vxt was built without libpng (install libpng-dev and rebuild)", path);
+        return -1;
+    }
+#endif
+    return tool_check_output(path, err, errsz);
+}
 
 int vxt_tool_write_image(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
     size_t n = strlen(path);

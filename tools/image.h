@@ -11,6 +11,10 @@ int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *cons
                        const float *const *planes, char *err, size_t errsz);
 /* Write an 8-bit grey PNG of v in [0, 1], sRGB-encoded (atomically). */
 int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz);
+/* Whether path can take an image: a known extension this vxt was built to
+ * write, in a directory that exists and is writable.  0 if so, else -1 with
+ * the reason in err.  Called before any work is done. */
+int vxt_tool_check_image_path(const char *path, char *err, size_t errsz);
 /* Write by extension (.exr or .png); anything else is an error. */
 int vxt_tool_write_image(const char *path, int w, int h, const float *v, char *err, size_t errsz);
 

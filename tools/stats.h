@@ -14,6 +14,9 @@ typedef struct tool_errstats {
 /* Statistics of |err[i]| (the array is sorted in place). */
 void tool_errstats_compute(double *err, size_t n, tool_errstats *out);
 
+/* Whether `path` can be written: its directory exists and is writable, and it
+ * is not a directory.  0 if so, else -1 with the reason in err. */
+int tool_check_output(const char *path, char *err, size_t errsz);
 /* Seconds on the monotonic clock (for timing). */
 double tool_now_s(void);
 

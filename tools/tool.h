@@ -14,6 +14,8 @@
 
 extern const char *const prog;
 
+/* Print one subcommand's usage (vxt help VERB, vxt VERB --help). */
+void tool_usage_of(const char *verb, FILE *f);
 /* Print "vxt: <fmt with arg>" and the hint to run vxt help; exit 2. */
 void die_usage(const char *fmt, const char *arg);
 /* A flag's integer in [lo, hi] or its double; a bad value is a usage error. */
@@ -23,6 +25,8 @@ double parse_double(const char *flag, const char *s);
 const char *need(int argc, char **argv, int *i);
 void read_vec3(int argc, char **argv, int *i, double v[3]);
 /* Open a .vxt file or a scene file, or exit 1 with the reader's message. */
+/* Open header, blocks and index only (chunks on demand); exits 1 on failure. */
+vxt_texture *open_lazy_or_die(const char *path);
 vxt_texture *open_or_die(const char *path);
 vxt_scene *scene_or_die(const char *path);
 
