@@ -102,7 +102,9 @@ function(vxt_library name kind)
   set_target_properties(${name} PROPERTIES OUTPUT_NAME vxt PUBLIC_HEADER include/vxt.h)
   if(VXT_HAVE_OPENVDB)
     set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
-    target_link_libraries(${name} PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+    # stdc++ named outright: a C-only consumer of the static library links
+    # with the C driver, which does not add the C++ runtime by itself
+    target_link_libraries(${name} PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY} stdc++)
     target_compile_definitions(${name} PUBLIC VXT_HAVE_OPENVDB=1)
   endif()
 endfunction()
@@ -116,10 +118,9 @@ add_library(vxt::vxt_static ALIAS vxt_static)
 # The tool and the bench write images through OpenEXRCore and libpng; the
 # library needs neither.  A format whose library is missing is refused by name.
 if(VXT_BUILD_TOOL)
-  # OpenEXRCore: prefer the CMake package; Debian bookworm's Imath config
-  # references python3-imath files and fails without them, so fall back to the
-  # plain header and library (the C core needs neither Imath nor C++).
-  find_package(OpenEXR 3 CONFIG QUIET)
+  # OpenEXRCore from its header and library: OpenEXR's CMake package pulls in
+  # Imath's, which on Debian bookworm references python3-imath files and prints
+  # an error without them (the C core needs neither Imath nor C++).
   if(NOT TARGET OpenEXR::OpenEXRCore)
     find_path(OPENEXRCORE_INCLUDE_DIR openexr.h PATH_SUFFIXES OpenEXR)
     find_library(OPENEXRCORE_LIBRARY NAMES OpenEXRCore OpenEXRCore-3_1)
@@ -185,6 +186,20 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vxtConfigVersion.cm
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vxtConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/vxtConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vxt)
+# vxt.pc finds its prefix from where it is installed, for any libdir depth
+# (lib, lib64, lib/x86_64-linux-gnu); Libs.private lists what a static link needs
+file(RELATIVE_PATH VXT_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" VXT_PC_TO_PREFIX "${VXT_PC_TO_PREFIX}")
+set(VXT_PC_LIBS_PRIVATE "-lpthread -lm")
+if(VXT_HAVE_OPENVDB)
+  foreach(lib ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+    get_filename_component(dir ${lib} DIRECTORY)
+    get_filename_component(name ${lib} NAME_WE)
+    string(REGEX REPLACE "^lib" "" name ${name})
+    string(APPEND VXT_PC_LIBS_PRIVATE " -L${dir} -l${name}")
+  endforeach()
+  string(APPEND VXT_PC_LIBS_PRIVATE " -lstdc++")
+endif()
 configure_file(cmake/vxt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/vxt.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vxt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

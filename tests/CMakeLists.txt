@@ -24,6 +24,12 @@ target_compile_options(make_vectors PRIVATE ${VXT_WARNINGS})
 target_compile_definitions(make_vectors PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(make_vectors PRIVATE vxt_static m)
 if(VXT_BUILD_TOOL)
+  # a separate project against the installed package (needs the whole build;
+  # not in sanitizer builds, whose libraries need the sanitizer runtime to link)
+  if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD)
+    add_test(NAME consumer COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer.sh ${PROJECT_BINARY_DIR}
+      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/consumer-work $<TARGET_FILE:vxt_tool>)
+  endif()
   add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:vxt_tool>
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
 endif()
