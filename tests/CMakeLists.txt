@@ -6,6 +6,9 @@ foreach(t ${VXT_TESTS})
   target_compile_definitions(${t} PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VXT_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   target_link_libraries(${t} PRIVATE vxt_static m Threads::Threads ZLIB::ZLIB)
+  if(VXT_SANITIZE OR VXT_SANITIZE_THREAD) # exhaustive sweeps sampled (test_corrupt, test_stream)
+    target_compile_definitions(${t} PRIVATE VXT_SANITIZED)
+  endif()
   # one ctest entry per TEST_CASE("name", ...) in the source (a failure names
   # the case), or the whole program where it has none
   file(STRINGS ${t}.c case_lines REGEX "TEST_CASE\\(\"[a-z0-9_]+\"")

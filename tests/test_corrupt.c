@@ -83,28 +83,46 @@ static void expect(const unsigned char *b, size_t n, const vxt_open_options *o, 
 }
 #define EXPECT(b, n, o, want, needle) expect(b, n, o, want, needle, __LINE__)
 
+/* Sanitizer builds (VXT_SANITIZED) sweep a seeded sample: every truncation and
+ * flip of the first SAMPLE_HEAD bytes (magic, header, blocks, index start) and
+ * SAMPLE_RANDOM random ones of the rest; the plain build sweeps every one. */
+#define SAMPLE_HEAD   384
+#define SAMPLE_RANDOM 2500
+
 static void test_truncations_and_flips(const unsigned char *good, size_t n) {
     unsigned char *b = malloc(n + 1);
     long refused = 0, tried = 0;
     vxt_diag d;
-    for (size_t len = 0; len < n; len++) {
+#ifdef VXT_SANITIZED
+    const int sampled = n > SAMPLE_HEAD + SAMPLE_RANDOM;
+#else
+    const int sampled = 0;
+#endif
+    uint64_t rng = 0x5eed ^ n;
+    size_t head = sampled ? SAMPLE_HEAD : n, extra = sampled ? SAMPLE_RANDOM : 0;
+    for (size_t k = 0; k < head + extra; k++) {
+        size_t len = k < head ? k : head + (size_t)(test_uniform(&rng) * (double)(n - head));
         tried++;
         refused += try_open(good, len, NULL, &d) != VXT_OK;
     }
     CHECK(refused == tried);
     long flips = 0, flip_refused = 0;
-    for (size_t i = 0; i < n; i++)
-        for (int bit = 0; bit < 8; bit++) {
-            memcpy(b, good, n);
-            b[i] ^= (unsigned char)(1u << bit);
-            flips++;
-            vxt_result fr = try_open(b, n, NULL, &d);
-            flip_refused += fr != VXT_OK;
-            if (fr == VXT_OK && flips - flip_refused < 5)
-                fprintf(stderr, "flip at byte %zu bit %d accepted\n", i, bit);
+    for (size_t k = 0; k < 8 * (head + extra); k++) {
+        size_t i = k / 8;
+        int bit = (int)(k % 8);
+        if (k >= 8 * head) {
+            i = head + (size_t)(test_uniform(&rng) * (double)(n - head));
+            bit = (int)(test_uniform(&rng) * 8);
         }
-    printf("%zu-byte file: %ld truncations and %ld single-bit flips, all refused: %s\n", n, tried, flips,
-           flip_refused == flips ? "yes" : "NO");
+        memcpy(b, good, n);
+        b[i] ^= (unsigned char)(1u << bit);
+        flips++;
+        vxt_result fr = try_open(b, n, NULL, &d);
+        flip_refused += fr != VXT_OK;
+        if (fr == VXT_OK && flips - flip_refused < 5) fprintf(stderr, "flip at byte %zu bit %d accepted\n", i, bit);
+    }
+    printf("%zu-byte file: %ld truncations and %ld single-bit flips (%s), all refused: %s\n", n, tried, flips,
+           sampled ? "a seeded sample: the sanitizer build" : "every one", flip_refused == flips ? "yes" : "NO");
     CHECK(flip_refused == flips);
     free(b);
 }

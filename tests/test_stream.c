@@ -262,6 +262,14 @@ static void concurrent(const unsigned char *buf, size_t n, const probe *p) {
     vxt_stream_free(s);
 }
 
+/* Random splittings of each vector: 20, or 4 in sanitizer builds (VXT_SANITIZED),
+ * where each costs ten times as much; byte-by-byte feeding runs in both. */
+#ifdef VXT_SANITIZED
+#define SPLIT_SEEDS 4
+#else
+#define SPLIT_SEEDS 20
+#endif
+
 int main(void) {
     const char *dir = VXT_SOURCE_DIR "/format-spec/vectors";
     DIR *dp = opendir(dir);
@@ -300,7 +308,7 @@ int main(void) {
         good++;
         make_probe(whole, &p);
         feed_checked(buf, n, whole, &p, 0, e->d_name);
-        for (uint64_t seed = 1; seed <= 20; seed++)
+        for (uint64_t seed = 1; seed <= SPLIT_SEEDS; seed++)
             feed_checked(buf, n, whole, &p, seed, e->d_name);
         truncations(buf, n, whole, &p);
         damaged(buf, n, e->d_name);
