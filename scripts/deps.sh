@@ -5,8 +5,8 @@ set -euo pipefail
 need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-dev)
 # clang and its sanitizer runtime build the fuzzers; python3 checks JSON in the CLI test;
 # OpenVDB (with the boost headers its own headers need) builds the optional .vdb importer;
-# teem's unu writes the NRRD files the import tests read
-[ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps)
+# teem's unu and OpenVDB's Python module write the files the import tests read
+[ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps python3-openvdb)
 missing=()
 for p in "${need[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

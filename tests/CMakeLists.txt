@@ -36,6 +36,16 @@ if(VXT_BUILD_TOOL)
   add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:vxt_tool>
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
 endif()
+# the OpenVDB importer against OpenVDB's own sampler, on grids OpenVDB's Python
+# module writes (Debian's python3-openvdb is for /usr/bin/python3)
+if(VXT_HAVE_OPENVDB)
+  add_executable(test_vdb_sampler test_vdb_sampler.cpp)
+  target_compile_options(test_vdb_sampler PRIVATE ${VXT_CXX_WARNINGS})
+  target_compile_definitions(test_vdb_sampler PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(test_vdb_sampler SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(test_vdb_sampler PRIVATE vxt_static ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+  add_test(NAME test_vdb_sampler COMMAND test_vdb_sampler ${CMAKE_CURRENT_BINARY_DIR} /usr/bin/python3)
+endif()
 # the fuzz harnesses replayed over the vectors and saved regressions, under any compiler
 foreach(h open scene nrrd stream)
   add_executable(fuzz_replay_${h} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${h}.c ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)

@@ -382,11 +382,12 @@ static void test_vdb(void) {
         double sa[3], oa[3], ob[3];
         vxt_volume_grid(a, da, sa, oa);
         vxt_volume_grid(b, db, NULL, ob);
-        /* the same 126 x 86 x 154 voxels; the VDB keeps its index-space placement */
-        CHECK(!memcmp(da, db, sizeof da));
+        /* the same 126 x 86 x 154 voxels and one background voxel around them
+         * (OpenVDB's sampler ramps to it); the VDB keeps its index-space placement */
+        CHECK(da[0] == db[0] + 2 && da[1] == db[1] + 2 && da[2] == db[2] + 2);
         CHECK_NEAR(sa[0], 3.3333333, 1e-6);
-        CHECK_NEAR(oa[0], -66 * sa[0], 1e-6);
-        CHECK_NEAR(oa[2], -90 * sa[0], 1e-6);
+        CHECK_NEAR(oa[0], -67 * sa[0], 1e-6);
+        CHECK_NEAR(oa[2], -91 * sa[0], 1e-6);
         /* the u8 copy is the float grid quantized to 1/255: integrals agree to that */
         uint64_t rng = 31;
         double lo[3], hi[3], worst = 0;
@@ -395,7 +396,7 @@ static void test_vdb(void) {
             double o[3], dd[3], oa2[3];
             vxt_random_line(&rng, lo, hi, o, dd);
             for (int k = 0; k < 3; k++)
-                oa2[k] = o[k] - ob[k] + oa[k];
+                oa2[k] = o[k] - ob[k] + oa[k] + sa[0]; /* NRRD voxel 0 is the VDB's dense voxel 1 */
             double x = vxt_volume_integrate(a, oa2, dd, 0, INFINITY),
                    y = vxt_volume_integrate(b, o, dd, 0, INFINITY);
             worst = fmax(worst, fabs(x - y) / (x + 1));
