@@ -151,6 +151,15 @@ static void check_file(const char *name, const double sp[3], const double *rot_o
         double exact = vxt_volume_integrate(v, o, dd, 0, INFINITY), ref = march(oi, dd, sp);
         CHECK_NEAR(exact, ref, 1e-6 * ref + 1e-9);
     }
+    /* and it bakes */
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    vxt_bake_options bo;
+    vxt_bake_options_init(&bo);
+    bo.cells = 4;
+    vxt_texture *t = NULL;
+    CHECK_RC(vxt_bake(&src, &bo, &t, NULL), VXT_OK);
+    vxt_texture_free(t);
     vxt_volume_free(v);
 }
 

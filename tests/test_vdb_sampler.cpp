@@ -97,6 +97,14 @@ static void check_file(const std::string &dir, const char *file, const char *gri
     }
     std::printf("%s '%s': exact integrals vs a BoxSampler march: worst relative %.3g\n", file, grid, wrel);
     CHECK(wrel <= 1e-6);
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    vxt_bake_options bo;
+    vxt_bake_options_init(&bo);
+    bo.cells = 4;
+    vxt_texture *t = nullptr;
+    CHECK(vxt_bake(&src, &bo, &t, nullptr) == VXT_OK);
+    vxt_texture_free(t);
     vxt_volume_free(v);
 }
 
