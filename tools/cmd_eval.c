@@ -34,6 +34,35 @@ static void by_incidence(const vxt_texture *t, const double *o, const double *d,
     }
 }
 
+/* Errors in tau (e1) and transmittance (e2) of vxt's answers tv against the
+ * exact te, and the mean and largest exact tau. */
+static void errors(const double *tv, const double *te, long n, double *e1, double *e2, double *mean_tau,
+                   double *max_tau) {
+    for (long i = 0; i < n; i++) {
+        e1[i] = tv[i] - te[i];
+        e2[i] = exp(-tv[i]) - exp(-te[i]);
+        *mean_tau += te[i];
+        if (te[i] > *max_tau) *max_tau = te[i];
+    }
+    *mean_tau /= (double)n;
+}
+
+/* The object-space lines (o, d) in world space through M, in new arrays; 0 if
+ * out of memory. */
+static int world_lines(const double M[12], const double *o, const double *d, long n, double **ow,
+                       double **dw) {
+    *ow = malloc((size_t)n * 3 * sizeof(double));
+    *dw = malloc((size_t)n * 3 * sizeof(double));
+    if (!*ow || !*dw) return 0;
+    for (long i = 0; i < n; i++)
+        for (int r = 0; r < 3; r++) {
+            const double *p = o + 3 * i, *q = d + 3 * i;
+            (*ow)[3 * i + r] = M[4 * r] * p[0] + M[4 * r + 1] * p[1] + M[4 * r + 2] * p[2] + M[4 * r + 3];
+            (*dw)[3 * i + r] = M[4 * r] * q[0] + M[4 * r + 1] * q[1] + M[4 * r + 2] * q[2];
+        }
+    return 1;
+}
+
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1;
@@ -65,20 +94,9 @@ int cmd_eval(int argc, char **argv) {
     double *ow = o, *dw = d;
     for (long i = 0; i < n; i++)
         vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
-    if (in.has_transform) {
-        ow = malloc((size_t)n * 3 * sizeof(double));
-        dw = malloc((size_t)n * 3 * sizeof(double));
-        if (!ow || !dw) {
-            fprintf(stderr, "%s: out of memory\n", prog);
-            return 1;
-        }
-        const double *M = in.object_to_world;
-        for (long i = 0; i < n; i++)
-            for (int r = 0; r < 3; r++) {
-                const double *p = o + 3 * i, *q = d + 3 * i;
-                ow[3 * i + r] = M[4 * r] * p[0] + M[4 * r + 1] * p[1] + M[4 * r + 2] * p[2] + M[4 * r + 3];
-                dw[3 * i + r] = M[4 * r] * q[0] + M[4 * r + 1] * q[1] + M[4 * r + 2] * q[2];
-            }
+    if (in.has_transform && !world_lines(in.object_to_world, o, d, n, &ow, &dw)) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        return 1;
     }
     /* Best of three passes: the first also pays for page faults on the outputs. */
     double time_vxt = INFINITY, time_ref = INFINITY;
@@ -94,13 +112,7 @@ int cmd_eval(int argc, char **argv) {
         time_ref = el < time_ref ? el : time_ref;
     }
     double mean_tau = 0, max_tau = 0;
-    for (long i = 0; i < n; i++) {
-        e1[i] = tv[i] - te[i];
-        e2[i] = exp(-tv[i]) - exp(-te[i]);
-        mean_tau += te[i];
-        if (te[i] > max_tau) max_tau = te[i];
-    }
-    mean_tau /= (double)n;
+    errors(tv, te, n, e1, e2, &mean_tau, &max_tau);
     double bmax[4] = {0}, bsum2[4] = {0};
     long bcount[4] = {0};
     by_incidence(t, ow, dw, e2, n, bmax, bsum2, bcount);
@@ -138,12 +150,9 @@ int cmd_eval(int argc, char **argv) {
     }
     if (ow != o) free(ow);
     if (dw != d) free(dw);
-    free(o);
-    free(d);
-    free(tv);
-    free(te);
-    free(e1);
-    free(e2);
+    double *bufs[] = {o, d, tv, te, e1, e2};
+    for (size_t i = 0; i < sizeof bufs / sizeof *bufs; i++)
+        free(bufs[i]);
     free_input(&src);
     vxt_texture_free(t);
     return 0;

@@ -135,6 +135,36 @@ static int parse_level(const char *s, void *dst) {
     return 0;
 }
 
+/* What can be checked before any work: the image path and the view; 0 if
+ * fine, else the exit code (after a message). */
+static int check_render_args(const char *out, int have_both, const double eye[3], const double at[3]) {
+    char err[512];
+    if (vxt_tool_check_image_path(out, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        return 1;
+    }
+    if (have_both && eye[0] == at[0] && eye[1] == at[1] && eye[2] == at[2]) {
+        fprintf(stderr, "%s: render: --eye and --at are the same point: no view direction\n", prog);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* tau of every pixel's ray: footprint lookups, a fixed level, or the batch. */
+static void trace_pixels(const vxt_texture *t, const camera *cam, size_t np, const double *origins,
+                         const double *dirs, int footprint, double level, double *taus) {
+    /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
+    double spread = 2 * cam->tanh / cam->h;
+    if (footprint)
+        for (size_t i = 0; i < np; i++)
+            taus[i] = vxt_trace_footprint(t, origins + 3 * i, dirs + 3 * i, 0, spread, NULL);
+    else if (level >= 0)
+        for (size_t i = 0; i < np; i++)
+            taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, level, NULL);
+    else
+        vxt_trace_batch(t, np, origins, dirs, taus, NULL);
+}
+
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1;
@@ -165,14 +195,8 @@ int cmd_render(int argc, char **argv) {
         return EXIT_USAGE;
     }
     char err[512];
-    if (vxt_tool_check_image_path(out, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: %s\n", prog, err);
-        return 1;
-    }
-    if (have_eye && have_at && eye[0] == at[0] && eye[1] == at[1] && eye[2] == at[2]) {
-        fprintf(stderr, "%s: render: --eye and --at are the same point: no view direction\n", prog);
-        return EXIT_USAGE;
-    }
+    int bad = check_render_args(out, have_eye && have_at, eye, at);
+    if (bad) return bad;
     vxt_texture *t = open_or_die(path);
     input refin; /* the reference is read before anything is rendered */
     memset(&refin, 0, sizeof refin);
@@ -212,16 +236,7 @@ int cmd_render(int argc, char **argv) {
             memcpy(origins + 3 * i, eye, sizeof eye);
         }
     double t0 = tool_now_s();
-    /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
-    double spread = 2 * cam.tanh / h;
-    if (footprint)
-        for (size_t i = 0; i < np; i++)
-            taus[i] = vxt_trace_footprint(t, origins + 3 * i, dirs + 3 * i, 0, spread, NULL);
-    else if (level >= 0)
-        for (size_t i = 0; i < np; i++)
-            taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, level, NULL);
-    else
-        vxt_trace_batch(t, np, origins, dirs, taus, NULL);
+    trace_pixels(t, &cam, np, origins, dirs, footprint, level, taus);
     double tv = tool_now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);

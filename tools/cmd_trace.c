@@ -49,6 +49,30 @@ static vxt_texture *stream_stdin_or_die(int partial) {
     return t;
 }
 
+/* "ox oy oz dx dy dz" into v; 0 (with a message) if it is not six finite
+ * numbers with a non-zero direction. */
+static int parse_ray(char *p, double v[6], const char *rname, long ln) {
+    int n = 0;
+    char *e = p;
+    for (; n < 6; n++) {
+        errno = 0;
+        v[n] = strtod(e, &p);
+        if (p == e || errno || !isfinite(v[n])) break;
+        e = p;
+    }
+    while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n')
+        e++;
+    if (n != 6 || *e) {
+        fprintf(stderr, "%s: %s:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, rname, ln);
+        return 0;
+    }
+    if (v[3] == 0 && v[4] == 0 && v[5] == 0) { /* the library answers a miss; a user typed a mistake */
+        fprintf(stderr, "%s: %s:%ld: the direction (dx dy dz) is zero\n", prog, rname, ln);
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
     int verbose = 0, partial = 0, lazy = 0, have_fp = 0;
@@ -103,23 +127,7 @@ int cmd_trace(int argc, char **argv) {
             p++;
         if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
         double v[6];
-        int n = 0;
-        char *e = p;
-        for (; n < 6; n++) {
-            errno = 0;
-            v[n] = strtod(e, &p);
-            if (p == e || errno || !isfinite(v[n])) break;
-            e = p;
-        }
-        while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n')
-            e++;
-        if (n != 6 || *e) {
-            fprintf(stderr, "%s: %s:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, rname, ln);
-            rc = 1;
-            break;
-        }
-        if (v[3] == 0 && v[4] == 0 && v[5] == 0) { /* the library answers a miss; a user typed a mistake */
-            fprintf(stderr, "%s: %s:%ld: the direction (dx dy dz) is zero\n", prog, rname, ln);
+        if (!parse_ray(p, v, rname, ln)) {
             rc = 1;
             break;
         }
