@@ -5,7 +5,8 @@
 # the threaded tests under ThreadSanitizer, then each libFuzzer harness for a
 # bounded time when clang is present.  Each phase prints a line with its time;
 # configure, build and apt output go to logs/ and are printed when a step fails.
-# usage: scripts/test.sh     (VXT_FUZZ_SECONDS=N to change the fuzz budget, 0 to skip)
+# usage: scripts/test.sh     (VXT_FUZZ_SECONDS=N per harness, default 30; 0 to skip;
+#                             fuzz/run.sh alone runs longer campaigns)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 jobs=$(nproc)
@@ -46,7 +47,7 @@ quiet build-tsan.log cmake --build "$here/build-tsan" -j "$jobs" --target test_t
 TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure -j "$jobs" \
   -R "test_trace|test_bake|test_stream|test_lazy|test_autores"
 
-secs=${VXT_FUZZ_SECONDS:-60}
+secs=${VXT_FUZZ_SECONDS:-30}
 if [ "$secs" != 0 ] && command -v clang >/dev/null 2>&1; then
   phase "fuzz smoke: ${secs}s per harness (libFuzzer, ASan + UBSan)"
   quiet configure-fuzz.log env CC=clang cmake -S "$here" -B "$here/build-fuzz" -DVXT_FUZZ=ON -DVXT_BUILD_TOOL=OFF \

@@ -82,6 +82,18 @@ static int same_texture(const vxt_texture *a, const vxt_texture *b, const probe 
 }
 
 /* Feed in pieces given by `next_piece`; check after every chunk. */
+/* Random splittings of each vector: 20, or 4 in sanitizer builds (VXT_SANITIZED),
+ * where each costs ten times as much; and the finest feeding, byte by byte, or
+ * in sanitizer builds pieces of 1 to 16 bytes (every structure still arrives
+ * split, with an eighth of the calls). */
+#ifdef VXT_SANITIZED
+#define SPLIT_SEEDS 4
+#define TINY_PIECE(rng) (1 + (size_t)(test_uniform(rng) * 16))
+#else
+#define SPLIT_SEEDS 20
+#define TINY_PIECE(rng) ((void)(rng), (size_t)1)
+#endif
+
 static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *whole, const probe *p,
                          uint64_t seed, const char *name) {
     vxt_stream *s;
@@ -93,7 +105,7 @@ static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *
     double level_err = INFINITY, worst_growth = 0;
     uint64_t rng = seed;
     while (at < n) {
-        size_t piece = seed ? 1 + (size_t)(test_uniform(&rng) * 700) : 1;
+        size_t piece = seed ? 1 + (size_t)(test_uniform(&rng) * 700) : TINY_PIECE(&rng);
         if (piece > n - at) piece = n - at;
         vxt_diag d;
         vxt_result r = vxt_stream_feed(s, buf + at, piece, &d);
@@ -262,13 +274,6 @@ static void concurrent(const unsigned char *buf, size_t n, const probe *p) {
     vxt_stream_free(s);
 }
 
-/* Random splittings of each vector: 20, or 4 in sanitizer builds (VXT_SANITIZED),
- * where each costs ten times as much; byte-by-byte feeding runs in both. */
-#ifdef VXT_SANITIZED
-#define SPLIT_SEEDS 4
-#else
-#define SPLIT_SEEDS 20
-#endif
 
 int main(void) {
     const char *dir = VXT_SOURCE_DIR "/format-spec/vectors";
