@@ -171,6 +171,26 @@ else
   fail "$DATA not found (the real-volume checks need ../shared beside the clone)"
 fi
 
+# a rotated grid (NRRD space directions) keeps its world placement through the
+# texture's transform: eval and render compare in the right space, so the errors
+# match those of the same voxels axis-aligned
+if command -v python3 >/dev/null 2>&1; then
+  for form in plain rotated; do
+    if [ $form = plain ]; then dirs="(0.5,0,0) (0,0.5,0) (0,0,0.5)"; else dirs="(0,0.5,0) (-0.5,0,0) (0,0,0.5)"; fi
+    printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nspace dimension: 3\nspace directions: %s\nspace origin: (3,1,2)\nencoding: raw\n\n' "$dirs" > "$W/$form.nrrd"
+    python3 -c "import math,sys; sys.stdout.buffer.write(bytes(int(250*math.exp(-((x-3.5)**2+(y-3.5)**2+(z-3.5)**2)/6)) for z in range(8) for y in range(8) for x in range(8)))" >> "$W/$form.nrrd"
+    "$VXT" bake "$W/$form.nrrd" -o "$W/$form.vxt" --cells 8 -q || fail "bake $form nrrd"
+    "$VXT" eval "$W/$form.vxt" --reference "$W/$form.nrrd" --rays 3000 --json > "$W/$form.json" || fail "eval $form"
+  done
+  "$VXT" info "$W/rotated.vxt" | grep -q "transform:     object-to-world affine" || fail "rotated nrrd: no transform"
+  python3 -c "
+import json, sys
+p, r = (json.load(open(sys.argv[i]))['dT']['p99'] for i in (1, 2))
+sys.exit(0 if r <= 1.5 * p + 1e-4 else 1)" "$W/plain.json" "$W/rotated.json" || fail "rotated nrrd: eval error differs from the axis-aligned grid's"
+  "$VXT" render "$W/rotated.vxt" -o "$W/rot.png" --size 32 32 --reference "$W/rotated.nrrd" > "$W/rot.txt" || fail "render rotated"
+  awk '/image \|dT\|/ { if ($4 + 0 > 0.02) exit 1 }' "$W/rot.txt" || fail "rotated nrrd: render reference in the wrong space ($(tail -1 "$W/rot.txt"))"
+fi
+
 # checks before work: a bad output, reference or view is refused before anything
 # is rendered or baked, and nothing is written
 expect_refusal() { # what, expected message, command...

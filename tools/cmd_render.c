@@ -69,6 +69,7 @@ typedef struct view {
     const double *eye;
     int w, h;
     const double *dirs; /* one per pixel centre */
+    const double *w2o;  /* world to the reference's (the texture's object) space, or NULL */
 } view;
 
 /* IMG-ref (the exact answer, spp x spp stratified rays a pixel) and IMG-err
@@ -91,7 +92,22 @@ static int render_reference(const view *v, const float *img, const char *out, co
                         memcpy(d, v->dirs + 3 * ((size_t)y * w + x), sizeof d);
                     else
                         camera_ray(v->cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
-                    sum += exp(-vxt_source_integrate(&refin->src, v->eye, d, 0, INFINITY));
+                    double e[3], q[3];
+                    if (v->w2o) { /* the reference lives in the texture's object space */
+                        const double *M = v->w2o;
+                        for (int r = 0; r < 3; r++) {
+                            e[r] = M[4 * r] * v->eye[0] + M[4 * r + 1] * v->eye[1] +
+                                   M[4 * r + 2] * v->eye[2] + M[4 * r + 3];
+                            q[r] = M[4 * r] * d[0] + M[4 * r + 1] * d[1] + M[4 * r + 2] * d[2];
+                        }
+                        double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]); /* object lengths */
+                        for (int r = 0; r < 3; r++)
+                            q[r] /= l;
+                    } else {
+                        memcpy(e, v->eye, sizeof e);
+                        memcpy(q, d, sizeof q);
+                    }
+                    sum += exp(-vxt_source_integrate(&refin->src, e, q, 0, INFINITY));
                 }
             rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
         }
@@ -248,7 +264,7 @@ int cmd_render(int argc, char **argv) {
     printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
            footprint ? " (footprint lookups)" : "");
     if (ref && rc == 0) {
-        view v = {&cam, eye, w, h, dirs};
+        view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL};
         rc = render_reference(&v, img, out, &refin, spp);
     }
     if (ref) free_input(&refin);
