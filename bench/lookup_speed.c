@@ -1,7 +1,7 @@
 /* Lookup speed of .vxt files on the same random lines: single vxt_trace calls
  * against vxt_trace_batch, one thread, best of five passes.  Prints a
  * Markdown table.  usage: vxt_lookup_speed [--rays N] FILE.vxt...
- * Lines: isotropic uniform random lines through each file's box (tools/stats.h). */
+ * Lines: isotropic uniform random lines through each file's box (vxt_random_line). */
 #include "../tools/stats.h"
 #include "vxt.h"
 

@@ -472,8 +472,8 @@ typedef struct vxt_chunk_info {
 /* Number of chunks of the file a texture was opened from (0 for a baked texture). */
 VXT_API size_t vxt_texture_chunk_count(const vxt_texture *t);
 /* Read, CRC-check and decode chunk i of a lazily opened texture (not cached);
- * VXT_OK for a texture opened whole (its chunks were checked then).  How `vxt
- * verify` names each damaged chunk. */
+ * VXT_OK for a texture opened whole or streamed (its chunks are checked as they
+ * are read).  How `vxt verify` names each damaged chunk. */
 VXT_API vxt_result vxt_texture_check_chunk(const vxt_texture *t, size_t i, vxt_diag *diag);
 /* The i-th chunk in file order; returns 0 if i is out of range. */
 VXT_API int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
