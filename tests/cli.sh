@@ -229,6 +229,9 @@ printf '\377' | dd of="$W/dmg.vxt" bs=1 seek=$((size - 100)) conv=notrunc 2> /de
 "$VXT" verify "$W/dmg.vxt" > "$W/dmg.txt" && fail "verify: damaged chunk accepted"
 grep -q "FAILED: chunk [0-9]* (level" "$W/dmg.txt" || fail "verify: names the chunk"
 grep -q "1 of 18 chunks damaged" "$W/dmg.txt" || fail "verify: counts the damage"
+"$VXT" info --chunks "$W/dmg.vxt" > "$W/dmg-info.txt" || fail "info --chunks on a damaged chunk"
+[ "$(grep -c " DAMAGED: chunk" "$W/dmg-info.txt")" -eq 1 ] || fail "info --chunks: marks the damaged chunk"
+[ "$(grep -c " ok$" "$W/dmg-info.txt")" -eq 17 ] || fail "info --chunks: marks the others ok"
 
 if [ $fails -ne 0 ]; then echo "cli: $fails failure(s)"; exit 1; fi
 echo "cli: all checks passed"

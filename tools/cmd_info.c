@@ -159,13 +159,17 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
     printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
     if (chunks) {
         static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant", "quant-rc"};
-        printf("  #     level face  j0    k0    tile    codec     offset        stored      raw\n");
+        printf("  #     level face  j0    k0    tile    codec     offset        stored      raw         "
+               "check\n");
         for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
             vxt_chunk_info c;
             vxt_texture_chunk(t, i, &c);
-            printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %llu\n", i, c.level, c.face,
-                   c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?", (unsigned long long)c.offset,
-                   (unsigned long long)c.stored_size, (unsigned long long)c.raw_size);
+            vxt_diag d;
+            int ok = vxt_texture_check_chunk(t, i, &d) == VXT_OK; /* each chunk read and decoded */
+            printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %-11llu %s%s\n", i, c.level,
+                   c.face, c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?",
+                   (unsigned long long)c.offset, (unsigned long long)c.stored_size,
+                   (unsigned long long)c.raw_size, ok ? "ok" : "DAMAGED: ", ok ? "" : d.message);
         }
     }
 }
