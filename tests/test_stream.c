@@ -89,9 +89,11 @@ static int same_texture(const vxt_texture *a, const vxt_texture *b, const probe 
 #ifdef VXT_SANITIZED
 #define SPLIT_SEEDS 4
 #define TINY_PIECE(rng) (1 + (size_t)(test_uniform(rng) * 16))
+#define DAMAGE_STRIDE 61 /* bit flips fed to the stream: every byte of the first 384, then every 61st */
 #else
 #define SPLIT_SEEDS 20
 #define TINY_PIECE(rng) ((void)(rng), (size_t)1)
+#define DAMAGE_STRIDE 7
 #endif
 
 static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *whole, const probe *p,
@@ -201,7 +203,7 @@ static void truncations(const unsigned char *buf, size_t n, const vxt_texture *w
 static void damaged(const unsigned char *buf, size_t n, const char *name) {
     unsigned char *b = malloc(n + 1);
     long flips = 0, refused = 0, same_code = 0;
-    for (size_t i = 0; i < n; i += (n > 4000 ? 7 : 1))
+    for (size_t i = 0; i < n; i += (n > 4000 && i >= 384 ? DAMAGE_STRIDE : 1))
         for (int bit = 0; bit < 8; bit += 3) {
             memcpy(b, buf, n);
             b[i] ^= (unsigned char)(1u << bit);
