@@ -11,6 +11,14 @@
 
 #include "internal.h"
 
+/* One axis of an interpolation kernel: `n` weights on consecutive samples
+ * from `i0` (n = 2 linear, 4 cubic). */
+typedef struct vxt__axis {
+    size_t i0;
+    int n;
+    float w[4];
+} vxt__axis;
+
 /* Where a world ray meets the box and the table coordinates of its line. */
 typedef struct vxt__entry {
     int face, faces_on; /* where the ray enters */
@@ -21,6 +29,10 @@ typedef struct vxt__entry {
      * direction a, b); face pairs (u, v on f, u, v on g) */
     int f, g;
     double x[4];
+    /* the level-0 kernel axes, when a batch's prefetch already computed them
+     * (have_axes; 0 from vxt__ray_entry): the lookup then reuses them */
+    int have_axes;
+    vxt__axis ax[4];
 } vxt__entry;
 
 struct vxt__tap;
@@ -50,7 +62,7 @@ typedef struct vxt__kind {
     int (*lookup_checked)(const vxt_texture *t, int l, const vxt__entry *e, float *out);
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
-    void (*prefetch)(const vxt_texture *t, const vxt__entry *e);
+    void (*prefetch)(const vxt_texture *t, vxt__entry *e);
     /* Direction step of level 0 in radians for footprint selection (0: the
      * kind's directions are resolved by its spatial grid). */
     double (*dir_step)(const vxt_texture *t);
@@ -108,14 +120,6 @@ int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double 
  * face-local unit direction dl. */
 double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
                        const double dl[3]);
-
-/* One axis of an interpolation kernel: `n` weights on consecutive samples
- * from `i0` (n = 2 linear, 4 cubic). */
-typedef struct vxt__axis {
-    size_t i0;
-    int n;
-    float w[4];
-} vxt__axis;
 
 /* Linear weights at fractional sample coordinate f of an axis of `count`
  * samples, clamped to the table (NaN clamps low). */

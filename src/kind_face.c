@@ -82,7 +82,7 @@ static float lookup_cubic(const vxt__level *L, double pos_bias, int face, double
 
 /* Start fetching the rows a level-0 lookup at e reads: four spatial samples,
  * four direction rows each (two bilinear), four samples a row. */
-static void prefetch(const vxt_texture *t, const vxt__entry *e) {
+static void prefetch(const vxt_texture *t, vxt__entry *e) {
     const vxt__level *L = &t->lv[0];
     int face = e->f;
     uint32_t J = L->grid[face][0], K = L->grid[face][1];

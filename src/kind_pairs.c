@@ -131,6 +131,22 @@ static inline void pair_axes(const vxt_texture *t, const vxt__level *L, const vx
     axis_of(L, e->g, 1, e->x[3], cubic, &ax[3]);
 }
 
+#if defined(__GNUC__)
+typedef float v4f __attribute__((vector_size(16)));
+static inline v4f load4(const float *p) {
+    v4f v;
+    memcpy(&v, p, sizeof v); /* unaligned */
+    return v;
+}
+/* The 4 x 4 exit block of one entry node's run against the exit weights
+ * (wx[y] = kv.w[y] * ju.w): four vector multiply-adds. */
+static inline float exit_sum4(const float *r, size_t row, const v4f wx[4]) {
+    v4f s =
+        load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] + load4(r + 3 * row) * wx[3];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+#endif
+
 /* The exit-grid part of the kernel in one entry node's run. */
 static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju, const vxt__axis *kv) {
     float s = 0;
@@ -152,39 +168,65 @@ static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju,
 }
 
 /* Quadrilinear (16 values) or extrapolated Catmull-Rom (256) over entry node
- * and exit node; `checked` reads cells through the accessor. */
+ * and exit node; `checked` reads cells through the accessor.  Both paths add
+ * in the same order (exit block, then entry j, then entry k), so resident,
+ * streamed and lazy textures answer bit for bit alike. */
 static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int checked, float *out) {
     const vxt__level *L = &t->lv[l];
     int f = e->f, g = e->g;
-    vxt__axis ax[4];
-    pair_axes(t, L, e, ax);
-    size_t per = L->per_cell[f], off = L->exit_off[f][g], row = L->grid[g][0];
+    vxt__axis axes[4];
+    const vxt__axis *ax = axes;
+    if (l == 0 && e->have_axes)
+        ax = e->ax;
+    else
+        pair_axes(t, L, e, axes);
+    size_t per = L->per_cell[f], off = L->exit_off[f][g] + ax[3].i0 * L->grid[g][0] + ax[2].i0,
+           row = L->grid[g][0];
     uint32_t J = L->grid[f][0];
+#if defined(__GNUC__)
+    const int vec = ax[2].n == 4 && ax[3].n == 4;
+    v4f wx[4];
+    if (vec) {
+        v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]};
+        for (int y = 0; y < 4; y++)
+            wx[y] = ju * ax[3].w[y];
+    }
+#endif
     float sum = 0;
     int ok = 1;
     if (checked) vxt__cells_lock(t);
-    for (int b = 0; b < ax[1].n && ok; b++)
+    for (int b = 0; b < ax[1].n && ok; b++) {
+        float sb = 0;
+        uint32_t k = (uint32_t)(ax[1].i0 + (size_t)b);
         for (int a = 0; a < ax[0].n; a++) {
-            float w = ax[0].w[a] * ax[1].w[b];
-            if (w == 0) continue;
-            uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a), k = (uint32_t)(ax[1].i0 + (size_t)b);
+            if (ax[0].w[a] == 0 || ax[1].w[b] == 0) continue; /* the border kernels' zero taps */
+            uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a);
             const float *cell = checked ? vxt__cell(t, l, f, j, k) : L->tab[f] + ((size_t)k * J + j) * per;
             if (!cell) {
                 ok = 0;
                 break;
             }
-            sum += w * exit_sum(cell + off, row, &ax[2], &ax[3]);
+#if defined(__GNUC__)
+            if (vec) {
+                sb += ax[0].w[a] * exit_sum4(cell + off, row, wx);
+                continue;
+            }
+#endif
+            sb += ax[0].w[a] * exit_sum(cell + off - ax[3].i0 * row - ax[2].i0, row, &ax[2], &ax[3]);
         }
+        sum += ax[1].w[b] * sb;
+    }
     if (checked) vxt__cells_unlock(t);
     *out = sum > 0 ? sum : 0; /* the cubic overshoots below 0 next to sharp edges */
     return ok;
 }
 
-static void prefetch(const vxt_texture *t, const vxt__entry *e) {
+static void prefetch(const vxt_texture *t, vxt__entry *e) {
     const vxt__level *L = &t->lv[0];
     int f = e->f, g = e->g;
-    vxt__axis ax[4];
+    vxt__axis *ax = e->ax;
     pair_axes(t, L, e, ax);
+    e->have_axes = 1; /* the lookup at level 0 reuses them */
     size_t per = L->per_cell[f], row = L->grid[g][0];
     const float *base = L->tab[f] + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
     for (int b = 0; b < ax[1].n; b++)

@@ -62,6 +62,7 @@ static float lookup_coords(const vxt_texture *t, int face, double u, double v, d
     vxt__entry e;
     e.f = face;
     e.g = -1;
+    e.have_axes = 0;
     e.x[0] = u;
     e.x[1] = v;
     e.x[2] = fa;
@@ -174,6 +175,7 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
     memcpy(e->dn, dn, sizeof dn);
     e->t0 = t0;
     e->t1 = t1;
+    e->have_axes = 0;
     vxt__kind_of(t)->coords(t, o, d, dn, t0, t1, e);
     return 1;
 }
