@@ -296,11 +296,19 @@ double vxt_trace_level(const vxt_texture *t, const double origin[3], const doubl
 #ifndef BATCH_BLOCK
 #define BATCH_BLOCK 16
 #endif
+#ifndef BATCH_RESIDENT_BYTES
+#define BATCH_RESIDENT_BYTES ((uint64_t)1 << 20)
+#endif
 
 void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
                      double *transmittance) {
     const vxt__kind *K = vxt__kind_of(t);
-    if (vxt__incomplete(t) || !K->prefetch) {
+    /* tables that stay in a core's cache: the prefetch pass would cost more
+     * than it hides (measured 0.73-0.85x of single calls at 0.2-0.4 MB) */
+    uint64_t bytes = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        bytes += vxt__level_face_values(&t->lv[0], f) * sizeof(float);
+    if (vxt__incomplete(t) || !K->prefetch || bytes <= BATCH_RESIDENT_BYTES) {
         for (size_t i = 0; i < n; i++) {
             double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL, NULL);
             tau[i] = v;
