@@ -180,11 +180,11 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
         ax = e->ax;
     else
         pair_axes(t, L, e, axes);
-    size_t per = L->per_cell[f], off = L->exit_off[f][g] + ax[3].i0 * L->grid[g][0] + ax[2].i0,
-           row = L->grid[g][0];
+    size_t per = L->per_cell[f], row = L->grid[g][0], off = L->exit_off[f][g];
     uint32_t J = L->grid[f][0];
 #if defined(__GNUC__)
     const int vec = ax[2].n == 4 && ax[3].n == 4;
+    const size_t win = ax[3].i0 * row + ax[2].i0; /* the exit window's first value in a run */
     v4f wx[4];
     if (vec) {
         v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]};
@@ -196,10 +196,11 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
     int ok = 1;
     if (checked) vxt__cells_lock(t);
     for (int b = 0; b < ax[1].n && ok; b++) {
+        if (ax[1].w[b] == 0) continue; /* the border kernels' zero taps */
         float sb = 0;
         uint32_t k = (uint32_t)(ax[1].i0 + (size_t)b);
         for (int a = 0; a < ax[0].n; a++) {
-            if (ax[0].w[a] == 0 || ax[1].w[b] == 0) continue; /* the border kernels' zero taps */
+            if (ax[0].w[a] == 0) continue;
             uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a);
             const float *cell = checked ? vxt__cell(t, l, f, j, k) : L->tab[f] + ((size_t)k * J + j) * per;
             if (!cell) {
@@ -208,11 +209,11 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
             }
 #if defined(__GNUC__)
             if (vec) {
-                sb += ax[0].w[a] * exit_sum4(cell + off, row, wx);
+                sb += ax[0].w[a] * exit_sum4(cell + off + win, row, wx);
                 continue;
             }
 #endif
-            sb += ax[0].w[a] * exit_sum(cell + off - ax[3].i0 * row - ax[2].i0, row, &ax[2], &ax[3]);
+            sb += ax[0].w[a] * exit_sum(cell + off, row, &ax[2], &ax[3]);
         }
         sum += ax[1].w[b] * sb;
     }

@@ -11,7 +11,7 @@ vxt_result vxt__build_levels(vxt_texture *t, int count, vxt_diag *diag) {
             vxt__free(t->ap, t->lv[l].tab[f]);
             t->lv[l].tab[f] = NULL;
         }
-    vxt__store_drop(t); /* a file's chunk index and flags no longer describe these levels */
+    vxt__store_free(t); /* a file's chunk index and flags no longer describe these levels */
     t->level_count = count ? count : vxt__kind_of(t)->default_levels(t);
     VXT__FAIL_IF(!vxt__texture_prepare(t), diag, VXT_ERR_INVALID_ARG, "levels: invalid geometry");
     for (int l = 1; l < t->level_count; l++) {

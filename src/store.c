@@ -38,10 +38,6 @@ void vxt__store_free(vxt_texture *t) {
     t->store = NULL;
 }
 
-void vxt__store_drop(vxt_texture *t) {
-    vxt__store_free(t);
-}
-
 int vxt__incomplete(const vxt_texture *t) {
     const struct vxt__store *s = t->store;
     return s && (s->lazy || (s->ready && atomic_load_explicit(&s->partial, memory_order_acquire)));

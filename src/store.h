@@ -26,11 +26,9 @@ struct vxt__store {
 vxt_result vxt__store_attach(vxt_texture *t, size_t count, vxt_diag *diag);
 /* Readiness flags for a stream, all clear. */
 vxt_result vxt__store_stream(vxt_texture *t, vxt_diag *diag);
-/* Free t's store (the texture destructor). */
+/* Free t's store: the texture destructor, and the levels builder (the file's
+ * index and flags no longer describe the tables it builds). */
 void vxt__store_free(vxt_texture *t);
-/* The levels builder: the file's index and flags no longer describe the tables
- * (only on a complete, resident texture). */
-void vxt__store_drop(vxt_texture *t);
 
 static inline size_t vxt__chunk_count(const vxt_texture *t) {
     return t->store ? t->store->chunk_count : 0;

@@ -119,10 +119,12 @@ static void test_truncations_and_flips(const unsigned char *good, size_t n) {
         flips++;
         vxt_result fr = try_open(b, n, NULL, &d);
         flip_refused += fr != VXT_OK;
-        if (fr == VXT_OK && flips - flip_refused < 5) fprintf(stderr, "flip at byte %zu bit %d accepted\n", i, bit);
+        if (fr == VXT_OK && flips - flip_refused < 5)
+            fprintf(stderr, "flip at byte %zu bit %d accepted\n", i, bit);
     }
     printf("%zu-byte file: %ld truncations and %ld single-bit flips (%s), all refused: %s\n", n, tried, flips,
-           sampled ? "a seeded sample: the sanitizer build" : "every one", flip_refused == flips ? "yes" : "NO");
+           sampled ? "a seeded sample: the sanitizer build" : "every one",
+           flip_refused == flips ? "yes" : "NO");
     CHECK(flip_refused == flips);
     free(b);
 }

@@ -72,23 +72,11 @@ static double field(const double x[3]) {
  * space over the part of the line inside the lattice (the field is cut at its
  * border, a jump the midpoint rule must not straddle); kinks inside cost O(h^2). */
 static double march(const double o[3], const double d[3], const double sp[3]) {
+    const double lo[3] = {0, 0, 0}, hi[3] = {(NX - 1) * sp[0], (NY - 1) * sp[1], (NZ - 1) * sp[2]};
     const int n[3] = {NX, NY, NZ};
-    double t0 = 0, t1 = 1e30;
-    for (int a = 0; a < 3; a++) {
-        double top = (n[a] - 1) * sp[a];
-        if (d[a] == 0) {
-            if (o[a] < 0 || o[a] > top) return 0;
-            continue;
-        }
-        double ta = (0 - o[a]) / d[a], tb = (top - o[a]) / d[a];
-        if (ta > tb) {
-            double x = ta;
-            ta = tb;
-            tb = x;
-        }
-        t0 = ta > t0 ? ta : t0;
-        t1 = tb < t1 ? tb : t1;
-    }
+    double t0, t1;
+    if (!test_clip(lo, hi, o, d, &t0, &t1)) return 0;
+    if (t0 < 0) t0 = 0;
     if (!(t1 > t0)) return 0;
     const long steps = 200000;
     const double h = (t1 - t0) / steps;
@@ -169,14 +157,18 @@ static void make_values(void) {
         vals[i] = (float)(2 * test_uniform(&rng));
 }
 
-static void test_unu_files(void) {
+/* Whether unu is here; a skip is said, and in CI (which installs teem-apps,
+ * scripts/deps.sh) it is a failure. */
+static int have_unu(void) {
     find_unu();
-    if (!unu[0]) {
-        /* CI installs teem-apps (scripts/deps.sh): missing there is a failure */
-        printf("SKIP: teem's unu not found (Debian teem-apps)\n");
-        CHECK(getenv("CI") == NULL);
-        return;
-    }
+    if (unu[0]) return 1;
+    printf("SKIP: teem's unu not found (Debian teem-apps)\n");
+    CHECK(getenv("CI") == NULL);
+    return 0;
+}
+
+static void test_unu_files(void) {
+    if (!have_unu()) return;
     make_values();
     write_file("unu-v.raw", NULL, 0);
     static const char skip[100] = "a 100-byte preamble before the samples";
@@ -205,12 +197,7 @@ static void test_unu_files(void) {
 /* What unu writes that is not a scalar density, and a sheared grid, are
  * refused with the field named. */
 static void test_unu_refusals(void) {
-    find_unu();
-    if (!unu[0]) {
-        printf("SKIP: teem's unu not found (Debian teem-apps)\n");
-        CHECK(getenv("CI") == NULL);
-        return;
-    }
+    if (!have_unu()) return;
     make_values();
     write_file("unu-r.raw", NULL, 0);
     static const struct {

@@ -24,18 +24,7 @@ static void test_gaussian_closed_form(void) {
         vxt_random_line(&rng, lo, hi, o, d);
         double exact = vxt_scene_integrate(s, o, d, 0, INFINITY);
         /* clip by hand: the Simpson reference must see the same segment */
-        a = -INFINITY;
-        b = INFINITY;
-        for (int k = 0; k < 3; k++) {
-            double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
-            if (ta > tb) {
-                double x = ta;
-                ta = tb;
-                tb = x;
-            }
-            a = ta > a ? ta : a;
-            b = tb < b ? tb : b;
-        }
+        if (!test_clip(lo, hi, o, d, &a, &b)) a = b = 0;
         /* stay a hair inside the box: the density is clipped to it */
         double in = 1e-12 * (b - a);
         double ref = b > a ? simpson(s, o, d, a + in, b - in, 20000) : 0;

@@ -87,13 +87,13 @@ static int same_texture(const vxt_texture *a, const vxt_texture *b, const probe 
  * in sanitizer builds pieces of 1 to 16 bytes (every structure still arrives
  * split, with an eighth of the calls). */
 #ifdef VXT_SANITIZED
-#define SPLIT_SEEDS 4
+#define SPLIT_SEEDS     4
 #define TINY_PIECE(rng) (1 + (size_t)(test_uniform(rng) * 16))
-#define DAMAGE_STRIDE 61 /* bit flips fed to the stream: every byte of the first 384, then every 61st */
+#define DAMAGE_STRIDE   61 /* bit flips fed to the stream: every byte of the first 384, then every 61st */
 #else
-#define SPLIT_SEEDS 20
+#define SPLIT_SEEDS     20
 #define TINY_PIECE(rng) ((void)(rng), (size_t)1)
-#define DAMAGE_STRIDE 7
+#define DAMAGE_STRIDE   7
 #endif
 
 static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *whole, const probe *p,
@@ -275,7 +275,6 @@ static void concurrent(const unsigned char *buf, size_t n, const probe *p) {
     CHECK_RC(vxt_stream_finish(s, NULL), VXT_OK);
     vxt_stream_free(s);
 }
-
 
 int main(void) {
     const char *dir = VXT_SOURCE_DIR "/format-spec/vectors";

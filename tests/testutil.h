@@ -97,6 +97,32 @@ static inline vxt_scene *test_cloud_scene(void) {
     return s;
 }
 
+/* The parameter interval [*t0, *t1] of line o + t d inside box [lo, hi],
+ * computed here rather than by the library so that a test's reference
+ * integration is independent of it; 0 if the line misses.  d has no zero
+ * component where a line could run in a face plane. */
+static inline int test_clip(const double lo[3], const double hi[3], const double o[3], const double d[3],
+                            double *t0, double *t1) {
+    double a = -INFINITY, b = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        if (d[k] == 0) {
+            if (o[k] < lo[k] || o[k] > hi[k]) return 0;
+            continue;
+        }
+        double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+        if (ta > tb) {
+            double x = ta;
+            ta = tb;
+            tb = x;
+        }
+        a = ta > a ? ta : a;
+        b = tb < b ? tb : b;
+    }
+    *t0 = a;
+    *t1 = b;
+    return b > a;
+}
+
 /* Bake a scene with the given options; a failure ends the test program. */
 static inline vxt_texture *test_bake_with(const vxt_scene *s, const vxt_bake_options *o) {
     vxt_source src;
@@ -156,6 +182,5 @@ static inline int test_tent(uint32_t n_in, uint32_t n_out, int centres, uint32_t
         w[i] /= sum;
     return m;
 }
-
 
 #endif

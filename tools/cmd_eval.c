@@ -55,11 +55,7 @@ static int world_lines(const double M[12], const double *o, const double *d, lon
     *dw = malloc((size_t)n * 3 * sizeof(double));
     if (!*ow || !*dw) return 0;
     for (long i = 0; i < n; i++)
-        for (int r = 0; r < 3; r++) {
-            const double *p = o + 3 * i, *q = d + 3 * i;
-            (*ow)[3 * i + r] = M[4 * r] * p[0] + M[4 * r + 1] * p[1] + M[4 * r + 2] * p[2] + M[4 * r + 3];
-            (*dw)[3 * i + r] = M[4 * r] * q[0] + M[4 * r + 1] * q[1] + M[4 * r + 2] * q[2];
-        }
+        tool_xform(M, o + 3 * i, d + 3 * i, *ow + 3 * i, *dw + 3 * i);
     return 1;
 }
 

@@ -74,11 +74,10 @@ typedef struct view {
 
 /* IMG-ref (the exact answer, spp x spp stratified rays a pixel) and IMG-err
  * beside the rendered image, and the image's error statistics. */
-static int render_reference(const view *v, const float *img, const char *out, const input *ref, int spp) {
+static int render_reference(const view *v, const float *img, const char *out, const input *refin, int spp) {
     int w = v->w, h = v->h, rc = 0;
     size_t n = (size_t)w * h;
     char err[512];
-    const input *refin = ref;
     float *rimg = malloc(n * sizeof(float)), *eimg = malloc(n * sizeof(float));
     double *errs = malloc(n * sizeof(double));
     if (!rimg || !eimg || !errs) exit(1);
@@ -94,12 +93,7 @@ static int render_reference(const view *v, const float *img, const char *out, co
                         camera_ray(v->cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
                     double e[3], q[3];
                     if (v->w2o) { /* the reference lives in the texture's object space */
-                        const double *M = v->w2o;
-                        for (int r = 0; r < 3; r++) {
-                            e[r] = M[4 * r] * v->eye[0] + M[4 * r + 1] * v->eye[1] +
-                                   M[4 * r + 2] * v->eye[2] + M[4 * r + 3];
-                            q[r] = M[4 * r] * d[0] + M[4 * r + 1] * d[1] + M[4 * r + 2] * d[2];
-                        }
+                        tool_xform(v->w2o, v->eye, d, e, q);
                         double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]); /* object lengths */
                         for (int r = 0; r < 3; r++)
                             q[r] /= l;

@@ -60,3 +60,10 @@ int tool_check_output(const char *path, char *err, size_t errsz) {
     }
     return 0;
 }
+
+void tool_xform(const double m[12], const double p[3], const double d[3], double po[3], double dout[3]) {
+    for (int r = 0; r < 3; r++) {
+        po[r] = m[4 * r] * p[0] + m[4 * r + 1] * p[1] + m[4 * r + 2] * p[2] + m[4 * r + 3];
+        dout[r] = m[4 * r] * d[0] + m[4 * r + 1] * d[1] + m[4 * r + 2] * d[2];
+    }
+}

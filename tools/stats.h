@@ -17,6 +17,9 @@ void tool_errstats_compute(double *err, size_t n, tool_errstats *out);
 /* Whether `path` can be written: its directory exists and is writable, and it
  * is not a directory.  0 if so, else -1 with the reason in err. */
 int tool_check_output(const char *path, char *err, size_t errsz);
+/* Point p and direction d through the 3x4 row-major affine map m (po, dout
+ * may not alias p, d). */
+void tool_xform(const double m[12], const double p[3], const double d[3], double po[3], double dout[3]);
 /* Seconds on the monotonic clock (for timing). */
 double tool_now_s(void);
 
