@@ -39,7 +39,7 @@ endif()
 set(VXT_SOURCES
   src/alloc.c src/random.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
   src/bake_options.c src/bake.c src/autores.c src/texture.c src/store.c src/lookup.c src/kind_face.c src/kind_pairs.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/chunk_decode.c
-  src/volume.c src/volume_io.c src/volume_nrrd.c src/quadtree.c src/codec_quant.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c)
+  src/volume.c src/volume_io.c src/volume_nrrd.c src/quadtree.c src/codec_quant.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c src/export.c)
 
 # OpenVDB import is optional: built when the library and headers are found.
 set(VXT_OPENVDB AUTO CACHE STRING "Build the OpenVDB importer: AUTO, ON or OFF")
@@ -132,7 +132,8 @@ if(VXT_BUILD_TOOL)
     endif()
   endif()
   find_package(PNG QUIET)
-  add_library(vxt_images STATIC tools/image.c)
+  add_library(vxt_images STATIC tools/image.c tools/exr_tables.c)
+  target_include_directories(vxt_images PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_compile_options(vxt_images PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_images PUBLIC m)
   set(VXT_TOOL_FORMATS "")
@@ -148,7 +149,7 @@ if(VXT_BUILD_TOOL)
   endif()
   message(STATUS "vxt tool image formats: ${VXT_TOOL_FORMATS} (of exr png)")
   add_executable(vxt_tool tools/vxt.c tools/args.c tools/cmd_bake.c tools/cmd_info.c tools/cmd_trace.c
-    tools/cmd_render.c tools/cmd_eval.c tools/stats.c)
+    tools/cmd_render.c tools/cmd_eval.c tools/cmd_export.c tools/stats.c)
   target_compile_options(vxt_tool PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_tool PRIVATE vxt_static vxt_images m)
   set_target_properties(vxt_tool PROPERTIES OUTPUT_NAME vxt)
@@ -172,6 +173,32 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   foreach(b vxt_bench vxt_stability)
     target_compile_definitions(${b} PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
+endif()
+
+# The GPU path's host side (examples/gpu): a headless OpenGL 4.5 context
+# through EGL, an export read with OpenEXRCore; the example renderer and the
+# gpu_* tests use it.  Only libEGL is linked (GL entry points come from
+# eglGetProcAddress); the GL headers give the types.
+option(VXT_BUILD_GPU "Build the GPU example and tests (EGL, OpenGL 4.5 headers)" ON)
+if(VXT_BUILD_GPU AND VXT_BUILD_TOOL AND TARGET OpenEXR::OpenEXRCore)
+  find_path(VXT_EGL_INCLUDE_DIR EGL/egl.h)
+  find_path(VXT_GLCOREARB_INCLUDE_DIR GL/glcorearb.h)
+  find_library(VXT_EGL_LIBRARY EGL)
+  if(VXT_EGL_INCLUDE_DIR AND VXT_GLCOREARB_INCLUDE_DIR AND VXT_EGL_LIBRARY)
+    add_library(vxt_gpu_host STATIC examples/gpu/host.c)
+    target_compile_options(vxt_gpu_host PRIVATE ${VXT_WARNINGS})
+    target_include_directories(vxt_gpu_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/examples/gpu
+      ${VXT_EGL_INCLUDE_DIR} ${VXT_GLCOREARB_INCLUDE_DIR})
+    target_link_libraries(vxt_gpu_host PUBLIC ${VXT_EGL_LIBRARY} OpenEXR::OpenEXRCore)
+    add_executable(vxt_gpu_render examples/gpu/render.c tools/stats.c)
+    target_compile_options(vxt_gpu_render PRIVATE ${VXT_WARNINGS})
+    target_compile_definitions(vxt_gpu_render PRIVATE VXT_SHADER_PATH="${PROJECT_SOURCE_DIR}/shaders/vxt.glsl")
+    target_include_directories(vxt_gpu_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+    target_link_libraries(vxt_gpu_render PRIVATE vxt_gpu_host vxt_static vxt_images m)
+    message(STATUS "GPU path: EGL ${VXT_EGL_LIBRARY}")
+  else()
+    message(STATUS "GPU path: not built (no EGL/egl.h, GL/glcorearb.h or libEGL: install libegl-dev libgl-dev)")
+  endif()
 endif()
 
 install(TARGETS vxt_static vxt_shared EXPORT vxtTargets

@@ -434,6 +434,42 @@ typedef struct vxt_level_info {
 /* Describe level `level` (0 finest); returns 0 if out of range. */
 VXT_API int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out);
 
+/* ---- GPU export (README "GPU export"; shaders/vxt.glsl samples it) --------------- */
+/* A level's tables as the layers of one 2D texture array of one channel (tau),
+ * width x height texels a layer, rows y and columns x in the tables' own node
+ * order: a face-pair texture has 15 layers, one per pair f < g in the order
+ * (0,1), (0,2), .., (4,5), texel (x, y) the line from entry node y = k*J_f + j
+ * of face f to exit node x = k'*J_g + j' of face g; a per-face texture has 6,
+ * texel (x, y) direction sample x = b*na + a of spatial sample y = k*J + j.
+ * Texels past a smaller table's rows or columns are 0. */
+#define VXT_EXPORT_MAX_LAYERS 15
+typedef struct vxt_export_layout {
+    int level;
+    vxt_param param;
+    vxt_interp interp;
+    uint32_t width, height, layers;
+    int layer_faces[VXT_EXPORT_MAX_LAYERS][2]; /* (f, g) of each pair layer; (f, -1) per face */
+    uint32_t grid[6][2];                       /* spatial samples (nodes) J x K of each face */
+    double pos_scale[6][2];                    /* sample coordinate along S, Up = u * pos_scale + pos_bias */
+    double pos_bias;
+    uint32_t angles[2];     /* direction samples na x nb of this level (per-face kinds) */
+    double dir_scale;       /* level-0 direction coordinates to this level's */
+    uint32_t param_samples; /* the n vxt_param_from_dir maps directions with (level 0's na) */
+    int lines_once;         /* per-face: a direction with d.x < 0 is read at its exit end */
+} vxt_export_layout;
+
+/* The layout of level `level`'s export (box, faces and transform: vxt_texture_info). */
+VXT_API vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layout *out,
+                                        vxt_diag *diag);
+/* Bytes of the export of that layout in `type` (VXT_SAMPLE_F16 or VXT_SAMPLE_F32). */
+VXT_API size_t vxt_export_size(const vxt_export_layout *layout, vxt_sample_type type);
+/* Fill `out` (size bytes, at least vxt_export_size) with level `level`'s tables,
+ * layer after layer, row after row: ready for glTexImage3D(GL_TEXTURE_2D_ARRAY,
+ * .., GL_RED, GL_HALF_FLOAT or GL_FLOAT, out).  Reads a lazy texture's chunks;
+ * VXT_ERR_TRUNCATED from a stream not complete. */
+VXT_API vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type type, void *out,
+                                     size_t size, vxt_diag *diag);
+
 typedef struct vxt_io_stats {
     uint64_t bytes_read;     /* read from the source since open, header and index included */
     uint64_t chunks_fetched; /* chunk reads (a lazy texture re-reads an evicted chunk) */

@@ -36,6 +36,29 @@ if(VXT_BUILD_TOOL)
   add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:vxt_tool>
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
 endif()
+# the GPU path against the CPU decoder (gpu_* cases; 77 = skipped, which
+# test_gpu turns into a failure under CI=true).  Not under the sanitizers:
+# their runtimes report Mesa's own allocations, not ours.
+if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND VXT_BUILD_TOOL)
+  if(TARGET vxt_gpu_host)
+    add_executable(test_gpu test_gpu.c)
+    target_compile_options(test_gpu PRIVATE ${VXT_WARNINGS})
+    target_compile_definitions(test_gpu PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      VXT_SHADER_PATH="${PROJECT_SOURCE_DIR}/shaders/vxt.glsl" VXT_TOOL_PATH="$<TARGET_FILE:vxt_tool>")
+    target_link_libraries(test_gpu PRIVATE vxt_gpu_host vxt_static m Threads::Threads ZLIB::ZLIB)
+    add_dependencies(test_gpu vxt_tool)
+    file(STRINGS test_gpu.c gpu_lines REGEX "^    \\{\"gpu_[a-z0-9_]+\"")
+    foreach(line ${gpu_lines})
+      string(REGEX REPLACE ".*\"(gpu_[a-z0-9_]+)\".*" "\\1" case "${line}")
+      add_test(NAME ${case} COMMAND test_gpu ${case})
+      set_tests_properties(${case} PROPERTIES SKIP_RETURN_CODE 77)
+    endforeach()
+  else()
+    add_test(NAME gpu_unavailable COMMAND sh -c
+      "echo 'gpu_*: SKIP: built without EGL and OpenGL headers (libegl-dev libgl-dev) or OpenEXRCore'; case \"$CI\" in ''|0|false) exit 77;; esac; exit 1")
+    set_tests_properties(gpu_unavailable PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+endif()
 # the OpenVDB importer against OpenVDB's own sampler, on grids OpenVDB's Python
 # module writes (Debian's python3-openvdb is for /usr/bin/python3)
 if(VXT_HAVE_OPENVDB)

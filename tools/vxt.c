@@ -31,6 +31,9 @@ static const char usage_text[] =
     "           [--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME\n"
     "           [--reference-spp N]] [volume flags]\n"
     "  vxt eval FILE --reference SCENE|VOLUME [--rays N] [--seed S] [--json] [volume flags]\n"
+    "  vxt export FILE -o TABLES.exr [--level L|all] [--float] [--json SIDECAR]\n"
+    "           the decoded tables as GPU texture layers (half float unless --float), the geometry in\n"
+    "           vxt* EXR attributes and a JSON sidecar (default TABLES.json)\n"
     "  vxt help | --version\n\n"
     "SCENE is text, one item a line ('#' comments):\n"
     "  box xmin ymin zmin xmax ymax zmax\n"
@@ -77,6 +80,7 @@ int main(int argc, char **argv) {
     if (!strcmp(cmd, "trace")) return cmd_trace(n, rest);
     if (!strcmp(cmd, "render")) return cmd_render(n, rest);
     if (!strcmp(cmd, "eval")) return cmd_eval(n, rest);
+    if (!strcmp(cmd, "export")) return cmd_export(n, rest);
     if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
         if (argc > 2)
             tool_usage_of(argv[2], stdout);

@@ -1,0 +1,150 @@
+/* Render a volumetric texture on the GPU path: the export (`vxt export`) read
+ * and uploaded by host.c, shaders/vxt.glsl run per pixel in a compute shader,
+ * the transmittance written as a PNG or EXR.  With --compare FILE.vxt the same
+ * rays go through the CPU decoder (vxt_trace_batch) too, and both times and
+ * the largest difference are printed.
+ *
+ *   vxt_gpu_render TABLES.exr -o IMG.png [--size W H] [--eye x y z] [--at x y z]
+ *                  [--fov DEG] [--part P] [--compare FILE.vxt] */
+#include "host.h"
+#include "image.h"
+#include "stats.h"
+#include "vxt.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct cam {
+    int w, h, part;
+    double eye[3], at[3], fov;
+} cam;
+
+static void norm(double v[3]) {
+    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (int i = 0; i < 3; i++)
+        v[i] /= l;
+}
+
+/* Pinhole camera rays, +y up, row 0 at the top (as vxt render). */
+static void camera_rays(const cam *c, float *r) {
+    double f[3], up[3] = {0, 1, 0}, s[3], u[3];
+    for (int i = 0; i < 3; i++)
+        f[i] = c->at[i] - c->eye[i];
+    norm(f);
+    s[0] = f[1] * up[2] - f[2] * up[1], s[1] = f[2] * up[0] - f[0] * up[2],
+    s[2] = f[0] * up[1] - f[1] * up[0];
+    norm(s);
+    u[0] = s[1] * f[2] - s[2] * f[1], u[1] = s[2] * f[0] - s[0] * f[2], u[2] = s[0] * f[1] - s[1] * f[0];
+    double th = tan(0.5 * c->fov * 3.14159265358979323846 / 180), aspect = (double)c->w / c->h;
+    for (int y = 0; y < c->h; y++)
+        for (int x = 0; x < c->w; x++) {
+            double px = (2 * (x + 0.5) / c->w - 1) * th * aspect, py = (1 - 2 * (y + 0.5) / c->h) * th;
+            float *o = r + 6 * ((size_t)y * c->w + x);
+            for (int i = 0; i < 3; i++) {
+                o[i] = (float)c->eye[i];
+                o[3 + i] = (float)(f[i] + px * s[i] + py * u[i]);
+            }
+        }
+}
+
+/* The CPU decoder on the same rays: seconds, and max |dT| against T. */
+static int compare(const char *path, const float *r, const float *T, size_t n) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    if (vxt_open_file(path, NULL, &t, &d) != VXT_OK) {
+        fprintf(stderr, "vxt_gpu_render: %s\n", d.message);
+        return 1;
+    }
+    double *o = malloc(n * 3 * sizeof *o), *dir = malloc(n * 3 * sizeof *dir), *tau = malloc(n * sizeof *tau);
+    if (!o || !dir || !tau) return 1;
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) {
+            o[3 * i + k] = r[6 * i + k];
+            dir[3 * i + k] = r[6 * i + 3 + k];
+        }
+    double t0 = tool_now_s();
+    vxt_trace_batch(t, n, o, dir, tau, NULL);
+    double secs = tool_now_s() - t0, worst = 0;
+    for (size_t i = 0; i < n; i++) {
+        double e = fabs(exp(-tau[i]) - (double)T[i]);
+        if (e > worst) worst = e;
+    }
+    printf("CPU vxt_trace_batch (one thread): %.3f s, %.0f rays/s; max |dT| GPU vs CPU %.3g\n", secs,
+           (double)n / secs, worst);
+    free(o), free(dir), free(tau);
+    vxt_texture_free(t);
+    return 0;
+}
+
+static void vec3_arg(char **argv, int *i, int argc, double v[3]) {
+    if (*i + 3 >= argc) {
+        fprintf(stderr, "vxt_gpu_render: %s needs three numbers\n", argv[*i]);
+        exit(2);
+    }
+    for (int k = 0; k < 3; k++)
+        v[k] = atof(argv[++*i]);
+}
+
+int main(int argc, char **argv) {
+    cam c = {512, 512, 0, {2.2, 1.3, -1.6}, {0.5, 0.5, 0.5}, 40};
+    const char *exr = NULL, *out = NULL, *ref = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "-o") && i + 1 < argc)
+            out = argv[++i];
+        else if (!strcmp(argv[i], "--size") && i + 2 < argc)
+            c.w = atoi(argv[++i]), c.h = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--eye"))
+            vec3_arg(argv, &i, argc, c.eye);
+        else if (!strcmp(argv[i], "--at"))
+            vec3_arg(argv, &i, argc, c.at);
+        else if (!strcmp(argv[i], "--fov") && i + 1 < argc)
+            c.fov = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--part") && i + 1 < argc)
+            c.part = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--compare") && i + 1 < argc)
+            ref = argv[++i];
+        else if (!exr && argv[i][0] != '-')
+            exr = argv[i];
+        else {
+            fprintf(stderr, "vxt_gpu_render: unknown argument '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    if (!exr || !out || c.w < 1 || c.h < 1 || c.w > 8192 || c.h > 8192 || !(c.fov > 0 && c.fov < 180)) {
+        fprintf(stderr, "usage: vxt_gpu_render TABLES.exr -o IMG.png|IMG.exr [--size W H] [--eye x y z] "
+                        "[--at x y z] [--fov DEG] [--part P] [--compare FILE.vxt]\n");
+        return 2;
+    }
+    char err[1024], renderer[256];
+    if (vxt_tool_check_image_path(out, err, sizeof err) != 0) {
+        fprintf(stderr, "vxt_gpu_render: %s\n", err);
+        return 1;
+    }
+    gpuh *g = NULL;
+    size_t bytes = 0, n = (size_t)c.w * c.h;
+    if (gpuh_open(&g, renderer, sizeof renderer, err, sizeof err) != GPUH_OK ||
+        gpuh_load_exr(g, exr, c.part, &bytes, err, sizeof err) != 0 ||
+        gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) != 0) {
+        fprintf(stderr, "vxt_gpu_render: %s\n", err);
+        gpuh_close(g);
+        return 1;
+    }
+    float *r = malloc(n * 6 * sizeof *r), *T = malloc(n * sizeof *T);
+    if (!r || !T) return 1;
+    camera_rays(&c, r);
+    double secs = 0;
+    int rc = gpuh_run(g, n, r, T, &secs, err, sizeof err);
+    gpuh_close(g);
+    if (rc == 0) {
+        printf("GPU %s: %d x %d rays in %.3f s, %.0f rays/s; %zu texture bytes\n", renderer, c.w, c.h, secs,
+               (double)n / secs, bytes);
+        rc = vxt_tool_write_image(out, c.w, c.h, T, err, sizeof err);
+    }
+    if (rc != 0) fprintf(stderr, "vxt_gpu_render: %s\n", err);
+    if (rc == 0 && ref) rc = compare(ref, r, T, n);
+    free(r);
+    free(T);
+    return rc ? 1 : 0;
+}

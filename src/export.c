@@ -1,0 +1,125 @@
+/* GPU export: a level's decoded tables as layers of one 2D texture array
+ * (README "GPU export"; shaders/vxt.glsl samples it).  A face-pair texture
+ * has one layer per pair f < g, its texel (x, y) the line from entry node y of
+ * f to exit node x of g; a per-face texture one layer per face, its texel
+ * (x, y) direction sample x of spatial sample y.  Rows and columns are the
+ * tables' own node order, so a shader blends exactly the samples the CPU
+ * decoder blends. */
+#include "kind.h"
+#include "store.h"
+
+static void pair_layers(const vxt__level *L, vxt_export_layout *o) {
+    int p = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int g = f + 1; g < VXT_FACES; g++, p++) {
+            o->layer_faces[p][0] = f;
+            o->layer_faces[p][1] = g;
+            uint32_t h = L->grid[f][0] * L->grid[f][1], w = L->grid[g][0] * L->grid[g][1];
+            if (h > o->height) o->height = h;
+            if (w > o->width) o->width = w;
+        }
+    o->layers = (uint32_t)p;
+}
+
+static void face_layers(const vxt__level *L, vxt_export_layout *o) {
+    for (int f = 0; f < VXT_FACES; f++) {
+        o->layer_faces[f][0] = f;
+        o->layer_faces[f][1] = -1;
+        uint32_t h = L->grid[f][0] * L->grid[f][1];
+        if (h > o->height) o->height = h;
+    }
+    o->width = L->na * L->nb;
+    o->layers = VXT_FACES;
+}
+
+vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layout *out, vxt_diag *diag) {
+    VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or layout");
+    VXT__FAIL_IF(level < 0 || level >= t->level_count, diag, VXT_ERR_INVALID_ARG,
+                 "export: level %d out of range (the texture has levels 0..%d)", level, t->level_count - 1);
+    const vxt__level *L = &t->lv[level];
+    memset(out, 0, sizeof *out);
+    out->level = level;
+    out->param = t->param;
+    out->interp = t->interp;
+    for (int p = 0; p < VXT_EXPORT_MAX_LAYERS; p++)
+        out->layer_faces[p][0] = out->layer_faces[p][1] = -1;
+    if (vxt__kind_of(t)->by_direction)
+        face_layers(L, out);
+    else
+        pair_layers(L, out);
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++) {
+            out->grid[f][e] = L->grid[f][e];
+            out->pos_scale[f][e] = L->pos_scale[f][e];
+        }
+    out->pos_bias = t->pos_bias;
+    out->angles[0] = L->na;
+    out->angles[1] = L->nb;
+    out->dir_scale = L->dir_scale;
+    out->param_samples = t->lv[0].na;
+    out->lines_once = t->lines_once;
+    return VXT_OK;
+}
+
+size_t vxt_export_size(const vxt_export_layout *lay, vxt_sample_type type) {
+    if (!lay) return 0;
+    uint64_t n = (uint64_t)lay->width * lay->height * lay->layers * vxt__sample_size(type);
+    return n > SIZE_MAX ? 0 : (size_t)n;
+}
+
+/* One table row (a spatial sample's values for one layer) into the image. */
+static void put_row(const float *src, size_t n, vxt_sample_type type, void *dst, size_t at) {
+    if (type == VXT_SAMPLE_F16) {
+        uint16_t *h = (uint16_t *)dst + at;
+        for (size_t i = 0; i < n; i++)
+            h[i] = vxt__f32_to_f16(src[i]);
+    } else {
+        memcpy((float *)dst + at, src, n * sizeof *src);
+    }
+}
+
+/* Layer p's rows from its face's samples: the whole run of a per-face table,
+ * or exit face g's block of a face-pair run. */
+static int fill_layer(const vxt_texture *t, const vxt_export_layout *lay, int p, vxt_sample_type type,
+                      void *out) {
+    const vxt__level *L = &t->lv[lay->level];
+    int f = lay->layer_faces[p][0], g = lay->layer_faces[p][1];
+    size_t off = g < 0 ? 0 : L->exit_off[f][g];
+    size_t n = g < 0 ? L->per_cell[f] : (size_t)L->grid[g][0] * L->grid[g][1];
+    uint32_t J = L->grid[f][0], K = L->grid[f][1];
+    int ok = 1;
+    vxt__cells_lock(t);
+    for (uint32_t k = 0; k < K && ok; k++)
+        for (uint32_t j = 0; j < J; j++) {
+            const float *cell = vxt__cell(t, lay->level, f, j, k);
+            if (!cell) {
+                ok = 0;
+                break;
+            }
+            size_t row = (size_t)p * lay->height + (size_t)k * J + j;
+            put_row(cell + off, n, type, out, row * lay->width);
+        }
+    vxt__cells_unlock(t);
+    return ok;
+}
+
+vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type type, void *out, size_t size,
+                             vxt_diag *diag) {
+    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "export: NULL buffer");
+    VXT__FAIL_IF(type != VXT_SAMPLE_F16 && type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
+                 "export: sample type %d (expected VXT_SAMPLE_F16 or VXT_SAMPLE_F32)", (int)type);
+    vxt_export_layout layout, *lay = &layout;
+    VXT__FORWARD(vxt_export_layout_of(t, level, lay, diag));
+    size_t need = vxt_export_size(lay, type);
+    VXT__FAIL_IF(need == 0 || size < need, diag, VXT_ERR_INVALID_ARG,
+                 "export: buffer of %zu bytes, level %d needs %zu", size, level, need);
+    memset(out, 0, need); /* the padding of layers smaller than the largest */
+    for (int p = 0; p < (int)lay->layers; p++)
+        if (!fill_layer(t, lay, p, type, out)) {
+            VXT__FORWARD(vxt_texture_status(t, diag));
+            return vxt__fail(diag, VXT_ERR_TRUNCATED,
+                             "export: level %d of face %d is not in yet (a stream not complete)", lay->level,
+                             lay->layer_faces[p][0]);
+        }
+    return VXT_OK;
+}

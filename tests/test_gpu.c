@@ -1,0 +1,293 @@
+/* The GPU path against the CPU decoder: a texture baked here, exported by the
+ * vxt tool (`vxt export`), read back from its EXR by the engine-side host code
+ * (examples/gpu/host.c: OpenEXRCore, no libvxt), sampled by shaders/vxt.glsl
+ * in a compute shader on whatever OpenGL 4.5 EGL offers (Mesa's llvmpipe on
+ * the test machines), and compared ray by ray with vxt_trace.  Rays: a
+ * camera's, random lines, rays entering or leaving exactly through edges and
+ * corners, rays lying in a face plane or grazing one, rays from inside.
+ *
+ * Without EGL or GL 4.5 a case prints a SKIP line and returns 77 (ctest's
+ * skip), except under CI=true, where a missing GPU path is a failure. */
+#define _POSIX_C_SOURCE 200809L
+#include "../examples/gpu/host.h"
+#include "testutil.h"
+
+#include <unistd.h>
+
+typedef struct gpu_case {
+    const char *name;
+    vxt_param param;
+    vxt_interp interp;
+    int cells, angles, lines_once, levels, level, transform;
+    int as_float;
+    double tol;
+} gpu_case;
+
+static const gpu_case CASES[] = {
+    {"gpu_pairs_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3},
+    {"gpu_pairs_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 1e-5},
+    {"gpu_pairs_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 1e-5},
+    {"gpu_pairs_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 1e-5},
+    {"gpu_pairs_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 1e-5},
+    {"gpu_hemioct_float", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 0, 1, 0, 0, 1, 1e-5},
+    {"gpu_hemioct_half", VXT_PARAM_HEMIOCT, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 0, 2e-3},
+    {"gpu_paper_float", VXT_PARAM_PAPER, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 1, 1e-5},
+    {"gpu_lines_once", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 1, 2, 1, 0, 1, 1e-5},
+};
+
+/* A rotation about (1, 2, 3), scale 1.7, shift: object to world. */
+static void test_transform(double m[12]) {
+    double ax[3] = {1, 2, 3}, l = sqrt(14.0), c = cos(0.7), s = sin(0.7);
+    for (int i = 0; i < 3; i++)
+        ax[i] /= l;
+    for (int r = 0; r < 3; r++) {
+        for (int k = 0; k < 3; k++) {
+            double v = (r == k ? c : 0) + (1 - c) * ax[r] * ax[k];
+            int e = 3 - r - k; /* the cross-product term */
+            if (r != k) v += ((r + 1) % 3 == k ? -1 : 1) * s * ax[e];
+            m[r * 4 + k] = 1.7 * v;
+        }
+        m[r * 4 + 3] = 0.3 * (r + 1);
+    }
+}
+
+typedef struct rays {
+    size_t n, cap;
+    float *r;
+    const char **tag;
+} rays;
+
+static void add_ray(rays *R, const double o[3], const double d[3], const char *tag) {
+    if (R->n == R->cap) {
+        R->cap = R->cap ? 2 * R->cap : 1024;
+        R->r = realloc(R->r, R->cap * 6 * sizeof *R->r);
+        R->tag = realloc(R->tag, R->cap * sizeof *R->tag);
+        if (!R->r || !R->tag) abort();
+    }
+    for (int i = 0; i < 3; i++) {
+        R->r[6 * R->n + i] = (float)o[i];
+        R->r[6 * R->n + 3 + i] = (float)d[i];
+    }
+    R->tag[R->n++] = tag;
+}
+
+/* Through an edge or corner point e toward the box centre c (entering there),
+ * and through c leaving at e. */
+static void add_through(rays *R, const double e[3], const double c[3], uint64_t *rng) {
+    double d[3], o[3];
+    for (int i = 0; i < 3; i++)
+        d[i] = c[i] - e[i] + 0.2 * (test_uniform(rng) - 0.5);
+    for (int i = 0; i < 3; i++)
+        o[i] = e[i] - 2 * d[i];
+    add_ray(R, o, d, "edge/corner in");
+    for (int i = 0; i < 3; i++) {
+        d[i] = -d[i];
+        o[i] = e[i] - 3 * d[i];
+    }
+    add_ray(R, o, d, "edge/corner out");
+}
+
+static void object_rays(rays *R, const double lo[3], const double hi[3]) {
+    uint64_t rng = 77;
+    double c[3], ext[3];
+    for (int i = 0; i < 3; i++) {
+        c[i] = 0.5 * (lo[i] + hi[i]);
+        ext[i] = hi[i] - lo[i];
+    }
+    /* a camera: 40 x 40 pixels over the box from outside */
+    double eye[3] = {c[0] + 1.9 * ext[0], c[1] + 1.1 * ext[1], c[2] - 1.4 * ext[2]};
+    for (int y = 0; y < 40; y++)
+        for (int x = 0; x < 40; x++) {
+            double at[3] = {lo[0] + ext[0] * (x - 4) / 32.0, lo[1] + ext[1] * (y - 4) / 32.0, c[2]}, d[3];
+            for (int i = 0; i < 3; i++)
+                d[i] = at[i] - eye[i];
+            add_ray(R, eye, d, "camera");
+        }
+    for (int i = 0; i < 1500; i++) {
+        double o[3], d[3];
+        vxt_random_line(&rng, lo, hi, o, d);
+        add_ray(R, o, d, "random line");
+    }
+    /* the 12 edges at 5 points each, and the 8 corners */
+    for (int a = 0; a < 3; a++)
+        for (int s = 0; s < 4; s++)
+            for (int k = 0; k < 5; k++) {
+                double e[3];
+                int b = (a + 1) % 3, q = (a + 2) % 3;
+                e[a] = lo[a] + ext[a] * (0.1 + 0.2 * k);
+                e[b] = (s & 1) ? hi[b] : lo[b];
+                e[q] = (s & 2) ? hi[q] : lo[q];
+                add_through(R, e, c, &rng);
+            }
+    for (int k = 0; k < 8; k++) {
+        double e[3] = {(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]};
+        add_through(R, e, c, &rng);
+    }
+    /* in a face plane (d[a] = 0), and grazing one at 1e-3 */
+    for (int f = 0; f < 6; f++)
+        for (int k = 0; k < 6; k++) {
+            int a = f / 2, b = (a + 1) % 3, q = (a + 2) % 3;
+            double o[3], d[3];
+            o[a] = (f & 1) ? hi[a] : lo[a];
+            o[b] = lo[b] - 0.5 * ext[b];
+            o[q] = lo[q] + ext[q] * (0.05 + 0.18 * k);
+            d[a] = 0;
+            d[b] = 1;
+            d[q] = 0.3 * (test_uniform(&rng) - 0.5);
+            add_ray(R, o, d, "in a face plane");
+            d[a] = (f & 1) ? -1e-3 : 1e-3;
+            add_ray(R, o, d, "grazing");
+        }
+    /* from inside (the CPU's chord-share estimate, which the shader repeats) */
+    for (int i = 0; i < 200; i++) {
+        double o[3], d[3];
+        vxt_random_line(&rng, lo, hi, o, d);
+        for (int k = 0; k < 3; k++)
+            o[k] = lo[k] + ext[k] * (0.1 + 0.8 * test_uniform(&rng));
+        add_ray(R, o, d, "from inside");
+    }
+}
+
+/* Object-space rays to world space (the texture's transform). */
+static void to_world(rays *R, const double m[12]) {
+    for (size_t i = 0; i < R->n; i++) {
+        double p[3], d[3];
+        float *r = R->r + 6 * i;
+        for (int k = 0; k < 3; k++) {
+            p[k] = m[k * 4] * r[0] + m[k * 4 + 1] * r[1] + m[k * 4 + 2] * r[2] + m[k * 4 + 3];
+            d[k] = m[k * 4] * r[3] + m[k * 4 + 1] * r[4] + m[k * 4 + 2] * r[5];
+        }
+        for (int k = 0; k < 3; k++) {
+            r[k] = (float)p[k];
+            r[3 + k] = (float)d[k];
+        }
+    }
+}
+
+static vxt_texture *bake_case(const gpu_case *C) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = C->param;
+    o.interp = C->interp;
+    o.cells = C->cells;
+    if (C->angles) o.angles = C->angles;
+    o.lines_once = C->lines_once;
+    o.levels = C->levels;
+    vxt_texture *t = test_bake_with(s, &o);
+    vxt_scene_free(s);
+    if (C->transform) {
+        double m[12];
+        test_transform(m);
+        CHECK_RC(vxt_texture_set_transform(t, m), VXT_OK);
+    }
+    return t;
+}
+
+/* Export with the tool; 0 on success. */
+static int tool_export(const gpu_case *C, const char *vxt, const char *exr) {
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "'%s' export '%s' -o '%s' --level %d %s > /dev/null", VXT_TOOL_PATH, vxt, exr,
+             C->level, C->as_float ? "--float" : "");
+    return system(cmd);
+}
+
+/* Max |dT| per ray tag, printed; returns the overall max. */
+static double compare(const vxt_texture *t, const gpu_case *C, const rays *R, const float *T,
+                      double *opaque) {
+    static const char *tags[] = {"camera",          "random line", "edge/corner in", "edge/corner out",
+                                 "in a face plane", "grazing",     "from inside"};
+    double worst = 0, tag_max[7] = {0};
+    size_t dense = 0;
+    for (size_t i = 0; i < R->n; i++) {
+        double o[3], d[3];
+        for (int k = 0; k < 3; k++) {
+            o[k] = R->r[6 * i + k];
+            d[k] = R->r[6 * i + 3 + k];
+        }
+        double tau = C->level ? vxt_trace_level(t, o, d, C->level, NULL) : vxt_trace(t, o, d, NULL);
+        double cpu = exp(-tau), err = fabs(cpu - (double)T[i]);
+        if (!(err <= 1)) err = 1; /* NaN */
+        dense += cpu < 0.8;
+        for (int k = 0; k < 7; k++)
+            if (!strcmp(R->tag[i], tags[k]) && err > tag_max[k]) tag_max[k] = err;
+        if (err > worst) {
+            worst = err;
+            if (getenv("VXT_GPU_DEBUG"))
+                fprintf(stderr,
+                        "ray %zu (%s) o %.9g %.9g %.9g d %.9g %.9g %.9g: cpu %.9g (level 0: %.9g) gpu %.9g\n",
+                        i, R->tag[i], o[0], o[1], o[2], d[0], d[1], d[2], cpu, exp(-vxt_trace(t, o, d, NULL)),
+                        T[i]);
+        }
+    }
+    for (int k = 0; k < 7; k++)
+        printf("  %-16s max |dT| %.3g\n", tags[k], tag_max[k]);
+    *opaque = (double)dense / (double)R->n;
+    return worst;
+}
+
+static int run_case(const gpu_case *C) {
+    char dir[] = "/tmp/vxt_gpu_XXXXXX", vxt[256], exr[256], json[256], err[1024], renderer[256];
+    if (!mkdtemp(dir)) return 1;
+    snprintf(vxt, sizeof vxt, "%s/t.vxt", dir);
+    snprintf(exr, sizeof exr, "%s/t.exr", dir);
+    snprintf(json, sizeof json, "%s/t.json", dir);
+    vxt_texture *baked = bake_case(C);
+    vxt_diag dg;
+    CHECK_RC(vxt_write_file(baked, vxt, &dg), VXT_OK);
+    vxt_texture_free(baked);
+    vxt_texture *t = NULL;
+    CHECK_RC(vxt_open_file(vxt, NULL, &t, &dg), VXT_OK);
+    CHECK(tool_export(C, vxt, exr) == 0);
+    gpuh *g = NULL;
+    int rc = t ? gpuh_open(&g, renderer, sizeof renderer, err, sizeof err) : GPUH_ERROR;
+    if (rc == GPUH_NO_GPU) {
+        const char *ci = getenv("CI");
+        int in_ci = ci && *ci && strcmp(ci, "0") && strcmp(ci, "false");
+        printf("%s: SKIP: no OpenGL 4.5 through EGL here (%s)%s\n", C->name, err,
+               in_ci ? "; CI=true: counted as a failure" : "");
+        if (in_ci) test_failures++;
+    } else if (rc == GPUH_OK) {
+        size_t bytes = 0;
+        CHECK(gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+        CHECK(gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+        vxt_info in;
+        vxt_texture_info(t, &in);
+        rays R = {0, 0, NULL, NULL};
+        object_rays(&R, in.box_min, in.box_max);
+        if (in.has_transform) to_world(&R, in.object_to_world);
+        float *T = calloc(R.n, sizeof *T);
+        double secs = 0, opaque = 0;
+        if (!test_failures && T) {
+            CHECK(gpuh_run(g, R.n, R.r, T, &secs, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+            printf("%s on %s: %zu rays, %zu texture bytes, %.0f rays/s\n", C->name, renderer, R.n, bytes,
+                   secs > 0 ? (double)R.n / secs : 0);
+            double worst = compare(t, C, &R, T, &opaque);
+            printf("%s: max |dT| GPU vs vxt_trace %.3g (bound %.0e); %.0f%% of rays with T < 0.8\n", C->name,
+                   worst, C->tol, 100 * opaque);
+            CHECK(worst <= C->tol);
+            CHECK(opaque > 0.1); /* the comparison saw a volume, not empty space */
+        }
+        free(T);
+        free(R.r);
+        free(R.tag);
+    } else {
+        fprintf(stderr, "%s: %s\n", C->name, err);
+        test_failures++;
+    }
+    gpuh_close(g);
+    vxt_texture_free(t);
+    unlink(vxt);
+    unlink(exr);
+    unlink(json);
+    rmdir(dir);
+    return rc == GPUH_NO_GPU && !test_failures ? 77 : 0;
+}
+
+int main(int argc, char **argv) {
+    int skipped = 0;
+    for (size_t i = 0; i < sizeof CASES / sizeof *CASES; i++)
+        TEST_CASE(CASES[i].name, skipped |= run_case(&CASES[i]) == 77);
+    int r = test_report("test_gpu");
+    return r ? r : skipped ? 77 : 0;
+}

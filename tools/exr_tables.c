@@ -1,0 +1,132 @@
+/* vxt export's image: one EXR part per exported level, its layers stacked
+ * top to bottom in one channel "tau", the geometry a shader needs in vxt*
+ * header attributes (README "GPU export").  Written through OpenEXRCore with
+ * a temporary file, so a failed write leaves nothing. */
+#include "exr_tables.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#ifdef VXT_TOOL_EXR
+#include <openexr.h>
+
+static const char *face_key(char *buf, size_t n, int f, const char *what) {
+    snprintf(buf, n, "vxtFace%d%s", f, what);
+    return buf;
+}
+
+/* Every attribute a reader needs to sample one part without libvxt. */
+static exr_result_t part_attributes(exr_context_t ctx, int part, const vxt_info *in,
+                                    const vxt_export_layout *L) {
+    exr_result_t rc = exr_attr_set_string(ctx, part, "vxtKind", vxt_param_name(L->param));
+    if (!rc) rc = exr_attr_set_string(ctx, part, "vxtInterp", vxt_interp_name(L->interp));
+    if (!rc) rc = exr_attr_set_int(ctx, part, "vxtLevel", L->level);
+    if (!rc) rc = exr_attr_set_int(ctx, part, "vxtLayers", (int32_t)L->layers);
+    exr_attr_v2i_t wh = {{{(int32_t)L->width, (int32_t)L->height}}};
+    if (!rc) rc = exr_attr_set_v2i(ctx, part, "vxtLayerSize", &wh);
+    exr_attr_v3d_t lo = {{{in->box_min[0], in->box_min[1], in->box_min[2]}}};
+    exr_attr_v3d_t hi = {{{in->box_max[0], in->box_max[1], in->box_max[2]}}};
+    if (!rc) rc = exr_attr_set_v3d(ctx, part, "vxtBoxMin", &lo);
+    if (!rc) rc = exr_attr_set_v3d(ctx, part, "vxtBoxMax", &hi);
+    exr_attr_m44d_t m;
+    memset(&m, 0, sizeof m);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 4; c++)
+            m.m[r * 4 + c] = in->world_to_object[r * 4 + c];
+    m.m[15] = 1;
+    if (!rc) rc = exr_attr_set_m44d(ctx, part, "vxtWorldToObject", &m);
+    if (!rc) rc = exr_attr_set_int(ctx, part, "vxtHasTransform", in->has_transform);
+    if (!rc) rc = exr_attr_set_double(ctx, part, "vxtPosBias", L->pos_bias);
+    exr_attr_v2i_t ang = {{{(int32_t)L->angles[0], (int32_t)L->angles[1]}}};
+    if (!rc) rc = exr_attr_set_v2i(ctx, part, "vxtAngles", &ang);
+    if (!rc) rc = exr_attr_set_double(ctx, part, "vxtDirScale", L->dir_scale);
+    if (!rc) rc = exr_attr_set_int(ctx, part, "vxtParamSamples", (int32_t)L->param_samples);
+    if (!rc) rc = exr_attr_set_int(ctx, part, "vxtLinesOnce", L->lines_once);
+    char key[64];
+    for (int f = 0; f < 6 && !rc; f++) {
+        exr_attr_v2i_t g = {{{(int32_t)L->grid[f][0], (int32_t)L->grid[f][1]}}};
+        exr_attr_v2d_t s = {{{L->pos_scale[f][0], L->pos_scale[f][1]}}};
+        rc = exr_attr_set_v2i(ctx, part, face_key(key, sizeof key, f, "Grid"), &g);
+        if (!rc) rc = exr_attr_set_v2d(ctx, part, face_key(key, sizeof key, f, "PosScale"), &s);
+    }
+    char faces[16 * 8] = "";
+    for (uint32_t p = 0; p < L->layers; p++) {
+        char one[16];
+        snprintf(one, sizeof one, "%s%d:%d", p ? " " : "", L->layer_faces[p][0], L->layer_faces[p][1]);
+        strncat(faces, one, sizeof faces - strlen(faces) - 1);
+    }
+    if (!rc) rc = exr_attr_set_string(ctx, part, "vxtLayerFaces", faces);
+    return rc;
+}
+
+static exr_result_t write_part(exr_context_t ctx, int part, const vxt_tool_table_part *P) {
+    const vxt_export_layout *L = P->layout;
+    int32_t lines = 1, h = (int32_t)(L->height * L->layers), w = (int32_t)L->width;
+    int half = P->type == VXT_SAMPLE_F16;
+    int32_t bpe = half ? 2 : 4;
+    exr_result_t rc = exr_get_scanlines_per_chunk(ctx, part, &lines);
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    int have_enc = 0;
+    for (int32_t y = 0; y < h && rc == EXR_ERR_SUCCESS; y += lines) {
+        exr_chunk_info_t ci;
+        rc = exr_write_scanline_chunk_info(ctx, part, y, &ci);
+        if (rc) break;
+        rc = have_enc ? exr_encoding_update(ctx, part, &ci, &enc)
+                      : exr_encoding_initialize(ctx, part, &ci, &enc);
+        if (rc) break;
+        exr_coding_channel_info_t *ch = &enc.channels[0];
+        ch->encode_from_ptr = (const uint8_t *)P->pixels + (size_t)ci.start_y * w * bpe;
+        ch->user_pixel_stride = bpe;
+        ch->user_line_stride = w * bpe;
+        ch->user_bytes_per_element = (int16_t)bpe;
+        ch->user_data_type = half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+        if (!have_enc) rc = exr_encoding_choose_default_routines(ctx, part, &enc);
+        have_enc = 1;
+        if (!rc) rc = exr_encoding_run(ctx, part, &enc);
+    }
+    if (have_enc) exr_encoding_destroy(ctx, &enc);
+    return rc;
+}
+
+int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
+                             const vxt_tool_table_part *parts, char *err, size_t errsz) {
+    exr_context_t ctx = NULL;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    exr_result_t rc = exr_start_write(&ctx, path, EXR_INTERMEDIATE_TEMP_FILE, &init);
+    for (int i = 0; i < nparts && rc == EXR_ERR_SUCCESS; i++) {
+        const vxt_export_layout *L = parts[i].layout;
+        char name[32];
+        snprintf(name, sizeof name, "level%d", L->level);
+        int part = 0;
+        rc = exr_add_part(ctx, name, EXR_STORAGE_SCANLINE, &part);
+        if (!rc)
+            rc = exr_initialize_required_attr_simple(ctx, part, (int32_t)L->width,
+                                                     (int32_t)(L->height * L->layers), EXR_COMPRESSION_ZIP);
+        exr_pixel_type_t pt = parts[i].type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+        if (!rc) rc = exr_add_channel(ctx, part, "tau", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+        if (!rc) rc = part_attributes(ctx, part, in, L);
+    }
+    if (rc == EXR_ERR_SUCCESS) rc = exr_write_header(ctx);
+    for (int i = 0; i < nparts && rc == EXR_ERR_SUCCESS; i++)
+        rc = write_part(ctx, i, &parts[i]);
+    if (rc != EXR_ERR_SUCCESS) {
+        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
+        exr_finish(&ctx); /* with a failed write pending, this removes the temporary file */
+        return -1;
+    }
+    rc = exr_finish(&ctx);
+    if (rc != EXR_ERR_SUCCESS) {
+        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
+        return -1;
+    }
+    return 0;
+}
+#else
+int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
+                             const vxt_tool_table_part *parts, char *err, size_t errsz) {
+    (void)in, (void)nparts, (void)parts;
+    snprintf(err, errsz, "%s: this vxt was built without OpenEXR (install libopenexr-dev and rebuild)", path);
+    return -1;
+}
+#endif
