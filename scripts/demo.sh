@@ -18,6 +18,15 @@ echo "== the same scene as per-face direction tables (the paper's structure), 32
 echo "== render (vxt, exact reference, |dT| x 10)"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.png" --size 512 512 --reference "$scene" | tee "$out/render.txt"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.exr" --size 512 512 --reference "$scene" > /dev/null
+gpu="$here/build/vxt_gpu_render"
+if [ -x "$gpu" ]; then
+  echo "== the GPU path: vxt export (half-float layers, EXR) and shaders/vxt.glsl in an OpenGL 4.5 compute shader"
+  { "$vxt" export "$out/cloud.vxt" -o "$out/cloud-tables.exr"
+    # vxt render's default view of the unit box
+    "$gpu" "$out/cloud-tables.exr" -o "$out/cloud-gpu.png" --size 512 512 --eye 1.3596 1.1686 2.4103 \
+      --compare "$out/cloud.vxt" || echo "no OpenGL 4.5 through EGL here: GPU path not run"
+    "$gpu" "$out/cloud-tables.exr" --lines 200000 --compare "$out/cloud.vxt" || true; } 2>&1 | tee "$out/gpu.txt"
+fi
 echo "== error on 100000 random lines through the box"
 "$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
 "$vxt" eval "$out/cloud-face.vxt" --reference "$scene" --rays 100000 | head -3 | tee -a "$out/eval.txt"
@@ -65,6 +74,12 @@ fi
   echo "Images: cloud.png (vxt lookup), cloud-ref.png (exact), cloud-err.png (|dT| x 10);"
   echo "the same as float EXR: cloud.exr, cloud-ref.exr, cloud-err.exr."
   echo
+  if [ -f "$out/gpu.txt" ]; then
+    echo "## The GPU path (vxt export, shaders/vxt.glsl; Mesa's llvmpipe here, a CPU rasterizer)"
+    echo '```'; cat "$out/gpu.txt"; echo '```'
+    [ -f "$out/cloud-gpu.png" ] && echo "![GPU](cloud-gpu.png) ![CPU](cloud.png)"
+    echo
+  fi
   echo "## A distant view: point lookups against footprint lookups (64 x 64, reference 8 x 8 rays a pixel)"
   echo '```'; cat "$out/far.txt"; echo '```'
   echo "![finest level](far.png) ![footprint](far-fp.png) ![exact](far-ref.png)"

@@ -5,8 +5,11 @@ set -euo pipefail
 need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-dev)
 # clang and its sanitizer runtime build the fuzzers; python3 checks JSON in the CLI test;
 # OpenVDB (with the boost headers its own headers need) builds the optional .vdb importer;
-# teem's unu and OpenVDB's Python module write the files the import tests read
-[ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps python3-openvdb)
+# teem's unu and OpenVDB's Python module write the files the import tests read;
+# EGL, the GL headers and Mesa's software rasterizer (llvmpipe) run the gpu_* tests;
+# OpenEXR's exrheader and OpenImageIO's oiiotool read the exports back
+[ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps
+  python3-openvdb libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri openexr openimageio-tools)
 missing=()
 for p in "${need[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -233,5 +233,44 @@ grep -q "1 of 18 chunks damaged" "$W/dmg.txt" || fail "verify: counts the damage
 [ "$(grep -c " DAMAGED: chunk" "$W/dmg-info.txt")" -eq 1 ] || fail "info --chunks: marks the damaged chunk"
 [ "$(grep -c " ok$" "$W/dmg-info.txt")" -eq 17 ] || fail "info --chunks: marks the others ok"
 
+# export: GPU layers as EXR plus a JSON sidecar; every damaged input refused before anything is written
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/p.vxt" --cells 6 --levels 2 -q || fail "bake pairs for export"
+"$VXT" export "$W/p.vxt" -o "$W/p.exr" > "$W/export.txt" || fail "export"
+grep -q "15 layers of 49 x 49 at level 0, half, 72030 bytes" "$W/export.txt" || fail "export: summary line"
+[ -s "$W/p.exr" ] && [ -s "$W/p.json" ] || fail "export: no image or sidecar"
+"$VXT" export "$W/p.vxt" -o "$W/all.exr" --level all --float --json "$W/all-side.json" > /dev/null ||
+  fail "export --level all --float"
+if command -v python3 > /dev/null 2>&1; then
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); l=j['levels']
+assert j['kind']=='pairs' and j['sample']=='float' and j['channel']=='tau' and len(l)==2, j
+assert l[0]['layers']==15 and l[0]['width']==49 and l[1]['width']==16 and l[0]['layer_faces'][14]==[4,5], l
+assert l[0]['bytes']==49*49*15*4" "$W/all-side.json" || fail "export sidecar fields"
+fi
+if command -v exrheader > /dev/null 2>&1; then # OpenEXR's own reader (C++ library)
+  exrheader "$W/all.exr" > "$W/exrheader.txt" || fail "exrheader cannot read the export"
+  grep -q 'name (type string): "level1"' "$W/exrheader.txt" || fail "exrheader: part level1"
+  grep -q "tau, 32-bit floating-point" "$W/exrheader.txt" || fail "exrheader: channel tau, float"
+  grep -q 'vxtKind (type string): "pairs"' "$W/exrheader.txt" || fail "exrheader: vxtKind"
+else
+  echo "cli: exrheader not installed (Debian openexr): export not read back by OpenEXR's tool"
+fi
+if command -v oiiotool > /dev/null 2>&1; then # a second reader (OpenImageIO)
+  oiiotool --info -v "$W/p.exr" > "$W/oiio.txt" 2>&1 || fail "oiiotool cannot read the export"
+  grep -q "49 x *735, 1 channel, half" "$W/oiio.txt" || fail "oiiotool: 49 x (49 x 15) half"
+  grep -q "vxtFace0Grid: 7, 7" "$W/oiio.txt" || fail "oiiotool: vxtFace0Grid"
+  grep -q "vxtLayers: 15" "$W/oiio.txt" || fail "oiiotool: vxtLayers"
+else
+  echo "cli: oiiotool not installed (Debian openimageio-tools): export not read back by OpenImageIO"
+fi
+rm -f "$W/x.exr" "$W/x.json"
+expect_refusal "export a damaged file" "CRC" "$VXT" export "$W/bad.vxt" -o "$W/x.exr"
+expect_refusal "export a truncated file" "short.vxt" "$VXT" export "$W/short.vxt" -o "$W/x.exr"
+expect_refusal "export a level out of range" "levels 0..1, not 5" "$VXT" export "$W/p.vxt" -o "$W/x.exr" --level 5
+expect_refusal "export to .png" "OpenEXR image (.exr)" "$VXT" export "$W/p.vxt" -o "$W/x.png"
+expect_refusal "export into a missing directory" "does not exist" "$VXT" export "$W/p.vxt" -o "$W/nodir/x.exr"
+[ -e "$W/x.exr" ] || [ -e "$W/x.json" ] && fail "a refused export left a file"
+ls "$W" | grep -q "json.tmp" && fail "export left a temporary sidecar"
+"$VXT" help export | grep -q "vxt export FILE" || fail "help export"
+
 if [ $fails -ne 0 ]; then echo "cli: $fails failure(s)"; exit 1; fi
 echo "cli: all checks passed"

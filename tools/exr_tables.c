@@ -94,6 +94,16 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
     exr_context_t ctx = NULL;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     exr_result_t rc = exr_start_write(&ctx, path, EXR_INTERMEDIATE_TEMP_FILE, &init);
+    /* a multi-part file's parts share one display window (OpenEXR's rule):
+     * the largest part's, each part's data window its own */
+    exr_attr_box2i_t display;
+    memset(&display, 0, sizeof display);
+    for (int i = 0; i < nparts; i++) {
+        const vxt_export_layout *L = parts[i].layout;
+        int32_t w = (int32_t)L->width - 1, h = (int32_t)(L->height * L->layers) - 1;
+        if (w > display.max.x) display.max.x = w;
+        if (h > display.max.y) display.max.y = h;
+    }
     for (int i = 0; i < nparts && rc == EXR_ERR_SUCCESS; i++) {
         const vxt_export_layout *L = parts[i].layout;
         char name[32];
@@ -104,6 +114,7 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
             rc = exr_initialize_required_attr_simple(ctx, part, (int32_t)L->width,
                                                      (int32_t)(L->height * L->layers), EXR_COMPRESSION_ZIP);
         exr_pixel_type_t pt = parts[i].type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+        if (!rc) rc = exr_set_display_window(ctx, part, &display);
         if (!rc) rc = exr_add_channel(ctx, part, "tau", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
         if (!rc) rc = part_attributes(ctx, part, in, L);
     }

@@ -257,21 +257,26 @@ int gpuh_load_exr(gpuh *g, const char *path, int part, size_t *bytes, char *err,
         exr_finish(&c);
         return fail(err, errsz, "%s: %s", path, "not a vxt export (vxt* attributes, channel tau)");
     }
+    /* the attributes must describe the pixels, within this GL's limits, before anything is allocated */
+    GLint max_size = 0, max_layers = 0;
+    g->GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    g->GetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+    exr_attr_box2i_t dw;
+    if (exr_get_data_window(c, part, &dw) != EXR_ERR_SUCCESS || (layers != 6 && layers != 15) || size[0] < 1 ||
+        size[1] < 1 || size[0] > max_size || size[1] > max_size || layers > max_layers || dw.min.x != 0 ||
+        dw.min.y != 0 || dw.max.x != size[0] - 1 || (int64_t)dw.max.y + 1 != (int64_t)size[1] * layers) {
+        exr_finish(&c);
+        return fail(err, errsz, "%s: %s", path,
+                    "vxtLayers/vxtLayerSize do not match the data window, or exceed GL_MAX_TEXTURE_SIZE");
+    }
     int half = chl->entries[0].pixel_type == EXR_PIXEL_HALF, bpe = half ? 2 : 4;
-    size_t n = (size_t)size[0] * size[1] * layers * bpe;
-    uint8_t *px = malloc(n ? n : 1);
+    size_t n = (size_t)size[0] * (size_t)size[1] * (size_t)layers * (size_t)bpe;
+    uint8_t *px = malloc(n);
     exr_result_t rc = px ? read_pixels(c, part, size[0], size[1] * layers, bpe, px) : EXR_ERR_OUT_OF_MEMORY;
     exr_finish(&c);
     if (rc != EXR_ERR_SUCCESS) {
         free(px);
         return fail(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
-    }
-    GLint max_size = 0, max_layers = 0;
-    g->GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
-    g->GetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
-    if (size[0] > max_size || size[1] > max_size || layers > max_layers) {
-        free(px);
-        return fail(err, errsz, "%s: %s", path, "layers larger than this GL's GL_MAX_TEXTURE_SIZE");
     }
     upload(g, &P, size[0], size[1], layers, half, px);
     free(px);

@@ -5,7 +5,9 @@
  * the largest difference are printed.
  *
  *   vxt_gpu_render TABLES.exr -o IMG.png [--size W H] [--eye x y z] [--at x y z]
- *                  [--fov DEG] [--part P] [--compare FILE.vxt] */
+ *                  [--fov DEG] [--part P] [--compare FILE.vxt]
+ *   vxt_gpu_render TABLES.exr --lines N --compare FILE.vxt
+ *                  (throughput: N random lines through the box, no image) */
 #include "host.h"
 #include "image.h"
 #include "stats.h"
@@ -18,6 +20,7 @@
 
 typedef struct cam {
     int w, h, part;
+    long lines;
     double eye[3], at[3], fov;
 } cam;
 
@@ -78,6 +81,51 @@ static int compare(const char *path, const float *r, const float *T, size_t n) {
     return 0;
 }
 
+/* GPU and CPU rays per second on n isotropic random lines through the box
+ * (every one a lookup), and their largest difference. */
+static int lines_throughput(const char *exr, const char *ref, size_t n) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    if (vxt_open_file(ref, NULL, &t, &d) != VXT_OK) {
+        fprintf(stderr, "vxt_gpu_render: %s\n", d.message);
+        return 1;
+    }
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    vxt_texture_free(t);
+    float *r = malloc(n * 6 * sizeof *r), *T = malloc(n * sizeof *T);
+    if (!r || !T) return 1;
+    uint64_t rng = 1;
+    for (size_t i = 0; i < n; i++) {
+        double o[3], dir[3], wo[3], wd[3];
+        vxt_random_line(&rng, in.box_min, in.box_max, o, dir);
+        tool_xform(in.object_to_world, o, dir, wo, wd);
+        for (int k = 0; k < 3; k++) {
+            r[6 * i + k] = (float)wo[k];
+            r[6 * i + 3 + k] = (float)wd[k];
+        }
+    }
+    char err[1024], renderer[256];
+    gpuh *g = NULL;
+    size_t bytes = 0;
+    double secs = 0;
+    int rc = gpuh_open(&g, renderer, sizeof renderer, err, sizeof err) != GPUH_OK ||
+             gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) != 0 ||
+             gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) != 0 ||
+             gpuh_run(g, n, r, T, &secs, err, sizeof err) != 0 || gpuh_run(g, n, r, T, &secs, err, sizeof err) != 0;
+    gpuh_close(g);
+    if (rc) {
+        fprintf(stderr, "vxt_gpu_render: %s\n", err);
+    } else {
+        printf("GPU %s: %zu random lines in %.3f s, %.0f rays/s; %zu texture bytes\n", renderer, n, secs,
+               (double)n / secs, bytes);
+        rc = compare(ref, r, T, n);
+    }
+    free(r);
+    free(T);
+    return rc;
+}
+
 static void vec3_arg(char **argv, int *i, int argc, double v[3]) {
     if (*i + 3 >= argc) {
         fprintf(stderr, "vxt_gpu_render: %s needs three numbers\n", argv[*i]);
@@ -88,7 +136,7 @@ static void vec3_arg(char **argv, int *i, int argc, double v[3]) {
 }
 
 int main(int argc, char **argv) {
-    cam c = {512, 512, 0, {2.2, 1.3, -1.6}, {0.5, 0.5, 0.5}, 40};
+    cam c = {512, 512, 0, 0, {2.2, 1.3, -1.6}, {0.5, 0.5, 0.5}, 40};
     const char *exr = NULL, *out = NULL, *ref = NULL;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "-o") && i + 1 < argc)
@@ -103,6 +151,8 @@ int main(int argc, char **argv) {
             c.fov = atof(argv[++i]);
         else if (!strcmp(argv[i], "--part") && i + 1 < argc)
             c.part = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--lines") && i + 1 < argc)
+            c.lines = atol(argv[++i]);
         else if (!strcmp(argv[i], "--compare") && i + 1 < argc)
             ref = argv[++i];
         else if (!exr && argv[i][0] != '-')
@@ -112,6 +162,7 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
+    if (c.lines > 0 && exr && ref) return lines_throughput(exr, ref, (size_t)c.lines);
     if (!exr || !out || c.w < 1 || c.h < 1 || c.w > 8192 || c.h > 8192 || !(c.fov > 0 && c.fov < 180)) {
         fprintf(stderr, "usage: vxt_gpu_render TABLES.exr -o IMG.png|IMG.exr [--size W H] [--eye x y z] "
                         "[--at x y z] [--fov DEG] [--part P] [--compare FILE.vxt]\n");
@@ -134,8 +185,9 @@ int main(int argc, char **argv) {
     float *r = malloc(n * 6 * sizeof *r), *T = malloc(n * sizeof *T);
     if (!r || !T) return 1;
     camera_rays(&c, r);
-    double secs = 0;
+    double secs = 0; /* the second of two runs: the first includes the driver's shader compile */
     int rc = gpuh_run(g, n, r, T, &secs, err, sizeof err);
+    if (rc == 0) rc = gpuh_run(g, n, r, T, &secs, err, sizeof err);
     gpuh_close(g);
     if (rc == 0) {
         printf("GPU %s: %d x %d rays in %.3f s, %.0f rays/s; %zu texture bytes\n", renderer, c.w, c.h, secs,
