@@ -53,6 +53,10 @@ if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND VXT_BUILD_TOOL)
       add_test(NAME ${case} COMMAND test_gpu ${case})
       set_tests_properties(${case} PROPERTIES SKIP_RETURN_CODE 77)
     endforeach()
+    # the example program renders the demo cloud from an export
+    add_test(NAME gpu_example_render COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/gpu_example.sh $<TARGET_FILE:vxt_tool>
+      $<TARGET_FILE:vxt_gpu_render> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gpu-example-work)
+    set_tests_properties(gpu_example_render PROPERTIES SKIP_RETURN_CODE 77)
   else()
     add_test(NAME gpu_unavailable COMMAND sh -c
       "echo 'gpu_*: SKIP: built without EGL and OpenGL headers (libegl-dev libgl-dev) or OpenEXRCore'; case \"$CI\" in ''|0|false) exit 77;; esac; exit 1")

@@ -87,15 +87,9 @@ static void add_through(rays *R, const double e[3], const double c[3], uint64_t 
     add_ray(R, o, d, "edge/corner out");
 }
 
-static void object_rays(rays *R, const double lo[3], const double hi[3]) {
-    uint64_t rng = 77;
-    double c[3], ext[3];
-    for (int i = 0; i < 3; i++) {
-        c[i] = 0.5 * (lo[i] + hi[i]);
-        ext[i] = hi[i] - lo[i];
-    }
-    /* a camera: 40 x 40 pixels over the box from outside */
-    double eye[3] = {c[0] + 1.9 * ext[0], c[1] + 1.1 * ext[1], c[2] - 1.4 * ext[2]};
+/* a camera: 40 x 40 pixels over the box from outside, and random lines */
+static void view_rays(rays *R, const double lo[3], const double c[3], const double ext[3], uint64_t *rng) {
+    double eye[3] = {c[0] + 1.9 * ext[0], c[1] + 1.1 * ext[1], c[2] - 1.4 * ext[2]}, hi[3];
     for (int y = 0; y < 40; y++)
         for (int x = 0; x < 40; x++) {
             double at[3] = {lo[0] + ext[0] * (x - 4) / 32.0, lo[1] + ext[1] * (y - 4) / 32.0, c[2]}, d[3];
@@ -103,49 +97,69 @@ static void object_rays(rays *R, const double lo[3], const double hi[3]) {
                 d[i] = at[i] - eye[i];
             add_ray(R, eye, d, "camera");
         }
+    for (int i = 0; i < 3; i++)
+        hi[i] = lo[i] + ext[i];
     for (int i = 0; i < 1500; i++) {
         double o[3], d[3];
-        vxt_random_line(&rng, lo, hi, o, d);
+        vxt_random_line(rng, lo, hi, o, d);
         add_ray(R, o, d, "random line");
     }
-    /* the 12 edges at 5 points each, and the 8 corners */
+}
+
+/* the 12 edges at 5 points each, and the 8 corners */
+static void edge_rays(rays *R, const double lo[3], const double hi[3], const double c[3], uint64_t *rng) {
     for (int a = 0; a < 3; a++)
         for (int s = 0; s < 4; s++)
             for (int k = 0; k < 5; k++) {
                 double e[3];
                 int b = (a + 1) % 3, q = (a + 2) % 3;
-                e[a] = lo[a] + ext[a] * (0.1 + 0.2 * k);
+                e[a] = lo[a] + (hi[a] - lo[a]) * (0.1 + 0.2 * k);
                 e[b] = (s & 1) ? hi[b] : lo[b];
                 e[q] = (s & 2) ? hi[q] : lo[q];
-                add_through(R, e, c, &rng);
+                add_through(R, e, c, rng);
             }
     for (int k = 0; k < 8; k++) {
         double e[3] = {(k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1], (k & 4) ? hi[2] : lo[2]};
-        add_through(R, e, c, &rng);
+        add_through(R, e, c, rng);
     }
-    /* in a face plane (d[a] = 0), and grazing one at 1e-3 */
+}
+
+/* in a face plane (d[a] = 0), grazing one at 1e-3, and from inside (the CPU's
+ * chord-share estimate, which the shader repeats) */
+static void plane_and_inside_rays(rays *R, const double lo[3], const double hi[3], uint64_t *rng) {
     for (int f = 0; f < 6; f++)
         for (int k = 0; k < 6; k++) {
             int a = f / 2, b = (a + 1) % 3, q = (a + 2) % 3;
             double o[3], d[3];
             o[a] = (f & 1) ? hi[a] : lo[a];
-            o[b] = lo[b] - 0.5 * ext[b];
-            o[q] = lo[q] + ext[q] * (0.05 + 0.18 * k);
+            o[b] = lo[b] - 0.5 * (hi[b] - lo[b]);
+            o[q] = lo[q] + (hi[q] - lo[q]) * (0.05 + 0.18 * k);
             d[a] = 0;
             d[b] = 1;
-            d[q] = 0.3 * (test_uniform(&rng) - 0.5);
+            d[q] = 0.3 * (test_uniform(rng) - 0.5);
             add_ray(R, o, d, "in a face plane");
             d[a] = (f & 1) ? -1e-3 : 1e-3;
             add_ray(R, o, d, "grazing");
         }
-    /* from inside (the CPU's chord-share estimate, which the shader repeats) */
     for (int i = 0; i < 200; i++) {
         double o[3], d[3];
-        vxt_random_line(&rng, lo, hi, o, d);
+        vxt_random_line(rng, lo, hi, o, d);
         for (int k = 0; k < 3; k++)
-            o[k] = lo[k] + ext[k] * (0.1 + 0.8 * test_uniform(&rng));
+            o[k] = lo[k] + (hi[k] - lo[k]) * (0.1 + 0.8 * test_uniform(rng));
         add_ray(R, o, d, "from inside");
     }
+}
+
+static void object_rays(rays *R, const double lo[3], const double hi[3]) {
+    uint64_t rng = 77;
+    double c[3], ext[3];
+    for (int i = 0; i < 3; i++) {
+        c[i] = 0.5 * (lo[i] + hi[i]);
+        ext[i] = hi[i] - lo[i];
+    }
+    view_rays(R, lo, c, ext, &rng);
+    edge_rays(R, lo, hi, c, &rng);
+    plane_and_inside_rays(R, lo, hi, &rng);
 }
 
 /* Object-space rays to world space (the texture's transform). */

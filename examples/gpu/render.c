@@ -7,7 +7,9 @@
  *   vxt_gpu_render TABLES.exr -o IMG.png [--size W H] [--eye x y z] [--at x y z]
  *                  [--fov DEG] [--part P] [--compare FILE.vxt]
  *   vxt_gpu_render TABLES.exr --lines N --compare FILE.vxt
- *                  (throughput: N random lines through the box, no image) */
+ *                  (throughput: N random lines through the box, no image)
+ * Exit 0, 1 on an error, 2 on a bad command line, 3 where there is no OpenGL
+ * 4.5 through EGL. */
 #include "host.h"
 #include "image.h"
 #include "stats.h"
@@ -81,6 +83,20 @@ static int compare(const char *path, const float *r, const float *T, size_t n) {
     return 0;
 }
 
+/* Transmittance of n rays on the GPU path from export `exr` (part `part`): the
+ * second of two runs is timed (the first includes the driver's shader compile). */
+static int gpu_trace(const char *exr, int part, size_t n, const float *r, float *T, double *secs,
+                     size_t *bytes, char *renderer, size_t rsz, char *err, size_t errsz) {
+    gpuh *g = NULL;
+    int o = gpuh_open(&g, renderer, rsz, err, errsz);
+    if (o == GPUH_NO_GPU) return 3; /* told apart from a failure, for scripts */
+    int rc = o != GPUH_OK || gpuh_load_exr(g, exr, part, bytes, err, errsz) ||
+             gpuh_build(g, VXT_SHADER_PATH, err, errsz) || gpuh_run(g, n, r, T, secs, err, errsz) ||
+             gpuh_run(g, n, r, T, secs, err, errsz);
+    gpuh_close(g);
+    return rc;
+}
+
 /* GPU and CPU rays per second on n isotropic random lines through the box
  * (every one a lookup), and their largest difference. */
 static int lines_throughput(const char *exr, const char *ref, size_t n) {
@@ -106,14 +122,9 @@ static int lines_throughput(const char *exr, const char *ref, size_t n) {
         }
     }
     char err[1024], renderer[256];
-    gpuh *g = NULL;
     size_t bytes = 0;
     double secs = 0;
-    int rc = gpuh_open(&g, renderer, sizeof renderer, err, sizeof err) != GPUH_OK ||
-             gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) != 0 ||
-             gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) != 0 ||
-             gpuh_run(g, n, r, T, &secs, err, sizeof err) != 0 || gpuh_run(g, n, r, T, &secs, err, sizeof err) != 0;
-    gpuh_close(g);
+    int rc = gpu_trace(exr, 0, n, r, T, &secs, &bytes, renderer, sizeof renderer, err, sizeof err);
     if (rc) {
         fprintf(stderr, "vxt_gpu_render: %s\n", err);
     } else {
@@ -135,67 +146,72 @@ static void vec3_arg(char **argv, int *i, int argc, double v[3]) {
         v[k] = atof(argv[++*i]);
 }
 
-int main(int argc, char **argv) {
-    cam c = {512, 512, 0, 0, {2.2, 1.3, -1.6}, {0.5, 0.5, 0.5}, 40};
-    const char *exr = NULL, *out = NULL, *ref = NULL;
+typedef struct args {
+    cam c;
+    const char *exr, *out, *ref;
+} args;
+
+/* The command line; exits 2 on a bad one. */
+static void parse(int argc, char **argv, args *A) {
+    cam *c = &A->c;
     for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") && i + 1 < argc)
-            out = argv[++i];
-        else if (!strcmp(argv[i], "--size") && i + 2 < argc)
-            c.w = atoi(argv[++i]), c.h = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--eye"))
-            vec3_arg(argv, &i, argc, c.eye);
-        else if (!strcmp(argv[i], "--at"))
-            vec3_arg(argv, &i, argc, c.at);
-        else if (!strcmp(argv[i], "--fov") && i + 1 < argc)
-            c.fov = atof(argv[++i]);
-        else if (!strcmp(argv[i], "--part") && i + 1 < argc)
-            c.part = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--lines") && i + 1 < argc)
-            c.lines = atol(argv[++i]);
-        else if (!strcmp(argv[i], "--compare") && i + 1 < argc)
-            ref = argv[++i];
-        else if (!exr && argv[i][0] != '-')
-            exr = argv[i];
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+        if (!strcmp(a, "-o") && more)
+            A->out = argv[++i];
+        else if (!strcmp(a, "--size") && i + 2 < argc)
+            c->w = atoi(argv[++i]), c->h = atoi(argv[++i]);
+        else if (!strcmp(a, "--eye") || !strcmp(a, "--at"))
+            vec3_arg(argv, &i, argc, a[2] == 'e' ? c->eye : c->at);
+        else if (!strcmp(a, "--fov") && more)
+            c->fov = atof(argv[++i]);
+        else if (!strcmp(a, "--part") && more)
+            c->part = atoi(argv[++i]);
+        else if (!strcmp(a, "--lines") && more)
+            c->lines = atol(argv[++i]);
+        else if (!strcmp(a, "--compare") && more)
+            A->ref = argv[++i];
+        else if (!A->exr && a[0] != '-')
+            A->exr = a;
         else {
-            fprintf(stderr, "vxt_gpu_render: unknown argument '%s'\n", argv[i]);
-            return 2;
+            fprintf(stderr, "vxt_gpu_render: unknown argument '%s'\n", a);
+            exit(2);
         }
     }
-    if (c.lines > 0 && exr && ref) return lines_throughput(exr, ref, (size_t)c.lines);
-    if (!exr || !out || c.w < 1 || c.h < 1 || c.w > 8192 || c.h > 8192 || !(c.fov > 0 && c.fov < 180)) {
+    int image_ok =
+        A->out && c->w >= 1 && c->h >= 1 && c->w <= 8192 && c->h <= 8192 && c->fov > 0 && c->fov < 180;
+    if (!A->exr || (c->lines > 0 ? !A->ref : !image_ok)) {
         fprintf(stderr, "usage: vxt_gpu_render TABLES.exr -o IMG.png|IMG.exr [--size W H] [--eye x y z] "
-                        "[--at x y z] [--fov DEG] [--part P] [--compare FILE.vxt]\n");
-        return 2;
+                        "[--at x y z] [--fov DEG] [--part P] [--compare FILE.vxt]\n"
+                        "       vxt_gpu_render TABLES.exr --lines N --compare FILE.vxt\n");
+        exit(2);
     }
+}
+
+int main(int argc, char **argv) {
+    args A = {{512, 512, 0, 0, {2.2, 1.3, -1.6}, {0.5, 0.5, 0.5}, 40}, NULL, NULL, NULL};
+    parse(argc, argv, &A);
+    const cam c = A.c;
+    if (c.lines > 0) return lines_throughput(A.exr, A.ref, (size_t)c.lines);
     char err[1024], renderer[256];
-    if (vxt_tool_check_image_path(out, err, sizeof err) != 0) {
+    if (vxt_tool_check_image_path(A.out, err, sizeof err) != 0) {
         fprintf(stderr, "vxt_gpu_render: %s\n", err);
         return 1;
     }
-    gpuh *g = NULL;
     size_t bytes = 0, n = (size_t)c.w * c.h;
-    if (gpuh_open(&g, renderer, sizeof renderer, err, sizeof err) != GPUH_OK ||
-        gpuh_load_exr(g, exr, c.part, &bytes, err, sizeof err) != 0 ||
-        gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) != 0) {
-        fprintf(stderr, "vxt_gpu_render: %s\n", err);
-        gpuh_close(g);
-        return 1;
-    }
     float *r = malloc(n * 6 * sizeof *r), *T = malloc(n * sizeof *T);
     if (!r || !T) return 1;
     camera_rays(&c, r);
-    double secs = 0; /* the second of two runs: the first includes the driver's shader compile */
-    int rc = gpuh_run(g, n, r, T, &secs, err, sizeof err);
-    if (rc == 0) rc = gpuh_run(g, n, r, T, &secs, err, sizeof err);
-    gpuh_close(g);
+    double secs = 0;
+    int rc = gpu_trace(A.exr, c.part, n, r, T, &secs, &bytes, renderer, sizeof renderer, err, sizeof err);
     if (rc == 0) {
         printf("GPU %s: %d x %d rays in %.3f s, %.0f rays/s; %zu texture bytes\n", renderer, c.w, c.h, secs,
                (double)n / secs, bytes);
-        rc = vxt_tool_write_image(out, c.w, c.h, T, err, sizeof err);
+        rc = vxt_tool_write_image(A.out, c.w, c.h, T, err, sizeof err);
     }
     if (rc != 0) fprintf(stderr, "vxt_gpu_render: %s\n", err);
-    if (rc == 0 && ref) rc = compare(ref, r, T, n);
+    if (rc == 3) return 3;
+    if (rc == 0 && A.ref) rc = compare(A.ref, r, T, n);
     free(r);
     free(T);
     return rc ? 1 : 0;
