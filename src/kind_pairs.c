@@ -385,7 +385,11 @@ static void pair_scatter(vxt__level *L, int f, int g, const float *src) {
 
 /* Four tent passes over the exit node (j, k) and the entry node (j, k) of
  * every pair table: the same prefilter as the direction tables (format-spec
- * 4.3), with the exit grid in place of the directions. */
+ * 4.3), with the exit grid in place of the directions, except that a node on a
+ * box edge is not averaged across it.  A line from an edge node is held by the
+ * tables of both faces that meet there; averaged over each face's own
+ * neighbours they disagreed (tau up to 0.2 apart at level 1 of the demo cloud,
+ * a seam wherever a ray's end crosses the edge). */
 static vxt_result build_pair(vxt_texture *t, int l, int f, int g, float *a, float *b) {
     const vxt__level *P = &t->lv[l - 1];
     vxt__level *L = &t->lv[l];
@@ -394,8 +398,10 @@ static vxt_result build_pair(vxt_texture *t, int l, int f, int g, float *a, floa
     const uint32_t n_in[4] = {P->grid[g][0], P->grid[g][1], P->grid[f][0], P->grid[f][1]};
     const uint32_t n_out[4] = {L->grid[g][0], L->grid[g][1], L->grid[f][0], L->grid[f][1]};
     vxt_result r = VXT_OK;
-    for (int i = 0; i < 4 && r == VXT_OK; i++)
+    for (int i = 0; i < 4 && r == VXT_OK; i++) {
         r = vxt__axis_filter_make(t->ap, n_in[i], n_out[i], 0, &fl[i]);
+        if (r == VXT_OK) vxt__axis_filter_keep_ends(&fl[i]); /* edge lines alike in every table */
+    }
     if (r == VXT_OK) {
         pair_gather(P, f, g, a);
         size_t ef = (size_t)n_in[2] * n_in[3];           /* entry nodes of the fine level */

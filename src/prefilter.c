@@ -62,6 +62,17 @@ vxt_result vxt__axis_filter_make(const vxt_allocator *a, uint32_t n_in, uint32_t
     return VXT_OK;
 }
 
+void vxt__axis_filter_keep_ends(vxt__axis_filter *af) {
+    if (af->n_in == af->n_out || af->n_out < 2) return;
+    uint32_t ends[2] = {0, af->n_out - 1}, src[2] = {0, af->n_in - 1};
+    for (int e = 0; e < 2; e++) {
+        vxt__filter_tap *tp = &af->taps[ends[e]];
+        tp->count = 1;
+        af->index[tp->first] = src[e];
+        af->w[tp->first] = 1;
+    }
+}
+
 void vxt__filter_pass(const float *in, float *out, size_t outer, size_t inner, const vxt__axis_filter *af) {
     for (size_t o = 0; o < outer; o++) {
         const float *src = in + o * af->n_in * inner;

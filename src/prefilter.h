@@ -19,6 +19,10 @@ typedef struct vxt__axis_filter {
  * (i + 1/2) / n, else at i / (n - 1) (nodes and direction samples). */
 vxt_result vxt__axis_filter_make(const vxt_allocator *a, uint32_t n_in, uint32_t n_out, int centres,
                                  vxt__axis_filter *af);
+/* Nodes on a grid's two ends take the fine end node alone (the footprint cut
+ * to the box edge): face-pair tables, so that the tables sharing an edge's
+ * lines filter them alike (format-spec 4.4). */
+void vxt__axis_filter_keep_ends(vxt__axis_filter *af);
 void vxt__axis_filter_free(const vxt_allocator *a, vxt__axis_filter *af);
 /* One pass over [outer][n_in][inner] into [outer][n_out][inner]: the tent
  * mean of transmittance, as optical depth. */

@@ -352,6 +352,17 @@ static void test_codec5_damage(const vxt_scene *s) {
 
 /* Every coarse pair sample against -log of the tent-weighted mean
  * transmittance of the finer level over the four node axes (format-spec 4.3). */
+/* The pair prefilter: format-spec 4.3's tent, except that a node on a grid end
+ * (a box edge) takes the fine end node alone (4.4). */
+static int pair_tent(uint32_t n_in, uint32_t n_out, uint32_t c, uint32_t *idx, double *w) {
+    if (n_in != n_out && (c == 0 || c == n_out - 1)) {
+        idx[0] = c ? n_in - 1 : 0;
+        w[0] = 1;
+        return 1;
+    }
+    return test_tent(n_in, n_out, 0, c, idx, w);
+}
+
 static void test_levels(const vxt_scene *s) {
     vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
     vxt_info in;
@@ -373,7 +384,7 @@ static void test_levels(const vxt_scene *s) {
             const uint32_t *gp[4] = {P.grid[f], P.grid[f] + 1, P.grid[g], P.grid[g] + 1};
             for (int a = 0; a < 4; a++) {
                 c[a] = (uint32_t)(test_uniform(&rng) * *gl[a]);
-                n[a] = test_tent(*gp[a], *gl[a], 0, c[a], ix[a], w[a]);
+                n[a] = pair_tent(*gp[a], *gl[a], c[a], ix[a], w[a]);
             }
             double T = 0;
             for (int a = 0; a < n[0]; a++)
@@ -399,6 +410,66 @@ static void test_levels(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
+/* The point of node (j, k) of face f at level l. */
+static void node_point_at(const vxt_info *in, const vxt_texture *t, int l, int f, uint32_t j, uint32_t k,
+                          double p[3]) {
+    double uv[2];
+    vxt_sample_position_at(t, l, f, j, k, uv);
+    const vxt_face_info *F = &in->faces[f];
+    for (int i = 0; i < 3; i++)
+        p[i] = F->origin[i] + uv[0] * F->S[i] + uv[1] * F->Up[i];
+}
+
+/* The largest |tau| difference, at level l, between the two tables holding a
+ * line from an edge node (seen from faces f1 and f2) to node (jj, kk) of g. */
+static double edge_line_gap(const vxt_texture *t, const vxt_info *in, const vxt_level_info *L, int l, int f1,
+                            int f2, uint32_t j1, uint32_t k1, long *lines) {
+    double p1[3], worst = 0;
+    node_point_at(in, t, l, f1, j1, k1, p1);
+    for (uint32_t k2 = 0; k2 < L->grid[f2][1]; k2++)
+        for (uint32_t j2 = 0; j2 < L->grid[f2][0]; j2++) {
+            double p2[3];
+            node_point_at(in, t, l, f2, j2, k2, p2);
+            if (fabs(p1[0] - p2[0]) + fabs(p1[1] - p2[1]) + fabs(p1[2] - p2[2]) > 1e-12) continue;
+            for (int g = 0; g < 6; g++)
+                for (uint32_t kk = 0; g != f1 && g != f2 && kk < L->grid[g][1]; kk++)
+                    for (uint32_t jj = 0; jj < L->grid[g][0]; jj++) {
+                        double e = fabs(vxt_sample_line(t, l, f1, j1, k1, g, jj, kk) -
+                                        vxt_sample_line(t, l, f2, j2, k2, g, jj, kk));
+                        worst = e > worst ? e : worst;
+                        ++*lines;
+                    }
+        }
+    return worst;
+}
+
+/* Every level: a line from a node on a box edge has one value, whichever of
+ * the two faces' tables holds it (level 0 bit for bit; coarse levels up to the
+ * order the separable passes add in). */
+static void test_levels_edges_agree(const vxt_scene *s) {
+    vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    for (int l = 0; l < in.level_count; l++) {
+        vxt_level_info L;
+        vxt_texture_level(t, l, &L);
+        double worst = 0;
+        long lines = 0;
+        for (int f1 = 0; f1 < 6; f1++)
+            for (int f2 = f1 + 1; f2 < 6; f2++)
+                for (uint32_t k1 = 0; f1 / 2 != f2 / 2 && k1 < L.grid[f1][1]; k1++)
+                    for (uint32_t j1 = 0; j1 < L.grid[f1][0]; j1++) {
+                        double e = edge_line_gap(t, &in, &L, l, f1, f2, j1, k1, &lines);
+                        worst = e > worst ? e : worst;
+                    }
+        printf("level %d: %ld lines from edge nodes, largest gap between their two tables %.3g\n", l, lines,
+               worst);
+        CHECK(lines > 0);
+        CHECK(l == 0 ? worst == 0 : worst < 1e-5);
+    }
+    vxt_texture_free(t);
+}
+
 int main(int argc, char **argv) {
     vxt_scene *s = test_cloud_scene();
     TEST_CASE("nodes_exact", test_nodes_exact(s));
@@ -407,6 +478,7 @@ int main(int argc, char **argv) {
     TEST_CASE("bake_and_codec", test_bake_and_codec(s));
     TEST_CASE("reader_rules", test_reader_rules(s));
     TEST_CASE("levels", test_levels(s));
+    TEST_CASE("levels_edges_agree", test_levels_edges_agree(s));
     TEST_CASE("codec5_damage", test_codec5_damage(s));
     vxt_scene_free(s);
     TEST_CASE("convergence", test_convergence());
