@@ -39,7 +39,7 @@ endif()
 set(VXT_SOURCES
   src/alloc.c src/random.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
   src/bake_options.c src/bake.c src/autores.c src/texture.c src/store.c src/lookup.c src/kind_face.c src/kind_pairs.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/chunk_decode.c
-  src/volume.c src/volume_io.c src/volume_nrrd.c src/quadtree.c src/codec_quant.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c src/export.c)
+  src/volume.c src/volume_io.c src/volume_nrrd.c src/quadtree.c src/codec_quant.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c src/export.c src/part.c)
 
 # OpenVDB import is optional: built when the library and headers are found.
 set(VXT_OPENVDB AUTO CACHE STRING "Build the OpenVDB importer: AUTO, ON or OFF")
@@ -149,7 +149,7 @@ if(VXT_BUILD_TOOL)
   endif()
   message(STATUS "vxt tool image formats: ${VXT_TOOL_FORMATS} (of exr png)")
   add_executable(vxt_tool tools/vxt.c tools/args.c tools/cmd_bake.c tools/cmd_info.c tools/cmd_trace.c
-    tools/cmd_render.c tools/cmd_eval.c tools/cmd_export.c tools/stats.c)
+    tools/cmd_render.c tools/cmd_eval.c tools/cmd_export.c tools/cmd_merge.c tools/stats.c)
   target_compile_options(vxt_tool PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_tool PRIVATE vxt_static vxt_images m)
   set_target_properties(vxt_tool PROPERTIES OUTPUT_NAME vxt)

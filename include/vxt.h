@@ -434,6 +434,45 @@ typedef struct vxt_level_info {
 /* Describe level `level` (0 finest); returns 0 if out of range. */
 VXT_API int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out);
 
+/* ---- bakes in parts (README "Bakes past one machine") --------------------------- */
+/* A share of a bake, baked on its own (another process, another machine) and
+ * merged with the others into a texture identical to vxt_bake's: part I of N
+ * holds a deterministic range of level-0 spatial samples, in the order face,
+ * k, j, balanced by value count.  Options must give the resolution
+ * (auto_resolution 0); threads and progress apply to the part's bake. */
+typedef struct vxt_part vxt_part;
+typedef struct vxt_part_info {
+    uint32_t index, count;         /* part `index` of `count` */
+    uint64_t fingerprint;          /* of the source, box and options: equal in parts of one bake */
+    uint64_t cell_begin, cell_end; /* its level-0 spatial samples */
+    uint64_t cell_count;           /* of the whole bake */
+    uint64_t value_count;          /* its values */
+} vxt_part_info;
+
+/* Bake part `index` of `count` (1 .. 65536) of what vxt_bake(src, opt) bakes. */
+VXT_API vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt, uint32_t index,
+                                 uint32_t count, vxt_part **out, vxt_diag *diag);
+/* Metadata and a transform the merged texture gets (vxt_texture_set_meta and
+ * vxt_texture_set_transform after the bake, in the same order): every part of
+ * a bake must carry the same. */
+VXT_API vxt_result vxt_part_set_meta(vxt_part *p, const char *key, const char *value);
+VXT_API vxt_result vxt_part_set_transform(vxt_part *p, const double m[12]);
+/* Describe a part. */
+VXT_API void vxt_part_get_info(const vxt_part *p, vxt_part_info *out);
+/* Write a part file (.vxtp, format-spec section 10) atomically; read one back,
+ * checking every field and checksum. */
+VXT_API vxt_result vxt_part_write_file(const vxt_part *p, const char *path, vxt_diag *diag);
+VXT_API vxt_result vxt_part_read_file(const char *path, const vxt_allocator *alloc, vxt_part **out,
+                                      vxt_diag *diag);
+/* The same from memory (the diag names it "part"). */
+VXT_API vxt_result vxt_part_read_memory(const void *data, size_t size, const vxt_allocator *alloc,
+                                        vxt_part **out, vxt_diag *diag);
+/* The texture of parts 0 .. N-1 (any order): refused, naming the argument,
+ * unless they have one fingerprint, options, metadata and count, and each
+ * index is there once. */
+VXT_API vxt_result vxt_merge_parts(const vxt_part *const *parts, size_t n, vxt_texture **out, vxt_diag *diag);
+VXT_API void vxt_part_free(vxt_part *p);
+
 /* ---- GPU export (README "GPU export"; shaders/vxt.glsl samples it) --------------- */
 /* A level's tables as the layers of one 2D texture array of one channel (tau),
  * width x height texels a layer, rows y and columns x in the tables' own node

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 void *vxt__malloc(const vxt_allocator *a, size_t n) {
     if (n == 0) n = 1;
@@ -112,4 +113,55 @@ vxt_result vxt__open_regular(const char *path, FILE **f, uint64_t *size, vxt_dia
     }
     *size = (uint64_t)st.st_size;
     return VXT_OK;
+}
+
+typedef struct file_sink {
+    int fd;
+} file_sink;
+
+static int fd_write(void *user, const void *data, size_t size) {
+    file_sink *s = user;
+    const uint8_t *p = data;
+    while (size) {
+        ssize_t n = write(s->fd, p, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return -1;
+        p += n;
+        size -= (size_t)n;
+    }
+    return 0;
+}
+
+vxt_result vxt__write_atomic(const char *path, const vxt_allocator *ap,
+                             vxt_result (*produce)(void *user, vxt_write_fn write, void *sink,
+                                                   vxt_diag *diag),
+                             void *user, vxt_diag *diag) {
+    size_t n = strlen(path);
+    char *tmp = vxt__malloc(ap, n + 16);
+    VXT__FAIL_IF(!tmp, diag, VXT_ERR_NOMEM, "out of memory");
+    memcpy(tmp, path, n);
+    memcpy(tmp + n, ".tmp.XXXXXX", 12);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        vxt_result r = vxt__fail(diag, VXT_ERR_IO, "%s: cannot create a temporary file beside it: %s", path,
+                                 strerror(errno));
+        vxt__free(ap, tmp);
+        return r;
+    }
+    file_sink s = {fd};
+    vxt_result r = produce(user, fd_write, &s, diag);
+    if (r == VXT_ERR_IO)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
+    if (r == VXT_OK && fsync(fd) != 0 && errno != EINVAL)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: fsync failed: %s", path, strerror(errno));
+    if (close(fd) != 0 && r == VXT_OK)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: close failed: %s", path, strerror(errno));
+    if (r == VXT_OK) {
+        chmod(tmp, 0644); /* mkstemp made it 0600 */
+        if (rename(tmp, path) != 0)
+            r = vxt__fail(diag, VXT_ERR_IO, "%s: rename from temporary failed: %s", path, strerror(errno));
+    }
+    if (r != VXT_OK) unlink(tmp);
+    vxt__free(ap, tmp);
+    return r;
 }

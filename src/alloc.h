@@ -33,6 +33,13 @@ int vxt__buf_put(vxt__buf *b, const void *p, size_t n);
  * a device) with a message naming it; *size is its length. */
 vxt_result vxt__open_regular(const char *path, FILE **f, uint64_t *size, vxt_diag *diag);
 
+/* Write path atomically: `produce` writes the bytes through write(sink, ..)
+ * into a temporary file beside it, renamed over path on success; on failure
+ * nothing is left and an existing path is untouched. */
+vxt_result vxt__write_atomic(const char *path, const vxt_allocator *ap,
+                             vxt_result (*produce)(void *user, vxt_write_fn write, void *sink, vxt_diag *diag),
+                             void *user, vxt_diag *diag);
+
 /* ---- diagnostics (alloc.c) ---- */
 /* Record code and a printf-style message in d (may be NULL); returns code. */
 vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...)

@@ -20,9 +20,45 @@ typedef struct bake_job {
     void *ctx;   /* the kind's bake context */
     size_t rows; /* total (face, k) rows */
     size_t row_start[VXT_FACES + 1];
+    /* the cells baked, [begin, end) in vxt__cell_index order, and where their
+     * values go: the texture's tables (dst NULL) or dst, from cell `begin` on */
+    uint64_t begin, end, dst_origin; /* dst_origin: the values before cell `begin` */
+    float *dst;
     atomic_size_t next, done;
     atomic_int cancel;
 } bake_job;
+
+uint64_t vxt__cell_index(const vxt_texture *t, int f, uint32_t j, uint32_t k) {
+    uint64_t c = 0;
+    for (int g = 0; g < f; g++)
+        c += (uint64_t)t->faces[g].grid[0] * t->faces[g].grid[1];
+    return c + (uint64_t)k * t->faces[f].grid[0] + j;
+}
+
+uint64_t vxt__cell_count(const vxt_texture *t) {
+    uint64_t c = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        c += (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1];
+    return c;
+}
+
+uint64_t vxt__cell_values_before(const vxt_texture *t, uint64_t cell) {
+    uint64_t v = 0;
+    for (int f = 0; f < VXT_FACES; f++) {
+        uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1];
+        uint64_t take = cell < n ? cell : n;
+        v += take * t->lv[0].per_cell[f];
+        cell -= take;
+    }
+    return v;
+}
+
+/* Where cell c = (f, j, k) of level 0 puts its values. */
+static float *cell_out(const bake_job *job, int f, uint32_t j, uint32_t k, uint64_t c) {
+    const vxt_texture *t = job->tex;
+    if (!job->dst) return t->lv[0].tab[f] + ((size_t)k * t->faces[f].grid[0] + j) * t->lv[0].per_cell[f];
+    return job->dst + (vxt__cell_values_before(t, c) - job->dst_origin);
+}
 
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
@@ -32,9 +68,10 @@ static void bake_row(bake_job *job, size_t row) {
     uint32_t k = (uint32_t)(row - job->row_start[f]);
     uint32_t J = t->faces[f].grid[0];
     size_t per_cell = t->lv[0].per_cell[f];
-    float *out = t->lv[0].tab[f] + (size_t)k * J * per_cell;
+    uint64_t c0 = vxt__cell_index(t, f, 0, k);
     for (uint32_t j = 0; j < J; j++) {
-        float *cell = out + (size_t)j * per_cell;
+        if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
+        float *cell = cell_out(job, f, j, k, c0 + j);
         job->kind->bake_cell(t, job->ctx, job->src, f, j, k, cell);
         if (t->type == VXT_SAMPLE_F16) /* keep in memory exactly what a reader will decode */
             for (size_t s = 0; s < per_cell; s++)
@@ -91,91 +128,97 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     return VXT_OK;
 }
 
-vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt_p, vxt_texture **out,
-                           vxt_diag *diag) {
-    vxt_bake_options opt = *opt_p;
-    int threads = opt.threads > 0 ? opt.threads : default_threads();
+/* The calling thread's share of a run: rows until none is left, the progress
+ * callback between them; then it waits for the workers, still reporting. */
+static void run_caller(bake_job *job, const vxt_bake_options *opt) {
+    for (;;) {
+        if (opt->progress &&
+            opt->progress(opt->progress_user, (double)atomic_load(&job->done) / (double)job->rows)) {
+            atomic_store(&job->cancel, 1);
+            break;
+        }
+        if (atomic_load(&job->cancel)) break;
+        size_t row = atomic_fetch_add(&job->next, 1);
+        if (row >= job->rows) break;
+        bake_row(job, row);
+        atomic_fetch_add(&job->done, 1);
+    }
+    while (opt->progress && !atomic_load(&job->cancel) && atomic_load(&job->done) < job->rows) {
+        if (opt->progress(opt->progress_user, (double)atomic_load(&job->done) / (double)job->rows))
+            atomic_store(&job->cancel, 1);
+        else {
+            struct timespec ts = {0, 20000000};
+            nanosleep(&ts, NULL);
+        }
+    }
+}
+
+vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
+                           uint64_t end, float *dst, vxt_diag *diag) {
+    int threads = opt->threads > 0 ? opt->threads : default_threads();
     if (threads > 256) threads = 256;
-    vxt_texture *t;
-    VXT__FAIL_IF(vxt__texture_new(opt.alloc, &t) != VXT_OK, diag, VXT_ERR_NOMEM, "out of memory");
-    vxt_result r = vxt__bake_geometry(t, src, &opt, diag);
-    if (r == VXT_OK) r = vxt__texture_alloc_tables(t, diag);
-    bake_job *job = NULL;
-    if (r == VXT_OK) {
-        job = vxt__calloc(opt.alloc, 1, sizeof *job);
-        if (job) job->kind = vxt__kind_of(t);
-        if (!job || job->kind->bake_begin(t, &job->ctx) != VXT_OK) {
-            if (job) job->kind->bake_end(t, job->ctx);
-            vxt__free(opt.alloc, job);
-            job = NULL;
-            r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-        }
-    }
-    if (r == VXT_OK) {
-        job->src = src;
-        job->tex = t;
-        job->row_start[0] = 0;
-        for (int f = 0; f < VXT_FACES; f++)
-            job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];
-        job->rows = job->row_start[VXT_FACES];
-        atomic_init(&job->next, 0);
-        atomic_init(&job->done, 0);
-        atomic_init(&job->cancel, 0);
-        pthread_t tid[256];
-        int started = 0;
-        for (int i = 1; i < threads; i++) {
-            if (pthread_create(&tid[started], NULL, worker, job) != 0) break;
-            started++;
-        }
-        /* If no worker could start, the caller bakes alone: slower, same bytes. */
-        /* The caller works too, one row at a time, reporting between rows. */
-        for (;;) {
-            if (opt.progress &&
-                opt.progress(opt.progress_user, (double)atomic_load(&job->done) / (double)job->rows)) {
-                atomic_store(&job->cancel, 1);
-                break;
-            }
-            if (atomic_load(&job->cancel)) break;
-            size_t row = atomic_fetch_add(&job->next, 1);
-            if (row >= job->rows) break;
-            bake_row(job, row);
-            atomic_fetch_add(&job->done, 1);
-        }
-        while (opt.progress && !atomic_load(&job->cancel) &&
-               atomic_load(&job->done) < job->rows) { /* workers still busy */
-            if (opt.progress(opt.progress_user, (double)atomic_load(&job->done) / (double)job->rows))
-                atomic_store(&job->cancel, 1);
-            else {
-                struct timespec ts = {0, 20000000};
-                nanosleep(&ts, NULL);
-            }
-        }
-        for (int i = 0; i < started; i++)
-            pthread_join(tid[i], NULL);
-        if (atomic_load(&job->cancel))
-            r = vxt__fail(diag, VXT_ERR_CANCELLED, "bake cancelled by the progress callback");
-        else if (opt.progress)
-            opt.progress(opt.progress_user, 1.0);
-    }
-    if (job) {
+    bake_job *job = vxt__calloc(opt->alloc, 1, sizeof *job);
+    VXT__FAIL_IF(!job, diag, VXT_ERR_NOMEM, "out of memory");
+    job->kind = vxt__kind_of(t);
+    if (job->kind->bake_begin(t, &job->ctx) != VXT_OK) {
         job->kind->bake_end(t, job->ctx);
-        vxt__free(opt.alloc, job);
+        vxt__free(opt->alloc, job);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     }
-    if (r == VXT_OK) r = vxt__build_levels(t, opt.levels, diag);
-    if (r == VXT_OK) {
-        char buf[64];
-        snprintf(buf, sizeof buf, "%d", opt.cells);
-        r = vxt_texture_set_meta(t, "vxt:bake.cells", buf);
-        snprintf(buf, sizeof buf, "%d", opt.angles);
-        if (r == VXT_OK && vxt__kind_of(t)->by_direction) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
-        if (r == VXT_OK)
-            r = vxt_texture_set_meta(t, "vxt:bake.integrator", src->integrate ? "exact" : "gauss-legendre-4");
-        if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.param", vxt_param_name(opt.param));
-        if (r == VXT_OK)
-            r = vxt_texture_set_meta(t, "vxt:bake.layout",
-                                     opt.layout == VXT_LAYOUT_NODES ? "nodes" : "centres");
-        if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
+    job->src = src;
+    job->tex = t;
+    job->begin = begin;
+    job->end = end;
+    job->dst = dst;
+    job->dst_origin = vxt__cell_values_before(t, begin);
+    for (int f = 0; f < VXT_FACES; f++)
+        job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];
+    job->rows = job->row_start[VXT_FACES];
+    atomic_init(&job->next, 0);
+    atomic_init(&job->done, 0);
+    atomic_init(&job->cancel, 0);
+    pthread_t tid[256];
+    int started = 0;
+    for (int i = 1; i < threads; i++) { /* if none starts, the caller bakes alone: slower, same bytes */
+        if (pthread_create(&tid[started], NULL, worker, job) != 0) break;
+        started++;
     }
+    run_caller(job, opt);
+    for (int i = 0; i < started; i++)
+        pthread_join(tid[i], NULL);
+    vxt_result r = VXT_OK;
+    if (atomic_load(&job->cancel))
+        r = vxt__fail(diag, VXT_ERR_CANCELLED, "bake cancelled by the progress callback");
+    else if (opt->progress)
+        opt->progress(opt->progress_user, 1.0);
+    job->kind->bake_end(t, job->ctx);
+    vxt__free(opt->alloc, job);
+    return r;
+}
+
+vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact, vxt_diag *diag) {
+    char buf[64];
+    snprintf(buf, sizeof buf, "%d", opt->cells);
+    vxt_result r = vxt_texture_set_meta(t, "vxt:bake.cells", buf);
+    snprintf(buf, sizeof buf, "%d", opt->angles);
+    if (r == VXT_OK && vxt__kind_of(t)->by_direction) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.integrator", exact ? "exact" : "gauss-legendre-4");
+    if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.param", vxt_param_name(opt->param));
+    if (r == VXT_OK)
+        r = vxt_texture_set_meta(t, "vxt:bake.layout", opt->layout == VXT_LAYOUT_NODES ? "nodes" : "centres");
+    VXT__FAIL_IF(r != VXT_OK, diag, r, "out of memory for metadata");
+    return VXT_OK;
+}
+
+vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
+                           vxt_diag *diag) {
+    vxt_texture *t;
+    VXT__FAIL_IF(vxt__texture_new(opt->alloc, &t) != VXT_OK, diag, VXT_ERR_NOMEM, "out of memory");
+    vxt_result r = vxt__bake_geometry(t, src, opt, diag);
+    if (r == VXT_OK) r = vxt__texture_alloc_tables(t, diag);
+    if (r == VXT_OK) r = vxt__bake_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
+    if (r == VXT_OK) r = vxt__build_levels(t, opt->levels, diag);
+    if (r == VXT_OK) r = vxt__bake_meta(t, opt, src->integrate != NULL, diag);
     if (r != VXT_OK) {
         vxt_texture_free(t);
         return r;

@@ -70,19 +70,24 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
     return VXT_OK;
 }
 
+vxt_result vxt__bake_options_take(const vxt_source *src, const vxt_bake_options *opt_in,
+                                  vxt_bake_options *opt, vxt_diag *diag) {
+    VXT__FAIL_IF(!src || !src->density, diag, VXT_ERR_INVALID_ARG, "source has no density callback");
+    vxt_bake_options_init(opt);
+    if (opt_in) {
+        size_t n = opt_in->struct_size < sizeof *opt ? opt_in->struct_size : sizeof *opt;
+        VXT__FAIL_IF(n < sizeof(size_t), diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
+        memcpy(opt, opt_in, n);
+    }
+    return check_options(src, opt, diag);
+}
+
 vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt_in, vxt_texture **out,
                     vxt_diag *diag) {
     VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
     *out = NULL;
-    VXT__FAIL_IF(!src || !src->density, diag, VXT_ERR_INVALID_ARG, "source has no density callback");
     vxt_bake_options opt;
-    vxt_bake_options_init(&opt);
-    if (opt_in) {
-        size_t n = opt_in->struct_size < sizeof opt ? opt_in->struct_size : sizeof opt;
-        VXT__FAIL_IF(n < sizeof(size_t), diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
-        memcpy(&opt, opt_in, n);
-    }
-    VXT__FORWARD(check_options(src, &opt, diag));
+    VXT__FORWARD(vxt__bake_options_take(src, opt_in, &opt, diag));
     if (opt.auto_resolution) return vxt__bake_auto(src, &opt, out, diag);
     return vxt__bake_fixed(src, &opt, out, diag);
 }

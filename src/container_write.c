@@ -418,51 +418,11 @@ vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *size, vxt
     return VXT_OK;
 }
 
-typedef struct file_sink {
-    int fd;
-} file_sink;
-
-static int fd_write(void *user, const void *data, size_t size) {
-    file_sink *s = user;
-    const uint8_t *p = data;
-    while (size) {
-        ssize_t n = write(s->fd, p, size);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return -1;
-        p += n;
-        size -= (size_t)n;
-    }
-    return 0;
+static vxt_result write_texture(void *user, vxt_write_fn write, void *sink, vxt_diag *diag) {
+    return vxt_write((const vxt_texture *)user, write, sink, diag);
 }
 
 vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag) {
     VXT__FAIL_IF(!t || !path, diag, VXT_ERR_INVALID_ARG, "NULL argument");
-    size_t n = strlen(path);
-    char *tmp = vxt__malloc(t->ap, n + 16);
-    VXT__FAIL_IF(!tmp, diag, VXT_ERR_NOMEM, "out of memory");
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".tmp.XXXXXX", 12);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        vxt_result r = vxt__fail(diag, VXT_ERR_IO, "%s: cannot create a temporary file beside it: %s", path,
-                                 strerror(errno));
-        vxt__free(t->ap, tmp);
-        return r;
-    }
-    file_sink s = {fd};
-    vxt_result r = vxt_write(t, fd_write, &s, diag);
-    if (r == VXT_ERR_IO)
-        r = vxt__fail(diag, VXT_ERR_IO, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
-    if (r == VXT_OK && fsync(fd) != 0 && errno != EINVAL)
-        r = vxt__fail(diag, VXT_ERR_IO, "%s: fsync failed: %s", path, strerror(errno));
-    if (close(fd) != 0 && r == VXT_OK)
-        r = vxt__fail(diag, VXT_ERR_IO, "%s: close failed: %s", path, strerror(errno));
-    if (r == VXT_OK) {
-        chmod(tmp, 0644); /* mkstemp made it 0600 */
-        if (rename(tmp, path) != 0)
-            r = vxt__fail(diag, VXT_ERR_IO, "%s: rename from temporary failed: %s", path, strerror(errno));
-    }
-    if (r != VXT_OK) unlink(tmp);
-    vxt__free(t->ap, tmp);
-    return r;
+    return vxt__write_atomic(path, t->ap, write_texture, (void *)t, diag);
 }

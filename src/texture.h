@@ -122,6 +122,21 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
  * face-local unit direction dl (bake.c). */
 double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
                        const double dl[3]);
+/* Level-0 cells in one order for every kind: face, then k, then j (bake.c);
+ * their count; the values before a cell in that order. */
+uint64_t vxt__cell_index(const vxt_texture *t, int f, uint32_t j, uint32_t k);
+uint64_t vxt__cell_count(const vxt_texture *t);
+uint64_t vxt__cell_values_before(const vxt_texture *t, uint64_t cell);
+/* Bake level-0 cells [begin, end) on opt's threads, into the texture's tables
+ * (dst NULL) or consecutively into dst (bake.c). */
+vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
+                           uint64_t end, float *dst, vxt_diag *diag);
+/* The vxt:bake.* metadata of a bake (exact: the source integrates lines exactly). */
+vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact, vxt_diag *diag);
+/* A caller's bake options (any struct_size) with defaults filled in, checked
+ * against the source (bake_options.c). */
+vxt_result vxt__bake_options_take(const vxt_source *src, const vxt_bake_options *opt_in, vxt_bake_options *opt,
+                                  vxt_diag *diag);
 /* vxt_bake at opt's cells and angles, options already checked (bake.c). */
 vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
                            vxt_diag *diag);

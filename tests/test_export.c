@@ -62,7 +62,8 @@ static void check_pairs_level(const vxt_texture *t, int level) {
                     pad_wrong += v != 0;
                     continue;
                 }
-                uint32_t j = y % L.grid[f][0], k = y / L.grid[f][0], jj = x % L.grid[g][0], kk = x / L.grid[g][0];
+                uint32_t j = y % L.grid[f][0], k = y / L.grid[f][0], jj = x % L.grid[g][0],
+                         kk = x / L.grid[g][0];
                 wrong += v != vxt_sample_line(t, level, f, j, k, g, jj, kk);
             }
     }

@@ -62,12 +62,15 @@ static int parse_param(const char *s, void *dst) {
 
 /* What the file was baked from: the vxt:source* and vxt:tool keys (the
  * library writes the vxt:bake.* ones). */
-static void source_meta(vxt_texture *t, const char *scene_path, const input *in, const volume_args *va) {
+/* The vxt:source* and vxt:tool keys, in order, through `set` (a texture's or
+ * a part's setter: a merged file gets what a whole bake gets). */
+static vxt_result source_meta_with(vxt_result (*set)(void *, const char *, const char *), void *target,
+                                   const char *scene_path, const input *in, const volume_args *va) {
     const char *base = strrchr(scene_path, '/');
-    vxt_texture_set_meta(t, "vxt:source", base ? base + 1 : scene_path);
-    vxt_texture_set_meta(t, "vxt:tool", "vxt " VXT_VERSION_STRING);
-    vxt_texture_set_meta(t, "vxt:source.kind", in->kind);
-    if (in->volume) {
+    vxt_result r = set(target, "vxt:source", base ? base + 1 : scene_path);
+    if (r == VXT_OK) r = set(target, "vxt:tool", "vxt " VXT_VERSION_STRING);
+    if (r == VXT_OK) r = set(target, "vxt:source.kind", in->kind);
+    if (r == VXT_OK && in->volume) {
         char buf[160];
         uint32_t dims[3];
         double sp[3];
@@ -75,8 +78,22 @@ static void source_meta(vxt_texture *t, const char *scene_path, const input *in,
         snprintf(buf, sizeof buf, "%u %u %u spacing %g %g %g scale %g filter %s", dims[0], dims[1], dims[2],
                  sp[0], sp[1], sp[2], va->opt.scale,
                  va->opt.filter == VXT_FILTER_NEAREST ? "nearest" : "trilinear");
-        vxt_texture_set_meta(t, "vxt:source.grid", buf);
+        r = set(target, "vxt:source.grid", buf);
     }
+    return r;
+}
+static vxt_result set_texture_meta(void *t, const char *k, const char *v) {
+    return vxt_texture_set_meta(t, k, v);
+}
+static vxt_result set_part_meta(void *p, const char *k, const char *v) {
+    return vxt_part_set_meta(p, k, v);
+}
+static void source_meta(vxt_texture *t, const char *scene_path, const input *in, const volume_args *va) {
+    source_meta_with(set_texture_meta, t, scene_path, in, va);
+}
+static vxt_result source_meta_part(vxt_part *p, const char *scene_path, const input *in,
+                                   const volume_args *va) {
+    return source_meta_with(set_part_meta, p, scene_path, in, va);
 }
 
 /* The one-line summary of a bake, and the resolution search's choice. */
@@ -97,17 +114,64 @@ static void report(const vxt_texture *t, const char *out, double el) {
                vxt_texture_meta(t, "vxt:auto.measured"));
 }
 
+/* --part I/N: part I (0-based) of N */
+typedef struct part_arg {
+    long index, count;
+} part_arg;
+
+static int parse_part(const char *s, void *dst) {
+    part_arg *p = dst;
+    char *end;
+    p->index = strtol(s, &end, 10);
+    if (end == s || *end != '/') return -1;
+    const char *c = end + 1;
+    p->count = strtol(c, &end, 10);
+    return end != c && !*end && p->count >= 1 && p->count <= 65536 && p->index >= 0 && p->index < p->count
+               ? 0
+               : -1;
+}
+
+/* vxt bake --part: the share, the source metadata and transform the whole bake
+ * would get, written as a part file. */
+static int bake_part(const vxt_source *src, const vxt_bake_options *o, const part_arg *pa, const char *out,
+                     const char *scene_path, const input *in, const volume_args *va, int quiet) {
+    vxt_part *p = NULL;
+    vxt_diag d = {VXT_OK, "out of memory for metadata"};
+    double t0 = tool_now_s();
+    vxt_result r = vxt_bake_part(src, o, (uint32_t)pa->index, (uint32_t)pa->count, &p, &d);
+    double el = tool_now_s() - t0;
+    if (r == VXT_OK) r = source_meta_part(p, scene_path, in, va);
+    double m[12];
+    if (r == VXT_OK && in->volume && vxt_volume_transform(in->volume, m)) r = vxt_part_set_transform(p, m);
+    if (r == VXT_OK) r = vxt_part_write_file(p, out, &d);
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: bake part %ld/%ld failed: %s\n", prog, pa->index, pa->count, d.message);
+        vxt_part_free(p);
+        return 1;
+    }
+    vxt_part_info pi;
+    vxt_part_get_info(p, &pi);
+    if (!quiet)
+        printf("baked %s: part %u of %u, cells %llu .. %llu of %llu, %llu values, %.2f s\n", out, pi.index,
+               pi.count, (unsigned long long)pi.cell_begin, (unsigned long long)pi.cell_end,
+               (unsigned long long)pi.cell_count, (unsigned long long)pi.value_count, el);
+    vxt_part_free(p);
+    return 0;
+}
+
 int cmd_bake(int argc, char **argv) {
     const char *scene_path = NULL, *out = NULL;
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     volume_args va;
     volume_args_init(&va);
-    int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0;
+    int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0, have_part = 0;
+    part_arg part = {0, 1};
     double box[6];
     const char *pos[1] = {NULL};
     const opt opts[] = {
         {"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
+        {"--part", NULL, OPT_CHOICE, &part, 0, 0, 0, &have_part, parse_part, "I/N with 0 <= I < N <= 65536"},
         {"--box", NULL, OPT_VEC6, box, 0, 0, 0, &have_box, NULL, NULL},
         {"--cells", NULL, OPT_INT, &o.cells, 1, 65536, 0, &have_cells, NULL, NULL},
         {"--angles", NULL, OPT_INT, &o.angles, 2, 4096, 0, &have_angles, NULL, NULL},
@@ -162,6 +226,20 @@ int cmd_bake(int argc, char **argv) {
     }
     /* an accuracy without a resolution: let the baker choose the resolution */
     o.auto_resolution = o.max_error > 0 && !have_res;
+    if (have_part && o.auto_resolution) {
+        fprintf(
+            stderr,
+            "%s: --part needs the resolution: choose it first (vxt bake --max-error E on one machine, then "
+            "--cells from its vxt:auto.choice; README \"Bakes past one machine\")\n",
+            prog);
+        free_input(&in);
+        return EXIT_USAGE;
+    }
+    if (have_part) {
+        int rc = bake_part(&src, &o, &part, out, scene_path, &in, &va, quiet);
+        free_input(&in);
+        return rc;
+    }
     if (o.auto_resolution && !quiet)
         fprintf(stderr, "choosing %s for p99 %s <= %g on held-out lines...\n",
                 o.param == VXT_PARAM_PAIRS ? "the cells" : "cells and angles",

@@ -22,6 +22,7 @@ static const char usage_text[] =
     "           [--lines-once]  (per-face tables: each line at one end only, 60-70 percent of the bytes)\n"
     "           [--levels N]  (levels of detail, 0 = default pyramid, 1 = finest only)\n"
     "           [--quiet] [volume flags]\n"
+    "           [--part I/N]  (part I of N, 0-based, written as a part file: bake each, then vxt merge)\n"
     "  vxt info FILE [--json] [--chunks]\n"
     "  vxt verify FILE...\n"
     "  vxt trace FILE [--hit] [--lazy] [--footprint WIDTH SPREAD] [--rays RAYS]\n"
@@ -34,6 +35,8 @@ static const char usage_text[] =
     "  vxt export FILE -o TABLES.exr [--level L|all] [--float] [--json SIDECAR]\n"
     "           the decoded tables as GPU texture layers (half float unless --float), the geometry in\n"
     "           vxt* EXR attributes and a JSON sidecar (default TABLES.json)\n"
+    "  vxt merge PART.vxtp... -o OUT.vxt [--quiet]\n"
+    "           the parts of one bake into the file the whole bake writes, bit for bit\n"
     "  vxt help | --version\n\n"
     "SCENE is text, one item a line ('#' comments):\n"
     "  box xmin ymin zmin xmax ymax zmax\n"
@@ -81,6 +84,7 @@ int main(int argc, char **argv) {
     if (!strcmp(cmd, "render")) return cmd_render(n, rest);
     if (!strcmp(cmd, "eval")) return cmd_eval(n, rest);
     if (!strcmp(cmd, "export")) return cmd_export(n, rest);
+    if (!strcmp(cmd, "merge")) return cmd_merge(n, rest);
     if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
         if (argc > 2)
             tool_usage_of(argv[2], stdout);

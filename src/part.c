@@ -1,0 +1,593 @@
+/* Bakes in parts: a deterministic share of a bake's level-0 cells, its part
+ * file (format-spec section 10) and the merge that rebuilds the texture
+ * vxt_bake would have made, bit for bit (same tables, then the same levels,
+ * metadata and writer). */
+#include "kind.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#define PART_VERSION     1u
+#define PART_FIXED_BYTES 260u /* the header up to the metadata */
+#define PART_MAX_HEADER  (1u << 20)
+#define PART_MAX_COUNT   65536u
+#define PART_PROBES      16
+static const uint8_t PART_MAGIC[8] = {0x89, 'V', 'X', 'T', 'P', 0x0d, 0x0a, 0x1a};
+
+struct vxt_part {
+    vxt_allocator alloc;
+    const vxt_allocator *ap;
+    uint64_t fingerprint;
+    uint32_t index, count;
+    uint64_t cell_begin, cell_end, cell_count, value_count;
+    vxt_bake_options opt; /* the fields a part records (part_options) */
+    double box_min[3], box_max[3];
+    int exact;
+    int has_transform;
+    double transform[12];
+    size_t meta_count, meta_cap;
+    char **meta_key, **meta_val;
+    float *values;
+};
+
+/* ---- the options a part records, in file order ---- */
+static void put_options(uint8_t *p, const vxt_part *P) {
+    const vxt_bake_options *o = &P->opt;
+    int32_t v[11] = {o->cells,
+                     o->angles,
+                     (int32_t)o->param,
+                     (int32_t)o->layout,
+                     (int32_t)o->type,
+                     (int32_t)o->interp,
+                     o->tile_cells,
+                     o->levels,
+                     o->lines_once != 0,
+                     (int32_t)o->error_metric,
+                     P->exact};
+    for (int i = 0; i < 11; i++)
+        vxt__wr32(p + 4 * i, (uint32_t)v[i]);
+    vxt__wrf64(p + 44, o->max_error);
+    for (int i = 0; i < 3; i++) {
+        vxt__wrf64(p + 52 + 8 * i, P->box_min[i]);
+        vxt__wrf64(p + 76 + 8 * i, P->box_max[i]);
+    }
+}
+#define OPTION_BYTES 100u
+
+static void get_options(const uint8_t *p, vxt_part *P) {
+    vxt_bake_options *o = &P->opt;
+    vxt_bake_options_init(o);
+    int32_t v[11];
+    for (int i = 0; i < 11; i++)
+        v[i] = (int32_t)vxt__rd32(p + 4 * i);
+    o->cells = v[0], o->angles = v[1], o->param = (vxt_param)v[2], o->layout = (vxt_layout)v[3];
+    o->type = (vxt_sample_type)v[4], o->interp = (vxt_interp)v[5], o->tile_cells = v[6], o->levels = v[7];
+    o->lines_once = v[8], o->error_metric = (vxt_error_metric)v[9];
+    P->exact = v[10] != 0;
+    o->max_error = vxt__rdf64(p + 44);
+    for (int i = 0; i < 3; i++) {
+        P->box_min[i] = vxt__rdf64(p + 52 + 8 * i);
+        P->box_max[i] = vxt__rdf64(p + 76 + 8 * i);
+    }
+}
+
+/* FNV-1a, 64 bits */
+static uint64_t fnv(uint64_t h, const void *data, size_t n) {
+    const uint8_t *p = data;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ p[i]) * 0x100000001b3ull;
+    return h;
+}
+
+/* The options, the box and the exact optical depth of a few fixed lines: two
+ * bakes of different sources (or options) share it only by accident. */
+static uint64_t fingerprint(const vxt_part *P, const vxt_source *src) {
+    uint8_t o[OPTION_BYTES];
+    put_options(o, P);
+    uint64_t h = fnv(0xcbf29ce484222325ull, o, sizeof o), seed = 0x9a7f1e5d;
+    for (int i = 0; i < PART_PROBES; i++) {
+        double org[3], d[3], t0, t1, tau = 0;
+        vxt_random_line(&seed, src->box_min, src->box_max, org, d);
+        if (vxt__clip_box(src->box_min, src->box_max, org, d, &t0, &t1) && t1 > t0)
+            tau = vxt_source_integrate(src, org, d, t0, t1);
+        uint8_t b[8];
+        vxt__wrf64(b, tau);
+        h = fnv(h, b, 8);
+    }
+    return h;
+}
+
+/* ---- the split ---- */
+/* Cells [*begin, *end) of part `index`: the first cell at or past its share
+ * of the values, so parts hold equal value counts up to one cell. */
+static uint64_t split_point(const vxt_texture *t, uint32_t index, uint32_t count) {
+    uint64_t cells = vxt__cell_count(t), total = vxt__cell_values_before(t, cells);
+    if (index >= count) return cells;
+    uint64_t target = (total / count) * index + (total % count) * index / count;
+    uint64_t lo = 0, hi = cells; /* the smallest c with values_before(c) >= target */
+    while (lo < hi) {
+        uint64_t mid = lo + (hi - lo) / 2;
+        if (vxt__cell_values_before(t, mid) >= target)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return lo;
+}
+
+/* A texture of the part's geometry, no tables: what the split, the bake and
+ * the merge are computed from. */
+static vxt_result part_geometry(const vxt_part *P, vxt_texture **out, vxt_diag *diag) {
+    vxt_source box;
+    memset(&box, 0, sizeof box);
+    memcpy(box.box_min, P->box_min, sizeof box.box_min);
+    memcpy(box.box_max, P->box_max, sizeof box.box_max);
+    vxt_texture *t = NULL;
+    VXT__FAIL_IF(vxt__texture_new(P->ap, &t) != VXT_OK, diag, VXT_ERR_NOMEM, "out of memory");
+    vxt_result r = vxt__bake_geometry(t, &box, &P->opt, diag);
+    if (r != VXT_OK) {
+        vxt_texture_free(t);
+        return r;
+    }
+    *out = t;
+    return VXT_OK;
+}
+
+static vxt_part *part_new(const vxt_allocator *a) {
+    vxt_part *p = vxt__calloc(a, 1, sizeof *p);
+    if (!p) return NULL;
+    if (a) {
+        p->alloc = *a;
+        p->ap = &p->alloc;
+    }
+    return p;
+}
+
+void vxt_part_free(vxt_part *p) {
+    if (!p) return;
+    for (size_t i = 0; i < p->meta_count; i++) {
+        vxt__free(p->ap, p->meta_key[i]);
+        vxt__free(p->ap, p->meta_val[i]);
+    }
+    vxt__free(p->ap, p->meta_key);
+    vxt__free(p->ap, p->meta_val);
+    vxt__free(p->ap, p->values);
+    vxt_allocator a = p->alloc;
+    vxt__free(p->ap ? &a : NULL, p);
+}
+
+vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, uint32_t index,
+                         uint32_t count, vxt_part **out, vxt_diag *diag) {
+    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
+    *out = NULL;
+    VXT__FAIL_IF(count < 1 || count > PART_MAX_COUNT || index >= count, diag, VXT_ERR_INVALID_ARG,
+                 "part %u of %u: expected 0 <= index < count <= %u", index, count, PART_MAX_COUNT);
+    vxt_bake_options opt;
+    VXT__FORWARD(vxt__bake_options_take(src, opt_in, &opt, diag));
+    VXT__FAIL_IF(opt.auto_resolution, diag, VXT_ERR_INVALID_ARG,
+                 "a part needs the resolution: choose it first (README \"Bakes past one machine\")");
+    vxt_part *P = part_new(opt.alloc);
+    VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "out of memory");
+    P->opt = opt;
+    memcpy(P->box_min, src->box_min, sizeof P->box_min);
+    memcpy(P->box_max, src->box_max, sizeof P->box_max);
+    P->exact = src->integrate != NULL;
+    P->index = index;
+    P->count = count;
+    vxt_texture *t = NULL;
+    vxt_result r = part_geometry(P, &t, diag);
+    if (r == VXT_OK) {
+        P->cell_count = vxt__cell_count(t);
+        P->cell_begin = split_point(t, index, count);
+        P->cell_end = split_point(t, index + 1, count);
+        P->value_count = vxt__cell_values_before(t, P->cell_end) - vxt__cell_values_before(t, P->cell_begin);
+        P->values = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
+        if (!P->values)
+            r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %llu values",
+                          (unsigned long long)P->value_count);
+    }
+    if (r == VXT_OK) r = vxt__bake_cells(src, t, &opt, P->cell_begin, P->cell_end, P->values, diag);
+    if (r == VXT_OK) P->fingerprint = fingerprint(P, src);
+    vxt_texture_free(t);
+    if (r != VXT_OK) {
+        vxt_part_free(P);
+        return r;
+    }
+    *out = P;
+    return VXT_OK;
+}
+
+vxt_result vxt_part_set_meta(vxt_part *p, const char *key, const char *value) {
+    if (!p || !key || !value || strlen(key) > 4096 || strlen(value) > 65536) return VXT_ERR_INVALID_ARG;
+    if (p->meta_count == p->meta_cap) {
+        size_t cap = p->meta_cap ? 2 * p->meta_cap : 8;
+        char **k = vxt__realloc(p->ap, p->meta_key, cap * sizeof *k);
+        if (!k) return VXT_ERR_NOMEM;
+        p->meta_key = k;
+        char **v = vxt__realloc(p->ap, p->meta_val, cap * sizeof *v);
+        if (!v) return VXT_ERR_NOMEM;
+        p->meta_val = v;
+        p->meta_cap = cap;
+    }
+    char *k = vxt__strdup(p->ap, key), *v = vxt__strdup(p->ap, value);
+    if (!k || !v) {
+        vxt__free(p->ap, k);
+        vxt__free(p->ap, v);
+        return VXT_ERR_NOMEM;
+    }
+    p->meta_key[p->meta_count] = k;
+    p->meta_val[p->meta_count++] = v;
+    return VXT_OK;
+}
+
+vxt_result vxt_part_set_transform(vxt_part *p, const double m[12]) {
+    double inv[12];
+    if (!p || !m || !vxt__affine_invert(m, inv)) return VXT_ERR_INVALID_ARG;
+    memcpy(p->transform, m, sizeof p->transform);
+    p->has_transform = 1;
+    return VXT_OK;
+}
+
+void vxt_part_get_info(const vxt_part *p, vxt_part_info *o) {
+    memset(o, 0, sizeof *o);
+    if (!p) return;
+    o->index = p->index;
+    o->count = p->count;
+    o->fingerprint = p->fingerprint;
+    o->cell_begin = p->cell_begin;
+    o->cell_end = p->cell_end;
+    o->cell_count = p->cell_count;
+    o->value_count = p->value_count;
+}
+
+/* ---- the part file ---- */
+static vxt_result header_bytes(const vxt_part *P, vxt__buf *b) {
+    uint8_t *h = vxt__buf_grow(b, PART_FIXED_BYTES);
+    if (!h) return VXT_ERR_NOMEM;
+    memcpy(h, PART_MAGIC, 8);
+    vxt__wr32(h + 8, PART_VERSION);
+    vxt__wr64(h + 16, P->fingerprint);
+    vxt__wr32(h + 24, P->index);
+    vxt__wr32(h + 28, P->count);
+    vxt__wr64(h + 32, P->cell_begin);
+    vxt__wr64(h + 40, P->cell_end);
+    vxt__wr64(h + 48, P->value_count);
+    put_options(h + 56, P);
+    vxt__wr32(h + 156, (uint32_t)P->has_transform);
+    for (int i = 0; i < 12; i++)
+        vxt__wrf64(h + 160 + 8 * i, P->transform[i]);
+    vxt__wr32(h + 256, (uint32_t)P->meta_count);
+    for (size_t i = 0; i < P->meta_count; i++) {
+        const char *s[2] = {P->meta_key[i], P->meta_val[i]};
+        for (int k = 0; k < 2; k++) {
+            uint32_t n = (uint32_t)strlen(s[k]);
+            uint8_t *q = vxt__buf_grow(b, 4 + (size_t)n);
+            if (!q) return VXT_ERR_NOMEM;
+            vxt__wr32(q, n);
+            memcpy(q + 4, s[k], n);
+        }
+    }
+    uint8_t *c = vxt__buf_grow(b, 4);
+    if (!c) return VXT_ERR_NOMEM;
+    vxt__wr32(b->p + 12, (uint32_t)b->len);
+    vxt__wr32(b->p + b->len - 4, (uint32_t)crc32(0, b->p, (uInt)(b->len - 4)));
+    return b->len > PART_MAX_HEADER ? VXT_ERR_LIMIT : VXT_OK;
+}
+
+/* The values as little-endian float32, zlib-compressed, after their length
+ * and before their CRC-32. */
+static vxt_result payload_bytes(const vxt_part *P, vxt__buf *b) {
+    size_t raw_n = (size_t)P->value_count * 4;
+    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
+    if (!raw) return VXT_ERR_NOMEM;
+    for (size_t i = 0; i < P->value_count; i++) {
+        uint32_t u;
+        memcpy(&u, &P->values[i], 4);
+        vxt__wr32(raw + 4 * i, u);
+    }
+    uLongf zn = compressBound((uLong)raw_n);
+    size_t at = b->len;
+    uint8_t *z = vxt__buf_grow(b, 8 + (size_t)zn + 4);
+    vxt_result r = z && compress2(z + 8, &zn, raw, (uLong)raw_n, 6) == Z_OK ? VXT_OK : VXT_ERR_NOMEM;
+    vxt__free(P->ap, raw);
+    if (r != VXT_OK) return r;
+    b->len = at + 8 + (size_t)zn + 4;
+    vxt__wr64(b->p + at, (uint64_t)zn);
+    vxt__wr32(b->p + at + 8 + zn, (uint32_t)crc32(0, b->p + at + 8, (uInt)zn));
+    return VXT_OK;
+}
+
+static vxt_result write_buf(void *user, vxt_write_fn write, void *sink, vxt_diag *diag) {
+    const vxt__buf *b = user;
+    (void)diag;
+    return write(sink, b->p, b->len) == 0 ? VXT_OK : VXT_ERR_IO;
+}
+
+vxt_result vxt_part_write_file(const vxt_part *p, const char *path, vxt_diag *diag) {
+    VXT__FAIL_IF(!p || !path, diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    vxt__buf b = {NULL, 0, 0, p->ap, 0};
+    vxt_result r = header_bytes(p, &b);
+    if (r == VXT_OK) r = payload_bytes(p, &b);
+    if (r != VXT_OK) {
+        vxt__free(p->ap, b.p);
+        return vxt__fail(diag, r, "%s: %s", path,
+                         r == VXT_ERR_LIMIT ? "metadata over 1 MiB" : "out of memory");
+    }
+    r = vxt__write_atomic(path, p->ap, write_buf, &b, diag);
+    vxt__free(p->ap, b.p);
+    return r;
+}
+
+/* ---- reading a part file: every field checked before it is used ---- */
+typedef struct part_reader {
+    const char *path;
+    const uint8_t *p;
+    size_t n, at;
+} part_reader;
+
+static int take_string(part_reader *R, size_t end, const vxt_part *P, char **out) {
+    *out = NULL;
+    if (R->at + 4 > end) return 0;
+    uint32_t len = vxt__rd32(R->p + R->at);
+    if (len > end - R->at - 4 || len > 65536) return 0;
+    *out = vxt__malloc(P->ap, (size_t)len + 1);
+    if (!*out) return 0;
+    memcpy(*out, R->p + R->at + 4, len);
+    (*out)[len] = 0;
+    R->at += 4 + (size_t)len;
+    return memchr(R->p + R->at - len, 0, len) == NULL;
+}
+
+static vxt_result read_meta(part_reader *R, size_t end, vxt_part *P, uint32_t count, vxt_diag *diag) {
+    for (uint32_t i = 0; i < count; i++) {
+        char *k = NULL, *v = NULL;
+        int ok = take_string(R, end, P, &k) && take_string(R, end, P, &v);
+        vxt_result r = ok ? vxt_part_set_meta(P, k, v) : VXT_ERR_CORRUPT;
+        vxt__free(P->ap, k);
+        vxt__free(P->ap, v);
+        VXT__FAIL_IF(r != VXT_OK, diag, r == VXT_ERR_NOMEM ? r : VXT_ERR_CORRUPT,
+                     "%s: metadata entry %u of %u runs past the header or holds a NUL", R->path, i, count);
+    }
+    VXT__FAIL_IF(R->at != end, diag, VXT_ERR_CORRUPT, "%s: %zu bytes in the header past its metadata",
+                 R->path, end - R->at);
+    return VXT_OK;
+}
+
+static vxt_result read_header(part_reader *R, vxt_part *P, size_t *hb_out, vxt_diag *diag) {
+    const uint8_t *h = R->p;
+    VXT__FAIL_IF(R->n < PART_FIXED_BYTES + 16, diag, VXT_ERR_TRUNCATED,
+                 "%s: %zu bytes, too short for a part file (at least %u)", R->path, R->n,
+                 PART_FIXED_BYTES + 16);
+    VXT__FAIL_IF(memcmp(h, PART_MAGIC, 8) != 0, diag, VXT_ERR_MAGIC, "%s: not a vxt part file (magic)",
+                 R->path);
+    VXT__FAIL_IF(vxt__rd32(h + 8) != PART_VERSION, diag, VXT_ERR_VERSION,
+                 "%s: part file version %u (this library reads %u)", R->path, vxt__rd32(h + 8), PART_VERSION);
+    uint32_t hb = vxt__rd32(h + 12);
+    VXT__FAIL_IF(hb < PART_FIXED_BYTES + 4 || hb > PART_MAX_HEADER || hb > R->n - 12, diag, VXT_ERR_CORRUPT,
+                 "%s: header_bytes %u: expected %u .. %zu", R->path, hb, PART_FIXED_BYTES + 4,
+                 R->n - 12 < PART_MAX_HEADER ? R->n - 12 : (size_t)PART_MAX_HEADER);
+    uint32_t crc = (uint32_t)crc32(0, h, hb - 4), stored = vxt__rd32(h + hb - 4);
+    VXT__FAIL_IF(crc != stored, diag, VXT_ERR_CRC, "%s: header CRC-32 %08x, stored %08x", R->path, crc,
+                 stored);
+    P->fingerprint = vxt__rd64(h + 16);
+    P->index = vxt__rd32(h + 24);
+    P->count = vxt__rd32(h + 28);
+    P->cell_begin = vxt__rd64(h + 32);
+    P->cell_end = vxt__rd64(h + 40);
+    P->value_count = vxt__rd64(h + 48);
+    get_options(h + 56, P);
+    uint32_t has_t = vxt__rd32(h + 156), meta = vxt__rd32(h + 256);
+    for (int i = 0; i < 12; i++)
+        P->transform[i] = vxt__rdf64(h + 160 + 8 * i);
+    VXT__FAIL_IF(P->count < 1 || P->count > PART_MAX_COUNT || P->index >= P->count, diag, VXT_ERR_CORRUPT,
+                 "%s: part %u of %u: expected index < count <= %u", R->path, P->index, P->count,
+                 PART_MAX_COUNT);
+    double inv[12];
+    VXT__FAIL_IF(has_t > 1 || (has_t && !vxt__affine_invert(P->transform, inv)), diag, VXT_ERR_CORRUPT,
+                 "%s: transform flag %u (expected 0, or 1 with an invertible map)", R->path, has_t);
+    P->has_transform = (int)has_t;
+    R->at = PART_FIXED_BYTES;
+    *hb_out = hb;
+    return read_meta(R, hb - 4, P, meta, diag);
+}
+
+static double zero_density(void *user, const double p[3]) {
+    (void)user, (void)p;
+    return 0;
+}
+
+/* The options make a bake this library would run, of at most 2^44 values, and
+ * the header's range is the split's for its index. */
+static vxt_result check_geometry(const part_reader *R, vxt_part *P, vxt_diag *diag) {
+    vxt_source box;
+    memset(&box, 0, sizeof box);
+    box.density = zero_density;
+    memcpy(box.box_min, P->box_min, sizeof box.box_min);
+    memcpy(box.box_max, P->box_max, sizeof box.box_max);
+    vxt_bake_options o;
+    vxt_diag d;
+    VXT__FAIL_IF(vxt__bake_options_take(&box, &P->opt, &o, &d) != VXT_OK || P->opt.auto_resolution, diag,
+                 VXT_ERR_CORRUPT, "%s: bake options: %s", R->path, d.message);
+    double cells = P->opt.cells + 1.0, per = vxt__kind_for(P->opt.param)->by_direction
+                                                 ? (double)P->opt.angles * P->opt.angles
+                                                 : 5 * cells * cells;
+    VXT__FAIL_IF(6 * cells * cells * per > 17592186044416.0, diag, VXT_ERR_LIMIT,
+                 "%s: a bake of %d cells: more than 2^44 values", R->path, P->opt.cells);
+    vxt_texture *t = NULL;
+    VXT__FORWARD(part_geometry(P, &t, diag));
+    uint64_t b = split_point(t, P->index, P->count), e = split_point(t, P->index + 1, P->count);
+    uint64_t nv = vxt__cell_values_before(t, e) - vxt__cell_values_before(t, b);
+    P->cell_count = vxt__cell_count(t);
+    vxt_texture_free(t);
+    VXT__FAIL_IF(
+        b != P->cell_begin || e != P->cell_end || nv != P->value_count, diag, VXT_ERR_CORRUPT,
+        "%s: part %u of %u holds cells %llu .. %llu (%llu values); the split gives %llu .. %llu (%llu)",
+        R->path, P->index, P->count, (unsigned long long)P->cell_begin, (unsigned long long)P->cell_end,
+        (unsigned long long)P->value_count, (unsigned long long)b, (unsigned long long)e,
+        (unsigned long long)nv);
+    return VXT_OK;
+}
+
+static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_diag *diag) {
+    uint64_t zn = vxt__rd64(R->p + hb);
+    VXT__FAIL_IF(zn != R->n - hb - 12, diag, zn > R->n - hb - 12 ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
+                 "%s: values: %llu compressed bytes declared, %zu in the file", R->path,
+                 (unsigned long long)zn, R->n - hb - 12);
+    const uint8_t *z = R->p + hb + 8;
+    uint32_t crc = (uint32_t)crc32(0, z, (uInt)zn), stored = vxt__rd32(z + zn);
+    VXT__FAIL_IF(crc != stored, diag, VXT_ERR_CRC, "%s: values CRC-32 %08x, stored %08x", R->path, crc,
+                 stored);
+    /* zlib expands at most 1032:1: a count the payload cannot hold is refused before allocating */
+    VXT__FAIL_IF(P->value_count / 258 > zn + 64, diag, VXT_ERR_CORRUPT,
+                 "%s: %llu values cannot come from %llu compressed bytes", R->path,
+                 (unsigned long long)P->value_count, (unsigned long long)zn);
+    uLongf raw_n = (uLongf)(P->value_count * 4);
+    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
+    P->values = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
+    VXT__FAIL_IF(!raw || !P->values, diag, VXT_ERR_NOMEM, "out of memory");
+    uLongf got = raw_n;
+    int zr = uncompress(raw, &got, z, (uLong)zn);
+    vxt_result r = zr == Z_OK && got == raw_n ? VXT_OK : VXT_ERR_INFLATE;
+    for (uint64_t i = 0; i < P->value_count && r == VXT_OK; i++) {
+        uint32_t u = vxt__rd32(raw + 4 * i);
+        memcpy(&P->values[i], &u, 4);
+        if (!(P->values[i] >= 0) || !isfinite(P->values[i])) r = VXT_ERR_CORRUPT;
+    }
+    vxt__free(P->ap, raw);
+    VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: values: %s", R->path,
+                 r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
+                                      : "a value is negative or not finite");
+    return VXT_OK;
+}
+
+static vxt_result read_bytes(const char *name, const void *data, size_t size, const vxt_allocator *alloc,
+                             vxt_part **out, vxt_diag *diag) {
+    vxt_part *P = part_new(alloc);
+    VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "%s: out of memory", name);
+    part_reader R = {name, data, size, 0};
+    size_t hb = 0;
+    vxt_result r = read_header(&R, P, &hb, diag);
+    if (r == VXT_OK) r = check_geometry(&R, P, diag);
+    if (r == VXT_OK) r = read_values(&R, P, hb, diag);
+    if (r != VXT_OK) {
+        vxt_part_free(P);
+        return r;
+    }
+    *out = P;
+    return VXT_OK;
+}
+
+vxt_result vxt_part_read_memory(const void *data, size_t size, const vxt_allocator *alloc, vxt_part **out,
+                                vxt_diag *diag) {
+    VXT__FAIL_IF(!out || (!data && size), diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    *out = NULL;
+    return read_bytes("part", data, size, alloc, out, diag);
+}
+
+vxt_result vxt_part_read_file(const char *path, const vxt_allocator *alloc, vxt_part **out, vxt_diag *diag) {
+    VXT__FAIL_IF(!path || !out, diag, VXT_ERR_INVALID_ARG, "NULL argument");
+    *out = NULL;
+    FILE *f = NULL;
+    uint64_t size = 0;
+    VXT__FORWARD(vxt__open_regular(path, &f, &size, diag));
+    uint8_t *data = size < SIZE_MAX ? vxt__malloc(alloc, size ? (size_t)size : 1) : NULL;
+    vxt_result r = data ? VXT_OK : vxt__fail(diag, VXT_ERR_NOMEM, "%s: out of memory", path);
+    if (r == VXT_OK && fread(data, 1, (size_t)size, f) != size)
+        r = vxt__fail(diag, VXT_ERR_IO, "%s: read failed", path);
+    fclose(f);
+    if (r == VXT_OK) r = read_bytes(path, data, (size_t)size, alloc, out, diag);
+    vxt__free(alloc, data);
+    return r;
+}
+
+/* ---- merge ---- */
+/* What differs between two parts that should be of one bake, or NULL. */
+static const char *differs(const vxt_part *a, const vxt_part *b) {
+    uint8_t x[OPTION_BYTES], y[OPTION_BYTES];
+    put_options(x, a);
+    put_options(y, b);
+    if (a->fingerprint != b->fingerprint) return "the source fingerprint";
+    if (memcmp(x, y, sizeof x)) return "the bake options";
+    if (a->count != b->count) return "the part count";
+    if (a->has_transform != b->has_transform || memcmp(a->transform, b->transform, sizeof a->transform))
+        return "the transform";
+    if (a->meta_count != b->meta_count) return "the metadata";
+    for (size_t i = 0; i < a->meta_count; i++)
+        if (strcmp(a->meta_key[i], b->meta_key[i]) || strcmp(a->meta_val[i], b->meta_val[i]))
+            return "the metadata";
+    return NULL;
+}
+
+/* Each part's cells into the level-0 tables: within a face they are one run. */
+static void place(vxt_texture *t, const vxt_part *P) {
+    uint64_t face_start = 0;
+    const float *src = P->values;
+    for (int f = 0; f < VXT_FACES; f++) {
+        uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1], per = t->lv[0].per_cell[f];
+        uint64_t b = P->cell_begin > face_start ? P->cell_begin : face_start;
+        uint64_t e = P->cell_end < face_start + n ? P->cell_end : face_start + n;
+        if (b < e) {
+            memcpy(t->lv[0].tab[f] + (b - face_start) * per, src, (size_t)((e - b) * per) * sizeof(float));
+            src += (e - b) * per;
+        }
+        face_start += n;
+    }
+}
+
+static vxt_result check_set(const vxt_part *const *parts, size_t n, vxt_diag *diag) {
+    const vxt_part *A = parts[0];
+    for (size_t i = 1; i < n; i++) {
+        const char *what = differs(A, parts[i]);
+        VXT__FAIL_IF(what, diag, VXT_ERR_INVALID_ARG,
+                     "part argument %zu (part %u of %u) is not of the bake of argument 1: %s differs", i + 1,
+                     parts[i]->index, parts[i]->count, what);
+    }
+    size_t *seen = vxt__calloc(A->ap, A->count, sizeof *seen);
+    VXT__FAIL_IF(!seen, diag, VXT_ERR_NOMEM, "out of memory");
+    vxt_result r = VXT_OK;
+    for (size_t i = 0; i < n && r == VXT_OK; i++) {
+        uint32_t x = parts[i]->index;
+        if (seen[x])
+            r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "arguments %zu and %zu are both part %u of %u", seen[x],
+                          i + 1, x, A->count);
+        seen[x] = i + 1;
+    }
+    for (uint32_t x = 0; x < A->count && r == VXT_OK; x++)
+        if (!seen[x])
+            r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "part %u of %u is missing (%zu parts given)", x,
+                          A->count, n);
+    vxt__free(A->ap, seen);
+    return r;
+}
+
+vxt_result vxt_merge_parts(const vxt_part *const *parts, size_t n, vxt_texture **out, vxt_diag *diag) {
+    VXT__FAIL_IF(!out || !parts || n == 0, diag, VXT_ERR_INVALID_ARG, "no parts to merge");
+    *out = NULL;
+    for (size_t i = 0; i < n; i++)
+        VXT__FAIL_IF(!parts[i], diag, VXT_ERR_INVALID_ARG, "part argument %zu is NULL", i + 1);
+    VXT__FORWARD(check_set(parts, n, diag));
+    const vxt_part *A = parts[0];
+    vxt_texture *t = NULL;
+    VXT__FORWARD(part_geometry(A, &t, diag));
+    vxt_result r = vxt__texture_alloc_tables(t, diag);
+    for (size_t i = 0; i < n && r == VXT_OK; i++)
+        place(t, parts[i]);
+    if (r == VXT_OK) r = vxt__build_levels(t, A->opt.levels, diag);
+    if (r == VXT_OK) r = vxt__bake_meta(t, &A->opt, A->exact, diag);
+    vxt_result m = VXT_OK; /* what the caller set on the parts after baking them, in order */
+    for (size_t i = 0; i < A->meta_count && r == VXT_OK && m == VXT_OK; i++)
+        m = vxt_texture_set_meta(t, A->meta_key[i], A->meta_val[i]);
+    if (r == VXT_OK && m == VXT_OK && A->has_transform) m = vxt_texture_set_transform(t, A->transform);
+    if (r == VXT_OK && m != VXT_OK)
+        r = vxt__fail(diag, m, "merge: metadata or transform: %s", vxt_strerror(m));
+    if (r != VXT_OK) {
+        vxt_texture_free(t);
+        return r;
+    }
+    *out = t;
+    return VXT_OK;
+}
