@@ -7,13 +7,14 @@ secs=$2
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/open" "$work/scene" "$work/nrrd" "$work/stream"
+mkdir -p "$work/open" "$work/scene" "$work/nrrd" "$work/stream" "$work/part"
 cp "$here"/../format-spec/vectors/*.vxt "$work/open/"
 cp "$here"/../format-spec/vectors/*.vxt "$work/stream/"
 cp "$here"/../examples/*.scene "$work/scene/"
 cp "$here"/seeds/nrrd/* "$work/nrrd/"
-for h in open scene nrrd stream; do cp "$here"/regressions/* "$work/$h/" 2>/dev/null || true; done
-for h in open scene nrrd stream; do
+cp "$here"/seeds/part/* "$work/part/"
+for h in open scene nrrd stream part; do cp "$here"/regressions/* "$work/$h/" 2>/dev/null || true; done
+for h in open scene nrrd stream part; do
   log="$work/$h.log"
   if ! "$bin/fuzz_$h" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
       -dict="$here/vxt.dict" -artifact_prefix="$work/crash-$h-" "$work/$h" > "$log" 2>&1; then

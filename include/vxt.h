@@ -459,7 +459,7 @@ VXT_API vxt_result vxt_part_set_meta(vxt_part *p, const char *key, const char *v
 VXT_API vxt_result vxt_part_set_transform(vxt_part *p, const double m[12]);
 /* Describe a part. */
 VXT_API void vxt_part_get_info(const vxt_part *p, vxt_part_info *out);
-/* Write a part file (.vxtp, format-spec section 10) atomically; read one back,
+/* Write a part file (.vxtp, format-spec section 12) atomically; read one back,
  * checking every field and checksum. */
 VXT_API vxt_result vxt_part_write_file(const vxt_part *p, const char *path, vxt_diag *diag);
 VXT_API vxt_result vxt_part_read_file(const char *path, const vxt_allocator *alloc, vxt_part **out,

@@ -1,5 +1,5 @@
 /* Bakes in parts: a deterministic share of a bake's level-0 cells, its part
- * file (format-spec section 10) and the merge that rebuilds the texture
+ * file (format-spec section 12) and the merge that rebuilds the texture
  * vxt_bake would have made, bit for bit (same tables, then the same levels,
  * metadata and writer). */
 #include "kind.h"

@@ -63,6 +63,13 @@ if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND VXT_BUILD_TOOL)
     set_tests_properties(gpu_unavailable PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
+# bakes in parts on a real single-node Slurm (scripts/slurm), compared with a
+# local bake byte for byte; 77 = skipped (no Slurm, not root), a failure under CI=true
+if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND VXT_BUILD_TOOL)
+  add_test(NAME farm_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm.sh $<TARGET_FILE:vxt_tool>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/farm-work)
+  set_tests_properties(farm_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 # the OpenVDB importer against OpenVDB's own sampler, on grids OpenVDB's Python
 # module writes (Debian's python3-openvdb is for /usr/bin/python3)
 if(VXT_HAVE_OPENVDB)
@@ -74,7 +81,7 @@ if(VXT_HAVE_OPENVDB)
   add_test(NAME test_vdb_sampler COMMAND test_vdb_sampler ${CMAKE_CURRENT_BINARY_DIR} /usr/bin/python3)
 endif()
 # the fuzz harnesses replayed over the vectors and saved regressions, under any compiler
-foreach(h open scene nrrd stream)
+foreach(h open scene nrrd stream part)
   add_executable(fuzz_replay_${h} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${h}.c ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
   target_compile_options(fuzz_replay_${h} PRIVATE ${VXT_WARNINGS})
   target_link_libraries(fuzz_replay_${h} PRIVATE vxt_static m)
@@ -84,6 +91,8 @@ add_test(NAME fuzz_replay_open COMMAND fuzz_replay_open ${PROJECT_SOURCE_DIR}/fo
 add_test(NAME fuzz_replay_scene COMMAND fuzz_replay_scene ${PROJECT_SOURCE_DIR}/examples
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_nrrd COMMAND fuzz_replay_nrrd ${PROJECT_SOURCE_DIR}/fuzz/seeds/nrrd
+  ${PROJECT_SOURCE_DIR}/fuzz/regressions)
+add_test(NAME fuzz_replay_part COMMAND fuzz_replay_part ${PROJECT_SOURCE_DIR}/fuzz/seeds/part
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_stream COMMAND fuzz_replay_stream ${PROJECT_SOURCE_DIR}/format-spec/vectors
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)

@@ -272,5 +272,33 @@ expect_refusal "export into a missing directory" "does not exist" "$VXT" export 
 ls "$W" | grep -q "json.tmp" && fail "export left a temporary sidecar"
 "$VXT" help export | grep -q "vxt export FILE" || fail "help export"
 
+# bakes in parts: vxt bake --part I/N, then vxt merge: the bytes of one bake
+for i in 0 1 2; do
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/part-$i.vxtp" --cells 6 --part $i/3 > "$W/part-$i.txt" || fail "bake --part $i/3"
+done
+grep -q "part 1 of 3, cells" "$W/part-1.txt" || fail "bake --part: summary line"
+"$VXT" merge "$W/part-2.vxtp" "$W/part-0.vxtp" "$W/part-1.vxtp" -o "$W/merged.vxt" > /dev/null || fail "merge"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/whole.vxt" --cells 6 -q || fail "whole bake"
+cmp -s "$W/merged.vxt" "$W/whole.vxt" || fail "merge: not the bytes of the whole bake"
+"$VXT" bake "$SRC/examples/sharp.scene" -o "$W/other-1.vxtp" --cells 6 --part 1/3 -q || fail "bake another part"
+head -c 300 "$W/part-1.vxtp" > "$W/short.vxtp"
+cp "$W/part-1.vxtp" "$W/flip.vxtp"
+printf '\001' | dd of="$W/flip.vxtp" bs=1 seek=20 conv=notrunc 2> /dev/null
+rm -f "$W/m.vxt"
+expect_refusal "merge a missing part" "part 2 of 3 is missing" "$VXT" merge "$W/part-0.vxtp" "$W/part-1.vxtp" -o "$W/m.vxt"
+expect_refusal "merge a repeated part" "part-1.vxtp and $W/part-1.vxtp are both part 1 of 3" \
+  "$VXT" merge "$W/part-0.vxtp" "$W/part-1.vxtp" "$W/part-1.vxtp" -o "$W/m.vxt"
+expect_refusal "merge a foreign part" "other-1.vxtp is part 1 of 3 of another bake" \
+  "$VXT" merge "$W/part-0.vxtp" "$W/other-1.vxtp" "$W/part-2.vxtp" -o "$W/m.vxt"
+expect_refusal "merge a truncated part" "short.vxtp" "$VXT" merge "$W/part-0.vxtp" "$W/short.vxtp" "$W/part-2.vxtp" -o "$W/m.vxt"
+expect_refusal "merge a flipped part" "flip.vxtp: header CRC-32" \
+  "$VXT" merge "$W/part-0.vxtp" "$W/flip.vxtp" "$W/part-2.vxtp" -o "$W/m.vxt"
+expect_refusal "merge a .vxt" "not a vxt part file" "$VXT" merge "$W/whole.vxt" -o "$W/m.vxt"
+expect_refusal "bake --part with auto resolution" "choose it first" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --max-error 0.01 --part 0/2
+expect_refusal "bake --part 3/3" "expects I/N" "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --part 3/3
+[ -e "$W/m.vxt" ] && fail "a refused merge left a file"
+ls "$W" | grep -q "m.vxt.tmp" && fail "a refused merge left a temporary file"
+
 if [ $fails -ne 0 ]; then echo "cli: $fails failure(s)"; exit 1; fi
 echo "cli: all checks passed"
