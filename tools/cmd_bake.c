@@ -159,6 +159,41 @@ static int bake_part(const vxt_source *src, const vxt_bake_options *o, const par
     return 0;
 }
 
+/* The whole bake: source metadata and transform, the file, the summary. */
+static int bake_whole(const vxt_source *src, const vxt_bake_options *o_in, const char *out,
+                      const char *scene_path, const input *in, const volume_args *va, int quiet) {
+    vxt_bake_options o = *o_in;
+    if (o.auto_resolution && !quiet)
+        fprintf(stderr, "choosing %s for p99 %s <= %g on held-out lines...\n",
+                o.param == VXT_PARAM_PAIRS ? "the cells" : "cells and angles",
+                o.error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", o.max_error);
+    progress_state ps = {isatty(2) && !quiet, tool_now_s(), -1};
+    o.progress = on_progress;
+    o.progress_user = &ps;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    double t0 = tool_now_s();
+    vxt_result r = vxt_bake(src, &o, &t, &d);
+    double el = tool_now_s() - t0;
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: bake failed: %s\n", prog, d.message);
+        return 1;
+    }
+    source_meta(t, scene_path, in, va);
+    double m[12];
+    if (in->volume && vxt_volume_transform(in->volume, m)) /* a rotated grid keeps its place in the world */
+        vxt_texture_set_transform(t, m);
+    r = vxt_write_file(t, out, &d);
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        vxt_texture_free(t);
+        return 1;
+    }
+    if (!quiet) report(t, out, el);
+    vxt_texture_free(t);
+    return 0;
+}
+
 int cmd_bake(int argc, char **argv) {
     const char *scene_path = NULL, *out = NULL;
     vxt_bake_options o;
@@ -204,6 +239,12 @@ int cmd_bake(int argc, char **argv) {
     if (o.param == VXT_PARAM_PAIRS && have_angles)
         die_usage("%s", "--angles applies to direction tables (--param hemioct or paper), not to face pairs");
     if (o.param != VXT_PARAM_PAIRS && !have_cells) o.cells = 32;
+    /* an accuracy without a resolution: let the baker choose the resolution */
+    o.auto_resolution = o.max_error > 0 && !have_res;
+    if (have_part && o.auto_resolution)
+        die_usage("%s",
+                  "--part needs the resolution: choose it first (vxt bake --max-error E on one machine, "
+                  "then --cells from its vxt:auto.choice; README \"Bakes past one machine\")");
     char err[512];
     if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */
         fprintf(stderr, "%s: %s\n", prog, err);
@@ -224,54 +265,14 @@ int cmd_bake(int argc, char **argv) {
         memcpy(src.box_min, box, sizeof src.box_min);
         memcpy(src.box_max, box + 3, sizeof src.box_max);
     }
-    /* an accuracy without a resolution: let the baker choose the resolution */
-    o.auto_resolution = o.max_error > 0 && !have_res;
-    if (have_part && o.auto_resolution) {
-        fprintf(
-            stderr,
-            "%s: --part needs the resolution: choose it first (vxt bake --max-error E on one machine, then "
-            "--cells from its vxt:auto.choice; README \"Bakes past one machine\")\n",
-            prog);
-        free_input(&in);
-        return EXIT_USAGE;
-    }
     if (have_part) {
         int rc = bake_part(&src, &o, &part, out, scene_path, &in, &va, quiet);
         free_input(&in);
         return rc;
     }
-    if (o.auto_resolution && !quiet)
-        fprintf(stderr, "choosing %s for p99 %s <= %g on held-out lines...\n",
-                o.param == VXT_PARAM_PAIRS ? "the cells" : "cells and angles",
-                o.error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|", o.max_error);
-    progress_state ps = {isatty(2) && !quiet, tool_now_s(), -1};
-    o.progress = on_progress;
-    o.progress_user = &ps;
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    double t0 = tool_now_s();
-    vxt_result r = vxt_bake(&src, &o, &t, &d);
-    double el = tool_now_s() - t0;
-    if (r != VXT_OK) {
-        fprintf(stderr, "%s: bake failed: %s\n", prog, d.message);
-        free_input(&in);
-        return 1;
-    }
-    source_meta(t, scene_path, &in, &va);
-    double m[12];
-    if (in.volume && vxt_volume_transform(in.volume, m)) /* a rotated grid keeps its place in the world */
-        vxt_texture_set_transform(t, m);
-    r = vxt_write_file(t, out, &d);
-    if (r != VXT_OK) {
-        fprintf(stderr, "%s: %s\n", prog, d.message);
-        vxt_texture_free(t);
-        free_input(&in);
-        return 1;
-    }
-    if (!quiet) report(t, out, el);
-    vxt_texture_free(t);
+    int rc = bake_whole(&src, &o, out, scene_path, &in, &va, quiet);
     free_input(&in);
-    return 0;
+    return rc;
 }
 
 /* ---------------------------------------------------------------- info / verify */

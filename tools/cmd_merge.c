@@ -42,27 +42,33 @@ static int check_parts(char **paths, vxt_part **parts, int n) {
     return bad;
 }
 
+/* The part files (into paths, *n of them), -o and --quiet; exits on --help or a usage error. */
+static void merge_args(int argc, char **argv, char **paths, int *n, const char **out, int *quiet) {
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (i + 1 >= argc) die_usage("%s", "-o needs a file name");
+            *out = argv[++i];
+        } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+            *quiet = 1;
+        } else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            tool_usage_of("merge", stdout);
+            exit(0);
+        } else if (a[0] == '-' && a[1]) {
+            die_usage("merge: unknown option '%s'", a);
+        } else {
+            paths[(*n)++] = argv[i];
+        }
+    }
+    if (!*out || *n == 0) die_usage("%s", "usage: vxt merge PART.vxtp... -o OUT.vxt");
+}
+
 int cmd_merge(int argc, char **argv) {
     const char *out = NULL;
     char **paths = calloc((size_t)argc + 1, sizeof *paths);
     int n = 0, quiet = 0;
-    for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") || !strcmp(argv[i], "--output")) {
-            if (i + 1 >= argc) die_usage("%s", "-o needs a file name");
-            out = argv[++i];
-        } else if (!strcmp(argv[i], "-q") || !strcmp(argv[i], "--quiet")) {
-            quiet = 1;
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            tool_usage_of("merge", stdout);
-            free(paths);
-            return 0;
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            die_usage("merge: unknown option '%s'", argv[i]);
-        } else {
-            paths[n++] = argv[i];
-        }
-    }
-    if (!out || n == 0) die_usage("%s", "usage: vxt merge PART.vxtp... -o OUT.vxt");
+    if (!paths) return 1;
+    merge_args(argc, argv, paths, &n, &out, &quiet);
     char err[512];
     if (tool_check_output(out, err, sizeof err) != 0) {
         fprintf(stderr, "%s: %s\n", prog, err);
