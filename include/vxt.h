@@ -332,6 +332,11 @@ VXT_API vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag 
 /* Interpolate directions bilinearly or by Catmull-Rom (recorded in the file).
  * Not thread-safe. */
 VXT_API vxt_result vxt_texture_set_interp(vxt_texture *t, vxt_interp interp);
+/* Per-face tables: read a ray that leaves within 10 degrees of its exit face's
+ * plane, more obliquely than it entered, at its exit end (on, the default of a
+ * bake without lines_once; recorded in the file, format-spec 7.3) or always at
+ * its entry (off: what readers before 0.3 do).  Not thread-safe. */
+VXT_API vxt_result vxt_texture_set_oblique_exits(vxt_texture *t, int on);
 /* Place the box in the world: 3x4 row-major object-to-world affine map
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
@@ -398,6 +403,7 @@ typedef struct vxt_face_info {
 typedef struct vxt_info {
     int level_count;                 /* levels of detail, 0 the finest */
     int lines_once;                  /* each line stored at one end (vxt_bake_options.lines_once) */
+    int oblique_exits;               /* per-face: oblique exits read at the exit end (set_oblique_exits) */
     uint64_t all_levels_value_count; /* samples of every level */
     int format_major, format_minor;
     vxt_param param;
@@ -495,6 +501,7 @@ typedef struct vxt_export_layout {
     double dir_scale;       /* level-0 direction coordinates to this level's */
     uint32_t param_samples; /* the n vxt_param_from_dir maps directions with (level 0's na) */
     int lines_once;         /* per-face: a direction with d.x < 0 is read at its exit end */
+    int oblique_exits;      /* per-face: oblique exits read at the exit end (format-spec 7.3) */
 } vxt_export_layout;
 
 /* The layout of level `level`'s export (box, faces and transform: vxt_texture_info). */

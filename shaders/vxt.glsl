@@ -40,7 +40,8 @@ layout(std140, binding = VXT_PARAMS_BINDING) uniform VxtParams {
     ivec4 vxt_face_grid[6];    // per face: xy spatial samples J, K (vxtFace<f>Grid)
     ivec4 vxt_mode;            // x: kind (0 hemioct, 1 paper, 2 pairs), y: interp (0 bilinear, 1 cubic),
                                // z: has transform, w: lines once
-    ivec4 vxt_dirs;            // x, y: angles na, nb of the level; z: param samples (vxtParamSamples)
+    ivec4 vxt_dirs;            // x, y: angles na, nb of the level; z: param samples (vxtParamSamples);
+                               // w: oblique exits read at the exit end (vxtObliqueExits)
     dvec4 vxt_misc;            // x: pos bias (vxtPosBias), y: dir scale (vxtDirScale)
 };
 layout(binding = VXT_TABLES_BINDING) uniform sampler2DArray vxt_tables;
@@ -326,11 +327,18 @@ float vxt_tau(vec3 origin, vec3 dir) {
         int fout = vxt_exit_face(q, dn, fin);
         dvec2 xin = vxt_face_uv(fin, p), xout = vxt_face_uv(fout, q);
         chord = fin < fout ? vxt_pairs_lookup(fin, xin, fout, xout) : vxt_pairs_lookup(fout, xout, fin, xin);
-    } else if (vxt_mode.w != 0 && dn.x < 0.0) { // lines once: stored where the line leaves
-        int fout = vxt_entry_face(q, -dn, q, -d);
-        chord = vxt_face_lookup(fout, vxt_face_uv(fout, q), vxt_param_from_dir(vxt_face_local(fout, -dn)));
     } else {
-        chord = vxt_face_lookup(fin, vxt_face_uv(fin, p), vxt_param_from_dir(vxt_face_local(fin, dn)));
+        // lines once: a line with d.x < 0 is stored where it leaves; oblique
+        // exits: one leaving within 10 degrees of its exit face's plane, more
+        // obliquely than it entered, is read there (format-spec 7.1, 7.3)
+        bool reversed = vxt_mode.w != 0 && dn.x < 0.0;
+        dvec3 lin = vxt_face_local(fin, dn);
+        int fout = reversed || vxt_dirs.w != 0 ? vxt_entry_face(q, -dn, q, -d) : fin;
+        dvec3 lout = vxt_face_local(fout, -dn);
+        if (reversed || (vxt_dirs.w != 0 && lout.z < 0.17364817766693033LF && lout.z < lin.z))
+            chord = vxt_face_lookup(fout, vxt_face_uv(fout, q), vxt_param_from_dir(lout));
+        else
+            chord = vxt_face_lookup(fin, vxt_face_uv(fin, p), vxt_param_from_dir(lin));
     }
     return t0 < 0.0 ? float(double(chord) * (t1 / (t1 - t0))) : chord;
 }

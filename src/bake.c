@@ -106,6 +106,8 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     t->type = opt->type;
     t->interp = opt->interp;
     t->lines_once = opt->lines_once != 0;
+    /* every direction is stored at both ends of a line unless lines are stored once */
+    t->oblique_exits = vxt__kind_for(opt->param)->by_direction && !t->lines_once;
     t->lv[0].na = t->lv[0].nb = vxt__kind_for(opt->param)->by_direction ? (uint32_t)opt->angles : 0;
     t->format_minor = vxt__format_minor(t);
     t->tile_cells = (uint32_t)opt->tile_cells;

@@ -344,6 +344,7 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
     hd->major = vxt__rd16(H);
     hd->minor = vxt__rd16(H + 2);
     hd->required = req;
+    hd->optional = vxt__rd64(H + 16); /* unknown bits are ignored (format-spec 2.2) */
     hd->data_offset = doff;
     hd->file_end = dend;
     return VXT_OK;
@@ -508,6 +509,7 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     t->format_major = hd->major;
     t->format_minor = hd->minor;
     t->lines_once = t->dont_care_held = (hd->required & VXT__FEATURE_LINES_ONCE) != 0;
+    t->oblique_exits = (hd->optional & VXT__FEATURE_OBLIQUE_EXITS) != 0;
     block_walk w;
     memset(&w, 0, sizeof w);
     vxt_result r = walk_blocks(R, t, hd->data_offset, &w);

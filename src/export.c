@@ -58,6 +58,7 @@ vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layo
     out->dir_scale = L->dir_scale;
     out->param_samples = t->lv[0].na;
     out->lines_once = t->lines_once;
+    out->oblique_exits = t->oblique_exits;
     return VXT_OK;
 }
 

@@ -99,6 +99,10 @@ static inline int vxt__format_minor(const vxt_texture *t) {
     return vxt__kind_of(t)->format_minor;
 }
 
+/* Per-face files with the oblique-exits feature: the sine of the angle to its
+ * exit face's plane below which a ray leaving more obliquely than it entered
+ * is read at its exit end (sin 10 degrees; format-spec 7.3). */
+#define VXT__OBLIQUE_EXIT 0.17364817766693033
 /* Where a world ray meets the box and its table coordinates (lookup.c). */
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if

@@ -196,21 +196,33 @@ static void table_coords(const vxt_texture *t, const double o[3], const double d
                          double t0, double t1, vxt__entry *e) {
     (void)t0;
     e->g = -1;
-    if (!vxt__line_reversed(t, dn)) {
-        e->f = e->face;
-        e->x[0] = e->u;
-        e->x[1] = e->v;
-        vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->x[2], &e->x[3]);
-        return;
-    }
+    int reversed = vxt__line_reversed(t, dn);
     double q[3], rd[3], rn[3], loc[3];
-    for (int i = 0; i < 3; i++) {
-        q[i] = o[i] + t1 * d[i];
-        rd[i] = -d[i];
-        rn[i] = -dn[i];
+    if (reversed || t->oblique_exits) {
+        for (int i = 0; i < 3; i++) {
+            q[i] = o[i] + t1 * d[i];
+            rd[i] = -d[i];
+            rn[i] = -dn[i];
+        }
+        int f;
+        double u, v;
+        vxt__entry_at(t, q, rn, q, rd, &f, &u, &v, loc);
+        /* a ray leaving within VXT__OBLIQUE_EXIT of its exit face's plane, more
+         * obliquely than it entered, is read at its exit end: there its
+         * direction is far from the table's tangent border, where the
+         * direction step spans the most of a long chord's far end */
+        if (reversed || (loc[2] < VXT__OBLIQUE_EXIT && loc[2] < e->loc[2])) {
+            e->f = f;
+            e->x[0] = u;
+            e->x[1] = v;
+            vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->x[2], &e->x[3]);
+            return;
+        }
     }
-    vxt__entry_at(t, q, rn, q, rd, &e->f, &e->x[0], &e->x[1], loc);
-    vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->x[2], &e->x[3]);
+    e->f = e->face;
+    e->x[0] = e->u;
+    e->x[1] = e->v;
+    vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->x[2], &e->x[3]);
 }
 
 int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,

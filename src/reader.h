@@ -46,7 +46,7 @@ vxt_result vxt__reader_read(vxt__reader *R, uint64_t off, void *dst, size_t n, c
 /* What the magic and header say. */
 typedef struct vxt__head {
     uint16_t major, minor;
-    uint64_t required, data_offset, file_end;
+    uint64_t required, optional, data_offset, file_end;
 } vxt__head;
 
 /* Buffers reused from chunk to chunk. */

@@ -178,6 +178,12 @@ vxt_result vxt_texture_set_interp(vxt_texture *t, vxt_interp interp) {
     return VXT_OK;
 }
 
+vxt_result vxt_texture_set_oblique_exits(vxt_texture *t, int on) {
+    if (!t || (on && (!vxt__kind_of(t)->by_direction || t->lines_once))) return VXT_ERR_INVALID_ARG;
+    t->oblique_exits = on != 0;
+    return VXT_OK;
+}
+
 vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error) {
     if (!t || !(max_error >= 0) || !isfinite(max_error) ||
         (metric != VXT_ERROR_TRANSMITTANCE && metric != VXT_ERROR_TAU))
@@ -212,6 +218,7 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->tile_cells = t->tile_cells;
     info->interp = t->interp;
     info->lines_once = t->lines_once;
+    info->oblique_exits = t->oblique_exits;
     info->max_error = t->max_error;
     info->error_metric = t->error_metric;
     info->level_count = t->level_count;

@@ -23,7 +23,8 @@ int vxt__affine_invert(const double m[12], double out[12]);
 
 /* ---- the texture ---- */
 #define VXT__MAX_LEVELS         16
-#define VXT__FEATURE_LINES_ONCE 1u /* header.required_features bit 0 (format-spec section 7.1) */
+#define VXT__FEATURE_LINES_ONCE    1u /* header.required_features bit 0 (format-spec section 7.1) */
+#define VXT__FEATURE_OBLIQUE_EXITS 1u /* header.optional_features bit 0 (format-spec section 7.3) */
 
 /* One spatial sample's run of values as 2D blocks in storage order, what the
  * codecs predict over (the table kind's layout_level fills it: a direction
@@ -66,6 +67,7 @@ struct vxt_texture {
     vxt_sample_type type;
     vxt_interp interp;
     int lines_once;     /* required feature 1: each line stored at one end */
+    int oblique_exits;  /* optional feature 1: per-face, a ray leaving obliquely is read at its exit */
     int dont_care_held; /* read from such a file: samples outside the mask are arbitrary */
     double pos_bias;
     uint32_t tile_cells;

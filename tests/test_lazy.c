@@ -79,6 +79,9 @@ typedef struct fixture {
 static void fixture_make(fixture *F) {
     F->s = test_cloud_scene();
     F->baked = test_bake_tiled(F->s, 16, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 0, VXT_LAYOUT_NODES, 4);
+    /* every ray read where it enters: the locality the one-face cases assert
+     * (with oblique exits a grazing ray also reads the face it leaves by) */
+    CHECK_RC(vxt_texture_set_oblique_exits(F->baked, 0), VXT_OK);
     CHECK_RC(vxt_write_memory(F->baked, &F->buf, &F->n, NULL), VXT_OK);
     F->eager = NULL;
     CHECK_RC(vxt_open_memory(F->buf, F->n, NULL, &F->eager, NULL), VXT_OK);

@@ -5,6 +5,14 @@
 
 #include <pthread.h>
 
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+static void tool_sort(double *v, size_t n) {
+    qsort(v, n, sizeof *v, cmp_double);
+}
+
 typedef struct err {
     double max_tau, rms_tau, max_T, rms_T;
 } err;
@@ -219,6 +227,76 @@ static void test_corner_uniform(void) {
     vxt_scene_free(s);
 }
 
+/* Per-face tables read a ray leaving within 10 degrees of its exit face's
+ * plane, more obliquely than it entered, at its exit end (format-spec 7.3):
+ * on an off-centre, non-cubic box that lowers the error on random lines
+ * against the exact integral (measured: p99 |dT| 0.172 -> 0.160 at 16 cells /
+ * 17^2 directions; at 32 / 33^2, max 0.49 -> 0.24 over 1e5 lines).  The flag is the bake's default, kept
+ * by the file, and off it gives the entry-end answers of earlier readers. */
+static void test_oblique_exits(void) {
+    vxt_scene *s = NULL;
+    double lo[3] = {0, 0, 0}, hi[3] = {2, 1, 0.6};
+    double c[4][3] = {{0.3, 0.25, 0.15}, {1.6, 0.7, 0.45}, {1.1, 0.2, 0.5}, {0.6, 0.8, 0.3}};
+    double sg[4] = {0.12, 0.1, 0.08, 0.15}, dn[4] = {8, 10, 12, 6};
+    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
+    CHECK_RC(vxt_scene_set_box(s, lo, hi), VXT_OK);
+    for (int i = 0; i < 4; i++)
+        CHECK_RC(vxt_scene_add_gaussian(s, c[i], sg[i], dn[i]), VXT_OK);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_HEMIOCT;
+    o.cells = 16;
+    o.angles = 17;
+    o.levels = 1;
+    vxt_texture *t = test_bake_with(s, &o);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    CHECK(in.oblique_exits == 1);
+    void *buf = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &buf, &n, NULL), VXT_OK);
+    vxt_texture *back = NULL;
+    CHECK_RC(vxt_open_memory(buf, n, NULL, &back, NULL), VXT_OK);
+    vxt_texture_info(back, &in);
+    CHECK(in.oblique_exits == 1); /* kept by the file (optional_features bit 0) */
+    enum { LINES = 20000 };
+    double p99[2], mx[2], mean[2];
+    static double line_err[LINES];
+    for (int on = 0; on < 2; on++) {
+        CHECK_RC(vxt_texture_set_oblique_exits(back, on), VXT_OK);
+        uint64_t rng = 3;
+        mx[on] = mean[on] = 0;
+        for (int i = 0; i < LINES; i++) {
+            double org[3], d[3];
+            vxt_random_line(&rng, lo, hi, org, d);
+            double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), du[3] = {d[0] / l, d[1] / l, d[2] / l};
+            double exact = vxt_scene_integrate(s, org, du, -INFINITY, INFINITY);
+            line_err[i] = fabs(exp(-vxt_trace(back, org, d, NULL)) - exp(-exact));
+            mx[on] = line_err[i] > mx[on] ? line_err[i] : mx[on];
+            mean[on] += line_err[i] / LINES;
+        }
+        tool_sort(line_err, LINES);
+        p99[on] = line_err[(int)(0.99 * LINES)];
+    }
+    printf("oblique exits: |dT| p99 %.4f (entry end always) -> %.4f, mean %.5f -> %.5f, max %.3f -> %.3f\n",
+           p99[0], p99[1], mean[0], mean[1], mx[0], mx[1]);
+    CHECK(p99[1] < 0.97 * p99[0]);
+    CHECK(mean[1] < mean[0]);
+    CHECK(mx[1] <= mx[0]);
+    /* lines stored once keep their own rule; face pairs have none */
+    vxt_texture *lo1 = NULL;
+    o.lines_once = 1;
+    lo1 = test_bake_with(s, &o);
+    vxt_texture_info(lo1, &in);
+    CHECK(in.oblique_exits == 0);
+    CHECK_RC(vxt_texture_set_oblique_exits(lo1, 1), VXT_ERR_INVALID_ARG);
+    vxt_texture_free(lo1);
+    free(buf);
+    vxt_texture_free(back);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("accuracy", test_accuracy());
     TEST_CASE("corner_uniform", test_corner_uniform());
@@ -227,5 +305,6 @@ int main(int argc, char **argv) {
     TEST_CASE("edges_corners_grazing", test_edges_corners_grazing());
     TEST_CASE("batch_matches_single", test_batch_matches_single());
     TEST_CASE("threads", test_threads());
+    TEST_CASE("oblique_exits", test_oblique_exits());
     return test_report("test_trace");
 }

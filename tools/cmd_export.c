@@ -61,8 +61,11 @@ static int write_sidecar(FILE *f, const char *src, const char *image, const vxt_
     json_vec(f, in->box_max, 3);
     fprintf(f, ", \"has_transform\": %s, \"world_to_object\": ", in->has_transform ? "true" : "false");
     json_vec(f, in->world_to_object, 12);
-    fprintf(f, ", \"pos_bias\": %.17g, \"param_samples\": %u, \"lines_once\": %s, \"levels\": [",
-            lays[0].pos_bias, lays[0].param_samples, lays[0].lines_once ? "true" : "false");
+    fprintf(f,
+            ", \"pos_bias\": %.17g, \"param_samples\": %u, \"lines_once\": %s, \"oblique_exits\": %s, "
+            "\"levels\": [",
+            lays[0].pos_bias, lays[0].param_samples, lays[0].lines_once ? "true" : "false",
+            lays[0].oblique_exits ? "true" : "false");
     for (int i = 0; i < n; i++) {
         if (i) fprintf(f, ", ");
         json_level(f, &lays[i], type);

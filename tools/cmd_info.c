@@ -34,7 +34,8 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
     printf("{\"file\": ");
     json_str(path);
     printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
-           "\"layout\": \"%s\", \"interp\": \"%s\", \"lines_once\": %s, \"sample_type\": \"%s\", "
+           "\"layout\": \"%s\", \"interp\": \"%s\", \"lines_once\": %s, \"oblique_exits\": %s, "
+           "\"sample_type\": \"%s\", "
            "\"channel\": \"tau\", "
            "\"box_min\": [%.17g, "
            "%.17g, %.17g], "
@@ -43,8 +44,9 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
            "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
            fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
            in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp),
-           in.lines_once ? "true" : "false", ty, in.box_min[0], in.box_min[1], in.box_min[2], in.box_max[0],
-           in.box_max[1], in.box_max[2], in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
+           in.lines_once ? "true" : "false", in.oblique_exits ? "true" : "false", ty, in.box_min[0],
+           in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
+           in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
            in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
            (unsigned long long)in.decoded_bytes, in.level_count);
     for (int f = 0; f < 6; f++) {
@@ -111,10 +113,12 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
                in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom (borders extrapolated)" : "quadrilinear");
     else
         printf("interpolation: %s over directions, bilinear over positions\n", interp_name(in.interp));
-    printf("lines:         %s\n", pairs ? "each stored once (lower face of the pair first)"
-                                  : in.lines_once
-                                      ? "each stored once (rays with d.x < 0 read where they leave)"
-                                      : "stored at both ends");
+    printf("lines:         %s\n",
+           pairs              ? "each stored once (lower face of the pair first)"
+           : in.lines_once    ? "each stored once (rays with d.x < 0 read where they leave)"
+           : in.oblique_exits ? "stored at both ends (a ray leaving within 10 deg of its exit "
+                                "face, more obliquely than it entered, read there)"
+                              : "stored at both ends");
     printf("box:           [%g, %g, %g] - [%g, %g, %g]\n", in.box_min[0], in.box_min[1], in.box_min[2],
            in.box_max[0], in.box_max[1], in.box_max[2]);
     printf("transform:     %s\n", in.has_transform ? "object-to-world affine" : "identity");

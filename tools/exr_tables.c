@@ -42,6 +42,7 @@ static exr_result_t part_attributes(exr_context_t ctx, int part, const vxt_info 
     if (!rc) rc = exr_attr_set_double(ctx, part, "vxtDirScale", L->dir_scale);
     if (!rc) rc = exr_attr_set_int(ctx, part, "vxtParamSamples", (int32_t)L->param_samples);
     if (!rc) rc = exr_attr_set_int(ctx, part, "vxtLinesOnce", L->lines_once);
+    if (!rc) rc = exr_attr_set_int(ctx, part, "vxtObliqueExits", L->oblique_exits);
     char key[64];
     for (int f = 0; f < 6 && !rc; f++) {
         exr_attr_v2i_t g = {{{(int32_t)L->grid[f][0], (int32_t)L->grid[f][1]}}};

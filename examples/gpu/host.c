@@ -149,7 +149,7 @@ static int read_params(exr_const_context_t c, int part, params *P, int32_t *laye
     exr_attr_v3d_t lo, hi;
     exr_attr_m44d_t m;
     exr_attr_v2i_t wh, ang;
-    int32_t has_t, lines_once, nparam;
+    int32_t has_t, lines_once, nparam, oblique = 0;
     double bias, dscale;
     exr_result_t rc = exr_attr_get_string(c, part, "vxtKind", NULL, &kind);
     if (!rc) rc = exr_attr_get_string(c, part, "vxtInterp", NULL, &interp);
@@ -161,6 +161,8 @@ static int read_params(exr_const_context_t c, int part, params *P, int32_t *laye
     if (!rc) rc = exr_attr_get_int(c, part, "vxtHasTransform", &has_t);
     if (!rc) rc = exr_attr_get_int(c, part, "vxtLinesOnce", &lines_once);
     if (!rc) rc = exr_attr_get_int(c, part, "vxtParamSamples", &nparam);
+    if (!rc && exr_attr_get_int(c, part, "vxtObliqueExits", &oblique) != EXR_ERR_SUCCESS)
+        oblique = 0; /* exports before the rule existed */
     if (!rc) rc = exr_attr_get_v2i(c, part, "vxtAngles", &ang);
     if (!rc) rc = exr_attr_get_double(c, part, "vxtPosBias", &bias);
     if (!rc) rc = exr_attr_get_double(c, part, "vxtDirScale", &dscale);
@@ -191,6 +193,7 @@ static int read_params(exr_const_context_t c, int part, params *P, int32_t *laye
     P->dirs[0] = ang.x;
     P->dirs[1] = ang.y;
     P->dirs[2] = nparam;
+    P->dirs[3] = oblique;
     P->misc[0] = bias;
     P->misc[1] = dscale;
     size[0] = wh.x;
@@ -262,9 +265,10 @@ int gpuh_load_exr(gpuh *g, const char *path, int part, size_t *bytes, char *err,
     g->GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
     g->GetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
     exr_attr_box2i_t dw;
-    if (exr_get_data_window(c, part, &dw) != EXR_ERR_SUCCESS || (layers != 6 && layers != 15) || size[0] < 1 ||
-        size[1] < 1 || size[0] > max_size || size[1] > max_size || layers > max_layers || dw.min.x != 0 ||
-        dw.min.y != 0 || dw.max.x != size[0] - 1 || (int64_t)dw.max.y + 1 != (int64_t)size[1] * layers) {
+    if (exr_get_data_window(c, part, &dw) != EXR_ERR_SUCCESS || (layers != 6 && layers != 15) ||
+        size[0] < 1 || size[1] < 1 || size[0] > max_size || size[1] > max_size || layers > max_layers ||
+        dw.min.x != 0 || dw.min.y != 0 || dw.max.x != size[0] - 1 ||
+        (int64_t)dw.max.y + 1 != (int64_t)size[1] * layers) {
         exr_finish(&c);
         return fail(err, errsz, "%s: %s", path,
                     "vxtLayers/vxtLayerSize do not match the data window, or exceed GL_MAX_TEXTURE_SIZE");
