@@ -32,19 +32,19 @@ quiet deps.log bash "$here/scripts/deps.sh"
 phase "build (-Wall -Wextra -Werror) and test"
 quiet configure.log cmake -S "$here" -B "$here/build-ci" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVXT_WERROR=ON
 quiet build.log cmake --build "$here/build-ci" -j "$jobs"
-ctest --test-dir "$here/build-ci" --output-on-failure -j "$jobs"
+ctest --test-dir "$here/build-ci" --output-on-failure --timeout 900 -j "$jobs"
 
 phase "ASan + UBSan build and test"
 quiet configure-asan.log cmake -S "$here" -B "$here/build-asan" -DCMAKE_BUILD_TYPE=Debug -DVXT_WERROR=ON -DVXT_SANITIZE=ON
 quiet build-asan.log cmake --build "$here/build-asan" -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs"
+  ctest --test-dir "$here/build-asan" --output-on-failure --timeout 900 -j "$jobs"
 
 phase "ThreadSanitizer: the threaded baker, many threads tracing one texture, a stream fed while queried, a shared lazy cache, the resolution search"
 quiet configure-tsan.log cmake -S "$here" -B "$here/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVXT_WERROR=ON \
   -DVXT_SANITIZE_THREAD=ON -DVXT_BUILD_TOOL=OFF -DVXT_OPENVDB=OFF
 quiet build-tsan.log cmake --build "$here/build-tsan" -j "$jobs" --target test_trace test_bake test_stream test_lazy test_autores
-TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure -j "$jobs" \
+TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure --timeout 900 -j "$jobs" \
   -R "test_trace|test_bake|test_stream|test_lazy|test_autores"
 
 secs=${VXT_FUZZ_SECONDS:-30}

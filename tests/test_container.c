@@ -7,7 +7,6 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 static int same_samples(const vxt_texture *a, const vxt_texture *b) {
@@ -225,22 +224,25 @@ static void test_disk_full(void) {
     FILE *f = fopen(path, "wb");
     fputs("precious old contents", f);
     fclose(f);
-    pid_t pid = fork();
-    if (pid == 0) {
-        signal(SIGXFSZ, SIG_IGN);
-        struct rlimit rl = {4096, 4096};
-        setrlimit(RLIMIT_FSIZE, &rl);
-        vxt_scene *s = test_cloud_scene();
-        vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
-        vxt_diag d;
-        vxt_result r = vxt_write_file(t, path, &d);
-        int ok = r == VXT_ERR_IO && strstr(d.message, "full.vxt") != NULL;
-        if (!ok) fprintf(stderr, "disk full: got %d '%s'\n", (int)r, d.message);
-        _exit(ok ? 0 : 1);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    /* A full disk is a file-size limit on this process for the write alone
+     * (the soft limit, raised back after).  No fork: the test binaries carry
+     * OpenVDB's logging thread pool from startup, and a child forked while one
+     * of its threads held the sanitizer allocator's lock hung in malloc. */
+    vxt_scene *s = test_cloud_scene();
+    vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
+    void (*old_handler)(int) = signal(SIGXFSZ, SIG_IGN);
+    struct rlimit saved, rl;
+    CHECK(getrlimit(RLIMIT_FSIZE, &saved) == 0);
+    rl = saved;
+    rl.rlim_cur = 4096;
+    CHECK(setrlimit(RLIMIT_FSIZE, &rl) == 0);
+    vxt_diag d;
+    vxt_result r = vxt_write_file(t, path, &d);
+    CHECK(setrlimit(RLIMIT_FSIZE, &saved) == 0);
+    signal(SIGXFSZ, old_handler);
+    CHECK(r == VXT_ERR_IO && strstr(d.message, "full.vxt") != NULL);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
     /* the old file is untouched and no temporary is left beside it */
     f = fopen(path, "rb");
     char buf[64] = {0};

@@ -122,7 +122,11 @@ static int merged_equals(const vxt_source *src, const vxt_bake_options *o, uint3
 }
 
 static void check_source(const source_case *c, int cells_pairs, int cells_face) {
+#ifdef VXT_SANITIZED /* the plain build runs them all; the sanitizers see every path with fewer */
+    static const uint32_t counts[] = {1, 7};
+#else
     static const uint32_t counts[] = {1, 2, 7, 64};
+#endif
     for (int kind = 0; kind < 2; kind++)
         for (int coded = 0; coded < 2; coded++) {
             vxt_bake_options o;
@@ -158,9 +162,11 @@ static void merge_identical(void) {
     source_demo(&c);
     check_source(&c, 6, 6);
     source_free(&c);
+#ifndef VXT_SANITIZED
     source_noise(&c);
     check_source(&c, 6, 6);
     source_free(&c);
+#endif
     if (access(WDAS, R_OK) != 0) {
         printf("merge_identical: %s not found (../shared beside the clone): Disney cloud skipped\n", WDAS);
         CHECK(getenv("CI") == NULL);
