@@ -9,20 +9,6 @@
 #include <string.h>
 #include <unistd.h>
 
-static void json_str(FILE *f, const char *s) {
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(f, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(f, "\\u%04x", c);
-        else
-            fputc(c, f);
-    }
-    fputc('"', f);
-}
-
 static void json_vec(FILE *f, const double *v, int n) {
     fputc('[', f);
     for (int i = 0; i < n; i++)
@@ -50,9 +36,9 @@ static void json_level(FILE *f, const vxt_export_layout *L, vxt_sample_type type
 static int write_sidecar(FILE *f, const char *src, const char *image, const vxt_info *in,
                          const vxt_export_layout *lays, int n, vxt_sample_type type) {
     fprintf(f, "{\"source\": ");
-    json_str(f, src);
+    tool_json_str(f, src);
     fprintf(f, ", \"image\": ");
-    json_str(f, image);
+    tool_json_str(f, image);
     fprintf(f, ", \"channel\": \"tau\", \"sample\": \"%s\", ", type == VXT_SAMPLE_F16 ? "half" : "float");
     fprintf(f, "\"kind\": \"%s\", \"interp\": \"%s\", \"box_min\": ", vxt_param_name(in->param),
             vxt_interp_name(in->interp));

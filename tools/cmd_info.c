@@ -12,27 +12,13 @@
 
 static const char *face_name[6] = {"-X", "+X", "-Y", "+Y", "-Z", "+Z"};
 
-static void json_str(const char *s) {
-    putchar('"');
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            printf("\\%c", c);
-        else if (c < 0x20)
-            printf("\\u%04x", c);
-        else
-            putchar(c);
-    }
-    putchar('"');
-}
-
 /* vxt info --json: one object (and the chunk list with --chunks). */
 static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,
                       int chunks) {
     const vxt_info in = *ip;
     const char *ty = in.type == VXT_SAMPLE_F16 ? "float16" : "float32";
     printf("{\"file\": ");
-    json_str(path);
+    tool_json_str(stdout, path);
     printf(", \"file_bytes\": %lld, \"format\": \"%d.%d\", \"param\": \"%s\", \"angles\": [%u, %u], "
            "\"layout\": \"%s\", \"interp\": \"%s\", \"lines_once\": %s, \"oblique_exits\": %s, "
            "\"sample_type\": \"%s\", "
@@ -72,9 +58,9 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
         printf("%s", i ? ", " : "");
-        json_str(k);
+        tool_json_str(stdout, k);
         printf(": ");
-        json_str(v);
+        tool_json_str(stdout, v);
     }
     printf("}");
     if (chunks) {

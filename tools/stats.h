@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 typedef struct tool_errstats {
     size_t n;
@@ -20,6 +21,8 @@ int tool_check_output(const char *path, char *err, size_t errsz);
 /* Point p and direction d through the 3x4 row-major affine map m (po, dout
  * may not alias p, d). */
 void tool_xform(const double m[12], const double p[3], const double d[3], double po[3], double dout[3]);
+/* s as a JSON string, quotes and escapes included. */
+void tool_json_str(FILE *f, const char *s);
 /* Seconds on the monotonic clock (for timing). */
 double tool_now_s(void);
 
