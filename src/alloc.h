@@ -37,8 +37,18 @@ vxt_result vxt__open_regular(const char *path, FILE **f, uint64_t *size, vxt_dia
  * into a temporary file beside it, renamed over path on success; on failure
  * nothing is left and an existing path is untouched. */
 vxt_result vxt__write_atomic(const char *path, const vxt_allocator *ap,
-                             vxt_result (*produce)(void *user, vxt_write_fn write, void *sink, vxt_diag *diag),
+                             vxt_result (*produce)(void *user, vxt_write_fn write, void *sink,
+                                                   vxt_diag *diag),
                              void *user, vxt_diag *diag);
+
+/* A checksum mismatch.  Fuzzing builds accept bad checksums (as libpng's do)
+ * so that mutations reach the parsers behind them; every other check still
+ * runs. */
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+#define VXT__CRC_BAD(got, want) ((void)(got), (void)(want), 0)
+#else
+#define VXT__CRC_BAD(got, want) ((got) != (want))
+#endif
 
 /* ---- diagnostics (alloc.c) ---- */
 /* Record code and a printf-style message in d (may be NULL); returns code. */

@@ -123,6 +123,8 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     for (int f = 0; f < VXT_FACES; f++)
         for (int e = 0; e < 2; e++) {
             double c = floor(t->faces[f].extent[e] / m + 0.5);
+            VXT__FAIL_IF(!(c < 65537), diag, VXT_ERR_INVALID_ARG, "box: face %d axis %d gets %g cells", f, e,
+                         c);
             uint32_t n = c < 1 ? 1 : (uint32_t)c;
             t->faces[f].grid[e] = opt->layout == VXT_LAYOUT_NODES ? n + 1 : n;
         }

@@ -25,8 +25,9 @@ void vxt_bake_options_init(vxt_bake_options *o) {
 static vxt_result check_options(const vxt_source *src, const vxt_bake_options *opt, vxt_diag *diag) {
     for (int i = 0; i < 3; i++)
         VXT__FAIL_IF(!(src->box_min[i] < src->box_max[i]) || !isfinite(src->box_min[i]) ||
-                         !isfinite(src->box_max[i]),
-                     diag, VXT_ERR_INVALID_ARG, "source box: min < max needed on axis %d", i);
+                         !isfinite(src->box_max[i]) || !isfinite(src->box_max[i] - src->box_min[i]),
+                     diag, VXT_ERR_INVALID_ARG,
+                     "source box: finite min < max, with a finite size, needed on axis %d", i);
     VXT__FAIL_IF(opt->cells < 1 || opt->cells > 65536, diag, VXT_ERR_INVALID_ARG,
                  "cells = %d: expected 1 .. 65536", opt->cells);
     if (!vxt__kind_for(opt->param)->by_direction) {

@@ -371,8 +371,8 @@ static vxt_result read_header(part_reader *R, vxt_part *P, size_t *hb_out, vxt_d
                  "%s: header_bytes %u: expected %u .. %zu", R->path, hb, PART_FIXED_BYTES + 4,
                  R->n - 12 < PART_MAX_HEADER ? R->n - 12 : (size_t)PART_MAX_HEADER);
     uint32_t crc = (uint32_t)crc32(0, h, hb - 4), stored = vxt__rd32(h + hb - 4);
-    VXT__FAIL_IF(crc != stored, diag, VXT_ERR_CRC, "%s: header CRC-32 %08x, stored %08x", R->path, crc,
-                 stored);
+    VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: header CRC-32 %08x, stored %08x", R->path,
+                 crc, stored);
     P->fingerprint = vxt__rd64(h + 16);
     P->index = vxt__rd32(h + 24);
     P->count = vxt__rd32(h + 28);
@@ -439,8 +439,8 @@ static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_
                  (unsigned long long)zn, R->n - hb - 12);
     const uint8_t *z = R->p + hb + 8;
     uint32_t crc = (uint32_t)crc32(0, z, (uInt)zn), stored = vxt__rd32(z + zn);
-    VXT__FAIL_IF(crc != stored, diag, VXT_ERR_CRC, "%s: values CRC-32 %08x, stored %08x", R->path, crc,
-                 stored);
+    VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: values CRC-32 %08x, stored %08x", R->path,
+                 crc, stored);
     /* zlib expands at most 1032:1: a count the payload cannot hold is refused before allocating */
     VXT__FAIL_IF(P->value_count / 258 > zn + 64, diag, VXT_ERR_CORRUPT,
                  "%s: %llu values cannot come from %llu compressed bytes", R->path,

@@ -13,13 +13,7 @@ typedef vxt__reader reader; /* the decoder's files call it R */
 #define FAIL(code, ...)          vxt__fail(R->diag, code, __VA_ARGS__)
 #define FAIL_IF(cond, code, ...) VXT__FAIL_IF(cond, R->diag, code, __VA_ARGS__)
 
-/* Fuzzing builds accept bad checksums (as libpng's do) so that mutations reach
- * the parsers behind them; every other check still runs. */
-#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
-#define CRC_BAD(got, want) ((void)(got), (void)(want), 0)
-#else
-#define CRC_BAD(got, want) ((got) != (want))
-#endif
+#define CRC_BAD(got, want) VXT__CRC_BAD(got, want)
 
 struct vxt__reader {
     vxt_read_fn read;
