@@ -341,7 +341,7 @@ static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_
     vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
     vxt__wr16(h + 2, (uint16_t)vxt__format_minor(t));
     vxt__wr32(h + 4, VXT__HEADER_SIZE);
-    vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
+    vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0);        /* required features */
     vxt__wr64(h + 16, t->oblique_exits ? VXT__FEATURE_OBLIQUE_EXITS : 0); /* optional features */
     vxt__wr64(h + 24, blocks_at);
     vxt__wr64(h + 32, data_offset - blocks_at);

@@ -192,37 +192,57 @@ static int lookup_checked(const vxt_texture *t, int l, const vxt__entry *e, floa
 /* The table coordinates of object-space line o + s d leaving the box at
  * s = t1: where it enters (already in e), or where its reverse enters when the
  * file stores that line at the other end. */
+/* The cosine at which o + s d (unit dn) leaves the box at s = t1: of the faces
+ * the exit point lies on, the least oblique, as vxt__entry_at picks for the
+ * reversed ray (a cheap test before the oblique-exit rule needs the exit end). */
+static double exit_cosine(const vxt_texture *t, const double q[3], const double dn[3]) {
+    double best = -1; /* -1: rounding put q on no face (vxt__entry_at then takes the slab) */
+    for (int a = 0; a < 3; a++) {
+        double plane = dn[a] > 0 ? t->hi[a] : t->lo[a], c = fabs(dn[a]);
+        if (dn[a] != 0 && fabs(q[a] - plane) <= 1e-9 * (t->hi[a] - t->lo[a]) && c > best) best = c;
+    }
+    return best;
+}
+
+/* The table coordinates of object-space line o + s d leaving the box at
+ * s = t1: where it enters (already in e), or where its reverse enters when the
+ * file stores that line at the other end, or when it leaves within
+ * VXT__OBLIQUE_EXIT of its exit face's plane, more obliquely than it entered
+ * (there its direction is far from the table's tangent border, where the
+ * direction step spans the most of a long chord's far end). */
 static void table_coords(const vxt_texture *t, const double o[3], const double d[3], const double dn[3],
                          double t0, double t1, vxt__entry *e) {
     (void)t0;
     e->g = -1;
-    int reversed = vxt__line_reversed(t, dn);
     double q[3], rd[3], rn[3], loc[3];
-    if (reversed || t->oblique_exits) {
-        for (int i = 0; i < 3; i++) {
-            q[i] = o[i] + t1 * d[i];
-            rd[i] = -d[i];
-            rn[i] = -dn[i];
+    for (int i = 0; i < 3; i++)
+        q[i] = o[i] + t1 * d[i];
+    int reversed = vxt__line_reversed(t, dn);
+    if (!reversed && t->oblique_exits) {
+        double c = exit_cosine(t, q, dn);
+        if (c < 0) { /* the slab fallback's face decides, as the rule reads it */
+            int f;
+            double u, v;
+            for (int i = 0; i < 3; i++)
+                rd[i] = -d[i], rn[i] = -dn[i];
+            vxt__entry_at(t, q, rn, q, rd, &f, &u, &v, loc);
+            c = loc[2];
         }
-        int f;
-        double u, v;
-        vxt__entry_at(t, q, rn, q, rd, &f, &u, &v, loc);
-        /* a ray leaving within VXT__OBLIQUE_EXIT of its exit face's plane, more
-         * obliquely than it entered, is read at its exit end: there its
-         * direction is far from the table's tangent border, where the
-         * direction step spans the most of a long chord's far end */
-        if (reversed || (loc[2] < VXT__OBLIQUE_EXIT && loc[2] < e->loc[2])) {
-            e->f = f;
-            e->x[0] = u;
-            e->x[1] = v;
-            vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->x[2], &e->x[3]);
-            return;
-        }
+        reversed = c < VXT__OBLIQUE_EXIT && c < e->loc[2];
     }
-    e->f = e->face;
-    e->x[0] = e->u;
-    e->x[1] = e->v;
-    vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->x[2], &e->x[3]);
+    if (!reversed) {
+        e->f = e->face;
+        e->x[0] = e->u;
+        e->x[1] = e->v;
+        vxt_param_from_dir(t->param, t->lv[0].na, e->loc, &e->x[2], &e->x[3]);
+        return;
+    }
+    for (int i = 0; i < 3; i++) {
+        rd[i] = -d[i];
+        rn[i] = -dn[i];
+    }
+    vxt__entry_at(t, q, rn, q, rd, &e->f, &e->x[0], &e->x[1], loc);
+    vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->x[2], &e->x[3]);
 }
 
 int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,

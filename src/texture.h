@@ -22,7 +22,7 @@ int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], con
 int vxt__affine_invert(const double m[12], double out[12]);
 
 /* ---- the texture ---- */
-#define VXT__MAX_LEVELS         16
+#define VXT__MAX_LEVELS            16
 #define VXT__FEATURE_LINES_ONCE    1u /* header.required_features bit 0 (format-spec section 7.1) */
 #define VXT__FEATURE_OBLIQUE_EXITS 1u /* header.optional_features bit 0 (format-spec section 7.3) */
 
@@ -137,8 +137,8 @@ vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake
 vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact, vxt_diag *diag);
 /* A caller's bake options (any struct_size) with defaults filled in, checked
  * against the source (bake_options.c). */
-vxt_result vxt__bake_options_take(const vxt_source *src, const vxt_bake_options *opt_in, vxt_bake_options *opt,
-                                  vxt_diag *diag);
+vxt_result vxt__bake_options_take(const vxt_source *src, const vxt_bake_options *opt_in,
+                                  vxt_bake_options *opt, vxt_diag *diag);
 /* vxt_bake at opt's cells and angles, options already checked (bake.c). */
 vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
                            vxt_diag *diag);

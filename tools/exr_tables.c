@@ -8,7 +8,7 @@
 #include <string.h>
 
 #ifdef VXT_TOOL_EXR
-#include <openexr.h>
+#include "exr_write.h"
 
 static const char *face_key(char *buf, size_t n, int f, const char *what) {
     snprintf(buf, n, "vxtFace%d%s", f, what);
@@ -62,32 +62,10 @@ static exr_result_t part_attributes(exr_context_t ctx, int part, const vxt_info 
 
 static exr_result_t write_part(exr_context_t ctx, int part, const vxt_tool_table_part *P) {
     const vxt_export_layout *L = P->layout;
-    int32_t lines = 1, h = (int32_t)(L->height * L->layers), w = (int32_t)L->width;
-    int half = P->type == VXT_SAMPLE_F16;
-    int32_t bpe = half ? 2 : 4;
-    exr_result_t rc = exr_get_scanlines_per_chunk(ctx, part, &lines);
-    exr_encode_pipeline_t enc;
-    memset(&enc, 0, sizeof enc);
-    int have_enc = 0;
-    for (int32_t y = 0; y < h && rc == EXR_ERR_SUCCESS; y += lines) {
-        exr_chunk_info_t ci;
-        rc = exr_write_scanline_chunk_info(ctx, part, y, &ci);
-        if (rc) break;
-        rc = have_enc ? exr_encoding_update(ctx, part, &ci, &enc)
-                      : exr_encoding_initialize(ctx, part, &ci, &enc);
-        if (rc) break;
-        exr_coding_channel_info_t *ch = &enc.channels[0];
-        ch->encode_from_ptr = (const uint8_t *)P->pixels + (size_t)ci.start_y * w * bpe;
-        ch->user_pixel_stride = bpe;
-        ch->user_line_stride = w * bpe;
-        ch->user_bytes_per_element = (int16_t)bpe;
-        ch->user_data_type = half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
-        if (!have_enc) rc = exr_encoding_choose_default_routines(ctx, part, &enc);
-        have_enc = 1;
-        if (!rc) rc = exr_encoding_run(ctx, part, &enc);
-    }
-    if (have_enc) exr_encoding_destroy(ctx, &enc);
-    return rc;
+    static const char *const names[1] = {"tau"};
+    const void *planes[1] = {P->pixels};
+    return vxt_tool_exr_scanlines(ctx, part, (int32_t)L->width, (int32_t)(L->height * L->layers), 1, names,
+                                  planes, P->type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
 }
 
 int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
@@ -122,17 +100,7 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
     if (rc == EXR_ERR_SUCCESS) rc = exr_write_header(ctx);
     for (int i = 0; i < nparts && rc == EXR_ERR_SUCCESS; i++)
         rc = write_part(ctx, i, &parts[i]);
-    if (rc != EXR_ERR_SUCCESS) {
-        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
-        exr_finish(&ctx); /* with a failed write pending, this removes the temporary file */
-        return -1;
-    }
-    rc = exr_finish(&ctx);
-    if (rc != EXR_ERR_SUCCESS) {
-        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
-        return -1;
-    }
-    return 0;
+    return vxt_tool_exr_finish(&ctx, rc, path, err, errsz);
 }
 #else
 int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,

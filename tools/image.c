@@ -14,7 +14,51 @@
 #include <unistd.h>
 
 #ifdef VXT_TOOL_EXR
-#include <openexr.h>
+#include "exr_write.h"
+
+exr_result_t vxt_tool_exr_scanlines(exr_context_t ctx, int part, int32_t w, int32_t h, int nch,
+                                    const char *const *names, const void *const *planes,
+                                    exr_pixel_type_t type) {
+    int32_t lines = 1, bpe = type == EXR_PIXEL_HALF ? 2 : 4;
+    exr_result_t rc = exr_get_scanlines_per_chunk(ctx, part, &lines);
+    exr_encode_pipeline_t enc;
+    memset(&enc, 0, sizeof enc);
+    int have_enc = 0;
+    for (int32_t y = 0; y < h && rc == EXR_ERR_SUCCESS; y += lines) {
+        exr_chunk_info_t ci;
+        rc = exr_write_scanline_chunk_info(ctx, part, y, &ci);
+        if (rc != EXR_ERR_SUCCESS) break;
+        rc = have_enc ? exr_encoding_update(ctx, part, &ci, &enc)
+                      : exr_encoding_initialize(ctx, part, &ci, &enc);
+        if (rc != EXR_ERR_SUCCESS) break;
+        for (int c = 0; c < enc.channel_count; c++) {
+            exr_coding_channel_info_t *ch = &enc.channels[c];
+            int src = 0;
+            for (int k = 0; k < nch; k++)
+                if (!strcmp(ch->channel_name, names[k])) src = k;
+            ch->encode_from_ptr = (const uint8_t *)planes[src] + (size_t)ci.start_y * w * bpe;
+            ch->user_pixel_stride = bpe;
+            ch->user_line_stride = w * bpe;
+            ch->user_bytes_per_element = (int16_t)bpe;
+            ch->user_data_type = type;
+        }
+        if (!have_enc) rc = exr_encoding_choose_default_routines(ctx, part, &enc);
+        have_enc = 1;
+        if (rc == EXR_ERR_SUCCESS) rc = exr_encoding_run(ctx, part, &enc);
+    }
+    if (have_enc) exr_encoding_destroy(ctx, &enc);
+    return rc;
+}
+
+int vxt_tool_exr_finish(exr_context_t *ctx, exr_result_t rc, const char *path, char *err, size_t errsz) {
+    if (rc == EXR_ERR_SUCCESS)
+        rc = exr_finish(ctx);
+    else
+        exr_finish(ctx); /* with a failed write pending, this removes the temporary file */
+    if (rc == EXR_ERR_SUCCESS) return 0;
+    snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
+    return -1;
+}
 
 int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
                        const float *const *planes, char *err, size_t errsz) {
@@ -27,49 +71,10 @@ int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *cons
     for (int c = 0; c < nch && rc == EXR_ERR_SUCCESS; c++)
         rc = exr_add_channel(ctx, part, names[c], EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
     if (rc == EXR_ERR_SUCCESS) rc = exr_write_header(ctx);
-    int32_t lines = 1;
-    if (rc == EXR_ERR_SUCCESS) rc = exr_get_scanlines_per_chunk(ctx, part, &lines);
-    exr_encode_pipeline_t enc;
-    memset(&enc, 0, sizeof enc);
-    int have_enc = 0;
-    for (int y = 0; y < h && rc == EXR_ERR_SUCCESS; y += lines) {
-        exr_chunk_info_t ci;
-        rc = exr_write_scanline_chunk_info(ctx, part, y, &ci);
-        if (rc != EXR_ERR_SUCCESS) break;
-        if (!have_enc) {
-            rc = exr_encoding_initialize(ctx, part, &ci, &enc);
-            have_enc = rc == EXR_ERR_SUCCESS;
-        } else {
-            rc = exr_encoding_update(ctx, part, &ci, &enc);
-        }
-        if (rc != EXR_ERR_SUCCESS) break;
-        for (int c = 0; c < enc.channel_count; c++) {
-            exr_coding_channel_info_t *ch = &enc.channels[c];
-            int src = 0;
-            for (int k = 0; k < nch; k++)
-                if (!strcmp(ch->channel_name, names[k])) src = k;
-            ch->encode_from_ptr = (const uint8_t *)(planes[src] + (size_t)ci.start_y * w);
-            ch->user_pixel_stride = 4;
-            ch->user_line_stride = 4 * w;
-            ch->user_bytes_per_element = 4;
-            ch->user_data_type = EXR_PIXEL_FLOAT;
-        }
-        if (y == 0) rc = exr_encoding_choose_default_routines(ctx, part, &enc);
-        if (rc == EXR_ERR_SUCCESS) rc = exr_encoding_run(ctx, part, &enc);
-    }
-    if (have_enc) exr_encoding_destroy(ctx, &enc);
-    if (rc != EXR_ERR_SUCCESS) {
-        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
-        /* with a failed write pending, exr_finish removes the temporary file */
-        exr_finish(&ctx);
-        return -1;
-    }
-    rc = exr_finish(&ctx);
-    if (rc != EXR_ERR_SUCCESS) {
-        snprintf(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
-        return -1;
-    }
-    return 0;
+    if (rc == EXR_ERR_SUCCESS)
+        rc =
+            vxt_tool_exr_scanlines(ctx, part, w, h, nch, names, (const void *const *)planes, EXR_PIXEL_FLOAT);
+    return vxt_tool_exr_finish(&ctx, rc, path, err, errsz);
 }
 #else
 int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
