@@ -167,6 +167,52 @@ static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju,
     return s;
 }
 
+#if defined(__GNUC__)
+/* The extrapolated Catmull-Rom kernel when every axis has four taps (grids of
+ * 4 nodes or more): each entry node's 4 x 4 exit block against the exit
+ * weights, scaled by the entry weight, into one vector.  Resident tables read
+ * every tap (fixed trip counts the compiler unrolls, no branches on the
+ * border kernels' zero weights); checked reads skip zero-weight entry nodes so
+ * a lazy texture loads no cell it does not need.  Adding a zero product leaves
+ * the sum unchanged, so both answer bit for bit alike. */
+static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt__axis ax[4], int checked,
+                     float *out) {
+    const vxt__level *L = &t->lv[l];
+    int f = e->f, g = e->g;
+    size_t per = L->per_cell[f], row = L->grid[g][0], J = L->grid[f][0];
+    size_t win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0};
+    for (int y = 0; y < 4; y++)
+        wx[y] = ju * ax[3].w[y];
+    const float *tab = L->tab[f] + (ax[1].i0 * J + ax[0].i0) * per + win;
+    int ok = 1;
+    if (checked) vxt__cells_lock(t);
+    for (int b = 0; b < 4 && ok; b++)
+        for (int a = 0; a < 4; a++) {
+            float w = ax[1].w[b] * ax[0].w[a];
+            const float *r;
+            if (checked) {
+                if (w == 0) continue;
+                r = vxt__cell(t, l, f, (uint32_t)(ax[0].i0 + a), (uint32_t)(ax[1].i0 + b));
+                if (!r) {
+                    ok = 0;
+                    break;
+                }
+                r += win;
+            } else {
+                r = tab + ((size_t)b * J + a) * per;
+            }
+            v4f s = load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] +
+                    load4(r + 3 * row) * wx[3];
+            acc += s * w;
+        }
+    if (checked) vxt__cells_unlock(t);
+    float sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    *out = sum > 0 ? sum : 0;
+    return ok;
+}
+#endif
+
 /* Quadrilinear (16 values) or extrapolated Catmull-Rom (256) over entry node
  * and exit node; `checked` reads cells through the accessor.  Both paths add
  * in the same order (exit block, then entry j, then entry k), so resident,
@@ -180,6 +226,10 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
         ax = e->ax;
     else
         pair_axes(t, L, e, axes);
+#if defined(__GNUC__)
+    if (ax[0].n == 4 && ax[1].n == 4 && ax[2].n == 4 && ax[3].n == 4)
+        return cubic_sum(t, l, e, ax, checked, out);
+#endif
     size_t per = L->per_cell[f], row = L->grid[g][0], off = L->exit_off[f][g];
     uint32_t J = L->grid[f][0];
 #if defined(__GNUC__)
