@@ -45,7 +45,7 @@ extern "C" {
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 2
+#define VXT_FORMAT_MINOR 3
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -303,6 +303,13 @@ typedef struct vxt_bake_options {
      * 7.1).  60-70 % of the bytes; a view of one face then also reads the faces
      * its rays leave through. */
     int lines_once;
+    /* Non-zero (face pairs): also store each line's depth profile, the
+     * cumulative tau along it (format-spec 13), so segments and rays from
+     * inside read tau between two points instead of a share of the chord. */
+    int profiles;
+    /* Profile knots fit within this error in tau at 64 points of every line
+     * (0: max_error if set, else 0.005). */
+    double profile_error;
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -358,6 +365,10 @@ typedef struct vxt_open_options {
      * is then called under a lock; vxt_open_file maps the file). */
     int lazy;
     uint64_t cache_bytes; /* lazy: decoded chunks kept (default 64 MiB; at least one chunk) */
+    /* Non-zero: leave a file's depth profiles unread, as a reader without them
+     * would (their index is still checked); segments then get the chord's share.
+     * A lazy read never loads them. */
+    int skip_profiles;
 } vxt_open_options;
 
 /* Safe defaults for vxt_open_options. */
@@ -423,6 +434,10 @@ typedef struct vxt_info {
     /* values per spatial sample of each face at level 0: angles[0] * angles[1],
      * or with VXT_PARAM_PAIRS the exit nodes of the faces after it */
     uint64_t values_per_sample[6];
+    int profiles;           /* the file carries depth profiles (vxt_bake_options.profiles) */
+    int profiles_ready;     /* they answer segment queries now (not while streaming, nor lazy) */
+    double profile_error;   /* their knot budget in tau */
+    uint64_t profile_bytes; /* their chunks in the file, leaders included (0 if baked) */
 } vxt_info;
 
 /* Describe a texture. */
@@ -589,17 +604,19 @@ VXT_API float vxt_lookup(const vxt_texture *t, int face, double u, double v, dou
 VXT_API float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double dlocal[3]);
 
 enum {
-    VXT_HIT_MISS = 1u << 0,    /* the ray does not meet the box: tau = 0 */
-    VXT_HIT_INSIDE = 1u << 1,  /* origin inside the box: tau is an estimate (see trace) */
-    VXT_HIT_EDGE = 1u << 2,    /* entry point on a box edge or corner */
-    VXT_HIT_COARSER = 1u << 3, /* answered from a coarser level than asked: finer data not in yet */
-    VXT_HIT_NODATA = 1u << 4   /* no level holds this ray's samples yet: tau = 0 */
+    VXT_HIT_MISS = 1u << 0,     /* the ray does not meet the box: tau = 0 */
+    VXT_HIT_INSIDE = 1u << 1,   /* origin inside the box: tau is an estimate (see trace) */
+    VXT_HIT_EDGE = 1u << 2,     /* entry point on a box edge or corner */
+    VXT_HIT_COARSER = 1u << 3,  /* answered from a coarser level than asked: finer data not in yet */
+    VXT_HIT_NODATA = 1u << 4,   /* no level holds this ray's samples yet: tau = 0 */
+    VXT_HIT_ESTIMATE = 1u << 5, /* part of a chord without depth profiles: its share of the chord's tau */
+    VXT_HIT_PROFILE = 1u << 6   /* part of a chord answered from the file's depth profiles */
 };
 
 typedef struct vxt_hit {
     double tau;           /* optical depth along the ray inside the box */
     double transmittance; /* exp(-tau) */
-    double t_in, t_out;   /* ray parameters (world) of box entry and exit */
+    double t_in, t_out;   /* ray parameters (world) of box entry and exit; segments: of a + s (b - a) */
     double u, v;          /* entry point in face coordinates */
     double alpha, beta;   /* entry angles (radians) */
     double tau_chord;     /* the whole chord's tau (equals tau unless INSIDE) */
@@ -610,9 +627,10 @@ typedef struct vxt_hit {
 
 /* Trace a world-space ray (dir need not be unit).  A ray that misses gives
  * tau = 0 and VXT_HIT_MISS.  A ray whose origin is inside the box gets the
- * chord's tau scaled by the fraction of the chord length ahead of the origin
- * (exact for uniform density) and VXT_HIT_INSIDE; tau_chord holds the total.
- * `hit` may be NULL; the return value is tau. */
+ * part of its chord ahead of the origin, VXT_HIT_INSIDE, and tau_chord the
+ * total: from depth profiles when the file has them (VXT_HIT_PROFILE), else
+ * the chord's tau times the share of its length (exact for uniform density;
+ * VXT_HIT_ESTIMATE).  `hit` may be NULL; the return value is tau. */
 VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit);
 /* Trace a ray cone: `width` is its width at the origin and `spread` its growth
  * per unit length (2 tan of the half-angle; a pinhole camera's pixel gives
@@ -629,6 +647,14 @@ VXT_API double vxt_trace_level(const vxt_texture *t, const double origin[3], con
  * transmittance (n doubles) optional. */
 VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                              double *tau, double *transmittance);
+/* Optical depth between world points a and b (either inside, outside or on
+ * the box; the segment is clipped to it), as vxt_trace answers a ray's part
+ * of its chord; a == b or a segment missing the box gives 0. */
+VXT_API double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit);
+/* vxt_trace_segment for n segments: a and b are 3n doubles; tau required,
+ * transmittance optional. */
+VXT_API void vxt_trace_segment_batch(const vxt_texture *t, size_t n, const double *a, const double *b,
+                                     double *tau, double *transmittance);
 
 /* ---- random lines ---------------------------------------------------------- */
 /* Uniform double in [0, 1) from *state (splitmix64: the same sequence on every

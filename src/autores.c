@@ -9,6 +9,7 @@
  * budgets, written, read back and measured on a second, independent set of
  * lines; the smallest file that meets the target wins. */
 #include "kind.h"
+#include "profile.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -299,6 +300,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         o.cells = S->ok[i].cells;
         o.angles = S->ok[i].angles;
         o.auto_resolution = 0;
+        o.profiles = 0; /* the chosen texture's, once (vxt__bake_auto) */
         vxt_texture *t = NULL;
         r = vxt__bake_fixed(src, &o, &t, diag);
         if (r != VXT_OK) break;
@@ -388,6 +390,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         r = record_choice(opt, S, C, n);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
     }
+    if (r == VXT_OK && opt->profiles) r = vxt__bake_profiles(src, C->t, opt, diag);
     if (r == VXT_OK)
         *out = C->t;
     else if (C)

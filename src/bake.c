@@ -5,6 +5,7 @@
  * depend on the thread count or schedule.  The calling thread works too and is
  * the only one that calls the progress callback. */
 #include "kind.h"
+#include "profile.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -24,6 +25,8 @@ typedef struct bake_job {
      * values go: the texture's tables (dst NULL) or dst, from cell `begin` on */
     uint64_t begin, end, dst_origin; /* dst_origin: the values before cell `begin` */
     float *dst;
+    int profiles; /* bake depth profiles (profile.h) instead of tables */
+    double profile_eps;
     atomic_size_t next, done;
     atomic_int cancel;
 } bake_job;
@@ -71,6 +74,11 @@ static void bake_row(bake_job *job, size_t row) {
     uint64_t c0 = vxt__cell_index(t, f, 0, k);
     for (uint32_t j = 0; j < J; j++) {
         if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
+        if (job->profiles) {
+            job->kind->bake_profiles(t, job->ctx, job->src, f, j, k, job->profile_eps,
+                                     t->prof[f] + ((size_t)k * J + j) * per_cell);
+            continue;
+        }
         float *cell = cell_out(job, f, j, k, c0 + j);
         job->kind->bake_cell(t, job->ctx, job->src, f, j, k, cell);
         if (t->type == VXT_SAMPLE_F16) /* keep in memory exactly what a reader will decode */
@@ -157,8 +165,8 @@ static void run_caller(bake_job *job, const vxt_bake_options *opt) {
     }
 }
 
-vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
-                           uint64_t end, float *dst, vxt_diag *diag) {
+static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
+                          uint64_t end, float *dst, double profile_eps, vxt_diag *diag) {
     int threads = opt->threads > 0 ? opt->threads : default_threads();
     if (threads > 256) threads = 256;
     bake_job *job = vxt__calloc(opt->alloc, 1, sizeof *job);
@@ -174,6 +182,8 @@ vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake
     job->begin = begin;
     job->end = end;
     job->dst = dst;
+    job->profiles = profile_eps > 0;
+    job->profile_eps = profile_eps;
     job->dst_origin = vxt__cell_values_before(t, begin);
     for (int f = 0; f < VXT_FACES; f++)
         job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];
@@ -200,6 +210,27 @@ vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake
     return r;
 }
 
+vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
+                           uint64_t end, float *dst, vxt_diag *diag) {
+    return run_job(src, t, opt, begin, end, dst, 0, diag);
+}
+
+/* Profiles fit within profile_error, else the table budget (|dT| <= |dtau|
+ * for a segment), else the measured default. */
+vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                              vxt_diag *diag) {
+    VXT__FAIL_IF(!vxt__kind_of(t)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
+                 "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
+                 vxt_param_name(t->param));
+    double eps = opt->profile_error > 0 ? opt->profile_error
+                 : opt->max_error > 0   ? opt->max_error
+                                        : VXT__PROFILE_DEFAULT_ERROR;
+    VXT__FORWARD(vxt__profiles_alloc(t, diag));
+    t->profiles = 1;
+    t->profile_error = eps;
+    return run_job(src, t, opt, 0, vxt__cell_count(t), NULL, eps, diag);
+}
+
 vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact, vxt_diag *diag) {
     char buf[64];
     snprintf(buf, sizeof buf, "%d", opt->cells);
@@ -221,6 +252,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, v
     vxt_result r = vxt__bake_geometry(t, src, opt, diag);
     if (r == VXT_OK) r = vxt__texture_alloc_tables(t, diag);
     if (r == VXT_OK) r = vxt__bake_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
+    if (r == VXT_OK && opt->profiles) r = vxt__bake_profiles(src, t, opt, diag);
     if (r == VXT_OK) r = vxt__build_levels(t, opt->levels, diag);
     if (r == VXT_OK) r = vxt__bake_meta(t, opt, src->integrate != NULL, diag);
     if (r != VXT_OK) {

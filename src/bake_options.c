@@ -68,6 +68,11 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", opt->auto_rays);
     VXT__FAIL_IF(opt->auto_resolution && !(opt->max_error > 0), diag, VXT_ERR_INVALID_ARG,
                  "auto_resolution needs max_error > 0 (the target)");
+    VXT__FAIL_IF(opt->profiles && opt->param != VXT_PARAM_PAIRS, diag, VXT_ERR_INVALID_ARG,
+                 "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
+                 vxt_param_name(opt->param));
+    VXT__FAIL_IF(!(opt->profile_error >= 0) || !isfinite(opt->profile_error), diag, VXT_ERR_INVALID_ARG,
+                 "profile_error = %g: expected a finite tau >= 0 (0: the default)", opt->profile_error);
     return VXT_OK;
 }
 

@@ -1,9 +1,11 @@
 /* Chunk decoding (format-spec 5-6): leader, CRC, inflate, then the codec --
  * shared by the whole-file reader, the stream and the lazy cache. */
 #include "codec.h"
+#include "profile.h"
 #include "reader.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <zlib.h>
 
 static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t *out, size_t want,
@@ -180,4 +182,44 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
             }
         }
     return VXT_OK;
+}
+
+vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
+                                     vxt__chunk_scratch *cs) {
+    const vxt_chunk_info *c = &t->store->prof_chunks[pi];
+    const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
+    size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
+    FAIL_IF(vxt__rd32(lead) != VXT__FOURCC('P', 'R', 'F', 'L') || vxt__rd32(lead + 4) != 0 ||
+                vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 ||
+                vxt__rd32(lead + 16) != c->k0 || vxt__rd32(lead + 20) != 0 ||
+                vxt__rd64(lead + 24) != c->stored_size,
+            VXT_ERR_CORRUPT, "profile chunk %zu at offset %llu: leader does not match its prof entry", pi,
+            (unsigned long long)c->offset);
+    uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
+    FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
+            "profile chunk %zu (face %u, cells %u,%u): CRC-32 %08x, prof entry says %08x", pi, c->face, c->j0,
+            c->k0, got, c->crc);
+    if (!t->prof_resident) return VXT_OK; /* skip_profiles: checked as an ancillary block is, not read */
+    if (rsize > cs->cap) {
+        uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
+        if (n1) cs->raw = n1;
+        FAIL_IF(!n1, VXT_ERR_NOMEM, "out of memory for profile chunk %zu", pi);
+        uint8_t *n2 = vxt__realloc(R->a, cs->filt, rsize);
+        if (n2) cs->filt = n2;
+        FAIL_IF(!n2, VXT_ERR_NOMEM, "out of memory for profile chunk %zu", pi);
+        cs->cap = rsize;
+    }
+    VXT__FORWARD(inflate_exact(R, payload, csize, cs->raw, rsize, pi));
+    const vxt__level *L = &t->lv[0];
+    size_t per = L->per_cell[c->face], J = L->grid[c->face][0], ncells = (size_t)c->nj * c->nk;
+    vxt__profile **cells = vxt__malloc(R->a, ncells * sizeof *cells);
+    FAIL_IF(!cells, VXT_ERR_NOMEM, "out of memory for profile chunk %zu", pi);
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++)
+            cells[(size_t)k * c->nj + j] = t->prof[c->face] + ((size_t)(c->k0 + k) * J + c->j0 + j) * per;
+    char where[96];
+    snprintf(where, sizeof where, "profile chunk %zu (face %u, cells %u,%u)", pi, c->face, c->j0, c->k0);
+    vxt_result r = vxt__profile_decode(cs->raw, rsize, cells, ncells, per, R->diag, where);
+    vxt__free(R->a, cells);
+    return r;
 }

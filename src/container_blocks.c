@@ -2,6 +2,7 @@
  * (format-spec sections 2-5), checked before anything they declare is trusted. */
 #include "codec.h"
 #include "kind.h"
+#include "profile.h"
 #include "reader.h"
 
 #include <math.h>
@@ -9,6 +10,16 @@
 #include <zlib.h>
 
 #define rd vxt__reader_read
+
+/* What the walk over the blocks found (the index blocks are kept until checked). */
+typedef struct block_walk {
+    int texr, face, chan, meta, indx, end;
+    uint8_t *idx; /* the INDX block, kept for check_index */
+    uint32_t nchunks;
+    uint8_t *prof; /* the prof block (format-spec 13), kept for check_profiles */
+    uint32_t nprof;
+    double prof_error;
+} block_walk;
 
 static int finite_all(const double *v, int n) {
     for (int i = 0; i < n; i++)
@@ -233,7 +244,7 @@ static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__
 /* Check every index entry against the grids, in the progressive order, before
  * any offset is trusted; fill the store's chunk index. */
 static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
-                              uint64_t data_off, uint64_t data_end) {
+                              uint64_t data_off, uint64_t data_end, uint64_t *chunks_end) {
     size_t w = vxt__sample_size(t->type);
     uint32_t tc = t->tile_cells;
     uint64_t expected = 0;
@@ -296,8 +307,97 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                 }
         }
     }
-    FAIL_IF(off != data_end, VXT_ERR_CORRUPT, "data region: %llu bytes after the last chunk",
+    *chunks_end = off;
+    return VXT_OK;
+}
+
+/* The prof entries: one per level-0 tile in INDX's order, zlib with filter 2,
+ * raw_size 24 bytes a line, contiguous after the table chunks up to the end
+ * of the data region. */
+static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count, uint64_t off,
+                                 uint64_t data_end) {
+    const vxt__level *L = &t->lv[0];
+    uint32_t tc = t->tile_cells;
+    uint64_t expected = 0, total = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        expected += (uint64_t)L->tiles[f][0] * L->tiles[f][1];
+    FAIL_IF(expected != count, VXT_ERR_CORRUPT, "prof.count = %u: level 0's tiles need %llu profile chunks",
+            count, (unsigned long long)expected);
+    struct vxt__store *S = t->store;
+    S->prof_chunks = vxt__calloc(t->ap, count ? count : 1, sizeof *S->prof_chunks);
+    FAIL_IF(!S->prof_chunks, VXT_ERR_NOMEM, "out of memory for the profile index");
+    S->prof_count = count;
+    uint32_t ci = 0;
+    for (int f = 0; f < VXT_FACES; f++) {
+        uint32_t J = L->grid[f][0], K = L->grid[f][1];
+        for (uint32_t k0 = 0; k0 < K; k0 += tc)
+            for (uint32_t j0 = 0; j0 < J; j0 += tc, ci++) {
+                const uint8_t *e = idx + (size_t)ci * VXT__INDEX_ENTRY;
+                uint32_t nj = J - j0 < tc ? J - j0 : tc, nk = K - k0 < tc ? K - k0 : tc;
+                uint32_t want[8] = {0, (uint32_t)f, j0, k0, nj, nk, VXT__CODEC_ZLIB, VXT__FILTER_LINE_DELTA};
+                static const char *fn[8] = {"level",   "face",    "cell_j", "cell_k",
+                                            "cells_j", "cells_k", "codec",  "filter"};
+                for (int i = 0; i < 8; i++)
+                    FAIL_IF(vxt__rd32(e + 4 * i) != want[i], VXT_ERR_CORRUPT,
+                            "prof[%u].%s = %u: expected %u (level 0's tiles in INDX order, zlib, filter 2)",
+                            ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
+                uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
+                uint64_t lines = (uint64_t)nj * nk * L->per_cell[f], raw = 0;
+                FAIL_IF(
+                    !vxt__mul_u64(lines, 1 + 3 * VXT__PROFILE_KNOTS, &raw) || rsize < lines || rsize > raw,
+                    VXT_ERR_CORRUPT, "prof[%u].raw_size = %llu: expected %llu .. %llu (1 to 25 bytes a line)",
+                    ci, (unsigned long long)rsize, (unsigned long long)lines, (unsigned long long)raw);
+                FAIL_IF(at != off, VXT_ERR_CORRUPT,
+                        "prof[%u].offset = %llu: expected %llu (after the table chunks, contiguous)", ci,
+                        (unsigned long long)at, (unsigned long long)off);
+                FAIL_IF(csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes, VXT_ERR_LIMIT,
+                        "prof[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
+                        (unsigned long long)csize, (unsigned long long)rsize);
+                FAIL_IF(data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER,
+                        VXT_ERR_CORRUPT, "prof[%u].stored_size = %llu: runs past the data region", ci,
+                        (unsigned long long)csize);
+                FAIL_IF(!vxt__add_u64(total, lines * sizeof(vxt__profile), &total) ||
+                            total > R->opt.max_decoded_bytes,
+                        VXT_ERR_LIMIT, "prof[%u]: profiles decode to more than max_decoded_bytes %llu", ci,
+                        (unsigned long long)R->opt.max_decoded_bytes);
+                S->prof_chunks[ci] = (vxt_chunk_info){0,
+                                                      (uint32_t)f,
+                                                      j0,
+                                                      k0,
+                                                      nj,
+                                                      nk,
+                                                      VXT__CODEC_ZLIB,
+                                                      VXT__FILTER_LINE_DELTA,
+                                                      off,
+                                                      csize,
+                                                      rsize,
+                                                      vxt__rd32(e + 56)};
+                off += VXT__CHUNK_LEADER + csize;
+            }
+    }
+    FAIL_IF(off != data_end, VXT_ERR_CORRUPT, "data region: %llu bytes after the last profile chunk",
             (unsigned long long)(data_end - off));
+    return VXT_OK;
+}
+
+/* After the table chunks: the data region ends, or the depth profiles follow
+ * (optional feature bit 1 and a prof block, both or neither). */
+static vxt_result check_data_tail(reader *R, vxt_texture *t, const vxt__head *hd, const block_walk *w,
+                                  uint64_t off) {
+    int bit = (hd->optional & VXT__FEATURE_PROFILES) != 0;
+    FAIL_IF(bit != (w->prof != NULL), VXT_ERR_CORRUPT,
+            "header.optional_features bit 1 (depth profiles) is %s but the file has %s prof block",
+            bit ? "set" : "clear", w->prof ? "a" : "no");
+    if (!w->prof) {
+        FAIL_IF(off != hd->file_end, VXT_ERR_CORRUPT, "data region: %llu bytes after the last chunk",
+                (unsigned long long)(hd->file_end - off));
+        return VXT_OK;
+    }
+    FAIL_IF(t->param != VXT_PARAM_PAIRS, VXT_ERR_CORRUPT,
+            "prof: depth profiles belong to face-pair tables (param 2), not param %d", (int)t->param);
+    VXT__FORWARD(check_profiles(R, t, w->prof + VXT__BLOCK_HEAD + 24, w->nprof, off, hd->file_end));
+    t->profiles = 1;
+    t->profile_error = w->prof_error;
     return VXT_OK;
 }
 
@@ -337,7 +437,8 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
     FAIL_IF(!vxt__add_u64(doff, dsize, &dend), VXT_ERR_CORRUPT, "header.data_size = %llu: overflows",
             (unsigned long long)dsize);
     /* the blocks are read whole: bound them by what their limits allow */
-    uint64_t most = 64 * 4096 + R->opt.max_meta_bytes + 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY;
+    uint64_t most =
+        64 * 4096 + R->opt.max_meta_bytes + 32 + 2 * (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY;
     FAIL_IF(bsize > most, VXT_ERR_LIMIT,
             "header.blocks_size = %llu exceeds what the block limits allow (%llu)", (unsigned long long)bsize,
             (unsigned long long)most);
@@ -351,16 +452,12 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
 }
 
 /* What the walk over the blocks has seen so far. */
-typedef struct block_walk {
-    int texr, face, chan, meta, indx, end;
-    uint8_t *idx; /* the INDX block, kept for check_index */
-    uint32_t nchunks;
-} block_walk;
 
 static int known_block(uint32_t type) {
     return type == VXT__FOURCC('T', 'E', 'X', 'R') || type == VXT__FOURCC('F', 'A', 'C', 'E') ||
            type == VXT__FOURCC('C', 'H', 'A', 'N') || type == VXT__FOURCC('m', 'e', 't', 'a') ||
-           type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('E', 'N', 'D', ' ');
+           type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('E', 'N', 'D', ' ') ||
+           type == VXT__FOURCC('p', 'r', 'o', 'f');
 }
 
 /* An unknown ancillary block: skipped, but only once its CRC shows the type
@@ -388,9 +485,10 @@ static vxt_result skip_ancillary(reader *R, uint64_t at, const uint8_t *bh, uint
 /* A known block whole, within its limit and with its CRC checked. */
 static vxt_result read_known(reader *R, uint64_t at, uint32_t type, uint64_t len, const char *tn,
                              uint8_t **out) {
-    int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'), is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X');
+    int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'),
+        is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('p', 'r', 'o', 'f');
     uint64_t cap = is_meta   ? R->opt.max_meta_bytes
-                   : is_indx ? 8 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
+                   : is_indx ? 24 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
                              : 4096;
     FAIL_IF(len > cap, VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
             (unsigned long long)len, (unsigned long long)cap,
@@ -424,6 +522,27 @@ static vxt_result take_index(reader *R, block_walk *w, uint8_t **payload, uint64
     return VXT_OK;
 }
 
+/* prof: after INDX, once; its count and entry size against its length, and
+ * the knot layout this reader decodes. */
+static vxt_result take_profiles(reader *R, block_walk *w, uint8_t **payload, uint64_t len) {
+    const uint8_t *p = *payload + VXT__BLOCK_HEAD;
+    FAIL_IF(w->prof || !w->indx, VXT_ERR_CORRUPT, "block prof: must follow INDX, once");
+    FAIL_IF(len < 24 || vxt__rd32(p + 4) != VXT__INDEX_ENTRY ||
+                (len - 24) / VXT__INDEX_ENTRY != vxt__rd32(p) || (len - 24) % VXT__INDEX_ENTRY,
+            VXT_ERR_CORRUPT, "prof: count/entry_size do not match its length %llu", (unsigned long long)len);
+    FAIL_IF(vxt__rd32(p + 8) != VXT__PROFILE_KNOTS || vxt__rd32(p + 12) != VXT__PROFILE_GRID,
+            VXT_ERR_UNSUPPORTED, "prof: %u knots on a grid of %u: this reader decodes %d on %d",
+            vxt__rd32(p + 8), vxt__rd32(p + 12), VXT__PROFILE_KNOTS, VXT__PROFILE_GRID);
+    double eps = vxt__rdf64(p + 16);
+    FAIL_IF(!(eps >= 0) || !isfinite(eps), VXT_ERR_CORRUPT, "prof.error = %g: expected a finite tau >= 0",
+            eps);
+    w->prof_error = eps;
+    w->nprof = vxt__rd32(p);
+    w->prof = *payload;
+    *payload = NULL;
+    return VXT_OK;
+}
+
 /* One known block's payload, in the order section 2.3 requires. */
 static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t type, uint8_t **payload,
                               uint64_t len, uint64_t end_at, uint64_t doff, const char *tn) {
@@ -440,6 +559,7 @@ static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t
     case VXT__FOURCC('m', 'e', 't', 'a'):
         return w->meta++ ? FAIL(VXT_ERR_CORRUPT, "block meta: appears twice") : parse_meta(R, t, p, len);
     case VXT__FOURCC('I', 'N', 'D', 'X'): return take_index(R, w, payload, len);
+    case VXT__FOURCC('p', 'r', 'o', 'f'): return take_profiles(R, w, payload, len);
     default: /* END */
         w->end = 1;
         FAIL_IF(len != 0, VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
@@ -515,10 +635,14 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     vxt_result r = walk_blocks(R, t, hd->data_offset, &w);
     if (r == VXT_OK && !vxt__texture_prepare(t)) r = FAIL(VXT_ERR_CORRUPT, "TEXR: invalid level geometry");
     if (r == VXT_OK && !lazy) r = bound_tables(R, t);
+    uint64_t end = 0;
     if (r == VXT_OK)
-        r = check_index(R, t, w.idx + VXT__BLOCK_HEAD + 8, w.nchunks, hd->data_offset, hd->file_end);
+        r = check_index(R, t, w.idx + VXT__BLOCK_HEAD + 8, w.nchunks, hd->data_offset, hd->file_end, &end);
+    if (r == VXT_OK) r = check_data_tail(R, t, hd, &w, end);
     if (r == VXT_OK && !lazy) r = vxt__texture_alloc_tables(t, R->diag);
+    if (r == VXT_OK && t->profiles && !lazy && !R->opt.skip_profiles) r = vxt__profiles_alloc(t, R->diag);
     vxt__free(R->a, w.idx);
+    vxt__free(R->a, w.prof);
     if (r != VXT_OK) {
         vxt_texture_free(t);
         return r;

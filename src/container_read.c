@@ -35,8 +35,9 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
     memset(&cs, 0, sizeof cs);
     uint8_t *buf = NULL;
     size_t cap = 0;
-    for (size_t ci = 0; ci < vxt__chunk_count(t) && r == VXT_OK; ci++) {
-        const vxt_chunk_info *c = vxt__chunk(t, ci);
+    size_t ntab = vxt__chunk_count(t), nprof = t->prof_resident ? t->store->prof_count : 0;
+    for (size_t ci = 0; ci < ntab + nprof && r == VXT_OK; ci++) {
+        const vxt_chunk_info *c = ci < ntab ? vxt__chunk(t, ci) : &t->store->prof_chunks[ci - ntab];
         size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size;
         if (n > cap) {
             uint8_t *nb = vxt__realloc(R->a, buf, n);
@@ -48,6 +49,10 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
             cap = n;
         }
         if ((r = vxt__reader_read(R, c->offset, buf, n, "chunk")) != VXT_OK) break;
+        if (ci >= ntab) {
+            r = vxt__decode_profile_chunk(R, t, ci - ntab, buf, &cs);
+            continue;
+        }
         size_t row;
         float *dst = vxt__chunk_dst(t, ci, &row);
         r = vxt__decode_chunk(R, t, ci, buf, dst, row, &cs);

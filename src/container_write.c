@@ -2,6 +2,7 @@
  * back (no seeking), so a reader can use the file as it arrives. */
 #include "codec.h"
 #include "kind.h"
+#include "profile.h"
 #include "quadtree.h"
 
 #include <errno.h>
@@ -44,6 +45,7 @@ static void end_block(vxt__buf *b, size_t at) {
 
 typedef struct chunk {
     uint32_t level, face, j0, k0, nj, nk, codec, filter;
+    int prof; /* a depth-profile chunk (format-spec 13) */
     uint8_t *data;
     size_t size, raw_size;
     uint32_t crc;
@@ -195,6 +197,57 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
     return compress_chunk(t, c, filt, 6, diag);
 }
 
+/* Level 0's depth profiles, one chunk per tile after every table chunk
+ * (filter 2, line prediction; zlib 9: most lines of a cloud's box hold no
+ * knots, and the planes of counts, positions and value bytes compress apart). */
+static vxt_result encode_profiles(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
+    const vxt__level *L = &t->lv[0];
+    uint32_t tc = t->tile_cells;
+    size_t ci = 0;
+    vxt_result r = VXT_OK;
+    for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
+        uint32_t J = L->grid[f][0], K = L->grid[f][1];
+        size_t per = L->per_cell[f];
+        for (uint32_t k0 = 0; k0 < K && r == VXT_OK; k0 += tc)
+            for (uint32_t j0 = 0; j0 < J && r == VXT_OK; j0 += tc) {
+                chunk *c = &ch[ci++];
+                *c = (chunk){0,
+                             (uint32_t)f,
+                             j0,
+                             k0,
+                             J - j0 < tc ? J - j0 : tc,
+                             K - k0 < tc ? K - k0 : tc,
+                             VXT__CODEC_ZLIB,
+                             VXT__FILTER_LINE_DELTA,
+                             1,
+                             NULL,
+                             0,
+                             0,
+                             0};
+                size_t ncells = (size_t)c->nj * c->nk, knots = 0;
+                const vxt__profile **cells = vxt__malloc(t->ap, ncells * sizeof *cells);
+                if (!cells) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory writing depth profiles");
+                for (uint32_t k = 0; k < c->nk; k++)
+                    for (uint32_t j = 0; j < c->nj; j++) {
+                        const vxt__profile *p = t->prof[f] + ((size_t)(k0 + k) * J + j0 + j) * per;
+                        cells[(size_t)k * c->nj + j] = p;
+                        knots += vxt__profile_knots(p, per);
+                    }
+                c->raw_size = ncells * per + 3 * knots;
+                uint8_t *raw = vxt__malloc(t->ap, c->raw_size + 1);
+                if (!raw) {
+                    vxt__free(t->ap, cells);
+                    return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory writing depth profiles");
+                }
+                vxt__profile_encode(cells, ncells, per, raw);
+                vxt__free(t->ap, cells);
+                r = compress_chunk(t, c, raw, 9, diag);
+                vxt__free(t->ap, raw);
+            }
+    }
+    return r;
+}
+
 /* Every chunk of every level in the progressive order (coarsest level first,
  * so any prefix holds whole levels), encoded and compressed. */
 static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
@@ -246,7 +299,8 @@ static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
 
 /* The blocks TEXR .. END after the magic and header; the index entries are
  * zeros at *index_entries until fill_index. */
-static void put_blocks(const vxt_texture *t, vxt__buf *b, size_t nchunks, size_t *index_entries) {
+static void put_blocks(const vxt_texture *t, vxt__buf *b, size_t nchunks, size_t *index_entries, size_t nprof,
+                       size_t *prof_entries) {
     size_t at = begin_block(b, VXT__FOURCC('T', 'E', 'X', 'R'));
     put32(b, (uint32_t)t->param);
     put32(b, t->lv[0].na);
@@ -308,16 +362,27 @@ static void put_blocks(const vxt_texture *t, vxt__buf *b, size_t nchunks, size_t
     *index_entries = b->len;
     vxt__buf_grow(b, nchunks * VXT__INDEX_ENTRY);
     end_block(b, at);
+    if (nprof) {
+        at = begin_block(b, VXT__FOURCC('p', 'r', 'o', 'f'));
+        put32(b, (uint32_t)nprof);
+        put32(b, VXT__INDEX_ENTRY);
+        put32(b, VXT__PROFILE_KNOTS);
+        put32(b, VXT__PROFILE_GRID);
+        putf64s(b, &t->profile_error, 1);
+        *prof_entries = b->len;
+        vxt__buf_grow(b, nprof * VXT__INDEX_ENTRY);
+        end_block(b, at);
+    }
     at = begin_block(b, VXT__FOURCC('E', 'N', 'D', ' '));
     end_block(b, at);
 }
 
-/* The index entries, the index CRC and the header, now the chunks' sizes are known. */
-static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_t nchunks, size_t blocks_at,
-                       size_t index_entries) {
-    uint64_t data_offset = b->len, off = data_offset;
-    for (size_t i = 0; i < nchunks; i++) {
-        uint8_t *e = b->p + index_entries + i * VXT__INDEX_ENTRY;
+/* count entries of ch at `entries` of a block of `head` bytes before them,
+ * their offsets from *off on; then that block's CRC, computed over zeros, again. */
+static void fill_entries(vxt__buf *b, const chunk *ch, size_t count, size_t entries, size_t head,
+                         uint64_t *off) {
+    for (size_t i = 0; i < count; i++) {
+        uint8_t *e = b->p + entries + i * VXT__INDEX_ENTRY;
         const chunk *c = &ch[i];
         vxt__wr32(e + 0, c->level);
         vxt__wr32(e + 4, c->face);
@@ -327,22 +392,31 @@ static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_
         vxt__wr32(e + 20, c->nk);
         vxt__wr32(e + 24, c->codec);
         vxt__wr32(e + 28, c->filter);
-        vxt__wr64(e + 32, off);
+        vxt__wr64(e + 32, *off);
         vxt__wr64(e + 40, c->size);
         vxt__wr64(e + 48, c->raw_size);
         vxt__wr32(e + 56, c->crc);
-        off += VXT__CHUNK_LEADER + c->size;
+        *off += VXT__CHUNK_LEADER + c->size;
     }
-    /* the index block's CRC was computed over zeros: redo it */
-    size_t iat = index_entries - 8 - VXT__BLOCK_HEAD;
-    size_t ilen = VXT__BLOCK_HEAD + 8 + nchunks * VXT__INDEX_ENTRY;
-    vxt__wr32(b->p + iat + ilen, (uint32_t)crc32(0L, b->p + iat, (uInt)ilen));
+    size_t at = entries - head - VXT__BLOCK_HEAD;
+    size_t len = VXT__BLOCK_HEAD + head + count * VXT__INDEX_ENTRY;
+    vxt__wr32(b->p + at + len, (uint32_t)crc32(0L, b->p + at, (uInt)len));
+}
+
+/* The index entries (table chunks, then profile chunks) and the header, now
+ * the chunks' sizes are known. */
+static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_t nchunks, size_t nprof,
+                       size_t blocks_at, size_t index_entries, size_t prof_entries) {
+    uint64_t data_offset = b->len, off = data_offset;
+    fill_entries(b, ch, nchunks, index_entries, 8, &off);
+    if (nprof) fill_entries(b, ch + nchunks, nprof, prof_entries, 24, &off);
     uint8_t *h = b->p + VXT__MAGIC_LEN;
     vxt__wr16(h + 0, VXT_FORMAT_MAJOR);
     vxt__wr16(h + 2, (uint16_t)vxt__format_minor(t));
     vxt__wr32(h + 4, VXT__HEADER_SIZE);
-    vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0);        /* required features */
-    vxt__wr64(h + 16, t->oblique_exits ? VXT__FEATURE_OBLIQUE_EXITS : 0); /* optional features */
+    vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
+    vxt__wr64(h + 16, (t->oblique_exits ? VXT__FEATURE_OBLIQUE_EXITS : 0) |
+                          (nprof ? VXT__FEATURE_PROFILES : 0)); /* optional features */
     vxt__wr64(h + 24, blocks_at);
     vxt__wr64(h + 32, data_offset - blocks_at);
     vxt__wr64(h + 40, data_offset);
@@ -356,7 +430,7 @@ static vxt_result emit(const vxt__buf *b, const chunk *ch, size_t nchunks, vxt_w
     VXT__FAIL_IF(write(user, b->p, b->len) != 0, diag, VXT_ERR_IO, "write failed (header and index)");
     for (size_t i = 0; i < nchunks; i++) {
         uint8_t lead[VXT__CHUNK_LEADER] = {0};
-        vxt__wr32(lead, VXT__FOURCC('C', 'H', 'N', 'K'));
+        vxt__wr32(lead, ch[i].prof ? VXT__FOURCC('P', 'R', 'F', 'L') : VXT__FOURCC('C', 'H', 'N', 'K'));
         vxt__wr32(lead + 4, ch[i].level);
         vxt__wr32(lead + 8, ch[i].face);
         vxt__wr32(lead + 12, ch[i].j0);
@@ -372,25 +446,31 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     VXT__FAIL_IF(!t || !write, diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
     VXT__FAIL_IF(vxt__incomplete(t), diag, VXT_ERR_INVALID_ARG,
                  "texture is read lazily or was streamed: open it whole to rewrite it");
-    size_t nchunks = 0;
+    VXT__FAIL_IF(t->profiles && !t->prof_resident, diag, VXT_ERR_INVALID_ARG,
+                 "texture's depth profiles are not in memory (a lazy read): open it whole to rewrite it");
+    size_t nchunks = 0, nprof = 0;
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++)
             nchunks += (size_t)t->lv[l].tiles[f][0] * t->lv[l].tiles[f][1];
-    chunk *ch = vxt__calloc(t->ap, nchunks, sizeof *ch);
+    if (t->profiles)
+        for (int f = 0; f < VXT_FACES; f++)
+            nprof += (size_t)t->lv[0].tiles[f][0] * t->lv[0].tiles[f][1];
+    chunk *ch = vxt__calloc(t->ap, nchunks + nprof, sizeof *ch);
     vxt__buf b = {NULL, 0, 0, t->ap, 0};
     vxt_result r = ch ? encode_all(t, ch, diag) : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    if (r == VXT_OK && nprof) r = encode_profiles(t, ch + nchunks, diag);
     if (r == VXT_OK) {
         /* magic + fixed header; offsets are filled once the blocks are laid out */
         putbytes(&b, vxt__magic, VXT__MAGIC_LEN);
         vxt__buf_grow(&b, VXT__HEADER_SIZE);
-        size_t blocks_at = b.len, index_entries = 0;
-        put_blocks(t, &b, nchunks, &index_entries);
-        if (!b.failed) fill_index(t, &b, ch, nchunks, blocks_at, index_entries);
+        size_t blocks_at = b.len, index_entries = 0, prof_entries = 0;
+        put_blocks(t, &b, nchunks, &index_entries, nprof, &prof_entries);
+        if (!b.failed) fill_index(t, &b, ch, nchunks, nprof, blocks_at, index_entries, prof_entries);
         if (b.failed) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory building the header");
     }
-    if (r == VXT_OK) r = emit(&b, ch, nchunks, write, user, diag);
+    if (r == VXT_OK) r = emit(&b, ch, nchunks + nprof, write, user, diag);
     if (ch)
-        for (size_t i = 0; i < nchunks; i++)
+        for (size_t i = 0; i < nchunks + nprof; i++)
             vxt__free(t->ap, ch[i].data);
     vxt__free(t->ap, ch);
     vxt__free(t->ap, b.p);

@@ -60,6 +60,9 @@ typedef struct vxt__kind {
     float (*lookup)(const vxt_texture *t, int l, const vxt__entry *e);
     /* The same through vxt__cell (streams, lazy reads); 0 if a value is missing. */
     int (*lookup_checked)(const vxt_texture *t, int l, const vxt__entry *e, float *out);
+    /* tau between fractions fa < fb of e's chord (from its entry) from the
+     * texture's depth profiles; 0 when it has none (NULL: the kind has none). */
+    int (*partial)(const vxt_texture *t, const vxt__entry *e, double fa, double fb, float *out);
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);
@@ -72,6 +75,10 @@ typedef struct vxt__kind {
     void (*bake_cell)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                       uint32_t k, float *out);
     void (*bake_end)(const vxt_texture *t, void *ctx);
+    /* The depth profiles of one level-0 spatial sample's lines, within eps in
+     * tau (NULL: the kind stores none). */
+    void (*bake_profiles)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                          uint32_t k, double eps, struct vxt__profile *out);
     /* The level-0 samples a lookup at e blends and their weights (at most
      * VXT__MAX_TAPS), from the geometry alone, and the exact value a bake
      * stores at one (ctx from bake_begin): how the resolution search estimates
@@ -96,7 +103,7 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
-    return vxt__kind_of(t)->format_minor;
+    return t->profiles ? 3 : vxt__kind_of(t)->format_minor; /* depth profiles: 1.3 */
 }
 
 /* Per-face files with the oblique-exits feature: the sine of the angle to its

@@ -10,6 +10,7 @@
  * is where the accuracy per value comes from. */
 #include "kind.h"
 #include "prefilter.h"
+#include "profile.h"
 
 #include <math.h>
 
@@ -375,6 +376,69 @@ static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *s
     }
 }
 
+/* The cumulative tau at the profile grid's fractions of segment pa -> pb:
+ * each step integrated exactly (as the table's value is), so F is monotone. */
+static void bake_line_profile(const vxt_source *src, const double pa[3], const double pb[3], double eps,
+                              vxt__profile *out) {
+    double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double F[VXT__PROFILE_GRID + 1] = {0};
+    if (len > 0) {
+        for (int q = 0; q < 3; q++)
+            d[q] /= len;
+        for (int i = 1; i <= VXT__PROFILE_GRID; i++) {
+            double s0 = len * (i - 1) / VXT__PROFILE_GRID, s1 = len * i / VXT__PROFILE_GRID;
+            double v = vxt_source_integrate(src, pa, d, s0, s1);
+            F[i] = F[i - 1] + (v > 0 ? v : 0);
+        }
+    }
+    vxt__profile_fit(F, eps, out);
+}
+
+static void bake_profiles(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                          uint32_t k, double eps, vxt__profile *out) {
+    const pairs_ctx *c = ctx;
+    const double *pa = c->pts[f] + 3 * ((size_t)k * t->faces[f].grid[0] + j);
+    for (int g = f + 1; g < VXT_FACES; g++) {
+        size_t n = (size_t)t->faces[g].grid[0] * t->faces[g].grid[1];
+        vxt__profile *o = out + t->lv[0].exit_off[f][g];
+        for (size_t i = 0; i < n; i++)
+            bake_line_profile(src, pa, c->pts[g] + 3 * i, eps, &o[i]);
+    }
+}
+
+/* A segment of a line: sum over the kernel's lines of weight x tau x
+ * (G(sb) - G(sa)), with sa < sb fractions from the line's entry node (the
+ * pair's lower face).  The same kernel as the chord lookup, so a segment that
+ * spans the whole chord answers what the chord does (to the knots' rounding). */
+static int partial(const vxt_texture *t, const vxt__entry *e, double fa, double fb, float *out) {
+    if (!vxt__profiles_ready(t)) return 0;
+    const vxt__level *L = &t->lv[0];
+    double sa = e->face == e->f ? fa : 1 - fb, sb = e->face == e->f ? fb : 1 - fa;
+    float xa = (float)(sa * VXT__PROFILE_GRID), xb = (float)(sb * VXT__PROFILE_GRID);
+    vxt__axis ax[4];
+    pair_axes(t, L, e, ax);
+    int f = e->f, g = e->g;
+    size_t per = L->per_cell[f], row = L->grid[g][0], off = L->exit_off[f][g], J = L->grid[f][0];
+    float sum = 0;
+    for (int b = 0; b < ax[1].n; b++)
+        for (int a = 0; a < ax[0].n; a++) {
+            float wab = ax[1].w[b] * ax[0].w[a];
+            if (wab == 0) continue;
+            size_t cell = ((ax[1].i0 + (size_t)b) * J + ax[0].i0 + (size_t)a) * per + off;
+            for (int y = 0; y < ax[3].n; y++)
+                for (int x = 0; x < ax[2].n; x++) {
+                    float w = wab * ax[3].w[y] * ax[2].w[x];
+                    size_t i = cell + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x;
+                    const vxt__profile *p = &t->prof[f][i];
+                    sum += w * L->tab[f][i] * (vxt__profile_at(p, xb) - vxt__profile_at(p, xa));
+                }
+        }
+    sum *= 1.0f / VXT__PROFILE_ONE;
+    *out = sum > 0 ? sum : 0;
+    return 1;
+}
+
 static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
     const vxt__level *L = &t->lv[0];
     int n = 0;
@@ -502,10 +566,12 @@ const vxt__kind vxt__kind_pairs = {
     .lookup = lookup,
     .lookup_checked = lookup_checked,
     .prefetch = prefetch,
+    .partial = partial,
     .dir_step = dir_step,
     .bake_begin = bake_begin,
     .bake_cell = bake_cell,
     .bake_end = bake_end,
+    .bake_profiles = bake_profiles,
     .taps = taps,
     .tap_value = tap_value,
     .default_levels = default_levels,

@@ -204,14 +204,32 @@ static double footprint_level(const vxt_texture *t, int face, double w_obj, doub
     return l > 0 ? l : 0;
 }
 
-/* A ray starting inside the box gets the share of the chord ahead of it. */
-static double chord_share(double chord, const vxt__entry *e) {
-    return e->t0 < 0 ? chord * (e->t1 / (e->t1 - e->t0)) : chord;
+/* tau of the part of the chord between fractions fa < fb of it (from its
+ * entry): the kind's depth profiles when the texture has them, else the
+ * chord's share (exact for uniform density), flagged VXT_HIT_ESTIMATE. */
+static double chord_part(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb,
+                         unsigned *flags) {
+    if (fa <= 0 && fb >= 1) return chord;
+    const vxt__kind *K = vxt__kind_of(t);
+    float p;
+    if (K->partial && K->partial(t, e, fa, fb, &p)) {
+        *flags |= VXT_HIT_PROFILE;
+        return p;
+    }
+    *flags |= VXT_HIT_ESTIMATE;
+    return chord * (fb - fa);
 }
 
-/* The trace without the extras only a vxt_hit needs (angles, exp). */
-static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit,
-                         const level_req *req) {
+/* A ray's part of its chord: all of it, or what lies ahead of an origin inside. */
+static double ray_part(const vxt_texture *t, const vxt__entry *e, double chord) {
+    unsigned flags = 0;
+    return e->t0 < 0 ? chord_part(t, e, chord, -e->t0 / (e->t1 - e->t0), 1, &flags) : chord;
+}
+
+/* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
+ * runs from s = 0 to s = seg_end along dir (INFINITY: a ray; 1: a segment). */
+static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
+                         vxt_hit *hit, const level_req *req) {
     vxt_hit h;
     if (hit) {
         memset(&h, 0, sizeof h);
@@ -219,7 +237,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         h.transmittance = 1;
     }
     vxt__entry e;
-    if (!vxt__ray_entry(t, origin, dir, &e)) {
+    if (!vxt__ray_entry(t, origin, dir, &e) || !(e.t0 < seg_end)) {
         if (hit) {
             h.flags = VXT_HIT_MISS;
             *hit = h;
@@ -255,12 +273,14 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         }
         chord = answer(t, &e, lambda, &used, &flags);
     }
-    double tau = chord_share(chord, &e);
+    double s0 = t0 > 0 ? t0 : 0, s1 = t1 < seg_end ? t1 : seg_end;
+    double fa = (s0 - t0) / (t1 - t0), fb = (s1 - t0) / (t1 - t0);
+    double tau = chord_part(t, &e, chord, fa, fb, &flags);
     if (hit) {
         h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
         h.level = used;
-        h.t_in = t0 > 0 ? t0 : 0;
-        h.t_out = t1;
+        h.t_in = s0;
+        h.t_out = s1;
         h.face = best;
         h.u = u;
         h.v = v;
@@ -275,19 +295,19 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
 }
 
 double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit) {
-    return trace_core(t, origin, dir, hit, NULL);
+    return trace_core(t, origin, dir, INFINITY, hit, NULL);
 }
 
 double vxt_trace_footprint(const vxt_texture *t, const double origin[3], const double dir[3], double width,
                            double spread, vxt_hit *hit) {
     level_req q = {0, isfinite(width) ? width : 0, isfinite(spread) ? spread : 0};
-    return trace_core(t, origin, dir, hit, &q);
+    return trace_core(t, origin, dir, INFINITY, hit, &q);
 }
 
 double vxt_trace_level(const vxt_texture *t, const double origin[3], const double dir[3], double level,
                        vxt_hit *hit) {
     level_req q = {isfinite(level) ? level : 0, 0, 0};
-    return trace_core(t, origin, dir, hit, &q);
+    return trace_core(t, origin, dir, INFINITY, hit, &q);
 }
 
 /* Rays a batch handles at once: their entries are found and their table rows
@@ -310,7 +330,7 @@ void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, cons
         bytes += vxt__level_face_values(&t->lv[0], f) * sizeof(float);
     if (vxt__incomplete(t) || !K->prefetch || bytes <= BATCH_RESIDENT_BYTES) {
         for (size_t i = 0; i < n; i++) {
-            double v = trace_core(t, origins + 3 * i, dirs + 3 * i, NULL, NULL);
+            double v = trace_core(t, origins + 3 * i, dirs + 3 * i, INFINITY, NULL, NULL);
             tau[i] = v;
             if (transmittance) transmittance[i] = exp(-v);
         }
@@ -326,9 +346,24 @@ void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, cons
             if (in[k]) K->prefetch(t, &block[k]);
         }
         for (size_t k = 0; k < m; k++) {
-            double v = in[k] ? chord_share(K->lookup(t, 0, &block[k]), &block[k]) : 0;
+            double v = in[k] ? ray_part(t, &block[k], K->lookup(t, 0, &block[k])) : 0;
             tau[b0 + k] = v;
             if (transmittance) transmittance[b0 + k] = exp(-v);
         }
+    }
+}
+
+/* The segment as a ray from a along b - a, up to s = 1. */
+double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit) {
+    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    return trace_core(t, a, d, 1, hit, NULL);
+}
+
+void vxt_trace_segment_batch(const vxt_texture *t, size_t n, const double *a, const double *b, double *tau,
+                             double *transmittance) {
+    for (size_t i = 0; i < n; i++) {
+        double v = vxt_trace_segment(t, a + 3 * i, b + 3 * i, NULL);
+        tau[i] = v;
+        if (transmittance) transmittance[i] = exp(-v);
     }
 }

@@ -168,6 +168,8 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
                  "part %u of %u: expected 0 <= index < count <= %u", index, count, PART_MAX_COUNT);
     vxt_bake_options opt;
     VXT__FORWARD(vxt__bake_options_take(src, opt_in, &opt, diag));
+    VXT__FAIL_IF(opt.profiles, diag, VXT_ERR_INVALID_ARG,
+                 "profiles: a bake in parts does not store depth profiles yet (bake it whole)");
     VXT__FAIL_IF(opt.auto_resolution, diag, VXT_ERR_INVALID_ARG,
                  "a part needs the resolution: choose it first (README \"Bakes past one machine\")");
     vxt_part *P = part_new(opt.alloc);

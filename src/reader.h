@@ -66,6 +66,10 @@ vxt_result vxt__read_blocks(vxt__reader *R, const vxt__head *h, int lazy, vxt_te
 vxt_result vxt__decode_chunk(vxt__reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
                              size_t row_cells, vxt__chunk_scratch *cs);
 void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs);
+/* Check and decode profile chunk pi (format-spec 13) into the texture's
+ * level-0 profile arrays. */
+vxt_result vxt__decode_profile_chunk(vxt__reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
+                                     vxt__chunk_scratch *cs);
 /* Where chunk ci of a texture with tables goes: (dst, row_cells). */
 float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells);
 

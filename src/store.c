@@ -13,6 +13,7 @@ vxt_result vxt__store_attach(vxt_texture *t, size_t count, vxt_diag *diag) {
     }
     s->chunk_count = count;
     atomic_init(&s->partial, 0);
+    atomic_init(&s->prof_done, 0);
     t->store = s;
     return VXT_OK;
 }
@@ -34,6 +35,7 @@ void vxt__store_free(vxt_texture *t) {
     vxt__lazy_free(t);
     vxt__free(t->ap, (void *)s->ready);
     vxt__free(t->ap, s->chunks);
+    vxt__free(t->ap, s->prof_chunks);
     vxt__free(t->ap, s);
     t->store = NULL;
 }

@@ -18,6 +18,10 @@ struct vxt__store {
      * release order once its samples are in; `partial` drops to 0 when all are. */
     _Atomic(unsigned char) *ready;
     _Atomic(int) partial;
+    _Atomic(int) prof_done; /* a stream's depth profiles are all in */
+    /* the profile chunks (format-spec 13), after the table chunks in the file */
+    vxt_chunk_info *prof_chunks;
+    size_t prof_count;
     struct vxt__lazy *lazy;
     uint64_t bytes_read; /* what opening read (a lazy texture counts in its cache) */
 };

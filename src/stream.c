@@ -68,10 +68,22 @@ static size_t take(vxt_stream *s, const uint8_t *p, size_t n, size_t want, vxt_r
     return k;
 }
 
+/* Chunks in file order: the tables', then the depth profiles' (format-spec 13). */
+static size_t stream_chunks(const vxt_stream *s) {
+    return vxt__chunk_count(s->t) + (s->t->profiles ? s->t->store->prof_count : 0);
+}
+static const vxt_chunk_info *stream_chunk(const vxt_stream *s, size_t i) {
+    size_t ntab = vxt__chunk_count(s->t);
+    return i < ntab ? vxt__chunk(s->t, i) : &s->t->store->prof_chunks[i - ntab];
+}
+
+/* Tables complete: lookups leave the checked path; everything in: done. */
 static void finish_chunks(vxt_stream *s) {
-    if (s->next == vxt__chunk_count(s->t)) {
-        s->st = S_DONE;
+    if (s->next >= vxt__chunk_count(s->t))
         atomic_store_explicit(&s->t->store->partial, 0, memory_order_release);
+    if (s->next == stream_chunks(s)) {
+        s->st = S_DONE;
+        atomic_store_explicit(&s->t->store->prof_done, 1, memory_order_release);
         vxt__chunk_scratch_free(s->R.a, &s->cs);
         vxt__free(s->R.a, s->buf);
         s->buf = NULL;
@@ -80,7 +92,15 @@ static void finish_chunks(vxt_stream *s) {
 }
 
 static vxt_result decode_next(vxt_stream *s, const uint8_t *bytes) {
-    size_t row;
+    size_t row, ntab = vxt__chunk_count(s->t);
+    if (s->next >= ntab) {
+        vxt_result r = vxt__decode_profile_chunk(&s->R, s->t, s->next - ntab, bytes, &s->cs);
+        if (r != VXT_OK) return fail(s, r);
+        s->next++;
+        s->R.bytes_read = s->fed;
+        finish_chunks(s);
+        return VXT_OK;
+    }
     float *dst = vxt__chunk_dst(s->t, s->next, &row);
     vxt_result r = vxt__decode_chunk(&s->R, s->t, s->next, bytes, dst, row, &s->cs);
     if (r != VXT_OK) return fail(s, r);
@@ -142,7 +162,7 @@ vxt_result vxt_stream_feed(vxt_stream *s, const void *data, size_t size, vxt_dia
             continue;
         }
         /* S_CHUNKS */
-        const vxt_chunk_info *c = vxt__chunk(s->t, s->next);
+        const vxt_chunk_info *c = stream_chunk(s, s->next);
         size_t want = VXT__CHUNK_LEADER + (size_t)c->stored_size;
         if (s->len == 0 && size >= want) { /* whole in this piece: no copy */
             s->fed += want;
@@ -175,10 +195,9 @@ vxt_result vxt_stream_finish(vxt_stream *s, vxt_diag *diag) {
     if (s->st == S_DONE || s->st == S_TAKEN) return VXT_OK;
     vxt_result r;
     if (s->st == S_CHUNKS)
-        r = vxt__fail(&s->err, VXT_ERR_TRUNCATED,
-                      "input ended after %llu of %llu bytes: %zu of %zu chunks arrived",
-                      (unsigned long long)s->fed, (unsigned long long)s->head.file_end, s->next,
-                      vxt__chunk_count(s->t));
+        r = vxt__fail(
+            &s->err, VXT_ERR_TRUNCATED, "input ended after %llu of %llu bytes: %zu of %zu chunks arrived",
+            (unsigned long long)s->fed, (unsigned long long)s->head.file_end, s->next, stream_chunks(s));
     else
         r = vxt__fail(&s->err, VXT_ERR_TRUNCATED, "input ended after %llu bytes, in the %s",
                       (unsigned long long)s->fed, s->st == S_HEAD ? "header" : "blocks and index");
@@ -209,7 +228,7 @@ void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st) {
     const vxt_texture *t = s->t;
     if (!t) return;
     st->have_texture = 1;
-    st->chunk_count = vxt__chunk_count(t);
+    st->chunk_count = stream_chunks(s); /* depth profiles' chunks included (after the tables') */
     st->chunks_done = s->next;
     /* levels arrive coarsest first, each one contiguous */
     for (int l = t->level_count - 1; l >= 0; l--) {

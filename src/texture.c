@@ -1,5 +1,6 @@
 /* The texture object: creation, metadata, transform and introspection. */
 #include "kind.h"
+#include "profile.h"
 #include "store.h"
 
 #include <math.h>
@@ -37,6 +38,29 @@ vxt_result vxt__texture_alloc_tables(vxt_texture *t, vxt_diag *diag) {
                          (unsigned long long)n);
         }
     return VXT_OK;
+}
+
+vxt_result vxt__profiles_alloc(vxt_texture *t, vxt_diag *diag) {
+    vxt__profiles_free(t);
+    for (int f = 0; f < VXT_FACES; f++) {
+        uint64_t n = vxt__level_face_values(&t->lv[0], f);
+        VXT__FAIL_IF(n > SIZE_MAX / sizeof(vxt__profile), diag, VXT_ERR_NOMEM,
+                     "face %d profiles too large for this machine", f);
+        t->prof[f] = vxt__calloc(t->ap, (size_t)n, sizeof(vxt__profile));
+        VXT__FAIL_IF(!t->prof[f], diag, VXT_ERR_NOMEM, "out of memory for face %d profiles (%llu lines)", f,
+                     (unsigned long long)n);
+    }
+    t->prof_resident = 1;
+    return VXT_OK;
+}
+
+void vxt__profiles_free(vxt_texture *t) {
+    const vxt_allocator *a = t->ap;
+    for (int f = 0; f < VXT_FACES; f++) {
+        vxt__free(a, t->prof[f]);
+        t->prof[f] = NULL;
+    }
+    t->prof_resident = 0;
 }
 
 int vxt__texture_prepare(vxt_texture *t) {
@@ -87,6 +111,7 @@ void vxt_texture_free(vxt_texture *t) {
     for (int l = 0; l < VXT__MAX_LEVELS; l++)
         for (int f = 0; f < VXT_FACES; f++)
             vxt__free(a, t->lv[l].tab[f]);
+    vxt__profiles_free(t);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -222,6 +247,12 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->max_error = t->max_error;
     info->error_metric = t->error_metric;
     info->level_count = t->level_count;
+    info->profiles = t->profiles;
+    info->profiles_ready = vxt__profiles_ready(t);
+    info->profile_error = t->profile_error;
+    if (t->store)
+        for (size_t i = 0; i < t->store->prof_count; i++)
+            info->profile_bytes += VXT__CHUNK_LEADER + t->store->prof_chunks[i].stored_size;
     for (int f = 0; f < VXT_FACES; f++) {
         info->faces[f] = t->faces[f];
         info->value_count += vxt__face_values(t, f);

@@ -25,6 +25,7 @@ int vxt__affine_invert(const double m[12], double out[12]);
 #define VXT__MAX_LEVELS            16
 #define VXT__FEATURE_LINES_ONCE    1u /* header.required_features bit 0 (format-spec section 7.1) */
 #define VXT__FEATURE_OBLIQUE_EXITS 1u /* header.optional_features bit 0 (format-spec section 7.3) */
+#define VXT__FEATURE_PROFILES      2u /* header.optional_features bit 1 (format-spec section 13) */
 
 /* One spatial sample's run of values as 2D blocks in storage order, what the
  * codecs predict over (the table kind's layout_level fills it: a direction
@@ -80,6 +81,13 @@ struct vxt_texture {
     int level_count;
     vxt__level lv[VXT__MAX_LEVELS];
     double max_error; /* > 0: the writer uses quadtree chunks within this bound */
+    /* depth profiles (profile.h): the texture carries them; their knot budget
+     * (tau, 0 if unknown); per level-0 line, indexed as lv[0].tab (NULL while
+     * not resident: a lazy texture reads none) */
+    int profiles;
+    double profile_error;
+    struct vxt__profile *prof[VXT_FACES];
+    int prof_resident;
     vxt_error_metric error_metric;
     struct vxt__store *store; /* NULL for a texture not read from a file */
     size_t meta_count, meta_cap;

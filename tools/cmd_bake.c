@@ -200,7 +200,8 @@ int cmd_bake(int argc, char **argv) {
     vxt_bake_options_init(&o);
     volume_args va;
     volume_args_init(&va);
-    int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0, have_part = 0;
+    int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0, have_part = 0,
+        have_perr = 0;
     part_arg part = {0, 1};
     double box[6];
     const char *pos[1] = {NULL};
@@ -218,6 +219,8 @@ int cmd_bake(int argc, char **argv) {
         {"--max-tau-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_tau_error, "a value > 0"},
         {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
         {"--lines-once", NULL, OPT_SET, &o.lines_once, 0, 0, 1, NULL, NULL, NULL},
+        {"--profiles", NULL, OPT_SET, &o.profiles, 0, 0, 1, NULL, NULL, NULL},
+        {"--profile-error", NULL, OPT_DOUBLE, &o.profile_error, 0, 0, 0, &have_perr, NULL, NULL},
         {"--quiet", "-q", OPT_SET, &quiet, 0, 0, 1, NULL, NULL, NULL},
         {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
         {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
@@ -232,10 +235,16 @@ int cmd_bake(int argc, char **argv) {
             "%s",
             "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
-            "[--levels N]");
+            "[--levels N] [--profiles [--profile-error E]]");
     /* face pairs are the default; a direction count or lines stored once asks
      * for per-face tables, which keep their own default of 32 cells */
     if (!have_param && (have_angles || o.lines_once)) o.param = VXT_PARAM_HEMIOCT;
+    if (have_perr && !(o.profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
+    if (have_perr) o.profiles = 1;
+    if (o.profiles && o.param != VXT_PARAM_PAIRS)
+        die_usage("%s", "--profiles applies to face-pair tables (--param pairs), not to direction tables");
+    if (o.profiles && have_part)
+        die_usage("%s", "--profiles: a bake in parts does not store depth profiles yet (bake it whole)");
     if (o.param == VXT_PARAM_PAIRS && have_angles)
         die_usage("%s", "--angles applies to direction tables (--param hemioct or paper), not to face pairs");
     if (o.param != VXT_PARAM_PAIRS && !have_cells) o.cells = 32;

@@ -26,14 +26,16 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
            "\"box_min\": [%.17g, "
            "%.17g, %.17g], "
            "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
-           "\"max_error\": %g, \"error_metric\": \"%s\", "
+           "\"max_error\": %g, \"error_metric\": \"%s\", \"profiles\": %s, \"profile_error\": %g, "
+           "\"profile_bytes\": %llu, "
            "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
            fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
            in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp),
            in.lines_once ? "true" : "false", in.oblique_exits ? "true" : "false", ty, in.box_min[0],
            in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
            in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
-           in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", (unsigned long long)in.value_count,
+           in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", in.profiles ? "true" : "false",
+           in.profile_error, (unsigned long long)in.profile_bytes, (unsigned long long)in.value_count,
            (unsigned long long)in.decoded_bytes, in.level_count);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
@@ -122,6 +124,11 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
                in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
     else
         printf("tables:        flat (every sample stored)\n");
+    if (in.profiles)
+        printf("profiles:      depth profiles along every line (up to 8 knots, within %g in tau), %llu "
+               "bytes%s\n",
+               in.profile_error, (unsigned long long)in.profile_bytes,
+               in.profiles_ready ? "" : " (not read: segments get the chord's share)");
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],

@@ -1,0 +1,71 @@
+/* Depth profiles (format-spec 13): the cumulative optical depth along each
+ * stored line of a face-pair texture, so that a segment of a line -- a ray
+ * from inside the box, a shadow ray toward a light, the part of a view ray in
+ * front of geometry -- reads tau(b) - tau(a) instead of a share of the chord.
+ *
+ * A line's profile is G(s), the fraction of its tau reached at fraction s of
+ * the way from its entry node (the pair's lower face) to its exit node:
+ * piecewise linear through (0, 0), up to VXT__PROFILE_KNOTS knots and (1, 1).
+ * Knot positions are multiples of 1 / VXT__PROFILE_GRID; values are G in
+ * units of 1 / 65535.  Fractions, not distances: neighbouring lines' ends are
+ * neighbouring nodes, so one fraction names nearby points on every line a
+ * lookup blends, while the lines' lengths differ. */
+#ifndef VXT_PROFILE_H
+#define VXT_PROFILE_H
+
+#include "internal.h"
+
+#define VXT__PROFILE_KNOTS 8
+#define VXT__PROFILE_GRID  64
+#define VXT__PROFILE_ONE   65535u
+/* The knot budget a bake uses when neither profile_error nor max_error is set:
+ * p99 |dT| 0.0065 on segments, 0.0046 from inside at 16 cells (docs/benchmarks.md). */
+#define VXT__PROFILE_DEFAULT_ERROR 0.005
+
+/* Knots in use come first (positions 1 .. GRID - 1, increasing); the unused
+ * ones are (GRID, ONE). */
+typedef struct vxt__profile {
+    uint8_t pos[VXT__PROFILE_KNOTS];
+    uint16_t val[VXT__PROFILE_KNOTS];
+} vxt__profile;
+
+/* Fit a profile to F[0 .. GRID], the cumulative tau at fractions i / GRID
+ * (F[0] = 0, F[GRID] the line's tau): knots added where the quantized
+ * interpolant is worst until it is within eps of every F[i] (in tau) or the
+ * knots run out. */
+void vxt__profile_fit(const double *F, double eps, vxt__profile *p);
+
+/* G at x = s * GRID (0 .. GRID), in units of 1 / ONE. */
+static inline float vxt__profile_at(const vxt__profile *p, float x) {
+    int i = 0;
+    while (i < VXT__PROFILE_KNOTS && p->pos[i] <= x)
+        i++;
+    float x0 = i ? p->pos[i - 1] : 0, g0 = i ? p->val[i - 1] : 0;
+    float x1 = i < VXT__PROFILE_KNOTS ? p->pos[i] : VXT__PROFILE_GRID;
+    float g1 = i < VXT__PROFILE_KNOTS ? p->val[i] : (float)VXT__PROFILE_ONE;
+    return x1 > x0 ? g0 + (g1 - g0) * (x - x0) / (x1 - x0) : g1;
+}
+
+/* Knots in use over `lines` profiles. */
+size_t vxt__profile_knots(const vxt__profile *p, size_t lines);
+/* A tile's profiles as chunk bytes (format-spec 13.2): `ncells` runs of `per`
+ * lines (cells[c]), each line predicted from the one before in its run; out
+ * holds per * ncells + 3 x (knots in use) bytes.  Decoding checks the sizes
+ * and every knot (which line is wrong goes into the message). */
+void vxt__profile_encode(const vxt__profile *const *cells, size_t ncells, size_t per, uint8_t *out);
+vxt_result vxt__profile_decode(const uint8_t *in, size_t raw, vxt__profile *const *cells, size_t ncells,
+                               size_t per, vxt_diag *diag, const char *where);
+
+/* Bake the depth profiles of a texture whose level-0 tables are baked
+ * (bake.c runs the kind's bake_profiles on opt's threads). */
+vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                              vxt_diag *diag);
+
+/* Level 0's profile arrays, zeroed (texture.c); and their release. */
+vxt_result vxt__profiles_alloc(vxt_texture *t, vxt_diag *diag);
+void vxt__profiles_free(vxt_texture *t);
+
+/* Profiles answer segment queries: baked, or read whole (a stream's last chunk in). */
+int vxt__profiles_ready(const vxt_texture *t);
+
+#endif

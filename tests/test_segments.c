@@ -1,0 +1,447 @@
+/* Segments and rays from inside (vxt_trace_segment; depth profiles,
+ * format-spec 13): clipping and degenerate segments, additivity and reversal,
+ * profiles against the closed-form integral of the demo cloud and the exact
+ * voxel integral of the Disney cloud, values on stored lines within the knot
+ * budget, write / read / stream / skip / lazy agreement, and the reader's
+ * refusals of damaged or forged profile data. */
+#include "testutil.h"
+
+#include <zlib.h>
+
+static const char *WDAS =
+    VXT_SOURCE_DIR "/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr";
+
+static vxt_texture *bake_src(const vxt_source *src, int cells, int profiles, double perr) {
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.cells = cells;
+    o.levels = 1;
+    o.interp = VXT_INTERP_CUBIC;
+    o.tile_cells = 8;
+    o.profiles = profiles;
+    o.profile_error = perr;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    if (vxt_bake(src, &o, &t, &d) != VXT_OK) {
+        fprintf(stderr, "bake: %s\n", d.message);
+        abort();
+    }
+    return t;
+}
+
+static vxt_texture *bake_cloud(const vxt_scene *s, int cells, int profiles) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    return bake_src(&src, cells, profiles, 0);
+}
+
+static double seg_exact(const vxt_source *src, const double a[3], const double b[3]) {
+    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(l > 0)) return 0;
+    double u[3] = {d[0] / l, d[1] / l, d[2] / l};
+    return vxt_source_integrate(src, a, u, 0, l);
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+static double p99(double *e, int n) {
+    qsort(e, (size_t)n, sizeof *e, cmp_double);
+    return e[n * 99 / 100];
+}
+
+static void inside_point(uint64_t *r, const double lo[3], const double hi[3], double p[3]) {
+    for (int i = 0; i < 3; i++)
+        p[i] = lo[i] + (hi[i] - lo[i]) * test_uniform(r);
+}
+
+/* Without profiles: geometry, flags and the chord's share. */
+static void test_geometry(const vxt_scene *s) {
+    vxt_texture *t = bake_cloud(s, 8, 0);
+    vxt_hit h;
+    double a[3] = {0.3, 0.4, 0.5}, far[3] = {2, 3, 4}, b[3] = {0.7, 0.6, 0.45};
+    CHECK(vxt_trace_segment(t, a, a, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    double o1[3] = {2, 2, 2}, o2[3] = {3, 2, 2}; /* a segment off the box on a line that misses */
+    CHECK(vxt_trace_segment(t, o1, o2, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    double q1[3] = {-1, 0.5, 0.5}, q2[3] = {-0.5, 0.5, 0.5}; /* on a line that meets the box, before it */
+    CHECK(vxt_trace_segment(t, q1, q2, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    /* a segment past both ends of the chord is the ray */
+    double out_a[3] = {-1, 0.3, 0.4}, out_b[3] = {2, 0.6, 0.55}, dir[3];
+    for (int i = 0; i < 3; i++)
+        dir[i] = out_b[i] - out_a[i];
+    vxt_hit hr;
+    CHECK(vxt_trace_segment(t, out_a, out_b, &h) == vxt_trace(t, out_a, dir, &hr));
+    CHECK(!(h.flags & (VXT_HIT_ESTIMATE | VXT_HIT_PROFILE)) && h.tau > 0);
+    CHECK(h.t_in > 0 && h.t_out < 1 && h.t_in < h.t_out);
+    /* parts: the chord's share, additive, flagged */
+    double m[3];
+    for (int i = 0; i < 3; i++)
+        m[i] = 0.5 * (a[i] + b[i]);
+    double ab = vxt_trace_segment(t, a, b, &h);
+    CHECK(h.flags & VXT_HIT_ESTIMATE);
+    CHECK(h.t_in == 0 && h.t_out == 1);
+    CHECK_NEAR(vxt_trace_segment(t, a, m, NULL) + vxt_trace_segment(t, m, b, NULL), ab, 1e-6 * ab + 1e-9);
+    CHECK_NEAR(vxt_trace_segment(t, b, a, NULL), ab, 1e-6 * ab + 1e-9);
+    /* a ray from inside is the segment to far beyond the box */
+    double d2[3] = {far[0] - a[0], far[1] - a[1], far[2] - a[2]};
+    CHECK_NEAR(vxt_trace(t, a, d2, &h), vxt_trace_segment(t, a, far, NULL), 1e-9);
+    CHECK((h.flags & VXT_HIT_INSIDE) && (h.flags & VXT_HIT_ESTIMATE));
+    double tau[2], T[2], A[6] = {a[0], a[1], a[2], a[0], a[1], a[2]},
+                         B[6] = {b[0], b[1], b[2], m[0], m[1], m[2]};
+    vxt_trace_segment_batch(t, 2, A, B, tau, T);
+    CHECK(tau[0] == ab && T[0] == exp(-ab) && tau[1] == vxt_trace_segment(t, a, m, NULL));
+    vxt_texture_free(t);
+}
+
+/* Segments and rays from inside the demo cloud against the closed form:
+ * profiles at 16 cells meet the issue's p99 0.01; the chord's share does not. */
+static void test_cloud_accuracy(const vxt_scene *s) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_texture *t = bake_cloud(s, 16, 1), *flat = bake_cloud(s, 16, 0);
+    enum { N = 4000 };
+    static double ep[N], ee[N], ip[N], ie[N];
+    uint64_t r = 0x5e65;
+    unsigned flags_all = ~0u;
+    for (int i = 0; i < N; i++) {
+        double a[3], b[3];
+        inside_point(&r, src.box_min, src.box_max, a);
+        inside_point(&r, src.box_min, src.box_max, b);
+        double ex = seg_exact(&src, a, b);
+        vxt_hit h;
+        ep[i] = fabs(exp(-vxt_trace_segment(t, a, b, &h)) - exp(-ex));
+        flags_all &= h.flags;
+        ee[i] = fabs(exp(-vxt_trace_segment(flat, a, b, NULL)) - exp(-ex));
+        /* from inside point a in the direction of b, to the box */
+        double far[3];
+        for (int q = 0; q < 3; q++)
+            far[q] = a[q] + 4 * (b[q] - a[q]) /
+                                sqrt(1e-300 + (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                                     (b[2] - a[2]) * (b[2] - a[2]));
+        double exr = seg_exact(&src, a, far), d[3] = {far[0] - a[0], far[1] - a[1], far[2] - a[2]};
+        ip[i] = fabs(exp(-vxt_trace(t, a, d, &h)) - exp(-exr));
+        CHECK((h.flags & VXT_HIT_INSIDE) && (h.flags & VXT_HIT_PROFILE));
+        ie[i] = fabs(exp(-vxt_trace(flat, a, d, NULL)) - exp(-exr));
+    }
+    CHECK(flags_all & VXT_HIT_PROFILE);
+    double seg = p99(ep, N), seg_est = p99(ee, N), in = p99(ip, N), in_est = p99(ie, N);
+    printf(
+        "demo cloud, 16 cells: segments p99 |dT| %.4f (share of the chord %.4f), from inside %.4f (%.4f)\n",
+        seg, seg_est, in, in_est);
+    CHECK(seg <= 0.011 && in <= 0.01);
+    CHECK(seg * 4 < seg_est && in * 4 < in_est);
+    vxt_texture_free(t);
+    vxt_texture_free(flat);
+}
+
+/* On a stored line (node to node) at grid fractions, a segment reads one
+ * line's knots: within the knot budget of the exact partial integral. */
+static void test_on_lines(const vxt_scene *s) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_texture *t = bake_cloud(s, 8, 1);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    CHECK(in.profiles && in.profiles_ready && in.profile_error == 0.005);
+    uint64_t r = 77;
+    double worst = 0;
+    enum { N = 400 };
+    static double err[N];
+    int within = 0, thin = 0;
+    for (int i = 0; i < N; i++) {
+        int f = (int)(test_uniform(&r) * 5), g = f + 1 + (int)(test_uniform(&r) * (5 - f));
+        if (g / 2 == f / 2 && g != (f ^ 1)) g = f ^ 1;
+        double uv[2], P[3], Q[3];
+        const vxt_face_info *F = &in.faces[f], *G = &in.faces[g];
+        vxt_sample_position(t, f, 1 + (uint32_t)(test_uniform(&r) * 7), 1 + (uint32_t)(test_uniform(&r) * 7),
+                            uv);
+        for (int q = 0; q < 3; q++)
+            P[q] = F->origin[q] + uv[0] * F->S[q] + uv[1] * F->Up[q];
+        vxt_sample_position(t, g, 1 + (uint32_t)(test_uniform(&r) * 7), 1 + (uint32_t)(test_uniform(&r) * 7),
+                            uv);
+        for (int q = 0; q < 3; q++)
+            Q[q] = G->origin[q] + uv[0] * G->S[q] + uv[1] * G->Up[q];
+        int ia = (int)(test_uniform(&r) * 64), ib = ia + 1 + (int)(test_uniform(&r) * (64 - ia));
+        double a[3], b[3];
+        for (int q = 0; q < 3; q++) {
+            a[q] = P[q] + (Q[q] - P[q]) * ia / 64.0;
+            b[q] = P[q] + (Q[q] - P[q]) * ib / 64.0;
+        }
+        double v = vxt_trace_segment(t, a, b, NULL), x = seg_exact(&src, a, b);
+        double e = fabs(exp(-v) - exp(-x));
+        if (e > worst) worst = e;
+        err[i] = e;
+        if (v == 0 && x == 0) thin++;
+        if (fabs(v - x) <= 2 * 0.005 + 1e-4) within++;
+    }
+    double q = p99(err, N);
+    printf("on stored lines at grid fractions: p99 |dT| %.3g, max %.3g; %d of %d within twice the knot "
+           "budget in tau (%d empty)\n",
+           q, worst, within, N, thin);
+    /* eight straight pieces cannot follow every thick line within 0.005 in tau
+     * (a broad bump of tau 1.6 measured 0.017): most lines, and T, hold */
+    CHECK(q <= 0.015 && worst <= 0.03 && within >= N * 3 / 4); /* measured 0.0105, 0.014, 374 */
+    vxt_texture_free(t);
+}
+
+/* A real cloud on its voxels: profiles against the exact cell-by-cell
+ * integral, and better than the chord's share by a margin. */
+static void test_voxels(void) {
+    vxt_volume_options o;
+    vxt_volume_options_init(&o);
+    o.scale = 0.05;
+    vxt_volume *v = NULL;
+    vxt_diag d;
+    if (vxt_volume_load_nrrd(WDAS, &o, &v, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", WDAS, d.message);
+        test_failures++;
+        return;
+    }
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    vxt_texture *t = bake_src(&src, 16, 1, 0), *flat = bake_src(&src, 16, 0, 0);
+    enum { N = 2000 };
+    static double ep[N], ee[N];
+    uint64_t r = 0xd15e;
+    for (int i = 0; i < N; i++) {
+        double a[3], b[3];
+        inside_point(&r, src.box_min, src.box_max, a);
+        inside_point(&r, src.box_min, src.box_max, b);
+        double ex = seg_exact(&src, a, b);
+        ep[i] = fabs(exp(-vxt_trace_segment(t, a, b, NULL)) - exp(-ex));
+        ee[i] = fabs(exp(-vxt_trace_segment(flat, a, b, NULL)) - exp(-ex));
+    }
+    double seg = p99(ep, N), est = p99(ee, N);
+    printf("Disney cloud, 16 cells: segments p99 |dT| %.4f (share of the chord %.4f)\n", seg, est);
+    CHECK(seg < 0.6 * est);
+    vxt_texture_free(t);
+    vxt_texture_free(flat);
+    vxt_volume_free(v);
+}
+
+/* Written, read whole, streamed in pieces, profiles skipped, lazy: the same
+ * answers where the profiles are in, the chord's share where they are not. */
+static void test_roundtrip(const vxt_scene *s) {
+    vxt_texture *t = bake_cloud(s, 8, 1), *flat = bake_cloud(s, 8, 0);
+    void *buf = NULL, *buf2 = NULL, *fbuf = NULL;
+    size_t n = 0, n2 = 0, fn = 0;
+    vxt_diag d;
+    CHECK_RC(vxt_write_memory(t, &buf, &n, &d), VXT_OK);
+    CHECK_RC(vxt_write_memory(flat, &fbuf, &fn, &d), VXT_OK);
+    vxt_texture *rd = NULL, *skip = NULL, *lazy = NULL;
+    CHECK_RC(vxt_open_memory(buf, n, NULL, &rd, &d), VXT_OK);
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.skip_profiles = 1;
+    CHECK_RC(vxt_open_memory(buf, n, &oo, &skip, &d), VXT_OK);
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    CHECK_RC(vxt_open_memory(buf, n, &oo, &lazy, &d), VXT_OK);
+    if (!rd || !skip || !lazy) return;
+    CHECK_RC(vxt_write_memory(rd, &buf2, &n2, &d), VXT_OK);
+    CHECK(n2 == n && !memcmp(buf, buf2, n)); /* rewriting what was read gives the same bytes */
+    vxt_info in;
+    vxt_texture_info(rd, &in);
+    CHECK(in.format_minor == 3 && in.profiles && in.profiles_ready && in.profile_bytes > 0 &&
+          in.profile_bytes < n - fn + 64);
+    printf("8 cells: %zu bytes, %zu without profiles (profile chunks %llu)\n", n, fn,
+           (unsigned long long)in.profile_bytes);
+    vxt_texture_info(skip, &in);
+    CHECK(in.profiles && !in.profiles_ready);
+    /* a stream: before the profile chunks the chord's share, after them the same answers */
+    vxt_stream *st = NULL;
+    CHECK_RC(vxt_stream_create(NULL, &st, &d), VXT_OK);
+    size_t tables_end = n - (size_t)in.profile_bytes;
+    CHECK_RC(vxt_stream_feed(st, buf, tables_end, &d), VXT_OK);
+    const vxt_texture *ts = vxt_stream_texture(st);
+    uint64_t r = 5;
+    int same = 0, share_same = 0, estimates = 0;
+    for (int i = 0; i < 300; i++) {
+        double a[3], b[3], lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+        inside_point(&r, lo, hi, a);
+        inside_point(&r, lo, hi, b);
+        vxt_hit h;
+        double v = vxt_trace_segment(ts, a, b, &h);
+        estimates += (h.flags & VXT_HIT_ESTIMATE) != 0;
+        share_same += v == vxt_trace_segment(flat, a, b, NULL) && vxt_trace_segment(skip, a, b, NULL) == v &&
+                      vxt_trace_segment(lazy, a, b, NULL) == v;
+    }
+    CHECK(estimates == 300 && share_same == 300);
+    for (size_t at = tables_end; at < n; at += 1000)
+        CHECK_RC(vxt_stream_feed(st, (const char *)buf + at, n - at < 1000 ? n - at : 1000, &d), VXT_OK);
+    CHECK_RC(vxt_stream_finish(st, &d), VXT_OK);
+    r = 5;
+    for (int i = 0; i < 300; i++) {
+        double a[3], b[3], lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+        inside_point(&r, lo, hi, a);
+        inside_point(&r, lo, hi, b);
+        vxt_hit h;
+        double v = vxt_trace_segment(t, a, b, &h);
+        same += (h.flags & VXT_HIT_PROFILE) && v == vxt_trace_segment(rd, a, b, NULL) &&
+                v == vxt_trace_segment(ts, a, b, NULL);
+    }
+    CHECK(same == 300);
+    vxt_stream_free(st);
+    free(buf);
+    free(buf2);
+    free(fbuf);
+    vxt_texture_free(t);
+    vxt_texture_free(flat);
+    vxt_texture_free(rd);
+    vxt_texture_free(skip);
+    vxt_texture_free(lazy);
+}
+
+static uint32_t rd32(const uint8_t *p) {
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+static uint64_t rd64(const uint8_t *p) {
+    return rd32(p) | (uint64_t)rd32(p + 4) << 32;
+}
+static void wr32(uint8_t *p, uint32_t v) {
+    for (int i = 0; i < 4; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
+}
+static void wr64(uint8_t *p, uint64_t v) {
+    wr32(p, (uint32_t)v);
+    wr32(p + 4, (uint32_t)(v >> 32));
+}
+
+/* Where the prof block sits (its header offset), or 0. */
+static size_t find_prof(const uint8_t *b, size_t n) {
+    size_t at = 76;
+    while (at + 16 <= n) {
+        uint64_t len = rd64(b + at + 8);
+        if (!memcmp(b + at, "prof", 4)) return at;
+        if (!memcmp(b + at, "END ", 4)) return 0;
+        at += 16 + (size_t)len + 4;
+    }
+    return 0;
+}
+
+static void expect_refused(const void *b, size_t n, vxt_result want, const char *needle, const char *what) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_memory(b, n, NULL, &t, &d);
+    if (r != want || (needle && !strstr(d.message, needle))) {
+        fprintf(stderr, "%s: got %d (%s), expected %d with '%s'\n", what, (int)r, r ? d.message : "ok",
+                (int)want, needle ? needle : "");
+        test_failures++;
+    }
+    vxt_texture_free(t);
+}
+
+/* Damage anywhere in the profile data is refused (CRC), a forged knot with
+ * valid CRCs is refused by the knot rules, and so are inconsistent headers. */
+static void test_hostile(const vxt_scene *s) {
+    vxt_texture *t = bake_cloud(s, 4, 1);
+    void *vb = NULL;
+    size_t n = 0;
+    vxt_diag d;
+    CHECK_RC(vxt_write_memory(t, &vb, &n, &d), VXT_OK);
+    uint8_t *b = vb, *c = malloc(n);
+    size_t pa = find_prof(b, n);
+    CHECK(pa > 0);
+    if (!pa || !c) return;
+    uint32_t count = rd32(b + pa + 16);
+    const uint8_t *e0 = b + pa + 16 + 24;
+    size_t pdata = (size_t)rd64(e0 + 32); /* the first profile chunk */
+    int refused = 0, tried = 0;
+    for (size_t i = pa; i < n; i += (i < pa + 200 || i >= pdata ? 7 : 61)) {
+        memcpy(c, b, n);
+        c[i] ^= 0x5a;
+        vxt_texture *x = NULL;
+        tried++;
+        refused += vxt_open_memory(c, n, NULL, &x, &d) != VXT_OK;
+        vxt_texture_free(x);
+    }
+    printf("profile data: %d of %d damaged copies refused\n", refused, tried);
+    CHECK(refused == tried);
+    for (size_t cut = pdata; cut < n; cut += 97)
+        expect_refused(b, cut, VXT_ERR_TRUNCATED, NULL, "truncated profiles");
+    /* a knot out of order with every CRC recomputed: the knot rules refuse it */
+    for (uint32_t k = 0; k < count; k++) {
+        const uint8_t *e = b + pa + 16 + 24 + 64 * (size_t)k;
+        uint64_t off = rd64(e + 32), cs = rd64(e + 40), rs = rd64(e + 48);
+        if (rs < 2) continue;
+        uLongf got = (uLongf)rs;
+        uint8_t *raw = malloc(rs), *z = malloc(compressBound((uLong)rs));
+        if (uncompress(raw, &got, b + off + 32, (uLong)cs) != Z_OK) break;
+        raw[0] = 9; /* the first line's knot count past the 8 a line holds */
+        uLongf zl = compressBound((uLong)rs);
+        compress2(z, &zl, raw, (uLong)rs, 9);
+        /* rebuild the file: this chunk resized, later offsets shifted */
+        size_t m = n - (size_t)cs + zl;
+        uint8_t *f = malloc(m);
+        memcpy(f, b, (size_t)off + 32);
+        memcpy(f + off + 32, z, zl);
+        memcpy(f + off + 32 + zl, b + off + 32 + cs, n - (size_t)(off + 32 + cs));
+        wr64(f + off + 24, zl);
+        int64_t shift = (int64_t)zl - (int64_t)cs;
+        for (uint32_t q = k; q < count; q++) {
+            uint8_t *eq = f + pa + 16 + 24 + 64 * (size_t)q;
+            if (q == k) {
+                wr64(eq + 40, zl);
+                wr32(eq + 56, (uint32_t)crc32(0L, z, (uInt)zl));
+            } else {
+                wr64(eq + 32, rd64(eq + 32) + (uint64_t)shift);
+            }
+        }
+        uint64_t plen = rd64(f + pa + 8);
+        wr32(f + pa + 16 + plen, (uint32_t)crc32(0L, f + pa, (uInt)(16 + plen)));
+        wr64(f + 12 + 48, rd64(f + 12 + 48) + (uint64_t)shift); /* data_size */
+        wr32(f + 12 + 60, (uint32_t)crc32(0L, f, 12 + 60));
+        expect_refused(f, m, VXT_ERR_CORRUPT, "line 0: 9 knots (at most 8)", "forged knot count");
+        free(f);
+        free(raw);
+        free(z);
+        break;
+    }
+    /* the optional-feature bit cleared while the prof block stays */
+    memcpy(c, b, n);
+    wr64(c + 12 + 16, rd64(c + 12 + 16) & ~(uint64_t)2);
+    wr32(c + 12 + 60, (uint32_t)crc32(0L, c, 12 + 60));
+    expect_refused(c, n, VXT_ERR_CORRUPT, "optional_features bit 1", "bit cleared");
+    free(c);
+    free(vb);
+    vxt_texture_free(t);
+}
+
+static void test_refused_options(const vxt_scene *s) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = 4;
+    o.angles = 5;
+    o.profiles = 1;
+    o.param = VXT_PARAM_HEMIOCT;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "face-pair") != NULL);
+    o.param = VXT_PARAM_PAIRS;
+    o.profile_error = -1;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
+    o.profile_error = 0;
+    vxt_part *p = NULL;
+    CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "profiles") != NULL);
+}
+
+int main(int argc, char **argv) {
+    vxt_scene *s = test_cloud_scene();
+    TEST_CASE("geometry", test_geometry(s));
+    TEST_CASE("cloud_accuracy", test_cloud_accuracy(s));
+    TEST_CASE("on_lines", test_on_lines(s));
+    TEST_CASE("roundtrip", test_roundtrip(s));
+    TEST_CASE("hostile", test_hostile(s));
+    TEST_CASE("refused_options", test_refused_options(s));
+    TEST_CASE("voxels", test_voxels());
+    vxt_scene_free(s);
+    return test_report("test_segments");
+}
