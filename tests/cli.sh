@@ -107,6 +107,25 @@ grep -q "lazy: read [0-9]* of [0-9]* bytes" "$W/lazy.err" || fail "--lazy: bytes
   fail "render --footprint"
 "$VXT" render "$W/c.vxt" -o "$W/lv.png" --size 32 32 --level 1.5 > /dev/null || fail "render --level"
 
+# depth profiles: bake, info, segments (a whole chord equals the ray; a part
+# reads the profiles, and differs from the chord's share)
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/prof.vxt" --cells 6 --profiles -q || fail "bake --profiles"
+"$VXT" info "$W/prof.vxt" | grep -q "^profiles: *depth profiles along every line (up to 8 knots, within 0.005" ||
+  fail "info: profiles line"
+"$VXT" info --json "$W/prof.vxt" | grep -q '"profiles": true' || fail "info --json: profiles"
+"$VXT" info "$W/prof.vxt" | grep -q "^format: *vxt 1.3" || fail "info: a profile file is 1.3"
+"$VXT" verify "$W/prof.vxt" > /dev/null || fail "verify a profile file"
+printf '%s\n' "-1 0.4 0.5 2 0.6 0.5" "0.2 0.4 0.5 0.7 0.6 0.5" "0.5 0.5 0.5 0.5 0.5 0.5" > "$W/segs.txt"
+"$VXT" trace "$W/prof.vxt" --segments --hit --rays "$W/segs.txt" > "$W/segs.out" || fail "trace --segments"
+echo "-1 0.4 0.5 3 0.2 0" | "$VXT" trace "$W/prof.vxt" > "$W/seg-ray.out" || fail "trace the same line as a ray"
+[ "$(sed -n 1p "$W/segs.out" | cut -d' ' -f1)" = "$(cut -d' ' -f1 "$W/seg-ray.out")" ] ||
+  fail "--segments: a segment past both ends is the ray"
+sed -n 2p "$W/segs.out" | grep -q "flags=66 " || fail "--segments: a part from inside reads the profiles (flags 64 + 2)"
+sed -n 3p "$W/segs.out" | grep -q "^0 1 " || fail "--segments: a == b is tau 0"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/noprof.vxt" --cells 6 -q || fail "bake without profiles"
+"$VXT" trace "$W/noprof.vxt" --segments --hit --rays "$W/segs.txt" | sed -n 2p | grep -q "flags=34 " ||
+  fail "--segments without profiles: the chord's share (flags 32 + 2)"
+
 # render PNG and EXR with a reference
 "$VXT" render "$W/c.vxt" -o "$W/img.png" --size 48 32 --reference "$SRC/examples/cloud.scene" > "$W/render.txt" \
   || fail "render png"
@@ -218,6 +237,15 @@ printf 'box 0 0 0 1 1 1\ngaussian 0.5 0.5 abc 0.1 1\n' > "$W/tok.scene"
 expect_refusal "a bad token" "gaussian cz is 'abc'" "$VXT" bake "$W/tok.scene" -o "$W/x.vxt"
 echo "0.5 0.5 -1 0 0 0" > "$W/zero.rays"
 expect_refusal "a zero direction" "direction (dx dy dz) is zero" "$VXT" trace "$W/c.vxt" --rays "$W/zero.rays"
+expect_refusal "--profiles with direction tables" "applies to face-pair tables" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --param hemioct --profiles
+expect_refusal "--profile-error 0" "expects a tau > 0" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --profile-error 0
+expect_refusal "--profiles with --part" "does not store depth profiles yet" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --profiles --part 0/2
+echo "1 2 3 4 5" > "$W/short.segs"
+expect_refusal "a short segment line" "expected 6 finite numbers 'ax ay az bx by bz'" \
+  "$VXT" trace "$W/c.vxt" --segments --rays "$W/short.segs"
 [ -e "$W/x.vxt" ] && fail "a refused bake left a file"
 "$VXT" bake --help | grep -q "vxt bake SCENE|VOLUME" || fail "bake --help"
 "$VXT" help render | grep -q "vxt render FILE" || fail "help render"

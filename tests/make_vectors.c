@@ -19,6 +19,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f, "# trace OX OY OZ DX DY DZ TAU   (vxt_trace, world space)\n");
     fprintf(f, "# lsample LEVEL FACE J K A B TAU   (every stored value of the coarse levels)\n");
     fprintf(f, "# trace_level LEVEL OX OY OZ DX DY DZ TAU   (vxt_trace_level: fractional levels blend)\n");
+    fprintf(f, "# segment AX AY AZ BX BY BZ TAU   (vxt_trace_segment: files with depth profiles)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in.param), in.angles[0],
             in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
@@ -85,10 +86,28 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                     wd[0], wd[1], wd[2], vxt_trace_level(t, c, wd, lev, NULL));
         }
     }
+    if (in.profiles) {
+        fprintf(f, "profiles 1\n");
+        for (int i = 0; i < 60; i++) { /* both ends inside, one outside, on a face plane */
+            double a[3], b[3];
+            for (int k = 0; k < 3; k++) {
+                double w = in.box_max[k] - in.box_min[k];
+                a[k] = in.box_min[k] +
+                       w * (test_uniform(&rng) * (i % 3 == 1 ? 1.6 : 1.0) - (i % 3 == 1 ? 0.3 : 0));
+                b[k] = in.box_min[k] + w * test_uniform(&rng);
+            }
+            if (i % 3 == 2) a[0] = b[0] = in.box_min[0];
+            fprintf(f, "segment %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", a[0], a[1], a[2], b[0], b[1],
+                    b[2], vxt_trace_segment(t, a, b, NULL));
+        }
+    }
     fclose(f);
 }
 
+static const char *only; /* make_vectors DIR NAME: write that vector alone */
+
 static void emit(vxt_texture *t, const char *dir, const char *name, const char *what) {
+    if (only && strcmp(only, name)) return;
     char path[512];
     snprintf(path, sizeof path, "%s/%s.vxt", dir, name);
     vxt_diag d;
@@ -139,11 +158,12 @@ static void emit_bad(const char *dir, const char *from, const char *name, long f
 }
 
 int main(int argc, char **argv) {
-    if (argc != 2) {
-        fprintf(stderr, "usage: make_vectors DIR\n");
+    if (argc != 2 && argc != 3) {
+        fprintf(stderr, "usage: make_vectors DIR [NAME]\n");
         return 2;
     }
     const char *dir = argv[1];
+    only = argc == 3 ? argv[2] : NULL;
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1, 2, VXT_INTERP_BILINEAR);
     emit(t, dir, "hemioct-f32",
@@ -214,6 +234,17 @@ int main(int argc, char **argv) {
         emit(t, dir, "pairs-rc",
              "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 5 (section 6.5) "
              "within 0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
+        vxt_texture_free(t);
+        o.cells = 2; /* under the fuzzers' 64 KiB inputs */
+        o.max_error = 0;
+        o.interp = VXT_INTERP_CUBIC;
+        o.profiles = 1;
+        t = test_bake_with(s, &o);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-profiles",
+             "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+             "depth profiles (section 13, version 1.3): up to 8 knots a line within 0.005 in tau, 2-sample "
+             "tiles, one level");
         vxt_texture_free(t);
     }
     vxt_scene_free(s);

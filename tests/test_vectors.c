@@ -17,7 +17,7 @@ static int check_vector(const char *dir, const char *name) {
     vxt_diag d;
     vxt_result r = vxt_open_file(path, NULL, &t, &d);
     char line[1024];
-    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0;
+    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0, segments = 0;
     int want_levels = 1, lv;
     int want_error = -1, have_interp = 0;
     vxt_info in;
@@ -50,6 +50,12 @@ static int check_vector(const char *dir, const char *name) {
                           &v) == 7) {
             traces++;
             if (fabs(vxt_trace(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "segment %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
+                          &x[5], &v) == 7) {
+            segments++;
+            if (fabs(vxt_trace_segment(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "profiles %u", &a) == 1) {
+            if ((int)a != in.profiles || !in.profiles_ready) bad++;
         } else if (sscanf(line, "lines_once %u", &a) == 1) {
             if ((int)a != in.lines_once) bad++;
         } else if (sscanf(line, "interp %255s", s1) == 1) {
@@ -73,13 +79,13 @@ static int check_vector(const char *dir, const char *name) {
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
         fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
-               (want_levels > 1 && (lsamples == 0 || ltraces == 0));
+               (want_levels > 1 && (lsamples == 0 || ltraces == 0)) || (t && in.profiles && segments == 0);
         printf(
             "%s: %s, %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
-            "mismatches\n",
+            "segments, %ld mismatches\n",
             name, r == VXT_OK ? "decoded" : d.message,
             t && in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom" : "bilinear", want_levels, samples, lsamples,
-            lookups, traces, ltraces, bad);
+            lookups, traces, ltraces, segments, bad);
     }
     vxt_texture_free(t);
     return fail;

@@ -124,11 +124,10 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
                in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
     else
         printf("tables:        flat (every sample stored)\n");
-    if (in.profiles)
-        printf("profiles:      depth profiles along every line (up to 8 knots, within %g in tau), %llu "
-               "bytes%s\n",
-               in.profile_error, (unsigned long long)in.profile_bytes,
-               in.profiles_ready ? "" : " (not read: segments get the chord's share)");
+    if (in.profiles) /* info reads lazily: the profiles' index, not their knots */
+        printf(
+            "profiles:      depth profiles along every line (up to 8 knots, within %g in tau), %llu bytes\n",
+            in.profile_error, (unsigned long long)in.profile_bytes);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],

@@ -51,7 +51,7 @@ static vxt_texture *stream_stdin_or_die(int partial) {
 
 /* "ox oy oz dx dy dz" into v; 0 (with a message) if it is not six finite
  * numbers with a non-zero direction. */
-static int parse_ray(char *p, double v[6], const char *rname, long ln) {
+static int parse_ray(char *p, double v[6], const char *rname, long ln, int segments) {
     int n = 0;
     char *e = p;
     for (; n < 6; n++) {
@@ -63,9 +63,11 @@ static int parse_ray(char *p, double v[6], const char *rname, long ln) {
     while (*e == ' ' || *e == '\t' || *e == '\r' || *e == '\n')
         e++;
     if (n != 6 || *e) {
-        fprintf(stderr, "%s: %s:%ld: expected 6 finite numbers 'ox oy oz dx dy dz'\n", prog, rname, ln);
+        fprintf(stderr, "%s: %s:%ld: expected 6 finite numbers '%s'\n", prog, rname, ln,
+                segments ? "ax ay az bx by bz" : "ox oy oz dx dy dz");
         return 0;
     }
+    if (segments) return 1;                    /* a == b is a segment of length 0: tau 0 */
     if (v[3] == 0 && v[4] == 0 && v[5] == 0) { /* the library answers a miss; a user typed a mistake */
         fprintf(stderr, "%s: %s:%ld: the direction (dx dy dz) is zero\n", prog, rname, ln);
         return 0;
@@ -75,19 +77,22 @@ static int parse_ray(char *p, double v[6], const char *rname, long ln) {
 
 int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
-    int verbose = 0, partial = 0, lazy = 0, have_fp = 0;
+    int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0;
     double fp[2] = {0, 0};
     const opt opts[] = {{"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
                         {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
                         {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
+                        {"--segments", NULL, OPT_SET, &segments, 0, 0, 1, NULL, NULL, NULL},
                         {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
                         {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
     parse_args("trace", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
     if (have_fp && !(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
     if (!path)
         die_usage("%s",
-                  "usage: vxt trace FILE|- [--rays RAYS] [--hit] [--partial] [--lazy] "
-                  "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays)");
+                  "usage: vxt trace FILE|- [--rays RAYS] [--segments] [--hit] [--partial] [--lazy] "
+                  "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays; "
+                  "--segments: ax ay az bx by bz)");
+    if (segments && have_fp) die_usage("%s", "--footprint applies to rays, not to --segments");
     int from_pipe = !strcmp(path, "-");
     if (from_pipe && !rays)
         die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
@@ -127,12 +132,14 @@ int cmd_trace(int argc, char **argv) {
             p++;
         if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
         double v[6];
-        if (!parse_ray(p, v, rname, ln)) {
+        if (!parse_ray(p, v, rname, ln, segments)) {
             rc = 1;
             break;
         }
         vxt_hit h;
-        if (have_fp)
+        if (segments)
+            vxt_trace_segment(t, v, v + 3, &h);
+        else if (have_fp)
             vxt_trace_footprint(t, v, v + 3, fp[0], fp[1], &h);
         else
             vxt_trace(t, v, v + 3, &h);
