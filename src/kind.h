@@ -60,9 +60,10 @@ typedef struct vxt__kind {
     float (*lookup)(const vxt_texture *t, int l, const vxt__entry *e);
     /* The same through vxt__cell (streams, lazy reads); 0 if a value is missing. */
     int (*lookup_checked)(const vxt_texture *t, int l, const vxt__entry *e, float *out);
-    /* tau between fractions fa < fb of e's chord (from its entry) from the
-     * texture's depth profiles; 0 when it has none (NULL: the kind has none). */
-    int (*partial)(const vxt_texture *t, const vxt__entry *e, double fa, double fb, float *out);
+    /* tau between fractions fa < fb of e's chord (from its entry; chord: its
+     * tau) from the texture's depth profiles; 0 when it has none (NULL: the
+     * kind has none). */
+    int (*partial)(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb, float *out);
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);

@@ -212,7 +212,7 @@ static double chord_part(const vxt_texture *t, const vxt__entry *e, double chord
     if (fa <= 0 && fb >= 1) return chord;
     const vxt__kind *K = vxt__kind_of(t);
     float p;
-    if (K->partial && K->partial(t, e, fa, fb, &p)) {
+    if (K->partial && K->partial(t, e, chord, fa, fb, &p)) {
         *flags |= VXT_HIT_PROFILE;
         return p;
     }

@@ -1,0 +1,271 @@
+/* Segments and rays from inside (issue "Segments and rays from inside"):
+ * face-pair textures with and without depth profiles, against the exact
+ * integral and against a fixed-step march of the same field.
+ *
+ *   vxt_segments [--queries N] [--data DIR] [--cells N,N,...] [--disney-cells N,N,...]
+ *
+ * The demo cloud (examples/cloud.scene, closed form): random segments between
+ * uniform points of the box, rays from uniform inside points in uniform
+ * directions, and short segments (at most 1/20 of the box).  The Disney cloud
+ * (--scale 0.05; exact cell-by-cell voxel integral): shadow rays from uniform
+ * inside points toward one light direction, beside a march of the grid at 4
+ * and 8 voxels a step.  Error: p99 and max |dT|; cost: ns a query, one
+ * thread, best of three passes.  Bytes: the file with and without profiles.
+ * Results: docs/benchmarks.md "Segments and rays from inside". */
+#include "vxt.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* p99 and max of n errors (sorts them). */
+static void stats(double *e, size_t n, double *p99, double *max) {
+    qsort(e, n, sizeof *e, cmp_double);
+    *p99 = e[n * 99 / 100];
+    *max = e[n - 1];
+}
+
+typedef struct query_set {
+    size_t n;
+    double *a, *b, *exact; /* segment a -> b (rays: b far beyond the box), exact tau */
+} query_set;
+
+static void unit_dir(uint64_t *r, double d[3]) {
+    double z = 2 * vxt_random_uniform(r) - 1, phi = 6.283185307179586 * vxt_random_uniform(r);
+    double s = sqrt(1 - z * z);
+    d[0] = s * cos(phi);
+    d[1] = s * sin(phi);
+    d[2] = z;
+}
+
+static double seg_exact(const vxt_source *src, const double a[3], const double b[3]) {
+    double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(l > 0)) return 0;
+    double u[3] = {d[0] / l, d[1] / l, d[2] / l};
+    return vxt_source_integrate(src, a, u, 0, l);
+}
+
+/* kind 0: segments between uniform points; 1: rays from inside in uniform
+ * directions; 2: short segments; 3: shadow rays toward `light`. */
+static void make_queries(const vxt_source *src, int kind, size_t n, const double light[3], query_set *q) {
+    q->n = n;
+    q->a = malloc(3 * n * sizeof(double));
+    q->b = malloc(3 * n * sizeof(double));
+    q->exact = malloc(n * sizeof(double));
+    uint64_t r = 0x5e9 + (uint64_t)kind;
+    double ext = 0;
+    for (int k = 0; k < 3; k++)
+        if (src->box_max[k] - src->box_min[k] > ext) ext = src->box_max[k] - src->box_min[k];
+    for (size_t i = 0; i < n; i++) {
+        double *a = q->a + 3 * i, *b = q->b + 3 * i, d[3];
+        for (int k = 0; k < 3; k++)
+            a[k] = src->box_min[k] + (src->box_max[k] - src->box_min[k]) * vxt_random_uniform(&r);
+        if (kind == 0) {
+            for (int k = 0; k < 3; k++)
+                b[k] = src->box_min[k] + (src->box_max[k] - src->box_min[k]) * vxt_random_uniform(&r);
+        } else {
+            unit_dir(&r, d);
+            if (kind == 3) memcpy(d, light, sizeof d);
+            double len = kind == 2 ? ext / 20 * vxt_random_uniform(&r) : 4 * ext;
+            for (int k = 0; k < 3; k++)
+                b[k] = a[k] + len * d[k];
+        }
+        q->exact[i] = seg_exact(src, a, b);
+    }
+}
+
+static void free_queries(query_set *q) {
+    free(q->a);
+    free(q->b);
+    free(q->exact);
+}
+
+/* Error and cost of answering q with texture t (segments) or a march (t NULL, step > 0). */
+static void measure(const vxt_texture *t, const vxt_source *src, double step, const query_set *q, double *p99,
+                    double *max, double *ns) {
+    double *err = malloc(q->n * sizeof *err), *got = malloc(q->n * sizeof *got), best = 1e30;
+    for (int pass = 0; pass < 3; pass++) {
+        double t0 = now_s();
+        for (size_t i = 0; i < q->n; i++) {
+            const double *a = q->a + 3 * i, *b = q->b + 3 * i;
+            if (t) {
+                got[i] = vxt_trace_segment(t, a, b, NULL);
+            } else {
+                double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+                double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                double u[3] = {d[0] / l, d[1] / l, d[2] / l};
+                got[i] = l > 0 ? vxt_source_march(src, a, u, 0, l, step) : 0;
+            }
+        }
+        double dt = now_s() - t0;
+        if (dt < best) best = dt;
+    }
+    for (size_t i = 0; i < q->n; i++)
+        err[i] = fabs(exp(-got[i]) - exp(-q->exact[i]));
+    stats(err, q->n, p99, max);
+    *ns = 1e9 * best / (double)q->n;
+    free(err);
+    free(got);
+}
+
+static vxt_texture *bake(const vxt_source *src, int cells, int profiles, size_t *bytes) {
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.cells = cells;
+    o.levels = 1;
+    o.interp = VXT_INTERP_CUBIC;
+    o.profiles = profiles;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    if (vxt_bake(src, &o, &t, &d) != VXT_OK) {
+        fprintf(stderr, "bake: %s\n", d.message);
+        exit(1);
+    }
+    void *buf = NULL;
+    if (vxt_write_memory(t, &buf, bytes, &d) != VXT_OK) {
+        fprintf(stderr, "write: %s\n", d.message);
+        exit(1);
+    }
+    free(buf);
+    return t;
+}
+
+static int parse_list(const char *s, int *v, int max) {
+    int n = 0;
+    while (*s && n < max) {
+        v[n++] = atoi(s);
+        const char *c = strchr(s, ',');
+        if (!c) break;
+        s = c + 1;
+    }
+    return n;
+}
+
+static void demo_cloud(const char *scene, const int *cells, int nc, size_t n) {
+    vxt_scene *s = NULL;
+    vxt_diag d;
+    if (vxt_scene_create(NULL, &s) != VXT_OK || vxt_scene_load(s, scene, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", scene, d.message);
+        exit(1);
+    }
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    static const char *names[3] = {"segments", "rays from inside", "short segments"};
+    query_set q[3];
+    for (int k = 0; k < 3; k++)
+        make_queries(&src, k, n, NULL, &q[k]);
+    printf("### Demo cloud (%zu queries of each kind)\n\n", n);
+    printf("| cells | profiles | file bytes | queries | p99 \\|dT\\| | max \\|dT\\| | ns/query |\n");
+    printf("|---|---|---|---|---|---|---|\n");
+    for (int c = 0; c < nc; c++)
+        for (int p = 1; p >= 0; p--) {
+            size_t bytes;
+            vxt_texture *t = bake(&src, cells[c], p, &bytes);
+            for (int k = 0; k < 3; k++) {
+                double p99, max, ns;
+                measure(t, &src, 0, &q[k], &p99, &max, &ns);
+                printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f |\n", cells[c],
+                       p ? "yes" : "no (chord share)", bytes, names[k], p99, max, ns);
+            }
+            vxt_texture_free(t);
+        }
+    for (int step = 2; step <= 8; step *= 2)
+        for (int k = 0; k < 3; k++) {
+            double p99, max, ns;
+            measure(NULL, &src, step / 128.0, &q[k], &p99, &max, &ns);
+            printf("| march, step 1/%d of the box | - | - | %s | %.4f | %.4f | %.0f |\n", 128 / step,
+                   names[k], p99, max, ns);
+        }
+    printf("\n");
+    for (int k = 0; k < 3; k++)
+        free_queries(&q[k]);
+    vxt_scene_free(s);
+}
+
+static void disney_cloud(const char *data, const int *cells, int nc, size_t n) {
+    char path[1024];
+    snprintf(path, sizeof path, "%s/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", data);
+    vxt_volume_options o;
+    vxt_volume_options_init(&o);
+    o.scale = 0.05;
+    vxt_volume *v = NULL;
+    vxt_diag d;
+    if (vxt_volume_load_nrrd(path, &o, &v, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s (skipping the Disney cloud)\n", path, d.message);
+        return;
+    }
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    uint32_t dims[3];
+    double spacing[3], origin[3];
+    vxt_volume_grid(v, dims, spacing, origin);
+    double light[3] = {0.3, 0.9, 0.3}, l = sqrt(0.99);
+    for (int k = 0; k < 3; k++)
+        light[k] /= l;
+    query_set q;
+    make_queries(&src, 3, n, light, &q);
+    printf("### Disney cloud, --scale 0.05 (%u x %u x %u voxels): %zu shadow rays toward (0.3, 0.9, 0.3)\n\n",
+           dims[0], dims[1], dims[2], n);
+    printf("| method | file bytes | p99 \\|dT\\| | max \\|dT\\| | ns/ray |\n|---|---|---|---|---|\n");
+    for (int c = 0; c < nc; c++)
+        for (int p = 1; p >= 0; p--) {
+            size_t bytes;
+            vxt_texture *t = bake(&src, cells[c], p, &bytes);
+            double p99, max, ns;
+            measure(t, &src, 0, &q, &p99, &max, &ns);
+            printf("| pairs %d cells, %s | %zu | %.4f | %.4f | %.0f |\n", cells[c],
+                   p ? "profiles" : "chord share", bytes, p99, max, ns);
+            vxt_texture_free(t);
+        }
+    for (int step = 1; step <= 8; step *= 2) {
+        double p99, max, ns;
+        measure(NULL, &src, step * spacing[0], &q, &p99, &max, &ns);
+        printf("| march, %d voxel%s a step | - | %.4f | %.4f | %.0f |\n", step, step > 1 ? "s" : "", p99, max,
+               ns);
+    }
+    printf("\n");
+    free_queries(&q);
+    vxt_volume_free(v);
+}
+
+int main(int argc, char **argv) {
+    size_t n = 20000;
+    const char *data = "../shared/data", *scene = "examples/cloud.scene";
+    int cells[8] = {12, 16, 20}, nc = 3, dcells[8] = {16, 24, 32}, nd = 3;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--queries") && i + 1 < argc)
+            n = (size_t)atol(argv[++i]);
+        else if (!strcmp(argv[i], "--data") && i + 1 < argc)
+            data = argv[++i];
+        else if (!strcmp(argv[i], "--scene") && i + 1 < argc)
+            scene = argv[++i];
+        else if (!strcmp(argv[i], "--cells") && i + 1 < argc)
+            nc = parse_list(argv[++i], cells, 8);
+        else if (!strcmp(argv[i], "--disney-cells") && i + 1 < argc)
+            nd = parse_list(argv[++i], dcells, 8);
+        else {
+            fprintf(stderr, "usage: vxt_segments [--queries N] [--data DIR] [--scene FILE] [--cells N,N] "
+                            "[--disney-cells N,N]\n");
+            return 2;
+        }
+    }
+    if (n < 100) n = 100;
+    demo_cloud(scene, cells, nc, n);
+    disney_cloud(data, dcells, nd, n);
+    return 0;
+}
