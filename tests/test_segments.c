@@ -97,6 +97,27 @@ static void test_geometry(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
+/* Segments of every length down to a hair, through the dense core, and in
+ * a face plane: finite, >= 0, and no more than the exact value allows. */
+static void test_lengths(const vxt_scene *s) {
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_texture *t = bake_cloud(s, 8, 1);
+    double a[3] = {0.5, 0.5, 0.5}, dir[3] = {0.48, 0.6, 0.64};
+    int bad = 0;
+    for (double len = 1; len > 1e-14; len /= 10) {
+        double b[3] = {a[0] + len * dir[0], a[1] + len * dir[1], a[2] + len * dir[2]};
+        double v = vxt_trace_segment(t, a, b, NULL), x = seg_exact(&src, a, b);
+        if (!(v >= 0) || !isfinite(v) || fabs(exp(-v) - exp(-x)) > 0.05) bad++;
+    }
+    CHECK(bad == 0);
+    double p[3] = {0, 0.2, 0.3}, q[3] = {0, 0.8, 0.7}; /* in the x = 0 face plane */
+    vxt_hit h;
+    double v = vxt_trace_segment(t, p, q, &h), x = seg_exact(&src, p, q);
+    CHECK(v >= 0 && isfinite(v) && fabs(exp(-v) - exp(-x)) < 0.05);
+    vxt_texture_free(t);
+}
+
 /* Segments and rays from inside the demo cloud against the closed form:
  * profiles at 16 cells are near the issue's p99 0.01, 20 times better than
  * the chord's share. */
@@ -439,6 +460,7 @@ static void test_refused_options(const vxt_scene *s) {
 int main(int argc, char **argv) {
     vxt_scene *s = test_cloud_scene();
     TEST_CASE("geometry", test_geometry(s));
+    TEST_CASE("lengths", test_lengths(s));
     TEST_CASE("cloud_accuracy", test_cloud_accuracy(s));
     TEST_CASE("on_lines", test_on_lines(s));
     TEST_CASE("roundtrip", test_roundtrip(s));

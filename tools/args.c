@@ -232,6 +232,10 @@ static void take_opt(const opt *o, int argc, char **argv, int *i) {
     case OPT_DOUBLE: *(double *)o->dst = parse_double(a, need(argc, argv, i)); break;
     case OPT_STRING: *(const char **)o->dst = need(argc, argv, i); break;
     case OPT_VEC3: read_vec3(argc, argv, i, o->dst); break;
+    case OPT_VEC4:
+        read_vec3(argc, argv, i, o->dst);
+        ((double *)o->dst)[3] = parse_double(a, need(argc, argv, i));
+        break;
     case OPT_VEC6:
         read_vec3(argc, argv, i, o->dst);
         read_vec3(argc, argv, i, (double *)o->dst + 3);

@@ -68,9 +68,19 @@ typedef struct view {
     const camera *cam;
     const double *eye;
     int w, h;
-    const double *dirs; /* one per pixel centre */
-    const double *w2o;  /* world to the reference's (the texture's object) space, or NULL */
+    const double *dirs;  /* one per pixel centre */
+    const double *w2o;   /* world to the reference's (the texture's object) space, or NULL */
+    const double *plane; /* geometry the rays stop at: n.x = plane[3] (world), or NULL */
 } view;
+
+/* Where a ray from eye along d (world) meets the depth plane in front of
+ * the camera, as a ray parameter; INFINITY if it does not. */
+static double plane_hit(const double *plane, const double eye[3], const double d[3]) {
+    if (!plane) return INFINITY;
+    double nd = plane[0] * d[0] + plane[1] * d[1] + plane[2] * d[2];
+    double t = nd != 0 ? (plane[3] - (plane[0] * eye[0] + plane[1] * eye[1] + plane[2] * eye[2])) / nd : -1;
+    return t > 0 ? t : INFINITY;
+}
 
 /* IMG-ref (the exact answer, spp x spp stratified rays a pixel) and IMG-err
  * beside the rendered image, and the image's error statistics. */
@@ -91,17 +101,21 @@ static int render_reference(const view *v, const float *img, const char *out, co
                         memcpy(d, v->dirs + 3 * ((size_t)y * w + x), sizeof d);
                     else
                         camera_ray(v->cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
-                    double e[3], q[3];
+                    double e[3], q[3], tmax = plane_hit(v->plane, v->eye, d);
+                    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
                     if (v->w2o) { /* the reference lives in the texture's object space */
                         tool_xform(v->w2o, v->eye, d, e, q);
                         double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]); /* object lengths */
                         for (int r = 0; r < 3; r++)
                             q[r] /= l;
+                        tmax *= l;
                     } else {
                         memcpy(e, v->eye, sizeof e);
-                        memcpy(q, d, sizeof q);
+                        for (int r = 0; r < 3; r++)
+                            q[r] = d[r] / dl;
+                        tmax *= dl;
                     }
-                    sum += exp(-vxt_source_integrate(&refin->src, e, q, 0, INFINITY));
+                    sum += exp(-vxt_source_integrate(&refin->src, e, q, 0, tmax));
                 }
             rimg[(size_t)y * w + x] = (float)(sum / (spp * spp));
         }
@@ -160,9 +174,20 @@ static int check_render_args(const char *out, int have_both, const double eye[3]
     return 0;
 }
 
-/* tau of every pixel's ray: footprint lookups, a fixed level, or the batch. */
+/* tau of every pixel's ray: footprint lookups, a fixed level, the batch, or
+ * with a depth plane the segments from the eye to it. */
 static void trace_pixels(const vxt_texture *t, const camera *cam, size_t np, const double *origins,
-                         const double *dirs, int footprint, double level, double *taus) {
+                         const double *dirs, const double *plane, int footprint, double level, double *taus) {
+    if (plane) {
+        for (size_t i = 0; i < np; i++) {
+            const double *o = origins + 3 * i, *d = dirs + 3 * i;
+            double tm = plane_hit(plane, o, d), b[3];
+            for (int k = 0; k < 3; k++)
+                b[k] = isfinite(tm) ? o[k] + tm * d[k] : o[k] + 1e30 * d[k];
+            taus[i] = isfinite(tm) ? vxt_trace_segment(t, o, b, NULL) : vxt_trace(t, o, d, NULL);
+        }
+        return;
+    }
     /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
     double spread = 2 * cam->tanh / cam->h;
     if (footprint)
@@ -177,7 +202,8 @@ static void trace_pixels(const vxt_texture *t, const camera *cam, size_t np, con
 
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
-    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1;
+    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0;
+    double plane[4];
     double level = -1;
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     volume_args va;
@@ -192,14 +218,19 @@ int cmd_render(int argc, char **argv) {
                         {"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
                         {"--reference-spp", NULL, OPT_INT, &spp, 1, 64, 0, NULL, NULL, NULL},
                         {"--footprint", NULL, OPT_SET, &footprint, 0, 0, 1, NULL, NULL, NULL},
+                        {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
                         {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     w = size[0];
     h = size[1];
     if (!path || !out)
         die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
-                        "[--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME "
-                        "[--reference-spp N]]");
+                        "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d] "
+                        "[--reference SCENE|VOLUME [--reference-spp N]]");
+    if (have_plane && (footprint || level >= 0))
+        die_usage("%s", "--depth-plane stops rays at geometry: it reads level 0, not --footprint or --level");
+    if (have_plane && !(plane[0] != 0 || plane[1] != 0 || plane[2] != 0))
+        die_usage("%s", "--depth-plane expects a plane normal (nx ny nz) that is not zero");
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
@@ -246,7 +277,7 @@ int cmd_render(int argc, char **argv) {
             memcpy(origins + 3 * i, eye, sizeof eye);
         }
     double t0 = tool_now_s();
-    trace_pixels(t, &cam, np, origins, dirs, footprint, level, taus);
+    trace_pixels(t, &cam, np, origins, dirs, have_plane ? plane : NULL, footprint, level, taus);
     double tv = tool_now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);
@@ -258,7 +289,8 @@ int cmd_render(int argc, char **argv) {
     printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
            footprint ? " (footprint lookups)" : "");
     if (ref && rc == 0) {
-        view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL};
+        view v = {
+            &cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL};
         rc = render_reference(&v, img, out, &refin, spp);
     }
     if (ref) free_input(&refin);

@@ -66,6 +66,7 @@ typedef enum opt_kind {
     OPT_DOUBLE, /* *(double *)dst */
     OPT_STRING, /* *(const char **)dst */
     OPT_VEC3,   /* three doubles into (double *)dst */
+    OPT_VEC4,   /* four */
     OPT_VEC6,   /* six */
     OPT_PAIR,   /* two numbers: lo..hi longs into ((int *)dst)[0..1], or with hi < lo two doubles */
     OPT_CHOICE  /* parse(value, dst) returns 0 if the name is known; `expects` says which are */
