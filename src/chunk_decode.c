@@ -174,10 +174,12 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
                     uint32_t u = vxt__rd32(q);
                     memcpy(&v, &u, 4);
                 }
+                /* a face-pair run has no direction grid (na = 0): name the value by its index */
                 FAIL_IF(!(v >= 0) || !isfinite(v), VXT_ERR_CORRUPT,
                         "level %u face %u cell (%u,%u) sample (%zu,%zu): %g is not a finite optical "
                         "depth >= 0",
-                        c->level, c->face, c->j0 + j, c->k0 + k, s % L->na, s / L->na, (double)v);
+                        c->level, c->face, c->j0 + j, c->k0 + k, L->na ? s % L->na : s, L->na ? s / L->na : 0,
+                        (double)v);
                 out[s] = v;
             }
         }
