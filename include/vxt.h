@@ -367,7 +367,7 @@ typedef struct vxt_open_options {
     uint64_t cache_bytes; /* lazy: decoded chunks kept (default 64 MiB; at least one chunk) */
     /* Non-zero: leave a file's depth profiles unread, as a reader without them
      * would (their index is still checked); segments then get the chord's share.
-     * A lazy read never loads them. */
+     * A lazy read fetches profile chunks as segments need them, unless this is set. */
     int skip_profiles;
 } vxt_open_options;
 
@@ -678,12 +678,12 @@ VXT_API void vxt_random_line(uint64_t *state, const double lo[3], const double h
 typedef struct vxt_stream vxt_stream;
 
 typedef struct vxt_stream_status {
-    uint64_t bytes_fed; /* bytes accepted so far */
-    uint64_t file_size; /* from the header; 0 until it has arrived */
-    size_t chunks_done, chunk_count;
-    int finest_complete; /* finest level with every chunk in, -1 if none */
-    int have_texture;    /* header, blocks and index are in: queries work */
-    int done;            /* the whole file arrived and checked */
+    uint64_t bytes_fed;              /* bytes accepted so far */
+    uint64_t file_size;              /* from the header; 0 until it has arrived */
+    size_t chunks_done, chunk_count; /* in file order: the tables', then any depth profiles' */
+    int finest_complete;             /* finest level with every chunk in, -1 if none */
+    int have_texture;                /* header, blocks and index are in: queries work */
+    int done;                        /* the whole file arrived and checked */
 } vxt_stream_status;
 
 /* Start a stream (limits and allocator from opt, which may be NULL; lazy is ignored). */

@@ -5,6 +5,7 @@
  * four spatial samples' tables right after fetching them, so an eviction
  * (always under the lock) never pulls a table from under a reader, and a cache
  * smaller than four chunks is slow but still correct. */
+#include "profile.h"
 #include "reader.h"
 #include "store.h"
 
@@ -14,8 +15,9 @@
 
 #define NONE SIZE_MAX
 
+/* Slots: the table chunks in file order, then the depth-profile chunks. */
 typedef struct slot {
-    float *data;       /* decoded tile, NULL if not resident */
+    void *data;        /* decoded tile (floats, or profiles), NULL if not resident */
     size_t prev, next; /* LRU list, most recent first */
     unsigned char bad; /* failed once: not retried */
 } slot;
@@ -35,22 +37,32 @@ struct vxt__lazy {
     void (*release)(void *p, const vxt_allocator *a);
 };
 
+static size_t slot_count(const vxt_texture *t) {
+    return vxt__chunk_count(t) + (t->profiles ? t->store->prof_count : 0);
+}
+
+static const vxt_chunk_info *slot_chunk(const vxt_texture *t, size_t ci) {
+    size_t ntab = vxt__chunk_count(t);
+    return ci < ntab ? vxt__chunk(t, ci) : &t->store->prof_chunks[ci - ntab];
+}
+
 static size_t tile_bytes(const vxt_texture *t, size_t ci) {
-    const vxt_chunk_info *c = vxt__chunk(t, ci);
+    const vxt_chunk_info *c = slot_chunk(t, ci);
     const vxt__level *L = &t->lv[c->level];
-    return (size_t)c->nj * c->nk * L->per_cell[c->face] * sizeof(float);
+    size_t one = ci < vxt__chunk_count(t) ? sizeof(float) : sizeof(vxt__profile);
+    return (size_t)c->nj * c->nk * L->per_cell[c->face] * one;
 }
 
 vxt_result vxt__lazy_attach(vxt_texture *t, const vxt__reader *R, vxt_diag *diag) {
     struct vxt__lazy *z = vxt__calloc(t->ap, 1, sizeof *z);
     VXT__FAIL_IF(!z, diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
-    z->slots = vxt__calloc(t->ap, vxt__chunk_count(t) ? vxt__chunk_count(t) : 1, sizeof *z->slots);
+    z->slots = vxt__calloc(t->ap, slot_count(t) ? slot_count(t) : 1, sizeof *z->slots);
     if (!z->slots || pthread_mutex_init(&z->mu, NULL) != 0) {
         vxt__free(t->ap, z->slots);
         vxt__free(t->ap, z);
         return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the chunk cache");
     }
-    for (size_t i = 0; i < vxt__chunk_count(t); i++)
+    for (size_t i = 0; i < slot_count(t); i++)
         z->slots[i].prev = z->slots[i].next = NONE;
     z->head = z->tail = NONE;
     z->R = *R;
@@ -69,7 +81,7 @@ void vxt__lazy_own(vxt_texture *t, void *p, void (*release)(void *p, const vxt_a
 void vxt__lazy_free(vxt_texture *t) {
     struct vxt__lazy *z = vxt__lazy_of(t);
     if (!z) return;
-    for (size_t i = 0; i < vxt__chunk_count(t); i++)
+    for (size_t i = 0; i < slot_count(t); i++)
         vxt__free(t->ap, z->slots[i].data);
     vxt__free(t->ap, z->slots);
     vxt__free(t->ap, z->buf);
@@ -115,8 +127,8 @@ static void record(struct vxt__lazy *z, vxt_result r) {
 }
 
 /* Read and decode chunk ci into data (tile_bytes of it); failures go to diag. */
-static vxt_result decode_into(vxt_texture *t, struct vxt__lazy *z, size_t ci, float *data, vxt_diag *diag) {
-    const vxt_chunk_info *c = vxt__chunk(t, ci);
+static vxt_result decode_into(vxt_texture *t, struct vxt__lazy *z, size_t ci, void *data, vxt_diag *diag) {
+    const vxt_chunk_info *c = slot_chunk(t, ci);
     size_t n = VXT__CHUNK_LEADER + (size_t)c->stored_size;
     if (n > z->cap) {
         uint8_t *nb = vxt__realloc(t->ap, z->buf, n);
@@ -129,7 +141,9 @@ static vxt_result decode_into(vxt_texture *t, struct vxt__lazy *z, size_t ci, fl
     z->R.bytes_read += n;
     z->fetched++;
     z->R.diag = diag;
-    vxt_result r = vxt__decode_chunk(&z->R, t, ci, z->buf, data, c->nj, &z->cs);
+    size_t ntab = vxt__chunk_count(t);
+    vxt_result r = ci < ntab ? vxt__decode_chunk(&z->R, t, ci, z->buf, data, c->nj, &z->cs)
+                             : vxt__decode_profile_chunk(&z->R, t, ci - ntab, z->buf, &z->cs, data);
     z->R.diag = &z->err; /* never left pointing at a caller's diag */
     return r;
 }
@@ -140,7 +154,7 @@ static int fetch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
     size_t bytes = tile_bytes(t, ci);
     vxt_diag local;
     vxt_diag *diag = z->status == VXT_OK ? &z->err : &local;
-    float *data = vxt__malloc(t->ap, bytes);
+    void *data = vxt__malloc(t->ap, bytes ? bytes : 1);
     vxt_result r = data ? decode_into(t, z, ci, data, diag)
                         : vxt__fail(diag, VXT_ERR_NOMEM, "chunk %zu: out of memory for %zu bytes", ci, bytes);
     if (r != VXT_OK) {
@@ -172,7 +186,7 @@ vxt_result vxt_texture_check_chunk(const vxt_texture *tc, size_t i, vxt_diag *di
     vxt_result r = VXT_OK;
     if (!z->slots[i].data) {
         size_t bytes = tile_bytes(t, i);
-        float *data = vxt__malloc(t->ap, bytes);
+        void *data = vxt__malloc(t->ap, bytes ? bytes : 1);
         r = data ? decode_into(t, z, i, data, diag)
                  : vxt__fail(diag, VXT_ERR_NOMEM, "chunk %zu: out of memory for %zu bytes", i, bytes);
         vxt__free(t->ap, data);
@@ -181,10 +195,8 @@ vxt_result vxt_texture_check_chunk(const vxt_texture *tc, size_t i, vxt_diag *di
     return r;
 }
 
-const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uint32_t k) {
-    vxt_texture *t = (vxt_texture *)tc; /* the cache is the mutable part of a const texture */
-    struct vxt__lazy *z = t->store->lazy;
-    size_t ci = vxt__chunk_of(t, l, f, j, k);
+/* Slot ci resident and most recent; NULL if it cannot be. */
+static void *touch(vxt_texture *t, struct vxt__lazy *z, size_t ci) {
     slot *s = &z->slots[ci];
     if (!s->data) {
         if (s->bad) return NULL;
@@ -196,9 +208,27 @@ const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uin
         unlink_slot(z, ci);
         push_front(z, ci);
     }
+    return s->data;
+}
+
+const float *vxt__lazy_cell(const vxt_texture *tc, int l, int f, uint32_t j, uint32_t k) {
+    vxt_texture *t = (vxt_texture *)tc; /* the cache is the mutable part of a const texture */
+    size_t ci = vxt__chunk_of(t, l, f, j, k);
+    const float *data = touch(t, t->store->lazy, ci);
+    if (!data) return NULL;
     const vxt_chunk_info *c = vxt__chunk(t, ci);
-    const vxt__level *L = &t->lv[l];
-    return s->data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * L->per_cell[f];
+    return data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * t->lv[l].per_cell[f];
+}
+
+const struct vxt__profile *vxt__lazy_profiles(const vxt_texture *tc, int f, uint32_t j, uint32_t k) {
+    vxt_texture *t = (vxt_texture *)tc;
+    if (!t->profiles || t->store->prof_count == 0) return NULL;
+    /* level 0's tiles, in the table chunks' order: the same tile index */
+    size_t pi = vxt__chunk_of(t, 0, f, j, k) - t->lv[0].chunk0[0];
+    const vxt__profile *data = touch(t, t->store->lazy, vxt__chunk_count(t) + pi);
+    if (!data) return NULL;
+    const vxt_chunk_info *c = &t->store->prof_chunks[pi];
+    return data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * t->lv[0].per_cell[f];
 }
 
 void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {

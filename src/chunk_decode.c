@@ -187,7 +187,7 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
 }
 
 vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
-                                     vxt__chunk_scratch *cs) {
+                                     vxt__chunk_scratch *cs, vxt__profile *tile) {
     const vxt_chunk_info *c = &t->store->prof_chunks[pi];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
@@ -201,7 +201,7 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
     FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
             "profile chunk %zu (face %u, cells %u,%u): CRC-32 %08x, prof entry says %08x", pi, c->face, c->j0,
             c->k0, got, c->crc);
-    if (!t->prof_resident) return VXT_OK; /* skip_profiles: checked as an ancillary block is, not read */
+    if (!t->prof_resident && !tile) return VXT_OK; /* skip_profiles: checked as an ancillary block is */
     if (rsize > cs->cap) {
         uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
         if (n1) cs->raw = n1;
@@ -218,7 +218,9 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
     FAIL_IF(!cells, VXT_ERR_NOMEM, "out of memory for profile chunk %zu", pi);
     for (uint32_t k = 0; k < c->nk; k++)
         for (uint32_t j = 0; j < c->nj; j++)
-            cells[(size_t)k * c->nj + j] = t->prof[c->face] + ((size_t)(c->k0 + k) * J + c->j0 + j) * per;
+            cells[(size_t)k * c->nj + j] =
+                tile ? tile + ((size_t)k * c->nj + j) * per
+                     : t->prof[c->face] + ((size_t)(c->k0 + k) * J + c->j0 + j) * per;
     char where[96];
     snprintf(where, sizeof where, "profile chunk %zu (face %u, cells %u,%u)", pi, c->face, c->j0, c->k0);
     vxt_result r = vxt__profile_decode(cs->raw, rsize, cells, ncells, per, R->diag, where);

@@ -641,6 +641,7 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     if (r == VXT_OK) r = check_data_tail(R, t, hd, &w, end);
     if (r == VXT_OK && !lazy) r = vxt__texture_alloc_tables(t, R->diag);
     if (r == VXT_OK && t->profiles && !lazy && !R->opt.skip_profiles) r = vxt__profiles_alloc(t, R->diag);
+    if (r == VXT_OK && t->profiles && lazy && !R->opt.skip_profiles) t->prof_lazy = 1;
     vxt__free(R->a, w.idx);
     vxt__free(R->a, w.prof);
     if (r != VXT_OK) {

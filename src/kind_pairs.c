@@ -11,6 +11,7 @@
 #include "kind.h"
 #include "prefilter.h"
 #include "profile.h"
+#include "store.h"
 
 #include <math.h>
 
@@ -427,20 +428,48 @@ static int partial(const vxt_texture *t, const vxt__entry *e, double chord, doub
     axis_of(L, g, 0, e->x[2], 0, &ax[2]);
     axis_of(L, g, 1, e->x[3], 0, &ax[3]);
     size_t per = L->per_cell[f], row = L->grid[g][0], off = L->exit_off[f][g], J = L->grid[f][0];
+    int lazy = vxt__lazy_of(t) != NULL, ok = 1;
     float part = 0, whole = 0;
-    for (int b = 0; b < ax[1].n; b++)
-        for (int a = 0; a < ax[0].n; a++) {
+    if (lazy) vxt__cells_lock(t);
+    for (int b = 0; b < ax[1].n && ok; b++)
+        for (int a = 0; a < ax[0].n && ok; a++) {
             float wab = ax[1].w[b] * ax[0].w[a];
-            size_t cell = ((ax[1].i0 + (size_t)b) * J + ax[0].i0 + (size_t)a) * per + off;
+            uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a), k = (uint32_t)(ax[1].i0 + (size_t)b);
+            float tau[2][2] = {{0, 0}, {0, 0}};
+            const vxt__profile *cp;
+            if (lazy) { /* the tau values first: fetching the profiles may evict their tile */
+                if (wab == 0) continue;
+                const float *cv = vxt__cell(t, 0, f, j, k);
+                if (!cv) {
+                    ok = 0;
+                    break;
+                }
+                for (int y = 0; y < ax[3].n; y++)
+                    for (int x = 0; x < ax[2].n; x++)
+                        tau[y][x] = cv[off + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x];
+                cp = vxt__lazy_profiles(t, f, j, k);
+                if (!cp) {
+                    ok = 0;
+                    break;
+                }
+            } else {
+                size_t cell = ((size_t)k * J + j) * per;
+                cp = t->prof[f] + cell;
+                for (int y = 0; y < ax[3].n; y++)
+                    for (int x = 0; x < ax[2].n; x++)
+                        tau[y][x] =
+                            L->tab[f][cell + off + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x];
+            }
             for (int y = 0; y < ax[3].n; y++)
                 for (int x = 0; x < ax[2].n; x++) {
-                    size_t i = cell + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x;
-                    const vxt__profile *p = &t->prof[f][i];
-                    float tw = wab * ax[3].w[y] * ax[2].w[x] * L->tab[f][i];
+                    const vxt__profile *p = cp + off + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x;
+                    float tw = wab * ax[3].w[y] * ax[2].w[x] * tau[y][x];
                     part += tw * (vxt__profile_at(p, xb) - vxt__profile_at(p, xa));
                     whole += tw;
                 }
         }
+    if (lazy) vxt__cells_unlock(t);
+    if (!ok) return 0;
     double share = whole > 0 ? part / (whole * (double)VXT__PROFILE_ONE) : fb - fa;
     share = share < 0 ? 0 : share > 1 ? 1 : share;
     *out = (float)(chord * share);

@@ -224,6 +224,8 @@ vxt_result vxt__profile_decode(const uint8_t *in, size_t raw, vxt__profile *cons
 }
 
 int vxt__profiles_ready(const vxt_texture *t) {
-    if (!t->profiles || !t->prof_resident) return 0;
+    if (!t->profiles) return 0;
+    if (t->prof_lazy) return 1; /* fetched with their tiles */
+    if (!t->prof_resident) return 0;
     return !t->store || !t->store->ready || atomic_load_explicit(&t->store->prof_done, memory_order_acquire);
 }

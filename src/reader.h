@@ -67,9 +67,11 @@ vxt_result vxt__decode_chunk(vxt__reader *R, vxt_texture *t, size_t ci, const ui
                              size_t row_cells, vxt__chunk_scratch *cs);
 void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs);
 /* Check and decode profile chunk pi (format-spec 13) into the texture's
- * level-0 profile arrays. */
+ * level-0 profile arrays, or into `tile` (its cells in tile order, each a run
+ * of the face's lines: the lazy cache). */
+struct vxt__profile;
 vxt_result vxt__decode_profile_chunk(vxt__reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
-                                     vxt__chunk_scratch *cs);
+                                     vxt__chunk_scratch *cs, struct vxt__profile *tile);
 /* Where chunk ci of a texture with tables goes: (dst, row_cells). */
 float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells);
 

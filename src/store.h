@@ -59,6 +59,9 @@ void vxt__lazy_free(vxt_texture *t);
 /* Samples of spatial sample (j, k), face f, level l of a lazy texture, fetching
  * its chunk on first use; call with the cache locked (cache.c). */
 const float *vxt__lazy_cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
+/* The depth profiles of level-0 spatial sample (j, k) of face f of a lazy
+ * texture, fetching their chunk on first use; with the cache locked. */
+const struct vxt__profile *vxt__lazy_profiles(const vxt_texture *t, int f, uint32_t j, uint32_t k);
 void vxt__lazy_lock(const vxt_texture *t);
 void vxt__lazy_unlock(const vxt_texture *t);
 

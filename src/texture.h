@@ -88,6 +88,7 @@ struct vxt_texture {
     double profile_error;
     struct vxt__profile *prof[VXT_FACES];
     int prof_resident;
+    int prof_lazy; /* a lazy texture fetches them from the file as segments need them */
     vxt_error_metric error_metric;
     struct vxt__store *store; /* NULL for a texture not read from a file */
     size_t meta_count, meta_cap;

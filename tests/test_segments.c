@@ -6,6 +6,7 @@
  * refusals of damaged or forged profile data. */
 #include "testutil.h"
 
+#include <pthread.h>
 #include <zlib.h>
 
 static const char *WDAS =
@@ -247,8 +248,9 @@ static void test_voxels(void) {
     vxt_volume_free(v);
 }
 
-/* Written, read whole, streamed in pieces, profiles skipped, lazy: the same
- * answers where the profiles are in, the chord's share where they are not. */
+/* Written, read whole, streamed in pieces, lazy (a cache of one chunk too),
+ * profiles skipped: the same answers where the profiles are in, the chord's
+ * share where they are not. */
 static void test_roundtrip(const vxt_scene *s) {
     vxt_texture *t = bake_cloud(s, 8, 1), *flat = bake_cloud(s, 8, 0);
     void *buf = NULL, *buf2 = NULL, *fbuf = NULL;
@@ -265,7 +267,13 @@ static void test_roundtrip(const vxt_scene *s) {
     vxt_open_options_init(&oo);
     oo.lazy = 1;
     CHECK_RC(vxt_open_memory(buf, n, &oo, &lazy, &d), VXT_OK);
-    if (!rd || !skip || !lazy) return;
+    vxt_texture *tiny = NULL, *lazy_skip = NULL; /* a cache of one chunk; a lazy read without profiles */
+    oo.cache_bytes = 1;
+    CHECK_RC(vxt_open_memory(buf, n, &oo, &tiny, &d), VXT_OK);
+    oo.cache_bytes = 0;
+    oo.skip_profiles = 1;
+    CHECK_RC(vxt_open_memory(buf, n, &oo, &lazy_skip, &d), VXT_OK);
+    if (!rd || !skip || !lazy || !tiny || !lazy_skip) return;
     CHECK_RC(vxt_write_memory(rd, &buf2, &n2, &d), VXT_OK);
     CHECK(n2 == n && !memcmp(buf, buf2, n)); /* rewriting what was read gives the same bytes */
     vxt_info in;
@@ -276,6 +284,10 @@ static void test_roundtrip(const vxt_scene *s) {
            (unsigned long long)in.profile_bytes);
     vxt_texture_info(skip, &in);
     CHECK(in.profiles && !in.profiles_ready);
+    void *nb = NULL;
+    size_t nn = 0;
+    CHECK_RC(vxt_write_memory(skip, &nb, &nn, &d), VXT_ERR_INVALID_ARG); /* it would lose the profiles */
+    CHECK(strstr(d.message, "depth profiles") != NULL);
     /* a stream: before the profile chunks the chord's share, after them the same answers */
     vxt_stream *st = NULL;
     CHECK_RC(vxt_stream_create(NULL, &st, &d), VXT_OK);
@@ -292,7 +304,7 @@ static void test_roundtrip(const vxt_scene *s) {
         double v = vxt_trace_segment(ts, a, b, &h);
         estimates += (h.flags & VXT_HIT_ESTIMATE) != 0;
         share_same += v == vxt_trace_segment(flat, a, b, NULL) && vxt_trace_segment(skip, a, b, NULL) == v &&
-                      vxt_trace_segment(lazy, a, b, NULL) == v;
+                      vxt_trace_segment(lazy_skip, a, b, NULL) == v;
     }
     CHECK(estimates == 300 && share_same == 300);
     for (size_t at = tables_end; at < n; at += 1000)
@@ -305,10 +317,17 @@ static void test_roundtrip(const vxt_scene *s) {
         inside_point(&r, lo, hi, b);
         vxt_hit h;
         double v = vxt_trace_segment(t, a, b, &h);
+        vxt_hit hl;
         same += (h.flags & VXT_HIT_PROFILE) && v == vxt_trace_segment(rd, a, b, NULL) &&
-                v == vxt_trace_segment(ts, a, b, NULL);
+                v == vxt_trace_segment(ts, a, b, NULL) && v == vxt_trace_segment(lazy, a, b, &hl) &&
+                (hl.flags & VXT_HIT_PROFILE) && v == vxt_trace_segment(tiny, a, b, NULL);
     }
     CHECK(same == 300);
+    vxt_io_stats io;
+    vxt_texture_io_stats(lazy, &io);
+    CHECK(io.bytes_read < n && io.chunks_fetched > 0); /* what the segments needed, not the file */
+    CHECK_RC(vxt_texture_status(lazy, &d), VXT_OK);
+    CHECK_RC(vxt_texture_status(tiny, &d), VXT_OK);
     vxt_stream_free(st);
     free(buf);
     free(buf2);
@@ -318,6 +337,61 @@ static void test_roundtrip(const vxt_scene *s) {
     vxt_texture_free(rd);
     vxt_texture_free(skip);
     vxt_texture_free(lazy);
+    vxt_texture_free(tiny);
+    vxt_texture_free(lazy_skip);
+}
+
+typedef struct seg_job {
+    const vxt_texture *t, *want;
+    uint64_t seed;
+    int same, n;
+} seg_job;
+
+static void *seg_worker(void *arg) {
+    seg_job *j = arg;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int i = 0; i < j->n; i++) {
+        double a[3], b[3];
+        inside_point(&j->seed, lo, hi, a);
+        inside_point(&j->seed, lo, hi, b);
+        j->same += vxt_trace_segment(j->t, a, b, NULL) == vxt_trace_segment(j->want, a, b, NULL);
+    }
+    return NULL;
+}
+
+/* Four threads on one lazy texture whose cache holds a few chunks: every
+ * answer as the resident texture's (and no race under ThreadSanitizer). */
+static void test_threads(const vxt_scene *s) {
+    vxt_texture *t = bake_cloud(s, 8, 1);
+    void *buf = NULL;
+    size_t n = 0;
+    vxt_diag d;
+    CHECK_RC(vxt_write_memory(t, &buf, &n, &d), VXT_OK);
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    oo.cache_bytes = 200000;
+    vxt_texture *lz = NULL;
+    CHECK_RC(vxt_open_memory(buf, n, &oo, &lz, &d), VXT_OK);
+    if (!lz) return;
+    pthread_t th[4];
+    seg_job jobs[4];
+    for (int i = 0; i < 4; i++) {
+        jobs[i] = (seg_job){lz, t, 100 + (uint64_t)i, 0, 400};
+        pthread_create(&th[i], NULL, seg_worker, &jobs[i]);
+    }
+    int same = 0;
+    for (int i = 0; i < 4; i++) {
+        pthread_join(th[i], NULL);
+        same += jobs[i].same;
+    }
+    CHECK(same == 1600);
+    vxt_io_stats io;
+    vxt_texture_io_stats(lz, &io);
+    CHECK(io.evictions > 0); /* the cache was too small to keep everything */
+    vxt_texture_free(lz);
+    vxt_texture_free(t);
+    free(buf);
 }
 
 static uint32_t rd32(const uint8_t *p) {
@@ -375,7 +449,12 @@ static void test_hostile(const vxt_scene *s) {
     const uint8_t *e0 = b + pa + 16 + 24;
     size_t pdata = (size_t)rd64(e0 + 32); /* the first profile chunk */
     int refused = 0, tried = 0;
-    for (size_t i = pa; i < n; i += (i < pa + 200 || i >= pdata ? 7 : 61)) {
+#ifdef VXT_SANITIZED /* a sparser sample: each open costs more there */
+    const size_t step = 29;
+#else
+    const size_t step = 7;
+#endif
+    for (size_t i = pa; i < n; i += (i < pa + 200 || i >= pdata ? step : 61)) {
         memcpy(c, b, n);
         c[i] ^= 0x5a;
         vxt_texture *x = NULL;
@@ -464,6 +543,7 @@ int main(int argc, char **argv) {
     TEST_CASE("cloud_accuracy", test_cloud_accuracy(s));
     TEST_CASE("on_lines", test_on_lines(s));
     TEST_CASE("roundtrip", test_roundtrip(s));
+    TEST_CASE("threads", test_threads(s));
     TEST_CASE("hostile", test_hostile(s));
     TEST_CASE("refused_options", test_refused_options(s));
     TEST_CASE("voxels", test_voxels());

@@ -184,7 +184,8 @@ static void truncations(const unsigned char *buf, size_t n, const vxt_texture *w
         CHECK_RC(vxt_stream_feed(s, buf + cut, 1, NULL), VXT_ERR_TRUNCATED); /* sticky */
         vxt_stream_status st;
         vxt_stream_get_status(s, &st);
-        CHECK(st.chunks_done == (i < nc ? i : nc - 1) && !st.done);
+        /* chunk_count counts a file's depth-profile chunks too (they come last) */
+        CHECK(st.chunk_count >= nc && st.chunks_done == (i < nc ? i : st.chunk_count - 1) && !st.done);
         vxt_texture *t = vxt_stream_take(s);
         CHECK(t != NULL && vxt_stream_texture(s) == NULL);
         int bad = 0, fine;
