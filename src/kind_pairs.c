@@ -408,6 +408,41 @@ static void bake_profiles(const vxt_texture *t, const void *ctx, const vxt_sourc
     }
 }
 
+/* One entry node's 2 x 2 exit lines (exit block at `win` in the run) of the
+ * share's blend, into part and whole; 0 if a lazy texture cannot fetch them.
+ * A lazy read copies the tau values before fetching the profiles, which may
+ * evict their tile. */
+static int node_share(const vxt_texture *t, int f, uint32_t j, uint32_t k, size_t win, size_t row,
+                      const vxt__axis *ex, const vxt__axis *ey, float wab, float xa, float xb, float *part,
+                      float *whole) {
+    const vxt__level *L = &t->lv[0];
+    float tau[2][2] = {{0, 0}, {0, 0}};
+    const vxt__profile *cp;
+    if (vxt__lazy_of(t)) {
+        if (wab == 0) return 1;
+        const float *cv = vxt__cell(t, 0, f, j, k);
+        if (!cv) return 0;
+        for (int y = 0; y < ey->n; y++)
+            for (int x = 0; x < ex->n; x++)
+                tau[y][x] = cv[win + (size_t)y * row + (size_t)x];
+        if (!(cp = vxt__lazy_profiles(t, f, j, k))) return 0;
+    } else {
+        size_t cell = ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
+        cp = t->prof[f] + cell;
+        for (int y = 0; y < ey->n; y++)
+            for (int x = 0; x < ex->n; x++)
+                tau[y][x] = L->tab[f][cell + win + (size_t)y * row + (size_t)x];
+    }
+    for (int y = 0; y < ey->n; y++)
+        for (int x = 0; x < ex->n; x++) {
+            const vxt__profile *p = cp + win + (size_t)y * row + (size_t)x;
+            float tw = wab * ey->w[y] * ex->w[x] * tau[y][x];
+            *part += tw * (vxt__profile_at(p, xb) - vxt__profile_at(p, xa));
+            *whole += tw;
+        }
+    return 1;
+}
+
 /* A segment of a line: the chord's tau (the file's kernel) times the share of
  * it between fractions sa < sb from the line's entry node (the pair's lower
  * face), blended over the 16 quadrilinear lines with weights w tau:
@@ -427,48 +462,15 @@ static int partial(const vxt_texture *t, const vxt__entry *e, double chord, doub
     axis_of(L, f, 1, e->x[1], 0, &ax[1]);
     axis_of(L, g, 0, e->x[2], 0, &ax[2]);
     axis_of(L, g, 1, e->x[3], 0, &ax[3]);
-    size_t per = L->per_cell[f], row = L->grid[g][0], off = L->exit_off[f][g], J = L->grid[f][0];
-    int lazy = vxt__lazy_of(t) != NULL, ok = 1;
+    size_t row = L->grid[g][0], win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    int ok = 1;
     float part = 0, whole = 0;
-    if (lazy) vxt__cells_lock(t);
+    vxt__cells_lock(t);
     for (int b = 0; b < ax[1].n && ok; b++)
-        for (int a = 0; a < ax[0].n && ok; a++) {
-            float wab = ax[1].w[b] * ax[0].w[a];
-            uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a), k = (uint32_t)(ax[1].i0 + (size_t)b);
-            float tau[2][2] = {{0, 0}, {0, 0}};
-            const vxt__profile *cp;
-            if (lazy) { /* the tau values first: fetching the profiles may evict their tile */
-                if (wab == 0) continue;
-                const float *cv = vxt__cell(t, 0, f, j, k);
-                if (!cv) {
-                    ok = 0;
-                    break;
-                }
-                for (int y = 0; y < ax[3].n; y++)
-                    for (int x = 0; x < ax[2].n; x++)
-                        tau[y][x] = cv[off + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x];
-                cp = vxt__lazy_profiles(t, f, j, k);
-                if (!cp) {
-                    ok = 0;
-                    break;
-                }
-            } else {
-                size_t cell = ((size_t)k * J + j) * per;
-                cp = t->prof[f] + cell;
-                for (int y = 0; y < ax[3].n; y++)
-                    for (int x = 0; x < ax[2].n; x++)
-                        tau[y][x] =
-                            L->tab[f][cell + off + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x];
-            }
-            for (int y = 0; y < ax[3].n; y++)
-                for (int x = 0; x < ax[2].n; x++) {
-                    const vxt__profile *p = cp + off + (ax[3].i0 + (size_t)y) * row + ax[2].i0 + (size_t)x;
-                    float tw = wab * ax[3].w[y] * ax[2].w[x] * tau[y][x];
-                    part += tw * (vxt__profile_at(p, xb) - vxt__profile_at(p, xa));
-                    whole += tw;
-                }
-        }
-    if (lazy) vxt__cells_unlock(t);
+        for (int a = 0; a < ax[0].n && ok; a++)
+            ok = node_share(t, f, (uint32_t)(ax[0].i0 + (size_t)a), (uint32_t)(ax[1].i0 + (size_t)b), win,
+                            row, &ax[2], &ax[3], ax[1].w[b] * ax[0].w[a], xa, xb, &part, &whole);
+    vxt__cells_unlock(t);
     if (!ok) return 0;
     double share = whole > 0 ? part / (whole * (double)VXT__PROFILE_ONE) : fb - fa;
     share = share < 0 ? 0 : share > 1 ? 1 : share;
