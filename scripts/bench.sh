@@ -9,7 +9,11 @@ bash "$here/scripts/deps.sh"
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$here/build" -j "$(nproc)" --target vxt_bench vxt_stability vxt_bench_levels >/dev/null
 out="$here/bench/results"
-rm -rf "$out"
+# what this script writes, and only that: sizes.md and interp.md come from
+# bench/size_frontier.sh and bench/interp.sh (hours, and minutes) and stay
+mkdir -p "$out"
+rm -f "$out"/summary.md "$out"/results.csv "$out"/bake.csv "$out"/*.svg "$out"/*-view-*.png \
+  "$out"/stability.md "$out"/levels.md
 "$here/build/vxt_bench" "$out" --data "$here/../shared/data" "$@"
 "$here/build/vxt_stability" "$out/stability.md"
 "$here/build/vxt_bench_levels" "$out/levels.md" --data "$here/../shared/data" --scene "$here/examples/cloud.scene" \
