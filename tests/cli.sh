@@ -125,6 +125,26 @@ sed -n 3p "$W/segs.out" | grep -q "^0 1 " || fail "--segments: a == b is tau 0"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/noprof.vxt" --cells 6 -q || fail "bake without profiles"
 "$VXT" trace "$W/noprof.vxt" --segments --hit --rays "$W/segs.txt" | sed -n 2p | grep -q "flags=34 " ||
   fail "--segments without profiles: the chord's share (flags 32 + 2)"
+# rays that stop at geometry: a plane, and a depth image written by OpenImageIO
+"$VXT" render "$W/prof.vxt" -o "$W/dp.png" --size 24 24 --eye 0.5 0.5 0.1 --at 0.5 0.5 1 --fov 60 \
+  --depth-plane 0 0 1 0.55 --reference "$SRC/examples/cloud.scene" > "$W/dp.out" || fail "render --depth-plane"
+grep -q "image |dT|" "$W/dp.out" || fail "render --depth-plane: error statistics"
+if command -v oiiotool > /dev/null 2>&1; then
+  oiiotool --pattern constant:color=0.45 24x24 1 --chnames Z -d float -o "$W/z.exr" || fail "oiiotool depth image"
+  "$VXT" render "$W/prof.vxt" -o "$W/dz.png" --size 24 24 --eye 0.5 0.5 0.1 --at 0.5 0.5 1 --fov 60 \
+    --depth "$W/z.exr" > /dev/null || fail "render --depth"
+  cmp -s "$W/dp.png" "$W/dz.png" || fail "render --depth: camera-space z 0.45 is the plane z = 0.55"
+  "$VXT" render "$W/prof.vxt" -o "$W/dz.png" --size 20 24 --depth "$W/z.exr" > /dev/null 2> "$W/dz.err" &&
+    fail "render --depth accepted an image of another size"
+  grep -q "depth: its data window is not the image size" "$W/dz.err" || fail "render --depth: size message"
+else
+  echo "cli: oiiotool not installed (Debian openimageio-tools): render --depth not checked against it"
+fi
+"$VXT" render "$W/prof.vxt" -o "$W/dz.png" --size 8 8 --depth "$W/prof.vxt" > /dev/null 2> "$W/dz.err" &&
+  fail "render --depth accepted a .vxt as depth"
+grep -q "not an OpenEXR file" "$W/dz.err" || fail "render --depth: not-EXR message"
+"$VXT" render "$W/prof.vxt" -o "$W/dz.png" --size 8 8 --depth-plane 0 0 1 0.5 --footprint > /dev/null 2>&1
+[ $? -eq 2 ] || fail "--depth-plane with --footprint: usage error"
 
 # render PNG and EXR with a reference
 "$VXT" render "$W/c.vxt" -o "$W/img.png" --size 48 32 --reference "$SRC/examples/cloud.scene" > "$W/render.txt" \

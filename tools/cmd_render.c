@@ -71,14 +71,23 @@ typedef struct view {
     const double *dirs;  /* one per pixel centre */
     const double *w2o;   /* world to the reference's (the texture's object) space, or NULL */
     const double *plane; /* geometry the rays stop at: n.x = plane[3] (world), or NULL */
+    const float *zbuf;   /* or a depth image: camera-space z (along the view axis) a pixel, or NULL */
 } view;
 
-/* Where a ray from eye along d (world) meets the depth plane in front of
- * the camera, as a ray parameter; INFINITY if it does not. */
-static double plane_hit(const double *plane, const double eye[3], const double d[3]) {
-    if (!plane) return INFINITY;
-    double nd = plane[0] * d[0] + plane[1] * d[1] + plane[2] * d[2];
-    double t = nd != 0 ? (plane[3] - (plane[0] * eye[0] + plane[1] * eye[1] + plane[2] * eye[2])) / nd : -1;
+/* Where pixel i's ray from eye along unit d (world) meets the geometry in
+ * front of the camera, as a ray parameter; INFINITY if nothing is there. */
+static double ray_limit(const view *v, size_t i, const double d[3]) {
+    const double *eye = v->eye;
+    double t = -1;
+    if (v->plane) {
+        const double *n = v->plane;
+        double nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+        if (nd != 0) t = (n[3] - (n[0] * eye[0] + n[1] * eye[1] + n[2] * eye[2])) / nd;
+    } else if (v->zbuf) {
+        const double *f = v->cam->fwd;
+        double z = v->zbuf[i], df = d[0] * f[0] + d[1] * f[1] + d[2] * f[2];
+        if (z > 0 && isfinite(z) && df > 0) t = z / df;
+    }
     return t > 0 ? t : INFINITY;
 }
 
@@ -101,7 +110,7 @@ static int render_reference(const view *v, const float *img, const char *out, co
                         memcpy(d, v->dirs + 3 * ((size_t)y * w + x), sizeof d);
                     else
                         camera_ray(v->cam, x + (sx + 0.5) / spp, y + (sy + 0.5) / spp, d);
-                    double e[3], q[3], tmax = plane_hit(v->plane, v->eye, d);
+                    double e[3], q[3], tmax = ray_limit(v, (size_t)y * w + x, d);
                     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
                     if (v->w2o) { /* the reference lives in the texture's object space */
                         tool_xform(v->w2o, v->eye, d, e, q);
@@ -175,15 +184,16 @@ static int check_render_args(const char *out, int have_both, const double eye[3]
 }
 
 /* tau of every pixel's ray: footprint lookups, a fixed level, the batch, or
- * with a depth plane the segments from the eye to it. */
-static void trace_pixels(const vxt_texture *t, const camera *cam, size_t np, const double *origins,
-                         const double *dirs, const double *plane, int footprint, double level, double *taus) {
-    if (plane) {
+ * with geometry (a depth plane or image) the segments from the eye to it. */
+static void trace_pixels(const vxt_texture *t, const view *v, size_t np, const double *origins,
+                         const double *dirs, int footprint, double level, double *taus) {
+    const camera *cam = v->cam;
+    if (v->plane || v->zbuf) {
         for (size_t i = 0; i < np; i++) {
             const double *o = origins + 3 * i, *d = dirs + 3 * i;
-            double tm = plane_hit(plane, o, d), b[3];
+            double tm = ray_limit(v, i, d), b[3];
             for (int k = 0; k < 3; k++)
-                b[k] = isfinite(tm) ? o[k] + tm * d[k] : o[k] + 1e30 * d[k];
+                b[k] = o[k] + tm * d[k];
             taus[i] = isfinite(tm) ? vxt_trace_segment(t, o, b, NULL) : vxt_trace(t, o, d, NULL);
         }
         return;
@@ -203,6 +213,7 @@ static void trace_pixels(const vxt_texture *t, const camera *cam, size_t np, con
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0;
+    const char *depth = NULL;
     double plane[4];
     double level = -1;
     double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
@@ -219,16 +230,22 @@ int cmd_render(int argc, char **argv) {
                         {"--reference-spp", NULL, OPT_INT, &spp, 1, 64, 0, NULL, NULL, NULL},
                         {"--footprint", NULL, OPT_SET, &footprint, 0, 0, 1, NULL, NULL, NULL},
                         {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
+                        {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
                         {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     w = size[0];
     h = size[1];
     if (!path || !out)
-        die_usage("%s", "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
-                        "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d] "
-                        "[--reference SCENE|VOLUME [--reference-spp N]]");
-    if (have_plane && (footprint || level >= 0))
-        die_usage("%s", "--depth-plane stops rays at geometry: it reads level 0, not --footprint or --level");
+        die_usage(
+            "%s",
+            "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
+            "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
+            "[--reference SCENE|VOLUME [--reference-spp N]]");
+    if ((have_plane || depth) && (footprint || level >= 0))
+        die_usage("%s",
+                  "--depth-plane and --depth stop rays at geometry: they read level 0, not --footprint or "
+                  "--level");
+    if (have_plane && depth) die_usage("%s", "--depth-plane or --depth: one kind of geometry");
     if (have_plane && !(plane[0] != 0 || plane[1] != 0 || plane[2] != 0))
         die_usage("%s", "--depth-plane expects a plane normal (nx ny nz) that is not zero");
     if (!(fov > 0 && fov < 180)) {
@@ -263,6 +280,17 @@ int cmd_render(int argc, char **argv) {
         return EXIT_USAGE;
     }
     size_t np = (size_t)w * h;
+    float *zbuf = NULL;
+    if (depth) { /* read and checked before anything is rendered */
+        zbuf = malloc(np * sizeof(float));
+        if (!zbuf || vxt_tool_read_exr_depth(depth, w, h, zbuf, err, sizeof err) != 0) {
+            fprintf(stderr, "%s: %s\n", prog, zbuf ? err : "out of memory");
+            free(zbuf);
+            vxt_texture_free(t);
+            if (ref) free_input(&refin);
+            return 1;
+        }
+    }
     float *img = malloc(np * sizeof(float));
     double *dirs = malloc(np * 3 * sizeof(double)), *taus = malloc(np * sizeof(double));
     double *origins = malloc(np * 3 * sizeof(double));
@@ -277,7 +305,9 @@ int cmd_render(int argc, char **argv) {
             memcpy(origins + 3 * i, eye, sizeof eye);
         }
     double t0 = tool_now_s();
-    trace_pixels(t, &cam, np, origins, dirs, have_plane ? plane : NULL, footprint, level, taus);
+    view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL,
+              zbuf};
+    trace_pixels(t, &v, np, origins, dirs, footprint, level, taus);
     double tv = tool_now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);
@@ -289,8 +319,6 @@ int cmd_render(int argc, char **argv) {
     printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
            footprint ? " (footprint lookups)" : "");
     if (ref && rc == 0) {
-        view v = {
-            &cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL};
         rc = render_reference(&v, img, out, &refin, spp);
     }
     if (ref) free_input(&refin);
@@ -298,6 +326,7 @@ int cmd_render(int argc, char **argv) {
     free(dirs);
     free(taus);
     free(origins);
+    free(zbuf);
     vxt_texture_free(t);
     return rc;
 }

@@ -76,7 +76,78 @@ int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *cons
             vxt_tool_exr_scanlines(ctx, part, w, h, nch, names, (const void *const *)planes, EXR_PIXEL_FLOAT);
     return vxt_tool_exr_finish(&ctx, rc, path, err, errsz);
 }
+/* Each scanline chunk's `ci`-th channel into z (float, rows of w). */
+static exr_result_t read_channel(exr_const_context_t c, int ci, int32_t w, int32_t h, float *z) {
+    int32_t lines = 1;
+    exr_result_t rc = exr_get_scanlines_per_chunk(c, 0, &lines);
+    exr_decode_pipeline_t dec;
+    memset(&dec, 0, sizeof dec);
+    int have = 0;
+    for (int32_t y = 0; y < h && rc == EXR_ERR_SUCCESS; y += lines) {
+        exr_chunk_info_t info;
+        rc = exr_read_scanline_chunk_info(c, 0, y, &info);
+        if (rc == EXR_ERR_SUCCESS)
+            rc = have ? exr_decoding_update(c, 0, &info, &dec) : exr_decoding_initialize(c, 0, &info, &dec);
+        if (rc != EXR_ERR_SUCCESS) break;
+        for (int k = 0; k < dec.channel_count; k++) /* only the depth channel is decoded */
+            dec.channels[k].decode_to_ptr = NULL;
+        exr_coding_channel_info_t *ch = &dec.channels[ci];
+        ch->decode_to_ptr = (uint8_t *)(z + (size_t)info.start_y * w);
+        ch->user_pixel_stride = 4;
+        ch->user_line_stride = w * 4;
+        ch->user_bytes_per_element = 4;
+        ch->user_data_type = EXR_PIXEL_FLOAT;
+        if (!have) rc = exr_decoding_choose_default_routines(c, 0, &dec);
+        have = 1;
+        if (rc == EXR_ERR_SUCCESS) rc = exr_decoding_run(c, 0, &dec);
+    }
+    if (have) exr_decoding_destroy(c, &dec);
+    return rc;
+}
+
+int vxt_tool_read_exr_depth(const char *path, int w, int h, float *z, char *err, size_t errsz) {
+    exr_context_t c = NULL;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.flags |= EXR_CONTEXT_FLAG_SILENT_HEADER_PARSE;
+    exr_result_t rc = exr_start_read(&c, path, &init);
+    if (rc != EXR_ERR_SUCCESS) {
+        snprintf(err, errsz, "%s: not an OpenEXR file we can read (%s)", path,
+                 exr_get_default_error_message(rc));
+        return -1;
+    }
+    const exr_attr_chlist_t *chl = NULL;
+    exr_attr_box2i_t dw;
+    exr_storage_t st;
+    int ci = -1;
+    rc = exr_get_channels(c, 0, &chl);
+    for (int k = 0; rc == EXR_ERR_SUCCESS && k < chl->num_channels && ci < 0; k++)
+        if (!strcmp(chl->entries[k].name.str, "Z") || !strcmp(chl->entries[k].name.str, "depth")) ci = k;
+    if (rc == EXR_ERR_SUCCESS) rc = exr_get_data_window(c, 0, &dw);
+    if (rc == EXR_ERR_SUCCESS) rc = exr_get_storage(c, 0, &st);
+    const char *why = rc != EXR_ERR_SUCCESS ? exr_get_default_error_message(rc)
+                      : ci < 0              ? "no channel named Z or depth"
+                      : st != EXR_STORAGE_SCANLINE
+                          ? "part 0 is not scanline (tiled and deep depth are not read)"
+                      : chl->entries[ci].x_sampling != 1 || chl->entries[ci].y_sampling != 1
+                          ? "the depth channel is subsampled"
+                      : (int64_t)dw.max.x - dw.min.x + 1 != w || (int64_t)dw.max.y - dw.min.y + 1 != h
+                          ? "its data window is not the image size (--size)"
+                          : NULL;
+    if (!why && (rc = read_channel(c, ci, w, h, z)) != EXR_ERR_SUCCESS)
+        why = exr_get_default_error_message(rc);
+    exr_finish(&c);
+    if (why) {
+        snprintf(err, errsz, "%s: depth: %s", path, why);
+        return -1;
+    }
+    return 0;
+}
 #else
+int vxt_tool_read_exr_depth(const char *path, int w, int h, float *z, char *err, size_t errsz) {
+    (void)w, (void)h, (void)z;
+    snprintf(err, errsz, "%s: this vxt was built without OpenEXR (install libopenexr-dev and rebuild)", path);
+    return -1;
+}
 int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
                        const float *const *planes, char *err, size_t errsz) {
     (void)w, (void)h, (void)nch, (void)names, (void)planes;

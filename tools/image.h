@@ -9,6 +9,9 @@
  * an error message is written to `err`. */
 int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *const *names,
                        const float *const *planes, char *err, size_t errsz);
+/* Read the depth channel ("Z", else "depth") of part 0 of a scanline EXR
+ * whose data window is w x h into z (float); 0, or -1 with the reason. */
+int vxt_tool_read_exr_depth(const char *path, int w, int h, float *z, char *err, size_t errsz);
 /* Write an 8-bit grey PNG of v in [0, 1], sRGB-encoded (atomically). */
 int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz);
 /* Whether path can take an image: a known extension this vxt was built to
