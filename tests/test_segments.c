@@ -362,7 +362,7 @@ static void *seg_worker(void *arg) {
 /* Four threads on one lazy texture whose cache holds a few chunks: every
  * answer as the resident texture's (and no race under ThreadSanitizer). */
 static void test_threads(const vxt_scene *s) {
-    vxt_texture *t = bake_cloud(s, 8, 1);
+    vxt_texture *t = bake_cloud(s, 4, 1); /* small: this case runs under ThreadSanitizer too */
     void *buf = NULL;
     size_t n = 0;
     vxt_diag d;
@@ -370,14 +370,14 @@ static void test_threads(const vxt_scene *s) {
     vxt_open_options oo;
     vxt_open_options_init(&oo);
     oo.lazy = 1;
-    oo.cache_bytes = 200000;
+    oo.cache_bytes = 100000;
     vxt_texture *lz = NULL;
     CHECK_RC(vxt_open_memory(buf, n, &oo, &lz, &d), VXT_OK);
     if (!lz) return;
     pthread_t th[4];
     seg_job jobs[4];
     for (int i = 0; i < 4; i++) {
-        jobs[i] = (seg_job){lz, t, 100 + (uint64_t)i, 0, 400};
+        jobs[i] = (seg_job){lz, t, 100 + (uint64_t)i, 0, 250};
         pthread_create(&th[i], NULL, seg_worker, &jobs[i]);
     }
     int same = 0;
@@ -385,7 +385,7 @@ static void test_threads(const vxt_scene *s) {
         pthread_join(th[i], NULL);
         same += jobs[i].same;
     }
-    CHECK(same == 1600);
+    CHECK(same == 1000);
     vxt_io_stats io;
     vxt_texture_io_stats(lz, &io);
     CHECK(io.evictions > 0); /* the cache was too small to keep everything */
