@@ -1,5 +1,6 @@
-/* Depth profiles: fitting knots to a line's cumulative tau, their chunk bytes,
- * and the bake that fills them (profile.h; format-spec 13). */
+/* Depth profiles: fitting knots to a line's cumulative tau and their chunk
+ * bytes (profile.h; format-spec 13).  The bake runs on bake.c's threads and
+ * the face-pair kind's lines (kind_pairs.c). */
 #include "profile.h"
 #include "kind.h"
 #include "store.h"
@@ -41,10 +42,11 @@ static double span_error(const double *F, double tau, int a, double ga, int b, d
     return w;
 }
 
-/* When the knots ran out, greedy insertion is far from the best placement
- * (measured: 0.019 in tau on a 12-Gaussian line where moved knots reach
- * 0.006): move each knot, one at a time, to where the worse of its two spans
- * is least, a few sweeps. */
+/* When the knots run out, greedy insertion leaves them where they were worst
+ * one at a time, not where they serve best: move each knot, one at a time, to
+ * where the worse of its two spans is least, a few sweeps (measured: a
+ * 12-Gaussian line of tau 1.6 from 0.019 to 0.017 in tau; segments of the
+ * demo cloud at 16 cells p99 |dT| 0.0097 to 0.0088, at the same bake time). */
 static void refine(const double *F, double tau, int *kp, uint16_t *kv, int n) {
     for (int sweep = 0; sweep < 3; sweep++) {
         int moved = 0;
