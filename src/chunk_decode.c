@@ -116,6 +116,25 @@ float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells) {
     return L->tab[c->face] + ((size_t)c->k0 * L->grid[c->face][0] + c->j0) * L->per_cell[c->face];
 }
 
+/* A chunk's 32-byte leader names what its index entry says (section 5). */
+static int leader_matches(const uint8_t *lead, uint32_t fourcc, const vxt_chunk_info *c) {
+    return vxt__rd32(lead) == fourcc && vxt__rd32(lead + 4) == c->level && vxt__rd32(lead + 8) == c->face &&
+           vxt__rd32(lead + 12) == c->j0 && vxt__rd32(lead + 16) == c->k0 && vxt__rd32(lead + 20) == 0 &&
+           vxt__rd64(lead + 24) == c->stored_size;
+}
+
+/* The scratch buffers hold n bytes. */
+static vxt_result grow_scratch(reader *R, vxt__chunk_scratch *cs, size_t n, const char *what, size_t ci) {
+    if (n <= cs->cap) return VXT_OK;
+    uint8_t *n1 = vxt__realloc(R->a, cs->raw, n);
+    if (n1) cs->raw = n1;
+    uint8_t *n2 = n1 ? vxt__realloc(R->a, cs->filt, n) : NULL;
+    if (n2) cs->filt = n2;
+    FAIL_IF(!n1 || !n2, VXT_ERR_NOMEM, "out of memory for %s %zu", what, ci);
+    cs->cap = n;
+    return VXT_OK;
+}
+
 vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
                              size_t row_cells, vxt__chunk_scratch *cs) {
     const vxt_chunk_info *c = vxt__chunk(t, ci);
@@ -124,24 +143,14 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
     vxt_result r = VXT_OK;
-    FAIL_IF(vxt__rd32(lead) != VXT__FOURCC('C', 'H', 'N', 'K') || vxt__rd32(lead + 4) != c->level ||
-                vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 ||
-                vxt__rd32(lead + 16) != c->k0 || vxt__rd32(lead + 20) != 0 ||
-                vxt__rd64(lead + 24) != c->stored_size,
-            VXT_ERR_CORRUPT, "chunk %zu at offset %llu: leader does not match its index entry", ci,
+    FAIL_IF(!leader_matches(lead, VXT__FOURCC('C', 'H', 'N', 'K'), c), VXT_ERR_CORRUPT,
+            "chunk %zu at offset %llu: leader does not match its index entry", ci,
             (unsigned long long)c->offset);
     uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
     FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
             "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x", ci, c->level, c->face,
             c->j0, c->k0, got, c->crc);
-    if (rsize > cs->cap) {
-        uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
-        if (n1) cs->raw = n1;
-        uint8_t *n2 = n1 ? vxt__realloc(R->a, cs->filt, rsize) : NULL;
-        if (n2) cs->filt = n2;
-        FAIL_IF(!n1 || !n2, VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
-        cs->cap = rsize;
-    }
+    VXT__FORWARD(grow_scratch(R, cs, rsize, "chunk", ci));
     uint8_t *stage = c->filter ? cs->filt : cs->raw;
     if (c->codec != VXT__CODEC_NONE && c->codec != VXT__CODEC_QUANT_RC) /* codec 5 is its own entropy coder */
         r = inflate_exact(R, payload, csize, stage, rsize, ci);
@@ -191,26 +200,15 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
     const vxt_chunk_info *c = &t->store->prof_chunks[pi];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
-    FAIL_IF(vxt__rd32(lead) != VXT__FOURCC('P', 'R', 'F', 'L') || vxt__rd32(lead + 4) != 0 ||
-                vxt__rd32(lead + 8) != c->face || vxt__rd32(lead + 12) != c->j0 ||
-                vxt__rd32(lead + 16) != c->k0 || vxt__rd32(lead + 20) != 0 ||
-                vxt__rd64(lead + 24) != c->stored_size,
-            VXT_ERR_CORRUPT, "profile chunk %zu at offset %llu: leader does not match its prof entry", pi,
+    FAIL_IF(!leader_matches(lead, VXT__FOURCC('P', 'R', 'F', 'L'), c), VXT_ERR_CORRUPT,
+            "profile chunk %zu at offset %llu: leader does not match its prof entry", pi,
             (unsigned long long)c->offset);
     uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
     FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
             "profile chunk %zu (face %u, cells %u,%u): CRC-32 %08x, prof entry says %08x", pi, c->face, c->j0,
             c->k0, got, c->crc);
     if (!t->prof_resident && !tile) return VXT_OK; /* skip_profiles: checked as an ancillary block is */
-    if (rsize > cs->cap) {
-        uint8_t *n1 = vxt__realloc(R->a, cs->raw, rsize);
-        if (n1) cs->raw = n1;
-        FAIL_IF(!n1, VXT_ERR_NOMEM, "out of memory for profile chunk %zu", pi);
-        uint8_t *n2 = vxt__realloc(R->a, cs->filt, rsize);
-        if (n2) cs->filt = n2;
-        FAIL_IF(!n2, VXT_ERR_NOMEM, "out of memory for profile chunk %zu", pi);
-        cs->cap = rsize;
-    }
+    VXT__FORWARD(grow_scratch(R, cs, rsize, "profile chunk", pi));
     VXT__FORWARD(inflate_exact(R, payload, csize, cs->raw, rsize, pi));
     const vxt__level *L = &t->lv[0];
     size_t per = L->per_cell[c->face], J = L->grid[c->face][0], ncells = (size_t)c->nj * c->nk;
