@@ -25,8 +25,7 @@ typedef struct bake_job {
      * values go: the texture's tables (dst NULL) or dst, from cell `begin` on */
     uint64_t begin, end, dst_origin; /* dst_origin: the values before cell `begin` */
     float *dst;
-    int profiles; /* bake depth profiles (profile.h) instead of tables */
-    double profile_eps;
+    double profile_eps; /* > 0: bake depth profiles within it (profile.h) instead of tables */
     atomic_size_t next, done;
     atomic_int cancel;
 } bake_job;
@@ -74,7 +73,7 @@ static void bake_row(bake_job *job, size_t row) {
     uint64_t c0 = vxt__cell_index(t, f, 0, k);
     for (uint32_t j = 0; j < J; j++) {
         if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
-        if (job->profiles) {
+        if (job->profile_eps > 0) {
             job->kind->bake_profiles(t, job->ctx, job->src, f, j, k, job->profile_eps,
                                      t->prof[f] + ((size_t)k * J + j) * per_cell);
             continue;
@@ -182,7 +181,6 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
     job->begin = begin;
     job->end = end;
     job->dst = dst;
-    job->profiles = profile_eps > 0;
     job->profile_eps = profile_eps;
     job->dst_origin = vxt__cell_values_before(t, begin);
     for (int f = 0; f < VXT_FACES; f++)

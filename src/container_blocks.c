@@ -241,6 +241,20 @@ static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__
     return VXT_OK;
 }
 
+/* Where an index entry (INDX or prof, `what`) puts its chunk: right after the
+ * previous one (off), within max_chunk_bytes, and inside the data region. */
+static vxt_result check_span(reader *R, const char *what, uint32_t ci, uint64_t at, uint64_t off,
+                             uint64_t csize, uint64_t rsize, uint64_t data_end) {
+    FAIL_IF(at != off, VXT_ERR_CORRUPT, "%s[%u].offset = %llu: expected %llu (chunks are contiguous)", what,
+            ci, (unsigned long long)at, (unsigned long long)off);
+    FAIL_IF(csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes, VXT_ERR_LIMIT,
+            "%s[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", what, ci, (unsigned long long)csize,
+            (unsigned long long)rsize);
+    FAIL_IF(data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER, VXT_ERR_CORRUPT,
+            "%s[%u].stored_size = %llu: runs past the data region", what, ci, (unsigned long long)csize);
+    return VXT_OK;
+}
+
 /* Check every index entry against the grids, in the progressive order, before
  * any offset is trusted; fill the store's chunk index. */
 static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
@@ -284,12 +298,7 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                     vxt_result cr = check_entry_codec(R, t, L, ci, codec, filter, rsize, (uint64_t)nj * nk,
                                                       per_cell, tile_raw_max);
                     if (cr != VXT_OK) return cr;
-                    FAIL_IF(at != off, VXT_ERR_CORRUPT,
-                            "INDX[%u].offset = %llu: expected %llu (chunks are contiguous)", ci,
-                            (unsigned long long)at, (unsigned long long)off);
-                    FAIL_IF(csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes, VXT_ERR_LIMIT,
-                            "INDX[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
-                            (unsigned long long)csize, (unsigned long long)rsize);
+                    VXT__FORWARD(check_span(R, "INDX", ci, at, off, csize, rsize, data_end));
                     uint64_t decoded; /* what a lazy cache allocates for it */
                     FAIL_IF(!vxt__mul_u64((uint64_t)nj * nk, (uint64_t)per_cell * sizeof(float), &decoded) ||
                                 decoded > R->opt.max_decoded_bytes,
@@ -297,9 +306,6 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                             (unsigned long long)R->opt.max_decoded_bytes);
                     FAIL_IF((codec == VXT__CODEC_NONE || codec == VXT__CODEC_QUANT_RC) && csize != rsize,
                             VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
-                            (unsigned long long)csize);
-                    FAIL_IF(data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER,
-                            VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: runs past the data region", ci,
                             (unsigned long long)csize);
                     t->store->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
                                                             codec,       filter,      off, csize, rsize, crc};
@@ -347,15 +353,7 @@ static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, 
                     !vxt__mul_u64(lines, 1 + 3 * VXT__PROFILE_KNOTS, &raw) || rsize < lines || rsize > raw,
                     VXT_ERR_CORRUPT, "prof[%u].raw_size = %llu: expected %llu .. %llu (1 to 25 bytes a line)",
                     ci, (unsigned long long)rsize, (unsigned long long)lines, (unsigned long long)raw);
-                FAIL_IF(at != off, VXT_ERR_CORRUPT,
-                        "prof[%u].offset = %llu: expected %llu (after the table chunks, contiguous)", ci,
-                        (unsigned long long)at, (unsigned long long)off);
-                FAIL_IF(csize > R->opt.max_chunk_bytes || rsize > R->opt.max_chunk_bytes, VXT_ERR_LIMIT,
-                        "prof[%u]: chunk of %llu / %llu bytes exceeds max_chunk_bytes", ci,
-                        (unsigned long long)csize, (unsigned long long)rsize);
-                FAIL_IF(data_end - off < VXT__CHUNK_LEADER || csize > data_end - off - VXT__CHUNK_LEADER,
-                        VXT_ERR_CORRUPT, "prof[%u].stored_size = %llu: runs past the data region", ci,
-                        (unsigned long long)csize);
+                VXT__FORWARD(check_span(R, "prof", ci, at, off, csize, rsize, data_end));
                 FAIL_IF(!vxt__add_u64(total, lines * sizeof(vxt__profile), &total) ||
                             total > R->opt.max_decoded_bytes,
                         VXT_ERR_LIMIT, "prof[%u]: profiles decode to more than max_decoded_bytes %llu", ci,

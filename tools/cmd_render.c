@@ -210,6 +210,47 @@ static void trace_pixels(const vxt_texture *t, const view *v, size_t np, const d
         vxt_trace_batch(t, np, origins, dirs, taus, NULL);
 }
 
+/* Geometry the rays stop at: at most one kind, with level-0 lookups. */
+static void check_geometry_args(int have_plane, const double plane[4], const char *depth, int footprint,
+                                double level) {
+    if ((have_plane || depth) && (footprint || level >= 0))
+        die_usage("%s",
+                  "--depth-plane and --depth stop rays at geometry: they read level 0, not --footprint or "
+                  "--level");
+    if (have_plane && depth) die_usage("%s", "--depth-plane or --depth: one kind of geometry");
+    if (have_plane && !(plane[0] != 0 || plane[1] != 0 || plane[2] != 0))
+        die_usage("%s", "--depth-plane expects a plane normal (nx ny nz) that is not zero");
+}
+
+/* Unset --at: the box centre; unset --eye: a three-quarter view that frames the box. */
+static void default_view(const vxt_info *in, int have_eye, double eye[3], int have_at, double at[3]) {
+    double c[3], ext = 0;
+    for (int i = 0; i < 3; i++) {
+        c[i] = 0.5 * (in->box_min[i] + in->box_max[i]);
+        double e = in->box_max[i] - in->box_min[i];
+        ext = e > ext ? e : ext;
+    }
+    if (!have_at) memcpy(at, c, sizeof c);
+    if (!have_eye) {
+        double dir[3] = {0.45, 0.35, 1};
+        normalize3(dir);
+        for (int i = 0; i < 3; i++)
+            eye[i] = c[i] + 2.2 * ext * dir[i];
+    }
+}
+
+/* The --depth image, w x h, or NULL (with a message) if it cannot be read. */
+static float *read_depth(const char *depth, int w, int h) {
+    char err[512];
+    float *z = malloc((size_t)w * h * sizeof(float));
+    if (!z || vxt_tool_read_exr_depth(depth, w, h, z, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, z ? err : "out of memory");
+        free(z);
+        return NULL;
+    }
+    return z;
+}
+
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0;
@@ -241,13 +282,7 @@ int cmd_render(int argc, char **argv) {
             "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
             "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
             "[--reference SCENE|VOLUME [--reference-spp N]]");
-    if ((have_plane || depth) && (footprint || level >= 0))
-        die_usage("%s",
-                  "--depth-plane and --depth stop rays at geometry: they read level 0, not --footprint or "
-                  "--level");
-    if (have_plane && depth) die_usage("%s", "--depth-plane or --depth: one kind of geometry");
-    if (have_plane && !(plane[0] != 0 || plane[1] != 0 || plane[2] != 0))
-        die_usage("%s", "--depth-plane expects a plane normal (nx ny nz) that is not zero");
+    check_geometry_args(have_plane, plane, depth, footprint, level);
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
@@ -261,35 +296,18 @@ int cmd_render(int argc, char **argv) {
     if (ref) load_input(ref, &va, &refin);
     vxt_info in;
     vxt_texture_info(t, &in);
-    double c[3], ext = 0;
-    for (int i = 0; i < 3; i++) {
-        c[i] = 0.5 * (in.box_min[i] + in.box_max[i]);
-        double e = in.box_max[i] - in.box_min[i];
-        ext = e > ext ? e : ext;
-    }
-    if (!have_at) memcpy(at, c, sizeof at);
-    if (!have_eye) { /* a three-quarter view that frames the box */
-        double dir[3] = {0.45, 0.35, 1};
-        normalize3(dir);
-        for (int i = 0; i < 3; i++)
-            eye[i] = c[i] + 2.2 * ext * dir[i];
-    }
+    default_view(&in, have_eye, eye, have_at, at);
     camera cam;
     if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
         fprintf(stderr, "%s: render: --up is parallel to the view direction\n", prog);
         return EXIT_USAGE;
     }
     size_t np = (size_t)w * h;
-    float *zbuf = NULL;
-    if (depth) { /* read and checked before anything is rendered */
-        zbuf = malloc(np * sizeof(float));
-        if (!zbuf || vxt_tool_read_exr_depth(depth, w, h, zbuf, err, sizeof err) != 0) {
-            fprintf(stderr, "%s: %s\n", prog, zbuf ? err : "out of memory");
-            free(zbuf);
-            vxt_texture_free(t);
-            if (ref) free_input(&refin);
-            return 1;
-        }
+    float *zbuf = depth ? read_depth(depth, w, h) : NULL; /* read and checked before rendering */
+    if (depth && !zbuf) {
+        vxt_texture_free(t);
+        if (ref) free_input(&refin);
+        return 1;
     }
     float *img = malloc(np * sizeof(float));
     double *dirs = malloc(np * 3 * sizeof(double)), *taus = malloc(np * sizeof(double));
