@@ -199,7 +199,7 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
                                      vxt__chunk_scratch *cs, vxt__profile *tile) {
     const vxt_chunk_info *c = &t->store->prof_chunks[pi];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
-    size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
+    size_t csize = (size_t)c->stored_size;
     FAIL_IF(!leader_matches(lead, VXT__FOURCC('P', 'R', 'F', 'L'), c), VXT_ERR_CORRUPT,
             "profile chunk %zu at offset %llu: leader does not match its prof entry", pi,
             (unsigned long long)c->offset);
@@ -208,8 +208,7 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
             "profile chunk %zu (face %u, cells %u,%u): CRC-32 %08x, prof entry says %08x", pi, c->face, c->j0,
             c->k0, got, c->crc);
     if (!t->prof_resident && !tile) return VXT_OK; /* skip_profiles: checked as an ancillary block is */
-    VXT__FORWARD(grow_scratch(R, cs, rsize, "profile chunk", pi));
-    VXT__FORWARD(inflate_exact(R, payload, csize, cs->raw, rsize, pi));
+    (void)cs; /* range-coded and stored as coded (codec 5): decoded from the payload itself */
     const vxt__level *L = &t->lv[0];
     size_t per = L->per_cell[c->face], J = L->grid[c->face][0], ncells = (size_t)c->nj * c->nk;
     vxt__profile **cells = vxt__malloc(R->a, ncells * sizeof *cells);
@@ -221,7 +220,7 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
                      : t->prof[c->face] + ((size_t)(c->k0 + k) * J + c->j0 + j) * per;
     char where[96];
     snprintf(where, sizeof where, "profile chunk %zu (face %u, cells %u,%u)", pi, c->face, c->j0, c->k0);
-    vxt_result r = vxt__profile_decode(cs->raw, rsize, cells, ncells, per, R->diag, where);
+    vxt_result r = vxt__profile_decode(payload, csize, cells, ncells, c->nj, per, R->a, R->diag, where);
     vxt__free(R->a, cells);
     return r;
 }

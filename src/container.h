@@ -23,7 +23,7 @@ extern const uint8_t vxt__magic[VXT__MAGIC_LEN];
 #define VXT__CODEC_QUANT_RC    5 /* codec 4's residuals range-coded instead of zlib'd (section 6.5) */
 #define VXT__FILTER_NONE       0
 #define VXT__FILTER_CELL_DELTA 1
-#define VXT__FILTER_LINE_DELTA 2 /* depth-profile chunks only (format-spec 13) */
+#define VXT__FILTER_PROFILE    3 /* depth-profile chunks only, range-coded (format-spec 13.2) */
 #define VXT__FOURCC(a, b, c, d)                                                                              \
     ((uint32_t)(a) | ((uint32_t)(b) << 8) | ((uint32_t)(c) << 16) | ((uint32_t)(d) << 24))
 

@@ -317,8 +317,8 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
     return VXT_OK;
 }
 
-/* The prof entries: one per level-0 tile in INDX's order, zlib with filter 2,
- * raw_size 24 bytes a line, contiguous after the table chunks up to the end
+/* The prof entries: one per level-0 tile in INDX's order, codec 5 with filter
+ * 3 (stored as coded), 5 + at most 256 bytes a line, contiguous after the table chunks up to the end
  * of the data region. */
 static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count, uint64_t off,
                                  uint64_t data_end) {
@@ -340,19 +340,22 @@ static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, 
             for (uint32_t j0 = 0; j0 < J; j0 += tc, ci++) {
                 const uint8_t *e = idx + (size_t)ci * VXT__INDEX_ENTRY;
                 uint32_t nj = J - j0 < tc ? J - j0 : tc, nk = K - k0 < tc ? K - k0 : tc;
-                uint32_t want[8] = {0, (uint32_t)f, j0, k0, nj, nk, VXT__CODEC_ZLIB, VXT__FILTER_LINE_DELTA};
+                uint32_t want[8] = {0, (uint32_t)f, j0, k0, nj, nk, VXT__CODEC_QUANT_RC, VXT__FILTER_PROFILE};
                 static const char *fn[8] = {"level",   "face",    "cell_j", "cell_k",
                                             "cells_j", "cells_k", "codec",  "filter"};
                 for (int i = 0; i < 8; i++)
                     FAIL_IF(vxt__rd32(e + 4 * i) != want[i], VXT_ERR_CORRUPT,
-                            "prof[%u].%s = %u: expected %u (level 0's tiles in INDX order, zlib, filter 2)",
+                            "prof[%u].%s = %u: expected %u (level 0's tiles in INDX order, codec 5, filter 3)",
                             ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
                 uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
                 uint64_t lines = (uint64_t)nj * nk * L->per_cell[f], raw = 0;
-                FAIL_IF(
-                    !vxt__mul_u64(lines, 1 + 3 * VXT__PROFILE_KNOTS, &raw) || rsize < lines || rsize > raw,
-                    VXT_ERR_CORRUPT, "prof[%u].raw_size = %llu: expected %llu .. %llu (1 to 25 bytes a line)",
-                    ci, (unsigned long long)rsize, (unsigned long long)lines, (unsigned long long)raw);
+                FAIL_IF(!vxt__mul_u64(lines, VXT__PROFILE_LINE_MAX, &raw) || !vxt__add_u64(raw, 5, &raw) ||
+                            rsize < 5 || rsize > raw,
+                        VXT_ERR_CORRUPT, "prof[%u].raw_size = %llu: expected 5 .. %llu (5 + %d bytes a line)",
+                        ci, (unsigned long long)rsize, (unsigned long long)raw, VXT__PROFILE_LINE_MAX);
+                FAIL_IF(csize != rsize, VXT_ERR_CORRUPT,
+                        "prof[%u].stored_size = %llu: expected raw_size %llu (codec 5 is stored as coded)", ci,
+                        (unsigned long long)csize, (unsigned long long)rsize);
                 VXT__FORWARD(check_span(R, "prof", ci, at, off, csize, rsize, data_end));
                 FAIL_IF(!vxt__add_u64(total, lines * sizeof(vxt__profile), &total) ||
                             total > R->opt.max_decoded_bytes,
@@ -364,8 +367,8 @@ static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, 
                                                       k0,
                                                       nj,
                                                       nk,
-                                                      VXT__CODEC_ZLIB,
-                                                      VXT__FILTER_LINE_DELTA,
+                                                      VXT__CODEC_QUANT_RC,
+                                                      VXT__FILTER_PROFILE,
                                                       off,
                                                       csize,
                                                       rsize,

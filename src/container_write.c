@@ -197,9 +197,30 @@ static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uin
     return compress_chunk(t, c, filt, 6, diag);
 }
 
-/* Level 0's depth profiles, one chunk per tile after every table chunk
- * (filter 2, line prediction; zlib 9: most lines of a cloud's box hold no
- * knots, and the planes of counts, positions and value bytes compress apart). */
+/* Level 0's depth profiles, one chunk per tile after every table chunk,
+ * range-coded (codec 5, filter 3: stored as coded, format-spec 13.2). */
+static vxt_result encode_profile_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
+    const vxt__level *L = &t->lv[0];
+    uint32_t J = L->grid[c->face][0];
+    size_t per = L->per_cell[c->face], ncells = (size_t)c->nj * c->nk;
+    const vxt__profile **cells = vxt__malloc(t->ap, ncells * sizeof *cells);
+    VXT__FAIL_IF(!cells, diag, VXT_ERR_NOMEM, "out of memory writing depth profiles");
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++)
+            cells[(size_t)k * c->nj + j] = t->prof[c->face] + ((size_t)(c->k0 + k) * J + c->j0 + j) * per;
+    vxt__buf out = {NULL, 0, 0, t->ap, 0};
+    vxt_result r = vxt__profile_encode(cells, ncells, c->nj, per, &out, t->ap);
+    vxt__free(t->ap, cells);
+    if (r != VXT_OK) {
+        vxt__free(t->ap, out.p);
+        return vxt__fail(diag, r, "out of memory writing depth profiles");
+    }
+    c->data = out.p;
+    c->raw_size = c->size = out.len;
+    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
+    return VXT_OK;
+}
+
 static vxt_result encode_profiles(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
     const vxt__level *L = &t->lv[0];
     uint32_t tc = t->tile_cells;
@@ -207,7 +228,6 @@ static vxt_result encode_profiles(const vxt_texture *t, chunk *ch, vxt_diag *dia
     vxt_result r = VXT_OK;
     for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
         uint32_t J = L->grid[f][0], K = L->grid[f][1];
-        size_t per = L->per_cell[f];
         for (uint32_t k0 = 0; k0 < K && r == VXT_OK; k0 += tc)
             for (uint32_t j0 = 0; j0 < J && r == VXT_OK; j0 += tc) {
                 chunk *c = &ch[ci++];
@@ -217,32 +237,14 @@ static vxt_result encode_profiles(const vxt_texture *t, chunk *ch, vxt_diag *dia
                              k0,
                              J - j0 < tc ? J - j0 : tc,
                              K - k0 < tc ? K - k0 : tc,
-                             VXT__CODEC_ZLIB,
-                             VXT__FILTER_LINE_DELTA,
+                             VXT__CODEC_QUANT_RC,
+                             VXT__FILTER_PROFILE,
                              1,
                              NULL,
                              0,
                              0,
                              0};
-                size_t ncells = (size_t)c->nj * c->nk, knots = 0;
-                const vxt__profile **cells = vxt__malloc(t->ap, ncells * sizeof *cells);
-                if (!cells) return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory writing depth profiles");
-                for (uint32_t k = 0; k < c->nk; k++)
-                    for (uint32_t j = 0; j < c->nj; j++) {
-                        const vxt__profile *p = t->prof[f] + ((size_t)(k0 + k) * J + j0 + j) * per;
-                        cells[(size_t)k * c->nj + j] = p;
-                        knots += vxt__profile_knots(p, per);
-                    }
-                c->raw_size = ncells * per + 3 * knots;
-                uint8_t *raw = vxt__malloc(t->ap, c->raw_size + 1);
-                if (!raw) {
-                    vxt__free(t->ap, cells);
-                    return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory writing depth profiles");
-                }
-                vxt__profile_encode(cells, ncells, per, raw);
-                vxt__free(t->ap, cells);
-                r = compress_chunk(t, c, raw, 9, diag);
-                vxt__free(t->ap, raw);
+                r = encode_profile_chunk(t, c, diag);
             }
     }
     return r;

@@ -26,9 +26,23 @@ static double interp_at(const int *kp, const uint16_t *kv, int n, int i, double 
     return g / VXT__PROFILE_ONE * tau;
 }
 
-static uint16_t quantize(double F, double tau) {
-    double g = F / tau * VXT__PROFILE_ONE + 0.5;
-    return (uint16_t)(g < 0 ? 0 : g > VXT__PROFILE_ONE ? VXT__PROFILE_ONE : g);
+/* A line's values are multiples of 2^shift (format-spec 13.2): the largest
+ * step within the budget eps in tau.  The fit measures its error after
+ * rounding, so the budget still holds.  Measured on the demo cloud at 16
+ * cells, segments p99 |dT| / profile bytes: full 16-bit values 0.0107 / 9.95
+ * MB, steps within eps / 2 0.0107 / 4.63 MB, within eps 0.0105 / 4.19 MB,
+ * within 2 eps 0.0103 / 4.05 MB. */
+static int fit_shift(double tau, double eps) {
+    double step = eps > 0 && tau > 0 ? eps / tau * VXT__PROFILE_ONE : 0;
+    int s = 0;
+    while (s < VXT__PROFILE_SHIFT_MAX && (double)(2u << s) <= step)
+        s++;
+    return s;
+}
+
+static uint16_t quantize(double F, double tau, int shift) {
+    double g = F / tau * VXT__PROFILE_ONE / (double)(1u << shift) + 0.5, top = VXT__PROFILE_ONE >> shift;
+    return (uint16_t)((unsigned)(g < 0 ? 0 : g > top ? top : g) << shift);
 }
 
 /* Worst error of the chord from knot (a, ga) to knot (b, gb) over the samples between. */
@@ -47,7 +61,7 @@ static double span_error(const double *F, double tau, int a, double ga, int b, d
  * where the worse of its two spans is least, a few sweeps (measured: a
  * 12-Gaussian line of tau 1.6 from 0.019 to 0.017 in tau; segments of the
  * demo cloud at 16 cells p99 |dT| 0.0097 to 0.0088, at the same bake time). */
-static void refine(const double *F, double tau, int *kp, uint16_t *kv, int n) {
+static void refine(const double *F, double tau, int shift, int *kp, uint16_t *kv, int n) {
     for (int sweep = 0; sweep < 3; sweep++) {
         int moved = 0;
         for (int m = 0; m < n; m++) {
@@ -56,7 +70,7 @@ static void refine(const double *F, double tau, int *kp, uint16_t *kv, int n) {
             int best = kp[m];
             double best_e = INFINITY;
             for (int x = a + 1; x < b; x++) {
-                double gx = quantize(F[x], tau);
+                double gx = quantize(F[x], tau, shift);
                 double e1 = span_error(F, tau, a, ga, x, gx), e2 = span_error(F, tau, x, gx, b, gb);
                 double e = e1 > e2 ? e1 : e2;
                 if (e < best_e) {
@@ -66,7 +80,7 @@ static void refine(const double *F, double tau, int *kp, uint16_t *kv, int n) {
             }
             moved += best != kp[m];
             kp[m] = best;
-            kv[m] = quantize(F[best], tau);
+            kv[m] = quantize(F[best], tau, shift);
         }
         if (!moved) break;
     }
@@ -76,6 +90,7 @@ void vxt__profile_fit(const double *F, double eps, vxt__profile *p) {
     int kp[VXT__PROFILE_KNOTS], n = 0;
     uint16_t kv[VXT__PROFILE_KNOTS];
     double tau = F[VXT__PROFILE_GRID];
+    int shift = fit_shift(tau, eps);
     while (tau > 0 && n < VXT__PROFILE_KNOTS) {
         int worst = -1;
         double we = eps;
@@ -95,10 +110,10 @@ void vxt__profile_fit(const double *F, double eps, vxt__profile *p) {
             kv[m] = kv[m - 1];
         }
         kp[at] = worst;
-        kv[at] = quantize(F[worst], tau);
+        kv[at] = quantize(F[worst], tau, shift);
         n++;
     }
-    if (n == VXT__PROFILE_KNOTS && tau > 0) refine(F, tau, kp, kv, n);
+    if (n == VXT__PROFILE_KNOTS && tau > 0) refine(F, tau, shift, kp, kv, n);
     for (int m = 0; m < VXT__PROFILE_KNOTS; m++) {
         p->pos[m] = (uint8_t)(m < n ? kp[m] : VXT__PROFILE_GRID);
         p->val[m] = m < n ? kv[m] : (uint16_t)VXT__PROFILE_ONE;
@@ -106,123 +121,6 @@ void vxt__profile_fit(const double *F, double eps, vxt__profile *p) {
     /* F is monotone, so are its rounded knots; keep it so whatever the input did */
     for (int m = 1; m < n; m++)
         if (p->val[m] < p->val[m - 1]) p->val[m] = p->val[m - 1];
-}
-
-/* Knots in use. */
-static int used_knots(const vxt__profile *p) {
-    int m = 0;
-    while (m < VXT__PROFILE_KNOTS && p->pos[m] < VXT__PROFILE_GRID)
-        m++;
-    return m;
-}
-
-/* The prediction of a knot's value at position x from the line before
- * (format-spec 13.2): its G there, in integers so every reader rounds alike. */
-static unsigned predict_value(const vxt__profile *prev, unsigned x) {
-    unsigned x0 = 0, g0 = 0, x1 = VXT__PROFILE_GRID, g1 = VXT__PROFILE_ONE;
-    for (int i = 0; i < VXT__PROFILE_KNOTS; i++) {
-        if (prev->pos[i] <= x) {
-            x0 = prev->pos[i];
-            g0 = prev->val[i];
-        } else {
-            x1 = prev->pos[i];
-            g1 = prev->val[i];
-            break;
-        }
-    }
-    if (x1 <= x0) return g1;
-    return g0 + ((g1 - g0) * (x - x0) + (x1 - x0) / 2) / (x1 - x0);
-}
-
-/* A knot's position predicted from the line before (its knot of the same
- * index) or, past that line's knots, the knot before it. */
-static unsigned predict_pos(const vxt__profile *prev, int prev_used, const vxt__profile *cur, int k) {
-    return k < prev_used ? prev->pos[k] : k ? cur->pos[k - 1] : 0;
-}
-
-static const vxt__profile EMPTY = {{VXT__PROFILE_GRID, VXT__PROFILE_GRID, VXT__PROFILE_GRID,
-                                    VXT__PROFILE_GRID, VXT__PROFILE_GRID, VXT__PROFILE_GRID,
-                                    VXT__PROFILE_GRID, VXT__PROFILE_GRID},
-                                   {VXT__PROFILE_ONE, VXT__PROFILE_ONE, VXT__PROFILE_ONE, VXT__PROFILE_ONE,
-                                    VXT__PROFILE_ONE, VXT__PROFILE_ONE, VXT__PROFILE_ONE, VXT__PROFILE_ONE}};
-
-size_t vxt__profile_knots(const vxt__profile *p, size_t lines) {
-    size_t n = 0;
-    for (size_t i = 0; i < lines; i++)
-        n += (size_t)used_knots(&p[i]);
-    return n;
-}
-
-void vxt__profile_encode(const vxt__profile *const *cells, size_t ncells, size_t per, uint8_t *out) {
-    size_t lines = ncells * per, knots = 0;
-    for (size_t c = 0; c < ncells; c++)
-        knots += vxt__profile_knots(cells[c], per);
-    uint8_t *cnt = out, *pos = out + lines, *hi = pos + knots, *lo = hi + knots;
-    for (size_t c = 0; c < ncells; c++) {
-        const vxt__profile *prev = &EMPTY;
-        int pm = 0;
-        for (size_t i = 0; i < per; i++) {
-            const vxt__profile *p = &cells[c][i];
-            int m = used_knots(p);
-            *cnt++ = (uint8_t)(m - pm);
-            for (int k = 0; k < m; k++) {
-                *pos++ = (uint8_t)(p->pos[k] - predict_pos(prev, pm, p, k));
-                unsigned d = (p->val[k] - predict_value(prev, p->pos[k])) & 0xffffu;
-                *hi++ = (uint8_t)(d >> 8);
-                *lo++ = (uint8_t)d;
-            }
-            prev = p;
-            pm = m;
-        }
-    }
-}
-
-vxt_result vxt__profile_decode(const uint8_t *in, size_t raw, vxt__profile *const *cells, size_t ncells,
-                               size_t per, vxt_diag *diag, const char *where) {
-    size_t lines = ncells * per, knots = 0;
-    VXT__FAIL_IF(raw < lines, diag, VXT_ERR_CORRUPT, "%s: raw_size %zu is less than its %zu lines", where,
-                 raw, lines);
-    /* the counts first: they size the other three planes */
-    for (size_t c = 0, li = 0; c < ncells; c++) {
-        int m = 0;
-        for (size_t i = 0; i < per; i++, li++) {
-            m = (m + in[li]) & 0xff;
-            VXT__FAIL_IF(m > VXT__PROFILE_KNOTS, diag, VXT_ERR_CORRUPT,
-                         "%s, cell %zu, line %zu: %d knots (at most %d)", where, c, i, m, VXT__PROFILE_KNOTS);
-            knots += (size_t)m;
-        }
-    }
-    VXT__FAIL_IF(raw != lines + 3 * knots, diag, VXT_ERR_CORRUPT,
-                 "%s: raw_size %zu, but %zu lines of %zu knots need %zu", where, raw, lines, knots,
-                 lines + 3 * knots);
-    const uint8_t *cnt = in, *pos = in + lines, *hi = pos + knots, *lo = hi + knots;
-    for (size_t c = 0; c < ncells; c++) {
-        const vxt__profile *prev = &EMPTY;
-        int pm = 0;
-        for (size_t i = 0; i < per; i++) {
-            vxt__profile *p = &cells[c][i];
-            int m = (pm + *cnt++) & 0xff;
-            *p = EMPTY;
-            unsigned last_pos = 0, last_val = 0;
-            for (int k = 0; k < m; k++) {
-                unsigned x = (predict_pos(prev, pm, p, k) + *pos++) & 0xffu;
-                VXT__FAIL_IF(!(x > last_pos && x < VXT__PROFILE_GRID), diag, VXT_ERR_CORRUPT,
-                             "%s, cell %zu, line %zu, knot %d: position %u (expected %u .. %d, rising)",
-                             where, c, i, k, x, last_pos + 1, VXT__PROFILE_GRID - 1);
-                p->pos[k] = (uint8_t)x;
-                unsigned v = (predict_value(prev, x) + ((unsigned)*hi++ << 8 | *lo++)) & 0xffffu;
-                VXT__FAIL_IF(v < last_val, diag, VXT_ERR_CORRUPT,
-                             "%s, cell %zu, line %zu, knot %d: value %u below the knot before (%u)", where, c,
-                             i, k, v, last_val);
-                p->val[k] = (uint16_t)v;
-                last_pos = x;
-                last_val = v;
-            }
-            prev = p;
-            pm = m;
-        }
-    }
-    return VXT_OK;
 }
 
 int vxt__profiles_ready(const vxt_texture *t) {

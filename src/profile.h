@@ -18,6 +18,10 @@
 #define VXT__PROFILE_KNOTS 8
 #define VXT__PROFILE_GRID  64
 #define VXT__PROFILE_ONE   65535u
+/* A profile chunk's coded bytes: at most 5 + this a line (format-spec 13.2). */
+#define VXT__PROFILE_LINE_MAX 256
+/* A line's values are multiples of 2^s, s <= this (format-spec 13.2). */
+#define VXT__PROFILE_SHIFT_MAX 15
 /* The knot budget a bake uses when neither profile_error nor max_error is set:
  * p99 |dT| 0.0065 on segments, 0.0046 from inside at 16 cells (docs/benchmarks.md). */
 #define VXT__PROFILE_DEFAULT_ERROR 0.005
@@ -32,7 +36,8 @@ typedef struct vxt__profile {
 /* Fit a profile to F[0 .. GRID], the cumulative tau at fractions i / GRID
  * (F[0] = 0, F[GRID] the line's tau): knots added where the quantized
  * interpolant is worst until it is within eps of every F[i] (in tau) or the
- * knots run out. */
+ * knots run out; values are multiples of the largest power of two within
+ * eps / 2 of tau. */
 void vxt__profile_fit(const double *F, double eps, vxt__profile *p);
 
 /* G at x = s * GRID (0 .. GRID), in units of 1 / ONE. */
@@ -48,13 +53,15 @@ static inline float vxt__profile_at(const vxt__profile *p, float x) {
 
 /* Knots in use over `lines` profiles. */
 size_t vxt__profile_knots(const vxt__profile *p, size_t lines);
-/* A tile's profiles as chunk bytes (format-spec 13.2): `ncells` runs of `per`
- * lines (cells[c]), each line predicted from the one before in its run; out
- * holds per * ncells + 3 x (knots in use) bytes.  Decoding checks the sizes
- * and every knot (which line is wrong goes into the message). */
-void vxt__profile_encode(const vxt__profile *const *cells, size_t ncells, size_t per, uint8_t *out);
-vxt_result vxt__profile_decode(const uint8_t *in, size_t raw, vxt__profile *const *cells, size_t ncells,
-                               size_t per, vxt_diag *diag, const char *where);
+/* A tile's profiles as chunk bytes (format-spec 13.2): ncells cells in tile
+ * order (nj a row), per lines each (cells[c]), range-coded onto out.
+ * Decoding checks every knot and that the stream ends where its bytes do
+ * (which cell, line and knot is wrong goes into the message). */
+vxt_result vxt__profile_encode(const vxt__profile *const *cells, size_t ncells, size_t nj, size_t per,
+                               vxt__buf *out, const vxt_allocator *a);
+vxt_result vxt__profile_decode(const uint8_t *in, size_t n, vxt__profile *const *cells, size_t ncells,
+                               size_t nj, size_t per, const vxt_allocator *a, vxt_diag *diag,
+                               const char *where);
 
 /* Bake the depth profiles of a texture whose level-0 tables are baked
  * (bake.c runs the kind's bake_profiles on opt's threads). */

@@ -5,6 +5,8 @@
  * budget, write / read / stream / skip / lazy agreement, and the reader's
  * refusals of damaged or forged profile data. */
 #include "testutil.h"
+/* the forged profile chunks are range-coded as the library codes them */
+#include "rangecoder.h"
 
 #include <pthread.h>
 #include <zlib.h>
@@ -421,6 +423,37 @@ static size_t find_prof(const uint8_t *b, size_t n) {
     return 0;
 }
 
+/* b with profile chunk k's payload replaced by data (n bytes), every later
+ * offset, the sizes and the CRCs rewritten; its size in *m. */
+static uint8_t *replace_prof_chunk(const uint8_t *b, size_t n, size_t pa, uint32_t k, const uint8_t *data,
+                                   size_t len, size_t *m) {
+    uint32_t count = rd32(b + pa + 16);
+    const uint8_t *e = b + pa + 16 + 24 + 64 * (size_t)k;
+    uint64_t off = rd64(e + 32), cs = rd64(e + 40);
+    *m = n - (size_t)cs + len;
+    uint8_t *f = malloc(*m);
+    memcpy(f, b, (size_t)off + 32);
+    memcpy(f + off + 32, data, len);
+    memcpy(f + off + 32 + len, b + off + 32 + cs, n - (size_t)(off + 32 + cs));
+    wr64(f + off + 24, len); /* the leader's stored size */
+    int64_t shift = (int64_t)len - (int64_t)cs;
+    for (uint32_t q = k; q < count; q++) {
+        uint8_t *eq = f + pa + 16 + 24 + 64 * (size_t)q;
+        if (q == k) {
+            wr64(eq + 40, len);
+            wr64(eq + 48, len);
+            wr32(eq + 56, (uint32_t)crc32(0L, data, (uInt)len));
+        } else {
+            wr64(eq + 32, rd64(eq + 32) + (uint64_t)shift);
+        }
+    }
+    uint64_t plen = rd64(f + pa + 8);
+    wr32(f + pa + 16 + plen, (uint32_t)crc32(0L, f + pa, (uInt)(16 + plen)));
+    wr64(f + 12 + 48, rd64(f + 12 + 48) + (uint64_t)shift); /* data_size */
+    wr32(f + 12 + 60, (uint32_t)crc32(0L, f, 12 + 60));
+    return f;
+}
+
 static void expect_refused(const void *b, size_t n, vxt_result want, const char *needle, const char *what) {
     vxt_texture *t = NULL;
     vxt_diag d;
@@ -445,7 +478,6 @@ static void test_hostile(const vxt_scene *s) {
     size_t pa = find_prof(b, n);
     CHECK(pa > 0);
     if (!pa || !c) return;
-    uint32_t count = rd32(b + pa + 16);
     const uint8_t *e0 = b + pa + 16 + 24;
     size_t pdata = (size_t)rd64(e0 + 32); /* the first profile chunk */
     int refused = 0, tried = 0;
@@ -466,44 +498,30 @@ static void test_hostile(const vxt_scene *s) {
     CHECK(refused == tried);
     for (size_t cut = pdata; cut < n; cut += 97)
         expect_refused(b, cut, VXT_ERR_TRUNCATED, NULL, "truncated profiles");
-    /* a knot out of order with every CRC recomputed: the knot rules refuse it */
-    for (uint32_t k = 0; k < count; k++) {
-        const uint8_t *e = b + pa + 16 + 24 + 64 * (size_t)k;
-        uint64_t off = rd64(e + 32), cs = rd64(e + 40), rs = rd64(e + 48);
-        if (rs < 2) continue;
-        uLongf got = (uLongf)rs;
-        uint8_t *raw = malloc(rs), *z = malloc(compressBound((uLong)rs));
-        if (uncompress(raw, &got, b + off + 32, (uLong)cs) != Z_OK) break;
-        raw[0] = 9; /* the first line's knot count past the 8 a line holds */
-        uLongf zl = compressBound((uLong)rs);
-        compress2(z, &zl, raw, (uLong)rs, 9);
-        /* rebuild the file: this chunk resized, later offsets shifted */
-        size_t m = n - (size_t)cs + zl;
-        uint8_t *f = malloc(m);
-        memcpy(f, b, (size_t)off + 32);
-        memcpy(f + off + 32, z, zl);
-        memcpy(f + off + 32 + zl, b + off + 32 + cs, n - (size_t)(off + 32 + cs));
-        wr64(f + off + 24, zl);
-        int64_t shift = (int64_t)zl - (int64_t)cs;
-        for (uint32_t q = k; q < count; q++) {
-            uint8_t *eq = f + pa + 16 + 24 + 64 * (size_t)q;
-            if (q == k) {
-                wr64(eq + 40, zl);
-                wr32(eq + 56, (uint32_t)crc32(0L, z, (uInt)zl));
-            } else {
-                wr64(eq + 32, rd64(eq + 32) + (uint64_t)shift);
-            }
-        }
-        uint64_t plen = rd64(f + pa + 8);
-        wr32(f + pa + 16 + plen, (uint32_t)crc32(0L, f + pa, (uInt)(16 + plen)));
-        wr64(f + 12 + 48, rd64(f + 12 + 48) + (uint64_t)shift); /* data_size */
-        wr32(f + 12 + 60, (uint32_t)crc32(0L, f, 12 + 60));
-        expect_refused(f, m, VXT_ERR_CORRUPT, "line 0: 9 knots (at most 8)", "forged knot count");
-        free(f);
-        free(raw);
-        free(z);
-        break;
-    }
+    /* forged chunks with every CRC recomputed: the knot rules refuse them */
+    vxt__buf fb = {NULL, 0, 0, NULL, 0};
+    vxt__rc_model *model = malloc(sizeof *model);
+    vxt__rc_enc rc;
+    vxt__rc_enc_init(&rc, &fb);
+    vxt__rc_model_init(model);
+    vxt__rc_put(&rc, model, 0, 18); /* the first line's knot count: zigzag 9, past the 8 a line holds */
+    vxt__rc_enc_flush(&rc);
+    free(model);
+    size_t m = 0;
+    CHECK(!fb.failed);
+    uint8_t *f = replace_prof_chunk(b, n, pa, 0, fb.p, fb.len, &m);
+    free(fb.p);
+    expect_refused(f, m, VXT_ERR_CORRUPT, "cell 0, line 0: knot count = 9 (expected 0 .. 8)",
+                   "forged knot count");
+    free(f);
+    /* a valid chunk with one byte after its stream */
+    uint64_t cs0 = rd64(e0 + 40);
+    uint8_t *longer = calloc(1, (size_t)cs0 + 1);
+    memcpy(longer, b + pdata + 32, (size_t)cs0);
+    f = replace_prof_chunk(b, n, pa, 0, longer, (size_t)cs0 + 1, &m);
+    expect_refused(f, m, VXT_ERR_CORRUPT, "has bytes left after its last line", "a byte after the stream");
+    free(f);
+    free(longer);
     /* the optional-feature bit cleared while the prof block stays */
     memcpy(c, b, n);
     wr64(c + 12 + 16, rd64(c + 12 + 16) & ~(uint64_t)2);
