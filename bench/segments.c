@@ -3,6 +3,7 @@
  * integral and against a fixed-step march of the same field.
  *
  *   vxt_segments [--queries N] [--data DIR] [--cells N,N,...] [--disney-cells N,N,...]
+ *                [--profile-error E]   (the knot budget in tau; default: the bake's)
  *
  * The demo cloud (examples/cloud.scene, closed form): random segments between
  * uniform points of the box, rays from uniform inside points in uniform
@@ -122,6 +123,8 @@ static void measure(const vxt_texture *t, const vxt_source *src, double step, co
     free(got);
 }
 
+static double profile_error; /* --profile-error; 0: the bake's default */
+
 static vxt_texture *bake(const vxt_source *src, int cells, int profiles, size_t *bytes) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
@@ -130,6 +133,7 @@ static vxt_texture *bake(const vxt_source *src, int cells, int profiles, size_t 
     o.levels = 1;
     o.interp = VXT_INTERP_CUBIC;
     o.profiles = profiles;
+    o.profile_error = profile_error;
     vxt_texture *t = NULL;
     vxt_diag d;
     if (vxt_bake(src, &o, &t, &d) != VXT_OK) {
@@ -258,9 +262,11 @@ int main(int argc, char **argv) {
             nc = parse_list(argv[++i], cells, 8);
         else if (!strcmp(argv[i], "--disney-cells") && i + 1 < argc)
             nd = parse_list(argv[++i], dcells, 8);
+        else if (!strcmp(argv[i], "--profile-error") && i + 1 < argc)
+            profile_error = atof(argv[++i]);
         else {
             fprintf(stderr, "usage: vxt_segments [--queries N] [--data DIR] [--scene FILE] [--cells N,N] "
-                            "[--disney-cells N,N]\n");
+                            "[--disney-cells N,N] [--profile-error E]\n");
             return 2;
         }
     }
