@@ -308,7 +308,8 @@ typedef struct vxt_bake_options {
      * inside read tau between two points instead of a share of the chord. */
     int profiles;
     /* Profile knots fit within this error in tau at 64 points of every line
-     * (0: max_error if set, else 0.005). */
+     * (0: max_error if set -- half of it with auto_resolution, whose check
+     * then covers segments too --, else 0.005). */
     double profile_error;
 } vxt_bake_options;
 

@@ -46,6 +46,27 @@ static void make_lines(const vxt_source *src, line *L, int n, uint64_t seed) {
     }
 }
 
+/* Held-out segments between uniform points of the box (o = a, d = b - a),
+ * with their exact optical depth: what a file with depth profiles answers
+ * besides whole lines (bench/segments.c measures the same distribution). */
+static void make_segments(const vxt_source *src, line *L, int n, uint64_t seed) {
+    for (int i = 0; i < n; i++) {
+        double len = 0;
+        for (int k = 0; k < 3; k++) {
+            double w = src->box_max[k] - src->box_min[k];
+            L[i].o[k] = src->box_min[k] + w * vxt_random_uniform(&seed);
+            L[i].d[k] = src->box_min[k] + w * vxt_random_uniform(&seed) - L[i].o[k];
+            len += L[i].d[k] * L[i].d[k];
+        }
+        len = sqrt(len);
+        double u[3] = {0, 0, 0};
+        for (int k = 0; k < 3 && len > 0; k++)
+            u[k] = L[i].d[k] / len;
+        L[i].tau = len > 0 ? vxt_source_integrate(src, L[i].o, u, 0, len) : 0;
+        if (!(L[i].tau >= 0)) L[i].tau = 0;
+    }
+}
+
 static double line_error(vxt_error_metric m, double got, double want) {
     return m == VXT_ERROR_TAU ? fabs(got - want) : fabs(exp(-got) - exp(-want));
 }
@@ -166,7 +187,9 @@ typedef struct written {
     double p99, max, rms;
 } written;
 
-static vxt_result measure_written(vxt_texture *t, const line *lines, int n, double *err, written *w,
+/* Whole lines, or with segs the segments (o to o + d) of a texture with
+ * depth profiles, as the file written from t answers them. */
+static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int segs, double *err, written *w,
                                   vxt_diag *diag) {
     void *buf = NULL;
     size_t size = 0;
@@ -177,7 +200,11 @@ static vxt_result measure_written(vxt_texture *t, const line *lines, int n, doub
     if (r == VXT_OK) {
         double sum = 0, mx = 0;
         for (int i = 0; i < n; i++) {
-            err[i] = line_error(t->error_metric, vxt_trace(back, lines[i].o, lines[i].d, NULL), lines[i].tau);
+            double b[3] = {lines[i].o[0] + lines[i].d[0], lines[i].o[1] + lines[i].d[1],
+                           lines[i].o[2] + lines[i].d[2]};
+            double got = segs ? vxt_trace_segment(back, lines[i].o, b, NULL)
+                              : vxt_trace(back, lines[i].o, lines[i].d, NULL);
+            err[i] = line_error(t->error_metric, got, lines[i].tau);
             sum += err[i] * err[i];
             mx = fmax(mx, err[i]);
         }
@@ -283,6 +310,7 @@ typedef struct chosen {
     written w;
     double budget;
     int cells, angles;
+    written seg; /* with depth profiles: the segments' check */
     char log[2048];
 } chosen;
 
@@ -313,7 +341,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
             double budget = (pairs ? pair_shares[s] : shares[s]) * E;
             written w;
             r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
-            if (r == VXT_OK) r = measure_written(t, check, n, err, &w, diag);
+            if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &w, diag);
             if (r != VXT_OK) break;
             append(C->log, sizeof C->log, "%d/%d E=%.3g: %zu B p99 %.3g; ", o.cells, o.angles, budget,
                    w.bytes, w.p99);
@@ -339,6 +367,57 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
     return r;
 }
 
+/* With depth profiles the target covers segments too.  Their error is set
+ * more by the node grid's spacing (the 16 lines whose shares are blended) than
+ * by the knots: measured on the demo cloud, p99 |dT| 0.017 at 12 cells, 0.011
+ * at 16, 0.009 at 20 at any knot budget up to 0.01 (about n^-1.5).  So the
+ * knots get half the target unless profile_error is set, and when the chosen
+ * grid misses the target on held-out segments, a finer grid is baked (the
+ * same codec budget, whole lines checked again), its cells from that rate,
+ * until one meets it. */
+#define AUTO_SEG_STEPS 4
+static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *opt, const line *check,
+                               const line *segs, int n, double *err, chosen *C, vxt_diag *diag) {
+    const double E = opt->max_error;
+    vxt_bake_options po = *opt;
+    if (!(po.profile_error > 0)) po.profile_error = E / 2;
+    char steps[512] = "";
+    vxt_result r = vxt__bake_profiles(src, C->t, &po, diag);
+    for (int step = 0; r == VXT_OK; step++) {
+        r = measure_written(C->t, segs, n, 1, err, &C->seg, diag);
+        if (r != VXT_OK) break;
+        append(steps, sizeof steps, "%s%d cells: lines p99 %.3g, segments p99 %.3g", step ? "; " : "", C->cells,
+               C->w.p99, C->seg.p99);
+        if (C->seg.p99 <= E && C->w.p99 <= E) break;
+        vxt_bake_options o = *opt;
+        double worst = fmax(C->seg.p99, C->w.p99) / E;
+        int next = (int)ceil(C->cells * pow(worst, 1 / 1.5) * 1.05);
+        o.cells = next > C->cells + 2 ? next : C->cells + 2;
+        o.angles = C->angles;
+        o.auto_resolution = 0;
+        o.profiles = 0;
+        if (step + 1 >= AUTO_SEG_STEPS || level0_values(src, &o, o.cells, o.angles) > AUTO_MAX_VALUES)
+            return vxt__fail(diag, VXT_ERR_LIMIT,
+                             "auto resolution with depth profiles: no grid met p99 <= %g on held-out segments "
+                             "(%s); set --cells and --profile-error instead",
+                             E, steps);
+        vxt_texture *t = NULL;
+        r = vxt__bake_fixed(src, &o, &t, diag);
+        if (r == VXT_OK) r = vxt_texture_set_error_budget(t, opt->error_metric, C->budget);
+        if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &C->w, diag);
+        if (r == VXT_OK) r = vxt__bake_profiles(src, t, &po, diag);
+        if (r != VXT_OK) {
+            vxt_texture_free(t);
+            break;
+        }
+        vxt_texture_free(C->t);
+        C->t = t;
+        C->cells = o.cells;
+    }
+    if (r == VXT_OK) append(C->log, sizeof C->log, "segments: %s; ", steps);
+    return r;
+}
+
 /* The vxt:auto.* keys: the target, the choice, what the written file measured,
  * every estimate and every check. */
 static vxt_result record_choice(const vxt_bake_options *opt, const search *S, const chosen *C, int n) {
@@ -359,6 +438,13 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
     snprintf(buf, sizeof buf, "p99 %.4g, max %.4g, rms %.4g %s on %d other lines, file as written", C->w.p99,
              C->w.max, C->w.rms, what, n);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.measured", buf);
+    if (opt->profiles) {
+        snprintf(buf, sizeof buf,
+                 "p99 %.4g, max %.4g %s on %d held-out segments between uniform points of the box, file as "
+                 "written",
+                 C->seg.p99, C->seg.max, what, n);
+        if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.segments", buf);
+    }
     buf[0] = 0;
     for (int i = 0; i < S->nall; i++)
         append(buf, sizeof buf, "%s%d/%d:%.3g", i ? " " : "", S->all[i].cells, S->all[i].angles,
@@ -386,11 +472,14 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         r = search_grids(src, opt, lines, n, err, S, diag);
     }
     if (r == VXT_OK) r = bake_and_check(src, opt, S, check, n, err, C, diag);
+    if (r == VXT_OK && opt->profiles) {
+        make_segments(src, lines, n, 0x5eed0003u); /* the search's lines are done with */
+        r = fit_segments(src, opt, check, lines, n, err, C, diag);
+    }
     if (r == VXT_OK) {
         r = record_choice(opt, S, C, n);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
     }
-    if (r == VXT_OK && opt->profiles) r = vxt__bake_profiles(src, C->t, opt, diag);
     if (r == VXT_OK)
         *out = C->t;
     else if (C)

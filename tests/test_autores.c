@@ -133,6 +133,73 @@ static void test_meets_target(void) {
     vxt_scene_free(s);
 }
 
+/* p99 |dT| of the file written from t on segments between uniform points of
+ * the unit box the baker never saw, against the closed form. */
+static double written_segments_p99(const vxt_texture *t, const vxt_scene *s) {
+    void *buf = NULL;
+    size_t bytes = 0;
+    vxt_diag d;
+    if (vxt_write_memory(t, &buf, &bytes, &d) != VXT_OK) abort();
+    vxt_texture *r = NULL;
+    if (vxt_open_memory(buf, bytes, NULL, &r, &d) != VXT_OK) abort();
+    enum { N = 6000 };
+    static double e[N];
+    uint64_t rng = 4242;
+    for (int i = 0; i < N; i++) {
+        double a[3], b[3], u[3], len = 0;
+        for (int k = 0; k < 3; k++) {
+            a[k] = vxt_random_uniform(&rng);
+            b[k] = vxt_random_uniform(&rng);
+            len += (b[k] - a[k]) * (b[k] - a[k]);
+        }
+        len = sqrt(len);
+        for (int k = 0; k < 3; k++)
+            u[k] = (b[k] - a[k]) / len;
+        e[i] = fabs(exp(-vxt_trace_segment(r, a, b, NULL)) - exp(-vxt_scene_integrate(s, a, u, 0, len)));
+    }
+    qsort(e, N, sizeof *e, cmp_double);
+    vxt_texture_free(r);
+    free(buf);
+    return e[N * 99 / 100];
+}
+
+/* With depth profiles the target covers segments: checked on held-out
+ * segments, the knots get half of it. */
+static void test_profiles_cover_segments(void) {
+    vxt_scene *s = blob_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.max_error = 0.04;
+    o.auto_resolution = 1;
+    o.auto_rays = 1500;
+    o.levels = 1;
+    o.threads = 2;
+    o.profiles = 1;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    if (!t) {
+        fprintf(stderr, "auto bake with profiles: %s\n", d.message);
+        vxt_scene_free(s);
+        return;
+    }
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    const char *seg = vxt_texture_meta(t, "vxt:auto.segments");
+    double p = written_segments_p99(t, s);
+    printf("auto for p99 |dT| <= 0.04 with profiles: %s cells; p99 on other segments %.4f\n  %s\n  %s\n",
+           vxt_texture_meta(t, "vxt:bake.cells"), p, seg ? seg : "(no vxt:auto.segments)",
+           vxt_texture_meta(t, "vxt:auto.checks"));
+    CHECK(seg != NULL);
+    CHECK(in.profile_error == 0.02);
+    CHECK(p <= 0.04 * 1.15);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
 static void test_refusals(void) {
     vxt_scene *s = blob_scene();
     vxt_source src;
@@ -171,6 +238,7 @@ static void test_refusals(void) {
 int main(int argc, char **argv) {
     TEST_CASE("taps_match_lookups", test_taps_match_lookups());
     TEST_CASE("meets_target", test_meets_target());
+    TEST_CASE("profiles_cover_segments", test_profiles_cover_segments());
     TEST_CASE("refusals", test_refusals());
     return test_report("test_autores");
 }
