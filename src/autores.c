@@ -372,9 +372,9 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
  * by the knots: measured on the demo cloud, p99 |dT| 0.017 at 12 cells, 0.011
  * at 16, 0.009 at 20 at any knot budget up to 0.01 (about n^-1.5).  So the
  * knots get half the target unless profile_error is set, and when the chosen
- * grid misses the target on held-out segments, a finer grid is baked (the
- * same codec budget, whole lines checked again), its cells from that rate,
- * until one meets it. */
+ * grid misses the target on held-out segments, a finer grid is baked (its
+ * cells from that rate, the codec budget 0.7 of the last, whole lines checked
+ * again) until one meets it. */
 #define AUTO_SEG_STEPS 4
 static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *opt, const line *check,
                                const line *segs, int n, double *err, chosen *C, vxt_diag *diag) {
@@ -386,8 +386,8 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
     for (int step = 0; r == VXT_OK; step++) {
         r = measure_written(C->t, segs, n, 1, err, &C->seg, diag);
         if (r != VXT_OK) break;
-        append(steps, sizeof steps, "%s%d cells: lines p99 %.3g, segments p99 %.3g", step ? "; " : "", C->cells,
-               C->w.p99, C->seg.p99);
+        append(steps, sizeof steps, "%s%d cells E=%.3g: lines p99 %.3g, segments p99 %.3g", step ? "; " : "",
+               C->cells, C->budget, C->w.p99, C->seg.p99);
         if (C->seg.p99 <= E && C->w.p99 <= E) break;
         vxt_bake_options o = *opt;
         double worst = fmax(C->seg.p99, C->w.p99) / E;
@@ -401,9 +401,13 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
                              "auto resolution with depth profiles: no grid met p99 <= %g on held-out segments "
                              "(%s); set --cells and --profile-error instead",
                              E, steps);
+        /* the chord's coding error reaches segments too: measured on the demo
+         * cloud (E = 0.01), keeping the budget held segments at 0.011 from 19
+         * to 25 cells */
+        double budget = C->budget * 0.7;
         vxt_texture *t = NULL;
         r = vxt__bake_fixed(src, &o, &t, diag);
-        if (r == VXT_OK) r = vxt_texture_set_error_budget(t, opt->error_metric, C->budget);
+        if (r == VXT_OK) r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
         if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &C->w, diag);
         if (r == VXT_OK) r = vxt__bake_profiles(src, t, &po, diag);
         if (r != VXT_OK) {
@@ -413,6 +417,7 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
         vxt_texture_free(C->t);
         C->t = t;
         C->cells = o.cells;
+        C->budget = budget;
     }
     if (r == VXT_OK) append(C->log, sizeof C->log, "segments: %s; ", steps);
     return r;
