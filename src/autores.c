@@ -397,10 +397,11 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
         o.auto_resolution = 0;
         o.profiles = 0;
         if (step + 1 >= AUTO_SEG_STEPS || level0_values(src, &o, o.cells, o.angles) > AUTO_MAX_VALUES)
-            return vxt__fail(diag, VXT_ERR_LIMIT,
-                             "auto resolution with depth profiles: no grid met p99 <= %g on held-out segments "
-                             "(%s); set --cells and --profile-error instead",
-                             E, steps);
+            return vxt__fail(
+                diag, VXT_ERR_LIMIT,
+                "auto resolution with depth profiles: no grid met p99 <= %g on held-out segments "
+                "(%s); set --cells and --profile-error instead",
+                E, steps);
         /* the chord's coding error reaches segments too: measured on the demo
          * cloud (E = 0.01), keeping the budget held segments at 0.011 from 19
          * to 25 cells */

@@ -143,7 +143,7 @@ static vxt_result decode_into(vxt_texture *t, struct vxt__lazy *z, size_t ci, vo
     z->R.diag = diag;
     size_t ntab = vxt__chunk_count(t);
     vxt_result r = ci < ntab ? vxt__decode_chunk(&z->R, t, ci, z->buf, data, c->nj, &z->cs)
-                             : vxt__decode_profile_chunk(&z->R, t, ci - ntab, z->buf, &z->cs, data);
+                             : vxt__decode_profile_chunk(&z->R, t, ci - ntab, z->buf, data);
     z->R.diag = &z->err; /* never left pointing at a caller's diag */
     return r;
 }

@@ -196,7 +196,7 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
 }
 
 vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
-                                     vxt__chunk_scratch *cs, vxt__profile *tile) {
+                                     vxt__profile *tile) {
     const vxt_chunk_info *c = &t->store->prof_chunks[pi];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size;
@@ -208,7 +208,7 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
             "profile chunk %zu (face %u, cells %u,%u): CRC-32 %08x, prof entry says %08x", pi, c->face, c->j0,
             c->k0, got, c->crc);
     if (!t->prof_resident && !tile) return VXT_OK; /* skip_profiles: checked as an ancillary block is */
-    (void)cs; /* range-coded and stored as coded (codec 5): decoded from the payload itself */
+    /* range-coded and stored as coded (codec 5): decoded from the payload itself */
     const vxt__level *L = &t->lv[0];
     size_t per = L->per_cell[c->face], J = L->grid[c->face][0], ncells = (size_t)c->nj * c->nk;
     vxt__profile **cells = vxt__malloc(R->a, ncells * sizeof *cells);

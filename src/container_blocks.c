@@ -318,8 +318,8 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
 }
 
 /* The prof entries: one per level-0 tile in INDX's order, codec 5 with filter
- * 3 (stored as coded), 5 + at most 256 bytes a line, contiguous after the table chunks up to the end
- * of the data region. */
+ * 3 (stored as coded), 5 + at most 256 bytes a line, contiguous after the
+ * table chunks up to the end of the data region. */
 static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count, uint64_t off,
                                  uint64_t data_end) {
     const vxt__level *L = &t->lv[0];
@@ -344,9 +344,10 @@ static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, 
                 static const char *fn[8] = {"level",   "face",    "cell_j", "cell_k",
                                             "cells_j", "cells_k", "codec",  "filter"};
                 for (int i = 0; i < 8; i++)
-                    FAIL_IF(vxt__rd32(e + 4 * i) != want[i], VXT_ERR_CORRUPT,
-                            "prof[%u].%s = %u: expected %u (level 0's tiles in INDX order, codec 5, filter 3)",
-                            ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
+                    FAIL_IF(
+                        vxt__rd32(e + 4 * i) != want[i], VXT_ERR_CORRUPT,
+                        "prof[%u].%s = %u: expected %u (level 0's tiles in INDX order, codec 5, filter 3)",
+                        ci, fn[i], vxt__rd32(e + 4 * i), want[i]);
                 uint64_t at = vxt__rd64(e + 32), csize = vxt__rd64(e + 40), rsize = vxt__rd64(e + 48);
                 uint64_t lines = (uint64_t)nj * nk * L->per_cell[f], raw = 0;
                 FAIL_IF(!vxt__mul_u64(lines, VXT__PROFILE_LINE_MAX, &raw) || !vxt__add_u64(raw, 5, &raw) ||
@@ -354,8 +355,8 @@ static vxt_result check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, 
                         VXT_ERR_CORRUPT, "prof[%u].raw_size = %llu: expected 5 .. %llu (5 + %d bytes a line)",
                         ci, (unsigned long long)rsize, (unsigned long long)raw, VXT__PROFILE_LINE_MAX);
                 FAIL_IF(csize != rsize, VXT_ERR_CORRUPT,
-                        "prof[%u].stored_size = %llu: expected raw_size %llu (codec 5 is stored as coded)", ci,
-                        (unsigned long long)csize, (unsigned long long)rsize);
+                        "prof[%u].stored_size = %llu: expected raw_size %llu (codec 5 is stored as coded)",
+                        ci, (unsigned long long)csize, (unsigned long long)rsize);
                 VXT__FORWARD(check_span(R, "prof", ci, at, off, csize, rsize, data_end));
                 FAIL_IF(!vxt__add_u64(total, lines * sizeof(vxt__profile), &total) ||
                             total > R->opt.max_decoded_bytes,

@@ -50,7 +50,7 @@ static vxt_result open_reader(reader *R, vxt_texture **out) {
         }
         if ((r = vxt__reader_read(R, c->offset, buf, n, "chunk")) != VXT_OK) break;
         if (ci >= ntab) {
-            r = vxt__decode_profile_chunk(R, t, ci - ntab, buf, &cs, NULL);
+            r = vxt__decode_profile_chunk(R, t, ci - ntab, buf, NULL);
             continue;
         }
         size_t row;

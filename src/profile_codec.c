@@ -88,7 +88,8 @@ static int predict_pos(const nbrs *n, const vxt__profile *cur, int k) {
 /* A knot's value at position x in steps of 2^s: planar over the entry grid
  * (l + u - d) where the tile has all three, else ref's value there. */
 static int64_t predict_step(const nbrs *n, unsigned x, int s) {
-    int64_t v = n->d ? (int64_t)value_at(n->l, x) + value_at(n->u, x) - value_at(n->d, x) : value_at(n->ref, x);
+    int64_t v =
+        n->d ? (int64_t)value_at(n->l, x) + value_at(n->u, x) - value_at(n->d, x) : value_at(n->ref, x);
     v = v < 0 ? 0 : v > VXT__PROFILE_ONE ? VXT__PROFILE_ONE : v;
     int64_t q = (v + ((1 << s) >> 1)) >> s, top = VXT__PROFILE_ONE >> s;
     return q > top ? top : q;

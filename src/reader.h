@@ -71,7 +71,7 @@ void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs);
  * of the face's lines: the lazy cache). */
 struct vxt__profile;
 vxt_result vxt__decode_profile_chunk(vxt__reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
-                                     vxt__chunk_scratch *cs, struct vxt__profile *tile);
+                                     struct vxt__profile *tile);
 /* Where chunk ci of a texture with tables goes: (dst, row_cells). */
 float *vxt__chunk_dst(const vxt_texture *t, size_t ci, size_t *row_cells);
 

@@ -94,7 +94,7 @@ static void finish_chunks(vxt_stream *s) {
 static vxt_result decode_next(vxt_stream *s, const uint8_t *bytes) {
     size_t row, ntab = vxt__chunk_count(s->t);
     if (s->next >= ntab) {
-        vxt_result r = vxt__decode_profile_chunk(&s->R, s->t, s->next - ntab, bytes, &s->cs, NULL);
+        vxt_result r = vxt__decode_profile_chunk(&s->R, s->t, s->next - ntab, bytes, NULL);
         if (r != VXT_OK) return fail(s, r);
         s->next++;
         s->R.bytes_read = s->fed;
