@@ -74,8 +74,10 @@ static void bake_row(bake_job *job, size_t row) {
     for (uint32_t j = 0; j < J; j++) {
         if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
         if (job->profile_eps > 0) {
+            /* the tile row's previous sample is this thread's, baked just before */
+            vxt__profile *out = t->prof[f] + ((size_t)k * J + j) * per_cell;
             job->kind->bake_profiles(t, job->ctx, job->src, f, j, k, job->profile_eps,
-                                     t->prof[f] + ((size_t)k * J + j) * per_cell);
+                                     j % t->tile_cells ? out - per_cell : NULL, out);
             continue;
         }
         float *cell = cell_out(job, f, j, k, c0 + j);

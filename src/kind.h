@@ -77,9 +77,11 @@ typedef struct vxt__kind {
                       uint32_t k, float *out);
     void (*bake_end)(const vxt_texture *t, void *ctx);
     /* The depth profiles of one level-0 spatial sample's lines, within eps in
-     * tau (NULL: the kind stores none). */
+     * tau (NULL: the kind stores none); left: the profiles of the sample before
+     * it in its tile row, whose knot positions it reuses where they fit, or
+     * NULL. */
     void (*bake_profiles)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
-                          uint32_t k, double eps, struct vxt__profile *out);
+                          uint32_t k, double eps, const struct vxt__profile *left, struct vxt__profile *out);
     /* The level-0 samples a lookup at e blends and their weights (at most
      * VXT__MAX_TAPS), from the geometry alone, and the exact value a bake
      * stores at one (ctx from bake_begin): how the resolution search estimates

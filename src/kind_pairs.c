@@ -380,7 +380,7 @@ static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *s
 /* The cumulative tau at the profile grid's fractions of segment pa -> pb:
  * each step integrated exactly (as the table's value is), so F is monotone. */
 static void bake_line_profile(const vxt_source *src, const double pa[3], const double pb[3], double eps,
-                              vxt__profile *out) {
+                              const vxt__profile *near, vxt__profile *out) {
     double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
     double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     double F[VXT__PROFILE_GRID + 1] = {0};
@@ -393,18 +393,19 @@ static void bake_line_profile(const vxt_source *src, const double pa[3], const d
             F[i] = F[i - 1] + (v > 0 ? v : 0);
         }
     }
-    vxt__profile_fit(F, eps, out);
+    vxt__profile_fit(F, eps, near, out);
 }
 
 static void bake_profiles(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
-                          uint32_t k, double eps, vxt__profile *out) {
+                          uint32_t k, double eps, const vxt__profile *left, vxt__profile *out) {
     const pairs_ctx *c = ctx;
     const double *pa = c->pts[f] + 3 * ((size_t)k * t->faces[f].grid[0] + j);
     for (int g = f + 1; g < VXT_FACES; g++) {
         size_t n = (size_t)t->faces[g].grid[0] * t->faces[g].grid[1];
         vxt__profile *o = out + t->lv[0].exit_off[f][g];
         for (size_t i = 0; i < n; i++)
-            bake_line_profile(src, pa, c->pts[g] + 3 * i, eps, &o[i]);
+            bake_line_profile(src, pa, c->pts[g] + 3 * i, eps,
+                              left ? left + t->lv[0].exit_off[f][g] + i : NULL, &o[i]);
     }
 }
 

@@ -6,6 +6,7 @@
 #include "store.h"
 
 #include <math.h>
+#include <string.h>
 
 /* The quantized interpolant through knots kp/kv (n of them, increasing) at
  * sample i, in tau. */
@@ -86,7 +87,44 @@ static void refine(const double *F, double tau, int shift, int *kp, uint16_t *kv
     }
 }
 
-void vxt__profile_fit(const double *F, double eps, vxt__profile *p) {
+/* Worst error of knots kp/kv (n of them) over the samples, in tau. */
+static double fit_error(const double *F, double tau, const int *kp, const uint16_t *kv, int n) {
+    double w = 0;
+    for (int i = 1; i < VXT__PROFILE_GRID; i++)
+        w = fmax(w, fabs(F[i] - interp_at(kp, kv, n, i, tau)));
+    return w;
+}
+
+/* F is monotone, so are its rounded knots; keep them so whatever the input did. */
+static void make_monotone(uint16_t *kv, int n) {
+    for (int m = 1; m < n; m++)
+        if (kv[m] < kv[m - 1]) kv[m] = kv[m - 1];
+}
+
+/* Knots at near's positions, if they fit within eps (or as well as the
+ * line's own n knots, where those missed it) with at most one knot more: the
+ * coder then predicts the positions exactly (format-spec 13.2).  Measured on
+ * the demo cloud at 16 cells: profile bytes 4.18 MB without, 3.98 MB with no
+ * knot more, 3.91 MB with one, 3.87 MB with two; segment errors unchanged
+ * (p99 0.0105 / 0.0106); the Disney cloud's bytes do not move. */
+static int reuse_positions(const double *F, double tau, int shift, double eps, const vxt__profile *near,
+                           int *kp, uint16_t *kv, int n) {
+    int m = 0, np[VXT__PROFILE_KNOTS];
+    uint16_t nv[VXT__PROFILE_KNOTS];
+    while (m < VXT__PROFILE_KNOTS && near->pos[m] < VXT__PROFILE_GRID) {
+        np[m] = near->pos[m];
+        nv[m] = quantize(F[np[m]], tau, shift);
+        m++;
+    }
+    if (m == 0 || m > n + 1) return n;
+    make_monotone(nv, m);
+    if (fit_error(F, tau, np, nv, m) > fmax(eps, fit_error(F, tau, kp, kv, n))) return n;
+    memcpy(kp, np, sizeof np);
+    memcpy(kv, nv, sizeof nv);
+    return m;
+}
+
+void vxt__profile_fit(const double *F, double eps, const vxt__profile *near, vxt__profile *p) {
     int kp[VXT__PROFILE_KNOTS], n = 0;
     uint16_t kv[VXT__PROFILE_KNOTS];
     double tau = F[VXT__PROFILE_GRID];
@@ -114,13 +152,12 @@ void vxt__profile_fit(const double *F, double eps, vxt__profile *p) {
         n++;
     }
     if (n == VXT__PROFILE_KNOTS && tau > 0) refine(F, tau, shift, kp, kv, n);
+    make_monotone(kv, n);
+    if (near && n > 0) n = reuse_positions(F, tau, shift, eps, near, kp, kv, n);
     for (int m = 0; m < VXT__PROFILE_KNOTS; m++) {
         p->pos[m] = (uint8_t)(m < n ? kp[m] : VXT__PROFILE_GRID);
         p->val[m] = m < n ? kv[m] : (uint16_t)VXT__PROFILE_ONE;
     }
-    /* F is monotone, so are its rounded knots; keep it so whatever the input did */
-    for (int m = 1; m < n; m++)
-        if (p->val[m] < p->val[m - 1]) p->val[m] = p->val[m - 1];
 }
 
 int vxt__profiles_ready(const vxt_texture *t) {

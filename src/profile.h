@@ -37,8 +37,9 @@ typedef struct vxt__profile {
  * (F[0] = 0, F[GRID] the line's tau): knots added where the quantized
  * interpolant is worst until it is within eps of every F[i] (in tau) or the
  * knots run out; values are multiples of the largest power of two within
- * eps / 2 of tau. */
-void vxt__profile_fit(const double *F, double eps, vxt__profile *p);
+ * eps of tau.  near (or NULL): a neighbouring line whose knot positions are
+ * taken instead where they fit as well with at most one knot more. */
+void vxt__profile_fit(const double *F, double eps, const vxt__profile *near, vxt__profile *p);
 
 /* G at x = s * GRID (0 .. GRID), in units of 1 / ONE. */
 static inline float vxt__profile_at(const vxt__profile *p, float x) {
