@@ -119,8 +119,8 @@ static int reuse_positions(const double *F, double tau, int shift, double eps, c
     if (m == 0 || m > n + 1) return n;
     make_monotone(nv, m);
     if (fit_error(F, tau, np, nv, m) > fmax(eps, fit_error(F, tau, kp, kv, n))) return n;
-    memcpy(kp, np, sizeof np);
-    memcpy(kv, nv, sizeof nv);
+    memcpy(kp, np, (size_t)m * sizeof *np);
+    memcpy(kv, nv, (size_t)m * sizeof *nv);
     return m;
 }
 
