@@ -109,14 +109,13 @@ static void make_monotone(uint16_t *kv, int n) {
  * (p99 0.0105 / 0.0106); the Disney cloud's bytes do not move. */
 static int reuse_positions(const double *F, double tau, int shift, double eps, const vxt__profile *near,
                            int *kp, uint16_t *kv, int n) {
-    int m = 0, np[VXT__PROFILE_KNOTS];
+    int m = vxt__profile_used(near), np[VXT__PROFILE_KNOTS];
     uint16_t nv[VXT__PROFILE_KNOTS];
-    while (m < VXT__PROFILE_KNOTS && near->pos[m] < VXT__PROFILE_GRID) {
-        np[m] = near->pos[m];
-        nv[m] = quantize(F[np[m]], tau, shift);
-        m++;
-    }
     if (m == 0 || m > n + 1) return n;
+    for (int k = 0; k < m; k++) {
+        np[k] = near->pos[k];
+        nv[k] = quantize(F[np[k]], tau, shift);
+    }
     make_monotone(nv, m);
     if (fit_error(F, tau, np, nv, m) > fmax(eps, fit_error(F, tau, kp, kv, n))) return n;
     memcpy(kp, np, (size_t)m * sizeof *np);

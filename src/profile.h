@@ -52,6 +52,14 @@ static inline float vxt__profile_at(const vxt__profile *p, float x) {
     return x1 > x0 ? g0 + (g1 - g0) * (x - x0) / (x1 - x0) : g1;
 }
 
+/* Knots in use in one profile. */
+static inline int vxt__profile_used(const vxt__profile *p) {
+    int m = 0;
+    while (m < VXT__PROFILE_KNOTS && p->pos[m] < VXT__PROFILE_GRID)
+        m++;
+    return m;
+}
+
 /* Knots in use over `lines` profiles. */
 size_t vxt__profile_knots(const vxt__profile *p, size_t lines);
 /* A tile's profiles as chunk bytes (format-spec 13.2): ncells cells in tile

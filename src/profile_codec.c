@@ -12,18 +12,10 @@
 
 #include <stdio.h>
 
-/* Knots in use. */
-static int used_knots(const vxt__profile *p) {
-    int m = 0;
-    while (m < VXT__PROFILE_KNOTS && p->pos[m] < VXT__PROFILE_GRID)
-        m++;
-    return m;
-}
-
 size_t vxt__profile_knots(const vxt__profile *p, size_t lines) {
     size_t n = 0;
     for (size_t i = 0; i < lines; i++)
-        n += (size_t)used_knots(&p[i]);
+        n += (size_t)vxt__profile_used(&p[i]);
     return n;
 }
 
@@ -75,7 +67,7 @@ static nbrs nbrs_of(const vxt__profile *const *cells, size_t c, size_t nj, size_
     n.u = c >= nj ? cells[c - nj] + i : NULL;
     n.d = n.l && n.u ? cells[c - nj - 1] + i : NULL;
     n.ref = n.l ? n.l : n.u ? n.u : i ? cells[c] + i - 1 : &EMPTY;
-    n.ref_knots = used_knots(n.ref);
+    n.ref_knots = vxt__profile_used(n.ref);
     n.ref_shift = n.ref_knots ? shift_of(n.ref, n.ref_knots) : 0;
     return n;
 }
@@ -115,7 +107,7 @@ static void models_init(models *m) {
 }
 
 static void encode_line(vxt__rc_enc *rc, models *M, const nbrs *n, const vxt__profile *p) {
-    int m = used_knots(p);
+    int m = vxt__profile_used(p);
     vxt__rc_put(rc, &M->count, n->ref_knots, zigzag(m - n->ref_knots));
     if (!m) return;
     int s = shift_of(p, m), ep = 0;

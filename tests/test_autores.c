@@ -53,8 +53,10 @@ static int cmp_double(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
-/* p99 |dT| of the file as written and read back, on this test's own lines. */
-static double written_p99(const vxt_texture *t, const vxt_scene *s, size_t *bytes) {
+/* p99 |dT| of the file as written and read back, against the closed form,
+ * on lines the baker never saw -- or, with segs, on segments between uniform
+ * points of the unit box. */
+static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, size_t *bytes) {
     void *buf = NULL;
     vxt_diag d;
     if (vxt_write_memory(t, &buf, bytes, &d) != VXT_OK) abort();
@@ -63,11 +65,23 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, size_t *byte
     enum { N = 6000 };
     static double e[N];
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    uint64_t rng = 777;
+    uint64_t rng = segs ? 4242 : 777;
     for (int i = 0; i < N; i++) {
-        double o[3], dir[3];
-        vxt_random_line(&rng, lo, hi, o, dir);
-        e[i] = fabs(exp(-vxt_trace(r, o, dir, NULL)) - exp(-vxt_scene_integrate(s, o, dir, 0, INFINITY)));
+        double o[3], dir[3], b[3], len = INFINITY;
+        if (segs) {
+            for (int k = 0; k < 3; k++) {
+                o[k] = vxt_random_uniform(&rng);
+                b[k] = vxt_random_uniform(&rng);
+            }
+            len = sqrt((b[0] - o[0]) * (b[0] - o[0]) + (b[1] - o[1]) * (b[1] - o[1]) +
+                       (b[2] - o[2]) * (b[2] - o[2]));
+            for (int k = 0; k < 3; k++)
+                dir[k] = (b[k] - o[k]) / len;
+        } else {
+            vxt_random_line(&rng, lo, hi, o, dir);
+        }
+        double got = segs ? vxt_trace_segment(r, o, b, NULL) : vxt_trace(r, o, dir, NULL);
+        e[i] = fabs(exp(-got) - exp(-vxt_scene_integrate(s, o, dir, 0, len)));
     }
     qsort(e, N, sizeof *e, cmp_double);
     vxt_texture_free(r);
@@ -100,7 +114,7 @@ static void test_meets_target(void) {
     vxt_info in;
     vxt_texture_info(t, &in);
     size_t bytes = 0;
-    double p = written_p99(t, s, &bytes);
+    double p = written_p99(t, s, 0, &bytes);
     printf("auto for p99 |dT| <= 0.04: %d cells, %d angles, budget %g, %zu bytes; p99 on other lines %.4f\n",
            cells, angles, in.max_error, bytes, p);
     printf("  %s\n  %s\n", vxt_texture_meta(t, "vxt:auto.choice"), vxt_texture_meta(t, "vxt:auto.measured"));
@@ -124,43 +138,13 @@ static void test_meets_target(void) {
         vxt_texture *c = NULL;
         CHECK_RC(vxt_bake(&src, &f, &c, &d), VXT_OK);
         size_t cb = 0;
-        double pc = c ? written_p99(c, s, &cb) : 0;
+        double pc = c ? written_p99(c, s, 0, &cb) : 0;
         printf("  %d cells instead: p99 %.4f (%zu bytes)\n", coarser, pc, cb);
         CHECK(pc > 0.04 * 0.9);
         vxt_texture_free(c);
     }
     vxt_texture_free(t);
     vxt_scene_free(s);
-}
-
-/* p99 |dT| of the file written from t on segments between uniform points of
- * the unit box the baker never saw, against the closed form. */
-static double written_segments_p99(const vxt_texture *t, const vxt_scene *s) {
-    void *buf = NULL;
-    size_t bytes = 0;
-    vxt_diag d;
-    if (vxt_write_memory(t, &buf, &bytes, &d) != VXT_OK) abort();
-    vxt_texture *r = NULL;
-    if (vxt_open_memory(buf, bytes, NULL, &r, &d) != VXT_OK) abort();
-    enum { N = 6000 };
-    static double e[N];
-    uint64_t rng = 4242;
-    for (int i = 0; i < N; i++) {
-        double a[3], b[3], u[3], len = 0;
-        for (int k = 0; k < 3; k++) {
-            a[k] = vxt_random_uniform(&rng);
-            b[k] = vxt_random_uniform(&rng);
-            len += (b[k] - a[k]) * (b[k] - a[k]);
-        }
-        len = sqrt(len);
-        for (int k = 0; k < 3; k++)
-            u[k] = (b[k] - a[k]) / len;
-        e[i] = fabs(exp(-vxt_trace_segment(r, a, b, NULL)) - exp(-vxt_scene_integrate(s, a, u, 0, len)));
-    }
-    qsort(e, N, sizeof *e, cmp_double);
-    vxt_texture_free(r);
-    free(buf);
-    return e[N * 99 / 100];
 }
 
 /* With depth profiles the target covers segments: checked on held-out
@@ -189,7 +173,8 @@ static void test_profiles_cover_segments(void) {
     vxt_info in;
     vxt_texture_info(t, &in);
     const char *seg = vxt_texture_meta(t, "vxt:auto.segments");
-    double p = written_segments_p99(t, s);
+    size_t bytes = 0;
+    double p = written_p99(t, s, 1, &bytes);
     printf("auto for p99 |dT| <= 0.04 with profiles: %s cells; p99 on other segments %.4f\n  %s\n  %s\n",
            vxt_texture_meta(t, "vxt:bake.cells"), p, seg ? seg : "(no vxt:auto.segments)",
            vxt_texture_meta(t, "vxt:auto.checks"));
