@@ -7,9 +7,10 @@
  * Thread safety: a vxt_texture is immutable once vxt_bake() or a vxt_open_*()
  * call returns it.  Every function taking `const vxt_texture *` (lookups,
  * traces, info, writing) may be called from any number of threads at once on
- * the same handle; none of them allocates.  vxt_scene is not thread-safe while
- * it is being built; once built, vxt_scene_density()/vxt_scene_integrate() are
- * read-only and may be called concurrently.  The library has no global state.
+ * the same handle; lookups and traces do not allocate, but for the scratch
+ * block of a sorted vxt_trace_batch (vxt_trace_batch_scratch takes yours).  vxt_scene is not thread-safe
+ * while it is being built; once built, vxt_scene_density()/vxt_scene_integrate() are read-only and may be
+ * called concurrently.  The library has no global state.
  *
  * Conventions.  Every fallible call returns a vxt_result; calls that can fail
  * for more than one reason also take a `vxt_diag *` (NULL if unwanted) naming
@@ -645,9 +646,21 @@ VXT_API double vxt_trace_footprint(const vxt_texture *t, const double origin[3],
 VXT_API double vxt_trace_level(const vxt_texture *t, const double origin[3], const double dir[3],
                                double level, vxt_hit *hit);
 /* Trace n rays: origins and dirs are 3n doubles; tau (n doubles) is required,
- * transmittance (n doubles) optional. */
+ * transmittance (n doubles) optional.  Answers are vxt_trace's bit for bit;
+ * batches of 1024 rays or more over face-pair Catmull-Rom tables above 1 MiB
+ * are looked up in locality order, through one scratch block from the
+ * texture's allocator (vxt_batch_scratch_size; unsorted if refused). */
 VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                              double *tau, double *transmittance);
+/* Bytes of scratch with which a batch of n rays runs sorted (at most about
+ * 11 MB); 0 if it would not sort. */
+VXT_API size_t vxt_batch_scratch_size(const vxt_texture *t, size_t n);
+/* vxt_trace_batch with the caller's scratch and no allocation: sorted in
+ * chunks that fit `size` bytes (any alignment; one call at a time per block),
+ * unsorted if scratch is NULL or too small for 1024 rays. */
+VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const double *origins,
+                                     const double *dirs, double *tau, double *transmittance, void *scratch,
+                                     size_t size);
 /* Optical depth between world points a and b (either inside, outside or on
  * the box; the segment is clipped to it), as vxt_trace answers a ray's part
  * of its chord; a == b or a segment missing the box gives 0. */

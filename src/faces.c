@@ -68,9 +68,10 @@ double vxt__exit_distance(const double lo[3], const double hi[3], const double p
     return isinf(t) ? 0 : t;
 }
 
-int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3], double *t0,
-                  double *t1) {
+int vxt__clip_box_axes(const double lo[3], const double hi[3], const double o[3], const double d[3],
+                       double *t0, double *t1, int *in, int *out) {
     double a = -INFINITY, b = INFINITY;
+    int ia = -1, ib = -1;
     for (int i = 0; i < 3; i++) {
         if (d[i] == 0) {
             if (o[i] < lo[i] || o[i] > hi[i]) return 0;
@@ -78,18 +79,26 @@ int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], con
         }
         double inv = 1.0 / d[i];
         double ta = (lo[i] - o[i]) * inv, tb = (hi[i] - o[i]) * inv;
-        if (ta > tb) {
-            double s = ta;
-            ta = tb;
-            tb = s;
-        }
-        if (ta > a) a = ta;
-        if (tb < b) b = tb;
+        int swap = ta > tb; /* selects: the signs of a random ray's d are coin tosses */
+        double near = swap ? tb : ta, far = swap ? ta : tb;
+        int ga = near > a, gb = far < b;
+        a = ga ? near : a;
+        ia = ga ? i : ia;
+        b = gb ? far : b;
+        ib = gb ? i : ib;
     }
     if (!(a <= b)) return 0;
     *t0 = a;
     *t1 = b;
+    *in = ia < 0 ? -1 : 2 * ia + (d[ia] < 0);
+    *out = ib < 0 ? -1 : 2 * ib + (d[ib] > 0);
     return 1;
+}
+
+int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3], double *t0,
+                  double *t1) {
+    int in, out;
+    return vxt__clip_box_axes(lo, hi, o, d, t0, t1, &in, &out);
 }
 
 int vxt__affine_invert(const double m[12], double out[12]) {
@@ -143,22 +152,36 @@ void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, doub
 }
 
 /* On an edge the other face is nearly tangent: hence least oblique. */
+/* Face f's coordinates of p (clamped to the face) and, if loc, the face-local direction. */
+static void face_coords(const vxt_texture *t, int f, const double p[3], const double dn[3], double *uo,
+                        double *vo, double loc[3]) {
+    const vxt_face_info *F = &t->faces[f];
+    const double *Ti = F->Tinv;
+    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
+    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
+    if (loc)
+        for (int r = 0; r < 3; r++)
+            loc[r] = Ti[r * 4] * dn[0] + Ti[r * 4 + 1] * dn[1] + Ti[r * 4 + 2] * dn[2];
+    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
+    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
+}
+
 int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
                   const double d[3], int *face, double *uo, double *vo, double loc[3]) {
+    /* selects, not branches: which face a random ray enters is a coin toss
+     * the branch predictor would lose */
     int best = -1, on = 0;
     double best_cos = -1;
     for (int f = 0; f < VXT_FACES; f++) {
         int a = f / 2;
         double plane = (f & 1) ? t->hi[a] : t->lo[a];
         double tol = 1e-9 * (t->hi[a] - t->lo[a]);
-        if (fabs(p[a] - plane) > tol) continue;
         double c = (f & 1) ? -dn[a] : dn[a];
-        if (c <= 0) continue;
-        on++;
-        if (c > best_cos) {
-            best_cos = c;
-            best = f;
-        }
+        int hit = (fabs(p[a] - plane) <= tol) & (c > 0);
+        int take = hit & (c > best_cos);
+        on += hit;
+        best = take ? f : best;
+        best_cos = take ? c : best_cos;
     }
     if (best < 0) { /* rounding put the entry point off every face: take the slab axis */
         double bt = -INFINITY;
@@ -172,14 +195,32 @@ int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], c
         }
         if (best < 0) best = 0;
     }
-    const vxt_face_info *F = &t->faces[best];
-    const double *Ti = F->Tinv;
-    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
-    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
-    for (int r = 0; r < 3; r++)
-        loc[r] = Ti[r * 4] * dn[0] + Ti[r * 4 + 1] * dn[1] + Ti[r * 4 + 2] * dn[2];
-    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
-    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
+    face_coords(t, best, p, dn, uo, vo, loc);
     *face = best;
     return on;
+}
+
+int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const double dn[3], const double o[3],
+                    const double d[3], int *face, double *uo, double *vo, double loc[3]) {
+    if (hint >= 0) {
+        /* p on the hinted face and clear of the other four planes: the search
+         * below has one candidate, this one (c > 0 as the clip chose it) */
+        int a = hint / 2, clear = 1;
+        double c = (hint & 1) ? -dn[a] : dn[a];
+        for (int b = 0; b < 3; b++) {
+            double tol = 1e-9 * (t->hi[b] - t->lo[b]);
+            if (b == a)
+                clear &= fabs(p[b] - ((hint & 1) ? t->hi[b] : t->lo[b])) <= tol;
+            else
+                clear &= (p[b] - t->lo[b] > tol) & (t->hi[b] - p[b] > tol);
+        }
+        if (clear && c > 0) {
+            face_coords(t, hint, p, dn, uo, vo, loc);
+            *face = hint;
+            return 1;
+        }
+    }
+    if (loc) return vxt__entry_at(t, p, dn, o, d, face, uo, vo, loc);
+    double scratch[3];
+    return vxt__entry_at(t, p, dn, o, d, face, uo, vo, scratch);
 }

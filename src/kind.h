@@ -23,7 +23,8 @@ typedef struct vxt__axis {
 typedef struct vxt__entry {
     int face, faces_on; /* where the ray enters */
     double u, v, t0, t1, loc[3];
-    double dn[3]; /* object-space unit direction */
+    double dn[3];  /* object-space unit direction */
+    int exit_face; /* the face the clip leaves by (a hint; -1 if none) */
     /* the table that holds its line: face f (the face-pair kind: the lower
      * face of the pair, exit face g), and coordinates x: per-face (u, v, level-0
      * direction a, b); face pairs (u, v on f, u, v on g) */
@@ -67,6 +68,13 @@ typedef struct vxt__kind {
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);
+    /* Batches (batch.c): a locality key below order_count(t) -- lookups in
+     * rising key order read table rows the previous ones left in cache
+     * (order_count NULL or 0: batches keep the callers' order).  Only kinds
+     * whose level-0 lookup reads nothing of an entry but f, g, x and
+     * have_axes have one: a sorted batch keeps those alone. */
+    uint32_t (*order_count)(const vxt_texture *t);
+    uint32_t (*order)(const vxt_texture *t, const vxt__entry *e);
     /* Direction step of level 0 in radians for footprint selection (0: the
      * kind's directions are resolved by its spatial grid). */
     double (*dir_step)(const vxt_texture *t);
@@ -115,6 +123,8 @@ static inline int vxt__format_minor(const vxt_texture *t) {
 #define VXT__OBLIQUE_EXIT 0.17364817766693033
 /* Where a world ray meets the box and its table coordinates (lookup.c). */
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
+/* A ray's part of its chord's tau: all of it, or what lies ahead of an origin inside. */
+double vxt__ray_part(const vxt_texture *t, const vxt__entry *e, double chord);
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
  * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);

@@ -241,7 +241,7 @@ static void table_coords(const vxt_texture *t, const double o[3], const double d
         rd[i] = -d[i];
         rn[i] = -dn[i];
     }
-    vxt__entry_at(t, q, rn, q, rd, &e->f, &e->x[0], &e->x[1], loc);
+    vxt__entry_hint(t, e->exit_face, q, rn, q, rd, &e->f, &e->x[0], &e->x[1], loc);
     vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->x[2], &e->x[3]);
 }
 

@@ -65,10 +65,10 @@ static void layout_level(vxt_texture *t, int l) {
 /* The exit end: of the faces q lies on, the one the reversed ray enters
  * least obliquely; never the entry face (a line cannot enter and leave
  * through one face, but rounding can put both ends on one plane). */
-static void exit_end(const vxt_texture *t, const double q[3], const double dn[3], int f, int *g, double *u,
-                     double *v) {
-    double rn[3] = {-dn[0], -dn[1], -dn[2]}, loc[3];
-    vxt__entry_at(t, q, rn, q, rn, g, u, v, loc);
+static void exit_end(const vxt_texture *t, const double q[3], const double dn[3], int f, int hint, int *g,
+                     double *u, double *v) {
+    double rn[3] = {-dn[0], -dn[1], -dn[2]};
+    vxt__entry_hint(t, hint, q, rn, q, rn, g, u, v, NULL);
     if (*g != f) return;
     int best = f ^ 1; /* the opposite face if q lies on no other */
     for (int h = 0; h < VXT_FACES; h++) {
@@ -97,7 +97,7 @@ static void coords(const vxt_texture *t, const double o[3], const double d[3], c
         q[i] = o[i] + t1 * d[i];
     int g;
     double ug, vg;
-    exit_end(t, q, dn, e->face, &g, &ug, &vg);
+    exit_end(t, q, dn, e->face, e->exit_face, &g, &ug, &vg);
     if (e->face < g) {
         e->f = e->face;
         e->g = g;
@@ -290,6 +290,42 @@ static void prefetch(const vxt_texture *t, vxt__entry *e) {
                 __builtin_prefetch(cell + (size_t)y * row + ax[2].n - 1);
             }
         }
+}
+
+/* Batch order: the pair table, then the entry cell (coarsened so the keys
+ * stay below 2^16): rays of neighbouring entry cells share 12 of their 16
+ * entry nodes, whose exit blocks then come from cache. */
+static int order_shift(const vxt_texture *t, uint32_t *side) {
+    uint32_t g = 1;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++)
+            if (t->lv[0].grid[f][e] > g) g = t->lv[0].grid[f][e];
+    int s = 0;
+    while (15u * ((g + (1u << s) - 1) >> s) * ((g + (1u << s) - 1) >> s) > 65536u)
+        s++;
+    *side = (g + (1u << s) - 1) >> s;
+    return s;
+}
+
+/* Quadrilinear lookups read 8 cache lines, too few for neighbours to share:
+ * sorted they measured slower than prefetched (273 against 175 ns a ray). */
+static uint32_t order_count(const vxt_texture *t) {
+    if (t->interp != VXT_INTERP_CUBIC) return 0;
+    uint32_t side;
+    order_shift(t, &side);
+    return 15u * side * side;
+}
+
+static uint32_t order(const vxt_texture *t, const vxt__entry *e) {
+    const vxt__level *L = &t->lv[0];
+    uint32_t side;
+    int s = order_shift(t, &side), f = e->f;
+    double a = e->x[0] * L->pos_scale[f][0], b = e->x[1] * L->pos_scale[f][1];
+    uint32_t j = a > 0 ? (uint32_t)a >> s : 0, k = b > 0 ? (uint32_t)b >> s : 0;
+    if (j >= side) j = side - 1;
+    if (k >= side) k = side - 1;
+    int pair = f * (11 - f) / 2 + e->g - f - 1; /* (0,1) -> 0 ... (4,5) -> 14 */
+    return ((uint32_t)pair * side + k) * side + j;
 }
 
 static float lookup(const vxt_texture *t, int l, const vxt__entry *e) {
@@ -606,6 +642,8 @@ const vxt__kind vxt__kind_pairs = {
     .lookup = lookup,
     .lookup_checked = lookup_checked,
     .prefetch = prefetch,
+    .order_count = order_count,
+    .order = order,
     .partial = partial,
     .dir_step = dir_step,
     .bake_begin = bake_begin,

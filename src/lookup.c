@@ -1,5 +1,5 @@
-/* The query hot path: interpolated lookups and world-space traces.  Nothing
- * here allocates or writes to the texture. */
+/* The query hot path: interpolated lookups and world-space traces (batches:
+ * batch.c).  Nothing here allocates or writes to the texture. */
 #include "kind.h"
 #include "store.h"
 
@@ -97,6 +97,7 @@ static float lookup_line(const vxt_texture *t, int face, double u, double v, con
     p[face / 2] = t->faces[face].origin[face / 2];
     vxt__entry e;
     memset(&e, 0, sizeof e);
+    e.exit_face = -1;
     e.faces_on = vxt__entry_at(t, p, w, p, w, &e.face, &e.u, &e.v, e.loc);
     double te = vxt__exit_distance(t->lo, t->hi, p, w);
     e.t0 = 0;
@@ -166,12 +167,14 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
         memcpy(d, dir, sizeof d);
     }
     double t0, t1;
+    int in;
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box(t->lo, t->hi, o, d, &t0, &t1) || !(t1 > t0) || !(t1 > 0))
+    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box_axes(t->lo, t->hi, o, d, &t0, &t1, &in, &e->exit_face) ||
+        !(t1 > t0) || !(t1 > 0))
         return 0;
     double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
     double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
-    e->faces_on = vxt__entry_at(t, p, dn, o, d, &e->face, &e->u, &e->v, e->loc);
+    e->faces_on = vxt__entry_hint(t, in, p, dn, o, d, &e->face, &e->u, &e->v, e->loc);
     memcpy(e->dn, dn, sizeof dn);
     e->t0 = t0;
     e->t1 = t1;
@@ -220,8 +223,7 @@ static double chord_part(const vxt_texture *t, const vxt__entry *e, double chord
     return chord * (fb - fa);
 }
 
-/* A ray's part of its chord: all of it, or what lies ahead of an origin inside. */
-static double ray_part(const vxt_texture *t, const vxt__entry *e, double chord) {
+double vxt__ray_part(const vxt_texture *t, const vxt__entry *e, double chord) {
     unsigned flags = 0;
     return e->t0 < 0 ? chord_part(t, e, chord, -e->t0 / (e->t1 - e->t0), 1, &flags) : chord;
 }
@@ -310,60 +312,8 @@ double vxt_trace_level(const vxt_texture *t, const double origin[3], const doubl
     return trace_core(t, origin, dir, INFINITY, hit, &q);
 }
 
-/* Rays a batch handles at once: their entries are found and their table rows
- * requested, then they are looked up.  Lookups are latency-bound (a 256-tap
- * pair lookup touches about 64 cache lines spread over the table). */
-#ifndef BATCH_BLOCK
-#define BATCH_BLOCK 16
-#endif
-#ifndef BATCH_RESIDENT_BYTES
-#define BATCH_RESIDENT_BYTES ((uint64_t)1 << 20)
-#endif
-
-void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
-                     double *transmittance) {
-    const vxt__kind *K = vxt__kind_of(t);
-    /* tables that stay in a core's cache: the prefetch pass would cost more
-     * than it hides (measured 0.73-0.85x of single calls at 0.2-0.4 MB) */
-    uint64_t bytes = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        bytes += vxt__level_face_values(&t->lv[0], f) * sizeof(float);
-    if (vxt__incomplete(t) || !K->prefetch || bytes <= BATCH_RESIDENT_BYTES) {
-        for (size_t i = 0; i < n; i++) {
-            double v = trace_core(t, origins + 3 * i, dirs + 3 * i, INFINITY, NULL, NULL);
-            tau[i] = v;
-            if (transmittance) transmittance[i] = exp(-v);
-        }
-        return;
-    }
-    /* a block's rows are all requested before the first lookup reads them */
-    vxt__entry block[BATCH_BLOCK];
-    int in[BATCH_BLOCK];
-    for (size_t b0 = 0; b0 < n; b0 += BATCH_BLOCK) {
-        size_t m = n - b0 < BATCH_BLOCK ? n - b0 : BATCH_BLOCK;
-        for (size_t k = 0; k < m; k++) {
-            in[k] = vxt__ray_entry(t, origins + 3 * (b0 + k), dirs + 3 * (b0 + k), &block[k]);
-            if (in[k]) K->prefetch(t, &block[k]);
-        }
-        for (size_t k = 0; k < m; k++) {
-            double v = in[k] ? ray_part(t, &block[k], K->lookup(t, 0, &block[k])) : 0;
-            tau[b0 + k] = v;
-            if (transmittance) transmittance[b0 + k] = exp(-v);
-        }
-    }
-}
-
 /* The segment as a ray from a along b - a, up to s = 1. */
 double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit) {
     double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     return trace_core(t, a, d, 1, hit, NULL);
-}
-
-void vxt_trace_segment_batch(const vxt_texture *t, size_t n, const double *a, const double *b, double *tau,
-                             double *transmittance) {
-    for (size_t i = 0; i < n; i++) {
-        double v = vxt_trace_segment(t, a + 3 * i, b + 3 * i, NULL);
-        tau[i] = v;
-        if (transmittance) transmittance[i] = exp(-v);
-    }
 }

@@ -18,6 +18,10 @@ double vxt__exit_distance(const double lo[3], const double hi[3], const double p
  * parameter interval [*t0, *t1]. */
 int vxt__clip_box(const double lo[3], const double hi[3], const double o[3], const double d[3], double *t0,
                   double *t1);
+/* The same, and the faces the clip enters and leaves by (-1 along no axis:
+ * a ray parallel to every slab it is inside of). */
+int vxt__clip_box_axes(const double lo[3], const double hi[3], const double o[3], const double d[3],
+                       double *t0, double *t1, int *in, int *out);
 /* Invert a 3x4 affine map; returns 0 if singular or not finite. */
 int vxt__affine_invert(const double m[12], double out[12]);
 
@@ -116,6 +120,10 @@ static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
  * and the face-local direction.  Returns how many faces hold p. */
 int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
                   const double d[3], int *face, double *uo, double *vo, double loc[3]);
+/* vxt__entry_at, first trying face `hint` (the clip's, or -1): where p lies on
+ * it alone, the answer is that face without the search.  loc may be NULL. */
+int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const double dn[3], const double o[3],
+                    const double d[3], int *face, double *uo, double *vo, double loc[3]);
 /* The sample point of spatial sample (j, k) of face f at level 0, on the face
  * plane exactly and inside the box . */
 void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);

@@ -1,8 +1,8 @@
 /* Face-pair tables (format-spec 4.4, 7.2): values at nodes exact, lines
  * through edges and corners continuous, reversed rays identical, lines in a
  * face plane and hair-long segments defined, convergence order measured on a
- * smooth scene, codec 4 within its bound, streaming and lazy reads, and the
- * reader's rules for the new kind. */
+ * smooth scene, codec 4 within its bound, streaming and lazy reads, sorted
+ * batches, and the reader's rules for the new kind. */
 #include "testutil.h"
 
 #include <zlib.h>
@@ -138,6 +138,120 @@ static void test_reversed_and_degenerate(const vxt_scene *s) {
     /* a zero direction is a miss, not a NaN */
     double z[3] = {0, 0, 0};
     CHECK(vxt_trace(t, o, z, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    vxt_texture_free(t);
+}
+
+/* An allocator that refuses blocks of `limit` bytes or more once armed. */
+typedef struct picky {
+    size_t limit;
+    int armed, refused;
+} picky;
+static void *picky_malloc(void *u, size_t n) {
+    picky *p = u;
+    if (p->armed && n >= p->limit) {
+        p->refused++;
+        return NULL;
+    }
+    return malloc(n);
+}
+static void *picky_realloc(void *u, void *q, size_t n) {
+    (void)u;
+    return realloc(q, n);
+}
+static void picky_free(void *u, void *q) {
+    (void)u;
+    free(q);
+}
+
+/* Rays of every sort a batch meets: from outside, from inside, misses, along
+ * edges and in face planes, axis-parallel, zero. */
+static void batch_rays(int n, double *o, double *d) {
+    uint64_t rng = 7;
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int i = 0; i < n; i++) {
+        double *p = o + 3 * i, *q = d + 3 * i;
+        vxt_random_line(&rng, lo, hi, p, q);
+        switch (i % 8) {
+        case 1: /* from inside */
+            for (int k = 0; k < 3; k++)
+                p[k] = vxt_random_uniform(&rng);
+            break;
+        case 2: /* a miss: pointing away */
+            for (int k = 0; k < 3; k++)
+                q[k] = -q[k];
+            break;
+        case 3: /* along the edge x = 0, y = 0 or in the plane x = 0 */
+            p[0] = 0;
+            p[1] = (i % 16 == 3) ? 0 : vxt_random_uniform(&rng);
+            p[2] = -1;
+            q[0] = 0;
+            q[1] = (i % 16 == 3) ? 0 : 0.3;
+            q[2] = 1;
+            break;
+        case 4: /* axis-parallel */
+            q[0] = q[1] = 0;
+            q[2] = 1;
+            p[2] = -2;
+            break;
+        case 5:
+            if (i % 40 == 5) q[0] = q[1] = q[2] = 0;
+            break;
+        default: break;
+        }
+    }
+}
+
+/* Large batches are looked up in locality order (batch.c): every answer is
+ * vxt_trace's bit for bit, and so it stays when the sort's scratch is refused. */
+static void test_batch_sorted(const vxt_scene *s) {
+    picky pk = {1u << 18, 0, 0}; /* below the scratch of 5000 rays, above any lookup's need */
+    vxt_allocator a = {picky_malloc, picky_realloc, picky_free, &pk};
+    vxt_bake_options opt;
+    vxt_bake_options_init(&opt);
+    opt.param = VXT_PARAM_PAIRS;
+    opt.cells = 12;
+    opt.alloc = &a;
+    vxt_texture *t = test_bake_with(s, &opt);
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    CHECK(in.value_count * 4 > (1u << 20)); /* tables above the size a batch leaves unsorted */
+    enum { N = 5000 };
+    double *o = malloc(sizeof(double) * 3 * N), *d = malloc(sizeof(double) * 3 * N);
+    double *tau = malloc(sizeof(double) * N), *tr = malloc(sizeof(double) * N);
+    batch_rays(N, o, d);
+    for (int pass = 0; pass < 2; pass++) {
+        pk.armed = pass;
+        vxt_trace_batch(t, N, o, d, tau, tr);
+        int same = 1, hits = 0, inside = 0;
+        for (int i = 0; i < N; i++) {
+            vxt_hit h;
+            double x = vxt_trace(t, o + 3 * i, d + 3 * i, &h);
+            if (x != tau[i] || tr[i] != exp(-x)) same = 0;
+            hits += !(h.flags & VXT_HIT_MISS);
+            inside += (h.flags & VXT_HIT_INSIDE) != 0;
+        }
+        printf("batch of %d (%s): %d hits, %d from inside, %s single calls\n", N,
+               pass ? "scratch refused" : "sorted", hits, inside, same ? "identical to" : "DIFFERENT from");
+        CHECK(same);
+        CHECK(hits > N / 2 && inside > N / 16);
+    }
+    CHECK(pk.refused > 0); /* the second pass did go without the scratch */
+    /* the caller's scratch: sized by the library, a misaligned block, too small a block */
+    size_t need = vxt_batch_scratch_size(t, N);
+    CHECK(need > (size_t)N * 40 && need < (size_t)N * 200);
+    CHECK(vxt_batch_scratch_size(t, 100) == 0 && vxt_batch_scratch_size(NULL, N) == 0);
+    char *mine = malloc(need + 1);
+    double *tau2 = malloc(sizeof(double) * N);
+    vxt_trace_batch_scratch(t, N, o, d, tau2, NULL, mine + 1, need);
+    CHECK(memcmp(tau, tau2, sizeof(double) * N) == 0);
+    vxt_trace_batch_scratch(t, N, o, d, tau2, NULL, mine, 100);
+    CHECK(memcmp(tau, tau2, sizeof(double) * N) == 0);
+    free(mine);
+    free(tau2);
+    free(o);
+    free(d);
+    free(tau);
+    free(tr);
     vxt_texture_free(t);
 }
 
@@ -480,6 +594,7 @@ int main(int argc, char **argv) {
     TEST_CASE("levels", test_levels(s));
     TEST_CASE("levels_edges_agree", test_levels_edges_agree(s));
     TEST_CASE("codec5_damage", test_codec5_damage(s));
+    TEST_CASE("batch_sorted", test_batch_sorted(s));
     vxt_scene_free(s);
     TEST_CASE("convergence", test_convergence());
     return test_report("test_pairs");
