@@ -10,7 +10,8 @@
  * directions, and short segments (at most 1/20 of the box).  The Disney cloud
  * (--scale 0.05; exact cell-by-cell voxel integral): shadow rays from uniform
  * inside points toward one light direction, beside a march of the grid at 4
- * and 8 voxels a step.  Error: p99 and max |dT|; cost: ns a query, one
+ * and 8 voxels a step.  Error: p99 and max |dT|; cost: ns a query (single
+ * calls, and through vxt_trace_segment_batch; the march one at a time), one
  * thread, best of three passes.  Bytes: the file with and without profiles.
  * Results: docs/benchmarks.md "Segments and rays from inside". */
 #include "vxt.h"
@@ -95,10 +96,18 @@ static void free_queries(query_set *q) {
     free(q->exact);
 }
 
-/* Error and cost of answering q with texture t (segments) or a march (t NULL, step > 0). */
+/* Error and cost of answering q with texture t (segments; *ns_batch: through
+ * vxt_trace_segment_batch) or a march (t NULL, step > 0; *ns_batch 0). */
 static void measure(const vxt_texture *t, const vxt_source *src, double step, const query_set *q, double *p99,
-                    double *max, double *ns) {
-    double *err = malloc(q->n * sizeof *err), *got = malloc(q->n * sizeof *got), best = 1e30;
+                    double *max, double *ns, double *ns_batch) {
+    double *err = malloc(q->n * sizeof *err), *got = malloc(q->n * sizeof *got), best = 1e30, bbest = 1e30;
+    for (int pass = 0; pass < 3 && t; pass++) {
+        double t0 = now_s();
+        vxt_trace_segment_batch(t, q->n, q->a, q->b, got, NULL);
+        double dt = now_s() - t0;
+        if (dt < bbest) bbest = dt;
+    }
+    *ns_batch = t ? 1e9 * bbest / (double)q->n : 0;
     for (int pass = 0; pass < 3; pass++) {
         double t0 = now_s();
         for (size_t i = 0; i < q->n; i++) {
@@ -174,25 +183,26 @@ static void demo_cloud(const char *scene, const int *cells, int nc, size_t n) {
     for (int k = 0; k < 3; k++)
         make_queries(&src, k, n, NULL, &q[k]);
     printf("### Demo cloud (%zu queries of each kind)\n\n", n);
-    printf("| cells | profiles | file bytes | queries | p99 \\|dT\\| | max \\|dT\\| | ns/query |\n");
-    printf("|---|---|---|---|---|---|---|\n");
+    printf(
+        "| cells | profiles | file bytes | queries | p99 \\|dT\\| | max \\|dT\\| | ns/query | batched |\n");
+    printf("|---|---|---|---|---|---|---|---|\n");
     for (int c = 0; c < nc; c++)
         for (int p = 1; p >= 0; p--) {
             size_t bytes;
             vxt_texture *t = bake(&src, cells[c], p, &bytes);
             for (int k = 0; k < 3; k++) {
-                double p99, max, ns;
-                measure(t, &src, 0, &q[k], &p99, &max, &ns);
-                printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f |\n", cells[c],
-                       p ? "yes" : "no (chord share)", bytes, names[k], p99, max, ns);
+                double p99, max, ns, nb;
+                measure(t, &src, 0, &q[k], &p99, &max, &ns, &nb);
+                printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f | %.0f |\n", cells[c],
+                       p ? "yes" : "no (chord share)", bytes, names[k], p99, max, ns, nb);
             }
             vxt_texture_free(t);
         }
     for (int step = 2; step <= 8; step *= 2)
         for (int k = 0; k < 3; k++) {
-            double p99, max, ns;
-            measure(NULL, &src, step / 128.0, &q[k], &p99, &max, &ns);
-            printf("| march, step 1/%d of the box | - | - | %s | %.4f | %.4f | %.0f |\n", 128 / step,
+            double p99, max, ns, nb;
+            measure(NULL, &src, step / 128.0, &q[k], &p99, &max, &ns, &nb);
+            printf("| march, step 1/%d of the box | - | - | %s | %.4f | %.4f | %.0f | - |\n", 128 / step,
                    names[k], p99, max, ns);
         }
     printf("\n");
@@ -225,22 +235,23 @@ static void disney_cloud(const char *data, const int *cells, int nc, size_t n) {
     make_queries(&src, 3, n, light, &q);
     printf("### Disney cloud, --scale 0.05 (%u x %u x %u voxels): %zu shadow rays toward (0.3, 0.9, 0.3)\n\n",
            dims[0], dims[1], dims[2], n);
-    printf("| method | file bytes | p99 \\|dT\\| | max \\|dT\\| | ns/ray |\n|---|---|---|---|---|\n");
+    printf("| method | file bytes | p99 \\|dT\\| | max \\|dT\\| | ns/ray | batched "
+           "|\n|---|---|---|---|---|---|\n");
     for (int c = 0; c < nc; c++)
         for (int p = 1; p >= 0; p--) {
             size_t bytes;
             vxt_texture *t = bake(&src, cells[c], p, &bytes);
-            double p99, max, ns;
-            measure(t, &src, 0, &q, &p99, &max, &ns);
-            printf("| pairs %d cells, %s | %zu | %.4f | %.4f | %.0f |\n", cells[c],
-                   p ? "profiles" : "chord share", bytes, p99, max, ns);
+            double p99, max, ns, nb;
+            measure(t, &src, 0, &q, &p99, &max, &ns, &nb);
+            printf("| pairs %d cells, %s | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[c],
+                   p ? "profiles" : "chord share", bytes, p99, max, ns, nb);
             vxt_texture_free(t);
         }
     for (int step = 1; step <= 8; step *= 2) {
-        double p99, max, ns;
-        measure(NULL, &src, step * spacing[0], &q, &p99, &max, &ns);
-        printf("| march, %d voxel%s a step | - | %.4f | %.4f | %.0f |\n", step, step > 1 ? "s" : "", p99, max,
-               ns);
+        double p99, max, ns, nb;
+        measure(NULL, &src, step * spacing[0], &q, &p99, &max, &ns, &nb);
+        printf("| march, %d voxel%s a step | - | %.4f | %.4f | %.0f | - |\n", step, step > 1 ? "s" : "", p99,
+               max, ns);
     }
     printf("\n");
     free_queries(&q);

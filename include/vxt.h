@@ -652,8 +652,8 @@ VXT_API double vxt_trace_level(const vxt_texture *t, const double origin[3], con
  * texture's allocator (vxt_batch_scratch_size; unsorted if refused). */
 VXT_API void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                              double *tau, double *transmittance);
-/* Bytes of scratch with which a batch of n rays runs sorted (at most about
- * 11 MB); 0 if it would not sort. */
+/* Bytes of scratch with which a batch of n rays or segments runs sorted (at
+ * most about 15 MB: 116 bytes a query); 0 if it would not sort. */
 VXT_API size_t vxt_batch_scratch_size(const vxt_texture *t, size_t n);
 /* vxt_trace_batch with the caller's scratch and no allocation: sorted in
  * chunks that fit `size` bytes (any alignment; one call at a time per block),
@@ -666,9 +666,13 @@ VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const doubl
  * of its chord; a == b or a segment missing the box gives 0. */
 VXT_API double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit);
 /* vxt_trace_segment for n segments: a and b are 3n doubles; tau required,
- * transmittance optional. */
+ * transmittance optional; sorted as vxt_trace_batch is. */
 VXT_API void vxt_trace_segment_batch(const vxt_texture *t, size_t n, const double *a, const double *b,
                                      double *tau, double *transmittance);
+/* vxt_trace_segment_batch with the caller's scratch (vxt_batch_scratch_size), as
+ * vxt_trace_batch_scratch. */
+VXT_API void vxt_trace_segment_batch_scratch(const vxt_texture *t, size_t n, const double *a, const double *b,
+                                             double *tau, double *transmittance, void *scratch, size_t size);
 
 /* ---- random lines ---------------------------------------------------------- */
 /* Uniform double in [0, 1) from *state (splitmix64: the same sequence on every

@@ -71,8 +71,8 @@ typedef struct vxt__kind {
     /* Batches (batch.c): a locality key below order_count(t) -- lookups in
      * rising key order read table rows the previous ones left in cache
      * (order_count NULL or 0: batches keep the callers' order).  Only kinds
-     * whose level-0 lookup reads nothing of an entry but f, g, x and
-     * have_axes have one: a sorted batch keeps those alone. */
+     * whose level-0 lookup and partial read nothing of an entry but f, g,
+     * face, x and have_axes have one: a sorted batch keeps those alone. */
     uint32_t (*order_count)(const vxt_texture *t);
     uint32_t (*order)(const vxt_texture *t, const vxt__entry *e);
     /* Direction step of level 0 in radians for footprint selection (0: the
@@ -123,8 +123,14 @@ static inline int vxt__format_minor(const vxt_texture *t) {
 #define VXT__OBLIQUE_EXIT 0.17364817766693033
 /* Where a world ray meets the box and its table coordinates (lookup.c). */
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
-/* A ray's part of its chord's tau: all of it, or what lies ahead of an origin inside. */
-double vxt__ray_part(const vxt_texture *t, const vxt__entry *e, double chord);
+/* The fractions [fa, fb] of e's chord (from its entry) that a query from
+ * s = 0 to s = seg_end along it covers (INFINITY: a ray; 1: a segment). */
+void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb);
+/* tau of that part of the chord: the kind's depth profiles when the texture
+ * has them (flags |= VXT_HIT_PROFILE), else the chord's share (exact for
+ * uniform density; VXT_HIT_ESTIMATE). */
+double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb,
+                       unsigned *flags);
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
  * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);

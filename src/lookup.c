@@ -207,11 +207,8 @@ static double footprint_level(const vxt_texture *t, int face, double w_obj, doub
     return l > 0 ? l : 0;
 }
 
-/* tau of the part of the chord between fractions fa < fb of it (from its
- * entry): the kind's depth profiles when the texture has them, else the
- * chord's share (exact for uniform density), flagged VXT_HIT_ESTIMATE. */
-static double chord_part(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb,
-                         unsigned *flags) {
+double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb,
+                       unsigned *flags) {
     if (fa <= 0 && fb >= 1) return chord;
     const vxt__kind *K = vxt__kind_of(t);
     float p;
@@ -223,9 +220,11 @@ static double chord_part(const vxt_texture *t, const vxt__entry *e, double chord
     return chord * (fb - fa);
 }
 
-double vxt__ray_part(const vxt_texture *t, const vxt__entry *e, double chord) {
-    unsigned flags = 0;
-    return e->t0 < 0 ? chord_part(t, e, chord, -e->t0 / (e->t1 - e->t0), 1, &flags) : chord;
+void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb) {
+    double t0 = e->t0, t1 = e->t1;
+    double s0 = t0 > 0 ? t0 : 0, s1 = t1 < seg_end ? t1 : seg_end;
+    *fa = (s0 - t0) / (t1 - t0);
+    *fb = (s1 - t0) / (t1 - t0);
 }
 
 /* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
@@ -275,14 +274,14 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         }
         chord = answer(t, &e, lambda, &used, &flags);
     }
-    double s0 = t0 > 0 ? t0 : 0, s1 = t1 < seg_end ? t1 : seg_end;
-    double fa = (s0 - t0) / (t1 - t0), fb = (s1 - t0) / (t1 - t0);
-    double tau = chord_part(t, &e, chord, fa, fb, &flags);
+    double fa, fb;
+    vxt__chord_span(&e, seg_end, &fa, &fb);
+    double tau = vxt__chord_part(t, &e, chord, fa, fb, &flags);
     if (hit) {
         h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
         h.level = used;
-        h.t_in = s0;
-        h.t_out = s1;
+        h.t_in = t0 > 0 ? t0 : 0;
+        h.t_out = t1 < seg_end ? t1 : seg_end;
         h.face = best;
         h.u = u;
         h.v = v;

@@ -129,16 +129,17 @@ static void test_cloud_accuracy(const vxt_scene *s) {
     vxt_source_from_scene(s, &src);
     vxt_texture *t = bake_cloud(s, 16, 1), *flat = bake_cloud(s, 16, 0);
     enum { N = 4000 };
-    static double ep[N], ee[N], ip[N], ie[N];
+    static double ep[N], ee[N], ip[N], ie[N], A[3 * N], B[3 * N], D[3 * N], one[2][N], many[2][N];
     uint64_t r = 0x5e65;
     unsigned flags_all = ~0u;
     for (int i = 0; i < N; i++) {
-        double a[3], b[3];
+        double *a = A + 3 * i, *b = B + 3 * i;
         inside_point(&r, src.box_min, src.box_max, a);
         inside_point(&r, src.box_min, src.box_max, b);
         double ex = seg_exact(&src, a, b);
         vxt_hit h;
-        ep[i] = fabs(exp(-vxt_trace_segment(t, a, b, &h)) - exp(-ex));
+        one[0][i] = vxt_trace_segment(t, a, b, &h);
+        ep[i] = fabs(exp(-one[0][i]) - exp(-ex));
         flags_all &= h.flags;
         ee[i] = fabs(exp(-vxt_trace_segment(flat, a, b, NULL)) - exp(-ex));
         /* from inside point a in the direction of b, to the box */
@@ -147,8 +148,11 @@ static void test_cloud_accuracy(const vxt_scene *s) {
             far[q] = a[q] + 4 * (b[q] - a[q]) /
                                 sqrt(1e-300 + (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
                                      (b[2] - a[2]) * (b[2] - a[2]));
-        double exr = seg_exact(&src, a, far), d[3] = {far[0] - a[0], far[1] - a[1], far[2] - a[2]};
-        ip[i] = fabs(exp(-vxt_trace(t, a, d, &h)) - exp(-exr));
+        double exr = seg_exact(&src, a, far), *d = D + 3 * i;
+        for (int q = 0; q < 3; q++)
+            d[q] = far[q] - a[q];
+        one[1][i] = vxt_trace(t, a, d, &h);
+        ip[i] = fabs(exp(-one[1][i]) - exp(-exr));
         CHECK((h.flags & VXT_HIT_INSIDE) && (h.flags & VXT_HIT_PROFILE));
         ie[i] = fabs(exp(-vxt_trace(flat, a, d, NULL)) - exp(-exr));
     }
@@ -161,6 +165,12 @@ static void test_cloud_accuracy(const vxt_scene *s) {
      * (0.0090, 0.0095: bench/segments.c) */
     CHECK(seg <= 0.0125 && in <= 0.0105);
     CHECK(seg * 10 < seg_est && in * 10 < in_est);
+    /* batches of this size over these tables run sorted (batch.c): the single
+     * calls' answers bit for bit */
+    CHECK(vxt_batch_scratch_size(t, N) > 0);
+    vxt_trace_segment_batch(t, N, A, B, many[0], NULL);
+    vxt_trace_batch(t, N, A, D, many[1], NULL);
+    CHECK(memcmp(one, many, sizeof one) == 0);
     vxt_texture_free(t);
     vxt_texture_free(flat);
 }
