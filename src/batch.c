@@ -59,7 +59,7 @@ static int query_entry(const vxt_texture *t, const batch_in *in, size_t i, vxt__
 typedef struct sort_scratch {
     vxt__line *line, *out;
     uint32_t *key, *start; /* start: order_count + 1 bucket offsets */
-    uint32_t buckets;
+    uint32_t buckets, param;
 } sort_scratch;
 
 static size_t scratch_bytes(uint32_t buckets, size_t chunk) {
@@ -81,9 +81,10 @@ static size_t chunk_fitting(uint32_t buckets, size_t want, size_t bytes) {
     return c >= SORT_MIN || c == want ? c : 0;
 }
 
-static void scratch_carve(void *block, uint32_t buckets, size_t chunk, sort_scratch *s) {
+static void scratch_carve(void *block, uint32_t buckets, uint32_t param, size_t chunk, sort_scratch *s) {
     uintptr_t p = ((uintptr_t)block + 7) & ~(uintptr_t)7;
     s->buckets = buckets;
+    s->param = param;
     s->line = (vxt__line *)p;
     s->out = s->line + chunk;
     s->key = (uint32_t *)(s->out + chunk);
@@ -110,7 +111,7 @@ static size_t sort_gather(const vxt_texture *t, const batch_in *in, size_t c0, s
         r->f = (uint8_t)e.f;
         r->g = (uint8_t)e.g;
         r->entry_is_g = e.face != e.f;
-        uint32_t k = K->order(t, &e);
+        uint32_t k = K->order(t, &e, s->param);
         s->key[kept++] = k;
         s->start[k + 1]++;
     }
@@ -172,31 +173,33 @@ static int big_tables(const vxt_texture *t) {
     return !vxt__incomplete(t) && bytes > BATCH_RESIDENT_BYTES;
 }
 
-static uint32_t order_buckets(const vxt_texture *t) {
+static uint32_t order_buckets(const vxt_texture *t, uint32_t *param) {
     const vxt__kind *K = vxt__kind_of(t);
-    return K->order_count ? K->order_count(t) : 0;
+    *param = 0;
+    return K->order_count ? K->order_count(t, param) : 0;
 }
 
 /* The order's buckets if a batch of n queries is to be sorted, else 0. */
-static uint32_t sort_buckets(const vxt_texture *t, size_t n) {
-    return n >= SORT_MIN && big_tables(t) ? order_buckets(t) : 0;
+static uint32_t sort_buckets(const vxt_texture *t, size_t n, uint32_t *param) {
+    *param = 0;
+    return n >= SORT_MIN && big_tables(t) ? order_buckets(t, param) : 0;
 }
 
 size_t vxt_batch_scratch_size(const vxt_texture *t, size_t n) {
-    uint32_t buckets = t ? sort_buckets(t, n) : 0;
+    uint32_t param, buckets = t ? sort_buckets(t, n, &param) : 0;
     return buckets ? scratch_bytes(buckets, chunk_for(n)) : 0;
 }
 
 static void batch_run(const vxt_texture *t, size_t n, const batch_in *in, double *tau, double *transmittance,
                       void *scratch, size_t size) {
-    uint32_t buckets = sort_buckets(t, n);
+    uint32_t param, buckets = sort_buckets(t, n, &param);
     size_t chunk = buckets && scratch ? chunk_fitting(buckets, chunk_for(n), size) : 0;
     if (chunk) {
         sort_scratch s;
-        scratch_carve(scratch, buckets, chunk, &s);
+        scratch_carve(scratch, buckets, param, chunk, &s);
         for (size_t c0 = 0; c0 < n; c0 += chunk)
             sort_chunk(t, in, c0, n - c0 < chunk ? n - c0 : chunk, tau, &s);
-    } else if (vxt__kind_of(t)->prefetch && !order_buckets(t) && big_tables(t)) {
+    } else if (vxt__kind_of(t)->prefetch && !order_buckets(t, &param) && big_tables(t)) {
         batch_prefetched(t, n, in, tau);
     } else {
         /* kinds with an order, unsorted (fewer than SORT_MIN queries, or no

@@ -123,10 +123,65 @@ static inline void axis_of(const vxt__level *L, int face, int e, double x, int c
         vxt__axis_linear(f, L->grid[face][e], a);
 }
 
+#if defined(__GNUC__)
+typedef float v4f __attribute__((vector_size(16)));
+/* vxt__axis_cubic_extrap on the four axes at once (grids of 4 nodes or more):
+ * the weights' polynomials as one vector, the same operations in the same
+ * order as the scalar kernel, so both give the same bits. */
+static void cubic_axes4(const vxt__level *L, const vxt__entry *e, vxt__axis ax[4]) {
+    const int face[4] = {e->f, e->f, e->g, e->g};
+    size_t i[4];
+    uint32_t count[4];
+    v4f x;
+    for (int a = 0; a < 4; a++) {
+        count[a] = L->grid[face[a]][a & 1];
+        double top = (double)(count[a] - 1), f = e->x[a] * L->pos_scale[face[a]][a & 1];
+        if (!(f > 0)) f = 0;
+        if (f > top) f = top;
+        i[a] = (size_t)f;
+        if (i[a] > count[a] - 2) i[a] = count[a] - 2;
+        x[a] = (float)(f - (double)i[a]);
+    }
+    v4f x2 = x * x, x3 = x2 * x;
+    v4f wm = 0.5f * (-x3 + 2 * x2 - x), w0 = 0.5f * (3 * x3 - 5 * x2 + 2), w1 = 0.5f * (-3 * x3 + 4 * x2 + x),
+        w2 = 0.5f * (x3 - x2);
+    for (int a = 0; a < 4; a++) {
+        vxt__axis *o = &ax[a];
+        o->n = 4;
+        if (i[a] == 0) {
+            o->i0 = 0;
+            o->w[0] = w0[a] + 3 * wm[a];
+            o->w[1] = w1[a] - 3 * wm[a];
+            o->w[2] = w2[a] + wm[a];
+            o->w[3] = 0;
+        } else if (i[a] == count[a] - 2) {
+            o->i0 = count[a] - 4;
+            o->w[0] = 0;
+            o->w[1] = wm[a] + w2[a];
+            o->w[2] = w0[a] - 3 * w2[a];
+            o->w[3] = w1[a] + 3 * w2[a];
+        } else {
+            o->i0 = i[a] - 1;
+            o->w[0] = wm[a];
+            o->w[1] = w0[a];
+            o->w[2] = w1[a];
+            o->w[3] = w2[a];
+        }
+    }
+}
+#endif
+
 /* The four axes of a lookup at e: entry j, entry k, exit j, exit k. */
 static inline void pair_axes(const vxt_texture *t, const vxt__level *L, const vxt__entry *e,
                              vxt__axis ax[4]) {
     int cubic = t->interp == VXT_INTERP_CUBIC;
+#if defined(__GNUC__)
+    if (cubic && L->grid[e->f][0] >= 4 && L->grid[e->f][1] >= 4 && L->grid[e->g][0] >= 4 &&
+        L->grid[e->g][1] >= 4) {
+        cubic_axes4(L, e, ax);
+        return;
+    }
+#endif
     axis_of(L, e->f, 0, e->x[0], cubic, &ax[0]);
     axis_of(L, e->f, 1, e->x[1], cubic, &ax[1]);
     axis_of(L, e->g, 0, e->x[2], cubic, &ax[2]);
@@ -134,7 +189,6 @@ static inline void pair_axes(const vxt_texture *t, const vxt__level *L, const vx
 }
 
 #if defined(__GNUC__)
-typedef float v4f __attribute__((vector_size(16)));
 static inline v4f load4(const float *p) {
     v4f v;
     memcpy(&v, p, sizeof v); /* unaligned */
@@ -292,40 +346,34 @@ static void prefetch(const vxt_texture *t, vxt__entry *e) {
         }
 }
 
-/* Batch order: the pair table, then the entry cell (coarsened so the keys
- * stay below 2^16): rays of neighbouring entry cells share 12 of their 16
- * entry nodes, whose exit blocks then come from cache. */
-static int order_shift(const vxt_texture *t, uint32_t *side) {
-    uint32_t g = 1;
+/* Batch order: the pair table, then the entry cell (coarsened by 2^shift so
+ * the keys stay below 2^16): rays of neighbouring entry cells share 12 of
+ * their 16 entry nodes, whose exit blocks then come from cache.  Quadrilinear
+ * lookups read 8 cache lines, too few for neighbours to share: sorted they
+ * measured slower than prefetched (273 against 175 ns a ray), so they have
+ * no order.  *param: the side of the coarsened grid and the shift. */
+static uint32_t order_count(const vxt_texture *t, uint32_t *param) {
+    if (t->interp != VXT_INTERP_CUBIC) return 0;
+    uint32_t g = 1, shift = 0, side;
     for (int f = 0; f < VXT_FACES; f++)
         for (int e = 0; e < 2; e++)
             if (t->lv[0].grid[f][e] > g) g = t->lv[0].grid[f][e];
-    int s = 0;
-    while (15u * ((g + (1u << s) - 1) >> s) * ((g + (1u << s) - 1) >> s) > 65536u)
-        s++;
-    *side = (g + (1u << s) - 1) >> s;
-    return s;
-}
-
-/* Quadrilinear lookups read 8 cache lines, too few for neighbours to share:
- * sorted they measured slower than prefetched (273 against 175 ns a ray). */
-static uint32_t order_count(const vxt_texture *t) {
-    if (t->interp != VXT_INTERP_CUBIC) return 0;
-    uint32_t side;
-    order_shift(t, &side);
+    while (side = (g + (1u << shift) - 1) >> shift, 15u * side * side > 65536u)
+        shift++;
+    *param = side << 8 | shift;
     return 15u * side * side;
 }
 
-static uint32_t order(const vxt_texture *t, const vxt__entry *e) {
+static uint32_t order(const vxt_texture *t, const vxt__entry *e, uint32_t param) {
     const vxt__level *L = &t->lv[0];
-    uint32_t side;
-    int s = order_shift(t, &side), f = e->f;
+    uint32_t side = param >> 8, shift = param & 255;
+    int f = e->f;
     double a = e->x[0] * L->pos_scale[f][0], b = e->x[1] * L->pos_scale[f][1];
-    uint32_t j = a > 0 ? (uint32_t)a >> s : 0, k = b > 0 ? (uint32_t)b >> s : 0;
-    if (j >= side) j = side - 1;
-    if (k >= side) k = side - 1;
-    int pair = f * (11 - f) / 2 + e->g - f - 1; /* (0,1) -> 0 ... (4,5) -> 14 */
-    return ((uint32_t)pair * side + k) * side + j;
+    uint32_t j = a > 0 ? (uint32_t)a >> shift : 0, k = b > 0 ? (uint32_t)b >> shift : 0;
+    j = j < side ? j : side - 1;
+    k = k < side ? k : side - 1;
+    uint32_t pair = (uint32_t)(f * (11 - f) / 2 + e->g - f - 1); /* (0,1) -> 0 ... (4,5) -> 14 */
+    return (pair * side + k) * side + j;
 }
 
 static float lookup(const vxt_texture *t, int l, const vxt__entry *e) {
