@@ -222,6 +222,11 @@ double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, 
 
 void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb) {
     double t0 = e->t0, t1 = e->t1;
+    if (t0 >= 0 && t1 <= seg_end && t1 - t0 < INFINITY) { /* the whole chord: what the divisions give */
+        *fa = 0;
+        *fb = 1;
+        return;
+    }
     double s0 = t0 > 0 ? t0 : 0, s1 = t1 < seg_end ? t1 : seg_end;
     *fa = (s0 - t0) / (t1 - t0);
     *fb = (s1 - t0) / (t1 - t0);

@@ -181,16 +181,15 @@ static void *run(void *arg) {
     return NULL;
 }
 
-static void test_threads(void) {
-    vxt_scene *s = test_cloud_scene();
-    vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+static void threads_on(const vxt_texture *t) {
     enum { N = 4000, T = 8 };
     static double o[3 * N], d[3 * N], ref[N], out[T][N];
     uint64_t rng = 4;
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     for (int i = 0; i < N; i++)
         vxt_random_line(&rng, lo, hi, o + 3 * i, d + 3 * i);
-    vxt_trace_batch(t, N, o, d, ref, NULL);
+    for (int i = 0; i < N; i++)
+        ref[i] = vxt_trace(t, o + 3 * i, d + 3 * i, NULL);
     pthread_t th[T];
     job jobs[T];
     for (int i = 0; i < T; i++) {
@@ -201,7 +200,19 @@ static void test_threads(void) {
         pthread_join(th[i], NULL);
     for (int i = 0; i < T; i++)
         CHECK(memcmp(out[i], ref, sizeof ref) == 0);
-    vxt_texture_free(t);
+}
+
+/* Batches on many threads at once: per-face tables (prefetched) and face
+ * pairs above 1 MiB (sorted, each call with its own scratch). */
+static void test_threads(void) {
+    vxt_scene *s = test_cloud_scene();
+    for (int kind = 0; kind < 2; kind++) {
+        vxt_texture *t = kind ? test_bake(s, 12, 0, VXT_PARAM_PAIRS, VXT_SAMPLE_F32, 2)
+                              : test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
+        CHECK(!kind || vxt_batch_scratch_size(t, 4000) > 0); /* the pair batches do sort */
+        threads_on(t);
+        vxt_texture_free(t);
+    }
     vxt_scene_free(s);
 }
 
