@@ -1,5 +1,6 @@
 /* libFuzzer target: the part-file reader (vxt_part_read_memory), and a merge
- * of what it accepts; either refuses with a message or yields a valid part. */
+ * of what it accepts (a ray and a segment through it); either refuses with a
+ * message or yields a valid part. */
 #include "vxt.h"
 
 #include <stdint.h>
@@ -27,7 +28,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             vxt_texture_info(t, &in);
             for (int i = 0; i < 3; i++)
                 o[i] = in.box_min[i] + (o[i] + 1) * 0.5 * (in.box_max[i] - in.box_min[i]) - (i ? 0 : 1);
-            double tau = vxt_trace(t, o, dir, NULL);
+            double tau = vxt_trace(t, o, dir, NULL), c[3], e[3];
+            if (!(tau >= 0)) abort();
+            for (int i = 0; i < 3; i++) { /* a segment inside: the merged profiles, if any */
+                c[i] = in.box_min[i] + 0.3 * (in.box_max[i] - in.box_min[i]);
+                e[i] = in.box_min[i] + 0.8 * (in.box_max[i] - in.box_min[i]);
+            }
+            tau = vxt_trace_segment(t, c, e, NULL);
             if (!(tau >= 0)) abort();
             vxt_texture_free(t);
         }

@@ -26,8 +26,9 @@ typedef struct bake_job {
     uint64_t begin, end, dst_origin; /* dst_origin: the values before cell `begin` */
     float *dst;
     double profile_eps; /* > 0: bake depth profiles within it (profile.h) instead of tables */
+    vxt__profile *pdst; /* with profile_eps: where cell `begin`'s profiles go (NULL: the texture's) */
     atomic_size_t next, done;
-    atomic_int cancel;
+    atomic_int cancel, nomem;
 } bake_job;
 
 uint64_t vxt__cell_index(const vxt_texture *t, int f, uint32_t j, uint32_t k) {
@@ -62,6 +63,51 @@ static float *cell_out(const bake_job *job, int f, uint32_t j, uint32_t k, uint6
     return job->dst + (vxt__cell_values_before(t, c) - job->dst_origin);
 }
 
+/* Where cell c = (f, j, k) of level 0 puts its profiles. */
+static vxt__profile *profile_out(const bake_job *job, int f, uint32_t j, uint32_t k, uint64_t c) {
+    const vxt_texture *t = job->tex;
+    if (!job->pdst) return t->prof[f] + ((size_t)k * t->faces[f].grid[0] + j) * t->lv[0].per_cell[f];
+    return job->pdst + (vxt__cell_values_before(t, c) - job->dst_origin);
+}
+
+/* The profiles of the cell before (f, j, k) in its tile row when a part
+ * starts at (f, j, k): the fit of each cell takes the knots of the one before,
+ * so the tile row is baked from its start, as the whole bake does (into
+ * scratch: its cells are another part's).  NULL if out of memory. */
+static vxt__profile *part_left(const bake_job *job, int f, uint32_t j, uint32_t k, vxt__profile **scratch) {
+    vxt_texture *t = job->tex;
+    uint32_t j0 = j - j % t->tile_cells;
+    size_t per = t->lv[0].per_cell[f];
+    *scratch = vxt__malloc(t->ap, 2 * per * sizeof **scratch);
+    if (!*scratch) return NULL;
+    for (uint32_t i = j0; i < j; i++)
+        job->kind->bake_profiles(t, job->ctx, job->src, f, i, k, job->profile_eps,
+                                 i > j0 ? *scratch + (size_t)((i - 1) & 1) * per : NULL,
+                                 *scratch + (size_t)(i & 1) * per);
+    return *scratch + (size_t)((j - 1) & 1) * per;
+}
+
+/* One row's profiles; the tile row's previous sample is this thread's, baked
+ * just before.  0 if a part's warm-up could not get its scratch. */
+static int profile_row(bake_job *job, int f, uint32_t k, uint64_t c0) {
+    vxt_texture *t = job->tex;
+    uint32_t J = t->faces[f].grid[0];
+    vxt__profile *prev = NULL, *scratch = NULL;
+    for (uint32_t j = 0; j < J; j++) {
+        uint64_t c = c0 + j;
+        if (c < job->begin || c >= job->end) continue; /* another part's */
+        vxt__profile *out = profile_out(job, f, j, k, c), *left = j % t->tile_cells ? prev : NULL;
+        if (left == NULL && j % t->tile_cells && c == job->begin) {
+            left = part_left(job, f, j, k, &scratch);
+            if (!left) return 0;
+        }
+        job->kind->bake_profiles(t, job->ctx, job->src, f, j, k, job->profile_eps, left, out);
+        prev = out;
+    }
+    vxt__free(t->ap, scratch);
+    return 1;
+}
+
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
     int f = 0;
@@ -71,15 +117,12 @@ static void bake_row(bake_job *job, size_t row) {
     uint32_t J = t->faces[f].grid[0];
     size_t per_cell = t->lv[0].per_cell[f];
     uint64_t c0 = vxt__cell_index(t, f, 0, k);
+    if (job->profile_eps > 0) {
+        if (!profile_row(job, f, k, c0)) atomic_store(&job->nomem, 1);
+        return;
+    }
     for (uint32_t j = 0; j < J; j++) {
         if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
-        if (job->profile_eps > 0) {
-            /* the tile row's previous sample is this thread's, baked just before */
-            vxt__profile *out = t->prof[f] + ((size_t)k * J + j) * per_cell;
-            job->kind->bake_profiles(t, job->ctx, job->src, f, j, k, job->profile_eps,
-                                     j % t->tile_cells ? out - per_cell : NULL, out);
-            continue;
-        }
         float *cell = cell_out(job, f, j, k, c0 + j);
         job->kind->bake_cell(t, job->ctx, job->src, f, j, k, cell);
         if (t->type == VXT_SAMPLE_F16) /* keep in memory exactly what a reader will decode */
@@ -167,7 +210,7 @@ static void run_caller(bake_job *job, const vxt_bake_options *opt) {
 }
 
 static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
-                          uint64_t end, float *dst, double profile_eps, vxt_diag *diag) {
+                          uint64_t end, float *dst, double profile_eps, vxt__profile *pdst, vxt_diag *diag) {
     int threads = opt->threads > 0 ? opt->threads : default_threads();
     if (threads > 256) threads = 256;
     bake_job *job = vxt__calloc(opt->alloc, 1, sizeof *job);
@@ -184,6 +227,7 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
     job->end = end;
     job->dst = dst;
     job->profile_eps = profile_eps;
+    job->pdst = pdst;
     job->dst_origin = vxt__cell_values_before(t, begin);
     for (int f = 0; f < VXT_FACES; f++)
         job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];
@@ -191,6 +235,7 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
     atomic_init(&job->next, 0);
     atomic_init(&job->done, 0);
     atomic_init(&job->cancel, 0);
+    atomic_init(&job->nomem, 0);
     pthread_t tid[256];
     int started = 0;
     for (int i = 1; i < threads; i++) { /* if none starts, the caller bakes alone: slower, same bytes */
@@ -203,6 +248,8 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
     vxt_result r = VXT_OK;
     if (atomic_load(&job->cancel))
         r = vxt__fail(diag, VXT_ERR_CANCELLED, "bake cancelled by the progress callback");
+    else if (atomic_load(&job->nomem))
+        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for a part's first tile row of profiles");
     else if (opt->progress)
         opt->progress(opt->progress_user, 1.0);
     job->kind->bake_end(t, job->ctx);
@@ -212,23 +259,35 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
 
 vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
                            uint64_t end, float *dst, vxt_diag *diag) {
-    return run_job(src, t, opt, begin, end, dst, 0, diag);
+    return run_job(src, t, opt, begin, end, dst, 0, NULL, diag);
 }
 
 /* Profiles fit within profile_error, else the table budget (|dT| <= |dtau|
  * for a segment), else the measured default. */
+double vxt__profile_budget(const vxt_bake_options *opt) {
+    return opt->profile_error > 0 ? opt->profile_error
+           : opt->max_error > 0   ? opt->max_error
+                                  : VXT__PROFILE_DEFAULT_ERROR;
+}
+
+vxt_result vxt__bake_profile_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                                   uint64_t begin, uint64_t end, vxt__profile *dst, vxt_diag *diag) {
+    VXT__FAIL_IF(!vxt__kind_of(t)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
+                 "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
+                 vxt_param_name(t->param));
+    return run_job(src, t, opt, begin, end, NULL, vxt__profile_budget(opt), dst, diag);
+}
+
 vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                               vxt_diag *diag) {
     VXT__FAIL_IF(!vxt__kind_of(t)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
                  "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
                  vxt_param_name(t->param));
-    double eps = opt->profile_error > 0 ? opt->profile_error
-                 : opt->max_error > 0   ? opt->max_error
-                                        : VXT__PROFILE_DEFAULT_ERROR;
     VXT__FORWARD(vxt__profiles_alloc(t, diag));
     t->profiles = 1;
-    t->profile_error = eps;
-    return run_job(src, t, opt, 0, vxt__cell_count(t), NULL, eps, diag);
+    t->profile_error = vxt__profile_budget(opt);
+    t->format_minor = vxt__format_minor(t);
+    return vxt__bake_profile_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
 }
 
 vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact, vxt_diag *diag) {

@@ -3,6 +3,7 @@
  * vxt_bake would have made, bit for bit (same tables, then the same levels,
  * metadata and writer). */
 #include "kind.h"
+#include "profile.h"
 
 #include <errno.h>
 #include <math.h>
@@ -11,7 +12,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#define PART_VERSION     1u
+#define PART_VERSION     1u   /* 2: the same, and the depth profiles after the values */
 #define PART_FIXED_BYTES 260u /* the header up to the metadata */
 #define PART_MAX_HEADER  (1u << 20)
 #define PART_MAX_COUNT   65536u
@@ -32,6 +33,8 @@ struct vxt_part {
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
     float *values;
+    vxt__profile *profiles; /* one per value, or NULL: a bake without profiles */
+    double profile_error;
 };
 
 /* ---- the options a part records, in file order ---- */
@@ -156,8 +159,19 @@ void vxt_part_free(vxt_part *p) {
     vxt__free(p->ap, p->meta_key);
     vxt__free(p->ap, p->meta_val);
     vxt__free(p->ap, p->values);
+    vxt__free(p->ap, p->profiles);
     vxt_allocator a = p->alloc;
     vxt__free(p->ap ? &a : NULL, p);
+}
+
+/* The part's lines' depth profiles, as the whole bake fits them. */
+static vxt_result part_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                                vxt_part *P, vxt_diag *diag) {
+    P->profiles = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof *P->profiles);
+    VXT__FAIL_IF(!P->profiles, diag, VXT_ERR_NOMEM, "out of memory for %llu profiles",
+                 (unsigned long long)P->value_count);
+    P->profile_error = vxt__profile_budget(opt);
+    return vxt__bake_profile_cells(src, t, opt, P->cell_begin, P->cell_end, P->profiles, diag);
 }
 
 vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, uint32_t index,
@@ -168,8 +182,6 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
                  "part %u of %u: expected 0 <= index < count <= %u", index, count, PART_MAX_COUNT);
     vxt_bake_options opt;
     VXT__FORWARD(vxt__bake_options_take(src, opt_in, &opt, diag));
-    VXT__FAIL_IF(opt.profiles, diag, VXT_ERR_INVALID_ARG,
-                 "profiles: a bake in parts does not store depth profiles yet (bake it whole)");
     VXT__FAIL_IF(opt.auto_resolution, diag, VXT_ERR_INVALID_ARG,
                  "a part needs the resolution: choose it first (README \"Bakes past one machine\")");
     vxt_part *P = part_new(opt.alloc);
@@ -193,6 +205,7 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
                           (unsigned long long)P->value_count);
     }
     if (r == VXT_OK) r = vxt__bake_cells(src, t, &opt, P->cell_begin, P->cell_end, P->values, diag);
+    if (r == VXT_OK && opt.profiles) r = part_profiles(src, t, &opt, P, diag);
     if (r == VXT_OK) P->fingerprint = fingerprint(P, src);
     vxt_texture_free(t);
     if (r != VXT_OK) {
@@ -251,7 +264,7 @@ static vxt_result header_bytes(const vxt_part *P, vxt__buf *b) {
     uint8_t *h = vxt__buf_grow(b, PART_FIXED_BYTES);
     if (!h) return VXT_ERR_NOMEM;
     memcpy(h, PART_MAGIC, 8);
-    vxt__wr32(h + 8, PART_VERSION);
+    vxt__wr32(h + 8, P->profiles ? 2u : PART_VERSION);
     vxt__wr64(h + 16, P->fingerprint);
     vxt__wr32(h + 24, P->index);
     vxt__wr32(h + 28, P->count);
@@ -314,6 +327,8 @@ vxt_result vxt_part_write_file(const vxt_part *p, const char *path, vxt_diag *di
     vxt__buf b = {NULL, 0, 0, p->ap, 0};
     vxt_result r = header_bytes(p, &b);
     if (r == VXT_OK) r = payload_bytes(p, &b);
+    if (r == VXT_OK && p->profiles)
+        r = vxt__part_profiles_bytes(p->profiles, p->value_count, p->profile_error, &b, p->ap);
     if (r != VXT_OK) {
         vxt__free(p->ap, b.p);
         return vxt__fail(diag, r, "%s: %s", path,
@@ -329,6 +344,7 @@ typedef struct part_reader {
     const char *path;
     const uint8_t *p;
     size_t n, at;
+    uint32_t version;
 } part_reader;
 
 static int take_string(part_reader *R, size_t end, const vxt_part *P, char **out) {
@@ -366,8 +382,9 @@ static vxt_result read_header(part_reader *R, vxt_part *P, size_t *hb_out, vxt_d
                  PART_FIXED_BYTES + 16);
     VXT__FAIL_IF(memcmp(h, PART_MAGIC, 8) != 0, diag, VXT_ERR_MAGIC, "%s: not a vxt part file (magic)",
                  R->path);
-    VXT__FAIL_IF(vxt__rd32(h + 8) != PART_VERSION, diag, VXT_ERR_VERSION,
-                 "%s: part file version %u (this library reads %u)", R->path, vxt__rd32(h + 8), PART_VERSION);
+    R->version = vxt__rd32(h + 8);
+    VXT__FAIL_IF(R->version != PART_VERSION && R->version != 2, diag, VXT_ERR_VERSION,
+                 "%s: part file version %u (this library reads 1 and 2)", R->path, R->version);
     uint32_t hb = vxt__rd32(h + 12);
     VXT__FAIL_IF(hb < PART_FIXED_BYTES + 4 || hb > PART_MAX_HEADER || hb > R->n - 12, diag, VXT_ERR_CORRUPT,
                  "%s: header_bytes %u: expected %u .. %zu", R->path, hb, PART_FIXED_BYTES + 4,
@@ -434,11 +451,24 @@ static vxt_result check_geometry(const part_reader *R, vxt_part *P, vxt_diag *di
     return VXT_OK;
 }
 
+/* Version 2: the profile block after the values, to the end of the file. */
+static vxt_result read_profiles(const part_reader *R, vxt_part *P, size_t at, vxt_diag *diag) {
+    VXT__FAIL_IF(P->opt.param != VXT_PARAM_PAIRS, diag, VXT_ERR_CORRUPT,
+                 "%s: depth profiles in a part of %s tables (only face pairs store them)", R->path,
+                 vxt_param_name(P->opt.param));
+    VXT__FORWARD(vxt__part_profiles_read(R->p + at, R->n - at, P->value_count, P->ap, &P->profiles,
+                                         &P->profile_error, R->path, diag));
+    P->opt.profiles = 1;
+    P->opt.profile_error = P->profile_error;
+    return VXT_OK;
+}
+
 static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_diag *diag) {
-    uint64_t zn = vxt__rd64(R->p + hb);
-    VXT__FAIL_IF(zn != R->n - hb - 12, diag, zn > R->n - hb - 12 ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
-                 "%s: values: %llu compressed bytes declared, %zu in the file", R->path,
-                 (unsigned long long)zn, R->n - hb - 12);
+    uint64_t zn = vxt__rd64(R->p + hb), room = R->n - hb - 12; /* what the values may take */
+    VXT__FAIL_IF(
+        R->version == 1 ? zn != room : zn >= room, diag, zn > room ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
+        "%s: values: %llu compressed bytes declared, %llu in the file%s", R->path, (unsigned long long)zn,
+        (unsigned long long)room, R->version == 1 ? "" : " before the profiles");
     const uint8_t *z = R->p + hb + 8;
     uint32_t crc = (uint32_t)crc32(0, z, (uInt)zn), stored = vxt__rd32(z + zn);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: values CRC-32 %08x, stored %08x", R->path,
@@ -463,14 +493,14 @@ static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_
     VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: values: %s", R->path,
                  r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
                                       : "a value is negative or not finite");
-    return VXT_OK;
+    return R->version == 1 ? VXT_OK : read_profiles(R, P, hb + 12 + (size_t)zn, diag);
 }
 
 static vxt_result read_bytes(const char *name, const void *data, size_t size, const vxt_allocator *alloc,
                              vxt_part **out, vxt_diag *diag) {
     vxt_part *P = part_new(alloc);
     VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "%s: out of memory", name);
-    part_reader R = {name, data, size, 0};
+    part_reader R = {name, data, size, 0, 0};
     size_t hb = 0;
     vxt_result r = read_header(&R, P, &hb, diag);
     if (r == VXT_OK) r = check_geometry(&R, P, diag);
@@ -517,6 +547,8 @@ static const char *differs(const vxt_part *a, const vxt_part *b) {
     if (a->count != b->count) return "the part count";
     if (a->has_transform != b->has_transform || memcmp(a->transform, b->transform, sizeof a->transform))
         return "the transform";
+    if ((a->profiles != NULL) != (b->profiles != NULL) || a->profile_error != b->profile_error)
+        return "the depth profiles";
     if (a->meta_count != b->meta_count) return "the metadata";
     for (size_t i = 0; i < a->meta_count; i++)
         if (strcmp(a->meta_key[i], b->meta_key[i]) || strcmp(a->meta_val[i], b->meta_val[i]))
@@ -526,15 +558,16 @@ static const char *differs(const vxt_part *a, const vxt_part *b) {
 
 /* Each part's cells into the level-0 tables: within a face they are one run. */
 static void place(vxt_texture *t, const vxt_part *P) {
-    uint64_t face_start = 0;
-    const float *src = P->values;
+    uint64_t face_start = 0, done = 0; /* values (and lines) placed */
     for (int f = 0; f < VXT_FACES; f++) {
         uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1], per = t->lv[0].per_cell[f];
         uint64_t b = P->cell_begin > face_start ? P->cell_begin : face_start;
         uint64_t e = P->cell_end < face_start + n ? P->cell_end : face_start + n;
         if (b < e) {
-            memcpy(t->lv[0].tab[f] + (b - face_start) * per, src, (size_t)((e - b) * per) * sizeof(float));
-            src += (e - b) * per;
+            size_t at = (size_t)((b - face_start) * per), m = (size_t)((e - b) * per);
+            memcpy(t->lv[0].tab[f] + at, P->values + done, m * sizeof(float));
+            if (P->profiles) memcpy(t->prof[f] + at, P->profiles + done, m * sizeof(vxt__profile));
+            done += m;
         }
         face_start += n;
     }
@@ -576,6 +609,12 @@ vxt_result vxt_merge_parts(const vxt_part *const *parts, size_t n, vxt_texture *
     vxt_texture *t = NULL;
     VXT__FORWARD(part_geometry(A, &t, diag));
     vxt_result r = vxt__texture_alloc_tables(t, diag);
+    if (r == VXT_OK && A->profiles) {
+        r = vxt__profiles_alloc(t, diag);
+        t->profiles = 1;
+        t->profile_error = A->profile_error;
+        t->format_minor = vxt__format_minor(t);
+    }
     for (size_t i = 0; i < n && r == VXT_OK; i++)
         place(t, parts[i]);
     if (r == VXT_OK) r = vxt__build_levels(t, A->opt.levels, diag);

@@ -76,6 +76,20 @@ vxt_result vxt__profile_decode(const uint8_t *in, size_t n, vxt__profile *const 
  * (bake.c runs the kind's bake_profiles on opt's threads). */
 vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                               vxt_diag *diag);
+/* The knot budget in tau a bake's options give its profiles. */
+double vxt__profile_budget(const vxt_bake_options *opt);
+/* The profiles of level-0 cells [begin, end) into dst (in cell order, per_cell
+ * lines each, as a part holds them), as the whole bake fits them. */
+vxt_result vxt__bake_profile_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                                   uint64_t begin, uint64_t end, vxt__profile *dst, vxt_diag *diag);
+
+/* A part file's profile block (format-spec 12, part_profiles.c): `lines`
+ * profiles and their knot budget appended to b; read back from exactly n
+ * bytes, every knot checked (path names the file in messages). */
+vxt_result vxt__part_profiles_bytes(const vxt__profile *p, uint64_t lines, double eps, vxt__buf *b,
+                                    const vxt_allocator *a);
+vxt_result vxt__part_profiles_read(const uint8_t *p, size_t n, uint64_t lines, const vxt_allocator *a,
+                                   vxt__profile **out, double *eps, const char *path, vxt_diag *diag);
 
 /* Level 0's profile arrays, zeroed (texture.c); and their release. */
 vxt_result vxt__profiles_alloc(vxt_texture *t, vxt_diag *diag);

@@ -261,8 +261,6 @@ expect_refusal "--profiles with direction tables" "applies to face-pair tables" 
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --param hemioct --profiles
 expect_refusal "--profile-error 0" "expects a tau > 0" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --profile-error 0
-expect_refusal "--profiles with --part" "does not store depth profiles yet" \
-  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --profiles --part 0/2
 echo "1 2 3 4 5" > "$W/short.segs"
 expect_refusal "a short segment line" "expected 6 finite numbers 'ax ay az bx by bz'" \
   "$VXT" trace "$W/c.vxt" --segments --rays "$W/short.segs"
@@ -328,6 +326,15 @@ grep -q "part 1 of 3, cells" "$W/part-1.txt" || fail "bake --part: summary line"
 "$VXT" merge "$W/part-2.vxtp" "$W/part-0.vxtp" "$W/part-1.vxtp" -o "$W/merged.vxt" > /dev/null || fail "merge"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/whole.vxt" --cells 6 -q || fail "whole bake"
 cmp -s "$W/merged.vxt" "$W/whole.vxt" || fail "merge: not the bytes of the whole bake"
+# with depth profiles (part file version 2): the same bytes as the whole bake
+for i in 0 1 2; do
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/pp-$i.vxtp" --cells 6 --profiles --part $i/3 -q ||
+    fail "bake --profiles --part $i/3"
+done
+"$VXT" merge "$W/pp-1.vxtp" "$W/pp-2.vxtp" "$W/pp-0.vxtp" -o "$W/pmerged.vxt" > /dev/null || fail "merge with profiles"
+cmp -s "$W/pmerged.vxt" "$W/prof.vxt" || fail "merge with profiles: not the bytes of the whole bake"
+expect_refusal "merge parts with and without profiles" "the depth profiles differs" \
+  "$VXT" merge "$W/pp-0.vxtp" "$W/part-1.vxtp" "$W/part-2.vxtp" -o "$W/m.vxt"
 "$VXT" bake "$SRC/examples/sharp.scene" -o "$W/other-1.vxtp" --cells 6 --part 1/3 -q || fail "bake another part"
 head -c 300 "$W/part-1.vxtp" > "$W/short.vxtp"
 cp "$W/part-1.vxtp" "$W/flip.vxtp"

@@ -2,7 +2,8 @@
  * (../shared/data), both table kinds, flat and coded within an error budget,
  * N = 1, 2, 7 and 64 parts written to files, read back and merged give the
  * bytes vxt_bake writes; the split is balanced; hostile parts (truncated,
- * flipped, of another bake, repeated, missing, a forged range) are refused. */
+ * flipped, of another bake, repeated, missing, a forged range) are refused;
+ * with depth profiles too (part file version 2), a forged knot refused. */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
@@ -121,6 +122,18 @@ static int merged_equals(const vxt_source *src, const vxt_bake_options *o, uint3
     return same;
 }
 
+/* The bytes the whole bake writes, with the metadata merged_equals sets on its parts. */
+static void *whole_bytes(const vxt_source *src, const vxt_bake_options *o, size_t *n) {
+    vxt_texture *t = NULL;
+    void *bytes = NULL;
+    *n = 0;
+    CHECK_RC(vxt_bake(src, o, &t, NULL), VXT_OK);
+    CHECK_RC(vxt_texture_set_meta(t, "vxt:source", "t"), VXT_OK);
+    CHECK_RC(vxt_write_memory(t, &bytes, n, NULL), VXT_OK);
+    vxt_texture_free(t);
+    return bytes;
+}
+
 static void check_source(const source_case *c, int cells_pairs, int cells_face) {
 #ifdef VXT_SANITIZED /* the plain build runs them all; the sanitizers see every path with fewer */
     static const uint32_t counts[] = {1, 7};
@@ -137,12 +150,8 @@ static void check_source(const source_case *c, int cells_pairs, int cells_face) 
             o.tile_cells = 4;
             o.threads = 2;
             o.max_error = coded ? 0.01 : 0;
-            vxt_texture *t = NULL;
-            void *whole = NULL;
             size_t whole_n = 0;
-            CHECK_RC(vxt_bake(&c->src, &o, &t, NULL), VXT_OK);
-            CHECK_RC(vxt_texture_set_meta(t, "vxt:source", "t"), VXT_OK);
-            CHECK_RC(vxt_write_memory(t, &whole, &whole_n, NULL), VXT_OK);
+            void *whole = whole_bytes(&c->src, &o, &whole_n);
             for (size_t k = 0; k < sizeof counts / sizeof *counts; k++) {
                 double imb = 0;
                 int same = merged_equals(&c->src, &o, counts[k], whole, whole_n, &imb);
@@ -153,7 +162,6 @@ static void check_source(const source_case *c, int cells_pairs, int cells_face) 
                 CHECK(counts[k] > 7 || imb < 1.3); /* balanced by values, up to one cell */
             }
             free(whole);
-            vxt_texture_free(t);
         }
 }
 
@@ -297,11 +305,119 @@ static void hostile(void) {
     source_free(&b);
 }
 
+/* ---- depth profiles (part file version 2) ---- */
+static uint64_t rd64le(const uint8_t *p) {
+    uint64_t v = 0;
+    for (int i = 7; i >= 0; i--)
+        v = v << 8 | p[i];
+    return v;
+}
+static void wr_le(uint8_t *p, uint64_t v, int n) {
+    for (int i = 0; i < n; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
+}
+
+/* Part 1 of 3 with its first line's knots out of order: the block
+ * recompressed and its length and CRC rewritten, so only the knot check can
+ * refuse it.  Returns the new size. */
+static size_t forge_knot(const uint8_t *in, size_t n, uint8_t *out) {
+    uint32_t hb = (uint32_t)rd64le(in + 12) & 0xffffffffu;
+    size_t vend = hb + 12 + (size_t)rd64le(in + hb), at = vend + 16;
+    uLongf zn = (uLongf)rd64le(in + vend + 8), raw_n = 1 << 20;
+    uint8_t *raw = malloc(raw_n);
+    CHECK(uncompress(raw, &raw_n, in + at, zn) == Z_OK);
+    raw[0] = 40; /* line 0: knots at positions 40 then 20 */
+    raw[1] = 20;
+    memcpy(out, in, vend + 8);
+    uLongf z2 = compressBound(raw_n);
+    CHECK(compress2(out + at, &z2, raw, raw_n, 6) == Z_OK);
+    wr_le(out + vend + 8, z2, 8);
+    wr_le(out + at + z2, (uint32_t)crc32(0, out + vend, (uInt)(16 + z2)), 4);
+    free(raw);
+    (void)n;
+    return at + z2 + 4;
+}
+
+static void profiles(void) {
+#ifdef VXT_SANITIZED
+    static const uint32_t counts[] = {1, 7};
+#else
+    static const uint32_t counts[] = {1, 3, 7, 64};
+#endif
+    source_case c;
+    source_demo(&c);
+    for (int coded = 0; coded < 2; coded++) {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.param = VXT_PARAM_PAIRS;
+        o.cells = 6;
+        o.tile_cells = 4; /* most parts start inside a tile row: their fit needs the cells before */
+        o.threads = 2;
+        o.profiles = 1;
+        o.max_error = coded ? 0.01 : 0;
+        size_t whole_n = 0;
+        void *whole = whole_bytes(&c.src, &o, &whole_n);
+        for (size_t k = 0; k < sizeof counts / sizeof *counts; k++) {
+            double imb = 0;
+            int same = merged_equals(&c.src, &o, counts[k], whole, whole_n, &imb);
+            printf("demo cloud, pairs with profiles, %s, N = %u: %s (%zu bytes)\n", coded ? "coded" : "flat",
+                   counts[k], same ? "identical" : "DIFFERENT", whole_n);
+            CHECK(same);
+        }
+        free(whole);
+    }
+    /* hostile: every cut and flip of a part's profile block, a forged knot, a mixed set */
+    set3 S;
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = 5;
+    o.profiles = 1;
+    for (uint32_t i = 0; i < 3; i++) {
+        char path[128];
+        part_path(path, sizeof path, i);
+        CHECK_RC(vxt_bake_part(&c.src, &o, i, 3, &S.p[i], NULL), VXT_OK);
+        CHECK_RC(vxt_part_write_file(S.p[i], path, NULL), VXT_OK);
+        S.bytes[i] = file_bytes(path, &S.n[i]);
+        unlink(path);
+    }
+    const uint8_t *b = S.bytes[1];
+    CHECK(b[8] == 2); /* version 2 */
+    uint32_t hb = (uint32_t)rd64le(b + 12) & 0xffffffffu;
+    size_t vend = hb + 12 + (size_t)rd64le(b + hb);
+    vxt_diag d;
+    long accepted = 0, cuts = 0;
+    for (size_t cut = vend; cut < S.n[1]; cut += 7, cuts++)
+        accepted += read_mem(b, cut, &d) == VXT_OK;
+    uint8_t *copy = malloc(S.n[1] + 4096);
+    for (size_t at = vend; at < S.n[1]; at += 5, cuts++) {
+        memcpy(copy, b, S.n[1]);
+        copy[at] ^= 0x11;
+        accepted += read_mem(copy, S.n[1], &d) == VXT_OK;
+    }
+    printf("profile block: %ld cut or flipped copies, %ld accepted\n", cuts, accepted);
+    CHECK(accepted == 0 && cuts > 20);
+    size_t fn = forge_knot(b, S.n[1], copy);
+    CHECK_RC(read_mem(copy, fn, &d), VXT_ERR_CORRUPT);
+    printf("forged knot: %s\n", d.message);
+    CHECK(strstr(d.message, "profiles: line 0, knot 1: position 20 (expected 41 .. 63)") != NULL);
+    set3 flat;
+    make_set(&c.src, 5, &flat);
+    const vxt_part *mixed[3] = {S.p[0], flat.p[1], S.p[2]};
+    vxt_texture *t = NULL;
+    CHECK_RC(vxt_merge_parts(mixed, 3, &t, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "the depth profiles differs") != NULL);
+    free(copy);
+    free_set(&S);
+    free_set(&flat);
+    source_free(&c);
+}
+
 int main(int argc, char **argv) {
     snprintf(tmpdir, sizeof tmpdir, "/tmp/vxt_parts_XXXXXX");
     if (!mkdtemp(tmpdir)) return 1;
     TEST_CASE("merge_identical", merge_identical());
     TEST_CASE("hostile", hostile());
+    TEST_CASE("profiles", profiles());
     rmdir(tmpdir);
     return test_report("test_parts");
 }

@@ -559,9 +559,11 @@ static void test_refused_options(const vxt_scene *s) {
     o.profile_error = -1;
     CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
     o.profile_error = 0;
-    vxt_part *p = NULL;
+    vxt_part *p = NULL; /* parts store profiles (test_parts.profiles), of face pairs only */
+    o.param = VXT_PARAM_HEMIOCT;
     CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
-    CHECK(strstr(d.message, "profiles") != NULL);
+    CHECK(strstr(d.message, "face-pair") != NULL);
+    CHECK(p == NULL);
 }
 
 int main(int argc, char **argv) {

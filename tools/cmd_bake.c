@@ -243,8 +243,6 @@ int cmd_bake(int argc, char **argv) {
     if (have_perr) o.profiles = 1;
     if (o.profiles && o.param != VXT_PARAM_PAIRS)
         die_usage("%s", "--profiles applies to face-pair tables (--param pairs), not to direction tables");
-    if (o.profiles && have_part)
-        die_usage("%s", "--profiles: a bake in parts does not store depth profiles yet (bake it whole)");
     if (o.param == VXT_PARAM_PAIRS && have_angles)
         die_usage("%s", "--angles applies to direction tables (--param hemioct or paper), not to face pairs");
     if (o.param != VXT_PARAM_PAIRS && !have_cells) o.cells = 32;
