@@ -151,7 +151,6 @@ void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, doub
         p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
 }
 
-/* On an edge the other face is nearly tangent: hence least oblique. */
 /* Face f's coordinates of p (clamped to the face) and, if loc, the face-local direction. */
 static void face_coords(const vxt_texture *t, int f, const double p[3], const double dn[3], double *uo,
                         double *vo, double loc[3]) {
@@ -166,6 +165,7 @@ static void face_coords(const vxt_texture *t, int f, const double p[3], const do
     *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
 }
 
+/* On an edge the other face is nearly tangent: hence least oblique. */
 int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
                   const double d[3], int *face, double *uo, double *vo, double loc[3]) {
     /* selects, not branches: which face a random ray enters is a coin toss

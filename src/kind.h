@@ -68,12 +68,12 @@ typedef struct vxt__kind {
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);
-    /* Batches (batch.c): a locality key below order_count(t, &param), order
-     * given that param -- lookups in
-     * rising key order read table rows the previous ones left in cache
-     * (order_count NULL or 0: batches keep the callers' order).  Only kinds
-     * whose level-0 lookup and partial read nothing of an entry but f, g,
-     * face, x and have_axes have one: a sorted batch keeps those alone. */
+    /* Batches (batch.c): order(t, e, param) is a locality key below
+     * order_count(t, &param); lookups in rising key order read table rows the
+     * previous ones left in cache (order_count NULL or 0: batches keep the
+     * callers' order).  Only kinds whose level-0 lookup and partial read
+     * nothing of an entry but f, g, face, x and have_axes have one: a sorted
+     * batch keeps those alone. */
     uint32_t (*order_count)(const vxt_texture *t, uint32_t *param);
     uint32_t (*order)(const vxt_texture *t, const vxt__entry *e, uint32_t param);
     /* Direction step of level 0 in radians for footprint selection (0: the

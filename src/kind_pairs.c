@@ -358,7 +358,7 @@ static uint32_t order_count(const vxt_texture *t, uint32_t *param) {
     for (int f = 0; f < VXT_FACES; f++)
         for (int e = 0; e < 2; e++)
             if (t->lv[0].grid[f][e] > g) g = t->lv[0].grid[f][e];
-    while (side = (g + (1u << shift) - 1) >> shift, 15u * side * side > 65536u)
+    while (side = (g + (1u << shift) - 1) >> shift, 15ull * side * side > 65536u) /* 64 bits: no wrap */
         shift++;
     *param = side << 8 | shift;
     return 15u * side * side;

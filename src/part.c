@@ -204,8 +204,8 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
             r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %llu values",
                           (unsigned long long)P->value_count);
     }
+    if (r == VXT_OK && opt.profiles) r = part_profiles(src, t, &opt, P, diag); /* refuses direction tables */
     if (r == VXT_OK) r = vxt__bake_cells(src, t, &opt, P->cell_begin, P->cell_end, P->values, diag);
-    if (r == VXT_OK && opt.profiles) r = part_profiles(src, t, &opt, P, diag);
     if (r == VXT_OK) P->fingerprint = fingerprint(P, src);
     vxt_texture_free(t);
     if (r != VXT_OK) {
