@@ -31,7 +31,7 @@ vxt_result vxt__part_profiles_bytes(const vxt__profile *p, uint64_t lines, doubl
     b->len = at + BLOCK_FIXED + (size_t)zn;
     vxt__wrf64(b->p + at, eps);
     vxt__wr64(b->p + at + 8, (uint64_t)zn);
-    vxt__wr32(b->p + at + 16 + zn, (uint32_t)crc32(0, b->p + at, (uInt)(16 + zn)));
+    vxt__wr32(b->p + at + 16 + zn, (uint32_t)crc32_z(0, b->p + at, 16 + (size_t)zn));
     return VXT_OK;
 }
 
@@ -79,7 +79,7 @@ vxt_result vxt__part_profiles_read(const uint8_t *p, size_t n, uint64_t lines, c
     VXT__FAIL_IF(zn != n - BLOCK_FIXED, diag, zn > n - BLOCK_FIXED ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
                  "%s: profiles: %llu compressed bytes declared, %zu in the file", path,
                  (unsigned long long)zn, n - BLOCK_FIXED);
-    uint32_t crc = (uint32_t)crc32(0, p, (uInt)(16 + zn)), stored = vxt__rd32(p + 16 + zn);
+    uint32_t crc = (uint32_t)crc32_z(0, p, 16 + (size_t)zn), stored = vxt__rd32(p + 16 + zn);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: profiles CRC-32 %08x, stored %08x", path,
                  crc, stored);
     *eps = vxt__rdf64(p);
