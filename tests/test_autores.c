@@ -89,26 +89,35 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, si
     return e[N * 99 / 100];
 }
 
+/* The blob scene baked for p99 |dT| <= 0.04 on 1500 held-out lines, one
+ * level; *o gets the options (NULL texture: the bake failed, said on stderr). */
+static vxt_texture *auto_bake(const vxt_source *src, vxt_param param, int profiles, vxt_bake_options *o) {
+    vxt_bake_options_init(o);
+    o->param = param;
+    o->max_error = 0.04;
+    o->auto_resolution = 1;
+    o->auto_rays = 1500;
+    o->levels = 1;
+    o->threads = 2;
+    o->profiles = profiles;
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake(src, o, &t, &d), VXT_OK);
+    if (!t) fprintf(stderr, "auto bake%s: %s\n", profiles ? " with profiles" : "", d.message);
+    return t;
+}
+
 static void test_meets_target(void) {
     vxt_scene *s = blob_scene();
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
-    o.max_error = 0.04;
-    o.auto_resolution = 1;
-    o.auto_rays = 1500;
-    o.levels = 1;
-    o.threads = 2;
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    vxt_texture *t = auto_bake(&src, VXT_PARAM_HEMIOCT, 0, &o); /* per-face tables */
     if (!t) {
-        fprintf(stderr, "auto bake: %s\n", d.message);
         vxt_scene_free(s);
         return;
     }
+    vxt_diag d;
     int cells = atoi(vxt_texture_meta(t, "vxt:bake.cells")),
         angles = atoi(vxt_texture_meta(t, "vxt:bake.angles"));
     vxt_info in;
@@ -154,19 +163,8 @@ static void test_profiles_cover_segments(void) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_PAIRS;
-    o.max_error = 0.04;
-    o.auto_resolution = 1;
-    o.auto_rays = 1500;
-    o.levels = 1;
-    o.threads = 2;
-    o.profiles = 1;
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    vxt_texture *t = auto_bake(&src, VXT_PARAM_PAIRS, 1, &o);
     if (!t) {
-        fprintf(stderr, "auto bake with profiles: %s\n", d.message);
         vxt_scene_free(s);
         return;
     }
