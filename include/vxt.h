@@ -297,7 +297,10 @@ typedef struct vxt_bake_options {
      * <= max_error on held-out random lines through the box, with the smallest
      * file; the search and the measured error are recorded as vxt:auto.* meta. */
     int auto_resolution;
-    int auto_rays; /* held-out lines per search and per check (default 3000) */
+    int auto_rays; /* held-out lines the search estimates on (default 3000) */
+    /* held-out lines (and, with profiles, segments) the written files are
+     * checked on (default 30000: a p99 from 3000 lines is off by ~15 %) */
+    int auto_check_rays;
     /* Non-zero: store each line once (tau is the same both ways): a ray whose
      * object-space direction has d.x < 0 is answered by its reverse from where it
      * leaves, so tables keep d.x >= 0 plus the margin lookups blend (format-spec

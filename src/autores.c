@@ -314,50 +314,75 @@ typedef struct chosen {
     char log[2048];
 } chosen;
 
-/* Bake a few of the passing grids, code each at budgets from large to small,
- * keep the smallest file whose check passes. */
+/* Bake one grid and code it at budgets from large to small; keep it in C if
+ * the first budget whose check passes makes a smaller file than C holds.
+ * *best gets the lowest p99 the checks saw. */
+static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, int cells, int angles,
+                            const line *check, int n, double *err, chosen *C, double *best, vxt_diag *diag) {
+    static const double shares[] = {1.0, 0.5, 0.25, 0.125}, pair_shares[] = {1.0, 0.85, 0.7, 0.5, 0.35, 0.25};
+    const double E = opt->max_error;
+    int pairs = vxt__kind_for(opt->param)->budget_codec == VXT__CODEC_QUANT_RC;
+    size_t nshares = pairs ? sizeof pair_shares / sizeof *pair_shares : sizeof shares / sizeof *shares;
+    vxt_bake_options o = *opt;
+    o.cells = cells;
+    o.angles = angles;
+    o.auto_resolution = 0;
+    o.profiles = 0; /* the chosen texture's, once (vxt__bake_auto) */
+    vxt_texture *t = NULL;
+    vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
+    int kept = 0;
+    *best = INFINITY;
+    for (size_t s = 0; s < nshares && r == VXT_OK; s++) {
+        double budget = (pairs ? pair_shares[s] : shares[s]) * E;
+        written w;
+        r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
+        if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &w, diag);
+        if (r != VXT_OK) break;
+        append(C->log, sizeof C->log, "%d/%d E=%.3g: %zu B p99 %.3g; ", cells, angles, budget, w.bytes,
+               w.p99);
+        *best = fmin(*best, w.p99);
+        if (w.p99 > E) continue;
+        if (!C->t || w.bytes < C->w.bytes) {
+            vxt_texture_free(C->t);
+            C->t = t;
+            C->w = w;
+            C->budget = budget;
+            C->cells = cells;
+            C->angles = angles;
+            kept = 1;
+        }
+        break; /* a smaller budget only grows the file */
+    }
+    if (!kept) vxt_texture_free(t);
+    return r;
+}
+
+/* Bake a few of the passing grids, keep the smallest file whose check
+ * passes.  If none does (the search's p99 is from fewer lines than the
+ * check's, so an estimate at the target can be optimistic: the Disney cloud
+ * at E = 0.3 estimated 12 cells, written 0.35), finer grids are baked, their
+ * cells from the error's rate in n (about n^-1.5 on real volumes), until one
+ * passes. */
+#define AUTO_MORE_BAKES 3
 static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *opt, const search *S,
                                  const line *check, int n, double *err, chosen *C, vxt_diag *diag) {
     const double E = opt->max_error;
     uint64_t fewest = cost_proxy(src, opt, S->ok[0].cells, S->ok[0].angles);
     vxt_result r = VXT_OK;
+    int cells = 0, angles = 0;
+    double best = INFINITY;
     for (int i = 0; i < S->nok && i < AUTO_BAKES && r == VXT_OK; i++) {
         /* three times the cheapest has not made the smaller file: not worth its bake */
         if (cost_proxy(src, opt, S->ok[i].cells, S->ok[i].angles) > 3 * fewest) break;
-        vxt_bake_options o = *opt;
-        o.cells = S->ok[i].cells;
-        o.angles = S->ok[i].angles;
-        o.auto_resolution = 0;
-        o.profiles = 0; /* the chosen texture's, once (vxt__bake_auto) */
-        vxt_texture *t = NULL;
-        r = vxt__bake_fixed(src, &o, &t, diag);
-        if (r != VXT_OK) break;
-        int kept = 0;
-        static const double shares[] = {1.0, 0.5, 0.25, 0.125},
-                            pair_shares[] = {1.0, 0.85, 0.7, 0.5, 0.35, 0.25};
-        int pairs = vxt__kind_for(opt->param)->budget_codec == VXT__CODEC_QUANT_RC;
-        size_t nshares = pairs ? sizeof pair_shares / sizeof *pair_shares : sizeof shares / sizeof *shares;
-        for (size_t s = 0; s < nshares && r == VXT_OK; s++) {
-            double budget = (pairs ? pair_shares[s] : shares[s]) * E;
-            written w;
-            r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
-            if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &w, diag);
-            if (r != VXT_OK) break;
-            append(C->log, sizeof C->log, "%d/%d E=%.3g: %zu B p99 %.3g; ", o.cells, o.angles, budget,
-                   w.bytes, w.p99);
-            if (w.p99 > E) continue;
-            if (!C->t || w.bytes < C->w.bytes) {
-                vxt_texture_free(C->t);
-                C->t = t;
-                C->w = w;
-                C->budget = budget;
-                C->cells = o.cells;
-                C->angles = o.angles;
-                kept = 1;
-            }
-            break; /* a smaller budget only grows the file */
-        }
-        if (!kept) vxt_texture_free(t);
+        double p;
+        r = bake_grid(src, opt, S->ok[i].cells, S->ok[i].angles, check, n, err, C, &p, diag);
+        if (p < best) best = p, cells = S->ok[i].cells, angles = S->ok[i].angles;
+    }
+    for (int more = 0; r == VXT_OK && !C->t && more < AUTO_MORE_BAKES && isfinite(best); more++) {
+        int next = (int)ceil(cells * pow(best / E, 1 / 1.5) * 1.05);
+        cells = next > cells + 1 ? next : cells + 1;
+        if (level0_values(src, opt, cells, angles) > AUTO_MAX_VALUES) break;
+        r = bake_grid(src, opt, cells, angles, check, n, err, C, &best, diag);
     }
     if (r == VXT_OK && !C->t)
         r = vxt__fail(diag, VXT_ERR_LIMIT,
@@ -462,35 +487,40 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
 
 vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
                           vxt_diag *diag) {
-    int n = opt->auto_rays;
+    int n = opt->auto_rays, nc = opt->auto_check_rays;
     VXT__FAIL_IF(n < 100 || n > 10000000, diag, VXT_ERR_INVALID_ARG,
                  "auto_rays = %d: expected 100 .. 10000000", n);
-    line *lines = vxt__malloc(opt->alloc, sizeof(line) * 2 * (size_t)n), *check = lines ? lines + n : NULL;
-    double *err = vxt__malloc(opt->alloc, sizeof(double) * (size_t)n);
+    VXT__FAIL_IF(nc < 100 || nc > 10000000, diag, VXT_ERR_INVALID_ARG,
+                 "auto_check_rays = %d: expected 100 .. 10000000", nc);
+    /* the check's lines, then the search's (later the segments' check) */
+    int most = n > nc ? n : nc;
+    line *check = vxt__malloc(opt->alloc, sizeof(line) * ((size_t)nc + (size_t)most)),
+         *lines = check ? check + nc : NULL;
+    double *err = vxt__malloc(opt->alloc, sizeof(double) * (size_t)most);
     search *S = vxt__calloc(opt->alloc, 1, sizeof *S);
     chosen *C = vxt__calloc(opt->alloc, 1, sizeof *C);
     vxt_result r = VXT_OK;
-    if (!lines || !err || !S || !C)
-        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %d held-out lines", n);
+    if (!check || !err || !S || !C)
+        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %d held-out lines", nc + most);
     if (r == VXT_OK) {
         make_lines(src, lines, n, 0x5eed0001u);
-        make_lines(src, check, n, 0x5eed0002u);
+        make_lines(src, check, nc, 0x5eed0002u);
         r = search_grids(src, opt, lines, n, err, S, diag);
     }
-    if (r == VXT_OK) r = bake_and_check(src, opt, S, check, n, err, C, diag);
+    if (r == VXT_OK) r = bake_and_check(src, opt, S, check, nc, err, C, diag);
     if (r == VXT_OK && opt->profiles) {
-        make_segments(src, lines, n, 0x5eed0003u); /* the search's lines are done with */
-        r = fit_segments(src, opt, check, lines, n, err, C, diag);
+        make_segments(src, lines, nc, 0x5eed0003u); /* the search's lines are done with */
+        r = fit_segments(src, opt, check, lines, nc, err, C, diag);
     }
     if (r == VXT_OK) {
-        r = record_choice(opt, S, C, n);
+        r = record_choice(opt, S, C, nc);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");
     }
     if (r == VXT_OK)
         *out = C->t;
     else if (C)
         vxt_texture_free(C->t);
-    vxt__free(opt->alloc, lines);
+    vxt__free(opt->alloc, check);
     vxt__free(opt->alloc, err);
     vxt__free(opt->alloc, S);
     vxt__free(opt->alloc, C);

@@ -19,6 +19,7 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->threads = 0;
     o->tile_cells = 16;
     o->auto_rays = 3000;
+    o->auto_check_rays = 30000;
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
 }
 
@@ -66,6 +67,9 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt->error_metric);
     VXT__FAIL_IF(opt->auto_resolution && (opt->auto_rays < 100 || opt->auto_rays > 10000000), diag,
                  VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", opt->auto_rays);
+    VXT__FAIL_IF(opt->auto_resolution && (opt->auto_check_rays < 100 || opt->auto_check_rays > 10000000),
+                 diag, VXT_ERR_INVALID_ARG, "auto_check_rays = %d: expected 100 .. 10000000",
+                 opt->auto_check_rays);
     VXT__FAIL_IF(opt->auto_resolution && !(opt->max_error > 0), diag, VXT_ERR_INVALID_ARG,
                  "auto_resolution needs max_error > 0 (the target)");
     VXT__FAIL_IF(opt->profiles && opt->param != VXT_PARAM_PAIRS, diag, VXT_ERR_INVALID_ARG,

@@ -5,6 +5,9 @@
 #include "../src/kind.h"
 #include "testutil.h"
 
+static const char *WDAS =
+    VXT_SOURCE_DIR "/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr";
+
 static vxt_scene *blob_scene(void) {
     vxt_scene *s = NULL;
     if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
@@ -62,7 +65,7 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, si
     if (vxt_write_memory(t, &buf, bytes, &d) != VXT_OK) abort();
     vxt_texture *r = NULL;
     if (vxt_open_memory(buf, *bytes, NULL, &r, &d) != VXT_OK) abort();
-    enum { N = 6000 };
+    enum { N = 60000 };
     static double e[N];
     double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
     uint64_t rng = segs ? 4242 : 777;
@@ -89,8 +92,8 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, si
     return e[N * 99 / 100];
 }
 
-/* The blob scene baked for p99 |dT| <= 0.04 on 1500 held-out lines, one
- * level; *o gets the options (NULL texture: the bake failed, said on stderr). */
+/* The blob scene baked for p99 |dT| <= 0.04 (searched on 1500 held-out lines,
+ * checked on 30000), one level; *o gets the options (NULL texture: the bake failed, said on stderr). */
 static vxt_texture *auto_bake(const vxt_source *src, vxt_param param, int profiles, vxt_bake_options *o) {
     vxt_bake_options_init(o);
     o->param = param;
@@ -131,8 +134,12 @@ static void test_meets_target(void) {
     CHECK(vxt_texture_meta(t, "vxt:auto.estimates") != NULL);
     CHECK((int)in.angles[0] == angles && ((angles - 1) & (angles - 2)) == 0);
     CHECK(in.max_error > 0 && in.max_error <= 0.04);
-    /* lines the baker never saw: a little slack for a p99 from 1500 lines */
-    CHECK(p <= 0.04 * 1.15);
+    /* lines the baker never saw: the check's 30000 lines put its p99 within a
+     * few per cent (from 3000 lines it was off by up to 15 %) */
+    CHECK(strstr(vxt_texture_meta(t, "vxt:auto.measured"), "on 30000 other lines") != NULL);
+    CHECK(p <= 0.04 * 1.03);
+    double checked = atof(vxt_texture_meta(t, "vxt:auto.measured") + 4); /* "p99 X, ..." */
+    CHECK(fabs(checked - p) <= 0.03 * p);
     /* the next coarser grid at the same directions and budget misses the target */
     static const int grid[] = {2, 3, 4, 5, 6, 8, 10, 12, 14, 16, 20, 24, 28, 32};
     int coarser = 0;
@@ -178,7 +185,7 @@ static void test_profiles_cover_segments(void) {
            vxt_texture_meta(t, "vxt:auto.checks"));
     CHECK(seg != NULL);
     CHECK(in.profile_error == 0.02);
-    CHECK(p <= 0.04 * 1.15);
+    CHECK(p <= 0.04 * 1.03);
     vxt_texture_free(t);
     vxt_scene_free(s);
 }
@@ -199,8 +206,12 @@ static void test_refusals(void) {
     o.auto_rays = 10;
     CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
     CHECK(strstr(d.message, "auto_rays") != NULL);
-    /* a target no grid within the limit reaches: fails and says the best it saw */
     o.auto_rays = 200;
+    o.auto_check_rays = 99;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "auto_check_rays = 99") != NULL);
+    o.auto_check_rays = 1000;
+    /* a target no grid within the limit reaches: fails and says the best it saw */
     o.max_error = 1e-7;
     o.error_metric = VXT_ERROR_TAU;
     o.threads = 2;
@@ -218,10 +229,82 @@ static void test_refusals(void) {
     vxt_scene_free(s);
 }
 
+/* A real cloud where the search's estimate passes coarse grids that the
+ * written check refuses (the Disney cloud at p99 |dT| <= 0.3: 12 cells
+ * estimated, 0.35 written): the bake goes on to finer grids until one passes
+ * instead of failing, and the file meets the target on lines it never saw. */
+static void test_escalates(void) {
+    vxt_volume_options vo;
+    vxt_volume_options_init(&vo);
+    vo.scale = 0.05;
+    vxt_volume *v = NULL;
+    vxt_diag d;
+    if (vxt_volume_load_nrrd(WDAS, &vo, &v, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", WDAS, d.message);
+        test_failures++;
+        return;
+    }
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.max_error = 0.3;
+    o.auto_resolution = 1;
+    o.levels = 1;
+    o.threads = 2;
+    vxt_texture *t = NULL;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    if (!t) {
+        fprintf(stderr, "auto bake of the Disney cloud: %s\n", d.message);
+        vxt_volume_free(v);
+        return;
+    }
+    const char *est = vxt_texture_meta(t, "vxt:auto.estimates"),
+               *checks = vxt_texture_meta(t, "vxt:auto.checks");
+    int cells = atoi(vxt_texture_meta(t, "vxt:bake.cells"));
+    /* the first grid the estimate passed */
+    int first = 0;
+    for (const char *p = est; p && *p && !first;) {
+        int c = 0, a = 0;
+        double e = 0;
+        if (sscanf(p, "%d/%d:%lf", &c, &a, &e) == 3 && e <= 0.3) first = c;
+        p = strchr(p, ' ');
+        p = p ? p + 1 : NULL;
+    }
+    void *buf = NULL;
+    size_t bytes = 0;
+    vxt_texture *r = NULL; /* the codec's rounding is applied on writing */
+    CHECK_RC(vxt_write_memory(t, &buf, &bytes, &d), VXT_OK);
+    CHECK_RC(vxt_open_memory(buf, bytes, NULL, &r, &d), VXT_OK);
+    enum { N = 30000 };
+    static double e[N];
+    uint64_t rng = 0xd15e;
+    for (int i = 0; i < N; i++) {
+        double or [3], dir[3], t0, t1;
+        vxt_random_line(&rng, src.box_min, src.box_max, or, dir);
+        double ex = vxt__clip_box(src.box_min, src.box_max, or, dir, &t0, &t1) && t1 > t0
+                        ? vxt_source_integrate(&src, or, dir, t0, t1)
+                        : 0;
+        e[i] = r ? fabs(exp(-vxt_trace(r, or, dir, NULL)) - exp(-ex)) : INFINITY;
+    }
+    qsort(e, N, sizeof *e, cmp_double);
+    printf("Disney cloud, p99 |dT| <= 0.3: %d cells (the estimate passed %d first), %zu bytes, p99 on other "
+           "lines %.4f\n  %s\n",
+           cells, first, bytes, e[N * 99 / 100], checks);
+    CHECK(first > 0 && cells > first);
+    CHECK(e[N * 99 / 100] <= 0.3 * 1.03);
+    vxt_texture_free(r);
+    free(buf);
+    vxt_texture_free(t);
+    vxt_volume_free(v);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("taps_match_lookups", test_taps_match_lookups());
     TEST_CASE("meets_target", test_meets_target());
     TEST_CASE("profiles_cover_segments", test_profiles_cover_segments());
     TEST_CASE("refusals", test_refusals());
+    TEST_CASE("escalates", test_escalates());
     return test_report("test_autores");
 }

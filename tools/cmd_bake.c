@@ -212,6 +212,7 @@ int cmd_bake(int argc, char **argv) {
         {"--cells", NULL, OPT_INT, &o.cells, 1, 65536, 0, &have_cells, NULL, NULL},
         {"--angles", NULL, OPT_INT, &o.angles, 2, 4096, 0, &have_angles, NULL, NULL},
         {"--auto-rays", NULL, OPT_INT, &o.auto_rays, 100, 10000000, 0, NULL, NULL, NULL},
+        {"--auto-check-rays", NULL, OPT_INT, &o.auto_check_rays, 100, 10000000, 0, NULL, NULL, NULL},
         {"--threads", NULL, OPT_INT, &o.threads, 0, 256, 0, NULL, NULL, NULL},
         {"--tile", NULL, OPT_INT, &o.tile_cells, 1, 65536, 0, NULL, NULL, NULL},
         {"--levels", NULL, OPT_INT, &o.levels, 0, 16, 0, NULL, NULL, NULL},
