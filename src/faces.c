@@ -70,6 +70,9 @@ double vxt__exit_distance(const double lo[3], const double hi[3], const double p
 
 int vxt__clip_box_axes(const double lo[3], const double hi[3], const double o[3], const double d[3],
                        double *t0, double *t1, int *in, int *out) {
+    /* no data-dependent branches: which slab a random ray enters and leaves
+     * by, and which way it runs along each axis, are coin tosses that cost a
+     * mispredicted branch each (measured 15 % of a sorted batch) */
     double a = -INFINITY, b = INFINITY;
     int ia = -1, ib = -1;
     for (int i = 0; i < 3; i++) {
@@ -77,15 +80,16 @@ int vxt__clip_box_axes(const double lo[3], const double hi[3], const double o[3]
             if (o[i] < lo[i] || o[i] > hi[i]) return 0;
             continue;
         }
-        double inv = 1.0 / d[i];
-        double ta = (lo[i] - o[i]) * inv, tb = (hi[i] - o[i]) * inv;
-        int swap = ta > tb; /* selects: the signs of a random ray's d are coin tosses */
-        double near = swap ? tb : ta, far = swap ? ta : tb;
+        /* the slab's near side by d's sign: the same bits as the smaller of
+         * the two, as lo < hi and the rounding keeps their order */
+        double inv = 1.0 / d[i], lh[2] = {lo[i], hi[i]};
+        int neg = d[i] < 0;
+        double near = (lh[neg] - o[i]) * inv, far = (lh[!neg] - o[i]) * inv;
         int ga = near > a, gb = far < b;
-        a = ga ? near : a;
-        ia = ga ? i : ia;
-        b = gb ? far : b;
-        ib = gb ? i : ib;
+        a = near > a ? near : a;
+        b = far < b ? far : b;
+        ia += (i - ia) & -ga;
+        ib += (i - ib) & -gb;
     }
     if (!(a <= b)) return 0;
     *t0 = a;
@@ -205,16 +209,17 @@ int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const dou
     if (hint >= 0) {
         /* p on the hinted face and clear of the other four planes: the search
          * below has one candidate, this one (c > 0 as the clip chose it) */
-        int a = hint / 2, clear = 1;
-        double c = (hint & 1) ? -dn[a] : dn[a];
-        for (int b = 0; b < 3; b++) {
-            double tol = 1e-9 * (t->hi[b] - t->lo[b]);
-            if (b == a)
-                clear &= fabs(p[b] - ((hint & 1) ? t->hi[b] : t->lo[b])) <= tol;
-            else
-                clear &= (p[b] - t->lo[b] > tol) & (t->hi[b] - p[b] > tol);
-        }
-        if (clear && c > 0) {
+        /* no branches on the hint's axis or side (coin tosses for random rays) */
+        static const int next[3][2] = {{1, 2}, {2, 0}, {0, 1}};
+        int a = hint / 2, b1 = next[a][0], b2 = next[a][1], hi = hint & 1;
+        double lh[2] = {t->lo[a], t->hi[a]}, c = dn[a] * (1 - 2 * hi);
+        double tol[3];
+        for (int b = 0; b < 3; b++)
+            tol[b] = 1e-9 * (t->hi[b] - t->lo[b]);
+        int clear = (fabs(p[a] - lh[hi]) <= tol[a]) & (p[b1] - t->lo[b1] > tol[b1]) &
+                    (t->hi[b1] - p[b1] > tol[b1]) & (p[b2] - t->lo[b2] > tol[b2]) &
+                    (t->hi[b2] - p[b2] > tol[b2]);
+        if (clear & (c > 0)) {
             face_coords(t, hint, p, dn, uo, vo, loc);
             *face = hint;
             return 1;

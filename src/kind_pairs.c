@@ -98,21 +98,15 @@ static void coords(const vxt_texture *t, const double o[3], const double d[3], c
     int g;
     double ug, vg;
     exit_end(t, q, dn, e->face, e->exit_face, &g, &ug, &vg);
-    if (e->face < g) {
-        e->f = e->face;
-        e->g = g;
-        e->x[0] = e->u;
-        e->x[1] = e->v;
-        e->x[2] = ug;
-        e->x[3] = vg;
-    } else {
-        e->f = g;
-        e->g = e->face;
-        e->x[0] = ug;
-        e->x[1] = vg;
-        e->x[2] = e->u;
-        e->x[3] = e->v;
-    }
+    /* indexed, not branched: which end is the lower face is a coin toss */
+    int sw = g < e->face, fg[2] = {e->face, g};
+    double x[4] = {e->u, e->v, ug, vg};
+    e->f = fg[sw];
+    e->g = fg[!sw];
+    e->x[0] = x[2 * sw];
+    e->x[1] = x[2 * sw + 1];
+    e->x[2] = x[2 - 2 * sw];
+    e->x[3] = x[3 - 2 * sw];
 }
 
 static inline void axis_of(const vxt__level *L, int face, int e, double x, int cubic, vxt__axis *a) {
