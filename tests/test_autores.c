@@ -5,9 +5,6 @@
 #include "../src/kind.h"
 #include "testutil.h"
 
-static const char *WDAS =
-    VXT_SOURCE_DIR "/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr";
-
 static vxt_scene *blob_scene(void) {
     vxt_scene *s = NULL;
     if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
@@ -234,18 +231,10 @@ static void test_refusals(void) {
  * estimated, 0.35 written): the bake goes on to finer grids until one passes
  * instead of failing, and the file meets the target on lines it never saw. */
 static void test_escalates(void) {
-    vxt_volume_options vo;
-    vxt_volume_options_init(&vo);
-    vo.scale = 0.05;
-    vxt_volume *v = NULL;
-    vxt_diag d;
-    if (vxt_volume_load_nrrd(WDAS, &vo, &v, &d) != VXT_OK) {
-        fprintf(stderr, "%s: %s\n", WDAS, d.message);
-        test_failures++;
-        return;
-    }
     vxt_source src;
-    vxt_source_from_volume(v, &src);
+    vxt_volume *v = test_load_wdas(&src);
+    if (!v) return;
+    vxt_diag d;
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     o.param = VXT_PARAM_PAIRS;

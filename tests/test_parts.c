@@ -10,8 +10,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
-static const char *WDAS =
-    VXT_SOURCE_DIR "/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr";
+static const char *WDAS = TEST_WDAS;
 
 typedef struct source_case {
     const char *name;

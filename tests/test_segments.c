@@ -11,9 +11,6 @@
 #include <pthread.h>
 #include <zlib.h>
 
-static const char *WDAS =
-    VXT_SOURCE_DIR "/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr";
-
 static vxt_texture *bake_src(const vxt_source *src, int cells, int profiles, double perr) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
@@ -228,18 +225,9 @@ static void test_on_lines(const vxt_scene *s) {
 /* A real cloud on its voxels: profiles against the exact cell-by-cell
  * integral, and better than the chord's share by a margin. */
 static void test_voxels(void) {
-    vxt_volume_options o;
-    vxt_volume_options_init(&o);
-    o.scale = 0.05;
-    vxt_volume *v = NULL;
-    vxt_diag d;
-    if (vxt_volume_load_nrrd(WDAS, &o, &v, &d) != VXT_OK) {
-        fprintf(stderr, "%s: %s\n", WDAS, d.message);
-        test_failures++;
-        return;
-    }
     vxt_source src;
-    vxt_source_from_volume(v, &src);
+    vxt_volume *v = test_load_wdas(&src);
+    if (!v) return;
     vxt_texture *t = bake_src(&src, 16, 1, 0), *flat = bake_src(&src, 16, 0, 0);
     enum { N = 2000 };
     static double ep[N], ee[N];

@@ -183,4 +183,26 @@ static inline int test_tent(uint32_t n_in, uint32_t n_out, int centres, uint32_t
     return m;
 }
 
+#ifdef VXT_SOURCE_DIR
+/* The Disney cloud, read from ../shared beside the clone, never copied in. */
+#define TEST_WDAS VXT_SOURCE_DIR "/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr"
+
+/* The Disney cloud at density scale 0.05 (the benchmarks' setting) as a
+ * source; NULL, said on stderr and counted as a failure, if unreadable. */
+static inline vxt_volume *test_load_wdas(vxt_source *src) {
+    vxt_volume_options o;
+    vxt_volume_options_init(&o);
+    o.scale = 0.05;
+    vxt_volume *v = NULL;
+    vxt_diag d;
+    if (vxt_volume_load_nrrd(TEST_WDAS, &o, &v, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", TEST_WDAS, d.message);
+        test_failures++;
+        return NULL;
+    }
+    vxt_source_from_volume(v, src);
+    return v;
+}
+#endif
+
 #endif
