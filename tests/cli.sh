@@ -72,9 +72,13 @@ grep -q "'bilinear' or 'cubic'" "$W/interp.err" || fail "--interp: message names
   fail "bake --max-error without --cells/--angles"
 grep -q "^auto resolution: [0-9]* cells, [0-9]* angles" "$W/auto.out" || fail "bake: auto resolution summary"
 # the default kind, face pairs: only the cells are chosen
-"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/autop.vxt" --max-error 0.05 --auto-rays 300 > "$W/autop.out" 2>&1 ||
-  fail "bake --max-error (face pairs)"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/autop.vxt" --max-error 0.05 --auto-rays 300 --auto-check-rays 2000 \
+  > "$W/autop.out" 2>&1 || fail "bake --max-error (face pairs)"
 grep -q "^auto resolution: [0-9]* cells, face pairs, codec 5" "$W/autop.out" || fail "bake: face-pair auto resolution summary"
+grep -q "on 2000 other lines" "$W/autop.out" || fail "bake --auto-check-rays: the check's line count"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --max-error 0.05 --auto-check-rays 50 -q 2> "$W/acr.err" &&
+  fail "--auto-check-rays 50 accepted"
+grep -q -- "--auto-check-rays" "$W/acr.err" || fail "--auto-check-rays: message names the flag"
 "$VXT" info "$W/autop.vxt" | grep -q "^kind: *pairs" || fail "info: face-pair kind"
 "$VXT" verify "$W/autop.vxt" > /dev/null || fail "verify: face-pair file"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/bad.vxt" --param pairs --angles 9 -q 2> "$W/pa.err" && fail "--param pairs --angles accepted"
