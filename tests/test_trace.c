@@ -1,6 +1,8 @@
 /* World-space traces: accuracy against the closed form for both direction
  * maps, convergence with resolution, misses, rays from inside, box edges and
- * corners, grazing rays, batches, and many threads on one texture. */
+ * corners, grazing rays, batches, many threads on one texture, and the box
+ * clip's entry and exit faces. */
+#include "../src/texture.h" /* vxt__clip_box_axes */
 #include "testutil.h"
 
 #include <pthread.h>
@@ -308,6 +310,56 @@ static void test_oblique_exits(void) {
     vxt_scene_free(s);
 }
 
+/* The branch-free clip against testutil's independent one, on lines of every
+ * sort through an off-centre, non-cubic box (axis-parallel, -0 components,
+ * origins on face planes, misses): the same interval, and faces named for the
+ * ends -- the entry point on the entry face's plane, the direction crossing
+ * it inward, no slab crossed later; the exit likewise. */
+static void test_clip_faces(void) {
+    const double lo[3] = {-2, 0.5, 3}, hi[3] = {1, 0.75, 10};
+    uint64_t r = 31337;
+    int lines = 0, bad = 0;
+    for (int i = 0; i < 200000; i++) {
+        double o[3], d[3];
+        for (int k = 0; k < 3; k++) {
+            o[k] = lo[k] + (hi[k] - lo[k]) * (3 * test_uniform(&r) - 1);
+            d[k] = 2 * test_uniform(&r) - 1;
+        }
+        if (i % 5 == 1) d[i % 3] = 0;
+        if (i % 7 == 2) d[(i + 1) % 3] = -0.0;
+        if (i % 11 == 3) o[i % 3] = (i & 1) ? hi[i % 3] : lo[i % 3];
+        if (d[0] == 0 && d[1] == 0 && d[2] == 0) continue;
+        double t0 = 0, t1 = 0, r0, r1;
+        int in = -9, out = -9;
+        int got = vxt__clip_box_axes(lo, hi, o, d, &t0, &t1, &in, &out),
+            want = test_clip(lo, hi, o, d, &r0, &r1);
+        if (want &&
+            !(got && fabs(t0 - r0) <= 1e-12 * (1 + fabs(r0)) && fabs(t1 - r1) <= 1e-12 * (1 + fabs(r1)))) {
+            bad++;
+            continue;
+        }
+        if (!got || !(t1 > t0)) continue;
+        lines++;
+        for (int end = 0; end < 2; end++) {
+            int f = end ? out : in, a = f / 2;
+            double t = end ? t1 : t0, plane = (f & 1) ? hi[a] : lo[a];
+            int inward = (f & 1) ? d[a] < 0 : d[a] > 0;
+            int ok = f >= 0 && f < 6 && d[a] != 0 && inward != end &&
+                     fabs(o[a] + t * d[a] - plane) <= 1e-12 * (hi[a] - lo[a] + fabs(plane));
+            for (int k = 0; k < 3 && ok; k++) /* no slab crossed after the entry, or before the exit */
+                if (d[k] != 0) {
+                    double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+                    double near = ta < tb ? ta : tb, far = ta < tb ? tb : ta;
+                    ok = end ? far >= t1 - 1e-12 * (1 + fabs(t1)) : near <= t0 + 1e-12 * (1 + fabs(t0));
+                }
+            bad += !ok;
+        }
+    }
+    printf("clip: %d lines through the box, %d wrong intervals or faces\n", lines, bad);
+    CHECK(lines > 20000);
+    CHECK(bad == 0);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("accuracy", test_accuracy());
     TEST_CASE("corner_uniform", test_corner_uniform());
@@ -317,5 +369,6 @@ int main(int argc, char **argv) {
     TEST_CASE("batch_matches_single", test_batch_matches_single());
     TEST_CASE("threads", test_threads());
     TEST_CASE("oblique_exits", test_oblique_exits());
+    TEST_CASE("clip_faces", test_clip_faces());
     return test_report("test_trace");
 }
