@@ -29,6 +29,13 @@
 #ifndef SORT_MIN
 #define SORT_MIN 1024
 #endif
+/* Sorted segments: the depth profiles of the query this many ahead are
+ * requested before the current lookup (24 bytes a line, six times the
+ * chord's value, and their loads used to wait for the chord's: 100 000
+ * segments, 20 cells, 580 -> 407 ns; 1 to 16 ahead measured alike). */
+#ifndef PARTIAL_AHEAD
+#define PARTIAL_AHEAD 2
+#endif
 #ifndef SORT_CHUNK
 #define SORT_CHUNK 131072
 #endif
@@ -127,10 +134,20 @@ static void sort_chunk(const vxt_texture *t, const batch_in *in, size_t c0, size
         s->start[b + 1] += s->start[b];
     for (size_t r = 0; r < kept; r++)
         s->out[s->start[s->key[r]]++] = s->line[r];
-    vxt__entry e;
+    vxt__entry e, ahead;
     e.have_axes = 0;
+    ahead.have_axes = 0;
     for (size_t r = 0; r < kept; r++) {
         const vxt__line *q = &s->out[r];
+        if (K->prefetch_partial && r + PARTIAL_AHEAD < kept) {
+            const vxt__line *n = &s->out[r + PARTIAL_AHEAD];
+            if (n->fa > 0 || n->fb < 1) {
+                ahead.f = n->f;
+                ahead.g = n->g;
+                memcpy(ahead.x, n->x, sizeof ahead.x);
+                K->prefetch_partial(t, &ahead);
+            }
+        }
         e.f = q->f;
         e.g = q->g;
         e.face = q->entry_is_g ? q->g : q->f;

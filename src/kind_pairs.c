@@ -557,6 +557,27 @@ static int partial(const vxt_texture *t, const vxt__entry *e, double chord, doub
     return 1;
 }
 
+static void prefetch_partial(const vxt_texture *t, const vxt__entry *e) {
+    if (!vxt__profiles_ready(t) || vxt__lazy_of(t)) return;
+    const vxt__level *L = &t->lv[0];
+    int f = e->f, g = e->g;
+    vxt__axis ax[4];
+    axis_of(L, f, 0, e->x[0], 0, &ax[0]);
+    axis_of(L, f, 1, e->x[1], 0, &ax[1]);
+    axis_of(L, g, 0, e->x[2], 0, &ax[2]);
+    axis_of(L, g, 1, e->x[3], 0, &ax[3]);
+    size_t row = L->grid[g][0], win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    for (int b = 0; b < ax[1].n; b++)
+        for (int a = 0; a < ax[0].n; a++) {
+            size_t cell = ((ax[1].i0 + (size_t)b) * L->grid[f][0] + ax[0].i0 + (size_t)a) * L->per_cell[f];
+            const vxt__profile *cp = t->prof[f] + cell + win;
+            for (int y = 0; y < ax[3].n; y++) {
+                __builtin_prefetch(cp + (size_t)y * row);
+                __builtin_prefetch(cp + (size_t)y * row + ax[2].n - 1);
+            }
+        }
+}
+
 static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
     const vxt__level *L = &t->lv[0];
     int n = 0;
@@ -684,6 +705,7 @@ const vxt__kind vxt__kind_pairs = {
     .lookup = lookup,
     .lookup_checked = lookup_checked,
     .prefetch = prefetch,
+    .prefetch_partial = prefetch_partial,
     .order_count = order_count,
     .order = order,
     .partial = partial,

@@ -255,8 +255,11 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     int best = e.face, on = e.faces_on;
     double u = e.u, v = e.v, t0 = e.t0, t1 = e.t1;
     const double *loc = e.loc;
-    double chord, used = 0;
+    double chord, used = 0, fa, fb;
     unsigned flags = 0;
+    vxt__chord_span(&e, seg_end, &fa, &fb);
+    /* the profiles' loads overlap the chord's instead of following them */
+    if ((fa > 0 || fb < 1) && vxt__kind_of(t)->prefetch_partial) vxt__kind_of(t)->prefetch_partial(t, &e);
     if (!req && !vxt__incomplete(t)) {
         chord = vxt__kind_of(t)->lookup(t, 0, &e);
     } else {
@@ -279,8 +282,6 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         }
         chord = answer(t, &e, lambda, &used, &flags);
     }
-    double fa, fb;
-    vxt__chord_span(&e, seg_end, &fa, &fb);
     double tau = vxt__chord_part(t, &e, chord, fa, fb, &flags);
     if (hit) {
         h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
