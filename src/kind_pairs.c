@@ -522,6 +522,18 @@ static int node_share(const vxt_texture *t, int f, uint32_t j, uint32_t k, size_
     return 1;
 }
 
+/* The quadrilinear axes of the lines a segment's share blends, and where
+ * their exit window starts in each entry node's run (row: its width). */
+static void share_axes(const vxt__level *L, const vxt__entry *e, vxt__axis ax[4], size_t *row, size_t *win) {
+    int f = e->f, g = e->g;
+    axis_of(L, f, 0, e->x[0], 0, &ax[0]);
+    axis_of(L, f, 1, e->x[1], 0, &ax[1]);
+    axis_of(L, g, 0, e->x[2], 0, &ax[2]);
+    axis_of(L, g, 1, e->x[3], 0, &ax[3]);
+    *row = L->grid[g][0];
+    *win = L->exit_off[f][g] + ax[3].i0 * *row + ax[2].i0;
+}
+
 /* A segment of a line: the chord's tau (the file's kernel) times the share of
  * it between fractions sa < sb from the line's entry node (the pair's lower
  * face), blended over the 16 quadrilinear lines with weights w tau:
@@ -535,13 +547,10 @@ static int partial(const vxt_texture *t, const vxt__entry *e, double chord, doub
     const vxt__level *L = &t->lv[0];
     double sa = e->face == e->f ? fa : 1 - fb, sb = e->face == e->f ? fb : 1 - fa;
     float xa = (float)(sa * VXT__PROFILE_GRID), xb = (float)(sb * VXT__PROFILE_GRID);
-    int f = e->f, g = e->g;
+    int f = e->f;
     vxt__axis ax[4];
-    axis_of(L, f, 0, e->x[0], 0, &ax[0]);
-    axis_of(L, f, 1, e->x[1], 0, &ax[1]);
-    axis_of(L, g, 0, e->x[2], 0, &ax[2]);
-    axis_of(L, g, 1, e->x[3], 0, &ax[3]);
-    size_t row = L->grid[g][0], win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    size_t row, win;
+    share_axes(L, e, ax, &row, &win);
     int ok = 1;
     float part = 0, whole = 0;
     vxt__cells_lock(t);
@@ -557,16 +566,15 @@ static int partial(const vxt_texture *t, const vxt__entry *e, double chord, doub
     return 1;
 }
 
+/* The profiles partial will read, requested before the chord's kernel runs
+ * (batch.c, lookup.c): their loads then overlap its loads. */
 static void prefetch_partial(const vxt_texture *t, const vxt__entry *e) {
     if (!vxt__profiles_ready(t) || vxt__lazy_of(t)) return;
     const vxt__level *L = &t->lv[0];
-    int f = e->f, g = e->g;
+    int f = e->f;
     vxt__axis ax[4];
-    axis_of(L, f, 0, e->x[0], 0, &ax[0]);
-    axis_of(L, f, 1, e->x[1], 0, &ax[1]);
-    axis_of(L, g, 0, e->x[2], 0, &ax[2]);
-    axis_of(L, g, 1, e->x[3], 0, &ax[3]);
-    size_t row = L->grid[g][0], win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    size_t row, win;
+    share_axes(L, e, ax, &row, &win);
     for (int b = 0; b < ax[1].n; b++)
         for (int a = 0; a < ax[0].n; a++) {
             size_t cell = ((ax[1].i0 + (size_t)b) * L->grid[f][0] + ax[0].i0 + (size_t)a) * L->per_cell[f];

@@ -232,6 +232,26 @@ void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb
     *fb = (s1 - t0) / (t1 - t0);
 }
 
+/* The level a request asks for at e: fixed, or the footprint of its cone
+ * where the ray enters and, for line tables, where it leaves (wider there). */
+static double requested_level(const vxt_texture *t, const vxt__entry *e, const double dir[3],
+                              const level_req *req) {
+    if (!(req->width > 0 || req->spread > 0)) return req->level;
+    double t0 = e->t0 > 0 ? e->t0 : 0, dlen = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    double spread = req->spread > 0 ? req->spread : 0;
+    double w = (req->width > 0 ? req->width : 0) + spread * (t0 * dlen);
+    double lambda = footprint_level(t, e->face, w * t->w2o_scale, req->spread, e->loc[2]);
+    if (e->g >= 0) {
+        int exit = e->face == e->f ? e->g : e->f;
+        const double *N = t->faces[exit].N;
+        double w1 = w + spread * (e->t1 - t0) * dlen;
+        double l1 = footprint_level(t, exit, w1 * t->w2o_scale, 0,
+                                    fabs(e->dn[0] * N[0] + e->dn[1] * N[1] + e->dn[2] * N[2]));
+        if (l1 > lambda) lambda = l1;
+    }
+    return lambda;
+}
+
 /* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
  * runs from s = 0 to s = seg_end along dir (INFINITY: a ray; 1: a segment). */
 static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
@@ -263,24 +283,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     if (!req && !vxt__incomplete(t)) {
         chord = vxt__kind_of(t)->lookup(t, 0, &e);
     } else {
-        double lambda = 0;
-        if (req && (req->width > 0 || req->spread > 0)) {
-            double dist = (t0 > 0 ? t0 : 0) * sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-            double w = (req->width > 0 ? req->width : 0) + (req->spread > 0 ? req->spread : 0) * dist;
-            lambda = footprint_level(t, best, w * t->w2o_scale, req->spread, loc[2]);
-            if (e.g >= 0) { /* a line table: the cone is wider where the line leaves */
-                int exit = e.face == e.f ? e.g : e.f;
-                const double *N = t->faces[exit].N;
-                double w1 = w + (req->spread > 0 ? req->spread : 0) * (t1 - (t0 > 0 ? t0 : 0)) *
-                                    sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-                double l1 = footprint_level(t, exit, w1 * t->w2o_scale, 0,
-                                            fabs(e.dn[0] * N[0] + e.dn[1] * N[1] + e.dn[2] * N[2]));
-                if (l1 > lambda) lambda = l1;
-            }
-        } else if (req) {
-            lambda = req->level;
-        }
-        chord = answer(t, &e, lambda, &used, &flags);
+        chord = answer(t, &e, req ? requested_level(t, &e, dir, req) : 0, &used, &flags);
     }
     double tau = vxt__chord_part(t, &e, chord, fa, fb, &flags);
     if (hit) {
