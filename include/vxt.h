@@ -298,9 +298,6 @@ typedef struct vxt_bake_options {
      * file; the search and the measured error are recorded as vxt:auto.* meta. */
     int auto_resolution;
     int auto_rays; /* held-out lines the search estimates on (default 3000) */
-    /* held-out lines (and, with profiles, segments) the written files are
-     * checked on (default 30000: a p99 from 3000 lines is off by ~15 %) */
-    int auto_check_rays;
     /* Non-zero: store each line once (tau is the same both ways): a ray whose
      * object-space direction has d.x < 0 is answered by its reverse from where it
      * leaves, so tables keep d.x >= 0 plus the margin lookups blend (format-spec
@@ -315,6 +312,10 @@ typedef struct vxt_bake_options {
      * (0: max_error if set -- half of it with auto_resolution, whose check
      * then covers segments too --, else 0.005). */
     double profile_error;
+    /* auto_resolution: held-out lines (and, with profiles, segments) the
+     * written files are checked on (default 30000: a p99 from 3000 lines is
+     * off by up to 15 %).  Last, so the earlier fields keep their offsets. */
+    int auto_check_rays;
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
