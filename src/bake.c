@@ -270,19 +270,23 @@ double vxt__profile_budget(const vxt_bake_options *opt) {
                                   : VXT__PROFILE_DEFAULT_ERROR;
 }
 
-vxt_result vxt__bake_profile_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
-                                   uint64_t begin, uint64_t end, vxt__profile *dst, vxt_diag *diag) {
+/* Only kinds that bake profiles (face pairs) take them. */
+static vxt_result profiles_kind(const vxt_texture *t, vxt_diag *diag) {
     VXT__FAIL_IF(!vxt__kind_of(t)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
                  "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
                  vxt_param_name(t->param));
+    return VXT_OK;
+}
+
+vxt_result vxt__bake_profile_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                                   uint64_t begin, uint64_t end, vxt__profile *dst, vxt_diag *diag) {
+    VXT__FORWARD(profiles_kind(t, diag));
     return run_job(src, t, opt, begin, end, NULL, vxt__profile_budget(opt), dst, diag);
 }
 
 vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                               vxt_diag *diag) {
-    VXT__FAIL_IF(!vxt__kind_of(t)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
-                 "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
-                 vxt_param_name(t->param));
+    VXT__FORWARD(profiles_kind(t, diag));
     VXT__FORWARD(vxt__profiles_alloc(t, diag));
     t->profiles = 1;
     t->profile_error = vxt__profile_budget(opt);

@@ -12,11 +12,12 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#define PART_VERSION     1u   /* 2: the same, and the depth profiles after the values */
-#define PART_FIXED_BYTES 260u /* the header up to the metadata */
-#define PART_MAX_HEADER  (1u << 20)
-#define PART_MAX_COUNT   65536u
-#define PART_PROBES      16
+#define PART_VERSION      1u
+#define PART_VERSION_PROF 2u   /* the same, and the depth profiles after the values */
+#define PART_FIXED_BYTES  260u /* the header up to the metadata */
+#define PART_MAX_HEADER   (1u << 20)
+#define PART_MAX_COUNT    65536u
+#define PART_PROBES       16
 static const uint8_t PART_MAGIC[8] = {0x89, 'V', 'X', 'T', 'P', 0x0d, 0x0a, 0x1a};
 
 struct vxt_part {
@@ -264,7 +265,7 @@ static vxt_result header_bytes(const vxt_part *P, vxt__buf *b) {
     uint8_t *h = vxt__buf_grow(b, PART_FIXED_BYTES);
     if (!h) return VXT_ERR_NOMEM;
     memcpy(h, PART_MAGIC, 8);
-    vxt__wr32(h + 8, P->profiles ? 2u : PART_VERSION);
+    vxt__wr32(h + 8, P->profiles ? PART_VERSION_PROF : PART_VERSION);
     vxt__wr64(h + 16, P->fingerprint);
     vxt__wr32(h + 24, P->index);
     vxt__wr32(h + 28, P->count);
@@ -383,7 +384,7 @@ static vxt_result read_header(part_reader *R, vxt_part *P, size_t *hb_out, vxt_d
     VXT__FAIL_IF(memcmp(h, PART_MAGIC, 8) != 0, diag, VXT_ERR_MAGIC, "%s: not a vxt part file (magic)",
                  R->path);
     R->version = vxt__rd32(h + 8);
-    VXT__FAIL_IF(R->version != PART_VERSION && R->version != 2, diag, VXT_ERR_VERSION,
+    VXT__FAIL_IF(R->version != PART_VERSION && R->version != PART_VERSION_PROF, diag, VXT_ERR_VERSION,
                  "%s: part file version %u (this library reads 1 and 2)", R->path, R->version);
     uint32_t hb = vxt__rd32(h + 12);
     VXT__FAIL_IF(hb < PART_FIXED_BYTES + 4 || hb > PART_MAX_HEADER || hb > R->n - 12, diag, VXT_ERR_CORRUPT,
@@ -465,10 +466,11 @@ static vxt_result read_profiles(const part_reader *R, vxt_part *P, size_t at, vx
 
 static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_diag *diag) {
     uint64_t zn = vxt__rd64(R->p + hb), room = R->n - hb - 12; /* what the values may take */
-    VXT__FAIL_IF(
-        R->version == 1 ? zn != room : zn >= room, diag, zn > room ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
-        "%s: values: %llu compressed bytes declared, %llu in the file%s", R->path, (unsigned long long)zn,
-        (unsigned long long)room, R->version == 1 ? "" : " before the profiles");
+    VXT__FAIL_IF(R->version == PART_VERSION ? zn != room : zn >= room, diag,
+                 zn > room ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
+                 "%s: values: %llu compressed bytes declared, %llu in the file%s", R->path,
+                 (unsigned long long)zn, (unsigned long long)room,
+                 R->version == PART_VERSION ? "" : " before the profiles");
     const uint8_t *z = R->p + hb + 8;
     uint32_t crc = (uint32_t)crc32(0, z, (uInt)zn), stored = vxt__rd32(z + zn);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: values CRC-32 %08x, stored %08x", R->path,
@@ -493,7 +495,7 @@ static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_
     VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: values: %s", R->path,
                  r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
                                       : "a value is negative or not finite");
-    return R->version == 1 ? VXT_OK : read_profiles(R, P, hb + 12 + (size_t)zn, diag);
+    return R->version == PART_VERSION ? VXT_OK : read_profiles(R, P, hb + 12 + (size_t)zn, diag);
 }
 
 static vxt_result read_bytes(const char *name, const void *data, size_t size, const vxt_allocator *alloc,
