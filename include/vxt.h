@@ -46,7 +46,7 @@ extern "C" {
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 3
+#define VXT_FORMAT_MINOR 4
 
 typedef enum vxt_result {
     VXT_OK = 0,

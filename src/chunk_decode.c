@@ -84,7 +84,7 @@ static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_
     } else if (t->max_error != h.max_error || t->error_metric != (vxt_error_metric)h.metric) {
         return FAIL(VXT_ERR_CORRUPT, "chunk %zu: codec 4 budget differs from the first chunk's", ci);
     }
-    size_t need = ((size_t)c->nj + 2) * per_cell;
+    size_t need = vxt__quant_scratch_words(&h, c->nj, c->nk, per_cell);
     if (need > cs->quant_cap) {
         uint32_t *n = vxt__realloc(R->a, cs->quant, need * sizeof *n);
         FAIL_IF(!n, VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);

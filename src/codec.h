@@ -15,8 +15,8 @@ typedef struct vxt__codec_job {
     double max_error;
     vxt_error_metric metric;
     const vxt__run_layout *layout;
-    int predictor; /* codec 4, section 6.4: bit 0 exit rows, bit 1 planar over entry nodes, bit 2 exit columns
-                    */
+    int predictor; /* section 6.4: 0-7 bit 0 exit rows, bit 1 planar over entry nodes, bit 2 exit columns;
+                      8-10 coarse to fine over the exit grid; 11, 12 over the tile's four axes */
 } vxt__codec_job;
 
 /* Where a decoder puts a tile: rows of row_cells spatial samples of per_cell values. */
@@ -40,8 +40,10 @@ vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag 
 /* Check a raw codec 4 stream of n bytes holding `values` words: VXT_OK,
  * VXT_ERR_TRUNCATED or VXT_ERR_CORRUPT. */
 vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__quant_head *h);
-/* Decode a checked stream of raw_n bytes; scratch holds (nj + 2) * per_cell
- * words.  VXT_ERR_NOMEM, or VXT_ERR_CORRUPT for a range-coded stream that is
+/* The words of scratch vxt__quant_decode needs for a tile of nj x nk cells. */
+size_t vxt__quant_scratch_words(const vxt__quant_head *h, size_t nj, size_t nk, size_t per);
+/* Decode a checked stream of raw_n bytes; scratch holds
+ * vxt__quant_scratch_words words.  VXT_ERR_NOMEM, or VXT_ERR_CORRUPT for a range-coded stream that is
  * damaged (runs out, runs on, or codes an impossible value). */
 vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_head *h,
                              const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,

@@ -87,8 +87,16 @@ static inline uint32_t lorenzo(const nbrs *n, const uint32_t *cur, const step *s
     return p;
 }
 
+static inline int64_t floor_div(int64_t x, int64_t d) {
+    return x >= 0 ? x / d : -((-x + d - 1) / d);
+}
 static inline int64_t floor_div16(int64_t x) {
-    return x >= 0 ? x / 16 : -((-x + 15) / 16);
+    return floor_div(x, 16);
+}
+/* A difference mod 2^32 read as two's complement, without relying on the
+ * implementation-defined conversion. */
+static inline int64_t as_signed(uint32_t x) {
+    return x >> 31 ? (int64_t)x - 4294967296 : (int64_t)x;
 }
 
 /* The interpolation a coarse-to-fine step makes from samples already known. */
@@ -109,8 +117,12 @@ static inline uint32_t predict(const nbrs *n, const uint32_t *cur, const step *s
     if (pred < 8) return lorenzo(n, cur, st, pred);
     if (st->n == 0) return entry_pred(n, st->s, 2);
     uint32_t p = interp(cur, st);
+    if (pred == 10 && n->l && n->u) /* both surpluses, averaged: half the rounding noise of one */
+        return p + (uint32_t)floor_div(as_signed(n->l[st->s] - interp(n->l, st)) +
+                                           as_signed(n->u[st->s] - interp(n->u, st)) + 1,
+                                       2);
     const uint32_t *ref = n->l ? n->l : n->u;
-    if (pred == 9 && ref) p += ref[st->s] - interp(ref, st);
+    if (pred >= 9 && ref) p += ref[st->s] - interp(ref, st);
     return p;
 }
 
@@ -165,6 +177,128 @@ static void make_plan(const vxt__run_layout *lay, int pred, step *plan) {
     }
 }
 
+/* Predictors 11 and 12 (format-spec 6.4): the tile's four axes at once -- exit
+ * x and y, entry j and k -- coarse to fine, each sample interpolated along one
+ * axis from samples already known on it.  Predictors 8-10 interpolate over
+ * the exit grid only and carry a neighbouring entry node's surplus, whose
+ * rounding noise the prediction inherits; here every level of every axis
+ * draws on two or four values.  One traversal codes and decodes. */
+typedef struct hcoder {
+    vxt__rc_enc *enc; /* NULL when decoding */
+    vxt__rc_dec *dec;
+    vxt__rc_model *m;
+    uint32_t *k;  /* the tile's values: cell c's run at c * per */
+    uint8_t *len; /* their residuals' bit lengths */
+    uint32_t mask;
+    int w, before, bad;
+} hcoder;
+
+typedef struct hblock {
+    size_t base, str[4]; /* strides of x, y (exit), j, k (entry) */
+    uint32_t d[4];
+} hblock;
+
+static inline void hier_code(hcoder *h, size_t i, uint32_t pred, int e_nbr) {
+    int ctx = vxt__rc_ctx(h->before, e_nbr);
+    uint32_t z;
+    if (h->enc) {
+        z = zigzag((h->k[i] - pred) & h->mask, h->w);
+        vxt__rc_put(h->enc, h->m, ctx, z);
+    } else {
+        int64_t v = vxt__rc_get(h->dec, h->m, ctx);
+        if (v < 0 || v > h->mask || h->dec->over) {
+            h->bad = 1;
+            v = 0;
+        }
+        z = (uint32_t)v;
+        h->k[i] = (unzigzag(z, h->w) + pred) & h->mask;
+    }
+    h->before = h->len[i] = (uint8_t)vxt__bitlen(z);
+}
+
+/* The coarsest lattice: 4D Lorenzo over the neighbours S before on each axis. */
+static uint32_t hier_lorenzo(const uint32_t *k, size_t i, const uint32_t c[4], uint32_t S,
+                             const size_t str[4]) {
+    uint32_t p = 0;
+    for (int m = 1; m < 16; m++) {
+        size_t at = i;
+        int terms = 0, ok = 1;
+        for (int x = 0; x < 4; x++)
+            if (m >> x & 1) {
+                ok &= c[x] >= S;
+                at -= ok ? S * str[x] : 0;
+                terms++;
+            }
+        if (ok) p += terms & 1 ? k[at] : 0u - k[at];
+    }
+    return p;
+}
+
+/* Along axis a at coordinate x (an odd multiple of h), as predictors 8/9
+ * interpolate: cubic from +-h and +-3h, the mean of +-h, or a copy of -h. */
+static uint32_t hier_interp(const uint32_t *k, size_t i, size_t s, uint32_t x, uint32_t len, uint32_t h,
+                            int cubic) {
+    if (x + h >= len) return k[i - h * s];
+    if (cubic && x >= 3 * h && x + 3 * h < len)
+        return (uint32_t)floor_div16(-(int64_t)k[i - 3 * h * s] + 9 * (int64_t)k[i - h * s] +
+                                     9 * (int64_t)k[i + h * s] - k[i + 3 * h * s] + 8);
+    return (uint32_t)(((int64_t)k[i - h * s] + k[i + h * s] + 1) >> 1);
+}
+
+/* One pass: the lattice from st0 by stp on each axis; a < 0 is the coarsest
+ * (step S), else the samples refined along axis a at half-step h. */
+static void hier_pass(hcoder *hc, const hblock *b, const uint32_t st0[4], const uint32_t stp[4], int a,
+                      uint32_t h, int cubic) {
+    uint32_t c[4];
+    const size_t *str = b->str;
+    for (c[3] = st0[3]; c[3] < b->d[3]; c[3] += stp[3])
+        for (c[2] = st0[2]; c[2] < b->d[2]; c[2] += stp[2])
+            for (c[1] = st0[1]; c[1] < b->d[1]; c[1] += stp[1])
+                for (c[0] = st0[0]; c[0] < b->d[0]; c[0] += stp[0]) {
+                    size_t i = b->base + c[0] * str[0] + c[1] * str[1] + c[2] * str[2] + c[3] * str[3];
+                    int e = 0;
+                    for (int x = 0; x < 4; x++) /* the lattice neighbours before it, coded already */
+                        if (x != a && c[x] >= stp[x] && hc->len[i - stp[x] * str[x]] > e)
+                            e = hc->len[i - stp[x] * str[x]];
+                    uint32_t pred;
+                    if (a < 0) {
+                        pred = hier_lorenzo(hc->k, i, c, stp[0], str);
+                    } else {
+                        if (c[a] >= 3 * h && hc->len[i - 2 * h * str[a]] > e) e = hc->len[i - 2 * h * str[a]];
+                        pred = hier_interp(hc->k, i, str[a], c[a], b->d[a], h, cubic);
+                    }
+                    hier_code(hc, i, pred, e);
+                    if (hc->bad) return;
+                }
+}
+
+/* Every block of the tile's runs (one per exit face), coarse to fine; at
+ * each level x, then y, then j, then k; predictor 11 interpolates the entry
+ * axes linearly (the Disney cloud: its voxels are finer than the entry
+ * grid, and a cubic there rings), 12 cubically (smooth media). */
+static void hier_tile(hcoder *hc, size_t nj, size_t nk, size_t per, const vxt__run_layout *lay, int pred) {
+    for (int bi = 0; bi < lay->count && !hc->bad; bi++) {
+        uint32_t w = lay->b[bi].w, hgt = lay->b[bi].h;
+        hblock b = {lay->b[bi].off, {1, w, per, nj * per}, {w, hgt, (uint32_t)nj, (uint32_t)nk}};
+        uint32_t most = 0, S = 1;
+        for (int x = 0; x < 4; x++)
+            if (b.d[x] > most) most = b.d[x];
+        while (S + 1 < most)
+            S <<= 1;
+        const uint32_t zero[4] = {0, 0, 0, 0}, coarse[4] = {S, S, S, S};
+        hier_pass(hc, &b, zero, coarse, -1, 0, 0);
+        for (uint32_t s2 = S; s2 >= 2 && !hc->bad; s2 >>= 1)
+            for (int a = 0; a < 4 && !hc->bad; a++) {
+                uint32_t st0[4], stp[4];
+                for (int x = 0; x < 4; x++) {
+                    st0[x] = x == a ? s2 / 2 : 0;
+                    stp[x] = x == a ? s2 : x < a ? s2 / 2 : s2;
+                }
+                hier_pass(hc, &b, st0, stp, a, s2 / 2, a < 2 || pred == 12);
+            }
+    }
+}
+
 /* The residual lengths of the spatial samples before c in its tile row (el)
  * and column (eu), NULL where there are none; lengths of cell i sit at
  * e + (i % ring) * per. */
@@ -181,81 +315,97 @@ static inline int nbr_len(const uint8_t *el, const uint8_t *eu, size_t i) {
     return a > b ? a : b;
 }
 
-vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag) {
-    size_t cells = job->cells, per = job->per_cell, n = cells * per;
-    double q = quantum_of(job->max_error);
+/* K = round(v / q) for every value of the tile (v opacity or tau); *most the
+ * largest. */
+static vxt_result quantize(const vxt__codec_job *job, double q, uint32_t *k, uint32_t *most, vxt_diag *diag) {
     int opacity = job->metric == VXT_ERROR_TRANSMITTANCE;
-    uint32_t *k = vxt__malloc(job->a, (n ? n : 1) * sizeof *k), most = 0;
-    step *plan = vxt__malloc(job->a, (per ? per : 1) * sizeof *plan);
-    if (!k || !plan) {
-        vxt__free(job->a, k);
-        vxt__free(job->a, plan);
-        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
-    }
-    for (size_t c = 0; c < cells; c++) {
+    size_t per = job->per_cell;
+    *most = 0;
+    for (size_t c = 0; c < job->cells; c++) {
         const float *src = job->cell(job->user, c);
         for (size_t s = 0; s < per; s++) {
             double v = opacity ? 1 - exp(-(double)src[s]) : (double)src[s];
             double x = floor(v / q + 0.5);
-            if (!(x >= 0) || x > 4294967295.0) {
-                vxt__free(job->a, k);
-                vxt__free(job->a, plan);
+            if (!(x >= 0) || x > 4294967295.0)
                 return vxt__fail(diag, VXT_ERR_LIMIT, "max_error %g is too small for optical depths up to %g",
                                  job->max_error, (double)src[s]);
-            }
             k[c * per + s] = (uint32_t)x;
-            if (k[c * per + s] > most) most = k[c * per + s];
+            if (k[c * per + s] > *most) *most = k[c * per + s];
         }
     }
-    int w = most < 65536 ? 2 : 4;
-    uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
-    uint8_t *p = vxt__buf_grow(out, HEAD);
-    size_t ering = job->nj + 1;
+    return VXT_OK;
+}
+
+/* Predictors 0-10: cell by cell, each along its plan. */
+static int plan_encode(const vxt__codec_job *job, const uint32_t *k, uint32_t mask, int w, vxt__rc_enc *rc,
+                       vxt__rc_model *m) {
+    size_t per = job->per_cell, ering = job->nj + 1;
+    step *plan = vxt__malloc(job->a, (per ? per : 1) * sizeof *plan);
     uint8_t *elen =
         vxt__calloc(job->a, (per ? per : 1) * ering, 1); /* residual lengths of the cells before */
-    vxt__rc_model *m = vxt__malloc(job->a, sizeof *m);
-    if (!p || !elen || !m) {
-        vxt__free(job->a, k);
-        vxt__free(job->a, plan);
-        vxt__free(job->a, elen);
-        vxt__free(job->a, m);
-        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
-    }
-    vxt__wrf64(p, q);
-    vxt__wrf64(p + 8, job->max_error);
-    vxt__wr32(p + 16, (uint32_t)job->metric);
-    p[20] = (uint8_t)w;
-    p[21] = (uint8_t)job->predictor;
-    p[22] = 1; /* range-coded: codec 5 */
-    vxt__rc_enc rc;
-    memset(&rc, 0, sizeof rc);
-    vxt__rc_enc_init(&rc, out);
-    vxt__rc_model_init(m);
-    make_plan(job->layout, job->predictor, plan);
-    for (size_t c = 0; c < cells; c++) {
-        const uint32_t *cur = k + c * per;
-        nbrs nb = nbrs_of(k, c, job->nj, per, cells);
-        int before = 0;
-        uint8_t *ec = elen + (c % ering) * per;
-        const uint8_t *el, *eu;
-        length_nbrs(elen, c, job->nj, per, ering, &el, &eu);
-        for (size_t i = 0; i < per; i++) {
-            uint32_t z = zigzag((cur[plan[i].s] - predict(&nb, cur, &plan[i], job->predictor)) & mask, w);
-            vxt__rc_put(&rc, m, vxt__rc_ctx(before, nbr_len(el, eu, i)), z);
-            before = ec[i] = (uint8_t)vxt__bitlen(z);
+    if (plan && elen) {
+        make_plan(job->layout, job->predictor, plan);
+        for (size_t c = 0; c < job->cells; c++) {
+            const uint32_t *cur = k + c * per;
+            nbrs nb = nbrs_of(k, c, job->nj, per, job->cells);
+            int before = 0;
+            uint8_t *ec = elen + (c % ering) * per;
+            const uint8_t *el, *eu;
+            length_nbrs(elen, c, job->nj, per, ering, &el, &eu);
+            for (size_t i = 0; i < per; i++) {
+                uint32_t z = zigzag((cur[plan[i].s] - predict(&nb, cur, &plan[i], job->predictor)) & mask, w);
+                vxt__rc_put(rc, m, vxt__rc_ctx(before, nbr_len(el, eu, i)), z);
+                before = ec[i] = (uint8_t)vxt__bitlen(z);
+            }
         }
     }
-    vxt__rc_enc_flush(&rc);
+    int ok = plan && elen;
+    vxt__free(job->a, plan);
     vxt__free(job->a, elen);
-    vxt__free(job->a, m);
-    if (out->failed) {
-        vxt__free(job->a, k);
-        vxt__free(job->a, plan);
-        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
+    return ok;
+}
+
+/* Predictors 11, 12: the tile's four axes. */
+static int hier_encode(const vxt__codec_job *job, uint32_t *k, uint32_t mask, int w, vxt__rc_enc *rc,
+                       vxt__rc_model *m) {
+    size_t n = job->cells * job->per_cell;
+    uint8_t *len = vxt__malloc(job->a, n ? n : 1);
+    hcoder hc = {rc, NULL, m, k, len, mask, w, 0, 0};
+    if (len) hier_tile(&hc, job->nj, job->cells / job->nj, job->per_cell, job->layout, job->predictor);
+    vxt__free(job->a, len);
+    return len != NULL;
+}
+
+vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag) {
+    size_t n = job->cells * job->per_cell;
+    double q = quantum_of(job->max_error);
+    uint32_t *k = vxt__malloc(job->a, (n ? n : 1) * sizeof *k), most = 0;
+    vxt__rc_model *m = vxt__malloc(job->a, sizeof *m);
+    uint8_t *p = vxt__buf_grow(out, HEAD);
+    vxt_result r = k && m && p ? quantize(job, q, k, &most, diag)
+                               : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
+    if (r == VXT_OK) {
+        int w = most < 65536 ? 2 : 4;
+        uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
+        vxt__wrf64(p, q);
+        vxt__wrf64(p + 8, job->max_error);
+        vxt__wr32(p + 16, (uint32_t)job->metric);
+        p[20] = (uint8_t)w;
+        p[21] = (uint8_t)job->predictor;
+        p[22] = 1; /* range-coded: codec 5 */
+        p[23] = 0;
+        vxt__rc_enc rc;
+        memset(&rc, 0, sizeof rc);
+        vxt__rc_enc_init(&rc, out);
+        vxt__rc_model_init(m);
+        int ok = job->predictor >= 11 ? hier_encode(job, k, mask, w, &rc, m)
+                                      : plan_encode(job, k, mask, w, &rc, m);
+        vxt__rc_enc_flush(&rc);
+        if (!ok || out->failed) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a chunk");
     }
     vxt__free(job->a, k);
-    vxt__free(job->a, plan);
-    return VXT_OK;
+    vxt__free(job->a, m);
+    return r;
 }
 
 vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__quant_head *h) {
@@ -267,49 +417,64 @@ vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__q
     h->predictor = raw[21];
     h->entropy = raw[22];
     if (!(h->quantum > 0) || h->quantum > 1e30 || !(h->max_error >= 0) || !isfinite(h->max_error) ||
-        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 9 || h->entropy > 1 ||
-        raw[23])
+        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 12 || h->entropy > 1 ||
+        (h->predictor > 9 && !h->entropy) || raw[23])
         return VXT_ERR_CORRUPT;
     if (!h->entropy && n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
     return VXT_OK;
 }
 
-vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_head *h,
-                             const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
-                             const vxt_allocator *a) {
-    int w = h->word, opacity = h->metric == VXT_ERROR_TRANSMITTANCE, ranged = h->entropy == 1;
-    uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
-    const uint8_t *planes = raw + HEAD;
-    size_t per = o->per_cell, cells = (size_t)o->nj * o->nk, n = cells * per, ring = (size_t)o->nj + 2;
-    step *plan = vxt__malloc(a, (per ? per : 1) * sizeof *plan);
-    size_t ering = (size_t)o->nj + 1;
-    uint8_t *elen = ranged ? vxt__calloc(a, (per ? per : 1) * ering, 1) : NULL;
-    vxt__rc_model *m = ranged ? vxt__malloc(a, sizeof *m) : NULL;
-    vxt_result r = plan && (!ranged || (elen && m)) ? VXT_OK : VXT_ERR_NOMEM;
-    vxt__rc_dec rc;
-    memset(&rc, 0, sizeof rc);
-    if (r == VXT_OK && ranged) {
-        vxt__rc_dec_init(&rc, raw + HEAD, raw + raw_n);
-        vxt__rc_model_init(m);
+size_t vxt__quant_scratch_words(const vxt__quant_head *h, size_t nj, size_t nk, size_t per) {
+    return (h->predictor >= 11 ? nj * nk : nj + 2) * per;
+}
+
+/* Predictors 11 and 12: the whole tile, then its values. */
+static vxt_result hier_decode(vxt__rc_dec *rc, vxt__rc_model *m, const vxt__quant_head *h,
+                              const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *k,
+                              const vxt_allocator *a) {
+    size_t per = o->per_cell, n = (size_t)o->nj * o->nk * per;
+    uint8_t *len = vxt__malloc(a, n ? n : 1);
+    if (!len) return VXT_ERR_NOMEM;
+    hcoder hc = {NULL, rc, m, k, len, h->word == 2 ? 0xFFFFu : 0xFFFFFFFFu, h->word, 0, 0};
+    hier_tile(&hc, o->nj, o->nk, per, lay, h->predictor);
+    vxt__free(a, len);
+    if (hc.bad) return VXT_ERR_CORRUPT;
+    int opacity = h->metric == VXT_ERROR_TRANSMITTANCE;
+    for (size_t c = 0; c < (size_t)o->nj * o->nk; c++) {
+        float *dst = o->dst + ((c / o->nj) * o->row_cells + c % o->nj) * per;
+        for (size_t s = 0; s < per; s++)
+            dst[s] = vxt__quant_tau(k[c * per + s], h->quantum, opacity);
     }
+    return VXT_OK;
+}
+
+/* Predictors 0-10, range-coded (rc) or byte planes (rc NULL): cell by cell
+ * along its plan, through a ring of nj + 2 cells. */
+static vxt_result plan_decode(const uint8_t *planes, vxt__rc_dec *rc, vxt__rc_model *m,
+                              const vxt__quant_head *h, const vxt__tile_out *o, const vxt__run_layout *lay,
+                              uint32_t *scratch, const vxt_allocator *a) {
+    int w = h->word, opacity = h->metric == VXT_ERROR_TRANSMITTANCE;
+    uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
+    size_t per = o->per_cell, cells = (size_t)o->nj * o->nk, n = cells * per, ring = (size_t)o->nj + 2;
+    size_t ering = (size_t)o->nj + 1;
+    step *plan = vxt__malloc(a, (per ? per : 1) * sizeof *plan);
+    uint8_t *elen = rc ? vxt__calloc(a, (per ? per : 1) * ering, 1) : NULL;
+    vxt_result r = plan && (!rc || elen) ? VXT_OK : VXT_ERR_NOMEM;
     if (r == VXT_OK) make_plan(lay, h->predictor, plan);
     for (size_t c = 0; c < cells && r == VXT_OK; c++) {
         uint32_t *cur = scratch + (c % ring) * per;
         nbrs nb = nbrs_of(scratch, c, o->nj, per, ring);
         float *dst = o->dst + ((c / o->nj) * o->row_cells + c % o->nj) * per;
         int before = 0;
-        uint8_t *ec = ranged ? elen + (c % ering) * per : NULL;
+        uint8_t *ec = rc ? elen + (c % ering) * per : NULL;
         const uint8_t *el = NULL, *eu = NULL;
-        if (ranged) length_nbrs(elen, c, o->nj, per, ering, &el, &eu);
-        for (size_t i = 0; i < per; i++) {
+        if (rc) length_nbrs(elen, c, o->nj, per, ering, &el, &eu);
+        for (size_t i = 0; i < per && r == VXT_OK; i++) {
             uint32_t z = 0, s = plan[i].s;
-            if (ranged) {
-                int64_t v = vxt__rc_get(&rc, m, vxt__rc_ctx(before, nbr_len(el, eu, i)));
-                if (v < 0 || v > mask || rc.over) {
-                    r = VXT_ERR_CORRUPT;
-                    break;
-                }
-                z = (uint32_t)v;
+            if (rc) {
+                int64_t v = vxt__rc_get(rc, m, vxt__rc_ctx(before, nbr_len(el, eu, i)));
+                r = v < 0 || v > mask || rc->over ? VXT_ERR_CORRUPT : VXT_OK;
+                z = (uint32_t)(r == VXT_OK ? v : 0);
                 before = ec[i] = (uint8_t)vxt__bitlen(z);
             } else {
                 for (int b = 0; b < w; b++)
@@ -319,11 +484,26 @@ vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_
             dst[s] = vxt__quant_tau(cur[s], h->quantum, opacity);
         }
     }
-    /* a decoder reads exactly the bytes the encoder wrote: a stream it
-     * exhausted early, or one with more after it, is damaged */
-    if (r == VXT_OK && ranged && (rc.over != 0 || rc.p != rc.end)) r = VXT_ERR_CORRUPT;
     vxt__free(a, plan);
     vxt__free(a, elen);
+    return r;
+}
+
+vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_head *h,
+                             const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
+                             const vxt_allocator *a) {
+    if (h->entropy != 1) return plan_decode(raw + HEAD, NULL, NULL, h, o, lay, scratch, a);
+    vxt__rc_model *m = vxt__malloc(a, sizeof *m);
+    if (!m) return VXT_ERR_NOMEM;
+    vxt__rc_dec rc;
+    memset(&rc, 0, sizeof rc);
+    vxt__rc_dec_init(&rc, raw + HEAD, raw + raw_n);
+    vxt__rc_model_init(m);
+    vxt_result r = h->predictor >= 11 ? hier_decode(&rc, m, h, o, lay, scratch, a)
+                                      : plan_decode(NULL, &rc, m, h, o, lay, scratch, a);
+    /* a decoder reads exactly the bytes the encoder wrote: a stream it
+     * exhausted early, or one with more after it, is damaged */
+    if (r == VXT_OK && (rc.over != 0 || rc.p != rc.end)) r = VXT_ERR_CORRUPT;
     vxt__free(a, m);
     return r;
 }

@@ -141,17 +141,20 @@ static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job,
  * E = 0.001 / Disney cloud n = 32, E = 0.005): codec 4 with its best predictor
  * 946 544 / 2 147 074 bytes, codec 5 713 582 / 1 736 100; predictor 9 (coarse
  * to fine) wins on smooth media, 3 (entry planar, exit rows) where the node
- * grid does not resolve the voxels.  libvxt writes no codec 4 any more (its
- * readers still read it: format-spec 6.4). */
+ * grid does not resolve the voxels; 10-12 (version 1.4) are smaller again
+ * (format-spec 6.4).  libvxt writes no codec 4 any more (its readers still
+ * read it). */
 static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
-    static const int tries[] = {9, 3, 7};
+    static const int all[] = {9, 3, 7, 10, 11, 12};
+    const int only[] = {t->quant_only - 1}, *tries = t->quant_only > 0 ? only : all;
+    size_t count = t->quant_only > 0 ? 1 : sizeof all / sizeof *all;
     const vxt__level *L = &t->lv[c->level];
     tile_src ts = {L, c};
     vxt__codec_job job = {t->ap,        (size_t)c->nj * c->nk, L->per_cell[c->face], c->nj, tile_cell, &ts,
                           t->max_error, t->error_metric,       &L->runs[c->face],    0};
     c->filter = VXT__FILTER_NONE;
     vxt_result r = VXT_OK;
-    for (size_t i = 0; i < sizeof tries / sizeof *tries && r == VXT_OK; i++) {
+    for (size_t i = 0; i < count && r == VXT_OK; i++) {
         chunk trial = *c;
         trial.data = NULL;
         r = quant_try(t, &trial, &job, tries[i], diag);

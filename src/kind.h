@@ -117,6 +117,8 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
+    if (t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC)
+        return 4; /* codec 5 chunks, whose predictors may be 1.4's 10-12 */
     return t->profiles ? 3 : vxt__kind_of(t)->format_minor; /* depth profiles: 1.3 */
 }
 

@@ -1,6 +1,7 @@
 /* Writes the test vectors of format-spec/vectors: small .vxt files and, for
  * each, NAME.expected with every stored sample and some interpolated lookups
  * and traces.  Run: make_vectors format-spec/vectors */
+#include "../src/texture.h" /* quant_only: one predictor per vector */
 #include "testutil.h"
 
 static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
@@ -277,6 +278,32 @@ int main(int argc, char **argv) {
              "the transform-box scene as face-pair tables: 6 x 2 x 1 cells (nodes 7, 3, 2 along x, y, z), "
              "quadrilinear, object-to-world rotation + translation, default levels (3)");
         vxt_texture_free(t);
+        /* version 1.4's codec 5 predictors, one vector each (the encoder
+         * alone would choose per chunk): 8-sample tiles hold the 7 nodes
+         * along x, so the cubic steps of 12 occur on entry axes too */
+        o.max_error = 0.005;
+        o.tile_cells = 8;
+        o.levels = 1;
+        static const struct {
+            int predictor;
+            const char *name, *what;
+        } p14[] = {{10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
+                   {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"}};
+        for (int i = 0; i < 2; i++) {
+            t = test_bake_with(s, &o);
+            t->quant_only = p14[i].predictor + 1;
+            vxt_texture_set_transform(t, m);
+            vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+            char what[400];
+            snprintf(
+                what, sizeof what,
+                "the pairs-box tables (6 x 2 x 1 cells, quadrilinear, transform) in codec 5 within 0.005 "
+                "in transmittance, every chunk with predictor %d (version 1.4: %s), 8-sample tiles, one "
+                "level",
+                p14[i].predictor, p14[i].what);
+            emit(t, dir, p14[i].name, what);
+            vxt_texture_free(t);
+        }
     }
     vxt_scene_free(s);
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,

@@ -337,7 +337,7 @@ static void test_bake_and_codec(const vxt_scene *s) {
     CHECK(nq < na / 3);
     vxt_info rin;
     vxt_texture_info(r, &rin);
-    CHECK(rin.max_error == E && rin.param == VXT_PARAM_PAIRS && rin.format_minor == 2);
+    CHECK(rin.max_error == E && rin.param == VXT_PARAM_PAIRS && rin.format_minor == 4);
 
     /* the whole file, a lazy read and a stream fed byte ranges answer alike */
     vxt_open_options oo;
@@ -436,7 +436,7 @@ static void test_codec5_damage(const vxt_scene *s) {
     for (int trial = 0; trial < 40; trial++) {
         memcpy(b, m, n);
         if (trial == 0)
-            b[body + 21] = 10; /* predictor */
+            b[body + 21] = 13; /* predictor: 12 is the last */
         else if (trial == 1)
             b[body + 22] = 0; /* entropy: codec 4's planes under codec 5 */
         else
