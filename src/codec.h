@@ -16,7 +16,7 @@ typedef struct vxt__codec_job {
     vxt_error_metric metric;
     const vxt__run_layout *layout;
     int predictor; /* section 6.4: 0-7 bit 0 exit rows, bit 1 planar over entry nodes, bit 2 exit columns;
-                      8-10 coarse to fine over the exit grid; 11, 12 over the tile's four axes */
+                      8-10 coarse to fine over the exit grid; 11-16 over the tile's four axes */
 } vxt__codec_job;
 
 /* Where a decoder puts a tile: rows of row_cells spatial samples of per_cell values. */

@@ -177,7 +177,7 @@ static void make_plan(const vxt__run_layout *lay, int pred, step *plan) {
     }
 }
 
-/* Predictors 11 and 12 (format-spec 6.4): the tile's four axes at once -- exit
+/* Predictors 11-16 (format-spec 6.4): the tile's four axes at once -- exit
  * x and y, entry j and k -- coarse to fine, each sample interpolated along one
  * axis from samples already known on it.  Predictors 8-10 interpolate over
  * the exit grid only and carry a neighbouring entry node's surplus, whose
@@ -245,10 +245,28 @@ static uint32_t hier_interp(const uint32_t *k, size_t i, size_t s, uint32_t x, u
     return (uint32_t)(((int64_t)k[i - h * s] + k[i + h * s] + 1) >> 1);
 }
 
+/* Predictors 13-16: what the interpolation along a missed at the lattice
+ * neighbours before i on the other axes (coded already), their mean -- whole
+ * (15, 16) or half (13, 14), rounded.  The neighbouring lines' detail, as
+ * predictor 10 carries it over the entry grid; a mean of up to three damps
+ * its rounding noise, and half of it more (coarse budgets). */
+static uint32_t hier_surplus(const uint32_t *k, const hblock *b, size_t i, const uint32_t c[4],
+                             const uint32_t stp[4], int a, uint32_t h, int cubic, int surplus) {
+    int64_t sum = 0, cnt = 0;
+    for (int x = 0; x < 4 && surplus; x++)
+        if (x != a && c[x] >= stp[x]) {
+            size_t at = i - stp[x] * b->str[x];
+            sum += as_signed(k[at] - hier_interp(k, at, b->str[a], c[a], b->d[a], h, cubic));
+            cnt++;
+        }
+    if (!cnt) return 0;
+    return (uint32_t)(surplus == 2 ? floor_div(2 * sum + cnt, 2 * cnt) : floor_div(sum + cnt, 2 * cnt));
+}
+
 /* One pass: the lattice from st0 by stp on each axis; a < 0 is the coarsest
  * (step S), else the samples refined along axis a at half-step h. */
 static void hier_pass(hcoder *hc, const hblock *b, const uint32_t st0[4], const uint32_t stp[4], int a,
-                      uint32_t h, int cubic) {
+                      uint32_t h, int cubic, int surplus) {
     uint32_t c[4];
     const size_t *str = b->str;
     for (c[3] = st0[3]; c[3] < b->d[3]; c[3] += stp[3])
@@ -265,7 +283,8 @@ static void hier_pass(hcoder *hc, const hblock *b, const uint32_t st0[4], const 
                         pred = hier_lorenzo(hc->k, i, c, stp[0], str);
                     } else {
                         if (c[a] >= 3 * h && hc->len[i - 2 * h * str[a]] > e) e = hc->len[i - 2 * h * str[a]];
-                        pred = hier_interp(hc->k, i, str[a], c[a], b->d[a], h, cubic);
+                        pred = hier_interp(hc->k, i, str[a], c[a], b->d[a], h, cubic) +
+                               hier_surplus(hc->k, b, i, c, stp, a, h, cubic, surplus);
                     }
                     hier_code(hc, i, pred, e);
                     if (hc->bad) return;
@@ -273,10 +292,11 @@ static void hier_pass(hcoder *hc, const hblock *b, const uint32_t st0[4], const 
 }
 
 /* Every block of the tile's runs (one per exit face), coarse to fine; at
- * each level x, then y, then j, then k; predictor 11 interpolates the entry
- * axes linearly (the Disney cloud: its voxels are finer than the entry
- * grid, and a cubic there rings), 12 cubically (smooth media). */
+ * each level x, then y, then j, then k.  Odd predictors (11, 13, 15)
+ * interpolate the entry axes linearly (the Disney cloud: its voxels are finer
+ * than the entry grid, and a cubic there rings), even ones cubically. */
 static void hier_tile(hcoder *hc, size_t nj, size_t nk, size_t per, const vxt__run_layout *lay, int pred) {
+    int cubic_entry = (pred - 11) & 1, surplus = (pred - 11) >> 1;
     for (int bi = 0; bi < lay->count && !hc->bad; bi++) {
         uint32_t w = lay->b[bi].w, hgt = lay->b[bi].h;
         hblock b = {lay->b[bi].off, {1, w, per, nj * per}, {w, hgt, (uint32_t)nj, (uint32_t)nk}};
@@ -286,7 +306,7 @@ static void hier_tile(hcoder *hc, size_t nj, size_t nk, size_t per, const vxt__r
         while (S + 1 < most)
             S <<= 1;
         const uint32_t zero[4] = {0, 0, 0, 0}, coarse[4] = {S, S, S, S};
-        hier_pass(hc, &b, zero, coarse, -1, 0, 0);
+        hier_pass(hc, &b, zero, coarse, -1, 0, 0, 0);
         for (uint32_t s2 = S; s2 >= 2 && !hc->bad; s2 >>= 1)
             for (int a = 0; a < 4 && !hc->bad; a++) {
                 uint32_t st0[4], stp[4];
@@ -294,7 +314,7 @@ static void hier_tile(hcoder *hc, size_t nj, size_t nk, size_t per, const vxt__r
                     st0[x] = x == a ? s2 / 2 : 0;
                     stp[x] = x == a ? s2 : x < a ? s2 / 2 : s2;
                 }
-                hier_pass(hc, &b, st0, stp, a, s2 / 2, a < 2 || pred == 12);
+                hier_pass(hc, &b, st0, stp, a, s2 / 2, a < 2 || cubic_entry, surplus);
             }
     }
 }
@@ -365,7 +385,7 @@ static int plan_encode(const vxt__codec_job *job, const uint32_t *k, uint32_t ma
     return ok;
 }
 
-/* Predictors 11, 12: the tile's four axes. */
+/* Predictors 11-16: the tile's four axes. */
 static int hier_encode(const vxt__codec_job *job, uint32_t *k, uint32_t mask, int w, vxt__rc_enc *rc,
                        vxt__rc_model *m) {
     size_t n = job->cells * job->per_cell;
@@ -417,7 +437,7 @@ vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__q
     h->predictor = raw[21];
     h->entropy = raw[22];
     if (!(h->quantum > 0) || h->quantum > 1e30 || !(h->max_error >= 0) || !isfinite(h->max_error) ||
-        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 12 || h->entropy > 1 ||
+        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 16 || h->entropy > 1 ||
         (h->predictor > 9 && !h->entropy) || raw[23])
         return VXT_ERR_CORRUPT;
     if (!h->entropy && n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
@@ -428,7 +448,7 @@ size_t vxt__quant_scratch_words(const vxt__quant_head *h, size_t nj, size_t nk, 
     return (h->predictor >= 11 ? nj * nk : nj + 2) * per;
 }
 
-/* Predictors 11 and 12: the whole tile, then its values. */
+/* Predictors 11-16: the whole tile, then its values. */
 static vxt_result hier_decode(vxt__rc_dec *rc, vxt__rc_model *m, const vxt__quant_head *h,
                               const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *k,
                               const vxt_allocator *a) {

@@ -141,11 +141,11 @@ static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job,
  * E = 0.001 / Disney cloud n = 32, E = 0.005): codec 4 with its best predictor
  * 946 544 / 2 147 074 bytes, codec 5 713 582 / 1 736 100; predictor 9 (coarse
  * to fine) wins on smooth media, 3 (entry planar, exit rows) where the node
- * grid does not resolve the voxels; 10-12 (version 1.4) are smaller again
+ * grid does not resolve the voxels; 10-16 (version 1.4) are smaller again
  * (format-spec 6.4).  libvxt writes no codec 4 any more (its readers still
  * read it). */
 static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
-    static const int all[] = {9, 3, 7, 10, 11, 12};
+    static const int all[] = {9, 3, 7, 10, 11, 12, 13, 14, 15, 16};
     const int only[] = {t->quant_only - 1}, *tries = t->quant_only > 0 ? only : all;
     size_t count = t->quant_only > 0 ? 1 : sizeof all / sizeof *all;
     const vxt__level *L = &t->lv[c->level];

@@ -287,9 +287,12 @@ int main(int argc, char **argv) {
         static const struct {
             int predictor;
             const char *name, *what;
-        } p14[] = {{10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
-                   {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"}};
-        for (int i = 0; i < 2; i++) {
+        } p14[] = {
+            {10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
+            {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"},
+            {13, "pairs-p13", "all four axes, linear along the entry axes, half the neighbours' surplus"},
+            {16, "pairs-p16", "all four axes, cubic, the neighbours' whole surplus"}};
+        for (int i = 0; i < 4; i++) {
             t = test_bake_with(s, &o);
             t->quant_only = p14[i].predictor + 1;
             vxt_texture_set_transform(t, m);

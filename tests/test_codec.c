@@ -1,13 +1,13 @@
 /* Codec 5's predictors (format-spec 6.4, 6.5): every one decodes to the same
  * values (quantization does not depend on the prediction), the encoder keeps
- * the smallest per chunk, and 1.4's predictors 10-12 code the smooth cloud
+ * the smallest per chunk, and 1.4's predictors 10-16 code the smooth cloud
  * and the Disney cloud in fewer bytes than 1.3's three. */
 #include "../src/texture.h" /* quant_only: force one predictor */
 #include "testutil.h"
 
 #include <math.h>
 
-#define PREDICTORS 13
+#define PREDICTORS 17
 
 typedef struct coded {
     void *mem;
@@ -90,8 +90,8 @@ static double predictors_on(const vxt_source *src, const char *what, int cells, 
         size_t best_old = by[9].size[i], best_all = SIZE_MAX;
         if (by[3].size[i] < best_old) best_old = by[3].size[i];
         if (by[7].size[i] < best_old) best_old = by[7].size[i];
-        static const int tried[] = {9, 3, 7, 10, 11, 12};
-        for (int q = 0; q < 6; q++)
+        static const int tried[] = {9, 3, 7, 10, 11, 12, 13, 14, 15, 16};
+        for (int q = 0; q < 10; q++)
             if (by[tried[q]].size[i] < best_all) best_all = by[tried[q]].size[i];
         smallest &= chosen.size[i] == best_all;
         old_best += best_old;
@@ -100,10 +100,10 @@ static double predictors_on(const vxt_source *src, const char *what, int cells, 
     double gain = old_best ? 1 - (double)chosen_bytes / (double)old_best : 0;
     printf("%s, %d cells, tiles %d, E %g: %zu chunks; all %d predictors decode alike (worst |dT| %.3g): %s; "
            "chosen = per-chunk smallest: %s; chunk bytes %zu against %zu with 1.3's predictors (%.1f %% "
-           "smaller); predictor 12 alone %zu, 11 %zu, 10 %zu, 9 %zu\n",
+           "smaller); alone: 16 %zu, 14 %zu, 12 %zu, 11 %zu, 10 %zu, 9 %zu\n",
            what, cells, tile, E, chosen.chunks, PREDICTORS, worst, all_same ? "yes" : "NO",
-           smallest ? "yes" : "NO", chosen_bytes, old_best, 100 * gain, by[12].n, by[11].n, by[10].n,
-           by[9].n);
+           smallest ? "yes" : "NO", chosen_bytes, old_best, 100 * gain, by[16].n, by[14].n, by[12].n,
+           by[11].n, by[10].n, by[9].n);
     CHECK(all_same && smallest && chosen.chunks > 0);
     for (int p = 0; p < PREDICTORS; p++)
         free_coded(&by[p]);
@@ -119,7 +119,7 @@ static void test_predictors_smooth(void) {
     vxt_source_from_scene(s, &src);
     /* 8-sample tiles: cubic steps along the entry axes; 3: ragged tiles, runs of one cell */
     double g = predictors_on(&src, "demo cloud", 10, 16, 0.0085);
-    CHECK(g > 0.10);
+    CHECK(g > 0.15);
     predictors_on(&src, "demo cloud", 7, 3, 0.002);
     vxt_scene_free(s);
     /* a non-cubic box: faces of 7 x 3, 7 x 2 and 3 x 2 nodes */
@@ -139,7 +139,7 @@ static void test_predictors_disney(void) {
     vxt_volume *v = test_load_wdas(&src);
     if (!v) return;
     double g = predictors_on(&src, "Disney cloud at 0.05", 12, 16, 0.05);
-    CHECK(g > 0.05);
+    CHECK(g > 0.10);
     vxt_volume_free(v);
 }
 

@@ -436,7 +436,7 @@ static void test_codec5_damage(const vxt_scene *s) {
     for (int trial = 0; trial < 40; trial++) {
         memcpy(b, m, n);
         if (trial == 0)
-            b[body + 21] = 13; /* predictor: 12 is the last */
+            b[body + 21] = 17; /* predictor: 16 is the last */
         else if (trial == 1)
             b[body + 22] = 0; /* entropy: codec 4's planes under codec 5 */
         else
