@@ -7,6 +7,9 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -253,6 +256,64 @@ static vxt_result encode_profiles(const vxt_texture *t, chunk *ch, vxt_diag *dia
     return r;
 }
 
+/* Codec 5 chunks on every online core: each tries up to ten predictors, so
+ * coding costs about what baking does.  Chunks code independently, so the
+ * bytes do not depend on the threads; a failure reports the first failing
+ * chunk's diagnostic. */
+typedef struct quant_pool {
+    const vxt_texture *t;
+    chunk *ch;
+    size_t n;
+    atomic_size_t next;
+    atomic_int failed;
+} quant_pool;
+
+typedef struct quant_worker {
+    quant_pool *pool;
+    size_t failed_at; /* SIZE_MAX: none */
+    vxt_result r;
+    vxt_diag diag;
+    pthread_t tid;
+} quant_worker;
+
+static void *quant_work(void *arg) {
+    quant_worker *w = arg;
+    quant_pool *p = w->pool;
+    while (!atomic_load(&p->failed)) {
+        size_t i = atomic_fetch_add(&p->next, 1);
+        if (i >= p->n) break;
+        vxt_result r = encode_quant_chunk(p->t, &p->ch[i], &w->diag);
+        if (r != VXT_OK) {
+            w->r = r;
+            w->failed_at = i;
+            atomic_store(&p->failed, 1);
+        }
+    }
+    return NULL;
+}
+
+static vxt_result encode_quant_chunks(const vxt_texture *t, chunk *ch, size_t n, vxt_diag *diag) {
+    enum { MOST = 16 };
+    quant_pool pool = {t, ch, n, 0, 0};
+    quant_worker w[MOST];
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int threads = cores < 1 ? 1 : cores > MOST ? MOST : (int)cores, started = 1;
+    if ((size_t)threads > n) threads = n ? (int)n : 1;
+    for (int i = 0; i < threads; i++)
+        w[i] = (quant_worker){&pool, SIZE_MAX, VXT_OK, {VXT_OK, ""}, 0};
+    for (; started < threads; started++) /* if none starts, this thread codes them all */
+        if (pthread_create(&w[started].tid, NULL, quant_work, &w[started]) != 0) break;
+    quant_work(&w[0]);
+    for (int i = 1; i < started; i++)
+        pthread_join(w[i].tid, NULL);
+    int first = -1;
+    for (int i = 0; i < started; i++)
+        if (w[i].failed_at != SIZE_MAX && (first < 0 || w[i].failed_at < w[first].failed_at)) first = i;
+    if (first < 0) return VXT_OK;
+    if (diag) *diag = w[first].diag;
+    return w[first].r;
+}
+
 /* Every chunk of every level in the progressive order (coarsest level first,
  * so any prefix holds whole levels), encoded and compressed. */
 static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
@@ -290,15 +351,16 @@ static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
                     c->k0 = k0;
                     c->nj = J - j0 < tc ? J - j0 : tc;
                     c->nk = K - k0 < tc ? K - k0 : tc;
-                    r = quant      ? encode_quant_chunk(t, c, diag)
-                        : quadtree ? encode_quadtree_chunk(t, c, &sc, diag)
-                                   : encode_chunk(t, c, raw, filt, diag);
+                    if (!quant)
+                        r = quadtree ? encode_quadtree_chunk(t, c, &sc, diag)
+                                     : encode_chunk(t, c, raw, filt, diag);
                 }
         }
     }
     vxt__free(t->ap, raw);
     vxt__free(t->ap, filt);
     vxt__qt_scratch_free(&sc);
+    if (r == VXT_OK && quant) r = encode_quant_chunks(t, ch, ci, diag);
     return r;
 }
 

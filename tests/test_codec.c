@@ -143,8 +143,36 @@ static void test_predictors_disney(void) {
     vxt_volume_free(v);
 }
 
+/* A budget too fine for the values fails the write on whichever thread codes
+ * the chunk, with the chunk's diagnostic, and writes nothing. */
+static void test_budget_too_fine(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.cells = 6;
+    o.tile_cells = 2;
+    o.max_error = 1e-3;
+    vxt_texture *t = NULL;
+    CHECK_RC(vxt_bake(&src, &o, &t, NULL), VXT_OK);
+    if (!t) return;
+    t->max_error = 1e-12; /* K = tau / 2e-12 passes 2^32 */
+    t->error_metric = VXT_ERROR_TAU;
+    void *mem = NULL;
+    size_t n = 0;
+    vxt_diag d;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, &d), VXT_ERR_LIMIT);
+    printf("budget 1e-12 in tau: %s\n", d.message);
+    CHECK(strstr(d.message, "max_error 1e-12 is too small") != NULL && mem == NULL);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("predictors_smooth", test_predictors_smooth());
     TEST_CASE("predictors_disney", test_predictors_disney());
+    TEST_CASE("budget_too_fine", test_budget_too_fine());
     return test_report("test_codec");
 }
