@@ -279,7 +279,8 @@ typedef struct vxt_bake_options {
     vxt_layout layout;    /* default VXT_LAYOUT_NODES */
     vxt_sample_type type; /* default VXT_SAMPLE_F32 */
     int threads;          /* 0 = all online cores */
-    int tile_cells;       /* cells per tile edge in the container (default 16) */
+    int tile_cells;       /* cells per tile edge in the container (0, the default: 16; face pairs
+                             with max_error: 32 while a chunk's values fit in 32 MiB) */
     vxt_progress_fn progress;
     void *progress_user;
     const vxt_allocator *alloc;

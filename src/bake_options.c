@@ -17,7 +17,7 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->layout = VXT_LAYOUT_NODES;
     o->type = VXT_SAMPLE_F32;
     o->threads = 0;
-    o->tile_cells = 16;
+    o->tile_cells = 0; /* the baker chooses (bake.c) */
     o->auto_rays = 3000;
     o->auto_check_rays = 30000;
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
@@ -47,8 +47,8 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
     VXT__FAIL_IF(opt->type != VXT_SAMPLE_F32 && opt->type != VXT_SAMPLE_F16, diag, VXT_ERR_INVALID_ARG,
                  "sample type = %d: unknown", (int)opt->type);
-    VXT__FAIL_IF(opt->tile_cells < 1 || opt->tile_cells > 65536, diag, VXT_ERR_INVALID_ARG,
-                 "tile_cells = %d: expected 1 .. 65536", opt->tile_cells);
+    VXT__FAIL_IF(opt->tile_cells < 0 || opt->tile_cells > 65536, diag, VXT_ERR_INVALID_ARG,
+                 "tile_cells = %d: expected 1 .. 65536, or 0 for the default", opt->tile_cells);
     VXT__FAIL_IF(!(opt->max_error >= 0) || !isfinite(opt->max_error), diag, VXT_ERR_INVALID_ARG,
                  "max_error = %g: expected a finite value >= 0", opt->max_error);
     VXT__FAIL_IF(opt->max_error > 0 && !opt->auto_resolution &&

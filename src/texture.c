@@ -222,6 +222,7 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
     }
     t->max_error = max_error;
     t->error_metric = metric;
+    t->format_minor = vxt__format_minor(t);
     return VXT_OK;
 }
 
