@@ -3,6 +3,7 @@
  * face plane and hair-long segments defined, convergence order measured on a
  * smooth scene, codec 4 within its bound, streaming and lazy reads, sorted
  * batches, and the reader's rules for the new kind. */
+#include "../src/texture.h" /* quant_only: one predictor */
 #include "testutil.h"
 
 #include <zlib.h>
@@ -408,8 +409,9 @@ static void test_reader_rules(const vxt_scene *s) {
 /* Codec 5 chunks are stored as they are, so a damaged stream can be made by
  * editing bytes and fixing the CRCs: header fields are refused, and damage in
  * the range-coded body is refused or decodes to finite values, never worse. */
-static void test_codec5_damage(const vxt_scene *s) {
-    vxt_texture *t = bake_pairs(s, 4, VXT_INTERP_CUBIC, 0.005, 1);
+static void codec5_damage(const vxt_scene *s, int predictor) {
+    vxt_texture *t = bake_pairs(s, 6, VXT_INTERP_CUBIC, 0.005, 1);
+    t->quant_only = predictor + 1; /* 0: the encoder's choice */
     unsigned char *m;
     size_t n;
     CHECK_RC(vxt_write_memory(t, (void **)&m, &n, NULL), VXT_OK);
@@ -457,11 +459,21 @@ static void test_codec5_damage(const vxt_scene *s) {
         finite &= isfinite(vxt_trace(r, o, dd, NULL));
         vxt_texture_free(r);
     }
-    printf("codec 5 damage: %d of 40 damaged streams refused, the rest decoded to finite values: %s\n",
-           refused, finite ? "yes" : "NO");
+    printf("codec 5 damage, predictor %d: %d of 40 damaged streams refused, the rest decoded to finite "
+           "values: %s\n",
+           predictor, refused, finite ? "yes" : "NO");
     CHECK(finite && refused >= 2);
     free(b);
     free(m);
+}
+
+/* The encoder's choice, and each family of version 1.4's predictors: the
+ * exit-grid one (10) and the four-axis ones (11-16: both entry kernels, no,
+ * half and whole surplus). */
+static void test_codec5_damage(const vxt_scene *s) {
+    static const int p[] = {-1, 9, 10, 11, 12, 13, 16};
+    for (size_t i = 0; i < sizeof p / sizeof *p; i++)
+        codec5_damage(s, p[i]);
 }
 
 /* Every coarse pair sample against -log of the tent-weighted mean
