@@ -250,11 +250,7 @@ int main(int argc, char **argv) {
     }
     vxt_scene_free(s);
 
-    vxt_scene_create(NULL, &s);
-    double lo[3] = {-1, 0, 0}, hi[3] = {2, 1, 0.5}, c1[3] = {0.2, 0.5, 0.25}, c2[3] = {1.3, 0.4, 0.3};
-    vxt_scene_set_box(s, lo, hi);
-    vxt_scene_add_gaussian(s, c1, 0.3, 2.0);
-    vxt_scene_add_sphere(s, c2, 0.35, 1.5);
+    s = test_box_scene();
     t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4, 1, VXT_INTERP_BILINEAR);
     double m[12] = {0, -1, 0, 10, 1, 0, 0, 0, 0, 0, 1, -2}; /* rotate 90 deg about z, translate */
     vxt_texture_set_transform(t, m);

@@ -123,11 +123,7 @@ static void test_predictors_smooth(void) {
     predictors_on(&src, "demo cloud", 7, 3, 0.002);
     vxt_scene_free(s);
     /* a non-cubic box: faces of 7 x 3, 7 x 2 and 3 x 2 nodes */
-    vxt_scene_create(NULL, &s);
-    double lo[3] = {-1, 0, 0}, hi[3] = {2, 1, 0.5}, c1[3] = {0.2, 0.5, 0.25}, c2[3] = {1.3, 0.4, 0.3};
-    vxt_scene_set_box(s, lo, hi);
-    vxt_scene_add_gaussian(s, c1, 0.3, 2.0);
-    vxt_scene_add_sphere(s, c2, 0.35, 1.5);
+    s = test_box_scene();
     vxt_source_from_scene(s, &src);
     predictors_on(&src, "gaussian and sphere, 3 x 1 x 0.5 box", 6, 8, 0.005);
     predictors_on(&src, "gaussian and sphere, 3 x 1 x 0.5 box", 12, 5, 0.01);

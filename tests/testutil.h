@@ -97,6 +97,18 @@ static inline vxt_scene *test_cloud_scene(void) {
     return s;
 }
 
+/* The vectors' transform-box scene: a Gaussian and a sphere in the
+ * non-cubic box [-1, 2] x [0, 1] x [0, 0.5]. */
+static inline vxt_scene *test_box_scene(void) {
+    vxt_scene *s = NULL;
+    double lo[3] = {-1, 0, 0}, hi[3] = {2, 1, 0.5}, c1[3] = {0.2, 0.5, 0.25}, c2[3] = {1.3, 0.4, 0.3};
+    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_gaussian(s, c1, 0.3, 2.0);
+    vxt_scene_add_sphere(s, c2, 0.35, 1.5);
+    return s;
+}
+
 /* The parameter interval [*t0, *t1] of line o + t d inside box [lo, hi],
  * computed here rather than by the library so that a test's reference
  * integration is independent of it; 0 if the line misses.  d has no zero
