@@ -117,7 +117,7 @@ static void test_predictors_smooth(void) {
     vxt_scene *s = test_cloud_scene();
     vxt_source src;
     vxt_source_from_scene(s, &src);
-    /* 8-sample tiles: cubic steps along the entry axes; 3: ragged tiles, runs of one cell */
+    /* tiles of 16 hold the face (11 nodes: cubic steps on the entry axes too); of 3, ragged ones */
     double g = predictors_on(&src, "demo cloud", 10, 16, 0.0085);
     CHECK(g > 0.15);
     predictors_on(&src, "demo cloud", 7, 3, 0.002);
