@@ -77,7 +77,8 @@ typedef struct vxt_diag {
     char message[256];
 } vxt_diag;
 
-/* Allocator hooks (all three or none); `user` is passed back unchanged. */
+/* Allocator hooks (all three or none); `user` is passed back unchanged.  They
+ * are called from the library's own threads (baker, codec 5 writer, lazy reads). */
 typedef struct vxt_allocator {
     void *(*malloc_fn)(void *user, size_t size);
     void *(*realloc_fn)(void *user, void *ptr, size_t size);
