@@ -151,19 +151,6 @@ static int default_threads(void) {
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
 }
 
-/* tile_cells 0: 16, except that face-pair tables coded within a budget
- * predict over the whole tile (codec 5 predictors 11-16), so larger tiles
- * code smaller (the demo cloud at 21 cells within 0.002: 631 954 bytes in
- * tiles of 16, 576 623 in 32) -- 32 there while a chunk's decoded values stay
- * within 32 MiB, twice of which a lazy reader's default cache holds. */
-static uint32_t default_tile(const vxt_texture *t, const vxt_bake_options *opt) {
-    if (opt->param != VXT_PARAM_PAIRS || !(opt->max_error > 0)) return 16;
-    uint64_t per = 0; /* face 0's run: the exit nodes of every other face */
-    for (int g = 1; g < VXT_FACES; g++)
-        per += (uint64_t)t->faces[g].grid[0] * t->faces[g].grid[1];
-    return per * 32 * 32 * sizeof(float) <= ((uint64_t)32 << 20) ? 32 : 16;
-}
-
 vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
                               vxt_diag *diag) {
     t->param = opt->param;
@@ -193,7 +180,7 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
             uint32_t n = c < 1 ? 1 : (uint32_t)c;
             t->faces[f].grid[e] = opt->layout == VXT_LAYOUT_NODES ? n + 1 : n;
         }
-    if (!opt->tile_cells) t->tile_cells = default_tile(t, opt);
+    if (!opt->tile_cells) t->tile_cells = vxt__kind_for(opt->param)->default_tile(t);
     VXT__FAIL_IF(!vxt__texture_prepare(t), diag, VXT_ERR_INVALID_ARG, "texture geometry");
     return VXT_OK;
 }

@@ -103,6 +103,9 @@ typedef struct vxt__kind {
     /* Levels: the default count for level 0's geometry, and level l
      * prefiltered from level l - 1 (its tables allocated, format-spec 4.3). */
     int (*default_levels)(const vxt_texture *t);
+    /* The tile edge a bake gets when its options leave it 0 (level 0's face
+     * grids and the budget set, the levels not yet laid out). */
+    uint32_t (*default_tile)(const vxt_texture *t);
     vxt_result (*build_level)(vxt_texture *t, int l, vxt_diag *diag);
 } vxt__kind;
 

@@ -359,6 +359,11 @@ static double tap_value(const vxt_texture *t, const void *ctx, const vxt_source 
     return (float)vxt__sample_tau(t, src, f, tp->j, tp->k, dirs + 3 * ((size_t)tp->b * t->lv[0].na + tp->a));
 }
 
+static uint32_t default_tile(const vxt_texture *t) {
+    (void)t;
+    return 16;
+}
+
 /* Halve down to 3 directions or 2 cells. */
 static int default_levels(const vxt_texture *t) {
     int nodes = t->layout == VXT_LAYOUT_NODES;
@@ -437,5 +442,6 @@ const vxt__kind vxt__kind_face = {
     .taps = taps,
     .tap_value = tap_value,
     .default_levels = default_levels,
+    .default_tile = default_tile,
     .build_level = build_level,
 };

@@ -629,6 +629,19 @@ static int default_levels(const vxt_texture *t) {
     return count;
 }
 
+/* 16, except within a budget: codec 5's predictors 11-16 predict over the
+ * whole tile, so larger tiles code smaller (the demo cloud at 21 cells within
+ * 0.002: 631 954 bytes in tiles of 16, 576 623 in 32) -- 32 there while a
+ * chunk's decoded values stay within 32 MiB, twice of which a lazy reader's
+ * default cache holds. */
+static uint32_t default_tile(const vxt_texture *t) {
+    if (!(t->max_error > 0)) return 16;
+    uint64_t per = 0; /* face 0's run, the longest: the nodes of every other face */
+    for (int g = 1; g < VXT_FACES; g++)
+        per += (uint64_t)t->faces[g].grid[0] * t->faces[g].grid[1];
+    return per * 32 * 32 * sizeof(float) <= ((uint64_t)32 << 20) ? 32 : 16;
+}
+
 /* One pair table (f, g) of level P as a dense [kf][jf][kg][jg] array, or the
  * reverse: scatter it into level L's runs. */
 static void pair_gather(const vxt__level *P, int f, int g, float *dst) {
@@ -725,5 +738,6 @@ const vxt__kind vxt__kind_pairs = {
     .taps = taps,
     .tap_value = tap_value,
     .default_levels = default_levels,
+    .default_tile = default_tile,
     .build_level = build_level,
 };
