@@ -318,6 +318,11 @@ typedef struct vxt_bake_options {
      * written files are checked on (default 30000: a p99 from 3000 lines is
      * off by up to 15 %).  Last, so the earlier fields keep their offsets. */
     int auto_check_rays;
+    /* > 0: also store a density sketch with this many intervals along the
+     * box's longest edge (format-spec 14; 32 is a good start): segments and
+     * rays from inside then read the chord's tau times the share the sketch
+     * puts between their ends.  Depth profiles, where both are stored, win. */
+    int sketch_cells;
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -446,6 +451,8 @@ typedef struct vxt_info {
     int profiles_ready;     /* they answer segment queries now (not while streaming, nor lazy) */
     double profile_error;   /* their knot budget in tau */
     uint64_t profile_bytes; /* their chunks in the file, leaders included (0 if baked) */
+    uint32_t sketch_nodes[3]; /* the density sketch's nodes along x, y, z (0 if none) */
+    double sketch_scale;      /* the density its top code stands for */
 } vxt_info;
 
 /* Describe a texture. */
@@ -618,7 +625,8 @@ enum {
     VXT_HIT_COARSER = 1u << 3,  /* answered from a coarser level than asked: finer data not in yet */
     VXT_HIT_NODATA = 1u << 4,   /* no level holds this ray's samples yet: tau = 0 */
     VXT_HIT_ESTIMATE = 1u << 5, /* part of a chord without depth profiles: its share of the chord's tau */
-    VXT_HIT_PROFILE = 1u << 6   /* part of a chord answered from the file's depth profiles */
+    VXT_HIT_PROFILE = 1u << 6,  /* part of a chord answered from the file's depth profiles */
+    VXT_HIT_SKETCH = 1u << 7    /* part of a chord: its share by the file's density sketch */
 };
 
 typedef struct vxt_hit {
@@ -637,8 +645,9 @@ typedef struct vxt_hit {
  * tau = 0 and VXT_HIT_MISS.  A ray whose origin is inside the box gets the
  * part of its chord ahead of the origin, VXT_HIT_INSIDE, and tau_chord the
  * total: from depth profiles when the file has them (VXT_HIT_PROFILE), else
- * the chord's tau times the share of its length (exact for uniform density;
- * VXT_HIT_ESTIMATE).  `hit` may be NULL; the return value is tau. */
+ * the chord's tau times the share its density sketch puts ahead of the origin
+ * (VXT_HIT_SKETCH), else times the share of its length (exact for uniform
+ * density; VXT_HIT_ESTIMATE).  `hit` may be NULL; the return value is tau. */
 VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit);
 /* Trace a ray cone: `width` is its width at the origin and `spread` its growth
  * per unit length (2 tan of the half-angle; a pinhole camera's pixel gives

@@ -10,6 +10,7 @@
  * lines; the smallest file that meets the target wins. */
 #include "kind.h"
 #include "profile.h"
+#include "sketch.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -328,6 +329,7 @@ static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, 
     o.angles = angles;
     o.auto_resolution = 0;
     o.profiles = 0; /* the chosen texture's, once (vxt__bake_auto) */
+    o.sketch_cells = 0;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
     int kept = 0;
@@ -400,20 +402,42 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
  * grid misses the target on held-out segments, a finer grid is baked (its
  * cells from that rate, the codec budget 0.7 of the last, whole lines checked
  * again) until one meets it. */
-#define AUTO_SEG_STEPS 4
+#define AUTO_SEG_STEPS    4
+#define AUTO_SKETCH_STEPS 3
+/* What answers t's segments: its depth profiles and/or density sketch. */
+static vxt_result bake_depth(const vxt_source *src, vxt_texture *t, const vxt_bake_options *po,
+                             vxt_diag *diag) {
+    vxt_result r = po->profiles ? vxt__bake_profiles(src, t, po, diag) : VXT_OK;
+    if (r == VXT_OK && po->sketch_cells > 0) r = vxt__bake_sketch(src, t, po, diag);
+    return r;
+}
+
 static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *opt, const line *check,
                                const line *segs, int n, double *err, chosen *C, vxt_diag *diag) {
     const double E = opt->max_error;
     vxt_bake_options po = *opt;
     if (!(po.profile_error > 0)) po.profile_error = E / 2;
     char steps[512] = "";
-    vxt_result r = vxt__bake_profiles(src, C->t, &po, diag);
-    for (int step = 0; r == VXT_OK; step++) {
+    vxt_result r = bake_depth(src, C->t, &po, diag);
+    double before = INFINITY; /* segments before the last finer sketch */
+    for (int step = 0, finer = 0; r == VXT_OK; step++) {
         r = measure_written(C->t, segs, n, 1, err, &C->seg, diag);
         if (r != VXT_OK) break;
         append(steps, sizeof steps, "%s%d cells E=%.3g: lines p99 %.3g, segments p99 %.3g", step ? "; " : "",
                C->cells, C->budget, C->w.p99, C->seg.p99);
+        if (po.sketch_cells > 0 && !po.profiles) append(steps, sizeof steps, " (sketch %d)", po.sketch_cells);
         if (C->seg.p99 <= E && C->w.p99 <= E) break;
+        /* A sketch alone: while the lines pass and a finer sketch last gained
+         * at least a tenth, refine the sketch (cheap) before the tables. */
+        if (po.sketch_cells > 0 && !po.profiles && C->w.p99 <= E && finer < AUTO_SKETCH_STEPS &&
+            po.sketch_cells < VXT__SKETCH_MAX_NODES / 4 && C->seg.p99 < 0.9 * before) {
+            before = C->seg.p99;
+            po.sketch_cells = (int)ceil(po.sketch_cells * 1.5);
+            finer++;
+            r = vxt__bake_sketch(src, C->t, &po, diag);
+            continue;
+        }
+        before = INFINITY;
         vxt_bake_options o = *opt;
         double worst = fmax(C->seg.p99, C->w.p99) / E;
         int next = (int)ceil(C->cells * pow(worst, 1 / 1.5) * 1.05);
@@ -421,11 +445,12 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
         o.angles = C->angles;
         o.auto_resolution = 0;
         o.profiles = 0;
-        if (step + 1 >= AUTO_SEG_STEPS || level0_values(src, &o, o.cells, o.angles) > AUTO_MAX_VALUES)
+        o.sketch_cells = 0;
+        if (step - finer + 1 >= AUTO_SEG_STEPS || level0_values(src, &o, o.cells, o.angles) > AUTO_MAX_VALUES)
             return vxt__fail(
                 diag, VXT_ERR_LIMIT,
-                "auto resolution with depth profiles: no grid met p99 <= %g on held-out segments "
-                "(%s); set --cells and --profile-error instead",
+                "auto resolution with depth profiles or a sketch: no grid met p99 <= %g on held-out "
+                "segments (%s); set --cells (and --profile-error) instead",
                 E, steps);
         /* the chord's coding error reaches segments too: measured on the demo
          * cloud (E = 0.01), keeping the budget held segments at 0.011 from 19
@@ -435,7 +460,7 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
         r = vxt__bake_fixed(src, &o, &t, diag);
         if (r == VXT_OK) r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
         if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &C->w, diag);
-        if (r == VXT_OK) r = vxt__bake_profiles(src, t, &po, diag);
+        if (r == VXT_OK) r = bake_depth(src, t, &po, diag);
         if (r != VXT_OK) {
             vxt_texture_free(t);
             break;
@@ -469,7 +494,7 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
     snprintf(buf, sizeof buf, "p99 %.4g, max %.4g, rms %.4g %s on %d other lines, file as written", C->w.p99,
              C->w.max, C->w.rms, what, n);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.measured", buf);
-    if (opt->profiles) {
+    if (opt->profiles || opt->sketch_cells > 0) {
         snprintf(buf, sizeof buf,
                  "p99 %.4g, max %.4g %s on %d held-out segments between uniform points of the box, file as "
                  "written",
@@ -508,7 +533,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         r = search_grids(src, opt, lines, n, err, S, diag);
     }
     if (r == VXT_OK) r = bake_and_check(src, opt, S, check, nc, err, C, diag);
-    if (r == VXT_OK && opt->profiles) {
+    if (r == VXT_OK && (opt->profiles || opt->sketch_cells > 0)) {
         make_segments(src, lines, nc, 0x5eed0003u); /* the search's lines are done with */
         r = fit_segments(src, opt, check, lines, nc, err, C, diag);
     }

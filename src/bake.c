@@ -6,6 +6,7 @@
  * the only one that calls the progress callback. */
 #include "kind.h"
 #include "profile.h"
+#include "sketch.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -295,6 +296,13 @@ vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_b
     return vxt__bake_profile_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
 }
 
+vxt_result vxt__bake_sketch(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                            vxt_diag *diag) {
+    VXT__FORWARD(vxt__sketch_bake(src, t, opt->sketch_cells, opt->threads, diag));
+    t->format_minor = vxt__format_minor(t);
+    return VXT_OK;
+}
+
 vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact, vxt_diag *diag) {
     char buf[64];
     snprintf(buf, sizeof buf, "%d", opt->cells);
@@ -317,6 +325,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, v
     if (r == VXT_OK) r = vxt__texture_alloc_tables(t, diag);
     if (r == VXT_OK) r = vxt__bake_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
     if (r == VXT_OK && opt->profiles) r = vxt__bake_profiles(src, t, opt, diag);
+    if (r == VXT_OK && opt->sketch_cells > 0) r = vxt__bake_sketch(src, t, opt, diag);
     if (r == VXT_OK) r = vxt__build_levels(t, opt->levels, diag);
     if (r == VXT_OK) r = vxt__bake_meta(t, opt, src->integrate != NULL, diag);
     if (r != VXT_OK) {

@@ -8,6 +8,8 @@
  * before reading them.  Either way every answer is the single call's, bit for
  * bit. */
 #include "kind.h"
+#include "profile.h"
+#include "sketch.h"
 #include "store.h"
 
 #include <math.h>
@@ -209,7 +211,10 @@ size_t vxt_batch_scratch_size(const vxt_texture *t, size_t n) {
 
 static void batch_run(const vxt_texture *t, size_t n, const batch_in *in, double *tau, double *transmittance,
                       void *scratch, size_t size) {
-    uint32_t param, buckets = sort_buckets(t, n, &param);
+    /* a sketch's share walks the chord in object space, which the kept lines
+     * do not hold; its march costs more than the sort saves */
+    int walks = in->segments && t->sketch && !vxt__profiles_ready(t);
+    uint32_t param, buckets = walks ? 0 : sort_buckets(t, n, &param);
     size_t chunk = buckets && scratch ? chunk_fitting(buckets, chunk_for(n), size) : 0;
     if (chunk) {
         sort_scratch s;

@@ -4,6 +4,7 @@
 #include "kind.h"
 #include "profile.h"
 #include "reader.h"
+#include "sketch.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -13,7 +14,7 @@
 
 /* What the walk over the blocks found (the index blocks are kept until checked). */
 typedef struct block_walk {
-    int texr, face, chan, meta, indx, end;
+    int texr, face, chan, meta, indx, end, dens;
     uint8_t *idx; /* the INDX block, kept for check_index */
     uint32_t nchunks;
     uint8_t *prof; /* the prof block (format-spec 13), kept for check_profiles */
@@ -439,8 +440,8 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
     FAIL_IF(!vxt__add_u64(doff, dsize, &dend), VXT_ERR_CORRUPT, "header.data_size = %llu: overflows",
             (unsigned long long)dsize);
     /* the blocks are read whole: bound them by what their limits allow */
-    uint64_t most =
-        64 * 4096 + R->opt.max_meta_bytes + 32 + 2 * (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY;
+    uint64_t most = 64 * 4096 + R->opt.max_meta_bytes + 32 +
+                    2 * (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY + R->opt.max_chunk_bytes;
     FAIL_IF(bsize > most, VXT_ERR_LIMIT,
             "header.blocks_size = %llu exceeds what the block limits allow (%llu)", (unsigned long long)bsize,
             (unsigned long long)most);
@@ -459,7 +460,7 @@ static int known_block(uint32_t type) {
     return type == VXT__FOURCC('T', 'E', 'X', 'R') || type == VXT__FOURCC('F', 'A', 'C', 'E') ||
            type == VXT__FOURCC('C', 'H', 'A', 'N') || type == VXT__FOURCC('m', 'e', 't', 'a') ||
            type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('E', 'N', 'D', ' ') ||
-           type == VXT__FOURCC('p', 'r', 'o', 'f');
+           type == VXT__FOURCC('p', 'r', 'o', 'f') || type == VXT__FOURCC('d', 'e', 'n', 's');
 }
 
 /* An unknown ancillary block: skipped, but only once its CRC shows the type
@@ -488,14 +489,17 @@ static vxt_result skip_ancillary(reader *R, uint64_t at, const uint8_t *bh, uint
 static vxt_result read_known(reader *R, uint64_t at, uint32_t type, uint64_t len, const char *tn,
                              uint8_t **out) {
     int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'),
-        is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('p', 'r', 'o', 'f');
+        is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('p', 'r', 'o', 'f'),
+        is_dens = type == VXT__FOURCC('d', 'e', 'n', 's');
     uint64_t cap = is_meta   ? R->opt.max_meta_bytes
                    : is_indx ? 24 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
+                   : is_dens ? R->opt.max_chunk_bytes
                              : 4096;
     FAIL_IF(len > cap, VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
             (unsigned long long)len, (unsigned long long)cap,
             is_meta   ? "max_meta_bytes"
             : is_indx ? "max_chunks"
+            : is_dens ? "max_chunk_bytes"
                       : "fixed-size block");
     uint8_t *payload = vxt__malloc(R->a, VXT__BLOCK_HEAD + (size_t)len + 4);
     *out = payload;
@@ -562,6 +566,9 @@ static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t
         return w->meta++ ? FAIL(VXT_ERR_CORRUPT, "block meta: appears twice") : parse_meta(R, t, p, len);
     case VXT__FOURCC('I', 'N', 'D', 'X'): return take_index(R, w, payload, len);
     case VXT__FOURCC('p', 'r', 'o', 'f'): return take_profiles(R, w, payload, len);
+    case VXT__FOURCC('d', 'e', 'n', 's'):
+        FAIL_IF(w->dens++ || !w->indx, VXT_ERR_CORRUPT, "block dens: must follow INDX, once");
+        return vxt__sketch_parse(p, len, t->lo, t->hi, R->opt.max_decoded_bytes, R->a, &t->sketch, R->diag);
     default: /* END */
         w->end = 1;
         FAIL_IF(len != 0, VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
@@ -635,6 +642,10 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     block_walk w;
     memset(&w, 0, sizeof w);
     vxt_result r = walk_blocks(R, t, hd->data_offset, &w);
+    if (r == VXT_OK && ((hd->optional & VXT__FEATURE_SKETCH) != 0) != (t->sketch != NULL))
+        r = FAIL(VXT_ERR_CORRUPT,
+                 "header.optional_features bit 2 (density sketch) is %s but the file has %s dens block",
+                 t->sketch ? "clear" : "set", t->sketch ? "a" : "no");
     if (r == VXT_OK && !vxt__texture_prepare(t)) r = FAIL(VXT_ERR_CORRUPT, "TEXR: invalid level geometry");
     if (r == VXT_OK && !lazy) r = bound_tables(R, t);
     uint64_t end = 0;

@@ -24,6 +24,7 @@ typedef struct vxt__entry {
     int face, faces_on; /* where the ray enters */
     double u, v, t0, t1, loc[3];
     double dn[3];  /* object-space unit direction */
+    double p0[3], len; /* object-space point at t0 and the chord's object-space length */
     int exit_face; /* the face the clip leaves by (a hint; -1 if none) */
     /* the table that holds its line: face f (the face-pair kind: the lower
      * face of the pair, exit face g), and coordinates x: per-face (u, v, level-0
@@ -120,6 +121,7 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
+    if (t->sketch) return 5; /* the density sketch: 1.5 */
     if (t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC)
         return 4; /* codec 5 chunks, whose predictors may be 1.4's 10-12 */
     return t->profiles ? 3 : vxt__kind_of(t)->format_minor; /* depth profiles: 1.3 */

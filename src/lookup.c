@@ -1,6 +1,7 @@
 /* The query hot path: interpolated lookups and world-space traces (batches:
  * batch.c).  Nothing here allocates or writes to the texture. */
 #include "kind.h"
+#include "sketch.h"
 #include "store.h"
 
 #include <math.h>
@@ -176,6 +177,8 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
     double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
     e->faces_on = vxt__entry_hint(t, in, p, dn, o, d, &e->face, &e->u, &e->v, e->loc);
     memcpy(e->dn, dn, sizeof dn);
+    memcpy(e->p0, p, sizeof p);
+    e->len = (t1 - t0) * dl;
     e->t0 = t0;
     e->t1 = t1;
     e->have_axes = 0;
@@ -215,6 +218,10 @@ double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, 
     if (K->partial && K->partial(t, e, chord, fa, fb, &p)) {
         *flags |= VXT_HIT_PROFILE;
         return p;
+    }
+    if (t->sketch) {
+        *flags |= VXT_HIT_SKETCH;
+        return chord * vxt__sketch_share(t->sketch, e->p0, e->dn, e->len, fa, fb);
     }
     *flags |= VXT_HIT_ESTIMATE;
     return chord * (fb - fa);

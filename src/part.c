@@ -185,6 +185,9 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
     VXT__FORWARD(vxt__bake_options_take(src, opt_in, &opt, diag));
     VXT__FAIL_IF(opt.auto_resolution, diag, VXT_ERR_INVALID_ARG,
                  "a part needs the resolution: choose it first (README \"Bakes past one machine\")");
+    VXT__FAIL_IF(opt.sketch_cells > 0, diag, VXT_ERR_INVALID_ARG,
+                 "sketch_cells = %d: parts do not carry a density sketch (bake it whole, or use profiles)",
+                 opt.sketch_cells);
     vxt_part *P = part_new(opt.alloc);
     VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "out of memory");
     P->opt = opt;

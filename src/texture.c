@@ -1,6 +1,7 @@
 /* The texture object: creation, metadata, transform and introspection. */
 #include "kind.h"
 #include "profile.h"
+#include "sketch.h"
 #include "store.h"
 
 #include <math.h>
@@ -112,6 +113,7 @@ void vxt_texture_free(vxt_texture *t) {
         for (int f = 0; f < VXT_FACES; f++)
             vxt__free(a, t->lv[l].tab[f]);
     vxt__profiles_free(t);
+    vxt__sketch_free(t->sketch, a);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -251,6 +253,10 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->profiles = t->profiles;
     info->profiles_ready = vxt__profiles_ready(t);
     info->profile_error = t->profile_error;
+    if (t->sketch) {
+        memcpy(info->sketch_nodes, t->sketch->n, sizeof info->sketch_nodes);
+        info->sketch_scale = t->sketch->scale;
+    }
     if (t->store)
         for (size_t i = 0; i < t->store->prof_count; i++)
             info->profile_bytes += VXT__CHUNK_LEADER + t->store->prof_chunks[i].stored_size;

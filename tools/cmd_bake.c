@@ -222,6 +222,7 @@ int cmd_bake(int argc, char **argv) {
         {"--lines-once", NULL, OPT_SET, &o.lines_once, 0, 0, 1, NULL, NULL, NULL},
         {"--profiles", NULL, OPT_SET, &o.profiles, 0, 0, 1, NULL, NULL, NULL},
         {"--profile-error", NULL, OPT_DOUBLE, &o.profile_error, 0, 0, 0, &have_perr, NULL, NULL},
+        {"--sketch", NULL, OPT_INT, &o.sketch_cells, 1, 1023, 0, NULL, NULL, NULL},
         {"--quiet", "-q", OPT_SET, &quiet, 0, 0, 1, NULL, NULL, NULL},
         {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
         {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
@@ -236,7 +237,7 @@ int cmd_bake(int argc, char **argv) {
             "%s",
             "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
-            "[--levels N] [--profiles [--profile-error E]]");
+            "[--levels N] [--profiles [--profile-error E]] [--sketch N]");
     /* face pairs are the default; a direction count or lines stored once asks
      * for per-face tables, which keep their own default of 32 cells */
     if (!have_param && (have_angles || o.lines_once)) o.param = VXT_PARAM_HEMIOCT;

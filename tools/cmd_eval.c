@@ -61,22 +61,28 @@ static int world_lines(const double M[12], const double *o, const double *d, lon
 
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
-    long n = 100000, seed = 1;
+    long n = 100000, seed = 1, level = -1;
     int json = 0;
     volume_args va;
     volume_args_init(&va);
     const opt opts[] = {{"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
                         {"--rays", NULL, OPT_LONG, &n, 1, 100000000, 0, NULL, NULL, NULL},
                         {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
+                        {"--level", NULL, OPT_LONG, &level, 0, 64, 0, NULL, NULL, NULL},
                         {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("eval", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     if (!path || !ref)
-        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--json]");
+        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--json]");
     vxt_texture *t = open_or_die(path);
     input src;
     load_input(ref, &va, &src);
     vxt_info in;
     vxt_texture_info(t, &in);
+    if (level >= in.level_count) {
+        fprintf(stderr, "%s: eval: %s: --level %ld: the file has levels 0 .. %d\n", prog, path, level,
+                in.level_count - 1);
+        return 1;
+    }
     double *o = malloc((size_t)n * 3 * sizeof(double)), *d = malloc((size_t)n * 3 * sizeof(double));
     double *tv = malloc((size_t)n * sizeof(double)), *te = malloc((size_t)n * sizeof(double));
     double *e1 = malloc((size_t)n * sizeof(double)), *e2 = malloc((size_t)n * sizeof(double));
@@ -98,7 +104,11 @@ int cmd_eval(int argc, char **argv) {
     double time_vxt = INFINITY, time_ref = INFINITY;
     for (int pass = 0; pass < 3; pass++) {
         double t0 = tool_now_s();
-        vxt_trace_batch(t, (size_t)n, ow, dw, tv, NULL);
+        if (level < 0)
+            vxt_trace_batch(t, (size_t)n, ow, dw, tv, NULL);
+        else /* one level of detail, single calls: the batch reads level 0 */
+            for (long i = 0; i < n; i++)
+                tv[i] = vxt_trace_level(t, ow + 3 * i, dw + 3 * i, (double)level, NULL);
         double el = tool_now_s() - t0;
         time_vxt = el < time_vxt ? el : time_vxt;
         t0 = tool_now_s();

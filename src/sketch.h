@@ -1,0 +1,52 @@
+/* The density sketch (format-spec 14): a coarse grid of the density over the
+ * box, stored beside the tables so that a segment of a line -- a ray from
+ * inside, a shadow ray, the part of a view ray in front of geometry -- reads
+ * the chord's tau (the tables) times the share of it the sketch puts between
+ * the segment's ends.  The share only needs the density's shape along the
+ * line, which a coarse grid holds: on the demo cloud a 33^3 byte grid (18 KB)
+ * answers segments as well as depth profiles of 6.9 MB. */
+#ifndef VXT_SKETCH_H
+#define VXT_SKETCH_H
+
+#include "internal.h"
+
+#define VXT__SKETCH_MIN_NODES 2
+#define VXT__SKETCH_MAX_NODES 1024 /* per axis (format-spec 14.2) */
+#define VXT__SKETCH_HEAD      24   /* the dens payload before its zlib stream */
+#define VXT__SKETCH_CODE_SQRT 1    /* encoding 1: density = scale * (code / 255)^2 */
+
+typedef struct vxt__sketch {
+    uint32_t n[3]; /* nodes along x, y, z (>= 2), spanning the box */
+    double scale;  /* the density code 255 stands for */
+    uint8_t *code; /* n[0] * n[1] * n[2], x fastest: what the file stores */
+    float *rho;    /* the density the codes decode to */
+    double lo[3];  /* the box's lower corner */
+    double inv[3]; /* (n - 1) / box extent: object space to node units */
+    double step;   /* the march step: the smallest node spacing */
+    uint32_t stride[3];
+} vxt__sketch;
+
+/* Node counts for `cells` intervals along the box's longest edge, the other
+ * edges in proportion (at least one interval); 0 if cells is out of range. */
+int vxt__sketch_dims(const double lo[3], const double hi[3], int cells, uint32_t n[3]);
+/* Sample src's density over t's box into a new sketch on t (each node the
+ * mean of 4^3 points over the node's cell, clipped to the box), on up to
+ * `threads` threads; replaces any sketch t had. */
+vxt_result vxt__sketch_bake(const vxt_source *src, vxt_texture *t, int cells, int threads, vxt_diag *diag);
+/* The bake's sketch (opt->sketch_cells, opt->threads) onto t (bake.c). */
+vxt_result vxt__bake_sketch(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                            vxt_diag *diag);
+/* The share of the chord from object point p along unit dn for len that lies
+ * between fractions fa and fb (format-spec 14.3), in [0, 1]. */
+double vxt__sketch_share(const vxt__sketch *s, const double p[3], const double dn[3], double len, double fa,
+                         double fb);
+/* The dens block's payload (format-spec 14.2) appended to b (b->failed on
+ * no memory). */
+void vxt__sketch_put(const vxt__sketch *s, vxt__buf *b);
+/* A dens payload of len bytes checked and decoded into a sketch for the box
+ * [lo, hi]; its decoded bytes must fit max_bytes.  Errors name the field. */
+vxt_result vxt__sketch_parse(const uint8_t *p, uint64_t len, const double lo[3], const double hi[3],
+                             uint64_t max_bytes, const vxt_allocator *a, vxt__sketch **out, vxt_diag *diag);
+void vxt__sketch_free(vxt__sketch *s, const vxt_allocator *a);
+
+#endif
