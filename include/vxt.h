@@ -679,6 +679,9 @@ VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const doubl
 /* Optical depth between world points a and b (either inside, outside or on
  * the box; the segment is clipped to it), as vxt_trace answers a ray's part
  * of its chord; a == b or a segment missing the box gives 0. */
+/* The file's density sketch (format-spec 14) at object-space point p:
+ * trilinear, clamped to the box; 0 if the texture has none. */
+VXT_API double vxt_sketch_density(const vxt_texture *t, const double p[3]);
 VXT_API double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit);
 /* vxt_trace_segment for n segments: a and b are 3n doubles; tau required,
  * transmittance optional; sorted as vxt_trace_batch is. */

@@ -197,6 +197,10 @@ static inline double sketch_at(const vxt__sketch *s, const double p[3]) {
     return y0 + (y1 - y0) * f[2];
 }
 
+double vxt_sketch_density(const vxt_texture *t, const double p[3]) {
+    return t && t->sketch ? sketch_at(t->sketch, p) : 0;
+}
+
 /* Integral of the piecewise-linear r over [0, u] of one interval of width h. */
 static inline double part_of(double r0, double r1, double u, double h) {
     return h * u * (r0 + 0.5 * (r1 - r0) * u);

@@ -20,7 +20,9 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f, "# trace OX OY OZ DX DY DZ TAU   (vxt_trace, world space)\n");
     fprintf(f, "# lsample LEVEL FACE J K A B TAU   (every stored value of the coarse levels)\n");
     fprintf(f, "# trace_level LEVEL OX OY OZ DX DY DZ TAU   (vxt_trace_level: fractional levels blend)\n");
-    fprintf(f, "# segment AX AY AZ BX BY BZ TAU   (vxt_trace_segment: files with depth profiles)\n");
+    fprintf(f,
+            "# segment AX AY AZ BX BY BZ TAU   (vxt_trace_segment: files with depth profiles or a sketch)\n");
+    fprintf(f, "# sketch NX NY NZ SCALE, snode I J K RHO   (the decoded density sketch, format-spec 14)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in.param), in.angles[0],
             in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
@@ -87,8 +89,21 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                     wd[0], wd[1], wd[2], vxt_trace_level(t, c, wd, lev, NULL));
         }
     }
-    if (in.profiles) {
-        fprintf(f, "profiles 1\n");
+    if (in.sketch_nodes[0]) {
+        const uint32_t *n = in.sketch_nodes;
+        fprintf(f, "sketch %u %u %u %.17g\n", n[0], n[1], n[2], in.sketch_scale);
+        for (uint32_t k = 0; k < n[2]; k++)
+            for (uint32_t j = 0; j < n[1]; j++)
+                for (uint32_t i = 0; i < n[0]; i++) {
+                    uint32_t ix[3] = {i, j, k};
+                    double p[3];
+                    for (int a = 0; a < 3; a++)
+                        p[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * ix[a] / (n[a] - 1);
+                    fprintf(f, "snode %u %u %u %.9g\n", i, j, k, vxt_sketch_density(t, p));
+                }
+    }
+    if (in.profiles || in.sketch_nodes[0]) {
+        if (in.profiles) fprintf(f, "profiles 1\n");
         for (int i = 0; i < 60; i++) { /* both ends inside, one outside, on a face plane */
             double a[3], b[3];
             for (int k = 0; k < 3; k++) {
@@ -246,6 +261,14 @@ int main(int argc, char **argv) {
              "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
              "depth profiles (section 13, version 1.3): up to 8 knots a line within 0.005 in tau, 2-sample "
              "tiles, one level");
+        vxt_texture_free(t);
+        o.profiles = 0;
+        o.sketch_cells = 4;
+        t = test_bake_with(s, &o);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-sketch",
+             "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+             "a density sketch of 5x5x5 nodes (section 14, version 1.5), 2-sample tiles, one level");
         vxt_texture_free(t);
     }
     vxt_scene_free(s);

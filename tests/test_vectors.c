@@ -17,7 +17,7 @@ static int check_vector(const char *dir, const char *name) {
     vxt_diag d;
     vxt_result r = vxt_open_file(path, NULL, &t, &d);
     char line[1024];
-    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0, segments = 0;
+    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0, segments = 0, snodes = 0;
     int want_levels = 1, lv;
     int want_error = -1, have_interp = 0;
     vxt_info in;
@@ -54,6 +54,17 @@ static int check_vector(const char *dir, const char *name) {
                           &x[5], &v) == 7) {
             segments++;
             if (fabs(vxt_trace_segment(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
+        } else if (sscanf(line, "sketch %u %u %u %lf", &a, &b, &j, &v) == 4) {
+            if (a != in.sketch_nodes[0] || b != in.sketch_nodes[1] || j != in.sketch_nodes[2] ||
+                v != in.sketch_scale)
+                bad++;
+        } else if (sscanf(line, "snode %u %u %u %lf", &a, &b, &j, &v) == 4) {
+            snodes++;
+            uint32_t ix[3] = {a, b, j};
+            double p[3];
+            for (int q = 0; q < 3; q++)
+                p[q] = in.box_min[q] + (in.box_max[q] - in.box_min[q]) * ix[q] / (in.sketch_nodes[q] - 1);
+            if (!in.sketch_nodes[0] || fabs(vxt_sketch_density(t, p) - v) > 1e-6 * (1 + v)) bad++;
         } else if (sscanf(line, "profiles %u", &a) == 1) {
             if ((int)a != in.profiles || !in.profiles_ready) bad++;
         } else if (sscanf(line, "lines_once %u", &a) == 1) {
@@ -78,8 +89,11 @@ static int check_vector(const char *dir, const char *name) {
         fail = (int)r != want_error;
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
-        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
-               (want_levels > 1 && (lsamples == 0 || ltraces == 0)) || (t && in.profiles && segments == 0);
+        fail =
+            r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
+            (want_levels > 1 && (lsamples == 0 || ltraces == 0)) || (t && in.profiles && segments == 0) ||
+            (t && in.sketch_nodes[0] &&
+             (segments == 0 || snodes != (long)in.sketch_nodes[0] * in.sketch_nodes[1] * in.sketch_nodes[2]));
         printf(
             "%s: %s, %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
             "segments, %ld mismatches\n",
