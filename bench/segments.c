@@ -1,9 +1,11 @@
 /* Segments and rays from inside (issue "Segments and rays from inside"):
- * face-pair textures with and without depth profiles, against the exact
+ * face-pair textures with depth profiles, a density sketch or neither, against the exact
  * integral and against a fixed-step march of the same field.
  *
  *   vxt_segments [--queries N] [--data DIR] [--cells N,N,...] [--disney-cells N,N,...]
  *                [--profile-error E]   (the knot budget in tau; default: the bake's)
+ *                [--max-error E] [--sketch N] [--disney-sketch N]
+ *   (coded tables within E, default flat; density sketch cells, default 32 / 64)
  *
  * The demo cloud (examples/cloud.scene, closed form): random segments between
  * uniform points of the box, rays from uniform inside points in uniform
@@ -133,16 +135,23 @@ static void measure(const vxt_texture *t, const vxt_source *src, double step, co
 }
 
 static double profile_error; /* --profile-error; 0: the bake's default */
+static double max_error;     /* --max-error: coded tables (0: flat float32) */
 
-static vxt_texture *bake(const vxt_source *src, int cells, int profiles, size_t *bytes) {
+/* What answers a segment's part of its chord. */
+enum { CHORD_SHARE, PROFILES, SKETCH, MODES };
+static const char *mode_name[MODES] = {"no (chord share)", "profiles", "sketch"};
+
+static vxt_texture *bake(const vxt_source *src, int cells, int mode, int sketch, size_t *bytes) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
     o.param = VXT_PARAM_PAIRS;
     o.cells = cells;
     o.levels = 1;
     o.interp = VXT_INTERP_CUBIC;
-    o.profiles = profiles;
+    o.max_error = max_error;
+    o.profiles = mode == PROFILES;
     o.profile_error = profile_error;
+    o.sketch_cells = mode == SKETCH ? sketch : 0;
     vxt_texture *t = NULL;
     vxt_diag d;
     if (vxt_bake(src, &o, &t, &d) != VXT_OK) {
@@ -169,7 +178,7 @@ static int parse_list(const char *s, int *v, int max) {
     return n;
 }
 
-static void demo_cloud(const char *scene, const int *cells, int nc, size_t n) {
+static void demo_cloud(const char *scene, const int *cells, int nc, int sketch, size_t n) {
     vxt_scene *s = NULL;
     vxt_diag d;
     if (vxt_scene_create(NULL, &s) != VXT_OK || vxt_scene_load(s, scene, &d) != VXT_OK) {
@@ -182,19 +191,21 @@ static void demo_cloud(const char *scene, const int *cells, int nc, size_t n) {
     query_set q[3];
     for (int k = 0; k < 3; k++)
         make_queries(&src, k, n, NULL, &q[k]);
-    printf("### Demo cloud (%zu queries of each kind)\n\n", n);
+    printf("### Demo cloud (%zu queries of each kind; tables %s; sketch %d cells)\n\n", n,
+           max_error > 0 ? "coded" : "flat float32", sketch);
     printf(
-        "| cells | profiles | file bytes | queries | p99 \\|dT\\| | max \\|dT\\| | ns/query | batched |\n");
+        "| cells | segments from | file bytes | queries | p99 \\|dT\\| | max \\|dT\\| | ns/query | batched "
+        "|\n");
     printf("|---|---|---|---|---|---|---|---|\n");
     for (int c = 0; c < nc; c++)
-        for (int p = 1; p >= 0; p--) {
+        for (int m = PROFILES; m < PROFILES + MODES; m++) {
             size_t bytes;
-            vxt_texture *t = bake(&src, cells[c], p, &bytes);
+            vxt_texture *t = bake(&src, cells[c], m % MODES, sketch, &bytes);
             for (int k = 0; k < 3; k++) {
                 double p99, max, ns, nb;
                 measure(t, &src, 0, &q[k], &p99, &max, &ns, &nb);
-                printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f | %.0f |\n", cells[c],
-                       p ? "yes" : "no (chord share)", bytes, names[k], p99, max, ns, nb);
+                printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f | %.0f |\n", cells[c], mode_name[m % MODES],
+                       bytes, names[k], p99, max, ns, nb);
             }
             vxt_texture_free(t);
         }
@@ -211,7 +222,7 @@ static void demo_cloud(const char *scene, const int *cells, int nc, size_t n) {
     vxt_scene_free(s);
 }
 
-static void disney_cloud(const char *data, const int *cells, int nc, size_t n) {
+static void disney_cloud(const char *data, const int *cells, int nc, int sketch, size_t n) {
     char path[1024];
     snprintf(path, sizeof path, "%s/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", data);
     vxt_volume_options o;
@@ -238,13 +249,15 @@ static void disney_cloud(const char *data, const int *cells, int nc, size_t n) {
     printf("| method | file bytes | p99 \\|dT\\| | max \\|dT\\| | ns/ray | batched "
            "|\n|---|---|---|---|---|---|\n");
     for (int c = 0; c < nc; c++)
-        for (int p = 1; p >= 0; p--) {
+        for (int m = PROFILES; m < PROFILES + MODES; m++) {
             size_t bytes;
-            vxt_texture *t = bake(&src, cells[c], p, &bytes);
+            vxt_texture *t = bake(&src, cells[c], m % MODES, sketch, &bytes);
             double p99, max, ns, nb;
             measure(t, &src, 0, &q, &p99, &max, &ns, &nb);
+            char what[64] = "sketch";
+            if (m % MODES == SKETCH) snprintf(what, sizeof what, "sketch %d cells", sketch);
             printf("| pairs %d cells, %s | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[c],
-                   p ? "profiles" : "chord share", bytes, p99, max, ns, nb);
+                   m % MODES == SKETCH ? what : mode_name[m % MODES], bytes, p99, max, ns, nb);
             vxt_texture_free(t);
         }
     for (int step = 1; step <= 8; step *= 2) {
@@ -261,7 +274,7 @@ static void disney_cloud(const char *data, const int *cells, int nc, size_t n) {
 int main(int argc, char **argv) {
     size_t n = 20000;
     const char *data = "../shared/data", *scene = "examples/cloud.scene";
-    int cells[8] = {12, 16, 20}, nc = 3, dcells[8] = {16, 24, 32}, nd = 3;
+    int cells[8] = {12, 16, 20}, nc = 3, dcells[8] = {16, 24, 32}, nd = 3, sketch = 32, dsketch = 64;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--queries") && i + 1 < argc)
             n = (size_t)atol(argv[++i]);
@@ -275,14 +288,21 @@ int main(int argc, char **argv) {
             nd = parse_list(argv[++i], dcells, 8);
         else if (!strcmp(argv[i], "--profile-error") && i + 1 < argc)
             profile_error = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--max-error") && i + 1 < argc)
+            max_error = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--sketch") && i + 1 < argc)
+            sketch = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--disney-sketch") && i + 1 < argc)
+            dsketch = atoi(argv[++i]);
         else {
             fprintf(stderr, "usage: vxt_segments [--queries N] [--data DIR] [--scene FILE] [--cells N,N] "
-                            "[--disney-cells N,N] [--profile-error E]\n");
+                            "[--disney-cells N,N] [--profile-error E] [--max-error E] [--sketch N] "
+                            "[--disney-sketch N]\n");
             return 2;
         }
     }
     if (n < 100) n = 100;
-    demo_cloud(scene, cells, nc, n);
-    disney_cloud(data, dcells, nd, n);
+    demo_cloud(scene, cells, nc, sketch, n);
+    disney_cloud(data, dcells, nd, dsketch, n);
     return 0;
 }

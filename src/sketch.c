@@ -206,6 +206,27 @@ static inline double part_of(double r0, double r1, double u, double h) {
     return h * u * (r0 + 0.5 * (r1 - r0) * u);
 }
 
+/* The trilinear sketch at node coordinates g, clamped to the grid: the walk's
+ * inner step, in float (node units stay below 2^10). */
+static inline float sketch_node(const vxt__sketch *s, const float g[3]) {
+    size_t off = 0;
+    float f[3];
+    for (int k = 0; k < 3; k++) {
+        float top = (float)(s->n[k] - 1), x = g[k] > 0 ? g[k] : 0; /* NaN: 0 */
+        x = x < top ? x : top;
+        uint32_t i = (uint32_t)x;
+        i = i < s->n[k] - 2 ? i : s->n[k] - 2;
+        f[k] = x - (float)i;
+        off += (size_t)i * s->stride[k];
+    }
+    const float *c = s->rho + off;
+    size_t sy = s->stride[1], sz = s->stride[2];
+    float x00 = c[0] + (c[1] - c[0]) * f[0], x10 = c[sy] + (c[sy + 1] - c[sy]) * f[0];
+    float x01 = c[sz] + (c[sz + 1] - c[sz]) * f[0], x11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * f[0];
+    float y0 = x00 + (x10 - x00) * f[1], y1 = x01 + (x11 - x01) * f[1];
+    return y0 + (y1 - y0) * f[2];
+}
+
 double vxt__sketch_share(const vxt__sketch *s, const double p[3], const double dn[3], double len, double fa,
                          double fb) {
     double steps = ceil(len / s->step);
@@ -213,21 +234,32 @@ double vxt__sketch_share(const vxt__sketch *s, const double p[3], const double d
      * degenerate lengths */
     double most = 2.0 * (s->n[0] + s->n[1] + s->n[2]);
     int n = !(steps >= 1) ? 1 : steps > most ? (int)most : (int)steps;
-    double h = len / n, whole = 0, below_a = 0, below_b = 0;
-    double xa = fa * n, xb = fb * n, q[3];
-    double r0 = sketch_at(s, p);
+    float g0[3], dg[3], g[3];
+    for (int k = 0; k < 3; k++) {
+        g0[k] = (float)((p[k] - s->lo[k]) * s->inv[k]);
+        dg[k] = (float)(dn[k] * (len / n) * s->inv[k]);
+    }
+    /* the samples' sum is the whole chord's integral in units of h; the two
+     * partial integrals take the interval each end falls in from its ends */
+    double xa = fa * n, xb = fb * n, below_a = 0, below_b = 0;
+    int ia = xa < n ? (int)xa : n, ib = xb < n ? (int)xb : n;
+    /* the trapezoids up to sample i, in units of h: r_1 + ... + r_i + (r_0 - r_i) / 2 */
+    float first = sketch_node(s, g0), r0 = first, sum = 0;
     for (int i = 0; i < n; i++) {
-        double t = (double)(i + 1) / n * len;
         for (int k = 0; k < 3; k++)
-            q[k] = p[k] + t * dn[k];
-        double r1 = sketch_at(s, q);
-        if (xa >= i && xa < i + 1) below_a = whole + part_of(r0, r1, xa - i, h);
-        if (xb >= i && xb < i + 1) below_b = whole + part_of(r0, r1, xb - i, h);
-        whole += 0.5 * h * (r0 + r1);
+            g[k] = g0[k] + (float)(i + 1) * dg[k];
+        float r1 = sketch_node(s, g);
+        if (i == ia || i == ib) {
+            double at = sum + 0.5 * ((double)first - r0);
+            if (i == ia) below_a = at + part_of(r0, r1, xa - i, 1);
+            if (i == ib) below_b = at + part_of(r0, r1, xb - i, 1);
+        }
+        sum += r1;
         r0 = r1;
     }
-    if (xa >= n) below_a = whole;
-    if (xb >= n) below_b = whole;
+    double whole = sum + 0.5 * ((double)first - r0);
+    if (ia >= n) below_a = whole;
+    if (ib >= n) below_b = whole;
     double share = whole > 0 ? (below_b - below_a) / whole : fb - fa;
     return share < 0 ? 0 : share > 1 ? 1 : share;
 }

@@ -129,6 +129,17 @@ sed -n 3p "$W/segs.out" | grep -q "^0 1 " || fail "--segments: a == b is tau 0"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/noprof.vxt" --cells 6 -q || fail "bake without profiles"
 "$VXT" trace "$W/noprof.vxt" --segments --hit --rays "$W/segs.txt" | sed -n 2p | grep -q "flags=34 " ||
   fail "--segments without profiles: the chord's share (flags 32 + 2)"
+# a density sketch: info, version, segments read it (flags 128 + 2), closer to
+# the exact segment than the chord's share
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/sk.vxt" --cells 6 --sketch 16 -q || fail "bake --sketch"
+"$VXT" info "$W/sk.vxt" | grep -q "^sketch: *density sketch of 17 x 17 x 17 nodes" || fail "info: sketch line"
+"$VXT" info --json "$W/sk.vxt" | grep -q '"sketch_nodes": \[17, 17, 17\]' || fail "info --json: sketch_nodes"
+"$VXT" info "$W/sk.vxt" | grep -q "^format: *vxt 1.5" || fail "info: a sketch file is 1.5"
+"$VXT" verify "$W/sk.vxt" > /dev/null || fail "verify a sketch file"
+"$VXT" trace "$W/sk.vxt" --segments --hit --rays "$W/segs.txt" > "$W/sk-segs.out" || fail "trace --segments (sketch)"
+sed -n 2p "$W/sk-segs.out" | grep -q "flags=130 " || fail "--segments with a sketch: its share (flags 128 + 2)"
+[ "$(sed -n 1p "$W/sk-segs.out" | cut -d' ' -f1)" = "$(sed -n 1p "$W/segs.out" | cut -d' ' -f1)" ] ||
+  fail "--segments with a sketch: a whole chord is the table's (as with profiles)"
 # rays that stop at geometry: a plane, and a depth image written by OpenImageIO
 "$VXT" render "$W/prof.vxt" -o "$W/dp.png" --size 24 24 --eye 0.5 0.5 0.1 --at 0.5 0.5 1 --fov 60 \
   --depth-plane 0 0 1 0.55 --reference "$SRC/examples/cloud.scene" > "$W/dp.out" || fail "render --depth-plane"
@@ -163,6 +174,14 @@ grep -q "PSNR" "$W/render.txt" || fail "render: no error summary"
 # eval against the exact scene
 "$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 2000 --json > "$W/eval.json" || fail "eval"
 grep -q '"dT": {"max"' "$W/eval.json" || fail "eval --json"
+# eval one level of detail: the coarser level is less accurate; a level the file lacks is refused
+"$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 2000 --level 1 --json > "$W/eval1.json" ||
+  fail "eval --level 1"
+python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['dT']['rms']; b=json.load(open(sys.argv[2]))['dT']['rms']; assert b > a, (a, b)" \
+  "$W/eval.json" "$W/eval1.json" || fail "eval --level 1: coarser than level 0"
+"$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 10 --level 60 2> "$W/eval60.err" &&
+  fail "eval --level 60: accepted"
+grep -q "the file has levels 0 .. " "$W/eval60.err" || fail "eval --level 60: message"
 
 # user errors: clear messages and exit code 2 for usage, 1 for bad input
 printf 'box 0 0 0 1 1 1\nblob 1 2 3\n' > "$W/bad.scene"
@@ -263,6 +282,8 @@ echo "0.5 0.5 -1 0 0 0" > "$W/zero.rays"
 expect_refusal "a zero direction" "direction (dx dy dz) is zero" "$VXT" trace "$W/c.vxt" --rays "$W/zero.rays"
 expect_refusal "--profiles with direction tables" "applies to face-pair tables" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --param hemioct --profiles
+expect_refusal "--sketch with --part" "parts do not carry a density sketch" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --sketch 8 --part 0/2
 expect_refusal "--profile-error 0" "expects a tau > 0" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --profile-error 0
 echo "1 2 3 4 5" > "$W/short.segs"
