@@ -8,8 +8,6 @@
  * before reading them.  Either way every answer is the single call's, bit for
  * bit. */
 #include "kind.h"
-#include "profile.h"
-#include "sketch.h"
 #include "store.h"
 
 #include <math.h>
@@ -154,6 +152,15 @@ static void sort_chunk(const vxt_texture *t, const batch_in *in, size_t c0, size
         e.g = q->g;
         e.face = q->entry_is_g ? q->g : q->f;
         memcpy(e.x, q->x, sizeof e.x);
+        /* a sketch walks the chord in object space, which a kept line does not
+         * hold: a part of a chord finds its entry again (the walk costs more) */
+        if (t->sketch && (q->fa > 0 || q->fb < 1)) {
+            vxt__entry full;
+            query_entry(t, in, c0 + q->query, &full);
+            memcpy(e.p0, full.p0, sizeof e.p0);
+            memcpy(e.dn, full.dn, sizeof e.dn);
+            e.len = full.len;
+        }
         unsigned flags = 0;
         tau[c0 + q->query] = vxt__chord_part(t, &e, K->lookup(t, 0, &e), q->fa, q->fb, &flags);
     }
@@ -211,10 +218,7 @@ size_t vxt_batch_scratch_size(const vxt_texture *t, size_t n) {
 
 static void batch_run(const vxt_texture *t, size_t n, const batch_in *in, double *tau, double *transmittance,
                       void *scratch, size_t size) {
-    /* a sketch's share walks the chord in object space, which the kept lines
-     * do not hold; its march costs more than the sort saves */
-    int walks = in->segments && t->sketch && !vxt__profiles_ready(t);
-    uint32_t param, buckets = walks ? 0 : sort_buckets(t, n, &param);
+    uint32_t param, buckets = sort_buckets(t, n, &param);
     size_t chunk = buckets && scratch ? chunk_fitting(buckets, chunk_for(n), size) : 0;
     if (chunk) {
         sort_scratch s;

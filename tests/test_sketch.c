@@ -99,6 +99,26 @@ static void test_cloud_accuracy(const vxt_scene *s) {
     CHECK(seg <= 0.01);
     CHECK(ins <= 0.01);
     CHECK(share >= 10 * seg);
+    /* batches large enough to be sorted (5 MB of tables) answer as single
+     * calls, rays from inside (the kept lines find their chord again) and
+     * segments alike */
+    enum { NB = 4096 };
+    static double qa[3 * NB], qb[3 * NB], qd[3 * NB], rt[NB], st[NB];
+    uint64_t r = 11;
+    for (int i = 0; i < NB; i++) {
+        query(&r, i % 2, qa + 3 * i, qb + 3 * i);
+        for (int k = 0; k < 3; k++)
+            qd[3 * i + k] = qb[3 * i + k] - qa[3 * i + k];
+    }
+    CHECK(vxt_batch_scratch_size(t, NB) > 0);
+    vxt_trace_batch(t, NB, qa, qd, rt, NULL);
+    vxt_trace_segment_batch(t, NB, qa, qb, st, NULL);
+    int same = 1;
+    for (int i = 0; i < NB; i++) {
+        same &= rt[i] == vxt_trace(t, qa + 3 * i, qd + 3 * i, NULL);
+        same &= st[i] == vxt_trace_segment(t, qa + 3 * i, qb + 3 * i, NULL);
+    }
+    CHECK(same);
     vxt_info in;
     vxt_texture_info(t, &in);
     CHECK(in.sketch_nodes[0] == 33 && in.sketch_nodes[1] == 33 && in.sketch_nodes[2] == 33);
