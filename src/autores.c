@@ -412,6 +412,53 @@ static vxt_result bake_depth(const vxt_source *src, vxt_texture *t, const vxt_ba
     return r;
 }
 
+/* The next finer grid for segments that missed: its cells from the rate
+ * above, the codec budget 0.7 of the last (the chord's coding error reaches
+ * segments too: measured on the demo cloud (E = 0.01), keeping the budget held
+ * segments at 0.011 from 19 to 25 cells), whole lines checked again, then
+ * po's depth data; on success it replaces C's texture. */
+static vxt_result finer_tables(const vxt_source *src, const vxt_bake_options *opt, const vxt_bake_options *po,
+                               const line *check, int n, double *err, chosen *C, int cells, vxt_diag *diag) {
+    vxt_bake_options o = *opt;
+    o.cells = cells;
+    o.angles = C->angles;
+    o.auto_resolution = 0;
+    o.profiles = 0;
+    o.sketch_cells = 0;
+    double budget = C->budget * 0.7;
+    vxt_texture *t = NULL;
+    vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
+    if (r == VXT_OK) r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
+    if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &C->w, diag);
+    if (r == VXT_OK) r = bake_depth(src, t, po, diag);
+    if (r != VXT_OK) {
+        vxt_texture_free(t);
+        return r;
+    }
+    vxt_texture_free(C->t);
+    C->t = t;
+    C->cells = cells;
+    C->budget = budget;
+    return VXT_OK;
+}
+
+/* A sketch alone: while the lines pass and a finer sketch last gained at
+ * least a tenth, refine the sketch (cheap) before the tables.  Returns 1 if it
+ * baked a finer one (*r its result). */
+static int finer_sketch(const vxt_source *src, vxt_bake_options *po, chosen *C, double E, int *finer,
+                        double *before, vxt_result *r, vxt_diag *diag) {
+    if (!(po->sketch_cells > 0 && !po->profiles && C->w.p99 <= E && *finer < AUTO_SKETCH_STEPS &&
+          po->sketch_cells < VXT__SKETCH_MAX_NODES / 4 && C->seg.p99 < 0.9 * *before)) {
+        *before = INFINITY;
+        return 0;
+    }
+    *before = C->seg.p99;
+    po->sketch_cells = (int)ceil(po->sketch_cells * 1.5);
+    ++*finer;
+    *r = vxt__bake_sketch(src, C->t, po, diag);
+    return 1;
+}
+
 static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *opt, const line *check,
                                const line *segs, int n, double *err, chosen *C, vxt_diag *diag) {
     const double E = opt->max_error;
@@ -427,48 +474,17 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
                C->cells, C->budget, C->w.p99, C->seg.p99);
         if (po.sketch_cells > 0 && !po.profiles) append(steps, sizeof steps, " (sketch %d)", po.sketch_cells);
         if (C->seg.p99 <= E && C->w.p99 <= E) break;
-        /* A sketch alone: while the lines pass and a finer sketch last gained
-         * at least a tenth, refine the sketch (cheap) before the tables. */
-        if (po.sketch_cells > 0 && !po.profiles && C->w.p99 <= E && finer < AUTO_SKETCH_STEPS &&
-            po.sketch_cells < VXT__SKETCH_MAX_NODES / 4 && C->seg.p99 < 0.9 * before) {
-            before = C->seg.p99;
-            po.sketch_cells = (int)ceil(po.sketch_cells * 1.5);
-            finer++;
-            r = vxt__bake_sketch(src, C->t, &po, diag);
-            continue;
-        }
-        before = INFINITY;
-        vxt_bake_options o = *opt;
+        if (finer_sketch(src, &po, C, E, &finer, &before, &r, diag)) continue;
         double worst = fmax(C->seg.p99, C->w.p99) / E;
         int next = (int)ceil(C->cells * pow(worst, 1 / 1.5) * 1.05);
-        o.cells = next > C->cells + 2 ? next : C->cells + 2;
-        o.angles = C->angles;
-        o.auto_resolution = 0;
-        o.profiles = 0;
-        o.sketch_cells = 0;
-        if (step - finer + 1 >= AUTO_SEG_STEPS || level0_values(src, &o, o.cells, o.angles) > AUTO_MAX_VALUES)
+        next = next > C->cells + 2 ? next : C->cells + 2;
+        if (step - finer + 1 >= AUTO_SEG_STEPS || level0_values(src, opt, next, C->angles) > AUTO_MAX_VALUES)
             return vxt__fail(
                 diag, VXT_ERR_LIMIT,
                 "auto resolution with depth profiles or a sketch: no grid met p99 <= %g on held-out "
                 "segments (%s); set --cells (and --profile-error) instead",
                 E, steps);
-        /* the chord's coding error reaches segments too: measured on the demo
-         * cloud (E = 0.01), keeping the budget held segments at 0.011 from 19
-         * to 25 cells */
-        double budget = C->budget * 0.7;
-        vxt_texture *t = NULL;
-        r = vxt__bake_fixed(src, &o, &t, diag);
-        if (r == VXT_OK) r = vxt_texture_set_error_budget(t, opt->error_metric, budget);
-        if (r == VXT_OK) r = measure_written(t, check, n, 0, err, &C->w, diag);
-        if (r == VXT_OK) r = bake_depth(src, t, &po, diag);
-        if (r != VXT_OK) {
-            vxt_texture_free(t);
-            break;
-        }
-        vxt_texture_free(C->t);
-        C->t = t;
-        C->cells = o.cells;
-        C->budget = budget;
+        r = finer_tables(src, opt, &po, check, n, err, C, next, diag);
     }
     if (r == VXT_OK) append(C->log, sizeof C->log, "segments: %s; ", steps);
     return r;
