@@ -187,6 +187,41 @@ static void test_uniform_field(void) {
     vxt_scene_free(u);
 }
 
+/* Segments that cross a face (one end outside), lie in a face plane, miss the
+ * box or end on a corner: the sketch's share against the closed form. */
+static void test_faces(const vxt_scene *s) {
+    vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 16, 32);
+    enum { N = 4000 };
+    static double e[2][N];
+    uint64_t r = 21;
+    int finite = 1;
+    for (int i = 0; i < N; i++) {
+        double a[3], b[3];
+        for (int k = 0; k < 3; k++) {
+            a[k] = 1.6 * test_uniform(&r) - 0.3; /* often outside */
+            b[k] = test_uniform(&r);
+        }
+        e[0][i] = fabs(exp(-vxt_trace_segment(t, a, b, NULL)) - exp(-seg_exact(s, a, b)));
+        int axis = i % 3;
+        a[axis] = b[axis] = (i / 3) % 2; /* both ends on the plane x_axis = 0 or 1 */
+        double got = vxt_trace_segment(t, a, b, NULL);
+        finite &= isfinite(got) && got >= 0;
+        e[1][i] = fabs(exp(-got) - exp(-seg_exact(s, a, b)));
+    }
+    double cross = p99(e[0], N), plane = p99(e[1], N);
+    printf("segments crossing a face: p99 |dT| %.4f; in a face plane: %.4f\n", cross, plane);
+    CHECK(finite);
+    CHECK(cross <= 0.01);
+    CHECK(plane <= 0.01);
+    double out[3] = {2, 2, 2}, out2[3] = {3, 2, 2}, mid[3] = {0.5, 0.5, 0.5}, corner[3] = {1, 1, 1};
+    vxt_hit h;
+    CHECK(vxt_trace_segment(t, out, out2, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    double got = vxt_trace_segment(t, mid, corner, &h);
+    CHECK(fabs(exp(-got) - exp(-seg_exact(s, mid, corner))) <= 0.01);
+    CHECK(h.flags & VXT_HIT_SKETCH);
+    vxt_texture_free(t);
+}
+
 static vxt_texture *reopen(const void *p, size_t n, int lazy) {
     vxt_open_options oo;
     vxt_open_options_init(&oo);
@@ -355,6 +390,7 @@ int main(int argc, char **argv) {
     vxt_scene *s = test_cloud_scene();
     TEST_CASE("cloud_accuracy", test_cloud_accuracy(s));
     TEST_CASE("uniform", test_uniform_field());
+    TEST_CASE("faces", test_faces(s));
     TEST_CASE("roundtrip", test_roundtrip(s));
     TEST_CASE("hostile", test_hostile(s));
     TEST_CASE("refused_options", test_refused_options(s));
