@@ -1,6 +1,6 @@
 /* libFuzzer target: open arbitrary bytes as a .vxt file with limits taken from
  * the input's last bytes (libspng style), then exercise what a user would:
- * info, samples, lookups, traces and a write/re-open round trip that must
+ * info, samples, lookups, traces, segments and a write/re-open round trip that must
  * reproduce every sample. */
 #include "vxt.h"
 
@@ -55,6 +55,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         vxt_hit h;
         double tau = vxt_trace(t, o3, d3, &h);
         if (!(tau >= 0) || !isfinite(tau) || tau != h.tau) abort();
+        /* a segment's part of its chord (profiles, sketch or length share) lies in [0, chord] */
+        double b3[3] = {o3[0] + 0.37 * d3[0], o3[1] + 0.37 * d3[1], o3[2] + 0.37 * d3[2]};
+        double seg = vxt_trace_segment(t, o3, b3, &h);
+        if (!(seg >= 0) || !isfinite(seg) || seg > h.tau_chord * (1 + 1e-6) + 1e-9) abort();
         x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
         if (!(x >= 0)) abort();
     }
