@@ -222,6 +222,40 @@ static void test_faces(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
+/* An object-to-world map (a rotation, a scale of 2, a shift) moves the
+ * sketch with the box: world segments answer as their object-space ones. */
+static void test_transform(void) {
+    vxt_scene *b = test_box_scene();
+    vxt_texture *t = bake_with(b, VXT_PARAM_PAIRS, 8, 16), *m = bake_with(b, VXT_PARAM_PAIRS, 8, 16);
+    double M[12] = {0, -2, 0, 10, 2, 0, 0, 0, 0, 0, 2, -2};
+    CHECK_RC(vxt_texture_set_transform(m, M), VXT_OK);
+    uint64_t r = 5;
+    double worst = 0;
+    int sketched = 1;
+    for (int i = 0; i < 2000; i++) {
+        double a[3], c[3], aw[3], cw[3];
+        for (int k = 0; k < 3; k++) {
+            double lo[3] = {-1, 0, 0}, hi[3] = {2, 1, 0.5};
+            a[k] = lo[k] + (hi[k] - lo[k]) * test_uniform(&r);
+            c[k] = lo[k] + (hi[k] - lo[k]) * test_uniform(&r);
+        }
+        for (int k = 0; k < 3; k++) {
+            aw[k] = M[4 * k] * a[0] + M[4 * k + 1] * a[1] + M[4 * k + 2] * a[2] + M[4 * k + 3];
+            cw[k] = M[4 * k] * c[0] + M[4 * k + 1] * c[1] + M[4 * k + 2] * c[2] + M[4 * k + 3];
+        }
+        vxt_hit h;
+        double x = vxt_trace_segment(t, a, c, NULL), y = vxt_trace_segment(m, aw, cw, &h);
+        sketched &= (h.flags & VXT_HIT_SKETCH) != 0;
+        worst = fmax(worst, fabs(x - y) / (1e-9 + x));
+    }
+    printf("transformed box: worst relative difference %.3g\n", worst);
+    CHECK(sketched);
+    CHECK(worst < 1e-4);
+    vxt_texture_free(t);
+    vxt_texture_free(m);
+    vxt_scene_free(b);
+}
+
 static vxt_texture *reopen(const void *p, size_t n, int lazy) {
     vxt_open_options oo;
     vxt_open_options_init(&oo);
@@ -391,6 +425,7 @@ int main(int argc, char **argv) {
     TEST_CASE("cloud_accuracy", test_cloud_accuracy(s));
     TEST_CASE("uniform", test_uniform_field());
     TEST_CASE("faces", test_faces(s));
+    TEST_CASE("transform", test_transform());
     TEST_CASE("roundtrip", test_roundtrip(s));
     TEST_CASE("hostile", test_hostile(s));
     TEST_CASE("refused_options", test_refused_options(s));
