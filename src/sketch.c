@@ -176,38 +176,14 @@ vxt_result vxt__sketch_bake(const vxt_source *src, vxt_texture *t, int cells, in
 
 /* ---- lookups --------------------------------------------------------------------- */
 
-/* The trilinear sketch at object point p, clamped to the box. */
-static inline double sketch_at(const vxt__sketch *s, const double p[3]) {
-    size_t off = 0;
-    double f[3];
-    for (int k = 0; k < 3; k++) {
-        double g = (p[k] - s->lo[k]) * s->inv[k], top = (double)(s->n[k] - 1);
-        g = g > 0 ? g : 0;
-        g = g < top ? g : top;
-        uint32_t i = (uint32_t)g;
-        i = i < s->n[k] - 2 ? i : s->n[k] - 2;
-        f[k] = g - i;
-        off += (size_t)i * s->stride[k];
-    }
-    const float *c = s->rho + off;
-    size_t sy = s->stride[1], sz = s->stride[2];
-    double x00 = c[0] + (c[1] - c[0]) * f[0], x10 = c[sy] + (c[sy + 1] - c[sy]) * f[0];
-    double x01 = c[sz] + (c[sz + 1] - c[sz]) * f[0], x11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * f[0];
-    double y0 = x00 + (x10 - x00) * f[1], y1 = x01 + (x11 - x01) * f[1];
-    return y0 + (y1 - y0) * f[2];
-}
-
-double vxt_sketch_density(const vxt_texture *t, const double p[3]) {
-    return t && t->sketch ? sketch_at(t->sketch, p) : 0;
-}
-
 /* Integral of the piecewise-linear r over [0, u] of one interval of width h. */
 static inline double part_of(double r0, double r1, double u, double h) {
     return h * u * (r0 + 0.5 * (r1 - r0) * u);
 }
 
-/* The trilinear sketch at node coordinates g, clamped to the grid: the walk's
- * inner step, in float (node units stay below 2^10). */
+/* The trilinear sketch at node coordinates g, clamped to the grid (NaN to the
+ * first node): the walk's inner step and vxt_sketch_density, in float (node
+ * units stay below 2^10). */
 static inline float sketch_node(const vxt__sketch *s, const float g[3]) {
     size_t off = 0;
     float f[3];
@@ -225,6 +201,15 @@ static inline float sketch_node(const vxt__sketch *s, const float g[3]) {
     float x01 = c[sz] + (c[sz + 1] - c[sz]) * f[0], x11 = c[sz + sy] + (c[sz + sy + 1] - c[sz + sy]) * f[0];
     float y0 = x00 + (x10 - x00) * f[1], y1 = x01 + (x11 - x01) * f[1];
     return y0 + (y1 - y0) * f[2];
+}
+
+double vxt_sketch_density(const vxt_texture *t, const double p[3]) {
+    if (!t || !t->sketch) return 0;
+    const vxt__sketch *s = t->sketch;
+    float g[3];
+    for (int k = 0; k < 3; k++)
+        g[k] = (float)((p[k] - s->lo[k]) * s->inv[k]);
+    return sketch_node(s, g);
 }
 
 double vxt__sketch_share(const vxt__sketch *s, const double p[3], const double dn[3], double len, double fa,
