@@ -4,7 +4,8 @@
  * the chord's tau (the tables) times the share of it the sketch puts between
  * the segment's ends.  The share only needs the density's shape along the
  * line, which a coarse grid holds: on the demo cloud a 33^3 byte grid (18 KB)
- * answers segments as well as depth profiles of 6.9 MB. */
+ * answers segments better than the 3.8 MB of depth profiles of the same
+ * 16-cell tables (docs/benchmarks.md). */
 #ifndef VXT_SKETCH_H
 #define VXT_SKETCH_H
 
