@@ -138,8 +138,10 @@ static double profile_error; /* --profile-error; 0: the bake's default */
 static double max_error;     /* --max-error: coded tables (0: flat float32) */
 
 /* What answers a segment's part of its chord. */
-enum { CHORD_SHARE, PROFILES, SKETCH, MODES };
+enum { CHORD_SHARE, PROFILES, SKETCH, MODES, LIGHT = MODES };
 static const char *mode_name[MODES] = {"no (chord share)", "profiles", "sketch"};
+
+static double disney_light[3]; /* the Disney cloud's light, for LIGHT bakes */
 
 static vxt_texture *bake(const vxt_source *src, int cells, int mode, int sketch, size_t *bytes) {
     vxt_bake_options o;
@@ -152,6 +154,8 @@ static vxt_texture *bake(const vxt_source *src, int cells, int mode, int sketch,
     o.profiles = mode == PROFILES;
     o.profile_error = profile_error;
     o.sketch_cells = mode == SKETCH ? sketch : 0;
+    o.light_cells = mode == LIGHT ? sketch : 0;
+    memcpy(o.light_dir, disney_light, sizeof disney_light);
     vxt_texture *t = NULL;
     vxt_diag d;
     if (vxt_bake(src, &o, &t, &d) != VXT_OK) {
@@ -239,11 +243,12 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
     uint32_t dims[3];
     double spacing[3], origin[3];
     vxt_volume_grid(v, dims, spacing, origin);
-    double light[3] = {0.3, 0.9, 0.3}, l = sqrt(0.99);
-    for (int k = 0; k < 3; k++)
-        light[k] /= l;
+    double l = sqrt(0.99);
+    disney_light[0] = 0.3 / l;
+    disney_light[1] = 0.9 / l;
+    disney_light[2] = 0.3 / l;
     query_set q;
-    make_queries(&src, 3, n, light, &q);
+    make_queries(&src, 3, n, disney_light, &q);
     printf("### Disney cloud, --scale 0.05 (%u x %u x %u voxels): %zu shadow rays toward (0.3, 0.9, 0.3)\n\n",
            dims[0], dims[1], dims[2], n);
     printf("| method | file bytes | p99 \\|dT\\| | max \\|dT\\| | ns/ray | batched "
@@ -260,6 +265,17 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
                    m % MODES == SKETCH ? what : mode_name[m % MODES], bytes, p99, max, ns, nb);
             vxt_texture_free(t);
         }
+    /* light volumes toward the queries' light: coarser than the grid, and at its resolution */
+    int lcells[2] = {(int)(dims[2] / 2), (int)dims[2] - 1};
+    for (int c = 0; c < 2 && nc > 0; c++) {
+        size_t bytes;
+        vxt_texture *t = bake(&src, cells[0], LIGHT, lcells[c], &bytes);
+        double p99, max, ns, nb;
+        measure(t, &src, 0, &q, &p99, &max, &ns, &nb);
+        printf("| pairs %d cells, light volume %d cells | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[0],
+               lcells[c], bytes, p99, max, ns, nb);
+        vxt_texture_free(t);
+    }
     for (int step = 1; step <= 8; step *= 2) {
         double p99, max, ns, nb;
         measure(NULL, &src, step * spacing[0], &q, &p99, &max, &ns, &nb);

@@ -323,6 +323,12 @@ typedef struct vxt_bake_options {
      * rays from inside then read the chord's tau times the share the sketch
      * puts between their ends.  Depth profiles, where both are stored, win. */
     int sketch_cells;
+    /* > 0: also store a light volume (format-spec 15): the transmittance from
+     * every node of a grid with this many intervals along the longest edge to
+     * the box's exit along light_dir (object space, toward the light), so that
+     * shadow rays that way from inside read it in one lookup. */
+    int light_cells;
+    double light_dir[3];
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -453,6 +459,8 @@ typedef struct vxt_info {
     uint64_t profile_bytes; /* their chunks in the file, leaders included (0 if baked) */
     uint32_t sketch_nodes[3]; /* the density sketch's nodes along x, y, z (0 if none) */
     double sketch_scale;      /* the density its top code stands for */
+    uint32_t light_nodes[3];  /* the light volume's nodes along x, y, z (0 if none) */
+    double light_dir[3];      /* its direction toward the light, object space, unit */
 } vxt_info;
 
 /* Describe a texture. */
@@ -626,7 +634,8 @@ enum {
     VXT_HIT_NODATA = 1u << 4,   /* no level holds this ray's samples yet: tau = 0 */
     VXT_HIT_ESTIMATE = 1u << 5, /* part of a chord without depth profiles: its share of the chord's tau */
     VXT_HIT_PROFILE = 1u << 6,  /* part of a chord answered from the file's depth profiles */
-    VXT_HIT_SKETCH = 1u << 7    /* part of a chord: its share by the file's density sketch */
+    VXT_HIT_SKETCH = 1u << 7,   /* part of a chord: its share by the file's density sketch */
+    VXT_HIT_LIGHT = 1u << 8     /* from inside toward the file's light: its light volume */
 };
 
 typedef struct vxt_hit {
@@ -647,7 +656,8 @@ typedef struct vxt_hit {
  * total: from depth profiles when the file has them (VXT_HIT_PROFILE), else
  * the chord's tau times the share its density sketch puts ahead of the origin
  * (VXT_HIT_SKETCH), else times the share of its length (exact for uniform
- * density; VXT_HIT_ESTIMATE).  `hit` may be NULL; the return value is tau. */
+ * density; VXT_HIT_ESTIMATE); toward the light of a file's light volume, from
+ * that volume (VXT_HIT_LIGHT).  `hit` may be NULL; the return value is tau. */
 VXT_API double vxt_trace(const vxt_texture *t, const double origin[3], const double dir[3], vxt_hit *hit);
 /* Trace a ray cone: `width` is its width at the origin and `spread` its growth
  * per unit length (2 tan of the half-angle; a pinhole camera's pixel gives
@@ -682,6 +692,9 @@ VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const doubl
 /* The file's density sketch (format-spec 14) at object-space point p:
  * trilinear, clamped to the box; 0 if the texture has none. */
 VXT_API double vxt_sketch_density(const vxt_texture *t, const double p[3]);
+/* The file's light volume (format-spec 15) at object-space point p: the
+ * transmittance toward its light, trilinear, clamped to the box; 1 if none. */
+VXT_API double vxt_light_transmittance(const vxt_texture *t, const double p[3]);
 VXT_API double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit);
 /* vxt_trace_segment for n segments: a and b are 3n doubles; tau required,
  * transmittance optional; sorted as vxt_trace_batch is. */

@@ -9,6 +9,7 @@
  * budgets, written, read back and measured on a second, independent set of
  * lines; the smallest file that meets the target wins. */
 #include "kind.h"
+#include "light.h"
 #include "profile.h"
 #include "sketch.h"
 
@@ -330,6 +331,7 @@ static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, 
     o.auto_resolution = 0;
     o.profiles = 0; /* the chosen texture's, once (vxt__bake_auto) */
     o.sketch_cells = 0;
+    o.light_cells = 0;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
     int kept = 0;
@@ -425,6 +427,7 @@ static vxt_result finer_tables(const vxt_source *src, const vxt_bake_options *op
     o.auto_resolution = 0;
     o.profiles = 0;
     o.sketch_cells = 0;
+    o.light_cells = 0;
     double budget = C->budget * 0.7;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
@@ -448,7 +451,7 @@ static vxt_result finer_tables(const vxt_source *src, const vxt_bake_options *op
 static int finer_sketch(const vxt_source *src, vxt_bake_options *po, chosen *C, double E, int *finer,
                         double *before, vxt_result *r, vxt_diag *diag) {
     if (!(po->sketch_cells > 0 && !po->profiles && C->w.p99 <= E && *finer < AUTO_SKETCH_STEPS &&
-          po->sketch_cells < VXT__SKETCH_MAX_NODES / 4 && C->seg.p99 < 0.9 * *before)) {
+          po->sketch_cells < VXT__GRID_MAX_NODES / 4 && C->seg.p99 < 0.9 * *before)) {
         *before = INFINITY;
         return 0;
     }
@@ -553,6 +556,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         make_segments(src, lines, nc, 0x5eed0003u); /* the search's lines are done with */
         r = fit_segments(src, opt, check, lines, nc, err, C, diag);
     }
+    if (r == VXT_OK && opt->light_cells > 0) r = vxt__bake_light(src, C->t, opt, diag);
     if (r == VXT_OK) {
         r = record_choice(opt, S, C, nc);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");

@@ -5,6 +5,7 @@
  * depend on the thread count or schedule.  The calling thread works too and is
  * the only one that calls the progress callback. */
 #include "kind.h"
+#include "light.h"
 #include "profile.h"
 #include "sketch.h"
 
@@ -326,6 +327,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, v
     if (r == VXT_OK) r = vxt__bake_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
     if (r == VXT_OK && opt->profiles) r = vxt__bake_profiles(src, t, opt, diag);
     if (r == VXT_OK && opt->sketch_cells > 0) r = vxt__bake_sketch(src, t, opt, diag);
+    if (r == VXT_OK && opt->light_cells > 0) r = vxt__bake_light(src, t, opt, diag);
     if (r == VXT_OK) r = vxt__build_levels(t, opt->levels, diag);
     if (r == VXT_OK) r = vxt__bake_meta(t, opt, src->integrate != NULL, diag);
     if (r != VXT_OK) {

@@ -63,6 +63,15 @@ static int query_entry(const vxt_texture *t, const batch_in *in, size_t i, vxt__
     return vxt__ray_entry(t, p, d, e) && e->t0 < 1;
 }
 
+/* Query i if the light volume answers it (vxt__light_shadow). */
+static int light_query(const vxt_texture *t, const batch_in *in, size_t i, double *tau) {
+    if (!t->light) return 0;
+    const double *p = in->p + 3 * i, *q = in->q + 3 * i;
+    if (!in->segments) return vxt__light_shadow(t, p, q, INFINITY, tau);
+    double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+    return vxt__light_shadow(t, p, d, 1, tau);
+}
+
 typedef struct sort_scratch {
     vxt__line *line, *out;
     uint32_t *key, *start; /* start: order_count + 1 bucket offsets */
@@ -107,6 +116,7 @@ static size_t sort_gather(const vxt_texture *t, const batch_in *in, size_t c0, s
     size_t kept = 0;
     for (size_t i = 0; i < m; i++) {
         vxt__entry e;
+        if (light_query(t, in, c0 + i, &tau[c0 + i])) continue;
         if (!query_entry(t, in, c0 + i, &e)) {
             tau[c0 + i] = 0;
             continue;
@@ -174,12 +184,13 @@ static void batch_prefetched(const vxt_texture *t, size_t n, const batch_in *in,
     for (size_t b0 = 0; b0 < n; b0 += BATCH_BLOCK) {
         size_t m = n - b0 < BATCH_BLOCK ? n - b0 : BATCH_BLOCK;
         for (size_t k = 0; k < m; k++) {
-            hit[k] = query_entry(t, in, b0 + k, &block[k]);
-            if (hit[k]) K->prefetch(t, &block[k]);
+            hit[k] = light_query(t, in, b0 + k, &tau[b0 + k]) ? -1 : query_entry(t, in, b0 + k, &block[k]);
+            if (hit[k] > 0) K->prefetch(t, &block[k]);
         }
         for (size_t k = 0; k < m; k++) {
             double fa, fb, chord;
             unsigned flags = 0;
+            if (hit[k] < 0) continue; /* answered by the light volume */
             if (!hit[k]) {
                 tau[b0 + k] = 0;
                 continue;

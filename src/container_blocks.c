@@ -2,6 +2,7 @@
  * (format-spec sections 2-5), checked before anything they declare is trusted. */
 #include "codec.h"
 #include "kind.h"
+#include "light.h"
 #include "profile.h"
 #include "reader.h"
 #include "sketch.h"
@@ -14,7 +15,7 @@
 
 /* What the walk over the blocks found (the index blocks are kept until checked). */
 typedef struct block_walk {
-    int texr, face, chan, meta, indx, end, dens;
+    int texr, face, chan, meta, indx, end, dens, lite;
     uint8_t *idx; /* the INDX block, kept for check_index */
     uint32_t nchunks;
     uint8_t *prof; /* the prof block (format-spec 13), kept for check_profiles */
@@ -441,7 +442,7 @@ vxt_result vxt__read_head(reader *R, vxt__head *hd) {
             (unsigned long long)dsize);
     /* the blocks are read whole: bound them by what their limits allow */
     uint64_t most = 64 * 4096 + R->opt.max_meta_bytes + 32 +
-                    2 * (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY + R->opt.max_chunk_bytes;
+                    2 * (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY + 2 * R->opt.max_chunk_bytes;
     FAIL_IF(bsize > most, VXT_ERR_LIMIT,
             "header.blocks_size = %llu exceeds what the block limits allow (%llu)", (unsigned long long)bsize,
             (unsigned long long)most);
@@ -460,7 +461,8 @@ static int known_block(uint32_t type) {
     return type == VXT__FOURCC('T', 'E', 'X', 'R') || type == VXT__FOURCC('F', 'A', 'C', 'E') ||
            type == VXT__FOURCC('C', 'H', 'A', 'N') || type == VXT__FOURCC('m', 'e', 't', 'a') ||
            type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('E', 'N', 'D', ' ') ||
-           type == VXT__FOURCC('p', 'r', 'o', 'f') || type == VXT__FOURCC('d', 'e', 'n', 's');
+           type == VXT__FOURCC('p', 'r', 'o', 'f') || type == VXT__FOURCC('d', 'e', 'n', 's') ||
+           type == VXT__FOURCC('l', 'i', 't', 'e');
 }
 
 /* An unknown ancillary block: skipped, but only once its CRC shows the type
@@ -490,16 +492,16 @@ static vxt_result read_known(reader *R, uint64_t at, uint32_t type, uint64_t len
                              uint8_t **out) {
     int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'),
         is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('p', 'r', 'o', 'f'),
-        is_dens = type == VXT__FOURCC('d', 'e', 'n', 's');
+        is_grid = type == VXT__FOURCC('d', 'e', 'n', 's') || type == VXT__FOURCC('l', 'i', 't', 'e');
     uint64_t cap = is_meta   ? R->opt.max_meta_bytes
                    : is_indx ? 24 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
-                   : is_dens ? R->opt.max_chunk_bytes
+                   : is_grid ? R->opt.max_chunk_bytes
                              : 4096;
     FAIL_IF(len > cap, VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
             (unsigned long long)len, (unsigned long long)cap,
             is_meta   ? "max_meta_bytes"
             : is_indx ? "max_chunks"
-            : is_dens ? "max_chunk_bytes"
+            : is_grid ? "max_chunk_bytes"
                       : "fixed-size block");
     uint8_t *payload = vxt__malloc(R->a, VXT__BLOCK_HEAD + (size_t)len + 4);
     *out = payload;
@@ -569,6 +571,9 @@ static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t
     case VXT__FOURCC('d', 'e', 'n', 's'):
         FAIL_IF(w->dens++ || !w->indx, VXT_ERR_CORRUPT, "block dens: must follow INDX, once");
         return vxt__sketch_parse(p, len, t->lo, t->hi, R->opt.max_decoded_bytes, R->a, &t->sketch, R->diag);
+    case VXT__FOURCC('l', 'i', 't', 'e'):
+        FAIL_IF(w->lite++ || !w->indx, VXT_ERR_CORRUPT, "block lite: must follow INDX, once");
+        return vxt__light_parse(p, len, t->lo, t->hi, R->opt.max_decoded_bytes, R->a, &t->light, R->diag);
     default: /* END */
         w->end = 1;
         FAIL_IF(len != 0, VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
@@ -646,6 +651,10 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
         r = FAIL(VXT_ERR_CORRUPT,
                  "header.optional_features bit 2 (density sketch) is %s but the file has %s dens block",
                  t->sketch ? "clear" : "set", t->sketch ? "a" : "no");
+    if (r == VXT_OK && ((hd->optional & VXT__FEATURE_LIGHT) != 0) != (t->light != NULL))
+        r = FAIL(VXT_ERR_CORRUPT,
+                 "header.optional_features bit 3 (light volume) is %s but the file has %s lite block",
+                 t->light ? "clear" : "set", t->light ? "a" : "no");
     if (r == VXT_OK && !vxt__texture_prepare(t)) r = FAIL(VXT_ERR_CORRUPT, "TEXR: invalid level geometry");
     if (r == VXT_OK && !lazy) r = bound_tables(R, t);
     uint64_t end = 0;

@@ -23,9 +23,9 @@ typedef struct vxt__axis {
 typedef struct vxt__entry {
     int face, faces_on; /* where the ray enters */
     double u, v, t0, t1, loc[3];
-    double dn[3];  /* object-space unit direction */
+    double dn[3];      /* object-space unit direction */
     double p0[3], len; /* object-space point at t0 and the chord's object-space length */
-    int exit_face; /* the face the clip leaves by (a hint; -1 if none) */
+    int exit_face;     /* the face the clip leaves by (a hint; -1 if none) */
     /* the table that holds its line: face f (the face-pair kind: the lower
      * face of the pair, exit face g), and coordinates x: per-face (u, v, level-0
      * direction a, b); face pairs (u, v on f, u, v on g) */
@@ -121,7 +121,7 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
-    if (t->sketch) return 5; /* the density sketch: 1.5 */
+    if (t->sketch || t->light) return 5; /* the density sketch, the light volume: 1.5 */
     if (t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC)
         return 4; /* codec 5 chunks, whose predictors may be 1.4's 10-12 */
     return t->profiles ? 3 : vxt__kind_of(t)->format_minor; /* depth profiles: 1.3 */
@@ -131,6 +131,11 @@ static inline int vxt__format_minor(const vxt_texture *t) {
  * exit face's plane below which a ray leaving more obliquely than it entered
  * is read at its exit end (sin 10 degrees; format-spec 7.3). */
 #define VXT__OBLIQUE_EXIT 0.17364817766693033
+/* A world ray or segment (seg_end 1; INFINITY: a ray) from inside the box
+ * that runs toward a light volume's light to the box's exit: 1 and its tau
+ * from the volume (format-spec 15.3), else 0 (lookup.c). */
+int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
+                      double *tau);
 /* Where a world ray meets the box and its table coordinates (lookup.c). */
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
 /* The fractions [fa, fb] of e's chord (from its entry) that a query from

@@ -1,6 +1,7 @@
 /* The query hot path: interpolated lookups and world-space traces (batches:
  * batch.c).  Nothing here allocates or writes to the texture. */
 #include "kind.h"
+#include "light.h"
 #include "sketch.h"
 #include "store.h"
 
@@ -158,6 +159,28 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
+int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
+                      double *tau) {
+    const vxt__light *L = t->light;
+    double o[3], d[3];
+    if (t->has_transform) {
+        xform_point(t->w2o, origin, o);
+        xform_dir(t->w2o, dir, d);
+    } else {
+        memcpy(o, origin, sizeof o);
+        memcpy(d, dir, sizeof d);
+    }
+    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(dl > 0) || !((d[0] * L->dir[0] + d[1] * L->dir[1] + d[2] * L->dir[2]) / dl >= 1 - VXT__LIGHT_PARALLEL))
+        return 0;
+    for (int k = 0; k < 3; k++) /* strictly inside: on a face the whole chord is the tables' */
+        if (!(o[k] > t->lo[k] && o[k] < t->hi[k])) return 0;
+    double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
+    if (seg_end < INFINITY && vxt__exit_distance(t->lo, t->hi, o, dn) > seg_end * dl) return 0;
+    *tau = vxt__light_tau(L, o);
+    return 1;
+}
+
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
     double o[3], d[3];
     if (t->has_transform) {
@@ -263,6 +286,9 @@ static double requested_level(const vxt_texture *t, const vxt__entry *e, const d
  * runs from s = 0 to s = seg_end along dir (INFINITY: a ray; 1: a segment). */
 static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
                          vxt_hit *hit, const level_req *req) {
+    double lt;
+    /* a shadow ray answered before any table geometry: the chord only fills in a hit */
+    if (t->light && !hit && vxt__light_shadow(t, origin, dir, seg_end, &lt)) return lt;
     vxt_hit h;
     if (hit) {
         memset(&h, 0, sizeof h);
@@ -285,6 +311,8 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     double chord, used = 0, fa, fb;
     unsigned flags = 0;
     vxt__chord_span(&e, seg_end, &fa, &fb);
+    double lit = 0;
+    if (t->light && vxt__light_shadow(t, origin, dir, seg_end, &lit)) flags |= VXT_HIT_LIGHT;
     /* the profiles' loads overlap the chord's instead of following them */
     if ((fa > 0 || fb < 1) && vxt__kind_of(t)->prefetch_partial) vxt__kind_of(t)->prefetch_partial(t, &e);
     if (!req && !vxt__incomplete(t)) {
@@ -292,7 +320,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     } else {
         chord = answer(t, &e, req ? requested_level(t, &e, dir, req) : 0, &used, &flags);
     }
-    double tau = vxt__chord_part(t, &e, chord, fa, fb, &flags);
+    double tau = flags & VXT_HIT_LIGHT ? lit : vxt__chord_part(t, &e, chord, fa, fb, &flags);
     if (hit) {
         h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
         h.level = used;

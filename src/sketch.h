@@ -9,27 +9,17 @@
 #ifndef VXT_SKETCH_H
 #define VXT_SKETCH_H
 
-#include "internal.h"
+#include "grid3.h"
 
-#define VXT__SKETCH_MIN_NODES 2
-#define VXT__SKETCH_MAX_NODES 1024 /* per axis (format-spec 14.2) */
-#define VXT__SKETCH_HEAD      24   /* the dens payload before its zlib stream */
-#define VXT__SKETCH_CODE_SQRT 1    /* encoding 1: density = scale * (code / 255)^2 */
+#define VXT__SKETCH_HEAD      24 /* the dens payload before its zlib stream */
+#define VXT__SKETCH_CODE_SQRT 1  /* encoding 1: density = scale * (code / 255)^2 */
 
 typedef struct vxt__sketch {
-    uint32_t n[3]; /* nodes along x, y, z (>= 2), spanning the box */
+    vxt__grid3 g;  /* the decoded density */
     double scale;  /* the density code 255 stands for */
-    uint8_t *code; /* n[0] * n[1] * n[2], x fastest: what the file stores */
-    float *rho;    /* the density the codes decode to */
-    double lo[3];  /* the box's lower corner */
-    double inv[3]; /* (n - 1) / box extent: object space to node units */
-    double step;   /* the march step: the smallest node spacing */
-    uint32_t stride[3];
+    uint8_t *code; /* a byte a node, x fastest: what the file stores */
 } vxt__sketch;
 
-/* Node counts for `cells` intervals along the box's longest edge, the other
- * edges in proportion (at least one interval); 0 if cells is out of range. */
-int vxt__sketch_dims(const double lo[3], const double hi[3], int cells, uint32_t n[3]);
 /* Sample src's density over t's box into a new sketch on t (each node the
  * mean of 4^3 points over the node's cell, clipped to the box), on up to
  * `threads` threads; replaces any sketch t had. */

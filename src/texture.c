@@ -1,5 +1,6 @@
 /* The texture object: creation, metadata, transform and introspection. */
 #include "kind.h"
+#include "light.h"
 #include "profile.h"
 #include "sketch.h"
 #include "store.h"
@@ -114,6 +115,7 @@ void vxt_texture_free(vxt_texture *t) {
             vxt__free(a, t->lv[l].tab[f]);
     vxt__profiles_free(t);
     vxt__sketch_free(t->sketch, a);
+    vxt__light_free(t->light, a);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -254,8 +256,12 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->profiles_ready = vxt__profiles_ready(t);
     info->profile_error = t->profile_error;
     if (t->sketch) {
-        memcpy(info->sketch_nodes, t->sketch->n, sizeof info->sketch_nodes);
+        memcpy(info->sketch_nodes, t->sketch->g.n, sizeof info->sketch_nodes);
         info->sketch_scale = t->sketch->scale;
+    }
+    if (t->light) {
+        memcpy(info->light_nodes, t->light->g.n, sizeof info->light_nodes);
+        memcpy(info->light_dir, t->light->dir, sizeof info->light_dir);
     }
     if (t->store)
         for (size_t i = 0; i < t->store->prof_count; i++)

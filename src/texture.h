@@ -31,6 +31,7 @@ int vxt__affine_invert(const double m[12], double out[12]);
 #define VXT__FEATURE_OBLIQUE_EXITS 1u /* header.optional_features bit 0 (format-spec section 7.3) */
 #define VXT__FEATURE_PROFILES      2u /* header.optional_features bit 1 (format-spec section 13) */
 #define VXT__FEATURE_SKETCH        4u /* header.optional_features bit 2 (format-spec section 14) */
+#define VXT__FEATURE_LIGHT         8u /* header.optional_features bit 3 (format-spec section 15) */
 
 /* One spatial sample's run of values as 2D blocks in storage order, what the
  * codecs predict over (the table kind's layout_level fills it: a direction
@@ -98,6 +99,9 @@ struct vxt_texture {
     /* the density sketch (sketch.h, format-spec 14), NULL if none: segments
      * without profiles read their share of the chord from it */
     struct vxt__sketch *sketch;
+    /* the light volume (light.h, format-spec 15), NULL if none: shadow rays
+     * toward its light read their transmittance from it */
+    struct vxt__light *light;
     vxt_error_metric error_metric;
     struct vxt__store *store; /* NULL for a texture not read from a file */
     size_t meta_count, meta_cap;

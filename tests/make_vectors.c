@@ -23,6 +23,8 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f,
             "# segment AX AY AZ BX BY BZ TAU   (vxt_trace_segment: files with depth profiles or a sketch)\n");
     fprintf(f, "# sketch NX NY NZ SCALE, snode I J K RHO   (the decoded density sketch, format-spec 14)\n");
+    fprintf(f, "# light NX NY NZ DX DY DZ, lnode I J K T, shadow OX OY OZ TAU   (the light volume, "
+               "format-spec 15; shadow: vxt_trace from inside toward the light)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in.param), in.angles[0],
             in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
@@ -101,6 +103,26 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                         p[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * ix[a] / (n[a] - 1);
                     fprintf(f, "snode %u %u %u %.9g\n", i, j, k, vxt_sketch_density(t, p));
                 }
+    }
+    if (in.light_nodes[0]) {
+        const uint32_t *n = in.light_nodes;
+        const double *L = in.light_dir;
+        fprintf(f, "light %u %u %u %.17g %.17g %.17g\n", n[0], n[1], n[2], L[0], L[1], L[2]);
+        for (uint32_t k = 0; k < n[2]; k++)
+            for (uint32_t j = 0; j < n[1]; j++)
+                for (uint32_t i = 0; i < n[0]; i++) {
+                    uint32_t ix[3] = {i, j, k};
+                    double p[3];
+                    for (int a = 0; a < 3; a++)
+                        p[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * ix[a] / (n[a] - 1);
+                    fprintf(f, "lnode %u %u %u %.9g\n", i, j, k, vxt_light_transmittance(t, p));
+                }
+        for (int i = 0; i < 40; i++) {
+            double o[3];
+            for (int a = 0; a < 3; a++)
+                o[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * (0.02 + 0.96 * test_uniform(&rng));
+            fprintf(f, "shadow %.17g %.17g %.17g %.9g\n", o[0], o[1], o[2], vxt_trace(t, o, L, NULL));
+        }
     }
     if (in.profiles || in.sketch_nodes[0]) {
         if (in.profiles) fprintf(f, "profiles 1\n");
@@ -269,6 +291,19 @@ int main(int argc, char **argv) {
         emit(t, dir, "pairs-sketch",
              "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
              "a density sketch of 5x5x5 nodes (section 14, version 1.5), 2-sample tiles, one level");
+        vxt_texture_free(t);
+        o.sketch_cells = 0;
+        o.light_cells = 4;
+        o.light_dir[0] = 0.3;
+        o.light_dir[1] = 0.9;
+        o.light_dir[2] = 0.3;
+        t = test_bake_with(s, &o);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(
+            t, dir, "pairs-light",
+            "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+            "a light volume of 5x5x5 nodes toward (0.3, 0.9, 0.3) (section 15, version 1.5), 2-sample tiles, "
+            "one level");
         vxt_texture_free(t);
     }
     vxt_scene_free(s);

@@ -1,11 +1,17 @@
-/* The density sketch (format-spec 14): segments and rays from inside as the
- * chord's tau times the sketch's share, against the closed-form integrals of
- * the demo cloud and of a homogeneous field; the share's additivity and its
- * exactness for uniform density; write / read / stream / lazy / batch
- * agreement; and the reader's refusals of damaged or forged dens blocks. */
+/* The grids over the box that answer queries from inside: the density sketch
+ * (format-spec 14) -- segments and rays from inside as the chord's tau times
+ * the sketch's share, against the closed-form integrals of the demo cloud and
+ * of a homogeneous field; the share's additivity and its exactness for
+ * uniform density; write / read / stream / lazy / batch agreement; the
+ * reader's refusals of damaged or forged dens blocks -- and the light volume
+ * (format-spec 15): shadow rays against the closed form, which queries it
+ * answers, batches, and forged lite blocks. */
 #include "testutil.h"
 
 #include <zlib.h>
+
+static double light_dir[3] = {0.3, 0.9, 0.3};
+static int light_cells; /* bake_with also bakes a light volume when > 0 */
 
 static vxt_texture *bake_with(const vxt_scene *s, vxt_param param, int cells, int sketch) {
     vxt_source src;
@@ -19,6 +25,8 @@ static vxt_texture *bake_with(const vxt_scene *s, vxt_param param, int cells, in
     o.interp = VXT_INTERP_CUBIC;
     o.tile_cells = 8;
     o.sketch_cells = sketch;
+    o.light_cells = light_cells;
+    memcpy(o.light_dir, light_dir, sizeof o.light_dir);
     vxt_texture *t = NULL;
     vxt_diag d;
     if (vxt_bake(&src, &o, &t, &d) != VXT_OK) {
@@ -312,10 +320,10 @@ static void test_roundtrip(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
-/* Where the dens block's payload starts in a written file (0 if none). */
-static size_t find_dens(const uint8_t *b, size_t n) {
+/* Where a block's payload starts in a written file (0 if none). */
+static size_t find_block(const uint8_t *b, size_t n, const char *type) {
     for (size_t i = 76; i + 16 < n; i++)
-        if (!memcmp(b + i, "dens", 4)) return i + 16;
+        if (!memcmp(b + i, type, 4)) return i + 16;
     return 0;
 }
 
@@ -336,7 +344,8 @@ static void refused(const uint8_t *orig, size_t n, size_t off, const void *bytes
     uint8_t *c = malloc(n);
     memcpy(c, orig, n);
     memcpy(c + off, bytes, count);
-    size_t p = find_dens(c, n);
+    size_t p = find_block(c, n, "dens");
+    if (!p) p = find_block(c, n, "lite");
     if (fix && p) fix_crc(c, p);
     vxt_texture *t = NULL;
     vxt_diag d;
@@ -358,7 +367,7 @@ static void test_hostile(const vxt_scene *s) {
     vxt_diag d;
     CHECK_RC(vxt_write_memory(t, &buf, &n, &d), VXT_OK);
     const uint8_t *b = buf;
-    size_t p = find_dens(b, n);
+    size_t p = find_block(b, n, "dens");
     CHECK(p > 0);
     uint8_t one[4] = {1, 0, 0, 0}, big[4] = {0x01, 0x08, 0, 0}, enc[4] = {7, 0, 0, 0}, zero[4] = {0};
     double nan = NAN, neg = -1;
@@ -400,6 +409,97 @@ static void test_hostile(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
+/* Shadow rays from uniform inside points toward the light: within p99 0.01 of
+ * the closed form from a 49^3 light volume (measured 0.0045; 33^3: 0.0099), as rays and as
+ * segments past the exit, single and batched alike; other queries are not
+ * its: another direction, a segment ending inside, an origin outside. */
+static void test_light_accuracy(const vxt_scene *s) {
+    light_cells = 48;
+    vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 16, 0);
+    light_cells = 0;
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    CHECK(in.light_nodes[0] == 49 && in.format_minor == 5);
+    double L[3];
+    memcpy(L, in.light_dir, sizeof L);
+    CHECK(fabs(L[0] * L[0] + L[1] * L[1] + L[2] * L[2] - 1) < 1e-12 && fabs(L[1] - 3 * L[0]) < 1e-12);
+    enum { N = 4096 };
+    static double o[3 * N], d[3 * N], b[3 * N], ray[N], seg[N], err[N];
+    uint64_t r = 3;
+    int flagged = 1, same = 1;
+    for (int i = 0; i < N; i++) {
+        for (int k = 0; k < 3; k++) {
+            o[3 * i + k] = test_uniform(&r);
+            d[3 * i + k] = L[k];
+            b[3 * i + k] = o[3 * i + k] + 2 * L[k];
+        }
+        vxt_hit h;
+        double x = vxt_trace(t, o + 3 * i, L, &h);
+        flagged &= (h.flags & VXT_HIT_LIGHT) && (h.flags & VXT_HIT_INSIDE) && h.tau == x;
+        same &=
+            x == vxt_trace(t, o + 3 * i, L, NULL) && x == vxt_trace_segment(t, o + 3 * i, b + 3 * i, NULL);
+        err[i] = fabs(exp(-x) - exp(-vxt_scene_integrate(s, o + 3 * i, L, 0, 10)));
+    }
+    vxt_trace_batch(t, N, o, d, ray, NULL);
+    vxt_trace_segment_batch(t, N, o, b, seg, NULL);
+    for (int i = 0; i < N; i++)
+        same &= ray[i] == vxt_trace(t, o + 3 * i, L, NULL) && seg[i] == ray[i];
+    double e = p99(err, N);
+    printf("light volume 49^3: shadow rays p99 |dT| %.5f\n", e);
+    CHECK(flagged);
+    CHECK(same);
+    CHECK(e <= 0.01);
+    /* not the light's: another direction, a segment that ends inside, an origin outside or on a face */
+    double p[3] = {0.5, 0.45, 0.5}, other[3] = {0.3, 0.9, 0.31},
+           end[3] = {0.5 + 0.1 * L[0], 0.45 + 0.1 * L[1], 0.5 + 0.1 * L[2]};
+    double out[3] = {0.5 - 2 * L[0], 0.45 - 2 * L[1], 0.5 - 2 * L[2]}, face[3] = {0.5, 0, 0.5};
+    vxt_hit h;
+    vxt_trace(t, p, other, &h);
+    CHECK(!(h.flags & VXT_HIT_LIGHT));
+    vxt_trace_segment(t, p, end, &h);
+    CHECK(!(h.flags & VXT_HIT_LIGHT));
+    vxt_trace(t, out, L, &h);
+    CHECK(!(h.flags & VXT_HIT_LIGHT) && !(h.flags & VXT_HIT_INSIDE));
+    vxt_trace(t, face, L, &h);
+    CHECK(!(h.flags & VXT_HIT_LIGHT));
+    CHECK(vxt_light_transmittance(NULL, p) == 1);
+    vxt_texture_free(t);
+}
+
+/* Forged lite blocks (the CRC mended) refused with the field named. */
+static void test_light_hostile(const vxt_scene *s) {
+    light_cells = 4;
+    vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 3, 0);
+    light_cells = 0;
+    void *buf = NULL;
+    size_t n = 0;
+    vxt_diag d;
+    CHECK_RC(vxt_write_memory(t, &buf, &n, &d), VXT_OK);
+    const uint8_t *b = buf;
+    size_t p = find_block(b, n, "lite");
+    CHECK(p > 0);
+    uint8_t one[4] = {1, 0, 0, 0}, six[4] = {6, 0, 0, 0}, enc[4] = {2, 0, 0, 0};
+    double two = 2, nan = NAN;
+    refused(b, n, p, one, 4, 1, VXT_ERR_CORRUPT, "lite.nodes[0] = 1");
+    refused(b, n, p + 12, enc, 4, 1, VXT_ERR_UNSUPPORTED, "lite.encoding = 2");
+    refused(b, n, p + 16, &two, 8, 1, VXT_ERR_CORRUPT, "lite.direction");
+    refused(b, n, p + 24, &nan, 8, 1, VXT_ERR_CORRUPT, "lite.direction");
+    refused(b, n, p + 4, six, 4, 1, VXT_ERR_INFLATE, "lite");
+    uint8_t flip = b[p + 44] ^ 0x21;
+    refused(b, n, p + 44, &flip, 1, 1, VXT_ERR_INFLATE, "lite");
+    refused(b, n, p + 44, &flip, 1, 0, VXT_ERR_CRC, "lite");
+    uint8_t *c = malloc(n);
+    memcpy(c, b, n);
+    c[12 + 16] &= (uint8_t)~8u;
+    uint32_t hc = (uint32_t)crc32(0L, c, 72);
+    for (int i = 0; i < 4; i++)
+        c[72 + i] = (uint8_t)(hc >> (8 * i));
+    refused(c, n, 0, c, 1, 0, VXT_ERR_CORRUPT, "bit 3");
+    free(c);
+    free(buf);
+    vxt_texture_free(t);
+}
+
 static void test_refused_options(const vxt_scene *s) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
@@ -418,6 +518,13 @@ static void test_refused_options(const vxt_scene *s) {
     CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
     CHECK(strstr(d.message, "sketch") != NULL);
     CHECK(p == NULL);
+    o.sketch_cells = 0;
+    o.light_cells = 4;
+    CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "light volume") != NULL);
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG); /* light_dir zero */
+    CHECK(strstr(d.message, "light_dir") != NULL);
+    CHECK(t == NULL);
 }
 
 int main(int argc, char **argv) {
@@ -428,6 +535,8 @@ int main(int argc, char **argv) {
     TEST_CASE("transform", test_transform());
     TEST_CASE("roundtrip", test_roundtrip(s));
     TEST_CASE("hostile", test_hostile(s));
+    TEST_CASE("light_accuracy", test_light_accuracy(s));
+    TEST_CASE("light_hostile", test_light_hostile(s));
     TEST_CASE("refused_options", test_refused_options(s));
     vxt_scene_free(s);
     return test_report("test_sketch");

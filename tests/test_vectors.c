@@ -17,7 +17,8 @@ static int check_vector(const char *dir, const char *name) {
     vxt_diag d;
     vxt_result r = vxt_open_file(path, NULL, &t, &d);
     char line[1024];
-    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0, segments = 0, snodes = 0;
+    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0, segments = 0, snodes = 0,
+         lnodes = 0, shadows = 0;
     int want_levels = 1, lv;
     int want_error = -1, have_interp = 0;
     vxt_info in;
@@ -65,6 +66,22 @@ static int check_vector(const char *dir, const char *name) {
             for (int q = 0; q < 3; q++)
                 p[q] = in.box_min[q] + (in.box_max[q] - in.box_min[q]) * ix[q] / (in.sketch_nodes[q] - 1);
             if (!in.sketch_nodes[0] || fabs(vxt_sketch_density(t, p) - v) > 1e-6 * (1 + v)) bad++;
+        } else if (sscanf(line, "light %u %u %u %lf %lf %lf", &a, &b, &j, &x[0], &x[1], &x[2]) == 6) {
+            if (a != in.light_nodes[0] || b != in.light_nodes[1] || j != in.light_nodes[2] ||
+                memcmp(x, in.light_dir, sizeof in.light_dir))
+                bad++;
+        } else if (sscanf(line, "lnode %u %u %u %lf", &a, &b, &j, &v) == 4) {
+            lnodes++;
+            uint32_t ix[3] = {a, b, j};
+            double p[3];
+            for (int q = 0; q < 3; q++)
+                p[q] = in.box_min[q] + (in.box_max[q] - in.box_min[q]) * ix[q] / (in.light_nodes[q] - 1);
+            if (!in.light_nodes[0] || fabs(vxt_light_transmittance(t, p) - v) > 1e-6) bad++;
+        } else if (sscanf(line, "shadow %lf %lf %lf %lf", &x[0], &x[1], &x[2], &v) == 4) {
+            shadows++;
+            vxt_hit h;
+            if (fabs(vxt_trace(t, x, in.light_dir, &h) - v) > 1e-5 * (1 + v) || !(h.flags & VXT_HIT_LIGHT))
+                bad++;
         } else if (sscanf(line, "profiles %u", &a) == 1) {
             if ((int)a != in.profiles || !in.profiles_ready) bad++;
         } else if (sscanf(line, "lines_once %u", &a) == 1) {
@@ -89,17 +106,19 @@ static int check_vector(const char *dir, const char *name) {
         fail = (int)r != want_error;
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
-        fail =
-            r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
-            (want_levels > 1 && (lsamples == 0 || ltraces == 0)) || (t && in.profiles && segments == 0) ||
-            (t && in.sketch_nodes[0] &&
-             (segments == 0 || snodes != (long)in.sketch_nodes[0] * in.sketch_nodes[1] * in.sketch_nodes[2]));
+        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
+               (want_levels > 1 && (lsamples == 0 || ltraces == 0)) || (t && in.profiles && segments == 0) ||
+               (t && in.sketch_nodes[0] &&
+                (segments == 0 ||
+                 snodes != (long)in.sketch_nodes[0] * in.sketch_nodes[1] * in.sketch_nodes[2])) ||
+               (t && in.light_nodes[0] &&
+                (shadows == 0 || lnodes != (long)in.light_nodes[0] * in.light_nodes[1] * in.light_nodes[2]));
         printf(
             "%s: %s, %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
-            "segments, %ld mismatches\n",
+            "segments, %ld shadow rays, %ld mismatches\n",
             name, r == VXT_OK ? "decoded" : d.message,
             t && in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom" : "bilinear", want_levels, samples, lsamples,
-            lookups, traces, ltraces, segments, bad);
+            lookups, traces, ltraces, segments, shadows, bad);
     }
     vxt_texture_free(t);
     return fail;

@@ -201,7 +201,7 @@ int cmd_bake(int argc, char **argv) {
     volume_args va;
     volume_args_init(&va);
     int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0, have_part = 0,
-        have_perr = 0;
+        have_perr = 0, have_light = 0, have_lcells = 0;
     part_arg part = {0, 1};
     double box[6];
     const char *pos[1] = {NULL};
@@ -223,6 +223,8 @@ int cmd_bake(int argc, char **argv) {
         {"--profiles", NULL, OPT_SET, &o.profiles, 0, 0, 1, NULL, NULL, NULL},
         {"--profile-error", NULL, OPT_DOUBLE, &o.profile_error, 0, 0, 0, &have_perr, NULL, NULL},
         {"--sketch", NULL, OPT_INT, &o.sketch_cells, 1, 1023, 0, NULL, NULL, NULL},
+        {"--light", NULL, OPT_VEC3, o.light_dir, 0, 0, 0, &have_light, NULL, NULL},
+        {"--light-cells", NULL, OPT_INT, &o.light_cells, 1, 1023, 0, &have_lcells, NULL, NULL},
         {"--quiet", "-q", OPT_SET, &quiet, 0, 0, 1, NULL, NULL, NULL},
         {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
         {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
@@ -237,11 +239,14 @@ int cmd_bake(int argc, char **argv) {
             "%s",
             "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
-            "[--levels N] [--profiles [--profile-error E]] [--sketch N]");
+            "[--levels N] [--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells "
+            "N]]");
     /* face pairs are the default; a direction count or lines stored once asks
      * for per-face tables, which keep their own default of 32 cells */
     if (!have_param && (have_angles || o.lines_once)) o.param = VXT_PARAM_HEMIOCT;
     if (have_perr && !(o.profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
+    if (have_lcells && !have_light) die_usage("%s", "--light-cells needs --light DX DY DZ");
+    if (have_light && !have_lcells) o.light_cells = 64;
     if (have_perr) o.profiles = 1;
     if (o.profiles && o.param != VXT_PARAM_PAIRS)
         die_usage("%s", "--profiles applies to face-pair tables (--param pairs), not to direction tables");

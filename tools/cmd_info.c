@@ -27,7 +27,7 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
            "%.17g, %.17g], "
            "\"box_max\": [%.17g, %.17g, %.17g], \"has_transform\": %s, \"tile_cells\": %u, "
            "\"max_error\": %g, \"error_metric\": \"%s\", \"profiles\": %s, \"profile_error\": %g, "
-           "\"profile_bytes\": %llu, \"sketch_nodes\": [%u, %u, %u], "
+           "\"profile_bytes\": %llu, \"sketch_nodes\": [%u, %u, %u], \"light_nodes\": [%u, %u, %u], "
            "\"value_count\": %llu, \"decoded_bytes\": %llu, \"level_count\": %d, \"faces\": [",
            fsize, in.format_major, in.format_minor, param_name(in.param), in.angles[0], in.angles[1],
            in.layout == VXT_LAYOUT_NODES ? "nodes" : "centres", interp_name(in.interp),
@@ -36,8 +36,8 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
            in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
            in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", in.profiles ? "true" : "false",
            in.profile_error, (unsigned long long)in.profile_bytes, in.sketch_nodes[0], in.sketch_nodes[1],
-           in.sketch_nodes[2], (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes,
-           in.level_count);
+           in.sketch_nodes[2], in.light_nodes[0], in.light_nodes[1], in.light_nodes[2],
+           (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes, in.level_count);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
@@ -133,6 +133,12 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
         printf("sketch:        density sketch of %u x %u x %u nodes (bytes, density up to %g): segments "
                "take the chord's tau times its share\n",
                in.sketch_nodes[0], in.sketch_nodes[1], in.sketch_nodes[2], in.sketch_scale);
+    if (in.light_nodes[0])
+        printf(
+            "light:         light volume of %u x %u x %u nodes toward (%g %g %g): shadow rays that way from "
+            "inside read it\n",
+            in.light_nodes[0], in.light_nodes[1], in.light_nodes[2], in.light_dir[0], in.light_dir[1],
+            in.light_dir[2]);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],
