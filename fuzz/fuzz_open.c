@@ -59,6 +59,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         double b3[3] = {o3[0] + 0.37 * d3[0], o3[1] + 0.37 * d3[1], o3[2] + 0.37 * d3[2]};
         double seg = vxt_trace_segment(t, o3, b3, &h);
         if (!(seg >= 0) || !isfinite(seg) || seg > h.tau_chord * (1 + 1e-6) + 1e-9) abort();
+        if (in.light_nodes[0]) { /* toward the light of a light volume: finite, >= 0 */
+            double lt = vxt_trace(t, o3, in.light_dir, NULL);
+            if (!(lt >= 0) || !isfinite(lt)) abort();
+        }
         x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
         if (!(x >= 0)) abort();
     }

@@ -140,6 +140,11 @@ sed -n 3p "$W/segs.out" | grep -q "^0 1 " || fail "--segments: a == b is tau 0"
 sed -n 2p "$W/sk-segs.out" | grep -q "flags=130 " || fail "--segments with a sketch: its share (flags 128 + 2)"
 [ "$(sed -n 1p "$W/sk-segs.out" | cut -d' ' -f1)" = "$(sed -n 1p "$W/segs.out" | cut -d' ' -f1)" ] ||
   fail "--segments with a sketch: a whole chord is the table's (as with profiles)"
+# a light volume: info, and a ray from inside toward its light reads it (flags 256 + 2); another direction does not
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/li.vxt" --cells 6 --light 0 1 0 --light-cells 12 -q || fail "bake --light"
+"$VXT" info "$W/li.vxt" | grep -q "^light: *light volume of 13 x 13 x 13 nodes toward (0 1 0)" || fail "info: light line"
+echo "0.5 0.4 0.5 0 3 0" | "$VXT" trace "$W/li.vxt" --hit | grep -q "flags=258 " || fail "trace toward the light: flags 256 + 2"
+echo "0.5 0.4 0.5 0 3 0.1" | "$VXT" trace "$W/li.vxt" --hit | grep -q "flags=258 " && fail "trace off the light: not the volume's"
 # rays that stop at geometry: a plane, and a depth image written by OpenImageIO
 "$VXT" render "$W/prof.vxt" -o "$W/dp.png" --size 24 24 --eye 0.5 0.5 0.1 --at 0.5 0.5 1 --fov 60 \
   --depth-plane 0 0 1 0.55 --reference "$SRC/examples/cloud.scene" > "$W/dp.out" || fail "render --depth-plane"
@@ -284,6 +289,8 @@ expect_refusal "--profiles with direction tables" "applies to face-pair tables" 
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --param hemioct --profiles
 expect_refusal "--sketch with --part" "parts do not carry a density sketch" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --sketch 8 --part 0/2
+expect_refusal "--light-cells without --light" "needs --light" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light-cells 8
 expect_refusal "--profile-error 0" "expects a tau > 0" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --profile-error 0
 echo "1 2 3 4 5" > "$W/short.segs"
