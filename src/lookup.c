@@ -159,19 +159,26 @@ static void xform_dir(const double m[12], const double p[3], double o[3]) {
         o[r] = m[r * 4] * p[0] + m[r * 4 + 1] * p[1] + m[r * 4 + 2] * p[2];
 }
 
-int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
-                      double *tau) {
-    const vxt__light *L = t->light;
-    double o[3], d[3];
+/* A world ray in object space. */
+static void to_object(const vxt_texture *t, const double origin[3], const double dir[3], double o[3],
+                      double d[3]) {
     if (t->has_transform) {
         xform_point(t->w2o, origin, o);
         xform_dir(t->w2o, dir, d);
     } else {
-        memcpy(o, origin, sizeof o);
-        memcpy(d, dir, sizeof d);
+        memcpy(o, origin, 3 * sizeof *o);
+        memcpy(d, dir, 3 * sizeof *d);
     }
+}
+
+int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
+                      double *tau) {
+    const vxt__light *L = t->light;
+    double o[3], d[3];
+    to_object(t, origin, dir, o, d);
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(dl > 0) || !((d[0] * L->dir[0] + d[1] * L->dir[1] + d[2] * L->dir[2]) / dl >= 1 - VXT__LIGHT_PARALLEL))
+    if (!(dl > 0) ||
+        !((d[0] * L->dir[0] + d[1] * L->dir[1] + d[2] * L->dir[2]) / dl >= 1 - VXT__LIGHT_PARALLEL))
         return 0;
     for (int k = 0; k < 3; k++) /* strictly inside: on a face the whole chord is the tables' */
         if (!(o[k] > t->lo[k] && o[k] < t->hi[k])) return 0;
@@ -183,13 +190,7 @@ int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double
 
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
     double o[3], d[3];
-    if (t->has_transform) {
-        xform_point(t->w2o, origin, o);
-        xform_dir(t->w2o, dir, d);
-    } else {
-        memcpy(o, origin, sizeof o);
-        memcpy(d, dir, sizeof d);
-    }
+    to_object(t, origin, dir, o, d);
     double t0, t1;
     int in;
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);

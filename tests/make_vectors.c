@@ -4,6 +4,12 @@
 #include "../src/texture.h" /* quant_only: one predictor per vector */
 #include "testutil.h"
 
+/* Node ix of a grid of n nodes over the box (format-spec 14.1, 15.1). */
+static void grid_node(const vxt_info *in, const uint32_t n[3], const uint32_t ix[3], double p[3]) {
+    for (int a = 0; a < 3; a++)
+        p[a] = in->box_min[a] + (in->box_max[a] - in->box_min[a]) * ix[a] / (n[a] - 1);
+}
+
 static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
     char path[512];
     snprintf(path, sizeof path, "%s/%s.expected", dir, name);
@@ -99,8 +105,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                 for (uint32_t i = 0; i < n[0]; i++) {
                     uint32_t ix[3] = {i, j, k};
                     double p[3];
-                    for (int a = 0; a < 3; a++)
-                        p[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * ix[a] / (n[a] - 1);
+                    grid_node(&in, n, ix, p);
                     fprintf(f, "snode %u %u %u %.9g\n", i, j, k, vxt_sketch_density(t, p));
                 }
     }
@@ -113,8 +118,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                 for (uint32_t i = 0; i < n[0]; i++) {
                     uint32_t ix[3] = {i, j, k};
                     double p[3];
-                    for (int a = 0; a < 3; a++)
-                        p[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * ix[a] / (n[a] - 1);
+                    grid_node(&in, n, ix, p);
                     fprintf(f, "lnode %u %u %u %.9g\n", i, j, k, vxt_light_transmittance(t, p));
                 }
         for (int i = 0; i < 40; i++) {

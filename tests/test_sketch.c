@@ -360,6 +360,19 @@ static void refused(const uint8_t *orig, size_t n, size_t off, const void *bytes
     free(c);
 }
 
+/* The file with an optional-feature bit cleared (the header CRC mended): its
+ * block without the bit is refused. */
+static void refused_without_bit(const uint8_t *b, size_t n, uint8_t bit, const char *needle) {
+    uint8_t *c = malloc(n);
+    memcpy(c, b, n);
+    c[12 + 16] &= (uint8_t)~bit;
+    uint32_t hc = (uint32_t)crc32(0L, c, 72);
+    for (int i = 0; i < 4; i++)
+        c[72 + i] = (uint8_t)(hc >> (8 * i));
+    refused(c, n, 0, c, 1, 0, VXT_ERR_CORRUPT, needle);
+    free(c);
+}
+
 static void test_hostile(const vxt_scene *s) {
     vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 3, 6);
     void *buf = NULL;
@@ -369,7 +382,7 @@ static void test_hostile(const vxt_scene *s) {
     const uint8_t *b = buf;
     size_t p = find_block(b, n, "dens");
     CHECK(p > 0);
-    uint8_t one[4] = {1, 0, 0, 0}, big[4] = {0x01, 0x08, 0, 0}, enc[4] = {7, 0, 0, 0}, zero[4] = {0};
+    uint8_t one[4] = {1, 0, 0, 0}, big[4] = {0x01, 0x08, 0, 0}, enc[4] = {7, 0, 0, 0};
     double nan = NAN, neg = -1;
     refused(b, n, p, one, 4, 1, VXT_ERR_CORRUPT, "dens.nodes[0] = 1");
     refused(b, n, p + 8, big, 4, 1, VXT_ERR_CORRUPT, "dens.nodes[2] = 2049");
@@ -386,13 +399,7 @@ static void test_hostile(const vxt_scene *s) {
     refused(b, n, p + 30, &flip, 1, 1, VXT_ERR_INFLATE, "dens");
     refused(b, n, p + 30, &flip, 1, 0, VXT_ERR_CRC, "dens");
     /* the header's feature bit cleared: the block without it (header CRC mended) */
-    uint8_t *c = malloc(n);
-    memcpy(c, b, n);
-    c[12 + 16] &= (uint8_t)~4u;
-    uint32_t hc = (uint32_t)crc32(0L, c, 72);
-    for (int i = 0; i < 4; i++)
-        c[72 + i] = (uint8_t)(hc >> (8 * i));
-    refused(c, n, 0, c, 1, 0, VXT_ERR_CORRUPT, "bit 2");
+    refused_without_bit(b, n, 4, "bit 2");
     /* a second dens block can't be forged in place; the limit on its length can */
     vxt_open_options oo;
     vxt_open_options_init(&oo);
@@ -403,8 +410,6 @@ static void test_hostile(const vxt_scene *s) {
     oo.max_chunk_bytes = 1 << 20;
     oo.max_decoded_bytes = 100;
     CHECK_RC(vxt_open_memory(b, n, &oo, &x, &d), VXT_ERR_LIMIT);
-    (void)zero;
-    free(c);
     free(buf);
     vxt_texture_free(t);
 }
@@ -488,14 +493,7 @@ static void test_light_hostile(const vxt_scene *s) {
     uint8_t flip = b[p + 44] ^ 0x21;
     refused(b, n, p + 44, &flip, 1, 1, VXT_ERR_INFLATE, "lite");
     refused(b, n, p + 44, &flip, 1, 0, VXT_ERR_CRC, "lite");
-    uint8_t *c = malloc(n);
-    memcpy(c, b, n);
-    c[12 + 16] &= (uint8_t)~8u;
-    uint32_t hc = (uint32_t)crc32(0L, c, 72);
-    for (int i = 0; i < 4; i++)
-        c[72 + i] = (uint8_t)(hc >> (8 * i));
-    refused(c, n, 0, c, 1, 0, VXT_ERR_CORRUPT, "bit 3");
-    free(c);
+    refused_without_bit(b, n, 8, "bit 3");
     free(buf);
     vxt_texture_free(t);
 }
