@@ -170,7 +170,7 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   add_executable(vxt_profiles bench/profiles.c)
   target_compile_options(vxt_profiles PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_profiles PRIVATE vxt_static m)
-  add_executable(vxt_segments bench/segments.c)
+  add_executable(vxt_segments bench/segments.c bench/svg.c)
   target_compile_options(vxt_segments PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_segments PRIVATE vxt_static m)
   add_executable(vxt_stability bench/stability.c)

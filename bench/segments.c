@@ -6,6 +6,8 @@
  *                [--profile-error E]   (the knot budget in tau; default: the bake's)
  *                [--max-error E] [--sketch N] [--disney-sketch N]
  *   (coded tables within E, default flat; density sketch cells, default 32 / 64)
+ *                [--svg DIR]   (accuracy against cost charts: cloud-segments.svg,
+ *                               wdas_cloud-shadow-rays.svg)
  *
  * The demo cloud (examples/cloud.scene, closed form): random segments between
  * uniform points of the box, rays from uniform inside points in uniform
@@ -16,6 +18,7 @@
  * calls, and through vxt_trace_segment_batch; the march one at a time), one
  * thread, best of three passes.  Bytes: the file with and without profiles.
  * Results: docs/benchmarks.md "Segments and rays from inside". */
+#include "svg.h"
 #include "vxt.h"
 
 #include <math.h>
@@ -142,6 +145,40 @@ enum { CHORD_SHARE, PROFILES, SKETCH, MODES, LIGHT = MODES };
 static const char *mode_name[MODES] = {"no (chord share)", "profiles", "sketch"};
 
 static double disney_light[3]; /* the Disney cloud's light, for LIGHT bakes */
+static const char *svg_dir;    /* --svg DIR: accuracy against cost charts */
+
+/* Points of one chart: the march's, then the textures' (labelled). */
+typedef struct chart_points {
+    size_t nm, nt;
+    double mx[8], my[8], tx[32], ty[32];
+    char label[32][48];
+    const char *tl[32];
+} chart_points;
+
+static void chart_texture(chart_points *c, double ns, double p99, const char *label) {
+    if (c->nt >= 32) return;
+    c->tx[c->nt] = ns;
+    c->ty[c->nt] = p99;
+    snprintf(c->label[c->nt], sizeof c->label[0], "%s", label);
+    c->tl[c->nt] = c->label[c->nt];
+    c->nt++;
+}
+
+static void chart_march(chart_points *c, double ns, double p99) {
+    if (c->nm >= 8) return;
+    c->mx[c->nm] = ns;
+    c->my[c->nm++] = p99;
+}
+
+static void chart_write(const chart_points *c, const char *file, const char *title) {
+    if (!svg_dir) return;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", svg_dir, file);
+    svg_series ser[2] = {{"march of the same field", c->nm, c->mx, c->my, NULL, 1},
+                         {"vxt (tables + depth data)", c->nt, c->tx, c->ty, c->tl, 0}};
+    svg_chart ch = {title, "ns a query (one thread, single calls)", "p99 |dT| vs exact", 1, 1, 0.01, "0.01"};
+    if (svg_write(path, &ch, ser, 2) != 0) fprintf(stderr, "%s: cannot write\n", path);
+}
 
 static vxt_texture *bake(const vxt_source *src, int cells, int mode, int sketch, size_t *bytes) {
     vxt_bake_options o;
@@ -195,6 +232,7 @@ static void demo_cloud(const char *scene, const int *cells, int nc, int sketch, 
     query_set q[3];
     for (int k = 0; k < 3; k++)
         make_queries(&src, k, n, NULL, &q[k]);
+    static chart_points chart;
     printf("### Demo cloud (%zu queries of each kind; tables %s; sketch %d cells)\n\n", n,
            max_error > 0 ? "coded" : "flat float32", sketch);
     printf(
@@ -210,6 +248,10 @@ static void demo_cloud(const char *scene, const int *cells, int nc, int sketch, 
                 measure(t, &src, 0, &q[k], &p99, &max, &ns, &nb);
                 printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f | %.0f |\n", cells[c], mode_name[m % MODES],
                        bytes, names[k], p99, max, ns, nb);
+                char label[48];
+                snprintf(label, sizeof label, "%d cells, %s", cells[c],
+                         m % MODES == CHORD_SHARE ? "share" : mode_name[m % MODES]);
+                if (k == 0) chart_texture(&chart, ns, p99, label);
             }
             vxt_texture_free(t);
         }
@@ -219,8 +261,10 @@ static void demo_cloud(const char *scene, const int *cells, int nc, int sketch, 
             measure(NULL, &src, step / 128.0, &q[k], &p99, &max, &ns, &nb);
             printf("| march, step 1/%d of the box | - | - | %s | %.4f | %.4f | %.0f | - |\n", 128 / step,
                    names[k], p99, max, ns);
+            if (k == 0) chart_march(&chart, ns, p99);
         }
     printf("\n");
+    chart_write(&chart, "cloud-segments.svg", "Demo cloud: random segments inside the box");
     for (int k = 0; k < 3; k++)
         free_queries(&q[k]);
     vxt_scene_free(s);
@@ -249,6 +293,7 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
     disney_light[2] = 0.3 / l;
     query_set q;
     make_queries(&src, 3, n, disney_light, &q);
+    static chart_points chart;
     printf("### Disney cloud, --scale 0.05 (%u x %u x %u voxels): %zu shadow rays toward (0.3, 0.9, 0.3)\n\n",
            dims[0], dims[1], dims[2], n);
     printf("| method | file bytes | p99 \\|dT\\| | max \\|dT\\| | ns/ray | batched "
@@ -263,6 +308,11 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
             if (m % MODES == SKETCH) snprintf(what, sizeof what, "sketch %d cells", sketch);
             printf("| pairs %d cells, %s | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[c],
                    m % MODES == SKETCH ? what : mode_name[m % MODES], bytes, p99, max, ns, nb);
+            char label[48];
+            snprintf(label, sizeof label, "%d cells, %s", cells[c],
+                     m % MODES == CHORD_SHARE ? "share" : what);
+            if (m % MODES == PROFILES) snprintf(label, sizeof label, "%d cells, profiles", cells[c]);
+            chart_texture(&chart, ns, p99, label);
             vxt_texture_free(t);
         }
     /* light volumes toward the queries' light: coarser than the grid, and at its resolution */
@@ -274,6 +324,9 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
         measure(t, &src, 0, &q, &p99, &max, &ns, &nb);
         printf("| pairs %d cells, light volume %d cells | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[0],
                lcells[c], bytes, p99, max, ns, nb);
+        char label[48];
+        snprintf(label, sizeof label, "light volume %d", lcells[c]);
+        chart_texture(&chart, ns, p99, label);
         vxt_texture_free(t);
     }
     for (int step = 1; step <= 8; step *= 2) {
@@ -281,8 +334,11 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
         measure(NULL, &src, step * spacing[0], &q, &p99, &max, &ns, &nb);
         printf("| march, %d voxel%s a step | - | %.4f | %.4f | %.0f | - |\n", step, step > 1 ? "s" : "", p99,
                max, ns);
+        chart_march(&chart, ns, p99);
     }
     printf("\n");
+    chart_write(&chart, "wdas_cloud-shadow-rays.svg",
+                "Disney cloud: shadow rays from inside toward one light");
     free_queries(&q);
     vxt_volume_free(v);
 }
@@ -310,10 +366,12 @@ int main(int argc, char **argv) {
             sketch = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--disney-sketch") && i + 1 < argc)
             dsketch = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--svg") && i + 1 < argc)
+            svg_dir = argv[++i];
         else {
             fprintf(stderr, "usage: vxt_segments [--queries N] [--data DIR] [--scene FILE] [--cells N,N] "
                             "[--disney-cells N,N] [--profile-error E] [--max-error E] [--sketch N] "
-                            "[--disney-sketch N]\n");
+                            "[--disney-sketch N] [--svg DIR]\n");
             return 2;
         }
     }
