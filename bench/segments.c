@@ -151,7 +151,7 @@ static const char *svg_dir;    /* --svg DIR: accuracy against cost charts */
 typedef struct chart_points {
     size_t nm, nt;
     double mx[8], my[8], tx[32], ty[32];
-    char label[32][48];
+    char label[32][64];
     const char *tl[32];
 } chart_points;
 
@@ -248,7 +248,7 @@ static void demo_cloud(const char *scene, const int *cells, int nc, int sketch, 
                 measure(t, &src, 0, &q[k], &p99, &max, &ns, &nb);
                 printf("| %d | %s | %zu | %s | %.4f | %.4f | %.0f | %.0f |\n", cells[c], mode_name[m % MODES],
                        bytes, names[k], p99, max, ns, nb);
-                char label[48];
+                char label[64];
                 snprintf(label, sizeof label, "%d cells, %s", cells[c],
                          m % MODES == CHORD_SHARE ? "share" : mode_name[m % MODES]);
                 if (k == 0) chart_texture(&chart, ns, p99, label);
@@ -304,11 +304,11 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
             vxt_texture *t = bake(&src, cells[c], m % MODES, sketch, &bytes);
             double p99, max, ns, nb;
             measure(t, &src, 0, &q, &p99, &max, &ns, &nb);
-            char what[64] = "sketch";
+            char what[32] = "sketch";
             if (m % MODES == SKETCH) snprintf(what, sizeof what, "sketch %d cells", sketch);
             printf("| pairs %d cells, %s | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[c],
                    m % MODES == SKETCH ? what : mode_name[m % MODES], bytes, p99, max, ns, nb);
-            char label[48];
+            char label[64];
             snprintf(label, sizeof label, "%d cells, %s", cells[c],
                      m % MODES == CHORD_SHARE ? "share" : what);
             if (m % MODES == PROFILES) snprintf(label, sizeof label, "%d cells, profiles", cells[c]);
@@ -324,7 +324,7 @@ static void disney_cloud(const char *data, const int *cells, int nc, int sketch,
         measure(t, &src, 0, &q, &p99, &max, &ns, &nb);
         printf("| pairs %d cells, light volume %d cells | %zu | %.4f | %.4f | %.0f | %.0f |\n", cells[0],
                lcells[c], bytes, p99, max, ns, nb);
-        char label[48];
+        char label[64];
         snprintf(label, sizeof label, "light volume %d", lcells[c]);
         chart_texture(&chart, ns, p99, label);
         vxt_texture_free(t);
