@@ -71,7 +71,7 @@ vxt_result vxt__bake_light(const vxt_source *src, vxt_texture *t, const vxt_bake
     light_ctx ctx = {src, t->lo, t->hi, L->dir};
     vxt__grid3_fill(&L->g, t->hi, node_transmittance, &ctx, T, opt->threads);
     for (size_t i = 0; i < count; i++)
-        L->code[i] = (uint16_t)lround(65535 * (T[i] < 0 ? 0 : T[i] > 1 ? 1 : T[i]));
+        L->code[i] = (uint16_t)lround(65535 * (T[i] > 0 ? (T[i] < 1 ? T[i] : 1) : 0)); /* NaN: 0 */
     vxt__free(t->ap, T);
     decode_codes(L);
     vxt__light_free(t->light, t->ap);
