@@ -63,9 +63,16 @@ vxt_result vxt_scene_set_box(vxt_scene *s, const double lo[3], const double hi[3
     return VXT_OK;
 }
 
+/* Items whose extent (Gaussians: 4 sigma) reaches past this from the origin
+ * are refused: distances and their squares must stay finite, or the closed
+ * forms give NaN (a fuzzed "gaussian ... 6e307" did). */
+#define SCENE_MAX_COORD 1e150
+
 static vxt_result add_item(vxt_scene *s, int kind, const double c[3], double r, double density) {
     if (!s || !c || !finite3(c) || !(r > 0) || !isfinite(r) || !(density >= 0) || !isfinite(density))
         return VXT_ERR_INVALID_ARG;
+    for (int i = 0; i < 3; i++)
+        if (!(fabs(c[i]) + (kind == 0 ? 4 * r : r) <= SCENE_MAX_COORD)) return VXT_ERR_INVALID_ARG;
     if (s->count == s->cap) {
         size_t cap = s->cap ? s->cap * 2 : 16;
         item *n = vxt__realloc(s->ap, s->items, cap * sizeof *n);
@@ -293,14 +300,17 @@ vxt_result vxt_scene_parse(vxt_scene *s, const char *text, size_t len, const cha
                              name, line);
                 r = vxt_scene_add_noise(s, v, v + 3, v[6], (int)v[7], (uint32_t)v[8]);
                 VXT__FAIL_IF(r == VXT_ERR_NOMEM, diag, r, "%s:%d: out of memory", name, line);
-                VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE,
-                             "%s:%d: noise needs radii > 0 and density >= 0", name, line);
+                VXT__FAIL_IF(
+                    r != VXT_OK, diag, VXT_ERR_PARSE,
+                    "%s:%d: noise needs radii > 0, density >= 0 and its extent within 1e150 of the origin",
+                    name, line);
                 items++;
             } else {
                 r = k == 1 ? vxt_scene_add_gaussian(s, v, v[3], v[4])
                            : vxt_scene_add_sphere(s, v, v[3], v[4]);
                 VXT__FAIL_IF(r == VXT_ERR_NOMEM, diag, r, "%s:%d: out of memory", name, line);
-                VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE, "%s:%d: %s needs %s > 0 and density >= 0",
+                VXT__FAIL_IF(r != VXT_OK, diag, VXT_ERR_PARSE,
+                             "%s:%d: %s needs %s > 0, density >= 0 and its extent within 1e150 of the origin",
                              name, line, kinds[k].kw, k == 1 ? "sigma" : "radius");
                 items++;
             }

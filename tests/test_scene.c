@@ -198,6 +198,21 @@ static void test_noise_cloud(void) {
     CHECK_RC(vxt_scene_add_noise(a, c, r, 1, 13, 1), VXT_ERR_INVALID_ARG);
     vxt_scene_free(a);
     vxt_scene_free(b);
+    /* an extent whose square overflows (fuzz_scene found one: NaN integrals) */
+    double far[3] = {0, 0, 0};
+    vxt_scene *e;
+    vxt_scene_create(NULL, &e);
+    CHECK_RC(vxt_scene_add_gaussian(e, far, 6e307, 1), VXT_ERR_INVALID_ARG);
+    far[0] = 1e151;
+    CHECK_RC(vxt_scene_add_sphere(e, far, 1, 1), VXT_ERR_INVALID_ARG);
+    CHECK(vxt_scene_item_count(e) == 0);
+    vxt_scene_free(e);
+    const char *huge = "gaussian 83E68 11111111111111111111 88 06E307 1\n";
+    vxt_scene_create(NULL, &s);
+    CHECK_RC(vxt_scene_parse(s, huge, strlen(huge), "huge", &d), VXT_ERR_PARSE);
+    CHECK(strstr(d.message, "huge:1: gaussian needs sigma > 0") != NULL &&
+          strstr(d.message, "1e150") != NULL);
+    vxt_scene_free(s);
     const char *bad = "noise 0.5 0.5 0.5 0.4 0.4 0.4 1 2.5 7\n";
     vxt_scene_create(NULL, &s);
     CHECK_RC(vxt_scene_parse(s, bad, strlen(bad), "bad", &d), VXT_ERR_PARSE);
