@@ -453,10 +453,10 @@ typedef struct vxt_info {
     /* values per spatial sample of each face at level 0: angles[0] * angles[1],
      * or with VXT_PARAM_PAIRS the exit nodes of the faces after it */
     uint64_t values_per_sample[6];
-    int profiles;           /* the file carries depth profiles (vxt_bake_options.profiles) */
-    int profiles_ready;     /* they answer segment queries now (not while streaming, nor lazy) */
-    double profile_error;   /* their knot budget in tau */
-    uint64_t profile_bytes; /* their chunks in the file, leaders included (0 if baked) */
+    int profiles;             /* the file carries depth profiles (vxt_bake_options.profiles) */
+    int profiles_ready;       /* they answer segment queries now (not while streaming, nor lazy) */
+    double profile_error;     /* their knot budget in tau */
+    uint64_t profile_bytes;   /* their chunks in the file, leaders included (0 if baked) */
     uint32_t sketch_nodes[3]; /* the density sketch's nodes along x, y, z (0 if none) */
     double sketch_scale;      /* the density its top code stands for */
     uint32_t light_nodes[3];  /* the light volume's nodes along x, y, z (0 if none) */

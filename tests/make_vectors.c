@@ -4,10 +4,19 @@
 #include "../src/texture.h" /* quant_only: one predictor per vector */
 #include "testutil.h"
 
-/* Node ix of a grid of n nodes over the box (format-spec 14.1, 15.1). */
-static void grid_node(const vxt_info *in, const uint32_t n[3], const uint32_t ix[3], double p[3]) {
-    for (int a = 0; a < 3; a++)
-        p[a] = in->box_min[a] + (in->box_max[a] - in->box_min[a]) * ix[a] / (n[a] - 1);
+/* One `TAG I J K VALUE` line a node of a grid of n nodes over the box
+ * (format-spec 14.1, 15.1), VALUE what `at` decodes there. */
+static void grid_lines(FILE *f, const vxt_texture *t, const vxt_info *in, const uint32_t n[3],
+                       const char *tag, double (*at)(const vxt_texture *, const double[3])) {
+    for (uint32_t k = 0; k < n[2]; k++)
+        for (uint32_t j = 0; j < n[1]; j++)
+            for (uint32_t i = 0; i < n[0]; i++) {
+                uint32_t ix[3] = {i, j, k};
+                double p[3];
+                for (int a = 0; a < 3; a++)
+                    p[a] = in->box_min[a] + (in->box_max[a] - in->box_min[a]) * ix[a] / (n[a] - 1);
+                fprintf(f, "%s %u %u %u %.9g\n", tag, i, j, k, at(t, p));
+            }
 }
 
 static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
@@ -100,27 +109,13 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     if (in.sketch_nodes[0]) {
         const uint32_t *n = in.sketch_nodes;
         fprintf(f, "sketch %u %u %u %.17g\n", n[0], n[1], n[2], in.sketch_scale);
-        for (uint32_t k = 0; k < n[2]; k++)
-            for (uint32_t j = 0; j < n[1]; j++)
-                for (uint32_t i = 0; i < n[0]; i++) {
-                    uint32_t ix[3] = {i, j, k};
-                    double p[3];
-                    grid_node(&in, n, ix, p);
-                    fprintf(f, "snode %u %u %u %.9g\n", i, j, k, vxt_sketch_density(t, p));
-                }
+        grid_lines(f, t, &in, n, "snode", vxt_sketch_density);
     }
     if (in.light_nodes[0]) {
         const uint32_t *n = in.light_nodes;
         const double *L = in.light_dir;
         fprintf(f, "light %u %u %u %.17g %.17g %.17g\n", n[0], n[1], n[2], L[0], L[1], L[2]);
-        for (uint32_t k = 0; k < n[2]; k++)
-            for (uint32_t j = 0; j < n[1]; j++)
-                for (uint32_t i = 0; i < n[0]; i++) {
-                    uint32_t ix[3] = {i, j, k};
-                    double p[3];
-                    grid_node(&in, n, ix, p);
-                    fprintf(f, "lnode %u %u %u %.9g\n", i, j, k, vxt_light_transmittance(t, p));
-                }
+        grid_lines(f, t, &in, n, "lnode", vxt_light_transmittance);
         for (int i = 0; i < 40; i++) {
             double o[3];
             for (int a = 0; a < 3; a++)

@@ -59,6 +59,30 @@ static int world_lines(const double M[12], const double *o, const double *d, lon
     return 1;
 }
 
+/* vxt's answers tv (world lines ow, dw; level >= 0: that level, single calls,
+ * since the batch reads level 0) and the exact te (object lines o, d), each
+ * timed as the best of three passes: the first also pays for page faults. */
+static void timed_passes(const vxt_texture *t, const vxt_source *src, long level, long n, const double *o,
+                         const double *d, const double *ow, const double *dw, double *tv, double *te,
+                         double *time_vxt, double *time_ref) {
+    *time_vxt = *time_ref = INFINITY;
+    for (int pass = 0; pass < 3; pass++) {
+        double t0 = tool_now_s();
+        if (level < 0)
+            vxt_trace_batch(t, (size_t)n, ow, dw, tv, NULL);
+        else
+            for (long i = 0; i < n; i++)
+                tv[i] = vxt_trace_level(t, ow + 3 * i, dw + 3 * i, (double)level, NULL);
+        double el = tool_now_s() - t0;
+        *time_vxt = el < *time_vxt ? el : *time_vxt;
+        t0 = tool_now_s();
+        for (long i = 0; i < n; i++)
+            te[i] = vxt_source_integrate(src, o + 3 * i, d + 3 * i, 0, INFINITY);
+        el = tool_now_s() - t0;
+        *time_ref = el < *time_ref ? el : *time_ref;
+    }
+}
+
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1, level = -1;
@@ -100,23 +124,8 @@ int cmd_eval(int argc, char **argv) {
         fprintf(stderr, "%s: out of memory\n", prog);
         return 1;
     }
-    /* Best of three passes: the first also pays for page faults on the outputs. */
-    double time_vxt = INFINITY, time_ref = INFINITY;
-    for (int pass = 0; pass < 3; pass++) {
-        double t0 = tool_now_s();
-        if (level < 0)
-            vxt_trace_batch(t, (size_t)n, ow, dw, tv, NULL);
-        else /* one level of detail, single calls: the batch reads level 0 */
-            for (long i = 0; i < n; i++)
-                tv[i] = vxt_trace_level(t, ow + 3 * i, dw + 3 * i, (double)level, NULL);
-        double el = tool_now_s() - t0;
-        time_vxt = el < time_vxt ? el : time_vxt;
-        t0 = tool_now_s();
-        for (long i = 0; i < n; i++)
-            te[i] = vxt_source_integrate(&src.src, o + 3 * i, d + 3 * i, 0, INFINITY);
-        el = tool_now_s() - t0;
-        time_ref = el < time_ref ? el : time_ref;
-    }
+    double time_vxt, time_ref;
+    timed_passes(t, &src.src, level, n, o, d, ow, dw, tv, te, &time_vxt, &time_ref);
     double mean_tau = 0, max_tau = 0;
     errors(tv, te, n, e1, e2, &mean_tau, &max_tau);
     double bmax[4] = {0}, bsum2[4] = {0};
