@@ -1,7 +1,7 @@
 /* libFuzzer target: open arbitrary bytes as a .vxt file with limits taken from
  * the input's last bytes (libspng style), then exercise what a user would:
- * info, samples, lookups, traces, segments and a write/re-open round trip that must
- * reproduce every sample. */
+ * info, samples, lookups, traces, segments, a write/re-open round trip that must
+ * reproduce every sample, and face-pair tables held as binary16. */
 #include "vxt.h"
 
 #include <math.h>
@@ -94,6 +94,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
                         }
         vxt_texture_free(t2);
         free(mem);
+    }
+    /* held as binary16: lookups still finite and >= 0, a batch as single calls */
+    if (in.param == VXT_PARAM_PAIRS) {
+        r = vxt_texture_hold_half(t, NULL);
+        if (r != VXT_OK && r != VXT_ERR_NOMEM) abort();
+        double o3[3 * 64], d3[3 * 64], tb[64];
+        size_t m = 0;
+        for (; r == VXT_OK && m < 64 && 12 * (m + 1) <= size; m++)
+            ray_from(data + 12 * m, &in, o3 + 3 * m, d3 + 3 * m);
+        vxt_trace_batch(t, m, o3, d3, tb, NULL);
+        for (size_t i = 0; i < m; i++) {
+            double x = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
+            if (!(x >= 0) || !isfinite(x) || x != tb[i]) abort();
+        }
     }
     vxt_texture_free(t);
     return 0;

@@ -367,6 +367,13 @@ VXT_API vxt_result vxt_texture_set_oblique_exits(vxt_texture *t, int on);
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
 VXT_API vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12]);
+/* Hold a resident, complete face-pair texture's tables as binary16 from now on:
+ * half the memory, faster lookups where float32 tables outgrow the caches
+ * (values rounded to nearest; below 2^-14 to 0, above 65504 to 65504; F16C
+ * where the CPU has it).  Lookups, samples and info work as before; writing,
+ * exporting and vxt_texture_build_levels then fail.  VXT_ERR_UNSUPPORTED for
+ * per-face, lazy or incomplete textures.  Not thread-safe. */
+VXT_API vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag);
 
 /* ---- reading ------------------------------------------------------------------ */
 typedef struct vxt_open_options {
@@ -388,6 +395,10 @@ typedef struct vxt_open_options {
      * would (their index is still checked); segments then get the chord's share.
      * A lazy read fetches profile chunks as segments need them, unless this is set. */
     int skip_profiles;
+    /* Non-zero: hold a face-pair file's tables as binary16 once read, as
+     * vxt_texture_hold_half does (other files are read as float32; vxt_info's
+     * half_tables tells).  Needs a resident read: not with lazy, nor a stream. */
+    int half_tables;
 } vxt_open_options;
 
 /* Safe defaults for vxt_open_options. */
@@ -461,6 +472,7 @@ typedef struct vxt_info {
     double sketch_scale;      /* the density its top code stands for */
     uint32_t light_nodes[3];  /* the light volume's nodes along x, y, z (0 if none) */
     double light_dir[3];      /* its direction toward the light, object space, unit */
+    int half_tables;          /* the tables are held as binary16 (vxt_texture_hold_half) */
 } vxt_info;
 
 /* Describe a texture. */
@@ -689,13 +701,13 @@ VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const doubl
 /* Optical depth between world points a and b (either inside, outside or on
  * the box; the segment is clipped to it), as vxt_trace answers a ray's part
  * of its chord; a == b or a segment missing the box gives 0. */
+VXT_API double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit);
 /* The file's density sketch (format-spec 14) at object-space point p:
  * trilinear, clamped to the box; 0 if the texture has none. */
 VXT_API double vxt_sketch_density(const vxt_texture *t, const double p[3]);
 /* The file's light volume (format-spec 15) at object-space point p: the
  * transmittance toward its light, trilinear, clamped to the box; 1 if none. */
 VXT_API double vxt_light_transmittance(const vxt_texture *t, const double p[3]);
-VXT_API double vxt_trace_segment(const vxt_texture *t, const double a[3], const double b[3], vxt_hit *hit);
 /* vxt_trace_segment for n segments: a and b are 3n doubles; tau required,
  * transmittance optional; sorted as vxt_trace_batch is. */
 VXT_API void vxt_trace_segment_batch(const vxt_texture *t, size_t n, const double *a, const double *b,

@@ -86,6 +86,11 @@ static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const
         }
     } else if (r == VXT_OK) {
         (*out)->store->bytes_read = R.bytes_read;
+        if (R.opt.half_tables && (*out)->param == VXT_PARAM_PAIRS) r = vxt_texture_hold_half(*out, diag);
+        if (r != VXT_OK) {
+            vxt_texture_free(*out);
+            *out = NULL;
+        }
     }
     return r;
 }

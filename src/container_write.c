@@ -526,6 +526,7 @@ vxt_result vxt_write(const vxt_texture *t, vxt_write_fn write, void *user, vxt_d
     VXT__FAIL_IF(!t || !write, diag, VXT_ERR_INVALID_ARG, "texture or sink is NULL");
     VXT__FAIL_IF(vxt__incomplete(t), diag, VXT_ERR_INVALID_ARG,
                  "texture is read lazily or was streamed: open it whole to rewrite it");
+    VXT__FORWARD(vxt__need_float_tables(t, "write", diag));
     VXT__FAIL_IF(t->profiles && (!t->prof_resident || !vxt__profiles_ready(t)), diag, VXT_ERR_INVALID_ARG,
                  "texture's depth profiles are not all in memory (skipped, or a stream that stopped "
                  "short): open the whole file to rewrite it");

@@ -107,6 +107,7 @@ static int fill_layer(const vxt_texture *t, const vxt_export_layout *lay, int p,
 vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type type, void *out, size_t size,
                              vxt_diag *diag) {
     VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "export: NULL buffer");
+    VXT__FORWARD(vxt__need_float_tables(t, "export", diag));
     VXT__FAIL_IF(type != VXT_SAMPLE_F16 && type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
                  "export: sample type %d (expected VXT_SAMPLE_F16 or VXT_SAMPLE_F32)", (int)type);
     vxt_export_layout layout, *lay = &layout;

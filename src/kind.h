@@ -149,6 +149,10 @@ double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, 
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
  * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);
+/* The face-pair kernel on level l's tables held as binary16 (pairs_half.c),
+ * before the clamp at 0: Catmull-Rom where every axis has four taps, else
+ * each tap of nonzero weight. */
+float vxt__pairs_half_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt__axis ax[4]);
 
 /* A table sample a lookup blends: spatial sample (j, k) and direction sample
  * (a, b), or for face pairs exit node (a, b) of face g. */

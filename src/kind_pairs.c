@@ -276,6 +276,11 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
         ax = e->ax;
     else
         pair_axes(t, L, e, axes);
+    if (t->half) { /* resident and complete: never checked */
+        float sum = vxt__pairs_half_sum(t, l, e, ax);
+        *out = sum > 0 ? sum : 0;
+        return 1;
+    }
 #if defined(__GNUC__)
     if (ax[0].n == 4 && ax[1].n == 4 && ax[2].n == 4 && ax[3].n == 4)
         return cubic_sum(t, l, e, ax, checked, out);
@@ -328,14 +333,15 @@ static void prefetch(const vxt_texture *t, vxt__entry *e) {
     vxt__axis *ax = e->ax;
     pair_axes(t, L, e, ax);
     e->have_axes = 1; /* the lookup at level 0 reuses them */
-    size_t per = L->per_cell[f], row = L->grid[g][0];
-    const float *base = L->tab[f] + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    size_t per = L->per_cell[f], row = L->grid[g][0], size = t->half ? sizeof(uint16_t) : sizeof(float);
+    size_t first = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    const char *base = t->half ? (const char *)L->half[f] : (const char *)L->tab[f];
     for (int b = 0; b < ax[1].n; b++)
         for (int a = 0; a < ax[0].n; a++) {
-            const float *cell = base + ((ax[1].i0 + (size_t)b) * L->grid[f][0] + ax[0].i0 + (size_t)a) * per;
+            size_t cell = first + ((ax[1].i0 + (size_t)b) * L->grid[f][0] + ax[0].i0 + (size_t)a) * per;
             for (int y = 0; y < ax[3].n; y++) {
-                __builtin_prefetch(cell + (size_t)y * row);
-                __builtin_prefetch(cell + (size_t)y * row + ax[2].n - 1);
+                __builtin_prefetch(base + (cell + (size_t)y * row) * size);
+                __builtin_prefetch(base + (cell + (size_t)y * row + ax[2].n - 1) * size);
             }
         }
 }
@@ -510,7 +516,8 @@ static int node_share(const vxt_texture *t, int f, uint32_t j, uint32_t k, size_
         cp = t->prof[f] + cell;
         for (int y = 0; y < ey->n; y++)
             for (int x = 0; x < ex->n; x++)
-                tau[y][x] = L->tab[f][cell + win + (size_t)y * row + (size_t)x];
+                tau[y][x] = t->half ? vxt__half_value(t, 0, f, cell + win + (size_t)y * row + (size_t)x)
+                                    : L->tab[f][cell + win + (size_t)y * row + (size_t)x];
     }
     for (int y = 0; y < ey->n; y++)
         for (int x = 0; x < ex->n; x++) {

@@ -29,6 +29,7 @@ vxt_result vxt_texture_build_levels(vxt_texture *t, int count, vxt_diag *diag) {
     VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "texture is NULL");
     VXT__FAIL_IF(vxt__incomplete(t), diag, VXT_ERR_INVALID_ARG,
                  "levels: the texture is lazy or still streaming");
+    VXT__FORWARD(vxt__need_float_tables(t, "levels", diag));
     VXT__FAIL_IF(t->dont_care_held, diag, VXT_ERR_UNSUPPORTED,
                  "levels: the file stores each line once, so its tables hold arbitrary values where "
                  "the line is stored at its other end; rebuild levels from a bake");

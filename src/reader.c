@@ -40,6 +40,8 @@ vxt_result vxt__reader_init(reader *R, const vxt_open_options *opt, vxt_diag *di
                      "open options: struct_size not set");
         memcpy(&R->opt, opt, opt->struct_size < sizeof R->opt ? opt->struct_size : sizeof R->opt);
     }
+    VXT__FAIL_IF(R->opt.half_tables && R->opt.lazy, diag, VXT_ERR_INVALID_ARG,
+                 "open options: half_tables needs a resident read, and lazy is set");
     if (!R->opt.cache_bytes) R->opt.cache_bytes = (uint64_t)64 << 20;
     R->a = R->opt.alloc;
     R->diag = diag;

@@ -51,6 +51,7 @@ const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t 
     if (s && s->ready && !atomic_load_explicit(&s->ready[vxt__chunk_of(t, l, f, j, k)], memory_order_acquire))
         return NULL; /* not arrived yet */
     const vxt__level *L = &t->lv[l];
+    if (!L->tab[f]) return NULL; /* held as binary16: its readers read lv[].half */
     return L->tab[f] + ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
 }
 

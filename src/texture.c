@@ -111,8 +111,10 @@ void vxt_texture_free(vxt_texture *t) {
     }
     vxt__store_free(t);
     for (int l = 0; l < VXT__MAX_LEVELS; l++)
-        for (int f = 0; f < VXT_FACES; f++)
+        for (int f = 0; f < VXT_FACES; f++) {
             vxt__free(a, t->lv[l].tab[f]);
+            vxt__free(a, t->lv[l].half[f]);
+        }
     vxt__profiles_free(t);
     vxt__sketch_free(t->sketch, a);
     vxt__light_free(t->light, a);
@@ -255,6 +257,7 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->profiles = t->profiles;
     info->profiles_ready = vxt__profiles_ready(t);
     info->profile_error = t->profile_error;
+    info->half_tables = t->half != 0;
     if (t->sketch) {
         memcpy(info->sketch_nodes, t->sketch->g.n, sizeof info->sketch_nodes);
         info->sketch_scale = t->sketch->scale;
@@ -294,6 +297,8 @@ float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint3
         if (a >= L->na || b >= L->nb) return NAN;
         s = (size_t)b * L->na + a;
     }
+    if (t->half)
+        return vxt__half_value(t, level, face, ((size_t)k * L->grid[face][0] + j) * L->per_cell[face] + s);
     vxt__cells_lock(t);
     const float *p = vxt__cell(t, level, face, j, k);
     float v = p ? p[s] : NAN; /* NaN: not arrived yet, or not fetched */

@@ -59,8 +59,9 @@ typedef struct vxt__level {
     /* face-pair tables: where exit face g's block starts in a sample of face f < g */
     size_t exit_off[VXT_FACES][VXT_FACES];
     vxt__run_layout runs[VXT_FACES];
-    float *tab[VXT_FACES];    /* [k][j][per_cell]; NULL in a lazy texture */
-    size_t chunk0[VXT_FACES]; /* file-order index of this level's first chunk of each face */
+    float *tab[VXT_FACES];     /* [k][j][per_cell]; NULL in a lazy texture or one held as binary16 */
+    uint16_t *half[VXT_FACES]; /* the same as binary16 once held so (vxt_texture_hold_half), else NULL */
+    size_t chunk0[VXT_FACES];  /* file-order index of this level's first chunk of each face */
 } vxt__level;
 
 #ifndef __cplusplus /* volume_vdb.cpp needs none of the texture */
@@ -103,10 +104,20 @@ struct vxt_texture {
      * toward its light read their transmittance from it */
     struct vxt__light *light;
     vxt_error_metric error_metric;
+    int half; /* tables held as binary16 (lv[].half): VXT__HALF_SOFT or VXT__HALF_F16C; 0 float32 */
     struct vxt__store *store; /* NULL for a texture not read from a file */
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
 };
+
+#define VXT__HALF_SOFT 1 /* widened by integer vector operations */
+#define VXT__HALF_F16C 2 /* widened by the CPU's F16C instructions */
+
+/* Value i of level l, face f of a texture held as binary16, widened. */
+float vxt__half_value(const vxt_texture *t, int l, int f, size_t i);
+/* Writing, exporting or rebuilding levels need the float32 tables: fails,
+ * naming `what`, on a texture held as binary16. */
+vxt_result vxt__need_float_tables(const vxt_texture *t, const char *what, vxt_diag *diag);
 
 vxt_result vxt__texture_new(const vxt_allocator *a, vxt_texture **out);
 /* Recompute w2o_scale after w2o changed. */

@@ -187,6 +187,18 @@ python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['dT']['rms']; b=json
 "$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 10 --level 60 2> "$W/eval60.err" &&
   fail "eval --level 60: accepted"
 grep -q "the file has levels 0 .. " "$W/eval60.err" || fail "eval --level 60: message"
+# face-pair tables held as binary16: p99 within 1e-3 of float32's on the same lines;
+# per-face tables stay float32, and the tool says so
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/p.vxt" --param pairs --cells 8 -q || fail "bake pairs"
+for h in "" --half; do
+  "$VXT" eval "$W/p.vxt" --reference "$SRC/examples/cloud.scene" --rays 2000 $h --json > "$W/evalp$h.json" ||
+    fail "eval pairs $h"
+done
+python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['dT']; b=json.load(open(sys.argv[2]))['dT']; assert abs(a['p99'] - b['p99']) <= 1e-3 and a != b, (a, b)" \
+  "$W/evalp.json" "$W/evalp--half.json" || fail "eval --half: p99 moved, or nothing did"
+"$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 10 --half 2> "$W/evalh.err" > /dev/null ||
+  fail "eval --half of a per-face file"
+grep -q "per-face tables, read as float32" "$W/evalh.err" || fail "eval --half of a per-face file: no note"
 
 # user errors: clear messages and exit code 2 for usage, 1 for bad input
 printf 'box 0 0 0 1 1 1\nblob 1 2 3\n' > "$W/bad.scene"
@@ -284,6 +296,7 @@ expect_refusal "two box lines" "second 'box' line" "$VXT" bake "$W/box2.scene" -
 printf 'box 0 0 0 1 1 1\ngaussian 0.5 0.5 abc 0.1 1\n' > "$W/tok.scene"
 expect_refusal "a bad token" "gaussian cz is 'abc'" "$VXT" bake "$W/tok.scene" -o "$W/x.vxt"
 echo "0.5 0.5 -1 0 0 0" > "$W/zero.rays"
+expect_refusal "--half with --lazy" "not with '-' or --lazy" "$VXT" trace "$W/c.vxt" --half --lazy --rays "$W/zero.rays"
 expect_refusal "a zero direction" "direction (dx dy dz) is zero" "$VXT" trace "$W/c.vxt" --rays "$W/zero.rays"
 expect_refusal "--profiles with direction tables" "applies to face-pair tables" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --param hemioct --profiles

@@ -56,14 +56,22 @@ void read_vec3(int argc, char **argv, int *i, double v[3]) {
     }
 }
 
-vxt_texture *open_or_die(const char *path) {
+vxt_texture *open_or_die(const char *path, int half) {
     vxt_texture *t = NULL;
     vxt_diag d;
-    vxt_result r = vxt_open_file(path, NULL, &t, &d);
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.half_tables = half;
+    vxt_result r = vxt_open_file(path, &oo, &t, &d);
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s (%s)\n", prog, d.message, vxt_strerror(r));
         exit(1);
     }
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    if (half && !in.half_tables)
+        fprintf(stderr, "%s: %s: per-face tables, read as float32 (--half holds face-pair tables)\n", prog,
+                path);
     return t;
 }
 

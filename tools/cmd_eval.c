@@ -86,18 +86,20 @@ static void timed_passes(const vxt_texture *t, const vxt_source *src, long level
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1, level = -1;
-    int json = 0;
+    int json = 0, half = 0;
     volume_args va;
     volume_args_init(&va);
     const opt opts[] = {{"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
                         {"--rays", NULL, OPT_LONG, &n, 1, 100000000, 0, NULL, NULL, NULL},
                         {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
                         {"--level", NULL, OPT_LONG, &level, 0, 64, 0, NULL, NULL, NULL},
-                        {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL}};
+                        {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
+                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("eval", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     if (!path || !ref)
-        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--json]");
-    vxt_texture *t = open_or_die(path);
+        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--half] "
+                        "[--json]");
+    vxt_texture *t = open_or_die(path, half);
     input src;
     load_input(ref, &va, &src);
     vxt_info in;

@@ -155,7 +155,7 @@ int cmd_export(int argc, char **argv) {
         free(side);
         return 1;
     }
-    vxt_texture *t = open_or_die(path); /* every chunk decoded and checked before anything is written */
+    vxt_texture *t = open_or_die(path, 0); /* every chunk decoded and checked before anything is written */
     vxt_info in;
     vxt_texture_info(t, &in);
     if (level >= in.level_count) {

@@ -253,7 +253,7 @@ static float *read_depth(const char *depth, int w, int h) {
 
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
-    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0;
+    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, half = 0;
     const char *depth = NULL;
     double plane[4];
     double level = -1;
@@ -272,7 +272,8 @@ int cmd_render(int argc, char **argv) {
                         {"--footprint", NULL, OPT_SET, &footprint, 0, 0, 1, NULL, NULL, NULL},
                         {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
                         {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
-                        {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"}};
+                        {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"},
+                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     w = size[0];
     h = size[1];
@@ -281,7 +282,7 @@ int cmd_render(int argc, char **argv) {
             "%s",
             "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
             "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
-            "[--reference SCENE|VOLUME [--reference-spp N]]");
+            "[--reference SCENE|VOLUME [--reference-spp N]] [--half]");
     check_geometry_args(have_plane, plane, depth, footprint, level);
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
@@ -290,7 +291,7 @@ int cmd_render(int argc, char **argv) {
     char err[512];
     int bad = check_render_args(out, have_eye && have_at, eye, at);
     if (bad) return bad;
-    vxt_texture *t = open_or_die(path);
+    vxt_texture *t = open_or_die(path, half);
     input refin; /* the reference is read before anything is rendered */
     memset(&refin, 0, sizeof refin);
     if (ref) load_input(ref, &va, &refin);

@@ -77,11 +77,12 @@ static int parse_ray(char *p, double v[6], const char *rname, long ln, int segme
 
 int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
-    int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0;
+    int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0, half = 0;
     double fp[2] = {0, 0};
     const opt opts[] = {{"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
                         {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
                         {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
+                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
                         {"--segments", NULL, OPT_SET, &segments, 0, 0, 1, NULL, NULL, NULL},
                         {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
                         {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
@@ -89,13 +90,15 @@ int cmd_trace(int argc, char **argv) {
     if (have_fp && !(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
     if (!path)
         die_usage("%s",
-                  "usage: vxt trace FILE|- [--rays RAYS] [--segments] [--hit] [--partial] [--lazy] "
+                  "usage: vxt trace FILE|- [--rays RAYS] [--segments] [--hit] [--partial] [--lazy | --half] "
                   "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays; "
                   "--segments: ax ay az bx by bz)");
     if (segments && have_fp) die_usage("%s", "--footprint applies to rays, not to --segments");
     int from_pipe = !strcmp(path, "-");
     if (from_pipe && !rays)
         die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
+    if (half && (from_pipe || lazy))
+        die_usage("%s", "--half holds a file read whole: not with '-' or --lazy");
     if (partial && !from_pipe) die_usage("%s", "--partial applies to a texture read from stdin ('-')");
     FILE *rf = stdin;
     const char *rname = "stdin";
@@ -120,7 +123,7 @@ int cmd_trace(int argc, char **argv) {
             return 1;
         }
     } else {
-        t = open_or_die(path);
+        t = open_or_die(path, half);
     }
     char line[1024];
     long ln = 0;

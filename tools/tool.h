@@ -27,7 +27,8 @@ void read_vec3(int argc, char **argv, int *i, double v[3]);
 /* Open a .vxt file or a scene file, or exit 1 with the reader's message. */
 /* Open header, blocks and index only (chunks on demand); exits 1 on failure. */
 vxt_texture *open_lazy_or_die(const char *path);
-vxt_texture *open_or_die(const char *path);
+/* Open a file whole (half: face-pair tables held as binary16), or exit 1 with its error. */
+vxt_texture *open_or_die(const char *path, int half);
 vxt_scene *scene_or_die(const char *path);
 
 /* How to read a volume: flags shared by bake, render and eval. */
