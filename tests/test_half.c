@@ -6,6 +6,8 @@
 #include "../src/texture.h" /* t->half: which widening path lookups take */
 #include "testutil.h"
 
+#include <pthread.h>
+
 static vxt_texture *bake_pairs(const vxt_scene *s, int cells, int profiles, int sketch) {
     vxt_bake_options o;
     vxt_bake_options_init(&o);
@@ -183,6 +185,62 @@ static void test_segments(const vxt_scene *s) {
     }
 }
 
+typedef struct job {
+    const vxt_texture *t;
+    const double *o, *d;
+    double *tau;
+    int n, batch;
+} job;
+
+static void *run(void *arg) {
+    job *J = arg;
+    if (J->batch)
+        vxt_trace_batch(J->t, (size_t)J->n, J->o, J->d, J->tau, NULL);
+    else
+        for (int i = 0; i < J->n; i++)
+            J->tau[i] = vxt_trace(J->t, J->o + 3 * i, J->d + 3 * i, NULL);
+    return NULL;
+}
+
+/* Four threads on one held texture, two tracing one at a time, two in sorted
+ * batches: every answer the one-thread answer (ThreadSanitizer runs it). */
+static void test_threads(void) {
+    vxt_scene *s = test_box_scene();
+    vxt_texture *tf = bake_pairs(s, 32, 0, 0), *th = reopen(tf, 0);
+    vxt_texture_free(tf);
+    CHECK_RC(vxt_texture_hold_half(th, NULL), VXT_OK);
+    enum { N = 4096, T = 4 };
+    vxt_info in;
+    vxt_texture_info(th, &in);
+    double *o = malloc(sizeof(double) * 3 * N), *d = malloc(sizeof(double) * 3 * N);
+    double *want = malloc(sizeof(double) * N), *got = malloc(sizeof(double) * N * T);
+    uint64_t rng = 21;
+    for (int i = 0; i < N; i++) {
+        vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+        want[i] = vxt_trace(th, o + 3 * i, d + 3 * i, NULL);
+    }
+    pthread_t tid[T];
+    job jobs[T];
+    for (int k = 0; k < T; k++) {
+        jobs[k] = (job){th, o, d, got + (size_t)k * N, N, k & 1};
+        CHECK(pthread_create(&tid[k], NULL, run, &jobs[k]) == 0);
+    }
+    size_t bad = 0;
+    for (int k = 0; k < T; k++) {
+        pthread_join(tid[k], NULL);
+        for (int i = 0; i < N; i++)
+            bad += memcmp(&want[i], &got[(size_t)k * N + i], sizeof want[i]) != 0;
+    }
+    printf("threads: %zu of %d answers differ from one thread's\n", bad, N * T);
+    CHECK(bad == 0);
+    free(o);
+    free(d);
+    free(want);
+    free(got);
+    vxt_texture_free(th);
+    vxt_scene_free(s);
+}
+
 static void test_refusals(const vxt_scene *s) {
     vxt_diag d;
     vxt_texture *pf = test_bake(s, 4, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
@@ -254,6 +312,7 @@ int main(int argc, char **argv) {
     TEST_CASE("values", test_values(s));
     TEST_CASE("lookups", test_lookups());
     TEST_CASE("segments", test_segments(s));
+    TEST_CASE("threads", test_threads());
     TEST_CASE("refusals", test_refusals(s));
     vxt_scene_free(s);
     return test_report("test_half");
