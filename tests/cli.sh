@@ -232,6 +232,12 @@ DATA="$SRC/../shared/data"
 if [ -d "$DATA" ]; then
   NEG="$DATA/neghip/neghip_64x64x64_uint8.nhdr"
   "$VXT" bake "$NEG" --scale 0.05 -o "$W/neghip.vxt" --cells 8 --angles 8 -q || fail "bake a NRRD volume"
+  # a voxel grid without --cells or --max-error: a cell per 3.5 voxels of the longest edge, coded
+  "$VXT" bake "$NEG" --scale 0.05 -o "$W/negdef.vxt" > "$W/negdef.out" || fail "bake a volume with defaults"
+  grep -q "^a voxel grid: 19 cells (65 voxels along the longest edge / 3.5), codec budget 0.02" "$W/negdef.out" ||
+    fail "volume defaults: message (got: $(head -1 "$W/negdef.out"))"
+  "$VXT" info "$W/negdef.vxt" | grep -q "within 0.02 in transmittance" || fail "volume defaults: codec budget"
+  "$VXT" bake "$NEG" --scale 0.05 --cells 8 -o "$W/neg8.vxt" | grep -q "a voxel grid" && fail "--cells: volume defaults"
   "$VXT" info "$W/neghip.vxt" | grep -q "vxt:source.grid = 64 64 64" || fail "volume metadata"
   "$VXT" eval "$W/neghip.vxt" --reference "$NEG" --scale 0.05 --rays 500 | grep -q "voxel integral" \
     || fail "eval against a volume"
@@ -244,7 +250,7 @@ if [ -d "$DATA" ]; then
   grep -q "needs --dims" "$W/raw.err" || fail "raw without --dims: message"
   "$VXT" bake "$RAW" --dims 64 64 65 --type u8 -o "$W/x.vxt" 2> "$W/raw2.err" && fail "raw with wrong dims"
   grep -q "has 262144 bytes, the volume needs 266240" "$W/raw2.err" || fail "wrong dims: message"
-  "$VXT" bake "$DATA/wdas_cloud/wdas_cloud_sixteenth.vdb" -o "$W/x.vxt" 2> "$W/vdb.err"
+  "$VXT" bake "$DATA/wdas_cloud/wdas_cloud_sixteenth.vdb" -o "$W/x.vxt" --cells 8 2> "$W/vdb.err"
   [ -s "$W/vdb.err" ] || [ -s "$W/x.vxt" ] || fail "vdb: neither a texture nor an error"
 else
   fail "$DATA not found (the real-volume checks need ../shared beside the clone)"

@@ -194,6 +194,36 @@ static int bake_whole(const vxt_source *src, const vxt_bake_options *o_in, const
     return 0;
 }
 
+/* A voxel grid baked as face pairs with neither --cells nor --max-error: one
+ * cell per VOLUME_VOXELS_PER_CELL voxels along the box's longest edge (16 ..
+ * 48: bake time grows as cells^4), coded within VOLUME_BUDGET.  Why: the node
+ * grid sets a real volume's error, and at 16 cells (the scenes' default) the
+ * Disney cloud was at p99 |dT| 0.26, worse than an 8-voxel march of its grid
+ * (0.21); at 44 cells within 0.02 it is at 0.087, better than a 4-voxel march
+ * (0.099), in 2.5 MB where float32 would take 91 (docs/tool.md). */
+#define VOLUME_VOXELS_PER_CELL 3.5
+#define VOLUME_MIN_CELLS       16
+#define VOLUME_MAX_CELLS       48
+#define VOLUME_BUDGET          0.02
+
+static void volume_defaults(const input *in, const vxt_source *src, vxt_bake_options *o, int quiet) {
+    uint32_t dims[3];
+    double sp[3], voxels = 0;
+    vxt_volume_grid(in->volume, dims, sp, NULL);
+    for (int k = 0; k < 3; k++) {
+        double n = (src->box_max[k] - src->box_min[k]) / sp[k];
+        voxels = n > voxels ? n : voxels;
+    }
+    long c = lround(voxels / VOLUME_VOXELS_PER_CELL);
+    o->cells = (int)(c < VOLUME_MIN_CELLS ? VOLUME_MIN_CELLS : c > VOLUME_MAX_CELLS ? VOLUME_MAX_CELLS : c);
+    o->max_error = VOLUME_BUDGET;
+    o->error_metric = VXT_ERROR_TRANSMITTANCE;
+    if (!quiet)
+        printf("a voxel grid: %d cells (%.0f voxels along the longest edge / %g), codec budget %g "
+               "(--cells and --max-error choose otherwise)\n",
+               o->cells, voxels, VOLUME_VOXELS_PER_CELL, VOLUME_BUDGET);
+}
+
 int cmd_bake(int argc, char **argv) {
     const char *scene_path = NULL, *out = NULL;
     vxt_bake_options o;
@@ -279,6 +309,10 @@ int cmd_bake(int argc, char **argv) {
         memcpy(src.box_min, box, sizeof src.box_min);
         memcpy(src.box_max, box + 3, sizeof src.box_max);
     }
+    /* after auto_resolution was decided: the budget these defaults set codes
+     * the chosen grid, it does not start a resolution search */
+    if (in.volume && o.param == VXT_PARAM_PAIRS && !have_cells && !(o.max_error > 0) && !half)
+        volume_defaults(&in, &src, &o, quiet);
     if (have_part) {
         int rc = bake_part(&src, &o, &part, out, scene_path, &in, &va, quiet);
         free_input(&in);
