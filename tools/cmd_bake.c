@@ -224,78 +224,40 @@ static void volume_defaults(const input *in, const vxt_source *src, vxt_bake_opt
                o->cells, voxels, VOLUME_VOXELS_PER_CELL, VOLUME_BUDGET);
 }
 
-int cmd_bake(int argc, char **argv) {
-    const char *scene_path = NULL, *out = NULL;
-    vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    volume_args va;
-    volume_args_init(&va);
-    int quiet = 0, have_box = 0, have_param = 0, have_cells = 0, have_angles = 0, half = 0, have_part = 0,
-        have_perr = 0, have_light = 0, have_lcells = 0;
-    part_arg part = {0, 1};
-    double box[6];
-    const char *pos[1] = {NULL};
-    const opt opts[] = {
-        {"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
-        {"--part", NULL, OPT_CHOICE, &part, 0, 0, 0, &have_part, parse_part, "I/N with 0 <= I < N <= 65536"},
-        {"--box", NULL, OPT_VEC6, box, 0, 0, 0, &have_box, NULL, NULL},
-        {"--cells", NULL, OPT_INT, &o.cells, 1, 65536, 0, &have_cells, NULL, NULL},
-        {"--angles", NULL, OPT_INT, &o.angles, 2, 4096, 0, &have_angles, NULL, NULL},
-        {"--auto-rays", NULL, OPT_INT, &o.auto_rays, 100, 10000000, 0, NULL, NULL, NULL},
-        {"--auto-check-rays", NULL, OPT_INT, &o.auto_check_rays, 100, 10000000, 0, NULL, NULL, NULL},
-        {"--threads", NULL, OPT_INT, &o.threads, 0, 256, 0, NULL, NULL, NULL},
-        {"--tile", NULL, OPT_INT, &o.tile_cells, 1, 65536, 0, NULL, NULL, NULL},
-        {"--levels", NULL, OPT_INT, &o.levels, 0, 16, 0, NULL, NULL, NULL},
-        {"--max-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_error, "a value > 0"},
-        {"--max-tau-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_tau_error, "a value > 0"},
-        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
-        {"--lines-once", NULL, OPT_SET, &o.lines_once, 0, 0, 1, NULL, NULL, NULL},
-        {"--profiles", NULL, OPT_SET, &o.profiles, 0, 0, 1, NULL, NULL, NULL},
-        {"--profile-error", NULL, OPT_DOUBLE, &o.profile_error, 0, 0, 0, &have_perr, NULL, NULL},
-        {"--sketch", NULL, OPT_INT, &o.sketch_cells, 1, 1023, 0, NULL, NULL, NULL},
-        {"--light", NULL, OPT_VEC3, o.light_dir, 0, 0, 0, &have_light, NULL, NULL},
-        {"--light-cells", NULL, OPT_INT, &o.light_cells, 1, 1023, 0, &have_lcells, NULL, NULL},
-        {"--quiet", "-q", OPT_SET, &quiet, 0, 0, 1, NULL, NULL, NULL},
-        {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
-        {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
-        {"--param", NULL, OPT_CHOICE, &o.param, 0, 0, 0, &have_param, parse_param,
-         "'hemioct', 'paper' or 'pairs'"}};
-    parse_args("bake", argc, argv, opts, sizeof opts / sizeof *opts, &va, pos, 1);
-    scene_path = pos[0];
-    if (half) o.type = VXT_SAMPLE_F16;
-    int have_res = have_cells || have_angles;
-    if (!scene_path || !out)
-        die_usage(
-            "%s",
-            "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
-            "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
-            "[--levels N] [--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells "
-            "N]]");
+/* Which flags the command line gave (the options' own values sit in vxt_bake_options). */
+typedef struct bake_flags {
+    int quiet, box, param, cells, angles, half, part, perr, light, lcells;
+} bake_flags;
+
+/* The flags' consequences and conflicts, before any work: the kind a
+ * direction count asks for, defaults that depend on others, usage errors. */
+static void settle_options(vxt_bake_options *o, const bake_flags *f) {
+    if (f->half) o->type = VXT_SAMPLE_F16;
     /* face pairs are the default; a direction count or lines stored once asks
      * for per-face tables, which keep their own default of 32 cells */
-    if (!have_param && (have_angles || o.lines_once)) o.param = VXT_PARAM_HEMIOCT;
-    if (have_perr && !(o.profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
-    if (have_lcells && !have_light) die_usage("%s", "--light-cells needs --light DX DY DZ");
-    if (have_light && !have_lcells) o.light_cells = 64;
-    if (have_perr) o.profiles = 1;
-    if (o.profiles && o.param != VXT_PARAM_PAIRS)
+    if (!f->param && (f->angles || o->lines_once)) o->param = VXT_PARAM_HEMIOCT;
+    if (f->perr && !(o->profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
+    if (f->lcells && !f->light) die_usage("%s", "--light-cells needs --light DX DY DZ");
+    if (f->light && !f->lcells) o->light_cells = 64;
+    if (f->perr) o->profiles = 1;
+    if (o->profiles && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--profiles applies to face-pair tables (--param pairs), not to direction tables");
-    if (o.param == VXT_PARAM_PAIRS && have_angles)
+    if (o->param == VXT_PARAM_PAIRS && f->angles)
         die_usage("%s", "--angles applies to direction tables (--param hemioct or paper), not to face pairs");
-    if (o.param != VXT_PARAM_PAIRS && !have_cells) o.cells = 32;
+    if (o->param != VXT_PARAM_PAIRS && !f->cells) o->cells = 32;
     /* an accuracy without a resolution: let the baker choose the resolution */
-    o.auto_resolution = o.max_error > 0 && !have_res;
-    if (have_part && o.auto_resolution)
+    o->auto_resolution = o->max_error > 0 && !f->cells && !f->angles;
+    if (f->part && o->auto_resolution)
         die_usage("%s",
                   "--part needs the resolution: choose it first (vxt bake --max-error E on one machine, "
                   "then --cells from its vxt:auto.choice; README \"Bakes past one machine\")");
-    char err[512];
-    if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */
-        fprintf(stderr, "%s: %s\n", prog, err);
-        return 1;
-    }
+}
+
+/* The input read, its box set (--box), the volume defaults applied: a part or the whole. */
+static int bake_input(const char *scene_path, const char *out, vxt_bake_options *o, const bake_flags *f,
+                      const double box[6], const part_arg *part, const volume_args *va) {
     input in;
-    load_input(scene_path, &va, &in);
+    load_input(scene_path, va, &in);
     if (in.scene && vxt_scene_item_count(in.scene) == 0) {
         fprintf(stderr, "%s: %s has no gaussian, sphere or noise line: the file would hold only zeros\n",
                 prog, scene_path);
@@ -303,7 +265,7 @@ int cmd_bake(int argc, char **argv) {
         return 1;
     }
     vxt_source src = in.src;
-    if (have_box) {
+    if (f->box) {
         for (int k = 0; k < 3; k++)
             if (!(box[k] < box[k + 3])) die_usage("%s", "--box needs min < max on every axis");
         memcpy(src.box_min, box, sizeof src.box_min);
@@ -311,16 +273,64 @@ int cmd_bake(int argc, char **argv) {
     }
     /* after auto_resolution was decided: the budget these defaults set codes
      * the chosen grid, it does not start a resolution search */
-    if (in.volume && o.param == VXT_PARAM_PAIRS && !have_cells && !(o.max_error > 0) && !half)
-        volume_defaults(&in, &src, &o, quiet);
-    if (have_part) {
-        int rc = bake_part(&src, &o, &part, out, scene_path, &in, &va, quiet);
-        free_input(&in);
-        return rc;
-    }
-    int rc = bake_whole(&src, &o, out, scene_path, &in, &va, quiet);
+    if (in.volume && o->param == VXT_PARAM_PAIRS && !f->cells && !(o->max_error > 0) && !f->half)
+        volume_defaults(&in, &src, o, f->quiet);
+    int rc = f->part ? bake_part(&src, o, part, out, scene_path, &in, va, f->quiet)
+                     : bake_whole(&src, o, out, scene_path, &in, va, f->quiet);
     free_input(&in);
     return rc;
+}
+
+int cmd_bake(int argc, char **argv) {
+    const char *out = NULL;
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    volume_args va;
+    volume_args_init(&va);
+    bake_flags f = {0};
+    part_arg part = {0, 1};
+    double box[6];
+    const char *pos[1] = {NULL};
+    const opt opts[] = {
+        {"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
+        {"--part", NULL, OPT_CHOICE, &part, 0, 0, 0, &f.part, parse_part, "I/N with 0 <= I < N <= 65536"},
+        {"--box", NULL, OPT_VEC6, box, 0, 0, 0, &f.box, NULL, NULL},
+        {"--cells", NULL, OPT_INT, &o.cells, 1, 65536, 0, &f.cells, NULL, NULL},
+        {"--angles", NULL, OPT_INT, &o.angles, 2, 4096, 0, &f.angles, NULL, NULL},
+        {"--auto-rays", NULL, OPT_INT, &o.auto_rays, 100, 10000000, 0, NULL, NULL, NULL},
+        {"--auto-check-rays", NULL, OPT_INT, &o.auto_check_rays, 100, 10000000, 0, NULL, NULL, NULL},
+        {"--threads", NULL, OPT_INT, &o.threads, 0, 256, 0, NULL, NULL, NULL},
+        {"--tile", NULL, OPT_INT, &o.tile_cells, 1, 65536, 0, NULL, NULL, NULL},
+        {"--levels", NULL, OPT_INT, &o.levels, 0, 16, 0, NULL, NULL, NULL},
+        {"--max-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_error, "a value > 0"},
+        {"--max-tau-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_tau_error, "a value > 0"},
+        {"--half", NULL, OPT_SET, &f.half, 0, 0, 1, NULL, NULL, NULL},
+        {"--lines-once", NULL, OPT_SET, &o.lines_once, 0, 0, 1, NULL, NULL, NULL},
+        {"--profiles", NULL, OPT_SET, &o.profiles, 0, 0, 1, NULL, NULL, NULL},
+        {"--profile-error", NULL, OPT_DOUBLE, &o.profile_error, 0, 0, 0, &f.perr, NULL, NULL},
+        {"--sketch", NULL, OPT_INT, &o.sketch_cells, 1, 1023, 0, NULL, NULL, NULL},
+        {"--light", NULL, OPT_VEC3, o.light_dir, 0, 0, 0, &f.light, NULL, NULL},
+        {"--light-cells", NULL, OPT_INT, &o.light_cells, 1, 1023, 0, &f.lcells, NULL, NULL},
+        {"--quiet", "-q", OPT_SET, &f.quiet, 0, 0, 1, NULL, NULL, NULL},
+        {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
+        {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
+        {"--param", NULL, OPT_CHOICE, &o.param, 0, 0, 0, &f.param, parse_param,
+         "'hemioct', 'paper' or 'pairs'"}};
+    parse_args("bake", argc, argv, opts, sizeof opts / sizeof *opts, &va, pos, 1);
+    if (!pos[0] || !out)
+        die_usage(
+            "%s",
+            "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
+            "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
+            "[--levels N] [--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells "
+            "N]]");
+    settle_options(&o, &f);
+    char err[512];
+    if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */
+        fprintf(stderr, "%s: %s\n", prog, err);
+        return 1;
+    }
+    return bake_input(pos[0], out, &o, &f, box, &part, &va);
 }
 
 /* ---------------------------------------------------------------- info / verify */
