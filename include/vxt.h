@@ -367,12 +367,9 @@ VXT_API vxt_result vxt_texture_set_oblique_exits(vxt_texture *t, int on);
  * (invertible).  Optical depth is a property of the medium and does not scale
  * with the transform.  Not thread-safe. */
 VXT_API vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12]);
-/* Hold a resident, complete face-pair texture's tables as binary16 from now on:
- * half the memory, faster lookups where float32 tables outgrow the caches
- * (values rounded to nearest; below 2^-14 to 0, above 65504 to 65504; F16C
- * where the CPU has it).  Lookups, samples and info work as before; writing,
- * exporting and vxt_texture_build_levels then fail.  VXT_ERR_UNSUPPORTED for
- * per-face, lazy or incomplete textures.  Not thread-safe. */
+/* Hold a resident, complete face-pair texture's tables as binary16 (half the
+ * memory; values rounded to nearest, below 2^-14 to 0): lookups still work,
+ * writing, export and levels then fail.  Not thread-safe. */
 VXT_API vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag);
 
 /* ---- reading ------------------------------------------------------------------ */
