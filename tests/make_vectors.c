@@ -171,6 +171,16 @@ static vxt_texture *bake(const vxt_scene *s, int cells, int angles, vxt_param p,
     return t;
 }
 
+/* Bake s with o, tag it as this tool's and emit it as vector `name`. */
+static void emit_baked(const vxt_scene *s, const vxt_bake_options *o, const char *dir, const char *name,
+                       const char *what) {
+    if (only && strcmp(only, name)) return;
+    vxt_texture *t = test_bake_with(s, o);
+    vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+    emit(t, dir, name, what);
+    vxt_texture_free(t);
+}
+
 /* A damaged copy of a good vector and the error a reader must report. */
 static void emit_bad(const char *dir, const char *from, const char *name, long flip_at, long truncate_to,
                      vxt_result want, const char *what) {
@@ -252,58 +262,46 @@ int main(int argc, char **argv) {
         o.param = VXT_PARAM_PAIRS;
         o.tile_cells = 2;
         o.threads = 1;
-        t = test_bake_with(s, &o);
-        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(
-            t, dir, "pairs-f32",
+        emit_baked(
+            s, &o, dir, "pairs-f32",
             "12-Gaussian cloud, unit box, face-pair tables (section 4.4), 3 cells (4x4 nodes), float32, "
             "Catmull-Rom with extrapolated borders over entry and exit nodes, 2-sample tiles, default levels "
             "(2: 3x3 nodes at level 1)");
-        vxt_texture_free(t);
         o.cells = 4;
         o.max_error = 0.005;
         o.interp = VXT_INTERP_BILINEAR;
-        t = test_bake_with(s, &o);
-        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
         /* pairs-quant (the same with codec 4) was written by an earlier build,
          * whose encoder wrote codec 4; this one writes codec 5, so that file
          * is kept as it is and not rewritten here */
-        emit(t, dir, "pairs-rc",
-             "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 5 (section 6.5) "
-             "within 0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
-        vxt_texture_free(t);
+        emit_baked(
+            s, &o, dir, "pairs-rc",
+            "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 5 (section 6.5) "
+            "within 0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
         o.cells = 2; /* under the fuzzers' 64 KiB inputs */
         o.max_error = 0;
         o.interp = VXT_INTERP_CUBIC;
         o.profiles = 1;
-        t = test_bake_with(s, &o);
-        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(t, dir, "pairs-profiles",
-             "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
-             "depth profiles (section 13, version 1.3): up to 8 knots a line within 0.005 in tau, 2-sample "
-             "tiles, one level");
-        vxt_texture_free(t);
+        emit_baked(
+            s, &o, dir, "pairs-profiles",
+            "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+            "depth profiles (section 13, version 1.3): up to 8 knots a line within 0.005 in tau, 2-sample "
+            "tiles, one level");
         o.profiles = 0;
         o.sketch_cells = 4;
-        t = test_bake_with(s, &o);
-        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(t, dir, "pairs-sketch",
-             "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
-             "a density sketch of 5x5x5 nodes (section 14, version 1.5), 2-sample tiles, one level");
-        vxt_texture_free(t);
+        emit_baked(
+            s, &o, dir, "pairs-sketch",
+            "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+            "a density sketch of 5x5x5 nodes (section 14, version 1.5), 2-sample tiles, one level");
         o.sketch_cells = 0;
         o.light_cells = 4;
         o.light_dir[0] = 0.3;
         o.light_dir[1] = 0.9;
         o.light_dir[2] = 0.3;
-        t = test_bake_with(s, &o);
-        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(
-            t, dir, "pairs-light",
+        emit_baked(
+            s, &o, dir, "pairs-light",
             "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
             "a light volume of 5x5x5 nodes toward (0.3, 0.9, 0.3) (section 15, version 1.5), 2-sample tiles, "
             "one level");
-        vxt_texture_free(t);
     }
     vxt_scene_free(s);
 

@@ -327,6 +327,15 @@ static size_t find_block(const uint8_t *b, size_t n, const char *type) {
     return 0;
 }
 
+/* t written to a new buffer (*buf, *n) and the offset of its `type` block's payload. */
+static size_t written_block(const vxt_texture *t, const char *type, void **buf, size_t *n) {
+    vxt_diag d;
+    CHECK_RC(vxt_write_memory(t, buf, n, &d), VXT_OK);
+    size_t p = find_block(*buf, *n, type);
+    CHECK(p > 0);
+    return p;
+}
+
 /* Recompute the CRC of the block whose payload starts at p. */
 static void fix_crc(uint8_t *b, size_t p) {
     size_t at = p - 16;
@@ -376,12 +385,9 @@ static void refused_without_bit(const uint8_t *b, size_t n, uint8_t bit, const c
 static void test_hostile(const vxt_scene *s) {
     vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 3, 6);
     void *buf = NULL;
-    size_t n = 0;
-    vxt_diag d;
-    CHECK_RC(vxt_write_memory(t, &buf, &n, &d), VXT_OK);
+    size_t n = 0, p = written_block(t, "dens", &buf, &n);
     const uint8_t *b = buf;
-    size_t p = find_block(b, n, "dens");
-    CHECK(p > 0);
+    vxt_diag d;
     uint8_t one[4] = {1, 0, 0, 0}, big[4] = {0x01, 0x08, 0, 0}, enc[4] = {7, 0, 0, 0};
     double nan = NAN, neg = -1;
     refused(b, n, p, one, 4, 1, VXT_ERR_CORRUPT, "dens.nodes[0] = 1");
@@ -477,12 +483,8 @@ static void test_light_hostile(const vxt_scene *s) {
     vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 3, 0);
     light_cells = 0;
     void *buf = NULL;
-    size_t n = 0;
-    vxt_diag d;
-    CHECK_RC(vxt_write_memory(t, &buf, &n, &d), VXT_OK);
+    size_t n = 0, p = written_block(t, "lite", &buf, &n);
     const uint8_t *b = buf;
-    size_t p = find_block(b, n, "lite");
-    CHECK(p > 0);
     uint8_t one[4] = {1, 0, 0, 0}, six[4] = {6, 0, 0, 0}, enc[4] = {2, 0, 0, 0};
     double two = 2, nan = NAN;
     refused(b, n, p, one, 4, 1, VXT_ERR_CORRUPT, "lite.nodes[0] = 1");
