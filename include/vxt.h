@@ -46,7 +46,7 @@ extern "C" {
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 4
+#define VXT_FORMAT_MINOR 6
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -267,8 +267,11 @@ typedef int (*vxt_progress_fn)(void *user, double fraction);
 
 /* What an error budget bounds, at every sample of the full-resolution table. */
 typedef enum vxt_error_metric {
-    VXT_ERROR_TRANSMITTANCE = 0, /* |exp(-tau) - exp(-tau_stored)| */
-    VXT_ERROR_TAU = 1            /* |tau - tau_stored| */
+    VXT_ERROR_TRANSMITTANCE = 0, /* |exp(-tau) - exp(-tau_stored)| (caps tau near -ln(E/2)) */
+    VXT_ERROR_TAU = 1,           /* |tau - tau_stored| */
+    /* the largest |exp(-k tau) - exp(-k tau_stored)| for density scales k in
+     * [1/4, 4]: transmittance, and tau kept where T is small (format-spec 6.6) */
+    VXT_ERROR_SCALES = 2
 } vxt_error_metric;
 
 typedef struct vxt_bake_options {
@@ -289,7 +292,7 @@ typedef struct vxt_bake_options {
      * max_error of the baked value at every table sample; needs angles = 2^L + 1
      * and VXT_SAMPLE_F32. */
     double max_error;
-    vxt_error_metric error_metric; /* default VXT_ERROR_TRANSMITTANCE */
+    vxt_error_metric error_metric; /* default VXT_ERROR_SCALES */
     /* Levels of detail, finest included: 0 = as many as halve down to 3 direction
      * samples or 2 cells (at most 16), 1 = the finest only. */
     int levels;
@@ -726,6 +729,13 @@ VXT_API double vxt_random_uniform(uint64_t *state);
  * error on these lines. */
 VXT_API void vxt_random_line(uint64_t *state, const double lo[3], const double hi[3], double o[3],
                              double d[3]);
+/* A random view ray of the box [lo, hi]: the eye o uniform on the sphere of
+ * radius twice the box's diagonal around its centre, d the unit direction from
+ * it to a point uniform in the box -- rays a viewer aims at the volume, harder
+ * than IUR lines, many of which clip a corner.  The resolution search checks
+ * both; `vxt eval` reports both. */
+VXT_API void vxt_random_view_ray(uint64_t *state, const double lo[3], const double hi[3], double o[3],
+                                 double d[3]);
 
 /* ---- streaming -------------------------------------------------------------- */
 /* An incremental decoder: feed the file's bytes as they arrive, in pieces of any
@@ -765,12 +775,15 @@ VXT_API void vxt_stream_destroy(vxt_stream *s);
 
 /* Direction parameterization helpers (exposed for tools and tests). */
 /* Names of the enums as the tool and the file's metadata spell them
- * ("hemioct", "paper", "pairs"; "bilinear", "cubic"); "?" for an unknown value. */
+ * ("hemioct", "paper", "pairs"; "bilinear", "cubic"; "transmittance", "tau",
+ * "scales"); "?" for an unknown value. */
 VXT_API const char *vxt_param_name(vxt_param p);
 VXT_API const char *vxt_interp_name(vxt_interp i);
+VXT_API const char *vxt_error_metric_name(vxt_error_metric m);
 /* The value a name spells; 0 on success, -1 if the name is unknown. */
 VXT_API int vxt_param_from_name(const char *name, vxt_param *out);
 VXT_API int vxt_interp_from_name(const char *name, vxt_interp *out);
+VXT_API int vxt_error_metric_from_name(const char *name, vxt_error_metric *out);
 /* Map a face-local direction (z = d.N >= 0) to parameter-space coordinates in
  * [0, n-1] sample units for a table of n samples per axis. */
 VXT_API void vxt_param_from_dir(vxt_param p, uint32_t n, const double d[3], double *fa, double *fb);

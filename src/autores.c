@@ -7,7 +7,8 @@
  * table -- thousands of integrals instead of millions.  Only the few
  * configurations that pass the estimate are baked, quadtree-coded at a few
  * budgets, written, read back and measured on a second, independent set of
- * lines; the smallest file that meets the target wins. */
+ * lines; the smallest file that meets the target wins.  Every measure is on two
+ * sets, IUR lines and view rays (random.c), and takes the worse p99. */
 #include "kind.h"
 #include "light.h"
 #include "profile.h"
@@ -31,16 +32,35 @@
 #define AUTO_MAX_TRIED  160
 #define AUTO_BAKES      3
 
+/* The check passes a p99 at most E (1 - AUTO_CHECK_SD * AUTO_P99_SD * sqrt(30000 / n))
+ * from n lines a set: measured, the p99 |dT| of 30000 IUR lines varies by
+ * 2.1 % (one standard deviation over 12 seeds, the demo cloud's 1/512 file),
+ * and 2.5 of them keep a pass from being luck that 100 000 fresh lines undo. */
+#define AUTO_P99_SD   0.021
+#define AUTO_CHECK_SD 2.5
+/* Line sets every estimate and check measures: IUR lines, view rays. */
+#define AUTO_SETS 2
+
 typedef struct line {
     double o[3], d[3], tau;
 } line;
 
-/* Held-out random lines (random.c: the distribution vxt eval measures on),
- * the same for every run, with their exact optical depth. */
+/* The largest p99 a check of n lines a set passes for target E. */
+static double check_target(double E, int n) {
+    double f = 1 - AUTO_CHECK_SD * AUTO_P99_SD * sqrt(30000.0 / n);
+    return E * (f > 0.5 ? f : 0.5);
+}
+
+/* Held-out lines with their exact optical depth, the same for every run: n
+ * IUR lines, then n view rays (random.c: the distributions vxt eval measures
+ * on). */
 static void make_lines(const vxt_source *src, line *L, int n, uint64_t seed) {
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < AUTO_SETS * n; i++) {
         double *d = L[i].d, *o = L[i].o, t0, t1;
-        vxt_random_line(&seed, src->box_min, src->box_max, o, d);
+        if (i < n)
+            vxt_random_line(&seed, src->box_min, src->box_max, o, d);
+        else
+            vxt_random_view_ray(&seed, src->box_min, src->box_max, o, d);
         L[i].tau = vxt__clip_box(src->box_min, src->box_max, o, d, &t0, &t1) && t1 > t0
                        ? vxt_source_integrate(src, o, d, t0, t1)
                        : 0;
@@ -115,12 +135,25 @@ static double p99_of(double *e, int n) {
     return e[i < 0 ? 0 : i];
 }
 
+/* The worse p99 of `sets` sets of n errors each (sorted in place); p[s]
+ * gets each set's when p is not NULL. */
+static double worst_p99(double *e, int n, int sets, double *p) {
+    double w = 0;
+    for (int s = 0; s < sets; s++) {
+        double x = p99_of(e + (size_t)s * n, n);
+        if (p) p[s] = x;
+        w = x > w ? x : w;
+    }
+    return w;
+}
+
 static int threads_of(const vxt_bake_options *o) {
     long n = o->threads > 0 ? o->threads : sysconf(_SC_NPROCESSORS_ONLN);
     return n < 1 ? 1 : n > 64 ? 64 : (int)n;
 }
 
-/* p99 error of configuration (cells, angles) on the lines; < 0 on failure. */
+/* The worse p99 error of configuration (cells, angles) on the two sets of n
+ * lines; < 0 on failure. */
 static double estimate(const vxt_source *src, const vxt_bake_options *base, int cells, int angles,
                        const line *lines, int n, double *err, vxt_diag *diag) {
     vxt_bake_options o = *base;
@@ -139,8 +172,9 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
     est_job jobs[64];
     pthread_t tid[64];
     int started = 0;
+    int all = AUTO_SETS * n;
     for (int i = 0; i < nt; i++)
-        jobs[i] = (est_job){t, ctx, src, lines, err, o.error_metric, n * i / nt, n * (i + 1) / nt};
+        jobs[i] = (est_job){t, ctx, src, lines, err, o.error_metric, all * i / nt, all * (i + 1) / nt};
     for (int i = 1; i < nt; i++)
         if (pthread_create(&tid[i], NULL, estimate_range, &jobs[i]) == 0)
             started = i;
@@ -153,7 +187,7 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
         pthread_join(tid[i], NULL);
     K->bake_end(t, ctx);
     vxt_texture_free(t);
-    return p99_of(err, n);
+    return worst_p99(err, n, AUTO_SETS, NULL);
 }
 
 /* Level-0 values of a grid: per-face tables hold angles^2 per node, face
@@ -187,10 +221,12 @@ static uint64_t cost_proxy(const vxt_source *src, const vxt_bake_options *o, int
 typedef struct written {
     size_t bytes;
     double p99, max, rms;
+    double set_p99[AUTO_SETS]; /* IUR lines, view rays (segments: the first only) */
 } written;
 
-/* Whole lines, or with segs the segments (o to o + d) of a texture with
- * depth profiles, as the file written from t answers them. */
+/* Whole lines (both sets of n), or with segs the n segments (o to o + d) of a
+ * texture with depth profiles, as the file written from t answers them;
+ * w->p99 is the worse set's. */
 static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int segs, double *err, written *w,
                                   vxt_diag *diag) {
     void *buf = NULL;
@@ -199,9 +235,10 @@ static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int 
     if (r != VXT_OK) return r;
     vxt_texture *back = NULL;
     r = vxt_open_memory(buf, size, NULL, &back, diag);
+    int sets = segs ? 1 : AUTO_SETS, all = sets * n;
     if (r == VXT_OK) {
         double sum = 0, mx = 0;
-        for (int i = 0; i < n; i++) {
+        for (int i = 0; i < all; i++) {
             double b[3] = {lines[i].o[0] + lines[i].d[0], lines[i].o[1] + lines[i].d[1],
                            lines[i].o[2] + lines[i].d[2]};
             double got = segs ? vxt_trace_segment(back, lines[i].o, b, NULL)
@@ -212,8 +249,9 @@ static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int 
         }
         w->bytes = size;
         w->max = mx;
-        w->rms = sqrt(sum / n);
-        w->p99 = p99_of(err, n);
+        w->rms = sqrt(sum / all);
+        w->set_p99[1] = 0;
+        w->p99 = worst_p99(err, n, sets, w->set_p99);
     }
     vxt_texture_free(back);
     vxt__free(t->ap, buf);
@@ -345,7 +383,7 @@ static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, 
         append(C->log, sizeof C->log, "%d/%d E=%.3g: %zu B p99 %.3g; ", cells, angles, budget, w.bytes,
                w.p99);
         *best = fmin(*best, w.p99);
-        if (w.p99 > E) continue;
+        if (w.p99 > check_target(E, n)) continue;
         if (!C->t || w.bytes < C->w.bytes) {
             vxt_texture_free(C->t);
             C->t = t;
@@ -383,7 +421,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         if (p < best) best = p, cells = S->ok[i].cells, angles = S->ok[i].angles;
     }
     for (int more = 0; r == VXT_OK && !C->t && more < AUTO_MORE_BAKES && isfinite(best); more++) {
-        int next = (int)ceil(cells * pow(best / E, 1 / 1.5) * 1.05);
+        int next = (int)ceil(cells * pow(best / check_target(E, n), 1 / 1.5) * 1.05);
         cells = next > cells + 1 ? next : cells + 1;
         if (level0_values(src, opt, cells, angles) > AUTO_MAX_VALUES) break;
         r = bake_grid(src, opt, cells, angles, check, n, err, C, &best, diag);
@@ -392,7 +430,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         r = vxt__fail(diag, VXT_ERR_LIMIT,
                       "auto resolution: the estimate passed but no written file met p99 <= %g on the check "
                       "lines (%s)",
-                      E, C->log);
+                      check_target(E, n), C->log);
     return r;
 }
 
@@ -476,9 +514,9 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
         append(steps, sizeof steps, "%s%d cells E=%.3g: lines p99 %.3g, segments p99 %.3g", step ? "; " : "",
                C->cells, C->budget, C->w.p99, C->seg.p99);
         if (po.sketch_cells > 0 && !po.profiles) append(steps, sizeof steps, " (sketch %d)", po.sketch_cells);
-        if (C->seg.p99 <= E && C->w.p99 <= E) break;
+        if (C->seg.p99 <= check_target(E, n) && C->w.p99 <= check_target(E, n)) break;
         if (finer_sketch(src, &po, C, E, &finer, &before, &r, diag)) continue;
-        double worst = fmax(C->seg.p99, C->w.p99) / E;
+        double worst = fmax(C->seg.p99, C->w.p99) / check_target(E, n);
         int next = (int)ceil(C->cells * pow(worst, 1 / 1.5) * 1.05);
         next = next > C->cells + 2 ? next : C->cells + 2;
         if (step - finer + 1 >= AUTO_SEG_STEPS || level0_values(src, opt, next, C->angles) > AUTO_MAX_VALUES)
@@ -500,8 +538,10 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
     vxt_result r = vxt_texture_set_error_budget(t, opt->error_metric, C->budget);
     char buf[4096];
     const char *what = opt->error_metric == VXT_ERROR_TAU ? "|dtau|" : "|dT|";
-    snprintf(buf, sizeof buf, "p99 %s <= %g on %d held-out random lines through the box", what,
-             opt->max_error, n);
+    snprintf(buf, sizeof buf,
+             "p99 %s <= %g on %d held-out IUR lines and %d view rays (checked at %.4g for their sampling "
+             "error)",
+             what, opt->max_error, n, n, check_target(opt->max_error, n));
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.target", buf);
     if (!vxt__kind_for(opt->param)->by_direction)
         snprintf(buf, sizeof buf, "%d cells, face pairs, codec 5 budget %g (%zu bytes written)", C->cells,
@@ -510,8 +550,10 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
         snprintf(buf, sizeof buf, "%d cells, %d angles, quadtree budget %g (%zu bytes written)", C->cells,
                  C->angles, C->budget, C->w.bytes);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.choice", buf);
-    snprintf(buf, sizeof buf, "p99 %.4g, max %.4g, rms %.4g %s on %d other lines, file as written", C->w.p99,
-             C->w.max, C->w.rms, what, n);
+    snprintf(buf, sizeof buf,
+             "p99 %.4g (IUR lines %.4g, view rays %.4g), max %.4g, rms %.4g %s on %d other lines and %d view "
+             "rays, file as written",
+             C->w.p99, C->w.set_p99[0], C->w.set_p99[1], C->w.max, C->w.rms, what, n, n);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.measured", buf);
     if (opt->profiles || opt->sketch_cells > 0) {
         snprintf(buf, sizeof buf,
@@ -537,15 +579,16 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
     VXT__FAIL_IF(nc < 100 || nc > 10000000, diag, VXT_ERR_INVALID_ARG,
                  "auto_check_rays = %d: expected 100 .. 10000000", nc);
     /* the check's lines, then the search's (later the segments' check) */
-    int most = n > nc ? n : nc;
-    line *check = vxt__malloc(opt->alloc, sizeof(line) * ((size_t)nc + (size_t)most)),
-         *lines = check ? check + nc : NULL;
-    double *err = vxt__malloc(opt->alloc, sizeof(double) * (size_t)most);
+    size_t most = AUTO_SETS * (size_t)(n > nc ? n : nc);
+    line *check = vxt__malloc(opt->alloc, sizeof(line) * (AUTO_SETS * (size_t)nc + most)),
+         *lines = check ? check + AUTO_SETS * (size_t)nc : NULL;
+    double *err = vxt__malloc(opt->alloc, sizeof(double) * most);
     search *S = vxt__calloc(opt->alloc, 1, sizeof *S);
     chosen *C = vxt__calloc(opt->alloc, 1, sizeof *C);
     vxt_result r = VXT_OK;
     if (!check || !err || !S || !C)
-        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %d held-out lines", nc + most);
+        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %zu held-out lines",
+                      AUTO_SETS * (size_t)nc + most);
     if (r == VXT_OK) {
         make_lines(src, lines, n, 0x5eed0001u);
         make_lines(src, check, nc, 0x5eed0002u);

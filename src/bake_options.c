@@ -17,7 +17,8 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->layout = VXT_LAYOUT_NODES;
     o->type = VXT_SAMPLE_F32;
     o->threads = 0;
-    o->tile_cells = 0; /* the baker chooses (bake.c) */
+    o->tile_cells = 0;                  /* the baker chooses (bake.c) */
+    o->error_metric = VXT_ERROR_SCALES; /* keeps tau where T is small (format-spec 6.6) */
     o->auto_rays = 3000;
     o->auto_check_rays = 30000;
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
@@ -63,8 +64,8 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  VXT_ERR_INVALID_ARG, "interp = %d: unknown", (int)opt->interp);
     VXT__FAIL_IF(opt->levels < 0 || opt->levels > VXT__MAX_LEVELS, diag, VXT_ERR_INVALID_ARG,
                  "levels = %d: expected 0 (default) .. %d", opt->levels, VXT__MAX_LEVELS);
-    VXT__FAIL_IF(opt->error_metric != VXT_ERROR_TRANSMITTANCE && opt->error_metric != VXT_ERROR_TAU, diag,
-                 VXT_ERR_INVALID_ARG, "error_metric = %d: unknown", (int)opt->error_metric);
+    VXT__FAIL_IF((unsigned)opt->error_metric > VXT_ERROR_SCALES, diag, VXT_ERR_INVALID_ARG,
+                 "error_metric = %d: unknown", (int)opt->error_metric);
     VXT__FAIL_IF(opt->auto_resolution && (opt->auto_rays < 100 || opt->auto_rays > 10000000), diag,
                  VXT_ERR_INVALID_ARG, "auto_rays = %d: expected 100 .. 10000000", opt->auto_rays);
     VXT__FAIL_IF(opt->auto_resolution && (opt->auto_check_rays < 100 || opt->auto_check_rays > 10000000),

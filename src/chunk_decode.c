@@ -38,11 +38,11 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
     double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
     uint32_t metric = vxt__rd32(raw + 16);
     int opacity = c->codec == VXT__CODEC_QT_OPACITY;
-    FAIL_IF(!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_TAU,
+    FAIL_IF(!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_SCALES,
             VXT_ERR_CORRUPT, "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci,
             quantum, tol, metric);
-    FAIL_IF(opacity && metric != VXT_ERROR_TRANSMITTANCE, VXT_ERR_CORRUPT,
-            "chunk %zu: codec 3 (opacity) with metric %u: expected 0 (transmittance)", ci, metric);
+    FAIL_IF(opacity && metric == VXT_ERROR_TAU, VXT_ERR_CORRUPT,
+            "chunk %zu: codec 3 (opacity) with metric 1: expected 0 or 2 (transmittance)", ci);
     if (t->max_error == 0) {
         t->max_error = tol;
         t->error_metric = (vxt_error_metric)metric;
@@ -56,7 +56,8 @@ static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t
     for (uint32_t k = 0; k < c->nk; k++)
         for (uint32_t j = 0; j < c->nj; j++) {
             float *out = dst + ((size_t)k * row_cells + j) * per_cell;
-            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum, opacity, sc, out);
+            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum,
+                                               opacity ? (vxt_error_metric)metric : VXT_ERROR_TAU, sc, out);
             FAIL_IF(r != VXT_OK, r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci,
                     c->level, c->face, c->j0 + j, c->k0 + k,
                     r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");

@@ -49,7 +49,7 @@ vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_
                              const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
                              const vxt_allocator *a);
 /* The run layout of face f at level l, whatever the table kind. */
-/* A stored step count as optical depth (opacity: -ln(max(1 - k q, q / 4))). */
-float vxt__quant_tau(uint64_t k, double quantum, int opacity);
+/* A stored step count as optical depth under the metric's value map (valuemap.h). */
+float vxt__quant_tau(uint64_t k, double quantum, vxt_error_metric m);
 
 #endif

@@ -8,6 +8,7 @@
  * is large but opacity flat at 1, cost nothing); a tau budget codes tau. */
 #include "codec.h"
 #include "rangecoder.h"
+#include "valuemap.h"
 
 #include <math.h>
 
@@ -18,11 +19,8 @@ static double quantum_of(double max_error) {
     return 2 * max_error;
 }
 
-float vxt__quant_tau(uint64_t k, double quantum, int opacity) {
-    double v = (double)k * quantum;
-    if (!opacity) return (float)v;
-    double T = 1 - v, floor = quantum / 4; /* as codec 3: never an infinite tau */
-    return (float)-log(T > floor ? T : floor);
+float vxt__quant_tau(uint64_t k, double quantum, vxt_error_metric m) {
+    return (float)vxt__vmap_tau(m, (double)k * quantum, quantum);
 }
 
 /* Residuals mod 2^(8w) as zigzag (0, -1, 1, -2, ... -> 0, 1, 2, 3, ...) in
@@ -338,13 +336,12 @@ static inline int nbr_len(const uint8_t *el, const uint8_t *eu, size_t i) {
 /* K = round(v / q) for every value of the tile (v opacity or tau); *most the
  * largest. */
 static vxt_result quantize(const vxt__codec_job *job, double q, uint32_t *k, uint32_t *most, vxt_diag *diag) {
-    int opacity = job->metric == VXT_ERROR_TRANSMITTANCE;
     size_t per = job->per_cell;
     *most = 0;
     for (size_t c = 0; c < job->cells; c++) {
         const float *src = job->cell(job->user, c);
         for (size_t s = 0; s < per; s++) {
-            double v = opacity ? 1 - exp(-(double)src[s]) : (double)src[s];
+            double v = vxt__vmap_code(job->metric, (double)src[s]);
             double x = floor(v / q + 0.5);
             if (!(x >= 0) || x > 4294967295.0)
                 return vxt__fail(diag, VXT_ERR_LIMIT, "max_error %g is too small for optical depths up to %g",
@@ -437,8 +434,8 @@ vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__q
     h->predictor = raw[21];
     h->entropy = raw[22];
     if (!(h->quantum > 0) || h->quantum > 1e30 || !(h->max_error >= 0) || !isfinite(h->max_error) ||
-        h->metric > VXT_ERROR_TAU || (h->word != 2 && h->word != 4) || h->predictor > 16 || h->entropy > 1 ||
-        (h->predictor > 9 && !h->entropy) || raw[23])
+        h->metric > VXT_ERROR_SCALES || (h->word != 2 && h->word != 4) || h->predictor > 16 ||
+        h->entropy > 1 || (h->predictor > 9 && !h->entropy) || raw[23])
         return VXT_ERR_CORRUPT;
     if (!h->entropy && n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
     return VXT_OK;
@@ -459,11 +456,10 @@ static vxt_result hier_decode(vxt__rc_dec *rc, vxt__rc_model *m, const vxt__quan
     hier_tile(&hc, o->nj, o->nk, per, lay, h->predictor);
     vxt__free(a, len);
     if (hc.bad) return VXT_ERR_CORRUPT;
-    int opacity = h->metric == VXT_ERROR_TRANSMITTANCE;
     for (size_t c = 0; c < (size_t)o->nj * o->nk; c++) {
         float *dst = o->dst + ((c / o->nj) * o->row_cells + c % o->nj) * per;
         for (size_t s = 0; s < per; s++)
-            dst[s] = vxt__quant_tau(k[c * per + s], h->quantum, opacity);
+            dst[s] = vxt__quant_tau(k[c * per + s], h->quantum, (vxt_error_metric)h->metric);
     }
     return VXT_OK;
 }
@@ -473,7 +469,7 @@ static vxt_result hier_decode(vxt__rc_dec *rc, vxt__rc_model *m, const vxt__quan
 static vxt_result plan_decode(const uint8_t *planes, vxt__rc_dec *rc, vxt__rc_model *m,
                               const vxt__quant_head *h, const vxt__tile_out *o, const vxt__run_layout *lay,
                               uint32_t *scratch, const vxt_allocator *a) {
-    int w = h->word, opacity = h->metric == VXT_ERROR_TRANSMITTANCE;
+    int w = h->word;
     uint32_t mask = w == 2 ? 0xFFFFu : 0xFFFFFFFFu;
     size_t per = o->per_cell, cells = (size_t)o->nj * o->nk, n = cells * per, ring = (size_t)o->nj + 2;
     size_t ering = (size_t)o->nj + 1;
@@ -501,7 +497,7 @@ static vxt_result plan_decode(const uint8_t *planes, vxt__rc_dec *rc, vxt__rc_mo
                     z |= (uint32_t)planes[(size_t)b * n + c * per + i] << (8 * b);
             }
             cur[s] = (unzigzag(z, w) + predict(&nb, cur, &plan[i], h->predictor)) & mask;
-            dst[s] = vxt__quant_tau(cur[s], h->quantum, opacity);
+            dst[s] = vxt__quant_tau(cur[s], h->quantum, (vxt_error_metric)h->metric);
         }
     }
     vxt__free(a, plan);

@@ -79,7 +79,7 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt__qt_
     VXT__FAIL_IF(!care, diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
     vxt__care_mask(t, (int)c->level, (int)c->face, care);
     vxt__qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care,
-                          t->error_metric == VXT_ERROR_TRANSMITTANCE};
+                          t->error_metric != VXT_ERROR_TAU};
     vxt__buf out = {NULL, 0, 0, t->ap, 0};
     uint8_t head[24];
     vxt__wrf64(head, bud.quantum);
@@ -88,7 +88,7 @@ static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt__qt_
     vxt__wr32(head + 20, 0);
     vxt__buf_put(&out, head, sizeof head);
     vxt__qt_chunk_begin(sc);
-    c->codec = t->error_metric == VXT_ERROR_TRANSMITTANCE ? VXT__CODEC_QT_OPACITY : VXT__CODEC_QUADTREE;
+    c->codec = t->error_metric != VXT_ERROR_TAU ? VXT__CODEC_QT_OPACITY : VXT__CODEC_QUADTREE;
     c->filter = VXT__FILTER_NONE;
     vxt_result r = VXT_OK;
     for (uint32_t k = c->k0; k < c->k0 + c->nk && r == VXT_OK; k++)

@@ -121,6 +121,7 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
+    if (t->max_error > 0 && t->error_metric == VXT_ERROR_SCALES) return 6; /* metric 2: 1.6 */
     if (t->sketch || t->light) return 5; /* the density sketch, the light volume: 1.5 */
     if (t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC)
         return 4; /* codec 5 chunks, whose predictors may be 1.4's 10-12 */

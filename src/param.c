@@ -80,6 +80,14 @@ void vxt_param_to_dir(vxt_param p, uint32_t n, double fa, double fb, double d[3]
 
 static const char *const PARAM_NAMES[] = {"hemioct", "paper", "pairs"};
 static const char *const INTERP_NAMES[] = {"bilinear", "cubic"};
+static const char *const METRIC_NAMES[] = {"transmittance", "tau", "scales"};
+
+/* index of name in names[0 .. n-1], or -1 */
+static int name_index(const char *name, const char *const *names, int n) {
+    for (int i = 0; name && i < n; i++)
+        if (!strcmp(name, names[i])) return i;
+    return -1;
+}
 
 const char *vxt_param_name(vxt_param p) {
     return (unsigned)p < 3 ? PARAM_NAMES[p] : "?";
@@ -89,20 +97,24 @@ const char *vxt_interp_name(vxt_interp i) {
     return (unsigned)i < 2 ? INTERP_NAMES[i] : "?";
 }
 
+const char *vxt_error_metric_name(vxt_error_metric m) {
+    return (unsigned)m < 3 ? METRIC_NAMES[m] : "?";
+}
+
 int vxt_param_from_name(const char *name, vxt_param *out) {
-    for (int i = 0; name && i < 3; i++)
-        if (!strcmp(name, PARAM_NAMES[i])) {
-            *out = (vxt_param)i;
-            return 0;
-        }
-    return -1;
+    int i = name_index(name, PARAM_NAMES, 3);
+    if (i >= 0) *out = (vxt_param)i;
+    return i >= 0 ? 0 : -1;
 }
 
 int vxt_interp_from_name(const char *name, vxt_interp *out) {
-    for (int i = 0; name && i < 2; i++)
-        if (!strcmp(name, INTERP_NAMES[i])) {
-            *out = (vxt_interp)i;
-            return 0;
-        }
-    return -1;
+    int i = name_index(name, INTERP_NAMES, 2);
+    if (i >= 0) *out = (vxt_interp)i;
+    return i >= 0 ? 0 : -1;
+}
+
+int vxt_error_metric_from_name(const char *name, vxt_error_metric *out) {
+    int i = name_index(name, METRIC_NAMES, 3);
+    if (i >= 0) *out = (vxt_error_metric)i;
+    return i >= 0 ? 0 : -1;
 }

@@ -14,10 +14,11 @@
  * budget, until none does: the bound is checked on the decoder's own
  * reconstruction, quantization included, at every sample.  It terminates:
  * at full depth every sample is a vertex, off by at most q/2 < budget.
- * Codec 3 codes opacity 1 - exp(-tau) instead of tau: the transmittance
- * budget is then nearly a plain bound on the coded value, and dense regions
- * (tau large, opacity flat near 1) cost nothing. */
+ * Codec 3 codes a map of tau instead (valuemap.h: opacity 1 - exp(-tau), or
+ * scaled opacity): the transmittance budget is then nearly a plain bound on
+ * the coded value, and dense regions (opacity flat near 1) cost nothing. */
 #include "quadtree.h"
+#include "valuemap.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -163,27 +164,16 @@ static void reconstruct(const tree *t, float *r, const uint8_t *known, int l, ui
     reconstruct_leaf(r, known, t->n, i * s, j * s, s);
 }
 
-/* Codec 3's transmittance of a reconstructed opacity: 1 - v, but never below
- * q/4.  Any floor up to q/2 keeps the bound (a sample that close to opaque is
- * within q/2 of it anyway); a bounded tau keeps the cubic lookups from ringing
- * around a huge spike, and q/4 rather than q/2 keeps dense cores darker
- * (Disney cloud, 32/33, E = 0.3: p99 0.29 / rms 0.12 at q/2, 0.32 / 0.084 at q/4,
- * 0.33 / 0.081 at q/16). */
-static double opacity_transmittance(float v, double q) {
-    double T = 1 - (double)v;
-    return T > q / 4 ? T : q / 4;
-}
-
-float vxt__qt_tau_of_opacity(float v, double quantum) {
-    return (float)-log(opacity_transmittance(v, quantum));
+float vxt__qt_tau_of_coded(float v, double quantum, vxt_error_metric m) {
+    return (float)vxt__vmap_tau(m, (double)v, quantum);
 }
 
 /* truth is the baked tau; got is the reconstruction in the coded domain (tau,
- * or opacity for codec 3), judged as the decoder will hand it out */
+ * or the metric's map for codec 3), judged as the decoder will hand it out */
 static double sample_error(const vxt__qt_budget *bud, float truth, float got) {
     if (bud->metric == VXT_ERROR_TAU) return fabs((double)truth - got);
-    if (bud->opacity) got = vxt__qt_tau_of_opacity(got, bud->quantum);
-    return fabs(exp(-(double)truth) - exp(-(double)got));
+    if (bud->mapped) got = vxt__qt_tau_of_coded(got, bud->quantum, bud->metric);
+    return vxt__metric_error(bud->metric, (double)truth, (double)got);
 }
 
 /* Split leaves that miss the budget; returns how many were split. */
@@ -238,9 +228,9 @@ vxt_result vxt__qt_encode_cell(const float *tau, uint32_t n, const vxt__qt_budge
     tree_init(&t, L, n, sc->split);
     int64_t *k = sc->k;
     const float *truth = tau;
-    if (bud->opacity) { /* code 1 - exp(-tau) */
+    if (bud->mapped) { /* code the metric's map of tau */
         for (size_t s = 0; s < nn; s++)
-            sc->v[s] = (float)-expm1(-(double)tau[s]);
+            sc->v[s] = (float)vxt__vmap_code(bud->metric, (double)tau[s]);
         truth = sc->v;
     }
     for (size_t s = 0; s < nn; s++) {
@@ -295,9 +285,9 @@ vxt_result vxt__qt_encode_cell(const float *tau, uint32_t n, const vxt__qt_budge
         stats->values += values;
     }
     /* what the decoder will see, and the next cell's prediction (in the coded domain) */
-    if (bud->opacity)
+    if (bud->mapped)
         for (size_t s = 0; s < nn; s++)
-            sc->out[s] = vxt__qt_tau_of_opacity(sc->r[s], bud->quantum);
+            sc->out[s] = vxt__qt_tau_of_coded(sc->r[s], bud->quantum, bud->metric);
     else
         memcpy(sc->out, sc->r, nn * sizeof(float));
     remember(sc, sc->r, nn, bud->quantum);
@@ -322,8 +312,8 @@ int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, ui
     return sum >= 0 ? (sum + 1) / 2 : -((-sum + 1) / 2);
 }
 
-vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum, int opacity,
-                               vxt__qt_scratch *sc, float *dst) {
+vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
+                               vxt_error_metric map, vxt__qt_scratch *sc, float *dst) {
     int L = vxt__qt_levels(n);
     if (L < 0) return VXT_ERR_CORRUPT;
     size_t nn = (size_t)n * n;
@@ -376,9 +366,9 @@ vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n
         if (sc->known[s]) dst[s] = (float)((double)k[s] * quantum);
     reconstruct(&t, dst, sc->known, 0, 0, 0);
     remember(sc, dst, nn, quantum);
-    if (opacity)
+    if (map != VXT_ERROR_TAU)
         for (size_t s = 0; s < nn; s++)
-            dst[s] = vxt__qt_tau_of_opacity(dst[s], quantum);
+            dst[s] = vxt__qt_tau_of_coded(dst[s], quantum, map);
     return VXT_OK;
 }
 

@@ -9,10 +9,10 @@ typedef struct vxt__qt_budget {
     double tol;          /* the bound at every table sample */
     double quantum;      /* stored values are multiples of it */
     const uint8_t *care; /* n x n: 0 = a sample no lookup reads (lines stored once); NULL = all */
-    /* codec 3: values are opacity 1 - exp(-tau), not tau (transmittance metric
-     * only): the budget is then a plain bound on the coded value and dense
-     * regions, where tau is large but opacity flat at 1, cost nothing */
-    int opacity;
+    /* codec 3: values are the metric's map of tau (valuemap.h: opacity or
+     * scaled opacity), not tau: the budget is then nearly a plain bound on the
+     * coded value and dense regions, where opacity is flat at 1, cost nothing */
+    int mapped;
 } vxt__qt_budget;
 
 typedef struct vxt__qt_scratch {
@@ -24,7 +24,7 @@ typedef struct vxt__qt_scratch {
      * the same lines, so its surpluses predict this cell's */
     int64_t *prevk;
     int have_prev;
-    float *v; /* the table in the coded domain (codec 3: opacity) */
+    float *v; /* the table in the coded domain (codec 3: mapped) */
 } vxt__qt_scratch;
 
 typedef struct vxt__qt_stats {
@@ -42,11 +42,12 @@ static inline void vxt__qt_chunk_begin(vxt__qt_scratch *sc) {
 /* Encode one cell's table; sc->out receives what a decoder reconstructs. */
 vxt_result vxt__qt_encode_cell(const float *truth, uint32_t n, const vxt__qt_budget *bud, vxt__qt_scratch *sc,
                                vxt__buf *out, vxt__qt_stats *stats);
-/* Decode one cell from [*p, end) into dst (n x n); advances *p. */
-vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum, int opacity,
-                               vxt__qt_scratch *sc, float *dst);
-/* Optical depth of a reconstructed opacity (codec 3): -ln(max(1 - v, quantum / 4)). */
-float vxt__qt_tau_of_opacity(float v, double quantum);
+/* Decode one cell from [*p, end) into dst (n x n); advances *p.  map is the
+ * metric whose value map codec 3 coded, VXT_ERROR_TAU for codec 2. */
+vxt_result vxt__qt_decode_cell(const uint8_t **p, const uint8_t *end, uint32_t n, double quantum,
+                               vxt_error_metric map, vxt__qt_scratch *sc, float *dst);
+/* Optical depth of a reconstructed codec 3 value under metric m's map. */
+float vxt__qt_tau_of_coded(float v, double quantum, vxt_error_metric m);
 /* The integer prediction of a new vertex from its parent node (x0, y0, s). */
 int64_t vxt__qt_predict(const int64_t *k, uint32_t n, uint32_t x, uint32_t y, uint32_t x0, uint32_t y0,
                         uint32_t s);

@@ -43,3 +43,20 @@ void vxt_random_line(uint64_t *state, const double lo[3], const double hi[3], do
         if ((vxt__clip_box(lo, hi, o, d, &t0, &t1) && t1 > t0 && t0 > 0) || tries > 1000) return;
     }
 }
+
+void vxt_random_view_ray(uint64_t *state, const double lo[3], const double hi[3], double o[3], double d[3]) {
+    double diag = 0, len = 0;
+    for (int i = 0; i < 3; i++)
+        diag += (hi[i] - lo[i]) * (hi[i] - lo[i]);
+    diag = sqrt(diag);
+    double z = 2 * vxt_random_uniform(state) - 1, phi = 6.283185307179586 * vxt_random_uniform(state);
+    double s = sqrt(1 - z * z), u[3] = {s * cos(phi), s * sin(phi), z};
+    for (int i = 0; i < 3; i++) {
+        o[i] = 0.5 * (lo[i] + hi[i]) + 2 * diag * u[i];
+        d[i] = lo[i] + (hi[i] - lo[i]) * vxt_random_uniform(state) - o[i];
+        len += d[i] * d[i];
+    }
+    len = sqrt(len);
+    for (int i = 0; i < 3; i++)
+        d[i] = len > 0 ? d[i] / len : (i == 2);
+}

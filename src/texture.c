@@ -216,8 +216,7 @@ vxt_result vxt_texture_set_oblique_exits(vxt_texture *t, int on) {
 }
 
 vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric, double max_error) {
-    if (!t || !(max_error >= 0) || !isfinite(max_error) ||
-        (metric != VXT_ERROR_TRANSMITTANCE && metric != VXT_ERROR_TAU))
+    if (!t || !(max_error >= 0) || !isfinite(max_error) || (unsigned)metric > VXT_ERROR_SCALES)
         return VXT_ERR_INVALID_ARG;
     if (max_error > 0) {
         uint32_t m = t->lv[0].na - 1;

@@ -213,11 +213,24 @@ cp "$W/c.vxt" "$W/keep.vxt"
 "$VXT" bake "$W/bad.scene" -o "$W/keep.vxt" 2>/dev/null
 cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
-"$VXT" --version | grep -q "container 1.4" || fail "--version"
+"$VXT" --version | grep -q "container 1.6" || fail "--version"
 
 # quadtree tables within an error budget
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/q.vxt" --cells 8 --angles 9 --max-error 0.01 -q || fail "bake --max-error"
-"$VXT" info "$W/q.vxt" | grep -q "tables:        quadtree, within 0.01 in transmittance" || fail "info: quadtree line"
+"$VXT" info "$W/q.vxt" | grep -q "tables:        quadtree, within 0.01 in exp(-k tau) for every density scale k in \[1/4, 4\]" ||
+  fail "info: quadtree line"
+"$VXT" info "$W/q.vxt" | grep -q "^format: *vxt 1.6" || fail "info: a metric-2 file is 1.6"
+# --error-metric: the capped transmittance coding on request, names checked, json spelling
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/qt0.vxt" --cells 6 --max-error 0.02 --error-metric transmittance -q ||
+  fail "bake --error-metric transmittance"
+"$VXT" info "$W/qt0.vxt" | grep -q "within 0.02 in transmittance (tau capped" || fail "info: metric 0 line"
+"$VXT" info "$W/qt0.vxt" --json | grep -q '"error_metric": "transmittance"' || fail "info --json: metric 0"
+"$VXT" info "$W/q.vxt" --json | grep -q '"error_metric": "scales"' || fail "info --json: metric 2"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 6 --max-error 0.02 --error-metric dT -q 2> "$W/em.err"
+[ $? -eq 2 ] || fail "--error-metric dT: exit code"
+grep -q "'scales', 'transmittance' or 'tau'" "$W/em.err" || fail "--error-metric dT: message"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --max-tau-error 0.02 --error-metric scales -q 2> "$W/em.err"
+[ $? -eq 2 ] || fail "--max-tau-error with --error-metric scales: exit code"
 "$VXT" verify "$W/q.vxt" > /dev/null || fail "verify a quadtree file"
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --angles 16 --max-error 0.01 -q 2> "$W/qt.err"
 [ $? -eq 1 ] || fail "--max-error with 16 angles: exit code"
@@ -236,7 +249,8 @@ if [ -d "$DATA" ]; then
   "$VXT" bake "$NEG" --scale 0.05 -o "$W/negdef.vxt" > "$W/negdef.out" || fail "bake a volume with defaults"
   grep -q "^a voxel grid: 19 cells (65 voxels along the longest edge / 3.5), codec budget 0.02" "$W/negdef.out" ||
     fail "volume defaults: message (got: $(head -1 "$W/negdef.out"))"
-  "$VXT" info "$W/negdef.vxt" | grep -q "within 0.02 in transmittance" || fail "volume defaults: codec budget"
+  "$VXT" info "$W/negdef.vxt" | grep -q "within 0.02 in exp(-k tau) for every density scale" ||
+    fail "volume defaults: codec budget"
   "$VXT" bake "$NEG" --scale 0.05 --cells 8 -o "$W/neg8.vxt" | grep -q "a voxel grid" && fail "--cells: volume defaults"
   "$VXT" info "$W/neghip.vxt" | grep -q "vxt:source.grid = 64 64 64" || fail "volume metadata"
   "$VXT" eval "$W/neghip.vxt" --reference "$NEG" --scale 0.05 --rays 500 | grep -q "voxel integral" \

@@ -54,8 +54,9 @@ static int cmp_double(const void *a, const void *b) {
 }
 
 /* p99 |dT| of the file as written and read back, against the closed form,
- * on lines the baker never saw -- or, with segs, on segments between uniform
- * points of the unit box. */
+ * on lines the baker never saw -- the worse of 30000 IUR lines and 30000 view
+ * rays -- or, with segs, on 60000 segments between uniform points of the unit
+ * box. */
 static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, size_t *bytes) {
     void *buf = NULL;
     vxt_diag d;
@@ -77,16 +78,23 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, si
                        (b[2] - o[2]) * (b[2] - o[2]));
             for (int k = 0; k < 3; k++)
                 dir[k] = (b[k] - o[k]) / len;
-        } else {
+        } else if (i < N / 2) {
             vxt_random_line(&rng, lo, hi, o, dir);
+        } else {
+            vxt_random_view_ray(&rng, lo, hi, o, dir);
         }
         double got = segs ? vxt_trace_segment(r, o, b, NULL) : vxt_trace(r, o, dir, NULL);
         e[i] = fabs(exp(-got) - exp(-vxt_scene_integrate(s, o, dir, 0, len)));
     }
-    qsort(e, N, sizeof *e, cmp_double);
     vxt_texture_free(r);
     free(buf);
-    return e[N * 99 / 100];
+    if (segs) {
+        qsort(e, N, sizeof *e, cmp_double);
+        return e[N * 99 / 100];
+    }
+    qsort(e, N / 2, sizeof *e, cmp_double);
+    qsort(e + N / 2, N / 2, sizeof *e, cmp_double);
+    return fmax(e[N / 2 * 99 / 100], e[N / 2 + N / 2 * 99 / 100]);
 }
 
 /* The blob scene baked for p99 |dT| <= 0.04 (searched on 1500 held-out lines,
@@ -131,12 +139,15 @@ static void test_meets_target(void) {
     CHECK(vxt_texture_meta(t, "vxt:auto.estimates") != NULL);
     CHECK((int)in.angles[0] == angles && ((angles - 1) & (angles - 2)) == 0);
     CHECK(in.max_error > 0 && in.max_error <= 0.04);
-    /* lines the baker never saw: the check's 30000 lines put its p99 within a
-     * few per cent (from 3000 lines it was off by up to 15 %) */
-    CHECK(strstr(vxt_texture_meta(t, "vxt:auto.measured"), "on 30000 other lines") != NULL);
-    CHECK(p <= 0.04 * 1.03);
-    double checked = atof(vxt_texture_meta(t, "vxt:auto.measured") + 4); /* "p99 X, ..." */
-    CHECK(fabs(checked - p) <= 0.03 * p);
+    /* lines the baker never saw: the check's 30000 lines a set put its p99
+     * within a few per cent (one standard deviation 2.1 %; from 3000 lines it
+     * was off by up to 15 %), and its margin keeps fresh lines within the target */
+    CHECK(strstr(vxt_texture_meta(t, "vxt:auto.measured"), "on 30000 other lines and 30000 view rays") !=
+          NULL);
+    CHECK(p <= 0.04);
+    double checked = atof(vxt_texture_meta(t, "vxt:auto.measured") + 4); /* "p99 X (..." */
+    CHECK(checked <= 0.04 * (1 - 2.5 * 0.021));
+    CHECK(fabs(checked - p) <= 0.08 * p);
     /* the next coarser grid at the same directions and budget misses the target */
     static const int grid[] = {2, 3, 4, 5, 6, 8, 10, 12, 14, 16, 20, 24, 28, 32};
     int coarser = 0;
@@ -182,7 +193,7 @@ static void test_profiles_cover_segments(void) {
            vxt_texture_meta(t, "vxt:auto.checks"));
     CHECK(seg != NULL);
     CHECK(in.profile_error == 0.02);
-    CHECK(p <= 0.04 * 1.03);
+    CHECK(p <= 0.04);
     vxt_texture_free(t);
     vxt_scene_free(s);
 }
@@ -266,23 +277,34 @@ static void test_escalates(void) {
     vxt_texture *r = NULL; /* the codec's rounding is applied on writing */
     CHECK_RC(vxt_write_memory(t, &buf, &bytes, &d), VXT_OK);
     CHECK_RC(vxt_open_memory(buf, bytes, NULL, &r, &d), VXT_OK);
-    enum { N = 30000 };
-    static double e[N];
+    enum { N = 30000 }; /* IUR lines, then view rays */
+    static double e[2 * N];
     uint64_t rng = 0xd15e;
-    for (int i = 0; i < N; i++) {
+    for (int i = 0; i < 2 * N; i++) {
         double or [3], dir[3], t0, t1;
-        vxt_random_line(&rng, src.box_min, src.box_max, or, dir);
+        if (i < N)
+            vxt_random_line(&rng, src.box_min, src.box_max, or, dir);
+        else
+            vxt_random_view_ray(&rng, src.box_min, src.box_max, or, dir);
         double ex = vxt__clip_box(src.box_min, src.box_max, or, dir, &t0, &t1) && t1 > t0
                         ? vxt_source_integrate(&src, or, dir, t0, t1)
                         : 0;
         e[i] = r ? fabs(exp(-vxt_trace(r, or, dir, NULL)) - exp(-ex)) : INFINITY;
     }
     qsort(e, N, sizeof *e, cmp_double);
+    qsort(e + N, N, sizeof *e, cmp_double);
     printf("Disney cloud, p99 |dT| <= 0.3: %d cells (the estimate passed %d first), %zu bytes, p99 on other "
-           "lines %.4f\n  %s\n",
-           cells, first, bytes, e[N * 99 / 100], checks);
-    CHECK(first > 0 && cells > first);
-    CHECK(e[N * 99 / 100] <= 0.3 * 1.03);
+           "lines %.4f, view rays %.4f\n  %s\n",
+           cells, first, bytes, e[N * 99 / 100], e[N + N * 99 / 100], checks);
+    /* the written check refused what the estimate passed (the first file at the
+     * full budget), and the bake went on -- to smaller budgets or finer grids
+     * (estimated on IUR lines alone the search passed 12 cells and this went to
+     * finer grids; with view rays in the estimate it passes 18) */
+    double first_written = 0;
+    CHECK(checks &&
+          sscanf(strstr(checks, "p99 ") ? strstr(checks, "p99 ") : "", "p99 %lf", &first_written) == 1);
+    CHECK(first > 0 && cells >= first && first_written > 0.3);
+    CHECK(e[N * 99 / 100] <= 0.3 && e[N + N * 99 / 100] <= 0.3);
     vxt_texture_free(r);
     free(buf);
     vxt_texture_free(t);

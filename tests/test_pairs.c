@@ -329,16 +329,19 @@ static void test_bake_and_codec(const vxt_scene *s) {
         for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
             for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
                 for (uint32_t s2 = 0; s2 < in.values_per_sample[f]; s2++) {
-                    double dt = fabs(exp(-(double)vxt_sample(a, f, j, k, s2, 0)) -
-                                     exp(-(double)vxt_sample(r, f, j, k, s2, 0)));
+                    /* the default metric: every density scale in [1/4, 4] */
+                    double dt =
+                        test_scaled_error(vxt_sample(a, f, j, k, s2, 0), vxt_sample(r, f, j, k, s2, 0));
                     if (dt > worst) worst = dt;
                 }
-    printf("codec 4: %zu bytes (flat %zu), worst |dT| at a sample %.3g (bound %.3g)\n", nq, na, worst, E);
+    printf("codec 5: %zu bytes (flat %zu), worst max_k |d exp(-k tau)| at a sample %.3g (bound %.3g)\n", nq,
+           na, worst, E);
     CHECK(worst <= E * (1 + 1e-6));
     CHECK(nq < na / 3);
     vxt_info rin;
     vxt_texture_info(r, &rin);
-    CHECK(rin.max_error == E && rin.param == VXT_PARAM_PAIRS && rin.format_minor == 4);
+    CHECK(rin.max_error == E && rin.param == VXT_PARAM_PAIRS && rin.format_minor == 6 &&
+          rin.error_metric == VXT_ERROR_SCALES);
 
     /* the whole file, a lazy read and a stream fed byte ranges answer alike */
     vxt_open_options oo;
@@ -596,6 +599,63 @@ static void test_levels_edges_agree(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
+/* Metric 2 keeps tau where T is small (format-spec 6.6), metric 0 caps it at
+ * -ln(E/2): a dense sphere (chords up to tau 16) coded both ways and decoded;
+ * every table sample checked against its bound. */
+static void test_tau_kept(void) {
+    vxt_scene *s = NULL;
+    double c[3] = {0.5, 0.5, 0.5};
+    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
+    vxt_scene_add_sphere(s, c, 0.45, 18.0);
+    vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+    const double E = 0.02;
+    for (int m = 0; m < 3; m += 2) {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 6;
+        o.max_error = E;
+        o.error_metric = (vxt_error_metric)m;
+        vxt_texture *a = test_bake_with(s, &o), *r = NULL;
+        void *mem;
+        size_t n;
+        CHECK_RC(vxt_write_memory(a, &mem, &n, NULL), VXT_OK);
+        CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+        vxt_info in;
+        vxt_texture_info(a, &in);
+        double worst_t = 0, worst_s = 0, worst_rel = 0, top = 0, dense = 0;
+        for (int f = 0; f < 6 && r; f++)
+            for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
+                for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
+                    for (uint32_t i = 0; i < in.values_per_sample[f]; i++) {
+                        double x = vxt_sample(a, f, j, k, i, 0), y = vxt_sample(r, f, j, k, i, 0);
+                        worst_t = fmax(worst_t, fabs(exp(-x) - exp(-y)));
+                        worst_s = fmax(worst_s, test_scaled_error(x, y));
+                        top = fmax(top, y);
+                        if (x > 5 && x < 12) { /* beyond 4: |dtau| <= -4 ln(1 - E exp(tau / 4)) */
+                            worst_rel = fmax(worst_rel, fabs(x - y) / (-4 * log(1 - E * exp(x / 4))));
+                            dense++;
+                        }
+                    }
+        printf("metric %d, E %g: %zu bytes, worst |dT| %.3g, worst max_k |d exp(-k tau)| %.3g, largest "
+               "decoded tau %.3g, %g samples with tau in (5, 12), worst |dtau| / (-4 ln(1 - E exp(tau/4))) "
+               "%.3g\n",
+               m, E, n, worst_t, worst_s, top, dense, worst_rel);
+        CHECK(dense > 100);
+        CHECK(worst_t <= E * (1 + 1e-6));
+        if (m == VXT_ERROR_SCALES) {
+            CHECK(worst_s <= E * (1 + 1e-6));
+            CHECK(worst_rel <= 1 + 1e-6);
+            CHECK(top > 15);
+        } else {
+            CHECK(fabs(top - -log(E / 2)) < 1e-5); /* the cap this metric leaves */
+        }
+        free(mem);
+        vxt_texture_free(a);
+        vxt_texture_free(r);
+    }
+    vxt_scene_free(s);
+}
+
 int main(int argc, char **argv) {
     vxt_scene *s = test_cloud_scene();
     TEST_CASE("nodes_exact", test_nodes_exact(s));
@@ -607,6 +667,7 @@ int main(int argc, char **argv) {
     TEST_CASE("levels_edges_agree", test_levels_edges_agree(s));
     TEST_CASE("codec5_damage", test_codec5_damage(s));
     TEST_CASE("batch_sorted", test_batch_sorted(s));
+    TEST_CASE("tau_kept", test_tau_kept());
     vxt_scene_free(s);
     TEST_CASE("convergence", test_convergence());
     return test_report("test_pairs");

@@ -19,8 +19,11 @@ static void make_table(float *t, double scale) {
         }
 }
 
+/* The metric's error (the density scales by brute force: testutil.h). */
 static double err(vxt_error_metric m, float a, float b) {
-    return m == VXT_ERROR_TAU ? fabs((double)a - b) : fabs(exp(-(double)a) - exp(-(double)b));
+    if (m == VXT_ERROR_TAU) return fabs((double)a - b);
+    if (m == VXT_ERROR_TRANSMITTANCE) return fabs(exp(-(double)a) - exp(-(double)b));
+    return test_scaled_error(a, b);
 }
 
 static void test_bound_and_adaptivity(void) {
@@ -29,18 +32,21 @@ static void test_bound_and_adaptivity(void) {
     vxt__qt_scratch sc;
     CHECK_RC(vxt__qt_scratch_init(&sc, N, NULL), VXT_OK);
     /* transmittance coded as tau (codec 2), optical depth (codec 2), transmittance
-     * coded as opacity (codec 3); quantum 1.5 x budget as the writer uses */
-    for (int mode = 0; mode < 3; mode++)
+     * coded as opacity (codec 3), every density scale coded as scaled opacity
+     * (codec 3, metric 2); quantum 1.5 x budget as the writer uses */
+    for (int mode = 0; mode < 4; mode++)
         for (double tol = 1e-1; tol > 1e-4; tol /= 10) {
-            int m = mode == 1 ? VXT_ERROR_TAU : VXT_ERROR_TRANSMITTANCE;
-            vxt__qt_budget b = {(vxt_error_metric)m, tol, 1.5 * tol, NULL, mode == 2};
+            int m = mode == 1 ? VXT_ERROR_TAU : mode == 3 ? VXT_ERROR_SCALES : VXT_ERROR_TRANSMITTANCE;
+            vxt__qt_budget b = {(vxt_error_metric)m, tol, 1.5 * tol, NULL, mode >= 2};
             vxt__buf out = {NULL, 0, 0, NULL, 0};
             vxt__qt_stats st = {0, 0};
             vxt__qt_chunk_begin(&sc);
             CHECK_RC(vxt__qt_encode_cell(truth, N, &b, &sc, &out, &st), VXT_OK);
             const uint8_t *p = out.p;
             vxt__qt_chunk_begin(&sc);
-            CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, b.opacity, &sc, dec), VXT_OK);
+            CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum,
+                                         b.mapped ? b.metric : VXT_ERROR_TAU, &sc, dec),
+                     VXT_OK);
             CHECK(p == out.p + out.len);
             double worst = 0, jump = 0, truth_jump = 0;
             for (int i = 0; i < N * N; i++)
@@ -54,7 +60,7 @@ static void test_bound_and_adaptivity(void) {
                                                       fabs(truth[(x + 1) * N + y] - truth[x * N + y]));
                 }
             printf("metric %d%s tol %.0e: %llu values of %d, %zu bytes, worst %.3g\n", m,
-                   mode == 2 ? " (opacity)" : "", tol, (unsigned long long)st.values, N * N, out.len, worst);
+                   mode >= 2 ? " (mapped)" : "", tol, (unsigned long long)st.values, N * N, out.len, worst);
             CHECK(worst <= tol);
             CHECK(st.values < (uint64_t)N * N);
             double slack = b.metric == VXT_ERROR_TAU ? 2 * tol : 2 * tol * exp(3.0 * 2.5);
@@ -83,7 +89,7 @@ static void test_bilinear_is_four_values(void) {
     CHECK(st.values == 4 && st.nodes == 1);
     const uint8_t *p = out.p;
     vxt__qt_chunk_begin(&sc);
-    CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, 0, &sc, dec), VXT_OK);
+    CHECK_RC(vxt__qt_decode_cell(&p, out.p + out.len, N, b.quantum, VXT_ERROR_TAU, &sc, dec), VXT_OK);
     double worst = 0;
     for (int i = 0; i < N * N; i++)
         worst = fmax(worst, fabs(dec[i] - t[i]));
@@ -92,7 +98,7 @@ static void test_bilinear_is_four_values(void) {
     for (size_t len = 0; len < out.len; len++) {
         const uint8_t *q = out.p;
         vxt__qt_chunk_begin(&sc);
-        CHECK(vxt__qt_decode_cell(&q, out.p + len, N, b.quantum, 0, &sc, dec) != VXT_OK);
+        CHECK(vxt__qt_decode_cell(&q, out.p + len, N, b.quantum, VXT_ERROR_TAU, &sc, dec) != VXT_OK);
     }
     free(out.p);
     vxt__qt_scratch_free(&sc);
@@ -101,8 +107,8 @@ static void test_bilinear_is_four_values(void) {
 
 static void test_texture_round_trip(void) {
     vxt_scene *s = test_cloud_scene();
-    for (int m = 0; m < 2; m++) {
-        double E = m == 0 ? 0.004 : 0.01;
+    for (int m = 0; m < 3; m++) {
+        double E = m == 1 ? 0.01 : 0.004;
         vxt_texture *t = test_bake(s, 8, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
         void *flat, *qt;
         size_t nf, nq;

@@ -84,6 +84,18 @@ static inline double test_uniform(uint64_t *s) {
     return vxt_random_uniform(s);
 }
 
+/* Metric 2's error (format-spec 6.6) by brute force: the largest
+ * |exp(-k a) - exp(-k b)| over 401 density scales k spaced evenly in log2
+ * from 1/4 to 4 (not the library's closed form). */
+static inline double test_scaled_error(double a, double b) {
+    double worst = 0;
+    for (int i = 0; i <= 400; i++) {
+        double k = pow(2.0, -2 + i / 100.0), e = fabs(exp(-k * a) - exp(-k * b));
+        worst = e > worst ? e : worst;
+    }
+    return worst;
+}
+
 /* The demo scene, examples/cloud.scene (the one copy of it: tests, benches and
  * the README's commands read that file). */
 static inline vxt_scene *test_cloud_scene(void) {

@@ -29,20 +29,33 @@ static int on_progress(void *user, double f) {
     return 0;
 }
 
-static int parse_error_budget(const char *s, void *dst, vxt_error_metric m) {
+/* --max-error E bounds transmittance (at every density scale in [1/4, 4]
+ * unless --error-metric says otherwise), --max-tau-error E optical depth. */
+typedef struct bake_budget {
+    vxt_bake_options *o;
+    int tau, metric_given;
+    vxt_error_metric metric;
+} bake_budget;
+
+static int parse_error_budget(const char *s, void *dst, int tau) {
     char *e;
     double v = strtod(s, &e);
     if (*e || e == s || !(v > 0) || !isfinite(v)) return -1;
-    vxt_bake_options *o = dst;
-    o->max_error = v;
-    o->error_metric = m;
+    bake_budget *b = dst;
+    b->o->max_error = v;
+    b->tau = tau;
     return 0;
 }
 static int parse_max_error(const char *s, void *dst) {
-    return parse_error_budget(s, dst, VXT_ERROR_TRANSMITTANCE);
+    return parse_error_budget(s, dst, 0);
 }
 static int parse_max_tau_error(const char *s, void *dst) {
-    return parse_error_budget(s, dst, VXT_ERROR_TAU);
+    return parse_error_budget(s, dst, 1);
+}
+static int parse_metric(const char *s, void *dst) {
+    bake_budget *b = dst;
+    b->metric_given = 1;
+    return vxt_error_metric_from_name(s, &b->metric);
 }
 static int parse_layout(const char *s, void *dst) {
     if (!strcmp(s, "nodes"))
@@ -217,7 +230,6 @@ static void volume_defaults(const input *in, const vxt_source *src, vxt_bake_opt
     long c = lround(voxels / VOLUME_VOXELS_PER_CELL);
     o->cells = (int)(c < VOLUME_MIN_CELLS ? VOLUME_MIN_CELLS : c > VOLUME_MAX_CELLS ? VOLUME_MAX_CELLS : c);
     o->max_error = VOLUME_BUDGET;
-    o->error_metric = VXT_ERROR_TRANSMITTANCE;
     if (!quiet)
         printf("a voxel grid: %d cells (%.0f voxels along the longest edge / %g), codec budget %g "
                "(--cells and --max-error choose otherwise)\n",
@@ -231,8 +243,11 @@ typedef struct bake_flags {
 
 /* The flags' consequences and conflicts, before any work: the kind a
  * direction count asks for, defaults that depend on others, usage errors. */
-static void settle_options(vxt_bake_options *o, const bake_flags *f) {
+static void settle_options(vxt_bake_options *o, const bake_flags *f, const bake_budget *b) {
     if (f->half) o->type = VXT_SAMPLE_F16;
+    if (b->tau && b->metric_given && b->metric != VXT_ERROR_TAU)
+        die_usage("%s", "--max-tau-error bounds tau: --error-metric applies to --max-error");
+    o->error_metric = b->tau ? VXT_ERROR_TAU : b->metric_given ? b->metric : o->error_metric;
     /* face pairs are the default; a direction count or lines stored once asks
      * for per-face tables, which keep their own default of 32 cells */
     if (!f->param && (f->angles || o->lines_once)) o->param = VXT_PARAM_HEMIOCT;
@@ -288,6 +303,7 @@ int cmd_bake(int argc, char **argv) {
     volume_args va;
     volume_args_init(&va);
     bake_flags f = {0};
+    bake_budget bud = {&o, 0, 0, VXT_ERROR_SCALES};
     part_arg part = {0, 1};
     double box[6];
     const char *pos[1] = {NULL};
@@ -302,8 +318,10 @@ int cmd_bake(int argc, char **argv) {
         {"--threads", NULL, OPT_INT, &o.threads, 0, 256, 0, NULL, NULL, NULL},
         {"--tile", NULL, OPT_INT, &o.tile_cells, 1, 65536, 0, NULL, NULL, NULL},
         {"--levels", NULL, OPT_INT, &o.levels, 0, 16, 0, NULL, NULL, NULL},
-        {"--max-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_error, "a value > 0"},
-        {"--max-tau-error", NULL, OPT_CHOICE, &o, 0, 0, 0, NULL, parse_max_tau_error, "a value > 0"},
+        {"--max-error", NULL, OPT_CHOICE, &bud, 0, 0, 0, NULL, parse_max_error, "a value > 0"},
+        {"--max-tau-error", NULL, OPT_CHOICE, &bud, 0, 0, 0, NULL, parse_max_tau_error, "a value > 0"},
+        {"--error-metric", NULL, OPT_CHOICE, &bud, 0, 0, 0, NULL, parse_metric,
+         "'scales', 'transmittance' or 'tau'"},
         {"--half", NULL, OPT_SET, &f.half, 0, 0, 1, NULL, NULL, NULL},
         {"--lines-once", NULL, OPT_SET, &o.lines_once, 0, 0, 1, NULL, NULL, NULL},
         {"--profiles", NULL, OPT_SET, &o.profiles, 0, 0, 1, NULL, NULL, NULL},
@@ -322,9 +340,9 @@ int cmd_bake(int argc, char **argv) {
             "%s",
             "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
-            "[--levels N] [--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells "
-            "N]]");
-    settle_options(&o, &f);
+            "[--levels N] [--max-error E [--error-metric scales|transmittance|tau] | --max-tau-error E] "
+            "[--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells N]]");
+    settle_options(&o, &f, &bud);
     char err[512];
     if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */
         fprintf(stderr, "%s: %s\n", prog, err);

@@ -34,10 +34,10 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
            in.lines_once ? "true" : "false", in.oblique_exits ? "true" : "false", ty, in.box_min[0],
            in.box_min[1], in.box_min[2], in.box_max[0], in.box_max[1], in.box_max[2],
            in.has_transform ? "true" : "false", in.tile_cells, in.max_error,
-           in.error_metric == VXT_ERROR_TAU ? "tau" : "transmittance", in.profiles ? "true" : "false",
-           in.profile_error, (unsigned long long)in.profile_bytes, in.sketch_nodes[0], in.sketch_nodes[1],
-           in.sketch_nodes[2], in.light_nodes[0], in.light_nodes[1], in.light_nodes[2],
-           (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes, in.level_count);
+           vxt_error_metric_name(in.error_metric), in.profiles ? "true" : "false", in.profile_error,
+           (unsigned long long)in.profile_bytes, in.sketch_nodes[0], in.sketch_nodes[1], in.sketch_nodes[2],
+           in.light_nodes[0], in.light_nodes[1], in.light_nodes[2], (unsigned long long)in.value_count,
+           (unsigned long long)in.decoded_bytes, in.level_count);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("%s{\"face\": %d, \"name\": \"%s\", \"grid\": [%u, %u], \"S\": [%g, %g, %g], "
@@ -122,7 +122,10 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
     if (in.max_error > 0)
         printf("tables:        %s, within %g in %s at every table sample\n",
                pairs ? "quantized and predicted (codecs 4, 5)" : "quadtree", in.max_error,
-               in.error_metric == VXT_ERROR_TAU ? "optical depth" : "transmittance");
+               in.error_metric == VXT_ERROR_TAU      ? "optical depth"
+               : in.error_metric == VXT_ERROR_SCALES ? "exp(-k tau) for every density scale k in [1/4, 4] "
+                                                       "(tau kept where T is small)"
+                                                     : "transmittance (tau capped near -ln(E/2))");
     else
         printf("tables:        flat (every sample stored)\n");
     if (in.profiles) /* info reads lazily: the profiles' index, not their knots */
