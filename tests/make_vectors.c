@@ -269,6 +269,7 @@ int main(int argc, char **argv) {
             "(2: 3x3 nodes at level 1)");
         o.cells = 4;
         o.max_error = 0.005;
+        o.error_metric = VXT_ERROR_TRANSMITTANCE; /* as written before metric 2 (1.6) was the default */
         o.interp = VXT_INTERP_BILINEAR;
         /* pairs-quant (the same with codec 4) was written by an earlier build,
          * whose encoder wrote codec 4; this one writes codec 5, so that file
@@ -333,6 +334,7 @@ int main(int argc, char **argv) {
          * alone would choose per chunk): 8-sample tiles hold the 7 nodes
          * along x, so the cubic steps of 12 occur on entry axes too */
         o.max_error = 0.005;
+        o.error_metric = VXT_ERROR_TRANSMITTANCE;
         o.tile_cells = 8;
         o.levels = 1;
         static const struct {
@@ -360,6 +362,37 @@ int main(int argc, char **argv) {
         }
     }
     vxt_scene_free(s);
+    {
+        /* version 1.6's metric 2 (section 6.6): a dense sphere whose chords reach
+         * tau 16, so every branch of the map occurs */
+        double c[3] = {0.5, 0.5, 0.5};
+        vxt_scene_create(NULL, &s);
+        vxt_scene_add_sphere(s, c, 0.45, 18.0);
+        vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 3;
+        o.param = VXT_PARAM_PAIRS;
+        o.tile_cells = 2;
+        o.threads = 1;
+        o.levels = 1;
+        o.max_error = 0.02;
+        o.error_metric = VXT_ERROR_SCALES;
+        emit_baked(
+            s, &o, dir, "pairs-scales",
+            "a sphere (radius 0.45, density 18) and a Gaussian (sigma 0.1, density 2) at the centre of "
+            "the unit box, face-pair tables, 3 cells (4x4 nodes), codec 5 within 0.02 in metric 2 "
+            "(section 6.6, version 1.6: every density scale in [1/4, 4]), Catmull-Rom, 2-sample tiles, "
+            "one level");
+        o.param = VXT_PARAM_HEMIOCT;
+        o.angles = 9;
+        o.interp = VXT_INTERP_BILINEAR;
+        emit_baked(s, &o, dir, "quadtree-scales",
+                   "the pairs-scales scene as per-face tables, 3 cells (4x4 nodes), 9x9 hemi-oct directions, "
+                   "quadtree tables coding metric 2's map (codec 3 with metric 2, section 6.6, version 1.6) "
+                   "within 0.02, bilinear, 2-sample tiles, one level");
+        vxt_scene_free(s);
+    }
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,
              "hemioct-f32.vxt with bit 4 of its 5th-last byte (in the last chunk's zlib data) flipped");
     emit_bad(dir, "hemioct-f32", "bad-truncated", -1, 700, VXT_ERR_TRUNCATED,

@@ -311,11 +311,43 @@ static void test_escalates(void) {
     vxt_volume_free(v);
 }
 
+/* The promise on a scene none of the search's constants were measured on:
+ * hard-edged spheres (examples/spheres.scene), whose rims the node grid
+ * cannot resolve, at p99 |dT| <= 0.05 -- before view rays were checked, IUR
+ * lines passed such files while view rays missed by a third. */
+static void test_untuned(void) {
+    vxt_scene *s = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
+    CHECK_RC(vxt_scene_load(s, VXT_SOURCE_DIR "/examples/spheres.scene", &d), VXT_OK);
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.max_error = 0.05;
+    o.auto_resolution = 1;
+    o.levels = 1;
+    o.threads = 2;
+    vxt_texture *t = NULL;
+    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    if (t) {
+        size_t bytes = 0;
+        double p = written_p99(t, s, 0, &bytes);
+        printf("spheres, p99 |dT| <= 0.05: %s cells, %zu bytes, worse of 30000 fresh IUR lines and view rays "
+               "p99 %.4f\n  %s\n",
+               vxt_texture_meta(t, "vxt:bake.cells"), bytes, p, vxt_texture_meta(t, "vxt:auto.measured"));
+        CHECK(p <= 0.05);
+        vxt_texture_free(t);
+    }
+    vxt_scene_free(s);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("taps_match_lookups", test_taps_match_lookups());
     TEST_CASE("meets_target", test_meets_target());
     TEST_CASE("profiles_cover_segments", test_profiles_cover_segments());
     TEST_CASE("refusals", test_refusals());
     TEST_CASE("escalates", test_escalates());
+    TEST_CASE("untuned", test_untuned());
     return test_report("test_autores");
 }
