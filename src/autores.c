@@ -68,20 +68,29 @@ static void make_lines(const vxt_source *src, line *L, int n, uint64_t seed) {
     }
 }
 
-/* Held-out segments between uniform points of the box (o = a, d = b - a),
- * with their exact optical depth: what a file with depth profiles answers
- * besides whole lines (bench/segments.c measures the same distribution). */
+/* Held-out segments with their exact optical depth: n between uniform
+ * points of the box (o = a, d = b - a; bench/segments.c measures the same
+ * distribution), then n rays from inside -- from a uniform point along a
+ * uniform direction to where it leaves the box, as a segment: what a file with
+ * depth profiles or a sketch answers besides whole lines. */
 static void make_segments(const vxt_source *src, line *L, int n, uint64_t seed) {
-    for (int i = 0; i < n; i++) {
-        double len = 0;
+    for (int i = 0; i < AUTO_SETS * n; i++) {
+        double len = 0, u[3] = {0, 0, 0}, t0, t1;
         for (int k = 0; k < 3; k++) {
             double w = src->box_max[k] - src->box_min[k];
             L[i].o[k] = src->box_min[k] + w * vxt_random_uniform(&seed);
             L[i].d[k] = src->box_min[k] + w * vxt_random_uniform(&seed) - L[i].o[k];
-            len += L[i].d[k] * L[i].d[k];
         }
+        if (i >= n) { /* a ray from inside: the direction's chord to the exit */
+            double z = 2 * vxt_random_uniform(&seed) - 1, phi = 6.283185307179586 * vxt_random_uniform(&seed);
+            double r = sqrt(1 - z * z), dir[3] = {r * cos(phi), r * sin(phi), z};
+            double out = vxt__clip_box(src->box_min, src->box_max, L[i].o, dir, &t0, &t1) ? t1 : 0;
+            for (int k = 0; k < 3; k++)
+                L[i].d[k] = out * dir[k];
+        }
+        for (int k = 0; k < 3; k++)
+            len += L[i].d[k] * L[i].d[k];
         len = sqrt(len);
-        double u[3] = {0, 0, 0};
         for (int k = 0; k < 3 && len > 0; k++)
             u[k] = L[i].d[k] / len;
         L[i].tau = len > 0 ? vxt_source_integrate(src, L[i].o, u, 0, len) : 0;
@@ -221,12 +230,12 @@ static uint64_t cost_proxy(const vxt_source *src, const vxt_bake_options *o, int
 typedef struct written {
     size_t bytes;
     double p99, max, rms;
-    double set_p99[AUTO_SETS]; /* IUR lines, view rays (segments: the first only) */
+    double set_p99[AUTO_SETS]; /* IUR lines, view rays (or segments, rays from inside) */
 } written;
 
-/* Whole lines (both sets of n), or with segs the n segments (o to o + d) of a
- * texture with depth profiles, as the file written from t answers them;
- * w->p99 is the worse set's. */
+/* Whole lines, or with segs the segments (o to o + d) of a texture with depth
+ * profiles or a sketch, as the file written from t answers them: both sets of
+ * n; w->p99 is the worse set's. */
 static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int segs, double *err, written *w,
                                   vxt_diag *diag) {
     void *buf = NULL;
@@ -235,7 +244,7 @@ static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int 
     if (r != VXT_OK) return r;
     vxt_texture *back = NULL;
     r = vxt_open_memory(buf, size, NULL, &back, diag);
-    int sets = segs ? 1 : AUTO_SETS, all = sets * n;
+    int all = AUTO_SETS * n;
     if (r == VXT_OK) {
         double sum = 0, mx = 0;
         for (int i = 0; i < all; i++) {
@@ -250,8 +259,7 @@ static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int 
         w->bytes = size;
         w->max = mx;
         w->rms = sqrt(sum / all);
-        w->set_p99[1] = 0;
-        w->p99 = worst_p99(err, n, sets, w->set_p99);
+        w->p99 = worst_p99(err, n, AUTO_SETS, w->set_p99);
     }
     vxt_texture_free(back);
     vxt__free(t->ap, buf);
@@ -557,9 +565,9 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.measured", buf);
     if (opt->profiles || opt->sketch_cells > 0) {
         snprintf(buf, sizeof buf,
-                 "p99 %.4g, max %.4g %s on %d held-out segments between uniform points of the box, file as "
-                 "written",
-                 C->seg.p99, C->seg.max, what, n);
+                 "p99 %.4g (segments %.4g, rays from inside %.4g), max %.4g %s on %d held-out segments "
+                 "between uniform points of the box and %d rays from inside, file as written",
+                 C->seg.p99, C->seg.set_p99[0], C->seg.set_p99[1], C->seg.max, what, n, n);
         if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.segments", buf);
     }
     buf[0] = 0;

@@ -500,6 +500,67 @@ static void test_light_hostile(const vxt_scene *s) {
     vxt_texture_free(t);
 }
 
+/* Rays from inside a dense medium (a sphere whose chords reach tau 16) read
+ * the chord's tau times the sketch's share: coded in metric 0 (T within E) the
+ * chord is capped at -ln(E/2) and so is every ray's tau; in metric 2, the
+ * default, tau survives, and the medium thinned four times at render time
+ * (exp(-tau/4)) is right.  Against the closed form, 4000 rays. */
+static void test_dense_inside(void) {
+    vxt_scene *s = NULL;
+    double c[3] = {0.5, 0.5, 0.5};
+    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
+    vxt_scene_add_sphere(s, c, 0.45, 18.0);
+    vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    double thin[2], dT[2], big[2];
+    for (int m = 0; m < 2; m++) {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 8;
+        o.levels = 1;
+        o.sketch_cells = 16;
+        o.max_error = 0.02;
+        o.error_metric = m ? VXT_ERROR_SCALES : VXT_ERROR_TRANSMITTANCE;
+        vxt_texture *t = NULL;
+        CHECK_RC(vxt_bake(&src, &o, &t, NULL), VXT_OK);
+        void *mem = NULL;
+        size_t n = 0;
+        vxt_texture *r = NULL; /* the coding happens on writing */
+        CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+        CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+        uint64_t rng = 0xd3e5e;
+        double sum_thin = 0, sum_T = 0;
+        long dense = 0, dense_ok = 0;
+        for (int i = 0; i < 4000 && r; i++) {
+            double a[3], b[3];
+            query(&rng, 1, a, b);
+            double got = vxt_trace_segment(r, a, b, NULL), want = seg_exact(s, a, b);
+            sum_thin += fabs(exp(-got / 4) - exp(-want / 4)) / 4000;
+            sum_T += fabs(exp(-got) - exp(-want)) / 4000;
+            if (want > 6) { /* rays through the core: is tau within a third? */
+                dense++;
+                dense_ok += fabs(got - want) < want / 3;
+            }
+        }
+        thin[m] = sum_thin;
+        dT[m] = sum_T;
+        big[m] = dense ? (double)dense_ok / dense : 0;
+        printf(
+            "metric %d: %zu bytes; rays from inside: mean |dT| %.4f, mean |d exp(-tau/4)| %.4f, %.0f %% of "
+            "%ld rays with tau > 6 within a third\n",
+            m ? 2 : 0, n, dT[m], thin[m], 100 * big[m], dense);
+        CHECK(dense > 400);
+        free(mem);
+        vxt_texture_free(r);
+        vxt_texture_free(t);
+    }
+    CHECK(thin[1] < 0.5 * thin[0]);
+    CHECK(big[1] > 0.8 && big[0] < 0.5);
+    CHECK(dT[1] < 0.03);
+    vxt_scene_free(s);
+}
+
 static void test_refused_options(const vxt_scene *s) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
@@ -538,6 +599,7 @@ int main(int argc, char **argv) {
     TEST_CASE("light_accuracy", test_light_accuracy(s));
     TEST_CASE("light_hostile", test_light_hostile(s));
     TEST_CASE("refused_options", test_refused_options(s));
+    TEST_CASE("dense_inside", test_dense_inside());
     vxt_scene_free(s);
     return test_report("test_sketch");
 }

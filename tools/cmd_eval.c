@@ -23,6 +23,9 @@ static const char *const set_keys[SETS] = {"iur", "view", "inside"};
 /* Rays "through density": exact tau above this (1 % of the light absorbed; a
  * Gaussian's tails give every ray some tau). */
 #define NONEMPTY_TAU 0.01
+/* Rays "through the core": exact tau above this, where a coding that caps tau
+ * (metric 0 at E = 0.02 reads 4.6) shows. */
+#define OPAQUE_TAU 5.0
 enum { M_TAU, M_T, M_THIN, M_DENSE, MEASURES };
 static const double measure_k[MEASURES] = {0, 1, 0.25, 4};
 static const char *const measure_keys[MEASURES] = {"dtau", "dT", "dT_thin", "dT_dense"};
@@ -36,6 +39,8 @@ typedef struct rayset {
     double tau_mean, tau_max, time_vxt, time_ref;
     tool_errstats st[MEASURES], nonempty; /* nonempty: |dT| on rays through density */
     long n_nonempty;
+    long n_opaque;                   /* rays with exact tau > OPAQUE_TAU, */
+    double opaque_exact, opaque_vxt; /* and the medians of their exact and vxt tau */
 } rayset;
 
 /* |dT| by incidence angle from the entry face's normal: where grazing hurts. */
@@ -76,6 +81,17 @@ static void set_stats(rayset *s) {
         if (s->te[i] > NONEMPTY_TAU) s->err[s->n_nonempty++] = exp(-s->tv[i]) - exp(-s->te[i]);
     memset(&s->nonempty, 0, sizeof s->nonempty);
     if (s->n_nonempty) tool_errstats_compute(s->err, (size_t)s->n_nonempty, &s->nonempty);
+    tool_errstats st;
+    s->n_opaque = 0;
+    for (long i = 0; i < s->n; i++)
+        if (s->te[i] > OPAQUE_TAU) s->err[s->n_opaque++] = s->te[i];
+    tool_errstats_compute(s->err, (size_t)s->n_opaque, &st);
+    s->opaque_exact = st.p50;
+    s->n_opaque = 0;
+    for (long i = 0; i < s->n; i++)
+        if (s->te[i] > OPAQUE_TAU) s->err[s->n_opaque++] = s->tv[i];
+    tool_errstats_compute(s->err, (size_t)s->n_opaque, &st);
+    s->opaque_vxt = st.p50;
 }
 
 /* Draw the set's object-space rays (seeds 2^32 draws apart: seed 1 is the
@@ -157,7 +173,9 @@ static void json_set(const rayset *s) {
     }
     printf("\"nonempty\": {\"tau_above\": %g, \"rays\": %ld, ", NONEMPTY_TAU, s->n_nonempty);
     json_stats("dT", &s->nonempty);
-    printf("}");
+    printf("}, \"opaque\": {\"tau_above\": %g, \"rays\": %ld, \"median_tau_exact\": %.6g, "
+           "\"median_tau_vxt\": %.6g}",
+           OPAQUE_TAU, s->n_opaque, s->opaque_exact, s->opaque_vxt);
 }
 
 static void print_json(const char *path, long long fsize, const vxt_info *in, const rayset *S,
@@ -185,6 +203,9 @@ static void print_measures(const rayset *s, int from) {
                s->st[m].p50, s->st[m].rms);
     printf("  through density (exact tau > %g, %ld rays): |dT| max %.4g  p99 %.4g  p50 %.4g  rms %.4g\n",
            NONEMPTY_TAU, s->n_nonempty, s->nonempty.max, s->nonempty.p99, s->nonempty.p50, s->nonempty.rms);
+    if (s->n_opaque)
+        printf("  through the core (exact tau > %g, %ld rays): median tau exact %.4g, vxt %.4g\n", OPAQUE_TAU,
+               s->n_opaque, s->opaque_exact, s->opaque_vxt);
 }
 
 static void print_text(const char *path, long long fsize, const vxt_info *in, const rayset *S,
