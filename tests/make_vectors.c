@@ -365,10 +365,7 @@ int main(int argc, char **argv) {
     {
         /* version 1.6's metric 2 (section 6.6): a dense sphere whose chords reach
          * tau 16, so every branch of the map occurs */
-        double c[3] = {0.5, 0.5, 0.5};
-        vxt_scene_create(NULL, &s);
-        vxt_scene_add_sphere(s, c, 0.45, 18.0);
-        vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+        s = test_dense_scene();
         vxt_bake_options o;
         vxt_bake_options_init(&o);
         o.cells = 3;

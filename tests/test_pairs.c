@@ -603,11 +603,7 @@ static void test_levels_edges_agree(const vxt_scene *s) {
  * -ln(E/2): a dense sphere (chords up to tau 16) coded both ways and decoded;
  * every table sample checked against its bound. */
 static void test_tau_kept(void) {
-    vxt_scene *s = NULL;
-    double c[3] = {0.5, 0.5, 0.5};
-    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
-    vxt_scene_add_sphere(s, c, 0.45, 18.0);
-    vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+    vxt_scene *s = test_dense_scene();
     const double E = 0.02;
     for (int m = 0; m < 3; m += 2) {
         vxt_bake_options o;

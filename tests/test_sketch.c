@@ -506,11 +506,7 @@ static void test_light_hostile(const vxt_scene *s) {
  * default, tau survives, and the medium thinned four times at render time
  * (exp(-tau/4)) is right.  Against the closed form, 4000 rays. */
 static void test_dense_inside(void) {
-    vxt_scene *s = NULL;
-    double c[3] = {0.5, 0.5, 0.5};
-    CHECK_RC(vxt_scene_create(NULL, &s), VXT_OK);
-    vxt_scene_add_sphere(s, c, 0.45, 18.0);
-    vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+    vxt_scene *s = test_dense_scene();
     vxt_source src;
     vxt_source_from_scene(s, &src);
     double thin[2], dT[2], big[2];

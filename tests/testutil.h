@@ -109,6 +109,18 @@ static inline vxt_scene *test_cloud_scene(void) {
     return s;
 }
 
+/* A dense medium whose chords reach tau 16: a sphere (radius 0.45, density 18)
+ * and a Gaussian (sigma 0.1, density 2) at the centre of the unit box (the
+ * pairs-scales vector; where a coding that caps tau shows). */
+static inline vxt_scene *test_dense_scene(void) {
+    vxt_scene *s = NULL;
+    double c[3] = {0.5, 0.5, 0.5};
+    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
+    vxt_scene_add_sphere(s, c, 0.45, 18.0);
+    vxt_scene_add_gaussian(s, c, 0.1, 2.0);
+    return s;
+}
+
 /* The vectors' transform-box scene: a Gaussian and a sphere in the
  * non-cubic box [-1, 2] x [0, 1] x [0, 0.5]. */
 static inline vxt_scene *test_box_scene(void) {
