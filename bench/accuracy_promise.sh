@@ -46,7 +46,9 @@ row() {
     printf '| %s | %s | %s | %s B | %s | %s | %s | %.0f s%s |\n' "$label" "$E" "$cells" "$s1" "$pi" "$pv" "$ok" \
       "$(python3 -c "print($t1 - $t0)")" "$before"
   else
-    printf '| %s | %s | no grid: %s |||||%s|\n' "$label" "$E" "$(tail -c 160 "$T/err" | tr '\n|' '  ')" \
+    local why
+    why=$(sed -n 's/.*(\(best estimate [^)]*\)).*/\1/p' "$T/err" | head -n 1)
+    printf '| %s | %s | no grid (%s) | | | | no grid: the bake says so | |%s\n' "$label" "$E" "${why:-see the bake}" \
       "$([ -n "$old" ] && echo ' | |')"
   fi
 }
