@@ -27,7 +27,7 @@ if [ -x "$gpu" ]; then
       --compare "$out/cloud.vxt" || echo "no OpenGL 4.5 through EGL here: GPU path not run"
     "$gpu" "$out/cloud-tables.exr" --lines 200000 --compare "$out/cloud.vxt" || true; } 2>&1 | tee "$out/gpu.txt"
 fi
-echo "== error on 100000 random lines through the box"
+echo "== error on 100000 IUR lines, 100000 view rays and 100000 rays from inside"
 "$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
 "$vxt" eval "$out/cloud-face.vxt" --reference "$scene" --rays 100000 | head -3 | tee -a "$out/eval.txt"
 "$vxt" info "$out/cloud.vxt" > "$out/info.txt"
@@ -47,7 +47,7 @@ paste "$out/t10.txt" "$out/t100.txt" | awk '{ d = $2 - $4; s += d * d; if (d < 0
 cat "$out/stream.txt"
 echo "== an accuracy instead of a resolution: the baker picks the cells for p99 |dT| <= 1/512"
 "$vxt" bake "$scene" -o "$out/cloud-auto.vxt" --max-error 0.001953125 2>&1 | tee "$out/auto.txt"
-"$vxt" eval "$out/cloud-auto.vxt" --reference "$scene" --rays 100000 | head -4 | tee -a "$out/auto.txt"
+"$vxt" eval "$out/cloud-auto.vxt" --reference "$scene" --rays 100000 | sed -n '1,3p;/view rays/,+2p' | tee -a "$out/auto.txt"
 data="$here/../shared/data/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr"
 if [ -f "$data" ]; then
   echo "== the Disney cloud (../shared/data, --scale 0.05): face pairs and per-face tables, bake, render, error"
