@@ -1,5 +1,5 @@
-/* Chunk decoding (format-spec 5-6): leader, CRC, inflate, then the codec --
- * shared by the whole-file reader, the stream and the lazy cache. */
+/* Chunk decoding (format-spec 5-6): leader, CRC, inflate, then the codec
+ * (codec.h) -- shared by the whole-file reader, the stream and the lazy cache. */
 #include "codec.h"
 #include "profile.h"
 #include "reader.h"
@@ -29,77 +29,6 @@ static vxt_result inflate_exact(reader *R, const uint8_t *in, size_t n, uint8_t 
     FAIL_IF(rc == Z_STREAM_END || rc == Z_BUF_ERROR, VXT_ERR_INFLATE,
             "chunk %zu: inflates to %zu bytes, raw_size says %zu", ci, got, want);
     return FAIL(VXT_ERR_INFLATE, "chunk %zu: zlib error %d", ci, rc);
-}
-
-/* Codec 2 payload: quantum, budget and metric, then one quadtree per cell. */
-static vxt_result decode_quadtree_chunk(reader *R, vxt_texture *t, const uint8_t *raw, size_t n,
-                                        const vxt_chunk_info *c, size_t ci, float *dst, size_t row_cells,
-                                        vxt__qt_scratch *sc) {
-    double quantum = vxt__rdf64(raw), tol = vxt__rdf64(raw + 8);
-    uint32_t metric = vxt__rd32(raw + 16);
-    int opacity = c->codec == VXT__CODEC_QT_OPACITY;
-    FAIL_IF(!(quantum > 0) || quantum > 1e30 || !(tol >= 0) || !isfinite(tol) || metric > VXT_ERROR_SCALES,
-            VXT_ERR_CORRUPT, "chunk %zu: quadtree header (quantum %g, max_error %g, metric %u) invalid", ci,
-            quantum, tol, metric);
-    FAIL_IF(opacity && metric == VXT_ERROR_TAU, VXT_ERR_CORRUPT,
-            "chunk %zu: codec 3 (opacity) with metric 1: expected 0 or 2 (transmittance)", ci);
-    if (t->max_error == 0) {
-        t->max_error = tol;
-        t->error_metric = (vxt_error_metric)metric;
-    } else if (t->max_error != tol || t->error_metric != (vxt_error_metric)metric) {
-        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: quadtree budget differs from the first chunk's", ci);
-    }
-    const vxt__level *L = &t->lv[c->level];
-    size_t per_cell = L->per_cell[c->face];
-    const uint8_t *p = raw + 24, *end = raw + n;
-    vxt__qt_chunk_begin(sc);
-    for (uint32_t k = 0; k < c->nk; k++)
-        for (uint32_t j = 0; j < c->nj; j++) {
-            float *out = dst + ((size_t)k * row_cells + j) * per_cell;
-            vxt_result r = vxt__qt_decode_cell(&p, end, L->na, quantum,
-                                               opacity ? (vxt_error_metric)metric : VXT_ERROR_TAU, sc, out);
-            FAIL_IF(r != VXT_OK, r, "chunk %zu (level %u face %u) cell (%u,%u): quadtree stream %s", ci,
-                    c->level, c->face, c->j0 + j, c->k0 + k,
-                    r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
-            for (size_t s = 0; s < per_cell; s++)
-                FAIL_IF(!isfinite(out[s]), VXT_ERR_CORRUPT,
-                        "chunk %zu (level %u face %u) cell (%u,%u): value not finite", ci, c->level, c->face,
-                        c->j0 + j, c->k0 + k);
-        }
-    FAIL_IF(p != end, VXT_ERR_CORRUPT, "chunk %zu: %zu bytes after the last quadtree", ci, (size_t)(end - p));
-    return VXT_OK;
-}
-
-static vxt_result decode_quant_chunk(reader *R, vxt_texture *t, const vxt_chunk_info *c, size_t ci,
-                                     vxt__chunk_scratch *cs, float *dst, size_t row_cells, size_t per_cell,
-                                     size_t rsize) {
-    vxt__quant_head h;
-    vxt_result r = vxt__quant_header(cs->raw, rsize, (size_t)c->nj * c->nk * per_cell, &h);
-    FAIL_IF(r != VXT_OK || h.entropy != (c->codec == VXT__CODEC_QUANT_RC), VXT_ERR_CORRUPT,
-            "chunk %zu (level %u face %u): codec %u header (quantum, max_error, metric, word size, "
-            "predictor, entropy coder) invalid or raw_size %zu does not fit it",
-            ci, c->level, c->face, c->codec, rsize);
-    if (t->max_error == 0) {
-        t->max_error = h.max_error;
-        t->error_metric = (vxt_error_metric)h.metric;
-    } else if (t->max_error != h.max_error || t->error_metric != (vxt_error_metric)h.metric) {
-        return FAIL(VXT_ERR_CORRUPT, "chunk %zu: codec 4 budget differs from the first chunk's", ci);
-    }
-    size_t need = vxt__quant_scratch_words(&h, c->nj, c->nk, per_cell);
-    if (need > cs->quant_cap) {
-        uint32_t *n = vxt__realloc(R->a, cs->quant, need * sizeof *n);
-        FAIL_IF(!n, VXT_ERR_NOMEM, "out of memory for chunk %zu", ci);
-        cs->quant = n;
-        cs->quant_cap = need;
-    }
-    vxt__tile_out o = {dst, row_cells, per_cell, c->nj, c->nk};
-    r = vxt__quant_decode(cs->raw, rsize, &h, &o, &t->lv[c->level].runs[c->face], cs->quant, R->a);
-    FAIL_IF(r == VXT_ERR_CORRUPT, r,
-            "chunk %zu (level %u face %u): range-coded stream ends early, runs on or holds an "
-            "impossible value",
-            ci, c->level, c->face);
-    FAIL_IF(r != VXT_OK, r, "out of memory decoding chunk %zu", ci);
-    return VXT_OK;
 }
 
 void vxt__chunk_scratch_free(const vxt_allocator *a, vxt__chunk_scratch *cs) {
@@ -140,7 +69,6 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
                              size_t row_cells, vxt__chunk_scratch *cs) {
     const vxt_chunk_info *c = vxt__chunk(t, ci);
     const vxt__level *L = &t->lv[c->level];
-    size_t w = vxt__sample_size(t->type), per_cell = L->per_cell[c->face];
     const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
     vxt_result r = VXT_OK;
@@ -152,48 +80,15 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
             "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x", ci, c->level, c->face,
             c->j0, c->k0, got, c->crc);
     VXT__FORWARD(grow_scratch(R, cs, rsize, "chunk", ci));
+    const vxt__codec *C = vxt__codec_find(c->codec); /* known: the index was checked */
     uint8_t *stage = c->filter ? cs->filt : cs->raw;
-    if (c->codec != VXT__CODEC_NONE && c->codec != VXT__CODEC_QUANT_RC) /* codec 5 is its own entropy coder */
+    if (C->inflate)
         r = inflate_exact(R, payload, csize, stage, rsize, ci);
     else
         memcpy(stage, payload, rsize);
     if (r != VXT_OK) return r;
-    if (c->codec == VXT__CODEC_QUADTREE || c->codec == VXT__CODEC_QT_OPACITY) {
-        if (cs->qt_n != L->na) {
-            vxt__qt_scratch_free(&cs->qt);
-            memset(&cs->qt, 0, sizeof cs->qt);
-            cs->qt_n = 0;
-            FAIL_IF(vxt__qt_scratch_init(&cs->qt, L->na, R->a) != VXT_OK, VXT_ERR_NOMEM,
-                    "out of memory for quadtree decoding");
-            cs->qt_n = L->na;
-        }
-        return decode_quadtree_chunk(R, t, cs->raw, rsize, c, ci, dst, row_cells, &cs->qt);
-    }
-    if (c->codec == VXT__CODEC_QUANT || c->codec == VXT__CODEC_QUANT_RC)
-        return decode_quant_chunk(R, t, c, ci, cs, dst, row_cells, per_cell, rsize);
-    if (c->filter) vxt__filter_decode(cs->filt, cs->raw, (size_t)c->nj * c->nk, per_cell, w);
-    const uint8_t *q = cs->raw;
-    for (uint32_t k = 0; k < c->nk; k++)
-        for (uint32_t j = 0; j < c->nj; j++) {
-            float *out = dst + ((size_t)k * row_cells + j) * per_cell;
-            for (size_t s = 0; s < per_cell; s++, q += w) {
-                float v;
-                if (w == 2) {
-                    v = vxt__f16_to_f32(vxt__rd16(q));
-                } else {
-                    uint32_t u = vxt__rd32(q);
-                    memcpy(&v, &u, 4);
-                }
-                /* a face-pair run has no direction grid (na = 0): name the value by its index */
-                FAIL_IF(!(v >= 0) || !isfinite(v), VXT_ERR_CORRUPT,
-                        "level %u face %u cell (%u,%u) sample (%zu,%zu): %g is not a finite optical "
-                        "depth >= 0",
-                        c->level, c->face, c->j0 + j, c->k0 + k, L->na ? s % L->na : s, L->na ? s / L->na : 0,
-                        (double)v);
-                out[s] = v;
-            }
-        }
-    return VXT_OK;
+    vxt__codec_decode d = {R, t, c, ci, rsize, L->per_cell[c->face], row_cells, cs, dst};
+    return C->decode(&d);
 }
 
 vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,

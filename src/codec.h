@@ -1,55 +1,86 @@
-/* Chunk codecs beyond plain zlib: what the writer's encoders and the readers'
- * decoders share (format-spec 6). */
+/* The chunk codec seam (format-spec 5, 6), in the manner of OpenEXRCore: each
+ * codec is one file (codec_flat.c, codec_quadtree.c, codec_quant.c) defining
+ * a vxt__codec -- its index-entry rules, its decoder and its encoder -- and
+ * one line in codec.c's registry.  The container's reader and writer reach a
+ * codec only through here. */
 #ifndef VXT_CODEC_H
 #define VXT_CODEC_H
 
 #include "internal.h"
 
-/* What an encoder codes: `cells` spatial samples of `per_cell` values each,
- * in tile order, handed out by `cell`. */
-typedef struct vxt__codec_job {
-    const vxt_allocator *a;
-    size_t cells, per_cell, nj; /* nj: spatial samples per tile row */
-    const float *(*cell)(void *user, size_t c);
-    void *user;
-    double max_error;
-    vxt_error_metric metric;
-    const vxt__run_layout *layout;
-    int predictor; /* section 6.4: 0-7 bit 0 exit rows, bit 1 planar over entry nodes, bit 2 exit columns;
-                      8-10 coarse to fine over the exit grid; 11-16 over the tile's four axes */
-} vxt__codec_job;
+struct vxt__reader;
+struct vxt__chunk_scratch;
+struct vxt__qt_scratch;
 
-/* Where a decoder puts a tile: rows of row_cells spatial samples of per_cell values. */
-typedef struct vxt__tile_out {
-    float *dst;
-    size_t row_cells, per_cell;
-    uint32_t nj, nk;
-} vxt__tile_out;
+/* An index entry as the codec's rules see it (container_blocks.c). */
+typedef struct vxt__codec_entry {
+    struct vxt__reader *R; /* errors go to its diag */
+    const vxt_texture *t;
+    const vxt__level *L;
+    uint32_t index, codec, filter;
+    uint64_t raw_size, cells; /* spatial samples in the tile */
+    size_t per_cell;
+    uint64_t tile_raw_max; /* the largest flat tile the reader accepts */
+    int direction_tables;  /* the kind stores per-face direction tables (quadtree codecs need them) */
+} vxt__codec_entry;
 
-/* Codec 4's stream header. */
-typedef struct vxt__quant_head {
-    double quantum, max_error;
-    uint32_t metric;
-    int word, predictor;
-    int entropy; /* 0 byte planes (codec 4, zlib around them), 1 range-coded (codec 5) */
-} vxt__quant_head;
+/* A chunk to decode: its payload, once inflated if the codec says so, is the
+ * raw_size bytes at cs->raw -- at cs->filt for an entry with filter 1 (the
+ * flat codecs undo it into cs->raw); both hold raw_size bytes. */
+typedef struct vxt__codec_decode {
+    struct vxt__reader *R;
+    vxt_texture *t; /* quantized codecs record the file's budget on it */
+    const vxt_chunk_info *c;
+    size_t index, raw_size, per_cell, row_cells;
+    struct vxt__chunk_scratch *cs;
+    float *dst; /* the tile's first spatial sample, rows of row_cells samples */
+} vxt__codec_decode;
 
-/* Codec 5 (codec_quant.c): append the stream (header and range-coded
- * residuals) to out.  libvxt reads codec 4 and writes codec 5. */
-vxt_result vxt__quant_encode(const vxt__codec_job *job, vxt__buf *out, vxt_diag *diag);
-/* Check a raw codec 4 stream of n bytes holding `values` words: VXT_OK,
- * VXT_ERR_TRUNCATED or VXT_ERR_CORRUPT. */
-vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__quant_head *h);
-/* The words of scratch vxt__quant_decode needs for a tile of nj x nk cells. */
-size_t vxt__quant_scratch_words(const vxt__quant_head *h, size_t nj, size_t nk, size_t per);
-/* Decode a checked stream of raw_n bytes; scratch holds
- * vxt__quant_scratch_words words.  VXT_ERR_NOMEM, or VXT_ERR_CORRUPT for a range-coded stream that is
- * damaged (runs out, runs on, or codes an impossible value). */
-vxt_result vxt__quant_decode(const uint8_t *raw, size_t raw_n, const vxt__quant_head *h,
-                             const vxt__tile_out *o, const vxt__run_layout *lay, uint32_t *scratch,
-                             const vxt_allocator *a);
-/* The run layout of face f at level l, whatever the table kind. */
-/* A stored step count as optical depth under the metric's value map (valuemap.h). */
-float vxt__quant_tau(uint64_t k, double quantum, vxt_error_metric m);
+/* A tile to encode, and the writer's scratch for it (raw and filt hold a
+ * flat tile; qt is grown by the quadtree codec to the level's direction count). */
+typedef struct vxt__codec_encode {
+    const vxt_texture *t;
+    uint32_t level, face, j0, k0, nj, nk;
+    uint8_t *raw, *filt;
+    struct vxt__qt_scratch *qt;
+    uint32_t *qt_n;
+} vxt__codec_encode;
+
+/* What an encoder hands back: the stored payload (the caller frees it), its
+ * sizes, CRC-32, codec and filter. */
+typedef struct vxt__coded {
+    uint8_t *data;
+    size_t size, raw_size;
+    uint32_t crc, codec, filter;
+} vxt__coded;
+
+typedef struct vxt__codec {
+    uint32_t id;
+    const char *name; /* in messages: "zlib", "quadtree", ... */
+    int inflate;      /* the stored payload is a zlib stream of raw_size bytes */
+    int parallel;     /* the writer codes its chunks on all cores (they code independently)
+                         and gives its encoder no scratch (raw, filt, qt NULL) */
+    vxt_result (*check)(const vxt__codec_entry *e);
+    vxt_result (*decode)(const vxt__codec_decode *d);
+    /* NULL for a codec libvxt reads but no longer writes */
+    vxt_result (*encode)(const vxt__codec_encode *e, vxt__coded *out, vxt_diag *diag);
+} vxt__codec;
+
+/* The codec with this id, NULL if none. */
+const vxt__codec *vxt__codec_find(uint32_t id);
+/* "0 (none), 1 (zlib), ... or 5 (...)": the codecs a reader knows, for messages. */
+void vxt__codec_list(char *buf, size_t n);
+/* codec_common.c.  Rules every codec shares: filter 1 only where allowed, binary32 samples
+ * where needed. */
+vxt_result vxt__codec_check_common(const vxt__codec_entry *e, int filter_ok, int needs_f32);
+/* The CRC-32 of out's payload, and out's stored size = raw_size (a codec that
+ * stores its stream as coded). */
+void vxt__coded_seal(vxt__coded *out);
+/* zlib-compress src (out->raw_size bytes) into out at `level`. */
+vxt_result vxt__coded_deflate(const vxt_texture *t, vxt__coded *out, const uint8_t *src, int level,
+                              vxt_diag *diag);
+
+extern const vxt__codec vxt__codec_none, vxt__codec_zlib, vxt__codec_quadtree, vxt__codec_qt_opacity,
+    vxt__codec_quant, vxt__codec_quant_rc;
 
 #endif

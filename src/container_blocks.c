@@ -203,44 +203,28 @@ static vxt_result parse_meta(reader *R, vxt_texture *t, const uint8_t *p, uint64
 }
 
 /* An index entry's codec, filter and raw size against its tile of `cells`
- * spatial samples. */
+ * spatial samples: the codec's own rules (codec.h). */
 static vxt_result check_entry_codec(reader *R, const vxt_texture *t, const vxt__level *L, uint32_t ci,
                                     uint32_t codec, uint32_t filter, uint64_t rsize, uint64_t cells,
                                     size_t per_cell, uint64_t tile_raw_max) {
-    size_t w = vxt__sample_size(t->type);
-    uint64_t values = cells * per_cell, expect_raw = values * w;
-    /* a quadtree stream's size varies; bound it by the most a tree can hold */
-    uint64_t qt_max = 24 + cells * (40 + 11 * (uint64_t)per_cell);
-    int qt = codec == VXT__CODEC_QUADTREE || codec == VXT__CODEC_QT_OPACITY,
-        quant = codec == VXT__CODEC_QUANT || codec == VXT__CODEC_QUANT_RC;
-    FAIL_IF(codec > VXT__CODEC_QUANT_RC, VXT_ERR_UNSUPPORTED,
-            "INDX[%u].codec = %u: expected 0 (none), 1 (zlib), 2 (quadtree), 3 (quadtree, opacity), "
-            "4 (quantized) or 5 (quantized, range-coded)",
-            ci, codec);
-    FAIL_IF(filter > VXT__FILTER_CELL_DELTA || ((qt || quant) && filter != VXT__FILTER_NONE),
-            VXT_ERR_UNSUPPORTED, "INDX[%u].filter = %u: expected 0 or 1 (0 with codecs 2 to 5)", ci, filter);
-    FAIL_IF((qt || quant) && t->type != VXT_SAMPLE_F32, VXT_ERR_CORRUPT,
-            "INDX[%u].codec = %u needs CHAN[0].sample_type 1 (f32)", ci, codec);
-    FAIL_IF(qt && (vxt__kind_of(t)->budget_codec != VXT__CODEC_QUADTREE || vxt__qt_levels(L->na) < 0),
-            VXT_ERR_CORRUPT, "INDX[%u].codec = %u: quadtree tables need 2^L + 1 angles, not %u", ci, codec,
-            L->na);
-    if (codec == VXT__CODEC_QUANT_RC) {
-        /* a range-coded value costs at most 33 length bits and 31 more: 8 bytes */
-        FAIL_IF(rsize < 24 + 5 || rsize > 24 + 5 + 8 * values, VXT_ERR_CORRUPT,
-                "INDX[%u].raw_size = %llu: codec 5 needs 29 .. %llu", ci, (unsigned long long)rsize,
-                (unsigned long long)(29 + 8 * values));
-        return VXT_OK;
+    const vxt__codec *C = vxt__codec_find(codec);
+    if (!C) {
+        char known[256];
+        vxt__codec_list(known, sizeof known);
+        return FAIL(VXT_ERR_UNSUPPORTED, "INDX[%u].codec = %u: expected %s", ci, codec, known);
     }
-    if (quant) {
-        FAIL_IF(rsize != 24 + 2 * values && rsize != 24 + 4 * values, VXT_ERR_CORRUPT,
-                "INDX[%u].raw_size = %llu: codec 4 needs 24 + %llu x 2 or x 4", ci, (unsigned long long)rsize,
-                (unsigned long long)values);
-        return VXT_OK;
-    }
-    FAIL_IF(qt ? (rsize < 24 || rsize > qt_max) : (rsize != expect_raw || rsize > tile_raw_max),
-            VXT_ERR_CORRUPT, "INDX[%u].raw_size = %llu: expected %s%llu", ci, (unsigned long long)rsize,
-            qt ? "24 .. " : "", (unsigned long long)(qt ? qt_max : expect_raw));
-    return VXT_OK;
+    vxt__codec_entry e = {R,
+                          t,
+                          L,
+                          ci,
+                          codec,
+                          filter,
+                          rsize,
+                          cells,
+                          per_cell,
+                          tile_raw_max,
+                          vxt__kind_of(t)->budget_codec == VXT__CODEC_QUADTREE};
+    return C->check(&e);
 }
 
 /* Where an index entry (INDX or prof, `what`) puts its chunk: right after the
@@ -306,8 +290,8 @@ static vxt_result check_index(reader *R, vxt_texture *t, const uint8_t *idx, uin
                                 decoded > R->opt.max_decoded_bytes,
                             VXT_ERR_LIMIT, "INDX[%u]: tile decodes to more than max_decoded_bytes %llu", ci,
                             (unsigned long long)R->opt.max_decoded_bytes);
-                    FAIL_IF((codec == VXT__CODEC_NONE || codec == VXT__CODEC_QUANT_RC) && csize != rsize,
-                            VXT_ERR_CORRUPT, "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
+                    FAIL_IF(!vxt__codec_find(codec)->inflate && csize != rsize, VXT_ERR_CORRUPT,
+                            "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
                             (unsigned long long)csize);
                     t->store->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
                                                             codec,       filter,      off, csize, rsize, crc};

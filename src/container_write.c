@@ -56,153 +56,31 @@ typedef struct chunk {
     uint32_t crc;
 } chunk;
 
-/* level 9 for quadtree streams (small, and 4 % smaller than at 6); 6 for flat
- * tables, where 9 costs far more time than it saves */
-static vxt_result compress_chunk(const vxt_texture *t, chunk *c, const uint8_t *src, int level,
-                                 vxt_diag *diag) {
-    uLongf bound = compressBound((uLong)c->raw_size);
-    c->data = vxt__malloc(t->ap, bound);
-    VXT__FAIL_IF(!c->data, diag, VXT_ERR_NOMEM, "out of memory compressing a chunk");
-    VXT__FAIL_IF(compress2(c->data, &bound, src, (uLong)c->raw_size, level) != Z_OK, diag, VXT_ERR_NOMEM,
-                 "zlib compress2 failed");
-    c->size = bound;
-    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
-    return VXT_OK;
+/* The codec of t's table chunks: its kind's budget codec with an error
+ * budget, else zlib. */
+static const vxt__codec *codec_for(const vxt_texture *t) {
+    return vxt__codec_find(t->max_error > 0 ? vxt__kind_of(t)->budget_codec : VXT__CODEC_ZLIB);
 }
 
-/* Codec 2: a 24-byte stream header (quantum, budget, metric), then each cell's
- * quadtree (quadtree.c), all zlib-compressed. */
-static vxt_result encode_quadtree_chunk(const vxt_texture *t, chunk *c, vxt__qt_scratch *sc, vxt_diag *diag) {
-    const vxt__level *L = &t->lv[c->level];
-    size_t per_cell = L->per_cell[c->face];
-    uint8_t *care = vxt__malloc(t->ap, per_cell);
-    VXT__FAIL_IF(!care, diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
-    vxt__care_mask(t, (int)c->level, (int)c->face, care);
-    vxt__qt_budget bud = {t->error_metric, t->max_error, t->max_error * 1.5, care,
-                          t->error_metric != VXT_ERROR_TAU};
-    vxt__buf out = {NULL, 0, 0, t->ap, 0};
-    uint8_t head[24];
-    vxt__wrf64(head, bud.quantum);
-    vxt__wrf64(head + 8, bud.tol);
-    vxt__wr32(head + 16, (uint32_t)bud.metric);
-    vxt__wr32(head + 20, 0);
-    vxt__buf_put(&out, head, sizeof head);
-    vxt__qt_chunk_begin(sc);
-    c->codec = t->error_metric != VXT_ERROR_TAU ? VXT__CODEC_QT_OPACITY : VXT__CODEC_QUADTREE;
-    c->filter = VXT__FILTER_NONE;
-    vxt_result r = VXT_OK;
-    for (uint32_t k = c->k0; k < c->k0 + c->nk && r == VXT_OK; k++)
-        for (uint32_t j = c->j0; j < c->j0 + c->nj && r == VXT_OK; j++) {
-            const float *src = L->tab[c->face] + ((size_t)k * L->grid[c->face][0] + j) * per_cell;
-            r = vxt__qt_encode_cell(src, L->na, &bud, sc, &out, NULL);
-            if (r == VXT_ERR_LIMIT)
-                r = vxt__fail(diag, r, "max_error %g is too small for optical depths up to %g", t->max_error,
-                              (double)src[0]);
-            else if (r != VXT_OK)
-                r = vxt__fail(diag, r, "quadtree coding failed (face %u cell %u,%u)", c->face, j, k);
-        }
-    if (r == VXT_OK && out.failed)
-        r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory coding a quadtree chunk");
-    if (r == VXT_OK) {
-        c->raw_size = out.len;
-        r = compress_chunk(t, c, out.p, 9, diag);
-    }
-    vxt__free(t->ap, out.p);
-    vxt__free(t->ap, care);
+/* Chunk c through codec C (codec.h), into c whatever the outcome (the owner
+ * frees c->data). */
+static vxt_result encode_one(const vxt__codec *C, const vxt__codec_encode *job, chunk *c, vxt_diag *diag) {
+    vxt__coded out = {NULL, 0, 0, 0, C->id, VXT__FILTER_NONE};
+    vxt_result r = C->encode(job, &out, diag);
+    c->data = out.data;
+    c->size = out.size;
+    c->raw_size = out.raw_size;
+    c->crc = out.crc;
+    c->codec = out.codec;
+    c->filter = out.filter;
     return r;
 }
 
-typedef struct tile_src {
-    const vxt__level *L;
-    const chunk *c;
-} tile_src;
-
-static const float *tile_cell(void *user, size_t i) {
-    const tile_src *ts = user;
-    const chunk *c = ts->c;
-    uint32_t j = c->j0 + (uint32_t)(i % c->nj), k = c->k0 + (uint32_t)(i / c->nj);
-    return ts->L->tab[c->face] + ((size_t)k * ts->L->grid[c->face][0] + j) * ts->L->per_cell[c->face];
-}
-
-/* The codec 5 stream of one predictor into c (stored as is: it is its own
- * entropy coder), with its CRC. */
-static vxt_result quant_try(const vxt_texture *t, chunk *c, vxt__codec_job *job, int predictor,
-                            vxt_diag *diag) {
-    vxt__buf out = {NULL, 0, 0, t->ap, 0};
-    job->predictor = predictor;
-    vxt_result r = vxt__quant_encode(job, &out, diag);
-    if (r != VXT_OK) {
-        vxt__free(t->ap, out.p);
-        return r;
-    }
-    c->data = out.p;
-    c->raw_size = c->size = out.len;
-    c->crc = (uint32_t)crc32(0L, c->data, (uInt)c->size);
-    return VXT_OK;
-}
-
-/* Codec 5: the residuals of codec 4's predictors range-coded; the encoder
- * keeps whichever predictor codes smallest.  Measured (demo cloud n = 20,
- * E = 0.001 / Disney cloud n = 32, E = 0.005): codec 4 with its best predictor
- * 946 544 / 2 147 074 bytes, codec 5 713 582 / 1 736 100; predictor 9 (coarse
- * to fine) wins on smooth media, 3 (entry planar, exit rows) where the node
- * grid does not resolve the voxels; 10-16 (version 1.4) are smaller again
- * (format-spec 6.4).  libvxt writes no codec 4 any more (its readers still
- * read it). */
-static vxt_result encode_quant_chunk(const vxt_texture *t, chunk *c, vxt_diag *diag) {
-    static const int all[] = {9, 3, 7, 10, 11, 12, 13, 14, 15, 16};
-    const int only[] = {t->quant_only - 1}, *tries = t->quant_only > 0 ? only : all;
-    size_t count = t->quant_only > 0 ? 1 : sizeof all / sizeof *all;
-    const vxt__level *L = &t->lv[c->level];
-    tile_src ts = {L, c};
-    vxt__codec_job job = {t->ap,        (size_t)c->nj * c->nk, L->per_cell[c->face], c->nj, tile_cell, &ts,
-                          t->max_error, t->error_metric,       &L->runs[c->face],    0};
-    c->filter = VXT__FILTER_NONE;
-    vxt_result r = VXT_OK;
-    for (size_t i = 0; i < count && r == VXT_OK; i++) {
-        chunk trial = *c;
-        trial.data = NULL;
-        r = quant_try(t, &trial, &job, tries[i], diag);
-        if (r == VXT_OK && (!c->data || trial.size < c->size)) {
-            vxt__free(t->ap, c->data);
-            *c = trial;
-        } else {
-            vxt__free(t->ap, trial.data);
-        }
-    }
-    c->codec = VXT__CODEC_QUANT_RC;
-    return r;
-}
-
-static vxt_result encode_chunk(const vxt_texture *t, chunk *c, uint8_t *raw, uint8_t *filt, vxt_diag *diag) {
-    const vxt__level *L = &t->lv[c->level];
-    size_t per_cell = L->per_cell[c->face], w = vxt__sample_size(t->type);
-    size_t cells = (size_t)c->nj * c->nk;
-    /* samples no lookup reads are written as 0: zlib makes them nearly free */
-    uint8_t *care = vxt__malloc(t->ap, per_cell);
-    VXT__FAIL_IF(!care, diag, VXT_ERR_NOMEM, "out of memory writing a chunk");
-    vxt__care_mask(t, (int)c->level, (int)c->face, care);
-    uint8_t *q = raw;
-    for (uint32_t k = c->k0; k < c->k0 + c->nk; k++)
-        for (uint32_t j = c->j0; j < c->j0 + c->nj; j++) {
-            const float *src = L->tab[c->face] + ((size_t)k * L->grid[c->face][0] + j) * per_cell;
-            for (size_t s = 0; s < per_cell; s++, q += w) {
-                float v = care[s] ? src[s] : 0.0f;
-                if (w == 2) {
-                    vxt__wr16(q, vxt__f32_to_f16(v));
-                } else {
-                    uint32_t u;
-                    memcpy(&u, &v, 4);
-                    vxt__wr32(q, u);
-                }
-            }
-        }
-    vxt__free(t->ap, care);
-    c->codec = VXT__CODEC_ZLIB;
-    c->filter = VXT__FILTER_CELL_DELTA;
-    c->raw_size = cells * per_cell * w;
-    vxt__filter_encode(raw, filt, cells, per_cell, w);
-    return compress_chunk(t, c, filt, 6, diag);
+/* The encode job of chunk c, with the writer's scratch (none for a parallel codec). */
+static vxt__codec_encode job_of(const vxt_texture *t, const chunk *c, uint8_t *raw, uint8_t *filt,
+                                vxt__qt_scratch *qt, uint32_t *qt_n) {
+    vxt__codec_encode e = {t, c->level, c->face, c->j0, c->k0, c->nj, c->nk, raw, filt, qt, qt_n};
+    return e;
 }
 
 /* Level 0's depth profiles, one chunk per tile after every table chunk,
@@ -258,33 +136,35 @@ static vxt_result encode_profiles(const vxt_texture *t, chunk *ch, vxt_diag *dia
     return r;
 }
 
-/* Codec 5 chunks on every online core: each tries up to ten predictors, so
- * coding costs about what baking does.  Chunks code independently, so the
+/* A parallel codec's chunks on every online core (codec 5: each tries up to
+ * ten predictors, so coding costs about what baking does).  Chunks code independently, so the
  * bytes do not depend on the threads; a failure reports the first failing
  * chunk's diagnostic. */
-typedef struct quant_pool {
+typedef struct code_pool {
     const vxt_texture *t;
+    const vxt__codec *C;
     chunk *ch;
     size_t n;
     atomic_size_t next;
     atomic_int failed;
-} quant_pool;
+} code_pool;
 
-typedef struct quant_worker {
-    quant_pool *pool;
+typedef struct code_worker {
+    code_pool *pool;
     size_t failed_at; /* SIZE_MAX: none */
     vxt_result r;
     vxt_diag diag;
     pthread_t tid;
-} quant_worker;
+} code_worker;
 
-static void *quant_work(void *arg) {
-    quant_worker *w = arg;
-    quant_pool *p = w->pool;
+static void *code_work(void *arg) {
+    code_worker *w = arg;
+    code_pool *p = w->pool;
     while (!atomic_load(&p->failed)) {
         size_t i = atomic_fetch_add(&p->next, 1);
         if (i >= p->n) break;
-        vxt_result r = encode_quant_chunk(p->t, &p->ch[i], &w->diag);
+        vxt__codec_encode job = job_of(p->t, &p->ch[i], NULL, NULL, NULL, NULL);
+        vxt_result r = encode_one(p->C, &job, &p->ch[i], &w->diag);
         if (r != VXT_OK) {
             w->r = r;
             w->failed_at = i;
@@ -294,18 +174,19 @@ static void *quant_work(void *arg) {
     return NULL;
 }
 
-static vxt_result encode_quant_chunks(const vxt_texture *t, chunk *ch, size_t n, vxt_diag *diag) {
+static vxt_result encode_parallel(const vxt_texture *t, const vxt__codec *C, chunk *ch, size_t n,
+                                  vxt_diag *diag) {
     enum { MOST = 16 };
-    quant_pool pool = {t, ch, n, 0, 0};
-    quant_worker w[MOST];
+    code_pool pool = {t, C, ch, n, 0, 0};
+    code_worker w[MOST];
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     int threads = cores < 1 ? 1 : cores > MOST ? MOST : (int)cores, started = 1;
     if ((size_t)threads > n) threads = n ? (int)n : 1;
     for (int i = 0; i < threads; i++)
-        w[i] = (quant_worker){&pool, SIZE_MAX, VXT_OK, {VXT_OK, ""}, 0};
+        w[i] = (code_worker){&pool, SIZE_MAX, VXT_OK, {VXT_OK, ""}, 0};
     for (; started < threads; started++) /* if none starts, this thread codes them all */
-        if (pthread_create(&w[started].tid, NULL, quant_work, &w[started]) != 0) break;
-    quant_work(&w[0]);
+        if (pthread_create(&w[started].tid, NULL, code_work, &w[started]) != 0) break;
+    code_work(&w[0]);
     for (int i = 1; i < started; i++)
         pthread_join(w[i].tid, NULL);
     int first = -1;
@@ -317,31 +198,24 @@ static vxt_result encode_quant_chunks(const vxt_texture *t, chunk *ch, size_t n,
 }
 
 /* Every chunk of every level in the progressive order (coarsest level first,
- * so any prefix holds whole levels), encoded and compressed. */
+ * so any prefix holds whole levels), encoded through the texture's codec: in
+ * order here, or on all cores after the loop for a parallel codec. */
 static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
+    const vxt__codec *C = codec_for(t);
     uint32_t tc = t->tile_cells;
     size_t most = 0; /* values per spatial sample, the largest face (level 0 holds the most) */
     for (int f = 0; f < VXT_FACES; f++)
         if (t->lv[0].per_cell[f] > most) most = t->lv[0].per_cell[f];
     size_t tile_bytes = (size_t)tc * tc * most * vxt__sample_size(t->type);
-    uint8_t *raw = vxt__malloc(t->ap, tile_bytes), *filt = vxt__malloc(t->ap, tile_bytes);
-    int quant = t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC;
-    int quadtree = t->max_error > 0 && !quant;
-    vxt__qt_scratch sc;
-    memset(&sc, 0, sizeof sc);
-    vxt_result r = raw && filt ? VXT_OK : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    uint8_t *raw = C->parallel ? NULL : vxt__malloc(t->ap, tile_bytes);
+    uint8_t *filt = C->parallel ? NULL : vxt__malloc(t->ap, tile_bytes);
+    vxt__qt_scratch qt;
+    uint32_t qt_n = 0;
+    memset(&qt, 0, sizeof qt);
+    vxt_result r = C->parallel || (raw && filt) ? VXT_OK : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
     size_t ci = 0;
     for (int l = t->level_count - 1; l >= 0 && r == VXT_OK; l--) {
         const vxt__level *L = &t->lv[l];
-        if (quadtree) {
-            vxt__qt_scratch_free(&sc);
-            memset(&sc, 0, sizeof sc);
-            if (vxt__qt_scratch_init(&sc, L->na, t->ap) != VXT_OK) {
-                r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "quadtree tables need 2^L + 1 angles, not %u",
-                              L->na);
-                break;
-            }
-        }
         for (int f = 0; f < VXT_FACES && r == VXT_OK; f++) {
             uint32_t J = L->grid[f][0], K = L->grid[f][1];
             for (uint32_t k0 = 0; k0 < K && r == VXT_OK; k0 += tc)
@@ -353,16 +227,17 @@ static vxt_result encode_all(const vxt_texture *t, chunk *ch, vxt_diag *diag) {
                     c->k0 = k0;
                     c->nj = J - j0 < tc ? J - j0 : tc;
                     c->nk = K - k0 < tc ? K - k0 : tc;
-                    if (!quant)
-                        r = quadtree ? encode_quadtree_chunk(t, c, &sc, diag)
-                                     : encode_chunk(t, c, raw, filt, diag);
+                    if (!C->parallel) {
+                        vxt__codec_encode job = job_of(t, c, raw, filt, &qt, &qt_n);
+                        r = encode_one(C, &job, c, diag);
+                    }
                 }
         }
     }
     vxt__free(t->ap, raw);
     vxt__free(t->ap, filt);
-    vxt__qt_scratch_free(&sc);
-    if (r == VXT_OK && quant) r = encode_quant_chunks(t, ch, ci, diag);
+    vxt__qt_scratch_free(&qt);
+    if (r == VXT_OK && C->parallel) r = encode_parallel(t, C, ch, ci, diag);
     return r;
 }
 
