@@ -148,7 +148,7 @@ if(VXT_BUILD_TOOL)
     list(APPEND VXT_TOOL_FORMATS png)
   endif()
   message(STATUS "vxt tool image formats: ${VXT_TOOL_FORMATS} (of exr png)")
-  add_executable(vxt_tool tools/vxt.c tools/args.c tools/cmd_bake.c tools/cmd_info.c tools/cmd_trace.c
+  add_executable(vxt_tool tools/vxt.c tools/usage.c tools/args.c tools/cmd_bake.c tools/cmd_info.c tools/cmd_trace.c
     tools/cmd_render.c tools/cmd_eval.c tools/cmd_export.c tools/cmd_merge.c tools/stats.c)
   target_compile_options(vxt_tool PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_tool PRIVATE vxt_static vxt_images m)

@@ -1,5 +1,5 @@
 /* Allocator hooks, diagnostics and result strings. */
-#include "internal.h"
+#include "alloc.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 /* Internal declarations, by subsystem: alloc.h (allocation, buffers,
  * diagnostics), bytes.h (checked arithmetic, byte order, binary16),
- * texture.h (the texture, its geometry and levels), container.h (the
+ * model.h (the texture, its geometry and levels), container.h (the
  * container's constants).  Files include this for all of them. */
 #ifndef VXT_INTERNAL_H
 #define VXT_INTERNAL_H
@@ -8,6 +8,6 @@
 #include "alloc.h"
 #include "bytes.h"
 #include "container.h"
-#include "texture.h"
+#include "model.h"
 
 #endif

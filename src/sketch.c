@@ -3,7 +3,7 @@
 #include "sketch.h"
 
 #include "bytes.h"
-#include "texture.h"
+#include "model.h"
 
 #include <math.h>
 #include <string.h>

@@ -1,7 +1,7 @@
 /* Reader state: what a texture read from a file carries beside its model — the
  * file's chunk index, a stream's readiness flags, a lazy texture's chunk cache
  * and what opening read.  The reader creates it (store.c); a baked texture has
- * none.  Lookups reach it only through vxt__cell (texture.h). */
+ * none.  Lookups reach it only through vxt__cell (model.h). */
 #ifndef VXT_STORE_H
 #define VXT_STORE_H
 

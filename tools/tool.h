@@ -14,7 +14,8 @@
 
 extern const char *const prog;
 
-/* Print one subcommand's usage (vxt help VERB, vxt VERB --help). */
+/* Print the whole usage, or one subcommand's (vxt help VERB, vxt VERB --help). */
+void tool_usage(FILE *f);
 void tool_usage_of(const char *verb, FILE *f);
 /* Print "vxt: <fmt with arg>" and the hint to run vxt help; exit 2. */
 void die_usage(const char *fmt, const char *arg);

@@ -1,4 +1,4 @@
-/* The vxt tool: dispatch to the subcommands (cmd_*.c) and the help text. */
+/* The vxt tool: dispatch to the subcommands (cmd_*.c; the help text is usage.c). */
 #include "tool.h"
 
 #include <errno.h>
@@ -10,72 +10,9 @@
 #include <time.h>
 #include <unistd.h>
 
-static const char usage_text[] =
-    "vxt %s: volumetric textures (optical depth on the faces of a box)\n\n"
-    "usage:\n"
-    "  vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs]\n"
-    "           [--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N]\n"
-    "           [--box x0 y0 z0 x1 y1 z1]\n"
-    "           [--max-error E | --max-tau-error E]  (tables coded within E at every sample; without\n"
-    "            --cells/--angles the baker picks the resolution: p99 error <= E on held-out lines)\n"
-    "           [--error-metric scales|transmittance|tau]  (what --max-error bounds at a sample:\n"
-    "            default scales, |d exp(-k tau)| for every k in [1/4, 4], which keeps tau where T is\n"
-    "            small; transmittance caps tau near -ln(E/2))\n"
-    "           [--auto-rays N] [--auto-check-rays N]  (held-out lines for that choice's\n"
-    "           search, default 3000, and its check, default 30000)\n"
-    "           [--lines-once]  (per-face tables: each line at one end only, 60-70 percent of the bytes)\n"
-    "           [--levels N]  (levels of detail, 0 = default pyramid, 1 = finest only)\n"
-    "           [--quiet] [volume flags]\n"
-    "           [--part I/N]  (part I of N, 0-based, written as a part file: bake each, then vxt merge)\n"
-    "  vxt info FILE [--json] [--chunks]\n"
-    "  vxt verify FILE...\n"
-    "  vxt trace FILE [--hit] [--lazy] [--footprint WIDTH SPREAD] [--rays RAYS]\n"
-    "           rays (ox oy oz dx dy dz a line) from RAYS or stdin; --lazy reads only the chunks needed\n"
-    "  vxt trace - --rays RAYS [--partial] [--hit]   the texture streamed from stdin (a pipe)\n"
-    "  vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z]\n"
-    "           [--up x y z] [--fov DEG] [--footprint | --level L] [--reference SCENE|VOLUME\n"
-    "           [--reference-spp N]] [volume flags]\n"
-    "  vxt eval FILE --reference SCENE|VOLUME [--rays N] [--seed S] [--json] [volume flags]\n"
-    "  vxt export FILE -o TABLES.exr [--level L|all] [--float] [--json SIDECAR]\n"
-    "           the decoded tables as GPU texture layers (half float unless --float), the geometry in\n"
-    "           vxt* EXR attributes and a JSON sidecar (default TABLES.json)\n"
-    "  vxt merge PART.vxtp... -o OUT.vxt [--quiet]\n"
-    "           the parts of one bake into the file the whole bake writes, bit for bit\n"
-    "  vxt help | --version\n\n"
-    "SCENE is text, one item a line ('#' comments):\n"
-    "  box xmin ymin zmin xmax ymax zmax\n"
-    "  gaussian cx cy cz sigma density\n"
-    "  sphere cx cy cz radius density\n"
-    "  noise cx cy cz rx ry rz density octaves seed   (procedural cloud)\n"
-    "VOLUME is a NRRD (.nhdr, .nrrd), a raw file (.raw, with --dims and --type) or an\n"
-    "OpenVDB float grid (.vdb, --grid NAME; when built with OpenVDB).\n"
-    "volume flags: --scale S  --filter trilinear|nearest  --dims X Y Z  --type u8|u16|i16|f32\n"
-    "  --endian little|big  --spacing x y z  --origin x y z  --transfer v:e,v:e,...  --grid NAME\n";
-
-static void usage(FILE *f) {
-    fprintf(f, usage_text, VXT_VERSION_STRING);
-}
-
-void tool_usage_of(const char *verb, FILE *f) {
-    /* the command's lines of the usage: from "  vxt VERB" to the next command */
-    char head[32];
-    snprintf(head, sizeof head, "  vxt %s ", verb);
-    const char *p = strstr(usage_text, head);
-    if (!p) {
-        usage(f);
-        return;
-    }
-    const char *end = strstr(p + 1, "\n  vxt ");
-    while (end && !strncmp(end + 1, head, strlen(head))) /* more forms of the same command */
-        end = strstr(end + 1, "\n  vxt ");
-    const char *tail = strstr(usage_text, "SCENE is text");
-    fprintf(f, "usage:\n%.*s\n\n", (int)(end ? end - p : (long)strlen(p)), p);
-    if (tail && (strstr(head, "bake") || strstr(head, "render") || strstr(head, "eval"))) fputs(tail, f);
-}
-
 int main(int argc, char **argv) {
     if (argc < 2) {
-        usage(stderr);
+        tool_usage(stderr);
         return EXIT_USAGE;
     }
     const char *cmd = argv[1];
@@ -93,7 +30,7 @@ int main(int argc, char **argv) {
         if (argc > 2)
             tool_usage_of(argv[2], stdout);
         else
-            usage(stdout);
+            tool_usage(stdout);
         return 0;
     }
     if (!strcmp(cmd, "--version")) {
@@ -101,6 +38,6 @@ int main(int argc, char **argv) {
         return 0;
     }
     fprintf(stderr, "%s: unknown command '%s'\n", prog, cmd);
-    usage(stderr);
+    tool_usage(stderr);
     return EXIT_USAGE;
 }

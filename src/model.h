@@ -1,7 +1,10 @@
-/* The texture: box geometry (faces.c), levels, the model, a handle on its reader state and the cell accessor
- * (store.c), and what the baker, levels builder and lines-once rule share. */
-#ifndef VXT_TEXTURE_H
-#define VXT_TEXTURE_H
+/* The in-memory model of a texture -- struct vxt_texture; its public calls are
+ * texture.c: box geometry (faces.c), levels, a handle on its reader state and
+ * the cell accessor (store.c), and what the baker, levels builder and
+ * lines-once rule share.  Low in the include order (internal.h holds it), so
+ * it includes nothing of the library above alloc.h and bytes.h. */
+#ifndef VXT_MODEL_H
+#define VXT_MODEL_H
 
 #include "alloc.h"
 #include "bytes.h"
