@@ -9,6 +9,7 @@
  * budgets, written, read back and measured on a second, independent set of
  * lines; the smallest file that meets the target wins.  Every measure is on two
  * sets, IUR lines and view rays (random.c), and takes the worse p99. */
+#include "heldout.h"
 #include "kind.h"
 #include "light.h"
 #include "profile.h"
@@ -31,76 +32,6 @@
 #define AUTO_NEAR_PAIRS 1.0
 #define AUTO_MAX_TRIED  160
 #define AUTO_BAKES      3
-
-/* The check passes a p99 at most E (1 - AUTO_CHECK_SD * AUTO_P99_SD * sqrt(30000 / n))
- * from n lines a set: measured, the p99 |dT| of 30000 IUR lines varies by
- * 2.1 % (one standard deviation over 12 seeds, the demo cloud's 1/512 file),
- * and 2.5 of them keep a pass from being luck that 100 000 fresh lines undo. */
-#define AUTO_P99_SD   0.021
-#define AUTO_CHECK_SD 2.5
-/* Line sets every estimate and check measures: IUR lines, view rays. */
-#define AUTO_SETS 2
-
-typedef struct line {
-    double o[3], d[3], tau;
-} line;
-
-/* The largest p99 a check of n lines a set passes for target E. */
-static double check_target(double E, int n) {
-    double f = 1 - AUTO_CHECK_SD * AUTO_P99_SD * sqrt(30000.0 / n);
-    return E * (f > 0.5 ? f : 0.5);
-}
-
-/* Held-out lines with their exact optical depth, the same for every run: n
- * IUR lines, then n view rays (random.c: the distributions vxt eval measures
- * on). */
-static void make_lines(const vxt_source *src, line *L, int n, uint64_t seed) {
-    for (int i = 0; i < AUTO_SETS * n; i++) {
-        double *d = L[i].d, *o = L[i].o, t0, t1;
-        if (i < n)
-            vxt_random_line(&seed, src->box_min, src->box_max, o, d);
-        else
-            vxt_random_view_ray(&seed, src->box_min, src->box_max, o, d);
-        L[i].tau = vxt__clip_box(src->box_min, src->box_max, o, d, &t0, &t1) && t1 > t0
-                       ? vxt_source_integrate(src, o, d, t0, t1)
-                       : 0;
-        if (!(L[i].tau >= 0)) L[i].tau = 0;
-    }
-}
-
-/* Held-out segments with their exact optical depth: n between uniform
- * points of the box (o = a, d = b - a; bench/segments.c measures the same
- * distribution), then n rays from inside -- from a uniform point along a
- * uniform direction to where it leaves the box, as a segment: what a file with
- * depth profiles or a sketch answers besides whole lines. */
-static void make_segments(const vxt_source *src, line *L, int n, uint64_t seed) {
-    for (int i = 0; i < AUTO_SETS * n; i++) {
-        double len = 0, u[3] = {0, 0, 0}, t0, t1;
-        for (int k = 0; k < 3; k++) {
-            double w = src->box_max[k] - src->box_min[k];
-            L[i].o[k] = src->box_min[k] + w * vxt_random_uniform(&seed);
-            L[i].d[k] = src->box_min[k] + w * vxt_random_uniform(&seed) - L[i].o[k];
-        }
-        if (i >= n) { /* a ray from inside: the direction's chord to the exit */
-            double z = 2 * vxt_random_uniform(&seed) - 1, phi = 6.283185307179586 * vxt_random_uniform(&seed);
-            double r = sqrt(1 - z * z), dir[3] = {r * cos(phi), r * sin(phi), z};
-            double out = vxt__clip_box(src->box_min, src->box_max, L[i].o, dir, &t0, &t1) ? t1 : 0;
-            for (int k = 0; k < 3; k++)
-                L[i].d[k] = out * dir[k];
-        }
-        for (int k = 0; k < 3; k++)
-            len += L[i].d[k] * L[i].d[k];
-        len = sqrt(len);
-        for (int k = 0; k < 3 && len > 0; k++)
-            u[k] = L[i].d[k] / len;
-        L[i].tau = len > 0 ? vxt_source_integrate(src, L[i].o, u, 0, len) : 0;
-        if (!(L[i].tau >= 0)) L[i].tau = 0;
-    }
-}
-
-static double line_error(vxt_error_metric m, double got, double want) {
-    return m == VXT_ERROR_TAU ? fabs(got - want) : fabs(exp(-got) - exp(-want));
-}
 
 /* ---- the estimate: a configuration's lookups from exactly integrated taps ---- */
 
@@ -128,32 +59,9 @@ static void *estimate_range(void *arg) {
                 if (taps[q].w != 0) tau += taps[q].w * (float)K->tap_value(t, J->ctx, J->src, e.f, &taps[q]);
             if (tau < 0) tau = 0; /* as the cubic lookup clamps */
         }
-        J->err[i] = line_error(J->metric, tau, J->lines[i].tau);
+        J->err[i] = vxt__line_error(J->metric, tau, J->lines[i].tau);
     }
     return NULL;
-}
-
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double p99_of(double *e, int n) {
-    qsort(e, (size_t)n, sizeof *e, cmp_double);
-    int i = (int)ceil(0.99 * n) - 1;
-    return e[i < 0 ? 0 : i];
-}
-
-/* The worse p99 of `sets` sets of n errors each (sorted in place); p[s]
- * gets each set's when p is not NULL. */
-static double worst_p99(double *e, int n, int sets, double *p) {
-    double w = 0;
-    for (int s = 0; s < sets; s++) {
-        double x = p99_of(e + (size_t)s * n, n);
-        if (p) p[s] = x;
-        w = x > w ? x : w;
-    }
-    return w;
 }
 
 static int threads_of(const vxt_bake_options *o) {
@@ -196,7 +104,7 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
         pthread_join(tid[i], NULL);
     K->bake_end(t, ctx);
     vxt_texture_free(t);
-    return worst_p99(err, n, AUTO_SETS, NULL);
+    return vxt__worst_p99(err, n, AUTO_SETS, NULL);
 }
 
 /* Level-0 values of a grid: per-face tables hold angles^2 per node, face
@@ -252,14 +160,14 @@ static vxt_result measure_written(vxt_texture *t, const line *lines, int n, int 
                            lines[i].o[2] + lines[i].d[2]};
             double got = segs ? vxt_trace_segment(back, lines[i].o, b, NULL)
                               : vxt_trace(back, lines[i].o, lines[i].d, NULL);
-            err[i] = line_error(t->error_metric, got, lines[i].tau);
+            err[i] = vxt__line_error(t->error_metric, got, lines[i].tau);
             sum += err[i] * err[i];
             mx = fmax(mx, err[i]);
         }
         w->bytes = size;
         w->max = mx;
         w->rms = sqrt(sum / all);
-        w->p99 = worst_p99(err, n, AUTO_SETS, w->set_p99);
+        w->p99 = vxt__worst_p99(err, n, AUTO_SETS, w->set_p99);
     }
     vxt_texture_free(back);
     vxt__free(t->ap, buf);
@@ -391,7 +299,7 @@ static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, 
         append(C->log, sizeof C->log, "%d/%d E=%.3g: %zu B p99 %.3g; ", cells, angles, budget, w.bytes,
                w.p99);
         *best = fmin(*best, w.p99);
-        if (w.p99 > check_target(E, n)) continue;
+        if (w.p99 > vxt__check_target(E, n)) continue;
         if (!C->t || w.bytes < C->w.bytes) {
             vxt_texture_free(C->t);
             C->t = t;
@@ -429,7 +337,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         if (p < best) best = p, cells = S->ok[i].cells, angles = S->ok[i].angles;
     }
     for (int more = 0; r == VXT_OK && !C->t && more < AUTO_MORE_BAKES && isfinite(best); more++) {
-        int next = (int)ceil(cells * pow(best / check_target(E, n), 1 / 1.5) * 1.05);
+        int next = (int)ceil(cells * pow(best / vxt__check_target(E, n), 1 / 1.5) * 1.05);
         cells = next > cells + 1 ? next : cells + 1;
         if (level0_values(src, opt, cells, angles) > AUTO_MAX_VALUES) break;
         r = bake_grid(src, opt, cells, angles, check, n, err, C, &best, diag);
@@ -438,7 +346,7 @@ static vxt_result bake_and_check(const vxt_source *src, const vxt_bake_options *
         r = vxt__fail(diag, VXT_ERR_LIMIT,
                       "auto resolution: the estimate passed but no written file met p99 <= %g on the check "
                       "lines (%s)",
-                      check_target(E, n), C->log);
+                      vxt__check_target(E, n), C->log);
     return r;
 }
 
@@ -522,9 +430,9 @@ static vxt_result fit_segments(const vxt_source *src, const vxt_bake_options *op
         append(steps, sizeof steps, "%s%d cells E=%.3g: lines p99 %.3g, segments p99 %.3g", step ? "; " : "",
                C->cells, C->budget, C->w.p99, C->seg.p99);
         if (po.sketch_cells > 0 && !po.profiles) append(steps, sizeof steps, " (sketch %d)", po.sketch_cells);
-        if (C->seg.p99 <= check_target(E, n) && C->w.p99 <= check_target(E, n)) break;
+        if (C->seg.p99 <= vxt__check_target(E, n) && C->w.p99 <= vxt__check_target(E, n)) break;
         if (finer_sketch(src, &po, C, E, &finer, &before, &r, diag)) continue;
-        double worst = fmax(C->seg.p99, C->w.p99) / check_target(E, n);
+        double worst = fmax(C->seg.p99, C->w.p99) / vxt__check_target(E, n);
         int next = (int)ceil(C->cells * pow(worst, 1 / 1.5) * 1.05);
         next = next > C->cells + 2 ? next : C->cells + 2;
         if (step - finer + 1 >= AUTO_SEG_STEPS || level0_values(src, opt, next, C->angles) > AUTO_MAX_VALUES)
@@ -549,7 +457,7 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
     snprintf(buf, sizeof buf,
              "p99 %s <= %g on %d held-out IUR lines and %d view rays (checked at %.4g for their sampling "
              "error)",
-             what, opt->max_error, n, n, check_target(opt->max_error, n));
+             what, opt->max_error, n, n, vxt__check_target(opt->max_error, n));
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.target", buf);
     if (!vxt__kind_for(opt->param)->by_direction)
         snprintf(buf, sizeof buf, "%d cells, face pairs, codec 5 budget %g (%zu bytes written)", C->cells,
@@ -598,13 +506,13 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %zu held-out lines",
                       AUTO_SETS * (size_t)nc + most);
     if (r == VXT_OK) {
-        make_lines(src, lines, n, 0x5eed0001u);
-        make_lines(src, check, nc, 0x5eed0002u);
+        vxt__heldout_lines(src, lines, n, 0x5eed0001u);
+        vxt__heldout_lines(src, check, nc, 0x5eed0002u);
         r = search_grids(src, opt, lines, n, err, S, diag);
     }
     if (r == VXT_OK) r = bake_and_check(src, opt, S, check, nc, err, C, diag);
     if (r == VXT_OK && (opt->profiles || opt->sketch_cells > 0)) {
-        make_segments(src, lines, nc, 0x5eed0003u); /* the search's lines are done with */
+        vxt__heldout_segments(src, lines, nc, 0x5eed0003u); /* the search's lines are done with */
         r = fit_segments(src, opt, check, lines, nc, err, C, diag);
     }
     if (r == VXT_OK && opt->light_cells > 0) r = vxt__bake_light(src, C->t, opt, diag);

@@ -60,6 +60,13 @@ vxt_result vxt__read_head(vxt__reader *R, vxt__head *h);
 /* Read and check the blocks and the index (bytes 76 .. data_offset) into a new
  * texture, with its tables allocated unless `lazy`. */
 vxt_result vxt__read_blocks(vxt__reader *R, const vxt__head *h, int lazy, vxt_texture **out);
+/* container_index.c: check the count INDX entries at idx (chunks from
+ * data_off; *chunks_end where the last ends) and the count prof entries at idx
+ * (from off), filling the texture's chunk tables. */
+vxt_result vxt__check_index(vxt__reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
+                            uint64_t data_off, uint64_t data_end, uint64_t *chunks_end);
+vxt_result vxt__check_profiles(vxt__reader *R, vxt_texture *t, const uint8_t *idx, uint32_t count,
+                               uint64_t off, uint64_t data_end);
 /* Check and decode chunk ci (its leader and payload, `bytes` of
  * 32 + stored_size) into dst: the table of its first spatial sample, rows of
  * `row_cells` samples. */
