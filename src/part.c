@@ -1,7 +1,7 @@
-/* Bakes in parts: a deterministic share of a bake's level-0 cells, its part
- * file (format-spec section 12) and the merge that rebuilds the texture
- * vxt_bake would have made, bit for bit (same tables, then the same levels,
- * metadata and writer). */
+/* Bakes in parts: a deterministic share of a bake's level-0 cells and its
+ * part file (format-spec section 12); part_merge.c rebuilds from them the
+ * texture vxt_bake would have made. */
+#include "part.h"
 #include "kind.h"
 #include "profile.h"
 
@@ -20,26 +20,8 @@
 #define PART_PROBES       16
 static const uint8_t PART_MAGIC[8] = {0x89, 'V', 'X', 'T', 'P', 0x0d, 0x0a, 0x1a};
 
-struct vxt_part {
-    vxt_allocator alloc;
-    const vxt_allocator *ap;
-    uint64_t fingerprint;
-    uint32_t index, count;
-    uint64_t cell_begin, cell_end, cell_count, value_count;
-    vxt_bake_options opt; /* the fields a part records (part_options) */
-    double box_min[3], box_max[3];
-    int exact;
-    int has_transform;
-    double transform[12];
-    size_t meta_count, meta_cap;
-    char **meta_key, **meta_val;
-    float *values;
-    vxt__profile *profiles; /* one per value, or NULL: a bake without profiles */
-    double profile_error;
-};
-
 /* ---- the options a part records, in file order ---- */
-static void put_options(uint8_t *p, const vxt_part *P) {
+void vxt__part_put_options(uint8_t *p, const vxt_part *P) {
     const vxt_bake_options *o = &P->opt;
     int32_t v[11] = {o->cells,
                      o->angles,
@@ -60,7 +42,6 @@ static void put_options(uint8_t *p, const vxt_part *P) {
         vxt__wrf64(p + 76 + 8 * i, P->box_max[i]);
     }
 }
-#define OPTION_BYTES 100u
 
 static void get_options(const uint8_t *p, vxt_part *P) {
     vxt_bake_options *o = &P->opt;
@@ -90,8 +71,8 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n) {
 /* The options, the box and the exact optical depth of a few fixed lines: two
  * bakes of different sources (or options) share it only by accident. */
 static uint64_t fingerprint(const vxt_part *P, const vxt_source *src) {
-    uint8_t o[OPTION_BYTES];
-    put_options(o, P);
+    uint8_t o[VXT__PART_OPTION_BYTES];
+    vxt__part_put_options(o, P);
     uint64_t h = fnv(0xcbf29ce484222325ull, o, sizeof o), seed = 0x9a7f1e5d;
     for (int i = 0; i < PART_PROBES; i++) {
         double org[3], d[3], t0, t1, tau = 0;
@@ -125,7 +106,7 @@ static uint64_t split_point(const vxt_texture *t, uint32_t index, uint32_t count
 
 /* A texture of the part's geometry, no tables: what the split, the bake and
  * the merge are computed from. */
-static vxt_result part_geometry(const vxt_part *P, vxt_texture **out, vxt_diag *diag) {
+vxt_result vxt__part_geometry(const vxt_part *P, vxt_texture **out, vxt_diag *diag) {
     vxt_source box;
     memset(&box, 0, sizeof box);
     memcpy(box.box_min, P->box_min, sizeof box.box_min);
@@ -199,7 +180,7 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
     P->index = index;
     P->count = count;
     vxt_texture *t = NULL;
-    vxt_result r = part_geometry(P, &t, diag);
+    vxt_result r = vxt__part_geometry(P, &t, diag);
     if (r == VXT_OK) {
         P->cell_count = vxt__cell_count(t);
         P->cell_begin = split_point(t, index, count);
@@ -277,7 +258,7 @@ static vxt_result header_bytes(const vxt_part *P, vxt__buf *b) {
     vxt__wr64(h + 32, P->cell_begin);
     vxt__wr64(h + 40, P->cell_end);
     vxt__wr64(h + 48, P->value_count);
-    put_options(h + 56, P);
+    vxt__part_put_options(h + 56, P);
     vxt__wr32(h + 156, (uint32_t)P->has_transform);
     for (int i = 0; i < 12; i++)
         vxt__wrf64(h + 160 + 8 * i, P->transform[i]);
@@ -443,7 +424,7 @@ static vxt_result check_geometry(const part_reader *R, vxt_part *P, vxt_diag *di
     VXT__FAIL_IF(6 * cells * cells * per > 17592186044416.0, diag, VXT_ERR_LIMIT,
                  "%s: a bake of %d cells: more than 2^44 values", R->path, P->opt.cells);
     vxt_texture *t = NULL;
-    VXT__FORWARD(part_geometry(P, &t, diag));
+    VXT__FORWARD(vxt__part_geometry(P, &t, diag));
     uint64_t b = split_point(t, P->index, P->count), e = split_point(t, P->index + 1, P->count);
     uint64_t nv = vxt__cell_values_before(t, e) - vxt__cell_values_before(t, b);
     P->cell_count = vxt__cell_count(t);
@@ -544,98 +525,3 @@ vxt_result vxt_part_read_file(const char *path, const vxt_allocator *alloc, vxt_
 }
 
 /* ---- merge ---- */
-/* What differs between two parts that should be of one bake, or NULL. */
-static const char *differs(const vxt_part *a, const vxt_part *b) {
-    uint8_t x[OPTION_BYTES], y[OPTION_BYTES];
-    put_options(x, a);
-    put_options(y, b);
-    if (a->fingerprint != b->fingerprint) return "the source fingerprint";
-    if (memcmp(x, y, sizeof x)) return "the bake options";
-    if (a->count != b->count) return "the part count";
-    if (a->has_transform != b->has_transform || memcmp(a->transform, b->transform, sizeof a->transform))
-        return "the transform";
-    if ((a->profiles != NULL) != (b->profiles != NULL) || a->profile_error != b->profile_error)
-        return "the depth profiles";
-    if (a->meta_count != b->meta_count) return "the metadata";
-    for (size_t i = 0; i < a->meta_count; i++)
-        if (strcmp(a->meta_key[i], b->meta_key[i]) || strcmp(a->meta_val[i], b->meta_val[i]))
-            return "the metadata";
-    return NULL;
-}
-
-/* Each part's cells into the level-0 tables: within a face they are one run. */
-static void place(vxt_texture *t, const vxt_part *P) {
-    uint64_t face_start = 0, done = 0; /* values (and lines) placed */
-    for (int f = 0; f < VXT_FACES; f++) {
-        uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1], per = t->lv[0].per_cell[f];
-        uint64_t b = P->cell_begin > face_start ? P->cell_begin : face_start;
-        uint64_t e = P->cell_end < face_start + n ? P->cell_end : face_start + n;
-        if (b < e) {
-            size_t at = (size_t)((b - face_start) * per), m = (size_t)((e - b) * per);
-            memcpy(t->lv[0].tab[f] + at, P->values + done, m * sizeof(float));
-            if (P->profiles) memcpy(t->prof[f] + at, P->profiles + done, m * sizeof(vxt__profile));
-            done += m;
-        }
-        face_start += n;
-    }
-}
-
-static vxt_result check_set(const vxt_part *const *parts, size_t n, vxt_diag *diag) {
-    const vxt_part *A = parts[0];
-    for (size_t i = 1; i < n; i++) {
-        const char *what = differs(A, parts[i]);
-        VXT__FAIL_IF(what, diag, VXT_ERR_INVALID_ARG,
-                     "part argument %zu (part %u of %u) is not of the bake of argument 1: %s differs", i + 1,
-                     parts[i]->index, parts[i]->count, what);
-    }
-    size_t *seen = vxt__calloc(A->ap, A->count, sizeof *seen);
-    VXT__FAIL_IF(!seen, diag, VXT_ERR_NOMEM, "out of memory");
-    vxt_result r = VXT_OK;
-    for (size_t i = 0; i < n && r == VXT_OK; i++) {
-        uint32_t x = parts[i]->index;
-        if (seen[x])
-            r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "arguments %zu and %zu are both part %u of %u", seen[x],
-                          i + 1, x, A->count);
-        seen[x] = i + 1;
-    }
-    for (uint32_t x = 0; x < A->count && r == VXT_OK; x++)
-        if (!seen[x])
-            r = vxt__fail(diag, VXT_ERR_INVALID_ARG, "part %u of %u is missing (%zu parts given)", x,
-                          A->count, n);
-    vxt__free(A->ap, seen);
-    return r;
-}
-
-vxt_result vxt_merge_parts(const vxt_part *const *parts, size_t n, vxt_texture **out, vxt_diag *diag) {
-    VXT__FAIL_IF(!out || !parts || n == 0, diag, VXT_ERR_INVALID_ARG, "no parts to merge");
-    *out = NULL;
-    for (size_t i = 0; i < n; i++)
-        VXT__FAIL_IF(!parts[i], diag, VXT_ERR_INVALID_ARG, "part argument %zu is NULL", i + 1);
-    VXT__FORWARD(check_set(parts, n, diag));
-    const vxt_part *A = parts[0];
-    vxt_texture *t = NULL;
-    VXT__FORWARD(part_geometry(A, &t, diag));
-    vxt_result r = vxt__texture_alloc_tables(t, diag);
-    if (r == VXT_OK && A->profiles) {
-        r = vxt__profiles_alloc(t, diag);
-        t->profiles = 1;
-        t->profile_error = A->profile_error;
-        t->format_minor = vxt__format_minor(t);
-    }
-    for (size_t i = 0; i < n && r == VXT_OK; i++)
-        place(t, parts[i]);
-    if (r == VXT_OK) r = vxt__build_levels(t, A->opt.levels, diag);
-    if (r == VXT_OK) r = vxt__bake_meta(t, &A->opt, A->exact, diag);
-    vxt_result m = VXT_OK; /* what the caller set on the parts after baking them, in order */
-    for (size_t i = 0; i < A->meta_count && r == VXT_OK && m == VXT_OK; i++)
-        m = vxt_texture_set_meta(t, A->meta_key[i], A->meta_val[i]);
-    if (r == VXT_OK && m == VXT_OK && A->has_transform) m = vxt_texture_set_transform(t, A->transform);
-    if (r == VXT_OK && m != VXT_OK)
-        r = vxt__fail(diag, m, "merge: metadata or transform: %s", vxt_strerror(m));
-    if (r != VXT_OK) {
-        vxt_texture_free(t);
-        return r;
-    }
-    *out = t;
-    return VXT_OK;
-}
