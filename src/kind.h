@@ -148,8 +148,10 @@ void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb
 double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb,
                        unsigned *flags);
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
- * two faces that meet at an edge disagree about its nodes (kind_pairs.c). */
+ * two faces that meet at an edge disagree about its nodes (pairs_geometry.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);
+/* The box axis a face's S (e = 0) or Up (e = 1) runs along, and its sign. */
+void vxt__pairs_face_axis(const vxt_face_info *F, int e, int *axis, int *sign);
 /* The face-pair kernel on level l's tables held as binary16 (pairs_half.c),
  * before the clamp at 0: Catmull-Rom where every axis has four taps, else
  * each tap of nonzero weight. */
@@ -236,5 +238,18 @@ static inline void vxt__axis_cubic_extrap(double f, uint32_t count, vxt__axis *a
         a->w[3] = w2;
     }
 }
+
+/* Face pairs' bake, exact taps and coarse levels (pairs_bake.c): the kind's
+ * bake_begin, bake_cell, bake_end, bake_profiles, tap_value and build_level. */
+vxt_result vxt__pairs_bake_begin(const vxt_texture *t, void **out);
+void vxt__pairs_bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                          uint32_t k, float *out);
+void vxt__pairs_bake_end(const vxt_texture *t, void *ctx);
+void vxt__pairs_bake_profiles(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                              uint32_t k, double eps, const struct vxt__profile *left,
+                              struct vxt__profile *out);
+double vxt__pairs_tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
+                            const vxt__tap *tp);
+vxt_result vxt__pairs_build_level(vxt_texture *t, int l, vxt_diag *diag);
 
 #endif
