@@ -99,8 +99,10 @@ add_test(NAME fuzz_replay_part COMMAND fuzz_replay_part ${PROJECT_SOURCE_DIR}/fu
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_stream COMMAND fuzz_replay_stream ${PROJECT_SOURCE_DIR}/format-spec/vectors
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
-# no call cycles between library files (from the objects' symbol tables)
+# no cycle of calls (library, tool) or includes (src/, tools/): scripts/call_cycles.py
 find_program(VXT_PYTHON3 python3)
 if(VXT_PYTHON3)
   add_test(NAME call_cycles COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/call_cycles.py ${PROJECT_BINARY_DIR})
+  # docs/source.md names every file of src/ and tools/
+  add_test(NAME source_map COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/source_map.py ${PROJECT_SOURCE_DIR})
 endif()
