@@ -97,14 +97,16 @@ static double written_p99(const vxt_texture *t, const vxt_scene *s, int segs, si
     return fmax(e[N / 2 * 99 / 100], e[N / 2 + N / 2 * 99 / 100]);
 }
 
-/* The blob scene baked for p99 |dT| <= 0.04 (searched on 1500 held-out lines,
- * checked on 30000), one level; *o gets the options (NULL texture: the bake failed, said on stderr). */
-static vxt_texture *auto_bake(const vxt_source *src, vxt_param param, int profiles, vxt_bake_options *o) {
+/* A source baked for p99 |dT| <= E (searched on `rays` held-out lines a set,
+ * checked on 30000), one level; *o gets the options (NULL texture: the bake
+ * failed, said on stderr). */
+static vxt_texture *auto_bake_for(const vxt_source *src, vxt_param param, int profiles, double E, int rays,
+                                  vxt_bake_options *o) {
     vxt_bake_options_init(o);
     o->param = param;
-    o->max_error = 0.04;
+    o->max_error = E;
     o->auto_resolution = 1;
-    o->auto_rays = 1500;
+    o->auto_rays = rays;
     o->levels = 1;
     o->threads = 2;
     o->profiles = profiles;
@@ -113,6 +115,11 @@ static vxt_texture *auto_bake(const vxt_source *src, vxt_param param, int profil
     CHECK_RC(vxt_bake(src, o, &t, &d), VXT_OK);
     if (!t) fprintf(stderr, "auto bake%s: %s\n", profiles ? " with profiles" : "", d.message);
     return t;
+}
+
+/* The blob scene's bakes: p99 |dT| <= 0.04. */
+static vxt_texture *auto_bake(const vxt_source *src, vxt_param param, int profiles, vxt_bake_options *o) {
+    return auto_bake_for(src, param, profiles, 0.04, 1500, o);
 }
 
 static void test_meets_target(void) {
@@ -323,13 +330,7 @@ static void test_untuned(void) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.max_error = 0.05;
-    o.auto_resolution = 1;
-    o.levels = 1;
-    o.threads = 2;
-    vxt_texture *t = NULL;
-    CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_OK);
+    vxt_texture *t = auto_bake_for(&src, VXT_PARAM_PAIRS, 0, 0.05, 3000, &o); /* the default search */
     if (t) {
         size_t bytes = 0;
         double p = written_p99(t, s, 0, &bytes);
