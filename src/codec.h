@@ -12,7 +12,7 @@ struct vxt__reader;
 struct vxt__chunk_scratch;
 struct vxt__qt_scratch;
 
-/* An index entry as the codec's rules see it (container_blocks.c). */
+/* An index entry as the codec's rules see it (container_index.c). */
 typedef struct vxt__codec_entry {
     struct vxt__reader *R; /* errors go to its diag */
     const vxt_texture *t;
