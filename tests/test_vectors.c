@@ -4,8 +4,126 @@
 
 #include <dirent.h>
 
+/* What a vector's lines found: counts of each kind checked, mismatches. */
+typedef struct vcheck {
+    const vxt_texture *t;
+    vxt_info in;
+    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, bad;
+    int want_levels, have_interp;
+} vcheck;
+
+static int near_rel(double got, double want) {
+    return fabs(got - want) <= 1e-5 * (1 + want);
+}
+
+/* The object-space point of grid node ix of a grid of n nodes over the box. */
+static void grid_node(const vxt_info *in, const uint32_t n[3], const uint32_t ix[3], double p[3]) {
+    for (int q = 0; q < 3; q++)
+        p[q] = in->box_min[q] + (in->box_max[q] - in->box_min[q]) * ix[q] / (n[q] - 1);
+}
+
+/* Table samples, lookups and traces: 1 if the line was one. */
+static int table_line(vcheck *c, const char *line) {
+    int fc, lv;
+    unsigned j, k, a, b;
+    double v, u, vv, x[6];
+    const vxt_texture *t = c->t;
+    if (sscanf(line, "lsample %d %d %u %u %u %u %lf", &lv, &fc, &j, &k, &a, &b, &v) == 7) {
+        c->lsamples++;
+        c->bad += (double)vxt_sample_at(t, lv, fc, j, k, a, b) != (double)(float)v;
+    } else if (sscanf(line, "trace_level %lf %lf %lf %lf %lf %lf %lf %lf", &u, &x[0], &x[1], &x[2], &x[3],
+                      &x[4], &x[5], &v) == 8) {
+        c->ltraces++;
+        c->bad += !near_rel(vxt_trace_level(t, x, x + 3, u, NULL), v);
+    } else if (sscanf(line, "levels %d", &c->want_levels) == 1) {
+        c->bad += c->want_levels != c->in.level_count;
+    } else if (sscanf(line, "sample %d %u %u %u %u %lf", &fc, &j, &k, &a, &b, &v) == 6) {
+        c->samples++;
+        c->bad += (double)vxt_sample(t, fc, j, k, a, b) != (double)(float)v;
+    } else if (sscanf(line, "lookup %d %lf %lf %lf %lf %lf %lf", &fc, &u, &vv, &x[0], &x[1], &x[2], &v) ==
+               7) {
+        c->lookups++;
+        c->bad += !near_rel(vxt_lookup_dir(t, fc, u, vv, x), v);
+    } else if (sscanf(line, "trace %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
+                      &v) == 7) {
+        c->traces++;
+        c->bad += !near_rel(vxt_trace(t, x, x + 3, NULL), v);
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+/* Segments, the sketch, the light volume, profiles: 1 if the line was one. */
+static int feature_line(vcheck *c, const char *line) {
+    uint32_t ix[3];
+    double v, x[6], p[3];
+    const vxt_info *in = &c->in;
+    if (sscanf(line, "segment %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &v) ==
+        7) {
+        c->segments++;
+        c->bad += !near_rel(vxt_trace_segment(c->t, x, x + 3, NULL), v);
+    } else if (sscanf(line, "sketch %u %u %u %lf", &ix[0], &ix[1], &ix[2], &v) == 4) {
+        c->bad += memcmp(ix, in->sketch_nodes, sizeof ix) || v != in->sketch_scale;
+    } else if (sscanf(line, "snode %u %u %u %lf", &ix[0], &ix[1], &ix[2], &v) == 4) {
+        c->snodes++;
+        if (in->sketch_nodes[0]) grid_node(in, in->sketch_nodes, ix, p);
+        c->bad += !in->sketch_nodes[0] || fabs(vxt_sketch_density(c->t, p) - v) > 1e-6 * (1 + v);
+    } else if (sscanf(line, "light %u %u %u %lf %lf %lf", &ix[0], &ix[1], &ix[2], &x[0], &x[1], &x[2]) == 6) {
+        c->bad += memcmp(ix, in->light_nodes, sizeof ix) || memcmp(x, in->light_dir, sizeof in->light_dir);
+    } else if (sscanf(line, "lnode %u %u %u %lf", &ix[0], &ix[1], &ix[2], &v) == 4) {
+        c->lnodes++;
+        if (in->light_nodes[0]) grid_node(in, in->light_nodes, ix, p);
+        c->bad += !in->light_nodes[0] || fabs(vxt_light_transmittance(c->t, p) - v) > 1e-6;
+    } else if (sscanf(line, "shadow %lf %lf %lf %lf", &x[0], &x[1], &x[2], &v) == 4) {
+        c->shadows++;
+        vxt_hit h;
+        c->bad += !near_rel(vxt_trace(c->t, x, in->light_dir, &h), v) || !(h.flags & VXT_HIT_LIGHT);
+    } else if (sscanf(line, "profiles %u", &ix[0]) == 1) {
+        c->bad += (int)ix[0] != in->profiles || !in->profiles_ready;
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+/* Container parameters and metadata. */
+static void param_line(vcheck *c, const char *line) {
+    int fc;
+    unsigned a, b;
+    char s1[256], s2[512];
+    const vxt_info *in = &c->in;
+    if (sscanf(line, "lines_once %u", &a) == 1) {
+        c->bad += (int)a != in->lines_once;
+    } else if (sscanf(line, "interp %255s", s1) == 1) {
+        c->bad += strcmp(s1, in->interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear") != 0;
+        c->have_interp = 1;
+    } else if (sscanf(line, "param %255s", s1) == 1) {
+        c->bad += strcmp(s1, vxt_param_name(in->param)) != 0;
+    } else if (sscanf(line, "angles %u %u", &a, &b) == 2) {
+        c->bad += a != in->angles[0] || b != in->angles[1];
+    } else if (sscanf(line, "cells %d %u %u", &fc, &a, &b) == 3) {
+        c->bad += fc < 0 || fc > 5 || in->faces[fc].grid[0] != a || in->faces[fc].grid[1] != b;
+    } else if (sscanf(line, "meta %255s %511[^\n]", s1, s2) == 2) {
+        const char *m = vxt_texture_meta(c->t, s1);
+        c->bad += !m || strcmp(m, s2);
+    }
+}
+
+/* A decoded vector passes when nothing mismatched and every kind of line its
+ * features call for was there. */
+static int vector_passes(const vcheck *c) {
+    const vxt_info *in = &c->in;
+    long sketch = (long)in->sketch_nodes[0] * in->sketch_nodes[1] * in->sketch_nodes[2];
+    long light = (long)in->light_nodes[0] * in->light_nodes[1] * in->light_nodes[2];
+    return !c->bad && c->samples && c->lookups && c->traces && c->have_interp &&
+           (c->want_levels <= 1 || (c->lsamples && c->ltraces)) && (!in->profiles || c->segments) &&
+           (!sketch || (c->segments && c->snodes == sketch)) &&
+           (!light || (c->shadows && c->lnodes == light));
+}
+
 static int check_vector(const char *dir, const char *name) {
-    char path[1024], epath[1024];
+    char path[1024], epath[1024], line[1024];
     snprintf(path, sizeof path, "%s/%s.vxt", dir, name);
     snprintf(epath, sizeof epath, "%s/%s.expected", dir, name);
     FILE *f = fopen(epath, "r");
@@ -16,109 +134,30 @@ static int check_vector(const char *dir, const char *name) {
     vxt_texture *t = NULL;
     vxt_diag d;
     vxt_result r = vxt_open_file(path, NULL, &t, &d);
-    char line[1024];
-    long samples = 0, lookups = 0, traces = 0, bad = 0, lsamples = 0, ltraces = 0, segments = 0, snodes = 0,
-         lnodes = 0, shadows = 0;
-    int want_levels = 1, lv;
-    int want_error = -1, have_interp = 0;
-    vxt_info in;
-    if (t) vxt_texture_info(t, &in);
+    vcheck c;
+    memset(&c, 0, sizeof c);
+    c.t = t;
+    c.want_levels = 1;
+    int want_error = -1;
+    if (t) vxt_texture_info(t, &c.in);
     while (fgets(line, sizeof line, f)) {
-        int fc;
-        unsigned j, k, a, b;
-        double v, u, vv, x[6];
-        char s1[256], s2[512];
         if (line[0] == '#') continue;
         if (sscanf(line, "error %d", &want_error) == 1) continue;
-        if (!t) continue;
-        if (sscanf(line, "lsample %d %d %u %u %u %u %lf", &lv, &fc, &j, &k, &a, &b, &v) == 7) {
-            lsamples++;
-            if ((double)vxt_sample_at(t, lv, fc, j, k, a, b) != (double)(float)v) bad++;
-        } else if (sscanf(line, "trace_level %lf %lf %lf %lf %lf %lf %lf %lf", &u, &x[0], &x[1], &x[2], &x[3],
-                          &x[4], &x[5], &v) == 8) {
-            ltraces++;
-            if (fabs(vxt_trace_level(t, x, x + 3, u, NULL) - v) > 1e-5 * (1 + v)) bad++;
-        } else if (sscanf(line, "levels %d", &want_levels) == 1) {
-            if (want_levels != in.level_count) bad++;
-        } else if (sscanf(line, "sample %d %u %u %u %u %lf", &fc, &j, &k, &a, &b, &v) == 6) {
-            samples++;
-            if ((double)vxt_sample(t, fc, j, k, a, b) != (double)(float)v) bad++;
-        } else if (sscanf(line, "lookup %d %lf %lf %lf %lf %lf %lf", &fc, &u, &vv, &x[0], &x[1], &x[2], &v) ==
-                   7) {
-            lookups++;
-            if (fabs(vxt_lookup_dir(t, fc, u, vv, x) - v) > 1e-5 * (1 + v)) bad++;
-        } else if (sscanf(line, "trace %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
-                          &v) == 7) {
-            traces++;
-            if (fabs(vxt_trace(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
-        } else if (sscanf(line, "segment %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
-                          &x[5], &v) == 7) {
-            segments++;
-            if (fabs(vxt_trace_segment(t, x, x + 3, NULL) - v) > 1e-5 * (1 + v)) bad++;
-        } else if (sscanf(line, "sketch %u %u %u %lf", &a, &b, &j, &v) == 4) {
-            if (a != in.sketch_nodes[0] || b != in.sketch_nodes[1] || j != in.sketch_nodes[2] ||
-                v != in.sketch_scale)
-                bad++;
-        } else if (sscanf(line, "snode %u %u %u %lf", &a, &b, &j, &v) == 4) {
-            snodes++;
-            uint32_t ix[3] = {a, b, j};
-            double p[3];
-            for (int q = 0; q < 3; q++)
-                p[q] = in.box_min[q] + (in.box_max[q] - in.box_min[q]) * ix[q] / (in.sketch_nodes[q] - 1);
-            if (!in.sketch_nodes[0] || fabs(vxt_sketch_density(t, p) - v) > 1e-6 * (1 + v)) bad++;
-        } else if (sscanf(line, "light %u %u %u %lf %lf %lf", &a, &b, &j, &x[0], &x[1], &x[2]) == 6) {
-            if (a != in.light_nodes[0] || b != in.light_nodes[1] || j != in.light_nodes[2] ||
-                memcmp(x, in.light_dir, sizeof in.light_dir))
-                bad++;
-        } else if (sscanf(line, "lnode %u %u %u %lf", &a, &b, &j, &v) == 4) {
-            lnodes++;
-            uint32_t ix[3] = {a, b, j};
-            double p[3];
-            for (int q = 0; q < 3; q++)
-                p[q] = in.box_min[q] + (in.box_max[q] - in.box_min[q]) * ix[q] / (in.light_nodes[q] - 1);
-            if (!in.light_nodes[0] || fabs(vxt_light_transmittance(t, p) - v) > 1e-6) bad++;
-        } else if (sscanf(line, "shadow %lf %lf %lf %lf", &x[0], &x[1], &x[2], &v) == 4) {
-            shadows++;
-            vxt_hit h;
-            if (fabs(vxt_trace(t, x, in.light_dir, &h) - v) > 1e-5 * (1 + v) || !(h.flags & VXT_HIT_LIGHT))
-                bad++;
-        } else if (sscanf(line, "profiles %u", &a) == 1) {
-            if ((int)a != in.profiles || !in.profiles_ready) bad++;
-        } else if (sscanf(line, "lines_once %u", &a) == 1) {
-            if ((int)a != in.lines_once) bad++;
-        } else if (sscanf(line, "interp %255s", s1) == 1) {
-            if (strcmp(s1, in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear")) bad++;
-            have_interp = 1;
-        } else if (sscanf(line, "param %255s", s1) == 1) {
-            if (strcmp(s1, vxt_param_name(in.param))) bad++;
-        } else if (sscanf(line, "angles %u %u", &a, &b) == 2) {
-            if (a != in.angles[0] || b != in.angles[1]) bad++;
-        } else if (sscanf(line, "cells %d %u %u", &fc, &j, &k) == 3) {
-            if (fc < 0 || fc > 5 || in.faces[fc].grid[0] != j || in.faces[fc].grid[1] != k) bad++;
-        } else if (sscanf(line, "meta %255s %511[^\n]", s1, s2) == 2) {
-            const char *m = vxt_texture_meta(t, s1);
-            if (!m || strcmp(m, s2)) bad++;
-        }
+        if (t && !table_line(&c, line) && !feature_line(&c, line)) param_line(&c, line);
     }
     fclose(f);
-    int fail = 0;
+    int fail;
     if (want_error >= 0) {
         fail = (int)r != want_error;
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
-        fail = r != VXT_OK || bad || samples == 0 || lookups == 0 || traces == 0 || !have_interp ||
-               (want_levels > 1 && (lsamples == 0 || ltraces == 0)) || (t && in.profiles && segments == 0) ||
-               (t && in.sketch_nodes[0] &&
-                (segments == 0 ||
-                 snodes != (long)in.sketch_nodes[0] * in.sketch_nodes[1] * in.sketch_nodes[2])) ||
-               (t && in.light_nodes[0] &&
-                (shadows == 0 || lnodes != (long)in.light_nodes[0] * in.light_nodes[1] * in.light_nodes[2]));
+        fail = r != VXT_OK || !vector_passes(&c);
         printf(
             "%s: %s, %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
             "segments, %ld shadow rays, %ld mismatches\n",
             name, r == VXT_OK ? "decoded" : d.message,
-            t && in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom" : "bilinear", want_levels, samples, lsamples,
-            lookups, traces, ltraces, segments, shadows, bad);
+            t && c.in.interp == VXT_INTERP_CUBIC ? "Catmull-Rom" : "bilinear", c.want_levels, c.samples,
+            c.lsamples, c.lookups, c.traces, c.ltraces, c.segments, c.shadows, c.bad);
     }
     vxt_texture_free(t);
     return fail;
