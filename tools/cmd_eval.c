@@ -63,6 +63,17 @@ static void by_incidence(const vxt_texture *t, const rayset *s, double bmax[4], 
     }
 }
 
+/* The median of v over the rays through the core (exact tau > OPAQUE_TAU),
+ * counted in s->n_opaque (err is scratch). */
+static double core_median(rayset *s, const double *v) {
+    tool_errstats st;
+    s->n_opaque = 0;
+    for (long i = 0; i < s->n; i++)
+        if (s->te[i] > OPAQUE_TAU) s->err[s->n_opaque++] = v[i];
+    tool_errstats_compute(s->err, (size_t)s->n_opaque, &st);
+    return st.p50;
+}
+
 /* The set's statistics in every measure (err is scratch). */
 static void set_stats(rayset *s) {
     s->tau_mean = s->tau_max = 0;
@@ -81,17 +92,8 @@ static void set_stats(rayset *s) {
         if (s->te[i] > NONEMPTY_TAU) s->err[s->n_nonempty++] = exp(-s->tv[i]) - exp(-s->te[i]);
     memset(&s->nonempty, 0, sizeof s->nonempty);
     if (s->n_nonempty) tool_errstats_compute(s->err, (size_t)s->n_nonempty, &s->nonempty);
-    tool_errstats st;
-    s->n_opaque = 0;
-    for (long i = 0; i < s->n; i++)
-        if (s->te[i] > OPAQUE_TAU) s->err[s->n_opaque++] = s->te[i];
-    tool_errstats_compute(s->err, (size_t)s->n_opaque, &st);
-    s->opaque_exact = st.p50;
-    s->n_opaque = 0;
-    for (long i = 0; i < s->n; i++)
-        if (s->te[i] > OPAQUE_TAU) s->err[s->n_opaque++] = s->tv[i];
-    tool_errstats_compute(s->err, (size_t)s->n_opaque, &st);
-    s->opaque_vxt = st.p50;
+    s->opaque_exact = core_median(s, s->te);
+    s->opaque_vxt = core_median(s, s->tv);
 }
 
 /* Draw the set's object-space rays (seeds 2^32 draws apart: seed 1 is the
