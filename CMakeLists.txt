@@ -38,7 +38,7 @@ endif()
 
 set(VXT_SOURCES
   src/alloc.c src/random.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
-  src/bake_options.c src/bake.c src/autores.c src/heldout.c src/texture.c src/store.c src/lookup.c src/batch.c src/profile.c src/profile_codec.c src/kind_face.c src/kind_pairs.c src/pairs_bake.c src/pairs_geometry.c src/pairs_half.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/container_index.c src/chunk_decode.c
+  src/bake_options.c src/bake.c src/autores.c src/heldout.c src/texture.c src/store.c src/lookup.c src/batch.c src/profile.c src/profile_codec.c src/kind_face.c src/kind_face_rules.c src/kind_pairs.c src/pairs_rules.c src/pairs_bake.c src/pairs_geometry.c src/pairs_half.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/container_index.c src/chunk_decode.c
   src/volume.c src/volume_io.c src/volume_nrrd.c src/quadtree.c src/quant.c src/codec.c src/codec_common.c src/codec_flat.c src/codec_quadtree.c src/codec_quant.c src/valuemap.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c src/export.c src/part.c src/part_merge.c src/part_profiles.c src/grid3.c src/sketch.c src/light.c)
 
 # OpenVDB import is optional: built when the library and headers are found.

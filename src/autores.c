@@ -25,13 +25,9 @@
 /* Largest table the search considers, in level-0 values (512 MiB of float32). */
 #define AUTO_MAX_VALUES (1ull << 27)
 /* Share of the target the resolution may use; the quadtree budget gets the rest. */
-#define AUTO_RES_SHARE  0.7
-#define AUTO_NEAR_SHARE 0.9
-/* face pairs: codec 4's rounding mostly averages out in the 256-tap kernel,
- * so a grid whose estimate is at the target may still pass once written */
-#define AUTO_NEAR_PAIRS 1.0
-#define AUTO_MAX_TRIED  160
-#define AUTO_BAKES      3
+#define AUTO_RES_SHARE 0.7
+#define AUTO_MAX_TRIED 160
+#define AUTO_BAKES     3
 
 /* ---- the estimate: a configuration's lookups from exactly integrated taps ---- */
 
@@ -107,30 +103,26 @@ static double estimate(const vxt_source *src, const vxt_bake_options *base, int 
     return vxt__worst_p99(err, n, AUTO_SETS, NULL);
 }
 
-/* Level-0 values of a grid: per-face tables hold angles^2 per node, face
- * pairs every node of one face against every node of another. */
-static uint64_t level0_values(const vxt_source *src, const vxt_bake_options *o, int cells, int angles) {
-    double longest = 0, e[3];
+/* Level-0 values of a grid (which = 0) or what a coded file of it roughly
+ * costs (which = 1), from the kind: ranking by value count would favour too
+ * few angles, since coded direction tables grow about linearly with them. */
+static uint64_t grid_size(const vxt_source *src, const vxt_bake_options *o, int cells, int angles,
+                          int which) {
+    double longest = 0, c[3], v[2];
     for (int i = 0; i < 3; i++)
         longest = fmax(longest, src->box_max[i] - src->box_min[i]);
-    int pairs = !vxt__kind_for(o->param)->by_direction; /* lines between face nodes */
     for (int i = 0; i < 3; i++) {
-        double c = floor((src->box_max[i] - src->box_min[i]) / (longest / cells) + 0.5);
-        e[i] = (c < 1 ? 1 : c) + (pairs || o->layout == VXT_LAYOUT_NODES ? 1 : 0);
+        c[i] = floor((src->box_max[i] - src->box_min[i]) / (longest / cells) + 0.5);
+        if (c[i] < 1) c[i] = 1;
     }
-    double face[3] = {e[1] * e[2], e[0] * e[2], e[0] * e[1]}, all = 2 * (face[0] + face[1] + face[2]);
-    if (!pairs) return (uint64_t)all * (uint64_t)angles * (uint64_t)angles;
-    double sq = 2 * (face[0] * face[0] + face[1] * face[1] + face[2] * face[2]);
-    return (uint64_t)((all * all - sq) / 2); /* sum over unordered pairs of distinct faces */
+    vxt__kind_for(o->param)->rules->estimate(c, o, angles, &v[0], &v[1]);
+    return (uint64_t)v[which];
 }
-
-/* What a coded file of this resolution roughly costs: direction tables grow
- * about linearly with the angle count (smooth regions stay coarse), not with
- * its square, so ranking by value count would favour too few angles; codec 4
- * costs about the same per value at any n. */
+static uint64_t level0_values(const vxt_source *src, const vxt_bake_options *o, int cells, int angles) {
+    return grid_size(src, o, cells, angles, 0);
+}
 static uint64_t cost_proxy(const vxt_source *src, const vxt_bake_options *o, int cells, int angles) {
-    uint64_t v = level0_values(src, o, cells, angles);
-    return vxt__kind_for(o->param)->by_direction ? v / (uint64_t)angles : v;
+    return grid_size(src, o, cells, angles, 1);
 }
 
 /* ---- the check: what a reader of the written file answers ---- */
@@ -206,19 +198,9 @@ typedef struct search {
  * error is held up by the directions. */
 static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *opt, const line *lines, int n,
                                double *err, search *S, vxt_diag *diag) {
-    static const int angles_list[] = {5, 9, 17, 33, 65, 129}, no_angles[] = {0};
-    /* steps of about 1.2x: a coarser ladder overshoots (at E = 0.01 on the
-     * cloud, 32 -> 48 cells doubled the file) */
-    static const int cells_list[] = {2,  3,  4,  5,  6,  8,  10, 12,  14,  16,  20,  24,  28,
-                                     32, 40, 48, 56, 64, 80, 96, 112, 128, 160, 192, 224, 256};
-    /* face pairs grow as n^4: steps of about 1.05-1.1x in n */
-    static const int pair_cells[] = {2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14,
-                                     15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 26, 28, 30,
-                                     32, 34, 36, 38, 40, 44, 48, 52, 56, 60, 64};
-    int pairs = !vxt__kind_for(opt->param)->by_direction; /* no angles to search */
-    const int *al = pairs ? no_angles : angles_list, *cl = pairs ? pair_cells : cells_list;
-    size_t na = pairs ? 1 : sizeof angles_list / sizeof *angles_list,
-           nc = pairs ? sizeof pair_cells / sizeof *pair_cells : sizeof cells_list / sizeof *cells_list;
+    const vxt__kind_rules *K = vxt__kind_for(opt->param)->rules;
+    const int *al = K->search_angles, *cl = K->search_cells;
+    size_t na = K->search_angles_n, nc = K->search_cells_n;
     const double E = opt->max_error;
     S->best_p99 = INFINITY;
     for (size_t ai = 0; ai < na; ai++) {
@@ -232,14 +214,11 @@ static vxt_result search_grids(const vxt_source *src, const vxt_bake_options *op
             if (p < S->best_p99) S->best_p99 = p, S->best_c = c, S->best_a = a;
             /* a near miss may still pass once written (coding rarely adds its
              * whole budget): the check decides */
-            if (p <= (pairs ? AUTO_NEAR_PAIRS : AUTO_NEAR_SHARE) * E && S->nok < 16)
-                S->ok[S->nok++] = (tried){c, a, p};
+            if (p <= K->search_near * E && S->nok < 16) S->ok[S->nok++] = (tried){c, a, p};
             if (p <= AUTO_RES_SHARE * E) break;
             /* held up by the directions: more cells no longer pay (real volumes
-             * improve slowly but steadily, so only a near-stall stops the walk).
-             * Face pairs have no directions to hold them up and their ladder
-             * steps are small, so they walk on to the largest table. */
-            if (!pairs && p > 0.97 * prev && c >= 16) break;
+             * improve slowly but steadily, so only a near-stall stops the walk) */
+            if (K->search_stalls && p > 0.97 * prev && c >= 16) break;
             prev = p;
         }
     }
@@ -459,12 +438,9 @@ static vxt_result record_choice(const vxt_bake_options *opt, const search *S, co
              "error)",
              what, opt->max_error, n, n, vxt__check_target(opt->max_error, n));
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.target", buf);
-    if (!vxt__kind_for(opt->param)->by_direction)
-        snprintf(buf, sizeof buf, "%d cells, face pairs, codec 5 budget %g (%zu bytes written)", C->cells,
-                 C->budget, C->w.bytes);
-    else
-        snprintf(buf, sizeof buf, "%d cells, %d angles, quadtree budget %g (%zu bytes written)", C->cells,
-                 C->angles, C->budget, C->w.bytes);
+    char grid[96];
+    vxt__kind_for(opt->param)->rules->describe(grid, sizeof grid, C->cells, C->angles);
+    snprintf(buf, sizeof buf, "%s budget %g (%zu bytes written)", grid, C->budget, C->w.bytes);
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:auto.choice", buf);
     snprintf(buf, sizeof buf,
              "p99 %.4g (IUR lines %.4g, view rays %.4g), max %.4g, rms %.4g %s on %d other lines and %d view "

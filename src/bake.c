@@ -160,9 +160,7 @@ vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_b
     t->type = opt->type;
     t->interp = opt->interp;
     t->lines_once = opt->lines_once != 0;
-    /* every direction is stored at both ends of a line unless lines are stored once */
-    t->oblique_exits = vxt__kind_for(opt->param)->by_direction && !t->lines_once;
-    t->lv[0].na = t->lv[0].nb = vxt__kind_for(opt->param)->by_direction ? (uint32_t)opt->angles : 0;
+    vxt__kind_for(opt->param)->rules->bake_setup(t, opt);
     t->tile_cells = (uint32_t)opt->tile_cells;
     t->max_error = opt->max_error;
     t->error_metric = opt->error_metric;
@@ -309,7 +307,7 @@ vxt_result vxt__bake_meta(vxt_texture *t, const vxt_bake_options *opt, int exact
     snprintf(buf, sizeof buf, "%d", opt->cells);
     vxt_result r = vxt_texture_set_meta(t, "vxt:bake.cells", buf);
     snprintf(buf, sizeof buf, "%d", opt->angles);
-    if (r == VXT_OK && vxt__kind_of(t)->by_direction) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf);
+    if (r == VXT_OK && t->lv[0].na) r = vxt_texture_set_meta(t, "vxt:bake.angles", buf); /* directions */
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.integrator", exact ? "exact" : "gauss-legendre-4");
     if (r == VXT_OK) r = vxt_texture_set_meta(t, "vxt:bake.param", vxt_param_name(opt->param));
     if (r == VXT_OK)

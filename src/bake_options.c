@@ -32,18 +32,9 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                      "source box: finite min < max, with a finite size, needed on axis %d", i);
     VXT__FAIL_IF(opt->cells < 1 || opt->cells > 65536, diag, VXT_ERR_INVALID_ARG,
                  "cells = %d: expected 1 .. 65536", opt->cells);
-    if (!vxt__kind_for(opt->param)->by_direction) {
-        /* each line is stored once by construction; coding and coarse levels of
-         * face-pair tables are not written yet */
-        VXT__FAIL_IF(opt->lines_once, diag, VXT_ERR_INVALID_ARG,
-                     "lines_once with face-pair tables: they store each line once already");
-        VXT__FAIL_IF(opt->layout != VXT_LAYOUT_NODES, diag, VXT_ERR_INVALID_ARG,
-                     "face-pair tables sample nodes (layout 0) only");
-    } else if (opt->angles < 2 || opt->angles > 4096)
-        return vxt__fail(diag, VXT_ERR_INVALID_ARG, "angles = %d: expected 2 .. 4096", opt->angles);
-    VXT__FAIL_IF(opt->param != VXT_PARAM_HEMIOCT && opt->param != VXT_PARAM_PAPER &&
-                     opt->param != VXT_PARAM_PAIRS,
-                 diag, VXT_ERR_INVALID_ARG, "param = %d: unknown", (int)opt->param);
+    VXT__FAIL_IF(!vxt__param_known((uint32_t)opt->param), diag, VXT_ERR_INVALID_ARG, "param = %d: unknown",
+                 (int)opt->param);
+    VXT__FORWARD(vxt__kind_for(opt->param)->rules->check_options(opt, diag));
     VXT__FAIL_IF(opt->layout != VXT_LAYOUT_NODES && opt->layout != VXT_LAYOUT_CENTRES, diag,
                  VXT_ERR_INVALID_ARG, "layout = %d: unknown", (int)opt->layout);
     VXT__FAIL_IF(opt->type != VXT_SAMPLE_F32 && opt->type != VXT_SAMPLE_F16, diag, VXT_ERR_INVALID_ARG,
@@ -73,7 +64,7 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  opt->auto_check_rays);
     VXT__FAIL_IF(opt->auto_resolution && !(opt->max_error > 0), diag, VXT_ERR_INVALID_ARG,
                  "auto_resolution needs max_error > 0 (the target)");
-    VXT__FAIL_IF(opt->profiles && opt->param != VXT_PARAM_PAIRS, diag, VXT_ERR_INVALID_ARG,
+    VXT__FAIL_IF(opt->profiles && !vxt__kind_for(opt->param)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
                  "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
                  vxt_param_name(opt->param));
     VXT__FAIL_IF(!(opt->profile_error >= 0) || !isfinite(opt->profile_error), diag, VXT_ERR_INVALID_ARG,

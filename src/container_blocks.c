@@ -43,15 +43,11 @@ static vxt_result parse_texr(reader *R, vxt_texture *t, const uint8_t *p, uint64
     uint32_t param = vxt__rd32(p), na = vxt__rd32(p + 4), nb = vxt__rd32(p + 8);
     uint32_t faces = vxt__rd32(p + 12), levels = vxt__rd32(p + 16), tc = vxt__rd32(p + 20);
     uint32_t interp = vxt__rd32(p + 24), layout = vxt__rd32(p + 28), hasx = vxt__rd32(p + 80);
-    FAIL_IF(param > 2, VXT_ERR_UNSUPPORTED,
+    FAIL_IF(!vxt__param_known(param), VXT_ERR_UNSUPPORTED,
             "TEXR.param = %u: expected 0 (hemi-oct), 1 (paper) or 2 (face pairs)", param);
-    if (!vxt__kind_for(param)->by_direction) {
-        FAIL_IF(na != 0 || nb != 0, VXT_ERR_CORRUPT,
-                "TEXR.angles = %u x %u: face-pair tables (param 2) need 0 x 0", na, nb);
-        FAIL_IF(layout != 0, VXT_ERR_CORRUPT, "TEXR.layout = %u: face-pair tables (param 2) need 0 (nodes)",
-                layout);
-    } else if (na < 2 || nb < 2)
-        return FAIL(VXT_ERR_CORRUPT, "TEXR.angles = %u x %u: expected at least 2", na, nb);
+    char why[160];
+    FAIL_IF(vxt__kind_for((vxt_param)param)->rules->check_texr(na, nb, layout, why, sizeof why),
+            VXT_ERR_CORRUPT, "%s", why);
     FAIL_IF(na > R->opt.max_angles || nb > R->opt.max_angles, VXT_ERR_LIMIT,
             "TEXR.angles = %u x %u exceeds max_angles %u", na, nb, R->opt.max_angles);
     FAIL_IF(na != nb, VXT_ERR_UNSUPPORTED, "TEXR.angles = %u x %u: v1 needs a square grid", na, nb);
@@ -138,10 +134,9 @@ static vxt_result parse_face(reader *R, vxt_texture *t, const uint8_t *p, uint64
         FAIL_IF(!(F->extent[0] > 0) || !(F->extent[1] > 0), VXT_ERR_CORRUPT, "FACE[%d].extent: not positive",
                 f);
     }
-    uint32_t cells[3];
-    FAIL_IF(!vxt__kind_of(t)->by_direction && !vxt__pairs_axis_counts(t, cells), VXT_ERR_CORRUPT,
-            "FACE[].J/K: face-pair tables need faces that meet at an edge to have "
-            "the same node count along it (at least 2)");
+    const vxt__kind_rules *K = vxt__kind_of(t)->rules;
+    char why[160];
+    FAIL_IF(K->check_faces && K->check_faces(t, why, sizeof why), VXT_ERR_CORRUPT, "%s", why);
     return VXT_OK;
 }
 
@@ -214,7 +209,7 @@ static vxt_result check_data_tail(reader *R, vxt_texture *t, const vxt__head *hd
                 (unsigned long long)(hd->file_end - off));
         return VXT_OK;
     }
-    FAIL_IF(t->param != VXT_PARAM_PAIRS, VXT_ERR_CORRUPT,
+    FAIL_IF(!vxt__kind_of(t)->partial, VXT_ERR_CORRUPT,
             "prof: depth profiles belong to face-pair tables (param 2), not param %d", (int)t->param);
     VXT__FORWARD(vxt__check_profiles(R, t, w->prof + VXT__BLOCK_HEAD + 24, w->nprof, off, hd->file_end));
     t->profiles = 1;

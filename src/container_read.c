@@ -86,7 +86,7 @@ static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const
         }
     } else if (r == VXT_OK) {
         (*out)->store->bytes_read = R.bytes_read;
-        if (R.opt.half_tables && (*out)->param == VXT_PARAM_PAIRS) r = vxt_texture_hold_half(*out, diag);
+        if (R.opt.half_tables && vxt__kind_of(*out)->rules->hold_half) r = vxt_texture_hold_half(*out, diag);
         if (r != VXT_OK) {
             vxt_texture_free(*out);
             *out = NULL;

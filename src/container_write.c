@@ -6,6 +6,7 @@
 #include "profile.h"
 #include "quadtree.h"
 #include "sketch.h"
+#include "store.h"
 
 #include <errno.h>
 #include <fcntl.h>

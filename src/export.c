@@ -8,30 +8,6 @@
 #include "kind.h"
 #include "store.h"
 
-static void pair_layers(const vxt__level *L, vxt_export_layout *o) {
-    int p = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        for (int g = f + 1; g < VXT_FACES; g++, p++) {
-            o->layer_faces[p][0] = f;
-            o->layer_faces[p][1] = g;
-            uint32_t h = L->grid[f][0] * L->grid[f][1], w = L->grid[g][0] * L->grid[g][1];
-            if (h > o->height) o->height = h;
-            if (w > o->width) o->width = w;
-        }
-    o->layers = (uint32_t)p;
-}
-
-static void face_layers(const vxt__level *L, vxt_export_layout *o) {
-    for (int f = 0; f < VXT_FACES; f++) {
-        o->layer_faces[f][0] = f;
-        o->layer_faces[f][1] = -1;
-        uint32_t h = L->grid[f][0] * L->grid[f][1];
-        if (h > o->height) o->height = h;
-    }
-    o->width = L->na * L->nb;
-    o->layers = VXT_FACES;
-}
-
 vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layout *out, vxt_diag *diag) {
     VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or layout");
     VXT__FAIL_IF(level < 0 || level >= t->level_count, diag, VXT_ERR_INVALID_ARG,
@@ -43,10 +19,7 @@ vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layo
     out->interp = t->interp;
     for (int p = 0; p < VXT_EXPORT_MAX_LAYERS; p++)
         out->layer_faces[p][0] = out->layer_faces[p][1] = -1;
-    if (vxt__kind_of(t)->by_direction)
-        face_layers(L, out);
-    else
-        pair_layers(L, out);
+    vxt__kind_of(t)->rules->export_layers(L, out);
     for (int f = 0; f < VXT_FACES; f++)
         for (int e = 0; e < 2; e++) {
             out->grid[f][e] = L->grid[f][e];

@@ -229,3 +229,19 @@ int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const dou
     double scratch[3];
     return vxt__entry_at(t, p, dn, o, d, face, uo, vo, scratch);
 }
+
+int vxt__face_line(const vxt_texture *t, int face, double u, double v, const double d[3], double p[3],
+                   double w[3]) {
+    const vxt_face_info *F = &t->faces[face];
+    double l = 0;
+    for (int i = 0; i < 3; i++) {
+        p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
+        w[i] = d[0] * F->S[i] + d[1] * F->Up[i] + (d[2] > 0 ? d[2] : 0) * F->N[i];
+        l += w[i] * w[i];
+    }
+    l = sqrt(l);
+    if (!(l > 0) || !isfinite(l)) return 0;
+    for (int i = 0; i < 3; i++)
+        w[i] /= l;
+    return 1;
+}

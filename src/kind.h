@@ -38,16 +38,16 @@ typedef struct vxt__entry {
 } vxt__entry;
 
 struct vxt__tap;
+struct vxt__kind_rules;
 
 typedef struct vxt__kind {
     const char *name;
     /* The container minor version its files need (format-spec 11: files that
      * 1.1 readers can read stay 1.1 files). */
     int format_minor;
-    /* Non-zero: each spatial sample holds a table over direction samples
-     * (angles along a and b; lines_once, the centres layout and quadtree coding
-     * apply); 0: a table over exit nodes, sized by the spatial grids alone. */
-    int by_direction;
+    /* Non-zero: a ray may be read at its exit end when it leaves more
+     * obliquely than it entered (format-spec 7.3; per-face tables). */
+    int oblique_exits;
     /* The codec an error budget (max_error > 0) writes: VXT__CODEC_QUADTREE
      * (its opacity twin by metric) or VXT__CODEC_QUANT_RC. */
     uint32_t budget_codec;
@@ -58,6 +58,9 @@ typedef struct vxt__kind {
      * leaving at s = t1 (dn: d normalized); e->face, u, v, loc are set. */
     void (*coords)(const vxt_texture *t, const double o[3], const double d[3], const double dn[3], double t0,
                    double t1, vxt__entry *e);
+    /* vxt_lookup_dir: the table coordinates of the line along face-local
+     * direction d from face point (u, v); 0 if d has no inward length. */
+    int (*dir_entry)(const vxt_texture *t, int face, double u, double v, const double d[3], vxt__entry *e);
     /* Chord optical depth at level l from complete, resident tables. */
     float (*lookup)(const vxt_texture *t, int l, const vxt__entry *e);
     /* The same through vxt__cell (streams, lazy reads); 0 if a value is missing. */
@@ -108,11 +111,63 @@ typedef struct vxt__kind {
      * grids and the budget set, the levels not yet laid out). */
     uint32_t (*default_tile)(const vxt_texture *t);
     vxt_result (*build_level)(vxt_texture *t, int l, vxt_diag *diag);
+
+    /* What only the kind knows about options, files and sizes. */
+    const struct vxt__kind_rules *rules;
 } vxt__kind;
+
+/* The kind's answers to the questions the options, the container, the
+ * resolution search, the export and the public samplers ask (kind_face_rules.c,
+ * pairs_rules.c), so that none of them tests which kind a texture holds. */
+typedef struct vxt__kind_rules {
+    /* Bake options the kind refuses (angles, layout, lines_once); VXT_OK or
+     * the failure through diag. */
+    vxt_result (*check_options)(const vxt_bake_options *opt, vxt_diag *diag);
+    /* TEXR's angle counts and layout (format-spec 4.1) as the kind needs
+     * them: 0, or 1 with the reason in msg. */
+    int (*check_texr)(uint32_t na, uint32_t nb, uint32_t layout, char *msg, size_t n);
+    /* The faces' grids, once FACE is read: 0, or 1 with the reason (NULL:
+     * any grids). */
+    int (*check_faces)(const vxt_texture *t, char *msg, size_t n);
+    /* What the kind takes from the options into a bake's geometry: direction
+     * samples, oblique exits. */
+    void (*bake_setup)(vxt_texture *t, const vxt_bake_options *opt);
+    /* Level-0 values of a bake with c[i] spatial cells along box axis i at
+     * `angles` (the options' layout), and a proxy for its coded size. */
+    void (*estimate)(const double c[3], const vxt_bake_options *opt, int angles, double *values,
+                     double *cost);
+    /* The resolution search's ladders (autores.c), and the words that name
+     * a choice in its metadata ("16 cells, face pairs, codec 5"). */
+    const int *search_cells, *search_angles;
+    size_t search_cells_n, search_angles_n;
+    /* an estimate within search_near x the target may still pass once
+     * written; search_stalls: more cells stop paying once the directions
+     * hold the error up */
+    double search_near;
+    int search_stalls;
+    void (*describe)(char *buf, size_t n, int cells, int angles);
+    /* The index in a spatial sample's run of table sample (a, b) of
+     * vxt_sample_at (format-spec 4.2): 0 if out of range. */
+    int (*sample_index)(const vxt__level *L, int face, uint32_t a, uint32_t b, size_t *s);
+    /* Where vxt_sample_line's line from node (ja, ka) of face fa to node
+     * (jb, kb) of face fb is stored: vxt_sample_at's face, j, k and a (b 0);
+     * 0 if out of range (NULL: the kind stores no lines by their ends). */
+    int (*line_sample)(const vxt__level *L, int fa, uint32_t ja, uint32_t ka, int fb, uint32_t jb,
+                       uint32_t kb, int *face, uint32_t *j, uint32_t *k, uint32_t *a);
+    /* The export's layers (which faces each holds) and image size. */
+    void (*export_layers)(const vxt__level *L, vxt_export_layout *o);
+    /* Hold resident complete tables as binary16 (NULL: the kind cannot). */
+    vxt_result (*hold_half)(vxt_texture *t, vxt_diag *diag);
+} vxt__kind_rules;
 
 extern const vxt__kind vxt__kind_face;  /* hemi-oct and paper direction tables (kind_face.c) */
 extern const vxt__kind vxt__kind_pairs; /* face-pair tables over lines (kind_pairs.c) */
+extern const vxt__kind_rules vxt__face_rules, vxt__pairs_rules;
 
+/* A TEXR.param / vxt_param value that names a kind. */
+static inline int vxt__param_known(uint32_t p) {
+    return p <= VXT_PARAM_PAIRS;
+}
 static inline const vxt__kind *vxt__kind_for(vxt_param p) {
     return p == VXT_PARAM_PAIRS ? &vxt__kind_pairs : &vxt__kind_face;
 }
@@ -147,6 +202,19 @@ void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb
  * uniform density; VXT_HIT_ESTIMATE). */
 double vxt__chord_part(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb,
                        unsigned *flags);
+/* A per-face table's coordinates: face point (u, v), direction sample
+ * (fa, fb) of level 0. */
+static inline void vxt__face_entry(int face, double u, double v, double fa, double fb, vxt__entry *e) {
+    e->f = face;
+    e->g = -1;
+    e->have_axes = 0;
+    e->x[0] = u;
+    e->x[1] = v;
+    e->x[2] = fa;
+    e->x[3] = fb;
+}
+/* vxt_texture_hold_half for face pairs (pairs_half.c). */
+vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag);
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
  * two faces that meet at an edge disagree about its nodes (pairs_geometry.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);

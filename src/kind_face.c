@@ -425,12 +425,38 @@ static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
     return r;
 }
 
+static int dir_entry(const vxt_texture *t, int face, double u, double v, const double d[3], vxt__entry *e) {
+    double fa, fb;
+    if (t->lines_once) { /* the line may be stored where it leaves */
+        const vxt_face_info *F = &t->faces[face];
+        double p[3], w[3];
+        if (vxt__face_line(t, face, u, v, d, p, w) && vxt__line_reversed(t, w)) {
+            p[face / 2] = F->origin[face / 2];
+            double te = vxt__exit_distance(t->lo, t->hi, p, w), q[3], rn[3], loc[3];
+            for (int i = 0; i < 3; i++) {
+                q[i] = p[i] + te * w[i];
+                rn[i] = -w[i];
+            }
+            int tf;
+            double tu, tv;
+            vxt__entry_at(t, q, rn, q, rn, &tf, &tu, &tv, loc);
+            vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
+            vxt__face_entry(tf, tu, tv, fa, fb, e);
+            return 1;
+        }
+    }
+    vxt_param_from_dir(t->param, t->lv[0].na, d, &fa, &fb);
+    vxt__face_entry(face, u, v, fa, fb, e);
+    return 1;
+}
+
 const vxt__kind vxt__kind_face = {
     .name = "direction",
     .format_minor = 1,
-    .by_direction = 1,
+    .oblique_exits = 1,
     .budget_codec = VXT__CODEC_QUADTREE,
     .layout_level = layout_level,
+    .dir_entry = dir_entry,
     .coords = table_coords,
     .lookup = lookup_tab,
     .lookup_checked = lookup_checked,
@@ -444,4 +470,5 @@ const vxt__kind vxt__kind_face = {
     .default_levels = default_levels,
     .default_tile = default_tile,
     .build_level = build_level,
+    .rules = &vxt__face_rules,
 };

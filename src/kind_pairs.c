@@ -369,29 +369,14 @@ static double dir_step(const vxt_texture *t) {
 static int node_share(const vxt_texture *t, int f, uint32_t j, uint32_t k, size_t win, size_t row,
                       const vxt__axis *ex, const vxt__axis *ey, float wab, float xa, float xb, float *part,
                       float *whole) {
-    const vxt__level *L = &t->lv[0];
-    float tau[2][2] = {{0, 0}, {0, 0}};
-    const vxt__profile *cp;
-    if (vxt__lazy_of(t)) {
-        if (wab == 0) return 1;
-        const float *cv = vxt__cell(t, 0, f, j, k);
-        if (!cv) return 0;
-        for (int y = 0; y < ey->n; y++)
-            for (int x = 0; x < ex->n; x++)
-                tau[y][x] = cv[win + (size_t)y * row + (size_t)x];
-        if (!(cp = vxt__lazy_profiles(t, f, j, k))) return 0;
-    } else {
-        size_t cell = ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
-        cp = t->prof[f] + cell;
-        for (int y = 0; y < ey->n; y++)
-            for (int x = 0; x < ex->n; x++)
-                tau[y][x] = t->half ? vxt__half_value(t, 0, f, cell + win + (size_t)y * row + (size_t)x)
-                                    : L->tab[f][cell + win + (size_t)y * row + (size_t)x];
-    }
+    if (wab == 0) return 1; /* adds nothing; a lazy texture need not fetch it */
+    vxt__cellref c;
+    if (!vxt__cell_ref(t, 0, f, j, k, 1, &c)) return 0;
     for (int y = 0; y < ey->n; y++)
         for (int x = 0; x < ex->n; x++) {
-            const vxt__profile *p = cp + win + (size_t)y * row + (size_t)x;
-            float tw = wab * ey->w[y] * ex->w[x] * tau[y][x];
+            size_t i = win + (size_t)y * row + (size_t)x;
+            const vxt__profile *p = c.prof + i;
+            float tw = wab * ey->w[y] * ex->w[x] * vxt__cellref_at(&c, i);
             *part += tw * (vxt__profile_at(p, xb) - vxt__profile_at(p, xa));
             *whole += tw;
         }
@@ -510,12 +495,27 @@ static uint32_t default_tile(const vxt_texture *t) {
     return per * 32 * 32 * sizeof(float) <= ((uint64_t)32 << 20) ? 32 : 16;
 }
 
+/* Lines are not indexed by direction: traced in object space. */
+static int dir_entry(const vxt_texture *t, int face, double u, double v, const double d[3], vxt__entry *e) {
+    double p[3], w[3];
+    if (!vxt__face_line(t, face, u, v, d, p, w)) return 0;
+    p[face / 2] = t->faces[face].origin[face / 2];
+    memset(e, 0, sizeof *e);
+    e->exit_face = -1;
+    e->faces_on = vxt__entry_at(t, p, w, p, w, &e->face, &e->u, &e->v, e->loc);
+    double te = vxt__exit_distance(t->lo, t->hi, p, w);
+    e->t0 = 0;
+    e->t1 = te;
+    coords(t, p, w, w, 0, te, e);
+    return 1;
+}
+
 const vxt__kind vxt__kind_pairs = {
     .name = "pairs",
     .format_minor = 2,
-    .by_direction = 0,
     .budget_codec = VXT__CODEC_QUANT_RC,
     .layout_level = layout_level,
+    .dir_entry = dir_entry,
     .coords = coords,
     .lookup = lookup,
     .lookup_checked = lookup_checked,
@@ -534,4 +534,5 @@ const vxt__kind vxt__kind_pairs = {
     .default_levels = default_levels,
     .default_tile = default_tile,
     .build_level = vxt__pairs_build_level,
+    .rules = &vxt__pairs_rules,
 };

@@ -62,75 +62,15 @@ static float answer0(const vxt_texture *t, const vxt__entry *e) {
 
 static float lookup_coords(const vxt_texture *t, int face, double u, double v, double fa, double fb) {
     vxt__entry e;
-    e.f = face;
-    e.g = -1;
-    e.have_axes = 0;
-    e.x[0] = u;
-    e.x[1] = v;
-    e.x[2] = fa;
-    e.x[3] = fb;
-    return answer0(t, &e);
-}
-
-/* The object-space line from face point (u, v) along face-local direction d
- * (inward part only): point p on the face plane, unit direction w; 0 if d
- * has no length. */
-static int face_line(const vxt_texture *t, int face, double u, double v, const double d[3], double p[3],
-                     double w[3]) {
-    const vxt_face_info *F = &t->faces[face];
-    double l = 0;
-    for (int i = 0; i < 3; i++) {
-        p[i] = F->origin[i] + u * F->S[i] + v * F->Up[i];
-        w[i] = d[0] * F->S[i] + d[1] * F->Up[i] + (d[2] > 0 ? d[2] : 0) * F->N[i];
-        l += w[i] * w[i];
-    }
-    l = sqrt(l);
-    if (!(l > 0) || !isfinite(l)) return 0;
-    for (int i = 0; i < 3; i++)
-        w[i] /= l;
-    return 1;
-}
-
-/* A line from face point (u, v) along face-local direction d, for the kinds
- * that do not index by direction: traced in object space. */
-static float lookup_line(const vxt_texture *t, int face, double u, double v, const double d[3]) {
-    double p[3], w[3];
-    if (!face_line(t, face, u, v, d, p, w)) return NAN;
-    p[face / 2] = t->faces[face].origin[face / 2];
-    vxt__entry e;
-    memset(&e, 0, sizeof e);
-    e.exit_face = -1;
-    e.faces_on = vxt__entry_at(t, p, w, p, w, &e.face, &e.u, &e.v, e.loc);
-    double te = vxt__exit_distance(t->lo, t->hi, p, w);
-    e.t0 = 0;
-    e.t1 = te;
-    vxt__kind_of(t)->coords(t, p, w, w, 0, te, &e);
+    vxt__face_entry(face, u, v, fa, fb, &e);
     return answer0(t, &e);
 }
 
 float vxt_lookup_dir(const vxt_texture *t, int face, double u, double v, const double d[3]) {
     if (!t || face < 0 || face >= VXT_FACES) return NAN;
-    if (!vxt__kind_of(t)->by_direction) return lookup_line(t, face, u, v, d);
-    double fa, fb;
-    if (t->lines_once) { /* the line may be stored where it leaves */
-        const vxt_face_info *F = &t->faces[face];
-        double p[3], w[3];
-        if (face_line(t, face, u, v, d, p, w) && vxt__line_reversed(t, w)) {
-            p[face / 2] = F->origin[face / 2];
-            double te = vxt__exit_distance(t->lo, t->hi, p, w), q[3], rn[3], loc[3];
-            for (int i = 0; i < 3; i++) {
-                q[i] = p[i] + te * w[i];
-                rn[i] = -w[i];
-            }
-            int tf;
-            double tu, tv;
-            vxt__entry_at(t, q, rn, q, rn, &tf, &tu, &tv, loc);
-            vxt_param_from_dir(t->param, t->lv[0].na, loc, &fa, &fb);
-            return lookup_coords(t, tf, tu, tv, fa, fb);
-        }
-    }
-    vxt_param_from_dir(t->param, t->lv[0].na, d, &fa, &fb);
-    return lookup_coords(t, face, u, v, fa, fb);
+    vxt__entry e;
+    if (!vxt__kind_of(t)->dir_entry(t, face, u, v, d, &e)) return NAN;
+    return answer0(t, &e);
 }
 
 float vxt_lookup(const vxt_texture *t, int face, double u, double v, double alpha, double beta) {

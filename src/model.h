@@ -116,8 +116,6 @@ struct vxt_texture {
 #define VXT__HALF_SOFT 1 /* widened by integer vector operations */
 #define VXT__HALF_F16C 2 /* widened by the CPU's F16C instructions */
 
-/* Value i of level l, face f of a texture held as binary16, widened. */
-float vxt__half_value(const vxt_texture *t, int l, int f, size_t i);
 /* Writing, exporting or rebuilding levels need the float32 tables: fails,
  * naming `what`, on a texture held as binary16. */
 vxt_result vxt__need_float_tables(const vxt_texture *t, const char *what, vxt_diag *diag);
@@ -155,6 +153,11 @@ void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, doub
 int vxt__incomplete(const vxt_texture *t);
 /* Lines stored once (lines.c): is the object-space direction d answered by
  * its reverse; which direction samples of (level, face) a file must hold. */
+/* The object-space line from face point (u, v) along face-local direction d
+ * (inward part only): point p on the face plane, unit direction w; 0 if d has
+ * no length (faces.c). */
+int vxt__face_line(const vxt_texture *t, int face, double u, double v, const double d[3], double p[3],
+                   double w[3]);
 int vxt__line_reversed(const vxt_texture *t, const double d[3]);
 void vxt__care_mask(const vxt_texture *t, int l, int f, uint8_t *mask);
 /* Set up a texture's geometry for a bake (bake.c): frames, grids, levels; no tables. */
@@ -196,6 +199,22 @@ int vxt__default_levels(const vxt_texture *t);
  * samples read tables only through it; with a lazy texture, call it between
  * vxt__cells_lock and vxt__cells_unlock and use the pointer before unlocking. */
 const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
+/* The same for any table form: the values as binary32 (f32) or, held as
+ * binary16, f16; with `profiles`, level 0's depth profiles of the sample's
+ * lines too (prof).  0 where vxt__cell gives NULL, or profiles are asked
+ * for and not there.  Reads that need profiles or may meet binary16 tables
+ * go through it; the resident kernels of complete float tables index lv[]
+ * directly (vxt__kind.lookup). */
+typedef struct vxt__cellref {
+    const float *f32;
+    const uint16_t *f16;
+    const struct vxt__profile *prof;
+} vxt__cellref;
+int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, int profiles,
+                  vxt__cellref *out);
+static inline float vxt__cellref_at(const vxt__cellref *c, size_t i) {
+    return c->f32 ? c->f32[i] : vxt__f16_to_f32(c->f16[i]);
+}
 void vxt__cells_lock(const vxt_texture *t);
 void vxt__cells_unlock(const vxt_texture *t);
 static inline size_t vxt__sample_size(vxt_sample_type ty) {

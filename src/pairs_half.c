@@ -86,12 +86,7 @@ static int cpu_half_path(void) {
 }
 #endif /* __GNUC__ */
 
-vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag) {
-    VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "hold half: no texture");
-    if (t->half) return VXT_OK;
-    VXT__FAIL_IF(t->param != VXT_PARAM_PAIRS, diag, VXT_ERR_UNSUPPORTED,
-                 "binary16 tables: face-pair textures only (this one has %s tables)",
-                 vxt_param_name(t->param));
+vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag) {
     VXT__FAIL_IF(vxt__lazy_of(t) || vxt__incomplete(t), diag, VXT_ERR_UNSUPPORTED,
                  "binary16 tables: the texture must be resident and complete (this one is %s)",
                  vxt__lazy_of(t) ? "lazy" : "a stream still arriving");
@@ -122,10 +117,6 @@ vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag) {
 #else
     return vxt__fail(diag, VXT_ERR_UNSUPPORTED, "binary16 tables: this build has no vector extensions");
 #endif
-}
-
-float vxt__half_value(const vxt_texture *t, int l, int f, size_t i) {
-    return vxt__f16_to_f32(t->lv[l].half[f][i]);
 }
 
 vxt_result vxt__need_float_tables(const vxt_texture *t, const char *what, vxt_diag *diag) {

@@ -418,10 +418,9 @@ static vxt_result check_geometry(const part_reader *R, vxt_part *P, vxt_diag *di
     vxt_diag d;
     VXT__FAIL_IF(vxt__bake_options_take(&box, &P->opt, &o, &d) != VXT_OK || P->opt.auto_resolution, diag,
                  VXT_ERR_CORRUPT, "%s: bake options: %s", R->path, d.message);
-    double cells = P->opt.cells + 1.0, per = vxt__kind_for(P->opt.param)->by_direction
-                                                 ? (double)P->opt.angles * P->opt.angles
-                                                 : 5 * cells * cells;
-    VXT__FAIL_IF(6 * cells * cells * per > 17592186044416.0, diag, VXT_ERR_LIMIT,
+    double c[3] = {P->opt.cells, P->opt.cells, P->opt.cells}, values, cost;
+    vxt__kind_for(P->opt.param)->rules->estimate(c, &P->opt, P->opt.angles, &values, &cost);
+    VXT__FAIL_IF(values > 17592186044416.0, diag, VXT_ERR_LIMIT,
                  "%s: a bake of %d cells: more than 2^44 values", R->path, P->opt.cells);
     vxt_texture *t = NULL;
     VXT__FORWARD(vxt__part_geometry(P, &t, diag));
@@ -440,7 +439,7 @@ static vxt_result check_geometry(const part_reader *R, vxt_part *P, vxt_diag *di
 
 /* Version 2: the profile block after the values, to the end of the file. */
 static vxt_result read_profiles(const part_reader *R, vxt_part *P, size_t at, vxt_diag *diag) {
-    VXT__FAIL_IF(P->opt.param != VXT_PARAM_PAIRS, diag, VXT_ERR_CORRUPT,
+    VXT__FAIL_IF(!vxt__kind_for(P->opt.param)->bake_profiles, diag, VXT_ERR_CORRUPT,
                  "%s: depth profiles in a part of %s tables (only face pairs store them)", R->path,
                  vxt_param_name(P->opt.param));
     VXT__FORWARD(vxt__part_profiles_read(R->p + at, R->n - at, P->value_count, P->ap, &P->profiles,

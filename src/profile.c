@@ -3,7 +3,6 @@
  * the face-pair kind's lines (kind_pairs.c). */
 #include "profile.h"
 #include "kind.h"
-#include "store.h"
 
 #include <math.h>
 #include <string.h>
@@ -157,11 +156,4 @@ void vxt__profile_fit(const double *F, double eps, const vxt__profile *near, vxt
         p->pos[m] = (uint8_t)(m < n ? kp[m] : VXT__PROFILE_GRID);
         p->val[m] = m < n ? kv[m] : (uint16_t)VXT__PROFILE_ONE;
     }
-}
-
-int vxt__profiles_ready(const vxt_texture *t) {
-    if (!t->profiles) return 0;
-    if (t->prof_lazy) return 1; /* fetched with their tiles */
-    if (!t->prof_resident) return 0;
-    return !t->store || !t->store->ready || atomic_load_explicit(&t->store->prof_done, memory_order_acquire);
 }

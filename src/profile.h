@@ -95,7 +95,4 @@ vxt_result vxt__part_profiles_read(const uint8_t *p, size_t n, uint64_t lines, c
 vxt_result vxt__profiles_alloc(vxt_texture *t, vxt_diag *diag);
 void vxt__profiles_free(vxt_texture *t);
 
-/* Profiles answer segment queries: baked, or read whole (a stream's last chunk in). */
-int vxt__profiles_ready(const vxt_texture *t);
-
 #endif

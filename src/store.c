@@ -2,6 +2,7 @@
  * sample reaches table values, whatever holds them: resident tables, a stream
  * still arriving, or a lazy chunk cache. */
 #include "store.h"
+#include "profile.h"
 
 vxt_result vxt__store_attach(vxt_texture *t, size_t count, vxt_diag *diag) {
     vxt__store_free(t);
@@ -45,14 +46,34 @@ int vxt__incomplete(const vxt_texture *t) {
     return s && (s->lazy || (s->ready && atomic_load_explicit(&s->partial, memory_order_acquire)));
 }
 
-const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
+int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, int profiles,
+                  vxt__cellref *out) {
     const struct vxt__store *s = t->store;
-    if (s && s->lazy) return vxt__lazy_cell(t, l, f, j, k);
-    if (s && s->ready && !atomic_load_explicit(&s->ready[vxt__chunk_of(t, l, f, j, k)], memory_order_acquire))
-        return NULL; /* not arrived yet */
     const vxt__level *L = &t->lv[l];
-    if (!L->tab[f]) return NULL; /* held as binary16: its readers read lv[].half */
-    return L->tab[f] + ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
+    size_t at = ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
+    out->f32 = NULL;
+    out->f16 = NULL;
+    out->prof = NULL;
+    if (s && s->lazy) {
+        out->f32 = vxt__lazy_cell(t, l, f, j, k);
+        if (out->f32 && profiles) out->prof = vxt__lazy_profiles(t, f, j, k);
+        return out->f32 && (!profiles || out->prof);
+    }
+    if (s && s->ready && !atomic_load_explicit(&s->ready[vxt__chunk_of(t, l, f, j, k)], memory_order_acquire))
+        return 0; /* not arrived yet */
+    if (L->tab[f])
+        out->f32 = L->tab[f] + at;
+    else if (L->half[f])
+        out->f16 = L->half[f] + at;
+    else
+        return 0;
+    if (profiles) out->prof = l == 0 && t->prof[f] ? t->prof[f] + at : NULL;
+    return !profiles || out->prof;
+}
+
+const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
+    vxt__cellref c;
+    return vxt__cell_ref(t, l, f, j, k, 0, &c) ? c.f32 : NULL; /* binary16: NULL */
 }
 
 void vxt__cells_lock(const vxt_texture *t) {
@@ -61,4 +82,11 @@ void vxt__cells_lock(const vxt_texture *t) {
 
 void vxt__cells_unlock(const vxt_texture *t) {
     if (vxt__lazy_of(t)) vxt__lazy_unlock(t);
+}
+
+int vxt__profiles_ready(const vxt_texture *t) {
+    if (!t->profiles) return 0;
+    if (t->prof_lazy) return 1; /* fetched with their tiles */
+    if (!t->prof_resident) return 0;
+    return !t->store || !t->store->ready || atomic_load_explicit(&t->store->prof_done, memory_order_acquire);
 }

@@ -49,6 +49,10 @@ static inline size_t vxt__chunk_of(const vxt_texture *t, int l, int f, uint32_t 
     return L->chunk0[f] + (size_t)(k / t->tile_cells) * L->tiles[f][0] + j / t->tile_cells;
 }
 
+/* Depth profiles answer segment queries: baked, or read whole (a stream's
+ * last chunk in). */
+int vxt__profiles_ready(const vxt_texture *t);
+
 /* Make t lazy: keep the reader's source for fetching chunks (cache.c). */
 struct vxt__reader;
 vxt_result vxt__lazy_attach(vxt_texture *t, const struct vxt__reader *R, vxt_diag *diag);

@@ -210,7 +210,7 @@ vxt_result vxt_texture_set_interp(vxt_texture *t, vxt_interp interp) {
 }
 
 vxt_result vxt_texture_set_oblique_exits(vxt_texture *t, int on) {
-    if (!t || (on && (!vxt__kind_of(t)->by_direction || t->lines_once))) return VXT_ERR_INVALID_ARG;
+    if (!t || (on && (!vxt__kind_of(t)->oblique_exits || t->lines_once))) return VXT_ERR_INVALID_ARG;
     t->oblique_exits = on != 0;
     return VXT_OK;
 }
@@ -283,43 +283,41 @@ float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_
     return vxt_sample_at(t, 0, face, j, k, a, b);
 }
 
+vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag) {
+    VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "hold half: no texture");
+    if (t->half) return VXT_OK;
+    const vxt__kind *K = vxt__kind_of(t);
+    VXT__FAIL_IF(!K->rules->hold_half, diag, VXT_ERR_UNSUPPORTED,
+                 "binary16 tables: face-pair textures only (this one has %s tables)",
+                 vxt_param_name(t->param));
+    return K->rules->hold_half(t, diag);
+}
+
 float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint32_t k, uint32_t a,
                     uint32_t b) {
     if (!t || level < 0 || level >= t->level_count || face < 0 || face >= VXT_FACES) return NAN;
     const vxt__level *L = &t->lv[level];
     if (j >= L->grid[face][0] || k >= L->grid[face][1]) return NAN;
     size_t s;
-    if (!vxt__kind_of(t)->by_direction) { /* a: the value's index in the sample's run */
-        if (a >= L->per_cell[face] || b != 0) return NAN;
-        s = a;
-    } else {
-        if (a >= L->na || b >= L->nb) return NAN;
-        s = (size_t)b * L->na + a;
-    }
-    if (t->half)
-        return vxt__half_value(t, level, face, ((size_t)k * L->grid[face][0] + j) * L->per_cell[face] + s);
+    if (!vxt__kind_of(t)->rules->sample_index(L, face, a, b, &s)) return NAN;
+    vxt__cellref c;
     vxt__cells_lock(t);
-    const float *p = vxt__cell(t, level, face, j, k);
-    float v = p ? p[s] : NAN; /* NaN: not arrived yet, or not fetched */
+    float v =
+        vxt__cell_ref(t, level, face, j, k, 0, &c) ? vxt__cellref_at(&c, s) : NAN; /* not in, not fetched */
     vxt__cells_unlock(t);
     return v;
 }
 
 float vxt_sample_line(const vxt_texture *t, int level, int fa, uint32_t ja, uint32_t ka, int fb, uint32_t jb,
                       uint32_t kb) {
-    if (!t || t->param != VXT_PARAM_PAIRS || level < 0 || level >= t->level_count || fa < 0 || fb < 0 ||
-        fa >= VXT_FACES || fb >= VXT_FACES || fa == fb)
+    if (!t || level < 0 || level >= t->level_count || fa < 0 || fb < 0 || fa >= VXT_FACES ||
+        fb >= VXT_FACES || fa == fb)
         return NAN;
-    if (fa > fb) { /* each line is stored at its lower face */
-        int f = fa;
-        uint32_t j = ja, k = ka;
-        fa = fb, ja = jb, ka = kb;
-        fb = f, jb = j, kb = k;
-    }
-    const vxt__level *L = &t->lv[level];
-    if (jb >= L->grid[fb][0] || kb >= L->grid[fb][1]) return NAN;
-    return vxt_sample_at(t, level, fa, ja, ka,
-                         (uint32_t)(L->exit_off[fa][fb] + (size_t)kb * L->grid[fb][0] + jb), 0);
+    const vxt__kind_rules *K = vxt__kind_of(t)->rules;
+    int f;
+    uint32_t j, k, a;
+    if (!K->line_sample || !K->line_sample(&t->lv[level], fa, ja, ka, fb, jb, kb, &f, &j, &k, &a)) return NAN;
+    return vxt_sample_at(t, level, f, j, k, a, 0);
 }
 
 int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
