@@ -37,9 +37,9 @@ if(VXT_SANITIZE_THREAD)
 endif()
 
 set(VXT_SOURCES
-  src/alloc.c src/random.c src/half.c src/filter.c src/faces.c src/param.c src/scene.c src/source.c
-  src/bake_options.c src/bake.c src/autores.c src/heldout.c src/texture.c src/store.c src/lookup.c src/batch.c src/profile.c src/profile_codec.c src/kind_face.c src/kind_face_rules.c src/kind_pairs.c src/pairs_rules.c src/pairs_bake.c src/pairs_geometry.c src/pairs_half.c src/container_write.c src/reader.c src/container_read.c src/container_blocks.c src/container_index.c src/chunk_decode.c
-  src/volume.c src/volume_io.c src/volume_nrrd.c src/quadtree.c src/quant.c src/codec.c src/codec_common.c src/codec_flat.c src/codec_quadtree.c src/codec_quant.c src/valuemap.c src/noise.c src/levels.c src/prefilter.c src/lines.c src/stream.c src/cache.c src/export.c src/part.c src/part_merge.c src/part_profiles.c src/grid3.c src/sketch.c src/light.c)
+  src/base/alloc.c src/base/random.c src/base/half.c src/codecs/filter.c src/base/faces.c src/base/param.c src/sources/scene.c src/sources/source.c
+  src/bake/bake_options.c src/bake/bake.c src/bake/autores.c src/bake/heldout.c src/model/texture.c src/store/store.c src/query/lookup.c src/query/batch.c src/base/profile.c src/codecs/profile_codec.c src/kinds/kind_face.c src/kinds/kind_face_rules.c src/kinds/kind_pairs.c src/kinds/pairs_rules.c src/kinds/pairs_bake.c src/kinds/pairs_geometry.c src/kinds/pairs_half.c src/format/container_write.c src/codecs/reader.c src/format/container_read.c src/format/container_blocks.c src/format/container_index.c src/store/chunk_decode.c
+  src/sources/volume.c src/sources/volume_io.c src/sources/volume_nrrd.c src/codecs/quadtree.c src/codecs/quant.c src/codecs/codec.c src/codecs/codec_common.c src/codecs/codec_flat.c src/codecs/codec_quadtree.c src/codecs/codec_quant.c src/codecs/valuemap.c src/sources/noise.c src/bake/levels.c src/kinds/prefilter.c src/base/lines.c src/format/stream.c src/store/cache.c src/format/export.c src/bake/part.c src/bake/part_merge.c src/bake/part_profiles.c src/model/grid3.c src/model/sketch.c src/model/light.c)
 
 # OpenVDB import is optional: built when the library and headers are found.
 set(VXT_OPENVDB AUTO CACHE STRING "Build the OpenVDB importer: AUTO, ON or OFF")
@@ -57,17 +57,17 @@ if(NOT VXT_OPENVDB STREQUAL "OFF")
     enable_language(CXX)
     set(CMAKE_CXX_STANDARD 17)
     set(VXT_HAVE_OPENVDB ON)
-    list(APPEND VXT_SOURCES src/volume_vdb.cpp)
+    list(APPEND VXT_SOURCES src/sources/volume_vdb.cpp)
     # OpenVDB's header-defined statics (tree type names, registries) must stay
     # visible: hidden copies in our object crash openvdb::initialize().
-    set_source_files_properties(src/volume_vdb.cpp PROPERTIES COMPILE_OPTIONS -fvisibility=default)
+    set_source_files_properties(src/sources/volume_vdb.cpp PROPERTIES COMPILE_OPTIONS -fvisibility=default)
     message(STATUS "OpenVDB importer: ${OPENVDB_LIBRARY}")
   elseif(VXT_OPENVDB STREQUAL "ON")
     message(FATAL_ERROR "VXT_OPENVDB=ON but OpenVDB (libopenvdb-dev, libboost-dev) was not found")
   endif()
 endif()
 if(NOT VXT_HAVE_OPENVDB)
-  list(APPEND VXT_SOURCES src/volume_vdb_none.c)
+  list(APPEND VXT_SOURCES src/sources/volume_vdb_none.c)
   message(STATUS "OpenVDB importer: not built")
 endif()
 
@@ -75,6 +75,14 @@ endif()
 # libraries (and, in a fuzz configure, the harnesses) are made from.
 add_library(vxt_objects OBJECT ${VXT_SOURCES})
 target_include_directories(vxt_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# src/ by concern, lowest first (docs/source.md; scripts/call_cycles.py keeps the
+# folders' calls and includes one way): a file includes a header by its name.
+set(VXT_SRC_FOLDERS base sources codecs store kinds model query format bake)
+set(VXT_PRIVATE_INCLUDES "")
+foreach(d ${VXT_SRC_FOLDERS})
+  list(APPEND VXT_PRIVATE_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src/${d})
+endforeach()
+target_include_directories(vxt_objects PRIVATE ${VXT_PRIVATE_INCLUDES})
 target_compile_options(vxt_objects PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
   "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>" -fvisibility=hidden
   # the quadtree codec predicts from its binary32 reconstruction: every

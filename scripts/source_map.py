@@ -6,9 +6,10 @@ import os, re, sys
 
 top = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 doc = open(os.path.join(top, "docs", "source.md"), encoding="utf-8").read()
-named = set(re.findall(r"`((?:src|tools)/[A-Za-z0-9_.]+)`", doc))
-files = {d + "/" + f for d in ("src", "tools") for f in os.listdir(os.path.join(top, d))
-         if f.endswith((".c", ".h", ".cpp"))}
+named = set(re.findall(r"`((?:src|tools)/[A-Za-z0-9_./]+)`", doc))
+files = {os.path.relpath(os.path.join(root, f), top).replace(os.sep, "/")
+         for d in ("src", "tools") for root, _, names in os.walk(os.path.join(top, d))
+         for f in names if f.endswith((".c", ".h", ".cpp"))}
 missing, gone = sorted(files - named), sorted(named - files)
 for f in missing:
     print("source_map: %s is not in docs/source.md" % f)

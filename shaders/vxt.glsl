@@ -1,7 +1,7 @@
 // libvxt's shader sampler (GLSL 4.50): transmittance through a volumetric
 // texture exported by `vxt export` (README "GPU export").  The same entry and
 // exit faces, table coordinates and interpolation weights as the CPU decoder
-// (src/lookup.c, src/kind_pairs.c, src/kind_face.c), so a shader and
+// (src/query/lookup.c, src/kinds/kind_pairs.c, src/kinds/kind_face.c), so a shader and
 // vxt_trace agree to the precision of the exported samples.
 //
 // Include this after your #version line; before it you may define
@@ -46,7 +46,7 @@ layout(std140, binding = VXT_PARAMS_BINDING) uniform VxtParams {
 };
 layout(binding = VXT_TABLES_BINDING) uniform sampler2DArray vxt_tables;
 
-// ---- box geometry (src/faces.c): face 2a is the min side of axis a, N = +e_a ----
+// ---- box geometry (src/base/faces.c): face 2a is the min side of axis a, N = +e_a ----
 dvec3 vxt_face_N(int f) {
     dvec3 n = dvec3(0.0);
     n[f / 2] = (f & 1) != 0 ? -1.0 : 1.0;
@@ -110,7 +110,7 @@ int vxt_entry_face(dvec3 p, dvec3 dn, dvec3 o, dvec3 d) {
     return max(best, 0);
 }
 
-// ---- kernel axes (src/kind.h, src/kind_face.c) ----
+// ---- kernel axes (src/kinds/kind.h, src/kinds/kind_face.c) ----
 // `n` weights on consecutive samples from i0; the fraction is taken in double
 // and the weights computed in float, as on the CPU.
 struct VxtAxis {
@@ -167,7 +167,7 @@ VxtAxis vxt_axis_cubic_extrap(double f, int count) {
     return a;
 }
 
-// ---- face pairs (src/kind_pairs.c) ----
+// ---- face pairs (src/kinds/kind_pairs.c) ----
 int vxt_pair_layer(int f, int g) {
     return 5 * f - f * (f - 1) / 2 + (g - f - 1);
 }
@@ -215,7 +215,7 @@ int vxt_exit_face(dvec3 q, dvec3 dn, int f) {
     return f ^ 1;
 }
 
-// ---- per-face direction tables (src/kind_face.c, src/param.c) ----
+// ---- per-face direction tables (src/kinds/kind_face.c, src/base/param.c) ----
 // atan in double (GLSL's is float only): |z| <= 1 halved four times by
 // atan z = 2 atan(z / (1 + sqrt(1 + z^2))), then its series to z^13
 double vxt_atan1(double z) {
@@ -295,7 +295,7 @@ float vxt_face_lookup(int face, dvec2 uv, dvec2 fab) {
     return vxt_mode.y == 1 ? max(sum, 0.0) : sum;
 }
 
-// ---- the trace (src/lookup.c) ----
+// ---- the trace (src/query/lookup.c) ----
 // Optical depth along the world-space ray origin + s dir, s >= 0.
 float vxt_tau(vec3 origin, vec3 dir) {
     precise dvec3 o = dvec3(origin), d = dvec3(dir);

@@ -1,7 +1,7 @@
 /* Writes the test vectors of format-spec/vectors: small .vxt files and, for
  * each, NAME.expected with every stored sample and some interpolated lookups
  * and traces.  Run: make_vectors format-spec/vectors */
-#include "../src/model.h" /* quant_only: one predictor per vector */
+#include "../src/base/model.h" /* quant_only: one predictor per vector */
 #include "testutil.h"
 
 /* One `TAG I J K VALUE` line a node of a grid of n nodes over the box

@@ -2,7 +2,7 @@
  * blends; a texture baked for a p99 target meets it on lines the baker never
  * saw, once written and read back; a coarser grid would not have; the choice is
  * recorded; impossible targets and bad options fail with a message. */
-#include "../src/kind.h"
+#include "../src/kinds/kind.h"
 #include "testutil.h"
 
 static vxt_scene *blob_scene(void) {

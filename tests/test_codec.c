@@ -2,7 +2,7 @@
  * values (quantization does not depend on the prediction), the encoder keeps
  * the smallest per chunk, and 1.4's predictors 10-16 code the smooth cloud
  * and the Disney cloud in fewer bytes than 1.3's three. */
-#include "../src/model.h" /* quant_only: force one predictor */
+#include "../src/base/model.h" /* quant_only: force one predictor */
 #include "testutil.h"
 
 #include <math.h>

@@ -3,7 +3,7 @@
  * (flushed below 2^-14), lookups of every kind within the rounding's bound of
  * the float32 answers, batches bit for bit as single calls, both widening
  * paths alike, and what a held texture refuses. */
-#include "../src/model.h" /* t->half: which widening path lookups take */
+#include "../src/base/model.h" /* t->half: which widening path lookups take */
 #include "testutil.h"
 
 #include <pthread.h>

@@ -3,7 +3,7 @@
  * face plane and hair-long segments defined, convergence order measured on a
  * smooth scene, codec 4 within its bound, streaming and lazy reads, sorted
  * batches, and the reader's rules for the new kind. */
-#include "../src/model.h" /* quant_only: one predictor */
+#include "../src/base/model.h" /* quant_only: one predictor */
 #include "testutil.h"
 
 #include <zlib.h>

@@ -2,7 +2,7 @@
  * included), bilinear ramps cost four values, mixed-depth trees reconstruct
  * without cracks, whole textures round-trip smaller, and damaged streams are
  * refused. */
-#include "../src/quadtree.h"
+#include "../src/codecs/quadtree.h"
 #include "testutil.h"
 
 enum { N = 33 };

@@ -2,7 +2,7 @@
  * maps, convergence with resolution, misses, rays from inside, box edges and
  * corners, grazing rays, batches, many threads on one texture, and the box
  * clip's entry and exit faces. */
-#include "../src/model.h" /* vxt__clip_box_axes */
+#include "../src/base/model.h" /* vxt__clip_box_axes */
 #include "testutil.h"
 
 #include <pthread.h>

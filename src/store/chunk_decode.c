@@ -3,6 +3,7 @@
 #include "codec.h"
 #include "profile.h"
 #include "reader.h"
+#include "store.h"
 
 #include <math.h>
 #include <stdio.h>

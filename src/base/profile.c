@@ -2,7 +2,6 @@
  * bytes (profile.h; format-spec 13).  The bake runs on bake.c's threads and
  * the face-pair kind's lines (kind_pairs.c). */
 #include "profile.h"
-#include "kind.h"
 
 #include <math.h>
 #include <string.h>

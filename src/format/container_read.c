@@ -6,6 +6,7 @@
 #include "codec.h"
 #include "kind.h"
 #include "reader.h"
+#include "store.h"
 
 #include <errno.h>
 #include <math.h>

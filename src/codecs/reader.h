@@ -4,7 +4,6 @@
 #define VXT_READER_H
 
 #include "quadtree.h"
-#include "store.h"
 
 typedef struct vxt__reader vxt__reader;
 typedef vxt__reader reader; /* the decoder's files call it R */

@@ -7,6 +7,7 @@
  * the header and blocks (bounded by the block limits) or one chunk (bounded by
  * max_chunk_bytes); a chunk that arrives whole in one piece is decoded in place. */
 #include "reader.h"
+#include "store.h"
 
 #include <stdio.h>
 

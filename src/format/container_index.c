@@ -6,6 +6,7 @@
 #include "kind.h"
 #include "profile.h"
 #include "reader.h"
+#include "store.h"
 
 #include <stdio.h>
 
