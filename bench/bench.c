@@ -527,70 +527,111 @@ static uint64_t file_bytes(const char *p) {
     return stat(p, &st) == 0 ? (uint64_t)st.st_size : 0;
 }
 
-int main(int argc, char **argv) {
+/* What one run writes to and reads from. */
+typedef struct bench {
+    const char *out, *data;
+    size_t nrays;
+    int quick;
+    FILE *bake_csv, *md;
+    char path[1024];
+    scene scenes[5];
+    int ns;
+} bench;
+
+/* per-face tables (cells/angles), then face pairs (angles 0): index 3
+ * (32/33) is the per-face reference the render study and the all-core
+ * throughput use */
+static const cfg cfgs[] = {{8, 9, 0},      {16, 17, 0}, {32, 17, 0}, {32, 33, 0},
+                           {32, 33, 0.01}, {16, 0, 0},  {24, 0, 0},  {20, 0, 0.001}};
+#define NCFG ((int)(sizeof cfgs / sizeof *cfgs))
+
+static int parse_args(int argc, char **argv, bench *B) {
     if (argc < 2) {
         fprintf(stderr, "usage: vxt_bench OUT_DIR [--data DIR] [--rays N] [--quick]\n");
         return 2;
     }
-    const char *out = argv[1], *data = "../shared/data";
-    size_t nrays = 20000;
-    int quick = 0;
+    B->out = argv[1], B->data = "../shared/data";
+    B->nrays = 20000;
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--data") && i + 1 < argc)
-            data = argv[++i];
+            B->data = argv[++i];
         else if (!strcmp(argv[i], "--rays") && i + 1 < argc)
-            nrays = (size_t)atol(argv[++i]);
+            B->nrays = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--quick"))
-            quick = 1;
+            B->quick = 1;
         else {
             fprintf(stderr, "vxt_bench: unknown argument '%s'\n", argv[i]);
             return 2;
         }
     }
-    mkdir(out, 0755);
-    char path[1024];
-    snprintf(path, sizeof path, "%s/results.csv", out);
-    csv = fopen(path, "w");
-    if (!csv) {
-        fprintf(stderr, "vxt_bench: %s: %s\n", path, strerror(errno));
+    return 0;
+}
+
+static void host_name(char *host, size_t n) {
+    snprintf(host, n, "?");
+    FILE *cpu = fopen("/proc/cpuinfo", "r");
+    if (!cpu) return;
+    char line[256];
+    while (fgets(line, sizeof line, cpu))
+        if (!strncmp(line, "model name", 10)) {
+            char *c = strchr(line, ':');
+            snprintf(host, n, "%.100s", c ? c + 2 : line);
+            host[strcspn(host, "\n")] = 0;
+            break;
+        }
+    fclose(cpu);
+}
+
+/* results.csv, bake.csv and summary.md's heading. */
+static int open_outputs(bench *B) {
+    mkdir(B->out, 0755);
+    snprintf(B->path, sizeof B->path, "%s/results.csv", B->out);
+    csv = fopen(B->path, "w");
+    snprintf(B->path, sizeof B->path, "%s/bake.csv", B->out);
+    B->bake_csv = fopen(B->path, "w");
+    snprintf(B->path, sizeof B->path, "%s/summary.md", B->out);
+    B->md = fopen(B->path, "w");
+    if (!csv || !B->bake_csv || !B->md) {
+        fprintf(stderr, "vxt_bench: %s: %s\n", B->out, strerror(errno));
         return 1;
     }
     fprintf(
         csv,
         "scene,rays,method,config,bytes,ns_per_ray,bake_s,max_dT,p99_dT,rms_dT,max_dtau,p99_dtau,rms_dtau\n");
-    snprintf(path, sizeof path, "%s/bake.csv", out);
-    FILE *bake_csv = fopen(path, "w");
-    fprintf(bake_csv, "scene,cells,angles,values,threads,seconds,rays_per_s\n");
+    fprintf(B->bake_csv, "scene,cells,angles,values,threads,seconds,rays_per_s\n");
+    char host[128];
+    host_name(host, sizeof host);
+    fprintf(B->md,
+            "# vxt benchmarks\n\nReproduce: `scripts/bench.sh` (writes this folder). Machine: %s, %ld cores; "
+            "timings one thread, median of 5 passes after a warm-up; errors against the exact integral "
+            "(closed form, or exact cell-by-cell voxel integration). %zu random lines per scene plus the "
+            "camera rays of a 160 x 160 view that meet the box. March steps are in voxels (analytic scenes: "
+            "box/128).\n\n",
+            host, sysconf(_SC_NPROCESSORS_ONLN), B->nrays);
+    return 0;
+}
 
-    scene scenes[5];
-    int ns = 0;
-    memset(scenes, 0, sizeof scenes);
-    /* the analytic Gaussian cloud (examples/cloud.scene) */
-    {
-        scene *s = &scenes[ns++];
-        s->name = "gaussian";
-        s->label = "12-Gaussian cloud (analytic)";
-        vxt_diag d;
-        if (vxt_scene_create(NULL, &s->analytic) != VXT_OK ||
-            vxt_scene_load(s->analytic, VXT_SOURCE_DIR "/examples/cloud.scene", &d) != VXT_OK) {
-            fprintf(stderr, "vxt_bench: %s\n", d.message);
-            return 1;
-        }
-        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-        vxt_source_from_scene(s->analytic, &s->src);
-        memcpy(s->lo, lo, sizeof lo);
-        memcpy(s->hi, hi, sizeof hi);
-        s->unit = 1.0 / 128;
-        analytic_sizes(s);
+/* The analytic Gaussian cloud (examples/cloud.scene), a homogeneous sphere
+ * and, unless quick, the real volumes. */
+static int load_scenes(bench *B) {
+    static const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
+    scene *s = &B->scenes[B->ns++];
+    s->name = "gaussian";
+    s->label = "12-Gaussian cloud (analytic)";
+    vxt_diag d;
+    if (vxt_scene_create(NULL, &s->analytic) != VXT_OK ||
+        vxt_scene_load(s->analytic, VXT_SOURCE_DIR "/examples/cloud.scene", &d) != VXT_OK) {
+        fprintf(stderr, "vxt_bench: %s\n", d.message);
+        return 1;
     }
-    {
-        scene *s = &scenes[ns++];
-        s->name = "sphere";
-        s->label = "homogeneous sphere (sharp edge, analytic)";
-        vxt_scene_create(NULL, &s->analytic);
-        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
-        vxt_scene_set_box(s->analytic, lo, hi);
-        vxt_scene_add_sphere(s->analytic, c, 0.4, 2.0);
+    s = &B->scenes[B->ns++];
+    s->name = "sphere";
+    s->label = "homogeneous sphere (sharp edge, analytic)";
+    vxt_scene_create(NULL, &s->analytic);
+    vxt_scene_set_box(s->analytic, lo, hi);
+    vxt_scene_add_sphere(s->analytic, c, 0.4, 2.0);
+    for (int i = 0; i < 2; i++) {
+        s = &B->scenes[i];
         vxt_source_from_scene(s->analytic, &s->src);
         memcpy(s->lo, lo, sizeof lo);
         memcpy(s->hi, hi, sizeof hi);
@@ -604,438 +645,436 @@ int main(int argc, char **argv) {
                  "wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", 0.05},
                 {"neghip", "neghip 64^3, scale 0.05", "neghip/neghip_64x64x64_uint8.nhdr", 0.05},
                 {"stent", "stent 128x128x256, scale 1", "stent/stent_128x128x256_uint8.nhdr", 1.0}};
-    for (int i = 0; i < 3 && !quick; i++) {
-        snprintf(path, sizeof path, "%s/%s", data, vols[i].file);
-        scene *s = &scenes[ns];
+    for (int i = 0; i < 3 && !B->quick; i++) {
+        snprintf(B->path, sizeof B->path, "%s/%s", B->data, vols[i].file);
+        s = &B->scenes[B->ns];
         s->name = vols[i].name;
         s->label = vols[i].label;
-        if (load_volume(s, path, vols[i].scale) == 0) ns++;
+        if (load_volume(s, B->path, vols[i].scale) == 0) B->ns++;
     }
+    return 0;
+}
 
-    /* per-face tables (cells/angles), then face pairs (angles 0): index 3
-     * (32/33) is the per-face reference the render study and the all-core
-     * throughput use */
-    static const cfg cfgs[] = {{8, 9, 0},      {16, 17, 0}, {32, 17, 0}, {32, 33, 0},
-                               {32, 33, 0.01}, {16, 0, 0},  {24, 0, 0},  {20, 0, 0.001}};
-    int ncfg = quick ? 3 : 8;
-    snprintf(path, sizeof path, "%s/summary.md", out);
-    FILE *md = fopen(path, "w");
-    char host[128] = "?";
-    FILE *cpu = fopen("/proc/cpuinfo", "r");
-    if (cpu) {
-        char line[256];
-        while (fgets(line, sizeof line, cpu))
-            if (!strncmp(line, "model name", 10)) {
-                char *c = strchr(line, ':');
-                snprintf(host, sizeof host, "%.100s", c ? c + 2 : line);
-                host[strcspn(host, "\n")] = 0;
-                break;
+/* Bake each configuration on 1 and 2 threads (bake.csv) and open what the
+ * 2-thread bake wrote, as a reader gets it. */
+static void bake_configs(bench *B, const scene *s, vxt_texture *tex[NCFG], double bytes[NCFG],
+                         double bake_s[NCFG]) {
+    int ncfg = B->quick ? 3 : NCFG;
+    for (int c = 0; c < ncfg; c++) {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = cfgs[c].cells;
+        o.param = cfgs[c].angles ? VXT_PARAM_HEMIOCT : VXT_PARAM_PAIRS;
+        o.angles = cfgs[c].angles ? cfgs[c].angles : 16;
+        o.max_error = cfgs[c].max_error;
+        o.levels = 1; /* what is measured is level 0 */
+        for (int th = 1; th <= 2; th++) {
+            if (th == 1 && (cfgs[c].max_error > 0 || (s->vol && (cfgs[c].angles > 17 || !cfgs[c].angles))))
+                continue; /* keep it short */
+            o.threads = th;
+            vxt_texture *t = NULL;
+            double t0 = tool_now_s();
+            if (vxt_bake(&s->src, &o, &t, NULL) != VXT_OK) continue;
+            double el = tool_now_s() - t0;
+            vxt_info in;
+            vxt_texture_info(t, &in);
+            fprintf(B->bake_csv, "%s,%d,%d,%llu,%d,%.3f,%.4g\n", s->name, o.cells, o.angles,
+                    (unsigned long long)in.value_count, th, el, in.value_count / el);
+            if (nbakes < 64 && cfgs[c].max_error == 0)
+                bakes[nbakes++] = (bake_row){s->name, th, (double)in.value_count, el};
+            fflush(B->bake_csv);
+            if (th == 2) {
+                snprintf(B->path, sizeof B->path, "%s/%s-%d.vxt", B->out, s->name, c);
+                vxt_write_file(t, B->path, NULL);
+                bytes[c] = (double)file_bytes(B->path);
+                vxt_open_file(B->path, NULL, &tex[c], NULL); /* measure what a reader gets */
+                unlink(B->path);
+                bake_s[c] = el;
             }
-        fclose(cpu);
+            vxt_texture_free(t);
+        }
     }
+}
+
+static void cfg_label(const cfg *c, char *buf, size_t n) {
+    if (!c->angles && c->max_error > 0)
+        snprintf(buf, n, "n=%d E=%g", c->cells, c->max_error);
+    else if (!c->angles)
+        snprintf(buf, n, "n=%d", c->cells);
+    else if (c->max_error > 0)
+        snprintf(buf, n, "%d/%d E=%g", c->cells, c->angles, c->max_error);
+    else
+        snprintf(buf, n, "%d/%d", c->cells, c->angles);
+}
+
+/* The exact integral, the marches and every texture on one ray set; returns
+ * the results' count. */
+static int measure_set(const scene *s, const rays *r, vxt_texture *const tex[NCFG], const double bytes[NCFG],
+                       const double bake_s[NCFG], result *out) {
+    double *tau = malloc(r->n * sizeof(double));
+    int k = 0;
+    result ex;
+    memset(&ex, 0, sizeof ex);
+    snprintf(ex.method, sizeof ex.method, "exact");
+    snprintf(ex.config, sizeof ex.config, "%s", s->vol ? "cell-by-cell" : "closed form");
+    measure(r, ray_exact, &s->src, tau, &ex);
+    ex.bytes = (double)s->raw_bytes;
+    emit(s, r, &ex);
+    out[k++] = ex;
+    for (size_t m = 0; m < sizeof march_steps / sizeof march_steps[0]; m++) {
+        march_ctx mc = {s, march_steps[m] * s->unit};
+        result res;
+        memset(&res, 0, sizeof res);
+        snprintf(res.method, sizeof res.method, "march");
+        snprintf(res.config, sizeof res.config, "step %g", march_steps[m]);
+        measure(r, ray_march, &mc, tau, &res);
+        res.bytes = (double)s->raw_bytes;
+        emit(s, r, &res);
+        out[k++] = res;
+    }
+    for (int c = 0; c < NCFG; c++) {
+        if (!tex[c]) continue;
+        result res;
+        memset(&res, 0, sizeof res);
+        snprintf(res.method, sizeof res.method, "%s", cfg_method(&cfgs[c]));
+        cfg_label(&cfgs[c], res.config, sizeof res.config);
+        measure(r, ray_vxt, tex[c], tau, &res);
+        res.bytes = bytes[c];
+        res.bake_s = bake_s[c];
+        emit(s, r, &res);
+        out[k++] = res;
+    }
+    free(tau);
+    return k;
+}
+
+static void write_table(FILE *md, const rays *r, const result *res, int nres, double all_ns, int all_cores) {
     fprintf(md,
-            "# vxt benchmarks\n\nReproduce: `scripts/bench.sh` (writes this folder). Machine: %s, %ld cores; "
-            "timings one thread, median of 5 passes after a warm-up; errors against the exact integral "
-            "(closed form, or exact cell-by-cell voxel integration). %zu random lines per scene plus the "
-            "camera rays of a 160 x 160 view that meet the box. March steps are in voxels (analytic scenes: "
-            "box/128).\n\n",
-            host, sysconf(_SC_NPROCESSORS_ONLN), nrays);
-
-    for (int si = 0; si < ns; si++) {
-        scene *s = &scenes[si];
-        rays rs[2];
-        make_rays(s, &rs[0], &rs[1], nrays, 160);
-        fprintf(md, "## %s\n\nWhat a user would ship instead: %llu bytes raw u8 (%s), %llu zlib'd.\n\n",
-                s->label, (unsigned long long)s->raw_bytes, s->vol ? "the volume" : "voxelized at 128^3",
-                (unsigned long long)s->zlib_bytes);
-        result res_all[2][24];
-        double all_ns[2] = {0, 0};
-        int all_cores = 0;
-        int nres = 0;
-        /* textures */
-        vxt_texture *tex[8] = {0};
-        double bytes[8] = {0}, bake_s[8] = {0};
-        for (int c = 0; c < ncfg; c++) {
-            vxt_bake_options o;
-            vxt_bake_options_init(&o);
-            o.cells = cfgs[c].cells;
-            o.param = cfgs[c].angles ? VXT_PARAM_HEMIOCT : VXT_PARAM_PAIRS;
-            o.angles = cfgs[c].angles ? cfgs[c].angles : 16;
-            o.max_error = cfgs[c].max_error;
-            o.levels = 1; /* what is measured is level 0 */
-            for (int th = 1; th <= 2; th++) {
-                if (th == 1 &&
-                    (cfgs[c].max_error > 0 || (s->vol && (cfgs[c].angles > 17 || !cfgs[c].angles))))
-                    continue; /* keep it short */
-                o.threads = th;
-                vxt_texture *t = NULL;
-                double t0 = tool_now_s();
-                if (vxt_bake(&s->src, &o, &t, NULL) != VXT_OK) continue;
-                double el = tool_now_s() - t0;
-                vxt_info in;
-                vxt_texture_info(t, &in);
-                fprintf(bake_csv, "%s,%d,%d,%llu,%d,%.3f,%.4g\n", s->name, o.cells, o.angles,
-                        (unsigned long long)in.value_count, th, el, in.value_count / el);
-                if (nbakes < 64 && cfgs[c].max_error == 0)
-                    bakes[nbakes++] = (bake_row){s->name, th, (double)in.value_count, el};
-                fflush(bake_csv);
-                if (th == 2) {
-                    snprintf(path, sizeof path, "%s/%s-%d.vxt", out, s->name, c);
-                    vxt_write_file(t, path, NULL);
-                    bytes[c] = (double)file_bytes(path);
-                    vxt_texture_free(t);
-                    vxt_open_file(path, NULL, &tex[c], NULL); /* measure what a reader gets */
-                    unlink(path);
-                    bake_s[c] = el;
-                } else {
-                    vxt_texture_free(t);
-                }
-            }
+            "### %s (%zu rays)\n\n| method | config | bytes | ns/ray (spread) | max / p99 / rms "
+            "\\|ΔT\\| | "
+            "p99 \\|Δτ\\| | march speed ratio at equal p99 |\n|---|---|---|---|---|---|---|\n",
+            r->kind, r->n);
+    for (int i = 0; i < nres; i++) {
+        const result *x = &res[i];
+        char ratio[64] = "";
+        if (!strncmp(x->method, "vxt", 3)) {
+            double m = march_ns_at(res, nres, x->p99T);
+            if (m > 0)
+                snprintf(ratio, sizeof ratio, "%.1fx %s", m / x->ns, m / x->ns >= 1 ? "faster" : "slower");
+            else
+                snprintf(ratio, sizeof ratio, "<= %.1fx (the coarsest march is more accurate)", -m / x->ns);
         }
-        for (int w = 0; w < 2; w++) {
-            rays *r = &rs[w];
-            double *tau = malloc(r->n * sizeof(double));
-            int k = 0;
-            result ex;
-            memset(&ex, 0, sizeof ex);
-            snprintf(ex.method, sizeof ex.method, "exact");
-            snprintf(ex.config, sizeof ex.config, "%s", s->vol ? "cell-by-cell" : "closed form");
-            measure(r, ray_exact, &s->src, tau, &ex);
-            ex.bytes = (double)s->raw_bytes;
-            emit(s, r, &ex);
-            res_all[w][k++] = ex;
-            for (size_t m = 0; m < sizeof march_steps / sizeof march_steps[0]; m++) {
-                march_ctx mc = {s, march_steps[m] * s->unit};
-                result res;
-                memset(&res, 0, sizeof res);
-                snprintf(res.method, sizeof res.method, "march");
-                snprintf(res.config, sizeof res.config, "step %g", march_steps[m]);
-                measure(r, ray_march, &mc, tau, &res);
-                res.bytes = (double)s->raw_bytes;
-                emit(s, r, &res);
-                res_all[w][k++] = res;
-            }
-            for (int c = 0; c < ncfg; c++) {
-                if (!tex[c]) continue;
-                result res;
-                memset(&res, 0, sizeof res);
-                snprintf(res.method, sizeof res.method, "%s", cfg_method(&cfgs[c]));
-                if (!cfgs[c].angles && cfgs[c].max_error > 0)
-                    snprintf(res.config, sizeof res.config, "n=%d E=%g", cfgs[c].cells, cfgs[c].max_error);
-                else if (!cfgs[c].angles)
-                    snprintf(res.config, sizeof res.config, "n=%d", cfgs[c].cells);
-                else if (cfgs[c].max_error > 0)
-                    snprintf(res.config, sizeof res.config, "%d/%d E=%g", cfgs[c].cells, cfgs[c].angles,
-                             cfgs[c].max_error);
-                else
-                    snprintf(res.config, sizeof res.config, "%d/%d", cfgs[c].cells, cfgs[c].angles);
-                measure(r, ray_vxt, tex[c], tau, &res);
-                res.bytes = bytes[c];
-                res.bake_s = bake_s[c];
-                emit(s, r, &res);
-                res_all[w][k++] = res;
-            }
-            nres = k;
-            if (tex[3]) { /* the 32/33 table on every core: throughput, not latency */
-                int cores = (int)sysconf(_SC_NPROCESSORS_ONLN);
-                cores = cores < 1 ? 1 : cores > 16 ? 16 : cores;
-                double *tt = malloc(r->n * sizeof(double));
-                all_ns[w] = all_threads_ns(tex[3], r, tt, cores);
-                all_cores = cores;
-                free(tt);
-            }
-            free(tau);
-        }
-        /* tables */
-        for (int w = 0; w < 2; w++) {
-            fprintf(md,
-                    "### %s (%zu rays)\n\n| method | config | bytes | ns/ray (spread) | max / p99 / rms "
-                    "\\|ΔT\\| | "
-                    "p99 \\|Δτ\\| | march speed ratio at equal p99 |\n|---|---|---|---|---|---|---|\n",
-                    rs[w].kind, rs[w].n);
-            for (int i = 0; i < nres; i++) {
-                result *x = &res_all[w][i];
-                char ratio[64] = "";
-                if (!strncmp(x->method, "vxt", 3)) {
-                    double m = march_ns_at(res_all[w], nres, x->p99T);
-                    if (m > 0)
-                        snprintf(ratio, sizeof ratio, "%.1fx %s", m / x->ns,
-                                 m / x->ns >= 1 ? "faster" : "slower");
-                    else
-                        snprintf(ratio, sizeof ratio, "<= %.1fx (the coarsest march is more accurate)",
-                                 -m / x->ns);
-                }
-                fprintf(md, "| %s | %s | %.0f | %.1f (%.0f%%) | %.3g / %.3g / %.3g | %.3g | %s |\n",
-                        x->method, x->config, x->bytes, x->ns, 100 * x->spread, x->maxT, x->p99T, x->rmsT,
-                        x->p99t, ratio);
-            }
-            if (all_ns[w] > 0)
-                for (int i = 0; i < nres; i++)
-                    if (!strcmp(res_all[w][i].method, "vxt flat") && !strcmp(res_all[w][i].config, "32/33"))
-                        fprintf(
-                            md,
-                            "\nvxt 32/33 on all %d cores: %.1f ns per ray of throughput (vs %.1f on one).\n",
-                            all_cores, all_ns[w], res_all[w][i].ns);
-            fprintf(md, "\n");
-        }
-        /* charts: accuracy vs speed (both ray sets), accuracy vs size */
-        for (int w = 0; w < 2; w++) {
-            /* one curve per method and metric: rms solid, max dashed */
-            double mx[8], mrms[8], mmax[8], vx[8], vrms[8], vmax[8], px[8], prms[8], pmax[8], ex[1], ey[1];
-            const char *ml[8], *vl[8], *pl[8];
-            int nm = 0, nv = 0, np = 0;
-            for (int i = 0; i < nres; i++) {
-                result *x = &res_all[w][i];
-                if (!strcmp(x->method, "march")) {
-                    mx[nm] = x->ns, mrms[nm] = x->rmsT, mmax[nm] = x->maxT;
-                    ml[nm++] = x->config;
-                } else if (!strcmp(x->method, "vxt flat")) {
-                    vx[nv] = x->ns, vrms[nv] = x->rmsT, vmax[nv] = x->maxT;
-                    vl[nv++] = x->config;
-                } else if (!strncmp(x->method, "vxt pairs", 9)) {
-                    px[np] = x->ns, prms[np] = x->rmsT, pmax[np] = x->maxT;
-                    pl[np++] = x->config;
-                } else if (!strcmp(x->method, "exact")) {
-                    ex[0] = x->ns, ey[0] = 1e-6;
-                }
-            }
-            svg_series ser[7] = {{"march, rms", (size_t)nm, mx, mrms, ml, 0},
-                                 {"march, max", (size_t)nm, mx, mmax, NULL, 1},
-                                 {"vxt per-face flat, rms", (size_t)nv, vx, vrms, vl, 0},
-                                 {"vxt per-face flat, max", (size_t)nv, vx, vmax, NULL, 1},
-                                 {"vxt face pairs, rms", (size_t)np, px, prms, pl, 0},
-                                 {"vxt face pairs, max", (size_t)np, px, pmax, NULL, 1},
-                                 {"exact (error 0, at 1e-6)", 1, ex, ey, NULL, 1}};
-            char title[160];
-            snprintf(title, sizeof title, "%s: accuracy vs speed, %s", s->name, rs[w].kind);
-            svg_chart ch = {
-                title,  "ns per ray (one thread)", "|dT| vs exact (rms solid, max dashed)", 1, 1, 1.0 / 255,
-                "1/255"};
-            snprintf(path, sizeof path, "%s/%s-speed-%s.svg", out, s->name, w ? "camera" : "random");
-            svg_write(path, &ch, ser, 7);
-            fprintf(md, "![](%s-speed-%s.svg)\n\n", s->name, w ? "camera" : "random");
-        }
-        {
-            double fx[8], fy[8], qx[8], qy[8], px[8], py[8], rx[2], ry[2];
-            const char *fl[8], *ql[8], *pl[8], *rl[2] = {"u8 raw", "u8 zlib'd"};
-            int nf = 0, nq = 0, np = 0;
-            double best_march = INFINITY;
-            for (int i = 0; i < nres; i++) {
-                result *x = &res_all[0][i];
-                if (!strcmp(x->method, "vxt flat")) fx[nf] = x->bytes, fy[nf] = x->p99T, fl[nf++] = x->config;
-                if (!strcmp(x->method, "vxt quadtree"))
-                    qx[nq] = x->bytes, qy[nq] = x->p99T, ql[nq++] = x->config;
-                if (!strncmp(x->method, "vxt pairs", 9))
-                    px[np] = x->bytes, py[np] = x->p99T, pl[np++] = x->config;
-                if (!strcmp(x->method, "march")) best_march = fmin(best_march, x->p99T);
-            }
-            /* voxel scenes: the volume is the truth, marched finely; analytic ones:
-             * the 128^3 u8 voxelization integrated exactly, against the closed form */
-            double vox_p99 = best_march;
-            if (s->vox) {
-                double *tv = malloc(rs[0].n * sizeof(double));
-                for (size_t i = 0; i < rs[0].n; i++)
-                    tv[i] = vxt_volume_integrate(s->vox, rs[0].o + 3 * i, rs[0].d + 3 * i, 0, INFINITY);
-                result vr;
-                errors(&rs[0], tv, &vr);
-                vox_p99 = vr.p99T;
-                free(tv);
-                fprintf(
-                    md,
-                    "The 128^3 u8 voxelization itself, integrated exactly: p99 |dT| %.3g, max %.3g (random "
-                    "lines).\n\n",
-                    vr.p99T, vr.maxT);
-            }
-            rx[0] = (double)s->raw_bytes, rx[1] = (double)s->zlib_bytes, ry[0] = ry[1] = vox_p99;
-            svg_series ser[4] = {
-                {"vxt per-face flat float32", (size_t)nf, fx, fy, fl, 0},
-                {"vxt per-face quadtree", (size_t)nq, qx, qy, ql, 0},
-                {"vxt face pairs (flat, codec 4)", (size_t)np, px, py, pl, 0},
-                {s->vox ? "128^3 u8 voxelized" : "u8 volume (finest march)", 2, rx, ry, rl, 1}};
-            char title[160];
-            snprintf(title, sizeof title, "%s: accuracy vs size, random lines", s->name);
-            svg_chart ch = {title, "bytes", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
-            snprintf(path, sizeof path, "%s/%s-size.svg", out, s->name);
-            svg_write(path, &ch, ser, 4);
-            fprintf(md, "![](%s-size.svg)\n\n", s->name);
-        }
-        if (tex[3] && (!strcmp(s->name, "gaussian") || !strcmp(s->name, "wdas_cloud")))
-            render_study(md, out, s, tex[3], bytes[3]);
-        for (int c = 0; c < ncfg; c++)
-            vxt_texture_free(tex[c]);
-        free_rays(&rs[0]);
-        free_rays(&rs[1]);
-        fprintf(stderr, "vxt_bench: %s done\n", s->name);
+        fprintf(md, "| %s | %s | %.0f | %.1f (%.0f%%) | %.3g / %.3g / %.3g | %.3g | %s |\n", x->method,
+                x->config, x->bytes, x->ns, 100 * x->spread, x->maxT, x->p99T, x->rmsT, x->p99t, ratio);
     }
-    /* the crossover: a procedural cloud whose density sample costs more with
-     * every octave; vxt's lookup cost does not move */
-    {
-        fprintf(
-            md,
+    if (all_ns > 0)
+        for (int i = 0; i < nres; i++)
+            if (!strcmp(res[i].method, "vxt flat") && !strcmp(res[i].config, "32/33"))
+                fprintf(md, "\nvxt 32/33 on all %d cores: %.1f ns per ray of throughput (vs %.1f on one).\n",
+                        all_cores, all_ns, res[i].ns);
+    fprintf(md, "\n");
+}
+
+/* Accuracy against speed on one ray set: one curve per method and metric,
+ * rms solid, max dashed. */
+static void speed_chart(bench *B, const scene *s, const rays *r, const result *res, int nres, int w) {
+    double mx[8], mrms[8], mmax[8], vx[8], vrms[8], vmax[8], px[8], prms[8], pmax[8], ex[1] = {0},
+                                                                                      ey[1] = {0};
+    const char *ml[8], *vl[8], *pl[8];
+    int nm = 0, nv = 0, np = 0;
+    for (int i = 0; i < nres; i++) {
+        const result *x = &res[i];
+        if (!strcmp(x->method, "march")) {
+            mx[nm] = x->ns, mrms[nm] = x->rmsT, mmax[nm] = x->maxT;
+            ml[nm++] = x->config;
+        } else if (!strcmp(x->method, "vxt flat")) {
+            vx[nv] = x->ns, vrms[nv] = x->rmsT, vmax[nv] = x->maxT;
+            vl[nv++] = x->config;
+        } else if (!strncmp(x->method, "vxt pairs", 9)) {
+            px[np] = x->ns, prms[np] = x->rmsT, pmax[np] = x->maxT;
+            pl[np++] = x->config;
+        } else if (!strcmp(x->method, "exact")) {
+            ex[0] = x->ns, ey[0] = 1e-6;
+        }
+    }
+    svg_series ser[7] = {{"march, rms", (size_t)nm, mx, mrms, ml, 0},
+                         {"march, max", (size_t)nm, mx, mmax, NULL, 1},
+                         {"vxt per-face flat, rms", (size_t)nv, vx, vrms, vl, 0},
+                         {"vxt per-face flat, max", (size_t)nv, vx, vmax, NULL, 1},
+                         {"vxt face pairs, rms", (size_t)np, px, prms, pl, 0},
+                         {"vxt face pairs, max", (size_t)np, px, pmax, NULL, 1},
+                         {"exact (error 0, at 1e-6)", 1, ex, ey, NULL, 1}};
+    char title[160];
+    snprintf(title, sizeof title, "%s: accuracy vs speed, %s", s->name, r->kind);
+    svg_chart ch = {
+        title, "ns per ray (one thread)", "|dT| vs exact (rms solid, max dashed)", 1, 1, 1.0 / 255, "1/255"};
+    snprintf(B->path, sizeof B->path, "%s/%s-speed-%s.svg", B->out, s->name, w ? "camera" : "random");
+    svg_write(B->path, &ch, ser, 7);
+    fprintf(B->md, "![](%s-speed-%s.svg)\n\n", s->name, w ? "camera" : "random");
+}
+
+/* What the volume itself costs in accuracy: voxel scenes are the truth,
+ * marched finely; analytic ones, the 128^3 u8 voxelization integrated
+ * exactly against the closed form. */
+static double voxel_p99(FILE *md, const scene *s, const rays *r, double best_march) {
+    if (!s->vox) return best_march;
+    double *tv = malloc(r->n * sizeof(double));
+    for (size_t i = 0; i < r->n; i++)
+        tv[i] = vxt_volume_integrate(s->vox, r->o + 3 * i, r->d + 3 * i, 0, INFINITY);
+    result vr;
+    errors(r, tv, &vr);
+    free(tv);
+    fprintf(md,
+            "The 128^3 u8 voxelization itself, integrated exactly: p99 |dT| %.3g, max %.3g (random "
+            "lines).\n\n",
+            vr.p99T, vr.maxT);
+    return vr.p99T;
+}
+
+/* Accuracy against size, random lines. */
+static void size_chart(bench *B, const scene *s, const rays *r, const result *res, int nres) {
+    double fx[8], fy[8], qx[8], qy[8], px[8], py[8], rx[2], ry[2];
+    const char *fl[8], *ql[8], *pl[8], *rl[2] = {"u8 raw", "u8 zlib'd"};
+    int nf = 0, nq = 0, np = 0;
+    double best_march = INFINITY;
+    for (int i = 0; i < nres; i++) {
+        const result *x = &res[i];
+        if (!strcmp(x->method, "vxt flat")) fx[nf] = x->bytes, fy[nf] = x->p99T, fl[nf++] = x->config;
+        if (!strcmp(x->method, "vxt quadtree")) qx[nq] = x->bytes, qy[nq] = x->p99T, ql[nq++] = x->config;
+        if (!strncmp(x->method, "vxt pairs", 9)) px[np] = x->bytes, py[np] = x->p99T, pl[np++] = x->config;
+        if (!strcmp(x->method, "march")) best_march = fmin(best_march, x->p99T);
+    }
+    rx[0] = (double)s->raw_bytes, rx[1] = (double)s->zlib_bytes;
+    ry[0] = ry[1] = voxel_p99(B->md, s, r, best_march);
+    svg_series ser[4] = {{"vxt per-face flat float32", (size_t)nf, fx, fy, fl, 0},
+                         {"vxt per-face quadtree", (size_t)nq, qx, qy, ql, 0},
+                         {"vxt face pairs (flat, codec 4)", (size_t)np, px, py, pl, 0},
+                         {s->vox ? "128^3 u8 voxelized" : "u8 volume (finest march)", 2, rx, ry, rl, 1}};
+    char title[160];
+    snprintf(title, sizeof title, "%s: accuracy vs size, random lines", s->name);
+    svg_chart ch = {title, "bytes", "p99 |dT| vs exact", 1, 1, 1.0 / 255, "1/255"};
+    snprintf(B->path, sizeof B->path, "%s/%s-size.svg", B->out, s->name);
+    svg_write(B->path, &ch, ser, 4);
+    fprintf(B->md, "![](%s-size.svg)\n\n", s->name);
+}
+
+static void run_scene(bench *B, const scene *s) {
+    rays rs[2];
+    make_rays(s, &rs[0], &rs[1], B->nrays, 160);
+    fprintf(B->md, "## %s\n\nWhat a user would ship instead: %llu bytes raw u8 (%s), %llu zlib'd.\n\n",
+            s->label, (unsigned long long)s->raw_bytes, s->vol ? "the volume" : "voxelized at 128^3",
+            (unsigned long long)s->zlib_bytes);
+    result res[2][24];
+    double all_ns[2] = {0, 0}, bytes[NCFG] = {0}, bake_s[NCFG] = {0};
+    int nres = 0, cores = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    cores = cores < 1 ? 1 : cores > 16 ? 16 : cores;
+    vxt_texture *tex[NCFG] = {0};
+    bake_configs(B, s, tex, bytes, bake_s);
+    for (int w = 0; w < 2; w++) {
+        nres = measure_set(s, &rs[w], tex, bytes, bake_s, res[w]);
+        if (tex[3]) { /* the 32/33 table on every core: throughput, not latency */
+            double *tt = malloc(rs[w].n * sizeof(double));
+            all_ns[w] = all_threads_ns(tex[3], &rs[w], tt, cores);
+            free(tt);
+        }
+    }
+    for (int w = 0; w < 2; w++)
+        write_table(B->md, &rs[w], res[w], nres, all_ns[w], cores);
+    for (int w = 0; w < 2; w++)
+        speed_chart(B, s, &rs[w], res[w], nres, w);
+    size_chart(B, s, &rs[0], res[0], nres);
+    if (tex[3] && (!strcmp(s->name, "gaussian") || !strcmp(s->name, "wdas_cloud")))
+        render_study(B->md, B->out, s, tex[3], bytes[3]);
+    for (int c = 0; c < NCFG; c++)
+        vxt_texture_free(tex[c]);
+    free_rays(&rs[0]);
+    free_rays(&rs[1]);
+    fprintf(stderr, "vxt_bench: %s done\n", s->name);
+}
+
+/* The crossover: a procedural cloud whose density sample costs more with
+ * every octave; vxt's lookup cost does not move. */
+static void crossover_octaves(bench *B) {
+    fprintf(B->md,
             "## Crossover: a procedural cloud, cost per density sample\n\n"
             "`noise 0.5 0.5 0.5 0.45 0.35 0.4 6 OCTAVES 7` in a unit box (fBm of gradient noise in an "
             "ellipsoid; reference: converged numerical integral), vxt at 16 cells / 17² directions, random "
             "lines; march steps box/128 x {64 ... 0.5}.\n\n"
             "| octaves | ns per density sample | vxt ns/ray | vxt p99 \\|ΔT\\| | march ns/ray at that p99 | "
             "speed ratio |\n|---|---|---|---|---|---|\n");
-        double cx[8], cy[8];
-        int nc = 0;
-        static const int octs[] = {1, 2, 4, 6, 8};
-        for (size_t oi = 0; oi < sizeof octs / sizeof octs[0] && !quick; oi++) {
-            scene sc;
-            memset(&sc, 0, sizeof sc);
-            sc.name = "noise";
-            vxt_scene_create(NULL, &sc.analytic);
-            double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5}, r[3] = {0.45, 0.35, 0.4};
-            vxt_scene_set_box(sc.analytic, lo, hi);
-            vxt_scene_add_noise(sc.analytic, c, r, 6, octs[oi], 7);
-            vxt_source_from_scene(sc.analytic, &sc.src);
-            memcpy(sc.lo, lo, sizeof lo);
-            memcpy(sc.hi, hi, sizeof hi);
-            sc.unit = 1.0 / 128;
-            /* cost of one density sample */
-            double t0 = tool_now_s(), acc = 0;
-            for (int i = 0; i < 200000; i++) {
-                double p[3] = {0.2 + 0.6 * (i % 97) / 97.0, 0.2 + 0.6 * (i % 89) / 89.0,
-                               0.2 + 0.6 * (i % 83) / 83.0};
-                acc += vxt_scene_density(sc.analytic, p);
-            }
-            double per_sample = 1e9 * (tool_now_s() - t0) / 200000 + 0 * acc;
-            rays rr, cam;
-            make_rays(&sc, &rr, &cam, nrays / 4, 8);
-            result rv;
-            double m = vxt_against_march(&sc, &rr, &rv);
-            if (isnan(m)) continue;
-            char mstr[48], rstr[48];
-            if (m > 0) {
-                snprintf(mstr, sizeof mstr, "%.0f", m);
-                snprintf(rstr, sizeof rstr, "%.1fx", m / rv.ns);
-                cx[nc] = per_sample;
-                cy[nc++] = m / rv.ns;
-            } else {
-                snprintf(mstr, sizeof mstr, "<= %.0f", -m);
-                snprintf(rstr, sizeof rstr, "<= %.1fx", -m / rv.ns);
-            }
-            fprintf(md, "| %d | %.1f | %.1f | %.3g | %s | %s |\n", octs[oi], per_sample, rv.ns, rv.p99T, mstr,
-                    rstr);
-            fflush(md);
-            free_rays(&rr);
-            free_rays(&cam);
-            vxt_scene_free(sc.analytic);
+    double cx[8], cy[8];
+    int nc = 0;
+    static const int octs[] = {1, 2, 4, 6, 8};
+    for (size_t oi = 0; oi < sizeof octs / sizeof octs[0] && !B->quick; oi++) {
+        scene sc;
+        memset(&sc, 0, sizeof sc);
+        sc.name = "noise";
+        vxt_scene_create(NULL, &sc.analytic);
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5}, r[3] = {0.45, 0.35, 0.4};
+        vxt_scene_set_box(sc.analytic, lo, hi);
+        vxt_scene_add_noise(sc.analytic, c, r, 6, octs[oi], 7);
+        vxt_source_from_scene(sc.analytic, &sc.src);
+        memcpy(sc.lo, lo, sizeof lo);
+        memcpy(sc.hi, hi, sizeof hi);
+        sc.unit = 1.0 / 128;
+        /* cost of one density sample */
+        double t0 = tool_now_s(), acc = 0;
+        for (int i = 0; i < 200000; i++) {
+            double p[3] = {0.2 + 0.6 * (i % 97) / 97.0, 0.2 + 0.6 * (i % 89) / 89.0,
+                           0.2 + 0.6 * (i % 83) / 83.0};
+            acc += vxt_scene_density(sc.analytic, p);
         }
-        svg_series ser[1] = {{"vxt / march at equal p99", (size_t)nc, cx, cy, NULL, 0}};
-        svg_chart ch = {"crossover: speed ratio vs cost of one density sample",
-                        "ns per density sample",
-                        "march ns / vxt ns at equal p99 |dT|",
-                        1,
-                        1,
-                        1,
-                        "1x (break-even)"};
-        snprintf(path, sizeof path, "%s/crossover.svg", out);
-        svg_write(path, &ch, ser, 1);
-        fprintf(md, "\n![](crossover.svg)\n\n");
-        fprintf(stderr, "vxt_bench: crossover done\n");
-        /* ... and against volume resolution: the octave-4 cloud voxelized at N^3
-         * (float32), each grid its own exact reference */
-        fprintf(
-            md,
+        double per_sample = 1e9 * (tool_now_s() - t0) / 200000 + 0 * acc;
+        rays rr, cam;
+        make_rays(&sc, &rr, &cam, B->nrays / 4, 8);
+        result rv;
+        double m = vxt_against_march(&sc, &rr, &rv);
+        if (isnan(m)) continue;
+        char mstr[48], rstr[48];
+        if (m > 0) {
+            snprintf(mstr, sizeof mstr, "%.0f", m);
+            snprintf(rstr, sizeof rstr, "%.1fx", m / rv.ns);
+            cx[nc] = per_sample;
+            cy[nc++] = m / rv.ns;
+        } else {
+            snprintf(mstr, sizeof mstr, "<= %.0f", -m);
+            snprintf(rstr, sizeof rstr, "<= %.1fx", -m / rv.ns);
+        }
+        fprintf(B->md, "| %d | %.1f | %.1f | %.3g | %s | %s |\n", octs[oi], per_sample, rv.ns, rv.p99T, mstr,
+                rstr);
+        fflush(B->md);
+        free_rays(&rr);
+        free_rays(&cam);
+        vxt_scene_free(sc.analytic);
+    }
+    svg_series ser[1] = {{"vxt / march at equal p99", (size_t)nc, cx, cy, NULL, 0}};
+    svg_chart ch = {"crossover: speed ratio vs cost of one density sample",
+                    "ns per density sample",
+                    "march ns / vxt ns at equal p99 |dT|",
+                    1,
+                    1,
+                    1,
+                    "1x (break-even)"};
+    snprintf(B->path, sizeof B->path, "%s/crossover.svg", B->out);
+    svg_write(B->path, &ch, ser, 1);
+    fprintf(B->md, "\n![](crossover.svg)\n\n");
+    fprintf(stderr, "vxt_bench: crossover done\n");
+}
+
+/* ... and against volume resolution: the octave-4 cloud voxelized at N^3
+ * (float32), each grid its own exact reference. */
+static void crossover_resolution(bench *B) {
+    fprintf(B->md,
             "Against volume resolution: the octave-4 cloud voxelized at N³ (float32), vxt 16 cells / 17² "
             "directions baked from the grid, each grid's exact cell-by-cell integral as the reference; march "
             "steps in voxels.\n\n| N | vxt ns/ray | vxt p99 \\|ΔT\\| | march ns/ray at that p99 | speed "
             "ratio |\n|---|---|---|---|---|\n");
-        static const uint32_t res[] = {32, 64, 128, 256};
-        for (size_t ri = 0; ri < sizeof res / sizeof res[0] && !quick; ri++) {
-            uint32_t n = res[ri];
-            vxt_scene *ns_ = NULL;
-            vxt_scene_create(NULL, &ns_);
-            double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5}, r[3] = {0.45, 0.35, 0.4};
-            vxt_scene_set_box(ns_, lo, hi);
-            vxt_scene_add_noise(ns_, c, r, 6, 4, 7);
-            size_t nv = (size_t)n * n * n;
-            float *g = malloc(nv * sizeof(float));
-            for (size_t i = 0; i < nv; i++) {
-                double p[3] = {(i % n + 0.5) / n, (i / n % n + 0.5) / n, (i / ((size_t)n * n) + 0.5) / n};
-                g[i] = (float)vxt_scene_density(ns_, p);
-            }
-            scene sc;
-            memset(&sc, 0, sizeof sc);
-            sc.name = "noise-grid";
-            uint32_t dims[3] = {n, n, n};
-            double sp[3] = {1.0 / n, 1.0 / n, 1.0 / n}, org[3] = {0.5 / n, 0.5 / n, 0.5 / n};
-            if (vxt_volume_create(dims, VXT_VOXEL_F32, 0, g, nv * sizeof(float), sp, org, NULL, &sc.vol,
-                                  NULL) != VXT_OK) {
-                free(g);
-                vxt_scene_free(ns_);
-                continue;
-            }
-            free(g);
-            vxt_source_from_volume(sc.vol, &sc.src);
-            memcpy(sc.lo, sc.src.box_min, sizeof sc.lo);
-            memcpy(sc.hi, sc.src.box_max, sizeof sc.hi);
-            sc.unit = 1.0 / n;
-            rays rr, cam;
-            make_rays(&sc, &rr, &cam, nrays / 4, 8);
-            result rv;
-            double m = vxt_against_march(&sc, &rr, &rv);
-            if (!isnan(m)) {
-                if (m > 0)
-                    fprintf(md, "| %u | %.1f | %.3g | %.0f | %.1fx |\n", n, rv.ns, rv.p99T, m, m / rv.ns);
-                else
-                    fprintf(md, "| %u | %.1f | %.3g | <= %.0f | <= %.1fx |\n", n, rv.ns, rv.p99T, -m,
-                            -m / rv.ns);
-                fflush(md);
-            }
-            free_rays(&rr);
-            free_rays(&cam);
-            vxt_volume_free(sc.vol);
-            vxt_scene_free(ns_);
+    static const uint32_t res[] = {32, 64, 128, 256};
+    for (size_t ri = 0; ri < sizeof res / sizeof res[0] && !B->quick; ri++) {
+        uint32_t n = res[ri];
+        vxt_scene *ns_ = NULL;
+        vxt_scene_create(NULL, &ns_);
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5}, r[3] = {0.45, 0.35, 0.4};
+        vxt_scene_set_box(ns_, lo, hi);
+        vxt_scene_add_noise(ns_, c, r, 6, 4, 7);
+        size_t nv = (size_t)n * n * n;
+        float *g = malloc(nv * sizeof(float));
+        for (size_t i = 0; i < nv; i++) {
+            double p[3] = {(i % n + 0.5) / n, (i / n % n + 0.5) / n, (i / ((size_t)n * n) + 0.5) / n};
+            g[i] = (float)vxt_scene_density(ns_, p);
         }
-        fprintf(md, "\n");
-        fprintf(stderr, "vxt_bench: resolution crossover done\n");
+        scene sc;
+        memset(&sc, 0, sizeof sc);
+        sc.name = "noise-grid";
+        uint32_t dims[3] = {n, n, n};
+        double sp[3] = {1.0 / n, 1.0 / n, 1.0 / n}, org[3] = {0.5 / n, 0.5 / n, 0.5 / n};
+        if (vxt_volume_create(dims, VXT_VOXEL_F32, 0, g, nv * sizeof(float), sp, org, NULL, &sc.vol, NULL) !=
+            VXT_OK) {
+            free(g);
+            vxt_scene_free(ns_);
+            continue;
+        }
+        free(g);
+        vxt_source_from_volume(sc.vol, &sc.src);
+        memcpy(sc.lo, sc.src.box_min, sizeof sc.lo);
+        memcpy(sc.hi, sc.src.box_max, sizeof sc.hi);
+        sc.unit = 1.0 / n;
+        rays rr, cam;
+        make_rays(&sc, &rr, &cam, B->nrays / 4, 8);
+        result rv;
+        double m = vxt_against_march(&sc, &rr, &rv);
+        if (!isnan(m)) {
+            if (m > 0)
+                fprintf(B->md, "| %u | %.1f | %.3g | %.0f | %.1fx |\n", n, rv.ns, rv.p99T, m, m / rv.ns);
+            else
+                fprintf(B->md, "| %u | %.1f | %.3g | <= %.0f | <= %.1fx |\n", n, rv.ns, rv.p99T, -m,
+                        -m / rv.ns);
+            fflush(B->md);
+        }
+        free_rays(&rr);
+        free_rays(&cam);
+        vxt_volume_free(sc.vol);
+        vxt_scene_free(ns_);
     }
-    fclose(bake_csv);
+    fprintf(B->md, "\n");
+    fprintf(stderr, "vxt_bench: resolution crossover done\n");
+}
+
+/* Rays per second against table size, per scene and thread count. */
+static void bake_chart(bench *B) {
+    /* chart 3: rays per second against table size, per scene and thread count */
+    svg_series ser[10];
+    double xs[10][8], ys[10][8];
+    int nser = 0;
+    for (int si = 0; si < B->ns && nser < 10; si++)
+        for (int th = 1; th <= 2 && nser < 10; th++) {
+            int k = 0;
+            for (int i = 0; i < nbakes && k < 8; i++)
+                if (bakes[i].scene == B->scenes[si].name && bakes[i].threads == th) {
+                    xs[nser][k] = bakes[i].values;
+                    ys[nser][k++] = bakes[i].values / bakes[i].seconds;
+                }
+            if (!k) continue;
+            static char names[10][64];
+            snprintf(names[nser], sizeof names[nser], "%s, %d thread%s", B->scenes[si].name, th,
+                     th > 1 ? "s" : "");
+            ser[nser] = (svg_series){names[nser], (size_t)k, xs[nser], ys[nser], NULL, th == 1};
+            nser++;
+        }
+    svg_chart ch = {"bake cost: rays per second (dashed: 1 thread)",
+                    "table values (rays baked)",
+                    "rays / s",
+                    1,
+                    1,
+                    0,
+                    NULL};
+    snprintf(B->path, sizeof B->path, "%s/bake.svg", B->out);
+    svg_write(B->path, &ch, ser, (size_t)nser);
+    fprintf(B->md,
+            "## Bake cost\n\n![](bake.svg)\n\nExact integration per ray: closed form for the analytic "
+            "scenes, the cell-by-cell voxel integral for the volumes; 1 and 2 threads (bake.csv).\n\n");
+}
+
+int main(int argc, char **argv) {
+    static bench B; /* zeroed */
+    int r = parse_args(argc, argv, &B);
+    if (r || (r = open_outputs(&B)) || (r = load_scenes(&B))) return r;
+    for (int si = 0; si < B.ns; si++)
+        run_scene(&B, &B.scenes[si]);
+    crossover_octaves(&B);
+    crossover_resolution(&B);
+    fclose(B.bake_csv);
     fclose(csv);
-    {
-        /* chart 3: rays per second against table size, per scene and thread count */
-        svg_series ser[10];
-        double xs[10][8], ys[10][8];
-        int nser = 0;
-        for (int si = 0; si < ns && nser < 10; si++)
-            for (int th = 1; th <= 2 && nser < 10; th++) {
-                int k = 0;
-                for (int i = 0; i < nbakes && k < 8; i++)
-                    if (bakes[i].scene == scenes[si].name && bakes[i].threads == th) {
-                        xs[nser][k] = bakes[i].values;
-                        ys[nser][k++] = bakes[i].values / bakes[i].seconds;
-                    }
-                if (!k) continue;
-                static char names[10][64];
-                snprintf(names[nser], sizeof names[nser], "%s, %d thread%s", scenes[si].name, th,
-                         th > 1 ? "s" : "");
-                ser[nser] = (svg_series){names[nser], (size_t)k, xs[nser], ys[nser], NULL, th == 1};
-                nser++;
-            }
-        svg_chart ch = {"bake cost: rays per second (dashed: 1 thread)",
-                        "table values (rays baked)",
-                        "rays / s",
-                        1,
-                        1,
-                        0,
-                        NULL};
-        snprintf(path, sizeof path, "%s/bake.svg", out);
-        svg_write(path, &ch, ser, (size_t)nser);
-        fprintf(md,
-                "## Bake cost\n\n![](bake.svg)\n\nExact integration per ray: closed form for the analytic "
-                "scenes, the cell-by-cell voxel integral for the volumes; 1 and 2 threads (bake.csv).\n\n");
-    }
-    fprintf(md, "Stability where the method fails: [stability.md](stability.md).\n\nRaw numbers: results.csv "
-                "(every method, both ray sets) and bake.csv (bake time on 1 and 2 "
-                "threads).\n");
-    fclose(md);
-    for (int si = 0; si < ns; si++) {
-        vxt_scene_free(scenes[si].analytic);
-        vxt_volume_free(scenes[si].vol);
-        vxt_volume_free(scenes[si].vox);
+    bake_chart(&B);
+    fprintf(B.md,
+            "Stability where the method fails: [stability.md](stability.md).\n\nRaw numbers: results.csv "
+            "(every method, both ray sets) and bake.csv (bake time on 1 and 2 "
+            "threads).\n");
+    fclose(B.md);
+    for (int si = 0; si < B.ns; si++) {
+        vxt_scene_free(B.scenes[si].analytic);
+        vxt_volume_free(B.scenes[si].vol);
+        vxt_volume_free(B.scenes[si].vox);
     }
     return 0;
 }

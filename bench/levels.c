@@ -273,6 +273,34 @@ static int bake_subject(subject *s, int cells, int angles, double max_error) {
     return 0;
 }
 
+/* The subjects: the Gaussian cloud flat and coded, the Disney cloud if it is
+ * there; returns how many baked. */
+static int make_subjects(const vxt_scene *sc, const char *data, int angles, subject subs[3],
+                         vxt_volume **vol) {
+    int ns = 0;
+    vxt_diag d;
+    memset(subs, 0, 3 * sizeof *subs);
+    subs[ns].label = "Gaussian cloud, flat";
+    vxt_source_from_scene(sc, &subs[ns].src);
+    if (bake_subject(&subs[ns], 32, angles, 0) == 0) ns++;
+    subs[ns].label = "Gaussian cloud, quadtree E=0.01";
+    vxt_source_from_scene(sc, &subs[ns].src);
+    if (bake_subject(&subs[ns], 32, angles, 0.01) == 0) ns++;
+    char path[1024];
+    snprintf(path, sizeof path, "%s/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", data);
+    vxt_volume_options vo;
+    vxt_volume_options_init(&vo);
+    vo.scale = 0.05;
+    if (vxt_volume_load_nrrd(path, &vo, vol, &d) == VXT_OK) {
+        subs[ns].label = "Disney cloud (scale 0.05), flat";
+        vxt_source_from_volume(*vol, &subs[ns].src);
+        if (bake_subject(&subs[ns], 32, angles, 0) == 0) ns++;
+    } else {
+        fprintf(stderr, "vxt_bench_levels: %s (Disney cloud skipped)\n", d.message);
+    }
+    return ns;
+}
+
 int main(int argc, char **argv) {
     if (argc < 2) {
         fprintf(stderr, "usage: vxt_bench_levels OUT.md [--data DIR] [--scene FILE] [--quick]\n");
@@ -300,29 +328,9 @@ int main(int argc, char **argv) {
         return 1;
     }
     subject subs[3];
-    int ns = 0;
-    memset(subs, 0, sizeof subs);
     int angles = quick ? 17 : 33;
-    subs[ns].label = "Gaussian cloud, flat";
-    vxt_source_from_scene(sc, &subs[ns].src);
-    if (bake_subject(&subs[ns], 32, angles, 0) == 0) ns++;
-    subs[ns].label = "Gaussian cloud, quadtree E=0.01";
-    vxt_source_from_scene(sc, &subs[ns].src);
-    if (bake_subject(&subs[ns], 32, angles, 0.01) == 0) ns++;
-    char path[1024];
-    snprintf(path, sizeof path, "%s/wdas_cloud/wdas_cloud_sixteenth_126x86x154_uint8.nhdr", data);
     vxt_volume *vol = NULL;
-    vxt_volume_options vo;
-    vxt_volume_options_init(&vo);
-    vo.scale = 0.05;
-    if (vxt_volume_load_nrrd(path, &vo, &vol, &d) == VXT_OK) {
-        subs[ns].label = "Disney cloud (scale 0.05), flat";
-        vxt_source_from_volume(vol, &subs[ns].src);
-        if (bake_subject(&subs[ns], 32, angles, 0) == 0) ns++;
-    } else {
-        fprintf(stderr, "vxt_bench_levels: %s (Disney cloud skipped)\n", d.message);
-    }
-
+    int ns = make_subjects(sc, data, angles, subs, &vol);
     FILE *md = fopen(out, "w");
     if (!md) {
         perror(out);

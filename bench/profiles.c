@@ -237,6 +237,75 @@ static int cmpd(const void *a, const void *b) {
     return x < y ? -1 : x > y;
 }
 
+/* A random segment inside the box (kind 0) or from a point inside along a
+ * random direction to the box's exit (kind 1). */
+static void random_query(uint64_t *rng, int kind, double a[3], double b[3]) {
+    for (int q = 0; q < 3; q++)
+        a[q] = vxt_random_uniform(rng);
+    if (kind == 0) {
+        for (int q = 0; q < 3; q++)
+            b[q] = vxt_random_uniform(rng);
+        return;
+    }
+    double z = 2 * vxt_random_uniform(rng) - 1, ph = 6.283185307179586 * vxt_random_uniform(rng),
+           r = sqrt(1 - z * z);
+    double w[3] = {r * cos(ph), r * sin(ph), z}, t0, t1 = INFINITY;
+    for (int q = 0; q < 3; q++) { /* exit distance */
+        if (w[q] > 0)
+            t0 = (1 - a[q]) / w[q];
+        else if (w[q] < 0)
+            t0 = -a[q] / w[q];
+        else
+            continue;
+        if (t0 < t1) t1 = t0;
+    }
+    for (int q = 0; q < 3; q++)
+        b[q] = a[q] + t1 * w[q];
+}
+
+/* |dT| of the profiles' answer for the segment a -> b (unit direction dd,
+ * length L) against the exact integral. */
+static double segment_error(const vxt_scene *s, const double a[3], const double dd[3], double L) {
+    double exact = vxt_scene_integrate(s, a, dd, 0, L);
+    double tin = -INFINITY, tout = INFINITY; /* the line's ends */
+    for (int q = 0; q < 3; q++) {
+        if (dd[q] == 0) continue;
+        double ta = (0 - a[q]) / dd[q], tb = (1 - a[q]) / dd[q];
+        if (ta > tb) {
+            double x = ta;
+            ta = tb;
+            tb = x;
+        }
+        if (ta > tin) tin = ta;
+        if (tb < tout) tout = tb;
+    }
+    double P[3], Q[3];
+    for (int q = 0; q < 3; q++)
+        P[q] = a[q] + tin * dd[q], Q[q] = a[q] + tout * dd[q];
+    double uf, vf, ug, vg;
+    int f = face_of(P, dd, 0, &uf, &vf), g = face_of(Q, dd, 1, &ug, &vg);
+    double chord = tout - tin, sa = (0 - tin) / chord, sb = (L - tin) / chord;
+    double got;
+    if (f < g)
+        got = F_at(f, uf, vf, g, ug, vg, sb) - F_at(f, uf, vf, g, ug, vg, sa);
+    else /* stored from g's end: fractions reversed */
+        got = F_at(g, ug, vg, f, uf, vf, 1 - sa) - F_at(g, ug, vg, f, uf, vf, 1 - sb);
+    if (got < 0) got = 0;
+    return fabs(exp(-got) - exp(-exact));
+}
+
+static double query_error(const vxt_scene *s, uint64_t *rng, int kind) {
+    double a[3], b[3], dd[3], L = 0;
+    random_query(rng, kind, a, b);
+    for (int q = 0; q < 3; q++)
+        dd[q] = b[q] - a[q], L += dd[q] * dd[q];
+    L = sqrt(L);
+    if (L < 1e-9) return 0;
+    for (int q = 0; q < 3; q++)
+        dd[q] /= L;
+    return segment_error(s, a, dd, L);
+}
+
 int main(int argc, char **argv) {
     if (argc < 5) {
         fprintf(stderr, "usage: vxt_profiles N K S_CUBIC X_CUBIC [SCENE [EPS]]\n");
@@ -268,73 +337,9 @@ int main(int argc, char **argv) {
     int N = 20000;
     double *e1 = malloc(N * sizeof *e1), *e2 = malloc(N * sizeof *e2);
     uint64_t rng = 9;
-    for (int i = 0; i < N; i++) {
-        /* kind 1: random segment inside; kind 2: from a point inside along a random direction to the box exit
-         */
-        for (int kind = 0; kind < 2; kind++) {
-            double a[3], b[3], dd[3];
-            for (int q = 0; q < 3; q++)
-                a[q] = vxt_random_uniform(&rng);
-            if (kind == 0) {
-                for (int q = 0; q < 3; q++)
-                    b[q] = vxt_random_uniform(&rng);
-            } else {
-                double z = 2 * vxt_random_uniform(&rng) - 1,
-                       ph = 6.283185307179586 * vxt_random_uniform(&rng), r = sqrt(1 - z * z);
-                double w[3] = {r * cos(ph), r * sin(ph), z}, t0, t1;
-                /* exit distance */
-                t1 = INFINITY;
-                for (int q = 0; q < 3; q++) {
-                    if (w[q] > 0)
-                        t0 = (1 - a[q]) / w[q];
-                    else if (w[q] < 0)
-                        t0 = -a[q] / w[q];
-                    else
-                        continue;
-                    if (t0 < t1) t1 = t0;
-                }
-                for (int q = 0; q < 3; q++)
-                    b[q] = a[q] + t1 * w[q];
-            }
-            double L = 0;
-            for (int q = 0; q < 3; q++)
-                dd[q] = b[q] - a[q], L += dd[q] * dd[q];
-            L = sqrt(L);
-            if (L < 1e-9) {
-                (kind ? e2 : e1)[i] = 0;
-                continue;
-            }
-            for (int q = 0; q < 3; q++)
-                dd[q] /= L;
-            double exact = vxt_scene_integrate(s, a, dd, 0, L);
-            /* the line's ends */
-            double tin = -INFINITY, tout = INFINITY;
-            for (int q = 0; q < 3; q++) {
-                if (dd[q] == 0) continue;
-                double ta = (0 - a[q]) / dd[q], tb = (1 - a[q]) / dd[q];
-                if (ta > tb) {
-                    double x = ta;
-                    ta = tb;
-                    tb = x;
-                }
-                if (ta > tin) tin = ta;
-                if (tb < tout) tout = tb;
-            }
-            double P[3], Q[3];
-            for (int q = 0; q < 3; q++)
-                P[q] = a[q] + tin * dd[q], Q[q] = a[q] + tout * dd[q];
-            double uf, vf, ug, vg;
-            int f = face_of(P, dd, 0, &uf, &vf), g = face_of(Q, dd, 1, &ug, &vg);
-            double chord = tout - tin, sa = (0 - tin) / chord, sb = (L - tin) / chord;
-            double got;
-            if (f < g)
-                got = F_at(f, uf, vf, g, ug, vg, sb) - F_at(f, uf, vf, g, ug, vg, sa);
-            else /* stored from g's end: fractions reversed */
-                got = F_at(g, ug, vg, f, uf, vf, 1 - sa) - F_at(g, ug, vg, f, uf, vf, 1 - sb);
-            if (got < 0) got = 0;
-            (kind ? e2 : e1)[i] = fabs(exp(-got) - exp(-exact));
-        }
-    }
+    for (int i = 0; i < N; i++)
+        for (int kind = 0; kind < 2; kind++)
+            (kind ? e2 : e1)[i] = query_error(s, &rng, kind);
     qsort(e1, N, sizeof *e1, cmpd);
     qsort(e2, N, sizeof *e2, cmpd);
     if (EPS > 0)

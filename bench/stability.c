@@ -100,21 +100,8 @@ static void grazing_ray(double theta, double o[3], double d[3]) {
         o[i] = (i == 0 ? x : i == 1 ? y : 0) - 1e-3 * d[i];
 }
 
-int main(int argc, char **argv) {
-    if (argc != 2) {
-        fprintf(stderr, "usage: vxt_stability OUT.md\n");
-        return 2;
-    }
-    FILE *md = fopen(argv[1], "w");
-    if (!md) return 1;
-    vxt_scene *s = cloud();
-    fprintf(md,
-            "# Stability where the method fails\n\nReproduce: `scripts/bench.sh` (this file is bench/results/"
-            "stability.md). Scene: the 12-Gaussian cloud in a unit box unless said otherwise; error is "
-            "\\|ΔT\\| against "
-            "the closed form; *bad* counts NaN, Inf or negative answers (all zero means it degrades "
-            "gracefully).\n\n");
-
+/* 1. Grazing angles, both maps at equal size, and the paper map's corner. */
+static void grazing(FILE *md, const vxt_scene *s) {
     /* 1. grazing angles, both maps at equal size */
     fprintf(
         md,
@@ -163,7 +150,10 @@ int main(int argc, char **argv) {
     vxt_texture_free(th);
     vxt_texture_free(tp);
     vxt_texture_free(tq);
+}
 
+/* 2. Convergence as direction resolution doubles. */
+static void convergence(FILE *md, const vxt_scene *s) {
     /* 2. convergence */
     fprintf(md, "\n## 2. Convergence as direction resolution doubles (32 cells; 20000 random lines, "
                 "vxt_random_line)\n\n"
@@ -190,7 +180,10 @@ int main(int argc, char **argv) {
         vxt_texture_free(a);
         vxt_texture_free(b);
     }
+}
 
+/* 3. Box edges, corners and cell borders; 4. the viewer on, near and inside the box. */
+static void edges_and_viewers(FILE *md, const vxt_scene *s) {
     /* 3. edges, corners, cell borders */
     vxt_texture *t = bake(s, 16, 33, VXT_PARAM_HEMIOCT);
     fprintf(md, "\n## 3. Box edges, corners and cell borders (16 cells, 33² directions)\n\n"
@@ -236,7 +229,10 @@ int main(int argc, char **argv) {
                 h.flags & VXT_HIT_MISS ? "miss" : "");
     }
     vxt_texture_free(t);
+}
 
+/* 5. Optical depth from 1e-6 to 1e3. */
+static void depth_range(FILE *md, const vxt_scene *s) {
     /* 5. optical depth from 1e-6 to 1e3 */
     fprintf(md,
             "\n## 5. Optical depth from 1e-6 to 1e3 (the cloud's density scaled; 16 cells, 33² directions; "
@@ -267,8 +263,10 @@ int main(int argc, char **argv) {
                 a.bad);
         vxt_texture_free(tt);
     }
-    vxt_scene_free(s);
+}
 
+/* 6. Thin sharp structures. */
+static void thin(FILE *md) {
     /* 6. thin structures */
     fprintf(
         md,
@@ -293,6 +291,29 @@ int main(int argc, char **argv) {
         vxt_texture_free(tt);
         vxt_scene_free(c);
     }
+}
+
+int main(int argc, char **argv) {
+    if (argc != 2) {
+        fprintf(stderr, "usage: vxt_stability OUT.md\n");
+        return 2;
+    }
+    FILE *md = fopen(argv[1], "w");
+    if (!md) return 1;
+    vxt_scene *s = cloud();
+    fprintf(md,
+            "# Stability where the method fails\n\nReproduce: `scripts/bench.sh` (this file is bench/results/"
+            "stability.md). Scene: the 12-Gaussian cloud in a unit box unless said otherwise; error is "
+            "\\|ΔT\\| against "
+            "the closed form; *bad* counts NaN, Inf or negative answers (all zero means it degrades "
+            "gracefully).\n\n");
+
+    grazing(md, s);
+    convergence(md, s);
+    edges_and_viewers(md, s);
+    depth_range(md, s);
+    vxt_scene_free(s);
+    thin(md);
     fclose(md);
     return 0;
 }

@@ -24,6 +24,73 @@ static void ray_from(const uint8_t *p, const vxt_info *in, double o[3], double d
     }
 }
 
+/* Lookups, traces, segments and shadow rays from 12-byte records of the
+ * input: every answer finite and >= 0, a segment within its chord. */
+static void queries(const vxt_texture *t, const vxt_info *in, const uint8_t *p, size_t left) {
+    for (int i = 0; i < 64 && left >= 12; i++, p += 12, left -= 12) {
+        int face = p[0] % 6;
+        double u = unit(p + 1) * 1.2 - 0.1, v = unit(p + 3) * 1.2 - 0.1;
+        double dl[3] = {unit(p + 5) * 2 - 1, unit(p + 7) * 2 - 1, unit(p + 9)};
+        float x = vxt_lookup_dir(t, face, u * in->faces[face].extent[0], v * in->faces[face].extent[1], dl);
+        if (!(x >= 0) || !isfinite(x)) abort(); /* stored values are finite and >= 0 */
+        double o3[3], d3[3];
+        ray_from(p, in, o3, d3);
+        vxt_hit h;
+        double tau = vxt_trace(t, o3, d3, &h);
+        if (!(tau >= 0) || !isfinite(tau) || tau != h.tau) abort();
+        /* a segment's part of its chord (profiles, sketch or length share) lies in [0, chord] */
+        double b3[3] = {o3[0] + 0.37 * d3[0], o3[1] + 0.37 * d3[1], o3[2] + 0.37 * d3[2]};
+        double seg = vxt_trace_segment(t, o3, b3, &h);
+        if (!(seg >= 0) || !isfinite(seg) || seg > h.tau_chord * (1 + 1e-6) + 1e-9) abort();
+        if (in->light_nodes[0]) { /* toward the light of a light volume: finite, >= 0 */
+            double lt = vxt_trace(t, o3, in->light_dir, NULL);
+            if (!(lt >= 0) || !isfinite(lt)) abort();
+        }
+        x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
+        if (!(x >= 0)) abort();
+    }
+}
+
+/* A rewritten file answers as the original: every sample (flat tables
+ * exactly, coded ones within their budget), or, for files storing each line
+ * once (arbitrary values where no lookup reads; a rewrite zeroes them), what
+ * lookups answer. */
+static void same_answers(const vxt_texture *t, const vxt_texture *t2, const vxt_info *in, const uint8_t *data,
+                         size_t size) {
+    for (int i = 0; in->lines_once && i < 64 && 12 * (size_t)(i + 1) <= size; i++) {
+        double o3[3], d3[3];
+        ray_from(data + 12 * i, in, o3, d3);
+        double x = vxt_trace(t, o3, d3, NULL), y = vxt_trace(t2, o3, d3, NULL);
+        /* a lookup blends samples with weights of absolute sum <= 1.25^2 */
+        double e = fabs(exp(-x) - exp(-y));
+        if (in->max_error > 0 ? !(e <= 1.6 * in->max_error + 1e-6) : x != y) abort();
+    }
+    for (int f = 0; f < 6 && !in->lines_once; f++)
+        for (uint32_t k = 0; k < in->faces[f].grid[1]; k++)
+            for (uint32_t j = 0; j < in->faces[f].grid[0]; j++)
+                for (uint32_t b = 0; b < in->angles[1]; b++)
+                    for (uint32_t a = 0; a < in->angles[0]; a++) {
+                        double x = vxt_sample(t, f, j, k, a, b), y = vxt_sample(t2, f, j, k, a, b);
+                        double e = in->error_metric == VXT_ERROR_TAU ? fabs(x - y) : fabs(exp(-x) - exp(-y));
+                        if (in->max_error > 0 ? !(e <= in->max_error * (1 + 1e-6)) : x != y) abort();
+                    }
+}
+
+/* Held as binary16: lookups still finite and >= 0, a batch as single calls. */
+static void half_tables(vxt_texture *t, const vxt_info *in, const uint8_t *data, size_t size) {
+    vxt_result r = vxt_texture_hold_half(t, NULL);
+    if (r != VXT_OK && r != VXT_ERR_NOMEM) abort();
+    double o3[3 * 64], d3[3 * 64], tb[64];
+    size_t m = 0;
+    for (; r == VXT_OK && m < 64 && 12 * (m + 1) <= size; m++)
+        ray_from(data + 12 * m, in, o3 + 3 * m, d3 + 3 * m);
+    vxt_trace_batch(t, m, o3, d3, tb, NULL);
+    for (size_t i = 0; i < m; i++) {
+        double x = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
+        if (!(x >= 0) || !isfinite(x) || x != tb[i]) abort();
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_open_options o;
     vxt_open_options_init(&o);
@@ -42,73 +109,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     vxt_info in;
     vxt_texture_info(t, &in);
-    const uint8_t *p = data;
-    size_t left = size;
-    for (int i = 0; i < 64 && left >= 12; i++, p += 12, left -= 12) {
-        int face = p[0] % 6;
-        double u = unit(p + 1) * 1.2 - 0.1, v = unit(p + 3) * 1.2 - 0.1;
-        double dl[3] = {unit(p + 5) * 2 - 1, unit(p + 7) * 2 - 1, unit(p + 9)};
-        float x = vxt_lookup_dir(t, face, u * in.faces[face].extent[0], v * in.faces[face].extent[1], dl);
-        if (!(x >= 0) || !isfinite(x)) abort(); /* stored values are finite and >= 0 */
-        double o3[3], d3[3];
-        ray_from(p, &in, o3, d3);
-        vxt_hit h;
-        double tau = vxt_trace(t, o3, d3, &h);
-        if (!(tau >= 0) || !isfinite(tau) || tau != h.tau) abort();
-        /* a segment's part of its chord (profiles, sketch or length share) lies in [0, chord] */
-        double b3[3] = {o3[0] + 0.37 * d3[0], o3[1] + 0.37 * d3[1], o3[2] + 0.37 * d3[2]};
-        double seg = vxt_trace_segment(t, o3, b3, &h);
-        if (!(seg >= 0) || !isfinite(seg) || seg > h.tau_chord * (1 + 1e-6) + 1e-9) abort();
-        if (in.light_nodes[0]) { /* toward the light of a light volume: finite, >= 0 */
-            double lt = vxt_trace(t, o3, in.light_dir, NULL);
-            if (!(lt >= 0) || !isfinite(lt)) abort();
-        }
-        x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
-        if (!(x >= 0)) abort();
-    }
+    queries(t, &in, data, size);
     void *mem = NULL;
     size_t n = 0;
     if (vxt_write_memory(t, &mem, &n, NULL) == VXT_OK) {
         vxt_texture *t2 = NULL;
         if (vxt_open_memory(mem, n, &o, &t2, NULL) != VXT_OK) abort();
-        /* a file storing each line once holds arbitrary values where no lookup
-         * reads (a rewrite zeroes them): compare what lookups answer instead */
-        for (int i = 0; in.lines_once && i < 64 && 12 * (size_t)(i + 1) <= size; i++) {
-            double o3[3], d3[3];
-            ray_from(data + 12 * i, &in, o3, d3);
-            double x = vxt_trace(t, o3, d3, NULL), y = vxt_trace(t2, o3, d3, NULL);
-            /* a lookup blends samples with weights of absolute sum <= 1.25^2 */
-            double e = fabs(exp(-x) - exp(-y));
-            if (in.max_error > 0 ? !(e <= 1.6 * in.max_error + 1e-6) : x != y) abort();
-        }
-        for (int f = 0; f < 6 && !in.lines_once; f++)
-            for (uint32_t k = 0; k < in.faces[f].grid[1]; k++)
-                for (uint32_t j = 0; j < in.faces[f].grid[0]; j++)
-                    for (uint32_t b = 0; b < in.angles[1]; b++)
-                        for (uint32_t a = 0; a < in.angles[0]; a++) {
-                            /* flat tables round-trip exactly; quadtree ones within their budget */
-                            double x = vxt_sample(t, f, j, k, a, b), y = vxt_sample(t2, f, j, k, a, b);
-                            double e =
-                                in.error_metric == VXT_ERROR_TAU ? fabs(x - y) : fabs(exp(-x) - exp(-y));
-                            if (in.max_error > 0 ? !(e <= in.max_error * (1 + 1e-6)) : x != y) abort();
-                        }
+        same_answers(t, t2, &in, data, size);
         vxt_texture_free(t2);
         free(mem);
     }
-    /* held as binary16: lookups still finite and >= 0, a batch as single calls */
-    if (in.param == VXT_PARAM_PAIRS) {
-        r = vxt_texture_hold_half(t, NULL);
-        if (r != VXT_OK && r != VXT_ERR_NOMEM) abort();
-        double o3[3 * 64], d3[3 * 64], tb[64];
-        size_t m = 0;
-        for (; r == VXT_OK && m < 64 && 12 * (m + 1) <= size; m++)
-            ray_from(data + 12 * m, &in, o3 + 3 * m, d3 + 3 * m);
-        vxt_trace_batch(t, m, o3, d3, tb, NULL);
-        for (size_t i = 0; i < m; i++) {
-            double x = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
-            if (!(x >= 0) || !isfinite(x) || x != tb[i]) abort();
-        }
-    }
+    if (in.param == VXT_PARAM_PAIRS) half_tables(t, &in, data, size);
     vxt_texture_free(t);
     return 0;
 }

@@ -19,16 +19,9 @@ static void grid_lines(FILE *f, const vxt_texture *t, const vxt_info *in, const 
             }
 }
 
-static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s.expected", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        perror(path);
-        exit(1);
-    }
-    vxt_info in;
-    vxt_texture_info(t, &in);
+/* The comment lines that say what each row is, and the file's facts. */
+static void write_header(FILE *f, const vxt_texture *t, const vxt_info *in, const char *name,
+                         const char *what) {
     fprintf(f, "# %s.vxt: %s\n", name, what);
     fprintf(f, "# sample FACE J K A B TAU   (every stored value, %%.9g: exact for float32)\n");
     fprintf(f, "# lookup FACE U V DS DUP DN TAU   (vxt_lookup_dir)\n");
@@ -40,27 +33,31 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     fprintf(f, "# sketch NX NY NZ SCALE, snode I J K RHO   (the decoded density sketch, format-spec 14)\n");
     fprintf(f, "# light NX NY NZ DX DY DZ, lnode I J K T, shadow OX OY OZ TAU   (the light volume, "
                "format-spec 15; shadow: vxt_trace from inside toward the light)\n");
-    fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in.param), in.angles[0],
-            in.angles[1], in.type == VXT_SAMPLE_F16 ? "f16" : "f32");
+    fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in->param), in->angles[0],
+            in->angles[1], in->type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
-        fprintf(f, "cells %d %u %u\n", fc, in.faces[fc].grid[0], in.faces[fc].grid[1]);
-    fprintf(f, "levels %d\n", in.level_count);
-    fprintf(f, "interp %s\n", in.interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear");
-    fprintf(f, "lines_once %d\n", in.lines_once);
+        fprintf(f, "cells %d %u %u\n", fc, in->faces[fc].grid[0], in->faces[fc].grid[1]);
+    fprintf(f, "levels %d\n", in->level_count);
+    fprintf(f, "interp %s\n", in->interp == VXT_INTERP_CUBIC ? "cubic" : "bilinear");
+    fprintf(f, "lines_once %d\n", in->lines_once);
     for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
         fprintf(f, "meta %s %s\n", k, v);
     }
-    int pairs = in.param == VXT_PARAM_PAIRS; /* a run of exit nodes per sample: A indexes it, B is 0 */
+}
+
+/* Every stored value of every level. */
+static void write_samples(FILE *f, const vxt_texture *t, const vxt_info *in) {
+    int pairs = in->param == VXT_PARAM_PAIRS; /* a run of exit nodes per sample: A indexes it, B is 0 */
     for (int fc = 0; fc < 6; fc++)
-        for (uint32_t k = 0; k < in.faces[fc].grid[1]; k++)
-            for (uint32_t j = 0; j < in.faces[fc].grid[0]; j++)
-                for (uint32_t b = 0; b < (pairs ? 1 : in.angles[1]); b++)
-                    for (uint32_t a = 0; a < (pairs ? in.values_per_sample[fc] : in.angles[0]); a++)
+        for (uint32_t k = 0; k < in->faces[fc].grid[1]; k++)
+            for (uint32_t j = 0; j < in->faces[fc].grid[0]; j++)
+                for (uint32_t b = 0; b < (pairs ? 1 : in->angles[1]); b++)
+                    for (uint32_t a = 0; a < (pairs ? in->values_per_sample[fc] : in->angles[0]); a++)
                         fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b,
                                 (double)vxt_sample(t, fc, j, k, a, b));
-    for (int l = 1; l < in.level_count; l++) {
+    for (int l = 1; l < in->level_count; l++) {
         vxt_level_info li;
         vxt_texture_level(t, l, &li);
         for (int fc = 0; fc < 6; fc++)
@@ -71,73 +68,107 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
                             fprintf(f, "lsample %d %d %u %u %u %u %.9g\n", l, fc, j, k, a, b,
                                     (double)vxt_sample_at(t, l, fc, j, k, a, b));
     }
-    uint64_t rng = 2024;
+}
+
+/* vxt_lookup_dir at random face points and directions. */
+static void write_lookups(FILE *f, const vxt_texture *t, const vxt_info *in, uint64_t *rng) {
     for (int i = 0; i < 40; i++) {
         int fc = i % 6;
-        double u = test_uniform(&rng) * in.faces[fc].extent[0],
-               v = test_uniform(&rng) * in.faces[fc].extent[1];
-        double d[3] = {2 * test_uniform(&rng) - 1, 2 * test_uniform(&rng) - 1, 0.05 + test_uniform(&rng)};
+        double u = test_uniform(rng) * in->faces[fc].extent[0],
+               v = test_uniform(rng) * in->faces[fc].extent[1];
+        double d[3] = {2 * test_uniform(rng) - 1, 2 * test_uniform(rng) - 1, 0.05 + test_uniform(rng)};
         fprintf(f, "lookup %d %.17g %.17g %.17g %.17g %.17g %.9g\n", fc, u, v, d[0], d[1], d[2],
                 (double)vxt_lookup_dir(t, fc, u, v, d));
     }
+}
+
+/* vxt_trace and vxt_trace_level on random lines, in world space. */
+static void write_traces(FILE *f, const vxt_texture *t, const vxt_info *in, uint64_t *rng) {
     for (int i = 0; i < 40; i++) {
         double o[3], d[3], c[3];
         double lo[3], hi[3];
         for (int k = 0; k < 3; k++) {
-            lo[k] = in.box_min[k];
-            hi[k] = in.box_max[k];
+            lo[k] = in->box_min[k];
+            hi[k] = in->box_max[k];
         }
-        vxt_random_line(&rng, lo, hi, o, d);
+        vxt_random_line(rng, lo, hi, o, d);
         /* into world space */
         for (int r = 0; r < 3; r++) {
-            const double *m = in.object_to_world;
+            const double *m = in->object_to_world;
             c[r] = m[4 * r] * o[0] + m[4 * r + 1] * o[1] + m[4 * r + 2] * o[2] + m[4 * r + 3];
         }
         double wd[3];
         for (int r = 0; r < 3; r++) {
-            const double *m = in.object_to_world;
+            const double *m = in->object_to_world;
             wd[r] = m[4 * r] * d[0] + m[4 * r + 1] * d[1] + m[4 * r + 2] * d[2];
         }
         fprintf(f, "trace %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", c[0], c[1], c[2], wd[0], wd[1], wd[2],
                 vxt_trace(t, c, wd, NULL));
-        if (in.level_count > 1 && i < 20) {
-            double lev = (i % 4) * 0.5 * (in.level_count - 1) / 1.5; /* 0 .. top, halves included */
+        if (in->level_count > 1 && i < 20) {
+            double lev = (i % 4) * 0.5 * (in->level_count - 1) / 1.5; /* 0 .. top, halves included */
             fprintf(f, "trace_level %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", lev, c[0], c[1], c[2],
                     wd[0], wd[1], wd[2], vxt_trace_level(t, c, wd, lev, NULL));
         }
     }
-    if (in.sketch_nodes[0]) {
-        const uint32_t *n = in.sketch_nodes;
-        fprintf(f, "sketch %u %u %u %.17g\n", n[0], n[1], n[2], in.sketch_scale);
-        grid_lines(f, t, &in, n, "snode", vxt_sketch_density);
+}
+
+/* The decoded sketch and light volume, and shadow rays toward the light. */
+static void write_grids(FILE *f, const vxt_texture *t, const vxt_info *in, uint64_t *rng) {
+    if (in->sketch_nodes[0]) {
+        const uint32_t *n = in->sketch_nodes;
+        fprintf(f, "sketch %u %u %u %.17g\n", n[0], n[1], n[2], in->sketch_scale);
+        grid_lines(f, t, in, n, "snode", vxt_sketch_density);
     }
-    if (in.light_nodes[0]) {
-        const uint32_t *n = in.light_nodes;
-        const double *L = in.light_dir;
+    if (in->light_nodes[0]) {
+        const uint32_t *n = in->light_nodes;
+        const double *L = in->light_dir;
         fprintf(f, "light %u %u %u %.17g %.17g %.17g\n", n[0], n[1], n[2], L[0], L[1], L[2]);
-        grid_lines(f, t, &in, n, "lnode", vxt_light_transmittance);
+        grid_lines(f, t, in, n, "lnode", vxt_light_transmittance);
         for (int i = 0; i < 40; i++) {
             double o[3];
             for (int a = 0; a < 3; a++)
-                o[a] = in.box_min[a] + (in.box_max[a] - in.box_min[a]) * (0.02 + 0.96 * test_uniform(&rng));
+                o[a] = in->box_min[a] + (in->box_max[a] - in->box_min[a]) * (0.02 + 0.96 * test_uniform(rng));
             fprintf(f, "shadow %.17g %.17g %.17g %.9g\n", o[0], o[1], o[2], vxt_trace(t, o, L, NULL));
         }
     }
-    if (in.profiles || in.sketch_nodes[0]) {
-        if (in.profiles) fprintf(f, "profiles 1\n");
+}
+
+/* vxt_trace_segment: both ends inside, one outside, on a face plane. */
+static void write_segments(FILE *f, const vxt_texture *t, const vxt_info *in, uint64_t *rng) {
+    if (in->profiles || in->sketch_nodes[0]) {
+        if (in->profiles) fprintf(f, "profiles 1\n");
         for (int i = 0; i < 60; i++) { /* both ends inside, one outside, on a face plane */
             double a[3], b[3];
             for (int k = 0; k < 3; k++) {
-                double w = in.box_max[k] - in.box_min[k];
-                a[k] = in.box_min[k] +
-                       w * (test_uniform(&rng) * (i % 3 == 1 ? 1.6 : 1.0) - (i % 3 == 1 ? 0.3 : 0));
-                b[k] = in.box_min[k] + w * test_uniform(&rng);
+                double w = in->box_max[k] - in->box_min[k];
+                a[k] = in->box_min[k] +
+                       w * (test_uniform(rng) * (i % 3 == 1 ? 1.6 : 1.0) - (i % 3 == 1 ? 0.3 : 0));
+                b[k] = in->box_min[k] + w * test_uniform(rng);
             }
-            if (i % 3 == 2) a[0] = b[0] = in.box_min[0];
+            if (i % 3 == 2) a[0] = b[0] = in->box_min[0];
             fprintf(f, "segment %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", a[0], a[1], a[2], b[0], b[1],
                     b[2], vxt_trace_segment(t, a, b, NULL));
         }
     }
+}
+
+static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.expected", dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        perror(path);
+        exit(1);
+    }
+    vxt_info in;
+    vxt_texture_info(t, &in);
+    uint64_t rng = 2024;
+    write_header(f, t, &in, name, what);
+    write_samples(f, t, &in);
+    write_lookups(f, t, &in, &rng);
+    write_traces(f, t, &in, &rng);
+    write_grids(f, t, &in, &rng);
+    write_segments(f, t, &in, &rng);
     fclose(f);
 }
 
@@ -204,14 +235,8 @@ static void emit_bad(const char *dir, const char *from, const char *name, long f
     fclose(f);
 }
 
-int main(int argc, char **argv) {
-    if (argc != 2 && argc != 3) {
-        fprintf(stderr, "usage: make_vectors DIR [NAME]\n");
-        return 2;
-    }
-    const char *dir = argv[1];
-    only = argc == 3 ? argv[2] : NULL;
-    vxt_scene *s = test_cloud_scene();
+/* The cloud's per-face vectors: flat, float16, quadtree (both metrics), lines once. */
+static void face_vectors(const vxt_scene *s, const char *dir) {
     vxt_texture *t = bake(s, 2, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1, 2, VXT_INTERP_BILINEAR);
     emit(t, dir, "hemioct-f32",
          "12-Gaussian cloud, unit box, 2x2 cells, 3x3 hemi-oct directions, float32, 1-cell tiles, "
@@ -235,161 +260,162 @@ int main(int argc, char **argv) {
          "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, quadtree tables coding "
          "tau (codec 2) within 0.02 in optical depth, 2-sample tiles, 2 levels, bilinear");
     vxt_texture_free(t);
-    {
-        vxt_source src;
-        vxt_source_from_scene(s, &src);
-        vxt_bake_options o;
-        vxt_bake_options_init(&o);
-        o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
-        o.cells = 3;
-        o.angles = 9;
-        o.tile_cells = 2;
-        o.levels = 2;
-        o.threads = 1;
-        o.lines_once = 1;
-        if (vxt_bake(&src, &o, &t, NULL) != VXT_OK) abort();
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_HEMIOCT, 3, 9, 2); /* per-face tables */
+    o.levels = 2;
+    o.threads = 1;
+    o.lines_once = 1;
+    emit_baked(
+        s, &o, dir, "lines-once",
+        "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, float32, each line "
+        "stored once (required feature bit 0: the +x face all 0, the y and z faces 0 where d.x < 0 "
+        "beyond the margin), Catmull-Rom, 2-sample tiles, 2 levels");
+}
+
+/* The cloud's face-pair vectors: float32, codec 5, profiles, sketch, light. */
+static void pairs_vectors(const vxt_scene *s, const char *dir) {
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_PAIRS, 3, 0, 2);
+    o.threads = 1;
+    emit_baked(
+        s, &o, dir, "pairs-f32",
+        "12-Gaussian cloud, unit box, face-pair tables (section 4.4), 3 cells (4x4 nodes), float32, "
+        "Catmull-Rom with extrapolated borders over entry and exit nodes, 2-sample tiles, default levels "
+        "(2: 3x3 nodes at level 1)");
+    o.cells = 4;
+    o.max_error = 0.005;
+    o.error_metric = VXT_ERROR_TRANSMITTANCE; /* as written before metric 2 (1.6) was the default */
+    o.interp = VXT_INTERP_BILINEAR;
+    /* pairs-quant (the same with codec 4) was written by an earlier build,
+     * whose encoder wrote codec 4; this one writes codec 5, so that file
+     * is kept as it is and not rewritten here */
+    emit_baked(s, &o, dir, "pairs-rc",
+               "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 5 (section 6.5) "
+               "within 0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
+    o.cells = 2; /* under the fuzzers' 64 KiB inputs */
+    o.max_error = 0;
+    o.interp = VXT_INTERP_CUBIC;
+    o.profiles = 1;
+    emit_baked(
+        s, &o, dir, "pairs-profiles",
+        "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+        "depth profiles (section 13, version 1.3): up to 8 knots a line within 0.005 in tau, 2-sample "
+        "tiles, one level");
+    o.profiles = 0;
+    o.sketch_cells = 4;
+    emit_baked(
+        s, &o, dir, "pairs-sketch",
+        "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+        "a density sketch of 5x5x5 nodes (section 14, version 1.5), 2-sample tiles, one level");
+    o.sketch_cells = 0;
+    o.light_cells = 4;
+    o.light_dir[0] = 0.3;
+    o.light_dir[1] = 0.9;
+    o.light_dir[2] = 0.3;
+    emit_baked(
+        s, &o, dir, "pairs-light",
+        "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
+        "a light volume of 5x5x5 nodes toward (0.3, 0.9, 0.3) (section 15, version 1.5), 2-sample tiles, "
+        "one level");
+}
+
+/* Rotate 90 deg about z, translate. */
+static const double box_transform[12] = {0, -1, 0, 10, 1, 0, 0, 0, 0, 0, 1, -2};
+
+/* Version 1.4's codec 5 predictors on the box scene, one vector each (the
+ * encoder alone would choose per chunk): 8-sample tiles hold the 7 nodes
+ * along x, so the cubic steps of 12 occur on entry axes too. */
+static void predictor_vectors(const vxt_scene *s, vxt_bake_options o, const char *dir) {
+    o.max_error = 0.005;
+    o.error_metric = VXT_ERROR_TRANSMITTANCE;
+    o.tile_cells = 8;
+    o.levels = 1;
+    static const struct {
+        int predictor;
+        const char *name, *what;
+    } p14[] = {{10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
+               {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"},
+               {13, "pairs-p13", "all four axes, linear along the entry axes, half the neighbours' surplus"},
+               {16, "pairs-p16", "all four axes, cubic, the neighbours' whole surplus"}};
+    for (int i = 0; i < 4; i++) {
+        vxt_texture *t = test_bake_with(s, &o);
+        t->quant_only = p14[i].predictor + 1;
+        vxt_texture_set_transform(t, box_transform);
         vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(t, dir, "lines-once",
-             "12-Gaussian cloud, unit box, 3 cells (4x4 nodes), 9x9 hemi-oct directions, float32, each line "
-             "stored once (required feature bit 0: the +x face all 0, the y and z faces 0 where d.x < 0 "
-             "beyond the margin), Catmull-Rom, 2-sample tiles, 2 levels");
+        char what[400];
+        snprintf(what, sizeof what,
+                 "the pairs-box tables (6 x 2 x 1 cells, quadrilinear, transform) in codec 5 within 0.005 "
+                 "in transmittance, every chunk with predictor %d (version 1.4: %s), 8-sample tiles, one "
+                 "level",
+                 p14[i].predictor, p14[i].what);
+        emit(t, dir, p14[i].name, what);
         vxt_texture_free(t);
     }
-    {
-        vxt_bake_options o;
-        vxt_bake_options_init(&o);
-        o.cells = 3;
-        o.param = VXT_PARAM_PAIRS;
-        o.tile_cells = 2;
-        o.threads = 1;
-        emit_baked(
-            s, &o, dir, "pairs-f32",
-            "12-Gaussian cloud, unit box, face-pair tables (section 4.4), 3 cells (4x4 nodes), float32, "
-            "Catmull-Rom with extrapolated borders over entry and exit nodes, 2-sample tiles, default levels "
-            "(2: 3x3 nodes at level 1)");
-        o.cells = 4;
-        o.max_error = 0.005;
-        o.error_metric = VXT_ERROR_TRANSMITTANCE; /* as written before metric 2 (1.6) was the default */
-        o.interp = VXT_INTERP_BILINEAR;
-        /* pairs-quant (the same with codec 4) was written by an earlier build,
-         * whose encoder wrote codec 4; this one writes codec 5, so that file
-         * is kept as it is and not rewritten here */
-        emit_baked(
-            s, &o, dir, "pairs-rc",
-            "12-Gaussian cloud, unit box, face-pair tables, 4 cells (5x5 nodes), codec 5 (section 6.5) "
-            "within 0.005 in transmittance, quadrilinear, 2-sample tiles, default levels (2)");
-        o.cells = 2; /* under the fuzzers' 64 KiB inputs */
-        o.max_error = 0;
-        o.interp = VXT_INTERP_CUBIC;
-        o.profiles = 1;
-        emit_baked(
-            s, &o, dir, "pairs-profiles",
-            "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
-            "depth profiles (section 13, version 1.3): up to 8 knots a line within 0.005 in tau, 2-sample "
-            "tiles, one level");
-        o.profiles = 0;
-        o.sketch_cells = 4;
-        emit_baked(
-            s, &o, dir, "pairs-sketch",
-            "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
-            "a density sketch of 5x5x5 nodes (section 14, version 1.5), 2-sample tiles, one level");
-        o.sketch_cells = 0;
-        o.light_cells = 4;
-        o.light_dir[0] = 0.3;
-        o.light_dir[1] = 0.9;
-        o.light_dir[2] = 0.3;
-        emit_baked(
-            s, &o, dir, "pairs-light",
-            "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
-            "a light volume of 5x5x5 nodes toward (0.3, 0.9, 0.3) (section 15, version 1.5), 2-sample tiles, "
-            "one level");
-    }
-    vxt_scene_free(s);
+}
 
-    s = test_box_scene();
-    t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4, 1, VXT_INTERP_BILINEAR);
-    double m[12] = {0, -1, 0, 10, 1, 0, 0, 0, 0, 0, 1, -2}; /* rotate 90 deg about z, translate */
-    vxt_texture_set_transform(t, m);
+/* A non-cubic box with a transform: per-face, face pairs, the predictors. */
+static void box_vectors(const char *dir) {
+    vxt_scene *s = test_box_scene();
+    vxt_texture *t = bake(s, 6, 3, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 4, 1, VXT_INTERP_BILINEAR);
+    vxt_texture_set_transform(t, box_transform);
     vxt_texture_set_meta(t, "user:comment", "non-cubic box with a transform");
     emit(t, dir, "transform-box",
          "Gaussian + sphere in [-1,2]x[0,1]x[0,0.5], 6 cells on the long edge, 3x3 hemi-oct, object-to-world "
          "rotation + translation, metadata, one level");
     vxt_texture_free(t);
-    {
-        vxt_bake_options o;
-        vxt_bake_options_init(&o);
-        o.cells = 6;
-        o.param = VXT_PARAM_PAIRS;
-        o.tile_cells = 4;
-        o.threads = 1;
-        o.interp = VXT_INTERP_BILINEAR;
-        t = test_bake_with(s, &o);
-        vxt_texture_set_transform(t, m);
-        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-        emit(t, dir, "pairs-box",
-             "the transform-box scene as face-pair tables: 6 x 2 x 1 cells (nodes 7, 3, 2 along x, y, z), "
-             "quadrilinear, object-to-world rotation + translation, default levels (3)");
-        vxt_texture_free(t);
-        /* version 1.4's codec 5 predictors, one vector each (the encoder
-         * alone would choose per chunk): 8-sample tiles hold the 7 nodes
-         * along x, so the cubic steps of 12 occur on entry axes too */
-        o.max_error = 0.005;
-        o.error_metric = VXT_ERROR_TRANSMITTANCE;
-        o.tile_cells = 8;
-        o.levels = 1;
-        static const struct {
-            int predictor;
-            const char *name, *what;
-        } p14[] = {
-            {10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
-            {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"},
-            {13, "pairs-p13", "all four axes, linear along the entry axes, half the neighbours' surplus"},
-            {16, "pairs-p16", "all four axes, cubic, the neighbours' whole surplus"}};
-        for (int i = 0; i < 4; i++) {
-            t = test_bake_with(s, &o);
-            t->quant_only = p14[i].predictor + 1;
-            vxt_texture_set_transform(t, m);
-            vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
-            char what[400];
-            snprintf(
-                what, sizeof what,
-                "the pairs-box tables (6 x 2 x 1 cells, quadrilinear, transform) in codec 5 within 0.005 "
-                "in transmittance, every chunk with predictor %d (version 1.4: %s), 8-sample tiles, one "
-                "level",
-                p14[i].predictor, p14[i].what);
-            emit(t, dir, p14[i].name, what);
-            vxt_texture_free(t);
-        }
-    }
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_PAIRS, 6, 0, 4);
+    o.threads = 1;
+    o.interp = VXT_INTERP_BILINEAR;
+    t = test_bake_with(s, &o);
+    vxt_texture_set_transform(t, box_transform);
+    vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+    emit(t, dir, "pairs-box",
+         "the transform-box scene as face-pair tables: 6 x 2 x 1 cells (nodes 7, 3, 2 along x, y, z), "
+         "quadrilinear, object-to-world rotation + translation, default levels (3)");
+    vxt_texture_free(t);
+    predictor_vectors(s, o, dir);
     vxt_scene_free(s);
-    {
-        /* version 1.6's metric 2 (section 6.6): a dense sphere whose chords reach
-         * tau 16, so every branch of the map occurs */
-        s = test_dense_scene();
-        vxt_bake_options o;
-        vxt_bake_options_init(&o);
-        o.cells = 3;
-        o.param = VXT_PARAM_PAIRS;
-        o.tile_cells = 2;
-        o.threads = 1;
-        o.levels = 1;
-        o.max_error = 0.02;
-        o.error_metric = VXT_ERROR_SCALES;
-        emit_baked(
-            s, &o, dir, "pairs-scales",
-            "a sphere (radius 0.45, density 18) and a Gaussian (sigma 0.1, density 2) at the centre of "
-            "the unit box, face-pair tables, 3 cells (4x4 nodes), codec 5 within 0.02 in metric 2 "
-            "(section 6.6, version 1.6: every density scale in [1/4, 4]), Catmull-Rom, 2-sample tiles, "
-            "one level");
-        o.param = VXT_PARAM_HEMIOCT;
-        o.angles = 9;
-        o.interp = VXT_INTERP_BILINEAR;
-        emit_baked(s, &o, dir, "quadtree-scales",
-                   "the pairs-scales scene as per-face tables, 3 cells (4x4 nodes), 9x9 hemi-oct directions, "
-                   "quadtree tables coding metric 2's map (codec 3 with metric 2, section 6.6, version 1.6) "
-                   "within 0.02, bilinear, 2-sample tiles, one level");
-        vxt_scene_free(s);
+}
+
+/* Version 1.6's metric 2 (section 6.6): a dense sphere whose chords reach
+ * tau 16, so every branch of the map occurs. */
+static void scales_vectors(const char *dir) {
+    vxt_scene *s = test_dense_scene();
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_PAIRS, 3, 0, 2);
+    o.threads = 1;
+    o.levels = 1;
+    o.max_error = 0.02;
+    o.error_metric = VXT_ERROR_SCALES;
+    emit_baked(s, &o, dir, "pairs-scales",
+               "a sphere (radius 0.45, density 18) and a Gaussian (sigma 0.1, density 2) at the centre of "
+               "the unit box, face-pair tables, 3 cells (4x4 nodes), codec 5 within 0.02 in metric 2 "
+               "(section 6.6, version 1.6: every density scale in [1/4, 4]), Catmull-Rom, 2-sample tiles, "
+               "one level");
+    o.param = VXT_PARAM_HEMIOCT;
+    o.angles = 9;
+    o.interp = VXT_INTERP_BILINEAR;
+    emit_baked(s, &o, dir, "quadtree-scales",
+               "the pairs-scales scene as per-face tables, 3 cells (4x4 nodes), 9x9 hemi-oct directions, "
+               "quadtree tables coding metric 2's map (codec 3 with metric 2, section 6.6, version 1.6) "
+               "within 0.02, bilinear, 2-sample tiles, one level");
+    vxt_scene_free(s);
+}
+
+int main(int argc, char **argv) {
+    if (argc != 2 && argc != 3) {
+        fprintf(stderr, "usage: make_vectors DIR [NAME]\n");
+        return 2;
     }
+    const char *dir = argv[1];
+    only = argc == 3 ? argv[2] : NULL;
+    vxt_scene *s = test_cloud_scene();
+    face_vectors(s, dir);
+    pairs_vectors(s, dir);
+    vxt_scene_free(s);
+    box_vectors(dir);
+    scales_vectors(dir);
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,
              "hemioct-f32.vxt with bit 4 of its 5th-last byte (in the last chunk's zlib data) flipped");
     emit_bad(dir, "hemioct-f32", "bad-truncated", -1, 700, VXT_ERR_TRUNCATED,

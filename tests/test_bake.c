@@ -96,10 +96,7 @@ static void test_progress_and_cancel(void) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
-    o.cells = 8;
-    o.angles = 5;
+    test_options(&o, VXT_PARAM_HEMIOCT, 8, 5, 0); /* per-face tables */
     o.threads = 2;
     prog p = {0, 1 << 30, 0, 1};
     o.progress = on_progress;
@@ -165,10 +162,7 @@ static void test_callback_source(void) {
     src.density = const_density;
     src.user = &rho;
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
-    o.cells = 4;
-    o.angles = 5;
+    test_options(&o, VXT_PARAM_HEMIOCT, 4, 5, 0); /* per-face tables */
     vxt_texture *t = NULL;
     CHECK_RC(vxt_bake(&src, &o, &t, NULL), VXT_OK);
     CHECK(!strcmp(vxt_texture_meta(t, "vxt:bake.integrator"), "gauss-legendre-4"));
@@ -207,10 +201,7 @@ static void test_allocator_and_options(void) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
-    o.cells = 3;
-    o.angles = 3;
+    test_options(&o, VXT_PARAM_HEMIOCT, 3, 3, 0); /* per-face tables */
     o.alloc = &a;
     vxt_texture *t = NULL;
     CHECK_RC(vxt_bake(&src, &o, &t, NULL), VXT_OK);

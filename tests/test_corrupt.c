@@ -45,11 +45,7 @@ static vxt_texture *small_texture(void) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_HEMIOCT; /* per-face tables */
-    o.cells = 2;
-    o.angles = 3;
-    o.tile_cells = 1; /* several chunks per face */
+    test_options(&o, VXT_PARAM_HEMIOCT, 2, 3, 1); /* per-face tables, several chunks per face */
     o.threads = 1;
     vxt_texture *t = NULL;
     vxt_bake(&src, &o, &t, NULL);
@@ -173,9 +169,8 @@ static void g_free(void *u, void *p) {
     free(p);
 }
 
-static void test_hostile_fields(const unsigned char *good, size_t n) {
-    unsigned char *b = malloc(n + 64);
-    EXPECT(good, n, NULL, VXT_OK, NULL);
+/* Magic, versions, features and the file size. */
+static void hostile_header(const unsigned char *good, size_t n, unsigned char *b) {
     /* magic and versions */
     memcpy(b, good, n);
     b[1] = 'W';
@@ -209,7 +204,10 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     memcpy(b, good, n);
     b[n] = 0;
     EXPECT(b, n + 1, NULL, VXT_ERR_CORRUPT, "after the end");
+}
 
+/* TEXR fields. */
+static void hostile_texr(const unsigned char *good, size_t n, unsigned char *b) {
     /* TEXR fields */
     size_t tx = find_block(good, "TEXR") + 16;
     struct {
@@ -242,7 +240,10 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     wr64(b + tx + 88 + 24, 0x3ff0000000000000ull); /* object_to_world[3] = 1, inverse stale */
     fix_block_crc(b, tx - 16);
     EXPECT(b, n, NULL, VXT_ERR_CORRUPT, "TEXR");
+}
 
+/* FACE: a frame that disagrees with the box, huge cell counts; limits set by the caller. */
+static void hostile_face(const unsigned char *good, size_t n, unsigned char *b) {
     /* FACE: a frame that disagrees with the box, huge cell counts */
     size_t fx = find_block(good, "FACE") + 16;
     memcpy(b, good, n);
@@ -287,7 +288,10 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     EXPECT(good, n, &oo, VXT_ERR_LIMIT, "max_chunk_bytes");
     oo.struct_size = 0;
     EXPECT(good, n, &oo, VXT_ERR_INVALID_ARG, "struct_size");
+}
 
+/* CHAN, meta and INDX entries; blocks the reader does not know. */
+static void hostile_index(const unsigned char *good, size_t n, unsigned char *b) {
     /* CHAN and meta */
     size_t cx = find_block(good, "CHAN") + 16;
     memcpy(b, good, n);
@@ -333,6 +337,15 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
     unsigned char *crit = insert_block(good, n, "XTRA", 10, &n2);
     EXPECT(crit, n2, NULL, VXT_ERR_UNSUPPORTED, "unknown critical block");
     free(crit);
+}
+
+static void test_hostile_fields(const unsigned char *good, size_t n) {
+    unsigned char *b = malloc(n + 64);
+    EXPECT(good, n, NULL, VXT_OK, NULL);
+    hostile_header(good, n, b);
+    hostile_texr(good, n, b);
+    hostile_face(good, n, b);
+    hostile_index(good, n, b);
     free(b);
 }
 

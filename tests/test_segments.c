@@ -13,12 +13,9 @@
 
 static vxt_texture *bake_src(const vxt_source *src, int cells, int profiles, double perr) {
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_PAIRS;
-    o.cells = cells;
+    test_options(&o, VXT_PARAM_PAIRS, cells, 0, 8);
     o.levels = 1;
     o.interp = VXT_INTERP_CUBIC;
-    o.tile_cells = 8;
     o.profiles = profiles;
     o.profile_error = perr;
     vxt_texture *t = NULL;

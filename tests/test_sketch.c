@@ -17,13 +17,9 @@ static vxt_texture *bake_with(const vxt_scene *s, vxt_param param, int cells, in
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = param;
-    o.cells = cells;
-    o.angles = param == VXT_PARAM_PAIRS ? 9 : 17;
+    test_options(&o, param, cells, param == VXT_PARAM_PAIRS ? 9 : 17, 8);
     o.levels = 1;
     o.interp = VXT_INTERP_CUBIC;
-    o.tile_cells = 8;
     o.sketch_cells = sketch;
     o.light_cells = light_cells;
     memcpy(o.light_dir, light_dir, sizeof o.light_dir);

@@ -148,6 +148,40 @@ static void expect_nrrd_error(const char *dir, const char *name, const char *hea
     CHECK(v == NULL);
 }
 
+/* Headers a reader must refuse, each with its message. */
+static void nrrd_errors(const char *dir) {
+    expect_nrrd_error(dir, "e1.nhdr", "P6\n", VXT_ERR_PARSE, "not a NRRD file");
+    expect_nrrd_error(dir, "e2.nhdr",
+                      "NRRD0004\ndimension: 3\nsizes: 4 3 2\nencoding: raw\ndata file: v.raw\n",
+                      VXT_ERR_PARSE, "no 'type' field");
+    expect_nrrd_error(dir, "e3.nhdr", "NRRD0004\ntype: double\n", VXT_ERR_PARSE, "type 'double' unsupported");
+    expect_nrrd_error(dir, "e4.nhdr", "NRRD0004\ntype: uchar\ndimension: 2\n", VXT_ERR_PARSE, "dimension 2");
+    expect_nrrd_error(dir, "e5.nhdr",
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 3\nencoding: raw\ndata file: v.raw\n",
+                      VXT_ERR_TRUNCATED, "v.raw: has 24 bytes, the header");
+    expect_nrrd_error(dir, "e6.nhdr",
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 1\nencoding: raw\ndata file: v.raw\n",
+                      VXT_ERR_INVALID_ARG, "dims[2] = 1");
+    expect_nrrd_error(dir, "e7.nhdr",
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 3 2\nencoding: raw\ndata file: v.raw\n",
+                      VXT_ERR_CORRUPT, "e7.nhdr say 12 (wrong sizes or type?)");
+    expect_nrrd_error(dir, "e8.nhdr",
+                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\ndata file: v.raw\n",
+                      VXT_ERR_INFLATE, "encoding is gzip but the data is not");
+    expect_nrrd_error(
+        dir, "e9.nhdr",
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: raw\ndata file: missing.raw\n",
+        VXT_ERR_IO, "missing.raw: cannot open");
+    expect_nrrd_error(dir, "e10.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 x 2\n", VXT_ERR_PARSE,
+                      "sizes '4 x 2'");
+    expect_nrrd_error(dir, "e11.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: bzip2\n",
+                      VXT_ERR_PARSE, "encoding 'bzip2' unsupported");
+    expect_nrrd_error(
+        dir, "e12.nhdr",
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 40000 40000 40000\nencoding: raw\ndata file: v.raw\n",
+        VXT_ERR_LIMIT, "max_voxels");
+}
+
 static void test_nrrd_forms(void) {
     char dir[256];
     snprintf(dir, sizeof dir, "%s/nrrd-work", VXT_BINARY_DIR);
@@ -209,36 +243,7 @@ static void test_nrrd_forms(void) {
         CHECK_NEAR(vxt_volume_density(v, q), 230 / 255.0, 1e-6);
         vxt_volume_free(v);
     }
-    expect_nrrd_error(dir, "e1.nhdr", "P6\n", VXT_ERR_PARSE, "not a NRRD file");
-    expect_nrrd_error(dir, "e2.nhdr",
-                      "NRRD0004\ndimension: 3\nsizes: 4 3 2\nencoding: raw\ndata file: v.raw\n",
-                      VXT_ERR_PARSE, "no 'type' field");
-    expect_nrrd_error(dir, "e3.nhdr", "NRRD0004\ntype: double\n", VXT_ERR_PARSE, "type 'double' unsupported");
-    expect_nrrd_error(dir, "e4.nhdr", "NRRD0004\ntype: uchar\ndimension: 2\n", VXT_ERR_PARSE, "dimension 2");
-    expect_nrrd_error(dir, "e5.nhdr",
-                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 3\nencoding: raw\ndata file: v.raw\n",
-                      VXT_ERR_TRUNCATED, "v.raw: has 24 bytes, the header");
-    expect_nrrd_error(dir, "e6.nhdr",
-                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 1\nencoding: raw\ndata file: v.raw\n",
-                      VXT_ERR_INVALID_ARG, "dims[2] = 1");
-    expect_nrrd_error(dir, "e7.nhdr",
-                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 3 2\nencoding: raw\ndata file: v.raw\n",
-                      VXT_ERR_CORRUPT, "e7.nhdr say 12 (wrong sizes or type?)");
-    expect_nrrd_error(dir, "e8.nhdr",
-                      "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: gzip\ndata file: v.raw\n",
-                      VXT_ERR_INFLATE, "encoding is gzip but the data is not");
-    expect_nrrd_error(
-        dir, "e9.nhdr",
-        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: raw\ndata file: missing.raw\n",
-        VXT_ERR_IO, "missing.raw: cannot open");
-    expect_nrrd_error(dir, "e10.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 x 2\n", VXT_ERR_PARSE,
-                      "sizes '4 x 2'");
-    expect_nrrd_error(dir, "e11.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: bzip2\n",
-                      VXT_ERR_PARSE, "encoding 'bzip2' unsupported");
-    expect_nrrd_error(
-        dir, "e12.nhdr",
-        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 40000 40000 40000\nencoding: raw\ndata file: v.raw\n",
-        VXT_ERR_LIMIT, "max_voxels");
+    nrrd_errors(dir);
     /* raw import */
     snprintf(p, sizeof p, "%s/v.raw", dir);
     uint32_t dims[3] = {4, 3, 2}, bad[3] = {4, 4, 2};

@@ -159,6 +159,17 @@ static inline int test_clip(const double lo[3], const double hi[3], const double
     return b > a;
 }
 
+/* The options every test starts from: the defaults with a kind, a grid
+ * (cells along the longest edge; angles 0 keeps the default) and a tile edge
+ * (0: the baker's). */
+static inline void test_options(vxt_bake_options *o, vxt_param p, int cells, int angles, int tile) {
+    vxt_bake_options_init(o);
+    o->param = p;
+    o->cells = cells;
+    if (angles) o->angles = angles;
+    o->tile_cells = tile;
+}
+
 /* Bake a scene with the given options; a failure ends the test program. */
 static inline vxt_texture *test_bake_with(const vxt_scene *s, const vxt_bake_options *o) {
     vxt_source src;
@@ -175,13 +186,9 @@ static inline vxt_texture *test_bake_with(const vxt_scene *s, const vxt_bake_opt
 static inline vxt_texture *test_bake_tiled(const vxt_scene *s, int cells, int angles, vxt_param p,
                                            vxt_sample_type ty, int threads, vxt_layout layout, int tile) {
     vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.cells = cells;
-    o.angles = angles;
-    o.param = p;
+    test_options(&o, p, cells, angles, tile);
     o.type = ty;
     o.threads = threads;
-    o.tile_cells = tile;
     o.layout = layout;
     return test_bake_with(s, &o);
 }

@@ -66,20 +66,31 @@ static vxt_result grow_scratch(reader *R, vxt__chunk_scratch *cs, size_t n, cons
     return VXT_OK;
 }
 
+/* A chunk's leader against its entry, then its payload's CRC-32: what a
+ * table chunk and a profile chunk check alike before decoding. */
+static vxt_result leader_and_crc(reader *R, const vxt_chunk_info *c, const uint8_t *bytes, uint32_t tag,
+                                 const char *what, size_t i, const char *entry, const char *says,
+                                 const char *where) {
+    FAIL_IF(!leader_matches(bytes, tag, c), VXT_ERR_CORRUPT,
+            "%s %zu at offset %llu: leader does not match its %s", what, i, (unsigned long long)c->offset,
+            entry);
+    uint32_t got = (uint32_t)crc32(0L, bytes + VXT__CHUNK_LEADER, (uInt)c->stored_size);
+    FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC, "%s %zu (%s): CRC-32 %08x, %s says %08x", what, i, where, got,
+            says, c->crc);
+    return VXT_OK;
+}
+
 vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t *bytes, float *dst,
                              size_t row_cells, vxt__chunk_scratch *cs) {
     const vxt_chunk_info *c = vxt__chunk(t, ci);
     const vxt__level *L = &t->lv[c->level];
-    const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
+    const uint8_t *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size, rsize = (size_t)c->raw_size;
     vxt_result r = VXT_OK;
-    FAIL_IF(!leader_matches(lead, VXT__FOURCC('C', 'H', 'N', 'K'), c), VXT_ERR_CORRUPT,
-            "chunk %zu at offset %llu: leader does not match its index entry", ci,
-            (unsigned long long)c->offset);
-    uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
-    FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
-            "chunk %zu (level %u, face %u, cells %u,%u): CRC-32 %08x, index says %08x", ci, c->level, c->face,
-            c->j0, c->k0, got, c->crc);
+    char where[96];
+    snprintf(where, sizeof where, "level %u, face %u, cells %u,%u", c->level, c->face, c->j0, c->k0);
+    VXT__FORWARD(leader_and_crc(R, c, bytes, VXT__FOURCC('C', 'H', 'N', 'K'), "chunk", ci, "index entry",
+                                "index", where));
     VXT__FORWARD(grow_scratch(R, cs, rsize, "chunk", ci));
     const vxt__codec *C = vxt__codec_find(c->codec); /* known: the index was checked */
     uint8_t *stage = c->filter ? cs->filt : cs->raw;
@@ -95,15 +106,14 @@ vxt_result vxt__decode_chunk(reader *R, vxt_texture *t, size_t ci, const uint8_t
 vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const uint8_t *bytes,
                                      vxt__profile *tile) {
     const vxt_chunk_info *c = &t->store->prof_chunks[pi];
-    const uint8_t *lead = bytes, *payload = bytes + VXT__CHUNK_LEADER;
+    const uint8_t *payload = bytes + VXT__CHUNK_LEADER;
     size_t csize = (size_t)c->stored_size;
-    FAIL_IF(!leader_matches(lead, VXT__FOURCC('P', 'R', 'F', 'L'), c), VXT_ERR_CORRUPT,
-            "profile chunk %zu at offset %llu: leader does not match its prof entry", pi,
-            (unsigned long long)c->offset);
-    uint32_t got = (uint32_t)crc32(0L, payload, (uInt)csize);
-    FAIL_IF(CRC_BAD(got, c->crc), VXT_ERR_CRC,
-            "profile chunk %zu (face %u, cells %u,%u): CRC-32 %08x, prof entry says %08x", pi, c->face, c->j0,
-            c->k0, got, c->crc);
+    char where[96];
+    snprintf(where, sizeof where, "face %u, cells %u,%u", c->face, c->j0, c->k0);
+    VXT__FORWARD(leader_and_crc(R, c, bytes, VXT__FOURCC('P', 'R', 'F', 'L'), "profile chunk", pi,
+                                "prof entry", "prof entry", where));
+    /* the decoder's messages name the chunk whole */
+    snprintf(where, sizeof where, "profile chunk %zu (face %u, cells %u,%u)", pi, c->face, c->j0, c->k0);
     if (!t->prof_resident && !tile) return VXT_OK; /* skip_profiles: checked as an ancillary block is */
     /* range-coded and stored as coded (codec 5): decoded from the payload itself */
     const vxt__level *L = &t->lv[0];
@@ -115,8 +125,6 @@ vxt_result vxt__decode_profile_chunk(reader *R, vxt_texture *t, size_t pi, const
             cells[(size_t)k * c->nj + j] =
                 tile ? tile + ((size_t)k * c->nj + j) * per
                      : t->prof[c->face] + ((size_t)(c->k0 + k) * J + c->j0 + j) * per;
-    char where[96];
-    snprintf(where, sizeof where, "profile chunk %zu (face %u, cells %u,%u)", pi, c->face, c->j0, c->k0);
     vxt_result r = vxt__profile_decode(payload, csize, cells, ncells, c->nj, per, R->a, R->diag, where);
     vxt__free(R->a, cells);
     return r;
