@@ -39,7 +39,7 @@ endif()
 set(VXT_SOURCES
   src/base/alloc.c src/base/random.c src/base/half.c src/codecs/filter.c src/base/faces.c src/base/param.c src/sources/scene.c src/sources/source.c
   src/bake/bake_options.c src/bake/bake.c src/bake/autores.c src/bake/heldout.c src/model/texture.c src/store/store.c src/query/lookup.c src/query/batch.c src/base/profile.c src/codecs/profile_codec.c src/kinds/kind_face.c src/kinds/kind_face_rules.c src/kinds/kind_pairs.c src/kinds/pairs_rules.c src/kinds/pairs_bake.c src/kinds/pairs_geometry.c src/kinds/pairs_half.c src/format/container_write.c src/codecs/reader.c src/format/container_read.c src/format/container_blocks.c src/format/container_index.c src/store/chunk_decode.c
-  src/sources/volume.c src/sources/volume_io.c src/sources/volume_nrrd.c src/codecs/quadtree.c src/codecs/quant.c src/codecs/codec.c src/codecs/codec_common.c src/codecs/codec_flat.c src/codecs/codec_quadtree.c src/codecs/codec_quant.c src/codecs/valuemap.c src/sources/noise.c src/bake/levels.c src/kinds/prefilter.c src/base/lines.c src/format/stream.c src/store/cache.c src/format/export.c src/bake/part.c src/bake/part_merge.c src/bake/part_profiles.c src/model/grid3.c src/model/sketch.c src/model/light.c)
+  src/sources/volume.c src/sources/lit.c src/sources/volume_io.c src/sources/volume_nrrd.c src/codecs/quadtree.c src/codecs/quant.c src/codecs/codec.c src/codecs/codec_common.c src/codecs/codec_flat.c src/codecs/codec_quadtree.c src/codecs/codec_quant.c src/codecs/valuemap.c src/sources/noise.c src/bake/levels.c src/kinds/prefilter.c src/base/lines.c src/format/stream.c src/store/cache.c src/format/export.c src/bake/part.c src/bake/part_merge.c src/bake/part_profiles.c src/model/grid3.c src/model/sketch.c src/model/light.c src/model/radiance.c)
 
 # OpenVDB import is optional: built when the library and headers are found.
 set(VXT_OPENVDB AUTO CACHE STRING "Build the OpenVDB importer: AUTO, ON or OFF")
@@ -157,7 +157,7 @@ if(VXT_BUILD_TOOL)
   endif()
   message(STATUS "vxt tool image formats: ${VXT_TOOL_FORMATS} (of exr png)")
   add_executable(vxt_tool tools/vxt.c tools/usage.c tools/args.c tools/cmd_bake.c tools/cmd_info.c tools/cmd_trace.c
-    tools/cmd_render.c tools/cmd_eval.c tools/cmd_export.c tools/cmd_merge.c tools/stats.c)
+    tools/cmd_render.c tools/render_lit.c tools/cmd_eval.c tools/cmd_export.c tools/cmd_merge.c tools/stats.c)
   target_compile_options(vxt_tool PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_tool PRIVATE vxt_static vxt_images m)
   set_target_properties(vxt_tool PROPERTIES OUTPUT_NAME vxt)

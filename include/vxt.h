@@ -46,7 +46,7 @@ extern "C" {
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 6
+#define VXT_FORMAT_MINOR 7
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -255,6 +255,23 @@ VXT_API void vxt_source_from_volume(const vxt_volume *v, vxt_source *out);
 /* Integral of the source along a segment, exact if it has `integrate`. */
 VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,
                                     double t1);
+/* A directional light over a source: dir toward the light (any length > 0),
+ * colour, albedo per channel, Henyey-Greenstein g (vxt_lighting_init: colour
+ * and albedo 1, g 0, dir +z). */
+typedef struct vxt_lighting {
+    double dir[3], color[3], albedo[3], phase_g;
+} vxt_lighting;
+VXT_API void vxt_lighting_init(vxt_lighting *l);
+/* The Henyey-Greenstein phase function scaled so isotropic is 1, at cosine
+ * mu between the light's travel and the scattered direction. */
+VXT_API double vxt_phase_hg(double g, double mu);
+/* The exact reference of a lit ray (single scattering): along o + s d over
+ * [t0, t1] clipped to the box, in `steps` equal steps (0: 512), each step's
+ * tau integrated exactly and the light's transmittance exactly along a shadow
+ * ray from its midpoint; rgb gets the light scattered back toward o.  Returns
+ * the ray's tau.  Slow (a shadow integral a step): for tests and references. */
+VXT_API double vxt_source_lit(const vxt_source *src, const vxt_lighting *l, const double o[3],
+                              const double d[3], double t0, double t1, int steps, double rgb[3]);
 /* Fixed-step midpoint march of the source's density over [t0, t1] clipped to
  * its box (ceil(length / step) equal steps; a baseline, as vxt_volume_march). */
 VXT_API double vxt_source_march(const vxt_source *src, const double o[3], const double d[3], double t0,
@@ -332,6 +349,19 @@ typedef struct vxt_bake_options {
      * shadow rays that way from inside read it in one lookup. */
     int light_cells;
     double light_dir[3];
+    /* Non-zero (face-pair tables): also store radiance tables (format-spec 16):
+     * for every line, the single-scattered light of the directional light
+     * toward light_dir reaching each of its ends, so that vxt_trace answers a
+     * lit ray's radiance with its tau (vxt_hit.radiance).  Needs a light
+     * volume (light_cells 0 takes 64).  The light's colour, the albedo
+     * (scattering / extinction, per channel) and the Henyey-Greenstein phase
+     * g in (-1, 1) (isotropic 1, vdb_render's convention) are recorded, not
+     * baked in: the tables hold the geometric integral. */
+    int radiance;
+    double light_color[3]; /* default 1, 1, 1 */
+    double albedo[3];      /* default 1, 1, 1: in [0, 1] */
+    double phase_g;        /* default 0 */
+    int radiance_steps;    /* steps a line is integrated in (0: 16, the default) */
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options. */
@@ -473,6 +503,8 @@ typedef struct vxt_info {
     uint32_t light_nodes[3];  /* the light volume's nodes along x, y, z (0 if none) */
     double light_dir[3];      /* its direction toward the light, object space, unit */
     int half_tables;          /* the tables are held as binary16 (vxt_texture_hold_half) */
+    int radiance;             /* radiance tables (format-spec 16): vxt_hit.radiance is answered */
+    double light_color[3], albedo[3], phase_g; /* what they were baked for (radiance only) */
 } vxt_info;
 
 /* Describe a texture. */
@@ -647,7 +679,8 @@ enum {
     VXT_HIT_ESTIMATE = 1u << 5, /* part of a chord without depth profiles: its share of the chord's tau */
     VXT_HIT_PROFILE = 1u << 6,  /* part of a chord answered from the file's depth profiles */
     VXT_HIT_SKETCH = 1u << 7,   /* part of a chord: its share by the file's density sketch */
-    VXT_HIT_LIGHT = 1u << 8     /* from inside toward the file's light: its light volume */
+    VXT_HIT_LIGHT = 1u << 8,    /* from inside toward the file's light: its light volume */
+    VXT_HIT_RADIANCE = 1u << 9  /* radiance holds the light scattered toward the ray's origin */
 };
 
 typedef struct vxt_hit {
@@ -660,6 +693,11 @@ typedef struct vxt_hit {
     int face;             /* entry face, -1 on a miss */
     unsigned flags;       /* VXT_HIT_* */
     double level;         /* level that answered (0 finest; fractional when two were blended) */
+    /* With radiance tables, for a ray from outside the box (VXT_HIT_RADIANCE):
+     * the single-scattered light reaching the origin, R, G, B (light colour x
+     * albedo x phase x the table's integral); a renderer composites
+     * background x transmittance + radiance.  0 otherwise. */
+    double radiance[3];
 } vxt_hit;
 
 /* Trace a world-space ray (dir need not be unit).  A ray that misses gives

@@ -213,7 +213,7 @@ cp "$W/c.vxt" "$W/keep.vxt"
 "$VXT" bake "$W/bad.scene" -o "$W/keep.vxt" 2>/dev/null
 cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
-"$VXT" --version | grep -q "container 1.6" || fail "--version"
+"$VXT" --version | grep -q "container 1.7" || fail "--version"
 
 # quadtree tables within an error budget
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/q.vxt" --cells 8 --angles 9 --max-error 0.01 -q || fail "bake --max-error"

@@ -6,39 +6,14 @@
 
 #include <zlib.h>
 
-static uint32_t rd32(const unsigned char *p) {
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
-static uint64_t rd64(const unsigned char *p) {
-    return rd32(p) | (uint64_t)rd32(p + 4) << 32;
-}
-static void wr32(unsigned char *p, uint32_t v) {
-    for (int i = 0; i < 4; i++)
-        p[i] = (unsigned char)(v >> (8 * i));
-}
-static void wr64(unsigned char *p, uint64_t v) {
-    for (int i = 0; i < 8; i++)
-        p[i] = (unsigned char)(v >> (8 * i));
-}
-
-static void fix_header_crc(unsigned char *b) {
-    wr32(b + 12 + 60, (uint32_t)crc32(0, b, 12 + 60));
-}
-
-/* Offset of the block with this fourcc, or 0. */
-static size_t find_block(const unsigned char *b, const char *type) {
-    size_t at = (size_t)rd64(b + 12 + 24), end = (size_t)rd64(b + 12 + 40);
-    while (at + 20 <= end) {
-        if (!memcmp(b + at, type, 4)) return at;
-        at += 16 + (size_t)rd64(b + at + 8) + 4;
-    }
-    return 0;
-}
-
-static void fix_block_crc(unsigned char *b, size_t at) {
-    size_t len = (size_t)rd64(b + at + 8);
-    wr32(b + at + 16 + len, (uint32_t)crc32(0, b + at, (uInt)(16 + len)));
-}
+/* The shared forging helpers (testutil.h) under this file's short names. */
+#define rd32           test_rd32
+#define rd64           test_rd64
+#define wr32           test_wr32
+#define wr64           test_wr64
+#define fix_header_crc test_fix_header_crc
+#define find_block     test_find_block
+#define fix_block_crc  test_fix_block_crc
 
 static vxt_texture *small_texture(void) {
     vxt_scene *s = test_cloud_scene();

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -247,5 +248,39 @@ static inline vxt_volume *test_load_wdas(vxt_source *src) {
     return v;
 }
 #endif
+
+/* Reading and forging a file's bytes (little-endian fields, format-spec 2). */
+static inline uint32_t test_rd32(const unsigned char *p) {
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+static inline uint64_t test_rd64(const unsigned char *p) {
+    return test_rd32(p) | (uint64_t)test_rd32(p + 4) << 32;
+}
+static inline void test_wr32(unsigned char *p, uint32_t v) {
+    for (int i = 0; i < 4; i++)
+        p[i] = (unsigned char)(v >> (8 * i));
+}
+static inline void test_wr64(unsigned char *p, uint64_t v) {
+    test_wr32(p, (uint32_t)v);
+    test_wr32(p + 4, (uint32_t)(v >> 32));
+}
+/* The header's CRC after a change to its fields. */
+static inline void test_fix_header_crc(unsigned char *b) {
+    test_wr32(b + 12 + 60, (uint32_t)crc32(0, b, 12 + 60));
+}
+/* Offset of the block with this fourcc (its 16-byte head), or 0. */
+static inline size_t test_find_block(const unsigned char *b, const char *type) {
+    size_t at = (size_t)test_rd64(b + 12 + 24), end = (size_t)test_rd64(b + 12 + 40);
+    while (at + 20 <= end) {
+        if (!memcmp(b + at, type, 4)) return at;
+        at += 16 + (size_t)test_rd64(b + at + 8) + 4;
+    }
+    return 0;
+}
+/* The CRC of the block at `at` after a change to its payload. */
+static inline void test_fix_block_crc(unsigned char *b, size_t at) {
+    size_t len = (size_t)test_rd64(b + at + 8);
+    test_wr32(b + at + 16 + len, (uint32_t)crc32(0, b + at, (uInt)(16 + len)));
+}
 
 #endif

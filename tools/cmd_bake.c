@@ -238,8 +238,24 @@ static void volume_defaults(const input *in, const vxt_source *src, vxt_bake_opt
 
 /* Which flags the command line gave (the options' own values sit in vxt_bake_options). */
 typedef struct bake_flags {
-    int quiet, box, param, cells, angles, half, part, perr, light, lcells;
+    int quiet, box, param, cells, angles, half, part, perr, light, lcells, albedo1, phase;
+    double albedo;
 } bake_flags;
+
+/* --albedo takes one value (grey) or three (R G B): three numbers after it
+ * become the internal --albedo-rgb, so the table parser sees one form each. */
+static void albedo_forms(int argc, char **argv) {
+    for (int i = 1; i + 3 < argc; i++) {
+        if (strcmp(argv[i], "--albedo")) continue;
+        int three = 1;
+        for (int k = 1; k <= 3 && three; k++) {
+            char *end;
+            strtod(argv[i + k], &end);
+            three = end != argv[i + k] && !*end;
+        }
+        if (three) argv[i] = "--albedo-rgb";
+    }
+}
 
 /* The flags' consequences and conflicts, before any work: the kind a
  * direction count asks for, defaults that depend on others, usage errors. */
@@ -254,6 +270,23 @@ static void settle_options(vxt_bake_options *o, const bake_flags *f, const bake_
     if (f->perr && !(o->profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
     if (f->lcells && !f->light) die_usage("%s", "--light-cells needs --light DX DY DZ");
     if (f->light && !f->lcells) o->light_cells = 64;
+    if (f->albedo1) o->albedo[0] = o->albedo[1] = o->albedo[2] = f->albedo;
+    if (o->radiance && !f->light)
+        die_usage("%s", "--radiance needs a light: --light DX DY DZ (the direction toward it)");
+    if (!o->radiance &&
+        (f->albedo1 || f->phase || o->light_color[0] != 1 || o->light_color[1] != 1 ||
+         o->light_color[2] != 1 || o->albedo[0] != 1 || o->albedo[1] != 1 || o->albedo[2] != 1))
+        die_usage("%s", "--light-color, --albedo and --phase-g describe radiance tables: add --radiance");
+    for (int c = 0; c < 3; c++) {
+        if (!(o->albedo[c] >= 0 && o->albedo[c] <= 1)) die_usage("%s", "--albedo: expected values in 0 .. 1");
+        if (!(o->light_color[c] >= 0) || !isfinite(o->light_color[c]))
+            die_usage("%s", "--light-color: expected finite values >= 0");
+    }
+    if (!(fabs(o->phase_g) < 1)) die_usage("%s", "--phase-g: expected -1 < G < 1");
+    if (o->radiance && o->param != VXT_PARAM_PAIRS)
+        die_usage("%s", "--radiance applies to face-pair tables (--param pairs), not to direction tables");
+    if (o->radiance && f->part)
+        die_usage("%s", "--radiance: parts do not carry radiance tables (bake it whole)");
     if (f->perr) o->profiles = 1;
     if (o->profiles && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--profiles applies to face-pair tables (--param pairs), not to direction tables");
@@ -329,11 +362,18 @@ int cmd_bake(int argc, char **argv) {
         {"--sketch", NULL, OPT_INT, &o.sketch_cells, 1, 1023, 0, NULL, NULL, NULL},
         {"--light", NULL, OPT_VEC3, o.light_dir, 0, 0, 0, &f.light, NULL, NULL},
         {"--light-cells", NULL, OPT_INT, &o.light_cells, 1, 1023, 0, &f.lcells, NULL, NULL},
+        {"--radiance", NULL, OPT_SET, &o.radiance, 0, 0, 1, NULL, NULL, NULL},
+        {"--light-color", NULL, OPT_VEC3, o.light_color, 0, 0, 0, NULL, NULL, NULL},
+        {"--albedo", NULL, OPT_DOUBLE, &f.albedo, 0, 0, 0, &f.albedo1, NULL, NULL},
+        {"--albedo-rgb", NULL, OPT_VEC3, o.albedo, 0, 0, 0, NULL, NULL, NULL},
+        {"--phase-g", NULL, OPT_DOUBLE, &o.phase_g, 0, 0, 0, &f.phase, NULL, NULL},
+        {"--radiance-steps", NULL, OPT_INT, &o.radiance_steps, 1, 4096, 0, NULL, NULL, NULL},
         {"--quiet", "-q", OPT_SET, &f.quiet, 0, 0, 1, NULL, NULL, NULL},
         {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
         {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
         {"--param", NULL, OPT_CHOICE, &o.param, 0, 0, 0, &f.param, parse_param,
          "'hemioct', 'paper' or 'pairs'"}};
+    albedo_forms(argc, argv);
     parse_args("bake", argc, argv, opts, sizeof opts / sizeof *opts, &va, pos, 1);
     if (!pos[0] || !out)
         die_usage(
@@ -341,7 +381,8 @@ int cmd_bake(int argc, char **argv) {
             "usage: vxt bake SCENE|VOLUME -o OUT.vxt [--cells N] [--angles N] [--param hemioct|paper|pairs] "
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
             "[--levels N] [--max-error E [--error-metric scales|transmittance|tau] | --max-tau-error E] "
-            "[--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells N]]");
+            "[--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells N]] "
+            "[--radiance [--light-color R G B] [--albedo A | --albedo R G B] [--phase-g G]]");
     settle_options(&o, &f, &bud);
     char err[512];
     if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */

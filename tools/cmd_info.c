@@ -47,7 +47,12 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
                F->Up[1], F->Up[2], F->N[0], F->N[1], F->N[2], F->origin[0], F->origin[1], F->origin[2],
                F->extent[0], F->extent[1]);
     }
-    printf("], \"levels\": [");
+    printf("], \"radiance\": %s", in.radiance ? "true" : "false");
+    if (in.radiance)
+        printf(", \"light_color\": [%g, %g, %g], \"albedo\": [%g, %g, %g], \"phase_g\": %g",
+               in.light_color[0], in.light_color[1], in.light_color[2], in.albedo[0], in.albedo[1],
+               in.albedo[2], in.phase_g);
+    printf(", \"levels\": [");
     for (int l = 0; l < in.level_count; l++) {
         vxt_level_info li;
         vxt_texture_level(t, l, &li);
@@ -142,6 +147,11 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
             "inside read it\n",
             in.light_nodes[0], in.light_nodes[1], in.light_nodes[2], in.light_dir[0], in.light_dir[1],
             in.light_dir[2]);
+    if (in.radiance)
+        printf("radiance:      single scattering of that light toward both ends of every line; light colour "
+               "(%g %g %g), albedo (%g %g %g), Henyey-Greenstein g %g\n",
+               in.light_color[0], in.light_color[1], in.light_color[2], in.albedo[0], in.albedo[1],
+               in.albedo[2], in.phase_g);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],

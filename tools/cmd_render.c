@@ -1,5 +1,6 @@
 /* vxt render: a pinhole camera's image of a texture, beside the exact answer. */
 #include "image.h"
+#include "render_lit.h"
 #include "stats.h"
 #include "tool.h"
 
@@ -253,7 +254,8 @@ static float *read_depth(const char *depth, int w, int h) {
 
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
-    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, half = 0;
+    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, half = 0,
+        lit = 0;
     const char *depth = NULL;
     double plane[4];
     double level = -1;
@@ -273,7 +275,8 @@ int cmd_render(int argc, char **argv) {
                         {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
                         {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
                         {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"},
-                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL}};
+                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
+                        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     w = size[0];
     h = size[1];
@@ -282,8 +285,12 @@ int cmd_render(int argc, char **argv) {
             "%s",
             "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
             "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
-            "[--reference SCENE|VOLUME [--reference-spp N]] [--half]");
+            "[--reference SCENE|VOLUME [--reference-spp N]] [--half] [--lit]");
     check_geometry_args(have_plane, plane, depth, footprint, level);
+    if (lit && (have_plane || depth || footprint || level >= 0 || spp > 1))
+        die_usage("%s",
+                  "--lit renders whole rays at level 0: no --depth-plane, --depth, --footprint, --level or "
+                  "--reference-spp");
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
@@ -297,6 +304,12 @@ int cmd_render(int argc, char **argv) {
     if (ref) load_input(ref, &va, &refin);
     vxt_info in;
     vxt_texture_info(t, &in);
+    if (lit && !in.radiance) {
+        fprintf(stderr,
+                "%s: render --lit: %s has no radiance tables (bake it with --light DX DY DZ --radiance)\n",
+                prog, path);
+        return EXIT_USAGE;
+    }
     default_view(&in, have_eye, eye, have_at, at);
     camera cam;
     if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
@@ -323,6 +336,20 @@ int cmd_render(int argc, char **argv) {
             camera_ray(&cam, x + 0.5, y + 0.5, dirs + 3 * i);
             memcpy(origins + 3 * i, eye, sizeof eye);
         }
+    if (lit) {
+        lit_view lv = {eye, dirs, in.has_transform ? in.world_to_object : NULL, w, h};
+        char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
+        int rc = render_lit(t, &lv, out, ref ? &refin : NULL, rp, ep);
+        free(rp);
+        free(ep);
+        if (ref) free_input(&refin);
+        free(img);
+        free(dirs);
+        free(taus);
+        free(origins);
+        vxt_texture_free(t);
+        return rc;
+    }
     double t0 = tool_now_s();
     view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL,
               zbuf};

@@ -166,10 +166,11 @@ static uint8_t srgb8(float v) {
     return (uint8_t)(s * 255 + 0.5);
 }
 
-int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
+/* An 8-bit sRGB PNG of nch (1: grey, 3: RGB) interleaved planes in [0, 1]. */
+static int write_png(const char *path, int w, int h, int nch, const float *v, char *err, size_t errsz) {
     size_t n = strlen(path);
     char *tmp = malloc(n + 16);
-    uint8_t *row = malloc((size_t)w);
+    uint8_t *row = malloc((size_t)w * nch);
     if (!tmp || !row) {
         free(tmp);
         free(row);
@@ -194,13 +195,14 @@ int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err
         ok = 0;
     else if (ok) {
         png_init_io(png, f);
-        png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+        png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8,
+                     nch == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
                      PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
         png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
         png_write_info(png, info);
         for (int y = 0; y < h; y++) {
-            for (int x = 0; x < w; x++)
-                row[x] = srgb8(v[(size_t)y * w + x]);
+            for (int x = 0; x < w * nch; x++)
+                row[x] = srgb8(v[(size_t)y * w * nch + x]);
             png_write_row(png, row);
         }
         png_write_end(png, NULL);
@@ -218,7 +220,18 @@ int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err
     free(row);
     return ok ? 0 : -1;
 }
+
+int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
+    return write_png(path, w, h, 1, v, err, errsz);
+}
+
+int vxt_tool_write_png_rgb(const char *path, int w, int h, const float *rgb, char *err, size_t errsz) {
+    return write_png(path, w, h, 3, rgb, err, errsz);
+}
 #else
+int vxt_tool_write_png_rgb(const char *path, int w, int h, const float *rgb, char *err, size_t errsz) {
+    return vxt_tool_write_png(path, w, h, rgb, err, errsz);
+}
 int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz) {
     (void)w, (void)h, (void)v;
     snprintf(err, errsz, "%s: this vxt was built without libpng (install libpng-dev and rebuild)", path);
@@ -259,4 +272,24 @@ int vxt_tool_write_image(const char *path, int w, int h, const float *v, char *e
     if (n > 4 && !strcmp(path + n - 4, ".png")) return vxt_tool_write_png(path, w, h, v, err, errsz);
     snprintf(err, errsz, "%s: unknown image type (expected .exr or .png)", path);
     return -1;
+}
+
+int vxt_tool_write_rgba(const char *path, int w, int h, const float *const planes[4], char *err,
+                        size_t errsz) {
+    size_t n = strlen(path), np = (size_t)w * h;
+    if (n > 4 && !strcmp(path + n - 4, ".exr")) {
+        const char *names[4] = {"R", "G", "B", "A"};
+        return vxt_tool_write_exr(path, w, h, 4, names, planes, err, errsz);
+    }
+    float *rgb = malloc(3 * np * sizeof *rgb);
+    if (!rgb) {
+        snprintf(err, errsz, "%s: out of memory", path);
+        return -1;
+    }
+    for (size_t i = 0; i < np; i++) /* over black: the premultiplied colour, clipped at 1 */
+        for (int c = 0; c < 3; c++)
+            rgb[3 * i + c] = planes[c][i];
+    int r = vxt_tool_write_png_rgb(path, w, h, rgb, err, errsz);
+    free(rgb);
+    return r;
 }

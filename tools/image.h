@@ -14,6 +14,12 @@ int vxt_tool_write_exr(const char *path, int w, int h, int nch, const char *cons
 int vxt_tool_read_exr_depth(const char *path, int w, int h, float *z, char *err, size_t errsz);
 /* Write an 8-bit grey PNG of v in [0, 1], sRGB-encoded (atomically). */
 int vxt_tool_write_png(const char *path, int w, int h, const float *v, char *err, size_t errsz);
+/* The same for RGB (3 interleaved floats a pixel). */
+int vxt_tool_write_png_rgb(const char *path, int w, int h, const float *rgb, char *err, size_t errsz);
+/* Write premultiplied R, G, B, A planes by extension: an EXR with channels R, G,
+ * B, A, or a PNG of the colour over black (clipped at 1, sRGB-encoded). */
+int vxt_tool_write_rgba(const char *path, int w, int h, const float *const planes[4], char *err,
+                        size_t errsz);
 /* Whether path can take an image: a known extension this vxt was built to
  * write, in a directory that exists and is writable.  0 if so, else -1 with
  * the reason in err.  Called before any work is done. */

@@ -12,6 +12,7 @@
 #include "heldout.h"
 #include "kind.h"
 #include "light.h"
+#include "radiance.h"
 #include "profile.h"
 #include "sketch.h"
 
@@ -265,6 +266,7 @@ static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, 
     o.profiles = 0; /* the chosen texture's, once (vxt__bake_auto) */
     o.sketch_cells = 0;
     o.light_cells = 0;
+    o.radiance = 0;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
     int kept = 0;
@@ -361,6 +363,7 @@ static vxt_result finer_tables(const vxt_source *src, const vxt_bake_options *op
     o.profiles = 0;
     o.sketch_cells = 0;
     o.light_cells = 0;
+    o.radiance = 0;
     double budget = C->budget * 0.7;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
@@ -492,6 +495,7 @@ vxt_result vxt__bake_auto(const vxt_source *src, const vxt_bake_options *opt, vx
         r = fit_segments(src, opt, check, lines, nc, err, C, diag);
     }
     if (r == VXT_OK && opt->light_cells > 0) r = vxt__bake_light(src, C->t, opt, diag);
+    if (r == VXT_OK && opt->radiance) r = vxt__bake_radiance(src, C->t, opt, diag);
     if (r == VXT_OK) {
         r = record_choice(opt, S, C, nc);
         if (r != VXT_OK) r = vxt__fail(diag, r, "out of memory for metadata");

@@ -7,6 +7,7 @@
 #include "kind.h"
 #include "light.h"
 #include "profile.h"
+#include "radiance.h"
 #include "sketch.h"
 
 #include <math.h>
@@ -29,6 +30,7 @@ typedef struct bake_job {
     float *dst;
     double profile_eps; /* > 0: bake depth profiles within it (profile.h) instead of tables */
     vxt__profile *pdst; /* with profile_eps: where cell `begin`'s profiles go (NULL: the texture's) */
+    int radiance;       /* bake the radiance tables (t->rad) instead of tables */
     atomic_size_t next, done;
     atomic_int cancel, nomem;
 } bake_job;
@@ -110,6 +112,26 @@ static int profile_row(bake_job *job, int f, uint32_t k, uint64_t c0) {
     return 1;
 }
 
+static double light_T(const void *light, const double p[3]) {
+    return exp(-vxt__light_tau(light, p));
+}
+
+/* One row's radiance tables, toward both ends of every line. */
+static void radiance_row(bake_job *job, int f, uint32_t k) {
+    vxt_texture *t = job->tex;
+    const vxt__radiance *R = t->rad;
+    size_t per = t->lv[0].per_cell[f];
+    for (uint32_t j = 0; j < t->faces[f].grid[0]; j++) {
+        size_t at = ((size_t)k * t->faces[f].grid[0] + j) * per;
+        float *nv = R->v[0][f] + at, *fv = R->v[1][f] + at;
+        job->kind->bake_radiance(t, job->ctx, job->src, f, j, k, (int)R->steps, light_T, t->light, nv, fv);
+        for (size_t s = 0; s < per; s++) { /* keep in memory exactly what a reader will decode */
+            nv[s] = vxt__f16_to_f32(vxt__f32_to_f16(nv[s]));
+            fv[s] = vxt__f16_to_f32(vxt__f32_to_f16(fv[s]));
+        }
+    }
+}
+
 static void bake_row(bake_job *job, size_t row) {
     vxt_texture *t = job->tex;
     int f = 0;
@@ -121,6 +143,10 @@ static void bake_row(bake_job *job, size_t row) {
     uint64_t c0 = vxt__cell_index(t, f, 0, k);
     if (job->profile_eps > 0) {
         if (!profile_row(job, f, k, c0)) atomic_store(&job->nomem, 1);
+        return;
+    }
+    if (job->radiance) {
+        radiance_row(job, f, k);
         return;
     }
     for (uint32_t j = 0; j < J; j++) {
@@ -211,7 +237,8 @@ static void run_caller(bake_job *job, const vxt_bake_options *opt) {
 }
 
 static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
-                          uint64_t end, float *dst, double profile_eps, vxt__profile *pdst, vxt_diag *diag) {
+                          uint64_t end, float *dst, double profile_eps, vxt__profile *pdst, int radiance,
+                          vxt_diag *diag) {
     int threads = opt->threads > 0 ? opt->threads : default_threads();
     if (threads > 256) threads = 256;
     bake_job *job = vxt__calloc(opt->alloc, 1, sizeof *job);
@@ -229,6 +256,7 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
     job->dst = dst;
     job->profile_eps = profile_eps;
     job->pdst = pdst;
+    job->radiance = radiance;
     job->dst_origin = vxt__cell_values_before(t, begin);
     for (int f = 0; f < VXT_FACES; f++)
         job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];
@@ -260,7 +288,7 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
 
 vxt_result vxt__bake_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, uint64_t begin,
                            uint64_t end, float *dst, vxt_diag *diag) {
-    return run_job(src, t, opt, begin, end, dst, 0, NULL, diag);
+    return run_job(src, t, opt, begin, end, dst, 0, NULL, 0, diag);
 }
 
 /* Profiles fit within profile_error, else the table budget (|dT| <= |dtau|
@@ -282,7 +310,7 @@ static vxt_result profiles_kind(const vxt_texture *t, vxt_diag *diag) {
 vxt_result vxt__bake_profile_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                                    uint64_t begin, uint64_t end, vxt__profile *dst, vxt_diag *diag) {
     VXT__FORWARD(profiles_kind(t, diag));
-    return run_job(src, t, opt, begin, end, NULL, vxt__profile_budget(opt), dst, diag);
+    return run_job(src, t, opt, begin, end, NULL, vxt__profile_budget(opt), dst, 0, diag);
 }
 
 vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
@@ -293,6 +321,16 @@ vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_b
     t->profile_error = vxt__profile_budget(opt);
     t->format_minor = vxt__format_minor(t);
     return vxt__bake_profile_cells(src, t, opt, 0, vxt__cell_count(t), NULL, diag);
+}
+
+/* Radiance tables of the light volume's light (format-spec 16), after it. */
+vxt_result vxt__bake_radiance(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                              vxt_diag *diag) {
+    VXT__FAIL_IF(!vxt__kind_of(t)->bake_radiance || !t->light, diag, VXT_ERR_INVALID_ARG,
+                 "radiance: needs face-pair tables and a light volume");
+    VXT__FORWARD(vxt__radiance_alloc(t, opt, diag));
+    t->format_minor = vxt__format_minor(t);
+    return run_job(src, t, opt, 0, vxt__cell_count(t), NULL, 0, NULL, 1, diag);
 }
 
 vxt_result vxt__bake_sketch(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
@@ -326,6 +364,7 @@ vxt_result vxt__bake_fixed(const vxt_source *src, const vxt_bake_options *opt, v
     if (r == VXT_OK && opt->profiles) r = vxt__bake_profiles(src, t, opt, diag);
     if (r == VXT_OK && opt->sketch_cells > 0) r = vxt__bake_sketch(src, t, opt, diag);
     if (r == VXT_OK && opt->light_cells > 0) r = vxt__bake_light(src, t, opt, diag);
+    if (r == VXT_OK && opt->radiance) r = vxt__bake_radiance(src, t, opt, diag);
     if (r == VXT_OK) r = vxt__build_levels(t, opt->levels, diag);
     if (r == VXT_OK) r = vxt__bake_meta(t, opt, src->integrate != NULL, diag);
     if (r != VXT_OK) {

@@ -2,6 +2,7 @@
  * between a bake at a given resolution (bake.c) and one for an accuracy
  * (autores.c). */
 #include "kind.h"
+#include "radiance.h"
 
 #include <math.h>
 
@@ -22,6 +23,8 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->auto_rays = 3000;
     o->auto_check_rays = 30000;
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
+    for (int c = 0; c < 3; c++)
+        o->light_color[c] = o->albedo[c] = 1;
 }
 
 static vxt_result check_options(const vxt_source *src, const vxt_bake_options *opt, vxt_diag *diag) {
@@ -67,6 +70,10 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
     VXT__FAIL_IF(opt->profiles && !vxt__kind_for(opt->param)->bake_profiles, diag, VXT_ERR_INVALID_ARG,
                  "profiles: only face-pair tables (param pairs) store depth profiles, not %s",
                  vxt_param_name(opt->param));
+    VXT__FAIL_IF(opt->radiance && !vxt__kind_for(opt->param)->bake_radiance, diag, VXT_ERR_INVALID_ARG,
+                 "radiance: only face-pair tables (param pairs) store radiance tables, not %s",
+                 vxt_param_name(opt->param));
+    if (opt->radiance) VXT__FORWARD(vxt__radiance_check(opt, diag));
     VXT__FAIL_IF(!(opt->profile_error >= 0) || !isfinite(opt->profile_error), diag, VXT_ERR_INVALID_ARG,
                  "profile_error = %g: expected a finite tau >= 0 (0: the default)", opt->profile_error);
     return VXT_OK;
@@ -81,6 +88,7 @@ vxt_result vxt__bake_options_take(const vxt_source *src, const vxt_bake_options 
         VXT__FAIL_IF(n < sizeof(size_t), diag, VXT_ERR_INVALID_ARG, "bake options: struct_size not set");
         memcpy(opt, opt_in, n);
     }
+    if (opt->radiance && opt->light_cells == 0) opt->light_cells = 64; /* the light it is lit by */
     return check_options(src, opt, diag);
 }
 

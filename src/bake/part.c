@@ -169,6 +169,8 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
     VXT__FAIL_IF(opt.sketch_cells > 0, diag, VXT_ERR_INVALID_ARG,
                  "sketch_cells = %d: parts do not carry a density sketch (bake it whole, or use profiles)",
                  opt.sketch_cells);
+    VXT__FAIL_IF(opt.radiance, diag, VXT_ERR_INVALID_ARG,
+                 "radiance: parts do not carry radiance tables (bake it whole)");
     VXT__FAIL_IF(opt.light_cells > 0, diag, VXT_ERR_INVALID_ARG,
                  "light_cells = %d: parts do not carry a light volume (bake it whole)", opt.light_cells);
     vxt_part *P = part_new(opt.alloc);

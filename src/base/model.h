@@ -30,11 +30,12 @@ int vxt__affine_invert(const double m[12], double out[12]);
 
 /* ---- the texture ---- */
 #define VXT__MAX_LEVELS            16
-#define VXT__FEATURE_LINES_ONCE    1u /* header.required_features bit 0 (format-spec section 7.1) */
-#define VXT__FEATURE_OBLIQUE_EXITS 1u /* header.optional_features bit 0 (format-spec section 7.3) */
-#define VXT__FEATURE_PROFILES      2u /* header.optional_features bit 1 (format-spec section 13) */
-#define VXT__FEATURE_SKETCH        4u /* header.optional_features bit 2 (format-spec section 14) */
-#define VXT__FEATURE_LIGHT         8u /* header.optional_features bit 3 (format-spec section 15) */
+#define VXT__FEATURE_LINES_ONCE    1u  /* header.required_features bit 0 (format-spec section 7.1) */
+#define VXT__FEATURE_OBLIQUE_EXITS 1u  /* header.optional_features bit 0 (format-spec section 7.3) */
+#define VXT__FEATURE_PROFILES      2u  /* header.optional_features bit 1 (format-spec section 13) */
+#define VXT__FEATURE_SKETCH        4u  /* header.optional_features bit 2 (format-spec section 14) */
+#define VXT__FEATURE_LIGHT         8u  /* header.optional_features bit 3 (format-spec section 15) */
+#define VXT__FEATURE_RADIANCE      16u /* header.optional_features bit 4 (format-spec section 16) */
 
 /* One spatial sample's run of values as 2D blocks in storage order, what the
  * codecs predict over (the table kind's layout_level fills it: a direction
@@ -69,6 +70,15 @@ typedef struct vxt__level {
 
 #ifndef __cplusplus /* volume_vdb.cpp needs none of the texture */
 struct vxt__store;  /* reader state of a texture read from a file (store.h) */
+
+/* Radiance tables (radiance.h, format-spec 16): level 0 in the tau tables'
+ * layout, v[0][f] toward the line's end on face f (the face that holds it),
+ * v[1][f] toward its end on the other face; and what they were baked for. */
+typedef struct vxt__radiance {
+    float *v[2][VXT_FACES];
+    double color[3], albedo[3], g;
+    uint32_t steps;
+} vxt__radiance;
 
 struct vxt_texture {
     vxt_allocator alloc;
@@ -106,6 +116,8 @@ struct vxt_texture {
     /* the light volume (light.h, format-spec 15), NULL if none: shadow rays
      * toward its light read their transmittance from it */
     struct vxt__light *light;
+    /* radiance tables (radiance.h, format-spec 16), NULL if none */
+    struct vxt__radiance *rad;
     vxt_error_metric error_metric;
     int half; /* tables held as binary16 (lv[].half): VXT__HALF_SOFT or VXT__HALF_F16C; 0 float32 */
     struct vxt__store *store; /* NULL for a texture not read from a file */
@@ -200,18 +212,18 @@ int vxt__default_levels(const vxt_texture *t);
  * vxt__cells_lock and vxt__cells_unlock and use the pointer before unlocking. */
 const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k);
 /* The same for any table form: the values as binary32 (f32) or, held as
- * binary16, f16; with `profiles`, level 0's depth profiles of the sample's
- * lines too (prof).  0 where vxt__cell gives NULL, or profiles are asked
- * for and not there.  Reads that need profiles or may meet binary16 tables
- * go through it; the resident kernels of complete float tables index lv[]
- * directly (vxt__kind.lookup). */
+ * binary16, f16; 0 where vxt__cell gives NULL.  Reads that may meet
+ * binary16 tables go through it; the resident kernels of complete float
+ * tables index lv[] directly (vxt__kind.lookup). */
 typedef struct vxt__cellref {
     const float *f32;
     const uint16_t *f16;
-    const struct vxt__profile *prof;
 } vxt__cellref;
-int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, int profiles,
-                  vxt__cellref *out);
+int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, vxt__cellref *out);
+/* Level 0's depth profiles of spatial sample (j, k) of face f, whatever the
+ * storage; NULL if not there.  A lazy cache may evict one chunk to fetch
+ * another: use the values before asking for the profiles. */
+const struct vxt__profile *vxt__cell_profiles(const vxt_texture *t, int f, uint32_t j, uint32_t k);
 static inline float vxt__cellref_at(const vxt__cellref *c, size_t i) {
     return c->f32 ? c->f32[i] : vxt__f16_to_f32(c->f16[i]);
 }

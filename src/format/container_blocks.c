@@ -3,6 +3,7 @@
 #include "kind.h"
 #include "light.h"
 #include "profile.h"
+#include "radiance.h"
 #include "reader.h"
 #include "sketch.h"
 
@@ -15,6 +16,8 @@
 /* What the walk over the blocks found (the index blocks are kept until checked). */
 typedef struct block_walk {
     int texr, face, chan, meta, indx, end, dens, lite;
+    uint8_t *radi; /* the radi block (format-spec 16), parsed once the level geometry is known */
+    uint64_t radi_len;
     uint8_t *idx; /* the INDX block, kept for vxt__check_index */
     uint32_t nchunks;
     uint8_t *prof; /* the prof block (format-spec 13), kept for vxt__check_profiles */
@@ -274,7 +277,7 @@ static int known_block(uint32_t type) {
            type == VXT__FOURCC('C', 'H', 'A', 'N') || type == VXT__FOURCC('m', 'e', 't', 'a') ||
            type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('E', 'N', 'D', ' ') ||
            type == VXT__FOURCC('p', 'r', 'o', 'f') || type == VXT__FOURCC('d', 'e', 'n', 's') ||
-           type == VXT__FOURCC('l', 'i', 't', 'e');
+           type == VXT__FOURCC('l', 'i', 't', 'e') || type == VXT__FOURCC('r', 'a', 'd', 'i');
 }
 
 /* An unknown ancillary block: skipped, but only once its CRC shows the type
@@ -304,16 +307,19 @@ static vxt_result read_known(reader *R, uint64_t at, uint32_t type, uint64_t len
                              uint8_t **out) {
     int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'),
         is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('p', 'r', 'o', 'f'),
-        is_grid = type == VXT__FOURCC('d', 'e', 'n', 's') || type == VXT__FOURCC('l', 'i', 't', 'e');
+        is_grid = type == VXT__FOURCC('d', 'e', 'n', 's') || type == VXT__FOURCC('l', 'i', 't', 'e'),
+        is_radi = type == VXT__FOURCC('r', 'a', 'd', 'i');
     uint64_t cap = is_meta   ? R->opt.max_meta_bytes
                    : is_indx ? 24 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
                    : is_grid ? R->opt.max_chunk_bytes
+                   : is_radi ? R->opt.max_decoded_bytes
                              : 4096;
     FAIL_IF(len > cap, VXT_ERR_LIMIT, "block '%s': length %llu exceeds the limit %llu (%s)", tn,
             (unsigned long long)len, (unsigned long long)cap,
             is_meta   ? "max_meta_bytes"
             : is_indx ? "max_chunks"
             : is_grid ? "max_chunk_bytes"
+            : is_radi ? "max_decoded_bytes"
                       : "fixed-size block");
     uint8_t *payload = vxt__malloc(R->a, VXT__BLOCK_HEAD + (size_t)len + 4);
     *out = payload;
@@ -386,6 +392,12 @@ static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t
     case VXT__FOURCC('l', 'i', 't', 'e'):
         FAIL_IF(w->lite++ || !w->indx, VXT_ERR_CORRUPT, "block lite: must follow INDX, once");
         return vxt__light_parse(p, len, t->lo, t->hi, R->opt.max_decoded_bytes, R->a, &t->light, R->diag);
+    case VXT__FOURCC('r', 'a', 'd', 'i'):
+        FAIL_IF(w->radi || !w->lite, VXT_ERR_CORRUPT, "block radi: must follow lite (its light), once");
+        w->radi = *payload;
+        w->radi_len = len;
+        *payload = NULL;
+        return VXT_OK;
     default: /* END */
         w->end = 1;
         FAIL_IF(len != 0, VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
@@ -467,7 +479,13 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
         r = FAIL(VXT_ERR_CORRUPT,
                  "header.optional_features bit 3 (light volume) is %s but the file has %s lite block",
                  t->light ? "clear" : "set", t->light ? "a" : "no");
+    if (r == VXT_OK && ((hd->optional & VXT__FEATURE_RADIANCE) != 0) != (w.radi != NULL))
+        r = FAIL(VXT_ERR_CORRUPT,
+                 "header.optional_features bit 4 (radiance tables) is %s but the file has %s radi block",
+                 w.radi ? "clear" : "set", w.radi ? "a" : "no");
     if (r == VXT_OK && !vxt__texture_prepare(t)) r = FAIL(VXT_ERR_CORRUPT, "TEXR: invalid level geometry");
+    if (r == VXT_OK && w.radi)
+        r = vxt__radiance_parse(t, w.radi + VXT__BLOCK_HEAD, w.radi_len, R->opt.max_decoded_bytes, R->diag);
     if (r == VXT_OK && !lazy) r = bound_tables(R, t);
     uint64_t end = 0;
     if (r == VXT_OK)
@@ -479,6 +497,7 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     if (r == VXT_OK && t->profiles && lazy && !R->opt.skip_profiles) t->prof_lazy = 1;
     vxt__free(R->a, w.idx);
     vxt__free(R->a, w.prof);
+    vxt__free(R->a, w.radi);
     if (r != VXT_OK) {
         vxt_texture_free(t);
         return r;

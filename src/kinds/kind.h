@@ -69,6 +69,10 @@ typedef struct vxt__kind {
      * tau) from the texture's depth profiles; 0 when it has none (NULL: the
      * kind has none). */
     int (*partial)(const vxt_texture *t, const vxt__entry *e, double chord, double fa, double fb, float *out);
+    /* Radiance tables (format-spec 16): S toward the end of e's line on face
+     * e->f (toward_f) or on its other face, blended as lookup blends tau at
+     * level 0 (NULL: the kind stores none). */
+    float (*radiance)(const vxt_texture *t, const vxt__entry *e, int toward_f);
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);
@@ -97,6 +101,13 @@ typedef struct vxt__kind {
      * NULL. */
     void (*bake_profiles)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                           uint32_t k, double eps, const struct vxt__profile *left, struct vxt__profile *out);
+    /* The radiance of one level-0 spatial sample's lines in `steps` steps:
+     * near toward the line's end on face f, far toward its other end, with
+     * light_T(light, p) the light's transmittance at object point p (NULL:
+     * the kind stores none). */
+    void (*bake_radiance)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                          uint32_t k, int steps, double (*light_T)(const void *light, const double p[3]),
+                          const void *light, float *near, float *far);
     /* The level-0 samples a lookup at e blends and their weights (at most
      * VXT__MAX_TAPS), from the geometry alone, and the exact value a bake
      * stores at one (ctx from bake_begin): how the resolution search estimates
@@ -176,6 +187,7 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
+    if (t->rad) return 7;                                                  /* radiance tables: 1.7 */
     if (t->max_error > 0 && t->error_metric == VXT_ERROR_SCALES) return 6; /* metric 2: 1.6 */
     if (t->sketch || t->light) return 5; /* the density sketch, the light volume: 1.5 */
     if (t->max_error > 0 && vxt__kind_of(t)->budget_codec == VXT__CODEC_QUANT_RC)
@@ -319,5 +331,10 @@ void vxt__pairs_bake_profiles(const vxt_texture *t, const void *ctx, const vxt_s
 double vxt__pairs_tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
                             const vxt__tap *tp);
 vxt_result vxt__pairs_build_level(vxt_texture *t, int l, vxt_diag *diag);
+/* The most steps a line's radiance is integrated in (radiance.h). */
+#define VXT__RADI_STEPS_MAX 4096
+void vxt__pairs_bake_radiance(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                              uint32_t k, int steps, double (*light_T)(const void *, const double[3]),
+                              const void *light, float *near, float *far);
 
 #endif

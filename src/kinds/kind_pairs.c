@@ -197,7 +197,7 @@ static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju,
  * a lazy texture loads no cell it does not need.  Adding a zero product leaves
  * the sum unchanged, so both answer bit for bit alike. */
 static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt__axis ax[4], int checked,
-                     float *out) {
+                     float *const *tabs, float *out) {
     const vxt__level *L = &t->lv[l];
     int f = e->f, g = e->g;
     size_t per = L->per_cell[f], row = L->grid[g][0], J = L->grid[f][0];
@@ -205,7 +205,7 @@ static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt
     v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0};
     for (int y = 0; y < 4; y++)
         wx[y] = ju * ax[3].w[y];
-    const float *tab = L->tab[f] + (ax[1].i0 * J + ax[0].i0) * per + win;
+    const float *tab = tabs[f] + (ax[1].i0 * J + ax[0].i0) * per + win;
     int ok = 1;
     if (checked) vxt__cells_lock(t);
     for (int b = 0; b < 4 && ok; b++)
@@ -238,7 +238,8 @@ static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt
  * and exit node; `checked` reads cells through the accessor.  Both paths add
  * in the same order (exit block, then entry j, then entry k), so resident,
  * streamed and lazy textures answer bit for bit alike. */
-static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int checked, float *out) {
+static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int checked, float *const *tabs,
+                        float *out) {
     const vxt__level *L = &t->lv[l];
     int f = e->f, g = e->g;
     vxt__axis axes[4];
@@ -247,14 +248,14 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
         ax = e->ax;
     else
         pair_axes(t, L, e, axes);
-    if (t->half) { /* resident and complete: never checked */
+    if (t->half && tabs == L->tab) { /* resident and complete: never checked */
         float sum = vxt__pairs_half_sum(t, l, e, ax);
         *out = sum > 0 ? sum : 0;
         return 1;
     }
 #if defined(__GNUC__)
     if (ax[0].n == 4 && ax[1].n == 4 && ax[2].n == 4 && ax[3].n == 4)
-        return cubic_sum(t, l, e, ax, checked, out);
+        return cubic_sum(t, l, e, ax, checked, tabs, out);
 #endif
     size_t per = L->per_cell[f], row = L->grid[g][0], off = L->exit_off[f][g];
     uint32_t J = L->grid[f][0];
@@ -278,7 +279,7 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
         for (int a = 0; a < ax[0].n; a++) {
             if (ax[0].w[a] == 0) continue;
             uint32_t j = (uint32_t)(ax[0].i0 + (size_t)a);
-            const float *cell = checked ? vxt__cell(t, l, f, j, k) : L->tab[f] + ((size_t)k * J + j) * per;
+            const float *cell = checked ? vxt__cell(t, l, f, j, k) : tabs[f] + ((size_t)k * J + j) * per;
             if (!cell) {
                 ok = 0;
                 break;
@@ -349,12 +350,19 @@ static uint32_t order(const vxt_texture *t, const vxt__entry *e, uint32_t param)
 
 static float lookup(const vxt_texture *t, int l, const vxt__entry *e) {
     float v;
-    lookup_level(t, l, e, 0, &v);
+    lookup_level(t, l, e, 0, t->lv[l].tab, &v);
     return v;
 }
 
 static int lookup_checked(const vxt_texture *t, int l, const vxt__entry *e, float *out) {
-    return lookup_level(t, l, e, 1, out);
+    return lookup_level(t, l, e, 1, t->lv[l].tab, out);
+}
+
+/* Radiance tables are held resident and complete, as float32, at level 0. */
+static float radiance(const vxt_texture *t, const vxt__entry *e, int toward_f) {
+    float v;
+    lookup_level(t, 0, e, 0, t->rad->v[toward_f ? 0 : 1], &v);
+    return v;
 }
 
 static double dir_step(const vxt_texture *t) {
@@ -371,12 +379,17 @@ static int node_share(const vxt_texture *t, int f, uint32_t j, uint32_t k, size_
                       float *whole) {
     if (wab == 0) return 1; /* adds nothing; a lazy texture need not fetch it */
     vxt__cellref c;
-    if (!vxt__cell_ref(t, 0, f, j, k, 1, &c)) return 0;
+    if (!vxt__cell_ref(t, 0, f, j, k, &c)) return 0;
+    float tau[2][2] = {{0, 0}, {0, 0}};
+    for (int y = 0; y < ey->n; y++)
+        for (int x = 0; x < ex->n; x++)
+            tau[y][x] = vxt__cellref_at(&c, win + (size_t)y * row + (size_t)x);
+    const vxt__profile *cp = vxt__cell_profiles(t, f, j, k); /* after the values: it may evict their chunk */
+    if (!cp) return 0;
     for (int y = 0; y < ey->n; y++)
         for (int x = 0; x < ex->n; x++) {
-            size_t i = win + (size_t)y * row + (size_t)x;
-            const vxt__profile *p = c.prof + i;
-            float tw = wab * ey->w[y] * ex->w[x] * vxt__cellref_at(&c, i);
+            const vxt__profile *p = cp + win + (size_t)y * row + (size_t)x;
+            float tw = wab * ey->w[y] * ex->w[x] * tau[y][x];
             *part += tw * (vxt__profile_at(p, xb) - vxt__profile_at(p, xa));
             *whole += tw;
         }
@@ -519,6 +532,7 @@ const vxt__kind vxt__kind_pairs = {
     .coords = coords,
     .lookup = lookup,
     .lookup_checked = lookup_checked,
+    .radiance = radiance,
     .prefetch = prefetch,
     .prefetch_partial = prefetch_partial,
     .order_count = order_count,
@@ -529,6 +543,7 @@ const vxt__kind vxt__kind_pairs = {
     .bake_cell = vxt__pairs_bake_cell,
     .bake_end = vxt__pairs_bake_end,
     .bake_profiles = vxt__pairs_bake_profiles,
+    .bake_radiance = vxt__pairs_bake_radiance,
     .taps = taps,
     .tap_value = vxt__pairs_tap_value,
     .default_levels = default_levels,

@@ -78,6 +78,51 @@ void vxt__pairs_bake_cell(const vxt_texture *t, const void *ctx, const vxt_sourc
     }
 }
 
+/* S toward each end of segment pa -> pb (radiance.h): in `steps` equal
+ * steps, each step's tau integrated exactly (as the table's value is) and
+ * the light's transmittance at its midpoint; exact for a density and a
+ * light constant in each step. */
+static void line_radiance(const vxt_source *src, const double pa[3], const double pb[3], int steps,
+                          double (*light_T)(const void *, const double[3]), const void *light, float *near,
+                          float *far) {
+    double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+    double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    *near = *far = 0;
+    if (!(len > 0)) return;
+    for (int q = 0; q < 3; q++)
+        d[q] /= len;
+    double dt[VXT__RADI_STEPS_MAX], w[VXT__RADI_STEPS_MAX], tau = 0, sn = 0, sf = 0;
+    for (int i = 0; i < steps; i++) {
+        double s0 = len * i / steps, s1 = len * (i + 1) / steps, m = 0.5 * (s0 + s1), p[3];
+        double v = vxt_source_integrate(src, pa, d, s0, s1);
+        dt[i] = v > 0 ? v : 0;
+        for (int q = 0; q < 3; q++)
+            p[q] = pa[q] + m * d[q];
+        w[i] = light_T(light, p) * -expm1(-dt[i]);
+        sn += w[i] * exp(-tau); /* toward pa: the steps before it dim it */
+        tau += dt[i];
+    }
+    double after = 0;
+    for (int i = steps - 1; i >= 0; i--) { /* toward pb: the steps after it */
+        sf += w[i] * exp(-after);
+        after += dt[i];
+    }
+    *near = (float)(sn < 1 ? sn : 1);
+    *far = (float)(sf < 1 ? sf : 1);
+}
+
+void vxt__pairs_bake_radiance(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                              uint32_t k, int steps, double (*light_T)(const void *, const double[3]),
+                              const void *light, float *near, float *far) {
+    const pairs_ctx *c = ctx;
+    const double *pa = c->pts[f] + 3 * ((size_t)k * t->faces[f].grid[0] + j);
+    for (int g = f + 1; g < VXT_FACES; g++) {
+        size_t n = (size_t)t->faces[g].grid[0] * t->faces[g].grid[1], off = t->lv[0].exit_off[f][g];
+        for (size_t i = 0; i < n; i++)
+            line_radiance(src, pa, c->pts[g] + 3 * i, steps, light_T, light, near + off + i, far + off + i);
+    }
+}
+
 /* The cumulative tau at the profile grid's fractions of segment pa -> pb:
  * each step integrated exactly (as the table's value is), so F is monotone. */
 static void bake_line_profile(const vxt_source *src, const double pa[3], const double pb[3], double eps,

@@ -2,6 +2,7 @@
 #include "kind.h"
 #include "light.h"
 #include "profile.h"
+#include "radiance.h"
 #include "sketch.h"
 #include "store.h"
 
@@ -118,6 +119,7 @@ void vxt_texture_free(vxt_texture *t) {
     vxt__profiles_free(t);
     vxt__sketch_free(t->sketch, a);
     vxt__light_free(t->light, a);
+    vxt__radiance_free(t->rad, a);
     for (size_t i = 0; i < t->meta_count; i++) {
         vxt__free(a, t->meta_key[i]);
         vxt__free(a, t->meta_val[i]);
@@ -265,6 +267,12 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
         memcpy(info->light_nodes, t->light->g.n, sizeof info->light_nodes);
         memcpy(info->light_dir, t->light->dir, sizeof info->light_dir);
     }
+    if (t->rad) {
+        info->radiance = 1;
+        memcpy(info->light_color, t->rad->color, sizeof info->light_color);
+        memcpy(info->albedo, t->rad->albedo, sizeof info->albedo);
+        info->phase_g = t->rad->g;
+    }
     if (t->store)
         for (size_t i = 0; i < t->store->prof_count; i++)
             info->profile_bytes += VXT__CHUNK_LEADER + t->store->prof_chunks[i].stored_size;
@@ -303,7 +311,7 @@ float vxt_sample_at(const vxt_texture *t, int level, int face, uint32_t j, uint3
     vxt__cellref c;
     vxt__cells_lock(t);
     float v =
-        vxt__cell_ref(t, level, face, j, k, 0, &c) ? vxt__cellref_at(&c, s) : NAN; /* not in, not fetched */
+        vxt__cell_ref(t, level, face, j, k, &c) ? vxt__cellref_at(&c, s) : NAN; /* not in, not fetched */
     vxt__cells_unlock(t);
     return v;
 }

@@ -2,6 +2,7 @@
  * batch.c).  Nothing here allocates or writes to the texture. */
 #include "kind.h"
 #include "light.h"
+#include "radiance.h"
 #include "sketch.h"
 #include "store.h"
 
@@ -223,6 +224,23 @@ static double requested_level(const vxt_texture *t, const vxt__entry *e, const d
     return lambda;
 }
 
+/* The light scattered toward the origin of a ray that crosses the whole
+ * chord from outside (radiance.h): the radiance tables' S toward the end it
+ * enters by, times colour, albedo and the phase of its own direction (the
+ * light travels along -l, the scattered light along -dn).  S is blended apart
+ * from tau, so it is held to the bound every stored line keeps, S <= 1 - T
+ * of the chord (the light's transmittance is at most 1). */
+static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, double rgb[3]) {
+    const vxt__radiance *R = t->rad;
+    const double *l = t->light->dir, *dn = e->dn;
+    double S = vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
+    S = S < cap ? S : cap;
+    double ph = vxt_phase_hg(R->g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
+    for (int c = 0; c < 3; c++)
+        rgb[c] = R->color[c] * R->albedo[c] * ph * S;
+    return 1;
+}
+
 /* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
  * runs from s = 0 to s = seg_end along dir (INFINITY: a ray; 1: a segment). */
 static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
@@ -275,6 +293,9 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         h.tau_chord = chord;
         h.tau = tau;
         h.transmittance = exp(-tau);
+        if (t->rad && t0 >= 0 && fa <= 0 && fb >= 1 && !(flags & VXT_HIT_NODATA) &&
+            chord_radiance(t, &e, chord, h.radiance))
+            h.flags |= VXT_HIT_RADIANCE;
         *hit = h;
     }
     return tau;

@@ -46,34 +46,31 @@ int vxt__incomplete(const vxt_texture *t) {
     return s && (s->lazy || (s->ready && atomic_load_explicit(&s->partial, memory_order_acquire)));
 }
 
-int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, int profiles,
-                  vxt__cellref *out) {
+int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, vxt__cellref *out) {
     const struct vxt__store *s = t->store;
     const vxt__level *L = &t->lv[l];
     size_t at = ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
     out->f32 = NULL;
     out->f16 = NULL;
-    out->prof = NULL;
-    if (s && s->lazy) {
-        out->f32 = vxt__lazy_cell(t, l, f, j, k);
-        if (out->f32 && profiles) out->prof = vxt__lazy_profiles(t, f, j, k);
-        return out->f32 && (!profiles || out->prof);
-    }
+    if (s && s->lazy) return (out->f32 = vxt__lazy_cell(t, l, f, j, k)) != NULL;
     if (s && s->ready && !atomic_load_explicit(&s->ready[vxt__chunk_of(t, l, f, j, k)], memory_order_acquire))
         return 0; /* not arrived yet */
     if (L->tab[f])
         out->f32 = L->tab[f] + at;
     else if (L->half[f])
         out->f16 = L->half[f] + at;
-    else
-        return 0;
-    if (profiles) out->prof = l == 0 && t->prof[f] ? t->prof[f] + at : NULL;
-    return !profiles || out->prof;
+    return out->f32 || out->f16;
+}
+
+const vxt__profile *vxt__cell_profiles(const vxt_texture *t, int f, uint32_t j, uint32_t k) {
+    if (vxt__lazy_of(t)) return vxt__lazy_profiles(t, f, j, k);
+    const vxt__level *L = &t->lv[0];
+    return t->prof[f] ? t->prof[f] + ((size_t)k * L->grid[f][0] + j) * L->per_cell[f] : NULL;
 }
 
 const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
     vxt__cellref c;
-    return vxt__cell_ref(t, l, f, j, k, 0, &c) ? c.f32 : NULL; /* binary16: NULL */
+    return vxt__cell_ref(t, l, f, j, k, &c) ? c.f32 : NULL; /* binary16: NULL */
 }
 
 void vxt__cells_lock(const vxt_texture *t) {

@@ -1,0 +1,169 @@
+/* Radiance tables (format-spec 16): their lifetime and their block. */
+#include "radiance.h"
+
+#include "grid3.h"
+#include "kind.h"
+
+#include <math.h>
+#include <string.h>
+
+void vxt__radiance_free(vxt__radiance *R, const vxt_allocator *a) {
+    if (!R) return;
+    for (int w = 0; w < 2; w++)
+        for (int f = 0; f < VXT_FACES; f++)
+            vxt__free(a, R->v[w][f]);
+    vxt__free(a, R);
+}
+
+static vxt__radiance *radiance_new(const vxt_texture *t) {
+    vxt__radiance *R = vxt__calloc(t->ap, 1, sizeof *R);
+    for (int w = 0; R && w < 2; w++)
+        for (int f = 0; f < VXT_FACES; f++) {
+            uint64_t n = vxt__face_values(t, f);
+            if (n == 0) continue;
+            if (n > SIZE_MAX / sizeof(float) ||
+                !(R->v[w][f] = vxt__calloc(t->ap, (size_t)n, sizeof(float)))) {
+                vxt__radiance_free(R, t->ap);
+                return NULL;
+            }
+        }
+    return R;
+}
+
+vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag) {
+    for (int c = 0; c < 3; c++) {
+        VXT__FAIL_IF(!(opt->light_color[c] >= 0) || !isfinite(opt->light_color[c]), diag, VXT_ERR_INVALID_ARG,
+                     "light_color[%d] = %g: expected a finite value >= 0", c, opt->light_color[c]);
+        VXT__FAIL_IF(!(opt->albedo[c] >= 0 && opt->albedo[c] <= 1), diag, VXT_ERR_INVALID_ARG,
+                     "albedo[%d] = %g: expected 0 .. 1", c, opt->albedo[c]);
+    }
+    VXT__FAIL_IF(!(fabs(opt->phase_g) < 1), diag, VXT_ERR_INVALID_ARG, "phase_g = %g: expected -1 < g < 1",
+                 opt->phase_g);
+    VXT__FAIL_IF(opt->radiance_steps < 0 || opt->radiance_steps > VXT__RADI_MAXSTEPS, diag,
+                 VXT_ERR_INVALID_ARG, "radiance_steps = %d: expected 0 (default %d) .. %d",
+                 opt->radiance_steps, VXT__RADI_STEPS, VXT__RADI_MAXSTEPS);
+    return VXT_OK;
+}
+
+vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_diag *diag) {
+    vxt__radiance *R = radiance_new(t);
+    VXT__FAIL_IF(!R, diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
+    memcpy(R->color, opt->light_color, sizeof R->color);
+    memcpy(R->albedo, opt->albedo, sizeof R->albedo);
+    R->g = opt->phase_g;
+    R->steps = (uint32_t)(opt->radiance_steps > 0 ? opt->radiance_steps : VXT__RADI_STEPS);
+    vxt__radiance_free(t->rad, t->ap);
+    t->rad = R;
+    return VXT_OK;
+}
+
+static uint64_t level0_values(const vxt_texture *t) {
+    uint64_t n = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        n += vxt__face_values(t, f);
+    return n;
+}
+
+void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
+    const vxt__radiance *R = t->rad;
+    uint8_t *h = vxt__buf_grow(b, VXT__RADI_HEAD);
+    if (!h) return;
+    uint64_t n = level0_values(t);
+    vxt__wr32(h, VXT__RADI_VERSION);
+    vxt__wr32(h + 4, VXT__RADI_F16);
+    vxt__wr32(h + 8, R->steps);
+    vxt__wr32(h + 12, 0);
+    for (int c = 0; c < 3; c++) {
+        vxt__wrf64(h + 16 + 8 * c, R->color[c]);
+        vxt__wrf64(h + 40 + 8 * c, R->albedo[c]);
+    }
+    vxt__wrf64(h + 64, R->g);
+    vxt__wr64(h + 72, 4 * n);
+    uint8_t *raw = vxt__malloc(b->a, (size_t)(4 * n));
+    if (!raw) {
+        b->failed = 1;
+        return;
+    }
+    size_t at = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int w = 0; w < 2; w++)
+            for (uint64_t i = 0; i < vxt__face_values(t, f); i++, at += 2) {
+                uint16_t v = vxt__f32_to_f16(R->v[w][f][i]);
+                raw[at] = (uint8_t)v;
+                raw[at + 1] = (uint8_t)(v >> 8);
+            }
+    vxt__grid3_deflate(b, raw, (size_t)(4 * n));
+    vxt__free(b->a, raw);
+}
+
+/* The header's recorded light: colour >= 0, albedo in [0, 1], |g| < 1. */
+static vxt_result parse_head(const uint8_t *p, vxt__radiance *R, vxt_diag *diag) {
+    uint32_t ver = vxt__rd32(p), enc = vxt__rd32(p + 4);
+    VXT__FAIL_IF(ver != VXT__RADI_VERSION, diag, VXT_ERR_UNSUPPORTED,
+                 "radi.version = %u: this reader reads 1", ver);
+    VXT__FAIL_IF(enc != VXT__RADI_F16, diag, VXT_ERR_UNSUPPORTED,
+                 "radi.encoding = %u: this reader decodes 1 (binary16)", enc);
+    R->steps = vxt__rd32(p + 8);
+    VXT__FAIL_IF(R->steps < 1 || R->steps > VXT__RADI_MAXSTEPS, diag, VXT_ERR_CORRUPT,
+                 "radi.steps = %u: expected 1 .. %d", R->steps, VXT__RADI_MAXSTEPS);
+    for (int c = 0; c < 3; c++) {
+        R->color[c] = vxt__rdf64(p + 16 + 8 * c);
+        R->albedo[c] = vxt__rdf64(p + 40 + 8 * c);
+        VXT__FAIL_IF(!(R->color[c] >= 0) || !isfinite(R->color[c]), diag, VXT_ERR_CORRUPT,
+                     "radi.light_color[%d] = %g: expected a finite value >= 0", c, R->color[c]);
+        VXT__FAIL_IF(!(R->albedo[c] >= 0 && R->albedo[c] <= 1), diag, VXT_ERR_CORRUPT,
+                     "radi.albedo[%d] = %g: expected 0 .. 1", c, R->albedo[c]);
+    }
+    R->g = vxt__rdf64(p + 64);
+    VXT__FAIL_IF(!(fabs(R->g) < 1), diag, VXT_ERR_CORRUPT, "radi.phase_g = %g: expected -1 < g < 1", R->g);
+    return VXT_OK;
+}
+
+/* Widen the values; each one an S in [0, 1] (S <= 1 - T: the light's
+ * transmittance is at most 1). */
+static vxt_result widen(vxt_texture *t, vxt__radiance *R, const uint8_t *raw, vxt_diag *diag) {
+    size_t at = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int w = 0; w < 2; w++)
+            for (uint64_t i = 0; i < vxt__face_values(t, f); i++, at += 2) {
+                float v = vxt__f16_to_f32((uint16_t)(raw[at] | raw[at + 1] << 8));
+                VXT__FAIL_IF(!(v >= 0 && v <= 1), diag, VXT_ERR_CORRUPT,
+                             "radi: face %d %s value %llu is %g: expected 0 .. 1", f, w ? "far" : "near",
+                             (unsigned long long)i, (double)v);
+                R->v[w][f][i] = v;
+            }
+    return VXT_OK;
+}
+
+vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, uint64_t max_bytes,
+                               vxt_diag *diag) {
+    VXT__FAIL_IF(len < VXT__RADI_HEAD + 8, diag, VXT_ERR_CORRUPT,
+                 "block radi: length %llu, expected at least %d", (unsigned long long)len,
+                 VXT__RADI_HEAD + 8);
+    VXT__FAIL_IF(!vxt__kind_of(t)->radiance, diag, VXT_ERR_CORRUPT,
+                 "block radi: radiance tables belong to face-pair tables (param 2), not param %d",
+                 (int)t->param);
+    uint64_t n = level0_values(t), raw_size = vxt__rd64(p + 72);
+    VXT__FAIL_IF(raw_size != 4 * n, diag, VXT_ERR_CORRUPT,
+                 "radi.raw_size = %llu: expected %llu (two binary16 values a line of level 0)",
+                 (unsigned long long)raw_size, (unsigned long long)(4 * n));
+    VXT__FAIL_IF(12 * n > max_bytes, diag, VXT_ERR_LIMIT,
+                 "radi: %llu lines decode past max_decoded_bytes %llu", (unsigned long long)n,
+                 (unsigned long long)max_bytes);
+    vxt__radiance *R = radiance_new(t);
+    uint8_t *raw = R ? vxt__malloc(t->ap, (size_t)(4 * n + 1)) : NULL;
+    vxt_result r =
+        raw ? parse_head(p, R, diag) : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
+    if (r == VXT_OK)
+        r = vxt__grid3_inflate(p + VXT__RADI_HEAD, (size_t)(len - VXT__RADI_HEAD), raw, (size_t)(4 * n),
+                               "radi", diag);
+    if (r == VXT_OK) r = widen(t, R, raw, diag);
+    vxt__free(t->ap, raw);
+    if (r != VXT_OK) {
+        vxt__radiance_free(R, t->ap);
+        return r;
+    }
+    vxt__radiance_free(t->rad, t->ap);
+    t->rad = R;
+    return VXT_OK;
+}

@@ -1,0 +1,36 @@
+/* Radiance tables (format-spec 16): for every face-pair line, the light of
+ * a directional light scattered once toward each of its ends, as the
+ * geometric integral S = sum over the line of T_light (1 - e^-dtau) e^-tau_to_end
+ * (albedo, colour and phase 1).  A lookup blends S with the tau tables' kernel
+ * and multiplies by colour x albedo x phase(mu) of the ray's own direction:
+ * along one line the phase is constant, so the tables hold no direction of
+ * their own. */
+#ifndef VXT_RADIANCE_H
+#define VXT_RADIANCE_H
+
+#include "kind.h"
+
+#define VXT__RADI_HEAD    80 /* the radi payload before its zlib stream */
+#define VXT__RADI_VERSION 1
+#define VXT__RADI_F16     1 /* encoding 1: binary16 values, zlib */
+/* steps a line: on the demo cloud at 12 cells, 16 steps give p99 |dL| 8.55e-3
+ * against 8.62e-3 at 64 and 1.58e-2 at 8 on view rays (the tables'
+ * interpolation dominates from 16 on) at a quarter of 64's bake time */
+#define VXT__RADI_STEPS    16
+#define VXT__RADI_MAXSTEPS VXT__RADI_STEPS_MAX
+
+/* Tables for t's level 0, zeroed, with what the options record. */
+vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_diag *diag);
+void vxt__radiance_free(vxt__radiance *R, const vxt_allocator *a);
+/* The radi block's payload (format-spec 16.2) appended to b. */
+void vxt__radiance_put(const vxt_texture *t, vxt__buf *b);
+/* A radi payload checked against t's level-0 geometry and decoded into t->rad. */
+vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, uint64_t max_bytes,
+                               vxt_diag *diag);
+/* The radiance tables of t's light volume (bake.c). */
+vxt_result vxt__bake_radiance(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                              vxt_diag *diag);
+/* Colour, albedo and phase checks of bake options (the flags' words). */
+vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag);
+
+#endif

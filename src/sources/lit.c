@@ -1,0 +1,55 @@
+/* Single scattering of a directional light, exactly: the reference the
+ * radiance tables (format-spec 16) are checked against. */
+#include "internal.h"
+
+#include <math.h>
+
+void vxt_lighting_init(vxt_lighting *l) {
+    for (int c = 0; c < 3; c++) {
+        l->dir[c] = c == 2;
+        l->color[c] = 1;
+        l->albedo[c] = 1;
+    }
+    l->phase_g = 0;
+}
+
+double vxt_phase_hg(double g, double mu) {
+    double den = 1 + g * g - 2 * g * mu;
+    return (1 - g * g) / (den * sqrt(den));
+}
+
+/* Transmittance from p to the box's exit toward the light (unit l). */
+static double shadow(const vxt_source *src, const double p[3], const double l[3]) {
+    double t1 = vxt__exit_distance(src->box_min, src->box_max, p, l);
+    return t1 > 0 ? exp(-vxt_source_integrate(src, p, l, 0, t1)) : 1;
+}
+
+double vxt_source_lit(const vxt_source *src, const vxt_lighting *lt, const double o[3], const double d[3],
+                      double t0, double t1, int steps, double rgb[3]) {
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double ll = sqrt(lt->dir[0] * lt->dir[0] + lt->dir[1] * lt->dir[1] + lt->dir[2] * lt->dir[2]);
+    if (!(dl > 0) || !(ll > 0) || !isfinite(dl) || !isfinite(ll)) return 0;
+    double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl},
+           l[3] = {lt->dir[0] / ll, lt->dir[1] / ll, lt->dir[2] / ll};
+    double a, b;
+    if (!vxt__clip_box(src->box_min, src->box_max, o, dn, &a, &b)) return 0;
+    double s0 = fmax(a, t0 * dl), s1 = fmin(b, t1 * dl);
+    if (!(s1 > s0)) return 0;
+    int n = steps > 0 ? steps : 512;
+    double h = (s1 - s0) / n, tau = 0, sum = 0;
+    for (int k = 0; k < n; k++) {
+        double sa = s0 + k * h, sb = k + 1 == n ? s1 : sa + h, m = 0.5 * (sa + sb), p[3];
+        double dt = vxt_source_integrate(src, o, dn, sa, sb);
+        dt = dt > 0 ? dt : 0;
+        for (int c = 0; c < 3; c++)
+            p[c] = o[c] + m * dn[c];
+        sum += shadow(src, p, l) * exp(-tau) * -expm1(-dt); /* exact for a constant density in the step */
+        tau += dt;
+    }
+    /* the light travels along -l, the scattered light along -dn toward o */
+    double ph = vxt_phase_hg(lt->phase_g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
+    for (int c = 0; c < 3; c++)
+        rgb[c] = lt->color[c] * lt->albedo[c] * ph * sum;
+    return tau;
+}
