@@ -8,10 +8,11 @@ need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-de
 # teem's unu and OpenVDB's Python module write the files the import tests read;
 # EGL, the GL headers and Mesa's software rasterizer (llvmpipe) run the gpu_* tests;
 # OpenEXR's exrheader and OpenImageIO's oiiotool read the exports back; Slurm and
-# munge run the farm test (bakes in parts on a real scheduler)
+# munge run the farm test (bakes in parts on a real scheduler); OpenVDB's vdb_render and
+# OpenImageIO's Python module check lit renders against OpenVDB's own renderer
 [ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps
   python3-openvdb libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri openexr openimageio-tools
-  slurmctld slurmd slurm-client munge)
+  slurmctld slurmd slurm-client munge libopenvdb-tools python3-openimageio)
 missing=()
 for p in "${need[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -83,6 +83,13 @@ if(VXT_HAVE_OPENVDB)
   target_include_directories(test_vdb_sampler SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
   target_link_libraries(test_vdb_sampler PRIVATE vxt_static ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
   add_test(NAME test_vdb_sampler COMMAND test_vdb_sampler ${CMAKE_CURRENT_BINARY_DIR} /usr/bin/python3)
+  # lit volumes against OpenVDB's renderer (Debian libopenvdb-tools) on the
+  # Disney cloud's .vdb; images compared with OpenImageIO's Python module
+  find_program(VXT_VDB_RENDER vdb_render)
+  if(VXT_VDB_RENDER AND VXT_BUILD_TOOL)
+    add_test(NAME vdb_render_lit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vdb_render_lit.sh $<TARGET_FILE:vxt_tool>
+                                         ${CMAKE_CURRENT_BINARY_DIR}/vdb-lit-work)
+  endif()
 endif()
 # the fuzz harnesses replayed over the vectors and saved regressions, under any compiler
 foreach(h open scene nrrd stream part)
