@@ -18,6 +18,10 @@ echo "== the same scene as per-face direction tables (the paper's structure), 32
 echo "== render (vxt, exact reference, |dT| x 10)"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.png" --size 512 512 --reference "$scene" | tee "$out/render.txt"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.exr" --size 512 512 --reference "$scene" > /dev/null
+echo "== lit: radiance tables of a light from (0.3, 0.9, 0.3), one lookup a pixel, beside the exact reference"
+"$vxt" bake "$scene" -o "$out/cloud-lit.vxt" --cells 16 --light 0.3 0.9 0.3 --radiance --quiet
+"$vxt" render "$out/cloud-lit.vxt" -o "$out/cloud-lit.png" --lit --size 256 256 --reference "$scene" \
+  | tee "$out/lit.txt"
 gpu="$here/build/vxt_gpu_render"
 if [ -x "$gpu" ]; then
   echo "== the GPU path: vxt export (half-float layers, EXR) and shaders/vxt.glsl in an OpenGL 4.5 compute shader"
@@ -73,6 +77,10 @@ fi
   echo
   echo "Images: cloud.png (vxt lookup), cloud-ref.png (exact), cloud-err.png (|dT| x 10);"
   echo "the same as float EXR: cloud.exr, cloud-ref.exr, cloud-err.exr."
+  echo
+  echo "## Lit (radiance tables, 16 cells: \`vxt bake --light 0.3 0.9 0.3 --radiance\`, \`vxt render --lit\`)"
+  echo '```'; cat "$out/lit.txt"; echo '```'
+  echo "![vxt lit](cloud-lit.png) ![exact single scattering](cloud-lit-ref.png) ![error x10](cloud-lit-err.png)"
   echo
   if [ -f "$out/gpu.txt" ]; then
     echo "## The GPU path (vxt export, shaders/vxt.glsl; Mesa's llvmpipe here, a CPU rasterizer)"

@@ -4,8 +4,6 @@
  * energy bound, and the file: round trips bit for bit, forged fields refused. */
 #include "testutil.h"
 
-#include "model.h" /* t->rad: a value past what a reader accepts */
-
 #define PI 3.14159265358979323846
 
 static vxt_bake_options lit_options(int cells, double g) {
@@ -189,7 +187,8 @@ static void test_forged(void) {
     } forge[] = {{0, 0, 2, "radi.version"},      {4, 0, 7, "radi.encoding"},
                  {8, 0, 0, "radi.steps"},        {16, 1, -1, "radi.light_color[0]"},
                  {48, 1, 1.5, "radi.albedo[1]"}, {64, 1, 1, "radi.phase_g"},
-                 {72, 0, 12, "radi.raw_size"}};
+                 {72, 0, 12, "radi.raw_size"},   {12, 0, 0, "radi.levels"},
+                 {12, 0, 1, "has code"}}; /* codes past levels: S <= 1 - T <= 1 */
     for (size_t i = 0; i < sizeof forge / sizeof *forge; i++) {
         memcpy(b, mem, n);
         unsigned char *p = b + at + 16 + forge[i].off;
@@ -210,10 +209,6 @@ static void test_forged(void) {
     expect_open(b, n, VXT_ERR_CORRUPT, "bit 4 (radiance tables)");
     for (size_t cut = at; cut < n; cut += (n - at) / 7 + 1) /* truncated inside or after the block */
         expect_open(mem, cut, cut < at + 20 ? VXT_ERR_TRUNCATED : VXT_ERR_TRUNCATED, "");
-    free(mem);
-    t->rad->v[1][0][0] = 2; /* S <= 1 - T <= 1 */
-    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
-    expect_open(mem, n, VXT_ERR_CORRUPT, "radi: face 0 far value 0 is 2");
     free(mem);
     free(b);
     vxt_texture_free(t);

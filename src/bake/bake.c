@@ -126,8 +126,8 @@ static void radiance_row(bake_job *job, int f, uint32_t k) {
         float *nv = R->v[0][f] + at, *fv = R->v[1][f] + at;
         job->kind->bake_radiance(t, job->ctx, job->src, f, j, k, (int)R->steps, light_T, t->light, nv, fv);
         for (size_t s = 0; s < per; s++) { /* keep in memory exactly what a reader will decode */
-            nv[s] = vxt__f16_to_f32(vxt__f32_to_f16(nv[s]));
-            fv[s] = vxt__f16_to_f32(vxt__f32_to_f16(fv[s]));
+            nv[s] = vxt__radiance_value(vxt__radiance_code(nv[s], R->levels), R->levels);
+            fv[s] = vxt__radiance_value(vxt__radiance_code(fv[s], R->levels), R->levels);
         }
     }
 }

@@ -78,6 +78,7 @@ typedef struct vxt__radiance {
     float *v[2][VXT_FACES];
     double color[3], albedo[3], g;
     uint32_t steps;
+    uint32_t levels; /* values are multiples of 1 / levels (format-spec 16.2) */
 } vxt__radiance;
 
 struct vxt_texture {

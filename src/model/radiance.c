@@ -52,6 +52,9 @@ vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_
     memcpy(R->albedo, opt->albedo, sizeof R->albedo);
     R->g = opt->phase_g;
     R->steps = (uint32_t)(opt->radiance_steps > 0 ? opt->radiance_steps : VXT__RADI_STEPS);
+    /* a budget E codes S within E / 16 (a light of colour 1 within 1/256 at
+     * E = 0.02 with room for the lookup); flat tables keep 16 bits */
+    R->levels = opt->max_error > 0 ? (uint32_t)fmin(65535, ceil(8 / opt->max_error)) : 65535;
     vxt__radiance_free(t->rad, t->ap);
     t->rad = R;
     return VXT_OK;
@@ -70,9 +73,9 @@ void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
     if (!h) return;
     uint64_t n = level0_values(t);
     vxt__wr32(h, VXT__RADI_VERSION);
-    vxt__wr32(h + 4, VXT__RADI_F16);
+    vxt__wr32(h + 4, VXT__RADI_U16);
     vxt__wr32(h + 8, R->steps);
-    vxt__wr32(h + 12, 0);
+    vxt__wr32(h + 12, R->levels);
     for (int c = 0; c < 3; c++) {
         vxt__wrf64(h + 16 + 8 * c, R->color[c]);
         vxt__wrf64(h + 40 + 8 * c, R->albedo[c]);
@@ -86,12 +89,15 @@ void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
     }
     size_t at = 0;
     for (int f = 0; f < VXT_FACES; f++)
-        for (int w = 0; w < 2; w++)
+        for (int w = 0; w < 2; w++) {
+            uint16_t prev = 0; /* each array's codes as differences from the one before */
             for (uint64_t i = 0; i < vxt__face_values(t, f); i++, at += 2) {
-                uint16_t v = vxt__f32_to_f16(R->v[w][f][i]);
+                uint16_t c = vxt__radiance_code(R->v[w][f][i], R->levels), v = (uint16_t)(c - prev);
+                prev = c;
                 raw[at] = (uint8_t)v;
                 raw[at + 1] = (uint8_t)(v >> 8);
             }
+        }
     vxt__grid3_deflate(b, raw, (size_t)(4 * n));
     vxt__free(b->a, raw);
 }
@@ -101,11 +107,14 @@ static vxt_result parse_head(const uint8_t *p, vxt__radiance *R, vxt_diag *diag)
     uint32_t ver = vxt__rd32(p), enc = vxt__rd32(p + 4);
     VXT__FAIL_IF(ver != VXT__RADI_VERSION, diag, VXT_ERR_UNSUPPORTED,
                  "radi.version = %u: this reader reads 1", ver);
-    VXT__FAIL_IF(enc != VXT__RADI_F16, diag, VXT_ERR_UNSUPPORTED,
-                 "radi.encoding = %u: this reader decodes 1 (binary16)", enc);
+    VXT__FAIL_IF(enc != VXT__RADI_U16, diag, VXT_ERR_UNSUPPORTED,
+                 "radi.encoding = %u: this reader decodes 1 (16-bit codes)", enc);
     R->steps = vxt__rd32(p + 8);
     VXT__FAIL_IF(R->steps < 1 || R->steps > VXT__RADI_MAXSTEPS, diag, VXT_ERR_CORRUPT,
                  "radi.steps = %u: expected 1 .. %d", R->steps, VXT__RADI_MAXSTEPS);
+    R->levels = vxt__rd32(p + 12);
+    VXT__FAIL_IF(R->levels < 1 || R->levels > 65535, diag, VXT_ERR_CORRUPT,
+                 "radi.levels = %u: expected 1 .. 65535", R->levels);
     for (int c = 0; c < 3; c++) {
         R->color[c] = vxt__rdf64(p + 16 + 8 * c);
         R->albedo[c] = vxt__rdf64(p + 40 + 8 * c);
@@ -119,19 +128,21 @@ static vxt_result parse_head(const uint8_t *p, vxt__radiance *R, vxt_diag *diag)
     return VXT_OK;
 }
 
-/* Widen the values; each one an S in [0, 1] (S <= 1 - T: the light's
- * transmittance is at most 1). */
+/* Decode the values; each code at most `levels` (S <= 1 - T <= 1: the
+ * light's transmittance is at most 1). */
 static vxt_result widen(vxt_texture *t, vxt__radiance *R, const uint8_t *raw, vxt_diag *diag) {
     size_t at = 0;
     for (int f = 0; f < VXT_FACES; f++)
-        for (int w = 0; w < 2; w++)
+        for (int w = 0; w < 2; w++) {
+            uint16_t c = 0;
             for (uint64_t i = 0; i < vxt__face_values(t, f); i++, at += 2) {
-                float v = vxt__f16_to_f32((uint16_t)(raw[at] | raw[at + 1] << 8));
-                VXT__FAIL_IF(!(v >= 0 && v <= 1), diag, VXT_ERR_CORRUPT,
-                             "radi: face %d %s value %llu is %g: expected 0 .. 1", f, w ? "far" : "near",
-                             (unsigned long long)i, (double)v);
-                R->v[w][f][i] = v;
+                c = (uint16_t)(c + (raw[at] | raw[at + 1] << 8));
+                VXT__FAIL_IF(c > R->levels, diag, VXT_ERR_CORRUPT,
+                             "radi: face %d %s value %llu has code %u: expected 0 .. levels %u", f,
+                             w ? "far" : "near", (unsigned long long)i, c, R->levels);
+                R->v[w][f][i] = vxt__radiance_value(c, R->levels);
             }
+        }
     return VXT_OK;
 }
 

@@ -10,9 +10,11 @@
 
 #include "kind.h"
 
+#include <math.h>
+
 #define VXT__RADI_HEAD    80 /* the radi payload before its zlib stream */
 #define VXT__RADI_VERSION 1
-#define VXT__RADI_F16     1 /* encoding 1: binary16 values, zlib */
+#define VXT__RADI_U16     1 /* encoding 1: u16 codes S = code / levels, delta-coded, zlib */
 /* steps a line: on the demo cloud at 12 cells, 16 steps give p99 |dL| 8.55e-3
  * against 8.62e-3 at 64 and 1.58e-2 at 8 on view rays (the tables'
  * interpolation dominates from 16 on) at a quarter of 64's bake time */
@@ -30,6 +32,15 @@ vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
 /* The radiance tables of t's light volume (bake.c). */
 vxt_result vxt__bake_radiance(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                               vxt_diag *diag);
+/* The code a value is stored as, and the value it decodes to (what a bake
+ * keeps in memory, so that a file reads back bit for bit). */
+static inline uint16_t vxt__radiance_code(float v, uint32_t levels) {
+    double c = floor((double)v * levels + 0.5);
+    return (uint16_t)(c < 0 ? 0 : c > levels ? levels : c);
+}
+static inline float vxt__radiance_value(uint16_t code, uint32_t levels) {
+    return (float)((double)code / levels);
+}
 /* Colour, albedo and phase checks of bake options (the flags' words). */
 vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag);
 
