@@ -152,6 +152,34 @@ static void test_round_trip(void) {
     vxt_stream_free(st);
     free(mem);
     vxt_texture_free(t);
+    /* under a budget the tables are coded (encoding 2): S within E / 8 at every
+     * line (the kernel's weights add to at most 1.25^2), beyond what the bound
+     * S <= 1 - T moves with the coded tau */
+    o.max_error = 0.02;
+    t = test_bake_with(s, &o);
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+    uint64_t rng = 4;
+    double worst = 0;
+    for (int i = 0; i < 400; i++) {
+        double org[3], dir[3];
+        vxt_random_view_ray(&rng, in.box_min, in.box_max, org, dir);
+        vxt_hit ha, hb;
+        vxt_trace(t, org, dir, &ha);
+        vxt_trace(r, org, dir, &hb);
+        if (!(ha.flags & VXT_HIT_RADIANCE)) continue;
+        double dn = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        double scale = o.light_color[0] * o.albedo[0] * vxt_phase_hg(0.4, dir[2] / dn); /* light along +z */
+        double dS = fabs(ha.radiance[0] - hb.radiance[0]) / scale,
+               dT = fabs(ha.transmittance - hb.transmittance);
+        worst = fmax(worst, dS - dT);
+    }
+    CHECK(worst <= 1.6 * 0.02 / 8);
+    fprintf(stderr, "coded radiance: largest |dS| - |dT| against the baked tables %.2e (budget %.2e)\n",
+            worst, 0.02 / 8);
+    free(mem);
+    vxt_texture_free(r);
+    vxt_texture_free(t);
     vxt_scene_free(s);
 }
 
@@ -215,6 +243,45 @@ static void test_forged(void) {
     vxt_scene_free(s);
 }
 
+/* Encoding 2's own fields forged: refused, naming them. */
+static void test_forged_coded(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_bake_options o = lit_options(2, 0);
+    o.max_error = 0.05;
+    vxt_texture *t = test_bake_with(s, &o);
+    void *mem = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    unsigned char *b = malloc(n);
+    size_t at = test_find_block(mem, "radi");
+    CHECK(at > 0 && test_rd32((unsigned char *)mem + at + 16 + 4) == 2);
+    double two = 2;
+    uint64_t bits;
+    memcpy(&bits, &two, sizeof bits);
+    static const struct {
+        size_t off, width;
+        uint64_t v;
+        const char *needle;
+    } forge[] = {{12, 4, 5, "encoding 2 needs 0"},
+                 {72, 8, 0, "radi.budget"},
+                 {80, 4, 0x7fffffff, "runs past the block"},
+                 {80 + 4 + 8, 4, 9, "stream header invalid"}};
+    for (size_t i = 0; i < sizeof forge / sizeof *forge; i++) {
+        memcpy(b, mem, n);
+        unsigned char *p = b + at + 16 + forge[i].off;
+        if (forge[i].width == 8)
+            test_wr64(p, forge[i].off == 72 ? bits : forge[i].v);
+        else
+            test_wr32(p, (uint32_t)forge[i].v);
+        test_fix_block_crc(b, at);
+        expect_open(b, n, VXT_ERR_CORRUPT, forge[i].needle);
+    }
+    free(b);
+    free(mem);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
 /* Options that cannot make radiance tables, refused before any work. */
 static void test_refused(void) {
     vxt_scene *s = test_cloud_scene();
@@ -252,6 +319,7 @@ int main(int argc, char **argv) {
     TEST_CASE("against_reference", test_against_reference());
     TEST_CASE("round_trip", test_round_trip());
     TEST_CASE("forged", test_forged());
+    TEST_CASE("forged_coded", test_forged_coded());
     TEST_CASE("refused", test_refused());
     return test_report("test_radiance");
 }

@@ -125,7 +125,7 @@ static void radiance_row(bake_job *job, int f, uint32_t k) {
         size_t at = ((size_t)k * t->faces[f].grid[0] + j) * per;
         float *nv = R->v[0][f] + at, *fv = R->v[1][f] + at;
         job->kind->bake_radiance(t, job->ctx, job->src, f, j, k, (int)R->steps, light_T, t->light, nv, fv);
-        for (size_t s = 0; s < per; s++) { /* keep in memory exactly what a reader will decode */
+        for (size_t s = 0; s < per && R->levels; s++) { /* keep in memory exactly what a reader will decode */
             nv[s] = vxt__radiance_value(vxt__radiance_code(nv[s], R->levels), R->levels);
             fv[s] = vxt__radiance_value(vxt__radiance_code(fv[s], R->levels), R->levels);
         }

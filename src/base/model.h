@@ -78,7 +78,8 @@ typedef struct vxt__radiance {
     float *v[2][VXT_FACES];
     double color[3], albedo[3], g;
     uint32_t steps;
-    uint32_t levels; /* values are multiples of 1 / levels (format-spec 16.2) */
+    uint32_t levels; /* encoding 1: values are multiples of 1 / levels (format-spec 16.2) */
+    double budget;   /* encoding 2 (levels 0): coded within it, codec 5 in tau (16.3) */
 } vxt__radiance;
 
 struct vxt_texture {

@@ -52,9 +52,12 @@ vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_
     memcpy(R->albedo, opt->albedo, sizeof R->albedo);
     R->g = opt->phase_g;
     R->steps = (uint32_t)(opt->radiance_steps > 0 ? opt->radiance_steps : VXT__RADI_STEPS);
-    /* a budget E codes S within E / 16 (a light of colour 1 within 1/256 at
-     * E = 0.02 with room for the lookup); flat tables keep 16 bits */
-    R->levels = opt->max_error > 0 ? (uint32_t)fmin(65535, ceil(8 / opt->max_error)) : 65535;
+    /* a table budget E codes S within E / 8 as tau tables are (codec 5 in
+     * tau); measured on the demo cloud at 16 cells, E = 0.02, 384^2: image
+     * p99 |dL| 0.0037 in 979 KB (E / 4: 0.0045 in 901 KB); flat tables keep
+     * 16-bit codes */
+    R->levels = opt->max_error > 0 ? 0 : 65535;
+    R->budget = opt->max_error > 0 ? opt->max_error / 8 : 0;
     vxt__radiance_free(t->rad, t->ap);
     t->rad = R;
     return VXT_OK;
@@ -73,7 +76,7 @@ void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
     if (!h) return;
     uint64_t n = level0_values(t);
     vxt__wr32(h, VXT__RADI_VERSION);
-    vxt__wr32(h + 4, VXT__RADI_U16);
+    vxt__wr32(h + 4, R->levels ? VXT__RADI_U16 : VXT__RADI_QUANT);
     vxt__wr32(h + 8, R->steps);
     vxt__wr32(h + 12, R->levels);
     for (int c = 0; c < 3; c++) {
@@ -81,6 +84,11 @@ void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
         vxt__wrf64(h + 40 + 8 * c, R->albedo[c]);
     }
     vxt__wrf64(h + 64, R->g);
+    if (!R->levels) {
+        vxt__wrf64(h + 72, R->budget);
+        vxt__radiance_put_quant(t, b);
+        return;
+    }
     vxt__wr64(h + 72, 4 * n);
     uint8_t *raw = vxt__malloc(b->a, (size_t)(4 * n));
     if (!raw) {
@@ -107,14 +115,21 @@ static vxt_result parse_head(const uint8_t *p, vxt__radiance *R, vxt_diag *diag)
     uint32_t ver = vxt__rd32(p), enc = vxt__rd32(p + 4);
     VXT__FAIL_IF(ver != VXT__RADI_VERSION, diag, VXT_ERR_UNSUPPORTED,
                  "radi.version = %u: this reader reads 1", ver);
-    VXT__FAIL_IF(enc != VXT__RADI_U16, diag, VXT_ERR_UNSUPPORTED,
-                 "radi.encoding = %u: this reader decodes 1 (16-bit codes)", enc);
+    VXT__FAIL_IF(enc != VXT__RADI_U16 && enc != VXT__RADI_QUANT, diag, VXT_ERR_UNSUPPORTED,
+                 "radi.encoding = %u: this reader decodes 1 (16-bit codes) and 2 (codec 5 tiles)", enc);
     R->steps = vxt__rd32(p + 8);
     VXT__FAIL_IF(R->steps < 1 || R->steps > VXT__RADI_MAXSTEPS, diag, VXT_ERR_CORRUPT,
                  "radi.steps = %u: expected 1 .. %d", R->steps, VXT__RADI_MAXSTEPS);
     R->levels = vxt__rd32(p + 12);
-    VXT__FAIL_IF(R->levels < 1 || R->levels > 65535, diag, VXT_ERR_CORRUPT,
-                 "radi.levels = %u: expected 1 .. 65535", R->levels);
+    if (enc == VXT__RADI_QUANT) {
+        R->budget = vxt__rdf64(p + 72);
+        VXT__FAIL_IF(R->levels != 0, diag, VXT_ERR_CORRUPT, "radi.levels = %u: encoding 2 needs 0", R->levels);
+        VXT__FAIL_IF(!(R->budget > 0 && R->budget < 1), diag, VXT_ERR_CORRUPT,
+                     "radi.budget = %g: expected 0 < budget < 1", R->budget);
+    } else {
+        VXT__FAIL_IF(R->levels < 1 || R->levels > 65535, diag, VXT_ERR_CORRUPT,
+                     "radi.levels = %u: expected 1 .. 65535", R->levels);
+    }
     for (int c = 0; c < 3; c++) {
         R->color[c] = vxt__rdf64(p + 16 + 8 * c);
         R->albedo[c] = vxt__rdf64(p + 40 + 8 * c);
@@ -146,6 +161,38 @@ static vxt_result widen(vxt_texture *t, vxt__radiance *R, const uint8_t *raw, vx
     return VXT_OK;
 }
 
+/* Encoding 1: the zlib'd codes, exactly raw_size bytes. */
+static vxt_result parse_codes(vxt_texture *t, vxt__radiance *R, const uint8_t *p, uint64_t len,
+                              vxt_diag *diag) {
+    uint64_t n = level0_values(t), raw_size = vxt__rd64(p + 72);
+    VXT__FAIL_IF(raw_size != 4 * n, diag, VXT_ERR_CORRUPT,
+                 "radi.raw_size = %llu: expected %llu (two 16-bit codes a line of level 0)",
+                 (unsigned long long)raw_size, (unsigned long long)(4 * n));
+    uint8_t *raw = vxt__malloc(t->ap, (size_t)(4 * n + 1));
+    VXT__FAIL_IF(!raw, diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
+    vxt_result r = vxt__grid3_inflate(p + VXT__RADI_HEAD, (size_t)(len - VXT__RADI_HEAD), raw,
+                                      (size_t)(4 * n), "radi", diag);
+    if (r == VXT_OK) r = widen(t, R, raw, diag);
+    vxt__free(t->ap, raw);
+    return r;
+}
+
+/* Encoding 2: the streams, then every value a finite S at most 1 plus the
+ * coding's error (S <= 1 - T <= 1). */
+static vxt_result parse_coded(vxt_texture *t, vxt__radiance *R, const uint8_t *p, uint64_t len,
+                              vxt_diag *diag) {
+    VXT__FORWARD(vxt__radiance_parse_quant(t, R, p + VXT__RADI_HEAD, (size_t)(len - VXT__RADI_HEAD), diag));
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int w = 0; w < 2; w++)
+            for (uint64_t i = 0; i < vxt__face_values(t, f); i++) {
+                float v = R->v[w][f][i];
+                VXT__FAIL_IF(!(v >= 0 && v <= 1 + 2 * R->budget), diag, VXT_ERR_CORRUPT,
+                             "radi: face %d %s value %llu is %g: expected 0 .. 1 within the budget", f,
+                             w ? "far" : "near", (unsigned long long)i, (double)v);
+            }
+    return VXT_OK;
+}
+
 vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, uint64_t max_bytes,
                                vxt_diag *diag) {
     VXT__FAIL_IF(len < VXT__RADI_HEAD + 8, diag, VXT_ERR_CORRUPT,
@@ -154,22 +201,14 @@ vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
     VXT__FAIL_IF(!vxt__kind_of(t)->radiance, diag, VXT_ERR_CORRUPT,
                  "block radi: radiance tables belong to face-pair tables (param 2), not param %d",
                  (int)t->param);
-    uint64_t n = level0_values(t), raw_size = vxt__rd64(p + 72);
-    VXT__FAIL_IF(raw_size != 4 * n, diag, VXT_ERR_CORRUPT,
-                 "radi.raw_size = %llu: expected %llu (two binary16 values a line of level 0)",
-                 (unsigned long long)raw_size, (unsigned long long)(4 * n));
+    uint64_t n = level0_values(t);
     VXT__FAIL_IF(12 * n > max_bytes, diag, VXT_ERR_LIMIT,
                  "radi: %llu lines decode past max_decoded_bytes %llu", (unsigned long long)n,
                  (unsigned long long)max_bytes);
     vxt__radiance *R = radiance_new(t);
-    uint8_t *raw = R ? vxt__malloc(t->ap, (size_t)(4 * n + 1)) : NULL;
     vxt_result r =
-        raw ? parse_head(p, R, diag) : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
-    if (r == VXT_OK)
-        r = vxt__grid3_inflate(p + VXT__RADI_HEAD, (size_t)(len - VXT__RADI_HEAD), raw, (size_t)(4 * n),
-                               "radi", diag);
-    if (r == VXT_OK) r = widen(t, R, raw, diag);
-    vxt__free(t->ap, raw);
+        R ? parse_head(p, R, diag) : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
+    if (r == VXT_OK) r = R->levels ? parse_codes(t, R, p, len, diag) : parse_coded(t, R, p, len, diag);
     if (r != VXT_OK) {
         vxt__radiance_free(R, t->ap);
         return r;

@@ -15,6 +15,7 @@
 #define VXT__RADI_HEAD    80 /* the radi payload before its zlib stream */
 #define VXT__RADI_VERSION 1
 #define VXT__RADI_U16     1 /* encoding 1: u16 codes S = code / levels, delta-coded, zlib */
+#define VXT__RADI_QUANT   2 /* encoding 2: codec 5 streams a tile, within a budget */
 /* steps a line: on the demo cloud at 12 cells, 16 steps give p99 |dL| 8.55e-3
  * against 8.62e-3 at 64 and 1.58e-2 at 8 on view rays (the tables'
  * interpolation dominates from 16 on) at a quarter of 64's bake time */
@@ -41,6 +42,12 @@ static inline uint16_t vxt__radiance_code(float v, uint32_t levels) {
 static inline float vxt__radiance_value(uint16_t code, uint32_t levels) {
     return (float)((double)code / levels);
 }
+/* Encoding 2 (radiance_quant.c): the streams of every face, end and tile
+ * appended to b, and read back into R's tables from the n bytes at p. */
+size_t vxt__radiance_streams(const vxt_texture *t);
+void vxt__radiance_put_quant(const vxt_texture *t, vxt__buf *b);
+vxt_result vxt__radiance_parse_quant(vxt_texture *t, vxt__radiance *R, const uint8_t *p, size_t n,
+                                     vxt_diag *diag);
 /* Colour, albedo and phase checks of bake options (the flags' words). */
 vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag);
 
