@@ -33,6 +33,9 @@ static void write_header(FILE *f, const vxt_texture *t, const vxt_info *in, cons
     fprintf(f, "# sketch NX NY NZ SCALE, snode I J K RHO   (the decoded density sketch, format-spec 14)\n");
     fprintf(f, "# light NX NY NZ DX DY DZ, lnode I J K T, shadow OX OY OZ TAU   (the light volume, "
                "format-spec 15; shadow: vxt_trace from inside toward the light)\n");
+    if (in->radiance)
+        fprintf(f, "# radiance R G B AR AG AB PHASE_G, lit OX OY OZ DX DY DZ LR LG LB   (radiance tables, "
+                   "format-spec 16: vxt_trace's radiance on view rays)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in->param), in->angles[0],
             in->angles[1], in->type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
@@ -133,6 +136,26 @@ static void write_grids(FILE *f, const vxt_texture *t, const vxt_info *in, uint6
     }
 }
 
+/* The radiance tables' recorded light and lit view rays (format-spec 16):
+ * vxt_trace's radiance, R G B.  A separate generator, so that the other rows
+ * of a file stay as they were. */
+static void write_radiance(FILE *f, const vxt_texture *t, const vxt_info *in) {
+    if (!in->radiance) return;
+    const double *c = in->light_color, *a = in->albedo;
+    fprintf(f, "radiance %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", c[0], c[1], c[2], a[0], a[1], a[2],
+            in->phase_g);
+    uint64_t rng = 16;
+    for (int i = 0; i < 40; i++) {
+        double o[3], d[3];
+        vxt_random_view_ray(&rng, in->box_min, in->box_max, o, d);
+        vxt_hit h;
+        vxt_trace(t, o, d, &h);
+        if (!(h.flags & VXT_HIT_RADIANCE)) continue;
+        fprintf(f, "lit %.17g %.17g %.17g %.17g %.17g %.17g %.9g %.9g %.9g\n", o[0], o[1], o[2], d[0], d[1],
+                d[2], h.radiance[0], h.radiance[1], h.radiance[2]);
+    }
+}
+
 /* vxt_trace_segment: both ends inside, one outside, on a face plane. */
 static void write_segments(FILE *f, const vxt_texture *t, const vxt_info *in, uint64_t *rng) {
     if (in->profiles || in->sketch_nodes[0]) {
@@ -169,6 +192,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     write_traces(f, t, &in, &rng);
     write_grids(f, t, &in, &rng);
     write_segments(f, t, &in, &rng);
+    write_radiance(f, t, &in);
     fclose(f);
 }
 
@@ -317,6 +341,20 @@ static void pairs_vectors(const vxt_scene *s, const char *dir) {
         "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, with "
         "a light volume of 5x5x5 nodes toward (0.3, 0.9, 0.3) (section 15, version 1.5), 2-sample tiles, "
         "one level");
+    o.radiance = 1;
+    o.phase_g = 0.3;
+    o.albedo[0] = 0.9, o.albedo[1] = 0.8, o.albedo[2] = 0.7;
+    o.light_color[1] = 0.5;
+    emit_baked(
+        s, &o, dir, "pairs-radiance",
+        "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, Catmull-Rom, the "
+        "light volume of pairs-light and radiance tables of that light (section 16, version 1.7: "
+        "encoding 1, 16-bit codes; colour 1 0.5 1, albedo 0.9 0.8 0.7, g 0.3), 2-sample tiles, one level");
+    o.max_error = 0.05;
+    o.error_metric = VXT_ERROR_TRANSMITTANCE;
+    emit_baked(s, &o, dir, "pairs-radiance-coded",
+               "pairs-radiance within 0.05 in transmittance: tau in codec 5, radiance tables in encoding 2 "
+               "(codec 5 streams a tile within 0.00625), 2-sample tiles, one level");
 }
 
 /* Rotate 90 deg about z, translate. */

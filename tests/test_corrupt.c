@@ -326,9 +326,10 @@ static void test_hostile_fields(const unsigned char *good, size_t n) {
 
 /* Every good test vector: every truncation and every single-bit flip refused. */
 static void test_vectors_damaged(void) {
-    static const char *names[] = {
-        "hemioct-f32", "paper-f16", "transform-box", "quadtree-t", "quadtree-tau", "lines-once", "pairs-box",
-        "pairs-quant", "pairs-rc",  "pairs-p10",     "pairs-p12",  "pairs-sketch", "pairs-light"};
+    static const char *names[] = {"hemioct-f32",  "paper-f16",     "transform-box", "quadtree-t",
+                                  "quadtree-tau", "lines-once",    "pairs-box",     "pairs-quant",
+                                  "pairs-rc",     "pairs-p10",     "pairs-p12",     "pairs-sketch",
+                                  "pairs-light",  "pairs-radiance"};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         char path[512];
         snprintf(path, sizeof path, "%s/format-spec/vectors/%s.vxt", VXT_SOURCE_DIR, names[i]);

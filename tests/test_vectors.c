@@ -8,7 +8,7 @@
 typedef struct vcheck {
     const vxt_texture *t;
     vxt_info in;
-    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, bad;
+    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, lits, bad;
     int want_levels, have_interp;
 } vcheck;
 
@@ -79,6 +79,17 @@ static int feature_line(vcheck *c, const char *line) {
         c->shadows++;
         vxt_hit h;
         c->bad += !near_rel(vxt_trace(c->t, x, in->light_dir, &h), v) || !(h.flags & VXT_HIT_LIGHT);
+    } else if (sscanf(line, "radiance %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
+                      &v) == 7) {
+        c->bad += !in->radiance || memcmp(x, in->light_color, sizeof in->light_color) ||
+                  memcmp(x + 3, in->albedo, sizeof in->albedo) || v != in->phase_g;
+    } else if (sscanf(line, "lit %lf %lf %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
+                      &x[5], &p[0], &p[1], &p[2]) == 9) {
+        c->lits++;
+        vxt_hit h;
+        vxt_trace(c->t, x, x + 3, &h);
+        c->bad += !(h.flags & VXT_HIT_RADIANCE) || !near_rel(h.radiance[0], p[0]) ||
+                  !near_rel(h.radiance[1], p[1]) || !near_rel(h.radiance[2], p[2]);
     } else if (sscanf(line, "profiles %u", &ix[0]) == 1) {
         c->bad += (int)ix[0] != in->profiles || !in->profiles_ready;
     } else {
@@ -119,7 +130,7 @@ static int vector_passes(const vcheck *c) {
     return !c->bad && c->samples && c->lookups && c->traces && c->have_interp &&
            (c->want_levels <= 1 || (c->lsamples && c->ltraces)) && (!in->profiles || c->segments) &&
            (!sketch || (c->segments && c->snodes == sketch)) &&
-           (!light || (c->shadows && c->lnodes == light));
+           (!light || (c->shadows && c->lnodes == light)) && (!in->radiance || c->lits);
 }
 
 static int check_vector(const char *dir, const char *name) {
