@@ -1,8 +1,11 @@
 /* Lookup speed of .vxt files on the same random lines: single vxt_trace calls
  * against vxt_trace_batch, one thread, best of five passes.  Prints a
- * Markdown table.  usage: vxt_lookup_speed [--rays N] [--half] FILE.vxt...
- * Lines: isotropic uniform random lines through each file's box (vxt_random_line).
- * --half: each face-pair file twice, its tables as float32 and held as binary16. */
+ * Markdown table.  usage: vxt_lookup_speed [--rays N] [--half] [--view] FILE.vxt...
+ * Lines: isotropic uniform random lines through each file's box (vxt_random_line),
+ * or with --view view rays from around it (vxt_random_view_ray).
+ * --half: each face-pair file twice, its tables as float32 and held as binary16.
+ * The `hit` column: vxt_trace filling a vxt_hit, with its radiance when the file
+ * has radiance tables (a lit lookup). */
 #include "../tools/stats.h"
 #include "vxt.h"
 
@@ -12,7 +15,7 @@
 #include <time.h>
 
 /* One row: file `path` opened with `half`, timed on the n lines o, d. */
-static int time_file(const char *path, int half, size_t n, double *o, double *d, double *tau) {
+static int time_file(const char *path, int half, int view, size_t n, double *o, double *d, double *tau) {
     vxt_texture *t = NULL;
     vxt_diag dg;
     vxt_open_options oo;
@@ -30,8 +33,11 @@ static int time_file(const char *path, int half, size_t n, double *o, double *d,
     }
     uint64_t rng = 2026;
     for (size_t i = 0; i < n; i++)
-        vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
-    double single = 1e30, batch = 1e30, sink = 0;
+        if (view)
+            vxt_random_view_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+        else
+            vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
+    double single = 1e30, batch = 1e30, hit = 1e30, sink = 0;
     for (int pass = 0; pass < 5; pass++) {
         double t0 = tool_now_s();
         for (size_t i = 0; i < n; i++)
@@ -40,13 +46,19 @@ static int time_file(const char *path, int half, size_t n, double *o, double *d,
         vxt_trace_batch(t, n, o, d, tau, NULL);
         double t2 = tool_now_s();
         sink += tau[n / 2];
+        for (size_t i = 0; i < n; i++) {
+            vxt_hit h;
+            sink += vxt_trace(t, o + 3 * i, d + 3 * i, &h) + h.radiance[0];
+        }
+        double t3 = tool_now_s();
         if (t1 - t0 < single) single = t1 - t0;
         if (t2 - t1 < batch) batch = t2 - t1;
+        if (t3 - t2 < hit) hit = t3 - t2;
     }
-    printf("| %s | %s | %s | %s | %llu | %.1f | %.0f | %.0f | %.2fx |\n", path, vxt_param_name(in.param),
-           vxt_interp_name(in.interp), in.half_tables ? "binary16" : "float32",
+    printf("| %s | %s | %s | %s | %llu | %.1f | %.0f | %.0f | %.2fx | %.0f%s |\n", path,
+           vxt_param_name(in.param), vxt_interp_name(in.interp), in.half_tables ? "binary16" : "float32",
            (unsigned long long)in.value_count, in.value_count * (in.half_tables ? 2 : 4) / 1e6,
-           1e9 * single / n, 1e9 * batch / n, single / batch);
+           1e9 * single / n, 1e9 * batch / n, single / batch, 1e9 * hit / n, in.radiance ? " (lit)" : "");
     if (sink == -1) printf("(unreachable)\n");
     vxt_texture_free(t);
     return 0;
@@ -54,28 +66,30 @@ static int time_file(const char *path, int half, size_t n, double *o, double *d,
 
 int main(int argc, char **argv) {
     size_t n = 200000;
-    int first = 1, half = 0;
+    int first = 1, half = 0, view = 0;
     for (; first < argc && argv[first][0] == '-'; first++) {
         if (!strcmp(argv[first], "--rays") && first + 1 < argc)
             n = (size_t)atol(argv[++first]);
         else if (!strcmp(argv[first], "--half"))
             half = 1;
+        else if (!strcmp(argv[first], "--view"))
+            view = 1;
         else
             break;
     }
     if (first >= argc || n == 0) {
-        fprintf(stderr, "usage: vxt_lookup_speed [--rays N] [--half] FILE.vxt...\n");
+        fprintf(stderr, "usage: vxt_lookup_speed [--rays N] [--half] [--view] FILE.vxt...\n");
         return 2;
     }
     double *o = malloc(n * 3 * sizeof *o), *d = malloc(n * 3 * sizeof *d), *tau = malloc(n * sizeof *tau);
     if (!o || !d || !tau) return 1;
     printf("| file | kind | interp | tables | values | resident MB | single ns/ray | batch ns/ray | batch "
-           "speed-up |\n");
-    printf("|---|---|---|---|---|---|---|---|---|\n");
+           "speed-up | hit ns/ray |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
     int rc = 0;
     for (int fi = first; fi < argc && !rc; fi++)
         for (int h = 0; h <= half && !rc; h++)
-            rc = time_file(argv[fi], h, n, o, d, tau);
+            rc = time_file(argv[fi], h, view, n, o, d, tau);
     free(o);
     free(d);
     free(tau);
