@@ -145,6 +145,20 @@ sed -n 2p "$W/sk-segs.out" | grep -q "flags=130 " || fail "--segments with a ske
 "$VXT" info "$W/li.vxt" | grep -q "^light: *light volume of 13 x 13 x 13 nodes toward (0 1 0)" || fail "info: light line"
 echo "0.5 0.4 0.5 0 3 0" | "$VXT" trace "$W/li.vxt" --hit | grep -q "flags=258 " || fail "trace toward the light: flags 256 + 2"
 echo "0.5 0.4 0.5 0 3 0.1" | "$VXT" trace "$W/li.vxt" --hit | grep -q "flags=258 " && fail "trace off the light: not the volume's"
+# radiance tables: info, a lit ray's colour (flags 512), the lit render and eval, refusals
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/lit.vxt" --cells 4 --light 0.3 0.9 0.3 --light-cells 8 --radiance \
+  --albedo 0.9 0.8 0.7 --light-color 1 0.5 1 --phase-g 0.3 -q || fail "bake --radiance"
+"$VXT" info "$W/lit.vxt" | grep -q "^radiance: .*light colour (1 0.5 1), albedo (0.9 0.8 0.7), Henyey-Greenstein g 0.3" ||
+  fail "info: radiance line"
+"$VXT" info "$W/lit.vxt" | grep -q "^format: *vxt 1.7" || fail "info: a radiance file is 1.7"
+echo "0.5 0.5 -2 0 0 1" | "$VXT" trace "$W/lit.vxt" --hit | grep -q "flags=512 .*radiance=0\.[0-9]" ||
+  fail "trace: a lit ray's radiance (flags 512)"
+"$VXT" render "$W/lit.vxt" -o "$W/lit.png" --lit --size 16 16 --reference "$SRC/examples/cloud.scene" > "$W/lit.out" ||
+  fail "render --lit --reference"
+grep -q "^image |dL|: mean" "$W/lit.out" && [ -s "$W/lit-ref.png" ] && [ -s "$W/lit-err.png" ] || fail "render --lit: images, |dL|"
+"$VXT" eval "$W/lit.vxt" --reference "$SRC/examples/cloud.scene" --rays 200 --lit --json | python3 -c \
+  "import json, sys; d = json.load(sys.stdin)['lit']; sys.exit(0 if d['rays'] == 200 and d['covered'] > 100 and d['dL']['p50'] < 0.03 and d['dL']['p99'] < 0.25 else 1)" ||
+  fail "eval --lit --json"
 # rays that stop at geometry: a plane, and a depth image written by OpenImageIO
 "$VXT" render "$W/prof.vxt" -o "$W/dp.png" --size 24 24 --eye 0.5 0.5 0.1 --at 0.5 0.5 1 --fov 60 \
   --depth-plane 0 0 1 0.55 --reference "$SRC/examples/cloud.scene" > "$W/dp.out" || fail "render --depth-plane"
@@ -322,6 +336,15 @@ expect_refusal "--profiles with direction tables" "applies to face-pair tables" 
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --param hemioct --profiles
 expect_refusal "--sketch with --part" "parts do not carry a density sketch" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --sketch 8 --part 0/2
+expect_refusal "render --lit without radiance" "no radiance tables" "$VXT" render "$W/li.vxt" -o "$W/r.png" --lit --size 8 8
+expect_refusal "--radiance without --light" "needs a light" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --radiance
+expect_refusal "--albedo past 1" "albedo: expected values in 0 .. 1" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --albedo 1.5
+expect_refusal "--phase-g 1" "phase-g: expected -1 < G < 1" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --phase-g 1
+expect_refusal "--albedo without --radiance" "add --radiance" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --albedo 0.5
 expect_refusal "--light-cells without --light" "needs --light" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light-cells 8
 expect_refusal "--profile-error 0" "expects a tau > 0" \

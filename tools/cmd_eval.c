@@ -180,8 +180,50 @@ static void json_set(const rayset *s) {
            OPAQUE_TAU, s->n_opaque, s->opaque_exact, s->opaque_vxt);
 }
 
+/* --lit: radiance on the first view rays (at most 2000: the reference walks
+ * 256 steps with an exact shadow ray each) against vxt_source_lit with the
+ * file's light, |dL| the largest over R, G, B; "covered": exact alpha > 0.01. */
+#define LIT_RAYS 2000
+static void eval_lit(const vxt_texture *t, const vxt_info *in, const vxt_source *src, const rayset *s,
+                     int json) {
+    long m = s->n < LIT_RAYS ? s->n : LIT_RAYS, nc = 0;
+    double *e = malloc((size_t)m * sizeof *e), *ec = malloc((size_t)m * sizeof *ec);
+    if (!e || !ec) exit(1);
+    vxt_lighting L;
+    vxt_lighting_init(&L);
+    memcpy(L.dir, in->light_dir, sizeof L.dir);
+    memcpy(L.color, in->light_color, sizeof L.color);
+    memcpy(L.albedo, in->albedo, sizeof L.albedo);
+    L.phase_g = in->phase_g;
+    for (long i = 0; i < m; i++) {
+        vxt_hit h;
+        double rgb[3];
+        vxt_trace(t, s->ow + 3 * i, s->dw + 3 * i, &h);
+        double tau = vxt_source_lit(src, &L, s->o + 3 * i, s->d + 3 * i, 0, INFINITY, 256, rgb);
+        double d = 0;
+        for (int c = 0; c < 3; c++)
+            d = fmax(d, fabs(h.radiance[c] - rgb[c]));
+        e[i] = d;
+        if (-expm1(-tau) > 0.01) ec[nc++] = d;
+    }
+    tool_errstats st, sc;
+    tool_errstats_compute(e, (size_t)m, &st);
+    tool_errstats_compute(ec, (size_t)nc, &sc);
+    if (json)
+        printf(", \"lit\": {\"rays\": %ld, \"covered\": %ld, \"dL\": {\"p50\": %.6g, \"p99\": %.6g, \"max\": "
+               "%.6g, \"rms\": %.6g}, \"dL_covered\": {\"p99\": %.6g, \"mean\": %.6g}}",
+               m, nc, st.p50, st.p99, st.max, st.rms, sc.p99, sc.mean);
+    else
+        printf("lit (%ld view rays, %ld through the volume): |dL| p50 %.3g, p99 %.3g, max %.3g; through the "
+               "volume "
+               "p99 %.3g, mean %.3g (light colour units, the largest over R, G, B)\n",
+               m, nc, st.p50, st.p99, st.max, sc.p99, sc.mean);
+    free(e);
+    free(ec);
+}
+
 static void print_json(const char *path, long long fsize, const vxt_info *in, const rayset *S,
-                       const double bmax[4]) {
+                       const double bmax[4], const vxt_texture *lit, const vxt_source *src) {
     printf("{\"file\": ");
     tool_json_str(stdout, path);
     printf(", \"file_bytes\": %lld, \"param\": \"%s\", \"angles\": %u, ", fsize, param_name(in->param),
@@ -196,6 +238,7 @@ static void print_json(const char *path, long long fsize, const vxt_info *in, co
         json_set(&S[k]);
         printf("}");
     }
+    if (lit) eval_lit(lit, in, src, &S[SET_VIEW], 1);
     printf("}\n");
 }
 
@@ -246,7 +289,7 @@ static void print_text(const char *path, long long fsize, const vxt_info *in, co
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1, level = -1;
-    int json = 0, half = 0;
+    int json = 0, half = 0, lit = 0;
     volume_args va;
     volume_args_init(&va);
     const opt opts[] = {{"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
@@ -254,12 +297,21 @@ int cmd_eval(int argc, char **argv) {
                         {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
                         {"--level", NULL, OPT_LONG, &level, 0, 64, 0, NULL, NULL, NULL},
                         {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
-                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL}};
+                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
+                        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("eval", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     if (!path || !ref)
         die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--half] "
-                        "[--json]");
+                        "[--json] [--lit]");
     vxt_texture *t = open_or_die(path, half);
+    vxt_info in0;
+    vxt_texture_info(t, &in0);
+    if (lit && !in0.radiance) {
+        fprintf(stderr,
+                "%s: eval --lit: %s has no radiance tables (bake it with --light DX DY DZ --radiance)\n",
+                prog, path);
+        return EXIT_USAGE;
+    }
     input src;
     load_input(ref, &va, &src);
     vxt_info in;
@@ -289,9 +341,10 @@ int cmd_eval(int argc, char **argv) {
     struct stat fs;
     long long fsize = stat(path, &fs) == 0 ? (long long)fs.st_size : -1;
     if (json)
-        print_json(path, fsize, &in, S, bmax);
+        print_json(path, fsize, &in, S, bmax, lit ? t : NULL, &src.src);
     else
         print_text(path, fsize, &in, S, bmax, bsum2, bcount, src.scene != NULL);
+    if (lit && !json) eval_lit(t, &in, &src.src, &S[SET_VIEW], 0);
     for (int k = 0; k < SETS; k++)
         free_set(&S[k]);
     free_input(&src);
