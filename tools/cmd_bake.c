@@ -257,19 +257,8 @@ static void albedo_forms(int argc, char **argv) {
     }
 }
 
-/* The flags' consequences and conflicts, before any work: the kind a
- * direction count asks for, defaults that depend on others, usage errors. */
-static void settle_options(vxt_bake_options *o, const bake_flags *f, const bake_budget *b) {
-    if (f->half) o->type = VXT_SAMPLE_F16;
-    if (b->tau && b->metric_given && b->metric != VXT_ERROR_TAU)
-        die_usage("%s", "--max-tau-error bounds tau: --error-metric applies to --max-error");
-    o->error_metric = b->tau ? VXT_ERROR_TAU : b->metric_given ? b->metric : o->error_metric;
-    /* face pairs are the default; a direction count or lines stored once asks
-     * for per-face tables, which keep their own default of 32 cells */
-    if (!f->param && (f->angles || o->lines_once)) o->param = VXT_PARAM_HEMIOCT;
-    if (f->perr && !(o->profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
-    if (f->lcells && !f->light) die_usage("%s", "--light-cells needs --light DX DY DZ");
-    if (f->light && !f->lcells) o->light_cells = 64;
+/* --radiance and what it records: what they need, before any work. */
+static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
     if (f->albedo1) o->albedo[0] = o->albedo[1] = o->albedo[2] = f->albedo;
     if (o->radiance && !f->light)
         die_usage("%s", "--radiance needs a light: --light DX DY DZ (the direction toward it)");
@@ -287,6 +276,22 @@ static void settle_options(vxt_bake_options *o, const bake_flags *f, const bake_
         die_usage("%s", "--radiance applies to face-pair tables (--param pairs), not to direction tables");
     if (o->radiance && f->part)
         die_usage("%s", "--radiance: parts do not carry radiance tables (bake it whole)");
+}
+
+/* The flags' consequences and conflicts, before any work: the kind a
+ * direction count asks for, defaults that depend on others, usage errors. */
+static void settle_options(vxt_bake_options *o, const bake_flags *f, const bake_budget *b) {
+    if (f->half) o->type = VXT_SAMPLE_F16;
+    if (b->tau && b->metric_given && b->metric != VXT_ERROR_TAU)
+        die_usage("%s", "--max-tau-error bounds tau: --error-metric applies to --max-error");
+    o->error_metric = b->tau ? VXT_ERROR_TAU : b->metric_given ? b->metric : o->error_metric;
+    /* face pairs are the default; a direction count or lines stored once asks
+     * for per-face tables, which keep their own default of 32 cells */
+    if (!f->param && (f->angles || o->lines_once)) o->param = VXT_PARAM_HEMIOCT;
+    if (f->perr && !(o->profile_error > 0)) die_usage("%s", "--profile-error expects a tau > 0");
+    if (f->lcells && !f->light) die_usage("%s", "--light-cells needs --light DX DY DZ");
+    if (f->light && !f->lcells) o->light_cells = 64;
+    settle_radiance(o, f);
     if (f->perr) o->profiles = 1;
     if (o->profiles && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--profiles applies to face-pair tables (--param pairs), not to direction tables");

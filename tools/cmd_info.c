@@ -88,6 +88,25 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
 }
 
 /* vxt info: one line a property, as ktx info and exrheader print them. */
+/* The optional features: the density sketch, the light volume, radiance tables. */
+static void features_text(const vxt_info *in) {
+    if (in->sketch_nodes[0])
+        printf("sketch:        density sketch of %u x %u x %u nodes (bytes, density up to %g): segments "
+               "take the chord's tau times its share\n",
+               in->sketch_nodes[0], in->sketch_nodes[1], in->sketch_nodes[2], in->sketch_scale);
+    if (in->light_nodes[0])
+        printf(
+            "light:         light volume of %u x %u x %u nodes toward (%g %g %g): shadow rays that way from "
+            "inside read it\n",
+            in->light_nodes[0], in->light_nodes[1], in->light_nodes[2], in->light_dir[0], in->light_dir[1],
+            in->light_dir[2]);
+    if (in->radiance)
+        printf("radiance:      single scattering of that light toward both ends of every line; light colour "
+               "(%g %g %g), albedo (%g %g %g), Henyey-Greenstein g %g\n",
+               in->light_color[0], in->light_color[1], in->light_color[2], in->albedo[0], in->albedo[1],
+               in->albedo[2], in->phase_g);
+}
+
 static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,
                       int chunks) {
     const vxt_info in = *ip;
@@ -137,21 +156,7 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
         printf(
             "profiles:      depth profiles along every line (up to 8 knots, within %g in tau), %llu bytes\n",
             in.profile_error, (unsigned long long)in.profile_bytes);
-    if (in.sketch_nodes[0])
-        printf("sketch:        density sketch of %u x %u x %u nodes (bytes, density up to %g): segments "
-               "take the chord's tau times its share\n",
-               in.sketch_nodes[0], in.sketch_nodes[1], in.sketch_nodes[2], in.sketch_scale);
-    if (in.light_nodes[0])
-        printf(
-            "light:         light volume of %u x %u x %u nodes toward (%g %g %g): shadow rays that way from "
-            "inside read it\n",
-            in.light_nodes[0], in.light_nodes[1], in.light_nodes[2], in.light_dir[0], in.light_dir[1],
-            in.light_dir[2]);
-    if (in.radiance)
-        printf("radiance:      single scattering of that light toward both ends of every line; light colour "
-               "(%g %g %g), albedo (%g %g %g), Henyey-Greenstein g %g\n",
-               in.light_color[0], in.light_color[1], in.light_color[2], in.albedo[0], in.albedo[1],
-               in.albedo[2], in.phase_g);
+    features_text(&in);
     for (int f = 0; f < 6; f++) {
         const vxt_face_info *F = &in.faces[f];
         printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],

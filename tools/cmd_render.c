@@ -252,14 +252,59 @@ static float *read_depth(const char *depth, int w, int h) {
     return z;
 }
 
+/* Every pixel centre's ray from the eye (a failed allocation ends the tool). */
+static void pixel_rays(const camera *cam, const double eye[3], double **dirs, double **origins) {
+    size_t np = (size_t)cam->w * cam->h;
+    *dirs = malloc(np * 3 * sizeof(double));
+    *origins = malloc(np * 3 * sizeof(double));
+    if (!*dirs || !*origins) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        exit(1);
+    }
+    for (int y = 0; y < cam->h; y++)
+        for (int x = 0; x < cam->w; x++) {
+            size_t i = (size_t)y * cam->w + x;
+            camera_ray(cam, x + 0.5, y + 0.5, *dirs + 3 * i);
+            memcpy(*origins + 3 * i, eye, 3 * sizeof *eye);
+        }
+}
+
+/* --lit: the lit image (and its reference) from the pixel directions; frees
+ * what it is given. */
+static int lit_and_free(vxt_texture *t, const vxt_info *in, const double eye[3], double *dirs, int w, int h,
+                        const char *out, input *refin) {
+    lit_view lv = {eye, dirs, in->has_transform ? in->world_to_object : NULL, w, h};
+    char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
+    int rc = render_lit(t, &lv, out, refin, rp, ep);
+    free(rp);
+    free(ep);
+    if (refin) free_input(refin);
+    free(dirs);
+    vxt_texture_free(t);
+    return rc;
+}
+
+/* --lit's conflicts, and a file without radiance tables: 0, or the exit code. */
+static int check_lit(int lit, int geometry, const vxt_info *in, const char *path) {
+    if (lit && geometry)
+        die_usage("%s",
+                  "--lit renders whole rays at level 0: no --depth-plane, --depth, --footprint, --level or "
+                  "--reference-spp");
+    if (lit && !in->radiance) {
+        fprintf(stderr,
+                "%s: render --lit: %s has no radiance tables (bake it with --light DX DY DZ --radiance)\n",
+                prog, path);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, half = 0,
         lit = 0;
     const char *depth = NULL;
-    double plane[4];
-    double level = -1;
-    double eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
+    double plane[4], level = -1, eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     volume_args va;
     volume_args_init(&va);
     int size[2] = {w, h};
@@ -287,10 +332,6 @@ int cmd_render(int argc, char **argv) {
             "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
             "[--reference SCENE|VOLUME [--reference-spp N]] [--half] [--lit]");
     check_geometry_args(have_plane, plane, depth, footprint, level);
-    if (lit && (have_plane || depth || footprint || level >= 0 || spp > 1))
-        die_usage("%s",
-                  "--lit renders whole rays at level 0: no --depth-plane, --depth, --footprint, --level or "
-                  "--reference-spp");
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
@@ -304,12 +345,8 @@ int cmd_render(int argc, char **argv) {
     if (ref) load_input(ref, &va, &refin);
     vxt_info in;
     vxt_texture_info(t, &in);
-    if (lit && !in.radiance) {
-        fprintf(stderr,
-                "%s: render --lit: %s has no radiance tables (bake it with --light DX DY DZ --radiance)\n",
-                prog, path);
-        return EXIT_USAGE;
-    }
+    int bad_lit = check_lit(lit, have_plane || depth || footprint || level >= 0 || spp > 1, &in, path);
+    if (bad_lit) return bad_lit;
     default_view(&in, have_eye, eye, have_at, at);
     camera cam;
     if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
@@ -324,31 +361,17 @@ int cmd_render(int argc, char **argv) {
         return 1;
     }
     float *img = malloc(np * sizeof(float));
-    double *dirs = malloc(np * 3 * sizeof(double)), *taus = malloc(np * sizeof(double));
-    double *origins = malloc(np * 3 * sizeof(double));
-    if (!img || !dirs || !taus || !origins) {
+    double *dirs, *origins, *taus = malloc(np * sizeof(double));
+    pixel_rays(&cam, eye, &dirs, &origins);
+    if (!img || !taus) {
         fprintf(stderr, "%s: out of memory\n", prog);
         return 1;
     }
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            size_t i = (size_t)y * w + x;
-            camera_ray(&cam, x + 0.5, y + 0.5, dirs + 3 * i);
-            memcpy(origins + 3 * i, eye, sizeof eye);
-        }
     if (lit) {
-        lit_view lv = {eye, dirs, in.has_transform ? in.world_to_object : NULL, w, h};
-        char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
-        int rc = render_lit(t, &lv, out, ref ? &refin : NULL, rp, ep);
-        free(rp);
-        free(ep);
-        if (ref) free_input(&refin);
         free(img);
-        free(dirs);
         free(taus);
         free(origins);
-        vxt_texture_free(t);
-        return rc;
+        return lit_and_free(t, &in, eye, dirs, w, h, out, ref ? &refin : NULL);
     }
     double t0 = tool_now_s();
     view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL,
@@ -364,9 +387,7 @@ int cmd_render(int argc, char **argv) {
     }
     printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
            footprint ? " (footprint lookups)" : "");
-    if (ref && rc == 0) {
-        rc = render_reference(&v, img, out, &refin, spp);
-    }
+    if (ref && rc == 0) rc = render_reference(&v, img, out, &refin, spp);
     if (ref) free_input(&refin);
     free(img);
     free(dirs);

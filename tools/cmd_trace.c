@@ -147,7 +147,8 @@ int cmd_trace(int argc, char **argv) {
         else
             vxt_trace(t, v, v + 3, &h);
         if (verbose && (h.flags & VXT_HIT_RADIANCE))
-            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g radiance=%.6g,%.6g,%.6g\n",
+            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g "
+                   "radiance=%.6g,%.6g,%.6g\n",
                    h.tau, h.transmittance, h.face, h.u, h.v, h.alpha, h.beta, h.flags, h.level, h.radiance[0],
                    h.radiance[1], h.radiance[2]);
         else if (verbose)

@@ -12,8 +12,8 @@
 #include "heldout.h"
 #include "kind.h"
 #include "light.h"
-#include "radiance.h"
 #include "profile.h"
+#include "radiance.h"
 #include "sketch.h"
 
 #include <math.h>

@@ -123,7 +123,8 @@ static vxt_result parse_head(const uint8_t *p, vxt__radiance *R, vxt_diag *diag)
     R->levels = vxt__rd32(p + 12);
     if (enc == VXT__RADI_QUANT) {
         R->budget = vxt__rdf64(p + 72);
-        VXT__FAIL_IF(R->levels != 0, diag, VXT_ERR_CORRUPT, "radi.levels = %u: encoding 2 needs 0", R->levels);
+        VXT__FAIL_IF(R->levels != 0, diag, VXT_ERR_CORRUPT, "radi.levels = %u: encoding 2 needs 0",
+                     R->levels);
         VXT__FAIL_IF(!(R->budget > 0 && R->budget < 1), diag, VXT_ERR_CORRUPT,
                      "radi.budget = %g: expected 0 < budget < 1", R->budget);
     } else {
