@@ -339,6 +339,8 @@ expect_refusal "--sketch with --part" "parts do not carry a density sketch" \
 expect_refusal "render --lit without radiance" "no radiance tables" "$VXT" render "$W/li.vxt" -o "$W/r.png" --lit --size 8 8
 expect_refusal "--radiance without --light" "needs a light" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --radiance
+expect_refusal "--light 0 0 0 --radiance" "light: expected a direction toward the light, not zero" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 0 0 --radiance
 expect_refusal "--albedo past 1" "albedo: expected values in 0 .. 1" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --albedo 1.5
 expect_refusal "--phase-g 1" "phase-g: expected -1 < G < 1" \

@@ -262,6 +262,9 @@ static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
     if (f->albedo1) o->albedo[0] = o->albedo[1] = o->albedo[2] = f->albedo;
     if (o->radiance && !f->light)
         die_usage("%s", "--radiance needs a light: --light DX DY DZ (the direction toward it)");
+    const double *d = o->light_dir;
+    if (f->light && !(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) > 0 && isfinite(d[0] + d[1] + d[2])))
+        die_usage("%s", "--light: expected a direction toward the light, not zero");
     if (!o->radiance &&
         (f->albedo1 || f->phase || o->light_color[0] != 1 || o->light_color[1] != 1 ||
          o->light_color[2] != 1 || o->albedo[0] != 1 || o->albedo[1] != 1 || o->albedo[2] != 1))

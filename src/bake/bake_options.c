@@ -74,6 +74,12 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
                  "radiance: only face-pair tables (param pairs) store radiance tables, not %s",
                  vxt_param_name(opt->param));
     if (opt->radiance) VXT__FORWARD(vxt__radiance_check(opt, diag));
+    if (opt->light_cells > 0) { /* before any work: the light volume is baked after the tables */
+        const double *d = opt->light_dir;
+        double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        VXT__FAIL_IF(!(len > 0) || !isfinite(len), diag, VXT_ERR_INVALID_ARG,
+                     "light_dir = (%g, %g, %g): expected a finite direction, not zero", d[0], d[1], d[2]);
+    }
     VXT__FAIL_IF(!(opt->profile_error >= 0) || !isfinite(opt->profile_error), diag, VXT_ERR_INVALID_ARG,
                  "profile_error = %g: expected a finite tau >= 0 (0: the default)", opt->profile_error);
     return VXT_OK;
