@@ -19,10 +19,11 @@ static vxt__radiance *radiance_new(const vxt_texture *t) {
     vxt__radiance *R = vxt__calloc(t->ap, 1, sizeof *R);
     for (int w = 0; R && w < 2; w++)
         for (int f = 0; f < VXT_FACES; f++) {
+            /* the last face holds no lines (none after it) yet has tiles: one
+             * value, so that no tile's place is an offset from NULL */
             uint64_t n = vxt__face_values(t, f);
-            if (n == 0) continue;
             if (n > SIZE_MAX / sizeof(float) ||
-                !(R->v[w][f] = vxt__calloc(t->ap, (size_t)n, sizeof(float)))) {
+                !(R->v[w][f] = vxt__calloc(t->ap, n ? (size_t)n : 1, sizeof(float)))) {
                 vxt__radiance_free(R, t->ap);
                 return NULL;
             }
