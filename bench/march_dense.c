@@ -96,7 +96,8 @@ double march_dense_tau(const march_dense *g, const double o[3], const double d[3
     float x0 = (float)((o[0] + (t0 + 0.5 * h) * d[0] - g->org[0]) / g->sp[0]);
     float y0 = (float)((o[1] + (t0 + 0.5 * h) * d[1] - g->org[1]) / g->sp[1]);
     float z0 = (float)((o[2] + (t0 + 0.5 * h) * d[2] - g->org[2]) / g->sp[2]);
-    float dx = (float)(h * d[0] / g->sp[0]), dy = (float)(h * d[1] / g->sp[1]), dz = (float)(h * d[2] / g->sp[2]);
+    float dx = (float)(h * d[0] / g->sp[0]), dy = (float)(h * d[1] / g->sp[1]),
+          dz = (float)(h * d[2] / g->sp[2]);
     const size_t sx = g->n[0], sxy = (size_t)g->n[0] * g->n[1], bsy = g->nb[0],
                  bsz = (size_t)g->nb[0] * g->nb[1];
     const int cx = (int)g->n[0] - 2, cy = (int)g->n[1] - 2, cz = (int)g->n[2] - 2;
@@ -117,7 +118,8 @@ double march_dense_tau(const march_dense *g, const double o[3], const double d[3
         float fx = x - (float)ix, fy = y - (float)iy, fz = z - (float)iz;
         const float *q = val + ix + iy * sx + iz * sxy;
         float c00 = q[0] + fx * (q[1] - q[0]), c10 = q[sx] + fx * (q[sx + 1] - q[sx]);
-        float c01 = q[sxy] + fx * (q[sxy + 1] - q[sxy]), c11 = q[sxy + sx] + fx * (q[sxy + sx + 1] - q[sxy + sx]);
+        float c01 = q[sxy] + fx * (q[sxy + 1] - q[sxy]),
+              c11 = q[sxy + sx] + fx * (q[sxy + sx + 1] - q[sxy + sx]);
         float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
         sum += c0 + fz * (c1 - c0);
         x += dx;

@@ -19,7 +19,7 @@
 #include <string.h>
 
 #define MAX_ROWS 64
-#define CAMERAS 8
+#define CAMERAS  8
 
 typedef struct rays {
     const char *name;
@@ -110,14 +110,18 @@ static void march_row(const march_dense *g, const march_nano *nv, double step, i
         now_best(&best, t0);
     }
     out->family = nv ? 1 : 0; /* with and without the skip: the cheaper counts */
-    snprintf(out->what, sizeof out->what, "%s, %g voxel%s a step", nv ? "NanoVDB march" : skip ? "dense march" : "dense march, no brick skip",
+    snprintf(out->what, sizeof out->what, "%s, %g voxel%s a step",
+             nv     ? "NanoVDB march"
+             : skip ? "dense march"
+                    : "dense march, no brick skip",
              step, step == 1 ? "" : "s");
     errors(R, got, &out->p99, &out->max);
     out->ns = 1e9 * best / (double)R->n;
 }
 
 /* vxt_trace (batch 0) or vxt_trace_batch (1) of one file. */
-static void file_row(const vxt_texture *t, const char *name, int batch, const rays *R, double *got, row *out) {
+static void file_row(const vxt_texture *t, const char *name, int batch, const rays *R, double *got,
+                     row *out) {
     double best = INFINITY;
     for (int pass = 0; pass < 3; pass++) {
         double t0 = tool_now_s();
@@ -142,7 +146,7 @@ static double cost_at(const row *rows, int nr, int family, double p, int *bound)
     for (int i = 0; i < nr; i++) {
         const row *r = &rows[i];
         if (r->family != family) continue;
-        if (r->p99 <= p && (!fine || r->ns < fine->ns)) fine = r;  /* the cheapest accurate enough */
+        if (r->p99 <= p && (!fine || r->ns < fine->ns)) fine = r; /* the cheapest accurate enough */
         if (r->p99 > p && (!coarse || r->p99 < coarse->p99 || (r->p99 == coarse->p99 && r->ns < coarse->ns)))
             coarse = r; /* the most accurate too coarse, the cheaper of equals */
     }
@@ -164,11 +168,18 @@ static void print_ratio(const row *rows, int nr, const row *v, int family, const
     double c = cost_at(rows, nr, family, v->p99, &bound);
     if (isnan(c)) return;
     printf("| %s | %s | %.4f | %.0f | %s%.0f | %s%.2fx |\n", v->what, name, v->p99, v->ns,
-           bound < 0 ? "> " : bound > 0 ? "< " : "", c, bound < 0 ? "> " : bound > 0 ? "< " : "", c / v->ns);
+           bound < 0   ? "> "
+           : bound > 0 ? "< "
+                       : "",
+           c,
+           bound < 0   ? "> "
+           : bound > 0 ? "< "
+                       : "",
+           c / v->ns);
 }
 
-static void run_set(const rays *R, const march_dense *g, const march_nano *nv, vxt_texture **tex, char **names,
-                    int nf, double ns_ref) {
+static void run_set(const rays *R, const march_dense *g, const march_nano *nv, vxt_texture **tex,
+                    char **names, int nf, double ns_ref) {
     static const double steps[] = {0.25, 0.5, 1, 2, 4, 8};
     row rows[MAX_ROWS];
     int nr = 0;
@@ -181,14 +192,16 @@ static void run_set(const rays *R, const march_dense *g, const march_nano *nv, v
     for (int f = 0; f < nf && nr + 2 <= MAX_ROWS; f++)
         for (int b = 0; b < 2; b++)
             file_row(tex[f], names[f], b, R, got, &rows[nr++]);
-    printf("%s: %zu rays, |dT| against the exact integral of the grid, one thread, best of 3\n\n", R->name, R->n);
+    printf("%s: %zu rays, |dT| against the exact integral of the grid, one thread, best of 3\n\n", R->name,
+           R->n);
     printf("| answer | p99 \\|dT\\| | max \\|dT\\| | ns/ray |\n|---|---|---|---|\n");
     printf("| exact integral of the grid | 0 | 0 | %.0f |\n", ns_ref);
     for (int i = 0; i < nr; i++)
         printf("| %s | %.4f | %.3f | %.0f |\n", rows[i].what, rows[i].p99, rows[i].max, rows[i].ns);
     printf("\nAt equal p99 (a march's cost interpolated log-log between the steps either side of vxt's p99;\n"
            "`>`: no step is as accurate, the finest step's cost; `<`: every step is, the coarsest's):\n\n");
-    printf("| vxt | against | vxt p99 | vxt ns | march ns at that p99 | vxt speed-up |\n|---|---|---|---|---|---|\n");
+    printf("| vxt | against | vxt p99 | vxt ns | march ns at that p99 | vxt speed-up "
+           "|\n|---|---|---|---|---|---|\n");
     for (int i = 0; i < nr; i++) {
         if (rows[i].family != 2 && rows[i].family != 5) continue;
         print_ratio(rows, nr, &rows[i], 0, "dense march");
@@ -253,7 +266,8 @@ static vxt_volume *voxelize(const char *path, int N) {
     vxt_volume_options vo;
     vxt_volume_options_init(&vo);
     vxt_volume *v = NULL;
-    vxt_result r = vxt_volume_create(J.n, VXT_VOXEL_F32, 0, J.val, total * sizeof *J.val, J.sp, J.org, &vo, &v, &dg);
+    vxt_result r =
+        vxt_volume_create(J.n, VXT_VOXEL_F32, 0, J.val, total * sizeof *J.val, J.sp, J.org, &vo, &v, &dg);
     free(J.val);
     vxt_scene_free(sc);
     if (r != VXT_OK) fprintf(stderr, "%s: %s\n", path, dg.message);
@@ -335,8 +349,10 @@ int main(int argc, char **argv) {
         }
     }
     if (!vol || !(scale > 0) || n < CAMERAS || voxels < 2) {
-        fprintf(stderr, "usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--grid NAME] [--voxels N] "
-                "FILE.vxt...\n");
+        fprintf(
+            stderr,
+            "usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--grid NAME] [--voxels N] "
+            "FILE.vxt...\n");
         return 2;
     }
     vxt_volume *v = load(vol, scale, grid, voxels);
@@ -356,12 +372,12 @@ int main(int argc, char **argv) {
     }
     double lo[3], hi[3];
     vxt_volume_bounds(v, lo, hi);
-    printf("%s, scale %g: %u x %u x %u voxels; dense float32 grid %zu bytes", vol, scale, g.n[0], g.n[1], g.n[2],
-           march_dense_bytes(&g));
+    printf("%s, scale %g: %u x %u x %u voxels; dense float32 grid %zu bytes", vol, scale, g.n[0], g.n[1],
+           g.n[2], march_dense_bytes(&g));
     if (nv) printf(", NanoVDB FloatGrid %zu bytes", march_nano_bytes(nv));
     printf("\n\n");
-    rays L = {"IUR lines (vxt eval's, seed 1)", n, malloc(3 * n * sizeof(double)), malloc(3 * n * sizeof(double)),
-              malloc(n * sizeof(double))};
+    rays L = {"IUR lines (vxt eval's, seed 1)", n, malloc(3 * n * sizeof(double)),
+              malloc(3 * n * sizeof(double)), malloc(n * sizeof(double))};
     rays C = {"camera rays (8 pinhole cameras 2 box diagonals out, scanline order, misses included)", n,
               malloc(3 * n * sizeof(double)), malloc(3 * n * sizeof(double)), malloc(n * sizeof(double))};
     uint64_t rng = 1 * 0x9E3779B97F4A7C15ull + 12345; /* vxt eval --seed 1 */

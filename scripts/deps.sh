@@ -9,10 +9,11 @@ need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-de
 # EGL, the GL headers and Mesa's software rasterizer (llvmpipe) run the gpu_* tests;
 # OpenEXR's exrheader and OpenImageIO's oiiotool read the exports back; Slurm and
 # munge run the farm test (bakes in parts on a real scheduler); OpenVDB's vdb_render and
-# OpenImageIO's Python module check lit renders against OpenVDB's own renderer
+# OpenImageIO's Python module check lit renders against OpenVDB's own renderer; NanoVDB's
+# headers build the peer benchmark's march (bench/peer.c)
 [ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps
   python3-openvdb libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri openexr openimageio-tools
-  slurmctld slurmd slurm-client munge libopenvdb-tools python3-openimageio)
+  slurmctld slurmd slurm-client munge libopenvdb-tools python3-openimageio libnanovdb-dev)
 missing=()
 for p in "${need[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -42,12 +42,12 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 # the resolution search's threads run in meets_target and profiles_cover_segments; its
 # escalates and untuned cases bake the same way on bigger grids (10+ minutes under TSan)
-phase "ThreadSanitizer: the threaded baker, sketch and codec 5 writer, many threads tracing one texture, a stream fed while queried, a shared lazy cache, the resolution search"
+phase "ThreadSanitizer: the threaded baker, sketch and codec 5 writer, many threads tracing one texture, a stream fed while queried, a shared lazy cache, the resolution search, the threaded render"
 quiet configure-tsan.log cmake -S "$here" -B "$here/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVXT_WERROR=ON \
-  -DVXT_SANITIZE_THREAD=ON -DVXT_BUILD_TOOL=OFF -DVXT_OPENVDB=OFF
-quiet build-tsan.log cmake --build "$here/build-tsan" -j "$jobs" --target test_trace test_bake test_stream test_lazy test_autores test_segments test_codec test_sketch test_half
+  -DVXT_SANITIZE_THREAD=ON -DVXT_BUILD_BENCH=OFF -DVXT_OPENVDB=OFF
+quiet build-tsan.log cmake --build "$here/build-tsan" -j "$jobs" --target test_trace test_bake test_stream test_lazy test_autores test_segments test_codec test_sketch test_half vxt_tool
 TSAN_OPTIONS=halt_on_error=1 ctest --test-dir "$here/build-tsan" --output-on-failure --timeout 900 -j "$jobs" \
-  -R "test_trace|test_bake|test_stream|test_lazy|test_autores[.](meets_target|profiles_cover_segments)|test_segments[.](threads|roundtrip)|test_codec[.]predictors_smooth|test_sketch[.]roundtrip|test_half[.]threads"
+  -R "test_trace|test_bake|test_stream|test_lazy|test_autores[.](meets_target|profiles_cover_segments)|test_segments[.](threads|roundtrip)|test_codec[.]predictors_smooth|test_sketch[.]roundtrip|test_half[.]threads|render_threads"
 
 secs=${VXT_FUZZ_SECONDS:-30}
 if [ "$secs" != 0 ] && command -v clang >/dev/null 2>&1; then

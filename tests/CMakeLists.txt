@@ -39,6 +39,8 @@ if(VXT_BUILD_TOOL)
   endif()
   add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:vxt_tool>
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
+  add_test(NAME render_threads COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/render_threads.sh $<TARGET_FILE:vxt_tool>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/render-threads-work)
 endif()
 # the GPU path against the CPU decoder (gpu_* cases; 77 = skipped, which
 # test_gpu turns into a failure under CI=true).  Not under the sanitizers:

@@ -1,5 +1,6 @@
 /* vxt render: a pinhole camera's image of a texture, beside the exact answer. */
 #include "image.h"
+#include "parallel.h"
 #include "render_lit.h"
 #include "stats.h"
 #include "tool.h"
@@ -184,31 +185,49 @@ static int check_render_args(const char *out, int have_both, const double eye[3]
     return 0;
 }
 
-/* tau of every pixel's ray: footprint lookups, a fixed level, the batch, or
- * with geometry (a depth plane or image) the segments from the eye to it. */
-static void trace_pixels(const vxt_texture *t, const view *v, size_t np, const double *origins,
-                         const double *dirs, int footprint, double level, double *taus) {
-    const camera *cam = v->cam;
+typedef struct trace_job {
+    const vxt_texture *t;
+    const view *v;
+    const double *origins, *dirs;
+    int footprint;
+    double level, *taus;
+} trace_job;
+
+/* tau of pixels [b, e): footprint lookups, a fixed level, the batch, or with
+ * geometry (a depth plane or image) the segments from the eye to it. */
+static void trace_range(void *ctx, size_t b, size_t e) {
+    const trace_job *J = ctx;
+    const vxt_texture *t = J->t;
+    const view *v = J->v;
+    const double *origins = J->origins, *dirs = J->dirs;
+    double *taus = J->taus;
     if (v->plane || v->zbuf) {
-        for (size_t i = 0; i < np; i++) {
+        for (size_t i = b; i < e; i++) {
             const double *o = origins + 3 * i, *d = dirs + 3 * i;
-            double tm = ray_limit(v, i, d), b[3];
+            double tm = ray_limit(v, i, d), q[3];
             for (int k = 0; k < 3; k++)
-                b[k] = o[k] + tm * d[k];
-            taus[i] = isfinite(tm) ? vxt_trace_segment(t, o, b, NULL) : vxt_trace(t, o, d, NULL);
+                q[k] = o[k] + tm * d[k];
+            taus[i] = isfinite(tm) ? vxt_trace_segment(t, o, q, NULL) : vxt_trace(t, o, d, NULL);
         }
         return;
     }
     /* a pixel's cone: its width grows by the pixel's size at unit focal distance */
-    double spread = 2 * cam->tanh / cam->h;
-    if (footprint)
-        for (size_t i = 0; i < np; i++)
+    double spread = 2 * v->cam->tanh / v->cam->h;
+    if (J->footprint)
+        for (size_t i = b; i < e; i++)
             taus[i] = vxt_trace_footprint(t, origins + 3 * i, dirs + 3 * i, 0, spread, NULL);
-    else if (level >= 0)
-        for (size_t i = 0; i < np; i++)
-            taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, level, NULL);
-    else
-        vxt_trace_batch(t, np, origins, dirs, taus, NULL);
+    else if (J->level >= 0)
+        for (size_t i = b; i < e; i++)
+            taus[i] = vxt_trace_level(t, origins + 3 * i, dirs + 3 * i, J->level, NULL);
+    else /* a batch answers each ray as vxt_trace does: any split gives the same bits */
+        vxt_trace_batch(t, e - b, origins + 3 * b, dirs + 3 * b, taus + b, NULL);
+}
+
+/* Every pixel's tau, on `threads` threads, 16 rows a chunk. */
+static void trace_pixels(const vxt_texture *t, const view *v, size_t np, const double *origins,
+                         const double *dirs, int footprint, double level, double *taus, int threads) {
+    trace_job J = {t, v, origins, dirs, footprint, level, taus};
+    tool_parallel(threads, np, 16 * (size_t)v->w, trace_range, &J);
 }
 
 /* Geometry the rays stop at: at most one kind, with level-0 lookups. */
@@ -272,8 +291,8 @@ static void pixel_rays(const camera *cam, const double eye[3], double **dirs, do
 /* --lit: the lit image (and its reference) from the pixel directions; frees
  * what it is given. */
 static int lit_and_free(vxt_texture *t, const vxt_info *in, const double eye[3], double *dirs, int w, int h,
-                        const char *out, input *refin) {
-    lit_view lv = {eye, dirs, in->has_transform ? in->world_to_object : NULL, w, h};
+                        const char *out, input *refin, int threads) {
+    lit_view lv = {eye, dirs, in->has_transform ? in->world_to_object : NULL, w, h, threads};
     char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
     int rc = render_lit(t, &lv, out, refin, rp, ep);
     free(rp);
@@ -302,7 +321,7 @@ static int check_lit(int lit, int geometry, const vxt_info *in, const char *path
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
     int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, half = 0,
-        lit = 0;
+        lit = 0, threads = 0;
     const char *depth = NULL;
     double plane[4], level = -1, eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
     volume_args va;
@@ -321,7 +340,8 @@ int cmd_render(int argc, char **argv) {
                         {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
                         {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"},
                         {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
-                        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL}};
+                        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL},
+                        {"--threads", NULL, OPT_INT, &threads, 1, 64, 0, NULL, NULL, NULL}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     w = size[0];
     h = size[1];
@@ -330,7 +350,7 @@ int cmd_render(int argc, char **argv) {
             "%s",
             "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
             "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
-            "[--reference SCENE|VOLUME [--reference-spp N]] [--half] [--lit]");
+            "[--reference SCENE|VOLUME [--reference-spp N]] [--half] [--lit] [--threads N]");
     check_geometry_args(have_plane, plane, depth, footprint, level);
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
@@ -371,12 +391,12 @@ int cmd_render(int argc, char **argv) {
         free(img);
         free(taus);
         free(origins);
-        return lit_and_free(t, &in, eye, dirs, w, h, out, ref ? &refin : NULL);
+        return lit_and_free(t, &in, eye, dirs, w, h, out, ref ? &refin : NULL, threads);
     }
     double t0 = tool_now_s();
     view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL,
               zbuf};
-    trace_pixels(t, &v, np, origins, dirs, footprint, level, taus);
+    trace_pixels(t, &v, np, origins, dirs, footprint, level, taus, threads);
     double tv = tool_now_s() - t0;
     for (size_t i = 0; i < np; i++)
         img[i] = (float)exp(-taus[i]);
@@ -385,8 +405,9 @@ int cmd_render(int argc, char **argv) {
         fprintf(stderr, "%s: %s\n", prog, err);
         rc = 1;
     }
-    printf("rendered %s: %d x %d, vxt %.1f ns/ray%s\n", out, w, h, 1e9 * tv / (double)np,
-           footprint ? " (footprint lookups)" : "");
+    int nt = threads > 0 ? threads : tool_cores();
+    printf("rendered %s: %d x %d, vxt %.1f ns/ray%s (wall time over %d thread%s)\n", out, w, h,
+           1e9 * tv / (double)np, footprint ? " (footprint lookups)" : "", nt, nt == 1 ? "" : "s");
     if (ref && rc == 0) rc = render_reference(&v, img, out, &refin, spp);
     if (ref) free_input(&refin);
     free(img);

@@ -3,14 +3,13 @@
 #include "render_lit.h"
 
 #include "image.h"
+#include "parallel.h"
 #include "stats.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* The reference's steps along a ray: the radiance tables' own integration
  * converged at 16 (radiance.h); 256 leaves the reference's error far below. */
@@ -18,53 +17,42 @@
 
 typedef struct ref_job {
     const lit_view *v;
-    const vxt_source *src;
+    const vxt_texture *t;  /* the render, or */
+    const vxt_source *src; /* the reference */
     const vxt_lighting *L;
     float *plane[4];
-    int next, rows;
-    pthread_mutex_t mu;
 } ref_job;
 
-/* One pixel of the reference: object-space ray, exact radiance and alpha. */
-static void ref_pixel(const ref_job *J, size_t i) {
+/* Pixels [b, e) of the reference: object-space ray, exact radiance and alpha. */
+static void ref_range(void *ctx, size_t b, size_t e) {
+    const ref_job *J = ctx;
     const lit_view *v = J->v;
-    double e[3], q[3], rgb[3];
-    const double *d = v->dirs + 3 * i;
-    if (v->w2o) {
-        tool_xform(v->w2o, v->eye, d, e, q);
-    } else {
-        memcpy(e, v->eye, sizeof e);
-        memcpy(q, d, sizeof q);
-    }
-    double tau = vxt_source_lit(J->src, J->L, e, q, 0, INFINITY, LIT_REF_STEPS, rgb);
-    for (int c = 0; c < 3; c++)
-        J->plane[c][i] = (float)rgb[c];
-    J->plane[3][i] = (float)-expm1(-tau);
-}
-
-static void *ref_worker(void *arg) {
-    ref_job *J = arg;
-    for (;;) {
-        pthread_mutex_lock(&J->mu);
-        int y = J->next++;
-        pthread_mutex_unlock(&J->mu);
-        if (y >= J->rows) return NULL;
-        for (int x = 0; x < J->v->w; x++)
-            ref_pixel(J, (size_t)y * J->v->w + x);
+    for (size_t i = b; i < e; i++) {
+        double o[3], q[3], rgb[3];
+        const double *d = v->dirs + 3 * i;
+        if (v->w2o) {
+            tool_xform(v->w2o, v->eye, d, o, q);
+        } else {
+            memcpy(o, v->eye, sizeof o);
+            memcpy(q, d, sizeof q);
+        }
+        double tau = vxt_source_lit(J->src, J->L, o, q, 0, INFINITY, LIT_REF_STEPS, rgb);
+        for (int c = 0; c < 3; c++)
+            J->plane[c][i] = (float)rgb[c];
+        J->plane[3][i] = (float)-expm1(-tau);
     }
 }
 
-static void render_reference(const lit_view *v, const vxt_source *src, const vxt_lighting *L,
-                             float *plane[4]) {
-    ref_job J = {v, src, L, {plane[0], plane[1], plane[2], plane[3]}, 0, v->h, PTHREAD_MUTEX_INITIALIZER};
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    int n = cores < 1 ? 1 : cores > 64 ? 64 : (int)cores, started = 0;
-    pthread_t tid[64];
-    for (int i = 1; i < n; i++)
-        if (pthread_create(&tid[started], NULL, ref_worker, &J) == 0) started++;
-    ref_worker(&J);
-    for (int i = 0; i < started; i++)
-        pthread_join(tid[i], NULL);
+/* Pixels [b, e) of the render: one lit trace each. */
+static void lit_range(void *ctx, size_t b, size_t e) {
+    const ref_job *J = ctx;
+    for (size_t i = b; i < e; i++) {
+        vxt_hit h;
+        vxt_trace(J->t, J->v->eye, J->v->dirs + 3 * i, &h);
+        for (int c = 0; c < 3; c++)
+            J->plane[c][i] = (float)h.radiance[c];
+        J->plane[3][i] = (float)-expm1(-h.tau);
+    }
 }
 
 static float **planes_new(size_t np) {
@@ -123,13 +111,8 @@ int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const i
     size_t np = (size_t)v->w * v->h;
     float **img = planes_new(np);
     double t0 = tool_now_s();
-    for (size_t i = 0; i < np; i++) {
-        vxt_hit h;
-        vxt_trace(t, v->eye, v->dirs + 3 * i, &h);
-        for (int c = 0; c < 3; c++)
-            img[c][i] = (float)h.radiance[c];
-        img[3][i] = (float)-expm1(-h.tau);
-    }
+    ref_job J = {v, t, NULL, NULL, {img[0], img[1], img[2], img[3]}};
+    tool_parallel(v->threads, np, 16 * (size_t)v->w, lit_range, &J);
     double tv = tool_now_s() - t0;
     char err[512];
     int rc = 0;
@@ -137,8 +120,11 @@ int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const i
         fprintf(stderr, "%s: %s\n", prog, err);
         rc = 1;
     }
-    printf("rendered %s: %d x %d, lit (R, G, B radiance, A = 1 - T%s), vxt %.1f ns/ray\n", out, v->w, v->h,
-           strstr(out, ".png") ? "; PNG: the colour over black, clipped at 1" : "", 1e9 * tv / (double)np);
+    int nt = v->threads > 0 ? v->threads : tool_cores();
+    printf("rendered %s: %d x %d, lit (R, G, B radiance, A = 1 - T%s), vxt %.1f ns/ray (wall time over %d "
+           "thread%s)\n",
+           out, v->w, v->h, strstr(out, ".png") ? "; PNG: the colour over black, clipped at 1" : "",
+           1e9 * tv / (double)np, nt, nt == 1 ? "" : "s");
     if (ref && rc == 0) {
         vxt_info in;
         vxt_texture_info(t, &in);
@@ -150,14 +136,15 @@ int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const i
         L.phase_g = in.phase_g;
         float **rimg = planes_new(np);
         t0 = tool_now_s();
-        render_reference(v, &ref->src, &L, rimg);
+        ref_job R = {v, NULL, &ref->src, &L, {rimg[0], rimg[1], rimg[2], rimg[3]}};
+        tool_parallel(v->threads, np, (size_t)v->w, ref_range, &R);
         double tr = tool_now_s() - t0;
         if (vxt_tool_write_rgba(ref_path, v->w, v->h, (const float *const *)rimg, err, sizeof err) != 0) {
             fprintf(stderr, "%s: %s\n", prog, err);
             rc = 1;
         }
-        printf("reference %s (exact single scattering: %d steps a ray, exact shadow rays, %.1f us/ray on all "
-               "cores), error %s (|dL|%s)\n",
+        printf("reference %s (exact single scattering: %d steps a ray, exact shadow rays, %.1f us/ray wall)"
+               ", error %s (|dL|%s)\n",
                ref_path, LIT_REF_STEPS, 1e6 * tr / (double)np, err_path, strstr(out, ".png") ? " x 10" : "");
         if (rc == 0) rc = report_errors(v, img, rimg, err_path);
         planes_free(rimg);

@@ -9,6 +9,7 @@ typedef struct lit_view {
     const double *eye, *dirs;
     const double *w2o; /* world to the reference's (the texture's object) space, or NULL */
     int w, h;
+    int threads; /* 0: every core */
 } lit_view;
 
 /* Render R, G, B (the radiance a trace answers) and A = 1 - T to out; with
