@@ -117,7 +117,10 @@ static void same_radiance(const vxt_texture *a, const vxt_texture *b) {
         vxt_hit ha, hb;
         vxt_trace(a, org, dir, &ha);
         vxt_trace(b, org, dir, &hb);
-        diff += memcmp(ha.radiance, hb.radiance, sizeof ha.radiance) != 0 || ha.flags != hb.flags;
+        /* a resident lit hit reuses the chord's weights and prefetches (prefetch_lit); a
+         * lazy or streamed one reads through the accessor: the same bits either way */
+        diff += memcmp(ha.radiance, hb.radiance, sizeof ha.radiance) != 0 || ha.flags != hb.flags ||
+                memcmp(&ha.tau, &hb.tau, sizeof ha.tau) != 0;
     }
     CHECK(diff == 0);
 }

@@ -76,6 +76,9 @@ typedef struct vxt__kind {
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);
+    /* The same for a lit hit: the rows of the radiance table it will read too
+     * (NULL: the kind has no radiance). */
+    void (*prefetch_lit)(const vxt_texture *t, vxt__entry *e);
     /* Start fetching the depth profiles a partial at e will read (NULL: none). */
     void (*prefetch_partial)(const vxt_texture *t, const vxt__entry *e);
     /* Batches (batch.c): order(t, e, param) is a locality key below

@@ -299,15 +299,12 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
     return ok;
 }
 
-static void prefetch(const vxt_texture *t, vxt__entry *e) {
-    const vxt__level *L = &t->lv[0];
+/* Request the rows of a level-0 lookup at e (axes set) in table `base`. */
+static void prefetch_rows(const vxt__level *L, const vxt__entry *e, const char *base, size_t size) {
+    const vxt__axis *ax = e->ax;
     int f = e->f, g = e->g;
-    vxt__axis *ax = e->ax;
-    pair_axes(t, L, e, ax);
-    e->have_axes = 1; /* the lookup at level 0 reuses them */
-    size_t per = L->per_cell[f], row = L->grid[g][0], size = t->half ? sizeof(uint16_t) : sizeof(float);
+    size_t per = L->per_cell[f], row = L->grid[g][0];
     size_t first = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
-    const char *base = t->half ? (const char *)L->half[f] : (const char *)L->tab[f];
     for (int b = 0; b < ax[1].n; b++)
         for (int a = 0; a < ax[0].n; a++) {
             size_t cell = first + ((ax[1].i0 + (size_t)b) * L->grid[f][0] + ax[0].i0 + (size_t)a) * per;
@@ -316,6 +313,23 @@ static void prefetch(const vxt_texture *t, vxt__entry *e) {
                 __builtin_prefetch(base + (cell + (size_t)y * row + ax[2].n - 1) * size);
             }
         }
+}
+
+static void prefetch(const vxt_texture *t, vxt__entry *e) {
+    const vxt__level *L = &t->lv[0];
+    pair_axes(t, L, e, e->ax);
+    e->have_axes = 1; /* the lookup at level 0 reuses them */
+    if (t->half)
+        prefetch_rows(L, e, (const char *)L->half[e->f], sizeof(uint16_t));
+    else
+        prefetch_rows(L, e, (const char *)L->tab[e->f], sizeof(float));
+}
+
+/* A lit hit: the chord's weights once, and the radiance rows requested
+ * beside the tau rows, so their misses overlap instead of following. */
+static void prefetch_lit(const vxt_texture *t, vxt__entry *e) {
+    prefetch(t, e);
+    prefetch_rows(&t->lv[0], e, (const char *)t->rad->v[e->face == e->f ? 0 : 1][e->f], sizeof(float));
 }
 
 /* Batch order: the pair table, then the entry cell (coarsened by 2^shift so
@@ -534,6 +548,7 @@ const vxt__kind vxt__kind_pairs = {
     .lookup_checked = lookup_checked,
     .radiance = radiance,
     .prefetch = prefetch,
+    .prefetch_lit = prefetch_lit,
     .prefetch_partial = prefetch_partial,
     .order_count = order_count,
     .order = order,

@@ -275,6 +275,8 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     /* the profiles' loads overlap the chord's instead of following them */
     if ((fa > 0 || fb < 1) && vxt__kind_of(t)->prefetch_partial) vxt__kind_of(t)->prefetch_partial(t, &e);
     if (!req && !vxt__incomplete(t)) {
+        /* a lit hit reads the radiance tables with the chord's weights: compute them once */
+        if (hit && t->rad && vxt__kind_of(t)->prefetch_lit) vxt__kind_of(t)->prefetch_lit(t, &e);
         chord = vxt__kind_of(t)->lookup(t, 0, &e);
     } else {
         chord = answer(t, &e, req ? requested_level(t, &e, dir, req) : 0, &used, &flags);
