@@ -29,8 +29,8 @@ typedef struct rays {
 
 typedef struct row {
     char what[160];
-    int family; /* 0 dense march, 1 nanovdb, 2 vxt, 3 reference */
-    double p99, max, ns;
+    int family; /* 0 dense march (with and without the brick skip), 1 NanoVDB, 2 vxt_trace, 5 its batch */
+    double step, p99, max, ns;
 } row;
 
 static int cmp_double(const void *a, const void *b) {
@@ -110,6 +110,7 @@ static void march_row(const march_dense *g, const march_nano *nv, double step, i
         now_best(&best, t0);
     }
     out->family = nv ? 1 : 0; /* with and without the skip: the cheaper counts */
+    out->step = step;
     snprintf(out->what, sizeof out->what, "%s, %g voxel%s a step",
              nv     ? "NanoVDB march"
              : skip ? "dense march"
@@ -133,9 +134,19 @@ static void file_row(const vxt_texture *t, const char *name, int batch, const ra
         now_best(&best, t0);
     }
     out->family = batch ? 5 : 2;
+    out->step = 0;
     snprintf(out->what, sizeof out->what, "%s, %s", name, batch ? "vxt_trace_batch" : "vxt_trace");
     errors(R, got, &out->p99, &out->max);
     out->ns = 1e9 * best / (double)R->n;
+}
+
+/* A march row with a cheaper one of its family at the same step (the dense
+ * march with and without the skip: their p99 differ in the last digits). */
+static int slower_twin(const row *rows, int nr, const row *r) {
+    for (int i = 0; i < nr; i++)
+        if (&rows[i] != r && rows[i].family == r->family && rows[i].step == r->step && rows[i].ns < r->ns)
+            return 1;
+    return 0;
 }
 
 /* The cost of a march family at p99 `p` (log-log between the steps that
@@ -145,7 +156,7 @@ static double cost_at(const row *rows, int nr, int family, double p, int *bound)
     const row *fine = NULL, *coarse = NULL;
     for (int i = 0; i < nr; i++) {
         const row *r = &rows[i];
-        if (r->family != family) continue;
+        if (r->family != family || slower_twin(rows, nr, r)) continue;
         if (r->p99 <= p && (!fine || r->ns < fine->ns)) fine = r; /* the cheapest accurate enough */
         if (r->p99 > p && (!coarse || r->p99 < coarse->p99 || (r->p99 == coarse->p99 && r->ns < coarse->ns)))
             coarse = r; /* the most accurate too coarse, the cheaper of equals */
@@ -180,13 +191,16 @@ static void print_ratio(const row *rows, int nr, const row *v, int family, const
 
 static void run_set(const rays *R, const march_dense *g, const march_nano *nv, vxt_texture **tex,
                     char **names, int nf, double ns_ref) {
-    static const double steps[] = {0.25, 0.5, 1, 2, 4, 8};
+    /* steps up to a quarter of the longest edge: fine grids need coarse steps to meet vxt's error */
+    static const double steps[] = {0.25, 0.5, 1, 2, 4, 8, 16, 32, 64};
+    uint32_t edge = g->n[0] > g->n[1] ? g->n[0] : g->n[1];
+    edge = edge > g->n[2] ? edge : g->n[2];
     row rows[MAX_ROWS];
     int nr = 0;
     double *got = malloc(R->n * sizeof *got);
-    for (size_t s = 0; s < sizeof steps / sizeof *steps; s++) {
+    for (size_t s = 0; s < sizeof steps / sizeof *steps && steps[s] <= edge / 4.0; s++) {
         march_row(g, NULL, steps[s], 1, R, got, &rows[nr++]);
-        if (steps[s] == 1 || steps[s] == 4) march_row(g, NULL, steps[s], 0, R, got, &rows[nr++]);
+        if (steps[s] >= 1) march_row(g, NULL, steps[s], 0, R, got, &rows[nr++]);
         if (nv) march_row(g, nv, steps[s], 0, R, got, &rows[nr++]);
     }
     for (int f = 0; f < nf && nr + 2 <= MAX_ROWS; f++)

@@ -6,7 +6,8 @@
 # thread.  NanoVDB rows need libnanovdb-dev at configure (scripts/deps.sh
 # installs it).  Writes bench/results/peer.md.
 # usage: bench/peer.sh [BUILD_DIR] [DATA_DIR]   (about 20 minutes on 2 cores:
-# the noise file's bake is 12 of them; set VXT_PEER_NOISE=0 to leave it out)
+# the noise file's bake is 12 of them; VXT_PEER_NOISE_FILE=F reuses a bake of it,
+# VXT_PEER_NOISE=0 leaves the noise cloud out)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 b=${1:-$here/build}
@@ -33,7 +34,11 @@ out=$here/bench/results/peer.md
   "$b/vxt_peer" "$V" --scale 0.05 --rays 100000 "$T/disney-default.vxt" "$T/disney-g44.vxt"
   if [ "${VXT_PEER_NOISE:-1}" != 0 ]; then
     printf 'box 0 0 0 1 1 1\nnoise 0.5 0.5 0.5 0.45 0.35 0.4 6 8 7\n' > "$T/noise8.scene"
-    "$vxt" bake "$T/noise8.scene" -q -o "$T/noise8.vxt" >/dev/null
+    if [ -n "${VXT_PEER_NOISE_FILE:-}" ]; then # a bake of that scene kept from an earlier run
+      cp "$VXT_PEER_NOISE_FILE" "$T/noise8.vxt"
+    else
+      "$vxt" bake "$T/noise8.scene" -q -o "$T/noise8.vxt" >/dev/null
+    fi
     for n in 128 256 512; do
       echo "## The 8-octave noise cloud voxelized at $n (longest edge)"
       echo
