@@ -15,6 +15,7 @@ option(VXT_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(VXT_BUILD_TESTS "Build the test suite" ON)
 option(VXT_BUILD_TOOL "Build the vxt command-line tool" ON)
 option(VXT_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
+option(VXT_COVERAGE "Source-based coverage (clang), checksums accepted as in a fuzz build: fuzz/coverage.sh" OFF)
 
 include(GNUInstallDirs)
 find_package(ZLIB REQUIRED)
@@ -30,6 +31,10 @@ endif()
 if(VXT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(VXT_COVERAGE)
+  add_compile_options(-fprofile-instr-generate -fcoverage-mapping)
+  add_link_options(-fprofile-instr-generate)
 endif()
 if(VXT_SANITIZE_THREAD)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
@@ -91,6 +96,9 @@ target_compile_options(vxt_objects PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNIN
 target_link_libraries(vxt_objects PRIVATE ZLIB::ZLIB Threads::Threads)
 if(WIN32)
   target_compile_definitions(vxt_objects PRIVATE VXT_SHARED_BUILD) # dllexport the API
+endif()
+if(VXT_COVERAGE) # the harnesses' inputs reach past the checksums, as under the fuzzer
+  target_compile_definitions(vxt_objects PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
 endif()
 if(VXT_FUZZ) # libFuzzer coverage in every object; checksums accepted (reader.h)
   target_compile_options(vxt_objects PRIVATE -fsanitize=fuzzer-no-link,address,undefined

@@ -1,7 +1,9 @@
 /* libFuzzer target: open arbitrary bytes as a .vxt file with limits taken from
  * the input's last bytes (libspng style), then exercise what a user would:
- * info, samples, lookups, traces, segments, a write/re-open round trip that must
- * reproduce every sample, and face-pair tables held as binary16. */
+ * info, samples, lookups, traces, segments, rays from inside, footprint and
+ * level lookups, sorted batches, the GPU export, a lazy read, a write/re-open
+ * round trip that must reproduce every sample, and face-pair tables held as
+ * binary16.  The input's second-last byte picks the costlier families. */
 #include "vxt.h"
 
 #include <math.h>
@@ -49,6 +51,131 @@ static void queries(const vxt_texture *t, const vxt_info *in, const uint8_t *p, 
         x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
         if (!(x >= 0)) abort();
     }
+}
+
+/* A point inside the box from 6 input bytes. */
+static void inside_from(const uint8_t *p, const vxt_info *in, double o[3]) {
+    for (int k = 0; k < 3; k++)
+        o[k] = in->box_min[k] + unit(p + 2 * k) * (in->box_max[k] - in->box_min[k]);
+}
+
+/* Rays from inside (profiles, sketch or the length's share), footprint and
+ * level lookups, the light volume and the sketch at inside points, samples
+ * at every level: every answer finite and >= 0 (NaN only where documented). */
+static void inside_queries(const vxt_texture *t, const vxt_info *in, const uint8_t *p, size_t left) {
+    for (int i = 0; i < 32 && left >= 12; i++, p += 12, left -= 12) {
+        double o3[3], d3[3], far3[3];
+        inside_from(p, in, o3);
+        ray_from(p, in, far3, d3);
+        vxt_hit h;
+        double x = vxt_trace(t, o3, d3, &h);
+        if (!(x >= 0) || !isfinite(x) || x != h.tau) abort();
+        x = vxt_trace_footprint(t, far3, d3, unit(p + 6) * 0.2, unit(p + 8) * 0.1, &h);
+        if (!(x >= 0) || !isfinite(x) || !(h.level >= 0)) abort();
+        x = vxt_trace_level(t, far3, d3, (p[10] % 9) * 0.5 - 0.5, NULL);
+        if (!(x >= 0) || !isfinite(x)) abort();
+        double lt = vxt_light_transmittance(t, o3), sk = vxt_sketch_density(t, o3);
+        if (!(lt >= 0 && lt <= 1) || !(sk >= 0) || !isfinite(sk)) abort();
+        vxt_level_info li;
+        int l = p[11] % (in->level_count + 1), face = p[0] % 6, g = p[4] % 6;
+        if (!vxt_texture_level(t, l, &li)) continue; /* l == level_count: out of range */
+        if (!li.grid[face][0] || !li.grid[face][1] || !li.grid[g][0] || !li.grid[g][1]) abort();
+        uint32_t j = p[1] % li.grid[face][0], k = p[2] % li.grid[face][1];
+        float v = vxt_sample_at(t, l, face, j, k, p[3], 0);
+        if (v < 0) abort(); /* NaN where the index is past the run */
+        v = vxt_sample_line(t, l, face, j, k, g, p[5] % li.grid[g][0], p[6] % li.grid[g][1]);
+        if (v < 0) abort();
+    }
+}
+
+/* Batches big enough to sort (1024 rays or more) answer as single calls, bit
+ * for bit: rays and segments, from the input's records cycled and shifted. */
+static void batches(const vxt_texture *t, const vxt_info *in, const uint8_t *data, size_t size) {
+    enum { N = 1100 };
+    size_t recs = size / 12;
+    if (recs == 0) return;
+    double *o = malloc(3 * N * sizeof *o), *d = malloc(3 * N * sizeof *d), *b = malloc(3 * N * sizeof *b);
+    double *tau = malloc(N * sizeof *tau), *tr = malloc(N * sizeof *tr);
+    if (!o || !d || !b || !tau || !tr) abort();
+    for (size_t i = 0; i < N; i++) {
+        ray_from(data + 12 * (i % recs), in, o + 3 * i, d + 3 * i);
+        for (int k = 0; k < 3; k++) { /* different rays from one record */
+            d[3 * i + k] += 0.001 * (double)(i / recs) * (k + 1);
+            b[3 * i + k] = o[3 * i + k] + (0.2 + 0.6 * unit(data + 12 * (i % recs) + 4)) * d[3 * i + k];
+        }
+    }
+    vxt_trace_batch(t, N, o, d, tau, tr);
+    for (size_t i = 0; i < N; i += 7)
+        if (tau[i] != vxt_trace(t, o + 3 * i, d + 3 * i, NULL) || tr[i] != exp(-tau[i])) abort();
+    vxt_trace_segment_batch(t, N, o, b, tau, NULL);
+    for (size_t i = 0; i < N; i += 7)
+        if (tau[i] != vxt_trace_segment(t, o + 3 * i, b + 3 * i, NULL)) abort();
+    free(o), free(d), free(b), free(tau), free(tr);
+}
+
+/* The GPU export of every level, both sample types, within a size bound. */
+static void exports(const vxt_texture *t, const vxt_info *in) {
+    for (int l = 0; l < in->level_count; l++) {
+        vxt_export_layout lay;
+        if (vxt_export_layout_of(t, l, &lay, NULL) != VXT_OK) continue;
+        for (int ty = VXT_SAMPLE_F32; ty <= VXT_SAMPLE_F16; ty++) {
+            size_t n = vxt_export_size(&lay, (vxt_sample_type)ty);
+            if (n == 0 || n > ((size_t)64 << 20)) continue;
+            void *buf = malloc(n);
+            if (!buf) continue;
+            vxt_result r = vxt_export_tables(t, l, (vxt_sample_type)ty, buf, n, NULL);
+            if (r != VXT_OK && r != VXT_ERR_UNSUPPORTED && r != VXT_ERR_NOMEM) abort();
+            free(buf);
+        }
+    }
+}
+
+/* A read callback over the input that fails past `cut` bytes (an input cut
+ * off, a disk error): a lazy texture meets it when it fetches a chunk. */
+typedef struct cut_input {
+    const uint8_t *data;
+    size_t size, cut;
+} cut_input;
+
+static size_t cut_read(void *user, uint64_t off, void *dst, size_t n) {
+    const cut_input *c = user;
+    if (off >= c->cut) return 0;
+    size_t m = c->cut - off < n ? (size_t)(c->cut - off) : n;
+    memcpy(dst, c->data + off, m);
+    return m;
+}
+
+/* Opened lazily (a small cache, so chunks are evicted and fetched again), the
+ * file answers as when read whole, bit for bit; from a callback whose reads
+ * fail part-way, every answer is still finite and >= 0. */
+static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_open_options *o,
+                         const uint8_t *data, size_t size) {
+    vxt_open_options lo = *o;
+    lo.lazy = 1;
+    lo.cache_bytes = 1;
+    cut_input cut = {data, size, size / 2 + (size_t)data[size / 3] * size / 512};
+    vxt_texture *c = NULL;
+    if (vxt_open_callbacks(cut_read, &cut, size, &lo, &c, NULL) == VXT_OK) {
+        for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {
+            double o3[3], d3[3];
+            ray_from(data + 12 * i, in, o3, d3);
+            double y = vxt_trace(c, o3, d3, NULL);
+            if (!(y >= 0) || !isfinite(y)) abort();
+        }
+        vxt_texture_free(c);
+    }
+    vxt_texture *z = NULL;
+    if (vxt_open_memory(data, size, &lo, &z, NULL) != VXT_OK) return; /* lazy reads refuse some files */
+    for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {
+        double o3[3], d3[3];
+        ray_from(data + 12 * i, in, o3, d3);
+        vxt_hit ha, hb;
+        double x = vxt_trace(t, o3, d3, &ha), y = vxt_trace(z, o3, d3, &hb);
+        /* a chunk that fails to decode when fetched: that ray's answer from a coarser level, or none */
+        if (x != y && !(hb.flags & (VXT_HIT_NODATA | VXT_HIT_COARSER))) abort();
+        if (!(y >= 0) || !isfinite(y)) abort();
+    }
+    vxt_texture_free(z);
 }
 
 /* A rewritten file answers as the original: every sample (flat tables
@@ -110,6 +237,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_info in;
     vxt_texture_info(t, &in);
     queries(t, &in, data, size);
+    inside_queries(t, &in, data, size);
+    uint8_t mode = size > 1 ? data[size - 2] : 0; /* the costlier families, on some inputs */
+    if (mode & 1) batches(t, &in, data, size);
+    if (mode & 2) exports(t, &in);
+    if (mode & 4) lazy_answers(t, &in, &o, data, size);
     void *mem = NULL;
     size_t n = 0;
     if (vxt_write_memory(t, &mem, &n, NULL) == VXT_OK) {

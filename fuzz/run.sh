@@ -1,27 +1,44 @@
 #!/usr/bin/env bash
 # Run each libFuzzer harness for a bounded time, seeded from the test vectors,
-# then replay the regression inputs.  usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS
+# then replay the regression inputs.
+# usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS [CORPUS_DIR]
+# CORPUS_DIR (a long, opt-in run): the corpora live there, one folder a harness,
+# seeded on first use and kept between runs (fuzz/coverage.sh CORPUS_DIR replays
+# them); without it they live in a temporary folder.  Prints each harness's
+# executions and executions per second.
 set -euo pipefail
 bin=$1
 secs=$2
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/open" "$work/scene" "$work/nrrd" "$work/stream" "$work/part"
-cp "$here"/../format-spec/vectors/*.vxt "$work/open/"
-cp "$here"/../format-spec/vectors/*.vxt "$work/stream/"
-cp "$here"/../examples/*.scene "$work/scene/"
-cp "$here"/seeds/nrrd/* "$work/nrrd/"
-cp "$here"/seeds/part/* "$work/part/"
-for h in open scene nrrd stream part; do cp "$here"/regressions/* "$work/$h/" 2>/dev/null || true; done
+corp=${3:-$work}
+mkdir -p "$corp"
+for h in open scene nrrd stream part; do
+  [ -d "$corp/$h" ] && [ -n "$(ls -A "$corp/$h")" ] && continue # kept from an earlier run
+  mkdir -p "$corp/$h"
+  case $h in
+    open) python3 "$here/seed_modes.py" "$here/../format-spec/vectors" "$corp/open" ;;
+    stream) cp "$here"/../format-spec/vectors/*.vxt "$corp/stream/" ;;
+    scene) cp "$here"/../examples/*.scene "$corp/scene/" ;;
+    nrrd) cp "$here"/seeds/nrrd/* "$corp/nrrd/" ;;
+    part) cp "$here"/seeds/part/* "$corp/part/" ;;
+  esac
+  cp "$here"/regressions/* "$corp/$h/" 2>/dev/null || true
+done
+total=0
 for h in open scene nrrd stream part; do
   log="$work/$h.log"
   if ! "$bin/fuzz_$h" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
-      -dict="$here/vxt.dict" -artifact_prefix="$work/crash-$h-" "$work/$h" > "$log" 2>&1; then
+      -dict="$here/vxt.dict" -artifact_prefix="$work/crash-$h-" -print_final_stats=1 "$corp/$h" > "$log" 2>&1; then
     tail -40 "$log"
     echo "fuzz_$h found a failure; inputs: $(ls "$work"/crash-$h-* 2>/dev/null)" >&2
     mkdir -p "$here/regressions-new" && cp "$work"/crash-$h-* "$here/regressions-new/" 2>/dev/null || true
     exit 1
   fi
-  grep -E "^#[0-9]+.*DONE|stat::number_of_executed_units" "$log" | tail -1 | sed "s/^/fuzz_$h: /"
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  echo "fuzz_$h: ${runs:-?} executions, ${rate:-?}/s, corpus $(ls "$corp/$h" | wc -l) inputs"
+  total=$((total + ${runs:-0}))
 done
+echo "fuzz: $total executions in all"
