@@ -115,4 +115,8 @@ if(VXT_PYTHON3)
   add_test(NAME call_cycles COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/call_cycles.py ${PROJECT_BINARY_DIR})
   # docs/source.md names every file of src/ and tools/
   add_test(NAME source_map COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/source_map.py ${PROJECT_SOURCE_DIR})
+  if(VXT_BUILD_TOOL) # every flag a verb parses in its --help and docs/tool.md, and no other
+    add_test(NAME help_flags COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/help_flags.py
+      $<TARGET_FILE:vxt_tool> ${PROJECT_SOURCE_DIR})
+  endif()
 endif()
