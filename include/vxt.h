@@ -69,6 +69,11 @@ typedef enum vxt_result {
 
 /* A static English description of a result code (never NULL). */
 VXT_API const char *vxt_strerror(vxt_result r);
+/* The library's version as built (the VXT_VERSION_* of the library, which may
+ * be newer than the header an application was compiled with) and the newest
+ * container version it reads and writes; any pointer may be NULL.  Returns
+ * VXT_VERSION_STRING of the library. */
+VXT_API const char *vxt_version(int *major, int *minor, int *patch, int *format_major, int *format_minor);
 
 /* Optional detail for a failed call: which field was wrong and why.  Pass NULL
  * if not wanted.  `message` is always NUL-terminated. */

@@ -338,6 +338,37 @@ static void test_null_handles(void) {
     CHECK_RC(vxt_texture_status(NULL, NULL), VXT_ERR_INVALID_ARG);
 }
 
+/* The run-time version: the library's own numbers, and files it writes within
+ * the container version it names. */
+static void test_version(void) {
+    int ma = -1, mi = -1, pa = -1, fma = -1, fmi = -1;
+    const char *s = vxt_version(&ma, &mi, &pa, &fma, &fmi);
+    char want[32];
+    snprintf(want, sizeof want, "%d.%d.%d", ma, mi, pa);
+    CHECK(s && !strcmp(s, want) && !strcmp(s, VXT_VERSION_STRING));
+    CHECK(ma == VXT_VERSION_MAJOR && mi == VXT_VERSION_MINOR && pa == VXT_VERSION_PATCH);
+    CHECK(fma == VXT_FORMAT_MAJOR && fmi == VXT_FORMAT_MINOR && fmi >= 7);
+    CHECK(vxt_version(NULL, NULL, NULL, NULL, NULL) == s);
+    vxt_scene *sc = test_cloud_scene();
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_PAIRS, 3, 0, 0);
+    o.light_dir[0] = 0.3, o.light_dir[1] = 0.9, o.light_dir[2] = 0.3;
+    o.radiance = 1; /* the newest feature: the file's minor is the library's */
+    vxt_texture *t = test_bake_with(sc, &o);
+    void *mem = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+    vxt_info in;
+    vxt_texture_info(r, &in);
+    CHECK(in.format_major == fma && in.format_minor == fmi);
+    vxt_texture_free(r);
+    vxt_texture_free(t);
+    free(mem);
+    vxt_scene_free(sc);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("round_trip_hemioct_f32", test_round_trip(VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32));
     TEST_CASE("round_trip_paper_f32", test_round_trip(VXT_PARAM_PAPER, VXT_SAMPLE_F32));
@@ -349,5 +380,6 @@ int main(int argc, char **argv) {
     TEST_CASE("disk_full", test_disk_full());
     TEST_CASE("paper_size_example", test_paper_size_example());
     TEST_CASE("null_handles", test_null_handles());
+    TEST_CASE("version", test_version());
     return test_report("test_container");
 }

@@ -34,7 +34,9 @@ int main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(cmd, "--version")) {
-        printf("vxt %s (container %d.%d)\n", VXT_VERSION_STRING, VXT_FORMAT_MAJOR, VXT_FORMAT_MINOR);
+        int fma, fmi;
+        const char *lib = vxt_version(NULL, NULL, NULL, &fma, &fmi);
+        printf("vxt %s (container %d.%d)\n", lib, fma, fmi);
         return 0;
     }
     fprintf(stderr, "%s: unknown command '%s'\n", prog, cmd);

@@ -82,6 +82,15 @@ vxt_result vxt__fail(vxt_diag *d, vxt_result code, const char *fmt, ...) {
     return code;
 }
 
+const char *vxt_version(int *major, int *minor, int *patch, int *format_major, int *format_minor) {
+    if (major) *major = VXT_VERSION_MAJOR;
+    if (minor) *minor = VXT_VERSION_MINOR;
+    if (patch) *patch = VXT_VERSION_PATCH;
+    if (format_major) *format_major = VXT_FORMAT_MAJOR;
+    if (format_minor) *format_minor = VXT_FORMAT_MINOR;
+    return VXT_VERSION_STRING;
+}
+
 const char *vxt_strerror(vxt_result r) {
     switch (r) {
     case VXT_OK: return "success";
