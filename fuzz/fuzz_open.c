@@ -4,12 +4,18 @@
  * level lookups, sorted batches, the GPU export, a lazy read, a write/re-open
  * round trip that must reproduce every sample, and face-pair tables held as
  * binary16.  The input's second-last byte picks the costlier families. */
+#define _GNU_SOURCE /* memfd_create */
 #include "vxt.h"
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -164,6 +170,26 @@ static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_ope
         }
         vxt_texture_free(c);
     }
+#if defined(__linux__)
+    /* by path, mapped (lazy) and read whole: the file reader's own paths */
+    int fd = memfd_create("vxt-fuzz", 0);
+    if (fd >= 0 && write(fd, data, size) == (ssize_t)size) {
+        char path[64];
+        snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
+        for (int lazy = 0; lazy < 2; lazy++) {
+            vxt_open_options fo = *o;
+            fo.lazy = lazy;
+            vxt_texture *f = NULL;
+            if (vxt_open_file(path, &fo, &f, NULL) != VXT_OK) continue;
+            double o3[3], d3[3];
+            ray_from(data, in, o3, d3);
+            double y = vxt_trace(f, o3, d3, NULL);
+            if (!(y >= 0) || !isfinite(y)) abort();
+            vxt_texture_free(f);
+        }
+    }
+    if (fd >= 0) close(fd);
+#endif
     vxt_texture *z = NULL;
     if (vxt_open_memory(data, size, &lo, &z, NULL) != VXT_OK) return; /* lazy reads refuse some files */
     for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {

@@ -19,7 +19,11 @@
 /* Level-0 tables this small stay in a core's cache: the prefetch pass
  * measured 0.73-0.85x of single calls at 0.2-0.4 MB. */
 #ifndef BATCH_RESIDENT_BYTES
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION /* fuzz and coverage builds: small inputs sort too */
+#define BATCH_RESIDENT_BYTES 0
+#else
 #define BATCH_RESIDENT_BYTES ((uint64_t)1 << 20)
+#endif
 #endif
 /* Sorted batches: at least SORT_MIN queries (at 256 the sort measured no
  * gain, at 1024 1.1-1.3x), at most SORT_CHUNK at once: the scratch is 116
