@@ -151,14 +151,14 @@ static size_t cut_read(void *user, uint64_t off, void *dst, size_t n) {
     return m;
 }
 
-/* Opened lazily (a small cache, so chunks are evicted and fetched again), the
+/* Opened lazily (with mode bit 8 a one-chunk cache, so chunks are evicted and fetched again), the
  * file answers as when read whole, bit for bit; from a callback whose reads
  * fail part-way, every answer is still finite and >= 0. */
 static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_open_options *o,
-                         const uint8_t *data, size_t size) {
+                         const uint8_t *data, size_t size, uint8_t mode) {
     vxt_open_options lo = *o;
     lo.lazy = 1;
-    lo.cache_bytes = 1;
+    lo.cache_bytes = (mode & 8) ? 1 : (uint64_t)1 << 22; /* 1: a chunk at a time, evicted and fetched again */
     cut_input cut = {data, size, size / 2 + (size_t)data[size / 3] * size / 512};
     vxt_texture *c = NULL;
     if (vxt_open_callbacks(cut_read, &cut, size, &lo, &c, NULL) == VXT_OK) {
@@ -267,7 +267,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     uint8_t mode = size > 1 ? data[size - 2] : 0; /* the costlier families, on some inputs */
     if (mode & 1) batches(t, &in, data, size);
     if (mode & 2) exports(t, &in);
-    if (mode & 4) lazy_answers(t, &in, &o, data, size);
+    if (mode & 4) lazy_answers(t, &in, &o, data, size, mode);
     void *mem = NULL;
     size_t n = 0;
     if (vxt_write_memory(t, &mem, &n, NULL) == VXT_OK) {
