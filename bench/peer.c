@@ -33,18 +33,15 @@ typedef struct row {
     double step, p99, max, ns;
 } row;
 
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
+/* p99 and max |dT| of answers `got` against the rays' exact integrals. */
 static void errors(const rays *R, const double *got, double *p99, double *max) {
     double *e = malloc(R->n * sizeof *e);
     for (size_t i = 0; i < R->n; i++)
         e[i] = fabs(exp(-got[i]) - exp(-R->tau[i]));
-    qsort(e, R->n, sizeof *e, cmp_double);
-    *p99 = e[(size_t)ceil(0.99 * (double)R->n) - 1];
-    *max = e[R->n - 1];
+    tool_errstats st;
+    tool_errstats_compute(e, R->n, &st);
+    *p99 = st.p99;
+    *max = st.max;
     free(e);
 }
 
