@@ -16,7 +16,7 @@ echo "== bake (face pairs, the default kind, 20 cells along the longest edge)"
 echo "== the same scene as per-face direction tables (the paper's structure), 32 cells, 33 x 33 directions"
 "$vxt" bake "$scene" -o "$out/cloud-face.vxt" --param hemioct --cells 32 --angles 33 | tee -a "$out/bake.txt"
 echo "== render (vxt, exact reference, |dT| x 10)"
-"$vxt" render "$out/cloud.vxt" -o "$out/cloud.png" --size 512 512 --reference "$scene" | tee "$out/render.txt"
+"$vxt" render "$out/cloud.vxt" -o "$out/cloud.png" --size 512 512 --reference "$scene" --threads 1 | tee "$out/render.txt"
 "$vxt" render "$out/cloud.vxt" -o "$out/cloud.exr" --size 512 512 --reference "$scene" > /dev/null
 echo "== lit: radiance tables of a light from (0.3, 0.9, 0.3), one lookup a pixel, beside the exact reference"
 "$vxt" bake "$scene" -o "$out/cloud-lit.vxt" --cells 16 --light 0.3 0.9 0.3 --radiance --quiet
