@@ -27,6 +27,11 @@ typedef struct march_dense {
 int march_dense_init(march_dense *g, const uint32_t n[3], const double org[3], const double sp[3], float *v);
 void march_dense_free(march_dense *g);
 size_t march_dense_bytes(const march_dense *g);
+/* The step lattice both marches sample: the chord of o + t d inside the
+ * voxel-centre box from t0, `steps` midpoint samples h apart (`step` voxels
+ * of the smallest spacing, rounded so they fill the chord); 0 if it misses. */
+int march_dense_lattice(const march_dense *g, const double o[3], const double d[3], double step, double *t0,
+                        double *h, long *steps);
 /* Optical depth along o + t d (d unit) through the grid, midpoint samples
  * `step` voxels apart (of the smallest spacing); skip: jump empty bricks. */
 double march_dense_tau(const march_dense *g, const double o[3], const double d[3], double step, int skip);

@@ -86,13 +86,21 @@ static long brick_exit(float x, float y, float z, float dx, float dy, float dz) 
     return m < 1e9f ? (long)m + 1 : 1000000000L;
 }
 
-double march_dense_tau(const march_dense *g, const double o[3], const double d[3], double step, int skip) {
-    double t0, t1;
-    if (!clip(g, o, d, &t0, &t1)) return 0;
-    double spm = fmin(g->sp[0], fmin(g->sp[1], g->sp[2])), len = t1 - t0;
+int march_dense_lattice(const march_dense *g, const double o[3], const double d[3], double step, double *t0,
+                        double *h, long *steps) {
+    double t1;
+    if (!clip(g, o, d, t0, &t1)) return 0;
+    double spm = fmin(g->sp[0], fmin(g->sp[1], g->sp[2])), len = t1 - *t0;
     double ns = ceil(len / (step * spm));
-    long steps = ns < 1 ? 1 : (long)ns;
-    double h = len / (double)steps;
+    *steps = ns < 1 ? 1 : (long)ns;
+    *h = len / (double)*steps;
+    return 1;
+}
+
+double march_dense_tau(const march_dense *g, const double o[3], const double d[3], double step, int skip) {
+    double t0, h;
+    long steps;
+    if (!march_dense_lattice(g, o, d, step, &t0, &h, &steps)) return 0;
     float x0 = (float)((o[0] + (t0 + 0.5 * h) * d[0] - g->org[0]) / g->sp[0]);
     float y0 = (float)((o[1] + (t0 + 0.5 * h) * d[1] - g->org[1]) / g->sp[1]);
     float z0 = (float)((o[2] + (t0 + 0.5 * h) * d[2] - g->org[2]) / g->sp[2]);

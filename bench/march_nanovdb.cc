@@ -63,35 +63,11 @@ extern "C" size_t march_nano_bytes(const march_nano *m) {
     return m->handle.size();
 }
 
-// The same chord as march_dense_tau's: voxel centres [0, n-1] in index space.
-static bool lattice(const march_dense *g, const double o[3], const double d[3], double step, double *t0,
-                    double *h, long *steps) {
-    double a = -INFINITY, b = INFINITY;
-    for (int k = 0; k < 3; k++) {
-        double lo = g->org[k], hi = g->org[k] + (g->n[k] - 1) * g->sp[k];
-        if (d[k] == 0) {
-            if (o[k] < lo || o[k] > hi) return false;
-            continue;
-        }
-        double ta = (lo - o[k]) / d[k], tb = (hi - o[k]) / d[k];
-        a = std::fmax(a, std::fmin(ta, tb));
-        b = std::fmin(b, std::fmax(ta, tb));
-    }
-    a = a > 0 ? a : 0;
-    if (!(b > a)) return false;
-    double spm = std::fmin(g->sp[0], std::fmin(g->sp[1], g->sp[2]));
-    double ns = std::ceil((b - a) / (step * spm));
-    *steps = ns < 1 ? 1 : (long)ns;
-    *h = (b - a) / (double)*steps;
-    *t0 = a;
-    return true;
-}
-
 extern "C" double march_nano_tau(const march_nano *m, const double o[3], const double d[3], double step) {
     double t0, h;
     long steps;
     const march_dense *g = &m->dom;
-    if (!lattice(g, o, d, step, &t0, &h, &steps)) return 0;
+    if (!march_dense_lattice(g, o, d, step, &t0, &h, &steps)) return 0; /* the dense march's lattice */
     using RayT = nanovdb::Ray<float>;
     using Vec3T = nanovdb::Vec3<float>;
     // index space: voxel i at index i; the ray's time stays world distance
