@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(vxt VERSION 0.1.0 LANGUAGES C)
+project(vxt VERSION 1.0.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -126,7 +126,13 @@ function(vxt_library name kind)
 endfunction()
 vxt_library(vxt_static STATIC)
 vxt_library(vxt_shared SHARED)
-set_target_properties(vxt_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME vxt)
+# The soname is the major version: a change abidiff calls incompatible
+# (tests/abi_check.sh) bumps it (docs/library.md "ABI").
+set_target_properties(vxt_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME vxt)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_link_options(vxt_shared PRIVATE "-Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/vxt.map")
+  set_target_properties(vxt_shared PROPERTIES LINK_DEPENDS "${PROJECT_SOURCE_DIR}/cmake/vxt.map")
+endif()
 set_target_properties(vxt_static PROPERTIES EXPORT_NAME vxt_static)
 add_library(vxt::vxt ALIAS vxt_shared)
 add_library(vxt::vxt_static ALIAS vxt_static)
@@ -186,6 +192,10 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   add_executable(vxt_profiles bench/profiles.c)
   target_compile_options(vxt_profiles PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_profiles PRIVATE vxt_static m)
+  add_executable(vxt_batch_time bench/batch_time.c tools/stats.c) # bench/python_batch.sh's C side
+  target_compile_options(vxt_batch_time PRIVATE ${VXT_WARNINGS})
+  target_include_directories(vxt_batch_time PRIVATE tools)
+  target_link_libraries(vxt_batch_time PRIVATE vxt_static m)
   add_executable(vxt_segments bench/segments.c bench/svg.c)
   target_compile_options(vxt_segments PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_segments PRIVATE vxt_static m)
@@ -212,9 +222,9 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   add_executable(vxt_peer ${VXT_PEER_SOURCES})
   target_compile_options(vxt_peer PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
                                           "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>")
-  target_include_directories(vxt_peer PRIVATE ${NANOVDB_INCLUDE_DIR})
   target_link_libraries(vxt_peer PRIVATE vxt_static Threads::Threads m)
   if(NANOVDB_INCLUDE_DIR AND NOT VXT_NANOVDB STREQUAL "OFF")
+    target_include_directories(vxt_peer PRIVATE ${NANOVDB_INCLUDE_DIR})
     set_target_properties(vxt_peer PROPERTIES LINKER_LANGUAGE CXX)
   endif()
   add_executable(vxt_stability bench/stability.c)
@@ -279,6 +289,43 @@ if(VXT_HAVE_OPENVDB)
 endif()
 configure_file(cmake/vxt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/vxt.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vxt.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The Python module (python/: vxt over the public C API, NumPy arrays in and
+# out).  Debian's interpreter unless told otherwise: its python3-numpy and
+# python3-dev are what scripts/deps.sh installs.  Not in sanitizer or fuzz
+# builds (an interpreter without the sanitizer runtime cannot load it).
+set(VXT_PYTHON AUTO CACHE STRING "Build the Python module under build/python: AUTO, ON or OFF")
+set(VXT_HAVE_PYTHON 0)
+if(NOT VXT_PYTHON STREQUAL "OFF" AND NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND NOT VXT_FUZZ
+   AND NOT VXT_COVERAGE)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND AND Python3_NumPy_FOUND)
+    set(VXT_HAVE_PYTHON 1)
+  endif()
+endif()
+if(VXT_HAVE_PYTHON)
+  set(VXT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+  python3_add_library(vxt_python MODULE WITH_SOABI python/_vxt.c)
+  set_target_properties(vxt_python PROPERTIES OUTPUT_NAME _vxt LIBRARY_OUTPUT_DIRECTORY ${VXT_PYTHON_DIR}/vxt)
+  target_compile_options(vxt_python PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_python PRIVATE vxt_static Python3::NumPy)
+  add_custom_command(TARGET vxt_python POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/python/vxt/__init__.py
+      ${VXT_PYTHON_DIR}/vxt/__init__.py)
+  set(VXT_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+    CACHE STRING "Where `cmake --install` puts the vxt Python package, under the prefix")
+  install(TARGETS vxt_python LIBRARY DESTINATION ${VXT_PYTHON_INSTALL_DIR}/vxt)
+  install(FILES python/vxt/__init__.py DESTINATION ${VXT_PYTHON_INSTALL_DIR}/vxt)
+  message(STATUS "Python module: ${VXT_PYTHON_DIR} (${Python3_EXECUTABLE}, NumPy ${Python3_NumPy_VERSION})")
+elseif(VXT_PYTHON STREQUAL "ON")
+  message(FATAL_ERROR "VXT_PYTHON=ON but Python 3 with its headers and NumPy was not found "
+    "(install python3-dev python3-numpy)")
+else()
+  message(STATUS "Python module: not built")
+endif()
 
 if(VXT_BUILD_TESTS)
   enable_testing()

@@ -676,7 +676,7 @@ static void bake_configs(bench *B, const scene *s, vxt_texture *tex[NCFG], doubl
             double t0 = tool_now_s();
             if (vxt_bake(&s->src, &o, &t, NULL) != VXT_OK) continue;
             double el = tool_now_s() - t0;
-            vxt_info in;
+            vxt_info in = {.struct_size = sizeof in};
             vxt_texture_info(t, &in);
             fprintf(B->bake_csv, "%s,%d,%d,%llu,%d,%.3f,%.4g\n", s->name, o.cells, o.angles,
                     (unsigned long long)in.value_count, th, el, in.value_count / el);

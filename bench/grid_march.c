@@ -229,7 +229,7 @@ static void file_row(const char *path, const lines *L, double *got) {
         double el = tool_now_s() - t0;
         best = el < best ? el : best;
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     double p99, max;
     errors(L, got, &p99, &max);

@@ -112,7 +112,7 @@ static void one_face(FILE *md, const subject *s, int footprint) {
         for (int x = 0; x < c.w; x++) {
             double d[3];
             cam_ray(&c, x + 0.5, y + 0.5, d);
-            vxt_hit h;
+            vxt_hit h = {.struct_size = sizeof h};
             if (footprint)
                 vxt_trace_footprint(t, c.eye, d, 0, spread, &h);
             else
@@ -121,7 +121,7 @@ static void one_face(FILE *md, const subject *s, int footprint) {
             if (h.face >= 0 && h.face != 4) other++;
         }
     double t_view = tool_now_s() - t0;
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(t, &io);
     /* the same view from a whole-file open, for the time */
     t0 = tool_now_s();
@@ -159,12 +159,12 @@ static void prefixes(FILE *md, const subject *s, size_t nrays) {
         double t0 = tool_now_s();
         vxt_stream_feed(st, s->file, cut, NULL);
         double tf = tool_now_s() - t0;
-        vxt_stream_status ss;
+        vxt_stream_status ss = {.struct_size = sizeof ss};
         vxt_stream_get_status(st, &ss);
         const vxt_texture *t = vxt_stream_texture(st);
         size_t nodata = 0, lvl0 = 0;
         for (size_t i = 0; i < nrays && t; i++) {
-            vxt_hit h;
+            vxt_hit h = {.struct_size = sizeof h};
             double T = exp(-vxt_trace(t, o + 3 * i, d + 3 * i, &h));
             nodata += (h.flags & VXT_HIT_NODATA) != 0;
             lvl0 += h.face >= 0 && h.level == 0;
@@ -223,7 +223,7 @@ static void distant(FILE *md, const subject *s, int area, int w, int spp) {
             for (int x = 0; x < w; x++) {
                 double d[3];
                 cam_ray(&c, x + 0.5, y + 0.5, d);
-                vxt_hit h;
+                vxt_hit h = {.struct_size = sizeof h};
                 double tau =
                     fp ? vxt_trace_footprint(t, c.eye, d, 0, 2 * tanh / w, &h) : vxt_trace(t, c.eye, d, &h);
                 double e = exp(-tau) - ref[(size_t)y * w + x];
@@ -237,7 +237,7 @@ static void distant(FILE *md, const subject *s, int area, int w, int spp) {
         double tv = tool_now_s() - t0;
         if (!fp) covered = hit;
         double rmse = sqrt(se / (double)np);
-        vxt_io_stats io;
+        vxt_io_stats io = {.struct_size = sizeof io};
         vxt_texture_io_stats(t, &io);
         fprintf(
             md,

@@ -25,7 +25,7 @@ static int time_file(const char *path, int half, int view, size_t n, double *o, 
         fprintf(stderr, "%s\n", dg.message);
         return 1;
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     if (half && !in.half_tables) { /* per-face: float32 only, measured already */
         vxt_texture_free(t);
@@ -47,7 +47,7 @@ static int time_file(const char *path, int half, int view, size_t n, double *o, 
         double t2 = tool_now_s();
         sink += tau[n / 2];
         for (size_t i = 0; i < n; i++) {
-            vxt_hit h;
+            vxt_hit h = {.struct_size = sizeof h};
             sink += vxt_trace(t, o + 3 * i, d + 3 * i, &h) + h.radiance[0];
         }
         double t3 = tool_now_s();

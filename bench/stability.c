@@ -222,7 +222,7 @@ static void edges_and_viewers(FILE *md, const vxt_scene *s) {
     static const double xs[] = {-1, -0.1, -1e-6, 0, 1e-6, 0.1, 0.3, 0.5, 0.9, 0.999999};
     for (size_t i = 0; i < sizeof xs / sizeof xs[0]; i++) {
         double o[3] = {xs[i], 0.47, 0.52}, d[3] = {1, 0, 0};
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double got = vxt_trace(t, o, d, &h), want = vxt_scene_integrate(s, o, d, 0, INFINITY);
         fprintf(md, "| %g | %.4f | %.4f | %.4f | %s%s%s |\n", xs[i], want, got, fabs(exp(-got) - exp(-want)),
                 h.flags & VXT_HIT_INSIDE ? "inside " : "", h.flags & VXT_HIT_EDGE ? "edge " : "",

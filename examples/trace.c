@@ -12,7 +12,7 @@ int main(int argc, char **argv) {
         return 1;
     }
     double o[3] = {0.5, 0.5, -2}, dir[3] = {0, 0, 1};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double tau = vxt_trace(t, o, dir, &h); /* h.transmittance = exp(-tau) */
     printf("tau %.6f, transmittance %.6f\n", tau, h.transmittance);
     vxt_texture_free(t);

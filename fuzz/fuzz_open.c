@@ -43,7 +43,7 @@ static void queries(const vxt_texture *t, const vxt_info *in, const uint8_t *p, 
         if (!(x >= 0) || !isfinite(x)) abort(); /* stored values are finite and >= 0 */
         double o3[3], d3[3];
         ray_from(p, in, o3, d3);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double tau = vxt_trace(t, o3, d3, &h);
         if (!(tau >= 0) || !isfinite(tau) || tau != h.tau) abort();
         /* a segment's part of its chord (profiles, sketch or length share) lies in [0, chord] */
@@ -73,7 +73,7 @@ static void inside_queries(const vxt_texture *t, const vxt_info *in, const uint8
         double o3[3], d3[3], far3[3];
         inside_from(p, in, o3);
         ray_from(p, in, far3, d3);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double x = vxt_trace(t, o3, d3, &h);
         if (!(x >= 0) || !isfinite(x) || x != h.tau) abort();
         x = vxt_trace_footprint(t, far3, d3, unit(p + 6) * 0.2, unit(p + 8) * 0.1, &h);
@@ -82,9 +82,9 @@ static void inside_queries(const vxt_texture *t, const vxt_info *in, const uint8
         if (!(x >= 0) || !isfinite(x)) abort();
         double lt = vxt_light_transmittance(t, o3), sk = vxt_sketch_density(t, o3);
         if (!(lt >= 0 && lt <= 1) || !(sk >= 0) || !isfinite(sk)) abort();
-        vxt_level_info li;
+        vxt_level_info li = {.struct_size = sizeof li};
         int l = p[11] % (in->level_count + 1), face = p[0] % 6, g = p[4] % 6;
-        if (!vxt_texture_level(t, l, &li)) continue; /* l == level_count: out of range */
+        if (vxt_texture_level(t, l, &li) != VXT_OK) continue; /* l == level_count: out of range */
         if (!li.grid[face][0] || !li.grid[face][1] || !li.grid[g][0] || !li.grid[g][1]) abort();
         uint32_t j = p[1] % li.grid[face][0], k = p[2] % li.grid[face][1];
         float v = vxt_sample_at(t, l, face, j, k, p[3], 0);
@@ -122,7 +122,7 @@ static void batches(const vxt_texture *t, const vxt_info *in, const uint8_t *dat
 /* The GPU export of every level, both sample types, within a size bound. */
 static void exports(const vxt_texture *t, const vxt_info *in) {
     for (int l = 0; l < in->level_count; l++) {
-        vxt_export_layout lay;
+        vxt_export_layout lay = {.struct_size = sizeof lay};
         if (vxt_export_layout_of(t, l, &lay, NULL) != VXT_OK) continue;
         for (int ty = VXT_SAMPLE_F32; ty <= VXT_SAMPLE_F16; ty++) {
             size_t n = vxt_export_size(&lay, (vxt_sample_type)ty);
@@ -195,7 +195,7 @@ static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_ope
     for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {
         double o3[3], d3[3];
         ray_from(data + 12 * i, in, o3, d3);
-        vxt_hit ha, hb;
+        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
         double x = vxt_trace(t, o3, d3, &ha), y = vxt_trace(z, o3, d3, &hb);
         /* a chunk that fails to decode when fetched: that ray's answer from a coarser level, or none */
         if (x != y && !(hb.flags & (VXT_HIT_NODATA | VXT_HIT_COARSER))) abort();
@@ -260,7 +260,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (t || d.code != r || !d.message[0] || !vxt_strerror(r)) abort();
         return 0;
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     queries(t, &in, data, size);
     inside_queries(t, &in, data, size);

@@ -16,7 +16,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (p || d.code != r || !d.message[0]) abort();
         return 0;
     }
-    vxt_part_info pi;
+    vxt_part_info pi = {.struct_size = sizeof pi};
     vxt_part_get_info(p, &pi);
     if (pi.index >= pi.count || pi.cell_begin > pi.cell_end || pi.cell_end > pi.cell_count) abort();
     if (pi.count == 1) { /* a whole bake in one part: merge it and look once */
@@ -24,7 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         vxt_texture *t = NULL;
         if (vxt_merge_parts(one, 1, &t, &d) == VXT_OK) {
             double o[3] = {-1, 0.3, 0.4}, dir[3] = {1, 0.1, 0.05};
-            vxt_info in;
+            vxt_info in = {.struct_size = sizeof in};
             vxt_texture_info(t, &in);
             for (int i = 0; i < 3; i++)
                 o[i] = in.box_min[i] + (o[i] + 1) * 0.5 * (in.box_max[i] - in.box_min[i]) - (i ? 0 : 1);

@@ -14,7 +14,7 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static void ray(const vxt_texture *t, const uint8_t *p, double o[3], double d[3]) {
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     for (int k = 0; k < 3; k++) {
         double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
@@ -27,7 +27,7 @@ static void probe(const vxt_texture *t, const uint8_t *data, size_t size) {
     for (size_t i = 0; i + 6 <= size && i < 6 * 16; i += 6) {
         double o[3], d[3];
         ray(t, data + i, o, d);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double tau = vxt_trace_level(t, o, d, (double)(data[i] % 5) * 0.5, &h);
         if (!(tau >= 0) || !isfinite(tau)) abort();
         if ((h.flags & VXT_HIT_NODATA) && tau != 0) abort();
@@ -77,7 +77,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         for (size_t i = 0; i + 6 <= size && i < 6 * 16; i += 6) {
             double o3[3], d3[3];
             ray(lazy, data + i, o3, d3);
-            vxt_hit h;
+            vxt_hit h = {.struct_size = sizeof h};
             double a = vxt_trace(lazy, o3, d3, &h);
             if (whole && a != vxt_trace(whole, o3, d3, NULL)) abort();
             if (!whole && !(isnan(a) || a >= 0)) abort();

@@ -39,10 +39,10 @@ extern "C" {
 #define VXT_API
 #endif
 
-#define VXT_VERSION_MAJOR  0
-#define VXT_VERSION_MINOR  1
+#define VXT_VERSION_MAJOR  1
+#define VXT_VERSION_MINOR  0
 #define VXT_VERSION_PATCH  0
-#define VXT_VERSION_STRING "0.1.0"
+#define VXT_VERSION_STRING "1.0.0"
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
@@ -76,7 +76,8 @@ VXT_API const char *vxt_strerror(vxt_result r);
 VXT_API const char *vxt_version(int *major, int *minor, int *patch, int *format_major, int *format_minor);
 
 /* Optional detail for a failed call: which field was wrong and why.  Pass NULL
- * if not wanted.  `message` is always NUL-terminated. */
+ * if not wanted.  `message` is always NUL-terminated.  Frozen (no struct_size):
+ * its layout will not change. */
 typedef struct vxt_diag {
     vxt_result code;
     char message[256];
@@ -97,11 +98,11 @@ typedef struct vxt_texture vxt_texture;
 
 /* ---- direction parameterizations ------------------------------------------ */
 typedef enum vxt_param {
-    VXT_PARAM_HEMIOCT = 0, /* hemi-octahedral map of the inward hemisphere (default) */
+    VXT_PARAM_HEMIOCT = 0, /* hemi-octahedral map of the inward hemisphere (per-face kinds) */
     VXT_PARAM_PAPER = 1,   /* the paper's (alpha, beta) angle grid, tangents included */
     /* not a direction map: tables over lines, one per pair of faces, indexed by
      * the entry node and the exit node (format-spec 4.4) */
-    VXT_PARAM_PAIRS = 2
+    VXT_PARAM_PAIRS = 2 /* the baker's default */
 } vxt_param;
 
 /* Where a face's J x K spatial samples sit. */
@@ -298,10 +299,10 @@ typedef enum vxt_error_metric {
 
 typedef struct vxt_bake_options {
     size_t struct_size;   /* sizeof(vxt_bake_options) */
-    int cells;            /* cells along the longest box edge (default 32); other edges get
+    int cells;            /* cells along the longest box edge (default 16); other edges get
                              the count that keeps cells nearly square */
     int angles;           /* direction samples per axis (default 16) */
-    vxt_param param;      /* default VXT_PARAM_HEMIOCT */
+    vxt_param param;      /* default VXT_PARAM_PAIRS */
     vxt_layout layout;    /* default VXT_LAYOUT_NODES */
     vxt_sample_type type; /* default VXT_SAMPLE_F32 */
     int threads;          /* 0 = all online cores */
@@ -318,7 +319,7 @@ typedef struct vxt_bake_options {
     /* Levels of detail, finest included: 0 = as many as halve down to 3 direction
      * samples or 2 cells (at most 16), 1 = the finest only. */
     int levels;
-    vxt_interp interp; /* recorded in the file; readers interpolate that way */
+    vxt_interp interp; /* default VXT_INTERP_CUBIC; recorded in the file, readers interpolate that way */
     /* Non-zero (needs max_error > 0): ignore cells and angles and choose the
      * grid and direction count whose written file meets p99 of the error metric
      * <= max_error on held-out random lines through the box, with the smallest
@@ -468,6 +469,12 @@ VXT_API vxt_result vxt_write_memory(const vxt_texture *t, void **data, size_t *s
 VXT_API vxt_result vxt_write_file(const vxt_texture *t, const char *path, vxt_diag *diag);
 
 /* ---- information ---------------------------------------------------------------- */
+/* Structs the library writes into (vxt_info, vxt_level_info, vxt_part_info,
+ * vxt_export_layout, vxt_io_stats, vxt_chunk_info, vxt_hit, vxt_stream_status)
+ * begin with struct_size, which the caller sets (`vxt_info i = {.struct_size = sizeof i};`):
+ * the library writes no byte at or past it, so a program built against an
+ * older header keeps its memory; 0 reads as the 1.0 size.  vxt_face_info and
+ * vxt_diag are frozen: they will not change. */
 typedef struct vxt_face_info {
     double S[3], Up[3], N[3]; /* orthonormal frame, N into the box, S = Up x N */
     double origin[3];         /* face corner where (u, v) = (0, 0) */
@@ -477,6 +484,7 @@ typedef struct vxt_face_info {
 } vxt_face_info;
 
 typedef struct vxt_info {
+    size_t struct_size;              /* the caller sets it: sizeof(vxt_info) (library.md "Getters") */
     int level_count;                 /* levels of detail, 0 the finest */
     int lines_once;                  /* each line stored at one end (vxt_bake_options.lines_once) */
     int oblique_exits;               /* per-face: oblique exits read at the exit end (set_oblique_exits) */
@@ -512,10 +520,11 @@ typedef struct vxt_info {
     double light_color[3], albedo[3], phase_g; /* what they were baked for (radiance only) */
 } vxt_info;
 
-/* Describe a texture. */
-VXT_API void vxt_texture_info(const vxt_texture *t, vxt_info *info);
+/* Describe a texture (zeros and VXT_ERR_INVALID_ARG for a NULL one). */
+VXT_API vxt_result vxt_texture_info(const vxt_texture *t, vxt_info *info);
 
 typedef struct vxt_level_info {
+    size_t struct_size; /* sizeof(vxt_level_info) */
     uint32_t angles[2];
     uint32_t grid[6][2];           /* spatial samples J x K of each face at this level */
     uint64_t value_count;          /* samples of the level */
@@ -524,8 +533,8 @@ typedef struct vxt_level_info {
     uint64_t values_per_sample[6]; /* as vxt_info.values_per_sample, at this level */
 } vxt_level_info;
 
-/* Describe level `level` (0 finest); returns 0 if out of range. */
-VXT_API int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out);
+/* Describe level `level` (0 finest); VXT_ERR_INVALID_ARG, nothing written, if out of range. */
+VXT_API vxt_result vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out);
 
 /* ---- bakes in parts (README "Bakes past one machine") --------------------------- */
 /* A share of a bake, baked on its own (another process, another machine) and
@@ -535,6 +544,7 @@ VXT_API int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *o
  * (auto_resolution 0); threads and progress apply to the part's bake. */
 typedef struct vxt_part vxt_part;
 typedef struct vxt_part_info {
+    size_t struct_size;            /* sizeof(vxt_part_info) */
     uint32_t index, count;         /* part `index` of `count` */
     uint64_t fingerprint;          /* of the source, box and options: equal in parts of one bake */
     uint64_t cell_begin, cell_end; /* its level-0 spatial samples */
@@ -550,8 +560,8 @@ VXT_API vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *
  * a bake must carry the same. */
 VXT_API vxt_result vxt_part_set_meta(vxt_part *p, const char *key, const char *value);
 VXT_API vxt_result vxt_part_set_transform(vxt_part *p, const double m[12]);
-/* Describe a part. */
-VXT_API void vxt_part_get_info(const vxt_part *p, vxt_part_info *out);
+/* Describe a part (zeros and VXT_ERR_INVALID_ARG for a NULL one). */
+VXT_API vxt_result vxt_part_get_info(const vxt_part *p, vxt_part_info *out);
 /* Write a part file (.vxtp, format-spec section 12) atomically; read one back,
  * checking every field and checksum. */
 VXT_API vxt_result vxt_part_write_file(const vxt_part *p, const char *path, vxt_diag *diag);
@@ -566,7 +576,7 @@ VXT_API vxt_result vxt_part_read_memory(const void *data, size_t size, const vxt
 VXT_API vxt_result vxt_merge_parts(const vxt_part *const *parts, size_t n, vxt_texture **out, vxt_diag *diag);
 VXT_API void vxt_part_free(vxt_part *p);
 
-/* ---- GPU export (README "GPU export"; shaders/vxt.glsl samples it) --------------- */
+/* ---- GPU export (docs/gpu.md; shaders/vxt.glsl samples it) ---------------------- */
 /* A level's tables as the layers of one 2D texture array of one channel (tau),
  * width x height texels a layer, rows y and columns x in the tables' own node
  * order: a face-pair texture has 15 layers, one per pair f < g in the order
@@ -576,6 +586,7 @@ VXT_API void vxt_part_free(vxt_part *p);
  * Texels past a smaller table's rows or columns are 0. */
 #define VXT_EXPORT_MAX_LAYERS 15
 typedef struct vxt_export_layout {
+    size_t struct_size; /* sizeof(vxt_export_layout) */
     int level;
     vxt_param param;
     vxt_interp interp;
@@ -604,14 +615,16 @@ VXT_API vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample
                                      size_t size, vxt_diag *diag);
 
 typedef struct vxt_io_stats {
+    size_t struct_size;      /* sizeof(vxt_io_stats) */
     uint64_t bytes_read;     /* read from the source since open, header and index included */
     uint64_t chunks_fetched; /* chunk reads (a lazy texture re-reads an evicted chunk) */
     uint64_t evictions;      /* lazy: chunks dropped to stay within cache_bytes */
     uint64_t cached_bytes;   /* lazy: decoded bytes held now */
 } vxt_io_stats;
 
-/* What opening and querying a texture has read so far. */
-VXT_API void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out);
+/* What opening and querying a texture has read so far (zeros and
+ * VXT_ERR_INVALID_ARG for a NULL texture). */
+VXT_API vxt_result vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out);
 /* VXT_OK, or the first error a lazy fetch met (queries that needed the chunk
  * returned NaN); the message goes to diag. */
 VXT_API vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag);
@@ -632,6 +645,7 @@ typedef enum vxt_chunk_filter {
 } vxt_chunk_filter;
 
 typedef struct vxt_chunk_info {
+    size_t struct_size;                   /* sizeof(vxt_chunk_info) */
     uint32_t level, face, j0, k0, nj, nk; /* which tile of which face: spatial samples j0.., k0.. */
     uint32_t codec, filter;               /* vxt_codec, vxt_chunk_filter */
     uint64_t offset, stored_size, raw_size;
@@ -644,8 +658,8 @@ VXT_API size_t vxt_texture_chunk_count(const vxt_texture *t);
  * VXT_OK for a texture opened whole or streamed (its chunks are checked as they
  * are read).  How `vxt verify` names each damaged chunk. */
 VXT_API vxt_result vxt_texture_check_chunk(const vxt_texture *t, size_t i, vxt_diag *diag);
-/* The i-th chunk in file order; returns 0 if i is out of range. */
-VXT_API int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
+/* The i-th chunk in file order; VXT_ERR_INVALID_ARG, nothing written, if i is out of range. */
+VXT_API vxt_result vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out);
 /* Stored sample of face `face`, cell (j, k), direction sample (a, b), as decoded
  * (level 0; NaN while its chunk has not arrived).  Face-pair tables: `a` is the
  * index in the spatial sample's run (format-spec 4.4) and b is 0. */
@@ -689,6 +703,7 @@ enum {
 };
 
 typedef struct vxt_hit {
+    size_t struct_size;   /* sizeof(vxt_hit); 0 reads as the 1.0 size (library.md "Getters") */
     double tau;           /* optical depth along the ray inside the box */
     double transmittance; /* exp(-tau) */
     double t_in, t_out;   /* ray parameters (world) of box entry and exit; segments: of a + s (b - a) */
@@ -789,6 +804,7 @@ VXT_API void vxt_random_view_ray(uint64_t *state, const double lo[3], const doub
 typedef struct vxt_stream vxt_stream;
 
 typedef struct vxt_stream_status {
+    size_t struct_size;              /* sizeof(vxt_stream_status) */
     uint64_t bytes_fed;              /* bytes accepted so far */
     uint64_t file_size;              /* from the header; 0 until it has arrived */
     size_t chunks_done, chunk_count; /* in file order: the tables', then any depth profiles' */
@@ -809,8 +825,8 @@ VXT_API const vxt_texture *vxt_stream_texture(const vxt_stream *s);
 /* Take ownership of the texture (complete or not; free it with vxt_texture_free);
  * the stream accepts no more bytes. */
 VXT_API vxt_texture *vxt_stream_take(vxt_stream *s);
-/* Progress of a stream. */
-VXT_API void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st);
+/* Progress of a stream (zeros and VXT_ERR_INVALID_ARG for a NULL one). */
+VXT_API vxt_result vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st);
 /* Free a stream and, unless taken, its texture; NULL is allowed. */
 VXT_API void vxt_stream_free(vxt_stream *s);
 /* The former name of vxt_stream_free, kept for programs written against 0.1. */

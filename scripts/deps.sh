@@ -10,10 +10,13 @@ need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-de
 # OpenEXR's exrheader and OpenImageIO's oiiotool read the exports back; Slurm and
 # munge run the farm test (bakes in parts on a real scheduler); OpenVDB's vdb_render and
 # OpenImageIO's Python module check lit renders against OpenVDB's own renderer; NanoVDB's
-# headers build the peer benchmark's march (bench/peer.c)
+# headers build the peer benchmark's march (bench/peer.c); Python's headers, NumPy,
+# pytest and matplotlib build and test the Python module and its README example;
+# abigail-tools' abidiff checks the shared library's ABI against its baseline
 [ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps
   python3-openvdb libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri openexr openimageio-tools
-  slurmctld slurmd slurm-client munge libopenvdb-tools python3-openimageio libnanovdb-dev)
+  slurmctld slurmd slurm-client munge libopenvdb-tools python3-openimageio libnanovdb-dev
+  python3-numpy python3-pytest python3-dev python3-matplotlib abigail-tools)
 missing=()
 for p in "${need[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

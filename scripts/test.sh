@@ -30,7 +30,7 @@ phase "dependencies (scripts/deps.sh)"
 quiet deps.log bash "$here/scripts/deps.sh"
 
 phase "build (-Wall -Wextra -Werror) and test"
-quiet configure.log cmake -S "$here" -B "$here/build-ci" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVXT_WERROR=ON
+quiet configure.log cmake -S "$here" -B "$here/build-ci" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVXT_WERROR=ON -DVXT_PYTHON=ON
 quiet build.log cmake --build "$here/build-ci" -j "$jobs"
 ctest --test-dir "$here/build-ci" --output-on-failure --timeout 900 -j "$jobs"
 

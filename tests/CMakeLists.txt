@@ -24,6 +24,25 @@ foreach(t ${VXT_TESTS})
     add_test(NAME ${t} COMMAND ${t})
   endif()
 endforeach()
+# a program built against the frozen 1.0 header, run with the shared library
+# as it is now (tests/abi/consumer.c); the exported symbols and the layouts
+# against the stored baseline (tests/abi_check.sh, abidiff)
+add_executable(abi_consumer abi/consumer.c)
+target_compile_options(abi_consumer PRIVATE ${VXT_WARNINGS})
+target_include_directories(abi_consumer BEFORE PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi/include)
+target_link_libraries(abi_consumer PRIVATE vxt_shared m)
+add_test(NAME abi_consumer COMMAND abi_consumer)
+if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND NOT VXT_COVERAGE)
+  add_test(NAME abi_check COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi_check.sh $<TARGET_FILE:vxt_shared>
+    ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/abi-work)
+endif()
+# the Python module's pytest suite, against the tool on the same files and rays
+if(VXT_HAVE_PYTHON AND VXT_BUILD_TOOL)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VXT_TOOL=$<TARGET_FILE:vxt_tool>;VXT_SOURCE_DIR=${PROJECT_SOURCE_DIR};VXT_WORK=${CMAKE_CURRENT_BINARY_DIR}/python-work")
+endif()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
 add_executable(make_vectors make_vectors.c)
 target_compile_options(make_vectors PRIVATE ${VXT_WARNINGS})
@@ -113,6 +132,8 @@ add_test(NAME fuzz_replay_stream COMMAND fuzz_replay_stream ${PROJECT_SOURCE_DIR
 find_program(VXT_PYTHON3 python3)
 if(VXT_PYTHON3)
   add_test(NAME call_cycles COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/call_cycles.py ${PROJECT_BINARY_DIR})
+  # docs/library.md's function table names every function of the header
+  add_test(NAME api_table COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/api_table.py ${PROJECT_SOURCE_DIR})
   # docs/source.md names every file of src/ and tools/
   add_test(NAME source_map COMMAND ${VXT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/source_map.py ${PROJECT_SOURCE_DIR})
   if(VXT_BUILD_TOOL) # every flag a verb parses in its --help and docs/tool.md, and no other

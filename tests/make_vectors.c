@@ -61,7 +61,7 @@ static void write_samples(FILE *f, const vxt_texture *t, const vxt_info *in) {
                         fprintf(f, "sample %d %u %u %u %u %.9g\n", fc, j, k, a, b,
                                 (double)vxt_sample(t, fc, j, k, a, b));
     for (int l = 1; l < in->level_count; l++) {
-        vxt_level_info li;
+        vxt_level_info li = {.struct_size = sizeof li};
         vxt_texture_level(t, l, &li);
         for (int fc = 0; fc < 6; fc++)
             for (uint32_t k = 0; k < li.grid[fc][1]; k++)
@@ -148,7 +148,7 @@ static void write_radiance(FILE *f, const vxt_texture *t, const vxt_info *in) {
     for (int i = 0; i < 40; i++) {
         double o[3], d[3];
         vxt_random_view_ray(&rng, in->box_min, in->box_max, o, d);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         vxt_trace(t, o, d, &h);
         if (!(h.flags & VXT_HIT_RADIANCE)) continue;
         fprintf(f, "lit %.17g %.17g %.17g %.17g %.17g %.17g %.9g %.9g %.9g\n", o[0], o[1], o[2], d[0], d[1],
@@ -183,7 +183,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
         perror(path);
         exit(1);
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     uint64_t rng = 2024;
     write_header(f, t, &in, name, what);

@@ -135,7 +135,7 @@ static void test_meets_target(void) {
     vxt_diag d;
     int cells = atoi(vxt_texture_meta(t, "vxt:bake.cells")),
         angles = atoi(vxt_texture_meta(t, "vxt:bake.angles"));
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     size_t bytes = 0;
     double p = written_p99(t, s, 0, &bytes);
@@ -190,7 +190,7 @@ static void test_profiles_cover_segments(void) {
         vxt_scene_free(s);
         return;
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     const char *seg = vxt_texture_meta(t, "vxt:auto.segments");
     size_t bytes = 0;

@@ -32,7 +32,7 @@ static double expected_sample(const vxt_scene *s, const vxt_info *in, int f, uin
 static void test_samples_exact(vxt_param p, vxt_layout layout) {
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = test_bake_layout(s, 6, 9, p, VXT_SAMPLE_F32, 2, layout);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     uint32_t g = layout == VXT_LAYOUT_NODES ? 7 : 6; /* 6 cells: 7 nodes or 6 centres */
     CHECK(in.angles[0] == 9 && in.faces[0].grid[0] == g && in.value_count == 6ull * g * g * 81);
@@ -125,7 +125,7 @@ static void test_tangent_not_zero(void) {
     vxt_scene_add_sphere(s, c, 10, 0.25);
     for (int pi = 0; pi < 2; pi++) {
         vxt_texture *t = test_bake(s, 4, 5, (vxt_param)pi, VXT_SAMPLE_F32, 1);
-        vxt_info in;
+        vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(t, &in);
         /* face 4 (z = 0): S = +x, Up = +y, 4 x 2 cells of 0.5: 5 x 3 nodes */
         CHECK(in.faces[4].grid[0] == 5 && in.faces[4].grid[1] == 3);
@@ -170,7 +170,7 @@ static void test_callback_source(void) {
     CHECK_NEAR(vxt_sample(t, 0, 1, 2, 2, 2), 1.0, 1e-9);
     /* through a trace: a diagonal line across the whole box */
     double org[3] = {-2, -2, -2}, dir[3] = {1, 1, 1};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     vxt_trace(t, org, dir, &h);
     CHECK(h.face >= 0 && (h.flags & VXT_HIT_MISS) == 0);
     CHECK(h.tau > 0.5 && h.tau <= 0.5 * 2 * sqrt(3) + 1e-6);

@@ -25,8 +25,8 @@ static coded write_with(vxt_texture *t, int only) {
     c.chunks = vxt_texture_chunk_count(r);
     c.size = calloc(c.chunks, sizeof *c.size);
     for (size_t i = 0; i < c.chunks; i++) {
-        vxt_chunk_info ci;
-        CHECK(vxt_texture_chunk(r, i, &ci));
+        vxt_chunk_info ci = {.struct_size = sizeof ci};
+        CHECK(vxt_texture_chunk(r, i, &ci) == VXT_OK);
         c.size[i] = (size_t)ci.stored_size;
     }
     vxt_texture_free(r);
@@ -40,7 +40,7 @@ static int same_values(const vxt_texture *flat, const coded *a, const coded *b, 
     CHECK_RC(vxt_open_memory(a->mem, a->n, NULL, &ra, NULL), VXT_OK);
     CHECK_RC(vxt_open_memory(b->mem, b->n, NULL, &rb, NULL), VXT_OK);
     if (!ra || !rb) return 0;
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(flat, &in);
     int same = 1;
     for (int f = 0; f < 6; f++)

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 static int same_samples(const vxt_texture *a, const vxt_texture *b) {
-    vxt_info ia, ib;
+    vxt_info ia = {.struct_size = sizeof ia}, ib = {.struct_size = sizeof ib};
     vxt_texture_info(a, &ia);
     vxt_texture_info(b, &ib);
     if (ia.value_count != ib.value_count || ia.angles[0] != ib.angles[0]) return 0;
@@ -66,7 +66,7 @@ static void test_round_trip(vxt_param p, vxt_sample_type ty) {
         const char *k0, *v0;
         vxt_texture_meta_at(m, 0, &k0, &v0);
         CHECK(!strcmp(k0, "a") && !strcmp(v0, "first")); /* sorted */
-        vxt_info in;
+        vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(m, &in);
         CHECK(in.param == p && in.type == ty && in.format_major == 1 && in.tile_cells == 4);
         /* the chunk index as read: canonical order, contiguous, covering every sample */
@@ -74,8 +74,8 @@ static void test_round_trip(vxt_param p, vxt_sample_type ty) {
         uint64_t covered = 0, next = 0;
         int ordered = nc > 6;
         for (size_t i = 0; i < nc; i++) {
-            vxt_chunk_info ci;
-            CHECK(vxt_texture_chunk(m, i, &ci));
+            vxt_chunk_info ci = {.struct_size = sizeof ci};
+            CHECK(vxt_texture_chunk(m, i, &ci) == VXT_OK);
             if (i && ci.offset != next) ordered = 0;
             next = ci.offset + 32 + ci.stored_size;
             covered += (uint64_t)ci.nj * ci.nk;
@@ -84,14 +84,14 @@ static void test_round_trip(vxt_param p, vxt_sample_type ty) {
         uint64_t samples = 0;
         CHECK(in.level_count >= 2); /* the default pyramid */
         for (int l = 0; l < in.level_count; l++) {
-            vxt_level_info li;
-            CHECK(vxt_texture_level(m, l, &li));
+            vxt_level_info li = {.struct_size = sizeof li};
+            CHECK(vxt_texture_level(m, l, &li) == VXT_OK);
             for (int fc = 0; fc < 6; fc++)
                 samples += (uint64_t)li.grid[fc][0] * li.grid[fc][1];
         }
         CHECK(ordered && covered == samples && next == n);
-        vxt_chunk_info none;
-        CHECK(!vxt_texture_chunk(m, nc, &none));
+        vxt_chunk_info none = {.struct_size = sizeof none};
+        CHECK(vxt_texture_chunk(m, nc, &none) == VXT_ERR_INVALID_ARG);
         CHECK(vxt_texture_chunk_count(t) == 0); /* baked, not read */
         /* lookups at stored sample points give the stored value exactly */
         int exact = 1, checked = 0;
@@ -166,7 +166,7 @@ static void test_transform(void) {
     vxt_write_memory(t, &mem, &n, NULL);
     vxt_texture *r = NULL;
     CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(r, &in);
     CHECK(in.has_transform == 1);
     /* the object-space ray o + t d appears in the world as M o + t M d */
@@ -285,7 +285,7 @@ static void test_paper_size_example(void) {
     /* check the library's own accounting on a small box of the same shape */
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = test_bake_layout(s, 10, 7, VXT_PARAM_PAPER, VXT_SAMPLE_F32, 2, VXT_LAYOUT_CENTRES);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.value_count == 6ull * 10 * 10 * stored);
     double d[3];
@@ -315,15 +315,16 @@ static void test_null_handles(void) {
     const char *k = "x", *v = "y";
     vxt_texture_meta_at(NULL, 0, &k, &v);
     CHECK(k == NULL && v == NULL);
-    vxt_info info;
+    vxt_info info = {.struct_size = sizeof info};
     memset(&info, 0xff, sizeof info);
-    vxt_texture_info(NULL, &info);
+    info.struct_size = sizeof info;
+    CHECK(vxt_texture_info(NULL, &info) == VXT_ERR_INVALID_ARG);
     CHECK(info.level_count == 0 && info.value_count == 0);
-    vxt_level_info li;
-    CHECK(vxt_texture_level(NULL, 0, &li) == 0);
+    vxt_level_info li = {.struct_size = sizeof li};
+    CHECK(vxt_texture_level(NULL, 0, &li) == VXT_ERR_INVALID_ARG);
     CHECK(vxt_texture_chunk_count(NULL) == 0);
-    vxt_chunk_info ci;
-    CHECK(vxt_texture_chunk(NULL, 0, &ci) == 0);
+    vxt_chunk_info ci = {.struct_size = sizeof ci};
+    CHECK(vxt_texture_chunk(NULL, 0, &ci) == VXT_ERR_INVALID_ARG);
     vxt_scene_box(NULL, lo, hi);
     CHECK(lo[0] == 0 && hi[2] == 0);
     uint32_t dims[3] = {7, 7, 7};
@@ -332,7 +333,7 @@ static void test_null_handles(void) {
     CHECK(vxt_volume_bounds(NULL, lo, hi) == 0);
     CHECK(vxt_volume_max_density(NULL) == 0);
     CHECK(vxt_stream_texture(NULL) == NULL && vxt_stream_take(NULL) == NULL);
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(NULL, &io);
     CHECK(io.bytes_read == 0);
     CHECK_RC(vxt_texture_status(NULL, NULL), VXT_ERR_INVALID_ARG);
@@ -360,7 +361,7 @@ static void test_version(void) {
     CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
     vxt_texture *r = NULL;
     CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(r, &in);
     CHECK(in.format_major == fma && in.format_minor == fmi);
     vxt_texture_free(r);

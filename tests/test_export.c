@@ -43,7 +43,7 @@ static float texel(const float *px, const vxt_export_layout *L, uint32_t p, uint
 }
 
 static void check_pairs_level(const vxt_texture *t, int level) {
-    vxt_export_layout L;
+    vxt_export_layout L = {.struct_size = sizeof L};
     float *px = export_f32(t, level, &L);
     CHECK(L.layers == 15 && L.param == VXT_PARAM_PAIRS && L.level == level);
     uint32_t wmax = 0, hmax = 0;
@@ -75,10 +75,10 @@ static void check_pairs_level(const vxt_texture *t, int level) {
 
 static void export_pairs(void) {
     vxt_texture *t = bake(VXT_PARAM_PAIRS, 8, 0, 0);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.level_count >= 2);
-    vxt_export_layout L;
+    vxt_export_layout L = {.struct_size = sizeof L};
     CHECK_RC(vxt_export_layout_of(t, 0, &L, NULL), VXT_OK);
     CHECK(L.grid[0][0] != L.grid[2][0]); /* the oblong box: faces of different grids */
     for (int l = 0; l < in.level_count; l++)
@@ -89,7 +89,7 @@ static void export_pairs(void) {
 static void export_face(void) {
     vxt_texture *t = bake(VXT_PARAM_HEMIOCT, 4, 5, 2);
     for (int l = 0; l < 2; l++) {
-        vxt_export_layout L;
+        vxt_export_layout L = {.struct_size = sizeof L};
         float *px = export_f32(t, l, &L);
         CHECK(L.layers == 6 && L.width == L.angles[0] * L.angles[1]);
         long wrong = 0;
@@ -119,7 +119,7 @@ static float half_to_float(uint16_t h) {
  * the last place (2^-11 relative) and no farther than the other neighbour. */
 static void export_half(void) {
     vxt_texture *t = bake(VXT_PARAM_PAIRS, 6, 0, 1);
-    vxt_export_layout L;
+    vxt_export_layout L = {.struct_size = sizeof L};
     float *px = export_f32(t, 0, &L);
     size_t n = (size_t)L.width * L.height * L.layers;
     CHECK(vxt_export_size(&L, VXT_SAMPLE_F16) == 2 * n);
@@ -142,7 +142,7 @@ static void export_half(void) {
 
 static void export_errors(void) {
     vxt_texture *t = bake(VXT_PARAM_PAIRS, 4, 0, 1);
-    vxt_export_layout L;
+    vxt_export_layout L = {.struct_size = sizeof L};
     vxt_diag d;
     float buf[16];
     CHECK_RC(vxt_export_layout_of(NULL, 0, &L, &d), VXT_ERR_INVALID_ARG);
@@ -164,7 +164,7 @@ static void export_lazy_and_stream(void) {
     void *data = NULL;
     size_t size = 0;
     CHECK_RC(vxt_write_memory(t, &data, &size, NULL), VXT_OK);
-    vxt_export_layout L;
+    vxt_export_layout L = {.struct_size = sizeof L};
     float *a = export_f32(t, 1, &L);
     vxt_open_options oo;
     vxt_open_options_init(&oo);
@@ -172,7 +172,7 @@ static void export_lazy_and_stream(void) {
     vxt_texture *lz = NULL;
     CHECK_RC(vxt_open_memory(data, size, &oo, &lz, NULL), VXT_OK);
     if (lz) {
-        vxt_export_layout L2;
+        vxt_export_layout L2 = {.struct_size = sizeof L2};
         float *b = export_f32(lz, 1, &L2);
         CHECK(memcmp(a, b, vxt_export_size(&L, VXT_SAMPLE_F32)) == 0);
         free(b);
@@ -184,7 +184,7 @@ static void export_lazy_and_stream(void) {
     const vxt_texture *st = vxt_stream_texture(s);
     CHECK(st != NULL);
     if (st) {
-        vxt_export_layout L0;
+        vxt_export_layout L0 = {.struct_size = sizeof L0};
         CHECK_RC(vxt_export_layout_of(st, 0, &L0, NULL), VXT_OK);
         size_t n = vxt_export_size(&L0, VXT_SAMPLE_F32);
         float *c = malloc(n);

@@ -265,7 +265,7 @@ static int run_case(const gpu_case *C) {
         size_t bytes = 0;
         CHECK(gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
         CHECK(gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
-        vxt_info in;
+        vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(t, &in);
         rays R = {0, 0, NULL, NULL};
         object_rays(&R, in.box_min, in.box_max);

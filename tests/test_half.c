@@ -45,13 +45,13 @@ static int is_binary16(double v) {
 
 static void test_values(const vxt_scene *s) {
     vxt_texture *t = bake_pairs(s, 8, 0, 0), *h = reopen(t, 1);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(h, &in);
     CHECK(in.half_tables == 1);
     uint64_t n = 0, flushed = 0, bad = 0, far = 0;
     for (int l = 0; l < in.level_count; l++) {
-        vxt_level_info li;
-        CHECK(vxt_texture_level(t, l, &li));
+        vxt_level_info li = {.struct_size = sizeof li};
+        CHECK(vxt_texture_level(t, l, &li) == VXT_OK);
         for (int f = 0; f < VXT_FACES; f++)
             for (uint32_t k = 0; k < li.grid[f][1]; k++)
                 for (uint32_t j = 0; j < li.grid[f][0]; j++)
@@ -79,7 +79,7 @@ static void test_values(const vxt_scene *s) {
 /* Largest |tau_h - tau_f| over n random lines in units of what rounding one
  * value of tau_f may move it (2^-11 tau_f + 2^-14, the flush), and how many differ. */
 static double compare(const vxt_texture *tf, const vxt_texture *th, int n, double width, size_t *differ) {
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(tf, &in);
     uint64_t rng = 77;
     double worst = 0;
@@ -98,7 +98,7 @@ static double compare(const vxt_texture *tf, const vxt_texture *th, int n, doubl
 
 /* Single calls against one sorted batch on the same lines: bit for bit. */
 static size_t batch_mismatches(const vxt_texture *t, int n, double *tau_single) {
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     double *o = malloc(sizeof(double) * 3 * n), *d = malloc(sizeof(double) * 3 * n),
            *tau = malloc(sizeof(double) * n);
@@ -210,7 +210,7 @@ static void test_threads(void) {
     vxt_texture_free(tf);
     CHECK_RC(vxt_texture_hold_half(th, NULL), VXT_OK);
     enum { N = 4096, T = 4 };
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(th, &in);
     double *o = malloc(sizeof(double) * 3 * N), *d = malloc(sizeof(double) * 3 * N);
     double *want = malloc(sizeof(double) * N), *got = malloc(sizeof(double) * N * T);
@@ -247,7 +247,7 @@ static void test_refusals(const vxt_scene *s) {
     CHECK_RC(vxt_texture_hold_half(pf, &d), VXT_ERR_UNSUPPORTED);
     CHECK(strstr(d.message, "face-pair") != NULL);
     vxt_texture *po = reopen(pf, 1); /* the open option leaves per-face files float32 */
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(po, &in);
     CHECK(in.half_tables == 0 && vxt_trace(po, (double[3]){-1, 0.5, 0.5}, (double[3]){1, 0, 0}, NULL) > 0);
     vxt_texture *t = bake_pairs(s, 6, 0, 0), *lz = NULL;

@@ -29,7 +29,7 @@ static vxt_scene *blob_scene(void) {
 
 /* Lookup at a spatial sample of face f with fractional direction coordinates. */
 static double at(const vxt_texture *t, int f, uint32_t j, uint32_t k, double fa, double fb) {
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     double uv[2], d[3];
     vxt_sample_position(t, f, j, k, uv);
@@ -40,7 +40,7 @@ static double at(const vxt_texture *t, int f, uint32_t j, uint32_t k, double fa,
 static void test_reproduces_samples(void) {
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = bake(s, 6, 9, VXT_INTERP_CUBIC, 0);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.interp == VXT_INTERP_CUBIC);
     double worst = 0;
@@ -64,7 +64,7 @@ static void test_reproduces_samples(void) {
 static void test_continuity(void) {
     vxt_scene *s = blob_scene();
     vxt_texture *t = bake(s, 4, 9, VXT_INTERP_CUBIC, 0);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     const double h = 1e-3;
     double jump[2] = {0, 0}, kink[2] = {0, 0}, scale = 0;
@@ -180,7 +180,7 @@ static void test_file_and_readers(void) {
     CHECK_RC(vxt_stream_finish(st, &d), VXT_OK);
     const vxt_texture *streamed = vxt_stream_texture(st);
     if (whole && lazy && streamed) {
-        vxt_info in;
+        vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(whole, &in);
         CHECK(in.interp == VXT_INTERP_CUBIC);
         double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};

@@ -27,7 +27,7 @@ static size_t count_read(void *user, uint64_t off, void *dst, size_t size) {
 /* Chunk index by offset, or -1. */
 static long chunk_at(const vxt_texture *t, uint64_t off) {
     for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
-        vxt_chunk_info c;
+        vxt_chunk_info c = {.struct_size = sizeof c};
         vxt_texture_chunk(t, i, &c);
         if (c.offset == off) return (long)i;
     }
@@ -52,7 +52,7 @@ typedef struct job {
 
 static void *trace_many(void *arg) {
     job *j = arg;
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(j->eager, &in);
     uint64_t rng = j->seed;
     for (int i = 0; i < 3000; i++) {
@@ -85,12 +85,12 @@ static void fixture_make(fixture *F) {
     CHECK_RC(vxt_write_memory(F->baked, &F->buf, &F->n, NULL), VXT_OK);
     F->eager = NULL;
     CHECK_RC(vxt_open_memory(F->buf, F->n, NULL, &F->eager, NULL), VXT_OK);
-    vxt_chunk_info c0;
+    vxt_chunk_info c0 = {.struct_size = sizeof c0};
     vxt_texture_chunk(F->eager, 0, &c0);
     F->open_bytes = c0.offset; /* header, blocks and index */
     F->face4_bytes = F->face4_chunks = 0;
     for (size_t i = 0; i < vxt_texture_chunk_count(F->eager); i++) {
-        vxt_chunk_info c;
+        vxt_chunk_info c = {.struct_size = sizeof c};
         vxt_texture_chunk(F->eager, i, &c);
         if (c.level == 0 && c.face == 4) {
             F->face4_bytes += 32 + c.stored_size;
@@ -113,8 +113,9 @@ static int stray_reads(const fixture *F, const counting *cnt, size_t from, uint3
     int stray = 0;
     for (size_t i = from; i < cnt->reads; i++) {
         long ci = chunk_at(F->eager, cnt->off[i]);
-        vxt_chunk_info c;
-        if (ci < 0 || !vxt_texture_chunk(F->eager, (size_t)ci, &c) || c.level != level || c.face != 4)
+        vxt_chunk_info c = {.struct_size = sizeof c};
+        if (ci < 0 || vxt_texture_chunk(F->eager, (size_t)ci, &c) != VXT_OK || c.level != level ||
+            c.face != 4)
             stray++;
     }
     return stray;
@@ -135,14 +136,14 @@ static void test_one_face(fixture *F) {
     for (int i = 0; i < 2000; i++) {
         double o[3], d[3];
         face4_ray(&rng, o, d);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double a = vxt_trace(lazy, o, d, &h), b = vxt_trace(F->eager, o, d, NULL);
         if (a != b || h.face != 4 || h.level != 0) mism++;
     }
     CHECK(mism == 0);
     CHECK(stray_reads(F, &cnt, after_open, 0) == 0);
     CHECK(cnt.bytes <= F->open_bytes + F->face4_bytes && cnt.bytes > F->open_bytes);
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.bytes_read == cnt.bytes && io.chunks_fetched == cnt.reads - after_open && io.evictions == 0);
     printf("one face, level 0: read %llu of %zu bytes (header + index %llu, %llu of %llu face-4 chunks)\n",
@@ -154,7 +155,7 @@ static void test_one_face(fixture *F) {
     for (int i = 0; i < 2000; i++) {
         double o[3], d[3];
         face4_ray(&rng, o, d);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         if (vxt_trace_level(lazy, o, d, 2, &h) != vxt_trace_level(F->eager, o, d, 2, NULL) || h.level != 2)
             mism++;
     }
@@ -179,7 +180,7 @@ static void test_small_cache(fixture *F) {
     job j1 = {lazy, F->eager, 11, 0};
     trace_many(&j1);
     CHECK(j1.mismatches == 0);
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.evictions > 0 && io.cached_bytes <= 2 * tile);
     printf("2-tile cache: %llu chunk reads, %llu evictions, %llu bytes cached\n",
@@ -203,7 +204,7 @@ static void test_threads(fixture *F) {
         pthread_join(th[i], NULL);
         CHECK(jobs[i].mismatches == 0);
     }
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.evictions > 0);
     vxt_texture_free(lazy);
@@ -216,7 +217,7 @@ static void test_damaged_chunk(fixture *F) {
     memcpy(bad, F->buf, F->n);
     size_t victim = 0;
     for (size_t i = 0; i < vxt_texture_chunk_count(F->eager); i++) {
-        vxt_chunk_info c;
+        vxt_chunk_info c = {.struct_size = sizeof c};
         vxt_texture_chunk(F->eager, i, &c);
         if (c.level == 0 && c.face == 4 && c.j0 == 4 && c.k0 == 4) {
             victim = i;
@@ -226,7 +227,7 @@ static void test_damaged_chunk(fixture *F) {
     vxt_texture *lazy = NULL;
     CHECK_RC(vxt_open_memory(bad, F->n, &F->oo, &lazy, NULL), VXT_OK);
     double o[3] = {0.375, 0.375, -0.5}, d[3] = {0, 0, 1};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double tau = vxt_trace(lazy, o, d, &h);
     CHECK(isfinite(tau) && tau >= 0 && (h.flags & VXT_HIT_COARSER) && h.level >= 1);
     vxt_diag dg;
@@ -253,7 +254,7 @@ static void test_mapped_file(fixture *F) {
         if (vxt_trace(lazy, o, d, NULL) != vxt_trace(F->eager, o, d, NULL)) mism++;
     }
     CHECK(mism == 0);
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.bytes_read > F->open_bytes && io.bytes_read <= F->open_bytes + F->face4_bytes);
     vxt_texture_free(lazy);

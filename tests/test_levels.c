@@ -5,7 +5,7 @@
 
 /* Every sample of level l against -log of the tent-weighted mean transmittance of level l-1. */
 static double prefilter_error(const vxt_texture *t, int l, int centres, uint64_t *rng, int samples) {
-    vxt_level_info P, L;
+    vxt_level_info P = {.struct_size = sizeof P}, L = {.struct_size = sizeof L};
     vxt_texture_level(t, l - 1, &P);
     vxt_texture_level(t, l, &L);
     double worst = 0;
@@ -86,21 +86,22 @@ static double view_rms(const vxt_texture *t, const vxt_scene *s, double dist, in
 static void test_pyramid(const vxt_texture *t) {
     uint64_t rng = 7;
     /* the halving rule and the default count */
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.level_count == 5);
     uint32_t want_n[5] = {33, 17, 9, 5, 3};
     uint64_t total = 0;
     for (int l = 0; l < 5; l++) {
-        vxt_level_info li;
-        CHECK(vxt_texture_level(t, l, &li));
+        vxt_level_info li = {.struct_size = sizeof li};
+        CHECK(vxt_texture_level(t, l, &li) == VXT_OK);
         CHECK(li.angles[0] == want_n[l] && li.angles[1] == want_n[l]);
         CHECK(li.grid[0][0] == want_n[l] && li.grid[4][1] == want_n[l]);
         total += li.value_count;
     }
     CHECK(total == in.all_levels_value_count && in.value_count == 6ull * 33 * 33 * 33 * 33);
-    vxt_level_info none;
-    CHECK(!vxt_texture_level(t, 5, &none) && !vxt_texture_level(t, -1, &none));
+    vxt_level_info none = {.struct_size = sizeof none};
+    CHECK(vxt_texture_level(t, 5, &none) == VXT_ERR_INVALID_ARG &&
+          vxt_texture_level(t, -1, &none) == VXT_ERR_INVALID_ARG);
     /* the pyramid costs about 1/15 of the finest level */
     CHECK(in.all_levels_value_count < in.value_count * 1.08);
     for (int l = 1; l < 5; l++)
@@ -111,7 +112,8 @@ static void test_pyramid(const vxt_texture *t) {
     for (int i = 0; i < 2000; i++) {
         double o[3], d[3];
         vxt_random_line(&rng, in.box_min, in.box_max, o, d);
-        vxt_hit h0, h1, hh, hf;
+        vxt_hit h0 = {.struct_size = sizeof h0}, h1 = {.struct_size = sizeof h1},
+                hh = {.struct_size = sizeof hh}, hf = {.struct_size = sizeof hf};
         double t0 = vxt_trace(t, o, d, &h0), tl0 = vxt_trace_level(t, o, d, 0, NULL);
         double t1 = vxt_trace_level(t, o, d, 1, &h1), th = vxt_trace_level(t, o, d, 1.25, &hh);
         double t2 = vxt_trace_level(t, o, d, 2, NULL);
@@ -129,7 +131,7 @@ static void test_footprint(vxt_texture *t) {
     /* footprint selection: a cone normal to face 4, as wide as 4 level-0 steps at
      * the entry, reads level log2(4) - 1 = 1; wider reads coarser, up to the top */
     double o[3] = {0.4, 0.45, -1}, d[3] = {0, 0, 1};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     vxt_trace_footprint(t, o, d, 4.0 / 32, 0, &h);
     CHECK_NEAR(h.level, 1, 1e-9);
     CHECK(h.face == 4);
@@ -157,10 +159,10 @@ static void test_centres_layout(const vxt_scene *s) {
     /* centres layout: J halves rounding up; the prefilter uses centre positions */
     uint64_t rng = 11;
     vxt_texture *t = bake(s, 12, 9, VXT_LAYOUT_CENTRES, 3);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.level_count == 3);
-    vxt_level_info l1, l2;
+    vxt_level_info l1 = {.struct_size = sizeof l1}, l2 = {.struct_size = sizeof l2};
     vxt_texture_level(t, 1, &l1);
     vxt_texture_level(t, 2, &l2);
     CHECK(l1.grid[0][0] == 6 && l2.grid[0][0] == 3 && l1.angles[0] == 5 && l2.angles[0] == 3);
@@ -182,11 +184,11 @@ static void test_empty_medium(void) {
     double lo[3] = {0, 0, 0}, hi[3] = {1, 2, 1};
     vxt_scene_set_box(empty, lo, hi);
     vxt_texture *t = bake(empty, 8, 9, VXT_LAYOUT_NODES, 0);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     int nonzero = 0;
     for (int l = 0; l < in.level_count; l++) {
-        vxt_level_info li;
+        vxt_level_info li = {.struct_size = sizeof li};
         vxt_texture_level(t, l, &li);
         for (uint32_t a = 0; a < li.angles[0]; a++)
             nonzero += vxt_sample_at(t, l, 2, li.grid[2][0] - 1, 0, a, a) != 0;

@@ -44,7 +44,7 @@ static void test_file_holds_what_lookups_read(void) {
             vxt_texture *t = bake(s, 6, 17, 1, (vxt_interp)ip, 0, (vxt_param)param);
             size_t bytes = 0;
             vxt_texture *r = reread(t, &bytes);
-            vxt_info in;
+            vxt_info in = {.struct_size = sizeof in};
             vxt_texture_info(r, &in);
             CHECK(in.lines_once == 1);
             uint64_t rng = 42;

@@ -33,7 +33,7 @@ static double exact(const vxt_scene *s, const double o[3], const double d[3]) {
 static void node_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]) {
     double uv[2];
     vxt_sample_position(t, f, j, k, uv);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     const vxt_face_info *F = &in.faces[f];
     for (int i = 0; i < 3; i++)
@@ -126,7 +126,7 @@ static void test_reversed_and_degenerate(const vxt_scene *s) {
     CHECK(worst < 1e-6);
     /* a line lying in the face plane x = 0: entered and left through faces 2 and 3 */
     double o[3] = {0, -0.5, 0.4}, d[3] = {0, 1, 0.05};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double v = vxt_trace(t, o, d, &h), want = exact(s, o, d);
     printf("line in the plane x = 0: tau %.6g (exact %.6g), face %d\n", v, want, h.face);
     CHECK(isfinite(v) && !(h.flags & VXT_HIT_MISS));
@@ -213,7 +213,7 @@ static void test_batch_sorted(const vxt_scene *s) {
     opt.cells = 12;
     opt.alloc = &a;
     vxt_texture *t = test_bake_with(s, &opt);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.value_count * 4 > (1u << 20)); /* tables above the size a batch leaves unsorted */
     enum { N = 5000 };
@@ -225,7 +225,7 @@ static void test_batch_sorted(const vxt_scene *s) {
         vxt_trace_batch(t, N, o, d, tau, tr);
         int same = 1, hits = 0, inside = 0;
         for (int i = 0; i < N; i++) {
-            vxt_hit h;
+            vxt_hit h = {.struct_size = sizeof h};
             double x = vxt_trace(t, o + 3 * i, d + 3 * i, &h);
             if (x != tau[i] || tr[i] != exp(-x)) same = 0;
             hits += !(h.flags & VXT_HIT_MISS);
@@ -322,7 +322,7 @@ static void test_bake_and_codec(const vxt_scene *s) {
     size_t nq;
     CHECK_RC(vxt_write_memory(q, &mq, &nq, NULL), VXT_OK);
     CHECK_RC(vxt_open_memory(mq, nq, NULL, &r, NULL), VXT_OK);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(a, &in);
     double worst = 0;
     for (int f = 0; f < 6; f++)
@@ -338,7 +338,7 @@ static void test_bake_and_codec(const vxt_scene *s) {
            na, worst, E);
     CHECK(worst <= E * (1 + 1e-6));
     CHECK(nq < na / 3);
-    vxt_info rin;
+    vxt_info rin = {.struct_size = sizeof rin};
     vxt_texture_info(r, &rin);
     CHECK(rin.max_error == E && rin.param == VXT_PARAM_PAIRS && rin.format_minor == 6 &&
           rin.error_metric == VXT_ERROR_SCALES);
@@ -422,9 +422,9 @@ static void codec5_damage(const vxt_scene *s, int predictor) {
     vxt_texture *r = NULL;
     CHECK_RC(vxt_open_memory(m, n, NULL, &r, NULL), VXT_OK);
     size_t ci = 0, count = vxt_texture_chunk_count(r);
-    vxt_chunk_info c;
+    vxt_chunk_info c = {.struct_size = sizeof c};
     for (; ci < count; ci++) /* the first chunk with a body */
-        if (vxt_texture_chunk(r, ci, &c) && c.codec == 5 && c.stored_size > 64) break;
+        if (vxt_texture_chunk(r, ci, &c) == VXT_OK && c.codec == 5 && c.stored_size > 64) break;
     vxt_texture_free(r);
     CHECK(ci < count);
     /* the index entry of chunk ci: after the INDX block head, count and entry size */
@@ -494,13 +494,13 @@ static int pair_tent(uint32_t n_in, uint32_t n_out, uint32_t c, uint32_t *idx, d
 
 static void test_levels(const vxt_scene *s) {
     vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.level_count == 3); /* 8 -> 4 -> 2 cells */
     uint64_t rng = 17;
     double worst = 0;
     for (int l = 1; l < in.level_count; l++) {
-        vxt_level_info P, L;
+        vxt_level_info P = {.struct_size = sizeof P}, L = {.struct_size = sizeof L};
         vxt_texture_level(t, l - 1, &P);
         vxt_texture_level(t, l, &L);
         CHECK(L.grid[0][0] == P.grid[0][0] / 2 + 1);
@@ -577,10 +577,10 @@ static double edge_line_gap(const vxt_texture *t, const vxt_info *in, const vxt_
  * order the separable passes add in). */
 static void test_levels_edges_agree(const vxt_scene *s) {
     vxt_texture *t = bake_pairs(s, 8, VXT_INTERP_CUBIC, 0, 0);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     for (int l = 0; l < in.level_count; l++) {
-        vxt_level_info L;
+        vxt_level_info L = {.struct_size = sizeof L};
         vxt_texture_level(t, l, &L);
         double worst = 0;
         long lines = 0;
@@ -616,7 +616,7 @@ static void test_tau_kept(void) {
         size_t n;
         CHECK_RC(vxt_write_memory(a, &mem, &n, NULL), VXT_OK);
         CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
-        vxt_info in;
+        vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(a, &in);
         double worst_t = 0, worst_s = 0, worst_rel = 0, top = 0, dense = 0;
         for (int f = 0; f < 6 && r; f++)

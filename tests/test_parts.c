@@ -99,7 +99,7 @@ static int merged_equals(const vxt_source *src, const vxt_bake_options *o, uint3
         }
         unlink(path);
         if (ok) {
-            vxt_part_info pi;
+            vxt_part_info pi = {.struct_size = sizeof pi};
             vxt_part_get_info(parts[N - 1 - i], &pi);
             most = pi.value_count > most ? pi.value_count : most;
             total += pi.value_count;
@@ -292,7 +292,7 @@ static void hostile(void) {
     set3 S, other;
     make_set(&a.src, 5, &S);
     make_set(&b.src, 5, &other); /* same options, another source: another fingerprint */
-    vxt_part_info x, y;
+    vxt_part_info x = {.struct_size = sizeof x}, y = {.struct_size = sizeof y};
     vxt_part_get_info(S.p[1], &x);
     vxt_part_get_info(other.p[1], &y);
     CHECK(x.fingerprint != y.fingerprint && x.cell_begin == y.cell_begin);

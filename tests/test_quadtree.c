@@ -119,7 +119,7 @@ static void test_texture_round_trip(void) {
         vxt_diag d;
         CHECK_RC(vxt_open_memory(qt, nq, NULL, &r, &d), VXT_OK);
         if (r) {
-            vxt_info in;
+            vxt_info in = {.struct_size = sizeof in};
             vxt_texture_info(r, &in);
             CHECK(in.max_error == E && in.error_metric == (vxt_error_metric)m);
             double worst = 0;

@@ -35,7 +35,7 @@ static void test_uniform_box(void) {
         vxt_bake_options o = lit_options(8, g);
         vxt_texture *t = test_bake_with(s, &o);
         double up_o[3] = {0.5, 0.5, -1}, up_d[3] = {0, 0, 1}, dn_o[3] = {0.5, 0.5, 2}, dn_d[3] = {0, 0, -1};
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double want_up = sigma * exp(-sigma) * vxt_phase_hg(g, 1),
                want_dn = -expm1(-2 * sigma) / 2 * vxt_phase_hg(g, -1);
         vxt_trace(t, up_o, up_d, &h);
@@ -82,7 +82,7 @@ static void test_against_reference(void) {
     for (int i = 0; i < 600; i++) {
         double org[3], dir[3], rgb[3];
         vxt_random_view_ray(&rng, src.box_min, src.box_max, org, dir);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         vxt_trace(t, org, dir, &h);
         if (h.flags & VXT_HIT_MISS) continue;
         CHECK(h.flags & VXT_HIT_RADIANCE);
@@ -108,13 +108,13 @@ static void test_against_reference(void) {
 
 static void same_radiance(const vxt_texture *a, const vxt_texture *b) {
     uint64_t rng = 9;
-    vxt_info ia;
+    vxt_info ia = {.struct_size = sizeof ia};
     vxt_texture_info(a, &ia);
     int diff = 0;
     for (int i = 0; i < 400; i++) {
         double org[3], dir[3];
         vxt_random_view_ray(&rng, ia.box_min, ia.box_max, org, dir);
-        vxt_hit ha, hb;
+        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
         vxt_trace(a, org, dir, &ha);
         vxt_trace(b, org, dir, &hb);
         /* a resident lit hit reuses the chord's weights and prefetches (prefetch_lit); a
@@ -136,7 +136,7 @@ static void test_round_trip(void) {
     CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
     vxt_texture *r = NULL;
     CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(r, &in);
     CHECK(in.radiance == 1 && in.format_minor == 7 && in.phase_g == 0.4 && in.albedo[2] == 0.7 &&
           in.light_color[1] == 0.5);
@@ -167,7 +167,7 @@ static void test_round_trip(void) {
     for (int i = 0; i < 400; i++) {
         double org[3], dir[3];
         vxt_random_view_ray(&rng, in.box_min, in.box_max, org, dir);
-        vxt_hit ha, hb;
+        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
         vxt_trace(t, org, dir, &ha);
         vxt_trace(r, org, dir, &hb);
         if (!(ha.flags & VXT_HIT_RADIANCE)) continue;

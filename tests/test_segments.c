@@ -59,7 +59,7 @@ static void inside_point(uint64_t *r, const double lo[3], const double hi[3], do
 /* Without profiles: geometry, flags and the chord's share. */
 static void test_geometry(const vxt_scene *s) {
     vxt_texture *t = bake_cloud(s, 8, 0);
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double a[3] = {0.3, 0.4, 0.5}, far[3] = {2, 3, 4}, b[3] = {0.7, 0.6, 0.45};
     CHECK(vxt_trace_segment(t, a, a, &h) == 0 && (h.flags & VXT_HIT_MISS));
     double o1[3] = {2, 2, 2}, o2[3] = {3, 2, 2}; /* a segment off the box on a line that misses */
@@ -70,7 +70,7 @@ static void test_geometry(const vxt_scene *s) {
     double out_a[3] = {-1, 0.3, 0.4}, out_b[3] = {2, 0.6, 0.55}, dir[3];
     for (int i = 0; i < 3; i++)
         dir[i] = out_b[i] - out_a[i];
-    vxt_hit hr;
+    vxt_hit hr = {.struct_size = sizeof hr};
     CHECK(vxt_trace_segment(t, out_a, out_b, &h) == vxt_trace(t, out_a, dir, &hr));
     CHECK(!(h.flags & (VXT_HIT_ESTIMATE | VXT_HIT_PROFILE)) && h.tau > 0);
     CHECK(h.t_in > 0 && h.t_out < 1 && h.t_in < h.t_out);
@@ -109,7 +109,7 @@ static void test_lengths(const vxt_scene *s) {
     }
     CHECK(bad == 0);
     double p[3] = {0, 0.2, 0.3}, q[3] = {0, 0.8, 0.7}; /* in the x = 0 face plane */
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double v = vxt_trace_segment(t, p, q, &h), x = seg_exact(&src, p, q);
     CHECK(v >= 0 && isfinite(v) && fabs(exp(-v) - exp(-x)) < 0.05);
     vxt_texture_free(t);
@@ -131,7 +131,7 @@ static void test_cloud_accuracy(const vxt_scene *s) {
         inside_point(&r, src.box_min, src.box_max, a);
         inside_point(&r, src.box_min, src.box_max, b);
         double ex = seg_exact(&src, a, b);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         one[0][i] = vxt_trace_segment(t, a, b, &h);
         ep[i] = fabs(exp(-one[0][i]) - exp(-ex));
         flags_all &= h.flags;
@@ -175,7 +175,7 @@ static void test_on_lines(const vxt_scene *s) {
     vxt_source src;
     vxt_source_from_scene(s, &src);
     vxt_texture *t = bake_cloud(s, 8, 1);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.profiles && in.profiles_ready && in.profile_error == 0.005);
     uint64_t r = 77;
@@ -273,7 +273,7 @@ static void test_roundtrip(const vxt_scene *s) {
     if (!rd || !skip || !lazy || !tiny || !lazy_skip) return;
     CHECK_RC(vxt_write_memory(rd, &buf2, &n2, &d), VXT_OK);
     CHECK(n2 == n && !memcmp(buf, buf2, n)); /* rewriting what was read gives the same bytes */
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(rd, &in);
     CHECK(in.format_minor == 3 && in.profiles && in.profiles_ready && in.profile_bytes > 0 &&
           in.profile_bytes < n - fn + 64);
@@ -297,7 +297,7 @@ static void test_roundtrip(const vxt_scene *s) {
         double a[3], b[3], lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
         inside_point(&r, lo, hi, a);
         inside_point(&r, lo, hi, b);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double v = vxt_trace_segment(ts, a, b, &h);
         estimates += (h.flags & VXT_HIT_ESTIMATE) != 0;
         share_same += v == vxt_trace_segment(flat, a, b, NULL) && vxt_trace_segment(skip, a, b, NULL) == v &&
@@ -312,15 +312,15 @@ static void test_roundtrip(const vxt_scene *s) {
         double a[3], b[3], lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
         inside_point(&r, lo, hi, a);
         inside_point(&r, lo, hi, b);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double v = vxt_trace_segment(t, a, b, &h);
-        vxt_hit hl;
+        vxt_hit hl = {.struct_size = sizeof hl};
         same += (h.flags & VXT_HIT_PROFILE) && v == vxt_trace_segment(rd, a, b, NULL) &&
                 v == vxt_trace_segment(ts, a, b, NULL) && v == vxt_trace_segment(lazy, a, b, &hl) &&
                 (hl.flags & VXT_HIT_PROFILE) && v == vxt_trace_segment(tiny, a, b, NULL);
     }
     CHECK(same == 300);
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(lazy, &io);
     CHECK(io.bytes_read < n && io.chunks_fetched > 0); /* what the segments needed, not the file */
     CHECK_RC(vxt_texture_status(lazy, &d), VXT_OK);
@@ -383,7 +383,7 @@ static void test_threads(const vxt_scene *s) {
         same += jobs[i].same;
     }
     CHECK(same == 1000);
-    vxt_io_stats io;
+    vxt_io_stats io = {.struct_size = sizeof io};
     vxt_texture_io_stats(lz, &io);
     CHECK(io.evictions > 0); /* the cache was too small to keep everything */
     vxt_texture_free(lz);

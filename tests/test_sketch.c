@@ -75,7 +75,7 @@ static double segment_p99(const vxt_texture *t, const vxt_scene *s, int k, int n
     for (int i = 0; i < n; i++) {
         double a[3], b[3];
         query(&r, k, a, b);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double got = vxt_trace_segment(t, a, b, &h);
         *flags_all &= h.flags;
         e[i] = fabs(exp(-got) - exp(-seg_exact(s, a, b)));
@@ -123,7 +123,7 @@ static void test_cloud_accuracy(const vxt_scene *s) {
         same &= st[i] == vxt_trace_segment(t, qa + 3 * i, qb + 3 * i, NULL);
     }
     CHECK(same);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.sketch_nodes[0] == 33 && in.sketch_nodes[1] == 33 && in.sketch_nodes[2] == 33);
     CHECK(in.format_minor == 5);
@@ -160,7 +160,7 @@ static void test_uniform_field(void) {
         double f = test_uniform(&r);
         for (int k = 0; k < 3; k++)
             m[k] = a[k] + f * (b[k] - a[k]);
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double ab = vxt_trace_segment(t, a, b, &h), ex = seg_exact(u, a, b);
         /* both ends inside: the share is |b - a| over the chord's length */
         double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, t0, t1;
@@ -218,7 +218,7 @@ static void test_faces(const vxt_scene *s) {
     CHECK(cross <= 0.01);
     CHECK(plane <= 0.01);
     double out[3] = {2, 2, 2}, out2[3] = {3, 2, 2}, mid[3] = {0.5, 0.5, 0.5}, corner[3] = {1, 1, 1};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     CHECK(vxt_trace_segment(t, out, out2, &h) == 0 && (h.flags & VXT_HIT_MISS));
     double got = vxt_trace_segment(t, mid, corner, &h);
     CHECK(fabs(exp(-got) - exp(-seg_exact(s, mid, corner))) <= 0.01);
@@ -247,7 +247,7 @@ static void test_transform(void) {
             aw[k] = M[4 * k] * a[0] + M[4 * k + 1] * a[1] + M[4 * k + 2] * a[2] + M[4 * k + 3];
             cw[k] = M[4 * k] * c[0] + M[4 * k + 1] * c[1] + M[4 * k + 2] * c[2] + M[4 * k + 3];
         }
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double x = vxt_trace_segment(t, a, c, NULL), y = vxt_trace_segment(m, aw, cw, &h);
         sketched &= (h.flags & VXT_HIT_SKETCH) != 0;
         worst = fmax(worst, fabs(x - y) / (1e-9 + x));
@@ -424,7 +424,7 @@ static void test_light_accuracy(const vxt_scene *s) {
     light_cells = 48;
     vxt_texture *t = bake_with(s, VXT_PARAM_PAIRS, 16, 0);
     light_cells = 0;
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.light_nodes[0] == 49 && in.format_minor == 5);
     double L[3];
@@ -440,7 +440,7 @@ static void test_light_accuracy(const vxt_scene *s) {
             d[3 * i + k] = L[k];
             b[3 * i + k] = o[3 * i + k] + 2 * L[k];
         }
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double x = vxt_trace(t, o + 3 * i, L, &h);
         flagged &= (h.flags & VXT_HIT_LIGHT) && (h.flags & VXT_HIT_INSIDE) && h.tau == x;
         same &=
@@ -460,7 +460,7 @@ static void test_light_accuracy(const vxt_scene *s) {
     double p[3] = {0.5, 0.45, 0.5}, other[3] = {0.3, 0.9, 0.31},
            end[3] = {0.5 + 0.1 * L[0], 0.45 + 0.1 * L[1], 0.5 + 0.1 * L[2]};
     double out[3] = {0.5 - 2 * L[0], 0.45 - 2 * L[1], 0.5 - 2 * L[2]}, face[3] = {0.5, 0, 0.5};
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     vxt_trace(t, p, other, &h);
     CHECK(!(h.flags & VXT_HIT_LIGHT));
     vxt_trace_segment(t, p, end, &h);

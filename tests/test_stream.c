@@ -27,7 +27,7 @@ typedef struct probe {
 
 /* World-space rays through the box of t, and the whole-file texture's answers. */
 static void make_probe(const vxt_texture *t, probe *p) {
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     uint64_t rng = 99;
     for (int i = 0; i < NRAYS; i++) {
@@ -48,7 +48,7 @@ static double probe_error(const vxt_texture *t, const probe *p, int *bad, int *f
     double se = 0;
     *fine = 0;
     for (int i = 0; i < NRAYS; i++) {
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double tau = vxt_trace(t, p->o[i], p->d[i], &h);
         int nodata = (h.flags & VXT_HIT_NODATA) != 0;
         if (!(tau >= 0) || !isfinite(tau) || (nodata && tau != 0) || (!nodata && !(h.level >= 0))) (*bad)++;
@@ -60,12 +60,12 @@ static double probe_error(const vxt_texture *t, const probe *p, int *bad, int *f
 }
 
 static int same_texture(const vxt_texture *a, const vxt_texture *b, const probe *p) {
-    vxt_info ia, ib;
+    vxt_info ia = {.struct_size = sizeof ia}, ib = {.struct_size = sizeof ib};
     vxt_texture_info(a, &ia);
     vxt_texture_info(b, &ib);
     if (ia.level_count != ib.level_count || ia.all_levels_value_count != ib.all_levels_value_count) return 0;
     for (int l = 0; l < ia.level_count; l++) {
-        vxt_level_info la;
+        vxt_level_info la = {.struct_size = sizeof la};
         vxt_texture_level(a, l, &la);
         for (int f = 0; f < 6; f++)
             for (uint32_t k = 0; k < la.grid[f][1]; k++)
@@ -117,7 +117,7 @@ static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *
             break;
         }
         at += piece;
-        vxt_stream_status st;
+        vxt_stream_status st = {.struct_size = sizeof st};
         vxt_stream_get_status(s, &st);
         const vxt_texture *t = vxt_stream_texture(s);
         CHECK(st.bytes_fed == at && (t != NULL) == (st.have_texture != 0));
@@ -144,7 +144,7 @@ static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *
             checks++;
         }
     }
-    vxt_stream_status st;
+    vxt_stream_status st = {.struct_size = sizeof st};
     vxt_stream_get_status(s, &st);
     CHECK_RC(vxt_stream_finish(s, NULL), VXT_OK);
     CHECK(st.done && st.finest_complete == 0 && st.chunks_done == st.chunk_count && st.file_size == n);
@@ -167,7 +167,7 @@ static void feed_checked(const unsigned char *buf, size_t n, const vxt_texture *
 static void truncations(const unsigned char *buf, size_t n, const vxt_texture *whole, const probe *p) {
     size_t nc = vxt_texture_chunk_count(whole);
     for (size_t i = 0; i <= nc; i++) {
-        vxt_chunk_info c;
+        vxt_chunk_info c = {.struct_size = sizeof c};
         size_t cut;
         if (i < nc) {
             vxt_texture_chunk(whole, i, &c);
@@ -182,7 +182,7 @@ static void truncations(const unsigned char *buf, size_t n, const vxt_texture *w
         CHECK_RC(vxt_stream_finish(s, &d), VXT_ERR_TRUNCATED);
         CHECK(strstr(d.message, "input ended") != NULL);
         CHECK_RC(vxt_stream_feed(s, buf + cut, 1, NULL), VXT_ERR_TRUNCATED); /* sticky */
-        vxt_stream_status st;
+        vxt_stream_status st = {.struct_size = sizeof st};
         vxt_stream_get_status(s, &st);
         /* chunk_count counts a file's depth-profile chunks too (they come last) */
         CHECK(st.chunk_count >= nc && st.chunks_done == (i < nc ? i : st.chunk_count - 1) && !st.done);
@@ -259,7 +259,7 @@ static void concurrent(const unsigned char *buf, size_t n, const probe *p) {
     /* the header, blocks and index first, so the texture exists */
     vxt_texture *w = NULL;
     vxt_open_memory(buf, n, NULL, &w, NULL);
-    vxt_chunk_info c0;
+    vxt_chunk_info c0 = {.struct_size = sizeof c0};
     vxt_texture_chunk(w, 0, &c0);
     vxt_texture_free(w);
     vxt_stream_feed(s, buf, (size_t)c0.offset, NULL);
@@ -336,7 +336,7 @@ int main(void) {
             CHECK_RC(vxt_write_memory(t, &buf, &n, NULL), VXT_OK);
             vxt_texture *whole = NULL;
             CHECK_RC(vxt_open_memory(buf, n, NULL, &whole, NULL), VXT_OK);
-            vxt_info in;
+            vxt_info in = {.struct_size = sizeof in};
             vxt_texture_info(whole, &in);
             CHECK(in.level_count == 4);
             make_probe(whole, &p);

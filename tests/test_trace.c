@@ -60,7 +60,7 @@ static void test_accuracy(void) {
 static void test_miss_and_degenerate(void) {
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = test_bake(s, 4, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double o[3] = {-1, 2, 0.5}, d[3] = {1, 0, 0};
     CHECK(vxt_trace(t, o, d, &h) == 0 && (h.flags & VXT_HIT_MISS) && h.face == -1 && h.transmittance == 1);
     double away[3] = {-1, 0, 0}, o2[3] = {-1, 0.5, 0.5};
@@ -70,6 +70,12 @@ static void test_miss_and_degenerate(void) {
     CHECK(vxt_trace(t, o2, nan3, &h) == 0 && (h.flags & VXT_HIT_MISS));
     double inf3[3] = {INFINITY, 0.5, 0.5};
     CHECK(vxt_trace(t, inf3, d, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    /* a NaN origin component once clipped as if on the box and answered a line's tau */
+    double nan_o[3][3] = {{NAN, 0.5, -2}, {0.5, NAN, 0.5}, {0.5, 0.5, -INFINITY}}, up[3] = {0, 0, 1};
+    for (int i = 0; i < 3; i++) {
+        CHECK(vxt_trace(t, nan_o[i], up, &h) == 0 && (h.flags & VXT_HIT_MISS) && h.face == -1);
+        CHECK(vxt_trace_segment(t, nan_o[i], o2, &h) == 0 && (h.flags & VXT_HIT_MISS));
+    }
     vxt_texture_free(t);
     vxt_scene_free(s);
 }
@@ -82,7 +88,7 @@ static void test_inside(void) {
     vxt_scene_set_box(s, lo, hi);
     vxt_scene_add_sphere(s, c, 5, 2.0);
     vxt_texture *t = test_bake(s, 8, 9, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1);
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     double o[3] = {0.3, 0.5, 0.5}, d[3] = {1, 0, 0};
     double tau = vxt_trace(t, o, d, &h);
     CHECK(h.flags & VXT_HIT_INSIDE);
@@ -103,7 +109,7 @@ static void test_inside(void) {
 static void test_edges_corners_grazing(void) {
     vxt_scene *s = test_cloud_scene();
     vxt_texture *t = test_bake(s, 16, 17, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 2);
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     /* through the corner (0,0,0) along the main diagonal: the three faces
      * that meet there agree (rays entering each a hair from the corner) and
      * the value is right, once the direction table is fine enough to resolve
@@ -118,7 +124,7 @@ static void test_edges_corners_grazing(void) {
         double on[3] = {-1, -1, -1};
         for (int k = 0; k < 3; k++)
             if (k != axis) on[k] += 1e-7;
-        vxt_hit hn;
+        vxt_hit hn = {.struct_size = sizeof hn};
         double tn = vxt_trace(fine, on, d, &hn);
         CHECK(hn.face == 2 * axis);
         CHECK_NEAR(tn, tau, 0.05);
@@ -160,7 +166,7 @@ static void test_batch_matches_single(void) {
     vxt_trace_batch(t, N, o, d, tau, tr);
     int same = 1;
     for (int i = 0; i < N; i++) {
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double x = vxt_trace(t, o + 3 * i, d + 3 * i, &h);
         if (x != tau[i] || h.tau != x || tr[i] != exp(-x)) same = 0;
     }
@@ -262,7 +268,7 @@ static void test_oblique_exits(void) {
     o.angles = 17;
     o.levels = 1;
     vxt_texture *t = test_bake_with(s, &o);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     CHECK(in.oblique_exits == 1);
     void *buf = NULL;

@@ -77,7 +77,7 @@ static int feature_line(vcheck *c, const char *line) {
         c->bad += !in->light_nodes[0] || fabs(vxt_light_transmittance(c->t, p) - v) > 1e-6;
     } else if (sscanf(line, "shadow %lf %lf %lf %lf", &x[0], &x[1], &x[2], &v) == 4) {
         c->shadows++;
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         c->bad += !near_rel(vxt_trace(c->t, x, in->light_dir, &h), v) || !(h.flags & VXT_HIT_LIGHT);
     } else if (sscanf(line, "radiance %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
                       &v) == 7) {
@@ -86,7 +86,7 @@ static int feature_line(vcheck *c, const char *line) {
     } else if (sscanf(line, "lit %lf %lf %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
                       &x[5], &p[0], &p[1], &p[2]) == 9) {
         c->lits++;
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         vxt_trace(c->t, x, x + 3, &h);
         c->bad += !(h.flags & VXT_HIT_RADIANCE) || !near_rel(h.radiance[0], p[0]) ||
                   !near_rel(h.radiance[1], p[1]) || !near_rel(h.radiance[2], p[2]);

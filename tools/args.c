@@ -67,7 +67,7 @@ vxt_texture *open_or_die(const char *path, int half) {
         fprintf(stderr, "%s: %s (%s)\n", prog, d.message, vxt_strerror(r));
         exit(1);
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     if (half && !in.half_tables)
         fprintf(stderr, "%s: %s: per-face tables, read as float32 (--half holds face-pair tables)\n", prog,

@@ -111,7 +111,7 @@ static vxt_result source_meta_part(vxt_part *p, const char *scene_path, const in
 
 /* The one-line summary of a bake, and the resolution search's choice. */
 static void report(const vxt_texture *t, const char *out, double el) {
-    vxt_info info;
+    vxt_info info = {.struct_size = sizeof info};
     vxt_texture_info(t, &info);
     struct stat st;
     long long fsize = stat(out, &st) == 0 ? (long long)st.st_size : -1;
@@ -162,7 +162,7 @@ static int bake_part(const vxt_source *src, const vxt_bake_options *o, const par
         vxt_part_free(p);
         return 1;
     }
-    vxt_part_info pi;
+    vxt_part_info pi = {.struct_size = sizeof pi};
     vxt_part_get_info(p, &pi);
     if (!quiet)
         printf("baked %s: part %u of %u, cells %llu .. %llu of %llu, %llu values, %.2f s\n", out, pi.index,

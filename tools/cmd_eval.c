@@ -47,7 +47,7 @@ typedef struct rayset {
 static void by_incidence(const vxt_texture *t, const rayset *s, double bmax[4], double bsum2[4],
                          long bcount[4]) {
     for (long i = 0; i < s->n; i++) {
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         vxt_trace(t, s->ow + 3 * i, s->dw + 3 * i, &h);
         if (h.face < 0) continue;
         double ta = tan(h.alpha), tb = tan(h.beta);
@@ -196,7 +196,7 @@ static void eval_lit(const vxt_texture *t, const vxt_info *in, const vxt_source 
     memcpy(L.albedo, in->albedo, sizeof L.albedo);
     L.phase_g = in->phase_g;
     for (long i = 0; i < m; i++) {
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         double rgb[3];
         vxt_trace(t, s->ow + 3 * i, s->dw + 3 * i, &h);
         double tau = vxt_source_lit(src, &L, s->o + 3 * i, s->d + 3 * i, 0, INFINITY, 256, rgb);
@@ -304,7 +304,7 @@ int cmd_eval(int argc, char **argv) {
         die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--half] "
                         "[--json] [--lit]");
     vxt_texture *t = open_or_die(path, half);
-    vxt_info in0;
+    vxt_info in0 = {.struct_size = sizeof in0};
     vxt_texture_info(t, &in0);
     if (lit && !in0.radiance) {
         fprintf(stderr,
@@ -314,7 +314,7 @@ int cmd_eval(int argc, char **argv) {
     }
     input src;
     load_input(ref, &va, &src);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     if (level >= in.level_count) {
         fprintf(stderr, "%s: eval: %s: --level %ld: the file has levels 0 .. %d\n", prog, path, level,

@@ -1,6 +1,6 @@
 /* vxt export: a texture's decoded tables as a GPU-ready EXR (one part per
  * level, half float unless --float) and a JSON sidecar with the geometry
- * (README "GPU export"). */
+ * (docs/gpu.md). */
 #include "exr_tables.h"
 #include "tool.h"
 
@@ -156,7 +156,7 @@ int cmd_export(int argc, char **argv) {
         return 1;
     }
     vxt_texture *t = open_or_die(path, 0); /* every chunk decoded and checked before anything is written */
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     if (level >= in.level_count) {
         fprintf(stderr, "%s: %s has levels 0..%d, not %d\n", prog, path, in.level_count - 1, level);
@@ -167,6 +167,7 @@ int cmd_export(int argc, char **argv) {
     int first = level < 0 ? 0 : level, count = level < 0 ? in.level_count : 1;
     vxt_sample_type type = fl ? VXT_SAMPLE_F32 : VXT_SAMPLE_F16;
     vxt_export_layout lays[16];
+    memset(lays, 0, sizeof lays); /* struct_size 0: the 1.0 size */
     vxt_tool_table_part parts[16];
     memset(parts, 0, sizeof parts);
     int rc = export_levels(t, path, first, count, type, lays, parts);

@@ -54,7 +54,7 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
                in.albedo[2], in.phase_g);
     printf(", \"levels\": [");
     for (int l = 0; l < in.level_count; l++) {
-        vxt_level_info li;
+        vxt_level_info li = {.struct_size = sizeof li};
         vxt_texture_level(t, l, &li);
         printf("%s{\"level\": %d, \"angles\": [%u, %u], \"grid\": [%u, %u], \"value_count\": %llu, "
                "\"stored_bytes\": %llu, \"chunks\": %zu}",
@@ -74,7 +74,7 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
     if (chunks) {
         printf(", \"chunks\": [");
         for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
-            vxt_chunk_info c;
+            vxt_chunk_info c = {.struct_size = sizeof c};
             vxt_texture_chunk(t, i, &c);
             printf("%s{\"level\": %u, \"face\": %u, \"j0\": %u, \"k0\": %u, \"nj\": %u, \"nk\": %u, "
                    "\"codec\": %u, \"offset\": %llu, \"stored_size\": %llu, \"raw_size\": %llu}",
@@ -168,7 +168,7 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
            fsize > 0 ? (double)in.decoded_bytes / (double)fsize : 0.0);
     printf("levels:        %d (0 finest; stored coarsest first)\n", in.level_count);
     for (int l = 0; l < in.level_count; l++) {
-        vxt_level_info li;
+        vxt_level_info li = {.struct_size = sizeof li};
         vxt_texture_level(t, l, &li);
         char dirs[48] = "";
         if (!pairs) snprintf(dirs, sizeof dirs, "%u x %u directions, ", li.angles[0], li.angles[1]);
@@ -187,7 +187,7 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
         printf("  #     level face  j0    k0    tile    codec     offset        stored      raw         "
                "check\n");
         for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
-            vxt_chunk_info c;
+            vxt_chunk_info c = {.struct_size = sizeof c};
             vxt_texture_chunk(t, i, &c);
             vxt_diag d;
             int ok = vxt_texture_check_chunk(t, i, &d) == VXT_OK; /* each chunk read and decoded */
@@ -212,7 +212,7 @@ int cmd_info(int argc, char **argv) {
     /* the error budget a coded file was written with is in its chunks' headers */
     for (size_t c = 0; c < vxt_texture_chunk_count(t) && vxt_texture_check_chunk(t, c, NULL) != VXT_OK; c++)
         ;
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     struct stat st;
     long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
@@ -258,7 +258,7 @@ int cmd_verify(int argc, char **argv) {
         if (verify_chunks(argv[i], t)) {
             bad = 1;
         } else {
-            vxt_info in;
+            vxt_info in = {.struct_size = sizeof in};
             vxt_texture_info(t, &in);
             printf("%s: OK (%llu values, every chunk CRC-checked and decoded)\n", argv[i],
                    (unsigned long long)in.value_count);

@@ -9,13 +9,13 @@
 
 /* The set's problems by file name: another bake, a repeated or missing index. */
 static int check_parts(char **paths, vxt_part **parts, int n) {
-    vxt_part_info a;
+    vxt_part_info a = {.struct_size = sizeof a};
     vxt_part_get_info(parts[0], &a);
     int *owner = calloc(a.count, sizeof *owner);
     if (!owner) return 1;
     int bad = 0;
     for (int i = 0; i < n && !bad; i++) {
-        vxt_part_info b;
+        vxt_part_info b = {.struct_size = sizeof b};
         vxt_part_get_info(parts[i], &b);
         if (b.fingerprint != a.fingerprint || b.count != a.count) {
             fprintf(stderr,

@@ -363,7 +363,7 @@ int cmd_render(int argc, char **argv) {
     input refin; /* the reference is read before anything is rendered */
     memset(&refin, 0, sizeof refin);
     if (ref) load_input(ref, &va, &refin);
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     int bad_lit = check_lit(lit, have_plane || depth || footprint || level >= 0 || spp > 1, &in, path);
     if (bad_lit) return bad_lit;

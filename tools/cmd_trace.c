@@ -29,7 +29,7 @@ static vxt_texture *stream_stdin_or_die(int partial) {
         exit(1);
     }
     if (r == VXT_OK) r = vxt_stream_finish(s, &d);
-    vxt_stream_status st;
+    vxt_stream_status st = {.struct_size = sizeof st};
     vxt_stream_get_status(s, &st);
     if (r != VXT_OK) {
         if (r != VXT_ERR_TRUNCATED || !partial || !st.have_texture) {
@@ -139,7 +139,7 @@ int cmd_trace(int argc, char **argv) {
             rc = 1;
             break;
         }
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         if (segments)
             vxt_trace_segment(t, v, v + 3, &h);
         else if (have_fp)
@@ -159,7 +159,7 @@ int cmd_trace(int argc, char **argv) {
     }
     if (rf != stdin) fclose(rf);
     if (lazy) {
-        vxt_io_stats io;
+        vxt_io_stats io = {.struct_size = sizeof io};
         vxt_texture_io_stats(t, &io);
         struct stat st;
         long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;

@@ -1,6 +1,6 @@
 /* vxt export's image: one EXR part per exported level, its layers stacked
  * top to bottom in one channel "tau", the geometry a shader needs in vxt*
- * header attributes (README "GPU export").  Written through OpenEXRCore with
+ * header attributes (docs/gpu.md).  Written through OpenEXRCore with
  * a temporary file, so a failed write leaves nothing. */
 #include "exr_tables.h"
 

@@ -1,5 +1,5 @@
 /* vxt export's EXR writer: a texture's exported levels as the parts of one
- * OpenEXR file (README "GPU export"). */
+ * OpenEXR file (docs/gpu.md). */
 #ifndef VXT_TOOL_EXR_TABLES_H
 #define VXT_TOOL_EXR_TABLES_H
 

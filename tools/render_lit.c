@@ -47,7 +47,7 @@ static void ref_range(void *ctx, size_t b, size_t e) {
 static void lit_range(void *ctx, size_t b, size_t e) {
     const ref_job *J = ctx;
     for (size_t i = b; i < e; i++) {
-        vxt_hit h;
+        vxt_hit h = {.struct_size = sizeof h};
         vxt_trace(J->t, J->v->eye, J->v->dirs + 3 * i, &h);
         for (int c = 0; c < 3; c++)
             J->plane[c][i] = (float)h.radiance[c];
@@ -126,7 +126,7 @@ int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const i
            out, v->w, v->h, strstr(out, ".png") ? "; PNG: the colour over black, clipped at 1" : "",
            1e9 * tv / (double)np, nt, nt == 1 ? "" : "s");
     if (ref && rc == 0) {
-        vxt_info in;
+        vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(t, &in);
         vxt_lighting L;
         vxt_lighting_init(&L);

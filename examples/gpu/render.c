@@ -106,7 +106,7 @@ static int lines_throughput(const char *exr, const char *ref, size_t n) {
         fprintf(stderr, "vxt_gpu_render: %s\n", d.message);
         return 1;
     }
-    vxt_info in;
+    vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     vxt_texture_free(t);
     float *r = malloc(n * 6 * sizeof *r), *T = malloc(n * sizeof *T);

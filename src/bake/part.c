@@ -236,16 +236,22 @@ vxt_result vxt_part_set_transform(vxt_part *p, const double m[12]) {
     return VXT_OK;
 }
 
-void vxt_part_get_info(const vxt_part *p, vxt_part_info *o) {
-    memset(o, 0, sizeof *o);
-    if (!p) return;
-    o->index = p->index;
-    o->count = p->count;
-    o->fingerprint = p->fingerprint;
-    o->cell_begin = p->cell_begin;
-    o->cell_end = p->cell_end;
-    o->cell_count = p->cell_count;
-    o->value_count = p->value_count;
+vxt_result vxt_part_get_info(const vxt_part *p, vxt_part_info *out) {
+    if (!out) return VXT_ERR_INVALID_ARG;
+    vxt_part_info o = {.struct_size = sizeof o};
+    memset(&o, 0, sizeof o);
+    if (p) {
+        o.index = p->index;
+        o.count = p->count;
+        o.fingerprint = p->fingerprint;
+        o.cell_begin = p->cell_begin;
+        o.cell_end = p->cell_end;
+        o.cell_count = p->cell_count;
+        o.value_count = p->value_count;
+    }
+    if (!vxt__put_sized(out, &o, sizeof o, VXT__SIZE_1_0(vxt_part_info, value_count)))
+        return VXT_ERR_INVALID_ARG;
+    return p ? VXT_OK : VXT_ERR_INVALID_ARG;
 }
 
 /* ---- the part file ---- */

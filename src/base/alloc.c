@@ -91,6 +91,25 @@ const char *vxt_version(int *major, int *minor, int *patch, int *format_major, i
     return VXT_VERSION_STRING;
 }
 
+int vxt__put_sized(void *dst, const void *src, size_t full, size_t v1) {
+    size_t n;
+    memcpy(&n, dst, sizeof n);
+    if (n == 0) n = v1;
+    if (n < sizeof n) return 0;
+    if (n > full) n = full;
+    memcpy((char *)dst + sizeof n, (const char *)src + sizeof n, n - sizeof n);
+    return 1;
+}
+
+int vxt__get_sized(void *dst, const void *src, size_t full, size_t v1) {
+    size_t n;
+    memcpy(&n, src, sizeof n);
+    if (n == 0) n = v1;
+    if (n < sizeof n) return 0;
+    memcpy(dst, src, n < full ? n : full);
+    return 1;
+}
+
 const char *vxt_strerror(vxt_result r) {
     switch (r) {
     case VXT_OK: return "success";

@@ -5,6 +5,7 @@
 #include "vxt.h"
 
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -27,6 +28,19 @@ typedef struct vxt__buf {
 uint8_t *vxt__buf_grow(vxt__buf *b, size_t n);
 /* Append n bytes; 0 on success. */
 int vxt__buf_put(vxt__buf *b, const void *p, size_t n);
+
+/* ---- size-tagged output structs (include/vxt.h "information") ---- */
+/* The size of a struct as 1.0 defined it: up to the end of its last 1.0 member
+ * (frozen: members added later come after it). */
+#define VXT__SIZE_1_0(T, last) (offsetof(T, last) + sizeof(((T *)0)->last))
+/* Copy `full` filled bytes of src into the caller's struct dst, whose first
+ * member is struct_size: nothing at or past dst's struct_size is written (0
+ * means v1, the 1.0 size), nor struct_size itself.  0 if struct_size is too
+ * small to hold itself. */
+int vxt__put_sized(void *dst, const void *src, size_t full, size_t v1);
+/* The mirror for a struct the caller fills: its first min(struct_size, full)
+ * bytes into dst (zeroed by the caller); 0 if struct_size is too small. */
+int vxt__get_sized(void *dst, const void *src, size_t full, size_t v1);
 
 /* ---- files (alloc.c) ---- */
 /* Open path for reading, refusing what is not a regular file (a directory,

@@ -101,8 +101,19 @@ vxt_result vxt__check_index(reader *R, vxt_texture *t, const uint8_t *idx, uint3
                     FAIL_IF(!vxt__codec_find(codec)->inflate && csize != rsize, VXT_ERR_CORRUPT,
                             "INDX[%u].stored_size = %llu: uncompressed needs raw_size", ci,
                             (unsigned long long)csize);
-                    t->store->chunks[ci] = (vxt_chunk_info){(uint32_t)l, (uint32_t)f, j0,  k0,    nj,    nk,
-                                                            codec,       filter,      off, csize, rsize, crc};
+                    t->store->chunks[ci] = (vxt_chunk_info){sizeof(vxt_chunk_info),
+                                                            (uint32_t)l,
+                                                            (uint32_t)f,
+                                                            j0,
+                                                            k0,
+                                                            nj,
+                                                            nk,
+                                                            codec,
+                                                            filter,
+                                                            off,
+                                                            csize,
+                                                            rsize,
+                                                            crc};
                     off += VXT__CHUNK_LEADER + csize;
                 }
         }
@@ -156,7 +167,8 @@ vxt_result vxt__check_profiles(reader *R, vxt_texture *t, const uint8_t *idx, ui
                             total > R->opt.max_decoded_bytes,
                         VXT_ERR_LIMIT, "prof[%u]: profiles decode to more than max_decoded_bytes %llu", ci,
                         (unsigned long long)R->opt.max_decoded_bytes);
-                S->prof_chunks[ci] = (vxt_chunk_info){0,
+                S->prof_chunks[ci] = (vxt_chunk_info){sizeof(vxt_chunk_info),
+                                                      0,
                                                       (uint32_t)f,
                                                       j0,
                                                       k0,

@@ -1,5 +1,5 @@
 /* GPU export: a level's decoded tables as layers of one 2D texture array
- * (README "GPU export"; shaders/vxt.glsl samples it).  A face-pair texture
+ * (docs/gpu.md; shaders/vxt.glsl samples it).  A face-pair texture
  * has one layer per pair f < g, its texel (x, y) the line from entry node y of
  * f to exit node x of g; a per-face texture one layer per face, its texel
  * (x, y) direction sample x of spatial sample y.  Rows and columns are the
@@ -8,12 +8,22 @@
 #include "kind.h"
 #include "store.h"
 
+static void fill_layout(const vxt_texture *t, int level, vxt_export_layout *out);
+
 vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layout *out, vxt_diag *diag) {
     VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or layout");
     VXT__FAIL_IF(level < 0 || level >= t->level_count, diag, VXT_ERR_INVALID_ARG,
                  "export: level %d out of range (the texture has levels 0..%d)", level, t->level_count - 1);
+    vxt_export_layout lay = {.struct_size = sizeof lay};
+    memset(&lay, 0, sizeof lay);
+    fill_layout(t, level, &lay);
+    VXT__FAIL_IF(!vxt__put_sized(out, &lay, sizeof lay, VXT__SIZE_1_0(vxt_export_layout, oblique_exits)),
+                 diag, VXT_ERR_INVALID_ARG, "export: layout struct_size %zu too small", out->struct_size);
+    return VXT_OK;
+}
+
+static void fill_layout(const vxt_texture *t, int level, vxt_export_layout *out) {
     const vxt__level *L = &t->lv[level];
-    memset(out, 0, sizeof *out);
     out->level = level;
     out->param = t->param;
     out->interp = t->interp;
@@ -32,11 +42,13 @@ vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layo
     out->param_samples = t->lv[0].na;
     out->lines_once = t->lines_once;
     out->oblique_exits = t->oblique_exits;
-    return VXT_OK;
 }
 
-size_t vxt_export_size(const vxt_export_layout *lay, vxt_sample_type type) {
-    if (!lay) return 0;
+size_t vxt_export_size(const vxt_export_layout *in, vxt_sample_type type) {
+    vxt_export_layout copy, *lay = &copy;
+    memset(&copy, 0, sizeof copy);
+    if (!in || !vxt__get_sized(&copy, in, sizeof copy, VXT__SIZE_1_0(vxt_export_layout, oblique_exits)))
+        return 0;
     uint64_t n = (uint64_t)lay->width * lay->height * lay->layers * vxt__sample_size(type);
     return n > SIZE_MAX ? 0 : (size_t)n;
 }
@@ -83,7 +95,7 @@ vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type ty
     VXT__FORWARD(vxt__need_float_tables(t, "export", diag));
     VXT__FAIL_IF(type != VXT_SAMPLE_F16 && type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
                  "export: sample type %d (expected VXT_SAMPLE_F16 or VXT_SAMPLE_F32)", (int)type);
-    vxt_export_layout layout, *lay = &layout;
+    vxt_export_layout layout = {.struct_size = sizeof layout}, *lay = &layout;
     VXT__FORWARD(vxt_export_layout_of(t, level, lay, diag));
     size_t need = vxt_export_size(lay, type);
     VXT__FAIL_IF(need == 0 || size < need, diag, VXT_ERR_INVALID_ARG,

@@ -222,10 +222,7 @@ vxt_texture *vxt_stream_take(vxt_stream *s) {
     return t;
 }
 
-void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st) {
-    memset(st, 0, sizeof *st);
-    st->finest_complete = -1;
-    if (!s) return;
+static void fill_status(const vxt_stream *s, vxt_stream_status *st) {
     st->bytes_fed = s->fed;
     st->file_size = s->st == S_HEAD ? 0 : s->head.file_end;
     st->done = s->st == S_DONE;
@@ -242,6 +239,17 @@ void vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *st) {
         if (s->next < end) break;
         st->finest_complete = l;
     }
+}
+
+vxt_result vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *out) {
+    if (!out) return VXT_ERR_INVALID_ARG;
+    vxt_stream_status st = {.struct_size = sizeof st};
+    memset(&st, 0, sizeof st);
+    st.finest_complete = -1;
+    if (s) fill_status(s, &st);
+    if (!vxt__put_sized(out, &st, sizeof st, VXT__SIZE_1_0(vxt_stream_status, done)))
+        return VXT_ERR_INVALID_ARG;
+    return s ? VXT_OK : VXT_ERR_INVALID_ARG;
 }
 
 void vxt_stream_free(vxt_stream *s) {

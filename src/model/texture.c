@@ -233,9 +233,7 @@ vxt_result vxt_texture_set_error_budget(vxt_texture *t, vxt_error_metric metric,
     return VXT_OK;
 }
 
-void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
-    memset(info, 0, sizeof *info);
-    if (!t) return;
+static void fill_info(const vxt_texture *t, vxt_info *info) {
     info->format_major = t->format_major;
     info->format_minor = t->format_minor;
     info->param = t->param;
@@ -287,6 +285,15 @@ void vxt_texture_info(const vxt_texture *t, vxt_info *info) {
     info->decoded_bytes = info->value_count * vxt__sample_size(t->type);
 }
 
+vxt_result vxt_texture_info(const vxt_texture *t, vxt_info *info) {
+    if (!info) return VXT_ERR_INVALID_ARG;
+    vxt_info I = {.struct_size = sizeof I};
+    memset(&I, 0, sizeof I);
+    if (t) fill_info(t, &I);
+    if (!vxt__put_sized(info, &I, sizeof I, VXT__SIZE_1_0(vxt_info, phase_g))) return VXT_ERR_INVALID_ARG;
+    return t ? VXT_OK : VXT_ERR_INVALID_ARG;
+}
+
 float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_t a, uint32_t b) {
     return vxt_sample_at(t, 0, face, j, k, a, b);
 }
@@ -328,10 +335,8 @@ float vxt_sample_line(const vxt_texture *t, int level, int fa, uint32_t ja, uint
     return vxt_sample_at(t, level, f, j, k, a, 0);
 }
 
-int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
-    if (!t || level < 0 || level >= t->level_count) return 0;
+static void fill_level(const vxt_texture *t, int level, vxt_level_info *out) {
     const vxt__level *L = &t->lv[level];
-    memset(out, 0, sizeof *out);
     out->angles[0] = L->na;
     out->angles[1] = L->nb;
     for (int f = 0; f < VXT_FACES; f++) {
@@ -349,17 +354,25 @@ int vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
                 out->chunks_ready++;
         }
     }
-    return 1;
+}
+
+vxt_result vxt_texture_level(const vxt_texture *t, int level, vxt_level_info *out) {
+    if (!t || !out || level < 0 || level >= t->level_count) return VXT_ERR_INVALID_ARG;
+    vxt_level_info I = {.struct_size = sizeof I};
+    memset(&I, 0, sizeof I);
+    fill_level(t, level, &I);
+    int ok = vxt__put_sized(out, &I, sizeof I, VXT__SIZE_1_0(vxt_level_info, values_per_sample));
+    return ok ? VXT_OK : VXT_ERR_INVALID_ARG;
 }
 
 size_t vxt_texture_chunk_count(const vxt_texture *t) {
     return t ? vxt__chunk_count(t) : 0;
 }
 
-int vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out) {
-    if (!t || i >= vxt__chunk_count(t)) return 0;
-    *out = *vxt__chunk(t, i);
-    return 1;
+vxt_result vxt_texture_chunk(const vxt_texture *t, size_t i, vxt_chunk_info *out) {
+    if (!t || !out || i >= vxt__chunk_count(t)) return VXT_ERR_INVALID_ARG;
+    int ok = vxt__put_sized(out, vxt__chunk(t, i), sizeof *out, VXT__SIZE_1_0(vxt_chunk_info, crc));
+    return ok ? VXT_OK : VXT_ERR_INVALID_ARG;
 }
 
 void vxt_sample_direction(const vxt_texture *t, uint32_t a, uint32_t b, double d[3]) {

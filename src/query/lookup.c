@@ -135,8 +135,10 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
     double t0, t1;
     int in;
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(dl > 0) || !isfinite(dl) || !vxt__clip_box_axes(t->lo, t->hi, o, d, &t0, &t1, &in, &e->exit_face) ||
-        !(t1 > t0) || !(t1 > 0))
+    /* a ray that is not finite misses: a NaN origin would otherwise clip as if
+     * on the box (comparisons with NaN are false) and answer some line's tau */
+    if (!(dl > 0) || !isfinite(dl) || !isfinite(o[0] + o[1] + o[2]) ||
+        !vxt__clip_box_axes(t->lo, t->hi, o, d, &t0, &t1, &in, &e->exit_face) || !(t1 > t0) || !(t1 > 0))
         return 0;
     double p[3] = {o[0] + t0 * d[0], o[1] + t0 * d[1], o[2] + t0 * d[2]};
     double dn[3] = {d[0] / dl, d[1] / dl, d[2] / dl};
@@ -241,6 +243,10 @@ static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chor
     return 1;
 }
 
+static void put_hit(vxt_hit *hit, const vxt_hit *h) {
+    vxt__put_sized(hit, h, sizeof *h, VXT__SIZE_1_0(vxt_hit, radiance));
+}
+
 /* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
  * runs from s = 0 to s = seg_end along dir (INFINITY: a ray; 1: a segment). */
 static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
@@ -248,7 +254,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     double lt;
     /* a shadow ray answered before any table geometry: the chord only fills in a hit */
     if (t->light && !hit && vxt__light_shadow(t, origin, dir, seg_end, &lt)) return lt;
-    vxt_hit h;
+    vxt_hit h = {.struct_size = sizeof h};
     if (hit) {
         memset(&h, 0, sizeof h);
         h.face = -1;
@@ -258,7 +264,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     if (!vxt__ray_entry(t, origin, dir, &e) || !(e.t0 < seg_end)) {
         if (hit) {
             h.flags = VXT_HIT_MISS;
-            *hit = h;
+            put_hit(hit, &h);
         }
         return 0;
     }
@@ -298,7 +304,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         if (t->rad && t0 >= 0 && fa <= 0 && fb >= 1 && !(flags & VXT_HIT_NODATA) &&
             chord_radiance(t, &e, chord, h.radiance))
             h.flags |= VXT_HIT_RADIANCE;
-        *hit = h;
+        put_hit(hit, &h);
     }
     return tau;
 }

@@ -231,9 +231,7 @@ const struct vxt__profile *vxt__lazy_profiles(const vxt_texture *tc, int f, uint
     return data + ((size_t)(k - c->k0) * c->nj + (j - c->j0)) * t->lv[0].per_cell[f];
 }
 
-void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
-    memset(out, 0, sizeof *out);
-    if (!t) return;
+static void fill_io_stats(const vxt_texture *t, vxt_io_stats *out) {
     struct vxt__lazy *z = vxt__lazy_of(t);
     if (!z) {
         out->bytes_read = t->store ? t->store->bytes_read : 0;
@@ -246,6 +244,16 @@ void vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
     out->evictions = z->evictions;
     out->cached_bytes = z->cached;
     pthread_mutex_unlock(&z->mu);
+}
+
+vxt_result vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
+    if (!out) return VXT_ERR_INVALID_ARG;
+    vxt_io_stats st = {.struct_size = sizeof st};
+    memset(&st, 0, sizeof st);
+    if (t) fill_io_stats(t, &st);
+    if (!vxt__put_sized(out, &st, sizeof st, VXT__SIZE_1_0(vxt_io_stats, cached_bytes)))
+        return VXT_ERR_INVALID_ARG;
+    return t ? VXT_OK : VXT_ERR_INVALID_ARG;
 }
 
 vxt_result vxt_texture_status(const vxt_texture *t, vxt_diag *diag) {
