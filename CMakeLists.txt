@@ -314,11 +314,11 @@ if(VXT_HAVE_PYTHON)
   target_link_libraries(vxt_python PRIVATE vxt_static Python3::NumPy)
   add_custom_command(TARGET vxt_python POST_BUILD
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/python/vxt/__init__.py
-      ${VXT_PYTHON_DIR}/vxt/__init__.py)
+      ${PROJECT_SOURCE_DIR}/python/vxt/_vxt.pyi ${VXT_PYTHON_DIR}/vxt/)
   set(VXT_PYTHON_INSTALL_DIR lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
     CACHE STRING "Where `cmake --install` puts the vxt Python package, under the prefix")
   install(TARGETS vxt_python LIBRARY DESTINATION ${VXT_PYTHON_INSTALL_DIR}/vxt)
-  install(FILES python/vxt/__init__.py DESTINATION ${VXT_PYTHON_INSTALL_DIR}/vxt)
+  install(FILES python/vxt/__init__.py python/vxt/_vxt.pyi DESTINATION ${VXT_PYTHON_INSTALL_DIR}/vxt)
   message(STATUS "Python module: ${VXT_PYTHON_DIR} (${Python3_EXECUTABLE}, NumPy ${Python3_NumPy_VERSION})")
 elseif(VXT_PYTHON STREQUAL "ON")
   message(FATAL_ERROR "VXT_PYTHON=ON but Python 3 with its headers and NumPy was not found "

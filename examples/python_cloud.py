@@ -14,7 +14,7 @@ puffs = [(0.5, 0.45, 0.5, 0.18, 6), (0.32, 0.5, 0.45, 0.1, 9), (0.68, 0.55, 0.55
 density = sum(k * np.exp(-((x - a) ** 2 + (y - b) ** 2 + (z - c) ** 2) / (2 * s * s)) for a, b, c, s, k in puffs)
 
 with vxt.bake(density, spacing=(1 / 63,) * 3, cells=16) as t:
-    t.write("cloud.vxt")
+    t.write("numpy-cloud.vxt")
     # a pinhole camera at z = -1.5 looking at the box centre: one ray per pixel
     n = 256
     v, u = np.mgrid[1:-1:n * 1j, -1:1:n * 1j] * 0.5

@@ -517,6 +517,41 @@ static PyObject *mod_bake_volume(PyObject *self, PyObject *args) {
     return t;
 }
 
+static int ends_with(const char *s, const char *suffix) {
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && !strcmp(s + n - m, suffix);
+}
+
+/* _bake_file(path, grid or None, scale, options): a NRRD (.nhdr, .nrrd) or OpenVDB file. */
+static PyObject *mod_bake_file(PyObject *self, PyObject *args) {
+    (void)self;
+    const char *path, *grid;
+    double scale;
+    PyObject *opts;
+    if (!PyArg_ParseTuple(args, "szdO!", &path, &grid, &scale, &PyTuple_Type, &opts)) return NULL;
+    vxt_bake_options opt;
+    vxt_bake_options_init(&opt);
+    if (!bake_options(opts, &opt)) return NULL;
+    vxt_volume_options vo;
+    vxt_volume_options_init(&vo);
+    vo.scale = scale;
+    vxt_volume *v = NULL;
+    vxt_diag d = {0};
+    vxt_result r;
+    PyThreadState *ts = PyEval_SaveThread();
+    if (ends_with(path, ".vdb"))
+        r = vxt_volume_load_vdb(path, grid, &vo, &v, &d);
+    else
+        r = vxt_volume_load_nrrd(path, &vo, &v, &d);
+    PyEval_RestoreThread(ts);
+    if (r != VXT_OK) return raise_vxt(r, &d, path);
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    PyObject *t = bake_source(&src, &opt);
+    vxt_volume_free(v);
+    return t;
+}
+
 /* _bake_scene(text, name, options): a scene in the format of docs/scene.md. */
 static PyObject *mod_bake_scene(PyObject *self, PyObject *args) {
     (void)self;
@@ -555,6 +590,7 @@ static PyMethodDef module_methods[] = {
      "open(path, lazy=False, cache_bytes=0): read a .vxt file, checking every byte"},
     {"_bake_volume", mod_bake_volume, METH_VARARGS, NULL},
     {"_bake_scene", mod_bake_scene, METH_VARARGS, NULL},
+    {"_bake_file", mod_bake_file, METH_VARARGS, NULL},
     {"version", mod_version, METH_NOARGS,
      "version(): (library version, (major, minor, patch), (format major, minor))"},
     {NULL, NULL, 0, NULL}};

@@ -31,6 +31,11 @@ if [ -x "$gpu" ]; then
       --compare "$out/cloud.vxt" || echo "no OpenGL 4.5 through EGL here: GPU path not run"
     "$gpu" "$out/cloud-tables.exr" --lines 200000 --compare "$out/cloud.vxt" || true; } 2>&1 | tee "$out/gpu.txt"
 fi
+if [ -d "$here/build/python/vxt" ]; then
+  echo "== Python: the README's example (a NumPy cloud baked, 65 536 camera rays in one call, matplotlib)"
+  (cd "$out" && MPLCONFIGDIR="$out/.mpl" PYTHONPATH="$here/build/python" /usr/bin/python3 \
+    "$here/examples/python_cloud.py" "$out/python-cloud.png" | tee "$out/python.txt")
+fi
 echo "== error on 100000 IUR lines, 100000 view rays and 100000 rays from inside"
 "$vxt" eval "$out/cloud.vxt" --reference "$scene" --rays 100000 | tee "$out/eval.txt"
 "$vxt" eval "$out/cloud-face.vxt" --reference "$scene" --rays 100000 | head -3 | tee -a "$out/eval.txt"
@@ -86,6 +91,12 @@ fi
     echo "## The GPU path (vxt export, shaders/vxt.glsl; Mesa's llvmpipe here, a CPU rasterizer)"
     echo '```'; cat "$out/gpu.txt"; echo '```'
     [ -f "$out/cloud-gpu.png" ] && echo "![GPU](cloud-gpu.png) ![CPU](cloud.png)"
+    echo
+  fi
+  if [ -f "$out/python.txt" ]; then
+    echo "## Python (examples/python_cloud.py: \`import vxt\`, a NumPy density baked and traced)"
+    echo '```'; cat "$out/python.txt"; echo '```'
+    echo "![transmittance from Python](python-cloud.png)"
     echo
   fi
   echo "## A distant view: point lookups against footprint lookups (64 x 64, reference 8 x 8 rays a pixel)"

@@ -138,6 +138,15 @@ def test_numpy_axes_against_nrrd():
                 assert t.info()["box_max"] == pytest.approx(info["box_max"], rel=1e-9), name
                 got = t.trace(o, d)
                 assert np.allclose(got, want, rtol=2e-5, atol=1e-6), name
+        # the file itself, NRRD and OpenVDB, as the tool reads it
+        with vxt.bake(file=DISNEY + ".nhdr", scale=0.05, cells=8) as t:
+            assert np.array_equal(t.trace(o, d), want)
+        vdb = os.path.join(os.path.dirname(DISNEY), "wdas_cloud_sixteenth.vdb")
+        tool("bake", vdb, "--scale", "0.05", "--cells", "8", "-o", path + ".vdb.vxt")
+        with vxt.bake(file=vdb, scale=0.05, cells=8) as t, vxt.open(path + ".vdb.vxt") as u:
+            assert np.array_equal(t.trace(o, d), u.trace(o, d))
+        with pytest.raises(vxt.VxtError, match="nope"):
+            vxt.bake(file=vdb, grid="nope")
         # the same array with its axes misnamed is another cloud
         with vxt.bake(zyx.transpose(2, 1, 0).copy(), spacing=sp, cells=8, scale=0.05) as wrong:
             assert wrong.info()["box_max"] != pytest.approx(info["box_max"], rel=1e-3)
@@ -179,8 +188,10 @@ def test_bad_arguments(cloud):
         vxt.bake(np.full((4, 4, 4), np.nan))
     with pytest.raises(ValueError, match="axes"):
         vxt.bake(np.zeros((4, 4, 4)), axes="yxz")
-    with pytest.raises(ValueError, match="not both or neither"):
+    with pytest.raises(ValueError, match="one of a density array, a scene or a file"):
         vxt.bake()
+    with pytest.raises(ValueError, match="one of"):
+        vxt.bake(np.ones((4, 4, 4)), scene=SCENE)
     with pytest.raises(vxt.VxtError, match="cells = 0: expected 1 .. 65536"):
         vxt.bake(np.ones((4, 4, 4)), cells=0)
     with pytest.raises(ValueError, match="param"):
@@ -307,7 +318,7 @@ def test_readme_example():
     import matplotlib.image
 
     img = matplotlib.image.imread(png)[:, :, 0]  # grey: R = G = B = T, 8 bits
-    with vxt.open(os.path.join(WORK, "cloud.vxt")) as t:
+    with vxt.open(os.path.join(WORK, "numpy-cloud.vxt")) as t:
         centre = t.trace([[0.5, 0.5, -1.5]], [[0.5 / 255, -0.5 / 255, 1.0]], transmittance=True)[1][0]
         corner = t.trace([[0.5, 0.5, -1.5]], [[-0.5, 0.5, 1.0]], transmittance=True)[1][0]
     assert abs(img[128, 128] - centre) < 2 / 255 and centre < 0.2

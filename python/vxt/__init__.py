@@ -50,8 +50,8 @@ def _options(cells, angles, max_error, levels, threads, param, interp):
     return (int(cells), int(angles), float(max_error), int(levels), int(threads), str(param), str(interp))
 
 
-def bake(density=None, *, scene=None, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), axes="zyx",
-         scale=1.0, cells=16, angles=16, max_error=0.0, levels=0, threads=0, param="pairs",
+def bake(density=None, *, scene=None, file=None, grid=None, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0),
+         axes="zyx", scale=1.0, cells=16, angles=16, max_error=0.0, levels=0, threads=0, param="pairs",
          interp="cubic"):
     """Bake a density array or a scene into a :class:`Texture`.
 
@@ -64,6 +64,9 @@ def bake(density=None, *, scene=None, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0,
     and the density is ``scale`` times the value, trilinear between voxels.
 
     ``scene``: instead, a scene text or the path of a scene file (docs/scene.md).
+    ``file``: instead, a volume file, NRRD (``.nhdr``, ``.nrrd``) or OpenVDB
+    (``.vdb``; ``grid`` names the grid, else the first float grid), placed as
+    the file says; ``scale`` multiplies its normalized values.
 
     The rest are ``vxt bake``'s options: ``cells`` along the longest edge,
     ``angles`` direction samples per axis (per-face kinds), ``max_error`` a
@@ -72,8 +75,10 @@ def bake(density=None, *, scene=None, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0,
     ``"paper"``) and ``interp`` (``"cubic"``, ``"bilinear"``).
     """
     opts = _options(cells, angles, max_error, levels, threads, param, interp)
-    if (density is None) == (scene is None):
-        raise ValueError("vxt.bake: give a density array or a scene, not both or neither")
+    if (density is not None) + (scene is not None) + (file is not None) != 1:
+        raise ValueError("vxt.bake: give one of a density array, a scene or a file")
+    if file is not None:
+        return _vxt_bake_file(_os.fspath(file), None if grid is None else str(grid), float(scale), opts)
     if scene is not None:
         if _os.path.isfile(scene):
             with _builtins.open(scene, encoding="utf-8") as f:
@@ -115,5 +120,6 @@ def verify(path):
     return bad
 
 
+from ._vxt import _bake_file as _vxt_bake_file  # noqa: E402
 from ._vxt import _bake_scene as _vxt_bake_scene  # noqa: E402
 from ._vxt import _bake_volume as _vxt_bake_volume  # noqa: E402
