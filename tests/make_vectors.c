@@ -127,11 +127,18 @@ static void write_grids(FILE *f, const vxt_texture *t, const vxt_info *in, uint6
         const double *L = in->light_dir;
         fprintf(f, "light %u %u %u %.17g %.17g %.17g\n", n[0], n[1], n[2], L[0], L[1], L[2]);
         grid_lines(f, t, in, n, "lnode", vxt_light_transmittance);
+        /* world rays: the point through the object-to-world map, L through its linear part */
+        const double *m = in->object_to_world;
+        double wl[3];
+        for (int r = 0; r < 3; r++)
+            wl[r] = m[4 * r] * L[0] + m[4 * r + 1] * L[1] + m[4 * r + 2] * L[2];
         for (int i = 0; i < 40; i++) {
-            double o[3];
+            double o[3], w[3];
             for (int a = 0; a < 3; a++)
                 o[a] = in->box_min[a] + (in->box_max[a] - in->box_min[a]) * (0.02 + 0.96 * test_uniform(rng));
-            fprintf(f, "shadow %.17g %.17g %.17g %.9g\n", o[0], o[1], o[2], vxt_trace(t, o, L, NULL));
+            for (int r = 0; r < 3; r++)
+                w[r] = m[4 * r] * o[0] + m[4 * r + 1] * o[1] + m[4 * r + 2] * o[2] + m[4 * r + 3];
+            fprintf(f, "shadow %.17g %.17g %.17g %.9g\n", w[0], w[1], w[2], vxt_trace(t, w, wl, NULL));
         }
     }
 }
@@ -175,6 +182,27 @@ static void write_segments(FILE *f, const vxt_texture *t, const vxt_info *in, ui
     }
 }
 
+/* Rays whose origin is inside the box (section 7.4's estimate, or the sketch's
+ * or profiles' share), in world space: their own row kind, from their own
+ * stream of random numbers so the rows above keep theirs. */
+static void write_inside(FILE *f, const vxt_texture *t, const vxt_info *in) {
+    uint64_t rng = 77;
+    const double *m = in->object_to_world;
+    for (int i = 0; i < 20; i++) {
+        double o[3], d[3], c[3], wd[3];
+        for (int k = 0; k < 3; k++)
+            o[k] = in->box_min[k] + (0.1 + 0.8 * test_uniform(&rng)) * (in->box_max[k] - in->box_min[k]);
+        for (int k = 0; k < 3; k++)
+            d[k] = 2 * test_uniform(&rng) - 1;
+        for (int r = 0; r < 3; r++) {
+            c[r] = m[4 * r] * o[0] + m[4 * r + 1] * o[1] + m[4 * r + 2] * o[2] + m[4 * r + 3];
+            wd[r] = m[4 * r] * d[0] + m[4 * r + 1] * d[1] + m[4 * r + 2] * d[2];
+        }
+        fprintf(f, "trace_inside %.17g %.17g %.17g %.17g %.17g %.17g %.9g\n", c[0], c[1], c[2], wd[0], wd[1],
+                wd[2], vxt_trace(t, c, wd, NULL));
+    }
+}
+
 static void write_expected(const vxt_texture *t, const char *dir, const char *name, const char *what) {
     char path[512];
     snprintf(path, sizeof path, "%s/%s.expected", dir, name);
@@ -193,6 +221,7 @@ static void write_expected(const vxt_texture *t, const char *dir, const char *na
     write_grids(f, t, &in, &rng);
     write_segments(f, t, &in, &rng);
     write_radiance(f, t, &in);
+    write_inside(f, t, &in);
     fclose(f);
 }
 
@@ -239,6 +268,7 @@ static void emit_baked(const vxt_scene *s, const vxt_bake_options *o, const char
 /* A damaged copy of a good vector and the error a reader must report. */
 static void emit_bad(const char *dir, const char *from, const char *name, long flip_at, long truncate_to,
                      vxt_result want, const char *what) {
+    if (only && strcmp(only, name)) return;
     char path[512];
     snprintf(path, sizeof path, "%s/%s.vxt", dir, from);
     FILE *f = fopen(path, "rb");
@@ -371,11 +401,24 @@ static void predictor_vectors(const vxt_scene *s, vxt_bake_options o, const char
     static const struct {
         int predictor;
         const char *name, *what;
-    } p14[] = {{10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
-               {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"},
-               {13, "pairs-p13", "all four axes, linear along the entry axes, half the neighbours' surplus"},
-               {16, "pairs-p16", "all four axes, cubic, the neighbours' whole surplus"}};
-    for (int i = 0; i < 4; i++) {
+    } p14[] = {
+        {10, "pairs-p10", "coarse to fine over the exit grid with both neighbours' surpluses"},
+        {12, "pairs-p12", "coarse to fine over all four axes, cubic where four samples exist"},
+        {13, "pairs-p13", "all four axes, linear along the entry axes, half the neighbours' surplus"},
+        {16, "pairs-p16", "all four axes, cubic, the neighbours' whole surplus"},
+        /* the rest of section 6.4's predictors, one vector each (added with libvxt 1.0) */
+        {0, "pairs-p0", "the entry prediction from the previous spatial sample alone"},
+        {1, "pairs-p1", "bit 0: plus the surplus of the previous value along x"},
+        {2, "pairs-p2", "bit 1: the entry prediction a plane over the row, column and corner samples"},
+        {4, "pairs-p4", "bit 2: plus the surplus of the value above along y"},
+        {5, "pairs-p5", "bits 0 and 2: the block's 2D Lorenzo on the previous spatial sample"},
+        {6, "pairs-p6", "bits 1 and 2: the planar entry prediction plus the surplus along y"},
+        {8, "pairs-p8", "coarse to fine over the exit grid, no neighbour's surplus"},
+        {11, "pairs-p11", "all four axes, linear along the entry axes, no surplus"},
+        {14, "pairs-p14", "all four axes, cubic, half the neighbours' surplus"},
+        {15, "pairs-p15", "all four axes, linear along the entry axes, the neighbours' whole surplus"}};
+    for (int i = 0; i < (int)(sizeof p14 / sizeof p14[0]); i++) {
+        if (only && strcmp(only, p14[i].name)) continue;
         vxt_texture *t = test_bake_with(s, &o);
         t->quant_only = p14[i].predictor + 1;
         vxt_texture_set_transform(t, box_transform);
@@ -441,6 +484,66 @@ static void scales_vectors(const char *dir) {
     vxt_scene_free(s);
 }
 
+/* The features no earlier vector had (added with libvxt 1.0): codec 0, the
+ * centred layout, metric 1 and 4-byte words in codec 5, a light volume under a
+ * transform; every vector written from now on also has trace_inside rows. */
+static void conformance_vectors(const vxt_scene *cloud, const char *dir) {
+    if (!only || !strcmp(only, "pairs-stored")) {
+        vxt_bake_options o;
+        test_options(&o, VXT_PARAM_PAIRS, 2, 0, 2);
+        o.threads = 1;
+        o.levels = 1;
+        vxt_texture *t = test_bake_with(cloud, &o);
+        t->stored_only = 1;
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-stored",
+             "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), float32, every chunk codec "
+             "0 "
+             "(stored, not deflated) with filter 1, Catmull-Rom, 2-sample tiles, one level");
+        vxt_texture_free(t);
+    }
+    if (!only || !strcmp(only, "hemioct-centres")) {
+        vxt_texture *t =
+            test_bake_tiled(cloud, 3, 5, VXT_PARAM_HEMIOCT, VXT_SAMPLE_F32, 1, VXT_LAYOUT_CENTRES, 2);
+        if (vxt_texture_build_levels(t, 1, NULL) != VXT_OK) abort();
+        vxt_texture_set_interp(t, VXT_INTERP_BILINEAR);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "hemioct-centres",
+             "12-Gaussian cloud, unit box, 3x3 cells with samples at cell centres (layout 1, the paper's), "
+             "5x5 hemi-oct directions, float32, bilinear, 2-sample tiles, one level");
+        vxt_texture_free(t);
+    }
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_PAIRS, 2, 0, 2);
+    o.threads = 1;
+    o.levels = 1;
+    o.max_error = 2e-6;
+    o.error_metric = VXT_ERROR_TAU;
+    emit_baked(cloud, &o, dir, "pairs-tau-w4",
+               "12-Gaussian cloud, unit box, face-pair tables, 2 cells (3x3 nodes), codec 5 within 2e-6 in "
+               "optical depth (metric 1): steps so fine that the codes need 4-byte words, Catmull-Rom, "
+               "2-sample tiles, one level");
+    if (!only || !strcmp(only, "pairs-light-box")) {
+        vxt_scene *s = test_box_scene();
+        test_options(&o, VXT_PARAM_PAIRS, 6, 0, 4);
+        o.threads = 1;
+        o.levels = 1;
+        o.interp = VXT_INTERP_BILINEAR;
+        o.light_cells = 6;
+        o.light_dir[0] = -0.4, o.light_dir[1] = 0.2, o.light_dir[2] = 0.9;
+        vxt_texture *t = test_bake_with(s, &o);
+        vxt_texture_set_transform(t, box_transform);
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(
+            t, dir, "pairs-light-box",
+            "the pairs-box scene and transform with a light volume of 7x3x2 nodes toward (-0.4, 0.2, 0.9) in "
+            "object space (section 15 under a transform: shadow rows are world rays), quadrilinear, one "
+            "level");
+        vxt_texture_free(t);
+        vxt_scene_free(s);
+    }
+}
+
 int main(int argc, char **argv) {
     if (argc != 2 && argc != 3) {
         fprintf(stderr, "usage: make_vectors DIR [NAME]\n");
@@ -454,6 +557,9 @@ int main(int argc, char **argv) {
     vxt_scene_free(s);
     box_vectors(dir);
     scales_vectors(dir);
+    s = test_cloud_scene();
+    conformance_vectors(s, dir);
+    vxt_scene_free(s);
     emit_bad(dir, "hemioct-f32", "bad-chunk-crc", -5, -1, VXT_ERR_CRC,
              "hemioct-f32.vxt with bit 4 of its 5th-last byte (in the last chunk's zlib data) flipped");
     emit_bad(dir, "hemioct-f32", "bad-truncated", -1, 700, VXT_ERR_TRUNCATED,

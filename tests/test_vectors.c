@@ -1,5 +1,6 @@
 /* Every file in format-spec/vectors decodes to the values in its .expected
  * (or fails with the error it names). */
+#include "internal.h"
 #include "testutil.h"
 
 #include <dirent.h>
@@ -8,7 +9,7 @@
 typedef struct vcheck {
     const vxt_texture *t;
     vxt_info in;
-    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, lits, bad;
+    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, lits, inside, bad;
     int want_levels, have_interp;
 } vcheck;
 
@@ -44,6 +45,11 @@ static int table_line(vcheck *c, const char *line) {
                7) {
         c->lookups++;
         c->bad += !near_rel(vxt_lookup_dir(t, fc, u, vv, x), v);
+    } else if (sscanf(line, "trace_inside %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
+                      &x[5], &v) == 7) {
+        vxt_hit h = {.struct_size = sizeof h};
+        c->inside++;
+        c->bad += !near_rel(vxt_trace(t, x, x + 3, &h), v) || !(h.flags & VXT_HIT_INSIDE);
     } else if (sscanf(line, "trace %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
                       &v) == 7) {
         c->traces++;
@@ -78,7 +84,11 @@ static int feature_line(vcheck *c, const char *line) {
     } else if (sscanf(line, "shadow %lf %lf %lf %lf", &x[0], &x[1], &x[2], &v) == 4) {
         c->shadows++;
         vxt_hit h = {.struct_size = sizeof h};
-        c->bad += !near_rel(vxt_trace(c->t, x, in->light_dir, &h), v) || !(h.flags & VXT_HIT_LIGHT);
+        const double *m = in->object_to_world, *L = in->light_dir;
+        double wl[3]; /* L is object space: the world ray runs along its image */
+        for (int r = 0; r < 3; r++)
+            wl[r] = m[4 * r] * L[0] + m[4 * r + 1] * L[1] + m[4 * r + 2] * L[2];
+        c->bad += !near_rel(vxt_trace(c->t, x, wl, &h), v) || !(h.flags & VXT_HIT_LIGHT);
     } else if (sscanf(line, "radiance %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5],
                       &v) == 7) {
         c->bad += !in->radiance || memcmp(x, in->light_color, sizeof in->light_color) ||
@@ -133,6 +143,90 @@ static int vector_passes(const vcheck *c) {
            (!light || (c->shadows && c->lnodes == light)) && (!in->radiance || c->lits);
 }
 
+/* What the vector set exercises, gathered over every vector that decodes: each
+ * codec, filter, quantized word size, metric and predictor of the chunks (read
+ * from the chunk headers in the files), each layout, sample type, table kind and
+ * interpolation, and each feature; check_coverage fails on any the writer can
+ * produce that no vector has (format-spec 11, "Conformance"). */
+typedef struct coverage {
+    unsigned codecs, filters, words, metrics, layouts, types, params, interps, features;
+    uint32_t predictors;
+    int levels, transform, light_transform, inside;
+} coverage;
+static coverage cover;
+
+/* The 24-byte header of a codec 4 or 5 chunk (format-spec 6.4), from the file. */
+static int quant_header(FILE *f, const vxt_chunk_info *ci, uint8_t h[24]) {
+    uint8_t *stored = malloc(ci->stored_size ? ci->stored_size : 1);
+    int ok = stored && fseek(f, (long)(ci->offset + VXT__CHUNK_LEADER), SEEK_SET) == 0 &&
+             fread(stored, 1, ci->stored_size, f) == ci->stored_size;
+    if (ok && ci->codec == 5) {
+        memcpy(h, stored, 24);
+    } else if (ok) {
+        uLongf n = (uLongf)ci->raw_size;
+        uint8_t *raw = malloc(n ? n : 1);
+        ok = raw && uncompress(raw, &n, stored, (uLong)ci->stored_size) == Z_OK && n >= 24;
+        if (ok) memcpy(h, raw, 24);
+        free(raw);
+    }
+    free(stored);
+    return ok;
+}
+
+static void record_coverage(const char *path, const vxt_texture *t, const vcheck *c) {
+    const vxt_info *in = &c->in;
+    cover.layouts |= 1u << in->layout;
+    cover.types |= 1u << in->type;
+    cover.params |= 1u << in->param;
+    cover.interps |= 1u << in->interp;
+    cover.levels |= in->level_count > 1;
+    cover.transform |= in->has_transform;
+    cover.light_transform |= in->has_transform && in->light_nodes[0];
+    cover.inside += c->inside > 0;
+    cover.features |= (in->lines_once ? 1u : 0) | (in->profiles ? 2u : 0) | (in->sketch_nodes[0] ? 4u : 0) |
+                      (in->light_nodes[0] ? 8u : 0) | (in->radiance ? 16u : 0);
+    FILE *f = fopen(path, "rb");
+    for (size_t i = 0; f && i < vxt_texture_chunk_count(t); i++) {
+        vxt_chunk_info ci = {.struct_size = sizeof ci};
+        uint8_t h[24];
+        if (vxt_texture_chunk(t, i, &ci) != VXT_OK || ci.filter == VXT__FILTER_PROFILE) continue;
+        cover.codecs |= 1u << ci.codec;
+        cover.filters |= 1u << ci.filter;
+        if ((ci.codec == 4 || ci.codec == 5) && quant_header(f, &ci, h)) {
+            cover.metrics |= 1u << vxt__rd32(h + 16);
+            cover.words |= 1u << h[20];
+            cover.predictors |= 1u << h[21];
+        }
+    }
+    if (f) fclose(f);
+}
+
+/* Each thing the writer can put in a file, and the vectors' set of it. */
+static void check_coverage(void) {
+    static const struct {
+        const char *what;
+        unsigned have, want;
+    } need[] = {{"codecs 0-5", 0, 0x3f},
+                {"filters 0, 1", 0, 0x3},
+                {"codec 4/5 words 2, 4", 0, 0x14},
+                {"codec 4/5 metrics 0-2", 0, 0x7},
+                {"predictors 0-16", 0, 0x1ffff},
+                {"layouts 0, 1", 0, 0x3},
+                {"sample types 1, 2", 0, 0x6},
+                {"params 0-2", 0, 0x7},
+                {"interps 0, 1", 0, 0x3},
+                {"features: lines once, profiles, sketch, light, radiance", 0, 0x1f}};
+    unsigned have[] = {cover.codecs,  cover.filters, cover.words,  cover.metrics, cover.predictors,
+                       cover.layouts, cover.types,   cover.params, cover.interps, cover.features};
+    for (size_t i = 0; i < sizeof need / sizeof need[0]; i++)
+        if ((have[i] & need[i].want) != need[i].want) {
+            fprintf(stderr, "vectors: %s: have 0x%x, missing 0x%x\n", need[i].what, have[i],
+                    need[i].want & ~have[i]);
+            test_failures++;
+        }
+    CHECK(cover.levels && cover.transform && cover.light_transform && cover.inside);
+}
+
 static int check_vector(const char *dir, const char *name) {
     char path[1024], epath[1024], line[1024];
     snprintf(path, sizeof path, "%s/%s.vxt", dir, name);
@@ -163,6 +257,7 @@ static int check_vector(const char *dir, const char *name) {
         printf("%s: refused with %d (%s): %s\n", name, (int)r, vxt_strerror(r), r ? d.message : "");
     } else {
         fail = r != VXT_OK || !vector_passes(&c);
+        if (!fail) record_coverage(path, t, &c);
         printf(
             "%s: %s, %s, %d levels, %ld samples (+%ld coarse), %ld lookups, %ld traces (+%ld at levels), %ld "
             "segments, %ld shadow rays, %ld mismatches\n",
@@ -198,5 +293,6 @@ int main(void) {
     }
     closedir(dp);
     CHECK(good >= 3 && bad >= 3);
+    check_coverage();
     return test_report("test_vectors");
 }

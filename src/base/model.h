@@ -104,6 +104,7 @@ struct vxt_texture {
     vxt__level lv[VXT__MAX_LEVELS];
     double max_error; /* > 0: the writer uses quadtree chunks within this bound */
     int quant_only;   /* > 0 (tests, vectors): codec 5 chunks use predictor quant_only - 1 alone */
+    int stored_only;  /* tests, vectors: flat chunks stored uncompressed (codec 0), not deflated */
     /* depth profiles (profile.h): the texture carries them; their knot budget
      * (tau, 0 if unknown); per level-0 line, indexed as lv[0].tab (NULL while
      * not resident: a lazy texture reads none) */

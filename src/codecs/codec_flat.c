@@ -1,10 +1,12 @@
 /* Codecs 0 and 1: flat tables, every sample stored as binary32 or binary16,
  * as they are (0) or zlib-compressed (1), optionally through the cell-delta
- * filter (format-spec 5, 6.1).  libvxt writes codec 1 with filter 1. */
+ * filter (format-spec 5, 6.1).  libvxt writes codec 1 with filter 1 (codec 0
+ * only for the test vectors: stored_only). */
 #include "codec.h"
 #include "reader.h"
 
 #include <math.h>
+#include <zlib.h>
 
 static vxt_result flat_check(const vxt__codec_entry *e) {
     reader *R = e->R;
@@ -75,7 +77,14 @@ static vxt_result flat_encode(const vxt__codec_encode *e, vxt__coded *out, vxt_d
     out->filter = VXT__FILTER_CELL_DELTA;
     out->raw_size = cells * per_cell * w;
     vxt__filter_encode(e->raw, e->filt, cells, per_cell, w);
-    return vxt__coded_deflate(t, out, e->filt, 6, diag);
+    if (!t->stored_only) return vxt__coded_deflate(t, out, e->filt, 6, diag);
+    out->codec = VXT__CODEC_NONE; /* a vector of codec 0: the filtered bytes as they are */
+    out->data = vxt__malloc(t->ap, out->raw_size ? out->raw_size : 1);
+    VXT__FAIL_IF(!out->data, diag, VXT_ERR_NOMEM, "out of memory writing a chunk");
+    memcpy(out->data, e->filt, out->raw_size);
+    out->size = out->raw_size;
+    out->crc = (uint32_t)crc32(0L, out->data, (uInt)out->size);
+    return VXT_OK;
 }
 
 const vxt__codec vxt__codec_none = {VXT__CODEC_NONE, "none", 0, 0, flat_check, flat_decode, NULL};
