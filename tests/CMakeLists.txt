@@ -43,6 +43,14 @@ if(VXT_HAVE_PYTHON AND VXT_BUILD_TOOL)
   set_tests_properties(python PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VXT_TOOL=$<TARGET_FILE:vxt_tool>;VXT_SOURCE_DIR=${PROJECT_SOURCE_DIR};VXT_WORK=${CMAKE_CURRENT_BINARY_DIR}/python-work")
 endif()
+# a second reader of codecs 2 and 3 written from format-spec 6.2-6.3 alone, on the
+# vectors (NumPy's float32 for binary32: the interpreter the module is built for)
+if(VXT_HAVE_PYTHON)
+  foreach(v quadtree-t quadtree-tau)
+    add_test(NAME spec_reader.${v} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/spec_reader/quadtree.py
+      ${PROJECT_SOURCE_DIR}/format-spec/vectors/${v}.vxt)
+  endforeach()
+endif()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
 add_executable(make_vectors make_vectors.c)
 target_compile_options(make_vectors PRIVATE ${VXT_WARNINGS})
