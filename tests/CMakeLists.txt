@@ -43,11 +43,17 @@ if(VXT_HAVE_PYTHON AND VXT_BUILD_TOOL)
   set_tests_properties(python PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VXT_TOOL=$<TARGET_FILE:vxt_tool>;VXT_SOURCE_DIR=${PROJECT_SOURCE_DIR};VXT_WORK=${CMAKE_CURRENT_BINARY_DIR}/python-work")
 endif()
-# a second reader of codecs 2 and 3 written from format-spec 6.2-6.3 alone, on the
-# vectors (NumPy's float32 for binary32: the interpreter the module is built for)
+# second readers written from the spec alone (tests/spec_reader/): codecs 2 and 3
+# (format-spec 6.2-6.3) and codec 5 with every predictor (6.4-6.5), on the vectors
+# (NumPy's float32 for binary32: the interpreter the module is built for)
 if(VXT_HAVE_PYTHON)
   foreach(v quadtree-t quadtree-tau)
     add_test(NAME spec_reader.${v} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/spec_reader/quadtree.py
+      ${PROJECT_SOURCE_DIR}/format-spec/vectors/${v}.vxt)
+  endforeach()
+  foreach(v pairs-rc pairs-tau-w4 pairs-p0 pairs-p1 pairs-p2 pairs-p4 pairs-p5 pairs-p6 pairs-p8 pairs-p10 pairs-p11
+            pairs-p12 pairs-p13 pairs-p14 pairs-p15 pairs-p16)
+    add_test(NAME spec_reader.${v} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/spec_reader/codec5.py
       ${PROJECT_SOURCE_DIR}/format-spec/vectors/${v}.vxt)
   endforeach()
 endif()
