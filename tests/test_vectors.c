@@ -1,6 +1,8 @@
 /* Every file in format-spec/vectors decodes to the values in its .expected
  * (or fails with the error it names). */
+#include "codec.h"
 #include "internal.h"
+#include "quant.h"
 #include "testutil.h"
 
 #include <dirent.h>
@@ -201,21 +203,29 @@ static void record_coverage(const char *path, const vxt_texture *t, const vcheck
     if (f) fclose(f);
 }
 
-/* Each thing the writer can put in a file, and the vectors' set of it. */
+/* Each thing the writer can put in a file, and the vectors' set of it: the
+ * codecs the library registers, the predictors and metrics its headers allow,
+ * the optional bits it can set, so that one added there needs a vector here. */
 static void check_coverage(void) {
-    static const struct {
+    unsigned codecs = 0;
+    for (uint32_t id = 0; id < 32; id++)
+        if (vxt__codec_find(id)) codecs |= 1u << id;
+    /* optional bit 0 (oblique exits, per-face files) is in nearly every per-face vector:
+     * counted with lines stored once, the required bit, in the same mask */
+    unsigned features = VXT__FEATURE_LINES_ONCE | (VXT__OPTIONAL_FEATURES_ALL & ~VXT__FEATURE_OBLIQUE_EXITS);
+    const struct {
         const char *what;
-        unsigned have, want;
-    } need[] = {{"codecs 0-5", 0, 0x3f},
-                {"filters 0, 1", 0, 0x3},
-                {"codec 4/5 words 2, 4", 0, 0x14},
-                {"codec 4/5 metrics 0-2", 0, 0x7},
-                {"predictors 0-16", 0, 0x1ffff},
-                {"layouts 0, 1", 0, 0x3},
-                {"sample types 1, 2", 0, 0x6},
-                {"params 0-2", 0, 0x7},
-                {"interps 0, 1", 0, 0x3},
-                {"features: lines once, profiles, sketch, light, radiance", 0, 0x1f}};
+        unsigned want;
+    } need[] = {{"codecs", codecs},
+                {"filters 0, 1", 0x3},
+                {"codec 4/5 words 2, 4", 0x14},
+                {"codec 4/5 metrics", (1u << (VXT_ERROR_SCALES + 1)) - 1},
+                {"predictors", (1u << (VXT__QUANT_PREDICTOR_MAX + 1)) - 1},
+                {"layouts 0, 1", 0x3},
+                {"sample types 1, 2", 0x6},
+                {"params 0-2", 0x7},
+                {"interps 0, 1", 0x3},
+                {"features: lines once, profiles, sketch, light, radiance", features}};
     unsigned have[] = {cover.codecs,  cover.filters, cover.words,  cover.metrics, cover.predictors,
                        cover.layouts, cover.types,   cover.params, cover.interps, cover.features};
     for (size_t i = 0; i < sizeof need / sizeof need[0]; i++)

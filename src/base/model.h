@@ -36,6 +36,10 @@ int vxt__affine_invert(const double m[12], double out[12]);
 #define VXT__FEATURE_SKETCH        4u  /* header.optional_features bit 2 (format-spec section 14) */
 #define VXT__FEATURE_LIGHT         8u  /* header.optional_features bit 3 (format-spec section 15) */
 #define VXT__FEATURE_RADIANCE      16u /* header.optional_features bit 4 (format-spec section 16) */
+/* Every optional bit the writer can set (test_vectors wants a vector for each). */
+#define VXT__OPTIONAL_FEATURES_ALL                                                                           \
+    (VXT__FEATURE_OBLIQUE_EXITS | VXT__FEATURE_PROFILES | VXT__FEATURE_SKETCH | VXT__FEATURE_LIGHT |         \
+     VXT__FEATURE_RADIANCE)
 
 /* One spatial sample's run of values as 2D blocks in storage order, what the
  * codecs predict over (the table kind's layout_level fills it: a direction

@@ -434,8 +434,9 @@ vxt_result vxt__quant_header(const uint8_t *raw, size_t n, size_t values, vxt__q
     h->predictor = raw[21];
     h->entropy = raw[22];
     if (!(h->quantum > 0) || h->quantum > 1e30 || !(h->max_error >= 0) || !isfinite(h->max_error) ||
-        h->metric > VXT_ERROR_SCALES || (h->word != 2 && h->word != 4) || h->predictor > 16 ||
-        h->entropy > 1 || (h->predictor > 9 && !h->entropy) || raw[23])
+        h->metric > VXT_ERROR_SCALES || (h->word != 2 && h->word != 4) ||
+        h->predictor > VXT__QUANT_PREDICTOR_MAX || h->entropy > 1 || (h->predictor > 9 && !h->entropy) ||
+        raw[23])
         return VXT_ERR_CORRUPT;
     if (!h->entropy && n != HEAD + values * (size_t)h->word) return VXT_ERR_CORRUPT;
     return VXT_OK;

@@ -27,6 +27,9 @@ typedef struct vxt__tile_out {
     uint32_t nj, nk;
 } vxt__tile_out;
 
+/* The highest predictor a codec 4/5 header may name (format-spec 6.4, version 1.4). */
+#define VXT__QUANT_PREDICTOR_MAX 16
+
 /* Codec 4's stream header. */
 typedef struct vxt__quant_head {
     double quantum, max_error;
