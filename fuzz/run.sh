@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Run each libFuzzer harness for a bounded time, seeded from the test vectors,
 # then replay the regression inputs.
-# usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS [CORPUS_DIR]
+# usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS [CORPUS_DIR]   (VXT_FUZZ_PARALLEL=N: N at a time)
 # CORPUS_DIR (a long, opt-in run): the corpora live there, one folder a harness,
 # seeded on first use and kept between runs (fuzz/coverage.sh CORPUS_DIR replays
 # them); without it they live in a temporary folder.  Prints each harness's
@@ -26,19 +26,42 @@ for h in open scene nrrd stream part; do
   esac
   cp "$here"/regressions/* "$corp/$h/" 2>/dev/null || true
 done
-total=0
-for h in open scene nrrd stream part; do
-  log="$work/$h.log"
+# one harness: its run, then its line (executions, rate, corpus); 1 on a finding
+fuzz_one() {
+  local h=$1 log="$work/$1.log"
   if ! "$bin/fuzz_$h" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
       -dict="$here/vxt.dict" -artifact_prefix="$work/crash-$h-" -print_final_stats=1 "$corp/$h" > "$log" 2>&1; then
     tail -40 "$log"
     echo "fuzz_$h found a failure; inputs: $(ls "$work"/crash-$h-* 2>/dev/null)" >&2
     mkdir -p "$here/regressions-new" && cp "$work"/crash-$h-* "$here/regressions-new/" 2>/dev/null || true
-    exit 1
+    return 1
   fi
+  local runs rate
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   echo "fuzz_$h: ${runs:-?} executions, ${rate:-?}/s, corpus $(ls "$corp/$h" | wc -l) inputs"
+}
+# VXT_FUZZ_PARALLEL=N runs N harnesses at a time (a long run on N cores); default 1
+par=${VXT_FUZZ_PARALLEL:-1}
+fail=0
+running=0
+for h in open scene nrrd stream part; do
+  fuzz_one "$h" > "$work/$h.line" 2>&1 &
+  running=$((running + 1))
+  if [ "$running" -ge "$par" ]; then
+    wait -n || fail=1
+    running=$((running - 1))
+  fi
+done
+while [ "$running" -gt 0 ]; do
+  wait -n || fail=1
+  running=$((running - 1))
+done
+total=0
+for h in open scene nrrd stream part; do
+  cat "$work/$h.line"
+  runs=$(sed -n "s/^fuzz_$h: \([0-9]*\) executions.*/\1/p" "$work/$h.line")
   total=$((total + ${runs:-0}))
 done
 echo "fuzz: $total executions in all"
+[ "$fail" -eq 0 ] || exit 1
