@@ -34,7 +34,8 @@ if ! command -v abidiff > /dev/null 2>&1; then
 else
   # added functions are not reported (--no-added-syms): an addition passes; any
   # other change to an exported function, its types included, fails
-  abidiff --exported-interfaces-only --no-added-syms "$src/tests/abi/libvxt.abi" "$lib" > "$work/abidiff.txt" 2>&1
+  abidiff --exported-interfaces-only --no-added-syms --suppressions "$src/tests/abi/opaque.suppr" \
+    "$src/tests/abi/libvxt.abi" "$lib" > "$work/abidiff.txt" 2>&1
   rc=$?
   # abidiff's exit status is a bit set: 1 error, 2 usage, 4 an ABI change, 8 an incompatible one
   if [ $((rc & 3)) -ne 0 ]; then
