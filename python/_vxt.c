@@ -253,6 +253,13 @@ static PyObject *tuple3(const double v[3]) {
     return Py_BuildValue("(ddd)", v[0], v[1], v[2]);
 }
 
+static PyObject *matrix12(const double m[12]) {
+    PyObject *t = PyTuple_New(12);
+    for (int i = 0; t && i < 12; i++)
+        PyTuple_SET_ITEM(t, i, PyFloat_FromDouble(m[i]));
+    return t;
+}
+
 static PyObject *faces_list(const vxt_info *in) {
     PyObject *l = PyList_New(6);
     for (int f = 0; l && f < 6; f++) {
@@ -297,7 +304,7 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
     vxt_texture_info(o->t, &in);
     return Py_BuildValue(
         "{s:(ii),s:s,s:s,s:s,s:i,s:(II),s:N,s:N,s:K,s:K,s:K,s:d,s:s,s:i,s:i,s:i,s:i,s:i,"
-        "s:N,s:N,s:N}",
+        "s:N,s:N,s:N,s:N}",
         "format_version", in.format_major, in.format_minor, "param", vxt_param_name(in.param), "interp",
         vxt_interp_name(in.interp), "sample_type", in.type == VXT_SAMPLE_F16 ? "float16" : "float32",
         "levels", in.level_count, "angles", in.angles[0], in.angles[1], "box_min", tuple3(in.box_min),
@@ -306,11 +313,8 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
         (unsigned long long)in.decoded_bytes, "max_error", in.max_error, "error_metric",
         vxt_error_metric_name(in.error_metric), "lines_once", in.lines_once, "has_transform",
         in.has_transform, "profiles", in.profiles, "radiance", in.radiance, "half_tables", in.half_tables,
-        "faces", faces_list(&in), "meta", meta_dict(o->t), "object_to_world",
-        Py_BuildValue("(dddddddddddd)", in.object_to_world[0], in.object_to_world[1], in.object_to_world[2],
-                      in.object_to_world[3], in.object_to_world[4], in.object_to_world[5],
-                      in.object_to_world[6], in.object_to_world[7], in.object_to_world[8],
-                      in.object_to_world[9], in.object_to_world[10], in.object_to_world[11]));
+        "faces", faces_list(&in), "meta", meta_dict(o->t), "object_to_world", matrix12(in.object_to_world),
+        "world_to_object", matrix12(in.world_to_object));
 }
 
 static PyObject *texture_chunk_count(TextureObject *o, PyObject *unused) {
@@ -355,15 +359,17 @@ static PyObject *texture_write(TextureObject *o, PyObject *args) {
 }
 
 static PyObject *layout_dict(const vxt_export_layout *L) {
-    PyObject *pairs = PyList_New(L->layers), *grid = PyList_New(6);
+    PyObject *pairs = PyList_New(L->layers), *grid = PyList_New(6), *scale = PyList_New(6);
     for (uint32_t p = 0; pairs && p < L->layers; p++)
         PyList_SET_ITEM(pairs, p, Py_BuildValue("(ii)", L->layer_faces[p][0], L->layer_faces[p][1]));
-    for (int f = 0; grid && f < 6; f++)
+    for (int f = 0; grid && scale && f < 6; f++) {
         PyList_SET_ITEM(grid, f, Py_BuildValue("(II)", L->grid[f][0], L->grid[f][1]));
-    return Py_BuildValue("{s:i,s:s,s:s,s:I,s:I,s:I,s:N,s:N,s:(II)}", "level", L->level, "param",
+        PyList_SET_ITEM(scale, f, Py_BuildValue("(dd)", L->pos_scale[f][0], L->pos_scale[f][1]));
+    }
+    return Py_BuildValue("{s:i,s:s,s:s,s:I,s:I,s:I,s:N,s:N,s:N,s:d,s:(II)}", "level", L->level, "param",
                          vxt_param_name(L->param), "interp", vxt_interp_name(L->interp), "width", L->width,
                          "height", L->height, "layers", L->layers, "layer_faces", pairs, "grid", grid,
-                         "angles", L->angles[0], L->angles[1]);
+                         "pos_scale", scale, "pos_bias", L->pos_bias, "angles", L->angles[0], L->angles[1]);
 }
 
 /* (tables, layout): level `level`'s export as a (layers, height, width) array. */

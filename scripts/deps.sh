@@ -12,11 +12,12 @@ need=(cmake make gcc pkg-config zlib1g-dev libpng-dev libopenexr-dev libimath-de
 # OpenImageIO's Python module check lit renders against OpenVDB's own renderer; NanoVDB's
 # headers build the peer benchmark's march (bench/peer.c); Python's headers, NumPy,
 # pytest and matplotlib build and test the Python module and its README example;
-# abigail-tools' abidiff checks the shared library's ABI against its baseline
+# abigail-tools' abidiff checks the shared library's ABI against its baseline;
+# Chromium (headless, SwiftShader's WebGL2) runs the viewer test
 [ "${VXT_DEPS_MINIMAL:-0}" = 1 ] || need+=(clang libclang-rt-14-dev python3 libopenvdb-dev libboost-dev teem-apps
   python3-openvdb libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri openexr openimageio-tools
   slurmctld slurmd slurm-client munge libopenvdb-tools python3-openimageio libnanovdb-dev
-  python3-numpy python3-pytest python3-dev python3-matplotlib abigail-tools)
+  python3-numpy python3-pytest python3-dev python3-matplotlib abigail-tools chromium)
 missing=()
 for p in "${need[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -36,6 +36,13 @@ if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND NOT VXT_COVERAGE)
   add_test(NAME abi_check COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/abi_check.sh $<TARGET_FILE:vxt_shared>
     ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION} ${CMAKE_CURRENT_BINARY_DIR}/abi-work)
 endif()
+# the WebGL2 viewer in headless Chromium (SwiftShader): its view against vxt render,
+# its single-precision shader against vxt_trace on 100 000 lines and a grazing set
+if(VXT_HAVE_PYTHON AND VXT_BUILD_TOOL)
+  add_test(NAME webgl_viewer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/webgl_viewer.py
+    $<TARGET_FILE:vxt_tool> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/webgl-work)
+  set_tests_properties(webgl_viewer PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
 # the Python module's pytest suite, against the tool on the same files and rays
 if(VXT_HAVE_PYTHON AND VXT_BUILD_TOOL)
   add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""The WebGL2 viewer in a real browser (ctest webgl_viewer): Debian's Chromium,
+headless, on SwiftShader's WebGL2, loads viewer/ on the demo cloud's face-pair
+export and (1) renders a fixed view, compared pixel for pixel with `vxt render`
+of the same view, and (2) traces 100 000 IUR lines and a grazing set of rays in
+the fragment shader (shaders/vxt_pairs_es.glsl, binary32 geometry), compared
+with vxt_trace on the same (binary32-rounded) rays.  A page whose shader does
+not compile fails it (the page's title carries the compiler's message).
+Exit 77 (skipped) when Chromium is missing, unless CI is set.
+usage: tests/webgl_viewer.py VXT_TOOL SOURCE_DIR WORK_DIR"""
+import base64
+import functools
+import http.server
+import os
+import re
+import shutil
+import subprocess
+import sys
+import threading
+
+import numpy as np
+
+tool, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
+sys.path.insert(0, os.path.join(src, "scripts"))
+import view  # noqa: E402  (scripts/view.py: the export the viewer reads)
+import vxt  # noqa: E402
+
+BOUND = 2e-3  # |dT|, the export's precision for half tables (docs/gpu.md); float tables here
+W = H = 64
+EYE, AT, FOV = (1.3596, 1.1686, 2.4103), (0.5, 0.5, 0.5), 40
+
+chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+if not chromium:
+    print("webgl_viewer: chromium not found (Debian package chromium)")
+    sys.exit(1 if os.environ.get("CI") else 77)
+os.makedirs(work, exist_ok=True)
+page = os.path.join(work, "page")
+path = os.path.join(work, "cloud12.vxt")
+# VXT_WEBGL_SOURCE / VXT_WEBGL_BAKE (space-separated flags) measure another bake (docs/gpu.md)
+source = os.environ.get("VXT_WEBGL_SOURCE", os.path.join(src, "examples", "cloud.scene"))
+flags = os.environ.get("VXT_WEBGL_BAKE", "--cells 12").split()
+subprocess.run([tool, "bake", source, *flags, "-o", path], check=True, capture_output=True)
+view.export(path, 0, page)
+with vxt.open(path) as t:
+    LO, HI = np.array(t.info()["box_min"]), np.array(t.info()["box_max"])
+if "VXT_WEBGL_SOURCE" in os.environ:  # a three-quarter view of that box
+    c, ext = (LO + HI) / 2, (HI - LO).max()
+    AT, EYE = tuple(c), tuple(c + 2.2 * ext * np.array([0.3596, 0.2686, 0.8937]))
+
+
+def iur(n, rng):
+    """Isotropic lines through the box's bounding sphere (misses included)."""
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    a = np.cross(d, [0.36, 0.48, 0.8])
+    a /= np.linalg.norm(a, axis=1)[:, None]
+    b = np.cross(d, a)
+    rad = np.linalg.norm(HI - LO) / 2
+    r = rad * np.sqrt(rng.random(n))
+    phi = 2 * np.pi * rng.random(n)
+    p = (LO + HI) / 2 + a * (r * np.cos(phi))[:, None] + b * (r * np.sin(phi))[:, None]
+    return p - 3 * rad * d, d
+
+
+def grazing(rng):
+    """Rays in and next to the face planes, and through edges and corners."""
+    o, d = [], []
+    for axis in range(3):
+        for side in (0.0, 1.0):
+            for off in (0.0, 1e-7, -1e-7, 1e-4, -1e-4, 1e-2):
+                for _ in range(60):
+                    p = rng.random(3)
+                    p[axis] = side + (off if side == 0 else -off)
+                    t = rng.normal(size=3)
+                    t[axis] = 0
+                    t /= np.linalg.norm(t)
+                    o.append(p - 3 * t)
+                    d.append(t)
+    for _ in range(1200):  # through a random point of a random edge, any direction
+        p = rng.random(3)
+        a, b = rng.choice(3, 2, replace=False)
+        p[a], p[b] = rng.integers(0, 2), rng.integers(0, 2)
+        t = rng.normal(size=3)
+        t /= np.linalg.norm(t)
+        o.append(p - 3 * t)
+        d.append(t)
+    ext = HI - LO  # from the unit cube to the box
+    return LO + np.array(o) * ext, np.array(d) * ext / np.linalg.norm(np.array(d) * ext, axis=1)[:, None]
+
+
+rng = np.random.default_rng(3)
+o1, d1 = iur(100000, rng)
+o2, d2 = grazing(rng)
+o = np.concatenate([o1, o2]).astype(np.float32)
+d = np.concatenate([d1, d2]).astype(np.float32)
+np.concatenate([o.ravel(), d.ravel()]).tofile(os.path.join(page, "lines.f32"))
+
+class Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+handler = functools.partial(Quiet, directory=page)
+srv = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+threading.Thread(target=srv.serve_forever, daemon=True).start()
+url = "http://127.0.0.1:%d/index.html?test=1&w=%d&h=%d&eye=%s&at=%s&fov=%g&lines=lines.f32" % (
+    srv.server_address[1], W, H, ",".join(map(str, EYE)), ",".join(map(str, AT)), FOV)
+r = subprocess.run([chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+                    "--enable-unsafe-swiftshader", "--virtual-time-budget=120000", "--dump-dom", url],
+                   capture_output=True, text=True, timeout=600)
+srv.shutdown()
+title = re.search(r"<title>(.*?)</title>", r.stdout, re.S)
+if not title or title.group(1).strip() != "done":
+    print("webgl_viewer: the page did not finish: %s" % (title.group(1).strip() if title else r.stderr[-2000:]))
+    sys.exit(1)
+out = re.search(r'<pre id="out">(.*?)</pre>', r.stdout, re.S).group(1).split("\n")
+img = np.frombuffer(base64.b64decode(out[0].split()[3]), dtype=np.float32).reshape(H, W)
+gpu_tau = np.frombuffer(base64.b64decode(out[1].split()[2]), dtype=np.float32)
+
+fails = 0
+# (1) the view against vxt render's image of it (a float EXR, read by OpenImageIO)
+ref = os.path.join(work, "ref.exr")
+subprocess.run([tool, "render", path, "-o", ref, "--size", str(W), str(H), "--eye", *map(str, EYE), "--at",
+                *map(str, AT), "--fov", str(FOV), "--threads", "1"], check=True, capture_output=True)
+import OpenImageIO as oiio  # noqa: E402
+
+cpu_img = oiio.ImageInput.open(ref).read_image(format="float")[:, :, 0]
+dimg = np.abs(img - cpu_img)
+print("webgl_viewer: view %dx%d against vxt render: max |dT| %.3g, mean %.3g (bound %g)"
+      % (W, H, dimg.max(), dimg.mean(), BOUND))
+fails += not (dimg.max() <= BOUND) or not (cpu_img.min() < 0.5)  # the cloud is in the picture
+# (2) lines: the shader's tau against vxt_trace on the same binary32 rays
+with vxt.open(path) as t:
+    cpu_tau = t.trace(o.astype(np.float64), d.astype(np.float64))
+for name, sl in (("100000 IUR lines", slice(0, len(o1))), ("%d grazing and edge rays" % len(o2),
+                                                           slice(len(o1), len(o)))):
+    dT = np.abs(np.exp(-gpu_tau[sl].astype(np.float64)) - np.exp(-cpu_tau[sl]))
+    print("webgl_viewer: %s: max |dT| %.3g, p99 %.3g, mean %.3g" % (name, dT.max(), np.percentile(dT, 99),
+                                                                    dT.mean()))
+    fails += not (dT.max() <= BOUND)
+hits = (cpu_tau[: len(o1)] > 0).sum()
+fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros
+sys.exit(1 if fails else 0)

@@ -1,0 +1,252 @@
+// libvxt's WebGL2 viewer (docs/gpu.md "In the browser").  Loads TABLES.json (the
+// export's layout and the file's facts) and TABLES.f32 (the level's tables as
+// float32, layers x height x width), uploads them as an R32F 2D texture array and
+// draws the volume's transmittance over a ground plane with shaders/vxt_pairs_es.glsl,
+// one fragment a pixel.  Drag to orbit, wheel to zoom.
+//
+// ?test=1 (what tests/webgl_viewer.py drives in headless Chromium): one fixed view
+// (eye, at, fov, size from the query, vxt render's pinhole camera) rendered into a
+// float target, its transmittance written into #out as base64 float32, then
+// ?lines=FILE.f32: tau of each ray of FILE (n origins then n directions, float32)
+// appended the same way; document.title says "done" or "error: ...".
+"use strict";
+
+const q = new URLSearchParams(location.search);
+const base = q.get("tables") || "tables";
+
+function fail(msg) {
+  document.title = "error: " + msg;
+  document.getElementById("facts").textContent = msg;
+  throw new Error(msg);
+}
+
+async function fetchOk(url, kind) {
+  const r = await fetch(url);
+  if (!r.ok) fail(url + ": HTTP " + r.status);
+  return kind === "json" ? r.json() : kind === "text" ? r.text() : r.arrayBuffer();
+}
+
+const VERT = `#version 300 es
+in vec2 pos;
+out vec2 ndc;
+void main() { ndc = pos; gl_Position = vec4(pos, 0.0, 1.0); }`;
+
+// mode 0: the view (camera rays); 1: rays from a texture of lines, one a fragment
+function fragment(sampler, mode) {
+  return `#version 300 es
+precision highp float;
+precision highp int;
+precision highp sampler2DArray;
+precision highp sampler2D;
+${sampler}
+uniform vec3 eye, fwd, right, up;
+uniform float tanh_half, aspect;
+uniform vec2 size;
+uniform int show;           // 1: composite over the ground plane (the viewer), 0: transmittance
+uniform highp sampler2D lines; // mode 1: texel (2i, y) origin, (2i + 1, y) direction
+out vec4 color;
+// the background: a sky above, a dark checkered floor just under the box
+vec3 ground(vec3 o, vec3 d) {
+  vec3 ext = vxt_box_hi - vxt_box_lo;
+  float s = max(ext.x, max(ext.y, ext.z));
+  vec3 sky = mix(vec3(0.35, 0.5, 0.75), vec3(0.1, 0.2, 0.45), clamp(d.y * 2.0, 0.0, 1.0));
+  if (d.y >= 0.0) return sky;
+  float t = (vxt_box_lo.y - 0.02 * s - o.y) / d.y;
+  vec3 p = (o + t * d) / (0.25 * s);
+  float c = mod(floor(p.x) + floor(p.z), 2.0);
+  return mix(mix(vec3(0.12), vec3(0.22), c), sky, 1.0 - exp(-0.15 * t / s));
+}
+void main() {
+  vec3 o, d;
+  if (${mode} == 1) {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    o = texelFetch(lines, ivec2(2 * px.x, px.y), 0).xyz;
+    d = texelFetch(lines, ivec2(2 * px.x + 1, px.y), 0).xyz;
+    color = vec4(vxt_es_tau(o, d), 0.0, 0.0, 1.0);
+    return;
+  }
+  // vxt render's pinhole: pixel centres, row 0 at the top
+  vec2 pc = vec2(gl_FragCoord.x, size.y - gl_FragCoord.y);
+  float sx = (2.0 * pc.x / size.x - 1.0) * tanh_half * aspect, sy = (1.0 - 2.0 * pc.y / size.y) * tanh_half;
+  o = eye;
+  d = normalize(fwd + sx * right + sy * up);
+  float T = exp(-vxt_es_tau(o, d));
+  if (show == 1) {
+    color = vec4(ground(o, d) * T + vec3(1.0 - T), 1.0); // a white cloud: background x T + (1 - T)
+  } else {
+    color = vec4(T, 0.0, 0.0, 1.0);
+  }
+}`;
+}
+
+function compile(gl, type, src) {
+  const s = gl.createShader(type);
+  gl.shaderSource(s, src);
+  gl.compileShader(s);
+  if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) fail("shader: " + gl.getShaderInfoLog(s));
+  return s;
+}
+
+function program(gl, fsrc) {
+  const p = gl.createProgram();
+  gl.attachShader(p, compile(gl, gl.VERTEX_SHADER, VERT));
+  gl.attachShader(p, compile(gl, gl.FRAGMENT_SHADER, fsrc));
+  gl.bindAttribLocation(p, 0, "pos");
+  gl.linkProgram(p);
+  if (!gl.getProgramParameter(p, gl.LINK_STATUS)) fail("link: " + gl.getProgramInfoLog(p));
+  return p;
+}
+
+function setTables(gl, p, lay) {
+  gl.useProgram(p);
+  const u = (n) => gl.getUniformLocation(p, n);
+  gl.uniform3fv(u("vxt_box_lo"), lay.box_min);
+  gl.uniform3fv(u("vxt_box_hi"), lay.box_max);
+  const m = lay.world_to_object;
+  for (let r = 0; r < 3; r++) gl.uniform4f(u(`vxt_w2o[${r}]`), m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]);
+  gl.uniform1i(u("vxt_has_transform"), lay.has_transform);
+  for (let f = 0; f < 6; f++) {
+    gl.uniform2i(u(`vxt_grid[${f}]`), lay.grid[f][0], lay.grid[f][1]);
+    gl.uniform2f(u(`vxt_pos_scale[${f}]`), lay.pos_scale[f][0], lay.pos_scale[f][1]);
+  }
+  gl.uniform1i(u("vxt_cubic"), lay.interp === "cubic" ? 1 : 0);
+  gl.uniform1i(u("vxt_tables"), 0);
+  gl.uniform1i(u("lines"), 1);
+}
+
+function camera(eye, at, fov, w, h) {
+  const sub = (a, b) => a.map((x, i) => x - b[i]);
+  const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+  const norm = (a) => { const l = Math.hypot(...a); return a.map((x) => x / l); };
+  const fwd = norm(sub(at, eye)), right = norm(cross(fwd, [0, 1, 0])), up = cross(right, fwd);
+  return { eye, fwd, right, up, tanh: Math.tan(0.5 * fov * Math.PI / 180), w, h };
+}
+
+function draw(gl, p, cam, show) {
+  gl.useProgram(p);
+  const u = (n) => gl.getUniformLocation(p, n);
+  gl.uniform3fv(u("eye"), cam.eye);
+  gl.uniform3fv(u("fwd"), cam.fwd);
+  gl.uniform3fv(u("right"), cam.right);
+  gl.uniform3fv(u("up"), cam.up);
+  gl.uniform1f(u("tanh_half"), cam.tanh);
+  gl.uniform1f(u("aspect"), cam.w / cam.h);
+  gl.uniform2f(u("size"), cam.w, cam.h);
+  gl.uniform1i(u("show"), show);
+  gl.viewport(0, 0, cam.w, cam.h);
+  gl.drawArrays(gl.TRIANGLES, 0, 6);
+}
+
+// A w x h float target; returns its framebuffer (needs EXT_color_buffer_float).
+function floatTarget(gl, w, h) {
+  if (!gl.getExtension("EXT_color_buffer_float")) fail("no EXT_color_buffer_float: float targets unavailable");
+  const tex = gl.createTexture();
+  gl.activeTexture(gl.TEXTURE2);
+  gl.bindTexture(gl.TEXTURE_2D, tex);
+  gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, w, h, 0, gl.RGBA, gl.FLOAT, null);
+  const fb = gl.createFramebuffer();
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+  gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0);
+  if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) fail("float target incomplete");
+  return fb;
+}
+
+function readRed(gl, w, h) {
+  const px = new Float32Array(4 * w * h), out = new Float32Array(w * h);
+  gl.readPixels(0, 0, w, h, gl.RGBA, gl.FLOAT, px);
+  for (let i = 0; i < w * h; i++) out[i] = px[4 * i];
+  return out;
+}
+
+function b64(f32) {
+  const b = new Uint8Array(f32.buffer);
+  let s = "";
+  for (let i = 0; i < b.length; i += 0x8000) s += String.fromCharCode.apply(null, b.subarray(i, i + 0x8000));
+  return btoa(s);
+}
+
+async function test(gl, view, lines, lay) {
+  const w = +(q.get("w") || 64), h = +(q.get("h") || 64);
+  const num = (k, d) => (q.get(k) || d).split(",").map(Number);
+  const cam = camera(num("eye", "1.3596,1.1686,2.4103"), num("at", "0.5,0.5,0.5"), +(q.get("fov") || 40), w, h);
+  floatTarget(gl, w, h);
+  draw(gl, view, cam, 0);
+  // image rows bottom up in GL; flip to the image's top-down order
+  const raw = readRed(gl, w, h), img = new Float32Array(w * h);
+  for (let y = 0; y < h; y++) img.set(raw.subarray((h - 1 - y) * w, (h - y) * w), y * w);
+  let text = "image " + w + " " + h + " " + b64(img) + "\n";
+  if (q.get("lines")) {
+    const buf = new Float32Array(await fetchOk(q.get("lines"), "bin"));
+    const n = buf.length / 6, W = 256, H = Math.ceil(n / W);
+    const texel = new Float32Array(4 * 2 * W * H);
+    for (let i = 0; i < n; i++)
+      for (let k = 0; k < 3; k++) {
+        texel[4 * (2 * i) + k] = buf[3 * i + k];
+        texel[4 * (2 * i + 1) + k] = buf[3 * n + 3 * i + k];
+      }
+    gl.activeTexture(gl.TEXTURE1);
+    gl.bindTexture(gl.TEXTURE_2D, gl.createTexture());
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, 2 * W, H, 0, gl.RGBA, gl.FLOAT, texel);
+    floatTarget(gl, W, H);
+    gl.useProgram(lines);
+    gl.viewport(0, 0, W, H);
+    gl.drawArrays(gl.TRIANGLES, 0, 6);
+    text += "lines " + n + " " + b64(readRed(gl, W, H).subarray(0, n)) + "\n";
+  }
+  document.getElementById("out").textContent = text;
+  document.title = "done";
+}
+
+function orbit(gl, view, lay) {
+  const canvas = gl.canvas, c = lay.box_min.map((x, i) => 0.5 * (x + lay.box_max[i]));
+  const ext = Math.max(...lay.box_max.map((x, i) => x - lay.box_min[i]));
+  let yaw = 0.5, pitch = 0.35, dist = 2.6 * ext, drag = null;
+  const redraw = () => {
+    const eye = [c[0] + dist * Math.cos(pitch) * Math.sin(yaw), c[1] + dist * Math.sin(pitch),
+      c[2] + dist * Math.cos(pitch) * Math.cos(yaw)];
+    draw(gl, view, camera(eye, c, 40, canvas.width, canvas.height), 1);
+  };
+  canvas.onmousedown = (e) => { drag = [e.clientX, e.clientY]; };
+  window.onmouseup = () => { drag = null; };
+  window.onmousemove = (e) => {
+    if (!drag) return;
+    yaw -= 0.01 * (e.clientX - drag[0]);
+    pitch = Math.max(-1.4, Math.min(1.4, pitch + 0.01 * (e.clientY - drag[1])));
+    drag = [e.clientX, e.clientY];
+    redraw();
+  };
+  canvas.onwheel = (e) => { e.preventDefault(); dist *= Math.exp(0.001 * e.deltaY); redraw(); };
+  redraw();
+}
+
+async function main() {
+  const canvas = document.getElementById("view");
+  const gl = canvas.getContext("webgl2", { antialias: false, preserveDrawingBuffer: true });
+  if (!gl) fail("no WebGL2 in this browser");
+  const [lay, tables, sampler] = await Promise.all([fetchOk(base + ".json", "json"), fetchOk(base + ".f32", "bin"),
+    fetchOk("vxt_pairs_es.glsl", "text")]);
+  if (lay.param !== "pairs") fail("the viewer samples face-pair textures; this one is " + lay.param);
+  const f = new Float32Array(tables);
+  if (f.length !== lay.width * lay.height * lay.layers) fail(base + ".f32: " + f.length + " values, the layout says " +
+    lay.width * lay.height * lay.layers);
+  gl.activeTexture(gl.TEXTURE0);
+  gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.R32F, lay.width, lay.height, lay.layers, 0, gl.RED, gl.FLOAT, f);
+  const quad = gl.createBuffer();
+  gl.bindBuffer(gl.ARRAY_BUFFER, quad);
+  gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1]), gl.STATIC_DRAW);
+  gl.enableVertexAttribArray(0);
+  gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
+  const view = program(gl, fragment(sampler, 0)), lines = program(gl, fragment(sampler, 1));
+  setTables(gl, view, lay);
+  setTables(gl, lines, lay);
+  document.getElementById("facts").textContent = lay.facts;
+  if (q.get("test")) await test(gl, view, lines, lay);
+  else orbit(gl, view, lay);
+}
+
+main().catch((e) => { if (!document.title.startsWith("error")) document.title = "error: " + e.message; });
