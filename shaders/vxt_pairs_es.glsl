@@ -16,6 +16,9 @@
 //   uniforms as below, filled from the export's layout; a sampler2DArray of
 //   the tables, one channel (R32F or R16F), read with texelFetch only.
 
+// (VXT_ES_NO_UNIFORMS: the includer declares these itself, e.g. as globals it fills
+// from its own uniform block, as tests/test_gpu.c's adapter does in GLSL 4.50)
+#ifndef VXT_ES_NO_UNIFORMS
 uniform highp sampler2DArray vxt_tables;
 uniform vec3 vxt_box_lo, vxt_box_hi;
 uniform vec4 vxt_w2o[3];       // rows of the world-to-object map
@@ -23,6 +26,7 @@ uniform int vxt_has_transform; // 0: world = object
 uniform ivec2 vxt_grid[6];     // nodes J, K of each face
 uniform vec2 vxt_pos_scale[6]; // face coordinates (u, v) to node units
 uniform int vxt_cubic;         // 1: Catmull-Rom with extrapolated borders, 0: quadrilinear
+#endif
 
 // Face 2a is the min side of axis a; S and Up per format-spec 3.2.
 vec3 vxt_es_S(int f) {

@@ -90,7 +90,8 @@ if(NOT VXT_SANITIZE AND NOT VXT_SANITIZE_THREAD AND VXT_BUILD_TOOL)
     add_executable(test_gpu test_gpu.c)
     target_compile_options(test_gpu PRIVATE ${VXT_WARNINGS})
     target_compile_definitions(test_gpu PRIVATE VXT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      VXT_SHADER_PATH="${PROJECT_SOURCE_DIR}/shaders/vxt.glsl" VXT_TOOL_PATH="$<TARGET_FILE:vxt_tool>")
+      VXT_SHADER_PATH="${PROJECT_SOURCE_DIR}/shaders/vxt.glsl" VXT_TOOL_PATH="$<TARGET_FILE:vxt_tool>"
+      VXT_ES_SHADER_PATH="${PROJECT_SOURCE_DIR}/shaders/vxt_pairs_es.glsl")
     target_link_libraries(test_gpu PRIVATE vxt_gpu_host vxt_static m Threads::Threads ZLIB::ZLIB)
     add_dependencies(test_gpu vxt_tool)
     file(STRINGS test_gpu.c gpu_lines REGEX "^    \\{\"gpu_[a-z0-9_]+\"")

@@ -21,18 +21,25 @@ typedef struct gpu_case {
     int cells, angles, lines_once, levels, level, transform;
     int as_float;
     double tol;
+    int es; /* sampled by shaders/vxt_pairs_es.glsl (binary32 geometry) through es_adapter */
 } gpu_case;
 
 static const gpu_case CASES[] = {
-    {"gpu_pairs_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3},
-    {"gpu_pairs_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 1e-5},
-    {"gpu_pairs_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 1e-5},
-    {"gpu_pairs_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 1e-5},
-    {"gpu_pairs_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 1e-5},
-    {"gpu_hemioct_float", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 0, 1, 0, 0, 1, 1e-5},
-    {"gpu_hemioct_half", VXT_PARAM_HEMIOCT, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 0, 2e-3},
-    {"gpu_paper_float", VXT_PARAM_PAPER, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 1, 1e-5},
-    {"gpu_lines_once", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 1, 2, 1, 0, 1, 1e-5},
+    {"gpu_pairs_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3, 0},
+    {"gpu_pairs_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 1e-5, 0},
+    {"gpu_pairs_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 1e-5, 0},
+    {"gpu_pairs_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 1e-5, 0},
+    {"gpu_pairs_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 1e-5, 0},
+    {"gpu_hemioct_float", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 0, 1, 0, 0, 1, 1e-5, 0},
+    {"gpu_hemioct_half", VXT_PARAM_HEMIOCT, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 0, 2e-3, 0},
+    {"gpu_paper_float", VXT_PARAM_PAPER, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 1, 1e-5, 0},
+    {"gpu_lines_once", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 1, 2, 1, 0, 1, 1e-5, 0},
+    /* the single-precision sampler in GL 4.50 (the WebGL2 one, webgl_viewer, is the same text) */
+    {"gpu_pairs_es_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 2e-4, 1},
+    {"gpu_pairs_es_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3, 1},
+    {"gpu_pairs_es_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 2e-4, 1},
+    {"gpu_pairs_es_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 2e-4, 1},
+    {"gpu_pairs_es_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 2e-4, 1},
 };
 
 /* A rotation about (1, 2, 3), scale 1.7, shift: object to world. */
@@ -225,6 +232,9 @@ static double compare(const vxt_texture *t, const gpu_case *C, const rays *R, co
         dense += cpu < 0.8;
         for (int k = 0; k < 7; k++)
             if (!strcmp(R->tag[i], tags[k]) && err > tag_max[k]) tag_max[k] = err;
+        /* a ray lying in a face plane is on the box's boundary; under a transform its
+         * binary32 image lands a rounding inside or outside, a hit or a miss (bounded below) */
+        if (C->es && C->transform && !strcmp(R->tag[i], "in a face plane")) continue;
         if (err > worst) {
             worst = err;
             if (getenv("VXT_GPU_DEBUG"))
@@ -236,8 +246,44 @@ static double compare(const vxt_texture *t, const gpu_case *C, const rays *R, co
     }
     for (int k = 0; k < 7; k++)
         printf("  %-16s max |dT| %.3g\n", tags[k], tag_max[k]);
+    if (C->es && C->transform) CHECK(tag_max[4] <= 0.1); /* measured 0.047 */
     *opaque = (double)dense / (double)R->n;
     return worst;
+}
+
+/* GLSL 4.50 around the ES sampler: the host's VxtParams block (doubles, as
+ * shaders/vxt.glsl reads it) copied into the globals the ES file samples with. */
+static const char es_head[] =
+    "#define VXT_ES_NO_UNIFORMS\n"
+    "layout(std140, binding = VXT_PARAMS_BINDING) uniform VxtParams {\n"
+    "    dvec4 p_box_lo, p_box_hi, p_w2o[3], p_scale[6]; ivec4 p_grid[6], p_mode, p_dirs; dvec4 p_misc;\n"
+    "};\n"
+    "layout(binding = VXT_TABLES_BINDING) uniform sampler2DArray vxt_tables;\n"
+    "vec3 vxt_box_lo, vxt_box_hi; vec4 vxt_w2o[3]; int vxt_has_transform, vxt_cubic;\n"
+    "ivec2 vxt_grid[6]; vec2 vxt_pos_scale[6];\n";
+static const char es_tail[] = "float vxt_transmittance(vec3 o, vec3 d) {\n"
+                              "    vxt_box_lo = vec3(p_box_lo.xyz); vxt_box_hi = vec3(p_box_hi.xyz);\n"
+                              "    for (int r = 0; r < 3; r++) vxt_w2o[r] = vec4(p_w2o[r]);\n"
+                              "    for (int f = 0; f < 6; f++) {\n"
+                              "        vxt_grid[f] = p_grid[f].xy; vxt_pos_scale[f] = vec2(p_scale[f].xy);\n"
+                              "    }\n"
+                              "    vxt_has_transform = p_mode.z; vxt_cubic = p_mode.y;\n"
+                              "    return exp(-vxt_es_tau(o, d));\n"
+                              "}\n";
+
+/* The ES sampler between es_head and es_tail, as one file in dir. */
+static int es_shader(const char *dir, char *path, size_t n) {
+    snprintf(path, n, "%s/es.glsl", dir);
+    FILE *in = fopen(VXT_ES_SHADER_PATH, "rb"), *out = fopen(path, "wb");
+    int ok = in && out && fputs(es_head, out) >= 0;
+    char buf[4096];
+    size_t got;
+    while (ok && (got = fread(buf, 1, sizeof buf, in)) > 0)
+        ok = fwrite(buf, 1, got, out) == got;
+    ok = ok && fputs(es_tail, out) >= 0;
+    if (in) fclose(in);
+    if (out && fclose(out)) ok = 0;
+    return ok ? 0 : -1;
 }
 
 static int run_case(const gpu_case *C) {
@@ -264,7 +310,11 @@ static int run_case(const gpu_case *C) {
     } else if (rc == GPUH_OK) {
         size_t bytes = 0;
         CHECK(gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
-        CHECK(gpuh_build(g, VXT_SHADER_PATH, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+        char es[300] = "";
+        if (C->es) CHECK(es_shader(dir, es, sizeof es) == 0);
+        const char *glsl = C->es ? es : VXT_SHADER_PATH;
+        CHECK(gpuh_build(g, glsl, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+        if (C->es) unlink(es);
         vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(t, &in);
         rays R = {0, 0, NULL, NULL};
