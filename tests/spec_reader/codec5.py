@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from quadtree import blocks, u32, u64
+from quadtree import blocks, compare, u32, u64
 
 M32 = 0xFFFFFFFF
 
@@ -322,23 +322,9 @@ def decode(path):
 
 
 def main():
-    vxt = sys.argv[1]
-    expected = sys.argv[2] if len(sys.argv) > 2 else vxt[:-4] + ".expected"
-    got = decode(vxt)
-    rows = bad = 0
-    for line in open(expected):
-        w = line.split()
-        if not w or w[0] != "sample" or int(w[1]) == 5:
-            continue
-        key = (int(w[1]), int(w[2]), int(w[3]), int(w[4]))
-        rows += 1
-        if got.get(key) != np.float32(float(w[6])):
-            bad += 1
-            if bad <= 5:
-                print("sample %s: reader %r, vector %s" % (key, got.get(key), w[6]))
-    print("%s: %d level-0 samples decoded from the spec alone, %d rows compared, %d differ"
-          % (vxt.split("/")[-1], len(got), rows, bad))
-    sys.exit(1 if bad or not rows else 0)
+    # face 5's runs are empty (section 4.4); the run index A is the fourth coordinate
+    compare(sys.argv[1], decode(sys.argv[1]), lambda w: tuple(int(x) for x in w[1:5]),
+            skip=lambda w: int(w[1]) == 5)
 
 
 if __name__ == "__main__":

@@ -176,24 +176,28 @@ def decode(path):
     return samples
 
 
-def main():
-    vxt = sys.argv[1]
+def compare(vxt, got, key_of, skip=lambda w: False):
+    """Every `sample` row of the vector's .expected against the decoded samples,
+    keyed by key_of(row's words); exit status 1 on any difference or none compared."""
     expected = sys.argv[2] if len(sys.argv) > 2 else vxt[:-4] + ".expected"
-    got = decode(vxt)
     rows = bad = 0
     for line in open(expected):
         w = line.split()
-        if not w or w[0] != "sample":
+        if not w or w[0] != "sample" or skip(w):
             continue
-        key = tuple(int(x) for x in w[1:6])
+        key = key_of(w)
         rows += 1
-        if key not in got or got[key] != f32(float(w[6])):
+        if got.get(key) != f32(float(w[6])):
             bad += 1
             if bad <= 5:
                 print("sample %s: reader %r, vector %s" % (key, got.get(key), w[6]))
     print("%s: %d level-0 samples decoded from the spec alone, %d rows compared, %d differ"
           % (vxt.split("/")[-1], len(got), rows, bad))
     sys.exit(1 if bad or not rows else 0)
+
+
+def main():
+    compare(sys.argv[1], decode(sys.argv[1]), lambda w: tuple(int(x) for x in w[1:6]))
 
 
 if __name__ == "__main__":
