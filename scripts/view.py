@@ -5,8 +5,10 @@ docs/gpu.md "In the browser".
 
 usage: scripts/view.py FILE.vxt [--level L] [--port P] [--dir DIR] [--no-serve]
   writes DIR (default: a temporary folder) with index.html, viewer.js,
-  vxt_pairs_es.glsl, tables.json (the export's layout and the file's facts) and
-  tables.f32 (the level's tables, float32, layers x height x width, little-endian),
+  vxt_pairs_es.glsl, tables.json (the export's layout, each level's grids, scales
+  and first row, the file's facts) and tables.f32 (levels L .. the coarsest, at
+  most 8, stacked down the rows of 15 layers: float32, layers x rows x width,
+  little-endian),
   then serves DIR on 127.0.0.1:P (default 8765; 0 picks a free port) and prints
   the address.  --no-serve only writes DIR.
 The build's Python module must be importable (PYTHONPATH=build/python)."""
@@ -19,26 +21,42 @@ import shutil
 import sys
 import tempfile
 
+import numpy as np
+
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "build", "python"))
 import vxt  # noqa: E402
 
 
-def export(path, level, out):
-    """Write the viewer's files for level `level` of `path` into `out`."""
+def export(path, first, out):
+    """Write the viewer's files for levels `first` .. the coarsest of `path` into `out`:
+    each level's 15 layers stacked down the rows of one 15-layer array (level l from
+    row yoff[l]), as shaders/vxt_pairs_es.glsl reads them."""
     with vxt.open(path) as t:
         info = t.info()
         if info["param"] != "pairs":
             raise SystemExit("view: %s has %s tables; the viewer samples face-pair tables" % (path, info["param"]))
-        tables, lay = t.export(level)
-    lay.update(box_min=info["box_min"], box_max=info["box_max"], world_to_object=info["world_to_object"],
-               has_transform=info["has_transform"])
+        parts = [t.export(level) for level in range(first, info["levels"])][:8]  # VXT_ES_MAX_LEVELS
+    lay = dict(parts[0][1])
+    width, height = max(p[1]["width"] for p in parts), sum(p[1]["height"] for p in parts)
+    tables = np.zeros((15, height, width), dtype="<f4")
+    levels, y = [], 0
+    for tab, L in parts:
+        tables[:, y:y + L["height"], :L["width"]] = tab
+        levels.append(dict(grid=L["grid"], pos_scale=L["pos_scale"], yoff=y))
+        y += L["height"]
+    m = info["world_to_object"]
+    det = (m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8])
+           + m[2] * (m[4] * m[9] - m[5] * m[8]))
+    lay.update(width=width, height=height, levels=levels, box_min=info["box_min"], box_max=info["box_max"],
+               world_to_object=m, has_transform=info["has_transform"], w2o_scale=abs(det) ** (1 / 3) or 1)
     size = os.path.getsize(path)
-    lay["facts"] = "%s: face pairs, %d x %d nodes on face 4, %s, %d levels (showing %d), %d bytes, format %d.%d" % (
-        os.path.basename(path), lay["grid"][4][0], lay["grid"][4][1], lay["interp"], info["levels"], level, size,
-        *info["format_version"])
+    lay["facts"] = ("%s: face pairs, %d x %d nodes on face 4, %s, levels %d-%d of %d (picked by footprint), "
+                    "%d bytes, format %d.%d") % (os.path.basename(path), lay["grid"][4][0], lay["grid"][4][1],
+                                                 lay["interp"], first, first + len(parts) - 1, info["levels"], size,
+                                                 *info["format_version"])
     os.makedirs(out, exist_ok=True)
-    tables.astype("<f4").tofile(os.path.join(out, "tables.f32"))
+    tables.tofile(os.path.join(out, "tables.f32"))
     with open(os.path.join(out, "tables.json"), "w") as f:
         json.dump(lay, f)
     for src in ("viewer/index.html", "viewer/viewer.js", "shaders/vxt_pairs_es.glsl"):

@@ -15,6 +15,12 @@
 // Define before including (after #version and the precision lines):
 //   uniforms as below, filled from the export's layout; a sampler2DArray of
 //   the tables, one channel (R32F or R16F), read with texelFetch only.
+// Levels of detail: level l's 15 layers are the layers of level 0, its rows
+// starting at row vxt_yoff[l] (levels stacked down each layer; scripts/view.py
+// writes them so); face f's grid and scale of level l at index 6 l + f.
+#ifndef VXT_ES_MAX_LEVELS
+#define VXT_ES_MAX_LEVELS 8
+#endif
 
 // (VXT_ES_NO_UNIFORMS: the includer declares these itself, e.g. as globals it fills
 // from its own uniform block, as tests/test_gpu.c's adapter does in GLSL 4.50)
@@ -23,9 +29,12 @@ uniform highp sampler2DArray vxt_tables;
 uniform vec3 vxt_box_lo, vxt_box_hi;
 uniform vec4 vxt_w2o[3];       // rows of the world-to-object map
 uniform int vxt_has_transform; // 0: world = object
-uniform ivec2 vxt_grid[6];     // nodes J, K of each face
-uniform vec2 vxt_pos_scale[6]; // face coordinates (u, v) to node units
-uniform int vxt_cubic;         // 1: Catmull-Rom with extrapolated borders, 0: quadrilinear
+uniform ivec2 vxt_grid[6 * VXT_ES_MAX_LEVELS];     // nodes J, K of each face, level after level
+uniform vec2 vxt_pos_scale[6 * VXT_ES_MAX_LEVELS]; // face coordinates (u, v) to node units
+uniform int vxt_yoff[VXT_ES_MAX_LEVELS];           // level l's first row in each layer
+uniform int vxt_level_count;                       // levels bound (1: level 0 alone)
+uniform float vxt_w2o_scale;                       // cbrt |det| of the world-to-object map (1 without one)
+uniform int vxt_cubic;                             // 1: Catmull-Rom with extrapolated borders, 0: quadrilinear
 #endif
 
 // Face 2a is the min side of axis a; S and Up per format-spec 3.2.
@@ -94,25 +103,25 @@ VxtEsAxis vxt_es_cubic(float f, int count) {
     }
     return a;
 }
-VxtEsAxis vxt_es_axis(int face, int e, float x) {
-    float s = x * vxt_pos_scale[face][e];
-    int n = vxt_grid[face][e];
+VxtEsAxis vxt_es_axis(int lv, int face, int e, float x) {
+    float s = x * vxt_pos_scale[6 * lv + face][e];
+    int n = vxt_grid[6 * lv + face][e];
     if (vxt_cubic == 1) return vxt_es_cubic(s, n); // WebGL forbids ?: on structs
     return vxt_es_linear(s, n);
 }
 int vxt_es_layer(int f, int g) {
     return 5 * f - f * (f - 1) / 2 + (g - f - 1);
 }
-// tau of the line from xf on face f to xg on face g, f < g: 16 or 256 texelFetch taps
-float vxt_es_pairs(int f, vec2 xf, int g, vec2 xg) {
-    VxtEsAxis a0 = vxt_es_axis(f, 0, xf.x), a1 = vxt_es_axis(f, 1, xf.y);
-    VxtEsAxis a2 = vxt_es_axis(g, 0, xg.x), a3 = vxt_es_axis(g, 1, xg.y);
-    int layer = vxt_es_layer(f, g), Jf = vxt_grid[f].x, Jg = vxt_grid[g].x;
+// tau at level lv of the line from xf on face f to xg on face g, f < g: 16 or 256 texelFetch taps
+float vxt_es_pairs(int lv, int f, vec2 xf, int g, vec2 xg) {
+    VxtEsAxis a0 = vxt_es_axis(lv, f, 0, xf.x), a1 = vxt_es_axis(lv, f, 1, xf.y);
+    VxtEsAxis a2 = vxt_es_axis(lv, g, 0, xg.x), a3 = vxt_es_axis(lv, g, 1, xg.y);
+    int layer = vxt_es_layer(f, g), Jf = vxt_grid[6 * lv + f].x, Jg = vxt_grid[6 * lv + g].x, y0 = vxt_yoff[lv];
     float sum = 0.0;
     for (int b = 0; b < a1.n; b++) {
         float sb = 0.0;
         for (int a = 0; a < a0.n; a++) {
-            int y = (a1.i0 + b) * Jf + a0.i0 + a;
+            int y = y0 + (a1.i0 + b) * Jf + a0.i0 + a;
             float s = 0.0;
             for (int r = 0; r < a3.n; r++) {
                 int x = (a3.i0 + r) * Jg + a2.i0;
@@ -128,9 +137,14 @@ float vxt_es_pairs(int f, vec2 xf, int g, vec2 xg) {
     return max(sum, 0.0); // the cubic overshoots below 0 next to sharp edges
 }
 
-// Optical depth along the world ray origin + s dir, s >= 0 (from inside the box:
-// the chord's share of its length ahead of the origin, as vxt_trace without a sketch).
-float vxt_es_tau(vec3 origin, vec3 dir) {
+// A ray's chord through the box: entry and exit faces and face coordinates,
+// the ray parameters of both ends; 0 if it misses.
+struct VxtEsChord {
+    int fin, fout;
+    vec2 xin, xout;
+    float t0, t1, cin, cout; // cosines of the unit direction with the entry and exit normals
+};
+bool vxt_es_chord(vec3 origin, vec3 dir, out VxtEsChord c) {
     vec3 o = origin, d = dir;
     if (vxt_has_transform != 0) {
         for (int r = 0; r < 3; r++) {
@@ -142,7 +156,7 @@ float vxt_es_tau(vec3 origin, vec3 dir) {
     int fin = 0, fout = 1;
     for (int a = 0; a < 3; a++) {
         if (d[a] == 0.0) {
-            if (o[a] < vxt_box_lo[a] || o[a] > vxt_box_hi[a]) return 0.0;
+            if (o[a] < vxt_box_lo[a] || o[a] > vxt_box_hi[a]) return false;
             continue;
         }
         float inv = 1.0 / d[a];
@@ -157,9 +171,59 @@ float vxt_es_tau(vec3 origin, vec3 dir) {
             fout = 2 * a + (d[a] > 0.0 ? 1 : 0);
         }
     }
-    if (!(t1 > t0) || !(t1 > 0.0) || fin == fout) return 0.0;
-    vec3 p = o + t0 * d, q = o + t1 * d;
-    vec2 xin = vxt_es_uv(fin, p), xout = vxt_es_uv(fout, q);
-    float chord = fin < fout ? vxt_es_pairs(fin, xin, fout, xout) : vxt_es_pairs(fout, xout, fin, xin);
-    return t0 < 0.0 ? chord * (t1 / (t1 - t0)) : chord;
+    if (!(t1 > t0) || !(t1 > 0.0) || fin == fout) return false;
+    vec3 dn = normalize(d);
+    c.fin = fin;
+    c.fout = fout;
+    c.xin = vxt_es_uv(fin, o + t0 * d);
+    c.xout = vxt_es_uv(fout, o + t1 * d);
+    c.t0 = t0;
+    c.t1 = t1;
+    c.cin = abs(dn[fin / 2]);
+    c.cout = abs(dn[fout / 2]);
+    return true;
+}
+float vxt_es_chord_tau(int lv, VxtEsChord c) {
+    return c.fin < c.fout ? vxt_es_pairs(lv, c.fin, c.xin, c.fout, c.xout)
+                          : vxt_es_pairs(lv, c.fout, c.xout, c.fin, c.xin);
+}
+// The chord's share ahead of an origin inside the box (vxt_trace without a sketch).
+float vxt_es_share(VxtEsChord c, float chord) {
+    return c.t0 < 0.0 ? chord * (c.t1 / (c.t1 - c.t0)) : chord;
+}
+
+// Optical depth along the world ray origin + s dir, s >= 0, from level 0 (from
+// inside the box: the chord's share of its length ahead of the origin).
+float vxt_es_tau(vec3 origin, vec3 dir) {
+    VxtEsChord c;
+    if (!vxt_es_chord(origin, dir, c)) return 0.0;
+    return vxt_es_share(c, vxt_es_chord_tau(0, c));
+}
+
+// The level a cone resolves at one end (vxt_trace_footprint's rule, lookup.c):
+// its width w (object units) over the face's level-0 node spacing, less one octave.
+float vxt_es_footprint(int face, float w, float cosi) {
+    vec2 ps = vxt_pos_scale[face];
+    float wf = w / max(cosi, 0.25), l = wf * sqrt(ps.x * ps.y);
+    return l > 0.0 ? max(log2(l) - 1.0, 0.0) : 0.0;
+}
+// A ray cone of zero width at the origin growing by `spread` a unit length (a
+// pinhole camera's pixel: 2 tan(fov / 2) / height): the coarsest level that
+// resolves it at both ends, two levels blended in transmittance, as
+// vxt_trace_footprint answers.
+float vxt_es_tau_footprint(vec3 origin, vec3 dir, float spread) {
+    VxtEsChord c;
+    if (!vxt_es_chord(origin, dir, c)) return 0.0;
+    float dl = length(dir) * vxt_w2o_scale, t0 = max(c.t0, 0.0);
+    float w0 = spread * t0 * dl, w1 = w0 + spread * (c.t1 - t0) * dl;
+    float lam = max(vxt_es_footprint(c.fin, w0, c.cin), vxt_es_footprint(c.fout, w1, c.cout));
+    lam = min(lam, float(vxt_level_count - 1));
+    int l0 = int(lam);
+    float frac = lam - float(l0), v0 = vxt_es_chord_tau(l0, c);
+    if (frac > 0.0 && l0 + 1 < vxt_level_count) {
+        float v1 = vxt_es_chord_tau(l0 + 1, c);
+        float T = (1.0 - frac) * exp(-v0) + frac * exp(-v1);
+        v0 = T > 0.0 ? -log(T) : min(v0, v1);
+    }
+    return vxt_es_share(c, v0);
 }

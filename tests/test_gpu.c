@@ -254,13 +254,13 @@ static double compare(const vxt_texture *t, const gpu_case *C, const rays *R, co
 /* GLSL 4.50 around the ES sampler: the host's VxtParams block (doubles, as
  * shaders/vxt.glsl reads it) copied into the globals the ES file samples with. */
 static const char es_head[] =
-    "#define VXT_ES_NO_UNIFORMS\n"
+    "#define VXT_ES_NO_UNIFORMS\n#define VXT_ES_MAX_LEVELS 1\n"
     "layout(std140, binding = VXT_PARAMS_BINDING) uniform VxtParams {\n"
     "    dvec4 p_box_lo, p_box_hi, p_w2o[3], p_scale[6]; ivec4 p_grid[6], p_mode, p_dirs; dvec4 p_misc;\n"
     "};\n"
     "layout(binding = VXT_TABLES_BINDING) uniform sampler2DArray vxt_tables;\n"
     "vec3 vxt_box_lo, vxt_box_hi; vec4 vxt_w2o[3]; int vxt_has_transform, vxt_cubic;\n"
-    "ivec2 vxt_grid[6]; vec2 vxt_pos_scale[6];\n";
+    "ivec2 vxt_grid[6]; vec2 vxt_pos_scale[6]; int vxt_yoff[1]; int vxt_level_count; float vxt_w2o_scale;\n";
 static const char es_tail[] = "float vxt_transmittance(vec3 o, vec3 d) {\n"
                               "    vxt_box_lo = vec3(p_box_lo.xyz); vxt_box_hi = vec3(p_box_hi.xyz);\n"
                               "    for (int r = 0; r < 3; r++) vxt_w2o[r] = vec4(p_w2o[r]);\n"
@@ -268,6 +268,7 @@ static const char es_tail[] = "float vxt_transmittance(vec3 o, vec3 d) {\n"
                               "        vxt_grid[f] = p_grid[f].xy; vxt_pos_scale[f] = vec2(p_scale[f].xy);\n"
                               "    }\n"
                               "    vxt_has_transform = p_mode.z; vxt_cubic = p_mode.y;\n"
+                              "    vxt_yoff[0] = 0; vxt_level_count = 1; vxt_w2o_scale = 1.0;\n"
                               "    return exp(-vxt_es_tau(o, d));\n"
                               "}\n";
 

@@ -103,32 +103,53 @@ class Quiet(http.server.SimpleHTTPRequestHandler):
 handler = functools.partial(Quiet, directory=page)
 srv = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
 threading.Thread(target=srv.serve_forever, daemon=True).start()
-url = "http://127.0.0.1:%d/index.html?test=1&w=%d&h=%d&eye=%s&at=%s&fov=%g&lines=lines.f32" % (
-    srv.server_address[1], W, H, ",".join(map(str, EYE)), ",".join(map(str, AT)), FOV)
-r = subprocess.run([chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
-                    "--enable-unsafe-swiftshader", "--virtual-time-budget=120000", "--dump-dom", url],
-                   capture_output=True, text=True, timeout=600)
+
+
+def page_run(query):
+    """The page's #out lines for one ?test=1 query (exit 1 if it did not finish)."""
+    url = "http://127.0.0.1:%d/index.html?test=1&w=%d&h=%d&%s" % (srv.server_address[1], W, H, query)
+    r = subprocess.run([chromium, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
+                        "--enable-unsafe-swiftshader", "--virtual-time-budget=120000", "--dump-dom", url],
+                       capture_output=True, text=True, timeout=600)
+    title = re.search(r"<title>(.*?)</title>", r.stdout, re.S)
+    if not title or title.group(1).strip() != "done":
+        print("webgl_viewer: the page did not finish: %s" % (title.group(1).strip() if title else r.stderr[-2000:]))
+        sys.exit(1)
+    return re.search(r'<pre id="out">(.*?)</pre>', r.stdout, re.S).group(1).split("\n")
+
+
+def view_q(eye, at, fov):
+    return "eye=%s&at=%s&fov=%g" % (",".join(map(str, eye)), ",".join(map(str, at)), fov)
+
+
+out = page_run(view_q(EYE, AT, FOV) + "&lines=lines.f32")
+# a distant view (the cloud a few pixels across) at the level each pixel's cone resolves
+FAR_EYE, FAR_FOV = tuple(np.array(AT) + 30 * (np.array(EYE) - np.array(AT)) / np.linalg.norm(np.array(EYE) - AT)), 30
+far = page_run(view_q(FAR_EYE, AT, FAR_FOV) + "&footprint=1")
 srv.shutdown()
-title = re.search(r"<title>(.*?)</title>", r.stdout, re.S)
-if not title or title.group(1).strip() != "done":
-    print("webgl_viewer: the page did not finish: %s" % (title.group(1).strip() if title else r.stderr[-2000:]))
-    sys.exit(1)
-out = re.search(r'<pre id="out">(.*?)</pre>', r.stdout, re.S).group(1).split("\n")
 img = np.frombuffer(base64.b64decode(out[0].split()[3]), dtype=np.float32).reshape(H, W)
+far_img = np.frombuffer(base64.b64decode(far[0].split()[3]), dtype=np.float32).reshape(H, W)
 gpu_tau = np.frombuffer(base64.b64decode(out[1].split()[2]), dtype=np.float32)
 
 fails = 0
-# (1) the view against vxt render's image of it (a float EXR, read by OpenImageIO)
-ref = os.path.join(work, "ref.exr")
-subprocess.run([tool, "render", path, "-o", ref, "--size", str(W), str(H), "--eye", *map(str, EYE), "--at",
-                *map(str, AT), "--fov", str(FOV), "--threads", "1"], check=True, capture_output=True)
 import OpenImageIO as oiio  # noqa: E402
 
-cpu_img = oiio.ImageInput.open(ref).read_image(format="float")[:, :, 0]
-dimg = np.abs(img - cpu_img)
-print("webgl_viewer: view %dx%d against vxt render: max |dT| %.3g, mean %.3g (bound %g)"
-      % (W, H, dimg.max(), dimg.mean(), BOUND))
-fails += not (dimg.max() <= BOUND) or not (cpu_img.min() < 0.5)  # the cloud is in the picture
+
+def render(name, eye, fov, *extra):
+    """vxt render's image of that view (a float EXR, read by OpenImageIO)."""
+    ref = os.path.join(work, name + ".exr")
+    subprocess.run([tool, "render", path, "-o", ref, "--size", str(W), str(H), "--eye", *map(str, eye), "--at",
+                    *map(str, AT), "--fov", str(fov), "--threads", "1", *extra], check=True, capture_output=True)
+    return oiio.ImageInput.open(ref).read_image(format="float")[:, :, 0]
+
+
+# (1) the views against vxt render's images of them
+for name, got, cpu in (("view", img, render("ref", EYE, FOV)),
+                       ("distant footprint view", far_img, render("far", FAR_EYE, FAR_FOV, "--footprint"))):
+    dimg = np.abs(got - cpu)
+    print("webgl_viewer: %s %dx%d against vxt render: max |dT| %.3g, mean %.3g (bound %g)"
+          % (name, W, H, dimg.max(), dimg.mean(), BOUND))
+    fails += not (dimg.max() <= BOUND) or not (cpu.min() < 0.8)  # the cloud is in the picture
 # (2) lines: the shader's tau against vxt_trace on the same binary32 rays
 with vxt.open(path) as t:
     cpu_tau = t.trace(o.astype(np.float64), d.astype(np.float64))

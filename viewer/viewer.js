@@ -2,10 +2,12 @@
 // export's layout and the file's facts) and TABLES.f32 (the level's tables as
 // float32, layers x height x width), uploads them as an R32F 2D texture array and
 // draws the volume's transmittance over a ground plane with shaders/vxt_pairs_es.glsl,
-// one fragment a pixel.  Drag to orbit, wheel to zoom.
+// one fragment a pixel, each pixel at the level of detail its footprint resolves.
+// Drag to orbit, wheel to zoom.
 //
 // ?test=1 (what tests/webgl_viewer.py drives in headless Chromium): one fixed view
-// (eye, at, fov, size from the query, vxt render's pinhole camera) rendered into a
+// (eye, at, fov, size from the query, vxt render's pinhole camera; &footprint=1 the
+// level each pixel's cone resolves, as vxt render --footprint) rendered into a
 // float target, its transmittance written into #out as base64 float32, then
 // ?lines=FILE.f32: tau of each ray of FILE (n origins then n directions, float32)
 // appended the same way; document.title says "done" or "error: ...".
@@ -43,6 +45,7 @@ uniform vec3 eye, fwd, right, up;
 uniform float tanh_half, aspect;
 uniform vec2 size;
 uniform int show;           // 1: composite over the ground plane (the viewer), 0: transmittance
+uniform int footprint;      // 1: each pixel's cone picks its level (vxt render --footprint), 0: level 0
 uniform highp sampler2D lines; // mode 1: texel (2i, y) origin, (2i + 1, y) direction
 out vec4 color;
 // the background: a sky above, a dark checkered floor just under the box
@@ -70,7 +73,7 @@ void main() {
   float sx = (2.0 * pc.x / size.x - 1.0) * tanh_half * aspect, sy = (1.0 - 2.0 * pc.y / size.y) * tanh_half;
   o = eye;
   d = normalize(fwd + sx * right + sy * up);
-  float T = exp(-vxt_es_tau(o, d));
+  float T = exp(-(footprint == 1 ? vxt_es_tau_footprint(o, d, 2.0 * tanh_half / size.y) : vxt_es_tau(o, d)));
   if (show == 1) {
     color = vec4(ground(o, d) * T + vec3(1.0 - T), 1.0); // a white cloud: background x T + (1 - T)
   } else {
@@ -105,10 +108,15 @@ function setTables(gl, p, lay) {
   const m = lay.world_to_object;
   for (let r = 0; r < 3; r++) gl.uniform4f(u(`vxt_w2o[${r}]`), m[4 * r], m[4 * r + 1], m[4 * r + 2], m[4 * r + 3]);
   gl.uniform1i(u("vxt_has_transform"), lay.has_transform);
-  for (let f = 0; f < 6; f++) {
-    gl.uniform2i(u(`vxt_grid[${f}]`), lay.grid[f][0], lay.grid[f][1]);
-    gl.uniform2f(u(`vxt_pos_scale[${f}]`), lay.pos_scale[f][0], lay.pos_scale[f][1]);
-  }
+  gl.uniform1f(u("vxt_w2o_scale"), lay.w2o_scale);
+  gl.uniform1i(u("vxt_level_count"), lay.levels.length);
+  lay.levels.forEach((L, l) => {
+    gl.uniform1i(u(`vxt_yoff[${l}]`), L.yoff);
+    for (let f = 0; f < 6; f++) {
+      gl.uniform2i(u(`vxt_grid[${6 * l + f}]`), L.grid[f][0], L.grid[f][1]);
+      gl.uniform2f(u(`vxt_pos_scale[${6 * l + f}]`), L.pos_scale[f][0], L.pos_scale[f][1]);
+    }
+  });
   gl.uniform1i(u("vxt_cubic"), lay.interp === "cubic" ? 1 : 0);
   gl.uniform1i(u("vxt_tables"), 0);
   gl.uniform1i(u("lines"), 1);
@@ -122,7 +130,7 @@ function camera(eye, at, fov, w, h) {
   return { eye, fwd, right, up, tanh: Math.tan(0.5 * fov * Math.PI / 180), w, h };
 }
 
-function draw(gl, p, cam, show) {
+function draw(gl, p, cam, show, footprint) {
   gl.useProgram(p);
   const u = (n) => gl.getUniformLocation(p, n);
   gl.uniform3fv(u("eye"), cam.eye);
@@ -133,6 +141,7 @@ function draw(gl, p, cam, show) {
   gl.uniform1f(u("aspect"), cam.w / cam.h);
   gl.uniform2f(u("size"), cam.w, cam.h);
   gl.uniform1i(u("show"), show);
+  gl.uniform1i(u("footprint"), footprint);
   gl.viewport(0, 0, cam.w, cam.h);
   gl.drawArrays(gl.TRIANGLES, 0, 6);
 }
@@ -170,7 +179,7 @@ async function test(gl, view, lines, lay) {
   const num = (k, d) => (q.get(k) || d).split(",").map(Number);
   const cam = camera(num("eye", "1.3596,1.1686,2.4103"), num("at", "0.5,0.5,0.5"), +(q.get("fov") || 40), w, h);
   floatTarget(gl, w, h);
-  draw(gl, view, cam, 0);
+  draw(gl, view, cam, 0, q.get("footprint") ? 1 : 0);
   // image rows bottom up in GL; flip to the image's top-down order
   const raw = readRed(gl, w, h), img = new Float32Array(w * h);
   for (let y = 0; y < h; y++) img.set(raw.subarray((h - 1 - y) * w, (h - y) * w), y * w);
@@ -206,7 +215,7 @@ function orbit(gl, view, lay) {
   const redraw = () => {
     const eye = [c[0] + dist * Math.cos(pitch) * Math.sin(yaw), c[1] + dist * Math.sin(pitch),
       c[2] + dist * Math.cos(pitch) * Math.cos(yaw)];
-    draw(gl, view, camera(eye, c, 40, canvas.width, canvas.height), 1);
+    draw(gl, view, camera(eye, c, 40, canvas.width, canvas.height), 1, 1);
   };
   canvas.onmousedown = (e) => { drag = [e.clientX, e.clientY]; };
   window.onmouseup = () => { drag = null; };
