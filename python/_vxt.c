@@ -583,6 +583,40 @@ static PyObject *mod_bake_scene(PyObject *self, PyObject *args) {
     return t;
 }
 
+/* _scene_tau(text, name, origins, dirs): the scene's exact tau along each ray
+ * (s >= 0), the reference the tests measure lookups against. */
+static PyObject *mod_scene_tau(PyObject *self, PyObject *args) {
+    (void)self;
+    const char *text, *name;
+    Py_ssize_t len;
+    PyObject *oa, *ob;
+    if (!PyArg_ParseTuple(args, "s#sOO", &text, &len, &name, &oa, &ob)) return NULL;
+    PyArrayObject *a, *b;
+    if (!ray_pair(oa, ob, "origins", "dirs", &a, &b)) return NULL;
+    vxt_scene *sc = NULL;
+    vxt_diag d = {0};
+    vxt_result r = vxt_scene_create(NULL, &sc);
+    if (r == VXT_OK) r = vxt_scene_parse(sc, text, (size_t)len, name, &d);
+    npy_intp n = PyArray_DIM(a, 0);
+    PyArrayObject *tau = r == VXT_OK ? vector(n) : NULL;
+    if (tau) {
+        const double *o = PyArray_DATA(a), *dir = PyArray_DATA(b);
+        double *out = PyArray_DATA(tau);
+        PyThreadState *ts = PyEval_SaveThread();
+        for (npy_intp i = 0; i < n; i++) {
+            const double *v = dir + 3 * i;
+            double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), u[3] = {v[0] / l, v[1] / l, v[2] / l};
+            out[i] = l > 0 ? vxt_scene_integrate(sc, o + 3 * i, u, 0, INFINITY) : 0;
+        }
+        PyEval_RestoreThread(ts);
+    }
+    vxt_scene_free(sc);
+    Py_DECREF(a);
+    Py_DECREF(b);
+    if (r != VXT_OK) return raise_vxt(r, &d, name);
+    return (PyObject *)tau;
+}
+
 static PyObject *mod_version(PyObject *self, PyObject *unused) {
     (void)self;
     (void)unused;
@@ -597,6 +631,7 @@ static PyMethodDef module_methods[] = {
     {"_bake_volume", mod_bake_volume, METH_VARARGS, NULL},
     {"_bake_scene", mod_bake_scene, METH_VARARGS, NULL},
     {"_bake_file", mod_bake_file, METH_VARARGS, NULL},
+    {"_scene_tau", mod_scene_tau, METH_VARARGS, NULL},
     {"version", mod_version, METH_NOARGS,
      "version(): (library version, (major, minor, patch), (format major, minor))"},
     {NULL, NULL, 0, NULL}};

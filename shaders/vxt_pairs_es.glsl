@@ -227,3 +227,49 @@ float vxt_es_tau_footprint(vec3 origin, vec3 dir, float spread) {
     }
     return vxt_es_share(c, v0);
 }
+
+#ifdef VXT_ES_ATLAS
+// ---- hardware filtering (docs/gpu.md "Hardware filtering") ----
+// The atlas layout: layer vxt_es_layer(f, g) holds, for every entry node (j, k) of
+// f, the exit-node grid of g as a J_g x K_g tile at texel (j J_g, k K_g), so
+// texel (j J_g + j', k K_g + k') is the line from (j, k) to (j', k').  Bound with
+// LINEAR filtering (R16F is filterable in WebGL2 without an extension), one
+// texture() inside a tile blends the 2 x 2 exit nodes around the exit point:
+// the exit side of a quadrilinear lookup in one fetch.  Exit coordinates stay
+// within the tile's outer texel centres, so no tile bleeds into its neighbour.
+// Level 0 only.
+uniform highp sampler2DArray vxt_atlas;
+uniform vec2 vxt_atlas_size; // texels across and down a layer
+
+// tau of the line from xf on f to xg on g, f < g: the entry side linear (4
+// fetches) or Catmull-Rom (16 fetches), the exit side bilinear in hardware.
+float vxt_es_pairs_filtered(int f, vec2 xf, int g, vec2 xg, bool cubic_entry) {
+    VxtEsAxis a0, a1;
+    if (cubic_entry) {
+        a0 = vxt_es_cubic(xf.x * vxt_pos_scale[f].x, vxt_grid[f].x);
+        a1 = vxt_es_cubic(xf.y * vxt_pos_scale[f].y, vxt_grid[f].y);
+    } else {
+        a0 = vxt_es_linear(xf.x * vxt_pos_scale[f].x, vxt_grid[f].x);
+        a1 = vxt_es_linear(xf.y * vxt_pos_scale[f].y, vxt_grid[f].y);
+    }
+    ivec2 G = vxt_grid[g];
+    vec2 e = clamp(xg * vxt_pos_scale[g], vec2(0.0), vec2(G - 1));
+    float layer = float(vxt_es_layer(f, g)), sum = 0.0;
+    for (int b = 0; b < a1.n; b++) {
+        float sb = 0.0;
+        for (int a = 0; a < a0.n; a++) {
+            vec2 tile = vec2(float((a0.i0 + a) * G.x), float((a1.i0 + b) * G.y));
+            sb += a0.w[a] * texture(vxt_atlas, vec3((tile + e + 0.5) / vxt_atlas_size, layer)).r;
+        }
+        sum += a1.w[b] * sb;
+    }
+    return max(sum, 0.0);
+}
+float vxt_es_tau_filtered(vec3 origin, vec3 dir, bool cubic_entry) {
+    VxtEsChord c;
+    if (!vxt_es_chord(origin, dir, c)) return 0.0;
+    float chord = c.fin < c.fout ? vxt_es_pairs_filtered(c.fin, c.xin, c.fout, c.xout, cubic_entry)
+                                 : vxt_es_pairs_filtered(c.fout, c.xout, c.fin, c.xin, cubic_entry);
+    return vxt_es_share(c, chord);
+}
+#endif

@@ -159,6 +159,27 @@ for name, sl in (("100000 IUR lines", slice(0, len(o1))), ("%d grazing and edge 
     print("webgl_viewer: %s: max |dT| %.3g, p99 %.3g, mean %.3g" % (name, dT.max(), np.percentile(dT, 99),
                                                                     dT.mean()))
     fails += not (dT.max() <= BOUND)
+# (3) hardware filtering: the same lines through the filtered layout, against the scene's exact tau
+if "VXT_WEBGL_SOURCE" not in os.environ:
+    exact = vxt.scene_tau(source, o[: len(o1)].astype(np.float64), d[: len(o1)].astype(np.float64))
+    paths = {"texelFetch Catmull-Rom (256 fetches)": gpu_tau,
+             "texelFetch quadrilinear (16)": None, "filtered quadrilinear (4)": None,
+             "filtered, Catmull-Rom entry (16)": None}
+    for name, query in (("texelFetch quadrilinear (16)", "&interp=linear"), ("filtered quadrilinear (4)",
+                        "&path=filtered"), ("filtered, Catmull-Rom entry (16)", "&path=filtered-cubic")):
+        res = page_run(view_q(EYE, AT, FOV) + "&lines=lines.f32" + query)
+        paths[name] = np.frombuffer(base64.b64decode(res[1].split()[2]), dtype=np.float32)
+    p99 = {}
+    for name, tau in paths.items():
+        dT = np.abs(np.exp(-tau[: len(o1)].astype(np.float64)) - np.exp(-exact))
+        p99[name] = np.percentile(dT, 99)
+        print("webgl_viewer: %-36s vs the exact integral on the IUR lines: p99 |dT| %.4g, mean %.3g, max %.3g"
+              % (name, p99[name], dT.mean(), dT.max()))
+    lin, filt = paths["texelFetch quadrilinear (16)"], paths["filtered quadrilinear (4)"]
+    dT = np.abs(np.exp(-lin.astype(np.float64)) - np.exp(-filt.astype(np.float64)))
+    print("webgl_viewer: filtered quadrilinear against texelFetch quadrilinear: max |dT| %.3g" % dT.max())
+    fails += not (p99["filtered quadrilinear (4)"] <= 1.1 * p99["texelFetch quadrilinear (16)"])
+    fails += not (dT.max() <= BOUND)
 hits = (cpu_tau[: len(o1)] > 0).sum()
 fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros
 sys.exit(1 if fails else 0)

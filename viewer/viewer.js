@@ -40,6 +40,7 @@ precision highp float;
 precision highp int;
 precision highp sampler2DArray;
 precision highp sampler2D;
+#define VXT_ES_ATLAS
 ${sampler}
 uniform vec3 eye, fwd, right, up;
 uniform float tanh_half, aspect;
@@ -47,6 +48,8 @@ uniform vec2 size;
 uniform int show;           // 1: composite over the ground plane (the viewer), 0: transmittance
 uniform int footprint;      // 1: each pixel's cone picks its level (vxt render --footprint), 0: level 0
 uniform highp sampler2D lines; // mode 1: texel (2i, y) origin, (2i + 1, y) direction
+uniform int path;            // mode 1: 0 texelFetch, 1 hardware-filtered quadrilinear (4 fetches),
+                             // 2 hardware-filtered with Catmull-Rom entry (16 fetches)
 out vec4 color;
 // the background: a sky above, a dark checkered floor just under the box
 vec3 ground(vec3 o, vec3 d) {
@@ -65,7 +68,8 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     o = texelFetch(lines, ivec2(2 * px.x, px.y), 0).xyz;
     d = texelFetch(lines, ivec2(2 * px.x + 1, px.y), 0).xyz;
-    color = vec4(vxt_es_tau(o, d), 0.0, 0.0, 1.0);
+    float tau = path == 0 ? vxt_es_tau(o, d) : vxt_es_tau_filtered(o, d, path == 2);
+    color = vec4(tau, 0.0, 0.0, 1.0);
     return;
   }
   // vxt render's pinhole: pixel centres, row 0 at the top
@@ -117,9 +121,12 @@ function setTables(gl, p, lay) {
       gl.uniform2f(u(`vxt_pos_scale[${6 * l + f}]`), L.pos_scale[f][0], L.pos_scale[f][1]);
     }
   });
-  gl.uniform1i(u("vxt_cubic"), lay.interp === "cubic" ? 1 : 0);
+  gl.uniform1i(u("vxt_cubic"), lay.interp === "cubic" && q.get("interp") !== "linear" ? 1 : 0);
   gl.uniform1i(u("vxt_tables"), 0);
   gl.uniform1i(u("lines"), 1);
+  gl.uniform1i(u("vxt_atlas"), 3);
+  gl.uniform2f(u("vxt_atlas_size"), lay.atlas[0], lay.atlas[1]);
+  gl.uniform1i(u("path"), { fetch: 0, filtered: 1, "filtered-cubic": 2 }[q.get("path") || "fetch"]);
 }
 
 function camera(eye, at, fov, w, h) {
@@ -230,6 +237,41 @@ function orbit(gl, view, lay) {
   redraw();
 }
 
+// The hardware-filtered layout (shaders/vxt_pairs_es.glsl, VXT_ES_ATLAS) of level 0,
+// re-tiled from the texelFetch layout: texel (j J_g + j', k K_g + k') of pair
+// layer (f, g) is the line from entry (j, k) to exit (j', k'); R16F, LINEAR.
+function atlas(gl, lay, f) {
+  const G = lay.levels[0].grid, W = lay.width, H = lay.height;
+  let aw = 1, ah = 1;
+  const pairs = [];
+  for (let a = 0; a < 6; a++)
+    for (let b = a + 1; b < 6; b++) {
+      pairs.push([a, b]);
+      aw = Math.max(aw, G[a][0] * G[b][0]);
+      ah = Math.max(ah, G[a][1] * G[b][1]);
+    }
+  const out = new Float32Array(aw * ah * 15);
+  pairs.forEach(([a, b], p) => {
+    const [Ja, Ka] = G[a], [Jb, Kb] = G[b];
+    for (let k = 0; k < Ka; k++)
+      for (let j = 0; j < Ja; j++) {
+        const row = (p * H + k * Ja + j) * W;
+        for (let kk = 0; kk < Kb; kk++)
+          for (let jj = 0; jj < Jb; jj++)
+            out[(p * ah + k * Kb + kk) * aw + j * Jb + jj] = f[row + kk * Jb + jj];
+      }
+  });
+  lay.atlas = [aw, ah];
+  gl.activeTexture(gl.TEXTURE3);
+  gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.R16F, aw, ah, 15, 0, gl.RED, gl.FLOAT, out);
+  gl.activeTexture(gl.TEXTURE0);
+}
+
 async function main() {
   const canvas = document.getElementById("view");
   const gl = canvas.getContext("webgl2", { antialias: false, preserveDrawingBuffer: true });
@@ -250,6 +292,7 @@ async function main() {
   gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1]), gl.STATIC_DRAW);
   gl.enableVertexAttribArray(0);
   gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
+  atlas(gl, lay, f);
   const view = program(gl, fragment(sampler, 0)), lines = program(gl, fragment(sampler, 1));
   setTables(gl, view, lay);
   setTables(gl, lines, lay);

@@ -21,7 +21,7 @@ import numpy as _np
 from ._vxt import Texture, VxtError, version as _version
 from ._vxt import open as _open
 
-__all__ = ["Texture", "VxtError", "open", "bake", "verify", "version", "HIT_MISS", "HIT_INSIDE",
+__all__ = ["Texture", "VxtError", "open", "bake", "scene_tau", "verify", "version", "HIT_MISS", "HIT_INSIDE",
            "HIT_EDGE", "HIT_RADIANCE"]
 
 __version__ = _version()[0]
@@ -105,6 +105,17 @@ def bake(density=None, *, scene=None, file=None, grid=None, spacing=(1.0, 1.0, 1
     return _vxt_bake_volume(a, sp, org, float(scale), opts)
 
 
+def scene_tau(scene, origins, dirs):
+    """The exact optical depth of a scene (text or file) along (N, 3) rays, s >= 0:
+    the closed-form line integrals the tests hold lookups to."""
+    if _os.path.isfile(scene):
+        with _builtins.open(scene, encoding="utf-8") as f:
+            text, name = f.read(), _os.fspath(scene)
+    else:
+        text, name = str(scene), "scene"
+    return _vxt_scene_tau(text, name, origins, dirs)
+
+
 def verify(path):
     """Check every chunk of a file (as ``vxt verify``): a list of what is wrong, empty if nothing."""
     bad = []
@@ -123,3 +134,4 @@ def verify(path):
 from ._vxt import _bake_file as _vxt_bake_file  # noqa: E402
 from ._vxt import _bake_scene as _vxt_bake_scene  # noqa: E402
 from ._vxt import _bake_volume as _vxt_bake_volume  # noqa: E402
+from ._vxt import _scene_tau as _vxt_scene_tau  # noqa: E402

@@ -74,9 +74,9 @@ static vxt_result qt_decode(const vxt__codec_decode *d) {
                     c->level, c->face, c->j0 + j, c->k0 + k,
                     r == VXT_ERR_TRUNCATED ? "ends early" : "holds an invalid split flag or value");
             for (size_t s = 0; s < d->per_cell; s++)
-                FAIL_IF(!isfinite(out[s]), VXT_ERR_CORRUPT,
-                        "chunk %zu (level %u face %u) cell (%u,%u): value not finite", d->index, c->level,
-                        c->face, c->j0 + j, c->k0 + k);
+                FAIL_IF(!(out[s] >= 0) || !isfinite(out[s]), VXT_ERR_CORRUPT,
+                        "chunk %zu (level %u face %u) cell (%u,%u): decoded tau %g: expected finite and >= 0",
+                        d->index, c->level, c->face, c->j0 + j, c->k0 + k, (double)out[s]);
         }
     FAIL_IF(p != end, VXT_ERR_CORRUPT, "chunk %zu: %zu bytes after the last quadtree", d->index,
             (size_t)(end - p));

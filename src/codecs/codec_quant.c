@@ -6,6 +6,8 @@
 #include "quant.h"
 #include "reader.h"
 
+#include <math.h>
+
 static vxt_result quant_check(const vxt__codec_entry *e) {
     reader *R = e->R;
     VXT__FORWARD(vxt__codec_check_common(e, 0, 1));
@@ -54,6 +56,17 @@ static vxt_result quant_decode(const vxt__codec_decode *d) {
             "impossible value",
             d->index, c->level, c->face);
     FAIL_IF(r != VXT_OK, r, "out of memory decoding chunk %zu", d->index);
+    /* section 6's rule for every decoded sample: a quantum of 4 or more under
+     * metric 0 or 2 floors T above 1 (tau < 0), and K q past binary32 is infinite */
+    for (uint32_t k = 0; k < c->nk; k++)
+        for (uint32_t j = 0; j < c->nj; j++) {
+            const float *v = d->dst + ((size_t)k * d->row_cells + j) * d->per_cell;
+            for (size_t s = 0; s < d->per_cell; s++)
+                FAIL_IF(!(v[s] >= 0) || !isfinite(v[s]), VXT_ERR_CORRUPT,
+                        "chunk %zu (level %u face %u) cell (%u,%u): decoded tau %g (quantum %g, metric %u): "
+                        "expected finite and >= 0",
+                        d->index, c->level, c->face, c->j0 + j, c->k0 + k, (double)v[s], h.quantum, h.metric);
+        }
     return VXT_OK;
 }
 
