@@ -126,7 +126,6 @@ out = page_run(view_q(EYE, AT, FOV) + "&lines=lines.f32")
 # a distant view (the cloud a few pixels across) at the level each pixel's cone resolves
 FAR_EYE, FAR_FOV = tuple(np.array(AT) + 30 * (np.array(EYE) - np.array(AT)) / np.linalg.norm(np.array(EYE) - AT)), 30
 far = page_run(view_q(FAR_EYE, AT, FAR_FOV) + "&footprint=1")
-srv.shutdown()
 img = np.frombuffer(base64.b64decode(out[0].split()[3]), dtype=np.float32).reshape(H, W)
 far_img = np.frombuffer(base64.b64decode(far[0].split()[3]), dtype=np.float32).reshape(H, W)
 gpu_tau = np.frombuffer(base64.b64decode(out[1].split()[2]), dtype=np.float32)
@@ -180,6 +179,7 @@ if "VXT_WEBGL_SOURCE" not in os.environ:
     print("webgl_viewer: filtered quadrilinear against texelFetch quadrilinear: max |dT| %.3g" % dT.max())
     fails += not (p99["filtered quadrilinear (4)"] <= 1.1 * p99["texelFetch quadrilinear (16)"])
     fails += not (dT.max() <= BOUND)
+srv.shutdown()
 hits = (cpu_tau[: len(o1)] > 0).sum()
 fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros
 sys.exit(1 if fails else 0)
