@@ -192,8 +192,10 @@ typedef struct vxt_volume_options {
     const vxt_allocator *alloc;
 } vxt_volume_options;
 
-/* Defaults for vxt_volume_options. */
-VXT_API void vxt_volume_options_init(vxt_volume_options *o);
+/* Defaults for vxt_volume_options, written for the caller's struct (the macro
+ * passes its size: the library writes no more, sets struct_size to it). */
+VXT_API void vxt_volume_options_init_sized(vxt_volume_options *o, size_t struct_size);
+#define vxt_volume_options_init(o) vxt_volume_options_init_sized((o), sizeof *(o))
 /* Build a volume from voxels in memory (copied); spacing > 0, origin NULL = 0. */
 VXT_API vxt_result vxt_volume_create(const uint32_t dims[3], vxt_voxel_type type, int big_endian,
                                      const void *data, size_t size, const double spacing[3],
@@ -253,11 +255,14 @@ typedef struct vxt_source {
     double step; /* numeric panel length in box units; <= 0 picks min extent / 256 */
 } vxt_source;
 
-/* Fill a source that integrates a scene exactly (the scene must outlive it). */
-VXT_API void vxt_source_from_scene(const vxt_scene *s, vxt_source *out);
+/* Fill a source that integrates a scene exactly (the scene must outlive it);
+ * the macro passes the caller's struct size, as for the option inits. */
+VXT_API void vxt_source_from_scene_sized(const vxt_scene *s, vxt_source *out, size_t struct_size);
+#define vxt_source_from_scene(s, out) vxt_source_from_scene_sized((s), (out), sizeof *(out))
 /* Fill a source that integrates the volume exactly over its tight bounds (the
  * volume must outlive it). */
-VXT_API void vxt_source_from_volume(const vxt_volume *v, vxt_source *out);
+VXT_API void vxt_source_from_volume_sized(const vxt_volume *v, vxt_source *out, size_t struct_size);
+#define vxt_source_from_volume(v, out) vxt_source_from_volume_sized((v), (out), sizeof *(out))
 /* Integral of the source along a segment, exact if it has `integrate`. */
 VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,
                                     double t1);
@@ -265,9 +270,12 @@ VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], co
  * colour, albedo per channel, Henyey-Greenstein g (vxt_lighting_init: colour
  * and albedo 1, g 0, dir +z). */
 typedef struct vxt_lighting {
+    size_t struct_size; /* sizeof(vxt_lighting): vxt_lighting_init sets it */
     double dir[3], color[3], albedo[3], phase_g;
 } vxt_lighting;
-VXT_API void vxt_lighting_init(vxt_lighting *l);
+/* Defaults for vxt_lighting (the macro passes the caller's struct size). */
+VXT_API void vxt_lighting_init_sized(vxt_lighting *l, size_t struct_size);
+#define vxt_lighting_init(l) vxt_lighting_init_sized((l), sizeof *(l))
 /* The Henyey-Greenstein phase function scaled so isotropic is 1, at cosine
  * mu between the light's travel and the scattered direction. */
 VXT_API double vxt_phase_hg(double g, double mu);
@@ -370,8 +378,10 @@ typedef struct vxt_bake_options {
     int radiance_steps;    /* steps a line is integrated in (0: 16, the default) */
 } vxt_bake_options;
 
-/* Defaults for vxt_bake_options. */
-VXT_API void vxt_bake_options_init(vxt_bake_options *o);
+/* Defaults for vxt_bake_options (the macro passes the caller's struct size:
+ * the library writes no more, so an older program's struct is safe). */
+VXT_API void vxt_bake_options_init_sized(vxt_bake_options *o, size_t struct_size);
+#define vxt_bake_options_init(o) vxt_bake_options_init_sized((o), sizeof *(o))
 
 /* Bake a source into a texture.  Output is identical for any thread count. */
 VXT_API vxt_result vxt_bake(const vxt_source *src, const vxt_bake_options *opt, vxt_texture **out,
@@ -437,8 +447,9 @@ typedef struct vxt_open_options {
     int half_tables;
 } vxt_open_options;
 
-/* Safe defaults for vxt_open_options. */
-VXT_API void vxt_open_options_init(vxt_open_options *o);
+/* Safe defaults for vxt_open_options (the macro passes the caller's struct size). */
+VXT_API void vxt_open_options_init_sized(vxt_open_options *o, size_t struct_size);
+#define vxt_open_options_init(o) vxt_open_options_init_sized((o), sizeof *(o))
 
 /* pread-style callback: read exactly `size` bytes at `offset` into `dst`;
  * return the number of bytes read (less than size only at end of input). */

@@ -6,7 +6,7 @@
 
 #include <math.h>
 
-void vxt_bake_options_init(vxt_bake_options *o) {
+static void bake_defaults(vxt_bake_options *o) {
     memset(o, 0, sizeof *o);
     o->struct_size = sizeof *o;
     o->cells = 16;
@@ -25,6 +25,12 @@ void vxt_bake_options_init(vxt_bake_options *o) {
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
     for (int c = 0; c < 3; c++)
         o->light_color[c] = o->albedo[c] = 1;
+}
+
+void vxt_bake_options_init_sized(vxt_bake_options *o, size_t size) {
+    vxt_bake_options d;
+    bake_defaults(&d);
+    vxt__init_sized(o, size, &d, sizeof d);
 }
 
 static vxt_result check_options(const vxt_source *src, const vxt_bake_options *opt, vxt_diag *diag) {

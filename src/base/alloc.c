@@ -101,6 +101,13 @@ int vxt__put_sized(void *dst, const void *src, size_t full, size_t v1) {
     return 1;
 }
 
+void vxt__init_sized(void *dst, size_t size, void *src, size_t full) {
+    if (!dst || size < sizeof size) return;
+    size_t n = size < full ? size : full;
+    memcpy(src, &n, sizeof n);
+    memcpy(dst, src, n);
+}
+
 int vxt__get_sized(void *dst, const void *src, size_t full, size_t v1) {
     size_t n;
     memcpy(&n, src, sizeof n);

@@ -41,6 +41,10 @@ int vxt__put_sized(void *dst, const void *src, size_t full, size_t v1);
 /* The mirror for a struct the caller fills: its first min(struct_size, full)
  * bytes into dst (zeroed by the caller); 0 if struct_size is too small. */
 int vxt__get_sized(void *dst, const void *src, size_t full, size_t v1);
+/* An init of a struct the caller then fills: the first min(size, full) bytes
+ * of the defaults in src into dst, its struct_size (the first member) set to
+ * that count; nothing if size cannot hold struct_size. */
+void vxt__init_sized(void *dst, size_t size, void *src, size_t full);
 
 /* ---- files (alloc.c) ---- */
 /* Open path for reading, refusing what is not a regular file (a directory,

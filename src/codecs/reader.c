@@ -2,15 +2,16 @@
  * counted reads from its source. */
 #include "reader.h"
 
-void vxt_open_options_init(vxt_open_options *o) {
-    memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
-    o->max_decoded_bytes = (uint64_t)4 << 30;
-    o->max_chunk_bytes = (uint64_t)256 << 20;
-    o->max_cells_per_axis = 65536;
-    o->max_angles = 4096;
-    o->max_chunks = 1u << 20;
-    o->max_meta_bytes = (uint64_t)16 << 20;
+void vxt_open_options_init_sized(vxt_open_options *o, size_t size) {
+    vxt_open_options d;
+    memset(&d, 0, sizeof d);
+    d.max_decoded_bytes = (uint64_t)4 << 30;
+    d.max_chunk_bytes = (uint64_t)256 << 20;
+    d.max_cells_per_axis = 65536;
+    d.max_angles = 4096;
+    d.max_chunks = 1u << 20;
+    d.max_meta_bytes = (uint64_t)16 << 20;
+    vxt__init_sized(o, size, &d, sizeof d);
 }
 
 size_t vxt__mem_read(void *user, uint64_t off, void *dst, size_t size) {

@@ -4,13 +4,15 @@
 
 #include <math.h>
 
-void vxt_lighting_init(vxt_lighting *l) {
+void vxt_lighting_init_sized(vxt_lighting *l, size_t size) {
+    vxt_lighting d;
+    memset(&d, 0, sizeof d);
     for (int c = 0; c < 3; c++) {
-        l->dir[c] = c == 2;
-        l->color[c] = 1;
-        l->albedo[c] = 1;
+        d.dir[c] = c == 2;
+        d.color[c] = 1;
+        d.albedo[c] = 1;
     }
-    l->phase_g = 0;
+    vxt__init_sized(l, size, &d, sizeof d);
 }
 
 double vxt_phase_hg(double g, double mu) {
@@ -24,9 +26,12 @@ static double shadow(const vxt_source *src, const double p[3], const double l[3]
     return t1 > 0 ? exp(-vxt_source_integrate(src, p, l, 0, t1)) : 1;
 }
 
-double vxt_source_lit(const vxt_source *src, const vxt_lighting *lt, const double o[3], const double d[3],
+double vxt_source_lit(const vxt_source *src, const vxt_lighting *in, const double o[3], const double d[3],
                       double t0, double t1, int steps, double rgb[3]) {
     rgb[0] = rgb[1] = rgb[2] = 0;
+    vxt_lighting copy, *lt = &copy; /* the caller's struct up to its struct_size, defaults after */
+    vxt_lighting_init(&copy);
+    if (!in || !vxt__get_sized(&copy, in, sizeof copy, sizeof copy)) return 0;
     double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     double ll = sqrt(lt->dir[0] * lt->dir[0] + lt->dir[1] * lt->dir[1] + lt->dir[2] * lt->dir[2]);
     if (!(dl > 0) || !(ll > 0) || !isfinite(dl) || !isfinite(ll)) return 0;

@@ -10,13 +10,14 @@ static double scene_integrate(void *u, const double o[3], const double d[3], dou
     return vxt_scene_integrate(u, o, d, t0, t1);
 }
 
-void vxt_source_from_scene(const vxt_scene *s, vxt_source *out) {
-    memset(out, 0, sizeof *out);
-    out->struct_size = sizeof *out;
-    vxt_scene_box(s, out->box_min, out->box_max);
-    out->density = scene_density;
-    out->integrate = scene_integrate;
-    out->user = (void *)s;
+void vxt_source_from_scene_sized(const vxt_scene *s, vxt_source *out, size_t size) {
+    vxt_source d;
+    memset(&d, 0, sizeof d);
+    vxt_scene_box(s, d.box_min, d.box_max);
+    d.density = scene_density;
+    d.integrate = scene_integrate;
+    d.user = (void *)s;
+    vxt__init_sized(out, size, &d, sizeof d);
 }
 
 double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,

@@ -12,12 +12,13 @@
 
 #define BRICK 8
 
-void vxt_volume_options_init(vxt_volume_options *o) {
-    memset(o, 0, sizeof *o);
-    o->struct_size = sizeof *o;
-    o->scale = 1;
-    o->filter = VXT_FILTER_TRILINEAR;
-    o->max_voxels = (uint64_t)1 << 30;
+void vxt_volume_options_init_sized(vxt_volume_options *o, size_t size) {
+    vxt_volume_options d;
+    memset(&d, 0, sizeof d);
+    d.scale = 1;
+    d.filter = VXT_FILTER_TRILINEAR;
+    d.max_voxels = (uint64_t)1 << 30;
+    vxt__init_sized(o, size, &d, sizeof d);
 }
 
 static double normalized(vxt_voxel_type ty, const uint8_t *p, int big) {
@@ -488,11 +489,12 @@ static double vol_integrate(void *u, const double o[3], const double d[3], doubl
     return vxt_volume_integrate(u, o, d, t0, t1);
 }
 
-void vxt_source_from_volume(const vxt_volume *v, vxt_source *out) {
-    memset(out, 0, sizeof *out);
-    out->struct_size = sizeof *out;
-    vxt_volume_bounds(v, out->box_min, out->box_max);
-    out->density = vol_density;
-    out->integrate = vol_integrate;
-    out->user = (void *)v;
+void vxt_source_from_volume_sized(const vxt_volume *v, vxt_source *out, size_t size) {
+    vxt_source d;
+    memset(&d, 0, sizeof d);
+    vxt_volume_bounds(v, d.box_min, d.box_max);
+    d.density = vol_density;
+    d.integrate = vol_integrate;
+    d.user = (void *)v;
+    vxt__init_sized(out, size, &d, sizeof d);
 }

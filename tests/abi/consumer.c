@@ -132,6 +132,59 @@ static void check_values(const fixture *F) {
     CHECK(vxt_texture_io_stats(F->t, &io) == VXT_OK && io.chunks_fetched == vxt_texture_chunk_count(F->t));
 }
 
+/* The initializers write the caller's size and no more: an older program's
+ * shorter struct (cut bytes), inside a canary buffer, keeps its tail, and
+ * struct_size says what was written. */
+static void probe_init(const char *name, size_t full, size_t cut, void (*init)(void *, size_t)) {
+    size_t sizes[2] = {full, cut};
+    for (int i = 0; i < 2; i++) {
+        unsigned char *buf = malloc(full + SLACK);
+        memset(buf, CANARY, full + SLACK);
+        init(buf, sizes[i]);
+        size_t got;
+        memcpy(&got, buf, sizeof got);
+        CHECK(got == sizes[i]);
+        for (size_t b = sizes[i]; b < full + SLACK; b++)
+            if (buf[b] != CANARY) {
+                fprintf(stderr, "%s: size %zu: byte %zu written\n", name, sizes[i], b);
+                failures++;
+                break;
+            }
+        free(buf);
+    }
+}
+static void init_bake(void *p, size_t n) {
+    vxt_bake_options_init_sized(p, n);
+}
+static void init_open(void *p, size_t n) {
+    vxt_open_options_init_sized(p, n);
+}
+static void init_volume(void *p, size_t n) {
+    vxt_volume_options_init_sized(p, n);
+}
+static void init_lighting(void *p, size_t n) {
+    vxt_lighting_init_sized(p, n);
+}
+static vxt_scene *init_scene;
+static void init_source(void *p, size_t n) {
+    vxt_source_from_scene_sized(init_scene, p, n);
+}
+static void check_inits(void) {
+    probe_init("vxt_bake_options", sizeof(vxt_bake_options), offsetof(vxt_bake_options, levels), init_bake);
+    probe_init("vxt_open_options", sizeof(vxt_open_options), offsetof(vxt_open_options, max_angles),
+               init_open);
+    probe_init("vxt_volume_options", sizeof(vxt_volume_options), offsetof(vxt_volume_options, max_voxels),
+               init_volume);
+    probe_init("vxt_lighting", sizeof(vxt_lighting), offsetof(vxt_lighting, albedo), init_lighting);
+    vxt_scene_create(NULL, &init_scene);
+    probe_init("vxt_source", sizeof(vxt_source), offsetof(vxt_source, user), init_source);
+    vxt_scene_free(init_scene);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o); /* the macro: the whole struct, defaults where this header says */
+    CHECK(o.struct_size == sizeof o && o.cells == 16 && o.param == VXT_PARAM_PAIRS &&
+          o.interp == VXT_INTERP_CUBIC);
+}
+
 static int setup(fixture *F) {
     vxt_scene *sc;
     vxt_diag d;
@@ -168,6 +221,7 @@ int main(void) {
     vxt_version(&maj, &min, NULL, &fmaj, &fmin);
     /* the library may be newer than this header, never older, never another major */
     CHECK(maj == VXT_VERSION_MAJOR && min >= VXT_VERSION_MINOR && fmaj == VXT_FORMAT_MAJOR);
+    check_inits();
     fixture F = {0};
     if (setup(&F)) return 1;
     check_values(&F);
