@@ -88,12 +88,17 @@ double vxt__noise_integrate(const vxt__noise_cloud *n, const double o[3], const 
     if (ta > t0) t0 = ta;
     if (tb < t1) t1 = tb;
     if (!(t1 > t0)) return 0;
+    /* panels an eighth of the finest octave's wavelength at the smallest
+     * radius; but the noise is a function of q = (p - c) / r, whose chord is at
+     * most the unit ball's diameter, so 16 * 2^octaves panels resolve any line
+     * in q: at most twice that, which only long thin items reach (along their
+     * long axis the rmin rule over-resolves them by rmax / rmin; a fuzzed scene
+     * of such items took seconds a line) */
     double rmin = fmin(n->r[0], fmin(n->r[1], n->r[2]));
-    double wavelength = rmin / (2.0 * ldexp(1.0, n->octaves - 1));
-    double step = wavelength / 8;
-    long panels = (long)ceil((t1 - t0) / step);
+    double step = rmin / ldexp(1.0, n->octaves) / 8;
+    long panels = (long)ceil((t1 - t0) / step), cap = 32L << n->octaves;
     if (panels < 1) panels = 1;
-    if (panels > 1000000) panels = 1000000;
+    if (panels > cap) panels = cap;
     static const double x[4] = {-0.86113631159405257522, -0.33998104358485626480, 0.33998104358485626480,
                                 0.86113631159405257522};
     static const double w[4] = {0.34785484513745385737, 0.65214515486254614263, 0.65214515486254614263,
