@@ -238,7 +238,7 @@ vxt_result vxt_part_set_transform(vxt_part *p, const double m[12]) {
 
 vxt_result vxt_part_get_info(const vxt_part *p, vxt_part_info *out) {
     if (!out) return VXT_ERR_INVALID_ARG;
-    vxt_part_info o = {.struct_size = sizeof o};
+    vxt_part_info o;
     memset(&o, 0, sizeof o);
     if (p) {
         o.index = p->index;

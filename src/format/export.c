@@ -14,7 +14,7 @@ vxt_result vxt_export_layout_of(const vxt_texture *t, int level, vxt_export_layo
     VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or layout");
     VXT__FAIL_IF(level < 0 || level >= t->level_count, diag, VXT_ERR_INVALID_ARG,
                  "export: level %d out of range (the texture has levels 0..%d)", level, t->level_count - 1);
-    vxt_export_layout lay = {.struct_size = sizeof lay};
+    vxt_export_layout lay;
     memset(&lay, 0, sizeof lay);
     fill_layout(t, level, &lay);
     VXT__FAIL_IF(!vxt__put_sized(out, &lay, sizeof lay, VXT__SIZE_1_0(vxt_export_layout, oblique_exits)),

@@ -243,7 +243,7 @@ static void fill_status(const vxt_stream *s, vxt_stream_status *st) {
 
 vxt_result vxt_stream_get_status(const vxt_stream *s, vxt_stream_status *out) {
     if (!out) return VXT_ERR_INVALID_ARG;
-    vxt_stream_status st = {.struct_size = sizeof st};
+    vxt_stream_status st;
     memset(&st, 0, sizeof st);
     st.finest_complete = -1;
     if (s) fill_status(s, &st);

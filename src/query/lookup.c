@@ -254,7 +254,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     double lt;
     /* a shadow ray answered before any table geometry: the chord only fills in a hit */
     if (t->light && !hit && vxt__light_shadow(t, origin, dir, seg_end, &lt)) return lt;
-    vxt_hit h = {.struct_size = sizeof h};
+    vxt_hit h; /* filled only for a caller that asked (hit != NULL) */
     if (hit) {
         memset(&h, 0, sizeof h);
         h.face = -1;

@@ -248,7 +248,7 @@ static void fill_io_stats(const vxt_texture *t, vxt_io_stats *out) {
 
 vxt_result vxt_texture_io_stats(const vxt_texture *t, vxt_io_stats *out) {
     if (!out) return VXT_ERR_INVALID_ARG;
-    vxt_io_stats st = {.struct_size = sizeof st};
+    vxt_io_stats st;
     memset(&st, 0, sizeof st);
     if (t) fill_io_stats(t, &st);
     if (!vxt__put_sized(out, &st, sizeof st, VXT__SIZE_1_0(vxt_io_stats, cached_bytes)))
