@@ -265,6 +265,67 @@ float vxt_es_pairs_filtered(int f, vec2 xf, int g, vec2 xg, bool cubic_entry) {
     }
     return max(sum, 0.0);
 }
+
+// The B-spline atlas: the same tiles, each (J_g + 2) x (K_g + 2) texels, holding
+// the exit grid's cubic B-spline coefficients c(-1 .. J_g, -1 .. K_g) (a natural
+// spline through the nodes: c(0) = f(0), c(-1) = 2 c(0) - c(1), at both ends of
+// both axes), coefficient (j', k') at tile texel (j' + 1, k' + 1).  A cubic
+// B-spline's weights are all positive, so each axis's four taps fold into two
+// linear fetches (Sigg and Hadwiger, GPU Gems 2 ch. 20) and the exit side of a
+// cubic lookup costs 4 fetches: 64 with the Catmull-Rom entry.  Fetches stay
+// within a tile's outer texel centres.
+uniform highp sampler2DArray vxt_atlas_bs;
+uniform vec2 vxt_atlas_bs_size;
+
+struct VxtEsBs {
+    vec2 p, g; // the two fetch positions in coefficient indices, their weights
+};
+VxtEsBs vxt_es_bspline(float u, int count) {
+    u = clamp(u, 0.0, float(count - 1));
+    int i = min(int(u), count - 2);
+    float t = u - float(i), s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+    float w0 = s * s * s / 6.0, w1 = (4.0 - 6.0 * t2 + 3.0 * t3) / 6.0;
+    float w2 = (1.0 + 3.0 * t + 3.0 * t2 - 3.0 * t3) / 6.0, w3 = t3 / 6.0;
+    VxtEsBs b;
+    b.g = vec2(w0 + w1, w2 + w3); // each >= 1/6: no division by zero
+    b.p = vec2(float(i) - 1.0 + w1 / b.g.x, float(i) + 1.0 + w3 / b.g.y);
+    return b;
+}
+// tau of the line from xf on f to xg on g, f < g: Catmull-Rom entry (16 tiles),
+// cubic B-spline exit in 4 bilinear fetches a tile
+float vxt_es_pairs_bspline(int f, vec2 xf, int g, vec2 xg) {
+    VxtEsAxis a0 = vxt_es_cubic(xf.x * vxt_pos_scale[f].x, vxt_grid[f].x);
+    VxtEsAxis a1 = vxt_es_cubic(xf.y * vxt_pos_scale[f].y, vxt_grid[f].y);
+    ivec2 G = vxt_grid[g];
+    vec2 e = xg * vxt_pos_scale[g];
+    VxtEsBs bx = vxt_es_bspline(e.x, G.x), by = vxt_es_bspline(e.y, G.y);
+    vec2 T = vec2(G + 2);
+    float layer = float(vxt_es_layer(f, g)), sum = 0.0;
+    for (int b = 0; b < a1.n; b++) {
+        float sb = 0.0;
+        for (int a = 0; a < a0.n; a++) {
+            vec2 tile = vec2(float(a0.i0 + a), float(a1.i0 + b)) * T + 1.5; // + 1: the border, + 0.5: texel centres
+            float v = 0.0;
+            for (int r = 0; r < 2; r++) {
+                float row = 0.0;
+                for (int c = 0; c < 2; c++)
+                    row += bx.g[c] * texture(vxt_atlas_bs, vec3((tile + vec2(bx.p[c], by.p[r])) / vxt_atlas_bs_size,
+                                                                layer)).r;
+                v += by.g[r] * row;
+            }
+            sb += a0.w[a] * v;
+        }
+        sum += a1.w[b] * sb;
+    }
+    return max(sum, 0.0);
+}
+float vxt_es_tau_bspline(vec3 origin, vec3 dir) {
+    VxtEsChord c;
+    if (!vxt_es_chord(origin, dir, c)) return 0.0;
+    float chord = c.fin < c.fout ? vxt_es_pairs_bspline(c.fin, c.xin, c.fout, c.xout)
+                                 : vxt_es_pairs_bspline(c.fout, c.xout, c.fin, c.xin);
+    return vxt_es_share(c, chord);
+}
 float vxt_es_tau_filtered(vec3 origin, vec3 dir, bool cubic_entry) {
     VxtEsChord c;
     if (!vxt_es_chord(origin, dir, c)) return 0.0;

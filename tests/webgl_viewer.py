@@ -163,9 +163,10 @@ if "VXT_WEBGL_SOURCE" not in os.environ:
     exact = vxt.scene_tau(source, o[: len(o1)].astype(np.float64), d[: len(o1)].astype(np.float64))
     paths = {"texelFetch Catmull-Rom (256 fetches)": gpu_tau,
              "texelFetch quadrilinear (16)": None, "filtered quadrilinear (4)": None,
-             "filtered, Catmull-Rom entry (16)": None}
+             "filtered, Catmull-Rom entry (16)": None, "filtered, B-spline exit (64)": None}
     for name, query in (("texelFetch quadrilinear (16)", "&interp=linear"), ("filtered quadrilinear (4)",
-                        "&path=filtered"), ("filtered, Catmull-Rom entry (16)", "&path=filtered-cubic")):
+                        "&path=filtered"), ("filtered, Catmull-Rom entry (16)", "&path=filtered-cubic"),
+                        ("filtered, B-spline exit (64)", "&path=filtered-bspline")):
         res = page_run(view_q(EYE, AT, FOV) + "&lines=lines.f32" + query)
         paths[name] = np.frombuffer(base64.b64decode(res[1].split()[2]), dtype=np.float32)
     p99 = {}
@@ -179,6 +180,12 @@ if "VXT_WEBGL_SOURCE" not in os.environ:
     print("webgl_viewer: filtered quadrilinear against texelFetch quadrilinear: max |dT| %.3g" % dT.max())
     fails += not (p99["filtered quadrilinear (4)"] <= 1.1 * p99["texelFetch quadrilinear (16)"])
     fails += not (dT.max() <= BOUND)
+    fails += not (p99["filtered, B-spline exit (64)"] <= 1.1 * p99["texelFetch Catmull-Rom (256 fetches)"])
+    # a different interpolant, so different answers: the page did take the B-spline path
+    dT = np.abs(np.exp(-paths["filtered, B-spline exit (64)"][: len(o1)].astype(np.float64))
+                - np.exp(-gpu_tau[: len(o1)].astype(np.float64)))
+    print("webgl_viewer: B-spline exit against texelFetch Catmull-Rom: max |dT| %.3g" % dT.max())
+    fails += not (dT.max() > 1e-3)
 srv.shutdown()
 hits = (cpu_tau[: len(o1)] > 0).sum()
 fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros

@@ -49,7 +49,8 @@ uniform int show;           // 1: composite over the ground plane (the viewer), 
 uniform int footprint;      // 1: each pixel's cone picks its level (vxt render --footprint), 0: level 0
 uniform highp sampler2D lines; // mode 1: texel (2i, y) origin, (2i + 1, y) direction
 uniform int path;            // mode 1: 0 texelFetch, 1 hardware-filtered quadrilinear (4 fetches),
-                             // 2 hardware-filtered with Catmull-Rom entry (16 fetches)
+                             // 2 hardware-filtered with Catmull-Rom entry (16 fetches),
+                             // 3 Catmull-Rom entry, B-spline exit from the prefiltered atlas (64 fetches)
 out vec4 color;
 // the background: a sky above, a dark checkered floor just under the box
 vec3 ground(vec3 o, vec3 d) {
@@ -68,7 +69,8 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     o = texelFetch(lines, ivec2(2 * px.x, px.y), 0).xyz;
     d = texelFetch(lines, ivec2(2 * px.x + 1, px.y), 0).xyz;
-    float tau = path == 0 ? vxt_es_tau(o, d) : vxt_es_tau_filtered(o, d, path == 2);
+    float tau = path == 0 ? vxt_es_tau(o, d) : path == 3 ? vxt_es_tau_bspline(o, d)
+                                                          : vxt_es_tau_filtered(o, d, path == 2);
     color = vec4(tau, 0.0, 0.0, 1.0);
     return;
   }
@@ -126,7 +128,10 @@ function setTables(gl, p, lay) {
   gl.uniform1i(u("lines"), 1);
   gl.uniform1i(u("vxt_atlas"), 3);
   gl.uniform2f(u("vxt_atlas_size"), lay.atlas[0], lay.atlas[1]);
-  gl.uniform1i(u("path"), { fetch: 0, filtered: 1, "filtered-cubic": 2 }[q.get("path") || "fetch"]);
+  gl.uniform1i(u("vxt_atlas_bs"), 4);
+  gl.uniform2f(u("vxt_atlas_bs_size"), lay.atlas_bs[0], lay.atlas_bs[1]);
+  gl.uniform1i(u("path"), { fetch: 0, filtered: 1, "filtered-cubic": 2, "filtered-bspline": 3 }[q.get("path") ||
+    "fetch"]);
 }
 
 function camera(eye, at, fov, w, h) {
@@ -237,20 +242,23 @@ function orbit(gl, view, lay) {
   redraw();
 }
 
-// The hardware-filtered layout (shaders/vxt_pairs_es.glsl, VXT_ES_ATLAS) of level 0,
+// The hardware-filtered layouts (shaders/vxt_pairs_es.glsl, VXT_ES_ATLAS) of level 0,
 // re-tiled from the texelFetch layout: texel (j J_g + j', k K_g + k') of pair
-// layer (f, g) is the line from entry (j, k) to exit (j', k'); R16F, LINEAR.
-function atlas(gl, lay, f) {
+// layer (f, g) is the line from entry (j, k) to exit (j', k'); and the B-spline
+// atlas, tiles of (J_g + 2) x (K_g + 2) coefficients.  R16F, LINEAR.
+function atlases(gl, lay, f) {
   const G = lay.levels[0].grid, W = lay.width, H = lay.height;
-  let aw = 1, ah = 1;
+  let aw = 1, ah = 1, bw = 1, bh = 1;
   const pairs = [];
   for (let a = 0; a < 6; a++)
     for (let b = a + 1; b < 6; b++) {
       pairs.push([a, b]);
       aw = Math.max(aw, G[a][0] * G[b][0]);
       ah = Math.max(ah, G[a][1] * G[b][1]);
+      bw = Math.max(bw, G[a][0] * (G[b][0] + 2));
+      bh = Math.max(bh, G[a][1] * (G[b][1] + 2));
     }
-  const out = new Float32Array(aw * ah * 15);
+  const out = new Float32Array(aw * ah * 15), bs = new Float32Array(bw * bh * 15);
   pairs.forEach(([a, b], p) => {
     const [Ja, Ka] = G[a], [Jb, Kb] = G[b];
     for (let k = 0; k < Ka; k++)
@@ -259,17 +267,67 @@ function atlas(gl, lay, f) {
         for (let kk = 0; kk < Kb; kk++)
           for (let jj = 0; jj < Jb; jj++)
             out[(p * ah + k * Kb + kk) * aw + j * Jb + jj] = f[row + kk * Jb + jj];
+        const c = splineTile(f.subarray(row, row + Jb * Kb), Jb, Kb);
+        for (let kk = 0; kk < Kb + 2; kk++)
+          for (let jj = 0; jj < Jb + 2; jj++)
+            bs[(p * bh + k * (Kb + 2) + kk) * bw + j * (Jb + 2) + jj] = c[kk * (Jb + 2) + jj];
       }
   });
   lay.atlas = [aw, ah];
-  gl.activeTexture(gl.TEXTURE3);
+  lay.atlas_bs = [bw, bh];
+  upload(gl, gl.TEXTURE3, aw, ah, out);
+  upload(gl, gl.TEXTURE4, bw, bh, bs);
+}
+
+function upload(gl, unit, w, h, data) {
+  gl.activeTexture(unit);
   gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.R16F, aw, ah, 15, 0, gl.RED, gl.FLOAT, out);
+  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.R16F, w, h, 15, 0, gl.RED, gl.FLOAT, data);
   gl.activeTexture(gl.TEXTURE0);
+}
+
+// In place: the samples v[o], v[o + s], ... (n of them) become the coefficients of
+// the natural cubic spline through them in the B-spline basis: c(0) = v(0),
+// c(n - 1) = v(n - 1), c(k - 1) + 4 c(k) + c(k + 1) = 6 v(k) between (Thomas).
+function naturalSpline(v, o, s, n) {
+  const m = n - 2;
+  if (m < 1) return;
+  const cp = new Float64Array(m), d = new Float64Array(m);
+  for (let k = 0; k < m; k++) d[k] = 6 * v[o + (k + 1) * s];
+  d[0] -= v[o];
+  d[m - 1] -= v[o + (n - 1) * s];
+  cp[0] = 0.25;
+  d[0] *= 0.25;
+  for (let k = 1; k < m; k++) {
+    const den = 4 - cp[k - 1];
+    cp[k] = 1 / den;
+    d[k] = (d[k] - d[k - 1]) / den;
+  }
+  for (let k = m - 2; k >= 0; k--) d[k] -= cp[k] * d[k + 1];
+  for (let k = 0; k < m; k++) v[o + (k + 1) * s] = d[k];
+}
+
+// one exit grid (J x K samples, j fastest) -> its (J + 2) x (K + 2) coefficients,
+// the border the natural spline's linear extension c(-1) = 2 c(0) - c(1)
+function splineTile(t, J, K) {
+  const w = J + 2, c = new Float64Array(w * (K + 2));
+  for (let k = 0; k < K; k++)
+    for (let j = 0; j < J; j++) c[(k + 1) * w + j + 1] = t[k * J + j];
+  for (let k = 1; k <= K; k++) naturalSpline(c, k * w + 1, 1, J);
+  for (let j = 1; j <= J; j++) naturalSpline(c, w + j, w, K);
+  for (let k = 1; k <= K; k++) {
+    c[k * w] = 2 * c[k * w + 1] - c[k * w + 2];
+    c[k * w + J + 1] = 2 * c[k * w + J] - c[k * w + J - 1];
+  }
+  for (let j = 0; j < w; j++) {
+    c[j] = 2 * c[w + j] - c[2 * w + j];
+    c[(K + 1) * w + j] = 2 * c[K * w + j] - c[(K - 1) * w + j];
+  }
+  return c;
 }
 
 async function main() {
@@ -292,7 +350,7 @@ async function main() {
   gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1]), gl.STATIC_DRAW);
   gl.enableVertexAttribArray(0);
   gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
-  atlas(gl, lay, f);
+  atlases(gl, lay, f);
   const view = program(gl, fragment(sampler, 0)), lines = program(gl, fragment(sampler, 1));
   setTables(gl, view, lay);
   setTables(gl, lines, lay);
