@@ -40,9 +40,9 @@ extern "C" {
 #endif
 
 #define VXT_VERSION_MAJOR  1
-#define VXT_VERSION_MINOR  0
+#define VXT_VERSION_MINOR  1
 #define VXT_VERSION_PATCH  0
-#define VXT_VERSION_STRING "1.0.0"
+#define VXT_VERSION_STRING "1.1.0"
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
@@ -624,6 +624,12 @@ VXT_API size_t vxt_export_size(const vxt_export_layout *layout, vxt_sample_type 
  * VXT_ERR_TRUNCATED from a stream not complete. */
 VXT_API vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type type, void *out,
                                      size_t size, vxt_diag *diag);
+/* Fill `out` (2 x vxt_export_size of level 0's layout) with the radiance tables
+ * (vxt_info.radiance) in level 0's layout, two values a texel (GL_RG): the light
+ * scattered toward the pair's face f, then toward g, for unit colour, albedo and
+ * phase (docs/gpu.md "Radiance").  VXT_ERR_INVALID_ARG if the texture has none. */
+VXT_API vxt_result vxt_export_radiance(const vxt_texture *t, vxt_sample_type type, void *out, size_t size,
+                                       vxt_diag *diag);
 
 typedef struct vxt_io_stats {
     size_t struct_size;      /* sizeof(vxt_io_stats) */

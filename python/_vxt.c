@@ -304,7 +304,7 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
     vxt_texture_info(o->t, &in);
     return Py_BuildValue(
         "{s:(ii),s:s,s:s,s:s,s:i,s:(II),s:N,s:N,s:K,s:K,s:K,s:d,s:s,s:i,s:i,s:i,s:i,s:i,"
-        "s:N,s:N,s:N,s:N}",
+        "s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d}",
         "format_version", in.format_major, in.format_minor, "param", vxt_param_name(in.param), "interp",
         vxt_interp_name(in.interp), "sample_type", in.type == VXT_SAMPLE_F16 ? "float16" : "float32",
         "levels", in.level_count, "angles", in.angles[0], in.angles[1], "box_min", tuple3(in.box_min),
@@ -314,7 +314,8 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
         vxt_error_metric_name(in.error_metric), "lines_once", in.lines_once, "has_transform",
         in.has_transform, "profiles", in.profiles, "radiance", in.radiance, "half_tables", in.half_tables,
         "faces", faces_list(&in), "meta", meta_dict(o->t), "object_to_world", matrix12(in.object_to_world),
-        "world_to_object", matrix12(in.world_to_object));
+        "world_to_object", matrix12(in.world_to_object), "light_dir", tuple3(in.light_dir), "light_color",
+        tuple3(in.light_color), "albedo", tuple3(in.albedo), "phase_g", in.phase_g);
 }
 
 static PyObject *texture_chunk_count(TextureObject *o, PyObject *unused) {
@@ -398,6 +399,32 @@ static PyObject *texture_export(TextureObject *o, PyObject *args, PyObject *kw) 
     return Py_BuildValue("(NN)", a, layout_dict(&L));
 }
 
+/* (radiance, layout): the radiance tables as a (layers, height, width, 2) array,
+ * [..., 0] toward the pair's face f, [..., 1] toward g (level 0's layout). */
+static PyObject *texture_export_radiance(TextureObject *o, PyObject *args, PyObject *kw) {
+    static char *kwlist[] = {"half", NULL};
+    int half = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|p", kwlist, &half) || !open_or_raise(o)) return NULL;
+    vxt_export_layout L = {.struct_size = sizeof L};
+    vxt_diag d = {0};
+    vxt_result r = vxt_export_layout_of(o->t, 0, &L, &d);
+    if (r != VXT_OK) return raise_vxt(r, &d, "export_radiance");
+    npy_intp dims[4] = {L.layers, L.height, L.width, 2};
+    PyArrayObject *a = (PyArrayObject *)PyArray_SimpleNew(4, dims, half ? NPY_FLOAT16 : NPY_FLOAT32);
+    if (!a) return NULL;
+    o->busy++;
+    PyThreadState *ts = PyEval_SaveThread();
+    r = vxt_export_radiance(o->t, half ? VXT_SAMPLE_F16 : VXT_SAMPLE_F32, PyArray_DATA(a), PyArray_NBYTES(a),
+                            &d);
+    PyEval_RestoreThread(ts);
+    o->busy--;
+    if (r != VXT_OK) {
+        Py_DECREF(a);
+        return raise_vxt(r, &d, "export_radiance");
+    }
+    return Py_BuildValue("(NN)", a, layout_dict(&L));
+}
+
 static PyObject *texture_enter(PyObject *o, PyObject *unused) {
     (void)unused;
     if (!open_or_raise((TextureObject *)o)) return NULL;
@@ -423,6 +450,8 @@ static PyMethodDef texture_methods[] = {
     {"write", (PyCFunction)texture_write, METH_VARARGS, "write(path): write the file atomically"},
     {"export", (PyCFunction)(void (*)(void))texture_export, METH_VARARGS | METH_KEYWORDS,
      "export(level=0, half=False): (tables, layout)"},
+    {"export_radiance", (PyCFunction)(void (*)(void))texture_export_radiance, METH_VARARGS | METH_KEYWORDS,
+     "export_radiance(half=False): (radiance, layout), (layers, height, width, 2): toward f, toward g"},
     {"close", (PyCFunction)texture_close, METH_NOARGS, "close(): free the tables now"},
     {"__enter__", (PyCFunction)texture_enter, METH_NOARGS, NULL},
     {"__exit__", (PyCFunction)texture_exit, METH_VARARGS, NULL},

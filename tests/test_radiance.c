@@ -317,6 +317,100 @@ static void test_refused(void) {
     vxt_scene_free(s);
 }
 
+static float half_to_float(uint16_t h) {
+    int e = (h >> 10) & 31, m = h & 1023;
+    float v = e == 0 ? ldexpf((float)m, -24) : ldexpf((float)(m | 1024), e - 25);
+    return (h & 0x8000) ? -v : v;
+}
+
+/* A node of face f (grid J x K) in object coordinates. */
+static void node_point(const vxt_info *in, int f, uint32_t j, uint32_t k, double p[3]) {
+    const vxt_face_info *F = &in->faces[f];
+    double u = F->extent[0] * j / (F->grid[0] - 1), v = F->extent[1] * k / (F->grid[1] - 1);
+    for (int a = 0; a < 3; a++)
+        p[a] = F->origin[a] + u * F->S[a] + v * F->Up[a];
+}
+
+/* vxt_export_radiance: the line from one node to another, traced either way,
+ * answers colour x albedo x phase x min(S, 1 - T) with S the exported texel's
+ * channel of the end the ray enters by (a Catmull-Rom lookup at nodes is the
+ * node); half is float rounded; no radiance and bad buffers refused. */
+static void test_export(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_bake_options o = lit_options(6, 0.3);
+    o.light_dir[0] = 0.3, o.light_dir[1] = 0.9, o.light_dir[2] = 0.3;
+    vxt_texture *t = test_bake_with(s, &o);
+    vxt_info in = {.struct_size = sizeof in};
+    vxt_texture_info(t, &in);
+    vxt_export_layout L = {.struct_size = sizeof L};
+    CHECK_RC(vxt_export_layout_of(t, 0, &L, NULL), VXT_OK);
+    size_t n = 2 * vxt_export_size(&L, VXT_SAMPLE_F32);
+    float *px = malloc(n);
+    uint16_t *hx = malloc(n / 2);
+    if (!px || !hx) abort();
+    CHECK_RC(vxt_export_radiance(t, VXT_SAMPLE_F32, px, n, NULL), VXT_OK);
+    CHECK_RC(vxt_export_radiance(t, VXT_SAMPLE_F16, hx, n / 2, NULL), VXT_OK);
+    vxt_diag d;
+    CHECK_RC(vxt_export_radiance(t, VXT_SAMPLE_F32, px, n - 1, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "radiance tables need"));
+    CHECK_RC(vxt_export_radiance(t, VXT_SAMPLE_F32, px, n, NULL), VXT_OK);
+    uint64_t rng = 5;
+    int checked = 0, wrong = 0, half_wrong = 0, lit = 0;
+    double worst = 0;
+    for (int i = 0; i < 3000; i++) {
+        uint32_t p = (uint32_t)(test_uniform(&rng) * L.layers);
+        int f = L.layer_faces[p][0], g = L.layer_faces[p][1];
+        /* interior nodes: a line between border nodes may lie in a face's plane */
+        uint32_t y = (1 + (uint32_t)(test_uniform(&rng) * (L.grid[f][1] - 2))) * L.grid[f][0] + 1 +
+                     (uint32_t)(test_uniform(&rng) * (L.grid[f][0] - 2));
+        uint32_t x = (1 + (uint32_t)(test_uniform(&rng) * (L.grid[g][1] - 2))) * L.grid[g][0] + 1 +
+                     (uint32_t)(test_uniform(&rng) * (L.grid[g][0] - 2));
+        double a[3], b[3], org[3], dir[3];
+        node_point(&in, f, y % L.grid[f][0], y / L.grid[f][0], a);
+        node_point(&in, g, x % L.grid[g][0], x / L.grid[g][0], b);
+        int rev = i & 1; /* odd rays enter by g: channel 1 */
+        for (int c = 0; c < 3; c++) {
+            dir[c] = rev ? a[c] - b[c] : b[c] - a[c];
+            org[c] = (rev ? b[c] : a[c]) - 0.5 * dir[c];
+        }
+        vxt_hit h = {.struct_size = sizeof h};
+        vxt_trace(t, org, dir, &h);
+        if (!(h.flags & VXT_HIT_RADIANCE) || (h.flags & VXT_HIT_EDGE) || h.face != (rev ? g : f)) continue;
+        size_t at = ((size_t)p * L.height + y) * L.width + x;
+        double S = px[2 * at + rev], cap = -expm1(-h.tau_chord),
+               dl = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        double mu = (o.light_dir[0] * dir[0] + o.light_dir[1] * dir[1] + o.light_dir[2] * dir[2]) / dl /
+                    sqrt(0.09 + 0.81 + 0.09);
+        double want = o.light_color[1] * o.albedo[1] * vxt_phase_hg(0.3, mu) * (S < cap ? S : cap);
+        double e = fabs(h.radiance[1] - want);
+        worst = fmax(worst, e);
+        wrong += e > 1e-9 * (1 + want); /* the same floats, the same arithmetic */
+        uint16_t hv = hx[2 * at + rev];
+        float v = half_to_float(hv), up = half_to_float((uint16_t)(hv + 1)),
+              down = hv ? half_to_float((uint16_t)(hv - 1)) : 0;
+        half_wrong +=
+            fabsf(v - (float)S) > fabsf(up - (float)S) || fabsf(v - (float)S) > fabsf(down - (float)S);
+        lit += S > 1e-3;
+        checked++;
+    }
+    fprintf(stderr, "radiance export: %d node lines, %d lit, max |dL| against the trace %.2e\n", checked, lit,
+            worst);
+    CHECK(checked > 1000 && lit > checked / 10);
+    CHECK(wrong == 0);
+    CHECK(half_wrong == 0);
+    free(px);
+    free(hx);
+    vxt_texture_free(t);
+    o.radiance = 0;
+    t = test_bake_with(s, &o);
+    float one[2];
+    CHECK_RC(vxt_export_radiance(t, VXT_SAMPLE_F32, one, sizeof one, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "no radiance tables"));
+    CHECK_RC(vxt_export_radiance(NULL, VXT_SAMPLE_F32, one, sizeof one, &d), VXT_ERR_INVALID_ARG);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
 int main(int argc, char **argv) {
     TEST_CASE("uniform_box", test_uniform_box());
     TEST_CASE("against_reference", test_against_reference());
@@ -324,5 +418,6 @@ int main(int argc, char **argv) {
     TEST_CASE("forged", test_forged());
     TEST_CASE("forged_coded", test_forged_coded());
     TEST_CASE("refused", test_refused());
+    TEST_CASE("export", test_export());
     return test_report("test_radiance");
 }

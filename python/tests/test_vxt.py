@@ -247,6 +247,26 @@ def test_export(cloud):
         t.export(99)
 
 
+def test_export_radiance(cloud):
+    t, _ = cloud
+    with pytest.raises(vxt.VxtError, match="no radiance tables"):
+        t.export_radiance()
+    path = os.path.join(WORK, "lit.vxt")
+    tool("bake", SCENE, "--cells", "6", "--light", "0", "1", "0", "--radiance", "--albedo", "0.8", "-o", path)
+    with vxt.open(path) as lit:
+        info = lit.info()
+        assert info["radiance"] and info["light_dir"] == (0.0, 1.0, 0.0) and info["albedo"] == (0.8, 0.8, 0.8)
+        rad, lay = lit.export_radiance()
+        tables, _ = lit.export(0)
+        assert rad.dtype == np.float32 and rad.shape == tables.shape + (2,)
+        # S <= 1 - T of the line, both ends; lit lines, and the two ends differ
+        cap = -np.expm1(-tables.astype(np.float64))
+        assert np.all(rad >= 0) and np.all(rad <= cap[..., None] + 1e-3)
+        assert rad.max() > 0.05 and np.abs(rad[..., 0] - rad[..., 1]).max() > 0.01
+        half, _ = lit.export_radiance(half=True)
+        assert half.dtype == np.float16 and np.allclose(half.astype(np.float32), rad, rtol=2e-3, atol=1e-6)
+
+
 def test_threads_trace_one_texture(cloud):
     t, _ = cloud
     o, d = iur_lines(20000, (0, 0, 0), (1, 1, 1), seed=5)

@@ -4,7 +4,8 @@
  * f to exit node x of g; a per-face texture one layer per face, its texel
  * (x, y) direction sample x of spatial sample y.  Rows and columns are the
  * tables' own node order, so a shader blends exactly the samples the CPU
- * decoder blends. */
+ * decoder blends.  Radiance tables export in level 0's layout, both ends'
+ * values in one texel. */
 #include "kind.h"
 #include "store.h"
 
@@ -108,5 +109,46 @@ vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type ty
                              "export: level %d of face %d is not in yet (a stream not complete)", lay->level,
                              lay->layer_faces[p][0]);
         }
+    return VXT_OK;
+}
+
+/* Layer p of the radiance tables: R the light toward the pair's face f, G
+ * toward g, at every texel of the tau layer's layout. */
+static void fill_radiance_layer(const vxt_texture *t, const vxt_export_layout *lay, int p,
+                                vxt_sample_type type, void *out) {
+    const vxt__level *L = &t->lv[0];
+    int f = lay->layer_faces[p][0], g = lay->layer_faces[p][1];
+    size_t per = L->per_cell[f], off = L->exit_off[f][g], n = (size_t)L->grid[g][0] * L->grid[g][1];
+    uint32_t J = L->grid[f][0], K = L->grid[f][1];
+    for (uint32_t k = 0; k < K; k++)
+        for (uint32_t j = 0; j < J; j++) {
+            size_t cell = ((size_t)k * J + j) * per + off,
+                   at = ((size_t)p * lay->height + (size_t)k * J + j) * lay->width;
+            for (size_t x = 0; x < n; x++)
+                for (int c = 0; c < 2; c++) {
+                    float v = t->rad->v[c][f][cell + x];
+                    if (type == VXT_SAMPLE_F16)
+                        ((uint16_t *)out)[2 * (at + x) + c] = vxt__f32_to_f16(v);
+                    else
+                        ((float *)out)[2 * (at + x) + c] = v;
+                }
+        }
+}
+
+vxt_result vxt_export_radiance(const vxt_texture *t, vxt_sample_type type, void *out, size_t size,
+                               vxt_diag *diag) {
+    VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or buffer");
+    VXT__FAIL_IF(!t->rad, diag, VXT_ERR_INVALID_ARG,
+                 "export: the texture has no radiance tables (bake it with a light and radiance)");
+    VXT__FAIL_IF(type != VXT_SAMPLE_F16 && type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
+                 "export: sample type %d (expected VXT_SAMPLE_F16 or VXT_SAMPLE_F32)", (int)type);
+    vxt_export_layout layout = {.struct_size = sizeof layout}, *lay = &layout;
+    VXT__FORWARD(vxt_export_layout_of(t, 0, lay, diag));
+    size_t need = 2 * vxt_export_size(lay, type);
+    VXT__FAIL_IF(need == 0 || size < need, diag, VXT_ERR_INVALID_ARG,
+                 "export: buffer of %zu bytes, the radiance tables need %zu", size, need);
+    memset(out, 0, need);
+    for (int p = 0; p < (int)lay->layers; p++)
+        fill_radiance_layer(t, lay, p, type, out);
     return VXT_OK;
 }
