@@ -8,7 +8,9 @@ usage: scripts/view.py FILE.vxt [--level L] [--port P] [--dir DIR] [--no-serve]
   vxt_pairs_es.glsl, tables.json (the export's layout, each level's grids, scales
   and first row, the file's facts) and tables.f32 (levels L .. the coarsest, at
   most 8, stacked down the rows of 15 layers: float32, layers x rows x width,
-  little-endian),
+  little-endian), and for a file with radiance tables (exported from level 0)
+  tables.radiance.f32 (15 layers of level 0's rows, two values a texel: the light
+  toward the pair's face f, toward g; the page draws the lit cloud),
   then serves DIR on 127.0.0.1:P (default 8765; 0 picks a free port) and prints
   the address.  --no-serve only writes DIR.
 The build's Python module must be importable (PYTHONPATH=build/python)."""
@@ -37,6 +39,8 @@ def export(path, first, out):
         if info["param"] != "pairs":
             raise SystemExit("view: %s has %s tables; the viewer samples face-pair tables" % (path, info["param"]))
         parts = [t.export(level) for level in range(first, info["levels"])][:8]  # VXT_ES_MAX_LEVELS
+        # radiance tables (level 0 only): S toward the pair's face f and toward g, RG
+        rad = t.export_radiance()[0] if info["radiance"] and first == 0 else None
     lay = dict(parts[0][1])
     width, height = max(p[1]["width"] for p in parts), sum(p[1]["height"] for p in parts)
     tables = np.zeros((15, height, width), dtype="<f4")
@@ -50,13 +54,21 @@ def export(path, first, out):
            + m[2] * (m[4] * m[9] - m[5] * m[8]))
     lay.update(width=width, height=height, levels=levels, box_min=info["box_min"], box_max=info["box_max"],
                world_to_object=m, has_transform=info["has_transform"], w2o_scale=abs(det) ** (1 / 3) or 1)
+    if rad is not None:
+        lay.update(radiance=True, rad_width=rad.shape[2], rad_height=rad.shape[1], light_dir=info["light_dir"],
+                   light_rgb=[c * a for c, a in zip(info["light_color"], info["albedo"])], phase_g=info["phase_g"])
     size = os.path.getsize(path)
     lay["facts"] = ("%s: face pairs, %d x %d nodes on face 4, %s, levels %d-%d of %d (picked by footprint), "
-                    "%d bytes, format %d.%d") % (os.path.basename(path), lay["grid"][4][0], lay["grid"][4][1],
-                                                 lay["interp"], first, first + len(parts) - 1, info["levels"], size,
-                                                 *info["format_version"])
+                    "%d bytes, format %d.%d%s") % (os.path.basename(path), lay["grid"][4][0], lay["grid"][4][1],
+                                                   lay["interp"], first, first + len(parts) - 1, info["levels"], size,
+                                                   *info["format_version"],
+                                                   ", lit (radiance, level 0)" if rad is not None else "")
     os.makedirs(out, exist_ok=True)
     tables.tofile(os.path.join(out, "tables.f32"))
+    if rad is not None:
+        rad.astype("<f4").tofile(os.path.join(out, "tables.radiance.f32"))
+    elif os.path.exists(os.path.join(out, "tables.radiance.f32")):
+        os.unlink(os.path.join(out, "tables.radiance.f32"))
     with open(os.path.join(out, "tables.json"), "w") as f:
         json.dump(lay, f)
     for src in ("viewer/index.html", "viewer/viewer.js", "shaders/vxt_pairs_es.glsl"):

@@ -15,6 +15,8 @@
 // Define before including (after #version and the precision lines):
 //   uniforms as below, filled from the export's layout; a sampler2DArray of
 //   the tables, one channel (R32F or R16F), read with texelFetch only.
+//   VXT_ES_RADIANCE: vxt_es_lit, transmittance and radiance in one lookup.
+//   VXT_ES_ATLAS: the hardware-filtered layouts.
 // Levels of detail: level l's 15 layers are the layers of level 0, its rows
 // starting at row vxt_yoff[l] (levels stacked down each layer; scripts/view.py
 // writes them so); face f's grid and scale of level l at index 6 l + f.
@@ -143,6 +145,7 @@ struct VxtEsChord {
     int fin, fout;
     vec2 xin, xout;
     float t0, t1, cin, cout; // cosines of the unit direction with the entry and exit normals
+    vec3 dn;                 // the unit direction, object space
 };
 bool vxt_es_chord(vec3 origin, vec3 dir, out VxtEsChord c) {
     vec3 o = origin, d = dir;
@@ -181,6 +184,7 @@ bool vxt_es_chord(vec3 origin, vec3 dir, out VxtEsChord c) {
     c.t1 = t1;
     c.cin = abs(dn[fin / 2]);
     c.cout = abs(dn[fout / 2]);
+    c.dn = dn;
     return true;
 }
 float vxt_es_chord_tau(int lv, VxtEsChord c) {
@@ -227,6 +231,66 @@ float vxt_es_tau_footprint(vec3 origin, vec3 dir, float spread) {
     }
     return vxt_es_share(c, v0);
 }
+
+#ifdef VXT_ES_RADIANCE
+// ---- radiance (format-spec 16; docs/gpu.md "Radiance") ----
+// vxt_radiance: vxt_export_radiance's tables, level 0's layout, two channels
+// (RG32F or RG16F): R the light scattered toward the pair's face f, G toward g,
+// for unit colour, albedo and phase.  A lit lookup blends them with tau's own
+// weights and applies the ray's phase, colour and albedo, as vxt_trace does.
+#ifndef VXT_ES_NO_UNIFORMS
+uniform highp sampler2DArray vxt_radiance;
+uniform vec3 vxt_light_dir; // toward the light, object space, unit (vxt_info.light_dir)
+uniform vec3 vxt_light_rgb; // light colour x albedo, per channel
+uniform float vxt_phase_g;  // Henyey-Greenstein g (vxt_info.phase_g)
+#endif
+float vxt_es_phase_hg(float g, float mu) {
+    float d = 1.0 + g * g - 2.0 * g * mu;
+    return (1.0 - g * g) / (d * sqrt(d));
+}
+// tau and both ends' S of the line from xf on f to xg on g, f < g, level 0: the
+// taps of vxt_es_pairs on both textures (a separate loop, so that tau-only
+// lookups fetch nothing more)
+vec3 vxt_es_pairs_lit(int f, vec2 xf, int g, vec2 xg) {
+    VxtEsAxis a0 = vxt_es_axis(0, f, 0, xf.x), a1 = vxt_es_axis(0, f, 1, xf.y);
+    VxtEsAxis a2 = vxt_es_axis(0, g, 0, xg.x), a3 = vxt_es_axis(0, g, 1, xg.y);
+    int layer = vxt_es_layer(f, g), Jf = vxt_grid[f].x, Jg = vxt_grid[g].x;
+    vec3 sum = vec3(0.0);
+    for (int b = 0; b < a1.n; b++) {
+        vec3 sb = vec3(0.0);
+        for (int a = 0; a < a0.n; a++) {
+            int y = (a1.i0 + b) * Jf + a0.i0 + a;
+            vec3 s = vec3(0.0);
+            for (int r = 0; r < a3.n; r++) {
+                int x = (a3.i0 + r) * Jg + a2.i0;
+                vec3 rs = vec3(0.0);
+                for (int c = 0; c < a2.n; c++) {
+                    ivec3 at = ivec3(x + c, y, layer);
+                    rs += a2.w[c] * vec3(texelFetch(vxt_tables, at, 0).r, texelFetch(vxt_radiance, at, 0).rg);
+                }
+                s += a3.w[r] * rs;
+            }
+            sb += a0.w[a] * s;
+        }
+        sum += a1.w[b] * sb;
+    }
+    return max(sum, vec3(0.0));
+}
+// The world ray origin + s dir, s >= 0, at level 0: rgb the light scattered
+// toward its origin, w its tau.  Radiance for a ray from outside the box only (0
+// from inside, as vxt_trace answers): colour x albedo x phase x min(S, 1 - T) of
+// the end it enters by.  The picture over a background B is B T + rgb.
+vec4 vxt_es_lit(vec3 origin, vec3 dir) {
+    VxtEsChord c;
+    if (!vxt_es_chord(origin, dir, c)) return vec4(0.0);
+    bool ff = c.fin < c.fout; // entered by the pair's face f
+    vec3 r = ff ? vxt_es_pairs_lit(c.fin, c.xin, c.fout, c.xout) : vxt_es_pairs_lit(c.fout, c.xout, c.fin, c.xin);
+    float tau = vxt_es_share(c, r.x);
+    if (c.t0 < 0.0) return vec4(vec3(0.0), tau);
+    float S = min(ff ? r.y : r.z, 1.0 - exp(-r.x));
+    return vec4(vxt_light_rgb * (vxt_es_phase_hg(vxt_phase_g, dot(vxt_light_dir, c.dn)) * S), tau);
+}
+#endif
 
 #ifdef VXT_ES_ATLAS
 // ---- hardware filtering (docs/gpu.md "Hardware filtering") ----

@@ -4,7 +4,9 @@ headless, on SwiftShader's WebGL2, loads viewer/ on the demo cloud's face-pair
 export and (1) renders a fixed view, compared pixel for pixel with `vxt render`
 of the same view, and (2) traces 100 000 IUR lines and a grazing set of rays in
 the fragment shader (shaders/vxt_pairs_es.glsl, binary32 geometry), compared
-with vxt_trace on the same (binary32-rounded) rays.  A page whose shader does
+with vxt_trace on the same (binary32-rounded) rays, (3) the hardware-filtered
+paths against the exact integral, (4) a lit bake drawn lit (transmittance and
+radiance) against `vxt render --lit` and vxt_trace.  A page whose shader does
 not compile fails it (the page's title carries the compiler's message).
 Exit 77 (skipped) when Chromium is missing, unless CI is set.
 usage: tests/webgl_viewer.py VXT_TOOL SOURCE_DIR WORK_DIR"""
@@ -186,6 +188,41 @@ if "VXT_WEBGL_SOURCE" not in os.environ:
                 - np.exp(-gpu_tau[: len(o1)].astype(np.float64)))
     print("webgl_viewer: B-spline exit against texelFetch Catmull-Rom: max |dT| %.3g" % dT.max())
     fails += not (dT.max() > 1e-3)
+# (4) radiance: a lit bake of the cloud (light colour, albedo, phase g), drawn lit by the page
+# (vxt_es_lit) against vxt render --lit of the same view, and the lines' radiance against
+# vxt_trace's, with float and with binary16 textures
+if "VXT_WEBGL_SOURCE" not in os.environ:
+    lit_path, lit_dir = os.path.join(work, "lit12.vxt"), os.path.join(work, "litpage")
+    subprocess.run([tool, "bake", source, "--cells", "12", "--light", "0.3", "0.9", "0.3", "--radiance",
+                    "--light-color", "1", "0.9", "0.8", "--albedo", "0.9", "--phase-g", "0.4", "-o", lit_path],
+                   check=True, capture_output=True)
+    view.export(lit_path, 0, lit_dir)
+    for ext in (".json", ".f32", ".radiance.f32"):
+        shutil.copy(os.path.join(lit_dir, "tables" + ext), os.path.join(page, "lit" + ext))
+    ref = os.path.join(work, "lit.exr")
+    subprocess.run([tool, "render", lit_path, "--lit", "-o", ref, "--size", str(W), str(H), "--eye", *map(str, EYE),
+                    "--at", *map(str, AT), "--fov", str(FOV), "--threads", "1"], check=True, capture_output=True)
+    cpu = oiio.ImageInput.open(ref).read_image(format="float")  # R, G, B radiance, A = 1 - T
+    with vxt.open(lit_path) as t:
+        h = t.hits(o[: len(o1)].astype(np.float64), d[: len(o1)].astype(np.float64))
+    for half in ("", "&half=1"):
+        res = page_run(view_q(EYE, AT, FOV) + "&tables=lit&lines=lines.f32" + half)
+        got = {ln.split()[0]: np.frombuffer(base64.b64decode(ln.split()[-1]), dtype=np.float32)
+               for ln in res if ln.strip()}
+        T, L = got["image"].reshape(H, W), got["radiance"].reshape(H, W, 3)
+        dT, dL = np.abs(T - (1 - cpu[:, :, 3])), np.abs(L - cpu[:, :, :3])
+        lL = got["lineradiance"].reshape(-1, 3)[: len(o1)]
+        dl = np.abs(lL - h["radiance"])
+        name = "binary16" if half else "float"
+        print("webgl_viewer: lit view (%s textures) against vxt render --lit: max |dT| %.3g, max |dL| %.3g "
+              "(L up to %.3f); 100000 IUR lines' radiance against vxt_trace: max |dL| %.3g, p99 %.3g"
+              % (name, dT.max(), dL.max(), cpu[:, :, :3].max(), dl.max(), np.percentile(dl, 99)))
+        fails += not (dT.max() <= BOUND and dL.max() <= BOUND and dl.max() <= BOUND)
+        fails += not (cpu[:, :, :3].max() > 0.1 and (h["radiance"][:, 1] > 0.01).sum() > 10000)  # a lit picture
+        if not half:
+            # the colour is applied: the channels keep the ratios of colour x albedo (1, 0.9, 0.8)
+            lit_px = cpu[:, :, 0] > 0.05
+            fails += not np.allclose(L[lit_px, 1] / L[lit_px, 0], 0.9, atol=1e-3)
 srv.shutdown()
 hits = (cpu_tau[: len(o1)] > 0).sum()
 fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros

@@ -10,7 +10,10 @@
 // level each pixel's cone resolves, as vxt render --footprint) rendered into a
 // float target, its transmittance written into #out as base64 float32, then
 // ?lines=FILE.f32: tau of each ray of FILE (n origins then n directions, float32)
-// appended the same way; document.title says "done" or "error: ...".
+// appended the same way; document.title says "done" or "error: ...".  A file with
+// radiance tables (TABLES.radiance.f32, RG) is drawn lit, background x T + L, at
+// level 0, and the test adds "radiance" and "lineradiance" lines (L, RGB
+// interleaved); &unlit draws its transmittance alone; &half uploads binary16.
 "use strict";
 
 const q = new URLSearchParams(location.search);
@@ -34,13 +37,14 @@ out vec2 ndc;
 void main() { ndc = pos; gl_Position = vec4(pos, 0.0, 1.0); }`;
 
 // mode 0: the view (camera rays); 1: rays from a texture of lines, one a fragment
-function fragment(sampler, mode) {
+function fragment(sampler, mode, lit) {
   return `#version 300 es
 precision highp float;
 precision highp int;
 precision highp sampler2DArray;
 precision highp sampler2D;
 #define VXT_ES_ATLAS
+${lit ? "#define VXT_ES_RADIANCE" : ""}
 ${sampler}
 uniform vec3 eye, fwd, right, up;
 uniform float tanh_half, aspect;
@@ -48,6 +52,7 @@ uniform vec2 size;
 uniform int show;           // 1: composite over the ground plane (the viewer), 0: transmittance
 uniform int footprint;      // 1: each pixel's cone picks its level (vxt render --footprint), 0: level 0
 uniform highp sampler2D lines; // mode 1: texel (2i, y) origin, (2i + 1, y) direction
+uniform int lit;             // 1: transmittance and radiance (vxt_es_lit, level 0), the file has radiance
 uniform int path;            // mode 1: 0 texelFetch, 1 hardware-filtered quadrilinear (4 fetches),
                              // 2 hardware-filtered with Catmull-Rom entry (16 fetches),
                              // 3 Catmull-Rom entry, B-spline exit from the prefiltered atlas (64 fetches)
@@ -69,6 +74,13 @@ void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
     o = texelFetch(lines, ivec2(2 * px.x, px.y), 0).xyz;
     d = texelFetch(lines, ivec2(2 * px.x + 1, px.y), 0).xyz;
+#ifdef VXT_ES_RADIANCE
+    if (lit == 1) {
+      vec4 r = vxt_es_lit(o, d);
+      color = vec4(r.w, r.rgb);
+      return;
+    }
+#endif
     float tau = path == 0 ? vxt_es_tau(o, d) : path == 3 ? vxt_es_tau_bspline(o, d)
                                                           : vxt_es_tau_filtered(o, d, path == 2);
     color = vec4(tau, 0.0, 0.0, 1.0);
@@ -79,6 +91,14 @@ void main() {
   float sx = (2.0 * pc.x / size.x - 1.0) * tanh_half * aspect, sy = (1.0 - 2.0 * pc.y / size.y) * tanh_half;
   o = eye;
   d = normalize(fwd + sx * right + sy * up);
+#ifdef VXT_ES_RADIANCE
+  if (lit == 1) { // the light it scatters over the background it lets through (level 0: radiance has no levels)
+    vec4 r = vxt_es_lit(o, d);
+    float Tl = exp(-r.w);
+    color = show == 1 ? vec4(ground(o, d) * Tl + r.rgb, 1.0) : vec4(Tl, r.rgb);
+    return;
+  }
+#endif
   float T = exp(-(footprint == 1 ? vxt_es_tau_footprint(o, d, 2.0 * tanh_half / size.y) : vxt_es_tau(o, d)));
   if (show == 1) {
     color = vec4(ground(o, d) * T + vec3(1.0 - T), 1.0); // a white cloud: background x T + (1 - T)
@@ -129,6 +149,13 @@ function setTables(gl, p, lay) {
   gl.uniform1i(u("vxt_atlas"), 3);
   gl.uniform2f(u("vxt_atlas_size"), lay.atlas[0], lay.atlas[1]);
   gl.uniform1i(u("vxt_atlas_bs"), 4);
+  gl.uniform1i(u("lit"), lay.radiance && q.get("unlit") === null ? 1 : 0);
+  if (lay.radiance) {
+    gl.uniform1i(u("vxt_radiance"), 5);
+    gl.uniform3fv(u("vxt_light_dir"), lay.light_dir);
+    gl.uniform3fv(u("vxt_light_rgb"), lay.light_rgb);
+    gl.uniform1f(u("vxt_phase_g"), lay.phase_g);
+  }
   gl.uniform2f(u("vxt_atlas_bs_size"), lay.atlas_bs[0], lay.atlas_bs[1]);
   gl.uniform1i(u("path"), { fetch: 0, filtered: 1, "filtered-cubic": 2, "filtered-bspline": 3 }[q.get("path") ||
     "fetch"]);
@@ -173,10 +200,18 @@ function floatTarget(gl, w, h) {
 }
 
 function readRed(gl, w, h) {
-  const px = new Float32Array(4 * w * h), out = new Float32Array(w * h);
+  return readChannels(gl, w, h)[0];
+}
+
+// [channel 0, channels 1-3 interleaved] of a w x h float target
+function readChannels(gl, w, h) {
+  const px = new Float32Array(4 * w * h), red = new Float32Array(w * h), rgb = new Float32Array(3 * w * h);
   gl.readPixels(0, 0, w, h, gl.RGBA, gl.FLOAT, px);
-  for (let i = 0; i < w * h; i++) out[i] = px[4 * i];
-  return out;
+  for (let i = 0; i < w * h; i++) {
+    red[i] = px[4 * i];
+    for (let c = 0; c < 3; c++) rgb[3 * i + c] = px[4 * i + 1 + c];
+  }
+  return [red, rgb];
 }
 
 function b64(f32) {
@@ -193,9 +228,13 @@ async function test(gl, view, lines, lay) {
   floatTarget(gl, w, h);
   draw(gl, view, cam, 0, q.get("footprint") ? 1 : 0);
   // image rows bottom up in GL; flip to the image's top-down order
-  const raw = readRed(gl, w, h), img = new Float32Array(w * h);
-  for (let y = 0; y < h; y++) img.set(raw.subarray((h - 1 - y) * w, (h - y) * w), y * w);
+  const [raw, rawL] = readChannels(gl, w, h), img = new Float32Array(w * h), L = new Float32Array(3 * w * h);
+  for (let y = 0; y < h; y++) {
+    img.set(raw.subarray((h - 1 - y) * w, (h - y) * w), y * w);
+    L.set(rawL.subarray(3 * (h - 1 - y) * w, 3 * (h - y) * w), 3 * y * w);
+  }
   let text = "image " + w + " " + h + " " + b64(img) + "\n";
+  if (lay.radiance) text += "radiance " + w + " " + h + " " + b64(L) + "\n";
   if (q.get("lines")) {
     const buf = new Float32Array(await fetchOk(q.get("lines"), "bin"));
     const n = buf.length / 6, W = 256, H = Math.ceil(n / W);
@@ -214,7 +253,9 @@ async function test(gl, view, lines, lay) {
     gl.useProgram(lines);
     gl.viewport(0, 0, W, H);
     gl.drawArrays(gl.TRIANGLES, 0, 6);
-    text += "lines " + n + " " + b64(readRed(gl, W, H).subarray(0, n)) + "\n";
+    const [tau, Ll] = readChannels(gl, W, H);
+    text += "lines " + n + " " + b64(tau.subarray(0, n)) + "\n";
+    if (lay.radiance) text += "lineradiance " + n + " " + b64(Ll.subarray(0, 3 * n)) + "\n";
   }
   document.getElementById("out").textContent = text;
   document.title = "done";
@@ -336,6 +377,7 @@ async function main() {
   if (!gl) fail("no WebGL2 in this browser");
   const [lay, tables, sampler] = await Promise.all([fetchOk(base + ".json", "json"), fetchOk(base + ".f32", "bin"),
     fetchOk("vxt_pairs_es.glsl", "text")]);
+  const half = q.get("half") !== null; // binary16 textures (R16F, RG16F), as an engine would ship them
   if (lay.param !== "pairs") fail("the viewer samples face-pair textures; this one is " + lay.param);
   const f = new Float32Array(tables);
   if (f.length !== lay.width * lay.height * lay.layers) fail(base + ".f32: " + f.length + " values, the layout says " +
@@ -344,14 +386,27 @@ async function main() {
   gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
-  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, gl.R32F, lay.width, lay.height, lay.layers, 0, gl.RED, gl.FLOAT, f);
+  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, half ? gl.R16F : gl.R32F, lay.width, lay.height, lay.layers, 0, gl.RED,
+    gl.FLOAT, f);
+  if (lay.radiance) {
+    const r = new Float32Array(await fetchOk(base + ".radiance.f32", "bin"));
+    if (r.length !== 2 * lay.rad_width * lay.rad_height * lay.layers) fail(base + ".radiance.f32: " + r.length +
+      " values, the layout says " + 2 * lay.rad_width * lay.rad_height * lay.layers);
+    gl.activeTexture(gl.TEXTURE5);
+    gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, half ? gl.RG16F : gl.RG32F, lay.rad_width, lay.rad_height, lay.layers, 0,
+      gl.RG, gl.FLOAT, r);
+    gl.activeTexture(gl.TEXTURE0);
+  }
   const quad = gl.createBuffer();
   gl.bindBuffer(gl.ARRAY_BUFFER, quad);
   gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1]), gl.STATIC_DRAW);
   gl.enableVertexAttribArray(0);
   gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
   atlases(gl, lay, f);
-  const view = program(gl, fragment(sampler, 0)), lines = program(gl, fragment(sampler, 1));
+  const view = program(gl, fragment(sampler, 0, lay.radiance)), lines = program(gl, fragment(sampler, 1, lay.radiance));
   setTables(gl, view, lay);
   setTables(gl, lines, lay);
   document.getElementById("facts").textContent = lay.facts;
