@@ -34,7 +34,7 @@ static void json_level(FILE *f, const vxt_export_layout *L, vxt_sample_type type
 }
 
 static int write_sidecar(FILE *f, const char *src, const char *image, const vxt_info *in,
-                         const vxt_export_layout *lays, int n, vxt_sample_type type) {
+                         const vxt_export_layout *lays, int n, int lit, vxt_sample_type type) {
     fprintf(f, "{\"source\": ");
     tool_json_str(f, src);
     fprintf(f, ", \"image\": ");
@@ -56,7 +56,18 @@ static int write_sidecar(FILE *f, const char *src, const char *image, const vxt_
         if (i) fprintf(f, ", ");
         json_level(f, &lays[i], type);
     }
-    fprintf(f, "]}\n");
+    fprintf(f, "]");
+    if (lit) { /* docs/gpu.md "Radiance" */
+        fprintf(f, ", \"radiance\": {\"part\": \"radiance\", \"channels\": [\"radiance.f\", \"radiance.g\"], "
+                   "\"level\": 0, \"light_dir\": ");
+        json_vec(f, in->light_dir, 3);
+        fprintf(f, ", \"light_color\": ");
+        json_vec(f, in->light_color, 3);
+        fprintf(f, ", \"albedo\": ");
+        json_vec(f, in->albedo, 3);
+        fprintf(f, ", \"phase_g\": %.17g}", in->phase_g);
+    }
+    fprintf(f, "}\n");
     return ferror(f) ? -1 : 0;
 }
 
@@ -108,18 +119,44 @@ static int export_levels(const vxt_texture *t, const char *path, int first, int 
     return 0;
 }
 
+/* The radiance tables (level 0's layout) as the two planes of one more part;
+ * 0, or 1 with the message printed. */
+static int export_radiance(const vxt_texture *t, const char *path, vxt_sample_type type,
+                           const vxt_export_layout *lay0, vxt_tool_table_part *part) {
+    size_t plane = vxt_export_size(lay0, type), bpe = type == VXT_SAMPLE_F16 ? 2 : 4;
+    unsigned char *rg = malloc(2 * plane), *f = malloc(plane), *g = malloc(plane);
+    vxt_diag d;
+    vxt_result r = rg && f && g ? vxt_export_radiance(t, type, rg, 2 * plane, &d) : VXT_ERR_NOMEM;
+    if (r != VXT_OK) {
+        fprintf(stderr, "%s: %s: radiance: %s (%s)\n", prog, path,
+                r == VXT_ERR_NOMEM ? "out of memory" : d.message, vxt_strerror(r));
+        free(rg), free(f), free(g);
+        return 1;
+    }
+    for (size_t i = 0; i < plane / bpe; i++) {
+        memcpy(f + i * bpe, rg + 2 * i * bpe, bpe);
+        memcpy(g + i * bpe, rg + (2 * i + 1) * bpe, bpe);
+    }
+    free(rg);
+    part->layout = lay0;
+    part->type = type;
+    part->pixels = f;
+    part->toward_g = g;
+    return 0;
+}
+
 static int write_outputs(const char *path, const char *out, const char *json, const vxt_info *in,
-                         const vxt_export_layout *lays, const vxt_tool_table_part *parts, int count,
+                         const vxt_export_layout *lays, const vxt_tool_table_part *parts, int count, int lit,
                          vxt_sample_type type) {
     char err[512], tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", json, (long)getpid());
     FILE *f = fopen(tmp, "w");
-    if (!f || write_sidecar(f, path, out, in, lays, count, type) != 0 || fclose(f) != 0) {
+    if (!f || write_sidecar(f, path, out, in, lays, count, lit, type) != 0 || fclose(f) != 0) {
         fprintf(stderr, "%s: %s: cannot write the sidecar\n", prog, json);
         unlink(tmp);
         return 1;
     }
-    if (vxt_tool_write_table_exr(out, in, count, parts, err, sizeof err) != 0) {
+    if (vxt_tool_write_table_exr(out, in, count + lit, parts, err, sizeof err) != 0) {
         fprintf(stderr, "%s: %s\n", prog, err);
         unlink(tmp);
         return 1;
@@ -167,20 +204,24 @@ int cmd_export(int argc, char **argv) {
     int first = level < 0 ? 0 : level, count = level < 0 ? in.level_count : 1;
     vxt_sample_type type = fl ? VXT_SAMPLE_F32 : VXT_SAMPLE_F16;
     vxt_export_layout lays[16];
-    memset(lays, 0, sizeof lays); /* struct_size 0: the 1.0 size */
-    vxt_tool_table_part parts[16];
+    memset(lays, 0, sizeof lays);  /* struct_size 0: the 1.0 size */
+    vxt_tool_table_part parts[17]; /* the levels, then the radiance tables */
     memset(parts, 0, sizeof parts);
+    int lit = in.radiance && first == 0; /* radiance tables have level 0 alone */
     int rc = export_levels(t, path, first, count, type, lays, parts);
-    if (!rc) rc = write_outputs(path, out, json, &in, lays, parts, count, type);
+    if (!rc && lit) rc = export_radiance(t, path, type, &lays[0], &parts[count]);
+    if (!rc) rc = write_outputs(path, out, json, &in, lays, parts, count, lit, type);
     size_t total = 0;
-    for (int i = 0; i < count; i++) {
-        if (parts[i].pixels) total += vxt_export_size(&lays[i], type);
+    for (int i = 0; i < count + lit; i++) {
+        if (parts[i].pixels) total += vxt_export_size(parts[i].layout, type) * (parts[i].toward_g ? 2 : 1);
         free((void *)parts[i].pixels);
+        free((void *)parts[i].toward_g);
     }
     if (!rc)
-        printf("%s: %d level%s, %u layers of %u x %u at level %d, %s, %zu bytes of tables; geometry in %s\n",
-               out, count, count > 1 ? "s" : "", lays[0].layers, lays[0].width, lays[0].height, first,
-               fl ? "float" : "half", total, json);
+        printf(
+            "%s: %d level%s, %u layers of %u x %u at level %d%s, %s, %zu bytes of tables; geometry in %s\n",
+            out, count, count > 1 ? "s" : "", lays[0].layers, lays[0].width, lays[0].height, first,
+            lit ? ", radiance (part radiance)" : "", fl ? "float" : "half", total, json);
     vxt_texture_free(t);
     free(side);
     return rc;

@@ -60,12 +60,25 @@ static exr_result_t part_attributes(exr_context_t ctx, int part, const vxt_info 
     return rc;
 }
 
+/* What the radiance part was baked for (vxt_info; docs/gpu.md "Radiance"). */
+static exr_result_t light_attributes(exr_context_t ctx, int part, const vxt_info *in) {
+    exr_attr_v3d_t l = {{{in->light_dir[0], in->light_dir[1], in->light_dir[2]}}};
+    exr_attr_v3d_t c = {{{in->light_color[0], in->light_color[1], in->light_color[2]}}};
+    exr_attr_v3d_t a = {{{in->albedo[0], in->albedo[1], in->albedo[2]}}};
+    exr_result_t rc = exr_attr_set_v3d(ctx, part, "vxtLightDir", &l);
+    if (!rc) rc = exr_attr_set_v3d(ctx, part, "vxtLightColor", &c);
+    if (!rc) rc = exr_attr_set_v3d(ctx, part, "vxtAlbedo", &a);
+    if (!rc) rc = exr_attr_set_double(ctx, part, "vxtPhaseG", in->phase_g);
+    return rc;
+}
+
 static exr_result_t write_part(exr_context_t ctx, int part, const vxt_tool_table_part *P) {
     const vxt_export_layout *L = P->layout;
-    static const char *const names[1] = {"tau"};
-    const void *planes[1] = {P->pixels};
-    return vxt_tool_exr_scanlines(ctx, part, (int32_t)L->width, (int32_t)(L->height * L->layers), 1, names,
-                                  planes, P->type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
+    static const char *const tau[1] = {"tau"}, *const rad[2] = {"radiance.f", "radiance.g"};
+    const void *planes[2] = {P->pixels, P->toward_g};
+    return vxt_tool_exr_scanlines(ctx, part, (int32_t)L->width, (int32_t)(L->height * L->layers),
+                                  P->toward_g ? 2 : 1, P->toward_g ? rad : tau, planes,
+                                  P->type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
 }
 
 int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
@@ -86,7 +99,7 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
     for (int i = 0; i < nparts && rc == EXR_ERR_SUCCESS; i++) {
         const vxt_export_layout *L = parts[i].layout;
         char name[32];
-        snprintf(name, sizeof name, "level%d", L->level);
+        snprintf(name, sizeof name, parts[i].toward_g ? "radiance" : "level%d", L->level);
         int part = 0;
         rc = exr_add_part(ctx, name, EXR_STORAGE_SCANLINE, &part);
         if (!rc)
@@ -94,7 +107,13 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
                                                      (int32_t)(L->height * L->layers), EXR_COMPRESSION_ZIP);
         exr_pixel_type_t pt = parts[i].type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
         if (!rc) rc = exr_set_display_window(ctx, part, &display);
-        if (!rc) rc = exr_add_channel(ctx, part, "tau", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+        if (!rc && parts[i].toward_g) {
+            rc = exr_add_channel(ctx, part, "radiance.f", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+            if (!rc) rc = exr_add_channel(ctx, part, "radiance.g", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+            if (!rc) rc = light_attributes(ctx, part, in);
+        } else if (!rc) {
+            rc = exr_add_channel(ctx, part, "tau", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+        }
         if (!rc) rc = part_attributes(ctx, part, in, L);
     }
     if (rc == EXR_ERR_SUCCESS) rc = exr_write_header(ctx);

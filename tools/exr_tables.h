@@ -7,14 +7,18 @@
 
 #include <stddef.h>
 
-/* One level: its layout and width x (height * layers) samples of `type`. */
+/* One level: its layout and width x (height * layers) samples of `type`; or,
+ * with toward_g set, the radiance tables in level 0's layout: pixels toward the
+ * pair's face f, toward_g toward g. */
 typedef struct vxt_tool_table_part {
     const vxt_export_layout *layout;
     vxt_sample_type type;
     const void *pixels;
+    const void *toward_g;
 } vxt_tool_table_part;
 
-/* Write the parts (named level<L>, channel "tau", the geometry in vxt*
+/* Write the parts (named level<L>, channel "tau"; the radiance part
+ * "radiance", channels "radiance.f" and "radiance.g"; the geometry in vxt*
  * attributes) atomically.  0 on success, else -1 with the reason in err. */
 int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
                              const vxt_tool_table_part *parts, char *err, size_t errsz);

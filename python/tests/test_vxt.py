@@ -265,6 +265,20 @@ def test_export_radiance(cloud):
         assert rad.max() > 0.05 and np.abs(rad[..., 0] - rad[..., 1]).max() > 0.01
         half, _ = lit.export_radiance(half=True)
         assert half.dtype == np.float16 and np.allclose(half.astype(np.float32), rad, rtol=2e-3, atol=1e-6)
+    # vxt export writes them as the EXR's part "radiance", channels radiance.f and radiance.g, the same halves
+    import OpenImageIO as oiio
+
+    exr = os.path.join(WORK, "lit.exr")
+    tool("export", path, "-o", exr)
+    img = oiio.ImageInput.open(exr)
+    assert img.seek_subimage(1, 0) and img.spec().getattribute("name") == "radiance"
+    names = img.spec().channelnames
+    assert sorted(names) == ["radiance.f", "radiance.g"]  # OpenImageIO may order them either way
+    assert img.spec().getattribute("vxtPhaseG") == 0.0
+    px = img.read_image(format="float")  # (rows = layers x height, width, 2)
+    img.close()
+    px = px[..., [names.index("radiance.f"), names.index("radiance.g")]]
+    assert np.array_equal(px.reshape(half.shape), half.astype(np.float32))
 
 
 def test_threads_trace_one_texture(cloud):
