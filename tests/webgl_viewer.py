@@ -160,6 +160,15 @@ for name, sl in (("100000 IUR lines", slice(0, len(o1))), ("%d grazing and edge 
     print("webgl_viewer: %s: max |dT| %.3g, p99 %.3g, mean %.3g" % (name, dT.max(), np.percentile(dT, 99),
                                                                     dT.mean()))
     fails += not (dT.max() <= BOUND)
+# (2b) the same rays with binary16 tables (R16F), as an engine would ship them: within BOUND
+res = page_run(view_q(EYE, AT, FOV) + "&lines=lines.f32&half=1")
+half_tau = np.frombuffer(base64.b64decode(res[1].split()[2]), dtype=np.float32)
+for name, sl in (("100000 IUR lines", slice(0, len(o1))), ("%d grazing and edge rays" % len(o2),
+                                                           slice(len(o1), len(o)))):
+    dT = np.abs(np.exp(-half_tau[sl].astype(np.float64)) - np.exp(-cpu_tau[sl]))
+    print("webgl_viewer: binary16 tables, %s: max |dT| %.3g, p99 %.3g, mean %.3g" % (name, dT.max(),
+                                                                                   np.percentile(dT, 99), dT.mean()))
+    fails += not (dT.max() <= BOUND) or not (dT.max() > 0)  # binary16 does round: the upload took effect
 # (3) hardware filtering: the same lines through the filtered layout, against the scene's exact tau
 if "VXT_WEBGL_SOURCE" not in os.environ:
     exact = vxt.scene_tau(source, o[: len(o1)].astype(np.float64), d[: len(o1)].astype(np.float64))
