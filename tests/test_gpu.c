@@ -94,8 +94,9 @@ static void add_through(rays *R, const double e[3], const double c[3], uint64_t 
     add_ray(R, o, d, "edge/corner out");
 }
 
-/* a camera: 40 x 40 pixels over the box from outside, and random lines */
-static void view_rays(rays *R, const double lo[3], const double c[3], const double ext[3], uint64_t *rng) {
+/* a camera: 40 x 40 pixels over the box from outside, and `lines` random lines */
+static void view_rays(rays *R, const double lo[3], const double c[3], const double ext[3], int lines,
+                      uint64_t *rng) {
     double eye[3] = {c[0] + 1.9 * ext[0], c[1] + 1.1 * ext[1], c[2] - 1.4 * ext[2]}, hi[3];
     for (int y = 0; y < 40; y++)
         for (int x = 0; x < 40; x++) {
@@ -106,7 +107,7 @@ static void view_rays(rays *R, const double lo[3], const double c[3], const doub
         }
     for (int i = 0; i < 3; i++)
         hi[i] = lo[i] + ext[i];
-    for (int i = 0; i < 1500; i++) {
+    for (int i = 0; i < lines; i++) {
         double o[3], d[3];
         vxt_random_line(rng, lo, hi, o, d);
         add_ray(R, o, d, "random line");
@@ -157,14 +158,14 @@ static void plane_and_inside_rays(rays *R, const double lo[3], const double hi[3
     }
 }
 
-static void object_rays(rays *R, const double lo[3], const double hi[3]) {
+static void object_rays(rays *R, const double lo[3], const double hi[3], int lines) {
     uint64_t rng = 77;
     double c[3], ext[3];
     for (int i = 0; i < 3; i++) {
         c[i] = 0.5 * (lo[i] + hi[i]);
         ext[i] = hi[i] - lo[i];
     }
-    view_rays(R, lo, c, ext, &rng);
+    view_rays(R, lo, c, ext, lines, &rng);
     edge_rays(R, lo, hi, c, &rng);
     plane_and_inside_rays(R, lo, hi, &rng);
 }
@@ -319,7 +320,8 @@ static int run_case(const gpu_case *C) {
         vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(t, &in);
         rays R = {0, 0, NULL, NULL};
-        object_rays(&R, in.box_min, in.box_max);
+        /* the single-precision sampler on 100 000 random lines (docs/gpu.md) */
+        object_rays(&R, in.box_min, in.box_max, C->es ? 100000 : 1500);
         if (in.has_transform) to_world(&R, in.object_to_world);
         float *T = calloc(R.n, sizeof *T);
         double secs = 0, opaque = 0;
