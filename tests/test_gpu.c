@@ -21,25 +21,29 @@ typedef struct gpu_case {
     int cells, angles, lines_once, levels, level, transform;
     int as_float;
     double tol;
-    int es; /* sampled by shaders/vxt_pairs_es.glsl (binary32 geometry) through es_adapter */
+    int es;  /* sampled by shaders/vxt_pairs_es.glsl (binary32 geometry) through es_adapter */
+    int lit; /* radiance tables too: vxt_es_lit's radiance and tau against vxt_trace's hit */
 } gpu_case;
 
 static const gpu_case CASES[] = {
-    {"gpu_pairs_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3, 0},
-    {"gpu_pairs_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 1e-5, 0},
-    {"gpu_pairs_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 1e-5, 0},
-    {"gpu_pairs_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 1e-5, 0},
-    {"gpu_pairs_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 1e-5, 0},
-    {"gpu_hemioct_float", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 0, 1, 0, 0, 1, 1e-5, 0},
-    {"gpu_hemioct_half", VXT_PARAM_HEMIOCT, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 0, 2e-3, 0},
-    {"gpu_paper_float", VXT_PARAM_PAPER, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 1, 1e-5, 0},
-    {"gpu_lines_once", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 1, 2, 1, 0, 1, 1e-5, 0},
+    {"gpu_pairs_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3, 0, 0},
+    {"gpu_pairs_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 1e-5, 0, 0},
+    {"gpu_pairs_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 1e-5, 0, 0},
+    {"gpu_pairs_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 1e-5, 0, 0},
+    {"gpu_pairs_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 1e-5, 0, 0},
+    {"gpu_hemioct_float", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 0, 1, 0, 0, 1, 1e-5, 0, 0},
+    {"gpu_hemioct_half", VXT_PARAM_HEMIOCT, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 0, 2e-3, 0, 0},
+    {"gpu_paper_float", VXT_PARAM_PAPER, VXT_INTERP_BILINEAR, 8, 9, 0, 1, 0, 0, 1, 1e-5, 0, 0},
+    {"gpu_lines_once", VXT_PARAM_HEMIOCT, VXT_INTERP_CUBIC, 8, 9, 1, 2, 1, 0, 1, 1e-5, 0, 0},
     /* the single-precision sampler in GL 4.50 (the WebGL2 one, webgl_viewer, is the same text) */
-    {"gpu_pairs_es_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 2e-4, 1},
-    {"gpu_pairs_es_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3, 1},
-    {"gpu_pairs_es_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 2e-4, 1},
-    {"gpu_pairs_es_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 2e-4, 1},
-    {"gpu_pairs_es_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 2e-4, 1},
+    {"gpu_pairs_es_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 2e-4, 1, 0},
+    {"gpu_pairs_es_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 0, 2e-3, 1, 0},
+    {"gpu_pairs_es_linear", VXT_PARAM_PAIRS, VXT_INTERP_BILINEAR, 10, 0, 0, 1, 0, 0, 1, 2e-4, 1, 0},
+    {"gpu_pairs_es_transform", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 1, 2e-4, 1, 0},
+    {"gpu_pairs_es_level1", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 16, 0, 0, 0, 1, 0, 1, 2e-4, 1, 0},
+    /* lit files: the export's radiance part through the engine-side host */
+    {"gpu_pairs_es_lit_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 2e-4, 1, 1},
+    {"gpu_pairs_es_lit_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 0, 2e-3, 1, 1},
 };
 
 /* A rotation about (1, 2, 3), scale 1.7, shift: object to world. */
@@ -196,6 +200,14 @@ static vxt_texture *bake_case(const gpu_case *C) {
     if (C->angles) o.angles = C->angles;
     o.lines_once = C->lines_once;
     o.levels = C->levels;
+    if (C->lit) { /* a coloured light, albedo and a forward phase: each is applied on the GPU */
+        o.radiance = 1;
+        const double l[3] = {0.3, 0.9, 0.3}, color[3] = {1, 0.9, 0.8}, albedo[3] = {0.9, 0.9, 0.9};
+        memcpy(o.light_dir, l, sizeof l);
+        memcpy(o.light_color, color, sizeof color);
+        memcpy(o.albedo, albedo, sizeof albedo);
+        o.phase_g = 0.4;
+    }
     vxt_texture *t = test_bake_with(s, &o);
     vxt_scene_free(s);
     if (C->transform) {
@@ -252,6 +264,34 @@ static double compare(const vxt_texture *t, const gpu_case *C, const rays *R, co
     return worst;
 }
 
+/* Lit cases: the GPU's (radiance, tau) against vxt_trace's hit, ray by ray;
+ * max |dT| and max |dL| (largest channel) into worst[2]; returns the share of
+ * rays with L > 0.01 (the comparison saw light). */
+static double compare_lit(const vxt_texture *t, const gpu_case *C, const rays *R, const float *L,
+                          double worst[2]) {
+    size_t lit = 0;
+    worst[0] = worst[1] = 0;
+    for (size_t i = 0; i < R->n; i++) {
+        double o[3], d[3];
+        for (int k = 0; k < 3; k++) {
+            o[k] = R->r[6 * i + k];
+            d[k] = R->r[6 * i + 3 + k];
+        }
+        vxt_hit h = {.struct_size = sizeof h};
+        vxt_trace(t, o, d, &h);
+        if (C->transform && !strcmp(R->tag[i], "in a face plane")) continue; /* hit or miss: compare() */
+        double dT = fabs(exp(-h.tau) - exp(-(double)L[4 * i + 3])), dL = 0;
+        for (int c = 0; c < 3; c++)
+            dL = fmax(dL, fabs(h.radiance[c] - (double)L[4 * i + c]));
+        if (!(dT <= 1)) dT = 1; /* NaN */
+        if (!(dL <= 1)) dL = 1;
+        worst[0] = fmax(worst[0], dT);
+        worst[1] = fmax(worst[1], dL);
+        lit += h.radiance[0] > 0.01;
+    }
+    return (double)lit / (double)R->n;
+}
+
 /* GLSL 4.50 around the ES sampler: the host's VxtParams block (doubles, as
  * shaders/vxt.glsl reads it) copied into the globals the ES file samples with. */
 static const char es_head[] =
@@ -262,7 +302,10 @@ static const char es_head[] =
     "layout(binding = VXT_TABLES_BINDING) uniform sampler2DArray vxt_tables;\n"
     "vec3 vxt_box_lo, vxt_box_hi; vec4 vxt_w2o[3]; int vxt_has_transform, vxt_cubic;\n"
     "ivec2 vxt_grid[6]; vec2 vxt_pos_scale[6]; int vxt_yoff[1]; int vxt_level_count; float vxt_w2o_scale;\n";
-static const char es_tail[] = "float vxt_transmittance(vec3 o, vec3 d) {\n"
+static const char es_lit_head[] = "#define VXT_ES_RADIANCE\n"
+                                  "layout(binding = 1) uniform sampler2DArray vxt_radiance;\n"
+                                  "uniform vec3 vxt_light_dir, vxt_light_rgb; uniform float vxt_phase_g;\n";
+static const char es_tail[] = "void vxt_es_setup() {\n"
                               "    vxt_box_lo = vec3(p_box_lo.xyz); vxt_box_hi = vec3(p_box_hi.xyz);\n"
                               "    for (int r = 0; r < 3; r++) vxt_w2o[r] = vec4(p_w2o[r]);\n"
                               "    for (int f = 0; f < 6; f++) {\n"
@@ -270,19 +313,26 @@ static const char es_tail[] = "float vxt_transmittance(vec3 o, vec3 d) {\n"
                               "    }\n"
                               "    vxt_has_transform = p_mode.z; vxt_cubic = p_mode.y;\n"
                               "    vxt_yoff[0] = 0; vxt_level_count = 1; vxt_w2o_scale = 1.0;\n"
+                              "}\n"
+                              "float vxt_transmittance(vec3 o, vec3 d) {\n"
+                              "    vxt_es_setup();\n"
                               "    return exp(-vxt_es_tau(o, d));\n"
                               "}\n";
+static const char es_lit_tail[] = "vec4 vxt_lit(vec3 o, vec3 d) {\n"
+                                  "    vxt_es_setup();\n"
+                                  "    return vxt_es_lit(o, d);\n"
+                                  "}\n";
 
-/* The ES sampler between es_head and es_tail, as one file in dir. */
-static int es_shader(const char *dir, char *path, size_t n) {
+/* The ES sampler between es_head and es_tail (and the lit ones), as one file in dir. */
+static int es_shader(const char *dir, char *path, size_t n, int lit) {
     snprintf(path, n, "%s/es.glsl", dir);
     FILE *in = fopen(VXT_ES_SHADER_PATH, "rb"), *out = fopen(path, "wb");
-    int ok = in && out && fputs(es_head, out) >= 0;
+    int ok = in && out && fputs(es_head, out) >= 0 && (!lit || fputs(es_lit_head, out) >= 0);
     char buf[4096];
     size_t got;
     while (ok && (got = fread(buf, 1, sizeof buf, in)) > 0)
         ok = fwrite(buf, 1, got, out) == got;
-    ok = ok && fputs(es_tail, out) >= 0;
+    ok = ok && fputs(es_tail, out) >= 0 && (!lit || fputs(es_lit_tail, out) >= 0);
     if (in) fclose(in);
     if (out && fclose(out)) ok = 0;
     return ok ? 0 : -1;
@@ -312,10 +362,16 @@ static int run_case(const gpu_case *C) {
     } else if (rc == GPUH_OK) {
         size_t bytes = 0;
         CHECK(gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+        size_t rbytes = 0;
+        if (C->lit)
+            CHECK(gpuh_load_radiance(g, exr, &rbytes, err, sizeof err) == 0 ||
+                  (fprintf(stderr, "%s\n", err), 0));
+        bytes += rbytes;
         char es[300] = "";
-        if (C->es) CHECK(es_shader(dir, es, sizeof es) == 0);
+        if (C->es) CHECK(es_shader(dir, es, sizeof es, C->lit) == 0);
         const char *glsl = C->es ? es : VXT_SHADER_PATH;
-        CHECK(gpuh_build(g, glsl, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
+        CHECK((C->lit ? gpuh_build_lit : gpuh_build)(g, glsl, err, sizeof err) == 0 ||
+              (fprintf(stderr, "%s\n", err), 0));
         if (C->es) unlink(es);
         vxt_info in = {.struct_size = sizeof in};
         vxt_texture_info(t, &in);
@@ -323,9 +379,20 @@ static int run_case(const gpu_case *C) {
         /* the single-precision sampler on 100 000 random lines (docs/gpu.md) */
         object_rays(&R, in.box_min, in.box_max, C->es ? 100000 : 1500);
         if (in.has_transform) to_world(&R, in.object_to_world);
-        float *T = calloc(R.n, sizeof *T);
+        float *T = calloc(R.n * (C->lit ? 4 : 1), sizeof *T);
         double secs = 0, opaque = 0;
-        if (!test_failures && T) {
+        if (!test_failures && T && C->lit) {
+            CHECK(gpuh_run_lit(g, R.n, R.r, T, &secs, err, sizeof err) == 0 ||
+                  (fprintf(stderr, "%s\n", err), 0));
+            double worst[2];
+            double lit = compare_lit(t, C, &R, T, worst);
+            printf(
+                "%s on %s: %zu rays, %zu texture bytes: max |dT| %.3g, max |dL| %.3g GPU vs vxt_trace (bound "
+                "%.0e); %.0f%% of rays with L > 0.01\n",
+                C->name, renderer, R.n, bytes, worst[0], worst[1], C->tol, 100 * lit);
+            CHECK(worst[0] <= C->tol && worst[1] <= C->tol);
+            CHECK(lit > 0.05);
+        } else if (!test_failures && T) {
             CHECK(gpuh_run(g, R.n, R.r, T, &secs, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
             printf("%s on %s: %zu rays, %zu texture bytes, %.0f rays/s\n", C->name, renderer, R.n, bytes,
                    secs > 0 ? (double)R.n / secs : 0);

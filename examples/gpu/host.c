@@ -44,6 +44,8 @@
     X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                                                 \
     X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                                                       \
     X(PFNGLUNIFORM1UIPROC, Uniform1ui)                                                                       \
+    X(PFNGLUNIFORM1FPROC, Uniform1f)                                                                         \
+    X(PFNGLUNIFORM3FPROC, Uniform3f)                                                                         \
     X(PFNGLDISPATCHCOMPUTEPROC, DispatchCompute)                                                             \
     X(PFNGLMEMORYBARRIERPROC, MemoryBarrier)                                                                 \
     X(PFNGLFINISHPROC, Finish)                                                                               \
@@ -56,6 +58,9 @@ struct gpuh {
     GL_FUNCS(DECLARE)
 #undef DECLARE
     GLuint tex, ubo, prog;
+    int32_t size[2], layers; /* the tables' layout (gpuh_load_exr) */
+    GLuint rtex;             /* the radiance tables (gpuh_load_radiance), 0 if none */
+    double light[3], rgb[3], phase_g;
 };
 
 /* std140 VxtParams (shaders/vxt.glsl) */
@@ -129,6 +134,7 @@ void gpuh_close(gpuh *g) {
     if (!g) return;
     if (g->ctx != EGL_NO_CONTEXT) {
         if (g->DeleteTextures && g->tex) g->DeleteTextures(1, &g->tex);
+        if (g->DeleteTextures && g->rtex) g->DeleteTextures(1, &g->rtex);
         if (g->DeleteBuffers && g->ubo) g->DeleteBuffers(1, &g->ubo);
         if (g->DeleteProgram && g->prog) g->DeleteProgram(g->prog);
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -201,8 +207,10 @@ static int read_params(exr_const_context_t c, int part, params *P, int32_t *laye
     return 0;
 }
 
-/* Every scanline chunk of the part's one channel into px (2 or 4 bytes a sample). */
-static exr_result_t read_pixels(exr_const_context_t c, int part, int32_t w, int32_t h, int bpe, uint8_t *px) {
+/* Every scanline chunk of the part's nch channels (named in names, in the order
+ * they are interleaved in px; 2 or 4 bytes a sample) into px. */
+static exr_result_t read_pixels(exr_const_context_t c, int part, int32_t w, int32_t h, int bpe, int nch,
+                                const char *const *names, uint8_t *px) {
     int32_t lines = 1;
     exr_result_t rc = exr_get_scanlines_per_chunk(c, part, &lines);
     exr_decode_pipeline_t dec;
@@ -214,13 +222,26 @@ static exr_result_t read_pixels(exr_const_context_t c, int part, int32_t w, int3
         if (rc) break;
         rc = have ? exr_decoding_update(c, part, &ci, &dec) : exr_decoding_initialize(c, part, &ci, &dec);
         if (rc) break;
-        if (dec.channel_count != 1) return EXR_ERR_INVALID_ATTR;
-        exr_coding_channel_info_t *ch = &dec.channels[0];
-        ch->decode_to_ptr = px + (size_t)(ci.start_y) * w * bpe;
-        ch->user_pixel_stride = bpe;
-        ch->user_line_stride = w * bpe;
-        ch->user_bytes_per_element = (int16_t)bpe;
-        ch->user_data_type = bpe == 2 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+        if (dec.channel_count != nch) {
+            rc = EXR_ERR_INVALID_ATTR;
+            break;
+        }
+        for (int k = 0; k < nch; k++) {
+            exr_coding_channel_info_t *ch = &dec.channels[k];
+            int at = -1;
+            for (int j = 0; j < nch; j++)
+                if (!strcmp(ch->channel_name, names[j])) at = j;
+            if (at < 0 || ch->bytes_per_element != bpe) {
+                rc = EXR_ERR_INVALID_ATTR;
+                break;
+            }
+            ch->decode_to_ptr = px + (size_t)(ci.start_y) * w * bpe * nch + (size_t)at * bpe;
+            ch->user_pixel_stride = bpe * nch;
+            ch->user_line_stride = w * bpe * nch;
+            ch->user_bytes_per_element = (int16_t)bpe;
+            ch->user_data_type = bpe == 2 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
+        }
+        if (rc) break;
         if (!have) rc = exr_decoding_choose_default_routines(c, part, &dec);
         have = 1;
         if (!rc) rc = exr_decoding_run(c, part, &dec);
@@ -276,13 +297,87 @@ int gpuh_load_exr(gpuh *g, const char *path, int part, size_t *bytes, char *err,
     int half = chl->entries[0].pixel_type == EXR_PIXEL_HALF, bpe = half ? 2 : 4;
     size_t n = (size_t)size[0] * (size_t)size[1] * (size_t)layers * (size_t)bpe;
     uint8_t *px = malloc(n);
-    exr_result_t rc = px ? read_pixels(c, part, size[0], size[1] * layers, bpe, px) : EXR_ERR_OUT_OF_MEMORY;
+    static const char *const tau[1] = {"tau"};
+    exr_result_t rc =
+        px ? read_pixels(c, part, size[0], size[1] * layers, bpe, 1, tau, px) : EXR_ERR_OUT_OF_MEMORY;
     exr_finish(&c);
     if (rc != EXR_ERR_SUCCESS) {
         free(px);
         return fail(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
     }
     upload(g, &P, size[0], size[1], layers, half, px);
+    free(px);
+    g->size[0] = size[0], g->size[1] = size[1], g->layers = layers;
+    if (bytes) *bytes = n;
+    return g->GetError() == GL_NO_ERROR ? 0 : fail(err, errsz, "%s: %s", path, "GL error while uploading");
+}
+
+/* The part named "radiance" (docs/gpu.md "Radiance"), or -1. */
+static int radiance_part(exr_const_context_t c) {
+    int n = 0;
+    exr_get_count(c, &n);
+    for (int p = 0; p < n; p++) {
+        const char *name = NULL;
+        if (exr_get_name(c, p, &name) == EXR_ERR_SUCCESS && name && !strcmp(name, "radiance")) return p;
+    }
+    return -1;
+}
+
+/* What the radiance was baked for: light direction, colour x albedo, phase g. */
+static int read_light(exr_const_context_t c, int part, gpuh *g) {
+    exr_attr_v3d_t l, col, alb;
+    exr_result_t rc = exr_attr_get_v3d(c, part, "vxtLightDir", &l);
+    if (!rc) rc = exr_attr_get_v3d(c, part, "vxtLightColor", &col);
+    if (!rc) rc = exr_attr_get_v3d(c, part, "vxtAlbedo", &alb);
+    if (!rc) rc = exr_attr_get_double(c, part, "vxtPhaseG", &g->phase_g);
+    for (int k = 0; k < 3 && !rc; k++) {
+        g->light[k] = l.arr[k];
+        g->rgb[k] = col.arr[k] * alb.arr[k];
+    }
+    return rc ? -1 : 0;
+}
+
+int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size_t errsz) {
+    exr_context_t c = NULL;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    if (exr_start_read(&c, path, &init) != EXR_ERR_SUCCESS)
+        return fail(err, errsz, "%s: %s", path, "not an EXR");
+    int part = radiance_part(c);
+    params P;
+    int32_t layers = 0, size[2] = {0, 0};
+    const exr_attr_chlist_t *chl = NULL;
+    exr_attr_box2i_t dw;
+    /* the same layout as the tables loaded, two channels of one type, the whole data window */
+    if (part < 0 || read_params(c, part, &P, &layers, size) != 0 || read_light(c, part, g) != 0 ||
+        exr_get_channels(c, part, &chl) != EXR_ERR_SUCCESS || chl->num_channels != 2 ||
+        chl->entries[0].pixel_type != chl->entries[1].pixel_type || layers != g->layers ||
+        size[0] != g->size[0] || size[1] != g->size[1] ||
+        exr_get_data_window(c, part, &dw) != EXR_ERR_SUCCESS || dw.min.x != 0 || dw.min.y != 0 ||
+        dw.max.x != size[0] - 1 || (int64_t)dw.max.y + 1 != (int64_t)size[1] * layers) {
+        exr_finish(&c);
+        return fail(err, errsz, "%s: %s", path,
+                    "no radiance part in the tables' layout (vxt export of a lit file, after gpuh_load_exr)");
+    }
+    int half = chl->entries[0].pixel_type == EXR_PIXEL_HALF, bpe = half ? 2 : 4;
+    size_t n = 2 * (size_t)size[0] * (size_t)size[1] * (size_t)layers * (size_t)bpe;
+    uint8_t *px = malloc(n);
+    static const char *const names[2] = {"radiance.f", "radiance.g"};
+    exr_result_t rc =
+        px ? read_pixels(c, part, size[0], size[1] * layers, bpe, 2, names, px) : EXR_ERR_OUT_OF_MEMORY;
+    exr_finish(&c);
+    if (rc != EXR_ERR_SUCCESS) {
+        free(px);
+        return fail(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
+    }
+    if (!g->rtex) g->GenTextures(1, &g->rtex);
+    g->ActiveTexture(GL_TEXTURE1);
+    g->BindTexture(GL_TEXTURE_2D_ARRAY, g->rtex);
+    g->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    g->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    g->PixelStorei(GL_UNPACK_ALIGNMENT, half ? 2 : 4);
+    g->TexImage3D(GL_TEXTURE_2D_ARRAY, 0, half ? GL_RG16F : GL_RG32F, size[0], size[1], layers, 0, GL_RG,
+                  half ? GL_HALF_FLOAT : GL_FLOAT, px);
+    g->ActiveTexture(GL_TEXTURE0);
     free(px);
     if (bytes) *bytes = n;
     return g->GetError() == GL_NO_ERROR ? 0 : fail(err, errsz, "%s: %s", path, "GL error while uploading");
@@ -301,6 +396,18 @@ static const char kernel[] = "layout(local_size_x = 64) in;\n"
                              "    vec3 d = vec3(rays[6 * i + 3], rays[6 * i + 4], rays[6 * i + 5]);\n"
                              "    T[i] = vxt_transmittance(o, d);\n"
                              "}\n";
+/* the lit kernel: vxt_lit(o, d) = (radiance, tau), the light in uniforms */
+static const char kernel_lit[] = "layout(local_size_x = 64) in;\n"
+                                 "layout(std430, binding = 1) readonly buffer Rays { float rays[]; };\n"
+                                 "layout(std430, binding = 2) writeonly buffer Lit { vec4 L[]; };\n"
+                                 "uniform uint n_rays;\n"
+                                 "void main() {\n"
+                                 "    uint i = gl_GlobalInvocationID.x;\n"
+                                 "    if (i >= n_rays) return;\n"
+                                 "    vec3 o = vec3(rays[6 * i], rays[6 * i + 1], rays[6 * i + 2]);\n"
+                                 "    vec3 d = vec3(rays[6 * i + 3], rays[6 * i + 4], rays[6 * i + 5]);\n"
+                                 "    L[i] = vxt_lit(o, d);\n"
+                                 "}\n";
 
 static char *read_text(const char *path) {
     FILE *f = fopen(path, "rb");
@@ -317,10 +424,10 @@ static char *read_text(const char *path) {
     return s;
 }
 
-int gpuh_build(gpuh *g, const char *glsl_path, char *err, size_t errsz) {
+static int build(gpuh *g, const char *glsl_path, const char *main_text, char *err, size_t errsz) {
     char *lib = read_text(glsl_path);
     if (!lib) return fail(err, errsz, "%s: %s", glsl_path, "cannot read the shader library");
-    const GLchar *src[3] = {prologue, lib, kernel};
+    const GLchar *src[3] = {prologue, lib, main_text};
     GLuint sh = g->CreateShader(GL_COMPUTE_SHADER);
     g->ShaderSource(sh, 3, src, NULL);
     g->CompileShader(sh);
@@ -345,25 +452,51 @@ int gpuh_build(gpuh *g, const char *glsl_path, char *err, size_t errsz) {
     return 0;
 }
 
-int gpuh_run(gpuh *g, size_t n, const float *rays, float *T, double *seconds, char *err, size_t errsz) {
+int gpuh_build(gpuh *g, const char *glsl_path, char *err, size_t errsz) {
+    return build(g, glsl_path, kernel, err, errsz);
+}
+
+int gpuh_build_lit(gpuh *g, const char *glsl_path, char *err, size_t errsz) {
+    return build(g, glsl_path, kernel_lit, err, errsz);
+}
+
+/* The dispatch over n rays, `per` floats an answer into out. */
+static int run(gpuh *g, size_t n, const float *rays, float *out, size_t per, double *seconds, char *err,
+               size_t errsz) {
     GLuint buf[2];
     g->GenBuffers(2, buf);
     g->BindBuffer(GL_SHADER_STORAGE_BUFFER, buf[0]);
     g->BufferData(GL_SHADER_STORAGE_BUFFER, (GLsizeiptr)(n * 6 * sizeof(float)), rays, GL_STATIC_DRAW);
     g->BindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, buf[0]);
     g->BindBuffer(GL_SHADER_STORAGE_BUFFER, buf[1]);
-    g->BufferData(GL_SHADER_STORAGE_BUFFER, (GLsizeiptr)(n * sizeof(float)), NULL, GL_DYNAMIC_READ);
+    g->BufferData(GL_SHADER_STORAGE_BUFFER, (GLsizeiptr)(n * per * sizeof(float)), NULL, GL_DYNAMIC_READ);
     g->BindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, buf[1]);
     g->UseProgram(g->prog);
     g->Uniform1ui(g->GetUniformLocation(g->prog, "n_rays"), (GLuint)n);
+    if (per == 4) {
+        g->Uniform3f(g->GetUniformLocation(g->prog, "vxt_light_dir"), (float)g->light[0], (float)g->light[1],
+                     (float)g->light[2]);
+        g->Uniform3f(g->GetUniformLocation(g->prog, "vxt_light_rgb"), (float)g->rgb[0], (float)g->rgb[1],
+                     (float)g->rgb[2]);
+        g->Uniform1f(g->GetUniformLocation(g->prog, "vxt_phase_g"), (float)g->phase_g);
+    }
     struct timespec a, b;
     clock_gettime(CLOCK_MONOTONIC, &a);
     g->DispatchCompute((GLuint)((n + 63) / 64), 1, 1);
     g->MemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     g->Finish();
     clock_gettime(CLOCK_MONOTONIC, &b);
-    g->GetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, (GLsizeiptr)(n * sizeof(float)), T);
+    g->GetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, (GLsizeiptr)(n * per * sizeof(float)), out);
     g->DeleteBuffers(2, buf);
     if (seconds) *seconds = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
     return g->GetError() == GL_NO_ERROR ? 0 : fail(err, errsz, "%s%s", "GL error in the dispatch", "");
+}
+
+int gpuh_run(gpuh *g, size_t n, const float *rays, float *T, double *seconds, char *err, size_t errsz) {
+    return run(g, n, rays, T, 1, seconds, err, errsz);
+}
+
+int gpuh_run_lit(gpuh *g, size_t n, const float *rays, float *L, double *seconds, char *err, size_t errsz) {
+    if (!g->rtex) return fail(err, errsz, "%s%s", "gpuh_run_lit: no radiance tables loaded", "");
+    return run(g, n, rays, L, 4, seconds, err, errsz);
 }

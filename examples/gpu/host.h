@@ -25,6 +25,15 @@ int gpuh_build(gpuh *g, const char *glsl_path, char *err, size_t errsz);
 /* Transmittance of n world-space rays (ox oy oz dx dy dz each) into T;
  * *seconds (may be NULL) gets the dispatch's wall time.  0 on success. */
 int gpuh_run(gpuh *g, size_t n, const float *rays, float *T, double *seconds, char *err, size_t errsz);
+/* Lit files (docs/gpu.md "Radiance"): after gpuh_load_exr, the export's part
+ * "radiance" and what it was baked for (light, colour x albedo, phase), bound
+ * as texture unit 1 (RG).  0 on success. */
+int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size_t errsz);
+/* Like gpuh_build, for a sampler that defines vec4 vxt_lit(vec3 o, vec3 d)
+ * (radiance, tau) with uniforms vxt_light_dir, vxt_light_rgb, vxt_phase_g. */
+int gpuh_build_lit(gpuh *g, const char *glsl_path, char *err, size_t errsz);
+/* (radiance R, G, B, tau) of n rays into L (4 floats a ray).  0 on success. */
+int gpuh_run_lit(gpuh *g, size_t n, const float *rays, float *L, double *seconds, char *err, size_t errsz);
 void gpuh_close(gpuh *g);
 
 #endif
