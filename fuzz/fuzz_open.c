@@ -132,6 +132,13 @@ static void exports(const vxt_texture *t, const vxt_info *in) {
             vxt_result r = vxt_export_tables(t, l, (vxt_sample_type)ty, buf, n, NULL);
             if (r != VXT_OK && r != VXT_ERR_UNSUPPORTED && r != VXT_ERR_NOMEM) abort();
             free(buf);
+            if (l > 0 || n > ((size_t)32 << 20)) continue;
+            /* the radiance tables in level 0's layout: refused exactly when there are none */
+            buf = malloc(2 * n);
+            if (!buf) continue;
+            r = vxt_export_radiance(t, (vxt_sample_type)ty, buf, 2 * n, NULL);
+            if ((r == VXT_OK) != (in->radiance != 0)) abort();
+            free(buf);
         }
     }
 }
