@@ -2,8 +2,10 @@
  * the input's last bytes (libspng style), then exercise what a user would:
  * info, samples, lookups, traces, segments, rays from inside, footprint and
  * level lookups, sorted batches, the GPU export, a lazy read, a write/re-open
- * round trip that must reproduce every sample, and face-pair tables held as
- * binary16.  The input's second-last byte picks the costlier families. */
+ * round trip that must reproduce every sample, face-pair tables held as
+ * binary16, rays aimed at the box from every side, the interface around the
+ * tables (metadata, chunks, names) and the settings a user may change.  The
+ * input's second-last byte picks the costlier families. */
 #define _GNU_SOURCE /* memfd_create */
 #include "vxt.h"
 
@@ -57,6 +59,137 @@ static void queries(const vxt_texture *t, const vxt_info *in, const uint8_t *p, 
         x = vxt_lookup(t, face, 0, 0, (unit(p + 5) - 0.5) * 3.14159, (unit(p + 7) - 0.5) * 3.14159);
         if (!(x >= 0)) abort();
     }
+}
+
+/* Rays aimed at the box from every side (faces, edges, corners: the 26
+ * directions of the unit cube), through its corners and edges exactly, and
+ * lying in its face planes, shifted by a few input bytes: with a hit (lit
+ * files: radiance), at a footprint, at a level, and toward the light from
+ * inside.  The input's own rays mostly start in the box's header bytes and
+ * miss; these reach every lookup path on any file that opens. */
+static void aimed_queries(const vxt_texture *t, const vxt_info *in, const uint8_t *data, size_t size) {
+    double c[3], e[3], ext = 0;
+    for (int k = 0; k < 3; k++) {
+        c[k] = 0.5 * (in->box_min[k] + in->box_max[k]);
+        e[k] = in->box_max[k] - in->box_min[k];
+        ext = e[k] > ext ? e[k] : ext;
+    }
+    int n = 0;
+    for (int dz = -1; dz <= 1; dz++)
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++, n++) {
+                if (!dx && !dy && !dz) continue;
+                const uint8_t *p = data + (size_t)n * 5 % (size > 6 ? size - 6 : 1);
+                double s[3] = {dx, dy, dz}, o[3], d[3], corner[3], o2[3], d2[3];
+                for (int k = 0; k < 3; k++) {
+                    o[k] = c[k] + 1.5 * s[k] * e[k] + (size > 6 ? (p[k] / 255.0 - 0.5) * 0.3 * e[k] : 0);
+                    d[k] = c[k] - o[k];
+                    corner[k] =
+                        c[k] + 0.5 * s[k] * e[k]; /* a corner, an edge's midpoint or a face's centre */
+                    o2[k] = corner[k] + 0.8 * s[k] * e[k] + (k == n % 3 ? 0.3 * e[k] : 0);
+                    d2[k] = corner[k] - o2[k];
+                }
+                vxt_hit h = {.struct_size = sizeof h};
+                for (int r = 0; r < 2; r++) {
+                    double x = vxt_trace(t, r ? o2 : o, r ? d2 : d, &h);
+                    if (!(x >= 0) || !isfinite(x) || x != h.tau) abort();
+                    for (int ch = 0; ch < 3; ch++)
+                        if (!(h.radiance[ch] >= 0) || !isfinite(h.radiance[ch])) abort();
+                    x = vxt_trace_footprint(t, r ? o2 : o, r ? d2 : d, 0.02 * ext * (n % 4), 0.01 * (n % 3),
+                                            &h);
+                    if (!(x >= 0) || !isfinite(x)) abort();
+                    x = vxt_trace_level(t, r ? o2 : o, r ? d2 : d, 0.25 * (n % 7), &h);
+                    if (!(x >= 0) || !isfinite(x)) abort();
+                }
+                /* in the face plane of axis n % 3, along another axis */
+                int a = n % 3, b = (a + 1 + (n / 3) % 2) % 3;
+                double q[3] = {c[0], c[1], c[2]}, u[3] = {0, 0, 0};
+                q[a] = dx > 0 ? in->box_max[a] : in->box_min[a];
+                q[b] -= 2 * e[b];
+                u[b] = 1;
+                double x = vxt_trace(t, q, u, &h);
+                if (!(x >= 0) || !isfinite(x)) abort();
+                if (in->light_nodes[0]) { /* toward the light from inside, with a hit */
+                    double m[3] = {c[0] + 0.2 * s[0] * e[0], c[1] + 0.2 * s[1] * e[1],
+                                   c[2] + 0.2 * s[2] * e[2]};
+                    x = vxt_trace(t, m, in->light_dir, &h);
+                    if (!(x >= 0) || !isfinite(x)) abort();
+                }
+            }
+}
+
+/* The interface around the tables a user calls on any file: metadata, chunks
+ * (each checked), I/O counters, names, sample positions and directions. */
+static void api_calls(const vxt_texture *t, const vxt_info *in) {
+    size_t nm = vxt_texture_meta_count(t);
+    for (size_t i = 0; i < nm; i++) {
+        const char *k = NULL, *v = NULL;
+        vxt_texture_meta_at(t, i, &k, &v);
+        if (!k || !v || !vxt_texture_meta(t, k)) abort();
+    }
+    if (vxt_texture_meta(t, "vxt:no-such-key") && !nm) abort();
+    size_t nc = vxt_texture_chunk_count(t);
+    for (size_t i = 0; i < nc && i < 64; i++) {
+        vxt_chunk_info ci = {.struct_size = sizeof ci};
+        if (vxt_texture_chunk(t, i, &ci) != VXT_OK) abort();
+        vxt_diag d;
+        vxt_result r = vxt_texture_check_chunk(t, i, &d);
+        if (r != VXT_OK && (d.code != r || !d.message[0])) abort();
+    }
+    vxt_chunk_info past = {.struct_size = sizeof past};
+    if (vxt_texture_chunk(t, nc, &past) == VXT_OK) abort();
+    vxt_io_stats io = {.struct_size = sizeof io};
+    if (vxt_texture_io_stats(t, &io) != VXT_OK) abort();
+    vxt_param pp;
+    vxt_interp ip;
+    vxt_error_metric em;
+    if (vxt_param_from_name(vxt_param_name(in->param), &pp) != 0 || pp != in->param) abort(); /* 0: known */
+    if (vxt_interp_from_name(vxt_interp_name(in->interp), &ip) != 0 || ip != in->interp) abort();
+    if (vxt_error_metric_from_name(vxt_error_metric_name(in->error_metric), &em) != 0 ||
+        em != in->error_metric)
+        abort();
+    for (uint32_t b = 0; b < in->angles[1] && b < 3; b++)
+        for (uint32_t a = 0; a < in->angles[0] && a < 3; a++) {
+            double dir[3], fa, fb;
+            vxt_sample_direction(t, a, b, dir);
+            if (!isfinite(dir[0] + dir[1] + dir[2])) abort();
+            vxt_param_from_dir(in->param, in->angles[0], dir, &fa, &fb);
+            vxt_param_to_dir(in->param, in->angles[0], fa, fb, dir);
+        }
+    for (int f = 0; f < 6; f++) {
+        double uv[2];
+        vxt_sample_position(t, f, in->faces[f].grid[0] - 1, in->faces[f].grid[1] - 1, uv);
+        vxt_sample_position_at(t, in->level_count - 1, f, 0, 0, uv);
+    }
+}
+
+/* Settings a user may change on an opened file (interpolation, oblique
+ * exits, a transform, a budget for the next write): every answer still
+ * finite and >= 0, and a rewrite under the budget opens again. */
+static void settings(vxt_texture *t, const vxt_info *in, const vxt_open_options *o, const uint8_t *data,
+                     size_t size) {
+    vxt_texture_set_interp(t, in->interp == VXT_INTERP_CUBIC ? VXT_INTERP_BILINEAR : VXT_INTERP_CUBIC);
+    vxt_texture_set_oblique_exits(t, !in->oblique_exits);
+    const double m[12] = {0, -1.5, 0, 0.25, 1.5, 0, 0, -0.5, 0, 0, 1.5, 2};
+    vxt_texture_set_transform(t, m);
+    vxt_info w = {.struct_size = sizeof w};
+    vxt_texture_info(t, &w);
+    for (int i = 0; i < 16 && 12 * (size_t)(i + 1) <= size; i++) {
+        double o3[3], d3[3];
+        ray_from(data + 12 * i, &w, o3, d3);
+        double x = vxt_trace(t, o3, d3, NULL);
+        if (!(x >= 0) || !isfinite(x)) abort();
+    }
+    if (in->value_count > 200000) return; /* a budgeted rewrite codes every value */
+    vxt_error_metric em = data[size / 2] & 1 ? VXT_ERROR_TAU : VXT_ERROR_TRANSMITTANCE;
+    if (vxt_texture_set_error_budget(t, em, 0.01 + (data[size / 3] & 7) * 0.01) != VXT_OK) return;
+    void *mem = NULL;
+    size_t n = 0;
+    if (vxt_write_memory(t, &mem, &n, NULL) != VXT_OK) return;
+    vxt_texture *t2 = NULL;
+    if (vxt_open_memory(mem, n, o, &t2, NULL) != VXT_OK) abort();
+    vxt_texture_free(t2);
+    free(mem);
 }
 
 /* A point inside the box from 6 input bytes. */
@@ -271,6 +404,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_texture_info(t, &in);
     queries(t, &in, data, size);
     inside_queries(t, &in, data, size);
+    aimed_queries(t, &in, data, size);
+    api_calls(t, &in);
     uint8_t mode = size > 1 ? data[size - 2] : 0; /* the costlier families, on some inputs */
     if (mode & 1) batches(t, &in, data, size);
     if (mode & 2) exports(t, &in);
@@ -284,6 +419,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         vxt_texture_free(t2);
         free(mem);
     }
+    if (mode & 16) settings(t, &in, &o, data, size);
     if (in.param == VXT_PARAM_PAIRS) half_tables(t, &in, data, size);
     vxt_texture_free(t);
     return 0;

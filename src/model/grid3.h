@@ -1,7 +1,8 @@
 /* Node grids over the box (format-spec 14 and 15): the density sketch and the
  * light volume both hold one float a node, nodes spanning the box from corner
- * to corner, trilinear between them.  Their geometry, sampling, threaded
- * filling and the zlib'd payloads they are stored as live here. */
+ * to corner, trilinear between them.  Their geometry, sampling and the zlib'd
+ * payloads they are stored as (model/grid3.c); counts, node positions and the
+ * threaded filling are the baker's (bake/grid3_fill.c). */
 #ifndef VXT_GRID3_H
 #define VXT_GRID3_H
 

@@ -22,7 +22,12 @@ typedef struct vxt__light {
     uint16_t *code; /* a code a node, x fastest: what the file stores */
 } vxt__light;
 
-/* The bake's light volume (opt->light_cells, light_dir, threads) onto t. */
+/* A light volume of n nodes over [lo, hi], its values and codes unset. */
+vxt__light *vxt__light_new(const uint32_t n[3], const double lo[3], const double hi[3],
+                           const vxt_allocator *a);
+/* Its values from its codes. */
+void vxt__light_decode(vxt__light *L);
+/* The bake's light volume (opt->light_cells, light_dir, threads) onto t (bake/light_bake.c). */
 vxt_result vxt__bake_light(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                            vxt_diag *diag);
 /* tau toward the light from object point p (inside the box), from the

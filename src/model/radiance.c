@@ -15,7 +15,7 @@ void vxt__radiance_free(vxt__radiance *R, const vxt_allocator *a) {
     vxt__free(a, R);
 }
 
-static vxt__radiance *radiance_new(const vxt_texture *t) {
+vxt__radiance *vxt__radiance_new(const vxt_texture *t) {
     vxt__radiance *R = vxt__calloc(t->ap, 1, sizeof *R);
     for (int w = 0; R && w < 2; w++)
         for (int f = 0; f < VXT_FACES; f++) {
@@ -29,39 +29,6 @@ static vxt__radiance *radiance_new(const vxt_texture *t) {
             }
         }
     return R;
-}
-
-vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag) {
-    for (int c = 0; c < 3; c++) {
-        VXT__FAIL_IF(!(opt->light_color[c] >= 0) || !isfinite(opt->light_color[c]), diag, VXT_ERR_INVALID_ARG,
-                     "light_color[%d] = %g: expected a finite value >= 0", c, opt->light_color[c]);
-        VXT__FAIL_IF(!(opt->albedo[c] >= 0 && opt->albedo[c] <= 1), diag, VXT_ERR_INVALID_ARG,
-                     "albedo[%d] = %g: expected 0 .. 1", c, opt->albedo[c]);
-    }
-    VXT__FAIL_IF(!(fabs(opt->phase_g) < 1), diag, VXT_ERR_INVALID_ARG, "phase_g = %g: expected -1 < g < 1",
-                 opt->phase_g);
-    VXT__FAIL_IF(opt->radiance_steps < 0 || opt->radiance_steps > VXT__RADI_MAXSTEPS, diag,
-                 VXT_ERR_INVALID_ARG, "radiance_steps = %d: expected 0 (default %d) .. %d",
-                 opt->radiance_steps, VXT__RADI_STEPS, VXT__RADI_MAXSTEPS);
-    return VXT_OK;
-}
-
-vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_diag *diag) {
-    vxt__radiance *R = radiance_new(t);
-    VXT__FAIL_IF(!R, diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
-    memcpy(R->color, opt->light_color, sizeof R->color);
-    memcpy(R->albedo, opt->albedo, sizeof R->albedo);
-    R->g = opt->phase_g;
-    R->steps = (uint32_t)(opt->radiance_steps > 0 ? opt->radiance_steps : VXT__RADI_STEPS);
-    /* a table budget E codes S within E / 8 as tau tables are (codec 5 in
-     * tau); measured on the demo cloud at 16 cells, E = 0.02, 384^2: image
-     * p99 |dL| 0.0037 in 979 KB (E / 4: 0.0045 in 901 KB); flat tables keep
-     * 16-bit codes */
-    R->levels = opt->max_error > 0 ? 0 : 65535;
-    R->budget = opt->max_error > 0 ? opt->max_error / 8 : 0;
-    vxt__radiance_free(t->rad, t->ap);
-    t->rad = R;
-    return VXT_OK;
 }
 
 static uint64_t level0_values(const vxt_texture *t) {
@@ -207,7 +174,7 @@ vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
     VXT__FAIL_IF(12 * n > max_bytes, diag, VXT_ERR_LIMIT,
                  "radi: %llu lines decode past max_decoded_bytes %llu", (unsigned long long)n,
                  (unsigned long long)max_bytes);
-    vxt__radiance *R = radiance_new(t);
+    vxt__radiance *R = vxt__radiance_new(t);
     vxt_result r =
         R ? parse_head(p, R, diag) : vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
     if (r == VXT_OK) r = R->levels ? parse_codes(t, R, p, len, diag) : parse_coded(t, R, p, len, diag);

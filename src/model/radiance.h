@@ -22,7 +22,9 @@
 #define VXT__RADI_STEPS    16
 #define VXT__RADI_MAXSTEPS VXT__RADI_STEPS_MAX
 
-/* Tables for t's level 0, zeroed, with what the options record. */
+/* Zeroed tables for t's level 0 (NULL: out of memory). */
+vxt__radiance *vxt__radiance_new(const vxt_texture *t);
+/* Tables for t's level 0, zeroed, with what the options record (bake/radiance_bake.c). */
 vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_diag *diag);
 void vxt__radiance_free(vxt__radiance *R, const vxt_allocator *a);
 /* The radi block's payload (format-spec 16.2) appended to b. */

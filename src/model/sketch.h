@@ -23,6 +23,11 @@ typedef struct vxt__sketch {
 /* Sample src's density over t's box into a new sketch on t (each node the
  * mean of 4^3 points over the node's cell, clipped to the box), on up to
  * `threads` threads; replaces any sketch t had. */
+/* A sketch of n nodes over [lo, hi], its values and codes unset. */
+vxt__sketch *vxt__sketch_new(const uint32_t n[3], const double lo[3], const double hi[3],
+                             const vxt_allocator *a);
+/* Its values from its codes and scale. */
+void vxt__sketch_decode(vxt__sketch *s);
 vxt_result vxt__sketch_bake(const vxt_source *src, vxt_texture *t, int cells, int threads, vxt_diag *diag);
 /* The bake's sketch (opt->sketch_cells, opt->threads) onto t (bake.c). */
 vxt_result vxt__bake_sketch(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
