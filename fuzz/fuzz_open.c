@@ -332,6 +332,24 @@ static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_ope
 #endif
     vxt_texture *z = NULL;
     if (vxt_open_memory(data, size, &lo, &z, NULL) != VXT_OK) return; /* lazy reads refuse some files */
+    /* a lazy file's chunks checked one by one (fetched, maybe evicted), its segments through
+     * lazily fetched profiles, and what it has read */
+    size_t nc = vxt_texture_chunk_count(z);
+    for (size_t i = 0; i < nc && i < 16; i++) {
+        vxt_diag dc;
+        vxt_result rc = vxt_texture_check_chunk(z, i, &dc);
+        if (rc != VXT_OK && (dc.code != rc || !dc.message[0])) abort();
+    }
+    for (int i = 0; i < 8 && 12 * (size_t)(i + 1) <= size; i++) {
+        double a3[3], b3[3];
+        inside_from(data + 12 * i, in, a3);
+        inside_from(data + 12 * i + 6, in, b3);
+        vxt_hit h = {.struct_size = sizeof h};
+        double y = vxt_trace_segment(z, a3, b3, &h);
+        if (!(y >= 0) || !isfinite(y)) abort();
+    }
+    vxt_io_stats io = {.struct_size = sizeof io};
+    if (vxt_texture_io_stats(z, &io) != VXT_OK) abort(); /* re-fetches count again: no bound by size */
     for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {
         double o3[3], d3[3];
         ray_from(data + 12 * i, in, o3, d3);
@@ -384,6 +402,46 @@ static void half_tables(vxt_texture *t, const vxt_info *in, const uint8_t *data,
     }
 }
 
+/* A file the memory reader refuses, opened by path (whole and lazily): the
+ * same refusal, its message naming the path (the first of the two, which may
+ * check less: a lazy open reads no chunk). */
+static void refused_by_path(const uint8_t *data, size_t size, const vxt_open_options *o, vxt_result want) {
+#if defined(__linux__)
+    int fd = memfd_create("vxt-fuzz-refused", 0);
+    if (fd < 0) return;
+    if (write(fd, data, size) == (ssize_t)size) {
+        char path[64];
+        snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
+        vxt_texture *f = NULL;
+        vxt_diag d;
+        vxt_result r = vxt_open_file(path, o, &f, &d);
+        if (r != want || f || strncmp(d.message, path, strlen(path)) != 0) abort();
+        vxt_open_options lo = *o;
+        lo.lazy = 1;
+        if (vxt_open_file(path, &lo, &f, &d) == VXT_OK) vxt_texture_free(f);
+    }
+    close(fd);
+#else
+    (void)data, (void)size, (void)o, (void)want;
+#endif
+}
+
+/* Written to a file (atomically, through a temporary) and read back. */
+static void file_round_trip(const vxt_texture *t, const vxt_open_options *o) {
+#if defined(__linux__)
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/vxt-fuzz-%ld.vxt", (long)getpid());
+    vxt_diag d;
+    if (vxt_write_file(t, path, &d) != VXT_OK) return;
+    vxt_texture *t2 = NULL;
+    if (vxt_open_file(path, o, &t2, &d) != VXT_OK) abort();
+    vxt_texture_free(t2);
+    unlink(path);
+#else
+    (void)t, (void)o;
+#endif
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_open_options o;
     vxt_open_options_init(&o);
@@ -398,6 +456,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_result r = vxt_open_memory(data, size, &o, &t, &d);
     if (r != VXT_OK) {
         if (t || d.code != r || !d.message[0] || !vxt_strerror(r)) abort();
+        if (size && (data[size / 2] & 3) == 0) refused_by_path(data, size, &o, r);
         return 0;
     }
     vxt_info in = {.struct_size = sizeof in};
@@ -419,6 +478,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         vxt_texture_free(t2);
         free(mem);
     }
+    if (mode & 32) file_round_trip(t, &o);
     if (mode & 16) settings(t, &in, &o, data, size);
     if (in.param == VXT_PARAM_PAIRS) half_tables(t, &in, data, size);
     vxt_texture_free(t);

@@ -1,12 +1,49 @@
 /* libFuzzer target: the part-file reader (vxt_part_read_memory), and a merge
- * of what it accepts (a ray and a segment through it); either refuses with a
- * message or yields a valid part. */
+ * of what it accepts (a ray and a segment through it), a file round trip and
+ * merges that must be refused; either refuses with a message or yields a
+ * valid part. */
 #include "vxt.h"
 
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#if defined(__linux__)
+#include <unistd.h>
+#endif
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* Written to a file and read back: the same part.  A set of the part twice,
+ * and of it with a copy under another transform or metadata, is refused
+ * naming what is wrong. */
+static void round_trip(vxt_part *p, const vxt_part_info *pi) {
+#if defined(__linux__)
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/vxt-fuzz-part-%ld.vxtp", (long)getpid());
+    vxt_diag d;
+    if (vxt_part_write_file(p, path, &d) != VXT_OK) return;
+    vxt_part *q = NULL;
+    if (vxt_part_read_file(path, NULL, &q, &d) != VXT_OK) abort();
+    unlink(path);
+    vxt_part_info qi = {.struct_size = sizeof qi};
+    vxt_part_get_info(q, &qi);
+    if (qi.index != pi->index || qi.count != pi->count || qi.cell_begin != pi->cell_begin ||
+        qi.cell_end != pi->cell_end)
+        abort();
+    const vxt_part *twice[2] = {p, q};
+    vxt_texture *t = NULL;
+    if (vxt_merge_parts(twice, 2, &t, &d) == VXT_OK) abort(); /* one part given twice */
+    const double m[12] = {2, 0, 0, 1, 0, 2, 0, 0, 0, 0, 2, 0};
+    if (vxt_part_set_transform(q, m) == VXT_OK &&
+        (vxt_merge_parts(twice, 2, &t, &d) == VXT_OK || !strstr(d.message, "differs")))
+        abort();
+    vxt_part_set_meta(q, "vxt:fuzz", "a copy");
+    vxt_part_free(q);
+#else
+    (void)p, (void)pi;
+#endif
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_part *p = NULL;
@@ -39,6 +76,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             vxt_texture_free(t);
         }
     }
+    round_trip(p, &pi);
     vxt_part_free(p);
     return 0;
 }

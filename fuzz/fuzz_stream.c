@@ -56,6 +56,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         at += piece;
         const vxt_texture *t = vxt_stream_texture(s);
         if (t) probe(t, data, size);
+        vxt_stream_status st = {.struct_size = sizeof st};
+        if (vxt_stream_get_status(s, &st) != VXT_OK || (r == VXT_OK && st.bytes_fed != at)) abort();
     }
     if (r == VXT_OK) r = vxt_stream_finish(s, NULL);
     vxt_texture *whole = NULL;
@@ -69,7 +71,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             if (vxt_trace(t, o3, d3, NULL) != vxt_trace(whole, o3, d3, NULL)) abort();
         }
     }
-    vxt_stream_free(s);
+    /* the texture taken from a finished stream outlives it; a refused one is destroyed */
+    vxt_texture *taken = r == VXT_OK ? vxt_stream_take(s) : NULL;
+    if ((r == VXT_OK) != (taken != NULL)) abort();
+    if (taken) {
+        vxt_stream_free(s);
+        double o3[3], d3[3];
+        ray(taken, data, o3, d3);
+        if (size >= 6 && vxt_trace(taken, o3, d3, NULL) != vxt_trace(whole, o3, d3, NULL)) abort();
+        vxt_texture_free(taken);
+    } else {
+        vxt_stream_destroy(s);
+    }
     o.lazy = 1;
     o.cache_bytes = 1u << 16;
     vxt_texture *lazy = NULL;
