@@ -27,6 +27,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (isnan(tau) || tau < 0) abort();
         vxt_source src;
         vxt_source_from_scene(s, &src);
+        /* the source's own integral and a 64-step march of it: finite, >= 0 */
+        double x = vxt_source_integrate(&src, c, dir, 0, INFINITY);
+        double len = 3 * fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+        double y = vxt_source_march(&src, c, dir, 0, len, len / 64);
+        if (!(x >= 0) || !(y >= 0) || isinf(y)) abort();
         src.integrate = NULL; /* the baker's own Gauss-Legendre panels, src.step long */
         src.step = 0.25 * fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
         vxt_bake_options o;
