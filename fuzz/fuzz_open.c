@@ -140,6 +140,10 @@ static void api_calls(const vxt_texture *t, const vxt_info *in) {
     if (vxt_texture_chunk(t, nc, &past) == VXT_OK) abort();
     vxt_io_stats io = {.struct_size = sizeof io};
     if (vxt_texture_io_stats(t, &io) != VXT_OK) abort();
+    int vmaj = 0, vmin = 0, vpat = 0, fmaj = 0, fmin = 0;
+    if (!vxt_version(&vmaj, &vmin, &vpat, &fmaj, &fmin) || in->format_major > fmaj) abort();
+    for (int r = VXT_OK; r <= VXT_ERR_PARSE + 1; r++) /* every code and one past: a name, never NULL */
+        if (!vxt_strerror((vxt_result)r)[0]) abort();
     vxt_param pp;
     vxt_interp ip;
     vxt_error_metric em;
@@ -181,6 +185,10 @@ static void settings(vxt_texture *t, const vxt_info *in, const vxt_open_options 
         if (!(x >= 0) || !isfinite(x)) abort();
     }
     if (in->value_count > 200000) return; /* a budgeted rewrite codes every value */
+    /* levels rebuilt from level 0 (a file with holes refuses: lines stored once) */
+    vxt_diag dl;
+    vxt_result rl = vxt_texture_build_levels(t, 1 + (data[size / 4] & 3), &dl);
+    if (rl != VXT_OK && (dl.code != rl || !dl.message[0])) abort();
     vxt_error_metric em = data[size / 2] & 1 ? VXT_ERROR_TAU : VXT_ERROR_TRANSMITTANCE;
     if (vxt_texture_set_error_budget(t, em, 0.01 + (data[size / 3] & 7) * 0.01) != VXT_OK) return;
     void *mem = NULL;
@@ -437,6 +445,10 @@ static void file_round_trip(const vxt_texture *t, const vxt_open_options *o) {
     if (vxt_open_file(path, o, &t2, &d) != VXT_OK) abort();
     vxt_texture_free(t2);
     unlink(path);
+    /* a write that cannot create its temporary fails, naming the path, and leaves no file */
+    if (vxt_write_file(t, "/nonexistent-vxt-fuzz-dir/t.vxt", &d) != VXT_ERR_IO ||
+        !strstr(d.message, "/nonexistent-vxt-fuzz-dir/t.vxt"))
+        abort();
 #else
     (void)t, (void)o;
 #endif
