@@ -29,7 +29,7 @@ python3 "$here/fuzz/seed_modes.py" "$V" "$b/seeds-open"
 run open "$b/seeds-open" "$R"
 run stream "$V" "$R"
 run part "$here/fuzz/seeds/part" "$R"
-run scene "$here/examples" "$R"
+run scene "$here/examples" "$here/fuzz/seeds/scene" "$R"
 run nrrd "$here/fuzz/seeds/nrrd" "$R"
 llvm-profdata merge -sparse "$prof"/*.profraw -o "$b/fuzz.profdata"
 objs=()

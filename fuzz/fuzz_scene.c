@@ -3,9 +3,33 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* The same text from a file (vxt_scene_load): the same outcome, a refusal
+ * naming the file. */
+static void load_by_path(const uint8_t *data, size_t size, vxt_result want) {
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/vxt-fuzz-scene-%ld.scene", (long)getpid());
+    FILE *f = fopen(path, "wb");
+    if (!f) return;
+    int ok = fwrite(data, 1, size, f) == size;
+    if (fclose(f) != 0 || !ok) {
+        unlink(path);
+        return;
+    }
+    vxt_scene *s = NULL;
+    if (vxt_scene_create(NULL, &s) != VXT_OK) abort();
+    vxt_diag d;
+    vxt_result r = vxt_scene_load(s, path, &d);
+    unlink(path);
+    if (r != want || (r != VXT_OK && !strstr(d.message, "vxt-fuzz-scene"))) abort();
+    vxt_scene_free(s);
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     vxt_scene *s = NULL;
@@ -25,6 +49,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             c[i] = lo[i] - (hi[i] - lo[i]);
         double tau = vxt_scene_integrate(s, c, dir, 0, INFINITY);
         if (isnan(tau) || tau < 0) abort();
+        for (int a = 0; a < 3; a++) { /* through the box's centre along each axis: every item's kind is met */
+            double m[3], u[3] = {0, 0, 0};
+            for (int i = 0; i < 3; i++)
+                m[i] = 0.5 * (lo[i] + hi[i]);
+            m[a] = lo[a] - 1;
+            u[a] = 1;
+            double x = vxt_scene_integrate(s, m, u, 0, INFINITY), q = vxt_scene_density(s, m);
+            if (isnan(x) || x < 0 || !(q >= 0)) abort();
+        }
         vxt_source src;
         vxt_source_from_scene(s, &src);
         /* the source's own integral and a 64-step march of it: finite, >= 0 */
@@ -44,5 +77,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (vxt_bake(&src, &o, &t, NULL) == VXT_OK) vxt_texture_free(t);
     }
     vxt_scene_free(s);
+    if (size && (data[size - 1] & 7) == 1) load_by_path(data, size, r);
     return 0;
 }

@@ -20,7 +20,7 @@ for h in open scene nrrd stream part; do
   case $h in
     open) python3 "$here/seed_modes.py" "$here/../format-spec/vectors" "$corp/open" ;;
     stream) cp "$here"/../format-spec/vectors/*.vxt "$corp/stream/" ;;
-    scene) cp "$here"/../examples/*.scene "$corp/scene/" ;;
+    scene) cp "$here"/../examples/*.scene "$here"/seeds/scene/* "$corp/scene/" ;;
     nrrd) cp "$here"/seeds/nrrd/* "$corp/nrrd/" ;;
     part) cp "$here"/seeds/part/* "$corp/part/" ;;
   esac

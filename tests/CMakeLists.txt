@@ -142,7 +142,7 @@ foreach(h open scene nrrd stream part)
 endforeach()
 add_test(NAME fuzz_replay_open COMMAND fuzz_replay_open ${PROJECT_SOURCE_DIR}/format-spec/vectors
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
-add_test(NAME fuzz_replay_scene COMMAND fuzz_replay_scene ${PROJECT_SOURCE_DIR}/examples
+add_test(NAME fuzz_replay_scene COMMAND fuzz_replay_scene ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/fuzz/seeds/scene
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_nrrd COMMAND fuzz_replay_nrrd ${PROJECT_SOURCE_DIR}/fuzz/seeds/nrrd
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
