@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Run each libFuzzer harness for a bounded time, seeded from the test vectors,
 # then replay the regression inputs.
-# usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS [CORPUS_DIR]   (VXT_FUZZ_PARALLEL=N: N at a time)
+# usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS [CORPUS_DIR]   (VXT_FUZZ_PARALLEL=N: N at a time;
+# VXT_FUZZ_TIMEOUT=S: an input slower than S seconds is a finding, default 10 -- raise it for a
+# long run beside other work, whose wall-clock time a busy machine stretches)
 # CORPUS_DIR (a long, opt-in run): the corpora live there, one folder a harness,
 # seeded on first use and kept between runs (fuzz/coverage.sh CORPUS_DIR replays
 # them); without it they live in a temporary folder.  Prints each harness's
@@ -29,7 +31,7 @@ done
 # one harness: its run, then its line (executions, rate, corpus); 1 on a finding
 fuzz_one() {
   local h=$1 log="$work/$1.log"
-  if ! "$bin/fuzz_$h" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
+  if ! "$bin/fuzz_$h" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=2048 -timeout="${VXT_FUZZ_TIMEOUT:-10}" \
       -dict="$here/vxt.dict" -artifact_prefix="$work/crash-$h-" -print_final_stats=1 "$corp/$h" > "$log" 2>&1; then
     tail -40 "$log"
     echo "fuzz_$h found a failure; inputs: $(ls "$work"/crash-$h-* 2>/dev/null)" >&2

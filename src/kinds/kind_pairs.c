@@ -205,7 +205,8 @@ static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt
     v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0};
     for (int y = 0; y < 4; y++)
         wx[y] = ju * ax[3].w[y];
-    const float *tab = tabs[f] + (ax[1].i0 * J + ax[0].i0) * per + win;
+    /* checked reads go through the accessor: a lazy texture's tabs[f] may be NULL */
+    const float *tab = checked ? NULL : tabs[f] + (ax[1].i0 * J + ax[0].i0) * per + win;
     int ok = 1;
     if (checked) vxt__cells_lock(t);
     for (int b = 0; b < 4 && ok; b++)
