@@ -205,7 +205,7 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   target_link_libraries(vxt_grid_march PRIVATE vxt_static ZLIB::ZLIB m)
   # The peer benchmark: NanoVDB (Debian libnanovdb-dev, header-only) when found.
   set(VXT_NANOVDB AUTO CACHE STRING "Build the NanoVDB peer march in vxt_peer: AUTO, ON or OFF")
-  set(VXT_PEER_SOURCES bench/peer.c bench/march_dense.c tools/stats.c)
+  set(VXT_PEER_SOURCES bench/peer.c bench/peer_common.c bench/march_dense.c tools/stats.c)
   if(NOT VXT_NANOVDB STREQUAL "OFF")
     find_path(NANOVDB_INCLUDE_DIR nanovdb/NanoVDB.h)
   endif()
@@ -220,6 +220,10 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
     list(APPEND VXT_PEER_SOURCES bench/march_nanovdb_none.c)
     message(STATUS "vxt_peer: without NanoVDB")
   endif()
+  # lit lookups against lit marches (bench/lit.sh)
+  add_executable(vxt_lit_peer bench/lit_peer.c bench/peer_common.c bench/march_dense.c tools/stats.c)
+  target_compile_options(vxt_lit_peer PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_lit_peer PRIVATE vxt_static Threads::Threads m)
   add_executable(vxt_peer ${VXT_PEER_SOURCES})
   target_compile_options(vxt_peer PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
                                           "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>")

@@ -32,6 +32,9 @@ size_t march_dense_bytes(const march_dense *g);
  * of the smallest spacing, rounded so they fill the chord); 0 if it misses. */
 int march_dense_lattice(const march_dense *g, const double o[3], const double d[3], double step, double *t0,
                         double *h, long *steps);
+/* Samples left in the 8^3 brick holding index point (x, y, z) going (dx, dy, dz)
+ * a sample: at least 1. */
+long march_dense_brick_exit(float x, float y, float z, float dx, float dy, float dz);
 /* Optical depth along o + t d (d unit) through the grid, midpoint samples
  * `step` voxels apart (of the smallest spacing); skip: jump empty bricks. */
 double march_dense_tau(const march_dense *g, const double o[3], const double d[3], double step, int skip);

@@ -69,8 +69,7 @@ static int clip(const march_dense *g, const double o[3], const double d[3], doub
     return *t1 > *t0;
 }
 
-/* Samples left in the brick at (x, y, z) going (dx, dy, dz): at least 1. */
-static long brick_exit(float x, float y, float z, float dx, float dy, float dz) {
+long march_dense_brick_exit(float x, float y, float z, float dx, float dy, float dz) {
     const float p[3] = {x, y, z}, dp[3] = {dx, dy, dz};
     float m = INFINITY;
     for (int a = 0; a < 3; a++) {
@@ -117,7 +116,7 @@ double march_dense_tau(const march_dense *g, const double o[3], const double d[3
         iy = iy > cy ? cy : iy < 0 ? 0 : iy;
         iz = iz > cz ? cz : iz < 0 ? 0 : iz;
         if (skip && g->empty[(ix >> 3) + (iy >> 3) * bsy + (iz >> 3) * bsz]) {
-            i += brick_exit(x, y, z, dx, dy, dz);
+            i += march_dense_brick_exit(x, y, z, dx, dy, dz);
             x = x0 + (float)i * dx;
             y = y0 + (float)i * dy;
             z = z0 + (float)i * dz;
