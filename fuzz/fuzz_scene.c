@@ -49,7 +49,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             c[i] = lo[i] - (hi[i] - lo[i]);
         double tau = vxt_scene_integrate(s, c, dir, 0, INFINITY);
         if (isnan(tau) || tau < 0) abort();
-        for (int a = 0; a < 3; a++) { /* through the box's centre along each axis: every item's kind is met */
+        /* through the box's centre along each axis (every item kind met), for scenes of at most 4
+         * items: a line through eight 12-octave noise items costs ~0.4 s under the sanitizers */
+        for (int a = 0; a < 3 && vxt_scene_item_count(s) <= 4; a++) {
             double m[3], u[3] = {0, 0, 0};
             for (int i = 0; i < 3; i++)
                 m[i] = 0.5 * (lo[i] + hi[i]);
