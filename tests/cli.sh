@@ -425,6 +425,17 @@ done
 cmp -s "$W/pmerged.vxt" "$W/prof.vxt" || fail "merge with profiles: not the bytes of the whole bake"
 expect_refusal "merge parts with and without profiles" "the depth profiles differs" \
   "$VXT" merge "$W/pp-0.vxtp" "$W/part-1.vxtp" "$W/part-2.vxtp" -o "$W/m.vxt"
+# lit bakes in parts: every part bakes the light volume, its lines' radiance; the merge is the whole bake
+LIT="--cells 6 --light 0.3 0.9 0.3 --radiance --light-color 1 0.9 0.8 --phase-g 0.4"
+for i in 0 1; do "$VXT" bake "$SRC/examples/cloud.scene" $LIT --part $i/2 -o "$W/lp-$i.vxtp" --quiet || fail "lit part $i"; done
+"$VXT" bake "$SRC/examples/cloud.scene" $LIT -o "$W/litwhole.vxt" --quiet || fail "lit whole bake"
+"$VXT" merge "$W/lp-1.vxtp" "$W/lp-0.vxtp" -o "$W/litmerged.vxt" > /dev/null || fail "merge lit parts"
+cmp -s "$W/litmerged.vxt" "$W/litwhole.vxt" || fail "merge lit parts: not the bytes of the whole bake"
+"$VXT" bake "$SRC/examples/cloud.scene" --cells 6 --part 1/2 -o "$W/up-1.vxtp" --quiet || fail "unlit part"
+expect_refusal "merge a lit part with an unlit one" "the light and radiance options differs" \
+  "$VXT" merge "$W/lp-0.vxtp" "$W/up-1.vxtp" -o "$W/m.vxt"
+expect_refusal "--part with --profiles and --light" "profiles or a light volume, not both" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --light 0 1 0 --profiles --part 0/2
 "$VXT" bake "$SRC/examples/sharp.scene" -o "$W/other-1.vxtp" --cells 6 --part 1/3 -q || fail "bake another part"
 head -c 300 "$W/part-1.vxtp" > "$W/short.vxtp"
 cp "$W/part-1.vxtp" "$W/flip.vxtp"

@@ -411,12 +411,104 @@ static void profiles(void) {
     source_free(&c);
 }
 
+/* A lit bake (light volume and radiance tables, flat and coded) in 1, 3 and 5
+ * parts through files: the whole bake's bytes.  A part's light section forged
+ * (a light option, the light volume, a radiance value) is refused by name, and
+ * parts of two bakes under different lights do not merge. */
+static void lit(void) {
+    source_case c;
+    source_demo(&c);
+    static const uint32_t counts[] = {1, 3, 5};
+    for (int coded = 0; coded < 2; coded++) {
+        vxt_bake_options o;
+        vxt_bake_options_init(&o);
+        o.cells = 6;
+        o.tile_cells = 4;
+        o.threads = 2;
+        o.max_error = coded ? 0.02 : 0;
+        o.light_cells = 16;
+        o.radiance = 1;
+        const double l[3] = {0.3, 0.9, 0.3}, col[3] = {1, 0.9, 0.8};
+        memcpy(o.light_dir, l, sizeof l);
+        memcpy(o.light_color, col, sizeof col);
+        o.phase_g = 0.3;
+        size_t whole_n = 0;
+        void *whole = whole_bytes(&c.src, &o, &whole_n);
+        for (size_t k = 0; k < sizeof counts / sizeof *counts; k++) {
+            double imb = 0;
+            int same = merged_equals(&c.src, &o, counts[k], whole, whole_n, &imb);
+            printf("lit demo cloud, %s, N = %u: %s (%zu bytes)\n", coded ? "coded" : "flat", counts[k],
+                   same ? "identical" : "DIFFERENT", whole_n);
+            CHECK(same);
+        }
+        free(whole);
+    }
+    /* forged: a part file's light section, byte by byte where it names a field */
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = 4;
+    o.light_cells = 8;
+    o.radiance = 1;
+    o.light_dir[1] = 1;
+    vxt_part *p = NULL, *q = NULL;
+    CHECK_RC(vxt_bake_part(&c.src, &o, 0, 2, &p, NULL), VXT_OK);
+    o.light_dir[0] = 0.5; /* another light: its parts are not this bake's */
+    CHECK_RC(vxt_bake_part(&c.src, &o, 1, 2, &q, NULL), VXT_OK);
+    const vxt_part *pq[2] = {p, q};
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_merge_parts(pq, 2, &t, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "the light and radiance options differs"));
+    char path[128];
+    part_path(path, sizeof path, 0);
+    CHECK_RC(vxt_part_write_file(p, path, NULL), VXT_OK);
+    size_t n = 0;
+    uint8_t *b = file_bytes(path, &n);
+    unlink(path);
+    /* the light section starts after the values: find it from the end of the values' stream */
+    uint32_t hb = (uint32_t)b[12] | (uint32_t)b[13] << 8 | (uint32_t)b[14] << 16 | (uint32_t)b[15] << 24;
+    size_t lit_at = hb + 12 + (size_t)rd64le(b + hb);
+    CHECK(b[8] == 3 && lit_at + 96 < n);
+    struct {
+        size_t at;
+        uint8_t v;
+        vxt_result want;
+        const char *needle;
+    } forge[] = {{lit_at + 0, 0, VXT_ERR_CORRUPT, "light_cells 0"},       /* light_cells 8 -> 0 */
+                 {lit_at + 4, 2, VXT_ERR_CORRUPT, "radiance 2"},          /* radiance flag */
+                 {lit_at + 100, 0xff, VXT_ERR_TRUNCATED, "light volume"}, /* its declared length */
+                 {lit_at + 110, 0xff, VXT_ERR_CRC, "light section CRC"},  /* its bytes */
+                 {n - 1, 0, VXT_ERR_CRC, "radiance CRC"},                 /* the radiance stream's CRC */
+                 {n - 20, 0x55, VXT_ERR_CRC, "radiance CRC"}};
+    for (size_t i = 0; i < sizeof forge / sizeof *forge; i++) {
+        uint8_t keep = b[forge[i].at];
+        b[forge[i].at] = forge[i].v == keep ? (uint8_t)(keep ^ 1) : forge[i].v;
+        vxt_part *x = NULL;
+        vxt_result r = vxt_part_read_memory(b, n, NULL, &x, &d);
+        printf("lit part forged at +%zu: %s\n", forge[i].at - lit_at, r == VXT_OK ? "accepted" : d.message);
+        CHECK(r == forge[i].want && strstr(d.message, forge[i].needle) && !x);
+        b[forge[i].at] = keep;
+    }
+    vxt_part *x = NULL;
+    CHECK_RC(vxt_part_read_memory(b, n - 3, NULL, &x, &d), VXT_ERR_TRUNCATED); /* cut short */
+    CHECK_RC(vxt_part_read_memory(b, n, NULL, &x, NULL), VXT_OK);
+    vxt_part_free(x);
+    free(b);
+    vxt_part_free(p);
+    vxt_part_free(q);
+    o.profiles = 1;
+    CHECK_RC(vxt_bake_part(&c.src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "not both"));
+    source_free(&c);
+}
+
 int main(int argc, char **argv) {
     snprintf(tmpdir, sizeof tmpdir, "/tmp/vxt_parts_XXXXXX");
     if (!mkdtemp(tmpdir)) return 1;
     TEST_CASE("merge_identical", merge_identical());
     TEST_CASE("hostile", hostile());
     TEST_CASE("profiles", profiles());
+    TEST_CASE("lit", lit());
     rmdir(tmpdir);
     return test_report("test_parts");
 }

@@ -574,8 +574,11 @@ static void test_refused_options(const vxt_scene *s) {
     o.sketch_cells = 0;
     o.light_cells = 4;
     o.light_dir[1] = 1;
+    o.profiles = 1; /* a part carries a light volume (test_parts.lit) or profiles, not both */
     CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
-    CHECK(strstr(d.message, "light volume") != NULL);
+    CHECK(strstr(d.message, "light volume, not both") != NULL);
+    CHECK(p == NULL);
+    o.profiles = 0;
     o.light_dir[1] = 0;
     CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG); /* light_dir zero: before any work */
     CHECK(strstr(d.message, "light_dir") != NULL);

@@ -277,8 +277,8 @@ static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
     if (!(fabs(o->phase_g) < 1)) die_usage("%s", "--phase-g: expected -1 < G < 1");
     if (o->radiance && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--radiance applies to face-pair tables (--param pairs), not to direction tables");
-    if (o->radiance && f->part)
-        die_usage("%s", "--radiance: parts do not carry radiance tables (bake it whole)");
+    if (o->light_cells > 0 && o->profiles && f->part)
+        die_usage("%s", "--part: a part carries depth profiles or a light volume, not both (bake it whole)");
 }
 
 /* The flags' consequences and conflicts, before any work: the kind a

@@ -116,12 +116,13 @@ static double light_T(const void *light, const double p[3]) {
     return exp(-vxt__light_tau(light, p));
 }
 
-/* One row's radiance tables, toward both ends of every line. */
-static void radiance_row(bake_job *job, int f, uint32_t k) {
+/* One row's radiance tables, toward both ends of every line of the job's cells. */
+static void radiance_row(bake_job *job, int f, uint32_t k, uint64_t c0) {
     vxt_texture *t = job->tex;
     const vxt__radiance *R = t->rad;
     size_t per = t->lv[0].per_cell[f];
     for (uint32_t j = 0; j < t->faces[f].grid[0]; j++) {
+        if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
         size_t at = ((size_t)k * t->faces[f].grid[0] + j) * per;
         float *nv = R->v[0][f] + at, *fv = R->v[1][f] + at;
         job->kind->bake_radiance(t, job->ctx, job->src, f, j, k, (int)R->steps, light_T, t->light, nv, fv);
@@ -146,7 +147,7 @@ static void bake_row(bake_job *job, size_t row) {
         return;
     }
     if (job->radiance) {
-        radiance_row(job, f, k);
+        radiance_row(job, f, k, c0);
         return;
     }
     for (uint32_t j = 0; j < J; j++) {
@@ -326,11 +327,16 @@ vxt_result vxt__bake_profiles(const vxt_source *src, vxt_texture *t, const vxt_b
 /* Radiance tables of the light volume's light (format-spec 16), after it. */
 vxt_result vxt__bake_radiance(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                               vxt_diag *diag) {
+    return vxt__bake_radiance_cells(src, t, opt, 0, vxt__cell_count(t), diag);
+}
+
+vxt_result vxt__bake_radiance_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                                    uint64_t begin, uint64_t end, vxt_diag *diag) {
     VXT__FAIL_IF(!vxt__kind_of(t)->bake_radiance || !t->light, diag, VXT_ERR_INVALID_ARG,
                  "radiance: needs face-pair tables and a light volume");
     VXT__FORWARD(vxt__radiance_alloc(t, opt, diag));
     t->format_minor = vxt__format_minor(t);
-    return run_job(src, t, opt, 0, vxt__cell_count(t), NULL, 0, NULL, 1, diag);
+    return run_job(src, t, opt, begin, end, NULL, 0, NULL, 1, diag);
 }
 
 vxt_result vxt__bake_sketch(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,

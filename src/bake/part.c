@@ -14,6 +14,7 @@
 
 #define PART_VERSION      1u
 #define PART_VERSION_PROF 2u   /* the same, and the depth profiles after the values */
+#define PART_VERSION_LIT  3u   /* the same, and the light volume (and radiance) after the values */
 #define PART_FIXED_BYTES  260u /* the header up to the metadata */
 #define PART_MAX_HEADER   (1u << 20)
 #define PART_MAX_COUNT    65536u
@@ -142,6 +143,9 @@ void vxt_part_free(vxt_part *p) {
     vxt__free(p->ap, p->meta_val);
     vxt__free(p->ap, p->values);
     vxt__free(p->ap, p->profiles);
+    vxt__free(p->ap, p->light_bytes);
+    vxt__free(p->ap, p->rad[0]);
+    vxt__free(p->ap, p->rad[1]);
     vxt_allocator a = p->alloc;
     vxt__free(p->ap ? &a : NULL, p);
 }
@@ -169,10 +173,8 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
     VXT__FAIL_IF(opt.sketch_cells > 0, diag, VXT_ERR_INVALID_ARG,
                  "sketch_cells = %d: parts do not carry a density sketch (bake it whole, or use profiles)",
                  opt.sketch_cells);
-    VXT__FAIL_IF(opt.radiance, diag, VXT_ERR_INVALID_ARG,
-                 "radiance: parts do not carry radiance tables (bake it whole)");
-    VXT__FAIL_IF(opt.light_cells > 0, diag, VXT_ERR_INVALID_ARG,
-                 "light_cells = %d: parts do not carry a light volume (bake it whole)", opt.light_cells);
+    VXT__FAIL_IF(opt.light_cells > 0 && opt.profiles, diag, VXT_ERR_INVALID_ARG,
+                 "a part carries depth profiles or a light volume, not both (bake it whole)");
     vxt_part *P = part_new(opt.alloc);
     VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "out of memory");
     P->opt = opt;
@@ -195,6 +197,7 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
     }
     if (r == VXT_OK && opt.profiles) r = part_profiles(src, t, &opt, P, diag); /* refuses direction tables */
     if (r == VXT_OK) r = vxt__bake_cells(src, t, &opt, P->cell_begin, P->cell_end, P->values, diag);
+    if (r == VXT_OK && opt.light_cells > 0) r = vxt__part_bake_lit(src, t, &opt, P, diag);
     if (r == VXT_OK) P->fingerprint = fingerprint(P, src);
     vxt_texture_free(t);
     if (r != VXT_OK) {
@@ -259,7 +262,7 @@ static vxt_result header_bytes(const vxt_part *P, vxt__buf *b) {
     uint8_t *h = vxt__buf_grow(b, PART_FIXED_BYTES);
     if (!h) return VXT_ERR_NOMEM;
     memcpy(h, PART_MAGIC, 8);
-    vxt__wr32(h + 8, P->profiles ? PART_VERSION_PROF : PART_VERSION);
+    vxt__wr32(h + 8, P->light_bytes ? PART_VERSION_LIT : P->profiles ? PART_VERSION_PROF : PART_VERSION);
     vxt__wr64(h + 16, P->fingerprint);
     vxt__wr32(h + 24, P->index);
     vxt__wr32(h + 28, P->count);
@@ -324,6 +327,7 @@ vxt_result vxt_part_write_file(const vxt_part *p, const char *path, vxt_diag *di
     if (r == VXT_OK) r = payload_bytes(p, &b);
     if (r == VXT_OK && p->profiles)
         r = vxt__part_profiles_bytes(p->profiles, p->value_count, p->profile_error, &b, p->ap);
+    if (r == VXT_OK && p->light_bytes) r = vxt__part_lit_bytes(p, &b);
     if (r != VXT_OK) {
         vxt__free(p->ap, b.p);
         return vxt__fail(diag, r, "%s: %s", path,
@@ -378,8 +382,8 @@ static vxt_result read_header(part_reader *R, vxt_part *P, size_t *hb_out, vxt_d
     VXT__FAIL_IF(memcmp(h, PART_MAGIC, 8) != 0, diag, VXT_ERR_MAGIC, "%s: not a vxt part file (magic)",
                  R->path);
     R->version = vxt__rd32(h + 8);
-    VXT__FAIL_IF(R->version != PART_VERSION && R->version != PART_VERSION_PROF, diag, VXT_ERR_VERSION,
-                 "%s: part file version %u (this library reads 1 and 2)", R->path, R->version);
+    VXT__FAIL_IF(R->version < PART_VERSION || R->version > PART_VERSION_LIT, diag, VXT_ERR_VERSION,
+                 "%s: part file version %u (this library reads 1, 2 and 3)", R->path, R->version);
     uint32_t hb = vxt__rd32(h + 12);
     VXT__FAIL_IF(hb < PART_FIXED_BYTES + 4 || hb > PART_MAX_HEADER || hb > R->n - 12, diag, VXT_ERR_CORRUPT,
                  "%s: header_bytes %u: expected %u .. %zu", R->path, hb, PART_FIXED_BYTES + 4,
@@ -488,7 +492,10 @@ static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_
     VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: values: %s", R->path,
                  r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
                                       : "a value is negative or not finite");
-    return R->version == PART_VERSION ? VXT_OK : read_profiles(R, P, hb + 12 + (size_t)zn, diag);
+    size_t after = hb + 12 + (size_t)zn;
+    if (R->version == PART_VERSION_LIT)
+        return vxt__part_lit_read(R->p + after, R->n - after, P, R->path, diag);
+    return R->version == PART_VERSION ? VXT_OK : read_profiles(R, P, after, diag);
 }
 
 static vxt_result read_bytes(const char *name, const void *data, size_t size, const vxt_allocator *alloc,

@@ -21,7 +21,28 @@ struct vxt_part {
     float *values;
     vxt__profile *profiles; /* one per value, or NULL: a bake without profiles */
     double profile_error;
+    /* a light volume (opt.light_cells > 0; version 3): its lite-block bytes, the
+     * same in every part of a bake, and with opt.radiance the part's lines' S
+     * toward the pair's face f (rad[0]) and toward g (rad[1]), in the values' order */
+    uint8_t *light_bytes;
+    size_t light_len;
+    float *rad[2];
 };
+
+/* ---- a part's light volume and radiance (part_lit.c; format-spec 12, version 3) ---- */
+#define VXT__PART_LIT_BYTES 96u /* the light and radiance options a part records */
+void vxt__part_put_lit(uint8_t *p, const vxt_part *P);
+/* The light volume of the part's geometry texture t and its cells' radiance, into P. */
+vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, vxt_part *P,
+                              vxt_diag *diag);
+/* The section after the values, appended to b. */
+vxt_result vxt__part_lit_bytes(const vxt_part *P, vxt__buf *b);
+/* The section: n bytes at p to the end of the file, every field checked. */
+vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const char *path, vxt_diag *diag);
+/* What differs between two parts' light and radiance, or NULL. */
+const char *vxt__part_lit_differs(const vxt_part *a, const vxt_part *b);
+/* The merged texture's light volume and radiance tables from a checked set. */
+vxt_result vxt__part_lit_place(vxt_texture *t, const vxt_part *const *parts, size_t n, vxt_diag *diag);
 
 /* The bake options a part records, in file order (format-spec 12). */
 #define VXT__PART_OPTION_BYTES 100u

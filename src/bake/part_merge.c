@@ -19,6 +19,8 @@ static const char *differs(const vxt_part *a, const vxt_part *b) {
         return "the transform";
     if ((a->profiles != NULL) != (b->profiles != NULL) || a->profile_error != b->profile_error)
         return "the depth profiles";
+    const char *lit = vxt__part_lit_differs(a, b);
+    if (lit) return lit;
     if (a->meta_count != b->meta_count) return "the metadata";
     for (size_t i = 0; i < a->meta_count; i++)
         if (strcmp(a->meta_key[i], b->meta_key[i]) || strcmp(a->meta_val[i], b->meta_val[i]))
@@ -87,6 +89,7 @@ vxt_result vxt_merge_parts(const vxt_part *const *parts, size_t n, vxt_texture *
     }
     for (size_t i = 0; i < n && r == VXT_OK; i++)
         place(t, parts[i]);
+    if (r == VXT_OK) r = vxt__part_lit_place(t, parts, n, diag);
     if (r == VXT_OK) r = vxt__build_levels(t, A->opt.levels, diag);
     if (r == VXT_OK) r = vxt__bake_meta(t, &A->opt, A->exact, diag);
     vxt_result m = VXT_OK; /* what the caller set on the parts after baking them, in order */

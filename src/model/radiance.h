@@ -35,6 +35,9 @@ vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
 /* The radiance tables of t's light volume (bake.c). */
 vxt_result vxt__bake_radiance(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
                               vxt_diag *diag);
+/* The same for cells [begin, end) alone (a part's; bake/bake.c). */
+vxt_result vxt__bake_radiance_cells(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
+                                    uint64_t begin, uint64_t end, vxt_diag *diag);
 /* The code a value is stored as, and the value it decodes to (what a bake
  * keeps in memory, so that a file reads back bit for bit). */
 static inline uint16_t vxt__radiance_code(float v, uint32_t levels) {

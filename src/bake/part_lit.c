@@ -1,0 +1,207 @@
+/* A part's light volume and radiance tables (format-spec 12, version 3):
+ * every part bakes the whole light volume (small, and the same bytes in each),
+ * and its own lines' radiance; the merge checks the light volumes agree and
+ * places the radiance as it places the values. */
+#include "bytes.h"
+#include "light.h"
+#include "part.h"
+#include "radiance.h"
+
+#include <math.h>
+#include <zlib.h>
+
+void vxt__part_put_lit(uint8_t *p, const vxt_part *P) {
+    const vxt_bake_options *o = &P->opt;
+    memset(p, 0, VXT__PART_LIT_BYTES);
+    vxt__wr32(p, (uint32_t)o->light_cells);
+    vxt__wr32(p + 4, (uint32_t)(o->radiance != 0));
+    vxt__wr32(p + 8, (uint32_t)o->radiance_steps);
+    for (int i = 0; i < 3; i++) {
+        vxt__wrf64(p + 16 + 8 * i, o->light_dir[i]);
+        vxt__wrf64(p + 40 + 8 * i, o->light_color[i]);
+        vxt__wrf64(p + 64 + 8 * i, o->albedo[i]);
+    }
+    vxt__wrf64(p + 88, o->phase_g);
+}
+
+static void get_lit(const uint8_t *p, vxt_bake_options *o) {
+    o->light_cells = (int)vxt__rd32(p);
+    o->radiance = (int)vxt__rd32(p + 4);
+    o->radiance_steps = (int)vxt__rd32(p + 8);
+    for (int i = 0; i < 3; i++) {
+        o->light_dir[i] = vxt__rdf64(p + 16 + 8 * i);
+        o->light_color[i] = vxt__rdf64(p + 40 + 8 * i);
+        o->albedo[i] = vxt__rdf64(p + 64 + 8 * i);
+    }
+    o->phase_g = vxt__rdf64(p + 88);
+}
+
+/* The runs of the part's cells in each face's tables, in the values' order:
+ * copy between the part's arrays and the tables (to_tables) either way. */
+static void runs(const vxt_texture *t, const vxt_part *P, float *const tab[VXT_FACES], float *vals,
+                 int to_tables) {
+    uint64_t face_start = 0, done = 0;
+    for (int f = 0; f < VXT_FACES; f++) {
+        uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1], per = t->lv[0].per_cell[f];
+        uint64_t b = P->cell_begin > face_start ? P->cell_begin : face_start;
+        uint64_t e = P->cell_end < face_start + n ? P->cell_end : face_start + n;
+        if (b < e) {
+            size_t at = (size_t)((b - face_start) * per), m = (size_t)((e - b) * per);
+            if (to_tables)
+                memcpy(tab[f] + at, vals + done, m * sizeof(float));
+            else
+                memcpy(vals + done, tab[f] + at, m * sizeof(float));
+            done += m;
+        }
+        face_start += n;
+    }
+}
+
+vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, vxt_part *P,
+                              vxt_diag *diag) {
+    VXT__FAIL_IF(P->profiles, diag, VXT_ERR_INVALID_ARG,
+                 "a part carries depth profiles or a light volume, not both (bake it whole)");
+    VXT__FORWARD(vxt__bake_light(src, t, opt, diag));
+    vxt__buf b = {NULL, 0, 0, P->ap, 0};
+    vxt__light_put(t->light, &b);
+    VXT__FAIL_IF(b.failed, diag, VXT_ERR_NOMEM, "out of memory for the light volume");
+    P->light_bytes = b.p;
+    P->light_len = b.len;
+    if (!opt->radiance) return VXT_OK;
+    VXT__FORWARD(vxt__bake_radiance_cells(src, t, opt, P->cell_begin, P->cell_end, diag));
+    for (int w = 0; w < 2; w++) {
+        P->rad[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
+        VXT__FAIL_IF(!P->rad[w], diag, VXT_ERR_NOMEM, "out of memory for %llu radiance values",
+                     (unsigned long long)P->value_count);
+        runs(t, P, t->rad->v[w], P->rad[w], 0);
+    }
+    return VXT_OK;
+}
+
+/* The section after the values: the lit options, the light volume and its
+ * CRC, then (radiance) both ends' S as f32, zlib'd, and their CRC. */
+vxt_result vxt__part_lit_bytes(const vxt_part *P, vxt__buf *b) {
+    size_t at = b->len;
+    uint8_t *h = vxt__buf_grow(b, VXT__PART_LIT_BYTES + 8);
+    if (!h) return VXT_ERR_NOMEM;
+    vxt__part_put_lit(h, P);
+    vxt__wr64(h + VXT__PART_LIT_BYTES, P->light_len);
+    if (vxt__buf_put(b, P->light_bytes, P->light_len) != 0 || !vxt__buf_grow(b, 4)) return VXT_ERR_NOMEM;
+    vxt__wr32(b->p + b->len - 4, (uint32_t)crc32(0, b->p + at, (uInt)(b->len - 4 - at)));
+    if (!P->opt.radiance) return VXT_OK;
+    size_t raw_n = (size_t)P->value_count * 8;
+    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
+    if (!raw) return VXT_ERR_NOMEM;
+    for (int w = 0; w < 2; w++)
+        for (uint64_t i = 0; i < P->value_count; i++) {
+            uint32_t u;
+            memcpy(&u, &P->rad[w][i], 4);
+            vxt__wr32(raw + 4 * (w * P->value_count + i), u);
+        }
+    uLongf zn = compressBound((uLong)raw_n);
+    size_t zat = b->len;
+    uint8_t *z = vxt__buf_grow(b, 8 + (size_t)zn + 4);
+    vxt_result r = z && compress2(z + 8, &zn, raw, (uLong)raw_n, 6) == Z_OK ? VXT_OK : VXT_ERR_NOMEM;
+    vxt__free(P->ap, raw);
+    if (r != VXT_OK) return r;
+    b->len = zat + 8 + (size_t)zn + 4;
+    vxt__wr64(b->p + zat, (uint64_t)zn);
+    vxt__wr32(b->p + zat + 8 + zn, (uint32_t)crc32(0, b->p + zat + 8, (uInt)zn));
+    return VXT_OK;
+}
+
+/* Both ends' S from the zlib stream at p (n bytes to the end of the file). */
+static vxt_result read_radiance(const uint8_t *p, size_t n, vxt_part *P, const char *path, vxt_diag *diag) {
+    VXT__FAIL_IF(n < 12, diag, VXT_ERR_TRUNCATED, "%s: radiance: %zu bytes, expected at least 12", path, n);
+    uint64_t zn = vxt__rd64(p);
+    VXT__FAIL_IF(zn != n - 12, diag, zn > n - 12 ? VXT_ERR_TRUNCATED : VXT_ERR_CORRUPT,
+                 "%s: radiance: %llu compressed bytes declared, %zu in the file", path,
+                 (unsigned long long)zn, n - 12);
+    uint32_t crc = (uint32_t)crc32(0, p + 8, (uInt)zn), stored = vxt__rd32(p + 8 + zn);
+    VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: radiance CRC-32 %08x, stored %08x", path,
+                 crc, stored);
+    VXT__FAIL_IF(P->value_count / 129 > zn + 64, diag, VXT_ERR_CORRUPT,
+                 "%s: %llu radiance values a line end cannot come from %llu compressed bytes", path,
+                 (unsigned long long)P->value_count, (unsigned long long)zn);
+    uLongf raw_n = (uLongf)(P->value_count * 8), got = raw_n;
+    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
+    for (int w = 0; w < 2; w++)
+        P->rad[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
+    VXT__FAIL_IF(!raw || !P->rad[0] || !P->rad[1], diag, VXT_ERR_NOMEM, "out of memory");
+    vxt_result r = uncompress(raw, &got, p + 8, (uLong)zn) == Z_OK && got == raw_n ? VXT_OK : VXT_ERR_INFLATE;
+    for (uint64_t i = 0; i < 2 * P->value_count && r == VXT_OK; i++) {
+        uint32_t u = vxt__rd32(raw + 4 * i);
+        float v;
+        memcpy(&v, &u, 4);
+        P->rad[i / P->value_count][i % P->value_count] = v;
+        if (!(v >= 0) || !(v <= 1)) r = VXT_ERR_CORRUPT; /* S is a fraction of the light */
+    }
+    vxt__free(P->ap, raw);
+    VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: radiance: %s", path,
+                 r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
+                                      : "a value outside 0 .. 1");
+    return VXT_OK;
+}
+
+vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const char *path, vxt_diag *diag) {
+    VXT__FAIL_IF(n < VXT__PART_LIT_BYTES + 12, diag, VXT_ERR_TRUNCATED,
+                 "%s: light section: %zu bytes, expected at least %u", path, n, VXT__PART_LIT_BYTES + 12);
+    get_lit(p, &P->opt);
+    const vxt_bake_options *o = &P->opt;
+    double dl = sqrt(o->light_dir[0] * o->light_dir[0] + o->light_dir[1] * o->light_dir[1] +
+                     o->light_dir[2] * o->light_dir[2]);
+    VXT__FAIL_IF(
+        o->light_cells < 1 || o->light_cells > 1023 || (unsigned)o->radiance > 1 || !(dl > 0) ||
+            !isfinite(dl) || vxt__rd32(p + 12) != 0,
+        diag, VXT_ERR_CORRUPT,
+        "%s: light section: light_cells %d (1 .. 1023), radiance %d (0, 1), direction of length %g (> 0)",
+        path, o->light_cells, o->radiance, dl);
+    if (o->radiance) VXT__FORWARD(vxt__radiance_check(o, diag));
+    uint64_t len = vxt__rd64(p + VXT__PART_LIT_BYTES);
+    size_t hb = VXT__PART_LIT_BYTES + 8;
+    VXT__FAIL_IF(len > n - hb - 4, diag, VXT_ERR_TRUNCATED, "%s: light volume: %llu bytes declared, %zu left",
+                 path, (unsigned long long)len, n - hb - 4);
+    uint32_t crc = (uint32_t)crc32(0, p, (uInt)(hb + len)), stored = vxt__rd32(p + hb + len);
+    VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: light section CRC-32 %08x, stored %08x",
+                 path, crc, stored);
+    vxt__light *L = NULL; /* parsed only to check it: the merge parses the first part's again */
+    VXT__FORWARD(vxt__light_parse(p + hb, len, P->box_min, P->box_max, (uint64_t)1 << 32, P->ap, &L, diag));
+    vxt__light_free(L, P->ap);
+    P->light_bytes = vxt__malloc(P->ap, len ? (size_t)len : 1);
+    VXT__FAIL_IF(!P->light_bytes, diag, VXT_ERR_NOMEM, "out of memory");
+    memcpy(P->light_bytes, p + hb, (size_t)len);
+    P->light_len = (size_t)len;
+    size_t at = hb + (size_t)len + 4;
+    if (o->radiance) return read_radiance(p + at, n - at, P, path, diag);
+    VXT__FAIL_IF(at != n, diag, VXT_ERR_CORRUPT, "%s: %zu bytes past the light volume", path, n - at);
+    return VXT_OK;
+}
+
+const char *vxt__part_lit_differs(const vxt_part *a, const vxt_part *b) {
+    uint8_t x[VXT__PART_LIT_BYTES], y[VXT__PART_LIT_BYTES];
+    vxt__part_put_lit(x, a);
+    vxt__part_put_lit(y, b);
+    if (memcmp(x, y, sizeof x)) return "the light and radiance options";
+    if (a->light_len != b->light_len ||
+        (a->light_len && memcmp(a->light_bytes, b->light_bytes, a->light_len)))
+        return "the light volume";
+    return NULL;
+}
+
+vxt_result vxt__part_lit_place(vxt_texture *t, const vxt_part *const *parts, size_t n, vxt_diag *diag) {
+    const vxt_part *A = parts[0];
+    if (A->opt.light_cells <= 0) return VXT_OK;
+    vxt__light *L = NULL;
+    VXT__FORWARD(
+        vxt__light_parse(A->light_bytes, A->light_len, t->lo, t->hi, (uint64_t)1 << 32, t->ap, &L, diag));
+    vxt__light_free(t->light, t->ap);
+    t->light = L;
+    t->format_minor = vxt__format_minor(t);
+    if (!A->opt.radiance) return VXT_OK;
+    VXT__FORWARD(vxt__radiance_alloc(t, &A->opt, diag));
+    t->format_minor = vxt__format_minor(t);
+    for (size_t i = 0; i < n; i++)
+        for (int w = 0; w < 2; w++)
+            runs(t, parts[i], t->rad->v[w], parts[i]->rad[w], 1);
+    return VXT_OK;
+}
