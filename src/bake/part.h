@@ -29,6 +29,12 @@ struct vxt_part {
     float *rad[2];
 };
 
+/* Copy between a part's per-value array (elem bytes a value, in the values'
+ * order) and level-0 tables laid out as t's (to_tables: into the tables):
+ * within a face the part's cells are one run (part_merge.c). */
+void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT_FACES], void *vals,
+                    size_t elem, int to_tables);
+
 /* ---- a part's light volume and radiance (part_lit.c; format-spec 12, version 3) ---- */
 #define VXT__PART_LIT_BYTES 96u /* the light and radiance options a part records */
 void vxt__part_put_lit(uint8_t *p, const vxt_part *P);

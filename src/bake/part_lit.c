@@ -36,27 +36,6 @@ static void get_lit(const uint8_t *p, vxt_bake_options *o) {
     o->phase_g = vxt__rdf64(p + 88);
 }
 
-/* The runs of the part's cells in each face's tables, in the values' order:
- * copy between the part's arrays and the tables (to_tables) either way. */
-static void runs(const vxt_texture *t, const vxt_part *P, float *const tab[VXT_FACES], float *vals,
-                 int to_tables) {
-    uint64_t face_start = 0, done = 0;
-    for (int f = 0; f < VXT_FACES; f++) {
-        uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1], per = t->lv[0].per_cell[f];
-        uint64_t b = P->cell_begin > face_start ? P->cell_begin : face_start;
-        uint64_t e = P->cell_end < face_start + n ? P->cell_end : face_start + n;
-        if (b < e) {
-            size_t at = (size_t)((b - face_start) * per), m = (size_t)((e - b) * per);
-            if (to_tables)
-                memcpy(tab[f] + at, vals + done, m * sizeof(float));
-            else
-                memcpy(vals + done, tab[f] + at, m * sizeof(float));
-            done += m;
-        }
-        face_start += n;
-    }
-}
-
 vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, vxt_part *P,
                               vxt_diag *diag) {
     VXT__FAIL_IF(P->profiles, diag, VXT_ERR_INVALID_ARG,
@@ -73,7 +52,7 @@ vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_b
         P->rad[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
         VXT__FAIL_IF(!P->rad[w], diag, VXT_ERR_NOMEM, "out of memory for %llu radiance values",
                      (unsigned long long)P->value_count);
-        runs(t, P, t->rad->v[w], P->rad[w], 0);
+        vxt__part_runs(t, P, (void *const *)t->rad->v[w], P->rad[w], sizeof(float), 0);
     }
     return VXT_OK;
 }
@@ -202,6 +181,6 @@ vxt_result vxt__part_lit_place(vxt_texture *t, const vxt_part *const *parts, siz
     t->format_minor = vxt__format_minor(t);
     for (size_t i = 0; i < n; i++)
         for (int w = 0; w < 2; w++)
-            runs(t, parts[i], t->rad->v[w], parts[i]->rad[w], 1);
+            vxt__part_runs(t, parts[i], (void *const *)t->rad->v[w], parts[i]->rad[w], sizeof(float), 1);
     return VXT_OK;
 }
