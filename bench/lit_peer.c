@@ -174,7 +174,7 @@ static void file_row(const vxt_texture *t, const char *name, const rays *R, cons
     }
     out->family = 2;
     out->step = 0;
-    snprintf(out->what, sizeof out->what, "%s, vxt_trace with a hit", name);
+    snprintf(out->what, sizeof out->what, "%.120s, vxt_trace with a hit", name);
     lerrors(R->n, got, ref, &out->p99, &out->max);
     out->ns = 1e9 * best / (double)R->n;
 }
@@ -220,120 +220,90 @@ static void print_ratio(const row *rows, int nr, const row *v, int family, const
            c / v->ns);
 }
 
-int main(int argc, char **argv) {
-    const char *vol = NULL, *grid = NULL, *file = NULL;
-    double scale = 1, light[3] = {0.3, 0.9, 0.3}, max_error = 0;
-    int voxels = 128, cells = 16;
-    size_t n = 40000;
+typedef struct args {
+    const char *vol, *grid, *file;
+    double scale, light[3], max_error;
+    int voxels, cells;
+    size_t n;
+} args;
+
+static int parse(int argc, char **argv, args *a) {
+    *a = (args){.scale = 1, .light = {0.3, 0.9, 0.3}, .voxels = 128, .cells = 16, .n = 40000};
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--scale") && i + 1 < argc)
-            scale = atof(argv[++i]);
+            a->scale = atof(argv[++i]);
         else if (!strcmp(argv[i], "--rays") && i + 1 < argc)
-            n = (size_t)atol(argv[++i]);
+            a->n = (size_t)atol(argv[++i]);
         else if (!strcmp(argv[i], "--grid") && i + 1 < argc)
-            grid = argv[++i];
+            a->grid = argv[++i];
         else if (!strcmp(argv[i], "--voxels") && i + 1 < argc)
-            voxels = atoi(argv[++i]);
+            a->voxels = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--cells") && i + 1 < argc)
-            cells = atoi(argv[++i]);
+            a->cells = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--max-error") && i + 1 < argc)
-            max_error = atof(argv[++i]);
+            a->max_error = atof(argv[++i]);
         else if (!strcmp(argv[i], "--light") && i + 3 < argc)
             for (int k = 0; k < 3; k++)
-                light[k] = atof(argv[++i]);
-        else if (!vol)
-            vol = argv[i];
+                a->light[k] = atof(argv[++i]);
+        else if (!a->vol)
+            a->vol = argv[i];
         else
-            file = argv[i];
+            a->file = argv[i];
     }
-    if (!vol || !(scale > 0) || n < 10 * CAMERAS || voxels < 2 || cells < 1) {
-        fprintf(stderr,
-                "usage: vxt_lit_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--grid NAME] [--voxels N] "
-                "[--rays N] [--light X Y Z] [--cells N] [--max-error E] [FILE.vxt]\n");
-        return 2;
-    }
-    vxt_volume *v = peer_load(vol, scale, grid, voxels);
-    march_dense g;
+    if (a->vol && a->scale > 0 && a->n >= 10 * CAMERAS && a->voxels >= 2 && a->cells >= 1) return 1;
+    fprintf(stderr, "usage: vxt_lit_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--grid NAME] [--voxels N] "
+                    "[--rays N] [--light X Y Z] [--cells N] [--max-error E] [FILE.vxt]\n");
+    return 0;
+}
+
+/* The lit table: the file given, or baked from the marches' own voxels (its
+ * name then into `name`, the bake's seconds into *secs); NULL with the message
+ * printed. */
+static vxt_texture *lit_table(const args *a, const vxt_volume *v, char *name, size_t nn, double *secs) {
     vxt_texture *t = NULL;
     vxt_diag dg;
-    if (!v || !peer_dense_of(v, &g)) return 1;
-    char baked[96];
-    double t_bake = 0;
-    if (file && vxt_open_file(file, NULL, &t, &dg) != VXT_OK) {
+    *secs = 0;
+    if (a->file) {
+        snprintf(name, nn, "%s", a->file);
+        if (vxt_open_file(a->file, NULL, &t, &dg) == VXT_OK) return t;
         fprintf(stderr, "%s\n", dg.message);
-        return 1;
+        return NULL;
     }
-    if (!file) { /* from the marches' own voxels */
-        vxt_source src;
-        vxt_source_from_volume(v, &src);
-        vxt_bake_options o;
-        vxt_bake_options_init(&o);
-        o.cells = cells;
-        o.max_error = max_error;
-        o.light_cells = 64;
-        o.radiance = 1;
-        memcpy(o.light_dir, light, sizeof light);
-        double tb = tool_now_s();
-        if (vxt_bake(&src, &o, &t, &dg) != VXT_OK) {
-            fprintf(stderr, "bake: %s\n", dg.message);
-            return 1;
-        }
-        t_bake = tool_now_s() - tb;
-        snprintf(baked, sizeof baked, "baked here at %d cells%s", cells, max_error > 0 ? ", coded" : "");
-        file = baked;
+    vxt_source src;
+    vxt_source_from_volume(v, &src);
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.cells = a->cells;
+    o.max_error = a->max_error;
+    o.light_cells = 64;
+    o.radiance = 1;
+    memcpy(o.light_dir, a->light, sizeof o.light_dir);
+    double tb = tool_now_s();
+    if (vxt_bake(&src, &o, &t, &dg) != VXT_OK) {
+        fprintf(stderr, "bake: %s\n", dg.message);
+        return NULL;
     }
-    vxt_info in = {.struct_size = sizeof in};
-    vxt_texture_info(t, &in);
-    if (!in.radiance) {
-        fprintf(stderr, "%s: no radiance tables (bake it with --light and --radiance)\n", file);
-        return 1;
-    }
-    vxt_lighting L;
-    vxt_lighting_init(&L);
-    memcpy(L.dir, in.light_dir, sizeof L.dir);
-    memcpy(L.color, in.light_color, sizeof L.color);
-    memcpy(L.albedo, in.albedo, sizeof L.albedo);
-    L.phase_g = in.phase_g;
-    double lo[3], hi[3];
-    vxt_volume_bounds(v, lo, hi);
-    rays R = {"camera rays (8 pinhole cameras 2 box diagonals out, scanline order, misses included)", n,
-              malloc(3 * n * sizeof(double)), malloc(3 * n * sizeof(double)), NULL};
-    peer_camera_rays(lo, hi, &R);
-    double *ref = malloc(R.n * sizeof *ref), *got = malloc(R.n * sizeof *got), *sc = malloc(R.n * sizeof *sc);
-    double t0 = tool_now_s();
-    float *lv = light_volume(v, &g, in.light_dir);
-    double t_light = tool_now_s() - t0;
-    t0 = tool_now_s();
-    reference(v, &L, &R, ref);
-    double t_ref = tool_now_s() - t0;
-    for (size_t i = 0; i < R.n; i++) {
-        const double *d = R.d + 3 * i;
-        sc[i] = in.light_color[0] * in.albedo[0] *
-                vxt_phase_hg(in.phase_g,
-                             in.light_dir[0] * d[0] + in.light_dir[1] * d[1] + in.light_dir[2] * d[2]);
-    }
-    lit_setup S = {&g, lv, in.light_dir, sc};
-    void *mem = NULL;
-    size_t bytes = 0;
-    if (vxt_write_memory(t, &mem, &bytes, NULL) == VXT_OK) free(mem);
-    printf(
-        "%s, scale %g: %u x %u x %u voxels (dense float32 %zu bytes, its light volume as many); the table: "
-        "%s, "
-        "%zu bytes; light (%.3f, %.3f, %.3f); the march's light volume %.1f s, the table's bake %.1f s, the "
-        "reference %.1f s to compute (2 threads)\n\n",
-        vol, scale, g.n[0], g.n[1], g.n[2], march_dense_bytes(&g), file, bytes, in.light_dir[0],
-        in.light_dir[1], in.light_dir[2], t_light, t_bake, t_ref);
+    *secs = tool_now_s() - tb;
+    snprintf(name, nn, "baked here at %d cells%s", a->cells, a->max_error > 0 ? ", coded" : "");
+    return t;
+}
+
+/* The rows (the two marches at every step, the table) and the ratios. */
+static void report(const lit_setup *S, const vxt_texture *t, const char *name, const rays *R,
+                   const double *ref) {
     static const double steps[] = {0.25, 0.5, 1, 2, 4, 8, 16};
     row rows[MAX_ROWS];
     int nr = 0;
+    double *got = malloc(R->n * sizeof *got);
     for (size_t s = 0; s < sizeof steps / sizeof *steps; s++)
-        march_row(&S, 0, steps[s], &R, R.n, ref, got, &rows[nr++]);
+        march_row(S, 0, steps[s], R, R->n, ref, got, &rows[nr++]);
     for (size_t s = 2; s < sizeof steps / sizeof *steps; s++) /* a tenth of the rays: it costs steps^2 */
-        march_row(&S, 1, steps[s], &R, R.n / 10, ref, got, &rows[nr++]);
-    const char *base = strrchr(file, '/');
-    file_row(t, base ? base + 1 : file, &R, ref, got, &rows[nr++]);
+        march_row(S, 1, steps[s], R, R->n / 10, ref, got, &rows[nr++]);
+    const char *base = strrchr(name, '/');
+    file_row(t, base ? base + 1 : name, R, ref, got, &rows[nr++]);
+    free(got);
     printf("%s: %zu rays, |dL| (light colour units) against the exact reference, one thread, best of 3\n\n",
-           R.name, R.n);
+           R->name, R->n);
     printf("| answer | p99 \\|dL\\| | max \\|dL\\| | ns/ray |\n|---|---|---|---|\n");
     for (int i = 0; i < nr; i++)
         printf("| %s | %.4f | %.3f | %.0f |\n", rows[i].what, rows[i].p99, rows[i].max, rows[i].ns);
@@ -345,7 +315,65 @@ int main(int argc, char **argv) {
     print_ratio(rows, nr, &rows[nr - 1], 0, "lit march with a light volume");
     print_ratio(rows, nr, &rows[nr - 1], 1, "lit march with shadow-ray marches");
     printf("\n");
-    free(ref), free(got), free(sc), free(lv), free(R.o), free(R.d);
+}
+
+/* Colour x albedo x phase of each ray's direction. */
+static double *ray_scales(const vxt_info *in, const rays *R) {
+    double *sc = malloc(R->n * sizeof *sc);
+    for (size_t i = 0; sc && i < R->n; i++) {
+        const double *d = R->d + 3 * i, *l = in->light_dir;
+        sc[i] = in->light_color[0] * in->albedo[0] *
+                vxt_phase_hg(in->phase_g, l[0] * d[0] + l[1] * d[1] + l[2] * d[2]);
+    }
+    return sc;
+}
+
+int main(int argc, char **argv) {
+    args a;
+    if (!parse(argc, argv, &a)) return 2;
+    vxt_volume *v = peer_load(a.vol, a.scale, a.grid, a.voxels);
+    march_dense g;
+    if (!v || !peer_dense_of(v, &g)) return 1;
+    char name[160];
+    double t_bake;
+    vxt_texture *t = lit_table(&a, v, name, sizeof name, &t_bake);
+    if (!t) return 1;
+    vxt_info in = {.struct_size = sizeof in};
+    vxt_texture_info(t, &in);
+    if (!in.radiance) {
+        fprintf(stderr, "%s: no radiance tables (bake it with --light and --radiance)\n", name);
+        return 1;
+    }
+    vxt_lighting L;
+    vxt_lighting_init(&L);
+    memcpy(L.dir, in.light_dir, sizeof L.dir);
+    memcpy(L.color, in.light_color, sizeof L.color);
+    memcpy(L.albedo, in.albedo, sizeof L.albedo);
+    L.phase_g = in.phase_g;
+    double lo[3], hi[3];
+    vxt_volume_bounds(v, lo, hi);
+    rays R = {"camera rays (8 pinhole cameras 2 box diagonals out, scanline order, misses included)", a.n,
+              malloc(3 * a.n * sizeof(double)), malloc(3 * a.n * sizeof(double)), NULL};
+    peer_camera_rays(lo, hi, &R);
+    double *ref = malloc(R.n * sizeof *ref), t0 = tool_now_s();
+    float *lv = light_volume(v, &g, in.light_dir);
+    double t_light = tool_now_s() - t0;
+    t0 = tool_now_s();
+    reference(v, &L, &R, ref);
+    double t_ref = tool_now_s() - t0;
+    lit_setup S = {&g, lv, in.light_dir, ray_scales(&in, &R)};
+    void *mem = NULL;
+    size_t bytes = 0;
+    if (vxt_write_memory(t, &mem, &bytes, NULL) == VXT_OK) free(mem);
+    printf(
+        "%s, scale %g: %u x %u x %u voxels (dense float32 %zu bytes, its light volume as many); the table: "
+        "%s, "
+        "%zu bytes; light (%.3f, %.3f, %.3f); the march's light volume %.1f s, the table's bake %.1f s, the "
+        "reference %.1f s to compute (2 threads)\n\n",
+        a.vol, a.scale, g.n[0], g.n[1], g.n[2], march_dense_bytes(&g), name, bytes, in.light_dir[0],
+        in.light_dir[1], in.light_dir[2], t_light, t_bake, t_ref);
+    report(&S, t, name, &R, ref);
+    free(ref), free((double *)S.scale), free(lv), free(R.o), free(R.d);
     vxt_texture_free(t);
     march_dense_free(&g);
     vxt_volume_free(v);
