@@ -299,6 +299,27 @@ static size_t cut_read(void *user, uint64_t off, void *dst, size_t n) {
     return m;
 }
 
+/* A lazy file's chunks checked one by one (fetched, maybe evicted), its
+ * segments through lazily fetched profiles, and what it has read. */
+static void lazy_chunks(const vxt_texture *z, const vxt_info *in, const uint8_t *data, size_t size) {
+    size_t nc = vxt_texture_chunk_count(z);
+    for (size_t i = 0; i < nc && i < 16; i++) {
+        vxt_diag dc;
+        vxt_result rc = vxt_texture_check_chunk(z, i, &dc);
+        if (rc != VXT_OK && (dc.code != rc || !dc.message[0])) abort();
+    }
+    for (int i = 0; i < 8 && 12 * (size_t)(i + 1) <= size; i++) {
+        double a3[3], b3[3];
+        inside_from(data + 12 * i, in, a3);
+        inside_from(data + 12 * i + 6, in, b3);
+        vxt_hit h = {.struct_size = sizeof h};
+        double y = vxt_trace_segment(z, a3, b3, &h);
+        if (!(y >= 0) || !isfinite(y)) abort();
+    }
+    vxt_io_stats io = {.struct_size = sizeof io};
+    if (vxt_texture_io_stats(z, &io) != VXT_OK) abort(); /* re-fetches count again: no bound by size */
+}
+
 /* Opened lazily (with mode bit 8 a one-chunk cache, so chunks are evicted and fetched again), the
  * file answers as when read whole, bit for bit; from a callback whose reads
  * fail part-way, every answer is still finite and >= 0. */
@@ -340,24 +361,7 @@ static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_ope
 #endif
     vxt_texture *z = NULL;
     if (vxt_open_memory(data, size, &lo, &z, NULL) != VXT_OK) return; /* lazy reads refuse some files */
-    /* a lazy file's chunks checked one by one (fetched, maybe evicted), its segments through
-     * lazily fetched profiles, and what it has read */
-    size_t nc = vxt_texture_chunk_count(z);
-    for (size_t i = 0; i < nc && i < 16; i++) {
-        vxt_diag dc;
-        vxt_result rc = vxt_texture_check_chunk(z, i, &dc);
-        if (rc != VXT_OK && (dc.code != rc || !dc.message[0])) abort();
-    }
-    for (int i = 0; i < 8 && 12 * (size_t)(i + 1) <= size; i++) {
-        double a3[3], b3[3];
-        inside_from(data + 12 * i, in, a3);
-        inside_from(data + 12 * i + 6, in, b3);
-        vxt_hit h = {.struct_size = sizeof h};
-        double y = vxt_trace_segment(z, a3, b3, &h);
-        if (!(y >= 0) || !isfinite(y)) abort();
-    }
-    vxt_io_stats io = {.struct_size = sizeof io};
-    if (vxt_texture_io_stats(z, &io) != VXT_OK) abort(); /* re-fetches count again: no bound by size */
+    lazy_chunks(z, in, data, size);
     for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {
         double o3[3], d3[3];
         ray_from(data + 12 * i, in, o3, d3);
