@@ -143,8 +143,11 @@ vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const cha
     uint32_t crc = (uint32_t)crc32(0, p, (uInt)(hb + len)), stored = vxt__rd32(p + hb + len);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: light section CRC-32 %08x, stored %08x",
                  path, crc, stored);
-    vxt__light *L = NULL; /* parsed only to check it: the merge parses the first part's again */
-    VXT__FORWARD(vxt__light_parse(p + hb, len, P->box_min, P->box_max, (uint64_t)1 << 32, P->ap, &L, diag));
+    /* parsed only to check it (the merge parses the first part's again), within what its
+     * bytes can inflate to (zlib's 1032:1): a small file never asks for a large grid */
+    vxt__light *L = NULL;
+    uint64_t most = 1032 * len + 65536;
+    VXT__FORWARD(vxt__light_parse(p + hb, len, P->box_min, P->box_max, most, P->ap, &L, diag));
     vxt__light_free(L, P->ap);
     P->light_bytes = vxt__malloc(P->ap, len ? (size_t)len : 1);
     VXT__FAIL_IF(!P->light_bytes, diag, VXT_ERR_NOMEM, "out of memory");
