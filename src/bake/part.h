@@ -31,7 +31,7 @@ struct vxt_part {
 
 /* Copy between a part's per-value array (elem bytes a value, in the values'
  * order) and level-0 tables laid out as t's (to_tables: into the tables):
- * within a face the part's cells are one run (part_merge.c). */
+ * within a face the part's cells are one run (part_cells.c). */
 void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT_FACES], void *vals,
                     size_t elem, int to_tables);
 

@@ -28,24 +28,6 @@ static const char *differs(const vxt_part *a, const vxt_part *b) {
     return NULL;
 }
 
-void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT_FACES], void *vals,
-                    size_t elem, int to_tables) {
-    uint64_t face_start = 0, done = 0; /* values (and lines) copied */
-    for (int f = 0; f < VXT_FACES; f++) {
-        uint64_t n = (uint64_t)t->faces[f].grid[0] * t->faces[f].grid[1], per = t->lv[0].per_cell[f];
-        uint64_t b = P->cell_begin > face_start ? P->cell_begin : face_start;
-        uint64_t e = P->cell_end < face_start + n ? P->cell_end : face_start + n;
-        if (b < e) {
-            char *in_tab = (char *)tab[f] + (size_t)((b - face_start) * per) * elem,
-                 *in_vals = (char *)vals + done * elem;
-            size_t m = (size_t)((e - b) * per) * elem;
-            memcpy(to_tables ? in_tab : in_vals, to_tables ? in_vals : in_tab, m);
-            done += (e - b) * per;
-        }
-        face_start += n;
-    }
-}
-
 /* Each part's cells into the level-0 tables (and profiles). */
 static void place(vxt_texture *t, const vxt_part *P) {
     vxt__part_runs(t, P, (void *const *)t->lv[0].tab, P->values, sizeof(float), 1);
