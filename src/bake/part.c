@@ -294,24 +294,8 @@ static vxt_result header_bytes(const vxt_part *P, vxt__buf *b) {
 /* The values as little-endian float32, zlib-compressed, after their length
  * and before their CRC-32. */
 static vxt_result payload_bytes(const vxt_part *P, vxt__buf *b) {
-    size_t raw_n = (size_t)P->value_count * 4;
-    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
-    if (!raw) return VXT_ERR_NOMEM;
-    for (size_t i = 0; i < P->value_count; i++) {
-        uint32_t u;
-        memcpy(&u, &P->values[i], 4);
-        vxt__wr32(raw + 4 * i, u);
-    }
-    uLongf zn = compressBound((uLong)raw_n);
-    size_t at = b->len;
-    uint8_t *z = vxt__buf_grow(b, 8 + (size_t)zn + 4);
-    vxt_result r = z && compress2(z + 8, &zn, raw, (uLong)raw_n, 6) == Z_OK ? VXT_OK : VXT_ERR_NOMEM;
-    vxt__free(P->ap, raw);
-    if (r != VXT_OK) return r;
-    b->len = at + 8 + (size_t)zn + 4;
-    vxt__wr64(b->p + at, (uint64_t)zn);
-    vxt__wr32(b->p + at + 8 + zn, (uint32_t)crc32(0, b->p + at + 8, (uInt)zn));
-    return VXT_OK;
+    const float *one[1] = {P->values};
+    return vxt__part_put_floats(P, one, 1, b);
 }
 
 static vxt_result write_buf(void *user, vxt_write_fn write, void *sink, vxt_diag *diag) {

@@ -35,6 +35,10 @@ struct vxt_part {
 void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT_FACES], void *vals,
                     size_t elem, int to_tables);
 
+/* `count` arrays of the part's value count, one after another, as f32 in a
+ * zlib stream after its u64 length and before its CRC-32, appended to b. */
+vxt_result vxt__part_put_floats(const vxt_part *P, const float *const *arrays, int count, vxt__buf *b);
+
 /* ---- a part's light volume and radiance (part_lit.c; format-spec 12, version 3) ---- */
 #define VXT__PART_LIT_BYTES 96u /* the light and radiance options a part records */
 void vxt__part_put_lit(uint8_t *p, const vxt_part *P);

@@ -1,9 +1,12 @@
-/* A part's cells in the level-0 tables: within a face they are one run of
- * values (part.h); the merge places values, profiles and radiance through it,
- * a lit part gathers its radiance through it. */
+/* A part's per-value arrays: its cells as runs of the level-0 tables (the
+ * merge places values, profiles and radiance through it, a lit part gathers
+ * its radiance), and as the file's zlib'd f32 payloads. */
 #include "part.h"
 
+#include "bytes.h"
+
 #include <string.h>
+#include <zlib.h>
 
 void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT_FACES], void *vals,
                     size_t elem, int to_tables) {
@@ -21,4 +24,26 @@ void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT
         }
         face_start += n;
     }
+}
+
+vxt_result vxt__part_put_floats(const vxt_part *P, const float *const *arrays, int count, vxt__buf *b) {
+    size_t raw_n = (size_t)P->value_count * 4 * (size_t)count;
+    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
+    if (!raw) return VXT_ERR_NOMEM;
+    for (int w = 0; w < count; w++)
+        for (uint64_t i = 0; i < P->value_count; i++) {
+            uint32_t u;
+            memcpy(&u, &arrays[w][i], 4);
+            vxt__wr32(raw + 4 * (w * P->value_count + i), u);
+        }
+    uLongf zn = compressBound((uLong)raw_n);
+    size_t at = b->len;
+    uint8_t *z = vxt__buf_grow(b, 8 + (size_t)zn + 4);
+    vxt_result r = z && compress2(z + 8, &zn, raw, (uLong)raw_n, 6) == Z_OK ? VXT_OK : VXT_ERR_NOMEM;
+    vxt__free(P->ap, raw);
+    if (r != VXT_OK) return r;
+    b->len = at + 8 + (size_t)zn + 4;
+    vxt__wr64(b->p + at, (uint64_t)zn);
+    vxt__wr32(b->p + at + 8 + zn, (uint32_t)crc32(0, b->p + at + 8, (uInt)zn));
+    return VXT_OK;
 }

@@ -8,7 +8,7 @@
 #include "radiance.h"
 
 #include <math.h>
-#include <zlib.h>
+#include <zlib.h> /* crc32 */
 
 void vxt__part_put_lit(uint8_t *p, const vxt_part *P) {
     const vxt_bake_options *o = &P->opt;
@@ -68,25 +68,8 @@ vxt_result vxt__part_lit_bytes(const vxt_part *P, vxt__buf *b) {
     if (vxt__buf_put(b, P->light_bytes, P->light_len) != 0 || !vxt__buf_grow(b, 4)) return VXT_ERR_NOMEM;
     vxt__wr32(b->p + b->len - 4, (uint32_t)crc32(0, b->p + at, (uInt)(b->len - 4 - at)));
     if (!P->opt.radiance) return VXT_OK;
-    size_t raw_n = (size_t)P->value_count * 8;
-    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
-    if (!raw) return VXT_ERR_NOMEM;
-    for (int w = 0; w < 2; w++)
-        for (uint64_t i = 0; i < P->value_count; i++) {
-            uint32_t u;
-            memcpy(&u, &P->rad[w][i], 4);
-            vxt__wr32(raw + 4 * (w * P->value_count + i), u);
-        }
-    uLongf zn = compressBound((uLong)raw_n);
-    size_t zat = b->len;
-    uint8_t *z = vxt__buf_grow(b, 8 + (size_t)zn + 4);
-    vxt_result r = z && compress2(z + 8, &zn, raw, (uLong)raw_n, 6) == Z_OK ? VXT_OK : VXT_ERR_NOMEM;
-    vxt__free(P->ap, raw);
-    if (r != VXT_OK) return r;
-    b->len = zat + 8 + (size_t)zn + 4;
-    vxt__wr64(b->p + zat, (uint64_t)zn);
-    vxt__wr32(b->p + zat + 8 + zn, (uint32_t)crc32(0, b->p + zat + 8, (uInt)zn));
-    return VXT_OK;
+    const float *ends[2] = {P->rad[0], P->rad[1]};
+    return vxt__part_put_floats(P, ends, 2, b);
 }
 
 /* Both ends' S from the zlib stream at p (n bytes to the end of the file). */
