@@ -43,7 +43,10 @@ vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_b
     VXT__FORWARD(vxt__bake_light(src, t, opt, diag));
     vxt__buf b = {NULL, 0, 0, P->ap, 0};
     vxt__light_put(t->light, &b);
-    VXT__FAIL_IF(b.failed, diag, VXT_ERR_NOMEM, "out of memory for the light volume");
+    if (b.failed) {
+        vxt__free(P->ap, b.p);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for the light volume");
+    }
     P->light_bytes = b.p;
     P->light_len = b.len;
     if (!opt->radiance) return VXT_OK;
