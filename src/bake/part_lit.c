@@ -92,7 +92,10 @@ static vxt_result read_radiance(const uint8_t *p, size_t n, vxt_part *P, const c
     uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
     for (int w = 0; w < 2; w++)
         P->rad[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
-    VXT__FAIL_IF(!raw || !P->rad[0] || !P->rad[1], diag, VXT_ERR_NOMEM, "out of memory");
+    if (!raw || !P->rad[0] || !P->rad[1]) { /* the part's arrays go with the part */
+        vxt__free(P->ap, raw);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
+    }
     vxt_result r = uncompress(raw, &got, p + 8, (uLong)zn) == Z_OK && got == raw_n ? VXT_OK : VXT_ERR_INFLATE;
     for (uint64_t i = 0; i < 2 * P->value_count && r == VXT_OK; i++) {
         uint32_t u = vxt__rd32(raw + 4 * i);
