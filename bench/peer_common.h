@@ -23,7 +23,6 @@ typedef struct row {
     double step, p99, max, ns;
 } row;
 
-
 /* CAMERAS pinhole cameras 2 box diagonals from the centre, aimed at it, each a
  * square image holding the box's bounding sphere, rays in scanline order;
  * R->n is rounded down to CAMERAS w^2. */
