@@ -385,29 +385,23 @@ int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size
 
 /* ---- the compute shader around shaders/vxt.glsl ---- */
 static const char prologue[] = "#version 450\n#define VXT_PARAMS_BINDING 0\n#define VXT_TABLES_BINDING 0\n";
-static const char kernel[] = "layout(local_size_x = 64) in;\n"
-                             "layout(std430, binding = 1) readonly buffer Rays { float rays[]; };\n"
-                             "layout(std430, binding = 2) writeonly buffer Trans { float T[]; };\n"
-                             "uniform uint n_rays;\n"
-                             "void main() {\n"
-                             "    uint i = gl_GlobalInvocationID.x;\n"
-                             "    if (i >= n_rays) return;\n"
-                             "    vec3 o = vec3(rays[6 * i], rays[6 * i + 1], rays[6 * i + 2]);\n"
-                             "    vec3 d = vec3(rays[6 * i + 3], rays[6 * i + 4], rays[6 * i + 5]);\n"
-                             "    T[i] = vxt_transmittance(o, d);\n"
-                             "}\n";
+/* One compute invocation a ray: `out` the answer buffer's declaration, `put`
+ * the statement that fills element i from ray (o, d). */
+#define KERNEL(out, put)                                                                                     \
+    "layout(local_size_x = 64) in;\n"                                                                        \
+    "layout(std430, binding = 1) readonly buffer Rays { float rays[]; };\n"                                  \
+    "layout(std430, binding = 2) writeonly buffer Out { " out " };\n"                                        \
+    "uniform uint n_rays;\n"                                                                                 \
+    "void main() {\n"                                                                                        \
+    "    uint i = gl_GlobalInvocationID.x;\n"                                                                \
+    "    if (i >= n_rays) return;\n"                                                                         \
+    "    vec3 o = vec3(rays[6 * i], rays[6 * i + 1], rays[6 * i + 2]);\n"                                    \
+    "    vec3 d = vec3(rays[6 * i + 3], rays[6 * i + 4], rays[6 * i + 5]);\n"                                \
+    "    " put "\n"                                                                                          \
+    "}\n"
+static const char kernel[] = KERNEL("float T[];", "T[i] = vxt_transmittance(o, d);");
 /* the lit kernel: vxt_lit(o, d) = (radiance, tau), the light in uniforms */
-static const char kernel_lit[] = "layout(local_size_x = 64) in;\n"
-                                 "layout(std430, binding = 1) readonly buffer Rays { float rays[]; };\n"
-                                 "layout(std430, binding = 2) writeonly buffer Lit { vec4 L[]; };\n"
-                                 "uniform uint n_rays;\n"
-                                 "void main() {\n"
-                                 "    uint i = gl_GlobalInvocationID.x;\n"
-                                 "    if (i >= n_rays) return;\n"
-                                 "    vec3 o = vec3(rays[6 * i], rays[6 * i + 1], rays[6 * i + 2]);\n"
-                                 "    vec3 d = vec3(rays[6 * i + 3], rays[6 * i + 4], rays[6 * i + 5]);\n"
-                                 "    L[i] = vxt_lit(o, d);\n"
-                                 "}\n";
+static const char kernel_lit[] = KERNEL("vec4 L[];", "L[i] = vxt_lit(o, d);");
 
 static char *read_text(const char *path) {
     FILE *f = fopen(path, "rb");
