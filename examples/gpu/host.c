@@ -250,15 +250,24 @@ static exr_result_t read_pixels(exr_const_context_t c, int part, int32_t w, int3
     return rc;
 }
 
-static void upload(gpuh *g, const params *P, int32_t w, int32_t h, int32_t layers, int half, const void *px) {
-    if (!g->tex) g->GenTextures(1, &g->tex);
-    g->ActiveTexture(GL_TEXTURE0);
-    g->BindTexture(GL_TEXTURE_2D_ARRAY, g->tex);
+/* A 2D texture array of `channels` (1: R, 2: RG) half or float samples a
+ * texel into texture unit `unit`, nearest filtering, unit 0 left active. */
+static void upload_array(gpuh *g, GLuint *tex, int unit, int channels, int32_t w, int32_t h, int32_t layers,
+                         int half, const void *px) {
+    if (!*tex) g->GenTextures(1, tex);
+    g->ActiveTexture(GL_TEXTURE0 + unit);
+    g->BindTexture(GL_TEXTURE_2D_ARRAY, *tex);
     g->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     g->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     g->PixelStorei(GL_UNPACK_ALIGNMENT, half ? 2 : 4);
-    g->TexImage3D(GL_TEXTURE_2D_ARRAY, 0, half ? GL_R16F : GL_R32F, w, h, layers, 0, GL_RED,
+    GLint internal = channels == 2 ? (half ? GL_RG16F : GL_RG32F) : (half ? GL_R16F : GL_R32F);
+    g->TexImage3D(GL_TEXTURE_2D_ARRAY, 0, internal, w, h, layers, 0, channels == 2 ? GL_RG : GL_RED,
                   half ? GL_HALF_FLOAT : GL_FLOAT, px);
+    g->ActiveTexture(GL_TEXTURE0);
+}
+
+static void upload(gpuh *g, const params *P, int32_t w, int32_t h, int32_t layers, int half, const void *px) {
+    upload_array(g, &g->tex, 0, 1, w, h, layers, half, px);
     if (!g->ubo) g->GenBuffers(1, &g->ubo);
     g->BindBuffer(GL_UNIFORM_BUFFER, g->ubo);
     g->BufferData(GL_UNIFORM_BUFFER, sizeof *P, P, GL_STATIC_DRAW);
@@ -369,15 +378,7 @@ int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size
         free(px);
         return fail(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
     }
-    if (!g->rtex) g->GenTextures(1, &g->rtex);
-    g->ActiveTexture(GL_TEXTURE1);
-    g->BindTexture(GL_TEXTURE_2D_ARRAY, g->rtex);
-    g->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    g->TexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    g->PixelStorei(GL_UNPACK_ALIGNMENT, half ? 2 : 4);
-    g->TexImage3D(GL_TEXTURE_2D_ARRAY, 0, half ? GL_RG16F : GL_RG32F, size[0], size[1], layers, 0, GL_RG,
-                  half ? GL_HALF_FLOAT : GL_FLOAT, px);
-    g->ActiveTexture(GL_TEXTURE0);
+    upload_array(g, &g->rtex, 1, 2, size[0], size[1], layers, half, px);
     free(px);
     if (bytes) *bytes = n;
     return g->GetError() == GL_NO_ERROR ? 0 : fail(err, errsz, "%s: %s", path, "GL error while uploading");
