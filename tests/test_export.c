@@ -109,12 +109,6 @@ static void export_face(void) {
     vxt_texture_free(t);
 }
 
-static float half_to_float(uint16_t h) {
-    int e = (h >> 10) & 31, m = h & 1023;
-    float v = e == 0 ? ldexpf((float)m, -24) : ldexpf((float)(m | 1024), e - 25);
-    return (h & 0x8000) ? -v : v;
-}
-
 /* Half texels are the float ones rounded to nearest: within half a unit in
  * the last place (2^-11 relative) and no farther than the other neighbour. */
 static void export_half(void) {
@@ -128,9 +122,7 @@ static void export_half(void) {
     CHECK_RC(vxt_export_tables(t, 0, VXT_SAMPLE_F16, h, 2 * n, NULL), VXT_OK);
     long far = 0, nonzero = 0;
     for (size_t i = 0; i < n; i++) {
-        float v = half_to_float(h[i]), up = half_to_float((uint16_t)(h[i] + 1));
-        float down = h[i] ? half_to_float((uint16_t)(h[i] - 1)) : 0;
-        far += fabsf(v - px[i]) > fabsf(up - px[i]) || fabsf(v - px[i]) > fabsf(down - px[i]);
+        far += !test_half_is_nearest(h[i], px[i]);
         nonzero += px[i] > 0.01f;
     }
     CHECK(far == 0);

@@ -317,12 +317,6 @@ static void test_refused(void) {
     vxt_scene_free(s);
 }
 
-static float half_to_float(uint16_t h) {
-    int e = (h >> 10) & 31, m = h & 1023;
-    float v = e == 0 ? ldexpf((float)m, -24) : ldexpf((float)(m | 1024), e - 25);
-    return (h & 0x8000) ? -v : v;
-}
-
 /* A node of face f (grid J x K) in object coordinates. */
 static void node_point(const vxt_info *in, int f, uint32_t j, uint32_t k, double p[3]) {
     const vxt_face_info *F = &in->faces[f];
@@ -385,11 +379,7 @@ static void test_export(void) {
         double e = fabs(h.radiance[1] - want);
         worst = fmax(worst, e);
         wrong += e > 1e-9 * (1 + want); /* the same floats, the same arithmetic */
-        uint16_t hv = hx[2 * at + rev];
-        float v = half_to_float(hv), up = half_to_float((uint16_t)(hv + 1)),
-              down = hv ? half_to_float((uint16_t)(hv - 1)) : 0;
-        half_wrong +=
-            fabsf(v - (float)S) > fabsf(up - (float)S) || fabsf(v - (float)S) > fabsf(down - (float)S);
+        half_wrong += !test_half_is_nearest(hx[2 * at + rev], (float)S);
         lit += S > 1e-3;
         checked++;
     }

@@ -80,6 +80,20 @@ static inline int test_report(const char *name) {
     return test_failures ? 1 : 0;
 }
 
+/* IEEE binary16 h (non-negative) as a float, written from the format, not the library's. */
+static inline float test_half_to_float(uint16_t h) {
+    int e = (h >> 10) & 31, m = h & 1023;
+    float v = e == 0 ? ldexpf((float)m, -24) : ldexpf((float)(m | 1024), e - 25);
+    return (h & 0x8000) ? -v : v;
+}
+
+/* 1 when h is x rounded to the nearest binary16: no farther than either neighbour. */
+static inline int test_half_is_nearest(uint16_t h, float x) {
+    float v = test_half_to_float(h), up = test_half_to_float((uint16_t)(h + 1));
+    float down = h ? test_half_to_float((uint16_t)(h - 1)) : 0;
+    return !(fabsf(v - x) > fabsf(up - x) || fabsf(v - x) > fabsf(down - x));
+}
+
 /* Uniform in [0, 1): the library's generator (vxt_random_uniform). */
 static inline double test_uniform(uint64_t *s) {
     return vxt_random_uniform(s);
