@@ -456,26 +456,13 @@ static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_
     uint32_t crc = (uint32_t)crc32(0, z, (uInt)zn), stored = vxt__rd32(z + zn);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: values CRC-32 %08x, stored %08x", R->path,
                  crc, stored);
-    /* zlib expands at most 1032:1: a count the payload cannot hold is refused before allocating */
-    VXT__FAIL_IF(P->value_count / 258 > zn + 64, diag, VXT_ERR_CORRUPT,
-                 "%s: %llu values cannot come from %llu compressed bytes", R->path,
-                 (unsigned long long)P->value_count, (unsigned long long)zn);
-    uLongf raw_n = (uLongf)(P->value_count * 4);
-    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
-    P->values = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
-    VXT__FAIL_IF(!raw || !P->values, diag, VXT_ERR_NOMEM, "out of memory");
-    uLongf got = raw_n;
-    int zr = uncompress(raw, &got, z, (uLong)zn);
-    vxt_result r = zr == Z_OK && got == raw_n ? VXT_OK : VXT_ERR_INFLATE;
-    for (uint64_t i = 0; i < P->value_count && r == VXT_OK; i++) {
-        uint32_t u = vxt__rd32(raw + 4 * i);
-        memcpy(&P->values[i], &u, 4);
-        if (!(P->values[i] >= 0) || !isfinite(P->values[i])) r = VXT_ERR_CORRUPT;
-    }
-    vxt__free(P->ap, raw);
-    VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: values: %s", R->path,
+    vxt_result r = vxt__part_get_floats(P, z, zn, 1, INFINITY, &P->values);
+    VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: values: %s (%llu values, %llu compressed bytes)", R->path,
                  r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
-                                      : "a value is negative or not finite");
+                 : r == VXT_ERR_NOMEM
+                     ? "out of memory"
+                     : "a value is negative or not finite, or more values than the bytes can hold",
+                 (unsigned long long)P->value_count, (unsigned long long)zn);
     size_t after = hb + 12 + (size_t)zn;
     if (R->version == PART_VERSION_LIT)
         return vxt__part_lit_read(R->p + after, R->n - after, P, R->path, diag);

@@ -39,6 +39,13 @@ void vxt__part_runs(const vxt_texture *t, const vxt_part *P, void *const tab[VXT
  * zlib stream after its u64 length and before its CRC-32, appended to b. */
 vxt_result vxt__part_put_floats(const vxt_part *P, const float *const *arrays, int count, vxt__buf *b);
 
+/* The inverse: `count` arrays of the part's value count into out[] (owned by
+ * the part) from the zn zlib bytes at z, whose length and CRC the caller
+ * checked; every value finite in [0, hi].  VXT_ERR_CORRUPT for a count the
+ * bytes cannot hold (before allocating) or a value out of range,
+ * VXT_ERR_INFLATE, VXT_ERR_NOMEM. */
+vxt_result vxt__part_get_floats(vxt_part *P, const uint8_t *z, uint64_t zn, int count, float hi, float **out);
+
 /* ---- a part's light volume and radiance (part_lit.c; format-spec 12, version 3) ---- */
 #define VXT__PART_LIT_BYTES 96u /* the light and radiance options a part records */
 void vxt__part_put_lit(uint8_t *p, const vxt_part *P);

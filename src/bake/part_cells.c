@@ -5,6 +5,7 @@
 
 #include "bytes.h"
 
+#include <math.h>
 #include <string.h>
 #include <zlib.h>
 
@@ -46,4 +47,28 @@ vxt_result vxt__part_put_floats(const vxt_part *P, const float *const *arrays, i
     vxt__wr64(b->p + at, (uint64_t)zn);
     vxt__wr32(b->p + at + 8 + zn, (uint32_t)crc32(0, b->p + at + 8, (uInt)zn));
     return VXT_OK;
+}
+
+vxt_result vxt__part_get_floats(vxt_part *P, const uint8_t *z, uint64_t zn, int count, float hi,
+                                float **out) {
+    /* zlib expands at most 1032:1: a count the payload cannot hold is refused before allocating */
+    if (P->value_count * (uint64_t)count / 258 > zn + 64) return VXT_ERR_CORRUPT;
+    uLongf raw_n = (uLongf)(P->value_count * 4 * (uint64_t)count), got = raw_n;
+    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
+    for (int w = 0; w < count; w++)
+        out[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
+    vxt_result r = raw ? VXT_OK : VXT_ERR_NOMEM;
+    for (int w = 0; w < count; w++)
+        if (!out[w]) r = VXT_ERR_NOMEM; /* what was allocated goes with the part */
+    if (r == VXT_OK)
+        r = uncompress(raw, &got, z, (uLong)zn) == Z_OK && got == raw_n ? VXT_OK : VXT_ERR_INFLATE;
+    for (uint64_t i = 0; i < P->value_count * (uint64_t)count && r == VXT_OK; i++) {
+        uint32_t u = vxt__rd32(raw + 4 * i);
+        float v;
+        memcpy(&v, &u, 4);
+        out[i / P->value_count][i % P->value_count] = v;
+        if (!(v >= 0 && v <= hi) || !isfinite(v)) r = VXT_ERR_CORRUPT;
+    }
+    vxt__free(P->ap, raw);
+    return r;
 }

@@ -85,29 +85,13 @@ static vxt_result read_radiance(const uint8_t *p, size_t n, vxt_part *P, const c
     uint32_t crc = (uint32_t)crc32(0, p + 8, (uInt)zn), stored = vxt__rd32(p + 8 + zn);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: radiance CRC-32 %08x, stored %08x", path,
                  crc, stored);
-    VXT__FAIL_IF(P->value_count / 129 > zn + 64, diag, VXT_ERR_CORRUPT,
-                 "%s: %llu radiance values a line end cannot come from %llu compressed bytes", path,
-                 (unsigned long long)P->value_count, (unsigned long long)zn);
-    uLongf raw_n = (uLongf)(P->value_count * 8), got = raw_n;
-    uint8_t *raw = vxt__malloc(P->ap, raw_n ? raw_n : 1);
-    for (int w = 0; w < 2; w++)
-        P->rad[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
-    if (!raw || !P->rad[0] || !P->rad[1]) { /* the part's arrays go with the part */
-        vxt__free(P->ap, raw);
-        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory");
-    }
-    vxt_result r = uncompress(raw, &got, p + 8, (uLong)zn) == Z_OK && got == raw_n ? VXT_OK : VXT_ERR_INFLATE;
-    for (uint64_t i = 0; i < 2 * P->value_count && r == VXT_OK; i++) {
-        uint32_t u = vxt__rd32(raw + 4 * i);
-        float v;
-        memcpy(&v, &u, 4);
-        P->rad[i / P->value_count][i % P->value_count] = v;
-        if (!(v >= 0) || !(v <= 1)) r = VXT_ERR_CORRUPT; /* S is a fraction of the light */
-    }
-    vxt__free(P->ap, raw);
-    VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: radiance: %s", path,
+    vxt_result r = vxt__part_get_floats(P, p + 8, zn, 2, 1, P->rad); /* S is a fraction of the light */
+    VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: radiance: %s (%llu values a line end, %llu compressed bytes)",
+                 path,
                  r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
-                                      : "a value outside 0 .. 1");
+                 : r == VXT_ERR_NOMEM ? "out of memory"
+                                      : "a value outside 0 .. 1, or more values than the bytes can hold",
+                 (unsigned long long)P->value_count, (unsigned long long)zn);
     return VXT_OK;
 }
 
