@@ -247,8 +247,8 @@ VXT_API double vxt_volume_march(const vxt_volume *v, const double o[3], const do
  * (|d| = 1); without it the baker integrates numerically with Gauss-Legendre
  * panels of length `step`.  Both must be safe to call from many threads. */
 typedef struct vxt_source {
-    size_t struct_size; /* sizeof(vxt_source) */
-    double box_min[3], box_max[3];
+    size_t struct_size;            /* sizeof(vxt_source) */
+    double box_min[3], box_max[3]; /* where the density lives: numeric integrals see none outside */
     double (*density)(void *user, const double p[3]);
     double (*integrate)(void *user, const double o[3], const double d[3], double t0, double t1);
     void *user;
@@ -263,7 +263,8 @@ VXT_API void vxt_source_from_scene_sized(const vxt_scene *s, vxt_source *out, si
  * volume must outlive it). */
 VXT_API void vxt_source_from_volume_sized(const vxt_volume *v, vxt_source *out, size_t struct_size);
 #define vxt_source_from_volume(v, out) vxt_source_from_volume_sized((v), (out), sizeof *(out))
-/* Integral of the source along a segment, exact if it has `integrate`. */
+/* Integral of the source along a segment, exact if it has `integrate` (else
+ * numeric panels over the segment's part inside the source's box). */
 VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], const double d[3], double t0,
                                     double t1);
 /* A directional light over a source: dir toward the light (any length > 0),

@@ -101,7 +101,15 @@ static void test_numeric_source(void) {
         double e = vxt_source_integrate(&src, o, d, 0, 20), n = vxt_source_integrate(&num, o, d, 0, 20);
         /* the box clip is a discontinuity: panel-limited, absolute near corners */
         CHECK_NEAR(n, e, 2e-3 * e + 1e-5);
+        /* the panels cover the part inside the box, so a segment to infinity is the same segment */
+        CHECK(vxt_source_integrate(&num, o, d, 0, INFINITY) == n);
     }
+    /* with no step, panels a 256th of the box's least edge: through the centre, as the closed form */
+    num.step = 0;
+    double oc[3] = {-1, 0.5, 0.5}, dc[3] = {1, 0, 0};
+    double e = vxt_source_integrate(&src, oc, dc, 0, 3);
+    CHECK(e > 0.1);
+    CHECK_NEAR(vxt_source_integrate(&num, oc, dc, 0, INFINITY), e, 1e-4 * e);
     vxt_scene_free(s);
 }
 

@@ -183,7 +183,7 @@ void vxt__care_mask(const vxt_texture *t, int l, int f, uint8_t *mask);
 vxt_result vxt__bake_geometry(vxt_texture *t, const vxt_source *src, const vxt_bake_options *opt,
                               vxt_diag *diag);
 /* The exact optical depth a bake stores at level-0 sample (f, j, k) along
- * face-local unit direction dl (bake.c). */
+ * face-local unit direction dl (kinds/face_bake.c). */
 double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
                        const double dl[3]);
 /* Level-0 cells in one order for every kind: face, then k, then j (bake.c);

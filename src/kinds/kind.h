@@ -248,7 +248,7 @@ typedef struct vxt__tap {
     float w;
     int g;
 } vxt__tap;
-/* The per-face kind's taps (16 bilinear, 64 cubic; kind_face.c). */
+/* The per-face kind's taps (16 bilinear, 64 cubic; face_bake.c). */
 int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
                      vxt__tap taps[64]);
 /* The exact optical depth a bake stores at level-0 sample (f, j, k) along
@@ -322,8 +322,19 @@ static inline void vxt__axis_cubic_extrap(double f, uint32_t count, vxt__axis *a
     }
 }
 
+/* The per-face kind's bake and exact taps (face_bake.c): its bake_begin,
+ * bake_cell, bake_end, taps and tap_value. */
+vxt_result vxt__face_bake_begin(const vxt_texture *t, void **ctx);
+void vxt__face_bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
+                         uint32_t k, float *out);
+void vxt__face_bake_end(const vxt_texture *t, void *ctx);
+int vxt__face_taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out);
+double vxt__face_tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
+                           const vxt__tap *tp);
+
 /* Face pairs' bake, exact taps and coarse levels (pairs_bake.c): the kind's
- * bake_begin, bake_cell, bake_end, bake_profiles, tap_value and build_level. */
+ * bake_begin, bake_cell, bake_end, bake_profiles, taps, tap_value and build_level. */
+int vxt__pairs_taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out);
 vxt_result vxt__pairs_bake_begin(const vxt_texture *t, void **out);
 void vxt__pairs_bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                           uint32_t k, float *out);

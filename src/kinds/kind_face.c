@@ -1,51 +1,11 @@
 /* The per-face table kinds (hemi-oct and the paper's angles): for every
  * spatial sample of a face, a table over the directions entering there.
  * Positions are bilinear; directions bilinear or Catmull-Rom. */
+#include "face_weights.h"
 #include "kind.h"
 #include "prefilter.h"
 
 #include <math.h>
-
-/* Split a fractional sample coordinate into a base index, a step to the next
- * sample (0 on a one-sample axis) and a weight, clamping to the table. */
-static inline void axis_weights(double f, uint32_t n, size_t *i0, size_t *step, float *w) {
-    if (n < 2 || !(f > 0)) { /* also NaN */
-        *i0 = 0;
-        *step = n < 2 ? 0 : 1;
-        *w = 0;
-        return;
-    }
-    double top = (double)(n - 1);
-    if (f >= top) {
-        *i0 = n - 2;
-        *step = 1;
-        *w = 1;
-        return;
-    }
-    size_t i = (size_t)f;
-    *i0 = i;
-    *step = 1;
-    *w = (float)(f - (double)i);
-}
-
-/* Catmull-Rom taps along one direction axis: four clamped indices and weights
- * (they sum to 1 and reproduce the samples at integer coordinates). */
-static inline void cubic_weights(double f, uint32_t n, size_t idx[4], float w[4]) {
-    double top = (double)(n - 1);
-    if (!(f > 0)) f = 0; /* also NaN */
-    if (f > top) f = top;
-    size_t i = (size_t)f;
-    if (i > n - 2) i = n - 2;
-    float x = (float)(f - (double)i), x2 = x * x, x3 = x2 * x;
-    w[0] = 0.5f * (-x3 + 2 * x2 - x);
-    w[1] = 0.5f * (3 * x3 - 5 * x2 + 2);
-    w[2] = 0.5f * (-3 * x3 + 4 * x2 + x);
-    w[3] = 0.5f * (x3 - x2);
-    idx[0] = i > 0 ? i - 1 : 0;
-    idx[1] = i;
-    idx[2] = i + 1;
-    idx[3] = i + 2 < n ? i + 2 : n - 1;
-}
 
 static inline float dir_cubic(const float *cell, uint32_t na, const size_t ia[4], const size_t ib[4],
                               const float wa[4], const float wb[4]) {
@@ -245,92 +205,6 @@ static void table_coords(const vxt_texture *t, const double o[3], const double d
     vxt_param_from_dir(t->param, t->lv[0].na, loc, &e->x[2], &e->x[3]);
 }
 
-int vxt__lookup_taps(const vxt_texture *t, int face, double u, double v, double fa, double fb,
-                     vxt__tap taps[64]) {
-    const vxt__level *L = &t->lv[0];
-    uint32_t J = L->grid[face][0], K = L->grid[face][1];
-    size_t j0, js, k0, ks;
-    float wu, wv;
-    axis_weights(u * L->pos_scale[face][0] + t->pos_bias, J, &j0, &js, &wu);
-    axis_weights(v * L->pos_scale[face][1] + t->pos_bias, K, &k0, &ks, &wv);
-    size_t ia[4], ib[4];
-    float wa[4], wb[4];
-    int nd;
-    if (t->interp == VXT_INTERP_CUBIC) {
-        cubic_weights(fa, L->na, ia, wa);
-        cubic_weights(fb, L->nb, ib, wb);
-        nd = 4;
-    } else {
-        size_t a0, as, b0, bs;
-        float x, y;
-        axis_weights(fa, L->na, &a0, &as, &x);
-        axis_weights(fb, L->nb, &b0, &bs, &y);
-        ia[0] = a0, ia[1] = a0 + as, wa[0] = 1 - x, wa[1] = x;
-        ib[0] = b0, ib[1] = b0 + bs, wb[0] = 1 - y, wb[1] = y;
-        nd = 2;
-    }
-    uint32_t sj[4] = {(uint32_t)j0, (uint32_t)(j0 + js), (uint32_t)j0, (uint32_t)(j0 + js)};
-    uint32_t sk[4] = {(uint32_t)k0, (uint32_t)k0, (uint32_t)(k0 + ks), (uint32_t)(k0 + ks)};
-    float wc[4] = {(1 - wu) * (1 - wv), wu * (1 - wv), (1 - wu) * wv, wu * wv};
-    int n = 0;
-    for (int c = 0; c < 4; c++)
-        for (int y = 0; y < nd; y++)
-            for (int x = 0; x < nd; x++) {
-                taps[n].j = sj[c];
-                taps[n].k = sk[c];
-                taps[n].a = (uint32_t)ia[x];
-                taps[n].b = (uint32_t)ib[y];
-                taps[n].w = wc[c] * wb[y] * wa[x];
-                taps[n].g = -1;
-                n++;
-            }
-    return n;
-}
-
-static double tau_from(const vxt_texture *t, const vxt_source *src, int f, const double p[3],
-                       const double l[3]) {
-    const vxt_face_info *F = &t->faces[f];
-    double d[3];
-    for (int i = 0; i < 3; i++)
-        d[i] = l[0] * F->S[i] + l[1] * F->Up[i] + l[2] * F->N[i];
-    double te = vxt__exit_distance(t->lo, t->hi, p, d);
-    double tau = vxt_source_integrate(src, p, d, 0, te);
-    return tau >= 0 ? tau : 0; /* a user callback's NaN or rounding below zero */
-}
-
-double vxt__sample_tau(const vxt_texture *t, const vxt_source *src, int f, uint32_t j, uint32_t k,
-                       const double dl[3]) {
-    double p[3];
-    vxt__sample_point(t, f, j, k, p);
-    return tau_from(t, src, f, p, dl);
-}
-
-/* The bake context: the na x nb face-local unit directions. */
-static vxt_result bake_begin(const vxt_texture *t, void **ctx) {
-    size_t nd = (size_t)t->lv[0].na * t->lv[0].nb;
-    double *dirs = vxt__malloc(t->ap, nd * 3 * sizeof(double));
-    *ctx = dirs;
-    if (!dirs) return VXT_ERR_NOMEM;
-    for (uint32_t b = 0; b < t->lv[0].nb; b++)
-        for (uint32_t a = 0; a < t->lv[0].na; a++)
-            vxt_param_to_dir(t->param, t->lv[0].na, a, b, dirs + 3 * ((size_t)b * t->lv[0].na + a));
-    return VXT_OK;
-}
-
-static void bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
-                      uint32_t k, float *out) {
-    const double *dirs = ctx;
-    double p[3];
-    vxt__sample_point(t, f, j, k, p);
-    size_t n = t->lv[0].per_cell[f];
-    for (size_t s = 0; s < n; s++)
-        out[s] = (float)tau_from(t, src, f, p, dirs + 3 * s);
-}
-
-static void bake_end(const vxt_texture *t, void *ctx) {
-    vxt__free(t->ap, ctx);
-}
-
 static void layout_level(vxt_texture *t, int l) {
     vxt__level *L = &t->lv[l];
     for (int f = 0; f < VXT_FACES; f++) {
@@ -346,17 +220,6 @@ static void layout_level(vxt_texture *t, int l) {
  * the horizon: 1.5 / (n - 1) is the middle */
 static double dir_step(const vxt_texture *t) {
     return 1.5 / (double)(t->lv[0].na > 1 ? t->lv[0].na - 1 : 1);
-}
-
-static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
-    return vxt__lookup_taps(t, e->f, e->x[0], e->x[1], e->x[2], e->x[3], out);
-}
-
-/* rounded to what the table stores, as the lookup will see it */
-static double tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
-                        const vxt__tap *tp) {
-    const double *dirs = ctx;
-    return (float)vxt__sample_tau(t, src, f, tp->j, tp->k, dirs + 3 * ((size_t)tp->b * t->lv[0].na + tp->a));
 }
 
 static uint32_t default_tile(const vxt_texture *t) {
@@ -462,11 +325,11 @@ const vxt__kind vxt__kind_face = {
     .lookup_checked = lookup_checked,
     .prefetch = prefetch,
     .dir_step = dir_step,
-    .bake_begin = bake_begin,
-    .bake_cell = bake_cell,
-    .bake_end = bake_end,
-    .taps = taps,
-    .tap_value = tap_value,
+    .bake_begin = vxt__face_bake_begin,
+    .bake_cell = vxt__face_bake_cell,
+    .bake_end = vxt__face_bake_end,
+    .taps = vxt__face_taps,
+    .tap_value = vxt__face_tap_value,
     .default_levels = default_levels,
     .default_tile = default_tile,
     .build_level = build_level,

@@ -9,6 +9,7 @@
  * table, and both ends of a long chord are sampled at the node spacing: that
  * is where the accuracy per value comes from. */
 #include "kind.h"
+#include "pairs_axes.h"
 #include "prefilter.h"
 #include "profile.h"
 #include "store.h"
@@ -78,79 +79,6 @@ static void coords(const vxt_texture *t, const double o[3], const double d[3], c
     e->x[1] = x[2 * sw + 1];
     e->x[2] = x[2 - 2 * sw];
     e->x[3] = x[3 - 2 * sw];
-}
-
-static inline void axis_of(const vxt__level *L, int face, int e, double x, int cubic, vxt__axis *a) {
-    double f = x * L->pos_scale[face][e];
-    if (cubic)
-        vxt__axis_cubic_extrap(f, L->grid[face][e], a);
-    else
-        vxt__axis_linear(f, L->grid[face][e], a);
-}
-
-#if defined(__GNUC__)
-typedef float v4f __attribute__((vector_size(16)));
-/* vxt__axis_cubic_extrap on the four axes at once (grids of 4 nodes or more):
- * the weights' polynomials as one vector, the same operations in the same
- * order as the scalar kernel, so both give the same bits. */
-static void cubic_axes4(const vxt__level *L, const vxt__entry *e, vxt__axis ax[4]) {
-    const int face[4] = {e->f, e->f, e->g, e->g};
-    size_t i[4];
-    uint32_t count[4];
-    v4f x;
-    for (int a = 0; a < 4; a++) {
-        count[a] = L->grid[face[a]][a & 1];
-        double top = (double)(count[a] - 1), f = e->x[a] * L->pos_scale[face[a]][a & 1];
-        if (!(f > 0)) f = 0;
-        if (f > top) f = top;
-        i[a] = (size_t)f;
-        if (i[a] > count[a] - 2) i[a] = count[a] - 2;
-        x[a] = (float)(f - (double)i[a]);
-    }
-    v4f x2 = x * x, x3 = x2 * x;
-    v4f wm = 0.5f * (-x3 + 2 * x2 - x), w0 = 0.5f * (3 * x3 - 5 * x2 + 2), w1 = 0.5f * (-3 * x3 + 4 * x2 + x),
-        w2 = 0.5f * (x3 - x2);
-    for (int a = 0; a < 4; a++) {
-        vxt__axis *o = &ax[a];
-        o->n = 4;
-        if (i[a] == 0) {
-            o->i0 = 0;
-            o->w[0] = w0[a] + 3 * wm[a];
-            o->w[1] = w1[a] - 3 * wm[a];
-            o->w[2] = w2[a] + wm[a];
-            o->w[3] = 0;
-        } else if (i[a] == count[a] - 2) {
-            o->i0 = count[a] - 4;
-            o->w[0] = 0;
-            o->w[1] = wm[a] + w2[a];
-            o->w[2] = w0[a] - 3 * w2[a];
-            o->w[3] = w1[a] + 3 * w2[a];
-        } else {
-            o->i0 = i[a] - 1;
-            o->w[0] = wm[a];
-            o->w[1] = w0[a];
-            o->w[2] = w1[a];
-            o->w[3] = w2[a];
-        }
-    }
-}
-#endif
-
-/* The four axes of a lookup at e: entry j, entry k, exit j, exit k. */
-static inline void pair_axes(const vxt_texture *t, const vxt__level *L, const vxt__entry *e,
-                             vxt__axis ax[4]) {
-    int cubic = t->interp == VXT_INTERP_CUBIC;
-#if defined(__GNUC__)
-    if (cubic && L->grid[e->f][0] >= 4 && L->grid[e->f][1] >= 4 && L->grid[e->g][0] >= 4 &&
-        L->grid[e->g][1] >= 4) {
-        cubic_axes4(L, e, ax);
-        return;
-    }
-#endif
-    axis_of(L, e->f, 0, e->x[0], cubic, &ax[0]);
-    axis_of(L, e->f, 1, e->x[1], cubic, &ax[1]);
-    axis_of(L, e->g, 0, e->x[2], cubic, &ax[2]);
-    axis_of(L, e->g, 1, e->x[3], cubic, &ax[3]);
 }
 
 #if defined(__GNUC__)
@@ -248,7 +176,7 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
     if (l == 0 && e->have_axes)
         ax = e->ax;
     else
-        pair_axes(t, L, e, axes);
+        vxt__pairs_axes(t, L, e, axes);
     if (t->half && tabs == L->tab) { /* resident and complete: never checked */
         float sum = vxt__pairs_half_sum(t, l, e, ax);
         *out = sum > 0 ? sum : 0;
@@ -318,7 +246,7 @@ static void prefetch_rows(const vxt__level *L, const vxt__entry *e, const char *
 
 static void prefetch(const vxt_texture *t, vxt__entry *e) {
     const vxt__level *L = &t->lv[0];
-    pair_axes(t, L, e, e->ax);
+    vxt__pairs_axes(t, L, e, e->ax);
     e->have_axes = 1; /* the lookup at level 0 reuses them */
     if (t->half)
         prefetch_rows(L, e, (const char *)L->half[e->f], sizeof(uint16_t));
@@ -415,10 +343,10 @@ static int node_share(const vxt_texture *t, int f, uint32_t j, uint32_t k, size_
  * their exit window starts in each entry node's run (row: its width). */
 static void share_axes(const vxt__level *L, const vxt__entry *e, vxt__axis ax[4], size_t *row, size_t *win) {
     int f = e->f, g = e->g;
-    axis_of(L, f, 0, e->x[0], 0, &ax[0]);
-    axis_of(L, f, 1, e->x[1], 0, &ax[1]);
-    axis_of(L, g, 0, e->x[2], 0, &ax[2]);
-    axis_of(L, g, 1, e->x[3], 0, &ax[3]);
+    pairs_axis_of(L, f, 0, e->x[0], 0, &ax[0]);
+    pairs_axis_of(L, f, 1, e->x[1], 0, &ax[1]);
+    pairs_axis_of(L, g, 0, e->x[2], 0, &ax[2]);
+    pairs_axis_of(L, g, 1, e->x[3], 0, &ax[3]);
     *row = L->grid[g][0];
     *win = L->exit_off[f][g] + ax[3].i0 * *row + ax[2].i0;
 }
@@ -473,27 +401,6 @@ static void prefetch_partial(const vxt_texture *t, const vxt__entry *e) {
                 __builtin_prefetch(cp + (size_t)y * row + ax[2].n - 1);
             }
         }
-}
-
-static int taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
-    const vxt__level *L = &t->lv[0];
-    int n = 0;
-    vxt__axis ax[4];
-    pair_axes(t, L, e, ax);
-    for (int b = 0; b < ax[1].n; b++)
-        for (int a = 0; a < ax[0].n; a++)
-            for (int y = 0; y < ax[3].n; y++)
-                for (int x = 0; x < ax[2].n; x++) {
-                    float w = ax[0].w[a] * ax[1].w[b] * ax[2].w[x] * ax[3].w[y];
-                    if (w == 0) continue;
-                    out[n++] = (vxt__tap){(uint32_t)(ax[0].i0 + (size_t)a),
-                                          (uint32_t)(ax[1].i0 + (size_t)b),
-                                          (uint32_t)(ax[2].i0 + (size_t)x),
-                                          (uint32_t)(ax[3].i0 + (size_t)y),
-                                          w,
-                                          e->g};
-                }
-    return n;
 }
 
 /* Halve the node grids down to 2 cells on the longest axis. */
@@ -560,7 +467,7 @@ const vxt__kind vxt__kind_pairs = {
     .bake_end = vxt__pairs_bake_end,
     .bake_profiles = vxt__pairs_bake_profiles,
     .bake_radiance = vxt__pairs_bake_radiance,
-    .taps = taps,
+    .taps = vxt__pairs_taps,
     .tap_value = vxt__pairs_tap_value,
     .default_levels = default_levels,
     .default_tile = default_tile,

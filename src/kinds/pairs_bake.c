@@ -3,6 +3,7 @@
  * segments between them, exact taps for the resolution search, and the
  * coarse levels' tent prefilter over both node grids. */
 #include "kind.h"
+#include "pairs_axes.h"
 #include "prefilter.h"
 #include "profile.h"
 
@@ -153,6 +154,28 @@ void vxt__pairs_bake_profiles(const vxt_texture *t, const void *ctx, const vxt_s
             bake_line_profile(src, pa, c->pts[g] + 3 * i, eps,
                               left ? left + t->lv[0].exit_off[f][g] + i : NULL, &o[i]);
     }
+}
+
+/* The level-0 nodes a lookup at e blends, with their weights. */
+int vxt__pairs_taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
+    const vxt__level *L = &t->lv[0];
+    int n = 0;
+    vxt__axis ax[4];
+    vxt__pairs_axes(t, L, e, ax);
+    for (int b = 0; b < ax[1].n; b++)
+        for (int a = 0; a < ax[0].n; a++)
+            for (int y = 0; y < ax[3].n; y++)
+                for (int x = 0; x < ax[2].n; x++) {
+                    float w = ax[0].w[a] * ax[1].w[b] * ax[2].w[x] * ax[3].w[y];
+                    if (w == 0) continue;
+                    out[n++] = (vxt__tap){(uint32_t)(ax[0].i0 + (size_t)a),
+                                          (uint32_t)(ax[1].i0 + (size_t)b),
+                                          (uint32_t)(ax[2].i0 + (size_t)x),
+                                          (uint32_t)(ax[3].i0 + (size_t)y),
+                                          w,
+                                          e->g};
+                }
+    return n;
 }
 
 double vxt__pairs_tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,

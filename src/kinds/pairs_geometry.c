@@ -3,17 +3,14 @@
  * axis each face's grid runs along, and the cells along each axis. */
 #include "kind.h"
 
-/* The box axis a face's S (e = 0) or Up (e = 1) runs along, and its sign. */
+/* The box axis a face's S (e = 0) or Up (e = 1) runs along, and its sign:
+ * the face frames are the fixed axis-aligned ones (format-spec 3.2), so the
+ * one nonzero component names it. */
 void vxt__pairs_face_axis(const vxt_face_info *F, int e, int *axis, int *sign) {
     const double *v = e ? F->Up : F->S;
-    for (int a = 0; a < 3; a++)
-        if (v[a] != 0) {
-            *axis = a;
-            *sign = v[a] > 0 ? 1 : -1;
-            return;
-        }
-    *axis = 0;
-    *sign = 1;
+    int a = v[0] != 0 ? 0 : v[1] != 0 ? 1 : 2;
+    *axis = a;
+    *sign = v[a] < 0 ? -1 : 1;
 }
 
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]) {

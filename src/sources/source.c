@@ -39,6 +39,11 @@ double vxt_source_integrate(const vxt_source *src, const double o[3], const doub
         }
         step = m / 256;
     }
+    double c0, c1; /* the density is the box's: panels over the part inside it, as the march */
+    if (!vxt__clip_box(src->box_min, src->box_max, o, d, &c0, &c1)) return 0;
+    if (c0 > t0) t0 = c0;
+    if (c1 < t1) t1 = c1;
+    if (!(t1 > t0)) return 0;
     double len = t1 - t0;
     double panels = ceil(len / step);
     if (panels < 1) panels = 1;
