@@ -6,4 +6,5 @@ foreach(h fuzz_open fuzz_scene fuzz_nrrd fuzz_stream fuzz_part)
   target_compile_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
   target_link_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${h} PRIVATE vxt_static)
+  target_include_directories(${h} PRIVATE ${VXT_PRIVATE_INCLUDES}) # fuzz_open sets t->half, t->stored_only
 endforeach()

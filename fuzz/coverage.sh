@@ -26,6 +26,7 @@ run() { # harness, then its input directories
 }
 V=$here/format-spec/vectors R=$here/fuzz/regressions
 python3 "$here/fuzz/seed_modes.py" "$V" "$b/seeds-open"
+python3 "$here/fuzz/seed_modes.py" "$here/fuzz/seeds/open" "$b/seeds-open"
 run open "$b/seeds-open" "$R"
 run stream "$V" "$R"
 run part "$here/fuzz/seeds/part" "$R"

@@ -4,9 +4,11 @@
  * level lookups, sorted batches, the GPU export, a lazy read, a write/re-open
  * round trip that must reproduce every sample, face-pair tables held as
  * binary16, rays aimed at the box from every side, the interface around the
- * tables (metadata, chunks, names) and the settings a user may change.  The
- * input's second-last byte picks the costlier families. */
+ * tables (metadata, chunks, names), the settings a user may change and a
+ * stored rewrite with bytes changed.  The input's second-last byte picks the
+ * costlier families. */
 #define _GNU_SOURCE /* memfd_create */
+#include "model.h" /* t->half, t->stored_only: the widening path and the writer's codec 0, as the tests set them */
 #include "vxt.h"
 
 #include <math.h>
@@ -399,19 +401,73 @@ static void same_answers(const vxt_texture *t, const vxt_texture *t2, const vxt_
                     }
 }
 
-/* Held as binary16: lookups still finite and >= 0, a batch as single calls. */
+/* Held as binary16: lookups still finite and >= 0, a batch as single calls,
+ * and (where the CPU has F16C) the integer widening path answering the same
+ * bits, on the input's rays and on rays through the box's centre. */
 static void half_tables(vxt_texture *t, const vxt_info *in, const uint8_t *data, size_t size) {
     vxt_result r = vxt_texture_hold_half(t, NULL);
     if (r != VXT_OK && r != VXT_ERR_NOMEM) abort();
-    double o3[3 * 64], d3[3 * 64], tb[64];
+    double o3[3 * 96], d3[3 * 96], tb[96], ts[96];
     size_t m = 0;
     for (; r == VXT_OK && m < 64 && 12 * (m + 1) <= size; m++)
         ray_from(data + 12 * m, in, o3 + 3 * m, d3 + 3 * m);
+    for (size_t i = 0; r == VXT_OK && i < 32; i++, m++) /* aimed: most input rays miss */
+        for (int k = 0; k < 3; k++) {
+            double c = 0.5 * (in->box_min[k] + in->box_max[k]), e = in->box_max[k] - in->box_min[k];
+            double dk = ((i * 7 + (size_t)k * 3) % 11) / 5.0 - 1 + 0.01 * k;
+            o3[3 * m + k] = c - 3 * e * dk;
+            d3[3 * m + k] = dk + (i < size ? data[i] : 0) / 2048.0;
+        }
     vxt_trace_batch(t, m, o3, d3, tb, NULL);
     for (size_t i = 0; i < m; i++) {
-        double x = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
-        if (!(x >= 0) || !isfinite(x) || x != tb[i]) abort();
+        ts[i] = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
+        if (!(ts[i] >= 0) || !isfinite(ts[i]) || ts[i] != tb[i]) abort();
     }
+    if (r == VXT_OK && t->half == VXT__HALF_F16C) {
+        t->half = VXT__HALF_SOFT;
+        for (size_t i = 0; i < m; i++)
+            if (memcmp(&ts[i], &(double){vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL)}, sizeof ts[i]) != 0)
+                abort();
+        t->half = VXT__HALF_F16C;
+    }
+}
+
+/* Rewritten with its flat chunks stored as they are (codec 0, as the test
+ * vectors' writer does), then up to 8 bytes of one chunk's payload changed
+ * (the fuzz build accepts the stale CRC): a stored chunk of any file's shape,
+ * binary16 or float32, decoded from arbitrary bytes -- refused with a message,
+ * or answering finite values >= 0.  Which chunk: the input's third-last byte;
+ * which bytes and how: the input's chunk CRCs, the bytes of a file a fuzzer
+ * may change without its being refused. */
+static void stored_flips(vxt_texture *t, const vxt_info *in, const uint8_t *data, size_t size) {
+    void *mem = NULL;
+    size_t n = 0;
+    t->stored_only = 1;
+    vxt_result r = vxt_write_memory(t, &mem, &n, NULL);
+    t->stored_only = 0;
+    if (r != VXT_OK) return;
+    vxt_texture *s = NULL;
+    vxt_open_options o;
+    vxt_open_options_init(&o);
+    if (vxt_open_memory(mem, n, &o, &s, NULL) != VXT_OK) abort();
+    size_t count = vxt_texture_chunk_count(s);
+    vxt_chunk_info c = {.struct_size = sizeof c}, k = c;
+    if (count && size >= 3 && vxt_texture_chunk(s, data[size - 3] % count, &c) == VXT_OK && c.stored_size) {
+        uint8_t *b = mem;
+        for (size_t i = 0; i < count && i < 8 && vxt_texture_chunk(t, i, &k) == VXT_OK; i++)
+            b[c.offset + 32 + (k.crc & 0xffff) % c.stored_size] ^= (uint8_t)(k.crc >> 24 | 1);
+    }
+    vxt_texture_free(s);
+    s = NULL;
+    vxt_diag d;
+    r = vxt_open_memory(mem, n, &o, &s, &d);
+    if (r == VXT_OK) {
+        queries(s, in, data, size);
+        vxt_texture_free(s);
+    } else if (!d.message[0]) {
+        abort();
+    }
+    free(mem);
 }
 
 /* A file the memory reader refuses, opened by path (whole and lazily): the
@@ -496,6 +552,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     if (mode & 32) file_round_trip(t, &o);
     if (mode & 16) settings(t, &in, &o, data, size);
+    if (mode & 64) stored_flips(t, &in, data, size);
     if (in.param == VXT_PARAM_PAIRS) half_tables(t, &in, data, size);
     vxt_texture_free(t);
     return 0;

@@ -23,14 +23,32 @@ static void ray(const vxt_texture *t, const uint8_t *p, double o[3], double d[3]
     }
 }
 
+static void check_hit(const vxt_texture *t, const double o[3], const double d[3], double level) {
+    vxt_hit h = {.struct_size = sizeof h};
+    double tau = vxt_trace_level(t, o, d, level, &h);
+    if (!(tau >= 0) || !isfinite(tau)) abort();
+    if ((h.flags & VXT_HIT_NODATA) && tau != 0) abort();
+}
+
+/* The input's rays (most start in its header's bytes and miss), and rays at
+ * the box's centre from 8 sides: with level 0 part-read, these meet missing
+ * entry nodes and answer from a coarser level. */
 static void probe(const vxt_texture *t, const uint8_t *data, size_t size) {
     for (size_t i = 0; i + 6 <= size && i < 6 * 16; i += 6) {
         double o[3], d[3];
         ray(t, data + i, o, d);
-        vxt_hit h = {.struct_size = sizeof h};
-        double tau = vxt_trace_level(t, o, d, (double)(data[i] % 5) * 0.5, &h);
-        if (!(tau >= 0) || !isfinite(tau)) abort();
-        if ((h.flags & VXT_HIT_NODATA) && tau != 0) abort();
+        check_hit(t, o, d, (double)(data[i] % 5) * 0.5);
+    }
+    vxt_info in = {.struct_size = sizeof in};
+    vxt_texture_info(t, &in);
+    for (int i = 0; i < 8; i++) {
+        double o[3], d[3];
+        for (int k = 0; k < 3; k++) {
+            double c = 0.5 * (in.box_min[k] + in.box_max[k]), e = in.box_max[k] - in.box_min[k];
+            d[k] = ((i >> k & 1) ? 1 : -1) * (1 + 0.1 * k);
+            o[k] = c - 2 * e * d[k] + (size > 3 ? data[size - 3] : 0) / 2550.0 * e;
+        }
+        check_hit(t, o, d, 0);
     }
 }
 

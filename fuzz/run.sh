@@ -20,7 +20,8 @@ for h in open scene nrrd stream part; do
   [ -d "$corp/$h" ] && [ -n "$(ls -A "$corp/$h")" ] && continue # kept from an earlier run
   mkdir -p "$corp/$h"
   case $h in
-    open) python3 "$here/seed_modes.py" "$here/../format-spec/vectors" "$corp/open" ;;
+    open) python3 "$here/seed_modes.py" "$here/../format-spec/vectors" "$corp/open"
+      python3 "$here/seed_modes.py" "$here/seeds/open" "$corp/open" ;;
     stream) cp "$here"/../format-spec/vectors/*.vxt "$corp/stream/" ;;
     scene) cp "$here"/../examples/*.scene "$here"/seeds/scene/* "$corp/scene/" ;;
     nrrd) cp "$here"/seeds/nrrd/* "$corp/nrrd/" ;;

@@ -139,9 +139,10 @@ foreach(h open scene nrrd stream part)
   add_executable(fuzz_replay_${h} ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${h}.c ${PROJECT_SOURCE_DIR}/fuzz/replay_main.c)
   target_compile_options(fuzz_replay_${h} PRIVATE ${VXT_WARNINGS})
   target_link_libraries(fuzz_replay_${h} PRIVATE vxt_static m)
+  target_include_directories(fuzz_replay_${h} PRIVATE ${VXT_PRIVATE_INCLUDES})
 endforeach()
 add_test(NAME fuzz_replay_open COMMAND fuzz_replay_open ${PROJECT_SOURCE_DIR}/format-spec/vectors
-  ${PROJECT_SOURCE_DIR}/fuzz/regressions)
+  ${PROJECT_SOURCE_DIR}/fuzz/seeds/open ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_scene COMMAND fuzz_replay_scene ${PROJECT_SOURCE_DIR}/examples ${PROJECT_SOURCE_DIR}/fuzz/seeds/scene
   ${PROJECT_SOURCE_DIR}/fuzz/regressions)
 add_test(NAME fuzz_replay_nrrd COMMAND fuzz_replay_nrrd ${PROJECT_SOURCE_DIR}/fuzz/seeds/nrrd

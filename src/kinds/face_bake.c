@@ -100,3 +100,26 @@ double vxt__face_tap_value(const vxt_texture *t, const void *ctx, const vxt_sour
     const double *dirs = ctx;
     return (float)vxt__sample_tau(t, src, f, tp->j, tp->k, dirs + 3 * ((size_t)tp->b * t->lv[0].na + tp->a));
 }
+
+uint32_t vxt__face_default_tile(const vxt_texture *t) {
+    (void)t;
+    return 16;
+}
+
+/* Halve down to 3 directions or 2 cells. */
+int vxt__face_default_levels(const vxt_texture *t) {
+    int nodes = t->layout == VXT_LAYOUT_NODES;
+    uint32_t na = t->lv[0].na, cells = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++) {
+            uint32_t c = t->faces[f].grid[e] - (nodes ? 1 : 0);
+            if (c > cells) cells = c;
+        }
+    int count = 1; /* the halving rule of vxt__texture_prepare, on the largest axis */
+    while (count < VXT__MAX_LEVELS && na > 3 && cells > 2) {
+        na = (na - 1 + 1) / 2 + 1;
+        cells = (cells + 1) / 2;
+        count++;
+    }
+    return count;
+}

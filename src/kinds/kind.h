@@ -323,7 +323,7 @@ static inline void vxt__axis_cubic_extrap(double f, uint32_t count, vxt__axis *a
 }
 
 /* The per-face kind's bake and exact taps (face_bake.c): its bake_begin,
- * bake_cell, bake_end, taps and tap_value. */
+ * bake_cell, bake_end, taps, tap_value, default_levels and default_tile. */
 vxt_result vxt__face_bake_begin(const vxt_texture *t, void **ctx);
 void vxt__face_bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                          uint32_t k, float *out);
@@ -331,10 +331,16 @@ void vxt__face_bake_end(const vxt_texture *t, void *ctx);
 int vxt__face_taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out);
 double vxt__face_tap_value(const vxt_texture *t, const void *ctx, const vxt_source *src, int f,
                            const vxt__tap *tp);
+/* Its defaults for a bake: levels and tile size. */
+int vxt__face_default_levels(const vxt_texture *t);
+uint32_t vxt__face_default_tile(const vxt_texture *t);
 
 /* Face pairs' bake, exact taps and coarse levels (pairs_bake.c): the kind's
  * bake_begin, bake_cell, bake_end, bake_profiles, taps, tap_value and build_level. */
 int vxt__pairs_taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out);
+/* The baker's defaults for face pairs (pairs_bake.c): levels and tile size. */
+int vxt__pairs_default_levels(const vxt_texture *t);
+uint32_t vxt__pairs_default_tile(const vxt_texture *t);
 vxt_result vxt__pairs_bake_begin(const vxt_texture *t, void **out);
 void vxt__pairs_bake_cell(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                           uint32_t k, float *out);

@@ -222,29 +222,6 @@ static double dir_step(const vxt_texture *t) {
     return 1.5 / (double)(t->lv[0].na > 1 ? t->lv[0].na - 1 : 1);
 }
 
-static uint32_t default_tile(const vxt_texture *t) {
-    (void)t;
-    return 16;
-}
-
-/* Halve down to 3 directions or 2 cells. */
-static int default_levels(const vxt_texture *t) {
-    int nodes = t->layout == VXT_LAYOUT_NODES;
-    uint32_t na = t->lv[0].na, cells = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        for (int e = 0; e < 2; e++) {
-            uint32_t c = t->faces[f].grid[e] - (nodes ? 1 : 0);
-            if (c > cells) cells = c;
-        }
-    int count = 1; /* the halving rule of vxt__texture_prepare, on the largest axis */
-    while (count < VXT__MAX_LEVELS && na > 3 && cells > 2) {
-        na = (na - 1 + 1) / 2 + 1;
-        cells = (cells + 1) / 2;
-        count++;
-    }
-    return count;
-}
-
 /* Four tent passes over a, b, j, k (format-spec 4.3). */
 static vxt_result build_level(vxt_texture *t, int l, vxt_diag *diag) {
     const vxt__level *P = &t->lv[l - 1];
@@ -330,8 +307,8 @@ const vxt__kind vxt__kind_face = {
     .bake_end = vxt__face_bake_end,
     .taps = vxt__face_taps,
     .tap_value = vxt__face_tap_value,
-    .default_levels = default_levels,
-    .default_tile = default_tile,
+    .default_levels = vxt__face_default_levels,
+    .default_tile = vxt__face_default_tile,
     .build_level = build_level,
     .rules = &vxt__face_rules,
 };

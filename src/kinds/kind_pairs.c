@@ -403,33 +403,6 @@ static void prefetch_partial(const vxt_texture *t, const vxt__entry *e) {
         }
 }
 
-/* Halve the node grids down to 2 cells on the longest axis. */
-static int default_levels(const vxt_texture *t) {
-    uint32_t cells = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        for (int e = 0; e < 2; e++)
-            if (t->faces[f].grid[e] - 1 > cells) cells = t->faces[f].grid[e] - 1;
-    int count = 1;
-    while (count < VXT__MAX_LEVELS && cells > 2) {
-        cells = (cells + 1) / 2;
-        count++;
-    }
-    return count;
-}
-
-/* 16, except within a budget: codec 5's predictors 11-16 predict over the
- * whole tile, so larger tiles code smaller (the demo cloud at 21 cells within
- * 0.002: 631 954 bytes in tiles of 16, 576 623 in 32) -- 32 there while a
- * chunk's decoded values stay within 32 MiB, twice of which a lazy reader's
- * default cache holds. */
-static uint32_t default_tile(const vxt_texture *t) {
-    if (!(t->max_error > 0)) return 16;
-    uint64_t per = 0; /* face 0's run, the longest: the nodes of every other face */
-    for (int g = 1; g < VXT_FACES; g++)
-        per += (uint64_t)t->faces[g].grid[0] * t->faces[g].grid[1];
-    return per * 32 * 32 * sizeof(float) <= ((uint64_t)32 << 20) ? 32 : 16;
-}
-
 /* Lines are not indexed by direction: traced in object space. */
 static int dir_entry(const vxt_texture *t, int face, double u, double v, const double d[3], vxt__entry *e) {
     double p[3], w[3];
@@ -469,8 +442,8 @@ const vxt__kind vxt__kind_pairs = {
     .bake_radiance = vxt__pairs_bake_radiance,
     .taps = vxt__pairs_taps,
     .tap_value = vxt__pairs_tap_value,
-    .default_levels = default_levels,
-    .default_tile = default_tile,
+    .default_levels = vxt__pairs_default_levels,
+    .default_tile = vxt__pairs_default_tile,
     .build_level = vxt__pairs_build_level,
     .rules = &vxt__pairs_rules,
 };

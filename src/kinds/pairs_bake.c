@@ -156,6 +156,33 @@ void vxt__pairs_bake_profiles(const vxt_texture *t, const void *ctx, const vxt_s
     }
 }
 
+/* Halve the node grids down to 2 cells on the longest axis. */
+int vxt__pairs_default_levels(const vxt_texture *t) {
+    uint32_t cells = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        for (int e = 0; e < 2; e++)
+            if (t->faces[f].grid[e] - 1 > cells) cells = t->faces[f].grid[e] - 1;
+    int count = 1;
+    while (count < VXT__MAX_LEVELS && cells > 2) {
+        cells = (cells + 1) / 2;
+        count++;
+    }
+    return count;
+}
+
+/* 16, except within a budget: codec 5's predictors 11-16 predict over the
+ * whole tile, so larger tiles code smaller (the demo cloud at 21 cells within
+ * 0.002: 631 954 bytes in tiles of 16, 576 623 in 32) -- 32 there while a
+ * chunk's decoded values stay within 32 MiB, twice of which a lazy reader's
+ * default cache holds. */
+uint32_t vxt__pairs_default_tile(const vxt_texture *t) {
+    if (!(t->max_error > 0)) return 16;
+    uint64_t per = 0; /* face 0's run, the longest: the nodes of every other face */
+    for (int g = 1; g < VXT_FACES; g++)
+        per += (uint64_t)t->faces[g].grid[0] * t->faces[g].grid[1];
+    return per * 32 * 32 * sizeof(float) <= ((uint64_t)32 << 20) ? 32 : 16;
+}
+
 /* The level-0 nodes a lookup at e blends, with their weights. */
 int vxt__pairs_taps(const vxt_texture *t, const vxt__entry *e, vxt__tap *out) {
     const vxt__level *L = &t->lv[0];
