@@ -1,9 +1,9 @@
 /* Lookup speed of .vxt files on the same random lines: single vxt_trace calls
  * against vxt_trace_batch, one thread, best of five passes.  Prints a
- * Markdown table.  usage: vxt_lookup_speed [--rays N] [--half] [--view] FILE.vxt...
+ * Markdown table.  usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view] FILE.vxt...
  * Lines: isotropic uniform random lines through each file's box (vxt_random_line),
  * or with --view view rays from around it (vxt_random_view_ray).
- * --half: each face-pair file twice, its tables as float32 and held as binary16.
+ * --half, --q8: each face-pair file also with its tables held as binary16, in 8 bits.
  * The `hit` column: vxt_trace filling a vxt_hit, with its radiance when the file
  * has radiance tables (a lit lookup). */
 #include "../tools/stats.h"
@@ -14,20 +14,20 @@
 #include <string.h>
 #include <time.h>
 
-/* One row: file `path` opened with `half`, timed on the n lines o, d. */
-static int time_file(const char *path, int half, int view, size_t n, double *o, double *d, double *tau) {
+/* One row: file `path` opened with its tables held as `form`, timed on the n lines o, d. */
+static int time_file(const char *path, int form, int view, size_t n, double *o, double *d, double *tau) {
     vxt_texture *t = NULL;
     vxt_diag dg;
     vxt_open_options oo;
     vxt_open_options_init(&oo);
-    oo.half_tables = half;
+    oo.resident = form;
     if (vxt_open_file(path, &oo, &t, &dg) != VXT_OK) {
         fprintf(stderr, "%s\n", dg.message);
         return 1;
     }
     vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
-    if (half && !in.half_tables) { /* per-face: float32 only, measured already */
+    if (form && (int)in.resident != form) { /* per-face: float32 only, measured already */
         vxt_texture_free(t);
         return 0;
     }
@@ -56,8 +56,10 @@ static int time_file(const char *path, int half, int view, size_t n, double *o, 
         if (t3 - t2 < hit) hit = t3 - t2;
     }
     printf("| %s | %s | %s | %s | %llu | %.1f | %.0f | %.0f | %.2fx | %.0f%s |\n", path,
-           vxt_param_name(in.param), vxt_interp_name(in.interp), in.half_tables ? "binary16" : "float32",
-           (unsigned long long)in.value_count, in.value_count * (in.half_tables ? 2 : 4) / 1e6,
+           vxt_param_name(in.param), vxt_interp_name(in.interp),
+           in.resident == VXT_RESIDENT_Q8 ? "q8" : in.half_tables ? "binary16" : "float32",
+           (unsigned long long)in.value_count,
+           in.value_count * (in.resident == VXT_RESIDENT_Q8 ? 1 : in.half_tables ? 2 : 4) / 1e6,
            1e9 * single / n, 1e9 * batch / n, single / batch, 1e9 * hit / n, in.radiance ? " (lit)" : "");
     if (sink == -1) printf("(unreachable)\n");
     vxt_texture_free(t);
@@ -66,19 +68,21 @@ static int time_file(const char *path, int half, int view, size_t n, double *o, 
 
 int main(int argc, char **argv) {
     size_t n = 200000;
-    int first = 1, half = 0, view = 0;
+    int first = 1, forms = 1, view = 0; /* bit f: measure form f */
     for (; first < argc && argv[first][0] == '-'; first++) {
         if (!strcmp(argv[first], "--rays") && first + 1 < argc)
             n = (size_t)atol(argv[++first]);
         else if (!strcmp(argv[first], "--half"))
-            half = 1;
+            forms |= 1 << VXT_RESIDENT_F16;
+        else if (!strcmp(argv[first], "--q8"))
+            forms |= 1 << VXT_RESIDENT_Q8;
         else if (!strcmp(argv[first], "--view"))
             view = 1;
         else
             break;
     }
     if (first >= argc || n == 0) {
-        fprintf(stderr, "usage: vxt_lookup_speed [--rays N] [--half] [--view] FILE.vxt...\n");
+        fprintf(stderr, "usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view] FILE.vxt...\n");
         return 2;
     }
     double *o = malloc(n * 3 * sizeof *o), *d = malloc(n * 3 * sizeof *d), *tau = malloc(n * sizeof *tau);
@@ -88,8 +92,8 @@ int main(int argc, char **argv) {
     printf("|---|---|---|---|---|---|---|---|---|---|\n");
     int rc = 0;
     for (int fi = first; fi < argc && !rc; fi++)
-        for (int h = 0; h <= half && !rc; h++)
-            rc = time_file(argv[fi], h, view, n, o, d, tau);
+        for (int f = VXT_RESIDENT_F32; f <= VXT_RESIDENT_Q8 && !rc; f++)
+            if (forms >> f & 1) rc = time_file(argv[fi], f, view, n, o, d, tau);
     free(o);
     free(d);
     free(tau);

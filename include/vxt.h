@@ -40,9 +40,9 @@ extern "C" {
 #endif
 
 #define VXT_VERSION_MAJOR  1
-#define VXT_VERSION_MINOR  1
+#define VXT_VERSION_MINOR  2
 #define VXT_VERSION_PATCH  0
-#define VXT_VERSION_STRING "1.1.0"
+#define VXT_VERSION_STRING "1.2.0"
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
@@ -421,6 +421,18 @@ VXT_API vxt_result vxt_texture_set_transform(vxt_texture *t, const double m[12])
  * memory; values rounded to nearest, below 2^-14 to 0): lookups still work,
  * writing, export and levels then fail.  Not thread-safe. */
 VXT_API vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag);
+/* How a resident face-pair texture's tables are held (vxt_texture_hold, the
+ * open option `resident`, `--resident`): float32 as read, binary16, or q8 --
+ * 8 bits a value, sqrt(tau) in 256 steps per block (an entry node's exit
+ * nodes on one exit face), a quarter of float32's memory; vxt_info's
+ * resident_max_dtau and resident_max_dt give the largest change made. */
+typedef enum vxt_resident { VXT_RESIDENT_F32 = 0, VXT_RESIDENT_F16 = 1, VXT_RESIDENT_Q8 = 2 } vxt_resident;
+/* Hold the tables in `form` (F16 as vxt_texture_hold_half); F32 on float32
+ * tables does nothing, and a form other than the one held is refused (read
+ * the file again).  Writing, export and levels then fail.  Not thread-safe. */
+VXT_API vxt_result vxt_texture_hold(vxt_texture *t, vxt_resident form, vxt_diag *diag);
+/* The name of a form ("f32", "f16", "q8"; "?" for others). */
+VXT_API const char *vxt_resident_name(vxt_resident form);
 
 /* ---- reading ------------------------------------------------------------------ */
 typedef struct vxt_open_options {
@@ -446,6 +458,9 @@ typedef struct vxt_open_options {
      * vxt_texture_hold_half does (other files are read as float32; vxt_info's
      * half_tables tells).  Needs a resident read: not with lazy, nor a stream. */
     int half_tables;
+    /* vxt_resident: how to hold a face-pair file's tables once read (0: float32;
+     * half_tables set: binary16), as vxt_texture_hold; the same rules. */
+    int resident;
 } vxt_open_options;
 
 /* Safe defaults for vxt_open_options (the macro passes the caller's struct size). */
@@ -530,6 +545,9 @@ typedef struct vxt_info {
     int half_tables;          /* the tables are held as binary16 (vxt_texture_hold_half) */
     int radiance;             /* radiance tables (format-spec 16): vxt_hit.radiance is answered */
     double light_color[3], albedo[3], phase_g; /* what they were baked for (radiance only) */
+    vxt_resident resident;                     /* how the tables are held (vxt_texture_hold) */
+    /* the largest change holding made to a value: |d tau| and |d exp(-tau)| (0 as float32) */
+    double resident_max_dtau, resident_max_dt;
 } vxt_info;
 
 /* Describe a texture (zeros and VXT_ERR_INVALID_ARG for a NULL one). */

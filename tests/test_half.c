@@ -268,7 +268,7 @@ static void test_refusals(const vxt_scene *s) {
     oo.half_tables = 1;
     vxt_stream *st = NULL;
     CHECK_RC(vxt_stream_create(&oo, &st, &d), VXT_ERR_INVALID_ARG);
-    CHECK(st == NULL && strstr(d.message, "vxt_texture_hold_half") != NULL);
+    CHECK(st == NULL && strstr(d.message, "vxt_texture_hold ") != NULL);
     /* a stream's texture once complete */
     CHECK_RC(vxt_stream_create(NULL, &st, &d), VXT_OK);
     CHECK_RC(vxt_stream_feed(st, buf, n, &d), VXT_OK);

@@ -56,12 +56,21 @@ void read_vec3(int argc, char **argv, int *i, double v[3]) {
     }
 }
 
-vxt_texture *open_or_die(const char *path, int half) {
+int parse_resident(const char *s, void *dst) {
+    for (int f = VXT_RESIDENT_F32; f <= VXT_RESIDENT_Q8; f++)
+        if (!strcmp(s, vxt_resident_name((vxt_resident)f))) {
+            *(int *)dst = f;
+            return 0;
+        }
+    return -1;
+}
+
+vxt_texture *open_or_die(const char *path, int resident) {
     vxt_texture *t = NULL;
     vxt_diag d;
     vxt_open_options oo;
     vxt_open_options_init(&oo);
-    oo.half_tables = half;
+    oo.resident = resident;
     vxt_result r = vxt_open_file(path, &oo, &t, &d);
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s (%s)\n", prog, d.message, vxt_strerror(r));
@@ -69,9 +78,10 @@ vxt_texture *open_or_die(const char *path, int half) {
     }
     vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
-    if (half && !in.half_tables)
-        fprintf(stderr, "%s: %s: per-face tables, read as float32 (--half holds face-pair tables)\n", prog,
-                path);
+    if (resident && in.resident == VXT_RESIDENT_F32)
+        fprintf(stderr,
+                "%s: %s: per-face tables, read as float32 (--resident and --half hold face-pair tables)\n",
+                prog, path);
     return t;
 }
 

@@ -228,6 +228,8 @@ static void print_json(const char *path, long long fsize, const vxt_info *in, co
     tool_json_str(stdout, path);
     printf(", \"file_bytes\": %lld, \"param\": \"%s\", \"angles\": %u, ", fsize, param_name(in->param),
            in->angles[0]);
+    printf("\"resident\": \"%s\", \"resident_max_dtau\": %.6g, \"resident_max_dt\": %.6g, ",
+           vxt_resident_name(in->resident), in->resident_max_dtau, in->resident_max_dt);
     json_set(&S[SET_IUR]); /* IUR lines at the top level, as before the other sets */
     printf(", \"ns_per_ray_vxt\": %.2f, \"ns_per_ray_exact\": %.2f, "
            "\"dT_max_by_incidence\": [%.6g, %.6g, %.6g, %.6g]",
@@ -281,6 +283,9 @@ static void print_text(const char *path, long long fsize, const vxt_info *in, co
            "%.3g, max %.3g)\n",
            S[SET_INSIDE].n, inside, S[SET_INSIDE].tau_mean, S[SET_INSIDE].tau_max);
     print_measures(&S[SET_INSIDE], M_TAU);
+    if (in->resident != VXT_RESIDENT_F32)
+        printf("  tables held as %s: every value within |dtau| %.3g, |dT| %.3g of the file's\n",
+               vxt_resident_name(in->resident), in->resident_max_dtau, in->resident_max_dt);
     printf("  time:   vxt %.1f ns/ray, exact %s %.1f ns/ray (one thread, best of 3, IUR lines)\n",
            1e9 * L->time_vxt / (double)L->n, scene ? "closed form" : "voxel integral",
            1e9 * L->time_ref / (double)L->n);
@@ -292,16 +297,19 @@ int cmd_eval(int argc, char **argv) {
     int json = 0, half = 0, lit = 0;
     volume_args va;
     volume_args_init(&va);
-    const opt opts[] = {{"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
-                        {"--rays", NULL, OPT_LONG, &n, 1, 100000000, 0, NULL, NULL, NULL},
-                        {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
-                        {"--level", NULL, OPT_LONG, &level, 0, 64, 0, NULL, NULL, NULL},
-                        {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
-                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
-                        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL}};
+    const opt opts[] = {
+        {"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
+        {"--rays", NULL, OPT_LONG, &n, 1, 100000000, 0, NULL, NULL, NULL},
+        {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
+        {"--level", NULL, OPT_LONG, &level, 0, 64, 0, NULL, NULL, NULL},
+        {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
+        {"--half", NULL, OPT_SET, &half, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &half, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
+        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("eval", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     if (!path || !ref)
-        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--half] "
+        die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--half | "
+                        "--resident f32|f16|q8] "
                         "[--json] [--lit]");
     vxt_texture *t = open_or_die(path, half);
     vxt_info in0 = {.struct_size = sizeof in0};

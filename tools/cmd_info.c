@@ -84,6 +84,9 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
         }
         printf("]");
     }
+    if (in.resident != VXT_RESIDENT_F32)
+        printf(", \"resident\": \"%s\", \"resident_max_dtau\": %.6g, \"resident_max_dt\": %.6g",
+               vxt_resident_name(in.resident), in.resident_max_dtau, in.resident_max_dt);
     printf("}\n");
 }
 
@@ -152,6 +155,9 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
                                                      : "transmittance (tau capped near -ln(E/2))");
     else
         printf("tables:        flat (every sample stored)\n");
+    if (in.resident != VXT_RESIDENT_F32)
+        printf("resident:      %s: every value within |dtau| %.3g, |dT| %.3g of the file's once held so\n",
+               vxt_resident_name(in.resident), in.resident_max_dtau, in.resident_max_dt);
     if (in.profiles) /* info reads lazily: the profiles' index, not their knots */
         printf(
             "profiles:      depth profiles along every line (up to 8 knots, within %g in tau), %llu bytes\n",
@@ -201,11 +207,13 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
 
 int cmd_info(int argc, char **argv) {
     const char *path = NULL;
-    int json = 0, chunks = 0;
-    const opt opts[] = {{"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
-                        {"--chunks", NULL, OPT_SET, &chunks, 0, 0, 1, NULL, NULL, NULL}};
+    int json = 0, chunks = 0, resident = 0;
+    const opt opts[] = {
+        {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
+        {"--chunks", NULL, OPT_SET, &chunks, 0, 0, 1, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &resident, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"}};
     parse_args("info", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
-    if (!path) die_usage("%s", "usage: vxt info FILE [--json] [--chunks]");
+    if (!path) die_usage("%s", "usage: vxt info FILE [--json] [--chunks] [--resident f32|f16|q8]");
     /* lazily: the header, the blocks and the index; a damaged chunk does not
      * hide them (vxt verify names it) */
     vxt_texture *t = open_lazy_or_die(path);
@@ -214,6 +222,15 @@ int cmd_info(int argc, char **argv) {
         ;
     vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
+    if (resident) { /* read whole and held so: what holding changes, measured over every value */
+        vxt_texture *h = open_or_die(path, resident);
+        vxt_info hi = {.struct_size = sizeof hi};
+        vxt_texture_info(h, &hi);
+        in.resident = hi.resident;
+        in.resident_max_dtau = hi.resident_max_dtau;
+        in.resident_max_dt = hi.resident_max_dt;
+        vxt_texture_free(h);
+    }
     struct stat st;
     long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
     if (json)

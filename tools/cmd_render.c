@@ -327,21 +327,23 @@ int cmd_render(int argc, char **argv) {
     volume_args va;
     volume_args_init(&va);
     int size[2] = {w, h};
-    const opt opts[] = {{"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
-                        {"--size", NULL, OPT_PAIR, size, 1, 16384, 0, NULL, NULL, NULL},
-                        {"--eye", NULL, OPT_VEC3, eye, 0, 0, 0, &have_eye, NULL, NULL},
-                        {"--at", NULL, OPT_VEC3, at, 0, 0, 0, &have_at, NULL, NULL},
-                        {"--up", NULL, OPT_VEC3, up, 0, 0, 0, NULL, NULL, NULL},
-                        {"--fov", NULL, OPT_DOUBLE, &fov, 0, 0, 0, NULL, NULL, NULL},
-                        {"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
-                        {"--reference-spp", NULL, OPT_INT, &spp, 1, 64, 0, NULL, NULL, NULL},
-                        {"--footprint", NULL, OPT_SET, &footprint, 0, 0, 1, NULL, NULL, NULL},
-                        {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
-                        {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
-                        {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"},
-                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
-                        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL},
-                        {"--threads", NULL, OPT_INT, &threads, 1, 64, 0, NULL, NULL, NULL}};
+    const opt opts[] = {
+        {"-o", "--output", OPT_STRING, &out, 0, 0, 0, NULL, NULL, NULL},
+        {"--size", NULL, OPT_PAIR, size, 1, 16384, 0, NULL, NULL, NULL},
+        {"--eye", NULL, OPT_VEC3, eye, 0, 0, 0, &have_eye, NULL, NULL},
+        {"--at", NULL, OPT_VEC3, at, 0, 0, 0, &have_at, NULL, NULL},
+        {"--up", NULL, OPT_VEC3, up, 0, 0, 0, NULL, NULL, NULL},
+        {"--fov", NULL, OPT_DOUBLE, &fov, 0, 0, 0, NULL, NULL, NULL},
+        {"--reference", NULL, OPT_STRING, &ref, 0, 0, 0, NULL, NULL, NULL},
+        {"--reference-spp", NULL, OPT_INT, &spp, 1, 64, 0, NULL, NULL, NULL},
+        {"--footprint", NULL, OPT_SET, &footprint, 0, 0, 1, NULL, NULL, NULL},
+        {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
+        {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
+        {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"},
+        {"--half", NULL, OPT_SET, &half, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &half, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
+        {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL},
+        {"--threads", NULL, OPT_INT, &threads, 1, 64, 0, NULL, NULL, NULL}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     w = size[0];
     h = size[1];
@@ -350,7 +352,8 @@ int cmd_render(int argc, char **argv) {
             "%s",
             "usage: vxt render FILE -o IMG.exr|IMG.png [--size W H] [--eye x y z] [--at x y z] "
             "[--up x y z] [--fov DEG] [--footprint | --level L] [--depth-plane nx ny nz d | --depth Z.exr] "
-            "[--reference SCENE|VOLUME [--reference-spp N]] [--half] [--lit] [--threads N]");
+            "[--reference SCENE|VOLUME [--reference-spp N]] [--half | --resident f32|f16|q8] [--lit] "
+            "[--threads N]");
     check_geometry_args(have_plane, plane, depth, footprint, level);
     if (!(fov > 0 && fov < 180)) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);

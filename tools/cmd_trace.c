@@ -79,18 +79,21 @@ int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
     int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0, half = 0;
     double fp[2] = {0, 0};
-    const opt opts[] = {{"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
-                        {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
-                        {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
-                        {"--half", NULL, OPT_SET, &half, 0, 0, 1, NULL, NULL, NULL},
-                        {"--segments", NULL, OPT_SET, &segments, 0, 0, 1, NULL, NULL, NULL},
-                        {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
-                        {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
+    const opt opts[] = {
+        {"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
+        {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
+        {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
+        {"--half", NULL, OPT_SET, &half, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &half, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
+        {"--segments", NULL, OPT_SET, &segments, 0, 0, 1, NULL, NULL, NULL},
+        {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
+        {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
     parse_args("trace", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
     if (have_fp && !(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
     if (!path)
         die_usage("%s",
-                  "usage: vxt trace FILE|- [--rays RAYS] [--segments] [--hit] [--partial] [--lazy | --half] "
+                  "usage: vxt trace FILE|- [--rays RAYS] [--segments] [--hit] [--partial] [--lazy | --half | "
+                  "--resident f32|f16|q8] "
                   "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays; "
                   "--segments: ax ay az bx by bz)");
     if (segments && have_fp) die_usage("%s", "--footprint applies to rays, not to --segments");
@@ -98,7 +101,7 @@ int cmd_trace(int argc, char **argv) {
     if (from_pipe && !rays)
         die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
     if (half && (from_pipe || lazy))
-        die_usage("%s", "--half holds a file read whole: not with '-' or --lazy");
+        die_usage("%s", "--half and --resident hold a file read whole: not with '-' or --lazy");
     if (partial && !from_pipe) die_usage("%s", "--partial applies to a texture read from stdin ('-')");
     FILE *rf = stdin;
     const char *rname = "stdin";

@@ -29,7 +29,10 @@ void read_vec3(int argc, char **argv, int *i, double v[3]);
 /* Open header, blocks and index only (chunks on demand); exits 1 on failure. */
 vxt_texture *open_lazy_or_die(const char *path);
 /* Open a file whole (half: face-pair tables held as binary16), or exit 1 with its error. */
-vxt_texture *open_or_die(const char *path, int half);
+/* Open a file whole, its face-pair tables held as `resident` (vxt_resident); exits on failure. */
+vxt_texture *open_or_die(const char *path, int resident);
+/* OPT_CHOICE parser of --resident f32|f16|q8 into an int. */
+int parse_resident(const char *s, void *dst);
 vxt_scene *scene_or_die(const char *path);
 
 /* How to read a volume: flags shared by bake, render and eval. */

@@ -69,6 +69,8 @@ typedef struct vxt__level {
     vxt__run_layout runs[VXT_FACES];
     float *tab[VXT_FACES];     /* [k][j][per_cell]; NULL in a lazy texture or one held as binary16 */
     uint16_t *half[VXT_FACES]; /* the same as binary16 once held so (vxt_texture_hold_half), else NULL */
+    uint8_t *q8[VXT_FACES];    /* the same in 8 bits once held so (pairs_q8.c), else NULL */
+    float *q8p[VXT_FACES];     /* q8: each sample's blocks' base and step, [cell][exit face][2] */
     size_t chunk0[VXT_FACES];  /* file-order index of this level's first chunk of each face */
 } vxt__level;
 
@@ -127,7 +129,9 @@ struct vxt_texture {
     struct vxt__radiance *rad;
     vxt_error_metric error_metric;
     int half; /* tables held as binary16 (lv[].half): VXT__HALF_SOFT or VXT__HALF_F16C; 0 float32 */
-    struct vxt__store *store; /* NULL for a texture not read from a file */
+    int q8;   /* tables held in 8 bits (lv[].q8) */
+    double held_max_dtau, held_max_dt; /* binary16 or q8: the largest change holding made to a value */
+    struct vxt__store *store;          /* NULL for a texture not read from a file */
     size_t meta_count, meta_cap;
     char **meta_key, **meta_val;
 };
@@ -225,14 +229,21 @@ const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t 
 typedef struct vxt__cellref {
     const float *f32;
     const uint16_t *f16;
+    const struct vxt__level *q8; /* held in 8 bits: the level, face and sample to decode from */
+    int q8_face;
+    size_t q8_cell;
 } vxt__cellref;
+/* Value i of sample `cell` of face f held in 8 bits (pairs_q8.c). */
+float vxt__q8_at(const struct vxt__level *L, int f, size_t cell, size_t i);
 int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, vxt__cellref *out);
 /* Level 0's depth profiles of spatial sample (j, k) of face f, whatever the
  * storage; NULL if not there.  A lazy cache may evict one chunk to fetch
  * another: use the values before asking for the profiles. */
 const struct vxt__profile *vxt__cell_profiles(const vxt_texture *t, int f, uint32_t j, uint32_t k);
 static inline float vxt__cellref_at(const vxt__cellref *c, size_t i) {
-    return c->f32 ? c->f32[i] : vxt__f16_to_f32(c->f16[i]);
+    return c->f32   ? c->f32[i]
+           : c->f16 ? vxt__f16_to_f32(c->f16[i])
+                    : vxt__q8_at(c->q8, c->q8_face, c->q8_cell, i);
 }
 void vxt__cells_lock(const vxt_texture *t);
 void vxt__cells_unlock(const vxt_texture *t);

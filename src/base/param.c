@@ -118,3 +118,10 @@ int vxt_error_metric_from_name(const char *name, vxt_error_metric *out) {
     if (i >= 0) *out = (vxt_error_metric)i;
     return i >= 0 ? 0 : -1;
 }
+
+const char *vxt_resident_name(vxt_resident form) {
+    return form == VXT_RESIDENT_F32   ? "f32"
+           : form == VXT_RESIDENT_F16 ? "f16"
+           : form == VXT_RESIDENT_Q8  ? "q8"
+                                      : "?";
+}

@@ -43,6 +43,14 @@ vxt_result vxt__reader_init(reader *R, const vxt_open_options *opt, vxt_diag *di
     }
     VXT__FAIL_IF(R->opt.half_tables && R->opt.lazy, diag, VXT_ERR_INVALID_ARG,
                  "open options: half_tables needs a resident read, and lazy is set");
+    VXT__FAIL_IF(R->opt.resident < 0 || R->opt.resident > VXT_RESIDENT_Q8, diag, VXT_ERR_INVALID_ARG,
+                 "open options: resident %d is not f32 (0), f16 (1) or q8 (2)", R->opt.resident);
+    VXT__FAIL_IF(R->opt.resident && R->opt.lazy, diag, VXT_ERR_INVALID_ARG,
+                 "open options: resident %s needs a resident read, and lazy is set",
+                 vxt_resident_name((vxt_resident)R->opt.resident));
+    VXT__FAIL_IF(R->opt.resident && R->opt.half_tables && R->opt.resident != VXT_RESIDENT_F16, diag,
+                 VXT_ERR_INVALID_ARG, "open options: half_tables asks for f16, and resident for %s",
+                 vxt_resident_name((vxt_resident)R->opt.resident));
     if (!R->opt.cache_bytes) R->opt.cache_bytes = (uint64_t)64 << 20;
     R->a = R->opt.alloc;
     R->diag = diag;

@@ -87,7 +87,8 @@ static vxt_result open_common(vxt_read_fn read, void *user, uint64_t size, const
         }
     } else if (r == VXT_OK) {
         (*out)->store->bytes_read = R.bytes_read;
-        if (R.opt.half_tables && vxt__kind_of(*out)->rules->hold_half) r = vxt_texture_hold_half(*out, diag);
+        vxt_resident form = R.opt.half_tables ? VXT_RESIDENT_F16 : (vxt_resident)R.opt.resident;
+        if (form && vxt__kind_of(*out)->rules->hold_q8) r = vxt_texture_hold(*out, form, diag);
         if (r != VXT_OK) {
             vxt_texture_free(*out);
             *out = NULL;

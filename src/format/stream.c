@@ -32,9 +32,10 @@ vxt_result vxt_stream_create(const vxt_open_options *opt, vxt_stream **out, vxt_
     *out = NULL;
     vxt__reader R;
     VXT__FORWARD(vxt__reader_init(&R, opt, diag));
-    VXT__FAIL_IF(R.opt.half_tables, diag, VXT_ERR_INVALID_ARG,
-                 "open options: half_tables does not apply to a stream (its texture is read while it "
-                 "arrives); call vxt_texture_hold_half on the texture vxt_stream_take returns");
+    VXT__FAIL_IF(R.opt.half_tables || R.opt.resident, diag, VXT_ERR_INVALID_ARG,
+                 "open options: %s does not apply to a stream (its texture is read while it "
+                 "arrives); call vxt_texture_hold on the texture vxt_stream_take returns",
+                 R.opt.half_tables ? "half_tables" : "resident");
     vxt_stream *s = vxt__calloc(R.a, 1, sizeof *s);
     VXT__FAIL_IF(!s, diag, VXT_ERR_NOMEM, "out of memory");
     s->R = R;

@@ -170,8 +170,9 @@ typedef struct vxt__kind_rules {
                        uint32_t kb, int *face, uint32_t *j, uint32_t *k, uint32_t *a);
     /* The export's layers (which faces each holds) and image size. */
     void (*export_layers)(const vxt__level *L, vxt_export_layout *o);
-    /* Hold resident complete tables as binary16 (NULL: the kind cannot). */
+    /* Hold resident complete tables as binary16, or in 8 bits (NULL: the kind cannot). */
     vxt_result (*hold_half)(vxt_texture *t, vxt_diag *diag);
+    vxt_result (*hold_q8)(vxt_texture *t, vxt_diag *diag);
 } vxt__kind_rules;
 
 extern const vxt__kind vxt__kind_face;  /* hemi-oct and paper direction tables (kind_face.c) */
@@ -230,6 +231,10 @@ static inline void vxt__face_entry(int face, double u, double v, double fa, doub
 }
 /* vxt_texture_hold_half for face pairs (pairs_half.c). */
 vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag);
+/* vxt_texture_hold(VXT_RESIDENT_Q8) for face pairs, and its kernel before the
+ * clamp at 0 (pairs_q8.c). */
+vxt_result vxt__pairs_hold_q8(vxt_texture *t, vxt_diag *diag);
+float vxt__pairs_q8_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt__axis ax[4]);
 /* Face-pair tables: the cells along each box axis, from the face grids; 0 if
  * two faces that meet at an edge disagree about its nodes (pairs_geometry.c). */
 int vxt__pairs_axis_counts(const vxt_texture *t, uint32_t cells[3]);

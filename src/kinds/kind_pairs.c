@@ -177,8 +177,8 @@ static int lookup_level(const vxt_texture *t, int l, const vxt__entry *e, int ch
         ax = e->ax;
     else
         vxt__pairs_axes(t, L, e, axes);
-    if (t->half && tabs == L->tab) { /* resident and complete: never checked */
-        float sum = vxt__pairs_half_sum(t, l, e, ax);
+    if ((t->half || t->q8) && tabs == L->tab) { /* resident and complete: never checked */
+        float sum = t->q8 ? vxt__pairs_q8_sum(t, l, e, ax) : vxt__pairs_half_sum(t, l, e, ax);
         *out = sum > 0 ? sum : 0;
         return 1;
     }
@@ -248,7 +248,9 @@ static void prefetch(const vxt_texture *t, vxt__entry *e) {
     const vxt__level *L = &t->lv[0];
     vxt__pairs_axes(t, L, e, e->ax);
     e->have_axes = 1; /* the lookup at level 0 reuses them */
-    if (t->half)
+    if (t->q8)
+        prefetch_rows(L, e, (const char *)L->q8[e->f], sizeof(uint8_t));
+    else if (t->half)
         prefetch_rows(L, e, (const char *)L->half[e->f], sizeof(uint16_t));
     else
         prefetch_rows(L, e, (const char *)L->tab[e->f], sizeof(float));

@@ -8,6 +8,7 @@
 #include "kind.h"
 #include "store.h"
 
+#include <math.h>
 #include <string.h>
 
 #if defined(__GNUC__)
@@ -62,11 +63,14 @@ float vxt__pairs_half_sum(const vxt_texture *t, int l, const vxt__entry *e, cons
 /* Round to nearest; values below binary16's least normal (6.1e-5, a
  * transmittance within 6.1e-5 of 1) to 0, so no widening meets a subnormal
  * (slow on some cores), and above its largest finite (65504) to it. */
-static void hold_level(const float *src, uint16_t *dst, uint64_t n) {
+static void hold_level(const float *src, uint16_t *dst, uint64_t n, double *dtau, double *dt) {
     for (uint64_t i = 0; i < n; i++) {
         float v = src[i];
         v = v >= 0x1p-14f ? v : 0; /* NaN too */
         dst[i] = vxt__f32_to_f16(v < 65504.0f ? v : 65504.0f);
+        double w = vxt__f16_to_f32(dst[i]), et = fabs(w - src[i]), eT = fabs(exp(-w) - exp(-(double)src[i]));
+        *dtau = et > *dtau ? et : *dtau;
+        *dt = eT > *dt ? eT : *dt;
     }
 }
 
@@ -92,6 +96,7 @@ vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag) {
                  vxt__lazy_of(t) ? "lazy" : "a stream still arriving");
 #if defined(__GNUC__)
     uint16_t *h[VXT__MAX_LEVELS][VXT_FACES] = {{NULL}};
+    double dtau = 0, dt = 0;
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++) {
             uint64_t n = vxt__level_face_values(&t->lv[l], f);
@@ -104,7 +109,7 @@ vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag) {
                 return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for level %d face %d's binary16 table",
                                  l, f);
             }
-            hold_level(t->lv[l].tab[f], h[l][f], n);
+            hold_level(t->lv[l].tab[f], h[l][f], n, &dtau, &dt);
         }
     for (int l = 0; l < t->level_count; l++)
         for (int f = 0; f < VXT_FACES; f++) {
@@ -113,6 +118,8 @@ vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag) {
             t->lv[l].half[f] = h[l][f];
         }
     t->half = cpu_half_path();
+    t->held_max_dtau = dtau;
+    t->held_max_dt = dt;
     return VXT_OK;
 #else
     return vxt__fail(diag, VXT_ERR_UNSUPPORTED, "binary16 tables: this build has no vector extensions");
@@ -120,9 +127,9 @@ vxt_result vxt__pairs_hold_half(vxt_texture *t, vxt_diag *diag) {
 }
 
 vxt_result vxt__need_float_tables(const vxt_texture *t, const char *what, vxt_diag *diag) {
-    VXT__FAIL_IF(t && t->half, diag, VXT_ERR_UNSUPPORTED,
-                 "%s: the tables are held as binary16 (vxt_texture_hold_half or the open option "
-                 "half_tables); read the file again without it",
-                 what);
+    VXT__FAIL_IF(t && (t->half || t->q8), diag, VXT_ERR_UNSUPPORTED,
+                 "%s: the tables are held as %s (vxt_texture_hold or the open option "
+                 "resident); read the file again without it",
+                 what, t->q8 ? "q8" : "binary16");
     return VXT_OK;
 }

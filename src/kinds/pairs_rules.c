@@ -117,4 +117,5 @@ const vxt__kind_rules vxt__pairs_rules = {
     .export_layers = export_layers,
     .line_sample = line_sample,
     .hold_half = vxt__pairs_hold_half,
+    .hold_q8 = vxt__pairs_hold_q8,
 };

@@ -115,6 +115,8 @@ void vxt_texture_free(vxt_texture *t) {
         for (int f = 0; f < VXT_FACES; f++) {
             vxt__free(a, t->lv[l].tab[f]);
             vxt__free(a, t->lv[l].half[f]);
+            vxt__free(a, t->lv[l].q8[f]);
+            vxt__free(a, t->lv[l].q8p[f]);
         }
     vxt__profiles_free(t);
     vxt__sketch_free(t->sketch, a);
@@ -257,6 +259,9 @@ static void fill_info(const vxt_texture *t, vxt_info *info) {
     info->profiles_ready = vxt__profiles_ready(t);
     info->profile_error = t->profile_error;
     info->half_tables = t->half != 0;
+    info->resident = t->q8 ? VXT_RESIDENT_Q8 : t->half ? VXT_RESIDENT_F16 : VXT_RESIDENT_F32;
+    info->resident_max_dtau = t->held_max_dtau;
+    info->resident_max_dt = t->held_max_dt;
     if (t->sketch) {
         memcpy(info->sketch_nodes, t->sketch->g.n, sizeof info->sketch_nodes);
         info->sketch_scale = t->sketch->scale;
@@ -298,9 +303,27 @@ float vxt_sample(const vxt_texture *t, int face, uint32_t j, uint32_t k, uint32_
     return vxt_sample_at(t, 0, face, j, k, a, b);
 }
 
+vxt_result vxt_texture_hold(vxt_texture *t, vxt_resident form, vxt_diag *diag) {
+    VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "hold: no texture");
+    VXT__FAIL_IF(form != VXT_RESIDENT_F32 && form != VXT_RESIDENT_F16 && form != VXT_RESIDENT_Q8, diag,
+                 VXT_ERR_INVALID_ARG, "hold: form %d is not f32 (0), f16 (1) or q8 (2)", (int)form);
+    vxt_resident now = t->q8 ? VXT_RESIDENT_Q8 : t->half ? VXT_RESIDENT_F16 : VXT_RESIDENT_F32;
+    if (form == now) return VXT_OK;
+    VXT__FAIL_IF(now != VXT_RESIDENT_F32, diag, VXT_ERR_UNSUPPORTED,
+                 "hold %s: the tables are held as %s already; read the file again", vxt_resident_name(form),
+                 vxt_resident_name(now));
+    if (form == VXT_RESIDENT_F16) return vxt_texture_hold_half(t, diag);
+    const vxt__kind *K = vxt__kind_of(t);
+    VXT__FAIL_IF(!K->rules->hold_q8, diag, VXT_ERR_UNSUPPORTED,
+                 "q8 tables: face-pair textures only (this one has %s tables)", vxt_param_name(t->param));
+    return K->rules->hold_q8(t, diag);
+}
+
 vxt_result vxt_texture_hold_half(vxt_texture *t, vxt_diag *diag) {
     VXT__FAIL_IF(!t, diag, VXT_ERR_INVALID_ARG, "hold half: no texture");
     if (t->half) return VXT_OK;
+    VXT__FAIL_IF(t->q8, diag, VXT_ERR_UNSUPPORTED,
+                 "hold f16: the tables are held as q8 already; read the file again");
     const vxt__kind *K = vxt__kind_of(t);
     VXT__FAIL_IF(!K->rules->hold_half, diag, VXT_ERR_UNSUPPORTED,
                  "binary16 tables: face-pair textures only (this one has %s tables)",

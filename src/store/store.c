@@ -52,6 +52,7 @@ int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, vx
     size_t at = ((size_t)k * L->grid[f][0] + j) * L->per_cell[f];
     out->f32 = NULL;
     out->f16 = NULL;
+    out->q8 = NULL;
     if (s && s->lazy) return (out->f32 = vxt__lazy_cell(t, l, f, j, k)) != NULL;
     if (s && s->ready && !atomic_load_explicit(&s->ready[vxt__chunk_of(t, l, f, j, k)], memory_order_acquire))
         return 0; /* not arrived yet */
@@ -59,7 +60,12 @@ int vxt__cell_ref(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k, vx
         out->f32 = L->tab[f] + at;
     else if (L->half[f])
         out->f16 = L->half[f] + at;
-    return out->f32 || out->f16;
+    else if (L->q8[f]) {
+        out->q8 = L;
+        out->q8_face = f;
+        out->q8_cell = (size_t)k * L->grid[f][0] + j;
+    }
+    return out->f32 || out->f16 || out->q8;
 }
 
 const vxt__profile *vxt__cell_profiles(const vxt_texture *t, int f, uint32_t j, uint32_t k) {
@@ -70,7 +76,7 @@ const vxt__profile *vxt__cell_profiles(const vxt_texture *t, int f, uint32_t j, 
 
 const float *vxt__cell(const vxt_texture *t, int l, int f, uint32_t j, uint32_t k) {
     vxt__cellref c;
-    return vxt__cell_ref(t, l, f, j, k, &c) ? c.f32 : NULL; /* binary16: NULL */
+    return vxt__cell_ref(t, l, f, j, k, &c) ? c.f32 : NULL; /* binary16, q8: NULL */
 }
 
 void vxt__cells_lock(const vxt_texture *t) {
