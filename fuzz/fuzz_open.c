@@ -3,7 +3,7 @@
  * info, samples, lookups, traces, segments, rays from inside, footprint and
  * level lookups, sorted batches, the GPU export, a lazy read, a write/re-open
  * round trip that must reproduce every sample, face-pair tables held as
- * binary16, rays aimed at the box from every side, the interface around the
+ * binary16 and in 8 bits, rays aimed at the box from every side, the interface around the
  * tables (metadata, chunks, names), the settings a user may change and a
  * stored rewrite with bytes changed.  The input's second-last byte picks the
  * costlier families. */
@@ -432,6 +432,34 @@ static void half_tables(vxt_texture *t, const vxt_info *in, const uint8_t *data,
     }
 }
 
+/* Read again with its tables held in 8 bits: every answer finite and >= 0,
+ * within the kernel's weight sum (1.25^4) times the largest change holding
+ * reports of the float32 answer, and a batch as single calls. */
+static void q8_tables(const vxt_texture *t, const vxt_info *in, const void *mem, size_t n, const uint8_t *data,
+                      size_t size) {
+    vxt_open_options o;
+    vxt_open_options_init(&o);
+    o.resident = VXT_RESIDENT_Q8;
+    vxt_texture *q = NULL;
+    vxt_result r = vxt_open_memory(mem, n, &o, &q, NULL);
+    if (r == VXT_ERR_NOMEM) return;
+    if (r != VXT_OK) abort();
+    vxt_info qi = {.struct_size = sizeof qi};
+    vxt_texture_info(q, &qi);
+    if (qi.resident != VXT_RESIDENT_Q8 || !(qi.resident_max_dtau >= 0)) abort();
+    double o3[3 * 64], d3[3 * 64], tb[64], bound = 2.45 * qi.resident_max_dtau;
+    size_t m = 0;
+    for (; m < 64 && 12 * (m + 1) <= size; m++)
+        ray_from(data + 12 * m, in, o3 + 3 * m, d3 + 3 * m);
+    vxt_trace_batch(q, m, o3, d3, tb, NULL);
+    for (size_t i = 0; i < m; i++) {
+        double x = vxt_trace(q, o3 + 3 * i, d3 + 3 * i, NULL), y = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
+        if (!(x >= 0) || !isfinite(x) || x != tb[i]) abort();
+        if (!(fabs(x - y) <= bound * (1 + 1e-5) + 1e-6 * y)) abort();
+    }
+    vxt_texture_free(q);
+}
+
 /* Rewritten with its flat chunks stored as they are (codec 0, as the test
  * vectors' writer does), then up to 8 bytes of one chunk's payload changed
  * (the fuzz build accepts the stale CRC): a stored chunk of any file's shape,
@@ -548,6 +576,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (vxt_open_memory(mem, n, &o, &t2, NULL) != VXT_OK) abort();
         same_answers(t, t2, &in, data, size);
         vxt_texture_free(t2);
+        if (in.param == VXT_PARAM_PAIRS) q8_tables(t, &in, mem, n, data, size);
         free(mem);
     }
     if (mode & 32) file_round_trip(t, &o);

@@ -213,6 +213,26 @@ python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['dT']; b=json.load(o
 "$VXT" eval "$W/c.vxt" --reference "$SRC/examples/cloud.scene" --rays 10 --half 2> "$W/evalh.err" > /dev/null ||
   fail "eval --half of a per-face file"
 grep -q "per-face tables, read as float32" "$W/evalh.err" || fail "eval --half of a per-face file: no note"
+# held in 8 bits: the change holding made reported (info, eval --json), p99 within 2e-3 of
+# float32's, traces within the kernel's weight sum (1.25^4) times it; a bad form refused
+"$VXT" eval "$W/p.vxt" --reference "$SRC/examples/cloud.scene" --rays 2000 --resident q8 --json > "$W/evalq8.json" ||
+  fail "eval --resident q8"
+python3 -c "import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); assert b['resident'] == 'q8' and 0 < b['resident_max_dt'] < 0.01 and abs(a['dT']['p99'] - b['dT']['p99']) <= 2e-3 and a['dT'] != b['dT'], (a['dT'], b)" \
+  "$W/evalp.json" "$W/evalq8.json" || fail "eval --resident q8: not reported, or p99 moved too far"
+"$VXT" info "$W/p.vxt" --resident q8 | grep -Eq "^resident: +q8: every value within \|dtau\| [0-9.e-]+, \|dT\| " ||
+  fail "info --resident q8"
+printf '%s\n' "-0.5 0.45 0.5 1 0.1 0" "0.3 -0.5 0.4 0.2 1 0.1" > "$W/rays-q8.txt"
+"$VXT" trace "$W/p.vxt" --rays "$W/rays-q8.txt" > "$W/trace-f32.txt" || fail "trace float32"
+"$VXT" trace "$W/p.vxt" --rays "$W/rays-q8.txt" --resident q8 > "$W/trace-q8.txt" || fail "trace --resident q8"
+dtau=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['resident_max_dtau'])" "$W/evalq8.json")
+paste "$W/trace-f32.txt" "$W/trace-q8.txt" | python3 -c "
+import sys
+b = 2.45 * float(sys.argv[1])
+for line in sys.stdin:
+    x, y = float(line.split()[0]), float(line.split()[2])
+    assert x > 0.1 and x != y and abs(x - y) <= b * (1 + 1e-5), (x, y, b)" "$dtau" || fail "trace --resident q8: beyond the bound"
+"$VXT" trace "$W/p.vxt" --rays "$W/rays-q8.txt" --resident q4 2> "$W/q4.err"; [ $? -eq 2 ] || fail "--resident q4 accepted"
+grep -q "'f32', 'f16' or 'q8'" "$W/q4.err" || fail "--resident q4: message"
 
 # user errors: clear messages and exit code 2 for usage, 1 for bad input
 printf 'box 0 0 0 1 1 1\nblob 1 2 3\n' > "$W/bad.scene"
