@@ -39,15 +39,16 @@ static void load_by_path(const uint8_t *data, size_t size, vxt_result want) {
 static void exact_cost(const uint8_t *data, size_t size, double *whole, double *rate) {
     char *text = malloc(size + 1);
     if (!text) abort();
-    memcpy(text, data, size);
+    for (size_t i = 0; i < size; i++) /* NUL bytes may sit in comments: not the end of the text here */
+        text[i] = data[i] ? (char)data[i] : ' ';
     text[size] = 0;
     *whole = *rate = 0;
     for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
-        double v[7];
-        int oct;
-        if (sscanf(line, " noise %lf %lf %lf %lf %lf %lf %lf %d", v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6,
-                   &oct) == 8 &&
-            oct >= 1 && oct <= 12) {
+        double v[8]; /* octaves as the parser reads them: any number form ("012", "1.2e1") */
+        if (sscanf(line, " noise %lf %lf %lf %lf %lf %lf %lf %lf", v, v + 1, v + 2, v + 3, v + 4, v + 5,
+                   v + 6, v + 7) == 8 &&
+            v[7] >= 1 && v[7] <= 12) {
+            int oct = (int)v[7];
             double rmin = fmin(fabs(v[3]), fmin(fabs(v[4]), fabs(v[5])));
             *whole += oct * ldexp(32, oct);
             *rate += rmin > 0 ? oct * ldexp(8, oct) / rmin : INFINITY;
