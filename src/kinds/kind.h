@@ -73,6 +73,9 @@ typedef struct vxt__kind {
      * e->f (toward_f) or on its other face, blended as lookup blends tau at
      * level 0 (NULL: the kind stores none). */
     float (*radiance)(const vxt_texture *t, const vxt__entry *e, int toward_f);
+    /* Level-0 lookup and radiance(t, e, toward_f) together from complete
+     * resident tables, the same answers (NULL: the kind has no radiance). */
+    float (*lookup_lit)(const vxt_texture *t, const vxt__entry *e, int toward_f, float *rad);
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);

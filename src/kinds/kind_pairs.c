@@ -310,6 +310,60 @@ static float radiance(const vxt_texture *t, const vxt__entry *e, int toward_f) {
     return v;
 }
 
+#if defined(__GNUC__)
+/* cubic_sum's resident path over the tau and one radiance table at once: the
+ * same rows of both, the same weights, each sum in cubic_sum's order, so both
+ * answers are its bits; the rows' addresses and weights are formed once. */
+static void cubic_sum_lit(const vxt__level *L, const vxt__entry *e, const vxt__axis ax[4], const float *ta,
+                          const float *tb, float *oa, float *ob) {
+    int f = e->f, g = e->g;
+    size_t per = L->per_cell[f], row = L->grid[g][0], J = L->grid[f][0];
+    size_t at = (ax[1].i0 * J + ax[0].i0) * per + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0}, acb = acc;
+    for (int y = 0; y < 4; y++)
+        wx[y] = ju * ax[3].w[y];
+    ta += at;
+    tb += at;
+    for (int b = 0; b < 4; b++)
+        for (int a = 0; a < 4; a++) {
+            float w = ax[1].w[b] * ax[0].w[a];
+            size_t o = ((size_t)b * J + a) * per;
+            const float *r = ta + o, *q = tb + o;
+            v4f s = load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] +
+                    load4(r + 3 * row) * wx[3];
+            v4f z = load4(q) * wx[0] + load4(q + row) * wx[1] + load4(q + 2 * row) * wx[2] +
+                    load4(q + 3 * row) * wx[3];
+            acc += s * w;
+            acb += z * w;
+        }
+    float sa = (acc[0] + acc[1]) + (acc[2] + acc[3]), sb = (acb[0] + acb[1]) + (acb[2] + acb[3]);
+    *oa = sa > 0 ? sa : 0;
+    *ob = sb > 0 ? sb : 0;
+}
+#endif
+
+/* Level-0 tau and the radiance toward the end on face f (toward_f) or the
+ * other: the lookup and radiance's answers, in one pass where the float32
+ * kernel reads four taps on every axis. */
+static float lookup_lit(const vxt_texture *t, const vxt__entry *e, int toward_f, float *rad) {
+    const vxt__level *L = &t->lv[0];
+#if defined(__GNUC__)
+    vxt__axis axes[4];
+    const vxt__axis *ax = axes;
+    if (e->have_axes)
+        ax = e->ax;
+    else
+        vxt__pairs_axes(t, L, e, axes);
+    if (!t->half && !t->q8 && ax[0].n == 4 && ax[1].n == 4 && ax[2].n == 4 && ax[3].n == 4) {
+        float tau;
+        cubic_sum_lit(L, e, ax, L->tab[e->f], t->rad->v[toward_f ? 0 : 1][e->f], &tau, rad);
+        return tau;
+    }
+#endif
+    *rad = radiance(t, e, toward_f);
+    return lookup(t, 0, e);
+}
+
 static double dir_step(const vxt_texture *t) {
     (void)t;
     return 0; /* directions are resolved by the exit grid */
@@ -430,6 +484,7 @@ const vxt__kind vxt__kind_pairs = {
     .lookup = lookup,
     .lookup_checked = lookup_checked,
     .radiance = radiance,
+    .lookup_lit = lookup_lit,
     .prefetch = prefetch,
     .prefetch_lit = prefetch_lit,
     .prefetch_partial = prefetch_partial,

@@ -232,10 +232,11 @@ static double requested_level(const vxt_texture *t, const vxt__entry *e, const d
  * light travels along -l, the scattered light along -dn).  S is blended apart
  * from tau, so it is held to the bound every stored line keeps, S <= 1 - T
  * of the chord (the light's transmittance is at most 1). */
-static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, double rgb[3]) {
+static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, const float *pre,
+                          double rgb[3]) {
     const vxt__radiance *R = t->rad;
     const double *l = t->light->dir, *dn = e->dn;
-    double S = vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
+    double S = pre ? *pre : vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
     S = S < cap ? S : cap;
     double ph = vxt_phase_hg(R->g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
     for (int c = 0; c < 3; c++)
@@ -277,13 +278,20 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     unsigned flags = 0;
     vxt__chord_span(&e, seg_end, &fa, &fb);
     double lit = 0;
+    float rad = 0; /* a lit hit's radiance, when the chord's lookup gave it */
+    int have_rad = 0;
     if (t->light && vxt__light_shadow(t, origin, dir, seg_end, &lit)) flags |= VXT_HIT_LIGHT;
     /* the profiles' loads overlap the chord's instead of following them */
     if ((fa > 0 || fb < 1) && vxt__kind_of(t)->prefetch_partial) vxt__kind_of(t)->prefetch_partial(t, &e);
     if (!req && !vxt__incomplete(t)) {
         /* a lit hit reads the radiance tables with the chord's weights: compute them once */
-        if (hit && t->rad && vxt__kind_of(t)->prefetch_lit) vxt__kind_of(t)->prefetch_lit(t, &e);
-        chord = vxt__kind_of(t)->lookup(t, 0, &e);
+        if (hit && t->rad && vxt__kind_of(t)->prefetch_lit) {
+            vxt__kind_of(t)->prefetch_lit(t, &e);
+            chord = vxt__kind_of(t)->lookup_lit(t, &e, e.face == e.f, &rad);
+            have_rad = 1;
+        } else {
+            chord = vxt__kind_of(t)->lookup(t, 0, &e);
+        }
     } else {
         chord = answer(t, &e, req ? requested_level(t, &e, dir, req) : 0, &used, &flags);
     }
@@ -302,7 +310,7 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         h.tau = tau;
         h.transmittance = exp(-tau);
         if (t->rad && t0 >= 0 && fa <= 0 && fb >= 1 && !(flags & VXT_HIT_NODATA) &&
-            chord_radiance(t, &e, chord, h.radiance))
+            chord_radiance(t, &e, chord, have_rad ? &rad : NULL, h.radiance))
             h.flags |= VXT_HIT_RADIANCE;
         put_hit(hit, &h);
     }
