@@ -401,6 +401,30 @@ static void same_answers(const vxt_texture *t, const vxt_texture *t2, const vxt_
                     }
 }
 
+/* Every face's first and last samples of level 0, and a segment through the
+ * box: the held texture's finite and >= 0, within `bound` of the float32
+ * one's where t is given (the segment may read depth profiles over held values). */
+static void held_samples(const vxt_texture *t, const vxt_texture *h, const vxt_info *in, double bound) {
+    for (int f = 0; f < 6; f++) {
+        uint32_t J = in->faces[f].grid[0], K = in->faces[f].grid[1];
+        uint32_t n = (uint32_t)(in->values_per_sample[f] < 4096 ? in->values_per_sample[f] : 4096);
+        for (uint32_t a = 0; a < n; a += 1 + n / 16) {
+            double y = vxt_sample(h, f, J - 1, K - 1, a, 0), w = vxt_sample(h, f, 0, 0, a, 0);
+            if (!(y >= 0) || !(w >= 0) || !isfinite(y) || !isfinite(w)) abort();
+            if (!t) continue;
+            double x = vxt_sample(t, f, J - 1, K - 1, a, 0), z = vxt_sample(t, f, 0, 0, a, 0);
+            if (!(fabs(x - y) <= bound * (1 + 1e-5)) || !(fabs(z - w) <= bound * (1 + 1e-5))) abort();
+        }
+    }
+    double a[3], b[3];
+    for (int k = 0; k < 3; k++) {
+        a[k] = in->box_min[k] + 0.3 * (in->box_max[k] - in->box_min[k]);
+        b[k] = in->box_min[k] + (0.8 - 0.1 * k) * (in->box_max[k] - in->box_min[k]);
+    }
+    double s = vxt_trace_segment(h, a, b, NULL);
+    if (!(s >= 0) || !isfinite(s)) abort();
+}
+
 /* Held as binary16: lookups still finite and >= 0, a batch as single calls,
  * and (where the CPU has F16C) the integer widening path answering the same
  * bits, on the input's rays and on rays through the box's centre. */
@@ -423,6 +447,12 @@ static void half_tables(vxt_texture *t, const vxt_info *in, const uint8_t *data,
         ts[i] = vxt_trace(t, o3 + 3 * i, d3 + 3 * i, NULL);
         if (!(ts[i] >= 0) || !isfinite(ts[i]) || ts[i] != tb[i]) abort();
     }
+    if (r == VXT_OK) {
+        vxt_info hi = {.struct_size = sizeof hi};
+        vxt_texture_info(t, &hi);
+        if (hi.resident != VXT_RESIDENT_F16 || !(hi.resident_max_dt >= 0)) abort();
+        held_samples(NULL, t, in, 0);
+    }
     if (r == VXT_OK && t->half == VXT__HALF_F16C) {
         t->half = VXT__HALF_SOFT;
         for (size_t i = 0; i < m; i++)
@@ -435,8 +465,8 @@ static void half_tables(vxt_texture *t, const vxt_info *in, const uint8_t *data,
 /* Read again with its tables held in 8 bits: every answer finite and >= 0,
  * within the kernel's weight sum (1.25^4) times the largest change holding
  * reports of the float32 answer, and a batch as single calls. */
-static void q8_tables(const vxt_texture *t, const vxt_info *in, const void *mem, size_t n, const uint8_t *data,
-                      size_t size) {
+static void q8_tables(const vxt_texture *t, const vxt_info *in, const void *mem, size_t n,
+                      const uint8_t *data, size_t size) {
     vxt_open_options o;
     vxt_open_options_init(&o);
     o.resident = VXT_RESIDENT_Q8;
@@ -446,7 +476,10 @@ static void q8_tables(const vxt_texture *t, const vxt_info *in, const void *mem,
     if (r != VXT_OK) abort();
     vxt_info qi = {.struct_size = sizeof qi};
     vxt_texture_info(q, &qi);
-    if (qi.resident != VXT_RESIDENT_Q8 || !(qi.resident_max_dtau >= 0)) abort();
+    if (qi.resident != VXT_RESIDENT_Q8 || !(qi.resident_max_dtau >= 0) ||
+        strcmp(vxt_resident_name(qi.resident), "q8"))
+        abort();
+    held_samples(t, q, in, qi.resident_max_dtau);
     double o3[3 * 64], d3[3 * 64], tb[64], bound = 2.45 * qi.resident_max_dtau;
     size_t m = 0;
     for (; m < 64 && 12 * (m + 1) <= size; m++)
@@ -461,7 +494,7 @@ static void q8_tables(const vxt_texture *t, const vxt_info *in, const void *mem,
 }
 
 /* Rewritten with its flat chunks stored as they are (codec 0, as the test
- * vectors' writer does), then up to 8 bytes of one chunk's payload changed
+ * vectors' writer does), then up to 16 bytes of one chunk's payload changed
  * (the fuzz build accepts the stale CRC): a stored chunk of any file's shape,
  * binary16 or float32, decoded from arbitrary bytes -- refused with a message,
  * or answering finite values >= 0.  Which chunk: the input's third-last byte;
@@ -482,8 +515,10 @@ static void stored_flips(vxt_texture *t, const vxt_info *in, const uint8_t *data
     vxt_chunk_info c = {.struct_size = sizeof c}, k = c;
     if (count && size >= 3 && vxt_texture_chunk(s, data[size - 3] % count, &c) == VXT_OK && c.stored_size) {
         uint8_t *b = mem;
-        for (size_t i = 0; i < count && i < 8 && vxt_texture_chunk(t, i, &k) == VXT_OK; i++)
+        for (size_t i = 0; i < count && i < 8 && vxt_texture_chunk(t, i, &k) == VXT_OK; i++) {
             b[c.offset + 32 + (k.crc & 0xffff) % c.stored_size] ^= (uint8_t)(k.crc >> 24 | 1);
+            b[c.offset + 32 + (k.crc >> 8 & 0xffff) % c.stored_size] ^= (uint8_t)(k.crc | 0x80);
+        }
     }
     vxt_texture_free(s);
     s = NULL;
