@@ -519,6 +519,14 @@ static void stored_flips(vxt_texture *t, const vxt_info *in, const uint8_t *data
             b[c.offset + 32 + (k.crc & 0xffff) % c.stored_size] ^= (uint8_t)(k.crc >> 24 | 1);
             b[c.offset + 32 + (k.crc >> 8 & 0xffff) % c.stored_size] ^= (uint8_t)(k.crc | 0x80);
         }
+        /* binary16 stored: the first table's values are as they are (filter 1 subtracts the
+         * table before), its high bytes the second plane -- value 0 made subnormal, and with
+         * the input's fourth-last byte odd value 1 infinite or NaN */
+        size_t plane = c.stored_size / 2;
+        if (c.codec == VXT_CODEC_STORED && in->type == VXT_SAMPLE_F16 && plane >= 2) {
+            b[c.offset + 32 + plane] = 0x01;
+            if (size >= 4 && (data[size - 4] & 1)) b[c.offset + 32 + plane + 1] = 0x7c;
+        }
     }
     vxt_texture_free(s);
     s = NULL;
@@ -610,8 +618,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         vxt_texture *t2 = NULL;
         if (vxt_open_memory(mem, n, &o, &t2, NULL) != VXT_OK) abort();
         same_answers(t, t2, &in, data, size);
+        /* against the rewrite: its values where no lookup reads are zeros, the input's arbitrary */
+        if (in.param == VXT_PARAM_PAIRS) q8_tables(t2, &in, mem, n, data, size);
         vxt_texture_free(t2);
-        if (in.param == VXT_PARAM_PAIRS) q8_tables(t, &in, mem, n, data, size);
         free(mem);
     }
     if (mode & 32) file_round_trip(t, &o);
