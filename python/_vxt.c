@@ -304,7 +304,7 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
     vxt_texture_info(o->t, &in);
     return Py_BuildValue(
         "{s:(ii),s:s,s:s,s:s,s:i,s:(II),s:N,s:N,s:K,s:K,s:K,s:d,s:s,s:i,s:i,s:i,s:i,s:i,"
-        "s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d}",
+        "s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d,s:s,s:d,s:d}",
         "format_version", in.format_major, in.format_minor, "param", vxt_param_name(in.param), "interp",
         vxt_interp_name(in.interp), "sample_type", in.type == VXT_SAMPLE_F16 ? "float16" : "float32",
         "levels", in.level_count, "angles", in.angles[0], in.angles[1], "box_min", tuple3(in.box_min),
@@ -315,7 +315,9 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
         in.has_transform, "profiles", in.profiles, "radiance", in.radiance, "half_tables", in.half_tables,
         "faces", faces_list(&in), "meta", meta_dict(o->t), "object_to_world", matrix12(in.object_to_world),
         "world_to_object", matrix12(in.world_to_object), "light_dir", tuple3(in.light_dir), "light_color",
-        tuple3(in.light_color), "albedo", tuple3(in.albedo), "phase_g", in.phase_g);
+        tuple3(in.light_color), "albedo", tuple3(in.albedo), "phase_g", in.phase_g, "resident",
+        vxt_resident_name(in.resident), "resident_max_dtau", in.resident_max_dtau, "resident_max_dt",
+        in.resident_max_dt);
 }
 
 static PyObject *texture_chunk_count(TextureObject *o, PyObject *unused) {
@@ -473,14 +475,19 @@ static PyTypeObject TextureType = {
 /* ---- module functions ------------------------------------------------------ */
 static PyObject *mod_open(PyObject *self, PyObject *args, PyObject *kw) {
     (void)self;
-    static char *kwlist[] = {"path", "lazy", "cache_bytes", NULL};
-    const char *path;
+    static char *kwlist[] = {"path", "lazy", "cache_bytes", "resident", NULL};
+    const char *path, *resident = "f32";
     int lazy = 0;
     unsigned long long cache = 0;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "s|pK", kwlist, &path, &lazy, &cache)) return NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "s|pKs", kwlist, &path, &lazy, &cache, &resident)) return NULL;
     vxt_open_options opt;
     vxt_open_options_init(&opt);
     opt.lazy = lazy;
+    opt.resident = -1;
+    for (int f = VXT_RESIDENT_F32; f <= VXT_RESIDENT_Q8; f++)
+        if (!strcmp(resident, vxt_resident_name((vxt_resident)f))) opt.resident = f;
+    if (opt.resident < 0)
+        return PyErr_Format(PyExc_ValueError, "resident: '%s' is not 'f32', 'f16' or 'q8'", resident);
     if (cache) opt.cache_bytes = cache;
     vxt_texture *t = NULL;
     vxt_diag d = {0};
@@ -656,7 +663,7 @@ static PyObject *mod_version(PyObject *self, PyObject *unused) {
 
 static PyMethodDef module_methods[] = {
     {"open", (PyCFunction)(void (*)(void))mod_open, METH_VARARGS | METH_KEYWORDS,
-     "open(path, lazy=False, cache_bytes=0): read a .vxt file, checking every byte"},
+     "open(path, lazy=False, cache_bytes=0, resident='f32'): read a .vxt file, checking every byte"},
     {"_bake_volume", mod_bake_volume, METH_VARARGS, NULL},
     {"_bake_scene", mod_bake_scene, METH_VARARGS, NULL},
     {"_bake_file", mod_bake_file, METH_VARARGS, NULL},

@@ -70,6 +70,24 @@ def test_trace_equals_tool(cloud):
     assert (tau > 0).sum() > 80 and np.allclose(T, np.exp(-tau), rtol=1e-15, atol=0)
 
 
+def test_resident_forms_equal_tool(cloud):
+    t, path = cloud
+    o, d = iur_lines(300, (0, 0, 0), (1, 1, 1), seed=3)
+    f32 = t.trace(o, d)
+    for form in ("f16", "q8"):
+        with vxt.open(path, resident=form) as h:
+            info = h.info()
+            assert info["resident"] == form and 0 < info["resident_max_dt"] < 0.01
+            got = h.trace(o, d)
+            want = np.array([float(r[0]) for r in tool_trace(path, o, d, "--resident", form)])
+            assert np.allclose(got, want, rtol=1e-8, atol=1e-9)  # the tool prints 9 digits
+            # a lookup moves by at most the kernel's weight sum (1.25^4) times a value's change
+            assert np.max(np.abs(got - f32)) <= 2.45 * info["resident_max_dtau"] and np.any(got != f32)
+    assert vxt.open(path).info()["resident"] == "f32"
+    with pytest.raises(ValueError, match="'q4' is not"):
+        vxt.open(path, resident="q4")
+
+
 def test_bake_equals_tool_bake(cloud):
     t, _ = cloud
     path = os.path.join(WORK, "cloud8-tool.vxt")

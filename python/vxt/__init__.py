@@ -36,14 +36,17 @@ def version():
     return _version()
 
 
-def open(path, lazy=False, cache_bytes=0):  # noqa: A001 (the module's verb, as vxt_open_file)
+def open(path, lazy=False, cache_bytes=0, resident="f32"):  # noqa: A001 (the module's verb, as vxt_open_file)
     """Open a ``.vxt`` file, checking every byte it reads.
 
     ``lazy``: map the file and decode chunks on demand, at most ``cache_bytes``
-    of them kept (0: the library's default, 64 MiB).  Returns a :class:`Texture`;
-    use it as a context manager, or call ``close()``.
+    of them kept (0: the library's default, 64 MiB).  ``resident``: how a
+    face-pair file's tables are held once read, ``"f32"``, ``"f16"`` or ``"q8"``
+    (``vxt_texture_hold``; ``info()["resident_max_dt"]`` gives the largest
+    change holding made).  Returns a :class:`Texture`; use it as a context
+    manager, or call ``close()``.
     """
-    return _open(_os.fspath(path), lazy=bool(lazy), cache_bytes=int(cache_bytes))
+    return _open(_os.fspath(path), lazy=bool(lazy), cache_bytes=int(cache_bytes), resident=str(resident))
 
 
 def _options(cells, angles, max_error, levels, threads, param, interp):
