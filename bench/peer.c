@@ -3,7 +3,7 @@
  * (bench/march_dense.c) and NanoVDB (bench/march_nanovdb.cc, when built) at
  * fixed steps, on IUR lines (vxt eval's) and on camera rays; errors |dT|
  * against the grid's exact integral; ratios at equal p99 in one run, one
- * thread.  usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N]
+ * thread.  usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--q8]
  *                 [--grid NAME] [--voxels N] FILE.vxt...
  * A scene is voxelized at N voxels along its longest edge (float32 at the
  * voxel centres, default 128): the grid a user who marches would ship, and
@@ -135,7 +135,7 @@ static double reference(const vxt_volume *v, rays *R) {
 int main(int argc, char **argv) {
     const char *vol = NULL, *grid = NULL;
     double scale = 1;
-    int voxels = 128;
+    int voxels = 128, q8 = 0;
     size_t n = 100000;
     int first = argc;
     for (int i = 1; i < argc; i++) {
@@ -147,6 +147,8 @@ int main(int argc, char **argv) {
             grid = argv[++i];
         else if (!strcmp(argv[i], "--voxels") && i + 1 < argc)
             voxels = atoi(argv[++i]);
+        else if (!strcmp(argv[i], "--q8"))
+            q8 = 1;
         else if (!vol)
             vol = argv[i];
         else {
@@ -158,23 +160,28 @@ int main(int argc, char **argv) {
         fprintf(
             stderr,
             "usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--grid NAME] [--voxels N] "
-            "FILE.vxt...\n");
+            "[--q8] FILE.vxt...\n");
         return 2;
     }
     vxt_volume *v = peer_load(vol, scale, grid, voxels);
     march_dense g;
     if (!v || !peer_dense_of(v, &g)) return 1;
     march_nano *nv = march_nano_available() ? march_nano_create(&g) : NULL;
-    int nf = argc - first;
+    int files = argc - first, nf = files * (q8 ? 2 : 1);
     vxt_texture **tex = calloc(nf ? nf : 1, sizeof *tex);
-    for (int f = 0; f < nf; f++) {
+    char **names = calloc(nf ? nf : 1, sizeof *names);
+    for (int f = 0; f < nf; f++) { /* with --q8 every file again, its tables held in 8 bits */
         vxt_diag dg;
-        if (vxt_open_file(argv[first + f], NULL, &tex[f], &dg) != VXT_OK) {
+        vxt_open_options oo;
+        vxt_open_options_init(&oo);
+        oo.resident = f < files ? VXT_RESIDENT_F32 : VXT_RESIDENT_Q8;
+        const char *path = argv[first + f % files], *base = strrchr(path, '/');
+        if (vxt_open_file(path, &oo, &tex[f], &dg) != VXT_OK) {
             fprintf(stderr, "%s\n", dg.message);
             return 1;
         }
-        const char *base = strrchr(argv[first + f], '/');
-        argv[first + f] = base ? (char *)base + 1 : argv[first + f];
+        names[f] = malloc(strlen(path) + 8);
+        sprintf(names[f], "%s%s", base ? base + 1 : path, f < files ? "" : " (q8)");
     }
     double lo[3], hi[3];
     vxt_volume_bounds(v, lo, hi);
@@ -192,10 +199,13 @@ int main(int argc, char **argv) {
     peer_camera_rays(lo, hi, &C);
     rays *sets[2] = {&C, &L};
     for (int s = 0; s < 2; s++)
-        run_set(sets[s], &g, nv, tex, argv + first, nf, reference(v, sets[s]));
-    for (int f = 0; f < nf; f++)
+        run_set(sets[s], &g, nv, tex, names, nf, reference(v, sets[s]));
+    for (int f = 0; f < nf; f++) {
         vxt_texture_free(tex[f]);
+        free(names[f]);
+    }
     free(tex);
+    free(names);
     free(L.o), free(L.d), free(L.tau), free(C.o), free(C.d), free(C.tau);
     march_nano_free(nv);
     march_dense_free(&g);
