@@ -9,30 +9,15 @@
 #include <pthread.h>
 
 static vxt_texture *bake_pairs(const vxt_scene *s, int cells, int profiles, int sketch) {
-    vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_PAIRS;
-    o.cells = cells;
-    o.profiles = profiles;
-    o.sketch_cells = sketch;
-    return test_bake_with(s, &o);
+    return test_bake_pairs(s, cells, profiles, sketch);
 }
 
 /* t written and read back (its float32 tables exactly), held as binary16 if half. */
 static vxt_texture *reopen(const vxt_texture *t, int half) {
-    void *buf = NULL;
-    size_t n = 0;
-    vxt_diag d;
     vxt_open_options oo;
     vxt_open_options_init(&oo);
     oo.half_tables = half;
-    vxt_texture *r = NULL;
-    if (vxt_write_memory(t, &buf, &n, &d) != VXT_OK || vxt_open_memory(buf, n, &oo, &r, &d) != VXT_OK) {
-        fprintf(stderr, "reopen: %s\n", d.message);
-        abort();
-    }
-    free(buf);
-    return r;
+    return test_reopen(t, &oo);
 }
 
 /* Is v a binary16 value: at most 11 significant bits, exponent in range? */

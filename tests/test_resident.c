@@ -6,29 +6,15 @@
 #include "testutil.h"
 
 static vxt_texture *bake_pairs(const vxt_scene *s, int cells, int profiles) {
-    vxt_bake_options o;
-    vxt_bake_options_init(&o);
-    o.param = VXT_PARAM_PAIRS;
-    o.cells = cells;
-    o.profiles = profiles;
-    return test_bake_with(s, &o);
+    return test_bake_pairs(s, cells, profiles, 0);
 }
 
 /* t written and read back (its float32 tables exactly), held as `form`. */
 static vxt_texture *reopen(const vxt_texture *t, vxt_resident form) {
-    void *buf = NULL;
-    size_t n = 0;
-    vxt_diag d;
     vxt_open_options oo;
     vxt_open_options_init(&oo);
     oo.resident = (int)form;
-    vxt_texture *r = NULL;
-    if (vxt_write_memory(t, &buf, &n, &d) != VXT_OK || vxt_open_memory(buf, n, &oo, &r, &d) != VXT_OK) {
-        fprintf(stderr, "reopen: %s\n", d.message);
-        abort();
-    }
-    free(buf);
-    return r;
+    return test_reopen(t, &oo);
 }
 
 /* The largest sum of |weights| of the extrapolated Catmull-Rom kernel along

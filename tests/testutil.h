@@ -198,6 +198,33 @@ static inline vxt_texture *test_bake_with(const vxt_scene *s, const vxt_bake_opt
     return t;
 }
 
+/* Face-pair tables of a scene at `cells`, with depth profiles and a sketch of
+ * `sketch` cells when asked. */
+static inline vxt_texture *test_bake_pairs(const vxt_scene *s, int cells, int profiles, int sketch) {
+    vxt_bake_options o;
+    vxt_bake_options_init(&o);
+    o.param = VXT_PARAM_PAIRS;
+    o.cells = cells;
+    o.profiles = profiles;
+    o.sketch_cells = sketch;
+    return test_bake_with(s, &o);
+}
+
+/* t written and read back with open options oo (NULL: defaults); a failure
+ * ends the test program. */
+static inline vxt_texture *test_reopen(const vxt_texture *t, const vxt_open_options *oo) {
+    void *buf = NULL;
+    size_t n = 0;
+    vxt_diag d;
+    vxt_texture *r = NULL;
+    if (vxt_write_memory(t, &buf, &n, &d) != VXT_OK || vxt_open_memory(buf, n, oo, &r, &d) != VXT_OK) {
+        fprintf(stderr, "reopen: %s\n", d.message);
+        abort();
+    }
+    free(buf);
+    return r;
+}
+
 static inline vxt_texture *test_bake_tiled(const vxt_scene *s, int cells, int angles, vxt_param p,
                                            vxt_sample_type ty, int threads, vxt_layout layout, int tile) {
     vxt_bake_options o;
