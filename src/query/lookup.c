@@ -248,6 +248,49 @@ static void put_hit(vxt_hit *hit, const vxt_hit *h) {
     vxt__put_sized(hit, h, sizeof *h, VXT__SIZE_1_0(vxt_hit, radiance));
 }
 
+/* Where a ray enters, as reported in its hit (a footprint's lookup may move
+ * the entry the tables are read at), and the part of its chord it covers. */
+typedef struct ray_at {
+    int best, on; /* the entry face, how many faces the entry point is on */
+    double u, v, t0, t1, fa, fb, seg_end;
+    const double *loc;
+} ray_at;
+
+/* The chord's tau: resident complete tables at level 0 (a lit hit's radiance
+ * toward the origin in the same pass, *rad, *have_rad set), else the level
+ * asked through the accessor. */
+static double chord_tau(const vxt_texture *t, vxt__entry *e, const double dir[3], int lit_hit,
+                        const level_req *req, double *used, unsigned *flags, float *rad, int *have_rad) {
+    const vxt__kind *K = vxt__kind_of(t);
+    if (req || vxt__incomplete(t))
+        return answer(t, e, req ? requested_level(t, e, dir, req) : 0, used, flags);
+    if (lit_hit && K->prefetch_lit) { /* the radiance tables read with the chord's weights */
+        K->prefetch_lit(t, e);
+        *have_rad = 1;
+        return K->lookup_lit(t, e, e->face == e->f, rad);
+    }
+    return K->lookup(t, 0, e);
+}
+
+static void fill_hit(const vxt_texture *t, const vxt__entry *e, const ray_at *at, double chord, double tau,
+                     double used, unsigned flags, const float *rad, vxt_hit *h) {
+    h->flags = (at->t0 < 0 ? VXT_HIT_INSIDE : 0u) | (at->on > 1 ? VXT_HIT_EDGE : 0u) | flags;
+    h->level = used;
+    h->t_in = at->t0 > 0 ? at->t0 : 0;
+    h->t_out = at->t1 < at->seg_end ? at->t1 : at->seg_end;
+    h->face = at->best;
+    h->u = at->u;
+    h->v = at->v;
+    h->alpha = atan2(at->loc[0], at->loc[2] > 0 ? at->loc[2] : 0);
+    h->beta = atan2(at->loc[1], at->loc[2] > 0 ? at->loc[2] : 0);
+    h->tau_chord = chord;
+    h->tau = tau;
+    h->transmittance = exp(-tau);
+    if (t->rad && at->t0 >= 0 && at->fa <= 0 && at->fb >= 1 && !(flags & VXT_HIT_NODATA) &&
+        chord_radiance(t, e, chord, rad, h->radiance))
+        h->flags |= VXT_HIT_RADIANCE;
+}
+
 /* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
  * runs from s = 0 to s = seg_end along dir (INFINITY: a ray; 1: a segment). */
 static double trace_core(const vxt_texture *t, const double origin[3], const double dir[3], double seg_end,
@@ -269,49 +312,22 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
         }
         return 0;
     }
-    /* best, u, v: where the ray enters (reported, and what its footprint
-     * meets); e.f, e.x: the table that holds its line */
-    int best = e.face, on = e.faces_on;
-    double u = e.u, v = e.v, t0 = e.t0, t1 = e.t1;
-    const double *loc = e.loc;
-    double chord, used = 0, fa, fb;
+    /* where the ray enters (reported, and what its footprint meets); e.f, e.x:
+     * the table that holds its line */
+    ray_at at = {e.face, e.faces_on, e.u, e.v, e.t0, e.t1, 0, 0, seg_end, e.loc};
+    vxt__chord_span(&e, seg_end, &at.fa, &at.fb);
+    double used = 0, lit = 0;
     unsigned flags = 0;
-    vxt__chord_span(&e, seg_end, &fa, &fb);
-    double lit = 0;
     float rad = 0; /* a lit hit's radiance, when the chord's lookup gave it */
     int have_rad = 0;
     if (t->light && vxt__light_shadow(t, origin, dir, seg_end, &lit)) flags |= VXT_HIT_LIGHT;
     /* the profiles' loads overlap the chord's instead of following them */
-    if ((fa > 0 || fb < 1) && vxt__kind_of(t)->prefetch_partial) vxt__kind_of(t)->prefetch_partial(t, &e);
-    if (!req && !vxt__incomplete(t)) {
-        /* a lit hit reads the radiance tables with the chord's weights: compute them once */
-        if (hit && t->rad && vxt__kind_of(t)->prefetch_lit) {
-            vxt__kind_of(t)->prefetch_lit(t, &e);
-            chord = vxt__kind_of(t)->lookup_lit(t, &e, e.face == e.f, &rad);
-            have_rad = 1;
-        } else {
-            chord = vxt__kind_of(t)->lookup(t, 0, &e);
-        }
-    } else {
-        chord = answer(t, &e, req ? requested_level(t, &e, dir, req) : 0, &used, &flags);
-    }
-    double tau = flags & VXT_HIT_LIGHT ? lit : vxt__chord_part(t, &e, chord, fa, fb, &flags);
+    if ((at.fa > 0 || at.fb < 1) && vxt__kind_of(t)->prefetch_partial)
+        vxt__kind_of(t)->prefetch_partial(t, &e);
+    double chord = chord_tau(t, &e, dir, hit && t->rad, req, &used, &flags, &rad, &have_rad);
+    double tau = flags & VXT_HIT_LIGHT ? lit : vxt__chord_part(t, &e, chord, at.fa, at.fb, &flags);
     if (hit) {
-        h.flags = (t0 < 0 ? VXT_HIT_INSIDE : 0u) | (on > 1 ? VXT_HIT_EDGE : 0u) | flags;
-        h.level = used;
-        h.t_in = t0 > 0 ? t0 : 0;
-        h.t_out = t1 < seg_end ? t1 : seg_end;
-        h.face = best;
-        h.u = u;
-        h.v = v;
-        h.alpha = atan2(loc[0], loc[2] > 0 ? loc[2] : 0);
-        h.beta = atan2(loc[1], loc[2] > 0 ? loc[2] : 0);
-        h.tau_chord = chord;
-        h.tau = tau;
-        h.transmittance = exp(-tau);
-        if (t->rad && t0 >= 0 && fa <= 0 && fb >= 1 && !(flags & VXT_HIT_NODATA) &&
-            chord_radiance(t, &e, chord, have_rad ? &rad : NULL, h.radiance))
-            h.flags |= VXT_HIT_RADIANCE;
+        fill_hit(t, &e, &at, chord, tau, used, flags, have_rad ? &rad : NULL, &h);
         put_hit(hit, &h);
     }
     return tau;
