@@ -294,7 +294,7 @@ static void print_text(const char *path, long long fsize, const vxt_info *in, co
 int cmd_eval(int argc, char **argv) {
     const char *path = NULL, *ref = NULL;
     long n = 100000, seed = 1, level = -1;
-    int json = 0, half = 0, lit = 0;
+    int json = 0, resident = 0, lit = 0;
     volume_args va;
     volume_args_init(&va);
     const opt opts[] = {
@@ -303,15 +303,15 @@ int cmd_eval(int argc, char **argv) {
         {"--seed", NULL, OPT_LONG, &seed, 0, 2147483647, 0, NULL, NULL, NULL},
         {"--level", NULL, OPT_LONG, &level, 0, 64, 0, NULL, NULL, NULL},
         {"--json", NULL, OPT_SET, &json, 0, 0, 1, NULL, NULL, NULL},
-        {"--half", NULL, OPT_SET, &half, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
-        {"--resident", NULL, OPT_CHOICE, &half, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
+        {"--half", NULL, OPT_SET, &resident, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &resident, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
         {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL}};
     parse_args("eval", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
     if (!path || !ref)
         die_usage("%s", "usage: vxt eval FILE --reference SCENE [--rays N] [--seed S] [--level L] [--half | "
                         "--resident f32|f16|q8] "
                         "[--json] [--lit]");
-    vxt_texture *t = open_or_die(path, half);
+    vxt_texture *t = open_or_die(path, resident);
     vxt_info in0 = {.struct_size = sizeof in0};
     vxt_texture_info(t, &in0);
     if (lit && !in0.radiance) {

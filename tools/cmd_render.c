@@ -320,7 +320,7 @@ static int check_lit(int lit, int geometry, const vxt_info *in, const char *path
 
 int cmd_render(int argc, char **argv) {
     const char *path = NULL, *out = NULL, *ref = NULL;
-    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, half = 0,
+    int w = 512, h = 512, have_eye = 0, have_at = 0, footprint = 0, spp = 1, have_plane = 0, resident = 0,
         lit = 0, threads = 0;
     const char *depth = NULL;
     double plane[4], level = -1, eye[3], at[3], up[3] = {0, 1, 0}, fov = 40;
@@ -340,8 +340,8 @@ int cmd_render(int argc, char **argv) {
         {"--depth-plane", NULL, OPT_VEC4, plane, 0, 0, 0, &have_plane, NULL, NULL},
         {"--depth", NULL, OPT_STRING, &depth, 0, 0, 0, NULL, NULL, NULL},
         {"--level", NULL, OPT_CHOICE, &level, 0, 0, 0, NULL, parse_level, "a level >= 0"},
-        {"--half", NULL, OPT_SET, &half, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
-        {"--resident", NULL, OPT_CHOICE, &half, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
+        {"--half", NULL, OPT_SET, &resident, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &resident, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
         {"--lit", NULL, OPT_SET, &lit, 0, 0, 1, NULL, NULL, NULL},
         {"--threads", NULL, OPT_INT, &threads, 1, 64, 0, NULL, NULL, NULL}};
     parse_args("render", argc, argv, opts, sizeof opts / sizeof *opts, &va, &path, 1);
@@ -362,7 +362,7 @@ int cmd_render(int argc, char **argv) {
     char err[512];
     int bad = check_render_args(out, have_eye && have_at, eye, at);
     if (bad) return bad;
-    vxt_texture *t = open_or_die(path, half);
+    vxt_texture *t = open_or_die(path, resident);
     input refin; /* the reference is read before anything is rendered */
     memset(&refin, 0, sizeof refin);
     if (ref) load_input(ref, &va, &refin);

@@ -77,14 +77,14 @@ static int parse_ray(char *p, double v[6], const char *rname, long ln, int segme
 
 int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
-    int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0, half = 0;
+    int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0, resident = 0;
     double fp[2] = {0, 0};
     const opt opts[] = {
         {"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
         {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
         {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
-        {"--half", NULL, OPT_SET, &half, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
-        {"--resident", NULL, OPT_CHOICE, &half, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
+        {"--half", NULL, OPT_SET, &resident, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
+        {"--resident", NULL, OPT_CHOICE, &resident, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
         {"--segments", NULL, OPT_SET, &segments, 0, 0, 1, NULL, NULL, NULL},
         {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
         {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
@@ -100,7 +100,7 @@ int cmd_trace(int argc, char **argv) {
     int from_pipe = !strcmp(path, "-");
     if (from_pipe && !rays)
         die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
-    if (half && (from_pipe || lazy))
+    if (resident && (from_pipe || lazy))
         die_usage("%s", "--half and --resident hold a file read whole: not with '-' or --lazy");
     if (partial && !from_pipe) die_usage("%s", "--partial applies to a texture read from stdin ('-')");
     FILE *rf = stdin;
@@ -126,7 +126,7 @@ int cmd_trace(int argc, char **argv) {
             return 1;
         }
     } else {
-        t = open_or_die(path, half);
+        t = open_or_die(path, resident);
     }
     char line[1024];
     long ln = 0;
