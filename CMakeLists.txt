@@ -29,8 +29,11 @@ if(VXT_WERROR)
   list(APPEND VXT_CXX_WARNINGS -Werror)
 endif()
 if(VXT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow: GCC's "undefined" leaves it out, and a double beyond a long's
+  # range cast to long is what a fuzzed scene found (fuzz/regressions/scene-huge-radius-panels)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 if(VXT_COVERAGE)
   add_compile_options(-fprofile-instr-generate -fcoverage-mapping)

@@ -221,6 +221,15 @@ static void test_noise_cloud(void) {
     CHECK(strstr(d.message, "huge:1: gaussian needs sigma > 0") != NULL &&
           strstr(d.message, "1e150") != NULL);
     vxt_scene_free(s);
+    /* a radius of 6.7e43 (fuzz_scene found it): a chord of ~1e43 needs more panels than a
+     * long holds, counted in double and capped (float-cast-overflow under the sanitizers) */
+    const char *wide = "noise 0.11 0 0.332 6.7e43 1 0.332 1 1 4\n";
+    vxt_scene_create(NULL, &s);
+    CHECK_RC(vxt_scene_parse(s, wide, strlen(wide), "wide", &d), VXT_OK);
+    double wo[3] = {0.11, 0, -1}, wd[3] = {0, 0, 1}, wx[3] = {-1, 0, 0.332}, wdx[3] = {1, 0, 0};
+    double tz = vxt_scene_integrate(s, wo, wd, 0, INFINITY), tx = vxt_scene_integrate(s, wx, wdx, 0, 1e44);
+    CHECK(tz > 0 && isfinite(tz) && tx >= 0 && isfinite(tx));
+    vxt_scene_free(s);
     const char *bad = "noise 0.5 0.5 0.5 0.4 0.4 0.4 1 2.5 7\n";
     vxt_scene_create(NULL, &s);
     CHECK_RC(vxt_scene_parse(s, bad, strlen(bad), "bad", &d), VXT_ERR_PARSE);

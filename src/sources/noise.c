@@ -96,9 +96,11 @@ double vxt__noise_integrate(const vxt__noise_cloud *n, const double o[3], const 
      * of such items took seconds a line) */
     double rmin = fmin(n->r[0], fmin(n->r[1], n->r[2]));
     double step = rmin / ldexp(1.0, n->octaves) / 8;
-    long panels = (long)ceil((t1 - t0) / step), cap = 32L << n->octaves;
-    if (panels < 1) panels = 1;
-    if (panels > cap) panels = cap;
+    /* counted in double and capped before the conversion: a chord of 1e43 (a
+     * fuzzed radius) is no long */
+    double want = ceil((t1 - t0) / step);
+    long cap = 32L << n->octaves, panels = want < (double)cap ? (long)want : cap;
+    if (!(want >= 1)) panels = 1; /* also NaN */
     static const double x[4] = {-0.86113631159405257522, -0.33998104358485626480, 0.33998104358485626480,
                                 0.86113631159405257522};
     static const double w[4] = {0.34785484513745385737, 0.65214515486254614263, 0.65214515486254614263,

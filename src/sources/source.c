@@ -46,7 +46,7 @@ double vxt_source_integrate(const vxt_source *src, const double o[3], const doub
     if (!(t1 > t0)) return 0;
     double len = t1 - t0;
     double panels = ceil(len / step);
-    if (panels < 1) panels = 1;
+    if (!(panels >= 1)) panels = 1; /* also NaN: (long)NaN is undefined */
     if (panels > 1e7) panels = 1e7;
     long n = (long)panels;
     double h = len / (double)n, sum = 0;
