@@ -334,17 +334,15 @@ static void dda(const uint32_t nc[3], const double g0[3], const double h[3], con
     double tm = t0 + 1e-9 * (t1 - t0); /* a point just inside decides the first cell */
     for (int a = 0; a < 3; a++) {
         double x = (o[a] + tm * d[a] - g0[a]) / h[a];
-        long ci = (long)floor(x);
-        if (ci < 0) ci = 0;
-        if (ci > (long)nc[a] - 1) ci = (long)nc[a] - 1;
-        c[a] = (uint32_t)ci;
+        /* clamped before the conversion: a point rounding far outside (or NaN) is no long */
+        c[a] = x >= 1 ? (x < (double)nc[a] ? (uint32_t)x : nc[a] - 1) : 0;
         if (d[a] > 0) {
             step[a] = 1;
-            tnext[a] = (g0[a] + (ci + 1) * h[a] - o[a]) / d[a];
+            tnext[a] = (g0[a] + ((double)c[a] + 1) * h[a] - o[a]) / d[a];
             tdelta[a] = h[a] / d[a];
         } else if (d[a] < 0) {
             step[a] = -1;
-            tnext[a] = (g0[a] + ci * h[a] - o[a]) / d[a];
+            tnext[a] = (g0[a] + (double)c[a] * h[a] - o[a]) / d[a];
             tdelta[a] = -h[a] / d[a];
         } else {
             step[a] = 0;
