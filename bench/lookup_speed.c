@@ -57,9 +57,15 @@ static int time_file(const char *path, int form, int view, size_t n, double *o, 
     }
     printf("| %s | %s | %s | %s | %llu | %.1f | %.0f | %.0f | %.2fx | %.0f%s |\n", path,
            vxt_param_name(in.param), vxt_interp_name(in.interp),
-           in.resident == VXT_RESIDENT_Q8 ? "q8" : in.half_tables ? "binary16" : "float32",
+           in.resident == VXT_RESIDENT_Q8 ? "q8"
+           : in.half_tables               ? "binary16"
+                                          : "float32",
            (unsigned long long)in.value_count,
-           in.value_count * (in.resident == VXT_RESIDENT_Q8 ? 1 : in.half_tables ? 2 : 4) / 1e6,
+           in.value_count *
+               (in.resident == VXT_RESIDENT_Q8 ? 1
+                : in.half_tables               ? 2
+                                               : 4) /
+               1e6,
            1e9 * single / n, 1e9 * batch / n, single / batch, 1e9 * hit / n, in.radiance ? " (lit)" : "");
     if (sink == -1) printf("(unreachable)\n");
     vxt_texture_free(t);

@@ -210,7 +210,9 @@ static void batch_prefetched(const vxt_texture *t, size_t n, const batch_in *in,
 static int big_tables(const vxt_texture *t) {
     uint64_t bytes = 0;
     for (int f = 0; f < VXT_FACES; f++)
-        bytes += vxt__level_face_values(&t->lv[0], f) * (t->q8 ? 1 : t->half ? sizeof(uint16_t) : sizeof(float));
+        bytes += vxt__level_face_values(&t->lv[0], f) * (t->q8     ? 1
+                                                         : t->half ? sizeof(uint16_t)
+                                                                   : sizeof(float));
     return !vxt__incomplete(t) && bytes > BATCH_RESIDENT_BYTES;
 }
 
