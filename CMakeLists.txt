@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(vxt VERSION 1.2.0 LANGUAGES C)
+project(vxt VERSION 1.3.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -47,7 +47,7 @@ endif()
 set(VXT_SOURCES
   src/base/alloc.c src/base/random.c src/base/half.c src/codecs/filter.c src/base/faces.c src/base/param.c src/sources/scene.c src/sources/source.c
   src/bake/bake_options.c src/bake/bake.c src/bake/autores.c src/bake/heldout.c src/model/texture.c src/store/store.c src/query/lookup.c src/query/batch.c src/base/profile.c src/codecs/profile_codec.c src/kinds/kind_face.c src/kinds/face_bake.c src/kinds/kind_face_rules.c src/kinds/kind_pairs.c src/kinds/pairs_rules.c src/kinds/pairs_bake.c src/kinds/pairs_geometry.c src/kinds/pairs_half.c src/kinds/pairs_q8.c src/format/container_write.c src/codecs/reader.c src/format/container_read.c src/format/container_blocks.c src/format/container_index.c src/store/chunk_decode.c
-  src/sources/volume.c src/sources/lit.c src/sources/volume_io.c src/sources/volume_nrrd.c src/codecs/quadtree.c src/codecs/quant.c src/codecs/codec.c src/codecs/codec_common.c src/codecs/codec_flat.c src/codecs/codec_quadtree.c src/codecs/codec_quant.c src/codecs/valuemap.c src/sources/noise.c src/bake/levels.c src/kinds/prefilter.c src/base/lines.c src/format/stream.c src/store/cache.c src/format/export.c src/bake/part.c src/bake/part_merge.c src/bake/part_profiles.c src/bake/part_lit.c src/bake/part_cells.c src/model/grid3.c src/model/sketch.c src/model/light.c src/model/radiance.c src/model/radiance_quant.c
+  src/sources/volume.c src/sources/lit.c src/sources/volume_io.c src/sources/volume_nrrd.c src/codecs/quadtree.c src/codecs/quant.c src/codecs/codec.c src/codecs/codec_common.c src/codecs/codec_flat.c src/codecs/codec_quadtree.c src/codecs/codec_quant.c src/codecs/valuemap.c src/sources/noise.c src/bake/levels.c src/kinds/prefilter.c src/base/lines.c src/format/stream.c src/store/cache.c src/format/export.c src/bake/part.c src/bake/part_merge.c src/bake/part_profiles.c src/bake/part_lit.c src/bake/part_cells.c src/model/grid3.c src/model/sketch.c src/model/light.c src/model/radiance.c src/model/radiance_quant.c src/model/emission.c
   src/bake/grid3_fill.c src/bake/light_bake.c src/bake/sketch_bake.c src/bake/radiance_bake.c)
 
 # OpenVDB import is optional: built when the library and headers are found.

@@ -40,13 +40,13 @@ extern "C" {
 #endif
 
 #define VXT_VERSION_MAJOR  1
-#define VXT_VERSION_MINOR  2
+#define VXT_VERSION_MINOR  3
 #define VXT_VERSION_PATCH  0
-#define VXT_VERSION_STRING "1.2.0"
+#define VXT_VERSION_STRING "1.3.0"
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 7
+#define VXT_FORMAT_MINOR 8
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -273,6 +273,10 @@ VXT_API double vxt_source_integrate(const vxt_source *src, const double o[3], co
 typedef struct vxt_lighting {
     size_t struct_size; /* sizeof(vxt_lighting): vxt_lighting_init sets it */
     double dir[3], color[3], albedo[3], phase_g;
+    /* 1.3: light emitted per unit length, emission_scale x emission's density
+     * (the same in R, G, B; NULL: none) */
+    const vxt_source *emission;
+    double emission_scale; /* default 1 */
 } vxt_lighting;
 /* Defaults for vxt_lighting (the macro passes the caller's struct size). */
 VXT_API void vxt_lighting_init_sized(vxt_lighting *l, size_t struct_size);
@@ -283,7 +287,9 @@ VXT_API double vxt_phase_hg(double g, double mu);
 /* The exact reference of a lit ray (single scattering): along o + s d over
  * [t0, t1] clipped to the box, in `steps` equal steps (0: 512), each step's
  * tau integrated exactly and the light's transmittance exactly along a shadow
- * ray from its midpoint; rgb gets the light scattered back toward o.  Returns
+ * ray from its midpoint; rgb gets the light scattered back toward o, plus
+ * the emission's light reaching o (each step's emission integrated exactly, dimmed by
+ * the step's own tau as for a constant density).  Returns
  * the ray's tau.  Slow (a shadow integral a step): for tests and references. */
 VXT_API double vxt_source_lit(const vxt_source *src, const vxt_lighting *l, const double o[3],
                               const double d[3], double t0, double t1, int steps, double rgb[3]);
@@ -377,6 +383,15 @@ typedef struct vxt_bake_options {
     double albedo[3];      /* default 1, 1, 1: in [0, 1] */
     double phase_g;        /* default 0 */
     int radiance_steps;    /* steps a line is integrated in (0: 16, the default) */
+    /* 1.3, with radiance: light emitted per unit length (fire, flames) is
+     * emission_scale x the density of `emission` (another source in the same
+     * object space: a temperature or flame grid), the same in R, G, B; each
+     * line also stores what reaches each end, so that vxt_hit.radiance holds
+     * it (format-spec 16.4).  NULL: none.  The name (at most 63 bytes) is
+     * recorded in the file, informative. */
+    const vxt_source *emission;
+    double emission_scale;     /* default 1: finite, > 0 */
+    const char *emission_name; /* NULL records "" */
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options (the macro passes the caller's struct size:
@@ -548,6 +563,10 @@ typedef struct vxt_info {
     vxt_resident resident;                     /* how the tables are held (vxt_texture_hold) */
     /* the largest change holding made to a value: |d tau| and |d exp(-tau)| (0 as float32) */
     double resident_max_dtau, resident_max_dt;
+    /* 1.3: emission tables (format-spec 16.4): radiance includes emitted light */
+    int emission;
+    double emission_scale;  /* what the emission's density was scaled by */
+    char emission_name[64]; /* the emission grid's recorded name, NUL-terminated */
 } vxt_info;
 
 /* Describe a texture (zeros and VXT_ERR_INVALID_ARG for a NULL one). */
@@ -751,7 +770,8 @@ typedef struct vxt_hit {
     double level;         /* level that answered (0 finest; fractional when two were blended) */
     /* With radiance tables, for a ray from outside the box (VXT_HIT_RADIANCE):
      * the single-scattered light reaching the origin, R, G, B (light colour x
-     * albedo x phase x the table's integral); a renderer composites
+     * albedo x phase x the table's integral), plus the emitted light reaching
+     * it when the file has emission tables; a renderer composites
      * background x transmittance + radiance.  0 otherwise. */
     double radiance[3];
 } vxt_hit;

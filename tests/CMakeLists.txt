@@ -1,5 +1,5 @@
 set(VXT_TESTS test_scene test_param test_bake test_container test_trace test_corrupt test_vectors
-  test_volume test_quadtree test_stream test_levels test_lazy test_interp test_autores test_lines test_pairs test_nrrd test_export test_parts test_segments test_codec test_sketch test_half test_resident test_random test_radiance)
+  test_volume test_quadtree test_stream test_levels test_lazy test_interp test_autores test_lines test_pairs test_nrrd test_export test_parts test_segments test_codec test_sketch test_half test_resident test_random test_radiance test_emission)
 foreach(t ${VXT_TESTS})
   add_executable(${t} ${t}.c)
   target_compile_options(${t} PRIVATE ${VXT_WARNINGS})

@@ -159,6 +159,38 @@ grep -q "^image |dL|: mean" "$W/lit.out" && [ -s "$W/lit-ref.png" ] && [ -s "$W/
 "$VXT" eval "$W/lit.vxt" --reference "$SRC/examples/cloud.scene" --rays 200 --lit --json | python3 -c \
   "import json, sys; d = json.load(sys.stdin)['lit']; sys.exit(0 if d['rays'] == 200 and d['covered'] > 100 and d['dL']['p50'] < 0.03 and d['dL']['p99'] < 0.25 else 1)" ||
   fail "eval --lit --json"
+# emission (format-spec 16.4): a second scene glows inside the cloud; its light adds to the
+# radiance, the lit reference takes it with --emission, and without it the reference stops
+printf 'box 0 0 0 1 1 1\ngaussian 0.5 0.45 0.5 0.12 6\n' > "$W/fire.scene"
+"$VXT" bake "$SRC/examples/cloud.scene" -o "$W/glow.vxt" --cells 4 --light 0.3 0.9 0.3 --light-cells 8 --radiance \
+  --albedo 0.9 0.8 0.7 --light-color 1 0.5 1 --phase-g 0.3 --emission "$W/fire.scene" --emission-scale 0.5 -q ||
+  fail "bake --emission"
+"$VXT" info "$W/glow.vxt" | grep -q "^emission: .*grid 'fire.scene' x 0.5" || fail "info: emission line"
+"$VXT" info "$W/glow.vxt" | grep -q "^format: *vxt 1.8" || fail "info: an emission file is 1.8"
+lit_r=$(echo "0.5 0.5 -2 0 0 1" | "$VXT" trace "$W/lit.vxt" --hit | sed -n 's/.*radiance=\([0-9.e+-]*\).*/\1/p')
+glow_r=$(echo "0.5 0.5 -2 0 0 1" | "$VXT" trace "$W/glow.vxt" --hit | sed -n 's/.*radiance=\([0-9.e+-]*\).*/\1/p')
+python3 -c "import sys; sys.exit(0 if float('$glow_r') > float('$lit_r') + 0.05 else 1)" ||
+  fail "trace: emission adds light ($glow_r against $lit_r without it)"
+"$VXT" eval "$W/glow.vxt" --reference "$SRC/examples/cloud.scene" --emission "$W/fire.scene" --rays 200 --lit --json |
+  python3 -c "import json, sys; d = json.load(sys.stdin)['lit']; sys.exit(0 if d['dL']['p50'] < 0.03 and d['dL']['p99'] < 0.25 else 1)" ||
+  fail "eval --lit --emission"
+expect_refusal "render --lit --reference without the emission" "name its source for the reference with --emission" \
+  "$VXT" render "$W/glow.vxt" -o "$W/r.png" --lit --size 8 8 --reference "$SRC/examples/cloud.scene"
+# a VDB written by OpenVDB's own Python module with a density and a temperature grid: the
+# temperature glows (--emission names a grid of the input), and the reference finds it by the
+# name the file records (where the tool reads VDBs and Debian's python3-openvdb is there)
+if /usr/bin/python3 -c "import pyopenvdb" 2> /dev/null && mkdir -p "$W/vdbg" &&
+  /usr/bin/python3 "$SRC/tests/vdb_grids.py" "$W/vdbg" &&
+  "$VXT" bake "$W/vdbg/two-half.vdb" --grid density --cells 4 -o "$W/probe.vxt" -q 2> /dev/null; then
+  "$VXT" bake "$W/vdbg/two-half.vdb" --grid density --emission temperature --light 0 1 0 --radiance --cells 6 \
+    -o "$W/tv.vxt" -q || fail "bake --emission GRID of a .vdb"
+  "$VXT" info "$W/tv.vxt" | grep -q "^emission: .*grid 'temperature' x 1" || fail "info: the vdb emission grid"
+  "$VXT" eval "$W/tv.vxt" --reference "$W/vdbg/two-half.vdb" --grid density --rays 300 --lit --json |
+    python3 -c "import json, sys; d = json.load(sys.stdin)['lit']; sys.exit(0 if d['dL']['p50'] < 0.05 else 1)" ||
+    fail "eval --lit: the reference's emission grid found by its recorded name"
+  expect_refusal "--emission GRID missing from the .vdb" "no grid named 'flame'" \
+    "$VXT" bake "$W/vdbg/two-half.vdb" --grid density --emission flame --light 0 1 0 --radiance -o "$W/x2.vxt"
+fi
 # rays that stop at geometry: a plane, and a depth image written by OpenImageIO
 "$VXT" render "$W/prof.vxt" -o "$W/dp.png" --size 24 24 --eye 0.5 0.5 0.1 --at 0.5 0.5 1 --fov 60 \
   --depth-plane 0 0 1 0.55 --reference "$SRC/examples/cloud.scene" > "$W/dp.out" || fail "render --depth-plane"
@@ -247,7 +279,7 @@ cp "$W/c.vxt" "$W/keep.vxt"
 "$VXT" bake "$W/bad.scene" -o "$W/keep.vxt" 2>/dev/null
 cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
-"$VXT" --version | grep -q "container 1.7" || fail "--version"
+"$VXT" --version | grep -q "container 1.8" || fail "--version"
 
 # quadtree tables within an error budget
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/q.vxt" --cells 8 --angles 9 --max-error 0.01 -q || fail "bake --max-error"
@@ -367,6 +399,18 @@ expect_refusal "--phase-g 1" "phase-g: expected -1 < G < 1" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --phase-g 1
 expect_refusal "--albedo without --radiance" "add --radiance" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --albedo 0.5
+expect_refusal "--emission without --radiance" "stored in the radiance tables: add --radiance" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --emission "$W/fire.scene"
+expect_refusal "--emission of a missing file" "emission $W/nofire.scene: no such file" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --emission "$W/nofire.scene"
+expect_refusal "--emission-scale without --emission" "name the grid" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --emission-scale 2
+expect_refusal "--emission-scale 0" "emission-scale: expected a finite value > 0" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --emission "$W/fire.scene" \
+  --emission-scale 0
+expect_refusal "--part with --emission" "parts do not carry emission" \
+  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --light 0 1 0 --radiance --emission "$W/fire.scene" \
+  --part 0/2
 expect_refusal "--light-cells without --light" "needs --light" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light-cells 8
 expect_refusal "--profile-error 0" "expects a tau > 0" \

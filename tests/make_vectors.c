@@ -151,6 +151,7 @@ static void write_radiance(FILE *f, const vxt_texture *t, const vxt_info *in) {
     const double *c = in->light_color, *a = in->albedo;
     fprintf(f, "radiance %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", c[0], c[1], c[2], a[0], a[1], a[2],
             in->phase_g);
+    if (in->emission) fprintf(f, "emission %.17g %s\n", in->emission_scale, in->emission_name);
     uint64_t rng = 16;
     for (int i = 0; i < 40; i++) {
         double o[3], d[3];
@@ -385,6 +386,17 @@ static void pairs_vectors(const vxt_scene *s, const char *dir) {
     emit_baked(s, &o, dir, "pairs-radiance-coded",
                "pairs-radiance within 0.05 in transmittance: tau in codec 5, radiance tables in encoding 2 "
                "(codec 5 streams a tile within 0.00625), 2-sample tiles, one level");
+    vxt_source glow;
+    vxt_source_from_scene(s, &glow);
+    o.max_error = 0;
+    o.error_metric = VXT_ERROR_SCALES;
+    o.emission = &glow;
+    o.emission_scale = 0.25;
+    o.emission_name = "cloud";
+    emit_baked(s, &o, dir, "pairs-emission",
+               "pairs-radiance with emission tables (section 16.4, version 1.8: encoding 1, float32) of the "
+               "cloud's own density x 0.25, name 'cloud'; radiance rows include the emitted light, 2-sample "
+               "tiles, one level");
 }
 
 /* Rotate 90 deg about z, translate. */

@@ -348,13 +348,16 @@ static void test_version(void) {
     snprintf(want, sizeof want, "%d.%d.%d", ma, mi, pa);
     CHECK(s && !strcmp(s, want) && !strcmp(s, VXT_VERSION_STRING));
     CHECK(ma == VXT_VERSION_MAJOR && mi == VXT_VERSION_MINOR && pa == VXT_VERSION_PATCH);
-    CHECK(fma == VXT_FORMAT_MAJOR && fmi == VXT_FORMAT_MINOR && fmi >= 7);
+    CHECK(fma == VXT_FORMAT_MAJOR && fmi == VXT_FORMAT_MINOR && fmi >= 8);
     CHECK(vxt_version(NULL, NULL, NULL, NULL, NULL) == s);
     vxt_scene *sc = test_cloud_scene();
     vxt_bake_options o;
     test_options(&o, VXT_PARAM_PAIRS, 3, 0, 0);
     o.light_dir[0] = 0.3, o.light_dir[1] = 0.9, o.light_dir[2] = 0.3;
-    o.radiance = 1; /* the newest feature: the file's minor is the library's */
+    o.radiance = 1; /* with emission, the newest feature: the file's minor is the library's */
+    vxt_source glow;
+    vxt_source_from_scene(sc, &glow);
+    o.emission = &glow;
     vxt_texture *t = test_bake_with(sc, &o);
     void *mem = NULL;
     size_t n = 0;

@@ -11,7 +11,8 @@
 typedef struct vcheck {
     const vxt_texture *t;
     vxt_info in;
-    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, lits, inside, bad;
+    long samples, lookups, traces, lsamples, ltraces, segments, snodes, lnodes, shadows, lits, inside, bad,
+        emission;
     int want_levels, have_interp;
 } vcheck;
 
@@ -64,6 +65,7 @@ static int table_line(vcheck *c, const char *line) {
 
 /* Segments, the sketch, the light volume, profiles: 1 if the line was one. */
 static int feature_line(vcheck *c, const char *line) {
+    char name[64];
     uint32_t ix[3];
     double v, x[6], p[3];
     const vxt_info *in = &c->in;
@@ -95,6 +97,9 @@ static int feature_line(vcheck *c, const char *line) {
                       &v) == 7) {
         c->bad += !in->radiance || memcmp(x, in->light_color, sizeof in->light_color) ||
                   memcmp(x + 3, in->albedo, sizeof in->albedo) || v != in->phase_g;
+    } else if (sscanf(line, "emission %lf %63s", &v, name) == 2) {
+        c->emission++;
+        c->bad += !in->emission || v != in->emission_scale || strcmp(name, in->emission_name);
     } else if (sscanf(line, "lit %lf %lf %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
                       &x[5], &p[0], &p[1], &p[2]) == 9) {
         c->lits++;
@@ -142,7 +147,8 @@ static int vector_passes(const vcheck *c) {
     return !c->bad && c->samples && c->lookups && c->traces && c->have_interp &&
            (c->want_levels <= 1 || (c->lsamples && c->ltraces)) && (!in->profiles || c->segments) &&
            (!sketch || (c->segments && c->snodes == sketch)) &&
-           (!light || (c->shadows && c->lnodes == light)) && (!in->radiance || c->lits);
+           (!light || (c->shadows && c->lnodes == light)) && (!in->radiance || c->lits) &&
+           (!in->emission || c->emission == 1);
 }
 
 /* What the vector set exercises, gathered over every vector that decodes: each
@@ -186,7 +192,7 @@ static void record_coverage(const char *path, const vxt_texture *t, const vcheck
     cover.light_transform |= in->has_transform && in->light_nodes[0];
     cover.inside += c->inside > 0;
     cover.features |= (in->lines_once ? 1u : 0) | (in->profiles ? 2u : 0) | (in->sketch_nodes[0] ? 4u : 0) |
-                      (in->light_nodes[0] ? 8u : 0) | (in->radiance ? 16u : 0);
+                      (in->light_nodes[0] ? 8u : 0) | (in->radiance ? 16u : 0) | (in->emission ? 32u : 0);
     FILE *f = fopen(path, "rb");
     for (size_t i = 0; f && i < vxt_texture_chunk_count(t); i++) {
         vxt_chunk_info ci = {.struct_size = sizeof ci};
@@ -225,7 +231,7 @@ static void check_coverage(void) {
                 {"sample types 1, 2", 0x6},
                 {"params 0-2", 0x7},
                 {"interps 0, 1", 0x3},
-                {"features: lines once, profiles, sketch, light, radiance", features}};
+                {"features: lines once, profiles, sketch, light, radiance, emission", features}};
     unsigned have[] = {cover.codecs,  cover.filters, cover.words,  cover.metrics, cover.predictors,
                        cover.layouts, cover.types,   cover.params, cover.interps, cover.features};
     for (size_t i = 0; i < sizeof need / sizeof need[0]; i++)
@@ -254,6 +260,7 @@ static int check_vector(const char *dir, const char *name) {
     c.t = t;
     c.want_levels = 1;
     int want_error = -1;
+    c.in.struct_size = sizeof c.in;
     if (t) vxt_texture_info(t, &c.in);
     while (fgets(line, sizeof line, f)) {
         if (line[0] == '#') continue;

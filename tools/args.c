@@ -187,6 +187,8 @@ int volume_flag(int argc, char **argv, int *i, volume_args *va) {
         parse_transfer(need(argc, argv, i), va);
     } else if (!strcmp(a, "--grid")) {
         va->grid = need(argc, argv, i);
+    } else if (!strcmp(a, "--emission")) {
+        va->emission = need(argc, argv, i);
     } else {
         return 0;
     }
@@ -198,11 +200,55 @@ static int ends_with(const char *s, const char *suffix) {
     return n >= m && !strcmp(s + n - m, suffix);
 }
 
+/* --emission GRID: a file GRID names (any input), else grid GRID of the
+ * OpenVDB input at path; read with the default volume options. */
+static input *load_emission(const char *grid, const char *path) {
+    input *e = calloc(1, sizeof *e);
+    if (!e) exit(1);
+    volume_args ev;
+    volume_args_init(&ev);
+    if (access(grid, R_OK) == 0) {
+        load_input(grid, &ev, e);
+        return e;
+    }
+    char msg[1024];
+    if (!ends_with(path, ".vdb")) {
+        snprintf(msg, sizeof msg, "%s: no such file, and %s is not an OpenVDB file whose grid it could name",
+                 grid, path);
+        die_usage("--emission %s", msg);
+    }
+    vxt_diag d;
+    if (vxt_volume_load_vdb(path, grid, &ev.opt, &e->volume, &d) != VXT_OK) {
+        snprintf(msg, sizeof msg, "%s: %s", grid, d.message);
+        die_usage("--emission %s", msg);
+    }
+    e->kind = "vdb";
+    vxt_source_from_volume(e->volume, &e->src);
+    return e;
+}
+
+void lit_lighting(const vxt_info *in, input *ref, const char *ref_path, vxt_lighting *L) {
+    vxt_lighting_init(L);
+    memcpy(L->dir, in->light_dir, sizeof L->dir);
+    memcpy(L->color, in->light_color, sizeof L->color);
+    memcpy(L->albedo, in->albedo, sizeof L->albedo);
+    L->phase_g = in->phase_g;
+    if (!in->emission) return;
+    if (!ref->emission && ends_with(ref_path, ".vdb") && in->emission_name[0])
+        ref->emission = load_emission(in->emission_name, ref_path);
+    if (!ref->emission)
+        die_usage("the file's radiance includes emission (grid '%s'): name its source for the reference with "
+                  "--emission GRID",
+                  in->emission_name);
+    L->emission = &ref->emission->src;
+    L->emission_scale = in->emission_scale;
+}
+
 /* A scene file, a NRRD (.nhdr/.nrrd) or a raw volume (.raw with --dims/--type). */
 void load_input(const char *path, const volume_args *va, input *in) {
     memset(in, 0, sizeof *in);
     vxt_diag d;
-    vxt_result r;
+    vxt_result r = VXT_OK;
     if (ends_with(path, ".nhdr") || ends_with(path, ".nrrd")) {
         in->kind = "nrrd";
         r = vxt_volume_load_nrrd(path, &va->opt, &in->volume, &d);
@@ -219,18 +265,23 @@ void load_input(const char *path, const volume_args *va, input *in) {
         in->kind = "scene";
         in->scene = scene_or_die(path);
         vxt_source_from_scene(in->scene, &in->src);
-        return;
     }
     if (r != VXT_OK) {
         fprintf(stderr, "%s: %s\n", prog, d.message);
         exit(1);
     }
-    vxt_source_from_volume(in->volume, &in->src);
+    if (in->volume) vxt_source_from_volume(in->volume, &in->src);
+    if (va->emission) in->emission = load_emission(va->emission, path);
 }
 
 void free_input(input *in) {
     vxt_scene_free(in->scene);
     vxt_volume_free(in->volume);
+    if (in->emission) {
+        free_input(in->emission);
+        free(in->emission);
+        in->emission = NULL;
+    }
 }
 
 /* ---------------------------------------------------------------- bake */

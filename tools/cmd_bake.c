@@ -238,8 +238,10 @@ static void volume_defaults(const input *in, const vxt_source *src, vxt_bake_opt
 
 /* Which flags the command line gave (the options' own values sit in vxt_bake_options). */
 typedef struct bake_flags {
-    int quiet, box, param, cells, angles, half, part, perr, light, lcells, albedo1, phase;
+    int quiet, box, param, cells, angles, half, part, perr, light, lcells, albedo1, phase, escale;
     double albedo;
+    const char *emission; /* --emission GRID (a volume flag) */
+    char emission_name[64];
 } bake_flags;
 
 /* --albedo takes one value (grey) or three (R G B): three numbers after it
@@ -275,6 +277,13 @@ static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
             die_usage("%s", "--light-color: expected finite values >= 0");
     }
     if (!(fabs(o->phase_g) < 1)) die_usage("%s", "--phase-g: expected -1 < G < 1");
+    if (f->emission && !o->radiance)
+        die_usage("%s", "--emission is stored in the radiance tables: add --radiance (and --light DX DY DZ)");
+    if (f->escale && !f->emission) die_usage("%s", "--emission-scale scales --emission GRID: name the grid");
+    if (!(o->emission_scale > 0) || !isfinite(o->emission_scale))
+        die_usage("%s", "--emission-scale: expected a finite value > 0");
+    if (f->emission && f->part)
+        die_usage("%s", "--part: parts do not carry emission tables yet (bake it whole)");
     if (o->radiance && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--radiance applies to face-pair tables (--param pairs), not to direction tables");
     if (o->light_cells > 0 && o->profiles && f->part)
@@ -321,6 +330,10 @@ static int bake_input(const char *scene_path, const char *out, vxt_bake_options 
         return 1;
     }
     vxt_source src = in.src;
+    if (in.emission) { /* read (or refused) with the input, before any work */
+        o->emission = &in.emission->src;
+        o->emission_name = f->emission_name;
+    }
     if (f->box) {
         for (int k = 0; k < 3; k++)
             if (!(box[k] < box[k + 3])) die_usage("%s", "--box needs min < max on every axis");
@@ -376,6 +389,7 @@ int cmd_bake(int argc, char **argv) {
         {"--albedo-rgb", NULL, OPT_VEC3, o.albedo, 0, 0, 0, NULL, NULL, NULL},
         {"--phase-g", NULL, OPT_DOUBLE, &o.phase_g, 0, 0, 0, &f.phase, NULL, NULL},
         {"--radiance-steps", NULL, OPT_INT, &o.radiance_steps, 1, 4096, 0, NULL, NULL, NULL},
+        {"--emission-scale", NULL, OPT_DOUBLE, &o.emission_scale, 0, 0, 0, &f.escale, NULL, NULL},
         {"--quiet", "-q", OPT_SET, &f.quiet, 0, 0, 1, NULL, NULL, NULL},
         {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
         {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
@@ -390,7 +404,13 @@ int cmd_bake(int argc, char **argv) {
             "[--layout nodes|centres] [--interp bilinear|cubic] [--threads N] [--half] [--tile N] "
             "[--levels N] [--max-error E [--error-metric scales|transmittance|tau] | --max-tau-error E] "
             "[--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells N]] "
-            "[--radiance [--light-color R G B] [--albedo A | --albedo R G B] [--phase-g G]]");
+            "[--radiance [--light-color R G B] [--albedo A | --albedo R G B] [--phase-g G] "
+            "[--emission GRID [--emission-scale S]]]");
+    f.emission = va.emission;
+    if (f.emission) { /* recorded: a grid's name, or a file's name without its folders, at most 63 bytes */
+        const char *slash = strrchr(f.emission, '/'), *name = slash ? slash + 1 : f.emission;
+        snprintf(f.emission_name, sizeof f.emission_name, "%s", name);
+    }
     settle_options(&o, &f, &bud);
     char err[512];
     if (tool_check_output(out, err, sizeof err) != 0) { /* before any work */

@@ -184,22 +184,16 @@ static void json_set(const rayset *s) {
  * 256 steps with an exact shadow ray each) against vxt_source_lit with the
  * file's light, |dL| the largest over R, G, B; "covered": exact alpha > 0.01. */
 #define LIT_RAYS 2000
-static void eval_lit(const vxt_texture *t, const vxt_info *in, const vxt_source *src, const rayset *s,
+static void eval_lit(const vxt_texture *t, const vxt_lighting *L, const vxt_source *src, const rayset *s,
                      int json) {
     long m = s->n < LIT_RAYS ? s->n : LIT_RAYS, nc = 0;
     double *e = malloc((size_t)m * sizeof *e), *ec = malloc((size_t)m * sizeof *ec);
     if (!e || !ec) exit(1);
-    vxt_lighting L;
-    vxt_lighting_init(&L);
-    memcpy(L.dir, in->light_dir, sizeof L.dir);
-    memcpy(L.color, in->light_color, sizeof L.color);
-    memcpy(L.albedo, in->albedo, sizeof L.albedo);
-    L.phase_g = in->phase_g;
     for (long i = 0; i < m; i++) {
         vxt_hit h = {.struct_size = sizeof h};
         double rgb[3];
         vxt_trace(t, s->ow + 3 * i, s->dw + 3 * i, &h);
-        double tau = vxt_source_lit(src, &L, s->o + 3 * i, s->d + 3 * i, 0, INFINITY, 256, rgb);
+        double tau = vxt_source_lit(src, L, s->o + 3 * i, s->d + 3 * i, 0, INFINITY, 256, rgb);
         double d = 0;
         for (int c = 0; c < 3; c++)
             d = fmax(d, fabs(h.radiance[c] - rgb[c]));
@@ -223,7 +217,8 @@ static void eval_lit(const vxt_texture *t, const vxt_info *in, const vxt_source 
 }
 
 static void print_json(const char *path, long long fsize, const vxt_info *in, const rayset *S,
-                       const double bmax[4], const vxt_texture *lit, const vxt_source *src) {
+                       const double bmax[4], const vxt_texture *lit, const vxt_lighting *L,
+                       const vxt_source *src) {
     printf("{\"file\": ");
     tool_json_str(stdout, path);
     printf(", \"file_bytes\": %lld, \"param\": \"%s\", \"angles\": %u, ", fsize, param_name(in->param),
@@ -240,7 +235,7 @@ static void print_json(const char *path, long long fsize, const vxt_info *in, co
         json_set(&S[k]);
         printf("}");
     }
-    if (lit) eval_lit(lit, in, src, &S[SET_VIEW], 1);
+    if (lit) eval_lit(lit, L, src, &S[SET_VIEW], 1);
     printf("}\n");
 }
 
@@ -322,6 +317,8 @@ int cmd_eval(int argc, char **argv) {
     }
     input src;
     load_input(ref, &va, &src);
+    vxt_lighting L; /* the file's light and emission, its sources checked before any work */
+    if (lit) lit_lighting(&in0, &src, ref, &L);
     vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(t, &in);
     if (level >= in.level_count) {
@@ -349,10 +346,10 @@ int cmd_eval(int argc, char **argv) {
     struct stat fs;
     long long fsize = stat(path, &fs) == 0 ? (long long)fs.st_size : -1;
     if (json)
-        print_json(path, fsize, &in, S, bmax, lit ? t : NULL, &src.src);
+        print_json(path, fsize, &in, S, bmax, lit ? t : NULL, &L, &src.src);
     else
         print_text(path, fsize, &in, S, bmax, bsum2, bcount, src.scene != NULL);
-    if (lit && !json) eval_lit(t, &in, &src.src, &S[SET_VIEW], 0);
+    if (lit && !json) eval_lit(t, &L, &src.src, &S[SET_VIEW], 0);
     for (int k = 0; k < SETS; k++)
         free_set(&S[k]);
     free_input(&src);

@@ -52,6 +52,11 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
         printf(", \"light_color\": [%g, %g, %g], \"albedo\": [%g, %g, %g], \"phase_g\": %g",
                in.light_color[0], in.light_color[1], in.light_color[2], in.albedo[0], in.albedo[1],
                in.albedo[2], in.phase_g);
+    if (in.emission) {
+        printf(", \"emission\": {\"scale\": %.17g, \"name\": ", in.emission_scale);
+        tool_json_str(stdout, in.emission_name);
+        printf("}");
+    }
     printf(", \"levels\": [");
     for (int l = 0; l < in.level_count; l++) {
         vxt_level_info li = {.struct_size = sizeof li};
@@ -108,6 +113,11 @@ static void features_text(const vxt_info *in) {
                "(%g %g %g), albedo (%g %g %g), Henyey-Greenstein g %g\n",
                in->light_color[0], in->light_color[1], in->light_color[2], in->albedo[0], in->albedo[1],
                in->albedo[2], in->phase_g);
+    if (in->emission)
+        printf(
+            "emission:      the light emitted along every line toward both ends (grid '%s' x %g), added to "
+            "the radiance\n",
+            in->emission_name, in->emission_scale);
 }
 
 static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,

@@ -291,10 +291,10 @@ static void pixel_rays(const camera *cam, const double eye[3], double **dirs, do
 /* --lit: the lit image (and its reference) from the pixel directions; frees
  * what it is given. */
 static int lit_and_free(vxt_texture *t, const vxt_info *in, const double eye[3], double *dirs, int w, int h,
-                        const char *out, input *refin, int threads) {
+                        const char *out, input *refin, const vxt_lighting *L, int threads) {
     lit_view lv = {eye, dirs, in->has_transform ? in->world_to_object : NULL, w, h, threads};
     char *rp = suffixed(out, "-ref"), *ep = suffixed(out, "-err");
-    int rc = render_lit(t, &lv, out, refin, rp, ep);
+    int rc = render_lit(t, &lv, out, refin, L, rp, ep);
     free(rp);
     free(ep);
     if (refin) free_input(refin);
@@ -370,6 +370,8 @@ int cmd_render(int argc, char **argv) {
     vxt_texture_info(t, &in);
     int bad_lit = check_lit(lit, have_plane || depth || footprint || level >= 0 || spp > 1, &in, path);
     if (bad_lit) return bad_lit;
+    vxt_lighting L; /* the lit reference's light and emission, its sources checked before any work */
+    if (lit && ref) lit_lighting(&in, &refin, ref, &L);
     default_view(&in, have_eye, eye, have_at, at);
     camera cam;
     if (camera_setup(&cam, eye, at, up, fov, w, h) != 0) {
@@ -394,7 +396,7 @@ int cmd_render(int argc, char **argv) {
         free(img);
         free(taus);
         free(origins);
-        return lit_and_free(t, &in, eye, dirs, w, h, out, ref ? &refin : NULL, threads);
+        return lit_and_free(t, &in, eye, dirs, w, h, out, ref ? &refin : NULL, &L, threads);
     }
     double t0 = tool_now_s();
     view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL,

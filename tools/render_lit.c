@@ -107,7 +107,7 @@ static int report_errors(const lit_view *v, float *const img[4], float *const re
 }
 
 int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const input *ref,
-               const char *ref_path, const char *err_path) {
+               const vxt_lighting *L, const char *ref_path, const char *err_path) {
     size_t np = (size_t)v->w * v->h;
     float **img = planes_new(np);
     double t0 = tool_now_s();
@@ -126,17 +126,9 @@ int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const i
            out, v->w, v->h, strstr(out, ".png") ? "; PNG: the colour over black, clipped at 1" : "",
            1e9 * tv / (double)np, nt, nt == 1 ? "" : "s");
     if (ref && rc == 0) {
-        vxt_info in = {.struct_size = sizeof in};
-        vxt_texture_info(t, &in);
-        vxt_lighting L;
-        vxt_lighting_init(&L);
-        memcpy(L.dir, in.light_dir, sizeof L.dir);
-        memcpy(L.color, in.light_color, sizeof L.color);
-        memcpy(L.albedo, in.albedo, sizeof L.albedo);
-        L.phase_g = in.phase_g;
         float **rimg = planes_new(np);
         t0 = tool_now_s();
-        ref_job R = {v, NULL, &ref->src, &L, {rimg[0], rimg[1], rimg[2], rimg[3]}};
+        ref_job R = {v, NULL, &ref->src, L, {rimg[0], rimg[1], rimg[2], rimg[3]}};
         tool_parallel(v->threads, np, (size_t)v->w, ref_range, &R);
         double tr = tool_now_s() - t0;
         if (vxt_tool_write_rgba(ref_path, v->w, v->h, (const float *const *)rimg, err, sizeof err) != 0) {

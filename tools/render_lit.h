@@ -16,6 +16,6 @@ typedef struct lit_view {
  * ref, the exact lit reference to ref_path, |dL| to err_path, and the image
  * statistics printed.  0 on success. */
 int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const input *ref,
-               const char *ref_path, const char *err_path);
+               const vxt_lighting *L, const char *ref_path, const char *err_path);
 
 #endif

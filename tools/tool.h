@@ -43,7 +43,8 @@ typedef struct volume_args {
     vxt_voxel_type type;
     double spacing[3], origin[3];
     double tv[64], te[64];
-    const char *grid; /* OpenVDB grid name */
+    const char *grid;     /* OpenVDB grid name */
+    const char *emission; /* --emission GRID: a file of its own, or a grid of the OpenVDB input */
 } volume_args;
 
 void volume_args_init(volume_args *va);
@@ -55,11 +56,17 @@ typedef struct input {
     vxt_volume *volume;
     vxt_source src;
     const char *kind;
+    struct input *emission; /* --emission's source (NULL: none), in the same frame */
 } input;
 
-/* A scene file or a voxel grid, by its name, as a source; exits 1 on failure. */
+/* A scene file or a voxel grid, by its name, as a source (with --emission,
+ * the emission's too); exits 1 on failure, 2 when --emission names nothing. */
 void load_input(const char *path, const volume_args *va, input *in);
 void free_input(input *in);
+/* The exact lit reference's light: what the file recorded, its emission from
+ * ref's --emission or, for an OpenVDB reference, the grid the file names;
+ * exits 2 when the file has emission tables and the reference has none. */
+void lit_lighting(const vxt_info *in, input *ref, const char *ref_path, vxt_lighting *L);
 
 /* A subcommand's options, parsed by one table: each names its flag (and an
  * alias), what it takes and where it goes.  `seen` (may be NULL) is set to 1

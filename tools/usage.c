@@ -27,7 +27,9 @@ static const char usage_text[] =
     "           [--light DX DY DZ [--light-cells N]]  (a light volume: shadow rays toward that\n"
     "            light in one lookup)\n"
     "           [--radiance [--light-color R G B] [--albedo A | --albedo R G B] [--phase-g G]\n"
-    "            [--radiance-steps N]]  (with --light: the light scattered once along every line)\n"
+    "            [--radiance-steps N] [--emission GRID [--emission-scale S]]]  (with --light: the\n"
+    "            light scattered once along every line; --emission: light emitted per unit length,\n"
+    "            S x GRID's density, grey, a file or a grid of the .vdb input)\n"
     "           [--quiet] [volume flags]\n"
     "           [--part I/N]  (part I of N, 0-based, written as a part file: bake each, then vxt merge)\n"
     "  vxt info FILE [--json] [--chunks] [--resident f16|q8]  (--resident: read whole and held so,\n"
@@ -63,7 +65,9 @@ static const char usage_text[] =
     "VOLUME is a NRRD (.nhdr, .nrrd), a raw file (.raw, with --dims and --type) or an\n"
     "OpenVDB float grid (.vdb, --grid NAME; when built with OpenVDB).\n"
     "volume flags: --scale S  --filter trilinear|nearest  --dims X Y Z  --type u8|u16|i16|f32\n"
-    "  --endian little|big  --spacing x y z  --origin x y z  --transfer v:e,v:e,...  --grid NAME\n";
+    "  --endian little|big  --spacing x y z  --origin x y z  --transfer v:e,v:e,...  --grid NAME\n"
+    "  --emission GRID  (render/eval --lit --reference: the emission of a file baked with one;\n"
+    "   an OpenVDB reference finds the grid the file names by itself)\n";
 
 void tool_usage(FILE *f) {
     fprintf(f, usage_text, VXT_VERSION_STRING);

@@ -267,6 +267,7 @@ static vxt_result bake_grid(const vxt_source *src, const vxt_bake_options *opt, 
     o.sketch_cells = 0;
     o.light_cells = 0;
     o.radiance = 0;
+    o.emission = NULL;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);
     int kept = 0;
@@ -364,6 +365,7 @@ static vxt_result finer_tables(const vxt_source *src, const vxt_bake_options *op
     o.sketch_cells = 0;
     o.light_cells = 0;
     o.radiance = 0;
+    o.emission = NULL;
     double budget = C->budget * 0.7;
     vxt_texture *t = NULL;
     vxt_result r = vxt__bake_fixed(src, &o, &t, diag);

@@ -28,9 +28,10 @@ typedef struct bake_job {
      * values go: the texture's tables (dst NULL) or dst, from cell `begin` on */
     uint64_t begin, end, dst_origin; /* dst_origin: the values before cell `begin` */
     float *dst;
-    double profile_eps; /* > 0: bake depth profiles within it (profile.h) instead of tables */
-    vxt__profile *pdst; /* with profile_eps: where cell `begin`'s profiles go (NULL: the texture's) */
-    int radiance;       /* bake the radiance tables (t->rad) instead of tables */
+    double profile_eps;         /* > 0: bake depth profiles within it (profile.h) instead of tables */
+    vxt__profile *pdst;         /* with profile_eps: where cell `begin`'s profiles go (NULL: the texture's) */
+    int radiance;               /* bake the radiance tables (t->rad) instead of tables */
+    const vxt_source *emission; /* with radiance: the emission's source (NULL: none) */
     atomic_size_t next, done;
     atomic_int cancel, nomem;
 } bake_job;
@@ -116,16 +117,20 @@ static double light_T(const void *light, const double p[3]) {
     return exp(-vxt__light_tau(light, p));
 }
 
-/* One row's radiance tables, toward both ends of every line of the job's cells. */
+/* One row's radiance tables, toward both ends of every line of the job's
+ * cells (and the emission's, with one). */
 static void radiance_row(bake_job *job, int f, uint32_t k, uint64_t c0) {
     vxt_texture *t = job->tex;
     const vxt__radiance *R = t->rad;
     size_t per = t->lv[0].per_cell[f];
+    vxt__lit_in in = {(int)R->steps, light_T, t->light, job->emission, R->e_scale};
     for (uint32_t j = 0; j < t->faces[f].grid[0]; j++) {
         if (c0 + j < job->begin || c0 + j >= job->end) continue; /* another part's */
         size_t at = ((size_t)k * t->faces[f].grid[0] + j) * per;
         float *nv = R->v[0][f] + at, *fv = R->v[1][f] + at;
-        job->kind->bake_radiance(t, job->ctx, job->src, f, j, k, (int)R->steps, light_T, t->light, nv, fv);
+        float *const out[4] = {nv, fv, R->e[0][f] ? R->e[0][f] + at : NULL,
+                               R->e[1][f] ? R->e[1][f] + at : NULL};
+        job->kind->bake_radiance(t, job->ctx, job->src, f, j, k, &in, out);
         for (size_t s = 0; s < per && R->levels; s++) { /* keep in memory exactly what a reader will decode */
             nv[s] = vxt__radiance_value(vxt__radiance_code(nv[s], R->levels), R->levels);
             fv[s] = vxt__radiance_value(vxt__radiance_code(fv[s], R->levels), R->levels);
@@ -258,6 +263,7 @@ static vxt_result run_job(const vxt_source *src, vxt_texture *t, const vxt_bake_
     job->profile_eps = profile_eps;
     job->pdst = pdst;
     job->radiance = radiance;
+    job->emission = radiance ? opt->emission : NULL;
     job->dst_origin = vxt__cell_values_before(t, begin);
     for (int f = 0; f < VXT_FACES; f++)
         job->row_start[f + 1] = job->row_start[f] + t->faces[f].grid[1];

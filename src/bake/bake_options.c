@@ -25,6 +25,7 @@ static void bake_defaults(vxt_bake_options *o) {
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
     for (int c = 0; c < 3; c++)
         o->light_color[c] = o->albedo[c] = 1;
+    o->emission_scale = 1;
 }
 
 void vxt_bake_options_init_sized(vxt_bake_options *o, size_t size) {
@@ -79,6 +80,8 @@ static vxt_result check_options(const vxt_source *src, const vxt_bake_options *o
     VXT__FAIL_IF(opt->radiance && !vxt__kind_for(opt->param)->bake_radiance, diag, VXT_ERR_INVALID_ARG,
                  "radiance: only face-pair tables (param pairs) store radiance tables, not %s",
                  vxt_param_name(opt->param));
+    VXT__FAIL_IF(opt->emission && !opt->radiance, diag, VXT_ERR_INVALID_ARG,
+                 "emission: stored in the radiance tables, so it needs radiance (and a light)");
     if (opt->radiance) VXT__FORWARD(vxt__radiance_check(opt, diag));
     if (opt->light_cells > 0) { /* before any work: the light volume is baked after the tables */
         const double *d = opt->light_dir;

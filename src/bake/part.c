@@ -175,6 +175,8 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
                  opt.sketch_cells);
     VXT__FAIL_IF(opt.light_cells > 0 && opt.profiles, diag, VXT_ERR_INVALID_ARG,
                  "a part carries depth profiles or a light volume, not both (bake it whole)");
+    VXT__FAIL_IF(opt.emission, diag, VXT_ERR_INVALID_ARG,
+                 "emission: parts do not carry emission tables yet (bake it whole)");
     vxt_part *P = part_new(opt.alloc);
     VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "out of memory");
     P->opt = opt;

@@ -14,6 +14,14 @@ vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag) {
     }
     VXT__FAIL_IF(!(fabs(opt->phase_g) < 1), diag, VXT_ERR_INVALID_ARG, "phase_g = %g: expected -1 < g < 1",
                  opt->phase_g);
+    VXT__FAIL_IF(opt->emission && (!opt->emission->density || !(opt->emission_scale > 0) ||
+                                   !isfinite(opt->emission_scale)),
+                 diag, VXT_ERR_INVALID_ARG, "emission: %s",
+                 !opt->emission->density ? "the source has no density callback"
+                                         : "emission_scale must be finite and > 0");
+    VXT__FAIL_IF(opt->emission_name && strlen(opt->emission_name) >= sizeof((vxt__radiance *)0)->e_name, diag,
+                 VXT_ERR_INVALID_ARG, "emission_name: %zu bytes, expected at most %zu",
+                 strlen(opt->emission_name), sizeof((vxt__radiance *)0)->e_name - 1);
     VXT__FAIL_IF(opt->radiance_steps < 0 || opt->radiance_steps > VXT__RADI_MAXSTEPS, diag,
                  VXT_ERR_INVALID_ARG, "radiance_steps = %d: expected 0 (default %d) .. %d",
                  opt->radiance_steps, VXT__RADI_STEPS, VXT__RADI_MAXSTEPS);
@@ -23,6 +31,12 @@ vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag) {
 vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_diag *diag) {
     vxt__radiance *R = vxt__radiance_new(t);
     VXT__FAIL_IF(!R, diag, VXT_ERR_NOMEM, "out of memory for radiance tables");
+    if (opt->emission && vxt__radiance_new_emission(t, R) != VXT_OK) {
+        vxt__radiance_free(R, t->ap);
+        return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for emission tables");
+    }
+    R->e_scale = opt->emission ? opt->emission_scale : 0;
+    if (opt->emission_name) memcpy(R->e_name, opt->emission_name, strlen(opt->emission_name) + 1);
     memcpy(R->color, opt->light_color, sizeof R->color);
     memcpy(R->albedo, opt->albedo, sizeof R->albedo);
     R->g = opt->phase_g;
@@ -33,6 +47,7 @@ vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_
      * 16-bit codes */
     R->levels = opt->max_error > 0 ? 0 : 65535;
     R->budget = opt->max_error > 0 ? opt->max_error / 8 : 0;
+    R->e_budget = R->budget; /* in radiance units, as S's (a light of colour 1) */
     vxt__radiance_free(t->rad, t->ap);
     t->rad = R;
     return VXT_OK;

@@ -42,6 +42,12 @@ static inline double vxt__rdf64(const uint8_t *p) {
     memcpy(&d, &u, 8);
     return d;
 }
+static inline float vxt__rdf32(const uint8_t *p) {
+    uint32_t u = vxt__rd32(p);
+    float f;
+    memcpy(&f, &u, 4);
+    return f;
+}
 static inline void vxt__wr16(uint8_t *p, uint16_t v) {
     p[0] = (uint8_t)v;
     p[1] = (uint8_t)(v >> 8);
@@ -53,6 +59,11 @@ static inline void vxt__wr32(uint8_t *p, uint32_t v) {
 static inline void vxt__wr64(uint8_t *p, uint64_t v) {
     for (int i = 0; i < 8; i++)
         p[i] = (uint8_t)(v >> (8 * i));
+}
+static inline void vxt__wrf32(uint8_t *p, float f) {
+    uint32_t u;
+    memcpy(&u, &f, 4);
+    vxt__wr32(p, u);
 }
 static inline void vxt__wrf64(uint8_t *p, double d) {
     uint64_t u;

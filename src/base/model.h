@@ -36,10 +36,11 @@ int vxt__affine_invert(const double m[12], double out[12]);
 #define VXT__FEATURE_SKETCH        4u  /* header.optional_features bit 2 (format-spec section 14) */
 #define VXT__FEATURE_LIGHT         8u  /* header.optional_features bit 3 (format-spec section 15) */
 #define VXT__FEATURE_RADIANCE      16u /* header.optional_features bit 4 (format-spec section 16) */
+#define VXT__FEATURE_EMISSION      32u /* header.optional_features bit 5 (format-spec section 16.4) */
 /* Every optional bit the writer can set (test_vectors wants a vector for each). */
 #define VXT__OPTIONAL_FEATURES_ALL                                                                           \
     (VXT__FEATURE_OBLIQUE_EXITS | VXT__FEATURE_PROFILES | VXT__FEATURE_SKETCH | VXT__FEATURE_LIGHT |         \
-     VXT__FEATURE_RADIANCE)
+     VXT__FEATURE_RADIANCE | VXT__FEATURE_EMISSION)
 
 /* One spatial sample's run of values as 2D blocks in storage order, what the
  * codecs predict over (the table kind's layout_level fills it: a direction
@@ -86,6 +87,10 @@ typedef struct vxt__radiance {
     uint32_t steps;
     uint32_t levels; /* encoding 1: values are multiples of 1 / levels (format-spec 16.2) */
     double budget;   /* encoding 2 (levels 0): coded within it, codec 5 in tau (16.3) */
+    /* emission tables (format-spec 16.4), laid out as v; e[0][0] NULL if none */
+    float *e[2][VXT_FACES];
+    double e_scale, e_budget; /* e_budget > 0: codec 5 streams, else float32 values */
+    char e_name[64];
 } vxt__radiance;
 
 struct vxt_texture {

@@ -18,6 +18,8 @@ typedef struct block_walk {
     int texr, face, chan, meta, indx, end, dens, lite;
     uint8_t *radi; /* the radi block (format-spec 16), parsed once the level geometry is known */
     uint64_t radi_len;
+    uint8_t *emis; /* the emis block (format-spec 16.4), parsed after radi */
+    uint64_t emis_len;
     uint8_t *idx; /* the INDX block, kept for vxt__check_index */
     uint32_t nchunks;
     uint8_t *prof; /* the prof block (format-spec 13), kept for vxt__check_profiles */
@@ -277,7 +279,8 @@ static int known_block(uint32_t type) {
            type == VXT__FOURCC('C', 'H', 'A', 'N') || type == VXT__FOURCC('m', 'e', 't', 'a') ||
            type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('E', 'N', 'D', ' ') ||
            type == VXT__FOURCC('p', 'r', 'o', 'f') || type == VXT__FOURCC('d', 'e', 'n', 's') ||
-           type == VXT__FOURCC('l', 'i', 't', 'e') || type == VXT__FOURCC('r', 'a', 'd', 'i');
+           type == VXT__FOURCC('l', 'i', 't', 'e') || type == VXT__FOURCC('r', 'a', 'd', 'i') ||
+           type == VXT__FOURCC('e', 'm', 'i', 's');
 }
 
 /* An unknown ancillary block: skipped, but only once its CRC shows the type
@@ -308,7 +311,7 @@ static vxt_result read_known(reader *R, uint64_t at, uint32_t type, uint64_t len
     int is_meta = type == VXT__FOURCC('m', 'e', 't', 'a'),
         is_indx = type == VXT__FOURCC('I', 'N', 'D', 'X') || type == VXT__FOURCC('p', 'r', 'o', 'f'),
         is_grid = type == VXT__FOURCC('d', 'e', 'n', 's') || type == VXT__FOURCC('l', 'i', 't', 'e'),
-        is_radi = type == VXT__FOURCC('r', 'a', 'd', 'i');
+        is_radi = type == VXT__FOURCC('r', 'a', 'd', 'i') || type == VXT__FOURCC('e', 'm', 'i', 's');
     uint64_t cap = is_meta   ? R->opt.max_meta_bytes
                    : is_indx ? 24 + (uint64_t)R->opt.max_chunks * VXT__INDEX_ENTRY
                    : is_grid ? R->opt.max_chunk_bytes
@@ -398,6 +401,12 @@ static vxt_result parse_known(reader *R, vxt_texture *t, block_walk *w, uint32_t
         w->radi_len = len;
         *payload = NULL;
         return VXT_OK;
+    case VXT__FOURCC('e', 'm', 'i', 's'):
+        FAIL_IF(w->emis || !w->radi, VXT_ERR_CORRUPT, "block emis: must follow radi (its radiance), once");
+        w->emis = *payload;
+        w->emis_len = len;
+        *payload = NULL;
+        return VXT_OK;
     default: /* END */
         w->end = 1;
         FAIL_IF(len != 0, VXT_ERR_CORRUPT, "block END: length %llu, expected 0", (unsigned long long)len);
@@ -483,9 +492,15 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
         r = FAIL(VXT_ERR_CORRUPT,
                  "header.optional_features bit 4 (radiance tables) is %s but the file has %s radi block",
                  w.radi ? "clear" : "set", w.radi ? "a" : "no");
+    if (r == VXT_OK && ((hd->optional & VXT__FEATURE_EMISSION) != 0) != (w.emis != NULL))
+        r = FAIL(VXT_ERR_CORRUPT,
+                 "header.optional_features bit 5 (emission tables) is %s but the file has %s emis block",
+                 w.emis ? "clear" : "set", w.emis ? "an" : "no");
     if (r == VXT_OK && !vxt__texture_prepare(t)) r = FAIL(VXT_ERR_CORRUPT, "TEXR: invalid level geometry");
     if (r == VXT_OK && w.radi)
         r = vxt__radiance_parse(t, w.radi + VXT__BLOCK_HEAD, w.radi_len, R->opt.max_decoded_bytes, R->diag);
+    if (r == VXT_OK && w.emis)
+        r = vxt__emission_parse(t, w.emis + VXT__BLOCK_HEAD, w.emis_len, R->opt.max_decoded_bytes, R->diag);
     if (r == VXT_OK && !lazy) r = bound_tables(R, t);
     uint64_t end = 0;
     if (r == VXT_OK)
@@ -498,6 +513,7 @@ vxt_result vxt__read_blocks(reader *R, const vxt__head *hd, int lazy, vxt_textur
     vxt__free(R->a, w.idx);
     vxt__free(R->a, w.prof);
     vxt__free(R->a, w.radi);
+    vxt__free(R->a, w.emis);
     if (r != VXT_OK) {
         vxt_texture_free(t);
         return r;

@@ -334,6 +334,11 @@ static void put_blocks(const vxt_texture *t, vxt__buf *b, size_t nchunks, size_t
         vxt__radiance_put(t, b);
         end_block(b, at);
     }
+    if (t->rad && t->rad->e[0][0]) {
+        at = begin_block(b, VXT__FOURCC('e', 'm', 'i', 's'));
+        vxt__emission_put(t, b);
+        end_block(b, at);
+    }
     at = begin_block(b, VXT__FOURCC('E', 'N', 'D', ' '));
     end_block(b, at);
 }
@@ -378,8 +383,8 @@ static void fill_index(const vxt_texture *t, vxt__buf *b, const chunk *ch, size_
     vxt__wr64(h + 8, t->lines_once ? VXT__FEATURE_LINES_ONCE : 0); /* required features */
     vxt__wr64(h + 16, (t->oblique_exits ? VXT__FEATURE_OBLIQUE_EXITS : 0) |
                           (nprof ? VXT__FEATURE_PROFILES : 0) | (t->sketch ? VXT__FEATURE_SKETCH : 0) |
-                          (t->light ? VXT__FEATURE_LIGHT : 0) |
-                          (t->rad ? VXT__FEATURE_RADIANCE : 0)); /* optional features */
+                          (t->light ? VXT__FEATURE_LIGHT : 0) | (t->rad ? VXT__FEATURE_RADIANCE : 0) |
+                          (t->rad && t->rad->e[0][0] ? VXT__FEATURE_EMISSION : 0)); /* optional features */
     vxt__wr64(h + 24, blocks_at);
     vxt__wr64(h + 32, data_offset - blocks_at);
     vxt__wr64(h + 40, data_offset);

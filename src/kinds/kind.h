@@ -39,6 +39,7 @@ typedef struct vxt__entry {
 
 struct vxt__tap;
 struct vxt__kind_rules;
+struct vxt__lit_in; /* below: what a line's radiance is integrated with */
 
 typedef struct vxt__kind {
     const char *name;
@@ -73,6 +74,8 @@ typedef struct vxt__kind {
      * e->f (toward_f) or on its other face, blended as lookup blends tau at
      * level 0 (NULL: the kind stores none). */
     float (*radiance)(const vxt_texture *t, const vxt__entry *e, int toward_f);
+    /* The same of the emission tables (format-spec 16.4; the texture has them). */
+    float (*emission)(const vxt_texture *t, const vxt__entry *e, int toward_f);
     /* Level-0 lookup and radiance(t, e, toward_f) together from complete
      * resident tables, the same answers (NULL: the kind has no radiance). */
     float (*lookup_lit)(const vxt_texture *t, const vxt__entry *e, int toward_f, float *rad);
@@ -107,13 +110,12 @@ typedef struct vxt__kind {
      * NULL. */
     void (*bake_profiles)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
                           uint32_t k, double eps, const struct vxt__profile *left, struct vxt__profile *out);
-    /* The radiance of one level-0 spatial sample's lines in `steps` steps:
-     * near toward the line's end on face f, far toward its other end, with
-     * light_T(light, p) the light's transmittance at object point p (NULL:
+    /* The radiance of one level-0 spatial sample's lines in in->steps steps:
+     * out[0] toward the line's end on face f, out[1] toward its other end,
+     * out[2], out[3] the emission's the same way (with in->emission) (NULL:
      * the kind stores none). */
     void (*bake_radiance)(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
-                          uint32_t k, int steps, double (*light_T)(const void *light, const double p[3]),
-                          const void *light, float *near, float *far);
+                          uint32_t k, const struct vxt__lit_in *in, float *const out[4]);
     /* The level-0 samples a lookup at e blends and their weights (at most
      * VXT__MAX_TAPS), from the geometry alone, and the exact value a bake
      * stores at one (ctx from bake_begin): how the resolution search estimates
@@ -194,6 +196,7 @@ static inline const vxt__kind *vxt__kind_of(const vxt_texture *t) {
 }
 /* The container minor version a texture needs. */
 static inline int vxt__format_minor(const vxt_texture *t) {
+    if (t->rad && t->rad->e[0][0]) return 8;                               /* emission tables: 1.8 */
     if (t->rad) return 7;                                                  /* radiance tables: 1.7 */
     if (t->max_error > 0 && t->error_metric == VXT_ERROR_SCALES) return 6; /* metric 2: 1.6 */
     if (t->sketch || t->light) return 5; /* the density sketch, the light volume: 1.5 */
@@ -361,8 +364,17 @@ double vxt__pairs_tap_value(const vxt_texture *t, const void *ctx, const vxt_sou
 vxt_result vxt__pairs_build_level(vxt_texture *t, int l, vxt_diag *diag);
 /* The most steps a line's radiance is integrated in (radiance.h). */
 #define VXT__RADI_STEPS_MAX 4096
+/* What a line's radiance is integrated with: light_T(light, p) the light's
+ * transmittance at object point p; emission (NULL: none) times its scale. */
+struct vxt__lit_in {
+    int steps;
+    double (*light_T)(const void *light, const double p[3]);
+    const void *light;
+    const vxt_source *emission;
+    double emission_scale;
+};
+typedef struct vxt__lit_in vxt__lit_in;
 void vxt__pairs_bake_radiance(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
-                              uint32_t k, int steps, double (*light_T)(const void *, const double[3]),
-                              const void *light, float *near, float *far);
+                              uint32_t k, const vxt__lit_in *in, float *const out[4]);
 
 #endif

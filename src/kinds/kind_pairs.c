@@ -310,6 +310,12 @@ static float radiance(const vxt_texture *t, const vxt__entry *e, int toward_f) {
     return v;
 }
 
+static float emission(const vxt_texture *t, const vxt__entry *e, int toward_f) {
+    float v;
+    lookup_level(t, 0, e, 0, t->rad->e[toward_f ? 0 : 1], &v);
+    return v;
+}
+
 #if defined(__GNUC__)
 /* cubic_sum's resident path over the tau and one radiance table at once: the
  * same rows of both, the same weights, each sum in cubic_sum's order, so both
@@ -484,6 +490,7 @@ const vxt__kind vxt__kind_pairs = {
     .lookup = lookup,
     .lookup_checked = lookup_checked,
     .radiance = radiance,
+    .emission = emission,
     .lookup_lit = lookup_lit,
     .prefetch = prefetch,
     .prefetch_lit = prefetch_lit,

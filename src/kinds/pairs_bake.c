@@ -79,48 +79,68 @@ void vxt__pairs_bake_cell(const vxt_texture *t, const void *ctx, const vxt_sourc
     }
 }
 
+/* Light a step's source puts out toward either end, before the steps
+ * between dim it: the emission's integral over the step dimmed by the step's
+ * own tau, (1 - e^-dt) / dt, as for a constant density (1 as dt -> 0). */
+static double step_emission(const vxt__lit_in *in, const double pa[3], const double d[3], double s0,
+                            double s1, double dt) {
+    double e = vxt_source_integrate(in->emission, pa, d, s0, s1) * in->emission_scale;
+    return (e > 0 ? e : 0) * (dt > 1e-9 ? -expm1(-dt) / dt : 1 - 0.5 * dt);
+}
+
 /* S toward each end of segment pa -> pb (radiance.h): in `steps` equal
  * steps, each step's tau integrated exactly (as the table's value is) and
  * the light's transmittance at its midpoint; exact for a density and a
- * light constant in each step. */
-static void line_radiance(const vxt_source *src, const double pa[3], const double pb[3], int steps,
-                          double (*light_T)(const void *, const double[3]), const void *light, float *near,
-                          float *far) {
+ * light constant in each step.  With emission, what it puts out reaching
+ * each end too (o[2], o[3]), exact for a density constant in each step. */
+static void line_radiance(const vxt_source *src, const double pa[3], const double pb[3],
+                          const vxt__lit_in *in, float *o[4]) {
     double d[3] = {pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
     double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    *near = *far = 0;
+    for (int q = 0; q < 4; q++)
+        if (o[q]) *o[q] = 0;
     if (!(len > 0)) return;
     for (int q = 0; q < 3; q++)
         d[q] /= len;
-    double dt[VXT__RADI_STEPS_MAX], w[VXT__RADI_STEPS_MAX], tau = 0, sn = 0, sf = 0;
+    int steps = in->steps;
+    double dt[VXT__RADI_STEPS_MAX], w[VXT__RADI_STEPS_MAX], we[VXT__RADI_STEPS_MAX], tau = 0, sn = 0, sf = 0,
+                                                                                     en = 0, ef = 0;
     for (int i = 0; i < steps; i++) {
         double s0 = len * i / steps, s1 = len * (i + 1) / steps, m = 0.5 * (s0 + s1), p[3];
         double v = vxt_source_integrate(src, pa, d, s0, s1);
         dt[i] = v > 0 ? v : 0;
         for (int q = 0; q < 3; q++)
             p[q] = pa[q] + m * d[q];
-        w[i] = light_T(light, p) * -expm1(-dt[i]);
+        w[i] = in->light_T(in->light, p) * -expm1(-dt[i]);
+        we[i] = in->emission ? step_emission(in, pa, d, s0, s1, dt[i]) : 0;
         sn += w[i] * exp(-tau); /* toward pa: the steps before it dim it */
+        en += we[i] * exp(-tau);
         tau += dt[i];
     }
     double after = 0;
     for (int i = steps - 1; i >= 0; i--) { /* toward pb: the steps after it */
         sf += w[i] * exp(-after);
+        ef += we[i] * exp(-after);
         after += dt[i];
     }
-    *near = (float)(sn < 1 ? sn : 1);
-    *far = (float)(sf < 1 ? sf : 1);
+    *o[0] = (float)(sn < 1 ? sn : 1);
+    *o[1] = (float)(sf < 1 ? sf : 1);
+    if (o[2]) *o[2] = (float)(en < 1e30 ? en : 1e30); /* the emis block's bound (emission.c) */
+    if (o[3]) *o[3] = (float)(ef < 1e30 ? ef : 1e30);
 }
 
 void vxt__pairs_bake_radiance(const vxt_texture *t, const void *ctx, const vxt_source *src, int f, uint32_t j,
-                              uint32_t k, int steps, double (*light_T)(const void *, const double[3]),
-                              const void *light, float *near, float *far) {
+                              uint32_t k, const vxt__lit_in *in, float *const out[4]) {
     const pairs_ctx *c = ctx;
     const double *pa = c->pts[f] + 3 * ((size_t)k * t->faces[f].grid[0] + j);
     for (int g = f + 1; g < VXT_FACES; g++) {
         size_t n = (size_t)t->faces[g].grid[0] * t->faces[g].grid[1], off = t->lv[0].exit_off[f][g];
-        for (size_t i = 0; i < n; i++)
-            line_radiance(src, pa, c->pts[g] + 3 * i, steps, light_T, light, near + off + i, far + off + i);
+        for (size_t i = 0; i < n; i++) {
+            float *o[4];
+            for (int q = 0; q < 4; q++)
+                o[q] = out[q] ? out[q] + off + i : NULL;
+            line_radiance(src, pa, c->pts[g] + 3 * i, in, o);
+        }
     }
 }
 

@@ -9,6 +9,7 @@
 
 void vxt__radiance_free(vxt__radiance *R, const vxt_allocator *a) {
     if (!R) return;
+    vxt__radiance_free_emission(R, a);
     for (int w = 0; w < 2; w++)
         for (int f = 0; f < VXT_FACES; f++)
             vxt__free(a, R->v[w][f]);
@@ -54,7 +55,7 @@ void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
     vxt__wrf64(h + 64, R->g);
     if (!R->levels) {
         vxt__wrf64(h + 72, R->budget);
-        vxt__radiance_put_quant(t, b);
+        vxt__radiance_put_quant(t, ((vxt__radiance *)R)->v, R->budget, b);
         return;
     }
     vxt__wr64(h + 72, 4 * n);
@@ -150,7 +151,8 @@ static vxt_result parse_codes(vxt_texture *t, vxt__radiance *R, const uint8_t *p
  * coding's error (S <= 1 - T <= 1). */
 static vxt_result parse_coded(vxt_texture *t, vxt__radiance *R, const uint8_t *p, uint64_t len,
                               vxt_diag *diag) {
-    VXT__FORWARD(vxt__radiance_parse_quant(t, R, p + VXT__RADI_HEAD, (size_t)(len - VXT__RADI_HEAD), diag));
+    VXT__FORWARD(vxt__radiance_parse_quant(t, R->v, R->budget, "radi", p + VXT__RADI_HEAD,
+                                           (size_t)(len - VXT__RADI_HEAD), diag));
     for (int f = 0; f < VXT_FACES; f++)
         for (int w = 0; w < 2; w++)
             for (uint64_t i = 0; i < vxt__face_values(t, f); i++) {

@@ -50,9 +50,16 @@ static inline float vxt__radiance_value(uint16_t code, uint32_t levels) {
 /* Encoding 2 (radiance_quant.c): the streams of every face, end and tile
  * appended to b, and read back into R's tables from the n bytes at p. */
 size_t vxt__radiance_streams(const vxt_texture *t);
-void vxt__radiance_put_quant(const vxt_texture *t, vxt__buf *b);
-vxt_result vxt__radiance_parse_quant(vxt_texture *t, vxt__radiance *R, const uint8_t *p, size_t n,
-                                     vxt_diag *diag);
+void vxt__radiance_put_quant(const vxt_texture *t, float *(*v)[VXT_FACES], double budget, vxt__buf *b);
+vxt_result vxt__radiance_parse_quant(vxt_texture *t, float *(*v)[VXT_FACES], double budget, const char *tag,
+                                     const uint8_t *p, size_t n, vxt_diag *diag);
+/* Emission tables (emission.c, format-spec 16.4): zeroed ones in R (R keeps
+ * what was allocated on failure), their release, and the emis block. */
+vxt_result vxt__radiance_new_emission(const vxt_texture *t, vxt__radiance *R);
+void vxt__radiance_free_emission(vxt__radiance *R, const vxt_allocator *a);
+void vxt__emission_put(const vxt_texture *t, vxt__buf *b);
+vxt_result vxt__emission_parse(vxt_texture *t, const uint8_t *p, uint64_t len, uint64_t max_bytes,
+                               vxt_diag *diag);
 /* Colour, albedo and phase checks of bake options (the flags' words). */
 vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag);
 

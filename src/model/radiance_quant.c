@@ -64,8 +64,7 @@ static void put_tile(const vxt_texture *t, vxt__codec_job *job, vxt__buf *b) {
     vxt__free(b->a, best.p);
 }
 
-void vxt__radiance_put_quant(const vxt_texture *t, vxt__buf *b) {
-    const vxt__radiance *R = t->rad;
+void vxt__radiance_put_quant(const vxt_texture *t, float *(*v)[VXT_FACES], double budget, vxt__buf *b) {
     const vxt__level *L = &t->lv[0];
     for (int f = 0; f < VXT_FACES; f++)
         for (int w = 0; w < 2; w++)
@@ -73,16 +72,22 @@ void vxt__radiance_put_quant(const vxt_texture *t, vxt__buf *b) {
                 for (uint32_t ti = 0; ti < L->tiles[f][0]; ti++) {
                     uint32_t j0, k0, nj, nk;
                     tile_box(t, f, ti, tk, &j0, &k0, &nj, &nk);
-                    rad_tile rt = {R->v[w][f], L->grid[f][0], L->per_cell[f], j0, k0, nj};
+                    rad_tile rt = {v[w][f], L->grid[f][0], L->per_cell[f], j0, k0, nj};
                     vxt__codec_job job = {b->a, (size_t)nj * nk, L->per_cell[f], nj,          tile_cell,
-                                          &rt,  R->budget,       VXT_ERROR_TAU,  &L->runs[f], 0};
+                                          &rt,  budget,          VXT_ERROR_TAU,  &L->runs[f], 0};
                     put_tile(t, &job, b);
                 }
 }
 
 /* One tile's stream decoded into its place; its header must code tau
  * within the file's budget with the range coder. */
-static vxt_result get_tile(vxt_texture *t, vxt__radiance *R, int f, int w, uint32_t ti, uint32_t tk,
+typedef struct set_ref {
+    float *(*v)[VXT_FACES];
+    double budget;
+    const char *tag;
+} set_ref;
+
+static vxt_result get_tile(vxt_texture *t, const set_ref *R, int f, int w, uint32_t ti, uint32_t tk,
                            const uint8_t *p, size_t n, uint32_t **scratch, size_t *cap, vxt_diag *diag) {
     const vxt__level *L = &t->lv[0];
     uint32_t j0, k0, nj, nk;
@@ -93,8 +98,8 @@ static vxt_result get_tile(vxt_texture *t, vxt__radiance *R, int f, int w, uint3
     VXT__FAIL_IF(
         r != VXT_OK || !h.entropy || h.metric != VXT_ERROR_TAU || h.max_error != R->budget, diag,
         VXT_ERR_CORRUPT,
-        "radi: face %d %s tile %u,%u: stream header invalid, or not codec 5 in tau within the budget %g", f,
-        w ? "far" : "near", ti, tk, R->budget);
+        "%s: face %d %s tile %u,%u: stream header invalid, or not codec 5 in tau within the budget %g",
+        R->tag, f, w ? "far" : "near", ti, tk, R->budget);
     size_t need = vxt__quant_scratch_words(&h, nj, nk, per);
     if (need > *cap) {
         uint32_t *s = vxt__realloc(t->ap, *scratch, need * sizeof *s);
@@ -105,15 +110,16 @@ static vxt_result get_tile(vxt_texture *t, vxt__radiance *R, int f, int w, uint3
     vxt__tile_out o = {R->v[w][f] + ((size_t)k0 * L->grid[f][0] + j0) * per, L->grid[f][0], per, nj, nk};
     r = vxt__quant_decode(p, n, &h, &o, &L->runs[f], *scratch, t->ap);
     VXT__FAIL_IF(r == VXT_ERR_CORRUPT, diag, r,
-                 "radi: face %d %s tile %u,%u: stream ends early, runs on or holds an impossible value", f,
-                 w ? "far" : "near", ti, tk);
+                 "%s: face %d %s tile %u,%u: stream ends early, runs on or holds an impossible value", R->tag,
+                 f, w ? "far" : "near", ti, tk);
     VXT__FAIL_IF(r != VXT_OK, diag, r, "out of memory decoding radiance tables");
     return VXT_OK;
 }
 
-vxt_result vxt__radiance_parse_quant(vxt_texture *t, vxt__radiance *R, const uint8_t *p, size_t n,
-                                     vxt_diag *diag) {
+vxt_result vxt__radiance_parse_quant(vxt_texture *t, float *(*v)[VXT_FACES], double budget, const char *tag,
+                                     const uint8_t *p, size_t n, vxt_diag *diag) {
     const vxt__level *L = &t->lv[0];
+    const set_ref ref = {v, budget, tag}, *R = &ref;
     uint32_t *scratch = NULL;
     size_t cap = 0, at = 0;
     vxt_result r = VXT_OK;
@@ -124,8 +130,8 @@ vxt_result vxt__radiance_parse_quant(vxt_texture *t, vxt__radiance *R, const uin
                     uint32_t len = n - at >= 4 ? vxt__rd32(p + at) : 0;
                     if (n - at < 4 || len > n - at - 4) {
                         r = vxt__fail(diag, VXT_ERR_CORRUPT,
-                                      "radi: face %d %s tile %u,%u: stream of %u bytes runs past the block",
-                                      f, w ? "far" : "near", ti, tk, len);
+                                      "%s: face %d %s tile %u,%u: stream of %u bytes runs past the block",
+                                      tag, f, w ? "far" : "near", ti, tk, len);
                         break;
                     }
                     r = get_tile(t, R, f, w, ti, tk, p + at + 4, len, &scratch, &cap, diag);
@@ -133,6 +139,6 @@ vxt_result vxt__radiance_parse_quant(vxt_texture *t, vxt__radiance *R, const uin
                 }
     vxt__free(t->ap, scratch);
     VXT__FORWARD(r);
-    VXT__FAIL_IF(at != n, diag, VXT_ERR_CORRUPT, "radi: %zu bytes after the last tile's stream", n - at);
+    VXT__FAIL_IF(at != n, diag, VXT_ERR_CORRUPT, "%s: %zu bytes after the last tile's stream", tag, n - at);
     return VXT_OK;
 }

@@ -275,6 +275,9 @@ static void fill_info(const vxt_texture *t, vxt_info *info) {
         memcpy(info->light_color, t->rad->color, sizeof info->light_color);
         memcpy(info->albedo, t->rad->albedo, sizeof info->albedo);
         info->phase_g = t->rad->g;
+        info->emission = t->rad->e[0][0] != NULL;
+        info->emission_scale = t->rad->e_scale;
+        memcpy(info->emission_name, t->rad->e_name, sizeof info->emission_name);
     }
     if (t->store)
         for (size_t i = 0; i < t->store->prof_count; i++)

@@ -239,8 +239,10 @@ static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chor
     double S = pre ? *pre : vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
     S = S < cap ? S : cap;
     double ph = vxt_phase_hg(R->g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
+    /* the emission's light needs no light or phase: added as blended (>= 0) */
+    double X = R->e[0][0] ? vxt__kind_of(t)->emission(t, e, e->face == e->f) : 0;
     for (int c = 0; c < 3; c++)
-        rgb[c] = R->color[c] * R->albedo[c] * ph * S;
+        rgb[c] = R->color[c] * R->albedo[c] * ph * S + X;
     return 1;
 }
 

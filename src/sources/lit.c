@@ -12,6 +12,7 @@ void vxt_lighting_init_sized(vxt_lighting *l, size_t size) {
         d.color[c] = 1;
         d.albedo[c] = 1;
     }
+    d.emission_scale = 1;
     vxt__init_sized(l, size, &d, sizeof d);
 }
 
@@ -42,7 +43,7 @@ double vxt_source_lit(const vxt_source *src, const vxt_lighting *in, const doubl
     double s0 = fmax(a, t0 * dl), s1 = fmin(b, t1 * dl);
     if (!(s1 > s0)) return 0;
     int n = steps > 0 ? steps : 512;
-    double h = (s1 - s0) / n, tau = 0, sum = 0;
+    double h = (s1 - s0) / n, tau = 0, sum = 0, emitted = 0;
     for (int k = 0; k < n; k++) {
         double sa = s0 + k * h, sb = k + 1 == n ? s1 : sa + h, m = 0.5 * (sa + sb), p[3];
         double dt = vxt_source_integrate(src, o, dn, sa, sb);
@@ -50,11 +51,15 @@ double vxt_source_lit(const vxt_source *src, const vxt_lighting *in, const doubl
         for (int c = 0; c < 3; c++)
             p[c] = o[c] + m * dn[c];
         sum += shadow(src, p, l) * exp(-tau) * -expm1(-dt); /* exact for a constant density in the step */
+        if (lt->emission) { /* what the step puts out, dimmed by its own tau as for a constant density */
+            double e = vxt_source_integrate(lt->emission, o, dn, sa, sb) * lt->emission_scale;
+            emitted += (e > 0 ? e : 0) * exp(-tau) * (dt > 1e-9 ? -expm1(-dt) / dt : 1 - 0.5 * dt);
+        }
         tau += dt;
     }
     /* the light travels along -l, the scattered light along -dn toward o */
     double ph = vxt_phase_hg(lt->phase_g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
     for (int c = 0; c < 3; c++)
-        rgb[c] = lt->color[c] * lt->albedo[c] * ph * sum;
+        rgb[c] = lt->color[c] * lt->albedo[c] * ph * sum + emitted;
     return tau;
 }

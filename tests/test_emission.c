@@ -1,0 +1,337 @@
+/* Emission tables (format-spec 16.4): the light a second source emits, one
+ * lookup a ray, against closed forms (emission alone in half of a uniform box,
+ * both directions of a line), against the exact lit reference with emission
+ * (vxt_source_lit), and the file: whole = lazy = streamed bit for bit, coded
+ * within its budget, forged fields and bad options refused naming them. */
+#include "testutil.h"
+
+/* Emission e0 in the box's lower half z < 0.5 of [0, 1]^3, integrated exactly. */
+static const double E0 = 2.5;
+static double half_density(void *u, const double p[3]) {
+    (void)u;
+    return p[0] >= 0 && p[0] <= 1 && p[1] >= 0 && p[1] <= 1 && p[2] >= 0 && p[2] < 0.5 ? E0 : 0;
+}
+static double half_integrate(void *u, const double o[3], const double d[3], double t0, double t1) {
+    (void)u;
+    double a = t0, b = t1; /* clip to the slab and the box along each axis */
+    const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 0.5};
+    for (int i = 0; i < 3; i++) {
+        if (d[i] == 0) {
+            if (o[i] < lo[i] || o[i] > hi[i]) return 0;
+            continue;
+        }
+        double s0 = (lo[i] - o[i]) / d[i], s1 = (hi[i] - o[i]) / d[i];
+        a = fmax(a, fmin(s0, s1));
+        b = fmin(b, fmax(s0, s1));
+    }
+    double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    return b > a ? E0 * (b - a) * len : 0;
+}
+static vxt_source half_source(void) {
+    vxt_source e = {.struct_size = sizeof e};
+    e.box_max[0] = e.box_max[1] = 1, e.box_max[2] = 0.5;
+    e.density = half_density;
+    e.integrate = half_integrate;
+    return e;
+}
+
+static vxt_bake_options emit_options(int cells, const vxt_source *e, double scale) {
+    vxt_bake_options o;
+    test_options(&o, VXT_PARAM_PAIRS, cells, 0, 0);
+    o.levels = 1;
+    o.radiance = 1;
+    o.light_dir[2] = 1;
+    o.emission = e;
+    o.emission_scale = scale;
+    o.emission_name = "half";
+    return o;
+}
+
+/* Uniform sigma over the box, albedo 0 (emission alone): looking up the z
+ * axis from below, the lower half's light reaching the eye is
+ * s e0 (1 - e^-sigma/2) / sigma; looking down, e^-sigma/2 times that. */
+static void test_closed_form(void) {
+    const double sigma = 1.4, scale = 0.8;
+    vxt_scene *s = NULL;
+    vxt_scene_create(NULL, &s);
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, c[3] = {0.5, 0.5, 0.5};
+    vxt_scene_set_box(s, lo, hi);
+    vxt_scene_add_sphere(s, c, 2, sigma);
+    vxt_source e = half_source();
+    vxt_bake_options o = emit_options(8, &e, scale);
+    for (int k = 0; k < 3; k++)
+        o.albedo[k] = 0;
+    vxt_texture *t = test_bake_with(s, &o);
+    double up_o[3] = {0.5, 0.5, -1}, up_d[3] = {0, 0, 1}, dn_o[3] = {0.5, 0.5, 2}, dn_d[3] = {0, 0, -1};
+    double want_up = scale * E0 * -expm1(-sigma / 2) / sigma, want_dn = exp(-sigma / 2) * want_up;
+    vxt_hit h = {.struct_size = sizeof h}, hd = {.struct_size = sizeof hd};
+    vxt_trace(t, up_o, up_d, &h);
+    vxt_trace(t, dn_o, dn_d, &hd);
+    CHECK((h.flags & VXT_HIT_RADIANCE) && (hd.flags & VXT_HIT_RADIANCE));
+    for (int k = 0; k < 3; k++) {
+        CHECK_NEAR(h.radiance[k], want_up, 1e-4 * want_up);
+        CHECK_NEAR(hd.radiance[k], want_dn, 1e-4 * want_dn);
+    }
+    fprintf(stderr, "emission alone: up %.6f (exact %.6f), down %.6f (exact %.6f)\n", h.radiance[0], want_up,
+            hd.radiance[0], want_dn);
+    /* the reference agrees with the closed forms */
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_lighting L;
+    vxt_lighting_init(&L);
+    CHECK(L.emission == NULL && L.emission_scale == 1);
+    for (int k = 0; k < 3; k++)
+        L.albedo[k] = 0;
+    L.emission = &e;
+    L.emission_scale = scale;
+    double rgb[3];
+    vxt_source_lit(&src, &L, up_o, up_d, 0, INFINITY, 64, rgb);
+    CHECK_NEAR(rgb[1], want_up, 1e-9 * want_up);
+    vxt_source_lit(&src, &L, dn_o, dn_d, 0, INFINITY, 64, rgb);
+    CHECK_NEAR(rgb[2], want_dn, 1e-9 * want_dn);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+/* The demo cloud lit from (0.3, 0.9, 0.3) and glowing: its own density
+ * (src, which must outlive the bake) scaled by 0.3 as emission. */
+static vxt_bake_options glow_options(int cells, const vxt_source *src) {
+    vxt_bake_options o = emit_options(cells, src, 0.3);
+    o.light_dir[0] = 0.3, o.light_dir[1] = 0.9, o.light_dir[2] = 0.3;
+    return o;
+}
+
+/* Within the tables' interpolation of the exact reference on view rays, and
+ * each channel at least the emission-free file's (emission only adds). */
+static void test_against_reference(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o = glow_options(10, &src);
+    vxt_texture *t = test_bake_with(s, &o);
+    o.emission = NULL;
+    vxt_texture *plain = test_bake_with(s, &o);
+    vxt_lighting L;
+    vxt_lighting_init(&L);
+    memcpy(L.dir, o.light_dir, sizeof L.dir);
+    L.emission = &src;
+    L.emission_scale = 0.3;
+    uint64_t rng = 5;
+    int n = 0, over = 0, less = 0;
+    double sum = 0, glow = 0;
+    for (int i = 0; i < 500; i++) {
+        double org[3], dir[3], rgb[3];
+        vxt_random_view_ray(&rng, src.box_min, src.box_max, org, dir);
+        vxt_hit h = {.struct_size = sizeof h}, hp = {.struct_size = sizeof hp};
+        vxt_trace(t, org, dir, &h);
+        vxt_trace(plain, org, dir, &hp);
+        if (h.flags & VXT_HIT_MISS) continue;
+        CHECK(h.flags & VXT_HIT_RADIANCE);
+        vxt_source_lit(&src, &L, org, dir, 0, INFINITY, 128, rgb);
+        double e = fabs(h.radiance[0] - rgb[0]);
+        sum += e;
+        over += e > 0.02;
+        less += h.radiance[1] < hp.radiance[1];
+        glow += h.radiance[1] - hp.radiance[1];
+        n++;
+    }
+    CHECK(n > 250);
+    CHECK(over <= n / 100);
+    CHECK(sum / n < 3e-3);
+    CHECK(less == 0);
+    CHECK(glow / n > 0.01); /* the emission is there, not a rounding */
+    fprintf(stderr, "lit + emission vs reference, %d view rays: mean |dL| %.2e, mean emitted %.3f\n", n,
+            sum / n, glow / n);
+    vxt_texture_free(plain);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void same_answers(const vxt_texture *a, const vxt_texture *b) {
+    vxt_info ia = {.struct_size = sizeof ia};
+    vxt_texture_info(a, &ia);
+    uint64_t rng = 11;
+    int diff = 0;
+    for (int i = 0; i < 300; i++) {
+        double org[3], dir[3];
+        vxt_random_view_ray(&rng, ia.box_min, ia.box_max, org, dir);
+        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
+        vxt_trace(a, org, dir, &ha);
+        vxt_trace(b, org, dir, &hb);
+        diff += memcmp(ha.radiance, hb.radiance, sizeof ha.radiance) != 0 || ha.flags != hb.flags;
+    }
+    CHECK(diff == 0);
+}
+
+/* Written and read back whole, lazily and as a stream: the same bits, what
+ * was baked recorded; under a budget, within it. */
+static void test_round_trip(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o = glow_options(4, &src);
+    vxt_texture *t = test_bake_with(s, &o);
+    void *mem = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+    vxt_info in = {.struct_size = sizeof in};
+    vxt_texture_info(r, &in);
+    CHECK(in.emission == 1 && in.emission_scale == 0.3 && !strcmp(in.emission_name, "half") &&
+          in.format_minor == 8);
+    same_answers(t, r);
+    vxt_texture_free(r);
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    CHECK_RC(vxt_open_memory(mem, n, &oo, &r, NULL), VXT_OK);
+    same_answers(t, r);
+    vxt_texture_free(r);
+    vxt_stream *st = NULL;
+    CHECK_RC(vxt_stream_create(NULL, &st, NULL), VXT_OK);
+    CHECK_RC(vxt_stream_feed(st, mem, n, NULL), VXT_OK);
+    same_answers(t, vxt_stream_texture(st));
+    vxt_stream_free(st);
+    free(mem);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+/* Under a table budget E the emission is coded (encoding 2) within E / 8 a
+ * line; a lookup's weights add to at most 1.25^4. */
+static void test_coded(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o = emit_options(6, &src, 0.3);
+    for (int k = 0; k < 3; k++)
+        o.albedo[k] = 0;
+    o.max_error = 0.02;
+    vxt_texture *t = test_bake_with(s, &o);
+    void *mem = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    size_t at = test_find_block(mem, "emis");
+    CHECK(at > 0 && test_rd32((unsigned char *)mem + at + 16 + 4) == 2);
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+    vxt_info in = {.struct_size = sizeof in};
+    vxt_texture_info(r, &in);
+    uint64_t rng = 6;
+    double worst = 0;
+    for (int i = 0; i < 300; i++) {
+        double org[3], dir[3];
+        vxt_random_view_ray(&rng, in.box_min, in.box_max, org, dir);
+        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
+        vxt_trace(t, org, dir, &ha);
+        vxt_trace(r, org, dir, &hb);
+        worst = fmax(worst, fabs(ha.radiance[0] - hb.radiance[0]));
+    }
+    CHECK(worst > 0 && worst <= 2.45 * 0.02 / 8);
+    fprintf(stderr, "coded emission: largest |dL| against the baked tables %.2e (budget %.2e)\n", worst,
+            0.02 / 8);
+    free(mem);
+    vxt_texture_free(r);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+static void expect_open(const unsigned char *b, size_t n, vxt_result want, const char *needle) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_memory(b, n, NULL, &t, &d);
+    CHECK_RC(r, want);
+    if (r != VXT_OK && !strstr(d.message, needle)) {
+        fprintf(stderr, "expected '%s' in: %s\n", needle, d.message);
+        test_failures++;
+    }
+    vxt_texture_free(t);
+}
+
+/* Forged emis fields and a feature bit that disagrees: refused, naming them. */
+static void test_forged(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o = glow_options(2, &src);
+    vxt_texture *t = test_bake_with(s, &o);
+    void *mem = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    unsigned char *b = malloc(n);
+    size_t at = test_find_block(mem, "emis");
+    CHECK(at > 0);
+    double nan = NAN, one = 1;
+    uint64_t nanb, oneb;
+    memcpy(&nanb, &nan, 8);
+    memcpy(&oneb, &one, 8);
+    static const struct {
+        size_t off, width;
+        int what; /* 0: v, 1: NaN, 2: 1.0 */
+        uint32_t v;
+        const char *needle;
+    } forge[] = {{0, 4, 0, 2, "emis.version"},   {4, 4, 0, 3, "emis.encoding"},
+                 {8, 8, 1, 0, "emis.scale"},     {16, 8, 2, 0, "emis.budget"},
+                 {24, 8, 0, 8, "emis.raw_size"}, {32, 4, 0, 64, "emis.name_length"},
+                 {36, 4, 0, 1, "reserved"},      {40, 1, 0, 0, "NUL"}};
+    for (size_t i = 0; i < sizeof forge / sizeof *forge; i++) {
+        memcpy(b, mem, n);
+        unsigned char *p = b + at + 16 + forge[i].off;
+        if (forge[i].width == 8)
+            test_wr64(p, forge[i].what == 1 ? nanb : forge[i].what == 2 ? oneb : forge[i].v);
+        else if (forge[i].width == 4)
+            test_wr32(p, forge[i].v);
+        else
+            p[0] = (unsigned char)forge[i].v;
+        test_fix_block_crc(b, at);
+        expect_open(b, n, forge[i].off < 8 ? VXT_ERR_UNSUPPORTED : VXT_ERR_CORRUPT, forge[i].needle);
+    }
+    memcpy(b, mem, n);
+    b[12 + 16] &= (unsigned char)~32u; /* optional feature bit 5 */
+    test_fix_header_crc(b);
+    expect_open(b, n, VXT_ERR_CORRUPT, "bit 5 (emission tables)");
+    for (size_t cut = at; cut < n; cut += (n - at) / 5 + 1)
+        expect_open(mem, cut, VXT_ERR_TRUNCATED, "");
+    free(mem);
+    free(b);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+/* Options that cannot make emission tables, refused before any work. */
+static void test_refused(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src, none = {.struct_size = sizeof none};
+    vxt_source_from_scene(s, &src);
+    for (int what = 0; what < 4; what++) {
+        vxt_bake_options o = emit_options(2, &src, 1);
+        const char *needle = "needs radiance";
+        if (what == 0) o.radiance = 0;
+        if (what == 1) o.emission_scale = 0, needle = "emission_scale";
+        if (what == 2) o.emission = &none, needle = "no density callback";
+        if (what == 3)
+            o.emission_name = "a name of more than sixty-three bytes, which the block does not hold at all",
+            needle = "emission_name";
+        vxt_texture *t = NULL;
+        vxt_diag d;
+        CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
+        CHECK(t == NULL && strstr(d.message, needle));
+    }
+    vxt_bake_options o = emit_options(2, &src, 1);
+    vxt_part *p = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
+    CHECK(p == NULL && strstr(d.message, "parts do not carry emission"));
+    vxt_scene_free(s);
+}
+
+int main(int argc, char **argv) {
+    TEST_CASE("closed_form", test_closed_form());
+    TEST_CASE("against_reference", test_against_reference());
+    TEST_CASE("round_trip", test_round_trip());
+    TEST_CASE("forged", test_forged());
+    TEST_CASE("coded", test_coded());
+    TEST_CASE("refused", test_refused());
+    return test_report("test_emission");
+}
