@@ -408,9 +408,6 @@ expect_refusal "--emission-scale without --emission" "name the grid" \
 expect_refusal "--emission-scale 0" "emission-scale: expected a finite value > 0" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light 0 1 0 --radiance --emission "$W/fire.scene" \
   --emission-scale 0
-expect_refusal "--part with --emission" "parts do not carry emission" \
-  "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxtp" --cells 4 --light 0 1 0 --radiance --emission "$W/fire.scene" \
-  --part 0/2
 expect_refusal "--light-cells without --light" "needs --light" \
   "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/x.vxt" --cells 4 --light-cells 8
 expect_refusal "--profile-error 0" "expects a tau > 0" \
@@ -495,6 +492,13 @@ for i in 0 1; do "$VXT" bake "$SRC/examples/cloud.scene" $LIT --part $i/2 -o "$W
 "$VXT" bake "$SRC/examples/cloud.scene" $LIT -o "$W/litwhole.vxt" --quiet || fail "lit whole bake"
 "$VXT" merge "$W/lp-1.vxtp" "$W/lp-0.vxtp" -o "$W/litmerged.vxt" > /dev/null || fail "merge lit parts"
 cmp -s "$W/litmerged.vxt" "$W/litwhole.vxt" || fail "merge lit parts: not the bytes of the whole bake"
+GLOW="$LIT --emission $W/fire.scene --emission-scale 0.5"
+for i in 0 1; do "$VXT" bake "$SRC/examples/cloud.scene" $GLOW --part $i/2 -o "$W/gp-$i.vxtp" -q || fail "emission part $i"; done
+"$VXT" bake "$SRC/examples/cloud.scene" $GLOW -o "$W/glowwhole.vxt" -q || fail "emission whole bake"
+"$VXT" merge "$W/gp-0.vxtp" "$W/gp-1.vxtp" -o "$W/glowmerged.vxt" > /dev/null || fail "merge emission parts"
+cmp -s "$W/glowmerged.vxt" "$W/glowwhole.vxt" || fail "merge emission parts: not the bytes of the whole bake"
+expect_refusal "merge a glowing part with a lit one" "the light and radiance options differs" \
+  "$VXT" merge "$W/gp-0.vxtp" "$W/lp-1.vxtp" -o "$W/m.vxt"
 "$VXT" bake "$SRC/examples/cloud.scene" --cells 6 --part 1/2 -o "$W/up-1.vxtp" --quiet || fail "unlit part"
 expect_refusal "merge a lit part with an unlit one" "the light and radiance options differs" \
   "$VXT" merge "$W/lp-0.vxtp" "$W/up-1.vxtp" -o "$W/m.vxt"

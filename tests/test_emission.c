@@ -318,11 +318,6 @@ static void test_refused(void) {
         CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
         CHECK(t == NULL && strstr(d.message, needle));
     }
-    vxt_bake_options o = emit_options(2, &src, 1);
-    vxt_part *p = NULL;
-    vxt_diag d;
-    CHECK_RC(vxt_bake_part(&src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
-    CHECK(p == NULL && strstr(d.message, "parts do not carry emission"));
     vxt_scene_free(s);
 }
 

@@ -411,15 +411,16 @@ static void profiles(void) {
     source_free(&c);
 }
 
-/* A lit bake (light volume and radiance tables, flat and coded) in 1, 3 and 5
- * parts through files: the whole bake's bytes.  A part's light section forged
+/* A lit bake (light volume and radiance tables, flat and coded, with and
+ * without emission) in 1, 3 and 5 parts through files: the whole bake's bytes.  A part's light section forged
  * (a light option, the light volume, a radiance value) is refused by name, and
  * parts of two bakes under different lights do not merge. */
 static void lit(void) {
     source_case c;
     source_demo(&c);
     static const uint32_t counts[] = {1, 3, 5};
-    for (int coded = 0; coded < 2; coded++) {
+    for (int mode = 0; mode < 4; mode++) {
+        int coded = mode & 1, glow = mode >> 1;
         vxt_bake_options o;
         vxt_bake_options_init(&o);
         o.cells = 6;
@@ -432,13 +433,16 @@ static void lit(void) {
         memcpy(o.light_dir, l, sizeof l);
         memcpy(o.light_color, col, sizeof col);
         o.phase_g = 0.3;
+        o.emission = glow ? &c.src : NULL; /* the cloud's own density, glowing */
+        o.emission_scale = 0.4;
+        o.emission_name = "self";
         size_t whole_n = 0;
         void *whole = whole_bytes(&c.src, &o, &whole_n);
         for (size_t k = 0; k < sizeof counts / sizeof *counts; k++) {
             double imb = 0;
             int same = merged_equals(&c.src, &o, counts[k], whole, whole_n, &imb);
-            printf("lit demo cloud, %s, N = %u: %s (%zu bytes)\n", coded ? "coded" : "flat", counts[k],
-                   same ? "identical" : "DIFFERENT", whole_n);
+            printf("lit demo cloud, %s%s, N = %u: %s (%zu bytes)\n", coded ? "coded" : "flat",
+                   glow ? ", emission" : "", counts[k], same ? "identical" : "DIFFERENT", whole_n);
             CHECK(same);
         }
         free(whole);
@@ -496,6 +500,43 @@ static void lit(void) {
     free(b);
     vxt_part_free(p);
     vxt_part_free(q);
+    /* with emission: its flag without radiance, its scale and name under their CRC; parts
+     * whose emission differs do not merge */
+    o.emission = &c.src;
+    o.emission_name = "self";
+    CHECK_RC(vxt_bake_part(&c.src, &o, 0, 2, &p, NULL), VXT_OK);
+    o.emission_scale = 2;
+    CHECK_RC(vxt_bake_part(&c.src, &o, 1, 2, &q, NULL), VXT_OK); /* p's light: the emission differs */
+    const vxt_part *pe[2] = {p, q};
+    CHECK_RC(vxt_merge_parts(pe, 2, &t, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "the emission's scale and name differs"));
+    CHECK_RC(vxt_part_write_file(p, path, NULL), VXT_OK);
+    b = file_bytes(path, &n);
+    unlink(path);
+    hb = (uint32_t)b[12] | (uint32_t)b[13] << 8 | (uint32_t)b[14] << 16 | (uint32_t)b[15] << 24;
+    lit_at = hb + 12 + (size_t)rd64le(b + hb);
+    size_t emis_at = lit_at + 108 + (size_t)rd64le(b + lit_at + 96);
+    CHECK(b[lit_at + 12] == 1 && emis_at + 76 < n && !strcmp((const char *)b + emis_at + 8, "self"));
+    struct {
+        size_t at;
+        uint8_t v;
+        vxt_result want;
+        const char *needle;
+    } eforge[] = {{lit_at + 12, 2, VXT_ERR_CORRUPT, "emission 2"},
+                  {emis_at + 9, 'x', VXT_ERR_CRC, "emission CRC"}};
+    for (size_t i = 0; i < 2; i++) {
+        uint8_t keep = b[eforge[i].at];
+        b[eforge[i].at] = eforge[i].v;
+        vxt_result r = vxt_part_read_memory(b, n, NULL, &x, &d);
+        CHECK(r == eforge[i].want && strstr(d.message, eforge[i].needle) && !x);
+        b[eforge[i].at] = keep;
+    }
+    CHECK_RC(vxt_part_read_memory(b, n, NULL, &x, NULL), VXT_OK);
+    vxt_part_free(x);
+    free(b);
+    vxt_part_free(p);
+    vxt_part_free(q);
+    o.emission = NULL;
     o.profiles = 1;
     CHECK_RC(vxt_bake_part(&c.src, &o, 0, 2, &p, &d), VXT_ERR_INVALID_ARG);
     CHECK(strstr(d.message, "not both"));

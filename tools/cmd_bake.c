@@ -282,8 +282,6 @@ static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
     if (f->escale && !f->emission) die_usage("%s", "--emission-scale scales --emission GRID: name the grid");
     if (!(o->emission_scale > 0) || !isfinite(o->emission_scale))
         die_usage("%s", "--emission-scale: expected a finite value > 0");
-    if (f->emission && f->part)
-        die_usage("%s", "--part: parts do not carry emission tables yet (bake it whole)");
     if (o->radiance && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--radiance applies to face-pair tables (--param pairs), not to direction tables");
     if (o->light_cells > 0 && o->profiles && f->part)

@@ -146,6 +146,8 @@ void vxt_part_free(vxt_part *p) {
     vxt__free(p->ap, p->light_bytes);
     vxt__free(p->ap, p->rad[0]);
     vxt__free(p->ap, p->rad[1]);
+    vxt__free(p->ap, p->emis[0]);
+    vxt__free(p->ap, p->emis[1]);
     vxt_allocator a = p->alloc;
     vxt__free(p->ap ? &a : NULL, p);
 }
@@ -175,8 +177,6 @@ vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, 
                  opt.sketch_cells);
     VXT__FAIL_IF(opt.light_cells > 0 && opt.profiles, diag, VXT_ERR_INVALID_ARG,
                  "a part carries depth profiles or a light volume, not both (bake it whole)");
-    VXT__FAIL_IF(opt.emission, diag, VXT_ERR_INVALID_ARG,
-                 "emission: parts do not carry emission tables yet (bake it whole)");
     vxt_part *P = part_new(opt.alloc);
     VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "out of memory");
     P->opt = opt;

@@ -16,6 +16,7 @@ void vxt__part_put_lit(uint8_t *p, const vxt_part *P) {
     vxt__wr32(p, (uint32_t)o->light_cells);
     vxt__wr32(p + 4, (uint32_t)(o->radiance != 0));
     vxt__wr32(p + 8, (uint32_t)o->radiance_steps);
+    vxt__wr32(p + 12, (uint32_t)(P->emission != 0));
     for (int i = 0; i < 3; i++) {
         vxt__wrf64(p + 16 + 8 * i, o->light_dir[i]);
         vxt__wrf64(p + 40 + 8 * i, o->light_color[i]);
@@ -57,11 +58,23 @@ vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_b
                      (unsigned long long)P->value_count);
         vxt__part_runs(t, P, (void *const *)t->rad->v[w], P->rad[w], sizeof(float), 0);
     }
+    if (!opt->emission) return VXT_OK;
+    P->emission = 1;
+    P->emis_scale = t->rad->e_scale;
+    memcpy(P->emis_name, t->rad->e_name, sizeof P->emis_name);
+    for (int w = 0; w < 2; w++) {
+        P->emis[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
+        VXT__FAIL_IF(!P->emis[w], diag, VXT_ERR_NOMEM, "out of memory for %llu emission values",
+                     (unsigned long long)P->value_count);
+        vxt__part_runs(t, P, (void *const *)t->rad->e[w], P->emis[w], sizeof(float), 0);
+    }
     return VXT_OK;
 }
 
 /* The section after the values: the lit options, the light volume and its
- * CRC, then (radiance) both ends' S as f32, zlib'd, and their CRC. */
+ * CRC, then (radiance) both ends' S as f32, zlib'd, and their CRC; with
+ * emission, its scale and name and their CRC before that stream, which then
+ * holds both ends' emission after S. */
 vxt_result vxt__part_lit_bytes(const vxt_part *P, vxt__buf *b) {
     size_t at = b->len;
     uint8_t *h = vxt__buf_grow(b, VXT__PART_LIT_BYTES + 8);
@@ -71,8 +84,32 @@ vxt_result vxt__part_lit_bytes(const vxt_part *P, vxt__buf *b) {
     if (vxt__buf_put(b, P->light_bytes, P->light_len) != 0 || !vxt__buf_grow(b, 4)) return VXT_ERR_NOMEM;
     vxt__wr32(b->p + b->len - 4, (uint32_t)crc32(0, b->p + at, (uInt)(b->len - 4 - at)));
     if (!P->opt.radiance) return VXT_OK;
-    const float *ends[2] = {P->rad[0], P->rad[1]};
-    return vxt__part_put_floats(P, ends, 2, b);
+    if (P->emission) {
+        size_t e = b->len;
+        uint8_t *q = vxt__buf_grow(b, VXT__PART_EMIS_BYTES);
+        if (!q) return VXT_ERR_NOMEM;
+        memset(q, 0, VXT__PART_EMIS_BYTES);
+        vxt__wrf64(q, P->emis_scale);
+        memcpy(q + 8, P->emis_name, strlen(P->emis_name));
+        vxt__wr32(q + 72, (uint32_t)crc32(0, b->p + e, 72));
+    }
+    const float *ends[4] = {P->rad[0], P->rad[1], P->emis[0], P->emis[1]};
+    return vxt__part_put_floats(P, ends, P->emission ? 4 : 2, b);
+}
+
+/* With emission: its scale (> 0) and name (NUL-terminated in 64 bytes) under their CRC. */
+static vxt_result read_emission(const uint8_t *p, size_t n, vxt_part *P, const char *path, vxt_diag *diag) {
+    VXT__FAIL_IF(n < VXT__PART_EMIS_BYTES, diag, VXT_ERR_TRUNCATED, "%s: emission: %zu bytes, expected %u",
+                 path, n, VXT__PART_EMIS_BYTES);
+    uint32_t crc = (uint32_t)crc32(0, p, 72), stored = vxt__rd32(p + 72);
+    VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: emission CRC-32 %08x, stored %08x", path,
+                 crc, stored);
+    P->emis_scale = vxt__rdf64(p);
+    memcpy(P->emis_name, p + 8, sizeof P->emis_name);
+    VXT__FAIL_IF(!(P->emis_scale > 0) || !isfinite(P->emis_scale) || P->emis_name[63] != 0, diag,
+                 VXT_ERR_CORRUPT, "%s: emission: scale %g (finite, > 0) or a name without its NUL", path,
+                 P->emis_scale);
+    return VXT_OK;
 }
 
 /* Both ends' S from the zlib stream at p (n bytes to the end of the file). */
@@ -85,7 +122,13 @@ static vxt_result read_radiance(const uint8_t *p, size_t n, vxt_part *P, const c
     uint32_t crc = (uint32_t)crc32(0, p + 8, (uInt)zn), stored = vxt__rd32(p + 8 + zn);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: radiance CRC-32 %08x, stored %08x", path,
                  crc, stored);
-    vxt_result r = vxt__part_get_floats(P, p + 8, zn, 2, 1, P->rad); /* S is a fraction of the light */
+    float *got[4] = {NULL, NULL, NULL, NULL};
+    /* S is a fraction of the light; the emission is bounded as the emis block's values */
+    vxt_result r = vxt__part_get_floats(P, p + 8, zn, P->emission ? 4 : 2, P->emission ? 1e30f : 1, got);
+    memcpy(P->rad, got, sizeof P->rad);
+    memcpy(P->emis, got + 2, sizeof P->emis);
+    for (uint64_t i = 0; r == VXT_OK && P->emission && i < 2 * P->value_count; i++)
+        if (!(P->rad[i / P->value_count][i % P->value_count] <= 1)) r = VXT_ERR_CORRUPT;
     VXT__FAIL_IF(r != VXT_OK, diag, r, "%s: radiance: %s (%llu values a line end, %llu compressed bytes)",
                  path,
                  r == VXT_ERR_INFLATE ? "the zlib stream is malformed or of the wrong length"
@@ -104,10 +147,12 @@ vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const cha
                      o->light_dir[2] * o->light_dir[2]);
     VXT__FAIL_IF(
         o->light_cells < 1 || o->light_cells > 1023 || (unsigned)o->radiance > 1 || !(dl > 0) ||
-            !isfinite(dl) || vxt__rd32(p + 12) != 0,
+            !isfinite(dl) || vxt__rd32(p + 12) > (uint32_t)o->radiance,
         diag, VXT_ERR_CORRUPT,
-        "%s: light section: light_cells %d (1 .. 1023), radiance %d (0, 1), direction of length %g (> 0)",
-        path, o->light_cells, o->radiance, dl);
+        "%s: light section: light_cells %d (1 .. 1023), radiance %d (0, 1), emission %u (0, or 1 with "
+        "radiance), direction of length %g (> 0)",
+        path, o->light_cells, o->radiance, vxt__rd32(p + 12), dl);
+    P->emission = vxt__rd32(p + 12) != 0;
     if (o->radiance) VXT__FORWARD(vxt__radiance_check(o, diag));
     uint64_t len = vxt__rd64(p + VXT__PART_LIT_BYTES);
     size_t hb = VXT__PART_LIT_BYTES + 8;
@@ -127,6 +172,10 @@ vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const cha
     memcpy(P->light_bytes, p + hb, (size_t)len);
     P->light_len = (size_t)len;
     size_t at = hb + (size_t)len + 4;
+    if (P->emission) {
+        VXT__FORWARD(read_emission(p + at, n - at, P, path, diag));
+        at += VXT__PART_EMIS_BYTES;
+    }
     if (o->radiance) return read_radiance(p + at, n - at, P, path, diag);
     VXT__FAIL_IF(at != n, diag, VXT_ERR_CORRUPT, "%s: %zu bytes past the light volume", path, n - at);
     return VXT_OK;
@@ -137,6 +186,8 @@ const char *vxt__part_lit_differs(const vxt_part *a, const vxt_part *b) {
     vxt__part_put_lit(x, a);
     vxt__part_put_lit(y, b);
     if (memcmp(x, y, sizeof x)) return "the light and radiance options";
+    if (a->emission && (a->emis_scale != b->emis_scale || strcmp(a->emis_name, b->emis_name)))
+        return "the emission's scale and name";
     if (a->light_len != b->light_len ||
         (a->light_len && memcmp(a->light_bytes, b->light_bytes, a->light_len)))
         return "the light volume";
@@ -153,10 +204,23 @@ vxt_result vxt__part_lit_place(vxt_texture *t, const vxt_part *const *parts, siz
     t->light = L;
     t->format_minor = vxt__format_minor(t);
     if (!A->opt.radiance) return VXT_OK;
-    VXT__FORWARD(vxt__radiance_alloc(t, &A->opt, diag));
+    vxt_bake_options o = A->opt; /* a part baked here still points at its sources: not read */
+    o.emission = NULL;
+    o.emission_name = NULL;
+    VXT__FORWARD(vxt__radiance_alloc(t, &o, diag));
+    vxt__radiance *R = t->rad;
+    if (A->emission) { /* what a whole bake's vxt__radiance_alloc records of its emission */
+        VXT__FAIL_IF(vxt__radiance_new_emission(t, R) != VXT_OK, diag, VXT_ERR_NOMEM,
+                     "out of memory for emission tables");
+        R->e_scale = A->emis_scale;
+        memcpy(R->e_name, A->emis_name, sizeof R->e_name);
+    }
     t->format_minor = vxt__format_minor(t);
     for (size_t i = 0; i < n; i++)
-        for (int w = 0; w < 2; w++)
-            vxt__part_runs(t, parts[i], (void *const *)t->rad->v[w], parts[i]->rad[w], sizeof(float), 1);
+        for (int w = 0; w < 2; w++) {
+            vxt__part_runs(t, parts[i], (void *const *)R->v[w], parts[i]->rad[w], sizeof(float), 1);
+            if (A->emission)
+                vxt__part_runs(t, parts[i], (void *const *)R->e[w], parts[i]->emis[w], sizeof(float), 1);
+        }
     return VXT_OK;
 }
