@@ -812,6 +812,11 @@ VXT_API size_t vxt_batch_scratch_size(const vxt_texture *t, size_t n);
 VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const double *origins,
                                      const double *dirs, double *tau, double *transmittance, void *scratch,
                                      size_t size);
+/* vxt_trace_batch over a file with radiance tables (1.3): also each ray's
+ * radiance (3n doubles, R G B a ray), vxt_hit.radiance bit for bit (0 where
+ * VXT_HIT_RADIANCE would be clear); sorted as vxt_trace_batch. */
+VXT_API void vxt_trace_batch_lit(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
+                                 double *tau, double *radiance);
 /* Optical depth between world points a and b (either inside, outside or on
  * the box; the segment is clipped to it), as vxt_trace answers a ray's part
  * of its chord; a == b or a segment missing the box gives 0. */

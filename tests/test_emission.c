@@ -237,6 +237,51 @@ static void test_coded(void) {
     vxt_scene_free(s);
 }
 
+/* A lit batch answers each ray's tau and radiance as vxt_trace's hit, bit
+ * for bit: sorted (2 000 rays over 1.7 MB of tables), unsorted (100 rays),
+ * with and without emission; view rays, misses and rays from inside. */
+static void test_batch(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    for (int glow = 0; glow < 2; glow++) {
+        vxt_bake_options o = glow_options(12, &src);
+        if (!glow) o.emission = NULL;
+        vxt_texture *t = test_bake_with(s, &o);
+        CHECK(vxt_batch_scratch_size(t, 2000) > 0); /* the sorted path */
+        enum { N = 2000 };
+        double *org = malloc(6 * N * sizeof *org), *dir = org + 3 * N, tau[N], *rgb = malloc(3 * N * sizeof *rgb);
+        uint64_t rng = 21;
+        for (int i = 0; i < N; i++) {
+            vxt_random_view_ray(&rng, src.box_min, src.box_max, org + 3 * i, dir + 3 * i);
+            if (i % 7 == 0) /* from inside the box */
+                for (int k = 0; k < 3; k++)
+                    org[3 * i + k] = 0.3 + 0.4 * vxt_random_uniform(&rng);
+            if (i % 11 == 0) /* along the light from inside: the light volume answers */
+                org[3 * i] = 0.5, org[3 * i + 1] = 0.5, org[3 * i + 2] = 0.5, dir[3 * i] = 0.3,
+                           dir[3 * i + 1] = 0.9, dir[3 * i + 2] = 0.3;
+            if (i % 13 == 0) dir[3 * i] = -dir[3 * i], dir[3 * i + 1] = -dir[3 * i + 1]; /* mostly misses */
+        }
+        for (int sorted = 1; sorted >= 0; sorted--) {
+            size_t n = sorted ? N : 100;
+            vxt_trace_batch_lit(t, n, org, dir, tau, rgb);
+            int diff = 0, lit = 0;
+            for (size_t i = 0; i < n; i++) {
+                vxt_hit h = {.struct_size = sizeof h};
+                double one = vxt_trace(t, org + 3 * i, dir + 3 * i, &h);
+                diff += memcmp(&one, &tau[i], sizeof one) != 0 || memcmp(h.radiance, rgb + 3 * i, 3 * sizeof *rgb);
+                lit += (h.flags & VXT_HIT_RADIANCE) != 0;
+            }
+            CHECK(diff == 0);
+            CHECK(lit > (int)n / 3 && lit < (int)n);
+        }
+        free(org);
+        free(rgb);
+        vxt_texture_free(t);
+    }
+    vxt_scene_free(s);
+}
+
 static void expect_open(const unsigned char *b, size_t n, vxt_result want, const char *needle) {
     vxt_texture *t = NULL;
     vxt_diag d;
@@ -327,6 +372,7 @@ int main(int argc, char **argv) {
     TEST_CASE("round_trip", test_round_trip());
     TEST_CASE("forged", test_forged());
     TEST_CASE("coded", test_coded());
+    TEST_CASE("batch", test_batch());
     TEST_CASE("refused", test_refused());
     return test_report("test_emission");
 }

@@ -54,10 +54,12 @@ typedef struct vxt__line {
     uint8_t f, g, entry_is_g;
 } vxt__line;
 
-/* A batch's queries: rays (origins, directions) or segments (a, b). */
+/* A batch's queries: rays (origins, directions) or segments (a, b); rays
+ * of a lit batch also answer their radiance into rgb (NULL: none). */
 typedef struct batch_in {
     const double *p, *q;
     int segments;
+    double *rgb;
 } batch_in;
 
 static int query_entry(const vxt_texture *t, const batch_in *in, size_t i, vxt__entry *e) {
@@ -139,6 +141,23 @@ static size_t sort_gather(const vxt_texture *t, const batch_in *in, size_t c0, s
     return kept;
 }
 
+/* A lit batch's ray i over a whole chord from outside, kept line q: tau and
+ * radiance as vxt_trace's lit hit answers them (its entry found again for
+ * the direction the phase needs; the same lookup, the same bits).  0 for a
+ * line that carries no radiance, answered as any other. */
+static int lit_whole(const vxt_texture *t, const batch_in *in, size_t i, const vxt__line *q, double *tau) {
+    const vxt__kind *K = vxt__kind_of(t);
+    if (!t->rad || !K->lookup_lit || q->fa > 0 || q->fb < 1) return 0;
+    vxt__entry e;
+    query_entry(t, in, i, &e);
+    float S;
+    unsigned flags = 0;
+    double chord = K->lookup_lit(t, &e, e.face == e.f, &S);
+    tau[i] = vxt__chord_part(t, &e, chord, q->fa, q->fb, &flags);
+    vxt__chord_radiance(t, &e, chord, &S, in->rgb + 3 * i);
+    return 1;
+}
+
 /* One chunk: gather, counting sort by key, look up in key order. */
 static void sort_chunk(const vxt_texture *t, const batch_in *in, size_t c0, size_t m, double *tau,
                        sort_scratch *s) {
@@ -176,6 +195,7 @@ static void sort_chunk(const vxt_texture *t, const batch_in *in, size_t c0, size
             e.len = full.len;
         }
         unsigned flags = 0;
+        if (in->rgb && lit_whole(t, in, c0 + q->query, q, tau)) continue;
         tau[c0 + q->query] = vxt__chord_part(t, &e, K->lookup(t, 0, &e), q->fa, q->fb, &flags);
     }
 }
@@ -247,9 +267,12 @@ static void batch_run(const vxt_texture *t, size_t n, const batch_in *in, double
     } else {
         /* kinds with an order, unsorted (fewer than SORT_MIN queries, or no
          * scratch): their prefetch pass measured slower than single calls */
-        for (size_t i = 0; i < n; i++)
-            tau[i] = in->segments ? vxt_trace_segment(t, in->p + 3 * i, in->q + 3 * i, NULL)
-                                  : vxt_trace(t, in->p + 3 * i, in->q + 3 * i, NULL);
+        for (size_t i = 0; i < n; i++) {
+            vxt_hit h = {.struct_size = sizeof h}, *hp = in->rgb ? &h : NULL;
+            tau[i] = in->segments ? vxt_trace_segment(t, in->p + 3 * i, in->q + 3 * i, hp)
+                                  : vxt_trace(t, in->p + 3 * i, in->q + 3 * i, hp);
+            if (hp) memcpy(in->rgb + 3 * i, h.radiance, sizeof h.radiance);
+        }
     }
     if (transmittance)
         for (size_t i = 0; i < n; i++)
@@ -267,24 +290,31 @@ static void batch_alloc(const vxt_texture *t, size_t n, const batch_in *in, doub
 
 void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                              double *tau, double *transmittance, void *scratch, size_t size) {
-    batch_in in = {origins, dirs, 0};
+    batch_in in = {origins, dirs, 0, NULL};
     batch_run(t, n, &in, tau, transmittance, scratch, size);
 }
 
 void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
                      double *transmittance) {
-    batch_in in = {origins, dirs, 0};
+    batch_in in = {origins, dirs, 0, NULL};
     batch_alloc(t, n, &in, tau, transmittance);
+}
+
+void vxt_trace_batch_lit(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
+                         double *radiance) {
+    batch_in in = {origins, dirs, 0, radiance};
+    memset(radiance, 0, n * 3 * sizeof *radiance); /* misses, rays from inside: none */
+    batch_alloc(t, n, &in, tau, NULL);
 }
 
 void vxt_trace_segment_batch_scratch(const vxt_texture *t, size_t n, const double *a, const double *b,
                                      double *tau, double *transmittance, void *scratch, size_t size) {
-    batch_in in = {a, b, 1};
+    batch_in in = {a, b, 1, NULL};
     batch_run(t, n, &in, tau, transmittance, scratch, size);
 }
 
 void vxt_trace_segment_batch(const vxt_texture *t, size_t n, const double *a, const double *b, double *tau,
                              double *transmittance) {
-    batch_in in = {a, b, 1};
+    batch_in in = {a, b, 1, NULL};
     batch_alloc(t, n, &in, tau, transmittance);
 }

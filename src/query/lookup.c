@@ -232,8 +232,8 @@ static double requested_level(const vxt_texture *t, const vxt__entry *e, const d
  * light travels along -l, the scattered light along -dn).  S is blended apart
  * from tau, so it is held to the bound every stored line keeps, S <= 1 - T
  * of the chord (the light's transmittance is at most 1). */
-static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, const float *pre,
-                          double rgb[3]) {
+void vxt__chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, const float *pre,
+                         double rgb[3]) {
     const vxt__radiance *R = t->rad;
     const double *l = t->light->dir, *dn = e->dn;
     double S = pre ? *pre : vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
@@ -243,7 +243,6 @@ static int chord_radiance(const vxt_texture *t, const vxt__entry *e, double chor
     double X = R->e[0][0] ? vxt__kind_of(t)->emission(t, e, e->face == e->f) : 0;
     for (int c = 0; c < 3; c++)
         rgb[c] = R->color[c] * R->albedo[c] * ph * S + X;
-    return 1;
 }
 
 static void put_hit(vxt_hit *hit, const vxt_hit *h) {
@@ -288,9 +287,10 @@ static void fill_hit(const vxt_texture *t, const vxt__entry *e, const ray_at *at
     h->tau_chord = chord;
     h->tau = tau;
     h->transmittance = exp(-tau);
-    if (t->rad && at->t0 >= 0 && at->fa <= 0 && at->fb >= 1 && !(flags & VXT_HIT_NODATA) &&
-        chord_radiance(t, e, chord, rad, h->radiance))
+    if (t->rad && at->t0 >= 0 && at->fa <= 0 && at->fb >= 1 && !(flags & VXT_HIT_NODATA)) {
+        vxt__chord_radiance(t, e, chord, rad, h->radiance);
         h->flags |= VXT_HIT_RADIANCE;
+    }
 }
 
 /* The trace without the extras only a vxt_hit needs (angles, exp).  The ray
