@@ -250,7 +250,8 @@ static void test_batch(void) {
         vxt_texture *t = test_bake_with(s, &o);
         CHECK(vxt_batch_scratch_size(t, 2000) > 0); /* the sorted path */
         enum { N = 2000 };
-        double *org = malloc(6 * N * sizeof *org), *dir = org + 3 * N, tau[N], *rgb = malloc(3 * N * sizeof *rgb);
+        double *org = malloc(6 * N * sizeof *org), *dir = org + 3 * N, tau[N],
+               *rgb = malloc(3 * N * sizeof *rgb);
         uint64_t rng = 21;
         for (int i = 0; i < N; i++) {
             vxt_random_view_ray(&rng, src.box_min, src.box_max, org + 3 * i, dir + 3 * i);
@@ -259,7 +260,7 @@ static void test_batch(void) {
                     org[3 * i + k] = 0.3 + 0.4 * vxt_random_uniform(&rng);
             if (i % 11 == 0) /* along the light from inside: the light volume answers */
                 org[3 * i] = 0.5, org[3 * i + 1] = 0.5, org[3 * i + 2] = 0.5, dir[3 * i] = 0.3,
-                           dir[3 * i + 1] = 0.9, dir[3 * i + 2] = 0.3;
+                        dir[3 * i + 1] = 0.9, dir[3 * i + 2] = 0.3;
             if (i % 13 == 0) dir[3 * i] = -dir[3 * i], dir[3 * i + 1] = -dir[3 * i + 1]; /* mostly misses */
         }
         for (int sorted = 1; sorted >= 0; sorted--) {
@@ -269,7 +270,8 @@ static void test_batch(void) {
             for (size_t i = 0; i < n; i++) {
                 vxt_hit h = {.struct_size = sizeof h};
                 double one = vxt_trace(t, org + 3 * i, dir + 3 * i, &h);
-                diff += memcmp(&one, &tau[i], sizeof one) != 0 || memcmp(h.radiance, rgb + 3 * i, 3 * sizeof *rgb);
+                diff += memcmp(&one, &tau[i], sizeof one) != 0 ||
+                        memcmp(h.radiance, rgb + 3 * i, 3 * sizeof *rgb);
                 lit += (h.flags & VXT_HIT_RADIANCE) != 0;
             }
             CHECK(diff == 0);

@@ -274,6 +274,7 @@ def test_export_radiance(cloud):
     with vxt.open(path) as lit:
         info = lit.info()
         assert info["radiance"] and info["light_dir"] == (0.0, 1.0, 0.0) and info["albedo"] == (0.8, 0.8, 0.8)
+        assert info["emission"] == 0 and info["emission_name"] == ""
         rad, lay = lit.export_radiance()
         tables, _ = lit.export(0)
         assert rad.dtype == np.float32 and rad.shape == tables.shape + (2,)
@@ -350,7 +351,7 @@ def test_no_leak_over_many_calls(cloud):
 
 def test_version():
     s, lib, fmt = vxt.version()
-    assert s == vxt.__version__ and lib[0] == 1 and fmt == (1, 7)
+    assert s == vxt.__version__ and lib[0] == 1 and fmt == (1, 8)
     assert tool("--version").split()[1] == s
 
 

@@ -221,7 +221,8 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
 void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb);
 /* A whole chord's radiance from outside (lookup.c; t has radiance tables):
  * S from the tables (pre: already blended) capped, lit, plus the emission. */
-void vxt__chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, const float *pre, double rgb[3]);
+void vxt__chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, const float *pre,
+                         double rgb[3]);
 /* tau of that part of the chord: the kind's depth profiles when the texture
  * has them (flags |= VXT_HIT_PROFILE), else the chord's share (exact for
  * uniform density; VXT_HIT_ESTIMATE). */

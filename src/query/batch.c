@@ -300,8 +300,8 @@ void vxt_trace_batch(const vxt_texture *t, size_t n, const double *origins, cons
     batch_alloc(t, n, &in, tau, transmittance);
 }
 
-void vxt_trace_batch_lit(const vxt_texture *t, size_t n, const double *origins, const double *dirs, double *tau,
-                         double *radiance) {
+void vxt_trace_batch_lit(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
+                         double *tau, double *radiance) {
     batch_in in = {origins, dirs, 0, radiance};
     memset(radiance, 0, n * 3 * sizeof *radiance); /* misses, rays from inside: none */
     batch_alloc(t, n, &in, tau, NULL);
