@@ -668,6 +668,10 @@ VXT_API vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample
  * phase (docs/gpu.md "Radiance").  VXT_ERR_INVALID_ARG if the texture has none. */
 VXT_API vxt_result vxt_export_radiance(const vxt_texture *t, vxt_sample_type type, void *out, size_t size,
                                        vxt_diag *diag);
+/* The emission tables (vxt_info.emission, 1.3) as vxt_export_radiance lays
+ * out the radiance: two values a texel, toward f then g, added to each channel. */
+VXT_API vxt_result vxt_export_emission(const vxt_texture *t, vxt_sample_type type, void *out, size_t size,
+                                       vxt_diag *diag);
 
 typedef struct vxt_io_stats {
     size_t struct_size;      /* sizeof(vxt_io_stats) */

@@ -243,6 +243,11 @@ uniform highp sampler2DArray vxt_radiance;
 uniform vec3 vxt_light_dir; // toward the light, object space, unit (vxt_info.light_dir)
 uniform vec3 vxt_light_rgb; // light colour x albedo, per channel
 uniform float vxt_phase_g;  // Henyey-Greenstein g (vxt_info.phase_g)
+#ifdef VXT_ES_EMISSION
+// vxt_emission: vxt_export_emission's tables, the same layout (RG: the light
+// emitted along the line reaching f, then g), added to every channel
+uniform highp sampler2DArray vxt_emission;
+#endif
 #endif
 float vxt_es_phase_hg(float g, float mu) {
     float d = 1.0 + g * g - 2.0 * g * mu;
@@ -250,45 +255,60 @@ float vxt_es_phase_hg(float g, float mu) {
 }
 // tau and both ends' S of the line from xf on f to xg on g, f < g, level 0: the
 // taps of vxt_es_pairs on both textures (a separate loop, so that tau-only
-// lookups fetch nothing more)
-vec3 vxt_es_pairs_lit(int f, vec2 xf, int g, vec2 xg) {
+// lookups fetch nothing more); em both ends' emission (0 without VXT_ES_EMISSION)
+vec3 vxt_es_pairs_lit(int f, vec2 xf, int g, vec2 xg, out vec2 em) {
     VxtEsAxis a0 = vxt_es_axis(0, f, 0, xf.x), a1 = vxt_es_axis(0, f, 1, xf.y);
     VxtEsAxis a2 = vxt_es_axis(0, g, 0, xg.x), a3 = vxt_es_axis(0, g, 1, xg.y);
     int layer = vxt_es_layer(f, g), Jf = vxt_grid[f].x, Jg = vxt_grid[g].x;
     vec3 sum = vec3(0.0);
+    vec2 esum = vec2(0.0);
     for (int b = 0; b < a1.n; b++) {
         vec3 sb = vec3(0.0);
+        vec2 eb = vec2(0.0);
         for (int a = 0; a < a0.n; a++) {
             int y = (a1.i0 + b) * Jf + a0.i0 + a;
             vec3 s = vec3(0.0);
+            vec2 e = vec2(0.0);
             for (int r = 0; r < a3.n; r++) {
                 int x = (a3.i0 + r) * Jg + a2.i0;
                 vec3 rs = vec3(0.0);
+                vec2 re = vec2(0.0);
                 for (int c = 0; c < a2.n; c++) {
                     ivec3 at = ivec3(x + c, y, layer);
                     rs += a2.w[c] * vec3(texelFetch(vxt_tables, at, 0).r, texelFetch(vxt_radiance, at, 0).rg);
+#ifdef VXT_ES_EMISSION
+                    re += a2.w[c] * texelFetch(vxt_emission, at, 0).rg;
+#endif
                 }
                 s += a3.w[r] * rs;
+                e += a3.w[r] * re;
             }
             sb += a0.w[a] * s;
+            eb += a0.w[a] * e;
         }
         sum += a1.w[b] * sb;
+        esum += a1.w[b] * eb;
     }
+    em = max(esum, vec2(0.0));
     return max(sum, vec3(0.0));
 }
 // The world ray origin + s dir, s >= 0, at level 0: rgb the light scattered
 // toward its origin, w its tau.  Radiance for a ray from outside the box only (0
 // from inside, as vxt_trace answers): colour x albedo x phase x min(S, 1 - T) of
-// the end it enters by.  The picture over a background B is B T + rgb.
+// the end it enters by, plus (VXT_ES_EMISSION) the emission toward that end.
+// The picture over a background B is B T + rgb.
 vec4 vxt_es_lit(vec3 origin, vec3 dir) {
     VxtEsChord c;
     if (!vxt_es_chord(origin, dir, c)) return vec4(0.0);
     bool ff = c.fin < c.fout; // entered by the pair's face f
-    vec3 r = ff ? vxt_es_pairs_lit(c.fin, c.xin, c.fout, c.xout) : vxt_es_pairs_lit(c.fout, c.xout, c.fin, c.xin);
+    vec2 em;
+    vec3 r = ff ? vxt_es_pairs_lit(c.fin, c.xin, c.fout, c.xout, em)
+                : vxt_es_pairs_lit(c.fout, c.xout, c.fin, c.xin, em);
     float tau = vxt_es_share(c, r.x);
     if (c.t0 < 0.0) return vec4(vec3(0.0), tau);
     float S = min(ff ? r.y : r.z, 1.0 - exp(-r.x));
-    return vec4(vxt_light_rgb * (vxt_es_phase_hg(vxt_phase_g, dot(vxt_light_dir, c.dn)) * S), tau);
+    vec3 L = vxt_light_rgb * (vxt_es_phase_hg(vxt_phase_g, dot(vxt_light_dir, c.dn)) * S);
+    return vec4(L + vec3(ff ? em.x : em.y), tau);
 }
 #endif
 

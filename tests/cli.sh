@@ -167,6 +167,10 @@ printf 'box 0 0 0 1 1 1\ngaussian 0.5 0.45 0.5 0.12 6\n' > "$W/fire.scene"
   fail "bake --emission"
 "$VXT" info "$W/glow.vxt" | grep -q "^emission: .*grid 'fire.scene' x 0.5" || fail "info: emission line"
 "$VXT" info "$W/glow.vxt" | grep -q "^format: *vxt 1.8" || fail "info: an emission file is 1.8"
+"$VXT" export "$W/glow.vxt" -o "$W/glow.exr" | grep -q "radiance and emission (parts radiance, emission)" ||
+  fail "export: the emission part"
+python3 -c "import json, sys; e = json.load(open('$W/glow.json'))['emission']; sys.exit(0 if e['part'] == 'emission' and e['scale'] == 0.5 and e['name'] == 'fire.scene' else 1)" ||
+  fail "export: the sidecar's emission"
 lit_r=$(echo "0.5 0.5 -2 0 0 1" | "$VXT" trace "$W/lit.vxt" --hit | sed -n 's/.*radiance=\([0-9.e+-]*\).*/\1/p')
 glow_r=$(echo "0.5 0.5 -2 0 0 1" | "$VXT" trace "$W/glow.vxt" --hit | sed -n 's/.*radiance=\([0-9.e+-]*\).*/\1/p')
 python3 -c "import sys; sys.exit(0 if float('$glow_r') > float('$lit_r') + 0.05 else 1)" ||

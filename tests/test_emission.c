@@ -365,6 +365,32 @@ static void test_refused(void) {
         CHECK_RC(vxt_bake(&src, &o, &t, &d), VXT_ERR_INVALID_ARG);
         CHECK(t == NULL && strstr(d.message, needle));
     }
+    /* a lit file without emission has none to export; a glowing one exports as many bytes as its radiance */
+    vxt_bake_options o = emit_options(2, &src, 1);
+    o.emission = NULL;
+    vxt_texture *t = test_bake_with(s, &o);
+    vxt_export_layout lay = {.struct_size = sizeof lay};
+    CHECK_RC(vxt_export_layout_of(t, 0, &lay, NULL), VXT_OK);
+    size_t need = 2 * vxt_export_size(&lay, VXT_SAMPLE_F32);
+    float *buf = malloc(need), *rad = malloc(need);
+    vxt_diag d;
+    CHECK_RC(vxt_export_emission(t, VXT_SAMPLE_F32, buf, need, &d), VXT_ERR_INVALID_ARG);
+    CHECK(strstr(d.message, "no emission tables") != NULL);
+    vxt_texture_free(t);
+    o.emission = &src;
+    for (int k = 0; k < 3; k++)
+        o.albedo[k] = 0; /* the emission alone, so that it is all the picture holds */
+    t = test_bake_with(s, &o);
+    CHECK_RC(vxt_export_emission(t, VXT_SAMPLE_F32, buf, need - 1, &d), VXT_ERR_INVALID_ARG);
+    CHECK_RC(vxt_export_emission(t, VXT_SAMPLE_F32, buf, need, &d), VXT_OK);
+    CHECK_RC(vxt_export_radiance(t, VXT_SAMPLE_F32, rad, need, &d), VXT_OK);
+    double esum = 0, rsum = 0;
+    for (size_t i = 0; i < need / sizeof *buf; i++)
+        esum += buf[i], rsum += rad[i];
+    CHECK(esum > 0 && rsum > 0 && esum != rsum); /* its own tables, not the radiance's */
+    free(buf);
+    free(rad);
+    vxt_texture_free(t);
     vxt_scene_free(s);
 }
 

@@ -22,7 +22,7 @@ typedef struct gpu_case {
     int as_float;
     double tol;
     int es;  /* sampled by shaders/vxt_pairs_es.glsl (binary32 geometry) through es_adapter */
-    int lit; /* radiance tables too: vxt_es_lit's radiance and tau against vxt_trace's hit */
+    int lit; /* radiance tables too: vxt_es_lit's radiance and tau against vxt_trace's hit; 2: and emission */
 } gpu_case;
 
 static const gpu_case CASES[] = {
@@ -44,6 +44,8 @@ static const gpu_case CASES[] = {
     /* lit files: the export's radiance part through the engine-side host */
     {"gpu_pairs_es_lit_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 2e-4, 1, 1},
     {"gpu_pairs_es_lit_half", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 1, 0, 2e-3, 1, 1},
+    /* and glowing: the export's emission part too (the cloud's own density x 0.3) */
+    {"gpu_pairs_es_emission_float", VXT_PARAM_PAIRS, VXT_INTERP_CUBIC, 12, 0, 0, 1, 0, 0, 1, 2e-4, 1, 2},
 };
 
 /* A rotation about (1, 2, 3), scale 1.7, shift: object to world. */
@@ -208,6 +210,9 @@ static vxt_texture *bake_case(const gpu_case *C) {
         memcpy(o.albedo, albedo, sizeof albedo);
         o.phase_g = 0.4;
     }
+    vxt_source glow;
+    vxt_source_from_scene(s, &glow);
+    if (C->lit == 2) o.emission = &glow, o.emission_scale = 0.3;
     vxt_texture *t = test_bake_with(s, &o);
     vxt_scene_free(s);
     if (C->transform) {
@@ -305,6 +310,8 @@ static const char es_head[] =
 static const char es_lit_head[] = "#define VXT_ES_RADIANCE\n"
                                   "layout(binding = 1) uniform sampler2DArray vxt_radiance;\n"
                                   "uniform vec3 vxt_light_dir, vxt_light_rgb; uniform float vxt_phase_g;\n";
+static const char es_emission_head[] = "#define VXT_ES_EMISSION\n"
+                                       "layout(binding = 2) uniform sampler2DArray vxt_emission;\n";
 static const char es_tail[] = "void vxt_es_setup() {\n"
                               "    vxt_box_lo = vec3(p_box_lo.xyz); vxt_box_hi = vec3(p_box_hi.xyz);\n"
                               "    for (int r = 0; r < 3; r++) vxt_w2o[r] = vec4(p_w2o[r]);\n"
@@ -327,7 +334,8 @@ static const char es_lit_tail[] = "vec4 vxt_lit(vec3 o, vec3 d) {\n"
 static int es_shader(const char *dir, char *path, size_t n, int lit) {
     snprintf(path, n, "%s/es.glsl", dir);
     FILE *in = fopen(VXT_ES_SHADER_PATH, "rb"), *out = fopen(path, "wb");
-    int ok = in && out && fputs(es_head, out) >= 0 && (!lit || fputs(es_lit_head, out) >= 0);
+    int ok = in && out && fputs(es_head, out) >= 0 && (!lit || fputs(es_lit_head, out) >= 0) &&
+             (lit < 2 || fputs(es_emission_head, out) >= 0);
     char buf[4096];
     size_t got;
     while (ok && (got = fread(buf, 1, sizeof buf, in)) > 0)
@@ -363,9 +371,11 @@ static int run_case(const gpu_case *C) {
         size_t bytes = 0;
         CHECK(gpuh_load_exr(g, exr, 0, &bytes, err, sizeof err) == 0 || (fprintf(stderr, "%s\n", err), 0));
         size_t rbytes = 0;
-        if (C->lit)
+        if (C->lit) {
             CHECK(gpuh_load_radiance(g, exr, &rbytes, err, sizeof err) == 0 ||
                   (fprintf(stderr, "%s\n", err), 0));
+            CHECK(gpuh_has_emission(g) == (C->lit == 2)); /* the export's emission part, when it has one */
+        }
         bytes += rbytes;
         char es[300] = "";
         if (C->es) CHECK(es_shader(dir, es, sizeof es, C->lit) == 0);

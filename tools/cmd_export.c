@@ -67,6 +67,14 @@ static int write_sidecar(FILE *f, const char *src, const char *image, const vxt_
         json_vec(f, in->albedo, 3);
         fprintf(f, ", \"phase_g\": %.17g}", in->phase_g);
     }
+    if (lit && in->emission) { /* docs/gpu.md "Emission" */
+        fprintf(f,
+                ", \"emission\": {\"part\": \"emission\", \"channels\": [\"emission.f\", \"emission.g\"], "
+                "\"level\": 0, \"scale\": %.17g, \"name\": ",
+                in->emission_scale);
+        tool_json_str(f, in->emission_name);
+        fprintf(f, "}");
+    }
     fprintf(f, "}\n");
     return ferror(f) ? -1 : 0;
 }
@@ -119,16 +127,18 @@ static int export_levels(const vxt_texture *t, const char *path, int first, int 
     return 0;
 }
 
-/* The radiance tables (level 0's layout) as the two planes of one more part;
- * 0, or 1 with the message printed. */
+/* The radiance (or emission: `name`) tables (level 0's layout) as the two
+ * planes of one more part; 0, or 1 with the message printed. */
 static int export_radiance(const vxt_texture *t, const char *path, vxt_sample_type type,
-                           const vxt_export_layout *lay0, vxt_tool_table_part *part) {
+                           const vxt_export_layout *lay0, const char *name, vxt_tool_table_part *part) {
     size_t plane = vxt_export_size(lay0, type), bpe = type == VXT_SAMPLE_F16 ? 2 : 4;
     unsigned char *rg = malloc(2 * plane), *f = malloc(plane), *g = malloc(plane);
     vxt_diag d;
-    vxt_result r = rg && f && g ? vxt_export_radiance(t, type, rg, 2 * plane, &d) : VXT_ERR_NOMEM;
+    vxt_result r = !rg || !f || !g             ? VXT_ERR_NOMEM
+                   : !strcmp(name, "emission") ? vxt_export_emission(t, type, rg, 2 * plane, &d)
+                                               : vxt_export_radiance(t, type, rg, 2 * plane, &d);
     if (r != VXT_OK) {
-        fprintf(stderr, "%s: %s: radiance: %s (%s)\n", prog, path,
+        fprintf(stderr, "%s: %s: %s: %s (%s)\n", prog, path, name,
                 r == VXT_ERR_NOMEM ? "out of memory" : d.message, vxt_strerror(r));
         free(rg), free(f), free(g);
         return 1;
@@ -142,6 +152,7 @@ static int export_radiance(const vxt_texture *t, const char *path, vxt_sample_ty
     part->type = type;
     part->pixels = f;
     part->toward_g = g;
+    part->name = name;
     return 0;
 }
 
@@ -205,14 +216,16 @@ int cmd_export(int argc, char **argv) {
     vxt_sample_type type = fl ? VXT_SAMPLE_F32 : VXT_SAMPLE_F16;
     vxt_export_layout lays[16];
     memset(lays, 0, sizeof lays);  /* struct_size 0: the 1.0 size */
-    vxt_tool_table_part parts[17]; /* the levels, then the radiance tables */
+    vxt_tool_table_part parts[18]; /* the levels, then the radiance and emission tables */
     memset(parts, 0, sizeof parts);
     int lit = in.radiance && first == 0; /* radiance tables have level 0 alone */
+    int extra = lit + (lit && in.emission);
     int rc = export_levels(t, path, first, count, type, lays, parts);
-    if (!rc && lit) rc = export_radiance(t, path, type, &lays[0], &parts[count]);
-    if (!rc) rc = write_outputs(path, out, json, &in, lays, parts, count, lit, type);
+    if (!rc && lit) rc = export_radiance(t, path, type, &lays[0], "radiance", &parts[count]);
+    if (!rc && extra > 1) rc = export_radiance(t, path, type, &lays[0], "emission", &parts[count + 1]);
+    if (!rc) rc = write_outputs(path, out, json, &in, lays, parts, count, extra, type);
     size_t total = 0;
-    for (int i = 0; i < count + lit; i++) {
+    for (int i = 0; i < count + extra; i++) {
         if (parts[i].pixels) total += vxt_export_size(parts[i].layout, type) * (parts[i].toward_g ? 2 : 1);
         free((void *)parts[i].pixels);
         free((void *)parts[i].toward_g);
@@ -221,7 +234,10 @@ int cmd_export(int argc, char **argv) {
         printf(
             "%s: %d level%s, %u layers of %u x %u at level %d%s, %s, %zu bytes of tables; geometry in %s\n",
             out, count, count > 1 ? "s" : "", lays[0].layers, lays[0].width, lays[0].height, first,
-            lit ? ", radiance (part radiance)" : "", fl ? "float" : "half", total, json);
+            extra > 1 ? ", radiance and emission (parts radiance, emission)"
+            : lit     ? ", radiance (part radiance)"
+                      : "",
+            fl ? "float" : "half", total, json);
     vxt_texture_free(t);
     free(side);
     return rc;

@@ -72,12 +72,21 @@ static exr_result_t light_attributes(exr_context_t ctx, int part, const vxt_info
     return rc;
 }
 
+/* A pair part's channels: NAME.f and NAME.g. */
+static void pair_channels(const char *name, char ch[2][32]) {
+    snprintf(ch[0], sizeof ch[0], "%s.f", name);
+    snprintf(ch[1], sizeof ch[1], "%s.g", name);
+}
+
 static exr_result_t write_part(exr_context_t ctx, int part, const vxt_tool_table_part *P) {
     const vxt_export_layout *L = P->layout;
-    static const char *const tau[1] = {"tau"}, *const rad[2] = {"radiance.f", "radiance.g"};
+    static const char *const tau[1] = {"tau"};
+    char ch[2][32];
+    pair_channels(P->toward_g ? P->name : "", ch);
+    const char *const pair[2] = {ch[0], ch[1]};
     const void *planes[2] = {P->pixels, P->toward_g};
     return vxt_tool_exr_scanlines(ctx, part, (int32_t)L->width, (int32_t)(L->height * L->layers),
-                                  P->toward_g ? 2 : 1, P->toward_g ? rad : tau, planes,
+                                  P->toward_g ? 2 : 1, P->toward_g ? pair : tau, planes,
                                   P->type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT);
 }
 
@@ -99,7 +108,10 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
     for (int i = 0; i < nparts && rc == EXR_ERR_SUCCESS; i++) {
         const vxt_export_layout *L = parts[i].layout;
         char name[32];
-        snprintf(name, sizeof name, parts[i].toward_g ? "radiance" : "level%d", L->level);
+        if (parts[i].toward_g)
+            snprintf(name, sizeof name, "%s", parts[i].name);
+        else
+            snprintf(name, sizeof name, "level%d", L->level);
         int part = 0;
         rc = exr_add_part(ctx, name, EXR_STORAGE_SCANLINE, &part);
         if (!rc)
@@ -108,9 +120,13 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
         exr_pixel_type_t pt = parts[i].type == VXT_SAMPLE_F16 ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
         if (!rc) rc = exr_set_display_window(ctx, part, &display);
         if (!rc && parts[i].toward_g) {
-            rc = exr_add_channel(ctx, part, "radiance.f", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
-            if (!rc) rc = exr_add_channel(ctx, part, "radiance.g", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
-            if (!rc) rc = light_attributes(ctx, part, in);
+            char ch[2][32];
+            pair_channels(parts[i].name, ch);
+            rc = exr_add_channel(ctx, part, ch[0], pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+            if (!rc) rc = exr_add_channel(ctx, part, ch[1], pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+            if (!rc && !strcmp(parts[i].name, "radiance")) rc = light_attributes(ctx, part, in);
+            if (!rc && !strcmp(parts[i].name, "emission"))
+                rc = exr_attr_set_double(ctx, part, "vxtEmissionScale", in->emission_scale);
         } else if (!rc) {
             rc = exr_add_channel(ctx, part, "tau", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
         }

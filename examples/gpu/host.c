@@ -60,6 +60,7 @@ struct gpuh {
     GLuint tex, ubo, prog;
     int32_t size[2], layers; /* the tables' layout (gpuh_load_exr) */
     GLuint rtex;             /* the radiance tables (gpuh_load_radiance), 0 if none */
+    GLuint etex;             /* the emission tables (the same, from part "emission"), 0 if none */
     double light[3], rgb[3], phase_g;
 };
 
@@ -135,6 +136,7 @@ void gpuh_close(gpuh *g) {
     if (g->ctx != EGL_NO_CONTEXT) {
         if (g->DeleteTextures && g->tex) g->DeleteTextures(1, &g->tex);
         if (g->DeleteTextures && g->rtex) g->DeleteTextures(1, &g->rtex);
+        if (g->DeleteTextures && g->etex) g->DeleteTextures(1, &g->etex);
         if (g->DeleteBuffers && g->ubo) g->DeleteBuffers(1, &g->ubo);
         if (g->DeleteProgram && g->prog) g->DeleteProgram(g->prog);
         eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -321,13 +323,13 @@ int gpuh_load_exr(gpuh *g, const char *path, int part, size_t *bytes, char *err,
     return g->GetError() == GL_NO_ERROR ? 0 : fail(err, errsz, "%s: %s", path, "GL error while uploading");
 }
 
-/* The part named "radiance" (docs/gpu.md "Radiance"), or -1. */
-static int radiance_part(exr_const_context_t c) {
+/* The part named `want` ("radiance", "emission": docs/gpu.md "Radiance"), or -1. */
+static int named_part(exr_const_context_t c, const char *want) {
     int n = 0;
     exr_get_count(c, &n);
     for (int p = 0; p < n; p++) {
         const char *name = NULL;
-        if (exr_get_name(c, p, &name) == EXR_ERR_SUCCESS && name && !strcmp(name, "radiance")) return p;
+        if (exr_get_name(c, p, &name) == EXR_ERR_SUCCESS && name && !strcmp(name, want)) return p;
     }
     return -1;
 }
@@ -346,42 +348,60 @@ static int read_light(exr_const_context_t c, int part, gpuh *g) {
     return rc ? -1 : 0;
 }
 
-int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size_t errsz) {
-    exr_context_t c = NULL;
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    if (exr_start_read(&c, path, &init) != EXR_ERR_SUCCESS)
-        return fail(err, errsz, "%s: %s", path, "not an EXR");
-    int part = radiance_part(c);
+/* Part `name` of the export at path (two channels NAME.f, NAME.g in the
+ * tables' layout) uploaded as texture unit `unit`; its bytes added to *bytes. */
+static int load_pair(gpuh *g, exr_context_t c, const char *path, const char *name, int unit, GLuint *tex,
+                     size_t *bytes, char *err, size_t errsz) {
+    int part = named_part(c, name);
     params P;
     int32_t layers = 0, size[2] = {0, 0};
     const exr_attr_chlist_t *chl = NULL;
     exr_attr_box2i_t dw;
     /* the same layout as the tables loaded, two channels of one type, the whole data window */
-    if (part < 0 || read_params(c, part, &P, &layers, size) != 0 || read_light(c, part, g) != 0 ||
-        exr_get_channels(c, part, &chl) != EXR_ERR_SUCCESS || chl->num_channels != 2 ||
-        chl->entries[0].pixel_type != chl->entries[1].pixel_type || layers != g->layers ||
-        size[0] != g->size[0] || size[1] != g->size[1] ||
+    if (part < 0 || read_params(c, part, &P, &layers, size) != 0 ||
+        (unit == 1 && read_light(c, part, g) != 0) || exr_get_channels(c, part, &chl) != EXR_ERR_SUCCESS ||
+        chl->num_channels != 2 || chl->entries[0].pixel_type != chl->entries[1].pixel_type ||
+        layers != g->layers || size[0] != g->size[0] || size[1] != g->size[1] ||
         exr_get_data_window(c, part, &dw) != EXR_ERR_SUCCESS || dw.min.x != 0 || dw.min.y != 0 ||
-        dw.max.x != size[0] - 1 || (int64_t)dw.max.y + 1 != (int64_t)size[1] * layers) {
-        exr_finish(&c);
-        return fail(err, errsz, "%s: %s", path,
-                    "no radiance part in the tables' layout (vxt export of a lit file, after gpuh_load_exr)");
-    }
+        dw.max.x != size[0] - 1 || (int64_t)dw.max.y + 1 != (int64_t)size[1] * layers)
+        return fail(err, errsz,
+                    "%s: no %s part in the tables' layout (vxt export of a lit file, after "
+                    "gpuh_load_exr)",
+                    path, name);
     int half = chl->entries[0].pixel_type == EXR_PIXEL_HALF, bpe = half ? 2 : 4;
     size_t n = 2 * (size_t)size[0] * (size_t)size[1] * (size_t)layers * (size_t)bpe;
     uint8_t *px = malloc(n);
-    static const char *const names[2] = {"radiance.f", "radiance.g"};
+    char ch[2][32];
+    snprintf(ch[0], sizeof ch[0], "%s.f", name);
+    snprintf(ch[1], sizeof ch[1], "%s.g", name);
+    const char *const names[2] = {ch[0], ch[1]};
     exr_result_t rc =
         px ? read_pixels(c, part, size[0], size[1] * layers, bpe, 2, names, px) : EXR_ERR_OUT_OF_MEMORY;
-    exr_finish(&c);
     if (rc != EXR_ERR_SUCCESS) {
         free(px);
         return fail(err, errsz, "%s: OpenEXR: %s", path, exr_get_default_error_message(rc));
     }
-    upload_array(g, &g->rtex, 1, 2, size[0], size[1], layers, half, px);
+    upload_array(g, tex, unit, 2, size[0], size[1], layers, half, px);
     free(px);
-    if (bytes) *bytes = n;
+    if (bytes) *bytes += n;
     return g->GetError() == GL_NO_ERROR ? 0 : fail(err, errsz, "%s: %s", path, "GL error while uploading");
+}
+
+int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size_t errsz) {
+    exr_context_t c = NULL;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    if (exr_start_read(&c, path, &init) != EXR_ERR_SUCCESS)
+        return fail(err, errsz, "%s: %s", path, "not an EXR");
+    if (bytes) *bytes = 0;
+    int rc = load_pair(g, c, path, "radiance", 1, &g->rtex, bytes, err, errsz);
+    if (rc == 0 && named_part(c, "emission") >= 0)
+        rc = load_pair(g, c, path, "emission", 2, &g->etex, bytes, err, errsz);
+    exr_finish(&c);
+    return rc;
+}
+
+int gpuh_has_emission(const gpuh *g) {
+    return g->etex != 0;
 }
 
 /* ---- the compute shader around shaders/vxt.glsl ---- */

@@ -27,8 +27,11 @@ int gpuh_build(gpuh *g, const char *glsl_path, char *err, size_t errsz);
 int gpuh_run(gpuh *g, size_t n, const float *rays, float *T, double *seconds, char *err, size_t errsz);
 /* Lit files (docs/gpu.md "Radiance"): after gpuh_load_exr, the export's part
  * "radiance" and what it was baked for (light, colour x albedo, phase), bound
- * as texture unit 1 (RG).  0 on success. */
+ * as texture unit 1 (RG); and its part "emission" when it has one, unit 2
+ * (RG; the sampler defines VXT_ES_EMISSION).  0 on success. */
 int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size_t errsz);
+/* Whether gpuh_load_radiance found an emission part. */
+int gpuh_has_emission(const gpuh *g);
 /* Like gpuh_build, for a sampler that defines vec4 vxt_lit(vec3 o, vec3 d)
  * (radiance, tau) with uniforms vxt_light_dir, vxt_light_rgb, vxt_phase_g. */
 int gpuh_build_lit(gpuh *g, const char *glsl_path, char *err, size_t errsz);

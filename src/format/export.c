@@ -112,10 +112,10 @@ vxt_result vxt_export_tables(const vxt_texture *t, int level, vxt_sample_type ty
     return VXT_OK;
 }
 
-/* Layer p of the radiance tables: R the light toward the pair's face f, G
- * toward g, at every texel of the tau layer's layout. */
-static void fill_radiance_layer(const vxt_texture *t, const vxt_export_layout *lay, int p,
-                                vxt_sample_type type, void *out) {
+/* Layer p of the radiance (or emission) tables v: R the light toward the
+ * pair's face f, G toward g, at every texel of the tau layer's layout. */
+static void fill_radiance_layer(const vxt_texture *t, float *const (*v)[VXT_FACES],
+                                const vxt_export_layout *lay, int p, vxt_sample_type type, void *out) {
     const vxt__level *L = &t->lv[0];
     int f = lay->layer_faces[p][0], g = lay->layer_faces[p][1];
     size_t per = L->per_cell[f], off = L->exit_off[f][g], n = (size_t)L->grid[g][0] * L->grid[g][1];
@@ -126,13 +126,29 @@ static void fill_radiance_layer(const vxt_texture *t, const vxt_export_layout *l
                    at = ((size_t)p * lay->height + (size_t)k * J + j) * lay->width;
             for (size_t x = 0; x < n; x++)
                 for (int c = 0; c < 2; c++) {
-                    float v = t->rad->v[c][f][cell + x];
+                    float s = v[c][f][cell + x];
                     if (type == VXT_SAMPLE_F16)
-                        ((uint16_t *)out)[2 * (at + x) + c] = vxt__f32_to_f16(v);
+                        ((uint16_t *)out)[2 * (at + x) + c] = vxt__f32_to_f16(s);
                     else
-                        ((float *)out)[2 * (at + x) + c] = v;
+                        ((float *)out)[2 * (at + x) + c] = s;
                 }
         }
+}
+
+/* Either pair of tables, v, in level 0's layout, two values a texel. */
+static vxt_result export_pair(const vxt_texture *t, float *const (*v)[VXT_FACES], const char *what,
+                              vxt_sample_type type, void *out, size_t size, vxt_diag *diag) {
+    VXT__FAIL_IF(type != VXT_SAMPLE_F16 && type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
+                 "export: sample type %d (expected VXT_SAMPLE_F16 or VXT_SAMPLE_F32)", (int)type);
+    vxt_export_layout layout = {.struct_size = sizeof layout}, *lay = &layout;
+    VXT__FORWARD(vxt_export_layout_of(t, 0, lay, diag));
+    size_t need = 2 * vxt_export_size(lay, type);
+    VXT__FAIL_IF(need == 0 || size < need, diag, VXT_ERR_INVALID_ARG,
+                 "export: buffer of %zu bytes, the %s tables need %zu", size, what, need);
+    memset(out, 0, need);
+    for (int p = 0; p < (int)lay->layers; p++)
+        fill_radiance_layer(t, v, lay, p, type, out);
+    return VXT_OK;
 }
 
 vxt_result vxt_export_radiance(const vxt_texture *t, vxt_sample_type type, void *out, size_t size,
@@ -140,15 +156,13 @@ vxt_result vxt_export_radiance(const vxt_texture *t, vxt_sample_type type, void 
     VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or buffer");
     VXT__FAIL_IF(!t->rad, diag, VXT_ERR_INVALID_ARG,
                  "export: the texture has no radiance tables (bake it with a light and radiance)");
-    VXT__FAIL_IF(type != VXT_SAMPLE_F16 && type != VXT_SAMPLE_F32, diag, VXT_ERR_INVALID_ARG,
-                 "export: sample type %d (expected VXT_SAMPLE_F16 or VXT_SAMPLE_F32)", (int)type);
-    vxt_export_layout layout = {.struct_size = sizeof layout}, *lay = &layout;
-    VXT__FORWARD(vxt_export_layout_of(t, 0, lay, diag));
-    size_t need = 2 * vxt_export_size(lay, type);
-    VXT__FAIL_IF(need == 0 || size < need, diag, VXT_ERR_INVALID_ARG,
-                 "export: buffer of %zu bytes, the radiance tables need %zu", size, need);
-    memset(out, 0, need);
-    for (int p = 0; p < (int)lay->layers; p++)
-        fill_radiance_layer(t, lay, p, type, out);
-    return VXT_OK;
+    return export_pair(t, (float *const(*)[VXT_FACES])t->rad->v, "radiance", type, out, size, diag);
+}
+
+vxt_result vxt_export_emission(const vxt_texture *t, vxt_sample_type type, void *out, size_t size,
+                               vxt_diag *diag) {
+    VXT__FAIL_IF(!t || !out, diag, VXT_ERR_INVALID_ARG, "export: NULL texture or buffer");
+    VXT__FAIL_IF(!t->rad || !t->rad->e[0][0], diag, VXT_ERR_INVALID_ARG,
+                 "export: the texture has no emission tables (bake it with radiance and an emission)");
+    return export_pair(t, (float *const(*)[VXT_FACES])t->rad->e, "emission", type, out, size, diag);
 }
