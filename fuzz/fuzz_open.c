@@ -238,7 +238,8 @@ static void inside_queries(const vxt_texture *t, const vxt_info *in, const uint8
 }
 
 /* Batches big enough to sort (1024 rays or more) answer as single calls, bit
- * for bit: rays and segments, from the input's records cycled and shifted. */
+ * for bit: rays and segments, from the input's records cycled and shifted;
+ * a lit file's lit batch as lit hits (tau and radiance). */
 static void batches(const vxt_texture *t, const vxt_info *in, const uint8_t *data, size_t size) {
     enum { N = 1100 };
     size_t recs = size / 12;
@@ -259,6 +260,15 @@ static void batches(const vxt_texture *t, const vxt_info *in, const uint8_t *dat
     vxt_trace_segment_batch(t, N, o, b, tau, NULL);
     for (size_t i = 0; i < N; i += 7)
         if (tau[i] != vxt_trace_segment(t, o + 3 * i, b + 3 * i, NULL)) abort();
+    if (in->radiance) { /* a lit batch: each ray's tau and radiance a lit hit's (b holds 3N) */
+        vxt_trace_batch_lit(t, N, o, d, tau, b);
+        for (size_t i = 0; i < N; i += 7) {
+            vxt_hit h = {.struct_size = sizeof h};
+            double one = vxt_trace(t, o + 3 * i, d + 3 * i, &h);
+            if (memcmp(&one, &tau[i], sizeof one) || memcmp(h.radiance, b + 3 * i, sizeof h.radiance))
+                abort();
+        }
+    }
     free(o), free(d), free(b), free(tau), free(tr);
 }
 
@@ -281,6 +291,8 @@ static void exports(const vxt_texture *t, const vxt_info *in) {
             if (!buf) continue;
             r = vxt_export_radiance(t, (vxt_sample_type)ty, buf, 2 * n, NULL);
             if ((r == VXT_OK) != (in->radiance != 0)) abort();
+            r = vxt_export_emission(t, (vxt_sample_type)ty, buf, 2 * n, NULL); /* the same for emission */
+            if ((r == VXT_OK) != (in->emission != 0)) abort();
             free(buf);
         }
     }
