@@ -78,7 +78,7 @@ typedef struct vxt__kind {
     float (*emission)(const vxt_texture *t, const vxt__entry *e, int toward_f);
     /* Level-0 lookup and radiance(t, e, toward_f) together from complete
      * resident tables, the same answers (NULL: the kind has no radiance). */
-    float (*lookup_lit)(const vxt_texture *t, const vxt__entry *e, int toward_f, float *rad);
+    float (*lookup_lit)(const vxt_texture *t, const vxt__entry *e, int toward_f, float rad[2]);
     /* Start fetching the level-0 table rows a lookup at e will read (complete
      * resident tables; NULL: the kind does not prefetch). */
     void (*prefetch)(const vxt_texture *t, vxt__entry *e);
@@ -220,7 +220,8 @@ int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double di
  * s = 0 to s = seg_end along it covers (INFINITY: a ray; 1: a segment). */
 void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb);
 /* A whole chord's radiance from outside (lookup.c; t has radiance tables):
- * S from the tables (pre: already blended) capped, lit, plus the emission. */
+ * S from the tables capped, lit, plus the emission (pre: S and the emission
+ * already blended, lookup_lit's rad; NULL: blended here). */
 void vxt__chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord, const float *pre,
                          double rgb[3]);
 /* tau of that part of the chord: the kind's depth profiles when the texture

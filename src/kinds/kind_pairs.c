@@ -256,11 +256,13 @@ static void prefetch(const vxt_texture *t, vxt__entry *e) {
         prefetch_rows(L, e, (const char *)L->tab[e->f], sizeof(float));
 }
 
-/* A lit hit: the chord's weights once, and the radiance rows requested
- * beside the tau rows, so their misses overlap instead of following. */
+/* A lit hit: the chord's weights once, and the radiance (and emission) rows
+ * requested beside the tau rows, so their misses overlap instead of following. */
 static void prefetch_lit(const vxt_texture *t, vxt__entry *e) {
+    int w = e->face == e->f ? 0 : 1;
     prefetch(t, e);
-    prefetch_rows(&t->lv[0], e, (const char *)t->rad->v[e->face == e->f ? 0 : 1][e->f], sizeof(float));
+    prefetch_rows(&t->lv[0], e, (const char *)t->rad->v[w][e->f], sizeof(float));
+    if (t->rad->e[0][0]) prefetch_rows(&t->lv[0], e, (const char *)t->rad->e[w][e->f], sizeof(float));
 }
 
 /* Batch order: the pair table, then the entry cell (coarsened by 2^shift so
@@ -317,15 +319,23 @@ static float emission(const vxt_texture *t, const vxt__entry *e, int toward_f) {
 }
 
 #if defined(__GNUC__)
-/* cubic_sum's resident path over the tau and one radiance table at once: the
- * same rows of both, the same weights, each sum in cubic_sum's order, so both
- * answers are its bits; the rows' addresses and weights are formed once. */
+/* One exit window's 4 x 4 values of a run at r, weighted by wx. */
+static inline v4f window4(const float *r, size_t row, const v4f wx[4]) {
+    return load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] +
+           load4(r + 3 * row) * wx[3];
+}
+
+/* cubic_sum's resident path over the tau table, one radiance table and (tc
+ * not NULL) one emission table at once: the same rows of each, the same
+ * weights, each sum in cubic_sum's order, so every answer is its bits; the
+ * rows' addresses and weights are formed once. */
 static void cubic_sum_lit(const vxt__level *L, const vxt__entry *e, const vxt__axis ax[4], const float *ta,
-                          const float *tb, float *oa, float *ob) {
+                          const float *tb, const float *tc, float out[3]) {
     int f = e->f, g = e->g;
     size_t per = L->per_cell[f], row = L->grid[g][0], J = L->grid[f][0];
     size_t at = (ax[1].i0 * J + ax[0].i0) * per + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
-    v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0}, acb = acc;
+    v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0}, acb = acc,
+        acx = acc;
     for (int y = 0; y < 4; y++)
         wx[y] = ju * ax[3].w[y];
     ta += at;
@@ -334,24 +344,22 @@ static void cubic_sum_lit(const vxt__level *L, const vxt__entry *e, const vxt__a
         for (int a = 0; a < 4; a++) {
             float w = ax[1].w[b] * ax[0].w[a];
             size_t o = ((size_t)b * J + a) * per;
-            const float *r = ta + o, *q = tb + o;
-            v4f s = load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] +
-                    load4(r + 3 * row) * wx[3];
-            v4f z = load4(q) * wx[0] + load4(q + row) * wx[1] + load4(q + 2 * row) * wx[2] +
-                    load4(q + 3 * row) * wx[3];
-            acc += s * w;
-            acb += z * w;
+            acc += window4(ta + o, row, wx) * w;
+            acb += window4(tb + o, row, wx) * w;
+            if (tc) acx += window4(tc + at + o, row, wx) * w;
         }
-    float sa = (acc[0] + acc[1]) + (acc[2] + acc[3]), sb = (acb[0] + acb[1]) + (acb[2] + acb[3]);
-    *oa = sa > 0 ? sa : 0;
-    *ob = sb > 0 ? sb : 0;
+    float s[3] = {(acc[0] + acc[1]) + (acc[2] + acc[3]), (acb[0] + acb[1]) + (acb[2] + acb[3]),
+                  (acx[0] + acx[1]) + (acx[2] + acx[3])};
+    for (int k = 0; k < 3; k++)
+        out[k] = s[k] > 0 ? s[k] : 0;
 }
 #endif
 
 /* Level-0 tau and the radiance toward the end on face f (toward_f) or the
- * other: the lookup and radiance's answers, in one pass where the float32
- * kernel reads four taps on every axis. */
-static float lookup_lit(const vxt_texture *t, const vxt__entry *e, int toward_f, float *rad) {
+ * other, rad[0], and the emission's, rad[1] (0 without): the lookup's,
+ * radiance's and emission's answers, in one pass where the float32 kernel
+ * reads four taps on every axis. */
+static float lookup_lit(const vxt_texture *t, const vxt__entry *e, int toward_f, float rad[2]) {
     const vxt__level *L = &t->lv[0];
 #if defined(__GNUC__)
     vxt__axis axes[4];
@@ -360,13 +368,18 @@ static float lookup_lit(const vxt_texture *t, const vxt__entry *e, int toward_f,
         ax = e->ax;
     else
         vxt__pairs_axes(t, L, e, axes);
+    int w = toward_f ? 0 : 1;
     if (!t->half && !t->q8 && ax[0].n == 4 && ax[1].n == 4 && ax[2].n == 4 && ax[3].n == 4) {
-        float tau;
-        cubic_sum_lit(L, e, ax, L->tab[e->f], t->rad->v[toward_f ? 0 : 1][e->f], &tau, rad);
-        return tau;
+        float out[3];
+        cubic_sum_lit(L, e, ax, L->tab[e->f], t->rad->v[w][e->f], t->rad->e[0][0] ? t->rad->e[w][e->f] : NULL,
+                      out);
+        rad[0] = out[1];
+        rad[1] = out[2];
+        return out[0];
     }
 #endif
-    *rad = radiance(t, e, toward_f);
+    rad[0] = radiance(t, e, toward_f);
+    rad[1] = t->rad->e[0][0] ? emission(t, e, toward_f) : 0;
     return lookup(t, 0, e);
 }
 

@@ -150,11 +150,11 @@ static int lit_whole(const vxt_texture *t, const batch_in *in, size_t i, const v
     if (!t->rad || !K->lookup_lit || q->fa > 0 || q->fb < 1) return 0;
     vxt__entry e;
     query_entry(t, in, i, &e);
-    float S;
+    float S[2];
     unsigned flags = 0;
-    double chord = K->lookup_lit(t, &e, e.face == e.f, &S);
+    double chord = K->lookup_lit(t, &e, e.face == e.f, S);
     tau[i] = vxt__chord_part(t, &e, chord, q->fa, q->fb, &flags);
-    vxt__chord_radiance(t, &e, chord, &S, in->rgb + 3 * i);
+    vxt__chord_radiance(t, &e, chord, S, in->rgb + 3 * i);
     return 1;
 }
 

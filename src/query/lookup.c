@@ -236,11 +236,11 @@ void vxt__chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord
                          double rgb[3]) {
     const vxt__radiance *R = t->rad;
     const double *l = t->light->dir, *dn = e->dn;
-    double S = pre ? *pre : vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
+    double S = pre ? pre[0] : vxt__kind_of(t)->radiance(t, e, e->face == e->f), cap = -expm1(-chord);
     S = S < cap ? S : cap;
     double ph = vxt_phase_hg(R->g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
     /* the emission's light needs no light or phase: added as blended (>= 0) */
-    double X = R->e[0][0] ? vxt__kind_of(t)->emission(t, e, e->face == e->f) : 0;
+    double X = pre ? pre[1] : R->e[0][0] ? vxt__kind_of(t)->emission(t, e, e->face == e->f) : 0;
     for (int c = 0; c < 3; c++)
         rgb[c] = R->color[c] * R->albedo[c] * ph * S + X;
 }
@@ -320,16 +320,16 @@ static double trace_core(const vxt_texture *t, const double origin[3], const dou
     vxt__chord_span(&e, seg_end, &at.fa, &at.fb);
     double used = 0, lit = 0;
     unsigned flags = 0;
-    float rad = 0; /* a lit hit's radiance, when the chord's lookup gave it */
+    float rad[2] = {0, 0}; /* a lit hit's radiance and emission, when the chord's lookup gave them */
     int have_rad = 0;
     if (t->light && vxt__light_shadow(t, origin, dir, seg_end, &lit)) flags |= VXT_HIT_LIGHT;
     /* the profiles' loads overlap the chord's instead of following them */
     if ((at.fa > 0 || at.fb < 1) && vxt__kind_of(t)->prefetch_partial)
         vxt__kind_of(t)->prefetch_partial(t, &e);
-    double chord = chord_tau(t, &e, dir, hit && t->rad, req, &used, &flags, &rad, &have_rad);
+    double chord = chord_tau(t, &e, dir, hit && t->rad, req, &used, &flags, rad, &have_rad);
     double tau = flags & VXT_HIT_LIGHT ? lit : vxt__chord_part(t, &e, chord, at.fa, at.fb, &flags);
     if (hit) {
-        fill_hit(t, &e, &at, chord, tau, used, flags, have_rad ? &rad : NULL, &h);
+        fill_hit(t, &e, &at, chord, tau, used, flags, have_rad ? rad : NULL, &h);
         put_hit(hit, &h);
     }
     return tau;
