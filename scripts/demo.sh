@@ -22,6 +22,12 @@ echo "== lit: radiance tables of a light from (0.3, 0.9, 0.3), one lookup a pixe
 "$vxt" bake "$scene" -o "$out/cloud-lit.vxt" --cells 16 --light 0.3 0.9 0.3 --radiance --quiet
 "$vxt" render "$out/cloud-lit.vxt" -o "$out/cloud-lit.png" --lit --size 256 256 --reference "$scene" \
   | tee "$out/lit.txt"
+echo "== glowing: the same light, and examples/fire.scene's emission inside the cloud (format-spec 16.4)"
+fire="$here/examples/fire.scene"
+"$vxt" bake "$scene" -o "$out/cloud-glow.vxt" --cells 16 --max-error 0.02 --light 0.3 0.9 0.3 --radiance \
+  --emission "$fire" --emission-scale 0.5 --quiet
+"$vxt" render "$out/cloud-glow.vxt" -o "$out/cloud-glow.png" --lit --size 256 256 --reference "$scene" \
+  --emission "$fire" | tee "$out/glow.txt"
 gpu="$here/build/vxt_gpu_render"
 if [ -x "$gpu" ]; then
   echo "== the GPU path: vxt export (half-float layers, EXR) and shaders/vxt.glsl in an OpenGL 4.5 compute shader"
@@ -86,6 +92,10 @@ fi
   echo "## Lit (radiance tables, 16 cells: \`vxt bake --light 0.3 0.9 0.3 --radiance\`, \`vxt render --lit\`)"
   echo '```'; cat "$out/lit.txt"; echo '```'
   echo "![vxt lit](cloud-lit.png) ![exact single scattering](cloud-lit-ref.png) ![error x10](cloud-lit-err.png)"
+  echo
+  echo "## Glowing (emission tables, 16 cells within 0.02: \`--emission examples/fire.scene --emission-scale 0.5\`)"
+  echo '```'; cat "$out/glow.txt"; echo '```'
+  echo "![vxt glowing](cloud-glow.png) ![exact](cloud-glow-ref.png) ![error x10](cloud-glow-err.png)"
   echo
   if [ -f "$out/gpu.txt" ]; then
     echo "## The GPU path (vxt export, shaders/vxt.glsl; Mesa's llvmpipe here, a CPU rasterizer)"
