@@ -284,18 +284,6 @@ static void test_batch(void) {
     vxt_scene_free(s);
 }
 
-static void expect_open(const unsigned char *b, size_t n, vxt_result want, const char *needle) {
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    vxt_result r = vxt_open_memory(b, n, NULL, &t, &d);
-    CHECK_RC(r, want);
-    if (r != VXT_OK && !strstr(d.message, needle)) {
-        fprintf(stderr, "expected '%s' in: %s\n", needle, d.message);
-        test_failures++;
-    }
-    vxt_texture_free(t);
-}
-
 /* Forged emis fields and a feature bit that disagrees: refused, naming them. */
 static void test_forged(void) {
     vxt_scene *s = test_cloud_scene();
@@ -332,14 +320,14 @@ static void test_forged(void) {
         else
             p[0] = (unsigned char)forge[i].v;
         test_fix_block_crc(b, at);
-        expect_open(b, n, forge[i].off < 8 ? VXT_ERR_UNSUPPORTED : VXT_ERR_CORRUPT, forge[i].needle);
+        test_expect_open(b, n, forge[i].off < 8 ? VXT_ERR_UNSUPPORTED : VXT_ERR_CORRUPT, forge[i].needle);
     }
     memcpy(b, mem, n);
     b[12 + 16] &= (unsigned char)~32u; /* optional feature bit 5 */
     test_fix_header_crc(b);
-    expect_open(b, n, VXT_ERR_CORRUPT, "bit 5 (emission tables)");
+    test_expect_open(b, n, VXT_ERR_CORRUPT, "bit 5 (emission tables)");
     for (size_t cut = at; cut < n; cut += (n - at) / 5 + 1)
-        expect_open(mem, cut, VXT_ERR_TRUNCATED, "");
+        test_expect_open(mem, cut, VXT_ERR_TRUNCATED, "");
     free(mem);
     free(b);
     vxt_texture_free(t);

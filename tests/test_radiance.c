@@ -186,18 +186,6 @@ static void test_round_trip(void) {
     vxt_scene_free(s);
 }
 
-static void expect_open(const unsigned char *b, size_t n, vxt_result want, const char *needle) {
-    vxt_texture *t = NULL;
-    vxt_diag d;
-    vxt_result r = vxt_open_memory(b, n, NULL, &t, &d);
-    CHECK_RC(r, want);
-    if (r != VXT_OK && !strstr(d.message, needle)) {
-        fprintf(stderr, "expected '%s' in: %s\n", needle, d.message);
-        test_failures++;
-    }
-    vxt_texture_free(t);
-}
-
 /* Forged radi fields, a value past 1 and a feature bit that disagrees:
  * refused, naming the field. */
 static void test_forged(void) {
@@ -231,15 +219,15 @@ static void test_forged(void) {
             test_wr32(p, (uint32_t)forge[i].v);
         }
         test_fix_block_crc(b, at);
-        expect_open(b, n, forge[i].off == 0 || forge[i].off == 4 ? VXT_ERR_UNSUPPORTED : VXT_ERR_CORRUPT,
-                    forge[i].needle);
+        test_expect_open(b, n, forge[i].off == 0 || forge[i].off == 4 ? VXT_ERR_UNSUPPORTED : VXT_ERR_CORRUPT,
+                         forge[i].needle);
     }
     memcpy(b, mem, n);
     b[12 + 16] &= (unsigned char)~16u; /* optional feature bit 4 */
     test_fix_header_crc(b);
-    expect_open(b, n, VXT_ERR_CORRUPT, "bit 4 (radiance tables)");
+    test_expect_open(b, n, VXT_ERR_CORRUPT, "bit 4 (radiance tables)");
     for (size_t cut = at; cut < n; cut += (n - at) / 7 + 1) /* truncated inside or after the block */
-        expect_open(mem, cut, cut < at + 20 ? VXT_ERR_TRUNCATED : VXT_ERR_TRUNCATED, "");
+        test_expect_open(mem, cut, cut < at + 20 ? VXT_ERR_TRUNCATED : VXT_ERR_TRUNCATED, "");
     free(mem);
     free(b);
     vxt_texture_free(t);
@@ -277,7 +265,7 @@ static void test_forged_coded(void) {
         else
             test_wr32(p, (uint32_t)forge[i].v);
         test_fix_block_crc(b, at);
-        expect_open(b, n, VXT_ERR_CORRUPT, forge[i].needle);
+        test_expect_open(b, n, VXT_ERR_CORRUPT, forge[i].needle);
     }
     free(b);
     free(mem);

@@ -310,6 +310,19 @@ static inline void test_fix_header_crc(unsigned char *b) {
     test_wr32(b + 12 + 60, (uint32_t)crc32(0, b, 12 + 60));
 }
 /* Offset of the block with this fourcc (its 16-byte head), or 0. */
+/* Open n bytes from memory: refused with `want`, the message holding needle. */
+static inline void test_expect_open(const unsigned char *b, size_t n, vxt_result want, const char *needle) {
+    vxt_texture *t = NULL;
+    vxt_diag d;
+    vxt_result r = vxt_open_memory(b, n, NULL, &t, &d);
+    CHECK_RC(r, want);
+    if (r != VXT_OK && !strstr(d.message, needle)) {
+        fprintf(stderr, "expected '%s' in: %s\n", needle, d.message);
+        test_failures++;
+    }
+    vxt_texture_free(t);
+}
+
 static inline size_t test_find_block(const unsigned char *b, const char *type) {
     size_t at = (size_t)test_rd64(b + 12 + 24), end = (size_t)test_rd64(b + 12 + 40);
     while (at + 20 <= end) {

@@ -26,13 +26,6 @@ vxt_result vxt__radiance_new_emission(const vxt_texture *t, vxt__radiance *R) {
     return VXT_OK;
 }
 
-static uint64_t level0_values(const vxt_texture *t) {
-    uint64_t n = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        n += vxt__face_values(t, f);
-    return n;
-}
-
 void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
     const vxt__radiance *R = t->rad;
     size_t name = strlen(R->e_name);
@@ -42,7 +35,7 @@ void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
         return;
     }
     h = b->p + b->len - name - EMIS_HEAD; /* the put may have moved the buffer */
-    uint64_t n = level0_values(t);
+    uint64_t n = vxt__radiance_values(t);
     vxt__wr32(h, EMIS_VERSION);
     vxt__wr32(h + 4, R->e_budget > 0 ? EMIS_QUANT : EMIS_F32);
     vxt__wrf64(h + 8, R->e_scale);
@@ -80,7 +73,7 @@ static vxt_result parse_head(const vxt_texture *t, const uint8_t *p, uint64_t le
                  "emis.encoding = %u: this reader decodes 1 (float32) and 2 (codec 5 tiles)", *enc);
     R->e_scale = vxt__rdf64(p + 8);
     R->e_budget = vxt__rdf64(p + 16);
-    uint64_t raw = vxt__rd64(p + 24), want = *enc == EMIS_F32 ? 8 * level0_values(t) : 0;
+    uint64_t raw = vxt__rd64(p + 24), want = *enc == EMIS_F32 ? 8 * vxt__radiance_values(t) : 0;
     *name = vxt__rd32(p + 32);
     VXT__FAIL_IF(!(R->e_scale > 0) || !isfinite(R->e_scale), diag, VXT_ERR_CORRUPT,
                  "emis.scale = %g: expected a finite value > 0", R->e_scale);
@@ -102,7 +95,7 @@ static vxt_result parse_head(const vxt_texture *t, const uint8_t *p, uint64_t le
 
 /* Encoding 1: exactly 8 bytes a line inflated, each value as float32. */
 static vxt_result parse_f32(vxt_texture *t, vxt__radiance *R, const uint8_t *p, size_t n, vxt_diag *diag) {
-    uint64_t want = 8 * level0_values(t);
+    uint64_t want = 8 * vxt__radiance_values(t);
     uint8_t *raw = vxt__malloc(t->ap, (size_t)want + 1);
     VXT__FAIL_IF(!raw, diag, VXT_ERR_NOMEM, "out of memory for emission tables");
     vxt_result r = vxt__grid3_inflate(p, n, raw, (size_t)want, "emis", diag);
@@ -133,7 +126,7 @@ vxt_result vxt__emission_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
     VXT__FAIL_IF(!t->rad, diag, VXT_ERR_CORRUPT, "block emis: without radiance tables (a radi block)");
     VXT__FAIL_IF(len < EMIS_HEAD + 8, diag, VXT_ERR_CORRUPT, "block emis: length %llu, expected at least %d",
                  (unsigned long long)len, EMIS_HEAD + 8);
-    uint64_t n = level0_values(t);
+    uint64_t n = vxt__radiance_values(t);
     VXT__FAIL_IF(20 * n > max_bytes, diag, VXT_ERR_LIMIT,
                  "emis: %llu lines decode past max_decoded_bytes %llu", (unsigned long long)n,
                  (unsigned long long)max_bytes);

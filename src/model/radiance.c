@@ -32,7 +32,7 @@ vxt__radiance *vxt__radiance_new(const vxt_texture *t) {
     return R;
 }
 
-static uint64_t level0_values(const vxt_texture *t) {
+uint64_t vxt__radiance_values(const vxt_texture *t) {
     uint64_t n = 0;
     for (int f = 0; f < VXT_FACES; f++)
         n += vxt__face_values(t, f);
@@ -43,7 +43,7 @@ void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
     const vxt__radiance *R = t->rad;
     uint8_t *h = vxt__buf_grow(b, VXT__RADI_HEAD);
     if (!h) return;
-    uint64_t n = level0_values(t);
+    uint64_t n = vxt__radiance_values(t);
     vxt__wr32(h, VXT__RADI_VERSION);
     vxt__wr32(h + 4, R->levels ? VXT__RADI_U16 : VXT__RADI_QUANT);
     vxt__wr32(h + 8, R->steps);
@@ -134,7 +134,7 @@ static vxt_result widen(vxt_texture *t, vxt__radiance *R, const uint8_t *raw, vx
 /* Encoding 1: the zlib'd codes, exactly raw_size bytes. */
 static vxt_result parse_codes(vxt_texture *t, vxt__radiance *R, const uint8_t *p, uint64_t len,
                               vxt_diag *diag) {
-    uint64_t n = level0_values(t), raw_size = vxt__rd64(p + 72);
+    uint64_t n = vxt__radiance_values(t), raw_size = vxt__rd64(p + 72);
     VXT__FAIL_IF(raw_size != 4 * n, diag, VXT_ERR_CORRUPT,
                  "radi.raw_size = %llu: expected %llu (two 16-bit codes a line of level 0)",
                  (unsigned long long)raw_size, (unsigned long long)(4 * n));
@@ -172,7 +172,7 @@ vxt_result vxt__radiance_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
     VXT__FAIL_IF(!vxt__kind_of(t)->radiance, diag, VXT_ERR_CORRUPT,
                  "block radi: radiance tables belong to face-pair tables (param 2), not param %d",
                  (int)t->param);
-    uint64_t n = level0_values(t);
+    uint64_t n = vxt__radiance_values(t);
     VXT__FAIL_IF(12 * n > max_bytes, diag, VXT_ERR_LIMIT,
                  "radi: %llu lines decode past max_decoded_bytes %llu", (unsigned long long)n,
                  (unsigned long long)max_bytes);

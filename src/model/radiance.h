@@ -22,6 +22,8 @@
 #define VXT__RADI_STEPS    16
 #define VXT__RADI_MAXSTEPS VXT__RADI_STEPS_MAX
 
+/* The values of t's level 0 over all faces: a radiance table set's length. */
+uint64_t vxt__radiance_values(const vxt_texture *t);
 /* Zeroed tables for t's level 0 (NULL: out of memory). */
 vxt__radiance *vxt__radiance_new(const vxt_texture *t);
 /* Tables for t's level 0, zeroed, with what the options record (bake/radiance_bake.c). */
