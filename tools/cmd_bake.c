@@ -259,6 +259,16 @@ static void albedo_forms(int argc, char **argv) {
     }
 }
 
+/* --emission and its scale: with radiance, before any work (the grid itself
+ * is read, or refused, with the input). */
+static void settle_emission(const vxt_bake_options *o, const bake_flags *f) {
+    if (f->emission && !o->radiance)
+        die_usage("%s", "--emission is stored in the radiance tables: add --radiance (and --light DX DY DZ)");
+    if (f->escale && !f->emission) die_usage("%s", "--emission-scale scales --emission GRID: name the grid");
+    if (!(o->emission_scale > 0) || !isfinite(o->emission_scale))
+        die_usage("%s", "--emission-scale: expected a finite value > 0");
+}
+
 /* --radiance and what it records: what they need, before any work. */
 static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
     if (f->albedo1) o->albedo[0] = o->albedo[1] = o->albedo[2] = f->albedo;
@@ -277,11 +287,7 @@ static void settle_radiance(vxt_bake_options *o, const bake_flags *f) {
             die_usage("%s", "--light-color: expected finite values >= 0");
     }
     if (!(fabs(o->phase_g) < 1)) die_usage("%s", "--phase-g: expected -1 < G < 1");
-    if (f->emission && !o->radiance)
-        die_usage("%s", "--emission is stored in the radiance tables: add --radiance (and --light DX DY DZ)");
-    if (f->escale && !f->emission) die_usage("%s", "--emission-scale scales --emission GRID: name the grid");
-    if (!(o->emission_scale > 0) || !isfinite(o->emission_scale))
-        die_usage("%s", "--emission-scale: expected a finite value > 0");
+    settle_emission(o, f);
     if (o->radiance && o->param != VXT_PARAM_PAIRS)
         die_usage("%s", "--radiance applies to face-pair tables (--param pairs), not to direction tables");
     if (o->light_cells > 0 && o->profiles && f->part)
