@@ -3,7 +3,9 @@
 # then replay the regression inputs.
 # usage: fuzz/run.sh BUILD_FUZZ_DIR SECONDS [CORPUS_DIR]   (VXT_FUZZ_PARALLEL=N: N at a time;
 # VXT_FUZZ_TIMEOUT=S: an input slower than S seconds is a finding, default 10 -- raise it for a
-# long run beside other work, whose wall-clock time a busy machine stretches)
+# long run beside other work, whose wall-clock time a busy machine stretches; libFuzzer's
+# clock is the wall's, so a run paused (kill -STOP) for longer than S reports each paused
+# harness's input as a timeout and stops that harness: keep pauses shorter)
 # CORPUS_DIR (a long, opt-in run): the corpora live there, one folder a harness,
 # seeded on first use and kept between runs (fuzz/coverage.sh CORPUS_DIR replays
 # them); without it they live in a temporary folder.  Prints each harness's
