@@ -43,19 +43,24 @@ static void ref_range(void *ctx, size_t b, size_t e) {
     }
 }
 
-/* Pixels [b, e) of the render: one lit trace each (a lit batch,
- * vxt_trace_batch_lit, gives the same bytes but measured 146 against 136 ns
- * a ray on the demo cloud's glowing 16-cell file at 512^2: camera rays in
- * pixel order gain nothing from sorting, and the batch finds each entry twice). */
+/* Pixels [b, e) of the render: one lit batch, each pixel a lit trace's
+ * answer bit for bit (sorted: on the glowing demo cloud at 16 cells, 512^2,
+ * measured 1.3x single traces on camera rays, 1.8x on random view rays). */
 static void lit_range(void *ctx, size_t b, size_t e) {
     const ref_job *J = ctx;
-    for (size_t i = b; i < e; i++) {
-        vxt_hit h = {.struct_size = sizeof h};
-        vxt_trace(J->t, J->v->eye, J->v->dirs + 3 * i, &h);
+    size_t n = e - b;
+    double *o = calloc(7 * n + 1, sizeof *o); /* origins, radiance, tau */
+    if (!o) exit(1);
+    double *rgb = o + 3 * n, *tau = o + 6 * n;
+    for (size_t i = 0; i < 3 * n; i++)
+        o[i] = J->v->eye[i % 3];
+    vxt_trace_batch_lit(J->t, n, o, J->v->dirs + 3 * b, tau, rgb);
+    for (size_t i = 0; i < n; i++) {
         for (int c = 0; c < 3; c++)
-            J->plane[c][i] = (float)h.radiance[c];
-        J->plane[3][i] = (float)-expm1(-h.tau);
+            J->plane[c][b + i] = (float)rgb[3 * i + c];
+        J->plane[3][b + i] = (float)-expm1(-tau[i]);
     }
+    free(o);
 }
 
 static float **planes_new(size_t np) {

@@ -216,6 +216,8 @@ int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double
                       double *tau);
 /* Where a world ray meets the box and its table coordinates (lookup.c). */
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e);
+/* A ray's unit direction in object space, as vxt__ray_entry forms e->dn (lookup.c). */
+void vxt__object_dir(const vxt_texture *t, const double dir[3], double dn[3]);
 /* The fractions [fa, fb] of e's chord (from its entry) that a query from
  * s = 0 to s = seg_end along it covers (INFINITY: a ray; 1: a segment). */
 void vxt__chord_span(const vxt__entry *e, double seg_end, double *fa, double *fb);

@@ -141,20 +141,19 @@ static size_t sort_gather(const vxt_texture *t, const batch_in *in, size_t c0, s
     return kept;
 }
 
-/* A lit batch's ray i over a whole chord from outside, kept line q: tau and
- * radiance as vxt_trace's lit hit answers them (its entry found again for
- * the direction the phase needs; the same lookup, the same bits).  0 for a
- * line that carries no radiance, answered as any other. */
-static int lit_whole(const vxt_texture *t, const batch_in *in, size_t i, const vxt__line *q, double *tau) {
+/* A lit batch's ray i over a whole chord from outside, at the kept line's
+ * entry e: tau and radiance as vxt_trace's lit hit answers them (the same
+ * lookup, the direction the phase needs formed as the entry forms it: the
+ * same bits).  0 for a line that carries no radiance, answered as any other. */
+static int lit_whole(const vxt_texture *t, const batch_in *in, size_t i, const vxt__line *q, vxt__entry *e,
+                     double *tau) {
     const vxt__kind *K = vxt__kind_of(t);
     if (!t->rad || !K->lookup_lit || q->fa > 0 || q->fb < 1) return 0;
-    vxt__entry e;
-    query_entry(t, in, i, &e);
+    vxt__object_dir(t, in->q + 3 * i, e->dn);
     float S[2];
-    unsigned flags = 0;
-    double chord = K->lookup_lit(t, &e, e.face == e.f, S);
-    tau[i] = vxt__chord_part(t, &e, chord, q->fa, q->fb, &flags);
-    vxt__chord_radiance(t, &e, chord, S, in->rgb + 3 * i);
+    double chord = K->lookup_lit(t, e, e->face == e->f, S);
+    tau[i] = chord; /* the whole chord */
+    vxt__chord_radiance(t, e, chord, S, in->rgb + 3 * i);
     return 1;
 }
 
@@ -195,7 +194,7 @@ static void sort_chunk(const vxt_texture *t, const batch_in *in, size_t c0, size
             e.len = full.len;
         }
         unsigned flags = 0;
-        if (in->rgb && lit_whole(t, in, c0 + q->query, q, tau)) continue;
+        if (in->rgb && lit_whole(t, in, c0 + q->query, q, &e, tau)) continue;
         tau[c0 + q->query] = vxt__chord_part(t, &e, K->lookup(t, 0, &e), q->fa, q->fb, &flags);
     }
 }

@@ -129,6 +129,17 @@ int vxt__light_shadow(const vxt_texture *t, const double origin[3], const double
     return 1;
 }
 
+void vxt__object_dir(const vxt_texture *t, const double dir[3], double dn[3]) {
+    double d[3];
+    if (t->has_transform)
+        xform_dir(t->w2o, dir, d);
+    else
+        memcpy(d, dir, sizeof d);
+    double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 3; k++)
+        dn[k] = d[k] / dl;
+}
+
 int vxt__ray_entry(const vxt_texture *t, const double origin[3], const double dir[3], vxt__entry *e) {
     double o[3], d[3];
     to_object(t, origin, dir, o, d);
