@@ -55,7 +55,7 @@ if [ -f "$vdb" ]; then
 fi
 {
   echo
-  echo "One thread, 100 000 view rays (\`vxt_lookup_speed --view\`): *hit* is \`vxt_trace\` filling a \`vxt_hit\`"
+  echo "One thread, 100 000 view rays (\`vxt_lookup_speed --view\`): *hit* is \`vxt_trace\` filling a \`vxt_hit\`; *lit batch* \`vxt_trace_batch_lit\`"
   echo "(with radiance for the lit file; and the emission for the glowing one)."
   echo
   "$b/vxt_lookup_speed" --view --rays 100000 "$T/demo-16.vxt" "$T/demo-16-tau.vxt" "$T/demo-16-glow.vxt" \

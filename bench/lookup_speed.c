@@ -5,7 +5,8 @@
  * or with --view view rays from around it (vxt_random_view_ray).
  * --half, --q8: each face-pair file also with its tables held as binary16, in 8 bits.
  * The `hit` column: vxt_trace filling a vxt_hit, with its radiance when the file
- * has radiance tables (a lit lookup). */
+ * has radiance tables (a lit lookup); `lit batch`: vxt_trace_batch_lit on such a
+ * file (tau and radiance, bit for bit the hits'). */
 #include "../tools/stats.h"
 #include "vxt.h"
 
@@ -15,7 +16,8 @@
 #include <time.h>
 
 /* One row: file `path` opened with its tables held as `form`, timed on the n lines o, d. */
-static int time_file(const char *path, int form, int view, size_t n, double *o, double *d, double *tau) {
+static int time_file(const char *path, int form, int view, size_t n, double *o, double *d, double *tau,
+                     double *rgb) {
     vxt_texture *t = NULL;
     vxt_diag dg;
     vxt_open_options oo;
@@ -37,7 +39,7 @@ static int time_file(const char *path, int form, int view, size_t n, double *o, 
             vxt_random_view_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
         else
             vxt_random_line(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
-    double single = 1e30, batch = 1e30, hit = 1e30, sink = 0;
+    double single = 1e30, batch = 1e30, hit = 1e30, litb = 1e30, sink = 0;
     for (int pass = 0; pass < 5; pass++) {
         double t0 = tool_now_s();
         for (size_t i = 0; i < n; i++)
@@ -51,11 +53,17 @@ static int time_file(const char *path, int form, int view, size_t n, double *o, 
             sink += vxt_trace(t, o + 3 * i, d + 3 * i, &h) + h.radiance[0];
         }
         double t3 = tool_now_s();
+        if (in.radiance) vxt_trace_batch_lit(t, n, o, d, tau, rgb);
+        double t4 = tool_now_s();
+        sink += rgb[n];
         if (t1 - t0 < single) single = t1 - t0;
         if (t2 - t1 < batch) batch = t2 - t1;
         if (t3 - t2 < hit) hit = t3 - t2;
+        if (t4 - t3 < litb) litb = t4 - t3;
     }
-    printf("| %s | %s | %s | %s | %llu | %.1f | %.0f | %.0f | %.2fx | %.0f%s |\n", path,
+    char lb[32] = "—";
+    if (in.radiance) snprintf(lb, sizeof lb, "%.0f", 1e9 * litb / n);
+    printf("| %s | %s | %s | %s | %llu | %.1f | %.0f | %.0f | %.2fx | %.0f%s | %s |\n", path,
            vxt_param_name(in.param), vxt_interp_name(in.interp),
            in.resident == VXT_RESIDENT_Q8 ? "q8"
            : in.half_tables               ? "binary16"
@@ -66,7 +74,7 @@ static int time_file(const char *path, int form, int view, size_t n, double *o, 
                 : in.half_tables               ? 2
                                                : 4) /
                1e6,
-           1e9 * single / n, 1e9 * batch / n, single / batch, 1e9 * hit / n, in.radiance ? " (lit)" : "");
+           1e9 * single / n, 1e9 * batch / n, single / batch, 1e9 * hit / n, in.radiance ? " (lit)" : "", lb);
     if (sink == -1) printf("(unreachable)\n");
     vxt_texture_free(t);
     return 0;
@@ -91,15 +99,17 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view] FILE.vxt...\n");
         return 2;
     }
-    double *o = malloc(n * 3 * sizeof *o), *d = malloc(n * 3 * sizeof *d), *tau = malloc(n * sizeof *tau);
-    if (!o || !d || !tau) return 1;
+    double *o = malloc(n * 3 * sizeof *o), *d = malloc(n * 3 * sizeof *d), *tau = malloc(n * sizeof *tau),
+           *rgb = calloc(n * 3, sizeof *rgb);
+    if (!o || !d || !tau || !rgb) return 1;
     printf("| file | kind | interp | tables | values | resident MB | single ns/ray | batch ns/ray | batch "
-           "speed-up | hit ns/ray |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+           "speed-up | hit ns/ray | lit batch ns/ray |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     int rc = 0;
     for (int fi = first; fi < argc && !rc; fi++)
         for (int f = VXT_RESIDENT_F32; f <= VXT_RESIDENT_Q8 && !rc; f++)
-            if (forms >> f & 1) rc = time_file(argv[fi], f, view, n, o, d, tau);
+            if (forms >> f & 1) rc = time_file(argv[fi], f, view, n, o, d, tau, rgb);
+    free(rgb);
     free(o);
     free(d);
     free(tau);
