@@ -821,6 +821,11 @@ VXT_API void vxt_trace_batch_scratch(const vxt_texture *t, size_t n, const doubl
  * VXT_HIT_RADIANCE would be clear); sorted as vxt_trace_batch. */
 VXT_API void vxt_trace_batch_lit(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
                                  double *tau, double *radiance);
+/* vxt_trace_batch_lit with the caller's scratch (vxt_batch_scratch_size) and no
+ * allocation, as vxt_trace_batch_scratch (1.3). */
+VXT_API void vxt_trace_batch_lit_scratch(const vxt_texture *t, size_t n, const double *origins,
+                                         const double *dirs, double *tau, double *radiance, void *scratch,
+                                         size_t size);
 /* Optical depth between world points a and b (either inside, outside or on
  * the box; the segment is clipped to it), as vxt_trace answers a ray's part
  * of its chord; a == b or a segment missing the box gives 0. */

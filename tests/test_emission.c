@@ -266,6 +266,16 @@ static void test_batch(void) {
         for (int sorted = 1; sorted >= 0; sorted--) {
             size_t n = sorted ? N : 100;
             vxt_trace_batch_lit(t, n, org, dir, tau, rgb);
+            /* the caller's scratch gives the same answers, and so does too little of it (unsorted) */
+            size_t ss = vxt_batch_scratch_size(t, n);
+            CHECK(sorted ? ss > 0 : ss == 0);
+            void *scr = malloc(ss + 1);
+            double *tau2 = malloc(n * sizeof *tau2), *rgb2 = malloc(3 * n * sizeof *rgb2);
+            for (int small = 0; small < 2; small++) {
+                vxt_trace_batch_lit_scratch(t, n, org, dir, tau2, rgb2, scr, small ? 64 : ss);
+                CHECK(!memcmp(tau2, tau, n * sizeof *tau) && !memcmp(rgb2, rgb, 3 * n * sizeof *rgb));
+            }
+            free(scr), free(tau2), free(rgb2);
             int diff = 0, lit = 0;
             for (size_t i = 0; i < n; i++) {
                 vxt_hit h = {.struct_size = sizeof h};

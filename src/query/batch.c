@@ -306,6 +306,13 @@ void vxt_trace_batch_lit(const vxt_texture *t, size_t n, const double *origins, 
     batch_alloc(t, n, &in, tau, NULL);
 }
 
+void vxt_trace_batch_lit_scratch(const vxt_texture *t, size_t n, const double *origins, const double *dirs,
+                                 double *tau, double *radiance, void *scratch, size_t size) {
+    batch_in in = {origins, dirs, 0, radiance};
+    memset(radiance, 0, n * 3 * sizeof *radiance);
+    batch_run(t, n, &in, tau, NULL, scratch, size);
+}
+
 void vxt_trace_segment_batch_scratch(const vxt_texture *t, size_t n, const double *a, const double *b,
                                      double *tau, double *transmittance, void *scratch, size_t size) {
     batch_in in = {a, b, 1, NULL};
