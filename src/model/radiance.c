@@ -32,13 +32,6 @@ vxt__radiance *vxt__radiance_new(const vxt_texture *t) {
     return R;
 }
 
-uint64_t vxt__radiance_values(const vxt_texture *t) {
-    uint64_t n = 0;
-    for (int f = 0; f < VXT_FACES; f++)
-        n += vxt__face_values(t, f);
-    return n;
-}
-
 void vxt__radiance_put(const vxt_texture *t, vxt__buf *b) {
     const vxt__radiance *R = t->rad;
     uint8_t *h = vxt__buf_grow(b, VXT__RADI_HEAD);

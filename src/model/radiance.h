@@ -23,7 +23,12 @@
 #define VXT__RADI_MAXSTEPS VXT__RADI_STEPS_MAX
 
 /* The values of t's level 0 over all faces: a radiance table set's length. */
-uint64_t vxt__radiance_values(const vxt_texture *t);
+static inline uint64_t vxt__radiance_values(const vxt_texture *t) {
+    uint64_t n = 0;
+    for (int f = 0; f < VXT_FACES; f++)
+        n += vxt__face_values(t, f);
+    return n;
+}
 /* Zeroed tables for t's level 0 (NULL: out of memory). */
 vxt__radiance *vxt__radiance_new(const vxt_texture *t);
 /* Tables for t's level 0, zeroed, with what the options record (bake/radiance_bake.c). */
