@@ -147,22 +147,6 @@ static void test_against_reference(void) {
     vxt_scene_free(s);
 }
 
-static void same_answers(const vxt_texture *a, const vxt_texture *b) {
-    vxt_info ia = {.struct_size = sizeof ia};
-    vxt_texture_info(a, &ia);
-    uint64_t rng = 11;
-    int diff = 0;
-    for (int i = 0; i < 300; i++) {
-        double org[3], dir[3];
-        vxt_random_view_ray(&rng, ia.box_min, ia.box_max, org, dir);
-        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
-        vxt_trace(a, org, dir, &ha);
-        vxt_trace(b, org, dir, &hb);
-        diff += memcmp(ha.radiance, hb.radiance, sizeof ha.radiance) != 0 || ha.flags != hb.flags;
-    }
-    CHECK(diff == 0);
-}
-
 /* Written and read back whole, lazily and as a stream: the same bits, what
  * was baked recorded; under a budget, within it. */
 static void test_round_trip(void) {
@@ -180,19 +164,8 @@ static void test_round_trip(void) {
     vxt_texture_info(r, &in);
     CHECK(in.emission == 1 && in.emission_scale == 0.3 && !strcmp(in.emission_name, "half") &&
           in.format_minor == 8);
-    same_answers(t, r);
     vxt_texture_free(r);
-    vxt_open_options oo;
-    vxt_open_options_init(&oo);
-    oo.lazy = 1;
-    CHECK_RC(vxt_open_memory(mem, n, &oo, &r, NULL), VXT_OK);
-    same_answers(t, r);
-    vxt_texture_free(r);
-    vxt_stream *st = NULL;
-    CHECK_RC(vxt_stream_create(NULL, &st, NULL), VXT_OK);
-    CHECK_RC(vxt_stream_feed(st, mem, n, NULL), VXT_OK);
-    same_answers(t, vxt_stream_texture(st));
-    vxt_stream_free(st);
+    test_lit_reads_match(t, mem, n);
     free(mem);
     vxt_texture_free(t);
     vxt_scene_free(s);

@@ -106,25 +106,6 @@ static void test_against_reference(void) {
     vxt_scene_free(s);
 }
 
-static void same_radiance(const vxt_texture *a, const vxt_texture *b) {
-    uint64_t rng = 9;
-    vxt_info ia = {.struct_size = sizeof ia};
-    vxt_texture_info(a, &ia);
-    int diff = 0;
-    for (int i = 0; i < 400; i++) {
-        double org[3], dir[3];
-        vxt_random_view_ray(&rng, ia.box_min, ia.box_max, org, dir);
-        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
-        vxt_trace(a, org, dir, &ha);
-        vxt_trace(b, org, dir, &hb);
-        /* a resident lit hit reuses the chord's weights and prefetches (prefetch_lit); a
-         * lazy or streamed one reads through the accessor: the same bits either way */
-        diff += memcmp(ha.radiance, hb.radiance, sizeof ha.radiance) != 0 || ha.flags != hb.flags ||
-                memcmp(&ha.tau, &hb.tau, sizeof ha.tau) != 0;
-    }
-    CHECK(diff == 0);
-}
-
 /* Written and read back (whole, lazily, as a stream): the same answers bit
  * for bit, and what was baked for. */
 static void test_round_trip(void) {
@@ -140,19 +121,8 @@ static void test_round_trip(void) {
     vxt_texture_info(r, &in);
     CHECK(in.radiance == 1 && in.format_minor == 7 && in.phase_g == 0.4 && in.albedo[2] == 0.7 &&
           in.light_color[1] == 0.5);
-    same_radiance(t, r);
     vxt_texture_free(r);
-    vxt_open_options oo;
-    vxt_open_options_init(&oo);
-    oo.lazy = 1;
-    CHECK_RC(vxt_open_memory(mem, n, &oo, &r, NULL), VXT_OK);
-    same_radiance(t, r);
-    vxt_texture_free(r);
-    vxt_stream *st = NULL;
-    CHECK_RC(vxt_stream_create(NULL, &st, NULL), VXT_OK);
-    CHECK_RC(vxt_stream_feed(st, mem, n, NULL), VXT_OK);
-    same_radiance(t, vxt_stream_texture(st));
-    vxt_stream_free(st);
+    test_lit_reads_match(t, mem, n);
     free(mem);
     vxt_texture_free(t);
     /* under a budget the tables are coded (encoding 2): S within E / 8 at every

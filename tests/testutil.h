@@ -310,6 +310,47 @@ static inline void test_fix_header_crc(unsigned char *b) {
     test_wr32(b + 12 + 60, (uint32_t)crc32(0, b, 12 + 60));
 }
 /* Offset of the block with this fourcc (its 16-byte head), or 0. */
+/* Lit hits of a and b on 400 view rays: the same radiance, flags and tau, bit for bit. */
+static inline void test_same_lit_hits(const vxt_texture *a, const vxt_texture *b) {
+    uint64_t rng = 9;
+    vxt_info ia = {.struct_size = sizeof ia};
+    vxt_texture_info(a, &ia);
+    int diff = 0;
+    for (int i = 0; i < 400; i++) {
+        double org[3], dir[3];
+        vxt_random_view_ray(&rng, ia.box_min, ia.box_max, org, dir);
+        vxt_hit ha = {.struct_size = sizeof ha}, hb = {.struct_size = sizeof hb};
+        vxt_trace(a, org, dir, &ha);
+        vxt_trace(b, org, dir, &hb);
+        /* a resident lit hit reuses the chord's weights and prefetches (prefetch_lit); a
+         * lazy or streamed one reads through the accessor: the same bits either way */
+        diff += memcmp(ha.radiance, hb.radiance, sizeof ha.radiance) != 0 || ha.flags != hb.flags ||
+                memcmp(&ha.tau, &hb.tau, sizeof ha.tau) != 0;
+    }
+    CHECK(diff == 0);
+}
+
+/* The n bytes of t's file read whole, lazily and as a stream: each answers lit
+ * hits as t does, bit for bit. */
+static inline void test_lit_reads_match(const vxt_texture *t, const void *mem, size_t n) {
+    vxt_texture *r = NULL;
+    CHECK_RC(vxt_open_memory(mem, n, NULL, &r, NULL), VXT_OK);
+    if (r) test_same_lit_hits(t, r);
+    vxt_texture_free(r);
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    r = NULL;
+    CHECK_RC(vxt_open_memory(mem, n, &oo, &r, NULL), VXT_OK);
+    if (r) test_same_lit_hits(t, r);
+    vxt_texture_free(r);
+    vxt_stream *st = NULL;
+    CHECK_RC(vxt_stream_create(NULL, &st, NULL), VXT_OK);
+    CHECK_RC(vxt_stream_feed(st, mem, n, NULL), VXT_OK);
+    test_same_lit_hits(t, vxt_stream_texture(st));
+    vxt_stream_free(st);
+}
+
 /* Open n bytes from memory: refused with `want`, the message holding needle. */
 static inline void test_expect_open(const unsigned char *b, size_t n, vxt_result want, const char *needle) {
     vxt_texture *t = NULL;

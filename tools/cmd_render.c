@@ -288,6 +288,47 @@ static void pixel_rays(const camera *cam, const double eye[3], double **dirs, do
         }
 }
 
+/* What the transmittance image's pixels are traced with. */
+typedef struct pixel_job {
+    const vxt_texture *t;
+    const view *v;
+    const double *origins;
+    int footprint;
+    double level;
+    int threads;
+} pixel_job;
+
+/* The transmittance image to out, timed, and with refin its reference and
+ * error images (spp^2 rays a pixel); 0, or 1 after a message. */
+static int render_tau(const pixel_job *P, const char *out, const input *refin, int spp) {
+    const view *v = P->v;
+    size_t np = (size_t)v->w * v->h;
+    float *img = malloc(np * sizeof(float));
+    double *taus = malloc(np * sizeof(double));
+    if (!img || !taus) {
+        fprintf(stderr, "%s: out of memory\n", prog);
+        exit(1);
+    }
+    double t0 = tool_now_s();
+    trace_pixels(P->t, v, np, P->origins, v->dirs, P->footprint, P->level, taus, P->threads);
+    double tv = tool_now_s() - t0;
+    for (size_t i = 0; i < np; i++)
+        img[i] = (float)exp(-taus[i]);
+    char err[512];
+    int rc = 0;
+    if (vxt_tool_write_image(out, v->w, v->h, img, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        rc = 1;
+    }
+    int nt = P->threads > 0 ? P->threads : tool_cores();
+    printf("rendered %s: %d x %d, vxt %.1f ns/ray%s (wall time over %d thread%s)\n", out, v->w, v->h,
+           1e9 * tv / (double)np, P->footprint ? " (footprint lookups)" : "", nt, nt == 1 ? "" : "s");
+    if (refin && rc == 0) rc = render_reference(v, img, out, refin, spp);
+    free(img);
+    free(taus);
+    return rc;
+}
+
 /* --lit: the lit image (and its reference) from the pixel directions; frees
  * what it is given. */
 static int lit_and_free(vxt_texture *t, const vxt_info *in, const double eye[3], double *dirs, int w, int h,
@@ -359,7 +400,6 @@ int cmd_render(int argc, char **argv) {
         fprintf(stderr, "%s: --fov expects degrees in (0, 180), got %g\n", prog, fov);
         return EXIT_USAGE;
     }
-    char err[512];
     int bad = check_render_args(out, have_eye && have_at, eye, at);
     if (bad) return bad;
     vxt_texture *t = open_or_die(path, resident);
@@ -378,46 +418,24 @@ int cmd_render(int argc, char **argv) {
         fprintf(stderr, "%s: render: --up is parallel to the view direction\n", prog);
         return EXIT_USAGE;
     }
-    size_t np = (size_t)w * h;
     float *zbuf = depth ? read_depth(depth, w, h) : NULL; /* read and checked before rendering */
     if (depth && !zbuf) {
         vxt_texture_free(t);
         if (ref) free_input(&refin);
         return 1;
     }
-    float *img = malloc(np * sizeof(float));
-    double *dirs, *origins, *taus = malloc(np * sizeof(double));
+    double *dirs, *origins;
     pixel_rays(&cam, eye, &dirs, &origins);
-    if (!img || !taus) {
-        fprintf(stderr, "%s: out of memory\n", prog);
-        return 1;
-    }
     if (lit) {
-        free(img);
-        free(taus);
         free(origins);
         return lit_and_free(t, &in, eye, dirs, w, h, out, ref ? &refin : NULL, &L, threads);
     }
-    double t0 = tool_now_s();
     view v = {&cam, eye, w, h, dirs, in.has_transform ? in.world_to_object : NULL, have_plane ? plane : NULL,
               zbuf};
-    trace_pixels(t, &v, np, origins, dirs, footprint, level, taus, threads);
-    double tv = tool_now_s() - t0;
-    for (size_t i = 0; i < np; i++)
-        img[i] = (float)exp(-taus[i]);
-    int rc = 0;
-    if (vxt_tool_write_image(out, w, h, img, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: %s\n", prog, err);
-        rc = 1;
-    }
-    int nt = threads > 0 ? threads : tool_cores();
-    printf("rendered %s: %d x %d, vxt %.1f ns/ray%s (wall time over %d thread%s)\n", out, w, h,
-           1e9 * tv / (double)np, footprint ? " (footprint lookups)" : "", nt, nt == 1 ? "" : "s");
-    if (ref && rc == 0) rc = render_reference(&v, img, out, &refin, spp);
+    pixel_job pj = {t, &v, origins, footprint, level, threads};
+    int rc = render_tau(&pj, out, ref ? &refin : NULL, spp);
     if (ref) free_input(&refin);
-    free(img);
     free(dirs);
-    free(taus);
     free(origins);
     free(zbuf);
     vxt_texture_free(t);
