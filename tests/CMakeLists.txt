@@ -63,6 +63,10 @@ if(VXT_HAVE_PYTHON)
     add_test(NAME spec_reader.${v} COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/spec_reader/codec5.py
       ${PROJECT_SOURCE_DIR}/format-spec/vectors/${v}.vxt)
   endforeach()
+  # emission encoding 3 (16.4) against the same bake's float32 values (encoding 1)
+  add_test(NAME spec_reader.emission COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/spec_reader/emission.py
+    ${PROJECT_SOURCE_DIR}/format-spec/vectors/pairs-emission-codes.vxt
+    ${PROJECT_SOURCE_DIR}/format-spec/vectors/pairs-emission.vxt)
 endif()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
 add_executable(make_vectors make_vectors.c)

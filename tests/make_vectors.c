@@ -393,10 +393,20 @@ static void pairs_vectors(const vxt_scene *s, const char *dir) {
     o.emission = &glow;
     o.emission_scale = 0.25;
     o.emission_name = "cloud";
-    emit_baked(s, &o, dir, "pairs-emission",
-               "pairs-radiance with emission tables (section 16.4, version 1.8: encoding 1, float32) of the "
-               "cloud's own density x 0.25, name 'cloud'; radiance rows include the emitted light, 2-sample "
-               "tiles, one level");
+    emit_baked(s, &o, dir, "pairs-emission-codes",
+               "pairs-radiance with emission tables (section 16.4, version 1.8: encoding 3, 16-bit codes of "
+               "a power-of-two step a run) of the cloud's own density x 0.25, name 'cloud'; radiance rows "
+               "include the emitted light, 2-sample tiles, one level");
+    if (!only || !strcmp(only, "pairs-emission")) { /* the same in encoding 1, float32 values */
+        vxt_texture *t = test_bake_with(s, &o);
+        t->rad->e_float32 = 1;
+        vxt_texture_set_meta(t, "vxt:tool", "make_vectors");
+        emit(t, dir, "pairs-emission",
+             "pairs-radiance with emission tables (section 16.4, version 1.8: encoding 1, float32) of the "
+             "cloud's own density x 0.25, name 'cloud'; radiance rows include the emitted light, 2-sample "
+             "tiles, one level");
+        vxt_texture_free(t);
+    }
 }
 
 /* Rotate 90 deg about z, translate. */

@@ -5,6 +5,10 @@
  * within its budget, forged fields and bad options refused naming them. */
 #include "testutil.h"
 
+#include "radiance.h"
+
+#include <zlib.h>
+
 /* Emission e0 in the box's lower half z < 0.5 of [0, 1]^3, integrated exactly. */
 static const double E0 = 2.5;
 static double half_density(void *u, const double p[3]) {
@@ -289,7 +293,7 @@ static void test_forged(void) {
         int what; /* 0: v, 1: NaN, 2: 1.0 */
         uint32_t v;
         const char *needle;
-    } forge[] = {{0, 4, 0, 2, "emis.version"},   {4, 4, 0, 3, "emis.encoding"},
+    } forge[] = {{0, 4, 0, 2, "emis.version"},   {4, 4, 0, 4, "emis.encoding"},
                  {8, 8, 1, 0, "emis.scale"},     {16, 8, 2, 0, "emis.budget"},
                  {24, 8, 0, 8, "emis.raw_size"}, {32, 4, 0, 64, "emis.name_length"},
                  {36, 4, 0, 1, "reserved"},      {40, 1, 0, 0, "NUL"}};
@@ -313,6 +317,72 @@ static void test_forged(void) {
         test_expect_open(mem, cut, VXT_ERR_TRUNCATED, "");
     free(mem);
     free(b);
+    vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+/* Encoding 3's step a run: each value within half a step of what was baked,
+ * the step a power of two at most 2^-15 of the run's largest, quantizing
+ * twice the same bits as once (so parts merge into a whole bake's codes). */
+static void test_codes_quantize(void) {
+    uint64_t seed = 7;
+    for (int run = 0; run < 200; run++) {
+        float v[64], q[64];
+        double top = ldexp(1, run % 120 - 70), m = 0;
+        for (int i = 0; i < 64; i++) {
+            v[i] = (float)(top * test_uniform(&seed) * (i % 7 ? 1 : 0));
+            m = v[i] > m ? v[i] : m;
+        }
+        memcpy(q, v, sizeof q);
+        vxt__emission_quantize(q, 64);
+        for (int i = 0; i < 64; i++)
+            CHECK(fabs((double)q[i] - v[i]) <= m * 0x1p-16 + 0x1p-126);
+        float again[64];
+        memcpy(again, q, sizeof q);
+        vxt__emission_quantize(again, 64);
+        CHECK(!memcmp(again, q, sizeof q));
+    }
+    float z[3] = {0, 0, 0}, big[2] = {1e30f, 3e29f};
+    vxt__emission_quantize(z, 3);
+    CHECK(z[0] == 0 && z[2] == 0);
+    vxt__emission_quantize(big, 2); /* past 65535 x 2^83: the largest code */
+    CHECK(big[0] == ldexpf(65535, 83) && fabs(big[1] - 3e29) <= 3e29 * 0x1p-15);
+}
+
+/* A values stream of encoding 3 deflated from raw, parsed into t's tables. */
+static vxt_result parse_raw(vxt_texture *t, const unsigned char *raw, size_t n, vxt_diag *d) {
+    uLongf zn = compressBound(n);
+    unsigned char *z = malloc(zn);
+    CHECK(compress(z, &zn, raw, n) == Z_OK);
+    vxt_result r = vxt__emission_parse_codes(t, z, zn, d);
+    free(z);
+    return r;
+}
+
+/* Steps outside 2^-126 .. 2^83 and streams of the wrong size refused, naming
+ * the run; codes decode as code x step. */
+static void test_codes_forged(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o = glow_options(2, &src);
+    vxt_texture *t = test_bake_with(s, &o);
+    size_t n = (size_t)vxt__emission_codes_size(t);
+    unsigned char *raw = calloc(n, 1);
+    vxt_diag d;
+    raw[0] = (unsigned char)(signed char)-3;                    /* face 0, near end, run 0: step 1/8 */
+    raw[(size_t)t->lv[0].grid[0][0] * t->lv[0].grid[0][1]] = 5; /* its first code */
+    CHECK_RC(parse_raw(t, raw, n, &d), VXT_OK);
+    CHECK(t->rad->e[0][0][0] == 0.625f && t->rad->e[0][0][1] == 0.625f); /* deltas: the next repeats it */
+    static const signed char bad[] = {84, -127};
+    for (int i = 0; i < 2; i++) {
+        raw[1] = (unsigned char)bad[i];
+        CHECK_RC(parse_raw(t, raw, n, &d), VXT_ERR_CORRUPT);
+        CHECK(strstr(d.message, "face 0 near run 1 has step"));
+    }
+    raw[1] = 0;
+    CHECK_RC(parse_raw(t, raw, n - 1, &d), VXT_ERR_INFLATE); /* one byte short */
+    free(raw);
     vxt_texture_free(t);
     vxt_scene_free(s);
 }
@@ -373,5 +443,7 @@ int main(int argc, char **argv) {
     TEST_CASE("coded", test_coded());
     TEST_CASE("batch", test_batch());
     TEST_CASE("refused", test_refused());
+    TEST_CASE("codes_quantize", test_codes_quantize());
+    TEST_CASE("codes_forged", test_codes_forged());
     return test_report("test_emission");
 }

@@ -135,6 +135,9 @@ static void radiance_row(bake_job *job, int f, uint32_t k, uint64_t c0) {
             nv[s] = vxt__radiance_value(vxt__radiance_code(nv[s], R->levels), R->levels);
             fv[s] = vxt__radiance_value(vxt__radiance_code(fv[s], R->levels), R->levels);
         }
+        if (out[2] && R->e_budget == 0 && !R->e_float32) /* flat emission: its codes' values */
+            for (int w = 2; w < 4; w++)
+                vxt__emission_quantize(out[w], per);
     }
 }
 

@@ -89,7 +89,8 @@ typedef struct vxt__radiance {
     double budget;   /* encoding 2 (levels 0): coded within it, codec 5 in tau (16.3) */
     /* emission tables (format-spec 16.4), laid out as v; e[0][0] NULL if none */
     float *e[2][VXT_FACES];
-    double e_scale, e_budget; /* e_budget > 0: codec 5 streams, else float32 values */
+    double e_scale, e_budget; /* e_budget > 0: codec 5 streams, else 16-bit codes */
+    int e_float32;            /* e_budget 0: float32 values (encoding 1, as read) instead of codes */
     char e_name[64];
 } vxt__radiance;
 

@@ -1,7 +1,8 @@
 /* Emission tables (format-spec 16.4): for every face-pair line, the light
  * emitted inside it that reaches each of its ends, in the radiance tables'
  * layout; and their block, emis.  Unlike S they are not a fraction of a
- * light, so encoding 1 keeps float32 values rather than codes of [0, 1]. */
+ * light: encoding 1 keeps float32 values, encoding 3 (emission_codes.c)
+ * codes of a step per run rather than codes of [0, 1]. */
 #include "radiance.h"
 
 #include "grid3.h"
@@ -13,6 +14,7 @@
 #define EMIS_VERSION 1
 #define EMIS_F32     1    /* float32 values, zlib */
 #define EMIS_QUANT   2    /* codec 5 streams a tile, within the budget */
+#define EMIS_CODES   3    /* 16-bit codes of a step a run, zlib */
 #define EMIS_MAX     1e30 /* a value's bound: sums of 256 weighted taps stay finite */
 
 vxt_result vxt__radiance_new_emission(const vxt_texture *t, vxt__radiance *R) {
@@ -36,15 +38,20 @@ void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
     }
     h = b->p + b->len - name - EMIS_HEAD; /* the put may have moved the buffer */
     uint64_t n = vxt__radiance_values(t);
+    uint32_t enc = R->e_budget > 0 ? EMIS_QUANT : R->e_float32 ? EMIS_F32 : EMIS_CODES;
     vxt__wr32(h, EMIS_VERSION);
-    vxt__wr32(h + 4, R->e_budget > 0 ? EMIS_QUANT : EMIS_F32);
+    vxt__wr32(h + 4, enc);
     vxt__wrf64(h + 8, R->e_scale);
     vxt__wrf64(h + 16, R->e_budget);
-    vxt__wr64(h + 24, R->e_budget > 0 ? 0 : 8 * n);
+    vxt__wr64(h + 24, enc == EMIS_F32 ? 8 * n : enc == EMIS_CODES ? vxt__emission_codes_size(t) : 0);
     vxt__wr32(h + 32, (uint32_t)name);
     vxt__wr32(h + 36, 0);
     if (R->e_budget > 0) {
         vxt__radiance_put_quant(t, ((vxt__radiance *)R)->e, R->e_budget, b);
+        return;
+    }
+    if (enc == EMIS_CODES) {
+        vxt__emission_put_codes(t, b);
         return;
     }
     uint8_t *raw = vxt__malloc(b->a, (size_t)(8 * n));
@@ -69,20 +76,26 @@ static vxt_result parse_head(const vxt_texture *t, const uint8_t *p, uint64_t le
     *enc = vxt__rd32(p + 4);
     VXT__FAIL_IF(ver != EMIS_VERSION, diag, VXT_ERR_UNSUPPORTED, "emis.version = %u: this reader reads 1",
                  ver);
-    VXT__FAIL_IF(*enc != EMIS_F32 && *enc != EMIS_QUANT, diag, VXT_ERR_UNSUPPORTED,
-                 "emis.encoding = %u: this reader decodes 1 (float32) and 2 (codec 5 tiles)", *enc);
+    VXT__FAIL_IF(
+        *enc != EMIS_F32 && *enc != EMIS_QUANT && *enc != EMIS_CODES, diag, VXT_ERR_UNSUPPORTED,
+        "emis.encoding = %u: this reader decodes 1 (float32), 2 (codec 5 tiles) and 3 (16-bit codes)", *enc);
     R->e_scale = vxt__rdf64(p + 8);
     R->e_budget = vxt__rdf64(p + 16);
-    uint64_t raw = vxt__rd64(p + 24), want = *enc == EMIS_F32 ? 8 * vxt__radiance_values(t) : 0;
+    R->e_float32 = *enc == EMIS_F32; /* written again as read */
+    uint64_t raw = vxt__rd64(p + 24), want = *enc == EMIS_F32     ? 8 * vxt__radiance_values(t)
+                                             : *enc == EMIS_CODES ? vxt__emission_codes_size(t)
+                                                                  : 0;
     *name = vxt__rd32(p + 32);
     VXT__FAIL_IF(!(R->e_scale > 0) || !isfinite(R->e_scale), diag, VXT_ERR_CORRUPT,
                  "emis.scale = %g: expected a finite value > 0", R->e_scale);
     VXT__FAIL_IF(*enc == EMIS_QUANT ? !(R->e_budget > 0 && R->e_budget < 1) : R->e_budget != 0, diag,
                  VXT_ERR_CORRUPT, "emis.budget = %g: expected %s", R->e_budget,
-                 *enc == EMIS_QUANT ? "0 < budget < 1 (encoding 2)" : "0 (encoding 1)");
+                 *enc == EMIS_QUANT ? "0 < budget < 1 (encoding 2)" : "0 (encodings 1 and 3)");
     VXT__FAIL_IF(raw != want, diag, VXT_ERR_CORRUPT, "emis.raw_size = %llu: expected %llu (encoding %u: %s)",
                  (unsigned long long)raw, (unsigned long long)want, *enc,
-                 *enc == EMIS_F32 ? "two float32 a line of level 0" : "0");
+                 *enc == EMIS_F32     ? "two float32 a line of level 0"
+                 : *enc == EMIS_CODES ? "two 16-bit codes a line and two steps a spatial sample of level 0"
+                                      : "0");
     VXT__FAIL_IF(*name >= sizeof R->e_name || *name > len - EMIS_HEAD || vxt__rd32(p + 36) != 0, diag,
                  VXT_ERR_CORRUPT,
                  "emis.name_length = %u (expected 0 .. %zu, within the block) or reserved %u != 0", *name,
@@ -138,8 +151,9 @@ vxt_result vxt__emission_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
     const uint8_t *v = p + EMIS_HEAD + name;
     size_t vn = (size_t)(len - EMIS_HEAD - name);
     if (r == VXT_OK)
-        r = enc == EMIS_F32 ? parse_f32(t, R, v, vn, diag)
-                            : vxt__radiance_parse_quant(t, R->e, R->e_budget, "emis", v, vn, diag);
+        r = enc == EMIS_F32     ? parse_f32(t, R, v, vn, diag)
+            : enc == EMIS_CODES ? vxt__emission_parse_codes(t, v, vn, diag)
+                                : vxt__radiance_parse_quant(t, R->e, R->e_budget, "emis", v, vn, diag);
     if (r == VXT_OK) r = check_values(t, R, diag);
     if (r != VXT_OK) vxt__radiance_free_emission(R, t->ap);
     return r;

@@ -65,6 +65,13 @@ vxt_result vxt__radiance_parse_quant(vxt_texture *t, float *(*v)[VXT_FACES], dou
 vxt_result vxt__radiance_new_emission(const vxt_texture *t, vxt__radiance *R);
 void vxt__radiance_free_emission(vxt__radiance *R, const vxt_allocator *a);
 void vxt__emission_put(const vxt_texture *t, vxt__buf *b);
+/* Encoding 3 (emission_codes.c): a run of n values held as a reader decodes
+ * them (what a flat bake keeps), the inflated size, the codes appended to b,
+ * and read back from the n bytes at p into t's emission tables. */
+void vxt__emission_quantize(float *v, size_t n);
+uint64_t vxt__emission_codes_size(const vxt_texture *t);
+void vxt__emission_put_codes(const vxt_texture *t, vxt__buf *b);
+vxt_result vxt__emission_parse_codes(vxt_texture *t, const uint8_t *p, size_t n, vxt_diag *diag);
 vxt_result vxt__emission_parse(vxt_texture *t, const uint8_t *p, uint64_t len, uint64_t max_bytes,
                                vxt_diag *diag);
 /* Colour, albedo and phase checks of bake options (the flags' words). */
