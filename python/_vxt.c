@@ -402,30 +402,40 @@ static PyObject *texture_export(TextureObject *o, PyObject *args, PyObject *kw) 
     return Py_BuildValue("(NN)", a, layout_dict(&L));
 }
 
-/* (radiance, layout): the radiance tables as a (layers, height, width, 2) array,
- * [..., 0] toward the pair's face f, [..., 1] toward g (level 0's layout). */
-static PyObject *texture_export_radiance(TextureObject *o, PyObject *args, PyObject *kw) {
+typedef vxt_result (*export_fn)(const vxt_texture *, vxt_sample_type, void *, size_t, vxt_diag *);
+
+/* (tables, layout): radiance or emission tables as a (layers, height, width, 2)
+ * array, [..., 0] toward the pair's face f, [..., 1] toward g (level 0's layout). */
+static PyObject *export_pairs(TextureObject *o, PyObject *args, PyObject *kw, export_fn fn,
+                              const char *what) {
     static char *kwlist[] = {"half", NULL};
     int half = 0;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "|p", kwlist, &half) || !open_or_raise(o)) return NULL;
     vxt_export_layout L = {.struct_size = sizeof L};
     vxt_diag d = {0};
     vxt_result r = vxt_export_layout_of(o->t, 0, &L, &d);
-    if (r != VXT_OK) return raise_vxt(r, &d, "export_radiance");
+    if (r != VXT_OK) return raise_vxt(r, &d, what);
     npy_intp dims[4] = {L.layers, L.height, L.width, 2};
     PyArrayObject *a = (PyArrayObject *)PyArray_SimpleNew(4, dims, half ? NPY_FLOAT16 : NPY_FLOAT32);
     if (!a) return NULL;
     o->busy++;
     PyThreadState *ts = PyEval_SaveThread();
-    r = vxt_export_radiance(o->t, half ? VXT_SAMPLE_F16 : VXT_SAMPLE_F32, PyArray_DATA(a), PyArray_NBYTES(a),
-                            &d);
+    r = fn(o->t, half ? VXT_SAMPLE_F16 : VXT_SAMPLE_F32, PyArray_DATA(a), PyArray_NBYTES(a), &d);
     PyEval_RestoreThread(ts);
     o->busy--;
     if (r != VXT_OK) {
         Py_DECREF(a);
-        return raise_vxt(r, &d, "export_radiance");
+        return raise_vxt(r, &d, what);
     }
     return Py_BuildValue("(NN)", a, layout_dict(&L));
+}
+
+static PyObject *texture_export_radiance(TextureObject *o, PyObject *args, PyObject *kw) {
+    return export_pairs(o, args, kw, vxt_export_radiance, "export_radiance");
+}
+
+static PyObject *texture_export_emission(TextureObject *o, PyObject *args, PyObject *kw) {
+    return export_pairs(o, args, kw, vxt_export_emission, "export_emission");
 }
 
 static PyObject *texture_enter(PyObject *o, PyObject *unused) {
@@ -455,6 +465,9 @@ static PyMethodDef texture_methods[] = {
      "export(level=0, half=False): (tables, layout)"},
     {"export_radiance", (PyCFunction)(void (*)(void))texture_export_radiance, METH_VARARGS | METH_KEYWORDS,
      "export_radiance(half=False): (radiance, layout), (layers, height, width, 2): toward f, toward g"},
+    {"export_emission", (PyCFunction)(void (*)(void))texture_export_emission, METH_VARARGS | METH_KEYWORDS,
+     "export_emission(half=False): (emission, layout), as export_radiance: the light emitted toward f, "
+     "toward g"},
     {"close", (PyCFunction)texture_close, METH_NOARGS, "close(): free the tables now"},
     {"__enter__", (PyCFunction)texture_enter, METH_NOARGS, NULL},
     {"__exit__", (PyCFunction)texture_exit, METH_VARARGS, NULL},

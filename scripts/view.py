@@ -41,6 +41,8 @@ def export(path, first, out):
         parts = [t.export(level) for level in range(first, info["levels"])][:8]  # VXT_ES_MAX_LEVELS
         # radiance tables (level 0 only): S toward the pair's face f and toward g, RG
         rad = t.export_radiance()[0] if info["radiance"] and first == 0 else None
+        # emission tables (with radiance, level 0): the light emitted toward f and toward g, RG
+        emis = t.export_emission()[0] if rad is not None and info["emission"] else None
     lay = dict(parts[0][1])
     width, height = max(p[1]["width"] for p in parts), sum(p[1]["height"] for p in parts)
     tables = np.zeros((15, height, width), dtype="<f4")
@@ -56,19 +58,26 @@ def export(path, first, out):
                world_to_object=m, has_transform=info["has_transform"], w2o_scale=abs(det) ** (1 / 3) or 1)
     if rad is not None:
         lay.update(radiance=True, rad_width=rad.shape[2], rad_height=rad.shape[1], light_dir=info["light_dir"],
-                   light_rgb=[c * a for c, a in zip(info["light_color"], info["albedo"])], phase_g=info["phase_g"])
+                   light_rgb=[c * a for c, a in zip(info["light_color"], info["albedo"])], phase_g=info["phase_g"],
+                   emission=emis is not None)
     size = os.path.getsize(path)
     lay["facts"] = ("%s: face pairs, %d x %d nodes on face 4, %s, levels %d-%d of %d (picked by footprint), "
                     "%d bytes, format %d.%d%s") % (os.path.basename(path), lay["grid"][4][0], lay["grid"][4][1],
                                                    lay["interp"], first, first + len(parts) - 1, info["levels"], size,
                                                    *info["format_version"],
-                                                   ", lit (radiance, level 0)" if rad is not None else "")
+                                                   (", lit (radiance%s, level 0)" % (" and emission" if emis is not None
+                                                                                    else "")) if rad is not None
+                                                   else "")
     os.makedirs(out, exist_ok=True)
     tables.tofile(os.path.join(out, "tables.f32"))
     if rad is not None:
         rad.astype("<f4").tofile(os.path.join(out, "tables.radiance.f32"))
     elif os.path.exists(os.path.join(out, "tables.radiance.f32")):
         os.unlink(os.path.join(out, "tables.radiance.f32"))
+    if emis is not None:
+        emis.astype("<f4").tofile(os.path.join(out, "tables.emission.f32"))
+    elif os.path.exists(os.path.join(out, "tables.emission.f32")):
+        os.unlink(os.path.join(out, "tables.emission.f32"))
     with open(os.path.join(out, "tables.json"), "w") as f:
         json.dump(lay, f)
     for src in ("viewer/index.html", "viewer/viewer.js", "shaders/vxt_pairs_es.glsl"):

@@ -199,39 +199,52 @@ if "VXT_WEBGL_SOURCE" not in os.environ:
     fails += not (dT.max() > 1e-3)
 # (4) radiance: a lit bake of the cloud (light colour, albedo, phase g), drawn lit by the page
 # (vxt_es_lit) against vxt render --lit of the same view, and the lines' radiance against
-# vxt_trace's, with float and with binary16 textures
-if "VXT_WEBGL_SOURCE" not in os.environ:
-    lit_path, lit_dir = os.path.join(work, "lit12.vxt"), os.path.join(work, "litpage")
-    subprocess.run([tool, "bake", source, "--cells", "12", "--light", "0.3", "0.9", "0.3", "--radiance",
-                    "--light-color", "1", "0.9", "0.8", "--albedo", "0.9", "--phase-g", "0.4", "-o", lit_path],
-                   check=True, capture_output=True)
+# vxt_trace's, with float and with binary16 textures; (5) the same for a glowing bake (the
+# emission tables too, VXT_ES_EMISSION), whose emitted light the page must add to match.
+
+
+def check_lit(name, bake_flags):
+    """Bake `name` with the flags, export it to the page, compare; the number of failures."""
+    bad = 0
+    lit_path, lit_dir = os.path.join(work, name + ".vxt"), os.path.join(work, name + "page")
+    subprocess.run([tool, "bake", source, "--cells", "12", "--light", "0.3", "0.9", "0.3", "--radiance", *bake_flags,
+                    "-o", lit_path], check=True, capture_output=True)
     view.export(lit_path, 0, lit_dir)
-    for ext in (".json", ".f32", ".radiance.f32"):
-        shutil.copy(os.path.join(lit_dir, "tables" + ext), os.path.join(page, "lit" + ext))
-    ref = os.path.join(work, "lit.exr")
+    for ext in os.listdir(lit_dir):
+        if ext.startswith("tables."):
+            shutil.copy(os.path.join(lit_dir, ext), os.path.join(page, name + ext[len("tables"):]))
+    ref = os.path.join(work, name + ".exr")
     subprocess.run([tool, "render", lit_path, "--lit", "-o", ref, "--size", str(W), str(H), "--eye", *map(str, EYE),
                     "--at", *map(str, AT), "--fov", str(FOV), "--threads", "1"], check=True, capture_output=True)
     cpu = oiio.ImageInput.open(ref).read_image(format="float")  # R, G, B radiance, A = 1 - T
     with vxt.open(lit_path) as t:
         h = t.hits(o[: len(o1)].astype(np.float64), d[: len(o1)].astype(np.float64))
+        emitted = t.export_emission()[0].max() if t.info()["emission"] else 0
     for half in ("", "&half=1"):
-        res = page_run(view_q(EYE, AT, FOV) + "&tables=lit&lines=lines.f32" + half)
+        res = page_run(view_q(EYE, AT, FOV) + "&tables=" + name + "&lines=lines.f32" + half)
         got = {ln.split()[0]: np.frombuffer(base64.b64decode(ln.split()[-1]), dtype=np.float32)
                for ln in res if ln.strip()}
         T, L = got["image"].reshape(H, W), got["radiance"].reshape(H, W, 3)
         dT, dL = np.abs(T - (1 - cpu[:, :, 3])), np.abs(L - cpu[:, :, :3])
         lL = got["lineradiance"].reshape(-1, 3)[: len(o1)]
         dl = np.abs(lL - h["radiance"])
-        name = "binary16" if half else "float"
-        print("webgl_viewer: lit view (%s textures) against vxt render --lit: max |dT| %.3g, max |dL| %.3g "
-              "(L up to %.3f); 100000 IUR lines' radiance against vxt_trace: max |dL| %.3g, p99 %.3g"
-              % (name, dT.max(), dL.max(), cpu[:, :, :3].max(), dl.max(), np.percentile(dl, 99)))
-        fails += not (dT.max() <= BOUND and dL.max() <= BOUND and dl.max() <= BOUND)
-        fails += not (cpu[:, :, :3].max() > 0.1 and (h["radiance"][:, 1] > 0.01).sum() > 10000)  # a lit picture
-        if not half:
+        print("webgl_viewer: %s view (%s textures) against vxt render --lit: max |dT| %.3g, max |dL| %.3g "
+              "(L up to %.3f%s); 100000 IUR lines' radiance against vxt_trace: max |dL| %.3g, p99 %.3g"
+              % (name, "binary16" if half else "float", dT.max(), dL.max(), cpu[:, :, :3].max(),
+                 ", emission tables up to %.3f" % emitted if emitted else "", dl.max(), np.percentile(dl, 99)))
+        bad += not (dT.max() <= BOUND and dL.max() <= BOUND and dl.max() <= BOUND)
+        bad += not (cpu[:, :, :3].max() > 0.1 and (h["radiance"][:, 1] > 0.01).sum() > 10000)  # a lit picture
+        if not half and not emitted:
             # the colour is applied: the channels keep the ratios of colour x albedo (1, 0.9, 0.8)
             lit_px = cpu[:, :, 0] > 0.05
-            fails += not np.allclose(L[lit_px, 1] / L[lit_px, 0], 0.9, atol=1e-3)
+            bad += not np.allclose(L[lit_px, 1] / L[lit_px, 0], 0.9, atol=1e-3)
+    return bad
+
+
+if "VXT_WEBGL_SOURCE" not in os.environ:
+    fails += check_lit("lit", ["--light-color", "1", "0.9", "0.8", "--albedo", "0.9", "--phase-g", "0.4"])
+    # emission well above the bound: a page that did not add it would miss by that much
+    fails += check_lit("glow", ["--emission", os.path.join(src, "examples", "fire.scene"), "--emission-scale", "0.5"])
 srv.shutdown()
 hits = (cpu_tau[: len(o1)] > 0).sum()
 fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros

@@ -13,7 +13,9 @@
 // appended the same way; document.title says "done" or "error: ...".  A file with
 // radiance tables (TABLES.radiance.f32, RG) is drawn lit, background x T + L, at
 // level 0, and the test adds "radiance" and "lineradiance" lines (L, RGB
-// interleaved); &unlit draws its transmittance alone; &half uploads binary16.
+// interleaved); &unlit draws its transmittance alone; &half uploads binary16.  With
+// emission tables too (TABLES.emission.f32, RG, the layout's "emission") the
+// emitted light is added (VXT_ES_EMISSION).
 "use strict";
 
 const q = new URLSearchParams(location.search);
@@ -37,7 +39,7 @@ out vec2 ndc;
 void main() { ndc = pos; gl_Position = vec4(pos, 0.0, 1.0); }`;
 
 // mode 0: the view (camera rays); 1: rays from a texture of lines, one a fragment
-function fragment(sampler, mode, lit) {
+function fragment(sampler, mode, lit, glow) {
   return `#version 300 es
 precision highp float;
 precision highp int;
@@ -45,6 +47,7 @@ precision highp sampler2DArray;
 precision highp sampler2D;
 #define VXT_ES_ATLAS
 ${lit ? "#define VXT_ES_RADIANCE" : ""}
+${lit && glow ? "#define VXT_ES_EMISSION" : ""}
 ${sampler}
 uniform vec3 eye, fwd, right, up;
 uniform float tanh_half, aspect;
@@ -155,6 +158,7 @@ function setTables(gl, p, lay) {
     gl.uniform3fv(u("vxt_light_dir"), lay.light_dir);
     gl.uniform3fv(u("vxt_light_rgb"), lay.light_rgb);
     gl.uniform1f(u("vxt_phase_g"), lay.phase_g);
+    if (lay.emission) gl.uniform1i(u("vxt_emission"), 6);
   }
   gl.uniform2f(u("vxt_atlas_bs_size"), lay.atlas_bs[0], lay.atlas_bs[1]);
   gl.uniform1i(u("path"), { fetch: 0, filtered: 1, "filtered-cubic": 2, "filtered-bspline": 3 }[q.get("path") ||
@@ -371,6 +375,21 @@ function splineTile(t, J, K) {
   return c;
 }
 
+// Level 0's radiance (or emission) tables, two values a texel (toward f, toward
+// g), as an RG texture array on `unit`.
+async function uploadRG(gl, url, unit, lay, half) {
+  const r = new Float32Array(await fetchOk(url, "bin"));
+  if (r.length !== 2 * lay.rad_width * lay.rad_height * lay.layers) fail(url + ": " + r.length +
+    " values, the layout says " + 2 * lay.rad_width * lay.rad_height * lay.layers);
+  gl.activeTexture(unit);
+  gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, half ? gl.RG16F : gl.RG32F, lay.rad_width, lay.rad_height, lay.layers, 0,
+    gl.RG, gl.FLOAT, r);
+  gl.activeTexture(gl.TEXTURE0);
+}
+
 async function main() {
   const canvas = document.getElementById("view");
   const gl = canvas.getContext("webgl2", { antialias: false, preserveDrawingBuffer: true });
@@ -388,25 +407,16 @@ async function main() {
   gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
   gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, half ? gl.R16F : gl.R32F, lay.width, lay.height, lay.layers, 0, gl.RED,
     gl.FLOAT, f);
-  if (lay.radiance) {
-    const r = new Float32Array(await fetchOk(base + ".radiance.f32", "bin"));
-    if (r.length !== 2 * lay.rad_width * lay.rad_height * lay.layers) fail(base + ".radiance.f32: " + r.length +
-      " values, the layout says " + 2 * lay.rad_width * lay.rad_height * lay.layers);
-    gl.activeTexture(gl.TEXTURE5);
-    gl.bindTexture(gl.TEXTURE_2D_ARRAY, gl.createTexture());
-    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
-    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
-    gl.texImage3D(gl.TEXTURE_2D_ARRAY, 0, half ? gl.RG16F : gl.RG32F, lay.rad_width, lay.rad_height, lay.layers, 0,
-      gl.RG, gl.FLOAT, r);
-    gl.activeTexture(gl.TEXTURE0);
-  }
+  if (lay.radiance) await uploadRG(gl, base + ".radiance.f32", gl.TEXTURE5, lay, half);
+  if (lay.radiance && lay.emission) await uploadRG(gl, base + ".emission.f32", gl.TEXTURE6, lay, half);
   const quad = gl.createBuffer();
   gl.bindBuffer(gl.ARRAY_BUFFER, quad);
   gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, -1, 1, 1, -1, 1, 1]), gl.STATIC_DRAW);
   gl.enableVertexAttribArray(0);
   gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
   atlases(gl, lay, f);
-  const view = program(gl, fragment(sampler, 0, lay.radiance)), lines = program(gl, fragment(sampler, 1, lay.radiance));
+  const view = program(gl, fragment(sampler, 0, lay.radiance, lay.emission));
+  const lines = program(gl, fragment(sampler, 1, lay.radiance, lay.emission));
   setTables(gl, view, lay);
   setTables(gl, lines, lay);
   document.getElementById("facts").textContent = lay.facts;

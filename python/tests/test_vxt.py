@@ -300,6 +300,28 @@ def test_export_radiance(cloud):
     assert np.array_equal(px.reshape(half.shape), half.astype(np.float32))
 
 
+def test_export_emission(cloud):
+    """A glowing file's emission tables in the radiance's layout: non-negative, both ends
+    differ, a lit trace adds them (the same light with the emission grid's own scale)."""
+    t, _ = cloud
+    with pytest.raises(vxt.VxtError, match="no emission"):
+        t.export_emission()
+    path = os.path.join(WORK, "glow.vxt")
+    fire = os.path.join(SRC, "examples", "fire.scene")
+    tool("bake", SCENE, "--cells", "6", "--light", "0", "1", "0", "--radiance", "--emission", fire,
+         "--emission-scale", "0.5", "-o", path)
+    with vxt.open(path) as glow:
+        info = glow.info()
+        assert info["emission"] == 1 and info["emission_scale"] == 0.5 and info["emission_name"] == "fire.scene"
+        em, lay = glow.export_emission()
+        rad, _ = glow.export_radiance()
+        assert em.dtype == np.float32 and em.shape == rad.shape
+        assert np.all(em >= 0) and em.max() > 0.05 and np.abs(em[..., 0] - em[..., 1]).max() > 0.01
+        assert not np.array_equal(em, rad)  # its own tables
+        half, _ = glow.export_emission(half=True)
+        assert half.dtype == np.float16 and np.allclose(half.astype(np.float32), em, rtol=2e-3, atol=1e-6)
+
+
 def test_threads_trace_one_texture(cloud):
     t, _ = cloud
     o, d = iur_lines(20000, (0, 0, 0), (1, 1, 1), seed=5)
