@@ -221,11 +221,14 @@ static void test_batch(void) {
     vxt_scene *s = test_cloud_scene();
     vxt_source src;
     vxt_source_from_scene(s, &src);
-    for (int glow = 0; glow < 2; glow++) {
+    for (int mode = 0; mode < 3; mode++) {
+        /* 0 lit, 1 glowing (sorted), 2 glowing quadrilinear: unsorted, each block's rows
+         * prefetched (its 1.7 MB of tables past what a core's cache keeps) */
         vxt_bake_options o = glow_options(12, &src);
-        if (!glow) o.emission = NULL;
+        if (!mode) o.emission = NULL;
+        if (mode == 2) o.interp = VXT_INTERP_BILINEAR;
         vxt_texture *t = test_bake_with(s, &o);
-        CHECK(vxt_batch_scratch_size(t, 2000) > 0); /* the sorted path */
+        CHECK((vxt_batch_scratch_size(t, 2000) > 0) == (mode < 2)); /* the sorted path */
         enum { N = 2000 };
         double *org = malloc(6 * N * sizeof *org), *dir = org + 3 * N, tau[N],
                *rgb = malloc(3 * N * sizeof *rgb);
@@ -245,7 +248,7 @@ static void test_batch(void) {
             vxt_trace_batch_lit(t, n, org, dir, tau, rgb);
             /* the caller's scratch gives the same answers, and so does too little of it (unsorted) */
             size_t ss = vxt_batch_scratch_size(t, n);
-            CHECK(sorted ? ss > 0 : ss == 0);
+            CHECK(sorted && mode < 2 ? ss > 0 : ss == 0);
             void *scr = malloc(ss + 1);
             double *tau2 = malloc(n * sizeof *tau2), *rgb2 = malloc(3 * n * sizeof *rgb2);
             for (int small = 0; small < 2; small++) {

@@ -141,14 +141,15 @@ static size_t sort_gather(const vxt_texture *t, const batch_in *in, size_t c0, s
     return kept;
 }
 
-/* A lit batch's ray i over a whole chord from outside, at the kept line's
- * entry e: tau and radiance as vxt_trace's lit hit answers them (the same
- * lookup, the direction the phase needs formed as the entry forms it: the
- * same bits).  0 for a line that carries no radiance, answered as any other. */
-static int lit_whole(const vxt_texture *t, const batch_in *in, size_t i, const vxt__line *q, vxt__entry *e,
+/* A lit batch's ray i over a whole chord from outside (the part [fa, fb] of
+ * it asked for), at entry e: tau and radiance as vxt_trace's lit hit answers
+ * them (the same lookup, the direction the phase needs formed as the entry
+ * forms it: the same bits).  0 for a line that carries no radiance, answered
+ * as any other. */
+static int lit_whole(const vxt_texture *t, const batch_in *in, size_t i, double fa, double fb, vxt__entry *e,
                      double *tau) {
     const vxt__kind *K = vxt__kind_of(t);
-    if (!t->rad || !K->lookup_lit || q->fa > 0 || q->fb < 1) return 0;
+    if (!t->rad || !K->lookup_lit || fa > 0 || fb < 1) return 0;
     vxt__object_dir(t, in->q + 3 * i, e->dn);
     float S[2];
     double chord = K->lookup_lit(t, e, e->face == e->f, S);
@@ -194,21 +195,24 @@ static void sort_chunk(const vxt_texture *t, const batch_in *in, size_t c0, size
             e.len = full.len;
         }
         unsigned flags = 0;
-        if (in->rgb && lit_whole(t, in, c0 + q->query, q, &e, tau)) continue;
+        if (in->rgb && lit_whole(t, in, c0 + q->query, q->fa, q->fb, &e, tau)) continue;
         tau[c0 + q->query] = vxt__chord_part(t, &e, K->lookup(t, 0, &e), q->fa, q->fb, &flags);
     }
 }
 
-/* A block's rows are all requested before the first lookup reads them. */
+/* A block's rows are all requested before the first lookup reads them (a lit
+ * batch's radiance rows too). */
 static void batch_prefetched(const vxt_texture *t, size_t n, const batch_in *in, double *tau) {
     const vxt__kind *K = vxt__kind_of(t);
+    void (*prefetch)(const vxt_texture *, vxt__entry *) =
+        in->rgb && t->rad && K->prefetch_lit ? K->prefetch_lit : K->prefetch;
     vxt__entry block[BATCH_BLOCK];
     int hit[BATCH_BLOCK];
     for (size_t b0 = 0; b0 < n; b0 += BATCH_BLOCK) {
         size_t m = n - b0 < BATCH_BLOCK ? n - b0 : BATCH_BLOCK;
         for (size_t k = 0; k < m; k++) {
             hit[k] = light_query(t, in, b0 + k, &tau[b0 + k]) ? -1 : query_entry(t, in, b0 + k, &block[k]);
-            if (hit[k] > 0) K->prefetch(t, &block[k]);
+            if (hit[k] > 0) prefetch(t, &block[k]);
         }
         for (size_t k = 0; k < m; k++) {
             double fa, fb, chord;
@@ -218,8 +222,9 @@ static void batch_prefetched(const vxt_texture *t, size_t n, const batch_in *in,
                 tau[b0 + k] = 0;
                 continue;
             }
-            chord = K->lookup(t, 0, &block[k]);
             vxt__chord_span(&block[k], in->segments ? 1 : INFINITY, &fa, &fb);
+            if (in->rgb && lit_whole(t, in, b0 + k, fa, fb, &block[k], tau)) continue;
+            chord = K->lookup(t, 0, &block[k]);
             tau[b0 + k] = vxt__chord_part(t, &block[k], chord, fa, fb, &flags);
         }
     }
