@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(vxt VERSION 1.3.0 LANGUAGES C)
+project(vxt VERSION 1.4.0 LANGUAGES C)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)

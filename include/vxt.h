@@ -40,13 +40,13 @@ extern "C" {
 #endif
 
 #define VXT_VERSION_MAJOR  1
-#define VXT_VERSION_MINOR  3
+#define VXT_VERSION_MINOR  4
 #define VXT_VERSION_PATCH  0
-#define VXT_VERSION_STRING "1.3.0"
+#define VXT_VERSION_STRING "1.4.0"
 /* Highest container version this library reads and writes (format-spec/vxt.md);
  * a file is written with the lowest minor that holds what it uses. */
 #define VXT_FORMAT_MAJOR 1
-#define VXT_FORMAT_MINOR 8
+#define VXT_FORMAT_MINOR 9
 
 typedef enum vxt_result {
     VXT_OK = 0,
@@ -277,6 +277,7 @@ typedef struct vxt_lighting {
      * (the same in R, G, B; NULL: none) */
     const vxt_source *emission;
     double emission_scale; /* default 1 */
+    double emission_color[3]; /* 1.4: the emitted light's colour per channel (default 1, 1, 1) */
 } vxt_lighting;
 /* Defaults for vxt_lighting (the macro passes the caller's struct size). */
 VXT_API void vxt_lighting_init_sized(vxt_lighting *l, size_t struct_size);
@@ -392,6 +393,9 @@ typedef struct vxt_bake_options {
     const vxt_source *emission;
     double emission_scale;     /* default 1: finite, > 0 */
     const char *emission_name; /* NULL records "" */
+    /* 1.4: the emitted light's colour, R, G, B (default 1, 1, 1: finite, >= 0),
+     * recorded and applied at lookup: the tables stay grey */
+    double emission_color[3];
 } vxt_bake_options;
 
 /* Defaults for vxt_bake_options (the macro passes the caller's struct size:
@@ -567,6 +571,7 @@ typedef struct vxt_info {
     int emission;
     double emission_scale;  /* what the emission's density was scaled by */
     char emission_name[64]; /* the emission grid's recorded name, NUL-terminated */
+    double emission_color[3]; /* 1.4: its colour (1, 1, 1 when the file records none) */
 } vxt_info;
 
 /* Describe a texture (zeros and VXT_ERR_INVALID_ARG for a NULL one). */

@@ -304,7 +304,7 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
     vxt_texture_info(o->t, &in);
     return Py_BuildValue(
         "{s:(ii),s:s,s:s,s:s,s:i,s:(II),s:N,s:N,s:K,s:K,s:K,s:d,s:s,s:i,s:i,s:i,s:i,s:i,"
-        "s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d,s:s,s:d,s:d,s:i,s:d,s:s}",
+        "s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:d,s:s,s:d,s:d,s:i,s:d,s:s,s:N}",
         "format_version", in.format_major, in.format_minor, "param", vxt_param_name(in.param), "interp",
         vxt_interp_name(in.interp), "sample_type", in.type == VXT_SAMPLE_F16 ? "float16" : "float32",
         "levels", in.level_count, "angles", in.angles[0], in.angles[1], "box_min", tuple3(in.box_min),
@@ -318,7 +318,7 @@ static PyObject *texture_info(TextureObject *o, PyObject *unused) {
         tuple3(in.light_color), "albedo", tuple3(in.albedo), "phase_g", in.phase_g, "resident",
         vxt_resident_name(in.resident), "resident_max_dtau", in.resident_max_dtau, "resident_max_dt",
         in.resident_max_dt, "emission", in.emission, "emission_scale", in.emission_scale, "emission_name",
-        in.emission_name);
+        in.emission_name, "emission_color", tuple3(in.emission_color));
 }
 
 static PyObject *texture_chunk_count(TextureObject *o, PyObject *unused) {

@@ -59,7 +59,7 @@ def export(path, first, out):
     if rad is not None:
         lay.update(radiance=True, rad_width=rad.shape[2], rad_height=rad.shape[1], light_dir=info["light_dir"],
                    light_rgb=[c * a for c, a in zip(info["light_color"], info["albedo"])], phase_g=info["phase_g"],
-                   emission=emis is not None)
+                   emission=emis is not None, emission_rgb=list(info["emission_color"]))
     size = os.path.getsize(path)
     lay["facts"] = ("%s: face pairs, %d x %d nodes on face 4, %s, levels %d-%d of %d (picked by footprint), "
                     "%d bytes, format %d.%d%s") % (os.path.basename(path), lay["grid"][4][0], lay["grid"][4][1],

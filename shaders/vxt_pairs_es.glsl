@@ -245,8 +245,10 @@ uniform vec3 vxt_light_rgb; // light colour x albedo, per channel
 uniform float vxt_phase_g;  // Henyey-Greenstein g (vxt_info.phase_g)
 #ifdef VXT_ES_EMISSION
 // vxt_emission: vxt_export_emission's tables, the same layout (RG: the light
-// emitted along the line reaching f, then g), added to every channel
+// emitted along the line reaching f, then g), added to every channel times
+// vxt_emission_rgb, its colour (vxt_info.emission_color; 1, 1, 1: white)
 uniform highp sampler2DArray vxt_emission;
+uniform vec3 vxt_emission_rgb;
 #endif
 #endif
 float vxt_es_phase_hg(float g, float mu) {
@@ -308,7 +310,10 @@ vec4 vxt_es_lit(vec3 origin, vec3 dir) {
     if (c.t0 < 0.0) return vec4(vec3(0.0), tau);
     float S = min(ff ? r.y : r.z, 1.0 - exp(-r.x));
     vec3 L = vxt_light_rgb * (vxt_es_phase_hg(vxt_phase_g, dot(vxt_light_dir, c.dn)) * S);
-    return vec4(L + vec3(ff ? em.x : em.y), tau);
+#ifdef VXT_ES_EMISSION
+    L += vxt_emission_rgb * (ff ? em.x : em.y);
+#endif
+    return vec4(L, tau);
 }
 #endif
 

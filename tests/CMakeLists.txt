@@ -67,6 +67,10 @@ if(VXT_HAVE_PYTHON)
   add_test(NAME spec_reader.emission COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/spec_reader/emission.py
     ${PROJECT_SOURCE_DIR}/format-spec/vectors/pairs-emission-codes.vxt
     ${PROJECT_SOURCE_DIR}/format-spec/vectors/pairs-emission.vxt)
+  add_test(NAME spec_reader.emission_color COMMAND ${Python3_EXECUTABLE}
+    ${PROJECT_SOURCE_DIR}/tests/spec_reader/emission.py
+    ${PROJECT_SOURCE_DIR}/format-spec/vectors/pairs-emission-color.vxt
+    ${PROJECT_SOURCE_DIR}/format-spec/vectors/pairs-emission.vxt)
 endif()
 # writes format-spec/vectors; run by hand (see format-spec/vectors/README.md)
 add_executable(make_vectors make_vectors.c)

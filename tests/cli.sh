@@ -166,7 +166,7 @@ printf 'box 0 0 0 1 1 1\ngaussian 0.5 0.45 0.5 0.12 6\n' > "$W/fire.scene"
   --albedo 0.9 0.8 0.7 --light-color 1 0.5 1 --phase-g 0.3 --emission "$W/fire.scene" --emission-scale 0.5 -q ||
   fail "bake --emission"
 "$VXT" info "$W/glow.vxt" | grep -q "^emission: .*grid 'fire.scene' x 0.5" || fail "info: emission line"
-"$VXT" info "$W/glow.vxt" | grep -q "^format: *vxt 1.8" || fail "info: an emission file is 1.8"
+"$VXT" info "$W/glow.vxt" | grep -q "^format: *vxt 1.9" || fail "info: a flat emission file is 1.9 (encoding 3)"
 "$VXT" export "$W/glow.vxt" -o "$W/glow.exr" | grep -q "radiance and emission (parts radiance, emission)" ||
   fail "export: the emission part"
 python3 -c "import json, sys; e = json.load(open('$W/glow.json'))['emission']; sys.exit(0 if e['part'] == 'emission' and e['scale'] == 0.5 and e['name'] == 'fire.scene' else 1)" ||
@@ -283,7 +283,7 @@ cp "$W/c.vxt" "$W/keep.vxt"
 "$VXT" bake "$W/bad.scene" -o "$W/keep.vxt" 2>/dev/null
 cmp -s "$W/c.vxt" "$W/keep.vxt" || fail "a failed bake changed an existing file"
 "$VXT" frobnicate 2>/dev/null; [ $? -eq 2 ] || fail "unknown command exit code"
-"$VXT" --version | grep -q "container 1.8" || fail "--version"
+"$VXT" --version | grep -q "container 1.9" || fail "--version"
 
 # quadtree tables within an error budget
 "$VXT" bake "$SRC/examples/cloud.scene" -o "$W/q.vxt" --cells 8 --angles 9 --max-error 0.01 -q || fail "bake --max-error"

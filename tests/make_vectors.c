@@ -36,6 +36,9 @@ static void write_header(FILE *f, const vxt_texture *t, const vxt_info *in, cons
     if (in->radiance)
         fprintf(f, "# radiance R G B AR AG AB PHASE_G, lit OX OY OZ DX DY DZ LR LG LB   (radiance tables, "
                    "format-spec 16: vxt_trace's radiance on view rays)\n");
+    if (in->emission)
+        fprintf(f, "# emission SCALE NAME [R G B]   (emission tables, format-spec 16.4: the colour where "
+                   "the file records one)\n");
     fprintf(f, "param %s\nangles %u %u\nsample_type %s\n", vxt_param_name(in->param), in->angles[0],
             in->angles[1], in->type == VXT_SAMPLE_F16 ? "f16" : "f32");
     for (int fc = 0; fc < 6; fc++)
@@ -151,7 +154,13 @@ static void write_radiance(FILE *f, const vxt_texture *t, const vxt_info *in) {
     const double *c = in->light_color, *a = in->albedo;
     fprintf(f, "radiance %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", c[0], c[1], c[2], a[0], a[1], a[2],
             in->phase_g);
-    if (in->emission) fprintf(f, "emission %.17g %s\n", in->emission_scale, in->emission_name);
+    if (in->emission) /* the colour only where the file records one (block version 2) */
+        fprintf(f,
+                in->emission_color[0] != 1 || in->emission_color[1] != 1 || in->emission_color[2] != 1
+                    ? "emission %.17g %s %.17g %.17g %.17g\n"
+                    : "emission %.17g %s\n",
+                in->emission_scale, in->emission_name, in->emission_color[0], in->emission_color[1],
+                in->emission_color[2]);
     uint64_t rng = 16;
     for (int i = 0; i < 40; i++) {
         double o[3], d[3];
@@ -394,9 +403,16 @@ static void pairs_vectors(const vxt_scene *s, const char *dir) {
     o.emission_scale = 0.25;
     o.emission_name = "cloud";
     emit_baked(s, &o, dir, "pairs-emission-codes",
-               "pairs-radiance with emission tables (section 16.4, version 1.8: encoding 3, 16-bit codes of "
+               "pairs-radiance with emission tables (section 16.4, version 1.9: encoding 3, 16-bit codes of "
                "a power-of-two step a run) of the cloud's own density x 0.25, name 'cloud'; radiance rows "
                "include the emitted light, 2-sample tiles, one level");
+    const double fire[3] = {1, 0.6, 0.2};
+    memcpy(o.emission_color, fire, sizeof fire);
+    emit_baked(s, &o, dir, "pairs-emission-color",
+               "pairs-emission-codes with the emission coloured (1, 0.6, 0.2): the emis block's version 2 "
+               "(section 16.4, version 1.9); lit rows add colour x emission");
+    for (int c = 0; c < 3; c++)
+        o.emission_color[c] = 1;
     if (!only || !strcmp(only, "pairs-emission")) { /* the same in encoding 1, float32 values */
         vxt_texture *t = test_bake_with(s, &o);
         t->rad->e_float32 = 1;

@@ -348,7 +348,7 @@ static void test_version(void) {
     snprintf(want, sizeof want, "%d.%d.%d", ma, mi, pa);
     CHECK(s && !strcmp(s, want) && !strcmp(s, VXT_VERSION_STRING));
     CHECK(ma == VXT_VERSION_MAJOR && mi == VXT_VERSION_MINOR && pa == VXT_VERSION_PATCH);
-    CHECK(fma == VXT_FORMAT_MAJOR && fmi == VXT_FORMAT_MINOR && fmi >= 8);
+    CHECK(fma == VXT_FORMAT_MAJOR && fmi == VXT_FORMAT_MINOR && fmi >= 9);
     CHECK(vxt_version(NULL, NULL, NULL, NULL, NULL) == s);
     vxt_scene *sc = test_cloud_scene();
     vxt_bake_options o;

@@ -167,7 +167,7 @@ static void test_round_trip(void) {
     vxt_info in = {.struct_size = sizeof in};
     vxt_texture_info(r, &in);
     CHECK(in.emission == 1 && in.emission_scale == 0.3 && !strcmp(in.emission_name, "half") &&
-          in.format_minor == 8);
+          in.format_minor == 9); /* flat: encoding 3, a 1.9 file */
     vxt_texture_free(r);
     test_lit_reads_match(t, mem, n);
     free(mem);
@@ -296,7 +296,7 @@ static void test_forged(void) {
         int what; /* 0: v, 1: NaN, 2: 1.0 */
         uint32_t v;
         const char *needle;
-    } forge[] = {{0, 4, 0, 2, "emis.version"},   {4, 4, 0, 4, "emis.encoding"},
+    } forge[] = {{0, 4, 0, 3, "emis.version"},   {4, 4, 0, 4, "emis.encoding"},
                  {8, 8, 1, 0, "emis.scale"},     {16, 8, 2, 0, "emis.budget"},
                  {24, 8, 0, 8, "emis.raw_size"}, {32, 4, 0, 64, "emis.name_length"},
                  {36, 4, 0, 1, "reserved"},      {40, 1, 0, 0, "NUL"}};
@@ -321,6 +321,79 @@ static void test_forged(void) {
     free(mem);
     free(b);
     vxt_texture_free(t);
+    vxt_scene_free(s);
+}
+
+/* Coloured emission (version 2 of the block): each channel the white bake's
+ * emission times its colour, exactly (albedo 0: emission alone), in the
+ * reference too; written, read whole, lazily and streamed alike; a white
+ * bake keeps version 1; a forged colour refused by name. */
+static void test_colored(void) {
+    vxt_scene *s = test_cloud_scene();
+    vxt_source src;
+    vxt_source_from_scene(s, &src);
+    vxt_bake_options o = emit_options(4, &src, 0.3);
+    for (int k = 0; k < 3; k++)
+        o.albedo[k] = 0;
+    vxt_texture *white = test_bake_with(s, &o);
+    const double fire[3] = {1, 0.6, 0.2};
+    memcpy(o.emission_color, fire, sizeof fire);
+    vxt_texture *t = test_bake_with(s, &o);
+    vxt_info in = {.struct_size = sizeof in};
+    vxt_texture_info(t, &in);
+    CHECK(in.emission_color[1] == 0.6 && in.emission_color[2] == 0.2);
+    uint64_t rng = 3;
+    int lit = 0;
+    for (int i = 0; i < 300; i++) {
+        double org[3], dir[3];
+        vxt_random_view_ray(&rng, in.box_min, in.box_max, org, dir);
+        vxt_hit hw = {.struct_size = sizeof hw}, hc = {.struct_size = sizeof hc};
+        vxt_trace(white, org, dir, &hw);
+        vxt_trace(t, org, dir, &hc);
+        for (int c = 0; c < 3; c++)
+            CHECK(hc.radiance[c] == fire[c] * hw.radiance[0] && hw.radiance[c] == hw.radiance[0]);
+        lit += hw.radiance[0] > 0.01;
+    }
+    CHECK(lit > 100);
+    vxt_lighting L;
+    vxt_lighting_init(&L);
+    CHECK(L.emission_color[0] == 1 && L.emission_color[2] == 1);
+    for (int k = 0; k < 3; k++)
+        L.albedo[k] = 0;
+    L.emission = &src;
+    L.emission_scale = 0.3;
+    double o0[3] = {0.5, 0.5, -1}, d0[3] = {0, 0.1, 1}, w[3], col[3];
+    vxt_source_lit(&src, &L, o0, d0, 0, INFINITY, 64, w);
+    memcpy(L.emission_color, fire, sizeof fire);
+    vxt_source_lit(&src, &L, o0, d0, 0, INFINITY, 64, col);
+    CHECK(w[0] > 0.01 && col[2] == 0.2 * w[2] && col[1] == 0.6 * w[1]);
+    void *mem = NULL;
+    size_t n = 0;
+    CHECK_RC(vxt_write_memory(t, &mem, &n, NULL), VXT_OK);
+    size_t at = test_find_block(mem, "emis");
+    CHECK(at > 0 && ((unsigned char *)mem)[at + 16] == 2);
+    test_lit_reads_match(t, mem, n);
+    unsigned char *b = malloc(n);
+    memcpy(b, mem, n);
+    double nan = NAN;
+    uint64_t nanb;
+    memcpy(&nanb, &nan, 8);
+    test_wr64(b + at + 16 + 48, nanb); /* colour[1] */
+    test_fix_block_crc(b, at);
+    test_expect_open(b, n, VXT_ERR_CORRUPT, "emis.color[1]");
+    free(b);
+    free(mem);
+    CHECK_RC(vxt_write_memory(white, &mem, &n, NULL), VXT_OK);
+    at = test_find_block(mem, "emis");
+    CHECK(at > 0 && ((unsigned char *)mem)[at + 16] == 1);
+    free(mem);
+    o.emission_color[1] = -1;
+    vxt_texture *bad = NULL;
+    vxt_diag d;
+    CHECK_RC(vxt_bake(&src, &o, &bad, &d), VXT_ERR_INVALID_ARG);
+    CHECK(bad == NULL && strstr(d.message, "emission_color[1]"));
+    vxt_texture_free(t);
+    vxt_texture_free(white);
     vxt_scene_free(s);
 }
 
@@ -446,6 +519,7 @@ int main(int argc, char **argv) {
     TEST_CASE("coded", test_coded());
     TEST_CASE("batch", test_batch());
     TEST_CASE("refused", test_refused());
+    TEST_CASE("colored", test_colored());
     TEST_CASE("codes_quantize", test_codes_quantize());
     TEST_CASE("codes_forged", test_codes_forged());
     return test_report("test_emission");

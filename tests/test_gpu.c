@@ -212,7 +212,11 @@ static vxt_texture *bake_case(const gpu_case *C) {
     }
     vxt_source glow;
     vxt_source_from_scene(s, &glow);
-    if (C->lit == 2) o.emission = &glow, o.emission_scale = 0.3;
+    if (C->lit == 2) { /* coloured: the host sets vxt_emission_rgb from the export */
+        const double fire[3] = {1, 0.6, 0.2};
+        o.emission = &glow, o.emission_scale = 0.3;
+        memcpy(o.emission_color, fire, sizeof fire);
+    }
     vxt_texture *t = test_bake_with(s, &o);
     vxt_scene_free(s);
     if (C->transform) {
@@ -311,7 +315,8 @@ static const char es_lit_head[] = "#define VXT_ES_RADIANCE\n"
                                   "layout(binding = 1) uniform sampler2DArray vxt_radiance;\n"
                                   "uniform vec3 vxt_light_dir, vxt_light_rgb; uniform float vxt_phase_g;\n";
 static const char es_emission_head[] = "#define VXT_ES_EMISSION\n"
-                                       "layout(binding = 2) uniform sampler2DArray vxt_emission;\n";
+                                       "layout(binding = 2) uniform sampler2DArray vxt_emission;\n"
+                                       "uniform vec3 vxt_emission_rgb;\n";
 static const char es_tail[] = "void vxt_es_setup() {\n"
                               "    vxt_box_lo = vec3(p_box_lo.xyz); vxt_box_hi = vec3(p_box_hi.xyz);\n"
                               "    for (int r = 0; r < 3; r++) vxt_w2o[r] = vec4(p_w2o[r]);\n"

@@ -412,15 +412,15 @@ static void profiles(void) {
 }
 
 /* A lit bake (light volume and radiance tables, flat and coded, with and
- * without emission) in 1, 3 and 5 parts through files: the whole bake's bytes.  A part's light section forged
- * (a light option, the light volume, a radiance value) is refused by name, and
- * parts of two bakes under different lights do not merge. */
+ * without emission, white and coloured) in 1, 3 and 5 parts through files: the whole bake's bytes.  A part's
+ * light section forged (a light option, the light volume, a radiance value) is refused by name, and parts of
+ * two bakes under different lights do not merge. */
 static void lit(void) {
     source_case c;
     source_demo(&c);
     static const uint32_t counts[] = {1, 3, 5};
-    for (int mode = 0; mode < 4; mode++) {
-        int coded = mode & 1, glow = mode >> 1;
+    for (int mode = 0; mode < 6; mode++) {
+        int coded = mode & 1, glow = mode >> 1; /* glow 2: coloured emission (its own part section) */
         vxt_bake_options o;
         vxt_bake_options_init(&o);
         o.cells = 6;
@@ -436,13 +436,18 @@ static void lit(void) {
         o.emission = glow ? &c.src : NULL; /* the cloud's own density, glowing */
         o.emission_scale = 0.4;
         o.emission_name = "self";
+        const double fire[3] = {1, 0.6, 0.2};
+        if (glow == 2) memcpy(o.emission_color, fire, sizeof fire);
         size_t whole_n = 0;
         void *whole = whole_bytes(&c.src, &o, &whole_n);
         for (size_t k = 0; k < sizeof counts / sizeof *counts; k++) {
             double imb = 0;
             int same = merged_equals(&c.src, &o, counts[k], whole, whole_n, &imb);
             printf("lit demo cloud, %s%s, N = %u: %s (%zu bytes)\n", coded ? "coded" : "flat",
-                   glow ? ", emission" : "", counts[k], same ? "identical" : "DIFFERENT", whole_n);
+                   glow == 2 ? ", coloured emission"
+                   : glow    ? ", emission"
+                             : "",
+                   counts[k], same ? "identical" : "DIFFERENT", whole_n);
             CHECK(same);
         }
         free(whole);
@@ -509,7 +514,7 @@ static void lit(void) {
     CHECK_RC(vxt_bake_part(&c.src, &o, 1, 2, &q, NULL), VXT_OK); /* p's light: the emission differs */
     const vxt_part *pe[2] = {p, q};
     CHECK_RC(vxt_merge_parts(pe, 2, &t, &d), VXT_ERR_INVALID_ARG);
-    CHECK(strstr(d.message, "the emission's scale and name differs"));
+    CHECK(strstr(d.message, "the emission's scale, name and colour differs"));
     CHECK_RC(vxt_part_write_file(p, path, NULL), VXT_OK);
     b = file_bytes(path, &n);
     unlink(path);
@@ -522,7 +527,7 @@ static void lit(void) {
         uint8_t v;
         vxt_result want;
         const char *needle;
-    } eforge[] = {{lit_at + 12, 2, VXT_ERR_CORRUPT, "emission 2"},
+    } eforge[] = {{lit_at + 12, 3, VXT_ERR_CORRUPT, "emission 3"},
                   {emis_at + 9, 'x', VXT_ERR_CRC, "emission CRC"}};
     for (size_t i = 0; i < 2; i++) {
         uint8_t keep = b[eforge[i].at];

@@ -98,8 +98,11 @@ static int feature_line(vcheck *c, const char *line) {
         c->bad += !in->radiance || memcmp(x, in->light_color, sizeof in->light_color) ||
                   memcmp(x + 3, in->albedo, sizeof in->albedo) || v != in->phase_g;
     } else if (sscanf(line, "emission %lf %63s", &v, name) == 2) {
+        double rgb[3] = {1, 1, 1}; /* optional: white unless the line gives a colour */
+        sscanf(line, "emission %*f %*s %lf %lf %lf", &rgb[0], &rgb[1], &rgb[2]);
         c->emission++;
-        c->bad += !in->emission || v != in->emission_scale || strcmp(name, in->emission_name);
+        c->bad += !in->emission || v != in->emission_scale || strcmp(name, in->emission_name) ||
+                  memcmp(rgb, in->emission_color, sizeof rgb);
     } else if (sscanf(line, "lit %lf %lf %lf %lf %lf %lf %lf %lf %lf", &x[0], &x[1], &x[2], &x[3], &x[4],
                       &x[5], &p[0], &p[1], &p[2]) == 9) {
         c->lits++;

@@ -244,7 +244,8 @@ def check_lit(name, bake_flags):
 if "VXT_WEBGL_SOURCE" not in os.environ:
     fails += check_lit("lit", ["--light-color", "1", "0.9", "0.8", "--albedo", "0.9", "--phase-g", "0.4"])
     # emission well above the bound: a page that did not add it would miss by that much
-    fails += check_lit("glow", ["--emission", os.path.join(src, "examples", "fire.scene"), "--emission-scale", "0.5"])
+    fails += check_lit("glow", ["--emission", os.path.join(src, "examples", "fire.scene"), "--emission-scale", "0.5",
+                                "--emission-color", "1", "0.6", "0.3"])
 srv.shutdown()
 hits = (cpu_tau[: len(o1)] > 0).sum()
 fails += hits < 50000  # most lines cross the cloud: the comparison is not of zeros

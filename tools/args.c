@@ -242,6 +242,7 @@ void lit_lighting(const vxt_info *in, input *ref, const char *ref_path, vxt_ligh
                   in->emission_name);
     L->emission = &ref->emission->src;
     L->emission_scale = in->emission_scale;
+    memcpy(L->emission_color, in->emission_color, sizeof L->emission_color);
 }
 
 /* A scene file, a NRRD (.nhdr/.nrrd) or a raw volume (.raw with --dims/--type). */

@@ -238,7 +238,7 @@ static void volume_defaults(const input *in, const vxt_source *src, vxt_bake_opt
 
 /* Which flags the command line gave (the options' own values sit in vxt_bake_options). */
 typedef struct bake_flags {
-    int quiet, box, param, cells, angles, half, part, perr, light, lcells, albedo1, phase, escale;
+    int quiet, box, param, cells, angles, half, part, perr, light, lcells, albedo1, phase, escale, ecolor;
     double albedo;
     const char *emission; /* --emission GRID (a volume flag) */
     char emission_name[64];
@@ -267,6 +267,10 @@ static void settle_emission(const vxt_bake_options *o, const bake_flags *f) {
     if (f->escale && !f->emission) die_usage("%s", "--emission-scale scales --emission GRID: name the grid");
     if (!(o->emission_scale > 0) || !isfinite(o->emission_scale))
         die_usage("%s", "--emission-scale: expected a finite value > 0");
+    if (f->ecolor && !f->emission) die_usage("%s", "--emission-color colours --emission GRID: name the grid");
+    for (int c = 0; c < 3; c++)
+        if (!(o->emission_color[c] >= 0) || !isfinite(o->emission_color[c]))
+            die_usage("%s", "--emission-color: expected finite values >= 0");
 }
 
 /* --radiance and what it records: what they need, before any work. */
@@ -394,6 +398,7 @@ int cmd_bake(int argc, char **argv) {
         {"--phase-g", NULL, OPT_DOUBLE, &o.phase_g, 0, 0, 0, &f.phase, NULL, NULL},
         {"--radiance-steps", NULL, OPT_INT, &o.radiance_steps, 1, 4096, 0, NULL, NULL, NULL},
         {"--emission-scale", NULL, OPT_DOUBLE, &o.emission_scale, 0, 0, 0, &f.escale, NULL, NULL},
+        {"--emission-color", NULL, OPT_VEC3, o.emission_color, 0, 0, 0, &f.ecolor, NULL, NULL},
         {"--quiet", "-q", OPT_SET, &f.quiet, 0, 0, 1, NULL, NULL, NULL},
         {"--layout", NULL, OPT_CHOICE, &o.layout, 0, 0, 0, NULL, parse_layout, "'nodes' or 'centres'"},
         {"--interp", NULL, OPT_CHOICE, &o.interp, 0, 0, 0, NULL, parse_interp, "'bilinear' or 'cubic'"},
@@ -409,7 +414,7 @@ int cmd_bake(int argc, char **argv) {
             "[--levels N] [--max-error E [--error-metric scales|transmittance|tau] | --max-tau-error E] "
             "[--profiles [--profile-error E]] [--sketch N] [--light DX DY DZ [--light-cells N]] "
             "[--radiance [--light-color R G B] [--albedo A | --albedo R G B] [--phase-g G] "
-            "[--emission GRID [--emission-scale S]]]");
+            "[--emission GRID [--emission-scale S] [--emission-color R G B]]]");
     f.emission = va.emission;
     if (f.emission) { /* recorded: a grid's name, or a file's name without its folders, at most 63 bytes */
         const char *slash = strrchr(f.emission, '/'), *name = slash ? slash + 1 : f.emission;

@@ -70,8 +70,10 @@ static int write_sidecar(FILE *f, const char *src, const char *image, const vxt_
     if (lit && in->emission) { /* docs/gpu.md "Emission" */
         fprintf(f,
                 ", \"emission\": {\"part\": \"emission\", \"channels\": [\"emission.f\", \"emission.g\"], "
-                "\"level\": 0, \"scale\": %.17g, \"name\": ",
+                "\"level\": 0, \"scale\": %.17g, \"color\": ",
                 in->emission_scale);
+        json_vec(f, in->emission_color, 3);
+        fprintf(f, ", \"name\": ");
         tool_json_str(f, in->emission_name);
         fprintf(f, "}");
     }

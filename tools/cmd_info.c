@@ -53,7 +53,8 @@ static void info_json(const vxt_texture *t, const vxt_info *ip, const char *path
                in.light_color[0], in.light_color[1], in.light_color[2], in.albedo[0], in.albedo[1],
                in.albedo[2], in.phase_g);
     if (in.emission) {
-        printf(", \"emission\": {\"scale\": %.17g, \"name\": ", in.emission_scale);
+        printf(", \"emission\": {\"scale\": %.17g, \"color\": [%.17g, %.17g, %.17g], \"name\": ",
+               in.emission_scale, in.emission_color[0], in.emission_color[1], in.emission_color[2]);
         tool_json_str(stdout, in.emission_name);
         printf("}");
     }
@@ -116,8 +117,9 @@ static void features_text(const vxt_info *in) {
     if (in->emission)
         printf(
             "emission:      the light emitted along every line toward both ends (grid '%s' x %g), added to "
-            "the radiance\n",
-            in->emission_name, in->emission_scale);
+            "the radiance in colour (%g %g %g)\n",
+            in->emission_name, in->emission_scale, in->emission_color[0], in->emission_color[1],
+            in->emission_color[2]);
 }
 
 static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,

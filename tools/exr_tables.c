@@ -125,8 +125,11 @@ int vxt_tool_write_table_exr(const char *path, const vxt_info *in, int nparts,
             rc = exr_add_channel(ctx, part, ch[0], pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
             if (!rc) rc = exr_add_channel(ctx, part, ch[1], pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
             if (!rc && !strcmp(parts[i].name, "radiance")) rc = light_attributes(ctx, part, in);
-            if (!rc && !strcmp(parts[i].name, "emission"))
+            if (!rc && !strcmp(parts[i].name, "emission")) {
+                exr_attr_v3d_t ec = {{{in->emission_color[0], in->emission_color[1], in->emission_color[2]}}};
                 rc = exr_attr_set_double(ctx, part, "vxtEmissionScale", in->emission_scale);
+                if (!rc) rc = exr_attr_set_v3d(ctx, part, "vxtEmissionColor", &ec);
+            }
         } else if (!rc) {
             rc = exr_add_channel(ctx, part, "tau", pt, EXR_PERCEPTUALLY_LINEAR, 1, 1);
         }

@@ -158,7 +158,10 @@ function setTables(gl, p, lay) {
     gl.uniform3fv(u("vxt_light_dir"), lay.light_dir);
     gl.uniform3fv(u("vxt_light_rgb"), lay.light_rgb);
     gl.uniform1f(u("vxt_phase_g"), lay.phase_g);
-    if (lay.emission) gl.uniform1i(u("vxt_emission"), 6);
+    if (lay.emission) {
+      gl.uniform1i(u("vxt_emission"), 6);
+      gl.uniform3fv(u("vxt_emission_rgb"), lay.emission_rgb || [1, 1, 1]);
+    }
   }
   gl.uniform2f(u("vxt_atlas_bs_size"), lay.atlas_bs[0], lay.atlas_bs[1]);
   gl.uniform1i(u("path"), { fetch: 0, filtered: 1, "filtered-cubic": 2, "filtered-bspline": 3 }[q.get("path") ||

@@ -62,6 +62,7 @@ struct gpuh {
     GLuint rtex;             /* the radiance tables (gpuh_load_radiance), 0 if none */
     GLuint etex;             /* the emission tables (the same, from part "emission"), 0 if none */
     double light[3], rgb[3], phase_g;
+    double ergb[3]; /* the emission's colour (part "emission"'s vxtEmissionColor; white without) */
 };
 
 /* std140 VxtParams (shaders/vxt.glsl) */
@@ -393,9 +394,13 @@ int gpuh_load_radiance(gpuh *g, const char *path, size_t *bytes, char *err, size
     if (exr_start_read(&c, path, &init) != EXR_ERR_SUCCESS)
         return fail(err, errsz, "%s: %s", path, "not an EXR");
     if (bytes) *bytes = 0;
-    int rc = load_pair(g, c, path, "radiance", 1, &g->rtex, bytes, err, errsz);
-    if (rc == 0 && named_part(c, "emission") >= 0)
-        rc = load_pair(g, c, path, "emission", 2, &g->etex, bytes, err, errsz);
+    int rc = load_pair(g, c, path, "radiance", 1, &g->rtex, bytes, err, errsz),
+        ep = named_part(c, "emission");
+    if (rc == 0 && ep >= 0) rc = load_pair(g, c, path, "emission", 2, &g->etex, bytes, err, errsz);
+    exr_attr_v3d_t ec;
+    for (int k = 0; k < 3; k++) /* exports before 1.4 record no colour: white */
+        g->ergb[k] =
+            ep >= 0 && exr_attr_get_v3d(c, ep, "vxtEmissionColor", &ec) == EXR_ERR_SUCCESS ? ec.arr[k] : 1;
     exr_finish(&c);
     return rc;
 }
@@ -494,6 +499,9 @@ static int run(gpuh *g, size_t n, const float *rays, float *out, size_t per, dou
         g->Uniform3f(g->GetUniformLocation(g->prog, "vxt_light_rgb"), (float)g->rgb[0], (float)g->rgb[1],
                      (float)g->rgb[2]);
         g->Uniform1f(g->GetUniformLocation(g->prog, "vxt_phase_g"), (float)g->phase_g);
+        if (g->etex)
+            g->Uniform3f(g->GetUniformLocation(g->prog, "vxt_emission_rgb"), (float)g->ergb[0],
+                         (float)g->ergb[1], (float)g->ergb[2]);
     }
     struct timespec a, b;
     clock_gettime(CLOCK_MONOTONIC, &a);

@@ -313,6 +313,7 @@ def test_export_emission(cloud):
     with vxt.open(path) as glow:
         info = glow.info()
         assert info["emission"] == 1 and info["emission_scale"] == 0.5 and info["emission_name"] == "fire.scene"
+        assert info["emission_color"] == (1.0, 1.0, 1.0)
         em, lay = glow.export_emission()
         rad, _ = glow.export_radiance()
         assert em.dtype == np.float32 and em.shape == rad.shape
@@ -373,7 +374,7 @@ def test_no_leak_over_many_calls(cloud):
 
 def test_version():
     s, lib, fmt = vxt.version()
-    assert s == vxt.__version__ and lib[0] == 1 and fmt == (1, 8)
+    assert s == vxt.__version__ and lib[0] == 1 and fmt == (1, 9)
     assert tool("--version").split()[1] == s
 
 

@@ -24,7 +24,7 @@ static void bake_defaults(vxt_bake_options *o) {
     o->auto_check_rays = 30000;
     o->interp = VXT_INTERP_CUBIC; /* measured: same bytes, about 3x lower median error than bilinear */
     for (int c = 0; c < 3; c++)
-        o->light_color[c] = o->albedo[c] = 1;
+        o->light_color[c] = o->albedo[c] = o->emission_color[c] = 1;
     o->emission_scale = 1;
 }
 

@@ -29,10 +29,11 @@ struct vxt_part {
     float *rad[2];
     /* with emission (format-spec 12, version 3, radiance 1): the part's lines'
      * emission toward f and g, and what the texture records of it */
-    int emission;
+    int emission; /* 0 none, 1 white, 2 coloured (emis_color recorded) */
     float *emis[2];
     double emis_scale;
     char emis_name[64];
+    double emis_color[3];
 };
 
 /* Copy between a part's per-value array (elem bytes a value, in the values'
@@ -55,6 +56,7 @@ vxt_result vxt__part_get_floats(vxt_part *P, const uint8_t *z, uint64_t zn, int 
 /* ---- a part's light volume and radiance (part_lit.c; format-spec 12, version 3) ---- */
 #define VXT__PART_LIT_BYTES  96u /* the light and radiance options a part records */
 #define VXT__PART_EMIS_BYTES 76u /* with emission: its scale, name (64 bytes) and their CRC */
+#define VXT__PART_EMIS_COLOR 24u /* coloured emission: its colour too, before the CRC */
 void vxt__part_put_lit(uint8_t *p, const vxt_part *P);
 /* The light volume of the part's geometry texture t and its cells' radiance, into P. */
 vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt, vxt_part *P,

@@ -16,7 +16,7 @@ void vxt__part_put_lit(uint8_t *p, const vxt_part *P) {
     vxt__wr32(p, (uint32_t)o->light_cells);
     vxt__wr32(p + 4, (uint32_t)(o->radiance != 0));
     vxt__wr32(p + 8, (uint32_t)o->radiance_steps);
-    vxt__wr32(p + 12, (uint32_t)(P->emission != 0));
+    vxt__wr32(p + 12, (uint32_t)P->emission);
     for (int i = 0; i < 3; i++) {
         vxt__wrf64(p + 16 + 8 * i, o->light_dir[i]);
         vxt__wrf64(p + 40 + 8 * i, o->light_color[i]);
@@ -51,25 +51,35 @@ vxt_result vxt__part_lit_bytes(const vxt_part *P, vxt__buf *b) {
     vxt__wr32(b->p + b->len - 4, (uint32_t)crc32(0, b->p + at, (uInt)(b->len - 4 - at)));
     if (!P->opt.radiance) return VXT_OK;
     if (P->emission) {
-        size_t e = b->len;
-        uint8_t *q = vxt__buf_grow(b, VXT__PART_EMIS_BYTES);
+        size_t e = b->len, body = 72 + (P->emission == 2 ? VXT__PART_EMIS_COLOR : 0);
+        uint8_t *q = vxt__buf_grow(b, body + 4);
         if (!q) return VXT_ERR_NOMEM;
-        memset(q, 0, VXT__PART_EMIS_BYTES);
+        memset(q, 0, body + 4);
         vxt__wrf64(q, P->emis_scale);
         memcpy(q + 8, P->emis_name, strlen(P->emis_name));
-        vxt__wr32(q + 72, (uint32_t)crc32(0, b->p + e, 72));
+        for (int c = 0; c < 3 && P->emission == 2; c++)
+            vxt__wrf64(q + 72 + 8 * c, P->emis_color[c]);
+        vxt__wr32(q + body, (uint32_t)crc32(0, b->p + e, (uInt)body));
     }
     const float *ends[4] = {P->rad[0], P->rad[1], P->emis[0], P->emis[1]};
     return vxt__part_put_floats(P, ends, P->emission ? 4 : 2, b);
 }
 
-/* With emission: its scale (> 0) and name (NUL-terminated in 64 bytes) under their CRC. */
-static vxt_result read_emission(const uint8_t *p, size_t n, vxt_part *P, const char *path, vxt_diag *diag) {
-    VXT__FAIL_IF(n < VXT__PART_EMIS_BYTES, diag, VXT_ERR_TRUNCATED, "%s: emission: %zu bytes, expected %u",
-                 path, n, VXT__PART_EMIS_BYTES);
-    uint32_t crc = (uint32_t)crc32(0, p, 72), stored = vxt__rd32(p + 72);
+/* With emission: its scale (> 0), name (NUL-terminated in 64 bytes) and, coloured
+ * (emission 2), its colour under their CRC; *used: the section's bytes. */
+static vxt_result read_emission(const uint8_t *p, size_t n, vxt_part *P, size_t *used, const char *path,
+                                vxt_diag *diag) {
+    size_t body = 72 + (P->emission == 2 ? VXT__PART_EMIS_COLOR : 0);
+    *used = body + 4;
+    VXT__FAIL_IF(n < *used, diag, VXT_ERR_TRUNCATED, "%s: emission: %zu bytes, expected %zu", path, n, *used);
+    uint32_t crc = (uint32_t)crc32(0, p, (uInt)body), stored = vxt__rd32(p + body);
     VXT__FAIL_IF(VXT__CRC_BAD(crc, stored), diag, VXT_ERR_CRC, "%s: emission CRC-32 %08x, stored %08x", path,
                  crc, stored);
+    for (int c = 0; c < 3; c++) {
+        P->emis_color[c] = P->emission == 2 ? vxt__rdf64(p + 72 + 8 * c) : 1;
+        VXT__FAIL_IF(!(P->emis_color[c] >= 0) || !isfinite(P->emis_color[c]), diag, VXT_ERR_CORRUPT,
+                     "%s: emission: colour[%d] %g (finite, >= 0)", path, c, P->emis_color[c]);
+    }
     P->emis_scale = vxt__rdf64(p);
     memcpy(P->emis_name, p + 8, sizeof P->emis_name);
     VXT__FAIL_IF(!(P->emis_scale > 0) || !isfinite(P->emis_scale) || P->emis_name[63] != 0, diag,
@@ -113,12 +123,12 @@ vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const cha
                      o->light_dir[2] * o->light_dir[2]);
     VXT__FAIL_IF(
         o->light_cells < 1 || o->light_cells > 1023 || (unsigned)o->radiance > 1 || !(dl > 0) ||
-            !isfinite(dl) || vxt__rd32(p + 12) > (uint32_t)o->radiance,
+            !isfinite(dl) || vxt__rd32(p + 12) > 2u * (uint32_t)o->radiance,
         diag, VXT_ERR_CORRUPT,
-        "%s: light section: light_cells %d (1 .. 1023), radiance %d (0, 1), emission %u (0, or 1 with "
+        "%s: light section: light_cells %d (1 .. 1023), radiance %d (0, 1), emission %u (0, or 1 or 2 with "
         "radiance), direction of length %g (> 0)",
         path, o->light_cells, o->radiance, vxt__rd32(p + 12), dl);
-    P->emission = vxt__rd32(p + 12) != 0;
+    P->emission = (int)vxt__rd32(p + 12);
     if (o->radiance) VXT__FORWARD(vxt__radiance_check(o, diag));
     uint64_t len = vxt__rd64(p + VXT__PART_LIT_BYTES);
     size_t hb = VXT__PART_LIT_BYTES + 8;
@@ -139,8 +149,9 @@ vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const cha
     P->light_len = (size_t)len;
     size_t at = hb + (size_t)len + 4;
     if (P->emission) {
-        VXT__FORWARD(read_emission(p + at, n - at, P, path, diag));
-        at += VXT__PART_EMIS_BYTES;
+        size_t used = 0;
+        VXT__FORWARD(read_emission(p + at, n - at, P, &used, path, diag));
+        at += used;
     }
     if (o->radiance) return read_radiance(p + at, n - at, P, path, diag);
     VXT__FAIL_IF(at != n, diag, VXT_ERR_CORRUPT, "%s: %zu bytes past the light volume", path, n - at);
@@ -152,8 +163,9 @@ const char *vxt__part_lit_differs(const vxt_part *a, const vxt_part *b) {
     vxt__part_put_lit(x, a);
     vxt__part_put_lit(y, b);
     if (memcmp(x, y, sizeof x)) return "the light and radiance options";
-    if (a->emission && (a->emis_scale != b->emis_scale || strcmp(a->emis_name, b->emis_name)))
-        return "the emission's scale and name";
+    if (a->emission && (a->emis_scale != b->emis_scale || strcmp(a->emis_name, b->emis_name) ||
+                        memcmp(a->emis_color, b->emis_color, sizeof a->emis_color)))
+        return "the emission's scale, name and colour";
     if (a->light_len != b->light_len ||
         (a->light_len && memcmp(a->light_bytes, b->light_bytes, a->light_len)))
         return "the light volume";
@@ -180,6 +192,7 @@ vxt_result vxt__part_lit_place(vxt_texture *t, const vxt_part *const *parts, siz
                      "out of memory for emission tables");
         R->e_scale = A->emis_scale;
         memcpy(R->e_name, A->emis_name, sizeof R->e_name);
+        memcpy(R->e_color, A->emis_color, sizeof R->e_color);
     }
     t->format_minor = vxt__format_minor(t);
     for (size_t i = 0; i < n; i++)

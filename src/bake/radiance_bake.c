@@ -19,6 +19,10 @@ vxt_result vxt__radiance_check(const vxt_bake_options *opt, vxt_diag *diag) {
                  diag, VXT_ERR_INVALID_ARG, "emission: %s",
                  !opt->emission->density ? "the source has no density callback"
                                          : "emission_scale must be finite and > 0");
+    for (int c = 0; c < 3; c++)
+        VXT__FAIL_IF(!(opt->emission_color[c] >= 0) || !isfinite(opt->emission_color[c]), diag,
+                     VXT_ERR_INVALID_ARG, "emission_color[%d] = %g: expected a finite value >= 0", c,
+                     opt->emission_color[c]);
     VXT__FAIL_IF(opt->emission_name && strlen(opt->emission_name) >= sizeof((vxt__radiance *)0)->e_name, diag,
                  VXT_ERR_INVALID_ARG, "emission_name: %zu bytes, expected at most %zu",
                  strlen(opt->emission_name), sizeof((vxt__radiance *)0)->e_name - 1);
@@ -36,6 +40,7 @@ vxt_result vxt__radiance_alloc(vxt_texture *t, const vxt_bake_options *opt, vxt_
         return vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for emission tables");
     }
     R->e_scale = opt->emission ? opt->emission_scale : 0;
+    memcpy(R->e_color, opt->emission_color, sizeof R->e_color);
     if (opt->emission_name) memcpy(R->e_name, opt->emission_name, strlen(opt->emission_name) + 1);
     memcpy(R->color, opt->light_color, sizeof R->color);
     memcpy(R->albedo, opt->albedo, sizeof R->albedo);

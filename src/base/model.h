@@ -91,6 +91,7 @@ typedef struct vxt__radiance {
     float *e[2][VXT_FACES];
     double e_scale, e_budget; /* e_budget > 0: codec 5 streams, else 16-bit codes */
     int e_float32;            /* e_budget 0: float32 values (encoding 1, as read) instead of codes */
+    double e_color[3];        /* the emitted light's colour (version 2 of the block; 1 1 1 before) */
     char e_name[64];
 } vxt__radiance;
 

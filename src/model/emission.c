@@ -10,8 +10,8 @@
 #include <math.h>
 #include <string.h>
 
-#define EMIS_HEAD    40
-#define EMIS_VERSION 1
+#define EMIS_HEAD    40   /* version 1's header; version 2 adds the colour */
+#define EMIS_COLORED 2    /* the version whose header records a colour */
 #define EMIS_F32     1    /* float32 values, zlib */
 #define EMIS_QUANT   2    /* codec 5 streams a tile, within the budget */
 #define EMIS_CODES   3    /* 16-bit codes of a step a run, zlib */
@@ -28,24 +28,31 @@ vxt_result vxt__radiance_new_emission(const vxt_texture *t, vxt__radiance *R) {
     return VXT_OK;
 }
 
+/* White emission keeps version 1 (the bytes of files written before colour). */
+static int colored(const vxt__radiance *R) {
+    return R->e_color[0] != 1 || R->e_color[1] != 1 || R->e_color[2] != 1;
+}
+
 void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
     const vxt__radiance *R = t->rad;
-    size_t name = strlen(R->e_name);
-    uint8_t *h = vxt__buf_grow(b, EMIS_HEAD);
+    size_t name = strlen(R->e_name), head = EMIS_HEAD + (colored(R) ? 24 : 0);
+    uint8_t *h = vxt__buf_grow(b, head);
     if (!h || vxt__buf_put(b, R->e_name, name) != 0) {
         b->failed = 1;
         return;
     }
-    h = b->p + b->len - name - EMIS_HEAD; /* the put may have moved the buffer */
+    h = b->p + b->len - name - head; /* the put may have moved the buffer */
     uint64_t n = vxt__radiance_values(t);
     uint32_t enc = R->e_budget > 0 ? EMIS_QUANT : R->e_float32 ? EMIS_F32 : EMIS_CODES;
-    vxt__wr32(h, EMIS_VERSION);
+    vxt__wr32(h, colored(R) ? EMIS_COLORED : 1);
     vxt__wr32(h + 4, enc);
     vxt__wrf64(h + 8, R->e_scale);
     vxt__wrf64(h + 16, R->e_budget);
     vxt__wr64(h + 24, enc == EMIS_F32 ? 8 * n : enc == EMIS_CODES ? vxt__emission_codes_size(t) : 0);
     vxt__wr32(h + 32, (uint32_t)name);
     vxt__wr32(h + 36, 0);
+    for (int c = 0; c < 3 && colored(R); c++)
+        vxt__wrf64(h + EMIS_HEAD + 8 * c, R->e_color[c]);
     if (R->e_budget > 0) {
         vxt__radiance_put_quant(t, ((vxt__radiance *)R)->e, R->e_budget, b);
         return;
@@ -68,14 +75,31 @@ void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
     vxt__free(b->a, raw);
 }
 
-/* The header: version, encoding, a scale > 0, a budget for encoding 2 alone,
- * the raw size encoding 1 inflates to, and the name. */
-static vxt_result parse_head(const vxt_texture *t, const uint8_t *p, uint64_t len, vxt__radiance *R,
-                             uint32_t *enc, uint32_t *name, vxt_diag *diag) {
+/* The version: 1 (white), or 2 and its colour, each channel finite and >= 0;
+ * *head the header's bytes before the name. */
+static vxt_result parse_version(const uint8_t *p, uint64_t len, vxt__radiance *R, size_t *head,
+                                vxt_diag *diag) {
     uint32_t ver = vxt__rd32(p);
+    VXT__FAIL_IF(ver != 1 && ver != EMIS_COLORED, diag, VXT_ERR_UNSUPPORTED,
+                 "emis.version = %u: this reader reads 1 and 2", ver);
+    *head = EMIS_HEAD + (ver == EMIS_COLORED ? 24 : 0);
+    VXT__FAIL_IF(len < *head + 8, diag, VXT_ERR_CORRUPT, "block emis: length %llu, expected at least %zu",
+                 (unsigned long long)len, *head + 8);
+    for (int c = 0; c < 3; c++) {
+        R->e_color[c] = ver == EMIS_COLORED ? vxt__rdf64(p + EMIS_HEAD + 8 * c) : 1;
+        VXT__FAIL_IF(!(R->e_color[c] >= 0) || !isfinite(R->e_color[c]), diag, VXT_ERR_CORRUPT,
+                     "emis.color[%d] = %g: expected a finite value >= 0", c, R->e_color[c]);
+    }
+    return VXT_OK;
+}
+
+/* The header: version (and colour), encoding, a scale > 0, a budget for
+ * encoding 2 alone, the raw size encodings 1 and 3 inflate to, and the name;
+ * *head + *name: where the values begin. */
+static vxt_result parse_head(const vxt_texture *t, const uint8_t *p, uint64_t len, vxt__radiance *R,
+                             uint32_t *enc, size_t *head, uint32_t *name, vxt_diag *diag) {
+    VXT__FORWARD(parse_version(p, len, R, head, diag));
     *enc = vxt__rd32(p + 4);
-    VXT__FAIL_IF(ver != EMIS_VERSION, diag, VXT_ERR_UNSUPPORTED, "emis.version = %u: this reader reads 1",
-                 ver);
     VXT__FAIL_IF(
         *enc != EMIS_F32 && *enc != EMIS_QUANT && *enc != EMIS_CODES, diag, VXT_ERR_UNSUPPORTED,
         "emis.encoding = %u: this reader decodes 1 (float32), 2 (codec 5 tiles) and 3 (16-bit codes)", *enc);
@@ -96,11 +120,11 @@ static vxt_result parse_head(const vxt_texture *t, const uint8_t *p, uint64_t le
                  *enc == EMIS_F32     ? "two float32 a line of level 0"
                  : *enc == EMIS_CODES ? "two 16-bit codes a line and two steps a spatial sample of level 0"
                                       : "0");
-    VXT__FAIL_IF(*name >= sizeof R->e_name || *name > len - EMIS_HEAD || vxt__rd32(p + 36) != 0, diag,
+    VXT__FAIL_IF(*name >= sizeof R->e_name || *name > len - *head || vxt__rd32(p + 36) != 0, diag,
                  VXT_ERR_CORRUPT,
                  "emis.name_length = %u (expected 0 .. %zu, within the block) or reserved %u != 0", *name,
                  sizeof R->e_name - 1, vxt__rd32(p + 36));
-    memcpy(R->e_name, p + EMIS_HEAD, *name);
+    memcpy(R->e_name, p + *head, *name);
     R->e_name[*name] = 0;
     VXT__FAIL_IF(memchr(R->e_name, 0, *name) != NULL, diag, VXT_ERR_CORRUPT, "emis.name: holds a NUL byte");
     return VXT_OK;
@@ -145,15 +169,17 @@ vxt_result vxt__emission_parse(vxt_texture *t, const uint8_t *p, uint64_t len, u
                  (unsigned long long)max_bytes);
     vxt__radiance *R = t->rad;
     uint32_t enc = 0, name = 0;
+    size_t head = EMIS_HEAD;
     vxt_result r = vxt__radiance_new_emission(t, R);
     if (r != VXT_OK) r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for emission tables");
-    if (r == VXT_OK) r = parse_head(t, p, len, R, &enc, &name, diag);
-    const uint8_t *v = p + EMIS_HEAD + name;
-    size_t vn = (size_t)(len - EMIS_HEAD - name);
-    if (r == VXT_OK)
+    if (r == VXT_OK) r = parse_head(t, p, len, R, &enc, &head, &name, diag);
+    if (r == VXT_OK) {
+        const uint8_t *v = p + head + name;
+        size_t vn = (size_t)(len - head - name);
         r = enc == EMIS_F32     ? parse_f32(t, R, v, vn, diag)
             : enc == EMIS_CODES ? vxt__emission_parse_codes(t, v, vn, diag)
                                 : vxt__radiance_parse_quant(t, R->e, R->e_budget, "emis", v, vn, diag);
+    }
     if (r == VXT_OK) r = check_values(t, R, diag);
     if (r != VXT_OK) vxt__radiance_free_emission(R, t->ap);
     return r;

@@ -18,6 +18,8 @@ void vxt__radiance_free(vxt__radiance *R, const vxt_allocator *a) {
 
 vxt__radiance *vxt__radiance_new(const vxt_texture *t) {
     vxt__radiance *R = vxt__calloc(t->ap, 1, sizeof *R);
+    for (int c = 0; R && c < 3; c++)
+        R->e_color[c] = 1; /* white unless a file or the options say otherwise */
     for (int w = 0; R && w < 2; w++)
         for (int f = 0; f < VXT_FACES; f++) {
             /* the last face holds no lines (none after it) yet has tiles: one

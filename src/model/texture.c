@@ -278,6 +278,7 @@ static void fill_info(const vxt_texture *t, vxt_info *info) {
         info->emission = t->rad->e[0][0] != NULL;
         info->emission_scale = t->rad->e_scale;
         memcpy(info->emission_name, t->rad->e_name, sizeof info->emission_name);
+        memcpy(info->emission_color, t->rad->e_color, sizeof info->emission_color);
     }
     if (t->store)
         for (size_t i = 0; i < t->store->prof_count; i++)

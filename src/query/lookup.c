@@ -253,7 +253,7 @@ void vxt__chord_radiance(const vxt_texture *t, const vxt__entry *e, double chord
     /* the emission's light needs no light or phase: added as blended (>= 0) */
     double X = pre ? pre[1] : R->e[0][0] ? vxt__kind_of(t)->emission(t, e, e->face == e->f) : 0;
     for (int c = 0; c < 3; c++)
-        rgb[c] = R->color[c] * R->albedo[c] * ph * S + X;
+        rgb[c] = R->color[c] * R->albedo[c] * ph * S + R->e_color[c] * X;
 }
 
 static void put_hit(vxt_hit *hit, const vxt_hit *h) {

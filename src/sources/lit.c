@@ -11,6 +11,7 @@ void vxt_lighting_init_sized(vxt_lighting *l, size_t size) {
         d.dir[c] = c == 2;
         d.color[c] = 1;
         d.albedo[c] = 1;
+        d.emission_color[c] = 1;
     }
     d.emission_scale = 1;
     vxt__init_sized(l, size, &d, sizeof d);
@@ -60,6 +61,6 @@ double vxt_source_lit(const vxt_source *src, const vxt_lighting *in, const doubl
     /* the light travels along -l, the scattered light along -dn toward o */
     double ph = vxt_phase_hg(lt->phase_g, l[0] * dn[0] + l[1] * dn[1] + l[2] * dn[2]);
     for (int c = 0; c < 3; c++)
-        rgb[c] = lt->color[c] * lt->albedo[c] * ph * sum + emitted;
+        rgb[c] = lt->color[c] * lt->albedo[c] * ph * sum + lt->emission_color[c] * emitted;
     return tau;
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A second reader of emission tables' encoding 3 (format-spec 16.4: 16-bit codes of a
-power-of-two step a run), written from format-spec/vxt.md alone (sections 2.3, 4.4 and
-16.4), kept out of the library.  It decodes the emis block of a vector in encoding 3 and
+power-of-two step a run; the block's versions 1 and 2, with a colour), written from
+format-spec/vxt.md alone (sections 2.3, 4.4 and 16.4), kept out of the library.  It decodes the emis block of a vector in encoding 3 and
 one of the same bake in encoding 1 (float32 values) and checks every run's step is the
 least power of two with the run's largest float32 value at most 65535 x step, and every
 decoded value within half a step of the float32 one.  ctest spec_reader.emission.
@@ -40,8 +40,13 @@ def emis(path):
     p = blocks(data)["emis"]
     version, enc = struct.unpack_from("<II", p, 0)
     raw_size, name_len = struct.unpack_from("<QI", p, 24)
-    assert version == 1, version
-    raw = zlib.decompress(p[40 + name_len:])
+    assert version in (1, 2), version
+    head = 40 if version == 1 else 64  # version 2: the colour, three f64, before the name
+    color = struct.unpack_from("<3d", p, 40) if version == 2 else (1.0, 1.0, 1.0)
+    assert all(math.isfinite(c) and c >= 0 for c in color), color
+    print("%s: emis version %d, encoding %d, colour %s, name %r" % (path, version, enc, color,
+                                                                  p[head:head + name_len].decode()))
+    raw = zlib.decompress(p[head + name_len:])
     assert len(raw) == raw_size, (len(raw), raw_size)
     G = grids(path[:-4] + ".expected")
     per = [sum(G[g][0] * G[g][1] for g in range(f + 1, 6)) for f in range(6)]
