@@ -120,7 +120,7 @@ int render_lit(const vxt_texture *t, const lit_view *v, const char *out, const i
     float **img = planes_new(np);
     double t0 = tool_now_s();
     ref_job J = {v, t, NULL, NULL, {img[0], img[1], img[2], img[3]}};
-    tool_parallel(v->threads, np, 16 * (size_t)v->w, lit_range, &J);
+    tool_parallel(v->threads, np, 4 * (size_t)v->w, lit_range, &J); /* as trace_pixels */
     double tv = tool_now_s() - t0;
     char err[512];
     int rc = 0;
