@@ -22,10 +22,10 @@ echo "== lit: radiance tables of a light from (0.3, 0.9, 0.3), one lookup a pixe
 "$vxt" bake "$scene" -o "$out/cloud-lit.vxt" --cells 16 --light 0.3 0.9 0.3 --radiance --quiet
 "$vxt" render "$out/cloud-lit.vxt" -o "$out/cloud-lit.png" --lit --size 256 256 --reference "$scene" \
   | tee "$out/lit.txt"
-echo "== glowing: the same light, and examples/fire.scene's emission inside the cloud (format-spec 16.4)"
+echo "== glowing: the same light, and examples/fire.scene's emission inside the cloud, orange (format-spec 16.4)"
 fire="$here/examples/fire.scene"
 "$vxt" bake "$scene" -o "$out/cloud-glow.vxt" --cells 16 --max-error 0.02 --light 0.3 0.9 0.3 --radiance \
-  --emission "$fire" --emission-scale 0.5 --quiet
+  --emission "$fire" --emission-scale 0.5 --emission-color 1 0.55 0.2 --quiet
 "$vxt" render "$out/cloud-glow.vxt" -o "$out/cloud-glow.png" --lit --size 256 256 --reference "$scene" \
   --emission "$fire" | tee "$out/glow.txt"
 gpu="$here/build/vxt_gpu_render"
@@ -93,7 +93,7 @@ fi
   echo '```'; cat "$out/lit.txt"; echo '```'
   echo "![vxt lit](cloud-lit.png) ![exact single scattering](cloud-lit-ref.png) ![error x10](cloud-lit-err.png)"
   echo
-  echo "## Glowing (emission tables, 16 cells within 0.02: \`--emission examples/fire.scene --emission-scale 0.5\`)"
+  echo "## Glowing (emission tables, 16 cells within 0.02: \`--emission examples/fire.scene --emission-scale 0.5 --emission-color 1 0.55 0.2\`)"
   echo '```'; cat "$out/glow.txt"; echo '```'
   echo "![vxt glowing](cloud-glow.png) ![exact](cloud-glow-ref.png) ![error x10](cloud-glow-err.png)"
   echo
