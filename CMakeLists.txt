@@ -227,6 +227,10 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   add_executable(vxt_lit_peer bench/lit_peer.c bench/peer_common.c bench/march_dense.c tools/stats.c)
   target_compile_options(vxt_lit_peer PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_lit_peer PRIVATE vxt_static Threads::Threads m)
+  # what single scattering leaves out: a multiple-scattering path tracer (bench/ms_reference.sh)
+  add_executable(vxt_ms_reference bench/ms_reference.c)
+  target_compile_options(vxt_ms_reference PRIVATE ${VXT_WARNINGS})
+  target_link_libraries(vxt_ms_reference PRIVATE vxt_static Threads::Threads m)
   add_executable(vxt_peer ${VXT_PEER_SOURCES})
   target_compile_options(vxt_peer PRIVATE "$<$<COMPILE_LANGUAGE:C>:${VXT_WARNINGS}>"
                                           "$<$<COMPILE_LANGUAGE:CXX>:${VXT_CXX_WARNINGS}>")
