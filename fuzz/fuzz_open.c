@@ -336,7 +336,9 @@ static void lazy_chunks(const vxt_texture *z, const vxt_info *in, const uint8_t 
 
 /* Opened lazily (with mode bit 8 a one-chunk cache, so chunks are evicted and fetched again), the
  * file answers as when read whole, bit for bit; from a callback whose reads
- * fail part-way, every answer is still finite and >= 0. */
+ * fail part-way, every answer is finite and >= 0, or NaN where no level's
+ * chunk could be fetched, and then the texture's status names the failed read
+ * (vxt_texture_status, as the header documents). */
 static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_open_options *o,
                          const uint8_t *data, size_t size, uint8_t mode) {
     vxt_open_options lo = *o;
@@ -348,7 +350,14 @@ static void lazy_answers(const vxt_texture *t, const vxt_info *in, const vxt_ope
         for (int i = 0; i < 32 && 12 * (size_t)(i + 1) <= size; i++) {
             double o3[3], d3[3];
             ray_from(data + 12 * i, in, o3, d3);
-            double y = vxt_trace(c, o3, d3, NULL);
+            vxt_hit h = {.struct_size = sizeof h};
+            double y = vxt_trace(c, o3, d3, &h);
+            if (isnan(y)) {
+                vxt_diag ds;
+                if (!(h.flags & VXT_HIT_NODATA) || vxt_texture_status(c, &ds) != VXT_ERR_IO || !ds.message[0])
+                    abort();
+                continue;
+            }
             if (!(y >= 0) || !isfinite(y)) abort();
         }
         vxt_texture_free(c);
