@@ -5,7 +5,8 @@
 # VXT_FUZZ_TIMEOUT=S: an input slower than S seconds is a finding, default 10 -- raise it for a
 # long run beside other work, whose wall-clock time a busy machine stretches; libFuzzer's
 # clock is the wall's, so a run paused (kill -STOP) for longer than S reports each paused
-# harness's input as a timeout and stops that harness: keep pauses shorter)
+# harness's input as a timeout and stops that harness: keep pauses shorter;
+# VXT_FUZZ_HARNESSES="open part": those alone, default all five)
 # CORPUS_DIR (a long, opt-in run): the corpora live there, one folder a harness,
 # seeded on first use and kept between runs (fuzz/coverage.sh CORPUS_DIR replays
 # them); without it they live in a temporary folder.  Prints each harness's
@@ -17,8 +18,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 corp=${3:-$work}
+harnesses=${VXT_FUZZ_HARNESSES:-open scene nrrd stream part}
 mkdir -p "$corp"
-for h in open scene nrrd stream part; do
+for h in $harnesses; do
   [ -d "$corp/$h" ] && [ -n "$(ls -A "$corp/$h")" ] && continue # kept from an earlier run
   mkdir -p "$corp/$h"
   case $h in
@@ -50,7 +52,7 @@ fuzz_one() {
 par=${VXT_FUZZ_PARALLEL:-1}
 fail=0
 running=0
-for h in open scene nrrd stream part; do
+for h in $harnesses; do
   fuzz_one "$h" > "$work/$h.line" 2>&1 &
   running=$((running + 1))
   if [ "$running" -ge "$par" ]; then
@@ -63,7 +65,7 @@ while [ "$running" -gt 0 ]; do
   running=$((running - 1))
 done
 total=0
-for h in open scene nrrd stream part; do
+for h in $harnesses; do
   cat "$work/$h.line"
   runs=$(sed -n "s/^fuzz_$h: \([0-9]*\) executions.*/\1/p" "$work/$h.line")
   total=$((total + ${runs:-0}))
