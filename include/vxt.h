@@ -276,7 +276,7 @@ typedef struct vxt_lighting {
     /* 1.3: light emitted per unit length, emission_scale x emission's density
      * (the same in R, G, B; NULL: none) */
     const vxt_source *emission;
-    double emission_scale; /* default 1 */
+    double emission_scale;    /* default 1 */
     double emission_color[3]; /* 1.4: the emitted light's colour per channel (default 1, 1, 1) */
 } vxt_lighting;
 /* Defaults for vxt_lighting (the macro passes the caller's struct size). */
@@ -569,8 +569,8 @@ typedef struct vxt_info {
     double resident_max_dtau, resident_max_dt;
     /* 1.3: emission tables (format-spec 16.4): radiance includes emitted light */
     int emission;
-    double emission_scale;  /* what the emission's density was scaled by */
-    char emission_name[64]; /* the emission grid's recorded name, NUL-terminated */
+    double emission_scale;    /* what the emission's density was scaled by */
+    char emission_name[64];   /* the emission grid's recorded name, NUL-terminated */
     double emission_color[3]; /* 1.4: its colour (1, 1, 1 when the file records none) */
 } vxt_info;
 
