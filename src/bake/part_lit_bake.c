@@ -27,11 +27,10 @@ vxt_result vxt__part_bake_lit(const vxt_source *src, vxt_texture *t, const vxt_b
         vxt__part_runs(t, P, (void *const *)t->rad->v[w], P->rad[w], sizeof(float), 0);
     }
     if (!opt->emission) return VXT_OK;
-    const double *c = t->rad->e_color;
-    P->emission = c[0] != 1 || c[1] != 1 || c[2] != 1 ? 2 : 1; /* white: the bytes of parts before colour */
+    P->emission = vxt__emission_colored(t->rad) ? 2 : 1; /* white: the bytes of parts before colour */
     P->emis_scale = t->rad->e_scale;
     memcpy(P->emis_name, t->rad->e_name, sizeof P->emis_name);
-    memcpy(P->emis_color, c, sizeof P->emis_color);
+    memcpy(P->emis_color, t->rad->e_color, sizeof P->emis_color);
     for (int w = 0; w < 2; w++) {
         P->emis[w] = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
         VXT__FAIL_IF(!P->emis[w], diag, VXT_ERR_NOMEM, "out of memory for %llu emission values",

@@ -95,6 +95,11 @@ typedef struct vxt__radiance {
     char e_name[64];
 } vxt__radiance;
 
+/* Emission of a colour other than white (the emis block's version 2, format 1.9). */
+static inline int vxt__emission_colored(const vxt__radiance *R) {
+    return R->e_color[0] != 1 || R->e_color[1] != 1 || R->e_color[2] != 1;
+}
+
 struct vxt_texture {
     vxt_allocator alloc;
     const vxt_allocator *ap; /* &alloc or NULL for the C library */

@@ -199,7 +199,7 @@ static inline int vxt__format_minor(const vxt_texture *t) {
     if (t->rad && t->rad->e[0][0]) { /* emission tables: 1.8; in 16-bit codes or coloured, 1.9 */
         const vxt__radiance *R = t->rad;
         int codes = R->e_budget == 0 && !R->e_float32;
-        return codes || R->e_color[0] != 1 || R->e_color[1] != 1 || R->e_color[2] != 1 ? 9 : 8;
+        return codes || vxt__emission_colored(R) ? 9 : 8;
     }
     if (t->rad) return 7;                                                  /* radiance tables: 1.7 */
     if (t->max_error > 0 && t->error_metric == VXT_ERROR_SCALES) return 6; /* metric 2: 1.6 */

@@ -28,14 +28,9 @@ vxt_result vxt__radiance_new_emission(const vxt_texture *t, vxt__radiance *R) {
     return VXT_OK;
 }
 
-/* White emission keeps version 1 (the bytes of files written before colour). */
-static int colored(const vxt__radiance *R) {
-    return R->e_color[0] != 1 || R->e_color[1] != 1 || R->e_color[2] != 1;
-}
-
 void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
     const vxt__radiance *R = t->rad;
-    size_t name = strlen(R->e_name), head = EMIS_HEAD + (colored(R) ? 24 : 0);
+    size_t name = strlen(R->e_name), head = EMIS_HEAD + (vxt__emission_colored(R) ? 24 : 0);
     uint8_t *h = vxt__buf_grow(b, head);
     if (!h || vxt__buf_put(b, R->e_name, name) != 0) {
         b->failed = 1;
@@ -44,14 +39,14 @@ void vxt__emission_put(const vxt_texture *t, vxt__buf *b) {
     h = b->p + b->len - name - head; /* the put may have moved the buffer */
     uint64_t n = vxt__radiance_values(t);
     uint32_t enc = R->e_budget > 0 ? EMIS_QUANT : R->e_float32 ? EMIS_F32 : EMIS_CODES;
-    vxt__wr32(h, colored(R) ? EMIS_COLORED : 1);
+    vxt__wr32(h, vxt__emission_colored(R) ? EMIS_COLORED : 1);
     vxt__wr32(h + 4, enc);
     vxt__wrf64(h + 8, R->e_scale);
     vxt__wrf64(h + 16, R->e_budget);
     vxt__wr64(h + 24, enc == EMIS_F32 ? 8 * n : enc == EMIS_CODES ? vxt__emission_codes_size(t) : 0);
     vxt__wr32(h + 32, (uint32_t)name);
     vxt__wr32(h + 36, 0);
-    for (int c = 0; c < 3 && colored(R); c++)
+    for (int c = 0; c < 3 && vxt__emission_colored(R); c++)
         vxt__wrf64(h + EMIS_HEAD + 8 * c, R->e_color[c]);
     if (R->e_budget > 0) {
         vxt__radiance_put_quant(t, ((vxt__radiance *)R)->e, R->e_budget, b);

@@ -21,11 +21,9 @@ static int run_step(const float *v, size_t n) {
     if (!(m > 0)) return STEP_MIN;
     int k;
     frexp(m, &k);
-    k -= 16; /* 65535 x 2^k is then at most one doubling short of m */
+    k -= 16; /* m < 2^(k+16): 65535 x 2^k is at most one doubling short of m, never past it */
     while (k < STEP_MAX && ldexp(65535.0, k) < m)
         k++;
-    while (k > STEP_MIN && ldexp(65535.0, k - 1) >= m)
-        k--;
     return k < STEP_MIN ? STEP_MIN : k > STEP_MAX ? STEP_MAX : k;
 }
 
