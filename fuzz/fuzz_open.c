@@ -189,8 +189,17 @@ static void settings(vxt_texture *t, const vxt_info *in, const vxt_open_options 
     if (in->value_count > 200000) return; /* a budgeted rewrite codes every value */
     /* levels rebuilt from level 0 (a file with holes refuses: lines stored once) */
     vxt_diag dl;
-    vxt_result rl = vxt_texture_build_levels(t, 1 + (data[size / 4] & 3), &dl);
+    vxt_result rl = vxt_texture_build_levels(t, data[size / 4] & 3, &dl); /* 0: the default */
     if (rl != VXT_OK && (dl.code != rl || !dl.message[0])) abort();
+    if (rl == VXT_OK && (data[size / 4] & 4) && size >= 12) { /* a bad count leaves one level that answers */
+        if (vxt_texture_build_levels(t, 99, &dl) == VXT_OK || dl.code != VXT_ERR_INVALID_ARG) abort();
+        vxt_info one = {.struct_size = sizeof one};
+        vxt_texture_info(t, &one);
+        double o3[3], d3[3];
+        ray_from(data, &w, o3, d3);
+        double x = vxt_trace(t, o3, d3, NULL);
+        if (one.level_count != 1 || !(x >= 0) || !isfinite(x)) abort();
+    }
     vxt_error_metric em = data[size / 2] & 1 ? VXT_ERROR_TAU : VXT_ERROR_TRANSMITTANCE;
     if (vxt_texture_set_error_budget(t, em, 0.01 + (data[size / 3] & 7) * 0.01) != VXT_OK) return;
     void *mem = NULL;

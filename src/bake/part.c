@@ -1,6 +1,6 @@
-/* Bakes in parts: a deterministic share of a bake's level-0 cells and its
- * part file (format-spec section 12); part_merge.c rebuilds from them the
- * texture vxt_bake would have made. */
+/* A part of a bake and its file (format-spec section 12): the split into
+ * shares of level-0 cells, writing and reading; part_bake.c bakes a share,
+ * part_merge.c rebuilds from the parts the texture vxt_bake would have made. */
 #include "part.h"
 #include "kind.h"
 #include "profile.h"
@@ -17,8 +17,6 @@
 #define PART_VERSION_LIT  3u   /* the same, and the light volume (and radiance) after the values */
 #define PART_FIXED_BYTES  260u /* the header up to the metadata */
 #define PART_MAX_HEADER   (1u << 20)
-#define PART_MAX_COUNT    65536u
-#define PART_PROBES       16
 static const uint8_t PART_MAGIC[8] = {0x89, 'V', 'X', 'T', 'P', 0x0d, 0x0a, 0x1a};
 
 /* ---- the options a part records, in file order ---- */
@@ -61,36 +59,10 @@ static void get_options(const uint8_t *p, vxt_part *P) {
     }
 }
 
-/* FNV-1a, 64 bits */
-static uint64_t fnv(uint64_t h, const void *data, size_t n) {
-    const uint8_t *p = data;
-    for (size_t i = 0; i < n; i++)
-        h = (h ^ p[i]) * 0x100000001b3ull;
-    return h;
-}
-
-/* The options, the box and the exact optical depth of a few fixed lines: two
- * bakes of different sources (or options) share it only by accident. */
-static uint64_t fingerprint(const vxt_part *P, const vxt_source *src) {
-    uint8_t o[VXT__PART_OPTION_BYTES];
-    vxt__part_put_options(o, P);
-    uint64_t h = fnv(0xcbf29ce484222325ull, o, sizeof o), seed = 0x9a7f1e5d;
-    for (int i = 0; i < PART_PROBES; i++) {
-        double org[3], d[3], t0, t1, tau = 0;
-        vxt_random_line(&seed, src->box_min, src->box_max, org, d);
-        if (vxt__clip_box(src->box_min, src->box_max, org, d, &t0, &t1) && t1 > t0)
-            tau = vxt_source_integrate(src, org, d, t0, t1);
-        uint8_t b[8];
-        vxt__wrf64(b, tau);
-        h = fnv(h, b, 8);
-    }
-    return h;
-}
-
 /* ---- the split ---- */
 /* Cells [*begin, *end) of part `index`: the first cell at or past its share
  * of the values, so parts hold equal value counts up to one cell. */
-static uint64_t split_point(const vxt_texture *t, uint32_t index, uint32_t count) {
+uint64_t vxt__part_split_point(const vxt_texture *t, uint32_t index, uint32_t count) {
     uint64_t cells = vxt__cell_count(t), total = vxt__cell_values_before(t, cells);
     if (index >= count) return cells;
     uint64_t target = (total / count) * index + (total % count) * index / count;
@@ -123,7 +95,7 @@ vxt_result vxt__part_geometry(const vxt_part *P, vxt_texture **out, vxt_diag *di
     return VXT_OK;
 }
 
-static vxt_part *part_new(const vxt_allocator *a) {
+vxt_part *vxt__part_new(const vxt_allocator *a) {
     vxt_part *p = vxt__calloc(a, 1, sizeof *p);
     if (!p) return NULL;
     if (a) {
@@ -150,64 +122,6 @@ void vxt_part_free(vxt_part *p) {
     vxt__free(p->ap, p->emis[1]);
     vxt_allocator a = p->alloc;
     vxt__free(p->ap ? &a : NULL, p);
-}
-
-/* The part's lines' depth profiles, as the whole bake fits them. */
-static vxt_result part_profiles(const vxt_source *src, vxt_texture *t, const vxt_bake_options *opt,
-                                vxt_part *P, vxt_diag *diag) {
-    P->profiles = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof *P->profiles);
-    VXT__FAIL_IF(!P->profiles, diag, VXT_ERR_NOMEM, "out of memory for %llu profiles",
-                 (unsigned long long)P->value_count);
-    P->profile_error = vxt__profile_budget(opt);
-    return vxt__bake_profile_cells(src, t, opt, P->cell_begin, P->cell_end, P->profiles, diag);
-}
-
-vxt_result vxt_bake_part(const vxt_source *src, const vxt_bake_options *opt_in, uint32_t index,
-                         uint32_t count, vxt_part **out, vxt_diag *diag) {
-    VXT__FAIL_IF(!out, diag, VXT_ERR_INVALID_ARG, "out is NULL");
-    *out = NULL;
-    VXT__FAIL_IF(count < 1 || count > PART_MAX_COUNT || index >= count, diag, VXT_ERR_INVALID_ARG,
-                 "part %u of %u: expected 0 <= index < count <= %u", index, count, PART_MAX_COUNT);
-    vxt_bake_options opt;
-    VXT__FORWARD(vxt__bake_options_take(src, opt_in, &opt, diag));
-    VXT__FAIL_IF(opt.auto_resolution, diag, VXT_ERR_INVALID_ARG,
-                 "a part needs the resolution: choose it first (README \"Bakes past one machine\")");
-    VXT__FAIL_IF(opt.sketch_cells > 0, diag, VXT_ERR_INVALID_ARG,
-                 "sketch_cells = %d: parts do not carry a density sketch (bake it whole, or use profiles)",
-                 opt.sketch_cells);
-    VXT__FAIL_IF(opt.light_cells > 0 && opt.profiles, diag, VXT_ERR_INVALID_ARG,
-                 "a part carries depth profiles or a light volume, not both (bake it whole)");
-    vxt_part *P = part_new(opt.alloc);
-    VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "out of memory");
-    P->opt = opt;
-    memcpy(P->box_min, src->box_min, sizeof P->box_min);
-    memcpy(P->box_max, src->box_max, sizeof P->box_max);
-    P->exact = src->integrate != NULL;
-    P->index = index;
-    P->count = count;
-    vxt_texture *t = NULL;
-    vxt_result r = vxt__part_geometry(P, &t, diag);
-    if (r == VXT_OK) {
-        P->cell_count = vxt__cell_count(t);
-        P->cell_begin = split_point(t, index, count);
-        P->cell_end = split_point(t, index + 1, count);
-        P->value_count = vxt__cell_values_before(t, P->cell_end) - vxt__cell_values_before(t, P->cell_begin);
-        P->values = vxt__malloc(P->ap, (P->value_count ? P->value_count : 1) * sizeof(float));
-        if (!P->values)
-            r = vxt__fail(diag, VXT_ERR_NOMEM, "out of memory for %llu values",
-                          (unsigned long long)P->value_count);
-    }
-    if (r == VXT_OK && opt.profiles) r = part_profiles(src, t, &opt, P, diag); /* refuses direction tables */
-    if (r == VXT_OK) r = vxt__bake_cells(src, t, &opt, P->cell_begin, P->cell_end, P->values, diag);
-    if (r == VXT_OK && opt.light_cells > 0) r = vxt__part_bake_lit(src, t, &opt, P, diag);
-    if (r == VXT_OK) P->fingerprint = fingerprint(P, src);
-    vxt_texture_free(t);
-    if (r != VXT_OK) {
-        vxt_part_free(P);
-        return r;
-    }
-    *out = P;
-    return VXT_OK;
 }
 
 vxt_result vxt_part_set_meta(vxt_part *p, const char *key, const char *value) {
@@ -387,9 +301,9 @@ static vxt_result read_header(part_reader *R, vxt_part *P, size_t *hb_out, vxt_d
     uint32_t has_t = vxt__rd32(h + 156), meta = vxt__rd32(h + 256);
     for (int i = 0; i < 12; i++)
         P->transform[i] = vxt__rdf64(h + 160 + 8 * i);
-    VXT__FAIL_IF(P->count < 1 || P->count > PART_MAX_COUNT || P->index >= P->count, diag, VXT_ERR_CORRUPT,
-                 "%s: part %u of %u: expected index < count <= %u", R->path, P->index, P->count,
-                 PART_MAX_COUNT);
+    VXT__FAIL_IF(P->count < 1 || P->count > VXT__PART_MAX_COUNT || P->index >= P->count, diag,
+                 VXT_ERR_CORRUPT, "%s: part %u of %u: expected index < count <= %u", R->path, P->index,
+                 P->count, VXT__PART_MAX_COUNT);
     double inv[12];
     VXT__FAIL_IF(has_t > 1 || (has_t && !vxt__affine_invert(P->transform, inv)), diag, VXT_ERR_CORRUPT,
                  "%s: transform flag %u (expected 0, or 1 with an invertible map)", R->path, has_t);
@@ -422,7 +336,8 @@ static vxt_result check_geometry(const part_reader *R, vxt_part *P, vxt_diag *di
                  "%s: a bake of %d cells: more than 2^44 values", R->path, P->opt.cells);
     vxt_texture *t = NULL;
     VXT__FORWARD(vxt__part_geometry(P, &t, diag));
-    uint64_t b = split_point(t, P->index, P->count), e = split_point(t, P->index + 1, P->count);
+    uint64_t b = vxt__part_split_point(t, P->index, P->count),
+             e = vxt__part_split_point(t, P->index + 1, P->count);
     uint64_t nv = vxt__cell_values_before(t, e) - vxt__cell_values_before(t, b);
     P->cell_count = vxt__cell_count(t);
     vxt_texture_free(t);
@@ -473,7 +388,7 @@ static vxt_result read_values(const part_reader *R, vxt_part *P, size_t hb, vxt_
 
 static vxt_result read_bytes(const char *name, const void *data, size_t size, const vxt_allocator *alloc,
                              vxt_part **out, vxt_diag *diag) {
-    vxt_part *P = part_new(alloc);
+    vxt_part *P = vxt__part_new(alloc);
     VXT__FAIL_IF(!P, diag, VXT_ERR_NOMEM, "%s: out of memory", name);
     part_reader R = {name, data, size, 0, 0};
     size_t hb = 0;

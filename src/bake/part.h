@@ -1,4 +1,4 @@
-/* A part of a bake (part.c: bake, write, read; part_merge.c: merge). */
+/* A part of a bake (part.c: split, write, read; part_bake.c: bake; part_merge.c: merge). */
 #ifndef VXT_PART_H
 #define VXT_PART_H
 
@@ -69,6 +69,12 @@ vxt_result vxt__part_lit_read(const uint8_t *p, size_t n, vxt_part *P, const cha
 const char *vxt__part_lit_differs(const vxt_part *a, const vxt_part *b);
 /* The merged texture's light volume and radiance tables from a checked set. */
 vxt_result vxt__part_lit_place(vxt_texture *t, const vxt_part *const *parts, size_t n, vxt_diag *diag);
+
+#define VXT__PART_MAX_COUNT 65536u
+/* A zeroed part using allocator a (NULL: the C library's), or NULL. */
+vxt_part *vxt__part_new(const vxt_allocator *a);
+/* The first level-0 cell of part `index` of `count` (count past the last: the cell count). */
+uint64_t vxt__part_split_point(const vxt_texture *t, uint32_t index, uint32_t count);
 
 /* The bake options a part records, in file order (format-spec 12). */
 #define VXT__PART_OPTION_BYTES 100u
