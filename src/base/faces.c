@@ -82,9 +82,9 @@ int vxt__clip_box_axes(const double lo[3], const double hi[3], const double o[3]
         }
         /* the slab's near side by d's sign: the same bits as the smaller of
          * the two, as lo < hi and the rounding keeps their order */
-        double inv = 1.0 / d[i], lh[2] = {lo[i], hi[i]};
+        double inv = 1.0 / d[i], tl = (lo[i] - o[i]) * inv, th = (hi[i] - o[i]) * inv;
         int neg = d[i] < 0;
-        double near = (lh[neg] - o[i]) * inv, far = (lh[!neg] - o[i]) * inv;
+        double near = neg ? th : tl, far = neg ? tl : th;
         int ga = near > a, gb = far < b;
         a = near > a ? near : a;
         b = far < b ? far : b;
@@ -155,20 +155,6 @@ void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, doub
         p[i] = p[i] < t->lo[i] ? t->lo[i] : p[i] > t->hi[i] ? t->hi[i] : p[i];
 }
 
-/* Face f's coordinates of p (clamped to the face) and, if loc, the face-local direction. */
-static void face_coords(const vxt_texture *t, int f, const double p[3], const double dn[3], double *uo,
-                        double *vo, double loc[3]) {
-    const vxt_face_info *F = &t->faces[f];
-    const double *Ti = F->Tinv;
-    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
-    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
-    if (loc)
-        for (int r = 0; r < 3; r++)
-            loc[r] = Ti[r * 4] * dn[0] + Ti[r * 4 + 1] * dn[1] + Ti[r * 4 + 2] * dn[2];
-    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
-    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
-}
-
 /* On an edge the other face is nearly tangent: hence least oblique. */
 int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
                   const double d[3], int *face, double *uo, double *vo, double loc[3]) {
@@ -199,32 +185,13 @@ int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], c
         }
         if (best < 0) best = 0;
     }
-    face_coords(t, best, p, dn, uo, vo, loc);
+    vxt__face_coords(t, best, p, dn, uo, vo, loc);
     *face = best;
     return on;
 }
 
-int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const double dn[3], const double o[3],
-                    const double d[3], int *face, double *uo, double *vo, double loc[3]) {
-    if (hint >= 0) {
-        /* p on the hinted face and clear of the other four planes: the search
-         * below has one candidate, this one (c > 0 as the clip chose it) */
-        /* no branches on the hint's axis or side (coin tosses for random rays) */
-        static const int next[3][2] = {{1, 2}, {2, 0}, {0, 1}};
-        int a = hint / 2, b1 = next[a][0], b2 = next[a][1], hi = hint & 1;
-        double lh[2] = {t->lo[a], t->hi[a]}, c = dn[a] * (1 - 2 * hi);
-        double tol[3];
-        for (int b = 0; b < 3; b++)
-            tol[b] = 1e-9 * (t->hi[b] - t->lo[b]);
-        int clear = (fabs(p[a] - lh[hi]) <= tol[a]) & (p[b1] - t->lo[b1] > tol[b1]) &
-                    (t->hi[b1] - p[b1] > tol[b1]) & (p[b2] - t->lo[b2] > tol[b2]) &
-                    (t->hi[b2] - p[b2] > tol[b2]);
-        if (clear & (c > 0)) {
-            face_coords(t, hint, p, dn, uo, vo, loc);
-            *face = hint;
-            return 1;
-        }
-    }
+int vxt__entry_search(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                      const double d[3], int *face, double *uo, double *vo, double loc[3]) {
     if (loc) return vxt__entry_at(t, p, dn, o, d, face, uo, vo, loc);
     double scratch[3];
     return vxt__entry_at(t, p, dn, o, d, face, uo, vo, scratch);

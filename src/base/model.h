@@ -9,6 +9,8 @@
 #include "alloc.h"
 #include "bytes.h"
 
+#include <math.h>
+
 #define VXT_FACES 6
 
 /* ---- geometry (faces.c) ---- */
@@ -113,6 +115,7 @@ struct vxt_texture {
     double pos_bias;
     uint32_t tile_cells;
     double lo[3], hi[3];
+    double face_tol[3]; /* 1e-9 of the box along each axis: "on a face plane" (vxt__texture_prepare) */
     double o2w[12], w2o[12];
     double w2o_scale; /* cube root of |det w2o|: world lengths to object lengths */
     int has_transform;
@@ -176,10 +179,46 @@ static inline uint64_t vxt__face_values(const vxt_texture *t, int f) {
  * and the face-local direction.  Returns how many faces hold p. */
 int vxt__entry_at(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
                   const double d[3], int *face, double *uo, double *vo, double loc[3]);
+/* vxt__entry_at where loc may be NULL: vxt__entry_hint's slow path. */
+int vxt__entry_search(const vxt_texture *t, const double p[3], const double dn[3], const double o[3],
+                      const double d[3], int *face, double *uo, double *vo, double loc[3]);
+/* Face f's coordinates of p (clamped to the face) and, if loc, the face-local direction. */
+static inline void vxt__face_coords(const vxt_texture *t, int f, const double p[3], const double dn[3],
+                                    double *uo, double *vo, double loc[3]) {
+    const vxt_face_info *F = &t->faces[f];
+    const double *Ti = F->Tinv;
+    double u = Ti[0] * p[0] + Ti[1] * p[1] + Ti[2] * p[2] + Ti[3];
+    double v = Ti[4] * p[0] + Ti[5] * p[1] + Ti[6] * p[2] + Ti[7];
+    if (loc)
+        for (int r = 0; r < 3; r++)
+            loc[r] = Ti[r * 4] * dn[0] + Ti[r * 4 + 1] * dn[1] + Ti[r * 4 + 2] * dn[2];
+    *uo = u < 0 ? 0 : u > F->extent[0] ? F->extent[0] : u;
+    *vo = v < 0 ? 0 : v > F->extent[1] ? F->extent[1] : v;
+}
 /* vxt__entry_at, first trying face `hint` (the clip's, or -1): where p lies on
- * it alone, the answer is that face without the search.  loc may be NULL. */
-int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const double dn[3], const double o[3],
-                    const double d[3], int *face, double *uo, double *vo, double loc[3]);
+ * it alone, the answer is that face without the search.  loc may be NULL.
+ * Inline: every trace runs it twice (entry and exit). */
+static inline int vxt__entry_hint(const vxt_texture *t, int hint, const double p[3], const double dn[3],
+                                  const double o[3], const double d[3], int *face, double *uo, double *vo,
+                                  double loc[3]) {
+    if (hint >= 0) {
+        /* p on the hinted face and clear of the other four planes: the search
+         * has one candidate, this one (c > 0 as the clip chose it); no
+         * branches on the hint's axis or side (coin tosses for random rays) */
+        int a = hint / 2, b1 = a == 2 ? 0 : a + 1, b2 = a == 0 ? 2 : a - 1, hi = hint & 1;
+        const double *tol = t->face_tol;
+        double c = dn[a] * (1 - 2 * hi), plane = hi ? t->hi[a] : t->lo[a];
+        int clear = (fabs(p[a] - plane) <= tol[a]) & (p[b1] - t->lo[b1] > tol[b1]) &
+                    (t->hi[b1] - p[b1] > tol[b1]) & (p[b2] - t->lo[b2] > tol[b2]) &
+                    (t->hi[b2] - p[b2] > tol[b2]);
+        if (clear & (c > 0)) {
+            vxt__face_coords(t, hint, p, dn, uo, vo, loc);
+            *face = hint;
+            return 1;
+        }
+    }
+    return vxt__entry_search(t, p, dn, o, d, face, uo, vo, loc);
+}
 /* The sample point of spatial sample (j, k) of face f at level 0, on the face
  * plane exactly and inside the box . */
 void vxt__sample_point(const vxt_texture *t, int f, uint32_t j, uint32_t k, double p[3]);

@@ -117,46 +117,69 @@ static inline float exit_sum(const float *base, size_t row, const vxt__axis *ju,
 }
 
 #if defined(__GNUC__)
-/* The extrapolated Catmull-Rom kernel when every axis has four taps (grids of
- * 4 nodes or more): each entry node's 4 x 4 exit block against the exit
- * weights, scaled by the entry weight, into one vector.  Resident tables read
- * every tap (fixed trip counts the compiler unrolls, no branches on the
- * border kernels' zero weights); checked reads skip zero-weight entry nodes so
- * a lazy texture loads no cell it does not need.  Adding a zero product leaves
- * the sum unchanged, so both answer bit for bit alike. */
-static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt__axis ax[4], int checked,
-                     float *const *tabs, float *out) {
-    const vxt__level *L = &t->lv[l];
+/* cubic_sum over resident tables: every tap read, no branch, the entry
+ * weights' products formed once a row (w_b w_a, the same bits as the checked
+ * path's), so it adds what the checked path adds in the same order. */
+static inline float cubic_sum_resident(const vxt__level *L, const vxt__entry *e, const vxt__axis ax[4],
+                                       const float *base) {
     int f = e->f, g = e->g;
     size_t per = L->per_cell[f], row = L->grid[g][0], J = L->grid[f][0];
-    size_t win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    const float *tab = base + (ax[1].i0 * J + ax[0].i0) * per + L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
     v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0};
     for (int y = 0; y < 4; y++)
         wx[y] = ju * ax[3].w[y];
-    /* checked reads go through the accessor: a lazy texture's tabs[f] may be NULL */
-    const float *tab = checked ? NULL : tabs[f] + (ax[1].i0 * J + ax[0].i0) * per + win;
+    const v4f wa = {ax[0].w[0], ax[0].w[1], ax[0].w[2], ax[0].w[3]};
+    for (int b = 0; b < 4; b++) {
+        const float *rb = tab + (size_t)b * J * per;
+        const v4f wab = wa * ax[1].w[b]; /* the entry weights' products, as the checked path forms them */
+#pragma GCC unroll 4
+        for (int a = 0; a < 4; a++) {
+            const float *r = rb + (size_t)a * per;
+            v4f s = load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] +
+                    load4(r + 3 * row) * wx[3];
+            acc += s * wab[a];
+        }
+    }
+    return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+/* The extrapolated Catmull-Rom kernel when every axis has four taps (grids of
+ * 4 nodes or more): each entry node's 4 x 4 exit block against the exit
+ * weights, scaled by the entry weight, into one vector.  Resident tables read
+ * every tap (cubic_sum_resident: no branches on the border kernels' zero
+ * weights); checked reads skip zero-weight entry nodes so a lazy texture loads
+ * no cell it does not need.  Adding a zero product leaves the sum unchanged,
+ * so both answer bit for bit alike. */
+static int cubic_sum(const vxt_texture *t, int l, const vxt__entry *e, const vxt__axis ax[4], int checked,
+                     float *const *tabs, float *out) {
+    if (!checked) {
+        float sum = cubic_sum_resident(&t->lv[l], e, ax, tabs[e->f]);
+        *out = sum > 0 ? sum : 0;
+        return 1;
+    }
+    const vxt__level *L = &t->lv[l];
+    int f = e->f, g = e->g;
+    size_t row = L->grid[g][0], win = L->exit_off[f][g] + ax[3].i0 * row + ax[2].i0;
+    v4f ju = {ax[2].w[0], ax[2].w[1], ax[2].w[2], ax[2].w[3]}, wx[4], acc = {0, 0, 0, 0};
+    for (int y = 0; y < 4; y++)
+        wx[y] = ju * ax[3].w[y];
     int ok = 1;
-    if (checked) vxt__cells_lock(t);
+    vxt__cells_lock(t); /* through the accessor: a lazy texture's tables may be NULL */
     for (int b = 0; b < 4 && ok; b++)
         for (int a = 0; a < 4; a++) {
             float w = ax[1].w[b] * ax[0].w[a];
-            const float *r;
-            if (checked) {
-                if (w == 0) continue;
-                r = vxt__cell(t, l, f, (uint32_t)(ax[0].i0 + a), (uint32_t)(ax[1].i0 + b));
-                if (!r) {
-                    ok = 0;
-                    break;
-                }
-                r += win;
-            } else {
-                r = tab + ((size_t)b * J + a) * per;
+            if (w == 0) continue;
+            const float *r = vxt__cell(t, l, f, (uint32_t)(ax[0].i0 + a), (uint32_t)(ax[1].i0 + b));
+            if (!r) {
+                ok = 0;
+                break;
             }
+            r += win;
             v4f s = load4(r) * wx[0] + load4(r + row) * wx[1] + load4(r + 2 * row) * wx[2] +
                     load4(r + 3 * row) * wx[3];
             acc += s * w;
         }
-    if (checked) vxt__cells_unlock(t);
+    vxt__cells_unlock(t);
     float sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     *out = sum > 0 ? sum : 0;
     return ok;

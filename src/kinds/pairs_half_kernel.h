@@ -19,13 +19,16 @@ HALF_ATTR static float HALF_FN(const vxt__level *L, const vxt__entry *e, const v
         v4f wx[4];
         for (int y = 0; y < 4; y++)
             wx[y] = ju * ax[3].w[y];
-        for (int b = 0; b < 4; b++)
+        const v4f wa = {ax[0].w[0], ax[0].w[1], ax[0].w[2], ax[0].w[3]};
+        for (int b = 0; b < 4; b++) {
+            const v4f wab = wa * ax[1].w[b]; /* w_b w_a, as the float32 kernel forms them */
             for (int a = 0; a < 4; a++) {
                 const uint16_t *r = tab + ((size_t)b * J + a) * per;
                 v4f s = HALF_LOAD4(r) * wx[0] + HALF_LOAD4(r + row) * wx[1] +
                         HALF_LOAD4(r + 2 * row) * wx[2] + HALF_LOAD4(r + 3 * row) * wx[3];
-                acc += s * (ax[1].w[b] * ax[0].w[a]);
+                acc += s * wab[a];
             }
+        }
         return (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
     float sum = 0;

@@ -59,15 +59,18 @@ float vxt__pairs_q8_sum(const vxt_texture *t, int l, const vxt__entry *e, const 
         v4f wx[4];
         for (int y = 0; y < 4; y++)
             wx[y] = ju * ax[3].w[y];
-        for (int b = 0; b < 4; b++)
+        const v4f wa = {ax[0].w[0], ax[0].w[1], ax[0].w[2], ax[0].w[3]};
+        for (int b = 0; b < 4; b++) {
+            const v4f wab = wa * ax[1].w[b]; /* w_b w_a, as the float32 kernel forms them */
             for (int a = 0; a < 4; a++) {
                 size_t c = (size_t)b * J + (size_t)a;
                 const uint8_t *r = tab + c * per;
                 const float *p = block_of(L, f, cell0 + c, g);
                 v4f s = load4_q8(r, p[0], p[1]) * wx[0] + load4_q8(r + row, p[0], p[1]) * wx[1] +
                         load4_q8(r + 2 * row, p[0], p[1]) * wx[2] + load4_q8(r + 3 * row, p[0], p[1]) * wx[3];
-                acc += s * (ax[1].w[b] * ax[0].w[a]);
+                acc += s * wab[a];
             }
+        }
         return (acc[0] + acc[1]) + (acc[2] + acc[3]);
     }
     float sum = 0;

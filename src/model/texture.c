@@ -69,6 +69,8 @@ void vxt__profiles_free(vxt_texture *t) {
 int vxt__texture_prepare(vxt_texture *t) {
     if (t->level_count < 1 || t->level_count > VXT__MAX_LEVELS || t->tile_cells < 1) return 0;
     int nodes = t->layout == VXT_LAYOUT_NODES;
+    for (int a = 0; a < 3; a++)
+        t->face_tol[a] = 1e-9 * (t->hi[a] - t->lo[a]);
     t->pos_bias = nodes ? 0 : -0.5;
     for (int l = 0; l < t->level_count; l++) {
         vxt__level *L = &t->lv[l];
