@@ -190,7 +190,7 @@ if(VXT_BUILD_BENCH AND VXT_BUILD_TOOL) # the bench writes images through the too
   add_executable(vxt_bench_levels bench/levels.c tools/stats.c)
   target_compile_options(vxt_bench_levels PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_bench_levels PRIVATE vxt_static m)
-  add_executable(vxt_lookup_speed bench/lookup_speed.c tools/stats.c)
+  add_executable(vxt_lookup_speed bench/lookup_speed.c bench/peer_common.c bench/march_dense.c tools/stats.c)
   target_compile_options(vxt_lookup_speed PRIVATE ${VXT_WARNINGS})
   target_link_libraries(vxt_lookup_speed PRIVATE vxt_static m)
   add_executable(vxt_trace_count bench/trace_count.c)

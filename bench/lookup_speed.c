@@ -1,13 +1,16 @@
 /* Lookup speed of .vxt files on the same random lines: single vxt_trace calls
  * against vxt_trace_batch, one thread, best of five passes.  Prints a
- * Markdown table.  usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view] FILE.vxt...
+ * Markdown table.  usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view | --camera] FILE.vxt...
  * Lines: isotropic uniform random lines through each file's box (vxt_random_line),
- * or with --view view rays from around it (vxt_random_view_ray).
+ * with --view view rays from around it (vxt_random_view_ray), with --camera the
+ * peer benchmarks' camera rays (peer_camera_rays: 8 pinhole cameras, scanline
+ * order, misses included; N rounded down to 8 squares).
  * --half, --q8: each face-pair file also with its tables held as binary16, in 8 bits.
  * The `hit` column: vxt_trace filling a vxt_hit, with its radiance when the file
  * has radiance tables (a lit lookup); `lit batch`: vxt_trace_batch_lit on such a
  * file (tau and radiance, bit for bit the hits'). */
 #include "../tools/stats.h"
+#include "peer_common.h"
 #include "vxt.h"
 
 #include <stdio.h>
@@ -17,7 +20,7 @@
 
 /* One row: file `path` opened with its tables held as `form`, timed on the n lines o, d. */
 static int time_file(const char *path, int form, int view, size_t n, double *o, double *d, double *tau,
-                     double *rgb) {
+                     double *rgb) { /* view: 0 IUR lines, 1 view rays, 2 camera rays */
     vxt_texture *t = NULL;
     vxt_diag dg;
     vxt_open_options oo;
@@ -34,7 +37,12 @@ static int time_file(const char *path, int form, int view, size_t n, double *o, 
         return 0;
     }
     uint64_t rng = 2026;
-    for (size_t i = 0; i < n; i++)
+    if (view == 2) {
+        rays R = {"camera", n, o, d, NULL};
+        peer_camera_rays(in.box_min, in.box_max, &R);
+        n = R.n;
+    }
+    for (size_t i = 0; i < n && view < 2; i++)
         if (view)
             vxt_random_view_ray(&rng, in.box_min, in.box_max, o + 3 * i, d + 3 * i);
         else
@@ -92,11 +100,14 @@ int main(int argc, char **argv) {
             forms |= 1 << VXT_RESIDENT_Q8;
         else if (!strcmp(argv[first], "--view"))
             view = 1;
+        else if (!strcmp(argv[first], "--camera"))
+            view = 2;
         else
             break;
     }
     if (first >= argc || n == 0) {
-        fprintf(stderr, "usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view] FILE.vxt...\n");
+        fprintf(stderr,
+                "usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view | --camera] FILE.vxt...\n");
         return 2;
     }
     double *o = malloc(n * 3 * sizeof *o), *d = malloc(n * 3 * sizeof *d), *tau = malloc(n * sizeof *tau),

@@ -3,8 +3,9 @@
  * (bench/march_dense.c) and NanoVDB (bench/march_nanovdb.cc, when built) at
  * fixed steps, on IUR lines (vxt eval's) and on camera rays; errors |dT|
  * against the grid's exact integral; ratios at equal p99 in one run, one
- * thread.  usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--q8]
+ * thread.  usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--half] [--q8]
  *                 [--grid NAME] [--voxels N] FILE.vxt...
+ * --half, --q8: every file again, its tables held as binary16, in 8 bits.
  * A scene is voxelized at N voxels along its longest edge (float32 at the
  * voxel centres, default 128): the grid a user who marches would ship, and
  * its exact integral the reference for every row, the files' too. */
@@ -135,7 +136,7 @@ static double reference(const vxt_volume *v, rays *R) {
 int main(int argc, char **argv) {
     const char *vol = NULL, *grid = NULL;
     double scale = 1;
-    int voxels = 128, q8 = 0;
+    int voxels = 128, q8 = 0, half = 0;
     size_t n = 100000;
     int first = argc;
     for (int i = 1; i < argc; i++) {
@@ -149,6 +150,8 @@ int main(int argc, char **argv) {
             voxels = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--q8"))
             q8 = 1;
+        else if (!strcmp(argv[i], "--half"))
+            half = 1;
         else if (!vol)
             vol = argv[i];
         else {
@@ -160,28 +163,32 @@ int main(int argc, char **argv) {
         fprintf(
             stderr,
             "usage: vxt_peer VOLUME.nhdr|VOLUME.vdb|SCENE [--scale S] [--rays N] [--grid NAME] [--voxels N] "
-            "[--q8] FILE.vxt...\n");
+            "[--half] [--q8] FILE.vxt...\n");
         return 2;
     }
     vxt_volume *v = peer_load(vol, scale, grid, voxels);
     march_dense g;
     if (!v || !peer_dense_of(v, &g)) return 1;
     march_nano *nv = march_nano_available() ? march_nano_create(&g) : NULL;
-    int files = argc - first, nf = files * (q8 ? 2 : 1);
+    int files = argc - first, nf = files * (1 + half + q8);
     vxt_texture **tex = calloc(nf ? nf : 1, sizeof *tex);
     char **names = calloc(nf ? nf : 1, sizeof *names);
-    for (int f = 0; f < nf; f++) { /* with --q8 every file again, its tables held in 8 bits */
+    for (int f = 0; f < nf; f++) { /* every file as float32, then binary16 and q8 when asked */
         vxt_diag dg;
         vxt_open_options oo;
         vxt_open_options_init(&oo);
-        oo.resident = f < files ? VXT_RESIDENT_F32 : VXT_RESIDENT_Q8;
+        int pass = f / (files ? files : 1);
+        oo.resident = pass == 0 ? VXT_RESIDENT_F32 : pass == 1 && half ? VXT_RESIDENT_F16 : VXT_RESIDENT_Q8;
         const char *path = argv[first + f % files], *base = strrchr(path, '/');
         if (vxt_open_file(path, &oo, &tex[f], &dg) != VXT_OK) {
             fprintf(stderr, "%s\n", dg.message);
             return 1;
         }
-        names[f] = malloc(strlen(path) + 8);
-        sprintf(names[f], "%s%s", base ? base + 1 : path, f < files ? "" : " (q8)");
+        names[f] = malloc(strlen(path) + 16);
+        sprintf(names[f], "%s%s", base ? base + 1 : path,
+                oo.resident == VXT_RESIDENT_F16  ? " (binary16)"
+                : oo.resident == VXT_RESIDENT_Q8 ? " (q8)"
+                                                 : "");
     }
     double lo[3], hi[3];
     vxt_volume_bounds(v, lo, hi);
