@@ -75,28 +75,103 @@ static int parse_ray(char *p, double v[6], const char *rname, long ln, int segme
     return 1;
 }
 
+/* How `vxt trace` asks: a hit's fields printed, segments or rays, a footprint. */
+typedef struct trace_ask {
+    int verbose, segments, have_fp;
+    double fp[2];
+} trace_ask;
+
+static void print_hit(const vxt_hit *h, int verbose) {
+    if (verbose && (h->flags & VXT_HIT_RADIANCE))
+        printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g "
+               "radiance=%.6g,%.6g,%.6g\n",
+               h->tau, h->transmittance, h->face, h->u, h->v, h->alpha, h->beta, h->flags, h->level,
+               h->radiance[0], h->radiance[1], h->radiance[2]);
+    else if (verbose)
+        printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g\n", h->tau,
+               h->transmittance, h->face, h->u, h->v, h->alpha, h->beta, h->flags, h->level);
+    else
+        printf("%.9g %.9g\n", h->tau, h->transmittance);
+}
+
+/* Every ray (or segment) line of rf traced and printed; 1 at the first bad line. */
+static int trace_lines(const vxt_texture *t, FILE *rf, const char *rname, const trace_ask *q) {
+    char line[1024];
+    long ln = 0;
+    while (fgets(line, sizeof line, rf)) {
+        ln++;
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
+        double v[6];
+        if (!parse_ray(p, v, rname, ln, q->segments)) return 1;
+        vxt_hit h = {.struct_size = sizeof h};
+        if (q->segments)
+            vxt_trace_segment(t, v, v + 3, &h);
+        else if (q->have_fp)
+            vxt_trace_footprint(t, v, v + 3, q->fp[0], q->fp[1], &h);
+        else
+            vxt_trace(t, v, v + 3, &h);
+        print_hit(&h, q->verbose);
+    }
+    return 0;
+}
+
+/* The texture: streamed from stdin ("-"), read lazily, or whole (held as `resident`). */
+static vxt_texture *trace_open(const char *path, int from_pipe, int partial, int lazy, int resident) {
+    if (from_pipe) return stream_stdin_or_die(partial);
+    if (!lazy) return open_or_die(path, resident);
+    vxt_open_options oo;
+    vxt_open_options_init(&oo);
+    oo.lazy = 1;
+    vxt_texture *t;
+    vxt_diag d;
+    if (vxt_open_file(path, &oo, &t, &d) != VXT_OK) {
+        fprintf(stderr, "%s: %s\n", prog, d.message);
+        exit(1);
+    }
+    return t;
+}
+
+/* What a lazy read fetched, and its first failed read (1) if any. */
+static int lazy_report(const vxt_texture *t, const char *path) {
+    vxt_io_stats io = {.struct_size = sizeof io};
+    vxt_texture_io_stats(t, &io);
+    struct stat st;
+    long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
+    fprintf(stderr, "%s: lazy: read %llu of %lld bytes (%llu chunks fetched of %zu)\n", prog,
+            (unsigned long long)io.bytes_read, fsize, (unsigned long long)io.chunks_fetched,
+            vxt_texture_chunk_count(t));
+    vxt_diag d;
+    if (vxt_texture_status(t, &d) == VXT_OK) return 0;
+    fprintf(stderr, "%s: %s\n", prog, d.message);
+    return 1;
+}
+
 int cmd_trace(int argc, char **argv) {
     const char *path = NULL, *rays = NULL;
-    int verbose = 0, partial = 0, lazy = 0, have_fp = 0, segments = 0, resident = 0;
-    double fp[2] = {0, 0};
+    int partial = 0, lazy = 0, resident = 0;
+    trace_ask q = {0, 0, 0, {0, 0}};
     const opt opts[] = {
-        {"--hit", NULL, OPT_SET, &verbose, 0, 0, 1, NULL, NULL, NULL},
+        {"--hit", NULL, OPT_SET, &q.verbose, 0, 0, 1, NULL, NULL, NULL},
         {"--partial", NULL, OPT_SET, &partial, 0, 0, 1, NULL, NULL, NULL},
         {"--lazy", NULL, OPT_SET, &lazy, 0, 0, 1, NULL, NULL, NULL},
         {"--half", NULL, OPT_SET, &resident, 0, 0, VXT_RESIDENT_F16, NULL, NULL, NULL},
         {"--resident", NULL, OPT_CHOICE, &resident, 0, 0, 0, NULL, parse_resident, "'f32', 'f16' or 'q8'"},
-        {"--segments", NULL, OPT_SET, &segments, 0, 0, 1, NULL, NULL, NULL},
+        {"--segments", NULL, OPT_SET, &q.segments, 0, 0, 1, NULL, NULL, NULL},
         {"--rays", NULL, OPT_STRING, &rays, 0, 0, 0, NULL, NULL, NULL},
-        {"--footprint", NULL, OPT_PAIR, fp, 1, 0, 0, &have_fp, NULL, NULL}};
+        {"--footprint", NULL, OPT_PAIR, q.fp, 1, 0, 0, &q.have_fp, NULL, NULL}};
     parse_args("trace", argc, argv, opts, sizeof opts / sizeof *opts, NULL, &path, 1);
-    if (have_fp && !(fp[0] >= 0 && fp[1] >= 0)) die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
+    if (q.have_fp && !(q.fp[0] >= 0 && q.fp[1] >= 0))
+        die_usage("%s", "--footprint expects WIDTH SPREAD >= 0");
     if (!path)
         die_usage("%s",
                   "usage: vxt trace FILE|- [--rays RAYS] [--segments] [--hit] [--partial] [--lazy | --half | "
                   "--resident f32|f16|q8] "
                   "[--footprint WIDTH SPREAD] (rays: ox oy oz dx dy dz per line, from stdin without --rays; "
                   "--segments: ax ay az bx by bz)");
-    if (segments && have_fp) die_usage("%s", "--footprint applies to rays, not to --segments");
+    if (q.segments && q.have_fp) die_usage("%s", "--footprint applies to rays, not to --segments");
     int from_pipe = !strcmp(path, "-");
     if (from_pipe && !rays)
         die_usage("%s", "trace -: the texture comes from stdin, so the rays need --rays FILE");
@@ -113,68 +188,10 @@ int cmd_trace(int argc, char **argv) {
             return 1;
         }
     }
-    vxt_texture *t;
-    if (from_pipe) {
-        t = stream_stdin_or_die(partial);
-    } else if (lazy) {
-        vxt_open_options oo;
-        vxt_open_options_init(&oo);
-        oo.lazy = 1;
-        vxt_diag d;
-        if (vxt_open_file(path, &oo, &t, &d) != VXT_OK) {
-            fprintf(stderr, "%s: %s\n", prog, d.message);
-            return 1;
-        }
-    } else {
-        t = open_or_die(path, resident);
-    }
-    char line[1024];
-    long ln = 0;
-    int rc = 0;
-    while (fgets(line, sizeof line, rf)) {
-        ln++;
-        char *p = line;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
-        double v[6];
-        if (!parse_ray(p, v, rname, ln, segments)) {
-            rc = 1;
-            break;
-        }
-        vxt_hit h = {.struct_size = sizeof h};
-        if (segments)
-            vxt_trace_segment(t, v, v + 3, &h);
-        else if (have_fp)
-            vxt_trace_footprint(t, v, v + 3, fp[0], fp[1], &h);
-        else
-            vxt_trace(t, v, v + 3, &h);
-        if (verbose && (h.flags & VXT_HIT_RADIANCE))
-            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g "
-                   "radiance=%.6g,%.6g,%.6g\n",
-                   h.tau, h.transmittance, h.face, h.u, h.v, h.alpha, h.beta, h.flags, h.level, h.radiance[0],
-                   h.radiance[1], h.radiance[2]);
-        else if (verbose)
-            printf("%.9g %.9g face=%d u=%.6g v=%.6g alpha=%.6g beta=%.6g flags=%u level=%g\n", h.tau,
-                   h.transmittance, h.face, h.u, h.v, h.alpha, h.beta, h.flags, h.level);
-        else
-            printf("%.9g %.9g\n", h.tau, h.transmittance);
-    }
+    vxt_texture *t = trace_open(path, from_pipe, partial, lazy, resident);
+    int rc = trace_lines(t, rf, rname, &q);
     if (rf != stdin) fclose(rf);
-    if (lazy) {
-        vxt_io_stats io = {.struct_size = sizeof io};
-        vxt_texture_io_stats(t, &io);
-        struct stat st;
-        long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : -1;
-        fprintf(stderr, "%s: lazy: read %llu of %lld bytes (%llu chunks fetched of %zu)\n", prog,
-                (unsigned long long)io.bytes_read, fsize, (unsigned long long)io.chunks_fetched,
-                vxt_texture_chunk_count(t));
-        vxt_diag d;
-        if (vxt_texture_status(t, &d) != VXT_OK) {
-            fprintf(stderr, "%s: %s\n", prog, d.message);
-            rc = 1;
-        }
-    }
+    if (lazy && lazy_report(t, path)) rc = 1;
     vxt_texture_free(t);
     return rc;
 }
