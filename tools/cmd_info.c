@@ -122,12 +122,10 @@ static void features_text(const vxt_info *in) {
             in->emission_color[2]);
 }
 
-static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path, long long fsize,
-                      int chunks) {
+/* What the tables hold: kind, channel, interpolation, lines, box and positions. */
+static void info_geometry(const vxt_info *ip) {
     const vxt_info in = *ip;
     const char *ty = in.type == VXT_SAMPLE_F16 ? "float16" : "float32";
-    printf("file:          %s (%lld bytes)\n", path, fsize);
-    printf("format:        vxt %d.%d\n", in.format_major, in.format_minor);
     int pairs = in.param == VXT_PARAM_PAIRS;
     if (pairs)
         printf("kind:          pairs: tau between every node of one face and every node of another "
@@ -154,67 +152,89 @@ static void info_text(const vxt_texture *t, const vxt_info *ip, const char *path
                                       ? "nodes (grid corners, face borders included)"
                                       : "centres (the paper's cell centres)");
     printf("tiles:         %u x %u spatial samples per chunk\n", in.tile_cells, in.tile_cells);
+}
+
+/* How the values were chosen and coded, and how they are held. */
+static void info_coding(const vxt_texture *t, const vxt_info *in) {
+    int pairs = in->param == VXT_PARAM_PAIRS;
     if (vxt_texture_meta(t, "vxt:auto.choice"))
         printf("resolution:    chosen by the baker for %s: %s; measured %s\n",
                vxt_texture_meta(t, "vxt:auto.target"), vxt_texture_meta(t, "vxt:auto.choice"),
                vxt_texture_meta(t, "vxt:auto.measured") ? vxt_texture_meta(t, "vxt:auto.measured") : "?");
-    if (in.max_error > 0)
+    if (in->max_error > 0)
         printf("tables:        %s, within %g in %s at every table sample\n",
-               pairs ? "quantized and predicted (codecs 4, 5)" : "quadtree", in.max_error,
-               in.error_metric == VXT_ERROR_TAU      ? "optical depth"
-               : in.error_metric == VXT_ERROR_SCALES ? "exp(-k tau) for every density scale k in [1/4, 4] "
-                                                       "(tau kept where T is small)"
-                                                     : "transmittance (tau capped near -ln(E/2))");
+               pairs ? "quantized and predicted (codecs 4, 5)" : "quadtree", in->max_error,
+               in->error_metric == VXT_ERROR_TAU      ? "optical depth"
+               : in->error_metric == VXT_ERROR_SCALES ? "exp(-k tau) for every density scale k in [1/4, 4] "
+                                                        "(tau kept where T is small)"
+                                                      : "transmittance (tau capped near -ln(E/2))");
     else
         printf("tables:        flat (every sample stored)\n");
-    if (in.resident != VXT_RESIDENT_F32)
+    if (in->resident != VXT_RESIDENT_F32)
         printf("resident:      %s: every value within |dtau| %.3g, |dT| %.3g of the file's once held so\n",
-               vxt_resident_name(in.resident), in.resident_max_dtau, in.resident_max_dt);
-    if (in.profiles) /* info reads lazily: the profiles' index, not their knots */
+               vxt_resident_name(in->resident), in->resident_max_dtau, in->resident_max_dt);
+    if (in->profiles) /* info reads lazily: the profiles' index, not their knots */
         printf(
             "profiles:      depth profiles along every line (up to 8 knots, within %g in tau), %llu bytes\n",
-            in.profile_error, (unsigned long long)in.profile_bytes);
-    features_text(&in);
+            in->profile_error, (unsigned long long)in->profile_bytes);
+}
+
+/* The faces, values and levels of detail. */
+static void info_layout(const vxt_texture *t, const vxt_info *in, long long fsize) {
     for (int f = 0; f < 6; f++) {
-        const vxt_face_info *F = &in.faces[f];
+        const vxt_face_info *F = &in->faces[f];
         printf("face %d (%s):   %u x %u samples, S (%g %g %g) Up (%g %g %g) N (%g %g %g)\n", f, face_name[f],
                F->grid[0], F->grid[1], F->S[0], F->S[1], F->S[2], F->Up[0], F->Up[1], F->Up[2], F->N[0],
                F->N[1], F->N[2]);
     }
     printf("values:        %llu (%llu bytes decoded, %.2fx compression)\n",
-           (unsigned long long)in.value_count, (unsigned long long)in.decoded_bytes,
-           fsize > 0 ? (double)in.decoded_bytes / (double)fsize : 0.0);
-    printf("levels:        %d (0 finest; stored coarsest first)\n", in.level_count);
-    for (int l = 0; l < in.level_count; l++) {
+           (unsigned long long)in->value_count, (unsigned long long)in->decoded_bytes,
+           fsize > 0 ? (double)in->decoded_bytes / (double)fsize : 0.0);
+    printf("levels:        %d (0 finest; stored coarsest first)\n", in->level_count);
+    for (int l = 0; l < in->level_count; l++) {
         vxt_level_info li = {.struct_size = sizeof li};
         vxt_texture_level(t, l, &li);
         char dirs[48] = "";
-        if (!pairs) snprintf(dirs, sizeof dirs, "%u x %u directions, ", li.angles[0], li.angles[1]);
+        if (in->param != VXT_PARAM_PAIRS)
+            snprintf(dirs, sizeof dirs, "%u x %u directions, ", li.angles[0], li.angles[1]);
         printf("  level %-2d     %sface 0 %u x %u samples, %llu values, %llu bytes in %zu chunks\n", l, dirs,
                li.grid[0][0], li.grid[0][1], (unsigned long long)li.value_count,
                (unsigned long long)li.stored_bytes, li.chunks);
     }
+}
+
+/* Every chunk, read and decoded (--chunks). */
+static void info_chunks(const vxt_texture *t) {
+    static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant", "quant-rc"};
+    printf("  #     level face  j0    k0    tile    codec     offset        stored      raw         "
+           "check\n");
+    for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
+        vxt_chunk_info c = {.struct_size = sizeof c};
+        vxt_texture_chunk(t, i, &c);
+        vxt_diag d;
+        int ok = vxt_texture_check_chunk(t, i, &d) == VXT_OK;
+        printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %-11llu %s%s\n", i, c.level, c.face,
+               c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?", (unsigned long long)c.offset,
+               (unsigned long long)c.stored_size, (unsigned long long)c.raw_size,
+               ok ? "ok" : "DAMAGED: ", ok ? "" : d.message);
+    }
+}
+
+static void info_text(const vxt_texture *t, const vxt_info *in, const char *path, long long fsize,
+                      int chunks) {
+    printf("file:          %s (%lld bytes)\n", path, fsize);
+    printf("format:        vxt %d.%d\n", in->format_major, in->format_minor);
+    info_geometry(in);
+    info_coding(t, in);
+    features_text(in);
+    info_layout(t, in, fsize);
     for (size_t i = 0; i < vxt_texture_meta_count(t); i++) {
         const char *k, *v;
         vxt_texture_meta_at(t, i, &k, &v);
         printf("meta:          %s = %s\n", k, v);
     }
     printf("chunks:        %zu (--chunks lists them)\n", vxt_texture_chunk_count(t));
-    if (chunks) {
-        static const char *codec[] = {"stored", "zlib", "quadtree", "qt-opac", "quant", "quant-rc"};
-        printf("  #     level face  j0    k0    tile    codec     offset        stored      raw         "
-               "check\n");
-        for (size_t i = 0; i < vxt_texture_chunk_count(t); i++) {
-            vxt_chunk_info c = {.struct_size = sizeof c};
-            vxt_texture_chunk(t, i, &c);
-            vxt_diag d;
-            int ok = vxt_texture_check_chunk(t, i, &d) == VXT_OK; /* each chunk read and decoded */
-            printf("  %-5zu %-5u %-5u %-5u %-5u %3ux%-4u %-9s %-13llu %-11llu %-11llu %s%s\n", i, c.level,
-                   c.face, c.j0, c.k0, c.nj, c.nk, c.codec < 6 ? codec[c.codec] : "?",
-                   (unsigned long long)c.offset, (unsigned long long)c.stored_size,
-                   (unsigned long long)c.raw_size, ok ? "ok" : "DAMAGED: ", ok ? "" : d.message);
-        }
-    }
+    if (chunks) info_chunks(t);
 }
 
 int cmd_info(int argc, char **argv) {
