@@ -105,7 +105,7 @@ int main(int argc, char **argv) {
         else
             break;
     }
-    if (first >= argc || n == 0) {
+    if (first >= argc || n == 0 || (view == 2 && n < 8)) { /* --camera: 8 squares of rays */
         fprintf(stderr,
                 "usage: vxt_lookup_speed [--rays N] [--half] [--q8] [--view | --camera] FILE.vxt...\n");
         return 2;
